@@ -78,6 +78,7 @@ _MODULE_DOCS = {
                 "accelerations over g).",
     "housner": "Housner's rigid rocking models (point mass and rectangular block), dimensionless.",
     "linear": "The linear elastic oscillator, dimensional.",
+    "excitation": "Ground-motion pulses with closed forms, dimensionless (tau = p t, accelerations over g).",
 }
 
 

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import flexible, rigid
+from . import excitation, flexible, rigid
 from . import symbols as S
 
 
@@ -155,6 +155,10 @@ def _housner_functions(models):
                          f"Energies of the {what} over m g R while rocking on corner s.",
                          (XR_IN, S_IN, AL_IN),
                          (Arg("energy", tuple(m.energy), "(kinetic, gravitational) [-]"),)),
+            FunctionSpec("housner", f"housner_{name}_power",
+                         f"Power of the ground motion over m g R p on the {what} rocking on "
+                         f"corner s (-ug'' times the horizontal velocity of the centre of mass).",
+                         (XR_IN, S_IN, AL_IN, A_IN), (Arg("power", (m.ground_power,), "[-]"),)),
         ]
     return fns
 
@@ -170,6 +174,16 @@ def _linear_functions(lo):
         (Arg("xdot", tuple(lo.rhs), "(u' [m/s], u'' [m/s^2])"),))]
 
 
+def _excitation_functions():
+    return [FunctionSpec(
+        "excitation", f"excitation_{pulse.name}",
+        f"The {pulse.title}: ground acceleration over g and ground velocity over "
+        f"g/p at tau = p t, zero outside the pulse.",
+        (Arg("tau", (excitation.tau,), "tau = p t [-]"), Arg("params", pulse.params, pulse.params_doc)),
+        (Arg("a", (pulse.acceleration,), "ug''/g [-]"), Arg("v", (pulse.velocity,), "ug' p/g [-]")))
+        for pulse in excitation.pulses()]
+
+
 @functools.lru_cache(maxsize=1)
 def build():
     """Run every derivation (tens of seconds) and return the :class:`DerivedModel`."""
@@ -178,5 +192,6 @@ def build():
     dl = flexible.derive_dimensionless(dim, list(impacts))
     housner = {name: rigid.derive_housner(name) for name in rigid.INERTIA_OVER_R2}
     lo = rigid.derive_linear_oscillator()
-    functions = tuple(_flexible_functions(dl) + _housner_functions(housner) + _linear_functions(lo))
+    functions = tuple(_flexible_functions(dl) + _housner_functions(housner) + _linear_functions(lo)
+                      + _excitation_functions())
     return DerivedModel(dim, impacts, dl, housner, lo, functions)

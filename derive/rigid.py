@@ -30,6 +30,7 @@ class HousnerModel:
     restitution: sp.Expr        # theta'+ / theta'- from angular momentum about the new corner
     uplift_guards: sp.Matrix    # (rock on right, rock on left), reaction / g of the lifting corner
     energy: sp.Matrix           # (kinetic, gravitational) / (g R), rocking on s
+    ground_power: sp.Expr       # -ug'' X_cm' / (g R p), rocking on s
 
 
 def _rigid_body(I_over_R2):
@@ -101,7 +102,8 @@ def derive_housner(name):
     g_R = S.g * Rs
     kinetic = sp.Rational(1, 2) * (Xd**2 + Yd**2) + sp.Rational(1, 2) * I_c * S.theta_d**2
     energy = sp.Matrix([dimless(reduce_pivot_sign(sp.expand(kinetic)), g_R), dimless(S.g * Y, g_R)])
-    return HousnerModel(name, p_squared, theta_dd, rhs, restitution, guard_vec, energy)
+    ground_power = dimless(-S.ug_dd * Xd, g_R * p)
+    return HousnerModel(name, p_squared, theta_dd, rhs, restitution, guard_vec, energy, ground_power)
 
 
 @dataclass

@@ -12,10 +12,12 @@ __all__ = [
     "housner_point_mass_restitution",
     "housner_point_mass_uplift_guards",
     "housner_point_mass_energy",
+    "housner_point_mass_power",
     "housner_rectangular_block_rhs",
     "housner_rectangular_block_restitution",
     "housner_rectangular_block_uplift_guards",
     "housner_rectangular_block_energy",
+    "housner_rectangular_block_power",
 ]
 
 
@@ -97,6 +99,28 @@ def housner_point_mass_energy():
     return ca.Function("housner_point_mass_energy", [x, s, params], [energy], ["x", "s", "params"], ["energy"])
 
 
+def housner_point_mass_power():
+    """Power of the ground motion over m g R p on the point mass rocking on corner s (-ug''
+    times the horizontal velocity of the centre of mass).
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        power: [-]
+    """
+    x = ca.SX.sym("x", 2)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    power = ca.SX(-a*th_d*(s*ca.sin(alpha)*ca.sin(theta) + ca.cos(alpha)*ca.cos(theta)))
+    return ca.Function("housner_point_mass_power", [x, s, params, a], [power], ["x", "s", "params", "a"], ["power"])
+
+
 def housner_rectangular_block_rhs():
     """d(x)/dtau of Housner's rectangular block rocking on corner s; tau = p t with p^2 =
     3*g/(4*sqrt(B**2 + H**2)).
@@ -173,3 +197,25 @@ def housner_rectangular_block_energy():
     alpha = params
     energy = ca.vertcat(th_d**2/2, s*ca.sin(alpha)*ca.sin(theta) + ca.cos(alpha)*ca.cos(theta))
     return ca.Function("housner_rectangular_block_energy", [x, s, params], [energy], ["x", "s", "params"], ["energy"])
+
+
+def housner_rectangular_block_power():
+    """Power of the ground motion over m g R p on the rectangular block rocking on corner s
+    (-ug'' times the horizontal velocity of the centre of mass).
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        power: [-]
+    """
+    x = ca.SX.sym("x", 2)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    power = ca.SX(-a*th_d*(s*ca.sin(alpha)*ca.sin(theta) + ca.cos(alpha)*ca.cos(theta)))
+    return ca.Function("housner_rectangular_block_power", [x, s, params, a], [power], ["x", "s", "params", "a"], ["power"])

@@ -1,0 +1,201 @@
+"""Build, cache and call the compiled event-driven integrator.
+
+The physics comes from generated/ (CasADi SX functions derived in derive/); CasADi
+writes it as C (``rocking_kernels.c``), and ``engine.c`` integrates it with
+events. Both are compiled once into a shared library, cached on disk under a key
+of the C sources, the CasADi version and the compiler, and loaded with ctypes.
+A cached library is only ever used for exactly the sources it was built from.
+"""
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+import rocking.generated as generated
+
+#: The kernels the engine calls, by name (all from rocking.generated).
+KERNELS = (
+    "flexible_rhs", "flexible_contact_rhs", "flexible_uplift_guards", "flexible_pivot_clearance",
+    "flexible_impact_rigid", "flexible_impact_momentum", "flexible_impact_sticking",
+    "flexible_impact_restitution", "flexible_energy", "flexible_contact_energy",
+    "flexible_angular_momentum", "flexible_power", "flexible_contact_power",
+    "housner_point_mass_rhs", "housner_point_mass_restitution", "housner_point_mass_uplift_guards",
+    "housner_point_mass_energy", "housner_point_mass_power",
+    "housner_rectangular_block_rhs", "housner_rectangular_block_restitution",
+    "housner_rectangular_block_uplift_guards", "housner_rectangular_block_energy",
+    "housner_rectangular_block_power",
+    "excitation_mp_wavelet", "excitation_sine_pulse", "excitation_cosine_pulse",
+    "excitation_rectangular_pulse",
+)
+_WORK = 2048  # must match WORK in engine.c
+
+# Layout of the arrays shared with engine.c (keep in step with its enums).
+NQ = 4
+CFG = dict(ALPHA=0, OMEGA=1, ZETA=2, R=3, THETA_OVER=4, RETURN_RATIO=5, CLEARANCE_RATIO=6, RTOL=7,
+           ATOL=8, H_MAX=9, TAU_END=10, TABLE_TAU0=11, TABLE_DTAU=12, Y0=13, ZENO_DTAU=13 + NQ)
+CFG_N = CFG["ZENO_DTAU"] + 1
+ICFG = dict(MODEL=0, LAW=1, EXC=2, MODE0=3, MAX_STEPS=4)
+ICFG_N = 5
+MODELS = {"flexible": 0, "point_mass": 1, "rectangular_block": 2, "linear": 3}
+LAWS = {"rigid": 0, "momentum": 1, "sticking": 2, "restitution": 3}
+EXCITATIONS = {"none": 0, "table": 1, "mp_wavelet": 2, "sine_pulse": 3, "cosine_pulse": 4,
+               "rectangular_pulse": 5}
+AUX = dict(MODE=0, A=1, E=2, W=3, D=4, L=5)
+AUX_N = 6
+EV = dict(KIND=0, TAU=1, MODE_BEFORE=2, MODE_AFTER=3, X_BEFORE=4, X_AFTER=4 + NQ, E_BEFORE=4 + 2 * NQ,
+          E_AFTER=5 + 2 * NQ, L_BEFORE=6 + 2 * NQ, L_AFTER=7 + 2 * NQ, FLAGS=8 + 2 * NQ)
+EV_N = 9 + 2 * NQ
+EVENT_KINDS = {1: "uplift", 2: "impact", 3: "return", 4: "overturn", 5: "aborted_uplift"}
+FLAGS = dict(INADMISSIBLE=1, RETURN=2, ZENO=4, ENERGY_GAIN=8)
+SUM = dict(STATUS=0, TAU_FINAL=1, THETA_MAX=2, TAU_THETA_MAX=3, OVERTURNED=4, TAU_OVERTURN=5,
+           N_IMPACTS=6, N_UPLIFTS=7, N_RETURNS=8, N_STEPS=9, N_REJECTED=10, N_GAIN=11, E0=12,
+           E_REST=13, E_MAX=14, W=15, D=16, L=17, RESIDUAL=18, N_EVENTS=19, FILLED=20)
+SUM_N = 21
+STATUS = {0: "ok", -1: "maximum number of steps reached", -2: "step size underflow",
+          -3: "non-finite state", -4: "the mass reached the vertical through the pivot (|u| -> B)",
+          -5: "transitions did not settle at one instant", -6: "bad input"}
+
+_LOCK = threading.Lock()
+_LIB = None
+
+
+def cache_root():
+    """Directory of the on-disk caches [path]: $ROCKING_CACHE, else ~/.cache/rocking."""
+    root = os.environ.get("ROCKING_CACHE")
+    return Path(root) if root else Path.home() / ".cache" / "rocking"
+
+
+def _kernel_functions():
+    return [generated.BUILDERS[name]() for name in KERNELS]
+
+
+def _kernel_sources():
+    """The kernels as C (source, header), written by CasADi's code generator."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cg = ca.CodeGenerator("rocking_kernels.c", {"with_header": True, "casadi_real": "double"})
+        for fn in _kernel_functions():
+            if fn.sz_w() > _WORK or fn.sz_iw() > 64:
+                raise RuntimeError(f"kernel {fn.name()} needs more work memory than engine.c provides")
+            cg.add(fn)
+        cg.generate(tmp + os.sep)
+        return (Path(tmp, "rocking_kernels.c").read_text(), Path(tmp, "rocking_kernels.h").read_text())
+
+
+def _compiler():
+    return os.environ.get("CC", "cc")
+
+
+def _compiler_version(cc):
+    try:
+        return subprocess.run([cc, "--version"], capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError) as exc:
+        raise RuntimeError(
+            f"no working C compiler ({cc!r}): the engine is compiled on first use; install gcc "
+            f"or set CC") from exc
+
+
+_FLAGS = ["-O2", "-fPIC", "-shared", "-std=c99", "-fno-fast-math"]
+
+
+def library_key(engine_source, kernels_source):
+    """Cache key of the compiled engine: sources, CasADi version, compiler and flags."""
+    cc = _compiler()
+    h = hashlib.sha256()
+    for part in (engine_source, kernels_source, ca.__version__, cc, _compiler_version(cc), " ".join(_FLAGS),
+                 sys.platform):
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()[:20]
+
+
+def _build(directory, engine_source, kernels_c, kernels_h):
+    """Compile into ``directory`` atomically; returns the library path."""
+    directory.mkdir(parents=True, exist_ok=True)
+    target = directory / "engine.so"
+    if target.exists():
+        return target
+    with tempfile.TemporaryDirectory(dir=directory) as tmp:
+        tmp = Path(tmp)
+        (tmp / "engine.c").write_text(engine_source)
+        (tmp / "rocking_kernels.c").write_text(kernels_c)
+        (tmp / "rocking_kernels.h").write_text(kernels_h)
+        out = tmp / "engine.so"
+        cmd = [_compiler(), *_FLAGS, "-o", str(out), str(tmp / "engine.c"), str(tmp / "rocking_kernels.c"),
+               "-lm"]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise RuntimeError("compiling the engine failed:\n" + proc.stderr[-4000:])
+        for name in ("engine.c", "rocking_kernels.c", "rocking_kernels.h"):
+            shutil.copyfile(tmp / name, directory / f".{name}.tmp")
+            os.replace(directory / f".{name}.tmp", directory / name)
+        os.replace(out, target)  # atomic: a reader sees the whole library or none
+    return target
+
+
+def load():
+    """The compiled engine (built on first use, then reused from the cache)."""
+    global _LIB
+    with _LOCK:
+        if _LIB is not None:
+            return _LIB
+        engine_source = resources.files("rocking").joinpath("engine.c").read_text()
+        kernels_c, kernels_h = _kernel_sources()
+        key = library_key(engine_source, kernels_c)
+        path = _build(cache_root() / "engine" / key, engine_source, kernels_c, kernels_h)
+        lib = ctypes.CDLL(str(path))
+        dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
+        lp = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
+        lib.rk_simulate.restype = ctypes.c_int
+        lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, ctypes.c_long,
+                                    dp, dp, dp, ctypes.c_long, dp]
+        _LIB = lib
+        return lib
+
+
+@dataclass
+class RawRun:
+    """What one engine call returns (dimensionless)."""
+
+    status: int
+    summary: np.ndarray     # SUM layout
+    y: np.ndarray           # (n_filled, 4) uh, theta, uh_d, th_d on the output grid
+    aux: np.ndarray         # (n_filled, AUX_N)
+    events: np.ndarray      # (n_events, EV_N)
+    n_events_total: int
+
+
+def run(cfg, icfg, exc_params, table, breaks, out_tau, event_capacity=256):
+    """One call of the compiled engine; grows the event log and calls again if it overflowed."""
+    lib = load()
+    cfg = np.ascontiguousarray(cfg, dtype=np.float64)
+    icfg = np.ascontiguousarray(icfg, dtype=np.int64)
+    exc_params = np.ascontiguousarray(exc_params if len(exc_params) else [0.0], dtype=np.float64)
+    table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
+    n_table = len(table) if icfg[ICFG["EXC"]] == EXCITATIONS["table"] else 0
+    breaks = np.ascontiguousarray(breaks if len(breaks) else [np.inf], dtype=np.float64)
+    out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
+    n_out = len(out_tau)
+    while True:
+        out_y = np.zeros((n_out, NQ))
+        out_aux = np.zeros((n_out, AUX_N))
+        ev = np.zeros((event_capacity, EV_N))
+        summary = np.zeros(SUM_N)
+        status = lib.rk_simulate(cfg, icfg, exc_params, table, n_table, breaks, len(breaks), out_tau, n_out,
+                                 out_y, out_aux, ev, event_capacity, summary)
+        n_ev = int(summary[SUM["N_EVENTS"]])
+        if n_ev <= event_capacity:
+            break
+        event_capacity = n_ev
+    filled = int(summary[SUM["FILLED"]])
+    return RawRun(status, summary, out_y[:filled], out_aux[:filled], ev[:n_ev], n_ev)
