@@ -1,0 +1,233 @@
+"""Ground motions as excitations: sampled records and pulses with closed forms.
+
+Each excitation gives its ground acceleration [m/s^2] (positive towards +x) as a
+NumPy function of time, and describes itself to the engine in dimensionless form
+for a structure of frequency parameter p [rad/s]: tau = p t, accelerations over g.
+The engine evaluates pulses with the formulas derived in derive/excitation.py and
+stops its steps at every kink or jump of the excitation.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import wavelet
+
+__all__ = ["GroundAcceleration", "MPWavelet", "SinePulse", "CosinePulse", "RectangularPulse"]
+
+
+@dataclass(frozen=True)
+class EngineExcitation:
+    """An excitation in the engine's terms (dimensionless)."""
+
+    kind: str
+    params: tuple = ()
+    table: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    table_tau0: float = 0.0
+    table_dtau: float = 1.0
+    breaks: tuple = ()
+    h_max: float = math.inf   # largest step that resolves the excitation [-]
+    tau_end: float = 0.0      # where the excitation ends [-]
+
+
+def _finite(name, value, what):
+    if not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value)):
+        raise ValueError(f"{what}: {name} must be a finite number, got {value!r}")
+
+
+class Excitation:
+    """Base class: a ground acceleration history."""
+
+    name = "excitation"
+
+    def acceleration(self, t):
+        """Ground acceleration [m/s^2] at times t [s]."""
+        raise NotImplementedError
+
+    @property
+    def end(self):
+        """Time after which the ground is at rest [s]."""
+        raise NotImplementedError
+
+    def engine(self, p, g):
+        """The dimensionless description for a structure of frequency parameter p [rad/s]."""
+        raise NotImplementedError
+
+
+class GroundAcceleration(Excitation):
+    """A sampled ground acceleration, linearly interpolated, zero outside the samples.
+
+    Parameters
+    ----------
+    t : sample times [s], uniformly spaced and increasing
+    a : ground acceleration at those times [m/s^2]
+    name : a label for plots and reports
+    """
+
+    def __init__(self, t, a, name="record"):
+        t = np.asarray(t, dtype=float)
+        a = np.asarray(a, dtype=float)
+        if t.ndim != 1 or a.ndim != 1 or len(t) != len(a):
+            raise ValueError(f"GroundAcceleration: t and a must be 1-D arrays of one length, "
+                             f"got shapes {t.shape} and {a.shape}")
+        if len(t) < 2:
+            raise ValueError("GroundAcceleration: needs at least two samples")
+        bad = np.flatnonzero(~np.isfinite(t) | ~np.isfinite(a))
+        if bad.size:
+            raise ValueError(f"GroundAcceleration: non-finite value at sample {bad[0]} "
+                             f"(t = {t[bad[0]]!r}, a = {a[bad[0]]!r})")
+        dt = np.diff(t)
+        if np.any(dt <= 0):
+            k = int(np.flatnonzero(dt <= 0)[0])
+            raise ValueError(f"GroundAcceleration: t must increase, but t[{k + 1}] = {t[k + 1]!r} "
+                             f"<= t[{k}] = {t[k]!r}")
+        step = (t[-1] - t[0]) / (len(t) - 1)
+        if np.max(np.abs(dt - step)) > 1e-6 * step:
+            raise ValueError("GroundAcceleration: t must be uniformly spaced (the engine steps from "
+                             "sample to sample); resample the record, e.g. with numpy.interp")
+        self.t, self.a, self.name, self.dt = t, a, name, step
+
+    def acceleration(self, t):
+        return np.interp(t, self.t, self.a, left=0.0, right=0.0)
+
+    @property
+    def end(self):
+        return float(self.t[-1])
+
+    def engine(self, p, g):
+        return EngineExcitation("table", table=self.a / g, table_tau0=p * self.t[0],
+                                table_dtau=p * self.dt, tau_end=p * self.t[-1])
+
+    def __repr__(self):
+        return f"GroundAcceleration({self.name!r}, {len(self.t)} samples, dt = {self.dt:g} s)"
+
+
+@dataclass(frozen=True)
+class MPWavelet(Excitation):
+    """The M&P wavelet (the paper's Eq. 3) as a ground velocity pulse.
+
+    Parameters
+    ----------
+    A : velocity amplitude [m/s] (its sign is the sign of the pulse)
+    omega : frequency of the harmonic [rad/s]
+    gamma : number of half cycles, > 0 [-]
+    phi : phase [rad]
+    t0 : centre of the envelope [s]; default pi gamma / omega, so that the pulse starts at t = 0
+    """
+
+    A: float
+    omega: float
+    gamma: float
+    phi: float
+    t0: float = None
+
+    def __post_init__(self):
+        if self.t0 is None:
+            object.__setattr__(self, "t0", math.pi * self.gamma / self.omega if self.omega > 0 else 0.0)
+        wavelet.validate_mp(self.A, self.omega, self.gamma, self.phi, self.t0)
+
+    name = "M&P wavelet"
+
+    def velocity(self, t):
+        """Ground velocity [m/s]."""
+        return wavelet.mp_velocity(t, self.A, self.omega, self.gamma, self.phi, self.t0)
+
+    def acceleration(self, t):
+        return wavelet.mp_acceleration(t, self.A, self.omega, self.gamma, self.phi, self.t0)
+
+    def displacement(self, t):
+        """Ground displacement [m], zero before the pulse."""
+        return wavelet.mp_displacement(t, self.A, self.omega, self.gamma, self.phi, self.t0)
+
+    @property
+    def support(self):
+        """(start, end) of the pulse [s]."""
+        return wavelet.mp_support(self.omega, self.gamma, self.t0)
+
+    @property
+    def end(self):
+        return self.support[1]
+
+    def engine(self, p, g):
+        start, end = self.support
+        return EngineExcitation(
+            "mp_wavelet", (self.A * p / g, self.omega / p, self.gamma, self.phi, p * self.t0),
+            breaks=(p * start, p * end), h_max=p * 2 * math.pi / self.omega / 40, tau_end=p * end)
+
+
+@dataclass(frozen=True)
+class _OnePeriodPulse(Excitation):
+    amplitude: float
+    omega: float
+
+    def __post_init__(self):
+        _finite("amplitude", self.amplitude, type(self).__name__)
+        _finite("omega", self.omega, type(self).__name__)
+        if self.omega <= 0:
+            raise ValueError(f"{type(self).__name__}: omega must be > 0 [rad/s], got {self.omega!r}")
+
+    @property
+    def end(self):
+        return 2 * math.pi / self.omega
+
+    def _shape(self, x):
+        raise NotImplementedError
+
+    def acceleration(self, t):
+        t = np.asarray(t, dtype=float)
+        inside = (t >= 0) & (t <= self.end)
+        return np.where(inside, self.amplitude * self._shape(self.omega * t), 0.0)
+
+    def engine(self, p, g):
+        return EngineExcitation(self._kind, (self.amplitude / g, self.omega / p), breaks=(0.0, p * self.end),
+                                h_max=p * self.end / 40, tau_end=p * self.end)
+
+
+class SinePulse(_OnePeriodPulse):
+    """a_p sin(omega t) for 0 <= t <= 2 pi / omega. amplitude a_p [m/s^2], omega [rad/s]."""
+
+    _kind = "sine_pulse"
+    name = "sine pulse"
+
+    def _shape(self, x):
+        return np.sin(x)
+
+
+class CosinePulse(_OnePeriodPulse):
+    """a_p cos(omega t) for 0 <= t <= 2 pi / omega. amplitude a_p [m/s^2], omega [rad/s]."""
+
+    _kind = "cosine_pulse"
+    name = "cosine pulse"
+
+    def _shape(self, x):
+        return np.cos(x)
+
+
+@dataclass(frozen=True)
+class RectangularPulse(Excitation):
+    """A constant ground acceleration ``amplitude`` [m/s^2] for 0 <= t < ``duration`` [s]."""
+
+    amplitude: float
+    duration: float
+
+    def __post_init__(self):
+        _finite("amplitude", self.amplitude, "RectangularPulse")
+        _finite("duration", self.duration, "RectangularPulse")
+        if self.duration <= 0:
+            raise ValueError(f"RectangularPulse: duration must be > 0 [s], got {self.duration!r}")
+
+    name = "rectangular pulse"
+
+    @property
+    def end(self):
+        return self.duration
+
+    def acceleration(self, t):
+        t = np.asarray(t, dtype=float)
+        return np.where((t >= 0) & (t < self.duration), self.amplitude, 0.0)
+
+    def engine(self, p, g):
+        return EngineExcitation("rectangular_pulse", (self.amplitude / g, p * self.duration),
+                                breaks=(0.0, p * self.duration), h_max=max(p * self.duration / 20, 1e-3),
+                                tau_end=p * self.duration)

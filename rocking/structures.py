@@ -1,0 +1,192 @@
+"""The structures: the flexible rocking structure, Housner's rigid blocks, the linear oscillator.
+
+Each holds its dimensional parameters and knows the scales of the dimensionless
+form the engine integrates: the frequency parameter p [rad/s] (tau = p t) and the
+length scale [m] (R0, or R for a block).
+"""
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["FlexibleStructure", "RigidBlock", "LinearOscillator", "G"]
+
+#: Standard gravity [m/s^2].
+G = 9.81
+
+
+def _positive(name, value, what):
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{what}: {name} must be a finite number > 0, got {value!r}")
+
+
+def _damping(value, what):
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and 0 <= value < 1):
+        raise ValueError(f"{what}: zeta must be a damping ratio in [0, 1), got {value!r}")
+
+
+@dataclass(frozen=True)
+class FlexibleStructure:
+    """The flexible rocking structure of the paper (model.md section 1).
+
+    Parameters
+    ----------
+    H : height of the lumped mass above the base [m]
+    B : half width of the rigid base [m]
+    omega_n : natural frequency of the elastic translation in full contact [rad/s]
+    zeta : damping ratio of the elastic translation [-]
+    g : gravitational acceleration [m/s^2]
+    """
+
+    H: float
+    B: float
+    omega_n: float
+    zeta: float
+    g: float = G
+
+    def __post_init__(self):
+        for name in ("H", "B", "omega_n", "g"):
+            _positive(name, getattr(self, name), "FlexibleStructure")
+        _damping(self.zeta, "FlexibleStructure")
+
+    @classmethod
+    def from_dimensionless(cls, p, alpha, omega_n_over_p, zeta, g=G):
+        """The structure with frequency parameter p [rad/s], slenderness alpha [rad],
+        omega_n/p [-] and damping ratio zeta [-]."""
+        _positive("p", p, "FlexibleStructure.from_dimensionless")
+        _positive("omega_n_over_p", omega_n_over_p, "FlexibleStructure.from_dimensionless")
+        if not (isinstance(alpha, (int, float)) and 0 < alpha < math.pi / 2):
+            raise ValueError(f"FlexibleStructure.from_dimensionless: alpha must be in (0, pi/2) [rad], "
+                             f"got {alpha!r}")
+        R0 = g / p**2
+        return cls(R0 * math.cos(alpha), R0 * math.sin(alpha), omega_n_over_p * p, zeta, g)
+
+    @property
+    def alpha(self):
+        """Slenderness atan(B/H) [rad]."""
+        return math.atan2(self.B, self.H)
+
+    @property
+    def R0(self):
+        """Distance from a base corner to the mass at u = 0, sqrt(H^2 + B^2) [m]."""
+        return math.hypot(self.H, self.B)
+
+    @property
+    def p(self):
+        """Frequency parameter sqrt(g/R0) [rad/s]."""
+        return math.sqrt(self.g / self.R0)
+
+    @property
+    def omega_n_over_p(self):
+        """omega_n / p [-]."""
+        return self.omega_n / self.p
+
+    # engine interface
+    model = "flexible"
+
+    @property
+    def length_scale(self):
+        """The length over which the engine measures u [m]: R0."""
+        return self.R0
+
+    def engine_params(self):
+        return (self.alpha, self.omega_n_over_p, self.zeta)
+
+
+_KINDS = {"point-mass": "point_mass", "rectangular": "rectangular_block"}
+
+
+@dataclass(frozen=True)
+class RigidBlock:
+    """Housner's rigid rocking block (model.md section 4).
+
+    Parameters
+    ----------
+    H : height of the centre of mass above the base [m] (half the height of a rectangular block)
+    B : half width of the base [m]
+    kind : "point-mass" (the inverted pendulum, the rigid limit of the flexible model:
+        p^2 = g/R, restitution cos(2 alpha)) or "rectangular" (a uniform block 2H x 2B:
+        p^2 = 3g/(4R), restitution 1 - 1.5 sin^2(alpha))
+    g : gravitational acceleration [m/s^2]
+    """
+
+    H: float
+    B: float
+    kind: str = "point-mass"
+    g: float = G
+
+    def __post_init__(self):
+        for name in ("H", "B", "g"):
+            _positive(name, getattr(self, name), "RigidBlock")
+        if self.kind not in _KINDS:
+            raise ValueError(f"RigidBlock: kind must be one of {sorted(_KINDS)}, got {self.kind!r}")
+
+    @classmethod
+    def from_dimensionless(cls, p, alpha, kind="point-mass", g=G):
+        """The block with frequency parameter p [rad/s] and slenderness alpha [rad]."""
+        _positive("p", p, "RigidBlock.from_dimensionless")
+        if not (isinstance(alpha, (int, float)) and 0 < alpha < math.pi / 2):
+            raise ValueError(f"RigidBlock.from_dimensionless: alpha must be in (0, pi/2) [rad], got {alpha!r}")
+        factor = 1.0 if kind == "point-mass" else 0.75
+        R = factor * g / p**2
+        return cls(R * math.cos(alpha), R * math.sin(alpha), kind, g)
+
+    @property
+    def alpha(self):
+        """Slenderness atan(B/H) [rad]."""
+        return math.atan2(self.B, self.H)
+
+    @property
+    def R(self):
+        """Distance from a base corner to the centre of mass [m]."""
+        return math.hypot(self.H, self.B)
+
+    @property
+    def p(self):
+        """Frequency parameter [rad/s]: sqrt(g/R) (point mass) or sqrt(3g/(4R)) (rectangular)."""
+        factor = 1.0 if self.kind == "point-mass" else 0.75
+        return math.sqrt(factor * self.g / self.R)
+
+    @property
+    def model(self):
+        return _KINDS[self.kind]
+
+    @property
+    def length_scale(self):
+        """R [m]: the engine's energies of a block are per m g R."""
+        return self.R
+
+    def engine_params(self):
+        return (self.alpha, 1.0, 0.0)
+
+
+@dataclass(frozen=True)
+class LinearOscillator:
+    """The linear elastic oscillator u'' + 2 zeta omega_n u' + omega_n^2 u = -ug''.
+
+    Parameters
+    ----------
+    omega_n : natural frequency [rad/s]
+    zeta : damping ratio [-]
+    g : gravitational acceleration [m/s^2], used only to scale the engine's variables
+    """
+
+    omega_n: float
+    zeta: float
+    g: float = G
+
+    def __post_init__(self):
+        _positive("omega_n", self.omega_n, "LinearOscillator")
+        _positive("g", self.g, "LinearOscillator")
+        _damping(self.zeta, "LinearOscillator")
+
+    model = "linear"
+    #: The engine integrates it with tau = t (p = 1 rad/s) and lengths over g / p^2.
+    p = 1.0
+    alpha = 0.1  # enters only the constant gravitational energy of full contact
+
+    @property
+    def length_scale(self):
+        return self.g / self.p**2
+
+    def engine_params(self):
+        return (self.alpha, self.omega_n / self.p, self.zeta)
