@@ -1,0 +1,101 @@
+"""The ground-motion subcommands: `rocking records list`, `rocking ims RECORD`, `rocking fit RECORD`.
+
+:func:`add_commands` adds them to the main parser's subparsers; each sets
+``func(args) -> exit code``. Bad input raises ValueError, which the main CLI
+reports as ``rocking <cmd>: error: <message>`` with exit status 2.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+__all__ = ["add_commands"]
+
+_RECORD_HELP = ("p695:<set>:<id>:<component> (e.g. p695:nearfield_pulse:1:a; see `rocking records list`), "
+                "a PEER .AT2 file, or a two-column text/CSV file of time [s] and acceleration [g]")
+
+
+def add_commands(subparsers):
+    """Add `records`, `ims` and `fit` to an argparse subparsers object."""
+    records = subparsers.add_parser("records", help="the FEMA P695 ground-motion records available")
+    records_sub = records.add_subparsers(dest="records_command", metavar="{list}", required=True)
+    listing = records_sub.add_parser("list", help="list the records: address, event, station, component, PGA, PGV")
+    listing.add_argument("--set", choices=("farfield", "nearfield_pulse", "nearfield_no_pulse"),
+                         help="only this record set")
+    listing.add_argument("--json", action="store_true", help="print a JSON list")
+    listing.set_defaults(func=_records_list)
+
+    ims = subparsers.add_parser("ims", help="intensity measures of a record (the paper's Table 2)")
+    ims.add_argument("record", metavar="RECORD", help=_RECORD_HELP)
+    ims.add_argument("--json", action="store_true", help="print one JSON object (SI units unless a name says g)")
+    ims.set_defaults(func=_ims)
+
+    fit = subparsers.add_parser("fit", help="fit the M&P wavelet to a record's velocity pulse (Sect. 3.2.2)")
+    fit.add_argument("record", metavar="RECORD", help=_RECORD_HELP)
+    fit.add_argument("--json", action="store_true", help="print one JSON object")
+    fit.add_argument("--plot", metavar="FILE", help="draw the paper's Fig. 4 panel to FILE (e.g. fit.png)")
+    fit.add_argument("--pulses", type=int, choices=(1, 2), default=1,
+                     help="also fit a second pulse to the residual (2)")
+    fit.set_defaults(func=_fit)
+
+
+def _records_list(args):
+    from .records import list_records
+    rows = list_records(args.set)
+    if args.json:
+        print(json.dumps(rows, indent=1))
+        return 0
+    print(f"{'address':28s} {'event':24s} {'year':>4s} {'station':26s} {'comp':15s} "
+          f"{'PGA [g]':>7s} {'PGV [m/s]':>9s}")
+    for r in rows:
+        print(f"{r['address']:28s} {r['event'][:24]:24s} {r['year']:4d} {r['station'][:26]:26s} "
+              f"{r['component'] + ' ' + r['orientation']:15s} {r['pga_g']:7.3f} {r['pgv']:9.3f}")
+    return 0
+
+
+_IM_LABELS = {
+    "pga_g": ("PGA", "g"), "a_rms_g": ("a_rms (5-95 % window)", "g"), "miv": ("MIV", "m/s"),
+    "pgv": ("PGV", "m/s"), "tm": ("T_m (Rathje 1998)", "s"), "tvs": ("T_vs (5 % PSV peak)", "s"),
+    "tp": ("T_p (Bray & Rodriguez-Marek 2004)", "s"), "arias": ("Arias intensity", "m/s"),
+    "d5_95": ("D5-95", "s"),
+}
+
+
+def _ims(args):
+    from .intensity import intensity_measures
+    from .records import load
+    record = load(args.record)
+    values = intensity_measures(record)
+    if args.json:
+        print(json.dumps({"record": args.record, "name": record.name, **values}))
+        return 0
+    print(record.name)
+    for key, value in values.items():
+        label, unit = _IM_LABELS[key]
+        print(f"  {label:34s} {value:10.4f} {unit}")
+    return 0
+
+
+def _fit(args):
+    from .fitting import fit_wavelet
+    from .records import load
+    record = load(args.record)
+    fit = fit_wavelet(record, n_pulses=args.pulses)
+    if args.plot:
+        from .plot_ground import plot_wavelet_fit
+        plot_wavelet_fit(record, fit, args.plot)
+    if args.json:
+        print(json.dumps({"record": args.record, "name": record.name, **fit.as_dict()}))
+        return 0
+    print(record.name)
+    for label, f in (("pulse", fit), ("second pulse", fit.second)):
+        if f is None:
+            continue
+        print(f"  {label}: A = {f.A:.4f} m/s, omega = {f.omega:.4f} rad/s (T = {f.period:.3f} s), "
+              f"gamma = {f.gamma:.3f}, phi = {f.phi:.4f} rad ({f.phi / math.pi:.3f} pi), t0 = {f.t0:.3f} s")
+        print(f"    window [{f.window[0]:.3f}, {f.window[1]:.3f}] s, Ep = {f.Ep:.3f}, Eth = {f.Eth:.3f}, "
+              f"bin {f.bin or 'outside'}, good fit (Ep < 0.15 and Eth > 0.6): {'yes' if f.good_fit else 'no'}")
+    if args.plot:
+        print(f"  figure: {args.plot}")
+    return 0

@@ -1,0 +1,279 @@
+"""Fitting the M&P wavelet (Eq. 3) to the velocity pulse of a record (paper Sect. 3.2.2).
+
+The procedure follows the paper, with its "by inspection" step replaced by a search:
+
+1. Initial estimates: A = +/-PGV, omega = 2 pi / T_p (Bray & Rodriguez-Marek
+   pulse period, :func:`rocking.intensity.pulse_period`); gamma, phi and t0 from
+   a coarse grid search (below).
+2. A first nonlinear least-squares fit (scipy.optimize.least_squares) of Eq. 3 to
+   the velocity over a broad window around the PGV that holds all the half
+   cycles of the pulse (default: t_PGV -/+ 2 T_p).
+3. Refits over the window of the fitted pulse itself, [t0 - pi gamma/omega,
+   t0 + pi gamma/omega] (Eq. 3), each starting from the last fit, until the
+   window stops moving (to 1e-3 of a sample).
+
+The grid search: for gamma in 1..4 (steps of 0.5), omega in 2 pi / T_p x
+{0.7, 1, 1.4} and t0 in t_PGV + T_p x [-0.75, 0.75] (13 values), the wavelet is
+linear in A cos(phi) and A sin(phi), so the best amplitude and phase of each
+grid point follow from a 2 x 2 linear least-squares solve; the grid point with
+the smallest residual over the broad window gives gamma, phi and t0, and the
+sign of its amplitude the sign of A = +/-PGV.
+
+phi and phi + pi give one pulse with A of opposite sign: results are reported
+with phi in [-pi/8, 7 pi/8) and the sign carried by A (model.md section 7).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from .intensity import _velocity_pulse_period
+from .records import Record
+from .wavelet import mp_support, mp_velocity, validate_mp
+
+__all__ = ["WaveletFit", "fit_wavelet", "fit_velocity", "pulse_bin", "quality_of_fit",
+           "GAMMA_BINS", "PHI_BINS", "PHI_RANGE"]
+
+#: gamma ranges of bins 1..5 (Table 3, footnote a): [lo, hi), the last one closed.
+GAMMA_BINS = ((0.75, 1.25), (1.25, 1.75), (1.75, 2.25), (2.25, 2.75), (2.75, 4.0))
+#: phi ranges [rad] of bins A..D: [lo, hi).
+PHI_BINS = tuple((math.pi * (2 * k - 1) / 8, math.pi * (2 * k + 1) / 8) for k in range(4))
+#: The interval [rad] fitted phases are reported in, [-pi/8, 7 pi/8).
+PHI_RANGE = (-math.pi / 8, 7 * math.pi / 8)
+
+_GRID_GAMMA = np.arange(1.0, 4.01, 0.5)
+_GRID_OMEGA_FACTOR = np.array([0.7, 1.0, 1.4])
+_GRID_T0_SHIFT = np.linspace(-0.75, 0.75, 13)        # [T_p]
+
+
+@dataclass(frozen=True)
+class WaveletFit:
+    """A fitted M&P wavelet and its quality of fit.
+
+    A [m/s] (carries the sign), omega [rad/s], gamma [-], phi [rad] in
+    [-pi/8, 7 pi/8), t0 [s]; Ep [-] (Eq. 4: residual energy inside the pulse
+    window over the record's energy there), Eth [-] (Eq. 5: pulse energy over the
+    record's energy, both over the whole record); bin ("1B", ... or None outside
+    the 20 bins); good_fit (the paper's Ep < 0.15 and Eth > 0.6); window [s], the
+    final fitting window (the pulse's support); iterations and converged of the
+    window iteration; second: the fit of a second pulse to the residual (or None).
+    """
+
+    A: float
+    omega: float
+    gamma: float
+    phi: float
+    t0: float
+    Ep: float
+    Eth: float
+    bin: str | None
+    good_fit: bool
+    window: tuple
+    iterations: int
+    converged: bool
+    second: "WaveletFit | None" = None
+
+    @property
+    def period(self):
+        """2 pi / omega [s], the M&P period (an approximate measure of the pulse period)."""
+        return 2 * math.pi / self.omega
+
+    def velocity(self, t):
+        """The fitted pulse's velocity [m/s] at times t [s]."""
+        return mp_velocity(t, self.A, self.omega, self.gamma, self.phi, self.t0)
+
+    def as_dict(self):
+        """The fields as plain Python values (for JSON); second as a nested dict or None."""
+        d = asdict(self)
+        d["window"] = list(self.window)
+        return d
+
+
+def pulse_bin(gamma, phi):
+    """The bin label ("1A" ... "5D", Table 3 footnote a) of (gamma [-], phi [rad]), or None outside the bins.
+
+    phi is first brought into [-pi/8, 7 pi/8) modulo pi (a sign change of A).
+    """
+    phi = _reduce_phase(1.0, phi)[1]
+    number = next((k + 1 for k, (lo, hi) in enumerate(GAMMA_BINS)
+                   if lo <= gamma < hi or (k == len(GAMMA_BINS) - 1 and gamma == hi)), None)
+    letter = next(("ABCD"[k] for k, (lo, hi) in enumerate(PHI_BINS) if lo <= phi < hi), None)
+    return None if number is None or letter is None else f"{number}{letter}"
+
+
+def quality_of_fit(t, v, A, omega, gamma, phi, t0):
+    """(Ep, Eth) of a pulse against the velocity v [m/s] sampled at uniform times t [s] (Eqs. 4, 5).
+
+    Ep = int (v - v_p)^2 / int v^2 over the pulse window [t0 -/+ pi gamma / omega]
+    (clipped to the record); Eth = int v_p^2 / int v^2 over the whole record.
+    Integrals by the trapezoidal rule over the samples.
+    """
+    v_p = mp_velocity(t, A, omega, gamma, phi, t0)
+    lo, hi = mp_support(omega, gamma, t0)
+    inside = (t >= lo) & (t <= hi)
+    record_in = np.trapezoid(v[inside] ** 2, t[inside]) if inside.sum() > 1 else 0.0
+    total = np.trapezoid(v ** 2, t)
+    if total <= 0 or record_in <= 0:
+        raise ValueError("quality_of_fit: the velocity is zero over the pulse window or the record; "
+                         "Ep and Eth are undefined")
+    ep = np.trapezoid((v[inside] - v_p[inside]) ** 2, t[inside]) / record_in
+    eth = np.trapezoid(v_p ** 2, t) / total
+    return float(ep), float(eth)
+
+
+def _reduce_phase(A, phi):
+    """(A, phi) with phi in [-pi/8, 7 pi/8): phi + pi with -A is the same pulse."""
+    lo = PHI_RANGE[0]
+    phi = (phi - lo) % (2 * math.pi) + lo                      # [-pi/8, 15 pi/8)
+    if phi >= PHI_RANGE[1]:
+        A, phi = -A, phi - math.pi
+    return A, phi
+
+
+def _grid_search(t, v, pgv, omega_p, t_peak, t_p):
+    """(gamma, phi, omega, t0, sign of A) of the best coarse-grid wavelet over the samples (t, v)."""
+    omegas = omega_p * _GRID_OMEGA_FACTOR
+    t0s = t_peak + t_p * _GRID_T0_SHIFT
+    best = (np.inf, None)
+    for gamma in _GRID_GAMMA:
+        # Shapes (omega, t0, sample): v_wavelet = c cos(w x) - s sin(w x) times the envelope,
+        # with c = A cos(phi), s = A sin(phi) solved for by linear least squares.
+        x = t[None, None, :] - t0s[None, :, None]
+        wx = omegas[:, None, None] * x
+        envelope = np.where(np.abs(wx) < np.pi * gamma, 0.5 * (1 + np.cos(wx / gamma)), 0.0)
+        basis_c, basis_s = envelope * np.cos(wx), -envelope * np.sin(wx)
+        cc, ss, cs = (basis_c ** 2).sum(-1), (basis_s ** 2).sum(-1), (basis_c * basis_s).sum(-1)
+        vc, vs = (basis_c * v).sum(-1), (basis_s * v).sum(-1)
+        det = cc * ss - cs ** 2
+        ok = det > 1e-12 * np.maximum(cc * ss, 1e-300)
+        det = np.where(ok, det, 1.0)
+        c = np.where(ok, (ss * vc - cs * vs) / det, 0.0)
+        s = np.where(ok, (cc * vs - cs * vc) / det, 0.0)
+        # Residual sum of squares = |v|^2 - (explained part).
+        rss = np.where(ok, (v ** 2).sum() - (c * vc + s * vs), np.inf)
+        i, j = np.unravel_index(np.argmin(rss), rss.shape)
+        if rss[i, j] < best[0]:
+            best = (rss[i, j], (gamma, math.atan2(s[i, j], c[i, j]), omegas[i], t0s[j],
+                                math.copysign(1.0, math.hypot(c[i, j], s[i, j]))))
+    if best[1] is None:
+        raise ValueError("wavelet fit: the grid search found no wavelet that fits the velocity window")
+    return best[1]
+
+
+def _least_squares(t, v, p, t_range):
+    """Eq. 3 fitted to (t, v) from the parameters p = (A, omega, gamma, phi, t0)."""
+    def residual(q):
+        return mp_velocity(t, *q) - v
+
+    scale = max(np.max(np.abs(v)), 1e-12)
+    lower = [-np.inf, 0.1 * p[1], 0.5, -np.inf, t_range[0]]
+    upper = [np.inf, 10 * p[1], 8.0, np.inf, t_range[1]]
+    p = np.clip(p, np.nextafter(lower, np.inf), np.nextafter(upper, -np.inf))
+    sol = least_squares(residual, p, bounds=(lower, upper), x_scale=[scale, p[1], 1.0, 1.0, 1.0 / p[1]],
+                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=2000)
+    return sol.x
+
+
+def fit_velocity(t, v, *, window=None, window_factor=2.0, initial=None, max_iterations=50):
+    """Fit the M&P wavelet (Eq. 3) to a velocity v [m/s] sampled at uniform, increasing times t [s].
+
+    Parameters
+    ----------
+    window : (t1, t2) [s], the broad first window; default t_PGV -/+ window_factor T_p
+    window_factor : the half width of the default first window [T_p] (default 2)
+    initial : dict overriding any of the initial estimates A [m/s], omega [rad/s],
+        gamma [-], phi [rad], t0 [s]; with both gamma and phi given the grid
+        search is skipped (the paper's initial values "by inspection")
+    max_iterations : the most window refits before giving up (converged=False)
+
+    Returns
+    -------
+    WaveletFit
+    """
+    t = np.asarray(t, dtype=float)
+    v = np.asarray(v, dtype=float)
+    if t.ndim != 1 or t.shape != v.shape or t.size < 8:
+        raise ValueError(f"fit_velocity: t and v must be 1-D arrays of one length >= 8, got {t.shape}, {v.shape}")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
+        raise ValueError("fit_velocity: t and v must be finite")
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    k_peak = int(np.argmax(np.abs(v)))
+    pgv, t_peak = abs(v[k_peak]), t[k_peak]
+    if pgv == 0:
+        raise ValueError("fit_velocity: the velocity is identically zero; there is no pulse to fit")
+    t_p = _velocity_pulse_period(v, dt) if initial is None or "omega" not in initial else \
+        2 * math.pi / initial["omega"]
+    omega_p = 2 * math.pi / t_p
+    initial = dict(initial or {})
+    unknown = set(initial) - {"A", "omega", "gamma", "phi", "t0"}
+    if unknown:
+        raise ValueError(f"fit_velocity: unknown initial estimates {sorted(unknown)}; "
+                         "use A, omega, gamma, phi, t0")
+
+    lo, hi = window if window is not None else (t_peak - window_factor * t_p, t_peak + window_factor * t_p)
+    lo, hi = max(lo, t[0]), min(hi, t[-1])
+    if hi - lo < 4 * dt:
+        raise ValueError(f"fit_velocity: the window [{lo}, {hi}] s holds too few samples")
+    inside = (t >= lo) & (t <= hi)
+
+    if "gamma" in initial and "phi" in initial:
+        gamma, phi, omega, t0 = initial["gamma"], initial["phi"], initial.get("omega", omega_p), \
+            initial.get("t0", t_peak)
+        sign = 1.0
+    else:
+        gamma, phi, omega, t0, sign = _grid_search(t[inside], v[inside], pgv, initial.get("omega", omega_p),
+                                                   initial.get("t0", t_peak), t_p)
+    p = np.array([initial.get("A", sign * pgv), initial.get("omega", omega), initial.get("gamma", gamma),
+                  initial.get("phi", phi), initial.get("t0", t0)], dtype=float)
+    validate_mp(*p)
+
+    t_range = (t[0], t[-1])
+    p = _least_squares(t[inside], v[inside], p, t_range)
+    converged = False
+    for iteration in range(1, max_iterations + 1):
+        lo, hi = mp_support(p[1], p[2], p[4])
+        inside = (t >= lo) & (t <= hi)
+        if inside.sum() < 8:
+            raise ValueError(f"fit_velocity: the fitted pulse shrank to [{lo:.3f}, {hi:.3f}] s, fewer than "
+                             "8 samples; try another window or initial estimates")
+        p_new = _least_squares(t[inside], v[inside], p, t_range)
+        lo_new, hi_new = mp_support(p_new[1], p_new[2], p_new[4])
+        p = p_new
+        if abs(lo_new - lo) < 1e-3 * dt and abs(hi_new - hi) < 1e-3 * dt:
+            converged = True
+            break
+    A, phi = _reduce_phase(p[0], p[3])
+    omega, gamma, t0 = p[1], p[2], p[4]
+    ep, eth = quality_of_fit(t, v, A, omega, gamma, phi, t0)
+    return WaveletFit(A=float(A), omega=float(omega), gamma=float(gamma), phi=float(phi), t0=float(t0),
+                      Ep=ep, Eth=eth, bin=pulse_bin(gamma, phi), good_fit=bool(ep < 0.15 and eth > 0.6),
+                      window=tuple(float(x) for x in mp_support(omega, gamma, t0)),
+                      iterations=iteration, converged=converged)
+
+
+def fit_wavelet(record, *, n_pulses=1, **options):
+    """Fit the M&P wavelet to the velocity pulse of `record` (a Record), as in the paper's Sect. 3.2.2.
+
+    With n_pulses=2, a second wavelet is fitted to the residual velocity (record
+    minus the first pulse) and returned as `.second`; its Ep is against that
+    residual, its Eth against the original record's energy (so the Eth of the two
+    pulses add up). `options` go to :func:`fit_velocity`.
+    """
+    if not isinstance(record, Record):
+        raise ValueError("fit_wavelet needs a Record (see rocking.records.load)")
+    if n_pulses not in (1, 2):
+        raise ValueError(f"fit_wavelet: n_pulses must be 1 or 2, got {n_pulses!r}")
+    t, v = record.time, record.velocity()
+    first = fit_velocity(t, v, **options)
+    if n_pulses == 1:
+        return first
+    residual = v - first.velocity(t)
+    second = fit_velocity(t, residual, **options)
+    total = np.trapezoid(v ** 2, t)
+    eth = float(np.trapezoid(second.velocity(t) ** 2, t) / total)
+    second = WaveletFit(**{**second.__dict__, "Eth": eth, "good_fit": bool(second.Ep < 0.15 and eth > 0.6)})
+    return WaveletFit(**{**first.__dict__, "second": second})

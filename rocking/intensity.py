@@ -1,0 +1,291 @@
+"""Ground-motion intensity measures: the paper's Table 2 and its footnotes, plus Arias intensity.
+
+Every function takes a :class:`rocking.records.Record`, or an acceleration array
+[m/s^2] and its sampling interval dt [s]. Integrals use the trapezoidal rule
+(exact for the piecewise-linear acceleration between samples); the velocity is
+the record's trapezoidal integral from rest, without baseline correction.
+
+Where a definition leaves a choice (the window of the r.m.s. acceleration, the
+damping and kind of the velocity spectrum, how the pulse period is read off the
+velocity), the choice is a keyword argument with the default documented.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import expm
+from scipy.signal import lfilter
+
+from .records import Record, _cumulative_trapezoid
+from .structures import G
+
+__all__ = [
+    "pga", "pgv", "rms_acceleration", "miv", "mean_period", "response_spectrum",
+    "velocity_spectrum_period", "pulse_period", "arias_intensity", "significant_duration",
+    "intensity_measures", "DEFAULT_PERIODS",
+]
+
+#: Oscillator periods of the velocity spectrum [s]: 400 log-spaced from 0.05 to 15 s (1.4 % apart).
+DEFAULT_PERIODS = np.geomspace(0.05, 15.0, 400)
+
+
+def _signal(record, dt):
+    """(acceleration [m/s^2], dt [s]) from a Record or from an array and dt."""
+    if isinstance(record, Record):
+        if dt is not None:
+            raise ValueError("give either a Record or (acceleration [m/s^2], dt [s]), not a Record and dt")
+        return record.acceleration, record.dt
+    a = np.asarray(record, dtype=float)
+    if dt is None:
+        raise ValueError("an acceleration array needs its sampling interval: pass dt [s]")
+    if a.ndim != 1 or a.size < 2 or not np.all(np.isfinite(a)):
+        raise ValueError("acceleration must be a 1-D array of at least two finite samples [m/s^2]")
+    if not (np.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt must be a finite number > 0 [s], got {dt!r}")
+    return a, float(dt)
+
+
+def pga(record, dt=None):
+    """Peak ground acceleration max |a(t)| [m/s^2] (Table 2, 'PGA', there in g)."""
+    a, _ = _signal(record, dt)
+    return float(np.max(np.abs(a)))
+
+
+def pgv(record, dt=None):
+    """Peak ground velocity max |v(t)| [m/s], v the trapezoidal integral of a from rest (Table 2, 'PGV')."""
+    a, dt = _signal(record, dt)
+    return float(np.max(np.abs(_cumulative_trapezoid(a, dt))))
+
+
+def _husid(a, dt):
+    """Normalised cumulative integral of a^2 (the Husid plot) [-], from 0 to 1."""
+    energy = _cumulative_trapezoid(a * a, dt)
+    if energy[-1] <= 0:
+        raise ValueError("the acceleration is identically zero: Arias-based measures are undefined")
+    return energy / energy[-1]
+
+
+def _husid_times(a, dt, fractions):
+    """Times [s from the first sample] at which the Husid plot reaches `fractions`, linearly interpolated."""
+    h = _husid(a, dt)
+    # h is non-decreasing; np.interp needs strictly increasing abscissae, so drop flat stretches.
+    keep = np.concatenate(([True], np.diff(h) > 0))
+    return np.interp(fractions, h[keep], dt * np.flatnonzero(keep))
+
+
+def arias_intensity(record, dt=None):
+    """Arias intensity I_a = pi / (2 g) * integral of a(t)^2 dt [m/s] (Arias 1970); g = rocking.structures.G."""
+    a, dt = _signal(record, dt)
+    return float(np.pi / (2 * G) * _cumulative_trapezoid(a * a, dt)[-1])
+
+
+def significant_duration(record, dt=None, *, start=0.05, end=0.95):
+    """Significant duration [s] (Trifunac & Brady 1975): the time between `start` and `end` of I_a.
+
+    The times at which the Husid plot (normalised cumulative integral of a^2)
+    reaches `start` and `end` [-] are interpolated linearly between samples.
+    Default: the 5-95 % duration D5-95.
+    """
+    a, dt = _signal(record, dt)
+    if not 0 <= start < end <= 1:
+        raise ValueError(f"significant_duration: need 0 <= start < end <= 1, got {start!r}, {end!r}")
+    t1, t2 = _husid_times(a, dt, [start, end])
+    return float(t2 - t1)
+
+
+def rms_acceleration(record, dt=None, *, window="significant", bounds=(0.05, 0.95)):
+    """Root-mean-square acceleration sqrt(1/(t2 - t1) integral_t1^t2 a^2 dt) [m/s^2] (Table 2, footnote b).
+
+    The paper does not say over which interval. Choices (`window`):
+    "significant" (default) - between the times at which the Husid plot reaches
+    `bounds` (the 5-95 % significant-duration window, so that the quiet tail of a
+    record does not dilute the measure); "full" - the whole record; or a pair
+    (t1, t2) [s, measured from the first sample].
+    """
+    a, dt = _signal(record, dt)
+    if isinstance(window, str) and window == "significant":
+        t1, t2 = _husid_times(a, dt, list(bounds))
+    elif isinstance(window, str) and window == "full":
+        t1, t2 = 0.0, dt * (a.size - 1)
+    elif not isinstance(window, str) and np.size(window) == 2:
+        t1, t2 = (float(x) for x in window)
+    else:
+        raise ValueError(f"rms_acceleration: window must be 'significant', 'full' or (t1, t2) [s], "
+                         f"got {window!r}")
+    if not 0 <= t1 < t2 <= dt * (a.size - 1) + 1e-9 * dt:
+        raise ValueError(f"rms_acceleration: window [{t1}, {t2}] s must lie inside the record "
+                         f"[0, {dt * (a.size - 1)}] s with t1 < t2")
+    # The integral of the piecewise-linear a^2 over [t1, t2], via its running integral.
+    t = dt * np.arange(a.size)
+    energy = _cumulative_trapezoid(a * a, dt)
+    inside = np.interp([t1, t2], t, energy)
+    return float(np.sqrt((inside[1] - inside[0]) / (t2 - t1)))
+
+
+def _zero_crossings(y, dt):
+    """Interpolated times [s from the first sample] at which y changes sign (y >= 0 counts as positive)."""
+    positive = y >= 0
+    k = np.flatnonzero(positive[1:] != positive[:-1])
+    fraction = y[k] / (y[k] - y[k + 1])        # never 0/0: the two samples lie on either side of 0
+    return k, dt * (k + fraction)
+
+
+def miv(record, dt=None):
+    """Maximum incremental velocity [m/s] (Anderson & Bertero 1987; Table 2, footnote c).
+
+    The largest |area| under the acceleration between two successive zero
+    crossings, i.e. the largest velocity change of one acceleration half cycle;
+    the pieces before the first and after the last crossing count too. The
+    acceleration is taken piecewise linear between samples, so the crossings
+    and the areas are exact for that interpolation.
+    """
+    a, dt = _signal(record, dt)
+    v = _cumulative_trapezoid(a, dt)
+    k, _ = _zero_crossings(a, dt)
+    fraction = a[k] / (a[k] - a[k + 1])
+    v_cross = v[k] + a[k] * fraction * dt / 2          # v at the crossing (a linear there)
+    v_marks = np.concatenate(([0.0], v_cross, [v[-1]]))
+    return float(np.max(np.abs(np.diff(v_marks))))
+
+
+def mean_period(record, dt=None, *, f_min=0.25, f_max=20.0):
+    """Mean period T_m = sum(C_i^2 / f_i) / sum(C_i^2) [s] (Rathje et al. 1998; Table 2, footnote d).
+
+    C_i are the Fourier amplitudes of the acceleration at the discrete
+    frequencies f_i with f_min <= f_i <= f_max [Hz] (Rathje's 0.25-20 Hz; the
+    upper limit is cut at the Nyquist frequency if that is lower). No zero
+    padding, no smoothing (Rathje et al. use the raw FFT amplitudes).
+    """
+    a, dt = _signal(record, dt)
+    f = np.fft.rfftfreq(a.size, dt)
+    c2 = np.abs(np.fft.rfft(a)) ** 2
+    band = (f >= f_min) & (f <= f_max)
+    if not np.any(band) or c2[band].sum() == 0:
+        raise ValueError(f"mean_period: no Fourier amplitude between {f_min} and {f_max} Hz "
+                         f"(record of {a.size} samples at dt = {dt} s)")
+    return float(np.sum(c2[band] / f[band]) / np.sum(c2[band]))
+
+
+def _oscillator_filters(periods, damping, dt):
+    """IIR coefficients (b_u, b_v, a) of the exact piecewise-linear SDOF recurrence, one row per period.
+
+    The oscillator u'' + 2 zeta w u' + w^2 u = -a_g(t) with a_g linear between
+    samples advances exactly as x_{k+1} = Phi x_k + G0 a_k + G1 a_{k+1}
+    (x = [u, u']; Nigam & Jennings 1969). As a 2nd-order linear filter of the
+    input samples, it runs in scipy.signal.lfilter (compiled) instead of a Python
+    loop over samples.
+    """
+    w = 2 * np.pi / periods
+    n = periods.size
+    # Augmented system [u, u', a_g, slope]: its exponential holds Phi and the hold terms.
+    m = np.zeros((n, 4, 4))
+    m[:, 0, 1] = 1.0
+    m[:, 1, 0] = -w ** 2
+    m[:, 1, 1] = -2 * damping * w
+    m[:, 1, 2] = -1.0
+    m[:, 2, 3] = 1.0
+    e = expm(m * dt)
+    phi = e[:, :2, :2]
+    hold_value, hold_slope = e[:, :2, 2], e[:, :2, 3] / dt
+    g0, g1 = hold_value - hold_slope, hold_slope          # x_{k+1} = phi x_k + g0 a_k + g1 a_{k+1}
+    p11, p12, p21, p22 = phi[:, 0, 0], phi[:, 0, 1], phi[:, 1, 0], phi[:, 1, 1]
+    den = np.stack([np.ones(n), -(p11 + p22), p11 * p22 - p12 * p21], axis=1)
+    # Numerators from C adj(zI - Phi) (g0 + z g1), C = [1, 0] (u) and [0, 1] (u').
+    b_u = np.stack([g1[:, 0], g0[:, 0] - p22 * g1[:, 0] + p12 * g1[:, 1],
+                    -p22 * g0[:, 0] + p12 * g0[:, 1]], axis=1)
+    b_v = np.stack([g1[:, 1], p21 * g1[:, 0] + g0[:, 1] - p11 * g1[:, 1],
+                    p21 * g0[:, 0] - p11 * g0[:, 1]], axis=1)
+    return b_u, b_v, den
+
+
+def response_spectrum(record, dt=None, *, periods=None, damping=0.05):
+    """Elastic response spectra of a linear oscillator, exact for piecewise-linear ground acceleration.
+
+    Parameters
+    ----------
+    periods : oscillator periods [s] (default DEFAULT_PERIODS)
+    damping : ratio of critical damping [-] (default 0.05)
+
+    Returns
+    -------
+    dict with periods [s], sd (relative displacement) [m], sv (relative velocity)
+    [m/s], psv = w sd [m/s] and psa = w^2 sd [m/s^2], each the peak over the
+    samples. The oscillator starts at rest; the ground acceleration is taken to
+    ramp linearly from 0 at one step before the first sample (records start at
+    about 0, so this is immaterial).
+    """
+    a, dt = _signal(record, dt)
+    periods = DEFAULT_PERIODS if periods is None else np.atleast_1d(np.asarray(periods, dtype=float))
+    if np.any(~np.isfinite(periods) | (periods <= 0)):
+        raise ValueError("response_spectrum: periods must be finite and > 0 [s]")
+    if not 0 <= damping < 1:
+        raise ValueError(f"response_spectrum: damping must be in [0, 1) [-], got {damping!r}")
+    b_u, b_v, den = _oscillator_filters(periods, damping, dt)
+    sd = np.empty(periods.size)
+    sv = np.empty(periods.size)
+    for i in range(periods.size):        # a loop over periods; each filter runs over the samples in C
+        sd[i] = np.max(np.abs(lfilter(b_u[i], den[i], a)))
+        sv[i] = np.max(np.abs(lfilter(b_v[i], den[i], a)))
+    w = 2 * np.pi / periods
+    return {"periods": periods, "sd": sd, "sv": sv, "psv": w * sd, "psa": w * w * sd}
+
+
+def velocity_spectrum_period(record, dt=None, *, damping=0.05, kind="psv", periods=None):
+    """T_vs [s]: the period at which the elastic velocity spectrum peaks (Baker 2007; Table 2, footnote e).
+
+    Choices: `kind` "psv" (pseudo-velocity w * S_d, default) or "sv" (peak
+    relative velocity); `damping` [-] (5 %); `periods` [s] (DEFAULT_PERIODS, so
+    T_vs is resolved to 1.4 % between 0.05 and 15 s).
+    """
+    if kind not in ("psv", "sv"):
+        raise ValueError(f"velocity_spectrum_period: kind must be 'psv' or 'sv', got {kind!r}")
+    spectrum = response_spectrum(record, dt, periods=periods, damping=damping)
+    return float(spectrum["periods"][np.argmax(spectrum[kind])])
+
+
+def pulse_period(record, dt=None):
+    """T_p [s]: the velocity pulse period of Bray & Rodriguez-Marek (2004) (Table 2, footnote f).
+
+    Read off the velocity as twice the duration of its largest-amplitude half
+    cycle: the half cycle is the stretch between the two zero crossings of v(t)
+    (interpolated linearly between samples) that encloses the PGV; where the PGV
+    lies before the first or after the last crossing, the record's start or end
+    bounds it.
+    """
+    a, dt = _signal(record, dt)
+    return _velocity_pulse_period(_cumulative_trapezoid(a, dt), dt)
+
+
+def _velocity_pulse_period(v, dt):
+    """T_p [s] of a velocity v [m/s] sampled at dt [s] (see pulse_period)."""
+    _, t_cross = _zero_crossings(v, dt)
+    t_peak = dt * np.argmax(np.abs(v))
+    bounds = np.concatenate(([0.0], t_cross, [dt * (v.size - 1)]))
+    k = np.searchsorted(bounds, t_peak)
+    k = min(max(k, 1), bounds.size - 1)
+    return float(2 * (bounds[k] - bounds[k - 1]))
+
+
+def intensity_measures(record, *, rms_window="significant", tvs_damping=0.05, tvs_kind="psv",
+                       tm_band=(0.25, 20.0), periods=None):
+    """All the Table 2 measures of `record`, plus Arias intensity and D5-95.
+
+    Returns a dict: pga_g [g], a_rms_g [g], miv [m/s], pgv [m/s], tm [s],
+    tvs [s], tp [s], arias [m/s], d5_95 [s]. The keyword arguments are passed to
+    the functions above (rms_acceleration's window, velocity_spectrum_period's
+    damping and kind, mean_period's band).
+    """
+    if not isinstance(record, Record):
+        raise ValueError("intensity_measures needs a Record; build one with Record.from_arrays(dt, a)")
+    a, dt = record.acceleration, record.dt
+    return {
+        "pga_g": pga(a, dt) / G,
+        "a_rms_g": rms_acceleration(a, dt, window=rms_window) / G,
+        "miv": miv(a, dt),
+        "pgv": pgv(a, dt),
+        "tm": mean_period(a, dt, f_min=tm_band[0], f_max=tm_band[1]),
+        "tvs": velocity_spectrum_period(a, dt, damping=tvs_damping, kind=tvs_kind, periods=periods),
+        "tp": pulse_period(a, dt),
+        "arias": arias_intensity(a, dt),
+        "d5_95": significant_duration(a, dt),
+    }
