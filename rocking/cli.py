@@ -40,6 +40,108 @@ def cmd_derive(args):
     return 0
 
 
+def _floats(text, n_min, n_max, what):
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise UsageError(f"{what} takes comma-separated numbers, got {text!r}") from None
+    if not (n_min <= len(values) <= n_max):
+        raise UsageError(f"{what} takes {n_min} to {n_max} comma-separated numbers, got {len(values)}")
+    return values
+
+
+def _structure_from_args(args):
+    from rocking import FlexibleStructure, LinearOscillator, RigidBlock
+
+    dimensional = [args.H, args.B, args.omega_n]
+    dimensionless = [args.p, args.alpha, args.omega_n_over_p]
+    if any(v is not None for v in dimensional) and any(v is not None for v in dimensionless):
+        raise UsageError("give the structure either dimensionally (--H --B --omega-n) or "
+                         "dimensionlessly (--p --alpha --omega-n-over-p), not both")
+    g = args.g
+    if args.model == "linear":
+        if args.omega_n is None:
+            raise UsageError("--model linear needs --omega-n [rad/s] (and --zeta)")
+        return LinearOscillator(args.omega_n, args.zeta, g)
+    if args.model in ("rigid", "rigid-block"):
+        kind = "point-mass" if args.model == "rigid" else "rectangular"
+        if args.p is not None or args.alpha is not None:
+            if args.p is None or args.alpha is None:
+                raise UsageError(f"--model {args.model} needs both --p and --alpha")
+            return RigidBlock.from_dimensionless(args.p, args.alpha, kind, g)
+        if args.H is None or args.B is None:
+            raise UsageError(f"--model {args.model} needs --H and --B [m], or --p and --alpha")
+        return RigidBlock(args.H, args.B, kind, g)
+    if all(v is None for v in dimensional + dimensionless):
+        # the paper's structure (Sect. 3.1.1)
+        return FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, args.zeta, g)
+    if any(v is not None for v in dimensionless):
+        if None in dimensionless:
+            raise UsageError("the dimensionless flexible structure needs --p, --alpha and --omega-n-over-p")
+        return FlexibleStructure.from_dimensionless(args.p, args.alpha, args.omega_n_over_p, args.zeta, g)
+    if None in dimensional:
+        raise UsageError("the flexible structure needs --H, --B and --omega-n (or --p, --alpha, "
+                         "--omega-n-over-p)")
+    return FlexibleStructure(args.H, args.B, args.omega_n, args.zeta, g)
+
+
+def _excitation_from_args(args):
+    from rocking import CosinePulse, MPWavelet, RectangularPulse, SinePulse
+
+    given = [x for x in (args.wavelet, args.pulse, args.record) if x is not None]
+    if len(given) > 1:
+        raise UsageError("give one excitation: --wavelet, --pulse or --record")
+    if args.wavelet is not None:
+        A, omega, gamma, phi, *t0 = _floats(args.wavelet, 4, 5, "--wavelet A,omega,gamma,phi[,t0]")
+        return MPWavelet(A, omega, gamma, phi, t0[0] if t0 else None)
+    if args.pulse is not None:
+        if args.amplitude is None:
+            raise UsageError("--pulse needs --amplitude [m/s^2]")
+        if args.pulse == "rect":
+            if args.duration is None or args.omega is not None:
+                raise UsageError("--pulse rect needs --duration T [s] (not --omega)")
+            return RectangularPulse(args.amplitude, args.duration)
+        if args.omega is None or args.duration is not None:
+            raise UsageError(f"--pulse {args.pulse} needs --omega W [rad/s] (not --duration)")
+        return (SinePulse if args.pulse == "sine" else CosinePulse)(args.amplitude, args.omega)
+    if args.record is not None:
+        from rocking import records
+
+        return records.load(args.record).as_ground_acceleration()
+    return None
+
+
+def cmd_simulate(args):
+    import json
+    import math
+
+    from rocking import MPWavelet, simulate
+
+    structure = _structure_from_args(args)
+    excitation = _excitation_from_args(args)
+    if excitation is None:
+        # the paper's pulse: omega/p = 4, A p/(g tan alpha) = 0.9, gamma = 1, phi = 0
+        p, alpha = structure.p, getattr(structure, "alpha", 0.15)
+        excitation = MPWavelet(0.9 * structure.g * math.tan(alpha) / p, 4 * p, 1.0, 0.0)
+    if args.restitution is not None and args.impact != "restitution":
+        raise UsageError("--restitution goes with --impact restitution")
+    response = simulate(structure, excitation, t_end=args.t_end, impact=args.impact,
+                        restitution=args.restitution, rtol=args.rtol)
+    if args.plot:
+        response.plot(args.plot)
+    summary = response.summary()
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"{structure!r}")
+        print(f"excitation: {excitation!r}")
+        for key, value in summary.items():
+            print(f"  {key}: {value:.6g}" if isinstance(value, float) else f"  {key}: {value}")
+        if args.plot:
+            print(f"figure: {args.plot}")
+    return 0
+
+
 def cmd_demo(args):
     """The main job on built-in defaults."""
     from rocking import demo
@@ -60,6 +162,35 @@ def build_parser():
     p.add_argument("--out", metavar="DIR",
                    help="directory of the generated package (default: the installed rocking.generated)")
     p.set_defaults(func=cmd_derive)
+
+    p = sub.add_parser("simulate", help="simulate one structure under one excitation")
+    p.add_argument("--model", choices=["flexible", "rigid", "rigid-block", "linear"], default="flexible",
+                   help="flexible structure, Housner point mass (rigid), rectangular block, or linear oscillator")
+    p.add_argument("--H", type=float, help="height of the mass [m]")
+    p.add_argument("--B", type=float, help="half width of the base [m]")
+    p.add_argument("--omega-n", type=float, help="natural frequency in full contact [rad/s]")
+    p.add_argument("--zeta", type=float, default=0.05, help="damping ratio [-] (default 0.05)")
+    p.add_argument("--g", type=float, default=9.81, help="gravitational acceleration [m/s^2]")
+    p.add_argument("--p", type=float, help="frequency parameter sqrt(g/R0) [rad/s]")
+    p.add_argument("--alpha", type=float, help="slenderness [rad]")
+    p.add_argument("--omega-n-over-p", type=float, help="omega_n / p [-]")
+    p.add_argument("--wavelet", metavar="A,omega,gamma,phi[,t0]",
+                   help="M&P wavelet: A [m/s], omega [rad/s], gamma [-], phi [rad], t0 [s]")
+    p.add_argument("--pulse", choices=["sine", "cosine", "rect"], help="one acceleration pulse")
+    p.add_argument("--amplitude", type=float, help="pulse amplitude [m/s^2]")
+    p.add_argument("--omega", type=float, help="pulse frequency [rad/s] (sine, cosine)")
+    p.add_argument("--duration", type=float, help="pulse duration [s] (rect)")
+    p.add_argument("--record", metavar="RECORD",
+                   help="a ground-motion record: a file (two columns: time [s], acceleration [g]; "
+                        "or PEER .AT2) or a p695:<set>:<id>:<component> address")
+    p.add_argument("--impact", choices=["rigid", "momentum", "sticking", "restitution"], default="rigid",
+                   help="impact law (default rigid)")
+    p.add_argument("--restitution", type=float, help="coefficient r for --impact restitution [-]")
+    p.add_argument("--t-end", type=float, help="end time [s] (default: end of excitation + 20/p)")
+    p.add_argument("--rtol", type=float, default=1e-6, help="relative tolerance [-]")
+    p.add_argument("--plot", metavar="FILE", help="write the Fig. 2 style history to FILE")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("demo", help="the main job on built-in defaults: check, then demonstrate")
     p.add_argument("--out", metavar="DIR", default="rocking-demo",

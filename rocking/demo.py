@@ -1,19 +1,20 @@
 """The main job on built-in defaults (``rocking demo``).
 
-Checks that generated/ matches the derivation, then evaluates the generated
-equations for the paper's structure (p = 1 rad/s, alpha = 0.15, omega_n = 10
-rad/s, zeta = 0.05).
+Checks that generated/ matches the derivation, then simulates the paper's
+structure (Sect. 3.1.1: p = 1 rad/s, alpha = 0.15 rad, omega_n = 10 rad/s,
+zeta = 0.05) under an M&P wavelet (omega/p = 4, A p/(g tan alpha) = 0.9,
+gamma = 1, phi = 0), prints the summary and writes the Fig. 2 style history.
 """
 
 import math
+import time
 from pathlib import Path
-
-import numpy as np
 
 import rocking.generated as generated
 
 
 def run(out_dir=Path("rocking-demo")):
+    from rocking import FlexibleStructure, MPWavelet, simulate
     from rocking.derive import codegen
 
     gen_dir = Path(generated.__file__).parent
@@ -22,18 +23,21 @@ def run(out_dir=Path("rocking-demo")):
         print("generated/ is stale: " + ", ".join(stale) + " (run `rocking derive`)")
         return 1
     print(f"derivation check: generated/ matches derive/ ({len(generated.BUILDERS)} functions)")
-    alpha, omega_over_p, zeta = 0.15, 10.0, 0.05
-    params = [alpha, omega_over_p, zeta]
-    guards = generated.BUILDERS["flexible_uplift_guards"]()
-    threshold = 1 / (1 + (1 / omega_over_p) ** 2 / math.cos(alpha))
-    print(f"paper structure: alpha = {alpha} rad, omega_n/p = {omega_over_p}, zeta = {zeta}")
-    print(f"  uplift under a slow ground acceleration at |ug''|/(g tan alpha) = {threshold:.4f}")
-    print(f"  reactions/g at rest: {np.asarray(guards([0, 0], params)).ravel().round(4)}")
-    rhs = generated.BUILDERS["flexible_rhs"]()
-    xdot = np.asarray(rhs([0.0, 0.05, 0.0, 0.0], 1.0, params, 0.0)).ravel()
-    print(f"  rocking on the right corner at theta = 0.05 rad from rest: d2theta/dtau2 = {xdot[3]:.4f}")
-    rigid = generated.BUILDERS["flexible_impact_rigid"]()
-    xp = np.asarray(rigid([0.0, 0.0, 0.0, -0.5], 1.0, params, 0.0)).ravel()
-    print(f"  rigid impact from rest in u: theta'+/theta'- = {xp[3] / -0.5:.6f} "
-          f"(cos 2 alpha = {math.cos(2 * alpha):.6f})")
+    structure = FlexibleStructure.from_dimensionless(p=1.0, alpha=0.15, omega_n_over_p=10.0, zeta=0.05)
+    amplitude = 0.9 * structure.g * math.tan(structure.alpha) / structure.p
+    pulse = MPWavelet(A=amplitude, omega=4.0 * structure.p, gamma=1.0, phi=0.0)
+    print(f"structure: H = {structure.H:.3f} m, B = {structure.B:.3f} m, omega_n = {structure.omega_n:g} rad/s, "
+          f"zeta = {structure.zeta:g} (p = {structure.p:g} rad/s, alpha = {structure.alpha:g} rad)")
+    print(f"excitation: M&P wavelet A = {pulse.A:.4f} m/s, omega = {pulse.omega:g} rad/s, gamma = 1, phi = 0")
+    start = time.perf_counter()
+    response = simulate(structure, pulse)
+    elapsed = time.perf_counter() - start
+    for key, value in response.summary().items():
+        print(f"  {key}: {value:.6g}" if isinstance(value, float) else f"  {key}: {value}")
+    print(f"  wall time: {elapsed * 1000:.1f} ms (including loading the compiled engine)")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    figure = out_dir / "demo_history.png"
+    response.plot(figure)
+    print(f"figure: {figure}")
     return 0

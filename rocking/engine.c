@@ -381,6 +381,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     o.E0 = energy(&c, mode, y);
     sum[SUM_E0] = o.E0; sum[SUM_E_REST] = o.E_rest;
     int status = ST_OK, fresh = 1, chain = 0;
+    double tau_chain = -INFINITY;  /* the instant of the current chain of transitions */
     dense_t d;
 
     if (mode == 0) {
@@ -523,12 +524,13 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         if (mode == 0) {
             int up = immediate_uplift(&c, tau, y);
             if (up) {
+                if (tau > tau_chain) { chain = 0; tau_chain = tau; }
                 if (++chain > MAX_CHAIN) { status = ST_CHAIN; break; }
                 double Ec = energy(&c, 0, y), xc[NQ] = {y[0], y[1], y[2], y[3]};
                 log_event(&o, KIND_UPLIFT, tau, 0, up, xc, xc, Ec, Ec, 0, 0, 0);
                 sum[SUM_N_UPLIFTS] += 1; mode = up;
-            } else chain = 0;
-        } else chain = 0;
+            }
+        }
         track(&c, &o, mode, tau, y);
     }
     fill_outputs(&c, &o, mode, &d, tau, y, 0);  /* only reached for points at the final time */

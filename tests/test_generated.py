@@ -65,6 +65,10 @@ def _random_inputs(spec, rng):
                 values[sym] = rng.uniform(2.0, 50.0)
             elif name == "zeta":
                 values[sym] = rng.uniform(0.0, 0.2)
+            elif name in ("w", "gamma", "duration"):
+                values[sym] = rng.uniform(0.5, 3.0)   # pulse frequency, half cycles, length [-]
+            elif name == "tau":
+                values[sym] = rng.uniform(-1.0, 6.0)  # before, inside and after the pulses
             else:
                 values[sym] = rng.uniform(-1.0, 1.0)
     for sym in values:

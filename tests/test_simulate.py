@@ -1,0 +1,245 @@
+"""simulate(): analytic oracles (model.md section 8), similitude, energy at impacts, the rigid limit."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, example, given, settings
+from hypothesis import strategies as st
+from scipy.integrate import quad
+
+import rocking as R
+import strategies as rst
+
+G = 9.81
+
+
+def _wavelet(ratio, omega_over_p, gamma, phi, structure):
+    """An M&P wavelet with A p/(g tan alpha) = ratio and omega/p = omega_over_p."""
+    p, alpha = structure.p, structure.alpha
+    return R.MPWavelet(ratio * structure.g * math.tan(alpha) / p, omega_over_p * p, gamma, phi)
+
+
+# --- Oracles -------------------------------------------------------------------
+
+@pytest.mark.parametrize("theta0_over_alpha", [0.2, 0.6, 0.95])
+def test_free_rocking_quarter_period_nonlinear(theta0_over_alpha):
+    """From rest at theta0, theta reaches 0 after the nonlinear quarter period."""
+    alpha, p = 0.2, 1.7
+    block = R.RigidBlock.from_dimensionless(p, alpha)
+    th0 = theta0_over_alpha * alpha
+    r = R.simulate(block, None, t_end=20 / p, initial=(0, th0, 0, 0), rtol=1e-10)
+    quarter, _ = quad(lambda th: 1 / math.sqrt(2 * p**2 * (math.cos(alpha - th0) - math.cos(alpha - th))),
+                      0, th0, limit=200)
+    # rtol 1e-10 on the state; the event is located to 1e-14 on the dense output
+    assert r.impacts[0].t == pytest.approx(quarter, rel=1e-8)
+
+
+def test_free_rocking_quarter_period_linearised():
+    """For a slender block the linearised quarter period arccosh(1/(1 - theta0/alpha))/p holds
+    to O(alpha^2): within 0.1 % at alpha = 0.02."""
+    alpha, p, ratio = 0.02, 1.0, 0.5
+    r = R.simulate(R.RigidBlock.from_dimensionless(p, alpha), None, t_end=10, initial=(0, ratio * alpha, 0, 0),
+                   rtol=1e-10)
+    assert r.impacts[0].t == pytest.approx(math.acosh(1 / (1 - ratio)) / p, rel=1e-3)
+    # and the history follows theta/alpha = 1 - (1 - theta0/alpha) cosh(p t) before the impact
+    before = r.t < r.impacts[0].t
+    lin = 1 - (1 - ratio) * np.cosh(p * r.t[before])
+    np.testing.assert_allclose(r.theta[before] / alpha, lin, atol=2e-4)
+
+
+@pytest.mark.parametrize("kind", ["point-mass", "rectangular"])
+def test_amplitude_after_one_impact(kind):
+    """cos(alpha - theta1) = cos(alpha) + r^2 [cos(alpha - theta0) - cos(alpha)], exact for a
+    rigid block with Housner's r (velocity ratio)."""
+    alpha, p, th0 = 0.25, 2.0, 0.15
+    block = R.RigidBlock.from_dimensionless(p, alpha, kind)
+    r_coeff = math.cos(2 * alpha) if kind == "point-mass" else 1 - 1.5 * math.sin(alpha) ** 2
+    first = R.simulate(block, None, t_end=10 / p, initial=(0, th0, 0, 0), rtol=1e-10)
+    t1, t2 = first.impacts[0].t, first.impacts[1].t
+    grid = np.linspace(t1, t2, 20001)
+    r = R.simulate(block, None, t_end=t2, t_eval=grid, initial=(0, th0, 0, 0), rtol=1e-10)
+    theta1 = np.max(np.abs(r.theta))
+    expect = alpha - math.acos(math.cos(alpha) + r_coeff**2 * (math.cos(alpha - th0) - math.cos(alpha)))
+    # grid spacing 5e-5 s at a flat peak: error ~ theta'' dt^2 / 2 < 1e-9
+    assert theta1 == pytest.approx(expect, rel=1e-7)
+    assert first.impacts[0].state_after[3] / first.impacts[0].state_before[3] == pytest.approx(r_coeff, rel=1e-12)
+
+
+@pytest.mark.parametrize("omega_n_over_p", [3.0, 10.0, 40.0])
+def test_slow_ramp_uplift_threshold_of_flexible_model(omega_n_over_p):
+    """Under a slowly growing ug'' > 0 the structure lifts (on the left corner) at
+    |ug''|/(g tan alpha) = 1 / (1 + (p/omega_n)^2 / cos(alpha)).
+
+    The ramp is exact under linear interpolation; its transient is of relative size
+    (ramp time scale * omega_n)^-1, kept below 1e-4 by the slow rate and zeta = 0.3.
+    """
+    alpha, p = 0.15, 1.0
+    s = R.FlexibleStructure.from_dimensionless(p, alpha, omega_n_over_p, 0.3)
+    a_end = 1.5 * G * math.tan(alpha)
+    t = np.linspace(0, 2000 / s.omega_n, 201)
+    ramp = R.GroundAcceleration(t, a_end * t / t[-1])
+    r = R.simulate(s, ramp, t_end=t[-1], rtol=1e-9)
+    uplift = r.uplifts[0]
+    assert uplift.phase_after == -1
+    measured = a_end * uplift.t / t[-1] / (G * math.tan(alpha))
+    expect = 1 / (1 + (1 / omega_n_over_p) ** 2 / math.cos(alpha))
+    assert measured == pytest.approx(expect, rel=1e-3)
+
+
+def test_rectangular_pulse_overturning_threshold_of_rigid_block():
+    """Linearised (alpha = 0.05): the block overturns iff a/(g alpha) >= 1/(1 - exp(-p t1)).
+
+    The nonlinear model differs from the linearised threshold by O(alpha^2) ~ 0.1 %, so the
+    check is at +/- 2 %.
+    """
+    alpha, p, t1 = 0.05, 2.0, 0.5
+    block = R.RigidBlock.from_dimensionless(p, alpha, "rectangular")
+    threshold = G * alpha / (1 - math.exp(-p * t1))
+    assert R.simulate(block, R.RectangularPulse(1.02 * threshold, t1), t_end=20).overturned
+    assert not R.simulate(block, R.RectangularPulse(0.98 * threshold, t1), t_end=20).overturned
+
+
+@pytest.mark.parametrize("kind", ["point-mass", "rectangular"])
+def test_rigid_uplift_time_closed_form(kind):
+    """Under a_p sin(omega t) a rigid block lifts when a_p sin(omega t) = g tan(alpha), on the left."""
+    alpha, p = 0.2, 1.5
+    block = R.RigidBlock.from_dimensionless(p, alpha, kind)
+    a_p, omega = 2.0 * G * math.tan(alpha), 3.0
+    r = R.simulate(block, R.SinePulse(a_p, omega), rtol=1e-10)
+    assert r.uplifts[0].t == pytest.approx(math.asin(G * math.tan(alpha) / a_p) / omega, rel=1e-10)
+    assert r.uplifts[0].phase_after == -1
+
+
+def test_linear_oscillator_matches_duhamel_closed_form():
+    """Undamped oscillator under a rectangular pulse a: u = -(a/omega^2)(1 - cos(omega t)) inside it."""
+    omega_n, a, t1 = 7.0, 1.3, 2.0
+    t = np.linspace(0, t1, 401)
+    r = R.simulate(R.LinearOscillator(omega_n, 0.0), R.RectangularPulse(a, t1 + 1), t_end=t1, t_eval=t,
+                   rtol=1e-10)
+    np.testing.assert_allclose(r.u, -(a / omega_n**2) * (1 - np.cos(omega_n * t)), atol=1e-10)
+
+
+# --- Similitude (Eq. 7) --------------------------------------------------------
+
+@given(alpha=rst.alpha, omega_n_over_p=rst.omega_n_over_p,
+       zeta=st.floats(0.02, 0.2), omega_over_p=st.floats(1.0, 8.0), ratio=st.floats(0.1, 1.5),
+       gamma=st.floats(0.75, 4.0), phi=st.floats(-math.pi / 8, 7 * math.pi / 8),
+       p1=rst.p, p2=rst.p)
+@settings(max_examples=25)
+@example(alpha=0.15, omega_n_over_p=10.0, zeta=0.05, omega_over_p=4.0, ratio=0.9, gamma=1.0, phi=0.0,
+         p1=1.0, p2=3.0)
+def test_similitude_dimensional_structures_agree_in_dimensionless_terms(
+        alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, p1, p2):
+    """Two structures with equal groups, built dimensionally, give the same theta/alpha(tau).
+
+    Both integrate the same dimensionless problem (every engine threshold is dimensionless),
+    so they differ only by round-off in the parameters, amplified along the event sequence;
+    1e3 rtol bounds that with a wide margin (measured: <= 2e-11 at rtol 1e-9 for zeta >= 0.02;
+    undamped cases are left out because their impact sequences amplify round-off without bound).
+    """
+    assume(abs(p1 - p2) > 0.05)
+    rtol = 1e-9
+    tau = np.linspace(0, 30, 301)
+    runs = []
+    for p in (p1, p2):
+        R0 = G / p**2
+        s = R.FlexibleStructure(H=R0 * math.cos(alpha), B=R0 * math.sin(alpha), omega_n=omega_n_over_p * p,
+                                zeta=zeta)
+        w = R.MPWavelet(A=ratio * G * math.tan(alpha) / p, omega=omega_over_p * p, gamma=gamma, phi=phi)
+        runs.append(R.simulate(s, w, t_end=30 / p, t_eval=tau / p, rtol=rtol))
+    a, b = runs
+    assert a.overturned == b.overturned
+    if a.overturned:
+        assert a.t_overturn * p1 == pytest.approx(b.t_overturn * p2, rel=1e-6)
+        return
+    np.testing.assert_allclose(a.theta / alpha, b.theta / alpha, atol=1e3 * rtol)
+    np.testing.assert_allclose(a.u / a.structure.R0, b.u / b.structure.R0, atol=1e3 * rtol)
+
+
+# --- Energy at impacts and the energy audit ------------------------------------
+
+def _drawn_response(alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, law, rtol=1e-8):
+    s = R.FlexibleStructure.from_dimensionless(1.0, alpha, omega_n_over_p, zeta)
+    return R.simulate(s, _wavelet(ratio, omega_over_p, gamma, phi, s), impact=law, rtol=rtol)
+
+
+_drawn = dict(alpha=rst.alpha, omega_n_over_p=rst.omega_n_over_p, zeta=rst.zeta,
+              omega_over_p=st.floats(1.0, 8.0), ratio=st.floats(0.3, 1.5), gamma=st.floats(0.75, 4.0),
+              phi=st.floats(-math.pi / 8, 7 * math.pi / 8))
+
+
+@given(law=st.sampled_from(["rigid", "sticking"]), **_drawn)
+@settings(max_examples=25)
+def test_rigid_and_sticking_impacts_lose_energy(law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma,
+                                               phi):
+    r = _drawn_response(alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, law)
+    scale = G * r.structure.R0
+    for e in r.impacts:
+        # energies are per unit mass [J/kg]; round-off of a few ulps of the total energy g R0
+        assert e.energy_after <= e.energy_before + 1e-12 * scale
+        assert not e.energy_gain
+
+
+@given(law=st.sampled_from(["rigid", "momentum"]), **_drawn)
+@settings(max_examples=25)
+def test_rigid_and_momentum_conserve_angular_momentum_about_the_impacting_corner(
+        law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi):
+    r = _drawn_response(alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, law)
+    scale = r.structure.R0**2 * r.structure.p
+    for e in r.impacts:
+        if e.inadmissible or e.returned_to_contact:
+            continue  # these went to full contact with the `sticking` velocities instead
+        assert e.angular_momentum_after == pytest.approx(e.angular_momentum_before, abs=1e-12 * scale)
+
+
+#: The audit residual is the integration error of E against the integrated powers; with
+#: rtol 1e-8 (and atol 1e-11) it stays near 1e-7 of the largest energy; 1e-5 leaves a margin.
+AUDIT_BOUND = 1e-5
+
+
+@given(law=st.sampled_from(list(R.IMPACT_LAWS)), **_drawn)
+@settings(max_examples=25)
+@example(law="rigid", alpha=0.15, omega_n_over_p=10.0, zeta=0.05, omega_over_p=4.0, ratio=0.9, gamma=1.0,
+         phi=0.0)
+def test_energy_audit_residual_is_small(law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi):
+    s = R.FlexibleStructure.from_dimensionless(1.0, alpha, omega_n_over_p, zeta)
+    r = R.simulate(s, _wavelet(ratio, omega_over_p, gamma, phi, s), impact=law, rtol=1e-8,
+                   restitution=0.9 if law == "restitution" else None)
+    assert r.energy_balance_residual < AUDIT_BOUND
+    # the balance on the grid: E(t) - E(0) = W - D - impact losses
+    balance = r.energy - r.energy[0] - (r.ground_work - r.damping_work - r.impact_loss)
+    assert np.max(np.abs(balance)) <= AUDIT_BOUND * max(np.max(r.energy), 1e-30) * 1.0001
+
+
+def test_momentum_law_reports_energy_gain():
+    """u' opposing a slow rotation gains energy under `momentum`: such impacts are flagged."""
+    s = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 4.0, 0.0)
+    r = R.simulate(s, _wavelet(1.2, 6.0, 2.0, 0.5, s), impact="momentum", rtol=1e-8)
+    gains = [e for e in r.impacts if e.energy_after > e.energy_before]
+    assert [e.energy_gain for e in gains] == [True] * len(gains)
+    assert r.summary()["n_energy_gaining_impacts"] == len(gains)
+
+
+# --- The rigid limit -------------------------------------------------------------
+
+@given(omega_over_p=st.floats(1.5, 3.5), ratio=st.floats(0.6, 1.2), alpha=st.floats(0.1, 0.25))
+@settings(max_examples=6)
+@example(omega_over_p=2.0, ratio=0.8, alpha=0.15)
+def test_rigid_limit_flexible_approaches_housner_point_mass(omega_over_p, ratio, alpha):
+    """As omega_n/p grows the flexible response converges to Housner's point mass (same p,
+    alpha, `rigid` law with restitution cos 2 alpha): closer at 1000 than at 100, and within
+    2 % of alpha at 1000 (measured: ~1e-4). Draws stay away from overturning and from small
+    rocking, where theta_max is sensitive to the details of uplift."""
+    p = 1.0
+    rigid = R.simulate(R.RigidBlock.from_dimensionless(p, alpha), _wavelet(
+        ratio, omega_over_p, 1.0, 0.0, R.RigidBlock.from_dimensionless(p, alpha)), t_end=30)
+    assume(not rigid.overturned and 0.2 < rigid.theta_max_over_alpha < 0.8)
+    errors = []
+    for omega_n_over_p in (100.0, 1000.0):
+        s = R.FlexibleStructure.from_dimensionless(p, alpha, omega_n_over_p, 0.05)
+        flex = R.simulate(s, _wavelet(ratio, omega_over_p, 1.0, 0.0, s), t_end=30)
+        assert not flex.overturned
+        errors.append(abs(flex.theta_max_over_alpha - rigid.theta_max_over_alpha))
+    assert errors[1] < errors[0]
+    assert errors[1] < 0.02
