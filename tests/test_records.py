@@ -1,0 +1,233 @@
+"""Records: the AT2 and text parsers (header variants, broken files), arrays, P695 sets, transformations."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rocking.records import G, P695_SETS, Record, list_records, load
+
+DATA = Path(__file__).parent / "data"
+# The values written in every tests/data/*.AT2 fixture [g].
+FIXTURE_G = np.array([0.0, 0.001, -0.0025, 0.004, 0.0031, -0.002, 0.0, 0.0012, -0.0007, 0.0003, 0.0001])
+
+HEADER = ("PEER NGA STRONG MOTION DATABASE RECORD\n"
+          "IMPERIAL VALLEY 10/15/79 2316, EL CENTRO ARRAY #6, 233\n"
+          "ACCELERATION TIME HISTORY IN UNITS OF G\n")
+
+
+def _write(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+# ---- AT2 -------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["npts_first.AT2", "dt_first.AT2", "old_format.AT2", "lowercase.at2"])
+def test_at2_header_variants_read_the_same_record(name):
+    # NPTS/DT in either order, the old 'npts dt' line, lower case, 4, 5 or 8 values a line with a
+    # partial last line: all give the same samples (exact: the values are printed to 8 digits).
+    r = Record.from_at2(DATA / name)
+    assert r.dt == 0.005
+    np.testing.assert_array_equal(r.acceleration, FIXTURE_G * G)
+    assert r.metadata["station"].upper() == "EL CENTRO ARRAY #6"
+    assert r.metadata["component"] == "233"
+    assert r.metadata["year"] == 1979
+
+
+def test_load_dispatches_on_suffix():
+    assert np.array_equal(load(str(DATA / "lowercase.at2")).acceleration, FIXTURE_G * G)
+
+
+def test_at2_dt_glued_to_its_unit(tmp_path):
+    path = _write(tmp_path, "glued.AT2", HEADER + "NPTS=3,DT=.0100SEC\n 1.0 2.0 3.0\n")
+    r = Record.from_at2(path)
+    assert r.dt == 0.01 and r.acceleration.size == 3
+
+
+@pytest.mark.parametrize("sampling, body, message", [
+    ("DT= 0.005 SEC\n", "1 2 3\n", "line 4.*has no NPTS"),
+    ("NPTS= 3\n", "1 2 3\n", "line 4.*has no DT"),
+    ("NPTS= 3.5, DT= 0.005\n", "1 2 3\n", "line 4.*NPTS must be an integer"),
+    ("NPTS= 3, DT= abc\n", "1 2 3\n", "line 4.*DT must be a number > 0.*'abc'"),
+    ("NPTS= 3, DT= -0.01\n", "1 2 3\n", "line 4.*DT must be a number > 0"),
+    ("NPTS= 4, DT= 0.01\n", "1 2\n3\n", r"NPTS = 4, but only 3 values follow \(file ends at line 6\)"),
+    ("NPTS= 2, DT= 0.01\n", "1 2\n3\n", "NPTS = 2, but 3 values follow; extra values begin on line 6"),
+    ("NPTS= 3, DT= 0.01\n", "1 2\n x3\n", "line 6: 'x3' is not a number"),
+    ("NPTS= 3, DT= 0.01\n", "1 2\n nan\n", "line 6: value nan"),
+    ("NPTS= 3, DT= 0.01\n", "1 inf\n 3\n", "line 5: value inf"),
+    ("no sampling line here\n", "1 2 3\n", "no NPTS/DT sampling line"),
+])
+def test_broken_at2_names_file_and_line(tmp_path, sampling, body, message):
+    path = _write(tmp_path, "broken.AT2", HEADER + sampling + body)
+    with pytest.raises(ValueError, match=message) as err:
+        Record.from_at2(path)
+    assert str(path) in str(err.value)
+
+
+def test_at2_in_other_units_is_refused(tmp_path):
+    path = _write(tmp_path, "vel.AT2", HEADER.replace("ACCELERATION", "VELOCITY").replace("OF G", "OF CM/SEC")
+                  + "NPTS= 2, DT= 0.01\n1 2\n")
+    with pytest.raises(ValueError, match="units are 'CM/SEC'"):
+        Record.from_at2(path)
+
+
+# ---- text ------------------------------------------------------------------------------------
+
+def test_text_with_header_comments_and_commas(tmp_path):
+    path = _write(tmp_path, "r.csv", "# a comment\ntime, accel\n0.00, 0.1\n0.01, -0.2  # inline\n\n0.02,0.3\n")
+    r = Record.from_text(path)
+    assert r.dt == pytest.approx(0.01, rel=1e-12)
+    np.testing.assert_allclose(r.acceleration, np.array([0.1, -0.2, 0.3]) * G, rtol=1e-15)
+
+
+def test_text_time_offset_is_kept(tmp_path):
+    r = Record.from_text(_write(tmp_path, "r.txt", "1.0 0\n1.5 1\n2.0 0\n"))
+    np.testing.assert_allclose(r.time, [1.0, 1.5, 2.0])
+
+
+def test_text_rounded_times_pass(tmp_path):
+    # dt = 1/300 s printed with 4 decimals: steps of 0.0033 and 0.0034 are still one uniform grid.
+    t = np.round(np.arange(50) / 300, 4)
+    path = _write(tmp_path, "r.txt", "\n".join(f"{x:.4f} 0.0" for x in t))
+    assert Record.from_text(path).dt == pytest.approx(1 / 300, rel=1e-3)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("0 1\n0.01 2\n0.01 3\n", "line 3: time 0.01 s does not increase"),
+    ("0 1\n0.01 2\n0.005 3\n", "line 3: time 0.005 s does not increase"),
+    ("0 1\n0.01 2\n0.03 3\n0.04 4\n", "line 3: time 0.03 s is 0.02 s after the previous one, not 0.01 s"),
+    # steps drifting from 0.010 to 0.012 s: each close to its neighbours, the whole off any grid
+    ("\n".join(f"{t:.6f} 0" for t in np.cumsum(np.r_[0, np.linspace(0.010, 0.012, 40)])),
+     "line [0-9]+: time [0-9.]+ s is off the uniform grid of step 0.011 s"),
+    ("0 1\n0.01 2 5\n", "line 2: expected 2 columns"),
+    ("t a\n0 1\n0.01 x\n", "line 3: 'x' is not a number"),
+    ("0 1\n0.01 nan\n", "line 2: value nan"),
+    ("0 1\n0.01 -inf\n", "line 2: value -inf"),
+    ("# nothing\n", "no data"),
+    ("0 1\n", "at least two samples"),
+])
+def test_broken_text_names_file_and_line(tmp_path, text, message):
+    path = _write(tmp_path, "bad.txt", text)
+    with pytest.raises(ValueError, match=message) as err:
+        Record.from_text(path)
+    assert str(path) in str(err.value)
+
+
+# ---- arrays, addresses -------------------------------------------------------------------
+
+def test_from_arrays_units_and_time():
+    r = Record.from_arrays(0.01, [0.0, 1.0, 0.0])
+    np.testing.assert_allclose(r.acceleration, [0.0, G, 0.0])
+    r = Record.from_arrays([2.0, 2.1, 2.2], [0.0, 1.0, 0.0], units="m/s^2")
+    np.testing.assert_allclose(r.acceleration, [0.0, 1.0, 0.0])
+    assert r.t_start == 2.0 and r.dt == pytest.approx(0.1)
+    with pytest.raises(ValueError, match="sample 2: time 2.05 s does not increase"):
+        Record.from_arrays([2.0, 2.1, 2.05], [0, 1, 0])
+    with pytest.raises(ValueError, match="units must be"):
+        Record.from_arrays(0.01, [0, 1], units="cm/s2")
+    with pytest.raises(ValueError, match="sample 1 is nan"):
+        Record.from_arrays(0.01, [0, np.nan])
+    with pytest.raises(ValueError, match="dt must be"):
+        Record.from_arrays(0.0, [0, 1])
+
+
+@pytest.mark.parametrize("spec, message", [
+    ("p695:nowhere:1:a", "unknown record set 'nowhere'; valid sets are farfield, nearfield_pulse, nearfield_no_pulse"),
+    ("p695:farfield:23:a", "unknown record id '23'; valid ids are 1-22"),
+    ("p695:nearfield_no_pulse:1:a", "valid ids are 15-28"),
+    ("p695:farfield:x:a", "unknown record id 'x'"),
+    ("p695:nearfield_pulse:1:c", "unknown component 'c'; use 'a' or 'b' .a fault normal"),
+    ("p695:farfield:1", "reads p695:<set>:<id>:<component>"),
+    ("no/such/file.AT2", "neither a file nor a FEMA P695 address"),
+])
+def test_bad_addresses(spec, message):
+    with pytest.raises(ValueError, match=message):
+        load(spec)
+
+
+def test_el_centro_6_fault_normal():
+    # The issue's example: nearfield_pulse 1 a is Imperial Valley 1979, El Centro Array #6, FN.
+    r = load("p695:nearfield_pulse:1:a")
+    m = r.metadata
+    assert (m["event"], m["year"], m["station"], m["orientation"]) == \
+        ("Imperial Valley-06", 1979, "El Centro Array #6", "fault normal")
+    assert m["component_name"] == "IMPVALL/H-E06_233"     # 233 deg: the fault-normal azimuth
+    assert m["distance_km"] == 1.4 and r.dt == 0.005 and r.acceleration.size == 7807
+
+
+def test_catalogue_has_the_100_components():
+    rows = list_records()
+    assert len(rows) == 100
+    assert [len(list_records(s)) for s in P695_SETS] == [44, 28, 28]
+    assert {"address", "event", "station", "component", "pga_g", "pgv"} <= set(rows[0])
+    assert len({r["address"] for r in rows}) == 100
+
+
+# The one record whose tabulated PGV is further off: FEMA P695 (and the package) list 54 cm/s for
+# Manjil 1990, Abbar; the trapezoidal integral of the package's own samples (dt = 0.02 s) peaks at
+# 52.1 cm/s (-3.5 %). The source table, not the integration, differs (other dt = 0.02 s records agree
+# to 1 %), so it gets its own, stated tolerance.
+_PGV_EXCEPTIONS = {("farfield", 15): 0.04}
+
+
+def test_every_p695_record_matches_the_package_metadata():
+    """Each record's PGA and PGV against the package's PGAmax [g] and PGVmax [cm/s].
+
+    The package tabulates one value per record, the larger of its two components, rounded to
+    0.01 g and to 1 cm/s (far field) or 0.1 cm/s (near field). Tolerances: PGA within half the
+    rounding step (+1e-9); PGV within half a rounding step plus 1.5 %: the tabulated PGV is not
+    exactly our trapezoidal integral from rest (largest difference elsewhere 1.1 %, farfield 11).
+    """
+    worst = 0.0
+    for s in P695_SETS:
+        rows = {r["address"]: r for r in list_records(s)}
+        for rid in sorted({int(a.split(":")[2]) for a in rows}):
+            a, b = (load(f"p695:{s}:{rid}:{c}") for c in "ab")
+            pga = max(a.pga, b.pga) / G
+            pgv = max(a.pgv, b.pgv) * 100
+            tabulated = a.metadata["pgv_max_cm_s"]
+            step_v = 1.0 if s == "farfield" else 0.1
+            assert abs(pga - a.metadata["pga_max_g"]) <= 0.005 + 1e-9, (s, rid, pga)
+            tolerance = _PGV_EXCEPTIONS.get((s, rid), 0.015)
+            assert abs(pgv - tabulated) <= step_v / 2 + tolerance * pgv, (s, rid, pgv, tabulated)
+            worst = max(worst, abs(pgv - tabulated) / tabulated)
+            for r in (a, b):     # the catalogue row is this record's own PGA and PGV
+                row = rows[r.metadata["address"]]
+                assert (row["pga_g"], row["pgv"]) == (r.pga / G, r.pgv)
+    assert worst > 0.005    # not vacuous: the tabulated values do differ from ours somewhere
+
+
+# ---- transformations ---------------------------------------------------------------------
+
+def test_integration_is_exact_for_piecewise_linear_acceleration():
+    # a = 1 m/s^2 constant: v = t, d = t^2/2 (trapezoid exact for v, O(dt^2) for d: 1e-12 abs).
+    r = Record.from_arrays(0.01, np.ones(101), units="m/s^2")
+    np.testing.assert_allclose(r.velocity(), r.time, atol=1e-12)
+    np.testing.assert_allclose(r.displacement(), r.time ** 2 / 2, atol=0.01 ** 2)
+    assert r.pgv == pytest.approx(1.0, rel=1e-12) and r.pga == 1.0
+
+
+def test_scaled_and_trimmed():
+    r = load("p695:nearfield_pulse:9:a")
+    assert r.scaled(2.5).pga == pytest.approx(2.5 * r.pga, rel=1e-15)
+    assert r.scaled(2.0).scaled(1.5).metadata["scale"] == 3.0
+    part = r.trimmed(2.0, 5.0)
+    assert part.time[0] == pytest.approx(2.0) and part.time[-1] == pytest.approx(5.0)
+    k = round(2.0 / r.dt)
+    np.testing.assert_array_equal(part.acceleration, r.acceleration[k:k + part.acceleration.size])
+    with pytest.raises(ValueError, match="fewer than two samples"):
+        r.trimmed(100.0, 200.0)
+    with pytest.raises(ValueError, match="factor must be finite"):
+        r.scaled(np.nan)
+
+
+def test_as_ground_acceleration():
+    pytest.importorskip("rocking.excitations")
+    r = load("p695:nearfield_pulse:9:a").trimmed(1.0, 3.0)
+    g = r.as_ground_acceleration()
+    np.testing.assert_array_equal(g.t, r.time)
+    np.testing.assert_array_equal(g.a, r.acceleration)
+    assert g.name == r.name
+    np.testing.assert_allclose(g.acceleration(r.time[:5]), r.acceleration[:5], rtol=1e-12)
