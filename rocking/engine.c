@@ -384,6 +384,11 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     double tau_chain = -INFINITY;  /* the instant of the current chain of transitions */
     dense_t d;
 
+    if (rocking(mode) && c.model == MODEL_FLEXIBLE) {
+        double g0[MAX_IND];
+        indicators(&c, mode, tau, y, g0);
+        if (g0[IND_CLEARANCE] <= 0.0) status = ST_SINGULAR;  /* starts with the mass over the pivot */
+    }
     if (mode == 0) {
         int up = immediate_uplift(&c, tau, y);
         if (up) {
@@ -394,7 +399,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     fill_outputs(&c, &o, mode, &d, tau, y, 0);
     track(&c, &o, mode, tau, y);
 
-    while (tau < tau_end) {
+    while (status == ST_OK && tau < tau_end) {
         if ((long)sum[SUM_N_STEPS] + (long)sum[SUM_N_REJECTED] >= max_steps) { status = ST_MAX_STEPS; break; }
         if (fresh) { rhs(&c, mode, tau, y, k1); fresh = 0; }
         while (bp < n_breaks && breaks[bp] <= tau * (1 + 1e-15) + 1e-15) bp++;
