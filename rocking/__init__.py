@@ -7,6 +7,7 @@ code-generated into :mod:`rocking.generated` (CasADi), and integrated with event
 handling in compiled code by :func:`simulate`.
 """
 
+from . import fitting, intensity, records
 from .excitations import CosinePulse, GroundAcceleration, MPWavelet, RectangularPulse, SinePulse
 from .simulate import IMPACT_LAWS, Event, Response, SimulationError, simulate
 from .structures import G, FlexibleStructure, LinearOscillator, RigidBlock
@@ -17,5 +18,6 @@ __all__ = [
     "FlexibleStructure", "RigidBlock", "LinearOscillator", "G",
     "GroundAcceleration", "MPWavelet", "SinePulse", "CosinePulse", "RectangularPulse",
     "simulate", "Response", "Event", "SimulationError", "IMPACT_LAWS",
+    "records", "intensity", "fitting",
     "__version__",
 ]

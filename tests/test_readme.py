@@ -1,0 +1,21 @@
+"""README.md: its Python example runs as printed, and it gives exactly the two set-up commands."""
+
+import re
+from pathlib import Path
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def test_readme_python_example_runs(tmp_path, monkeypatch):
+    code = re.search(r"```python\n(.*?)```", README.read_text(), re.S).group(1)
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "README.md", "exec"), {})
+    assert (tmp_path / "history.png").exists()
+
+
+def test_readme_gives_the_two_fresh_machine_commands():
+    text = README.read_text()
+    section = text.split("## On a fresh machine", 1)[1].split("\n## ", 1)[0]
+    commands = re.findall(r"```bash\n(.*?)\n```", section, re.S)
+    assert len(commands) == 2
+    assert commands[0].endswith("rocking demo") and commands[1].endswith("pytest")
