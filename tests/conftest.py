@@ -28,3 +28,9 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if "slow" in item.keywords:
             item.add_marker(skip)
+
+
+@pytest.fixture(scope="session")
+def test_size():
+    """'full' by default; CI runs the slow group with ROCKING_TEST_SIZE=small to keep it short."""
+    return os.environ.get("ROCKING_TEST_SIZE", "full")
