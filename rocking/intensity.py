@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.linalg import expm
-from scipy.signal import lfilter
+from scipy.signal import lfilter, lfiltic
 
 from .records import Record, _cumulative_trapezoid
 from .structures import G
@@ -173,7 +173,9 @@ def _oscillator_filters(periods, damping, dt):
     samples advances exactly as x_{k+1} = Phi x_k + G0 a_k + G1 a_{k+1}
     (x = [u, u']; Nigam & Jennings 1969). As a 2nd-order linear filter of the
     input samples, it runs in scipy.signal.lfilter (compiled) instead of a Python
-    loop over samples.
+    loop over samples. Also returned: the states x_{-1}, x_{-2} [m, m/s] of a
+    past with a_g = a_0 [per m/s^2 of a_0] that leads to rest at the first sample
+    (x_0 = 0), from which lfiltic sets the filters' initial conditions.
     """
     w = 2 * np.pi / periods
     n = periods.size
@@ -195,7 +197,11 @@ def _oscillator_filters(periods, damping, dt):
                     -p22 * g0[:, 0] + p12 * g0[:, 1]], axis=1)
     b_v = np.stack([g1[:, 1], p21 * g1[:, 0] + g0[:, 1] - p11 * g1[:, 1],
                     p21 * g0[:, 0] - p11 * g0[:, 1]], axis=1)
-    return b_u, b_v, den
+    # x_0 = 0 = Phi x_{-1} + (G0 + G1) a_0, and likewise one step further back.
+    phi_inv = np.linalg.inv(phi)
+    x_m1 = -np.einsum("nij,nj->ni", phi_inv, g0 + g1)
+    x_m2 = np.einsum("nij,nj->ni", phi_inv, x_m1 - (g0 + g1))
+    return b_u, b_v, den, x_m1, x_m2
 
 
 def response_spectrum(record, dt=None, *, periods=None, damping=0.05):
@@ -210,9 +216,8 @@ def response_spectrum(record, dt=None, *, periods=None, damping=0.05):
     -------
     dict with periods [s], sd (relative displacement) [m], sv (relative velocity)
     [m/s], psv = w sd [m/s] and psa = w^2 sd [m/s^2], each the peak over the
-    samples. The oscillator starts at rest; the ground acceleration is taken to
-    ramp linearly from 0 at one step before the first sample (records start at
-    about 0, so this is immaterial).
+    samples. The oscillator is at rest at the first sample (as in eqsig and a
+    direct integration), whatever the first acceleration sample.
     """
     a, dt = _signal(record, dt)
     periods = DEFAULT_PERIODS if periods is None else np.atleast_1d(np.asarray(periods, dtype=float))
@@ -220,12 +225,14 @@ def response_spectrum(record, dt=None, *, periods=None, damping=0.05):
         raise ValueError("response_spectrum: periods must be finite and > 0 [s]")
     if not 0 <= damping < 1:
         raise ValueError(f"response_spectrum: damping must be in [0, 1) [-], got {damping!r}")
-    b_u, b_v, den = _oscillator_filters(periods, damping, dt)
+    b_u, b_v, den, x_m1, x_m2 = _oscillator_filters(periods, damping, dt)
     sd = np.empty(periods.size)
     sv = np.empty(periods.size)
+    past_input = [a[0], a[0]]
     for i in range(periods.size):        # a loop over periods; each filter runs over the samples in C
-        sd[i] = np.max(np.abs(lfilter(b_u[i], den[i], a)))
-        sv[i] = np.max(np.abs(lfilter(b_v[i], den[i], a)))
+        for out, b, row in ((sd, b_u, 0), (sv, b_v, 1)):
+            zi = lfiltic(b[i], den[i], a[0] * np.array([x_m1[i, row], x_m2[i, row]]), past_input)
+            out[i] = np.max(np.abs(lfilter(b[i], den[i], a, zi=zi)[0]))
     w = 2 * np.pi / periods
     return {"periods": periods, "sd": sd, "sv": sv, "psv": w * sd, "psa": w * w * sd}
 
