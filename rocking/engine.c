@@ -359,13 +359,27 @@ static int immediate_uplift(ctx_t *c, double tau, const double *y) {
     return 0;
 }
 
+/* The kinks of a pulse in tau (its start and end), where steps must stop. */
+static long pulse_breaks(int kind, const double *p, double *out) {
+    const double pi = 3.14159265358979323846;
+    switch (kind) {
+    case EXC_MP: { double half = pi * p[2] / p[1]; out[0] = p[4] - half; out[1] = p[4] + half; return 2; }
+    case EXC_SINE: case EXC_COSINE: out[0] = 0.0; out[1] = 2.0 * pi / p[1]; return 2;
+    case EXC_RECT: out[0] = 0.0; out[1] = p[1]; return 2;
+    default: return 0;
+    }
+}
+
 int rk_simulate(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
-                const double *breaks, long n_breaks, const double *out_tau, long n_out, double *out_y,
-                double *out_aux, double *ev, long ev_cap, double *sum) {
+                const double *out_tau, long n_out, double *out_y, double *out_aux, double *ev, long ev_cap,
+                double *sum) {
     static ctx_t proto;  /* zeroed template; the context itself lives on the stack */
     ctx_t c = proto;
+    double breaks[2];
     c.cfg = cfg; c.icfg = icfg; c.exc = exc; c.table = table; c.n_table = n_table;
-    c.breaks = breaks; c.n_breaks = n_breaks;
+    c.n_breaks = pulse_breaks((int)icfg[ICFG_EXC], exc, breaks);
+    c.breaks = breaks;
+    long n_breaks = c.n_breaks;
     c.params[0] = cfg[CFG_ALPHA]; c.params[1] = cfg[CFG_OMEGA]; c.params[2] = cfg[CFG_ZETA];
     c.model = (int)icfg[ICFG_MODEL]; c.law = (int)icfg[ICFG_LAW]; c.exc_kind = (int)icfg[ICFG_EXC];
     out_t o = {out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, 0, 0.0, 0.0, 0.0};
@@ -543,4 +557,18 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     sum[SUM_W] = y[4]; sum[SUM_D] = y[5]; sum[SUM_L] = o.L_total;
     sum[SUM_FILLED] = (double)o.filled;
     return status;
+}
+
+/* n simulations with summaries only (no output grid, events counted but not logged): the
+ * sweeps' entry point. Row i of each array is one case; all share one record table. */
+int rk_simulate_batch(long n, const double *cfgs, const long *icfgs, const double *excs, long n_exc,
+                      const double *table, long n_table, double *sums) {
+    double ev[EV_N];
+    int worst = ST_OK;
+    for (long i = 0; i < n; i++) {
+        int st = rk_simulate(cfgs + i * CFG_N, icfgs + i * ICFG_N, excs + i * n_exc, table, n_table,
+                             NULL, 0, NULL, NULL, ev, 0, sums + i * SUM_N);
+        if (st < worst) worst = st;
+    }
+    return worst;
 }

@@ -157,8 +157,10 @@ def load():
         dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
         lp = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
         lib.rk_simulate.restype = ctypes.c_int
-        lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, ctypes.c_long,
-                                    dp, dp, dp, ctypes.c_long, dp]
+        lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, dp, dp,
+                                    ctypes.c_long, dp]
+        lib.rk_simulate_batch.restype = ctypes.c_int
+        lib.rk_simulate_batch.argtypes = [ctypes.c_long, dp, lp, dp, ctypes.c_long, dp, ctypes.c_long, dp]
         _LIB = lib
         return lib
 
@@ -175,7 +177,7 @@ class RawRun:
     n_events_total: int
 
 
-def run(cfg, icfg, exc_params, table, breaks, out_tau, event_capacity=256):
+def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256):
     """One call of the compiled engine; grows the event log and calls again if it overflowed."""
     lib = load()
     cfg = np.ascontiguousarray(cfg, dtype=np.float64)
@@ -183,7 +185,6 @@ def run(cfg, icfg, exc_params, table, breaks, out_tau, event_capacity=256):
     exc_params = np.ascontiguousarray(exc_params if len(exc_params) else [0.0], dtype=np.float64)
     table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
     n_table = len(table) if icfg[ICFG["EXC"]] == EXCITATIONS["table"] else 0
-    breaks = np.ascontiguousarray(breaks if len(breaks) else [np.inf], dtype=np.float64)
     out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
     n_out = len(out_tau)
     while True:
@@ -191,11 +192,34 @@ def run(cfg, icfg, exc_params, table, breaks, out_tau, event_capacity=256):
         out_aux = np.zeros((n_out, AUX_N))
         ev = np.zeros((event_capacity, EV_N))
         summary = np.zeros(SUM_N)
-        status = lib.rk_simulate(cfg, icfg, exc_params, table, n_table, breaks, len(breaks), out_tau, n_out,
-                                 out_y, out_aux, ev, event_capacity, summary)
+        status = lib.rk_simulate(cfg, icfg, exc_params, table, n_table, out_tau, n_out, out_y, out_aux, ev,
+                                 event_capacity, summary)
         n_ev = int(summary[SUM["N_EVENTS"]])
         if n_ev <= event_capacity:
             break
         event_capacity = n_ev
     filled = int(summary[SUM["FILLED"]])
     return RawRun(status, summary, out_y[:filled], out_aux[:filled], ev[:n_ev], n_ev)
+
+
+def run_batch(cfgs, icfgs, exc_params, table=()):
+    """Many simulations in one compiled call; returns the (n, SUM_N) summaries.
+
+    ``cfgs`` (n, CFG_N), ``icfgs`` (n, ICFG_N) and ``exc_params`` (n, k) hold one case a
+    row; every case shares the record ``table`` (for EXCITATIONS["table"] cases). The call
+    releases the GIL, so threads run batches in parallel.
+    """
+    lib = load()
+    cfgs = np.ascontiguousarray(cfgs, dtype=np.float64)
+    icfgs = np.ascontiguousarray(icfgs, dtype=np.int64)
+    exc_params = np.ascontiguousarray(exc_params, dtype=np.float64)
+    if exc_params.ndim != 2 or exc_params.shape[1] == 0:
+        exc_params = np.zeros((len(cfgs), 1))
+    table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
+    n_table = len(table) if np.any(icfgs[:, ICFG["EXC"]] == EXCITATIONS["table"]) else 0
+    n = len(cfgs)
+    if not (cfgs.shape == (n, CFG_N) and icfgs.shape == (n, ICFG_N) and len(exc_params) == n):
+        raise ValueError("run_batch: cfgs, icfgs and exc_params must have one row per case")
+    sums = np.zeros((n, SUM_N))
+    lib.rk_simulate_batch(n, cfgs, icfgs, exc_params, exc_params.shape[1], table, n_table, sums)
+    return sums

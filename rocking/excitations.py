@@ -4,7 +4,8 @@ Each excitation gives its ground acceleration [m/s^2] (positive towards +x) as a
 NumPy function of time, and describes itself to the engine in dimensionless form
 for a structure of frequency parameter p [rad/s]: tau = p t, accelerations over g.
 The engine evaluates pulses with the formulas derived in derive/excitation.py and
-stops its steps at every kink or jump of the excitation.
+stops its steps at every kink or jump of the excitation (the ends of a pulse, which
+it computes from the pulse's parameters, and every sample of a record).
 """
 
 import math
@@ -26,7 +27,6 @@ class EngineExcitation:
     table: np.ndarray = field(default_factory=lambda: np.zeros(0))
     table_tau0: float = 0.0
     table_dtau: float = 1.0
-    breaks: tuple = ()
     h_max: float = math.inf   # largest step that resolves the excitation [-]
     tau_end: float = 0.0      # where the excitation ends [-]
 
@@ -150,10 +150,10 @@ class MPWavelet(Excitation):
         return self.support[1]
 
     def engine(self, p, g):
-        start, end = self.support
+        end = self.support[1]
         return EngineExcitation(
             "mp_wavelet", (self.A * p / g, self.omega / p, self.gamma, self.phi, p * self.t0),
-            breaks=(p * start, p * end), h_max=p * 2 * math.pi / self.omega / 40, tau_end=p * end)
+            h_max=p * 2 * math.pi / self.omega / 40, tau_end=p * end)
 
 
 @dataclass(frozen=True)
@@ -180,8 +180,7 @@ class _OnePeriodPulse(Excitation):
         return np.where(inside, self.amplitude * self._shape(self.omega * t), 0.0)
 
     def engine(self, p, g):
-        return EngineExcitation(self._kind, (self.amplitude / g, self.omega / p), breaks=(0.0, p * self.end),
-                                h_max=p * self.end / 40, tau_end=p * self.end)
+        return EngineExcitation(self._kind, (self.amplitude / g, self.omega / p), h_max=p * self.end / 40, tau_end=p * self.end)
 
 
 class SinePulse(_OnePeriodPulse):
@@ -228,6 +227,5 @@ class RectangularPulse(Excitation):
         return np.where((t >= 0) & (t < self.duration), self.amplitude, 0.0)
 
     def engine(self, p, g):
-        return EngineExcitation("rectangular_pulse", (self.amplitude / g, p * self.duration),
-                                breaks=(0.0, p * self.duration), h_max=max(p * self.duration / 20, 1e-3),
+        return EngineExcitation("rectangular_pulse", (self.amplitude / g, p * self.duration), h_max=max(p * self.duration / 20, 1e-3),
                                 tau_end=p * self.duration)

@@ -292,7 +292,7 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
     for attempt, tol in enumerate(tolerances):
         cfg[C["RTOL"]] = tol
         cfg[C["ATOL"]] = (atol if atol is not None else rtol * 1e-3) * (tol / rtol)
-        raw = engine.run(cfg, icfg, exc.params if exc else (), table, exc.breaks if exc else (), tau_out)
+        raw = engine.run(cfg, icfg, exc.params if exc else (), table, tau_out)
         if raw.status == 0:
             break
         t_fail = raw.summary[engine.SUM["TAU_FINAL"]] / p
