@@ -1,0 +1,98 @@
+"""The ground-motion subcommands, through a tiny argparse harness like the main CLI's."""
+
+import argparse
+import sys
+import json
+
+import pytest
+
+from rocking.cli_ground import add_commands
+from rocking.records import list_records
+
+
+def run(argv, capsys):
+    """(exit status, stdout, stderr) as the main CLI gives them: ValueError -> message, status 2."""
+    parser = argparse.ArgumentParser(prog="rocking")
+    sub = parser.add_subparsers(dest="command", required=True)
+    add_commands(sub)
+    try:
+        args = parser.parse_args(argv)
+        status = args.func(args)
+    except SystemExit as exc:            # argparse usage errors
+        status = exc.code
+    except ValueError as exc:
+        print(f"rocking {argv[0]}: error: {exc}", file=sys.stderr)
+        status = 2
+    out = capsys.readouterr()
+    return status, out.out, out.err
+
+
+def test_records_list(capsys):
+    status, out, _ = run(["records", "list", "--set", "nearfield_pulse", "--json"], capsys)
+    rows = json.loads(out)
+    assert status == 0 and len(rows) == 28
+    assert rows[0]["address"] == "p695:nearfield_pulse:1:a" and rows[0]["station"] == "El Centro Array #6"
+    status, out, _ = run(["records", "list"], capsys)
+    assert status == 0 and len(out.strip().splitlines()) == 101          # header + 100 components
+    assert run(["records", "list", "--set", "nowhere"], capsys)[0] == 2  # argparse choices
+
+
+def test_ims_json(capsys):
+    status, out, _ = run(["ims", "p695:nearfield_pulse:9:a", "--json"], capsys)
+    d = json.loads(out)
+    assert status == 0
+    assert {"pga_g", "a_rms_g", "miv", "pgv", "tm", "tvs", "tp", "arias", "d5_95"} <= set(d)
+    assert d["pga_g"] == pytest.approx(0.87, abs=0.005)        # Rinaldi FN, package metadata 0.87 g
+
+
+def test_fit_json_and_plot(capsys, tmp_path):
+    png = tmp_path / "fig4.png"
+    status, out, _ = run(["fit", "p695:nearfield_pulse:8:a", "--json", "--plot", str(png)], capsys)
+    d = json.loads(out)
+    assert status == 0
+    assert {"A", "omega", "gamma", "phi", "t0", "Ep", "Eth", "bin", "good_fit"} <= set(d)
+    assert d["bin"] == "1B" and d["good_fit"] is True
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_fit_two_pulses_text(capsys):
+    status, out, _ = run(["fit", "p695:nearfield_pulse:9:a", "--pulses", "2"], capsys)
+    assert status == 0 and "second pulse: A =" in out and "bin" in out
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["ims", "p695:farfield:99:a"], "rocking ims: error: p695:farfield: unknown record id '99'; valid ids are 1-22"),
+    (["fit", "p695:bogus:1:a"], "rocking fit: error: p695: unknown record set 'bogus'"),
+    (["ims", "missing.AT2"], "neither a file nor a FEMA P695 address"),
+])
+def test_bad_input_exits_2(capsys, argv, message):
+    status, _, err = run(argv, capsys)
+    assert status == 2 and message in err
+
+
+def test_malformed_files_exit_2(capsys, tmp_path):
+    at2 = tmp_path / "bad.AT2"
+    at2.write_text("title\nevent, station, 0\nACCELERATION IN UNITS OF G\nNPTS= 5, DT= 0.01\n1 2 3\n")
+    status, _, err = run(["ims", str(at2)], capsys)
+    assert status == 2 and f"{at2}: the header (line 4) says NPTS = 5, but only 3 values" in err
+    txt = tmp_path / "bad.txt"
+    txt.write_text("0 0\n0.01 1\n0.01 2\n")
+    status, _, err = run(["fit", str(txt)], capsys)
+    assert status == 2 and f"{txt}, line 3: time 0.01 s does not increase" in err
+
+
+@pytest.mark.slow
+def test_every_p695_record_answers(capsys):
+    # The issue's "done when": ims and fit answer for every P695 record.
+    for row in list_records():
+        for cmd in ("ims", "fit"):
+            status, out, _ = run([cmd, row["address"], "--json"], capsys)
+            assert status == 0 and json.loads(out), (cmd, row["address"])
+
+
+def test_p695_pulse_records_answer(capsys):
+    # The small, unmarked variant: fit and ims for one component of each set.
+    for address in ("p695:farfield:1:a", "p695:nearfield_pulse:13:b", "p695:nearfield_no_pulse:28:a"):
+        for cmd in ("ims", "fit"):
+            status, out, _ = run([cmd, address, "--json"], capsys)
+            assert status == 0 and json.loads(out)
