@@ -46,11 +46,11 @@ def _records_list(args):
     if args.json:
         print(json.dumps(rows, indent=1))
         return 0
-    print(f"{'address':28s} {'event':24s} {'year':>4s} {'station':26s} {'comp':15s} "
+    print(f"{'address':28s} {'event':24s} {'year':>4s} {'station':26s} {'component':17s} "
           f"{'PGA [g]':>7s} {'PGV [m/s]':>9s}")
     for r in rows:
         print(f"{r['address']:28s} {r['event'][:24]:24s} {r['year']:4d} {r['station'][:26]:26s} "
-              f"{r['component'] + ' ' + r['orientation']:15s} {r['pga_g']:7.3f} {r['pgv']:9.3f}")
+              f"{r['component'] + ' ' + r['orientation']:17s} {r['pga_g']:7.3f} {r['pgv']:9.3f}")
     return 0
 
 

@@ -134,7 +134,7 @@ def _reduce_phase(A, phi):
     return A, phi
 
 
-def _grid_search(t, v, pgv, omega_p, t_peak, t_p):
+def _grid_search(t, v, omega_p, t_peak, t_p):
     """(gamma, phi, omega, t0, sign of A) of the best coarse-grid wavelet over the samples (t, v)."""
     omegas = omega_p * _GRID_OMEGA_FACTOR
     t0s = t_peak + t_p * _GRID_T0_SHIFT
@@ -225,7 +225,7 @@ def fit_velocity(t, v, *, window=None, window_factor=2.0, initial=None, max_iter
             initial.get("t0", t_peak)
         sign = 1.0
     else:
-        gamma, phi, omega, t0, sign = _grid_search(t[inside], v[inside], pgv, initial.get("omega", omega_p),
+        gamma, phi, omega, t0, sign = _grid_search(t[inside], v[inside], initial.get("omega", omega_p),
                                                    initial.get("t0", t_peak), t_p)
     p = np.array([initial.get("A", sign * pgv), initial.get("omega", omega), initial.get("gamma", gamma),
                   initial.get("phi", phi), initial.get("t0", t0)], dtype=float)

@@ -122,12 +122,11 @@ def rms_acceleration(record, dt=None, *, window="significant", bounds=(0.05, 0.9
     return float(np.sqrt((inside[1] - inside[0]) / (t2 - t1)))
 
 
-def _zero_crossings(y, dt):
-    """Interpolated times [s from the first sample] at which y changes sign (y >= 0 counts as positive)."""
+def _zero_crossings(y):
+    """(k, f): y changes sign between samples k and k + 1, at k + f by linear interpolation (y >= 0 is positive)."""
     positive = y >= 0
     k = np.flatnonzero(positive[1:] != positive[:-1])
-    fraction = y[k] / (y[k] - y[k + 1])        # never 0/0: the two samples lie on either side of 0
-    return k, dt * (k + fraction)
+    return k, y[k] / (y[k] - y[k + 1])        # never 0/0: the two samples lie on either side of 0
 
 
 def miv(record, dt=None):
@@ -141,8 +140,7 @@ def miv(record, dt=None):
     """
     a, dt = _signal(record, dt)
     v = _cumulative_trapezoid(a, dt)
-    k, _ = _zero_crossings(a, dt)
-    fraction = a[k] / (a[k] - a[k + 1])
+    k, fraction = _zero_crossings(a)
     v_cross = v[k] + a[k] * fraction * dt / 2          # v at the crossing (a linear there)
     v_marks = np.concatenate(([0.0], v_cross, [v[-1]]))
     return float(np.max(np.abs(np.diff(v_marks))))
@@ -265,7 +263,8 @@ def pulse_period(record, dt=None):
 
 def _velocity_pulse_period(v, dt):
     """T_p [s] of a velocity v [m/s] sampled at dt [s] (see pulse_period)."""
-    _, t_cross = _zero_crossings(v, dt)
+    k, fraction = _zero_crossings(v)
+    t_cross = dt * (k + fraction)
     t_peak = dt * np.argmax(np.abs(v))
     bounds = np.concatenate(([0.0], t_cross, [dt * (v.size - 1)]))
     k = np.searchsorted(bounds, t_peak)
