@@ -68,6 +68,7 @@ STATUS = {0: "ok", -1: "maximum number of steps reached", -2: "step size underfl
 
 _LOCK = threading.Lock()
 _LIB = None
+_KEY = None
 
 
 def cache_root():
@@ -145,7 +146,7 @@ def _build(directory, engine_source, kernels_c, kernels_h):
 
 def load():
     """The compiled engine (built on first use, then reused from the cache)."""
-    global _LIB
+    global _LIB, _KEY
     with _LOCK:
         if _LIB is not None:
             return _LIB
@@ -161,8 +162,15 @@ def load():
                                     ctypes.c_long, dp]
         lib.rk_simulate_batch.restype = ctypes.c_int
         lib.rk_simulate_batch.argtypes = [ctypes.c_long, dp, lp, dp, ctypes.c_long, dp, ctypes.c_long, dp]
-        _LIB = lib
+        _LIB, _KEY = lib, key
         return lib
+
+
+def code_version():
+    """The key of the compiled engine in use: it changes with any change of the physics or the
+    integrator (their C sources), of CasADi, or of the compiler [str]."""
+    load()
+    return _KEY
 
 
 @dataclass

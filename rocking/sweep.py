@@ -1,0 +1,409 @@
+"""The one sweep engine under spectra, demand maps and probability.
+
+A sweep is a set of dimensionless cases (one row each of the engine's config
+arrays, see :mod:`rocking.engine`) laid on a labelled grid. It runs in chunks,
+each a single compiled call (:func:`rocking.engine.run_batch`), on a pluggable
+executor: threads (the compiled call releases the GIL), processes, or a Dask
+``distributed.Client`` for users who outgrow one machine. Each finished chunk is
+written atomically to an on-disk cache keyed by every parameter of its cases and
+by the engine's code version, so an interrupted sweep resumes where it stopped and
+a change of the code never reuses old results. A case that fails is retried once
+with a tenfold tighter tolerance and, if it still fails, reported (NaN, with its
+status) without losing the others.
+"""
+
+import concurrent.futures as cf
+import hashlib
+import math
+import os
+import tempfile
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__, engine
+
+__all__ = ["Cases", "wavelet_cases", "excitation_cases", "run_sweep", "SweepResult", "default_cache_dir"]
+
+#: Summary fields a sweep keeps, with their units.
+FIELDS = {
+    "theta_max": "rad",
+    "overturned": "1",
+    "n_impacts": "1",
+    "n_uplifts": "1",
+    "energy_residual": "1",
+    "status": "1",
+}
+MODEL_NAMES = {v: k for k, v in engine.MODELS.items()}
+
+
+@dataclass
+class Cases:
+    """Dimensionless cases, one a row, and the grid they lie on.
+
+    cfg (n, CFG_N), icfg (n, ICFG_N), exc (n, k): the engine's arrays; table: a record shared
+    by every case; dims/coords: the grid (n = product of the coordinate lengths, C order);
+    attrs: the parameters that are the same for every case, for the result's metadata.
+    """
+
+    cfg: np.ndarray
+    icfg: np.ndarray
+    exc: np.ndarray
+    dims: tuple
+    coords: dict
+    table: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    attrs: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        n = int(np.prod([len(self.coords[d]) for d in self.dims])) if self.dims else 1
+        if not (len(self.cfg) == len(self.icfg) == len(self.exc) == n):
+            raise ValueError(f"Cases: {len(self.cfg)} cases for a grid of {n} points")
+
+    def __len__(self):
+        return len(self.cfg)
+
+    @property
+    def shape(self):
+        return tuple(len(self.coords[d]) for d in self.dims)
+
+
+def _config(n, *, model, law, alpha, omega_n_over_p, zeta, restitution, tau_end, rtol, atol, h_max,
+            overturn_angle, return_ratio, clearance_ratio, exc_kind, table_tau0=0.0, table_dtau=1.0):
+    """The engine's config rows for n cases; every keyword broadcasts to (n,)."""
+    from .simulate import _ZENO_DTAU
+
+    C = engine.CFG
+    cfg = np.zeros((n, engine.CFG_N))
+    icfg = np.zeros((n, engine.ICFG_N), dtype=np.int64)
+    b = lambda v: np.broadcast_to(np.asarray(v, dtype=float), (n,))  # noqa: E731
+    cfg[:, C["ALPHA"]] = b(alpha)
+    cfg[:, C["OMEGA"]] = b(omega_n_over_p)
+    cfg[:, C["ZETA"]] = b(zeta)
+    cfg[:, C["R"]] = b(restitution)
+    cfg[:, C["THETA_OVER"]] = b(overturn_angle)
+    cfg[:, C["RETURN_RATIO"]] = b(return_ratio)
+    cfg[:, C["CLEARANCE_RATIO"]] = b(clearance_ratio)
+    cfg[:, C["RTOL"]] = b(rtol)
+    cfg[:, C["ATOL"]] = b(atol if atol is not None else np.asarray(rtol) * 1e-3)
+    cfg[:, C["H_MAX"]] = np.minimum(b(h_max), 0.25)
+    cfg[:, C["TAU_END"]] = b(tau_end)
+    cfg[:, C["TABLE_TAU0"]] = b(table_tau0)
+    cfg[:, C["TABLE_DTAU"]] = b(table_dtau)
+    cfg[:, C["ZENO_DTAU"]] = _ZENO_DTAU
+    icfg[:, engine.ICFG["MODEL"]] = np.broadcast_to(np.asarray(model), (n,))
+    icfg[:, engine.ICFG["LAW"]] = engine.LAWS[law]
+    icfg[:, engine.ICFG["EXC"]] = engine.EXCITATIONS[exc_kind]
+    icfg[:, engine.ICFG["MAX_STEPS"]] = 2_000_000
+    return cfg, icfg
+
+
+def model_code(model):
+    """The engine's code of a model name: 'flexible', 'point_mass' (rigid) or 'rectangular_block'."""
+    aliases = {"rigid": "point_mass", "rigid-block": "rectangular_block"}
+    name = aliases.get(model, model)
+    if name not in engine.MODELS or name == "linear":
+        raise ValueError(f"model must be 'flexible', 'rigid' (Housner point mass) or 'rigid-block', got {model!r}")
+    return engine.MODELS[name]
+
+
+def wavelet_cases(coords, *, alpha, zeta=0.05, impact="rigid", restitution=None, rtol=1e-6,
+                  free_tau=20.0, overturn_angle=math.pi / 2, return_ratio=1e-4, clearance_ratio=1e-3):
+    """Cases for M&P wavelets over a grid, all dimensionless.
+
+    ``coords`` maps each of ``omega_n_over_p`` (or the string "rigid" for Housner's point
+    mass, "rigid-block" for the rectangular block), ``omega_over_p``, ``amplitude`` (A p/(g
+    tan alpha)), ``gamma`` and ``phi`` [rad] to a value or a 1-D array; the arrays span the
+    grid in that order. Each pulse starts at tau = 0 and is followed by ``free_tau`` of free
+    motion; the other parameters are as in :func:`rocking.simulate`.
+    """
+    from .simulate import IMPACT_LAWS
+
+    if impact not in IMPACT_LAWS:
+        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
+    if impact == "restitution" and (restitution is None or not 0 <= restitution <= 1):
+        raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1")
+    order = ("omega_n_over_p", "omega_over_p", "amplitude", "gamma", "phi")
+    unknown = set(coords) - set(order)
+    if unknown:
+        raise ValueError(f"unknown sweep coordinates {sorted(unknown)}; use {order}")
+    values, dims, grid_coords = {}, [], {}
+    for name in order:
+        if name not in coords:
+            raise ValueError(f"wavelet_cases needs {name!r}")
+        v = coords[name]
+        if name == "omega_n_over_p" and isinstance(v, str):
+            values[name] = np.array([np.nan])  # a rigid model has no omega_n
+            continue
+        arr = np.atleast_1d(np.asarray(v, dtype=float))
+        if arr.ndim != 1 or not np.all(np.isfinite(arr)):
+            raise ValueError(f"sweep coordinate {name!r} must be finite numbers")
+        values[name] = arr
+        if np.ndim(v) > 0:
+            dims.append(name)
+            grid_coords[name] = arr
+    rigid_model = None
+    if isinstance(coords["omega_n_over_p"], str):
+        rigid_model = model_code(coords["omega_n_over_p"])
+    mesh = np.meshgrid(*[values[n] for n in order], indexing="ij")
+    flat = {n: m.ravel() for n, m in zip(order, mesh)}
+    n = flat["omega_over_p"].size
+    if np.any(flat["omega_over_p"] <= 0) or np.any(flat["gamma"] <= 0):
+        raise ValueError("omega/p and gamma must be > 0")
+    if rigid_model is None and np.any(flat["omega_n_over_p"] <= 0):
+        raise ValueError("omega_n/p must be > 0")
+    w, gam = flat["omega_over_p"], flat["gamma"]
+    half = math.pi * gam / w
+    exc = np.column_stack([flat["amplitude"] * math.tan(alpha), w, gam, flat["phi"], half])
+    cfg, icfg = _config(
+        n, model=rigid_model if rigid_model is not None else engine.MODELS["flexible"], law=impact,
+        alpha=alpha, omega_n_over_p=1.0 if rigid_model is not None else flat["omega_n_over_p"],
+        zeta=0.0 if rigid_model is not None else zeta, restitution=restitution or 0.0,
+        tau_end=2 * half + free_tau, rtol=rtol, atol=None, h_max=2 * math.pi / w / 40,
+        overturn_angle=overturn_angle, return_ratio=return_ratio, clearance_ratio=clearance_ratio,
+        exc_kind="mp_wavelet")
+    attrs = dict(alpha=alpha, zeta=zeta if rigid_model is None else 0.0, impact=impact,
+                 restitution=restitution if restitution is not None else "none", rtol=rtol, free_tau=free_tau,
+                 overturn_angle=overturn_angle, return_ratio=return_ratio, clearance_ratio=clearance_ratio,
+                 model=MODEL_NAMES[rigid_model] if rigid_model is not None else "flexible")
+    for name in order:
+        if name not in dims and not (name == "omega_n_over_p" and rigid_model is not None):
+            attrs[name] = float(values[name][0])
+    return Cases(cfg, icfg, exc, tuple(dims), grid_coords, attrs=attrs)
+
+
+def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=0.05, impact="rigid", restitution=None,
+                     t_end=None, g=9.81, rtol=1e-6, overturn_angle=math.pi / 2, return_ratio=1e-4,
+                     clearance_ratio=1e-3):
+    """Cases for one excitation (a rocking.excitations object, e.g. a record's
+    GroundAcceleration) on structures of frequency parameter p [rad/s] and slenderness alpha
+    [rad] over a 1-D grid of ``omega_n_over_p`` (or "rigid" / "rigid-block" for one rigid case).
+
+    t_end [s] defaults to the end of the excitation plus 20/p, as in :func:`rocking.simulate`.
+    """
+    from .excitations import Excitation
+    from .simulate import DEFAULT_FREE_TAU, IMPACT_LAWS
+
+    if not isinstance(excitation, Excitation):
+        if hasattr(excitation, "as_ground_acceleration"):
+            excitation = excitation.as_ground_acceleration()
+        else:
+            raise ValueError(f"excitation must be an Excitation or a Record, got {type(excitation).__name__}")
+    if impact not in IMPACT_LAWS:
+        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
+    if impact == "restitution" and (restitution is None or not 0 <= restitution <= 1):
+        raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1")
+    if not (p > 0 and 0 < alpha < math.pi / 2):
+        raise ValueError(f"need p > 0 [rad/s] and 0 < alpha < pi/2 [rad], got p = {p!r}, alpha = {alpha!r}")
+    rigid = isinstance(omega_n_over_p, str)
+    model = model_code(omega_n_over_p) if rigid else engine.MODELS["flexible"]
+    ratios = np.array([np.nan]) if rigid else np.atleast_1d(np.asarray(omega_n_over_p, dtype=float))
+    if not rigid and (ratios.ndim != 1 or np.any(~np.isfinite(ratios)) or np.any(ratios <= 0)):
+        raise ValueError("omega_n_over_p must be finite numbers > 0")
+    exc = excitation.engine(p, g)
+    tau_end = (exc.tau_end + DEFAULT_FREE_TAU) if t_end is None else p * t_end
+    n = len(ratios)
+    cfg, icfg = _config(
+        n, model=model, law=impact, alpha=alpha, omega_n_over_p=1.0 if rigid else ratios,
+        zeta=0.0 if rigid else zeta, restitution=restitution or 0.0, tau_end=tau_end, rtol=rtol, atol=None,
+        h_max=exc.h_max, overturn_angle=overturn_angle, return_ratio=return_ratio,
+        clearance_ratio=clearance_ratio, exc_kind=exc.kind, table_tau0=exc.table_tau0, table_dtau=exc.table_dtau)
+    params = np.tile(np.asarray(exc.params if len(exc.params) else [0.0], dtype=float), (n, 1))
+    dims, coords = ((), {}) if rigid else (("omega_n_over_p",), {"omega_n_over_p": ratios})
+    attrs = dict(p=p, alpha=alpha, zeta=0.0 if rigid else zeta, impact=impact, g=g,
+                 restitution=restitution if restitution is not None else "none", rtol=rtol,
+                 tau_end=tau_end, excitation=repr(excitation),
+                 model=MODEL_NAMES[model])
+    return Cases(cfg, icfg, params, dims, coords, table=np.asarray(exc.table, dtype=float), attrs=attrs)
+
+
+def default_cache_dir():
+    """Where sweeps are cached by default [path]: <cache root>/sweeps."""
+    return engine.cache_root() / "sweeps"
+
+
+def _chunk_key(cases, start, stop, code_version):
+    h = hashlib.sha256()
+    for part in (code_version, __version__):
+        h.update(part.encode())
+    for arr in (cases.cfg[start:stop], cases.icfg[start:stop], cases.exc[start:stop], cases.table):
+        h.update(np.ascontiguousarray(arr).tobytes())
+        h.update(str(arr.shape).encode())
+    return h.hexdigest()[:32]
+
+
+def _atomic_save(path, array):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".npy")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.save(f, array)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _run_chunk(cfg, icfg, exc, table):
+    """One chunk in compiled code, failed cases retried once with a tenfold tighter tolerance."""
+    sums = engine.run_batch(cfg, icfg, exc, table)
+    status = sums[:, engine.SUM["STATUS"]]
+    retry = (status < 0) & (status != -4)
+    if np.any(retry):
+        cfg2 = cfg[retry].copy()
+        cfg2[:, engine.CFG["RTOL"]] /= 10
+        cfg2[:, engine.CFG["ATOL"]] /= 10
+        sums[retry] = engine.run_batch(cfg2, icfg[retry], exc[retry], table)
+    return sums
+
+
+@dataclass
+class SweepResult:
+    """The outcome of :func:`run_sweep`: summaries by case, and how they were obtained."""
+
+    cases: Cases
+    summaries: np.ndarray     # (n, SUM_N), NaN rows for cases whose chunk failed
+    n_cached_chunks: int
+    n_computed_chunks: int
+    errors: list              # (chunk start, message) for chunks that raised
+    code_version: str
+
+    @property
+    def failed(self):
+        """Mask of cases without a result (integration failure or a chunk error) [bool]."""
+        status = self.summaries[:, engine.SUM["STATUS"]]
+        return ~np.isfinite(status) | (status < 0)
+
+    def field(self, name):
+        """One summary field on the grid: theta_max [rad], overturned, n_impacts, n_uplifts,
+        energy_residual (relative), status; NaN where the case failed."""
+        S = engine.SUM
+        s = self.summaries
+        if name == "theta_max":
+            out = s[:, S["THETA_MAX"]].copy()
+        elif name == "overturned":
+            out = s[:, S["OVERTURNED"]].copy()
+        elif name == "n_impacts":
+            out = s[:, S["N_IMPACTS"]].copy()
+        elif name == "n_uplifts":
+            out = s[:, S["N_UPLIFTS"]].copy()
+        elif name == "energy_residual":
+            with np.errstate(invalid="ignore", divide="ignore"):
+                out = np.where(s[:, S["E_MAX"]] > 0, s[:, S["RESIDUAL"]] / s[:, S["E_MAX"]], 0.0)
+        elif name == "status":
+            return s[:, S["STATUS"]].reshape(self.cases.shape)
+        else:
+            raise ValueError(f"unknown field {name!r}; choose from {sorted(FIELDS)}")
+        out[self.failed] = np.nan
+        return out.reshape(self.cases.shape)
+
+    def to_dataset(self, name="theta_max_over_alpha"):
+        """An xarray Dataset: theta_max_over_alpha and the other fields on the grid, with units."""
+        import xarray as xr
+
+        alpha = self.cases.attrs.get("alpha")
+        data = {}
+        theta = self.field("theta_max")
+        data["theta_max_over_alpha"] = (self.cases.dims, theta / alpha, {"units": "1",
+                                        "long_name": "maximum rocking angle over slenderness"})
+        for f in ("overturned", "n_impacts", "n_uplifts", "energy_residual", "status"):
+            data[f] = (self.cases.dims, self.field(f), {"units": FIELDS[f]})
+        attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in self.cases.attrs.items()}
+        attrs.update(code_version=self.code_version, rocking_version=__version__,
+                     n_failed=int(self.failed.sum()))
+        coords = {d: (d, np.asarray(self.cases.coords[d]), {"units": COORD_UNITS.get(d, "1")})
+                  for d in self.cases.dims}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+COORD_UNITS = {"omega_n_over_p": "1", "omega_over_p": "1", "amplitude": "1", "gamma": "1", "phi": "rad",
+               "omega_n": "rad/s", "bin": "1"}
+
+
+def _executor(workers):
+    if workers is None or workers == 1:
+        return None
+    if isinstance(workers, int):
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        return cf.ThreadPoolExecutor(workers)
+    return workers  # anything with submit(fn, *args) -> future (an Executor, a dask Client)
+
+
+def run_sweep(cases, *, workers=None, cache_dir=None, use_cache=True, chunk_size=256, progress=False,
+              description="sweep"):
+    """Run every case; returns a :class:`SweepResult`.
+
+    workers : None or 1 (this thread), an int (that many threads: the compiled call releases
+        the GIL), or an executor with ``submit(fn, *args)`` such as a
+        ``concurrent.futures.ProcessPoolExecutor`` or a dask ``distributed.Client``
+    cache_dir : the chunk cache [path]; default :func:`default_cache_dir`
+    use_cache : read and write the cache (False computes everything and stores nothing)
+    chunk_size : cases per compiled call and per cache file
+    progress : show a progress bar (tqdm)
+    """
+    if chunk_size < 1:
+        raise ValueError("chunk_size must be >= 1")
+    code_version = engine.code_version()
+    n = len(cases)
+    sums = np.full((n, engine.SUM_N), np.nan)
+    cache = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    starts = list(range(0, n, chunk_size))
+    todo, n_cached = [], 0
+    for start in starts:
+        stop = min(start + chunk_size, n)
+        path = cache / f"{_chunk_key(cases, start, stop, code_version)}.npy"
+        if use_cache and path.exists():
+            try:
+                chunk = np.load(path)
+                if chunk.shape == (stop - start, engine.SUM_N):
+                    sums[start:stop] = chunk
+                    n_cached += 1
+                    continue
+            except (OSError, ValueError):
+                pass  # an unreadable cache file is recomputed and rewritten
+        todo.append((start, stop, path))
+    errors = []
+    bar = None
+    if progress and todo:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=sum(b - a for a, b, _ in todo), desc=description, unit="sim")
+
+    def finish(start, stop, path, chunk):
+        sums[start:stop] = chunk
+        if use_cache:
+            _atomic_save(path, chunk)
+        if bar is not None:
+            bar.update(stop - start)
+
+    pool = _executor(workers)
+    try:
+        if pool is None:
+            for start, stop, path in todo:
+                try:
+                    finish(start, stop, path, _run_chunk(cases.cfg[start:stop], cases.icfg[start:stop],
+                                                         cases.exc[start:stop], cases.table))
+                except Exception as exc:  # keep the other chunks
+                    errors.append((start, f"{type(exc).__name__}: {exc}"))
+        else:
+            futures = {pool.submit(_run_chunk, cases.cfg[a:b], cases.icfg[a:b], cases.exc[a:b], cases.table):
+                       (a, b, path) for a, b, path in todo}
+            for fut, (a, b, path) in futures.items():
+                try:
+                    finish(a, b, path, np.asarray(fut.result()))
+                except Exception as exc:
+                    errors.append((a, f"{type(exc).__name__}: {exc}"))
+    finally:
+        if isinstance(workers, int) and pool is not None:
+            pool.shutdown()
+        if bar is not None:
+            bar.close()
+    result = SweepResult(cases, sums, n_cached, len(todo) - len(errors), errors, code_version)
+    n_failed = int(result.failed.sum())
+    if n_failed:
+        warnings.warn(f"{description}: {n_failed} of {n} cases failed (NaN in the results; see status)",
+                      RuntimeWarning, stacklevel=2)
+    return result
