@@ -221,6 +221,10 @@ def main(argv=None):
     except KeyboardInterrupt:
         print(f"rocking {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader of our output went away (e.g. `rocking records list | head`)
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":
