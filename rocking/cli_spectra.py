@@ -1,0 +1,121 @@
+"""The `rocking spectrum RECORD` subcommand: a rocking spectrum (Fig. 3) and its SDM (Eq. 2).
+
+:func:`add_commands` adds it to the main parser's subparsers; it sets
+``func(args) -> exit code``. Bad input raises ValueError, which the main CLI reports
+as ``rocking spectrum: error: <message>`` with exit status 2.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+__all__ = ["add_commands", "parse_range", "parse_excitation"]
+
+_RECORD_HELP = ("p695:<set>:<id>:<component> (e.g. p695:nearfield_pulse:1:a; see `rocking records list`), "
+                "a PEER .AT2 file, a two-column text/CSV file of time [s] and acceleration [g], or "
+                "wavelet:A,omega,gamma,phi (an M&P wavelet: A [m/s], omega [rad/s], gamma [-], phi [rad])")
+
+
+def add_commands(subparsers):
+    """Add `spectrum` to an argparse subparsers object."""
+    p = subparsers.add_parser("spectrum",
+                              help="rocking spectrum theta_max/alpha over omega_n and its SDM (Fig. 3, Eq. 2)")
+    p.add_argument("record", metavar="RECORD", help=_RECORD_HELP)
+    p.add_argument("--p", type=float, default=1.0,
+                   help="frequency parameter sqrt(g/R0) [rad/s] (default 1, Sect. 3.1.1)")
+    p.add_argument("--alpha", type=float, default=0.15, help="slenderness [rad] (default 0.15)")
+    p.add_argument("--zeta", type=float, default=0.05, help="damping ratio [-] (default 0.05)")
+    p.add_argument("--omega-n", default="2:50:49", metavar="START:STOP:N",
+                   help="N natural frequencies from START to STOP [rad/s], evenly spaced (default 2:50:49); "
+                        "the SDM integrates over [START, STOP]")
+    p.add_argument("--impact", choices=["rigid", "momentum", "sticking", "restitution"], default="rigid",
+                   help="impact law (default rigid)")
+    p.add_argument("--restitution", type=float, help="coefficient r for --impact restitution [-]")
+    p.add_argument("--g", type=float, default=9.81, help="gravitational acceleration [m/s^2]")
+    p.add_argument("--linear", action="store_true",
+                   help="also report the linear elastic oscillator's peak |u| [m] per omega_n")
+    p.add_argument("--plot", metavar="FILE", help="draw the Fig. 3 style spectrum (and the linear one) to FILE")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--workers", type=int, help="threads for the sweep (default: this thread)")
+    p.add_argument("--cache", metavar="DIR", help="sweep cache directory (default: the user cache)")
+    p.add_argument("--no-cache", action="store_true", help="neither read nor write the sweep cache")
+    p.set_defaults(func=_spectrum)
+
+
+def parse_range(text, what="--omega-n"):
+    """START:STOP:N -> N evenly spaced values from START to STOP (numpy.linspace); ValueError if malformed."""
+    import numpy as np
+
+    parts = text.split(":")
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise ValueError(f"{what} takes START:STOP:N (numbers, N an integer), got {text!r}") from None
+    if not (math.isfinite(start) and math.isfinite(stop) and 0 < start < stop):
+        raise ValueError(f"{what}: need 0 < START < STOP [rad/s], got {text!r}")
+    if n < 2:
+        raise ValueError(f"{what}: N must be at least 2 (the SDM integrates between START and STOP), got {n}")
+    return np.linspace(start, stop, n)
+
+
+def parse_excitation(spec):
+    """A Record from a p695 address or a file, or an MPWavelet from ``wavelet:A,omega,gamma,phi``."""
+    if spec.lower().startswith("wavelet:"):
+        from .excitations import MPWavelet
+
+        body = spec.split(":", 1)[1]
+        try:
+            values = [float(v) for v in body.split(",")]
+        except ValueError:
+            values = []
+        if len(values) != 4:
+            raise ValueError(f"{spec!r}: an M&P wavelet reads wavelet:A,omega,gamma,phi (A [m/s], omega [rad/s], "
+                             "gamma [-], phi [rad]), e.g. wavelet:0.5,4,1,0")
+        return MPWavelet(*values)
+    from .records import load
+
+    return load(spec)
+
+
+def _spectrum(args):
+    from .spectra import rocking_spectrum
+
+    excitation = parse_excitation(args.record)
+    omega_n = parse_range(args.omega_n)
+    if args.restitution is not None and args.impact != "restitution":
+        raise ValueError("--restitution goes with --impact restitution")
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    spectrum = rocking_spectrum(excitation, p=args.p, alpha=args.alpha, zeta=args.zeta, omega_n=omega_n,
+                                impact=args.impact, restitution=args.restitution, g=args.g, workers=args.workers,
+                                cache_dir=args.cache, use_cache=not args.no_cache)
+    summary = {"record": args.record, **spectrum.as_dict()}
+    if args.linear:
+        summary["u_max_linear"] = [float(u) for u in spectrum.linear()]
+    if args.plot:
+        spectrum.plot(args.plot)
+    if args.json:
+        print(json.dumps(summary))
+        return 0
+    print(spectrum.label)
+    law = args.impact + (f" (r = {args.restitution:g})" if args.restitution is not None else "")
+    print(f"  p = {args.p:g} rad/s, alpha = {args.alpha:g} rad, zeta = {args.zeta:g}, {law} impact law")
+    sdm = summary["sdm"]
+    print(f"  SDM (Eq. 2, omega_n {spectrum.sdm_bounds[0]:g}-{spectrum.sdm_bounds[1]:g} rad/s) = "
+          + (f"{sdm:.4f}" if sdm is not None else "undefined (failed cases)"))
+    print(f"  {'omega_n [rad/s]':>16s} {'theta_max/alpha':>16s}  {'note':12s}"
+          + (" max|u| linear [m]" if args.linear else "").rstrip())
+    for k, w in enumerate(spectrum.omega_n):
+        ratio = spectrum.theta_max_over_alpha[k]
+        note = ("failed" if spectrum.failed[k] else "overturned" if spectrum.overturned[k]
+                else "beyond alpha" if ratio >= 1 else "")
+        line = f"  {w:16.4g} {ratio:16.4f}  {note:12s}"
+        if args.linear:
+            line += f" {summary['u_max_linear'][k]:.4g}"
+        print(line.rstrip())
+    if args.plot:
+        print(f"  figure: {args.plot}")
+    return 0

@@ -1,0 +1,154 @@
+"""Figures of rocking spectra: the paper's Fig. 3 (with the linear oscillator's spectrum beside
+it) and Figs. 7-9 (a scaled record against its fitted wavelet, dimensionless).
+
+Ordinates are capped at theta_max/alpha = 1 as in Eq. 2; a case that overturned is marked
+with a cross on the cap, one that rocked beyond alpha without overturning with an open circle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .plotting import _pyplot
+from .structures import G
+from .wavelet import mp_acceleration
+
+__all__ = ["plot_rocking_spectra", "plot_record_wavelet_spectra"]
+
+
+def _mark_cap(ax, x, raw, overturned, color):
+    """Crosses on the cap where the structure overturned, open circles where it rocked beyond alpha."""
+    beyond = (np.asarray(raw) >= 1.0) & ~overturned
+    if np.any(overturned):
+        ax.plot(x[overturned], np.ones(overturned.sum()), "x", color=color, ms=5, mew=1.2)
+    if np.any(beyond):
+        ax.plot(x[beyond], np.ones(beyond.sum()), "o", mfc="none", color=color, ms=5)
+
+
+def _cap_legend():
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], ls="none", marker="x", color="0.3", label="overturned"),
+               Line2D([], [], ls="none", marker="o", mfc="none", color="0.3",
+                      label=r"$\theta_{max} \geq \alpha$, no overturning")]
+    return handles
+
+
+def plot_rocking_spectra(spectra, path=None, *, linear=True, title=None, max_legend=12):
+    """Rocking spectra theta_max/alpha against omega_n [rad/s] (Fig. 3), the linear elastic
+    oscillator's peak |u| [mm] beside them.
+
+    Parameters
+    ----------
+    spectra : a sequence of rocking.spectra.RockingSpectrum (one structure geometry, several
+        records)
+    path : file to save the figure to (format by suffix); None returns it unsaved
+    linear : draw the linear oscillator's spectrum in a second panel
+    title : the figure's title; default the structure (p, alpha, zeta, impact law)
+    max_legend : label at most this many spectra (the paper's legend is not comprehensive either)
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    plt = _pyplot()
+    spectra = list(spectra)
+    if not spectra:
+        raise ValueError("plot_rocking_spectra: no spectra to draw")
+    ncols = 2 if linear else 1
+    fig, axes = plt.subplots(1, ncols, figsize=(5.2 * ncols, 4.6), constrained_layout=True, squeeze=False)
+    ax = axes[0, 0]
+    for k, s in enumerate(spectra):
+        color = f"C{k % 10}"
+        label = f"{s.label[:56]} (SDM = {s.sdm:.2f})" if k < max_legend else None
+        ax.plot(s.omega_n, s.capped, "-", color=color, lw=1.1, label=label)
+        _mark_cap(ax, s.omega_n, s.theta_max_over_alpha, s.overturned, color)
+    ax.set(xlabel=r"$\omega_n$ [rad/s]", ylabel=r"$\theta_{max}/\alpha$ [-]", ylim=(0, 1.08),
+           xlim=(min(s.omega_n[0] for s in spectra), max(s.omega_n[-1] for s in spectra)))
+    ax.axhline(1.0, color="0.7", lw=0.6, ls="--", zorder=0)
+    handles, _ = ax.get_legend_handles_labels()
+    fig.legend(handles=handles + _cap_legend(), fontsize=7, frameon=False, loc="outside lower center", ncol=3)
+    ax.set_title("rocking spectrum", fontsize=9)
+    if linear:
+        ax = axes[0, 1]
+        for k, s in enumerate(spectra):
+            ax.plot(s.omega_n, 1000 * s.linear(), "-", color=f"C{k % 10}", lw=1.1)
+        ax.set(xlabel=r"$\omega_n$ [rad/s]", ylabel=r"$\max|u|$ [mm]", yscale="log",
+               xlim=axes[0, 0].get_xlim())
+        ax.set_title(rf"linear elastic oscillator ($\zeta$ = {spectra[0].zeta:g})", fontsize=9)
+    for a in axes.ravel():
+        a.grid(True, lw=0.3, alpha=0.5)
+    s = spectra[0]
+    fig.suptitle(title or (f"p = {s.p:g} rad/s, $\\alpha$ = {s.alpha:g} rad, $\\zeta$ = {s.zeta:g}, "
+                           f"{s.impact} impact law"), fontsize=9)
+    if path is not None:
+        fig.savefig(path, dpi=130)
+        plt.close(fig)
+    return fig
+
+
+def _inset(ax, scaled):
+    """The (unscaled) record's acceleration [g] around its pulse, grey, and the fitted wavelet's, black."""
+    record, fit = scaled.record, scaled.fit
+    factor = scaled.factor
+    lo, hi = fit.window
+    t = record.time
+    shown = (t >= lo - 0.5 * (hi - lo)) & (t <= hi + 0.5 * (hi - lo))
+    inset = ax.inset_axes([0.55, 0.77, 0.43, 0.21])      # above the cap at theta_max/alpha = 1
+    inset.plot(t[shown], record.acceleration[shown] / factor / G, color="0.6", lw=0.5)
+    inset.plot(t[shown], mp_acceleration(t[shown], fit.A, fit.omega, fit.gamma, fit.phi, fit.t0) / G, "k", lw=1.0)
+    inset.set_xticks([])
+    inset.set_yticks([])
+    inset.set_title(r"$\ddot u_g$, record and wavelet", fontsize=6, pad=2)
+
+
+def plot_record_wavelet_spectra(comparison, path=None, *, title=None, ax=None, inset=True):
+    """Dimensionless spectra theta_max/alpha against omega_n/p of a scaled record (solid) and its
+    fitted or representative wavelet (dashed), one colour per target intensity (Figs. 7-9).
+
+    Parameters
+    ----------
+    comparison : rocking.spectra.RecordWaveletSpectra
+    path : file to save the figure to; None returns it unsaved
+    title : the panel's title; default the record's name
+    ax : draw into this matplotlib Axes (to compose panels); default a new figure
+    inset : draw the record's acceleration and the wavelet's inset (as the paper does)
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    plt = _pyplot()
+    c = comparison
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(8.0, 4.0), constrained_layout=True)
+    else:
+        fig = ax.figure
+    x = c.omega_n_over_p
+    for k, (omega_over_p, amplitude) in enumerate(c.targets):
+        color = f"C{k % 10}"
+        label = rf"$\omega/p$ = {omega_over_p:g}, $Ap/(g\tan\alpha)$ = {amplitude:g}"
+        ax.plot(x, c.record_capped[k], "-", color=color, lw=1.2, label=label)
+        ax.plot(x, c.wavelet_capped[k], "--", color=color, lw=1.2)
+        _mark_cap(ax, x, c.record[k], c.record_overturned[k], color)
+        _mark_cap(ax, x, c.wavelet[k], c.wavelet_overturned[k], color)
+    from matplotlib.lines import Line2D
+
+    styles = [Line2D([], [], color="0.3", ls="-", label="scaled record"),
+              Line2D([], [], color="0.3", ls="--", label=rf"M&P wavelet ($\gamma$ = {c.gamma:.2f}, "
+                                                           rf"$\phi$ = {c.phi / np.pi:.2f}$\pi$)")]
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + styles + _cap_legend(), fontsize=7, frameon=False, loc="center left",
+              bbox_to_anchor=(1.02, 0.5))
+    ax.axhline(1.0, color="0.7", lw=0.6, ls="--", zorder=0)
+    ax.set(xlabel=r"$\omega_n/p$ [-]", ylabel=r"$\theta_{max}/\alpha$ [-]", ylim=(0, 1.4), xlim=(x[0], x[-1]),
+           yticks=np.arange(0, 1.01, 0.2))                      # the space above 1 is the inset's
+    ax.grid(True, lw=0.3, alpha=0.5)
+    name = c.scaled[0].record.name if c.scaled else ""
+    ax.set_title(title or f"{name}\n$\\alpha$ = {c.alpha:g} rad, $\\zeta$ = {c.zeta:g}", fontsize=8)
+    if inset and c.scaled:
+        _inset(ax, c.scaled[0])
+    if path is not None:
+        fig.savefig(path, dpi=130)
+        plt.close(fig)
+    return fig
