@@ -154,13 +154,13 @@ enum { IND_UPLIFT_RIGHT, IND_UPLIFT_LEFT, IND_IMPACT = 0, IND_OVERTURN, IND_PEAK
 static int indicators(ctx_t *c, int mode, double tau, const double *y, double *g) {
     if (c->model == MODEL_LINEAR) return 0;
     if (!rocking(mode)) {
-        double a = accel(c, tau);
         double *res[1] = {g};
-        if (c->model == MODEL_FLEXIBLE) {
+        if (c->model == MODEL_FLEXIBLE) {  /* the elastic force carries the ground motion */
             double x[2] = {y[0], y[2]};
             const double *arg[2] = {x, c->params};
             call(c, flexible_uplift_guards, arg, res);
         } else {
+            double a = accel(c, tau);
             const double *arg[2] = {c->params, &a};
             if (c->model == MODEL_POINT_MASS) call(c, housner_point_mass_uplift_guards, arg, res);
             else call(c, housner_rectangular_block_uplift_guards, arg, res);
@@ -259,6 +259,35 @@ static double locate(ctx_t *c, int mode, const dense_t *d, int which, double ta,
         }
     }
     return tb; /* the first point known to be at or past the crossing */
+}
+
+static double indicator_at(ctx_t *c, int mode, const dense_t *d, int k, double t) {
+    double y[NY], g[MAX_IND];
+    if (rocking(mode) && k == IND_IMPACT) {  /* s theta alone, without the other indicators */
+        double s = (t - d->tau0) / d->h, s1 = 1.0 - s;
+        return mode * (d->r[0][1] + s * (d->r[1][1] + s1 * (d->r[2][1] + s * (d->r[3][1] + s1 * d->r[4][1]))));
+    }
+    dense_eval(d, t, y);
+    indicators(c, mode, t, y, g);
+    return g[k];
+}
+
+/* An excursion of indicator k below zero that starts and ends inside one step (both ends
+ * positive): found through the minimum between the ends, where the slope changes sign.
+ * Returns 1 with a point *tb whose value *gb <= 0 if there is one. */
+static int hidden_dip(ctx_t *c, int mode, const dense_t *d, int k, double t0, double g0, double t1,
+                      double g1, double *tb, double *gb) {
+    double h = t1 - t0, delta = 1e-7 * h;
+    double s0 = indicator_at(c, mode, d, k, t0 + delta) - g0;
+    double s1 = g1 - indicator_at(c, mode, d, k, t1 - delta);
+    if (!(s0 < 0.0 && s1 > 0.0)) return 0;  /* no interior minimum */
+    double a = t0, b = t1;
+    for (int it = 0; it < 40 && b - a > 1e-6 * h; it++) {
+        double m = 0.5 * (a + b), gm = indicator_at(c, mode, d, k, m);
+        if (gm <= 0.0) { *tb = m; *gb = gm; return 1; }
+        if (indicator_at(c, mode, d, k, m + delta) - gm < 0.0) a = m; else b = m;
+    }
+    return 0;
 }
 
 typedef struct {
@@ -451,13 +480,19 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         int which = -1;
         double t_ev = tau + h;
         for (int k = 0; k < n0; k++) {
-            if (g1[k] > 0.0) continue;
+            double tb = tau + h, gb = g1[k];
+            if (gb > 0.0) {
+                /* both ends positive: a grazing uplift or impact may still hide inside the step */
+                int graze = !rocking(mode) || k == IND_IMPACT;
+                if (!(graze && g0[k] > 0.0 && hidden_dip(&c, mode, &d, k, tau, g0[k], tau + h, gb, &tb, &gb)))
+                    continue;
+            }
             double ta = tau, ga = g0[k];
             if (ga <= 0.0) {
                 /* started on the boundary (just after an uplift or an impact): the crossing
                  * counts only if the indicator became positive inside the step */
                 int starts_on_guard = !rocking(mode) || k == IND_IMPACT;
-                if (!starts_on_guard || g1[k] == 0.0) continue;
+                if (!starts_on_guard || gb == 0.0) continue;
                 double yt[NY], gt[MAX_IND];
                 for (int j = 1; j < 8 && ga <= 0.0; j++) {
                     double tj = tau + h * j / 8.0;
@@ -473,7 +508,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
                     continue;
                 }
             }
-            double tk = locate(&c, mode, &d, k, ta, ga, tau + h, g1[k]);
+            double tk = locate(&c, mode, &d, k, ta, ga, tb, gb);
             if (which < 0 || tk < t_ev) { t_ev = tk; which = k; }
         }
         if (which < 0) {

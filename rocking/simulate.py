@@ -179,8 +179,6 @@ def _initial_state(structure, initial, scale, p):
     if isinstance(structure, LinearOscillator) and (theta or theta_dot):
         raise ValueError("the linear oscillator does not rock: initial theta and theta' must be 0")
     mode = int(np.sign(theta)) if theta else int(np.sign(theta_dot))
-    if mode == 0 and theta_dot == 0:
-        mode = 0
     return (u / scale, theta, u_dot / (scale * p), theta_dot / p), mode
 
 
