@@ -53,6 +53,10 @@ DEFAULT_OMEGA_N_OVER_P = np.linspace(2.0, 30.0, 57)
 #: The intensity measures of Table 2, as named by :func:`rocking.intensity.intensity_measures`.
 TABLE2_IMS = ("pga_g", "a_rms_g", "miv", "pgv", "tm", "tvs", "tp")
 
+# Cases per compiled call and cache file: a spectrum has tens of points, so the sweep's default
+# (256) would make it one chunk on one worker; 16 lets a few workers share it.
+_CHUNK_SIZE = 16
+
 # A bound of Eq. 2 may sit this fraction of the grid's span outside the grid (a grid parsed
 # from text, e.g. "2:50:49") and still count as covered.
 _BOUND_TOLERANCE = 1e-9
@@ -268,7 +272,7 @@ def rocking_spectrum(excitation, *, p, alpha, zeta, omega_n=DEFAULT_OMEGA_N, imp
     cases = sweep.excitation_cases(excitation, p=p, alpha=alpha, omega_n_over_p=omega_n / p, zeta=zeta,
                                    impact=impact, restitution=restitution, g=g, **options)
     result = sweep.run_sweep(cases, workers=workers, cache_dir=cache_dir, use_cache=use_cache, progress=progress,
-                             description=f"rocking spectrum of {_label(excitation)}")
+                             chunk_size=_CHUNK_SIZE, description=f"rocking spectrum of {_label(excitation)}")
     spectrum = RockingSpectrum(
         omega_n=omega_n, theta_max_over_alpha=result.field("theta_max") / alpha,
         overturned=result.field("overturned") == 1, failed=result.failed.reshape(omega_n.shape),
@@ -434,7 +438,8 @@ class RecordWaveletSpectra:
         return xr.Dataset(
             {"record_theta_max_over_alpha": (dims, self.record, {"units": "1"}),
              "wavelet_theta_max_over_alpha": (dims, self.wavelet, {"units": "1"}),
-             "record_overturned": (dims, self.record_overturned), "wavelet_overturned": (dims, self.wavelet_overturned)},
+             "record_overturned": (dims, self.record_overturned),
+             "wavelet_overturned": (dims, self.wavelet_overturned)},
             coords={"omega_n_over_p": ("omega_n_over_p", self.omega_n_over_p, {"units": "1"}),
                     "omega_over_p": ("target", w, {"units": "1"}), "amplitude": ("target", a, {"units": "1"}),
                     "p": ("target", [s.p for s in self.scaled], {"units": "rad/s"}),
@@ -490,7 +495,8 @@ def record_wavelet_spectra(record, targets, *, alpha=0.15, zeta=0.05, omega_n_ov
         raise ValueError("record_wavelet_spectra: give at least one target (omega/p, A p/(g tan alpha))")
     fit = fit_wavelet(record) if fit is None else fit
     gamma, phi = (fit.gamma, fit.phi) if shape is None else (float(shape[0]), float(shape[1]))
-    run = dict(workers=workers, cache_dir=cache_dir, use_cache=use_cache, progress=progress)
+    run = dict(workers=workers, cache_dir=cache_dir, use_cache=use_cache, progress=progress,
+               chunk_size=_CHUNK_SIZE)
     law = dict(zeta=zeta, impact=impact, restitution=restitution)
     rows = []
     for omega_over_p, amplitude in targets:     # one compiled sweep per target (each its own scaled record)

@@ -107,7 +107,7 @@ def test_spectrum_result_views(record, tmp_path):
     omega_n = np.linspace(4.0, 20.0, 5)
     spectrum = rocking_spectrum(record, p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, cache_dir=tmp_path / "c")
     again = rocking_spectrum(record, p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, cache_dir=tmp_path / "c")
-    assert again.result.n_cached_chunks == 1 and again.result.n_computed_chunks == 0
+    assert again.result.n_cached_chunks >= 1 and again.result.n_computed_chunks == 0
     np.testing.assert_array_equal(again.theta_max_over_alpha, spectrum.theta_max_over_alpha)
     assert spectrum.sdm_bounds == (4.0, 20.0)
     assert spectrum.sdm == spectral_demand_measure(omega_n, spectrum.theta_max_over_alpha, 4.0, 20.0,
