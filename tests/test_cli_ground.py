@@ -82,9 +82,10 @@ def test_malformed_files_exit_2(capsys, tmp_path):
 
 
 @pytest.mark.slow
-def test_every_p695_record_answers(capsys):
-    # The "done when": ims and fit answer for every P695 record.
-    for row in list_records():
+def test_every_p695_record_answers(capsys, test_size):
+    # The "done when": ims and fit answer for every P695 record (every 10th in CI's small run).
+    rows = list_records()
+    for row in rows[::10] if test_size == "small" else rows:
         for cmd in ("ims", "fit"):
             status, out, _ = run([cmd, row["address"], "--json"], capsys)
             assert status == 0 and json.loads(out), (cmd, row["address"])

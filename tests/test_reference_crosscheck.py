@@ -242,10 +242,12 @@ def test_reference_flexible_uplift_under_slow_acceleration():
 
 # --- a wider sweep (opt-in) and a small always-on variant ---
 
-def _sweep_cases(full):
+def _sweep_cases(full, small=False):
     laws = [("rigid", None), ("momentum", None), ("sticking", None), ("restitution", 0.85)]
     if full:
-        grid = [(wn, st, w, g, ph) for wn in (4, 10, 24) for st in (0.4, 0.9) for w in (3, 5)
+        # CI runs the slow group at a small size: one omega_n/p and one strength
+        grid = [(wn, st, w, g, ph) for wn in ((10,) if small else (4, 10, 24))
+                for st in ((0.9,) if small else (0.4, 0.9)) for w in (3, 5)
                 for g, ph in ((1.0, 0.0), (2.0, math.pi / 4), (3.0, math.pi / 2))]
     else:
         grid = [(10, 0.9, 3, 1.0, 0.0), (4, 0.4, 5, 2.0, math.pi / 4)]
@@ -278,5 +280,5 @@ def test_sweep_small():
 
 
 @pytest.mark.slow
-def test_slow_sweep():
-    _sweep_check(_sweep_cases(full=True))
+def test_slow_sweep(test_size):
+    _sweep_check(_sweep_cases(full=True, small=test_size == "small"))
