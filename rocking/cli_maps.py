@@ -1,0 +1,184 @@
+"""The demand-map subcommands: `rocking map` (Figs 12, 15, 16) and `rocking exceedance` (Fig. 18).
+
+:func:`add_commands` adds them to the main parser's subparsers; each sets ``func(args) -> exit
+code``. Bad input raises ValueError, which the main CLI reports as one line with exit status 2.
+Results are written as NetCDF 3 (xarray's scipy engine, no extra dependencies).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["add_commands", "parse_grid", "parse_structures", "write_netcdf"]
+
+
+def parse_grid(text, what):
+    """START:STOP:N -> N evenly spaced values [-] (N >= 1; N = 1 gives START)."""
+    parts = text.split(":")
+    try:
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise ValueError(f"{what} takes START:STOP:N (e.g. 1:8:30), got {text!r}") from None
+    if n < 1 or not (math.isfinite(start) and math.isfinite(stop)):
+        raise ValueError(f"{what} takes START:STOP:N with finite START, STOP and N >= 1, got {text!r}")
+    return np.linspace(start, stop, n)
+
+
+def parse_structures(text):
+    """'4,10,rigid' -> [4.0, 10.0, 'rigid']: values of omega_n/p [-] or rigid models."""
+    out = []
+    for item in (s.strip() for s in text.split(",")):
+        if item in ("rigid", "rigid-block"):
+            out.append(item)
+            continue
+        try:
+            value = float(item)
+        except ValueError:
+            raise ValueError(f"--omega-n-over-p takes numbers > 0 or 'rigid'/'rigid-block', got {item!r}") from None
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"--omega-n-over-p must be > 0, got {item!r}")
+        out.append(value)
+    return out
+
+
+def write_netcdf(ds, path):
+    """Write ``ds`` as NetCDF 3 [path]: booleans become int8 (0/1) and 64-bit integers int32,
+    which NetCDF 3 lacks; attributes that are not numbers or strings become strings."""
+    ds = ds.copy()
+    for name in list(ds.variables):
+        var = ds[name]
+        if var.dtype == bool:
+            ds[name] = var.astype(np.int8).assign_attrs(var.attrs, flag_values="0 1")
+        elif var.dtype == np.int64:
+            ds[name] = var.astype(np.int32).assign_attrs(var.attrs)
+    for target in [ds, *ds.variables.values()]:
+        target.attrs = {k: (v if isinstance(v, (int, float, str)) and not isinstance(v, bool) else str(v))
+                        for k, v in target.attrs.items()}
+    ds.to_netcdf(path, engine="scipy")
+
+
+def _common(parser):
+    parser.add_argument("--omega-over-p", default="1:8:30", metavar="START:STOP:N",
+                        help="grid of omega/p [-] (default 1:8:30)")
+    parser.add_argument("--amplitude", default="0.1:1.5:30", metavar="START:STOP:N",
+                        help="grid of A p/(g tan alpha) [-] (default 0.1:1.5:30)")
+    parser.add_argument("--alpha", type=float, default=0.15, help="slenderness [rad] (default 0.15)")
+    parser.add_argument("--zeta", type=float, default=0.05, help="damping ratio [-] (default 0.05)")
+    parser.add_argument("--impact", choices=("rigid", "momentum", "sticking", "restitution"), default="rigid",
+                        help="impact law (default rigid)")
+    parser.add_argument("--restitution", type=float, help="coefficient r for --impact restitution [-]")
+    parser.add_argument("--out", required=True, metavar="FILE.nc", help="NetCDF file to write")
+    parser.add_argument("--plot", metavar="FILE.png", help="also draw the figure to FILE")
+    parser.add_argument("--workers", type=int, default=1, help="threads for the sweep (default 1)")
+    parser.add_argument("--cache", metavar="DIR", help="sweep cache directory (default: the user cache)")
+    parser.add_argument("--no-cache", action="store_true", help="neither read nor write the sweep cache")
+
+
+def add_commands(subparsers):
+    """Add `map` and `exceedance` to an argparse subparsers object."""
+    m = subparsers.add_parser("map", help="dimensionless demand map(s) theta_max/alpha (Figs 12, 15, 16)")
+    shape = m.add_mutually_exclusive_group()
+    shape.add_argument("--bin", help="one bin's representative wavelet, 1A ... 5D")
+    shape.add_argument("--all-bins", action="store_true",
+                       help="all 20 bins in one sweep, with their median, maximum and MAD")
+    shape.add_argument("--gamma", type=float, help="the wavelet's gamma [-] (with --phi)")
+    m.add_argument("--phi", type=float, help="the wavelet's phi [rad] (with --gamma)")
+    m.add_argument("--omega-n-over-p", required=True, metavar="R|rigid",
+                   help="relative stiffness omega_n/p [-], or rigid / rigid-block")
+    _common(m)
+    m.set_defaults(func=_map)
+
+    e = subparsers.add_parser("exceedance", help="P(theta_max/alpha > x | A, omega), Eq. 12 (Fig. 18)")
+    e.add_argument("--omega-n-over-p", required=True, metavar="R[,R...]",
+                   help="comma-separated omega_n/p [-] values and/or rigid, e.g. 4,24")
+    e.add_argument("--x", required=True, metavar="X[,X...]", help="thresholds of theta_max/alpha [-], e.g. 0.1,0.25")
+    e.add_argument("--gamma-normal", metavar="MEAN,SD",
+                   help="f(gamma) as a Gaussian (default: the PROVISIONAL placeholder, see rocking.probability)")
+    e.add_argument("--phi-normal", metavar="MEAN,SD",
+                   help="f(phi) as a Gaussian [rad] (default: the PROVISIONAL placeholder)")
+    _common(e)
+    e.set_defaults(func=_exceedance)
+
+
+def _map_options(args):
+    return dict(alpha=args.alpha, zeta=args.zeta, impact=args.impact, restitution=args.restitution,
+                workers=args.workers, cache_dir=args.cache, use_cache=not args.no_cache)
+
+
+def _grids(args):
+    return parse_grid(args.omega_over_p, "--omega-over-p"), parse_grid(args.amplitude, "--amplitude")
+
+
+def _map(args):
+    from . import maps
+
+    structures = parse_structures(args.omega_n_over_p)
+    if len(structures) != 1:
+        raise ValueError("map takes one --omega-n-over-p (use `rocking exceedance` for several)")
+    if (args.gamma is None) != (args.phi is None):
+        raise ValueError("--gamma and --phi go together")
+    if args.phi is not None and args.bin is not None:
+        raise ValueError("give --bin or --gamma/--phi, not both")
+    if not (args.all_bins or args.bin or args.gamma is not None):
+        raise ValueError("give the pulse shape: --bin NAME, --all-bins or --gamma G --phi P")
+    omega_over_p, amplitude = _grids(args)
+    options = _map_options(args)
+    if args.all_bins:
+        ds = maps.bin_maps(structures[0], omega_over_p, amplitude, **options)
+        stats = maps.bin_statistics(ds)
+        ds = ds.assign({f"{name}_demand": stats[name] for name in ("median", "maximum", "mad")})
+    else:
+        shape = args.bin if args.bin else (args.gamma, args.phi)
+        ds = maps.demand_map(shape, structures[0], omega_over_p, amplitude, **options)
+    write_netcdf(ds, args.out)
+    print(f"wrote {args.out}")
+    if args.plot:
+        from . import plot_maps
+
+        if args.all_bins:
+            plot_maps.plot_bin_statistics([stats], args.plot)
+        else:
+            plot_maps.plot_demand_map(ds, args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _normal(text, what):
+    from scipy import stats
+
+    if text is None:
+        return None
+    try:
+        mean, sd = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ValueError(f"{what} takes MEAN,SD, got {text!r}") from None
+    if not (math.isfinite(mean) and sd > 0):
+        raise ValueError(f"{what}: need a finite mean and SD > 0, got {text!r}")
+    return stats.norm(mean, sd)
+
+
+def _exceedance(args):
+    from . import probability
+
+    structures = parse_structures(args.omega_n_over_p)
+    try:
+        x = [float(v) for v in args.x.split(",")]
+    except ValueError:
+        raise ValueError(f"--x takes comma-separated numbers, got {args.x!r}") from None
+    omega_over_p, amplitude = _grids(args)
+    ds = probability.exceedance_maps(structures, x, omega_over_p, amplitude,
+                                     f_gamma=_normal(args.gamma_normal, "--gamma-normal"),
+                                     f_phi=_normal(args.phi_normal, "--phi-normal"), **_map_options(args))
+    write_netcdf(ds, args.out)
+    print(f"wrote {args.out} (sum P(Bin) = {ds.attrs['sum_p_bin']:.3f}; f(gamma): {ds.attrs['f_gamma']}, "
+          f"f(phi): {ds.attrs['f_phi']})")
+    if args.plot:
+        from . import plot_maps
+
+        plot_maps.plot_exceedance(ds, args.plot)
+        print(f"wrote {args.plot}")
+    return 0

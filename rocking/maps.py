@@ -1,0 +1,303 @@
+"""Dimensionless demand maps (paper Sect. 3.3.3 and 4.1, Figs 10, 12, 15, 16).
+
+A demand map is the rocking demand theta_max/alpha [-] of one structure (alpha, omega_n/p,
+zeta) to M&P wavelets of one shape (gamma, phi) over a grid of dimensionless intensities:
+omega/p [-] on one axis and A p/(g tan alpha) [-] on the other. Every map is a call of the
+one sweep engine (:func:`rocking.sweep.run_sweep`); the 20 bins of Table 3 are one sweep
+with a ``bin`` dimension.
+
+Conventions
+-----------
+- ``demand`` is theta_max/alpha capped at 1, and 1 for an overturned structure: the paper's
+  convention for rocking spectra (Sect. 3.1.2: "when the maximum rocking angle exceeds the
+  slenderness angle the ordinate ... is assumed to obtain a value of theta/alpha = 1"). The
+  uncapped ``theta_max_over_alpha`` is kept beside it. Statistics over bins, the SDM and the
+  exceedance of :mod:`rocking.probability` use ``demand``.
+- A case that failed to integrate is NaN and stays NaN through the statistics (no silent
+  skipping: a hole in a map is visible, a biased median is not).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import spectra, sweep
+from .fitting import GAMMA_BINS, PHI_BINS
+
+__all__ = ["PulseBin", "BINS", "BIN_NAMES", "get_bin", "wavelet_shape", "demand_map", "bin_maps",
+           "bin_statistics", "sdm_map", "sensitivity_regions", "sensitive_uplift_curve",
+           "DEFAULT_OMEGA_OVER_P", "DEFAULT_AMPLITUDE", "SENSITIVE_FREQUENCY", "SENSITIVE_UPLIFT"]
+
+#: The default intensity grid of the maps: omega/p [-] and A p/(g tan alpha) [-] (Figs 12-18).
+DEFAULT_OMEGA_OVER_P = np.linspace(1.0, 8.0, 30)
+DEFAULT_AMPLITUDE = np.linspace(0.1, 1.5, 30)
+#: Fig. 10: rocking is sensitive for omega/p below this [-] ...
+SENSITIVE_FREQUENCY = 4.0
+#: ... and uplift is sensitive below the curve A omega/(g tan alpha) = this [-].
+SENSITIVE_UPLIFT = 1.25
+
+
+@dataclass(frozen=True)
+class PulseBin:
+    """A ground-motion bin of Table 3: a range of gamma [-] and of phi [rad].
+
+    Its representative wavelet (Sect. 3.2.3) has the mean gamma and phi of the ranges.
+    """
+
+    name: str
+    gamma_range: tuple
+    phi_range: tuple
+
+    @property
+    def gamma(self):
+        """Representative number of half cycles: the middle of the gamma range [-]."""
+        return 0.5 * (self.gamma_range[0] + self.gamma_range[1])
+
+    @property
+    def phi(self):
+        """Representative phase: the middle of the phi range [rad]."""
+        return 0.5 * (self.phi_range[0] + self.phi_range[1])
+
+
+#: The 20 bins 1A ... 5D, gamma (number) major, from the ranges in rocking.fitting.
+BINS = tuple(PulseBin(f"{i + 1}{letter}", g, f)
+             for i, g in enumerate(GAMMA_BINS) for letter, f in zip("ABCD", PHI_BINS))
+BIN_NAMES = tuple(b.name for b in BINS)
+_BY_NAME = {b.name: b for b in BINS}
+
+
+def get_bin(name):
+    """The :class:`PulseBin` called ``name`` ("1A" ... "5D", case-insensitive)."""
+    try:
+        return _BY_NAME[str(name).upper()]
+    except KeyError:
+        raise ValueError(f"unknown bin {name!r}; the bins are {', '.join(BIN_NAMES)}") from None
+
+
+def wavelet_shape(shape):
+    """(gamma [-], phi [rad]) of a bin name or of a (gamma, phi) pair."""
+    if isinstance(shape, str):
+        b = get_bin(shape)
+        return b.gamma, b.phi
+    try:
+        gamma, phi = (float(v) for v in shape)
+    except (TypeError, ValueError):
+        raise ValueError(f"a wavelet shape is a bin name ('1B') or a (gamma, phi) pair, got {shape!r}") from None
+    if not (math.isfinite(gamma) and math.isfinite(phi) and gamma > 0):
+        raise ValueError(f"a wavelet shape needs finite gamma > 0 and phi [rad], got {shape!r}")
+    return gamma, phi
+
+
+def _grid(values, default, name):
+    arr = default if values is None else np.atleast_1d(np.asarray(values, dtype=float))
+    if arr.ndim != 1 or arr.size < 1 or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+        raise ValueError(f"{name} must be a 1-D grid of finite numbers > 0, got {values!r}")
+    return arr
+
+
+def _check_structure(omega_n_over_p):
+    if isinstance(omega_n_over_p, str):
+        sweep.model_code(omega_n_over_p)          # raises a ValueError naming the choices
+        return omega_n_over_p
+    value = float(omega_n_over_p)
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"omega_n_over_p must be a number > 0 or 'rigid' / 'rigid-block', got {omega_n_over_p!r}")
+    return value
+
+
+def _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, **case_options):
+    """One :class:`rocking.sweep.Cases` for several (gamma, phi) pairs, stacked along ``dim``.
+
+    wavelet_cases spans an outer grid of gamma x phi; the bins pair them, so each pair is
+    built by wavelet_cases and the rows are stacked (C order: ``dim`` first).
+    """
+    parts = [sweep.wavelet_cases(dict(omega_n_over_p=omega_n_over_p, omega_over_p=omega_over_p,
+                                      amplitude=amplitude, gamma=g, phi=f), **case_options)
+             for g, f in shapes]
+    first = parts[0]
+    attrs = {k: v for k, v in first.attrs.items() if k not in ("gamma", "phi")}
+    coords = {dim: np.asarray(labels), **first.coords}
+    return sweep.Cases(np.concatenate([c.cfg for c in parts]), np.concatenate([c.icfg for c in parts]),
+                       np.concatenate([c.exc for c in parts]), (dim,) + first.dims, coords, attrs=attrs)
+
+
+def _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, *, alpha, zeta, impact, restitution,
+          workers, cache_dir, use_cache, progress, description):
+    """Demand maps of several wavelet shapes in one sweep: a Dataset over (dim, omega_over_p, amplitude)."""
+    if not 0 < alpha < math.pi / 2:
+        raise ValueError(f"alpha must be in (0, pi/2) [rad], got {alpha!r}")
+    omega_n_over_p = _check_structure(omega_n_over_p)
+    omega_over_p = _grid(omega_over_p, DEFAULT_OMEGA_OVER_P, "omega_over_p")
+    amplitude = _grid(amplitude, DEFAULT_AMPLITUDE, "amplitude")
+    cases = _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, alpha=alpha, zeta=zeta,
+                         impact=impact, restitution=restitution)
+    result = sweep.run_sweep(cases, workers=workers, cache_dir=cache_dir, use_cache=use_cache,
+                             progress=progress, description=description)
+    ds = result.to_dataset()[["theta_max_over_alpha", "overturned", "status"]]
+    ds["overturned"] = ds["overturned"] > 0.5
+    ds["demand"] = capped_demand(ds["theta_max_over_alpha"], ds["overturned"])
+    ds["gamma"] = (dim, np.array([s[0] for s in shapes]), {"units": "1", "long_name": "number of half cycles"})
+    ds["phi"] = (dim, np.array([s[1] for s in shapes]), {"units": "rad", "long_name": "phase"})
+    ds = ds.set_coords(["gamma", "phi"])
+    ds.attrs["omega_n_over_p"] = omega_n_over_p if isinstance(omega_n_over_p, float) else "none"
+    ds.attrs["structure"] = str(omega_n_over_p)
+    ds.omega_over_p.attrs["long_name"] = "omega/p"
+    ds.amplitude.attrs["long_name"] = "A p/(g tan alpha)"
+    return ds
+
+
+def capped_demand(theta_max_over_alpha, overturned):
+    """The paper's rocking demand [-] on a DataArray: theta_max/alpha capped at 1, 1 where
+    overturned, NaN kept (:func:`rocking.spectra.capped_demand`, Sect. 3.1.2)."""
+    demand = theta_max_over_alpha.copy(data=spectra.capped_demand(theta_max_over_alpha.values, overturned.values))
+    demand.attrs = {"units": "1", "long_name": "rocking demand min(theta_max/alpha, 1), 1 if overturned"}
+    return demand
+
+
+_MAP_OPTIONS_DOC = """
+    omega_n_over_p : relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or
+        "rigid-block" (rectangular block)
+    omega_over_p : grid of omega/p [-]; default 30 points in [1, 8]
+    amplitude : grid of A p/(g tan alpha) [-]; default 30 points in [0.1, 1.5]
+    alpha : slenderness [rad]; zeta : damping ratio [-] (ignored by the rigid models)
+    impact, restitution : the impact law, as in :func:`rocking.simulate`
+    workers, cache_dir, use_cache, progress : as in :func:`rocking.sweep.run_sweep`
+"""
+
+
+def demand_map(shape, omega_n_over_p, omega_over_p=None, amplitude=None, *, alpha=0.15, zeta=0.05,
+               impact="rigid", restitution=None, workers=None, cache_dir=None, use_cache=True, progress=False):
+    """The demand map of one wavelet shape: an xarray Dataset over (omega_over_p, amplitude).
+
+    shape : a bin name ("1B": its representative wavelet) or a (gamma [-], phi [rad]) pair
+    {options}
+    Returns theta_max_over_alpha [-], demand [-] (capped, see the module notes), overturned
+    [bool] and status; gamma and phi as scalar coordinates.
+    """
+    label = shape.upper() if isinstance(shape, str) else "custom"
+    ds = bin_maps_of([wavelet_shape(shape)], [label], omega_n_over_p, omega_over_p, amplitude, alpha=alpha,
+                     zeta=zeta, impact=impact, restitution=restitution, workers=workers, cache_dir=cache_dir,
+                     use_cache=use_cache, progress=progress)
+    return ds.isel(bin=0)
+
+
+def bin_maps(omega_n_over_p, omega_over_p=None, amplitude=None, *, alpha=0.15, zeta=0.05, impact="rigid",
+             restitution=None, workers=None, cache_dir=None, use_cache=True, progress=False):
+    """The demand maps of the representative wavelets of all 20 bins, in one sweep.
+
+    {options}
+    Returns a Dataset over (bin, omega_over_p, amplitude) with the variables of
+    :func:`demand_map`; gamma and phi (the representative wavelets) as coordinates along bin.
+    """
+    return bin_maps_of([(b.gamma, b.phi) for b in BINS], list(BIN_NAMES), omega_n_over_p, omega_over_p,
+                       amplitude, alpha=alpha, zeta=zeta, impact=impact, restitution=restitution, workers=workers,
+                       cache_dir=cache_dir, use_cache=use_cache, progress=progress)
+
+
+def bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p=None, amplitude=None, *, dim="bin", alpha=0.15,
+                zeta=0.05, impact="rigid", restitution=None, workers=None, cache_dir=None, use_cache=True,
+                progress=False):
+    """Demand maps of any list of (gamma [-], phi [rad]) shapes named by ``labels``, in one sweep,
+    stacked along ``dim`` (e.g. the quadrature nodes of :func:`rocking.probability.exceedance_quadrature`).
+
+    {options}
+    """
+    shapes = [wavelet_shape(s) for s in shapes]
+    if len(shapes) == 0 or len(shapes) != len(labels):
+        raise ValueError(f"need one label per shape and at least one shape, got {len(shapes)} shapes "
+                         f"and {len(labels)} labels")
+    return _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, alpha=alpha, zeta=zeta,
+                 impact=impact, restitution=restitution, workers=workers, cache_dir=cache_dir,
+                 use_cache=use_cache, progress=progress, description=f"demand maps ({len(shapes)} shapes)")
+
+
+for _f in (demand_map, bin_maps, bin_maps_of):
+    _f.__doc__ = _f.__doc__.replace("    {options}\n", _MAP_OPTIONS_DOC.lstrip("\n"))
+
+
+def bin_statistics(maps, variable="demand", dim="bin"):
+    """Median, maximum and median absolute deviation over the bins (Figs 15, 16).
+
+    maps : a Dataset from :func:`bin_maps` (or anything with ``variable`` along ``dim``)
+    Returns a Dataset of median, maximum and mad [-] over the remaining dimensions. The MAD is
+    median(|x - median(x)|), unscaled (no 1.4826 normal-consistency factor: the paper
+    reports it in units of alpha). A NaN anywhere along ``dim`` gives NaN there.
+    """
+    import xarray as xr
+
+    x = maps[variable]
+    if dim not in x.dims:
+        raise ValueError(f"bin_statistics: {variable!r} has no {dim!r} dimension (dims {x.dims})")
+    median = x.median(dim, skipna=False)
+    mad = abs(x - median).median(dim, skipna=False)
+    units = {"units": x.attrs.get("units", "1")}
+    out = xr.Dataset({"median": median.assign_attrs(units, long_name=f"median of {variable} over {dim}"),
+                      "maximum": x.max(dim, skipna=False).assign_attrs(units, long_name=f"maximum over {dim}"),
+                      "mad": mad.assign_attrs(units, long_name=f"median absolute deviation over {dim}")},
+                     attrs=dict(maps.attrs) if hasattr(maps, "attrs") else {})
+    return out.drop_vars([c for c in ("gamma", "phi") if c in out.coords])
+
+
+def sdm_map(shape="1A", omega_over_p=None, amplitude=None, *, omega_n0=2.0, omega_nf=50.0, n_omega_n=49,
+            alpha=0.15, zeta=0.05, impact="rigid", restitution=None, workers=None, cache_dir=None,
+            use_cache=True, progress=False):
+    """The spectral demand map of Fig. 12: SDM (Eq. 2) over a grid of (omega/p, A p/(g tan alpha)).
+
+    The map is dimensionless, so p is taken as 1 rad/s and omega_n [rad/s] = omega_n/p: the
+    SDM is the mean of the demand (capped, see the module notes) over omega_n in
+    [omega_n0, omega_nf] (default [2, 50], as Eq. 2), on ``n_omega_n`` evenly spaced values
+    (default 49, a step of 1 rad/s, as :mod:`rocking.spectra`) integrated by
+    :func:`rocking.spectra.spectral_demand_measure`. One sweep over (omega_n/p, omega/p, amplitude).
+
+    shape : a bin name or (gamma [-], phi [rad]); the other options as in :func:`demand_map`.
+    Returns a Dataset with sdm [-] over (omega_over_p, amplitude), and the spectra it came
+    from as ``demand`` over (omega_n_over_p, omega_over_p, amplitude).
+    """
+    if not (0 < omega_n0 < omega_nf and n_omega_n >= 2):
+        raise ValueError(f"need 0 < omega_n0 < omega_nf [rad/s] and n_omega_n >= 2, got "
+                         f"{omega_n0!r}, {omega_nf!r}, {n_omega_n!r}")
+    gamma, phi = wavelet_shape(shape)
+    omega_n = np.linspace(omega_n0, omega_nf, int(n_omega_n))
+    omega_over_p = _grid(omega_over_p, DEFAULT_OMEGA_OVER_P, "omega_over_p")
+    amplitude = _grid(amplitude, DEFAULT_AMPLITUDE, "amplitude")
+    cases = sweep.wavelet_cases(dict(omega_n_over_p=omega_n, omega_over_p=omega_over_p, amplitude=amplitude,
+                                     gamma=gamma, phi=phi), alpha=alpha, zeta=zeta, impact=impact,
+                                restitution=restitution)
+    result = sweep.run_sweep(cases, workers=workers, cache_dir=cache_dir, use_cache=use_cache,
+                             progress=progress, description="SDM map")
+    ds = result.to_dataset()
+    demand = capped_demand(ds["theta_max_over_alpha"], ds["overturned"] > 0.5)
+    # Eq. 2 at every intensity: the spectrum runs along omega_n_over_p (axis 0)
+    sdm = np.apply_along_axis(lambda spectrum: spectra.spectral_demand_measure(
+        omega_n, spectrum, omega_n0=omega_n0, omega_nf=omega_nf), 0, demand.values)
+    out = demand.to_dataset(name="demand")
+    out["sdm"] = (("omega_over_p", "amplitude"), sdm,
+                  {"units": "1", "long_name": f"spectral demand measure (Eq. 2), omega_n in [{omega_n0}, {omega_nf}]"})
+    out.attrs.update(ds.attrs, gamma=gamma, phi=phi, shape=str(shape), omega_n0=omega_n0, omega_nf=omega_nf, p=1.0)
+    return out
+
+
+def sensitive_uplift_curve(omega_over_p):
+    """Fig. 10's border A p/(g tan alpha) [-] = 1.25 / (omega/p) of the sensitive-uplift region."""
+    return SENSITIVE_UPLIFT / np.asarray(omega_over_p, dtype=float)
+
+
+def sensitivity_regions(omega_over_p=None, amplitude=None):
+    """Fig. 10's regions on a grid, as boolean DataArrays over (omega_over_p, amplitude).
+
+    sensitive_rocking: omega/p < 4 (small changes of intensity change the rocking a lot);
+    sensitive_uplift: A omega/(g tan alpha) = (A p/(g tan alpha)) (omega/p) < 1.25 (the pulse
+    may not predict uplift that the rest of the record causes); reliable: neither.
+    """
+    import xarray as xr
+
+    w = xr.DataArray(_grid(omega_over_p, DEFAULT_OMEGA_OVER_P, "omega_over_p"), dims="omega_over_p")
+    a = xr.DataArray(_grid(amplitude, DEFAULT_AMPLITUDE, "amplitude"), dims="amplitude")
+    w = w.assign_coords(omega_over_p=w)
+    a = a.assign_coords(amplitude=a)
+    rocking, uplift = xr.broadcast(w < SENSITIVE_FREQUENCY, (w * a) < SENSITIVE_UPLIFT)
+    return xr.Dataset({"sensitive_rocking": rocking, "sensitive_uplift": uplift,
+                       "reliable": ~rocking & ~uplift}).transpose("omega_over_p", "amplitude")

@@ -1,0 +1,229 @@
+"""The probability of exceeding a rocking demand given a pulse's intensity (paper Sect. 4.2.1).
+
+lambda(x) = P(theta_max/alpha > x | A, omega) (Eq. 8) with the pulse shape (gamma, phi)
+uncertain, of independent densities f(gamma), f(phi) (Eq. 9). With the bins of Table 3
+(Eq. 10-12):
+
+    P(Bin) = int_{bin} f(gamma) dgamma  int_{bin} f(phi) dphi                 (Eq. 11)
+    lambda(x) = sum_Bin H(demand_Bin(A, omega) - x) P(Bin)                     (Eq. 12)
+
+with the demand of each bin's representative wavelet from :func:`rocking.maps.bin_maps`
+and H(y) = 1 for y > 0, else 0 (a demand equal to x does not exceed it). Because the bins
+cover gamma in [0.75, 4] and phi in [-pi/8, 7pi/8) only, lambda <= sum P(Bin) <= 1: pulses
+outside the bins are not counted, as in the paper. :func:`exceedance_quadrature`
+evaluates Eq. 9 itself, by Gauss-Legendre quadrature inside each bin, to show what the
+binning changes.
+
+The default densities are PROVISIONAL PLACEHOLDERS. The paper takes Gaussians from
+Halldorsson et al. (2011), whose parameters are not in our copy (model.md section 7). Until
+they are, the defaults are Gaussians centred in the bins' ranges with a standard deviation
+of a quarter of each range, so that +/- 2 sigma spans the bins:
+
+    f(gamma) = N(mean 2.375, sd 0.8125)      (bins span gamma in [0.75, 4])
+    f(phi)   = N(mean 3 pi/8, sd pi/4) [rad] (bins span phi in [-pi/8, 7pi/8))
+
+Replace them by passing ``f_gamma`` / ``f_phi`` (scipy.stats frozen distributions, or
+callables returning a density) to every function here, or by rebinding
+``PROVISIONAL_F_GAMMA`` / ``PROVISIONAL_F_PHI``. Results record which densities they used.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import stats
+from scipy.integrate import quad
+
+from . import maps
+from .fitting import GAMMA_BINS, PHI_BINS
+
+__all__ = ["PROVISIONAL_F_GAMMA", "PROVISIONAL_F_PHI", "bin_probabilities", "exceedance", "exceedance_maps",
+           "exceedance_quadrature", "mass_inside_bins"]
+
+#: PROVISIONAL placeholder for f(gamma) [-]: not the paper's Halldorsson et al. (2011) fit.
+PROVISIONAL_F_GAMMA = stats.norm(loc=2.375, scale=0.8125)
+#: PROVISIONAL placeholder for f(phi) [1/rad]: not the paper's Halldorsson et al. (2011) fit.
+PROVISIONAL_F_PHI = stats.norm(loc=3 * math.pi / 8, scale=math.pi / 4)
+
+_GAMMA_SPAN = (GAMMA_BINS[0][0], GAMMA_BINS[-1][1])
+_PHI_SPAN = (PHI_BINS[0][0], PHI_BINS[-1][1])
+
+
+def _densities(f_gamma, f_phi):
+    return (PROVISIONAL_F_GAMMA if f_gamma is None else f_gamma,
+            PROVISIONAL_F_PHI if f_phi is None else f_phi)
+
+
+def _describe(f):
+    if f is PROVISIONAL_F_GAMMA or f is PROVISIONAL_F_PHI:
+        return f"PROVISIONAL N({f.mean():.6g}, {f.std():.6g})"
+    dist = getattr(f, "dist", None)
+    if dist is not None:
+        return f"{dist.name}{tuple(float(a) for a in f.args)}{dict(f.kwds) if f.kwds else ''}"
+    return getattr(f, "__name__", repr(f))
+
+
+def _mass(f, lo, hi):
+    """Probability of [lo, hi] under f: by its cdf if it has one, else by adaptive quadrature of the
+    density (to quad's default ~1.5e-8 relative accuracy)."""
+    if hasattr(f, "cdf"):
+        return float(f.cdf(hi) - f.cdf(lo))
+    if not callable(f):
+        raise ValueError(f"a shape density must be a scipy.stats frozen distribution or a callable pdf, got {f!r}")
+    value = quad(lambda s: float(f(s)), lo, hi)[0]
+    if not (math.isfinite(value) and value >= 0):
+        raise ValueError(f"the density {_describe(f)} integrates to {value!r} over [{lo}, {hi}]; a density "
+                         "must be finite and >= 0")
+    return value
+
+
+def _pdf(f, values):
+    density = f.pdf(values) if hasattr(f, "pdf") else np.array([float(f(v)) for v in values])
+    density = np.asarray(density, dtype=float)
+    if np.any(~np.isfinite(density)) or np.any(density < 0):
+        raise ValueError(f"the density {_describe(f)} is negative or not finite at some of {values}")
+    return density
+
+
+def bin_probabilities(f_gamma=None, f_phi=None):
+    """P(Bin) of Eq. 11 for the 20 bins: an xarray DataArray over ``bin`` [-].
+
+    f_gamma : density of gamma [-]; f_phi : density of phi [1/rad]; each a scipy.stats frozen
+        distribution (its cdf is used) or a callable pdf (integrated numerically); None for the
+        PROVISIONAL defaults (see the module notes).
+    """
+    import xarray as xr
+
+    f_gamma, f_phi = _densities(f_gamma, f_phi)
+    gamma_mass = {r: _mass(f_gamma, *r) for r in GAMMA_BINS}
+    phi_mass = {r: _mass(f_phi, *r) for r in PHI_BINS}
+    p = np.array([gamma_mass[b.gamma_range] * phi_mass[b.phi_range] for b in maps.BINS])
+    return xr.DataArray(p, dims="bin", coords={"bin": list(maps.BIN_NAMES)}, name="p_bin",
+                        attrs={"units": "1", "long_name": "P(Bin), Eq. 11", "f_gamma": _describe(f_gamma),
+                               "f_phi": _describe(f_phi)})
+
+
+def mass_inside_bins(f_gamma=None, f_phi=None):
+    """The probability [-] that (gamma, phi) falls inside the bins' ranges, gamma in [0.75, 4] and
+    phi in [-pi/8, 7pi/8): the most that sum P(Bin), and so lambda, can reach."""
+    f_gamma, f_phi = _densities(f_gamma, f_phi)
+    return _mass(f_gamma, *_GAMMA_SPAN) * _mass(f_phi, *_PHI_SPAN)
+
+
+def _thresholds(x):
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    if x.ndim != 1 or x.size == 0 or np.any(~np.isfinite(x)) or np.any(x < 0):
+        raise ValueError(f"thresholds x must be finite numbers >= 0 (theta_max/alpha [-]), got {x!r}")
+    return x
+
+
+def _heaviside_sum(demand, weights, x, dim):
+    """sum over dim of H(demand - x) weights, NaN wherever a demand along dim is NaN."""
+    import xarray as xr
+
+    thresholds = xr.DataArray(x, dims="x", coords={"x": x}, attrs={"units": "1", "long_name": "threshold x"})
+    exceeds = (demand > thresholds).astype(float)
+    lam = (exceeds * weights).sum(dim)
+    return lam.where(demand.notnull().all(dim)).transpose("x", ...)
+
+
+def exceedance(maps_ds, x, probabilities=None, *, variable="demand"):
+    """lambda(x) of Eq. 12 on the map grid [-]: a DataArray over (x, omega_over_p, amplitude).
+
+    maps_ds : a Dataset of :func:`rocking.maps.bin_maps` (one structure)
+    x : thresholds of theta_max/alpha [-], >= 0. With the capped ``demand`` (1 for theta_max
+        >= alpha or overturning, Sect. 3.1.2) every x >= 1 gives lambda = 0; pass
+        ``variable="theta_max_over_alpha"`` for the uncapped rocking angle.
+    probabilities : P(Bin) along ``bin`` (default :func:`bin_probabilities` with the
+        PROVISIONAL densities)
+    """
+    x = _thresholds(x)
+    if "bin" not in maps_ds.dims:
+        raise ValueError("exceedance needs the maps of the bins (a `bin` dimension), e.g. rocking.maps.bin_maps()")
+    p = bin_probabilities() if probabilities is None else probabilities
+    missing = sorted(set(maps_ds.bin.values.tolist()) - set(p.bin.values.tolist()))
+    if missing:
+        raise ValueError(f"no P(Bin) for bins {missing}")
+    weights = p.sel(bin=maps_ds.bin).drop_vars([c for c in ("gamma", "phi") if c in p.coords])
+    lam = _heaviside_sum(maps_ds[variable], weights, x, "bin")
+    lam = lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords])
+    return lam.rename("exceedance").assign_attrs(
+        units="1", long_name="P(theta_max/alpha > x | A, omega), Eq. 12",
+        f_gamma=p.attrs.get("f_gamma", "given"), f_phi=p.attrs.get("f_phi", "given"),
+        sum_p_bin=float(weights.sum()), structure=maps_ds.attrs.get("structure", ""))
+
+
+def exceedance_maps(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_gamma=None, f_phi=None,
+                    **map_options):
+    """lambda(x) (Eq. 12) for one or several structures (Fig. 18): a Dataset with ``exceedance``
+    over (structure, x, omega_over_p, amplitude) and ``p_bin`` over bin.
+
+    omega_n_over_p : a value or a list of values of omega_n/p [-] and/or "rigid" / "rigid-block";
+        each is one sweep of the 20 bins (:func:`rocking.maps.bin_maps`)
+    x : thresholds [-]; f_gamma, f_phi : as in :func:`bin_probabilities`
+    map_options : alpha, zeta, impact, restitution, workers, cache_dir, use_cache, progress
+    """
+    import xarray as xr
+
+    x = _thresholds(x)
+    structures = [omega_n_over_p] if isinstance(omega_n_over_p, (str, int, float)) else list(omega_n_over_p)
+    if not structures:
+        raise ValueError("exceedance_maps needs at least one omega_n/p")
+    p = bin_probabilities(f_gamma, f_phi)
+    layers = [exceedance(maps.bin_maps(s, omega_over_p, amplitude, **map_options), x, p) for s in structures]
+    lam = xr.concat(layers, dim="structure", combine_attrs="drop_conflicts")
+    lam = lam.assign_coords(structure=[str(s) for s in structures])
+    out = xr.Dataset({"exceedance": lam, "p_bin": p})
+    out.attrs.update(f_gamma=p.attrs["f_gamma"], f_phi=p.attrs["f_phi"], sum_p_bin=float(p.sum()),
+                     **{k: v for k, v in map_options.items() if k in ("alpha", "zeta", "impact")})
+    return out
+
+
+def exceedance_quadrature(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_gamma=None, f_phi=None,
+                          nodes=(2, 2), **map_options):
+    """lambda(x) of Eq. 9 by Gauss-Legendre quadrature over (gamma, phi) inside each bin [-].
+
+    Each bin holds nodes[0] x nodes[1] Gauss-Legendre nodes in (gamma, phi); the response at
+    every node comes from one sweep (20 nodes[0] nodes[1] wavelet shapes), weighted by
+    f(gamma) f(phi) and the quadrature weight. Compare with :func:`exceedance` (one
+    representative wavelet per bin) to see how much the binning changes the answer. The
+    integrand is a step in (gamma, phi), so the quadrature converges slowly: treat the
+    difference as an indication, not as an error bound.
+
+    Returns a Dataset: ``exceedance`` over (x, omega_over_p, amplitude) and ``weight`` over
+    the nodes (whose sum approximates sum P(Bin)).
+    """
+    import xarray as xr
+
+    x = _thresholds(x)
+    n_gamma, n_phi = (int(n) for n in nodes)
+    if n_gamma < 1 or n_phi < 1:
+        raise ValueError(f"nodes must be two integers >= 1 (per bin, in gamma and phi), got {nodes!r}")
+    f_gamma, f_phi = _densities(f_gamma, f_phi)
+    ug, wg = np.polynomial.legendre.leggauss(n_gamma)
+    uf, wf = np.polynomial.legendre.leggauss(n_phi)
+    shapes, weights, labels = [], [], []
+    for b in maps.BINS:
+        (g0, g1), (f0, f1) = b.gamma_range, b.phi_range
+        gammas = 0.5 * (g0 + g1) + 0.5 * (g1 - g0) * ug
+        phis = 0.5 * (f0 + f1) + 0.5 * (f1 - f0) * uf
+        w_gamma = 0.5 * (g1 - g0) * wg * _pdf(f_gamma, gammas)
+        w_phi = 0.5 * (f1 - f0) * wf * _pdf(f_phi, phis)
+        for i, g in enumerate(gammas):
+            for j, f in enumerate(phis):
+                shapes.append((g, f))
+                weights.append(w_gamma[i] * w_phi[j])
+                labels.append(f"{b.name}:{i}:{j}")
+    node_maps = maps.bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p, amplitude, dim="node",
+                                 **map_options)
+    w = xr.DataArray(np.array(weights), dims="node", coords={"node": labels})
+    lam = _heaviside_sum(node_maps["demand"], w, x, "node")
+    lam = lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords])
+    out = xr.Dataset({"exceedance": lam.assign_attrs(units="1", long_name="P(theta_max/alpha > x | A, omega), "
+                                                      "Eq. 9 by Gauss-Legendre quadrature"),
+                      "weight": w.assign_coords(gamma=("node", [s[0] for s in shapes]),
+                                                phi=("node", [s[1] for s in shapes]))})
+    out.attrs.update(f_gamma=_describe(f_gamma), f_phi=_describe(f_phi), nodes_per_bin=f"{n_gamma}x{n_phi}",
+                     structure=str(omega_n_over_p))
+    return out

@@ -1,0 +1,217 @@
+"""Demand maps: bins, agreement with simulate(), statistics over bins, Fig. 10 regions, SDM map,
+figures, and the `map` / `exceedance` commands through an argparse harness."""
+
+import argparse
+import math
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rocking import MPWavelet, FlexibleStructure, RigidBlock, G, maps, simulate
+from rocking.cli_maps import add_commands, parse_grid
+from rocking.fitting import GAMMA_BINS, PHI_BINS, pulse_bin
+
+# The map and simulate() run the same compiled engine with the same tolerances; they differ
+# only by the dimensional scaling (p = 1.3 rad/s below), i.e. by rounding.
+SAME_ENGINE_RTOL = 1e-9
+
+
+@pytest.fixture
+def cache(tmp_path):
+    return tmp_path / "sweeps"
+
+
+def test_twenty_bins_with_their_representative_wavelets():
+    assert maps.BIN_NAMES == tuple(f"{n}{c}" for n in "12345" for c in "ABCD")
+    assert (maps.get_bin("1B").gamma, maps.get_bin("1B").phi) == (1.0, math.pi / 4)
+    assert maps.get_bin("5c").gamma == 3.375 and maps.get_bin("5C").gamma_range == (2.75, 4.0)
+    assert maps.get_bin("3A").phi == 0.0 and maps.get_bin("2D").phi == pytest.approx(3 * math.pi / 4)
+    for b in maps.BINS:      # the ranges are fitting's, and fitting bins each representative into its own bin
+        assert b.gamma_range in GAMMA_BINS and b.phi_range in PHI_BINS
+        assert pulse_bin(b.gamma, b.phi) == b.name
+    assert maps.wavelet_shape("4d") == (maps.get_bin("4D").gamma, maps.get_bin("4D").phi)
+    assert maps.wavelet_shape((1.5, 0.2)) == (1.5, 0.2)
+
+
+@pytest.mark.parametrize("bad", ["6A", "1E", "", None])
+def test_unknown_bin_is_a_clear_error(bad):
+    with pytest.raises(ValueError, match="bin|shape"):
+        maps.wavelet_shape(bad)
+
+
+def test_bad_map_inputs(cache):
+    with pytest.raises(ValueError, match="alpha"):
+        maps.demand_map("1A", 4.0, [2.0], [0.5], alpha=2.0, cache_dir=cache)
+    with pytest.raises(ValueError, match="omega_n_over_p"):
+        maps.demand_map("1A", -4.0, [2.0], [0.5], cache_dir=cache)
+    with pytest.raises(ValueError, match="rigid"):
+        maps.demand_map("1A", "stiff", [2.0], [0.5], cache_dir=cache)
+    with pytest.raises(ValueError, match="amplitude"):
+        maps.demand_map("1A", 4.0, [2.0], [0.0, 0.5], cache_dir=cache)
+    with pytest.raises(ValueError, match="gamma > 0"):
+        maps.demand_map((0.0, 0.1), 4.0, [2.0], [0.5], cache_dir=cache)
+
+
+@pytest.mark.parametrize("structure, amplitude", [(4.0, 0.8), ("rigid", 0.6)])
+def test_a_map_point_is_the_single_simulation(structure, amplitude, cache):
+    b = maps.get_bin("2B")
+    ds = maps.demand_map("2B", structure, [1.8, 2.5], [0.3, amplitude], cache_dir=cache)
+    p, alpha = 1.3, 0.15
+    body = (RigidBlock.from_dimensionless(p, alpha) if structure == "rigid"
+            else FlexibleStructure.from_dimensionless(p, alpha, structure, 0.05))
+    response = simulate(body, MPWavelet(amplitude * G * math.tan(alpha) / p, 2.5 * p, b.gamma, b.phi))
+    point = ds.sel(omega_over_p=2.5, amplitude=amplitude)
+    assert response.theta_max_over_alpha > 0.05          # a point that rocks, so the check means something
+    assert float(point.theta_max_over_alpha) == pytest.approx(response.theta_max_over_alpha, rel=SAME_ENGINE_RTOL)
+    assert bool(point.overturned) == response.overturned
+
+
+def test_bins_in_one_sweep_are_each_bins_own_map(cache):
+    """Stacking the bins' cases keeps each row with its bin: bin_maps agrees with demand_map per bin."""
+    grid = ([2.0, 3.5], [0.4, 0.9])
+    together = maps.bin_maps(10.0, *grid, cache_dir=cache)
+    assert together.demand.dims == ("bin", "omega_over_p", "amplitude") and together.sizes["bin"] == 20
+    for name in ("1A", "3C", "5D"):
+        alone = maps.demand_map(name, 10.0, *grid, use_cache=False)
+        np.testing.assert_array_equal(together.theta_max_over_alpha.sel(bin=name).values,
+                                      alone.theta_max_over_alpha.values)
+        assert float(together.gamma.sel(bin=name)) == maps.get_bin(name).gamma
+    assert together.demand.max() > 0                      # the maps are not trivially zero
+
+
+def test_demand_is_capped_at_one_and_one_when_overturned():
+    theta = xr.DataArray([0.3, 1.7, 0.95, np.nan])
+    overturned = xr.DataArray([False, False, True, False])
+    np.testing.assert_array_equal(maps.capped_demand(theta, overturned).values, [0.3, 1.0, 1.0, np.nan])
+
+
+def test_statistics_over_bins_on_known_values():
+    values = np.array([[1.0, 0.0], [2.0, 0.0], [3.0, 0.0], [4.0, 0.0], [10.0, 5.0]])   # (bin, point)
+    ds = xr.Dataset({"demand": (("bin", "point"), values)}, coords={"bin": list("abcde")})
+    stats = maps.bin_statistics(ds)
+    np.testing.assert_array_equal(stats["median"], [3.0, 0.0])
+    np.testing.assert_array_equal(stats["maximum"], [10.0, 5.0])
+    # MAD: median |x - 3| of [2, 1, 0, 1, 7] = 1; median |x - 0| of [0, 0, 0, 0, 5] = 0
+    np.testing.assert_array_equal(stats["mad"], [1.0, 0.0])
+    ds["demand"][0, 1] = np.nan                                            # a failed case
+    stats = maps.bin_statistics(ds)
+    assert np.isnan(stats["median"][1]) and np.isnan(stats["mad"][1]) and stats["median"][0] == 3.0
+    with pytest.raises(ValueError, match="no 'bin'"):
+        maps.bin_statistics(ds.isel(bin=0))
+
+
+def test_fig10_regions():
+    regions = maps.sensitivity_regions([3.0, 4.0, 5.0], [0.2, 0.3])
+    assert regions.sensitive_rocking.dims == ("omega_over_p", "amplitude")
+    np.testing.assert_array_equal(regions.sensitive_rocking, [[True, True], [False, False], [False, False]])
+    # A omega/(g tan alpha) = amplitude * omega/p: 0.6 0.9 | 0.8 1.2 | 1.0 1.5 against 1.25
+    np.testing.assert_array_equal(regions.sensitive_uplift, [[True, True], [True, True], [True, False]])
+    np.testing.assert_array_equal(regions.reliable, [[False, False], [False, False], [False, True]])
+    np.testing.assert_allclose(maps.sensitive_uplift_curve([1.0, 2.5]), [1.25, 0.5])
+
+
+def test_sdm_map_is_the_mean_of_its_spectra(cache):
+    ds = maps.sdm_map("1A", [2.0, 3.0], [0.6, 1.2], n_omega_n=4, cache_dir=cache)
+    omega_n = ds.omega_n_over_p.values
+    np.testing.assert_allclose(omega_n, [2, 18, 34, 50])
+    expected = np.trapezoid(ds.demand.values, omega_n, axis=0) / 48.0
+    np.testing.assert_allclose(ds.sdm.values, expected, rtol=1e-12)     # same trapezoid sum, rounding only
+    assert 0 < ds.sdm.max() <= 1
+    with pytest.raises(ValueError, match="omega_n0"):
+        maps.sdm_map("1A", [2.0], [0.5], omega_n0=50, omega_nf=2, cache_dir=cache)
+
+
+def test_figures_draw(tmp_path):
+    from rocking import plot_maps, probability
+
+    w, a = np.linspace(1, 8, 6), np.linspace(0.1, 1.5, 5)
+    field = np.minimum(np.outer(w, a) / 6, 1.0)
+    maps_ds = xr.Dataset({"demand": (("bin", "omega_over_p", "amplitude"),
+                                     np.stack([field * (0.5 + k / 20) for k in range(20)]))},
+                         coords={"bin": list(maps.BIN_NAMES), "omega_over_p": w, "amplitude": a},
+                         attrs={"structure": "4.0"})
+    one = maps_ds.isel(bin=0).assign_coords(gamma=1.0, phi=0.0)
+    stats = maps.bin_statistics(maps_ds)
+    lam = probability.exceedance(maps_ds, [0.1, 0.25]).expand_dims(structure=["4.0"])
+    figures = {
+        "map.png": lambda path: plot_maps.plot_demand_map(one, path),
+        "fig15.png": lambda path: plot_maps.plot_bin_statistics([stats, stats], path),
+        "fig16.png": lambda path: plot_maps.plot_mad([stats], path),
+        "fig18.png": lambda path: plot_maps.plot_exceedance(xr.Dataset({"exceedance": lam}), path),
+        "pbin.png": lambda path: plot_maps.plot_bin_probabilities(probability.bin_probabilities(), path),
+    }
+    for name, draw in figures.items():
+        draw(tmp_path / name)
+        assert (tmp_path / name).stat().st_size > 10_000, name      # a real image, not an empty canvas
+
+
+# --- the commands -----------------------------------------------------------------------------
+
+def run(argv, capsys):
+    """(exit status, stdout, stderr) as the main CLI gives them: ValueError -> one line, status 2."""
+    parser = argparse.ArgumentParser(prog="rocking")
+    sub = parser.add_subparsers(dest="command", required=True)
+    add_commands(sub)
+    try:
+        args = parser.parse_args(argv)
+        status = args.func(args)
+    except SystemExit as exc:            # argparse usage errors
+        status = exc.code
+    except ValueError as exc:
+        print(f"rocking {argv[0]}: error: {exc}", file=sys.stderr)
+        status = 2
+    out = capsys.readouterr()
+    return status, out.out, out.err
+
+
+def test_parse_grid():
+    np.testing.assert_allclose(parse_grid("1:8:3", "--x"), [1, 4.5, 8])
+    for bad in ("1:8", "1:8:0", "a:b:c", "1:8:3:4"):
+        with pytest.raises(ValueError, match="START:STOP:N"):
+            parse_grid(bad, "--x")
+
+
+def test_cli_map_writes_netcdf_that_reads_back(tmp_path, capsys):
+    out, png = tmp_path / "m.nc", tmp_path / "m.png"
+    status, stdout, _ = run(["map", "--bin", "1B", "--omega-n-over-p", "4", "--omega-over-p", "2:4:3",
+                             "--amplitude", "0.4:1.2:3", "--cache", str(tmp_path / "c"), "--out", str(out),
+                             "--plot", str(png)], capsys)
+    assert status == 0 and str(out) in stdout and png.stat().st_size > 10_000
+    back = xr.open_dataset(out, engine="scipy")
+    direct = maps.demand_map("1B", 4.0, [2, 3, 4], [0.4, 0.8, 1.2], use_cache=False)
+    np.testing.assert_array_equal(back.theta_max_over_alpha.values, direct.theta_max_over_alpha.values)
+    np.testing.assert_array_equal(back.overturned.values, direct.overturned.values.astype(np.int8))
+    assert back.attrs["structure"] == "4.0"
+
+
+def test_cli_map_all_bins_and_exceedance(tmp_path, capsys):
+    grid = ["--omega-over-p", "2:4:2", "--amplitude", "0.5:1:2", "--cache", str(tmp_path / "c")]
+    status, _, _ = run(["map", "--all-bins", "--omega-n-over-p", "rigid", *grid, "--out", str(tmp_path / "b.nc")],
+                       capsys)
+    assert status == 0
+    back = xr.open_dataset(tmp_path / "b.nc", engine="scipy")
+    assert list(back.bin.values.astype(str)) == list(maps.BIN_NAMES)
+    np.testing.assert_array_equal(back.median_demand.values, back.demand.median("bin").values)
+    status, stdout, _ = run(["exceedance", "--omega-n-over-p", "4,rigid", "--x", "0.1,0.25", *grid,
+                             "--out", str(tmp_path / "e.nc")], capsys)
+    assert status == 0 and "PROVISIONAL" in stdout
+    lam = xr.open_dataset(tmp_path / "e.nc", engine="scipy").exceedance
+    assert lam.dims == ("structure", "x", "omega_over_p", "amplitude") and lam.shape == (2, 2, 2, 2)
+    assert float(lam.max()) > 0 and bool((lam.sel(x=0.1) >= lam.sel(x=0.25)).all())
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["map", "--omega-n-over-p", "4", "--out", "x.nc"], "pulse shape"),
+    (["map", "--gamma", "1", "--omega-n-over-p", "4", "--out", "x.nc"], "--gamma and --phi"),
+    (["map", "--bin", "9Z", "--omega-n-over-p", "4", "--out", "x.nc", "--omega-over-p", "2:3:2"], "unknown bin"),
+    (["map", "--bin", "1A", "--omega-n-over-p", "soft", "--out", "x.nc"], "omega-n-over-p"),
+    (["map", "--bin", "1A", "--omega-n-over-p", "4", "--amplitude", "1:2", "--out", "x.nc"], "START:STOP:N"),
+    (["exceedance", "--omega-n-over-p", "4", "--x", "a", "--out", "x.nc"], "--x"),
+    (["exceedance", "--omega-n-over-p", "4", "--x", "0.1", "--gamma-normal", "2", "--out", "x.nc",
+      "--omega-over-p", "2:3:1", "--amplitude", "1:1:1"], "MEAN,SD"),
+])
+def test_cli_bad_input_is_one_line_and_status_2(argv, message, capsys, tmp_path):
+    status, _, err = run(argv, capsys)
+    assert status == 2 and message in err and len(err.strip().splitlines()) == 1
