@@ -7,17 +7,17 @@ code-generated into :mod:`rocking.generated` (CasADi), and integrated with event
 handling in compiled code by :func:`simulate`.
 """
 
-from . import fitting, intensity, records
+__version__ = "0.1.0"
+
+from . import fitting, intensity, records, scaling, spectra, sweep
 from .excitations import CosinePulse, GroundAcceleration, MPWavelet, RectangularPulse, SinePulse
 from .simulate import IMPACT_LAWS, Event, Response, SimulationError, simulate
 from .structures import G, FlexibleStructure, LinearOscillator, RigidBlock
-
-__version__ = "0.1.0"
 
 __all__ = [
     "FlexibleStructure", "RigidBlock", "LinearOscillator", "G",
     "GroundAcceleration", "MPWavelet", "SinePulse", "CosinePulse", "RectangularPulse",
     "simulate", "Response", "Event", "SimulationError", "IMPACT_LAWS",
-    "records", "intensity", "fitting",
+    "records", "intensity", "fitting", "spectra", "scaling", "sweep",
     "__version__",
 ]

@@ -99,6 +99,17 @@ def _config(n, *, model, law, alpha, omega_n_over_p, zeta, restitution, tau_end,
     return cfg, icfg
 
 
+def _check_law(impact, restitution):
+    from .simulate import IMPACT_LAWS
+
+    if impact not in IMPACT_LAWS:
+        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
+    if impact == "restitution" and (restitution is None or not 0 <= restitution <= 1):
+        raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1")
+    if impact != "restitution" and restitution is not None:
+        raise ValueError(f"restitution=r is used by the `restitution` law only, not by {impact!r}")
+
+
 def model_code(model):
     """The engine's code of a model name: 'flexible', 'point_mass' (rigid) or 'rectangular_block'."""
     aliases = {"rigid": "point_mass", "rigid-block": "rectangular_block"}
@@ -118,12 +129,7 @@ def wavelet_cases(coords, *, alpha, zeta=0.05, impact="rigid", restitution=None,
     grid in that order. Each pulse starts at tau = 0 and is followed by ``free_tau`` of free
     motion; the other parameters are as in :func:`rocking.simulate`.
     """
-    from .simulate import IMPACT_LAWS
-
-    if impact not in IMPACT_LAWS:
-        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
-    if impact == "restitution" and (restitution is None or not 0 <= restitution <= 1):
-        raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1")
+    _check_law(impact, restitution)
     order = ("omega_n_over_p", "omega_over_p", "amplitude", "gamma", "phi")
     unknown = set(coords) - set(order)
     if unknown:
@@ -183,17 +189,14 @@ def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=0.05, impact=
     t_end [s] defaults to the end of the excitation plus 20/p, as in :func:`rocking.simulate`.
     """
     from .excitations import Excitation
-    from .simulate import DEFAULT_FREE_TAU, IMPACT_LAWS
+    from .simulate import DEFAULT_FREE_TAU
 
     if not isinstance(excitation, Excitation):
         if hasattr(excitation, "as_ground_acceleration"):
             excitation = excitation.as_ground_acceleration()
         else:
             raise ValueError(f"excitation must be an Excitation or a Record, got {type(excitation).__name__}")
-    if impact not in IMPACT_LAWS:
-        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
-    if impact == "restitution" and (restitution is None or not 0 <= restitution <= 1):
-        raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1")
+    _check_law(impact, restitution)
     if not (p > 0 and 0 < alpha < math.pi / 2):
         raise ValueError(f"need p > 0 [rad/s] and 0 < alpha < pi/2 [rad], got p = {p!r}, alpha = {alpha!r}")
     rigid = isinstance(omega_n_over_p, str)
@@ -332,7 +335,7 @@ def _executor(workers):
     return workers  # anything with submit(fn, *args) -> future (an Executor, a dask Client)
 
 
-def run_sweep(cases, *, workers=None, cache_dir=None, use_cache=True, chunk_size=256, progress=False,
+def run_sweep(cases, *, workers=None, cache_dir=None, use_cache=True, chunk_size=None, progress=False,
               description="sweep"):
     """Run every case; returns a :class:`SweepResult`.
 
@@ -341,13 +344,17 @@ def run_sweep(cases, *, workers=None, cache_dir=None, use_cache=True, chunk_size
         ``concurrent.futures.ProcessPoolExecutor`` or a dask ``distributed.Client``
     cache_dir : the chunk cache [path]; default :func:`default_cache_dir`
     use_cache : read and write the cache (False computes everything and stores nothing)
-    chunk_size : cases per compiled call and per cache file
+    chunk_size : cases per compiled call and per cache file; default: at most 256, and small
+        enough to give every worker several chunks
     progress : show a progress bar (tqdm)
     """
-    if chunk_size < 1:
-        raise ValueError("chunk_size must be >= 1")
     code_version = engine.code_version()
     n = len(cases)
+    if chunk_size is None:
+        parallel = workers if isinstance(workers, int) else (1 if workers is None else 8)
+        chunk_size = max(8, min(256, math.ceil(n / (4 * parallel))))
+    if chunk_size < 1:
+        raise ValueError("chunk_size must be >= 1")
     sums = np.full((n, engine.SUM_N), np.nan)
     cache = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     starts = list(range(0, n, chunk_size))
