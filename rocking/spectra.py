@@ -37,7 +37,6 @@ from .fitting import fit_wavelet
 from .intensity import intensity_measures, response_spectrum
 from .records import Record
 from .scaling import scale_record
-from .simulate import IMPACT_LAWS
 from .structures import G
 
 __all__ = [
@@ -132,13 +131,6 @@ def _label(excitation):
         return (f"M&P wavelet (A = {excitation.A:g} m/s, omega = {excitation.omega:g} rad/s, "
                 f"gamma = {excitation.gamma:g}, phi = {excitation.phi:g} rad)")
     return getattr(excitation, "name", type(excitation).__name__)
-
-
-def _check_law(impact, restitution):
-    if impact not in IMPACT_LAWS:
-        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
-    if impact != "restitution" and restitution is not None:
-        raise ValueError(f"restitution=r is used by the `restitution` law only, not by {impact!r}")
 
 
 def _grid(values, name, unit):
@@ -262,7 +254,7 @@ def rocking_spectrum(excitation, *, p, alpha, zeta, omega_n=DEFAULT_OMEGA_N, imp
     if excitation is None or not (isinstance(excitation, Excitation) or hasattr(excitation, "as_ground_acceleration")):
         raise ValueError(f"rocking_spectrum: excitation must be a rocking.excitations object or a Record, "
                          f"got {type(excitation).__name__}")
-    _check_law(impact, restitution)
+    sweep.check_law(impact, restitution)
     if not (isinstance(zeta, numbers.Real) and 0 <= zeta < 1):
         raise ValueError(f"rocking_spectrum: zeta must be a damping ratio in [0, 1), got {zeta!r}")
     if not (isinstance(p, numbers.Real) and math.isfinite(p) and p > 0):
@@ -485,7 +477,7 @@ def record_wavelet_spectra(record, targets, *, alpha=0.15, zeta=0.05, omega_n_ov
     """
     if not isinstance(record, Record):
         raise ValueError(f"record_wavelet_spectra needs a Record, got {type(record).__name__}")
-    _check_law(impact, restitution)
+    sweep.check_law(impact, restitution)
     grid = _grid(omega_n_over_p, "omega_n_over_p", "-")
     try:
         targets = tuple((float(w), float(a)) for w, a in targets)

@@ -99,7 +99,8 @@ def _config(n, *, model, law, alpha, omega_n_over_p, zeta, restitution, tau_end,
     return cfg, icfg
 
 
-def _check_law(impact, restitution):
+def check_law(impact, restitution):
+    """Raise ValueError unless ``impact`` is a law and ``restitution`` goes with it."""
     from .simulate import IMPACT_LAWS
 
     if impact not in IMPACT_LAWS:
@@ -129,7 +130,7 @@ def wavelet_cases(coords, *, alpha, zeta=0.05, impact="rigid", restitution=None,
     grid in that order. Each pulse starts at tau = 0 and is followed by ``free_tau`` of free
     motion; the other parameters are as in :func:`rocking.simulate`.
     """
-    _check_law(impact, restitution)
+    check_law(impact, restitution)
     order = ("omega_n_over_p", "omega_over_p", "amplitude", "gamma", "phi")
     unknown = set(coords) - set(order)
     if unknown:
@@ -196,7 +197,7 @@ def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=0.05, impact=
             excitation = excitation.as_ground_acceleration()
         else:
             raise ValueError(f"excitation must be an Excitation or a Record, got {type(excitation).__name__}")
-    _check_law(impact, restitution)
+    check_law(impact, restitution)
     if not (p > 0 and 0 < alpha < math.pi / 2):
         raise ValueError(f"need p > 0 [rad/s] and 0 < alpha < pi/2 [rad], got p = {p!r}, alpha = {alpha!r}")
     rigid = isinstance(omega_n_over_p, str)
