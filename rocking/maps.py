@@ -27,7 +27,8 @@ import numpy as np
 from . import spectra, sweep
 from .fitting import GAMMA_BINS, PHI_BINS
 
-__all__ = ["PulseBin", "BINS", "BIN_NAMES", "get_bin", "wavelet_shape", "demand_map", "bin_maps",
+__all__ = ["PulseBin", "BINS", "BIN_NAMES", "get_bin", "wavelet_shape", "demand_map", "bin_maps", "bin_maps_of",
+           "capped_demand",
            "bin_statistics", "sdm_map", "sensitivity_regions", "sensitive_uplift_curve",
            "DEFAULT_OMEGA_OVER_P", "DEFAULT_AMPLITUDE", "SENSITIVE_FREQUENCY", "SENSITIVE_UPLIFT"]
 

@@ -14,7 +14,7 @@ import numpy as np
 from . import maps
 
 __all__ = ["plot_demand_map", "plot_bin_statistics", "plot_mad", "plot_sdm_map", "plot_exceedance",
-           "plot_bin_probabilities", "add_sensitivity_overlay", "DEMAND_LEVELS", "MAD_LEVELS"]
+           "plot_bin_probabilities", "add_sensitivity_overlay", "DEMAND_LEVELS", "MAD_LEVELS", "PROBABILITY_LEVELS"]
 
 #: Contour levels of theta_max/alpha [-] (the paper singles out 0.9 in Sect. 4.1.3).
 DEMAND_LEVELS = (0.05, 0.1, 0.25, 0.5, 0.75, 0.9)
