@@ -163,6 +163,18 @@ class Response:
         return plot_response(self, path=path, title=title)
 
 
+def check_impact_law(impact, restitution):
+    """Raise ValueError unless ``impact`` is one of IMPACT_LAWS and ``restitution`` [-] goes with it."""
+    if impact not in IMPACT_LAWS:
+        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
+    if impact == "restitution":
+        if restitution is None or not (0.0 <= restitution <= 1.0):
+            raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1 "
+                             f"(the ratio of rotation rates), got {restitution!r}")
+    elif restitution is not None:
+        raise ValueError(f"restitution=r is used by the `restitution` law only, not by {impact!r}")
+
+
 def _initial_state(structure, initial, scale, p):
     """Dimensionless (uh, theta, uh_d, th_d) and the starting phase."""
     if initial is None:
@@ -230,14 +242,7 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
             excitation = excitation.as_ground_acceleration()
         else:
             raise ValueError(f"excitation must be an Excitation or a Record, got {type(excitation).__name__}")
-    if impact not in IMPACT_LAWS:
-        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
-    if impact == "restitution":
-        if restitution is None or not (0.0 <= restitution <= 1.0):
-            raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1 "
-                             f"(the ratio of rotation rates), got {restitution!r}")
-    elif restitution is not None:
-        raise ValueError(f"restitution=r is used by the `restitution` law only, not by {impact!r}")
+    check_impact_law(impact, restitution)
     if not (0 < rtol < 0.1):
         raise ValueError(f"rtol must be in (0, 0.1), got {rtol!r}")
     if not (0 < overturn_angle <= math.pi / 2 + structure.alpha):

@@ -37,6 +37,7 @@ from .fitting import fit_wavelet
 from .intensity import intensity_measures, response_spectrum
 from .records import Record
 from .scaling import scale_record
+from .simulate import check_impact_law
 from .structures import G
 
 __all__ = [
@@ -254,7 +255,7 @@ def rocking_spectrum(excitation, *, p, alpha, zeta, omega_n=DEFAULT_OMEGA_N, imp
     if excitation is None or not (isinstance(excitation, Excitation) or hasattr(excitation, "as_ground_acceleration")):
         raise ValueError(f"rocking_spectrum: excitation must be a rocking.excitations object or a Record, "
                          f"got {type(excitation).__name__}")
-    sweep.check_law(impact, restitution)
+    check_impact_law(impact, restitution)
     if not (isinstance(zeta, numbers.Real) and 0 <= zeta < 1):
         raise ValueError(f"rocking_spectrum: zeta must be a damping ratio in [0, 1), got {zeta!r}")
     if not (isinstance(p, numbers.Real) and math.isfinite(p) and p > 0):
@@ -477,7 +478,7 @@ def record_wavelet_spectra(record, targets, *, alpha=0.15, zeta=0.05, omega_n_ov
     """
     if not isinstance(record, Record):
         raise ValueError(f"record_wavelet_spectra needs a Record, got {type(record).__name__}")
-    sweep.check_law(impact, restitution)
+    check_impact_law(impact, restitution)
     grid = _grid(omega_n_over_p, "omega_n_over_p", "-")
     try:
         targets = tuple((float(w), float(a)) for w, a in targets)

@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, engine
+from .simulate import _ZENO_DTAU, DEFAULT_FREE_TAU, check_impact_law
 
 __all__ = ["Cases", "wavelet_cases", "excitation_cases", "run_sweep", "SweepResult", "default_cache_dir"]
 
@@ -72,8 +73,6 @@ class Cases:
 def _config(n, *, model, law, alpha, omega_n_over_p, zeta, restitution, tau_end, rtol, atol, h_max,
             overturn_angle, return_ratio, clearance_ratio, exc_kind, table_tau0=0.0, table_dtau=1.0):
     """The engine's config rows for n cases; every keyword broadcasts to (n,)."""
-    from .simulate import _ZENO_DTAU
-
     C = engine.CFG
     cfg = np.zeros((n, engine.CFG_N))
     icfg = np.zeros((n, engine.ICFG_N), dtype=np.int64)
@@ -99,18 +98,6 @@ def _config(n, *, model, law, alpha, omega_n_over_p, zeta, restitution, tau_end,
     return cfg, icfg
 
 
-def check_law(impact, restitution):
-    """Raise ValueError unless ``impact`` is a law and ``restitution`` goes with it."""
-    from .simulate import IMPACT_LAWS
-
-    if impact not in IMPACT_LAWS:
-        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
-    if impact == "restitution" and (restitution is None or not 0 <= restitution <= 1):
-        raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1")
-    if impact != "restitution" and restitution is not None:
-        raise ValueError(f"restitution=r is used by the `restitution` law only, not by {impact!r}")
-
-
 def model_code(model):
     """The engine's code of a model name: 'flexible', 'point_mass' (rigid) or 'rectangular_block'."""
     aliases = {"rigid": "point_mass", "rigid-block": "rectangular_block"}
@@ -130,7 +117,7 @@ def wavelet_cases(coords, *, alpha, zeta=0.05, impact="rigid", restitution=None,
     grid in that order. Each pulse starts at tau = 0 and is followed by ``free_tau`` of free
     motion; the other parameters are as in :func:`rocking.simulate`.
     """
-    check_law(impact, restitution)
+    check_impact_law(impact, restitution)
     order = ("omega_n_over_p", "omega_over_p", "amplitude", "gamma", "phi")
     unknown = set(coords) - set(order)
     if unknown:
@@ -190,14 +177,13 @@ def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=0.05, impact=
     t_end [s] defaults to the end of the excitation plus 20/p, as in :func:`rocking.simulate`.
     """
     from .excitations import Excitation
-    from .simulate import DEFAULT_FREE_TAU
 
     if not isinstance(excitation, Excitation):
         if hasattr(excitation, "as_ground_acceleration"):
             excitation = excitation.as_ground_acceleration()
         else:
             raise ValueError(f"excitation must be an Excitation or a Record, got {type(excitation).__name__}")
-    check_law(impact, restitution)
+    check_impact_law(impact, restitution)
     if not (p > 0 and 0 < alpha < math.pi / 2):
         raise ValueError(f"need p > 0 [rad/s] and 0 < alpha < pi/2 [rad], got p = {p!r}, alpha = {alpha!r}")
     rigid = isinstance(omega_n_over_p, str)
