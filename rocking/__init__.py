@@ -9,7 +9,7 @@ handling in compiled code by :func:`simulate`.
 
 __version__ = "0.1.0"
 
-from . import fitting, intensity, records, scaling, spectra, sweep
+from . import fitting, intensity, maps, probability, records, scaling, spectra, sweep
 from .excitations import CosinePulse, GroundAcceleration, MPWavelet, RectangularPulse, SinePulse
 from .simulate import IMPACT_LAWS, Event, Response, SimulationError, simulate
 from .structures import G, FlexibleStructure, LinearOscillator, RigidBlock
@@ -18,6 +18,6 @@ __all__ = [
     "FlexibleStructure", "RigidBlock", "LinearOscillator", "G",
     "GroundAcceleration", "MPWavelet", "SinePulse", "CosinePulse", "RectangularPulse",
     "simulate", "Response", "Event", "SimulationError", "IMPACT_LAWS",
-    "records", "intensity", "fitting", "spectra", "scaling", "sweep",
+    "records", "intensity", "fitting", "spectra", "scaling", "sweep", "maps", "probability",
     "__version__",
 ]

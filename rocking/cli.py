@@ -192,10 +192,11 @@ def build_parser():
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_simulate)
 
-    from rocking import cli_ground, cli_spectra
+    from rocking import cli_ground, cli_maps, cli_spectra
 
     cli_ground.add_commands(sub)
     cli_spectra.add_commands(sub)
+    cli_maps.add_commands(sub)
 
     p = sub.add_parser("demo", help="the main job on built-in defaults: check, then demonstrate")
     p.add_argument("--out", metavar="DIR", default="rocking-demo",
