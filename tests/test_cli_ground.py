@@ -1,30 +1,12 @@
-"""The ground-motion subcommands, through a tiny argparse harness like the main CLI's."""
+"""The ground-motion subcommands of the `rocking` command line."""
 
-import argparse
-import sys
 import json
 
 import pytest
 
-from rocking.cli_ground import add_commands
 from rocking.records import list_records
 
-
-def run(argv, capsys):
-    """(exit status, stdout, stderr) as the main CLI gives them: ValueError -> message, status 2."""
-    parser = argparse.ArgumentParser(prog="rocking")
-    sub = parser.add_subparsers(dest="command", required=True)
-    add_commands(sub)
-    try:
-        args = parser.parse_args(argv)
-        status = args.func(args)
-    except SystemExit as exc:            # argparse usage errors
-        status = exc.code
-    except ValueError as exc:
-        print(f"rocking {argv[0]}: error: {exc}", file=sys.stderr)
-        status = 2
-    out = capsys.readouterr()
-    return status, out.out, out.err
+from cli_helper import run
 
 
 def test_records_list(capsys):

@@ -1,17 +1,17 @@
 """Demand maps: bins, agreement with simulate(), statistics over bins, Fig. 10 regions, SDM map,
 figures, and the `map` / `exceedance` commands through an argparse harness."""
 
-import argparse
 import math
-import sys
 
 import numpy as np
 import pytest
 import xarray as xr
 
 from rocking import MPWavelet, FlexibleStructure, RigidBlock, G, maps, simulate
-from rocking.cli_maps import add_commands, parse_grid
+from rocking.cli_maps import parse_grid
 from rocking.fitting import GAMMA_BINS, PHI_BINS, pulse_bin
+
+from cli_helper import run
 
 # The map and simulate() run the same compiled engine with the same tolerances; they differ
 # only by the dimensional scaling (p = 1.3 rad/s below), i.e. by rounding.
@@ -149,21 +149,6 @@ def test_figures_draw(tmp_path):
 
 # --- the commands -----------------------------------------------------------------------------
 
-def run(argv, capsys):
-    """(exit status, stdout, stderr) as the main CLI gives them: ValueError -> one line, status 2."""
-    parser = argparse.ArgumentParser(prog="rocking")
-    sub = parser.add_subparsers(dest="command", required=True)
-    add_commands(sub)
-    try:
-        args = parser.parse_args(argv)
-        status = args.func(args)
-    except SystemExit as exc:            # argparse usage errors
-        status = exc.code
-    except ValueError as exc:
-        print(f"rocking {argv[0]}: error: {exc}", file=sys.stderr)
-        status = 2
-    out = capsys.readouterr()
-    return status, out.out, out.err
 
 
 def test_parse_grid():

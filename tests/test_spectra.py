@@ -1,19 +1,19 @@
 """Rocking spectra, the SDM (Eq. 2), the linear oscillator's spectrum, Kendall's tau (Table 2),
 scaled record against wavelet (Figs. 7-9), the figures and the `spectrum` command."""
 
-import argparse
 import json
 import math
-import sys
 
 import numpy as np
 import pytest
 
 from rocking import FlexibleStructure, LinearOscillator, MPWavelet, RectangularPulse, simulate
-from rocking.cli_spectra import add_commands, parse_range
+from rocking.cli_spectra import parse_range
 from rocking.records import load
 from rocking.spectra import (DEFAULT_OMEGA_N, capped_demand, kendall_table, linear_spectrum, record_wavelet_spectra,
                              rocking_spectrum, spectral_demand_measure)
+
+from cli_helper import run
 
 P, ALPHA, ZETA = 1.0, 0.15, 0.05          # the paper's structure (Sect. 3.1.1)
 G = 9.81
@@ -233,21 +233,6 @@ def test_record_against_wavelet_bad_input(record):
 
 # ---- the `spectrum` command ------------------------------------------------------------------------
 
-def run(argv, capsys):
-    """(exit status, stdout, stderr) as the main CLI gives them: ValueError -> message, status 2."""
-    parser = argparse.ArgumentParser(prog="rocking")
-    sub = parser.add_subparsers(dest="command", required=True)
-    add_commands(sub)
-    try:
-        args = parser.parse_args(argv)
-        status = args.func(args)
-    except SystemExit as exc:            # argparse usage errors
-        status = exc.code
-    except ValueError as exc:
-        print(f"rocking {argv[0]}: error: {exc}", file=sys.stderr)
-        status = 2
-    out = capsys.readouterr()
-    return status, out.out, out.err
 
 
 def test_cli_spectrum_json_wavelet(capsys):
