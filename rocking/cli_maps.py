@@ -87,8 +87,12 @@ def add_commands(subparsers):
                        help="all 20 bins in one sweep, with their median, maximum and MAD")
     shape.add_argument("--gamma", type=float, help="the wavelet's gamma [-] (with --phi)")
     m.add_argument("--phi", type=float, help="the wavelet's phi [rad] (with --gamma)")
-    m.add_argument("--omega-n-over-p", required=True, metavar="R|rigid",
-                   help="relative stiffness omega_n/p [-], or rigid / rigid-block")
+    m.add_argument("--omega-n-over-p", metavar="R|rigid",
+                   help="relative stiffness omega_n/p [-], or rigid / rigid-block (not with --sdm)")
+    m.add_argument("--sdm", action="store_true",
+                   help="the spectral demand map (Eq. 2, Fig. 12) over --omega-n instead of one omega_n/p")
+    m.add_argument("--omega-n", default="2:50:49", metavar="START:STOP:N",
+                   help="with --sdm: the omega_n grid [rad/s] at p = 1 rad/s (default 2:50:49)")
     _common(m)
     m.set_defaults(func=_map)
 
@@ -105,8 +109,11 @@ def add_commands(subparsers):
 
 
 def _map_options(args):
+    import sys
+
     return dict(alpha=args.alpha, zeta=args.zeta, impact=args.impact, restitution=args.restitution,
-                workers=args.workers, cache_dir=args.cache, use_cache=not args.no_cache)
+                workers=args.workers, cache_dir=args.cache, use_cache=not args.no_cache,
+                progress=sys.stderr.isatty())
 
 
 def _grids(args):
@@ -116,6 +123,10 @@ def _grids(args):
 def _map(args):
     from . import maps
 
+    if args.sdm:
+        return _sdm_map(args)
+    if args.omega_n_over_p is None:
+        raise ValueError("map needs --omega-n-over-p R (or --sdm for the spectral demand map)")
     structures = parse_structures(args.omega_n_over_p)
     if len(structures) != 1:
         raise ValueError("map takes one --omega-n-over-p (use `rocking exceedance` for several)")
@@ -143,6 +154,31 @@ def _map(args):
             plot_maps.plot_bin_statistics([stats], args.plot)
         else:
             plot_maps.plot_demand_map(ds, args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _sdm_map(args):
+    from . import maps
+
+    if args.omega_n_over_p is not None or args.all_bins:
+        raise ValueError("--sdm maps one pulse shape over --omega-n: give --bin or --gamma/--phi, "
+                         "not --omega-n-over-p or --all-bins")
+    if (args.gamma is None) != (args.phi is None):
+        raise ValueError("--gamma and --phi go together")
+    shape = args.bin if args.bin else ((args.gamma, args.phi) if args.gamma is not None else None)
+    if shape is None:
+        raise ValueError("give the pulse shape: --bin NAME or --gamma G --phi P")
+    omega_n = parse_grid(args.omega_n, "--omega-n")
+    omega_over_p, amplitude = _grids(args)
+    ds = maps.sdm_map(shape, omega_over_p, amplitude, omega_n0=omega_n[0], omega_nf=omega_n[-1],
+                      n_omega_n=len(omega_n), **_map_options(args))
+    write_netcdf(ds, args.out)
+    print(f"wrote {args.out}")
+    if args.plot:
+        from . import plot_maps
+
+        plot_maps.plot_sdm_map(ds, args.plot)
         print(f"wrote {args.plot}")
     return 0
 

@@ -200,3 +200,16 @@ def test_cli_map_all_bins_and_exceedance(tmp_path, capsys):
 def test_cli_bad_input_is_one_line_and_status_2(argv, message, capsys, tmp_path):
     status, _, err = run(argv, capsys)
     assert status == 2 and message in err and len(err.strip().splitlines()) == 1
+
+
+def test_cli_sdm_map_writes_netcdf(tmp_path, capsys):
+    import xarray as xr
+
+    out = tmp_path / "sdm.nc"
+    status, _, err = run(["map", "--sdm", "--bin", "1A", "--omega-over-p", "2:6:2", "--amplitude", "0.5:1:2",
+                          "--omega-n", "2:50:4", "--out", str(out), "--no-cache"], capsys)
+    assert status == 0, err
+    ds = xr.load_dataset(out, engine="scipy")
+    assert ds.sdm.shape == (2, 2) and np.all((ds.sdm >= 0) & (ds.sdm <= 1))
+    status, _, err = run(["map", "--sdm", "--omega-n-over-p", "4", "--bin", "1A", "--out", str(out)], capsys)
+    assert status == 2 and "--sdm" in err
