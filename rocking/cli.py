@@ -142,6 +142,23 @@ def cmd_simulate(args):
     return 0
 
 
+def cmd_paper(args):
+    import json
+    import sys
+
+    from rocking import paper
+
+    if args.workers < 1:
+        raise UsageError(f"--workers must be >= 1, got {args.workers}")
+    results = paper.run(args.figure, out=args.out, quick=args.quick, workers=args.workers,
+                        cache_dir=args.cache, use_cache=not args.no_cache, progress=sys.stderr.isatty())
+    for name, result in results.items():
+        print(f"figure {name}: " + ", ".join(str(Path(args.out) / f) for f in result["files"]))
+        print("  found: " + json.dumps(result["found"], default=float)[:600])
+    print(f"findings: {Path(args.out) / 'findings.json'}")
+    return 0
+
+
 def cmd_demo(args):
     """The main job on built-in defaults."""
     from rocking import demo
@@ -197,6 +214,15 @@ def build_parser():
     cli_ground.add_commands(sub)
     cli_spectra.add_commands(sub)
     cli_maps.add_commands(sub)
+
+    p = sub.add_parser("paper", help="regenerate one of the paper's figures (or all, or table2)")
+    p.add_argument("figure", help="2, 3, 4, 6, 7, 8, 10-18, table2 or all")
+    p.add_argument("--quick", action="store_true", help="coarse grids that run in minutes")
+    p.add_argument("--out", default="paper", metavar="DIR", help="output folder (default ./paper)")
+    p.add_argument("--workers", type=int, default=1, help="threads for the sweeps (default 1)")
+    p.add_argument("--cache", metavar="DIR", help="sweep cache directory (default: the user cache)")
+    p.add_argument("--no-cache", action="store_true", help="neither read nor write the sweep cache")
+    p.set_defaults(func=cmd_paper)
 
     p = sub.add_parser("demo", help="the main job on built-in defaults: check, then demonstrate")
     p.add_argument("--out", metavar="DIR", default="rocking-demo",
