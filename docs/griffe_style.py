@@ -1,0 +1,71 @@
+"""A griffe extension that reads the project's docstring style (docs build only; sources untouched).
+
+The docstrings use numpy-style section headings, but write one line per item,
+``name : description [unit]``, with no separate type line, and put units in square brackets.
+Read literally as numpydoc, the description would be taken for a type, and the loose
+``name : description`` lines of class docstrings would run together into one paragraph. So,
+on the docstring text that mkdocstrings renders:
+
+- prose after the items of such a section (a new paragraph, unindented) gets a ``Notes``
+  heading, as numpydoc requires;
+- inside ``Parameters`` / ``Other Parameters`` / ``Attributes`` sections, ``name : description``
+  becomes the numpy form ``name`` followed by the indented description;
+- elsewhere, a run of ``name : description`` lines becomes a Markdown list;
+- Sphinx roles (``:func:`x` ``) become inline code;
+- a space between two bracketed groups (``[a, b] [rad/s]``) becomes ``&#32;``, so that Markdown
+  does not read it as a reference link.
+"""
+
+import re
+
+import griffe
+
+_SECTIONS = {"parameters", "other parameters", "attributes"}
+_ITEM = re.compile(r"^(?P<name>[A-Za-z_*][\w*]*(?:\s*,\s*[A-Za-z_*][\w*]*)*(?: \[[^\]]*\])?) : (?P<desc>.*)$")
+_REF = re.compile(r"\]([ \t]+)\[")
+_ROLE = re.compile(r":(?:func|mod|class|meth|attr|data|obj|exc):`~?([^`]+)`")
+
+
+def rewrite(text):
+    lines = text.split("\n")
+    out, section, in_list = [], None, False
+    for k, line in enumerate(lines):
+        nxt = lines[k + 1] if k + 1 < len(lines) else ""
+        if line.strip() and set(nxt.strip()) == {"-"} and not line.startswith(" "):
+            section, in_list = line.strip().lower(), False
+            out.append(line)
+            continue
+        if set(line.strip()) == {"-"} and section is not None:
+            out.append(line)
+            continue
+        if not line.strip():
+            if section is None:
+                in_list = False
+            out.append(line)
+            continue
+        m = _ITEM.match(line)
+        if section in _SECTIONS and not m and not line.startswith(" ") and out and not out[-1].strip():
+            out += ["Notes", "-----"]          # prose after the items: numpydoc needs a heading
+            section = "notes"
+        if m and section in _SECTIONS:
+            out += [m["name"], "    " + m["desc"]]
+        elif m and section is None:
+            if not in_list and out and out[-1].strip():
+                out.append("")
+            out.append(f"- `{m['name']}`: {m['desc']}")
+            in_list = True
+        elif in_list and line.startswith(" "):
+            out.append("    " + line.strip())
+        else:
+            if in_list and section is None:
+                out.append("")
+                in_list = False
+            out.append(line)
+    text = _REF.sub(lambda m: "]&#32;[", "\n".join(out))
+    return _ROLE.sub(lambda m: f"`{m[1]}`", text)
+
+
+class DocstringStyle(griffe.Extension):
+    def on_instance(self, *, obj, **kwargs):
+        if obj.docstring is not None:
+            obj.docstring.value = rewrite(obj.docstring.value)

@@ -1,0 +1,92 @@
+site_name: rocking
+site_description: Symbolic modelling and verification of the rocking response of large flexible structures (Acikgoz & DeJong 2014)
+repo_url: null
+docs_dir: docs
+strict: true
+
+exclude_docs: |
+  hooks.py
+  griffe_style.py
+
+hooks:
+  - docs/hooks.py
+
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - navigation.top
+    - content.code.copy
+    - toc.follow
+
+nav:
+  - Home: index.md
+  - Theory:
+      - Model and derivation: model.md
+      - Phases and transitions: phases.md
+      - Impact laws: impact-laws.md
+      - Similitude: similitude.md
+      - Nomenclature: nomenclature.md
+  - Verification: verification.md
+  - Tutorials:
+      - Simulate a record: tutorials/simulate.md
+      - Fit a wavelet: tutorials/fit-wavelet.md
+      - Rocking spectrum and SDM: tutorials/spectrum.md
+      - A sweep on a Dask cluster: tutorials/dask-sweep.md
+  - API reference:
+      - rocking: api/rocking.md
+      - rocking.structures: api/structures.md
+      - rocking.excitations: api/excitations.md
+      - rocking.simulate: api/simulate.md
+      - rocking.records: api/records.md
+      - rocking.intensity: api/intensity.md
+      - rocking.fitting: api/fitting.md
+      - rocking.wavelet: api/wavelet.md
+      - rocking.spectra: api/spectra.md
+      - rocking.scaling: api/scaling.md
+      - rocking.sweep: api/sweep.md
+      - rocking.derive.model: api/derive-model.md
+      - rocking.derive.printer: api/derive-printer.md
+
+markdown_extensions:
+  - admonition
+  - attr_list
+  - md_in_html
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.arithmatex:
+      generic: true
+  - pymdownx.details
+  - pymdownx.highlight
+  - pymdownx.inlinehilite
+  - pymdownx.superfences
+
+extra_javascript:
+  - javascripts/mathjax.js
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
+
+plugins:
+  - search
+  - markdown-exec
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [.]
+          options:
+            extensions:
+              - docs/griffe_style.py:DocstringStyle
+            docstring_style: numpy
+            docstring_options:
+              warn_missing_types: false
+            show_source: false
+            show_root_heading: false
+            show_root_full_path: true
+            members_order: source
+            filters: ["!^_"]
+            show_if_no_docstring: false
+            show_signature_annotations: false
+            separate_signature: true
+            merge_init_into_class: true
+            heading_level: 2

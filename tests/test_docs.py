@@ -1,0 +1,76 @@
+"""The documentation: the nav points at pages that exist, the tests it names exist, and
+`mkdocs build --strict` succeeds with the tutorials' figures drawn at build time."""
+
+import ast
+import importlib.util
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+
+#: Figures the tutorials (and the index) draw while the site is built, relative to the site.
+FIGURES = [
+    "demo_history.png",
+    "tutorials/simulate/history.png",
+    "tutorials/fit-wavelet/wavelet_fit.png",
+    "tutorials/spectrum/rocking_spectra.png",
+    "tutorials/dask-sweep/sweep.png",
+]
+
+
+def nav_pages():
+    """The .md files named in mkdocs.yml's nav (read as text: PyYAML is not a test dependency)."""
+    text = (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
+    nav = text.split("\nnav:", 1)[1]
+    nav = re.split(r"\n\S", nav, maxsplit=1)[0]             # up to the next top-level key
+    return re.findall(r":\s*([\w./-]+\.md)\s*$", nav, flags=re.M)
+
+
+def test_nav_pages_exist():
+    pages = nav_pages()
+    assert len(pages) >= 10
+    missing = [p for p in pages if not (DOCS / p).is_file()]
+    assert not missing, f"mkdocs.yml's nav names pages that do not exist: {missing}"
+
+
+def test_docs_name_existing_tests():
+    """Every `tests/test_x.py::name` quoted in docs/ is a test function of that file."""
+    named = set()
+    for page in DOCS.rglob("*.md"):
+        named |= set(re.findall(r"(tests/test_\w+\.py)::(\w+)", page.read_text(encoding="utf-8")))
+    assert len(named) > 50
+    missing = []
+    for path, name in sorted(named):
+        source = ROOT / path
+        functions = set()
+        if source.is_file():
+            functions = {n.name for n in ast.walk(ast.parse(source.read_text(encoding="utf-8")))
+                         if isinstance(n, ast.FunctionDef)}
+        if name not in functions:
+            missing.append(f"{path}::{name}")
+    assert not missing, f"docs name tests that do not exist: {missing}"
+
+
+@pytest.mark.skipif(any(importlib.util.find_spec(m) is None
+                        for m in ("mkdocs", "material", "mkdocstrings_handlers", "markdown_exec", "distributed")),
+                    reason="needs the docs extra (pip install -e '.[docs,test]')")
+def test_docs_build_strict(tmp_path):
+    site = tmp_path / "site"
+    env = dict(os.environ, NO_MKDOCS_2_WARNING="1", MPLBACKEND="Agg")
+    run = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(site)],
+                         cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-4000:]
+    for page in nav_pages():
+        html = site / (page[:-3] + "/index.html" if page != "index.md" else "index.html")
+        assert html.is_file(), html
+    for figure in FIGURES:
+        path = site / figure
+        assert path.is_file() and path.stat().st_size > 10_000, f"tutorial figure missing: {figure}"
+    model = (site / "model" / "index.html").read_text(encoding="utf-8")
+    assert 'class="arithmatex"' in model and "Where the <code>momentum</code> law adds energy" in model
