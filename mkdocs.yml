@@ -32,7 +32,10 @@ nav:
       - Simulate a record: tutorials/simulate.md
       - Fit a wavelet: tutorials/fit-wavelet.md
       - Rocking spectrum and SDM: tutorials/spectrum.md
+      - Demand maps: tutorials/demand-maps.md
+      - Exceedance probabilities: tutorials/exceedance.md
       - A sweep on a Dask cluster: tutorials/dask-sweep.md
+  - Gallery: gallery.md
   - API reference:
       - rocking: api/rocking.md
       - rocking.structures: api/structures.md
@@ -45,6 +48,9 @@ nav:
       - rocking.spectra: api/spectra.md
       - rocking.scaling: api/scaling.md
       - rocking.sweep: api/sweep.md
+      - rocking.maps: api/maps.md
+      - rocking.probability: api/probability.md
+      - rocking.paper: api/paper.md
       - rocking.derive.model: api/derive-model.md
       - rocking.derive.printer: api/derive-printer.md
 

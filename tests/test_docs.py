@@ -21,6 +21,11 @@ FIGURES = [
     "tutorials/fit-wavelet/wavelet_fit.png",
     "tutorials/spectrum/rocking_spectra.png",
     "tutorials/dask-sweep/sweep.png",
+    "tutorials/demand-maps/map_1B.png",
+    "tutorials/demand-maps/sdm_map.png",
+    "tutorials/exceedance/exceedance.png",
+    "gallery/fig15.png",
+    "gallery/fig2.png",
 ]
 
 
@@ -57,8 +62,12 @@ def test_docs_name_existing_tests():
     assert not missing, f"docs name tests that do not exist: {missing}"
 
 
-@pytest.mark.skipif(any(importlib.util.find_spec(m) is None
-                        for m in ("mkdocs", "material", "mkdocstrings_handlers", "markdown_exec", "distributed")),
+_DOCS_MISSING = [m for m in ("mkdocs", "material", "mkdocstrings_handlers", "markdown_exec", "distributed")
+                 if importlib.util.find_spec(m) is None]
+
+
+# Skipped only outside CI: CI installs the docs extra (README's test command) and must build them.
+@pytest.mark.skipif(bool(_DOCS_MISSING) and not os.environ.get("CI"),
                     reason="needs the docs extra (pip install -e '.[docs,test]')")
 def test_docs_build_strict(tmp_path):
     site = tmp_path / "site"
