@@ -15,7 +15,7 @@ evaluates Eq. 9 itself, by Gauss-Legendre quadrature inside each bin, to show wh
 binning changes.
 
 The default densities are PROVISIONAL PLACEHOLDERS. The paper takes Gaussians from
-Halldorsson et al. (2011), whose parameters are not in our copy (model.md section 7). Until
+Halldorsson et al. (2011), whose parameters are not in our copy of the paper. Until
 they are, the defaults are Gaussians centred in the bins' ranges with a standard deviation
 of a quarter of each range, so that +/- 2 sigma spans the bins:
 

@@ -1,6 +1,6 @@
 """simulate(): one event-driven simulation in compiled code, returned as a Response.
 
-Phases and transitions follow model.md section 2: full contact (a linear
+Phases and transitions (docs: *Phases and transitions*): full contact (a linear
 oscillator) until an uplift guard (a corner reaction) reaches zero; rocking on one
 corner until theta returns to 0 (an impact, mapped by the chosen law) or passes
 the overturning angle; back to full contact when an impact leaves too little
@@ -19,8 +19,8 @@ from .structures import FlexibleStructure, LinearOscillator, RigidBlock
 
 __all__ = ["simulate", "Response", "Event", "SimulationError", "IMPACT_LAWS"]
 
-#: The impact laws of model.md section 3.
 IMPACT_LAWS = ("rigid", "momentum", "sticking", "restitution")
+"""The impact laws (docs: *Impact laws*)."""
 
 #: Defaults, all dimensionless (see simulate()).
 DEFAULT_RTOL = 1e-6
@@ -120,18 +120,22 @@ class Response:
 
     @property
     def impacts(self):
+        """The impact events, in time order."""
         return [e for e in self.events if e.kind == "impact"]
 
     @property
     def uplifts(self):
+        """The uplift events, in time order."""
         return [e for e in self.events if e.kind == "uplift"]
 
     @property
     def n_impacts(self):
+        """The number of impacts [-]."""
         return len(self.impacts)
 
     @property
     def n_uplifts(self):
+        """The number of uplifts [-]."""
         return len(self.uplifts)
 
     def summary(self):
@@ -210,7 +214,7 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
     excitation : an excitation from rocking.excitations (or anything with an
         ``as_ground_acceleration()`` method, such as a Record); None for free motion
     t_end : end time [s]; default: the end of the excitation plus 20/p (free motion after it)
-    impact : impact law, one of IMPACT_LAWS (model.md section 3); for rigid blocks `rigid`
+    impact : impact law, one of IMPACT_LAWS (docs: *Impact laws*); for rigid blocks `rigid`
         and `momentum` use Housner's coefficient of the block
     restitution : the coefficient r on the rotation rate for the `restitution` law [-]
     t_eval : output times [s] (increasing, within [0, t_end]); default every 0.02/p

@@ -98,6 +98,8 @@ def spectral_demand_measure(omega_n, theta_max_over_alpha, omega_n0=2.0, omega_n
     omega_n0, omega_nf : the bounds of Eq. 2 [rad/s] (the paper's 2 and 50)
     overturned : bool array, the cases that overturned (optional)
 
+    Notes
+    -----
     The integral is the trapezoidal rule over the grid points inside the bounds, with the
     ordinate at a bound that falls between grid points linearly interpolated (the same
     piecewise-linear spectrum). A NaN ordinate used by the integral (a failed case) makes
@@ -186,7 +188,7 @@ class RockingSpectrum:
         return self.demand(*self.sdm_bounds)
 
     def demand(self, omega_n0, omega_nf):
-        """The spectral demand measure (Eq. 2) over [omega_n0, omega_nf] [rad/s] [-]."""
+        """The spectral demand measure (Eq. 2) [-] between omega_n0 and omega_nf [rad/s]."""
         return spectral_demand_measure(self.omega_n, self.theta_max_over_alpha, omega_n0, omega_nf,
                                        overturned=self.overturned)
 

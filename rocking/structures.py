@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 __all__ = ["FlexibleStructure", "RigidBlock", "LinearOscillator", "G"]
 
-#: Standard gravity [m/s^2].
 G = 9.81
+"""Gravitational acceleration used by default [m/s^2]."""
 
 
 def _positive(name, value, what):
@@ -26,7 +26,7 @@ def _damping(value, what):
 
 @dataclass(frozen=True)
 class FlexibleStructure:
-    """The flexible rocking structure of the paper (model.md section 1).
+    """The flexible rocking structure of the paper (docs: *Model and derivation*).
 
     Parameters
     ----------
@@ -97,7 +97,7 @@ _KINDS = {"point-mass": "point_mass", "rectangular": "rectangular_block"}
 
 @dataclass(frozen=True)
 class RigidBlock:
-    """Housner's rigid rocking block (model.md section 4).
+    """Housner's rigid rocking block (Housner 1963; docs: *Model and derivation*).
 
     Parameters
     ----------
