@@ -19,8 +19,25 @@ grid point follow from a 2 x 2 linear least-squares solve; the grid point with
 the smallest residual over the broad window gives gamma, phi and t0, and the
 sign of its amplitude the sign of A = +/-PGV.
 
+Limits (measured on synthetic pulses, tests/test_fitting.py). omega and gamma are
+strongly correlated in Eq. 3 near gamma = 1 (correlation ~0.94 at phi = pi/4,
+approaching 1 near phi = pi/2). With 3 % white noise (of |A|) the scatter of
+gamma for short pulses near gamma = 1 (omega 5-10 rad/s) is 3-4 % (1 sd) at
+phi = pi/4, ~1.5 % at phi = 0 and ~30 % near phi = pi/2 (it scales with the
+noise; below 1 % for gamma > 2), with heavy tails: the least-squares valley
+curves toward a near twin, a wavelet with gamma < 1 (often at the bound 0.5), a
+lower omega and a larger A that matches the pulse to a fraction of a percent of
+its energy (at 1 % noise, errors of 15 linear sd, omega -19 %, gamma -27 %, were
+met at phi ~ 1). Two disturbances land the fit in the twin itself: content
+inside the pulse's band, which reaches ~(1 + 1/gamma) omega (a harmonic there
+moves the least-squares optimum; the velocity is fitted unfiltered, as in the
+paper), and, rarely, high-frequency content far above the band, whose zero
+crossings shorten the initial T_p (by ~10 % at 10 % of |A|), so that the single
+start from the coarse grid lies in the twin's basin (a local optimum, worse
+than the one at the truth).
+
 phi and phi + pi give one pulse with A of opposite sign: results are reported
-with phi in [-pi/8, 7 pi/8) and the sign carried by A (model.md section 7).
+with phi in [-pi/8, 7 pi/8) and the sign carried by A (as the paper's Table 3 reports them).
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import example, given, settings
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from rocking.fitting import PHI_RANGE, fit_velocity, fit_wavelet, pulse_bin, quality_of_fit
@@ -54,18 +54,136 @@ def test_pure_wavelet_is_recovered(A, w, g, p, lead):
     assert fit.converged and fit.good_fit
 
 
-@settings(max_examples=15)
-@given(amplitude, omega, gamma, phase, lead, st.integers(0, 2 ** 32 - 1))
-def test_noisy_wavelet_is_recovered(A, w, g, p, lead, seed):
-    # White noise (3 % of |A|) and a 10 % superposed harmonic at 6 Hz, far above the pulse
-    # (<= 1.9 Hz): the fit sees through both. Tolerances: 5 % on omega and gamma, 0.1 |A| on
-    # A e^{i phi}, 5 % of a period on t0 (observed well within).
+def _linearised_errors(t, A, w, g, p, t0, sigma, extra):
+    """First-order least-squares error of (A, omega, gamma, phi, t0) over the true pulse window.
+
+    Returns (sd, bias, reach): sd the Cramer-Rao standard deviations for white noise of standard
+    deviation sigma (sigma^2 (J^T J)^-1, J the Jacobian of Eq. 3), bias = (J^T J)^-1 J^T extra
+    the shift the deterministic disturbance `extra` (samples over the window) causes, and reach
+    the norm of extra's projection on the columns of J (how far it can move the fitted waveform).
+    """
+    q = np.array([A, w, g, p, t0])
+    lo, hi = mp_support(w, g, t0)
+    inside = (t >= lo) & (t <= hi)
+    columns = []
+    for k in range(5):
+        h = np.zeros(5)
+        h[k] = 1e-6 * max(1.0, abs(q[k]))
+        columns.append((mp_velocity(t[inside], *(q + h)) - mp_velocity(t[inside], *(q - h))) / (2 * h[k]))
+    jac = np.array(columns).T
+    cov = np.linalg.inv(jac.T @ jac)
+    bias = cov @ jac.T @ extra[inside]
+    return sigma * np.sqrt(np.diag(cov)), bias, float(np.linalg.norm(jac @ bias))
+
+
+def _high_frequency(A, w, g, multiple):
+    """10 % of |A| at `multiple` x omega (1 + 1/gamma): the pulse's band reaches ~omega (1 + 1/gamma)."""
+    return lambda t: 0.1 * abs(A) * np.sin(multiple * w * (1 + 1 / g) * t)
+
+
+NOISE = 0.01        # white noise of the recovery test [|A|]
+K_SD = 20           # parameter tolerance [linear sd], see the test
+CHI2_5 = 30.0       # P(chi^2_5 > 30) = 1.6e-5
+
+
+@given(amplitude, omega, gamma, phase, lead, st.floats(6.0, 12.0), st.integers(0, 2 ** 32 - 1))
+# Counterexamples of the former construction (3 % noise, a fixed 6 Hz harmonic), with the
+# high-frequency content at its lowest multiple:
+@example(0.5, 10.0, 1.0, math.pi / 4, 1.0, 6.0, 2)           # was the omega 6 / gamma 0.5 twin
+@example(0.5, 5.0, 1.0, math.pi / 4, 1.5, 6.0, 480055425)    # was gamma 0.948
+@example(0.5, 2.0, 1.0, 1.0, 2.0, 6.0, 14212433)             # gamma -6.9 %: 6.5 linear sd, the valley's tail
+def test_noisy_wavelet_is_recovered(A, w, g, p, lead, multiple, seed):
+    """White noise (1 % of |A|) and 10 % high-frequency content far above the pulse's band.
+
+    The content is a sine at 6-12 x omega (1 + 1/gamma), the band of Eq. 3 reaching ~omega (1 + 1/gamma):
+    least squares then barely sees it (its first-order shift of the parameters, `bias`, stays
+    within ~2 sd). At 1 % noise the linear (Cramer-Rao) sd of gamma for short pulses near gamma = 1
+    is ~1 % at phi = pi/4 (3-4 % at 3 % noise, with heavy tails; see the Limits in rocking.fitting)
+    and ~10 % near phi = pi/2, where omega and gamma are nearly degenerate.
+
+    Tolerances, with their reasons:
+    - the fitted waveform, over the true pulse window, is within the noise's reach of the true one:
+      sum (v_fit - v_true)^2 <= (sqrt(30) sigma + |P extra|)^2, the noise's projection on the 5
+      parameters being sigma^2 chi^2_5 (P(> 30) = 1.6e-5) and |P extra| that of the
+      high-frequency content. Measured: at most 0.63 of the bound in 4300 draws. This catches
+      a fit in a twin (omega and gamma off by 40-60 %, the waveform still within 0.1 % of the
+      pulse's energy): 6-150 x the bound;
+    - omega, gamma: 5 %, or where larger 20 linear sd + |bias|. Where the problem is well
+      conditioned the errors stay within 4 sd; near gamma = 1, phi = pi/2 +/- 0.6 the least-squares
+      valley of Eq. 3 curves toward the twin and errors of up to 15.6 linear sd (omega -19 %,
+      gamma -27 %) were measured in 4300 draws, with the waveform well inside its bound;
+    - A e^{i phi}: 0.1 |A|, or 20 sd; t0: 5 % of a period, or 20 sd (the same valley).
+    """
     rng = np.random.default_rng(seed)
-    t, v, t0 = _synthetic(A, w, g, p, lead, extra=lambda t: abs(A) * (
-        0.03 * rng.standard_normal(t.size) + 0.1 * np.sin(2 * np.pi * 6.0 * t)))
+    extra = _high_frequency(A, w, g, multiple)
+    sigma = NOISE * abs(A)
+    t, v, t0 = _synthetic(A, w, g, p, lead, extra=lambda t: sigma * rng.standard_normal(t.size) + extra(t))
+    sd, bias, reach = _linearised_errors(t, A, w, g, p, t0, sigma, extra(t))
+    allow = K_SD * sd + np.abs(bias)
     fit = fit_velocity(t, v)
-    _same_pulse(fit, A, w, g, p, t0, rel=0.05, phase_abs=0.1, t0_abs=0.05 * 2 * np.pi / w)
-    assert fit.Ep < 0.1     # the noise's share of the pulse window's energy, about 0.03^2 + 0.1^2 / 2 / E
+    lo, hi = mp_support(w, g, t0)
+    inside = (t >= lo) & (t <= hi)
+    distance = np.sum((fit.velocity(t) - mp_velocity(t, A, w, g, p, t0))[inside] ** 2)
+    assert distance <= (math.sqrt(CHI2_5) * sigma + reach) ** 2, (fit.omega, fit.gamma)
+    assert fit.omega == pytest.approx(w, rel=max(0.05, allow[1] / w))
+    assert fit.gamma == pytest.approx(g, rel=max(0.05, allow[2] / g))
+    assert abs(fit.A * np.exp(1j * fit.phi) - A * np.exp(1j * p)) <= \
+        max(0.1 * abs(A), math.hypot(allow[0], abs(A) * allow[3]))
+    assert fit.t0 == pytest.approx(t0, abs=max(0.05 * 2 * np.pi / w, allow[4]))
+    assert PHI_RANGE[0] <= fit.phi < PHI_RANGE[1]
+    assert fit.Ep < 0.05    # the disturbance's share of the window's energy: about (0.01^2 + 0.1^2 / 2) / E
+
+
+def test_harmonic_in_the_pulse_band():
+    # Documented behaviour (rocking.fitting, Limits): a disturbance inside the pulse's band moves the
+    # least-squares optimum of Eq. 3 itself. The draw A=0.5, omega=10, gamma=1, phi=pi/4, lead=1,
+    # seed=2 of the former recovery test (3 % noise, 10 % at a fixed 6 Hz): 6 Hz = 37.7 rad/s is
+    # inside the band of this 0.63 s pulse, which reaches ~omega (1 + 1/gamma) = 20 rad/s and has
+    # content beyond (first order: omega -3.7 %, gamma -11 %), and the fit (the paper's procedure,
+    # unfiltered) ends at a near twin, omega ~ 6, gamma at its bound 0.5. Not a search failure: it
+    # fits the data better than the true pulse, is reached from the true parameters too, and is the
+    # same waveform to 0.2 % of its energy. Without the harmonic the pulse is recovered.
+    A, w, g, p, lead, seed = 0.5, 10.0, 1.0, math.pi / 4, 1.0, 2
+    t, truth, t0 = _synthetic(A, w, g, p, lead)
+    noise = 0.03 * abs(A) * np.random.default_rng(seed).standard_normal(t.size)
+    v = truth + noise + 0.1 * abs(A) * np.sin(2 * np.pi * 6.0 * t)
+    fit = fit_velocity(t, v)
+    assert fit.gamma == pytest.approx(0.5) and fit.omega == pytest.approx(6.0, abs=0.1)
+    assert np.sum((fit.velocity(t) - truth) ** 2) < 2e-3 * np.sum(truth ** 2)
+    lo, hi = mp_support(w, g, t0)
+    inside = (t >= lo) & (t <= hi)
+    assert np.sum((fit.velocity(t) - v)[inside] ** 2) < np.sum((truth - v)[inside] ** 2)
+    from_truth = fit_velocity(t, v, initial={"A": A, "omega": w, "gamma": g, "phi": p, "t0": t0})
+    assert from_truth.omega == pytest.approx(fit.omega, rel=1e-6)
+    no_harmonic = fit_velocity(t, truth + noise)        # gamma 0.936: 1.5 sd of the 3 % noise
+    assert no_harmonic.omega == pytest.approx(w, rel=0.05) and no_harmonic.gamma == pytest.approx(g, rel=0.1)
+
+
+def test_high_frequency_content_shortens_the_initial_period():
+    # Documented behaviour (rocking.fitting, Limits): the single start can land in the twin. A draw
+    # of the recovery test's construction (1 % noise, 10 % at 8 x omega (1 + 1/gamma), far above the
+    # band): least squares would see through the content (from the true parameters it ends within
+    # 0.3 % of them), but the content's zero crossings shorten the initial T_p (the half cycle
+    # around the PGV) by 10 %, the coarse grid then starts at gamma 1, omega 0.79 of the truth, and
+    # the fit ends in the twin at the bound gamma = 0.5, omega 0.47 of the truth: a local optimum,
+    # worse than the one at the truth. Without the content the pulse is recovered. About 1 draw in
+    # 1500 of the recovery test (gamma 1.4-1.6, phi near pi/2) can meet this.
+    from rocking.intensity import _velocity_pulse_period     # the T_p fit_velocity starts from
+    A, w, g, p, lead, multiple, seed = 1.0505, 2.1802, 1.5897, 1.5284, 5.1867, 8.0015, 1428662122
+    t, truth, t0 = _synthetic(A, w, g, p, lead)
+    noise = NOISE * abs(A) * np.random.default_rng(seed).standard_normal(t.size)
+    v = truth + noise + _high_frequency(A, w, g, multiple)(t)
+    t_p = _velocity_pulse_period(v, DT)
+    assert t_p == pytest.approx(0.9 * 2 * np.pi / w, rel=0.02)
+    fit = fit_velocity(t, v)
+    assert fit.gamma == pytest.approx(0.5) and fit.omega == pytest.approx(0.47 * w, rel=0.02)
+    from_truth = fit_velocity(t, v, initial={"A": A, "omega": w, "gamma": g, "phi": p, "t0": t0})
+    assert from_truth.omega == pytest.approx(w, rel=0.01) and from_truth.gamma == pytest.approx(g, rel=0.01)
+    lo, hi = min(fit.window[0], from_truth.window[0]), max(fit.window[1], from_truth.window[1])
+    inside = (t >= lo) & (t <= hi)
+    assert np.sum((fit.velocity(t) - v)[inside] ** 2) > 1.1 * np.sum((from_truth.velocity(t) - v)[inside] ** 2)
+    no_content = fit_velocity(t, truth + noise)
+    assert no_content.omega == pytest.approx(w, rel=0.01) and no_content.gamma == pytest.approx(g, rel=0.01)
 
 
 def test_fit_wavelet_on_an_integrated_record():
