@@ -55,6 +55,17 @@ class Excitation:
         raise NotImplementedError
 
 
+def as_excitation(excitation):
+    """``excitation`` itself if it is an Excitation, a Record's ground acceleration if it has an
+    ``as_ground_acceleration()`` method; otherwise a ValueError that says what is accepted."""
+    if isinstance(excitation, Excitation):
+        return excitation
+    if hasattr(excitation, "as_ground_acceleration"):
+        return excitation.as_ground_acceleration()
+    raise ValueError(f"excitation must be an Excitation (rocking.excitations) or a Record, "
+                     f"got {type(excitation).__name__}")
+
+
 class GroundAcceleration(Excitation):
     """A sampled ground acceleration, linearly interpolated, zero outside the samples.
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import engine
-from .excitations import Excitation, GroundAcceleration
+from .excitations import as_excitation
 from .structures import FlexibleStructure, LinearOscillator, RigidBlock
 
 __all__ = ["simulate", "Response", "Event", "SimulationError", "IMPACT_LAWS"]
@@ -241,11 +241,8 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
     if not isinstance(structure, (FlexibleStructure, RigidBlock, LinearOscillator)):
         raise ValueError(f"structure must be a FlexibleStructure, RigidBlock or LinearOscillator, "
                          f"got {type(structure).__name__}")
-    if excitation is not None and not isinstance(excitation, Excitation):
-        if hasattr(excitation, "as_ground_acceleration"):
-            excitation = excitation.as_ground_acceleration()
-        else:
-            raise ValueError(f"excitation must be an Excitation or a Record, got {type(excitation).__name__}")
+    if excitation is not None:
+        excitation = as_excitation(excitation)
     check_impact_law(impact, restitution)
     if not (0 < rtol < 0.1):
         raise ValueError(f"rtol must be in (0, 0.1), got {rtol!r}")

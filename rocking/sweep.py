@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, engine
+from .excitations import as_excitation
 from .simulate import _ZENO_DTAU, DEFAULT_FREE_TAU, check_impact_law
 
 __all__ = ["Cases", "wavelet_cases", "excitation_cases", "run_sweep", "SweepResult", "default_cache_dir"]
@@ -176,13 +177,7 @@ def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=0.05, impact=
 
     t_end [s] defaults to the end of the excitation plus 20/p, as in :func:`rocking.simulate`.
     """
-    from .excitations import Excitation
-
-    if not isinstance(excitation, Excitation):
-        if hasattr(excitation, "as_ground_acceleration"):
-            excitation = excitation.as_ground_acceleration()
-        else:
-            raise ValueError(f"excitation must be an Excitation or a Record, got {type(excitation).__name__}")
+    excitation = as_excitation(excitation)
     check_impact_law(impact, restitution)
     if not (p > 0 and 0 < alpha < math.pi / 2):
         raise ValueError(f"need p > 0 [rad/s] and 0 < alpha < pi/2 [rad], got p = {p!r}, alpha = {alpha!r}")
