@@ -32,7 +32,8 @@ enum { AUX_MODE, AUX_A, AUX_E, AUX_W, AUX_D, AUX_L, AUX_N };
 /* event rows */
 enum { EV_KIND, EV_TAU, EV_MODE_BEFORE, EV_MODE_AFTER, EV_X_BEFORE, EV_X_AFTER = EV_X_BEFORE + NQ,
        EV_E_BEFORE = EV_X_AFTER + NQ, EV_E_AFTER, EV_L_BEFORE, EV_L_AFTER, EV_FLAGS, EV_N };
-enum { KIND_UPLIFT = 1, KIND_IMPACT, KIND_RETURN, KIND_OVERTURN, KIND_ABORTED_UPLIFT };
+/* an impact that lands in full contact is an impact (its flags say why), not an event kind of its own */
+enum { KIND_UPLIFT = 1, KIND_IMPACT = 2, KIND_OVERTURN = 4, KIND_ABORTED_UPLIFT = 5 };
 enum { FLAG_INADMISSIBLE = 1, FLAG_RETURN = 2, FLAG_ZENO = 4, FLAG_ENERGY_GAIN = 8 };
 /* summary */
 enum { SUM_STATUS, SUM_TAU_FINAL, SUM_THETA_MAX, SUM_TAU_THETA_MAX, SUM_OVERTURNED, SUM_TAU_OVERTURN,
@@ -547,10 +548,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             log_event(&o, KIND_OVERTURN, tau, mode, mode, xb, xb, Eb, Eb, 0, 0, 0);
             break;
         }
-        if (which == IND_CLEARANCE) {
-            log_event(&o, KIND_OVERTURN, tau, mode, mode, xb, xb, Eb, Eb, 0, 0, 0);
-            status = ST_SINGULAR; break;
-        }
+        if (which == IND_CLEARANCE) { status = ST_SINGULAR; break; }
         if (which == SETTLE) {
             double xa[NQ] = {y[0], 0.0, y[2] + cos(c.params[0]) * y[3], 0.0};
             y[1] = 0.0; y[3] = 0.0; y[2] = xa[2];

@@ -56,7 +56,7 @@ AUX_N = 6
 EV = dict(KIND=0, TAU=1, MODE_BEFORE=2, MODE_AFTER=3, X_BEFORE=4, X_AFTER=4 + NQ, E_BEFORE=4 + 2 * NQ,
           E_AFTER=5 + 2 * NQ, L_BEFORE=6 + 2 * NQ, L_AFTER=7 + 2 * NQ, FLAGS=8 + 2 * NQ)
 EV_N = 9 + 2 * NQ
-EVENT_KINDS = {1: "uplift", 2: "impact", 3: "return", 4: "overturn", 5: "aborted_uplift"}
+EVENT_KINDS = {1: "uplift", 2: "impact", 4: "overturn", 5: "aborted_uplift"}
 FLAGS = dict(INADMISSIBLE=1, RETURN=2, ZENO=4, ENERGY_GAIN=8)
 SUM = dict(STATUS=0, TAU_FINAL=1, THETA_MAX=2, TAU_THETA_MAX=3, OVERTURNED=4, TAU_OVERTURN=5,
            N_IMPACTS=6, N_UPLIFTS=7, N_RETURNS=8, N_STEPS=9, N_REJECTED=10, N_GAIN=11, E0=12,
