@@ -451,7 +451,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         if (bp < n_breaks && breaks[bp] < limit) limit = breaks[bp];
         if (c.exc_kind == EXC_TABLE) {
             double t0 = cfg[CFG_TABLE_TAU0], dt = cfg[CFG_TABLE_DTAU];
-            double k = floor((tau - t0) / dt + 1e-9) + 1.0;
+            double k = fmax(floor((tau - t0) / dt + 1e-9) + 1.0, 0.0);  /* the next sample, or the first */
             double next = t0 + k * dt;
             if (k >= 0 && k <= (double)(n_table - 1) && next > tau && next < limit) limit = next;
         }

@@ -243,3 +243,14 @@ def test_rigid_limit_flexible_approaches_housner_point_mass(omega_over_p, ratio,
         errors.append(abs(flex.theta_max_over_alpha - rigid.theta_max_over_alpha))
     assert errors[1] < errors[0]
     assert errors[1] < 0.02
+
+
+def test_a_record_that_starts_late_with_a_jump_is_integrated_exactly():
+    """The steps stop at the first sample of a record that starts at t0 > 0 with a non-zero value:
+    the undamped oscillator then follows the step response -(a/omega^2)(1 - cos(omega (t - t0)))."""
+    t0, a, omega_n = 2.0, 3.0, 7.0
+    t = t0 + np.arange(0, 3, 0.01)
+    grid = np.linspace(t0, 4.0, 201)
+    r = R.simulate(R.LinearOscillator(omega_n, 0.0), R.GroundAcceleration(t, np.full_like(t, a)), t_end=4.0,
+                   t_eval=grid, rtol=1e-10)
+    np.testing.assert_allclose(r.u, -(a / omega_n**2) * (1 - np.cos(omega_n * (grid - t0))), atol=1e-9)
