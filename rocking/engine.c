@@ -456,10 +456,11 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             if (k >= 0 && k <= (double)(n_table - 1) && next > tau && next < limit) limit = next;
         }
         h = fmin(h, h_max);
+        double h_wanted = h;  /* the controller's step, kept when a kink cuts this one short */
         int to_limit = 0;
         if (tau + h >= limit) { h = limit - tau; to_limit = 1; }
         if (h <= 1e-14 * fmax(1.0, fabs(tau))) {
-            if (to_limit) { tau = limit; fresh = 1; continue; }
+            if (to_limit) { tau = limit; fresh = 1; h = h_wanted; continue; }
             status = ST_STEP_UNDERFLOW; break;
         }
         double err = dopri_step(&c, mode, tau, h, y, k1, y1, k7, &d);
@@ -473,6 +474,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         for (int i = 0; i < NY; i++) if (!isfinite(y1[i])) status = ST_NONFINITE;
         if (status) break;
         double h_next = h * fmin(5.0, fmax(0.2, 0.9 * pow(fmax(err, 1e-10), -0.2)));
+        if (to_limit) h_next = fmax(h_next, h_wanted);
 
         /* events on this step: the earliest falling crossing */
         double g0[MAX_IND], g1[MAX_IND];

@@ -33,3 +33,11 @@ def pre_impact_state(draw):
     uh_d = draw(rate)
     th_d = -s * draw(st.floats(1e-3, 3.0))   # s*theta decreasing through 0
     return a, s, (uh, 0.0, uh_d, th_d)
+
+
+def scaled(base):
+    """``base`` examples under the default profiles (40 examples), proportionally more under
+    `thorough` (HYPOTHESIS_PROFILE=thorough): for property tests whose examples are whole simulations."""
+    from hypothesis import settings
+
+    return max(1, round(base * settings.default.max_examples / 40))

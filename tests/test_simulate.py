@@ -126,9 +126,12 @@ def test_linear_oscillator_matches_duhamel_closed_form():
        zeta=st.floats(0.02, 0.2), omega_over_p=st.floats(1.0, 8.0), ratio=st.floats(0.1, 1.5),
        gamma=st.floats(0.75, 4.0), phi=st.floats(-math.pi / 8, 7 * math.pi / 8),
        p1=rst.p, p2=rst.p)
-@settings(max_examples=25)
+@settings(max_examples=rst.scaled(25))
 @example(alpha=0.15, omega_n_over_p=10.0, zeta=0.05, omega_over_p=4.0, ratio=0.9, gamma=1.0, phi=0.0,
          p1=1.0, p2=3.0)
+# the pulse's start rounds to tau = 1.8e-15: once stalled the integrator (step clobbered by the kink)
+@example(alpha=0.1, omega_n_over_p=4.0, zeta=0.125, omega_over_p=1.0, ratio=1.0, gamma=3.235281104086493,
+         phi=0.0, p1=0.5, p2=2.457024922557228)
 def test_similitude_dimensional_structures_agree_in_dimensionless_terms(
         alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, p1, p2):
     """Two structures with equal groups, built dimensionally, give the same theta/alpha(tau).
@@ -170,7 +173,7 @@ _drawn = dict(alpha=rst.alpha, omega_n_over_p=rst.omega_n_over_p, zeta=rst.zeta,
 
 
 @given(law=st.sampled_from(["rigid", "sticking"]), **_drawn)
-@settings(max_examples=25)
+@settings(max_examples=rst.scaled(25))
 def test_rigid_and_sticking_impacts_lose_energy(law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma,
                                                phi):
     r = _drawn_response(alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, law)
@@ -182,7 +185,7 @@ def test_rigid_and_sticking_impacts_lose_energy(law, alpha, omega_n_over_p, zeta
 
 
 @given(law=st.sampled_from(["rigid", "momentum"]), **_drawn)
-@settings(max_examples=25)
+@settings(max_examples=rst.scaled(25))
 def test_rigid_and_momentum_conserve_angular_momentum_about_the_impacting_corner(
         law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi):
     r = _drawn_response(alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, law)
@@ -199,7 +202,7 @@ AUDIT_BOUND = 1e-5
 
 
 @given(law=st.sampled_from(list(R.IMPACT_LAWS)), **_drawn)
-@settings(max_examples=25)
+@settings(max_examples=rst.scaled(25))
 @example(law="rigid", alpha=0.15, omega_n_over_p=10.0, zeta=0.05, omega_over_p=4.0, ratio=0.9, gamma=1.0,
          phi=0.0)
 def test_energy_audit_residual_is_small(law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi):
@@ -224,7 +227,7 @@ def test_momentum_law_reports_energy_gain():
 # --- The rigid limit -------------------------------------------------------------
 
 @given(omega_over_p=st.floats(1.5, 3.5), ratio=st.floats(0.6, 1.2), alpha=st.floats(0.1, 0.25))
-@settings(max_examples=6)
+@settings(max_examples=rst.scaled(6))
 @example(omega_over_p=2.0, ratio=0.8, alpha=0.15)
 def test_rigid_limit_flexible_approaches_housner_point_mass(omega_over_p, ratio, alpha):
     """As omega_n/p grows the flexible response converges to Housner's point mass (same p,
