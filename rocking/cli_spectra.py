@@ -8,7 +8,6 @@ as ``rocking spectrum: error: <message>`` with exit status 2.
 from __future__ import annotations
 
 import json
-import math
 
 __all__ = ["add_commands", "parse_range", "parse_excitation"]
 
@@ -45,20 +44,14 @@ def add_commands(subparsers):
 
 def parse_range(text, what="--omega-n"):
     """START:STOP:N -> N evenly spaced values from START to STOP (numpy.linspace); ValueError if malformed."""
-    import numpy as np
+    from .cli_maps import parse_grid
 
-    parts = text.split(":")
-    try:
-        if len(parts) != 3:
-            raise ValueError
-        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
-    except ValueError:
-        raise ValueError(f"{what} takes START:STOP:N (numbers, N an integer), got {text!r}") from None
-    if not (math.isfinite(start) and math.isfinite(stop) and 0 < start < stop):
+    grid = parse_grid(text, what)
+    if len(grid) < 2:
+        raise ValueError(f"{what}: N must be at least 2 (the SDM integrates between START and STOP), got {len(grid)}")
+    if not (0 < grid[0] < grid[-1]):
         raise ValueError(f"{what}: need 0 < START < STOP [rad/s], got {text!r}")
-    if n < 2:
-        raise ValueError(f"{what}: N must be at least 2 (the SDM integrates between START and STOP), got {n}")
-    return np.linspace(start, stop, n)
+    return grid
 
 
 def parse_excitation(spec):

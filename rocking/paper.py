@@ -19,6 +19,7 @@ from . import maps, probability, records, spectra, sweep
 from .excitations import MPWavelet
 from .fitting import fit_wavelet
 from .intensity import intensity_measures
+from .plotting import pyplot
 from .scaling import scale_record
 from .simulate import simulate
 from .structures import G, FlexibleStructure, LinearOscillator
@@ -73,22 +74,13 @@ def _grids(quick):
     return np.linspace(1, 8, 30), np.linspace(0.1, 1.5, 30), np.linspace(2, 50, 49), 49
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def _paper_structure():
     return FlexibleStructure.from_dimensionless(P, ALPHA, OMEGA_N / P, ZETA)
 
 
 def figure_2(out, quick, **options):
     """Time histories of a non-pulse and a pulse-type record and the responses (Fig. 2)."""
-    plt = _plt()
+    plt = pyplot(out)
     structure = _paper_structure()
     fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex="col", constrained_layout=True)
     found = {}
@@ -160,7 +152,7 @@ def figure_4(out, quick, **options):
 
 def figure_6(out, quick, **options):
     """One record scaled for one structure, a wavelet for another, alike in dimensionless terms (Fig. 6)."""
-    plt = _plt()
+    plt = pyplot(out)
     rec = records.load(PULSE_RECORD)
     fit = fit_wavelet(rec)
     target = dict(omega_over_p=4.0, amplitude=0.5, alpha=ALPHA, omega_n_over_p=10.0, zeta=ZETA)
@@ -245,7 +237,7 @@ def figure_10(out, quick, **options):
     """The regions where pulse analysis is sensitive (Fig. 10)."""
     from .plot_maps import add_sensitivity_overlay
 
-    plt = _plt()
+    plt = pyplot(out)
     w, a = np.linspace(1, 8, 200), np.linspace(0.1, 1.5, 200)
     fig, ax = plt.subplots(figsize=(5.5, 4.2), constrained_layout=True)
     add_sensitivity_overlay(ax, w, a)
@@ -263,7 +255,7 @@ def figure_10(out, quick, **options):
 
 def figure_11(out, quick, **options):
     """Dimensionless spectra for bin-1A wavelets over intensities (Fig. 11)."""
-    plt = _plt()
+    plt = pyplot(out)
     ratios = np.linspace(2, 30, 15 if quick else 57)
     w_list = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0]
     amps = [0.3, 0.6, 0.9, 1.2, 1.5]
@@ -377,7 +369,7 @@ def figure_17(out, quick, **options):
     """The densities f(gamma), f(phi) and P(Bin) (Fig. 17); the defaults are PROVISIONAL."""
     from .plot_maps import plot_bin_probabilities
 
-    plt = _plt()
+    plt = pyplot(out)
     fg, fp = probability.PROVISIONAL_F_GAMMA, probability.PROVISIONAL_F_PHI
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.2), constrained_layout=True)
     g = np.linspace(0.5, 4.5, 300)

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
+from .plotting import pyplot
 from .structures import G
 from .wavelet import mp_acceleration
 
@@ -27,10 +26,7 @@ def plot_wavelet_fit(record, fit, path=None, *, span=None):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
-    if path is not None:
-        matplotlib.use("Agg")                  # files only: no display needed
-    import matplotlib.pyplot as plt
+    plt = pyplot(path)
 
     t = record.time
     windows = [fit.window] + ([fit.second.window] if fit.second is not None else [])

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import maps
+from .plotting import pyplot
 
 __all__ = ["plot_demand_map", "plot_bin_statistics", "plot_mad", "plot_sdm_map", "plot_exceedance",
            "plot_bin_probabilities", "add_sensitivity_overlay", "DEMAND_LEVELS", "MAD_LEVELS", "PROBABILITY_LEVELS"]
@@ -25,14 +26,6 @@ PROBABILITY_LEVELS = (0.1, 0.25, 0.5, 0.75, 0.9)
 
 _XLABEL = r"$\omega/p$"
 _YLABEL = r"$Ap/(g\tan\alpha)$"
-
-
-def _pyplot(path):
-    import matplotlib
-    if path is not None:
-        matplotlib.use("Agg")            # files only: no display needed
-    import matplotlib.pyplot as plt
-    return plt
 
 
 def _finish(fig, path, plt):
@@ -82,7 +75,7 @@ def _structure_label(ds):
 
 def plot_demand_map(ds, path=None, *, variable="demand", levels=DEMAND_LEVELS, overlay=True, title=None):
     """One demand map (a Dataset of :func:`rocking.maps.demand_map`): contours of theta_max/alpha [-]."""
-    plt = _pyplot(path)
+    plt = pyplot(path)
     fig, ax = plt.subplots(figsize=(4.6, 3.8), constrained_layout=True)
     _contour(ax, ds[variable], levels, overlay)
     if title is None:
@@ -98,7 +91,7 @@ def plot_demand_map(ds, path=None, *, variable="demand", levels=DEMAND_LEVELS, o
 def plot_bin_statistics(statistics, path=None, *, levels=DEMAND_LEVELS, overlay=True):
     """Fig. 15: the median (left) and maximum (right) over the 20 bins of theta_max/alpha [-],
     one row per structure. statistics: a list of Datasets of :func:`rocking.maps.bin_statistics`."""
-    plt = _pyplot(path)
+    plt = pyplot(path)
     rows = len(statistics)
     fig, axes = plt.subplots(rows, 2, figsize=(8.2, 3.1 * rows), squeeze=False, constrained_layout=True,
                              sharex=True, sharey=True)
@@ -112,7 +105,7 @@ def plot_bin_statistics(statistics, path=None, *, levels=DEMAND_LEVELS, overlay=
 def plot_mad(statistics, path=None, *, levels=MAD_LEVELS, overlay=True):
     """Fig. 16: the median absolute deviation over the bins of theta_max/alpha [-], one panel per
     structure (unequally spaced contours)."""
-    plt = _pyplot(path)
+    plt = pyplot(path)
     n = len(statistics)
     fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.5), squeeze=False, constrained_layout=True)
     for ax, stats in zip(axes[0], statistics):
@@ -123,7 +116,7 @@ def plot_mad(statistics, path=None, *, levels=MAD_LEVELS, overlay=True):
 
 def plot_sdm_map(ds, path=None, *, levels=(0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9), overlay=True):
     """Fig. 12: contours of the spectral demand measure [-] (a Dataset of :func:`rocking.maps.sdm_map`)."""
-    plt = _pyplot(path)
+    plt = pyplot(path)
     fig, ax = plt.subplots(figsize=(4.6, 3.8), constrained_layout=True)
     _contour(ax, ds["sdm"], levels, overlay)
     shape = ds.attrs.get("shape", "")
@@ -137,7 +130,7 @@ def plot_sdm_map(ds, path=None, *, levels=(0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0
 def plot_exceedance(ds, path=None, *, levels=PROBABILITY_LEVELS, overlay=True):
     """Fig. 18: contours of lambda(x) [-], one row per structure and one column per threshold x.
     ds: a Dataset of :func:`rocking.probability.exceedance_maps`."""
-    plt = _pyplot(path)
+    plt = pyplot(path)
     lam = ds["exceedance"]
     structures = lam["structure"].values if "structure" in lam.dims else [None]
     xs = lam["x"].values
@@ -157,7 +150,7 @@ def plot_exceedance(ds, path=None, *, levels=PROBABILITY_LEVELS, overlay=True):
 
 def plot_bin_probabilities(p_bin, path=None):
     """P(Bin) [-] (Eq. 11) as a 5 x 4 heat map: gamma bins 1-5 down, phi bins A-D across."""
-    plt = _pyplot(path)
+    plt = pyplot(path)
     values = np.array([float(p_bin.sel(bin=name)) for name in maps.BIN_NAMES]).reshape(5, 4)
     fig, ax = plt.subplots(figsize=(4.4, 4.2), constrained_layout=True)
     image = ax.imshow(values, cmap="Greys", vmin=0, vmax=max(values.max(), 1e-12) * 1.25)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .plotting import _pyplot
+from .plotting import pyplot
 from .structures import G
 from .wavelet import mp_acceleration
 
@@ -51,7 +51,7 @@ def plot_rocking_spectra(spectra, path=None, *, linear=True, title=None, max_leg
     -------
     matplotlib.figure.Figure
     """
-    plt = _pyplot()
+    plt = pyplot(path)
     spectra = list(spectra)
     if not spectra:
         raise ValueError("plot_rocking_spectra: no spectra to draw")
@@ -118,7 +118,7 @@ def plot_record_wavelet_spectra(comparison, path=None, *, title=None, ax=None, i
     -------
     matplotlib.figure.Figure
     """
-    plt = _pyplot()
+    plt = pyplot(path)
     c = comparison
     if ax is None:
         fig, ax = plt.subplots(figsize=(8.0, 4.0), constrained_layout=True)

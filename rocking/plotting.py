@@ -1,16 +1,15 @@
-"""Figures drawn from results (matplotlib, Agg backend unless one is already chosen)."""
+"""Figures drawn from results, and the one way every plotting module gets pyplot."""
 
 import numpy as np
 
 
-def _pyplot():
+def pyplot(path=None):
+    """matplotlib.pyplot for a figure; one drawn to a file [path] needs no display, so it gets
+    the Agg backend (a session that draws to the screen keeps its own when path is None)."""
     import matplotlib
 
-    if matplotlib.get_backend().lower() not in ("agg", "pdf", "svg", "ps", "cairo"):
-        try:
-            matplotlib.use("Agg")
-        except Exception:  # a GUI backend already in use is fine for interactive work
-            pass
+    if path is not None:
+        matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     return plt
@@ -22,7 +21,7 @@ def plot_response(response, path=None, title=None):
     The ground acceleration [g] is drawn above them. Returns the figure; saves it to
     ``path`` [file name] when given.
     """
-    plt = _pyplot()
+    plt = pyplot(path)
     r = response
     flexible = r.structure.model == "flexible"
     rows = 3 if flexible else 2

@@ -19,6 +19,11 @@ def _positive(name, value, what):
         raise ValueError(f"{what}: {name} must be a finite number > 0, got {value!r}")
 
 
+def _slenderness(alpha, what):
+    if not (isinstance(alpha, (int, float)) and 0 < alpha < math.pi / 2):
+        raise ValueError(f"{what}: alpha must be in (0, pi/2) [rad], got {alpha!r}")
+
+
 def _damping(value, what):
     if not (isinstance(value, (int, float)) and math.isfinite(value) and 0 <= value < 1):
         raise ValueError(f"{what}: zeta must be a damping ratio in [0, 1), got {value!r}")
@@ -54,9 +59,7 @@ class FlexibleStructure:
         omega_n/p [-] and damping ratio zeta [-]."""
         _positive("p", p, "FlexibleStructure.from_dimensionless")
         _positive("omega_n_over_p", omega_n_over_p, "FlexibleStructure.from_dimensionless")
-        if not (isinstance(alpha, (int, float)) and 0 < alpha < math.pi / 2):
-            raise ValueError(f"FlexibleStructure.from_dimensionless: alpha must be in (0, pi/2) [rad], "
-                             f"got {alpha!r}")
+        _slenderness(alpha, "FlexibleStructure.from_dimensionless")
         R0 = g / p**2
         return cls(R0 * math.cos(alpha), R0 * math.sin(alpha), omega_n_over_p * p, zeta, g)
 
@@ -93,6 +96,8 @@ class FlexibleStructure:
 
 
 _KINDS = {"point-mass": "point_mass", "rectangular": "rectangular_block"}
+#: p^2 R / g of each kind, as derive/rigid.py derives it: g R / (R^2 + I_c) with I_c = 0 or R^2/3.
+_P_SQUARED_R_OVER_G = {"point-mass": 1.0, "rectangular": 0.75}
 
 
 @dataclass(frozen=True)
@@ -124,10 +129,10 @@ class RigidBlock:
     def from_dimensionless(cls, p, alpha, kind="point-mass", g=G):
         """The block with frequency parameter p [rad/s] and slenderness alpha [rad]."""
         _positive("p", p, "RigidBlock.from_dimensionless")
-        if not (isinstance(alpha, (int, float)) and 0 < alpha < math.pi / 2):
-            raise ValueError(f"RigidBlock.from_dimensionless: alpha must be in (0, pi/2) [rad], got {alpha!r}")
-        factor = 1.0 if kind == "point-mass" else 0.75
-        R = factor * g / p**2
+        _slenderness(alpha, "RigidBlock.from_dimensionless")
+        if kind not in _KINDS:
+            raise ValueError(f"RigidBlock: kind must be one of {sorted(_KINDS)}, got {kind!r}")
+        R = _P_SQUARED_R_OVER_G[kind] * g / p**2
         return cls(R * math.cos(alpha), R * math.sin(alpha), kind, g)
 
     @property
@@ -143,8 +148,7 @@ class RigidBlock:
     @property
     def p(self):
         """Frequency parameter [rad/s]: sqrt(g/R) (point mass) or sqrt(3g/(4R)) (rectangular)."""
-        factor = 1.0 if self.kind == "point-mass" else 0.75
-        return math.sqrt(factor * self.g / self.R)
+        return math.sqrt(_P_SQUARED_R_OVER_G[self.kind] * self.g / self.R)
 
     @property
     def model(self):

@@ -6,7 +6,6 @@ import subprocess
 import sys
 
 import casadi as ca
-import numpy as np
 import pytest
 
 import rocking as R
