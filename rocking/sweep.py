@@ -39,6 +39,9 @@ FIELDS = {
     "status": "1",
 }
 MODEL_NAMES = {v: k for k, v in engine.MODELS.items()}
+# the fields read straight from one column of the engine's summary
+_SUMMARY_COLUMN = {"theta_max": "THETA_MAX", "overturned": "OVERTURNED", "n_impacts": "N_IMPACTS",
+                   "n_uplifts": "N_UPLIFTS"}
 
 
 @dataclass
@@ -266,25 +269,19 @@ class SweepResult:
         energy_residual (relative), status; NaN where the case failed."""
         S = engine.SUM
         s = self.summaries
-        if name == "theta_max":
-            out = s[:, S["THETA_MAX"]].copy()
-        elif name == "overturned":
-            out = s[:, S["OVERTURNED"]].copy()
-        elif name == "n_impacts":
-            out = s[:, S["N_IMPACTS"]].copy()
-        elif name == "n_uplifts":
-            out = s[:, S["N_UPLIFTS"]].copy()
-        elif name == "energy_residual":
+        if name == "status":
+            return s[:, S["STATUS"]].reshape(self.cases.shape)
+        if name == "energy_residual":
             with np.errstate(invalid="ignore", divide="ignore"):
                 out = np.where(s[:, S["E_MAX"]] > 0, s[:, S["RESIDUAL"]] / s[:, S["E_MAX"]], 0.0)
-        elif name == "status":
-            return s[:, S["STATUS"]].reshape(self.cases.shape)
+        elif name in _SUMMARY_COLUMN:
+            out = s[:, S[_SUMMARY_COLUMN[name]]].copy()
         else:
             raise ValueError(f"unknown field {name!r}; choose from {sorted(FIELDS)}")
         out[self.failed] = np.nan
         return out.reshape(self.cases.shape)
 
-    def to_dataset(self, name="theta_max_over_alpha"):
+    def to_dataset(self):
         """An xarray Dataset: theta_max_over_alpha and the other fields on the grid, with units."""
         import xarray as xr
 
