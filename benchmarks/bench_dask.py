@@ -24,7 +24,7 @@ from rocking import maps
 
 def _load_engine():
     """Load (or build) the compiled engine in a worker, outside the timing."""
-    from rocking import engine
+    from rocking._engine import build as engine
 
     engine.load()
 

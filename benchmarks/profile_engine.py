@@ -37,7 +37,8 @@ for _ in range({passes}):
 """,
     "sweep": """
 import numpy as np
-from rocking import engine, sweep
+from rocking import sweep
+from rocking._engine import build as engine
 grid = dict(omega_over_p=np.linspace(1, 8, 6), amplitude=np.linspace(0.1, 1.5, 6), gamma=np.array([1.0, 2.0]),
             phi=np.array([0.0, np.pi / 2]))
 cases = [sweep.wavelet_cases(dict(omega_n_over_p=s, **grid), alpha=0.15) for s in (4.0, 24.0, "rigid")]

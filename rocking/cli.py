@@ -300,7 +300,7 @@ def cmd_simulate(args):
 
 def _check_run_length(structure, excitation, t_end):
     """Refuse a run whose output grid (every 0.02/p, as simulate's default) would not fit."""
-    from rocking._encoder import DEFAULT_FREE_TAU, excitation_extent, excitation_terms, model_terms
+    from rocking._engine.encoder import DEFAULT_FREE_TAU, excitation_extent, excitation_terms, model_terms
     from rocking.simulate import DEFAULT_OUTPUT_DTAU
 
     p = model_terms(structure).p
@@ -485,7 +485,7 @@ def main(argv=None):
 
 
 def _run(args):
-    from rocking.engine import EngineError
+    from rocking._engine.build import EngineError
     from rocking.simulate import SimulationError
 
     try:

@@ -6,7 +6,7 @@ zeta = 0.05) under an M&P wavelet (omega/p = 4, A p/(g tan alpha) = 0.9,
 gamma = 1, phi = 0), prints the summary and writes the Fig. 2 style history.
 
 The derivation check regenerates generated/ from derive/ (10-15 s). A check that
-passed is remembered under ``rocking.engine.cache_root() / "derivation-check"``, keyed
+passed is remembered under ``rocking._engine.build.cache_root() / "derivation-check"``, keyed
 like the engine cache on what decides its outcome: the derive/ and generated/ sources
 and the SymPy and CasADi versions. While none of them changes, the check is not redone.
 """
@@ -46,7 +46,7 @@ def derivation_check_key():
 
 
 def _marker(key):
-    from rocking.engine import cache_root
+    from rocking._engine.build import cache_root
 
     return cache_root() / "derivation-check" / f"{key}.passed"
 

@@ -1,7 +1,7 @@
 """Ground motions as excitations: sampled records and pulses with closed forms.
 
 Each excitation gives its ground acceleration [m/s^2] (positive towards +x) as a
-NumPy function of time. The engine never sees these objects: rocking._encoder maps
+NumPy function of time. The engine never sees these objects: rocking._engine.encoder maps
 each to its dimensionless terms, and the engine evaluates pulses with the formulas
 derived in derive/excitation.py and stops its steps at every kink or jump of the
 excitation (the ends of a pulse, from its generated support, and every sample of a

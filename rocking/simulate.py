@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _layout as L
-from . import engine
-from ._encoder import (DEFAULT_FREE_TAU, ENERGY_RESIDUAL_WARNING, IMPACT_LAWS, IntegratorOptions,
+from ._engine import layout as L
+from ._engine import build as engine
+from ._engine.encoder import (DEFAULT_FREE_TAU, ENERGY_RESIDUAL_WARNING, IMPACT_LAWS, IntegratorOptions,
                        check_impact_law, encode, energy_residual, excitation_terms,
                        model_terms, starting_at_first_sample, tighter)
 from .excitations import as_excitation

@@ -37,7 +37,7 @@ from .fitting import fit_wavelet
 from .intensity import intensity_measures, response_spectrum
 from .records import Record
 from .scaling import scale_record
-from ._encoder import check_impact_law, excitation_extent, excitation_terms
+from ._engine.encoder import check_impact_law, excitation_extent, excitation_terms
 from .structures import G
 
 __all__ = [

@@ -1,8 +1,8 @@
 """The one sweep engine under spectra, demand maps and probability.
 
 A sweep is a set of dimensionless cases (one row each of the engine's config
-arrays, see :mod:`rocking.engine`) laid on a labelled grid. It runs in chunks,
-each a single compiled call (:func:`rocking.engine.run_batch`), on a pluggable
+arrays, see :mod:`rocking._engine.build`) laid on a labelled grid. It runs in chunks,
+each a single compiled call (:func:`rocking._engine.build.run_batch`), on a pluggable
 executor: threads (the compiled call releases the GIL), processes, or a Dask
 ``distributed.Client`` for users who outgrow one machine. Each finished chunk is
 written atomically (fsync, rename) to an on-disk cache keyed by every parameter of
@@ -26,9 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, engine
-from . import _layout as L
-from ._encoder import (MODEL_NAMES, MODEL_TABLES, IntegratorOptions, check_impact_law, encode, energy_residual, excitation_terms,
+from . import __version__
+from ._engine import build as engine
+from ._engine import layout as L
+from ._engine.encoder import (MODEL_NAMES, MODEL_TABLES, IntegratorOptions, check_impact_law, encode, energy_residual, excitation_terms,
                        pulse_support, starting_at_first_sample, tighter)
 from .caches import atomic_write
 from .excitations import as_excitation
@@ -47,7 +48,7 @@ FIELDS = {
     "energy_residual": "1",
     "status": "1",
 }
-#: The rigid models a sweep names in place of omega_n/p (rocking._encoder.MODEL_TABLES).
+#: The rigid models a sweep names in place of omega_n/p (rocking._engine.encoder.MODEL_TABLES).
 RIGID_MODELS = ("rigid", "rigid-block")
 # the fields read straight from one column of the engine's summary
 _SUMMARY_COLUMN = {"theta_max": "THETA_MAX", "overturned": "OVERTURNED", "n_impacts": "N_IMPACTS",
@@ -58,7 +59,7 @@ _SUMMARY_COLUMN = {"theta_max": "THETA_MAX", "overturned": "OVERTURNED", "n_impa
 class Cases:
     """Dimensionless cases, one a row, and the grid they lie on.
 
-    cfg (n, CFG.n), icfg (n, ICFG.n), exc (n, k): the engine's arrays (rocking._layout); table: a record shared
+    cfg (n, CFG.n), icfg (n, ICFG.n), exc (n, k): the engine's arrays (rocking._engine.layout); table: a record shared
     by every case; dims/coords: the grid (n = product of the coordinate lengths, C order);
     attrs: the parameters that are the same for every case, for the result's metadata.
     """

@@ -27,7 +27,7 @@ def validate_mp(A, omega, gamma, phi, t0=0.0):
 def mp_support(omega, gamma, t0=0.0):
     """(start, end) of the pulse [s]: t0 -/+ pi gamma / omega, from the generated support of the
     wavelet (derive/excitation.py's Piecewise), taken with p = 1 rad/s so that tau = t."""
-    from ._encoder import pulse_support
+    from ._engine.encoder import pulse_support
 
     start, end = pulse_support("mp_wavelet", [[1.0, omega, gamma, 0.0, t0]])[0]
     return float(start), float(end)

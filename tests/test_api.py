@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import rocking as R
-from rocking._encoder import excitation_terms
+from rocking._engine.encoder import excitation_terms
 
 G = 9.81
 

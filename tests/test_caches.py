@@ -11,8 +11,9 @@ import textwrap
 import numpy as np
 import pytest
 
-from rocking import _layout as L
-from rocking import caches, engine, sweep
+from rocking._engine import layout as L
+from rocking import caches, sweep
+from rocking._engine import build as engine
 from cli_helper import run
 
 

@@ -9,7 +9,7 @@ import pytest
 from cli_helper import run
 
 import rocking as R
-from rocking import _layout as L
+from rocking._engine import layout as L
 
 GRID = ["--omega-over-p", "1:2:2", "--amplitude", "0.5:1:2"]
 
@@ -121,7 +121,8 @@ def test_plot_writes_the_file_it_names(tmp_path, capsys):
 
 
 def test_sweep_warnings_are_one_line(tmp_path, capsys, monkeypatch):
-    from rocking import engine, sweep
+    from rocking import sweep
+    from rocking._engine import build as engine
 
     real = sweep._run_chunk
 

@@ -13,8 +13,8 @@ import pytest
 
 import rocking as R
 import rocking.generated as generated
-from rocking import _layout as L
-from rocking import engine
+from rocking._engine import layout as L
+from rocking._engine import build as engine
 from rocking.generated import models as tables
 
 
@@ -56,7 +56,7 @@ def test_interface_is_generated_from_the_one_layout():
 
 def _engine_code():
     """engine.c without its comments."""
-    src = (engine.resources.files("rocking") / "engine.c").read_text()
+    src = (engine.resources.files("rocking._engine") / "engine.c").read_text()
     return re.sub(r"/\*.*?\*/", "", src, flags=re.S)
 
 

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 import rocking as R
-from rocking import _layout as L
-from rocking import engine, sweep
+from rocking._engine import layout as L
+from rocking import sweep
+from rocking._engine import build as engine
 
 G = 9.81
 

@@ -6,7 +6,7 @@
  * CasADi function generated from derive/, code-generated to C in rocking_kernels.c, and
  * reached through the model table rk_models[] (rocking_models.c), which engine.py writes
  * from rocking.generated.models. The layouts of the arrays shared with Python are
- * generated from rocking/_layout.py and appended to rocking_kernels.h.
+ * generated from rocking/_engine/layout.py and appended to rocking_kernels.h.
  *
  * What is here: Dormand-Prince 5(4) with its continuous extension, event location on the
  * dense output (with a search for excursions that start and end inside one step), and one
@@ -16,7 +16,7 @@
  */
 #include <math.h>
 #include <string.h>
-#include "rocking_kernels.h"  /* the kernels, then the interface (rocking/_layout.py) */
+#include "rocking_kernels.h"  /* the kernels, then the interface (rocking/_engine/layout.py) */
 
 #define MAX_CHAIN 8
 

@@ -4,7 +4,7 @@ engine's arrays, with one validation for every path (``simulate()`` and every sw
 The structure and excitation objects know nothing of the engine; this module maps them to
 the model tables of ``rocking.generated.models`` (a model name and its dimensionless
 parameters, a pulse name and its dimensionless parameters, or a record's samples) and lays
-cases into the layouts of :mod:`rocking._layout`, vectorised over any number of cases.
+cases into the layouts of :mod:`rocking._engine.layout`, vectorised over any number of cases.
 """
 
 import dataclasses
@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _layout as L
-from .generated import BUILDERS
-from .generated import models as tables
+from . import layout as L
+from ..generated import BUILDERS
+from ..generated import models as tables
 
 #: The impact laws (docs: *Impact laws*), in the engine's order.
 IMPACT_LAWS = tuple(tables.LAWS)
@@ -122,8 +122,8 @@ class ModelTerms:
 def model_terms(structure):
     """The :class:`ModelTerms` of a FlexibleStructure, RigidBlock, LinearOscillator or
     MultiMassStructure."""
-    from .multimass import MultiMassStructure
-    from .structures import FlexibleStructure, LinearOscillator, RigidBlock
+    from ..multimass import MultiMassStructure
+    from ..structures import FlexibleStructure, LinearOscillator, RigidBlock
 
     if isinstance(structure, MultiMassStructure):
         # energies of the multi-mass tables are over M R^2 p^2 (derive/multimass.py)
@@ -158,7 +158,7 @@ class ExcitationTerms:
 def excitation_terms(excitation, p, g):
     """The :class:`ExcitationTerms` of an excitation for a structure of frequency p [rad/s]
     under gravity g [m/s^2]; None for free motion."""
-    from . import excitations as E
+    from .. import excitations as E
 
     if excitation is None:
         return None

@@ -29,8 +29,8 @@ import numpy as np
 import rocking.generated as generated
 from rocking.generated import models as tables
 
-from . import _layout as L
-from .caches import atomic_write, cache_root
+from . import layout as L
+from ..caches import atomic_write, cache_root
 
 #: The kernels the engine calls, by name: every function a model table or a pulse names.
 KERNELS = tuple(dict.fromkeys(
@@ -49,7 +49,7 @@ def _kernel_functions():
 
 def _kernel_sources():
     """The kernels as C (source, header), written by CasADi's code generator, with the engine's
-    interface (rocking_interface.h, from rocking._layout) appended to the header and the model
+    interface (rocking_interface.h, from rocking._engine.layout) appended to the header and the model
     table (rocking_models.c) to the source."""
     with tempfile.TemporaryDirectory() as tmp:
         cg = ca.CodeGenerator("rocking_kernels.c", {"with_header": True, "casadi_real": "double"})
@@ -73,13 +73,13 @@ def _depends_on_acceleration(name):
 
 def model_table_source():
     """rocking_models.c: the model and pulse tables of rocking.generated.models as C data."""
-    lines = ["", "/* The model tables, written by rocking/engine.py from rocking.generated.models. */"]
+    lines = ["", "/* The model tables, written by rocking/_engine/build.py from rocking.generated.models. */"]
     models = []
     for name, spec in tables.MODELS.items():
         nx = len(spec["state"])
         if nx > L.MAX_NX or len(spec["params"]) > L.MAX_PARAMS or len(spec["energy_terms"]) > L.MAX_ENERGY_TERMS \
                 or max(len(spec["rocking_guards"]), len(spec["contact_guards"])) > L.MAX_GUARDS:
-            raise RuntimeError(f"model {name!r} is larger than the engine's limits (rocking/_layout.py)")
+            raise RuntimeError(f"model {name!r} is larger than the engine's limits (rocking/_engine/layout.py)")
         roles = dict(spec["kernels"], contact_map=spec["contact_map"])
         fields = [f".nx = {nx}", f".nq = {nx // 2}", f".n_params = {len(spec['params'])}",
                   f".theta_index = {-1 if spec['theta_index'] is None else spec['theta_index']}",
@@ -266,7 +266,7 @@ def load():
     with _LOCK:
         if _LIB is not None:
             return _LIB
-        engine_source = resources.files("rocking").joinpath("engine.c").read_text()
+        engine_source = resources.files("rocking._engine").joinpath("engine.c").read_text()
         kernels_c, kernels_h = _kernel_sources()
         key = library_key(engine_source, kernels_c)
         directory = _library_dir(key)
@@ -298,7 +298,7 @@ def code_version():
 
 @dataclass
 class RawRun:
-    """What one engine call returns (dimensionless; layouts in rocking._layout)."""
+    """What one engine call returns (dimensionless; layouts in rocking._engine.layout)."""
 
     status: int
     summary: np.ndarray     # SUM layout
@@ -319,7 +319,7 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256):
     cfg = np.ascontiguousarray(cfg, dtype=np.float64)
     icfg = np.ascontiguousarray(icfg, dtype=np.int64)
     if cfg.shape != (L.CFG.n,) or icfg.shape != (L.ICFG.n,):
-        raise ValueError("run: cfg and icfg must follow rocking._layout.CFG and ICFG")
+        raise ValueError("run: cfg and icfg must follow rocking._engine.layout.CFG and ICFG")
     exc_params = np.ascontiguousarray(exc_params if len(exc_params) else [0.0], dtype=np.float64)
     table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
     n_table = len(table) if icfg[L.ICFG["EXCITATION"]] == L.EXCITATIONS["table"] else 0

@@ -10,7 +10,7 @@ itself (which generated kernel plays which part for each model) comes from
 
 from dataclasses import dataclass
 
-from .generated import models as _tables
+from ..generated import models as _tables
 
 #: Largest state (coordinates and rates) of any model the engine runs [-].
 MAX_NX = 16
@@ -116,7 +116,7 @@ def _codes(prefix, codes):
 def c_header():
     """rocking_interface.h: the layouts, codes and table types above, as C."""
     kernels = "\n".join(f"    kernel_fn {role};" for role in KERNEL_ROLES)
-    return f"""/* The engine's interface, generated from rocking/_layout.py: do not edit. It follows
+    return f"""/* The engine's interface, generated from rocking/_engine/layout.py: do not edit. It follows
  * the kernels' declarations in rocking_kernels.h, whose types (casadi_real, casadi_int) it uses. */
 #ifndef ROCKING_INTERFACE_H
 #define ROCKING_INTERFACE_H
