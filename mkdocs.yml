@@ -45,19 +45,25 @@ nav:
       - rocking.multimass: api/multimass.md
       - rocking.excitations: api/excitations.md
       - rocking.simulate: api/simulate.md
+      - rocking.impact: api/impact.md
+      - rocking.options: api/options.md
+      - rocking.constants: api/constants.md
       - rocking.history: api/history.md
-      - rocking.plotting: api/plotting.md
+      - rocking.plots: api/plots.md
       - rocking.records: api/records.md
       - rocking.intensity: api/intensity.md
       - rocking.fitting: api/fitting.md
+      - rocking.bins: api/bins.md
       - rocking.wavelet: api/wavelet.md
       - rocking.spectra: api/spectra.md
+      - rocking.comparisons: api/comparisons.md
       - rocking.scaling: api/scaling.md
       - rocking.sweep: api/sweep.md
       - rocking.caches: api/caches.md
       - rocking.maps: api/maps.md
       - rocking.probability: api/probability.md
       - rocking.paper: api/paper.md
+      - rocking.testing.reference: api/testing.md
       - rocking.derive.model: api/derive-model.md
       - rocking.derive.printer: api/derive-printer.md
 

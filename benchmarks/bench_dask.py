@@ -19,7 +19,8 @@ import time
 import numpy as np
 
 from bench_sweep import STRUCTURES, machine
-from rocking import maps
+from rocking import bins, maps
+from rocking import Execution
 
 
 def _load_engine():
@@ -34,7 +35,7 @@ def workload(grid, workers):
     with tempfile.TemporaryDirectory(prefix="bench-dask-") as cache:
         start = time.perf_counter()
         for structure in STRUCTURES:
-            ds = maps.bin_maps(structure, *grid, workers=workers, cache_dir=cache)
+            ds = maps.bin_maps(structure, *grid, execution=Execution(workers=workers, cache_dir=cache))
             if int(ds.attrs["n_failed"]):
                 raise SystemExit(f"bench_dask: {ds.attrs['n_failed']} cases failed for omega_n/p = {structure}")
         return time.perf_counter() - start
@@ -51,7 +52,7 @@ def main(argv=None):
         return 2
     n = 6 if args.quick else 30
     grid = (np.linspace(1, 8, n), np.linspace(0.1, 1.5, n))
-    n_total = len(maps.BINS) * n * n * len(STRUCTURES)
+    n_total = len(bins.BINS) * n * n * len(STRUCTURES)
     print(f"machine: {machine()}")
     print(f"load average before: {os.getloadavg()[0]:.2f} (other work on the machine slows these figures)")
     threads = workload(grid, 2)

@@ -18,6 +18,7 @@ import sys
 
 import rocking
 from bench_simulate import ALPHA, P, RTOL, TAU_END, ZETA, cases, cpu_model, median_time
+from rocking import IntegratorOptions
 
 GOAL_RATIO = 3.0
 MASS_RATIOS = (1 / 3, 1 / 3, 1 / 3)
@@ -42,9 +43,9 @@ def main(argv=None):
     single, multi = [], []
     for label, structure, wavelet in cases():
         three = tower(structure.omega_n_over_p)
-        t1, r1 = median_time(lambda: rocking.simulate(structure, wavelet, t_end=TAU_END / P, rtol=RTOL),
+        t1, r1 = median_time(lambda: rocking.simulate(structure, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)),
                              args.repeats)
-        t3, r3 = median_time(lambda: rocking.simulate(three, wavelet, t_end=TAU_END / P, rtol=RTOL),
+        t3, r3 = median_time(lambda: rocking.simulate(three, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)),
                              args.repeats)
         single.append(t1)
         multi.append(t3)

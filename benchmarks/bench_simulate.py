@@ -23,7 +23,8 @@ import time
 import numpy as np
 
 import rocking
-from rocking.reference import reference_simulate
+from rocking.testing.reference import reference_simulate
+from rocking import IntegratorOptions
 
 ALPHA = 0.15          # slenderness [rad]
 ZETA = 0.05           # damping ratio [-]
@@ -92,7 +93,7 @@ def main(argv=None):
     all_cases = list(cases())
     # warm-up: compiles (first run) or loads the engine library, outside the timing
     start = time.perf_counter()
-    rocking.simulate(all_cases[0][1], all_cases[0][2], t_end=t_end, rtol=RTOL)
+    rocking.simulate(all_cases[0][1], all_cases[0][2], t_end=t_end, options=IntegratorOptions(rtol=RTOL))
     print(f"Warm-up  : {1e3 * (time.perf_counter() - start):.0f} ms (engine build or load)\n")
 
     header = (f"{'case':32s} {'engine [ms]':>11s} {'reference [ms]':>14s} {'ratio':>7s} "
@@ -101,7 +102,7 @@ def main(argv=None):
     print("-" * len(header))
     engine_times, reference_times, rel_diffs = [], [], []
     for label, structure, wavelet in all_cases:
-        t_eng, eng = median_time(lambda: rocking.simulate(structure, wavelet, t_end=t_end, rtol=RTOL),
+        t_eng, eng = median_time(lambda: rocking.simulate(structure, wavelet, t_end=t_end, options=IntegratorOptions(rtol=RTOL)),
                                  args.repeats)
         t_ref, ref = median_time(lambda: reference_simulate(structure, wavelet, t_end=t_end, rtol=RTOL),
                                  args.reference_repeats)

@@ -18,7 +18,7 @@ import time
 
 import numpy as np
 
-from rocking import maps
+from rocking import bins, maps
 
 STRUCTURES = (4.0, 10.0, 24.0, "rigid")
 
@@ -45,7 +45,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     n = 6 if args.quick else 30
     grid = (np.linspace(1, 8, n), np.linspace(0.1, 1.5, n))
-    per_structure = len(maps.BINS) * n * n
+    per_structure = len(bins.BINS) * n * n
     print(f"machine: {machine()}")
     print(f"load average before: {os.getloadavg()[0]:.2f} (other work on the machine slows these figures)")
 

@@ -21,6 +21,7 @@ import numpy as np
 
 import rocking
 from rocking import sweep
+from rocking import Execution, ImpactLaw
 
 ALPHA = 0.15   # slenderness [rad]
 P = 1.5        # frequency parameter [rad/s]
@@ -51,7 +52,7 @@ def excitations(g=9.81):
 
 
 def _case(structure, law):
-    return dict(impact=law, restitution=0.9 if law == "restitution" else None)
+    return dict(impact=ImpactLaw(law, 0.9 if law == "restitution" else None))
 
 
 def run_simulations():
@@ -96,15 +97,13 @@ def run_sweeps():
     coords = dict(omega_n_over_p=np.array([4.0, 24.0]), omega_over_p=np.array([1.5, 4.0]),
                   amplitude=np.array([0.4, 1.2]), gamma=np.array([1.0, 2.5]), phi=np.array([0.0, 1.5]))
     for law in LAWS:
-        cases = sweep.wavelet_cases(coords, alpha=ALPHA, zeta=ZETA, impact=law,
-                                    restitution=0.9 if law == "restitution" else None)
-        ds = sweep.run_sweep(cases, use_cache=False).to_dataset()
+        cases = sweep.wavelet_cases(coords, alpha=ALPHA, zeta=ZETA, impact=ImpactLaw(law, 0.9 if law == "restitution" else None))
+        ds = sweep.run_sweep(cases, execution=Execution(use_cache=False)).to_dataset()
         out[f"sweep flexible | {law}"] = {k: np.asarray(ds[k]).ravel().tolist()
                                           for k in ("theta_max_over_alpha", "n_impacts", "n_uplifts")}
         rigid = dict(coords, omega_n_over_p="rigid")
-        cases = sweep.wavelet_cases(rigid, alpha=ALPHA, impact=law,
-                                    restitution=0.9 if law == "restitution" else None)
-        ds = sweep.run_sweep(cases, use_cache=False).to_dataset()
+        cases = sweep.wavelet_cases(rigid, alpha=ALPHA, impact=ImpactLaw(law, 0.9 if law == "restitution" else None))
+        ds = sweep.run_sweep(cases, execution=Execution(use_cache=False)).to_dataset()
         out[f"sweep rigid | {law}"] = {k: np.asarray(ds[k]).ravel().tolist()
                                        for k in ("theta_max_over_alpha", "n_impacts", "n_uplifts")}
     return out

@@ -49,19 +49,13 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from .bins import pulse_bin, reduce_phase
 from .intensity import _velocity_pulse_period
 from .records import Record
 from .wavelet import mp_support, mp_velocity, validate_mp
 
-__all__ = ["WaveletFit", "fit_wavelet", "fit_velocity", "pulse_bin", "quality_of_fit",
-           "GAMMA_BINS", "PHI_BINS", "PHI_RANGE"]
+__all__ = ["WaveletFit", "fit_wavelet", "fit_velocity", "quality_of_fit"]
 
-#: gamma ranges of bins 1..5 (Table 3, footnote a): [lo, hi), the last one closed.
-GAMMA_BINS = ((0.75, 1.25), (1.25, 1.75), (1.75, 2.25), (2.25, 2.75), (2.75, 4.0))
-#: phi ranges [rad] of bins A..D: [lo, hi).
-PHI_BINS = tuple((math.pi * (2 * k - 1) / 8, math.pi * (2 * k + 1) / 8) for k in range(4))
-#: The interval [rad] fitted phases are reported in, [-pi/8, 7 pi/8).
-PHI_RANGE = (-math.pi / 8, 7 * math.pi / 8)
 
 _GRID_GAMMA = np.arange(1.0, 4.01, 0.5)
 _GRID_OMEGA_FACTOR = np.array([0.7, 1.0, 1.4])
@@ -111,18 +105,6 @@ class WaveletFit:
         return d
 
 
-def pulse_bin(gamma, phi):
-    """The bin label ("1A" ... "5D", Table 3 footnote a) of (gamma [-], phi [rad]), or None outside the bins.
-
-    phi is first brought into [-pi/8, 7 pi/8) modulo pi (a sign change of A).
-    """
-    phi = _reduce_phase(1.0, phi)[1]
-    number = next((k + 1 for k, (lo, hi) in enumerate(GAMMA_BINS)
-                   if lo <= gamma < hi or (k == len(GAMMA_BINS) - 1 and gamma == hi)), None)
-    letter = next(("ABCD"[k] for k, (lo, hi) in enumerate(PHI_BINS) if lo <= phi < hi), None)
-    return None if number is None or letter is None else f"{number}{letter}"
-
-
 def quality_of_fit(t, v, A, omega, gamma, phi, t0):
     """(Ep, Eth) of a pulse against the velocity v [m/s] sampled at uniform times t [s] (Eqs. 4, 5).
 
@@ -141,15 +123,6 @@ def quality_of_fit(t, v, A, omega, gamma, phi, t0):
     ep = np.trapezoid((v[inside] - v_p[inside]) ** 2, t[inside]) / record_in
     eth = np.trapezoid(v_p ** 2, t) / total
     return float(ep), float(eth)
-
-
-def _reduce_phase(A, phi):
-    """(A, phi) with phi in [-pi/8, 7 pi/8): phi + pi with -A is the same pulse."""
-    lo = PHI_RANGE[0]
-    phi = (phi - lo) % (2 * math.pi) + lo                      # [-pi/8, 15 pi/8)
-    if phi >= PHI_RANGE[1]:
-        A, phi = -A, phi - math.pi
-    return A, phi
 
 
 def _grid_search(t, v, omega_p, t_peak, t_p):
@@ -264,7 +237,7 @@ def fit_velocity(t, v, *, window=None, window_factor=2.0, initial=None, max_iter
         if abs(lo_new - lo) < 1e-3 * dt and abs(hi_new - hi) < 1e-3 * dt:
             converged = True
             break
-    A, phi = _reduce_phase(p[0], p[3])
+    A, phi = reduce_phase(p[0], p[3])
     omega, gamma, t0 = p[1], p[2], p[4]
     ep, eth = quality_of_fit(t, v, A, omega, gamma, phi, t0)
     return WaveletFit(A=float(A), omega=float(omega), gamma=float(gamma), phi=float(phi), t0=float(t0),

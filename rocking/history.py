@@ -12,7 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["response_dataset", "write_history"]
+from .caches import atomic_write
+
+__all__ = ["response_dataset", "write_history", "write_netcdf"]
 
 #: (attribute of Response, variable name, units, long name).
 _VARIABLES = (
@@ -97,8 +99,6 @@ def write_history(dataset, path):
     if suffix in (".nc", ".csv") and not path.parent.is_dir():
         raise ValueError(f"cannot write the history {path}: the folder {path.parent} does not exist")
     if suffix == ".nc":
-        from .cli_maps import write_netcdf
-
         write_netcdf(dataset, path)
     elif suffix == ".csv":
         names = ["t", *dataset.data_vars]
@@ -111,3 +111,20 @@ def write_history(dataset, path):
     else:
         raise ValueError(f"{path}: write a history as .nc (NetCDF) or .csv, not {suffix or 'no suffix'!r}")
     return path
+
+
+def write_netcdf(ds, path):
+    """Write ``ds`` as NetCDF 3 [path]: booleans become int8 (0/1) and 64-bit integers int32,
+    which NetCDF 3 lacks; attributes that are not numbers or strings become strings."""
+    ds = ds.copy()
+    for name in list(ds.variables):
+        var = ds[name]
+        if var.dtype == bool:
+            ds[name] = var.astype(np.int8).assign_attrs(var.attrs, flag_values="0 1")
+        elif var.dtype == np.int64:
+            ds[name] = var.astype(np.int32).assign_attrs(var.attrs)
+    for target in [ds, *ds.variables.values()]:
+        target.attrs = {k: (v if isinstance(v, (int, float, str)) and not isinstance(v, bool) else str(v))
+                        for k, v in target.attrs.items()}
+    # in memory, then renamed into place: a crash never leaves a half-written file at ``path``
+    atomic_write(path, bytes(ds.to_netcdf(engine="scipy")), make_parents=False)

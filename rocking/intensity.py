@@ -19,7 +19,7 @@ from scipy.linalg import expm
 from scipy.signal import lfilter, lfiltic
 
 from .records import Record, _cumulative_trapezoid
-from .structures import G
+from .constants import G
 
 __all__ = [
     "pga", "pgv", "rms_acceleration", "miv", "mean_period", "response_spectrum",

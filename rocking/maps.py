@@ -25,26 +25,20 @@ Conventions
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from . import spectra, sweep
-from .fitting import GAMMA_BINS, PHI_BINS
-from .structures import G
+from .bins import BIN_NAMES, BINS, wavelet_shape
+from .constants import A_MAX, DEFAULT_ZETA, G, PAPER_ALPHA, PAPER_P, SDM_OMEGA_N0, SDM_OMEGA_NF
+from .impact import ImpactLaw
+from .options import Execution, IntegratorOptions
 
-__all__ = ["PulseBin", "BINS", "BIN_NAMES", "get_bin", "wavelet_shape", "demand_map", "bin_maps", "bin_maps_of",
-           "capped_demand",
-           "bin_statistics", "sdm_map", "sensitivity_regions", "sensitive_uplift_curve",
-           "DEFAULT_OMEGA_OVER_P", "DEFAULT_AMPLITUDE", "SENSITIVE_FREQUENCY", "SENSITIVE_UPLIFT",
-           "A_MAX", "PAPER_P", "AMPLITUDE_MIN", "EXTENDED_AMPLITUDE_MAX", "permissible_amplitude", "amplitude_grid"]
+__all__ = ["demand_map", "bin_maps", "bin_maps_of", "capped_demand", "bin_statistics", "sdm_map",
+           "sensitivity_regions", "sensitive_uplift_curve", "DEFAULT_OMEGA_OVER_P", "DEFAULT_AMPLITUDE",
+           "SENSITIVE_FREQUENCY", "SENSITIVE_UPLIFT", "AMPLITUDE_MIN", "EXTENDED_AMPLITUDE_MAX",
+           "permissible_amplitude", "amplitude_grid"]
 
-#: The paper's upper bound of the pulse amplitude A [m/s] (Sect. 4.1.1: "a conservative
-#: theoretical upper bound of 1.5 m/s was defined for A", after Mavroeidis & Papageorgiou 2003).
-A_MAX = 1.5
-#: The largest p [rad/s] of the paper's "large structures where p <= 1 and alpha >= 0.15"
-#: (Sect. 4.1.1): the structure the default amplitude axis is bounded for.
-PAPER_P = 1.0
 #: Lower end of the default amplitude axis A p/(g tan alpha) [-].
 AMPLITUDE_MIN = 0.1
 #: Upper end [-] of the amplitude axis beyond the permissible range (``--beyond-permissible``):
@@ -52,7 +46,7 @@ AMPLITUDE_MIN = 0.1
 EXTENDED_AMPLITUDE_MAX = 1.5
 
 
-def permissible_amplitude(p=PAPER_P, alpha=0.15, *, a_max=A_MAX, g=G):
+def permissible_amplitude(p=PAPER_P, alpha=PAPER_ALPHA, *, a_max=A_MAX, g=G):
     """The upper end of the paper's permissible range of A p/(g tan alpha) [-]: A_max p/(g tan alpha).
 
     p : frequency parameter [rad/s] (default 1, the paper's largest); alpha : slenderness
@@ -67,7 +61,7 @@ def permissible_amplitude(p=PAPER_P, alpha=0.15, *, a_max=A_MAX, g=G):
     return a_max * p / (g * math.tan(alpha))
 
 
-def amplitude_grid(n=30, *, p=PAPER_P, alpha=0.15, beyond_permissible=False):
+def amplitude_grid(n=30, *, p=PAPER_P, alpha=PAPER_ALPHA, beyond_permissible=False):
     """The default amplitude axis: ``n`` values of A p/(g tan alpha) [-] from :data:`AMPLITUDE_MIN`
     to :func:`permissible_amplitude` (p [rad/s], alpha [rad]), or to
     :data:`EXTENDED_AMPLITUDE_MAX` with ``beyond_permissible``."""
@@ -85,57 +79,6 @@ DEFAULT_AMPLITUDE = amplitude_grid(30)
 SENSITIVE_FREQUENCY = 4.0
 #: ... and uplift is sensitive below the curve A omega/(g tan alpha) = this [-].
 SENSITIVE_UPLIFT = 1.25
-
-
-@dataclass(frozen=True)
-class PulseBin:
-    """A ground-motion bin of Table 3: a range of gamma [-] and of phi [rad].
-
-    Its representative wavelet (Sect. 3.2.3) has the mean gamma and phi of the ranges.
-    """
-
-    name: str
-    gamma_range: tuple
-    phi_range: tuple
-
-    @property
-    def gamma(self):
-        """Representative number of half cycles: the middle of the gamma range [-]."""
-        return 0.5 * (self.gamma_range[0] + self.gamma_range[1])
-
-    @property
-    def phi(self):
-        """Representative phase: the middle of the phi range [rad]."""
-        return 0.5 * (self.phi_range[0] + self.phi_range[1])
-
-
-#: The 20 bins 1A ... 5D, gamma (number) major, from the ranges in rocking.fitting.
-BINS = tuple(PulseBin(f"{i + 1}{letter}", g, f)
-             for i, g in enumerate(GAMMA_BINS) for letter, f in zip("ABCD", PHI_BINS))
-BIN_NAMES = tuple(b.name for b in BINS)
-_BY_NAME = {b.name: b for b in BINS}
-
-
-def get_bin(name):
-    """The :class:`PulseBin` called ``name`` ("1A" ... "5D", case-insensitive)."""
-    try:
-        return _BY_NAME[str(name).upper()]
-    except KeyError:
-        raise ValueError(f"unknown bin {name!r}; the bins are {', '.join(BIN_NAMES)}") from None
-
-
-def wavelet_shape(shape):
-    """(gamma [-], phi [rad]) of a bin name or of a (gamma, phi) pair."""
-    if isinstance(shape, str):
-        b = get_bin(shape)
-        return b.gamma, b.phi
-    try:
-        gamma, phi = (float(v) for v in shape)
-    except (TypeError, ValueError):
-        raise ValueError(f"a wavelet shape is a bin name ('1B') or a (gamma, phi) pair, got {shape!r}") from None
-    if not (math.isfinite(gamma) and math.isfinite(phi) and gamma > 0):
-        raise ValueError(f"a wavelet shape needs finite gamma > 0 and phi [rad], got {shape!r}")
-    return gamma, phi
 
 
 def _grid(values, default, name):
@@ -171,8 +114,8 @@ def _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, *
                        np.concatenate([c.exc for c in parts]), (dim,) + first.dims, coords, attrs=attrs)
 
 
-def _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, *, alpha, zeta, impact, restitution,
-          workers, cache_dir, use_cache, progress, description):
+def _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, *, alpha, zeta, impact, options, execution,
+          description):
     """Demand maps of several wavelet shapes in one sweep: a Dataset over (dim, omega_over_p, amplitude)."""
     if not 0 < alpha < math.pi / 2:
         raise ValueError(f"alpha must be in (0, pi/2) [rad], got {alpha!r}")
@@ -180,9 +123,8 @@ def _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, *, alpha
     omega_over_p = _grid(omega_over_p, DEFAULT_OMEGA_OVER_P, "omega_over_p")
     amplitude = _grid(amplitude, amplitude_grid(alpha=alpha), "amplitude")
     cases = _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, alpha=alpha, zeta=zeta,
-                         impact=impact, restitution=restitution)
-    result = sweep.run_sweep(cases, workers=workers, cache_dir=cache_dir, use_cache=use_cache,
-                             progress=progress, description=description)
+                         impact=impact, options=options)
+    result = sweep.run_sweep(cases, execution, description=description)
     ds = result.to_dataset()[["theta_max_over_alpha", "overturned", "status"]]
     ds["overturned"] = ds["overturned"] > 0.5
     ds["demand"] = capped_demand(ds["theta_max_over_alpha"], ds["overturned"])
@@ -205,67 +147,130 @@ def capped_demand(theta_max_over_alpha, overturned):
     return demand
 
 
-_MAP_OPTIONS_DOC = """
-    omega_n_over_p : relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or
-        "rigid-block" (rectangular block)
-    omega_over_p : grid of omega/p [-]; default 30 points in [1, 8]
-    amplitude : grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's
-        permissible bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01
-        for alpha = 0.15); pass a grid to go past it
-    alpha : slenderness [rad]; zeta : damping ratio [-] (ignored by the rigid models)
-    impact, restitution : the impact law, as in :func:`rocking.simulate`
-    workers, cache_dir, use_cache, progress : as in :func:`rocking.sweep.run_sweep`
-"""
-
-
-def demand_map(shape, omega_n_over_p, omega_over_p=None, amplitude=None, *, alpha=0.15, zeta=0.05,
-               impact="rigid", restitution=None, workers=None, cache_dir=None, use_cache=True, progress=False):
+def demand_map(shape, omega_n_over_p, omega_over_p=None, amplitude=None, *, alpha=PAPER_ALPHA, zeta=DEFAULT_ZETA,
+               impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
+               execution: Execution | None = None):
     """The demand map of one wavelet shape: an xarray Dataset over (omega_over_p, amplitude).
 
-    shape : a bin name ("1B": its representative wavelet) or a (gamma [-], phi [rad]) pair
-    {options}
-    Returns theta_max_over_alpha [-], demand [-] (capped, see the module notes), overturned
-    [bool] and status; gamma and phi as scalar coordinates.
+    Parameters
+    ----------
+    shape : str or tuple
+        A bin name ("1B": its representative wavelet) or a (gamma [-], phi [rad]) pair.
+    omega_n_over_p : float or str
+        Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
+        (rectangular block).
+    omega_over_p : array_like, optional
+        Grid of omega/p [-]; default 30 points in [1, 8].
+    amplitude : array_like, optional
+        Grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's permissible
+        bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01 for
+        alpha = 0.15 rad); pass a grid to go past it.
+    alpha : float
+        Slenderness [rad].
+    zeta : float
+        Damping ratio [-] (ignored by the rigid models).
+    impact : ImpactLaw or str
+        The impact law, as in :func:`rocking.simulate`.
+    options : IntegratorOptions, optional
+        As in :func:`rocking.simulate`.
+    execution : Execution, optional
+        Workers, cache and progress, as in :func:`rocking.sweep.run_sweep`.
+
+    Returns
+    -------
+    xarray.Dataset
+        theta_max_over_alpha [-], demand [-] (capped, see the module notes), overturned [bool]
+        and status; gamma and phi as scalar coordinates.
     """
     label = shape.upper() if isinstance(shape, str) else "custom"
     ds = bin_maps_of([wavelet_shape(shape)], [label], omega_n_over_p, omega_over_p, amplitude, alpha=alpha,
-                     zeta=zeta, impact=impact, restitution=restitution, workers=workers, cache_dir=cache_dir,
-                     use_cache=use_cache, progress=progress)
+                     zeta=zeta, impact=impact, options=options, execution=execution)
     return ds.isel(bin=0)
 
 
-def bin_maps(omega_n_over_p, omega_over_p=None, amplitude=None, *, alpha=0.15, zeta=0.05, impact="rigid",
-             restitution=None, workers=None, cache_dir=None, use_cache=True, progress=False):
+def bin_maps(omega_n_over_p, omega_over_p=None, amplitude=None, *, alpha=PAPER_ALPHA, zeta=DEFAULT_ZETA,
+             impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
+             execution: Execution | None = None):
     """The demand maps of the representative wavelets of all 20 bins, in one sweep.
 
-    {options}
-    Returns a Dataset over (bin, omega_over_p, amplitude) with the variables of
-    :func:`demand_map`; gamma and phi (the representative wavelets) as coordinates along bin.
+    Parameters
+    ----------
+    omega_n_over_p : float or str
+        Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
+        (rectangular block).
+    omega_over_p : array_like, optional
+        Grid of omega/p [-]; default 30 points in [1, 8].
+    amplitude : array_like, optional
+        Grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's permissible
+        bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01 for
+        alpha = 0.15 rad); pass a grid to go past it.
+    alpha : float
+        Slenderness [rad].
+    zeta : float
+        Damping ratio [-] (ignored by the rigid models).
+    impact : ImpactLaw or str
+        The impact law, as in :func:`rocking.simulate`.
+    options : IntegratorOptions, optional
+        As in :func:`rocking.simulate`.
+    execution : Execution, optional
+        Workers, cache and progress, as in :func:`rocking.sweep.run_sweep`.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over (bin, omega_over_p, amplitude) with the variables of :func:`demand_map`; gamma and
+        phi (the representative wavelets) as coordinates along bin.
     """
     return bin_maps_of([(b.gamma, b.phi) for b in BINS], list(BIN_NAMES), omega_n_over_p, omega_over_p,
-                       amplitude, alpha=alpha, zeta=zeta, impact=impact, restitution=restitution, workers=workers,
-                       cache_dir=cache_dir, use_cache=use_cache, progress=progress)
+                       amplitude, alpha=alpha, zeta=zeta, impact=impact, options=options, execution=execution)
 
 
-def bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p=None, amplitude=None, *, dim="bin", alpha=0.15,
-                zeta=0.05, impact="rigid", restitution=None, workers=None, cache_dir=None, use_cache=True,
-                progress=False):
+def bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p=None, amplitude=None, *, dim="bin",
+                alpha=PAPER_ALPHA, zeta=DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
+                options: IntegratorOptions | None = None, execution: Execution | None = None):
     """Demand maps of any list of (gamma [-], phi [rad]) shapes named by ``labels``, in one sweep,
     stacked along ``dim`` (e.g. the quadrature nodes of :func:`rocking.probability.exceedance_quadrature`).
 
-    {options}
+    Parameters
+    ----------
+    shapes : sequence
+        Bin names or (gamma [-], phi [rad]) pairs.
+    labels : sequence of str
+        One label per shape, the coordinate along ``dim``.
+    omega_n_over_p : float or str
+        Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
+        (rectangular block).
+    omega_over_p : array_like, optional
+        Grid of omega/p [-]; default 30 points in [1, 8].
+    amplitude : array_like, optional
+        Grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's permissible
+        bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01 for
+        alpha = 0.15 rad); pass a grid to go past it.
+    alpha : float
+        Slenderness [rad].
+    zeta : float
+        Damping ratio [-] (ignored by the rigid models).
+    impact : ImpactLaw or str
+        The impact law, as in :func:`rocking.simulate`.
+    options : IntegratorOptions, optional
+        As in :func:`rocking.simulate`.
+    execution : Execution, optional
+        Workers, cache and progress, as in :func:`rocking.sweep.run_sweep`.
+    dim : str
+        The name of the stacking dimension.
+
+    Returns
+    -------
+    xarray.Dataset
+        The variables of :func:`demand_map` over (dim, omega_over_p, amplitude).
     """
     shapes = [wavelet_shape(s) for s in shapes]
     if len(shapes) == 0 or len(shapes) != len(labels):
         raise ValueError(f"need one label per shape and at least one shape, got {len(shapes)} shapes "
                          f"and {len(labels)} labels")
     return _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, alpha=alpha, zeta=zeta,
-                 impact=impact, restitution=restitution, workers=workers, cache_dir=cache_dir,
-                 use_cache=use_cache, progress=progress, description=f"demand maps ({len(shapes)} shapes)")
-
-
-for _f in (demand_map, bin_maps, bin_maps_of):
-    _f.__doc__ = _f.__doc__.replace("    {options}\n", _MAP_OPTIONS_DOC.lstrip("\n"))
+                 impact=impact, options=options, execution=execution,
+                 description=f"demand maps ({len(shapes)} shapes)")
 
 
 def bin_statistics(maps, variable="demand", dim="bin"):
@@ -291,9 +296,9 @@ def bin_statistics(maps, variable="demand", dim="bin"):
     return out.drop_vars([c for c in ("gamma", "phi") if c in out.coords])
 
 
-def sdm_map(shape="1A", omega_over_p=None, amplitude=None, *, omega_n0=2.0, omega_nf=50.0, n_omega_n=49,
-            alpha=0.15, zeta=0.05, impact="rigid", restitution=None, workers=None, cache_dir=None,
-            use_cache=True, progress=False):
+def sdm_map(shape="1A", omega_over_p=None, amplitude=None, *, omega_n0=SDM_OMEGA_N0, omega_nf=SDM_OMEGA_NF,
+            n_omega_n=49, alpha=PAPER_ALPHA, zeta=DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
+            options: IntegratorOptions | None = None, execution: Execution | None = None):
     """The spectral demand map of Fig. 12: SDM (Eq. 2) over a grid of (omega/p, A p/(g tan alpha)).
 
     The map is dimensionless, so p is taken as 1 rad/s and omega_n [rad/s] = omega_n/p: the
@@ -315,9 +320,8 @@ def sdm_map(shape="1A", omega_over_p=None, amplitude=None, *, omega_n0=2.0, omeg
     amplitude = _grid(amplitude, amplitude_grid(alpha=alpha), "amplitude")
     cases = sweep.wavelet_cases(dict(omega_n_over_p=omega_n, omega_over_p=omega_over_p, amplitude=amplitude,
                                      gamma=gamma, phi=phi), alpha=alpha, zeta=zeta, impact=impact,
-                                restitution=restitution)
-    result = sweep.run_sweep(cases, workers=workers, cache_dir=cache_dir, use_cache=use_cache,
-                             progress=progress, description="SDM map")
+                                options=options)
+    result = sweep.run_sweep(cases, execution, description="SDM map")
     ds = result.to_dataset()
     demand = capped_demand(ds["theta_max_over_alpha"], ds["overturned"] > 0.5)
     # Eq. 2 at every intensity: the spectrum runs along omega_n_over_p (axis 0)

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .structures import G, _damping, _positive, _representable, _slenderness, is_real
+from .constants import G
+from .structures import _damping, _positive, _representable, _slenderness, is_real
 
 __all__ = ["MultiMassStructure", "MULTI_MASS_COUNTS"]
 

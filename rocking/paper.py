@@ -27,14 +27,16 @@ from pathlib import Path
 
 import numpy as np
 
-from . import maps, probability, records, spectra, sweep
+from . import bins, comparisons, maps, probability, records, spectra, sweep
 from .excitations import MPWavelet
 from .fitting import fit_wavelet
+from .options import Execution
 from .intensity import intensity_measures, pulse_period
-from .plotting import pyplot
+from .plots.base import pyplot
 from .scaling import scale_record
 from .simulate import simulate
-from .structures import G, FlexibleStructure, LinearOscillator
+from .constants import G
+from .structures import FlexibleStructure, LinearOscillator
 
 #: The paper's structure (Sect. 3.1.1).
 P, ALPHA, OMEGA_N, ZETA = 1.0, 0.15, 10.0, 0.05
@@ -203,12 +205,12 @@ def _spectra_of(addresses, omega_n, **options):
 
 
 def _law(options):
-    return {k: v for k, v in options.items() if k in ("impact", "restitution")}
+    return {k: v for k, v in options.items() if k == "impact"}
 
 
 def figure_3(out, quick, **options):
     """Rocking spectra of nine pulse-type and nine non-pulse records (Fig. 3)."""
-    from .plot_spectra import plot_rocking_spectra
+    from .plots.spectra import plot_rocking_spectra
 
     omega_n = _grids(quick)[2]
     pulse = _spectra_of(PULSE_SET, omega_n, **options)
@@ -231,7 +233,7 @@ def figure_3(out, quick, **options):
 
 def figure_4(out, quick, **options):
     """Velocity and acceleration of pulse records with their fitted M&P wavelets (Fig. 4)."""
-    from .plot_ground import plot_wavelet_fit
+    from .plots.ground import plot_wavelet_fit
 
     files, found = [], {}
     for i, address in enumerate(FIT_RECORDS):
@@ -260,7 +262,7 @@ def _through_origin(x, y):
 
 def figure_5(out, quick, **options):
     """Fitted A and omega against PGV and 2 pi / T_p, with the regressions through the origin (Fig. 5)."""
-    from .plot_paper import plot_pulse_regressions
+    from .plots.paper import plot_pulse_regressions
 
     rows = []
     for address in FIG5_RECORDS:
@@ -343,7 +345,7 @@ def _gaps(comparison):
 
 def figure_7(out, quick, **options):
     """Dimensionless spectra of the scaled record and its fitted wavelet (Fig. 7)."""
-    from .plot_spectra import plot_record_wavelet_spectra
+    from .plots.spectra import plot_record_wavelet_spectra
 
     rec = records.load(PULSE_RECORD)
     fit = fit_wavelet(rec)
@@ -352,7 +354,7 @@ def figure_7(out, quick, **options):
     files = []
     for name, targets in (("fig7_amplitude.png", [(5.0, a) for a in (0.3, 0.5, 0.7, 0.9)]),
                           ("fig7_frequency.png", [(w, 0.5) for w in (3.0, 4.0, 5.0, 6.0)])):
-        comparison = spectra.record_wavelet_spectra(rec, targets, alpha=ALPHA, zeta=ZETA, omega_n_over_p=grid,
+        comparison = comparisons.record_wavelet_spectra(rec, targets, alpha=ALPHA, zeta=ZETA, omega_n_over_p=grid,
                                                     fit=fit, **_sweep_options(options), **_law(options))
         plot_record_wavelet_spectra(comparison, out / name)
         files.append(name)
@@ -368,7 +370,7 @@ def figure_7(out, quick, **options):
 
 def figure_8(out, quick, **options):
     """Records of one bin and the bin's representative wavelet (Fig. 8)."""
-    from .plot_spectra import plot_record_wavelet_spectra
+    from .plots.spectra import plot_record_wavelet_spectra
 
     grid = np.linspace(2, 30, 15 if quick else 57)
     by_bin = {}
@@ -379,9 +381,9 @@ def figure_8(out, quick, **options):
             by_bin.setdefault(fit.bin, []).append((rec, fit))
     files, found, means = [], {}, []
     for name in sorted(by_bin)[: 3 if quick else 6]:
-        shape = maps.wavelet_shape(name)
+        shape = bins.wavelet_shape(name)
         for k, (rec, fit) in enumerate(by_bin[name][:2]):
-            comparison = spectra.record_wavelet_spectra(rec, [(5.0, 0.3), (5.0, 0.9)], alpha=ALPHA, zeta=ZETA,
+            comparison = comparisons.record_wavelet_spectra(rec, [(5.0, 0.3), (5.0, 0.9)], alpha=ALPHA, zeta=ZETA,
                                                         omega_n_over_p=grid, fit=fit, shape=shape,
                                                         **_sweep_options(options), **_law(options))
             fname = f"fig8_{name}_{k + 1}.png"
@@ -400,22 +402,22 @@ def figure_8(out, quick, **options):
 
 def figure_9(out, quick, **options):
     """Records whose fitted wavelets predict their response poorly (Fig. 9)."""
-    from .plot_paper import plot_record_wavelet_panels
+    from .plots.paper import plot_record_wavelet_panels
 
     grid = np.linspace(2, 30, 15 if quick else 57)
-    comparisons, titles, found = [], [], {}
+    panels, titles, found = [], [], {}
     for address, omega_over_p, why in FIG9_RECORDS:
         rec = records.load(address)
         fit = fit_wavelet(rec)
-        comparison = spectra.record_wavelet_spectra(rec, [(omega_over_p, 0.3), (omega_over_p, 0.9)], alpha=ALPHA,
+        comparison = comparisons.record_wavelet_spectra(rec, [(omega_over_p, 0.3), (omega_over_p, 0.9)], alpha=ALPHA,
                                                     zeta=ZETA, omega_n_over_p=grid, fit=fit,
                                                     **_sweep_options(options), **_law(options))
-        comparisons.append(comparison)
+        panels.append(comparison)
         titles.append(f"{rec.name}\n{why}\nE_p = {fit.Ep:.2f}, E_th = {fit.Eth:.2f}, bin {fit.bin}")
         gap_max, gap_mean = _gaps(comparison)
         found[address] = {"record": rec.name, "case": why, "Ep": fit.Ep, "Eth": fit.Eth, "bin": fit.bin,
                           "max |record - wavelet|": gap_max, "mean |record - wavelet|": gap_mean}
-    plot_record_wavelet_panels(comparisons, titles, out / "fig9.png")
+    plot_record_wavelet_panels(panels, titles, out / "fig9.png")
     poor = {a: f["max |record - wavelet|"] for a, f in found.items()}
     checks = [check(f"the wavelet predicts {found[a]['record']} poorly ({found[a]['case']})", v, v > 0.1,
                     "max |record - wavelet| of the capped demand > 0.1 (Fig. 7's bound of a good prediction)")
@@ -425,7 +427,7 @@ def figure_9(out, quick, **options):
 
 def figure_10(out, quick, **options):
     """The regions where pulse analysis is sensitive (Fig. 10), and the sensitivity measured on a map."""
-    from .plot_maps import add_sensitivity_overlay
+    from .plots.maps import add_sensitivity_overlay
 
     plt = pyplot(out)
     top = _amplitude_top(options)
@@ -465,7 +467,7 @@ def figure_11(out, quick, **options):
     amps = [round(a, 4) for a in np.linspace(0.2, top, 5)]
     cases = sweep.wavelet_cases(dict(omega_n_over_p=ratios, omega_over_p=w_list, amplitude=amps, gamma=1.0,
                                      phi=0.0), alpha=ALPHA, zeta=ZETA, **_law(options))
-    ds = sweep.run_sweep(cases, description="Fig. 11", **_sweep_options(options)).to_dataset()
+    ds = sweep.run_sweep(cases, options.get("execution"), description="Fig. 11").to_dataset()
     demand = maps.capped_demand(ds.theta_max_over_alpha, ds.overturned > 0.5)
     fig, axes = plt.subplots(2, 3, figsize=(11, 6), sharex=True, sharey=True, constrained_layout=True)
     for ax, w in zip(axes.ravel(), w_list):
@@ -497,7 +499,8 @@ def figure_11(out, quick, **options):
 
 
 def _sweep_options(options):
-    return {k: v for k, v in options.items() if k in ("workers", "cache_dir", "use_cache", "progress")}
+    """The execution of the sweeps (an Execution, or None for the defaults) as keyword arguments."""
+    return {"execution": options.get("execution")}
 
 
 def _sdm(shape, quick, options):
@@ -517,7 +520,7 @@ def _reliable(field):
 
 def figure_12(out, quick, **options):
     """The SDM map of bin 1A (Fig. 12)."""
-    from .plot_maps import plot_sdm_map
+    from .plots.maps import plot_sdm_map
 
     ds = _sdm("1A", quick, options)
     plot_sdm_map(ds, out / "fig12.png")
@@ -538,7 +541,7 @@ def figure_12(out, quick, **options):
 
 def figure_13(out, quick, **options):
     """SDM maps for gamma = 1, 1.5, 2, 2.5 with phi = 0 (Fig. 13)."""
-    from .plot_maps import plot_sdm_map
+    from .plots.maps import plot_sdm_map
 
     files, found, low, high = [], {}, [], []
     gammas = (1.0, 1.5, 2.0, 2.5)
@@ -569,7 +572,7 @@ HIGH_SDM = 0.7
 def figure_14(out, quick, **options):
     """SDM maps for bins 1A-1D (phi = 0, pi/4, pi/2, 3 pi/4) (Fig. 14), compared where the paper
     makes its claim: the sensitive region omega/p < 4 of the permissible range."""
-    from .plot_maps import plot_sdm_map
+    from .plots.maps import plot_sdm_map
 
     files, found, region = [], {}, {}
     for name in ("1A", "1B", "1C", "1D"):
@@ -626,7 +629,7 @@ def fig15_difference(median_a, median_b):
 
 def figure_15(out, quick, **options):
     """Median and maximum of theta_max/alpha over the 20 bins (Fig. 15)."""
-    from .plot_maps import plot_bin_statistics
+    from .plots.maps import plot_bin_statistics
 
     structures = [4.0, 10.0, 24.0, "rigid"]
     stats = _statistics(quick, options, structures)
@@ -650,7 +653,7 @@ def figure_15(out, quick, **options):
 
 def figure_16(out, quick, **options):
     """Median absolute deviation over the bins for omega_n/p = 4 and 24 (Fig. 16)."""
-    from .plot_maps import plot_mad
+    from .plots.maps import plot_mad
 
     stats = _statistics(quick, options, [4.0, 24.0])
     plot_mad(stats, out / "fig16.png")
@@ -668,7 +671,7 @@ def figure_16(out, quick, **options):
 
 def figure_17(out, quick, **options):
     """The densities f(gamma), f(phi) fitted to the P695 near-field pulse records, and P(Bin) (Fig. 17)."""
-    from .plot_maps import plot_bin_probabilities
+    from .plots.maps import plot_bin_probabilities
 
     plt = pyplot(out)
     fitted = probability.fit_shape_densities()
@@ -708,7 +711,7 @@ def figure_17(out, quick, **options):
 
 def figure_18(out, quick, **options):
     """Exceedance probability maps for omega_n/p = 4, 24 and x = 0.1, 0.25 (Fig. 18)."""
-    from .plot_maps import plot_exceedance
+    from .plots.maps import plot_exceedance
 
     w, a, _, _ = _grids(quick, options.get("beyond_permissible", False))
     ds = probability.exceedance_maps([4.0, 24.0], [0.1, 0.25], w, a, alpha=ALPHA, zeta=ZETA, **_law(options),
@@ -743,7 +746,7 @@ def table_2(out, quick, **options):
         ims = [intensity_measures(r) for r in recs]
         for a, r, im, sdm in zip(addresses, recs, ims, sdms):
             rows.append({"set": label, "address": a, "record": r.name, **im, "sdm": float(sdm)})
-        table = spectra.kendall_table(ims, sdms)
+        table = comparisons.kendall_table(ims, sdms)
         found[label] = {k: {"tau": v.tau, "p_value": v.p_value} for k, v in table.items()}
         taus = {k: v.tau for k, v in table.items() if math.isfinite(v.tau)}
         best = ("pgv",) if label == "pulse" else ("pgv", "miv")
@@ -818,13 +821,13 @@ FIGURES = {"2": figure_2, "3": figure_3, "4": figure_4, "5": figure_5, "6": figu
 ALL = [name for name in FIGURES if name != "impact-laws"]
 
 
-def run(figure, out="paper", quick=False, *, beyond_permissible=False, **options):
+def run(figure, out="paper", quick=False, *, beyond_permissible=False, execution: Execution | None = None):
     """Draw ``figure`` (a key of FIGURES, or "all") into ``out`` [path]; returns {figure: result},
     each result with files, found (the numbers and the checks), paper (the paper's statement),
     verdict and quick, and writes ``out/findings.json`` (merged with earlier runs).
 
     beyond_permissible : extend the amplitude axes past the paper's permissible range (to 1.5)
-    options : workers, cache_dir, use_cache, progress (as :func:`rocking.sweep.run_sweep`)
+    execution : workers, cache and progress of the sweeps (as :func:`rocking.sweep.run_sweep`)
     """
     names = ALL if figure == "all" else [str(figure)]
     unknown = [n for n in names if n not in FIGURES]
@@ -836,7 +839,7 @@ def run(figure, out="paper", quick=False, *, beyond_permissible=False, **options
     findings = json.loads(findings_path.read_text()) if findings_path.exists() else {}
     results = {}
     for name in names:
-        result = FIGURES[name](out, quick, beyond_permissible=beyond_permissible, **options)
+        result = FIGURES[name](out, quick, beyond_permissible=beyond_permissible, execution=execution)
         result["paper"] = PAPER_STATEMENTS[name]
         result["verdict"] = verdict(result["found"]["checks"])
         result["quick"] = quick

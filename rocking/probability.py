@@ -43,8 +43,9 @@ import numpy as np
 from scipy import stats
 from scipy.integrate import quad
 
-from . import maps
-from .fitting import GAMMA_BINS, PHI_BINS
+from . import bins, maps
+from .bins import GAMMA_BINS, PHI_BINS
+from .impact import ImpactLaw
 
 __all__ = ["DEFAULT_F_GAMMA", "DEFAULT_F_PHI", "SHAPE_SAMPLE", "fit_shape_densities", "bin_probabilities", "exceedance", "exceedance_maps",
            "exceedance_quadrature", "mass_inside_bins"]
@@ -139,14 +140,14 @@ def bin_probabilities(f_gamma=None, f_phi=None, *, normalize=False):
     f_gamma, f_phi = _densities(f_gamma, f_phi)
     gamma_mass = {r: _mass(f_gamma, *r) for r in GAMMA_BINS}
     phi_mass = {r: _mass(f_phi, *r) for r in PHI_BINS}
-    p = np.array([gamma_mass[b.gamma_range] * phi_mass[b.phi_range] for b in maps.BINS])
+    p = np.array([gamma_mass[b.gamma_range] * phi_mass[b.phi_range] for b in bins.BINS])
     total = float(p.sum())
     if normalize:
         if not total > 0:
             raise ValueError(f"cannot normalise P(Bin): the densities put no mass inside the bins "
                              f"(f_gamma {_describe(f_gamma)}, f_phi {_describe(f_phi)})")
         p = p / total
-    return xr.DataArray(p, dims="bin", coords={"bin": list(maps.BIN_NAMES)}, name="p_bin",
+    return xr.DataArray(p, dims="bin", coords={"bin": list(bins.BIN_NAMES)}, name="p_bin",
                         attrs={"units": "1", "long_name": "P(Bin), Eq. 11" + (", normalised" if normalize else ""),
                                "f_gamma": _describe(f_gamma), "f_phi": _describe(f_phi), "sum_p_bin": total,
                                "normalized": int(normalize)})
@@ -210,7 +211,7 @@ def exceedance_maps(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_g
     omega_n_over_p : a value or a list of values of omega_n/p [-] and/or "rigid" / "rigid-block";
         each is one sweep of the 20 bins (:func:`rocking.maps.bin_maps`)
     x : thresholds [-]; f_gamma, f_phi, normalize : as in :func:`bin_probabilities`
-    map_options : alpha, zeta, impact, restitution, workers, cache_dir, use_cache, progress
+    map_options : alpha [rad], zeta [-], impact, options, execution (as :func:`rocking.maps.bin_maps`)
     """
     import xarray as xr
 
@@ -225,7 +226,8 @@ def exceedance_maps(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_g
     out = xr.Dataset({"exceedance": lam, "p_bin": p})
     out.attrs.update(f_gamma=p.attrs["f_gamma"], f_phi=p.attrs["f_phi"], sum_p_bin=p.attrs["sum_p_bin"],
                      normalized=p.attrs["normalized"],
-                     **{k: v for k, v in map_options.items() if k in ("alpha", "zeta", "impact")})
+                     **{k: v for k, v in map_options.items() if k in ("alpha", "zeta")},
+                     impact=ImpactLaw.of(map_options.get("impact", "rigid")).name)
     return out
 
 
@@ -253,7 +255,7 @@ def exceedance_quadrature(omega_n_over_p, x, omega_over_p=None, amplitude=None, 
     ug, wg = np.polynomial.legendre.leggauss(n_gamma)
     uf, wf = np.polynomial.legendre.leggauss(n_phi)
     shapes, weights, labels = [], [], []
-    for b in maps.BINS:
+    for b in bins.BINS:
         (g0, g1), (f0, f1) = b.gamma_range, b.phi_range
         gammas = 0.5 * (g0 + g1) + 0.5 * (g1 - g0) * ug
         phis = 0.5 * (f0 + f1) + 0.5 * (f1 - f0) * uf

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .structures import G
+from .constants import G
 
 __all__ = ["Record", "load", "list_records", "P695_SETS", "ACCELERATION_UNITS", "acceleration_unit"]
 

@@ -27,7 +27,8 @@ from dataclasses import dataclass
 from .excitations import MPWavelet
 from .fitting import WaveletFit, fit_wavelet
 from .records import Record
-from .structures import G, FlexibleStructure
+from .constants import G
+from .structures import FlexibleStructure
 
 __all__ = ["ScaledRecord", "scale_record", "pulse_groups"]
 

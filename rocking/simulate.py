@@ -16,20 +16,17 @@ import numpy as np
 
 from ._engine import layout as L
 from ._engine import build as engine
-from ._engine.encoder import (DEFAULT_FREE_TAU, ENERGY_RESIDUAL_WARNING, IMPACT_LAWS, IntegratorOptions,
-                       check_impact_law, encode, energy_residual, excitation_terms,
-                       model_terms, starting_at_first_sample, tighter)
+from ._engine.encoder import (DEFAULT_FREE_TAU, ENERGY_RESIDUAL_WARNING, encode, energy_residual, excitation_terms,
+                              model_terms, starting_at_first_sample, tighter)
 from .excitations import as_excitation
+from .impact import ImpactLaw
+from .options import IntegratorOptions
 from .generated import models as tables
 from .structures import FlexibleStructure, LinearOscillator, RigidBlock
 
-__all__ = ["simulate", "Response", "Event", "SimulationError", "IMPACT_LAWS"]
+__all__ = ["simulate", "Response", "Event", "SimulationError"]
 
-#: Defaults, all dimensionless (see simulate()).
-_DEFAULTS = IntegratorOptions()
-DEFAULT_RTOL = _DEFAULTS.rtol
-DEFAULT_RETURN_RATIO = _DEFAULTS.return_ratio
-DEFAULT_CLEARANCE_RATIO = _DEFAULTS.clearance_ratio
+#: The default output interval in tau = p t [-].
 DEFAULT_OUTPUT_DTAU = 0.02
 #: The most output points of one simulation (t_eval or the default grid) [-].
 MAX_OUTPUT_POINTS = 20_000_000
@@ -178,7 +175,7 @@ class Response:
 
         Returns the matplotlib figure.
         """
-        from .plotting import plot_response
+        from .plots.response import plot_response
 
         return plot_response(self, path=path, title=title)
 
@@ -238,36 +235,33 @@ def _initial_state(structure, initial, terms):
 
 
 def _describe(structure, excitation, law):
-    return f"{structure!r} under {excitation!r} with the {law!r} impact law"
+    return f"{structure!r} under {excitation!r} with the {str(law)!r} impact law"
 
 
-def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution=None, *,
-             t_eval=None, rtol=DEFAULT_RTOL, atol=None, overturn_angle=math.pi / 2,
-             return_ratio=DEFAULT_RETURN_RATIO, clearance_ratio=DEFAULT_CLEARANCE_RATIO,
-             initial=None, max_steps=2_000_000):
+def simulate(structure, excitation=None, *, t_end=None, impact: ImpactLaw | str = "rigid",
+             options: IntegratorOptions | None = None, t_eval=None, initial=None) -> "Response":
     """Simulate ``structure`` under ``excitation`` with event handling in compiled code.
 
     Parameters
     ----------
     structure : FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure
-    excitation : an excitation from rocking.excitations (or anything with an
-        ``as_ground_acceleration()`` method, such as a Record); None for free motion
-    t_end : end time [s]; default: the end of the excitation plus 20/p (free motion after it)
-    impact : impact law, one of IMPACT_LAWS (docs: *Impact laws*); for rigid blocks `rigid`
-        and `momentum` use Housner's coefficient of the block
-    restitution : the coefficient r on the rotation rate for the `restitution` law [-]
-    t_eval : output times [s] (increasing, within [0, t_end]); default every 0.02/p
-    rtol : relative tolerance of the integrator [-]; atol (absolute, on the dimensionless
-        state) defaults to rtol / 1000
-    overturn_angle : |theta| at which the structure is taken to overturn [rad]
-    return_ratio : return to full contact after an impact when the rocking amplitude that the
-        post-impact rotation rate could reach (rigid point-mass estimate) is below
-        return_ratio * alpha [-]; this ends the Zeno tail of ever smaller impacts
-    clearance_ratio : stop with an error when the mass comes within clearance_ratio * B of the
-        vertical through the pivot (|u| -> B, where the mass matrix is singular) [-]
-    initial : (u [m], theta [rad], u' [m/s], theta' [rad/s]) at t = 0; default rest (for a
-        MultiMassStructure (u_1..u_n [m], theta [rad], u_1'..u_n' [m/s], theta' [rad/s]))
-    max_steps : the most integration steps before giving up [-]
+        The structure.
+    excitation : Excitation or Record, optional
+        An excitation from rocking.excitations (or anything with an ``as_ground_acceleration()``
+        method, such as a Record); None for free motion.
+    t_end : float, optional
+        End time [s]; default: the end of the excitation plus 20/p (free motion after it).
+    impact : ImpactLaw or str
+        The impact law (docs: *Impact laws*), e.g. ``"rigid"`` or
+        ``ImpactLaw("restitution", 0.8)``; for rigid blocks `rigid` and `momentum` use
+        Housner's coefficient of the block.
+    options : IntegratorOptions, optional
+        Tolerances and thresholds of the integration (default ``IntegratorOptions()``).
+    t_eval : array_like, optional
+        Output times [s] (non-decreasing, within [0, t_end]); default every 0.02/p.
+    initial : sequence of float, optional
+        (u [m], theta [rad], u' [m/s], theta' [rad/s]) at t = 0; default rest (for a
+        MultiMassStructure (u_1..u_n [m], theta [rad], u_1'..u_n' [m/s], theta' [rad/s])).
 
     Returns
     -------
@@ -281,11 +275,10 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
     terms = model_terms(structure)
     if excitation is not None:
         excitation = as_excitation(excitation)
-    check_impact_law(impact, restitution)
-    options = IntegratorOptions(rtol=rtol, atol=atol, overturn_angle=overturn_angle, return_ratio=return_ratio,
-                                clearance_ratio=clearance_ratio, max_steps=max_steps)
-    if not overturn_angle <= math.pi / 2 + getattr(structure, "alpha", 0.0):
-        raise ValueError(f"overturn_angle must be in (0, pi/2 + alpha] [rad], got {overturn_angle!r}")
+    law = ImpactLaw.of(impact)
+    options = IntegratorOptions.of(options)
+    if not options.overturn_angle <= math.pi / 2 + getattr(structure, "alpha", 0.0):
+        raise ValueError(f"overturn_angle must be in (0, pi/2 + alpha] [rad], got {options.overturn_angle!r}")
 
     p, g = terms.p, structure.g
     exc = excitation_terms(excitation, p, g)
@@ -298,7 +291,7 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
         raise ValueError(f"t_end must be a finite time after the start, {t_origin:g} s [s], got {t_end!r}")
     x0, phase0 = _initial_state(structure, initial, terms)
     kind = exc.kind if exc is not None else "none"
-    encoded = encode(terms.model, terms.params, impact, restitution, kind, exc.params if exc else (),
+    encoded = encode(terms.model, terms.params, law, kind, exc.params if exc else (),
                      None if t_end is None else p * (t_end - t_origin), options, x0=x0, phase0=phase0,
                      table=exc.table if exc is not None else None,
                      table_tau0=exc.table_tau0 if exc is not None else 0.0,
@@ -332,13 +325,13 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
         reason = L.STATUS.get(raw.status, f"status {raw.status}")
         if raw.status == L.STATUS_CODES["SINGULAR"]:
             raise SimulationError(
-                f"{_describe(structure, excitation, impact)}: {reason} at t = {t_fail:.6g} s; the model "
+                f"{_describe(structure, excitation, law)}: {reason} at t = {t_fail:.6g} s; the model "
                 f"does not apply beyond this point (the elastic translation reached the base width)")
         if attempt == 1:
             raise SimulationError(
-                f"{_describe(structure, excitation, impact)}: integration failed at t = {t_fail:.6g} s "
-                f"({reason}) with rtol = {rtol:g} and, retried, rtol = {run_cfg[L.CFG['RTOL']]:g}")
-    return _response(structure, excitation, impact, raw, terms, g, tau_out, t_origin,
+                f"{_describe(structure, excitation, law)}: integration failed at t = {t_fail:.6g} s "
+                f"({reason}) with rtol = {options.rtol:g} and, retried, rtol = {run_cfg[L.CFG['RTOL']]:g}")
+    return _response(structure, excitation, law.name, raw, terms, g, tau_out, t_origin,
                      float(encoded.excitation_end[0]))
 
 

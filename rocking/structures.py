@@ -9,10 +9,9 @@ import math
 import numbers
 from dataclasses import dataclass
 
-__all__ = ["FlexibleStructure", "RigidBlock", "LinearOscillator", "G"]
+from .constants import G
 
-G = 9.81
-"""Gravitational acceleration used by default [m/s^2]."""
+__all__ = ["FlexibleStructure", "RigidBlock", "LinearOscillator"]
 
 
 def is_real(value):

@@ -29,17 +29,19 @@ import numpy as np
 from . import __version__
 from ._engine import build as engine
 from ._engine import layout as L
-from ._engine.encoder import (MODEL_NAMES, MODEL_TABLES, IntegratorOptions, check_impact_law, encode, energy_residual, excitation_terms,
-                       pulse_support, starting_at_first_sample, tighter)
+from ._engine.encoder import (DEFAULT_FREE_TAU, MODEL_NAMES, MODEL_TABLES, encode, energy_residual, excitation_terms,
+                              pulse_support, starting_at_first_sample, tighter)
 from .caches import atomic_write
+from .constants import DEFAULT_ZETA, G
 from .excitations import as_excitation
+from .impact import ImpactLaw
+from .options import Execution, IntegratorOptions
 
 __all__ = ["Cases", "wavelet_cases", "excitation_cases", "run_sweep", "SweepResult", "default_cache_dir"]
 
-#: Summary fields a sweep keeps, with their units.
 #: The most cases of one sweep (about 1 GB of summaries) [-].
 MAX_CASES = 2_000_000
-
+#: Summary fields a sweep keeps, with their units.
 FIELDS = {
     "theta_max": "rad",
     "overturned": "1",
@@ -93,19 +95,17 @@ def model_code(model):
     return MODEL_TABLES[model]
 
 
-def wavelet_cases(coords, *, alpha, zeta=0.05, impact="rigid", restitution=None, rtol=1e-6,
-                  free_tau=20.0, overturn_angle=math.pi / 2, return_ratio=1e-4, clearance_ratio=1e-3):
+def wavelet_cases(coords, *, alpha, zeta=DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
+                  options: IntegratorOptions | None = None, free_tau=DEFAULT_FREE_TAU) -> Cases:
     """Cases for M&P wavelets over a grid, all dimensionless.
 
     ``coords`` maps each of ``omega_n_over_p`` (or the string "rigid" for Housner's point
     mass, "rigid-block" for the rectangular block), ``omega_over_p``, ``amplitude`` (A p/(g
     tan alpha)), ``gamma`` and ``phi`` [rad] to a value or a 1-D array; the arrays span the
     grid in that order. Each pulse starts at tau = 0 and is followed by ``free_tau`` of free
-    motion; the other parameters are as in :func:`rocking.simulate`.
+    motion; alpha [rad], zeta [-], impact and options are as in :func:`rocking.simulate`.
     """
-    check_impact_law(impact, restitution)
-    options = IntegratorOptions(rtol=rtol, overturn_angle=overturn_angle, return_ratio=return_ratio,
-                                clearance_ratio=clearance_ratio)
+    impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
     if not (isinstance(free_tau, (int, float, np.integer, np.floating)) and math.isfinite(free_tau)
             and free_tau >= 0):
         raise ValueError(f"free_tau must be a finite time >= 0 [-], got {free_tau!r}")
@@ -145,30 +145,26 @@ def wavelet_cases(coords, *, alpha, zeta=0.05, impact="rigid", restitution=None,
     centred[:, 4] = -pulse_support("mp_wavelet", centred)[:, 0]
     params = np.array([[alpha]]) if rigid else np.column_stack(
         [np.full(n, alpha), flat["omega_n_over_p"], np.full(n, zeta)])
-    encoded = encode(model, params, impact, restitution, "mp_wavelet", centred, None, options, free_tau=free_tau)
-    attrs = dict(alpha=alpha, zeta=0.0 if rigid else zeta, impact=impact,
-                 restitution=restitution if restitution is not None else "none", rtol=rtol, free_tau=free_tau,
-                 overturn_angle=overturn_angle, return_ratio=return_ratio, clearance_ratio=clearance_ratio,
-                 model=MODEL_NAMES[model])
+    encoded = encode(model, params, impact, "mp_wavelet", centred, None, options, free_tau=free_tau)
+    attrs = dict(alpha=alpha, zeta=0.0 if rigid else zeta, **_law_and_options_attrs(impact, options),
+                 free_tau=free_tau, model=MODEL_NAMES[model])
     for name in order:
         if name not in dims and not (name == "omega_n_over_p" and rigid):
             attrs[name] = float(values[name][0])
     return Cases(encoded.cfg, encoded.icfg, encoded.exc, tuple(dims), grid_coords, attrs=attrs)
 
 
-def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=0.05, impact="rigid", restitution=None,
-                     t_end=None, g=9.81, rtol=1e-6, overturn_angle=math.pi / 2, return_ratio=1e-4,
-                     clearance_ratio=1e-3):
+def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
+                     t_end=None, g=G, options: IntegratorOptions | None = None) -> Cases:
     """Cases for one excitation (a rocking.excitations object, e.g. a record's
     GroundAcceleration) on structures of frequency parameter p [rad/s] and slenderness alpha
     [rad] over a 1-D grid of ``omega_n_over_p`` (or "rigid" / "rigid-block" for one rigid case).
 
-    t_end [s] defaults to the end of the excitation plus 20/p, as in :func:`rocking.simulate`.
+    t_end [s] defaults to the end of the excitation plus 20/p; zeta [-], g [m/s^2], impact and
+    options are as in :func:`rocking.simulate`.
     """
     excitation = as_excitation(excitation)
-    check_impact_law(impact, restitution)
-    options = IntegratorOptions(rtol=rtol, overturn_angle=overturn_angle, return_ratio=return_ratio,
-                                clearance_ratio=clearance_ratio)
+    impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
     for name, value in (("p", p), ("g", g)):
         if not (isinstance(value, (int, float, np.integer, np.floating)) and math.isfinite(value) and value > 0):
             raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
@@ -184,15 +180,21 @@ def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=0.05, impact=
         [np.full(len(ratios), alpha), ratios, np.full(len(ratios), zeta)])
     if t_end is not None and not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end must be a finite time > 0 [s], got {t_end!r}")
-    encoded = encode(model, params, impact, restitution, terms.kind, terms.params,
+    encoded = encode(model, params, impact, terms.kind, terms.params,
                      None if t_end is None else p * t_end - tau_origin, options, table=terms.table,
                      table_tau0=terms.table_tau0, table_dtau=terms.table_dtau)
     dims, coords = ((), {}) if rigid else (("omega_n_over_p",), {"omega_n_over_p": ratios})
-    attrs = dict(p=p, alpha=alpha, zeta=0.0 if rigid else zeta, impact=impact, g=g,
-                 restitution=restitution if restitution is not None else "none", rtol=rtol,
+    attrs = dict(p=p, alpha=alpha, zeta=0.0 if rigid else zeta, **_law_and_options_attrs(impact, options), g=g,
                  tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]), excitation=repr(excitation),
                  model=MODEL_NAMES[model])
     return Cases(encoded.cfg, encoded.icfg, encoded.exc, dims, coords, table=encoded.table, attrs=attrs)
+
+
+def _law_and_options_attrs(impact, options):
+    """The law and the integrator options as a sweep's attributes (NetCDF: numbers and strings)."""
+    return dict(impact=impact.name, restitution=impact.restitution if impact.restitution is not None else "none",
+                rtol=options.rtol, overturn_angle=options.overturn_angle, return_ratio=options.return_ratio,
+                clearance_ratio=options.clearance_ratio)
 
 
 def default_cache_dir():
@@ -352,41 +354,34 @@ def default_chunk_size(n):
 
 
 def _executor(workers):
-    if isinstance(workers, np.integer):
-        workers = int(workers)
+    """None (this thread) for None or 1, a thread pool for an int, else the executor itself
+    (Execution has checked it)."""
     if workers is None or (isinstance(workers, int) and workers == 1):
         return None
     if isinstance(workers, int):
-        if workers < 1:
-            raise ValueError(f"workers must be >= 1, got {workers}")
         return cf.ThreadPoolExecutor(workers)
     return workers  # anything with submit(fn, *args) -> future (an Executor, a dask Client)
 
 
-def run_sweep(cases, *, workers=None, cache_dir=None, use_cache=True, chunk_size=None, progress=False,
-              description="sweep"):
+def run_sweep(cases: Cases, execution: Execution | None = None, *, description: str = "sweep") -> SweepResult:
     """Run every case; returns a :class:`SweepResult`.
 
-    workers : None or 1 (this thread), an int (that many threads: the compiled call releases
-        the GIL), or an executor with ``submit(fn, *args)`` such as a
-        ``concurrent.futures.ProcessPoolExecutor`` or a dask ``distributed.Client``
-    cache_dir : the chunk cache [path]; default :func:`default_cache_dir`
-    use_cache : read and write the cache (False computes everything and stores nothing)
-    chunk_size : cases per compiled call and per cache file; default
-        :func:`default_chunk_size`, which depends on the number of cases only, so that a sweep
-        resumed with another number of workers reuses its cached chunks
-    progress : show a progress bar (tqdm)
+    Parameters
+    ----------
+    cases : Cases
+        From :func:`wavelet_cases`, :func:`excitation_cases` or built by hand.
+    execution : Execution, optional
+        Workers, cache and progress (default ``Execution()``: this thread, the default cache).
+    description : str
+        What the progress bar and the warnings call the sweep.
     """
+    execution = Execution.of(execution)
+    workers, use_cache = execution.workers, execution.use_cache
     code_version = engine.code_version()
     n = len(cases)
-    if chunk_size is None:
-        chunk_size = default_chunk_size(n)
-    if not (isinstance(chunk_size, (int, np.integer)) and not isinstance(chunk_size, bool) and chunk_size >= 1):
-        raise ValueError(f"chunk_size must be an integer >= 1, got {chunk_size!r}")
-    if isinstance(workers, (int, np.integer)) and not isinstance(workers, bool) and workers < 1:
-        raise ValueError(f"workers must be >= 1, got {workers}")
+    chunk_size = execution.chunk_size or default_chunk_size(n)
     sums = np.full((n, L.SUM.n), np.nan)
-    cache = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    cache = Path(execution.cache_dir) if execution.cache_dir is not None else default_cache_dir()
     todo, n_cached = [], 0
     for start in range(0, n, chunk_size):
         stop = min(start + chunk_size, n)
@@ -402,7 +397,7 @@ def run_sweep(cases, *, workers=None, cache_dir=None, use_cache=True, chunk_size
         todo.append((start, stop, path, key))
     errors = []
     bar = None
-    if progress and todo:
+    if execution.progress and todo:
         from tqdm.auto import tqdm
 
         bar = tqdm(total=sum(b - a for a, b, _, _ in todo), desc=description, unit="sim")

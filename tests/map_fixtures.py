@@ -3,7 +3,7 @@
 import numpy as np
 import xarray as xr
 
-from rocking import maps
+from rocking import bins
 
 
 def synthetic_bin_maps():
@@ -13,5 +13,5 @@ def synthetic_bin_maps():
     field = np.minimum(np.outer(w, a) / 6, 1.0)
     return xr.Dataset({"demand": (("bin", "omega_over_p", "amplitude"),
                                   np.stack([field * (0.5 + k / 20) for k in range(20)]))},
-                      coords={"bin": list(maps.BIN_NAMES), "omega_over_p": w, "amplitude": a},
+                      coords={"bin": list(bins.BIN_NAMES), "omega_over_p": w, "amplitude": a},
                       attrs={"structure": "4.0"})

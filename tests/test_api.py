@@ -48,18 +48,22 @@ def test_bad_model_input_is_a_clear_value_error(make, message):
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(impact="elastic"), "impact law"),
-    (dict(impact="restitution"), "restitution=r"),
-    (dict(impact="rigid", restitution=0.5), "law only"),
-    (dict(t_end=-1.0), "t_end"),
-    (dict(rtol=0.5), "rtol"),
-    (dict(t_eval=[0.0, 2.0, 1.0]), "t_eval"),
-    (dict(initial=(0, 0, 0)), "initial"),
+    (lambda: dict(impact="elastic"), "impact law"),
+    (lambda: dict(impact="restitution"), "restitution=r"),
+    (lambda: dict(impact=R.ImpactLaw("rigid", 0.5)), "law only"),
+    (lambda: dict(impact=R.ImpactLaw("restitution", 1.5)), "0 <= r <= 1"),
+    (lambda: dict(impact=0.5), "ImpactLaw"),
+    (lambda: dict(t_end=-1.0), "t_end"),
+    (lambda: dict(options=R.IntegratorOptions(rtol=0.5)), "rtol"),
+    (lambda: dict(options={"rtol": 1e-6}), "IntegratorOptions"),
+    (lambda: dict(t_eval=[0.0, 2.0, 1.0]), "t_eval"),
+    (lambda: dict(initial=(0, 0, 0)), "initial"),
 ])
 def test_bad_simulate_input_is_a_clear_value_error(kwargs, message):
+    """The bundles (the law, the options) are checked where they are made or where they are used."""
     s = R.FlexibleStructure.from_dimensionless(1, 0.15, 10, 0.05)
     with pytest.raises(ValueError, match=message):
-        R.simulate(s, R.MPWavelet(0.3, 4, 1, 0), **kwargs)
+        R.simulate(s, R.MPWavelet(0.3, 4, 1, 0), **kwargs())
 
 
 def test_mass_over_the_pivot_is_a_simulation_error_not_numbers():

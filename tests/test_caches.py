@@ -15,6 +15,7 @@ from rocking._engine import layout as L
 from rocking import caches, sweep
 from rocking._engine import build as engine
 from cli_helper import run
+from rocking import Execution
 
 
 def _cases():
@@ -25,7 +26,7 @@ def _cases():
 @pytest.fixture(scope="module")
 def fresh():
     """The summaries of a run that used no cache."""
-    return sweep.run_sweep(_cases(), use_cache=False, chunk_size=4).summaries
+    return sweep.run_sweep(_cases(), execution=Execution(use_cache=False, chunk_size=4)).summaries
 
 
 def _flip_bit(path):
@@ -80,19 +81,19 @@ DAMAGES = [_flip_bit, _truncate, _zero_bytes, _all_zero, _foreign_npy, _valid_na
 @pytest.mark.parametrize("damage", DAMAGES, ids=[d.__name__.strip("_") for d in DAMAGES])
 def test_a_damaged_chunk_is_recomputed_and_the_result_equals_a_fresh_run(tmp_path, fresh, damage):
     cases = _cases()
-    sweep.run_sweep(cases, cache_dir=tmp_path, chunk_size=4)
+    sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=4))
     entries = sorted(tmp_path.glob("*" + sweep.CHUNK_SUFFIX))
     assert len(entries) == 2
     damage(entries[0])
     if damage is _folder:  # a folder in the way cannot be replaced: said, and the sweep goes on
         with pytest.warns(RuntimeWarning, match="cannot write the sweep cache"):
-            again = sweep.run_sweep(cases, cache_dir=tmp_path, chunk_size=4)
+            again = sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=4))
     else:
-        again = sweep.run_sweep(cases, cache_dir=tmp_path, chunk_size=4)
+        again = sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=4))
     assert again.n_cached_chunks == 1 and again.n_computed_chunks == 1
     np.testing.assert_array_equal(again.summaries, fresh)
     if damage is not _folder:
-        third = sweep.run_sweep(cases, cache_dir=tmp_path, chunk_size=4)
+        third = sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=4))
         assert third.n_cached_chunks == 2  # the damaged entry was replaced by a good one
         np.testing.assert_array_equal(third.summaries, fresh)
 
@@ -100,13 +101,13 @@ def test_a_damaged_chunk_is_recomputed_and_the_result_equals_a_fresh_run(tmp_pat
 def test_a_bit_flipped_entry_no_longer_changes_the_result(tmp_path, fresh):
     """Regression: a flipped bit in a chunk moved theta/alpha (10.47 -> 10.58) and was used."""
     cases = _cases()
-    sweep.run_sweep(cases, cache_dir=tmp_path, chunk_size=8)
+    sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=8))
     (entry,) = tmp_path.glob("*" + sweep.CHUNK_SUFFIX)
     data = bytearray(entry.read_bytes())
     offset = len(sweep._MAGIC) + 16 + 8 * L.SUM["THETA_MAX"]
     data[offset + 5] ^= 0x01  # theta_max of the first case, a small change of its value
     entry.write_bytes(bytes(data))
-    np.testing.assert_array_equal(sweep.run_sweep(cases, cache_dir=tmp_path, chunk_size=8).summaries[:8], fresh)
+    np.testing.assert_array_equal(sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=8)).summaries[:8], fresh)
 
 
 def test_chunks_do_not_depend_on_the_number_of_workers(tmp_path):
@@ -115,15 +116,15 @@ def test_chunks_do_not_depend_on_the_number_of_workers(tmp_path):
     coords = dict(omega_n_over_p=4.0, omega_over_p=np.linspace(2, 6, 12), amplitude=np.linspace(0.3, 1.2, 8),
                   gamma=1.0, phi=0.0)
     cases = sweep.wavelet_cases(coords, alpha=0.15)
-    first = sweep.run_sweep(cases, cache_dir=tmp_path, workers=1)
+    first = sweep.run_sweep(cases, execution=Execution(workers=1, cache_dir=tmp_path))
     for workers in (2, 3):
-        again = sweep.run_sweep(cases, cache_dir=tmp_path, workers=workers)
+        again = sweep.run_sweep(cases, execution=Execution(workers=workers, cache_dir=tmp_path))
         assert again.n_computed_chunks == 0 and again.n_cached_chunks == first.n_computed_chunks
         np.testing.assert_array_equal(again.summaries, first.summaries)
 
 
 def test_entries_are_written_atomically_and_readable_by_the_user(tmp_path):
-    sweep.run_sweep(_cases(), cache_dir=tmp_path, chunk_size=4)
+    sweep.run_sweep(_cases(), execution=Execution(cache_dir=tmp_path, chunk_size=4))
     assert not list(tmp_path.glob(".tmp-*"))
     for entry in tmp_path.iterdir():
         assert stat.S_IMODE(entry.stat().st_mode) & 0o644 == 0o644 & ~caches._UMASK
@@ -133,14 +134,16 @@ def test_an_unwritable_cache_warns_and_the_sweep_goes_on(tmp_path, fresh):
     blocker = tmp_path / "file"
     blocker.write_text("not a folder")
     with pytest.warns(RuntimeWarning, match="cannot write the sweep cache"):
-        result = sweep.run_sweep(_cases(), cache_dir=blocker / "sweeps", chunk_size=4)
+        result = sweep.run_sweep(_cases(), execution=Execution(cache_dir=blocker / "sweeps", chunk_size=4))
     np.testing.assert_array_equal(result.summaries, fresh)
 
 
 def test_bad_chunk_size_or_workers_is_a_value_error():
-    for kwargs in (dict(chunk_size=0), dict(chunk_size=2.5), dict(workers=0)):
+    for kwargs in (dict(chunk_size=0), dict(chunk_size=2.5), dict(workers=0), dict(workers="two")):
         with pytest.raises(ValueError):
-            sweep.run_sweep(_cases(), use_cache=False, **kwargs)
+            sweep.run_sweep(_cases(), execution=Execution(use_cache=False, **kwargs))
+    with pytest.raises(ValueError, match="Execution"):
+        sweep.run_sweep(_cases(), execution={"workers": 2})
 
 
 # ---- the output file ----------------------------------------------------------------------------
@@ -148,7 +151,7 @@ def test_bad_chunk_size_or_workers_is_a_value_error():
 def test_the_netcdf_output_is_written_atomically(tmp_path, monkeypatch):
     import xarray as xr
 
-    from rocking.cli_maps import write_netcdf
+    from rocking.history import write_netcdf
 
     path = tmp_path / "map.nc"
     path.write_bytes(b"the previous result")
@@ -182,7 +185,7 @@ def test_the_cache_root_follows_the_platform_unless_rocking_cache_is_set(monkeyp
 
 def test_cache_info_and_clear(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("ROCKING_CACHE", str(tmp_path))
-    sweep.run_sweep(_cases(), chunk_size=4)  # into <root>/sweeps
+    sweep.run_sweep(_cases(), execution=Execution(chunk_size=4))  # into <root>/sweeps
     build = tmp_path / "engine" / "k1"
     build.mkdir(parents=True)
     (build / "engine.so").write_bytes(b"x" * 100)

@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 from rocking import FlexibleStructure, records, simulate
-from rocking.cli_output import UNITS, envelope, numeric_keys
+from rocking.cli.output import UNITS, envelope, numeric_keys
 from rocking.structures import G
 
 from cli_helper import run

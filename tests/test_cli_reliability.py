@@ -104,7 +104,7 @@ def test_a_numerical_failure_is_one_line_and_status_1(argv, capsys):
 
 def test_a_negative_grid_start_parses_as_a_value(tmp_path, capsys):
     """Regression: argparse read `--omega-over-p -1:2:2` as an unknown option."""
-    from rocking.cli import _join_negative_values
+    from rocking.cli.main import _join_negative_values
 
     assert _join_negative_values(["map", "--omega-n", "-5:50:10", "--x", "-1,2", "--", "-3"]) == \
         ["map", "--omega-n=-5:50:10", "--x=-1,2", "--", "-3"]

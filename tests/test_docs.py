@@ -105,7 +105,7 @@ def _check_offline(site):
 
 def _check_cli_page(site):
     """The command-line page lists every command and option of the parser."""
-    from rocking.cli_docs import commands
+    from rocking.cli.docs import commands
 
     page = (site / "cli" / "index.html").read_text(encoding="utf-8")
     for name, parser, _ in commands():

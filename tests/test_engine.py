@@ -16,6 +16,7 @@ import rocking.generated as generated
 from rocking._engine import layout as L
 from rocking._engine import build as engine
 from rocking.generated import models as tables
+from rocking import IntegratorOptions
 
 
 def test_cache_key_changes_with_the_sources_and_the_casadi_version(monkeypatch):
@@ -147,5 +148,5 @@ def test_canary_generated_c_agrees_with_the_virtual_machine():
     assert vm == pytest.approx(-math.sin(alpha - th0), rel=1e-15)
     block = R.RigidBlock.from_dimensionless(1.0, alpha)
     dt = 1e-4
-    r = R.simulate(block, None, t_end=dt, t_eval=[0.0, dt], initial=(0, th0, 0, 0), rtol=1e-12)
+    r = R.simulate(block, None, t_end=dt, t_eval=[0.0, dt], initial=(0, th0, 0, 0), options=IntegratorOptions(rtol=1e-12))
     assert r.theta_dot[1] / dt == pytest.approx(vm, rel=1e-4)

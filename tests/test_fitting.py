@@ -7,7 +7,8 @@ import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from rocking.fitting import PHI_RANGE, fit_velocity, fit_wavelet, pulse_bin, quality_of_fit
+from rocking.bins import PHI_RANGE, pulse_bin
+from rocking.fitting import fit_velocity, fit_wavelet, quality_of_fit
 from rocking.records import Record, load
 from rocking.wavelet import mp_support, mp_velocity
 

@@ -7,12 +7,13 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rocking import MPWavelet, FlexibleStructure, RigidBlock, G, maps, simulate
-from rocking.cli_maps import parse_grid
-from rocking.fitting import GAMMA_BINS, PHI_BINS, pulse_bin
+from rocking import MPWavelet, FlexibleStructure, RigidBlock, G, bins, constants, maps, simulate
+from rocking.bins import GAMMA_BINS, PHI_BINS, pulse_bin
+from rocking.cli.options import parse_grid
 
 from cli_helper import run
 from map_fixtures import synthetic_bin_maps
+from rocking import Execution
 
 # The map and simulate() run the same compiled engine with the same tolerances; they differ
 # only by the dimensional scaling (p = 1.3 rad/s below), i.e. by rounding.
@@ -25,40 +26,40 @@ def cache(tmp_path):
 
 
 def test_twenty_bins_with_their_representative_wavelets():
-    assert maps.BIN_NAMES == tuple(f"{n}{c}" for n in "12345" for c in "ABCD")
-    assert (maps.get_bin("1B").gamma, maps.get_bin("1B").phi) == (1.0, math.pi / 4)
-    assert maps.get_bin("5c").gamma == 3.375 and maps.get_bin("5C").gamma_range == (2.75, 4.0)
-    assert maps.get_bin("3A").phi == 0.0 and maps.get_bin("2D").phi == pytest.approx(3 * math.pi / 4)
-    for b in maps.BINS:      # the ranges are fitting's, and fitting bins each representative into its own bin
+    assert bins.BIN_NAMES == tuple(f"{n}{c}" for n in "12345" for c in "ABCD")
+    assert (bins.get_bin("1B").gamma, bins.get_bin("1B").phi) == (1.0, math.pi / 4)
+    assert bins.get_bin("5c").gamma == 3.375 and bins.get_bin("5C").gamma_range == (2.75, 4.0)
+    assert bins.get_bin("3A").phi == 0.0 and bins.get_bin("2D").phi == pytest.approx(3 * math.pi / 4)
+    for b in bins.BINS:      # the ranges are fitting's, and fitting bins each representative into its own bin
         assert b.gamma_range in GAMMA_BINS and b.phi_range in PHI_BINS
         assert pulse_bin(b.gamma, b.phi) == b.name
-    assert maps.wavelet_shape("4d") == (maps.get_bin("4D").gamma, maps.get_bin("4D").phi)
-    assert maps.wavelet_shape((1.5, 0.2)) == (1.5, 0.2)
+    assert bins.wavelet_shape("4d") == (bins.get_bin("4D").gamma, bins.get_bin("4D").phi)
+    assert bins.wavelet_shape((1.5, 0.2)) == (1.5, 0.2)
 
 
 @pytest.mark.parametrize("bad", ["6A", "1E", "", None])
 def test_unknown_bin_is_a_clear_error(bad):
     with pytest.raises(ValueError, match="bin|shape"):
-        maps.wavelet_shape(bad)
+        bins.wavelet_shape(bad)
 
 
 def test_bad_map_inputs(cache):
     with pytest.raises(ValueError, match="alpha"):
-        maps.demand_map("1A", 4.0, [2.0], [0.5], alpha=2.0, cache_dir=cache)
+        maps.demand_map("1A", 4.0, [2.0], [0.5], alpha=2.0, execution=Execution(cache_dir=cache))
     with pytest.raises(ValueError, match="omega_n_over_p"):
-        maps.demand_map("1A", -4.0, [2.0], [0.5], cache_dir=cache)
+        maps.demand_map("1A", -4.0, [2.0], [0.5], execution=Execution(cache_dir=cache))
     with pytest.raises(ValueError, match="rigid"):
-        maps.demand_map("1A", "stiff", [2.0], [0.5], cache_dir=cache)
+        maps.demand_map("1A", "stiff", [2.0], [0.5], execution=Execution(cache_dir=cache))
     with pytest.raises(ValueError, match="amplitude"):
-        maps.demand_map("1A", 4.0, [2.0], [0.0, 0.5], cache_dir=cache)
+        maps.demand_map("1A", 4.0, [2.0], [0.0, 0.5], execution=Execution(cache_dir=cache))
     with pytest.raises(ValueError, match="gamma > 0"):
-        maps.demand_map((0.0, 0.1), 4.0, [2.0], [0.5], cache_dir=cache)
+        maps.demand_map((0.0, 0.1), 4.0, [2.0], [0.5], execution=Execution(cache_dir=cache))
 
 
 @pytest.mark.parametrize("structure, amplitude", [(4.0, 0.8), ("rigid", 0.6)])
 def test_a_map_point_is_the_single_simulation(structure, amplitude, cache):
-    b = maps.get_bin("2B")
-    ds = maps.demand_map("2B", structure, [1.8, 2.5], [0.3, amplitude], cache_dir=cache)
+    b = bins.get_bin("2B")
+    ds = maps.demand_map("2B", structure, [1.8, 2.5], [0.3, amplitude], execution=Execution(cache_dir=cache))
     p, alpha = 1.3, 0.15
     body = (RigidBlock.from_dimensionless(p, alpha) if structure == "rigid"
             else FlexibleStructure.from_dimensionless(p, alpha, structure, 0.05))
@@ -72,13 +73,13 @@ def test_a_map_point_is_the_single_simulation(structure, amplitude, cache):
 def test_bins_in_one_sweep_are_each_bins_own_map(cache):
     """Stacking the bins' cases keeps each row with its bin: bin_maps agrees with demand_map per bin."""
     grid = ([2.0, 3.5], [0.4, 0.9])
-    together = maps.bin_maps(10.0, *grid, cache_dir=cache)
+    together = maps.bin_maps(10.0, *grid, execution=Execution(cache_dir=cache))
     assert together.demand.dims == ("bin", "omega_over_p", "amplitude") and together.sizes["bin"] == 20
     for name in ("1A", "3C", "5D"):
-        alone = maps.demand_map(name, 10.0, *grid, use_cache=False)
+        alone = maps.demand_map(name, 10.0, *grid, execution=Execution(use_cache=False))
         np.testing.assert_array_equal(together.theta_max_over_alpha.sel(bin=name).values,
                                       alone.theta_max_over_alpha.values)
-        assert float(together.gamma.sel(bin=name)) == maps.get_bin(name).gamma
+        assert float(together.gamma.sel(bin=name)) == bins.get_bin(name).gamma
     assert together.demand.max() > 0                      # the maps are not trivially zero
 
 
@@ -114,18 +115,19 @@ def test_fig10_regions():
 
 
 def test_sdm_map_is_the_mean_of_its_spectra(cache):
-    ds = maps.sdm_map("1A", [2.0, 3.0], [0.6, 1.2], n_omega_n=4, cache_dir=cache)
+    ds = maps.sdm_map("1A", [2.0, 3.0], [0.6, 1.2], n_omega_n=4, execution=Execution(cache_dir=cache))
     omega_n = ds.omega_n_over_p.values
     np.testing.assert_allclose(omega_n, [2, 18, 34, 50])
     expected = np.trapezoid(ds.demand.values, omega_n, axis=0) / 48.0
     np.testing.assert_allclose(ds.sdm.values, expected, rtol=1e-12)     # same trapezoid sum, rounding only
     assert 0 < ds.sdm.max() <= 1
     with pytest.raises(ValueError, match="omega_n0"):
-        maps.sdm_map("1A", [2.0], [0.5], omega_n0=50, omega_nf=2, cache_dir=cache)
+        maps.sdm_map("1A", [2.0], [0.5], omega_n0=50, omega_nf=2, execution=Execution(cache_dir=cache))
 
 
 def test_figures_draw(tmp_path):
-    from rocking import plot_maps, probability
+    from rocking import probability
+    from rocking.plots import maps as plot_maps
 
     maps_ds = synthetic_bin_maps()
     one = maps_ds.isel(bin=0).assign_coords(gamma=1.0, phi=0.0)
@@ -161,7 +163,7 @@ def test_cli_map_writes_netcdf_that_reads_back(tmp_path, capsys):
                              "--plot", str(png)], capsys)
     assert status == 0 and str(out) in stdout and png.stat().st_size > 10_000
     back = xr.open_dataset(out, engine="scipy")
-    direct = maps.demand_map("1B", 4.0, [2, 3, 4], [0.4, 0.8, 1.2], use_cache=False)
+    direct = maps.demand_map("1B", 4.0, [2, 3, 4], [0.4, 0.8, 1.2], execution=Execution(use_cache=False))
     np.testing.assert_array_equal(back.theta_max_over_alpha.values, direct.theta_max_over_alpha.values)
     np.testing.assert_array_equal(back.overturned.values, direct.overturned.values.astype(np.int8))
     assert back.attrs["structure"] == "4.0"
@@ -173,7 +175,7 @@ def test_cli_map_all_bins_and_exceedance(tmp_path, capsys):
                        capsys)
     assert status == 0
     back = xr.open_dataset(tmp_path / "b.nc", engine="scipy")
-    assert list(back.bin.values.astype(str)) == list(maps.BIN_NAMES)
+    assert list(back.bin.values.astype(str)) == list(bins.BIN_NAMES)
     np.testing.assert_array_equal(back.median_demand.values, back.demand.median("bin").values)
     status, stdout, _ = run(["exceedance", "--omega-n-over-p", "4,rigid", "--x", "0.1,0.25", *grid,
                              "--out", str(tmp_path / "e.nc")], capsys)
@@ -214,7 +216,7 @@ def test_cli_sdm_map_writes_netcdf(tmp_path, capsys):
 def test_the_permissible_amplitude_is_derived_from_a_max():
     """Issue 11: the paper's permissible range A <= 1.5 m/s, A p/(g tan alpha) <= 1.01 for its
     structure, is derived (not typed) and bounds the default amplitude axis."""
-    assert maps.A_MAX == 1.5
+    assert constants.A_MAX == 1.5
     bound = maps.permissible_amplitude(1.0, 0.15)
     assert bound == pytest.approx(1.5 / (9.81 * math.tan(0.15)), rel=1e-12)
     assert round(bound, 2) == 1.01
@@ -228,7 +230,7 @@ def test_the_permissible_amplitude_is_derived_from_a_max():
 
 
 def test_map_amplitude_axis_defaults_to_the_permissible_range(tmp_path, capsys):
-    ds = maps.demand_map("1A", "rigid", [2.0], None, use_cache=False)
+    ds = maps.demand_map("1A", "rigid", [2.0], None, execution=Execution(use_cache=False))
     assert float(ds.amplitude.max()) == pytest.approx(maps.permissible_amplitude(1.0, 0.15))
     assert ds.attrs["permissible_amplitude"] == pytest.approx(maps.permissible_amplitude(1.0, 0.15))
     common = ["map", "--bin", "1A", "--omega-n-over-p", "rigid", "--omega-over-p", "2:2:1", "--no-cache"]

@@ -124,10 +124,10 @@ def test_one_mass_structure_runs_the_papers_model():
 @pytest.mark.parametrize("law", LAWS)
 def test_energy_audit_closes(law, n):
     s = _tower(n)
-    kw = {"restitution": 0.9} if law == "restitution" else {}
+    law_r = rocking.ImpactLaw(law, 0.9 if law == "restitution" else None)
     x0 = (0.0,) * n + (0.6 * s.alpha,) + (0.0,) * (n + 1)
-    r = rocking.simulate(s, None, t_end=40 / s.p, impact=law, initial=x0, rtol=1e-8,
-                         t_eval=np.linspace(0, 40 / s.p, 20001), **kw)
+    r = rocking.simulate(s, None, t_end=40 / s.p, impact=law_r, initial=x0,
+                        t_eval=np.linspace(0, 40 / s.p, 20001), options=IntegratorOptions(rtol=1e-8))
     impacts = [e for e in r.events if e.kind == "impact"]
     assert impacts, "free rocking from 0.6 alpha must impact"
     assert r.energy_balance_residual < 1e-5
@@ -164,8 +164,7 @@ def test_stiff_strut_rocks_as_one_rigid_body(law):
     assert s.p == pytest.approx(p, rel=1e-12) and s.alpha == pytest.approx(alpha, rel=1e-12)
     assert min(s.modal_frequencies) / p > 100
     theta0 = 0.5 * alpha
-    res = rocking.simulate(s, None, t_end=12 / p, impact=law, initial=(0, 0, theta0, 0, 0, 0),
-                           t_eval=np.linspace(0, 12 / p, 6001), rtol=1e-9)
+    res = rocking.simulate(s, None, t_end=12 / p, impact=law, initial=(0, 0, theta0, 0, 0, 0), t_eval=np.linspace(0, 12 / p, 6001), options=IntegratorOptions(rtol=1e-9))
     first = next(e for e in res.events if e.kind == "impact")
     # rigid body: E = theta'^2/2 + cos(alpha - |theta|) (tau = p t) is conserved between impacts
     rate_before = math.sqrt(2 * (math.cos(alpha - theta0) - math.cos(alpha)))
@@ -242,17 +241,18 @@ def test_bad_initial_state_of_a_multi_mass_structure():
 
 @pytest.mark.parametrize("law", LAWS)
 def test_two_masses_agree_with_the_scipy_reference(law):
-    """The independent SciPy reference (rocking/reference.py, typed from Eq. 1a per mass and the
+    """The independent SciPy reference (rocking/testing/reference.py, typed from Eq. 1a per mass and the
     sum of Eq. 1b) and the engine (the derived tables) under a sine pulse with impacts."""
-    from rocking.reference import reference_simulate
+    from rocking.testing.reference import reference_simulate
 
     s = rocking.MultiMassStructure(1.0, (4.0, 8.0), (1.2e5, 0.8e5), (3e7, 2e7), (0.05, 0.03))
     pulse = rocking.excitations.SinePulse(amplitude=1.6 * math.tan(s.alpha) * 9.81, omega=4 * s.p)
-    kw = {"restitution": 0.9} if law == "restitution" else {}
+    law_r = rocking.ImpactLaw(law, 0.9 if law == "restitution" else None)
     t_end = 25 / s.p
     t_eval = np.linspace(0, t_end, 501)
-    a = rocking.simulate(s, pulse, t_end=t_end, impact=law, t_eval=t_eval, rtol=1e-10, **kw)
-    b = reference_simulate(s, pulse, t_end=t_end, impact=law, t_eval=t_eval, rtol=1e-10, **kw)
+    a = rocking.simulate(s, pulse, t_end=t_end, impact=law_r, t_eval=t_eval, options=IntegratorOptions(rtol=1e-10))
+    b = reference_simulate(s, pulse, t_end=t_end, impact=law, restitution=law_r.restitution, t_eval=t_eval,
+                           rtol=1e-10)
     assert not a.overturned and a.n_impacts >= 1
     assert [e.kind for e in a.events] == [e["kind"] for e in b.events]
     assert a.theta_max == pytest.approx(b.theta_max, rel=1e-6)
@@ -307,6 +307,7 @@ from hypothesis import given  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import strategies  # noqa: E402
+from rocking import IntegratorOptions
 
 
 @st.composite

@@ -10,11 +10,12 @@ import xarray as xr
 from rocking import maps, paper
 
 from cli_helper import run
+from rocking import Execution
 
 
 @pytest.mark.parametrize("figure", ["5", "10", "12", "17"])
 def test_quick_figures_are_drawn_with_findings(tmp_path, figure):
-    result = paper.run(figure, out=tmp_path, quick=True, use_cache=False)[figure]
+    result = paper.run(figure, out=tmp_path, quick=True, execution=Execution(use_cache=False))[figure]
     for name in result["files"]:
         assert (tmp_path / name).stat().st_size > 5_000, name
     assert result["paper"] == paper.PAPER_STATEMENTS[figure] and result["found"]
@@ -39,7 +40,7 @@ def test_all_quick_figures(tmp_path, test_size):
     """`rocking paper all --quick` draws every figure (CI's small run: a sample of them)."""
     figures = ["2", "6", "15"] if test_size == "small" else ["all"]
     for figure in figures:
-        results = paper.run(figure, out=tmp_path, quick=True, use_cache=False)
+        results = paper.run(figure, out=tmp_path, quick=True, execution=Execution(use_cache=False))
         for result in results.values():
             for name in result["files"]:
                 assert (tmp_path / name).exists(), name
@@ -76,7 +77,7 @@ def test_fig2_stand_in_does_not_overturn(tmp_path):
     """Regression (issue 11): El Centro #6 unscaled overturned the paper's structure in Fig. 2; the
     stand-in (El Centro #7 scaled to the EC Diff Array's PGV, 0.71 m/s) rocks more than the
     non-pulse record for a smaller PGA, as the paper's figure shows."""
-    result = paper.run("2", out=tmp_path, quick=True, use_cache=False)["2"]
+    result = paper.run("2", out=tmp_path, quick=True, execution=Execution(use_cache=False))["2"]
     pulse = result["found"]["pulse"]
     assert not pulse["overturned"] and pulse["pgv"] == pytest.approx(paper.EC_DIFF_ARRAY_PGV, rel=1e-9)
     assert result["verdict"] == "agrees"
@@ -114,7 +115,7 @@ def test_fig14_claim_holds_where_the_paper_makes_it():
     # the region from the maps' left edge (omega/p = 1), 6 x 6 points: the ratio is 1.22 here,
     # 1.29 on the quick grid, 1.24 at full resolution (against MUCH_HIGHER = 1.2)
     w, a = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5], maps.amplitude_grid(6)
-    sdm = {name: paper._fig14_region(maps.sdm_map(name, w, a, n_omega_n=9, workers=2).sdm) for name in ("1A", "1C")}
+    sdm = {name: paper._fig14_region(maps.sdm_map(name, w, a, n_omega_n=9, execution=Execution(workers=2)).sdm) for name in ("1A", "1C")}
     mean_check, area_check, _ = paper.fig14_checks(sdm["1A"], sdm["1C"])
     assert mean_check["holds"], mean_check
     assert area_check["holds"], area_check
@@ -132,7 +133,7 @@ def test_fig15_stiff_and_rigid_medians_are_nearly_identical():
     """Fig. 15's last rows, omega_n/p = 24 and rigid, on a small grid: mean and 95th percentile of
     |median(24) - median(rigid)| within the stated bounds."""
     w, a = [1.5, 3.0, 5.0, 7.0], np.linspace(0.2, maps.permissible_amplitude(1.0, 0.15), 4)
-    medians = [maps.bin_statistics(maps.bin_maps(s, w, a, workers=2))["median"] for s in (24.0, "rigid")]
+    medians = [maps.bin_statistics(maps.bin_maps(s, w, a, execution=Execution(workers=2)))["median"] for s in (24.0, "rigid")]
     d = paper.fig15_difference(*medians)
     assert d["mean"] <= paper.NEARLY_IDENTICAL_MEAN and d["p95"] <= paper.NEARLY_IDENTICAL_P95, d
 
@@ -156,5 +157,5 @@ def test_fig11_claim_holds_in_the_permissible_range_only():
     permissible bound A p/(g tan alpha) = 1.01 (the paper's "no uplift even for the highest
     amplitude cases"), but rocks at 1.3, past it: the default range decides the finding."""
     bound = maps.permissible_amplitude(paper.P, paper.ALPHA)
-    demand = maps.demand_map("1A", 20.0, [1.0], [bound, 1.3], use_cache=False)["demand"].values.ravel()
+    demand = maps.demand_map("1A", 20.0, [1.0], [bound, 1.3], execution=Execution(use_cache=False))["demand"].values.ravel()
     assert demand[0] == 0 and demand[1] > 0.01

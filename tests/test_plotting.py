@@ -7,10 +7,12 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rocking import FlexibleStructure, LinearOscillator, MPWavelet, RigidBlock, maps, plotting, records, simulate
+from rocking import FlexibleStructure, LinearOscillator, MPWavelet, RigidBlock, maps, records, simulate
+from rocking.plots import base as plotting
 from rocking.structures import G
 
 from map_fixtures import synthetic_bin_maps
+from rocking import Execution
 
 
 def _assert_reads_whole(fig):
@@ -32,12 +34,13 @@ def spectra(record):
 
     other = records.load("p695:nearfield_pulse:2:a")
     omega_n = np.linspace(2.0, 50.0, 4)
-    return [rocking_spectrum(r, p=1.0, alpha=0.15, zeta=0.05, omega_n=omega_n, use_cache=False)
+    return [rocking_spectrum(r, p=1.0, alpha=0.15, zeta=0.05, omega_n=omega_n, execution=Execution(use_cache=False))
             for r in (record, other)]
 
 
 def test_map_figures_read_whole_with_colorbars():
-    from rocking import plot_maps, probability
+    from rocking import probability
+    from rocking.plots import maps as plot_maps
 
     maps_ds = synthetic_bin_maps()
     one = maps_ds.isel(bin=0).assign_coords(gamma=1.0, phi=0.0)
@@ -81,8 +84,8 @@ def test_the_bounds_check_finds_text_outside():
 
 
 def test_spectrum_figures_read_whole(spectra, record):
-    from rocking.plot_spectra import plot_record_wavelet_spectra, plot_rocking_spectra
-    from rocking.spectra import record_wavelet_spectra
+    from rocking.plots.spectra import plot_record_wavelet_spectra, plot_rocking_spectra
+    from rocking.comparisons import record_wavelet_spectra
 
     # long record names must not push the legend over the figure's edges (they did at 130 dpi)
     fig = plot_rocking_spectra(spectra, title=None)
@@ -91,14 +94,13 @@ def test_spectrum_figures_read_whole(spectra, record):
     assert all(len(line) <= 48 for t in legend_text for line in t.splitlines())
     assert not any(t.endswith(("Cent", "Arr")) for t in legend_text)        # cut at words, not inside one
     _assert_reads_whole(plot_rocking_spectra(spectra[:1], linear=False))
-    comparison = record_wavelet_spectra(record, [(5.0, 0.3), (3.0, 0.5)], omega_n_over_p=np.linspace(2, 30, 3),
-                                        use_cache=False)
+    comparison = record_wavelet_spectra(record, [(5.0, 0.3), (3.0, 0.5)], omega_n_over_p=np.linspace(2, 30, 3), execution=Execution(use_cache=False))
     _assert_reads_whole(plot_record_wavelet_spectra(comparison))
 
 
 def test_wavelet_fit_figure_reads_whole(record):
     from rocking.fitting import fit_wavelet
-    from rocking.plot_ground import plot_wavelet_fit
+    from rocking.plots.ground import plot_wavelet_fit
 
     fig = plot_wavelet_fit(record, fit_wavelet(record, n_pulses=2))
     _assert_reads_whole(fig)
@@ -187,7 +189,7 @@ def test_paper_figures_read_whole(figure, tmp_path, monkeypatch):
         return original(self, fname, *args, **kwargs)
 
     monkeypatch.setattr(plotting._Figure, "savefig", keep)
-    paper.run(figure, out=tmp_path, quick=True, use_cache=False)
+    paper.run(figure, out=tmp_path, quick=True, execution=Execution(use_cache=False))
     assert saved
     for fig in saved:
         _assert_reads_whole(fig)

@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy import stats
 
-from rocking import maps, probability
+from rocking import bins, maps, probability
+from rocking import Execution
 
 GAMMA_SPAN, PHI_SPAN = (0.75, 4.0), (-math.pi / 8, 7 * math.pi / 8)
 # quad's default accuracy is ~1.5e-8 relative per interval; 1e-7 leaves room for 9 intervals.
@@ -24,7 +25,7 @@ QUAD_RTOL = 1e-7
 ])
 def test_p_bin_sums_to_the_mass_inside_the_bins(f_gamma, f_phi):
     p = probability.bin_probabilities(f_gamma, f_phi)
-    assert p.dims == ("bin",) and list(p.bin.values) == list(maps.BIN_NAMES)
+    assert p.dims == ("bin",) and list(p.bin.values) == list(bins.BIN_NAMES)
     fg, ff = (probability.DEFAULT_F_GAMMA, probability.DEFAULT_F_PHI) if f_gamma is None else (f_gamma, f_phi)
     inside = (fg.cdf(4.0) - fg.cdf(0.75)) * (ff.cdf(PHI_SPAN[1]) - ff.cdf(PHI_SPAN[0]))
     assert float(p.sum()) == pytest.approx(inside, rel=1e-12)        # a telescoping sum: rounding only
@@ -34,7 +35,7 @@ def test_p_bin_sums_to_the_mass_inside_the_bins(f_gamma, f_phi):
 
 def test_p_bin_of_uniform_densities_is_each_bins_share_of_the_area():
     p = probability.bin_probabilities(stats.uniform(0.75, 3.25), stats.uniform(-math.pi / 8, math.pi))
-    for b in maps.BINS:
+    for b in bins.BINS:
         share = (b.gamma_range[1] - b.gamma_range[0]) / 3.25 * 0.25
         assert float(p.sel(bin=b.name)) == pytest.approx(share, rel=1e-12)
     assert float(p.sum()) == pytest.approx(1.0, rel=1e-12)
@@ -84,7 +85,7 @@ def test_eq11_sum_is_stated_and_can_be_normalised():
 def _maps(demand):
     """A bin-maps Dataset from a (20, ...) array of demands."""
     dims = ("bin", "omega_over_p", "amplitude")[: demand.ndim]
-    coords = {"bin": list(maps.BIN_NAMES)}
+    coords = {"bin": list(bins.BIN_NAMES)}
     return xr.Dataset({"demand": (dims, demand)}, coords=coords)
 
 
@@ -133,10 +134,10 @@ def test_one_node_per_bin_with_uniform_densities_is_the_binned_answer(tmp_path):
     f_gamma, f_phi = stats.uniform(0.75, 3.25), stats.uniform(-math.pi / 8, math.pi)
     grid = ([2.0, 3.0], [0.5, 1.0])
     q = probability.exceedance_quadrature(4.0, [0.1, 0.25], *grid, f_gamma=f_gamma, f_phi=f_phi, nodes=(1, 1),
-                                          cache_dir=tmp_path)
+                                          execution=Execution(cache_dir=tmp_path))
     p = probability.bin_probabilities(f_gamma, f_phi)
     np.testing.assert_allclose(q.weight.values, p.values, rtol=1e-12)
-    binned = probability.exceedance(maps.bin_maps(4.0, *grid, cache_dir=tmp_path), [0.1, 0.25], p)
+    binned = probability.exceedance(maps.bin_maps(4.0, *grid, execution=Execution(cache_dir=tmp_path)), [0.1, 0.25], p)
     np.testing.assert_allclose(q.exceedance.values, binned.values, rtol=1e-12)
     assert float(binned.max()) > 0
     with pytest.raises(ValueError, match="nodes"):

@@ -1,4 +1,4 @@
-"""The compiled engine (rocking.simulate) against the independent SciPy reference (rocking.reference).
+"""The compiled engine (rocking.simulate) against the independent SciPy reference (rocking.testing.reference).
 
 The two share no code beyond the structure and excitation classes: the reference types in
 Eq. 1a/1b and the impact table of model.md, integrates with DOP853 and lets SciPy locate the
@@ -27,7 +27,8 @@ import pytest
 from scipy.integrate import quad
 
 import rocking
-from rocking.reference import reference_simulate
+from rocking.testing.reference import reference_simulate
+from rocking import IntegratorOptions
 
 G = 9.81
 RTOL_ENGINE = 1e-9
@@ -57,9 +58,13 @@ def synthetic_record(duration=6.0, dt=0.01, peak=0.4 * G, seed=1):
     return rocking.GroundAcceleration(t, a, name="synthetic")
 
 
-def run_both(structure, excitation, **kwargs):
-    engine = rocking.simulate(structure, excitation, rtol=RTOL_ENGINE, **kwargs)
-    reference = reference_simulate(structure, excitation, rtol=RTOL_REFERENCE, **kwargs)
+def run_both(structure, excitation, impact="rigid", restitution=None, **kwargs):
+    """The engine and the reference on the same case; the reference takes the law as its own two
+    arguments (it shares no code with the engine's ImpactLaw)."""
+    engine = rocking.simulate(structure, excitation, impact=rocking.ImpactLaw(impact, restitution),
+                              options=IntegratorOptions(rtol=RTOL_ENGINE), **kwargs)
+    reference = reference_simulate(structure, excitation, rtol=RTOL_REFERENCE, impact=impact,
+                                   restitution=restitution, **kwargs)
     return engine, reference
 
 

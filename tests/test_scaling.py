@@ -12,7 +12,8 @@ from rocking import MPWavelet, sweep
 from rocking.fitting import fit_wavelet
 from rocking.records import Record, load
 from rocking.scaling import pulse_groups, scale_record
-from rocking.spectra import record_wavelet_spectra
+from rocking.comparisons import record_wavelet_spectra
+from rocking import Execution
 
 ALPHA = 0.15
 
@@ -86,11 +87,10 @@ def test_scaled_wavelet_on_its_structure_is_the_dimensionless_wavelet(record, fi
     grid = np.linspace(2.0, 30.0, 8)
     w = s.wavelet
     starts_at_zero = MPWavelet(w.A, w.omega, w.gamma, w.phi)     # the fit's t0 only delays it
-    dimensional = sweep.run_sweep(sweep.excitation_cases(starts_at_zero, p=s.p, alpha=ALPHA, omega_n_over_p=grid),
-                                  use_cache=False).field("theta_max")
+    dimensional = sweep.run_sweep(sweep.excitation_cases(starts_at_zero, p=s.p, alpha=ALPHA, omega_n_over_p=grid), execution=Execution(use_cache=False)).field("theta_max")
     coords = dict(omega_n_over_p=grid, omega_over_p=5.0, amplitude=math.copysign(0.5, fit.A), gamma=fit.gamma,
                   phi=fit.phi)
-    dimensionless = sweep.run_sweep(sweep.wavelet_cases(coords, alpha=ALPHA), use_cache=False).field("theta_max")
+    dimensionless = sweep.run_sweep(sweep.wavelet_cases(coords, alpha=ALPHA), execution=Execution(use_cache=False)).field("theta_max")
     assert np.max(dimensionless) > 0.2 * ALPHA               # it rocks: the comparison is not of zeros
     np.testing.assert_allclose(dimensional / ALPHA, dimensionless / ALPHA, rtol=0, atol=1e-12)
 
@@ -108,10 +108,10 @@ def test_similitude_of_two_scalings_of_one_record(record, fit):
     stretched = Record(record.acceleration * c, record.dt * s, "stretched El Centro #6")
     targets = [(5.0, 0.5), (3.0, 0.9)]
     grid = np.linspace(2.0, 30.0, 8)
-    base = record_wavelet_spectra(record, targets, omega_n_over_p=grid, fit=fit, use_cache=False)
+    base = record_wavelet_spectra(record, targets, omega_n_over_p=grid, fit=fit, execution=Execution(use_cache=False))
     exact_fit = dataclasses.replace(fit, A=fit.A * c * s, omega=fit.omega / s, t0=fit.t0 * s)
-    exact = record_wavelet_spectra(stretched, targets, omega_n_over_p=grid, fit=exact_fit, use_cache=False)
-    refit = record_wavelet_spectra(stretched, targets, omega_n_over_p=grid, use_cache=False)
+    exact = record_wavelet_spectra(stretched, targets, omega_n_over_p=grid, fit=exact_fit, execution=Execution(use_cache=False))
+    refit = record_wavelet_spectra(stretched, targets, omega_n_over_p=grid, execution=Execution(use_cache=False))
     p_base, p_other = base.scaled[0].p, exact.scaled[0].p
     assert p_other == pytest.approx(p_base / s, rel=1e-14)              # a different structure size
     assert base.scaled[0].factor != pytest.approx(exact.scaled[0].factor, rel=0.1)   # and another factor

@@ -10,6 +10,7 @@ from scipy.integrate import quad
 
 import rocking as R
 import strategies as rst
+from rocking import ImpactLaw, IntegratorOptions
 
 G = 9.81
 
@@ -28,7 +29,7 @@ def test_free_rocking_quarter_period_nonlinear(theta0_over_alpha):
     alpha, p = 0.2, 1.7
     block = R.RigidBlock.from_dimensionless(p, alpha)
     th0 = theta0_over_alpha * alpha
-    r = R.simulate(block, None, t_end=20 / p, initial=(0, th0, 0, 0), rtol=1e-10)
+    r = R.simulate(block, None, t_end=20 / p, initial=(0, th0, 0, 0), options=IntegratorOptions(rtol=1e-10))
     quarter, _ = quad(lambda th: 1 / math.sqrt(2 * p**2 * (math.cos(alpha - th0) - math.cos(alpha - th))),
                       0, th0, limit=200)
     # rtol 1e-10 on the state; the event is located to 1e-14 on the dense output
@@ -39,8 +40,7 @@ def test_free_rocking_quarter_period_linearised():
     """For a slender block the linearised quarter period arccosh(1/(1 - theta0/alpha))/p holds
     to O(alpha^2): within 0.1 % at alpha = 0.02."""
     alpha, p, ratio = 0.02, 1.0, 0.5
-    r = R.simulate(R.RigidBlock.from_dimensionless(p, alpha), None, t_end=10, initial=(0, ratio * alpha, 0, 0),
-                   rtol=1e-10)
+    r = R.simulate(R.RigidBlock.from_dimensionless(p, alpha), None, t_end=10, initial=(0, ratio * alpha, 0, 0), options=IntegratorOptions(rtol=1e-10))
     assert r.impacts[0].t == pytest.approx(math.acosh(1 / (1 - ratio)) / p, rel=1e-3)
     # and the history follows theta/alpha = 1 - (1 - theta0/alpha) cosh(p t) before the impact
     before = r.t < r.impacts[0].t
@@ -55,10 +55,10 @@ def test_amplitude_after_one_impact(kind):
     alpha, p, th0 = 0.25, 2.0, 0.15
     block = R.RigidBlock.from_dimensionless(p, alpha, kind)
     r_coeff = math.cos(2 * alpha) if kind == "point-mass" else 1 - 1.5 * math.sin(alpha) ** 2
-    first = R.simulate(block, None, t_end=10 / p, initial=(0, th0, 0, 0), rtol=1e-10)
+    first = R.simulate(block, None, t_end=10 / p, initial=(0, th0, 0, 0), options=IntegratorOptions(rtol=1e-10))
     t1, t2 = first.impacts[0].t, first.impacts[1].t
     grid = np.linspace(t1, t2, 20001)
-    r = R.simulate(block, None, t_end=t2, t_eval=grid, initial=(0, th0, 0, 0), rtol=1e-10)
+    r = R.simulate(block, None, t_end=t2, t_eval=grid, initial=(0, th0, 0, 0), options=IntegratorOptions(rtol=1e-10))
     theta1 = np.max(np.abs(r.theta))
     expect = alpha - math.acos(math.cos(alpha) + r_coeff**2 * (math.cos(alpha - th0) - math.cos(alpha)))
     # grid spacing 5e-5 s at a flat peak: error ~ theta'' dt^2 / 2 < 1e-9
@@ -79,7 +79,7 @@ def test_slow_ramp_uplift_threshold_of_flexible_model(omega_n_over_p):
     a_end = 1.5 * G * math.tan(alpha)
     t = np.linspace(0, 2000 / s.omega_n, 201)
     ramp = R.GroundAcceleration(t, a_end * t / t[-1])
-    r = R.simulate(s, ramp, t_end=t[-1], rtol=1e-9)
+    r = R.simulate(s, ramp, t_end=t[-1], options=IntegratorOptions(rtol=1e-9))
     uplift = r.uplifts[0]
     assert uplift.phase_after == -1
     measured = a_end * uplift.t / t[-1] / (G * math.tan(alpha))
@@ -106,7 +106,7 @@ def test_rigid_uplift_time_closed_form(kind):
     alpha, p = 0.2, 1.5
     block = R.RigidBlock.from_dimensionless(p, alpha, kind)
     a_p, omega = 2.0 * G * math.tan(alpha), 3.0
-    r = R.simulate(block, R.SinePulse(a_p, omega), rtol=1e-10)
+    r = R.simulate(block, R.SinePulse(a_p, omega), options=IntegratorOptions(rtol=1e-10))
     assert r.uplifts[0].t == pytest.approx(math.asin(G * math.tan(alpha) / a_p) / omega, rel=1e-10)
     assert r.uplifts[0].phase_after == -1
 
@@ -115,8 +115,7 @@ def test_linear_oscillator_matches_duhamel_closed_form():
     """Undamped oscillator under a rectangular pulse a: u = -(a/omega^2)(1 - cos(omega t)) inside it."""
     omega_n, a, t1 = 7.0, 1.3, 2.0
     t = np.linspace(0, t1, 401)
-    r = R.simulate(R.LinearOscillator(omega_n, 0.0), R.RectangularPulse(a, t1 + 1), t_end=t1, t_eval=t,
-                   rtol=1e-10)
+    r = R.simulate(R.LinearOscillator(omega_n, 0.0), R.RectangularPulse(a, t1 + 1), t_end=t1, t_eval=t, options=IntegratorOptions(rtol=1e-10))
     np.testing.assert_allclose(r.u, -(a / omega_n**2) * (1 - np.cos(omega_n * t)), atol=1e-10)
 
 
@@ -150,7 +149,7 @@ def test_similitude_dimensional_structures_agree_in_dimensionless_terms(
         s = R.FlexibleStructure(H=R0 * math.cos(alpha), B=R0 * math.sin(alpha), omega_n=omega_n_over_p * p,
                                 zeta=zeta)
         w = R.MPWavelet(A=ratio * G * math.tan(alpha) / p, omega=omega_over_p * p, gamma=gamma, phi=phi)
-        runs.append(R.simulate(s, w, t_end=30 / p, t_eval=tau / p, rtol=rtol))
+        runs.append(R.simulate(s, w, t_end=30 / p, t_eval=tau / p, options=IntegratorOptions(rtol=rtol)))
     a, b = runs
     assert a.overturned == b.overturned
     if a.overturned:
@@ -164,7 +163,7 @@ def test_similitude_dimensional_structures_agree_in_dimensionless_terms(
 
 def _drawn_response(alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, law, rtol=1e-8):
     s = R.FlexibleStructure.from_dimensionless(1.0, alpha, omega_n_over_p, zeta)
-    return R.simulate(s, _wavelet(ratio, omega_over_p, gamma, phi, s), impact=law, rtol=rtol)
+    return R.simulate(s, _wavelet(ratio, omega_over_p, gamma, phi, s), impact=law, options=IntegratorOptions(rtol=rtol))
 
 
 _drawn = dict(alpha=rst.alpha, omega_n_over_p=rst.omega_n_over_p, zeta=rst.zeta,
@@ -207,8 +206,7 @@ AUDIT_BOUND = 1e-5
          phi=0.0)
 def test_energy_audit_residual_is_small(law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi):
     s = R.FlexibleStructure.from_dimensionless(1.0, alpha, omega_n_over_p, zeta)
-    r = R.simulate(s, _wavelet(ratio, omega_over_p, gamma, phi, s), impact=law, rtol=1e-8,
-                   restitution=0.9 if law == "restitution" else None)
+    r = R.simulate(s, _wavelet(ratio, omega_over_p, gamma, phi, s), impact=ImpactLaw(law, 0.9 if law == "restitution" else None), options=IntegratorOptions(rtol=1e-8))
     assert r.energy_balance_residual < AUDIT_BOUND
     # the balance on the grid: E(t) - E(0) = W - D - impact losses
     balance = r.energy - r.energy[0] - (r.ground_work - r.damping_work - r.impact_loss)
@@ -218,7 +216,7 @@ def test_energy_audit_residual_is_small(law, alpha, omega_n_over_p, zeta, omega_
 def test_momentum_law_reports_energy_gain():
     """u' opposing a slow rotation gains energy under `momentum`: such impacts are flagged."""
     s = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 4.0, 0.0)
-    r = R.simulate(s, _wavelet(1.2, 6.0, 2.0, 0.5, s), impact="momentum", rtol=1e-8)
+    r = R.simulate(s, _wavelet(1.2, 6.0, 2.0, 0.5, s), impact="momentum", options=IntegratorOptions(rtol=1e-8))
     gains = [e for e in r.impacts if e.energy_after > e.energy_before]
     assert [e.energy_gain for e in gains] == [True] * len(gains)
     assert r.summary()["n_energy_gaining_impacts"] == len(gains)
@@ -254,8 +252,7 @@ def test_a_record_that_starts_late_with_a_jump_is_integrated_exactly():
     t0, a, omega_n = 2.0, 3.0, 7.0
     t = t0 + np.arange(0, 3, 0.01)
     grid = np.linspace(t0, 4.0, 201)
-    r = R.simulate(R.LinearOscillator(omega_n, 0.0), R.GroundAcceleration(t, np.full_like(t, a)), t_end=4.0,
-                   t_eval=grid, rtol=1e-10)
+    r = R.simulate(R.LinearOscillator(omega_n, 0.0), R.GroundAcceleration(t, np.full_like(t, a)), t_end=4.0, t_eval=grid, options=IntegratorOptions(rtol=1e-10))
     np.testing.assert_allclose(r.u, -(a / omega_n**2) * (1 - np.cos(omega_n * (grid - t0))), atol=1e-9)
 
 
@@ -326,23 +323,28 @@ def test_a_large_energy_residual_is_reported():
     s = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05)
     w = R.MPWavelet(0.9 * G * math.tan(0.15), 4.0, 1.0, 0.0)
     with pytest.warns(RuntimeWarning, match="energy balance does not close"):
-        r = R.simulate(s, w, rtol=0.05, atol=1e-3)
+        r = R.simulate(s, w, options=IntegratorOptions(rtol=0.05, atol=1e-3))
     assert r.energy_balance_residual > 1e-3 and r.warnings
 
 
 def test_restitution_one_on_housner_gains_no_energy_by_round_off():
     block = R.RigidBlock.from_dimensionless(1.0, 0.15)
-    r = R.simulate(block, None, t_end=20.0, initial=(0, 0.05, 0, 0), impact="restitution", restitution=1.0)
+    r = R.simulate(block, None, t_end=20.0, initial=(0, 0.05, 0, 0), impact=ImpactLaw("restitution", 1.0))
     assert r.n_impacts >= 5 and not any(e.energy_gain for e in r.impacts)
 
 
 @pytest.mark.parametrize("options, message", [
     (dict(atol=10.0), "atol"), (dict(atol=0.0), "atol"), (dict(atol=math.nan), "atol"),
-    (dict(max_steps=0), "max_steps"), (dict(rtol=1e-20), "rtol"), (dict(t_end=1e12), "too long")])
+    (dict(max_steps=0), "max_steps"), (dict(rtol=1e-20), "rtol"), (dict(overturn_angle=4.0), "overturn_angle")])
 def test_integrator_options_are_validated(options, message):
-    s = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05)
     with pytest.raises(ValueError, match=message):
-        R.simulate(s, None, **{"t_end": 1.0, **options})
+        IntegratorOptions(**options)
+
+
+def test_a_run_too_long_is_refused():
+    s = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05)
+    with pytest.raises(ValueError, match="too long"):
+        R.simulate(s, None, t_end=1e12)
 
 
 def test_an_overturned_summary_shows_no_demand_number():

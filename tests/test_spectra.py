@@ -8,12 +8,13 @@ import numpy as np
 import pytest
 
 from rocking import FlexibleStructure, LinearOscillator, MPWavelet, RectangularPulse, simulate
-from rocking.cli_spectra import parse_range
+from rocking.cli.options import parse_range
+from rocking.comparisons import kendall_table, record_wavelet_spectra
 from rocking.records import load
-from rocking.spectra import (DEFAULT_OMEGA_N, capped_demand, kendall_table, linear_spectrum, record_wavelet_spectra,
-                             rocking_spectrum, spectral_demand_measure)
+from rocking.spectra import DEFAULT_OMEGA_N, capped_demand, linear_spectrum, rocking_spectrum, spectral_demand_measure
 
 from cli_helper import run
+from rocking import Execution, ImpactLaw, IntegratorOptions
 
 P, ALPHA, ZETA = 1.0, 0.15, 0.05          # the paper's structure (Sect. 3.1.1)
 G = 9.81
@@ -75,8 +76,7 @@ def test_no_uplift_gives_zero_sdm():
     amplification of the elastic mode (below 1/(2 zeta) = 10 in steady state, far less for one
     pulse) it stays below uplift at every omega_n."""
     amplitude = 0.05 * G * math.tan(ALPHA) / 4.0          # A omega = 0.05 g tan(alpha), peak ~ 0.1 g tan(alpha)
-    spectrum = rocking_spectrum(MPWavelet(amplitude, 4.0, 1.0, 0.0), p=P, alpha=ALPHA, zeta=ZETA,
-                                omega_n=np.linspace(2, 50, 13), use_cache=False)
+    spectrum = rocking_spectrum(MPWavelet(amplitude, 4.0, 1.0, 0.0), p=P, alpha=ALPHA, zeta=ZETA, omega_n=np.linspace(2, 50, 13), execution=Execution(use_cache=False))
     assert np.all(spectrum.theta_max_over_alpha == 0) and spectrum.sdm == 0.0
     assert np.all(spectrum.result.field("n_uplifts") == 0)
 
@@ -84,8 +84,7 @@ def test_no_uplift_gives_zero_sdm():
 def test_overturning_everywhere_gives_sdm_one():
     """A rectangular pulse of 5 g tan(alpha) for 10/p: the rigid criterion (model.md section 8) needs
     a/(g alpha) >= 1/(1 - exp(-10)) ~ 1, so every structure overturns."""
-    spectrum = rocking_spectrum(RectangularPulse(5 * G * math.tan(ALPHA), 10.0 / P), p=P, alpha=ALPHA, zeta=ZETA,
-                                omega_n=np.linspace(2, 50, 13), use_cache=False)
+    spectrum = rocking_spectrum(RectangularPulse(5 * G * math.tan(ALPHA), 10.0 / P), p=P, alpha=ALPHA, zeta=ZETA, omega_n=np.linspace(2, 50, 13), execution=Execution(use_cache=False))
     assert np.all(spectrum.overturned) and spectrum.sdm == 1.0
     np.testing.assert_allclose(spectrum.theta_max_over_alpha, (math.pi / 2) / ALPHA)   # stopped at pi/2
 
@@ -95,7 +94,7 @@ def test_spectrum_point_equals_single_simulation(record):
     to round-off (the structure rebuilt by from_dimensionless differs from the sweep's groups by
     a few 1e-16; measured: equal)."""
     omega_n = np.array([5.0, 15.0, 34.0])                 # all three rock below alpha without overturning
-    spectrum = rocking_spectrum(record, p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, use_cache=False)
+    spectrum = rocking_spectrum(record, p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, execution=Execution(use_cache=False))
     assert np.all((spectrum.theta_max_over_alpha > 0.5) & (spectrum.theta_max_over_alpha < 1))
     for w, ratio in zip(omega_n, spectrum.theta_max_over_alpha):
         response = simulate(FlexibleStructure.from_dimensionless(P, ALPHA, w / P, ZETA), record)
@@ -105,8 +104,8 @@ def test_spectrum_point_equals_single_simulation(record):
 
 def test_spectrum_result_views(record, tmp_path):
     omega_n = np.linspace(4.0, 20.0, 5)
-    spectrum = rocking_spectrum(record, p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, cache_dir=tmp_path / "c")
-    again = rocking_spectrum(record, p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, cache_dir=tmp_path / "c")
+    spectrum = rocking_spectrum(record, p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, execution=Execution(cache_dir=tmp_path / "c"))
+    again = rocking_spectrum(record, p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, execution=Execution(cache_dir=tmp_path / "c"))
     assert again.result.n_cached_chunks >= 1 and again.result.n_computed_chunks == 0
     np.testing.assert_array_equal(again.theta_max_over_alpha, spectrum.theta_max_over_alpha)
     assert spectrum.sdm_bounds == (4.0, 20.0)
@@ -128,7 +127,7 @@ def test_spectrum_bad_input(record):
     with pytest.raises(ValueError, match="strictly increasing"):
         rocking_spectrum(record, **base, omega_n=[10.0, 5.0])
     with pytest.raises(ValueError, match="restitution"):
-        rocking_spectrum(record, **base, restitution=0.8)
+        rocking_spectrum(record, impact=ImpactLaw("rigid", 0.8), **base)
     with pytest.raises(ValueError, match="excitation must be"):
         rocking_spectrum("p695:nearfield_pulse:1:a", **base)
     with pytest.raises(ValueError, match="does not cover"):
@@ -160,7 +159,7 @@ def test_linear_spectrum_of_a_wavelet():
     for w in (3.0, 10.0, 40.0):
         u = linear_spectrum(wavelet, [w], ZETA)[0]
         t = np.linspace(0, wavelet.end + 2 * math.pi / w, 100_001)
-        response = simulate(LinearOscillator(w, ZETA), wavelet, t_eval=t, t_end=float(t[-1]), rtol=1e-8)
+        response = simulate(LinearOscillator(w, ZETA), wavelet, t_eval=t, t_end=float(t[-1]), options=IntegratorOptions(rtol=1e-8))
         assert np.max(np.abs(response.u)) == pytest.approx(u, rel=2e-4)
 
 
@@ -208,14 +207,14 @@ def test_record_against_wavelet(record, tmp_path):
     paper (Sect. 3.3.2) finds the wavelet within 0.1 alpha of the record's response; so do we
     (measured 0.04 alpha)."""
     grid = np.linspace(2.0, 30.0, 15)
-    c = record_wavelet_spectra(record, [(5.0, 0.3)], omega_n_over_p=grid, use_cache=False)
+    c = record_wavelet_spectra(record, [(5.0, 0.3)], omega_n_over_p=grid, execution=Execution(use_cache=False))
     assert c.record.shape == c.wavelet.shape == (1, grid.size)
     assert np.max(c.record_capped) > 0.1                      # it rocks
     assert np.max(np.abs(c.record_capped - c.wavelet_capped)) < 0.1
     # The record's spectrum is the rocking spectrum of the scaled record on a structure of size p
     # (omega_n = grid * p, divided by p again inside: round-off in omega_n/p, 4e-15 measured).
     s = c.scaled[0]
-    direct = rocking_spectrum(s.record, p=s.p, alpha=ALPHA, zeta=ZETA, omega_n=grid * s.p, use_cache=False)
+    direct = rocking_spectrum(s.record, p=s.p, alpha=ALPHA, zeta=ZETA, omega_n=grid * s.p, execution=Execution(use_cache=False))
     np.testing.assert_allclose(direct.theta_max_over_alpha, c.record[0], rtol=1e-12, atol=0)
     ds = c.to_dataset()
     assert ds["p"].values[0] == s.p and ds["record_theta_max_over_alpha"].shape == (1, grid.size)
@@ -241,8 +240,7 @@ def test_cli_spectrum_json_wavelet(capsys):
     d = json.loads(out)
     assert status == 0
     assert d["omega_n"] == [4.0, 8.0, 12.0, 16.0, 20.0] and len(d["theta_max_over_alpha"]) == 5
-    direct = rocking_spectrum(MPWavelet(0.5, 4.0, 1.0, 0.0), p=1.0, alpha=0.15, zeta=0.05,
-                              omega_n=np.linspace(4, 20, 5), use_cache=False)
+    direct = rocking_spectrum(MPWavelet(0.5, 4.0, 1.0, 0.0), p=1.0, alpha=0.15, zeta=0.05, omega_n=np.linspace(4, 20, 5), execution=Execution(use_cache=False))
     assert d["theta_max_over_alpha"] == list(direct.theta_max_over_alpha) and d["sdm"] == direct.sdm
     assert d["sdm_bounds"] == [4.0, 20.0] and len(d["u_max_linear"]) == 5
 
@@ -250,8 +248,7 @@ def test_cli_spectrum_json_wavelet(capsys):
 def test_overturned_cases_are_shown_as_overturned_not_as_a_number(capsys):
     """Regression (issue 11): overturned cases printed theta/alpha = (pi/2)/alpha = 10.47; they say
     "overturned" (text) or null (JSON), and the Eq. 2 ordinate stays capped at 1."""
-    spectrum = rocking_spectrum(RectangularPulse(5 * G * math.tan(ALPHA), 10.0 / P), p=P, alpha=ALPHA, zeta=ZETA,
-                                omega_n=np.linspace(2, 50, 3), use_cache=False)
+    spectrum = rocking_spectrum(RectangularPulse(5 * G * math.tan(ALPHA), 10.0 / P), p=P, alpha=ALPHA, zeta=ZETA, omega_n=np.linspace(2, 50, 3), execution=Execution(use_cache=False))
     d = spectrum.as_dict()
     assert all(d["overturned"]) and d["theta_max_over_alpha"] == [None] * 3 and d["demand"] == [1.0] * 3
     status, out, _ = run(["spectrum", "wavelet:3.0,2,1,0", "--omega-n", "2:50:3", "--no-cache"], capsys)

@@ -15,11 +15,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import layout as L
+from ..impact import ImpactLaw
+from ..options import IntegratorOptions
 from ..generated import BUILDERS
 from ..generated import models as tables
 
-#: The impact laws (docs: *Impact laws*), in the engine's order.
-IMPACT_LAWS = tuple(tables.LAWS)
 #: The one vocabulary of model names (the API's outputs, the command line's --model, the rigid
 #: models a sweep names in place of omega_n/p), and the model table each runs on. A RigidBlock
 #: of kind "point-mass" is the model "rigid", of kind "rectangular" the model "rigid-block"; a
@@ -44,58 +44,9 @@ MAX_TAU_END = 1e7
 ENERGY_RESIDUAL_WARNING = 1e-3
 
 
-@dataclass(frozen=True)
-class IntegratorOptions:
-    """How the engine integrates (docs: *Phases and transitions*); all dimensionless.
-
-    rtol : relative tolerance [-]; atol : absolute tolerance on the dimensionless state [-]
-        (default rtol / 1000); overturn_angle : |theta| at which the structure overturns [rad];
-    return_ratio : back to full contact after an impact when the reachable amplitude (rigid
-        point-mass estimate) is below return_ratio * alpha [-]; clearance_ratio : the model ends
-        when the mass comes within clearance_ratio * B of the vertical through the pivot [-];
-    max_steps : the most steps before giving up [-].
-    """
-
-    rtol: float = 1e-6
-    atol: float = None
-    overturn_angle: float = math.pi / 2
-    return_ratio: float = 1e-4
-    clearance_ratio: float = 1e-3
-    max_steps: int = 2_000_000
-
-    def __post_init__(self):
-        if not (_real(self.rtol) and 1e-14 <= self.rtol < 0.1):
-            raise ValueError(f"rtol must be in [1e-14, 0.1), got {self.rtol!r}")
-        if self.atol is None:
-            object.__setattr__(self, "atol", self.rtol * 1e-3)
-        elif not (_real(self.atol) and 0 < self.atol <= 1e-3):
-            raise ValueError(f"atol must be in (0, 1e-3] (absolute, on the dimensionless state), got {self.atol!r}")
-        if not (_real(self.overturn_angle) and 0 < self.overturn_angle <= math.pi):
-            raise ValueError(f"overturn_angle must be in (0, pi] [rad], got {self.overturn_angle!r}")
-        for name in ("return_ratio", "clearance_ratio"):
-            value = getattr(self, name)
-            if not (_real(value) and 0 <= value < 1):
-                raise ValueError(f"{name} must be in [0, 1), got {value!r}")
-        if isinstance(self.max_steps, bool) or not isinstance(self.max_steps, (int, np.integer)) \
-                or not 1 <= self.max_steps <= 10**9:
-            raise ValueError(f"max_steps must be an integer in [1, 1e9], got {self.max_steps!r}")
-
-
 def _real(value):
     return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) \
         and math.isfinite(value)
-
-
-def check_impact_law(impact, restitution):
-    """Raise ValueError unless ``impact`` is one of IMPACT_LAWS and ``restitution`` [-] goes with it."""
-    if impact not in IMPACT_LAWS:
-        raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {impact!r}")
-    if impact == "restitution":
-        if restitution is None or not (_real(restitution) and 0.0 <= restitution <= 1.0):
-            raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1 "
-                             f"(the ratio of rotation rates), got {restitution!r}")
-    elif restitution is not None:
-        raise ValueError(f"restitution=r is used by the `restitution` law only, not by {impact!r}")
 
 
 # --- Structures and excitations in the tables' terms --------------------------------
@@ -288,12 +239,12 @@ class Encoded:
     excitation_end: np.ndarray  # where the ground comes to rest, in tau, per case
 
 
-def encode(model, params, impact, restitution, excitation, exc_params, tau_end, options, *,
+def encode(model, params, impact, excitation, exc_params, tau_end, options, *,
            x0=None, phase0=0, table=None, table_tau0=0.0, table_dtau=1.0, free_tau=None):
     """Lay n cases of one model under one kind of excitation into the engine's arrays.
 
     model : a model table name; params (n, k) or (k,): its dimensionless parameters;
-    impact, restitution : the law; excitation : "none", "table" or a pulse table name, with
+    impact : ImpactLaw (or a law's name); excitation : "none", "table" or a pulse table name, with
     exc_params (n, m) or (m,); tau_end : the end of each run in tau (scalar or (n,)), or
     None for the end of the excitation plus ``free_tau`` (default DEFAULT_FREE_TAU);
     options : IntegratorOptions; x0 (n, nx) or (nx,) and phase0 (0, +1, -1): the initial
@@ -302,9 +253,8 @@ def encode(model, params, impact, restitution, excitation, exc_params, tau_end, 
     if model not in tables.MODELS:
         raise ValueError(f"unknown model {model!r}; the engine runs {sorted(tables.MODELS)}")
     spec = tables.MODELS[model]
-    check_impact_law(impact, restitution)
-    if not isinstance(options, IntegratorOptions):
-        raise ValueError("options must be an IntegratorOptions")
+    impact = ImpactLaw.of(impact)
+    options = IntegratorOptions.of(options)
     params = np.atleast_2d(np.asarray(params, dtype=float))
     if params.shape[1] != len(spec["params"]):
         raise ValueError(f"model {model!r} takes parameters {spec['params']}, got {params.shape[1]}")
@@ -314,8 +264,6 @@ def encode(model, params, impact, restitution, excitation, exc_params, tau_end, 
     params = np.broadcast_to(params, (n, params.shape[1]))
     exc_params = np.broadcast_to(exc_params, (n, exc_params.shape[1]))
     _check_parameters(spec["params"], params, f"model {model!r}")
-    if restitution is not None and not 0 <= restitution <= 1:
-        raise ValueError(f"restitution must be in [0, 1], got {restitution!r}")
 
     if excitation in tables.EXCITATIONS:
         names = tables.EXCITATIONS[excitation]["params"]
@@ -358,7 +306,7 @@ def encode(model, params, impact, restitution, excitation, exc_params, tau_end, 
     C, I = L.CFG, L.ICFG
     cfg = np.zeros((n, C.n))
     icfg = np.zeros((n, I.n), dtype=np.int64)
-    cfg[:, C["RESTITUTION"]] = restitution if restitution is not None else 0.0
+    cfg[:, C["RESTITUTION"]] = impact.coefficient
     cfg[:, C["OVERTURN_ANGLE"]] = options.overturn_angle
     cfg[:, C["RETURN_RATIO"]] = options.return_ratio
     cfg[:, C["CLEARANCE_RATIO"]] = options.clearance_ratio
@@ -372,7 +320,7 @@ def encode(model, params, impact, restitution, excitation, exc_params, tau_end, 
     cfg[:, C["PARAMS"]:C["PARAMS"] + params.shape[1]] = params
     cfg[:, C["X0"]:C["X0"] + nx] = x0
     icfg[:, I["MODEL"]] = L.MODELS[model]
-    icfg[:, I["LAW"]] = L.LAWS[impact]
+    icfg[:, I["LAW"]] = L.LAWS[impact.name]
     icfg[:, I["EXCITATION"]] = L.EXCITATIONS[excitation]
     icfg[:, I["PHASE0"]] = phase0
     icfg[:, I["MAX_STEPS"]] = options.max_steps

@@ -33,7 +33,7 @@ def _size(n_bytes):
 
 
 def _info(args):
-    from .caches import cache_info
+    from ..caches import cache_info
 
     info = cache_info()
     if args.json:
@@ -52,7 +52,7 @@ def _info(args):
 
 
 def _clear(args):
-    from .caches import CACHE_KINDS, cache_info, clear_cache
+    from ..caches import CACHE_KINDS, cache_info, clear_cache
 
     kinds = ["engine"] if args.engine else ["sweeps"] if args.sweeps else list(CACHE_KINDS)
     info = cache_info()

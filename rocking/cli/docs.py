@@ -19,7 +19,7 @@ def _subcommands(parser):
 
 def commands(parser=None, prefix="rocking"):
     """Every command as (full name, parser, one-line help), sub-commands after their parent."""
-    from .cli import build_parser
+    from .main import build_parser
 
     parser = parser or build_parser()
     out = []
@@ -60,7 +60,7 @@ def reference_markdown(parser=None):
     """The reference as Markdown: each command's purpose, usage and a table of its arguments."""
     import os
 
-    from .cli import build_parser
+    from .main import build_parser
 
     previous = os.environ.get("COLUMNS")
     os.environ["COLUMNS"] = "88"                          # usage lines wrapped alike on every machine

@@ -10,17 +10,15 @@ from __future__ import annotations
 import json
 import math
 
-__all__ = ["add_commands"]
+from .options import (RECORD_HELP, add_figure_options, add_record_options, check_plot_file, figure_dpi,
+                      record_from_args, record_inputs)
+from .output import envelope
 
-_RECORD_HELP = ("p695:<set>:<id>:<component> (e.g. p695:nearfield_pulse:1:a; see `rocking records list`), "
-                "a PEER .AT2 file, a CSMIP .V2 file, or a two-column text/CSV file of time [s] and "
-                "acceleration [g, or --units]")
+__all__ = ["add_commands"]
 
 
 def add_commands(subparsers):
     """Add `records`, `ims` and `fit` to an argparse subparsers object."""
-    from .cli_output import add_figure_options, add_record_options
-
     records = subparsers.add_parser("records", help="the FEMA P695 ground-motion records available")
     records_sub = records.add_subparsers(dest="records_command", metavar="{list}", required=True)
     listing = records_sub.add_parser("list", help="list the records: address, event, station, component, PGA, PGV")
@@ -31,7 +29,7 @@ def add_commands(subparsers):
     listing.set_defaults(func=_records_list)
 
     ims = subparsers.add_parser("ims", help="intensity measures of a record (the paper's Table 2)")
-    ims.add_argument("record", metavar="RECORD", help=_RECORD_HELP)
+    ims.add_argument("record", metavar="RECORD", help=RECORD_HELP)
     ims.add_argument("--json", action="store_true", help="print one JSON object (with version, inputs and units)")
     add_record_options(ims)
     ims.add_argument("--tp-method", choices=("robust", "half-cycle"), default="robust",
@@ -40,7 +38,7 @@ def add_commands(subparsers):
     ims.set_defaults(func=_ims)
 
     fit = subparsers.add_parser("fit", help="fit the M&P wavelet to a record's velocity pulse (Sect. 3.2.2)")
-    fit.add_argument("record", metavar="RECORD", help=_RECORD_HELP)
+    fit.add_argument("record", metavar="RECORD", help=RECORD_HELP)
     fit.add_argument("--json", action="store_true", help="print one JSON object")
     fit.add_argument("--plot", metavar="FILE", help="draw the paper's Fig. 4 panel to FILE (e.g. fit.png)")
     fit.add_argument("--pulses", type=int, choices=(1, 2), default=1,
@@ -51,8 +49,7 @@ def add_commands(subparsers):
 
 
 def _records_list(args):
-    from .records import list_records
-    from .cli_output import envelope
+    from ..records import list_records
     rows = list_records(args.set)
     if args.json:
         print(json.dumps(envelope({"records": list(rows)}, {"set": args.set or "all"}), indent=1))
@@ -65,11 +62,8 @@ def _records_list(args):
     return 0
 
 
-
-
 def _ims(args):
-    from .cli_output import envelope, record_from_args, record_inputs
-    from .intensity import intensity_measures
+    from ..intensity import intensity_measures
     record = record_from_args(args.record, args)
     values = intensity_measures(record, tp_method=args.tp_method)
     if args.json:
@@ -83,14 +77,12 @@ def _ims(args):
 
 
 def _fit(args):
-    from .cli import check_plot_file
-    from .cli_output import envelope, figure_dpi, record_from_args, record_inputs
-    from .fitting import fit_wavelet
+    from ..fitting import fit_wavelet
     check_plot_file(args.plot)
     record = record_from_args(args.record, args)
     fit = fit_wavelet(record, n_pulses=args.pulses)
     if args.plot:
-        from .plot_ground import plot_wavelet_fit
+        from ..plots.ground import plot_wavelet_fit
         with figure_dpi(args):
             plot_wavelet_fit(record, fit, args.plot)
     if args.json:

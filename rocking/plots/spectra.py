@@ -12,9 +12,9 @@ import textwrap
 
 import numpy as np
 
-from .plotting import legend_below, panel_letters, save, shorten, subplots
-from .structures import G
-from .wavelet import mp_acceleration
+from .base import legend_below, panel_letters, save, shorten, subplots
+from ..constants import G
+from ..wavelet import mp_acceleration
 
 __all__ = ["plot_rocking_spectra", "plot_record_wavelet_spectra"]
 
@@ -50,7 +50,7 @@ def plot_rocking_spectra(spectra, path=None, *, linear=True, title=None, max_leg
     linear : draw the linear oscillator's spectrum in a second panel
     title : the figure's title; default the structure (p, alpha, zeta, impact law)
     max_legend : label at most this many spectra (the paper's legend is not comprehensive either)
-    dpi : resolution of raster formats [dots per inch] (default rocking.plotting.DEFAULT_DPI)
+    dpi : resolution of raster formats [dots per inch] (default rocking.plots.base.DEFAULT_DPI)
 
     Returns
     -------
@@ -119,12 +119,12 @@ def plot_record_wavelet_spectra(comparison, path=None, *, title=None, ax=None, i
 
     Parameters
     ----------
-    comparison : rocking.spectra.RecordWaveletSpectra
+    comparison : rocking.comparisons.RecordWaveletSpectra
     path : file to save the figure to; None returns it unsaved
     title : the panel's title; default the record's name
     ax : draw into this matplotlib Axes (to compose panels); default a new figure
     inset : draw the record's acceleration and the wavelet's inset (as the paper does)
-    dpi : resolution of raster formats [dots per inch] (default rocking.plotting.DEFAULT_DPI)
+    dpi : resolution of raster formats [dots per inch] (default rocking.plots.base.DEFAULT_DPI)
 
     Returns
     -------

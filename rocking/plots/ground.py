@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import math
 
-from .plotting import panel_letters, save, shorten, subplots
-from .structures import G
-from .wavelet import mp_acceleration
+from .base import panel_letters, save, shorten, subplots
+from ..constants import G
+from ..wavelet import mp_acceleration
 
 __all__ = ["plot_wavelet_fit"]
 
@@ -21,7 +21,7 @@ def plot_wavelet_fit(record, fit, path=None, *, span=None, dpi=None):
     path : where to save the figure (PNG, PDF, ... by suffix); None returns the figure unsaved
     span : (t1, t2) [s] to show; default the pulse window(s) widened by its own length on
         either side, clipped to the record
-    dpi : resolution of raster formats [dots per inch] (default rocking.plotting.DEFAULT_DPI)
+    dpi : resolution of raster formats [dots per inch] (default rocking.plots.base.DEFAULT_DPI)
 
     Returns
     -------

@@ -1,4 +1,4 @@
-"""What every command shares: the JSON envelope, the record options and the figure options.
+"""The JSON envelope of every ``--json`` output, and the units of its keys.
 
 Every ``--json`` object is built by :func:`envelope`: the command's own keys, plus
 ``rocking_version``, ``inputs`` (what produced it: structure, excitation or record, law,
@@ -8,12 +8,9 @@ counts). Units come from one table, :data:`UNITS`, so that a key means the same 
 
 from __future__ import annotations
 
-import dataclasses
-import math
 import numbers
 
-__all__ = ["UNITS", "envelope", "numeric_keys", "add_record_options", "record_from_args",
-           "record_inputs", "add_figure_options", "figure_dpi"]
+__all__ = ["UNITS", "envelope", "numeric_keys"]
 
 #: The unit of each numeric key a command prints [unit string]; "-" is dimensionless or a count.
 UNITS = {
@@ -82,74 +79,7 @@ def envelope(payload, inputs, described=None):
             continue
         leaf = name.rsplit(".", 1)[-1]
         if leaf not in UNITS:
-            raise ValueError(f"no unit for the output key {name!r}; add it to rocking.cli_output.UNITS")
+            raise ValueError(f"no unit for the output key {name!r}; add it to rocking.cli.output.UNITS")
         units[name.removeprefix("inputs.") if name.startswith("inputs.") else name] = UNITS[leaf]
     return {"rocking_version": _version(), "inputs": inputs, "units": units, **payload}
 
-
-# ---- records -------------------------------------------------------------------------------------
-
-def add_record_options(parser):
-    """--units, --scale, --scale-to-pga, --scale-to-pgv for a command that takes a record."""
-    group = parser.add_argument_group("record options")
-    group.add_argument("--units", metavar="UNIT",
-                       help="acceleration unit of a two-column text record: g (the default), m/s^2 or cm/s^2 "
-                            "(P695, PEER and CSMIP records give their own)")
-    scale = group.add_mutually_exclusive_group()
-    scale.add_argument("--scale", type=float, metavar="FACTOR", help="multiply the record's acceleration by FACTOR [-]")
-    scale.add_argument("--scale-to-pga", type=float, metavar="PGA", help="scale the record to this PGA [g]")
-    scale.add_argument("--scale-to-pgv", type=float, metavar="PGV", help="scale the record to this PGV [m/s]")
-
-
-def record_from_args(spec, args):
-    """The record at ``spec`` read in ``args.units`` and scaled as ``args`` says."""
-    from .records import load
-    from .structures import G
-
-    record = load(spec, units=args.units)
-    if args.scale is not None:
-        if not (math.isfinite(args.scale) and args.scale != 0):
-            raise ValueError(f"--scale must be a finite, non-zero factor, got {args.scale!r}")
-        record = record.scaled(args.scale)
-    elif args.scale_to_pga is not None:
-        record = record.scaled_to(pga=_positive(args.scale_to_pga, "--scale-to-pga") * G)
-    elif args.scale_to_pgv is not None:
-        record = record.scaled_to(pgv=_positive(args.scale_to_pgv, "--scale-to-pgv"))
-    else:
-        return record
-    # the factor in the name, so that figures, reports and histories say the record was scaled
-    return dataclasses.replace(record, name=f"{record.name} x {record.metadata['scale']:.4g}")
-
-
-def _positive(value, what):
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{what} must be a finite number > 0, got {value!r}")
-    return value
-
-
-def record_inputs(spec, args, record=None):
-    """The record's part of ``inputs``: its address, unit, and scaling (the factor applied)."""
-    out = {"record": spec}
-    if args.units is not None:
-        out["units"] = args.units
-    for key in ("scale", "scale_to_pga", "scale_to_pgv"):
-        if getattr(args, key, None) is not None:
-            out[key] = getattr(args, key)
-    if record is not None and "scale" not in out and record.metadata.get("scale") is not None:
-        out["scale"] = record.metadata["scale"]
-    return out
-
-
-# ---- figures -------------------------------------------------------------------------------------
-
-def add_figure_options(parser):
-    """--dpi for a command that draws figures."""
-    parser.add_argument("--dpi", type=float, metavar="DPI",
-                        help="resolution of PNG figures [dots per inch] (default 200); .pdf and .svg files are vector")
-
-
-def figure_dpi(args):
-    """A context in which figures are saved at ``args.dpi`` (checked)."""
-    from .plotting import output_dpi
-
-    return output_dpi(getattr(args, "dpi", None))

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .plotting import pyplot
+from .base import pyplot
 
 __all__ = ["plot_pulse_regressions", "plot_record_wavelet_panels"]
 
@@ -48,11 +48,11 @@ def plot_pulse_regressions(rows, slopes, path=None):
 
 def plot_record_wavelet_panels(comparisons, titles, path=None):
     """Fig. 9: several scaled records against their fitted wavelets, one panel each
-    (each panel as :func:`rocking.plot_spectra.plot_record_wavelet_spectra`).
+    (each panel as :func:`rocking.plots.spectra.plot_record_wavelet_spectra`).
 
-    comparisons : rocking.spectra.RecordWaveletSpectra, one per panel; titles : one per panel
+    comparisons : rocking.comparisons.RecordWaveletSpectra, one per panel; titles : one per panel
     """
-    from .plot_spectra import plot_record_wavelet_spectra
+    from .spectra import plot_record_wavelet_spectra
 
     plt = pyplot(path)
     rows = (len(comparisons) + 1) // 2

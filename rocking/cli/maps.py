@@ -11,29 +11,13 @@ import math
 
 import numpy as np
 
-__all__ = ["add_commands", "parse_grid", "parse_structures", "write_netcdf"]
+from .. import bins
+from ..constants import DEFAULT_ZETA
+from ..history import write_netcdf
+from .options import (MAX_SWEEP_CASES, add_execution_options, add_figure_options, add_impact_options, check_count,
+                      check_output_file, check_plot_file, execution_from_args, impact_from_args, parse_grid)
 
-
-def parse_grid(text, what):
-    """START:STOP:N -> N evenly spaced values [-] (1 <= N <= MAX_SWEEP_CASES; N = 1 gives START)."""
-    from .cli import MAX_SWEEP_CASES
-
-    parts = text.split(":")
-    try:
-        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
-        if len(parts) != 3:
-            raise ValueError
-    except (ValueError, IndexError):
-        raise ValueError(f"{what} takes START:STOP:N (e.g. 1:8:30), got {text!r}") from None
-    if n < 1 or not (math.isfinite(start) and math.isfinite(stop)):
-        raise ValueError(f"{what} takes START:STOP:N with finite START, STOP and N >= 1, got {text!r}")
-    if n > MAX_SWEEP_CASES:
-        raise ValueError(f"{what}: N = {n} is more than the limit of {MAX_SWEEP_CASES} points")
-    with np.errstate(all="ignore"):
-        grid = np.linspace(start, stop, n)
-    if not np.all(np.isfinite(grid)):  # e.g. -1e308:1e308:3 overflows the spacing
-        raise ValueError(f"{what}: START:STOP:N {text!r} does not give finite values")
-    return grid
+__all__ = ["add_commands", "parse_structures"]
 
 
 def parse_structures(text):
@@ -53,28 +37,7 @@ def parse_structures(text):
     return out
 
 
-def write_netcdf(ds, path):
-    """Write ``ds`` as NetCDF 3 [path]: booleans become int8 (0/1) and 64-bit integers int32,
-    which NetCDF 3 lacks; attributes that are not numbers or strings become strings."""
-    ds = ds.copy()
-    for name in list(ds.variables):
-        var = ds[name]
-        if var.dtype == bool:
-            ds[name] = var.astype(np.int8).assign_attrs(var.attrs, flag_values="0 1")
-        elif var.dtype == np.int64:
-            ds[name] = var.astype(np.int32).assign_attrs(var.attrs)
-    for target in [ds, *ds.variables.values()]:
-        target.attrs = {k: (v if isinstance(v, (int, float, str)) and not isinstance(v, bool) else str(v))
-                        for k, v in target.attrs.items()}
-    from .caches import atomic_write
-
-    # in memory, then renamed into place: a crash never leaves a half-written file at ``path``
-    atomic_write(path, bytes(ds.to_netcdf(engine="scipy")), make_parents=False)
-
-
 def _common(parser):
-    from .cli_output import add_figure_options
-
     parser.add_argument("--omega-over-p", default="1:8:30", metavar="START:STOP:N",
                         help="grid of omega/p [-] (default 1:8:30)")
     parser.add_argument("--amplitude", metavar="START:STOP:N",
@@ -85,15 +48,11 @@ def _common(parser):
                         help="extend the default amplitude grid past the permissible bound, to 1.5")
     parser.add_argument("--alpha", type=float, default=0.15, help="slenderness [rad] (default 0.15)")
     parser.add_argument("--zeta", type=float, help="damping ratio [-] of the flexible structures (default 0.05)")
-    parser.add_argument("--impact", choices=("rigid", "momentum", "sticking", "restitution"), default="rigid",
-                        help="impact law (default rigid)")
-    parser.add_argument("--restitution", type=float, help="coefficient r for --impact restitution [-]")
+    add_impact_options(parser)
     parser.add_argument("--out", required=True, metavar="FILE.nc", help="NetCDF file to write")
     parser.add_argument("--plot", metavar="FILE.png", help="also draw the figure to FILE (.png, .pdf, .svg)")
     add_figure_options(parser)
-    parser.add_argument("--workers", type=int, default=1, help="threads for the sweep (default 1)")
-    parser.add_argument("--cache", metavar="DIR", help="sweep cache directory (default: the user cache)")
-    parser.add_argument("--no-cache", action="store_true", help="neither read nor write the sweep cache")
+    add_execution_options(parser, workers=1)
 
 
 def add_commands(subparsers):
@@ -132,18 +91,15 @@ def add_commands(subparsers):
 def _map_options(args):
     import sys
 
-    return dict(alpha=args.alpha, zeta=0.05 if args.zeta is None else args.zeta, impact=args.impact,
-                restitution=args.restitution,
-                workers=args.workers, cache_dir=args.cache, use_cache=not args.no_cache,
-                progress=sys.stderr.isatty())
+    return dict(alpha=args.alpha, zeta=DEFAULT_ZETA if args.zeta is None else args.zeta,
+                impact=impact_from_args(args), execution=execution_from_args(args, progress=sys.stderr.isatty()))
 
 
 def _grids(args, n_other=1):
     """The (omega/p, amplitude) grids, refused before any work if the sweep, with ``n_other``
     cases per grid point, would have more than MAX_SWEEP_CASES cases. The amplitude defaults to
     the paper's permissible range (maps.amplitude_grid)."""
-    from . import maps
-    from .cli import MAX_SWEEP_CASES, check_count
+    from .. import maps
 
     if args.amplitude is not None and args.beyond_permissible:
         raise ValueError("give --amplitude or --beyond-permissible, not both")
@@ -162,16 +118,13 @@ def _grids(args, n_other=1):
 
 
 def _check_outputs(args):
-    from .cli import check_output_file, check_plot_file
-
     check_output_file(args.out, "--out")
     check_plot_file(args.plot)
-    if args.restitution is not None and args.impact != "restitution":
-        raise ValueError("--restitution goes with --impact restitution")
+    impact_from_args(args)
 
 
 def _map(args):
-    from . import maps
+    from .. import maps
 
     _check_outputs(args)
     if args.sdm:
@@ -191,7 +144,7 @@ def _map(args):
         raise ValueError("give the pulse shape: --bin NAME, --all-bins or --gamma G --phi P")
     if structures[0] in ("rigid", "rigid-block") and args.zeta is not None:
         raise ValueError(f"--zeta is the damping of the flexible structure; it does not apply to {structures[0]}")
-    omega_over_p, amplitude = _grids(args, len(maps.BINS) if args.all_bins else 1)
+    omega_over_p, amplitude = _grids(args, len(bins.BINS) if args.all_bins else 1)
     options = _map_options(args)
     if args.all_bins:
         ds = maps.bin_maps(structures[0], omega_over_p, amplitude, **options)
@@ -203,7 +156,7 @@ def _map(args):
     write_netcdf(ds, args.out)
     print(f"wrote {args.out}")
     if args.plot:
-        from . import plot_maps
+        from ..plots import maps as plot_maps
 
         if args.all_bins:
             plot_maps.plot_bin_statistics([stats], args.plot, dpi=args.dpi)
@@ -214,7 +167,7 @@ def _map(args):
 
 
 def _sdm_map(args):
-    from . import maps
+    from .. import maps
 
     if args.omega_n_over_p is not None or args.all_bins:
         raise ValueError("--sdm maps one pulse shape over --omega-n: give --bin or --gamma/--phi, "
@@ -234,7 +187,7 @@ def _sdm_map(args):
     write_netcdf(ds, args.out)
     print(f"wrote {args.out}")
     if args.plot:
-        from . import plot_maps
+        from ..plots import maps as plot_maps
 
         plot_maps.plot_sdm_map(ds, args.plot, dpi=args.dpi)
         print(f"wrote {args.plot}")
@@ -265,7 +218,7 @@ _MIN_MASS_INSIDE_BINS = 1e-6
 
 
 def _exceedance(args):
-    from . import maps, probability
+    from .. import maps, probability
 
     _check_outputs(args)
     structures = parse_structures(args.omega_n_over_p)
@@ -281,7 +234,7 @@ def _exceedance(args):
         raise ValueError(f"these densities put {inside:.3g} of the probability of (gamma, phi) inside the bins "
                          "(gamma in [0.75, 4], phi in [-pi/8, 7pi/8)): every exceedance would be 0; move "
                          "--gamma-normal / --phi-normal onto the bins")
-    omega_over_p, amplitude = _grids(args, len(structures) * len(maps.BINS))
+    omega_over_p, amplitude = _grids(args, len(structures) * len(bins.BINS))
     ds = probability.exceedance_maps(structures, x, omega_over_p, amplitude, f_gamma=f_gamma, f_phi=f_phi,
                                      normalize=args.normalize,
                                      **_map_options(args))
@@ -290,7 +243,7 @@ def _exceedance(args):
           f"{', normalised to 1' if args.normalize else ''}; f(gamma): {ds.attrs['f_gamma']}, "
           f"f(phi): {ds.attrs['f_phi']})")
     if args.plot:
-        from . import plot_maps
+        from ..plots import maps as plot_maps
 
         plot_maps.plot_exceedance(ds, args.plot, dpi=args.dpi)
         print(f"wrote {args.plot}")

@@ -9,20 +9,20 @@ from __future__ import annotations
 
 import json
 
-__all__ = ["add_commands", "parse_range", "parse_excitation"]
+from .options import (RECORD_OR_WAVELET_HELP, add_execution_options, add_figure_options, add_impact_options,
+                      add_record_options, check_finite, check_plot_file, figure_dpi, execution_from_args, impact_from_args,
+                      parse_range,
+                      record_from_args, record_inputs)
+from .output import envelope
 
-_RECORD_HELP = ("p695:<set>:<id>:<component> (e.g. p695:nearfield_pulse:1:a; see `rocking records list`), "
-                "a PEER .AT2 file, a two-column text/CSV file of time [s] and acceleration [g], or "
-                "wavelet:A,omega,gamma,phi (an M&P wavelet: A [m/s], omega [rad/s], gamma [-], phi [rad])")
+__all__ = ["add_commands", "parse_excitation"]
 
 
 def add_commands(subparsers):
     """Add `spectrum` to an argparse subparsers object."""
-    from .cli_output import add_figure_options, add_record_options
-
     p = subparsers.add_parser("spectrum",
                               help="rocking spectrum theta_max/alpha over omega_n and its SDM (Fig. 3, Eq. 2)")
-    p.add_argument("record", metavar="RECORD", help=_RECORD_HELP)
+    p.add_argument("record", metavar="RECORD", help=RECORD_OR_WAVELET_HELP)
     p.add_argument("--p", type=float, default=1.0,
                    help="frequency parameter sqrt(g/R0) [rad/s] (default 1, Sect. 3.1.1)")
     p.add_argument("--alpha", type=float, default=0.15, help="slenderness [rad] (default 0.15)")
@@ -30,39 +30,23 @@ def add_commands(subparsers):
     p.add_argument("--omega-n", default="2:50:49", metavar="START:STOP:N",
                    help="N natural frequencies from START to STOP [rad/s], evenly spaced (default 2:50:49); "
                         "the SDM integrates over [START, STOP]")
-    p.add_argument("--impact", choices=["rigid", "momentum", "sticking", "restitution"], default="rigid",
-                   help="impact law (default rigid)")
-    p.add_argument("--restitution", type=float, help="coefficient r for --impact restitution [-]")
+    add_impact_options(p)
     p.add_argument("--g", type=float, default=9.81, help="gravitational acceleration [m/s^2]")
     p.add_argument("--linear", action="store_true",
                    help="also report the linear elastic oscillator's peak |u| [m] per omega_n")
     p.add_argument("--plot", metavar="FILE", help="draw the Fig. 3 style spectrum (and the linear one) to FILE")
     add_figure_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (with version, inputs and units)")
-    p.add_argument("--workers", type=int, help="threads for the sweep (default: this thread)")
-    p.add_argument("--cache", metavar="DIR", help="sweep cache directory (default: the user cache)")
-    p.add_argument("--no-cache", action="store_true", help="neither read nor write the sweep cache")
+    add_execution_options(p, workers=None)
     add_record_options(p)
     p.set_defaults(func=_spectrum)
-
-
-def parse_range(text, what="--omega-n"):
-    """START:STOP:N -> N evenly spaced values from START to STOP (numpy.linspace); ValueError if malformed."""
-    from .cli_maps import parse_grid
-
-    grid = parse_grid(text, what)
-    if len(grid) < 2:
-        raise ValueError(f"{what}: N must be at least 2 (the SDM integrates between START and STOP), got {len(grid)}")
-    if not (0 < grid[0] < grid[-1]):
-        raise ValueError(f"{what}: need 0 < START < STOP [rad/s], got {text!r}")
-    return grid
 
 
 def parse_excitation(spec, args=None):
     """A Record from a p695 address or a file (read and scaled as the record options of ``args``
     say), or an MPWavelet from ``wavelet:A,omega,gamma,phi``."""
     if spec.lower().startswith("wavelet:"):
-        from .excitations import MPWavelet
+        from ..excitations import MPWavelet
 
         body = spec.split(":", 1)[1]
         try:
@@ -77,28 +61,22 @@ def parse_excitation(spec, args=None):
             raise ValueError("--units and the --scale options are for records; scale a wavelet with its A")
         return MPWavelet(*values)
     if args is not None:
-        from .cli_output import record_from_args
-
         return record_from_args(spec, args)
-    from .records import load
+    from ..records import load
 
     return load(spec)
 
 
 def _spectrum(args):
-    from .cli import check_finite, check_plot_file
-    from .cli_output import envelope, figure_dpi, record_inputs
-    from .spectra import rocking_spectrum
+    from ..spectra import rocking_spectrum
 
     check_plot_file(args.plot)
     check_finite(args.g, "--g [m/s^2]", positive=True)
     excitation = parse_excitation(args.record, args)
     omega_n = parse_range(args.omega_n)
-    if args.restitution is not None and args.impact != "restitution":
-        raise ValueError("--restitution goes with --impact restitution")
-    spectrum = rocking_spectrum(excitation, p=args.p, alpha=args.alpha, zeta=args.zeta, omega_n=omega_n,
-                                impact=args.impact, restitution=args.restitution, g=args.g, workers=args.workers,
-                                cache_dir=args.cache, use_cache=not args.no_cache)
+    impact = impact_from_args(args)
+    spectrum = rocking_spectrum(excitation, p=args.p, alpha=args.alpha, zeta=args.zeta, omega_n=omega_n, g=args.g,
+                                impact=impact, execution=execution_from_args(args))
     summary = {"record": args.record, **spectrum.as_dict()}
     if args.linear:
         summary["u_max_linear"] = [float(u) for u in spectrum.linear()]
@@ -113,8 +91,7 @@ def _spectrum(args):
         print(json.dumps(envelope(summary, {k: v for k, v in inputs.items() if v is not None})))
         return 0
     print(spectrum.label)
-    law = args.impact + (f" (r = {args.restitution:g})" if args.restitution is not None else "")
-    print(f"  p = {args.p:g} rad/s, alpha = {args.alpha:g} rad, zeta = {args.zeta:g}, {law} impact law")
+    print(f"  p = {args.p:g} rad/s, alpha = {args.alpha:g} rad, zeta = {args.zeta:g}, {impact} impact law")
     sdm = summary["sdm"]
     print(f"  SDM (Eq. 2, omega_n {spectrum.sdm_bounds[0]:g}-{spectrum.sdm_bounds[1]:g} rad/s) = "
           + (f"{sdm:.4f}" if sdm is not None else "undefined (failed cases)"))

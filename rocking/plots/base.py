@@ -1,5 +1,5 @@
-"""The shared plotting layer: object-oriented figures, saving at a chosen resolution, and
-the response history of :func:`rocking.simulate` (the paper's Fig. 2).
+"""The shared plotting layer: object-oriented figures, saving at a chosen resolution, and the
+checks that no text leaves a figure or overlaps.
 
 Figures are :class:`matplotlib.figure.Figure` objects made without pyplot, so drawing a
 figure never switches the session's backend nor registers the figure with pyplot (a
@@ -23,7 +23,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 __all__ = ["DEFAULT_DPI", "new_figure", "subplots", "save", "output_dpi", "panel_letters",
-           "shorten", "legend_below", "plot_response", "pyplot", "text_outside_figure",
+           "shorten", "legend_below", "pyplot", "text_outside_figure",
            "overlapping_tick_labels"]
 
 #: Resolution of raster figures [dots per inch] unless a caller or :func:`output_dpi` says otherwise.
@@ -220,113 +220,3 @@ def pyplot(path=None):
     object-oriented (no backend switch, no global figure registry). ``path`` is accepted for
     the callers written against the earlier helper and ignored."""
     return _Pyplot
-
-
-def _ground_acceleration_samples(response):
-    """(t [s], ground acceleration [m/s^2]) to draw: a record's own samples, or an analytic
-    excitation evaluated finely enough to show its peaks (at least 20 points a period of p
-    and 4000 over the history)."""
-    excitation = response.excitation
-    t_end = float(response.t[-1]) if len(response.t) else 0.0
-    if excitation is None:
-        return np.array([0.0, t_end]), np.zeros(2)
-    samples = getattr(excitation, "t", None)
-    if samples is not None and getattr(excitation, "a", None) is not None:
-        return np.asarray(samples, dtype=float), np.asarray(excitation.a, dtype=float)
-    stop = max(t_end, float(getattr(excitation, "end", t_end) or t_end))
-    omega = float(getattr(excitation, "omega", 0.0) or 0.0)
-    n = max(4000, int(40 * stop * max(omega, response.structure.p) / (2 * math.pi)) + 1)
-    t = np.linspace(0.0, stop, min(n, 200_000))
-    return t, np.asarray(excitation.acceleration(t), dtype=float)
-
-
-def _structure_title(structure, model_name):
-    s = structure
-    model = model_name.replace("_", " ")
-    if model_name == "linear":
-        return rf"{model}: $\omega_n$ = {s.omega_n:.3g} rad/s, $\zeta$ = {s.zeta:.3g}"
-    text = rf"{model}: $p$ = {s.p:.3g} rad/s, $\alpha$ = {s.alpha:.3g} rad"
-    if model_name == "flexible":
-        text += rf", $\omega_n$ = {s.omega_n:.3g} rad/s, $\zeta$ = {s.zeta:.3g}"
-    return text
-
-
-def plot_response(response, path=None, title=None, *, dpi=None):
-    """The ground acceleration [g], theta/alpha [-] and (flexible model) u [mm] against t [s],
-    as in the paper's Fig. 2 (its 1st, 3rd and 4th rows).
-
-    The ground acceleration is drawn from the record's own samples (or the analytic pulse), so
-    its plotted peak is the record's PGA. The dashed lines theta = +-alpha are labelled; an
-    overturning is marked inside the axes at its time.
-
-    Parameters
-    ----------
-    response : rocking.simulate.Response
-    path : file to save the figure to (format by suffix: .png, .pdf, .svg, ...); None returns it unsaved
-    title : the figure's title; default the structure and the peak theta_max/alpha
-    dpi : resolution of raster formats [dots per inch]
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    r = response
-    s = r.structure
-    flexible = r.model == "flexible"
-    rocking_model = r.model != "linear"
-    rows = 1 + rocking_model + (flexible or not rocking_model)
-    fig, axes = subplots(rows, 1, figsize=(7.0, 1.6 + 1.7 * rows), sharex=True, squeeze=False)
-    axes = axes[:, 0]
-    t_ground, a_ground = _ground_acceleration_samples(r)
-    t_stop = max(float(r.t[-1]) if len(r.t) else 0.0, r.t_overturn if r.overturned else 0.0)
-    ax = axes[0]
-    ax.plot(t_ground, a_ground / s.g, color="0.3", lw=0.7)
-    ax.set_ylabel(r"$\ddot u_g$ [g]")
-    ax.set_title("ground acceleration", fontsize=9)
-    row = 1
-    if rocking_model:
-        ax = axes[row]
-        ax.plot(r.t, r.theta / r.alpha, color="C0", lw=1.0)
-        ax.axhline(0, color="0.6", lw=0.5)
-        for level in (-1, 1):
-            ax.axhline(level, color="C3", lw=0.6, ls="--")
-        # labelled at the left, where the history has not yet left them (an overturn is marked at the right)
-        ax.text(0.005, 1, r"$\theta = +\alpha$", transform=ax.get_yaxis_transform(), ha="left",
-                va="bottom", fontsize=7, color="C3")
-        ax.text(0.005, -1, r"$\theta = -\alpha$", transform=ax.get_yaxis_transform(), ha="left",
-                va="top", fontsize=7, color="C3")
-        low, high = ax.get_ylim()
-        ax.set_ylim(min(low, -1.25), max(high, 1.25))
-        ax.set_ylabel(r"$\theta/\alpha$ [-]")
-        ax.set_title("rotation", fontsize=9)
-        if r.overturned:
-            ax.axvline(r.t_overturn, color="C3", lw=0.8)
-            ax.text(r.t_overturn, 0.5, f"overturned at $t$ = {r.t_overturn:.3g} s ", color="C3", va="center",
-                    ha="right", fontsize=8, transform=ax.get_xaxis_transform(),
-                    bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
-        row += 1
-    if row < rows:
-        ax = axes[row]
-        if np.ndim(r.u) == 2:  # a multi-mass structure: one curve per mass
-            for i, u in enumerate(r.u):
-                ax.plot(r.t, u * 1000, color=f"C{1 + i}", lw=1.0, label=f"$u_{{{i + 1}}}$")
-            ax.legend(fontsize=7, loc="upper right")
-        else:
-            ax.plot(r.t, r.u * 1000, color="C1", lw=1.0)
-        ax.set_ylabel(r"$u$ [mm]")
-        ax.set_title("deformation", fontsize=9)
-    axes[-1].set_xlabel(r"$t$ [s]")
-    for ax in axes:
-        ax.grid(True, lw=0.3, alpha=0.5)
-    if t_stop > 0:
-        axes[-1].set_xlim(0, t_stop * (1.02 if r.overturned else 1.0))
-    if len(axes) > 1:
-        panel_letters(axes)
-    if title is None:
-        title = _structure_title(s, r.model)
-        if rocking_model:
-            title += "\n" + rf"$\theta_{{max}}/\alpha$ = {r.theta_max_over_alpha:.3f}, {r.impact_law} impact law"
-            if r.overturned:
-                title += f", overturned at $t$ = {r.t_overturn:.3g} s"
-    fig.suptitle(title, fontsize=9)
-    return save(fig, path, dpi)

@@ -33,10 +33,10 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from .excitations import (CosinePulse, Excitation, GroundAcceleration, MPWavelet, RectangularPulse,
+from ..excitations import (CosinePulse, Excitation, GroundAcceleration, MPWavelet, RectangularPulse,
                           SinePulse)
-from .multimass import MultiMassStructure
-from .structures import FlexibleStructure, LinearOscillator, RigidBlock
+from ..multimass import MultiMassStructure
+from ..structures import FlexibleStructure, LinearOscillator, RigidBlock
 
 __all__ = ["reference_simulate", "ReferenceResult", "ReferenceSimulationError"]
 

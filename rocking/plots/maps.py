@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import maps
-from .plotting import panel_letters, save, subplots
+from .. import bins, maps
+from .base import panel_letters, save, subplots
 
 __all__ = ["plot_demand_map", "plot_bin_statistics", "plot_mad", "plot_sdm_map", "plot_exceedance",
            "plot_bin_probabilities", "add_sensitivity_overlay", "DEMAND_LEVELS", "MAD_LEVELS", "PROBABILITY_LEVELS"]
@@ -160,14 +160,14 @@ def plot_exceedance(ds, path=None, *, levels=PROBABILITY_LEVELS, overlay=True, d
 
 def plot_bin_probabilities(p_bin, path=None, *, dpi=None):
     """P(Bin) [-] (Eq. 11) as a 5 x 4 heat map: gamma bins 1-5 down, phi bins A-D across."""
-    values = np.array([float(p_bin.sel(bin=name)) for name in maps.BIN_NAMES]).reshape(5, 4)
+    values = np.array([float(p_bin.sel(bin=name)) for name in bins.BIN_NAMES]).reshape(5, 4)
     fig, ax = subplots(figsize=(5.0, 4.4))
     image = ax.imshow(values, cmap="Greys", vmin=0, vmax=max(values.max(), 1e-12) * 1.25)
     for (i, j), v in np.ndenumerate(values):
-        ax.text(j, i, f"{maps.BIN_NAMES[4 * i + j]}\n{v:.3f}", ha="center", va="center", fontsize=8)
+        ax.text(j, i, f"{bins.BIN_NAMES[4 * i + j]}\n{v:.3f}", ha="center", va="center", fontsize=8)
     phi_ticks = [rf"{lo / np.pi:.3g}$\pi$ to" + "\n" + rf"{hi / np.pi:.3g}$\pi$"          # two lines: they fit
-                 for lo, hi in (b.phi_range for b in maps.BINS[:4])]
-    gamma_ticks = [f"{b.gamma_range[0]:g}-{b.gamma_range[1]:g}" for b in maps.BINS[::4]]
+                 for lo, hi in (b.phi_range for b in bins.BINS[:4])]
+    gamma_ticks = [f"{b.gamma_range[0]:g}-{b.gamma_range[1]:g}" for b in bins.BINS[::4]]
     ax.set_xticks(range(4), phi_ticks, fontsize=7)
     ax.set_yticks(range(5), gamma_ticks, fontsize=7)
     ax.set(xlabel=r"$\phi$ [rad]", ylabel=r"$\gamma$ [-]")

@@ -1,0 +1,7 @@
+"""``python -m rocking.cli``: the ``rocking`` command."""
+
+import sys
+
+from .main import main
+
+sys.exit(main())

@@ -1,0 +1,49 @@
+"""`rocking derive`: regenerate generated/ from the symbolic derivation, or check it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .options import check_output_dir
+
+__all__ = ["add_commands"]
+
+
+def add_commands(subparsers) -> None:
+    """Add `derive` to an argparse subparsers object."""
+    p = subparsers.add_parser("derive", help="regenerate generated/ from the symbolic derivation")
+    p.add_argument("--check", action="store_true",
+                   help="regenerate into a temporary place and exit 1 naming each stale file")
+    p.add_argument("--latex", metavar="DIR", help="also write the equations as LaTeX into DIR")
+    p.add_argument("--out", metavar="DIR",
+                   help="directory of the generated package (default: the installed rocking.generated)")
+    p.set_defaults(func=cmd_derive)
+
+
+def _generated_dir():
+    from .. import generated
+
+    return Path(generated.__file__).parent
+
+
+def cmd_derive(args):
+    from ..derive import codegen, latex
+
+    check_output_dir(args.out, "--out")
+    check_output_dir(args.latex, "--latex")
+    target = Path(args.out) if args.out else _generated_dir()
+    if args.check:
+        stale = codegen.stale_files(target)
+        for name in stale:
+            print(f"stale: {target / name}")
+        if stale:
+            print(f"{len(stale)} generated file(s) differ from derive/; run `rocking derive`.")
+            return 1
+        print(f"generated/ is up to date ({target}).")
+    else:
+        for path in codegen.write(target):
+            print(f"wrote {path}")
+    if args.latex:
+        for path in latex.write(args.latex):
+            print(f"wrote {path}")
+    return 0

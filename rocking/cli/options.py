@@ -1,0 +1,260 @@
+"""What the commands share: the usage error, the checks made before any work, and the options
+that several commands take (grids START:STOP:N, the impact law, the execution of sweeps, records,
+figures).
+
+A check raises :class:`UsageError` or ValueError; the main command reports either as one line on
+stderr with exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..constants import G
+from ..impact import IMPACT_LAWS, ImpactLaw
+from ..options import Execution
+
+
+
+class UsageError(Exception):
+    """Bad command-line input: printed as one line, exit status 2."""
+
+
+
+#: The most output samples of one `rocking simulate` (each ~80 bytes) [-].
+MAX_OUTPUT_POINTS = 2_000_000
+#: The most cases of one sweep on the command line (each ~0.5 kB while it runs) [-].
+MAX_SWEEP_CASES = 1_000_000
+#: The most threads of --workers [-].
+MAX_WORKERS = 1024
+
+
+
+# ---- checks made before any work ------------------------------------------------------------
+
+
+def check_count(n, limit, what, advice):
+    """UsageError unless the count n [-] is at most ``limit``, naming both and what to do."""
+    if not n <= limit:
+        raise UsageError(f"{what} would be {n:.3g}, more than the limit of {limit:.3g}; {advice}")
+
+
+def check_workers(workers):
+    """UsageError unless --workers is None or a count of threads in [1, MAX_WORKERS]."""
+    if workers is not None and not 1 <= workers <= MAX_WORKERS:
+        raise UsageError(f"--workers must be from 1 to {MAX_WORKERS} threads, got {workers}")
+
+
+def check_output_file(path, option, suffixes=None, example="result.nc"):
+    """UsageError unless ``path`` can be written as a file: not a folder, in a folder that exists,
+    and (if ``suffixes`` is given) with one of those extensions. Checked before any work."""
+    if path is None:
+        return
+    target = Path(path)
+    if not str(path).strip():
+        raise UsageError(f"{option} needs a file name (e.g. {option} {example})")
+    if target.is_dir() or str(path).endswith(("/", "\\")):
+        raise UsageError(f"{option} {path!r} is a folder; give a file name (e.g. {option} {example})")
+    parent = target.parent
+    if not parent.is_dir():
+        raise UsageError(f"{option} {path!r}: the folder {str(parent)!r} does not exist; create it first")
+    if suffixes is not None and target.suffix.lower() not in suffixes:
+        raise UsageError(f"{option} {path!r} needs one of the extensions {', '.join(suffixes)}")
+
+
+def figure_suffixes():
+    """The extensions matplotlib can write [str], e.g. '.png', '.pdf', '.svg'."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    return sorted("." + s for s in FigureCanvasBase.get_supported_filetypes())
+
+
+def check_plot_file(path, option="--plot"):
+    """check_output_file for a figure (an extension matplotlib knows, so that the file it
+    writes is the one named)."""
+    if path is not None:
+        check_output_file(path, option, figure_suffixes(), example="figure.png")
+
+
+def check_output_dir(path, option):
+    """UsageError if ``path`` exists and is not a folder (a folder is created when missing)."""
+    if path is not None and Path(path).exists() and not Path(path).is_dir():
+        raise UsageError(f"{option} {path!r} is a file; give a folder")
+
+
+def check_cache_options(args):
+    """--cache DIR and --no-cache exclude each other; DIR must be a folder if it exists."""
+    if getattr(args, "cache", None) is not None:
+        if getattr(args, "no_cache", False):
+            raise UsageError("--cache DIR and --no-cache exclude each other")
+        check_output_dir(args.cache, "--cache")
+
+
+def check_finite(value, option, positive=False):
+    """UsageError unless the number of ``option`` is finite (and > 0 if ``positive``)."""
+    if value is not None and not (math.isfinite(value) and (value > 0 or not positive)):
+        raise UsageError(f"{option} must be a finite number{' > 0' if positive else ''}, got {value!r}")
+
+
+# ---- values --------------------------------------------------------------------------------
+
+
+def parse_floats(text, n_min, n_max, what):
+    """Comma-separated numbers -> a list of n_min to n_max finite floats [-]."""
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise UsageError(f"{what} takes comma-separated numbers, got {text!r}") from None
+    if not all(math.isfinite(v) for v in values):
+        raise UsageError(f"{what} takes finite numbers, got {text!r}")
+    if not (n_min <= len(values) <= n_max):
+        raise UsageError(f"{what} takes {n_min} to {n_max} comma-separated numbers, got {len(values)}")
+    return values
+
+
+def parse_grid(text, what):
+    """START:STOP:N -> N evenly spaced values [-] (1 <= N <= MAX_SWEEP_CASES; N = 1 gives START)."""
+    parts = text.split(":")
+    try:
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise ValueError(f"{what} takes START:STOP:N (e.g. 1:8:30), got {text!r}") from None
+    if n < 1 or not (math.isfinite(start) and math.isfinite(stop)):
+        raise ValueError(f"{what} takes START:STOP:N with finite START, STOP and N >= 1, got {text!r}")
+    if n > MAX_SWEEP_CASES:
+        raise ValueError(f"{what}: N = {n} is more than the limit of {MAX_SWEEP_CASES} points")
+    with np.errstate(all="ignore"):
+        grid = np.linspace(start, stop, n)
+    if not np.all(np.isfinite(grid)):  # e.g. -1e308:1e308:3 overflows the spacing
+        raise ValueError(f"{what}: START:STOP:N {text!r} does not give finite values")
+    return grid
+
+
+def parse_range(text, what="--omega-n"):
+    """START:STOP:N -> N evenly spaced values from START to STOP (numpy.linspace); ValueError if malformed."""
+    grid = parse_grid(text, what)
+    if len(grid) < 2:
+        raise ValueError(f"{what}: N must be at least 2 (the SDM integrates between START and STOP), got {len(grid)}")
+    if not (0 < grid[0] < grid[-1]):
+        raise ValueError(f"{what}: need 0 < START < STOP [rad/s], got {text!r}")
+    return grid
+
+
+# ---- the impact law -------------------------------------------------------------------------
+
+def add_impact_options(parser: argparse.ArgumentParser) -> None:
+    """--impact LAW and --restitution R."""
+    parser.add_argument("--impact", choices=IMPACT_LAWS, default="rigid", help="impact law (default rigid)")
+    parser.add_argument("--restitution", type=float, help="coefficient r for --impact restitution [-]")
+
+
+def impact_from_args(args: argparse.Namespace) -> ImpactLaw:
+    """The ImpactLaw of --impact and --restitution (ValueError naming the options if they clash)."""
+    if args.restitution is not None and args.impact != "restitution":
+        raise UsageError("--restitution goes with --impact restitution")
+    if args.impact == "restitution" and args.restitution is None:
+        raise UsageError("--impact restitution needs --restitution R (0 <= R <= 1)")
+    return ImpactLaw(args.impact, args.restitution)
+
+
+# ---- execution of sweeps --------------------------------------------------------------------
+
+def add_execution_options(parser: argparse.ArgumentParser, workers: int | None = 1) -> None:
+    """--workers N, --cache DIR and --no-cache (``workers``: the default [threads], None: this thread)."""
+    default = "this thread" if workers is None else f"{workers}"
+    parser.add_argument("--workers", type=int, default=workers, help=f"threads for the sweep (default {default})")
+    parser.add_argument("--cache", metavar="DIR", help="sweep cache directory (default: the user cache)")
+    parser.add_argument("--no-cache", action="store_true", help="neither read nor write the sweep cache")
+
+
+def execution_from_args(args: argparse.Namespace, progress: bool = False) -> Execution:
+    """The Execution of --workers, --cache and --no-cache (checked by check_workers and
+    check_cache_options first), with a progress bar if ``progress``."""
+    return Execution(workers=args.workers, cache_dir=args.cache, use_cache=not args.no_cache, progress=progress)
+
+
+# ---- records --------------------------------------------------------------------------------
+
+
+
+RECORD_HELP = ("p695:<set>:<id>:<component> (e.g. p695:nearfield_pulse:1:a; see `rocking records list`), "
+                "a PEER .AT2 file, a CSMIP .V2 file, or a two-column text/CSV file of time [s] and "
+                "acceleration [g, or --units]")
+
+
+#: RECORD_HELP, or an M&P wavelet (commands that take either).
+RECORD_OR_WAVELET_HELP = (RECORD_HELP + ", or wavelet:A,omega,gamma,phi (an M&P wavelet: A [m/s], "
+                          "omega [rad/s], gamma [-], phi [rad])")
+
+
+def add_record_options(parser):
+    """--units, --scale, --scale-to-pga, --scale-to-pgv for a command that takes a record."""
+    group = parser.add_argument_group("record options")
+    group.add_argument("--units", metavar="UNIT",
+                       help="acceleration unit of a two-column text record: g (the default), m/s^2 or cm/s^2 "
+                            "(P695, PEER and CSMIP records give their own)")
+    scale = group.add_mutually_exclusive_group()
+    scale.add_argument("--scale", type=float, metavar="FACTOR", help="multiply the record's acceleration by FACTOR [-]")
+    scale.add_argument("--scale-to-pga", type=float, metavar="PGA", help="scale the record to this PGA [g]")
+    scale.add_argument("--scale-to-pgv", type=float, metavar="PGV", help="scale the record to this PGV [m/s]")
+
+
+def record_from_args(spec, args):
+    """The record at ``spec`` read in ``args.units`` and scaled as ``args`` says."""
+    from ..records import load
+
+    record = load(spec, units=args.units)
+    if args.scale is not None:
+        if not (math.isfinite(args.scale) and args.scale != 0):
+            raise ValueError(f"--scale must be a finite, non-zero factor, got {args.scale!r}")
+        record = record.scaled(args.scale)
+    elif args.scale_to_pga is not None:
+        record = record.scaled_to(pga=_positive(args.scale_to_pga, "--scale-to-pga") * G)
+    elif args.scale_to_pgv is not None:
+        record = record.scaled_to(pgv=_positive(args.scale_to_pgv, "--scale-to-pgv"))
+    else:
+        return record
+    # the factor in the name, so that figures, reports and histories say the record was scaled
+    return dataclasses.replace(record, name=f"{record.name} x {record.metadata['scale']:.4g}")
+
+
+def _positive(value, what):
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{what} must be a finite number > 0, got {value!r}")
+    return value
+
+
+def record_inputs(spec, args, record=None):
+    """The record's part of ``inputs``: its address, unit, and scaling (the factor applied)."""
+    out = {"record": spec}
+    if args.units is not None:
+        out["units"] = args.units
+    for key in ("scale", "scale_to_pga", "scale_to_pgv"):
+        if getattr(args, key, None) is not None:
+            out[key] = getattr(args, key)
+    if record is not None and "scale" not in out and record.metadata.get("scale") is not None:
+        out["scale"] = record.metadata["scale"]
+    return out
+
+
+# ---- figures --------------------------------------------------------------------------------
+
+
+def add_figure_options(parser):
+    """--dpi for a command that draws figures."""
+    parser.add_argument("--dpi", type=float, metavar="DPI",
+                        help="resolution of PNG figures [dots per inch] (default 200); .pdf and .svg files are vector")
+
+
+def figure_dpi(args):
+    """A context in which figures are saved at ``args.dpi`` (checked)."""
+    from ..plots.base import output_dpi
+
+    return output_dpi(getattr(args, "dpi", None))

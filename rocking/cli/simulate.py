@@ -1,0 +1,229 @@
+"""`rocking simulate`: one structure under one excitation."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from ..options import IntegratorOptions
+from .options import (MAX_OUTPUT_POINTS, RECORD_HELP, UsageError, add_figure_options, add_impact_options,
+                      add_record_options, check_count, check_finite, check_plot_file, figure_dpi, impact_from_args,
+                      parse_floats, record_from_args, record_inputs)
+from .output import envelope
+
+__all__ = ["add_commands"]
+
+
+def add_commands(subparsers) -> None:
+    """Add `simulate` to an argparse subparsers object."""
+    p = subparsers.add_parser("simulate", help="simulate one structure under one excitation")
+    p.add_argument("--model", choices=["flexible", "rigid", "rigid-block", "linear", "multi-mass"],
+                   default="flexible",
+                   help="flexible structure, Housner point mass (rigid), rectangular block, linear oscillator, "
+                        "or n masses on a flexible shear-type strut (multi-mass)")
+    p.add_argument("--heights", metavar="h1,h2,...", help="multi-mass: heights of the masses, increasing [m]")
+    p.add_argument("--masses", metavar="m1,m2,...", help="multi-mass: the masses, from the base up [kg]")
+    p.add_argument("--stiffnesses", metavar="k1,k2,...",
+                   help="multi-mass: storey stiffnesses, k1 from the base to mass 1 [N/m]")
+    p.add_argument("--H", type=float, help="height of the mass [m]")
+    p.add_argument("--B", type=float, help="half width of the base [m]")
+    p.add_argument("--omega-n", type=float, help="natural frequency in full contact [rad/s]")
+    p.add_argument("--zeta", type=float, help="damping ratio [-] of the flexible structure or the linear "
+                   "oscillator (default 0.05)")
+    p.add_argument("--g", type=float, default=9.81, help="gravitational acceleration [m/s^2]")
+    p.add_argument("--p", type=float, help="frequency parameter sqrt(g/R0) [rad/s]")
+    p.add_argument("--alpha", type=float, help="slenderness [rad]")
+    p.add_argument("--omega-n-over-p", type=float, help="omega_n / p [-]")
+    p.add_argument("--wavelet", metavar="A,omega,gamma,phi[,t0]",
+                   help="M&P wavelet: A [m/s], omega [rad/s], gamma [-], phi [rad], t0 [s]")
+    p.add_argument("--pulse", choices=["sine", "cosine", "rect"], help="one acceleration pulse")
+    p.add_argument("--amplitude", type=float, help="pulse amplitude [m/s^2]")
+    p.add_argument("--omega", type=float, help="pulse frequency [rad/s] (sine, cosine)")
+    p.add_argument("--duration", type=float, help="pulse duration [s] (rect)")
+    p.add_argument("--record", metavar="RECORD",
+                   help="a ground-motion record: a file (two columns: time [s], acceleration [g, or --units]; "
+                        "PEER .AT2; CSMIP .V2) or a p695:<set>:<id>:<component> address")
+    add_impact_options(p)
+    p.add_argument("--t-end", type=float, help="end time [s] (default: end of excitation + 20/p)")
+    p.add_argument("--rtol", type=float, default=1e-6, help="relative tolerance [-]")
+    p.add_argument("--plot", metavar="FILE", help="draw the Fig. 2 style history to FILE (.png, .pdf, .svg)")
+    add_figure_options(p)
+    p.add_argument("--out", metavar="FILE",
+                   help="write the history (t, theta, u, rates, phase, ground acceleration, energies) "
+                        "to FILE: .nc (NetCDF) or .csv")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object (with rocking_version, inputs and units)")
+    add_record_options(p)
+    p.set_defaults(func=cmd_simulate)
+
+
+def _multi_mass_from_args(args):
+    """The MultiMassStructure of --B, --heights, --masses, --stiffnesses and --zeta."""
+    from .. import MultiMassStructure
+
+    extra = [o for o, v in (("--H", args.H), ("--omega-n", args.omega_n), ("--p", args.p),
+                            ("--alpha", args.alpha), ("--omega-n-over-p", args.omega_n_over_p)) if v is not None]
+    if extra:
+        raise UsageError(f"--model multi-mass takes --B, --heights, --masses and --stiffnesses: "
+                         f"{', '.join(extra)} does not apply")
+    missing = [o for o, v in (("--B", args.B), ("--heights", args.heights), ("--masses", args.masses),
+                              ("--stiffnesses", args.stiffnesses)) if v is None]
+    if missing:
+        raise UsageError(f"--model multi-mass needs {', '.join(missing)}")
+    check_finite(args.g, "--g [m/s^2]", positive=True)
+    heights = parse_floats(args.heights, 1, 16, "--heights [m]")
+    masses = parse_floats(args.masses, 1, 16, "--masses [kg]")
+    stiffnesses = parse_floats(args.stiffnesses, 1, 16, "--stiffnesses [N/m]")
+    zeta = 0.05 if args.zeta is None else args.zeta
+    try:
+        return MultiMassStructure(args.B, heights, masses, stiffnesses, zeta, args.g)
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+
+
+def _structure_from_args(args):
+    from .. import FlexibleStructure, LinearOscillator, RigidBlock
+
+    if args.model == "multi-mass":
+        return _multi_mass_from_args(args)
+    if any(v is not None for v in (args.heights, args.masses, args.stiffnesses)):
+        raise UsageError("--heights, --masses and --stiffnesses go with --model multi-mass")
+
+    dimensional = [args.H, args.B, args.omega_n]
+    dimensionless = [args.p, args.alpha, args.omega_n_over_p]
+    if any(v is not None for v in dimensional) and any(v is not None for v in dimensionless):
+        raise UsageError("give the structure either dimensionally (--H --B --omega-n) or "
+                         "dimensionlessly (--p --alpha --omega-n-over-p), not both")
+    g = args.g
+    check_finite(g, "--g [m/s^2]", positive=True)
+    if args.model == "linear":
+        if args.omega_n is None:
+            raise UsageError("--model linear needs --omega-n [rad/s] (and --zeta)")
+        extra = [o for o, v in (("--H", args.H), ("--B", args.B)) if v is not None]
+        if extra:
+            raise UsageError(f"--model linear has no geometry: {', '.join(extra)} does not apply")
+        return LinearOscillator(args.omega_n, 0.05 if args.zeta is None else args.zeta, g)
+    if args.model in ("rigid", "rigid-block"):
+        extra = [o for o, v in (("--omega-n", args.omega_n), ("--omega-n-over-p", args.omega_n_over_p),
+                                ("--zeta", args.zeta)) if v is not None]
+        if extra:
+            raise UsageError(f"--model {args.model} has no elastic part: {', '.join(extra)} does not apply "
+                             "(it belongs to the flexible structure)")
+        kind = "point-mass" if args.model == "rigid" else "rectangular"
+        if args.p is not None or args.alpha is not None:
+            if args.p is None or args.alpha is None:
+                raise UsageError(f"--model {args.model} needs both --p and --alpha")
+            return RigidBlock.from_dimensionless(args.p, args.alpha, kind, g)
+        if args.H is None or args.B is None:
+            raise UsageError(f"--model {args.model} needs --H and --B [m], or --p and --alpha")
+        return RigidBlock(args.H, args.B, kind, g)
+    zeta = 0.05 if args.zeta is None else args.zeta
+    if all(v is None for v in dimensional + dimensionless):
+        # the paper's structure (Sect. 3.1.1)
+        return FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, zeta, g)
+    if any(v is not None for v in dimensionless):
+        if None in dimensionless:
+            raise UsageError("the dimensionless flexible structure needs --p, --alpha and --omega-n-over-p")
+        return FlexibleStructure.from_dimensionless(args.p, args.alpha, args.omega_n_over_p, zeta, g)
+    if None in dimensional:
+        raise UsageError("the flexible structure needs --H, --B and --omega-n (or --p, --alpha, "
+                         "--omega-n-over-p)")
+    return FlexibleStructure(args.H, args.B, args.omega_n, zeta, g)
+
+
+def _excitation_from_args(args):
+    from .. import CosinePulse, MPWavelet, RectangularPulse, SinePulse
+
+    given = [x for x in (args.wavelet, args.pulse, args.record) if x is not None]
+    if len(given) > 1:
+        raise UsageError("give one excitation: --wavelet, --pulse or --record")
+    if args.pulse is None:
+        extra = [o for o, v in (("--amplitude", args.amplitude), ("--omega", args.omega),
+                                ("--duration", args.duration)) if v is not None]
+        if extra:
+            raise UsageError(f"{', '.join(extra)} describe(s) a --pulse; give --pulse sine|cosine|rect or "
+                             "leave them out")
+    if args.wavelet is not None:
+        A, omega, gamma, phi, *t0 = parse_floats(args.wavelet, 4, 5, "--wavelet A,omega,gamma,phi[,t0]")
+        return MPWavelet(A, omega, gamma, phi, t0[0] if t0 else None)
+    if args.pulse is not None:
+        if args.amplitude is None:
+            raise UsageError("--pulse needs --amplitude [m/s^2]")
+        if args.pulse == "rect":
+            if args.duration is None or args.omega is not None:
+                raise UsageError("--pulse rect needs --duration T [s] (not --omega)")
+            return RectangularPulse(args.amplitude, args.duration)
+        if args.omega is None or args.duration is not None:
+            raise UsageError(f"--pulse {args.pulse} needs --omega W [rad/s] (not --duration)")
+        return (SinePulse if args.pulse == "sine" else CosinePulse)(args.amplitude, args.omega)
+    if args.record is not None:
+        return record_from_args(args.record, args).as_ground_acceleration()
+    if any(getattr(args, k) is not None for k in ("units", "scale", "scale_to_pga", "scale_to_pgv")):
+        raise UsageError("--units, --scale, --scale-to-pga and --scale-to-pgv go with --record")
+    return None
+
+
+def _simulate_inputs(args, structure, excitation):
+    """The ``inputs`` of simulate's JSON and history: what produced the result."""
+    inputs = {"structure": repr(structure), "model": args.model, "excitation": repr(excitation),
+              "impact_law": args.impact, "restitution": args.restitution, "rtol": args.rtol,
+              "t_end": args.t_end, "g": args.g}
+    if args.record is not None:
+        inputs.update(record_inputs(args.record, args))
+    return {k: v for k, v in inputs.items() if v is not None}
+
+
+def cmd_simulate(args):
+    from .. import MPWavelet, simulate
+
+    check_plot_file(args.plot)
+    check_finite(args.t_end, "--t-end [s]", positive=True)
+    structure = _structure_from_args(args)
+    excitation = _excitation_from_args(args)
+    if excitation is None:
+        # the paper's pulse: omega/p = 4, A p/(g tan alpha) = 0.9, gamma = 1, phi = 0
+        p, alpha = structure.p, getattr(structure, "alpha", 0.15)
+        excitation = MPWavelet(0.9 * structure.g * math.tan(alpha) / p, 4 * p, 1.0, 0.0)
+    impact = impact_from_args(args)
+    if args.out is not None and Path(args.out).suffix.lower() not in (".nc", ".csv"):
+        raise UsageError(f"--out {args.out}: the history is written as .nc (NetCDF) or .csv")
+    _check_run_length(structure, excitation, args.t_end)
+    response = simulate(structure, excitation, t_end=args.t_end, impact=impact,
+                        options=IntegratorOptions(rtol=args.rtol))
+    inputs = _simulate_inputs(args, structure, excitation)
+    if args.plot:
+        with figure_dpi(args):
+            response.plot(args.plot)
+    if args.out:
+        from ..history import write_history
+
+        write_history(response.to_dataset(inputs), args.out)
+    summary = response.summary()
+    if args.json:
+        print(json.dumps(envelope(summary, inputs)))
+    else:
+        print(f"{structure!r}")
+        print(f"excitation: {excitation!r}")
+        for key, value in summary.items():
+            if key == "theta_max_over_alpha" and summary["overturned"]:
+                value = "overturned"
+            print(f"  {key}: {value:.6g}" if isinstance(value, float) else f"  {key}: {value}")
+        if args.plot:
+            print(f"figure: {args.plot}")
+        if args.out:
+            print(f"history: {args.out}")
+    return 0
+
+
+def _check_run_length(structure, excitation, t_end):
+    """Refuse a run whose output grid (every 0.02/p, as simulate's default) would not fit."""
+    from .._engine.encoder import DEFAULT_FREE_TAU, excitation_extent, excitation_terms, model_terms
+    from ..simulate import DEFAULT_OUTPUT_DTAU
+
+    p = model_terms(structure).p
+    excitation_end = excitation_extent(excitation_terms(excitation, p, structure.g))[0]
+    tau_end = p * t_end if t_end is not None else excitation_end + DEFAULT_FREE_TAU
+    check_count(tau_end / DEFAULT_OUTPUT_DTAU, MAX_OUTPUT_POINTS, "the output grid of this run (p t_end / "
+                f"{DEFAULT_OUTPUT_DTAU:g}, t_end = {tau_end / p:.6g} s)",
+                "shorten --t-end, or the excitation (its end sets the default t_end)")

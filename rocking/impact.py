@@ -1,0 +1,78 @@
+"""Impact laws: the map that takes the state across an impact (docs: *Impact laws*).
+
+An :class:`ImpactLaw` is a value: it is checked once, when it is made, and every function that
+takes a law (``impact=``) accepts either one or the law's name.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .generated import models as _tables
+
+__all__ = ["IMPACT_LAWS", "ImpactLaw"]
+
+#: The impact laws the derivation generates, by name (docs: *Impact laws*).
+IMPACT_LAWS: tuple[str, ...] = tuple(_tables.LAWS)
+
+
+@dataclass(frozen=True)
+class ImpactLaw:
+    """An impact law and its coefficient.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`IMPACT_LAWS`: ``rigid`` (perfectly inelastic, angular momentum about the
+        new corner conserved), ``momentum`` (Housner's coefficient of the equivalent rigid
+        body), ``sticking`` (the mass sticks, the base stops), ``restitution`` (the rotation
+        rate times ``restitution``).
+    restitution : float, optional
+        The ratio of rotation rates after and before the impact, for the ``restitution`` law
+        only [-], 0 <= r <= 1.
+    """
+
+    name: str = "rigid"
+    restitution: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.name not in IMPACT_LAWS:
+            raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {self.name!r}")
+        r = self.restitution
+        if self.name == "restitution":
+            if not _is_real(r) or not 0.0 <= float(r) <= 1.0:  # type: ignore[arg-type]
+                raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1 "
+                                 f"(the ratio of rotation rates), got {r!r}")
+            object.__setattr__(self, "restitution", float(r))  # type: ignore[arg-type]
+        elif r is not None:
+            raise ValueError(f"restitution=r is used by the `restitution` law only, not by {self.name!r}")
+
+    @classmethod
+    def of(cls, law: ImpactLaw | str) -> ImpactLaw:
+        """``law`` as an ImpactLaw: an ImpactLaw as it is, a name as the law without a coefficient."""
+        if isinstance(law, ImpactLaw):
+            return law
+        if isinstance(law, str):
+            return cls(law)
+        raise ValueError(f"impact must be an ImpactLaw or one of {IMPACT_LAWS}, got {law!r}")
+
+    @property
+    def code(self) -> int:
+        """The law's index in the generated tables [-]."""
+        return IMPACT_LAWS.index(self.name)
+
+    @property
+    def coefficient(self) -> float:
+        """The number the engine's impact map takes: r for ``restitution``, else 0 [-]."""
+        return 0.0 if self.restitution is None else self.restitution
+
+    def __str__(self) -> str:
+        return self.name if self.restitution is None else f"{self.name} (r = {self.restitution:g})"
+
+
+def _is_real(value: object) -> bool:
+    try:
+        return not isinstance(value, bool) and math.isfinite(float(value))  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return False
