@@ -53,8 +53,7 @@ def cases():
     """(label, structure, wavelet) for the 18 cases."""
     for wn_p, w_p, strength in itertools.product(OMEGA_N_OVER_P, OMEGA_OVER_P, STRENGTH):
         structure = rocking.FlexibleStructure.from_dimensionless(P, ALPHA, wn_p, ZETA)
-        amplitude = strength * structure.g * math.tan(ALPHA) / P     # A [m/s]
-        wavelet = rocking.MPWavelet(amplitude, w_p * P, 1.0, 0.0)
+        wavelet = rocking.MPWavelet.from_groups(structure, w_p, strength)
         yield f"wn/p={wn_p:>4g} w/p={w_p:g} Ap/gtan={strength:g}", structure, wavelet
 
 

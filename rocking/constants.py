@@ -25,9 +25,10 @@ PAPER_OMEGA_N_OVER_P = PAPER_OMEGA_N / PAPER_P
 PAPER_ZETA = 0.05
 #: The damping ratio a flexible structure gets when none is given [-] (the paper's).
 DEFAULT_ZETA = PAPER_ZETA
-#: The paper's pulse (Figs 2, 6): an M&P wavelet with omega/p = 4, A p/(g tan alpha) = 0.9,
-#: gamma = 1 and phi = 0 (dimensionless groups [-], phi [rad]).
-PAPER_PULSE = {"omega_over_p": 4.0, "amplitude": 0.9, "gamma": 1.0, "phi": 0.0}
+#: The paper's pulse (Sect. 3.1.1, Fig. 2's stand-in): an M&P wavelet with omega/p = 4,
+#: A p/(g tan alpha) = 0.9, gamma = 1 and phi = 0 (groups [-], phi [rad]), the arguments of
+#: ``MPWavelet.from_groups``.
+PAPER_PULSE = {"omega_over_p": 4.0, "strength": 0.9, "gamma": 1.0, "phi": 0.0}
 
 #: The paper's upper bound of the pulse amplitude A [m/s] (Sect. 4.1.1: "a conservative
 #: theoretical upper bound of 1.5 m/s was defined for A", after Mavroeidis & Papageorgiou 2003).

@@ -78,15 +78,16 @@ def check_derivation():
 def run(out_dir=Path("rocking-demo")):
     """Run the demo, writing its figure into ``out_dir`` [folder]; returns the exit status."""
     from rocking import FlexibleStructure, MPWavelet, simulate
+    from rocking.constants import PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA
 
     out_dir = Path(out_dir)
     passed, message = check_derivation()
     _say(message)
     if not passed:
         return 1
-    structure = FlexibleStructure.from_dimensionless(p=1.0, alpha=0.15, omega_n_over_p=10.0, zeta=0.05)
-    amplitude = 0.9 * structure.g * math.tan(structure.alpha) / structure.p
-    pulse = MPWavelet(A=amplitude, omega=4.0 * structure.p, gamma=1.0, phi=0.0)
+    structure = FlexibleStructure.from_dimensionless(p=PAPER_P, alpha=PAPER_ALPHA, omega_n_over_p=PAPER_OMEGA_N_OVER_P,
+                                                     zeta=PAPER_ZETA)
+    pulse = MPWavelet.from_groups(structure, **PAPER_PULSE)
     _say(f"structure: H = {structure.H:.3f} m, B = {structure.B:.3f} m, omega_n = {structure.omega_n:g} rad/s, "
          f"zeta = {structure.zeta:g} (p = {structure.p:g} rad/s, alpha = {structure.alpha:g} rad)")
     _say(f"excitation: M&P wavelet A = {pulse.A:.4f} m/s, omega = {pulse.omega:g} rad/s, gamma = 1, phi = 0")

@@ -130,6 +130,32 @@ class MPWavelet(Excitation):
             object.__setattr__(self, "t0", math.pi * self.gamma / self.omega if self.omega > 0 else 0.0)
         wavelet.validate_mp(self.A, self.omega, self.gamma, self.phi, self.t0)
 
+    @classmethod
+    def from_groups(cls, structure, omega_over_p: float, strength: float, gamma: float = 1.0, phi: float = 0.0,
+                    t0: float | None = None) -> "MPWavelet":
+        """The wavelet of the dimensionless groups of the paper's maps for ``structure``.
+
+        Parameters
+        ----------
+        structure : FlexibleStructure, RigidBlock or MultiMassStructure
+            Gives p [rad/s], alpha [rad] and g [m/s^2].
+        omega_over_p : float
+            The pulse's frequency over the structure's frequency parameter, omega/p [-].
+        strength : float
+            The amplitude group A p/(g tan alpha) [-]; its sign is the pulse's.
+        gamma : float
+            Number of half cycles [-].
+        phi : float
+            Phase [rad].
+        t0 : float, optional
+            Centre of the envelope [s]; default: the pulse starts at t = 0.
+        """
+        p, alpha, g = (getattr(structure, name, None) for name in ("p", "alpha", "g"))
+        if p is None or alpha is None or g is None:
+            raise ValueError(f"MPWavelet.from_groups needs a rocking structure (with p, alpha and g), "
+                             f"got {type(structure).__name__}")
+        return cls(strength * g * math.tan(alpha) / p, omega_over_p * p, gamma, phi, t0)
+
     name = "M&P wavelet"
 
     def velocity(self, t):

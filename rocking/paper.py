@@ -35,11 +35,11 @@ from .intensity import intensity_measures, pulse_period
 from .plots.base import pyplot
 from .scaling import scale_record
 from .simulate import simulate
-from .constants import G
+from .constants import PAPER_ALPHA, PAPER_OMEGA_N, PAPER_P, PAPER_ZETA, G
 from .structures import FlexibleStructure, LinearOscillator
 
 #: The paper's structure (Sect. 3.1.1).
-P, ALPHA, OMEGA_N, ZETA = 1.0, 0.15, 10.0, 0.05
+P, ALPHA, OMEGA_N, ZETA = PAPER_P, PAPER_ALPHA, PAPER_OMEGA_N, PAPER_ZETA
 
 #: Stand-ins from the P695 sets: the paper's EC Diff Array is not there. Fig. 2 uses the P695
 #: record of the same event (Imperial Valley 1979) whose published pulse period is nearest the
@@ -766,23 +766,23 @@ def table_2(out, quick, **options):
 
 
 #: The impact laws compared on Table 2's records (``rocking paper impact-laws``).
-IMPACT_LAWS = ("rigid", "momentum", "sticking")
+COMPARED_LAWS = ("rigid", "momentum", "sticking")
 
 
 def impact_laws(out, quick, **options):
     """The SDM of Table 2's records under each impact law, per record (docs/impact-laws.md)."""
     omega_n = _grids(quick)[2]
     addresses = PULSE_SET + NONPULSE_SET
-    sdm = {law: _table2_sdms(addresses, omega_n, options, impact=law) for law in IMPACT_LAWS}
+    sdm = {law: _table2_sdms(addresses, omega_n, options, impact=law) for law in COMPARED_LAWS}
     rows = [{"set": "pulse" if a in PULSE_SET else "non-pulse", "address": a, "record": records.load(a).name,
-             **{law: float(sdm[law][k]) for law in IMPACT_LAWS}} for k, a in enumerate(addresses)]
-    lines = ["| set | record | " + " | ".join(f"SDM `{law}`" for law in IMPACT_LAWS) + " |",
-             "|---|---|" + "---:|" * len(IMPACT_LAWS)]
+             **{law: float(sdm[law][k]) for law in COMPARED_LAWS}} for k, a in enumerate(addresses)]
+    lines = ["| set | record | " + " | ".join(f"SDM `{law}`" for law in COMPARED_LAWS) + " |",
+             "|---|---|" + "---:|" * len(COMPARED_LAWS)]
     for row in rows:
-        lines.append(f"| {row['set']} | {row['record']} | " + " | ".join(f"{row[law]:.3f}" for law in IMPACT_LAWS)
+        lines.append(f"| {row['set']} | {row['record']} | " + " | ".join(f"{row[law]:.3f}" for law in COMPARED_LAWS)
                      + " |")
-    means = {law: float(np.mean(sdm[law])) for law in IMPACT_LAWS}
-    lines.append("| | **mean** | " + " | ".join(f"**{means[law]:.3f}**" for law in IMPACT_LAWS) + " |")
+    means = {law: float(np.mean(sdm[law])) for law in COMPARED_LAWS}
+    lines.append("| | **mean** | " + " | ".join(f"**{means[law]:.3f}**" for law in COMPARED_LAWS) + " |")
     (out / "impact_laws.md").write_text("\n".join(lines) + "\n")
     (out / "impact_laws.json").write_text(json.dumps(rows, indent=1))
     gap_momentum = float(np.mean(np.abs(np.subtract(sdm["momentum"], sdm["rigid"]))))
@@ -800,7 +800,7 @@ def impact_laws(out, quick, **options):
                       "checks": checks}}
 
 
-def impact_energy_ratios(laws=IMPACT_LAWS):
+def impact_energy_ratios(laws=COMPARED_LAWS):
     """Mean energy kept at an impact, E+/E- [-], of the paper's structure under Fig. 2's pulse
     record, for each impact law: {law: ratio}."""
     rec = records.load(FIG2_PULSE_RECORD)

@@ -172,3 +172,13 @@ def test_one_vocabulary_of_model_names():
     for name in ("rigid", "rigid-block"):
         coords = dict(omega_n_over_p=name, omega_over_p=[2.0], amplitude=0.5, gamma=1.0, phi=0.0)
         assert sweep.wavelet_cases(coords, alpha=0.15).attrs["model"] == name
+
+
+def test_a_wavelet_from_the_groups_has_the_groups():
+    """MPWavelet.from_groups: A p/(g tan alpha) and omega/p of the structure, as the maps define them."""
+    s = R.FlexibleStructure.from_dimensionless(1.3, 0.2, 8.0, 0.05)
+    w = R.MPWavelet.from_groups(s, 2.5, -0.7, gamma=2.0, phi=0.4)
+    assert w.A * s.p / (s.g * math.tan(s.alpha)) == pytest.approx(-0.7, rel=1e-14)
+    assert w.omega / s.p == pytest.approx(2.5, rel=1e-14) and (w.gamma, w.phi) == (2.0, 0.4)
+    with pytest.raises(ValueError, match="rocking structure"):
+        R.MPWavelet.from_groups(R.LinearOscillator(5.0, 0.05), 2.0, 0.5)

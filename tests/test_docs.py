@@ -114,3 +114,20 @@ def _check_cli_page(site):
             for flag in action.option_strings:
                 if flag not in ("-h", "--help"):
                     assert flag in page, (name, flag)
+
+
+def test_the_verification_map_names_tests_that_exist():
+    """Every `tests/...py::test_name` of docs/verification.md is a test function in that file, so
+    that the map follows the layout of the tests."""
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "docs" / "verification.md").read_text()
+    cited = set(re.findall(r"(tests/[\w/]+\.py)::(\w+)", text))
+    assert len(cited) > 50
+    missing = []
+    for path, name in sorted(cited):
+        file = root / path
+        names = ({n.name for n in ast.walk(ast.parse(file.read_text())) if isinstance(n, ast.FunctionDef)}
+                 if file.exists() else set())
+        if name not in names:
+            missing.append(f"{path}::{name}")
+    assert not missing, f"docs/verification.md cites tests that do not exist: {missing}"

@@ -273,7 +273,7 @@ def test_cli_simulates_a_multi_mass_structure(capsys):
     assert status == 0, err
     payload = json.loads(out)
     s = rocking.MultiMassStructure(1.0, (4.0, 8.0), (1e5, 1e5), (4e7, 4e7), 0.05)
-    pulse = rocking.MPWavelet(0.9 * 9.81 * math.tan(s.alpha) / s.p, 4 * s.p, 1.0, 0.0)
+    pulse = rocking.MPWavelet.from_groups(s, 4.0, 0.9)
     expected = rocking.simulate(s, pulse)
     assert payload["model"] == "multi-mass"
     assert payload["theta_max"] == pytest.approx(expected.theta_max, rel=1e-12)

@@ -149,7 +149,7 @@ def test_impact_law_comparison_command(tmp_path, capsys):
     status, out, _ = run(["paper", "impact-laws", "--quick", "--out", str(tmp_path), "--workers", "2"], capsys)
     assert status == 0 and "Impact laws" in out
     table = (tmp_path / "impact_laws.md").read_text()
-    assert table.count("\n") == 2 + 18 + 1 and all(f"SDM `{law}`" in table for law in paper.IMPACT_LAWS)
+    assert table.count("\n") == 2 + 18 + 1 and all(f"SDM `{law}`" in table for law in paper.COMPARED_LAWS)
 
 
 def test_fig11_claim_holds_in_the_permissible_range_only():

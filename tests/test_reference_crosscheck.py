@@ -45,8 +45,7 @@ def flexible(omega_n_over_p, alpha=0.15, zeta=0.05, p=1.0):
 
 def wavelet(structure, strength, omega_over_p, gamma=1.0, phi=0.0):
     """M&P wavelet of A p/(g tan alpha) = strength and omega/p = omega_over_p."""
-    p = structure.p
-    return rocking.MPWavelet(strength * structure.g * math.tan(structure.alpha) / p, omega_over_p * p, gamma, phi)
+    return rocking.MPWavelet.from_groups(structure, omega_over_p, strength, gamma, phi)
 
 
 def synthetic_record(duration=6.0, dt=0.01, peak=0.4 * G, seed=1):

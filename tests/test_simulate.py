@@ -17,8 +17,7 @@ G = 9.81
 
 def _wavelet(ratio, omega_over_p, gamma, phi, structure):
     """An M&P wavelet with A p/(g tan alpha) = ratio and omega/p = omega_over_p."""
-    p, alpha = structure.p, structure.alpha
-    return R.MPWavelet(ratio * structure.g * math.tan(alpha) / p, omega_over_p * p, gamma, phi)
+    return R.MPWavelet.from_groups(structure, omega_over_p, ratio, gamma, phi)
 
 
 # --- Oracles -------------------------------------------------------------------

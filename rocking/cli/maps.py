@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from .. import bins
-from ..constants import DEFAULT_ZETA
+from ..constants import DEFAULT_ZETA, PAPER_ALPHA
 from ..history import write_netcdf
 from .options import (MAX_SWEEP_CASES, add_execution_options, add_figure_options, add_impact_options, check_count,
                       check_output_file, check_plot_file, execution_from_args, impact_from_args, parse_grid)
@@ -46,8 +46,9 @@ def _common(parser):
                              "1.01 at alpha = 0.15)")
     parser.add_argument("--beyond-permissible", action="store_true",
                         help="extend the default amplitude grid past the permissible bound, to 1.5")
-    parser.add_argument("--alpha", type=float, default=0.15, help="slenderness [rad] (default 0.15)")
-    parser.add_argument("--zeta", type=float, help="damping ratio [-] of the flexible structures (default 0.05)")
+    parser.add_argument("--alpha", type=float, default=PAPER_ALPHA, help=f"slenderness [rad] (default {PAPER_ALPHA:g})")
+    parser.add_argument("--zeta", type=float,
+                        help=f"damping ratio [-] of the flexible structures (default {DEFAULT_ZETA:g})")
     add_impact_options(parser)
     parser.add_argument("--out", required=True, metavar="FILE.nc", help="NetCDF file to write")
     parser.add_argument("--plot", metavar="FILE.png", help="also draw the figure to FILE (.png, .pdf, .svg)")

@@ -6,6 +6,7 @@ import json
 import math
 from pathlib import Path
 
+from ..constants import DEFAULT_ZETA, G, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA
 from ..options import IntegratorOptions
 from .options import (MAX_OUTPUT_POINTS, RECORD_HELP, UsageError, add_figure_options, add_impact_options,
                       add_record_options, check_count, check_finite, check_plot_file, figure_dpi, impact_from_args,
@@ -30,8 +31,8 @@ def add_commands(subparsers) -> None:
     p.add_argument("--B", type=float, help="half width of the base [m]")
     p.add_argument("--omega-n", type=float, help="natural frequency in full contact [rad/s]")
     p.add_argument("--zeta", type=float, help="damping ratio [-] of the flexible structure or the linear "
-                   "oscillator (default 0.05)")
-    p.add_argument("--g", type=float, default=9.81, help="gravitational acceleration [m/s^2]")
+                   f"oscillator (default {DEFAULT_ZETA:g})")
+    p.add_argument("--g", type=float, default=G, help="gravitational acceleration [m/s^2]")
     p.add_argument("--p", type=float, help="frequency parameter sqrt(g/R0) [rad/s]")
     p.add_argument("--alpha", type=float, help="slenderness [rad]")
     p.add_argument("--omega-n-over-p", type=float, help="omega_n / p [-]")
@@ -46,7 +47,7 @@ def add_commands(subparsers) -> None:
                         "PEER .AT2; CSMIP .V2) or a p695:<set>:<id>:<component> address")
     add_impact_options(p)
     p.add_argument("--t-end", type=float, help="end time [s] (default: end of excitation + 20/p)")
-    p.add_argument("--rtol", type=float, default=1e-6, help="relative tolerance [-]")
+    p.add_argument("--rtol", type=float, default=IntegratorOptions().rtol, help="relative tolerance [-]")
     p.add_argument("--plot", metavar="FILE", help="draw the Fig. 2 style history to FILE (.png, .pdf, .svg)")
     add_figure_options(p)
     p.add_argument("--out", metavar="FILE",
@@ -75,7 +76,7 @@ def _multi_mass_from_args(args):
     heights = parse_floats(args.heights, 1, 16, "--heights [m]")
     masses = parse_floats(args.masses, 1, 16, "--masses [kg]")
     stiffnesses = parse_floats(args.stiffnesses, 1, 16, "--stiffnesses [N/m]")
-    zeta = 0.05 if args.zeta is None else args.zeta
+    zeta = DEFAULT_ZETA if args.zeta is None else args.zeta
     try:
         return MultiMassStructure(args.B, heights, masses, stiffnesses, zeta, args.g)
     except ValueError as error:
@@ -103,7 +104,7 @@ def _structure_from_args(args):
         extra = [o for o, v in (("--H", args.H), ("--B", args.B)) if v is not None]
         if extra:
             raise UsageError(f"--model linear has no geometry: {', '.join(extra)} does not apply")
-        return LinearOscillator(args.omega_n, 0.05 if args.zeta is None else args.zeta, g)
+        return LinearOscillator(args.omega_n, DEFAULT_ZETA if args.zeta is None else args.zeta, g)
     if args.model in ("rigid", "rigid-block"):
         extra = [o for o, v in (("--omega-n", args.omega_n), ("--omega-n-over-p", args.omega_n_over_p),
                                 ("--zeta", args.zeta)) if v is not None]
@@ -118,10 +119,10 @@ def _structure_from_args(args):
         if args.H is None or args.B is None:
             raise UsageError(f"--model {args.model} needs --H and --B [m], or --p and --alpha")
         return RigidBlock(args.H, args.B, kind, g)
-    zeta = 0.05 if args.zeta is None else args.zeta
+    zeta = DEFAULT_ZETA if args.zeta is None else args.zeta
     if all(v is None for v in dimensional + dimensionless):
         # the paper's structure (Sect. 3.1.1)
-        return FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, zeta, g)
+        return FlexibleStructure.from_dimensionless(PAPER_P, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, zeta, g)
     if any(v is not None for v in dimensionless):
         if None in dimensionless:
             raise UsageError("the dimensionless flexible structure needs --p, --alpha and --omega-n-over-p")
@@ -175,16 +176,17 @@ def _simulate_inputs(args, structure, excitation):
 
 
 def cmd_simulate(args):
-    from .. import MPWavelet, simulate
+    from .. import FlexibleStructure, MPWavelet, simulate
 
     check_plot_file(args.plot)
     check_finite(args.t_end, "--t-end [s]", positive=True)
     structure = _structure_from_args(args)
     excitation = _excitation_from_args(args)
     if excitation is None:
-        # the paper's pulse: omega/p = 4, A p/(g tan alpha) = 0.9, gamma = 1, phi = 0
-        p, alpha = structure.p, getattr(structure, "alpha", 0.15)
-        excitation = MPWavelet(0.9 * structure.g * math.tan(alpha) / p, 4 * p, 1.0, 0.0)
+        # the paper's pulse; the linear oscillator has no alpha: that of the paper's structure
+        groups_of = structure if hasattr(structure, "alpha") else FlexibleStructure.from_dimensionless(
+            structure.p, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_ZETA, structure.g)
+        excitation = MPWavelet.from_groups(groups_of, **PAPER_PULSE)
     impact = impact_from_args(args)
     if args.out is not None and Path(args.out).suffix.lower() not in (".nc", ".csv"):
         raise UsageError(f"--out {args.out}: the history is written as .nc (NetCDF) or .csv")

@@ -13,6 +13,7 @@ from .options import (RECORD_OR_WAVELET_HELP, add_execution_options, add_figure_
                       add_record_options, check_finite, check_plot_file, figure_dpi, execution_from_args, impact_from_args,
                       parse_range,
                       record_from_args, record_inputs)
+from ..constants import DEFAULT_ZETA, PAPER_ALPHA, PAPER_P, G
 from .output import envelope
 
 __all__ = ["add_commands", "parse_excitation"]
@@ -23,15 +24,15 @@ def add_commands(subparsers):
     p = subparsers.add_parser("spectrum",
                               help="rocking spectrum theta_max/alpha over omega_n and its SDM (Fig. 3, Eq. 2)")
     p.add_argument("record", metavar="RECORD", help=RECORD_OR_WAVELET_HELP)
-    p.add_argument("--p", type=float, default=1.0,
+    p.add_argument("--p", type=float, default=PAPER_P,
                    help="frequency parameter sqrt(g/R0) [rad/s] (default 1, Sect. 3.1.1)")
-    p.add_argument("--alpha", type=float, default=0.15, help="slenderness [rad] (default 0.15)")
-    p.add_argument("--zeta", type=float, default=0.05, help="damping ratio [-] (default 0.05)")
+    p.add_argument("--alpha", type=float, default=PAPER_ALPHA, help=f"slenderness [rad] (default {PAPER_ALPHA:g})")
+    p.add_argument("--zeta", type=float, default=DEFAULT_ZETA, help=f"damping ratio [-] (default {DEFAULT_ZETA:g})")
     p.add_argument("--omega-n", default="2:50:49", metavar="START:STOP:N",
                    help="N natural frequencies from START to STOP [rad/s], evenly spaced (default 2:50:49); "
                         "the SDM integrates over [START, STOP]")
     add_impact_options(p)
-    p.add_argument("--g", type=float, default=9.81, help="gravitational acceleration [m/s^2]")
+    p.add_argument("--g", type=float, default=G, help="gravitational acceleration [m/s^2]")
     p.add_argument("--linear", action="store_true",
                    help="also report the linear elastic oscillator's peak |u| [m] per omega_n")
     p.add_argument("--plot", metavar="FILE", help="draw the Fig. 3 style spectrum (and the linear one) to FILE")
