@@ -9,10 +9,13 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import sweep
 from .constants import G, PAPER_ALPHA, PAPER_ZETA
@@ -23,6 +26,12 @@ from .options import Execution, IntegratorOptions
 from .records import Record
 from .scaling import scale_record
 from .spectra import _grid, _small_chunks, capped_demand
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from .fitting import WaveletFit
 
 __all__ = ["RankCorrelation", "kendall_table", "RecordWaveletSpectra", "record_wavelet_spectra",
            "DEFAULT_OMEGA_N_OVER_P", "TABLE2_IMS"]
@@ -45,7 +54,8 @@ class RankCorrelation:
     n: int
 
 
-def kendall_table(records, sdm_values, ims=None, **im_options):
+def kendall_table(records: Sequence[Record | Mapping[str, float]], sdm_values: ArrayLike,
+                  ims: Sequence[str] | None = None, **im_options: Any) -> dict[str, RankCorrelation]:
     """Kendall's rank correlation between each intensity measure and the SDM over a set of records
     (the bottom lines of Table 2).
 
@@ -128,16 +138,16 @@ class RecordWaveletSpectra:
     impact: ImpactLaw
 
     @property
-    def record_capped(self):
+    def record_capped(self) -> np.ndarray:
         """The record's spectra capped at 1 (1 where overturned) [-]."""
         return capped_demand(self.record, self.record_overturned)
 
     @property
-    def wavelet_capped(self):
+    def wavelet_capped(self) -> np.ndarray:
         """The wavelet's spectra capped at 1 (1 where overturned) [-]."""
         return capped_demand(self.wavelet, self.wavelet_overturned)
 
-    def to_dataset(self):
+    def to_dataset(self) -> xr.Dataset:
         """An xarray Dataset on (target, omega_n_over_p) with the targets, p [rad/s] and factors as coordinates."""
         import xarray as xr
 
@@ -155,16 +165,17 @@ class RecordWaveletSpectra:
             attrs=dict(gamma=self.gamma, phi=self.phi, alpha=self.alpha, zeta=self.zeta, impact=self.impact.name,
                        record=self.scaled[0].record.name if self.scaled else ""))
 
-    def plot(self, path=None, *, title=None):
+    def plot(self, path: str | Path | None = None, *, title: str | None = None) -> Figure:
         """Draw the spectra in the style of Figs. 7-9 (see :func:`rocking.plots.spectra.plot_record_wavelet_spectra`)."""
         from .plots.spectra import plot_record_wavelet_spectra
 
         return plot_record_wavelet_spectra(self, path, title=title)
 
 
-def record_wavelet_spectra(record, targets, *, alpha=PAPER_ALPHA, zeta=PAPER_ZETA,
-                           omega_n_over_p=DEFAULT_OMEGA_N_OVER_P, fit=None, shape=None,
-                           impact: ImpactLaw | str = "rigid", g=G, p_max=None,
+def record_wavelet_spectra(record: Record, targets: Sequence[tuple[float, float]], *, alpha: float = PAPER_ALPHA,
+                           zeta: float = PAPER_ZETA, omega_n_over_p: ArrayLike = DEFAULT_OMEGA_N_OVER_P,
+                           fit: WaveletFit | None = None, shape: tuple[float, float] | None = None,
+                           impact: ImpactLaw | str = "rigid", g: float = G, p_max: float | None = None,
                            options: IntegratorOptions | None = None,
                            execution: Execution | None = None) -> RecordWaveletSpectra:
     """Dimensionless rocking spectra of `record`, scaled to each target intensity, and of the M&P
@@ -205,18 +216,19 @@ def record_wavelet_spectra(record, targets, *, alpha=PAPER_ALPHA, zeta=PAPER_ZET
     fit = fit_wavelet(record) if fit is None else fit
     gamma, phi = (fit.gamma, fit.phi) if shape is None else (float(shape[0]), float(shape[1]))
     run = _small_chunks(execution)
-    law = dict(zeta=zeta, impact=impact, options=options)
     rows = []
     for omega_over_p, amplitude in targets:     # one compiled sweep per target (each its own scaled record)
         scaled = scale_record(record, omega_over_p=omega_over_p, amplitude=amplitude, alpha=alpha, fit=fit,
                               g=g, p_max=p_max)
         rec = sweep.run_sweep(sweep.excitation_cases(scaled.record, p=scaled.p, alpha=alpha, omega_n_over_p=grid,
-                                                     g=g, **law),
+                                                     g=g, zeta=zeta, impact=impact,
+                                                     options=options),
                               run, description=f"{record.name} at omega/p = {omega_over_p:g}, "
                                                f"A p/(g tan alpha) = {amplitude:g}")
         coords = dict(omega_n_over_p=grid, omega_over_p=omega_over_p,
                       amplitude=math.copysign(amplitude, fit.A), gamma=gamma, phi=phi)
-        wav = sweep.run_sweep(sweep.wavelet_cases(coords, alpha=alpha, **law), run,
+        wav = sweep.run_sweep(sweep.wavelet_cases(coords, alpha=alpha, zeta=zeta, impact=impact, options=options),
+                              run,
                               description=f"wavelet at omega/p = {omega_over_p:g}")
         rows.append((scaled, rec, wav))
     field = lambda results, name: np.array([r.field(name) for r in results])  # noqa: E731

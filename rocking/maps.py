@@ -25,14 +25,20 @@ Conventions
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import spectra, sweep
 from .bins import BIN_NAMES, BINS, wavelet_shape
 from .constants import A_MAX, DEFAULT_ZETA, G, PAPER_ALPHA, PAPER_P, SDM_OMEGA_N0, SDM_OMEGA_NF
 from .impact import ImpactLaw
 from .options import Execution, IntegratorOptions
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["demand_map", "bin_maps", "bin_maps_of", "capped_demand", "bin_statistics", "sdm_map",
            "sensitivity_regions", "sensitive_uplift_curve", "DEFAULT_OMEGA_OVER_P", "DEFAULT_AMPLITUDE",
@@ -46,7 +52,8 @@ AMPLITUDE_MIN = 0.1
 EXTENDED_AMPLITUDE_MAX = 1.5
 
 
-def permissible_amplitude(p=PAPER_P, alpha=PAPER_ALPHA, *, a_max=A_MAX, g=G):
+def permissible_amplitude(p: float = PAPER_P, alpha: float = PAPER_ALPHA, *, a_max: float = A_MAX,
+                          g: float = G) -> float:
     """The upper end of the paper's permissible range of A p/(g tan alpha) [-]: A_max p/(g tan alpha).
 
     p : frequency parameter [rad/s] (default 1, the paper's largest); alpha : slenderness
@@ -61,7 +68,8 @@ def permissible_amplitude(p=PAPER_P, alpha=PAPER_ALPHA, *, a_max=A_MAX, g=G):
     return a_max * p / (g * math.tan(alpha))
 
 
-def amplitude_grid(n=30, *, p=PAPER_P, alpha=PAPER_ALPHA, beyond_permissible=False):
+def amplitude_grid(n: int = 30, *, p: float = PAPER_P, alpha: float = PAPER_ALPHA,
+                   beyond_permissible: bool = False) -> np.ndarray:
     """The default amplitude axis: ``n`` values of A p/(g tan alpha) [-] from :data:`AMPLITUDE_MIN`
     to :func:`permissible_amplitude` (p [rad/s], alpha [rad]), or to
     :data:`EXTENDED_AMPLITUDE_MAX` with ``beyond_permissible``."""
@@ -139,7 +147,7 @@ def _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, *, alpha
     return ds
 
 
-def capped_demand(theta_max_over_alpha, overturned):
+def capped_demand(theta_max_over_alpha: xr.DataArray, overturned: xr.DataArray) -> xr.DataArray:
     """The paper's rocking demand [-] on a DataArray: theta_max/alpha capped at 1, 1 where
     overturned, NaN kept (:func:`rocking.spectra.capped_demand`, Sect. 3.1.2)."""
     demand = theta_max_over_alpha.copy(data=spectra.capped_demand(theta_max_over_alpha.values, overturned.values))
@@ -147,9 +155,10 @@ def capped_demand(theta_max_over_alpha, overturned):
     return demand
 
 
-def demand_map(shape, omega_n_over_p, omega_over_p=None, amplitude=None, *, alpha=PAPER_ALPHA, zeta=DEFAULT_ZETA,
+def demand_map(shape: str | tuple[float, float], omega_n_over_p: float | str, omega_over_p: ArrayLike | None = None,
+               amplitude: ArrayLike | None = None, *, alpha: float = PAPER_ALPHA, zeta: float = DEFAULT_ZETA,
                impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
-               execution: Execution | None = None):
+               execution: Execution | None = None) -> xr.Dataset:
     """The demand map of one wavelet shape: an xarray Dataset over (omega_over_p, amplitude).
 
     Parameters
@@ -188,9 +197,9 @@ def demand_map(shape, omega_n_over_p, omega_over_p=None, amplitude=None, *, alph
     return ds.isel(bin=0)
 
 
-def bin_maps(omega_n_over_p, omega_over_p=None, amplitude=None, *, alpha=PAPER_ALPHA, zeta=DEFAULT_ZETA,
-             impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
-             execution: Execution | None = None):
+def bin_maps(omega_n_over_p: float | str, omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *,
+             alpha: float = PAPER_ALPHA, zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
+             options: IntegratorOptions | None = None, execution: Execution | None = None) -> xr.Dataset:
     """The demand maps of the representative wavelets of all 20 bins, in one sweep.
 
     Parameters
@@ -225,9 +234,10 @@ def bin_maps(omega_n_over_p, omega_over_p=None, amplitude=None, *, alpha=PAPER_A
                        amplitude, alpha=alpha, zeta=zeta, impact=impact, options=options, execution=execution)
 
 
-def bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p=None, amplitude=None, *, dim="bin",
-                alpha=PAPER_ALPHA, zeta=DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
-                options: IntegratorOptions | None = None, execution: Execution | None = None):
+def bin_maps_of(shapes: Sequence[str | tuple[float, float]], labels: Sequence[str], omega_n_over_p: float | str,
+                omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *, dim: str = "bin",
+                alpha: float = PAPER_ALPHA, zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
+                options: IntegratorOptions | None = None, execution: Execution | None = None) -> xr.Dataset:
     """Demand maps of any list of (gamma [-], phi [rad]) shapes named by ``labels``, in one sweep,
     stacked along ``dim`` (e.g. the quadrature nodes of :func:`rocking.probability.exceedance_quadrature`).
 
@@ -273,7 +283,7 @@ def bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p=None, amplitude=Non
                  description=f"demand maps ({len(shapes)} shapes)")
 
 
-def bin_statistics(maps, variable="demand", dim="bin"):
+def bin_statistics(maps: xr.Dataset, variable: str = "demand", dim: str = "bin") -> xr.Dataset:
     """Median, maximum and median absolute deviation over the bins (Figs 15, 16).
 
     maps : a Dataset from :func:`bin_maps` (or anything with ``variable`` along ``dim``)
@@ -296,9 +306,11 @@ def bin_statistics(maps, variable="demand", dim="bin"):
     return out.drop_vars([c for c in ("gamma", "phi") if c in out.coords])
 
 
-def sdm_map(shape="1A", omega_over_p=None, amplitude=None, *, omega_n0=SDM_OMEGA_N0, omega_nf=SDM_OMEGA_NF,
-            n_omega_n=49, alpha=PAPER_ALPHA, zeta=DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
-            options: IntegratorOptions | None = None, execution: Execution | None = None):
+def sdm_map(shape: str | tuple[float, float] = "1A", omega_over_p: ArrayLike | None = None,
+            amplitude: ArrayLike | None = None, *, omega_n0: float = SDM_OMEGA_N0, omega_nf: float = SDM_OMEGA_NF,
+            n_omega_n: int = 49, alpha: float = PAPER_ALPHA, zeta: float = DEFAULT_ZETA,
+            impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
+            execution: Execution | None = None) -> xr.Dataset:
     """The spectral demand map of Fig. 12: SDM (Eq. 2) over a grid of (omega/p, A p/(g tan alpha)).
 
     The map is dimensionless, so p is taken as 1 rad/s and omega_n [rad/s] = omega_n/p: the
@@ -335,12 +347,13 @@ def sdm_map(shape="1A", omega_over_p=None, amplitude=None, *, omega_n0=SDM_OMEGA
     return out
 
 
-def sensitive_uplift_curve(omega_over_p):
+def sensitive_uplift_curve(omega_over_p: ArrayLike) -> np.ndarray:
     """Fig. 10's border A p/(g tan alpha) [-] = 1.25 / (omega/p) of the sensitive-uplift region."""
     return SENSITIVE_UPLIFT / np.asarray(omega_over_p, dtype=float)
 
 
-def sensitivity_regions(omega_over_p=None, amplitude=None):
+def sensitivity_regions(omega_over_p: ArrayLike | None = None,
+                        amplitude: ArrayLike | None = None) -> xr.Dataset:
     """Fig. 10's regions on a grid, as boolean DataArrays over (omega_over_p, amplitude).
 
     sensitive_rocking: omega/p < 4 (small changes of intensity change the rocking a lot);

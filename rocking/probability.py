@@ -38,14 +38,23 @@ reads lambda as the exceedance probability given that the pulse shape lies insid
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import stats
 from scipy.integrate import quad
 
 from . import bins, maps
 from .bins import GAMMA_BINS, PHI_BINS
 from .impact import ImpactLaw
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+#: A density of gamma or phi: a scipy.stats frozen distribution or a callable pdf.
+Density = Union[Any, Callable[[np.ndarray], np.ndarray]]
 
 __all__ = ["DEFAULT_F_GAMMA", "DEFAULT_F_PHI", "SHAPE_SAMPLE", "fit_shape_densities", "bin_probabilities", "exceedance", "exceedance_maps",
            "exceedance_quadrature", "mass_inside_bins"]
@@ -59,7 +68,7 @@ DEFAULT_F_GAMMA = stats.norm(loc=2.1424, scale=0.9469)
 DEFAULT_F_PHI = stats.norm(loc=1.2284, scale=0.7425)
 
 
-def fit_shape_densities(sample=SHAPE_SAMPLE):
+def fit_shape_densities(sample: Sequence[str] = SHAPE_SAMPLE) -> dict[str, Any]:
     """Fit the Gaussians f(gamma), f(phi) to the M&P fits of the records in ``sample`` (addresses,
     default :data:`SHAPE_SAMPLE`); the default densities are this function's result.
 
@@ -126,7 +135,8 @@ def _pdf(f, values):
     return density
 
 
-def bin_probabilities(f_gamma=None, f_phi=None, *, normalize=False):
+def bin_probabilities(f_gamma: Density | None = None, f_phi: Density | None = None, *,
+                      normalize: bool = False) -> xr.DataArray:
     """P(Bin) of Eq. 11 for the 20 bins: an xarray DataArray over ``bin`` [-].
 
     f_gamma : density of gamma [-]; f_phi : density of phi [1/rad]; each a scipy.stats frozen
@@ -153,7 +163,7 @@ def bin_probabilities(f_gamma=None, f_phi=None, *, normalize=False):
                                "normalized": int(normalize)})
 
 
-def mass_inside_bins(f_gamma=None, f_phi=None):
+def mass_inside_bins(f_gamma: Density | None = None, f_phi: Density | None = None) -> float:
     """The probability [-] that (gamma, phi) falls inside the bins' ranges, gamma in [0.75, 4] and
     phi in [-pi/8, 7pi/8): the most that sum P(Bin), and so lambda, can reach."""
     f_gamma, f_phi = _densities(f_gamma, f_phi)
@@ -177,7 +187,8 @@ def _heaviside_sum(demand, weights, x, dim):
     return lam.where(demand.notnull().all(dim)).transpose("x", ...)
 
 
-def exceedance(maps_ds, x, probabilities=None, *, variable="demand"):
+def exceedance(maps_ds: xr.Dataset, x: ArrayLike, probabilities: xr.DataArray | None = None, *,
+               variable: str = "demand") -> xr.DataArray:
     """lambda(x) of Eq. 12 on the map grid [-]: a DataArray over (x, omega_over_p, amplitude).
 
     maps_ds : a Dataset of :func:`rocking.maps.bin_maps` (one structure)
@@ -203,8 +214,10 @@ def exceedance(maps_ds, x, probabilities=None, *, variable="demand"):
         sum_p_bin=float(weights.sum()), structure=maps_ds.attrs.get("structure", ""))
 
 
-def exceedance_maps(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_gamma=None, f_phi=None,
-                    normalize=False, **map_options):
+def exceedance_maps(omega_n_over_p: float | str | Sequence[float | str], x: ArrayLike,
+                    omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *,
+                    f_gamma: Density | None = None, f_phi: Density | None = None, normalize: bool = False,
+                    **map_options: Any) -> xr.Dataset:
     """lambda(x) (Eq. 12) for one or several structures (Fig. 18): a Dataset with ``exceedance``
     over (structure, x, omega_over_p, amplitude) and ``p_bin`` over bin.
 
@@ -231,8 +244,10 @@ def exceedance_maps(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_g
     return out
 
 
-def exceedance_quadrature(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_gamma=None, f_phi=None,
-                          nodes=(2, 2), **map_options):
+def exceedance_quadrature(omega_n_over_p: float | str, x: ArrayLike, omega_over_p: ArrayLike | None = None,
+                          amplitude: ArrayLike | None = None, *, f_gamma: Density | None = None,
+                          f_phi: Density | None = None, nodes: tuple[int, int] = (2, 2),
+                          **map_options: Any) -> xr.Dataset:
     """lambda(x) of Eq. 9 by Gauss-Legendre quadrature over (gamma, phi) inside each bin [-].
 
     Each bin holds nodes[0] x nodes[1] Gauss-Legendre nodes in (gamma, phi); the response at

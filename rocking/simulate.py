@@ -8,11 +8,17 @@ rocking to go on. Every threshold is dimensionless, so that similitude (Eq. 7)
 holds exactly for the integrated equations.
 """
 
+from __future__ import annotations
+
 import math
 import warnings
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._engine import layout as L
 from ._engine import build as engine
@@ -23,6 +29,17 @@ from .impact import ImpactLaw
 from .options import IntegratorOptions
 from .generated import models as tables
 from .structures import FlexibleStructure, LinearOscillator, RigidBlock
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from .excitations import Excitation
+    from .multimass import MultiMassStructure
+    from .records import Record
+
+#: What simulate() runs: any of the structures.
+Structure = Union[FlexibleStructure, RigidBlock, LinearOscillator, "MultiMassStructure"]
 
 __all__ = ["simulate", "Response", "Event", "SimulationError"]
 
@@ -69,7 +86,7 @@ class Event:
     energy_gain: bool = False
 
     @property
-    def energy_loss(self):
+    def energy_loss(self) -> float:
         """Energy lost at this event per unit mass [J/kg] (negative if gained)."""
         return self.energy_before - self.energy_after
 
@@ -85,8 +102,8 @@ class Response:
     one maximum of |u_i| per mass [m], located exactly by the engine.
     """
 
-    structure: object
-    excitation: object
+    structure: Structure
+    excitation: Excitation | Record | None
     impact_law: str
     t: np.ndarray
     u: np.ndarray
@@ -112,41 +129,41 @@ class Response:
     stats: dict = field(default_factory=dict)
 
     @property
-    def alpha(self):
+    def alpha(self) -> float:
         """Slenderness of the structure [rad] (nan for the linear oscillator, which does not rock)."""
         return getattr(self.structure, "alpha", math.nan)
 
     @property
-    def theta_max_over_alpha(self):
+    def theta_max_over_alpha(self) -> float:
         """Maximum |theta| over alpha [-] (the paper's rocking demand)."""
         return self.theta_max / self.alpha if self.alpha else math.nan
 
     @property
-    def tau(self):
+    def tau(self) -> np.ndarray:
         """Dimensionless time p t [-]."""
         return self.t * self.structure.p
 
     @property
-    def impacts(self):
+    def impacts(self) -> list[Event]:
         """The impact events, in time order."""
         return [e for e in self.events if e.kind == "impact"]
 
     @property
-    def uplifts(self):
+    def uplifts(self) -> list[Event]:
         """The uplift events, in time order."""
         return [e for e in self.events if e.kind == "uplift"]
 
     @property
-    def n_impacts(self):
+    def n_impacts(self) -> int:
         """The number of impacts [-]."""
         return len(self.impacts)
 
     @property
-    def n_uplifts(self):
+    def n_uplifts(self) -> int:
         """The number of uplifts [-]."""
         return len(self.uplifts)
 
-    def summary(self):
+    def summary(self) -> dict[str, Any]:
         """The headline numbers as plain Python values (what ``rocking simulate --json`` prints)."""
         return {
             "model": self.model,
@@ -170,7 +187,7 @@ class Response:
             **{k: v for k, v in self.stats.items()},
         }
 
-    def plot(self, path=None, title=None):
+    def plot(self, path: str | Path | None = None, title: str | None = None) -> Figure:
         """Draw theta/alpha and u against t as in the paper's Fig. 2; save to ``path`` if given.
 
         Returns the matplotlib figure.
@@ -179,7 +196,7 @@ class Response:
 
         return plot_response(self, path=path, title=title)
 
-    def to_dataset(self, inputs=None):
+    def to_dataset(self, inputs: Mapping[str, Any] | None = None) -> xr.Dataset:
         """The history as an xarray Dataset: time t [s], theta [rad], u [m], rates, phase, ground
         acceleration [m/s^2] and energies [J/kg] with units, the inputs in attrs (see
         :func:`rocking.history.response_dataset`)."""
@@ -238,8 +255,9 @@ def _describe(structure, excitation, law):
     return f"{structure!r} under {excitation!r} with the {str(law)!r} impact law"
 
 
-def simulate(structure, excitation=None, *, t_end=None, impact: ImpactLaw | str = "rigid",
-             options: IntegratorOptions | None = None, t_eval=None, initial=None) -> "Response":
+def simulate(structure: Structure, excitation: Excitation | Record | None = None, *, t_end: float | None = None,
+             impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
+             t_eval: ArrayLike | None = None, initial: Sequence[float] | None = None) -> Response:
     """Simulate ``structure`` under ``excitation`` with event handling in compiled code.
 
     Parameters

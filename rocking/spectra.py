@@ -27,8 +27,11 @@ import dataclasses
 import math
 import numbers
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import sweep
 from ._engine.encoder import excitation_extent, excitation_terms
@@ -38,6 +41,10 @@ from .impact import ImpactLaw
 from .intensity import response_spectrum
 from .options import Execution, IntegratorOptions
 from .records import Record
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.figure import Figure
 
 __all__ = ["RockingSpectrum", "rocking_spectrum", "spectral_demand_measure", "capped_demand", "linear_spectrum",
            "DEFAULT_OMEGA_N"]
@@ -64,7 +71,7 @@ _BOUND_TOLERANCE = 1e-9
 
 # ---- Eq. 2 --------------------------------------------------------------------------------
 
-def capped_demand(theta_max_over_alpha, overturned=None):
+def capped_demand(theta_max_over_alpha: ArrayLike, overturned: ArrayLike | None = None) -> np.ndarray:
     """The ordinate of Eq. 2 [-]: theta_max/alpha, set to 1 where theta_max >= alpha or the
     structure overturned (a bool array, optional); NaN (a failed case) stays NaN."""
     ratio = np.asarray(theta_max_over_alpha, dtype=float)
@@ -84,7 +91,8 @@ def _value_at(x, y, x0):
     return (1 - w) * y[k - 1] + w * y[k]
 
 
-def spectral_demand_measure(omega_n, theta_max_over_alpha, omega_n0=2.0, omega_nf=50.0, *, overturned=None):
+def spectral_demand_measure(omega_n: ArrayLike, theta_max_over_alpha: ArrayLike, omega_n0: float = 2.0,
+                            omega_nf: float = 50.0, *, overturned: ArrayLike | None = None) -> float:
     """The spectral demand measure SDM of Eq. 2 [-].
 
     SDM = 1/(omega_nf - omega_n0) * integral from omega_n0 to omega_nf of theta_max/alpha
@@ -171,31 +179,31 @@ class RockingSpectrum:
     zeta: float
     impact: ImpactLaw
     g: float
-    excitation: object
+    excitation: Excitation | Record
     label: str
     sdm_bounds: tuple
     result: sweep.SweepResult
 
     @property
-    def capped(self):
+    def capped(self) -> np.ndarray:
         """The ordinate of Eq. 2: theta_max/alpha capped at 1, 1 where overturned [-]."""
         return capped_demand(self.theta_max_over_alpha, self.overturned)
 
     @property
-    def sdm(self):
+    def sdm(self) -> float:
         """The spectral demand measure (Eq. 2) over :attr:`sdm_bounds` [-]."""
         return self.demand(*self.sdm_bounds)
 
-    def demand(self, omega_n0, omega_nf):
+    def demand(self, omega_n0: float, omega_nf: float) -> float:
         """The spectral demand measure (Eq. 2) [-] between omega_n0 and omega_nf [rad/s]."""
         return spectral_demand_measure(self.omega_n, self.theta_max_over_alpha, omega_n0, omega_nf,
                                        overturned=self.overturned)
 
-    def linear(self):
+    def linear(self) -> np.ndarray:
         """Peak |u| [m] of the linear elastic oscillator (omega_n, zeta) under the same excitation."""
         return linear_spectrum(self.excitation, self.omega_n, self.zeta)
 
-    def to_dataset(self):
+    def to_dataset(self) -> xr.Dataset:
         """An xarray Dataset on omega_n [rad/s] (omega_n/p as a second coordinate): the sweep's fields,
         the capped ordinate, and the SDM in the attributes."""
         ds = self.result.to_dataset()
@@ -207,7 +215,7 @@ class RockingSpectrum:
                         excitation=self.label)
         return ds
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, Any]:
         """Plain Python values, as ``rocking spectrum --json`` prints them: NaN (a failed case) as
         None, and theta_max_over_alpha None where the structure overturned (its angle there is the
         overturning angle, not a rocking amplitude; ``overturned`` says so and ``demand``, the
@@ -226,15 +234,16 @@ class RockingSpectrum:
             "n_failed": int(np.sum(self.failed)),
         }
 
-    def plot(self, path=None, *, linear=True, title=None):
+    def plot(self, path: str | Path | None = None, *, linear: bool = True, title: str | None = None) -> Figure:
         """Draw this spectrum in the style of Fig. 3 (see :func:`rocking.plots.spectra.plot_rocking_spectra`)."""
         from .plots.spectra import plot_rocking_spectra
 
         return plot_rocking_spectra([self], path, linear=linear, title=title)
 
 
-def rocking_spectrum(excitation, *, p, alpha, zeta=DEFAULT_ZETA, omega_n=DEFAULT_OMEGA_N,
-                     impact: ImpactLaw | str = "rigid", g=G, sdm_bounds=None, t_end=None,
+def rocking_spectrum(excitation: Excitation | Record, *, p: float, alpha: float, zeta: float = DEFAULT_ZETA,
+                     omega_n: ArrayLike = DEFAULT_OMEGA_N, impact: ImpactLaw | str = "rigid", g: float = G,
+                     sdm_bounds: tuple[float, float] | None = None, t_end: float | None = None,
                      options: IntegratorOptions | None = None, execution: Execution | None = None) -> RockingSpectrum:
     """The rocking spectrum of `excitation` for structures (p, alpha, zeta) over omega_n.
 
@@ -318,7 +327,7 @@ def _samples(excitation, omega_n):
     return np.concatenate([a, tail]), dt
 
 
-def linear_spectrum(excitation, omega_n, zeta):
+def linear_spectrum(excitation: Excitation | Record, omega_n: ArrayLike, zeta: float) -> np.ndarray:
     """Peak |u| [m] of the linear elastic oscillator u'' + 2 zeta omega_n u' + omega_n^2 u = -ug''
     at each natural frequency omega_n [rad/s] (damping ratio zeta [-]), from rest at t = 0.
 

@@ -14,6 +14,8 @@ with a tenfold tighter tolerance and, if it still fails, reported (NaN, with its
 status) without losing the others.
 """
 
+from __future__ import annotations
+
 import concurrent.futures as cf
 import hashlib
 import hmac
@@ -21,10 +23,13 @@ import math
 import os
 import stat
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import __version__
 from ._engine import build as engine
@@ -36,6 +41,12 @@ from .constants import DEFAULT_ZETA, G
 from .excitations import as_excitation
 from .impact import ImpactLaw
 from .options import Execution, IntegratorOptions
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from .excitations import Excitation
+    from .records import Record
 
 __all__ = ["Cases", "wavelet_cases", "excitation_cases", "run_sweep", "SweepResult", "default_cache_dir"]
 
@@ -83,11 +94,11 @@ class Cases:
         return len(self.cfg)
 
     @property
-    def shape(self):
+    def shape(self) -> tuple[int, ...]:
         return tuple(len(self.coords[d]) for d in self.dims)
 
 
-def model_code(model):
+def model_code(model: str) -> str:
     """The model table of a rigid model named in a sweep: 'rigid' (Housner's point mass) or
     'rigid-block' (the rectangular block)."""
     if model not in RIGID_MODELS:
@@ -95,8 +106,9 @@ def model_code(model):
     return MODEL_TABLES[model]
 
 
-def wavelet_cases(coords, *, alpha, zeta=DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
-                  options: IntegratorOptions | None = None, free_tau=DEFAULT_FREE_TAU) -> Cases:
+def wavelet_cases(coords: Mapping[str, ArrayLike | str], *, alpha: float, zeta: float = DEFAULT_ZETA,
+                  impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
+                  free_tau: float = DEFAULT_FREE_TAU) -> Cases:
     """Cases for M&P wavelets over a grid, all dimensionless.
 
     ``coords`` maps each of ``omega_n_over_p`` (or the string "rigid" for Housner's point
@@ -129,7 +141,7 @@ def wavelet_cases(coords, *, alpha, zeta=DEFAULT_ZETA, impact: ImpactLaw | str =
             dims.append(name)
             grid_coords[name] = arr
     rigid = isinstance(coords["omega_n_over_p"], str)
-    model = model_code(coords["omega_n_over_p"]) if rigid else "flexible"
+    model = model_code(str(coords["omega_n_over_p"])) if rigid else "flexible"
     mesh = np.meshgrid(*[values[n] for n in order], indexing="ij")
     flat = {n: m.ravel() for n, m in zip(order, mesh)}
     n = flat["omega_over_p"].size
@@ -154,8 +166,9 @@ def wavelet_cases(coords, *, alpha, zeta=DEFAULT_ZETA, impact: ImpactLaw | str =
     return Cases(encoded.cfg, encoded.icfg, encoded.exc, tuple(dims), grid_coords, attrs=attrs)
 
 
-def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
-                     t_end=None, g=G, options: IntegratorOptions | None = None) -> Cases:
+def excitation_cases(excitation: Excitation | Record, *, p: float, alpha: float, omega_n_over_p: ArrayLike | str,
+                     zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid", t_end: float | None = None,
+                     g: float = G, options: IntegratorOptions | None = None) -> Cases:
     """Cases for one excitation (a rocking.excitations object, e.g. a record's
     GroundAcceleration) on structures of frequency parameter p [rad/s] and slenderness alpha
     [rad] over a 1-D grid of ``omega_n_over_p`` (or "rigid" / "rigid-block" for one rigid case).
@@ -171,7 +184,7 @@ def excitation_cases(excitation, *, p, alpha, omega_n_over_p, zeta=DEFAULT_ZETA,
     if not (isinstance(alpha, (int, float, np.integer, np.floating)) and 0 < alpha < math.pi / 2):
         raise ValueError(f"need 0 < alpha < pi/2 [rad], got alpha = {alpha!r}")
     rigid = isinstance(omega_n_over_p, str)
-    model = model_code(omega_n_over_p) if rigid else "flexible"
+    model = model_code(str(omega_n_over_p)) if rigid else "flexible"
     ratios = np.array([np.nan]) if rigid else np.atleast_1d(np.asarray(omega_n_over_p, dtype=float))
     if not rigid and (ratios.ndim != 1 or np.any(~np.isfinite(ratios)) or np.any(ratios <= 0)):
         raise ValueError("omega_n_over_p must be finite numbers > 0")
@@ -197,7 +210,7 @@ def _law_and_options_attrs(impact, options):
                 clearance_ratio=options.clearance_ratio)
 
 
-def default_cache_dir():
+def default_cache_dir() -> Path:
     """Where sweeps are cached by default [path]: <cache root>/sweeps."""
     return engine.cache_root() / "sweeps"
 
@@ -303,12 +316,12 @@ class SweepResult:
     code_version: str
 
     @property
-    def failed(self):
+    def failed(self) -> np.ndarray:
         """Mask of cases without a result (integration failure or a chunk error) [bool]."""
         status = self.summaries[:, L.SUM["STATUS"]]
         return ~np.isfinite(status) | (status < 0)
 
-    def field(self, name):
+    def field(self, name: str) -> np.ndarray:
         """One summary field on the grid: theta_max [rad], overturned, n_impacts, n_uplifts,
         energy_residual (relative), status; NaN where the case failed."""
         S = L.SUM
@@ -324,7 +337,7 @@ class SweepResult:
         out[self.failed] = np.nan
         return out.reshape(self.cases.shape)
 
-    def to_dataset(self):
+    def to_dataset(self) -> xr.Dataset:
         """An xarray Dataset: theta_max_over_alpha and the other fields on the grid, with units."""
         import xarray as xr
 
@@ -347,7 +360,7 @@ COORD_UNITS = {"omega_n_over_p": "1", "omega_over_p": "1", "amplitude": "1", "ga
                "omega_n": "rad/s", "bin": "1"}
 
 
-def default_chunk_size(n):
+def default_chunk_size(n: int) -> int:
     """Cases per chunk for a sweep of n cases [-]: 8 to 256, about n/32 so that up to 8 workers
     have several chunks each. It does not depend on the workers: the cache keys must not."""
     return max(8, min(256, math.ceil(n / 32)))
