@@ -37,12 +37,14 @@ nav:
       - Rocking spectrum and SDM: tutorials/spectrum.md
       - Demand maps: tutorials/demand-maps.md
       - Exceedance probabilities: tutorials/exceedance.md
+      - A three-mass tower: tutorials/multi-mass.md
       - A sweep on a Dask cluster: tutorials/dask-sweep.md
   - Gallery: gallery.md
   - API reference:
       - rocking: api/rocking.md
       - rocking.structures: api/structures.md
       - rocking.multimass: api/multimass.md
+      - rocking.structure_files: api/structure_files.md
       - rocking.excitations: api/excitations.md
       - rocking.simulate: api/simulate.md
       - rocking.impact: api/impact.md

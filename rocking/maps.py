@@ -35,6 +35,7 @@ from . import spectra, sweep
 from .bins import BIN_NAMES, BINS, wavelet_shape
 from .constants import A_MAX, DEFAULT_ZETA, G, PAPER_ALPHA, PAPER_P, SDM_OMEGA_N0, SDM_OMEGA_NF
 from .impact import ImpactLaw
+from .multimass import MultiMassStructure
 from .options import Execution, IntegratorOptions
 
 if TYPE_CHECKING:
@@ -97,13 +98,29 @@ def _grid(values, default, name):
 
 
 def _check_structure(omega_n_over_p):
+    if isinstance(omega_n_over_p, MultiMassStructure):
+        return omega_n_over_p
     if isinstance(omega_n_over_p, str):
         sweep.model_code(omega_n_over_p)          # raises a ValueError naming the choices
         return omega_n_over_p
     value = float(omega_n_over_p)
     if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"omega_n_over_p must be a number > 0 or 'rigid' / 'rigid-block', got {omega_n_over_p!r}")
+        raise ValueError(f"omega_n_over_p must be a number > 0, 'rigid' / 'rigid-block' or a MultiMassStructure, "
+                         f"got {omega_n_over_p!r}")
     return value
+
+
+def _slenderness_of(structure, alpha):
+    """alpha [rad] of a map: a MultiMassStructure's own, else ``alpha`` (default the paper's)."""
+    if isinstance(structure, MultiMassStructure):
+        if alpha is not None and not math.isclose(alpha, structure.alpha, rel_tol=1e-12):
+            raise ValueError(f"the MultiMassStructure has its own slenderness alpha = {structure.alpha:.6g} rad; "
+                             "leave alpha out")
+        return structure.alpha
+    alpha = PAPER_ALPHA if alpha is None else alpha
+    if not 0 < alpha < math.pi / 2:
+        raise ValueError(f"alpha must be in (0, pi/2) [rad], got {alpha!r}")
+    return alpha
 
 
 def _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, **case_options):
@@ -125,9 +142,8 @@ def _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, *
 def _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, *, alpha, zeta, impact, options, execution,
           description):
     """Demand maps of several wavelet shapes in one sweep: a Dataset over (dim, omega_over_p, amplitude)."""
-    if not 0 < alpha < math.pi / 2:
-        raise ValueError(f"alpha must be in (0, pi/2) [rad], got {alpha!r}")
     omega_n_over_p = _check_structure(omega_n_over_p)
+    alpha = _slenderness_of(omega_n_over_p, alpha)
     omega_over_p = _grid(omega_over_p, DEFAULT_OMEGA_OVER_P, "omega_over_p")
     amplitude = _grid(amplitude, amplitude_grid(alpha=alpha), "amplitude")
     cases = _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, alpha=alpha, zeta=zeta,
@@ -140,7 +156,10 @@ def _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, *, alpha
     ds["phi"] = (dim, np.array([s[1] for s in shapes]), {"units": "rad", "long_name": "phase"})
     ds = ds.set_coords(["gamma", "phi"])
     ds.attrs["omega_n_over_p"] = omega_n_over_p if isinstance(omega_n_over_p, float) else "none"
-    ds.attrs["structure"] = str(omega_n_over_p)
+    if isinstance(omega_n_over_p, MultiMassStructure):
+        ds.attrs.update(structure=repr(omega_n_over_p), n_masses=omega_n_over_p.n_masses)
+    else:
+        ds.attrs["structure"] = str(omega_n_over_p)
     ds.omega_over_p.attrs["long_name"] = "omega/p"
     ds.amplitude.attrs["long_name"] = "A p/(g tan alpha)"
     ds.attrs["permissible_amplitude"] = permissible_amplitude(PAPER_P, alpha)
@@ -155,8 +174,8 @@ def capped_demand(theta_max_over_alpha: xr.DataArray, overturned: xr.DataArray) 
     return demand
 
 
-def demand_map(shape: str | tuple[float, float], omega_n_over_p: float | str, omega_over_p: ArrayLike | None = None,
-               amplitude: ArrayLike | None = None, *, alpha: float = PAPER_ALPHA, zeta: float = DEFAULT_ZETA,
+def demand_map(shape: str | tuple[float, float], omega_n_over_p: float | str | MultiMassStructure, omega_over_p: ArrayLike | None = None,
+               amplitude: ArrayLike | None = None, *, alpha: float | None = None, zeta: float = DEFAULT_ZETA,
                impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
                execution: Execution | None = None) -> xr.Dataset:
     """The demand map of one wavelet shape: an xarray Dataset over (omega_over_p, amplitude).
@@ -165,19 +184,20 @@ def demand_map(shape: str | tuple[float, float], omega_n_over_p: float | str, om
     ----------
     shape : str or tuple
         A bin name ("1B": its representative wavelet) or a (gamma [-], phi [rad]) pair.
-    omega_n_over_p : float or str
+    omega_n_over_p : float, str or MultiMassStructure
         Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
-        (rectangular block).
+        (rectangular block), or a MultiMassStructure (the map of its dimensionless groups).
     omega_over_p : array_like, optional
         Grid of omega/p [-]; default 30 points in [1, 8].
     amplitude : array_like, optional
         Grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's permissible
         bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01 for
         alpha = 0.15 rad); pass a grid to go past it.
-    alpha : float
-        Slenderness [rad].
+    alpha : float, optional
+        Slenderness [rad]; default the paper's 0.15 rad (a MultiMassStructure has its own).
     zeta : float
-        Damping ratio [-] (ignored by the rigid models).
+        Damping ratio [-] (not used by the rigid models nor by a MultiMassStructure, which has
+        its modal damping).
     impact : ImpactLaw or str
         The impact law, as in :func:`rocking.simulate`.
     options : IntegratorOptions, optional
@@ -197,26 +217,27 @@ def demand_map(shape: str | tuple[float, float], omega_n_over_p: float | str, om
     return ds.isel(bin=0)
 
 
-def bin_maps(omega_n_over_p: float | str, omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *,
-             alpha: float = PAPER_ALPHA, zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
+def bin_maps(omega_n_over_p: float | str | MultiMassStructure, omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *,
+             alpha: float | None = None, zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
              options: IntegratorOptions | None = None, execution: Execution | None = None) -> xr.Dataset:
     """The demand maps of the representative wavelets of all 20 bins, in one sweep.
 
     Parameters
     ----------
-    omega_n_over_p : float or str
+    omega_n_over_p : float, str or MultiMassStructure
         Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
-        (rectangular block).
+        (rectangular block), or a MultiMassStructure (the map of its dimensionless groups).
     omega_over_p : array_like, optional
         Grid of omega/p [-]; default 30 points in [1, 8].
     amplitude : array_like, optional
         Grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's permissible
         bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01 for
         alpha = 0.15 rad); pass a grid to go past it.
-    alpha : float
-        Slenderness [rad].
+    alpha : float, optional
+        Slenderness [rad]; default the paper's 0.15 rad (a MultiMassStructure has its own).
     zeta : float
-        Damping ratio [-] (ignored by the rigid models).
+        Damping ratio [-] (not used by the rigid models nor by a MultiMassStructure, which has
+        its modal damping).
     impact : ImpactLaw or str
         The impact law, as in :func:`rocking.simulate`.
     options : IntegratorOptions, optional
@@ -234,9 +255,9 @@ def bin_maps(omega_n_over_p: float | str, omega_over_p: ArrayLike | None = None,
                        amplitude, alpha=alpha, zeta=zeta, impact=impact, options=options, execution=execution)
 
 
-def bin_maps_of(shapes: Sequence[str | tuple[float, float]], labels: Sequence[str], omega_n_over_p: float | str,
+def bin_maps_of(shapes: Sequence[str | tuple[float, float]], labels: Sequence[str], omega_n_over_p: float | str | MultiMassStructure,
                 omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *, dim: str = "bin",
-                alpha: float = PAPER_ALPHA, zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
+                alpha: float | None = None, zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
                 options: IntegratorOptions | None = None, execution: Execution | None = None) -> xr.Dataset:
     """Demand maps of any list of (gamma [-], phi [rad]) shapes named by ``labels``, in one sweep,
     stacked along ``dim`` (e.g. the quadrature nodes of :func:`rocking.probability.exceedance_quadrature`).
@@ -247,19 +268,20 @@ def bin_maps_of(shapes: Sequence[str | tuple[float, float]], labels: Sequence[st
         Bin names or (gamma [-], phi [rad]) pairs.
     labels : sequence of str
         One label per shape, the coordinate along ``dim``.
-    omega_n_over_p : float or str
+    omega_n_over_p : float, str or MultiMassStructure
         Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
-        (rectangular block).
+        (rectangular block), or a MultiMassStructure (the map of its dimensionless groups).
     omega_over_p : array_like, optional
         Grid of omega/p [-]; default 30 points in [1, 8].
     amplitude : array_like, optional
         Grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's permissible
         bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01 for
         alpha = 0.15 rad); pass a grid to go past it.
-    alpha : float
-        Slenderness [rad].
+    alpha : float, optional
+        Slenderness [rad]; default the paper's 0.15 rad (a MultiMassStructure has its own).
     zeta : float
-        Damping ratio [-] (ignored by the rigid models).
+        Damping ratio [-] (not used by the rigid models nor by a MultiMassStructure, which has
+        its modal damping).
     impact : ImpactLaw or str
         The impact law, as in :func:`rocking.simulate`.
     options : IntegratorOptions, optional
@@ -308,7 +330,7 @@ def bin_statistics(maps: xr.Dataset, variable: str = "demand", dim: str = "bin")
 
 def sdm_map(shape: str | tuple[float, float] = "1A", omega_over_p: ArrayLike | None = None,
             amplitude: ArrayLike | None = None, *, omega_n0: float = SDM_OMEGA_N0, omega_nf: float = SDM_OMEGA_NF,
-            n_omega_n: int = 49, alpha: float = PAPER_ALPHA, zeta: float = DEFAULT_ZETA,
+            n_omega_n: int = 49, alpha: float | None = None, zeta: float = DEFAULT_ZETA,
             impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
             execution: Execution | None = None) -> xr.Dataset:
     """The spectral demand map of Fig. 12: SDM (Eq. 2) over a grid of (omega/p, A p/(g tan alpha)).
@@ -326,6 +348,7 @@ def sdm_map(shape: str | tuple[float, float] = "1A", omega_over_p: ArrayLike | N
     if not (0 < omega_n0 < omega_nf and n_omega_n >= 2):
         raise ValueError(f"need 0 < omega_n0 < omega_nf [rad/s] and n_omega_n >= 2, got "
                          f"{omega_n0!r}, {omega_nf!r}, {n_omega_n!r}")
+    alpha = _slenderness_of(None, alpha)
     gamma, phi = wavelet_shape(shape)
     omega_n = np.linspace(omega_n0, omega_nf, int(n_omega_n))
     omega_over_p = _grid(omega_over_p, DEFAULT_OMEGA_OVER_P, "omega_over_p")

@@ -49,6 +49,7 @@ from scipy.integrate import quad
 from . import bins, maps
 from .bins import GAMMA_BINS, PHI_BINS
 from .impact import ImpactLaw
+from .multimass import MultiMassStructure
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -214,7 +215,8 @@ def exceedance(maps_ds: xr.Dataset, x: ArrayLike, probabilities: xr.DataArray | 
         sum_p_bin=float(weights.sum()), structure=maps_ds.attrs.get("structure", ""))
 
 
-def exceedance_maps(omega_n_over_p: float | str | Sequence[float | str], x: ArrayLike,
+def exceedance_maps(omega_n_over_p: float | str | MultiMassStructure | Sequence[float | str | MultiMassStructure],
+                    x: ArrayLike,
                     omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *,
                     f_gamma: Density | None = None, f_phi: Density | None = None, normalize: bool = False,
                     **map_options: Any) -> xr.Dataset:
@@ -229,7 +231,8 @@ def exceedance_maps(omega_n_over_p: float | str | Sequence[float | str], x: Arra
     import xarray as xr
 
     x = _thresholds(x)
-    structures = [omega_n_over_p] if isinstance(omega_n_over_p, (str, int, float)) else list(omega_n_over_p)
+    structures = ([omega_n_over_p] if isinstance(omega_n_over_p, (str, int, float, MultiMassStructure))
+                  else list(omega_n_over_p))
     if not structures:
         raise ValueError("exceedance_maps needs at least one omega_n/p")
     p = bin_probabilities(f_gamma, f_phi, normalize=normalize)

@@ -28,7 +28,7 @@ import math
 import numbers
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -40,14 +40,16 @@ from .excitations import Excitation, GroundAcceleration, MPWavelet
 from .impact import ImpactLaw
 from .intensity import response_spectrum
 from .options import Execution, IntegratorOptions
+from .multimass import MultiMassStructure
 from .records import Record
+from .structures import FlexibleStructure
 
 if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.figure import Figure
 
-__all__ = ["RockingSpectrum", "rocking_spectrum", "spectral_demand_measure", "capped_demand", "linear_spectrum",
-           "DEFAULT_OMEGA_N"]
+__all__ = ["RockingSpectrum", "rocking_spectrum", "structure_spectrum", "with_first_frequency",
+           "spectral_demand_measure", "capped_demand", "linear_spectrum", "DEFAULT_OMEGA_N"]
 
 #: Natural frequencies of the paper's Fig. 3 [rad/s]: 2 to 50, 1 rad/s apart.
 DEFAULT_OMEGA_N = np.linspace(SDM_OMEGA_N0, SDM_OMEGA_NF, 49)
@@ -168,6 +170,8 @@ class RockingSpectrum:
     excitation : what was applied (an excitation or a Record); label : its name
     sdm_bounds : (omega_n0, omega_nf) [rad/s] of :attr:`sdm`
     result : the underlying rocking.sweep.SweepResult
+    structure : the structure whose family the spectrum runs over (:func:`structure_spectrum`),
+        or None for the paper's single-mass structures of (p, alpha, zeta)
     """
 
     omega_n: np.ndarray
@@ -183,6 +187,7 @@ class RockingSpectrum:
     label: str
     sdm_bounds: tuple
     result: sweep.SweepResult
+    structure: Any = None
 
     @property
     def capped(self) -> np.ndarray:
@@ -296,6 +301,69 @@ def rocking_spectrum(excitation: Excitation | Record, *, p: float, alpha: float,
         p=float(p), alpha=float(alpha), zeta=float(zeta), impact=impact, g=float(g),
         excitation=excitation, label=_label(excitation), sdm_bounds=bounds, result=result)
     spectrum.demand(*bounds)              # bad bounds fail here, not later at .sdm
+    return spectrum
+
+
+def with_first_frequency(structure: FlexibleStructure | MultiMassStructure, omega_n: float):
+    """``structure`` with its stiffnesses scaled by one factor so that its first natural frequency in
+    full contact is ``omega_n`` [rad/s]; geometry, masses, the distribution of stiffness and the
+    damping ratios are kept (and so p [rad/s] and alpha [rad])."""
+    if isinstance(structure, FlexibleStructure):
+        return dataclasses.replace(structure, omega_n=float(omega_n))
+    if isinstance(structure, MultiMassStructure):
+        scale = (float(omega_n) / float(structure.modal_frequencies[0])) ** 2
+        return dataclasses.replace(structure, stiffnesses=tuple(k * scale for k in structure.stiffnesses))
+    raise ValueError(f"a structure family needs a FlexibleStructure or a MultiMassStructure, got "
+                     f"{type(structure).__name__}")
+
+
+def structure_spectrum(excitation: Excitation | Record, structure: FlexibleStructure | MultiMassStructure, *,
+                       omega_n: ArrayLike = DEFAULT_OMEGA_N, impact: ImpactLaw | str = "rigid",
+                       sdm_bounds: tuple[float, float] | None = None, t_end: float | None = None,
+                       options: IntegratorOptions | None = None,
+                       execution: Execution | None = None) -> RockingSpectrum:
+    """The rocking spectrum of a family of structures: ``structure`` with its first natural
+    frequency in full contact set to each of ``omega_n`` (:func:`with_first_frequency`).
+
+    For a FlexibleStructure this is :func:`rocking_spectrum` of its p, alpha and zeta; for a
+    MultiMassStructure it is the spectrum of its dimensionless groups with the stiffness
+    distribution, mass and height ratios and modal damping kept, over its first-mode frequency.
+
+    Parameters
+    ----------
+    excitation : Excitation or Record
+        The ground motion.
+    structure : FlexibleStructure or MultiMassStructure
+        The family's geometry, masses, stiffness distribution and damping.
+    omega_n : array_like
+        First natural frequencies [rad/s], strictly increasing (default the paper's 2-50 rad/s).
+    impact, sdm_bounds, t_end, options, execution : as in :func:`rocking_spectrum`.
+
+    Returns
+    -------
+    RockingSpectrum
+        ``zeta`` is the first mode's damping ratio [-]; ``structure`` the family's structure.
+    """
+    if excitation is None or not (isinstance(excitation, Excitation) or hasattr(excitation, "as_ground_acceleration")):
+        raise ValueError(f"structure_spectrum: excitation must be a rocking.excitations object or a Record, "
+                         f"got {type(excitation).__name__}")
+    impact = ImpactLaw.of(impact)
+    grid = _grid(omega_n, "omega_n", "rad/s")
+    family = [with_first_frequency(structure, float(w)) for w in grid]
+    bounds = (float(grid[0]), float(grid[-1])) if sdm_bounds is None else (float(sdm_bounds[0]), float(sdm_bounds[1]))
+    cases = sweep.structure_cases(family, excitation, impact=impact, t_end=t_end, options=options, dim="omega_n",
+                                  coords=grid)
+    masses = structure.n_masses if isinstance(structure, MultiMassStructure) else 1
+    result = sweep.run_sweep(cases, _small_chunks(execution),
+                             description=f"rocking spectrum of {_label(excitation)} ({masses} masses)")
+    # a MultiMassStructure holds one ratio per mode once made
+    zeta = float(cast(tuple, structure.zeta)[0]) if isinstance(structure, MultiMassStructure) else float(structure.zeta)
+    spectrum = RockingSpectrum(
+        omega_n=grid, theta_max_over_alpha=result.field("theta_max") / structure.alpha,
+        overturned=result.field("overturned") == 1, failed=result.failed.reshape(grid.shape),
+        p=float(structure.p), alpha=float(structure.alpha), zeta=float(zeta), impact=impact, g=float(structure.g),
+        excitation=excitation, label=_label(excitation), sdm_bounds=bounds, result=result, structure=structure)
+    spectrum.demand(*bounds)
     return spectrum
 
 

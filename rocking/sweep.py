@@ -23,7 +23,7 @@ import math
 import os
 import stat
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -35,11 +35,12 @@ from . import __version__
 from ._engine import build as engine
 from ._engine import layout as L
 from ._engine.encoder import (DEFAULT_FREE_TAU, MODEL_NAMES, MODEL_TABLES, encode, energy_residual, excitation_terms,
-                              pulse_support, starting_at_first_sample, tighter)
+                              model_terms, pulse_support, starting_at_first_sample, tighter)
 from .caches import atomic_write
 from .constants import DEFAULT_ZETA, G
 from .excitations import as_excitation
 from .impact import ImpactLaw
+from .multimass import MultiMassStructure
 from .options import Execution, IntegratorOptions
 
 if TYPE_CHECKING:
@@ -47,8 +48,10 @@ if TYPE_CHECKING:
 
     from .excitations import Excitation
     from .records import Record
+    from .simulate import Structure
 
-__all__ = ["Cases", "wavelet_cases", "excitation_cases", "run_sweep", "SweepResult", "default_cache_dir"]
+__all__ = ["Cases", "wavelet_cases", "excitation_cases", "structure_cases", "run_sweep", "SweepResult",
+           "default_cache_dir"]
 
 #: The most cases of one sweep (about 1 GB of summaries) [-].
 MAX_CASES = 2_000_000
@@ -106,16 +109,19 @@ def model_code(model: str) -> str:
     return MODEL_TABLES[model]
 
 
-def wavelet_cases(coords: Mapping[str, ArrayLike | str], *, alpha: float, zeta: float = DEFAULT_ZETA,
+def wavelet_cases(coords: Mapping[str, ArrayLike | str | MultiMassStructure], *, alpha: float,
+                  zeta: float = DEFAULT_ZETA,
                   impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
                   free_tau: float = DEFAULT_FREE_TAU) -> Cases:
     """Cases for M&P wavelets over a grid, all dimensionless.
 
     ``coords`` maps each of ``omega_n_over_p`` (or the string "rigid" for Housner's point
-    mass, "rigid-block" for the rectangular block), ``omega_over_p``, ``amplitude`` (A p/(g
-    tan alpha)), ``gamma`` and ``phi`` [rad] to a value or a 1-D array; the arrays span the
-    grid in that order. Each pulse starts at tau = 0 and is followed by ``free_tau`` of free
-    motion; alpha [rad], zeta [-], impact and options are as in :func:`rocking.simulate`.
+    mass, "rigid-block" for the rectangular block, or a MultiMassStructure for its
+    dimensionless groups), ``omega_over_p``, ``amplitude`` (A p/(g tan alpha)), ``gamma`` and
+    ``phi`` [rad] to a value or a 1-D array; the arrays span the grid in that order. Each pulse
+    starts at tau = 0 and is followed by ``free_tau`` of free motion; alpha [rad], zeta [-],
+    impact and options are as in :func:`rocking.simulate`. A MultiMassStructure carries its own
+    alpha (``alpha`` must equal it) and modal damping (``zeta`` is not used).
     """
     impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
     if not (isinstance(free_tau, (int, float, np.integer, np.floating)) and math.isfinite(free_tau)
@@ -130,18 +136,22 @@ def wavelet_cases(coords: Mapping[str, ArrayLike | str], *, alpha: float, zeta: 
         if name not in coords:
             raise ValueError(f"wavelet_cases needs {name!r}")
         v = coords[name]
-        if name == "omega_n_over_p" and isinstance(v, str):
-            values[name] = np.array([np.nan])  # a rigid model has no omega_n
+        if name == "omega_n_over_p" and isinstance(v, (str, MultiMassStructure)):
+            values[name] = np.array([np.nan])  # one structure of its own model, not a grid of omega_n/p
             continue
         arr = np.atleast_1d(np.asarray(v, dtype=float))
         if arr.ndim != 1 or not np.all(np.isfinite(arr)):
             raise ValueError(f"sweep coordinate {name!r} must be finite numbers")
         values[name] = arr
-        if np.ndim(v) > 0:
+        if np.ndim(v) > 0:  # type: ignore[arg-type]  # str and structures were handled above
             dims.append(name)
             grid_coords[name] = arr
+    tower = coords["omega_n_over_p"] if isinstance(coords["omega_n_over_p"], MultiMassStructure) else None
     rigid = isinstance(coords["omega_n_over_p"], str)
-    model = model_code(str(coords["omega_n_over_p"])) if rigid else "flexible"
+    model = model_code(str(coords["omega_n_over_p"])) if rigid else tower.model_name if tower else "flexible"
+    if tower is not None and not math.isclose(alpha, tower.alpha, rel_tol=1e-12):
+        raise ValueError(f"the MultiMassStructure has its own slenderness alpha = {tower.alpha:.6g} rad; "
+                         f"pass alpha=structure.alpha, not {alpha!r}")
     mesh = np.meshgrid(*[values[n] for n in order], indexing="ij")
     flat = {n: m.ravel() for n, m in zip(order, mesh)}
     n = flat["omega_over_p"].size
@@ -155,13 +165,19 @@ def wavelet_cases(coords: Mapping[str, ArrayLike | str], *, alpha: float, zeta: 
     # each pulse centred so that it starts at tau = 0: its half duration from its support
     centred = np.column_stack([flat["amplitude"] * math.tan(alpha), w, gam, flat["phi"], np.zeros(n)])
     centred[:, 4] = -pulse_support("mp_wavelet", centred)[:, 0]
-    params = np.array([[alpha]]) if rigid else np.column_stack(
-        [np.full(n, alpha), flat["omega_n_over_p"], np.full(n, zeta)])
+    if tower is not None:
+        params = np.array([tower.model_params()])
+    elif rigid:
+        params = np.array([[alpha]])
+    else:
+        params = np.column_stack([np.full(n, alpha), flat["omega_n_over_p"], np.full(n, zeta)])
     encoded = encode(model, params, impact, "mp_wavelet", centred, None, options, free_tau=free_tau)
-    attrs = dict(alpha=alpha, zeta=0.0 if rigid else zeta, **_law_and_options_attrs(impact, options),
-                 free_tau=free_tau, model=MODEL_NAMES[model])
+    attrs = dict(alpha=alpha, zeta=str(tower.zeta) if tower else 0.0 if rigid else zeta,
+                 **_law_and_options_attrs(impact, options), free_tau=free_tau, model=MODEL_NAMES[model])
+    if tower is not None:
+        attrs["structure"] = repr(tower)
     for name in order:
-        if name not in dims and not (name == "omega_n_over_p" and rigid):
+        if name not in dims and not (name == "omega_n_over_p" and (rigid or tower)):
             attrs[name] = float(values[name][0])
     return Cases(encoded.cfg, encoded.icfg, encoded.exc, tuple(dims), grid_coords, attrs=attrs)
 
@@ -188,19 +204,67 @@ def excitation_cases(excitation: Excitation | Record, *, p: float, alpha: float,
     ratios = np.array([np.nan]) if rigid else np.atleast_1d(np.asarray(omega_n_over_p, dtype=float))
     if not rigid and (ratios.ndim != 1 or np.any(~np.isfinite(ratios)) or np.any(ratios <= 0)):
         raise ValueError("omega_n_over_p must be finite numbers > 0")
-    terms, tau_origin = starting_at_first_sample(excitation_terms(excitation, p, g))
     params = np.array([[alpha]]) if rigid else np.column_stack(
         [np.full(len(ratios), alpha), ratios, np.full(len(ratios), zeta)])
-    if t_end is not None and not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
-        raise ValueError(f"t_end must be a finite time > 0 [s], got {t_end!r}")
-    encoded = encode(model, params, impact, terms.kind, terms.params,
-                     None if t_end is None else p * t_end - tau_origin, options, table=terms.table,
-                     table_tau0=terms.table_tau0, table_dtau=terms.table_dtau)
+    encoded = _encode_under(excitation, model, params, p, g, t_end, impact, options)
     dims, coords = ((), {}) if rigid else (("omega_n_over_p",), {"omega_n_over_p": ratios})
     attrs = dict(p=p, alpha=alpha, zeta=0.0 if rigid else zeta, **_law_and_options_attrs(impact, options), g=g,
                  tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]), excitation=repr(excitation),
                  model=MODEL_NAMES[model])
     return Cases(encoded.cfg, encoded.icfg, encoded.exc, dims, coords, table=encoded.table, attrs=attrs)
+
+
+def structure_cases(structures: Sequence[Structure], excitation: Excitation | Record, *,
+                    impact: ImpactLaw | str = "rigid", t_end: float | None = None,
+                    options: IntegratorOptions | None = None, dim: str = "structure",
+                    coords: ArrayLike | None = None) -> Cases:
+    """Cases for one excitation on a family of structures that share one model table, one p and
+    one g, such as the towers of one geometry over a range of stiffnesses
+    (:meth:`rocking.MultiMassStructure.with_first_frequency`).
+
+    Parameters
+    ----------
+    structures : sequence of structures
+        FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure, all of one model
+        table (e.g. all towers of n masses) and one frequency parameter p [rad/s].
+    excitation : Excitation or Record
+        The ground motion, the same for every structure.
+    impact, t_end [s], options : as in :func:`rocking.simulate`.
+    dim : str
+        The name of the grid's one dimension.
+    coords : array_like, optional
+        Its coordinate, one value per structure (default 0, 1, ...).
+    """
+    structures = list(structures)
+    if not structures:
+        raise ValueError("structure_cases needs at least one structure")
+    excitation = as_excitation(excitation)
+    impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
+    terms = [model_terms(s) for s in structures]
+    first, g = terms[0], structures[0].g
+    if any(t.model != first.model for t in terms) or any(s.g != g for s in structures) \
+            or any(not math.isclose(t.p, first.p, rel_tol=1e-12) for t in terms):
+        raise ValueError("structure_cases: the structures must share one model, one p and one g (the "
+                         "excitation is made dimensionless once); sweep the others separately")
+    labels = np.arange(len(structures)) if coords is None else np.asarray(coords)
+    if labels.shape != (len(structures),):
+        raise ValueError(f"structure_cases: {len(structures)} structures but coords of shape {labels.shape}")
+    encoded = _encode_under(excitation, first.model, np.array([t.params for t in terms]), first.p, g, t_end,
+                            impact, options)
+    attrs = dict(p=first.p, alpha=getattr(structures[0], "alpha", math.nan), **_law_and_options_attrs(impact, options),
+                 g=g, tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]), excitation=repr(excitation),
+                 model=MODEL_NAMES[first.model])
+    return Cases(encoded.cfg, encoded.icfg, encoded.exc, (dim,), {dim: labels}, table=encoded.table, attrs=attrs)
+
+
+def _encode_under(excitation, model, params, p, g, t_end, impact, options):
+    """Encode the rows ``params`` of ``model`` under ``excitation`` made dimensionless with p [rad/s]
+    and g [m/s^2], from its first sample, until t_end [s] (default: its end plus 20/p)."""
+    if t_end is not None and not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end must be a finite time > 0 [s], got {t_end!r}")
+    terms, tau_origin = starting_at_first_sample(excitation_terms(excitation, p, g))
+    return encode(model, params, impact, terms.kind, terms.params, None if t_end is None else p * t_end - tau_origin,
+                  options, table=terms.table, table_tau0=terms.table_tau0, table_dtau=terms.table_dtau)
 
 
 def _law_and_options_attrs(impact, options):

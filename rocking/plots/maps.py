@@ -76,6 +76,8 @@ def _in_pi(phi):
 
 def _structure_label(ds):
     s = ds.attrs.get("structure", "")
+    if "n_masses" in ds.attrs:
+        return rf"{ds.attrs['n_masses']}-mass tower, $\alpha$ = {ds.attrs['alpha']:.3g}"
     return "rigid" if s.startswith("rigid") else rf"$\omega_n/p$ = {float(s):g}" if s else ""
 
 

@@ -1,0 +1,143 @@
+"""Structures described in TOML files (``rocking simulate --structure tower.toml``).
+
+A file names its model and the model's parameters, dimensional or dimensionless, for example
+a three-mass tower::
+
+    model = "multi-mass"
+    B = 2.0                          # half width of the base [m]
+    heights = [5.0, 10.0, 15.0]      # heights of the masses [m], increasing
+    masses = [1e5, 1e5, 1e5]         # [kg], from the base up
+    stiffnesses = [4e7, 3e7, 2e7]    # storey stiffnesses [N/m], k1 from the base to mass 1
+    zeta = 0.05                      # one ratio for every mode, or a list, one per mode [-]
+
+The keys of each model (units in brackets; ``g`` [m/s^2] is optional everywhere):
+
+- ``flexible``: ``H`` [m], ``B`` [m], ``omega_n`` [rad/s], ``zeta`` [-]; or ``p`` [rad/s],
+  ``alpha`` [rad], ``omega_n_over_p`` [-], ``zeta`` [-];
+- ``rigid`` (Housner's point mass) and ``rigid-block`` (rectangular block): ``H``, ``B`` [m];
+  or ``p`` [rad/s], ``alpha`` [rad];
+- ``linear``: ``omega_n`` [rad/s], ``zeta`` [-];
+- ``multi-mass``: ``B``, ``heights``, ``masses``, ``stiffnesses``, ``zeta`` as above; or ``p``
+  [rad/s], ``alpha`` [rad], ``mass_ratios``, ``height_ratios``, ``stiffness_ratios``, ``zeta``
+  [-] (see :meth:`rocking.MultiMassStructure.from_dimensionless`).
+
+Anything else (an unknown model or key, a missing or mistyped value) is a ValueError that says
+what is wrong and what the file may hold.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from .constants import DEFAULT_ZETA, G
+from .multimass import MultiMassStructure
+from .structures import FlexibleStructure, LinearOscillator, RigidBlock
+
+__all__ = ["load_structure", "structure_from_mapping", "STRUCTURE_KEYS"]
+
+
+def _flexible(v: dict[str, Any]) -> FlexibleStructure:
+    if "p" in v:
+        return FlexibleStructure.from_dimensionless(v["p"], v["alpha"], v["omega_n_over_p"], v["zeta"], v["g"])
+    return FlexibleStructure(v["H"], v["B"], v["omega_n"], v["zeta"], v["g"])
+
+
+def _rigid(kind: str) -> Callable[[dict[str, Any]], RigidBlock]:
+    def make(v: dict[str, Any]) -> RigidBlock:
+        if "p" in v:
+            return RigidBlock.from_dimensionless(v["p"], v["alpha"], kind, v["g"])
+        return RigidBlock(v["H"], v["B"], kind, v["g"])
+
+    return make
+
+
+def _multi_mass(v: dict[str, Any]) -> MultiMassStructure:
+    if "p" in v:
+        return MultiMassStructure.from_dimensionless(v["p"], v["alpha"], v["mass_ratios"], v["height_ratios"],
+                                                     v["stiffness_ratios"], v["zeta"], v["g"])
+    return MultiMassStructure(v["B"], v["heights"], v["masses"], v["stiffnesses"], v["zeta"], v["g"])
+
+
+# model -> (the accepted key sets, each a way to give the structure; the keys with defaults; the maker)
+_MODELS: dict[str, tuple[tuple[frozenset[str], ...], dict[str, Any], Callable[[dict[str, Any]], Any]]] = {
+    "flexible": ((frozenset({"H", "B", "omega_n"}), frozenset({"p", "alpha", "omega_n_over_p"})),
+                 {"zeta": DEFAULT_ZETA, "g": G}, _flexible),
+    "rigid": ((frozenset({"H", "B"}), frozenset({"p", "alpha"})), {"g": G}, _rigid("point-mass")),
+    "rigid-block": ((frozenset({"H", "B"}), frozenset({"p", "alpha"})), {"g": G}, _rigid("rectangular")),
+    "linear": ((frozenset({"omega_n"}),), {"zeta": DEFAULT_ZETA, "g": G},
+               lambda v: LinearOscillator(v["omega_n"], v["zeta"], v["g"])),
+    "multi-mass": ((frozenset({"B", "heights", "masses", "stiffnesses"}),
+                    frozenset({"p", "alpha", "mass_ratios", "height_ratios", "stiffness_ratios"})),
+                   {"zeta": DEFAULT_ZETA, "g": G}, _multi_mass),
+}
+#: The keys each model's file may hold, by model name.
+STRUCTURE_KEYS: dict[str, frozenset[str]] = {
+    model: frozenset().union(*ways, defaults, {"model"}) for model, (ways, defaults, _) in _MODELS.items()}
+
+
+def structure_from_mapping(values: Mapping[str, Any], source: str = "the structure") -> Any:
+    """The structure a mapping describes (the table of a structure file).
+
+    Parameters
+    ----------
+    values : mapping
+        ``model`` and the model's keys (see the module notes).
+    source : str
+        What to call the mapping in error messages (e.g. the file's name).
+
+    Returns
+    -------
+    FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure
+    """
+    if not isinstance(values, Mapping):
+        raise ValueError(f"{source}: a structure is a table of keys, got {type(values).__name__}")
+    model = values.get("model")
+    if model not in _MODELS:
+        raise ValueError(f"{source}: model must be one of {', '.join(_MODELS)}, got {model!r}")
+    ways, defaults, make = _MODELS[model]
+    given = set(values) - {"model"}
+    unknown = given - STRUCTURE_KEYS[model]
+    if unknown:
+        raise ValueError(f"{source}: {', '.join(sorted(unknown))} is not a key of a {model} structure; "
+                         f"it takes {', '.join(sorted(STRUCTURE_KEYS[model] - {'model'}))}")
+    chosen = [way for way in ways if way & given]
+    if len(chosen) != 1 or not chosen[0] <= given:
+        options = " or ".join("(" + ", ".join(sorted(way)) + ")" for way in ways)
+        raise ValueError(f"{source}: a {model} structure needs exactly one of {options}, got "
+                         f"{', '.join(sorted(given)) or 'no keys'}")
+    for key, value in values.items():
+        if key != "model" and (isinstance(value, (bool, str, dict)) or value is None):
+            raise ValueError(f"{source}: {key} must be a number or a list of numbers, got {value!r}")
+    try:
+        return make({**defaults, **{k: v for k, v in values.items() if k != "model"}})
+    except ValueError as error:
+        raise ValueError(f"{source}: {error}") from None
+    except TypeError as error:  # e.g. a list where one number belongs
+        raise ValueError(f"{source}: a value has the wrong form ({error})") from None
+
+
+def load_structure(path: str | Path) -> Any:
+    """The structure described by the TOML file at ``path`` (see the module notes).
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``.toml`` file.
+
+    Returns
+    -------
+    FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise ValueError(f"cannot read the structure file {str(path)!r}: {error}") from None
+    try:
+        values = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ValueError(f"the structure file {str(path)!r} is not valid TOML: {error}") from None
+    return structure_from_mapping(values, source=f"structure file {str(path)!r}")
