@@ -77,6 +77,36 @@ class Event:
         return self.energy_before - self.energy_after
 
 
+class _Deferred:
+    """A value computed on first access: ``build(*args)``, kept once built. Module level (not
+    a closure) so that a Response that was never asked for its events still pickles."""
+
+    __slots__ = ("build", "args")
+
+    def __init__(self, build, *args):
+        self.build, self.args = build, args
+
+
+class _DeferredField:
+    """A dataclass field whose value may be given as a :class:`_Deferred`: it is built when the
+    attribute is first read, then stored (``simulate()`` defers the Event objects, which most
+    callers never read, to that moment)."""
+
+    def __set_name__(self, owner, name):
+        self.slot = "_deferred_" + name
+
+    def __get__(self, obj, objtype=None):
+        if obj is None:
+            raise AttributeError(self.slot)  # no class-level default: the field stays required
+        value = obj.__dict__[self.slot]
+        if isinstance(value, _Deferred):
+            value = obj.__dict__[self.slot] = value.build(*value.args)
+        return value
+
+    def __set__(self, obj, value):
+        obj.__dict__[self.slot] = value
+
+
 @dataclass
 class Response:
     """The result of :func:`simulate` (dimensional; the dimensionless forms are properties).
@@ -106,7 +136,7 @@ class Response:
     t_theta_max: float
     overturned: bool
     t_overturn: float
-    events: list
+    events: list = _DeferredField()
     energy_balance_residual: float
     u_max: object = 0.0  # [m]: a float, or one per mass (an array) for a MultiMassStructure
     model: str = ""
@@ -388,24 +418,21 @@ def _event_states(model, values, terms):
     return np.column_stack([u, theta, u_dot, theta_dot]).tolist()
 
 
-def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, ground_end):
-    S, A, E = L.SUM, L.AUX, L.EV
-    s = raw.summary
+def _events(raw_events, terms, energy_rest, energy_scale, t_origin):
+    """The Event objects of the engine's event rows (dimensional), in time order."""
+    E = L.EV
     p, scale = terms.p, terms.length_scale
-    energy_scale = g * scale if terms.energy_scale is None else terms.energy_scale
-    n = len(raw.y)
-    t = tau_out[:n] / p + t_origin
-    events = []
     kinds = {v: k for k, v in L.EVENT_KINDS.items()}
     # the states of every event at once, as (u, theta, u', theta') rows
-    states_before = _event_states(terms.model, raw.events[:, E.slice("X_BEFORE")], terms)
-    states_after = _event_states(terms.model, raw.events[:, E.slice("X_AFTER")], terms)
+    states_before = _event_states(terms.model, raw_events[:, E.slice("X_BEFORE")], terms)
+    states_after = _event_states(terms.model, raw_events[:, E.slice("X_AFTER")], terms)
     columns = ("KIND", "TAU", "PHASE_BEFORE", "PHASE_AFTER", "ENERGY_BEFORE", "ENERGY_AFTER",
                "ANG_MOM_BEFORE", "ANG_MOM_AFTER", "FLAGS")
-    rest, momentum_scale = s[S["ENERGY_REST"]], scale**2 * p
+    rest, momentum_scale = energy_rest, scale**2 * p
     inadmissible, returned = L.FLAGS["INADMISSIBLE"], L.FLAGS["RETURN"] | L.FLAGS["ZENO"]
     gain = L.FLAGS["ENERGY_GAIN"]
-    rows = raw.events[:, [E[c] for c in columns]].tolist()  # plain floats: one conversion for all
+    rows = raw_events[:, [E[c] for c in columns]].tolist()  # plain floats: one conversion for all
+    events = []
     for (kind, tau, pb, pa, eb, ea, lb, la, flags), before, after in zip(rows, states_before, states_after):
         flags = int(flags)
         events.append(Event(
@@ -415,6 +442,18 @@ def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, grou
             angular_momentum_before=lb * momentum_scale, angular_momentum_after=la * momentum_scale,
             inadmissible=bool(flags & inadmissible), returned_to_contact=bool(flags & returned),
             energy_gain=bool(flags & gain)))
+    return events
+
+
+def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, ground_end):
+    S, A = L.SUM, L.AUX
+    s = raw.summary
+    p, scale = terms.p, terms.length_scale
+    energy_scale = g * scale if terms.energy_scale is None else terms.energy_scale
+    n = len(raw.y)
+    t = tau_out[:n] / p + t_origin
+    # the Event objects are built when Response.events is first read
+    events = _Deferred(_events, raw.events, terms, s[S["ENERGY_REST"]], energy_scale, t_origin)
     alpha = terms.params[0] if tables.MODELS[terms.model]["theta_index"] is not None else None
     residual = float(energy_residual(s, alpha)[0])
     overturned = bool(s[S["OVERTURNED"]])

@@ -1,7 +1,9 @@
 """The engine's regression set (benchmarks/regression.py) against its recording.
 
-The recording (tests/data/engine_regression.json) was made with the engine of the "Models as
-data" change, which reproduced the engine before it (see the closing note of that change). A
+The recording (tests/data/engine_regression.json) was made with the DOP853 engine of issue 15
+(re-recorded from the Dormand-Prince 5(4) engine of "Models as data": every case that moved was
+checked against the SciPy reference at rtol 1e-10 and is closer to it but for 8 stiff-structure
+cases within 2.4e-6; see the closing note of issue 15). A
 change of the engine that moves theta_max or a time by more than 1e-6 relative, or any event
 count, fails here; re-record deliberately (``python benchmarks/regression.py --record``) and
 say why in the change.

@@ -313,6 +313,10 @@ def state_size(model):
     return len(tables.MODELS[model]["state"])
 
 
+# the state size of each model, by its number in the engine (rocking._engine.layout.MODELS)
+_STATE_SIZES = tuple(state_size(model) for model in L.MODELS)
+
+
 def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256):
     """One call of the compiled engine; grows the event log and calls again if it overflowed."""
     lib = load()
@@ -325,12 +329,13 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256):
     n_table = len(table) if icfg[L.ICFG["EXCITATION"]] == L.EXCITATIONS["table"] else 0
     out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
     n_out = len(out_tau)
-    nx = state_size(list(L.MODELS)[int(icfg[L.ICFG["MODEL"]])])
+    nx = _STATE_SIZES[int(icfg[L.ICFG["MODEL"]])]
     while True:
-        out_y = np.zeros((n_out, nx))
-        out_aux = np.zeros((n_out, L.AUX.n))
-        ev = np.zeros((event_capacity, L.EV.n))
-        summary = np.zeros(L.SUM.n)
+        # the engine writes every row it reports (filled rows, logged events, the summary)
+        out_y = np.empty((n_out, nx))
+        out_aux = np.empty((n_out, L.AUX.n))
+        ev = np.empty((event_capacity, L.EV.n))
+        summary = np.empty(L.SUM.n)
         status = lib.rk_simulate(cfg, icfg, exc_params, table, n_table, out_tau, n_out, out_y, out_aux, ev,
                                  event_capacity, summary)
         n_ev = int(summary[L.SUM["N_EVENTS"]])

@@ -35,7 +35,8 @@ DEFAULT_FREE_TAU = 20.0
 ZENO_DTAU = 1e-9
 #: The longest step [-] in tau = p t, whatever the excitation.
 H_MAX_CAP = 0.25
-#: Steps per period of a pulse (its kinks are stops of their own) [-].
+#: Steps per period of a pulse while it acts (its kinks are stops of their own); after its end
+#: the step is at most H_MAX_CAP [-].
 STEPS_PER_PULSE_PERIOD = 40
 #: The most simulated time in tau, against a run that would exhaust memory or time [-].
 MAX_TAU_END = 1e7
@@ -186,6 +187,9 @@ def starting_at_first_sample(terms):
     return dataclasses.replace(terms, table_tau0=0.0), terms.table_tau0
 
 
+_RESIDUAL_SCALE_FIELDS = ("ENERGY_MAX", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS")
+
+
 def energy_residual(summaries, alpha=None):
     """The energy-balance residual of each summary row, relative to the energy scale of the run:
     the largest of the peak energy above rest, the ground's work, the damping and impact losses
@@ -194,9 +198,16 @@ def energy_residual(summaries, alpha=None):
     excited run does not divide by a vanishing energy [-]. ``alpha``: None for a model that does
     not rock, else a scalar or one value per row.
     """
-    s = np.atleast_2d(summaries)
     S = L.SUM
-    scale = np.max(np.abs(s[:, [S["ENERGY_MAX"], S["GROUND_WORK"], S["DAMPING_WORK"], S["IMPACT_LOSS"]]]),
+    values = [abs(float(summaries[S[k]])) for k in _RESIDUAL_SCALE_FIELDS] if np.ndim(summaries) == 1 else None
+    if values is not None and np.ndim(alpha) == 0 and math.isfinite(sum(values)):
+        # one run (simulate()): the same operations on plain floats, without array overhead
+        scale = max(values)
+        if alpha is not None:
+            scale = max(scale, float(1.0 - np.cos(alpha)))
+        return np.array([float(summaries[S["RESIDUAL_MAX"]]) / scale if scale > 0 else 0.0])
+    s = np.atleast_2d(summaries)
+    scale = np.max(np.abs(s[:, [S[k] for k in _RESIDUAL_SCALE_FIELDS]]),
                    axis=1)
     if alpha is not None:
         scale = np.maximum(scale, 1.0 - np.cos(alpha))
@@ -288,6 +299,11 @@ class Encoded:
     excitation_end: np.ndarray  # where the ground comes to rest, in tau, per case
 
 
+def _rows(array, n):
+    """A 2-D array with n rows: itself if it has them, else broadcast (one row for every case)."""
+    return array if array.shape[0] == n else np.broadcast_to(array, (n, array.shape[1]))
+
+
 def encode(model, params, impact, restitution, excitation, exc_params, tau_end, options, *,
            x0=None, phase0=0, table=None, table_tau0=0.0, table_dtau=1.0, free_tau=None):
     """Lay n cases of one model under one kind of excitation into the engine's arrays.
@@ -311,8 +327,8 @@ def encode(model, params, impact, restitution, excitation, exc_params, tau_end, 
     exc_params = np.atleast_2d(np.asarray(exc_params if exc_params is not None and len(exc_params) else [0.0],
                                           dtype=float))
     n = max(len(params), len(exc_params), np.size(tau_end) if tau_end is not None else 1)
-    params = np.broadcast_to(params, (n, params.shape[1]))
-    exc_params = np.broadcast_to(exc_params, (n, exc_params.shape[1]))
+    params = _rows(params, n)
+    exc_params = _rows(exc_params, n)
     _check_parameters(spec["params"], params, f"model {model!r}")
     if restitution is not None and not 0 <= restitution <= 1:
         raise ValueError(f"restitution must be in [0, 1], got {restitution!r}")
@@ -351,31 +367,30 @@ def encode(model, params, impact, restitution, excitation, exc_params, tau_end, 
     nx = len(spec["state"])
     if x0 is None:
         x0 = np.zeros(nx)
-    x0 = np.broadcast_to(np.asarray(x0, dtype=float), (n, nx))
+    x0 = _rows(np.atleast_2d(np.asarray(x0, dtype=float)), n)
     if phase0 not in (0, 1, -1) or (phase0 and spec["theta_index"] is None):
         raise ValueError(f"model {model!r} cannot start in phase {phase0!r}")
 
     C, I = L.CFG, L.ICFG
-    cfg = np.zeros((n, C.n))
-    icfg = np.zeros((n, I.n), dtype=np.int64)
-    cfg[:, C["RESTITUTION"]] = restitution if restitution is not None else 0.0
-    cfg[:, C["OVERTURN_ANGLE"]] = options.overturn_angle
-    cfg[:, C["RETURN_RATIO"]] = options.return_ratio
-    cfg[:, C["CLEARANCE_RATIO"]] = options.clearance_ratio
-    cfg[:, C["RTOL"]] = options.rtol
-    cfg[:, C["ATOL"]] = options.atol
+    # what every case shares, written once as a row and copied to all (cheap for one case)
+    shared = np.zeros(C.n)
+    for name, value in (("RESTITUTION", restitution if restitution is not None else 0.0),
+                        ("OVERTURN_ANGLE", options.overturn_angle), ("RETURN_RATIO", options.return_ratio),
+                        ("CLEARANCE_RATIO", options.clearance_ratio), ("RTOL", options.rtol),
+                        ("ATOL", options.atol), ("H_MAX_FREE", H_MAX_CAP), ("TABLE_TAU0", table_tau0),
+                        ("TABLE_DTAU", table_dtau), ("ZENO_DTAU", ZENO_DTAU)):
+        shared[C[name]] = value
+    cfg = np.tile(shared, (n, 1))
     cfg[:, C["H_MAX"]] = np.minimum(h_max, H_MAX_CAP)
     cfg[:, C["TAU_END"]] = tau_end
-    cfg[:, C["TABLE_TAU0"]] = table_tau0
-    cfg[:, C["TABLE_DTAU"]] = table_dtau
-    cfg[:, C["ZENO_DTAU"]] = ZENO_DTAU
     cfg[:, C["PARAMS"]:C["PARAMS"] + params.shape[1]] = params
     cfg[:, C["X0"]:C["X0"] + nx] = x0
-    icfg[:, I["MODEL"]] = L.MODELS[model]
-    icfg[:, I["LAW"]] = L.LAWS[impact]
-    icfg[:, I["EXCITATION"]] = L.EXCITATIONS[excitation]
-    icfg[:, I["PHASE0"]] = phase0
-    icfg[:, I["MAX_STEPS"]] = options.max_steps
+    icfg_row = np.zeros(I.n, dtype=np.int64)
+    for name, value in (("MODEL", L.MODELS[model]), ("LAW", L.LAWS[impact]),
+                        ("EXCITATION", L.EXCITATIONS[excitation]), ("PHASE0", phase0),
+                        ("MAX_STEPS", options.max_steps)):
+        icfg_row[I[name]] = value
+    icfg = np.tile(icfg_row, (n, 1))
     return Encoded(cfg, icfg, np.ascontiguousarray(exc_params),
                    np.asarray(table if table is not None else np.zeros(0), dtype=float),
                    np.asarray(excitation_end, dtype=float))

@@ -8,7 +8,7 @@
  * from rocking.generated.models. The layouts of the arrays shared with Python are
  * generated from rocking/_engine/layout.py and appended to rocking_kernels.h.
  *
- * What is here: Dormand-Prince 5(4) with its continuous extension, event location on the
+ * What is here: Dormand-Prince 8(5,3) with its continuous extension, event location on the
  * dense output (with a search for excursions that start and end inside one step), and one
  * phase machine: full contact (phase 0) and rocking on corner s (phase s = +1 or -1).
  * The state is y = (x, W, D): the model's state, the work of the ground motion and the
@@ -29,6 +29,7 @@ typedef struct {
     /* the last ground acceleration evaluated: the last two stages of a step, the guards at its
      * end and the next step's first stage all read it at the same instant */
     double acc_tau, acc_value; int acc_valid;
+    double support[2], support_margin;  /* where a pulse acts, in tau */
     double w[WORK]; casadi_int iw[IWORK];
 } ctx_t;
 
@@ -48,6 +49,9 @@ static double accel_uncached(ctx_t *c, double tau) {
         return (1.0 - f) * c->table[k] + f * c->table[k + 1];
     }
     if (c->pulse == NULL) return 0.0;
+    /* outside its support (with a margin for the rounding of its ends) a pulse is zero by its
+     * definition: no call of its kernel, which would compute both branches of its if_else */
+    if (tau < c->support[0] - c->support_margin || tau > c->support[1] + c->support_margin) return 0.0;
     double a = 0.0, v = 0.0;
     const double *arg[2] = {&tau, c->exc};
     double *res[2] = {&a, &v};
@@ -124,73 +128,136 @@ static int indicators(ctx_t *c, int phase, double tau, const double *y, double *
     return c->m->n_contact_guards;
 }
 
-/* --- Dormand-Prince 5(4) ------------------------------------------------------ */
-static const double
-    C2 = 1.0 / 5, C3 = 3.0 / 10, C4 = 4.0 / 5, C5 = 8.0 / 9,
-    A21 = 1.0 / 5, A31 = 3.0 / 40, A32 = 9.0 / 40,
-    A41 = 44.0 / 45, A42 = -56.0 / 15, A43 = 32.0 / 9,
-    A51 = 19372.0 / 6561, A52 = -25360.0 / 2187, A53 = 64448.0 / 6561, A54 = -212.0 / 729,
-    A61 = 9017.0 / 3168, A62 = -355.0 / 33, A63 = 46732.0 / 5247, A64 = 49.0 / 176, A65 = -5103.0 / 18656,
-    A71 = 35.0 / 384, A73 = 500.0 / 1113, A74 = 125.0 / 192, A75 = -2187.0 / 6784, A76 = 11.0 / 84,
-    E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 = -17253.0 / 339200, E6 = 22.0 / 525,
-    E7 = -1.0 / 40,
-    D1 = -12715105075.0 / 11282082432, D3 = 87487479700.0 / 32700410799,
-    D4 = -10690763975.0 / 1880347072, D5 = 701980252875.0 / 199316789632,
-    D6 = -1453857185.0 / 822651844, D7 = 69997945.0 / 29380423;
+/* --- Dormand-Prince 8(5,3) (Hairer's DOP853) -------------------------------------
+ * Twelve stages of order 8 with the combined 5th/3rd-order error estimate, and the
+ * continuous extension of order 7 from three more stages, computed only where the dense
+ * output is read inside the step (events, extrema, output points). The coefficients are
+ * Hairer's, as SciPy's solve_ivp (DOP853) prints them. */
+static const double RK8_C[16] = {0.0, 0.05260015195876773, 0.0789002279381516, 0.1183503419072274, 0.2816496580927726, 0.3333333333333333, 0.25, 0.3076923076923077, 0.6512820512820513, 0.6, 0.8571428571428571, 1.0, 1.0, 0.1, 0.2, 0.7777777777777778};
+static const double RK8_A[16][16] = {
+    {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.05260015195876773, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.0197250569845379, 0.0591751709536137, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.02958758547680685, 0.0, 0.08876275643042054, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.2413651341592667, 0.0, -0.8845494793282861, 0.924834003261792, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.037037037037037035, 0.0, 0.0, 0.17082860872947386, 0.12546768756682242, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.037109375, 0.0, 0.0, 0.17025221101954405, 0.06021653898045596, -0.017578125, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.03709200011850479, 0.0, 0.0, 0.17038392571223998, 0.10726203044637328, -0.015319437748624402, 0.008273789163814023, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.6241109587160757, 0.0, 0.0, -3.3608926294469414, -0.868219346841726, 27.59209969944671, 20.154067550477894, -43.48988418106996, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.47766253643826434, 0.0, 0.0, -2.4881146199716677, -0.590290826836843, 21.230051448181193, 15.279233632882423, -33.28821096898486, -0.020331201708508627, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {-0.9371424300859873, 0.0, 0.0, 5.186372428844064, 1.0914373489967295, -8.149787010746927, -18.52006565999696, 22.739487099350505, 2.4936055526796523, -3.0467644718982196, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {2.273310147516538, 0.0, 0.0, -10.53449546673725, -2.0008720582248625, -17.9589318631188, 27.94888452941996, -2.8589982771350235, -8.87285693353063, 12.360567175794303, 0.6433927460157636, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.054293734116568765, 0.0, 0.0, 0.0, 0.0, 4.450312892752409, 1.8915178993145003, -5.801203960010585, 0.3111643669578199, -0.1521609496625161, 0.20136540080403034, 0.04471061572777259, 0.0, 0.0, 0.0, 0.0},
+    {0.056167502283047954, 0.0, 0.0, 0.0, 0.0, 0.0, 0.25350021021662483, -0.2462390374708025, -0.12419142326381637, 0.15329179827876568, 0.00820105229563469, 0.007567897660545699, -0.008298, 0.0, 0.0, 0.0},
+    {0.03183464816350214, 0.0, 0.0, 0.0, 0.0, 0.028300909672366776, 0.053541988307438566, -0.05492374857139099, 0.0, 0.0, -0.00010834732869724932, 0.0003825710908356584, -0.00034046500868740456, 0.1413124436746325, 0.0, 0.0},
+    {-0.42889630158379194, 0.0, 0.0, 0.0, 0.0, -4.697621415361164, 7.683421196062599, 4.06898981839711, 0.3567271874552811, 0.0, 0.0, 0.0, -0.0013990241651590145, 2.9475147891527724, -9.15095847217987, 0.0}};
+static const double RK8_B[12] = {0.054293734116568765, 0.0, 0.0, 0.0, 0.0, 4.450312892752409, 1.8915178993145003, -5.801203960010585, 0.3111643669578199, -0.1521609496625161, 0.20136540080403034, 0.04471061572777259};
+static const double RK8_E3[13] = {-0.18980075407240762, 0.0, 0.0, 0.0, 0.0, 4.450312892752409, 1.8915178993145003, -5.801203960010585, -0.4226823213237919, -0.1521609496625161, 0.20136540080403034, 0.02265179219836082, 0.0};
+static const double RK8_E5[13] = {0.01312004499419488, 0.0, 0.0, 0.0, 0.0, -1.2251564463762044, -0.4957589496572502, 1.6643771824549864, -0.35032884874997366, 0.3341791187130175, 0.08192320648511571, -0.022355307863886294, 0.0};
+static const double RK8_D[4][16] = {
+    {-8.428938276109013, 0.0, 0.0, 0.0, 0.0, 0.5667149535193777, -3.0689499459498917, 2.38466765651207, 2.117034582445028, -0.871391583777973, 2.2404374302607883, 0.6315787787694688, -0.08899033645133331, 18.148505520854727, -9.194632392478356, -4.436036387594894},
+    {10.427508642579134, 0.0, 0.0, 0.0, 0.0, 242.28349177525817, 165.20045171727028, -374.5467547226902, -22.113666853125306, 7.733432668472264, -30.674084731089398, -9.332130526430229, 15.697238121770845, -31.139403219565178, -9.35292435884448, 35.81684148639408},
+    {19.985053242002433, 0.0, 0.0, 0.0, 0.0, -387.0373087493518, -189.17813819516758, 527.8081592054236, -11.57390253995963, 6.8812326946963, -1.0006050966910838, 0.7777137798053443, -2.778205752353508, -60.19669523126412, 84.32040550667716, 11.99229113618279},
+    {-25.69393346270375, 0.0, 0.0, 0.0, 0.0, -154.18974869023643, -231.5293791760455, 357.6391179106141, 93.40532418362432, -37.45832313645163, 104.0996495089623, 29.8402934266605, -43.53345659001114, 96.32455395918828, -39.17726167561544, -149.72683625798564}};
 
-typedef struct { double tau0, h, r[5][MAX_NY]; int ny; } dense_t;
+static const int RK8_STAGES = 12;  /* the stages of a step; 13 with f at its end, 16 with the dense output's */
 
-static double dense_component(const dense_t *d, double tau, int i) {
-    double s = (tau - d->tau0) / d->h, s1 = 1.0 - s;
-    return d->r[0][i] + s * (d->r[1][i] + s1 * (d->r[2][i] + s * (d->r[3][i] + s1 * d->r[4][i])));
+typedef struct {
+    ctx_t *c; int phase, ny, full;
+    double tau0, h, y0[MAX_NY], k[16][MAX_NY], r[7][MAX_NY];  /* k: the 16 stages */
+} dense_t;
+
+/* the three extra stages and the coefficients of the 7th-order interpolant */
+static void dense_complete(dense_t *d) {
+    if (d->full) return;
+    int ny = d->ny;
+    double yt[MAX_NY];
+    for (int s = RK8_STAGES + 1; s < 16; s++) {
+        for (int i = 0; i < ny; i++) yt[i] = 0.0;
+        for (int j = 0; j < s; j++) {
+            double a = RK8_A[s][j];
+            if (a == 0.0) continue;
+            for (int i = 0; i < ny; i++) yt[i] += a * d->k[j][i];
+        }
+        for (int i = 0; i < ny; i++) yt[i] = d->y0[i] + d->h * yt[i];
+        rhs(d->c, d->phase, d->tau0 + RK8_C[s] * d->h, yt, d->k[s]);
+    }
+    for (int m = 0; m < 4; m++)
+        for (int i = 0; i < ny; i++) {
+            double acc = 0.0;
+            for (int j = 0; j < 16; j++) acc += RK8_D[m][j] * d->k[j][i];
+            d->r[3 + m][i] = d->h * acc;
+        }
+    d->full = 1;
+}
+
+static double dense_component(dense_t *d, double tau, int i) {
+    dense_complete(d);
+    double x = (tau - d->tau0) / d->h, x1 = 1.0 - x, (*r)[MAX_NY] = d->r;
+    return d->y0[i] + x * (r[0][i] + x1 * (r[1][i] + x * (r[2][i] + x1 * (r[3][i] + x * (r[4][i]
+        + x1 * (r[5][i] + x * r[6][i]))))));
 }
 
 /* the first n entries of the state at tau (the guards need the model's state only, not W, D) */
-static void dense_eval_n(const dense_t *d, double tau, double *y, int n) {
-    double s = (tau - d->tau0) / d->h, s1 = 1.0 - s;
+static void dense_eval_n(dense_t *d, double tau, double *y, int n) {
+    dense_complete(d);
+    double x = (tau - d->tau0) / d->h, x1 = 1.0 - x, (*r)[MAX_NY] = d->r;
     for (int i = 0; i < n; i++)
-        y[i] = d->r[0][i] + s * (d->r[1][i] + s1 * (d->r[2][i] + s * (d->r[3][i] + s1 * d->r[4][i])));
+        y[i] = d->y0[i] + x * (r[0][i] + x1 * (r[1][i] + x * (r[2][i] + x1 * (r[3][i] + x * (r[4][i]
+            + x1 * (r[5][i] + x * r[6][i]))))));
 }
 
-static void dense_eval(const dense_t *d, double tau, double *y) { dense_eval_n(d, tau, y, d->ny); }
+/* the cubic Hermite interpolant of the step's ends (values and rates): no extra stage; used
+ * just inside the ends, where it agrees with the solution to within rounding */
+static void hermite_eval_n(dense_t *d, double tau, double *y, int n) {
+    double x = (tau - d->tau0) / d->h, x1 = 1.0 - x;
+    for (int i = 0; i < n; i++)
+        y[i] = d->y0[i] + x * (d->r[0][i] + x1 * (d->r[1][i] + x * d->r[2][i]));
+}
 
-/* One attempted step: y1, k7 (= f(tau+h, y1)), the error norm and the dense coefficients. */
-static double dopri_step(ctx_t *c, int phase, double tau, double h, const double *y, const double *k1,
-                         double *y1, double *k7, dense_t *d) {
-    double k2[MAX_NY], k3[MAX_NY], k4[MAX_NY], k5[MAX_NY], k6[MAX_NY], yt[MAX_NY];
+static void dense_eval(dense_t *d, double tau, double *y) { dense_eval_n(d, tau, y, d->ny); }
+
+/* One attempted step from (tau, y) with k1 = f(tau, y): y1, k13 (= f(tau+h, y1)), the error
+ * norm; d keeps the stages for the dense output. */
+static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y, const double *k1,
+                      double *y1, double *k13, dense_t *d) {
     int i, ny = c->ny;
-    for (i = 0; i < ny; i++) yt[i] = y[i] + h * A21 * k1[i];
-    rhs(c, phase, tau + C2 * h, yt, k2);
-    for (i = 0; i < ny; i++) yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-    rhs(c, phase, tau + C3 * h, yt, k3);
-    for (i = 0; i < ny; i++) yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-    rhs(c, phase, tau + C4 * h, yt, k4);
-    for (i = 0; i < ny; i++) yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-    rhs(c, phase, tau + C5 * h, yt, k5);
-    for (i = 0; i < ny; i++)
-        yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-    rhs(c, phase, tau + h, yt, k6);
-    for (i = 0; i < ny; i++)
-        y1[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-    rhs(c, phase, tau + h, y1, k7);
-    double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], err = 0.0;
+    double yt[MAX_NY];
+    d->c = c; d->phase = phase; d->ny = ny; d->full = 0; d->tau0 = tau; d->h = h;
+    memcpy(d->y0, y, sizeof(double) * ny);
+    memcpy(d->k[0], k1, sizeof(double) * ny);
+    for (int s = 1; s < RK8_STAGES; s++) {
+        for (i = 0; i < ny; i++) yt[i] = 0.0;
+        for (int j = 0; j < s; j++) {
+            double a = RK8_A[s][j];
+            if (a == 0.0) continue;
+            for (i = 0; i < ny; i++) yt[i] += a * d->k[j][i];
+        }
+        for (i = 0; i < ny; i++) yt[i] = y[i] + h * yt[i];
+        rhs(c, phase, tau + RK8_C[s] * h, yt, d->k[s]);
+    }
     for (i = 0; i < ny; i++) {
-        double e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+        double acc = 0.0;
+        for (int j = 0; j < RK8_STAGES; j++) acc += RK8_B[j] * d->k[j][i];
+        y1[i] = y[i] + h * acc;
+    }
+    rhs(c, phase, tau + h, y1, d->k[RK8_STAGES]);
+    memcpy(k13, d->k[RK8_STAGES], sizeof(double) * ny);
+    double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], e5 = 0.0, e3 = 0.0;
+    for (i = 0; i < ny; i++) {
+        double a5 = 0.0, a3 = 0.0;
+        for (int j = 0; j <= RK8_STAGES; j++) { a5 += RK8_E5[j] * d->k[j][i]; a3 += RK8_E3[j] * d->k[j][i]; }
         double sc = atol + rtol * fmax(fabs(y[i]), fabs(y1[i]));
-        err += (e / sc) * (e / sc);
+        e5 += (a5 / sc) * (a5 / sc); e3 += (a3 / sc) * (a3 / sc);
+        double dy = y1[i] - y[i];
+        d->r[0][i] = dy; d->r[1][i] = h * k1[i] - dy; d->r[2][i] = 2.0 * dy - h * (k1[i] + k13[i]);
     }
-    d->tau0 = tau; d->h = h; d->ny = ny;
-    for (i = 0; i < ny; i++) {
-        double dy = y1[i] - y[i], bspl = h * k1[i] - dy;
-        d->r[0][i] = y[i]; d->r[1][i] = dy; d->r[2][i] = bspl;
-        d->r[3][i] = dy - h * k7[i] - bspl;
-        d->r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-    }
-    return sqrt(err / ny);
+    if (e5 == 0.0 && e3 == 0.0) return 0.0;
+    return fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * ny);
 }
 
 /* Root of indicator `which` on the dense output between ta (value ga > 0) and tb (gb <= 0). */
-static double locate(ctx_t *c, int phase, const dense_t *d, int which, double ta, double ga, double tb,
+static double locate(ctx_t *c, int phase, dense_t *d, int which, double ta, double ga, double tb,
                      double gb) {
     double y[MAX_NY], g[MAX_GUARDS];
     int side = 0;
@@ -213,7 +280,7 @@ static double locate(ctx_t *c, int phase, const dense_t *d, int which, double ta
     return tb; /* the first point known to be at or past the crossing */
 }
 
-static double indicator_at(ctx_t *c, int phase, const dense_t *d, int k, double t) {
+static double indicator_at(ctx_t *c, int phase, dense_t *d, int k, double t) {
     const guard_t *info = guard_info(c, phase, k);
     if (info->state_index >= 0)  /* s x_i: read straight off the dense output */
         return phase * dense_component(d, t, info->state_index);
@@ -225,17 +292,24 @@ static double indicator_at(ctx_t *c, int phase, const dense_t *d, int k, double 
 
 /* The guards just inside both ends of a step (t0 + delta, t1 - delta), for the slope tests of
  * hidden_dip(): evaluated once per step for all the guards that need their kernel. */
-typedef struct { double delta, g[2][MAX_GUARDS]; int have; } near_ends_t;
+typedef struct { double delta, g[2][MAX_GUARDS]; int have, interior; } near_ends_t;
 
-static double near_end(ctx_t *c, int phase, const dense_t *d, int k, double t0, double t1, int end,
+/* the model's state at t for the near-end tests: the Hermite of the step's ends next to them,
+ * the full dense output for a sub-interval inside the step */
+static void near_state(dense_t *d, double t, double *y, int n, const near_ends_t *near) {
+    if (near->interior) dense_eval_n(d, t, y, n); else hermite_eval_n(d, t, y, n);
+}
+
+static double near_end(ctx_t *c, int phase, dense_t *d, int k, double t0, double t1, int end,
                        near_ends_t *near) {
     double t = end ? t1 - near->delta : t0 + near->delta;
-    if (guard_info(c, phase, k)->state_index >= 0) return indicator_at(c, phase, d, k, t);
+    int index = guard_info(c, phase, k)->state_index;
+    if (index >= 0) { double y[MAX_NY]; near_state(d, t, y, index + 1, near); return phase * y[index]; }
     if (!near->have) {
         double y[MAX_NY];
         for (int e = 0; e < 2; e++) {
             double te = e ? t1 - near->delta : t0 + near->delta;
-            dense_eval_n(d, te, y, c->nx);
+            near_state(d, te, y, c->nx, near);
             indicators(c, phase, te, y, near->g[e]);
         }
         near->have = 1;
@@ -246,7 +320,7 @@ static double near_end(ctx_t *c, int phase, const dense_t *d, int k, double t0, 
 /* An excursion of indicator k below zero that starts and ends inside one step (both ends
  * positive): found through the minimum between the ends, where the slope changes sign.
  * Returns 1 with a point *tb whose value *gb <= 0 if there is one. */
-static int hidden_dip(ctx_t *c, int phase, const dense_t *d, int k, double t0, double g0, double t1,
+static int hidden_dip(ctx_t *c, int phase, dense_t *d, int k, double t0, double g0, double t1,
                       double g1, double *tb, double *gb, near_ends_t *near) {
     double h = t1 - t0, delta = near->delta;
     double s0 = near_end(c, phase, d, k, t0, t1, 0, near) - g0;
@@ -257,6 +331,42 @@ static int hidden_dip(ctx_t *c, int phase, const dense_t *d, int k, double t0, d
         double m = 0.5 * (a + b), gm = indicator_at(c, phase, d, k, m);
         if (gm <= 0.0) { *tb = m; *gb = gm; return 1; }
         if (indicator_at(c, phase, d, k, m + delta) - gm < 0.0) a = m; else b = m;
+    }
+    return 0;
+}
+
+/* Guard k at the probes tau + h j / PROBES (j = 1 .. PROBES - 1; entry 0 unused) of a step that
+ * starts on the guard's boundary. */
+static const int PROBES = 8;  /* the arrays of probes below hold PROBES + 1 */
+static void probe(ctx_t *c, int phase, dense_t *d, int k, double tau, double h, double *gt) {
+    double y[MAX_NY], g[MAX_GUARDS];
+    gt[0] = 0.0;
+    for (int j = 1; j < PROBES; j++) {
+        double tj = tau + h * j / PROBES;
+        dense_eval_n(d, tj, y, c->nx);
+        indicators(c, phase, tj, y, g);
+        gt[j] = g[k];
+    }
+}
+
+/* A step that starts on guard k's boundary and ends with it positive: whether the guard, once
+ * positive at a probe, comes back to <= 0 before the end (at a probe, or in a dip between two).
+ * Returns 1 with the bracket (ta, ga > 0), (tb, gb <= 0) for locate(). */
+static int excursion_end(ctx_t *c, int phase, dense_t *d, int k, double tau, double h, double g_end,
+                         double *ta, double *ga, double *tb, double *gb, double delta) {
+    double gt[9];
+    probe(c, phase, d, k, tau, h, gt);
+    gt[PROBES] = g_end;
+    int j0 = 1;
+    while (j0 < PROBES && !(gt[j0] > 0.0)) j0++;
+    if (j0 == PROBES) return 0;  /* positive only at the end: it became positive, no crossing */
+    for (int j = j0 + 1; j <= PROBES; j++) {
+        double tl = tau + h * (j - 1) / PROBES, tr = j == PROBES ? tau + h : tau + h * j / PROBES;
+        if (gt[j] <= 0.0) { *ta = tl; *ga = gt[j - 1]; *tb = tr; *gb = gt[j]; return 1; }
+        near_ends_t inner = {delta, {{0}}, 0, 1};
+        if (hidden_dip(c, phase, d, k, tl, gt[j - 1], tr, gt[j], tb, gb, &inner)) {
+            *ta = tl; *ga = gt[j - 1]; return 1;
+        }
     }
     return 0;
 }
@@ -287,11 +397,12 @@ static void note_coordinate(out_t *o, int i, double value, double tau) {
     }
 }
 
+static void note_theta(out_t *o, double theta, double tau) {
+    if (fabs(theta) > o->sum[SUM_THETA_MAX]) { o->sum[SUM_THETA_MAX] = fabs(theta); o->sum[SUM_TAU_THETA_MAX] = tau; }
+}
+
 static void track(ctx_t *c, out_t *o, int phase, double tau, const double *y) {
-    if (c->m->theta_index >= 0) {
-        double th = fabs(y[c->m->theta_index]);
-        if (th > o->sum[SUM_THETA_MAX]) { o->sum[SUM_THETA_MAX] = th; o->sum[SUM_TAU_THETA_MAX] = tau; }
-    }
+    if (c->m->theta_index >= 0) note_theta(o, y[c->m->theta_index], tau);
     for (int i = 0; i < c->nq; i++) note_coordinate(o, i, y[i], tau);
     double E = energy(c, phase, y);
     if (E - o->E_rest > o->sum[SUM_ENERGY_MAX]) o->sum[SUM_ENERGY_MAX] = E - o->E_rest;
@@ -300,8 +411,9 @@ static void track(ctx_t *c, out_t *o, int phase, double tau, const double *y) {
 }
 
 /* The extrema of every coordinate inside an accepted step [ta, tb] of the dense output: where
- * its rate changes sign, the root of the rate (a non-terminal event: the step goes on). */
-static void track_extrema(ctx_t *c, out_t *o, const dense_t *d, double ta, const double *ya, double tb,
+ * its rate changes sign, the root of the rate (a non-terminal event: the step goes on). The
+ * peaks of |theta| (the `peak` guards) are found here too. */
+static void track_extrema(ctx_t *c, out_t *o, dense_t *d, double ta, const double *ya, double tb,
                           const double *yb) {
     for (int i = 0; i < c->nq; i++) {
         int r = c->nq + i;
@@ -323,12 +435,13 @@ static void track_extrema(ctx_t *c, out_t *o, const dense_t *d, double ta, const
                 side = -1;
             }
         }
-        double t = 0.5 * (a + b);
-        note_coordinate(o, i, dense_component(d, t, i), t);
+        double t = 0.5 * (a + b), value = dense_component(d, t, i);
+        note_coordinate(o, i, value, t);
+        if (i == c->m->theta_index) note_theta(o, value, t);
     }
 }
 
-static void fill_outputs(ctx_t *c, out_t *o, int phase, const dense_t *d, double tau_to, const double *y_to,
+static void fill_outputs(ctx_t *c, out_t *o, int phase, dense_t *d, double tau_to, const double *y_to,
                          int use_dense) {
     while (o->filled < o->n_out && o->out_tau[o->filled] <= tau_to) {
         double t = o->out_tau[o->filled], y[MAX_NY];
@@ -409,12 +522,14 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         double *res[1] = {breaks};
         call(&c, c.pulse->support, arg, res);
         n_breaks = 2;
+        c.support[0] = breaks[0]; c.support[1] = breaks[1];
+        c.support_margin = 1e-9 * fmax(1.0, fmax(fabs(breaks[0]), fabs(breaks[1])));
     }
     out_t o = {out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, 0, 0.0, 0.0, 0.0};
 
     double y[MAX_NY] = {0}, k1[MAX_NY], y1[MAX_NY], k7[MAX_NY];
     for (int i = 0; i < c.nx; i++) y[i] = cfg[CFG_X0 + i];
-    double tau = 0.0, tau_end = cfg[CFG_TAU_END], h_max = cfg[CFG_H_MAX];
+    double tau = 0.0, tau_end = cfg[CFG_TAU_END], h_max = cfg[CFG_H_MAX], h_max_free = cfg[CFG_H_MAX_FREE];
     double h = fmin(h_max, 1e-3), tau_last_impact = -INFINITY;
     long max_steps = icfg[ICFG_MAX_STEPS];
     {
@@ -465,7 +580,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             double next = t0 + k * dt;
             if (k >= 0 && k <= (double)(n_table - 1) && next > tau && next < limit) limit = next;
         }
-        h = fmin(h, h_max);
+        h = fmin(h, bp >= n_breaks && c.pulse != NULL ? h_max_free : h_max);  /* the pulse has ended */
         double h_wanted = h;  /* the controller's step, kept when a kink cuts this one short */
         int to_limit = 0;
         if (tau + h >= limit) { h = limit - tau; to_limit = 1; }
@@ -473,17 +588,17 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             if (to_limit) { tau = limit; fresh = 1; g_start_valid = 0; h = h_wanted; continue; }
             status = ST_STEP_UNDERFLOW; break;
         }
-        double err = dopri_step(&c, phase, tau, h, y, k1, y1, k7, &d);
+        double err = rk_step(&c, phase, tau, h, y, k1, y1, k7, &d);
         if (!isfinite(err)) { err = 1e10; }
         if (err > 1.0) {
             sum[SUM_N_REJECTED] += 1;
-            h *= fmax(0.2, 0.9 * pow(err, -0.2));
+            h *= fmax(0.2, 0.9 * pow(err, -0.125));
             continue;
         }
         sum[SUM_N_STEPS] += 1;
         for (int i = 0; i < c.ny; i++) if (!isfinite(y1[i])) status = ST_NONFINITE;
         if (status) break;
-        double h_next = h * fmin(5.0, fmax(0.2, 0.9 * pow(fmax(err, 1e-10), -0.2)));
+        double h_next = h * fmin(5.0, fmax(0.2, 0.9 * pow(fmax(err, 1e-10), -0.125)));
         if (to_limit) h_next = fmax(h_next, h_wanted);
 
         /* events on this step: the earliest falling crossing. The guards at its start are the
@@ -492,31 +607,40 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         int n0 = rocking(phase) ? c.m->n_rocking_guards : c.m->n_contact_guards;
         if (!g_start_valid) indicators(&c, phase, tau, y, g_start);
         indicators(&c, phase, tau + h, y1, g1);
-        near_ends_t near = {1e-7 * ((tau + h) - tau), {{0}}, 0};  /* as hidden_dip()'s step */
-        int which = -1, settle = 0;
+        near_ends_t near = {1e-7 * ((tau + h) - tau), {{0}}, 0, 0};  /* as hidden_dip()'s step */
+        int which = -1, settle = 0, on_boundary = 0;
         double t_ev = tau + h;
         for (int k = 0; k < n0; k++) {
             int kind = guard_info(&c, phase, k)->kind;
+            if ((kind == GUARD_UPLIFT || kind == GUARD_IMPACT) && g0[k] <= 0.0) on_boundary = 1;
+        }
+        for (int k = 0; k < n0; k++) {
+            int kind = guard_info(&c, phase, k)->kind;
+            /* a peak of |theta| is an extremum of a coordinate, located by track_extrema()
+             * without cutting the step; but on a step that starts on a transition's boundary
+             * (just after an impact) it cuts the step, so that the next one starts inside
+             * an excursion too short for the probes below */
+            if (kind == GUARD_PEAK && !on_boundary) continue;
             /* guards of transitions: they start on their boundary just after one, and a
              * grazing crossing may hide inside a step */
             int transition = kind == GUARD_UPLIFT || kind == GUARD_IMPACT;
-            double tb = tau + h, gb = g1[k];
-            if (gb > 0.0) {
-                if (!(transition && g0[k] > 0.0 && hidden_dip(&c, phase, &d, k, tau, g0[k], tau + h, gb, &tb, &gb, &near)))
+            double ta = tau, ga = g0[k], tb = tau + h, gb = g1[k];
+            if (gb > 0.0 && !(transition && ga > 0.0 &&
+                              hidden_dip(&c, phase, &d, k, tau, ga, tau + h, gb, &tb, &gb, &near))) {
+                /* started on the boundary and positive at the end: an excursion that began and
+                 * came back through 0 inside the step (its end is the event) is looked for
+                 * between the probes after it became positive */
+                if (!(transition && ga <= 0.0 && excursion_end(&c, phase, &d, k, tau, h, gb, &ta, &ga, &tb, &gb,
+                                                                near.delta)))
                     continue;
-            }
-            double ta = tau, ga = g0[k];
-            if (ga <= 0.0) {
+            } else if (ga <= 0.0) {
                 /* started on the boundary: the crossing counts only if the indicator became
                  * positive inside the step */
                 if (!transition || gb == 0.0) continue;
-                double yt[MAX_NY], gt[MAX_GUARDS];
-                for (int j = 1; j < 8 && ga <= 0.0; j++) {
-                    double tj = tau + h * j / 8.0;
-                    dense_eval_n(&d, tj, yt, c.nx);
-                    indicators(&c, phase, tj, yt, gt);
-                    if (gt[k] > 0.0) { ta = tj; ga = gt[k]; }
-                }
+                double gt[9];
+                probe(&c, phase, &d, k, tau, h, gt);
+                for (int j = 1; j < PROBES && ga <= 0.0; j++)
+                    if (gt[j] > 0.0) { ta = tau + h * j / PROBES; ga = gt[j]; }
                 if (ga <= 0.0) {
                     /* never positive: in contact an uplift now; rocking that never developed
                      * settles into full contact at the end of the step */
@@ -559,9 +683,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             sum[SUM_N_UPLIFTS] += 1; phase = up;
             continue;
         }
-        if (!settle && kind == GUARD_PEAK) {
-            double th = fabs(y[c.m->theta_index]);
-            if (th > sum[SUM_THETA_MAX]) { sum[SUM_THETA_MAX] = th; sum[SUM_TAU_THETA_MAX] = tau; }
+        if (!settle && kind == GUARD_PEAK) {  /* the step was cut at the peak; track() noted it */
             continue;
         }
         if (!settle && kind == GUARD_OVERTURN) {

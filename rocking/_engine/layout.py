@@ -58,7 +58,10 @@ CFG = _layout(
     "OVERTURN_ANGLE",    # |theta| at which the run ends, overturned [rad]
     "RETURN_RATIO",      # back to full contact when the reachable amplitude is below this x alpha [-]
     "CLEARANCE_RATIO",   # the model ends when the mass comes this close (x B) to the pivot's vertical [-]
-    "RTOL", "ATOL", "H_MAX", "TAU_END",
+    "RTOL", "ATOL",
+    "H_MAX",             # the longest step while the excitation acts [-]
+    "H_MAX_FREE",        # the longest step once a pulse has ended [-]
+    "TAU_END",
     "TABLE_TAU0", "TABLE_DTAU",  # the first sample of a record and its interval [-]
     "ZENO_DTAU",         # impacts closer than this in tau end the rocking [-]
     ("PARAMS", MAX_PARAMS),
