@@ -182,12 +182,16 @@ static void dense_complete(dense_t *d) {
         for (int i = 0; i < ny; i++) yt[i] = d->y0[i] + d->h * yt[i];
         rhs(d->c, d->phase, d->tau0 + RK8_C[s] * d->h, yt, d->k[s]);
     }
-    for (int m = 0; m < 4; m++)
-        for (int i = 0; i < ny; i++) {
-            double acc = 0.0;
-            for (int j = 0; j < 16; j++) acc += RK8_D[m][j] * d->k[j][i];
-            d->r[3 + m][i] = d->h * acc;
+    /* the sums of the stages in the order of the stages, over the non-zero coefficients */
+    double acc[4][MAX_NY] = {{0.0}};
+    for (int j = 0; j < 16; j++)
+        for (int m = 0; m < 4; m++) {
+            double dm = RK8_D[m][j];
+            if (dm == 0.0) continue;
+            for (int i = 0; i < ny; i++) acc[m][i] += dm * d->k[j][i];
         }
+    for (int m = 0; m < 4; m++)
+        for (int i = 0; i < ny; i++) d->r[3 + m][i] = d->h * acc[m][i];
     d->full = 1;
 }
 
@@ -236,19 +240,24 @@ static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y
         for (i = 0; i < ny; i++) yt[i] = y[i] + h * yt[i];
         rhs(c, phase, tau + RK8_C[s] * h, yt, d->k[s]);
     }
-    for (i = 0; i < ny; i++) {
-        double acc = 0.0;
-        for (int j = 0; j < RK8_STAGES; j++) acc += RK8_B[j] * d->k[j][i];
-        y1[i] = y[i] + h * acc;
+    /* the sums over the stages in their order, over the non-zero weights only */
+    double acc[MAX_NY] = {0.0}, a5[MAX_NY] = {0.0}, a3[MAX_NY] = {0.0};
+    for (int j = 0; j < RK8_STAGES; j++) {
+        double b = RK8_B[j];
+        if (b != 0.0) for (i = 0; i < ny; i++) acc[i] += b * d->k[j][i];
     }
+    for (i = 0; i < ny; i++) y1[i] = y[i] + h * acc[i];
     rhs(c, phase, tau + h, y1, d->k[RK8_STAGES]);
     memcpy(k13, d->k[RK8_STAGES], sizeof(double) * ny);
+    for (int j = 0; j <= RK8_STAGES; j++) {
+        double w5 = RK8_E5[j], w3 = RK8_E3[j];
+        if (w5 != 0.0) for (i = 0; i < ny; i++) a5[i] += w5 * d->k[j][i];
+        if (w3 != 0.0) for (i = 0; i < ny; i++) a3[i] += w3 * d->k[j][i];
+    }
     double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], e5 = 0.0, e3 = 0.0;
     for (i = 0; i < ny; i++) {
-        double a5 = 0.0, a3 = 0.0;
-        for (int j = 0; j <= RK8_STAGES; j++) { a5 += RK8_E5[j] * d->k[j][i]; a3 += RK8_E3[j] * d->k[j][i]; }
         double sc = atol + rtol * fmax(fabs(y[i]), fabs(y1[i]));
-        e5 += (a5 / sc) * (a5 / sc); e3 += (a3 / sc) * (a3 / sc);
+        e5 += (a5[i] / sc) * (a5[i] / sc); e3 += (a3[i] / sc) * (a3[i] / sc);
         double dy = y1[i] - y[i];
         d->r[0][i] = dy; d->r[1][i] = h * k1[i] - dy; d->r[2][i] = 2.0 * dy - h * (k1[i] + k13[i]);
     }
