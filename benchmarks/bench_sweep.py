@@ -18,6 +18,7 @@ import time
 
 import numpy as np
 
+import rocking
 from rocking import bins, maps
 
 STRUCTURES = (4.0, 10.0, 24.0, "rigid")
@@ -33,9 +34,9 @@ def machine():
     return f"{model}, {os.cpu_count()} logical cores, Python {platform.python_version()}"
 
 
-def timed(structure, grid, **options):
+def timed(structure, grid, **execution):
     start = time.perf_counter()
-    ds = maps.bin_maps(structure, *grid, **options)
+    ds = maps.bin_maps(structure, *grid, execution=rocking.Execution(**execution))
     return time.perf_counter() - start, ds
 
 

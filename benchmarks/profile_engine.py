@@ -30,10 +30,10 @@ sys.path.insert(0, {here!r})
 import rocking
 from bench_simulate import cases, TAU_END, P, RTOL
 all_cases = list(cases())
-rocking.simulate(all_cases[0][1], all_cases[0][2], t_end=TAU_END / P, rtol=RTOL)
+rocking.simulate(all_cases[0][1], all_cases[0][2], t_end=TAU_END / P, options=rocking.IntegratorOptions(rtol=RTOL))
 for _ in range({passes}):
     for label, structure, wavelet in all_cases:
-        rocking.simulate(structure, wavelet, t_end=TAU_END / P, rtol=RTOL)
+        rocking.simulate(structure, wavelet, t_end=TAU_END / P, options=rocking.IntegratorOptions(rtol=RTOL))
 """,
     "sweep": """
 import numpy as np
