@@ -204,22 +204,27 @@ def _multi_mass_count(names):
 
 def _initial_state(structure, initial, terms):
     """The model's dimensionless initial state and the starting phase."""
-    names = tables.MODELS[terms.model]["state"]
+    names = terms.spec["state"]
     if initial is None:
         return np.zeros(len(names)), 0
-    n_masses = _multi_mass_count(names)
+    n_masses = _multi_mass_count(names) or (len(names) // 2 - 1 if terms.coordinate_scales is not None else 0)
     if n_masses:
         try:
             values = [float(v) for v in initial]
         except (TypeError, ValueError):
             values = None
         if values is None or len(values) != len(names):
+            if terms.coordinate_scales is not None:
+                raise ValueError(f"initial must be the state {tuple(names)} of the model {terms.name!r} "
+                                 "(coordinates in m or rad, then theta [rad], then their rates [m/s or rad/s]): "
+                                 f"{len(names)} numbers")
             raise ValueError(f"initial must be (u_1..u_{n_masses} [m], theta [rad], u_1'..u_{n_masses}' [m/s], "
                              f"theta' [rad/s]): {len(names)} numbers")
         if not all(math.isfinite(v) for v in values):
             raise ValueError(f"initial state must be finite, got {initial!r}")
         scale, p = terms.length_scale, terms.p
-        factor = np.array([scale] * n_masses + [1.0] + [scale * p] * n_masses + [p])
+        scales = terms.coordinate_scales if terms.coordinate_scales is not None else (scale,) * n_masses
+        factor = np.array([*scales, 1.0, *(c * p for c in scales), p])
         theta, theta_dot = values[n_masses], values[-1]
         phase = int(np.sign(theta)) if theta else int(np.sign(theta_dot))
         return np.array(values) / factor, phase
@@ -302,7 +307,7 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
                      None if t_end is None else p * (t_end - t_origin), options, x0=x0, phase0=phase0,
                      table=exc.table if exc is not None else None,
                      table_tau0=exc.table_tau0 if exc is not None else 0.0,
-                     table_dtau=exc.table_dtau if exc is not None else 1.0)
+                     table_dtau=exc.table_dtau if exc is not None else 1.0, model_table=terms.table)
     cfg, icfg = encoded.cfg[0], encoded.icfg[0]
     tau_end = float(cfg[L.CFG["TAU_END"]])
     if t_eval is None:
@@ -325,7 +330,7 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
     for attempt in range(2):
         if attempt:
             run_cfg = tighter(cfg)
-        raw = engine.run(run_cfg, icfg, encoded.exc[0], encoded.table, tau_out)
+        raw = engine.run(run_cfg, icfg, encoded.exc[0], encoded.table, tau_out, library=terms.library)
         if raw.status == 0:
             break
         t_fail = raw.summary[L.SUM["TAU_FINAL"]] / p
@@ -351,12 +356,12 @@ def _falling_at_end(summary, terms, ground_end):
     or, moving back, with too little energy to climb over it: th_d^2/2 + cos(s theta - alpha) < 1.
     """
     phase = int(summary[L.SUM["PHASE_FINAL"]])
-    alpha = terms.params[0] if terms.model != "linear" else None
+    alpha = terms.alpha
     if phase == 0 or alpha is None:
         return False
     if summary[L.SUM["TAU_FINAL"]] < ground_end:
         return False  # the ground still moves
-    names = tables.MODELS[terms.model]["state"]
+    names = terms.spec["state"]
     x = summary[L.SUM["X_FINAL"]:L.SUM["X_FINAL"] + len(names)]
     s_theta, s_rate = phase * x[names.index("theta")], phase * x[names.index("th_d")]
     return bool(s_theta > alpha and (s_rate >= 0 or s_rate**2 / 2 + math.cos(s_theta - alpha) < 1))
@@ -366,10 +371,14 @@ def _columns(model, values, terms):
     """(u [m], theta [rad], u' [m/s], theta' [rad/s]) from rows of a model's dimensionless
     state; entries the model does not have are 0. For a multi-mass model u and u' hold one
     row per mass."""
-    names = tables.MODELS[model]["state"]
+    names = terms.spec["state"]
     values = np.atleast_2d(values)[:, :len(names)]
     scale, p = terms.length_scale, terms.p
     n_masses = _multi_mass_count(names)
+    if terms.coordinate_scales is not None:  # a user model: (q, theta, q', theta'), q one row each
+        c = np.array(terms.coordinate_scales)[:, None]
+        n = len(c)
+        return [values[:, :n].T * c, values[:, n], values[:, n + 1:-1].T * c * p, values[:, -1] * p]
     if n_masses:
         return [values[:, :n_masses].T * scale, values[:, n_masses], values[:, n_masses + 1:-1].T * scale * p,
                 values[:, -1] * p]
@@ -415,7 +424,7 @@ def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, grou
             angular_momentum_before=lb * momentum_scale, angular_momentum_after=la * momentum_scale,
             inadmissible=bool(flags & inadmissible), returned_to_contact=bool(flags & returned),
             energy_gain=bool(flags & gain)))
-    alpha = terms.params[0] if tables.MODELS[terms.model]["theta_index"] is not None else None
+    alpha = terms.alpha
     residual = float(energy_residual(s, alpha)[0])
     overturned = bool(s[S["OVERTURNED"]])
     falling = not overturned and _falling_at_end(s, terms, ground_end)
@@ -430,9 +439,12 @@ def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, grou
     for message in messages:
         warnings.warn(f"{_describe(structure, excitation, law)}: {message}", RuntimeWarning, stacklevel=3)
     u, theta, u_dot, theta_dot = _columns(terms.model, raw.y, terms)
-    names = tables.MODELS[terms.model]["state"]
+    names = terms.spec["state"]
     n_masses = _multi_mass_count(names)
-    if n_masses:  # one maximum of |u_i| per mass, located exactly by the engine
+    if terms.coordinate_scales is not None:  # one maximum of |q_i| per coordinate [m or rad]
+        u_max = s[S["COORD_ABS_MAX"]:S["COORD_ABS_MAX"] + len(terms.coordinate_scales)] * np.array(
+            terms.coordinate_scales)
+    elif n_masses:  # one maximum of |u_i| per mass, located exactly by the engine
         u_max = s[S["COORD_ABS_MAX"]:S["COORD_ABS_MAX"] + n_masses] * scale
     else:
         u_max = float(s[S["COORD_ABS_MAX"] + names.index("uh")] * scale) if "uh" in names else 0.0

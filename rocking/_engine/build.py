@@ -32,50 +32,64 @@ from rocking.generated import models as tables
 from . import layout as L
 from ..caches import atomic_write, cache_root
 
+def kernel_names(models, excitations=None):
+    """Every generated function a set of model tables and the pulses name, in order [str]."""
+    excitations = tables.EXCITATIONS if excitations is None else excitations
+    return tuple(dict.fromkeys(
+        [name for spec in models.values()
+         for name in (*spec["kernels"].values(), *spec["impact"].values(), spec["contact_map"]) if name]
+        + [name for pulse in excitations.values() for name in (pulse["kernel"], pulse["support"])]))
+
+
 #: The kernels the engine calls, by name: every function a model table or a pulse names.
-KERNELS = tuple(dict.fromkeys(
-    [name for spec in tables.MODELS.values()
-     for name in (*spec["kernels"].values(), *spec["impact"].values(), spec["contact_map"]) if name]
-    + [name for pulse in tables.EXCITATIONS.values() for name in (pulse["kernel"], pulse["support"])]))
+KERNELS = kernel_names(tables.MODELS)
 
 _LOCK = threading.Lock()
 _LIB = None
 _KEY = None
+#: Libraries of user-defined model sets loaded in this process, by build key.
+_LIBRARIES = {}
 
 
-def _kernel_functions():
-    return [generated.BUILDERS[name]() for name in KERNELS]
+def _kernel_functions(names=KERNELS, builders=None):
+    builders = generated.BUILDERS if builders is None else builders
+    return [builders[name]() for name in names]
 
 
-def _kernel_sources():
+def _kernel_sources(models=None, builders=None):
     """The kernels as C (source, header), written by CasADi's code generator, with the engine's
     interface (rocking_interface.h, from rocking._engine.layout) appended to the header and the model
-    table (rocking_models.c) to the source."""
+    table (rocking_models.c) to the source. ``models`` and ``builders`` default to the shipped
+    tables (rocking.generated); a user-defined model brings its own (rocking.usermodel)."""
+    models = tables.MODELS if models is None else models
+    builders = generated.BUILDERS if builders is None else builders
     with tempfile.TemporaryDirectory() as tmp:
         cg = ca.CodeGenerator("rocking_kernels.c", {"with_header": True, "casadi_real": "double"})
-        for fn in _kernel_functions():
+        for fn in _kernel_functions(kernel_names(models), builders):
             if fn.sz_w() > L.WORK or fn.sz_iw() > L.IWORK:
                 raise RuntimeError(f"kernel {fn.name()} needs more work memory than engine.c provides")
             cg.add(fn)
         cg.generate(tmp + os.sep)
         kernels_c = Path(tmp, "rocking_kernels.c").read_text()
         kernels_h = Path(tmp, "rocking_kernels.h").read_text()
-    return kernels_c + model_table_source(), kernels_h + "\n" + L.c_header()
+    return kernels_c + model_table_source(models, builders), kernels_h + "\n" + L.c_header(len(models))
 
 
-def _depends_on_acceleration(name):
+def _depends_on_acceleration(name, builders=None):
     """Whether a guard kernel reads the ground acceleration (its input ``a``)."""
-    fn = generated.BUILDERS[name]()
+    fn = (generated.BUILDERS if builders is None else builders)[name]()
     args = [ca.SX.sym(fn.name_in(i), fn.size1_in(i)) for i in range(fn.n_in())]
     a = args[fn.name_in().index("a")]
     return bool(ca.depends_on(fn.call(args)[0], a))
 
 
-def model_table_source():
-    """rocking_models.c: the model and pulse tables of rocking.generated.models as C data."""
+def model_table_source(models=None, builders=None):
+    """rocking_models.c: the model and pulse tables of rocking.generated.models (or of ``models``,
+    whose kernels ``builders`` makes) as C data."""
+    models = tables.MODELS if models is None else models
     lines = ["", "/* The model tables, written by rocking/_engine/build.py from rocking.generated.models. */"]
-    models = []
-    for name, spec in tables.MODELS.items():
+    entries = []
+    for name, spec in models.items():
         nx = len(spec["state"])
         if nx > L.MAX_NX or len(spec["params"]) > L.MAX_PARAMS or len(spec["energy_terms"]) > L.MAX_ENERGY_TERMS \
                 or max(len(spec["rocking_guards"]), len(spec["contact_guards"])) > L.MAX_GUARDS:
@@ -88,7 +102,7 @@ def model_table_source():
         for phase, role in (("rocking", "rocking_guards"), ("contact", "contact_guards")):
             guards = spec[role]
             fields.append(f".n_{phase}_guards = {len(guards)}")
-            need_a = bool(guards) and _depends_on_acceleration(roles[role])
+            need_a = bool(guards) and _depends_on_acceleration(roles[role], builders)
             fields.append(f".{phase}_guards_need_a = {int(need_a)}")
             items = ", ".join(f"{{GUARD_{g['kind'].upper()}, {g['pivot']}, {g['state_index']}}}" for g in guards)
             fields.append(f".{phase}_guard = {{{items}}}")
@@ -96,9 +110,9 @@ def model_table_source():
         fields.append(f".impact = {{{', '.join(impacts)}}}")
         full = [str(int(law in spec["full_contact_laws"])) for law in L.LAWS]
         fields.append(f".full_contact_law = {{{', '.join(full)}}}")
-        models.append(f"    /* {name} */ {{" + ", ".join(fields) + "}")
+        entries.append(f"    /* {name} */ {{" + ", ".join(fields) + "}")
     lines += ['#include "rocking_kernels.h"',
-              "const model_t rk_models[N_MODELS] = {", ",\n".join(models), "};"]
+              "const model_t rk_models[N_MODELS] = {", ",\n".join(entries), "};"]
     pulses = [f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}}}"
               for name, p in tables.EXCITATIONS.items()]
     lines += ["const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE] = {", ",\n".join(pulses), "};", ""]
@@ -260,6 +274,26 @@ def _library_dir(key):
     return fallback
 
 
+def _open(directory, path):
+    """The library at ``path`` (built in ``directory``) loaded with its argument types, and its
+    code version: the build key and a digest of the compiler that made it."""
+    try:
+        lib = ctypes.CDLL(str(path))
+    except OSError as exc:  # verified bytes that still do not load: another platform's build
+        raise EngineError(f"cannot load the compiled engine {path} ({exc}); remove it with "
+                          "`rocking cache clear --engine --yes` and run again") from None
+    dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
+    lp = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
+    lib.rk_simulate.restype = ctypes.c_int
+    lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, dp, dp,
+                                ctypes.c_long, dp]
+    lib.rk_simulate_batch.restype = ctypes.c_int
+    lib.rk_simulate_batch.argtypes = [ctypes.c_long, dp, lp, dp, ctypes.c_long, dp, ctypes.c_long, dp]
+    # the compiler that made this build (recorded, not run) is part of the code version
+    compiler = _read_regular(directory / "compiler.txt", 4096)
+    return lib, directory.name + "-" + hashlib.sha256(compiler).hexdigest()[:8]
+
+
 def load():
     """The compiled engine (built on first use, then reused from the cache)."""
     global _LIB, _KEY
@@ -271,22 +305,46 @@ def load():
         key = library_key(engine_source, kernels_c)
         directory = _library_dir(key)
         path = _build(directory, engine_source, kernels_c, kernels_h)
-        try:
-            lib = ctypes.CDLL(str(path))
-        except OSError as exc:  # verified bytes that still do not load: another platform's build
-            raise EngineError(f"cannot load the compiled engine {path} ({exc}); remove it with "
-                              "`rocking cache clear --engine --yes` and run again") from None
-        dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
-        lp = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
-        lib.rk_simulate.restype = ctypes.c_int
-        lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, dp, dp,
-                                    ctypes.c_long, dp]
-        lib.rk_simulate_batch.restype = ctypes.c_int
-        lib.rk_simulate_batch.argtypes = [ctypes.c_long, dp, lp, dp, ctypes.c_long, dp, ctypes.c_long, dp]
-        # the compiler that made this build (recorded, not run) is part of the code version
-        compiler = _read_regular(directory / "compiler.txt", 4096)
-        _LIB, _KEY = lib, key + "-" + hashlib.sha256(compiler).hexdigest()[:8]
-        return lib
+        _LIB, _KEY = _open(directory, path)
+        return _LIB
+
+
+@dataclass(frozen=True)
+class Library:
+    """A compiled engine for a set of model tables of its own (a user-defined model): the loaded
+    library, its code version and the tables in the order of its ``rk_models[]``."""
+
+    lib: object
+    code_version: str
+    models: dict
+    path: str
+
+    def state_size(self, index):
+        """The number of entries of the state of model ``index`` of this library [-]."""
+        return len(list(self.models.values())[index]["state"])
+
+
+def load_models(models, builders, label, digest=""):
+    """The engine compiled with the model tables ``models`` (name -> table, as in
+    rocking.generated.models) whose kernels ``builders`` (name -> a function returning the
+    casadi.Function) make, beside the shipped pulses; built on first use and cached like the
+    engine, under ``<cache>/engine/<label>-<key>``. The key hashes the engine's C source, the
+    generated C of the kernels and tables, ``digest`` (of the generated files), CasADi, the
+    compiler's name and the flags: any change of the model builds anew, never reuses."""
+    all_builders = {**generated.BUILDERS, **builders}
+    with _LOCK:
+        engine_source = resources.files("rocking._engine").joinpath("engine.c").read_text()
+        kernels_c, kernels_h = _kernel_sources(models, all_builders)
+        key = f"{label}-" + library_key(engine_source, kernels_c + "\0" + digest)
+        found = _LIBRARIES.get(key)
+        if found is not None:
+            return found
+        directory = _library_dir(key)
+        path = _build(directory, engine_source, kernels_c, kernels_h)
+        lib, version = _open(directory, path)
+        library = Library(lib, version, dict(models), str(path))
+        _LIBRARIES[key] = library
+        return library
 
 
 def code_version():
@@ -313,9 +371,10 @@ def state_size(model):
     return len(tables.MODELS[model]["state"])
 
 
-def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256):
-    """One call of the compiled engine; grows the event log and calls again if it overflowed."""
-    lib = load()
+def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None):
+    """One call of the compiled engine (or of a user model's ``library``, a :class:`Library`);
+    grows the event log and calls again if it overflowed."""
+    lib = load() if library is None else library.lib
     cfg = np.ascontiguousarray(cfg, dtype=np.float64)
     icfg = np.ascontiguousarray(icfg, dtype=np.int64)
     if cfg.shape != (L.CFG.n,) or icfg.shape != (L.ICFG.n,):
@@ -325,7 +384,8 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256):
     n_table = len(table) if icfg[L.ICFG["EXCITATION"]] == L.EXCITATIONS["table"] else 0
     out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
     n_out = len(out_tau)
-    nx = state_size(list(L.MODELS)[int(icfg[L.ICFG["MODEL"]])])
+    index = int(icfg[L.ICFG["MODEL"]])
+    nx = state_size(list(L.MODELS)[index]) if library is None else library.state_size(index)
     while True:
         out_y = np.zeros((n_out, nx))
         out_aux = np.zeros((n_out, L.AUX.n))
@@ -341,14 +401,15 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256):
     return RawRun(status, summary, out_y[:filled], out_aux[:filled], ev[:n_ev], n_ev)
 
 
-def run_batch(cfgs, icfgs, exc_params, table=()):
+def run_batch(cfgs, icfgs, exc_params, table=(), library=None):
     """Many simulations in one compiled call; returns the (n, SUM.n) summaries.
 
     ``cfgs`` (n, CFG.n), ``icfgs`` (n, ICFG.n) and ``exc_params`` (n, k) hold one case a
     row; every case shares the record ``table`` (for EXCITATIONS["table"] cases). The call
-    releases the GIL, so threads run batches in parallel.
+    releases the GIL, so threads run batches in parallel. ``library``: a user model's
+    :class:`Library` (default: the shipped engine).
     """
-    lib = load()
+    lib = load() if library is None else library.lib
     cfgs = np.ascontiguousarray(cfgs, dtype=np.float64)
     icfgs = np.ascontiguousarray(icfgs, dtype=np.int64)
     exc_params = np.ascontiguousarray(exc_params, dtype=np.float64)

@@ -112,11 +112,30 @@ class ModelTerms:
     p: float
     length_scale: float
     energy_scale: float = None
+    #: a user-defined model (rocking.usermodel): its own table, compiled library, slenderness
+    #: [rad], the scale of each coordinate of its state [m or 1] and its name
+    table: dict = None
+    library: object = None
+    rocking_alpha: float = None
+    coordinate_scales: tuple = None
+    label: str = None
 
     @property
     def name(self):
-        """The model's name in the one vocabulary (MODEL_TABLES)."""
-        return MODEL_NAMES[self.model]
+        """The model's name in the one vocabulary (MODEL_TABLES), or a user model's name."""
+        return self.label if self.table is not None else MODEL_NAMES[self.model]
+
+    @property
+    def spec(self):
+        """The model's table (rocking.generated.models, or a user model's own)."""
+        return self.table if self.table is not None else tables.MODELS[self.model]
+
+    @property
+    def alpha(self):
+        """The slenderness of a rocking model [rad]; None for a model that does not rock."""
+        if self.rocking_alpha is not None:
+            return self.rocking_alpha
+        return self.params[0] if self.spec["theta_index"] is not None else None
 
 
 def model_terms(structure):
@@ -125,6 +144,8 @@ def model_terms(structure):
     from ..multimass import MultiMassStructure
     from ..structures import FlexibleStructure, LinearOscillator, RigidBlock
 
+    if hasattr(structure, "model_terms"):  # a user-defined model (rocking.usermodel) knows its own
+        return structure.model_terms()
     if isinstance(structure, MultiMassStructure):
         # energies of the multi-mass tables are over M R^2 p^2 (derive/multimass.py)
         return ModelTerms(structure.model_name, structure.model_params(), structure.p, structure.R,
@@ -289,7 +310,7 @@ class Encoded:
 
 
 def encode(model, params, impact, restitution, excitation, exc_params, tau_end, options, *,
-           x0=None, phase0=0, table=None, table_tau0=0.0, table_dtau=1.0, free_tau=None):
+           x0=None, phase0=0, table=None, table_tau0=0.0, table_dtau=1.0, free_tau=None, model_table=None):
     """Lay n cases of one model under one kind of excitation into the engine's arrays.
 
     model : a model table name; params (n, k) or (k,): its dimensionless parameters;
@@ -297,11 +318,13 @@ def encode(model, params, impact, restitution, excitation, exc_params, tau_end, 
     exc_params (n, m) or (m,); tau_end : the end of each run in tau (scalar or (n,)), or
     None for the end of the excitation plus ``free_tau`` (default DEFAULT_FREE_TAU);
     options : IntegratorOptions; x0 (n, nx) or (nx,) and phase0 (0, +1, -1): the initial
-    state; table : a record's samples over g, from tau = table_tau0 every table_dtau.
+    state; table : a record's samples over g, from tau = table_tau0 every table_dtau;
+    model_table : a user-defined model's own table (its library holds it as model 0), whose
+    parameters its structure object checks (here only for being finite).
     """
-    if model not in tables.MODELS:
+    if model_table is None and model not in tables.MODELS:
         raise ValueError(f"unknown model {model!r}; the engine runs {sorted(tables.MODELS)}")
-    spec = tables.MODELS[model]
+    spec = tables.MODELS[model] if model_table is None else model_table
     check_impact_law(impact, restitution)
     if not isinstance(options, IntegratorOptions):
         raise ValueError("options must be an IntegratorOptions")
@@ -313,7 +336,7 @@ def encode(model, params, impact, restitution, excitation, exc_params, tau_end, 
     n = max(len(params), len(exc_params), np.size(tau_end) if tau_end is not None else 1)
     params = np.broadcast_to(params, (n, params.shape[1]))
     exc_params = np.broadcast_to(exc_params, (n, exc_params.shape[1]))
-    _check_parameters(spec["params"], params, f"model {model!r}")
+    _check_parameters(spec["params"] if model_table is None else (), params, f"model {model!r}")
     if restitution is not None and not 0 <= restitution <= 1:
         raise ValueError(f"restitution must be in [0, 1], got {restitution!r}")
 
@@ -371,7 +394,7 @@ def encode(model, params, impact, restitution, excitation, exc_params, tau_end, 
     cfg[:, C["ZENO_DTAU"]] = ZENO_DTAU
     cfg[:, C["PARAMS"]:C["PARAMS"] + params.shape[1]] = params
     cfg[:, C["X0"]:C["X0"] + nx] = x0
-    icfg[:, I["MODEL"]] = L.MODELS[model]
+    icfg[:, I["MODEL"]] = L.MODELS[model] if model_table is None else 0
     icfg[:, I["LAW"]] = L.LAWS[impact]
     icfg[:, I["EXCITATION"]] = L.EXCITATIONS[excitation]
     icfg[:, I["PHASE0"]] = phase0

@@ -113,8 +113,11 @@ def _codes(prefix, codes):
     return "enum { " + ", ".join(f"{prefix}_{k.upper()} = {v}" for k, v in codes.items()) + " };"
 
 
-def c_header():
-    """rocking_interface.h: the layouts, codes and table types above, as C."""
+def c_header(n_models=None):
+    """rocking_interface.h: the layouts, codes and table types above, as C; ``n_models`` is the
+    length of the model table compiled with it (default: the shipped tables; a user-defined model
+    is compiled with a table of its own)."""
+    n_models = len(MODELS) if n_models is None else n_models
     kernels = "\n".join(f"    kernel_fn {role};" for role in KERNEL_ROLES)
     return f"""/* The engine's interface, generated from rocking/_engine/layout.py: do not edit. It follows
  * the kernels' declarations in rocking_kernels.h, whose types (casadi_real, casadi_int) it uses. */
@@ -129,7 +132,7 @@ def c_header():
 #define MAX_ENERGY_TERMS {MAX_ENERGY_TERMS}
 #define WORK {WORK}
 #define IWORK {IWORK}
-#define N_MODELS {len(MODELS)}
+#define N_MODELS {n_models}
 #define N_LAWS {len(LAWS)}
 #define N_EXCITATIONS {len(EXCITATIONS)}
 

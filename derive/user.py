@@ -1,0 +1,636 @@
+"""User-defined planar rocking models, derived from their Lagrangians with the shipped pieces.
+
+A user describes a structure on a massless rigid base of half-width B that rocks on its two
+corners (x = +B and x = -B at the base's underside, y = 0): its generalised coordinates (the
+rocking angle theta and the others, lengths or angles), the bodies it carries (point masses,
+optionally with a moment of inertia) with their positions written in the base's frame, the
+potential energy of its springs and a Rayleigh dissipation function (both in the base's
+frame), and its parameters with their physical dimensions. :func:`derive` then builds, with the
+same mechanics as ``derive/flexible.py`` and ``derive/multimass.py``:
+
+* the kinetic and gravitational energy of each phase from the bodies (rocking on corner s:
+  X = x_g + sB + (x - sB) cos(theta) + y sin(theta), Y = -(x - sB) sin(theta) + y cos(theta);
+  full contact: X = x_g + x, Y = y), Lagrange's equations in mass-matrix form for rocking on
+  either corner (s^2 = 1) and for full contact, checked against each other;
+* the corner reactions in full contact (the Lagrange multiplier of the constraint that holds
+  the other corner down) and the uplift guards, energies, powers, angular momenta;
+* the four impact laws generalised from their assumptions (docs/impact-laws.md, "User-defined
+  models"), with the energy change of each in closed form where its sign is known.
+
+Dimensionless form: the units are the total mass M, the half diagonal R = sqrt(B^2 + h_c^2) of
+the centroid h_c of the bodies at rest and 1/p with p^2 = g M R / I_O (I_O the moment of
+inertia at rest about a corner, averaged over the two corners) -- the rigid body of the same
+bodies, as for the multi-mass model. Because every expression is dimensionally homogeneous, the
+dimensionless model is the dimensional one evaluated with each parameter over its scale
+M^a R^b p^-c (from its declared dimension) and gravity g / (R p^2): no symbolic mapping is
+needed, and two structures with the same groups give the same dimensionless response.
+"""
+
+import functools
+import hashlib
+import keyword
+import re
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from . import symbols as S
+from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, time_derivative
+
+__all__ = ["Coordinate", "Parameter", "Body", "RockingModel", "DerivedUserModel", "derive", "DIMENSIONS"]
+
+#: Named physical dimensions of a parameter: exponents of (mass, length, time).
+DIMENSIONS = {
+    "dimensionless": (0, 0, 0), "angle": (0, 0, 0), "mass": (1, 0, 0), "length": (0, 1, 0),
+    "time": (0, 0, 1), "frequency": (0, 0, -1), "stiffness": (1, 0, -2), "damping": (1, 0, -1),
+    "inertia": (1, 2, 0), "rotational_stiffness": (1, 2, -2), "rotational_damping": (1, 2, -1),
+    "acceleration": (0, 1, -2), "force": (1, 1, -2),
+}
+#: Coordinate kinds: what their dimensionless state is (a length over R, an angle as it is).
+COORDINATE_KINDS = ("rocking", "length", "angle")
+#: Symbol names the derivation uses for itself.
+RESERVED = {"theta", "th_d", "s", "a", "r", "g", "x_g", "x_g_d", "theta_over", "clearance_ratio", "lam",
+            # the generated functions' own names: input vectors, the casadi module
+            "x", "params", "limits", "s_new", "tau", "ca", "theta_d_plus", "B_half_width"}
+#: Names of the common subexpressions in generated code (c0, c1, ...): not for user symbols.
+_CSE_NAME = re.compile(r"c\d+")
+
+_xg, _xg_d = sp.symbols("x_g x_g_d", real=True)
+#: Gravity [m/s^2]: the last parameter of every user model (the toolkit supplies it).
+GRAVITY = sp.Symbol("g", positive=True)
+
+
+@dataclass(frozen=True)
+class Coordinate:
+    """A generalised coordinate and its rate (SymPy symbols).
+
+    ``kind``: "rocking" for the base's rotation theta [rad] (exactly one coordinate),
+    "length" [m] or "angle" [rad] for the others. ``doc`` says what it is.
+    """
+
+    symbol: sp.Symbol
+    kind: str
+    rate: sp.Symbol = None
+    doc: str = ""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A parameter (a SymPy symbol) with its physical dimension: a name of :data:`DIMENSIONS`
+    or the exponents (mass, length, time), e.g. (1, 0, -2) for a stiffness [N/m]."""
+
+    symbol: sp.Symbol
+    dimension: object
+    doc: str = ""
+
+    @property
+    def exponents(self):
+        """(mass, length, time) exponents of the dimension [-]."""
+        if isinstance(self.dimension, str):
+            return DIMENSIONS[self.dimension]
+        return tuple(self.dimension)
+
+
+@dataclass(frozen=True)
+class Body:
+    """A point mass ``mass`` [kg] at (x, y) [m] in the base's frame (x from the base's centre
+    towards the right corner, y up from the base's underside), functions of the coordinates
+    other than theta; optionally a moment of inertia ``inertia`` [kg m^2] about its centre of
+    mass and its angle ``angle`` [rad] relative to the base (counter-clockwise)."""
+
+    mass: object
+    x: object
+    y: object
+    inertia: object = 0
+    angle: object = 0
+    name: str = ""
+
+
+@dataclass(frozen=True)
+class RockingModel:
+    """A planar rocking model defined by its user (see the module docstring).
+
+    Parameters
+    ----------
+    name : a Python identifier naming the model (its kernels are ``user_<name>_*``)
+    coordinates : the generalised coordinates (:class:`Coordinate`), one of kind "rocking"
+    bodies : the bodies it carries (:class:`Body`), positions in the base's frame [m]
+    half_width : B, half the width of the base: a length parameter or an expression [m]
+    parameters : every parameter (:class:`Parameter`) the expressions use, in order
+    potential : potential energy of the springs, in the base's frame (gravity is added from
+        the bodies) [J]
+    dissipation : Rayleigh dissipation function of the rates, in the base's frame [W]
+    title : a sentence saying what the model is
+    """
+
+    name: str
+    coordinates: tuple
+    bodies: tuple
+    half_width: object
+    parameters: tuple
+    potential: object = 0
+    dissipation: object = 0
+    title: str = ""
+
+
+def _sym(expr):
+    return sp.sympify(expr)
+
+
+def _ordered_names(symbols):
+    return sorted(str(x) for x in symbols)
+
+
+def validate(model):
+    """Collect every problem of a :class:`RockingModel` into one ValueError; returns the
+    (theta coordinate, other coordinates) on success."""
+    problems = []
+    if not (isinstance(model.name, str) and model.name.isidentifier() and model.name.isascii()):
+        problems.append(f"name must be a Python identifier, got {model.name!r}")
+    coords = tuple(model.coordinates)
+    for c in coords:
+        if not isinstance(c, Coordinate):
+            problems.append(f"coordinates must be Coordinate objects, got {c!r}")
+    coords = tuple(c for c in coords if isinstance(c, Coordinate))
+    rocking = [c for c in coords if c.kind == "rocking"]
+    if len(rocking) != 1:
+        problems.append(f"exactly one coordinate must be the rocking angle theta (kind='rocking'), got "
+                        f"{len(rocking)}: add Coordinate(theta, 'rocking', rate=theta_d)" if not rocking else
+                        f"exactly one coordinate may be the rocking angle, got {[str(c.symbol) for c in rocking]}")
+    for c in coords:
+        if c.kind not in COORDINATE_KINDS:
+            problems.append(f"coordinate {c.symbol}: kind must be one of {COORDINATE_KINDS}, got {c.kind!r}")
+        if not isinstance(c.symbol, sp.Symbol) or not isinstance(c.rate, sp.Symbol):
+            problems.append(f"coordinate {c.symbol!r}: the coordinate and its rate must be SymPy symbols "
+                            f"(rate={c.rate!r})")
+    others = tuple(c for c in coords if c.kind != "rocking")
+    if not others:
+        problems.append("a user model needs at least one coordinate beside theta (a rigid block is "
+                        "rocking.RigidBlock)")
+    params = tuple(model.parameters)
+    for p in params:
+        if not isinstance(p, Parameter) or not isinstance(p.symbol, sp.Symbol):
+            problems.append(f"parameters must be Parameter objects of SymPy symbols, got {p!r}")
+        elif isinstance(p.dimension, str) and p.dimension not in DIMENSIONS:
+            problems.append(f"parameter {p.symbol}: unknown dimension {p.dimension!r}; use one of "
+                            f"{sorted(DIMENSIONS)} or the exponents (mass, length, time)")
+        elif not isinstance(p.dimension, str) and (len(tuple(p.dimension)) != 3 or not all(
+                isinstance(e, int) for e in p.dimension)):
+            problems.append(f"parameter {p.symbol}: a dimension is a name or three integer exponents "
+                            f"(mass, length, time), got {p.dimension!r}")
+    params = tuple(p for p in params if isinstance(p, Parameter) and isinstance(p.symbol, sp.Symbol))
+    bodies = tuple(model.bodies)
+    if not bodies or not all(isinstance(b, Body) for b in bodies):
+        problems.append("bodies must be a non-empty sequence of Body objects")
+        bodies = tuple(b for b in bodies if isinstance(b, Body))
+    names = [str(x) for c in coords for x in (c.symbol, c.rate) if x is not None] + [str(p.symbol) for p in params]
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        problems.append(f"names used twice among coordinates, rates and parameters: {duplicates}")
+    clash = sorted(n for n in names if n in RESERVED and not any(n in (str(c.symbol), str(c.rate)) for c in rocking))
+    clash += sorted(n for n in names if _CSE_NAME.fullmatch(n) or keyword.iskeyword(n) or not n.isidentifier()
+                    or n.endswith("_dd_"))
+    if clash:
+        problems.append(f"these names are the derivation's own: {clash}; rename them (gravity g is supplied "
+                        "by the toolkit and added from the bodies)")
+    if len(params) + 1 > 23:
+        problems.append(f"the engine takes at most 22 parameters, got {len(params)}")
+    if 2 * len(coords) > 16:
+        problems.append(f"the engine takes at most 8 coordinates, got {len(coords)}")
+    if problems:
+        raise ValueError("RockingModel " + repr(model.name) + ": " + "; ".join(problems))
+
+    theta_c = rocking[0]
+    q = {c.symbol for c in others}
+    qd = {c.rate for c in others}
+    known = {p.symbol for p in params}
+    banned_theta = {theta_c.symbol, theta_c.rate}
+
+    def check(expr, what, allowed):
+        try:
+            expr = _sym(expr)
+        except (sp.SympifyError, TypeError):
+            problems.append(f"{what} is not a SymPy expression: {expr!r}")
+            return
+        free = expr.free_symbols
+        if free & banned_theta:
+            problems.append(f"{what} depends on the rocking angle or its rate: it must be written in the "
+                            "base's frame (the toolkit adds the rocking)")
+        unknown = free - allowed - banned_theta
+        if unknown:
+            problems.append(f"{what} uses unknown parameters {_ordered_names(unknown)}: declare each as a "
+                            "Parameter (or a Coordinate)")
+
+    for i, b in enumerate(bodies):
+        label = f"body {b.name or i}"
+        for attr in ("mass", "inertia"):
+            check(getattr(b, attr), f"{label}'s {attr}", known)
+        for attr in ("x", "y", "angle"):
+            check(getattr(b, attr), f"{label}'s {attr}", known | q)
+    check(model.half_width, "half_width", known)
+    check(model.potential, "potential", known | q)
+    check(model.dissipation, "dissipation", known | q | qd)
+    if problems:
+        raise ValueError("RockingModel " + repr(model.name) + ": " + "; ".join(problems))
+    used = set()
+    for expr in [model.half_width, model.potential, model.dissipation] + [
+            _sym(getattr(b, a)) for b in bodies for a in ("mass", "x", "y", "inertia", "angle")]:
+        used |= _sym(expr).free_symbols
+    for c in others:
+        if c.symbol not in used:
+            problems.append(f"coordinate {c.symbol} moves no body and stores no energy")
+    if problems:
+        raise ValueError("RockingModel " + repr(model.name) + ": " + "; ".join(problems))
+    return theta_c, others
+
+
+def _expand(expr):
+    """Expanded, s reduced with s^2 = 1, sin(theta)^2 written as 1 - cos(theta)^2."""
+    expr = sp.expand(expr)
+    expr = sp.expand(expr.subs({sp.sin(S.theta) ** 2: 1 - sp.cos(S.theta) ** 2}))
+    return reduce_pivot_sign(expr) if expr.has(S.s) else expr
+
+
+def solve_symmetric(M, F):
+    """x with M x = F for a symmetric positive-definite M, by Gaussian elimination without
+    pivoting (stable for such M), entries expanded after each step so that exact cancellations
+    happen symbolically; returns (x, the pivots, whose product is det M)."""
+    n = M.rows
+    A, b = M.as_mutable(), F.as_mutable()
+    pivots = []
+    for k in range(n):
+        pivot = A[k, k]
+        if pivot == 0:
+            raise ValueError("the mass matrix is singular: a coordinate carries no inertia")
+        pivots.append(pivot)
+        for i in range(k + 1, n):
+            f = sp.cancel(A[i, k] / pivot)
+            if f == 0:
+                continue
+            for j in range(k, n):
+                A[i, j] = _expand(A[i, j] - f * A[k, j])
+            b[i] = _expand(b[i] - f * b[k])
+    x = [sp.Integer(0)] * n
+    for i in reversed(range(n)):
+        x[i] = (b[i] - sum((A[i, j] * x[j] for j in range(i + 1, n)), sp.Integer(0))) / A[i, i]
+    return x, pivots
+
+
+@dataclass
+class DerivedUserModel:
+    """Every derived piece of a user model (dimensional expressions that are also its
+    dimensionless form, see the module docstring); the state is (q, theta, q', theta')."""
+
+    model: RockingModel
+    coordinates: tuple      # the coordinates other than theta, in order (Coordinate)
+    state: tuple            # (q_1..q_n, theta, q_1'..q_n', th_d)
+    params: tuple           # the parameters' symbols, then g
+    mass_matrix: sp.Matrix  # rocking on s, q = (q_1..q_n, theta)
+    forcing: sp.Matrix
+    pivots: list            # of the elimination of the rocking mass matrix: det M is their product
+    rhs: sp.Matrix
+    contact_mass_matrix: sp.Matrix
+    contact_forcing: sp.Matrix
+    contact_rhs: sp.Matrix
+    uplift_guards: sp.Matrix  # (rock on right, rock on left): reaction over M g of the corner that lifts
+    energy: sp.Matrix       # (kinetic, gravitational, elastic) rocking on s, frame of the ground
+    contact_energy: sp.Matrix
+    rest_energy: sp.Expr
+    power: sp.Matrix        # (ground, damping)
+    contact_power: sp.Matrix
+    angular_momentum: sp.Matrix  # about the (right, left) corner, rocking on s
+    impact: dict            # law -> (q'+ tuple, theta'+)
+    impact_full_contact: dict
+    impact_energy_change: dict
+    assumptions: dict
+    scales: dict            # total_mass, centroid_height, R, rotational_inertia, p, alpha: of the dimensional params
+    alpha: sp.Expr          # atan(B/h_c) in the dimensionless parameters
+    residuals: list = field(default_factory=list)
+
+
+def _kinematics(bodies, s, theta):
+    """Per body: (X, Y, absolute angle) while rocking on s (x_g included) and in full contact."""
+    rocking, contact = [], []
+    for b in bodies:
+        x, y, phi = _sym(b.x), _sym(b.y), _sym(b.angle)
+        rocking.append((_xg + s * B_ + (x - s * B_) * sp.cos(theta) + y * sp.sin(theta),
+                        -(x - s * B_) * sp.sin(theta) + y * sp.cos(theta), phi - theta))
+        contact.append((_xg + x, y, phi))
+    return rocking, contact
+
+
+B_ = sp.Symbol("B_half_width", positive=True)  # placeholder for the half-width expression
+
+
+@functools.lru_cache(maxsize=32)
+def _derive_cached(model):
+    return _derive(model)
+
+
+def derive(model):
+    """Derive a :class:`RockingModel` (ValueError on bad input); cached per definition."""
+    validate(model)
+    try:
+        hash(model)
+    except TypeError:  # an unhashable definition (lists inside): derive without the cache
+        return _derive(model)
+    return _derive_cached(model)
+
+
+def _derive(model):
+    theta_c, others = validate(model)
+    to_std = {theta_c.symbol: S.theta, theta_c.rate: S.th_d}
+    subs = {**to_std, B_: _sym(model.half_width)}
+    bodies = tuple(model.bodies)
+    n = len(others)
+    q = tuple(c.symbol for c in others)
+    qd = tuple(c.rate for c in others)
+    qdd = tuple(sp.Symbol(f"{c.symbol}_dd_", real=True) for c in others)
+    th_dd = sp.Symbol("th_dd_", real=True)
+    coords, rates, accels = (*q, S.theta), (*qd, S.th_d), (*qdd, th_dd)
+    g = GRAVITY
+    ground = ((_xg, _xg_d), (_xg_d, S.a * g))
+    masses = [_sym(b.mass) for b in bodies]
+    inertias = [_sym(b.inertia) for b in bodies]
+
+    def d_dt(expr):
+        return time_derivative(expr, coords, rates, accels, ground[:1])
+
+    V_user = _sym(model.potential)
+    R_user = _sym(model.dissipation)
+    rocking, contact = _kinematics(bodies, S.s, S.theta)
+    rocking = [tuple(_sym(c).subs(subs) for c in k) for k in rocking]
+    contact = [tuple(_sym(c).subs(subs) for c in k) for k in contact]
+    B = _sym(model.half_width)
+
+    def energies(kin):
+        vel = [(d_dt(X), d_dt(Y), d_dt(phi)) for X, Y, phi in kin]
+        T = sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vel)),
+                sp.Integer(0)) / 2
+        Vg = g * sum((m * Y for m, (_, Y, _) in zip(masses, kin)), sp.Integer(0))
+        return vel, T, Vg
+
+    vel, T, Vg = energies(rocking)
+    residuals = [_expand(r) for r in lagrange_equations(T - Vg - V_user, R_user, coords, rates, accels, ground)]
+    if any(r.has(_xg) or r.has(_xg_d) for r in residuals):
+        raise AssertionError("ground displacement or velocity left in the equations of motion")
+    M, F = mass_matrix_form(residuals, accels)
+    M, F = M.applyfunc(_expand), F.applyfunc(_expand)
+    if (M - M.T).applyfunc(_expand) != sp.zeros(n + 1, n + 1):
+        raise AssertionError("the rocking mass matrix is not symmetric")
+    x, pivots = solve_symmetric(M, F)
+    rhs = sp.Matrix([*qd, S.th_d, *x])
+
+    # Full contact: the base stays down, theta = 0.
+    vel_c, Tc, Vgc = energies(contact)
+    c_res = lagrange_equations(Tc - Vgc - V_user, R_user, q, qd, qdd, ground)
+    Mc, Fc = mass_matrix_form([_expand(r) for r in c_res], qdd)
+    Mc, Fc = Mc.applyfunc(_expand), Fc.applyfunc(_expand)
+    at_rest_angle = {S.theta: 0, S.th_d: 0}
+    for i in range(n):  # the rocking equations at theta = theta' = theta'' = 0 are full contact's
+        for j in range(n):
+            if _expand(M[i, j].subs(at_rest_angle) - Mc[i, j]) != 0:
+                raise AssertionError("the rocking mass matrix at theta = 0 is not full contact's")
+        if _expand(F[i].subs(at_rest_angle) - Fc[i]) != 0:
+            raise AssertionError("the rocking forcing at theta = 0 is not full contact's")
+    xc, contact_pivots = solve_symmetric(Mc, Fc)
+    contact_rhs = sp.Matrix([*qd, 0, *xc, 0])
+
+    # Corner reactions in full contact: rocking about -k, the constraint that corner k stays
+    # down (its height -(kB + kB) sin(theta) = 0) held by the multiplier lam, its upward force.
+    total_mass = sum(masses, sp.Integer(0))
+    reactions = {}
+    for k in (1, -1):
+        pivot = -k
+        row = (sum((M[n, j] * xc[j] for j in range(n)), sp.Integer(0)) - F[n]).subs(S.s, pivot).subs(at_rest_angle)
+        dphi = -2 * k * B  # d(height of corner k)/d(theta) at theta = 0, rocking on -k
+        reactions[k] = row / dphi
+    uplift = sp.Matrix([reactions[-1] / (total_mass * g), reactions[1] / (total_mass * g)])
+
+    def relative(v):
+        return tuple(_expand(c.subs(_xg_d, 0)) for c in v)
+
+    vel_rel = [relative(v) for v in vel]
+    kinetic = _expand(sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vel_rel)),
+                          sp.Integer(0)) / 2)
+    gravitational = _expand(Vg)
+    energy = sp.Matrix([kinetic, gravitational, V_user])
+    vel_c_rel = [relative(v) for v in vel_c]
+    contact_kinetic = _expand(sum((m * (vx**2 + vy**2) + I * w**2
+                                   for m, I, (vx, vy, w) in zip(masses, inertias, vel_c_rel)), sp.Integer(0)) / 2)
+    contact_energy = sp.Matrix([contact_kinetic, _expand(Vgc), V_user])
+    rest = {**{c: 0 for c in q}, **{c: 0 for c in qd}}
+    rest_energy = _expand(sum(contact_energy).subs(rest))
+    damping_power = _expand(sum((r * sp.diff(R_user, r) for r in qd), sp.Integer(0)))
+    ground_acc = S.a * g
+    power = sp.Matrix([_expand(-ground_acc * sum((m * v[0] for m, v in zip(masses, vel_rel)), sp.Integer(0))),
+                       damping_power])
+    contact_power = sp.Matrix([_expand(-ground_acc * sum((m * v[0] for m, v in zip(masses, vel_c_rel)),
+                                                         sp.Integer(0))), damping_power])
+    positions = [(X.subs(_xg, 0), Y) for X, Y, _ in rocking]
+
+    def momentum(k, pos, vels):
+        return sum((m * ((X - k * B) * vy - Y * vx) + I * w
+                    for m, I, (X, Y), (vx, vy, w) in zip(masses, inertias, pos, vels)), sp.Integer(0))
+
+    ang = sp.Matrix([_expand(momentum(k, positions, vel_rel)) for k in (1, -1)])
+
+    impact, full, d_energy, assumptions = _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum)
+
+    # Scales of the rigid body of the same bodies at rest (dimensional parameters).
+    at_rest = {c: 0 for c in q}
+    xs = [_sym(b.x).subs(at_rest) for b in bodies]
+    ys = [_sym(b.y).subs(at_rest) for b in bodies]
+    h_c = sum((m * y for m, y in zip(masses, ys)), sp.Integer(0)) / total_mass
+    R = sp.sqrt(B**2 + h_c**2)
+    I_O = sum((m * (x**2 + y**2 + B**2) + I for m, I, x, y in zip(masses, inertias, xs, ys)), sp.Integer(0))
+    p = sp.sqrt(g * total_mass * R / I_O)
+    alpha = sp.atan(B / h_c)
+    scales = {"total_mass": total_mass, "centroid_height": h_c, "R": R, "rotational_inertia": I_O, "p": p,
+              "alpha": alpha}
+    state = (*q, S.theta, *qd, S.th_d)
+    params = (*(prm.symbol for prm in model.parameters), g)
+    return DerivedUserModel(model, others, state, params, M, F, pivots, rhs, Mc, Fc, contact_rhs, uplift, energy,
+                            contact_energy, rest_energy, power, contact_power, ang, impact, full, d_energy,
+                            assumptions, scales, alpha, residuals)
+
+
+def _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum):
+    """The four laws at theta = 0, pre-impact pivot s, new pivot -s, each from its assumption."""
+    n = len(q)
+    tp = sp.Symbol("theta_d_plus", real=True)
+    at_zero = {S.theta: 0}
+    pos0 = [(X.subs(at_zero), Y.subs(at_zero)) for X, Y in positions]
+
+    def velocities(rates, theta_rate, pivot):
+        out = []
+        for v in vel_rel:
+            sub = {**at_zero, S.s: pivot, S.th_d: theta_rate, **dict(zip(qd, rates))}
+            out.append(tuple(_expand(c.subs(sub, simultaneous=True)) for c in v))
+        return out
+
+    v_minus = velocities(qd, S.th_d, S.s)
+    pos_new = [(_expand(X), Y) for X, Y in pos0]  # at theta = 0 the masses are where they are in full contact
+    L_minus = _expand(momentum(-S.s, pos_new, v_minus))
+
+    def rate_conserving_momentum(rates):
+        expr = _expand(momentum(-S.s, pos_new, velocities(rates, tp, -S.s)) - L_minus)
+        slope = _expand(sp.diff(expr, tp))
+        if _expand(expr - slope * tp - expr.subs(tp, 0)) != 0:
+            raise AssertionError("the angular momentum is not linear in the rotation rate")
+        return -expr.subs(tp, 0) / slope
+
+    zeros = tuple(sp.Integer(0) for _ in range(n))
+    maps, full, assumptions = {}, {}, {}
+    maps["rigid"], full["rigid"] = (zeros, rate_conserving_momentum(zeros)), False
+    assumptions["rigid"] = ("the structure acts rigidly during the impulse through the new corner: every "
+                            "rate but theta's vanishes and the angular momentum about the new corner is conserved")
+    maps["momentum"], full["momentum"] = (tuple(qd), rate_conserving_momentum(qd)), False
+    assumptions["momentum"] = ("the angular momentum about the new corner is conserved and every other rate "
+                               "is unchanged")
+    # sticking: the impulse acts on the base at the new corner only, so its generalised impulse has
+    # no component along q: M_qq (q'+ - q'-) = M_q,theta theta'- (M at theta = 0, pivot s).
+    M0 = M.subs(at_zero)
+    dq, _ = solve_symmetric(M0[:n, :n], M0[:n, n] * S.th_d)
+    maps["sticking"], full["sticking"] = (tuple(_expand(r + d) for r, d in zip(qd, dq)), sp.Integer(0)), True
+    assumptions["sticking"] = ("both corners land and stay down (massless base): the impulse acts on the base "
+                               "only, so the momenta conjugate to the other coordinates are unchanged and theta' "
+                               "vanishes")
+    maps["restitution"], full["restitution"] = (tuple(qd), S.r * S.th_d), False
+    assumptions["restitution"] = "a user coefficient r on the rotation rate, every other rate unchanged"
+
+    def kinetic(vels):
+        return sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vels)),
+                   sp.Integer(0)) / 2
+
+    d_energy = {}
+    # Carnot: the rigid law is the projection of v- in the kinetic-energy metric onto the rotation
+    # about the new corner, so the change is minus the energy of the velocity difference;
+    # sticking: M (v+ - v-) has only a theta entry and theta'+ = 0, the same form.
+    v_rigid = velocities(zeros, maps["rigid"][1], -S.s)
+    d_energy["rigid"] = -kinetic([tuple(a - b for a, b in zip(u, w)) for u, w in zip(v_minus, v_rigid)])
+    dv = sp.Matrix([*(d for d in dq), -S.th_d])
+    d_energy["sticking"] = -(dv.T * M0 * dv)[0] / 2
+    for law in ("momentum", "restitution"):
+        rates, rate = maps[law]
+        d_energy[law] = _expand(kinetic(velocities(rates, rate, -S.s)) - kinetic(v_minus))
+    return maps, full, d_energy, assumptions
+
+
+# --- The kernels and the table ------------------------------------------------------
+
+def model_name(model):
+    """The model table's name of a user model."""
+    return f"user_{model.name}"
+
+
+def function_specs(dm):
+    """The FunctionSpecs and the ModelSpec of a derived user model (derive.model's types)."""
+    from .model import (A_IN, LIM_IN, POWER_DOC, R_IN, S_IN, SNEW_IN, UPLIFT_GUARDS, X_PLUS_DOC, Arg,
+                        FunctionSpec, Guard, ModelSpec, _return_estimate, _rocking_guards)
+    from .rigid import derive_housner
+
+    name = model_name(dm.model)
+    module = name
+    zero = sp.Integer(0)
+    q_doc = ", ".join(f"{c.symbol} [{'-' if c.kind == 'length' else 'rad'}]" for c in dm.coordinates)
+    x_in = Arg("x", dm.state, f"state ({q_doc}, theta [rad], their rates d/dtau [-]); lengths over R, "
+                              "tau = p t with R and p of the rigid body of the same bodies")
+    p_in = Arg("params", dm.params, "the parameters, each over its scale M^a R^b p^-c, then g/(R p^2) [-]")
+    det = functools.reduce(lambda a, b: a * b, dm.pivots)
+    det_rest = det.subs({**{c: 0 for c in dm.state[:len(dm.coordinates)]}})
+    clearance = det / det_rest - S.clearance_ratio**2
+    guard_exprs, guards = _rocking_guards(x_in, S.theta, S.th_d, extra=[(
+        Guard("clearance", "det M over its value at rest on the same pivot, less clearance_ratio^2: the "
+                           "rocking mass matrix becomes singular"), clearance)])
+    fns = [
+        FunctionSpec(module, f"{name}_rhs",
+                     "d(x)/dtau rocking on corner s, and the power of the ground motion and of the damping.",
+                     (x_in, S_IN, p_in, A_IN),
+                     (Arg("xdot", tuple(dm.rhs), "d(x)/dtau [-]"), Arg("power", tuple(dm.power), POWER_DOC))),
+        FunctionSpec(module, f"{name}_contact_rhs", "d(x)/dtau in full contact (theta stays 0), and the powers.",
+                     (x_in, p_in, A_IN),
+                     (Arg("xdot", tuple(dm.contact_rhs), "d(x)/dtau [-]"),
+                      Arg("power", tuple(dm.contact_power), POWER_DOC))),
+        FunctionSpec(module, f"{name}_guards",
+                     "The guards of rocking on corner s: s theta (impact), overturning angle - s theta, "
+                     "s dtheta/dtau (peak) and the clearance of the mass matrix.",
+                     (x_in, S_IN, p_in, A_IN, LIM_IN), (Arg("guards", guard_exprs, "[-]"),)),
+        FunctionSpec(module, f"{name}_uplift_guards",
+                     "Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for "
+                     "rocking on the right corner, entry 1 on the left.",
+                     (x_in, p_in, A_IN), (Arg("guards", tuple(dm.uplift_guards), "[-]"),)),
+    ]
+    n = len(dm.coordinates)
+    impact = {}
+    for law in ("rigid", "momentum", "sticking", "restitution"):
+        q_plus, td_plus = dm.impact[law]
+        impact[law] = f"{name}_impact_{law}"
+        fns.append(FunctionSpec(
+            module, impact[law],
+            f"Impact at theta = 0 under the `{law}` law ({dm.assumptions[law]}); the pre-impact pivot is s, "
+            f"the new one -s; and the change of energy.",
+            (x_in, S_IN, p_in, R_IN),
+            (Arg("x_plus", (*dm.state[:n], zero, *q_plus, td_plus), X_PLUS_DOC),
+             Arg("energy_change", (dm.impact_energy_change[law],), "E after - E before [-]"))))
+    point_mass = derive_housner("point_mass")
+    estimate = _return_estimate(point_mass).subs(S.alpha, dm.alpha)
+    energy_doc = "(kinetic, gravitational, elastic) [-]"
+    fns += [
+        FunctionSpec(module, f"{name}_impact_admissibility",
+                     "s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.",
+                     (x_in, SNEW_IN), (Arg("admissibility", (S.s * S.th_d,), "[-]"),)),
+        FunctionSpec(module, f"{name}_return_estimate",
+                     "The rocking amplitude over alpha that the rigid body of the same bodies would reach "
+                     "from theta = 0 at the rate dtheta/dtau.",
+                     (x_in, p_in), (Arg("amplitude", (estimate,), "[-]"),)),
+        FunctionSpec(module, f"{name}_energy", "Energies rocking on corner s, in the frame of the ground.",
+                     (x_in, S_IN, p_in), (Arg("energy", tuple(dm.energy), energy_doc),)),
+        FunctionSpec(module, f"{name}_contact_energy", "Energies in full contact, in the frame of the ground.",
+                     (x_in, p_in), (Arg("energy", tuple(dm.contact_energy), energy_doc),)),
+        FunctionSpec(module, f"{name}_rest_energy", "Energy at rest in full contact.",
+                     (p_in,), (Arg("energy", (dm.rest_energy,), "[-]"),)),
+        FunctionSpec(module, f"{name}_angular_momentum",
+                     "Angular momentum about the right and the left corner while rocking on corner s, in the "
+                     "frame of the ground.",
+                     (x_in, S_IN, p_in), (Arg("angular_momentum", tuple(dm.angular_momentum), "(right, left) [-]"),)),
+        FunctionSpec(module, f"{name}_mass_matrix", "The rocking mass matrix on corner s, row by row.",
+                     (x_in, S_IN, p_in), (Arg("M", tuple(dm.mass_matrix), "[-]"),), True),
+        FunctionSpec(module, f"{name}_forcing", "The rocking forcing F of M q'' = F on corner s.",
+                     (x_in, S_IN, p_in, A_IN), (Arg("F", tuple(dm.forcing), "[-]"),), True),
+        FunctionSpec(module, f"{name}_contact_mass_matrix", "The full-contact mass matrix, row by row.",
+                     (x_in, p_in), (Arg("M", tuple(dm.contact_mass_matrix), "[-]"),), True),
+        FunctionSpec(module, f"{name}_scales",
+                     "The scales of the rigid body of the same bodies at rest, from the dimensional parameters: "
+                     "total mass M [kg], centroid height h_c [m], R [m], I_O [kg m^2], p [rad/s], alpha [rad].",
+                     (Arg("params", dm.params, "the dimensional parameters, then g [m/s^2]"),),
+                     (Arg("scales", tuple(dm.scales[k] for k in ("total_mass", "centroid_height", "R",
+                                                                  "rotational_inertia", "p", "alpha")), "[SI]"),),
+                     True),
+    ]
+    roles = ("rhs", "contact_rhs", "energy", "contact_energy", "rest_energy", "guards", "uplift_guards",
+             "impact_admissibility", "return_estimate", "angular_momentum")
+    kernel_roles = ("rocking_rhs", "contact_rhs", "rocking_energy", "contact_energy", "rest_energy",
+                    "rocking_guards", "contact_guards", "admissibility", "return_estimate", "angular_momentum")
+    spec = ModelSpec(
+        name, dm.model.title or f"the user-defined model {dm.model.name}", tuple(str(e) for e in dm.state), x_in.doc,
+        n, tuple(str(e) for e in dm.params), p_in.doc,
+        kernels={role: f"{name}_{kernel}" for role, kernel in zip(kernel_roles, roles)},
+        contact_guards=UPLIFT_GUARDS, rocking_guards=guards, impact=impact,
+        full_contact_laws=("sticking",), contact_map=f"{name}_impact_sticking",
+        energy_terms=("kinetic", "gravitational", "elastic"))
+    return tuple(fns), spec
+
+
+def definition_digest(model):
+    """A digest of a model's definition [hex str] (names, kinds, dimensions and expressions)."""
+    h = hashlib.sha256()
+    parts = [model.name, model.title, str(_sym(model.half_width)), sp.srepr(_sym(model.potential)),
+             sp.srepr(_sym(model.dissipation))]
+    parts += [f"{c.symbol}:{c.kind}:{c.rate}" for c in model.coordinates]
+    parts += [f"{p.symbol}:{p.exponents}" for p in model.parameters]
+    parts += [sp.srepr(_sym(getattr(b, a))) for b in model.bodies for a in ("mass", "x", "y", "inertia", "angle")]
+    for part in parts:
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()
