@@ -573,7 +573,7 @@ def function_specs(dm):
             (x_in, S_IN, p_in, R_IN),
             (Arg("x_plus", (*dm.state[:n], zero, *q_plus, td_plus), X_PLUS_DOC),
              Arg("energy_change", (dm.impact_energy_change[law],), "E after - E before [-]"))))
-    point_mass = derive_housner("point_mass")
+    point_mass = _point_mass(derive_housner)
     estimate = _return_estimate(point_mass).subs(S.alpha, dm.alpha)
     energy_doc = "(kinetic, gravitational, elastic) [-]"
     fns += [
@@ -620,6 +620,11 @@ def function_specs(dm):
         full_contact_laws=("sticking",), contact_map=f"{name}_impact_sticking",
         energy_terms=("kinetic", "gravitational", "elastic"))
     return tuple(fns), spec
+
+
+@functools.lru_cache(maxsize=1)
+def _point_mass(derive_housner):
+    return derive_housner("point_mass")
 
 
 def definition_digest(model):

@@ -241,7 +241,7 @@ class UserStructure:
         self.g = float(g)
         dimensional = [self.values[n] for n in names] + [self.g]
         with np.errstate(all="ignore"):
-            scales = np.asarray(model.function("scales")(dimensional), dtype=float).ravel()
+            scales = model.function("scales")(dimensional).full().ravel()
         M, h_c, R, I_O, p, alpha = scales.tolist()
         if not all(math.isfinite(v) for v in scales) or M <= 0 or I_O <= 0 or not 0 < alpha < math.pi / 2:
             raise ValueError(f"{what}: these values give no rocking body (total mass {M:.6g} kg, centroid height "
@@ -265,7 +265,7 @@ class UserStructure:
             checks.append((f"rocking on the {'right' if s > 0 else 'left'} corner",
                            self.model.function("mass_matrix")(x, s, self._params)))
         for phase, flat in checks:
-            flat = np.asarray(flat, dtype=float).ravel()
+            flat = flat.full().ravel()
             n = math.isqrt(len(flat))
             matrix = flat.reshape(n, n)
             eig = np.linalg.eigvalsh((matrix + matrix.T) / 2) if np.all(np.isfinite(matrix)) else [math.nan]

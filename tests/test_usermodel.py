@@ -1,0 +1,339 @@
+"""User-defined rocking models (rocking.usermodel, derive/user.py): the paper's model written
+through the API equals FlexibleStructure symbolically and numerically; a model the toolkit does
+not ship (a rocking block carrying a tuned mass damper) derives, compiles, simulates and closes
+its energy audit under every law; the compiled engine is never reused after the model changes;
+bad definitions and values give a clear ValueError."""
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import rocking as R
+from rocking import usermodel as um
+from rocking._engine import build
+from rocking.derive import flexible
+from rocking.derive import symbols as S
+from rocking.derive import user as U
+
+theta, theta_d = sp.symbols("theta theta_d", real=True)
+u, u_d, v, v_d = sp.symbols("u u_d v v_d", real=True)
+H, B, m, omega_n, zeta = sp.symbols("H B m omega_n zeta", positive=True)
+h, m_b, m_d, h_d, k_d, c_d = sp.symbols("h m_b m_d h_d k_d c_d", positive=True)
+LAWS = [("rigid", None), ("momentum", None), ("sticking", None), ("restitution", 0.85)]
+
+
+def paper_model(name="paper"):
+    """The single-mass Lagrangian of the paper (model.md section 1), through the user API."""
+    return um.RockingModel(
+        name,
+        coordinates=(um.Coordinate(theta, "rocking", theta_d), um.Coordinate(u, "length", u_d)),
+        bodies=(um.Body(m, u, H),), half_width=B,
+        parameters=(um.Parameter(H, "length"), um.Parameter(B, "length"), um.Parameter(m, "mass"),
+                    um.Parameter(omega_n, "frequency"), um.Parameter(zeta, "dimensionless")),
+        potential=m * omega_n**2 * u**2 / 2, dissipation=m * 2 * zeta * omega_n * u_d**2 / 2)
+
+
+def tmd_model(name="tmd_block", dissipation=None):
+    """A uniform rectangular block (2h high, 2B wide) carrying a tuned mass damper at height h_d."""
+    return um.RockingModel(
+        name,
+        coordinates=(um.Coordinate(theta, "rocking", theta_d), um.Coordinate(v, "length", v_d, "TMD travel")),
+        bodies=(um.Body(m_b, 0, h, inertia=m_b * (B**2 + h**2) / 3, name="block"), um.Body(m_d, v, h_d)),
+        half_width=B,
+        parameters=(um.Parameter(B, "length"), um.Parameter(h, "length"), um.Parameter(m_b, "mass"),
+                    um.Parameter(m_d, "mass"), um.Parameter(h_d, "length"), um.Parameter(k_d, "stiffness"),
+                    um.Parameter(c_d, "damping")),
+        potential=k_d * v**2 / 2, dissipation=c_d * v_d**2 / 2 if dissipation is None else dissipation,
+        title="a rocking block carrying a tuned mass damper")
+
+
+@pytest.fixture(scope="module")
+def paper(tmp_path_factory):
+    return um.load(um.generate(paper_model(), tmp_path_factory.mktemp("paper")))
+
+
+@pytest.fixture(scope="module")
+def tmd(tmp_path_factory):
+    return um.load(um.generate(tmd_model(), tmp_path_factory.mktemp("tmd")))
+
+
+def tmd_structure(model, mass_ratio=0.05, frequency_ratio=1.0, damping_ratio=0.1, scale=1.0, mass=2e4):
+    """The TMD block of half-width 1 m x scale, the damper tuned to frequency_ratio x p."""
+    base = dict(B=1.0 * scale, h=4.0 * scale, m_b=mass, m_d=mass_ratio * mass, h_d=7.0 * scale)
+    p = model.structure(**base, k_d=1.0, c_d=1.0).p  # p does not depend on the spring
+    w = frequency_ratio * p
+    return model.structure(**base, k_d=base["m_d"] * w**2, c_d=2 * damping_ratio * base["m_d"] * w)
+
+
+# --- The paper's model through the API -------------------------------------------------
+
+def _per_unit_mass(expr):
+    return sp.sympify(expr).subs({H: S.H, B: S.B, omega_n: S.omega_n, zeta: S.zeta, u: S.u, u_d: S.u_d,
+                                  S.th_d: S.theta_d, U.GRAVITY: S.g, S.a: S.ug_dd / S.g, m: 1})
+
+
+def _same(a, b):
+    """a (a user-model expression) equals b (the flexible derivation's), as rational functions
+    (sin(theta)^2 = 1 - cos(theta)^2, s^2 = 1)."""
+    numerator = sp.fraction(sp.together(_per_unit_mass(a) - b))[0]
+    return U._expand(numerator) == 0
+
+
+def test_the_paper_lagrangian_derives_the_paper_equations():
+    dm = um.derive(paper_model())
+    dim = flexible.derive_dimensional()
+    for i in range(2):
+        assert _same(dm.forcing[i] / m, dim.forcing[i])
+        for j in range(2):
+            assert _same(dm.mass_matrix[i, j] / m, dim.mass_matrix[i, j])
+    # the reactions over g of the corner that lifts, and full contact
+    assert _same(dm.uplift_guards[0], dim.reactions[-1] / S.g)
+    assert _same(dm.uplift_guards[1], dim.reactions[1] / S.g)
+    assert _same(dm.contact_rhs[2], dim.contact_forcing) and dm.contact_rhs[3] == 0
+    # every impact law, and the energy change of each
+    for law in flexible.derive_impact_maps():
+        (u_plus,), theta_plus = dm.impact[law.name]
+        assert _same(u_plus, law.u_d) and _same(theta_plus, law.theta_d), law.name
+        assert _same(dm.impact_energy_change[law.name] / m, flexible.impact_energy_change(law, dim)), law.name
+    assert _same(dm.energy[0] / m, dim.kinetic) and _same(dm.energy[1] / m, dim.gravitational)
+    for k, index in ((1, 0), (-1, 1)):
+        assert _same(dm.angular_momentum[index] / m, dim.angular_momentum[k])
+    assert _same(dm.scales["p"], sp.sqrt(S.g / sp.sqrt(S.H**2 + S.B**2)))
+
+
+def _events(response):
+    return [(e.kind, e.phase_before, e.phase_after) for e in response.events], np.array([e.t for e in response.events])
+
+
+EXCITATIONS = {
+    "wavelet": lambda p: R.MPWavelet(A=0.6, omega=3 * p, gamma=2.0, phi=0.5, t0=4.0),
+    "sine": lambda p: R.SinePulse(amplitude=0.2 * 9.81, omega=4 * p),
+    "record": lambda p: R.GroundAcceleration(np.arange(0, 12, 0.01),
+                                             1.8 * np.sin(2.1 * np.arange(0, 12, 0.01)) * np.exp(
+                                                 -0.2 * np.arange(0, 12, 0.01))),
+}
+
+
+@pytest.mark.parametrize("law, restitution", LAWS)
+@pytest.mark.parametrize("kind", sorted(EXCITATIONS))
+def test_the_paper_lagrangian_reproduces_flexible_structure(paper, law, restitution, kind):
+    flexible_structure = R.FlexibleStructure(H=10.0, B=1.5, omega_n=8.0, zeta=0.05)
+    user = paper.structure(H=10.0, B=1.5, m=1000.0, omega_n=8.0, zeta=0.05)
+    assert user.p == pytest.approx(flexible_structure.p, rel=1e-15)
+    assert user.alpha == pytest.approx(flexible_structure.alpha, rel=1e-15)
+    excitation = EXCITATIONS[kind](flexible_structure.p)
+    a = R.simulate(flexible_structure, excitation, impact=law, restitution=restitution)
+    b = R.simulate(user, excitation, impact=law, restitution=restitution)
+    assert a.n_impacts > 0 and not a.overturned
+    assert (a.n_impacts, a.n_uplifts, a.overturned) == (b.n_impacts, b.n_uplifts, b.overturned)
+    kinds_a, times_a = _events(a)
+    kinds_b, times_b = _events(b)
+    assert kinds_a == kinds_b
+    # the two differ only in how the same equations are written (rounding, ~1e-16 per
+    # evaluation); measured: event times within 1.5e-12 (relative, from t = 1 s), theta_max
+    # within 2.3e-13, theta within 2.5e-13 rad, u within 7e-11 of u_max (where it is steep)
+    np.testing.assert_array_less(np.abs(times_b - times_a) / np.maximum(times_a, 1.0), 5e-12)
+    assert b.theta_max == pytest.approx(a.theta_max, rel=1e-12)
+    assert b.t_theta_max == pytest.approx(a.t_theta_max, abs=1e-12)
+    assert b.u_max[0] == pytest.approx(a.u_max, rel=5e-12)
+    np.testing.assert_allclose(b.theta, a.theta, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b.u[0], a.u, rtol=0, atol=5e-10 * a.u_max)
+    np.testing.assert_allclose(b.energy, a.energy, rtol=0, atol=1e-9 * np.max(np.abs(a.energy)))
+    assert b.model == "paper"
+
+
+def test_free_rocking_from_an_initial_state_equals_flexible_structure(paper):
+    flexible_structure = R.FlexibleStructure(H=10.0, B=1.5, omega_n=8.0, zeta=0.05)
+    user = paper.structure(H=10.0, B=1.5, m=1000.0, omega_n=8.0, zeta=0.05)
+    initial = (0.01, 0.05, 0.0, 0.0)  # u [m], theta [rad], u' [m/s], theta' [rad/s]
+    a = R.simulate(flexible_structure, None, t_end=15.0, initial=initial)
+    b = R.simulate(user, None, t_end=15.0, initial=initial)
+    assert a.n_impacts == b.n_impacts > 2
+    np.testing.assert_allclose(_events(b)[1], _events(a)[1], rtol=0, atol=5e-12)
+    assert b.events[0].state_before == pytest.approx(a.events[0].state_before, abs=1e-12)
+
+
+# --- A model the toolkit does not ship: a rocking block with a tuned mass damper ---------
+
+@pytest.mark.parametrize("law, restitution", LAWS)
+def test_tmd_block_simulates_and_closes_its_energy_audit(tmd, law, restitution):
+    structure = tmd_structure(tmd)
+    excitation = R.MPWavelet(A=1.2, omega=4 * structure.p, gamma=2.0, phi=0.5, t0=3.0)
+    response = R.simulate(structure, excitation, impact=law, restitution=restitution)
+    assert response.n_impacts >= 3 and not response.overturned
+    assert response.u.shape == (1, len(response.t))
+    assert response.energy_balance_residual < 1e-5
+    # the balance itself: E(t) - E(0) = W_ground - D_damping - impact losses, at every output point
+    balance = response.energy - response.energy[0] - (response.ground_work - response.damping_work
+                                                      - response.impact_loss)
+    assert np.max(np.abs(balance)) < 1e-5 * np.max(np.abs(response.energy))
+    assert response.damping_work[-1] > 0
+    for event in response.impacts:
+        if law in ("rigid", "sticking"):
+            assert event.energy_after <= event.energy_before + 1e-12 * abs(event.energy_before)
+        if law in ("rigid", "momentum") and event.phase_after != 0:  # about the new corner, conserved
+            assert event.angular_momentum_after == pytest.approx(event.angular_momentum_before, rel=1e-10)
+
+
+def test_tmd_block_impact_maps_hold_their_energy_changes(tmd):
+    """Each map's closed-form energy change equals the energies' difference, at random states."""
+    structure = tmd_structure(tmd)
+    params = structure.model_params()
+    energy, contact = tmd.function("energy"), tmd.function("contact_energy")
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        x = np.array([rng.uniform(-0.2, 0.2), 0.0, rng.uniform(-1, 1), rng.uniform(-1, 1)])
+        s = float(rng.choice([-1.0, 1.0]))
+        before = float(energy(x, s, params).full().sum())
+        for law, full in (("rigid", False), ("momentum", False), ("sticking", True), ("restitution", False)):
+            x_plus, change = tmd.function(f"impact_{law}")(x, s, params, 0.7)
+            x_plus = x_plus.full().ravel()
+            after = float((contact(x_plus, params) if full else energy(x_plus, -s, params)).full().sum())
+            assert float(change) == pytest.approx(after - before, abs=1e-13), law
+            if law in ("rigid", "sticking"):
+                assert float(change) <= 1e-15
+
+
+def test_tmd_block_uplifts_where_the_statics_says(tmd):
+    """At rest (v = v' = 0) the damper's spring is slack and it follows the ground, so the base
+    lifts when the block's inertia force about the corner beats the weight of both masses:
+    ug''/g = B (m_b + m_d) / (m_b h)."""
+    structure = tmd_structure(tmd, mass_ratio=0.1)
+    B_, h_, mb, md = (structure.values[k] for k in ("B", "h", "m_b", "m_d"))
+    threshold = B_ * (mb + md) / (mb * h_)
+    guards = tmd.function("uplift_guards")
+    for a in (threshold, -threshold):
+        reactions = guards(np.zeros(4), structure.model_params(), a).full().ravel()
+        assert min(abs(reactions)) == pytest.approx(0.0, abs=1e-14)
+    assert guards(np.zeros(4), structure.model_params(), 0.0).full().ravel() == pytest.approx([0.5, 0.5])
+
+
+def test_tmd_block_with_a_vanishing_damper_is_housners_block(tmd):
+    """The rigid limit, checked against the shipped RigidBlock (p^2 = 3g/(4R), Housner's
+    coefficient 1 - 1.5 sin^2(alpha) from the same angular momentum): a damper of 1e-9 of the
+    block's mass changes the response by about that much."""
+    structure = tmd.structure(B=1.0, h=4.0, m_b=2e4, m_d=2e-5, h_d=7.0, k_d=1e-3, c_d=1e-5)
+    block = R.RigidBlock(H=4.0, B=1.0, kind="rectangular")
+    assert structure.p == pytest.approx(block.p, rel=1e-9)
+    excitation = R.MPWavelet(A=0.8, omega=3 * block.p, gamma=2.0, phi=0.5, t0=2.0)
+    a, b = R.simulate(block, excitation), R.simulate(structure, excitation)
+    assert a.n_impacts == b.n_impacts > 2
+    assert b.theta_max == pytest.approx(a.theta_max, rel=1e-6)
+    np.testing.assert_allclose(_events(b)[1], _events(a)[1], atol=1e-5)
+
+
+def test_similitude_holds_for_a_user_model(tmd):
+    """Equal dimensionless groups, different sizes and masses: the same theta(tau)."""
+    small, large = tmd_structure(tmd), tmd_structure(tmd, scale=3.0, mass=5e5)
+    for name, value in small.dimensionless_groups.items():
+        assert large.dimensionless_groups[name] == pytest.approx(value, rel=1e-12)
+    runs = []
+    for structure in (small, large):
+        excitation = R.MPWavelet(A=1.2 * math.sqrt(3.0) if structure is large else 1.2, omega=4 * structure.p,
+                                 gamma=2.0, phi=0.5, t0=3.0 * small.p / structure.p)
+        runs.append(R.simulate(structure, excitation, t_end=40 / structure.p,
+                               t_eval=np.linspace(0, 40, 401) / structure.p))
+    np.testing.assert_allclose(runs[1].theta, runs[0].theta, atol=1e-9)
+    assert runs[1].u_max[0] / large.R == pytest.approx(runs[0].u_max[0] / small.R, rel=1e-8)
+
+
+# --- Generation, compilation and the cache ------------------------------------------------
+
+def test_the_compiled_model_is_cached_and_never_reused_after_a_change(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("ROCKING_CACHE", str(tmp_path / "cache"))  # an empty cache: every build shows
+    folder = tmp_path / "model"
+    first = um.load(um.generate(tmd_model("tmd_cache"), folder))
+    version = first.compile()
+    path = first.library.path
+    assert "tmd_cache" in path and str(build.cache_root()) in path
+    # the same folder, read again by a new process (the in-memory caches emptied): reused from disk
+    um._LOADED.clear()
+    build._LIBRARIES.clear()
+    capsys.readouterr()
+    again = um.load(folder)
+    assert again.compile() == version and again.library.path == path
+    assert "compiling" not in capsys.readouterr().err
+    structure = tmd_structure(again)
+    excitation = R.MPWavelet(A=1.2, omega=4 * structure.p, gamma=2.0, phi=0.5, t0=3.0)
+    before = R.simulate(structure, excitation)
+    # the model changes (twice the damping, written into the dissipation): a new build, new numbers
+    um.generate(tmd_model("tmd_cache", dissipation=c_d * v_d**2), folder)
+    changed = um.load(folder)
+    assert changed.digest != again.digest
+    assert changed.compile() != version and changed.library.path != path
+    assert "compiling" in capsys.readouterr().err
+    after = R.simulate(tmd_structure(changed), excitation)
+    assert after.damping_work[-1] != pytest.approx(before.damping_work[-1], rel=0.1)
+    # a generated file edited by hand is a change too
+    kernels = folder / um.KERNELS_FILE
+    kernels.write_text(kernels.read_text() + "\n# edited\n")
+    assert um.load(folder).compile() != changed.compile()
+
+
+def test_generation_is_deterministic(tmp_path):
+    a = um.render(tmd_model())
+    b = um.render(tmd_model())
+    assert a == b and set(a) == {um.KERNELS_FILE, um.TABLE_FILE}
+    assert "do not edit" in a[um.KERNELS_FILE]
+
+
+# --- Bad input ---------------------------------------------------------------------------
+
+def _replace(model, **changes):
+    import dataclasses
+
+    return dataclasses.replace(model, **changes)
+
+
+def test_a_model_without_theta_is_refused():
+    model = _replace(tmd_model(), coordinates=(um.Coordinate(v, "length", v_d),))
+    with pytest.raises(ValueError, match="rocking angle theta"):
+        um.derive(model)
+
+
+def test_an_undeclared_symbol_is_an_unknown_parameter():
+    model = _replace(tmd_model(), potential=k_d * v**2 / 2 + sp.Symbol("k_3") * v**4)
+    with pytest.raises(ValueError, match=r"unknown parameters \['k_3'\]"):
+        um.derive(model)
+
+
+def test_positions_must_be_in_the_base_frame():
+    model = _replace(tmd_model(), bodies=(um.Body(m_b, 0, h), um.Body(m_d, v + h_d * theta, h_d)))
+    with pytest.raises(ValueError, match="base's frame"):
+        um.derive(model)
+
+
+def test_a_coordinate_without_inertia_is_refused():
+    w = sp.Symbol("w", real=True)
+    model = _replace(tmd_model(), coordinates=(*tmd_model().coordinates, um.Coordinate(w, "length", sp.Symbol("w_d"))),
+                     potential=k_d * v**2 / 2 + k_d * w**2 / 2)
+    with pytest.raises(ValueError, match="singular"):
+        um.derive(model)
+
+
+def test_reserved_and_repeated_names_are_refused():
+    with pytest.raises(ValueError, match="derivation's own"):
+        um.derive(_replace(tmd_model(), parameters=(*tmd_model().parameters, um.Parameter(sp.Symbol("c1"), "mass"))))
+    with pytest.raises(ValueError, match="Python identifier"):
+        um.derive(_replace(tmd_model(), name="my model"))
+    with pytest.raises(ValueError, match="unknown dimension"):
+        um.derive(_replace(tmd_model(), parameters=(um.Parameter(B, "furlong"), *tmd_model().parameters[1:])))
+
+
+def test_bad_values_of_a_structure_are_refused(tmd):
+    good = dict(B=1.0, h=4.0, m_b=2e4, m_d=1e3, h_d=7.0, k_d=1e3, c_d=1e2)
+    with pytest.raises(ValueError, match=r"unknown parameters \['k'\]"):
+        tmd.structure(**good, k=1.0)
+    with pytest.raises(ValueError, match=r"missing parameters \['c_d'\]"):
+        tmd.structure(**{k: val for k, val in good.items() if k != "c_d"})
+    with pytest.raises(ValueError, match="finite"):
+        tmd.structure(**{**good, "h": math.nan})
+    with pytest.raises(ValueError, match="not positive definite"):
+        tmd.structure(**{**good, "m_d": -10.0})
+    with pytest.raises(ValueError, match="no generated model"):
+        um.load(tmd.folder / "nowhere")
+    structure = tmd.structure(**good)
+    with pytest.raises(ValueError, match="initial must be the state"):
+        R.simulate(structure, None, t_end=1.0, initial=(0.0, 0.1))
