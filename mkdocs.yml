@@ -38,11 +38,13 @@ nav:
       - Demand maps: tutorials/demand-maps.md
       - Exceedance probabilities: tutorials/exceedance.md
       - A sweep on a Dask cluster: tutorials/dask-sweep.md
+      - A model of your own: tutorials/user-model.md
   - Gallery: gallery.md
   - API reference:
       - rocking: api/rocking.md
       - rocking.structures: api/structures.md
       - rocking.multimass: api/multimass.md
+      - rocking.usermodel: api/usermodel.md
       - rocking.excitations: api/excitations.md
       - rocking.simulate: api/simulate.md
       - rocking.history: api/history.md

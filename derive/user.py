@@ -507,13 +507,15 @@ def _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum):
     # Carnot: the rigid law is the projection of v- in the kinetic-energy metric onto the rotation
     # about the new corner, so the change is minus the energy of the velocity difference;
     # sticking: M (v+ - v-) has only a theta entry and theta'+ = 0, the same form.
-    v_rigid = velocities(zeros, maps["rigid"][1], -S.s)
-    d_energy["rigid"] = -kinetic([tuple(a - b for a, b in zip(u, w)) for u, w in zip(v_minus, v_rigid)])
+    # (expanded with the post-impact rate as a symbol, which is then put in: cheap and exact)
+    v_rigid = velocities(zeros, tp, -S.s)
+    d_energy["rigid"] = _expand(-kinetic([tuple(a - b for a, b in zip(u, w)) for u, w in zip(v_minus, v_rigid)])
+                                ).subs(tp, maps["rigid"][1])
     dv = sp.Matrix([*(d for d in dq), -S.th_d])
     d_energy["sticking"] = -(dv.T * M0 * dv)[0] / 2
     for law in ("momentum", "restitution"):
         rates, rate = maps[law]
-        d_energy[law] = _expand(kinetic(velocities(rates, rate, -S.s)) - kinetic(v_minus))
+        d_energy[law] = _expand(kinetic(velocities(rates, tp, -S.s)) - kinetic(v_minus)).subs(tp, rate)
     return maps, full, d_energy, assumptions
 
 
@@ -573,8 +575,7 @@ def function_specs(dm):
             (x_in, S_IN, p_in, R_IN),
             (Arg("x_plus", (*dm.state[:n], zero, *q_plus, td_plus), X_PLUS_DOC),
              Arg("energy_change", (dm.impact_energy_change[law],), "E after - E before [-]"))))
-    point_mass = _point_mass(derive_housner)
-    estimate = _return_estimate(point_mass).subs(S.alpha, dm.alpha)
+    estimate = _point_mass_return_estimate(derive_housner, _return_estimate).subs(S.alpha, dm.alpha)
     energy_doc = "(kinetic, gravitational, elastic) [-]"
     fns += [
         FunctionSpec(module, f"{name}_impact_admissibility",
@@ -623,8 +624,9 @@ def function_specs(dm):
 
 
 @functools.lru_cache(maxsize=1)
-def _point_mass(derive_housner):
-    return derive_housner("point_mass")
+def _point_mass_return_estimate(derive_housner, return_estimate):
+    """The rigid point mass's reachable amplitude over alpha (derive.model), derived once."""
+    return return_estimate(derive_housner("point_mass"))
 
 
 def definition_digest(model):

@@ -24,6 +24,8 @@ FIGURES = [
     "tutorials/demand-maps/map_1B.png",
     "tutorials/demand-maps/sdm_map.png",
     "tutorials/exceedance/exceedance.png",
+    "tutorials/user-model/tmd_history.png",
+    "tutorials/user-model/tmd_energy.png",
     "gallery/fig15.png",
     "gallery/fig2.png",
     "gallery/fig5.png",

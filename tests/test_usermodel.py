@@ -16,6 +16,7 @@ from rocking._engine import build
 from rocking.derive import flexible
 from rocking.derive import symbols as S
 from rocking.derive import user as U
+from rocking.derive.model import build as build_model
 
 theta, theta_d = sp.symbols("theta theta_d", real=True)
 u, u_d, v, v_d = sp.symbols("u u_d v v_d", real=True)
@@ -83,7 +84,11 @@ def _same(a, b):
 
 def test_the_paper_lagrangian_derives_the_paper_equations():
     dm = um.derive(paper_model())
-    dim = flexible.derive_dimensional()
+    # the shipped derivation: the session's if test_derive built it, else only its flexible part
+    if build_model.cache_info().currsize:
+        dim, impact_maps = build_model().dimensional, build_model().impact_maps
+    else:
+        dim, impact_maps = flexible.derive_dimensional(), flexible.derive_impact_maps()
     for i in range(2):
         assert _same(dm.forcing[i] / m, dim.forcing[i])
         for j in range(2):
@@ -93,7 +98,7 @@ def test_the_paper_lagrangian_derives_the_paper_equations():
     assert _same(dm.uplift_guards[1], dim.reactions[1] / S.g)
     assert _same(dm.contact_rhs[2], dim.contact_forcing) and dm.contact_rhs[3] == 0
     # every impact law, and the energy change of each
-    for law in flexible.derive_impact_maps():
+    for law in impact_maps:
         (u_plus,), theta_plus = dm.impact[law.name]
         assert _same(u_plus, law.u_d) and _same(theta_plus, law.theta_d), law.name
         assert _same(dm.impact_energy_change[law.name] / m, flexible.impact_energy_change(law, dim)), law.name
