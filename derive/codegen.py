@@ -37,7 +37,9 @@ def _header(what):
     )
 
 
-def _function_source(spec):
+def _function_source(spec, cse_prefix="c"):
+    """The source of the function that builds ``spec``'s casadi.Function; common subexpressions
+    are named ``<cse_prefix>0, <cse_prefix>1, ...`` (user models use a prefix no input can have)."""
     lines = [f"def {spec.name}():"]
     arg_doc = "\n".join(f"    {a.name}: {a.doc}" for a in spec.inputs)
     out_doc = "\n".join(f"    {o.name}: {o.doc}" for o in spec.outputs)
@@ -56,7 +58,7 @@ def _function_source(spec):
         elif names != arg.name:
             lines.append(f"    {names} = {arg.name}")
     exprs = [sp.sympify(e) for o in spec.outputs for e in o.entries]
-    replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("c"), optimizations=None)
+    replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols(cse_prefix), optimizations=None)
     for sym, sub in replacements:
         lines.append(f"    {sym} = {casadi_code(sub)}")
     pos = 0

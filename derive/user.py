@@ -29,7 +29,6 @@ needed, and two structures with the same groups give the same dimensionless resp
 import functools
 import hashlib
 import keyword
-import re
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -52,8 +51,9 @@ COORDINATE_KINDS = ("rocking", "length", "angle")
 RESERVED = {"theta", "th_d", "s", "a", "r", "g", "x_g", "x_g_d", "theta_over", "clearance_ratio", "lam",
             # the generated functions' own names: input vectors, the casadi module
             "x", "params", "limits", "s_new", "tau", "ca", "theta_d_plus", "B_half_width"}
-#: Names of the common subexpressions in generated code (c0, c1, ...): not for user symbols.
-_CSE_NAME = re.compile(r"c\d+")
+#: The prefix of the common subexpressions in a user model's generated code (_cse0, _cse1, ...):
+#: user names may not start with an underscore.
+CSE_PREFIX = "_cse"
 
 _xg, _xg_d = sp.symbols("x_g x_g_d", real=True)
 #: Gravity [m/s^2]: the last parameter of every user model (the toolkit supplies it).
@@ -188,7 +188,7 @@ def validate(model):
     if duplicates:
         problems.append(f"names used twice among coordinates, rates and parameters: {duplicates}")
     clash = sorted(n for n in names if n in RESERVED and not any(n in (str(c.symbol), str(c.rate)) for c in rocking))
-    clash += sorted(n for n in names if _CSE_NAME.fullmatch(n) or keyword.iskeyword(n) or not n.isidentifier()
+    clash += sorted(n for n in names if n.startswith("_") or keyword.iskeyword(n) or not n.isidentifier()
                     or n.endswith("_dd_"))
     if clash:
         problems.append(f"these names are the derivation's own: {clash}; rename them (gravity g is supplied "

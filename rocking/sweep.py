@@ -71,6 +71,8 @@ class Cases:
     coords: dict
     table: np.ndarray = field(default_factory=lambda: np.zeros(0))
     attrs: dict = field(default_factory=dict)
+    #: the compiled engine of a user-defined model (rocking.usermodel.sweep_cases); None: the shipped one
+    library: object = None
 
     def __post_init__(self):
         n = int(np.prod([len(self.coords[d]) for d in self.dims])) if self.dims else 1
@@ -279,13 +281,13 @@ def _atomic_save(path, key, array):
     atomic_write(path, _encode_entry(key, array))
 
 
-def _run_chunk(cfg, icfg, exc, table):
+def _run_chunk(cfg, icfg, exc, table, library=None):
     """One chunk in compiled code, failed cases retried once with a tenfold tighter tolerance."""
-    sums = engine.run_batch(cfg, icfg, exc, table)
+    sums = engine.run_batch(cfg, icfg, exc, table, library=library)
     status = sums[:, L.SUM["STATUS"]]
     retry = (status < 0) & (status != L.STATUS_CODES["SINGULAR"])
     if np.any(retry):
-        sums[retry] = engine.run_batch(tighter(cfg[retry]), icfg[retry], exc[retry], table)
+        sums[retry] = engine.run_batch(tighter(cfg[retry]), icfg[retry], exc[retry], table, library=library)
     return sums
 
 
@@ -314,7 +316,9 @@ class SweepResult:
         if name == "status":
             return s[:, S["STATUS"]].reshape(self.cases.shape)
         if name == "energy_residual":
-            out = energy_residual(s, self.cases.cfg[:, L.CFG["PARAMS"]])  # alpha: every sweep model rocks
+            # alpha: every sweep model rocks; a user model's cases carry theirs
+            alpha = self.cases.cfg[:, L.CFG["PARAMS"]] if self.cases.library is None else self.cases.attrs["alpha"]
+            out = energy_residual(s, alpha)
         elif name in _SUMMARY_COLUMN:
             out = s[:, S[_SUMMARY_COLUMN[name]]].copy()
         else:
@@ -377,7 +381,7 @@ def run_sweep(cases, *, workers=None, cache_dir=None, use_cache=True, chunk_size
         resumed with another number of workers reuses its cached chunks
     progress : show a progress bar (tqdm)
     """
-    code_version = engine.code_version()
+    code_version = engine.code_version() if cases.library is None else cases.library.code_version
     n = len(cases)
     if chunk_size is None:
         chunk_size = default_chunk_size(n)
@@ -426,13 +430,14 @@ def run_sweep(cases, *, workers=None, cache_dir=None, use_cache=True, chunk_size
             for start, stop, path, key in todo:
                 try:
                     chunk = _run_chunk(cases.cfg[start:stop], cases.icfg[start:stop], cases.exc[start:stop],
-                                       cases.table)
+                                       cases.table, cases.library)
                 except Exception as exc:  # keep the other chunks
                     errors.append((start, f"{type(exc).__name__}: {exc}"))
                     continue
                 finish(start, stop, path, key, chunk)
         else:
-            futures = {pool.submit(_run_chunk, cases.cfg[a:b], cases.icfg[a:b], cases.exc[a:b], cases.table):
+            futures = {pool.submit(_run_chunk, cases.cfg[a:b], cases.icfg[a:b], cases.exc[a:b], cases.table,
+                                   cases.library):
                        (a, b, path, key) for a, b, path, key in todo}
             for fut, (a, b, path, key) in futures.items():
                 try:

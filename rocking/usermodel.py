@@ -21,7 +21,7 @@ user's own as CasADi functions and a model table; :func:`load` reads that folder
 engine is compiled with it on first use and cached like the shipped engine, under a key of the
 generated code (a change of the model is never served from an old build). The structure made
 by :meth:`UserModel.structure` runs through :func:`rocking.simulate` with every impact law and
-excitation.
+excitation, and :func:`sweep_cases` lays many of them into a sweep for :func:`rocking.sweep.run_sweep`.
 """
 
 import hashlib
@@ -41,7 +41,7 @@ from .derive.user import derive as _derive
 from .structures import G, is_real
 
 __all__ = ["RockingModel", "Coordinate", "Parameter", "Body", "DIMENSIONS", "derive", "generate", "load",
-           "UserModel", "UserStructure"]
+           "UserModel", "UserStructure", "sweep_cases"]
 
 #: The files a generated model folder holds.
 KERNELS_FILE = "kernels.py"
@@ -64,6 +64,7 @@ def _table_source(value):
 def render(model):
     """{file name: source text} of the generated folder of ``model`` (deterministic)."""
     from .derive.codegen import _function_source, _versions
+    from .derive.user import CSE_PREFIX
 
     derived = _derive(model)
     functions, spec = function_specs(derived)
@@ -73,7 +74,7 @@ def render(model):
               'hand:\nchange the definition and generate again.\n'
               f"Versions: {_versions()}. Definition digest: {digest[:16]}.\n" + '"""\n')
     names = "".join(f'    "{f.name}",\n' for f in functions)
-    body = "\n\n".join(_function_source(f) for f in functions)
+    body = "\n\n".join(_function_source(f, CSE_PREFIX) for f in functions)
     registry = "\n".join(f'    "{f.name}": {f.name},' for f in functions)
     kernels = (header.format(what=f"CasADi functions of {title} (dimensionless: tau = p t, lengths over R, "
                                   "masses over M).")
@@ -294,3 +295,52 @@ class UserStructure:
         return ModelTerms(self.model.table["name"], self._params, self.p, self.R, self.R**2 * self.p**2,
                           table=self.model.table, library=self.model.library, rocking_alpha=self.alpha,
                           coordinate_scales=self.coordinate_scales, label=self.model.name)
+
+
+def sweep_cases(structures, excitation, *, impact="rigid", restitution=None, t_end=None, rtol=1e-6,
+                overturn_angle=math.pi / 2, return_ratio=1e-4, clearance_ratio=1e-3, dim="case", coords=None):
+    """Cases for :func:`rocking.sweep.run_sweep`: structures of one user-defined model under one
+    excitation (a rocking.excitations object or a record), one case each, in compiled batches
+    and cached like every sweep (keyed by the cases and this model's engine build).
+
+    structures : UserStructure objects of one model; excitation : the ground motion;
+    t_end : end time [s] (default the end of the excitation plus 20/p of each structure);
+    dim, coords : the grid's dimension name and its coordinate values (default 0, 1, ...);
+    the other parameters are as in :func:`rocking.simulate`. Sweeps of user models run in
+    this process or on threads (``workers=<int>``): their engine is a library of this process.
+    """
+    from ._engine.encoder import (IntegratorOptions, check_impact_law, encode, excitation_terms,
+                                  starting_at_first_sample)
+    from .excitations import as_excitation
+    from .sweep import Cases
+
+    structures = list(structures)
+    if not structures or not all(isinstance(s, UserStructure) for s in structures):
+        raise ValueError("sweep_cases: structures must be a non-empty sequence of UserStructure objects")
+    models = {s.model.digest for s in structures}
+    if len(models) != 1:
+        raise ValueError("sweep_cases: every structure must be of one generated model (one engine build)")
+    if len({s.g for s in structures}) != 1:
+        raise ValueError("sweep_cases: every structure must have the same g (the record is shared)")
+    excitation = as_excitation(excitation)
+    check_impact_law(impact, restitution)
+    options = IntegratorOptions(rtol=rtol, overturn_angle=overturn_angle, return_ratio=return_ratio,
+                                clearance_ratio=clearance_ratio)
+    rows = []
+    for s in structures:
+        terms = s.model_terms()
+        exc, tau_origin = starting_at_first_sample(excitation_terms(excitation, s.p, s.g))
+        if t_end is not None and not (_finite(t_end) and t_end > tau_origin / s.p):
+            raise ValueError(f"sweep_cases: t_end must be a finite time after the start [s], got {t_end!r}")
+        rows.append(encode(terms.model, terms.params, impact, restitution, exc.kind, exc.params,
+                           None if t_end is None else s.p * t_end - tau_origin, options, table=exc.table,
+                           table_tau0=exc.table_tau0, table_dtau=exc.table_dtau, model_table=terms.table))
+    coords = np.arange(len(structures)) if coords is None else np.asarray(coords)
+    if coords.shape != (len(structures),):
+        raise ValueError(f"sweep_cases: coords needs one value per structure ({len(structures)})")
+    alphas = np.array([s.alpha for s in structures])
+    attrs = dict(model=structures[0].model.name, impact=impact, rtol=rtol, excitation=repr(excitation),
+                 restitution=restitution if restitution is not None else "none", alpha=alphas)
+    return Cases(np.vstack([r.cfg for r in rows]), np.vstack([r.icfg for r in rows]),
+                 np.vstack([r.exc for r in rows]), (dim,), {dim: coords}, table=rows[0].table, attrs=attrs,
+                 library=structures[0].model.library)

@@ -320,7 +320,7 @@ def test_a_coordinate_without_inertia_is_refused():
 
 def test_reserved_and_repeated_names_are_refused():
     with pytest.raises(ValueError, match="derivation's own"):
-        um.derive(_replace(tmd_model(), parameters=(*tmd_model().parameters, um.Parameter(sp.Symbol("c1"), "mass"))))
+        um.derive(_replace(tmd_model(), parameters=(*tmd_model().parameters, um.Parameter(sp.Symbol("_c1"), "mass"))))
     with pytest.raises(ValueError, match="Python identifier"):
         um.derive(_replace(tmd_model(), name="my model"))
     with pytest.raises(ValueError, match="unknown dimension"):
@@ -342,3 +342,62 @@ def test_bad_values_of_a_structure_are_refused(tmd):
     structure = tmd.structure(**good)
     with pytest.raises(ValueError, match="initial must be the state"):
         R.simulate(structure, None, t_end=1.0, initial=(0.0, 0.1))
+
+
+def test_a_sweep_over_a_user_model_equals_its_simulations(tmd, tmp_path):
+    from rocking.sweep import run_sweep
+
+    ratios = np.array([0.02, 0.05, 0.1])
+    structures = [tmd_structure(tmd, mass_ratio=r) for r in ratios]
+    excitation = R.MPWavelet(A=1.0, omega=5.0, gamma=2.0, phi=0.5, t0=3.0)
+    cases = um.sweep_cases(structures, excitation, impact="momentum", dim="mass_ratio", coords=ratios)
+    result = run_sweep(cases, cache_dir=tmp_path, workers=2)
+    again = run_sweep(cases, cache_dir=tmp_path)
+    assert again.n_cached_chunks >= 1 and again.code_version == tmd.compile()
+    singles = [R.simulate(s, excitation, impact="momentum") for s in structures]
+    np.testing.assert_allclose(result.field("theta_max"), [r.theta_max for r in singles], rtol=1e-12)
+    np.testing.assert_array_equal(result.field("n_impacts"), [r.n_impacts for r in singles])
+    assert np.all(result.field("energy_residual") < 1e-5)
+    ds = result.to_dataset()
+    np.testing.assert_allclose(ds["theta_max_over_alpha"], [r.theta_max / s.alpha for r, s in zip(singles, structures)])
+    with pytest.raises(ValueError, match="UserStructure"):
+        um.sweep_cases([R.RigidBlock(H=4.0, B=1.0)], excitation)
+
+
+def two_mass_model():
+    """The shipped two-mass shear structure (model.md section 10), written through the API."""
+    u1, u2, u1_d, u2_d = sp.symbols("u1 u2 u1_d u2_d", real=True)
+    h1, h2, m1, m2, k1, k2, c11, c12, c22 = sp.symbols("h1 h2 m1 m2 k1 k2 c11 c12 c22", real=True)
+    return um.RockingModel(
+        "two_mass",
+        coordinates=(um.Coordinate(theta, "rocking", theta_d), um.Coordinate(u1, "length", u1_d),
+                     um.Coordinate(u2, "length", u2_d)),
+        bodies=(um.Body(m1, u1, h1), um.Body(m2, u2, h2)), half_width=B,
+        parameters=(um.Parameter(B, "length"), *(um.Parameter(x, "length") for x in (h1, h2)),
+                    *(um.Parameter(x, "mass") for x in (m1, m2)), *(um.Parameter(x, "stiffness") for x in (k1, k2)),
+                    *(um.Parameter(x, "damping") for x in (c11, c12, c22))),
+        potential=k1 * u1**2 / 2 + k2 * (u2 - u1)**2 / 2,
+        dissipation=(c11 * u1_d**2 + 2 * c12 * u1_d * u2_d + c22 * u2_d**2) / 2)
+
+
+@pytest.fixture(scope="module")
+def two_mass(tmp_path_factory):
+    return um.load(um.generate(two_mass_model(), tmp_path_factory.mktemp("two_mass")))
+
+
+@pytest.mark.parametrize("law, restitution", LAWS)
+def test_the_two_mass_lagrangian_reproduces_multi_mass_structure(two_mass, law, restitution):
+    """The API expresses the shipped multi-mass model too: the same numbers as MultiMassStructure."""
+    model = two_mass
+    shipped = R.MultiMassStructure(B=1.5, heights=(6.0, 12.0), masses=(2e4, 1e4), stiffnesses=(4e6, 2e6), zeta=0.05)
+    C = shipped.damping_matrix
+    user = model.structure(B=1.5, h1=6.0, h2=12.0, m1=2e4, m2=1e4, k1=4e6, k2=2e6, c11=C[0, 0], c12=C[0, 1],
+                           c22=C[1, 1])
+    assert user.p == pytest.approx(shipped.p, rel=1e-14) and user.R == pytest.approx(shipped.R, rel=1e-14)
+    excitation = R.MPWavelet(A=0.8, omega=3 * shipped.p, gamma=2.0, phi=0.5, t0=4.0)
+    a = R.simulate(shipped, excitation, impact=law, restitution=restitution)
+    b = R.simulate(user, excitation, impact=law, restitution=restitution)
+    assert a.n_impacts == b.n_impacts > 0 and a.n_uplifts == b.n_uplifts
+    assert b.theta_max == pytest.approx(a.theta_max, rel=1e-10)
+    np.testing.assert_allclose(b.u_max, a.u_max, rtol=1e-9)
+    np.testing.assert_allclose(_events(b)[1], _events(a)[1], rtol=1e-11)
