@@ -20,7 +20,6 @@ from ._engine.encoder import (DEFAULT_FREE_TAU, ENERGY_RESIDUAL_WARNING, IMPACT_
                        check_impact_law, encode, energy_residual, excitation_terms,
                        model_terms, starting_at_first_sample, tighter)
 from .excitations import as_excitation
-from .generated import models as tables
 from .structures import FlexibleStructure, LinearOscillator, RigidBlock
 
 __all__ = ["simulate", "Response", "Event", "SimulationError", "IMPACT_LAWS"]
@@ -47,7 +46,9 @@ class Event:
     t : time [s]
     phase_before, phase_after : 0 full contact, +1 rocking on the right corner, -1 on the left
     state_before, state_after : (u [m], theta [rad], u' [m/s], theta' [rad/s]); for a
-        MultiMassStructure (u_1..u_n [m], theta [rad], u_1'..u_n' [m/s], theta' [rad/s])
+        MultiMassStructure (u_1..u_n [m], theta [rad], u_1'..u_n' [m/s], theta' [rad/s]); for
+        a user-defined model (rocking.usermodel) its coordinates beside theta [m or rad], theta,
+        then their rates
     energy_before, energy_after : energy above rest per unit mass [J/kg]
     angular_momentum_before, angular_momentum_after : about the new pivot corner, per unit
         mass [m^2/s] (impacts of the flexible model; 0 otherwise)
@@ -85,7 +86,9 @@ class Response:
     ground_acceleration [m/s^2] on the output grid; energy [J/kg] above rest, ground_work,
     damping_work and impact_loss [J/kg] accumulated from t = 0 (per unit of the total mass).
     For a MultiMassStructure u and u_dot hold one row per mass (shape (n, len(t))) and u_max
-    one maximum of |u_i| per mass [m], located exactly by the engine.
+    one maximum of |u_i| per mass [m], located exactly by the engine. For a user-defined model
+    (rocking.usermodel) u, u_dot and u_max hold one row (one maximum) per coordinate beside
+    theta, in its own unit (m for a length, rad for an angle).
     """
 
     structure: object
@@ -254,7 +257,8 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
 
     Parameters
     ----------
-    structure : FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure
+    structure : FlexibleStructure, RigidBlock, LinearOscillator, MultiMassStructure, or a
+        structure of a user-defined model (rocking.usermodel.UserModel.structure)
     excitation : an excitation from rocking.excitations (or anything with an
         ``as_ground_acceleration()`` method, such as a Record); None for free motion
     t_end : end time [s]; default: the end of the excitation plus 20/p (free motion after it)
@@ -271,7 +275,8 @@ def simulate(structure, excitation=None, t_end=None, impact="rigid", restitution
     clearance_ratio : stop with an error when the mass comes within clearance_ratio * B of the
         vertical through the pivot (|u| -> B, where the mass matrix is singular) [-]
     initial : (u [m], theta [rad], u' [m/s], theta' [rad/s]) at t = 0; default rest (for a
-        MultiMassStructure (u_1..u_n [m], theta [rad], u_1'..u_n' [m/s], theta' [rad/s]))
+        MultiMassStructure (u_1..u_n [m], theta [rad], u_1'..u_n' [m/s], theta' [rad/s]); for a
+        user-defined model its state (coordinates beside theta, theta, then their rates))
     max_steps : the most integration steps before giving up [-]
 
     Returns

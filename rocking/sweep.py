@@ -424,20 +424,21 @@ def run_sweep(cases, *, workers=None, cache_dir=None, use_cache=True, chunk_size
         if bar is not None:
             bar.update(stop - start)
 
+    # the record, and a user model's engine build (only then: the shipped engine is every worker's own)
+    shared = (cases.table,) if cases.library is None else (cases.table, cases.library)
     pool = _executor(workers)
     try:
         if pool is None:
             for start, stop, path, key in todo:
                 try:
                     chunk = _run_chunk(cases.cfg[start:stop], cases.icfg[start:stop], cases.exc[start:stop],
-                                       cases.table, cases.library)
+                                       *shared)
                 except Exception as exc:  # keep the other chunks
                     errors.append((start, f"{type(exc).__name__}: {exc}"))
                     continue
                 finish(start, stop, path, key, chunk)
         else:
-            futures = {pool.submit(_run_chunk, cases.cfg[a:b], cases.icfg[a:b], cases.exc[a:b], cases.table,
-                                   cases.library):
+            futures = {pool.submit(_run_chunk, cases.cfg[a:b], cases.icfg[a:b], cases.exc[a:b], *shared):
                        (a, b, path, key) for a, b, path, key in todo}
             for fut, (a, b, path, key) in futures.items():
                 try:

@@ -35,8 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from .caches import atomic_write
-from .derive.user import (DIMENSIONS, Body, Coordinate, Parameter, RockingModel, definition_digest, function_specs,
-                          model_name)
+from .derive.user import DIMENSIONS, Body, Coordinate, Parameter, RockingModel, definition_digest, function_specs
 from .derive.user import derive as _derive
 from .structures import G, is_real
 
@@ -126,7 +125,8 @@ def _import(path, label):
 
 def load(folder):
     """The generated model in ``folder`` (written by :func:`generate`), as a :class:`UserModel`.
-    A folder whose files changed is read again (its digest is the key of the compiled engine)."""
+    A folder whose files changed is read again (its digest is the key of the compiled engine).
+    The folder's files are Python and are run: load only folders you generated or trust."""
     folder = Path(folder)
     paths = [folder / KERNELS_FILE, folder / TABLE_FILE]
     missing = [p.name for p in paths if not p.is_file()]
