@@ -401,3 +401,13 @@ def test_the_two_mass_lagrangian_reproduces_multi_mass_structure(two_mass, law, 
     assert b.theta_max == pytest.approx(a.theta_max, rel=1e-10)
     np.testing.assert_allclose(b.u_max, a.u_max, rtol=1e-9)
     np.testing.assert_allclose(_events(b)[1], _events(a)[1], rtol=1e-11)
+
+
+def test_the_build_key_follows_the_generated_interface():
+    """A change of the layouts (the header generated from layout.py, compiled with engine.c)
+    is a new build: the key covers the header as well as the kernels and the engine."""
+    base = build.build_key("engine", "kernels", "header")
+    assert build.build_key("engine", "kernels", "header ") != base
+    assert build.build_key("engine", "kernels ", "header") != base
+    assert build.build_key("engine", "kernels", "header", "digest") != base
+    assert build.build_key("engine", "kernels", "header") == base

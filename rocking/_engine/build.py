@@ -161,6 +161,14 @@ def library_key(engine_source, kernels_source):
     return h.hexdigest()[:20]
 
 
+def build_key(engine_source, kernels_c, kernels_h, digest=""):
+    """The key of one build: :func:`library_key` of engine.c and of everything compiled with it,
+    the kernels and tables (C) and the header with the interface generated from layout.py (a
+    change of the layouts must not reuse a library built against the old ones), and a
+    ``digest`` of the generated files of a user model [hex str]."""
+    return library_key(engine_source, "\0".join((kernels_c, kernels_h, digest)))
+
+
 def _file_digest(path):
     """SHA-256 of a regular file [hex str], or None if ``path`` is not one or cannot be read."""
     try:
@@ -302,7 +310,7 @@ def load():
             return _LIB
         engine_source = resources.files("rocking._engine").joinpath("engine.c").read_text()
         kernels_c, kernels_h = _kernel_sources()
-        key = library_key(engine_source, kernels_c)
+        key = build_key(engine_source, kernels_c, kernels_h)
         directory = _library_dir(key)
         path = _build(directory, engine_source, kernels_c, kernels_h)
         _LIB, _KEY = _open(directory, path)
@@ -335,7 +343,7 @@ def load_models(models, builders, label, digest=""):
     with _LOCK:
         engine_source = resources.files("rocking._engine").joinpath("engine.c").read_text()
         kernels_c, kernels_h = _kernel_sources(models, all_builders)
-        key = f"{label}-" + library_key(engine_source, kernels_c + "\0" + digest)
+        key = f"{label}-" + build_key(engine_source, kernels_c, kernels_h, digest)
         found = _LIBRARIES.get(key)
         if found is not None:
             return found
