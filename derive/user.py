@@ -174,8 +174,8 @@ def validate(model):
         elif isinstance(p.dimension, str) and p.dimension not in DIMENSIONS:
             problems.append(f"parameter {p.symbol}: unknown dimension {p.dimension!r}; use one of "
                             f"{sorted(DIMENSIONS)} or the exponents (mass, length, time)")
-        elif not isinstance(p.dimension, str) and (len(tuple(p.dimension)) != 3 or not all(
-                isinstance(e, int) for e in p.dimension)):
+        elif not isinstance(p.dimension, str) and not (isinstance(p.dimension, (tuple, list)) and len(
+                p.dimension) == 3 and all(isinstance(e, int) and not isinstance(e, bool) for e in p.dimension)):
             problems.append(f"parameter {p.symbol}: a dimension is a name or three integer exponents "
                             f"(mass, length, time), got {p.dimension!r}")
     params = tuple(p for p in params if isinstance(p, Parameter) and isinstance(p.symbol, sp.Symbol))
@@ -193,8 +193,8 @@ def validate(model):
     if clash:
         problems.append(f"these names are the derivation's own: {clash}; rename them (gravity g is supplied "
                         "by the toolkit and added from the bodies)")
-    if len(params) + 1 > 23:
-        problems.append(f"the engine takes at most 22 parameters, got {len(params)}")
+    if len(params) + 1 > 24:  # rocking._engine.layout.MAX_PARAMS, g included
+        problems.append(f"the engine takes at most 23 parameters (and g), got {len(params)}")
     if 2 * len(coords) > 16:
         problems.append(f"the engine takes at most 8 coordinates, got {len(coords)}")
     if problems:
@@ -224,6 +224,14 @@ def validate(model):
     for i, b in enumerate(bodies):
         label = f"body {b.name or i}"
         for attr in ("mass", "inertia"):
+            try:
+                free = _sym(getattr(b, attr)).free_symbols
+            except (sp.SympifyError, TypeError):
+                free = set()  # check() says what is wrong with it
+            if free & (q | qd):
+                problems.append(f"{label}'s {attr} depends on a coordinate or a rate: masses and inertias are "
+                                "constants")
+                continue
             check(getattr(b, attr), f"{label}'s {attr}", known)
         for attr in ("x", "y", "angle"):
             check(getattr(b, attr), f"{label}'s {attr}", known | q)

@@ -411,3 +411,12 @@ def test_the_build_key_follows_the_generated_interface():
     assert build.build_key("engine", "kernels ", "header") != base
     assert build.build_key("engine", "kernels", "header", "digest") != base
     assert build.build_key("engine", "kernels", "header") == base
+
+
+def test_masses_are_constants_and_dimensions_are_checked():
+    with pytest.raises(ValueError, match="masses and inertias are constants"):
+        um.derive(_replace(tmd_model(), bodies=(um.Body(m_b * (1 + v), 0, h), um.Body(m_d, v, h_d))))
+    with pytest.raises(ValueError, match="three integer exponents"):
+        um.derive(_replace(tmd_model(), parameters=(um.Parameter(B, 5), *tmd_model().parameters[1:])))
+    with pytest.raises(ValueError, match="not a SymPy expression"):
+        um.derive(_replace(tmd_model(), potential="k_d * (v"))
