@@ -39,12 +39,14 @@ nav:
       - Exceedance probabilities: tutorials/exceedance.md
       - A three-mass tower: tutorials/multi-mass.md
       - A sweep on a Dask cluster: tutorials/dask-sweep.md
+      - A model of your own: tutorials/user-model.md
   - Gallery: gallery.md
   - API reference:
       - rocking: api/rocking.md
       - rocking.structures: api/structures.md
       - rocking.multimass: api/multimass.md
       - rocking.structure_files: api/structure_files.md
+      - rocking.usermodel: api/usermodel.md
       - rocking.excitations: api/excitations.md
       - rocking.simulate: api/simulate.md
       - rocking.impact: api/impact.md
