@@ -443,7 +443,7 @@ def _linear(lo):
 
 
 #: The numbers of masses of the multi-mass models written into generated/ (n = 1 is `flexible`).
-MULTI_MASS_COUNTS = (2, 3)
+MULTI_MASS_COUNTS = (2, 3, 4)
 
 
 def multi_mass_model_name(n):

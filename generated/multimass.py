@@ -36,6 +36,20 @@ __all__ = [
     "multi_mass_3_contact_energy",
     "multi_mass_3_rest_energy",
     "multi_mass_3_angular_momentum",
+    "multi_mass_4_rhs",
+    "multi_mass_4_contact_rhs",
+    "multi_mass_4_guards",
+    "multi_mass_4_uplift_guards",
+    "multi_mass_4_impact_rigid",
+    "multi_mass_4_impact_momentum",
+    "multi_mass_4_impact_sticking",
+    "multi_mass_4_impact_restitution",
+    "multi_mass_4_impact_admissibility",
+    "multi_mass_4_return_estimate",
+    "multi_mass_4_energy",
+    "multi_mass_4_contact_energy",
+    "multi_mass_4_rest_energy",
+    "multi_mass_4_angular_momentum",
 ]
 
 
@@ -1421,3 +1435,1004 @@ def multi_mass_3_angular_momentum():
     c35 = -c11 + c19 + c20 + c21 - c7 - c9
     angular_momentum = ca.vertcat(-c10 + c16 + c22 + c23 + c24 + c25 - c26 - c27 - c28 - c29 - c30 - c31 - c32 - c33 - c34 - c6 - c8 + s*(-c17 - c22), -c10 - c16 + c18*mu_1*th_d + c18*mu_2*th_d + c18*mu_3*th_d - c26 - c27 - c28 - c29 - c30 - c31 - c32 - c33 - c34 - c35 - c6 - c8 + s*(-c17 - c35))
     return ca.Function("multi_mass_3_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])
+
+
+def multi_mass_4_rhs():
+    """d(x)/dtau of the 4-mass structure rocking on corner s (the arrow mass matrix solved by
+    its Schur complement), and the power over M R^2 p^3 of the ground motion and of the
+    damping.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = c_1_2*uh_d_2
+    c1 = c_1_3*uh_d_3
+    c2 = c_1_4*uh_d_4
+    c3 = kappa_2*uh_1
+    c4 = kappa_2*uh_2
+    c5 = ca.sin(theta)
+    c6 = mu_1**2
+    c7 = ca.cos(theta)
+    c8 = c6*c7
+    c9 = a*c8
+    c10 = ca.cos(alpha)
+    c11 = c10**2
+    c12 = c5*c6
+    c13 = c11*c12
+    c14 = th_d**2
+    c15 = ca.sin(alpha)
+    c16 = c15*s
+    c17 = eta_1**2
+    c18 = eta_2**2
+    c19 = eta_3**2
+    c20 = eta_4**2
+    c21 = a*c7
+    c22 = c21*mu_1
+    c23 = c22*mu_2
+    c24 = c11*c23
+    c25 = c22*mu_3
+    c26 = c11*c25
+    c27 = c22*mu_4
+    c28 = c11*c27
+    c29 = c5*mu_1
+    c30 = c29*mu_4
+    c31 = c11*c30
+    c32 = -a*c11*c7*mu_1*mu_4 + c27 + c31 - c5*mu_1*mu_4
+    c33 = c29*mu_2
+    c34 = c11*c33
+    c35 = -a*c11*c7*mu_1*mu_2 + c23 + c34 - c5*mu_1*mu_2
+    c36 = c29*mu_3
+    c37 = c11*c36
+    c38 = -a*c11*c7*mu_1*mu_3 + c25 + c37 - c5*mu_1*mu_3
+    c39 = a*c11*c6*c7 - c0 - c1 + c11*c17*c5*c6 - c11*c17*c9 + c11*c18*c5*mu_1*mu_2 + c11*c19*c5*mu_1*mu_3 + c11*c20*c5*mu_1*mu_4 - c13 - c14*c16*mu_1 + c14*mu_1*uh_1 - c18*c24 - c19*c26 - c2 - c20*c28 - c3 - c32 - c35 - c38 + c4 + c5*c6 - c9 - c_1_1*uh_d_1 - kappa_1*uh_1
+    c40 = -c15
+    c41 = mu_1*uh_1
+    c42 = 2*uh_d_1
+    c43 = th_d*uh_2
+    c44 = 2*uh_d_2
+    c45 = mu_3*uh_3
+    c46 = 2*uh_d_3
+    c47 = mu_4*uh_4
+    c48 = 2*th_d
+    c49 = mu_2**2
+    c50 = mu_3**2
+    c51 = mu_4**2
+    c52 = c10*eta_1
+    c53 = c10*eta_2
+    c54 = c21*mu_2
+    c55 = c54*mu_3
+    c56 = c54*mu_4
+    c57 = c10*eta_3
+    c58 = mu_3*mu_4
+    c59 = c21*c58
+    c60 = c10*eta_4
+    c61 = c49*c7
+    c62 = a*c61
+    c63 = c50*c7
+    c64 = a*c63
+    c65 = c51*c7
+    c66 = a*c65
+    c67 = c10**3
+    c68 = c67*eta_1
+    c69 = c67*eta_2
+    c70 = c5*mu_2
+    c71 = c70*mu_3
+    c72 = c70*mu_4
+    c73 = c67*eta_3
+    c74 = c5*c58
+    c75 = c67*eta_4
+    c76 = c7*mu_2
+    c77 = c76*uh_2
+    c78 = c41*c7
+    c79 = c7*mu_1
+    c80 = c58*c7
+    c81 = c49*c5
+    c82 = c5*c50
+    c83 = c5*c51
+    c84 = c15**3*s
+    c85 = c76*mu_1
+    c86 = 2*c84
+    c87 = c79*c86
+    c88 = c76*c86
+    c89 = a*uh_1
+    c90 = a*uh_2
+    c91 = a*uh_3
+    c92 = a*uh_4
+    c93 = c11*c71
+    c94 = c11*c72
+    c95 = c11*c74
+    c96 = a*c84
+    c97 = c11*c81
+    c98 = c11*c82
+    c99 = c11*c83
+    c100 = 2*c96
+    c101 = eta_1**3
+    c102 = eta_2**3
+    c103 = eta_3**3
+    c104 = eta_4**3
+    c105 = c11*c16
+    c106 = c105*c17
+    c107 = c79*mu_3
+    c108 = c79*mu_4
+    c109 = c105*c18
+    c110 = c76*mu_3
+    c111 = c76*mu_4
+    c112 = c105*c19
+    c113 = c105*c20
+    c114 = c17*c34
+    c115 = a*c16
+    c116 = c17*c37
+    c117 = c17*c31
+    c118 = c18*c34
+    c119 = c18*c93
+    c120 = c18*c94
+    c121 = c19*c37
+    c122 = c19*c93
+    c123 = c19*c95
+    c124 = c20*c31
+    c125 = c20*c94
+    c126 = c20*c95
+    c127 = c13*c17
+    c128 = c18*c97
+    c129 = c19*c98
+    c130 = c20*c99
+    c131 = kappa_4*uh_4
+    c132 = kappa_4*uh_3
+    c133 = c11*c56
+    c134 = c11*c59
+    c135 = -a*c11*c7*mu_2*mu_4 - c5*mu_2*mu_4 + c56 + c94
+    c136 = -a*c11*c7*mu_3*mu_4 - c5*mu_3*mu_4 + c59 + c95
+    c137 = a*c11*c51*c7 + c11*c17*c5*mu_1*mu_4 + c11*c18*c5*mu_2*mu_4 + c11*c19*c5*mu_3*mu_4 + c11*c20*c5*c51 - c11*c20*c66 - c131 + c132 - c133*c18 - c134*c19 - c135 - c136 - c14*c16*mu_4 + c14*mu_4*uh_4 - c17*c28 - c32 + c5*c51 - c66 - c99 - c_1_4*uh_d_1 - c_2_4*uh_d_2 - c_3_4*uh_d_3 - c_4_4*uh_d_4
+    c138 = c_2_3*uh_d_3
+    c139 = c_2_4*uh_d_4
+    c140 = kappa_3*uh_2
+    c141 = kappa_3*uh_3
+    c142 = c11*c55
+    c143 = -a*c11*c7*mu_2*mu_3 - c5*mu_2*mu_3 + c55 + c93
+    c144 = a*c11*c49*c7 + c11*c17*c5*mu_1*mu_2 + c11*c18*c49*c5 - c11*c18*c62 + c11*c19*c5*mu_2*mu_3 + c11*c20*c5*mu_2*mu_4 - c133*c20 - c135 - c138 - c139 - c14*c16*mu_2 + c14*mu_2*uh_2 - c140 + c141 - c142*c19 - c143 - c17*c24 + c3 - c35 - c4 + c49*c5 - c62 - c97 - c_1_2*uh_d_1 - c_2_2*uh_d_2
+    c145 = c_3_4*uh_d_4
+    c146 = a*c11*c50*c7 + c11*c17*c5*mu_1*mu_3 + c11*c18*c5*mu_2*mu_3 + c11*c19*c5*c50 - c11*c19*c64 + c11*c20*c5*mu_3*mu_4 + c131 - c132 - c134*c20 - c136 - c14*c16*mu_3 + c14*mu_3*uh_3 + c140 - c141 - c142*c18 - c143 - c145 - c17*c26 - c38 + c5*c50 - c64 - c98 - c_1_3*uh_d_1 - c_2_3*uh_d_2 - c_3_3*uh_d_3
+    c147 = (a*c11*c17*c5*c6*uh_1 + a*c11*c17*c5*mu_1*mu_2*uh_2 + a*c11*c17*c5*mu_1*mu_3*uh_3 + a*c11*c17*c5*mu_1*mu_4*uh_4 + a*c11*c18*c49*c5*uh_2 + a*c11*c18*c5*mu_1*mu_2*uh_1 + a*c11*c18*c5*mu_2*mu_3*uh_3 + a*c11*c18*c5*mu_2*mu_4*uh_4 + a*c11*c19*c5*c50*uh_3 + a*c11*c19*c5*mu_1*mu_3*uh_1 + a*c11*c19*c5*mu_2*mu_3*uh_2 + a*c11*c19*c5*mu_3*mu_4*uh_4 + a*c11*c20*c5*c51*uh_4 + a*c11*c20*c5*mu_1*mu_4*uh_1 + a*c11*c20*c5*mu_2*mu_4*uh_2 + a*c11*c20*c5*mu_3*mu_4*uh_3 + a*c49*c5*uh_2 + a*c49*c67*c7*eta_2 + a*c5*c50*uh_3 + a*c5*c51*uh_4 + a*c5*c6*uh_1 + a*c5*mu_1*mu_2*uh_1 + a*c5*mu_1*mu_2*uh_2 + a*c5*mu_1*mu_3*uh_1 + a*c5*mu_1*mu_3*uh_3 + a*c5*mu_1*mu_4*uh_1 + a*c5*mu_1*mu_4*uh_4 + a*c5*mu_2*mu_3*uh_2 + a*c5*mu_2*mu_3*uh_3 + a*c5*mu_2*mu_4*uh_2 + a*c5*mu_2*mu_4*uh_4 + a*c5*mu_3*mu_4*uh_3 + a*c5*mu_3*mu_4*uh_4 + a*c50*c67*c7*eta_3 + a*c51*c67*c7*eta_4 + a*c6*c67*c7*eta_1 + a*c67*c7*eta_1*mu_1*mu_2 + a*c67*c7*eta_1*mu_1*mu_3 + a*c67*c7*eta_1*mu_1*mu_4 + a*c67*c7*eta_2*mu_1*mu_2 + a*c67*c7*eta_2*mu_2*mu_3 + a*c67*c7*eta_2*mu_2*mu_4 + a*c67*c7*eta_3*mu_1*mu_3 + a*c67*c7*eta_3*mu_2*mu_3 + a*c67*c7*eta_3*mu_3*mu_4 + a*c67*c7*eta_4*mu_1*mu_4 + a*c67*c7*eta_4*mu_2*mu_4 + a*c67*c7*eta_4*mu_3*mu_4 + c10*c49*c5*eta_2 + c10*c5*c50*eta_3 + c10*c5*c51*eta_4 + c10*c5*c6*eta_1 + c10*c5*eta_1*mu_1*mu_2 + c10*c5*eta_1*mu_1*mu_3 + c10*c5*eta_1*mu_1*mu_4 + c10*c5*eta_2*mu_1*mu_2 + c10*c5*eta_2*mu_2*mu_3 + c10*c5*eta_2*mu_2*mu_4 + c10*c5*eta_3*mu_1*mu_3 + c10*c5*eta_3*mu_2*mu_3 + c10*c5*eta_3*mu_3*mu_4 + c10*c5*eta_4*mu_1*mu_4 + c10*c5*eta_4*mu_2*mu_4 + c10*c5*eta_4*mu_3*mu_4 - c100*c30 - c100*c33 - c100*c36 - c100*c71 - c100*c72 - c100*c74 + c101*c5*c6*c67 - c101*c67*c9 + c102*c49*c5*c67 - c102*c62*c67 + c103*c5*c50*c67 - c103*c64*c67 + c104*c5*c51*c67 - c104*c66*c67 - c106*c107 - c106*c108 - c106*c8 - c106*c85 - c107*c112 - c108*c113 - c109*c110 - c109*c111 - c109*c61 - c109*c85 + c11*c17*c6*c7*uh_1 + c11*c17*c7*mu_1*mu_2*uh_2 + c11*c17*c7*mu_1*mu_3*uh_3 + c11*c17*c7*mu_1*mu_4*uh_4 + c11*c18*c49*c7*uh_2 + c11*c18*c7*mu_1*mu_2*uh_1 + c11*c18*c7*mu_2*mu_3*uh_3 + c11*c18*c7*mu_2*mu_4*uh_4 + c11*c19*c50*c7*uh_3 + c11*c19*c7*mu_1*mu_3*uh_1 + c11*c19*c7*mu_2*mu_3*uh_2 + c11*c19*c7*mu_3*mu_4*uh_4 + c11*c20*c51*c7*uh_4 + c11*c20*c7*mu_1*mu_4*uh_1 + c11*c20*c7*mu_2*mu_4*uh_2 + c11*c20*c7*mu_3*mu_4*uh_3 - c11*c41*c76 - c11*c45*c76 - c11*c45*c79 - c11*c47*c76 - c11*c47*c79 - c11*c61*uh_2 - c11*c63*uh_3 - c11*c65*uh_4 - c11*c77*mu_1 - c11*c77*mu_3 - c11*c77*mu_4 - c11*c78*mu_3 - c11*c78*mu_4 - c11*c8*uh_1 - c11*c80*uh_3 - c11*c80*uh_4 - c110*c112 - c111*c113 - c112*c63 - c112*c80 - c113*c65 - c113*c80 - c114*c115 - c115*c116 - c115*c117 - c115*c118 - c115*c119 - c115*c120 - c115*c121 - c115*c122 - c115*c123 - c115*c124 - c115*c125 - c115*c126 - c115*c127 - c115*c128 - c115*c129 - c115*c130 - c12*c67*eta_1 - c12*c96 - c13*c89 - c137*c60 - c144*c53 - c146*c57 + 2*c15*mu_1*s*th_d*uh_d_1 + 2*c15*mu_2*s*th_d*uh_d_2 + 2*c15*mu_3*s*th_d*uh_d_3 + 2*c15*mu_4*s*th_d*uh_d_4 - c17*c23*c69 - c17*c25*c73 - c17*c27*c75 + c17*c5*c67*eta_2*mu_1*mu_2 + c17*c5*c67*eta_3*mu_1*mu_3 + c17*c5*c67*eta_4*mu_1*mu_4 - c18*c23*c68 + c18*c5*c67*eta_1*mu_1*mu_2 + c18*c5*c67*eta_3*mu_2*mu_3 + c18*c5*c67*eta_4*mu_2*mu_4 - c18*c55*c73 - c18*c56*c75 - c19*c25*c68 + c19*c5*c67*eta_1*mu_1*mu_3 + c19*c5*c67*eta_2*mu_2*mu_3 + c19*c5*c67*eta_4*mu_3*mu_4 - c19*c55*c69 - c19*c59*c75 - c20*c27*c68 + c20*c5*c67*eta_1*mu_1*mu_4 + c20*c5*c67*eta_2*mu_2*mu_4 + c20*c5*c67*eta_3*mu_3*mu_4 - c20*c56*c69 - c20*c59*c73 - c23*c52 - c23*c53 - c25*c52 - c25*c57 - c27*c52 - c27*c60 - c30*c68 - c30*c75 - c31*c89 - c31*c92 - c33*c68 - c33*c69 - c34*c89 - c34*c90 - c36*c68 - c36*c73 - c37*c89 - c37*c91 - c39*c52 - c41*c42*th_d - c43*c44*mu_2 - c45*c46*th_d - c47*c48*uh_d_4 + c49*c7*uh_2 + c50*c7*uh_3 + c51*c7*uh_4 - c52*c9 - c53*c55 - c53*c56 - c53*c62 - c55*c57 - c56*c60 - c57*c59 - c57*c64 - c59*c60 + c6*c7*uh_1 - c60*c66 - c61*c84 - c63*c84 - c65*c84 - c67*c81*eta_2 - c67*c82*eta_3 - c67*c83*eta_4 - c69*c71 - c69*c72 + c7*mu_1*mu_2*uh_1 + c7*mu_1*mu_2*uh_2 + c7*mu_1*mu_3*uh_1 + c7*mu_1*mu_3*uh_3 + c7*mu_1*mu_4*uh_1 + c7*mu_1*mu_4*uh_4 + c7*mu_2*mu_3*uh_2 + c7*mu_2*mu_3*uh_3 + c7*mu_2*mu_4*uh_2 + c7*mu_2*mu_4*uh_4 + c7*mu_3*mu_4*uh_3 + c7*mu_3*mu_4*uh_4 - c71*c73 - c72*c75 - c73*c74 - c74*c75 - c8*c84 - c80*c86 - c81*c96 - c82*c96 - c83*c96 - c85*c86 - c87*mu_3 - c87*mu_4 - c88*mu_3 - c88*mu_4 - c90*c93 - c90*c94 - c90*c97 - c91*c93 - c91*c95 - c91*c98 - c92*c94 - c92*c95 - c92*c99)/(mu_1*(-c40 - s*uh_1)**2 + mu_2*(-c40 - s*uh_2)**2 + mu_3*(-c40 - s*uh_3)**2 + mu_4*(-c40 - s*uh_4)**2)
+    c148 = c85*uh_d_1
+    c149 = c85*uh_d_2
+    c150 = c79*uh_d_1
+    c151 = c150*mu_3
+    c152 = mu_3*uh_d_3
+    c153 = c152*c79
+    c154 = c150*mu_4
+    c155 = mu_4*uh_d_4
+    c156 = c155*c79
+    c157 = c76*uh_d_2
+    c158 = c157*mu_3
+    c159 = c152*c76
+    c160 = c157*mu_4
+    c161 = c155*c76
+    c162 = c80*uh_d_3
+    c163 = c80*uh_d_4
+    c164 = c8*uh_d_1
+    c165 = c61*uh_d_2
+    c166 = c63*uh_d_3
+    c167 = c65*uh_d_4
+    c168 = c52*th_d
+    c169 = c53*th_d
+    c170 = c57*th_d
+    c171 = c60*th_d
+    c172 = c8*th_d
+    c173 = c61*th_d
+    c174 = c63*th_d
+    c175 = c65*th_d
+    c176 = th_d*uh_1
+    c177 = th_d*uh_3
+    c178 = th_d*uh_4
+    c179 = c84*th_d
+    c180 = c48*c84
+    c181 = c68*th_d
+    c182 = c181*c79
+    c183 = c69*th_d
+    c184 = c73*th_d
+    c185 = c75*th_d
+    c186 = c183*c76
+    c187 = c16*th_d
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d, -c147*c52 + c39/mu_1, c144/mu_2 - c147*c53, c146/mu_3 - c147*c57, c137/mu_4 - c147*c60, c147)
+    power = ca.vertcat(a*(-c101*c172*c67 - c102*c173*c67 - c103*c174*c67 - c104*c175*c67 - c107*c168 - c107*c17*c184 - c107*c170 - c108*c168 - c108*c17*c185 - c108*c171 - c11*c148*c18 - c11*c149*c17 - c11*c151*c19 - c11*c153*c17 - c11*c154*c20 - c11*c156*c17 - c11*c158*c19 - c11*c159*c18 - c11*c160*c20 - c11*c161*c18 - c11*c162*c20 - c11*c163*c19 - c11*c164*c17 - c11*c165*c18 - c11*c166*c19 - c11*c167*c20 + c11*c17*c5*c6*th_d*uh_1 + c11*c17*c5*mu_1*mu_2*th_d*uh_2 + c11*c17*c5*mu_1*mu_3*th_d*uh_3 + c11*c17*c5*mu_1*mu_4*th_d*uh_4 + c11*c18*c49*c5*th_d*uh_2 + c11*c18*c5*mu_1*mu_2*th_d*uh_1 + c11*c18*c5*mu_2*mu_3*th_d*uh_3 + c11*c18*c5*mu_2*mu_4*th_d*uh_4 + c11*c19*c5*c50*th_d*uh_3 + c11*c19*c5*mu_1*mu_3*th_d*uh_1 + c11*c19*c5*mu_2*mu_3*th_d*uh_2 + c11*c19*c5*mu_3*mu_4*th_d*uh_4 + c11*c20*c5*c51*th_d*uh_4 + c11*c20*c5*mu_1*mu_4*th_d*uh_1 + c11*c20*c5*mu_2*mu_4*th_d*uh_2 + c11*c20*c5*mu_3*mu_4*th_d*uh_3 + c11*c49*c7*uh_d_2 + c11*c50*c7*uh_d_3 + c11*c51*c7*uh_d_4 + c11*c6*c7*uh_d_1 + c11*c7*mu_1*mu_2*uh_d_1 + c11*c7*mu_1*mu_2*uh_d_2 + c11*c7*mu_1*mu_3*uh_d_1 + c11*c7*mu_1*mu_3*uh_d_3 + c11*c7*mu_1*mu_4*uh_d_1 + c11*c7*mu_1*mu_4*uh_d_4 + c11*c7*mu_2*mu_3*uh_d_2 + c11*c7*mu_2*mu_3*uh_d_3 + c11*c7*mu_2*mu_4*uh_d_2 + c11*c7*mu_2*mu_4*uh_d_4 + c11*c7*mu_3*mu_4*uh_d_3 + c11*c7*mu_3*mu_4*uh_d_4 - c110*c169 - c110*c170 - c110*c18*c184 - c111*c169 - c111*c171 - c111*c18*c185 - c114*c187 - c116*c187 - c117*c187 - c118*c187 - c119*c187 - c12*c179 - c120*c187 - c121*c187 - c122*c187 - c123*c187 - c124*c187 - c125*c187 - c126*c187 - c127*c187 - c128*c187 - c129*c187 - c13*c176 - c130*c187 - c148 - c149 - c151 - c153 - c154 - c156 - c158 - c159 - c160 - c161 - c162 - c163 - c164 - c165 - c166 - c167 - c168*c85 - c169*c85 - c17*c183*c85 - c170*c80 - c171*c80 - c172*c52 - c173*c53 - c174*c57 - c175*c60 - c176*c31 - c176*c34 - c176*c37 - c177*c37 - c177*c93 - c177*c95 - c177*c98 - c178*c31 - c178*c94 - c178*c95 - c178*c99 - c179*c81 - c179*c82 - c179*c83 - c18*c181*c85 - c180*c30 - c180*c33 - c180*c36 - c180*c71 - c180*c72 - c180*c74 - c182*c19*mu_3 - c182*c20*mu_4 - c184*c20*c80 - c185*c19*c80 - c186*c19*mu_3 - c186*c20*mu_4 - c34*c43 - c43*c93 - c43*c94 - c43*c97 + c49*c5*th_d*uh_2 + c49*c67*c7*eta_2*th_d + c5*c50*th_d*uh_3 + c5*c51*th_d*uh_4 + c5*c6*th_d*uh_1 + c5*mu_1*mu_2*th_d*uh_1 + c5*mu_1*mu_2*th_d*uh_2 + c5*mu_1*mu_3*th_d*uh_1 + c5*mu_1*mu_3*th_d*uh_3 + c5*mu_1*mu_4*th_d*uh_1 + c5*mu_1*mu_4*th_d*uh_4 + c5*mu_2*mu_3*th_d*uh_2 + c5*mu_2*mu_3*th_d*uh_3 + c5*mu_2*mu_4*th_d*uh_2 + c5*mu_2*mu_4*th_d*uh_4 + c5*mu_3*mu_4*th_d*uh_3 + c5*mu_3*mu_4*th_d*uh_4 + c50*c67*c7*eta_3*th_d + c51*c67*c7*eta_4*th_d + c6*c67*c7*eta_1*th_d + c67*c7*eta_1*mu_1*mu_2*th_d + c67*c7*eta_1*mu_1*mu_3*th_d + c67*c7*eta_1*mu_1*mu_4*th_d + c67*c7*eta_2*mu_1*mu_2*th_d + c67*c7*eta_2*mu_2*mu_3*th_d + c67*c7*eta_2*mu_2*mu_4*th_d + c67*c7*eta_3*mu_1*mu_3*th_d + c67*c7*eta_3*mu_2*mu_3*th_d + c67*c7*eta_3*mu_3*mu_4*th_d + c67*c7*eta_4*mu_1*mu_4*th_d + c67*c7*eta_4*mu_2*mu_4*th_d + c67*c7*eta_4*mu_3*mu_4*th_d), c0*c42 + c1*c42 + c138*c44 + c139*c44 + c145*c46 + c2*c42 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2 + c_4_4*uh_d_4**2)
+    return ca.Function("multi_mass_4_rhs", [x, s, params, a], [xdot, power], ["x", "s", "params", "a"], ["xdot", "power"])
+
+
+def multi_mass_4_contact_rhs():
+    """d(x)/dtau of the 4-mass structure in full contact: the linear shear building M u'' + C
+    u' + K u = -M 1 ug'' (theta stays 0), and the powers.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = 1/mu_1
+    c1 = c_1_2*uh_d_2
+    c2 = c_1_3*uh_d_3
+    c3 = c_1_4*uh_d_4
+    c4 = a*mu_1
+    c5 = a*mu_2
+    c6 = a*mu_3
+    c7 = a*mu_4
+    c8 = ca.cos(alpha)**2
+    c9 = eta_1**2
+    c10 = c4*c8
+    c11 = c10*c9
+    c12 = eta_2**2
+    c13 = c5*c8
+    c14 = c12*c13
+    c15 = eta_3**2
+    c16 = c6*c8
+    c17 = c15*c16
+    c18 = eta_4**2
+    c19 = -a*c8*mu_1 - a*c8*mu_2 - a*c8*mu_3 - a*c8*mu_4 + c11 + c14 + c17 + c18*c7*c8 + c4 + c5 + c6 + c7
+    c20 = 1/mu_2
+    c21 = c_2_3*uh_d_3
+    c22 = c_2_4*uh_d_4
+    c23 = 1/mu_3
+    c24 = c_3_4*uh_d_4
+    c25 = 1/mu_4
+    c26 = c4*uh_d_1
+    c27 = mu_2*uh_d_2
+    c28 = mu_3*uh_d_3
+    c29 = mu_4*uh_d_4
+    c30 = c5*uh_d_2
+    c31 = c6*mu_4
+    c32 = mu_1**2
+    c33 = a*c32*uh_d_1
+    c34 = mu_2**2
+    c35 = a*c34*uh_d_2
+    c36 = mu_3**2
+    c37 = a*c36*uh_d_3
+    c38 = mu_4**2
+    c39 = a*c38*uh_d_4
+    c40 = c10*uh_d_1
+    c41 = c13*uh_d_2
+    c42 = 2*uh_d_1
+    c43 = 2*uh_d_2
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, uh_d_4, 0, -c0*c1 - c0*c2 - c0*c3 - c0*c_1_1*uh_d_1 - c0*kappa_1*uh_1 - c0*kappa_2*uh_1 + c0*kappa_2*uh_2 - c19, -c19 - c20*c21 - c20*c22 - c20*c_1_2*uh_d_1 - c20*c_2_2*uh_d_2 + c20*kappa_2*uh_1 - c20*kappa_2*uh_2 - c20*kappa_3*uh_2 + c20*kappa_3*uh_3, -c19 - c23*c24 - c23*c_1_3*uh_d_1 - c23*c_2_3*uh_d_2 - c23*c_3_3*uh_d_3 + c23*kappa_3*uh_2 - c23*kappa_3*uh_3 - c23*kappa_4*uh_3 + c23*kappa_4*uh_4, -c19 - c25*c_1_4*uh_d_1 - c25*c_2_4*uh_d_2 - c25*c_3_4*uh_d_3 - c25*c_4_4*uh_d_4 + c25*kappa_4*uh_3 - c25*kappa_4*uh_4, 0)
+    power = ca.vertcat(a*c32*c8*uh_d_1 + a*c34*c8*uh_d_2 + a*c36*c8*uh_d_3 + a*c38*c8*uh_d_4 + a*c8*mu_1*mu_2*uh_d_1 + a*c8*mu_1*mu_2*uh_d_2 + a*c8*mu_1*mu_3*uh_d_1 + a*c8*mu_1*mu_3*uh_d_3 + a*c8*mu_1*mu_4*uh_d_1 + a*c8*mu_1*mu_4*uh_d_4 + a*c8*mu_2*mu_3*uh_d_2 + a*c8*mu_2*mu_3*uh_d_3 + a*c8*mu_2*mu_4*uh_d_2 + a*c8*mu_2*mu_4*uh_d_4 + a*c8*mu_3*mu_4*uh_d_3 + a*c8*mu_3*mu_4*uh_d_4 - c11*c27 - c11*c28 - c11*c29 - c12*c35*c8 - c12*c40*mu_2 - c14*c28 - c14*c29 - c15*c37*c8 - c15*c40*mu_3 - c15*c41*mu_3 - c16*c18*mu_4*uh_d_3 - c17*c29 - c18*c39*c8 - c18*c40*mu_4 - c18*c41*mu_4 - c26*mu_2 - c26*mu_3 - c26*mu_4 - c27*c4 - c28*c4 - c28*c5 - c29*c4 - c29*c5 - c30*mu_3 - c30*mu_4 - c31*uh_d_3 - c31*uh_d_4 - c33*c8*c9 - c33 - c35 - c37 - c39, c1*c42 + c2*c42 + c21*c43 + c22*c43 + 2*c24*uh_d_3 + c3*c42 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2 + c_4_4*uh_d_4**2)
+    return ca.Function("multi_mass_4_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
+
+
+def multi_mass_4_guards():
+    """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
+    dtheta/dtau (peak) and the pivot clearance of the masses.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        limits: (overturning angle [rad], least distance of the mass from the vertical through the pivot over B [-])
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    limits = ca.SX.sym("limits", 2)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    theta_over, clearance_ratio = ca.vertsplit(limits)
+    c0 = s*theta
+    c1 = ca.sin(alpha)
+    c2 = -c1
+    guards = ca.vertcat(c0, -c0 + theta_over, s*th_d, -c1**2*clearance_ratio**2 + mu_1*(-c2 - s*uh_1)**2 + mu_2*(-c2 - s*uh_2)**2 + mu_3*(-c2 - s*uh_3)**2 + mu_4*(-c2 - s*uh_4)**2)
+    return ca.Function("multi_mass_4_guards", [x, s, params, a, limits], [guards], ["x", "s", "params", "a", "limits"], ["guards"])
+
+
+def multi_mass_4_uplift_guards():
+    """Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for
+    rocking on the right corner (the left corner lifts), entry 1 on the left.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0**2
+    c2 = c1*mu_1
+    c3 = c1*mu_2
+    c4 = c1*mu_3
+    c5 = eta_1**2
+    c6 = ca.cos(alpha)
+    c7 = c6**2
+    c8 = c5*c7
+    c9 = c8*mu_1
+    c10 = eta_2**2
+    c11 = c10*c7
+    c12 = c11*mu_2
+    c13 = eta_3**2
+    c14 = c13*c7
+    c15 = c14*mu_3
+    c16 = eta_4**2
+    c17 = c16*c7
+    c18 = c17*mu_4
+    c19 = 1/(c1*mu_4 + c12 + c15 + c18 + c2 + c3 + c4 + c9)
+    c20 = mu_1**2
+    c21 = mu_2**2
+    c22 = mu_3**2
+    c23 = mu_4**2
+    c24 = c20/2
+    c25 = 1/c0
+    c26 = c25*uh_1
+    c27 = c24*c26
+    c28 = c21/2
+    c29 = c25*uh_2
+    c30 = c28*c29
+    c31 = c22/2
+    c32 = c25*uh_3
+    c33 = c31*c32
+    c34 = c23/2
+    c35 = c25*uh_4
+    c36 = c34*c35
+    c37 = mu_1/2
+    c38 = c26*c37
+    c39 = c38*mu_2
+    c40 = c38*mu_3
+    c41 = c38*mu_4
+    c42 = c29*c37*mu_2
+    c43 = mu_2/2
+    c44 = c29*c43
+    c45 = c44*mu_3
+    c46 = c44*mu_4
+    c47 = c32*mu_3
+    c48 = c37*c47
+    c49 = c43*c47
+    c50 = mu_4/2
+    c51 = c47*c50
+    c52 = c35*mu_4
+    c53 = c37*c52
+    c54 = c43*c52
+    c55 = c35*c50*mu_3
+    c56 = c6/2
+    c57 = c25*c56
+    c58 = c57*uh_d_1
+    c59 = c57*eta_1
+    c60 = c57*uh_d_2
+    c61 = c57*eta_2
+    c62 = c57*uh_d_3
+    c63 = c57*uh_d_4
+    c64 = c56*kappa_2
+    c65 = c26*c64
+    c66 = c24*c8
+    c67 = c29*c64
+    c68 = c56*kappa_3
+    c69 = c29*c68
+    c70 = c11*c28
+    c71 = c32*c68
+    c72 = c56*kappa_4
+    c73 = c32*c72
+    c74 = c14*c31
+    c75 = c35*c72
+    c76 = c17*c34
+    c77 = c12*c37
+    c78 = c15*c37
+    c79 = c18*c37
+    c80 = c9/2
+    c81 = c80*mu_2
+    c82 = c15*c43
+    c83 = c18*c43
+    c84 = c80*mu_3
+    c85 = c12/2
+    c86 = c85*mu_3
+    c87 = c18*mu_3/2
+    c88 = c80*mu_4
+    c89 = c85*mu_4
+    c90 = c15*c50
+    c91 = c26*c56*eta_1*kappa_1 + c26*c66 + c26*c77 + c26*c78 + c26*c79 - c27*c7 + c27 + c29*c70 + c29*c81 + c29*c82 + c29*c83 - c30*c7 + c30 + c32*c74 + c32*c84 + c32*c86 + c32*c87 - c33*c7 + c33 + c35*c76 + c35*c88 + c35*c89 + c35*c90 - c36*c7 + c36 - c39*c7 + c39 - c40*c7 + c40 - c41*c7 + c41 - c42*c7 + c42 - c45*c7 + c45 - c46*c7 + c46 - c48*c7 + c48 - c49*c7 + c49 - c51*c7 + c51 - c53*c7 + c53 - c54*c7 + c54 - c55*c7 + c55 + c58*c_1_1*eta_1 + c58*c_1_2*eta_2 + c58*c_1_3*eta_3 + c58*c_1_4*eta_4 + c59*c_1_2*uh_d_2 + c59*c_1_3*uh_d_3 + c59*c_1_4*uh_d_4 + c60*c_2_2*eta_2 + c60*c_2_3*eta_3 + c60*c_2_4*eta_4 + c61*c_2_3*uh_d_3 + c61*c_2_4*uh_d_4 + c62*c_3_3*eta_3 + c62*c_3_4*eta_4 + c63*c_3_4*eta_3 + c63*c_4_4*eta_4 + c65*eta_1 - c65*eta_2 - c67*eta_1 + c67*eta_2 + c69*eta_2 - c69*eta_3 - c71*eta_2 + c71*eta_3 + c73*eta_3 - c73*eta_4 - c75*eta_3 + c75*eta_4
+    c92 = c1/2
+    guards = ca.vertcat(c19*(c1*c20/2 + c1*c21/2 + c1*c22/2 + c1*c23/2 + c1*mu_1*mu_2 + c1*mu_1*mu_3 + c1*mu_1*mu_4 + c1*mu_2*mu_3 + c1*mu_2*mu_4 + c1*mu_3*mu_4 + c10*c21*c7/2 + c10*c7*mu_1*mu_2/2 + c10*c7*mu_2*mu_3/2 + c10*c7*mu_2*mu_4/2 + c13*c22*c7/2 + c13*c7*mu_1*mu_3/2 + c13*c7*mu_2*mu_3/2 + c13*c7*mu_3*mu_4/2 + c16*c23*c7/2 + c16*c7*mu_1*mu_4/2 + c16*c7*mu_2*mu_4/2 + c16*c7*mu_3*mu_4/2 + c20*c5*c7/2 + c5*c7*mu_1*mu_2/2 + c5*c7*mu_1*mu_3/2 + c5*c7*mu_1*mu_4/2 - c91), c19*(c2*mu_2 + c2*mu_3 + c2*mu_4 + c20*c92 + c21*c92 + c22*c92 + c23*c92 + c3*mu_3 + c3*mu_4 + c4*mu_4 + c66 + c70 + c74 + c76 + c77 + c78 + c79 + c81 + c82 + c83 + c84 + c86 + c87 + c88 + c89 + c90 + c91))
+    return ca.Function("multi_mass_4_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
+
+
+def multi_mass_4_impact_rigid():
+    """Impact at theta = 0 under the `rigid` law (the structure acts rigidly during the impulse
+    through the new corner: the elastic rates vanish and the angular momentum about the
+    new corner is conserved); the pre-impact pivot is s, the new one -s; and the change
+    of energy over M R^2 p^2.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        r: coefficient of restitution on the rotation rate, used by `restitution` only [-]
+    Outputs:
+        x_plus: the state after the impact, same order as x; theta is 0 and, after a full-contact law, so is the rotation rate
+        energy_change: E after - E before [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    r = ca.SX.sym("r")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = mu_1*uh_1**2
+    c1 = mu_2*uh_2**2
+    c2 = mu_3*uh_3**2
+    c3 = mu_4*uh_4**2
+    c4 = ca.cos(alpha)
+    c5 = c4**2
+    c6 = s*ca.sin(alpha)
+    c7 = 2*c6
+    c8 = c5*mu_1
+    c9 = c8*eta_1**2
+    c10 = c5*mu_2
+    c11 = c10*eta_2**2
+    c12 = c5*mu_3
+    c13 = c12*eta_3**2
+    c14 = c5*mu_4
+    c15 = c14*eta_4**2
+    c16 = c4*eta_1
+    c17 = c4*eta_2
+    c18 = c4*eta_3
+    c19 = c4*eta_4
+    c20 = (-c0*th_d - c1*th_d - c10*th_d - c11*th_d - c12*th_d - c13*th_d - c14*th_d - c15*th_d - c16*mu_1*uh_d_1 - c17*mu_2*uh_d_2 - c18*mu_3*uh_d_3 - c19*mu_4*uh_d_4 - c2*th_d - c3*th_d - c8*th_d - c9*th_d + mu_1*th_d + mu_2*th_d + mu_3*th_d + mu_4*th_d)/(-c0 - c1 - c11 - c13 - c15 - c2 - c3 + c5*mu_1 + c5*mu_2 + c5*mu_3 + c5*mu_4 - c7*mu_1*uh_1 - c7*mu_2*uh_2 - c7*mu_3*uh_3 - c7*mu_4*uh_4 - c9 - mu_1 - mu_2 - mu_3 - mu_4)
+    c21 = c4*th_d
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, 0, 0, 0, 0, c20)
+    energy_change = ca.SX(-mu_1*((-c20*(-c6 - uh_1) + th_d*(c6 - uh_1))**2 + (-c16*c20 + c21*eta_1 + uh_d_1)**2)/2 - mu_2*((-c20*(-c6 - uh_2) + th_d*(c6 - uh_2))**2 + (-c17*c20 + c21*eta_2 + uh_d_2)**2)/2 - mu_3*((-c20*(-c6 - uh_3) + th_d*(c6 - uh_3))**2 + (-c18*c20 + c21*eta_3 + uh_d_3)**2)/2 - mu_4*((-c20*(-c6 - uh_4) + th_d*(c6 - uh_4))**2 + (-c19*c20 + c21*eta_4 + uh_d_4)**2)/2)
+    return ca.Function("multi_mass_4_impact_rigid", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
+
+
+def multi_mass_4_impact_momentum():
+    """Impact at theta = 0 under the `momentum` law (the angular momentum about the new corner
+    is conserved and every elastic rate u_i' is unchanged); the pre-impact pivot is s,
+    the new one -s; and the change of energy over M R^2 p^2.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        r: coefficient of restitution on the rotation rate, used by `restitution` only [-]
+    Outputs:
+        x_plus: the state after the impact, same order as x; theta is 0 and, after a full-contact law, so is the rotation rate
+        energy_change: E after - E before [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    r = ca.SX.sym("r")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.cos(alpha)
+    c1 = c0**2
+    c2 = c1*mu_1
+    c3 = c1*mu_2
+    c4 = c1*mu_3
+    c5 = c1*mu_4
+    c6 = mu_1*uh_1**2
+    c7 = mu_2*uh_2**2
+    c8 = mu_3*uh_3**2
+    c9 = mu_4*uh_4**2
+    c10 = c2*eta_1**2
+    c11 = c3*eta_2**2
+    c12 = c4*eta_3**2
+    c13 = c5*eta_4**2
+    c14 = c10 + c11 + c12 + c13 + c6 + c7 + c8 + c9
+    c15 = -c14 - c2 - c3 - c4 - c5 + mu_1 + mu_2 + mu_3 + mu_4
+    c16 = s*ca.sin(alpha)
+    c17 = 2*c16
+    c18 = mu_1*uh_1
+    c19 = mu_2*uh_2
+    c20 = mu_3*uh_3
+    c21 = mu_4*uh_4
+    c22 = -c14 - c17*c18 - c17*c19 - c17*c20 - c17*c21 + c2 + c3 + c4 + c5 - mu_1 - mu_2 - mu_3 - mu_4
+    c23 = c15*th_d/c22
+    c24 = th_d**2
+    c25 = c24/2
+    c26 = c25*mu_1
+    c27 = c25*mu_2
+    c28 = c25*mu_3
+    c29 = c25*mu_4
+    c30 = c0*th_d
+    c31 = eta_1*mu_1*uh_d_1
+    c32 = eta_2*mu_2*uh_d_2
+    c33 = eta_3*mu_3*uh_d_3
+    c34 = eta_4*mu_4*uh_d_4
+    c35 = c25*c6
+    c36 = c25*c7
+    c37 = c25*c8
+    c38 = c25*c9
+    c39 = c16*c24
+    c40 = c18*c39
+    c41 = c19*c39
+    c42 = c20*c39
+    c43 = c21*c39
+    c44 = c2*c25
+    c45 = c25*c3
+    c46 = c25*c4
+    c47 = c25*c5
+    c48 = c10*c25
+    c49 = c11*c25
+    c50 = c12*c25
+    c51 = c13*c25
+    c52 = c0*c23
+    c53 = c15**2/c22**2
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, uh_d_1, uh_d_2, uh_d_3, uh_d_4, c23)
+    energy_change = ca.SX(c26*c53 - c26 + c27*c53 - c27 + c28*c53 - c28 + c29*c53 - c29 - c30*c31 - c30*c32 - c30*c33 - c30*c34 + c31*c52 + c32*c52 + c33*c52 + c34*c52 + c35*c53 - c35 + c36*c53 - c36 + c37*c53 - c37 + c38*c53 - c38 + c40*c53 + c40 + c41*c53 + c41 + c42*c53 + c42 + c43*c53 + c43 - c44*c53 + c44 - c45*c53 + c45 - c46*c53 + c46 - c47*c53 + c47 + c48*c53 - c48 + c49*c53 - c49 + c50*c53 - c50 + c51*c53 - c51)
+    return ca.Function("multi_mass_4_impact_momentum", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
+
+
+def multi_mass_4_impact_sticking():
+    """Impact at theta = 0 under the `sticking` law (both corners land and stay down (massless
+    base): the impulse on each mass is vertical and destroys its vertical velocity); the
+    pre-impact pivot is s, the new one -s (full contact); and the change of energy over
+    M R^2 p^2.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        r: coefficient of restitution on the rotation rate, used by `restitution` only [-]
+    Outputs:
+        x_plus: the state after the impact, same order as x; theta is 0 and, after a full-contact law, so is the rotation rate
+        energy_change: E after - E before [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    r = ca.SX.sym("r")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = th_d*ca.cos(alpha)
+    c1 = s*ca.sin(alpha)
+    c2 = th_d**2/2
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, c0*eta_1 + uh_d_1, c0*eta_2 + uh_d_2, c0*eta_3 + uh_d_3, c0*eta_4 + uh_d_4, 0)
+    energy_change = ca.SX(-c2*mu_1*(c1 - uh_1)**2 - c2*mu_2*(c1 - uh_2)**2 - c2*mu_3*(c1 - uh_3)**2 - c2*mu_4*(c1 - uh_4)**2)
+    return ca.Function("multi_mass_4_impact_sticking", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
+
+
+def multi_mass_4_impact_restitution():
+    """Impact at theta = 0 under the `restitution` law (a user coefficient r on the rotation
+    rate, every u_i' unchanged); the pre-impact pivot is s, the new one -s; and the
+    change of energy over M R^2 p^2.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        r: coefficient of restitution on the rotation rate, used by `restitution` only [-]
+    Outputs:
+        x_plus: the state after the impact, same order as x; theta is 0 and, after a full-contact law, so is the rotation rate
+        energy_change: E after - E before [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    r = ca.SX.sym("r")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = r*th_d
+    c1 = th_d**2
+    c2 = c1/2
+    c3 = c2*mu_1
+    c4 = c2*mu_2
+    c5 = c2*mu_3
+    c6 = c2*mu_4
+    c7 = ca.cos(alpha)
+    c8 = c7*th_d
+    c9 = eta_1*mu_1*uh_d_1
+    c10 = eta_2*mu_2*uh_d_2
+    c11 = eta_3*mu_3*uh_d_3
+    c12 = eta_4*mu_4*uh_d_4
+    c13 = c0*c7
+    c14 = r**2
+    c15 = c14*c3
+    c16 = uh_1**2
+    c17 = c14*c4
+    c18 = uh_2**2
+    c19 = c14*c5
+    c20 = uh_3**2
+    c21 = c14*c6
+    c22 = uh_4**2
+    c23 = c1*s*ca.sin(alpha)
+    c24 = c23*mu_1*uh_1
+    c25 = c23*mu_2*uh_2
+    c26 = c23*mu_3*uh_3
+    c27 = c23*mu_4*uh_4
+    c28 = c7**2
+    c29 = c28*c3
+    c30 = c28*c4
+    c31 = c28*c5
+    c32 = c28*c6
+    c33 = eta_1**2
+    c34 = eta_2**2
+    c35 = eta_3**2
+    c36 = eta_4**2
+    c37 = c15*c28
+    c38 = c17*c28
+    c39 = c19*c28
+    c40 = c21*c28
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, uh_d_1, uh_d_2, uh_d_3, uh_d_4, c0)
+    energy_change = ca.SX(c10*c13 - c10*c8 + c11*c13 - c11*c8 + c12*c13 - c12*c8 + c13*c9 + c14*c24 + c14*c25 + c14*c26 + c14*c27 + c15*c16 + c15 - c16*c3 + c17*c18 + c17 - c18*c4 + c19*c20 + c19 - c20*c5 + c21*c22 + c21 - c22*c6 + c24 + c25 + c26 + c27 - c29*c33 + c29 - c3 - c30*c34 + c30 - c31*c35 + c31 - c32*c36 + c32 + c33*c37 + c34*c38 + c35*c39 + c36*c40 - c37 - c38 - c39 - c4 - c40 - c5 - c6 - c8*c9)
+    return ca.Function("multi_mass_4_impact_restitution", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
+
+
+def multi_mass_4_impact_admissibility():
+    """s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s_new: the new pivot sign [-]
+    Outputs:
+        admissibility: [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s_new = ca.SX.sym("s_new")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    s = s_new
+    admissibility = ca.SX(s*th_d)
+    return ca.Function("multi_mass_4_impact_admissibility", [x, s_new], [admissibility], ["x", "s_new"], ["admissibility"])
+
+
+def multi_mass_4_return_estimate():
+    """The rocking amplitude over alpha that the rigid body of the same masses (whose
+    dimensionless equation is the point mass's, tau = p t) would reach from theta = 0 at
+    the rate dtheta/dtau.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        amplitude: [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = th_d**2/2 + ca.cos(alpha)
+    amplitude = ca.SX(ca.if_else(ca.ge(c0, 1), 1, ((alpha - ca.acos(c0))/alpha)))
+    return ca.Function("multi_mass_4_return_estimate", [x, params], [amplitude], ["x", "params"], ["amplitude"])
+
+
+def multi_mass_4_energy():
+    """Energies over M R^2 p^2 while rocking on corner s, in the frame of the ground.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        energy: (kinetic, gravitational, elastic) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = th_d**2
+    c1 = mu_1/2
+    c2 = c0*c1
+    c3 = mu_2/2
+    c4 = c0*c3
+    c5 = mu_3/2
+    c6 = c0*c5
+    c7 = mu_4/2
+    c8 = c0*c7
+    c9 = ca.cos(alpha)
+    c10 = c9*th_d
+    c11 = eta_1*mu_1
+    c12 = eta_2*mu_2
+    c13 = eta_3*mu_3
+    c14 = eta_4*mu_4
+    c15 = uh_1**2
+    c16 = uh_2**2
+    c17 = uh_3**2
+    c18 = uh_4**2
+    c19 = c9**2
+    c20 = c19*c2
+    c21 = c19*c4
+    c22 = c19*c6
+    c23 = c19*c8
+    c24 = eta_1**2
+    c25 = eta_2**2
+    c26 = eta_3**2
+    c27 = eta_4**2
+    c28 = mu_1*uh_1
+    c29 = ca.sin(alpha)
+    c30 = 2*c0*c29
+    c31 = mu_3*uh_3
+    c32 = mu_4*uh_4
+    c33 = ca.sin(theta)
+    c34 = c33*mu_2
+    c35 = c28*c34
+    c36 = c34*uh_2
+    c37 = c36*mu_1
+    c38 = c28*c33
+    c39 = c38*mu_3
+    c40 = c33*mu_1
+    c41 = c31*c40
+    c42 = c38*mu_4
+    c43 = c32*c40
+    c44 = c36*mu_3
+    c45 = c31*c34
+    c46 = c36*mu_4
+    c47 = c32*c34
+    c48 = c33*mu_4
+    c49 = c31*c48
+    c50 = c48*mu_3
+    c51 = c50*uh_4
+    c52 = mu_1**2
+    c53 = c33*c52
+    c54 = c53*uh_1
+    c55 = mu_2**2
+    c56 = c33*c55
+    c57 = c56*uh_2
+    c58 = mu_3**2
+    c59 = c33*c58
+    c60 = c59*uh_3
+    c61 = mu_4**2
+    c62 = c33*c61
+    c63 = c62*uh_4
+    c64 = ca.cos(theta)
+    c65 = c64*c9
+    c66 = c11*c65
+    c67 = c12*c65
+    c68 = c13*c65
+    c69 = c14*c65
+    c70 = c52*eta_1
+    c71 = c55*eta_2
+    c72 = c58*eta_3
+    c73 = c61*eta_4
+    c74 = c19*c35
+    c75 = c19*c37
+    c76 = c19*c39
+    c77 = c19*c41
+    c78 = c19*c42
+    c79 = c19*c43
+    c80 = c19*c44
+    c81 = c19*c45
+    c82 = c19*c46
+    c83 = c19*c47
+    c84 = c19*c49
+    c85 = c19*c51
+    c86 = c29**3*s
+    c87 = c19*c54
+    c88 = c19*c57
+    c89 = c19*c60
+    c90 = c19*c63
+    c91 = c64*c9**3
+    c92 = c11*c91
+    c93 = c92*mu_2
+    c94 = c92*mu_3
+    c95 = c92*mu_4
+    c96 = c12*c91
+    c97 = c96*mu_1
+    c98 = c96*mu_3
+    c99 = c96*mu_4
+    c100 = c13*c91
+    c101 = c100*mu_1
+    c102 = c100*mu_2
+    c103 = c100*mu_4
+    c104 = c14*c91
+    c105 = c104*mu_1
+    c106 = c104*mu_2
+    c107 = c104*mu_3
+    c108 = 2*c86
+    c109 = c34*mu_1
+    c110 = c108*c40
+    c111 = c108*c34
+    c112 = c19*c29*s
+    c113 = c112*c24
+    c114 = c40*mu_3
+    c115 = c40*mu_4
+    c116 = c112*c25
+    c117 = c34*mu_3
+    c118 = c34*mu_4
+    c119 = c112*c26
+    c120 = c112*c27
+    c121 = c15/2
+    c122 = c16/2
+    c123 = c17/2
+    energy = ca.vertcat(c1*uh_d_1**2 + c10*c11*uh_d_1 + c10*c12*uh_d_2 + c10*c13*uh_d_3 + c10*c14*uh_d_4 + c15*c2 + c16*c4 + c17*c6 + c18*c8 + c2 + c20*c24 - c20 + c21*c25 - c21 + c22*c26 - c22 + c23*c27 - c23 + c3*uh_d_2**2 + c4 + c5*uh_d_3**2 + c6 + c7*uh_d_4**2 + c8 + s*(-c28*c30 - c30*c31 - c30*c32 - c30*mu_2*uh_2)/2, c101*c24 - c101 + c102*c25 - c102 + c103*c27 - c103 + c105*c24 - c105 + c106*c25 - c106 + c107*c26 - c107 + c108*c109 + c108*c50 + c109*c113 + c109*c116 + c110*mu_3 + c110*mu_4 + c111*mu_3 + c111*mu_4 + c113*c114 + c113*c115 + c113*c53 + c114*c119 + c115*c120 + c116*c117 + c116*c118 + c116*c56 + c117*c119 + c118*c120 + c119*c50 + c119*c59 + c120*c50 + c120*c62 - c24*c75 - c24*c77 - c24*c79 - c24*c87 + c24*c97 - c25*c74 - c25*c81 - c25*c83 - c25*c88 + c25*c93 - c26*c76 - c26*c80 - c26*c85 - c26*c89 + c26*c94 + c26*c98 - c27*c78 - c27*c82 - c27*c84 - c27*c90 + c27*c95 + c27*c99 - c35 - c37 - c39 - c41 - c42 - c43 - c44 - c45 - c46 - c47 - c49 - c51 + c52*c91*eta_1**3 + c53*c86 - c54 + c55*c91*eta_2**3 + c56*c86 - c57 + c58*c91*eta_3**3 + c59*c86 - c60 + c61*c91*eta_4**3 + c62*c86 - c63 + c65*c70 + c65*c71 + c65*c72 + c65*c73 + c66*mu_2 + c66*mu_3 + c66*mu_4 + c67*mu_1 + c67*mu_3 + c67*mu_4 + c68*mu_1 + c68*mu_2 + c68*mu_4 + c69*mu_1 + c69*mu_2 + c69*mu_3 - c70*c91 - c71*c91 - c72*c91 - c73*c91 + c74 + c75 + c76 + c77 + c78 + c79 + c80 + c81 + c82 + c83 + c84 + c85 + c87 + c88 + c89 + c90 - c93 - c94 - c95 - c97 - c98 - c99, c121*kappa_1 + c121*kappa_2 + c122*kappa_2 + c122*kappa_3 + c123*kappa_3 + c123*kappa_4 + c18*kappa_4/2 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 - kappa_4*uh_3*uh_4)
+    return ca.Function("multi_mass_4_energy", [x, s, params], [energy], ["x", "s", "params"], ["energy"])
+
+
+def multi_mass_4_contact_energy():
+    """Energies over M R^2 p^2 in full contact, in the frame of the ground.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        energy: (kinetic, gravitational, elastic) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.cos(alpha)
+    c1 = c0*mu_2
+    c2 = eta_1*mu_1
+    c3 = c0*c2
+    c4 = c1*eta_2
+    c5 = eta_3*mu_3
+    c6 = c0*mu_1
+    c7 = c0*mu_4
+    c8 = eta_4*mu_4
+    c9 = mu_1**2
+    c10 = c9*eta_1
+    c11 = mu_2**2
+    c12 = c11*eta_2
+    c13 = mu_3**2
+    c14 = c13*eta_3
+    c15 = mu_4**2
+    c16 = c15*eta_4
+    c17 = c0**3
+    c18 = c17*c2
+    c19 = c18*mu_2
+    c20 = c18*mu_3
+    c21 = c18*mu_4
+    c22 = c17*mu_1
+    c23 = eta_2*mu_2
+    c24 = c22*c23
+    c25 = c17*c23
+    c26 = c25*mu_3
+    c27 = c25*mu_4
+    c28 = c22*c5
+    c29 = c17*c5
+    c30 = c29*mu_2
+    c31 = c29*mu_4
+    c32 = c22*c8
+    c33 = c17*c8
+    c34 = c33*mu_2
+    c35 = c33*mu_3
+    c36 = eta_2**2
+    c37 = eta_3**2
+    c38 = eta_4**2
+    c39 = eta_1**2
+    c40 = uh_1**2/2
+    c41 = uh_2**2/2
+    c42 = uh_3**2/2
+    energy = ca.vertcat(mu_1*uh_d_1**2/2 + mu_2*uh_d_2**2/2 + mu_3*uh_d_3**2/2 + mu_4*uh_d_4**2/2, c0*c10 + c0*c12 + c0*c14 + c0*c16 + c1*c2 + c1*c5 + c1*c8 - c10*c17 + c11*c17*eta_2**3 - c12*c17 + c13*c17*eta_3**3 - c14*c17 + c15*c17*eta_4**3 - c16*c17 + c17*c9*eta_1**3 + c19*c36 - c19 + c20*c37 - c20 + c21*c38 - c21 + c24*c39 - c24 + c26*c37 - c26 + c27*c38 - c27 + c28*c39 - c28 + c3*mu_3 + c3*mu_4 + c30*c36 - c30 + c31*c38 - c31 + c32*c39 - c32 + c34*c36 - c34 + c35*c37 - c35 + c4*mu_1 + c4*mu_3 + c4*mu_4 + c5*c6 + c5*c7 + c6*c8 + c7*eta_4*mu_3, c40*kappa_1 + c40*kappa_2 + c41*kappa_2 + c41*kappa_3 + c42*kappa_3 + c42*kappa_4 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 - kappa_4*uh_3*uh_4 + kappa_4*uh_4**2/2)
+    return ca.Function("multi_mass_4_contact_energy", [x, params], [energy], ["x", "params"], ["energy"])
+
+
+def multi_mass_4_rest_energy():
+    """Energy over M R^2 p^2 at rest in full contact.
+
+    Inputs, in order:
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        energy: [-]
+    """
+    params = ca.SX.sym("params", 23)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.cos(alpha)
+    c1 = c0*mu_2
+    c2 = eta_1*mu_1
+    c3 = c0*c2
+    c4 = c1*eta_2
+    c5 = eta_3*mu_3
+    c6 = c0*mu_1
+    c7 = c0*mu_4
+    c8 = eta_4*mu_4
+    c9 = mu_1**2
+    c10 = c9*eta_1
+    c11 = mu_2**2
+    c12 = c11*eta_2
+    c13 = mu_3**2
+    c14 = c13*eta_3
+    c15 = mu_4**2
+    c16 = c15*eta_4
+    c17 = c0**3
+    c18 = c17*c2
+    c19 = c18*mu_2
+    c20 = c18*mu_3
+    c21 = c18*mu_4
+    c22 = c17*mu_1
+    c23 = eta_2*mu_2
+    c24 = c22*c23
+    c25 = c17*c23
+    c26 = c25*mu_3
+    c27 = c25*mu_4
+    c28 = c22*c5
+    c29 = c17*c5
+    c30 = c29*mu_2
+    c31 = c29*mu_4
+    c32 = c22*c8
+    c33 = c17*c8
+    c34 = c33*mu_2
+    c35 = c33*mu_3
+    c36 = eta_2**2
+    c37 = eta_3**2
+    c38 = eta_4**2
+    c39 = eta_1**2
+    energy = ca.SX(c0*c10 + c0*c12 + c0*c14 + c0*c16 + c1*c2 + c1*c5 + c1*c8 - c10*c17 + c11*c17*eta_2**3 - c12*c17 + c13*c17*eta_3**3 - c14*c17 + c15*c17*eta_4**3 - c16*c17 + c17*c9*eta_1**3 + c19*c36 - c19 + c20*c37 - c20 + c21*c38 - c21 + c24*c39 - c24 + c26*c37 - c26 + c27*c38 - c27 + c28*c39 - c28 + c3*mu_3 + c3*mu_4 + c30*c36 - c30 + c31*c38 - c31 + c32*c39 - c32 + c34*c36 - c34 + c35*c37 - c35 + c4*mu_1 + c4*mu_3 + c4*mu_4 + c5*c6 + c5*c7 + c6*c8 + c7*eta_4*mu_3)
+    return ca.Function("multi_mass_4_rest_energy", [params], [energy], ["params"], ["energy"])
+
+
+def multi_mass_4_angular_momentum():
+    """Angular momentum of the masses about the right and the left corner over M R^2 p, while
+    rocking on corner s, in the frame of the ground.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        angular_momentum: (right, left) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0*ca.sin(theta)
+    c2 = mu_1*uh_d_1
+    c3 = mu_2*uh_d_2
+    c4 = mu_3*uh_d_3
+    c5 = mu_4*uh_d_4
+    c6 = ca.cos(theta)
+    c7 = mu_1*th_d
+    c8 = c6*c7
+    c9 = mu_2*th_d
+    c10 = c6*c9
+    c11 = mu_3*th_d
+    c12 = c11*c6
+    c13 = mu_4*th_d
+    c14 = c13*c6
+    c15 = ca.cos(alpha)
+    c16 = c15*eta_1
+    c17 = c15*eta_2
+    c18 = c15*eta_3
+    c19 = c15*eta_4
+    c20 = c0*c10*uh_2 + c0*c12*uh_3 + c0*c14*uh_4 + c0*c8*uh_1 + c1*c11*c18 + c1*c13*c19 + c1*c16*c7 + c1*c17*c9 + c1*c2 + c1*c3 + c1*c4 + c1*c5
+    c21 = -2*c0*mu_1*th_d*uh_1 - 2*c0*mu_2*th_d*uh_2 - 2*c0*mu_3*th_d*uh_3 - 2*c0*mu_4*th_d*uh_4 + c20
+    c22 = c15**2
+    c23 = c22*c8
+    c24 = c10*c22
+    c25 = c12*c22
+    c26 = c14*c22
+    c27 = c10 + c12 + c14 - c23 - c24 - c25 - c26 + c8
+    c28 = c22*c7
+    c29 = c22*c9
+    c30 = c11*c22
+    c31 = c13*c22
+    c32 = c7*uh_1**2
+    c33 = c9*uh_2**2
+    c34 = c11*uh_3**2
+    c35 = c13*uh_4**2
+    c36 = c28*eta_1**2
+    c37 = c29*eta_2**2
+    c38 = c30*eta_3**2
+    c39 = c31*eta_4**2
+    c40 = c16*c2
+    c41 = c17*c3
+    c42 = c18*c4
+    c43 = c19*c5
+    c44 = -c10 - c12 - c14 + c23 + c24 + c25 + c26 - c8
+    angular_momentum = ca.vertcat(-c11 - c13 + c20 + c27 + c28 + c29 + c30 + c31 - c32 - c33 - c34 - c35 - c36 - c37 - c38 - c39 - c40 - c41 - c42 - c43 - c7 - c9 + s*(-c21 - c27), -c11 - c13 - c20 + c22*mu_1*th_d + c22*mu_2*th_d + c22*mu_3*th_d + c22*mu_4*th_d - c32 - c33 - c34 - c35 - c36 - c37 - c38 - c39 - c40 - c41 - c42 - c43 - c44 - c7 - c9 + s*(-c21 - c44))
+    return ca.Function("multi_mass_4_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])

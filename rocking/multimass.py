@@ -17,7 +17,7 @@ from .structures import G, _damping, _positive, _representable, _slenderness, is
 __all__ = ["MultiMassStructure", "MULTI_MASS_COUNTS"]
 
 #: The numbers of masses the engine runs (derive.model.MULTI_MASS_COUNTS; one mass: FlexibleStructure).
-MULTI_MASS_COUNTS = (1, 2, 3)
+MULTI_MASS_COUNTS = (1, 2, 3, 4)
 
 
 def _sequence(name, values, what):

@@ -81,7 +81,7 @@ def _shear_building(masses, stiffnesses):
     return K, np.diag(masses)
 
 
-@pytest.mark.parametrize("n", [2, 3])
+@pytest.mark.parametrize("n", [2, 3, 4])
 def test_full_contact_frequencies_are_the_eigenvalues_of_K_and_M(n):
     from scipy.linalg import eigh
 
@@ -120,8 +120,7 @@ def test_one_mass_structure_runs_the_papers_model():
 
 # --- The engine on the tables: energy audit and the rigid limit -------------------------
 
-@pytest.mark.parametrize("n", [2, 3])
-@pytest.mark.parametrize("law", LAWS)
+@pytest.mark.parametrize("law, n", [(law, n) for n in (2, 3) for law in LAWS] + [("rigid", 4), ("momentum", 4)])
 def test_energy_audit_closes(law, n):
     s = _tower(n)
     kw = {"restitution": 0.9} if law == "restitution" else {}
@@ -311,8 +310,8 @@ import strategies  # noqa: E402
 
 @st.composite
 def _multi_mass_impact(draw):
-    """(model table, params, s, x) just before an impact of a drawn 2- or 3-mass structure."""
-    n = draw(st.sampled_from([2, 3]))
+    """(model table, params, s, x) just before an impact of a drawn structure of 2 to 4 masses."""
+    n = draw(st.sampled_from([2, 3, 4]))
     alpha = draw(strategies.alpha)
     masses = np.array(draw(st.lists(st.floats(0.1, 1.0), min_size=n, max_size=n)))
     heights = np.cumsum(draw(st.lists(st.floats(0.2, 1.0), min_size=n, max_size=n)))
@@ -358,21 +357,3 @@ def test_impact_maps_keep_their_properties(case, law):
     np.testing.assert_array_equal(x_plus[:n], x[:n])  # the positions do not jump
     if law == "rigid":
         np.testing.assert_allclose(x_plus[n + 1:2 * n + 1], 0.0, atol=0)
-
-
-def test_four_masses_derived_full_contact_frequencies_are_the_eigenvalues_of_K_and_M():
-    """n = 4 is not in generated/ (derive.model.MULTI_MASS_COUNTS): the derivation itself."""
-    from scipy.linalg import eigh
-
-    mm = multimass.derive(4)
-    sym = mm.sym
-    masses, heights, k = (4.0, 3.0, 2.0, 1.0), (3.0, 6.0, 9.0, 12.0), (9.0, 7.0, 5.0, 3.0)
-    M_total = sum(masses)
-    mu = [m / M_total for m in masses]
-    h_c = sum(m * h for m, h in zip(mu, heights))
-    values = {S.alpha: 0.2, **dict(zip(sym.mu, mu)), **{e: h / h_c for e, h in zip(sym.eta, heights)},
-              **dict(zip(sym.kappa, [ki / M_total for ki in k])), **{c: 0 for c in sym.c}}
-    u_dd = sp.Matrix(mm.contact_rhs[5:9])
-    jac = np.array(u_dd.jacobian(sp.Matrix(sym.uh)).subs(values), dtype=float)  # -M^-1 K (p = 1)
-    K, M = _shear_building(masses, k)
-    np.testing.assert_allclose(np.sort(np.linalg.eigvals(-jac).real), eigh(K, M, eigvals_only=True), rtol=1e-12)
