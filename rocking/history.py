@@ -2,7 +2,8 @@
 
 :func:`response_dataset` is what :meth:`rocking.simulate.Response.to_dataset` returns: one
 time coordinate t [s]; theta [rad], u [m], their rates, the phase, the ground acceleration
-[m/s^2] and the energies [J/kg] as variables, each with ``units`` and ``long_name``; the
+[m/s^2], the energies [J/kg], the base shear [N], the overturning moment [N m] and the
+absolute accelerations [m/s^2] (rocking.resultants) as variables, each with ``units`` and ``long_name``; the
 structure, the excitation, the impact law and the headline results in the attributes.
 """
 
@@ -61,6 +62,22 @@ def response_dataset(response, inputs=None):
         dims = ("mass", "t") if values.ndim == 2 else "t"  # a multi-mass structure: u_i per mass
         data[name] = (dims, values.astype(np.int8 if attribute == "phase" else float),
                       {"units": unit, "long_name": long_name})
+    try:  # the force resultants of point-mass models (rocking.resultants)
+        resultants = r.resultants
+    except ValueError:
+        resultants = None
+    if resultants is not None:
+        per_mass = "/kg" if resultants.per_unit_mass else ""
+        accelerations = resultants.absolute_acceleration
+        data["absolute_acceleration"] = (("mass", "t") if np.ndim(r.u) == 2 else "t",
+                                         accelerations if np.ndim(r.u) == 2 else accelerations[0],
+                                         {"units": "m/s^2", "long_name": "horizontal absolute acceleration of the mass"})
+        data["base_shear"] = ("t", resultants.base_shear, {"units": "N" + per_mass,
+                                                           "long_name": "horizontal force of the structure on its foundation"})
+        if resultants.overturning_moment is not None:
+            data["overturning_moment"] = ("t", resultants.overturning_moment, {
+                "units": "N m" + per_mass, "long_name": "moment of the structure on its foundation about the base "
+                                                        "centre, positive towards positive theta"})
     s = r.structure
     if r.model != "linear" and getattr(s, "alpha", None):
         data["theta_over_alpha"] = ("t", np.asarray(r.theta, dtype=float) / s.alpha,
@@ -90,7 +107,7 @@ def response_dataset(response, inputs=None):
 
 def write_history(dataset, path):
     """Write a history Dataset to ``path`` [file]: NetCDF (.nc) or CSV (.csv, one column a
-    variable, its unit in the header as ``name [unit]``, the attributes as leading # lines).
+    variable, one per mass (u_1, u_2, ..) for a multi-mass structure, its unit in the header as ``name [unit]``, the attributes as leading # lines).
     Returns the path."""
     path = Path(path)
     suffix = path.suffix.lower()
@@ -101,9 +118,16 @@ def write_history(dataset, path):
 
         write_netcdf(dataset, path)
     elif suffix == ".csv":
-        names = ["t", *dataset.data_vars]
-        header = ",".join(f"{n} [{dataset[n].attrs.get('units', '')}]" for n in names)
-        columns = np.column_stack([np.asarray(dataset[n].values, dtype=float) for n in names])
+        header, columns = [], []
+        for name in ["t", *dataset.data_vars]:
+            values, unit = np.asarray(dataset[name].values, dtype=float), dataset[name].attrs.get("units", "")
+            if values.ndim == 2:  # one row per mass: a column per mass, u_1 from the base up
+                header += [f"{name}_{i + 1} [{unit}]" for i in range(len(values))]
+                columns += list(values)
+            else:
+                header.append(f"{name} [{unit}]")
+                columns.append(values)
+        header, columns = ",".join(header), np.column_stack(columns)
         comments = "\n".join(f"# {k}: {v}" for k, v in dataset.attrs.items())
         with path.open("w") as f:
             f.write(comments + "\n" + header + "\n")

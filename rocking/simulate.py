@@ -8,6 +8,7 @@ rocking to go on. Every threshold is dimensionless, so that similitude (Eq. 7)
 holds exactly for the integrated equations.
 """
 
+import functools
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -148,6 +149,41 @@ class Response:
     def n_uplifts(self):
         """The number of uplifts [-]."""
         return len(self.uplifts)
+
+    @functools.cached_property
+    def resultants(self):
+        """Base shear, overturning moment and absolute accelerations on the output grid, from the
+        state history and the derived equations (:func:`rocking.resultants.response_resultants`);
+        computed once, on first use."""
+        from .resultants import response_resultants
+
+        return response_resultants(self)
+
+    @property
+    def base_shear(self):
+        """Horizontal force of the structure on its foundation, -sum m_i X_i'' [N] (per unit mass
+        [N/kg] for a FlexibleStructure or a point-mass RigidBlock, which carry no mass)."""
+        return self.resultants.base_shear
+
+    @property
+    def overturning_moment(self):
+        """Moment of the structure on its foundation about the base centre, positive towards
+        positive theta [N m] (per unit mass [N m/kg] for the single-mass models)."""
+        if self.resultants.overturning_moment is None:
+            raise ValueError("the linear oscillator has no geometry: it has no overturning moment")
+        return self.resultants.overturning_moment
+
+    @property
+    def absolute_acceleration(self):
+        """Horizontal absolute acceleration of the mass [m/s^2]; one row per mass for a
+        MultiMassStructure."""
+        values = self.resultants.absolute_acceleration
+        return values if np.ndim(self.u) == 2 else values[0]
+
+    @property
+    def top_acceleration(self):
+        """Horizontal absolute acceleration of the top mass [m/s^2]."""
+        return self.resultants.top_acceleration
 
     def summary(self):
         """The headline numbers as plain Python values (what ``rocking simulate --json`` prints)."""

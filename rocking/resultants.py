@@ -1,0 +1,150 @@
+"""Base shear, overturning moment and absolute accelerations of a simulated response.
+
+Computed after the run from the state history and the derived equations, not by finite
+differences: at every output point the accelerations (u_i'', theta'') are the generated
+right-hand side of the point's phase (the model's ``rocking_rhs`` or ``contact_rhs`` kernel,
+evaluated for all points at once), and the absolute accelerations of the masses follow from
+their exact kinematics (docs: *Model and derivation*): while rocking on corner s,
+
+    X_i = x_g + s B + (u_i - s B) cos(theta) + h_i sin(theta),
+    Y_i = -(u_i - s B) sin(theta) + h_i cos(theta),
+
+differentiated twice (in full contact theta = 0 and X_i = x_g + u_i, Y_i = h_i). With the
+masses m_i and the massless base, Newton's law for the masses gives the forces that the
+structure exerts on its foundation:
+
+* base shear V = -sum m_i X_i''  [N], positive when it pushes the foundation towards +x
+  (in full contact the shear of the first storey, k_1 u_1 + sum_j (C u')_j);
+* overturning moment about the base centre (the point of the foundation midway between the
+  two corners' seats, on the ground line)
+  M = sum m_i [(X_i - x_g)(g + Y_i'') - Y_i X_i'']  [N m], positive in the sense of positive
+  theta (tipping towards +x); it includes the weight's moment of the displaced masses. While
+  rocking on corner s all the reaction acts at that corner, so M = s B N with N the vertical
+  reaction; about the pivot the moment is zero, which is why the base centre is the reference.
+
+The FlexibleStructure and the point-mass RigidBlock carry no mass: their base shear and
+moment are per unit mass [N/kg], [N m/kg]. The LinearOscillator has no geometry: it has a
+base shear and an absolute acceleration but no overturning moment. The rectangular rigid
+block is a distributed mass, which these point-mass sums do not describe.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._engine.encoder import model_terms
+from .generated import BUILDERS
+from .generated import models as tables
+
+__all__ = ["Resultants", "response_resultants"]
+
+
+@dataclass(frozen=True)
+class Resultants:
+    """The force resultants and absolute accelerations of a response, on its output grid.
+
+    absolute_acceleration : horizontal absolute acceleration X_i'' of each mass [m/s^2], shape
+        (n_masses, len(t)) (the ground's acceleration included)
+    vertical_acceleration : vertical acceleration Y_i'' of each mass [m/s^2], same shape
+    base_shear : horizontal force of the structure on its foundation [N] (per unit mass
+        [N/kg] for the single-mass models)
+    overturning_moment : moment of the structure on its foundation about the base centre
+        [N m] (per unit mass [N m/kg] for the single-mass models); None for the linear
+        oscillator
+    per_unit_mass : whether base_shear and overturning_moment are per unit mass
+    """
+
+    absolute_acceleration: np.ndarray
+    vertical_acceleration: np.ndarray
+    base_shear: np.ndarray
+    overturning_moment: np.ndarray | None
+    per_unit_mass: bool
+
+    @property
+    def top_acceleration(self) -> np.ndarray:
+        """Horizontal absolute acceleration of the top (last) mass [m/s^2]."""
+        return self.absolute_acceleration[-1]
+
+
+def _geometry(structure, model):
+    """(masses [kg], heights [m], B [m], per unit mass) of the point masses of a model."""
+    from .multimass import MultiMassStructure
+
+    if isinstance(structure, MultiMassStructure):
+        return np.array(structure.masses), np.array(structure.heights), structure.B, False
+    if model in ("flexible", "point_mass"):
+        return np.ones(1), np.array([structure.H]), structure.B, True
+    if model == "linear":
+        return np.ones(1), None, 0.0, True
+    raise ValueError(f"base shear, overturning moment and absolute accelerations are defined for point-mass "
+                     f"models (MultiMassStructure, FlexibleStructure, a point-mass RigidBlock, "
+                     f"LinearOscillator), not for the {model!r} model (a distributed mass)")
+
+
+def _accelerations(model, x, phase, params, a):
+    """d(x)/dtau of the dimensionless states ``x`` (one column per point) from the generated
+    kernels of each point's phase, all points of a phase in one mapped call."""
+    spec = tables.MODELS[model]
+    xdot = np.zeros_like(x)
+    for rocking in (False, True):
+        where = np.flatnonzero(phase != 0) if rocking else np.flatnonzero(phase == 0)
+        if not len(where):
+            continue
+        kernel = BUILDERS[spec["kernels"]["rocking_rhs" if rocking else "contact_rhs"]]().map(len(where))
+        params_column = np.asarray(params, dtype=float)[:, None]
+        args = ((x[:, where], phase[where][None, :].astype(float), params_column, a[where][None, :])
+                if rocking else (x[:, where], params_column, a[where][None, :]))
+        xdot[:, where] = np.asarray(kernel(*args)[0])
+    return xdot
+
+
+def response_resultants(response) -> Resultants:
+    """The :class:`Resultants` of a :class:`rocking.simulate.Response` (see the module docstring).
+
+    Raises
+    ------
+    ValueError for the rectangular rigid block (a distributed mass).
+    """
+    structure = response.structure
+    terms = model_terms(structure)
+    masses, heights, B, per_unit_mass = _geometry(structure, terms.model)
+    names = tables.MODELS[terms.model]["state"]
+    n_t = len(response.t)
+    p, scale, g = terms.p, terms.length_scale, structure.g
+    elastic = "uh" in names or "uh_1" in names  # the rigid block has no u: one mass at u = 0
+    u = np.atleast_2d(response.u) if elastic else np.zeros((1, n_t))
+    u_dot = np.atleast_2d(response.u_dot) if elastic else np.zeros((1, n_t))
+    theta, theta_dot = np.asarray(response.theta), np.asarray(response.theta_dot)
+    # the dimensionless state, in the table's order, and its rate from the kernels
+    values = {"theta": theta, "th_d": theta_dot / p}
+    for i in range(len(u) if elastic else 0):
+        values["uh" if "uh" in names else f"uh_{i + 1}"] = u[i] / scale
+        values["uh_d" if "uh_d" in names else f"uh_d_{i + 1}"] = u_dot[i] / (scale * p)
+    x = np.array([values[name] for name in names], dtype=float).reshape(len(names), n_t)
+    phase = np.asarray(response.phase, dtype=int)
+    ground = np.asarray(response.ground_acceleration, dtype=float)
+    xdot = _accelerations(terms.model, x, phase, terms.params, ground / g)
+    rates = dict(zip(names, xdot * p * p))  # d2/dt2 of each coordinate, dimensionless over tau^2
+    u_dd = np.array([rates.get("uh_d" if "uh_d" in names else f"uh_d_{i + 1}", np.zeros(n_t)) * scale
+                     for i in range(len(u))])
+    theta_dd = rates.get("th_d", np.zeros(n_t))
+
+    s = phase.astype(float)  # 0 in full contact, where theta = 0 and the terms in s vanish
+    c, sn = np.cos(theta), np.sin(theta)
+    h = np.zeros(len(u)) if heights is None else heights
+    d = u - s * B  # distance of each mass from the vertical through the pivot, across the strut
+    h_ = h[:, None]
+    x_dd = (u_dd * c - 2 * u_dot * sn * theta_dot - d * (c * theta_dot**2 + sn * theta_dd)
+            + h_ * (-sn * theta_dot**2 + c * theta_dd)) + ground
+    y_dd = (-u_dd * sn - 2 * u_dot * c * theta_dot + d * (sn * theta_dot**2 - c * theta_dd)
+            - h_ * (c * theta_dot**2 + sn * theta_dd))
+    m = masses[:, None]
+    base_shear = -(m * x_dd).sum(axis=0)
+    moment = None
+    if heights is not None:
+        x_rel = s * B + d * c + h_ * sn  # X_i - x_g
+        y = -d * sn + h_ * c
+        moment = (m * (x_rel * (g + y_dd) - y * x_dd)).sum(axis=0)
+    return Resultants(x_dd, y_dd, base_shear, moment, per_unit_mass)
