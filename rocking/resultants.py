@@ -38,7 +38,7 @@ from ._engine.encoder import model_terms
 from .generated import BUILDERS
 from .generated import models as tables
 
-__all__ = ["Resultants", "response_resultants"]
+__all__ = ["Resultants", "response_resultants", "mass_accelerations"]
 
 
 @dataclass(frozen=True)
@@ -54,6 +54,9 @@ class Resultants:
         [N m] (per unit mass [N m/kg] for the single-mass models); None for the linear
         oscillator
     per_unit_mass : whether base_shear and overturning_moment are per unit mass
+    u_ddot : the elastic accelerations u_i'' in the base's frame [m/s^2], one row per mass
+        (zeros for the rigid block)
+    theta_ddot : the rotational acceleration theta'' [rad/s^2]
     """
 
     absolute_acceleration: np.ndarray
@@ -61,6 +64,8 @@ class Resultants:
     base_shear: np.ndarray
     overturning_moment: np.ndarray | None
     per_unit_mass: bool
+    u_ddot: np.ndarray
+    theta_ddot: np.ndarray
 
     @property
     def top_acceleration(self) -> np.ndarray:
@@ -100,6 +105,22 @@ def _accelerations(model, x, phase, params, a):
     return xdot
 
 
+def mass_accelerations(u, u_dot, u_dd, theta, theta_dot, theta_dd, s, B, h, ground):
+    """(X'', Y''): the absolute horizontal and the vertical acceleration [m/s^2] of point masses
+    at heights ``h`` [m] translating by u [m] (u' [m/s], u'' [m/s^2]) in the frame of a base of
+    half-width B [m] rocking on corner s (0 in full contact) by theta [rad] (theta' [rad/s],
+    theta'' [rad/s^2]), the ground accelerating by ``ground`` [m/s^2]: the kinematics
+    X = x_g + s B + (u - s B) cos(theta) + h sin(theta), Y = -(u - s B) sin(theta) + h cos(theta)
+    differentiated twice. Arrays broadcast (masses along the first axis, time along the last)."""
+    c, sn = np.cos(theta), np.sin(theta)
+    d = u - s * B  # distance of each mass from the vertical through the pivot, across the strut
+    x_dd = (u_dd * c - 2 * u_dot * sn * theta_dot - d * (c * theta_dot**2 + sn * theta_dd)
+            + h * (-sn * theta_dot**2 + c * theta_dd)) + ground
+    y_dd = (-u_dd * sn - 2 * u_dot * c * theta_dot + d * (sn * theta_dot**2 - c * theta_dd)
+            - h * (c * theta_dot**2 + sn * theta_dd))
+    return x_dd, y_dd
+
+
 def response_resultants(response) -> Resultants:
     """The :class:`Resultants` of a :class:`rocking.simulate.Response` (see the module docstring).
 
@@ -132,14 +153,11 @@ def response_resultants(response) -> Resultants:
     theta_dd = rates.get("th_d", np.zeros(n_t))
 
     s = phase.astype(float)  # 0 in full contact, where theta = 0 and the terms in s vanish
-    c, sn = np.cos(theta), np.sin(theta)
     h = np.zeros(len(u)) if heights is None else heights
-    d = u - s * B  # distance of each mass from the vertical through the pivot, across the strut
     h_ = h[:, None]
-    x_dd = (u_dd * c - 2 * u_dot * sn * theta_dot - d * (c * theta_dot**2 + sn * theta_dd)
-            + h_ * (-sn * theta_dot**2 + c * theta_dd)) + ground
-    y_dd = (-u_dd * sn - 2 * u_dot * c * theta_dot + d * (sn * theta_dot**2 - c * theta_dd)
-            - h_ * (c * theta_dot**2 + sn * theta_dd))
+    x_dd, y_dd = mass_accelerations(u, u_dot, u_dd, theta, theta_dot, theta_dd, s, B, h_, ground)
+    c, sn = np.cos(theta), np.sin(theta)
+    d = u - s * B
     m = masses[:, None]
     base_shear = -(m * x_dd).sum(axis=0)
     moment = None
@@ -147,4 +165,4 @@ def response_resultants(response) -> Resultants:
         x_rel = s * B + d * c + h_ * sn  # X_i - x_g
         y = -d * sn + h_ * c
         moment = (m * (x_rel * (g + y_dd) - y * x_dd)).sum(axis=0)
-    return Resultants(x_dd, y_dd, base_shear, moment, per_unit_mass)
+    return Resultants(x_dd, y_dd, base_shear, moment, per_unit_mass, u_dd, theta_dd)
