@@ -41,3 +41,25 @@ def scaled(base):
     from hypothesis import settings
 
     return max(1, round(base * settings.default.max_examples / 40))
+
+
+@st.composite
+def multi_mass_groups(draw, max_masses=4):
+    """The dimensionless groups of a drawn multi-mass structure of 2..max_masses masses:
+    (alpha [rad], m_i/M, h_i/h_c, k_i/(M p^2), zeta_j) for MultiMassStructure.from_dimensionless,
+    with the first mode's omega_1/p in the paper's range."""
+    import numpy as np
+
+    n = draw(st.integers(2, max_masses))
+    a = draw(alpha)
+    masses = np.array(draw(st.lists(st.floats(0.2, 1.0), min_size=n, max_size=n)))
+    heights = np.cumsum(draw(st.lists(st.floats(0.3, 1.0), min_size=n, max_size=n)))
+    mu = masses / masses.sum()
+    eta = heights / (mu @ heights)
+    shape = np.array(draw(st.lists(st.floats(0.5, 2.0), min_size=n, max_size=n)))
+    # scale the stiffnesses so that omega_1/p is drawn directly
+    K = np.diag(shape + np.append(shape[1:], 0.0)) - np.diag(shape[1:], 1) - np.diag(shape[1:], -1)
+    w1 = math.sqrt(min(np.linalg.eigvals(K / mu[:, None]).real))
+    kappa = shape * (draw(omega_n_over_p) / w1) ** 2
+    zetas = draw(st.lists(zeta, min_size=n, max_size=n))
+    return a, tuple(mu.tolist()), tuple(eta.tolist()), tuple(kappa.tolist()), tuple(zetas)
