@@ -38,11 +38,14 @@ nav:
       - Demand maps: tutorials/demand-maps.md
       - Exceedance probabilities: tutorials/exceedance.md
       - A sweep on a Dask cluster: tutorials/dask-sweep.md
+      - Equivalent models: equivalent-models.md
   - Gallery: gallery.md
   - API reference:
       - rocking: api/rocking.md
       - rocking.structures: api/structures.md
       - rocking.multimass: api/multimass.md
+      - rocking.equivalent: api/equivalent.md
+      - rocking.resultants: api/resultants.md
       - rocking.excitations: api/excitations.md
       - rocking.simulate: api/simulate.md
       - rocking.history: api/history.md

@@ -24,6 +24,8 @@ FIGURES = [
     "tutorials/demand-maps/map_1B.png",
     "tutorials/demand-maps/sdm_map.png",
     "tutorials/exceedance/exceedance.png",
+    "equivalent-models/comparison.png",
+    "equivalent-models/third_mode.png",
     "gallery/fig15.png",
     "gallery/fig2.png",
     "gallery/fig5.png",
