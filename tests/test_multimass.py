@@ -357,3 +357,40 @@ def test_impact_maps_keep_their_properties(case, law):
     np.testing.assert_array_equal(x_plus[:n], x[:n])  # the positions do not jump
     if law == "rigid":
         np.testing.assert_allclose(x_plus[n + 1:2 * n + 1], 0.0, atol=0)
+
+
+# --- Similitude over the multi-mass groups (Eq. 7 generalised) ------------------------------
+
+from hypothesis import settings  # noqa: E402
+
+
+@given(strategies.multi_mass_groups(), st.floats(0.8, 3.0), st.floats(1.0, 8.0), st.floats(0.3, 4.0),
+       st.floats(0.5, 2e4), st.sampled_from(["sine", "wavelet"]), st.sampled_from(LAWS))
+@settings(max_examples=strategies.scaled(20), deadline=None)
+def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_ratio, scale, mass_scale, kind, law):
+    """Two structures of the same groups (alpha, m_i/M, h_i/h_c, k_i/(M p^2), zeta_j) but
+    different size (p) and mass, under pulses of the same a/g (or A p/g) and omega/p: the same
+    theta_max/alpha, the same u_i/R and the same p t of every event (docs: similitude)."""
+    alpha, mu, eta, kappa, zetas = groups
+    kw = {"restitution": 0.85} if law == "restitution" else {}
+    results = []
+    for p, total_mass in ((1.0, 1e5), (scale, 1e5 * mass_scale)):
+        s = rocking.MultiMassStructure.from_dimensionless(p, alpha, mu, eta, kappa, zetas, total_mass=total_mass)
+        if kind == "sine":
+            pulse = rocking.excitations.SinePulse(amplitude=level * math.tan(alpha) * s.g, omega=frequency_ratio * p)
+        else:
+            pulse = rocking.MPWavelet(level * math.tan(alpha) * s.g / p, frequency_ratio * p, 1.5, 0.0)
+        tau = np.linspace(0, 30, 301)
+        r = rocking.simulate(s, pulse, t_end=30 / p, t_eval=tau / p, impact=law, rtol=1e-9, **kw)
+        results.append((s, r))
+    (s1, a), (s2, b) = results
+    np.testing.assert_allclose(s1.dimensionless_groups["frequency_ratios"], s2.dimensionless_groups["frequency_ratios"],
+                               rtol=1e-10)
+    assert a.overturned == b.overturned and a.n_impacts == b.n_impacts
+    assert b.theta_max_over_alpha == pytest.approx(a.theta_max_over_alpha, rel=1e-6, abs=1e-9)
+    np.testing.assert_allclose(np.asarray(b.u_max) / s2.R, np.asarray(a.u_max) / s1.R, rtol=1e-6, atol=1e-12)
+    if not a.overturned:
+        n = min(len(a.t), len(b.t))
+        np.testing.assert_allclose(b.u[:, :n] / s2.R, a.u[:, :n] / s1.R,
+                                   atol=1e-6 * max(float(np.abs(a.u).max()) / s1.R, 1e-12))
+    np.testing.assert_allclose([e.t * s2.p for e in b.events], [e.t * s1.p for e in a.events], rtol=1e-7, atol=1e-9)
