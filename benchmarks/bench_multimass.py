@@ -6,7 +6,11 @@ structure (alpha = 0.15 rad, zeta = 0.05, omega_n/p in {4, 10, 24}) and for a th
 tower of the same alpha and p (equal masses at h_c/2, h_c, 3h_c/2, equal storey stiffnesses
 scaled so that its first mode has omega_1/p = omega_n/p, zeta = 0.05 in every mode).
 
-Run: python benchmarks/bench_multimass.py [--repeats N] [--all-cores]
+Run: python benchmarks/bench_multimass.py [--repeats N] [--all-cores] [--cpu-time]
+
+--cpu-time measures the process's CPU time instead of the wall time: on a machine shared with
+other work the wall time of a few milliseconds is mostly the scheduler's (medians varied by 3x
+between runs at a load of 5 on 2 cores), the CPU time much less so.
 
 Goal (issue 13): the three-mass median at most 3 times the single-mass median.
 """
@@ -15,6 +19,7 @@ import argparse
 import os
 import statistics
 import sys
+import time
 
 import rocking
 from bench_simulate import ALPHA, P, RTOL, TAU_END, ZETA, cases, cpu_model, median_time
@@ -32,19 +37,31 @@ def tower(omega_1_over_p):
                                                          (scale,) * 3, ZETA)
 
 
+def cpu_median_time(fn, repeats):
+    """Median CPU time of fn() over `repeats` calls [s], and the last result."""
+    times = []
+    for _ in range(repeats):
+        start = time.process_time()
+        result = fn()
+        times.append(time.process_time() - start)
+    return statistics.median(times), result
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=21, help="repeats per case (median)")
     parser.add_argument("--all-cores", action="store_true", help="do not pin the process to one core")
+    parser.add_argument("--cpu-time", action="store_true", help="measure CPU time, not wall time")
     args = parser.parse_args(argv)
+    timer = cpu_median_time if args.cpu_time else median_time
     if not args.all_cores and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     single, multi = [], []
     for label, structure, wavelet in cases():
         three = tower(structure.omega_n_over_p)
-        t1, r1 = median_time(lambda: rocking.simulate(structure, wavelet, t_end=TAU_END / P, rtol=RTOL),
+        t1, r1 = timer(lambda: rocking.simulate(structure, wavelet, t_end=TAU_END / P, rtol=RTOL),
                              args.repeats)
-        t3, r3 = median_time(lambda: rocking.simulate(three, wavelet, t_end=TAU_END / P, rtol=RTOL),
+        t3, r3 = timer(lambda: rocking.simulate(three, wavelet, t_end=TAU_END / P, rtol=RTOL),
                              args.repeats)
         single.append(t1)
         multi.append(t3)
@@ -52,7 +69,7 @@ def main(argv=None):
               f"{t3 * 1e3:7.3f} ms ({r3.n_impacts} impacts)")
     m1, m3 = statistics.median(single), statistics.median(multi)
     ratio = m3 / m1
-    print(f"machine: {cpu_model()}; median single {m1 * 1e3:.3f} ms, three masses {m3 * 1e3:.3f} ms, "
+    print(f"machine: {cpu_model()}; {'CPU' if args.cpu_time else 'wall'} time: median single {m1 * 1e3:.3f} ms, three masses {m3 * 1e3:.3f} ms, "
           f"ratio {ratio:.2f} (goal <= {GOAL_RATIO:g})")
     return 0 if ratio <= GOAL_RATIO else 1
 

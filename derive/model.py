@@ -474,13 +474,14 @@ def _multi_mass(mm, laws, point_mass):
                      "solved by its Schur complement), and the power over M R^2 p^3 of the ground "
                      "motion and of the damping.",
                      (x_in, S_IN, p_in, A_IN),
-                     (Arg("xdot", tuple(mm.rhs), "d(x)/dtau [-]"), Arg("power", tuple(mm.power), POWER_DOC))),
+                     (Arg("xdot", tuple(mm.kernel_form("rhs")), "d(x)/dtau [-]"),
+                      Arg("power", tuple(mm.kernel_form("power")), POWER_DOC))),
         FunctionSpec(module, f"{name}_contact_rhs",
                      f"d(x)/dtau of the {n}-mass structure in full contact: the linear shear building "
                      "M u'' + C u' + K u = -M 1 ug'' (theta stays 0), and the powers.",
                      (x_in, p_in, A_IN),
-                     (Arg("xdot", tuple(mm.contact_rhs), "d(x)/dtau [-]"),
-                      Arg("power", tuple(mm.contact_power), POWER_DOC))),
+                     (Arg("xdot", tuple(mm.kernel_form("contact_rhs")), "d(x)/dtau [-]"),
+                      Arg("power", tuple(mm.kernel_form("contact_power")), POWER_DOC))),
         FunctionSpec(module, f"{name}_guards",
                      "The guards of rocking on corner s: s theta (impact), overturning angle - s theta, "
                      "s dtheta/dtau (peak) and the pivot clearance of the masses.",
@@ -488,7 +489,7 @@ def _multi_mass(mm, laws, point_mass):
         FunctionSpec(module, f"{name}_uplift_guards",
                      "Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for "
                      "rocking on the right corner (the left corner lifts), entry 1 on the left.",
-                     (x_in, p_in, A_IN), (Arg("guards", tuple(mm.uplift_guards), "[-]"),)),
+                     (x_in, p_in, A_IN), (Arg("guards", tuple(mm.kernel_form("uplift_guards")), "[-]"),)),
     ]
     impact = {}
     for law in laws:

@@ -36,6 +36,7 @@ from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, 
 
 _xg, _xg_d = sp.symbols("x_g x_g_d", real=True)
 _A = sp.Symbol("A_g", real=True)  # ground acceleration in units R p^2 (= a J)
+GRAVITY = sp.Symbol("J_gravity", positive=True)  # g / (R p^2) = J while deriving (substituted at the end)
 
 
 def _expand(expr):
@@ -126,6 +127,12 @@ class MultiMass:
     impact_energy_change: dict  # law -> E after - E before (closed form where its sign is proved)
     rigid_restitution: sp.Expr  # theta'+ / theta'- of the rigid body (all u = u' = 0)
     assumptions: dict          # law -> the sentence it was derived from
+    compact: dict = None       # rhs, contact_rhs, power, contact_power, uplift_guards with J as GRAVITY:
+                               # the same equations, short (the kernels' source; J substituted unexpanded)
+
+    def kernel_form(self, name):
+        """The compact form ``name`` of ``compact`` with J substituted, not expanded (for codegen)."""
+        return self.compact[name].subs(GRAVITY, self.gravity)
 
 
 def _positions(sym, s):
@@ -162,7 +169,13 @@ def derive(n):
     u_vec, ud_vec = sp.Matrix(sym.uh), sp.Matrix(sym.uh_d)
     elastic = _expand((u_vec.T * K * u_vec)[0] / 2)
     rayleigh = (ud_vec.T * C * ud_vec)[0] / 2
-    to_a = {_A: S.a * J}
+    # The derivation keeps gravity J as one symbol (GRAVITY) and substitutes it at the end: the
+    # equations stay short (the compact forms the kernels are generated from), and the expanded
+    # normal forms below are those forms with J written out.
+    to_a = {_A: S.a * GRAVITY}
+
+    def full(expr):
+        return _expand(expr.subs(GRAVITY, J))
 
     def d_dt(expr):
         return time_derivative(expr, coords, rates, accels, ground[:1])
@@ -170,12 +183,13 @@ def derive(n):
     rocking, contact = _positions(sym, S.s)
     vel = [(d_dt(_xg + X), d_dt(Y)) for X, Y in rocking]
     T = sum(m * (vx**2 + vy**2) for m, (vx, vy) in zip(mu, vel)) / 2
-    V = J * sum(m * Y for m, (_, Y) in zip(mu, rocking)) + elastic
+    V = GRAVITY * sum(m * Y for m, (_, Y) in zip(mu, rocking)) + elastic
     residuals = [_expand(r) for r in lagrange_equations(T - V, rayleigh, coords, rates, accels, ground)]
     if any(r.has(_xg) or r.has(_xg_d) for r in residuals):
         raise AssertionError("ground displacement or velocity left in the equations of motion")
-    M, F = mass_matrix_form(residuals, accels)
-    M, F = M.applyfunc(_expand), F.applyfunc(lambda e: _expand(e.subs(to_a)))
+    M, F_compact = mass_matrix_form(residuals, accels)
+    F_compact = F_compact.applyfunc(lambda e: _expand(e.subs(to_a)))
+    M, F = M.applyfunc(_expand), F_compact.applyfunc(full)
 
     # M is an arrow matrix: diag(mu) for the u_i, mu_i h_i beside it, and sum mu_i (d_i^2 + h_i^2)
     # in the corner (d_i = u_i - s B); its Schur complement is D = sum mu_i d_i^2, so the solve
@@ -189,25 +203,30 @@ def derive(n):
     if (M - arrow).applyfunc(_expand) != sp.zeros(n + 1, n + 1):
         raise AssertionError("the rocking mass matrix is not the arrow matrix of the point masses")
     D = sum(m * (sa - S.s * u) ** 2 for m, u in zip(mu, sym.uh))
-    th_dd = (F[n] - sum(hi * F[i] for i, hi in enumerate(h))) / D
-    u_dd = [F[i] / mu[i] - h[i] * th_dd for i in range(n)]
-    rhs = sp.Matrix([*sym.uh_d, S.th_d, *u_dd, th_dd])
+
+    def solve(forcing):
+        th_dd = (forcing[n] - sum(hi * forcing[i] for i, hi in enumerate(h))) / D
+        return sp.Matrix([*sym.uh_d, S.th_d, *(forcing[i] / mu[i] - h[i] * th_dd for i in range(n)), th_dd])
+
+    rhs, rhs_compact = solve(F), solve(F_compact)
 
     # Full contact: X_i = x_g + u_i, Y_i = h_i: the linear shear building.
     Tc = sum(m * d_dt(_xg + X) ** 2 for m, (X, _) in zip(mu, contact)) / 2
-    Vc = J * sum(m * Y for m, (_, Y) in zip(mu, contact)) + elastic
+    Vc = GRAVITY * sum(m * Y for m, (_, Y) in zip(mu, contact)) + elastic
     c_res = lagrange_equations(Tc - Vc, rayleigh, sym.uh, sym.uh_d, sym.uh_dd, ground)
     Mc, Fc = mass_matrix_form([_expand(r) for r in c_res], sym.uh_dd)
     if Mc != sp.diag(*mu):
         raise AssertionError("the full-contact mass matrix is not diag(m_i)")
-    contact_u_dd = [_expand(Fc[i].subs(to_a) / mu[i]) for i in range(n)]
+    contact_compact = [_expand(Fc[i].subs(to_a) / mu[i]) for i in range(n)]
+    contact_u_dd = [full(e) for e in contact_compact]
     zero = sp.Integer(0)
     contact_rhs = sp.Matrix([*sym.uh_d, zero, *contact_u_dd, zero])
+    contact_rhs_compact = sp.Matrix([*sym.uh_d, zero, *contact_compact, zero])
 
     # Corner reactions in full contact: rocking about -k with the constraint that corner k
     # stays down (its height phi = 0) enforced by the multiplier lam, its upward force.
     lam = sp.Symbol("lam", real=True)
-    reactions = {}
+    reactions, compact_reactions = {}, {}
     for k in (1, -1):
         pivot = -k
         phi = -(k * sa - pivot * sa) * sp.sin(S.theta)
@@ -221,6 +240,14 @@ def derive(n):
         row = _expand(eqs[n].subs(dict(zip(sym.uh_dd, contact_u_dd))))
         sol = {lam: -row.subs(lam, 0) / sp.diff(row, lam)}
         reactions[k] = sp.factor_terms(_expand(sol[lam] / J))
+        # the same reaction from the compact forms (gravity one symbol), for the kernel
+        eqs_c = (M.subs(S.s, pivot) * qdd - F_compact.subs(S.s, pivot) - lam * grad).subs({S.theta: 0, S.th_d: 0})
+        row_c = _expand(eqs_c[n].subs(dict(zip(sym.uh_dd, contact_compact))))
+        lam_c = -row_c.subs(lam, 0) / sp.diff(row_c, lam)
+        if (sp.diff(row_c, lam) != sp.diff(row, lam)
+                or _expand(row_c.subs(lam, 0).subs(GRAVITY, J) - row.subs(lam, 0)) != 0):
+            raise AssertionError("the compact corner reaction is not the expanded one")
+        compact_reactions[k] = lam_c / GRAVITY
     uplift = sp.Matrix([reactions[-1], reactions[1]])  # left lifts: rock on right; and the mirror
 
     # Energies, powers and angular momenta in the frame of the ground.
@@ -231,17 +258,23 @@ def derive(n):
     contact_energy = sp.Matrix([_expand(sum(m * ud**2 for m, ud in zip(mu, sym.uh_d)) / 2),
                                 _expand(J * sum(m * hi for m, hi in zip(mu, h))), elastic])
     damping_power = _expand((ud_vec.T * C * ud_vec)[0])
-    power = sp.Matrix([_expand(-S.a * J * sum(m * vx for m, (vx, _) in zip(mu, vel_rel))), damping_power])
-    contact_power = sp.Matrix([_expand(-S.a * J * sum(m * ud for m, ud in zip(mu, sym.uh_d))), damping_power])
+    power_compact = sp.Matrix([_expand(-S.a * GRAVITY * sum(m * vx for m, (vx, _) in zip(mu, vel_rel))),
+                               damping_power])
+    contact_power_compact = sp.Matrix([_expand(-S.a * GRAVITY * sum(m * ud for m, ud in zip(mu, sym.uh_d))),
+                                       damping_power])
+    power, contact_power = power_compact.applyfunc(full), contact_power_compact.applyfunc(full)
     ang = sp.Matrix([_expand(sum(m * ((X - k * sa) * vy - Y * vx)
                                  for m, (X, Y), (vx, vy) in zip(mu, rocking, vel_rel)))
                      for k in (1, -1)])
 
-    impact, full, d_energy, assumptions = _impact_maps(sym, energy, contact_energy)
+    impact, full_contact, d_energy, assumptions = _impact_maps(sym, energy, contact_energy)
     rigid_r = sp.factor_terms(_expand(impact["momentum"][1].subs({u: 0 for u in sym.uh})
                                       .subs({ud: 0 for ud in sym.uh_d}) / S.th_d))
+    compact = {"rhs": rhs_compact, "contact_rhs": contact_rhs_compact, "power": power_compact,
+               "contact_power": contact_power_compact,
+               "uplift_guards": sp.Matrix([compact_reactions[-1], compact_reactions[1]])}
     return MultiMass(sym, J, M, F, D, rhs, sp.diag(*mu), contact_rhs, uplift, energy, contact_energy,
-                     power, contact_power, ang, impact, full, d_energy, rigid_r, assumptions)
+                     power, contact_power, ang, impact, full_contact, d_energy, rigid_r, assumptions, compact)
 
 
 def _impact_maps(sym, energy, contact_energy):
