@@ -40,6 +40,7 @@ nav:
       - A three-mass tower: tutorials/multi-mass.md
       - A sweep on a Dask cluster: tutorials/dask-sweep.md
       - A model of your own: tutorials/user-model.md
+      - Equivalent models: equivalent-models.md
   - Gallery: gallery.md
   - API reference:
       - rocking: api/rocking.md
@@ -47,6 +48,8 @@ nav:
       - rocking.multimass: api/multimass.md
       - rocking.structure_files: api/structure_files.md
       - rocking.usermodel: api/usermodel.md
+      - rocking.equivalent: api/equivalent.md
+      - rocking.resultants: api/resultants.md
       - rocking.excitations: api/excitations.md
       - rocking.simulate: api/simulate.md
       - rocking.impact: api/impact.md

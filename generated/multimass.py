@@ -36,6 +36,20 @@ __all__ = [
     "multi_mass_3_contact_energy",
     "multi_mass_3_rest_energy",
     "multi_mass_3_angular_momentum",
+    "multi_mass_4_rhs",
+    "multi_mass_4_contact_rhs",
+    "multi_mass_4_guards",
+    "multi_mass_4_uplift_guards",
+    "multi_mass_4_impact_rigid",
+    "multi_mass_4_impact_momentum",
+    "multi_mass_4_impact_sticking",
+    "multi_mass_4_impact_restitution",
+    "multi_mass_4_impact_admissibility",
+    "multi_mass_4_return_estimate",
+    "multi_mass_4_energy",
+    "multi_mass_4_contact_energy",
+    "multi_mass_4_rest_energy",
+    "multi_mass_4_angular_momentum",
 ]
 
 
@@ -62,71 +76,31 @@ def multi_mass_2_rhs():
     c0 = c_1_2*uh_d_2
     c1 = kappa_2*uh_1
     c2 = kappa_2*uh_2
-    c3 = ca.sin(theta)
-    c4 = mu_1**2
-    c5 = ca.cos(theta)
-    c6 = c4*c5
-    c7 = a*c6
+    c3 = th_d**2
+    c4 = ca.sin(alpha)
+    c5 = c4*s
+    c6 = ca.sin(theta)
+    c7 = c4**2
     c8 = ca.cos(alpha)
     c9 = c8**2
-    c10 = c3*c4
-    c11 = c10*c9
-    c12 = th_d**2
-    c13 = ca.sin(alpha)
-    c14 = c13*s
-    c15 = eta_1**2
-    c16 = eta_2**2
-    c17 = mu_1*mu_2
-    c18 = c17*c5
-    c19 = a*c18
-    c20 = c19*c9
-    c21 = c17*c3
-    c22 = c21*c9
-    c23 = -a*c5*c9*mu_1*mu_2 + c19 + c22 - c3*mu_1*mu_2
-    c24 = a*c4*c5*c9 - c0 - c1 - c11 - c12*c14*mu_1 + c12*mu_1*uh_1 + c15*c3*c4*c9 - c15*c7*c9 - c16*c20 + c16*c3*c9*mu_1*mu_2 + c2 - c23 + c3*c4 - c7 - c_1_1*uh_d_1 - kappa_1*uh_1
-    c25 = -c13
-    c26 = th_d*uh_1
-    c27 = 2*uh_d_1
-    c28 = th_d*uh_2
-    c29 = mu_2**2
-    c30 = c8*eta_1
-    c31 = c8*eta_2
-    c32 = c29*c5
-    c33 = a*c32
-    c34 = c8**3
-    c35 = c21*c34
-    c36 = c29*c3
-    c37 = c13**3*s
-    c38 = 2*c37
-    c39 = a*uh_1
-    c40 = a*uh_2
-    c41 = a*c37
-    c42 = c36*c9
-    c43 = eta_1**3
-    c44 = eta_2**3
-    c45 = c19*c34
-    c46 = c14*c9
-    c47 = c15*c46
-    c48 = c16*c46
-    c49 = c15*c22
-    c50 = a*c14
-    c51 = c16*c22
-    c52 = c11*c15
-    c53 = c16*c42
-    c54 = a*c29*c5*c9 + c1 - c12*c14*mu_2 + c12*mu_2*uh_2 - c15*c20 + c15*c3*c9*mu_1*mu_2 + c16*c29*c3*c9 - c16*c33*c9 - c2 - c23 + c29*c3 - c33 - c42 - c_1_2*uh_d_1 - c_2_2*uh_d_2
-    c55 = (a*c15*c3*c4*c9*uh_1 + a*c15*c3*c9*mu_1*mu_2*uh_2 + a*c16*c29*c3*c9*uh_2 + a*c16*c3*c9*mu_1*mu_2*uh_1 - a*c21*c38 + a*c29*c3*uh_2 + a*c29*c34*c5*eta_2 + a*c3*c4*uh_1 + a*c3*mu_1*mu_2*uh_1 + a*c3*mu_1*mu_2*uh_2 + a*c34*c4*c5*eta_1 + a*c34*c5*eta_1*mu_1*mu_2 + a*c34*c5*eta_2*mu_1*mu_2 - c10*c34*eta_1 - c10*c41 - c11*c39 + 2*c13*mu_1*s*th_d*uh_d_1 + 2*c13*mu_2*s*th_d*uh_d_2 + c15*c3*c34*eta_2*mu_1*mu_2 + c15*c4*c5*c9*uh_1 - c15*c45*eta_2 + c15*c5*c9*mu_1*mu_2*uh_2 + c16*c29*c5*c9*uh_2 + c16*c3*c34*eta_1*mu_1*mu_2 - c16*c45*eta_1 + c16*c5*c9*mu_1*mu_2*uh_1 - c18*c38 - c18*c47 - c18*c48 - c18*c9*uh_1 - c18*c9*uh_2 - c19*c30 - c19*c31 - c22*c39 - c22*c40 - c24*c30 - c26*c27*mu_1 - 2*c28*mu_2*uh_d_2 + c29*c3*c34*c44 + c29*c3*c8*eta_2 + c29*c5*uh_2 + c3*c34*c4*c43 + c3*c4*c8*eta_1 + c3*c8*eta_1*mu_1*mu_2 + c3*c8*eta_2*mu_1*mu_2 - c30*c7 - c31*c33 - c31*c54 - c32*c37 - c32*c48 - c32*c9*uh_2 - c33*c34*c44 - c34*c36*eta_2 - c34*c43*c7 - c35*eta_1 - c35*eta_2 - c36*c41 - c37*c6 + c4*c5*uh_1 - c40*c42 - c47*c6 - c49*c50 + c5*mu_1*mu_2*uh_1 + c5*mu_1*mu_2*uh_2 - c50*c51 - c50*c52 - c50*c53 - c6*c9*uh_1)/(mu_1*(-c25 - s*uh_1)**2 + mu_2*(-c25 - s*uh_2)**2)
-    c56 = c18*uh_d_1
-    c57 = c18*uh_d_2
-    c58 = c6*uh_d_1
-    c59 = c32*uh_d_2
-    c60 = c30*th_d
-    c61 = c31*th_d
-    c62 = c37*th_d
-    c63 = c34*th_d
-    c64 = c18*c63
-    c65 = c14*th_d
-    xdot = ca.vertcat(uh_d_1, uh_d_2, th_d, c24/mu_1 - c30*c55, -c31*c55 + c54/mu_2, c55)
-    power = ca.vertcat(a*(-c10*c62 - c11*c26 + c15*c3*c4*c9*th_d*uh_1 + c15*c3*c9*mu_1*mu_2*th_d*uh_2 - c15*c57*c9 - c15*c58*c9 - c15*c64*eta_2 + c16*c29*c3*c9*th_d*uh_2 + c16*c3*c9*mu_1*mu_2*th_d*uh_1 - c16*c56*c9 - c16*c59*c9 - c16*c64*eta_1 - c18*c60 - c18*c61 - 2*c21*c62 - c22*c26 - c22*c28 - c28*c42 + c29*c3*th_d*uh_2 + c29*c34*c5*eta_2*th_d + c29*c5*c9*uh_d_2 + c3*c4*th_d*uh_1 + c3*mu_1*mu_2*th_d*uh_1 + c3*mu_1*mu_2*th_d*uh_2 - c32*c44*c63 - c32*c61 + c34*c4*c5*eta_1*th_d + c34*c5*eta_1*mu_1*mu_2*th_d + c34*c5*eta_2*mu_1*mu_2*th_d - c36*c62 + c4*c5*c9*uh_d_1 - c43*c6*c63 - c49*c65 + c5*c9*mu_1*mu_2*uh_d_1 + c5*c9*mu_1*mu_2*uh_d_2 - c51*c65 - c52*c65 - c53*c65 - c56 - c57 - c58 - c59 - c6*c60), c0*c27 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2)
+    c10 = mu_1*(c7 + c9*eta_1**2) + mu_2*(c7 + c9*eta_2**2)
+    c11 = ca.cos(theta)
+    c12 = c11*mu_1
+    c13 = a*c10
+    c14 = c12*c13
+    c15 = -c0 - c1 + c10*c6*mu_1 - c14 + c2 - c3*c5*mu_1 + c3*mu_1*uh_1 - c_1_1*uh_d_1 - kappa_1*uh_1
+    c16 = -c4
+    c17 = 2*uh_d_1
+    c18 = c11*mu_2
+    c19 = c8*eta_1
+    c20 = c8*eta_2
+    c21 = c13*c18
+    c22 = c10*c6
+    c23 = c1 + c10*c6*mu_2 - c2 - c21 - c3*c5*mu_2 + c3*mu_2*uh_2 - c_1_2*uh_d_1 - c_2_2*uh_d_2
+    c24 = (a*c10*c6*mu_1*uh_1 + a*c10*c6*mu_2*uh_2 - a*c22*c5*mu_1 - a*c22*c5*mu_2 + c10*c11*mu_1*uh_1 + c10*c11*mu_2*uh_2 - c10*c12*c5 - c10*c18*c5 + c10*c6*c8*eta_1*mu_1 + c10*c6*c8*eta_2*mu_2 - c14*c19 - c15*c19 - c17*mu_1*th_d*uh_1 - c20*c21 - c20*c23 + 2*c4*mu_1*s*th_d*uh_d_1 + 2*c4*mu_2*s*th_d*uh_d_2 - 2*mu_2*th_d*uh_2*uh_d_2)/(mu_1*(-c16 - s*uh_1)**2 + mu_2*(-c16 - s*uh_2)**2)
+    c25 = c5*c6*th_d
+    xdot = ca.vertcat(uh_d_1, uh_d_2, th_d, c15/mu_1 - c19*c24, -c20*c24 + c23/mu_2, c24)
+    power = ca.vertcat(c13*(-c12*c19*th_d - c12*uh_d_1 - c18*c20*th_d - c18*uh_d_2 - c25*mu_1 - c25*mu_2 + c6*mu_1*th_d*uh_1 + c6*mu_2*th_d*uh_2), c0*c17 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2)
     return ca.Function("multi_mass_2_rhs", [x, s, params, a], [xdot, power], ["x", "s", "params", "a"], ["xdot", "power"])
 
 
@@ -149,22 +123,12 @@ def multi_mass_2_contact_rhs():
     alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
     c0 = 1/mu_1
     c1 = c_1_2*uh_d_2
-    c2 = a*mu_1
-    c3 = a*mu_2
-    c4 = ca.cos(alpha)**2
-    c5 = eta_1**2
-    c6 = c2*c4
-    c7 = c5*c6
-    c8 = eta_2**2
-    c9 = -a*c4*mu_1 - a*c4*mu_2 + c2 + c3*c4*c8 + c3 + c7
-    c10 = 1/mu_2
-    c11 = c2*mu_2
-    c12 = mu_1**2
-    c13 = a*c12*uh_d_1
-    c14 = mu_2**2
-    c15 = a*c14*uh_d_2
-    xdot = ca.vertcat(uh_d_1, uh_d_2, 0, -c0*c1 - c0*c_1_1*uh_d_1 - c0*kappa_1*uh_1 - c0*kappa_2*uh_1 + c0*kappa_2*uh_2 - c9, -c10*c_1_2*uh_d_1 - c10*c_2_2*uh_d_2 + c10*kappa_2*uh_1 - c10*kappa_2*uh_2 - c9, 0)
-    power = ca.vertcat(a*c12*c4*uh_d_1 + a*c14*c4*uh_d_2 + a*c4*mu_1*mu_2*uh_d_1 + a*c4*mu_1*mu_2*uh_d_2 - c11*uh_d_1 - c11*uh_d_2 - c13*c4*c5 - c13 - c15*c4*c8 - c15 - c6*c8*mu_2*uh_d_1 - c7*mu_2*uh_d_2, 2*c1*uh_d_1 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2)
+    c2 = ca.sin(alpha)**2
+    c3 = ca.cos(alpha)**2
+    c4 = a*(mu_1*(c2 + c3*eta_1**2) + mu_2*(c2 + c3*eta_2**2))
+    c5 = 1/mu_2
+    xdot = ca.vertcat(uh_d_1, uh_d_2, 0, -c0*c1 - c0*c_1_1*uh_d_1 - c0*kappa_1*uh_1 - c0*kappa_2*uh_1 + c0*kappa_2*uh_2 - c4, -c4 - c5*c_1_2*uh_d_1 - c5*c_2_2*uh_d_2 + c5*kappa_2*uh_1 - c5*kappa_2*uh_2, 0)
+    power = ca.vertcat(-c4*mu_1*uh_d_1 - c4*mu_2*uh_d_2, 2*c1*uh_d_1 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2)
     return ca.Function("multi_mass_2_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
 
 
@@ -214,43 +178,22 @@ def multi_mass_2_uplift_guards():
     alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
     c0 = ca.sin(alpha)
     c1 = c0**2
-    c2 = c1*mu_1
-    c3 = eta_1**2
-    c4 = ca.cos(alpha)
-    c5 = c4**2
-    c6 = c3*c5
-    c7 = c6*mu_1
-    c8 = eta_2**2
-    c9 = c5*c8
-    c10 = c9*mu_2
-    c11 = 1/(c1*mu_2 + c10 + c2 + c7)
-    c12 = mu_1**2
-    c13 = mu_2**2
-    c14 = c12/2
-    c15 = 1/c0
-    c16 = c15*uh_1
-    c17 = c14*c16
-    c18 = c13/2
-    c19 = c15*uh_2
-    c20 = c18*c19
-    c21 = mu_2/2
-    c22 = c21*mu_1
-    c23 = c16*c22
-    c24 = c19*c22
-    c25 = c4/2
-    c26 = c15*c25
-    c27 = c26*uh_d_1
-    c28 = c26*uh_d_2
-    c29 = c25*kappa_2
-    c30 = c16*c29
-    c31 = c14*c6
-    c32 = c19*c29
-    c33 = c18*c9
-    c34 = c10*mu_1/2
-    c35 = c21*c7
-    c36 = c16*c25*eta_1*kappa_1 + c16*c31 + c16*c34 - c17*c5 + c17 + c19*c33 + c19*c35 - c20*c5 + c20 - c23*c5 + c23 - c24*c5 + c24 + c27*c_1_1*eta_1 + c27*c_1_2*eta_2 + c28*c_1_2*eta_1 + c28*c_2_2*eta_2 + c30*eta_1 - c30*eta_2 - c32*eta_1 + c32*eta_2
-    c37 = c1/2
-    guards = ca.vertcat(c11*(c1*c12/2 + c1*c13/2 + c1*mu_1*mu_2 + c12*c3*c5/2 + c13*c5*c8/2 + c3*c5*mu_1*mu_2/2 - c36 + c5*c8*mu_1*mu_2/2), c11*(c12*c37 + c13*c37 + c2*mu_2 + c31 + c33 + c34 + c35 + c36))
+    c2 = ca.cos(alpha)
+    c3 = c2**2
+    c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2)
+    c5 = c4*mu_1
+    c6 = c0*c5
+    c7 = c4*mu_2
+    c8 = c0*c7
+    c9 = c2*uh_d_1
+    c10 = c2*uh_d_2
+    c11 = c2*uh_1
+    c12 = c11*eta_1
+    c13 = eta_2*kappa_2
+    c14 = c2*uh_2
+    c15 = c10*c_1_2*eta_1 + c10*c_2_2*eta_2 - c11*c13 + c12*kappa_1 + c12*kappa_2 + c13*c14 - c14*eta_1*kappa_2 + c5*uh_1 + c7*uh_2 + c9*c_1_1*eta_1 + c9*c_1_2*eta_2
+    c16 = 1/(2*c0*c4)
+    guards = ca.vertcat(-c16*(c15 - c6 - c8), c16*(c15 + c6 + c8))
     return ca.Function("multi_mass_2_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
 
 
@@ -661,122 +604,39 @@ def multi_mass_3_rhs():
     c1 = c_1_3*uh_d_3
     c2 = kappa_2*uh_1
     c3 = kappa_2*uh_2
-    c4 = ca.sin(theta)
-    c5 = mu_1**2
-    c6 = ca.cos(theta)
-    c7 = c5*c6
-    c8 = a*c7
+    c4 = th_d**2
+    c5 = ca.sin(alpha)
+    c6 = c5*s
+    c7 = ca.sin(theta)
+    c8 = c5**2
     c9 = ca.cos(alpha)
     c10 = c9**2
-    c11 = c4*c5
-    c12 = c10*c11
-    c13 = th_d**2
-    c14 = ca.sin(alpha)
-    c15 = c14*s
-    c16 = eta_1**2
-    c17 = eta_2**2
-    c18 = eta_3**2
-    c19 = a*c6
-    c20 = c19*mu_1
-    c21 = c20*mu_2
-    c22 = c10*c21
-    c23 = c20*mu_3
-    c24 = c10*c23
-    c25 = c4*mu_1
-    c26 = c25*mu_3
-    c27 = c10*c26
-    c28 = -a*c10*c6*mu_1*mu_3 + c23 + c27 - c4*mu_1*mu_3
-    c29 = c25*mu_2
-    c30 = c10*c29
-    c31 = -a*c10*c6*mu_1*mu_2 + c21 + c30 - c4*mu_1*mu_2
-    c32 = a*c10*c5*c6 - c0 - c1 + c10*c16*c4*c5 - c10*c16*c8 + c10*c17*c4*mu_1*mu_2 + c10*c18*c4*mu_1*mu_3 - c12 - c13*c15*mu_1 + c13*mu_1*uh_1 - c17*c22 - c18*c24 - c2 - c28 + c3 - c31 + c4*c5 - c8 - c_1_1*uh_d_1 - kappa_1*uh_1
-    c33 = -c14
-    c34 = th_d*uh_1
-    c35 = 2*uh_d_1
-    c36 = th_d*uh_2
-    c37 = 2*uh_d_2
-    c38 = th_d*uh_3
-    c39 = mu_2**2
-    c40 = mu_3**2
-    c41 = c9*eta_1
-    c42 = c9*eta_2
-    c43 = mu_2*mu_3
-    c44 = c19*c43
-    c45 = c9*eta_3
-    c46 = c39*c6
-    c47 = a*c46
-    c48 = c40*c6
-    c49 = a*c48
-    c50 = c9**3
-    c51 = c50*eta_1
-    c52 = c50*eta_2
-    c53 = c4*c43
-    c54 = c50*eta_3
-    c55 = c6*mu_1
-    c56 = c55*uh_1
-    c57 = c55*mu_2
-    c58 = c55*mu_3
-    c59 = c43*c6
-    c60 = c39*c4
-    c61 = c4*c40
-    c62 = c14**3*s
-    c63 = 2*c62
-    c64 = a*uh_1
-    c65 = a*uh_2
-    c66 = a*uh_3
-    c67 = c10*c53
-    c68 = a*c62
-    c69 = c10*c60
-    c70 = c10*c61
-    c71 = 2*c68
-    c72 = eta_1**3
-    c73 = eta_2**3
-    c74 = eta_3**3
-    c75 = c10*c15
-    c76 = c16*c75
-    c77 = c17*c75
-    c78 = c18*c75
-    c79 = c16*c30
-    c80 = a*c15
-    c81 = c16*c27
-    c82 = c17*c30
-    c83 = c17*c67
-    c84 = c18*c27
-    c85 = c18*c67
-    c86 = c12*c16
-    c87 = c17*c69
-    c88 = c18*c70
-    c89 = kappa_3*uh_3
-    c90 = kappa_3*uh_2
-    c91 = c10*c44
-    c92 = -a*c10*c6*mu_2*mu_3 - c4*mu_2*mu_3 + c44 + c67
-    c93 = a*c10*c40*c6 + c10*c16*c4*mu_1*mu_3 + c10*c17*c4*mu_2*mu_3 + c10*c18*c4*c40 - c10*c18*c49 - c13*c15*mu_3 + c13*mu_3*uh_3 - c16*c24 - c17*c91 - c28 + c4*c40 - c49 - c70 - c89 + c90 - c92 - c_1_3*uh_d_1 - c_2_3*uh_d_2 - c_3_3*uh_d_3
-    c94 = c_2_3*uh_d_3
-    c95 = a*c10*c39*c6 + c10*c16*c4*mu_1*mu_2 + c10*c17*c39*c4 - c10*c17*c47 + c10*c18*c4*mu_2*mu_3 - c13*c15*mu_2 + c13*mu_2*uh_2 - c16*c22 - c18*c91 + c2 - c3 - c31 + c39*c4 - c47 - c69 + c89 - c90 - c92 - c94 - c_1_2*uh_d_1 - c_2_2*uh_d_2
-    c96 = (a*c10*c16*c4*c5*uh_1 + a*c10*c16*c4*mu_1*mu_2*uh_2 + a*c10*c16*c4*mu_1*mu_3*uh_3 + a*c10*c17*c39*c4*uh_2 + a*c10*c17*c4*mu_1*mu_2*uh_1 + a*c10*c17*c4*mu_2*mu_3*uh_3 + a*c10*c18*c4*c40*uh_3 + a*c10*c18*c4*mu_1*mu_3*uh_1 + a*c10*c18*c4*mu_2*mu_3*uh_2 + a*c39*c4*uh_2 + a*c39*c50*c6*eta_2 + a*c4*c40*uh_3 + a*c4*c5*uh_1 + a*c4*mu_1*mu_2*uh_1 + a*c4*mu_1*mu_2*uh_2 + a*c4*mu_1*mu_3*uh_1 + a*c4*mu_1*mu_3*uh_3 + a*c4*mu_2*mu_3*uh_2 + a*c4*mu_2*mu_3*uh_3 + a*c40*c50*c6*eta_3 + a*c5*c50*c6*eta_1 + a*c50*c6*eta_1*mu_1*mu_2 + a*c50*c6*eta_1*mu_1*mu_3 + a*c50*c6*eta_2*mu_1*mu_2 + a*c50*c6*eta_2*mu_2*mu_3 + a*c50*c6*eta_3*mu_1*mu_3 + a*c50*c6*eta_3*mu_2*mu_3 + c10*c16*c5*c6*uh_1 + c10*c16*c6*mu_1*mu_2*uh_2 + c10*c16*c6*mu_1*mu_3*uh_3 + c10*c17*c39*c6*uh_2 + c10*c17*c6*mu_1*mu_2*uh_1 + c10*c17*c6*mu_2*mu_3*uh_3 + c10*c18*c40*c6*uh_3 + c10*c18*c6*mu_1*mu_3*uh_1 + c10*c18*c6*mu_2*mu_3*uh_2 - c10*c46*uh_2 - c10*c48*uh_3 - c10*c56*mu_2 - c10*c56*mu_3 - c10*c57*uh_2 - c10*c58*uh_3 - c10*c59*uh_2 - c10*c59*uh_3 - c10*c7*uh_1 - c11*c50*eta_1 - c11*c68 - c12*c64 + 2*c14*mu_1*s*th_d*uh_d_1 + 2*c14*mu_2*s*th_d*uh_d_2 + 2*c14*mu_3*s*th_d*uh_d_3 - c16*c21*c52 - c16*c23*c54 + c16*c4*c50*eta_2*mu_1*mu_2 + c16*c4*c50*eta_3*mu_1*mu_3 - c17*c21*c51 + c17*c4*c50*eta_1*mu_1*mu_2 + c17*c4*c50*eta_3*mu_2*mu_3 - c17*c44*c54 - c18*c23*c51 + c18*c4*c50*eta_1*mu_1*mu_3 + c18*c4*c50*eta_2*mu_2*mu_3 - c18*c44*c52 - c21*c41 - c21*c42 - c23*c41 - c23*c45 - c26*c51 - c26*c54 - c26*c71 - c27*c64 - c27*c66 - c29*c51 - c29*c52 - c29*c71 - c30*c64 - c30*c65 - c32*c41 - c34*c35*mu_1 - c36*c37*mu_2 - 2*c38*mu_3*uh_d_3 + c39*c4*c50*c73 + c39*c4*c9*eta_2 + c39*c6*uh_2 + c4*c40*c50*c74 + c4*c40*c9*eta_3 + c4*c5*c50*c72 + c4*c5*c9*eta_1 + c4*c9*eta_1*mu_1*mu_2 + c4*c9*eta_1*mu_1*mu_3 + c4*c9*eta_2*mu_1*mu_2 + c4*c9*eta_2*mu_2*mu_3 + c4*c9*eta_3*mu_1*mu_3 + c4*c9*eta_3*mu_2*mu_3 + c40*c6*uh_3 - c41*c8 - c42*c44 - c42*c47 - c42*c95 - c44*c45 - c45*c49 - c45*c93 - c46*c62 - c46*c77 - c47*c50*c73 - c48*c62 - c48*c78 - c49*c50*c74 + c5*c6*uh_1 - c50*c60*eta_2 - c50*c61*eta_3 - c50*c72*c8 - c52*c53 - c53*c54 - c53*c71 - c57*c63 - c57*c76 - c57*c77 - c58*c63 - c58*c76 - c58*c78 - c59*c63 - c59*c77 - c59*c78 + c6*mu_1*mu_2*uh_1 + c6*mu_1*mu_2*uh_2 + c6*mu_1*mu_3*uh_1 + c6*mu_1*mu_3*uh_3 + c6*mu_2*mu_3*uh_2 + c6*mu_2*mu_3*uh_3 - c60*c68 - c61*c68 - c62*c7 - c65*c67 - c65*c69 - c66*c67 - c66*c70 - c7*c76 - c79*c80 - c80*c81 - c80*c82 - c80*c83 - c80*c84 - c80*c85 - c80*c86 - c80*c87 - c80*c88)/(mu_1*(-c33 - s*uh_1)**2 + mu_2*(-c33 - s*uh_2)**2 + mu_3*(-c33 - s*uh_3)**2)
-    c97 = c57*uh_d_1
-    c98 = c57*uh_d_2
-    c99 = c58*uh_d_1
-    c100 = c58*uh_d_3
-    c101 = c59*uh_d_2
-    c102 = c59*uh_d_3
-    c103 = c7*uh_d_1
-    c104 = c46*uh_d_2
-    c105 = c48*uh_d_3
-    c106 = c41*th_d
-    c107 = c42*th_d
-    c108 = c45*th_d
-    c109 = c7*th_d
-    c110 = c46*th_d
-    c111 = c48*th_d
-    c112 = c62*th_d
-    c113 = 2*c112
-    c114 = c51*th_d
-    c115 = c52*th_d
-    c116 = c54*th_d
-    c117 = c15*th_d
-    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, th_d, c32/mu_1 - c41*c96, -c42*c96 + c95/mu_2, -c45*c96 + c93/mu_3, c96)
-    power = ca.vertcat(a*(-c10*c100*c16 - c10*c101*c18 - c10*c102*c17 - c10*c103*c16 - c10*c104*c17 - c10*c105*c18 + c10*c16*c4*c5*th_d*uh_1 + c10*c16*c4*mu_1*mu_2*th_d*uh_2 + c10*c16*c4*mu_1*mu_3*th_d*uh_3 - c10*c16*c98 + c10*c17*c39*c4*th_d*uh_2 + c10*c17*c4*mu_1*mu_2*th_d*uh_1 + c10*c17*c4*mu_2*mu_3*th_d*uh_3 - c10*c17*c97 + c10*c18*c4*c40*th_d*uh_3 + c10*c18*c4*mu_1*mu_3*th_d*uh_1 + c10*c18*c4*mu_2*mu_3*th_d*uh_2 - c10*c18*c99 + c10*c39*c6*uh_d_2 + c10*c40*c6*uh_d_3 + c10*c5*c6*uh_d_1 + c10*c6*mu_1*mu_2*uh_d_1 + c10*c6*mu_1*mu_2*uh_d_2 + c10*c6*mu_1*mu_3*uh_d_1 + c10*c6*mu_1*mu_3*uh_d_3 + c10*c6*mu_2*mu_3*uh_d_2 + c10*c6*mu_2*mu_3*uh_d_3 - c100 - c101 - c102 - c103 - c104 - c105 - c106*c57 - c106*c58 - c107*c57 - c107*c59 - c108*c58 - c108*c59 - c109*c41 - c109*c50*c72 - c11*c112 - c110*c42 - c110*c50*c73 - c111*c45 - c111*c50*c74 - c112*c60 - c112*c61 - c113*c26 - c113*c29 - c113*c53 - c114*c17*c57 - c114*c18*c58 - c115*c16*c57 - c115*c18*c59 - c116*c16*c58 - c116*c17*c59 - c117*c79 - c117*c81 - c117*c82 - c117*c83 - c117*c84 - c117*c85 - c117*c86 - c117*c87 - c117*c88 - c12*c34 - c27*c34 - c27*c38 - c30*c34 - c30*c36 - c36*c67 - c36*c69 - c38*c67 - c38*c70 + c39*c4*th_d*uh_2 + c39*c50*c6*eta_2*th_d + c4*c40*th_d*uh_3 + c4*c5*th_d*uh_1 + c4*mu_1*mu_2*th_d*uh_1 + c4*mu_1*mu_2*th_d*uh_2 + c4*mu_1*mu_3*th_d*uh_1 + c4*mu_1*mu_3*th_d*uh_3 + c4*mu_2*mu_3*th_d*uh_2 + c4*mu_2*mu_3*th_d*uh_3 + c40*c50*c6*eta_3*th_d + c5*c50*c6*eta_1*th_d + c50*c6*eta_1*mu_1*mu_2*th_d + c50*c6*eta_1*mu_1*mu_3*th_d + c50*c6*eta_2*mu_1*mu_2*th_d + c50*c6*eta_2*mu_2*mu_3*th_d + c50*c6*eta_3*mu_1*mu_3*th_d + c50*c6*eta_3*mu_2*mu_3*th_d - c97 - c98 - c99), c0*c35 + c1*c35 + c37*c94 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2)
+    c11 = mu_1*(c10*eta_1**2 + c8) + mu_2*(c10*eta_2**2 + c8) + mu_3*(c10*eta_3**2 + c8)
+    c12 = ca.cos(theta)
+    c13 = c12*mu_1
+    c14 = a*c11
+    c15 = c13*c14
+    c16 = -c0 - c1 + c11*c7*mu_1 - c15 - c2 + c3 - c4*c6*mu_1 + c4*mu_1*uh_1 - c_1_1*uh_d_1 - kappa_1*uh_1
+    c17 = -c5
+    c18 = 2*uh_d_1
+    c19 = 2*uh_d_2
+    c20 = c12*mu_2
+    c21 = c12*mu_3
+    c22 = c9*eta_1
+    c23 = c9*eta_2
+    c24 = c14*c20
+    c25 = c9*eta_3
+    c26 = c14*c21
+    c27 = c11*c7
+    c28 = kappa_3*uh_3
+    c29 = kappa_3*uh_2
+    c30 = c11*c7*mu_3 - c26 - c28 + c29 - c4*c6*mu_3 + c4*mu_3*uh_3 - c_1_3*uh_d_1 - c_2_3*uh_d_2 - c_3_3*uh_d_3
+    c31 = c_2_3*uh_d_3
+    c32 = c11*c7*mu_2 + c2 - c24 + c28 - c29 - c3 - c31 - c4*c6*mu_2 + c4*mu_2*uh_2 - c_1_2*uh_d_1 - c_2_2*uh_d_2
+    c33 = (a*c11*c7*mu_1*uh_1 + a*c11*c7*mu_2*uh_2 + a*c11*c7*mu_3*uh_3 - a*c27*c6*mu_1 - a*c27*c6*mu_2 - a*c27*c6*mu_3 + c11*c12*mu_1*uh_1 + c11*c12*mu_2*uh_2 + c11*c12*mu_3*uh_3 - c11*c13*c6 - c11*c20*c6 - c11*c21*c6 + c11*c7*c9*eta_1*mu_1 + c11*c7*c9*eta_2*mu_2 + c11*c7*c9*eta_3*mu_3 - c15*c22 - c16*c22 - c18*mu_1*th_d*uh_1 - c19*mu_2*th_d*uh_2 - c23*c24 - c23*c32 - c25*c26 - c25*c30 + 2*c5*mu_1*s*th_d*uh_d_1 + 2*c5*mu_2*s*th_d*uh_d_2 + 2*c5*mu_3*s*th_d*uh_d_3 - 2*mu_3*th_d*uh_3*uh_d_3)/(mu_1*(-c17 - s*uh_1)**2 + mu_2*(-c17 - s*uh_2)**2 + mu_3*(-c17 - s*uh_3)**2)
+    c34 = c6*c7*th_d
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, th_d, c16/mu_1 - c22*c33, -c23*c33 + c32/mu_2, -c25*c33 + c30/mu_3, c33)
+    power = ca.vertcat(c14*(-c13*c22*th_d - c13*uh_d_1 - c20*c23*th_d - c20*uh_d_2 - c21*c25*th_d - c21*uh_d_3 - c34*mu_1 - c34*mu_2 - c34*mu_3 + c7*mu_1*th_d*uh_1 + c7*mu_2*th_d*uh_2 + c7*mu_3*th_d*uh_3), c0*c18 + c1*c18 + c19*c31 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2)
     return ca.Function("multi_mass_3_rhs", [x, s, params, a], [xdot, power], ["x", "s", "params", "a"], ["xdot", "power"])
 
 
@@ -800,35 +660,15 @@ def multi_mass_3_contact_rhs():
     c0 = 1/mu_1
     c1 = c_1_2*uh_d_2
     c2 = c_1_3*uh_d_3
-    c3 = a*mu_1
-    c4 = a*mu_2
-    c5 = a*mu_3
-    c6 = ca.cos(alpha)**2
-    c7 = eta_1**2
-    c8 = c3*c6
-    c9 = c7*c8
-    c10 = eta_2**2
-    c11 = c4*c6
-    c12 = c10*c11
-    c13 = eta_3**2
-    c14 = -a*c6*mu_1 - a*c6*mu_2 - a*c6*mu_3 + c12 + c13*c5*c6 + c3 + c4 + c5 + c9
-    c15 = 1/mu_2
-    c16 = c_2_3*uh_d_3
-    c17 = 1/mu_3
-    c18 = c3*uh_d_1
-    c19 = mu_2*uh_d_2
-    c20 = mu_3*uh_d_3
-    c21 = c4*mu_3
-    c22 = mu_1**2
-    c23 = a*c22*uh_d_1
-    c24 = mu_2**2
-    c25 = a*c24*uh_d_2
-    c26 = mu_3**2
-    c27 = a*c26*uh_d_3
-    c28 = c8*uh_d_1
-    c29 = 2*uh_d_1
-    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, 0, -c0*c1 - c0*c2 - c0*c_1_1*uh_d_1 - c0*kappa_1*uh_1 - c0*kappa_2*uh_1 + c0*kappa_2*uh_2 - c14, -c14 - c15*c16 - c15*c_1_2*uh_d_1 - c15*c_2_2*uh_d_2 + c15*kappa_2*uh_1 - c15*kappa_2*uh_2 - c15*kappa_3*uh_2 + c15*kappa_3*uh_3, -c14 - c17*c_1_3*uh_d_1 - c17*c_2_3*uh_d_2 - c17*c_3_3*uh_d_3 + c17*kappa_3*uh_2 - c17*kappa_3*uh_3, 0)
-    power = ca.vertcat(a*c22*c6*uh_d_1 + a*c24*c6*uh_d_2 + a*c26*c6*uh_d_3 + a*c6*mu_1*mu_2*uh_d_1 + a*c6*mu_1*mu_2*uh_d_2 + a*c6*mu_1*mu_3*uh_d_1 + a*c6*mu_1*mu_3*uh_d_3 + a*c6*mu_2*mu_3*uh_d_2 + a*c6*mu_2*mu_3*uh_d_3 - c10*c25*c6 - c10*c28*mu_2 - c11*c13*mu_3*uh_d_2 - c12*c20 - c13*c27*c6 - c13*c28*mu_3 - c18*mu_2 - c18*mu_3 - c19*c3 - c19*c9 - c20*c3 - c20*c9 - c21*uh_d_2 - c21*uh_d_3 - c23*c6*c7 - c23 - c25 - c27, c1*c29 + 2*c16*uh_d_2 + c2*c29 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2)
+    c3 = ca.sin(alpha)**2
+    c4 = ca.cos(alpha)**2
+    c5 = a*(mu_1*(c3 + c4*eta_1**2) + mu_2*(c3 + c4*eta_2**2) + mu_3*(c3 + c4*eta_3**2))
+    c6 = 1/mu_2
+    c7 = c_2_3*uh_d_3
+    c8 = 1/mu_3
+    c9 = 2*uh_d_1
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, 0, -c0*c1 - c0*c2 - c0*c_1_1*uh_d_1 - c0*kappa_1*uh_1 - c0*kappa_2*uh_1 + c0*kappa_2*uh_2 - c5, -c5 - c6*c7 - c6*c_1_2*uh_d_1 - c6*c_2_2*uh_d_2 + c6*kappa_2*uh_1 - c6*kappa_2*uh_2 - c6*kappa_3*uh_2 + c6*kappa_3*uh_3, -c5 - c8*c_1_3*uh_d_1 - c8*c_2_3*uh_d_2 - c8*c_3_3*uh_d_3 + c8*kappa_3*uh_2 - c8*kappa_3*uh_3, 0)
+    power = ca.vertcat(-c5*mu_1*uh_d_1 - c5*mu_2*uh_d_2 - c5*mu_3*uh_d_3, c1*c9 + c2*c9 + 2*c7*uh_d_2 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2)
     return ca.Function("multi_mass_3_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
 
 
@@ -878,68 +718,28 @@ def multi_mass_3_uplift_guards():
     alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
     c0 = ca.sin(alpha)
     c1 = c0**2
-    c2 = c1*mu_1
-    c3 = c1*mu_2
-    c4 = eta_1**2
-    c5 = ca.cos(alpha)
-    c6 = c5**2
-    c7 = c4*c6
-    c8 = c7*mu_1
-    c9 = eta_2**2
-    c10 = c6*c9
-    c11 = c10*mu_2
-    c12 = eta_3**2
-    c13 = c12*c6
-    c14 = c13*mu_3
-    c15 = 1/(c1*mu_3 + c11 + c14 + c2 + c3 + c8)
-    c16 = mu_1**2
-    c17 = mu_2**2
-    c18 = mu_3**2
-    c19 = c16/2
-    c20 = 1/c0
-    c21 = c20*uh_1
-    c22 = c19*c21
-    c23 = c17/2
-    c24 = c20*uh_2
-    c25 = c23*c24
-    c26 = c18/2
-    c27 = c20*uh_3
-    c28 = c26*c27
-    c29 = mu_1/2
-    c30 = c21*c29
-    c31 = c30*mu_2
-    c32 = c30*mu_3
-    c33 = c24*mu_2
-    c34 = c29*c33
-    c35 = mu_3/2
-    c36 = c33*c35
-    c37 = c27*c29*mu_3
-    c38 = c27*c35*mu_2
-    c39 = c5/2
-    c40 = c20*c39
-    c41 = c40*uh_d_1
-    c42 = c40*eta_1
-    c43 = c40*uh_d_2
-    c44 = c40*uh_d_3
-    c45 = c39*kappa_2
-    c46 = c21*c45
-    c47 = c19*c7
-    c48 = c24*c45
-    c49 = c39*kappa_3
-    c50 = c24*c49
-    c51 = c10*c23
-    c52 = c27*c49
-    c53 = c13*c26
-    c54 = c11*c29
-    c55 = c14*c29
-    c56 = c8/2
-    c57 = c56*mu_2
-    c58 = c14*mu_2/2
-    c59 = c56*mu_3
-    c60 = c11*c35
-    c61 = c21*c39*eta_1*kappa_1 + c21*c47 + c21*c54 + c21*c55 - c22*c6 + c22 + c24*c51 + c24*c57 + c24*c58 - c25*c6 + c25 + c27*c53 + c27*c59 + c27*c60 - c28*c6 + c28 - c31*c6 + c31 - c32*c6 + c32 - c34*c6 + c34 - c36*c6 + c36 - c37*c6 + c37 - c38*c6 + c38 + c41*c_1_1*eta_1 + c41*c_1_2*eta_2 + c41*c_1_3*eta_3 + c42*c_1_2*uh_d_2 + c42*c_1_3*uh_d_3 + c43*c_2_2*eta_2 + c43*c_2_3*eta_3 + c44*c_2_3*eta_2 + c44*c_3_3*eta_3 + c46*eta_1 - c46*eta_2 - c48*eta_1 + c48*eta_2 + c50*eta_2 - c50*eta_3 - c52*eta_2 + c52*eta_3
-    c62 = c1/2
-    guards = ca.vertcat(c15*(c1*c16/2 + c1*c17/2 + c1*c18/2 + c1*mu_1*mu_2 + c1*mu_1*mu_3 + c1*mu_2*mu_3 + c12*c18*c6/2 + c12*c6*mu_1*mu_3/2 + c12*c6*mu_2*mu_3/2 + c16*c4*c6/2 + c17*c6*c9/2 + c4*c6*mu_1*mu_2/2 + c4*c6*mu_1*mu_3/2 + c6*c9*mu_1*mu_2/2 + c6*c9*mu_2*mu_3/2 - c61), c15*(c16*c62 + c17*c62 + c18*c62 + c2*mu_2 + c2*mu_3 + c3*mu_3 + c47 + c51 + c53 + c54 + c55 + c57 + c58 + c59 + c60 + c61))
+    c2 = ca.cos(alpha)
+    c3 = c2**2
+    c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2) + mu_3*(c1 + c3*eta_3**2)
+    c5 = c4*mu_1
+    c6 = c0*c5
+    c7 = c4*mu_2
+    c8 = c0*c7
+    c9 = c4*mu_3
+    c10 = c0*c9
+    c11 = c2*uh_d_1
+    c12 = c2*eta_1
+    c13 = c2*uh_d_2
+    c14 = c2*uh_d_3
+    c15 = c12*uh_1
+    c16 = kappa_2*uh_2
+    c17 = c2*eta_2
+    c18 = kappa_3*uh_2
+    c19 = c2*eta_3
+    c20 = kappa_3*uh_3
+    c21 = c11*c_1_1*eta_1 + c11*c_1_2*eta_2 + c11*c_1_3*eta_3 - c12*c16 + c12*c_1_2*uh_d_2 + c12*c_1_3*uh_d_3 + c13*c_2_2*eta_2 + c13*c_2_3*eta_3 + c14*c_2_3*eta_2 + c14*c_3_3*eta_3 + c15*kappa_1 + c15*kappa_2 + c16*c17 + c17*c18 - c17*c20 - c17*kappa_2*uh_1 - c18*c19 + c19*c20 + c5*uh_1 + c7*uh_2 + c9*uh_3
+    c22 = 1/(2*c0*c4)
+    guards = ca.vertcat(-c22*(-c10 + c21 - c6 - c8), c22*(c10 + c21 + c6 + c8))
     return ca.Function("multi_mass_3_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
 
 
@@ -1421,3 +1221,767 @@ def multi_mass_3_angular_momentum():
     c35 = -c11 + c19 + c20 + c21 - c7 - c9
     angular_momentum = ca.vertcat(-c10 + c16 + c22 + c23 + c24 + c25 - c26 - c27 - c28 - c29 - c30 - c31 - c32 - c33 - c34 - c6 - c8 + s*(-c17 - c22), -c10 - c16 + c18*mu_1*th_d + c18*mu_2*th_d + c18*mu_3*th_d - c26 - c27 - c28 - c29 - c30 - c31 - c32 - c33 - c34 - c35 - c6 - c8 + s*(-c17 - c35))
     return ca.Function("multi_mass_3_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])
+
+
+def multi_mass_4_rhs():
+    """d(x)/dtau of the 4-mass structure rocking on corner s (the arrow mass matrix solved by
+    its Schur complement), and the power over M R^2 p^3 of the ground motion and of the
+    damping.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = c_1_2*uh_d_2
+    c1 = c_1_3*uh_d_3
+    c2 = c_1_4*uh_d_4
+    c3 = kappa_2*uh_1
+    c4 = kappa_2*uh_2
+    c5 = th_d**2
+    c6 = ca.sin(alpha)
+    c7 = c6*s
+    c8 = ca.sin(theta)
+    c9 = c6**2
+    c10 = ca.cos(alpha)
+    c11 = c10**2
+    c12 = mu_1*(c11*eta_1**2 + c9) + mu_2*(c11*eta_2**2 + c9) + mu_3*(c11*eta_3**2 + c9) + mu_4*(c11*eta_4**2 + c9)
+    c13 = ca.cos(theta)
+    c14 = c13*mu_1
+    c15 = a*c12
+    c16 = c14*c15
+    c17 = -c0 - c1 + c12*c8*mu_1 - c16 - c2 - c3 + c4 - c5*c7*mu_1 + c5*mu_1*uh_1 - c_1_1*uh_d_1 - kappa_1*uh_1
+    c18 = -c6
+    c19 = 2*uh_d_1
+    c20 = 2*uh_d_2
+    c21 = 2*uh_d_3
+    c22 = c13*mu_2
+    c23 = c13*mu_3
+    c24 = c13*mu_4
+    c25 = c10*eta_1
+    c26 = c10*eta_2
+    c27 = c15*c22
+    c28 = c10*eta_3
+    c29 = c15*c23
+    c30 = c10*eta_4
+    c31 = c15*c24
+    c32 = c12*c8
+    c33 = kappa_4*uh_4
+    c34 = kappa_4*uh_3
+    c35 = c12*c8*mu_4 - c31 - c33 + c34 - c5*c7*mu_4 + c5*mu_4*uh_4 - c_1_4*uh_d_1 - c_2_4*uh_d_2 - c_3_4*uh_d_3 - c_4_4*uh_d_4
+    c36 = c_2_3*uh_d_3
+    c37 = c_2_4*uh_d_4
+    c38 = kappa_3*uh_2
+    c39 = kappa_3*uh_3
+    c40 = c12*c8*mu_2 - c27 + c3 - c36 - c37 - c38 + c39 - c4 - c5*c7*mu_2 + c5*mu_2*uh_2 - c_1_2*uh_d_1 - c_2_2*uh_d_2
+    c41 = c_3_4*uh_d_4
+    c42 = c12*c8*mu_3 - c29 + c33 - c34 + c38 - c39 - c41 - c5*c7*mu_3 + c5*mu_3*uh_3 - c_1_3*uh_d_1 - c_2_3*uh_d_2 - c_3_3*uh_d_3
+    c43 = (a*c12*c8*mu_1*uh_1 + a*c12*c8*mu_2*uh_2 + a*c12*c8*mu_3*uh_3 + a*c12*c8*mu_4*uh_4 - a*c32*c7*mu_1 - a*c32*c7*mu_2 - a*c32*c7*mu_3 - a*c32*c7*mu_4 + c10*c12*c8*eta_1*mu_1 + c10*c12*c8*eta_2*mu_2 + c10*c12*c8*eta_3*mu_3 + c10*c12*c8*eta_4*mu_4 + c12*c13*mu_1*uh_1 + c12*c13*mu_2*uh_2 + c12*c13*mu_3*uh_3 + c12*c13*mu_4*uh_4 - c12*c14*c7 - c12*c22*c7 - c12*c23*c7 - c12*c24*c7 - c16*c25 - c17*c25 - c19*mu_1*th_d*uh_1 - c20*mu_2*th_d*uh_2 - c21*mu_3*th_d*uh_3 - c26*c27 - c26*c40 - c28*c29 - c28*c42 - c30*c31 - c30*c35 + 2*c6*mu_1*s*th_d*uh_d_1 + 2*c6*mu_2*s*th_d*uh_d_2 + 2*c6*mu_3*s*th_d*uh_d_3 + 2*c6*mu_4*s*th_d*uh_d_4 - 2*mu_4*th_d*uh_4*uh_d_4)/(mu_1*(-c18 - s*uh_1)**2 + mu_2*(-c18 - s*uh_2)**2 + mu_3*(-c18 - s*uh_3)**2 + mu_4*(-c18 - s*uh_4)**2)
+    c44 = c7*c8*th_d
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d, c17/mu_1 - c25*c43, -c26*c43 + c40/mu_2, -c28*c43 + c42/mu_3, -c30*c43 + c35/mu_4, c43)
+    power = ca.vertcat(c15*(-c14*c25*th_d - c14*uh_d_1 - c22*c26*th_d - c22*uh_d_2 - c23*c28*th_d - c23*uh_d_3 - c24*c30*th_d - c24*uh_d_4 - c44*mu_1 - c44*mu_2 - c44*mu_3 - c44*mu_4 + c8*mu_1*th_d*uh_1 + c8*mu_2*th_d*uh_2 + c8*mu_3*th_d*uh_3 + c8*mu_4*th_d*uh_4), c0*c19 + c1*c19 + c19*c2 + c20*c36 + c20*c37 + c21*c41 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2 + c_4_4*uh_d_4**2)
+    return ca.Function("multi_mass_4_rhs", [x, s, params, a], [xdot, power], ["x", "s", "params", "a"], ["xdot", "power"])
+
+
+def multi_mass_4_contact_rhs():
+    """d(x)/dtau of the 4-mass structure in full contact: the linear shear building M u'' + C
+    u' + K u = -M 1 ug'' (theta stays 0), and the powers.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = 1/mu_1
+    c1 = c_1_2*uh_d_2
+    c2 = c_1_3*uh_d_3
+    c3 = c_1_4*uh_d_4
+    c4 = ca.sin(alpha)**2
+    c5 = ca.cos(alpha)**2
+    c6 = a*(mu_1*(c4 + c5*eta_1**2) + mu_2*(c4 + c5*eta_2**2) + mu_3*(c4 + c5*eta_3**2) + mu_4*(c4 + c5*eta_4**2))
+    c7 = 1/mu_2
+    c8 = c_2_3*uh_d_3
+    c9 = c_2_4*uh_d_4
+    c10 = 1/mu_3
+    c11 = c_3_4*uh_d_4
+    c12 = 1/mu_4
+    c13 = 2*uh_d_1
+    c14 = 2*uh_d_2
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, uh_d_4, 0, -c0*c1 - c0*c2 - c0*c3 - c0*c_1_1*uh_d_1 - c0*kappa_1*uh_1 - c0*kappa_2*uh_1 + c0*kappa_2*uh_2 - c6, -c6 - c7*c8 - c7*c9 - c7*c_1_2*uh_d_1 - c7*c_2_2*uh_d_2 + c7*kappa_2*uh_1 - c7*kappa_2*uh_2 - c7*kappa_3*uh_2 + c7*kappa_3*uh_3, -c10*c11 - c10*c_1_3*uh_d_1 - c10*c_2_3*uh_d_2 - c10*c_3_3*uh_d_3 + c10*kappa_3*uh_2 - c10*kappa_3*uh_3 - c10*kappa_4*uh_3 + c10*kappa_4*uh_4 - c6, -c12*c_1_4*uh_d_1 - c12*c_2_4*uh_d_2 - c12*c_3_4*uh_d_3 - c12*c_4_4*uh_d_4 + c12*kappa_4*uh_3 - c12*kappa_4*uh_4 - c6, 0)
+    power = ca.vertcat(-c6*mu_1*uh_d_1 - c6*mu_2*uh_d_2 - c6*mu_3*uh_d_3 - c6*mu_4*uh_d_4, c1*c13 + 2*c11*uh_d_3 + c13*c2 + c13*c3 + c14*c8 + c14*c9 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2 + c_4_4*uh_d_4**2)
+    return ca.Function("multi_mass_4_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
+
+
+def multi_mass_4_guards():
+    """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
+    dtheta/dtau (peak) and the pivot clearance of the masses.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        limits: (overturning angle [rad], least distance of the mass from the vertical through the pivot over B [-])
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    limits = ca.SX.sym("limits", 2)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    theta_over, clearance_ratio = ca.vertsplit(limits)
+    c0 = s*theta
+    c1 = ca.sin(alpha)
+    c2 = -c1
+    guards = ca.vertcat(c0, -c0 + theta_over, s*th_d, -c1**2*clearance_ratio**2 + mu_1*(-c2 - s*uh_1)**2 + mu_2*(-c2 - s*uh_2)**2 + mu_3*(-c2 - s*uh_3)**2 + mu_4*(-c2 - s*uh_4)**2)
+    return ca.Function("multi_mass_4_guards", [x, s, params, a, limits], [guards], ["x", "s", "params", "a", "limits"], ["guards"])
+
+
+def multi_mass_4_uplift_guards():
+    """Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for
+    rocking on the right corner (the left corner lifts), entry 1 on the left.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0**2
+    c2 = ca.cos(alpha)
+    c3 = c2**2
+    c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2) + mu_3*(c1 + c3*eta_3**2) + mu_4*(c1 + c3*eta_4**2)
+    c5 = c4*mu_1
+    c6 = c0*c5
+    c7 = c4*mu_2
+    c8 = c0*c7
+    c9 = c4*mu_3
+    c10 = c0*c9
+    c11 = c4*mu_4
+    c12 = c0*c11
+    c13 = c2*uh_d_1
+    c14 = c2*eta_1
+    c15 = c2*uh_d_2
+    c16 = c2*eta_2
+    c17 = c2*uh_d_3
+    c18 = c2*uh_d_4
+    c19 = c14*uh_1
+    c20 = c16*uh_2
+    c21 = kappa_3*uh_3
+    c22 = c2*eta_3
+    c23 = kappa_4*uh_3
+    c24 = c2*eta_4
+    c25 = kappa_4*uh_4
+    c26 = c11*uh_4 + c13*c_1_1*eta_1 + c13*c_1_2*eta_2 + c13*c_1_3*eta_3 + c13*c_1_4*eta_4 + c14*c_1_2*uh_d_2 + c14*c_1_3*uh_d_3 + c14*c_1_4*uh_d_4 - c14*kappa_2*uh_2 + c15*c_2_2*eta_2 + c15*c_2_3*eta_3 + c15*c_2_4*eta_4 - c16*c21 + c16*c_2_3*uh_d_3 + c16*c_2_4*uh_d_4 - c16*kappa_2*uh_1 + c17*c_3_3*eta_3 + c17*c_3_4*eta_4 + c18*c_3_4*eta_3 + c18*c_4_4*eta_4 + c19*kappa_1 + c19*kappa_2 + c20*kappa_2 + c20*kappa_3 + c21*c22 + c22*c23 - c22*c25 - c22*kappa_3*uh_2 - c23*c24 + c24*c25 + c5*uh_1 + c7*uh_2 + c9*uh_3
+    c27 = 1/(2*c0*c4)
+    guards = ca.vertcat(-c27*(-c10 - c12 + c26 - c6 - c8), c27*(c10 + c12 + c26 + c6 + c8))
+    return ca.Function("multi_mass_4_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
+
+
+def multi_mass_4_impact_rigid():
+    """Impact at theta = 0 under the `rigid` law (the structure acts rigidly during the impulse
+    through the new corner: the elastic rates vanish and the angular momentum about the
+    new corner is conserved); the pre-impact pivot is s, the new one -s; and the change
+    of energy over M R^2 p^2.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        r: coefficient of restitution on the rotation rate, used by `restitution` only [-]
+    Outputs:
+        x_plus: the state after the impact, same order as x; theta is 0 and, after a full-contact law, so is the rotation rate
+        energy_change: E after - E before [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    r = ca.SX.sym("r")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = mu_1*uh_1**2
+    c1 = mu_2*uh_2**2
+    c2 = mu_3*uh_3**2
+    c3 = mu_4*uh_4**2
+    c4 = ca.cos(alpha)
+    c5 = c4**2
+    c6 = s*ca.sin(alpha)
+    c7 = 2*c6
+    c8 = c5*mu_1
+    c9 = c8*eta_1**2
+    c10 = c5*mu_2
+    c11 = c10*eta_2**2
+    c12 = c5*mu_3
+    c13 = c12*eta_3**2
+    c14 = c5*mu_4
+    c15 = c14*eta_4**2
+    c16 = c4*eta_1
+    c17 = c4*eta_2
+    c18 = c4*eta_3
+    c19 = c4*eta_4
+    c20 = (-c0*th_d - c1*th_d - c10*th_d - c11*th_d - c12*th_d - c13*th_d - c14*th_d - c15*th_d - c16*mu_1*uh_d_1 - c17*mu_2*uh_d_2 - c18*mu_3*uh_d_3 - c19*mu_4*uh_d_4 - c2*th_d - c3*th_d - c8*th_d - c9*th_d + mu_1*th_d + mu_2*th_d + mu_3*th_d + mu_4*th_d)/(-c0 - c1 - c11 - c13 - c15 - c2 - c3 + c5*mu_1 + c5*mu_2 + c5*mu_3 + c5*mu_4 - c7*mu_1*uh_1 - c7*mu_2*uh_2 - c7*mu_3*uh_3 - c7*mu_4*uh_4 - c9 - mu_1 - mu_2 - mu_3 - mu_4)
+    c21 = c4*th_d
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, 0, 0, 0, 0, c20)
+    energy_change = ca.SX(-mu_1*((-c20*(-c6 - uh_1) + th_d*(c6 - uh_1))**2 + (-c16*c20 + c21*eta_1 + uh_d_1)**2)/2 - mu_2*((-c20*(-c6 - uh_2) + th_d*(c6 - uh_2))**2 + (-c17*c20 + c21*eta_2 + uh_d_2)**2)/2 - mu_3*((-c20*(-c6 - uh_3) + th_d*(c6 - uh_3))**2 + (-c18*c20 + c21*eta_3 + uh_d_3)**2)/2 - mu_4*((-c20*(-c6 - uh_4) + th_d*(c6 - uh_4))**2 + (-c19*c20 + c21*eta_4 + uh_d_4)**2)/2)
+    return ca.Function("multi_mass_4_impact_rigid", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
+
+
+def multi_mass_4_impact_momentum():
+    """Impact at theta = 0 under the `momentum` law (the angular momentum about the new corner
+    is conserved and every elastic rate u_i' is unchanged); the pre-impact pivot is s,
+    the new one -s; and the change of energy over M R^2 p^2.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        r: coefficient of restitution on the rotation rate, used by `restitution` only [-]
+    Outputs:
+        x_plus: the state after the impact, same order as x; theta is 0 and, after a full-contact law, so is the rotation rate
+        energy_change: E after - E before [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    r = ca.SX.sym("r")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.cos(alpha)
+    c1 = c0**2
+    c2 = c1*mu_1
+    c3 = c1*mu_2
+    c4 = c1*mu_3
+    c5 = c1*mu_4
+    c6 = mu_1*uh_1**2
+    c7 = mu_2*uh_2**2
+    c8 = mu_3*uh_3**2
+    c9 = mu_4*uh_4**2
+    c10 = c2*eta_1**2
+    c11 = c3*eta_2**2
+    c12 = c4*eta_3**2
+    c13 = c5*eta_4**2
+    c14 = c10 + c11 + c12 + c13 + c6 + c7 + c8 + c9
+    c15 = -c14 - c2 - c3 - c4 - c5 + mu_1 + mu_2 + mu_3 + mu_4
+    c16 = s*ca.sin(alpha)
+    c17 = 2*c16
+    c18 = mu_1*uh_1
+    c19 = mu_2*uh_2
+    c20 = mu_3*uh_3
+    c21 = mu_4*uh_4
+    c22 = -c14 - c17*c18 - c17*c19 - c17*c20 - c17*c21 + c2 + c3 + c4 + c5 - mu_1 - mu_2 - mu_3 - mu_4
+    c23 = c15*th_d/c22
+    c24 = th_d**2
+    c25 = c24/2
+    c26 = c25*mu_1
+    c27 = c25*mu_2
+    c28 = c25*mu_3
+    c29 = c25*mu_4
+    c30 = c0*th_d
+    c31 = eta_1*mu_1*uh_d_1
+    c32 = eta_2*mu_2*uh_d_2
+    c33 = eta_3*mu_3*uh_d_3
+    c34 = eta_4*mu_4*uh_d_4
+    c35 = c25*c6
+    c36 = c25*c7
+    c37 = c25*c8
+    c38 = c25*c9
+    c39 = c16*c24
+    c40 = c18*c39
+    c41 = c19*c39
+    c42 = c20*c39
+    c43 = c21*c39
+    c44 = c2*c25
+    c45 = c25*c3
+    c46 = c25*c4
+    c47 = c25*c5
+    c48 = c10*c25
+    c49 = c11*c25
+    c50 = c12*c25
+    c51 = c13*c25
+    c52 = c0*c23
+    c53 = c15**2/c22**2
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, uh_d_1, uh_d_2, uh_d_3, uh_d_4, c23)
+    energy_change = ca.SX(c26*c53 - c26 + c27*c53 - c27 + c28*c53 - c28 + c29*c53 - c29 - c30*c31 - c30*c32 - c30*c33 - c30*c34 + c31*c52 + c32*c52 + c33*c52 + c34*c52 + c35*c53 - c35 + c36*c53 - c36 + c37*c53 - c37 + c38*c53 - c38 + c40*c53 + c40 + c41*c53 + c41 + c42*c53 + c42 + c43*c53 + c43 - c44*c53 + c44 - c45*c53 + c45 - c46*c53 + c46 - c47*c53 + c47 + c48*c53 - c48 + c49*c53 - c49 + c50*c53 - c50 + c51*c53 - c51)
+    return ca.Function("multi_mass_4_impact_momentum", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
+
+
+def multi_mass_4_impact_sticking():
+    """Impact at theta = 0 under the `sticking` law (both corners land and stay down (massless
+    base): the impulse on each mass is vertical and destroys its vertical velocity); the
+    pre-impact pivot is s, the new one -s (full contact); and the change of energy over
+    M R^2 p^2.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        r: coefficient of restitution on the rotation rate, used by `restitution` only [-]
+    Outputs:
+        x_plus: the state after the impact, same order as x; theta is 0 and, after a full-contact law, so is the rotation rate
+        energy_change: E after - E before [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    r = ca.SX.sym("r")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = th_d*ca.cos(alpha)
+    c1 = s*ca.sin(alpha)
+    c2 = th_d**2/2
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, c0*eta_1 + uh_d_1, c0*eta_2 + uh_d_2, c0*eta_3 + uh_d_3, c0*eta_4 + uh_d_4, 0)
+    energy_change = ca.SX(-c2*mu_1*(c1 - uh_1)**2 - c2*mu_2*(c1 - uh_2)**2 - c2*mu_3*(c1 - uh_3)**2 - c2*mu_4*(c1 - uh_4)**2)
+    return ca.Function("multi_mass_4_impact_sticking", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
+
+
+def multi_mass_4_impact_restitution():
+    """Impact at theta = 0 under the `restitution` law (a user coefficient r on the rotation
+    rate, every u_i' unchanged); the pre-impact pivot is s, the new one -s; and the
+    change of energy over M R^2 p^2.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        r: coefficient of restitution on the rotation rate, used by `restitution` only [-]
+    Outputs:
+        x_plus: the state after the impact, same order as x; theta is 0 and, after a full-contact law, so is the rotation rate
+        energy_change: E after - E before [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    r = ca.SX.sym("r")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = r*th_d
+    c1 = th_d**2
+    c2 = c1/2
+    c3 = c2*mu_1
+    c4 = c2*mu_2
+    c5 = c2*mu_3
+    c6 = c2*mu_4
+    c7 = ca.cos(alpha)
+    c8 = c7*th_d
+    c9 = eta_1*mu_1*uh_d_1
+    c10 = eta_2*mu_2*uh_d_2
+    c11 = eta_3*mu_3*uh_d_3
+    c12 = eta_4*mu_4*uh_d_4
+    c13 = c0*c7
+    c14 = r**2
+    c15 = c14*c3
+    c16 = uh_1**2
+    c17 = c14*c4
+    c18 = uh_2**2
+    c19 = c14*c5
+    c20 = uh_3**2
+    c21 = c14*c6
+    c22 = uh_4**2
+    c23 = c1*s*ca.sin(alpha)
+    c24 = c23*mu_1*uh_1
+    c25 = c23*mu_2*uh_2
+    c26 = c23*mu_3*uh_3
+    c27 = c23*mu_4*uh_4
+    c28 = c7**2
+    c29 = c28*c3
+    c30 = c28*c4
+    c31 = c28*c5
+    c32 = c28*c6
+    c33 = eta_1**2
+    c34 = eta_2**2
+    c35 = eta_3**2
+    c36 = eta_4**2
+    c37 = c15*c28
+    c38 = c17*c28
+    c39 = c19*c28
+    c40 = c21*c28
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, uh_d_1, uh_d_2, uh_d_3, uh_d_4, c0)
+    energy_change = ca.SX(c10*c13 - c10*c8 + c11*c13 - c11*c8 + c12*c13 - c12*c8 + c13*c9 + c14*c24 + c14*c25 + c14*c26 + c14*c27 + c15*c16 + c15 - c16*c3 + c17*c18 + c17 - c18*c4 + c19*c20 + c19 - c20*c5 + c21*c22 + c21 - c22*c6 + c24 + c25 + c26 + c27 - c29*c33 + c29 - c3 - c30*c34 + c30 - c31*c35 + c31 - c32*c36 + c32 + c33*c37 + c34*c38 + c35*c39 + c36*c40 - c37 - c38 - c39 - c4 - c40 - c5 - c6 - c8*c9)
+    return ca.Function("multi_mass_4_impact_restitution", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
+
+
+def multi_mass_4_impact_admissibility():
+    """s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s_new: the new pivot sign [-]
+    Outputs:
+        admissibility: [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s_new = ca.SX.sym("s_new")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    s = s_new
+    admissibility = ca.SX(s*th_d)
+    return ca.Function("multi_mass_4_impact_admissibility", [x, s_new], [admissibility], ["x", "s_new"], ["admissibility"])
+
+
+def multi_mass_4_return_estimate():
+    """The rocking amplitude over alpha that the rigid body of the same masses (whose
+    dimensionless equation is the point mass's, tau = p t) would reach from theta = 0 at
+    the rate dtheta/dtau.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        amplitude: [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = th_d**2/2 + ca.cos(alpha)
+    amplitude = ca.SX(ca.if_else(ca.ge(c0, 1), 1, ((alpha - ca.acos(c0))/alpha)))
+    return ca.Function("multi_mass_4_return_estimate", [x, params], [amplitude], ["x", "params"], ["amplitude"])
+
+
+def multi_mass_4_energy():
+    """Energies over M R^2 p^2 while rocking on corner s, in the frame of the ground.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        energy: (kinetic, gravitational, elastic) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = th_d**2
+    c1 = mu_1/2
+    c2 = c0*c1
+    c3 = mu_2/2
+    c4 = c0*c3
+    c5 = mu_3/2
+    c6 = c0*c5
+    c7 = mu_4/2
+    c8 = c0*c7
+    c9 = ca.cos(alpha)
+    c10 = c9*th_d
+    c11 = eta_1*mu_1
+    c12 = eta_2*mu_2
+    c13 = eta_3*mu_3
+    c14 = eta_4*mu_4
+    c15 = uh_1**2
+    c16 = uh_2**2
+    c17 = uh_3**2
+    c18 = uh_4**2
+    c19 = c9**2
+    c20 = c19*c2
+    c21 = c19*c4
+    c22 = c19*c6
+    c23 = c19*c8
+    c24 = eta_1**2
+    c25 = eta_2**2
+    c26 = eta_3**2
+    c27 = eta_4**2
+    c28 = mu_1*uh_1
+    c29 = ca.sin(alpha)
+    c30 = 2*c0*c29
+    c31 = mu_3*uh_3
+    c32 = mu_4*uh_4
+    c33 = ca.sin(theta)
+    c34 = c33*mu_2
+    c35 = c28*c34
+    c36 = c34*uh_2
+    c37 = c36*mu_1
+    c38 = c28*c33
+    c39 = c38*mu_3
+    c40 = c33*mu_1
+    c41 = c31*c40
+    c42 = c38*mu_4
+    c43 = c32*c40
+    c44 = c36*mu_3
+    c45 = c31*c34
+    c46 = c36*mu_4
+    c47 = c32*c34
+    c48 = c33*mu_4
+    c49 = c31*c48
+    c50 = c48*mu_3
+    c51 = c50*uh_4
+    c52 = mu_1**2
+    c53 = c33*c52
+    c54 = c53*uh_1
+    c55 = mu_2**2
+    c56 = c33*c55
+    c57 = c56*uh_2
+    c58 = mu_3**2
+    c59 = c33*c58
+    c60 = c59*uh_3
+    c61 = mu_4**2
+    c62 = c33*c61
+    c63 = c62*uh_4
+    c64 = ca.cos(theta)
+    c65 = c64*c9
+    c66 = c11*c65
+    c67 = c12*c65
+    c68 = c13*c65
+    c69 = c14*c65
+    c70 = c52*eta_1
+    c71 = c55*eta_2
+    c72 = c58*eta_3
+    c73 = c61*eta_4
+    c74 = c19*c35
+    c75 = c19*c37
+    c76 = c19*c39
+    c77 = c19*c41
+    c78 = c19*c42
+    c79 = c19*c43
+    c80 = c19*c44
+    c81 = c19*c45
+    c82 = c19*c46
+    c83 = c19*c47
+    c84 = c19*c49
+    c85 = c19*c51
+    c86 = c29**3*s
+    c87 = c19*c54
+    c88 = c19*c57
+    c89 = c19*c60
+    c90 = c19*c63
+    c91 = c64*c9**3
+    c92 = c11*c91
+    c93 = c92*mu_2
+    c94 = c92*mu_3
+    c95 = c92*mu_4
+    c96 = c12*c91
+    c97 = c96*mu_1
+    c98 = c96*mu_3
+    c99 = c96*mu_4
+    c100 = c13*c91
+    c101 = c100*mu_1
+    c102 = c100*mu_2
+    c103 = c100*mu_4
+    c104 = c14*c91
+    c105 = c104*mu_1
+    c106 = c104*mu_2
+    c107 = c104*mu_3
+    c108 = 2*c86
+    c109 = c34*mu_1
+    c110 = c108*c40
+    c111 = c108*c34
+    c112 = c19*c29*s
+    c113 = c112*c24
+    c114 = c40*mu_3
+    c115 = c40*mu_4
+    c116 = c112*c25
+    c117 = c34*mu_3
+    c118 = c34*mu_4
+    c119 = c112*c26
+    c120 = c112*c27
+    c121 = c15/2
+    c122 = c16/2
+    c123 = c17/2
+    energy = ca.vertcat(c1*uh_d_1**2 + c10*c11*uh_d_1 + c10*c12*uh_d_2 + c10*c13*uh_d_3 + c10*c14*uh_d_4 + c15*c2 + c16*c4 + c17*c6 + c18*c8 + c2 + c20*c24 - c20 + c21*c25 - c21 + c22*c26 - c22 + c23*c27 - c23 + c3*uh_d_2**2 + c4 + c5*uh_d_3**2 + c6 + c7*uh_d_4**2 + c8 + s*(-c28*c30 - c30*c31 - c30*c32 - c30*mu_2*uh_2)/2, c101*c24 - c101 + c102*c25 - c102 + c103*c27 - c103 + c105*c24 - c105 + c106*c25 - c106 + c107*c26 - c107 + c108*c109 + c108*c50 + c109*c113 + c109*c116 + c110*mu_3 + c110*mu_4 + c111*mu_3 + c111*mu_4 + c113*c114 + c113*c115 + c113*c53 + c114*c119 + c115*c120 + c116*c117 + c116*c118 + c116*c56 + c117*c119 + c118*c120 + c119*c50 + c119*c59 + c120*c50 + c120*c62 - c24*c75 - c24*c77 - c24*c79 - c24*c87 + c24*c97 - c25*c74 - c25*c81 - c25*c83 - c25*c88 + c25*c93 - c26*c76 - c26*c80 - c26*c85 - c26*c89 + c26*c94 + c26*c98 - c27*c78 - c27*c82 - c27*c84 - c27*c90 + c27*c95 + c27*c99 - c35 - c37 - c39 - c41 - c42 - c43 - c44 - c45 - c46 - c47 - c49 - c51 + c52*c91*eta_1**3 + c53*c86 - c54 + c55*c91*eta_2**3 + c56*c86 - c57 + c58*c91*eta_3**3 + c59*c86 - c60 + c61*c91*eta_4**3 + c62*c86 - c63 + c65*c70 + c65*c71 + c65*c72 + c65*c73 + c66*mu_2 + c66*mu_3 + c66*mu_4 + c67*mu_1 + c67*mu_3 + c67*mu_4 + c68*mu_1 + c68*mu_2 + c68*mu_4 + c69*mu_1 + c69*mu_2 + c69*mu_3 - c70*c91 - c71*c91 - c72*c91 - c73*c91 + c74 + c75 + c76 + c77 + c78 + c79 + c80 + c81 + c82 + c83 + c84 + c85 + c87 + c88 + c89 + c90 - c93 - c94 - c95 - c97 - c98 - c99, c121*kappa_1 + c121*kappa_2 + c122*kappa_2 + c122*kappa_3 + c123*kappa_3 + c123*kappa_4 + c18*kappa_4/2 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 - kappa_4*uh_3*uh_4)
+    return ca.Function("multi_mass_4_energy", [x, s, params], [energy], ["x", "s", "params"], ["energy"])
+
+
+def multi_mass_4_contact_energy():
+    """Energies over M R^2 p^2 in full contact, in the frame of the ground.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        energy: (kinetic, gravitational, elastic) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.cos(alpha)
+    c1 = c0*mu_2
+    c2 = eta_1*mu_1
+    c3 = c0*c2
+    c4 = c1*eta_2
+    c5 = eta_3*mu_3
+    c6 = c0*mu_1
+    c7 = c0*mu_4
+    c8 = eta_4*mu_4
+    c9 = mu_1**2
+    c10 = c9*eta_1
+    c11 = mu_2**2
+    c12 = c11*eta_2
+    c13 = mu_3**2
+    c14 = c13*eta_3
+    c15 = mu_4**2
+    c16 = c15*eta_4
+    c17 = c0**3
+    c18 = c17*c2
+    c19 = c18*mu_2
+    c20 = c18*mu_3
+    c21 = c18*mu_4
+    c22 = c17*mu_1
+    c23 = eta_2*mu_2
+    c24 = c22*c23
+    c25 = c17*c23
+    c26 = c25*mu_3
+    c27 = c25*mu_4
+    c28 = c22*c5
+    c29 = c17*c5
+    c30 = c29*mu_2
+    c31 = c29*mu_4
+    c32 = c22*c8
+    c33 = c17*c8
+    c34 = c33*mu_2
+    c35 = c33*mu_3
+    c36 = eta_2**2
+    c37 = eta_3**2
+    c38 = eta_4**2
+    c39 = eta_1**2
+    c40 = uh_1**2/2
+    c41 = uh_2**2/2
+    c42 = uh_3**2/2
+    energy = ca.vertcat(mu_1*uh_d_1**2/2 + mu_2*uh_d_2**2/2 + mu_3*uh_d_3**2/2 + mu_4*uh_d_4**2/2, c0*c10 + c0*c12 + c0*c14 + c0*c16 + c1*c2 + c1*c5 + c1*c8 - c10*c17 + c11*c17*eta_2**3 - c12*c17 + c13*c17*eta_3**3 - c14*c17 + c15*c17*eta_4**3 - c16*c17 + c17*c9*eta_1**3 + c19*c36 - c19 + c20*c37 - c20 + c21*c38 - c21 + c24*c39 - c24 + c26*c37 - c26 + c27*c38 - c27 + c28*c39 - c28 + c3*mu_3 + c3*mu_4 + c30*c36 - c30 + c31*c38 - c31 + c32*c39 - c32 + c34*c36 - c34 + c35*c37 - c35 + c4*mu_1 + c4*mu_3 + c4*mu_4 + c5*c6 + c5*c7 + c6*c8 + c7*eta_4*mu_3, c40*kappa_1 + c40*kappa_2 + c41*kappa_2 + c41*kappa_3 + c42*kappa_3 + c42*kappa_4 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 - kappa_4*uh_3*uh_4 + kappa_4*uh_4**2/2)
+    return ca.Function("multi_mass_4_contact_energy", [x, params], [energy], ["x", "params"], ["energy"])
+
+
+def multi_mass_4_rest_energy():
+    """Energy over M R^2 p^2 at rest in full contact.
+
+    Inputs, in order:
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        energy: [-]
+    """
+    params = ca.SX.sym("params", 23)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.cos(alpha)
+    c1 = c0*mu_2
+    c2 = eta_1*mu_1
+    c3 = c0*c2
+    c4 = c1*eta_2
+    c5 = eta_3*mu_3
+    c6 = c0*mu_1
+    c7 = c0*mu_4
+    c8 = eta_4*mu_4
+    c9 = mu_1**2
+    c10 = c9*eta_1
+    c11 = mu_2**2
+    c12 = c11*eta_2
+    c13 = mu_3**2
+    c14 = c13*eta_3
+    c15 = mu_4**2
+    c16 = c15*eta_4
+    c17 = c0**3
+    c18 = c17*c2
+    c19 = c18*mu_2
+    c20 = c18*mu_3
+    c21 = c18*mu_4
+    c22 = c17*mu_1
+    c23 = eta_2*mu_2
+    c24 = c22*c23
+    c25 = c17*c23
+    c26 = c25*mu_3
+    c27 = c25*mu_4
+    c28 = c22*c5
+    c29 = c17*c5
+    c30 = c29*mu_2
+    c31 = c29*mu_4
+    c32 = c22*c8
+    c33 = c17*c8
+    c34 = c33*mu_2
+    c35 = c33*mu_3
+    c36 = eta_2**2
+    c37 = eta_3**2
+    c38 = eta_4**2
+    c39 = eta_1**2
+    energy = ca.SX(c0*c10 + c0*c12 + c0*c14 + c0*c16 + c1*c2 + c1*c5 + c1*c8 - c10*c17 + c11*c17*eta_2**3 - c12*c17 + c13*c17*eta_3**3 - c14*c17 + c15*c17*eta_4**3 - c16*c17 + c17*c9*eta_1**3 + c19*c36 - c19 + c20*c37 - c20 + c21*c38 - c21 + c24*c39 - c24 + c26*c37 - c26 + c27*c38 - c27 + c28*c39 - c28 + c3*mu_3 + c3*mu_4 + c30*c36 - c30 + c31*c38 - c31 + c32*c39 - c32 + c34*c36 - c34 + c35*c37 - c35 + c4*mu_1 + c4*mu_3 + c4*mu_4 + c5*c6 + c5*c7 + c6*c8 + c7*eta_4*mu_3)
+    return ca.Function("multi_mass_4_rest_energy", [params], [energy], ["params"], ["energy"])
+
+
+def multi_mass_4_angular_momentum():
+    """Angular momentum of the masses about the right and the left corner over M R^2 p, while
+    rocking on corner s, in the frame of the ground.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        angular_momentum: (right, left) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0*ca.sin(theta)
+    c2 = mu_1*uh_d_1
+    c3 = mu_2*uh_d_2
+    c4 = mu_3*uh_d_3
+    c5 = mu_4*uh_d_4
+    c6 = ca.cos(theta)
+    c7 = mu_1*th_d
+    c8 = c6*c7
+    c9 = mu_2*th_d
+    c10 = c6*c9
+    c11 = mu_3*th_d
+    c12 = c11*c6
+    c13 = mu_4*th_d
+    c14 = c13*c6
+    c15 = ca.cos(alpha)
+    c16 = c15*eta_1
+    c17 = c15*eta_2
+    c18 = c15*eta_3
+    c19 = c15*eta_4
+    c20 = c0*c10*uh_2 + c0*c12*uh_3 + c0*c14*uh_4 + c0*c8*uh_1 + c1*c11*c18 + c1*c13*c19 + c1*c16*c7 + c1*c17*c9 + c1*c2 + c1*c3 + c1*c4 + c1*c5
+    c21 = -2*c0*mu_1*th_d*uh_1 - 2*c0*mu_2*th_d*uh_2 - 2*c0*mu_3*th_d*uh_3 - 2*c0*mu_4*th_d*uh_4 + c20
+    c22 = c15**2
+    c23 = c22*c8
+    c24 = c10*c22
+    c25 = c12*c22
+    c26 = c14*c22
+    c27 = c10 + c12 + c14 - c23 - c24 - c25 - c26 + c8
+    c28 = c22*c7
+    c29 = c22*c9
+    c30 = c11*c22
+    c31 = c13*c22
+    c32 = c7*uh_1**2
+    c33 = c9*uh_2**2
+    c34 = c11*uh_3**2
+    c35 = c13*uh_4**2
+    c36 = c28*eta_1**2
+    c37 = c29*eta_2**2
+    c38 = c30*eta_3**2
+    c39 = c31*eta_4**2
+    c40 = c16*c2
+    c41 = c17*c3
+    c42 = c18*c4
+    c43 = c19*c5
+    c44 = -c10 - c12 - c14 + c23 + c24 + c25 + c26 - c8
+    angular_momentum = ca.vertcat(-c11 - c13 + c20 + c27 + c28 + c29 + c30 + c31 - c32 - c33 - c34 - c35 - c36 - c37 - c38 - c39 - c40 - c41 - c42 - c43 - c7 - c9 + s*(-c21 - c27), -c11 - c13 - c20 + c22*mu_1*th_d + c22*mu_2*th_d + c22*mu_3*th_d + c22*mu_4*th_d - c32 - c33 - c34 - c35 - c36 - c37 - c38 - c39 - c40 - c41 - c42 - c43 - c44 - c7 - c9 + s*(-c21 - c44))
+    return ca.Function("multi_mass_4_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])

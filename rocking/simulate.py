@@ -10,6 +10,7 @@ holds exactly for the integrated equations.
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from collections.abc import Mapping, Sequence
@@ -36,6 +37,7 @@ if TYPE_CHECKING:
     from .excitations import Excitation
     from .multimass import MultiMassStructure
     from .records import Record
+    from .resultants import Resultants
 
 #: What simulate() runs: any of the structures.
 Structure = Union[FlexibleStructure, RigidBlock, LinearOscillator, "MultiMassStructure"]
@@ -195,6 +197,41 @@ class Response:
     def n_uplifts(self) -> int:
         """The number of uplifts [-]."""
         return len(self.uplifts)
+
+    @functools.cached_property
+    def resultants(self) -> Resultants:
+        """Base shear, overturning moment and absolute accelerations on the output grid, from the
+        state history and the derived equations (:func:`rocking.resultants.response_resultants`);
+        computed once, on first use."""
+        from .resultants import response_resultants
+
+        return response_resultants(self)
+
+    @property
+    def base_shear(self) -> np.ndarray:
+        """Horizontal force of the structure on its foundation, -sum m_i X_i'' [N] (per unit mass
+        [N/kg] for a FlexibleStructure or a point-mass RigidBlock, which carry no mass)."""
+        return self.resultants.base_shear
+
+    @property
+    def overturning_moment(self) -> np.ndarray:
+        """Moment of the structure on its foundation about the base centre, positive towards
+        positive theta [N m] (per unit mass [N m/kg] for the single-mass models)."""
+        if self.resultants.overturning_moment is None:
+            raise ValueError("the linear oscillator has no geometry: it has no overturning moment")
+        return self.resultants.overturning_moment
+
+    @property
+    def absolute_acceleration(self) -> np.ndarray:
+        """Horizontal absolute acceleration of the mass [m/s^2]; one row per mass for a
+        MultiMassStructure."""
+        values = self.resultants.absolute_acceleration
+        return values if np.ndim(self.u) == 2 else values[0]
+
+    @property
+    def top_acceleration(self) -> np.ndarray:
+        """Horizontal absolute acceleration of the top mass [m/s^2]."""
+        return self.resultants.top_acceleration
 
     def summary(self) -> dict[str, Any]:
         """The headline numbers as plain Python values (what ``rocking simulate --json`` prints)."""

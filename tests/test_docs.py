@@ -26,6 +26,8 @@ FIGURES = [
     "tutorials/exceedance/exceedance.png",
     "tutorials/user-model/tmd_history.png",
     "tutorials/user-model/tmd_energy.png",
+    "equivalent-models/comparison.png",
+    "equivalent-models/third_mode.png",
     "gallery/fig15.png",
     "gallery/fig2.png",
     "gallery/fig5.png",

@@ -81,7 +81,7 @@ def _shear_building(masses, stiffnesses):
     return K, np.diag(masses)
 
 
-@pytest.mark.parametrize("n", [2, 3])
+@pytest.mark.parametrize("n", [2, 3, 4])
 def test_full_contact_frequencies_are_the_eigenvalues_of_K_and_M(n):
     from scipy.linalg import eigh
 
@@ -120,8 +120,7 @@ def test_one_mass_structure_runs_the_papers_model():
 
 # --- The engine on the tables: energy audit and the rigid limit -------------------------
 
-@pytest.mark.parametrize("n", [2, 3])
-@pytest.mark.parametrize("law", LAWS)
+@pytest.mark.parametrize("law, n", [(law, n) for n in (2, 3) for law in LAWS] + [("rigid", 4), ("momentum", 4)])
 def test_energy_audit_closes(law, n):
     s = _tower(n)
     law_r = rocking.ImpactLaw(law, 0.9 if law == "restitution" else None)
@@ -312,8 +311,8 @@ from rocking import IntegratorOptions
 
 @st.composite
 def _multi_mass_impact(draw):
-    """(model table, params, s, x) just before an impact of a drawn 2- or 3-mass structure."""
-    n = draw(st.sampled_from([2, 3]))
+    """(model table, params, s, x) just before an impact of a drawn structure of 2 to 4 masses."""
+    n = draw(st.sampled_from([2, 3, 4]))
     alpha = draw(strategies.alpha)
     masses = np.array(draw(st.lists(st.floats(0.1, 1.0), min_size=n, max_size=n)))
     heights = np.cumsum(draw(st.lists(st.floats(0.2, 1.0), min_size=n, max_size=n)))
@@ -361,19 +360,38 @@ def test_impact_maps_keep_their_properties(case, law):
         np.testing.assert_allclose(x_plus[n + 1:2 * n + 1], 0.0, atol=0)
 
 
-def test_four_masses_derived_full_contact_frequencies_are_the_eigenvalues_of_K_and_M():
-    """n = 4 is not in generated/ (derive.model.MULTI_MASS_COUNTS): the derivation itself."""
-    from scipy.linalg import eigh
+# --- Similitude over the multi-mass groups (Eq. 7 generalised) ------------------------------
 
-    mm = multimass.derive(4)
-    sym = mm.sym
-    masses, heights, k = (4.0, 3.0, 2.0, 1.0), (3.0, 6.0, 9.0, 12.0), (9.0, 7.0, 5.0, 3.0)
-    M_total = sum(masses)
-    mu = [m / M_total for m in masses]
-    h_c = sum(m * h for m, h in zip(mu, heights))
-    values = {S.alpha: 0.2, **dict(zip(sym.mu, mu)), **{e: h / h_c for e, h in zip(sym.eta, heights)},
-              **dict(zip(sym.kappa, [ki / M_total for ki in k])), **{c: 0 for c in sym.c}}
-    u_dd = sp.Matrix(mm.contact_rhs[5:9])
-    jac = np.array(u_dd.jacobian(sp.Matrix(sym.uh)).subs(values), dtype=float)  # -M^-1 K (p = 1)
-    K, M = _shear_building(masses, k)
-    np.testing.assert_allclose(np.sort(np.linalg.eigvals(-jac).real), eigh(K, M, eigvals_only=True), rtol=1e-12)
+from hypothesis import settings  # noqa: E402
+
+
+@given(strategies.multi_mass_groups(), st.floats(0.8, 3.0), st.floats(1.0, 8.0), st.floats(0.3, 4.0),
+       st.floats(0.5, 2e4), st.sampled_from(["sine", "wavelet"]), st.sampled_from(LAWS))
+@settings(max_examples=strategies.scaled(20), deadline=None)
+def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_ratio, scale, mass_scale, kind, law):
+    """Two structures of the same groups (alpha, m_i/M, h_i/h_c, k_i/(M p^2), zeta_j) but
+    different size (p) and mass, under pulses of the same a/g (or A p/g) and omega/p: the same
+    theta_max/alpha, the same u_i/R and the same p t of every event (docs: similitude)."""
+    alpha, mu, eta, kappa, zetas = groups
+    law = rocking.ImpactLaw(law, 0.85 if law == "restitution" else None)
+    results = []
+    for p, total_mass in ((1.0, 1e5), (scale, 1e5 * mass_scale)):
+        s = rocking.MultiMassStructure.from_dimensionless(p, alpha, mu, eta, kappa, zetas, total_mass=total_mass)
+        if kind == "sine":
+            pulse = rocking.excitations.SinePulse(amplitude=level * math.tan(alpha) * s.g, omega=frequency_ratio * p)
+        else:
+            pulse = rocking.MPWavelet(level * math.tan(alpha) * s.g / p, frequency_ratio * p, 1.5, 0.0)
+        tau = np.linspace(0, 30, 301)
+        r = rocking.simulate(s, pulse, t_end=30 / p, t_eval=tau / p, impact=law, options=rocking.IntegratorOptions(rtol=1e-9))
+        results.append((s, r))
+    (s1, a), (s2, b) = results
+    np.testing.assert_allclose(s1.dimensionless_groups["frequency_ratios"], s2.dimensionless_groups["frequency_ratios"],
+                               rtol=1e-10)
+    assert a.overturned == b.overturned and a.n_impacts == b.n_impacts
+    assert b.theta_max_over_alpha == pytest.approx(a.theta_max_over_alpha, rel=1e-6, abs=1e-9)
+    np.testing.assert_allclose(np.asarray(b.u_max) / s2.R, np.asarray(a.u_max) / s1.R, rtol=1e-6, atol=1e-12)
+    if not a.overturned:
+        n = min(len(a.t), len(b.t))
+        np.testing.assert_allclose(b.u[:, :n] / s2.R, a.u[:, :n] / s1.R,
+                                   atol=1e-6 * max(float(np.abs(a.u).max()) / s1.R, 1e-12))
+    np.testing.assert_allclose([e.t * s2.p for e in b.events], [e.t * s1.p for e in a.events], rtol=1e-7, atol=1e-9)
