@@ -9,7 +9,9 @@ on the docstring text that mkdocstrings renders:
 - prose after the items of such a section (a new paragraph, unindented) gets a ``Notes``
   heading, as numpydoc requires;
 - inside ``Parameters`` / ``Other Parameters`` / ``Attributes`` sections, ``name : description``
-  becomes the numpy form ``name`` followed by the indented description;
+  becomes the numpy form ``name`` followed by the indented description; a section already in
+  the standard form (every item ``name : type`` followed by its indented description) is left
+  as it is;
 - elsewhere, a run of ``name : description`` lines becomes a Markdown list;
 - Sphinx roles (``:func:`x` ``) become inline code;
 - a space between two bracketed groups (``[a, b] [rad/s]``) becomes ``&#32;``, so that Markdown
@@ -26,13 +28,36 @@ _REF = re.compile(r"\]([ \t]+)\[")
 _ROLE = re.compile(r":(?:func|mod|class|meth|attr|data|obj|exc):`~?([^`]+)`")
 
 
+def _is_heading(lines, k):
+    nxt = lines[k + 1] if k + 1 < len(lines) else ""
+    return bool(lines[k].strip()) and set(nxt.strip()) == {"-"} and not lines[k].startswith(" ")
+
+
+def _standard_section(lines, start):
+    """Whether the section whose items begin at ``start`` is standard numpydoc: each item line
+    ``name : type`` is followed by its indented description (the project style has none)."""
+    items = 0
+    for k in range(start, len(lines)):
+        if _is_heading(lines, k):
+            break
+        if _ITEM.match(lines[k]):
+            nxt = lines[k + 1] if k + 1 < len(lines) else ""
+            if not (nxt.startswith(" ") and nxt.strip()):
+                return False
+            items += 1
+    return items > 0
+
+
 def rewrite(text):
     lines = text.split("\n")
-    out, section, in_list = [], None, False
+    out, section, in_list, standard = [], None, False, False
     for k, line in enumerate(lines):
-        nxt = lines[k + 1] if k + 1 < len(lines) else ""
-        if line.strip() and set(nxt.strip()) == {"-"} and not line.startswith(" "):
+        if _is_heading(lines, k):
             section, in_list = line.strip().lower(), False
+            standard = section in _SECTIONS and _standard_section(lines, k + 2)
+            out.append(line)
+            continue
+        if standard:
             out.append(line)
             continue
         if set(line.strip()) == {"-"} and section is not None:
