@@ -5,13 +5,20 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 
 __all__ = ["add_commands"]
 
 
-def add_commands(subparsers):
-    """Add `cache` (with `info` and `clear`) to an argparse subparsers object."""
+def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `cache` (with `info` and `clear`) to an argparse subparsers object.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The sub-command action of the main parser (``parser.add_subparsers()``).
+    """
     cache = subparsers.add_parser("cache", help="where the caches are, what they hold; clear them")
     sub = cache.add_subparsers(dest="cache_command", metavar="{info,clear}", required=True)
     info = sub.add_parser("info", help="the cache folder, its size and what is in it")

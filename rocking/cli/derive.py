@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from .options import check_output_dir
@@ -9,8 +10,14 @@ from .options import check_output_dir
 __all__ = ["add_commands"]
 
 
-def add_commands(subparsers) -> None:
-    """Add `derive` to an argparse subparsers object."""
+def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `derive` to an argparse subparsers object.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The sub-command action of the main parser (``parser.add_subparsers()``).
+    """
     p = subparsers.add_parser("derive", help="regenerate generated/ from the symbolic derivation")
     p.add_argument("--check", action="store_true",
                    help="regenerate into a temporary place and exit 1 naming each stale file")
@@ -26,7 +33,19 @@ def _generated_dir():
     return Path(generated.__file__).parent
 
 
-def cmd_derive(args):
+def cmd_derive(args: argparse.Namespace) -> int:
+    """Run `rocking derive`: write generated/ (and LaTeX), or with ``--check`` report stale files.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit status: 0, or 1 when ``--check`` finds stale files.
+    """
     from ..derive import codegen, latex
 
     check_output_dir(args.out, "--out")

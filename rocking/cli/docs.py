@@ -17,8 +17,22 @@ def _subcommands(parser):
                 yield name, sub, helps.get(name, "")
 
 
-def commands(parser=None, prefix="rocking"):
-    """Every command as (full name, parser, one-line help), sub-commands after their parent."""
+def commands(parser: argparse.ArgumentParser | None = None,
+             prefix: str = "rocking") -> list[tuple[str, argparse.ArgumentParser, str]]:
+    """Every command as (full name, parser, one-line help), sub-commands after their parent.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser, optional
+        The parser whose sub-commands to list; default that of `rocking`.
+    prefix : str
+        The command line that leads to ``parser`` (e.g. ``"rocking cache"``).
+
+    Returns
+    -------
+    list of tuple
+        (full name, its parser, its one-line help) of each command.
+    """
     from .main import build_parser
 
     parser = parser or build_parser()
@@ -56,8 +70,19 @@ def _option_rows(parser):
     return rows
 
 
-def reference_markdown(parser=None):
-    """The reference as Markdown: each command's purpose, usage and a table of its arguments."""
+def reference_markdown(parser: argparse.ArgumentParser | None = None) -> str:
+    """The reference as Markdown: each command's purpose, usage and a table of its arguments.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser, optional
+        The parser to describe; default that of `rocking`.
+
+    Returns
+    -------
+    str
+        The Markdown, its usage lines wrapped at 88 columns [characters] on every machine.
+    """
     import os
 
     from .main import build_parser

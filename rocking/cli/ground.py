@@ -7,6 +7,7 @@ reports as ``rocking <cmd>: error: <message>`` with exit status 2.
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 
@@ -17,8 +18,14 @@ from .output import envelope
 __all__ = ["add_commands"]
 
 
-def add_commands(subparsers):
-    """Add `records`, `ims` and `fit` to an argparse subparsers object."""
+def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `records`, `ims` and `fit` to an argparse subparsers object.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The sub-command action of the main parser (``parser.add_subparsers()``).
+    """
     records = subparsers.add_parser("records", help="the FEMA P695 ground-motion records available")
     records_sub = records.add_subparsers(dest="records_command", metavar="{list}", required=True)
     listing = records_sub.add_parser("list", help="list the records: address, event, station, component, PGA, PGV")

@@ -24,7 +24,13 @@ COMMAND_FAMILIES = (derive, simulate, ground, spectra, maps, cache, paper)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The parser of `rocking` and all its sub-commands."""
+    """The parser of `rocking` and all its sub-commands.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Its usage errors are one line on stderr and exit status 2.
+    """
     from .. import __version__
 
     parser = _Parser(
@@ -68,7 +74,19 @@ def _one_line(exc):
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run `rocking` with ``argv`` (default: the command line); returns the exit status."""
+    """Run `rocking` with ``argv``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after ``rocking``; default the command line (``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0 on success, 2 for bad input, 1 for a numerical failure (or a stale
+        generated/ under ``rocking derive --check``), 130 when interrupted.
+    """
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(_join_negative_values([str(a) for a in argv]))

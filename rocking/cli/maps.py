@@ -7,6 +7,7 @@ Results are written as NetCDF 3 (xarray's scipy engine, no extra dependencies).
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import numpy as np
@@ -20,9 +21,25 @@ from .options import (MAX_SWEEP_CASES, add_execution_options, add_figure_options
 __all__ = ["add_commands", "parse_structures"]
 
 
-def parse_structures(text):
-    """'4,10,rigid' -> [4.0, 10.0, 'rigid']: values of omega_n/p [-] or rigid models."""
-    out = []
+def parse_structures(text: str) -> list[float | str]:
+    """'4,10,rigid' -> [4.0, 10.0, 'rigid']: values of omega_n/p [-] or rigid models.
+
+    Parameters
+    ----------
+    text : str
+        Comma-separated values of omega_n/p [-] (each > 0), ``rigid`` or ``rigid-block``.
+
+    Returns
+    -------
+    list of float or str
+        The values [-] as floats, the rigid models by name, in the order given.
+
+    Raises
+    ------
+    ValueError
+        If an item is neither a finite number > 0 nor a rigid model.
+    """
+    out: list[float | str] = []
     for item in (s.strip() for s in text.split(",")):
         if item in ("rigid", "rigid-block"):
             out.append(item)
@@ -56,8 +73,14 @@ def _common(parser):
     add_execution_options(parser, workers=1)
 
 
-def add_commands(subparsers):
-    """Add `map` and `exceedance` to an argparse subparsers object."""
+def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `map` and `exceedance` to an argparse subparsers object.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The sub-command action of the main parser (``parser.add_subparsers()``).
+    """
     m = subparsers.add_parser("map", help="dimensionless demand map(s) theta_max/alpha (Figs 12, 15, 16)")
     shape = m.add_mutually_exclusive_group()
     shape.add_argument("--bin", help="one bin's representative wavelet, 1A ... 5D")

@@ -12,12 +12,19 @@ import argparse
 import dataclasses
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..constants import G
 from ..impact import IMPACT_LAWS, ImpactLaw
 from ..options import Execution
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from contextlib import AbstractContextManager
+
+    from ..records import Record
 
 
 
@@ -38,21 +45,67 @@ MAX_WORKERS = 1024
 # ---- checks made before any work ------------------------------------------------------------
 
 
-def check_count(n, limit, what, advice):
-    """UsageError unless the count n [-] is at most ``limit``, naming both and what to do."""
+def check_count(n: float, limit: float, what: str, advice: str) -> None:
+    """UsageError unless the count ``n`` is at most ``limit``, naming both and what to do.
+
+    Parameters
+    ----------
+    n : float
+        The count asked for [-] (a float: it may be an estimate, e.g. t_end / dt).
+    limit : float
+        The most allowed [-].
+    what : str
+        What is counted, for the message.
+    advice : str
+        What to do instead, for the message.
+
+    Raises
+    ------
+    UsageError
+        If ``n`` is more than ``limit`` (or nan).
+    """
     if not n <= limit:
         raise UsageError(f"{what} would be {n:.3g}, more than the limit of {limit:.3g}; {advice}")
 
 
-def check_workers(workers):
-    """UsageError unless --workers is None or a count of threads in [1, MAX_WORKERS]."""
+def check_workers(workers: int | None) -> None:
+    """UsageError unless --workers is None or a count of threads in [1, MAX_WORKERS].
+
+    Parameters
+    ----------
+    workers : int or None
+        The value of --workers [threads]; None: the command has no such option.
+
+    Raises
+    ------
+    UsageError
+        If ``workers`` is outside [1, :data:`MAX_WORKERS`].
+    """
     if workers is not None and not 1 <= workers <= MAX_WORKERS:
         raise UsageError(f"--workers must be from 1 to {MAX_WORKERS} threads, got {workers}")
 
 
-def check_output_file(path, option, suffixes=None, example="result.nc"):
+def check_output_file(path: str | Path | None, option: str, suffixes: Sequence[str] | None = None,
+                      example: str = "result.nc") -> None:
     """UsageError unless ``path`` can be written as a file: not a folder, in a folder that exists,
-    and (if ``suffixes`` is given) with one of those extensions. Checked before any work."""
+    and (if ``suffixes`` is given) with one of those extensions. Checked before any work.
+
+    Parameters
+    ----------
+    path : str, pathlib.Path or None
+        The output file [file name]; None (the option not given) passes.
+    option : str
+        The option's name, for the message (e.g. ``"--out"``).
+    suffixes : sequence of str, optional
+        The extensions allowed, lower case with the dot (e.g. ``[".nc"]``); default any.
+    example : str
+        A file name to suggest in the message.
+
+    Raises
+    ------
+    UsageError
+        If ``path`` is empty, a folder, in a folder that does not exist, or has another suffix.
+    """
     if path is None:
         return
     target = Path(path)
@@ -67,36 +120,94 @@ def check_output_file(path, option, suffixes=None, example="result.nc"):
         raise UsageError(f"{option} {path!r} needs one of the extensions {', '.join(suffixes)}")
 
 
-def figure_suffixes():
-    """The extensions matplotlib can write [str], e.g. '.png', '.pdf', '.svg'."""
+def figure_suffixes() -> list[str]:
+    """The extensions matplotlib can write, e.g. '.png', '.pdf', '.svg'.
+
+    Returns
+    -------
+    list of str
+        The suffixes with their dot, sorted.
+    """
     from matplotlib.backend_bases import FigureCanvasBase
 
     return sorted("." + s for s in FigureCanvasBase.get_supported_filetypes())
 
 
-def check_plot_file(path, option="--plot"):
+def check_plot_file(path: str | Path | None, option: str = "--plot") -> None:
     """check_output_file for a figure (an extension matplotlib knows, so that the file it
-    writes is the one named)."""
+    writes is the one named).
+
+    Parameters
+    ----------
+    path : str, pathlib.Path or None
+        The figure file [file name]; None (the option not given) passes.
+    option : str
+        The option's name, for the message.
+
+    Raises
+    ------
+    UsageError
+        As :func:`check_output_file`, with the suffixes of :func:`figure_suffixes`.
+    """
     if path is not None:
         check_output_file(path, option, figure_suffixes(), example="figure.png")
 
 
-def check_output_dir(path, option):
-    """UsageError if ``path`` exists and is not a folder (a folder is created when missing)."""
+def check_output_dir(path: str | Path | None, option: str) -> None:
+    """UsageError if ``path`` exists and is not a folder (a folder is created when missing).
+
+    Parameters
+    ----------
+    path : str, pathlib.Path or None
+        The output folder [folder name]; None (the option not given) passes.
+    option : str
+        The option's name, for the message.
+
+    Raises
+    ------
+    UsageError
+        If ``path`` is an existing file.
+    """
     if path is not None and Path(path).exists() and not Path(path).is_dir():
         raise UsageError(f"{option} {path!r} is a file; give a folder")
 
 
-def check_cache_options(args):
-    """--cache DIR and --no-cache exclude each other; DIR must be a folder if it exists."""
+def check_cache_options(args: argparse.Namespace) -> None:
+    """--cache DIR and --no-cache exclude each other; DIR must be a folder if it exists.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line (a command without these options passes).
+
+    Raises
+    ------
+    UsageError
+        If both are given, or DIR is a file.
+    """
     if getattr(args, "cache", None) is not None:
         if getattr(args, "no_cache", False):
             raise UsageError("--cache DIR and --no-cache exclude each other")
         check_output_dir(args.cache, "--cache")
 
 
-def check_finite(value, option, positive=False):
-    """UsageError unless the number of ``option`` is finite (and > 0 if ``positive``)."""
+def check_finite(value: float | None, option: str, positive: bool = False) -> None:
+    """UsageError unless the number of ``option`` is finite (and > 0 if ``positive``).
+
+    Parameters
+    ----------
+    value : float or None
+        The option's value [its unit]; None (the option not given) passes.
+    option : str
+        The option's name, with its unit, for the message (e.g. ``"--g [m/s^2]"``).
+    positive : bool
+        Also require ``value > 0``.
+
+    Raises
+    ------
+    UsageError
+        If ``value`` is not finite, or not > 0 when ``positive``.
+    """
     if value is not None and not (math.isfinite(value) and (value > 0 or not positive)):
         raise UsageError(f"{option} must be a finite number{' > 0' if positive else ''}, got {value!r}")
 
@@ -104,8 +215,28 @@ def check_finite(value, option, positive=False):
 # ---- values --------------------------------------------------------------------------------
 
 
-def parse_floats(text, n_min, n_max, what):
-    """Comma-separated numbers -> a list of n_min to n_max finite floats [-]."""
+def parse_floats(text: str, n_min: int, n_max: int, what: str) -> list[float]:
+    """Comma-separated numbers -> a list of n_min to n_max finite floats.
+
+    Parameters
+    ----------
+    text : str
+        The option's value, e.g. ``"0.5,4,1,0"`` [the option's units].
+    n_min, n_max : int
+        The fewest and the most numbers allowed [-].
+    what : str
+        The option, for the message.
+
+    Returns
+    -------
+    list of float
+        The numbers [the option's units].
+
+    Raises
+    ------
+    UsageError
+        If an item is not a finite number, or the count is outside [n_min, n_max].
+    """
     try:
         values = [float(v) for v in text.split(",")]
     except ValueError:
@@ -117,8 +248,27 @@ def parse_floats(text, n_min, n_max, what):
     return values
 
 
-def parse_grid(text, what):
-    """START:STOP:N -> N evenly spaced values [-] (1 <= N <= MAX_SWEEP_CASES; N = 1 gives START)."""
+def parse_grid(text: str, what: str) -> np.ndarray:
+    """START:STOP:N -> N evenly spaced values (1 <= N <= MAX_SWEEP_CASES; N = 1 gives START).
+
+    Parameters
+    ----------
+    text : str
+        ``START:STOP:N``, e.g. ``"1:8:30"`` [the option's units].
+    what : str
+        The option, for the message.
+
+    Returns
+    -------
+    numpy.ndarray
+        The N values from START to STOP (``numpy.linspace``) [the option's units].
+
+    Raises
+    ------
+    ValueError
+        If ``text`` is malformed, START or STOP is not finite, or N is outside
+        [1, :data:`MAX_SWEEP_CASES`].
+    """
     parts = text.split(":")
     try:
         start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
@@ -137,8 +287,27 @@ def parse_grid(text, what):
     return grid
 
 
-def parse_range(text, what="--omega-n"):
-    """START:STOP:N -> N evenly spaced values from START to STOP (numpy.linspace); ValueError if malformed."""
+def parse_range(text: str, what: str = "--omega-n") -> np.ndarray:
+    """START:STOP:N -> N evenly spaced values from START to STOP (numpy.linspace), at least two,
+    with 0 < START < STOP: the grid of natural frequencies of a spectrum.
+
+    Parameters
+    ----------
+    text : str
+        ``START:STOP:N``, e.g. ``"2:50:49"`` [rad/s].
+    what : str
+        The option, for the message.
+
+    Returns
+    -------
+    numpy.ndarray
+        The N values [rad/s].
+
+    Raises
+    ------
+    ValueError
+        If ``text`` is malformed (as :func:`parse_grid`), N < 2 or not 0 < START < STOP.
+    """
     grid = parse_grid(text, what)
     if len(grid) < 2:
         raise ValueError(f"{what}: N must be at least 2 (the SDM integrates between START and STOP), got {len(grid)}")
@@ -150,13 +319,36 @@ def parse_range(text, what="--omega-n"):
 # ---- the impact law -------------------------------------------------------------------------
 
 def add_impact_options(parser: argparse.ArgumentParser) -> None:
-    """--impact LAW and --restitution R."""
+    """Add --impact LAW and --restitution R.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
     parser.add_argument("--impact", choices=IMPACT_LAWS, default="rigid", help="impact law (default rigid)")
     parser.add_argument("--restitution", type=float, help="coefficient r for --impact restitution [-]")
 
 
 def impact_from_args(args: argparse.Namespace) -> ImpactLaw:
-    """The ImpactLaw of --impact and --restitution (ValueError naming the options if they clash)."""
+    """The ImpactLaw of --impact and --restitution.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``impact`` (a law's name) and ``restitution`` [-] or None.
+
+    Returns
+    -------
+    rocking.impact.ImpactLaw
+
+    Raises
+    ------
+    UsageError
+        If --restitution is given without --impact restitution, or the other way round.
+    ValueError
+        If the coefficient is outside [0, 1] (from :class:`rocking.impact.ImpactLaw`).
+    """
     if args.restitution is not None and args.impact != "restitution":
         raise UsageError("--restitution goes with --impact restitution")
     if args.impact == "restitution" and args.restitution is None:
@@ -167,7 +359,15 @@ def impact_from_args(args: argparse.Namespace) -> ImpactLaw:
 # ---- execution of sweeps --------------------------------------------------------------------
 
 def add_execution_options(parser: argparse.ArgumentParser, workers: int | None = 1) -> None:
-    """--workers N, --cache DIR and --no-cache (``workers``: the default [threads], None: this thread)."""
+    """Add --workers N, --cache DIR and --no-cache.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    workers : int or None
+        The default of --workers [threads]; None: this thread.
+    """
     default = "this thread" if workers is None else f"{workers}"
     parser.add_argument("--workers", type=int, default=workers, help=f"threads for the sweep (default {default})")
     parser.add_argument("--cache", metavar="DIR", help="sweep cache directory (default: the user cache)")
@@ -176,7 +376,19 @@ def add_execution_options(parser: argparse.ArgumentParser, workers: int | None =
 
 def execution_from_args(args: argparse.Namespace, progress: bool = False) -> Execution:
     """The Execution of --workers, --cache and --no-cache (checked by check_workers and
-    check_cache_options first), with a progress bar if ``progress``."""
+    check_cache_options first).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``workers`` [threads], ``cache`` [folder name] and ``no_cache``.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    rocking.options.Execution
+    """
     return Execution(workers=args.workers, cache_dir=args.cache, use_cache=not args.no_cache, progress=progress)
 
 
@@ -194,8 +406,14 @@ RECORD_OR_WAVELET_HELP = (RECORD_HELP + ", or wavelet:A,omega,gamma,phi (an M&P 
                           "omega [rad/s], gamma [-], phi [rad])")
 
 
-def add_record_options(parser):
-    """--units, --scale, --scale-to-pga, --scale-to-pgv for a command that takes a record."""
+def add_record_options(parser: argparse.ArgumentParser) -> None:
+    """Add --units, --scale, --scale-to-pga and --scale-to-pgv for a command that takes a record.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser (the options go in a group of their own).
+    """
     group = parser.add_argument_group("record options")
     group.add_argument("--units", metavar="UNIT",
                        help="acceleration unit of a two-column text record: g (the default), m/s^2 or cm/s^2 "
@@ -206,8 +424,27 @@ def add_record_options(parser):
     scale.add_argument("--scale-to-pgv", type=float, metavar="PGV", help="scale the record to this PGV [m/s]")
 
 
-def record_from_args(spec, args):
-    """The record at ``spec`` read in ``args.units`` and scaled as ``args`` says."""
+def record_from_args(spec: str, args: argparse.Namespace) -> Record:
+    """The record at ``spec`` read in ``args.units`` and scaled as ``args`` says.
+
+    Parameters
+    ----------
+    spec : str
+        The record's address or file (see :data:`RECORD_HELP`).
+    args : argparse.Namespace
+        The parsed command line: ``units``, ``scale`` [-], ``scale_to_pga`` [g] and
+        ``scale_to_pgv`` [m/s] (see :func:`add_record_options`).
+
+    Returns
+    -------
+    rocking.records.Record
+        The record, its name carrying the scale factor [-] when scaled.
+
+    Raises
+    ------
+    ValueError
+        If the record cannot be read or a scaling is not finite and non-zero (> 0 for a target).
+    """
     from ..records import load
 
     record = load(spec, units=args.units)
@@ -231,8 +468,24 @@ def _positive(value, what):
     return value
 
 
-def record_inputs(spec, args, record=None):
-    """The record's part of ``inputs``: its address, unit, and scaling (the factor applied)."""
+def record_inputs(spec: str, args: argparse.Namespace, record: Record | None = None) -> dict[str, Any]:
+    """The record's part of ``inputs``: its address, unit, and scaling (the factor applied).
+
+    Parameters
+    ----------
+    spec : str
+        The record's address or file, as given.
+    args : argparse.Namespace
+        The parsed command line (its record options).
+    record : rocking.records.Record, optional
+        The record read; gives the scale factor [-] applied when a target PGA or PGV was given.
+
+    Returns
+    -------
+    dict
+        ``record``, and those of ``units``, ``scale`` [-], ``scale_to_pga`` [g] and
+        ``scale_to_pgv`` [m/s] that apply.
+    """
     out = {"record": spec}
     if args.units is not None:
         out["units"] = args.units
@@ -247,14 +500,36 @@ def record_inputs(spec, args, record=None):
 # ---- figures --------------------------------------------------------------------------------
 
 
-def add_figure_options(parser):
-    """--dpi for a command that draws figures."""
+def add_figure_options(parser: argparse.ArgumentParser) -> None:
+    """Add --dpi for a command that draws figures.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
     parser.add_argument("--dpi", type=float, metavar="DPI",
                         help="resolution of PNG figures [dots per inch] (default 200); .pdf and .svg files are vector")
 
 
-def figure_dpi(args):
-    """A context in which figures are saved at ``args.dpi`` (checked)."""
+def figure_dpi(args: argparse.Namespace) -> AbstractContextManager[None]:
+    """A context in which figures are saved at ``args.dpi`` (checked).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line; its ``dpi`` [dots per inch], if any, or None.
+
+    Returns
+    -------
+    contextlib.AbstractContextManager
+        :func:`rocking.plots.base.output_dpi` of that resolution.
+
+    Raises
+    ------
+    ValueError
+        If the resolution is not from 10 to 2400 [dots per inch].
+    """
     from ..plots.base import output_dpi
 
     return output_dpi(getattr(args, "dpi", None))

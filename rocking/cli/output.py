@@ -9,6 +9,10 @@ counts). Units come from one table, :data:`UNITS`, so that a key means the same 
 from __future__ import annotations
 
 import numbers
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
 
 __all__ = ["UNITS", "envelope", "numeric_keys"]
 
@@ -41,10 +45,22 @@ def _version():
     return __version__
 
 
-def numeric_keys(obj, prefix=""):
+def numeric_keys(obj: object, prefix: str = "") -> set[str]:
     """The keys of ``obj`` (nested dicts and lists of dicts) whose values are numbers or lists of
-    numbers (or None, for a number that is missing this time), as a set of names (nested ones as
-    ``outer.inner``; list items share their key)."""
+    numbers (or None, for a number that is missing this time).
+
+    Parameters
+    ----------
+    obj : object
+        A dict (anything else has no keys), possibly nested, with lists of dicts.
+    prefix : str
+        Put before every name found (the outer keys, ``"outer."``).
+
+    Returns
+    -------
+    set of str
+        The names, nested ones as ``outer.inner``; list items share their key.
+    """
     found = set()
     if isinstance(obj, dict):
         for key, value in obj.items():
@@ -65,13 +81,32 @@ def _is_number(value):
     return isinstance(value, numbers.Number) and not isinstance(value, bool)
 
 
-def envelope(payload, inputs, described=None):
-    """``payload`` (a dict of the command's results) with ``rocking_version``, ``inputs`` and
-    ``units`` added: the unit of every numeric key of the payload and of the inputs, by its last
-    name in :data:`UNITS`. A numeric key without a unit is a programming error (ValueError), so
-    that no output leaves without its units. ``described`` maps a key prefix to the sentence that
-    gives the units of every number under it (the findings of ``rocking paper``, whose checks
-    name their own quantities)."""
+def envelope(payload: Mapping[str, Any], inputs: Mapping[str, Any],
+             described: Mapping[str, str] | None = None) -> dict[str, Any]:
+    """``payload`` with ``rocking_version``, ``inputs`` and ``units`` added: the unit of every
+    numeric key of the payload and of the inputs, by its last name in :data:`UNITS`.
+
+    Parameters
+    ----------
+    payload : dict
+        The command's results, numbers in the units of :data:`UNITS`.
+    inputs : dict
+        What produced them (structure, excitation or record, law, tolerances).
+    described : dict, optional
+        A key prefix -> the sentence that gives the units of every number under it (the
+        findings of ``rocking paper``, whose checks name their own quantities).
+
+    Returns
+    -------
+    dict
+        ``rocking_version``, ``inputs``, ``units`` (key -> unit string) and the payload's keys.
+
+    Raises
+    ------
+    ValueError
+        If a numeric key has no unit: a programming error, so that no output leaves without
+        its units.
+    """
     described = described or {}
     units = dict(described)
     for name in sorted(numeric_keys(payload) | {f"inputs.{k}" for k in numeric_keys(inputs)}):

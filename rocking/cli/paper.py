@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from pathlib import Path
@@ -12,8 +13,14 @@ from .output import envelope
 __all__ = ["add_commands"]
 
 
-def add_commands(subparsers) -> None:
-    """Add `paper` and `demo` to an argparse subparsers object."""
+def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `paper` and `demo` to an argparse subparsers object.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The sub-command action of the main parser (``parser.add_subparsers()``).
+    """
     p = subparsers.add_parser("paper", help="regenerate one of the paper's figures (or all, or table2)")
     p.add_argument("figure", help="2-18, table2, all (the figures and Table 2) or impact-laws "
                                   "(Table 2's SDMs under each impact law)")
@@ -35,7 +42,19 @@ def add_commands(subparsers) -> None:
     p.set_defaults(func=cmd_demo)
 
 
-def cmd_paper(args):
+def cmd_paper(args: argparse.Namespace) -> int:
+    """Run `rocking paper`: the figures and tables asked for, with their verdicts.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit status: 0.
+    """
     from .. import paper
 
     check_output_dir(args.out, "--out")
@@ -58,8 +77,19 @@ def cmd_paper(args):
     return 0
 
 
-def cmd_demo(args):
-    """The main job on built-in defaults."""
+def cmd_demo(args: argparse.Namespace) -> int:
+    """Run `rocking demo`: the main job on built-in defaults.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit status: that of :func:`rocking.demo.run`.
+    """
     from .. import demo
 
     check_output_dir(args.out, "--out")

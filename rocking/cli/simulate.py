@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 from pathlib import Path
@@ -16,8 +17,14 @@ from .output import envelope
 __all__ = ["add_commands"]
 
 
-def add_commands(subparsers) -> None:
-    """Add `simulate` to an argparse subparsers object."""
+def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `simulate` to an argparse subparsers object.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The sub-command action of the main parser (``parser.add_subparsers()``).
+    """
     p = subparsers.add_parser("simulate", help="simulate one structure under one excitation")
     p.add_argument("--model", choices=["flexible", "rigid", "rigid-block", "linear", "multi-mass"],
                    default="flexible",
@@ -175,7 +182,19 @@ def _simulate_inputs(args, structure, excitation):
     return {k: v for k, v in inputs.items() if v is not None}
 
 
-def cmd_simulate(args):
+def cmd_simulate(args: argparse.Namespace) -> int:
+    """Run `rocking simulate`: one structure under one excitation, summarised, drawn and written.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit status: 0.
+    """
     from .. import FlexibleStructure, MPWavelet, simulate
 
     check_plot_file(args.plot)

@@ -7,7 +7,9 @@ as ``rocking spectrum: error: <message>`` with exit status 2.
 
 from __future__ import annotations
 
+import argparse
 import json
+from typing import TYPE_CHECKING
 
 from .options import (RECORD_OR_WAVELET_HELP, add_execution_options, add_figure_options, add_impact_options,
                       add_record_options, check_finite, check_plot_file, figure_dpi, execution_from_args, impact_from_args,
@@ -16,11 +18,21 @@ from .options import (RECORD_OR_WAVELET_HELP, add_execution_options, add_figure_
 from ..constants import DEFAULT_ZETA, PAPER_ALPHA, PAPER_P, G
 from .output import envelope
 
+if TYPE_CHECKING:
+    from ..excitations import MPWavelet
+    from ..records import Record
+
 __all__ = ["add_commands", "parse_excitation"]
 
 
-def add_commands(subparsers):
-    """Add `spectrum` to an argparse subparsers object."""
+def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `spectrum` to an argparse subparsers object.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The sub-command action of the main parser (``parser.add_subparsers()``).
+    """
     p = subparsers.add_parser("spectrum",
                               help="rocking spectrum theta_max/alpha over omega_n and its SDM (Fig. 3, Eq. 2)")
     p.add_argument("record", metavar="RECORD", help=RECORD_OR_WAVELET_HELP)
@@ -43,9 +55,28 @@ def add_commands(subparsers):
     p.set_defaults(func=_spectrum)
 
 
-def parse_excitation(spec, args=None):
+def parse_excitation(spec: str, args: argparse.Namespace | None = None) -> Record | MPWavelet:
     """A Record from a p695 address or a file (read and scaled as the record options of ``args``
-    say), or an MPWavelet from ``wavelet:A,omega,gamma,phi``."""
+    say), or an MPWavelet from ``wavelet:A,omega,gamma,phi``.
+
+    Parameters
+    ----------
+    spec : str
+        A record (see :data:`rocking.cli.options.RECORD_HELP`) or ``wavelet:A,omega,gamma,phi``
+        (A [m/s], omega [rad/s], gamma [-], phi [rad]).
+    args : argparse.Namespace, optional
+        The parsed command line whose record options (``--units``, ``--scale``, ...) apply to a
+        record; None reads the record as it is.
+
+    Returns
+    -------
+    rocking.records.Record or rocking.excitations.MPWavelet
+
+    Raises
+    ------
+    ValueError
+        If the wavelet is malformed, or record options are given with a wavelet.
+    """
     if spec.lower().startswith("wavelet:"):
         from ..excitations import MPWavelet
 

@@ -18,9 +18,18 @@ import math
 import string
 import textwrap
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.figure import Figure
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable, Iterator, Sequence
+
+    from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
+    from matplotlib.legend import Legend
+    from matplotlib.transforms import Bbox
 
 __all__ = ["DEFAULT_DPI", "new_figure", "subplots", "save", "output_dpi", "panel_letters",
            "shorten", "legend_below", "pyplot", "text_outside_figure",
@@ -40,9 +49,25 @@ def _check_dpi(dpi):
 
 
 @contextlib.contextmanager
-def output_dpi(dpi):
-    """Within the block, every figure of rocking (the paper's figures too) is saved at ``dpi``
-    [dots per inch]; None leaves each figure's own choice."""
+def output_dpi(dpi: float | None) -> Iterator[None]:
+    """Within the block, every figure of rocking (the paper's figures too) is saved at ``dpi``.
+
+    Parameters
+    ----------
+    dpi : float or None
+        Resolution of raster formats [dots per inch], from 10 to 2400; None leaves each
+        figure's own choice.
+
+    Returns
+    -------
+    contextlib.AbstractContextManager
+        A context manager (``with output_dpi(300): ...``); the setting ends with the block.
+
+    Raises
+    ------
+    ValueError
+        If ``dpi`` is not a number from 10 to 2400.
+    """
     token = _DPI.set(None if dpi is None else _check_dpi(dpi))
     try:
         yield
@@ -76,22 +101,75 @@ def _check_format(fig, fname):
                          f"use one of {', '.join('.' + s for s in sorted(supported))} (e.g. .png, .pdf, .svg)")
 
 
-def new_figure(figsize, **kwargs):
-    """A new figure [inches] with constrained layout (labels, legends and colorbars kept inside it)."""
+def new_figure(figsize: tuple[float, float] | None, **kwargs: Any) -> Figure:
+    """A new figure with constrained layout (labels, legends and colorbars kept inside it).
+
+    Parameters
+    ----------
+    figsize : tuple of float or None
+        (width, height) [inches]; None: matplotlib's default size.
+    **kwargs
+        Passed to :class:`matplotlib.figure.Figure` (``layout`` defaults to ``"constrained"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        A figure without pyplot, whose ``savefig`` honours :func:`output_dpi`.
+    """
     kwargs.setdefault("layout", "constrained")
     return _Figure(figsize=figsize, **kwargs)
 
 
-def subplots(nrows=1, ncols=1, *, figsize, squeeze=True, layout="constrained", **kwargs):
-    """(figure, axes) like pyplot.subplots, without pyplot; kwargs go to Figure.subplots."""
+def subplots(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] | None, squeeze: bool = True,
+             layout: str | None = "constrained", **kwargs: Any) -> tuple[Figure, Any]:
+    """(figure, axes) like ``pyplot.subplots``, without pyplot.
+
+    Parameters
+    ----------
+    nrows, ncols : int
+        Rows and columns of the grid of axes [-].
+    figsize : tuple of float or None
+        (width, height) [inches].
+    squeeze : bool
+        As in ``Figure.subplots``: a single Axes or a 1-D array where the grid allows.
+    layout : str or None
+        The figure's layout engine (default ``"constrained"``).
+    **kwargs
+        Passed to ``Figure.subplots`` (``sharex``, ``sharey``, ...).
+
+    Returns
+    -------
+    tuple
+        (matplotlib.figure.Figure, matplotlib.axes.Axes or numpy.ndarray of Axes).
+    """
     fig = new_figure(figsize, layout=layout)
     return fig, fig.subplots(nrows, ncols, squeeze=squeeze, **kwargs)
 
 
-def save(fig, path, dpi=None):
-    """Save ``fig`` to ``path`` (format by suffix) at ``dpi`` [dots per inch] (default: the
-    :func:`output_dpi` in force, else :data:`DEFAULT_DPI`); a path of None saves nothing.
-    Returns the figure."""
+def save(fig: Figure, path: str | Path | None, dpi: float | None = None) -> Figure:
+    """Save ``fig`` to ``path``, its format by the suffix; a path of None saves nothing.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to save.
+    path : str, pathlib.Path or None
+        File to write [file name] (``.png``, ``.pdf``, ``.svg``, ...); None saves nothing.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch]; default the :func:`output_dpi` in force,
+        else :data:`DEFAULT_DPI`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig`` itself.
+
+    Raises
+    ------
+    ValueError
+        If ``dpi`` is out of range, the suffix names no format matplotlib writes, or the file
+        cannot be written.
+    """
     if path is not None:
         if dpi is not None:
             _check_dpi(dpi)
@@ -99,10 +177,18 @@ def save(fig, path, dpi=None):
     return fig
 
 
-def panel_letters(axes, start=0):
+def panel_letters(axes: Axes | Iterable[Axes] | np.ndarray, start: int = 0) -> None:
     """Put (a), (b), ... at the left of each panel's title (row by row), as journals ask for
-    multi-panel figures; the title already set stays after the letter."""
-    for k, ax in enumerate(np.ravel(axes)):
+    multi-panel figures; the title already set stays after the letter.
+
+    Parameters
+    ----------
+    axes : matplotlib.axes.Axes, sequence or numpy.ndarray of Axes
+        The panels, in reading order (an array is read row by row).
+    start : int
+        Index of the first letter [-] (0: "a").
+    """
+    for k, ax in enumerate(np.ravel(axes)):  # type: ignore[arg-type]  # numpy's stubs know no arrays of Axes
         letter = string.ascii_lowercase[(start + k) % 26]
         title = ax.get_title()
         size = ax.title.get_fontsize()
@@ -110,13 +196,41 @@ def panel_letters(axes, start=0):
         ax.set_title(rf"$\mathbf{{({letter})}}$  {title}".rstrip(), loc="left", fontsize=size)
 
 
-def shorten(text, width=48):
-    """``text`` cut at a word boundary to at most ``width`` characters, with an ellipsis."""
+def shorten(text: object, width: int = 48) -> str:
+    """``text`` cut at a word boundary to at most ``width`` characters, with an ellipsis.
+
+    Parameters
+    ----------
+    text : object
+        The text (anything with a ``str``); runs of white space become one space.
+    width : int
+        The most characters of the result [characters].
+
+    Returns
+    -------
+    str
+    """
     return textwrap.shorten(" ".join(str(text).split()), width=width, placeholder=" …")
 
 
-def legend_below(fig, handles, fontsize=7, max_columns=3):
-    """A figure legend under the axes, with as many columns as fit the figure's width."""
+def legend_below(fig: Figure, handles: Sequence[Artist], fontsize: float = 7, max_columns: int = 3) -> Legend:
+    """A figure legend under the axes, with as many columns as fit the figure's width.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (constrained layout makes room for the legend).
+    handles : sequence of matplotlib.artist.Artist
+        The legend's entries.
+    fontsize : float
+        Size of the legend's text [points].
+    max_columns : int
+        The most columns to try [-].
+
+    Returns
+    -------
+    matplotlib.legend.Legend
+    """
     for ncol in range(min(max_columns, max(len(handles), 1)), 0, -1):
         legend = fig.legend(handles=handles, fontsize=fontsize, frameon=False, loc="outside lower center",
                             ncol=ncol)
@@ -124,6 +238,7 @@ def legend_below(fig, handles, fontsize=7, max_columns=3):
         if legend.get_window_extent(renderer).width <= 0.98 * fig.bbox.width or ncol == 1:
             return legend
         legend.remove()
+    raise AssertionError("unreachable: the loop ends at one column, which is always returned")
 
 
 def _renderer(fig):
@@ -135,10 +250,23 @@ def _renderer(fig):
     return fig.canvas.get_renderer()
 
 
-def text_outside_figure(fig, tolerance=1.0):
+def text_outside_figure(fig: Figure, tolerance: float = 1.0) -> list[tuple[Artist, Bbox]]:
     """The text artists (titles, labels, tick labels, legends, annotations) that extend beyond
-    the figure once drawn, as (artist, its window extent): empty for a figure that reads whole.
-    tolerance [pixels]."""
+    the figure once drawn.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure, drawn here as saving would lay it out.
+    tolerance : float
+        How far a text may reach past the figure's edge [pixels].
+
+    Returns
+    -------
+    list of tuple
+        (artist, its window extent as a ``matplotlib.transforms.Bbox`` [pixels]) of each text
+        that leaves the figure: empty for a figure that reads whole.
+    """
     from matplotlib.legend import Legend
     from matplotlib.text import Text
 
@@ -146,7 +274,8 @@ def text_outside_figure(fig, tolerance=1.0):
     fig.draw(renderer)                                # lays out the figure as saving would
     bounds = fig.bbox
     # Tick labels exist for ticks outside the view too; an axis' tight box holds the drawn ones.
-    tick_labels, boxes = set(), []
+    tick_labels: set[int] = set()
+    boxes: list[tuple[Artist, Bbox]] = []
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
             for tick in axis.majorTicks + axis.minorTicks:
@@ -168,9 +297,21 @@ def text_outside_figure(fig, tolerance=1.0):
             or box.x1 > bounds.x1 + tolerance or box.y1 > bounds.y1 + tolerance]
 
 
-def overlapping_tick_labels(fig, tolerance=0.5):
-    """Pairs of neighbouring tick labels of one axis that overlap once the figure is drawn, as
-    (text, text): empty for a figure whose ticks read. tolerance [pixels]."""
+def overlapping_tick_labels(fig: Figure, tolerance: float = 0.5) -> list[tuple[str, str]]:
+    """Pairs of neighbouring tick labels of one axis that overlap once the figure is drawn.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure, drawn here.
+    tolerance : float
+        Overlap allowed between two labels [pixels].
+
+    Returns
+    -------
+    list of tuple of str
+        (text, text) of each overlapping pair: empty for a figure whose ticks read.
+    """
     renderer = _renderer(fig)
     fig.draw(renderer)
     pairs = []
@@ -215,8 +356,18 @@ class _Pyplot:
         """Nothing to release: these figures are not registered with pyplot."""
 
 
-def pyplot(path=None):
+def pyplot(path: str | Path | None = None) -> type[_Pyplot]:
     """A stand-in for matplotlib.pyplot with subplots, figure and close, whose figures are
-    object-oriented (no backend switch, no global figure registry). ``path`` is accepted for
-    the callers written against the earlier helper and ignored."""
+    object-oriented (no backend switch, no global figure registry).
+
+    Parameters
+    ----------
+    path : str, pathlib.Path or None
+        Accepted for the callers written against the earlier helper, and ignored [file name].
+
+    Returns
+    -------
+    type
+        A class with the static methods ``subplots``, ``figure`` and ``close``.
+    """
     return _Pyplot

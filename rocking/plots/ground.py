@@ -3,25 +3,42 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from .base import panel_letters, save, shorten, subplots
 from ..constants import G
 from ..wavelet import mp_acceleration
 
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from matplotlib.figure import Figure
+
+    from ..fitting import WaveletFit
+    from ..records import Record
+
 __all__ = ["plot_wavelet_fit"]
 
 
-def plot_wavelet_fit(record, fit, path=None, *, span=None, dpi=None):
+def plot_wavelet_fit(record: Record, fit: WaveletFit, path: str | Path | None = None, *,
+                     span: tuple[float, float] | None = None, dpi: float | None = None) -> Figure:
     """Draw velocity (left) and acceleration (right) of `record` with `fit` and its derivative.
 
     Parameters
     ----------
     record : rocking.records.Record
-    fit : rocking.fitting.WaveletFit (its `.second`, if any, is drawn dashed)
-    path : where to save the figure (PNG, PDF, ... by suffix); None returns the figure unsaved
-    span : (t1, t2) [s] to show; default the pulse window(s) widened by its own length on
-        either side, clipped to the record
-    dpi : resolution of raster formats [dots per inch] (default rocking.plots.base.DEFAULT_DPI)
+        The ground-motion record; its velocity [m/s] and acceleration [g] are drawn in grey.
+    fit : rocking.fitting.WaveletFit
+        The fitted M&P wavelet; its ``.second`` pulse, if any, is drawn dashed.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (PNG, PDF, ... by suffix); None returns the
+        figure unsaved.
+    span : tuple of float, optional
+        (t1, t2) [s] to show; default the pulse window(s) widened by its own length on
+        either side, clipped to the record.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch] (default
+        :data:`rocking.plots.base.DEFAULT_DPI`).
 
     Returns
     -------

@@ -10,10 +10,20 @@ always returns the figure. Each map has a colorbar of its filled levels.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from .. import bins, maps
 from .base import panel_letters, save, subplots
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from pathlib import Path
+
+    import xarray as xr
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 __all__ = ["plot_demand_map", "plot_bin_statistics", "plot_mad", "plot_sdm_map", "plot_exceedance",
            "plot_bin_probabilities", "add_sensitivity_overlay", "DEMAND_LEVELS", "MAD_LEVELS", "PROBABILITY_LEVELS"]
@@ -31,9 +41,22 @@ _YLABEL = r"$Ap/(g\tan\alpha)$ [-]"
 
 
 
-def add_sensitivity_overlay(ax, omega_over_p, amplitude, labels=True):
+def add_sensitivity_overlay(ax: Axes, omega_over_p: Sequence[float] | np.ndarray,
+                            amplitude: Sequence[float] | np.ndarray, labels: bool = True) -> None:
     """Fig. 10's regions on a map's axes: omega/p < 4 (dashed border) and below
-    A omega/(g tan alpha) = 1.25 (dotted border, hatched)."""
+    A omega/(g tan alpha) = 1.25 (dotted border, hatched).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The map's axes; their y limits become the amplitude grid's.
+    omega_over_p : sequence of float or numpy.ndarray
+        The map's grid of omega/p [-] (its extremes bound the overlay).
+    amplitude : sequence of float or numpy.ndarray
+        The map's grid of A p/(g tan alpha) [-] (its extremes bound the overlay).
+    labels : bool
+        Name the regions (sensitive rocking, reliable, sensitive uplift) on the axes.
+    """
     w = np.linspace(min(omega_over_p), max(omega_over_p), 200)
     top = maps.sensitive_uplift_curve(w)
     a_lo, a_hi = min(amplitude), max(amplitude)
@@ -41,8 +64,8 @@ def add_sensitivity_overlay(ax, omega_over_p, amplitude, labels=True):
     ax.plot(w, top, color="k", ls=":", lw=1.5)
     ax.fill_between(w, a_lo, np.clip(top, a_lo, a_hi), facecolor="none", edgecolor="0.6", hatch="//", lw=0)
     if labels:
-        style = dict(fontsize=7, ha="center", va="center", color="0.15",
-                     bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+        style: dict[str, Any] = dict(fontsize=7, ha="center", va="center", color="0.15",
+                                     bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
         ax.text(0.5 * (min(w) + maps.SENSITIVE_FREQUENCY), 0.92 * a_hi, "sensitive\nrocking", **style)
         ax.text(0.5 * (maps.SENSITIVE_FREQUENCY + max(w)), 0.92 * a_hi, "reliable", **style)
         w_label = min(max(w), 0.5 * (maps.SENSITIVE_FREQUENCY + max(w)))
@@ -82,9 +105,32 @@ def _structure_label(ds):
 _DEMAND = r"$\theta_{max}/\alpha$ [-]"
 
 
-def plot_demand_map(ds, path=None, *, variable="demand", levels=DEMAND_LEVELS, overlay=True, title=None,
-                    dpi=None):
-    """One demand map (a Dataset of :func:`rocking.maps.demand_map`): contours of theta_max/alpha [-]."""
+def plot_demand_map(ds: xr.Dataset, path: str | Path | None = None, *, variable: str = "demand",
+                    levels: Sequence[float] = DEMAND_LEVELS, overlay: bool = True, title: str | None = None,
+                    dpi: float | None = None) -> Figure:
+    """One demand map: contours of theta_max/alpha [-] over omega/p [-] and A p/(g tan alpha) [-].
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A Dataset of :func:`rocking.maps.demand_map`.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+    variable : str
+        The variable of ``ds`` to draw (default ``"demand"``, theta_max/alpha capped [-]).
+    levels : sequence of float
+        Contour levels [-]; those outside the values drawn are dropped.
+    overlay : bool
+        Draw Fig. 10's sensitive regions over the map.
+    title : str, optional
+        The axes' title; default the bin, gamma [-], phi [rad] and the structure.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = subplots(figsize=(5.4, 4.0))
     _contour(ax, ds[variable], levels, overlay, _DEMAND)
     if title is None:
@@ -97,9 +143,29 @@ def plot_demand_map(ds, path=None, *, variable="demand", levels=DEMAND_LEVELS, o
     return save(fig, path, dpi)
 
 
-def plot_bin_statistics(statistics, path=None, *, levels=DEMAND_LEVELS, overlay=True, dpi=None):
+def plot_bin_statistics(statistics: Sequence[xr.Dataset], path: str | Path | None = None, *,
+                        levels: Sequence[float] = DEMAND_LEVELS, overlay: bool = True,
+                        dpi: float | None = None) -> Figure:
     """Fig. 15: the median (left) and maximum (right) over the 20 bins of theta_max/alpha [-],
-    one row per structure. statistics: a list of Datasets of :func:`rocking.maps.bin_statistics`."""
+    one row per structure.
+
+    Parameters
+    ----------
+    statistics : sequence of xarray.Dataset
+        Datasets of :func:`rocking.maps.bin_statistics`, one per structure (row).
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+    levels : sequence of float
+        Contour levels of theta_max/alpha [-].
+    overlay : bool
+        Draw Fig. 10's sensitive regions over each map.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     rows = len(statistics)
     fig, axes = subplots(rows, 2, figsize=(9.6, 3.3 * rows), squeeze=False, sharex=True, sharey=True)
     for row, stats in zip(axes, statistics):
@@ -110,9 +176,28 @@ def plot_bin_statistics(statistics, path=None, *, levels=DEMAND_LEVELS, overlay=
     return save(fig, path, dpi)
 
 
-def plot_mad(statistics, path=None, *, levels=MAD_LEVELS, overlay=True, dpi=None):
+def plot_mad(statistics: Sequence[xr.Dataset], path: str | Path | None = None, *,
+             levels: Sequence[float] = MAD_LEVELS, overlay: bool = True, dpi: float | None = None) -> Figure:
     """Fig. 16: the median absolute deviation over the bins of theta_max/alpha [-], one panel per
-    structure (unequally spaced contours)."""
+    structure (unequally spaced contours).
+
+    Parameters
+    ----------
+    statistics : sequence of xarray.Dataset
+        Datasets of :func:`rocking.maps.bin_statistics` (their ``mad`` [-]), one per panel.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+    levels : sequence of float
+        Contour levels of the MAD [-].
+    overlay : bool
+        Draw Fig. 10's sensitive regions over each map.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     n = len(statistics)
     fig, axes = subplots(1, n, figsize=(4.9 * n, 3.7), squeeze=False)
     for ax, stats in zip(axes[0], statistics):
@@ -123,9 +208,28 @@ def plot_mad(statistics, path=None, *, levels=MAD_LEVELS, overlay=True, dpi=None
     return save(fig, path, dpi)
 
 
-def plot_sdm_map(ds, path=None, *, levels=(0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9), overlay=True,
-                 dpi=None):
-    """Fig. 12: contours of the spectral demand measure [-] (a Dataset of :func:`rocking.maps.sdm_map`)."""
+def plot_sdm_map(ds: xr.Dataset, path: str | Path | None = None, *,
+                 levels: Sequence[float] = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9), overlay: bool = True,
+                 dpi: float | None = None) -> Figure:
+    """Fig. 12: contours of the spectral demand measure [-].
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A Dataset of :func:`rocking.maps.sdm_map`.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+    levels : sequence of float
+        Contour levels of the SDM [-].
+    overlay : bool
+        Draw Fig. 10's sensitive regions over the map.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = subplots(figsize=(5.4, 4.0))
     _contour(ax, ds["sdm"], levels, overlay, "SDM [-]")
     shape = ds.attrs.get("shape", "")
@@ -136,9 +240,27 @@ def plot_sdm_map(ds, path=None, *, levels=(0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0
     return save(fig, path, dpi)
 
 
-def plot_exceedance(ds, path=None, *, levels=PROBABILITY_LEVELS, overlay=True, dpi=None):
+def plot_exceedance(ds: xr.Dataset, path: str | Path | None = None, *, levels: Sequence[float] = PROBABILITY_LEVELS,
+                    overlay: bool = True, dpi: float | None = None) -> Figure:
     """Fig. 18: contours of lambda(x) [-], one row per structure and one column per threshold x.
-    ds: a Dataset of :func:`rocking.probability.exceedance_maps`."""
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A Dataset of :func:`rocking.probability.exceedance_maps`.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+    levels : sequence of float
+        Contour levels of the probability of exceedance [-].
+    overlay : bool
+        Draw Fig. 10's sensitive regions over each map.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     lam = ds["exceedance"]
     structures = lam["structure"].values if "structure" in lam.dims else [None]
     xs = lam["x"].values
@@ -158,8 +280,23 @@ def plot_exceedance(ds, path=None, *, levels=PROBABILITY_LEVELS, overlay=True, d
     return save(fig, path, dpi)
 
 
-def plot_bin_probabilities(p_bin, path=None, *, dpi=None):
-    """P(Bin) [-] (Eq. 11) as a 5 x 4 heat map: gamma bins 1-5 down, phi bins A-D across."""
+def plot_bin_probabilities(p_bin: xr.DataArray, path: str | Path | None = None, *, dpi: float | None = None) -> Figure:
+    """P(Bin) [-] (Eq. 11) as a 5 x 4 heat map: gamma bins 1-5 down, phi bins A-D across.
+
+    Parameters
+    ----------
+    p_bin : xarray.DataArray
+        P(Bin) [-] over the coordinate ``bin`` (the 20 names of :data:`rocking.bins.BIN_NAMES`),
+        as :func:`rocking.probability.bin_probabilities` gives it.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     values = np.array([float(p_bin.sel(bin=name)) for name in bins.BIN_NAMES]).reshape(5, 4)
     fig, ax = subplots(figsize=(5.0, 4.4))
     image = ax.imshow(values, cmap="Greys", vmin=0, vmax=max(values.max(), 1e-12) * 1.25)

@@ -7,19 +7,42 @@ closes it; it always returns the figure.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from .base import pyplot
 
+if TYPE_CHECKING:
+    from collections.abc import Mapping, Sequence
+    from pathlib import Path
+
+    from matplotlib.figure import Figure
+
+    from ..comparisons import RecordWaveletSpectra
+
 __all__ = ["plot_pulse_regressions", "plot_record_wavelet_panels"]
 
 
-def plot_pulse_regressions(rows, slopes, path=None):
+def plot_pulse_regressions(rows: Sequence[Mapping[str, Any]], slopes: Mapping[str, tuple[float, float]],
+                           path: str | Path | None = None) -> Figure:
     """Fig. 5: fitted |A| [m/s] against PGV [m/s] and fitted omega [rad/s] against 2 pi / T_p
     [rad/s], good fits filled and the others open, with the regression lines through the origin.
 
-    rows : dicts with pgv [m/s], tp [s], A [m/s], omega [rad/s], good_fit [bool], record
-    slopes : {"A/PGV": (good, all), "omega/(2 pi/T_p)": (good, all)}, slopes [-] of the lines
+    Parameters
+    ----------
+    rows : sequence of dict
+        One per record: ``pgv`` [m/s], ``tp`` [s], ``A`` [m/s], ``omega`` [rad/s],
+        ``good_fit`` [bool] and ``record``.
+    slopes : dict
+        ``{"A/PGV": (good, all), "omega/(2 pi/T_p)": (good, all)}``: the slopes [-] of the
+        lines through the good fits and through all.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     plt = pyplot(path)
     fig, axes = plt.subplots(1, 2, figsize=(9.0, 4.0), constrained_layout=True)
@@ -46,11 +69,23 @@ def plot_pulse_regressions(rows, slopes, path=None):
     return fig
 
 
-def plot_record_wavelet_panels(comparisons, titles, path=None):
+def plot_record_wavelet_panels(comparisons: Sequence[RecordWaveletSpectra], titles: Sequence[str],
+                               path: str | Path | None = None) -> Figure:
     """Fig. 9: several scaled records against their fitted wavelets, one panel each
     (each panel as :func:`rocking.plots.spectra.plot_record_wavelet_spectra`).
 
-    comparisons : rocking.comparisons.RecordWaveletSpectra, one per panel; titles : one per panel
+    Parameters
+    ----------
+    comparisons : sequence of rocking.comparisons.RecordWaveletSpectra
+        One per panel: theta_max/alpha [-] of the record and the wavelet over omega_n/p [-].
+    titles : sequence of str
+        One title per panel.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     from .spectra import plot_record_wavelet_spectra
 

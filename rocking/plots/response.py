@@ -3,10 +3,18 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .base import subplots, save, panel_letters
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from matplotlib.figure import Figure
+
+    from ..simulate import Response
 
 __all__ = ["plot_response"]
 
@@ -40,7 +48,8 @@ def _structure_title(structure, model_name):
     return text
 
 
-def plot_response(response, path=None, title=None, *, dpi=None):
+def plot_response(response: Response, path: str | Path | None = None, title: str | None = None, *,
+                  dpi: float | None = None) -> Figure:
     """The ground acceleration [g], theta/alpha [-] and (flexible model) u [mm] against t [s],
     as in the paper's Fig. 2 (its 1st, 3rd and 4th rows).
 
@@ -51,16 +60,21 @@ def plot_response(response, path=None, title=None, *, dpi=None):
     Parameters
     ----------
     response : rocking.simulate.Response
-    path : file to save the figure to (format by suffix: .png, .pdf, .svg, ...); None returns it unsaved
-    title : the figure's title; default the structure and the peak theta_max/alpha
-    dpi : resolution of raster formats [dots per inch]
+        The simulated history: t [s], theta [rad], u [m] and the excitation.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix: .png, .pdf, .svg, ...);
+        None returns it unsaved.
+    title : str, optional
+        The figure's title; default the structure and the peak theta_max/alpha [-].
+    dpi : float, optional
+        Resolution of raster formats [dots per inch].
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     r = response
-    s = r.structure
+    s: Any = r.structure                      # Response.structure is typed object: any of the structures
     flexible = r.model == "flexible"
     rocking_model = r.model != "linear"
     rows = 1 + rocking_model + (flexible or not rocking_model)

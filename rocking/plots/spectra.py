@@ -9,12 +9,23 @@ from __future__ import annotations
 
 import math
 import textwrap
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .base import legend_below, panel_letters, save, shorten, subplots
 from ..constants import G
 from ..wavelet import mp_acceleration
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+    from pathlib import Path
+
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from ..comparisons import RecordWaveletSpectra
+    from ..spectra import RockingSpectrum
 
 __all__ = ["plot_rocking_spectra", "plot_record_wavelet_spectra"]
 
@@ -38,23 +49,35 @@ def _cap_legend():
     return handles
 
 
-def plot_rocking_spectra(spectra, path=None, *, linear=True, title=None, max_legend=12, dpi=None):
+def plot_rocking_spectra(spectra: Iterable[RockingSpectrum], path: str | Path | None = None, *, linear: bool = True,
+                         title: str | None = None, max_legend: int = 12, dpi: float | None = None) -> Figure:
     """Rocking spectra theta_max/alpha against omega_n [rad/s] (Fig. 3), the linear elastic
     oscillator's peak |u| [mm] beside them.
 
     Parameters
     ----------
-    spectra : a sequence of rocking.spectra.RockingSpectrum (one structure geometry, several
-        records)
-    path : file to save the figure to (format by suffix); None returns it unsaved
-    linear : draw the linear oscillator's spectrum in a second panel
-    title : the figure's title; default the structure (p, alpha, zeta, impact law)
-    max_legend : label at most this many spectra (the paper's legend is not comprehensive either)
-    dpi : resolution of raster formats [dots per inch] (default rocking.plots.base.DEFAULT_DPI)
+    spectra : iterable of rocking.spectra.RockingSpectrum
+        One structure geometry, several records: theta_max/alpha [-] over omega_n [rad/s].
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+    linear : bool
+        Draw the linear oscillator's spectrum, peak |u| [mm], in a second panel.
+    title : str, optional
+        The figure's title; default the structure (p [rad/s], alpha [rad], zeta [-], impact law).
+    max_legend : int
+        Label at most this many spectra [-] (the paper's legend is not comprehensive either).
+    dpi : float, optional
+        Resolution of raster formats [dots per inch] (default
+        :data:`rocking.plots.base.DEFAULT_DPI`).
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        If ``spectra`` is empty.
     """
     spectra = list(spectra)
     if not spectra:
@@ -113,28 +136,38 @@ def _inset(ax, scaled):
     inset.set_title(r"$\ddot u_g$, record and wavelet", fontsize=6, pad=2)
 
 
-def plot_record_wavelet_spectra(comparison, path=None, *, title=None, ax=None, inset=True, dpi=None):
+def plot_record_wavelet_spectra(comparison: RecordWaveletSpectra, path: str | Path | None = None, *,
+                                title: str | None = None, ax: Axes | None = None, inset: bool = True,
+                                dpi: float | None = None) -> Figure:
     """Dimensionless spectra theta_max/alpha against omega_n/p of a scaled record (solid) and its
     fitted or representative wavelet (dashed), one colour per target intensity (Figs. 7-9).
 
     Parameters
     ----------
     comparison : rocking.comparisons.RecordWaveletSpectra
-    path : file to save the figure to; None returns it unsaved
-    title : the panel's title; default the record's name
-    ax : draw into this matplotlib Axes (to compose panels); default a new figure
-    inset : draw the record's acceleration and the wavelet's inset (as the paper does)
-    dpi : resolution of raster formats [dots per inch] (default rocking.plots.base.DEFAULT_DPI)
+        The record's and the wavelet's theta_max/alpha [-] over omega_n/p [-], per target.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name]; None returns it unsaved.
+    title : str, optional
+        The panel's title; default the record's name, alpha [rad] and zeta [-].
+    ax : matplotlib.axes.Axes, optional
+        Draw into these axes (to compose panels); default a new figure.
+    inset : bool
+        Draw the inset of the record's and the wavelet's acceleration [g] (as the paper does).
+    dpi : float, optional
+        Resolution of raster formats [dots per inch] (default
+        :data:`rocking.plots.base.DEFAULT_DPI`).
 
     Returns
     -------
     matplotlib.figure.Figure
+        The figure drawn on (that of ``ax`` if given).
     """
     c = comparison
     if ax is None:
         fig, ax = subplots(figsize=(8.4, 4.2))
     else:
-        fig = ax.figure
+        fig = ax.figure  # type: ignore[assignment]  # a SubFigure's axes cannot be saved alone anyway
     x = c.omega_n_over_p
     for k, (omega_over_p, amplitude) in enumerate(c.targets):
         color = f"C{k % 10}"
