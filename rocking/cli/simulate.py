@@ -26,10 +26,12 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         The sub-command action of the main parser (``parser.add_subparsers()``).
     """
     p = subparsers.add_parser("simulate", help="simulate one structure under one excitation")
+    p.add_argument("--structure", metavar="FILE.toml",
+                   help="the structure from a TOML file (model and parameters; see rocking.structure_files) "
+                        "instead of the options below")
     p.add_argument("--model", choices=["flexible", "rigid", "rigid-block", "linear", "multi-mass"],
-                   default="flexible",
-                   help="flexible structure, Housner point mass (rigid), rectangular block, linear oscillator, "
-                        "or n masses on a flexible shear-type strut (multi-mass)")
+                   help="flexible structure (the default), Housner point mass (rigid), rectangular block, linear "
+                        "oscillator, or n masses on a flexible shear-type strut (multi-mass)")
     p.add_argument("--heights", metavar="h1,h2,...", help="multi-mass: heights of the masses, increasing [m]")
     p.add_argument("--masses", metavar="m1,m2,...", help="multi-mass: the masses, from the base up [kg]")
     p.add_argument("--stiffnesses", metavar="k1,k2,...",
@@ -39,7 +41,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     p.add_argument("--omega-n", type=float, help="natural frequency in full contact [rad/s]")
     p.add_argument("--zeta", type=float, help="damping ratio [-] of the flexible structure or the linear "
                    f"oscillator (default {DEFAULT_ZETA:g})")
-    p.add_argument("--g", type=float, default=G, help="gravitational acceleration [m/s^2]")
+    p.add_argument("--g", type=float, help=f"gravitational acceleration [m/s^2] (default {G:g})")
     p.add_argument("--p", type=float, help="frequency parameter sqrt(g/R0) [rad/s]")
     p.add_argument("--alpha", type=float, help="slenderness [rad]")
     p.add_argument("--omega-n-over-p", type=float, help="omega_n / p [-]")
@@ -90,7 +92,27 @@ def _multi_mass_from_args(args):
         raise UsageError(str(error)) from None
 
 
+# the options that describe a structure on the command line, which a --structure file replaces
+_STRUCTURE_OPTIONS = (("--model", "model"), ("--H", "H"), ("--B", "B"), ("--omega-n", "omega_n"), ("--p", "p"),
+                      ("--alpha", "alpha"), ("--omega-n-over-p", "omega_n_over_p"), ("--heights", "heights"),
+                      ("--masses", "masses"), ("--stiffnesses", "stiffnesses"), ("--zeta", "zeta"), ("--g", "g"))
+
+
 def _structure_from_args(args):
+    if args.structure is not None:
+        given = [option for option, key in _STRUCTURE_OPTIONS if getattr(args, key) is not None]
+        if given:
+            raise UsageError(f"--structure FILE describes the whole structure: {', '.join(given)} does not go with "
+                             "it (put it in the file)")
+        from ..structure_files import load_structure
+
+        return load_structure(args.structure)
+    args.model = args.model or "flexible"
+    args.g = G if args.g is None else args.g
+    return _structure_from_options(args)
+
+
+def _structure_from_options(args):
     from .. import FlexibleStructure, LinearOscillator, RigidBlock
 
     if args.model == "multi-mass":
@@ -174,9 +196,12 @@ def _excitation_from_args(args):
 
 def _simulate_inputs(args, structure, excitation):
     """The ``inputs`` of simulate's JSON and history: what produced the result."""
-    inputs = {"structure": repr(structure), "model": args.model, "excitation": repr(excitation),
+    from .._engine.encoder import model_terms
+
+    inputs = {"structure": repr(structure), "model": model_terms(structure).name, "structure_file": args.structure,
+              "excitation": repr(excitation),
               "impact_law": args.impact, "restitution": args.restitution, "rtol": args.rtol,
-              "t_end": args.t_end, "g": args.g}
+              "t_end": args.t_end, "g": structure.g}
     if args.record is not None:
         inputs.update(record_inputs(args.record, args))
     return {k: v for k, v in inputs.items() if v is not None}
