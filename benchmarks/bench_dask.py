@@ -17,8 +17,8 @@ import tempfile
 import time
 
 import numpy as np
-
 from bench_sweep import STRUCTURES, machine
+
 from rocking import maps
 
 

@@ -16,8 +16,9 @@ import os
 import statistics
 import sys
 
+from bench_simulate import ALPHA, RTOL, TAU_END, ZETA, P, cases, cpu_model, median_time
+
 import rocking
-from bench_simulate import ALPHA, P, RTOL, TAU_END, ZETA, cases, cpu_model, median_time
 
 GOAL_RATIO = 3.0
 MASS_RATIOS = (1 / 3, 1 / 3, 1 / 3)
@@ -42,9 +43,9 @@ def main(argv=None):
     single, multi = [], []
     for label, structure, wavelet in cases():
         three = tower(structure.omega_n_over_p)
-        t1, r1 = median_time(lambda: rocking.simulate(structure, wavelet, t_end=TAU_END / P, rtol=RTOL),
+        t1, r1 = median_time(lambda structure=structure, wavelet=wavelet: rocking.simulate(structure, wavelet, t_end=TAU_END / P, rtol=RTOL),
                              args.repeats)
-        t3, r3 = median_time(lambda: rocking.simulate(three, wavelet, t_end=TAU_END / P, rtol=RTOL),
+        t3, r3 = median_time(lambda three=three, wavelet=wavelet: rocking.simulate(three, wavelet, t_end=TAU_END / P, rtol=RTOL),
                              args.repeats)
         single.append(t1)
         multi.append(t3)

@@ -101,9 +101,9 @@ def main(argv=None):
     print("-" * len(header))
     engine_times, reference_times, rel_diffs = [], [], []
     for label, structure, wavelet in all_cases:
-        t_eng, eng = median_time(lambda: rocking.simulate(structure, wavelet, t_end=t_end, rtol=RTOL),
+        t_eng, eng = median_time(lambda structure=structure, wavelet=wavelet: rocking.simulate(structure, wavelet, t_end=t_end, rtol=RTOL),
                                  args.repeats)
-        t_ref, ref = median_time(lambda: reference_simulate(structure, wavelet, t_end=t_end, rtol=RTOL),
+        t_ref, ref = median_time(lambda structure=structure, wavelet=wavelet: reference_simulate(structure, wavelet, t_end=t_end, rtol=RTOL),
                                  args.reference_repeats)
         a, b = eng.theta_max_over_alpha, ref.theta_max_over_alpha
         rel = abs(a - b) / max(abs(b), 1e-300) if (a or b) else 0.0

@@ -81,7 +81,7 @@ def run_simulations():
                     "n_steps": r.stats.get("n_steps"),
                 }
     # the linear oscillator under every excitation (no law applies)
-    for e_label, excitation, initial in excitations():
+    for e_label, excitation, _initial in excitations():
         if excitation is None:
             continue
         r = rocking.simulate(rocking.LinearOscillator(omega_n=6.0, zeta=ZETA), excitation)

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from . import symbols as S
-from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, time_derivative, tidy
+from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, tidy, time_derivative
 
 # Ground displacement and velocity appear in the kinematics and must drop out.
 _xg, _xg_d = sp.symbols("x_g x_g_d", real=True)
@@ -167,7 +167,7 @@ def derive_impact_maps():
     maps = []
     # rigid: an impulse along the corner-to-mass line removes the mass's velocity
     # component along that line (v+ = v- - mu d, v+ . d = 0).
-    eqs = list(v_plus - (v_minus - mu * d)) + [v_plus.dot(d)]
+    eqs = [*(v_plus - (v_minus - mu * d)), v_plus.dot(d)]
     sol = sp.solve(eqs, [up, tp, mu], dict=True)[0]
     maps.append(ImpactMap(
         "rigid",

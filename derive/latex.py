@@ -35,11 +35,11 @@ def pieces(model=None):
         ("contact_dimensional", "Full contact (dimensional)",
          rf"\ddot u = {_tex(dim.contact_forcing)}"),
         ("reactions_dimensional", "Corner reactions in full contact, per unit mass",
-         rf"\lambda_{{\mathrm{{right}}}} = {_tex(dim.reactions[1])}, \qquad "
-         rf"\lambda_{{\mathrm{{left}}}} = {_tex(dim.reactions[-1])}"),
+         (rf"\lambda_{{\mathrm{{right}}}} = {_tex(dim.reactions[1])}, \qquad "
+         rf"\lambda_{{\mathrm{{left}}}} = {_tex(dim.reactions[-1])}")),
         ("rocking_dimensionless",
-         r"Rocking on corner $s$ (dimensionless: $\tau = p t$, $\hat u = u/R_0$, "
-         r"$\Omega = \omega_n/p$, $a = \ddot u_g/g$)",
+         (r"Rocking on corner $s$ (dimensionless: $\tau = p t$, $\hat u = u/R_0$, "
+         r"$\Omega = \omega_n/p$, $a = \ddot u_g/g$)"),
          f"{_tex(dl.mass_matrix)} {_tex(sp.Matrix([S.uh_dd, S.th_dd]))} = {_tex(dl.forcing)}"),
         ("determinant", "Determinant of the mass matrix", rf"\det M = {_tex(dl.determinant)}"),
         ("uplift_guards", "Uplift guards (reaction over $g$ of the lifting corner)",
@@ -52,8 +52,8 @@ def pieces(model=None):
                 rf"\Delta E > 0 \iff {_tex(dl.momentum_gain_indicator)} < 0"))
     for name, h in m.housner.items():
         out.append((f"housner_{name}", f"Housner {name.replace('_', ' ')}",
-                    rf"p^2 = {_tex(h.p_squared)}, \quad \ddot\theta = {_tex(h.theta_dd)}, "
-                    rf"\quad r = {_tex(h.restitution)}"))
+                    (rf"p^2 = {_tex(h.p_squared)}, \quad \ddot\theta = {_tex(h.theta_dd)}, "
+                    rf"\quad r = {_tex(h.restitution)}")))
     return out
 
 

@@ -38,7 +38,7 @@ def lagrange_equations(lagrangian, rayleigh, coords, rates, accels, extra=()):
 def mass_matrix_form(residuals, accels):
     """Split residuals linear in the accelerations into M q'' = F; returns (M, F)."""
     M = sp.Matrix([[sp.diff(res, qdd) for qdd in accels] for res in residuals])
-    zero = {qdd: 0 for qdd in accels}
+    zero = dict.fromkeys(accels, 0)
     F = sp.Matrix([-res.subs(zero) for res in residuals])
     return M, F
 

@@ -148,7 +148,7 @@ def _velocity_at_zero(sym, rates, theta_rate, pivot):
             for u, ud, eta in zip(sym.uh, rates, sym.eta)]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def derive(n):
     """Derive the n-mass model (fast: about a second for n = 3); cached per n."""
     sym = multi_mass_symbols(n)
@@ -238,8 +238,8 @@ def derive(n):
                      for k in (1, -1)])
 
     impact, full, d_energy, assumptions = _impact_maps(sym, energy, contact_energy)
-    rigid_r = sp.factor_terms(_expand(impact["momentum"][1].subs({u: 0 for u in sym.uh})
-                                      .subs({ud: 0 for ud in sym.uh_d}) / S.th_d))
+    rigid_r = sp.factor_terms(_expand(impact["momentum"][1].subs(dict.fromkeys(sym.uh, 0))
+                                      .subs(dict.fromkeys(sym.uh_d, 0)) / S.th_d))
     return MultiMass(sym, J, M, F, D, rhs, sp.diag(*mu), contact_rhs, uplift, energy, contact_energy,
                      power, contact_power, ang, impact, full, d_energy, rigid_r, assumptions)
 

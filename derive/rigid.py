@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from . import symbols as S
-from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, time_derivative, tidy
+from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, tidy, time_derivative
 
 _xg, _xg_d = sp.symbols("x_g x_g_d", real=True)
 
@@ -53,7 +53,7 @@ def _rigid_body(I_over_R2):
 
 def derive_housner(name):
     """Derive Housner's model ``name`` ('point_mass' or 'rectangular_block')."""
-    I_c, X, Y, Xd, Yd, M, F = _rigid_body(INERTIA_OVER_R2[name])
+    I_c, _X, Y, Xd, Yd, M, F = _rigid_body(INERTIA_OVER_R2[name])
     R = sp.sqrt(S.H**2 + S.B**2)
     M = tidy(M)
     theta_dd = tidy(F / M)

@@ -1,44 +1,6 @@
 """Fitting the M&P wavelet (Eq. 3) to the velocity pulse of a record (paper Sect. 3.2.2).
 
-The procedure follows the paper, with its "by inspection" step replaced by a search:
-
-1. Initial estimates: A = +/-PGV, omega = 2 pi / T_p (Bray & Rodriguez-Marek
-   pulse period, :func:`rocking.intensity.pulse_period` by its literal "half-cycle"
-   rule, which the fits below were validated with); gamma, phi and t0 from
-   a coarse grid search (below).
-2. A first nonlinear least-squares fit (scipy.optimize.least_squares) of Eq. 3 to
-   the velocity over a broad window around the PGV that holds all the half
-   cycles of the pulse (default: t_PGV -/+ 2 T_p).
-3. Refits over the window of the fitted pulse itself, [t0 - pi gamma/omega,
-   t0 + pi gamma/omega] (Eq. 3), each starting from the last fit, until the
-   window stops moving (to 1e-3 of a sample).
-
-The grid search: for gamma in 1..4 (steps of 0.5), omega in 2 pi / T_p x
-{0.7, 1, 1.4} and t0 in t_PGV + T_p x [-0.75, 0.75] (13 values), the wavelet is
-linear in A cos(phi) and A sin(phi), so the best amplitude and phase of each
-grid point follow from a 2 x 2 linear least-squares solve; the grid point with
-the smallest residual over the broad window gives gamma, phi and t0, and the
-sign of its amplitude the sign of A = +/-PGV.
-
-Limits (measured on synthetic pulses, tests/test_fitting.py). omega and gamma are
-strongly correlated in Eq. 3 near gamma = 1 (correlation ~0.94 at phi = pi/4,
-approaching 1 near phi = pi/2). With 3 % white noise (of |A|) the scatter of
-gamma for short pulses near gamma = 1 (omega 5-10 rad/s) is 3-4 % (1 sd) at
-phi = pi/4, ~1.5 % at phi = 0 and ~30 % near phi = pi/2 (it scales with the
-noise; below 1 % for gamma > 2), with heavy tails: the least-squares valley
-curves toward a near twin, a wavelet with gamma < 1 (often at the bound 0.5), a
-lower omega and a larger A that matches the pulse to a fraction of a percent of
-its energy (at 1 % noise, errors of 15 linear sd, omega -19 %, gamma -27 %, were
-met at phi ~ 1). Two disturbances land the fit in the twin itself: content
-inside the pulse's band, which reaches ~(1 + 1/gamma) omega (a harmonic there
-moves the least-squares optimum; the velocity is fitted unfiltered, as in the
-paper), and, rarely, high-frequency content far above the band, whose zero
-crossings shorten the initial T_p (by ~10 % at 10 % of |A|), so that the single
-start from the coarse grid lies in the twin's basin (a local optimum, worse
-than the one at the truth).
-
-phi and phi + pi give one pulse with A of opposite sign: results are reported
-with phi in [-pi/8, 7 pi/8) and the sign carried by A (as the paper's Table 3 reports them).
+The procedure, its grid search and its measured limits are on the docs page docs/api/fitting.md.
 """
 
 from __future__ import annotations
@@ -93,7 +55,7 @@ class WaveletFit:
     window: tuple
     iterations: int
     converged: bool
-    second: "WaveletFit | None" = None
+    second: WaveletFit | None = None
 
     @property
     def period(self):
@@ -252,7 +214,7 @@ def fit_velocity(t, v, *, window=None, window_factor=2.0, initial=None, max_iter
     t_range = (t[0], t[-1])
     p = _least_squares(t[inside], v[inside], p, t_range)
     converged = False
-    for iteration in range(1, max_iterations + 1):
+    for iteration in range(1, max_iterations + 1):  # noqa: B007 (reported after the loop)
         lo, hi = mp_support(p[1], p[2], p[4])
         inside = (t >= lo) & (t <= hi)
         if inside.sum() < 8:

@@ -13,6 +13,7 @@ velocity), the choice is a keyword argument with the default documented.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import ClassVar
 
 import numpy as np
 from scipy.linalg import expm
@@ -384,10 +385,10 @@ class IntensityMeasures(Mapping):
     """
 
     #: The unit of each measure.
-    UNITS = {"pga_g": "g", "a_rms_g": "g", "miv": "m/s", "pgv": "m/s", "tm": "s", "tvs": "s", "tp": "s",
+    UNITS: ClassVar[dict[str, str]] = {"pga_g": "g", "a_rms_g": "g", "miv": "m/s", "pgv": "m/s", "tm": "s", "tvs": "s", "tp": "s",
              "arias": "m/s", "d5_95": "s"}
     #: What each measure is, for tables and plots.
-    LABELS = {"pga_g": "PGA", "a_rms_g": "a_rms (5-95 % window)", "miv": "MIV", "pgv": "PGV",
+    LABELS: ClassVar[dict[str, str]] = {"pga_g": "PGA", "a_rms_g": "a_rms (5-95 % window)", "miv": "MIV", "pgv": "PGV",
               "tm": "T_m (Rathje 1998)", "tvs": "T_vs (5 % PSV peak)", "tp": "T_p (Bray & Rodriguez-Marek 2004)",
               "arias": "Arias intensity", "d5_95": "D5-95"}
 

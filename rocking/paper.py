@@ -34,7 +34,7 @@ from .intensity import intensity_measures, pulse_period
 from .plotting import pyplot
 from .scaling import scale_record
 from .simulate import simulate
-from .structures import G, FlexibleStructure, LinearOscillator
+from .structures import FlexibleStructure, G, LinearOscillator
 
 #: The paper's structure (Sect. 3.1.1).
 P, ALPHA, OMEGA_N, ZETA = 1.0, 0.15, 10.0, 0.05

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from .excitations import MPWavelet
 from .fitting import WaveletFit, fit_wavelet
 from .records import Record
-from .structures import G, FlexibleStructure
+from .structures import FlexibleStructure, G
 
 __all__ = ["ScaledRecord", "scale_record", "pulse_groups"]
 

@@ -11,9 +11,10 @@ import textwrap
 import numpy as np
 import pytest
 
-from rocking._engine import layout as L
 from rocking import caches, sweep
 from rocking._engine import build as engine
+from rocking._engine import layout as L
+
 from cli_helper import run
 
 
@@ -249,7 +250,7 @@ def _copy_cache(built, tmp_path):
 
 def test_a_built_engine_loads_without_compiling_or_a_compiler(built, tmp_path):
     """Regression: every load ran `cc --version`, so a machine without cc could not simulate."""
-    cache, library, numbers = _copy_cache(built, tmp_path)
+    cache, _library, numbers = _copy_cache(built, tmp_path)
     # the same compiler name (it is part of the key), but nothing on PATH to run
     proc = _python(_RUN, cache, CC=os.environ.get("CC", "cc"), PATH=str(tmp_path / "empty"))
     assert proc.returncode == 0, proc.stderr

@@ -197,7 +197,7 @@ def exceedance_args(draw, files):
     table.pop("--omega-over-p"), table.pop("--amplitude"), table.pop("--workers")
     argv = ["exceedance", *_options(draw, table, ["--no-cache"], ["--omega-n-over-p", "--x", "--out"])]
     # the exceedance integrates over 20 bins: one grid point keeps it short
-    return argv + ["--omega-over-p", "2:2:1", "--amplitude", "0.8:0.8:1"]
+    return [*argv, "--omega-over-p", "2:2:1", "--amplitude", "0.8:0.8:1"]
 
 
 @st.composite

@@ -46,7 +46,7 @@ def test_envelope_refuses_a_number_without_a_unit():
 
 
 def test_simulate_scaled_record_matches_the_api(capsys):
-    status, out, _ = run(["simulate", "--json", "--record", RECORD, "--t-end", "8", "--scale-to-pga", "0.3"], capsys)
+    _status, out, _ = run(["simulate", "--json", "--record", RECORD, "--t-end", "8", "--scale-to-pga", "0.3"], capsys)
     d = json.loads(out)
     assert d["inputs"]["scale_to_pga"] == 0.3 and d["units"]["scale_to_pga"] == "g"
     structure = FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05)

@@ -6,10 +6,11 @@ import math
 
 import numpy as np
 import pytest
-from cli_helper import run
 
 import rocking as R
 from rocking._engine import layout as L
+
+from cli_helper import run
 
 GRID = ["--omega-over-p", "1:2:2", "--amplitude", "0.5:1:2"]
 
@@ -86,7 +87,7 @@ def test_bad_input_is_one_line_and_status_2_before_any_work(argv, message, tmp_p
     monkeypatch.setenv("ROCKING_CACHE", str(tmp_path / "cache-root"))
     (tmp_path / "file.txt").write_text("a file")
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
-    status, out, err = run(argv, capsys)
+    status, _out, err = run(argv, capsys)
     assert status == 2, err
     assert len(err.splitlines()) == 1 and message in err and "Traceback" not in err
     # before any work: no result, no sweep cache, no figure
@@ -98,7 +99,7 @@ def test_bad_input_is_one_line_and_status_2_before_any_work(argv, message, tmp_p
     ["simulate", "--wavelet", "1e300,4,1,0"],              # step size underflow
 ])
 def test_a_numerical_failure_is_one_line_and_status_1(argv, capsys):
-    status, out, err = run(argv, capsys)
+    status, _out, err = run(argv, capsys)
     assert status == 1 and len(err.splitlines()) == 1 and "failed:" in err and "integration failed" in err
 
 
@@ -108,21 +109,20 @@ def test_a_negative_grid_start_parses_as_a_value(tmp_path, capsys):
 
     assert _join_negative_values(["map", "--omega-n", "-5:50:10", "--x", "-1,2", "--", "-3"]) == \
         ["map", "--omega-n=-5:50:10", "--x=-1,2", "--", "-3"]
-    status, out, err = run(["simulate", "--wavelet", "-0.3,4,1,0", "--json"], capsys)  # a negative A: a value
+    status, _out, err = run(["simulate", "--wavelet", "-0.3,4,1,0", "--json"], capsys)  # a negative A: a value
     assert status == 0, err
 
 
 def test_plot_writes_the_file_it_names(tmp_path, capsys):
     """Regression: `--plot DIR` wrote DIR.png and printed DIR; a name without an extension too."""
     path = tmp_path / "history.png"
-    status, out, err = run(["simulate", "--plot", str(path)], capsys)
+    status, out, _err = run(["simulate", "--plot", str(path)], capsys)
     assert status == 0 and path.is_file() and f"figure: {path}" in out
     assert sorted(p.name for p in tmp_path.iterdir()) == ["history.png"]
 
 
 def test_sweep_warnings_are_one_line(tmp_path, capsys, monkeypatch):
     from rocking import sweep
-    from rocking._engine import build as engine
 
     real = sweep._run_chunk
 
@@ -132,7 +132,7 @@ def test_sweep_warnings_are_one_line(tmp_path, capsys, monkeypatch):
         return sums
 
     monkeypatch.setattr(sweep, "_run_chunk", one_fails)
-    status, out, err = run(["map", "--bin", "1A", "--omega-n-over-p", "4", "--out", str(tmp_path / "m.nc"),
+    status, _out, err = run(["map", "--bin", "1A", "--omega-n-over-p", "4", "--out", str(tmp_path / "m.nc"),
                             "--no-cache", *GRID], capsys)
     assert status == 0 and len(err.splitlines()) == 1 and "warning: " in err and "cases failed" in err
 

@@ -90,7 +90,7 @@ def test_uplift_guards_equal_closed_form(model):
     # The two reactions carry the weight.
     assert sp.simplify(lam[1] + lam[-1] - g) == 0
     # Dimensionless guards are the same reactions over g.
-    right, left = model.dimensionless.uplift_guards
+    right, _left = model.dimensionless.uplift_guards
     closed = (sp.sin(S.alpha) - S.uh - sp.cos(S.alpha) * (S.Omega**2 * S.uh + 2 * z * S.Omega * S.uh_d))
     assert sp.simplify(right * 2 * sp.sin(S.alpha) - closed) == 0
 

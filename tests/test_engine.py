@@ -2,10 +2,9 @@
 
 import math
 import os
+import re
 import subprocess
 import sys
-
-import re
 
 import casadi as ca
 import numpy as np
@@ -13,8 +12,8 @@ import pytest
 
 import rocking as R
 import rocking.generated as generated
-from rocking._engine import layout as L
 from rocking._engine import build as engine
+from rocking._engine import layout as L
 from rocking.generated import models as tables
 
 
@@ -113,8 +112,8 @@ def test_canary_codegen_signature_of_sx_functions():
     fn = generated.BUILDERS["flexible_rhs"]()
     cg.add(fn)
     code = cg.dump()
-    assert "int flexible_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, " \
-           "int mem)" in code
+    assert ("int flexible_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, "
+            "int mem)") in code
     for name in engine.KERNELS:
         f = generated.BUILDERS[name]()
         assert f.sz_w() <= L.WORK and f.sz_iw() <= L.IWORK, name

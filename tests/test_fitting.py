@@ -168,7 +168,7 @@ def test_high_frequency_content_shortens_the_initial_period():
     # the fit ends in the twin at the bound gamma = 0.5, omega 0.47 of the truth: a local optimum,
     # worse than the one at the truth. Without the content the pulse is recovered. About 1 draw in
     # 1500 of the recovery test (gamma 1.4-1.6, phi near pi/2) can meet this.
-    from rocking.intensity import _velocity_pulse_period     # the T_p fit_velocity starts from
+    from rocking.intensity import _velocity_pulse_period  # the T_p fit_velocity starts from
     A, w, g, p, lead, multiple, seed = 1.0505, 2.1802, 1.5897, 1.5284, 5.1867, 8.0015, 1428662122
     t, truth, t0 = _synthetic(A, w, g, p, lead)
     noise = NOISE * abs(A) * np.random.default_rng(seed).standard_normal(t.size)
@@ -217,7 +217,7 @@ def test_quality_of_fit_definitions():
     ep, eth = quality_of_fit(t, v, 0.5, 2.0, 2.0, 0.0, 8.0)
     assert ep == pytest.approx(0.25, rel=1e-12) and eth == pytest.approx(0.25, rel=1e-9)
     # Energy outside the pulse window lowers Eth but not Ep.
-    lo, hi = mp_support(2.0, 2.0, 8.0)
+    _lo, hi = mp_support(2.0, 2.0, 8.0)
     v2 = v + np.where(t > hi + 1, 0.3, 0.0)
     ep2, eth2 = quality_of_fit(t, v2, 0.5, 2.0, 2.0, 0.0, 8.0)
     assert ep2 == pytest.approx(ep, rel=1e-12) and eth2 < eth

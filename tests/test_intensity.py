@@ -163,7 +163,7 @@ def test_intensity_measures_are_labelled_with_units(rinaldi):
     assert dict(d) == d.as_dict() and {**d}["tm"] == d.tm
     assert rinaldi.name in repr(d) and "m/s" in repr(d)
     with pytest.raises(AttributeError, match="no measure"):
-        d.sa_1s
+        _ = d.sa_1s
     with pytest.raises(TypeError):
         d["pgv"] = 1.0                              # read only
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rocking import MPWavelet, FlexibleStructure, RigidBlock, G, maps, simulate
+from rocking import FlexibleStructure, G, MPWavelet, RigidBlock, maps, simulate
 from rocking.cli_maps import parse_grid
 from rocking.fitting import GAMMA_BINS, PHI_BINS, pulse_bin
 
@@ -38,7 +38,7 @@ def test_twenty_bins_with_their_representative_wavelets():
 
 @pytest.mark.parametrize("bad", ["6A", "1E", "", None])
 def test_unknown_bin_is_a_clear_error(bad):
-    with pytest.raises(ValueError, match="bin|shape"):
+    with pytest.raises(ValueError, match=r"bin|shape"):
         maps.wavelet_shape(bad)
 
 

@@ -289,7 +289,7 @@ def test_cli_simulates_a_multi_mass_structure(capsys):
 def test_cli_refuses_bad_multi_mass_input(capsys, argv, message):
     from cli_helper import run
 
-    status, out, err = run(["simulate", "--model", "multi-mass", *argv], capsys)
+    status, _out, err = run(["simulate", "--model", "multi-mass", *argv], capsys)
     assert status == 2 and message in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
 
@@ -371,7 +371,7 @@ def test_four_masses_derived_full_contact_frequencies_are_the_eigenvalues_of_K_a
     mu = [m / M_total for m in masses]
     h_c = sum(m * h for m, h in zip(mu, heights))
     values = {S.alpha: 0.2, **dict(zip(sym.mu, mu)), **{e: h / h_c for e, h in zip(sym.eta, heights)},
-              **dict(zip(sym.kappa, [ki / M_total for ki in k])), **{c: 0 for c in sym.c}}
+              **dict(zip(sym.kappa, [ki / M_total for ki in k])), **dict.fromkeys(sym.c, 0)}
     u_dd = sp.Matrix(mm.contact_rhs[5:9])
     jac = np.array(u_dd.jacobian(sp.Matrix(sym.uh)).subs(values), dtype=float)  # -M^-1 K (p = 1)
     K, M = _shear_building(masses, k)

@@ -1,7 +1,6 @@
 """`rocking paper`: each figure type is drawn from the toolkit and reports what it found."""
 
 import json
-import math
 
 import numpy as np
 import pytest

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rocking.records import G, P695_SETS, Record, list_records, load
+from rocking.records import P695_SETS, G, Record, list_records, load
 
 DATA = Path(__file__).parent / "data"
 # The values written in every tests/data/*.AT2 fixture [g].
@@ -182,7 +182,7 @@ def test_from_arrays_units_and_time():
     r = Record.from_arrays([2.0, 2.1, 2.2], [0.0, 1.0, 0.0], units="m/s^2")
     np.testing.assert_allclose(r.acceleration, [0.0, 1.0, 0.0])
     assert r.t_start == 2.0 and r.dt == pytest.approx(0.1)
-    with pytest.raises(ValueError, match="sample 2: time 2.05 s does not increase"):
+    with pytest.raises(ValueError, match=r"sample 2: time 2\.05 s does not increase"):
         Record.from_arrays([2.0, 2.1, 2.05], [0, 1, 0])
     np.testing.assert_allclose(Record.from_arrays(0.01, [0, 100], units="cm/s2").acceleration, [0, 1])
     with pytest.raises(ValueError, match="unknown acceleration unit 'in/s2'"):
@@ -302,5 +302,5 @@ def test_a_unit_for_a_file_that_gives_its_own_is_refused(tmp_path):
     path = _write(tmp_path, "chan1.V2", CSMIP_V2)
     with pytest.raises(ValueError, match="gives its own units"):
         load(path, units="g")
-    with pytest.raises(ValueError, match="CSMIP .V1 file"):
+    with pytest.raises(ValueError, match=r"CSMIP \.V1 file"):
         load(_write(tmp_path, "chan1.V1", CSMIP_V2))

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 
 import rocking as R
+
 import strategies as rst
 
 G = 9.81

@@ -10,8 +10,15 @@ import pytest
 from rocking import FlexibleStructure, LinearOscillator, MPWavelet, RectangularPulse, simulate
 from rocking.cli_spectra import parse_range
 from rocking.records import load
-from rocking.spectra import (DEFAULT_OMEGA_N, capped_demand, kendall_table, linear_spectrum, record_wavelet_spectra,
-                             rocking_spectrum, spectral_demand_measure)
+from rocking.spectra import (
+    DEFAULT_OMEGA_N,
+    capped_demand,
+    kendall_table,
+    linear_spectrum,
+    record_wavelet_spectra,
+    rocking_spectrum,
+    spectral_demand_measure,
+)
 
 from cli_helper import run
 
@@ -146,7 +153,7 @@ def test_linear_spectrum_equals_the_engine_on_a_record(record):
     omega_n = np.array([3.0, 10.0, 40.0])
     u_max = linear_spectrum(record, omega_n, ZETA)
     for w, u in zip(omega_n, u_max):
-        n = record.acceleration.size + int(math.ceil(2 * math.pi / w / record.dt)) + 1
+        n = record.acceleration.size + math.ceil(2 * math.pi / w / record.dt) + 1
         t = record.dt * np.arange(n)
         response = simulate(LinearOscillator(w, ZETA), record, t_eval=t, t_end=float(t[-1]))
         assert np.max(np.abs(response.u)) == pytest.approx(u, rel=1e-5)

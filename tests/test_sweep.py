@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import rocking as R
-from rocking._engine import layout as L
 from rocking import sweep
 from rocking._engine import build as engine
+from rocking._engine import layout as L
 
 G = 9.81
 
