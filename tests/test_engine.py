@@ -9,11 +9,13 @@ import sys
 import casadi as ca
 import numpy as np
 import pytest
+import sympy as sp
 
 import rocking as R
 import rocking.generated as generated
 from rocking._engine import build as engine
 from rocking._engine import layout as L
+from rocking.derive.printer import casadi_code
 from rocking.generated import models as tables
 
 
@@ -127,14 +129,32 @@ def test_canary_if_else_does_not_leak_the_unused_branch():
     assert float(a) == 0.0 and float(b) == 2.0
 
 
-def test_canary_math_sin_on_a_casadi_symbol():
-    """model.md section 9: math.sin on an SX symbol does not build sin(x); our printer emits ca.sin."""
-    x = ca.SX.sym("x")
+def _math_sin_gives_no_number(symbol):
+    """True when ``math.sin(symbol)`` refuses the symbol or gives nan: math.sin converts its
+    argument with float(), which CasADi answers with nan for a free symbol. The danger is a
+    CasADi that converts a symbol to a finite number (0, say): math.sin would then give a
+    plausible, silently wrong constant instead of sin(x)."""
     try:
-        value = math.sin(x)
+        value = math.sin(symbol)
     except TypeError:
-        return  # refused outright: also safe
-    assert not isinstance(value, ca.SX) or not math.isfinite(float(value))
+        return True  # refused outright: also safe
+    return math.isnan(value)
+
+
+def test_canary_math_sin_on_a_casadi_symbol():
+    """model.md section 9: math.sin on an SX symbol does not build sin(x) (it gives nan); our
+    printer emits ca.sin, which does."""
+    x = ca.SX.sym("x")
+    assert _math_sin_gives_no_number(x)
+    built = eval(casadi_code(sp.sin(sp.Symbol("x"))), {"ca": ca, "x": x})
+    assert isinstance(built, ca.SX)
+    assert float(ca.Function("f", [x], [built])(0.3)) == pytest.approx(math.sin(0.3), rel=1e-15)
+
+
+def test_canary_math_sin_check_fails_when_symbols_become_numbers(monkeypatch):
+    """The canary's check fails when CasADi converts a symbol to a finite number."""
+    monkeypatch.setattr(ca.SX, "__float__", lambda self: 0.0)
+    assert not _math_sin_gives_no_number(ca.SX.sym("x"))
 
 
 def test_canary_generated_c_agrees_with_the_virtual_machine():

@@ -1,5 +1,6 @@
 """simulate(): analytic oracles (model.md section 8), similitude, energy at impacts, the rigid limit."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -216,13 +217,38 @@ def test_energy_audit_residual_is_small(law, alpha, omega_n_over_p, zeta, omega_
     assert np.max(np.abs(balance)) <= AUDIT_BOUND * max(np.max(r.energy), 1e-30) * 1.0001
 
 
+def _assert_energy_gains_flagged(response):
+    """Every impact that gains energy is flagged, the summary counts them, and there is at least
+    one: without that, the first two checks would pass on a run with no gain at all."""
+    gains = [e for e in response.impacts if e.energy_after > e.energy_before]
+    assert gains, "no impact gained energy: this case no longer exercises the flag"
+    assert [e.energy_gain for e in gains] == [True] * len(gains)
+    assert response.summary()["n_energy_gaining_impacts"] == len(gains)
+
+
+def _momentum_gain_case(impact="momentum"):
+    """u' opposing a slow rotation: about half of its 269 impacts gain energy under `momentum`."""
+    s = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 4.0, 0.0)
+    return R.simulate(s, _wavelet(1.2, 6.0, 2.0, 0.5, s), impact=impact, rtol=1e-8)
+
+
 def test_momentum_law_reports_energy_gain():
     """u' opposing a slow rotation gains energy under `momentum`: such impacts are flagged."""
-    s = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 4.0, 0.0)
-    r = R.simulate(s, _wavelet(1.2, 6.0, 2.0, 0.5, s), impact="momentum", rtol=1e-8)
-    gains = [e for e in r.impacts if e.energy_after > e.energy_before]
-    assert [e.energy_gain for e in gains] == [True] * len(gains)
-    assert r.summary()["n_energy_gaining_impacts"] == len(gains)
+    _assert_energy_gains_flagged(_momentum_gain_case())
+
+
+@pytest.mark.parametrize("breakage", ["flags cleared", "no gain"])
+def test_momentum_law_energy_gain_check_fails_when_the_property_breaks(breakage):
+    """The check above fails when the flag is lost (the events' flags cleared, as an engine that
+    stopped reporting them would give) and when the case gains nothing (the `rigid` law, which
+    never gains energy), so that it cannot pass vacuously."""
+    if breakage == "flags cleared":
+        r = _momentum_gain_case()
+        r.events[:] = [dataclasses.replace(e, energy_gain=False) for e in r.events]
+    else:
+        r = _momentum_gain_case(impact="rigid")
+    with pytest.raises(AssertionError):
+        _assert_energy_gains_flagged(r)
 
 
 # --- The rigid limit -------------------------------------------------------------
