@@ -8,10 +8,14 @@ excitation (the ends of a pulse, from its generated support, and every sample of
 record).
 """
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from . import wavelet
 from .structures import is_real
@@ -19,14 +23,14 @@ from .structures import is_real
 __all__ = ["GroundAcceleration", "MPWavelet", "SinePulse", "CosinePulse", "RectangularPulse"]
 
 
-def _finite(name, value, what):
+def _finite(name: str, value: Any, what: str) -> float:
     """``value`` as a Python float [same unit], or ValueError unless it is a finite real number."""
     if not (is_real(value) and math.isfinite(value)):
         raise ValueError(f"{what}: {name} must be a finite number, got {value!r}")
     return float(value)
 
 
-def _set_finite(obj, names):
+def _set_finite(obj: Any, names: tuple[str, ...]) -> None:
     """Check the fields ``names`` of a frozen dataclass with :func:`_finite` and store them as
     floats (a numpy float32 would otherwise carry its precision into every later product)."""
     for name in names:
@@ -38,20 +42,47 @@ class Excitation:
 
     name = "excitation"
 
-    def acceleration(self, t):
-        """Ground acceleration [m/s^2] at times t [s]."""
+    def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
+        """Ground acceleration, positive towards +x.
+
+        Parameters
+        ----------
+        t : array_like
+            Times [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            Ground acceleration at ``t`` [m/s^2].
+        """
         raise NotImplementedError
 
     @property
-    def end(self):
+    def end(self) -> float:
         """Time after which the ground is at rest [s]."""
         raise NotImplementedError
 
 
 
-def as_excitation(excitation):
-    """``excitation`` itself if it is an Excitation, a Record's ground acceleration if it has an
-    ``as_ground_acceleration()`` method; otherwise a ValueError that says what is accepted."""
+def as_excitation(excitation: Any) -> Excitation:
+    """An excitation for the engine, from an Excitation or a Record.
+
+    Parameters
+    ----------
+    excitation : Excitation or Record
+        An Excitation (returned as it is) or an object with an ``as_ground_acceleration()``
+        method (a :class:`rocking.records.Record`: its ground acceleration [m/s^2]).
+
+    Returns
+    -------
+    Excitation
+        The excitation.
+
+    Raises
+    ------
+    ValueError
+        For anything else, saying what is accepted.
+    """
     if isinstance(excitation, Excitation):
         return excitation
     if hasattr(excitation, "as_ground_acceleration"):
@@ -65,12 +96,15 @@ class GroundAcceleration(Excitation):
 
     Parameters
     ----------
-    t : sample times [s], uniformly spaced and increasing
-    a : ground acceleration at those times [m/s^2]
-    name : a label for plots and reports
+    t : array_like
+        Sample times, uniformly spaced and increasing [s].
+    a : array_like
+        Ground acceleration at those times [m/s^2].
+    name : str
+        A label for plots and reports.
     """
 
-    def __init__(self, t, a, name="record"):
+    def __init__(self, t: ArrayLike, a: ArrayLike, name: str = "record") -> None:
         t = np.asarray(t, dtype=float)
         a = np.asarray(a, dtype=float)
         if t.ndim != 1 or a.ndim != 1 or len(t) != len(a):
@@ -93,15 +127,14 @@ class GroundAcceleration(Excitation):
                              "sample to sample); resample the record, e.g. with numpy.interp")
         self.t, self.a, self.name, self.dt = t, a, name, step
 
-    def acceleration(self, t):
-        return np.interp(t, self.t, self.a, left=0.0, right=0.0)
+    def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
+        return np.interp(np.asarray(t, dtype=float), self.t, self.a, left=0.0, right=0.0)
 
     @property
-    def end(self):
+    def end(self) -> float:
         return float(self.t[-1])
 
-
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"GroundAcceleration({self.name!r}, {len(self.t)} samples, dt = {self.dt:g} s)"
 
 
@@ -111,20 +144,25 @@ class MPWavelet(Excitation):
 
     Parameters
     ----------
-    A : velocity amplitude [m/s] (its sign is the sign of the pulse)
-    omega : frequency of the harmonic [rad/s]
-    gamma : number of half cycles, > 0 [-]
-    phi : phase [rad]
-    t0 : centre of the envelope [s]; default pi gamma / omega, so that the pulse starts at t = 0
+    A : float
+        Velocity amplitude; its sign is the sign of the pulse [m/s].
+    omega : float
+        Frequency of the harmonic [rad/s].
+    gamma : float
+        Number of half cycles, > 0 [-].
+    phi : float
+        Phase [rad].
+    t0 : float, optional
+        Centre of the envelope [s]; by default pi gamma / omega, so that the pulse starts at t = 0.
     """
 
     A: float
     omega: float
     gamma: float
     phi: float
-    t0: float = None
+    t0: float = None  # type: ignore[assignment]  # None: filled in by __post_init__
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _set_finite(self, ("A", "omega", "gamma", "phi") + (("t0",) if self.t0 is not None else ()))
         if self.t0 is None:
             object.__setattr__(self, "t0", math.pi * self.gamma / self.omega if self.omega > 0 else 0.0)
@@ -132,26 +170,47 @@ class MPWavelet(Excitation):
 
     name = "M&P wavelet"
 
-    def velocity(self, t):
-        """Ground velocity [m/s]."""
+    def velocity(self, t: ArrayLike) -> NDArray[np.float64]:
+        """Ground velocity.
+
+        Parameters
+        ----------
+        t : array_like
+            Times [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            Ground velocity at ``t`` [m/s].
+        """
         return wavelet.mp_velocity(t, self.A, self.omega, self.gamma, self.phi, self.t0)
 
-    def acceleration(self, t):
+    def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
         return wavelet.mp_acceleration(t, self.A, self.omega, self.gamma, self.phi, self.t0)
 
-    def displacement(self, t):
-        """Ground displacement [m], zero before the pulse."""
+    def displacement(self, t: ArrayLike) -> NDArray[np.float64]:
+        """Ground displacement, zero before the pulse.
+
+        Parameters
+        ----------
+        t : array_like
+            Times [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            Ground displacement at ``t`` [m].
+        """
         return wavelet.mp_displacement(t, self.A, self.omega, self.gamma, self.phi, self.t0)
 
     @property
-    def support(self):
+    def support(self) -> tuple[float, float]:
         """(start, end) of the pulse [s]."""
         return wavelet.mp_support(self.omega, self.gamma, self.t0)
 
     @property
-    def end(self):
+    def end(self) -> float:
         return self.support[1]
-
 
 
 @dataclass(frozen=True)
@@ -159,53 +218,76 @@ class _OnePeriodPulse(Excitation):
     amplitude: float
     omega: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _set_finite(self, ("amplitude", "omega"))
         if self.omega <= 0:
             raise ValueError(f"{type(self).__name__}: omega must be > 0 [rad/s], got {self.omega!r}")
 
     @property
-    def end(self):
+    def end(self) -> float:
         return 2 * math.pi / self.omega
 
-    def _shape(self, x):
+    def _shape(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         raise NotImplementedError
 
-    def acceleration(self, t):
+    def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
         t = np.asarray(t, dtype=float)
         inside = (t >= 0) & (t <= self.end)
         return np.where(inside, self.amplitude * self._shape(self.omega * t), 0.0)
 
 
-
 class SinePulse(_OnePeriodPulse):
-    """a_p sin(omega t) for 0 <= t <= 2 pi / omega. amplitude a_p [m/s^2], omega [rad/s]."""
+    """One period of a sine, a_p sin(omega t) for 0 <= t <= 2 pi / omega.
+
+    Parameters
+    ----------
+    amplitude : float
+        a_p [m/s^2].
+    omega : float
+        Circular frequency, > 0 [rad/s].
+    """
 
     _kind = "sine_pulse"
     name = "sine pulse"
 
-    def _shape(self, x):
+    def _shape(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.sin(x)
 
 
 class CosinePulse(_OnePeriodPulse):
-    """a_p cos(omega t) for 0 <= t <= 2 pi / omega. amplitude a_p [m/s^2], omega [rad/s]."""
+    """One period of a cosine, a_p cos(omega t) for 0 <= t <= 2 pi / omega.
+
+    Parameters
+    ----------
+    amplitude : float
+        a_p [m/s^2].
+    omega : float
+        Circular frequency, > 0 [rad/s].
+    """
 
     _kind = "cosine_pulse"
     name = "cosine pulse"
 
-    def _shape(self, x):
+    def _shape(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.cos(x)
 
 
 @dataclass(frozen=True)
 class RectangularPulse(Excitation):
-    """A constant ground acceleration ``amplitude`` [m/s^2] for 0 <= t < ``duration`` [s]."""
+    """A constant ground acceleration for 0 <= t < ``duration``.
+
+    Parameters
+    ----------
+    amplitude : float
+        Ground acceleration [m/s^2].
+    duration : float
+        Duration, > 0 [s].
+    """
 
     amplitude: float
     duration: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _set_finite(self, ("amplitude", "duration"))
         if self.duration <= 0:
             raise ValueError(f"RectangularPulse: duration must be > 0 [s], got {self.duration!r}")
@@ -213,10 +295,10 @@ class RectangularPulse(Excitation):
     name = "rectangular pulse"
 
     @property
-    def end(self):
+    def end(self) -> float:
         return self.duration
 
-    def acceleration(self, t):
+    def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
         t = np.asarray(t, dtype=float)
         return np.where((t >= 0) & (t < self.duration), self.amplitude, 0.0)
 

@@ -9,12 +9,32 @@ engine; the tests check that the two agree.
 """
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["mp_velocity", "mp_acceleration", "mp_displacement", "mp_support", "validate_mp"]
 
 
-def validate_mp(A, omega, gamma, phi, t0=0.0):
-    """Raise ValueError naming the first bad M&P parameter."""
+def validate_mp(A: float, omega: float, gamma: float, phi: float, t0: float = 0.0) -> None:
+    """Raise ValueError naming the first bad M&P parameter.
+
+    Parameters
+    ----------
+    A : float
+        Velocity amplitude [m/s].
+    omega : float
+        Circular frequency, > 0 [rad/s].
+    gamma : float
+        Oscillatory character (number of half cycles), > 0 [-].
+    phi : float
+        Phase [rad].
+    t0 : float
+        Time of the envelope's peak [s].
+
+    Raises
+    ------
+    ValueError
+        When a parameter is not finite, or omega or gamma is not > 0.
+    """
     for name, value in (("A", A), ("omega", omega), ("gamma", gamma), ("phi", phi), ("t0", t0)):
         if not np.isfinite(value):
             raise ValueError(f"M&P wavelet: {name} must be a finite number, got {value!r}")
@@ -24,25 +44,86 @@ def validate_mp(A, omega, gamma, phi, t0=0.0):
         raise ValueError(f"M&P wavelet: gamma must be > 0 (number of half cycles), got {gamma!r}")
 
 
-def mp_support(omega, gamma, t0=0.0):
-    """(start, end) of the pulse [s]: t0 -/+ pi gamma / omega, from the generated support of the
-    wavelet (derive/excitation.py's Piecewise), taken with p = 1 rad/s so that tau = t."""
+def mp_support(omega: float, gamma: float, t0: float = 0.0) -> tuple[float, float]:
+    """The support of the pulse, t0 -/+ pi gamma / omega.
+
+    Taken from the generated support of the wavelet (derive/excitation.py's Piecewise), with
+    p = 1 rad/s so that tau = t.
+
+    Parameters
+    ----------
+    omega : float
+        Circular frequency [rad/s].
+    gamma : float
+        Oscillatory character [-].
+    t0 : float
+        Time of the envelope's peak [s].
+
+    Returns
+    -------
+    tuple of float
+        (start, end) of the pulse [s].
+    """
     from ._engine.encoder import pulse_support
 
     start, end = pulse_support("mp_wavelet", [[1.0, omega, gamma, 0.0, t0]])[0]
     return float(start), float(end)
 
 
-def mp_velocity(t, A, omega, gamma, phi, t0=0.0):
-    """Ground velocity of the M&P wavelet [m/s] at times t [s]; A [m/s], omega [rad/s], phi [rad]."""
+def mp_velocity(t: ArrayLike, A: float, omega: float, gamma: float, phi: float,
+                t0: float = 0.0) -> NDArray[np.float64]:
+    """Ground velocity of the M&P wavelet (Eq. 3).
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s].
+    A : float
+        Velocity amplitude [m/s].
+    omega : float
+        Circular frequency [rad/s].
+    gamma : float
+        Oscillatory character [-].
+    phi : float
+        Phase [rad].
+    t0 : float
+        Time of the envelope's peak [s].
+
+    Returns
+    -------
+    numpy.ndarray
+        Ground velocity at ``t`` [m/s], 0 outside the pulse.
+    """
     x = np.asarray(t, dtype=float) - t0
     inside = np.abs(x) < np.pi * gamma / omega
     v = A / 2 * (1 + np.cos(omega * x / gamma)) * np.cos(omega * x + phi)
     return np.where(inside, v, 0.0)
 
 
-def mp_acceleration(t, A, omega, gamma, phi, t0=0.0):
-    """Ground acceleration of the M&P wavelet [m/s^2]: the exact time derivative of the velocity."""
+def mp_acceleration(t: ArrayLike, A: float, omega: float, gamma: float, phi: float,
+                    t0: float = 0.0) -> NDArray[np.float64]:
+    """Ground acceleration of the M&P wavelet: the exact time derivative of the velocity.
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s].
+    A : float
+        Velocity amplitude [m/s].
+    omega : float
+        Circular frequency [rad/s].
+    gamma : float
+        Oscillatory character [-].
+    phi : float
+        Phase [rad].
+    t0 : float
+        Time of the envelope's peak [s].
+
+    Returns
+    -------
+    numpy.ndarray
+        Ground acceleration at ``t`` [m/s^2], 0 outside the pulse.
+    """
     x = np.asarray(t, dtype=float) - t0
     inside = np.abs(x) < np.pi * gamma / omega
     a = -A * omega / 2 * (np.sin(omega * x / gamma) / gamma * np.cos(omega * x + phi)
@@ -56,8 +137,30 @@ def _int_cos(k, phi, x0, x):
     return np.cos(k * (x + x0) / 2 + phi) * (x - x0) * np.sinc(k * half / np.pi)
 
 
-def mp_displacement(t, A, omega, gamma, phi, t0=0.0):
-    """Ground displacement of the M&P wavelet [m], zero before the pulse, constant after it."""
+def mp_displacement(t: ArrayLike, A: float, omega: float, gamma: float, phi: float,
+                    t0: float = 0.0) -> NDArray[np.float64]:
+    """Ground displacement of the M&P wavelet: the exact integral of the velocity.
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s].
+    A : float
+        Velocity amplitude [m/s].
+    omega : float
+        Circular frequency [rad/s].
+    gamma : float
+        Oscillatory character [-].
+    phi : float
+        Phase [rad].
+    t0 : float
+        Time of the envelope's peak [s].
+
+    Returns
+    -------
+    numpy.ndarray
+        Ground displacement at ``t`` [m]: zero before the pulse, constant after it.
+    """
     x = np.asarray(t, dtype=float) - t0
     half = np.pi * gamma / omega
     xc = np.clip(x, -half, half)
