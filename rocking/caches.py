@@ -13,6 +13,7 @@ import shutil
 import stat
 import tempfile
 from pathlib import Path
+from typing import Any
 
 __all__ = ["cache_root", "cache_info", "clear_cache", "atomic_write", "CACHE_KINDS"]
 
@@ -24,9 +25,15 @@ os.umask(_UMASK)
 CACHE_KINDS = {"engine": "compiled engine builds", "sweeps": "sweep chunks"}
 
 
-def cache_root():
-    """Directory of the on-disk caches [path]: $ROCKING_CACHE, else the platform's user cache
-    folder for rocking (platformdirs). Always absolute; not created here."""
+def cache_root() -> Path:
+    """The folder of the on-disk caches.
+
+    Returns
+    -------
+    pathlib.Path
+        ``$ROCKING_CACHE``, else the platform's user cache folder for rocking (platformdirs);
+        always absolute, not created here.
+    """
     root = os.environ.get("ROCKING_CACHE", "").strip()
     if root:
         return Path(root).expanduser().absolute()
@@ -35,11 +42,21 @@ def cache_root():
     return Path(platformdirs.user_cache_dir("rocking", appauthor=False)).absolute()
 
 
-def atomic_write(path, data, make_parents=True):
-    """Write ``data`` [bytes] to ``path`` so that a reader, a crash or a power loss sees the old
-    file or the whole new one: a unique temporary name in the same folder, fsync, rename, then
-    fsync of the folder (so that the rename itself survives a power loss). The folder is
-    created if ``make_parents``, else it must exist (FileNotFoundError)."""
+def atomic_write(path: str | Path, data: bytes, make_parents: bool = True) -> None:
+    """Write a file so that a reader, a crash or a power loss sees the old file or the whole new one.
+
+    A unique temporary name in the same folder, fsync, rename, then fsync of the folder (so
+    that the rename itself survives a power loss).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    data : bytes
+        Its new contents.
+    make_parents : bool
+        Create the folder if needed; else it must exist (FileNotFoundError).
+    """
     path = Path(path)
     if path.is_dir():
         raise IsADirectoryError(f"{path} is a folder, not a file")
@@ -60,7 +77,7 @@ def atomic_write(path, data, make_parents=True):
     _fsync_dir(path.parent)
 
 
-def _fsync_dir(directory):
+def _fsync_dir(directory: Path) -> None:
     try:
         fd = os.open(directory, os.O_RDONLY)
     except OSError:
@@ -73,7 +90,7 @@ def _fsync_dir(directory):
         os.close(fd)
 
 
-def _tree_size(path):
+def _tree_size(path: Path) -> tuple[int, int]:
     """(number of files, bytes) under ``path``, not following symbolic links."""
     n_files, n_bytes = 0, 0
     for dirpath, _dirs, files in os.walk(path):
@@ -87,12 +104,23 @@ def _tree_size(path):
     return n_files, n_bytes
 
 
-def cache_info(root=None):
-    """What the caches hold: a dict with ``root`` [str], ``exists`` [bool], ``total_bytes`` [B]
-    and ``entries``, one per folder under the root: name, kind (what it is), files, bytes [B].
-    For the engine, ``builds`` lists each build's key and the compiler that made it."""
+def cache_info(root: str | Path | None = None) -> dict[str, Any]:
+    """What the caches hold.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path, optional
+        The cache folder; by default :func:`cache_root`.
+
+    Returns
+    -------
+    dict
+        ``root`` (str), ``exists`` (bool), ``total_bytes`` [B] and ``entries``, one per folder
+        under the root: name, kind (what it is), files, bytes [B]. For the engine, ``builds``
+        lists each build's key and the compiler that made it.
+    """
     root = Path(root) if root is not None else cache_root()
-    out = {"root": str(root), "exists": root.is_dir(), "entries": [], "total_bytes": 0}
+    out: dict[str, Any] = {"root": str(root), "exists": root.is_dir(), "entries": [], "total_bytes": 0}
     if not out["exists"]:
         return out
     for child in sorted(root.iterdir()):
@@ -100,7 +128,7 @@ def cache_info(root=None):
             n_files, n_bytes = _tree_size(child)
         else:
             n_files, n_bytes = 1, (child.lstat().st_size if child.is_file() and not child.is_symlink() else 0)
-        entry = {"name": child.name, "kind": CACHE_KINDS.get(child.name, "not made by rocking"),
+        entry: dict[str, Any] = {"name": child.name, "kind": CACHE_KINDS.get(child.name, "not made by rocking"),
                  "files": n_files, "bytes": n_bytes}
         if child.name == "engine" and child.is_dir():
             entry["builds"] = [{"key": build.name, "compiler": _read_text(build / "compiler.txt")}
@@ -110,7 +138,7 @@ def cache_info(root=None):
     return out
 
 
-def _read_text(path, limit=200):
+def _read_text(path: Path, limit: int = 200) -> str:
     try:
         with open(path, encoding="utf-8", errors="replace") as f:
             return f.read(limit).strip().splitlines()[0] if path.is_file() else ""
@@ -118,10 +146,30 @@ def _read_text(path, limit=200):
         return ""
 
 
-def clear_cache(kinds=None, root=None):
-    """Delete the caches of the given kinds (folder names of :data:`CACHE_KINDS`; default all
-    of them). Only the folders rocking makes are removed, never anything else under the root
-    (it may be a folder the user shares). Returns the (files, bytes [B]) removed."""
+def clear_cache(kinds: list[str] | tuple[str, ...] | None = None,
+                root: str | Path | None = None) -> tuple[int, int]:
+    """Delete the caches of the given kinds.
+
+    Only the folders rocking makes are removed, never anything else under the root (it may be
+    a folder the user shares).
+
+    Parameters
+    ----------
+    kinds : list of str, optional
+        Folder names of :data:`CACHE_KINDS`; by default all of them.
+    root : str or pathlib.Path, optional
+        The cache folder; by default :func:`cache_root`.
+
+    Returns
+    -------
+    tuple of int
+        (files, bytes [B]) removed.
+
+    Raises
+    ------
+    ValueError
+        For a kind that is not in :data:`CACHE_KINDS`.
+    """
     root = Path(root) if root is not None else cache_root()
     kinds = list(CACHE_KINDS) if kinds is None else list(kinds)
     unknown = set(kinds) - set(CACHE_KINDS)

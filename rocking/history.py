@@ -9,8 +9,14 @@ structure, the excitation, the impact law and the headline results in the attrib
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from .simulate import Response
 
 __all__ = ["response_dataset", "write_history"]
 
@@ -29,8 +35,8 @@ _VARIABLES = (
 )
 
 
-def _structure_attrs(structure, model):
-    out = {"model": model}
+def _structure_attrs(structure: Any, model: str) -> dict[str, Any]:
+    out: dict[str, Any] = {"model": model}
     for name, unit in (("H", "m"), ("B", "m"), ("p", "rad/s"), ("alpha", "rad"), ("omega_n", "rad/s"),
                        ("zeta", "1"), ("g", "m/s^2")):
         value = getattr(structure, name, None)
@@ -40,14 +46,22 @@ def _structure_attrs(structure, model):
     return out
 
 
-def response_dataset(response, inputs=None):
+def response_dataset(response: Response, inputs: dict[str, Any] | None = None) -> xr.Dataset:
     """The history of ``response`` as an xarray Dataset (see the module docstring).
 
     Parameters
     ----------
     response : rocking.simulate.Response
-    inputs : more attributes to record [dict of str to str or number], e.g. the tolerances
-        and the record's address that produced it (the command line adds them)
+        The simulation.
+    inputs : dict of str to str or number, optional
+        More attributes to record, e.g. the tolerances and the record's address that produced
+        it (the command line adds them).
+
+    Returns
+    -------
+    xarray.Dataset
+        Time coordinate t [s]; theta [rad], u [m], their rates, the phase, the ground
+        acceleration [m/s^2] and the energies [J/kg] as variables, with their units.
     """
     import xarray as xr
 
@@ -55,13 +69,13 @@ def response_dataset(response, inputs=None):
 
     r = response
     t = np.asarray(r.t, dtype=float)
-    data = {}
+    data: dict[str, Any] = {}
     for attribute, name, unit, long_name in _VARIABLES:
         values = np.asarray(getattr(r, attribute))
         dims = ("mass", "t") if values.ndim == 2 else "t"  # a multi-mass structure: u_i per mass
         data[name] = (dims, values.astype(np.int8 if attribute == "phase" else float),
                       {"units": unit, "long_name": long_name})
-    s = r.structure
+    s: Any = r.structure
     if r.model != "linear" and getattr(s, "alpha", None):
         data["theta_over_alpha"] = ("t", np.asarray(r.theta, dtype=float) / s.alpha,
                                     {"units": "1", "long_name": "rotation over the slenderness"})
@@ -82,16 +96,33 @@ def response_dataset(response, inputs=None):
         if value is not None:
             attrs[f"input_{key}"] = value if isinstance(value, (int, float, str)) and not isinstance(value, bool) \
                 else str(value)
-    coords = {"t": ("t", t, {"units": "s", "long_name": "time"})}
+    coords: dict[str, Any] = {"t": ("t", t, {"units": "s", "long_name": "time"})}
     if np.ndim(r.u) == 2:
         coords["mass"] = ("mass", np.arange(1, len(r.u) + 1), {"units": "1", "long_name": "mass number, from the base up"})
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def write_history(dataset, path):
-    """Write a history Dataset to ``path`` [file]: NetCDF (.nc) or CSV (.csv, one column a
-    variable, its unit in the header as ``name [unit]``, the attributes as leading # lines).
-    Returns the path."""
+def write_history(dataset: xr.Dataset, path: str | Path) -> Path:
+    """Write a history Dataset to a file, NetCDF or CSV by its suffix.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A history, as :func:`response_dataset` returns it.
+    path : str or pathlib.Path
+        The file: ``.nc`` (NetCDF) or ``.csv`` (one column a variable, its unit in the header as
+        ``name [unit]``, the attributes as leading ``#`` lines).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        For another suffix, or when the folder does not exist.
+    """
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in (".nc", ".csv") and not path.parent.is_dir():
