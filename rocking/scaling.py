@@ -32,14 +32,26 @@ from .structures import FlexibleStructure, G
 __all__ = ["ScaledRecord", "scale_record", "pulse_groups"]
 
 
-def pulse_groups(A, omega, p, alpha, g=G):
-    """The intensity groups of a pulse on a structure: (omega/p [-], A p/(g tan alpha) [-]).
+def pulse_groups(A: float, omega: float, p: float, alpha: float, g: float = G) -> tuple[float, float]:
+    """The intensity groups of a pulse on a structure.
 
-    A : wavelet velocity amplitude [m/s] (signed; the amplitude group keeps its sign)
-    omega : wavelet frequency [rad/s]
-    p : frequency parameter of the structure [rad/s]
-    alpha : slenderness [rad]
-    g : gravitational acceleration [m/s^2]
+    Parameters
+    ----------
+    A : float
+        Wavelet velocity amplitude, signed (the amplitude group keeps its sign) [m/s].
+    omega : float
+        Wavelet frequency [rad/s].
+    p : float
+        Frequency parameter of the structure [rad/s].
+    alpha : float
+        Slenderness [rad].
+    g : float
+        Gravitational acceleration [m/s^2].
+
+    Returns
+    -------
+    tuple of float
+        (omega/p [-], A p/(g tan alpha) [-]).
     """
     return omega / p, A * p / (g * math.tan(alpha))
 
@@ -48,17 +60,31 @@ def pulse_groups(A, omega, p, alpha, g=G):
 class ScaledRecord:
     """A record scaled, with the structure sized, to reach target pulse intensities.
 
-    record : the scaled record (accelerations [m/s^2] times `factor`)
-    wavelet : the fitted wavelet scaled by the same factor, with the fitted t0 [s], so that
-        it overlays the scaled record's velocity pulse
-    p : the frequency parameter [rad/s] for which the scaled record's pulse has the target groups
-    structure : the FlexibleStructure of that p at the requested omega_n/p (None when no
-        omega_n/p was given, e.g. for a spectrum over omega_n/p)
-    factor : the amplitude scale factor applied to the record [-], > 0
-    fit : the wavelet fitted to the unscaled record
-    omega_over_p, amplitude : the target groups omega/p [-] and A p/(g tan alpha) [-]
-        (a magnitude; the wavelet's own amplitude group is sign(A) * amplitude)
-    alpha : slenderness [rad]; g : gravitational acceleration [m/s^2]
+    Attributes
+    ----------
+    record : Record
+        The scaled record (accelerations [m/s^2] times ``factor``).
+    wavelet : MPWavelet
+        The fitted wavelet scaled by the same factor, with the fitted t0 [s], so that it
+        overlays the scaled record's velocity pulse.
+    p : float
+        The frequency parameter for which the scaled record's pulse has the target groups [rad/s].
+    structure : FlexibleStructure or None
+        The structure of that p at the requested omega_n/p (None when no omega_n/p was given,
+        e.g. for a spectrum over omega_n/p).
+    factor : float
+        The amplitude scale factor applied to the record, > 0 [-].
+    fit : WaveletFit
+        The wavelet fitted to the unscaled record.
+    omega_over_p : float
+        The target omega/p [-].
+    amplitude : float
+        The target A p/(g tan alpha), a magnitude (the wavelet's own amplitude group is
+        sign(A) * amplitude) [-].
+    alpha : float
+        Slenderness [rad].
+    g : float
+        Gravitational acceleration [m/s^2].
     """
 
     record: Record
@@ -73,7 +99,7 @@ class ScaledRecord:
     g: float = G
 
     @property
-    def groups(self):
+    def groups(self) -> tuple[float, float]:
         """(omega/p [-], A p/(g tan alpha) [-]) of the scaled wavelet, on the structure as built
         when there is one; equal to the targets to round-off (the amplitude group signed as A)."""
         if self.structure is not None:
@@ -82,32 +108,48 @@ class ScaledRecord:
         return pulse_groups(self.wavelet.A, self.wavelet.omega, self.p, self.alpha, self.g)
 
 
-def _positive(name, value):
-    if not (isinstance(value, numbers.Real) and math.isfinite(value) and value > 0):
+def _positive(name: str, value: object) -> None:
+    if not (isinstance(value, numbers.Real) and math.isfinite(value) and float(value) > 0):
         raise ValueError(f"scale_record: {name} must be a finite number > 0, got {value!r}")
 
 
-def scale_record(record, *, omega_over_p, amplitude, alpha, omega_n_over_p=None, zeta=0.05, fit=None, g=G,
-                 p_max=None):
+def scale_record(record: Record, *, omega_over_p: float, amplitude: float, alpha: float,
+                 omega_n_over_p: float | None = None, zeta: float = 0.05, fit: WaveletFit | None = None,
+                 g: float = G, p_max: float | None = None) -> ScaledRecord:
     """Scale `record` and size the structure so that its fitted pulse has the target groups.
 
     Parameters
     ----------
     record : rocking.records.Record
-    omega_over_p : target omega/p [-]
-    amplitude : target |A| p / (g tan alpha) [-]
-    alpha : slenderness of the structure [rad]
-    omega_n_over_p : omega_n/p of the structure [-]; None builds no structure (p and the
-        factor do not depend on it)
-    zeta : damping ratio of the structure [-]
-    fit : the record's WaveletFit; default :func:`rocking.fitting.fit_wavelet` (record)
-    g : gravitational acceleration [m/s^2]
-    p_max : largest acceptable p [rad/s] (the paper keeps to large structures with p <= 1);
-        None for no limit
+        The record to scale.
+    omega_over_p : float
+        Target omega/p [-].
+    amplitude : float
+        Target |A| p / (g tan alpha) [-].
+    alpha : float
+        Slenderness of the structure [rad].
+    omega_n_over_p : float, optional
+        omega_n/p of the structure [-]; None builds no structure (p and the factor do not
+        depend on it).
+    zeta : float
+        Damping ratio of the structure [-].
+    fit : WaveletFit, optional
+        The record's fit; by default :func:`rocking.fitting.fit_wavelet` (record).
+    g : float
+        Gravitational acceleration [m/s^2].
+    p_max : float, optional
+        Largest acceptable p [rad/s] (the paper keeps to large structures with p <= 1); None
+        for no limit.
 
     Returns
     -------
     ScaledRecord
+        The scaled record, its wavelet, p, the structure and the factor.
+
+    Raises
+    ------
+    ValueError
+        For a bad target, a record without a velocity pulse, or a p above ``p_max``.
     """
     if not isinstance(record, Record):
         raise ValueError(f"scale_record needs a Record (see rocking.records.load), got {type(record).__name__}")
