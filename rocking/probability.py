@@ -38,13 +38,23 @@ reads lambda as the exceedance probability given that the pulse shape lies insid
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import stats
 from scipy.integrate import quad
 
 from . import maps
 from .fitting import GAMMA_BINS, PHI_BINS
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+#: A shape density: a scipy.stats frozen distribution (its cdf and pdf are used) or a callable pdf
+#: (scipy publishes no types for frozen distributions, hence Any).
+Density: TypeAlias = Any
 
 __all__ = ["DEFAULT_F_GAMMA", "DEFAULT_F_PHI", "SHAPE_SAMPLE", "fit_shape_densities", "bin_probabilities", "exceedance", "exceedance_maps",
            "exceedance_quadrature", "mass_inside_bins"]
@@ -58,13 +68,21 @@ DEFAULT_F_GAMMA = stats.norm(loc=2.1424, scale=0.9469)
 DEFAULT_F_PHI = stats.norm(loc=1.2284, scale=0.7425)
 
 
-def fit_shape_densities(sample=SHAPE_SAMPLE):
-    """Fit the Gaussians f(gamma), f(phi) to the M&P fits of the records in ``sample`` (addresses,
-    default :data:`SHAPE_SAMPLE`); the default densities are this function's result.
+def fit_shape_densities(sample: Iterable[str] = SHAPE_SAMPLE) -> dict[str, Any]:
+    """Fit the Gaussians f(gamma), f(phi) to the M&P fits of records; the default densities are
+    this function's result.
 
-    Returns a dict: f_gamma, f_phi (scipy.stats frozen normals: sample mean and unbiased
-    standard deviation), n, and rows (address, record, gamma [-], phi [rad], good_fit, bin) and
-    the Shapiro-Wilk normality test of each sample (shapiro_gamma, shapiro_phi: statistic, p).
+    Parameters
+    ----------
+    sample : iterable of str
+        Record addresses (at least 3); by default :data:`SHAPE_SAMPLE`.
+
+    Returns
+    -------
+    dict
+        f_gamma, f_phi (scipy.stats frozen normals: sample mean and unbiased standard
+        deviation), n, rows (address, record, gamma [-], phi [rad], good_fit, bin) and the
+        Shapiro-Wilk normality test of each sample (shapiro_gamma, shapiro_phi: statistic, p).
     """
     from . import records
     from .fitting import fit_wavelet
@@ -125,14 +143,25 @@ def _pdf(f, values):
     return density
 
 
-def bin_probabilities(f_gamma=None, f_phi=None, *, normalize=False):
-    """P(Bin) of Eq. 11 for the 20 bins: an xarray DataArray over ``bin`` [-].
+def bin_probabilities(f_gamma: Density | None = None, f_phi: Density | None = None, *,
+                      normalize: bool = False) -> xr.DataArray:
+    """P(Bin) of Eq. 11 for the 20 bins.
 
-    f_gamma : density of gamma [-]; f_phi : density of phi [1/rad]; each a scipy.stats frozen
-        distribution (its cdf is used) or a callable pdf (integrated numerically); None for the
-        defaults (see the module notes).
-    normalize : divide by the sum, so that the P(Bin) add up to 1 (default False: Eq. 11 as
-        the paper writes it; the sum is in the attribute ``sum_p_bin`` either way).
+    Parameters
+    ----------
+    f_gamma : scipy.stats frozen distribution or callable, optional
+        Density of gamma [-]: a frozen distribution (its cdf is used) or a callable pdf
+        (integrated numerically); None for the default (see the module notes).
+    f_phi : scipy.stats frozen distribution or callable, optional
+        Density of phi [1/rad], likewise.
+    normalize : bool
+        Divide by the sum, so that the P(Bin) add up to 1 (default False: Eq. 11 as the paper
+        writes it; the sum is in the attribute ``sum_p_bin`` either way).
+
+    Returns
+    -------
+    xarray.DataArray
+        P(Bin) over ``bin`` [-].
     """
     import xarray as xr
 
@@ -152,9 +181,20 @@ def bin_probabilities(f_gamma=None, f_phi=None, *, normalize=False):
                                "normalized": int(normalize)})
 
 
-def mass_inside_bins(f_gamma=None, f_phi=None):
-    """The probability [-] that (gamma, phi) falls inside the bins' ranges, gamma in [0.75, 4] and
-    phi in [-pi/8, 7pi/8): the most that sum P(Bin), and so lambda, can reach."""
+def mass_inside_bins(f_gamma: Density | None = None, f_phi: Density | None = None) -> float:
+    """The probability that (gamma, phi) falls inside the bins' ranges.
+
+    Parameters
+    ----------
+    f_gamma, f_phi : scipy.stats frozen distribution or callable, optional
+        The densities, as in :func:`bin_probabilities`.
+
+    Returns
+    -------
+    float
+        P(gamma in [0.75, 4], phi in [-pi/8, 7pi/8)) [-]: the most that sum P(Bin), and so
+        lambda, can reach.
+    """
     f_gamma, f_phi = _densities(f_gamma, f_phi)
     return _mass(f_gamma, *_GAMMA_SPAN) * _mass(f_phi, *_PHI_SPAN)
 
@@ -176,15 +216,27 @@ def _heaviside_sum(demand, weights, x, dim):
     return lam.where(demand.notnull().all(dim)).transpose("x", ...)
 
 
-def exceedance(maps_ds, x, probabilities=None, *, variable="demand"):
-    """lambda(x) of Eq. 12 on the map grid [-]: a DataArray over (x, omega_over_p, amplitude).
+def exceedance(maps_ds: xr.Dataset, x: ArrayLike, probabilities: xr.DataArray | None = None, *,
+               variable: str = "demand") -> xr.DataArray:
+    """lambda(x) of Eq. 12 on the map grid.
 
-    maps_ds : a Dataset of :func:`rocking.maps.bin_maps` (one structure)
-    x : thresholds of theta_max/alpha [-], >= 0. With the capped ``demand`` (1 for theta_max
+    Parameters
+    ----------
+    maps_ds : xarray.Dataset
+        The maps of :func:`rocking.maps.bin_maps` (one structure).
+    x : array_like
+        Thresholds of theta_max/alpha, >= 0 [-]. With the capped ``demand`` (1 for theta_max
         >= alpha or overturning, Sect. 3.1.2) every x >= 1 gives lambda = 0; pass
         ``variable="theta_max_over_alpha"`` for the uncapped rocking angle.
-    probabilities : P(Bin) along ``bin`` (default :func:`bin_probabilities` with the
-        default densities)
+    probabilities : xarray.DataArray, optional
+        P(Bin) along ``bin`` [-]; by default :func:`bin_probabilities` with the default densities.
+    variable : str
+        The variable of ``maps_ds`` compared with x.
+
+    Returns
+    -------
+    xarray.DataArray
+        lambda(x) over (x, omega_over_p, amplitude) [-].
     """
     x = _thresholds(x)
     if "bin" not in maps_ds.dims:
@@ -202,15 +254,33 @@ def exceedance(maps_ds, x, probabilities=None, *, variable="demand"):
         sum_p_bin=float(weights.sum()), structure=maps_ds.attrs.get("structure", ""))
 
 
-def exceedance_maps(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_gamma=None, f_phi=None,
-                    normalize=False, **map_options):
-    """lambda(x) (Eq. 12) for one or several structures (Fig. 18): a Dataset with ``exceedance``
-    over (structure, x, omega_over_p, amplitude) and ``p_bin`` over bin.
+def exceedance_maps(omega_n_over_p: float | str | Sequence[float | str], x: ArrayLike,
+                    omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *,
+                    f_gamma: Density | None = None, f_phi: Density | None = None, normalize: bool = False,
+                    **map_options: Any) -> xr.Dataset:
+    """lambda(x) (Eq. 12) for one or several structures (Fig. 18).
 
-    omega_n_over_p : a value or a list of values of omega_n/p [-] and/or "rigid" / "rigid-block";
-        each is one sweep of the 20 bins (:func:`rocking.maps.bin_maps`)
-    x : thresholds [-]; f_gamma, f_phi, normalize : as in :func:`bin_probabilities`
-    map_options : alpha, zeta, impact, restitution, workers, cache_dir, use_cache, progress
+    Parameters
+    ----------
+    omega_n_over_p : float, str or sequence of them
+        omega_n/p [-] and/or "rigid" / "rigid-block"; each is one sweep of the 20 bins
+        (:func:`rocking.maps.bin_maps`).
+    x : array_like
+        Thresholds of theta_max/alpha [-].
+    omega_over_p, amplitude : array_like, optional
+        The map grid, omega/p [-] and A p/(g tan alpha) [-]; by default the maps' own.
+    f_gamma, f_phi : scipy.stats frozen distribution or callable, optional
+        The densities, as in :func:`bin_probabilities`.
+    normalize : bool
+        As in :func:`bin_probabilities`.
+    **map_options
+        alpha, zeta, impact, restitution, workers, cache_dir, use_cache, progress
+        (:func:`rocking.maps.bin_maps`).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``exceedance`` over (structure, x, omega_over_p, amplitude) [-] and ``p_bin`` over bin [-].
     """
     import xarray as xr
 
@@ -229,8 +299,10 @@ def exceedance_maps(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_g
     return out
 
 
-def exceedance_quadrature(omega_n_over_p, x, omega_over_p=None, amplitude=None, *, f_gamma=None, f_phi=None,
-                          nodes=(2, 2), **map_options):
+def exceedance_quadrature(omega_n_over_p: float | str, x: ArrayLike, omega_over_p: ArrayLike | None = None,
+                          amplitude: ArrayLike | None = None, *, f_gamma: Density | None = None,
+                          f_phi: Density | None = None, nodes: tuple[int, int] = (2, 2),
+                          **map_options: Any) -> xr.Dataset:
     """lambda(x) of Eq. 9 by Gauss-Legendre quadrature over (gamma, phi) inside each bin [-].
 
     Each bin holds nodes[0] x nodes[1] Gauss-Legendre nodes in (gamma, phi); the response at
@@ -240,8 +312,26 @@ def exceedance_quadrature(omega_n_over_p, x, omega_over_p=None, amplitude=None, 
     integrand is a step in (gamma, phi), so the quadrature converges slowly: treat the
     difference as an indication, not as an error bound.
 
-    Returns a Dataset: ``exceedance`` over (x, omega_over_p, amplitude) and ``weight`` over
-    the nodes (whose sum approximates sum P(Bin)).
+    Parameters
+    ----------
+    omega_n_over_p : float or str
+        omega_n/p [-], or "rigid" / "rigid-block".
+    x : array_like
+        Thresholds of theta_max/alpha [-].
+    omega_over_p, amplitude : array_like, optional
+        The map grid, omega/p [-] and A p/(g tan alpha) [-].
+    f_gamma, f_phi : scipy.stats frozen distribution or callable, optional
+        The densities, as in :func:`bin_probabilities`.
+    nodes : tuple of int
+        Gauss-Legendre nodes per bin in (gamma, phi).
+    **map_options
+        As in :func:`exceedance_maps`.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``exceedance`` over (x, omega_over_p, amplitude) [-] and ``weight`` over the nodes
+        (whose sum approximates sum P(Bin)) [-].
     """
     import xarray as xr
 
