@@ -5,9 +5,12 @@ form the engine integrates: the frequency parameter p [rad/s] (tau = p t) and th
 length scale [m] (R0, or R for a block).
 """
 
+from __future__ import annotations
+
 import math
 import numbers
 from dataclasses import dataclass
+from typing import Any, ClassVar
 
 __all__ = ["FlexibleStructure", "RigidBlock", "LinearOscillator", "G"]
 
@@ -15,34 +18,45 @@ G = 9.81
 """Gravitational acceleration used by default [m/s^2]."""
 
 
-def is_real(value):
-    """True for a real number: Python's int and float and numpy's scalars, but not a bool (True
-    is no height) nor a complex number or an array."""
+def is_real(value: object) -> bool:
+    """Whether ``value`` is a real number.
+
+    Parameters
+    ----------
+    value : object
+        Anything.
+
+    Returns
+    -------
+    bool
+        True for Python's int and float and numpy's real scalars; False for a bool (True is no
+        height), a complex number or an array.
+    """
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
-def _positive(name, value, what):
+def _positive(name: str, value: Any, what: str) -> float:
     """``value`` as a float, or ValueError unless it is a finite real number > 0."""
     if not (is_real(value) and math.isfinite(value) and value > 0):
         raise ValueError(f"{what}: {name} must be a finite number > 0, got {value!r}")
     return float(value)
 
 
-def _slenderness(alpha, what):
+def _slenderness(alpha: Any, what: str) -> float:
     """``alpha`` [rad] as a float, or ValueError unless it is in (0, pi/2)."""
     if not (is_real(alpha) and 0 < alpha < math.pi / 2):
         raise ValueError(f"{what}: alpha must be in (0, pi/2) [rad], got {alpha!r}")
     return float(alpha)
 
 
-def _damping(value, what):
+def _damping(value: Any, what: str) -> float:
     """``value`` [-] as a float, or ValueError unless it is a damping ratio in [0, 1)."""
     if not (is_real(value) and math.isfinite(value) and 0 <= value < 1):
         raise ValueError(f"{what}: zeta must be a damping ratio in [0, 1), got {value!r}")
     return float(value)
 
 
-def _representable(length, p, what):
+def _representable(length: float, p: float, what: str) -> None:
     """ValueError unless a structure of size ``length`` [m] and frequency parameter p [rad/s]
     has representable scales: its squared length times p (the scale of angular momenta,
     [m^2/s]) must be a finite number > 0 (H = 1e300 m overflows it, 1e-170 m underflows it)."""
@@ -53,11 +67,11 @@ def _representable(length, p, what):
                          "physical sizes")
 
 
-def _store(obj, name, value):
+def _store(obj: object, name: str, value: float) -> None:
     object.__setattr__(obj, name, value)  # frozen dataclasses: store the checked float
 
 
-def _length_scale(p, g, factor, what):
+def _length_scale(p: float, g: float, factor: float, what: str) -> float:
     """factor g / p^2 [m], the length of a structure of frequency parameter p [rad/s], or a
     ValueError when p and g give no representable length (p = 1e200 underflows it to 0)."""
     g = _positive("g", g, what)
@@ -75,11 +89,16 @@ class FlexibleStructure:
 
     Parameters
     ----------
-    H : height of the lumped mass above the base [m]
-    B : half width of the rigid base [m]
-    omega_n : natural frequency of the elastic translation in full contact [rad/s]
-    zeta : damping ratio of the elastic translation [-]
-    g : gravitational acceleration [m/s^2]
+    H : float
+        Height of the lumped mass above the base [m].
+    B : float
+        Half width of the rigid base [m].
+    omega_n : float
+        Natural frequency of the elastic translation in full contact [rad/s].
+    zeta : float
+        Damping ratio of the elastic translation, in [0, 1) [-].
+    g : float
+        Gravitational acceleration [m/s^2].
     """
 
     H: float
@@ -88,16 +107,35 @@ class FlexibleStructure:
     zeta: float
     g: float = G
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("H", "B", "omega_n", "g"):
             _store(self, name, _positive(name, getattr(self, name), "FlexibleStructure"))
         _store(self, "zeta", _damping(self.zeta, "FlexibleStructure"))
         _representable(self.R0, self.p, "FlexibleStructure")
 
     @classmethod
-    def from_dimensionless(cls, p, alpha, omega_n_over_p, zeta, g=G):
-        """The structure with frequency parameter p [rad/s], slenderness alpha [rad],
-        omega_n/p [-] and damping ratio zeta [-]."""
+    def from_dimensionless(cls, p: float, alpha: float, omega_n_over_p: float, zeta: float,
+                           g: float = G) -> FlexibleStructure:
+        """The structure of the given dimensionless groups.
+
+        Parameters
+        ----------
+        p : float
+            Frequency parameter sqrt(g/R0) [rad/s].
+        alpha : float
+            Slenderness atan(B/H), in (0, pi/2) [rad].
+        omega_n_over_p : float
+            omega_n / p [-].
+        zeta : float
+            Damping ratio [-].
+        g : float
+            Gravitational acceleration [m/s^2].
+
+        Returns
+        -------
+        FlexibleStructure
+            The structure, H = R0 cos(alpha), B = R0 sin(alpha) with R0 = g/p^2.
+        """
         p = _positive("p", p, "FlexibleStructure.from_dimensionless")
         omega_n_over_p = _positive("omega_n_over_p", omega_n_over_p, "FlexibleStructure.from_dimensionless")
         alpha = _slenderness(alpha, "FlexibleStructure.from_dimensionless")
@@ -105,22 +143,22 @@ class FlexibleStructure:
         return cls(R0 * math.cos(alpha), R0 * math.sin(alpha), omega_n_over_p * p, zeta, g)
 
     @property
-    def alpha(self):
+    def alpha(self) -> float:
         """Slenderness atan(B/H) [rad]."""
         return math.atan2(self.B, self.H)
 
     @property
-    def R0(self):
+    def R0(self) -> float:
         """Distance from a base corner to the mass at u = 0, sqrt(H^2 + B^2) [m]."""
         return math.hypot(self.H, self.B)
 
     @property
-    def p(self):
+    def p(self) -> float:
         """Frequency parameter sqrt(g/R0) [rad/s]."""
         return math.sqrt(self.g / self.R0)
 
     @property
-    def omega_n_over_p(self):
+    def omega_n_over_p(self) -> float:
         """omega_n / p [-]."""
         return self.omega_n / self.p
 
@@ -136,12 +174,16 @@ class RigidBlock:
 
     Parameters
     ----------
-    H : height of the centre of mass above the base [m] (half the height of a rectangular block)
-    B : half width of the base [m]
-    kind : "point-mass" (the inverted pendulum, the rigid limit of the flexible model:
-        p^2 = g/R, restitution cos(2 alpha)) or "rectangular" (a uniform block 2H x 2B:
-        p^2 = 3g/(4R), restitution 1 - 1.5 sin^2(alpha))
-    g : gravitational acceleration [m/s^2]
+    H : float
+        Height of the centre of mass above the base (half the height of a rectangular block) [m].
+    B : float
+        Half width of the base [m].
+    kind : str
+        "point-mass" (the inverted pendulum, the rigid limit of the flexible model: p^2 = g/R,
+        restitution cos(2 alpha)) or "rectangular" (a uniform block 2H x 2B: p^2 = 3g/(4R),
+        restitution 1 - 1.5 sin^2(alpha)).
+    g : float
+        Gravitational acceleration [m/s^2].
     """
 
     H: float
@@ -149,7 +191,7 @@ class RigidBlock:
     kind: str = "point-mass"
     g: float = G
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("H", "B", "g"):
             _store(self, name, _positive(name, getattr(self, name), "RigidBlock"))
         if self.kind not in _KINDS:
@@ -157,8 +199,25 @@ class RigidBlock:
         _representable(self.R, self.p, "RigidBlock")
 
     @classmethod
-    def from_dimensionless(cls, p, alpha, kind="point-mass", g=G):
-        """The block with frequency parameter p [rad/s] and slenderness alpha [rad]."""
+    def from_dimensionless(cls, p: float, alpha: float, kind: str = "point-mass", g: float = G) -> RigidBlock:
+        """The block of the given frequency parameter and slenderness.
+
+        Parameters
+        ----------
+        p : float
+            Frequency parameter [rad/s].
+        alpha : float
+            Slenderness atan(B/H), in (0, pi/2) [rad].
+        kind : str
+            "point-mass" or "rectangular" (see the class).
+        g : float
+            Gravitational acceleration [m/s^2].
+
+        Returns
+        -------
+        RigidBlock
+            The block.
+        """
         p = _positive("p", p, "RigidBlock.from_dimensionless")
         alpha = _slenderness(alpha, "RigidBlock.from_dimensionless")
         if kind not in _KINDS:
@@ -167,20 +226,19 @@ class RigidBlock:
         return cls(R * math.cos(alpha), R * math.sin(alpha), kind, g)
 
     @property
-    def alpha(self):
+    def alpha(self) -> float:
         """Slenderness atan(B/H) [rad]."""
         return math.atan2(self.B, self.H)
 
     @property
-    def R(self):
+    def R(self) -> float:
         """Distance from a base corner to the centre of mass [m]."""
         return math.hypot(self.H, self.B)
 
     @property
-    def p(self):
+    def p(self) -> float:
         """Frequency parameter [rad/s]: sqrt(g/R) (point mass) or sqrt(3g/(4R)) (rectangular)."""
         return math.sqrt(_P_SQUARED_R_OVER_G[self.kind] * self.g / self.R)
-
 
 
 @dataclass(frozen=True)
@@ -189,19 +247,22 @@ class LinearOscillator:
 
     Parameters
     ----------
-    omega_n : natural frequency [rad/s]
-    zeta : damping ratio [-]
-    g : gravitational acceleration [m/s^2], used only to scale the engine's variables
+    omega_n : float
+        Natural frequency [rad/s].
+    zeta : float
+        Damping ratio, in [0, 1) [-].
+    g : float
+        Gravitational acceleration, used only to scale the engine's variables [m/s^2].
     """
 
     omega_n: float
     zeta: float
     g: float = G
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _store(self, "omega_n", _positive("omega_n", self.omega_n, "LinearOscillator"))
         _store(self, "g", _positive("g", self.g, "LinearOscillator"))
         _store(self, "zeta", _damping(self.zeta, "LinearOscillator"))
 
     #: The reference frequency of its dimensionless form [rad/s]: tau = p t, lengths over g/p^2.
-    p = 1.0
+    p: ClassVar[float] = 1.0
