@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 
 from .intensity import _velocity_pulse_period
@@ -34,13 +36,34 @@ _GRID_T0_SHIFT = np.linspace(-0.75, 0.75, 13)        # [T_p]
 class WaveletFit:
     """A fitted M&P wavelet and its quality of fit.
 
-    A [m/s] (carries the sign), omega [rad/s], gamma [-], phi [rad] in
-    [-pi/8, 7 pi/8), t0 [s]; Ep [-] (Eq. 4: residual energy inside the pulse
-    window over the record's energy there), Eth [-] (Eq. 5: pulse energy over the
-    record's energy, both over the whole record); bin ("1B", ... or None outside
-    the 20 bins); good_fit (the paper's Ep < 0.15 and Eth > 0.6); window [s], the
-    final fitting window (the pulse's support); iterations and converged of the
-    window iteration; second: the fit of a second pulse to the residual (or None).
+    Attributes
+    ----------
+    A : float
+        Velocity amplitude; carries the sign [m/s].
+    omega : float
+        Circular frequency [rad/s].
+    gamma : float
+        Oscillatory character [-].
+    phi : float
+        Phase, in [-pi/8, 7 pi/8) [rad].
+    t0 : float
+        Time of the envelope's peak [s].
+    Ep : float
+        Eq. 4: residual energy inside the pulse window over the record's energy there [-].
+    Eth : float
+        Eq. 5: pulse energy over the record's energy, both over the whole record [-].
+    bin : str or None
+        The Table 3 bin ("1B", ...), or None outside the 20 bins.
+    good_fit : bool
+        The paper's criterion, Ep < 0.15 and Eth > 0.6.
+    window : tuple of float
+        The final fitting window, the pulse's support [s].
+    iterations : int
+        Window refits made.
+    converged : bool
+        Whether the window stopped moving.
+    second : WaveletFit or None
+        The fit of a second pulse to the residual, or None.
     """
 
     A: float
@@ -52,31 +75,54 @@ class WaveletFit:
     Eth: float
     bin: str | None
     good_fit: bool
-    window: tuple
+    window: tuple[float, float]
     iterations: int
     converged: bool
     second: WaveletFit | None = None
 
     @property
-    def period(self):
+    def period(self) -> float:
         """2 pi / omega [s], the M&P period (an approximate measure of the pulse period)."""
         return 2 * math.pi / self.omega
 
-    def velocity(self, t):
-        """The fitted pulse's velocity [m/s] at times t [s]."""
+    def velocity(self, t: ArrayLike) -> NDArray[np.float64]:
+        """The fitted pulse's velocity.
+
+        Parameters
+        ----------
+        t : array_like
+            Times [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            Velocity at ``t`` [m/s].
+        """
         return mp_velocity(t, self.A, self.omega, self.gamma, self.phi, self.t0)
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, Any]:
         """The fields as plain Python values (for JSON); second as a nested dict or None."""
         d = asdict(self)
         d["window"] = list(self.window)
         return d
 
 
-def pulse_bin(gamma, phi):
-    """The bin label ("1A" ... "5D", Table 3 footnote a) of (gamma [-], phi [rad]), or None outside the bins.
+def pulse_bin(gamma: float, phi: float) -> str | None:
+    """The Table 3 bin of a pulse shape.
 
     phi is first brought into [-pi/8, 7 pi/8) modulo pi (a sign change of A).
+
+    Parameters
+    ----------
+    gamma : float
+        Oscillatory character [-].
+    phi : float
+        Phase [rad].
+
+    Returns
+    -------
+    str or None
+        The bin label ("1A" ... "5D", Table 3 footnote a), or None outside the bins.
     """
     phi = _reduce_phase(1.0, phi)[1]
     number = next((k + 1 for k, (lo, hi) in enumerate(GAMMA_BINS)
@@ -85,12 +131,32 @@ def pulse_bin(gamma, phi):
     return None if number is None or letter is None else f"{number}{letter}"
 
 
-def quality_of_fit(t, v, A, omega, gamma, phi, t0):
-    """(Ep, Eth) of a pulse against the velocity v [m/s] sampled at uniform times t [s] (Eqs. 4, 5).
+def quality_of_fit(t: NDArray[np.float64], v: NDArray[np.float64], A: float, omega: float, gamma: float,
+                   phi: float, t0: float) -> tuple[float, float]:
+    """The quality of fit (Eqs. 4, 5) of an M&P pulse against a sampled velocity.
 
     Ep = int (v - v_p)^2 / int v^2 over the pulse window [t0 -/+ pi gamma / omega]
     (clipped to the record); Eth = int v_p^2 / int v^2 over the whole record.
     Integrals by the trapezoidal rule over the samples.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Uniform sample times [s].
+    v : numpy.ndarray
+        Velocity at those times [m/s].
+    A, omega, gamma, phi, t0 : float
+        The pulse: A [m/s], omega [rad/s], gamma [-], phi [rad], t0 [s].
+
+    Returns
+    -------
+    tuple of float
+        (Ep [-], Eth [-]).
+
+    Raises
+    ------
+    ValueError
+        When the velocity is zero over the pulse window or the record.
     """
     v_p = mp_velocity(t, A, omega, gamma, phi, t0)
     lo, hi = mp_support(omega, gamma, t0)
@@ -158,21 +224,37 @@ def _least_squares(t, v, p, t_range):
     return sol.x
 
 
-def fit_velocity(t, v, *, window=None, window_factor=2.0, initial=None, max_iterations=50):
-    """Fit the M&P wavelet (Eq. 3) to a velocity v [m/s] sampled at uniform, increasing times t [s].
+def fit_velocity(t: ArrayLike, v: ArrayLike, *, window: tuple[float, float] | None = None,
+                 window_factor: float = 2.0, initial: dict[str, float] | None = None,
+                 max_iterations: int = 50) -> WaveletFit:
+    """Fit the M&P wavelet (Eq. 3) to a sampled velocity (procedure: docs, *rocking.fitting*).
 
     Parameters
     ----------
-    window : (t1, t2) [s], the broad first window; default t_PGV -/+ window_factor T_p
-    window_factor : the half width of the default first window [T_p] (default 2)
-    initial : dict overriding any of the initial estimates A [m/s], omega [rad/s],
-        gamma [-], phi [rad], t0 [s]; with both gamma and phi given the grid
-        search is skipped (the paper's initial values "by inspection")
-    max_iterations : the most window refits before giving up (converged=False)
+    t : array_like
+        Uniform, increasing sample times (at least 8) [s].
+    v : array_like
+        Velocity at those times [m/s].
+    window : tuple of float, optional
+        (t1, t2), the broad first window [s]; by default t_PGV -/+ window_factor T_p.
+    window_factor : float
+        The half width of the default first window [T_p].
+    initial : dict of str to float, optional
+        Overrides any of the initial estimates A [m/s], omega [rad/s], gamma [-], phi [rad],
+        t0 [s]; with both gamma and phi given the grid search is skipped (the paper's initial
+        values "by inspection").
+    max_iterations : int
+        The most window refits before giving up (converged=False).
 
     Returns
     -------
     WaveletFit
+        The fitted wavelet and its quality of fit.
+
+    Raises
+    ------
+    ValueError
+        For bad samples or initial estimates, or a fitted pulse that shrinks below 8 samples.
     """
     t = np.asarray(t, dtype=float)
     v = np.asarray(v, dtype=float)
@@ -231,17 +313,32 @@ def fit_velocity(t, v, *, window=None, window_factor=2.0, initial=None, max_iter
     ep, eth = quality_of_fit(t, v, A, omega, gamma, phi, t0)
     return WaveletFit(A=float(A), omega=float(omega), gamma=float(gamma), phi=float(phi), t0=float(t0),
                       Ep=ep, Eth=eth, bin=pulse_bin(gamma, phi), good_fit=bool(ep < 0.15 and eth > 0.6),
-                      window=tuple(float(x) for x in mp_support(omega, gamma, t0)),
+                      window=mp_support(omega, gamma, t0),
                       iterations=iteration, converged=converged)
 
 
-def fit_wavelet(record, *, n_pulses=1, **options):
-    """Fit the M&P wavelet to the velocity pulse of `record` (a Record), as in the paper's Sect. 3.2.2.
+def fit_wavelet(record: Record, *, n_pulses: int = 1, **options: Any) -> WaveletFit:
+    """Fit the M&P wavelet to the velocity pulse of a record, as in the paper's Sect. 3.2.2.
 
     With n_pulses=2, a second wavelet is fitted to the residual velocity (record
-    minus the first pulse) and returned as `.second`; its Ep is against that
+    minus the first pulse) and returned as ``.second``; its Ep is against that
     residual, its Eth against the original record's energy (so the Eth of the two
-    pulses add up). `options` go to :func:`fit_velocity`.
+    pulses add up).
+
+    Parameters
+    ----------
+    record : rocking.records.Record
+        The record; its velocity [m/s] is fitted.
+    n_pulses : int
+        1 or 2.
+    **options
+        Passed to :func:`fit_velocity` (window [s], window_factor [T_p], initial,
+        max_iterations).
+
+    Returns
+    -------
+    WaveletFit
+        The fit (with ``.second`` when n_pulses=2).
     """
     if not isinstance(record, Record):
         raise ValueError("fit_wavelet needs a Record (see rocking.records.load)")
