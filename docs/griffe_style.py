@@ -1,5 +1,8 @@
 """A griffe extension that reads the project's docstring style (docs build only; sources untouched).
 
+Standard numpydoc items (``name : type`` followed by an indented description) pass through
+unchanged; the rest of this docstring describes the older one-line style it adapts.
+
 The docstrings use numpy-style section headings, but write one line per item,
 ``name : description [unit]``, with no separate type line, and put units in square brackets.
 Read literally as numpydoc, the description would be taken for a type, and the loose
@@ -44,6 +47,10 @@ def rewrite(text):
             out.append(line)
             continue
         m = _ITEM.match(line)
+        if m and section in _SECTIONS and nxt.startswith("    ") and nxt.strip():
+            # standard numpydoc (``name : type`` then an indented description): as it stands
+            out.append(line)
+            continue
         if section in _SECTIONS and not m and not line.startswith(" ") and out and not out[-1].strip():
             out += ["Notes", "-----"]          # prose after the items: numpydoc needs a heading
             section = "notes"

@@ -12,10 +12,11 @@ velocity), the choice is a keyword argument with the default documented.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import ClassVar
+from collections.abc import Iterator, Mapping
+from typing import Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import expm
 from scipy.signal import lfilter, lfiltic
 
@@ -33,7 +34,7 @@ __all__ = [
 DEFAULT_PERIODS = np.geomspace(0.05, 15.0, 400)
 
 
-def _signal(record, dt):
+def _signal(record: Record | ArrayLike, dt: float | None) -> tuple[NDArray[np.float64], float]:
     """(acceleration [m/s^2], dt [s]) from a Record or from an array and dt."""
     if isinstance(record, Record):
         if dt is not None:
@@ -49,14 +50,40 @@ def _signal(record, dt):
     return a, float(dt)
 
 
-def pga(record, dt=None):
-    """Peak ground acceleration max |a(t)| [m/s^2] (Table 2, 'PGA', there in g)."""
+def pga(record: Record | ArrayLike, dt: float | None = None) -> float:
+    """Peak ground acceleration max |a(t)| (Table 2, 'PGA', there in g).
+
+    Parameters
+    ----------
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+
+    Returns
+    -------
+    float
+        PGA [m/s^2].
+    """
     a, _ = _signal(record, dt)
     return float(np.max(np.abs(a)))
 
 
-def pgv(record, dt=None):
-    """Peak ground velocity max |v(t)| [m/s], v the trapezoidal integral of a from rest (Table 2, 'PGV')."""
+def pgv(record: Record | ArrayLike, dt: float | None = None) -> float:
+    """Peak ground velocity max |v(t)|, v the trapezoidal integral of a from rest (Table 2, 'PGV').
+
+    Parameters
+    ----------
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+
+    Returns
+    -------
+    float
+        PGV [m/s].
+    """
     a, dt = _signal(record, dt)
     return float(np.max(np.abs(_cumulative_trapezoid(a, dt))))
 
@@ -77,18 +104,46 @@ def _husid_times(a, dt, fractions):
     return np.interp(fractions, h[keep], dt * np.flatnonzero(keep))
 
 
-def arias_intensity(record, dt=None):
-    """Arias intensity I_a = pi / (2 g) * integral of a(t)^2 dt [m/s] (Arias 1970); g = rocking.structures.G."""
+def arias_intensity(record: Record | ArrayLike, dt: float | None = None) -> float:
+    """Arias intensity I_a = pi / (2 g) * integral of a(t)^2 dt (Arias 1970); g = rocking.structures.G.
+
+    Parameters
+    ----------
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+
+    Returns
+    -------
+    float
+        I_a [m/s].
+    """
     a, dt = _signal(record, dt)
     return float(np.pi / (2 * G) * _cumulative_trapezoid(a * a, dt)[-1])
 
 
-def significant_duration(record, dt=None, *, start=0.05, end=0.95):
-    """Significant duration [s] (Trifunac & Brady 1975): the time between `start` and `end` of I_a.
+def significant_duration(record: Record | ArrayLike, dt: float | None = None, *, start: float = 0.05,
+                         end: float = 0.95) -> float:
+    """Significant duration (Trifunac & Brady 1975): the time between ``start`` and ``end`` of I_a.
 
     The times at which the Husid plot (normalised cumulative integral of a^2)
-    reaches `start` and `end` [-] are interpolated linearly between samples.
+    reaches ``start`` and ``end`` are interpolated linearly between samples.
     Default: the 5-95 % duration D5-95.
+
+    Parameters
+    ----------
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+    start, end : float
+        Fractions of I_a, 0 <= start < end <= 1 [-].
+
+    Returns
+    -------
+    float
+        The duration [s].
     """
     a, dt = _signal(record, dt)
     if not 0 <= start < end <= 1:
@@ -97,14 +152,31 @@ def significant_duration(record, dt=None, *, start=0.05, end=0.95):
     return float(t2 - t1)
 
 
-def rms_acceleration(record, dt=None, *, window="significant", bounds=(0.05, 0.95)):
-    """Root-mean-square acceleration sqrt(1/(t2 - t1) integral_t1^t2 a^2 dt) [m/s^2] (Table 2, footnote b).
+def rms_acceleration(record: Record | ArrayLike, dt: float | None = None, *,
+                     window: str | tuple[float, float] = "significant",
+                     bounds: tuple[float, float] = (0.05, 0.95)) -> float:
+    """Root-mean-square acceleration sqrt(1/(t2 - t1) integral_t1^t2 a^2 dt) (Table 2, footnote b).
 
-    The paper does not say over which interval. Choices (`window`):
-    "significant" (default) - between the times at which the Husid plot reaches
-    `bounds` (the 5-95 % significant-duration window, so that the quiet tail of a
-    record does not dilute the measure); "full" - the whole record; or a pair
-    (t1, t2) [s, measured from the first sample].
+    The paper does not say over which interval; see ``window``.
+
+    Parameters
+    ----------
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+    window : str or tuple of float
+        "significant" (default): between the times at which the Husid plot reaches ``bounds``
+        (the 5-95 % significant-duration window, so that the quiet tail of a record does not
+        dilute the measure); "full": the whole record; or a pair (t1, t2), measured from the
+        first sample [s].
+    bounds : tuple of float
+        The Husid levels of the "significant" window [-].
+
+    Returns
+    -------
+    float
+        a_rms [m/s^2].
     """
     a, dt = _signal(record, dt)
     if isinstance(window, str) and window == "significant":
@@ -133,14 +205,26 @@ def _zero_crossings(y):
     return k, y[k] / (y[k] - y[k + 1])        # never 0/0: the two samples lie on either side of 0
 
 
-def miv(record, dt=None):
-    """Maximum incremental velocity [m/s] (Anderson & Bertero 1987; Table 2, footnote c).
+def miv(record: Record | ArrayLike, dt: float | None = None) -> float:
+    """Maximum incremental velocity (Anderson & Bertero 1987; Table 2, footnote c).
 
     The largest |area| under the acceleration between two successive zero
     crossings, i.e. the largest velocity change of one acceleration half cycle;
     the pieces before the first and after the last crossing count too. The
     acceleration is taken piecewise linear between samples, so the crossings
     and the areas are exact for that interpolation.
+
+    Parameters
+    ----------
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+
+    Returns
+    -------
+    float
+        MIV [m/s].
     """
     a, dt = _signal(record, dt)
     v = _cumulative_trapezoid(a, dt)
@@ -150,13 +234,27 @@ def miv(record, dt=None):
     return float(np.max(np.abs(np.diff(v_marks))))
 
 
-def mean_period(record, dt=None, *, f_min=0.25, f_max=20.0):
-    """Mean period T_m = sum(C_i^2 / f_i) / sum(C_i^2) [s] (Rathje et al. 1998; Table 2, footnote d).
+def mean_period(record: Record | ArrayLike, dt: float | None = None, *, f_min: float = 0.25, f_max: float = 20.0) -> float:
+    """Mean period T_m = sum(C_i^2 / f_i) / sum(C_i^2) (Rathje et al. 1998; Table 2, footnote d).
 
     C_i are the Fourier amplitudes of the acceleration at the discrete
-    frequencies f_i with f_min <= f_i <= f_max [Hz] (Rathje's 0.25-20 Hz; the
+    frequencies f_i with f_min <= f_i <= f_max (Rathje's 0.25-20 Hz; the
     upper limit is cut at the Nyquist frequency if that is lower). No zero
     padding, no smoothing (Rathje et al. use the raw FFT amplitudes).
+
+    Parameters
+    ----------
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+    f_min, f_max : float
+        The frequency band [Hz].
+
+    Returns
+    -------
+    float
+        T_m [s].
     """
     a, dt = _signal(record, dt)
     f = np.fft.rfftfreq(a.size, dt)
@@ -206,20 +304,29 @@ def _oscillator_filters(periods, damping, dt):
     return b_u, b_v, den, x_m1, x_m2
 
 
-def response_spectrum(record, dt=None, *, periods=None, damping=0.05):
+def response_spectrum(record: Record | ArrayLike, dt: float | None = None, *, periods: ArrayLike | None = None,
+                      damping: float = 0.05) -> dict[str, NDArray[np.float64]]:
     """Elastic response spectra of a linear oscillator, exact for piecewise-linear ground acceleration.
+
+    The oscillator is at rest at the first sample (as in eqsig and a direct integration),
+    whatever the first acceleration sample.
 
     Parameters
     ----------
-    periods : oscillator periods [s] (default DEFAULT_PERIODS)
-    damping : ratio of critical damping [-] (default 0.05)
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+    periods : array_like, optional
+        Oscillator periods [s]; by default :data:`DEFAULT_PERIODS`.
+    damping : float
+        Ratio of critical damping [-].
 
     Returns
     -------
-    dict with periods [s], sd (relative displacement) [m], sv (relative velocity)
-    [m/s], psv = w sd [m/s] and psa = w^2 sd [m/s^2], each the peak over the
-    samples. The oscillator is at rest at the first sample (as in eqsig and a
-    direct integration), whatever the first acceleration sample.
+    dict of str to numpy.ndarray
+        periods [s], sd (relative displacement) [m], sv (relative velocity) [m/s],
+        psv = w sd [m/s] and psa = w^2 sd [m/s^2], each the peak over the samples.
     """
     a, dt = _signal(record, dt)
     periods = DEFAULT_PERIODS if periods is None else np.atleast_1d(np.asarray(periods, dtype=float))
@@ -239,12 +346,28 @@ def response_spectrum(record, dt=None, *, periods=None, damping=0.05):
     return {"periods": periods, "sd": sd, "sv": sv, "psv": w * sd, "psa": w * w * sd}
 
 
-def velocity_spectrum_period(record, dt=None, *, damping=0.05, kind="psv", periods=None):
-    """T_vs [s]: the period at which the elastic velocity spectrum peaks (Baker 2007; Table 2, footnote e).
+def velocity_spectrum_period(record: Record | ArrayLike, dt: float | None = None, *, damping: float = 0.05,
+                             kind: str = "psv", periods: ArrayLike | None = None) -> float:
+    """T_vs: the period at which the elastic velocity spectrum peaks (Baker 2007; Table 2, footnote e).
 
-    Choices: `kind` "psv" (pseudo-velocity w * S_d, default) or "sv" (peak
-    relative velocity); `damping` [-] (5 %); `periods` [s] (DEFAULT_PERIODS, so
-    T_vs is resolved to 1.4 % between 0.05 and 15 s).
+    Parameters
+    ----------
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+    damping : float
+        Ratio of critical damping [-].
+    kind : str
+        "psv" (pseudo-velocity w * S_d, default) or "sv" (peak relative velocity).
+    periods : array_like, optional
+        Oscillator periods [s]; by default :data:`DEFAULT_PERIODS`, so that T_vs is resolved to
+        1.4 % between 0.05 and 15 s.
+
+    Returns
+    -------
+    float
+        T_vs [s].
     """
     if kind not in ("psv", "sv"):
         raise ValueError(f"velocity_spectrum_period: kind must be 'psv' or 'sv', got {kind!r}")
@@ -265,15 +388,23 @@ BAKER_2007_PULSE_PERIODS = {1: 3.8, 2: 4.2, 3: 3.3, 4: 2.3, 5: 4.5, 6: 2.7, 7: 3
 PULSE_EDGE_LEVELS = (0.2, 0.5)
 
 
-def pulse_period(record, dt=None, *, method="robust", levels=PULSE_EDGE_LEVELS):
-    """T_p [s]: the velocity pulse period of Bray & Rodriguez-Marek (2004) (Table 2, footnote f).
+def pulse_period(record: Record | ArrayLike, dt: float | None = None, *, method: str = "robust",
+                 levels: tuple[float, float] = PULSE_EDGE_LEVELS) -> float:
+    """T_p: the velocity pulse period of Bray & Rodriguez-Marek (2004) (Table 2, footnote f).
 
     Twice the duration of the velocity's largest-amplitude half cycle: the stretch between the
     two zero crossings of v(t) (interpolated linearly between samples) that encloses the PGV;
     where the PGV lies before the first or after the last crossing, the record's start or end
     bounds it.
 
-    method : "half-cycle" takes the half cycle from crossing to crossing, literally. "robust"
+    Parameters
+    ----------
+    record : Record or array_like
+        A record, or a ground acceleration [m/s^2] sampled every ``dt``.
+    dt : float, optional
+        Sampling interval of an acceleration array [s]; None for a Record.
+    method : str
+        "half-cycle" takes the half cycle from crossing to crossing, literally. "robust"
         (default) ends it where the pulse itself does: at each end, the straight line through
         the outermost points inside the half cycle where |v| reaches levels[0] and levels[1]
         of the PGV (default 20 % and 50 %) is extrapolated to v = 0, and the end is that point
@@ -283,7 +414,13 @@ def pulse_period(record, dt=None, *, method="robust", levels=PULSE_EDGE_LEVELS):
         FN: 15.9 s literally, 5.2 s robust against 5.1 s published by Baker 2007), the robust
         rule leaves it out. Compared with published periods on the docs' intensity-measures page
         (:data:`BAKER_2007_PULSE_PERIODS`, :func:`pulse_period_comparison`).
-    levels : the two levels (lo < hi, in (0, 1)) [-] of the robust rule.
+    levels : tuple of float
+        The two levels (lo < hi, in (0, 1)) of the robust rule [-].
+
+    Returns
+    -------
+    float
+        T_p [s].
     """
     a, dt = _signal(record, dt)
     return _velocity_pulse_period(_cumulative_trapezoid(a, dt), dt, method=method, levels=levels)
@@ -330,10 +467,15 @@ def _first_reaching(t, y, order, level):
     return float(t[h] + (t[i] - t[h]) * (level - y[h]) / (y[i] - y[h]))
 
 
-def pulse_period_comparison():
+def pulse_period_comparison() -> list[dict[str, Any]]:
     """T_p of each P695 near-field pulse record by both rules of :func:`pulse_period`, beside
-    :data:`BAKER_2007_PULSE_PERIODS`: a list of dicts (address, record, published [s],
-    half_cycle [s], robust [s])."""
+    :data:`BAKER_2007_PULSE_PERIODS`.
+
+    Returns
+    -------
+    list of dict
+        One per record: address, record, published [s], half_cycle [s], robust [s].
+    """
     from . import records
 
     rows = []
@@ -345,15 +487,34 @@ def pulse_period_comparison():
     return rows
 
 
-def intensity_measures(record, *, rms_window="significant", tvs_damping=0.05, tvs_kind="psv",
-                       tm_band=(0.25, 20.0), periods=None, tp_method="robust"):
-    """All the Table 2 measures of `record`, plus Arias intensity and D5-95.
+def intensity_measures(record: Record, *, rms_window: str | tuple[float, float] = "significant",
+                       tvs_damping: float = 0.05, tvs_kind: str = "psv",
+                       tm_band: tuple[float, float] = (0.25, 20.0), periods: ArrayLike | None = None,
+                       tp_method: str = "robust") -> IntensityMeasures:
+    """All the Table 2 measures of a record, plus Arias intensity and D5-95.
 
-    Returns an :class:`IntensityMeasures` (a read-only mapping with units and labels): pga_g [g],
-    a_rms_g [g], miv [m/s], pgv [m/s], tm [s], tvs [s], tp [s], arias [m/s], d5_95 [s]. The
-    keyword arguments are passed to
-    the functions above (rms_acceleration's window, velocity_spectrum_period's
-    damping and kind, mean_period's band, pulse_period's method).
+    Parameters
+    ----------
+    record : Record
+        The record.
+    rms_window : str or tuple of float
+        :func:`rms_acceleration`'s window ("significant", "full" or (t1, t2) [s]).
+    tvs_damping : float
+        :func:`velocity_spectrum_period`'s damping ratio [-].
+    tvs_kind : str
+        :func:`velocity_spectrum_period`'s kind ("psv" or "sv").
+    tm_band : tuple of float
+        :func:`mean_period`'s band (f_min, f_max) [Hz].
+    periods : array_like, optional
+        Oscillator periods of the velocity spectrum [s].
+    tp_method : str
+        :func:`pulse_period`'s method ("robust" or "half-cycle").
+
+    Returns
+    -------
+    IntensityMeasures
+        A read-only mapping with units and labels: pga_g [g], a_rms_g [g], miv [m/s],
+        pgv [m/s], tm [s], tvs [s], tp [s], arias [m/s], d5_95 [s].
     """
     if not isinstance(record, Record):
         raise ValueError("intensity_measures needs a Record; build one with Record.from_arrays(dt, a)")
@@ -380,8 +541,10 @@ class IntensityMeasures(Mapping):
 
     Parameters
     ----------
-    values : name -> value in the unit of :attr:`UNITS`
-    record : the record's name, for reports
+    values : mapping of str to float
+        Measure name -> value, in the unit of :attr:`UNITS`.
+    record : str
+        The record's name, for reports.
     """
 
     #: The unit of each measure.
@@ -392,45 +555,45 @@ class IntensityMeasures(Mapping):
               "tm": "T_m (Rathje 1998)", "tvs": "T_vs (5 % PSV peak)", "tp": "T_p (Bray & Rodriguez-Marek 2004)",
               "arias": "Arias intensity", "d5_95": "D5-95"}
 
-    def __init__(self, values, record=""):
+    def __init__(self, values: Mapping[str, float], record: str = "") -> None:
         unknown = sorted(set(values) - set(self.UNITS))
         if unknown:
             raise ValueError(f"IntensityMeasures: unknown measure(s) {unknown}; known: {sorted(self.UNITS)}")
         self._values = {name: float(value) for name, value in values.items()}
         self.record = record
 
-    def __getitem__(self, name):
+    def __getitem__(self, name: str) -> float:
         return self._values[name]
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[str]:
         return iter(self._values)
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self._values)
 
-    def __getattr__(self, name):
+    def __getattr__(self, name: str) -> float:
         values = self.__dict__.get("_values", {})
         if name in values:
             return values[name]
         raise AttributeError(f"IntensityMeasures has no measure or attribute {name!r}; measures: {sorted(values)}")
 
     @property
-    def units(self):
+    def units(self) -> dict[str, str]:
         """name -> unit of the measures present."""
         return {name: self.UNITS[name] for name in self._values}
 
-    def unit(self, name):
+    def unit(self, name: str) -> str:
         """The unit of measure ``name``."""
         return self.UNITS[name]
 
-    def label(self, name):
+    def label(self, name: str) -> str:
         """What measure ``name`` is (e.g. "T_p (Bray & Rodriguez-Marek 2004)")."""
         return self.LABELS[name]
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, float]:
         """The values as a plain dict (for JSON)."""
         return dict(self._values)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         rows = ", ".join(f"{name}={value:.4g} {self.UNITS[name]}" for name, value in self._values.items())
         return f"IntensityMeasures({self.record!r}: {rows})"
