@@ -11,6 +11,8 @@ like the engine cache on what decides its outcome: the derive/ and generated/ so
 and the SymPy and CasADi versions. While none of them changes, the check is not redone.
 """
 
+from __future__ import annotations
+
 import hashlib
 import math
 import sys
@@ -22,21 +24,27 @@ import rocking.generated as generated
 __all__ = ["run", "derivation_check_key"]
 
 
-def _say(message):
+def _say(message: str) -> None:
     """A progress line, printed at once (the steps take seconds)."""
     print(message, flush=True)
 
 
-def derivation_check_key():
-    """The key of a passed derivation check [hex string]: the bytes of derive/*.py and
-    generated/*.py (names and contents) and the SymPy and CasADi versions."""
+def derivation_check_key() -> str:
+    """The key of a passed derivation check.
+
+    Returns
+    -------
+    str
+        32 hex digits of a hash of the bytes of derive/*.py and generated/*.py (names and
+        contents) and of the SymPy and CasADi versions.
+    """
     import casadi
     import sympy
 
     import rocking.derive as derive
 
     h = hashlib.sha256()
-    h.update(f"sympy {sympy.__version__}\ncasadi {casadi.__version__}\n".encode())
+    h.update(f"sympy {sympy.__version__}\ncasadi {casadi.__version__}\n".encode())  # type: ignore[attr-defined]
     for package in (derive, generated):
         folder = Path(package.__file__).parent
         for path in sorted(folder.glob("*.py")):
@@ -45,15 +53,21 @@ def derivation_check_key():
     return h.hexdigest()[:32]
 
 
-def _marker(key):
+def _marker(key: str) -> Path:
     from rocking._engine.build import cache_root
 
     return cache_root() / "derivation-check" / f"{key}.passed"
 
 
-def check_derivation():
-    """(passed, message): generated/ matches derive/, from the remembered check when its key
-    has not changed, else by regenerating (and remembering a pass)."""
+def check_derivation() -> tuple[bool, str]:
+    """Whether generated/ matches derive/: from the remembered check when its key has not
+    changed, else by regenerating (and remembering a pass).
+
+    Returns
+    -------
+    tuple
+        (passed, message): a bool and a line to print.
+    """
     from rocking.derive import codegen
 
     key = derivation_check_key()
@@ -75,8 +89,19 @@ def check_derivation():
                   f"{time.perf_counter() - start:.1f} s)")
 
 
-def run(out_dir=Path("rocking-demo")):
-    """Run the demo, writing its figure into ``out_dir`` [folder]; returns the exit status."""
+def run(out_dir: str | Path = Path("rocking-demo")) -> int:
+    """Run the demo.
+
+    Parameters
+    ----------
+    out_dir : str or pathlib.Path
+        The folder its figure is written to.
+
+    Returns
+    -------
+    int
+        The exit status: 0, or 1 when generated/ is stale.
+    """
     from rocking import FlexibleStructure, MPWavelet, simulate
 
     out_dir = Path(out_dir)
