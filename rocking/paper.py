@@ -24,6 +24,7 @@ import json
 import math
 import textwrap
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -106,14 +107,42 @@ PAPER_STATEMENTS = {
 VERDICTS = ("agrees", "partly", "differs")
 
 
-def check(claim, value, holds, criterion):
-    """One test of a paper's statement: the claim [text], the measured value (a number or a
-    dict of numbers), whether it holds [bool] and the criterion [text] it was judged by."""
+def check(claim: str, value: Any, holds: bool, criterion: str) -> dict[str, Any]:
+    """One test of a paper's statement.
+
+    Parameters
+    ----------
+    claim : str
+        The paper's claim.
+    value : float or dict
+        The measured value (a number or a dict of numbers), in the unit the claim states.
+    holds : bool
+        Whether it holds.
+    criterion : str
+        What it was judged by.
+
+    Returns
+    -------
+    dict
+        claim, value, holds, criterion.
+    """
     return {"claim": claim, "value": value, "holds": bool(holds), "criterion": criterion}
 
 
-def verdict(checks):
-    """'agrees' if every check holds, 'differs' if none does, 'partly' otherwise (no checks: 'differs')."""
+def verdict(checks: list[dict[str, Any]]) -> str:
+    """The verdict on a figure from its checks.
+
+    Parameters
+    ----------
+    checks : list of dict
+        As :func:`check` makes them.
+
+    Returns
+    -------
+    str
+        'agrees' if every check holds, 'differs' if none does, 'partly' otherwise (no checks:
+        'differs').
+    """
     held = [c["holds"] for c in checks]
     if held and all(held):
         return "agrees"
@@ -138,8 +167,23 @@ def _paper_structure():
     return FlexibleStructure.from_dimensionless(P, ALPHA, OMEGA_N / P, ZETA)
 
 
-def figure_2(out, quick, **options):
-    """Time histories of a non-pulse and a pulse-type record and the responses (Fig. 2)."""
+def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Time histories of a non-pulse and a pulse-type record and the responses (Fig. 2).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     plt = pyplot(out)
     structure = _paper_structure()
     fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex="col", constrained_layout=True)
@@ -206,8 +250,23 @@ def _law(options):
     return {k: v for k, v in options.items() if k in ("impact", "restitution")}
 
 
-def figure_3(out, quick, **options):
-    """Rocking spectra of nine pulse-type and nine non-pulse records (Fig. 3)."""
+def figure_3(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Rocking spectra of nine pulse-type and nine non-pulse records (Fig. 3).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_spectra import plot_rocking_spectra
 
     omega_n = _grids(quick)[2]
@@ -229,8 +288,23 @@ def figure_3(out, quick, **options):
         "sdm": {a: float(s.sdm) for a, s in zip(PULSE_SET + NONPULSE_SET, pulse + nonpulse)}, "checks": checks}}
 
 
-def figure_4(out, quick, **options):
-    """Velocity and acceleration of pulse records with their fitted M&P wavelets (Fig. 4)."""
+def figure_4(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Velocity and acceleration of pulse records with their fitted M&P wavelets (Fig. 4).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_ground import plot_wavelet_fit
 
     files, found = [], {}
@@ -258,11 +332,26 @@ def _through_origin(x, y):
     return float(np.dot(x, y) / np.dot(x, x))
 
 
-def figure_5(out, quick, **options):
-    """Fitted A and omega against PGV and 2 pi / T_p, with the regressions through the origin (Fig. 5)."""
+def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Fitted A and omega against PGV and 2 pi / T_p, with the regressions through the origin (Fig. 5).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_paper import plot_pulse_regressions
 
-    rows = []
+    rows: list[dict[str, Any]] = []
     for address in FIG5_RECORDS:
         rec = records.load(address)
         fit = fit_wavelet(rec)
@@ -291,8 +380,23 @@ def figure_5(out, quick, **options):
         "checks": checks}}
 
 
-def figure_6(out, quick, **options):
-    """One record scaled for one structure, a wavelet for another, alike in dimensionless terms (Fig. 6)."""
+def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """One record scaled for one structure, a wavelet for another, alike in dimensionless terms (Fig. 6).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     plt = pyplot(out)
     rec = records.load(PULSE_RECORD)
     fit = fit_wavelet(rec)
@@ -341,14 +445,29 @@ def _gaps(comparison):
     return float(np.nanmax(gap)), float(np.nanmean(gap))
 
 
-def figure_7(out, quick, **options):
-    """Dimensionless spectra of the scaled record and its fitted wavelet (Fig. 7)."""
+def figure_7(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Dimensionless spectra of the scaled record and its fitted wavelet (Fig. 7).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_spectra import plot_record_wavelet_spectra
 
     rec = records.load(PULSE_RECORD)
     fit = fit_wavelet(rec)
     grid = np.linspace(2, 30, 15 if quick else 57)
-    found = {"record": rec.name, "Ep": fit.Ep, "Eth": fit.Eth}
+    found: dict[str, Any] = {"record": rec.name, "Ep": fit.Ep, "Eth": fit.Eth}
     files = []
     for name, targets in (("fig7_amplitude.png", [(5.0, a) for a in (0.3, 0.5, 0.7, 0.9)]),
                           ("fig7_frequency.png", [(w, 0.5) for w in (3.0, 4.0, 5.0, 6.0)])):
@@ -366,12 +485,27 @@ def figure_7(out, quick, **options):
     return {"files": files, "found": {**found, "checks": checks}}
 
 
-def figure_8(out, quick, **options):
-    """Records of one bin and the bin's representative wavelet (Fig. 8)."""
+def figure_8(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Records of one bin and the bin's representative wavelet (Fig. 8).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_spectra import plot_record_wavelet_spectra
 
     grid = np.linspace(2, 30, 15 if quick else 57)
-    by_bin = {}
+    by_bin: dict[str, list[Any]] = {}
     for row in records.list_records("nearfield_pulse"):
         rec = records.load(row["address"])
         fit = fit_wavelet(rec)
@@ -398,8 +532,23 @@ def figure_8(out, quick, **options):
                                       "checks": checks}}
 
 
-def figure_9(out, quick, **options):
-    """Records whose fitted wavelets predict their response poorly (Fig. 9)."""
+def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Records whose fitted wavelets predict their response poorly (Fig. 9).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_paper import plot_record_wavelet_panels
 
     grid = np.linspace(2, 30, 15 if quick else 57)
@@ -423,8 +572,23 @@ def figure_9(out, quick, **options):
     return {"files": ["fig9.png"], "found": {**found, "checks": checks}}
 
 
-def figure_10(out, quick, **options):
-    """The regions where pulse analysis is sensitive (Fig. 10), and the sensitivity measured on a map."""
+def figure_10(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """The regions where pulse analysis is sensitive (Fig. 10), and the sensitivity measured on a map.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_maps import add_sensitivity_overlay
 
     plt = pyplot(out)
@@ -456,8 +620,23 @@ def figure_10(out, quick, **options):
         "amplitude axis top": top, "checks": checks}}
 
 
-def figure_11(out, quick, **options):
-    """Dimensionless spectra for bin-1A wavelets over intensities (Fig. 11)."""
+def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Dimensionless spectra for bin-1A wavelets over intensities (Fig. 11).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     plt = pyplot(out)
     ratios = np.linspace(2, 30, 15 if quick else 57)
     w_list = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0]
@@ -483,7 +662,7 @@ def figure_11(out, quick, **options):
     at_1 = demand.sel(omega_over_p=1.0)
     stiff = float(at_1.sel(omega_n_over_p=slice(15, None)).max())
     flexible = float(at_1.sel(omega_n_over_p=slice(None, 4)).max())
-    worst = max(mean_by_w, key=mean_by_w.get)
+    worst = max(mean_by_w, key=lambda w: mean_by_w[w])
     checks = [check("low-frequency pulses (1.5 < omega/p < 3) are the most detrimental", mean_by_w,
                     1.5 <= float(worst) <= 3.0, "the omega/p of the largest mean demand lies in [1.5, 3]"),
               check("for omega/p < 1.5 stiff structures do not rock", stiff, stiff < 0.01,
@@ -515,8 +694,23 @@ def _reliable(field):
     return field.sel(omega_over_p=field.omega_over_p[field.omega_over_p >= maps.SENSITIVE_FREQUENCY])
 
 
-def figure_12(out, quick, **options):
-    """The SDM map of bin 1A (Fig. 12)."""
+def figure_12(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """The SDM map of bin 1A (Fig. 12).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_maps import plot_sdm_map
 
     ds = _sdm("1A", quick, options)
@@ -536,8 +730,23 @@ def figure_12(out, quick, **options):
                                               "mean omega/p where SDM > 0.5": where, "checks": checks}}
 
 
-def figure_13(out, quick, **options):
-    """SDM maps for gamma = 1, 1.5, 2, 2.5 with phi = 0 (Fig. 13)."""
+def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """SDM maps for gamma = 1, 1.5, 2, 2.5 with phi = 0 (Fig. 13).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_maps import plot_sdm_map
 
     files, found, low, high = [], {}, [], []
@@ -566,12 +775,29 @@ MUCH_HIGHER = 1.2
 HIGH_SDM = 0.7
 
 
-def figure_14(out, quick, **options):
+def figure_14(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     """SDM maps for bins 1A-1D (phi = 0, pi/4, pi/2, 3 pi/4) (Fig. 14), compared where the paper
-    makes its claim: the sensitive region omega/p < 4 of the permissible range."""
+    makes its claim: the sensitive region omega/p < 4 of the permissible range.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_maps import plot_sdm_map
 
-    files, found, region = [], {}, {}
+    files: list[str] = []
+    found: dict[str, Any] = {}
+    region: dict[str, Any] = {}
     for name in ("1A", "1B", "1C", "1D"):
         ds = _sdm(name, quick, options)
         plot_sdm_map(ds, out / f"fig14_{name}.png")
@@ -590,8 +816,19 @@ def _fig14_region(sdm):
     return _sensitive(sdm.sel(amplitude=sdm.amplitude[inside]))
 
 
-def fig14_checks(sdm_asymmetric, sdm_symmetric):
-    """Fig. 14's claim tested on two SDM maps over one region (bin 1A, phi = 0, against 1C, phi = pi/2)."""
+def fig14_checks(sdm_asymmetric: Any, sdm_symmetric: Any) -> list[dict[str, Any]]:
+    """Fig. 14's claim tested on two SDM maps over one region (bin 1A, phi = 0, against 1C, phi = pi/2).
+
+    Parameters
+    ----------
+    sdm_asymmetric, sdm_symmetric : xarray.DataArray
+        The SDM [-] of bins 1A and 1C over the same (omega_over_p, amplitude) region.
+
+    Returns
+    -------
+    list of dict
+        The checks (:func:`check`).
+    """
     mean_a, mean_c = float(sdm_asymmetric.mean()), float(sdm_symmetric.mean())
     high_a, high_c = float((sdm_asymmetric > HIGH_SDM).mean()), float((sdm_symmetric > HIGH_SDM).mean())
     exceptions = float((sdm_symmetric > sdm_asymmetric).mean())
@@ -617,15 +854,41 @@ NEARLY_IDENTICAL_MEAN = 0.02
 NEARLY_IDENTICAL_P95 = 0.05
 
 
-def fig15_difference(median_a, median_b):
-    """Mean, 95th percentile and maximum [-] of |median_a - median_b| over a map (Fig. 15's last rows)."""
+def fig15_difference(median_a: Any, median_b: Any) -> dict[str, float]:
+    """Mean, 95th percentile and maximum of |median_a - median_b| over a map (Fig. 15's last rows).
+
+    Parameters
+    ----------
+    median_a, median_b : xarray.DataArray
+        Two maps of the median theta_max/alpha [-] on one grid.
+
+    Returns
+    -------
+    dict of str to float
+        mean, p95 and max of the absolute difference [-].
+    """
     gap = np.abs(np.asarray(median_a, dtype=float) - np.asarray(median_b, dtype=float)).ravel()
     gap = gap[np.isfinite(gap)]
     return {"mean": float(gap.mean()), "p95": float(np.percentile(gap, 95)), "max": float(gap.max())}
 
 
-def figure_15(out, quick, **options):
-    """Median and maximum of theta_max/alpha over the 20 bins (Fig. 15)."""
+def figure_15(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Median and maximum of theta_max/alpha over the 20 bins (Fig. 15).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_maps import plot_bin_statistics
 
     structures = [4.0, 10.0, 24.0, "rigid"]
@@ -648,8 +911,23 @@ def figure_15(out, quick, **options):
     return {"files": ["fig15.png"], "found": {**found, "checks": checks}}
 
 
-def figure_16(out, quick, **options):
-    """Median absolute deviation over the bins for omega_n/p = 4 and 24 (Fig. 16)."""
+def figure_16(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Median absolute deviation over the bins for omega_n/p = 4 and 24 (Fig. 16).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_maps import plot_mad
 
     stats = _statistics(quick, options, [4.0, 24.0])
@@ -666,8 +944,23 @@ def figure_16(out, quick, **options):
     return {"files": ["fig16.png"], "found": {**found, "checks": checks}}
 
 
-def figure_17(out, quick, **options):
-    """The densities f(gamma), f(phi) fitted to the P695 near-field pulse records, and P(Bin) (Fig. 17)."""
+def figure_17(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """The densities f(gamma), f(phi) fitted to the P695 near-field pulse records, and P(Bin) (Fig. 17).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_maps import plot_bin_probabilities
 
     plt = pyplot(out)
@@ -706,8 +999,23 @@ def figure_17(out, quick, **options):
                       "most likely bin": str(p_bin.idxmax().values), "checks": checks}}
 
 
-def figure_18(out, quick, **options):
-    """Exceedance probability maps for omega_n/p = 4, 24 and x = 0.1, 0.25 (Fig. 18)."""
+def figure_18(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Exceedance probability maps for omega_n/p = 4, 24 and x = 0.1, 0.25 (Fig. 18).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     from .plot_maps import plot_exceedance
 
     w, a, _, _ = _grids(quick, options.get("beyond_permissible", False))
@@ -733,8 +1041,23 @@ def _table2_sdms(addresses, omega_n, options, impact="rigid"):
                                      **opts).sdm for a in addresses]
 
 
-def table_2(out, quick, **options):
-    """Intensity measures and SDM of nine pulse-type and nine non-pulse records, with Kendall's tau."""
+def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """Intensity measures and SDM of nine pulse-type and nine non-pulse records, with Kendall's tau.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     omega_n = _grids(quick)[2]
     rows, found, checks = [], {}, []
     for label, addresses in (("pulse", PULSE_SET), ("non-pulse", NONPULSE_SET)):
@@ -766,8 +1089,23 @@ def table_2(out, quick, **options):
 IMPACT_LAWS = ("rigid", "momentum", "sticking")
 
 
-def impact_laws(out, quick, **options):
-    """The SDM of Table 2's records under each impact law, per record (docs/impact-laws.md)."""
+def impact_laws(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
+    """The SDM of Table 2's records under each impact law, per record (docs/impact-laws.md).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The folder the figure is written to.
+    quick : bool
+        A coarser, faster version (smaller grids, fewer records).
+    **options
+        beyond_permissible, workers, cache_dir, use_cache, progress (as :func:`run`).
+
+    Returns
+    -------
+    dict
+        files (the figures written) and found (the numbers measured and the checks).
+    """
     omega_n = _grids(quick)[2]
     addresses = PULSE_SET + NONPULSE_SET
     sdm = {law: _table2_sdms(addresses, omega_n, options, impact=law) for law in IMPACT_LAWS}
@@ -797,9 +1135,20 @@ def impact_laws(out, quick, **options):
                       "checks": checks}}
 
 
-def impact_energy_ratios(laws=IMPACT_LAWS):
-    """Mean energy kept at an impact, E+/E- [-], of the paper's structure under Fig. 2's pulse
-    record, for each impact law: {law: ratio}."""
+def impact_energy_ratios(laws: tuple[str, ...] = IMPACT_LAWS) -> dict[str, float]:
+    """Mean energy kept at an impact, E+/E-, of the paper's structure under Fig. 2's pulse
+    record, for each impact law.
+
+    Parameters
+    ----------
+    laws : tuple of str
+        The impact laws.
+
+    Returns
+    -------
+    dict of str to float
+        law -> mean E+/E- [-].
+    """
     rec = records.load(FIG2_PULSE_RECORD)
     rec = rec.scaled(EC_DIFF_ARRAY_PGV / rec.pgv)
     out = {}
@@ -818,13 +1167,29 @@ FIGURES = {"2": figure_2, "3": figure_3, "4": figure_4, "5": figure_5, "6": figu
 ALL = [name for name in FIGURES if name != "impact-laws"]
 
 
-def run(figure, out="paper", quick=False, *, beyond_permissible=False, **options):
-    """Draw ``figure`` (a key of FIGURES, or "all") into ``out`` [path]; returns {figure: result},
-    each result with files, found (the numbers and the checks), paper (the paper's statement),
-    verdict and quick, and writes ``out/findings.json`` (merged with earlier runs).
+def run(figure: str, out: str | Path = "paper", quick: bool = False, *, beyond_permissible: bool = False,
+        **options: Any) -> dict[str, dict[str, Any]]:
+    """Draw a figure of the paper and test its statements; writes ``out/findings.json`` (merged
+    with earlier runs).
 
-    beyond_permissible : extend the amplitude axes past the paper's permissible range (to 1.5)
-    options : workers, cache_dir, use_cache, progress (as :func:`rocking.sweep.run_sweep`)
+    Parameters
+    ----------
+    figure : str
+        A key of :data:`FIGURES`, or "all".
+    out : str or pathlib.Path
+        The folder the figures and findings.json are written to.
+    quick : bool
+        A coarser, faster version.
+    beyond_permissible : bool
+        Extend the amplitude axes past the paper's permissible range (to 1.5).
+    **options
+        workers, cache_dir, use_cache, progress (as :func:`rocking.sweep.run_sweep`).
+
+    Returns
+    -------
+    dict
+        figure -> result, each with files, found (the numbers and the checks), paper (the
+        paper's statement), verdict and quick.
     """
     names = ALL if figure == "all" else [str(figure)]
     unknown = [n for n in names if n not in FIGURES]
@@ -857,8 +1222,19 @@ def _plain(value):
     return float(value)
 
 
-def as_json(results):
-    """The ``rocking paper --json`` content: one object per figure with figure, paper, found, verdict."""
+def as_json(results: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
+    """The ``rocking paper --json`` content.
+
+    Parameters
+    ----------
+    results : dict
+        What :func:`run` returns.
+
+    Returns
+    -------
+    list of dict
+        One object per figure with figure, paper, found, verdict.
+    """
     return [{"figure": name, "paper": r["paper"], "found": r["found"], "verdict": r["verdict"]}
             for name, r in results.items()]
 
@@ -879,9 +1255,22 @@ def _title(name):
     return {"table2": "Table 2", "impact-laws": "Impact laws"}.get(name, f"Fig. {name}")
 
 
-def format_table(results, width=100):
-    """The verdicts as a readable console table: per figure its verdict, the paper's statement and each
-    check (holds or not, the claim, the measured value and the criterion)."""
+def format_table(results: dict[str, dict[str, Any]], width: int = 100) -> str:
+    """The verdicts as a readable console table.
+
+    Parameters
+    ----------
+    results : dict
+        What :func:`run` returns.
+    width : int
+        Line width [characters].
+
+    Returns
+    -------
+    str
+        Per figure its verdict, the paper's statement and each check (holds or not, the claim,
+        the measured value and the criterion).
+    """
     import textwrap
 
     lines = [f"{'figure':<12} {'verdict':<8} checks held", "-" * width]
@@ -896,8 +1285,19 @@ def format_table(results, width=100):
     return "\n".join(lines)
 
 
-def gallery_table(result):
-    """One figure's checks as an HTML table (the docs' gallery)."""
+def gallery_table(result: dict[str, Any]) -> str:
+    """One figure's checks as an HTML table (the docs' gallery).
+
+    Parameters
+    ----------
+    result : dict
+        One figure's result, as :func:`run` returns it.
+
+    Returns
+    -------
+    str
+        The HTML table.
+    """
     import html
 
     rows = "".join(f"<tr><td>{html.escape(c['claim'])}</td><td>{html.escape(_short(c['value']))}</td>"
