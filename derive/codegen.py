@@ -6,6 +6,8 @@ deterministic: common subexpressions are numbered in a fixed order, symbol
 orders come from derive/symbols.py, and nothing depends on the hash seed.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import filecmp
 import pprint
@@ -15,7 +17,7 @@ from pathlib import Path
 
 import sympy as sp
 
-from .model import build
+from .model import DerivedModel, build
 from .printer import casadi_code
 
 COMMAND = "rocking derive"
@@ -87,8 +89,19 @@ _MODULE_DOCS = {
 }
 
 
-def render(model=None):
-    """Return {file name: source text} for the whole generated/ package."""
+def render(model: DerivedModel | None = None) -> dict[str, str]:
+    """The source of the whole generated/ package.
+
+    Parameters
+    ----------
+    model : DerivedModel, optional
+        The derivation; by default :func:`derive.model.build`.
+
+    Returns
+    -------
+    dict of str to str
+        File name -> source text.
+    """
     model = model or build()
     files = {}
     modules = sorted({f.module for f in model.functions})
@@ -136,8 +149,21 @@ def _models_source(model):
             + f"TEST_ONLY = {_table(test_only)}\n")
 
 
-def write(directory, model=None):
-    """Write generated/ into ``directory``; returns the paths written."""
+def write(directory: str | Path, model: DerivedModel | None = None) -> list[Path]:
+    """Write generated/ into a folder.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The folder (created if needed).
+    model : DerivedModel, optional
+        The derivation; by default :func:`derive.model.build`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -150,8 +176,21 @@ def write(directory, model=None):
     return paths
 
 
-def stale_files(directory, model=None):
-    """Names of files in ``directory`` that differ from a fresh regeneration (or are missing/extra)."""
+def stale_files(directory: str | Path, model: DerivedModel | None = None) -> list[str]:
+    """The files of a generated/ folder that differ from a fresh regeneration.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The generated/ folder.
+    model : DerivedModel, optional
+        The derivation; by default :func:`derive.model.build`.
+
+    Returns
+    -------
+    list of str
+        Names of the files that differ, are missing or are extra; empty when it is up to date.
+    """
     directory = Path(directory)
     with tempfile.TemporaryDirectory() as tmp:
         fresh = Path(tmp)

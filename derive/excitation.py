@@ -29,8 +29,14 @@ class Pulse:
     velocity: sp.Expr
 
 
-def mp_wavelet():
-    """The M&P wavelet, velocity from Eq. 3 and acceleration as its exact derivative."""
+def mp_wavelet() -> Pulse:
+    """The M&P wavelet, velocity from Eq. 3 and acceleration as its exact derivative.
+
+    Returns
+    -------
+    Pulse
+        Acceleration/g [-] and velocity/(g/p) [-] as functions of tau = p t.
+    """
     arg = w * (tau - tau0)
     envelope_vel = A / 2 * (1 + sp.cos(arg / gamma)) * sp.cos(arg + phi)
     inside = sp.Abs(tau - tau0) < sp.pi * gamma / w
@@ -53,17 +59,38 @@ def _one_period(shape):
         (0, tau < 0), (vel, tau <= period), (sp.simplify(final), True))
 
 
-def sine_pulse():
+def sine_pulse() -> Pulse:
+    """One period of a sine, a_p sin(omega t) for 0 <= t <= 2 pi / omega, dimensionless.
+
+    Returns
+    -------
+    Pulse
+        Acceleration/g [-] and velocity/(g/p) [-] as functions of tau = p t.
+    """
     acc, vel = _one_period(sp.sin)
     return Pulse("sine_pulse", "one-period sine pulse", (amp, w), "(a_p/g [-], omega/p [-])", acc, vel)
 
 
-def cosine_pulse():
+def cosine_pulse() -> Pulse:
+    """One period of a cosine, a_p cos(omega t) for 0 <= t <= 2 pi / omega, dimensionless.
+
+    Returns
+    -------
+    Pulse
+        Acceleration/g [-] and velocity/(g/p) [-] as functions of tau = p t.
+    """
     acc, vel = _one_period(sp.cos)
     return Pulse("cosine_pulse", "one-period cosine pulse", (amp, w), "(a_p/g [-], omega/p [-])", acc, vel)
 
 
-def rectangular_pulse():
+def rectangular_pulse() -> Pulse:
+    """A constant acceleration a_p for 0 <= t < t1, dimensionless.
+
+    Returns
+    -------
+    Pulse
+        Acceleration/g [-] and velocity/(g/p) [-] as functions of tau = p t.
+    """
     inside = sp.And(tau >= 0, tau < dur)
     return Pulse(
         "rectangular_pulse", "rectangular acceleration pulse", (amp, dur), "(a_p/g [-], p t1 [-])",
@@ -71,5 +98,12 @@ def rectangular_pulse():
         sp.Piecewise((0, tau < 0), (amp * tau, tau < dur), (amp * dur, True)))
 
 
-def pulses():
+def pulses() -> list[Pulse]:
+    """Every pulse with a closed form, in the engine's order.
+
+    Returns
+    -------
+    list of Pulse
+        The M&P wavelet, the sine, cosine and rectangular pulses.
+    """
     return [mp_wavelet(), sine_pulse(), cosine_pulse(), rectangular_pulse()]

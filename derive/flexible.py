@@ -10,7 +10,10 @@ The dimensional pieces are derived first, then mapped to the dimensionless form
 the runtime integrates (tau = p t, lengths over R0, accelerations over g).
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
+from typing import Any
 
 import sympy as sp
 
@@ -25,15 +28,39 @@ _ACCELS = (S.u_dd, S.theta_dd)
 _GROUND = ((_xg, _xg_d), (_xg_d, S.ug_dd))
 
 
-def rocking_position(s=S.s):
-    """Absolute position (X, Y) of the mass while rocking on corner s [m]."""
+def rocking_position(s: sp.Expr = S.s) -> sp.Matrix:
+    """The position of the mass while rocking.
+
+    Parameters
+    ----------
+    s : sympy.Expr
+        The pivot sign, +1 (right corner) or -1 (left) [-].
+
+    Returns
+    -------
+    sympy.Matrix
+        Absolute position (X, Y) of the mass [m].
+    """
     X = _xg + s * S.B + (S.u - s * S.B) * sp.cos(S.theta) + S.H * sp.sin(S.theta)
     Y = -(S.u - s * S.B) * sp.sin(S.theta) + S.H * sp.cos(S.theta)
     return X, Y
 
 
-def base_point_height(x_body, s=S.s):
-    """Height of the base point at body abscissa x_body while rocking on corner s [m]."""
+def base_point_height(x_body: sp.Expr, s: sp.Expr = S.s) -> sp.Expr:
+    """The height of a point of the base while rocking.
+
+    Parameters
+    ----------
+    x_body : sympy.Expr
+        The point's abscissa in the body frame [m].
+    s : sympy.Expr
+        The pivot sign [-].
+
+    Returns
+    -------
+    sympy.Expr
+        Its height above the ground [m].
+    """
     return -(x_body - s * S.B) * sp.sin(S.theta)
 
 
@@ -63,8 +90,14 @@ class DimensionalFlexible:
     residuals: list = field(default_factory=list)
 
 
-def derive_dimensional():
-    """Derive every dimensional piece from the Lagrangian (model.md section 1)."""
+def derive_dimensional() -> DimensionalFlexible:
+    """Derive every dimensional piece from the Lagrangian (model.md section 1).
+
+    Returns
+    -------
+    DimensionalFlexible
+        Mass matrix, forcing, reactions, energies, powers (per unit mass, SI units).
+    """
     X, Y = rocking_position()
     Xd, Yd = _velocity((X, Y))
     T = sp.Rational(1, 2) * (Xd**2 + Yd**2)
@@ -152,8 +185,14 @@ def _mass_velocity_rocking(u_rate, theta_rate, pivot):
     return sp.Matrix([u_rate + S.H * theta_rate, -(S.u - pivot * S.B) * theta_rate])
 
 
-def derive_impact_maps():
-    """Derive the four impact laws; the pre-impact pivot is s, the new one -s."""
+def derive_impact_maps() -> list[ImpactMap]:
+    """Derive the four impact laws; the pre-impact pivot is s, the new one -s.
+
+    Returns
+    -------
+    list of ImpactMap
+        rigid, momentum, sticking, restitution: post-impact rates u' [m/s], theta' [rad/s].
+    """
     up, tp, mu = sp.symbols("u_d_plus theta_d_plus mu", real=True)
     v_minus = _mass_velocity_rocking(S.u_d, S.theta_d, S.s)
     new_pivot = -S.s
@@ -199,8 +238,21 @@ def derive_impact_maps():
     ]
 
 
-def impact_energy_change(law, dim):
-    """Kinetic energy after minus before an impact, per unit mass [m^2/s^2]."""
+def impact_energy_change(law: ImpactMap, dim: Any) -> sp.Expr:
+    """The change of kinetic energy at an impact.
+
+    Parameters
+    ----------
+    law : ImpactMap
+        The impact law.
+    dim : DimensionalFlexible or None
+        Unused (the change follows from the law's rates); kept for the callers.
+
+    Returns
+    -------
+    sympy.Expr
+        Kinetic energy after minus before, per unit mass [m^2/s^2].
+    """
     v_minus = _mass_velocity_rocking(S.u_d, S.theta_d, S.s)
     if law.full_contact:
         v_plus = sp.Matrix([law.u_d, 0])
@@ -209,13 +261,17 @@ def impact_energy_change(law, dim):
     return tidy((v_plus.dot(v_plus) - v_minus.dot(v_minus)) / 2)
 
 
-def momentum_energy_gain_indicator():
+def momentum_energy_gain_indicator() -> tuple[sp.Expr, sp.Expr]:
     """The exact region where the `momentum` law adds energy, and the proof of it.
 
-    Returns (indicator, positive_factor) with
-    ``delta_E = -positive_factor * indicator`` where positive_factor > 0 for every
-    state inside the model (|u| < B); the law adds energy iff indicator < 0, i.e.
+    ``delta_E = -positive_factor * indicator`` where positive_factor > 0 for every state inside
+    the model (|u| < B); the law adds energy iff indicator < 0, i.e.
     theta'- [u'- (B + s u) + B H theta'-] < 0.
+
+    Returns
+    -------
+    tuple of sympy.Expr
+        (indicator [m^2/s^2], positive_factor [-]).
     """
     law = next(m for m in derive_impact_maps() if m.name == "momentum")
     dE = impact_energy_change(law, None)
@@ -258,8 +314,21 @@ SCALES = {
 }
 
 
-def to_dimensionless(expr, scale):
-    """Map a dimensional expression to its dimensionless form, divided by ``scale``."""
+def to_dimensionless(expr: sp.Expr, scale: str) -> sp.Expr:
+    """Map a dimensional expression to its dimensionless form.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        A dimensional expression.
+    scale : str
+        A key of ``SCALES`` (e.g. "acceleration", "energy"): the expression is divided by it.
+
+    Returns
+    -------
+    sympy.Expr
+        The dimensionless expression [-].
+    """
     out = sp.expand(sp.sympify(expr).subs(TO_DIMENSIONLESS, simultaneous=True) / SCALES[scale])
     out = tidy(out)
     if out.has(_R0) or out.has(_p):
@@ -287,8 +356,22 @@ class DimensionlessFlexible:
     momentum_gain_indicator: sp.Expr
 
 
-def derive_dimensionless(dim=None, impacts=None):
-    """Map the dimensional derivation to the runtime's dimensionless form."""
+def derive_dimensionless(dim: DimensionalFlexible | None = None,
+                         impacts: list[ImpactMap] | None = None) -> DimensionlessFlexible:
+    """Map the dimensional derivation to the runtime's dimensionless form.
+
+    Parameters
+    ----------
+    dim : DimensionalFlexible, optional
+        The dimensional derivation; by default :func:`derive_dimensional`.
+    impacts : list of ImpactMap, optional
+        The impact laws; by default :func:`derive_impact_maps`.
+
+    Returns
+    -------
+    DimensionlessFlexible
+        The pieces the runtime integrates (tau = p t, lengths over R0, accelerations over g).
+    """
     dim = dim or derive_dimensional()
     impacts = impacts or derive_impact_maps()
     # Row 1 of M q'' = F is an acceleration; row 2 has an extra length.

@@ -5,12 +5,14 @@ them to ``DIR/equations.md`` as display-math blocks with a heading each, so that
 docs page can include the file and never drift from the code.
 """
 
+from __future__ import annotations
+
 from pathlib import Path
 
 import sympy as sp
 
 from . import symbols as S
-from .model import build
+from .model import DerivedModel, build
 
 _NAMES = {
     S.uh: r"\hat u", S.uh_d: r"\hat u'", S.th_d: r"\theta'", S.uh_dd: r"\hat u''",
@@ -24,8 +26,19 @@ def _tex(expr):
     return sp.latex(expr, symbol_names=_NAMES)
 
 
-def pieces(model=None):
-    """(file stem, title, LaTeX) for every equation the docs show."""
+def pieces(model: DerivedModel | None = None) -> list[tuple[str, str, str]]:
+    """Every equation the docs show, as LaTeX.
+
+    Parameters
+    ----------
+    model : DerivedModel, optional
+        The derivation; by default :func:`derive.model.build`.
+
+    Returns
+    -------
+    list of tuple
+        (file stem, title, LaTeX) of each equation.
+    """
     m = model or build()
     dim, dl = m.dimensional, m.dimensionless
     q_dd = sp.Matrix([S.u_dd, S.theta_dd])
@@ -57,8 +70,21 @@ def pieces(model=None):
     return out
 
 
-def write(directory, model=None):
-    """Write the LaTeX files into ``directory``; returns the paths written."""
+def write(directory: str | Path, model: DerivedModel | None = None) -> list[Path]:
+    """Write the LaTeX files and an equations.md into a folder.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The folder (created if needed).
+    model : DerivedModel, optional
+        The derivation; by default :func:`derive.model.build`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     paths = []

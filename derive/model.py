@@ -72,7 +72,7 @@ class DerivedModel:
     models: tuple       # ModelSpec of every model the engine runs
     excitations: tuple  # ExcitationSpec of every pulse with a closed form
     laws: tuple         # the impact laws, in the engine's order
-    multi_mass: dict = None  # n -> multimass.MultiMass of every generated n
+    multi_mass: dict | None = None  # n -> multimass.MultiMass of every generated n
 
 
 # --- Model tables: what the engine reads ----------------------------------------
@@ -129,10 +129,11 @@ class ModelSpec:
     energy_terms: tuple     # names of the entries of the energy kernels
 
     @property
-    def n_coordinates(self):
+    def n_coordinates(self) -> int:
+        """The number of generalised coordinates (half the state) [-]."""
         return len(self.state) // 2
 
-    def functions(self):
+    def functions(self) -> tuple[str, ...]:
         """Every generated function the engine calls for this model."""
         return tuple(self.kernels.values()) + tuple(self.impact.values())
 
@@ -446,8 +447,19 @@ def _linear(lo):
 MULTI_MASS_COUNTS = (2, 3)
 
 
-def multi_mass_model_name(n):
-    """The model table name of the n-mass structure."""
+def multi_mass_model_name(n: int) -> str:
+    """The model table name of the n-mass structure.
+
+    Parameters
+    ----------
+    n : int
+        The number of masses.
+
+    Returns
+    -------
+    str
+        ``multi_mass_<n>``.
+    """
     return f"multi_mass_{n}"
 
 
@@ -576,8 +588,14 @@ def _excitations():
 
 
 @functools.lru_cache(maxsize=1)
-def build():
-    """Run every derivation (tens of seconds) and return the :class:`DerivedModel`."""
+def build() -> DerivedModel:
+    """Run every derivation (tens of seconds); cached.
+
+    Returns
+    -------
+    DerivedModel
+        Every derived piece, the function specifications and the model tables.
+    """
     dim = flexible.derive_dimensional()
     impacts = tuple(flexible.derive_impact_maps())
     laws = tuple(m.name for m in impacts)

@@ -61,14 +61,17 @@ class MultiMassSymbols:
     uh_dd: tuple
 
     @property
-    def params(self):
+    def params(self) -> tuple[sp.Symbol, ...]:
+        """The parameter inputs, in order: alpha, mu, eta, kappa, c."""
         return (S.alpha, *self.mu, *self.eta, *self.kappa, *self.c)
 
     @property
-    def state(self):
+    def state(self) -> tuple[sp.Symbol, ...]:
+        """The state, in order: u_i/R, theta, their tau-rates."""
         return (*self.uh, S.theta, *self.uh_d, S.th_d)
 
-    def damping_matrix(self):
+    def damping_matrix(self) -> sp.Matrix:
+        """The symmetric damping matrix C / (M p) [-] from its upper-triangle entries ``c``."""
         n, it = self.n, iter(self.c)
         C = sp.zeros(n, n)
         for i in range(n):
@@ -76,7 +79,8 @@ class MultiMassSymbols:
                 C[i, j] = C[j, i] = next(it)
         return C
 
-    def stiffness_matrix(self):
+    def stiffness_matrix(self) -> sp.Matrix:
+        """The storey stiffness matrix K / (M p^2) [-] of a shear building from ``kappa``."""
         n, K = self.n, sp.zeros(self.n, self.n)
         for i in range(n):
             K[i, i] += self.kappa[i]
@@ -86,8 +90,19 @@ class MultiMassSymbols:
         return K
 
 
-def multi_mass_symbols(n):
-    """The :class:`MultiMassSymbols` of n masses (1-based names: mu_1, uh_1, c_1_2, ...)."""
+def multi_mass_symbols(n: int) -> MultiMassSymbols:
+    """The symbols of the n-mass model.
+
+    Parameters
+    ----------
+    n : int
+        The number of masses, >= 1.
+
+    Returns
+    -------
+    MultiMassSymbols
+        1-based names: mu_1, uh_1, c_1_2, ...
+    """
     if not (isinstance(n, int) and n >= 1):
         raise ValueError(f"the number of masses must be an integer >= 1, got {n!r}")
     idx = range(1, n + 1)
@@ -149,8 +164,19 @@ def _velocity_at_zero(sym, rates, theta_rate, pivot):
 
 
 @functools.cache
-def derive(n):
-    """Derive the n-mass model (fast: about a second for n = 3); cached per n."""
+def derive(n: int) -> MultiMass:
+    """Derive the n-mass model (fast: about a second for n = 3); cached per n.
+
+    Parameters
+    ----------
+    n : int
+        The number of masses, >= 1.
+
+    Returns
+    -------
+    MultiMass
+        Its equations of motion, guards, energies and impact maps, dimensionless.
+    """
     sym = multi_mass_symbols(n)
     mu, eta = sym.mu, sym.eta
     sa, ca = sp.sin(S.alpha), sp.cos(S.alpha)

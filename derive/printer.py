@@ -6,6 +6,8 @@ so the generated code is printed by this printer, which knows exactly the
 functions it supports and refuses anything else.
 """
 
+from __future__ import annotations
+
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
@@ -116,6 +118,22 @@ class CasadiPrinter(StrPrinter):
         raise ValueError("refusing to print nan into generated code")
 
 
-def casadi_code(expr):
-    """Python source for ``expr`` in terms of ``ca`` (``import casadi as ca``)."""
+def casadi_code(expr: sp.Expr) -> str:
+    """Python source that builds an expression with CasADi.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        The expression; only the functions the printer knows are accepted.
+
+    Returns
+    -------
+    str
+        Python source in terms of ``ca`` (``import casadi as ca``).
+
+    Raises
+    ------
+    ValueError
+        For a function the printer does not support, or a nan.
+    """
     return CasadiPrinter().doprint(expr)

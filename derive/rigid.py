@@ -51,8 +51,19 @@ def _rigid_body(I_over_R2):
     return I_c, X.subs(_xg, 0), Y, Xd.subs({_xg_d: 0}), Yd, reduce_pivot_sign(M[0]), tidy(F[0])
 
 
-def derive_housner(name):
-    """Derive Housner's model ``name`` ('point_mass' or 'rectangular_block')."""
+def derive_housner(name: str) -> HousnerModel:
+    """Derive one of Housner's rigid-block models from its Lagrangian.
+
+    Parameters
+    ----------
+    name : str
+        'point_mass' or 'rectangular_block' (a key of ``INERTIA_OVER_R2``).
+
+    Returns
+    -------
+    HousnerModel
+        Its equation of motion, p^2 [rad^2/s^2], restitution [-], guards and energies.
+    """
     I_c, _X, Y, Xd, Yd, M, F = _rigid_body(INERTIA_OVER_R2[name])
     R = sp.sqrt(S.H**2 + S.B**2)
     M = tidy(M)
@@ -113,8 +124,14 @@ class LinearOscillator:
     rhs: sp.Matrix   # d(u, u')/dt [m/s, m/s^2]
 
 
-def derive_linear_oscillator():
-    """u'' + 2 zeta omega_n u' + omega_n^2 u = -ug'' from its Lagrangian."""
+def derive_linear_oscillator() -> LinearOscillator:
+    """u'' + 2 zeta omega_n u' + omega_n^2 u = -ug'' from its Lagrangian.
+
+    Returns
+    -------
+    LinearOscillator
+        d(u, u')/dt [m/s, m/s^2].
+    """
     X = _xg + S.u
     coords, rates, accels = (S.u,), (S.u_d,), (S.u_dd,)
     ground = ((_xg, _xg_d), (_xg_d, S.ug_dd))
