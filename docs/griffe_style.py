@@ -1,7 +1,8 @@
-"""A griffe extension that reads the project's docstring style (docs build only; sources untouched).
+"""A griffe extension that reads the project's previous docstring style (docs build only; sources untouched).
 
-Standard numpydoc items (``name : type`` followed by an indented description) pass through
-unchanged; the rest of this docstring describes the older one-line style it adapts.
+The modules in ``NUMPYDOC_MODULES`` are written in standard numpydoc (``name : type`` then an
+indented description): only their Sphinx roles and bracket pairs are adapted (the last two
+points below). This extension goes when every module is in numpydoc and uses Markdown roles.
 
 The docstrings use numpy-style section headings, but write one line per item,
 ``name : description [unit]``, with no separate type line, and put units in square brackets.
@@ -22,6 +23,11 @@ on the docstring text that mkdocstrings renders:
 import re
 
 import griffe
+
+#: Modules already in standard numpydoc: their docstrings are not rewritten.
+NUMPYDOC_MODULES = (*(f"rocking.{name}" for name in (
+    "structures", "excitations", "wavelet", "intensity", "records", "fitting", "probability", "scaling",
+    "history", "caches", "paper", "demo", "derive")), "derive")  # derive/ as installed, and as a folder
 
 _SECTIONS = {"parameters", "other parameters", "attributes"}
 _ITEM = re.compile(r"^(?P<name>[A-Za-z_*][\w*]*(?:\s*,\s*[A-Za-z_*][\w*]*)*(?: \[[^\]]*\])?) : (?P<desc>.*)$")
@@ -47,10 +53,6 @@ def rewrite(text):
             out.append(line)
             continue
         m = _ITEM.match(line)
-        if m and section in _SECTIONS and nxt.startswith("    ") and nxt.strip():
-            # standard numpydoc (``name : type`` then an indented description): as it stands
-            out.append(line)
-            continue
         if section in _SECTIONS and not m and not line.startswith(" ") and out and not out[-1].strip():
             out += ["Notes", "-----"]          # prose after the items: numpydoc needs a heading
             section = "notes"
@@ -68,11 +70,19 @@ def rewrite(text):
                 out.append("")
                 in_list = False
             out.append(line)
-    text = _REF.sub(lambda m: "]&#32;[", "\n".join(out))
+    return inline("\n".join(out))
+
+
+def inline(text):
+    """Sphinx roles as inline code, and ``] [`` kept from reading as a Markdown reference link."""
+    text = _REF.sub(lambda m: "]&#32;[", text)
     return _ROLE.sub(lambda m: f"`{m[1]}`", text)
 
 
 class DocstringStyle(griffe.Extension):
     def on_instance(self, *, obj, **kwargs):
-        if obj.docstring is not None:
-            obj.docstring.value = rewrite(obj.docstring.value)
+        if obj.docstring is None:
+            return
+        path = obj.path
+        numpydoc = any(path == m or path.startswith(m + ".") for m in NUMPYDOC_MODULES)
+        obj.docstring.value = inline(obj.docstring.value) if numpydoc else rewrite(obj.docstring.value)

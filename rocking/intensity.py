@@ -583,11 +583,33 @@ class IntensityMeasures(Mapping):
         return {name: self.UNITS[name] for name in self._values}
 
     def unit(self, name: str) -> str:
-        """The unit of measure ``name``."""
+        """The unit of a measure.
+
+        Parameters
+        ----------
+        name : str
+            A measure's name, e.g. "pgv".
+
+        Returns
+        -------
+        str
+            Its unit, e.g. "m/s".
+        """
         return self.UNITS[name]
 
     def label(self, name: str) -> str:
-        """What measure ``name`` is (e.g. "T_p (Bray & Rodriguez-Marek 2004)")."""
+        """What a measure is.
+
+        Parameters
+        ----------
+        name : str
+            A measure's name, e.g. "tp".
+
+        Returns
+        -------
+        str
+            Its label, e.g. "T_p (Bray & Rodriguez-Marek 2004)".
+        """
         return self.LABELS[name]
 
     def as_dict(self) -> dict[str, float]:
