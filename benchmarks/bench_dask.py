@@ -17,10 +17,9 @@ import tempfile
 import time
 
 import numpy as np
-
 from bench_sweep import STRUCTURES, machine
-from rocking import bins, maps
-from rocking import Execution
+
+from rocking import Execution, bins, maps
 
 
 def _load_engine():

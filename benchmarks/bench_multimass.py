@@ -21,8 +21,9 @@ import statistics
 import sys
 import time
 
+from bench_simulate import ALPHA, RTOL, TAU_END, ZETA, P, cases, cpu_model, median_time
+
 import rocking
-from bench_simulate import ALPHA, P, RTOL, TAU_END, ZETA, cases, cpu_model, median_time
 from rocking import IntegratorOptions
 
 GOAL_RATIO = 3.0
@@ -60,9 +61,9 @@ def main(argv=None):
     single, multi = [], []
     for label, structure, wavelet in cases():
         three = tower(structure.omega_n_over_p)
-        t1, r1 = timer(lambda: rocking.simulate(structure, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)),
+        t1, r1 = timer(lambda structure=structure, wavelet=wavelet: rocking.simulate(structure, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)),
                              args.repeats)
-        t3, r3 = timer(lambda: rocking.simulate(three, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)),
+        t3, r3 = timer(lambda three=three, wavelet=wavelet: rocking.simulate(three, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)),
                              args.repeats)
         single.append(t1)
         multi.append(t3)

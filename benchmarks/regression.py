@@ -20,8 +20,7 @@ import sys
 import numpy as np
 
 import rocking
-from rocking import sweep
-from rocking import Execution, ImpactLaw
+from rocking import Execution, ImpactLaw, sweep
 
 ALPHA = 0.15   # slenderness [rad]
 P = 1.5        # frequency parameter [rad/s]
@@ -82,7 +81,7 @@ def run_simulations():
                     "n_steps": r.stats.get("n_steps"),
                 }
     # the linear oscillator under every excitation (no law applies)
-    for e_label, excitation, initial in excitations():
+    for e_label, excitation, _initial in excitations():
         if excitation is None:
             continue
         r = rocking.simulate(rocking.LinearOscillator(omega_n=6.0, zeta=ZETA), excitation)

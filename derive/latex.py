@@ -5,12 +5,14 @@ them to ``DIR/equations.md`` as display-math blocks with a heading each, so that
 docs page can include the file and never drift from the code.
 """
 
+from __future__ import annotations
+
 from pathlib import Path
 
 import sympy as sp
 
 from . import symbols as S
-from .model import build
+from .model import DerivedModel, build
 
 _NAMES = {
     S.uh: r"\hat u", S.uh_d: r"\hat u'", S.th_d: r"\theta'", S.uh_dd: r"\hat u''",
@@ -24,8 +26,19 @@ def _tex(expr):
     return sp.latex(expr, symbol_names=_NAMES)
 
 
-def pieces(model=None):
-    """(file stem, title, LaTeX) for every equation the docs show."""
+def pieces(model: DerivedModel | None = None) -> list[tuple[str, str, str]]:
+    """Every equation the docs show, as LaTeX.
+
+    Parameters
+    ----------
+    model : DerivedModel, optional
+        The derivation; by default :func:`derive.model.build`.
+
+    Returns
+    -------
+    list of tuple
+        (file stem, title, LaTeX) of each equation.
+    """
     m = model or build()
     dim, dl = m.dimensional, m.dimensionless
     q_dd = sp.Matrix([S.u_dd, S.theta_dd])
@@ -35,11 +48,11 @@ def pieces(model=None):
         ("contact_dimensional", "Full contact (dimensional)",
          rf"\ddot u = {_tex(dim.contact_forcing)}"),
         ("reactions_dimensional", "Corner reactions in full contact, per unit mass",
-         rf"\lambda_{{\mathrm{{right}}}} = {_tex(dim.reactions[1])}, \qquad "
-         rf"\lambda_{{\mathrm{{left}}}} = {_tex(dim.reactions[-1])}"),
+         (rf"\lambda_{{\mathrm{{right}}}} = {_tex(dim.reactions[1])}, \qquad "
+         rf"\lambda_{{\mathrm{{left}}}} = {_tex(dim.reactions[-1])}")),
         ("rocking_dimensionless",
-         r"Rocking on corner $s$ (dimensionless: $\tau = p t$, $\hat u = u/R_0$, "
-         r"$\Omega = \omega_n/p$, $a = \ddot u_g/g$)",
+         (r"Rocking on corner $s$ (dimensionless: $\tau = p t$, $\hat u = u/R_0$, "
+         r"$\Omega = \omega_n/p$, $a = \ddot u_g/g$)"),
          f"{_tex(dl.mass_matrix)} {_tex(sp.Matrix([S.uh_dd, S.th_dd]))} = {_tex(dl.forcing)}"),
         ("determinant", "Determinant of the mass matrix", rf"\det M = {_tex(dl.determinant)}"),
         ("uplift_guards", "Uplift guards (reaction over $g$ of the lifting corner)",
@@ -52,13 +65,26 @@ def pieces(model=None):
                 rf"\Delta E > 0 \iff {_tex(dl.momentum_gain_indicator)} < 0"))
     for name, h in m.housner.items():
         out.append((f"housner_{name}", f"Housner {name.replace('_', ' ')}",
-                    rf"p^2 = {_tex(h.p_squared)}, \quad \ddot\theta = {_tex(h.theta_dd)}, "
-                    rf"\quad r = {_tex(h.restitution)}"))
+                    (rf"p^2 = {_tex(h.p_squared)}, \quad \ddot\theta = {_tex(h.theta_dd)}, "
+                    rf"\quad r = {_tex(h.restitution)}")))
     return out
 
 
-def write(directory, model=None):
-    """Write the LaTeX files into ``directory``; returns the paths written."""
+def write(directory: str | Path, model: DerivedModel | None = None) -> list[Path]:
+    """Write the LaTeX files and an equations.md into a folder.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The folder (created if needed).
+    model : DerivedModel, optional
+        The derivation; by default :func:`derive.model.build`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     paths = []

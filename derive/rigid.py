@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from . import symbols as S
-from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, time_derivative, tidy
+from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, tidy, time_derivative
 
 _xg, _xg_d = sp.symbols("x_g x_g_d", real=True)
 
@@ -51,9 +51,20 @@ def _rigid_body(I_over_R2):
     return I_c, X.subs(_xg, 0), Y, Xd.subs({_xg_d: 0}), Yd, reduce_pivot_sign(M[0]), tidy(F[0])
 
 
-def derive_housner(name):
-    """Derive Housner's model ``name`` ('point_mass' or 'rectangular_block')."""
-    I_c, X, Y, Xd, Yd, M, F = _rigid_body(INERTIA_OVER_R2[name])
+def derive_housner(name: str) -> HousnerModel:
+    """Derive one of Housner's rigid-block models from its Lagrangian.
+
+    Parameters
+    ----------
+    name : str
+        'point_mass' or 'rectangular_block' (a key of ``INERTIA_OVER_R2``).
+
+    Returns
+    -------
+    HousnerModel
+        Its equation of motion, p^2 [rad^2/s^2], restitution [-], guards and energies.
+    """
+    I_c, _X, Y, Xd, Yd, M, F = _rigid_body(INERTIA_OVER_R2[name])
     R = sp.sqrt(S.H**2 + S.B**2)
     M = tidy(M)
     theta_dd = tidy(F / M)
@@ -113,8 +124,14 @@ class LinearOscillator:
     rhs: sp.Matrix   # d(u, u')/dt [m/s, m/s^2]
 
 
-def derive_linear_oscillator():
-    """u'' + 2 zeta omega_n u' + omega_n^2 u = -ug'' from its Lagrangian."""
+def derive_linear_oscillator() -> LinearOscillator:
+    """u'' + 2 zeta omega_n u' + omega_n^2 u = -ug'' from its Lagrangian.
+
+    Returns
+    -------
+    LinearOscillator
+        d(u, u')/dt [m/s, m/s^2].
+    """
     X = _xg + S.u
     coords, rates, accels = (S.u,), (S.u_d,), (S.u_dd,)
     ground = ((_xg, _xg_d), (_xg_d, S.ug_dd))

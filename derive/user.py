@@ -401,7 +401,7 @@ def _derive(model):
                 raise AssertionError("the rocking mass matrix at theta = 0 is not full contact's")
         if _expand(F[i].subs(at_rest_angle) - Fc[i]) != 0:
             raise AssertionError("the rocking forcing at theta = 0 is not full contact's")
-    xc, contact_pivots = solve_symmetric(Mc, Fc)
+    xc, _ = solve_symmetric(Mc, Fc)
     contact_rhs = sp.Matrix([*qd, 0, *xc, 0])
 
     # Corner reactions in full contact: rocking about -k, the constraint that corner k stays
@@ -427,7 +427,7 @@ def _derive(model):
     contact_kinetic = _expand(sum((m * (vx**2 + vy**2) + I * w**2
                                    for m, I, (vx, vy, w) in zip(masses, inertias, vel_c_rel)), sp.Integer(0)) / 2)
     contact_energy = sp.Matrix([contact_kinetic, _expand(Vgc), V_user])
-    rest = {**{c: 0 for c in q}, **{c: 0 for c in qd}}
+    rest = {**dict.fromkeys(q, 0), **dict.fromkeys(qd, 0)}
     rest_energy = _expand(sum(contact_energy).subs(rest))
     damping_power = _expand(sum((r * sp.diff(R_user, r) for r in qd), sp.Integer(0)))
     ground_acc = S.a * g
@@ -446,7 +446,7 @@ def _derive(model):
     impact, full, d_energy, assumptions = _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum)
 
     # Scales of the rigid body of the same bodies at rest (dimensional parameters).
-    at_rest = {c: 0 for c in q}
+    at_rest = dict.fromkeys(q, 0)
     xs = [_sym(b.x).subs(at_rest) for b in bodies]
     ys = [_sym(b.y).subs(at_rest) for b in bodies]
     h_c = sum((m * y for m, y in zip(masses, ys)), sp.Integer(0)) / total_mass
@@ -536,8 +536,22 @@ def model_name(model):
 
 def function_specs(dm):
     """The FunctionSpecs and the ModelSpec of a derived user model (derive.model's types)."""
-    from .model import (A_IN, LIM_IN, POWER_DOC, R_IN, S_IN, SNEW_IN, UPLIFT_GUARDS, X_PLUS_DOC, Arg,
-                        FunctionSpec, Guard, ModelSpec, _return_estimate, _rocking_guards)
+    from .model import (
+        A_IN,
+        LIM_IN,
+        POWER_DOC,
+        R_IN,
+        S_IN,
+        SNEW_IN,
+        UPLIFT_GUARDS,
+        X_PLUS_DOC,
+        Arg,
+        FunctionSpec,
+        Guard,
+        ModelSpec,
+        _return_estimate,
+        _rocking_guards,
+    )
     from .rigid import derive_housner
 
     name = model_name(dm.model)
@@ -548,7 +562,7 @@ def function_specs(dm):
                               "tau = p t with R and p of the rigid body of the same bodies")
     p_in = Arg("params", dm.params, "the parameters, each over its scale M^a R^b p^-c, then g/(R p^2) [-]")
     det = functools.reduce(lambda a, b: a * b, dm.pivots)
-    det_rest = det.subs({**{c: 0 for c in dm.state[:len(dm.coordinates)]}})
+    det_rest = det.subs({**dict.fromkeys(dm.state[:len(dm.coordinates)], 0)})
     clearance = det / det_rest - S.clearance_ratio**2
     guard_exprs, guards = _rocking_guards(x_in, S.theta, S.th_d, extra=[(
         Guard("clearance", "det M over its value at rest on the same pivot, less clearance_ratio^2: the "

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import sweep
-from .constants import G, PAPER_ALPHA, PAPER_ZETA
+from .constants import PAPER_ALPHA, PAPER_ZETA, G
 from .fitting import fit_wavelet
 from .impact import ImpactLaw
 from .intensity import intensity_measures

@@ -1,52 +1,16 @@
 """Fitting the M&P wavelet (Eq. 3) to the velocity pulse of a record (paper Sect. 3.2.2).
 
-The procedure follows the paper, with its "by inspection" step replaced by a search:
-
-1. Initial estimates: A = +/-PGV, omega = 2 pi / T_p (Bray & Rodriguez-Marek
-   pulse period, :func:`rocking.intensity.pulse_period` by its literal "half-cycle"
-   rule, which the fits below were validated with); gamma, phi and t0 from
-   a coarse grid search (below).
-2. A first nonlinear least-squares fit (scipy.optimize.least_squares) of Eq. 3 to
-   the velocity over a broad window around the PGV that holds all the half
-   cycles of the pulse (default: t_PGV -/+ 2 T_p).
-3. Refits over the window of the fitted pulse itself, [t0 - pi gamma/omega,
-   t0 + pi gamma/omega] (Eq. 3), each starting from the last fit, until the
-   window stops moving (to 1e-3 of a sample).
-
-The grid search: for gamma in 1..4 (steps of 0.5), omega in 2 pi / T_p x
-{0.7, 1, 1.4} and t0 in t_PGV + T_p x [-0.75, 0.75] (13 values), the wavelet is
-linear in A cos(phi) and A sin(phi), so the best amplitude and phase of each
-grid point follow from a 2 x 2 linear least-squares solve; the grid point with
-the smallest residual over the broad window gives gamma, phi and t0, and the
-sign of its amplitude the sign of A = +/-PGV.
-
-Limits (measured on synthetic pulses, tests/test_fitting.py). omega and gamma are
-strongly correlated in Eq. 3 near gamma = 1 (correlation ~0.94 at phi = pi/4,
-approaching 1 near phi = pi/2). With 3 % white noise (of |A|) the scatter of
-gamma for short pulses near gamma = 1 (omega 5-10 rad/s) is 3-4 % (1 sd) at
-phi = pi/4, ~1.5 % at phi = 0 and ~30 % near phi = pi/2 (it scales with the
-noise; below 1 % for gamma > 2), with heavy tails: the least-squares valley
-curves toward a near twin, a wavelet with gamma < 1 (often at the bound 0.5), a
-lower omega and a larger A that matches the pulse to a fraction of a percent of
-its energy (at 1 % noise, errors of 15 linear sd, omega -19 %, gamma -27 %, were
-met at phi ~ 1). Two disturbances land the fit in the twin itself: content
-inside the pulse's band, which reaches ~(1 + 1/gamma) omega (a harmonic there
-moves the least-squares optimum; the velocity is fitted unfiltered, as in the
-paper), and, rarely, high-frequency content far above the band, whose zero
-crossings shorten the initial T_p (by ~10 % at 10 % of |A|), so that the single
-start from the coarse grid lies in the twin's basin (a local optimum, worse
-than the one at the truth).
-
-phi and phi + pi give one pulse with A of opposite sign: results are reported
-with phi in [-pi/8, 7 pi/8) and the sign carried by A (as the paper's Table 3 reports them).
+The procedure, its grid search and its measured limits are on the docs page docs/api/fitting.md.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 
 from .bins import pulse_bin, reduce_phase
@@ -66,13 +30,34 @@ _GRID_T0_SHIFT = np.linspace(-0.75, 0.75, 13)        # [T_p]
 class WaveletFit:
     """A fitted M&P wavelet and its quality of fit.
 
-    A [m/s] (carries the sign), omega [rad/s], gamma [-], phi [rad] in
-    [-pi/8, 7 pi/8), t0 [s]; Ep [-] (Eq. 4: residual energy inside the pulse
-    window over the record's energy there), Eth [-] (Eq. 5: pulse energy over the
-    record's energy, both over the whole record); bin ("1B", ... or None outside
-    the 20 bins); good_fit (the paper's Ep < 0.15 and Eth > 0.6); window [s], the
-    final fitting window (the pulse's support); iterations and converged of the
-    window iteration; second: the fit of a second pulse to the residual (or None).
+    Attributes
+    ----------
+    A : float
+        Velocity amplitude; carries the sign [m/s].
+    omega : float
+        Circular frequency [rad/s].
+    gamma : float
+        Oscillatory character [-].
+    phi : float
+        Phase, in [-pi/8, 7 pi/8) [rad].
+    t0 : float
+        Time of the envelope's peak [s].
+    Ep : float
+        Eq. 4: residual energy inside the pulse window over the record's energy there [-].
+    Eth : float
+        Eq. 5: pulse energy over the record's energy, both over the whole record [-].
+    bin : str or None
+        The Table 3 bin ("1B", ...), or None outside the 20 bins.
+    good_fit : bool
+        The paper's criterion, Ep < 0.15 and Eth > 0.6.
+    window : tuple of float
+        The final fitting window, the pulse's support [s].
+    iterations : int
+        Window refits made.
+    converged : bool
+        Whether the window stopped moving.
+    second : WaveletFit or None
+        The fit of a second pulse to the residual, or None.
     """
 
     A: float
@@ -84,33 +69,64 @@ class WaveletFit:
     Eth: float
     bin: str | None
     good_fit: bool
-    window: tuple
+    window: tuple[float, float]
     iterations: int
     converged: bool
-    second: "WaveletFit | None" = None
+    second: WaveletFit | None = None
 
     @property
-    def period(self):
+    def period(self) -> float:
         """2 pi / omega [s], the M&P period (an approximate measure of the pulse period)."""
         return 2 * math.pi / self.omega
 
-    def velocity(self, t):
-        """The fitted pulse's velocity [m/s] at times t [s]."""
+    def velocity(self, t: ArrayLike) -> NDArray[np.float64]:
+        """The fitted pulse's velocity.
+
+        Parameters
+        ----------
+        t : array_like
+            Times [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            Velocity at ``t`` [m/s].
+        """
         return mp_velocity(t, self.A, self.omega, self.gamma, self.phi, self.t0)
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, Any]:
         """The fields as plain Python values (for JSON); second as a nested dict or None."""
         d = asdict(self)
         d["window"] = list(self.window)
         return d
 
 
-def quality_of_fit(t, v, A, omega, gamma, phi, t0):
-    """(Ep, Eth) of a pulse against the velocity v [m/s] sampled at uniform times t [s] (Eqs. 4, 5).
+def quality_of_fit(t: NDArray[np.float64], v: NDArray[np.float64], A: float, omega: float, gamma: float,
+                   phi: float, t0: float) -> tuple[float, float]:
+    """The quality of fit (Eqs. 4, 5) of an M&P pulse against a sampled velocity.
 
     Ep = int (v - v_p)^2 / int v^2 over the pulse window [t0 -/+ pi gamma / omega]
     (clipped to the record); Eth = int v_p^2 / int v^2 over the whole record.
     Integrals by the trapezoidal rule over the samples.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Uniform sample times [s].
+    v : numpy.ndarray
+        Velocity at those times [m/s].
+    A, omega, gamma, phi, t0 : float
+        The pulse: A [m/s], omega [rad/s], gamma [-], phi [rad], t0 [s].
+
+    Returns
+    -------
+    tuple of float
+        (Ep [-], Eth [-]).
+
+    Raises
+    ------
+    ValueError
+        When the velocity is zero over the pulse window or the record.
     """
     v_p = mp_velocity(t, A, omega, gamma, phi, t0)
     lo, hi = mp_support(omega, gamma, t0)
@@ -169,21 +185,37 @@ def _least_squares(t, v, p, t_range):
     return sol.x
 
 
-def fit_velocity(t, v, *, window=None, window_factor=2.0, initial=None, max_iterations=50):
-    """Fit the M&P wavelet (Eq. 3) to a velocity v [m/s] sampled at uniform, increasing times t [s].
+def fit_velocity(t: ArrayLike, v: ArrayLike, *, window: tuple[float, float] | None = None,
+                 window_factor: float = 2.0, initial: dict[str, float] | None = None,
+                 max_iterations: int = 50) -> WaveletFit:
+    """Fit the M&P wavelet (Eq. 3) to a sampled velocity (procedure: docs, *rocking.fitting*).
 
     Parameters
     ----------
-    window : (t1, t2) [s], the broad first window; default t_PGV -/+ window_factor T_p
-    window_factor : the half width of the default first window [T_p] (default 2)
-    initial : dict overriding any of the initial estimates A [m/s], omega [rad/s],
-        gamma [-], phi [rad], t0 [s]; with both gamma and phi given the grid
-        search is skipped (the paper's initial values "by inspection")
-    max_iterations : the most window refits before giving up (converged=False)
+    t : array_like
+        Uniform, increasing sample times (at least 8) [s].
+    v : array_like
+        Velocity at those times [m/s].
+    window : tuple of float, optional
+        (t1, t2), the broad first window [s]; by default t_PGV -/+ window_factor T_p.
+    window_factor : float
+        The half width of the default first window [T_p].
+    initial : dict of str to float, optional
+        Overrides any of the initial estimates A [m/s], omega [rad/s], gamma [-], phi [rad],
+        t0 [s]; with both gamma and phi given the grid search is skipped (the paper's initial
+        values "by inspection").
+    max_iterations : int
+        The most window refits before giving up (converged=False).
 
     Returns
     -------
     WaveletFit
+        The fitted wavelet and its quality of fit.
+
+    Raises
+    ------
+    ValueError
+        For bad samples or initial estimates, or a fitted pulse that shrinks below 8 samples.
     """
     t = np.asarray(t, dtype=float)
     v = np.asarray(v, dtype=float)
@@ -225,7 +257,7 @@ def fit_velocity(t, v, *, window=None, window_factor=2.0, initial=None, max_iter
     t_range = (t[0], t[-1])
     p = _least_squares(t[inside], v[inside], p, t_range)
     converged = False
-    for iteration in range(1, max_iterations + 1):
+    for iteration in range(1, max_iterations + 1):  # noqa: B007 (reported after the loop)
         lo, hi = mp_support(p[1], p[2], p[4])
         inside = (t >= lo) & (t <= hi)
         if inside.sum() < 8:
@@ -242,17 +274,32 @@ def fit_velocity(t, v, *, window=None, window_factor=2.0, initial=None, max_iter
     ep, eth = quality_of_fit(t, v, A, omega, gamma, phi, t0)
     return WaveletFit(A=float(A), omega=float(omega), gamma=float(gamma), phi=float(phi), t0=float(t0),
                       Ep=ep, Eth=eth, bin=pulse_bin(gamma, phi), good_fit=bool(ep < 0.15 and eth > 0.6),
-                      window=tuple(float(x) for x in mp_support(omega, gamma, t0)),
+                      window=mp_support(omega, gamma, t0),
                       iterations=iteration, converged=converged)
 
 
-def fit_wavelet(record, *, n_pulses=1, **options):
-    """Fit the M&P wavelet to the velocity pulse of `record` (a Record), as in the paper's Sect. 3.2.2.
+def fit_wavelet(record: Record, *, n_pulses: int = 1, **options: Any) -> WaveletFit:
+    """Fit the M&P wavelet to the velocity pulse of a record, as in the paper's Sect. 3.2.2.
 
     With n_pulses=2, a second wavelet is fitted to the residual velocity (record
-    minus the first pulse) and returned as `.second`; its Ep is against that
+    minus the first pulse) and returned as ``.second``; its Ep is against that
     residual, its Eth against the original record's energy (so the Eth of the two
-    pulses add up). `options` go to :func:`fit_velocity`.
+    pulses add up).
+
+    Parameters
+    ----------
+    record : rocking.records.Record
+        The record; its velocity [m/s] is fitted.
+    n_pulses : int
+        1 or 2.
+    **options
+        Passed to :func:`fit_velocity` (window [s], window_factor [T_p], initial,
+        max_iterations).
+
+    Returns
+    -------
+    WaveletFit
+        The fit (with ``.second`` when n_pulses=2).
     """
     if not isinstance(record, Record):
         raise ValueError("fit_wavelet needs a Record (see rocking.records.load)")

@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike
 
 from . import spectra, sweep
 from .bins import BIN_NAMES, BINS, wavelet_shape
-from .constants import A_MAX, DEFAULT_ZETA, G, PAPER_ALPHA, PAPER_P, SDM_OMEGA_N0, SDM_OMEGA_NF
+from .constants import A_MAX, DEFAULT_ZETA, PAPER_ALPHA, PAPER_P, SDM_OMEGA_N0, SDM_OMEGA_NF, G
 from .impact import ImpactLaw
 from .multimass import MultiMassStructure
 from .options import Execution, IntegratorOptions
@@ -136,7 +136,7 @@ def _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, *
     attrs = {k: v for k, v in first.attrs.items() if k not in ("gamma", "phi")}
     coords = {dim: np.asarray(labels), **first.coords}
     return sweep.Cases(np.concatenate([c.cfg for c in parts]), np.concatenate([c.icfg for c in parts]),
-                       np.concatenate([c.exc for c in parts]), (dim,) + first.dims, coords, attrs=attrs)
+                       np.concatenate([c.exc for c in parts]), (dim, *first.dims), coords, attrs=attrs)
 
 
 def _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, *, alpha, zeta, impact, options, execution,

@@ -21,10 +21,17 @@ from typing import TYPE_CHECKING, Any, Union
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._engine import layout as L
 from ._engine import build as engine
-from ._engine.encoder import (DEFAULT_FREE_TAU, ENERGY_RESIDUAL_WARNING, encode, energy_residual, excitation_terms,
-                              model_terms, starting_at_first_sample, tighter)
+from ._engine import layout as L
+from ._engine.encoder import (
+    ENERGY_RESIDUAL_WARNING,
+    encode,
+    energy_residual,
+    excitation_terms,
+    model_terms,
+    starting_at_first_sample,
+    tighter,
+)
 from .excitations import as_excitation
 from .impact import ImpactLaw
 from .options import IntegratorOptions
@@ -98,7 +105,7 @@ class _Deferred:
     """A value computed on first access: ``build(*args)``, kept once built. Module level (not
     a closure) so that a Response that was never asked for its events still pickles."""
 
-    __slots__ = ("build", "args")
+    __slots__ = ("args", "build")
 
     def __init__(self, build, *args):
         self.build, self.args = build, args
@@ -254,7 +261,7 @@ class Response:
             "energy_balance_residual": self.energy_balance_residual,
             "warnings": list(self.warnings),
             "t_end": float(self.t[-1]) if len(self.t) else 0.0,
-            **{k: v for k, v in self.stats.items()},
+            **dict(self.stats.items()),
         }
 
     def plot(self, path: str | Path | None = None, title: str | None = None) -> Figure:
@@ -394,7 +401,7 @@ def simulate(structure: Structure, excitation: Excitation | Record | None = None
     cfg, icfg = encoded.cfg[0], encoded.icfg[0]
     tau_end = float(cfg[L.CFG["TAU_END"]])
     if t_eval is None:
-        n = int(math.ceil(tau_end / DEFAULT_OUTPUT_DTAU))
+        n = math.ceil(tau_end / DEFAULT_OUTPUT_DTAU)
         if n + 1 > MAX_OUTPUT_POINTS:
             raise ValueError(f"the default output grid would have {n + 1} points (> {MAX_OUTPUT_POINTS}); "
                              "shorten t_end or pass t_eval")

@@ -35,12 +35,12 @@ from numpy.typing import ArrayLike
 
 from . import sweep
 from ._engine.encoder import excitation_extent, excitation_terms
-from .constants import DEFAULT_ZETA, G, SDM_OMEGA_N0, SDM_OMEGA_NF
+from .constants import DEFAULT_ZETA, SDM_OMEGA_N0, SDM_OMEGA_NF, G
 from .excitations import Excitation, GroundAcceleration, MPWavelet
 from .impact import ImpactLaw
 from .intensity import response_spectrum
-from .options import Execution, IntegratorOptions
 from .multimass import MultiMassStructure
+from .options import Execution, IntegratorOptions
 from .records import Record
 from .structures import FlexibleStructure
 
@@ -385,13 +385,13 @@ def _samples(excitation, omega_n):
         # piecewise-linear samples then follow a smooth pulse to about 1e-4 (a jump of a
         # rectangular pulse is smeared over one step, about 1e-3 of its duration).
         dt = min(excitation_extent(excitation_terms(excitation, 1.0, G))[1], 2 * math.pi / omega_n.max() / 40) / 5
-        n = int(math.ceil(end / dt))
+        n = math.ceil(end / dt)
         dt = end / n
         a = excitation.acceleration(dt * np.arange(n + 1))
     else:
         raise ValueError(f"linear_spectrum: excitation must be a rocking.excitations object or a Record, "
                          f"got {type(excitation).__name__}")
-    tail = np.zeros(int(math.ceil(2 * math.pi / omega_n.min() / dt)) + 1)
+    tail = np.zeros(math.ceil(2 * math.pi / omega_n.min() / dt) + 1)
     return np.concatenate([a, tail]), dt
 
 

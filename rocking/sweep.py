@@ -34,8 +34,18 @@ from numpy.typing import ArrayLike
 from . import __version__
 from ._engine import build as engine
 from ._engine import layout as L
-from ._engine.encoder import (DEFAULT_FREE_TAU, MODEL_NAMES, MODEL_TABLES, encode, energy_residual, excitation_terms,
-                              model_terms, pulse_support, starting_at_first_sample, tighter)
+from ._engine.encoder import (
+    DEFAULT_FREE_TAU,
+    MODEL_NAMES,
+    MODEL_TABLES,
+    encode,
+    energy_residual,
+    excitation_terms,
+    model_terms,
+    pulse_support,
+    starting_at_first_sample,
+    tighter,
+)
 from .caches import atomic_write
 from .constants import DEFAULT_ZETA, G
 from .excitations import as_excitation

@@ -35,9 +35,9 @@ from pathlib import Path
 import numpy as np
 
 from .caches import atomic_write
+from .constants import G
 from .derive.user import DIMENSIONS, Body, Coordinate, Parameter, RockingModel, definition_digest, function_specs
 from .derive.user import derive as _derive
-from .constants import G
 from .impact import ImpactLaw
 from .options import IntegratorOptions
 from .structures import is_real
@@ -256,7 +256,7 @@ class UserStructure:
         for (name, (a, b, c), _doc) in model.parameters:
             groups[name] = self.values[name] / (M**a * R**b * p ** (-c))
         self.dimensionless_groups = groups
-        self._params = tuple(groups.values()) + (self.g / (R * p * p),)
+        self._params = (*groups.values(), self.g / (R * p * p))
         self._check_mass_matrices(what)
 
     def _check_mass_matrices(self, what):

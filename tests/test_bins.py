@@ -22,5 +22,5 @@ def test_twenty_bins_with_their_representative_wavelets():
 
 @pytest.mark.parametrize("bad", ["6A", "1E", "", None])
 def test_unknown_bin_is_a_clear_error(bad):
-    with pytest.raises(ValueError, match="bin|shape"):
+    with pytest.raises(ValueError, match=r"bin|shape"):
         bins.wavelet_shape(bad)

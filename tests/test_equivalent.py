@@ -8,8 +8,9 @@ import pytest
 from hypothesis import given, settings
 
 import rocking
-import strategies
 from rocking.equivalent import compare_equivalent, effective_modal_masses, equivalent_model
+
+import strategies
 
 
 @given(strategies.multi_mass_groups())

@@ -7,12 +7,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rocking import MPWavelet, FlexibleStructure, RigidBlock, G, bins, constants, maps, simulate
+from rocking import Execution, FlexibleStructure, G, MPWavelet, RigidBlock, bins, constants, maps, simulate
 from rocking.cli.options import parse_grid
 
 from cli_helper import run
 from map_fixtures import synthetic_bin_maps
-from rocking import Execution
 
 # The map and simulate() run the same compiled engine with the same tolerances; they differ
 # only by the dimensional scaling (p = 1.3 rad/s below), i.e. by rounding.

@@ -288,7 +288,7 @@ def test_cli_simulates_a_multi_mass_structure(capsys):
 def test_cli_refuses_bad_multi_mass_input(capsys, argv, message):
     from cli_helper import run
 
-    status, out, err = run(["simulate", "--model", "multi-mass", *argv], capsys)
+    status, _out, err = run(["simulate", "--model", "multi-mass", *argv], capsys)
     assert status == 2 and message in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
 
@@ -305,8 +305,9 @@ def test_cli_multi_mass_options_need_the_model(capsys):
 from hypothesis import given  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
+from rocking import IntegratorOptions  # noqa: E402
+
 import strategies  # noqa: E402
-from rocking import IntegratorOptions
 
 
 @st.composite

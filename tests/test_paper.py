@@ -1,16 +1,14 @@
 """`rocking paper`: each figure type is drawn from the toolkit and reports what it found."""
 
 import json
-import math
 
 import numpy as np
 import pytest
 import xarray as xr
 
-from rocking import maps, paper
+from rocking import Execution, maps, paper
 
 from cli_helper import run
-from rocking import Execution
 
 
 @pytest.mark.parametrize("figure", ["5", "10", "12", "17"])

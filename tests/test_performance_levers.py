@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 import rocking as R
-from rocking._engine.encoder import H_MAX_CAP
 from rocking import IntegratorOptions
+from rocking._engine.encoder import H_MAX_CAP
 
 
 def test_free_vibration_takes_the_steps_of_an_eighth_order_method_and_matches_the_closed_form():

@@ -10,8 +10,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy import stats
 
-from rocking import bins, maps, probability
-from rocking import Execution
+from rocking import Execution, bins, maps, probability
 
 GAMMA_SPAN, PHI_SPAN = (0.75, 4.0), (-math.pi / 8, 7 * math.pi / 8)
 # quad's default accuracy is ~1.5e-8 relative per interval; 1e-7 leaves room for 9 intervals.

@@ -27,8 +27,8 @@ import pytest
 from scipy.integrate import quad
 
 import rocking
-from rocking.testing.reference import reference_simulate
 from rocking import IntegratorOptions
+from rocking.testing.reference import reference_simulate
 
 G = 9.81
 RTOL_ENGINE = 1e-9

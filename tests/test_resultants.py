@@ -130,9 +130,9 @@ def test_linear_oscillator_and_the_rectangular_block():
     np.testing.assert_allclose(r.base_shear, lo.omega_n**2 * r.u + 2 * lo.zeta * lo.omega_n * r.u_dot,
                                atol=1e-9 * np.abs(r.base_shear).max())
     with pytest.raises(ValueError, match="no overturning moment"):
-        r.overturning_moment
+        _ = r.overturning_moment
     with pytest.raises(ValueError, match="distributed mass"):
-        rocking.simulate(rocking.RigidBlock(H=4.0, B=1.0, kind="rectangular"), pulse).base_shear
+        _ = rocking.simulate(rocking.RigidBlock(H=4.0, B=1.0, kind="rectangular"), pulse).base_shear
 
 
 def test_history_dataset_carries_the_resultants(tower_run, tmp_path):

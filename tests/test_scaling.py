@@ -8,12 +8,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from rocking import MPWavelet, sweep
+from rocking import Execution, MPWavelet, sweep
+from rocking.comparisons import record_wavelet_spectra
 from rocking.fitting import fit_wavelet
 from rocking.records import Record, load
 from rocking.scaling import pulse_groups, scale_record
-from rocking.comparisons import record_wavelet_spectra
-from rocking import Execution
 
 ALPHA = 0.15
 

@@ -7,13 +7,21 @@ import math
 import numpy as np
 import pytest
 
-from rocking import FlexibleStructure, LinearOscillator, MPWavelet, RectangularPulse, simulate
+from rocking import (
+    Execution,
+    FlexibleStructure,
+    ImpactLaw,
+    IntegratorOptions,
+    LinearOscillator,
+    MPWavelet,
+    RectangularPulse,
+    simulate,
+)
 from rocking.cli.options import parse_range
 from rocking.records import load
 from rocking.spectra import DEFAULT_OMEGA_N, capped_demand, linear_spectrum, rocking_spectrum, spectral_demand_measure
 
 from cli_helper import run
-from rocking import Execution, ImpactLaw, IntegratorOptions
 
 P, ALPHA, ZETA = 1.0, 0.15, 0.05          # the paper's structure (Sect. 3.1.1)
 G = 9.81
@@ -144,7 +152,7 @@ def test_linear_spectrum_equals_the_engine_on_a_record(record):
     omega_n = np.array([3.0, 10.0, 40.0])
     u_max = linear_spectrum(record, omega_n, ZETA)
     for w, u in zip(omega_n, u_max):
-        n = record.acceleration.size + int(math.ceil(2 * math.pi / w / record.dt)) + 1
+        n = record.acceleration.size + math.ceil(2 * math.pi / w / record.dt) + 1
         t = record.dt * np.arange(n)
         response = simulate(LinearOscillator(w, ZETA), record, t_eval=t, t_end=float(t[-1]))
         assert np.max(np.abs(response.u)) == pytest.approx(u, rel=1e-5)

@@ -29,8 +29,9 @@ import numpy as np
 import rocking.generated as generated
 from rocking.generated import models as tables
 
-from . import layout as L
 from ..caches import atomic_write, cache_root
+from . import layout as L
+
 
 def kernel_names(models, excitations=None):
     """Every generated function a set of model tables and the pulses name, in order [str]."""

@@ -14,11 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import layout as L
-from ..impact import ImpactLaw
-from ..options import IntegratorOptions
 from ..generated import BUILDERS
 from ..generated import models as tables
+from ..impact import ImpactLaw
+from ..options import IntegratorOptions
+from . import layout as L
 
 #: The one vocabulary of model names (the API's outputs, the command line's --model, the rigid
 #: models a sweep names in place of omega_n/p), and the model table each runs on. A RigidBlock
@@ -187,7 +187,7 @@ def energy_residual(summaries, alpha=None):
         return np.where(scale > 0, s[:, S["RESIDUAL_MAX"]] / scale, 0.0)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _support_function(kind):
     return BUILDERS[tables.EXCITATIONS[kind]["support"]]()
 

@@ -109,7 +109,7 @@ KERNEL_ROLES = ("rocking_rhs", "contact_rhs", "rocking_energy", "contact_energy"
 
 def _enum(layout):
     items = [f"{layout.prefix}_{name} = {i}" for name, i in layout.index.items()]
-    return "enum { " + ", ".join(items + [f"{layout.prefix}_N = {layout.n}"]) + " };"
+    return "enum { " + ", ".join([*items, f"{layout.prefix}_N = {layout.n}"]) + " };"
 
 
 def _codes(prefix, codes):

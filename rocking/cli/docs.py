@@ -99,10 +99,10 @@ def reference_markdown(parser: argparse.ArgumentParser | None = None) -> str:
 
 
 def _reference(parser):
-    lines = ["Every command prints a one-line message and exits with status 2 on bad input. "
+    lines = [("Every command prints a one-line message and exits with status 2 on bad input. "
              "`--json` objects carry `rocking_version`, `inputs` and `units`. Figures are written "
              "in the format of their suffix (.png, or .pdf and .svg for vector figures); `--dpi` sets "
-             "the resolution of PNG files.", "",
+             "the resolution of PNG files."), "",
              "## rocking", "", "```text", parser.format_usage().strip(), "```", ""]
     lines += ["| argument | meaning |", "| --- | --- |", *_option_rows(parser), ""]
     for full, sub, help_text in commands(parser):

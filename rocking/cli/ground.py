@@ -11,8 +11,15 @@ import argparse
 import json
 import math
 
-from .options import (RECORD_HELP, add_figure_options, add_record_options, check_plot_file, figure_dpi,
-                      record_from_args, record_inputs)
+from .options import (
+    RECORD_HELP,
+    add_figure_options,
+    add_record_options,
+    check_plot_file,
+    figure_dpi,
+    record_from_args,
+    record_inputs,
+)
 from .output import envelope
 
 __all__ = ["add_commands"]

@@ -15,8 +15,18 @@ import numpy as np
 from .. import bins
 from ..constants import DEFAULT_ZETA, PAPER_ALPHA
 from ..history import write_netcdf
-from .options import (MAX_SWEEP_CASES, add_execution_options, add_figure_options, add_impact_options, check_count,
-                      check_output_file, check_plot_file, execution_from_args, impact_from_args, parse_grid)
+from .options import (
+    MAX_SWEEP_CASES,
+    add_execution_options,
+    add_figure_options,
+    add_impact_options,
+    check_count,
+    check_output_file,
+    check_plot_file,
+    execution_from_args,
+    impact_from_args,
+    parse_grid,
+)
 
 __all__ = ["add_commands", "parse_structures"]
 
@@ -242,7 +252,7 @@ _MIN_MASS_INSIDE_BINS = 1e-6
 
 
 def _exceedance(args):
-    from .. import maps, probability
+    from .. import probability
 
     _check_outputs(args)
     structures = parse_structures(args.omega_n_over_p)

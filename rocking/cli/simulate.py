@@ -4,14 +4,25 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
 
-from ..constants import DEFAULT_ZETA, G, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA
+from ..constants import DEFAULT_ZETA, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA, G
 from ..options import IntegratorOptions
-from .options import (MAX_OUTPUT_POINTS, RECORD_HELP, UsageError, add_figure_options, add_impact_options,
-                      add_record_options, check_count, check_finite, check_plot_file, figure_dpi, impact_from_args,
-                      parse_floats, record_from_args, record_inputs)
+from .options import (
+    MAX_OUTPUT_POINTS,
+    UsageError,
+    add_figure_options,
+    add_impact_options,
+    add_record_options,
+    check_count,
+    check_finite,
+    check_plot_file,
+    figure_dpi,
+    impact_from_args,
+    parse_floats,
+    record_from_args,
+    record_inputs,
+)
 from .output import envelope
 
 __all__ = ["add_commands"]

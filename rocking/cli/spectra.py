@@ -11,11 +11,22 @@ import argparse
 import json
 from typing import TYPE_CHECKING
 
-from .options import (RECORD_OR_WAVELET_HELP, add_execution_options, add_figure_options, add_impact_options,
-                      add_record_options, check_finite, check_plot_file, figure_dpi, execution_from_args, impact_from_args,
-                      parse_range,
-                      record_from_args, record_inputs)
 from ..constants import DEFAULT_ZETA, PAPER_ALPHA, PAPER_P, G
+from .options import (
+    RECORD_OR_WAVELET_HELP,
+    add_execution_options,
+    add_figure_options,
+    add_impact_options,
+    add_record_options,
+    check_finite,
+    check_plot_file,
+    execution_from_args,
+    figure_dpi,
+    impact_from_args,
+    parse_range,
+    record_from_args,
+    record_inputs,
+)
 from .output import envelope
 
 if TYPE_CHECKING:

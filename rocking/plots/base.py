@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import itertools
 import math
 import string
 import textwrap
@@ -329,7 +330,7 @@ def overlapping_tick_labels(fig: Figure, tolerance: float = 0.5) -> list[tuple[s
                 if low - 1 <= centre <= high + 1:           # a tick inside the view: drawn
                     shown.append((centre, label, box))
             shown.sort(key=lambda item: item[0])
-            for (_, a, box_a), (_, b, box_b) in zip(shown, shown[1:]):
+            for (_, a, box_a), (_, b, box_b) in itertools.pairwise(shown):
                 if axis is ax.xaxis:
                     overlap = box_a.x1 - tolerance > box_b.x0 and box_a.y0 < box_b.y1 and box_b.y0 < box_a.y1
                 else:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from .base import panel_letters, save, shorten, subplots
 from ..constants import G
 from ..wavelet import mp_acceleration
+from .base import panel_letters, save, shorten, subplots
 
 if TYPE_CHECKING:
     from pathlib import Path

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .base import subplots, save, panel_letters
+from .base import panel_letters, save, subplots
 
 if TYPE_CHECKING:
     from pathlib import Path

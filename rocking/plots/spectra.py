@@ -13,9 +13,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .base import legend_below, panel_letters, save, shorten, subplots
 from ..constants import G
 from ..wavelet import mp_acceleration
+from .base import legend_below, panel_letters, save, shorten, subplots
 
 if TYPE_CHECKING:
     from collections.abc import Iterable

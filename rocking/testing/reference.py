@@ -33,8 +33,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from ..excitations import (CosinePulse, Excitation, GroundAcceleration, MPWavelet, RectangularPulse,
-                          SinePulse)
+from ..excitations import CosinePulse, Excitation, GroundAcceleration, MPWavelet, RectangularPulse, SinePulse
 from ..multimass import MultiMassStructure
 from ..structures import FlexibleStructure, LinearOscillator, RigidBlock
 
@@ -268,7 +267,7 @@ class _MultiMass(_Flexible):
     def __init__(self, structure, excitation, law, restitution):
         _Model.__init__(self, structure, excitation, law, restitution)
         s = structure
-        self.n_masses = n = s.n_masses
+        self.n_masses = s.n_masses
         self.B = s.B
         self.m, self.h = np.array(s.masses), np.array(s.heights)
         self.K, self.C = s.stiffness_matrix, s.damping_matrix
@@ -446,7 +445,7 @@ def reference_simulate(structure, excitation=None, t_end=None, impact="rigid", r
     if t_end is None:
         t_end = (excitation.end if excitation is not None else 0.0) + DEFAULT_FREE_TAU / p
     if t_eval is None:
-        n = int(math.ceil(p * t_end / DEFAULT_OUTPUT_DTAU))
+        n = math.ceil(p * t_end / DEFAULT_OUTPUT_DTAU)
         t_eval = np.linspace(0.0, p * t_end, n + 1) / p
     t_eval = np.asarray(t_eval, dtype=float)
     nq = getattr(model, "n_masses", 1)  # the state is (u_1..u_nq, theta, their rates)
@@ -576,7 +575,8 @@ def reference_simulate(structure, excitation=None, t_end=None, impact="rigid", r
                 continue
             t_b = dips[0]
             t_a = max(tt for tt in sol.t if tt < t_b)
-            t_root = brentq(lambda tt: indicator(tt, sol.sol(tt)), t_a, t_b, xtol=1e-15 * max(1.0, t_b),
+            t_root = brentq(lambda tt, indicator=indicator, sol=sol: indicator(tt, sol.sol(tt)), t_a, t_b,
+                            xtol=1e-15 * max(1.0, t_b),
                             rtol=1e-15)
             if t_root < t_new:
                 t_new, y_new, which = float(t_root), sol.sol(t_root), name

@@ -5,6 +5,7 @@ import json
 import pytest
 
 import rocking as R
+
 from cli_helper import run
 
 TOWER = """model = "multi-mass"

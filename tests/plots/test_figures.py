@@ -7,12 +7,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rocking import FlexibleStructure, LinearOscillator, MPWavelet, RigidBlock, maps, records, simulate
+from rocking import Execution, FlexibleStructure, LinearOscillator, MPWavelet, RigidBlock, maps, records, simulate
 from rocking.plots import base as plotting
 from rocking.structures import G
 
 from map_fixtures import synthetic_bin_maps
-from rocking import Execution
 
 
 def _assert_reads_whole(fig):
@@ -84,8 +83,8 @@ def test_the_bounds_check_finds_text_outside():
 
 
 def test_spectrum_figures_read_whole(spectra, record):
-    from rocking.plots.spectra import plot_record_wavelet_spectra, plot_rocking_spectra
     from rocking.comparisons import record_wavelet_spectra
+    from rocking.plots.spectra import plot_record_wavelet_spectra, plot_rocking_spectra
 
     # long record names must not push the legend over the figure's edges (they did at 130 dpi)
     fig = plot_rocking_spectra(spectra, title=None)
