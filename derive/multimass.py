@@ -142,7 +142,7 @@ class MultiMass:
     impact_energy_change: dict  # law -> E after - E before (closed form where its sign is proved)
     rigid_restitution: sp.Expr  # theta'+ / theta'- of the rigid body (all u = u' = 0)
     assumptions: dict          # law -> the sentence it was derived from
-    compact: dict = None       # rhs, contact_rhs, power, contact_power, uplift_guards with J as GRAVITY:
+    compact: dict | None = None  # rhs, contact_rhs, power, contact_power, uplift_guards with J as GRAVITY:
                                # the same equations, short (the kernels' source; J substituted unexpanded)
 
     def kernel_form(self, name):

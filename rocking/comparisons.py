@@ -83,7 +83,7 @@ def kendall_table(records: Sequence[Record | Mapping[str, float]], sdm_values: A
         raise ValueError("kendall_table: a rank correlation needs at least two records")
     if not np.all(np.isfinite(sdm)):
         raise ValueError("kendall_table: every SDM must be finite (a failed spectrum has a NaN SDM)")
-    table = []
+    table: list[Mapping[str, float]] = []
     for k, r in enumerate(records):
         if isinstance(r, Record):
             table.append(intensity_measures(r, **im_options))

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -83,7 +83,8 @@ def equivalent_model(structure: MultiMassStructure) -> EquivalentModel:
     if not isinstance(structure, MultiMassStructure):
         raise ValueError(f"the equivalent model is built from a MultiMassStructure, got {type(structure).__name__}")
     masses, heights = np.array(structure.masses), np.array(structure.heights)
-    shapes, omegas, zetas = structure.mode_shapes, structure.modal_frequencies, structure.zeta
+    # a MultiMassStructure holds one damping ratio per mode once made
+    shapes, omegas, zetas = structure.mode_shapes, structure.modal_frequencies, cast(tuple, structure.zeta)
     gamma = shapes.T @ masses
     first = shapes[:, 0]
     h_eff = float((masses * first) @ heights / (masses @ first))  # the first mode has one sign
@@ -212,9 +213,10 @@ def compare_equivalent(structure: MultiMassStructure, excitation: Excitation | R
     # both models start at rest: an initial state of the full model has no one counterpart in the
     # modal oscillators
     full = simulate(structure, excitation, t_end=t_end, impact=impact, options=options, t_eval=t_eval)
-    grid = {"t_eval": full.t, "t_end": float(full.t[-1]), "options": options}
-    rocker = simulate(model.rocking, excitation, impact=impact, **grid)
-    higher = [simulate(oscillator, excitation, **grid) for oscillator in model.higher]
+    t_out, t_last = full.t, float(full.t[-1])
+    rocker = simulate(model.rocking, excitation, impact=impact, t_eval=t_out, t_end=t_last, options=options)
+    higher = [simulate(oscillator, excitation, t_eval=t_out, t_end=t_last, options=options)
+              for oscillator in model.higher]
     n = min(len(full.t), len(rocker.t))  # a run that overturns ends there: compare up to it
     gamma, phi_top, masses = model.participation, model.top_shape, model.effective_masses
     res = rocker.resultants

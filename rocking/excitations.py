@@ -192,7 +192,8 @@ class MPWavelet(Excitation):
         if p is None or alpha is None or g is None:
             raise ValueError(f"MPWavelet.from_groups needs a rocking structure (with p, alpha and g), "
                              f"got {type(structure).__name__}")
-        return cls(strength * g * math.tan(alpha) / p, omega_over_p * p, gamma, phi, t0)
+        A, omega = strength * g * math.tan(alpha) / p, omega_over_p * p
+        return cls(A, omega, gamma, phi) if t0 is None else cls(A, omega, gamma, phi, t0)
 
     name = "M&P wavelet"
 

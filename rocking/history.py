@@ -9,6 +9,7 @@ structure, the excitation, the impact law and the headline results in the attrib
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -49,7 +50,7 @@ def _structure_attrs(structure: Any, model: str) -> dict[str, Any]:
     return out
 
 
-def response_dataset(response: Response, inputs: dict[str, Any] | None = None) -> xr.Dataset:
+def response_dataset(response: Response, inputs: Mapping[str, Any] | None = None) -> xr.Dataset:
     """The history of ``response`` as an xarray Dataset (see the module docstring).
 
     Parameters
@@ -159,11 +160,10 @@ def write_history(dataset: xr.Dataset, path: str | Path) -> Path:
             else:
                 header.append(f"{name} [{unit}]")
                 columns.append(values)
-        header, columns = ",".join(header), np.column_stack(columns)
         comments = "\n".join(f"# {k}: {v}" for k, v in dataset.attrs.items())
         with path.open("w") as f:
-            f.write(comments + "\n" + header + "\n")
-            np.savetxt(f, columns, delimiter=",", fmt="%.10g")
+            f.write(comments + "\n" + ",".join(header) + "\n")
+            np.savetxt(f, np.column_stack(columns), delimiter=",", fmt="%.10g")
     else:
         raise ValueError(f"{path}: write a history as .nc (NetCDF) or .csv, not {suffix or 'no suffix'!r}")
     return path

@@ -189,7 +189,7 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     plt = pyplot(out)
     structure = _paper_structure()
     fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex="col", constrained_layout=True)
-    found = {}
+    found: dict[str, dict[str, Any]] = {}
     pulse = records.load(FIG2_PULSE_RECORD)
     factor = EC_DIFF_ARRAY_PGV / pulse.pgv
     cases = ((NONPULSE_RECORD, records.load(NONPULSE_RECORD), "non-pulse"),
@@ -408,6 +408,7 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     p2 = 2 * scaled.p
     s2 = FlexibleStructure.from_dimensionless(p2, ALPHA, 10.0, ZETA)
     wavelet = MPWavelet(math.copysign(0.5 * G * math.tan(ALPHA) / p2, fit.A), 4.0 * p2, fit.gamma, fit.phi)
+    assert scaled.structure is not None  # scale_record sizes a structure when omega_n/p is given
     r1 = simulate(scaled.structure, scaled.record, t_end=scaled.record.duration)
     r2 = simulate(s2, wavelet, t_end=wavelet.end + 20 / p2)
     fig = plt.figure(figsize=(10, 6), constrained_layout=True)
@@ -609,7 +610,7 @@ def figure_10(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     grid_w, grid_a, _, _ = _grids(quick, options.get("beyond_permissible", False))
     demand = maps.demand_map("1A", OMEGA_N / P, grid_w, grid_a, alpha=ALPHA, zeta=ZETA, **_law(options),
                              **_sweep_options(options))["demand"]
-    slope = np.abs(demand.differentiate("amplitude"))
+    slope = abs(demand.differentiate("amplitude"))
     low = float(slope.sel(omega_over_p=slope.omega_over_p[slope.omega_over_p < maps.SENSITIVE_FREQUENCY]).mean())
     high = float(slope.sel(omega_over_p=slope.omega_over_p[slope.omega_over_p >= maps.SENSITIVE_FREQUENCY]).mean())
     checks = [check("the demand is more sensitive to the intensity for omega/p < 4",

@@ -162,8 +162,9 @@ class Response:
     t_theta_max: float
     overturned: bool
     t_overturn: float
-    events: list = _DeferredField()
-    energy_balance_residual: float
+    # a required field (the descriptor gives no class default); mypy reads it as a default
+    events: list[Event] = _DeferredField()  # type: ignore[assignment]
+    energy_balance_residual: float  # type: ignore[misc]  # (see events)
     u_max: object = 0.0  # [m]: a float, or one per mass (an array) for a MultiMassStructure
     model: str = ""
     falling_at_end: bool = False

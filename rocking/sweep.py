@@ -26,7 +26,7 @@ import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -98,7 +98,7 @@ class Cases:
     table: np.ndarray = field(default_factory=lambda: np.zeros(0))
     attrs: dict = field(default_factory=dict)
     #: the compiled engine of a user-defined model (rocking.usermodel.sweep_cases); None: the shipped one
-    library: object = None
+    library: Any = None
 
     def __post_init__(self):
         n = int(np.prod([len(self.coords[d]) for d in self.dims])) if self.dims else 1

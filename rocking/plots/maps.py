@@ -69,7 +69,7 @@ def add_sensitivity_overlay(ax: Axes, omega_over_p: Sequence[float] | np.ndarray
         ax.text(0.5 * (min(w) + maps.SENSITIVE_FREQUENCY), 0.92 * a_hi, "sensitive\nrocking", **style)
         ax.text(0.5 * (maps.SENSITIVE_FREQUENCY + max(w)), 0.92 * a_hi, "reliable", **style)
         w_label = min(max(w), 0.5 * (maps.SENSITIVE_FREQUENCY + max(w)))
-        ax.text(w_label, 0.5 * (a_lo + max(a_lo, maps.sensitive_uplift_curve(w_label))),
+        ax.text(w_label, 0.5 * (a_lo + max(a_lo, float(maps.sensitive_uplift_curve(w_label)))),
                 "sensitive uplift", **style)
     ax.set_ylim(a_lo, a_hi)
 
