@@ -50,7 +50,7 @@ KERNELS_FILE = "kernels.py"
 TABLE_FILE = "table.py"
 
 _LOCK = threading.Lock()
-_LOADED: dict[str, UserModel] = {}  # digest of the generated files -> UserModel
+_LOADED: dict[str, "UserModel"] = {}  # digest of the generated files -> UserModel
 
 
 def derive(model):

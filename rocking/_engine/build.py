@@ -49,7 +49,7 @@ _LOCK = threading.Lock()
 _LIB = None
 _KEY = None
 #: Libraries of user-defined model sets loaded in this process, by build key.
-_LIBRARIES: dict[str, Library] = {}
+_LIBRARIES: dict[str, "Library"] = {}
 
 
 def _kernel_functions(names=KERNELS, builders=None):
