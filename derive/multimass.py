@@ -145,8 +145,10 @@ class MultiMass:
     compact: dict | None = None  # rhs, contact_rhs, power, contact_power, uplift_guards with J as GRAVITY:
                                # the same equations, short (the kernels' source; J substituted unexpanded)
 
-    def kernel_form(self, name):
+    def kernel_form(self, name: str) -> sp.Expr:
         """The compact form ``name`` of ``compact`` with J substituted, not expanded (for codegen)."""
+        if self.compact is None:
+            raise ValueError("this derivation has no compact forms")
         return self.compact[name].subs(GRAVITY, self.gravity)
 
 

@@ -26,15 +26,21 @@ M^a R^b p^-c (from its declared dimension) and gravity g / (R p^2): no symbolic 
 needed, and two structures with the same groups give the same dimensionless response.
 """
 
+from __future__ import annotations
+
 import functools
 import hashlib
 import keyword
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import sympy as sp
 
 from . import symbols as S
 from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, time_derivative
+
+if TYPE_CHECKING:
+    from .model import FunctionSpec, ModelSpec
 
 __all__ = ["Coordinate", "Parameter", "Body", "RockingModel", "DerivedUserModel", "derive", "DIMENSIONS"]
 
@@ -84,11 +90,12 @@ class Parameter:
     doc: str = ""
 
     @property
-    def exponents(self):
+    def exponents(self) -> tuple[int, int, int]:
         """(mass, length, time) exponents of the dimension [-]."""
         if isinstance(self.dimension, str):
             return DIMENSIONS[self.dimension]
-        return tuple(self.dimension)
+        mass, length, time = (int(v) for v in self.dimension)  # type: ignore[attr-defined]  # checked by validate()
+        return mass, length, time
 
 
 @dataclass(frozen=True)
@@ -112,15 +119,23 @@ class RockingModel:
 
     Parameters
     ----------
-    name : a Python identifier naming the model (its kernels are ``user_<name>_*``)
-    coordinates : the generalised coordinates (:class:`Coordinate`), one of kind "rocking"
-    bodies : the bodies it carries (:class:`Body`), positions in the base's frame [m]
-    half_width : B, half the width of the base: a length parameter or an expression [m]
-    parameters : every parameter (:class:`Parameter`) the expressions use, in order
-    potential : potential energy of the springs, in the base's frame (gravity is added from
-        the bodies) [J]
-    dissipation : Rayleigh dissipation function of the rates, in the base's frame [W]
-    title : a sentence saying what the model is
+    name : str
+        A Python identifier naming the model (its kernels are ``user_<name>_*``).
+    coordinates : tuple of Coordinate
+        The generalised coordinates, one of kind "rocking".
+    bodies : tuple of Body
+        The bodies it carries, positions in the base's frame [m].
+    half_width : sympy expression
+        B, half the width of the base: a length parameter or an expression [m].
+    parameters : tuple of Parameter
+        Every parameter the expressions use, in order.
+    potential : sympy expression
+        Potential energy of the springs, in the base's frame (gravity is added from the
+        bodies) [J].
+    dissipation : sympy expression
+        Rayleigh dissipation function of the rates, in the base's frame [W].
+    title : str
+        A sentence saying what the model is.
     """
 
     name: str
@@ -141,7 +156,7 @@ def _ordered_names(symbols):
     return sorted(str(x) for x in symbols)
 
 
-def validate(model):
+def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
     """Collect every problem of a :class:`RockingModel` into one ValueError; returns the
     (theta coordinate, other coordinates) on success."""
     problems = []
@@ -259,7 +274,7 @@ def _expand(expr):
     return reduce_pivot_sign(expr) if expr.has(S.s) else expr
 
 
-def solve_symmetric(M, F):
+def solve_symmetric(M: sp.Matrix, F: sp.Matrix) -> tuple[sp.Matrix, list[sp.Expr]]:
     """x with M x = F for a symmetric positive-definite M, by Gaussian elimination without
     pivoting (stable for such M), entries expanded after each step so that exact cancellations
     happen symbolically; returns (x, the pivots, whose product is det M)."""
@@ -335,7 +350,7 @@ def _derive_cached(model):
     return _derive(model)
 
 
-def derive(model):
+def derive(model: RockingModel) -> DerivedUserModel:
     """Derive a :class:`RockingModel` (ValueError on bad input); cached per definition."""
     validate(model)
     try:
@@ -529,12 +544,12 @@ def _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum):
 
 # --- The kernels and the table ------------------------------------------------------
 
-def model_name(model):
+def model_name(model: RockingModel) -> str:
     """The model table's name of a user model."""
     return f"user_{model.name}"
 
 
-def function_specs(dm):
+def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], ModelSpec]:
     """The FunctionSpecs and the ModelSpec of a derived user model (derive.model's types)."""
     from .model import (
         A_IN,
@@ -651,7 +666,7 @@ def _point_mass_return_estimate(derive_housner, return_estimate):
     return return_estimate(derive_housner("point_mass"))
 
 
-def definition_digest(model):
+def definition_digest(model: RockingModel) -> str:
     """A digest of a model's definition [hex str] (names, kinds, dimensions and expressions)."""
     h = hashlib.sha256()
     parts = [model.name, model.title, str(_sym(model.half_width)), sp.srepr(_sym(model.potential)),

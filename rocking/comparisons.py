@@ -61,16 +61,21 @@ def kendall_table(records: Sequence[Record | Mapping[str, float]], sdm_values: A
 
     Parameters
     ----------
-    records : a sequence of Records, or of mappings from IM names to values (e.g. the dicts of
-        :func:`rocking.intensity.intensity_measures`)
-    sdm_values : the SDM of each record [-]
-    ims : names of the intensity measures (default TABLE2_IMS: PGA, a_rms, MIV, PGV, T_m, T_vs, T_p)
-    im_options : passed to :func:`rocking.intensity.intensity_measures` for Records
+    records : sequence of Record or mapping
+        Records, or mappings from IM names to values (e.g. the dicts of
+        :func:`rocking.intensity.intensity_measures`).
+    sdm_values : array_like
+        The SDM of each record [-].
+    ims : sequence of str, optional
+        Names of the intensity measures (default TABLE2_IMS: PGA, a_rms, MIV, PGV, T_m, T_vs, T_p).
+    **im_options
+        Passed to :func:`rocking.intensity.intensity_measures` for Records.
 
     Returns
     -------
-    dict from IM name to RankCorrelation. An IM that is the same for every record has no
-    ranking: its tau is NaN.
+    dict
+        IM name -> RankCorrelation. An IM that is the same for every record has no ranking: its
+        tau is NaN.
     """
     from scipy.stats import kendalltau
 
@@ -189,15 +194,23 @@ def record_wavelet_spectra(record: Record, targets: Sequence[tuple[float, float]
 
     Parameters
     ----------
-    record : rocking.records.Record
-    targets : a sequence of (omega/p [-], A p/(g tan alpha) [-]) pairs
-    alpha [rad], zeta [-] : the structure's slenderness and damping (the paper's 0.15 and 0.05)
-    omega_n_over_p : the grid [-] (default DEFAULT_OMEGA_N_OVER_P)
-    fit : the record's WaveletFit (default: fitted here)
-    shape : (gamma [-], phi [rad]) of the wavelet, e.g. a bin's representative (Fig. 8);
-        default the fit's
-    impact, g [m/s^2], options, execution : as in :func:`rocking.spectra.rocking_spectrum`
-    p_max : largest acceptable p [rad/s] (see :func:`rocking.scaling.scale_record`)
+    record : Record
+        The ground motion.
+    targets : sequence of (float, float)
+        (omega/p [-], A p/(g tan alpha) [-]) pairs.
+    alpha, zeta : float
+        The structure's slenderness [rad] and damping ratio [-] (the paper's 0.15 and 0.05).
+    omega_n_over_p : array_like
+        The grid [-] (default DEFAULT_OMEGA_N_OVER_P).
+    fit : WaveletFit, optional
+        The record's fit (default: fitted here).
+    shape : (float, float), optional
+        (gamma [-], phi [rad]) of the wavelet, e.g. a bin's representative (Fig. 8); default the
+        fit's.
+    impact, g, options, execution
+        As in :func:`rocking.spectra.rocking_spectrum` (g [m/s^2]).
+    p_max : float, optional
+        Largest acceptable p [rad/s] (see :func:`rocking.scaling.scale_record`).
 
     Returns
     -------

@@ -169,7 +169,7 @@ class MPWavelet(Excitation):
         wavelet.validate_mp(self.A, self.omega, self.gamma, self.phi, self.t0)
 
     @classmethod
-    def from_groups(cls, structure, omega_over_p: float, strength: float, gamma: float = 1.0, phi: float = 0.0,
+    def from_groups(cls, structure: Any, omega_over_p: float, strength: float, gamma: float = 1.0, phi: float = 0.0,
                     t0: float | None = None) -> MPWavelet:
         """The wavelet of the dimensionless groups of the paper's maps for ``structure``.
 

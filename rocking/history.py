@@ -169,7 +169,7 @@ def write_history(dataset: xr.Dataset, path: str | Path) -> Path:
     return path
 
 
-def write_netcdf(ds, path):
+def write_netcdf(ds: xr.Dataset, path: str | Path) -> None:
     """Write ``ds`` as NetCDF 3 [path]: booleans become int8 (0/1) and 64-bit integers int32,
     which NetCDF 3 lacks; attributes that are not numbers or strings become strings."""
     ds = ds.copy()
@@ -179,7 +179,8 @@ def write_netcdf(ds, path):
             ds[name] = var.astype(np.int8).assign_attrs(var.attrs, flag_values="0 1")
         elif var.dtype == np.int64:
             ds[name] = var.astype(np.int32).assign_attrs(var.attrs)
-    for target in [ds, *ds.variables.values()]:
+    targets: list[Any] = [ds, *ds.variables.values()]
+    for target in targets:
         target.attrs = {k: (v if isinstance(v, (int, float, str)) and not isinstance(v, bool) else str(v))
                         for k, v in target.attrs.items()}
     # in memory, then renamed into place: a crash never leaves a half-written file at ``path``

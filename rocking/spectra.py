@@ -103,10 +103,19 @@ def spectral_demand_measure(omega_n: ArrayLike, theta_max_over_alpha: ArrayLike,
 
     Parameters
     ----------
-    omega_n : natural frequencies [rad/s], strictly increasing, covering [omega_n0, omega_nf]
-    theta_max_over_alpha : the raw spectrum theta_max/alpha [-] at omega_n
-    omega_n0, omega_nf : the bounds of Eq. 2 [rad/s] (the paper's 2 and 50)
-    overturned : bool array, the cases that overturned (optional)
+    omega_n : array_like
+        Natural frequencies [rad/s], strictly increasing, covering [omega_n0, omega_nf].
+    theta_max_over_alpha : array_like
+        The raw spectrum theta_max/alpha [-] at omega_n.
+    omega_n0, omega_nf : float
+        The bounds of Eq. 2 [rad/s] (the paper's 2 and 50).
+    overturned : array_like of bool, optional
+        The cases that overturned.
+
+    Returns
+    -------
+    float
+        The SDM [-], in [0, 1].
 
     Notes
     -----
@@ -304,7 +313,8 @@ def rocking_spectrum(excitation: Excitation | Record, *, p: float, alpha: float,
     return spectrum
 
 
-def with_first_frequency(structure: FlexibleStructure | MultiMassStructure, omega_n: float):
+def with_first_frequency(structure: FlexibleStructure | MultiMassStructure,
+                         omega_n: float) -> FlexibleStructure | MultiMassStructure:
     """``structure`` with its stiffnesses scaled by one factor so that its first natural frequency in
     full contact is ``omega_n`` [rad/s]; geometry, masses, the distribution of stiffness and the
     damping ratios are kept (and so p [rad/s] and alpha [rad])."""
@@ -337,7 +347,8 @@ def structure_spectrum(excitation: Excitation | Record, structure: FlexibleStruc
         The family's geometry, masses, stiffness distribution and damping.
     omega_n : array_like
         First natural frequencies [rad/s], strictly increasing (default the paper's 2-50 rad/s).
-    impact, sdm_bounds, t_end, options, execution : as in :func:`rocking_spectrum`.
+    impact, sdm_bounds, t_end, options, execution
+        As in :func:`rocking_spectrum`.
 
     Returns
     -------

@@ -241,7 +241,8 @@ def structure_cases(structures: Sequence[Structure], excitation: Excitation | Re
         table (e.g. all towers of n masses) and one frequency parameter p [rad/s].
     excitation : Excitation or Record
         The ground motion, the same for every structure.
-    impact, t_end [s], options : as in :func:`rocking.simulate`.
+    impact, t_end, options
+        As in :func:`rocking.simulate` (t_end [s]).
     dim : str
         The name of the grid's one dimension.
     coords : array_like, optional

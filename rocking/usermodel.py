@@ -24,15 +24,20 @@ by :meth:`UserModel.structure` runs through :func:`rocking.simulate` with every 
 excitation, and :func:`sweep_cases` lays many of them into a sweep for :func:`rocking.sweep.run_sweep`.
 """
 
+from __future__ import annotations
+
 import hashlib
 import importlib.util
 import math
 import pprint
 import threading
+from collections.abc import Sequence
 from dataclasses import asdict
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .caches import atomic_write
 from .constants import G
@@ -42,6 +47,13 @@ from .impact import ImpactLaw
 from .options import IntegratorOptions
 from .structures import is_real
 
+if TYPE_CHECKING:
+    from ._engine.build import Library
+    from ._engine.encoder import ModelTerms
+    from .excitations import Excitation
+    from .records import Record
+    from .sweep import Cases
+
 __all__ = ["RockingModel", "Coordinate", "Parameter", "Body", "DIMENSIONS", "derive", "generate", "load",
            "UserModel", "UserStructure", "sweep_cases"]
 
@@ -50,10 +62,10 @@ KERNELS_FILE = "kernels.py"
 TABLE_FILE = "table.py"
 
 _LOCK = threading.Lock()
-_LOADED: dict[str, "UserModel"] = {}  # digest of the generated files -> UserModel
+_LOADED: dict[str, UserModel] = {}  # digest of the generated files -> UserModel
 
 
-def derive(model):
+def derive(model: RockingModel) -> Any:
     """The derived pieces of a :class:`RockingModel` (SymPy; see ``rocking.derive.user``), after
     checking the definition (ValueError listing every problem found)."""
     return _derive(model)
@@ -63,7 +75,7 @@ def _table_source(value):
     return pprint.pformat(value, width=100, sort_dicts=False)
 
 
-def render(model):
+def render(model: RockingModel) -> dict[str, str]:
     """{file name: source text} of the generated folder of ``model`` (deterministic)."""
     from .derive.codegen import _function_source, _versions
     from .derive.user import CSE_PREFIX
@@ -105,7 +117,7 @@ def render(model):
     return {KERNELS_FILE: kernels, TABLE_FILE: table}
 
 
-def generate(model, folder):
+def generate(model: RockingModel, folder: str | Path) -> Path:
     """Derive ``model`` (a :class:`RockingModel`) and write it into ``folder`` (created if
     needed; only the model's own files are written, atomically); returns the folder's path.
     Derivation takes seconds for a few coordinates; :func:`load` reads the folder back."""
@@ -126,7 +138,7 @@ def _import(path, label):
     return module
 
 
-def load(folder):
+def load(folder: str | Path) -> UserModel:
     """The generated model in ``folder`` (written by :func:`generate`), as a :class:`UserModel`.
     A folder whose files changed is read again (its digest is the key of the compiled engine).
     The folder's files are Python and are run: load only folders you generated or trust."""
@@ -160,7 +172,7 @@ class UserModel:
     coordinate beside theta, in the state's order), ``digest`` (of the generated files).
     """
 
-    def __init__(self, table_module, builders, digest, folder):
+    def __init__(self, table_module: Any, builders: Any, digest: str, folder: Path) -> None:
         self.name = table_module.NAME
         self.title = table_module.TITLE
         self.table = table_module.MODEL
@@ -169,18 +181,18 @@ class UserModel:
         self.digest = digest
         self.folder = Path(folder)
         self._builders = dict(builders)
-        self._functions = {}
-        self._library = None
+        self._functions: dict[str, Any] = {}
+        self._library: Library | None = None
 
     def __repr__(self):
         return f"UserModel({self.name!r}, coordinates={[c[0] for c in self.coordinates]}, folder={str(self.folder)!r})"
 
     @property
-    def parameter_names(self):
+    def parameter_names(self) -> tuple[str, ...]:
         """The names of the parameters, in order (gravity g is not one: it is the structure's)."""
         return tuple(p[0] for p in self.parameters)
 
-    def function(self, role):
+    def function(self, role: str) -> Any:
         """The casadi.Function ``user_<name>_<role>`` (e.g. "rhs", "scales", "mass_matrix")."""
         name = f"{self.table['name']}_{role}"
         if name not in self._builders:
@@ -191,7 +203,7 @@ class UserModel:
         return self._functions[name]
 
     @property
-    def library(self):
+    def library(self) -> Library:
         """The engine compiled with this model (built on first use, then cached on disk)."""
         if self._library is None:
             from ._engine import build
@@ -200,11 +212,11 @@ class UserModel:
                                               self.table["name"], self.digest)
         return self._library
 
-    def compile(self):
+    def compile(self) -> str:
         """Build (or find in the cache) the engine of this model now; returns its code version [str]."""
         return self.library.code_version
 
-    def structure(self, g=G, **values):
+    def structure(self, g: float = G, **values: float) -> UserStructure:
         """A structure of this model with the parameter ``values`` (by name, in SI units) under
         gravity ``g`` [m/s^2]; ValueError for a missing, unknown or invalid value."""
         return UserStructure(self, values, g)
@@ -224,7 +236,7 @@ class UserStructure:
     structures with the same groups have the same dimensionless response).
     """
 
-    def __init__(self, model, values, g=G):
+    def __init__(self, model: UserModel, values: dict[str, float], g: float = G) -> None:
         what = f"model {model.name!r}"
         names = model.parameter_names
         unknown = sorted(set(values) - set(names))
@@ -282,16 +294,16 @@ class UserStructure:
         values = ", ".join(f"{k}={v:g}" for k, v in self.values.items())
         return f"UserStructure({self.model.name}: {values}, g={self.g:g})"
 
-    def model_params(self):
+    def model_params(self) -> tuple[float, ...]:
         """The model table's parameters: each over its scale, then g / (R p^2) [-]."""
         return self._params
 
     @property
-    def coordinate_scales(self):
+    def coordinate_scales(self) -> tuple[float, ...]:
         """The scale of each coordinate beside theta: R [m] for a length, 1 for an angle."""
         return tuple(self.R if kind == "length" else 1.0 for _name, kind, _doc in self.model.coordinates)
 
-    def model_terms(self):
+    def model_terms(self) -> ModelTerms:
         """The structure as the engine sees it (rocking._engine.encoder.ModelTerms)."""
         from ._engine.encoder import ModelTerms
 
@@ -300,8 +312,9 @@ class UserStructure:
                           coordinate_scales=self.coordinate_scales, label=self.model.name)
 
 
-def sweep_cases(structures, excitation, *, impact: ImpactLaw | str = "rigid", t_end: float | None = None,
-                options: IntegratorOptions | None = None, dim: str = "case", coords=None):
+def sweep_cases(structures: Sequence[UserStructure], excitation: Excitation | Record, *,
+                impact: ImpactLaw | str = "rigid", t_end: float | None = None, options: IntegratorOptions | None = None,
+                dim: str = "case", coords: ArrayLike | None = None) -> Cases:
     """Cases for :func:`rocking.sweep.run_sweep`: structures of one user-defined model under one
     excitation (a rocking.excitations object or a record), one case each, in compiled batches
     and cached like every sweep (keyed by the cases and this model's engine build).

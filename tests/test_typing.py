@@ -14,7 +14,10 @@ ROOT = Path(__file__).resolve().parents[1]
 #: The modules whose public functions carry full type hints and numpydoc docstrings.
 TYPED = [*(ROOT / "rocking" / f"{name}.py" for name in (
     "structures", "excitations", "wavelet", "intensity", "records", "fitting", "probability",
-    "scaling", "history", "caches", "paper", "demo")), *sorted((ROOT / "derive").glob("*.py"))]
+    "scaling", "history", "caches", "paper", "demo", "bins", "comparisons", "constants", "impact", "maps",
+    "options", "simulate", "spectra", "structure_files", "sweep", "usermodel")),
+    *sorted((ROOT / "rocking" / "cli").glob("*.py")), *sorted((ROOT / "rocking" / "plots").glob("*.py")),
+    *sorted((ROOT / "derive").glob("*.py"))]
 
 _SECTION = re.compile(r"^(Parameters|Attributes|Other Parameters)\n-+\n(.*?)(?:\n\n(?=\S+\n-+\n)|\Z)", re.S | re.M)
 
