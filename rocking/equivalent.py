@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, cast
 
 import numpy as np
@@ -42,8 +43,12 @@ from .resultants import mass_accelerations
 from .structures import FlexibleStructure, LinearOscillator
 
 if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.figure import Figure
+
     from .excitations import Excitation
     from .records import Record
+    from .simulate import Response
 
 __all__ = ["EquivalentModel", "EquivalentComparison", "equivalent_model", "compare_equivalent"]
 
@@ -118,9 +123,9 @@ class EquivalentComparison:
     top_acceleration_equivalent: np.ndarray
     top_displacement_full: np.ndarray
     top_displacement_equivalent: np.ndarray
-    full: object
-    rocking: object
-    higher: list
+    full: Response
+    rocking: Response
+    higher: list[Response]
     model: EquivalentModel
 
     def peaks(self) -> dict:
@@ -134,7 +139,7 @@ class EquivalentComparison:
                          "ratio": equivalent / full if full > 0 else math.nan}
         return out
 
-    def to_dataset(self):
+    def to_dataset(self) -> xr.Dataset:
         """The histories as an xarray Dataset with a ``model`` dimension ("full", "equivalent"):
         theta [rad], base_shear [N], top_acceleration [m/s^2], top_displacement [m] against t [s]."""
         import xarray as xr
@@ -154,7 +159,7 @@ class EquivalentComparison:
         coords = {"t": ("t", self.t, {"units": "s", "long_name": "time"}), "model": ["full", "equivalent"]}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
-    def plot(self, path=None, title=None):
+    def plot(self, path: str | Path | None = None, title: str | None = None) -> Figure:
         """theta/alpha, base shear over M g and top acceleration over g against t, full and
         equivalent, with the ground acceleration on top; saved to ``path`` if given. Returns
         the matplotlib figure."""

@@ -7,12 +7,16 @@ The engine integrates it dimensionless: tau = p t with p of the rigid body of th
 point masses, lengths over that body's half diagonal R, masses over the total mass M.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from .constants import G
+from .constants import DEFAULT_ZETA, G
 from .structures import _damping, _positive, _representable, _slenderness, is_real
 
 __all__ = ["MultiMassStructure", "MULTI_MASS_COUNTS"]
@@ -35,13 +39,21 @@ class MultiMassStructure:
 
     Parameters
     ----------
-    B : half width of the rigid base [m]
-    heights : heights h_1 < ... < h_n of the masses above the base [m]
-    masses : the masses m_1..m_n [kg]
-    stiffnesses : k_1 joins mass 1 to the base, k_i mass i to mass i-1 [N/m]
-    zeta : classical damping ratio of every mode, or one ratio per mode [-]
-    g : gravitational acceleration [m/s^2]
+    B : float
+        Half width of the rigid base [m].
+    heights : sequence of float
+        Heights h_1 < ... < h_n of the masses above the base [m].
+    masses : sequence of float
+        The masses m_1..m_n [kg].
+    stiffnesses : sequence of float
+        k_1 joins mass 1 to the base, k_i mass i to mass i-1 [N/m].
+    zeta : float or sequence of float
+        Classical damping ratio of every mode, or one ratio per mode [-].
+    g : float
+        Gravitational acceleration [m/s^2].
 
+    Notes
+    -----
     Each mass translates by u_i perpendicular to the strut, in the base's frame, exactly as
     the paper's single mass does.
     """
@@ -50,7 +62,7 @@ class MultiMassStructure:
     heights: tuple
     masses: tuple
     stiffnesses: tuple
-    zeta: object = 0.05
+    zeta: Any = DEFAULT_ZETA  # a ratio or one per mode; one per mode once made
     g: float = G
 
     def __post_init__(self):
@@ -81,8 +93,9 @@ class MultiMassStructure:
         _representable(self.R, self.p, what)
 
     @classmethod
-    def from_dimensionless(cls, p, alpha, mass_ratios, height_ratios, stiffness_ratios, zeta,
-                           g=G, total_mass=1.0):
+    def from_dimensionless(cls, p: float, alpha: float, mass_ratios: Sequence[float], height_ratios: Sequence[float],
+                           stiffness_ratios: Sequence[float], zeta: float | Sequence[float], g: float = G,
+                           total_mass: float = 1.0) -> MultiMassStructure:
         """The structure of the dimensionless groups: frequency parameter p [rad/s] of the rigid
         body, slenderness alpha [rad] of the centroid, m_i/M [-] (summing to 1), h_i/h_c [-]
         (with sum m_i h_i / (M h_c) = 1), k_i/(M p^2) [-] and the damping ratios [-];
@@ -104,47 +117,47 @@ class MultiMassStructure:
                    tuple(kappa * total_mass * p * p), zeta, g)
 
     @property
-    def n_masses(self):
+    def n_masses(self) -> int:
         """Number of masses [-]."""
         return len(self.masses)
 
     @property
-    def total_mass(self):
+    def total_mass(self) -> float:
         """M = sum m_i [kg]."""
         return math.fsum(self.masses)
 
     @property
-    def centroid_height(self):
+    def centroid_height(self) -> float:
         """h_c = sum m_i h_i / M [m]."""
         return math.fsum(m * h for m, h in zip(self.masses, self.heights)) / self.total_mass
 
     @property
-    def alpha(self):
+    def alpha(self) -> float:
         """Slenderness atan(B / h_c) of the rigid body of the same masses [rad]."""
         return math.atan2(self.B, self.centroid_height)
 
     @property
-    def R(self):
+    def R(self) -> float:
         """Half diagonal sqrt(B^2 + h_c^2) of the rigid body's centroid: the length scale [m]."""
         return math.hypot(self.B, self.centroid_height)
 
     @property
-    def rotational_inertia(self):
+    def rotational_inertia(self) -> float:
         """I_O = sum m_i (h_i^2 + B^2) about a base corner [kg m^2]."""
         return math.fsum(m * (h * h + self.B**2) for m, h in zip(self.masses, self.heights))
 
     @property
-    def p(self):
+    def p(self) -> float:
         """Frequency parameter sqrt(g M R / I_O) of the rigid body of the same masses [rad/s]."""
         return math.sqrt(self.g * self.total_mass * self.R / self.rotational_inertia)
 
     @property
-    def mass_matrix(self):
+    def mass_matrix(self) -> np.ndarray:
         """diag(m_i) [kg]."""
         return np.diag(self.masses)
 
     @property
-    def stiffness_matrix(self):
+    def stiffness_matrix(self) -> np.ndarray:
         """The shear-building stiffness matrix K [N/m]."""
         k, n = self.stiffnesses, self.n_masses
         K = np.zeros((n, n))
@@ -164,30 +177,30 @@ class MultiMassStructure:
         return np.sqrt(w2), shapes
 
     @property
-    def modal_frequencies(self):
+    def modal_frequencies(self) -> np.ndarray:
         """Natural frequencies omega_j in full contact, ascending [rad/s]."""
         return self._modes()[0]
 
     @property
-    def mode_shapes(self):
+    def mode_shapes(self) -> np.ndarray:
         """Mode shapes in full contact, one column per mode, mass-normalised
         (Phi^T M Phi = I, units 1/sqrt(kg)), the top mass positive."""
         return self._modes()[1]
 
     @property
-    def damping_matrix(self):
+    def damping_matrix(self) -> np.ndarray:
         """Classical damping C = M Phi diag(2 zeta_j omega_j) Phi^T M [N s/m]."""
         w, phi = self._modes()
         M = self.mass_matrix
         return M @ phi @ np.diag(2 * np.array(self.zeta) * w) @ phi.T @ M
 
     @property
-    def modal_frequencies_over_p(self):
+    def modal_frequencies_over_p(self) -> np.ndarray:
         """omega_j / p [-]."""
         return self.modal_frequencies / self.p
 
     @property
-    def dimensionless_groups(self):
+    def dimensionless_groups(self) -> dict[str, Any]:
         """The similitude groups: alpha [rad], m_i/M, h_i/h_c, k_i/(M p^2), omega_j/p, zeta_j [-]."""
         M, p = self.total_mass, self.p
         return {"alpha": self.alpha, "mass_ratios": tuple(m / M for m in self.masses),
@@ -195,7 +208,7 @@ class MultiMassStructure:
                 "stiffness_ratios": tuple(k / (M * p * p) for k in self.stiffnesses),
                 "frequency_ratios": tuple(self.modal_frequencies_over_p.tolist()), "zeta": self.zeta}
 
-    def model_params(self):
+    def model_params(self) -> tuple[float, ...]:
         """The dimensionless parameters of the model table, in its order (derive.multimass)."""
         if self.n_masses == 1:
             return (self.alpha, self.modal_frequencies_over_p[0], self.zeta[0])
@@ -206,6 +219,6 @@ class MultiMassStructure:
         return (self.alpha, *groups["mass_ratios"], *groups["height_ratios"], *groups["stiffness_ratios"], *upper)
 
     @property
-    def model_name(self):
+    def model_name(self) -> str:
         """The engine's model table of this structure."""
         return "flexible" if self.n_masses == 1 else f"multi_mass_{self.n_masses}"

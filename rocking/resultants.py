@@ -31,12 +31,16 @@ block is a distributed mass, which these point-mass sums do not describe.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._engine.encoder import model_terms
 from .generated import BUILDERS
 from .generated import models as tables
+
+if TYPE_CHECKING:
+    from .simulate import Response
 
 __all__ = ["Resultants", "response_resultants", "mass_accelerations"]
 
@@ -105,7 +109,8 @@ def _accelerations(model, x, phase, params, a):
     return xdot
 
 
-def mass_accelerations(u, u_dot, u_dd, theta, theta_dot, theta_dd, s, B, h, ground):
+def mass_accelerations(u: Any, u_dot: Any, u_dd: Any, theta: Any, theta_dot: Any, theta_dd: Any, s: Any, B: Any, h: Any,
+                       ground: Any) -> tuple[np.ndarray, np.ndarray]:
     """(X'', Y''): the absolute horizontal and the vertical acceleration [m/s^2] of point masses
     at heights ``h`` [m] translating by u [m] (u' [m/s], u'' [m/s^2]) in the frame of a base of
     half-width B [m] rocking on corner s (0 in full contact) by theta [rad] (theta' [rad/s],
@@ -121,7 +126,7 @@ def mass_accelerations(u, u_dot, u_dd, theta, theta_dot, theta_dd, s, B, h, grou
     return x_dd, y_dd
 
 
-def response_resultants(response) -> Resultants:
+def response_resultants(response: Response) -> Resultants:
     """The :class:`Resultants` of a :class:`rocking.simulate.Response` (see the module docstring).
 
     Raises

@@ -24,7 +24,7 @@ import math
 import numbers
 from dataclasses import dataclass
 
-from .constants import G
+from .constants import DEFAULT_ZETA, G
 from .excitations import MPWavelet
 from .fitting import WaveletFit, fit_wavelet
 from .records import Record
@@ -115,7 +115,7 @@ def _positive(name: str, value: object) -> None:
 
 
 def scale_record(record: Record, *, omega_over_p: float, amplitude: float, alpha: float,
-                 omega_n_over_p: float | None = None, zeta: float = 0.05, fit: WaveletFit | None = None,
+                 omega_n_over_p: float | None = None, zeta: float = DEFAULT_ZETA, fit: WaveletFit | None = None,
                  g: float = G, p_max: float | None = None) -> ScaledRecord:
     """Scale `record` and size the structure so that its fitted pulse has the target groups.
 

@@ -15,7 +15,8 @@ ROOT = Path(__file__).resolve().parents[1]
 TYPED = [*(ROOT / "rocking" / f"{name}.py" for name in (
     "structures", "excitations", "wavelet", "intensity", "records", "fitting", "probability",
     "scaling", "history", "caches", "paper", "demo", "bins", "comparisons", "constants", "impact", "maps",
-    "options", "simulate", "spectra", "structure_files", "sweep", "usermodel")),
+    "options", "simulate", "spectra", "structure_files", "sweep", "usermodel", "multimass", "equivalent",
+    "resultants")), ROOT / "rocking" / "testing" / "reference.py",
     *sorted((ROOT / "rocking" / "cli").glob("*.py")), *sorted((ROOT / "rocking" / "plots").glob("*.py")),
     *sorted((ROOT / "derive").glob("*.py"))]
 

@@ -7,10 +7,13 @@ parameters, a pulse name and its dimensionless parameters, or a record's samples
 cases into the layouts of :mod:`rocking._engine.layout`, vectorised over any number of cases.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import functools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -63,14 +66,14 @@ class ModelTerms:
     params: tuple
     p: float
     length_scale: float
-    energy_scale: float = None
+    energy_scale: float | None = None
     #: a user-defined model (rocking.usermodel): its own table, compiled library, slenderness
     #: [rad], the scale of each coordinate of its state [m or 1] and its name
-    table: dict = None
-    library: object = None
-    rocking_alpha: float = None
-    coordinate_scales: tuple = None
-    label: str = None
+    table: dict | None = None
+    library: Any = None
+    rocking_alpha: float | None = None
+    coordinate_scales: tuple | None = None
+    label: str | None = None
 
     @property
     def name(self):
@@ -123,7 +126,7 @@ class ExcitationTerms:
 
     kind: str
     params: tuple = ()
-    table: np.ndarray = None
+    table: np.ndarray | None = None
     table_tau0: float = 0.0
     table_dtau: float = 1.0
 

@@ -26,10 +26,15 @@ a discontinuity of the right-hand side. Use it in tests and benchmarks only: it 
 100-1000 times slower than the engine.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
@@ -79,29 +84,29 @@ class ReferenceResult:
     n_rhs_calls: int = 0
 
     @property
-    def alpha(self):
+    def alpha(self) -> float:
         return getattr(self.structure, "alpha", math.nan)
 
     @property
-    def theta_max_over_alpha(self):
+    def theta_max_over_alpha(self) -> float:
         return self.theta_max / self.alpha
 
     @property
-    def impact_times(self):
+    def impact_times(self) -> np.ndarray:
         """Times of the impacts [s]."""
         return np.array([e["t"] for e in self.events if e["kind"] == "impact"])
 
     @property
-    def uplift_times(self):
+    def uplift_times(self) -> np.ndarray:
         """Times of the uplifts [s] (rocking that never developed counts as an uplift too)."""
         return np.array([e["t"] for e in self.events if e["kind"] == "uplift"])
 
     @property
-    def n_impacts(self):
+    def n_impacts(self) -> int:
         return len(self.impact_times)
 
     @property
-    def n_uplifts(self):
+    def n_uplifts(self) -> int:
         return len(self.uplift_times)
 
 
@@ -394,27 +399,41 @@ def _amplitude_ratio(alpha, theta_dot_over_p):
     return 1.0 if arg >= 1.0 else (alpha - math.acos(arg)) / alpha
 
 
-def reference_simulate(structure, excitation=None, t_end=None, impact="rigid", restitution=None,
-                       t_eval=None, rtol=1e-9, atol=None, overturn_angle=math.pi / 2, return_ratio=1e-4,
-                       initial=None, clearance_ratio=1e-3):
+def reference_simulate(structure: Any, excitation: Excitation | None = None, t_end: float | None = None,
+                       impact: str = "rigid", restitution: float | None = None, t_eval: ArrayLike | None = None,
+                       rtol: float = 1e-9, atol: float | None = None, overturn_angle: float = math.pi / 2,
+                       return_ratio: float = 1e-4, initial: Sequence[float] | None = None,
+                       clearance_ratio: float = 1e-3) -> ReferenceResult:
     """Simulate like :func:`rocking.simulate`, slowly and independently (SciPy DOP853).
 
     Parameters
     ----------
-    structure : FlexibleStructure, RigidBlock or LinearOscillator
-    excitation : an Excitation (ground acceleration [m/s^2] from ``.acceleration(t)``), or None
-    t_end : end time [s]; default the end of the excitation plus 20/p
-    impact : "rigid", "momentum", "sticking" or "restitution" (model.md section 3)
-    restitution : r, the ratio of rotation rates, for the `restitution` law [-]
-    t_eval : output times [s]; default every 0.02/p from 0 to t_end
-    rtol : relative tolerance of DOP853 [-]
-    atol : absolute tolerance on the dimensionless state (u/L, theta, u'/(L p), theta'/p) [-],
-        L the structure's length scale; default rtol / 1000 (as simulate())
-    overturn_angle : |theta| at which the run ends, flagged overturned [rad]
-    return_ratio : return to full contact after an impact whose rigid point-mass amplitude
-        estimate is below return_ratio * alpha [-]
-    initial : (u [m], theta [rad], u' [m/s], theta' [rad/s]) at t = 0; default rest
-    clearance_ratio : stop with an error when |B - s u| < clearance_ratio * B [-]
+    structure : FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure
+        The structure.
+    excitation : Excitation, optional
+        The ground acceleration [m/s^2] from ``.acceleration(t)``; None for free motion.
+    t_end : float, optional
+        End time [s]; default the end of the excitation plus 20/p.
+    impact : str
+        "rigid", "momentum", "sticking" or "restitution" (model.md section 3).
+    restitution : float, optional
+        r, the ratio of rotation rates, for the `restitution` law [-].
+    t_eval : array_like, optional
+        Output times [s]; default every 0.02/p from 0 to t_end.
+    rtol : float
+        Relative tolerance of DOP853 [-].
+    atol : float, optional
+        Absolute tolerance on the dimensionless state (u/L, theta, u'/(L p), theta'/p) [-], L the
+        structure's length scale; default rtol / 1000 (as simulate()).
+    overturn_angle : float
+        |theta| at which the run ends, flagged overturned [rad].
+    return_ratio : float
+        Return to full contact after an impact whose rigid point-mass amplitude estimate is below
+        return_ratio * alpha [-].
+    initial : sequence of float, optional
+        (u [m], theta [rad], u' [m/s], theta' [rad/s]) at t = 0; default rest.
+    clearance_ratio : float
+        Stop with an error when |B - s u| < clearance_ratio * B [-].
 
     Returns
     -------
