@@ -57,13 +57,17 @@ def main(argv=None):
     threads = workload(grid, 2)
     print(f"2 threads                 : {n_total} simulations in {threads:6.1f} s ({n_total / threads:6.0f} /s)")
     start = time.perf_counter()
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
+    with (
+        LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
+        Client(cluster) as client,
+    ):
         client.run(_load_engine)
         startup = time.perf_counter() - start
         cluster_time = workload(grid, client)
-    print(f"LocalCluster, 2 processes : {n_total} simulations in {cluster_time:6.1f} s "
-          f"({n_total / cluster_time:6.0f} /s); cluster start-up {startup:.1f} s, apart")
+    print(
+        f"LocalCluster, 2 processes : {n_total} simulations in {cluster_time:6.1f} s "
+        f"({n_total / cluster_time:6.0f} /s); cluster start-up {startup:.1f} s, apart"
+    )
     print(f"overhead against threads  : {100 * (cluster_time / threads - 1):+.0f} %")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
     return 0

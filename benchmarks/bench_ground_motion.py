@@ -16,7 +16,7 @@ from rocking.records import list_records, load
 
 def main():
     addresses = [row["address"] for row in list_records()]
-    records = {a: load(a) for a in addresses}           # loading is not what is measured
+    records = {a: load(a) for a in addresses}  # loading is not what is measured
 
     fit_times = []
     for a in (a for a in addresses if ":nearfield_pulse:" in a):
@@ -29,10 +29,14 @@ def main():
         intensity_measures(records[a])
     ims_total = time.perf_counter() - start
 
-    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-          f"Python {platform.python_version()}, {platform.system()} {platform.release()}")
-    print(f"fit one record: median {statistics.median(fit_times):.3f} s, max {max(fit_times):.3f} s "
-          f"over {len(fit_times)} nearfield_pulse components (target <= 2 s)")
+    print(
+        f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+        f"Python {platform.python_version()}, {platform.system()} {platform.release()}"
+    )
+    print(
+        f"fit one record: median {statistics.median(fit_times):.3f} s, max {max(fit_times):.3f} s "
+        f"over {len(fit_times)} nearfield_pulse components (target <= 2 s)"
+    )
     print(f"intensity measures, all {len(addresses)} components: {ims_total:.2f} s (target <= 30 s)")
 
 

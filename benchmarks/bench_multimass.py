@@ -35,8 +35,7 @@ def tower(omega_1_over_p):
     """The three-mass tower of alpha = ALPHA, p = P with omega_1/p as given."""
     unit = rocking.MultiMassStructure.from_dimensionless(P, ALPHA, MASS_RATIOS, HEIGHT_RATIOS, (1, 1, 1), ZETA)
     scale = (omega_1_over_p / unit.modal_frequencies_over_p[0]) ** 2
-    return rocking.MultiMassStructure.from_dimensionless(P, ALPHA, MASS_RATIOS, HEIGHT_RATIOS,
-                                                         (scale,) * 3, ZETA)
+    return rocking.MultiMassStructure.from_dimensionless(P, ALPHA, MASS_RATIOS, HEIGHT_RATIOS, (scale,) * 3, ZETA)
 
 
 def cpu_median_time(fn, repeats):
@@ -61,18 +60,30 @@ def main(argv=None):
     single, multi = [], []
     for label, structure, wavelet in cases():
         three = tower(structure.omega_n_over_p)
-        t1, r1 = timer(lambda structure=structure, wavelet=wavelet: rocking.simulate(structure, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)),
-                             args.repeats)
-        t3, r3 = timer(lambda three=three, wavelet=wavelet: rocking.simulate(three, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)),
-                             args.repeats)
+        t1, r1 = timer(
+            lambda structure=structure, wavelet=wavelet: rocking.simulate(
+                structure, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)
+            ),
+            args.repeats,
+        )
+        t3, r3 = timer(
+            lambda three=three, wavelet=wavelet: rocking.simulate(
+                three, wavelet, t_end=TAU_END / P, options=IntegratorOptions(rtol=RTOL)
+            ),
+            args.repeats,
+        )
         single.append(t1)
         multi.append(t3)
-        print(f"{label}: single {t1 * 1e3:7.3f} ms ({r1.n_impacts} impacts), three masses "
-              f"{t3 * 1e3:7.3f} ms ({r3.n_impacts} impacts)")
+        print(
+            f"{label}: single {t1 * 1e3:7.3f} ms ({r1.n_impacts} impacts), three masses "
+            f"{t3 * 1e3:7.3f} ms ({r3.n_impacts} impacts)"
+        )
     m1, m3 = statistics.median(single), statistics.median(multi)
     ratio = m3 / m1
-    print(f"machine: {cpu_model()}; {'CPU' if args.cpu_time else 'wall'} time: median single {m1 * 1e3:.3f} ms, three masses {m3 * 1e3:.3f} ms, "
-          f"ratio {ratio:.2f} (goal <= {GOAL_RATIO:g})")
+    print(
+        f"machine: {cpu_model()}; {'CPU' if args.cpu_time else 'wall'} time: median single {m1 * 1e3:.3f} ms, three masses {m3 * 1e3:.3f} ms, "
+        f"ratio {ratio:.2f} (goal <= {GOAL_RATIO:g})"
+    )
     return 0 if ratio <= GOAL_RATIO else 1
 
 

@@ -25,11 +25,11 @@ import rocking
 from rocking import IntegratorOptions
 from rocking.testing.reference import reference_simulate
 
-ALPHA = 0.15          # slenderness [rad]
-ZETA = 0.05           # damping ratio [-]
-P = 1.0               # frequency parameter [rad/s]
-TAU_END = 40.0        # dimensionless duration p t [-]
-RTOL = 1e-6           # both simulators [-]
+ALPHA = 0.15  # slenderness [rad]
+ZETA = 0.05  # damping ratio [-]
+P = 1.0  # frequency parameter [rad/s]
+TAU_END = 40.0  # dimensionless duration p t [-]
+RTOL = 1e-6  # both simulators [-]
 OMEGA_N_OVER_P = (4.0, 10.0, 24.0)
 OMEGA_OVER_P = (2.0, 4.0, 6.0)
 STRENGTH = (0.3, 0.9)  # A p / (g tan alpha) [-]
@@ -81,11 +81,16 @@ def main(argv=None):
         where = f"{os.cpu_count()} cores available, not pinned"
     import casadi
     import scipy
+
     print(f"CPU      : {cpu_model()} ({where})")
-    print(f"Python   : {sys.version.split()[0]}  numpy {np.__version__}  scipy {scipy.__version__}  "
-          f"casadi {casadi.__version__}")
-    print(f"Cases    : alpha = {ALPHA}, zeta = {ZETA}, M&P gamma = 1, phi = 0, tau_end = {TAU_END:g}, "
-          f"rtol = {RTOL:g} (both)")
+    print(
+        f"Python   : {sys.version.split()[0]}  numpy {np.__version__}  scipy {scipy.__version__}  "
+        f"casadi {casadi.__version__}"
+    )
+    print(
+        f"Cases    : alpha = {ALPHA}, zeta = {ZETA}, M&P gamma = 1, phi = 0, tau_end = {TAU_END:g}, "
+        f"rtol = {RTOL:g} (both)"
+    )
 
     t_end = TAU_END / P
     all_cases = list(cases())
@@ -94,36 +99,52 @@ def main(argv=None):
     rocking.simulate(all_cases[0][1], all_cases[0][2], t_end=t_end, options=IntegratorOptions(rtol=RTOL))
     print(f"Warm-up  : {1e3 * (time.perf_counter() - start):.0f} ms (engine build or load)\n")
 
-    header = (f"{'case':32s} {'engine [ms]':>11s} {'reference [ms]':>14s} {'ratio':>7s} "
-              f"{'theta/alpha eng':>15s} {'ref':>10s} {'rel.diff':>9s} {'impacts':>9s}")
+    header = (
+        f"{'case':32s} {'engine [ms]':>11s} {'reference [ms]':>14s} {'ratio':>7s} "
+        f"{'theta/alpha eng':>15s} {'ref':>10s} {'rel.diff':>9s} {'impacts':>9s}"
+    )
     print(header)
     print("-" * len(header))
     engine_times, reference_times, rel_diffs = [], [], []
     for label, structure, wavelet in all_cases:
-        t_eng, eng = median_time(lambda structure=structure, wavelet=wavelet: rocking.simulate(structure, wavelet, t_end=t_end, options=IntegratorOptions(rtol=RTOL)),
-                                 args.repeats)
-        t_ref, ref = median_time(lambda structure=structure, wavelet=wavelet: reference_simulate(structure, wavelet, t_end=t_end, rtol=RTOL),
-                                 args.reference_repeats)
+        t_eng, eng = median_time(
+            lambda structure=structure, wavelet=wavelet: rocking.simulate(
+                structure, wavelet, t_end=t_end, options=IntegratorOptions(rtol=RTOL)
+            ),
+            args.repeats,
+        )
+        t_ref, ref = median_time(
+            lambda structure=structure, wavelet=wavelet: reference_simulate(structure, wavelet, t_end=t_end, rtol=RTOL),
+            args.reference_repeats,
+        )
         a, b = eng.theta_max_over_alpha, ref.theta_max_over_alpha
         rel = abs(a - b) / max(abs(b), 1e-300) if (a or b) else 0.0
         engine_times.append(t_eng)
         reference_times.append(t_ref)
         rel_diffs.append(rel)
-        print(f"{label:32s} {1e3 * t_eng:11.3f} {1e3 * t_ref:14.1f} {t_ref / t_eng:7.0f} "
-              f"{a:15.8f} {b:10.6f} {rel:9.1e} {eng.n_impacts:>4d}/{ref.n_impacts:<4d}")
+        print(
+            f"{label:32s} {1e3 * t_eng:11.3f} {1e3 * t_ref:14.1f} {t_ref / t_eng:7.0f} "
+            f"{a:15.8f} {b:10.6f} {rel:9.1e} {eng.n_impacts:>4d}/{ref.n_impacts:<4d}"
+        )
 
     med_eng = statistics.median(engine_times)
     med_ref = statistics.median(reference_times)
     ratios = [r / e for r, e in zip(reference_times, engine_times)]
     print("-" * len(header))
-    print(f"median engine time per simulation : {1e3 * med_eng:.3f} ms   (max {1e3 * max(engine_times):.3f} ms; "
-          f"goal <= {GOAL_ENGINE_MS:g} ms: {'met' if 1e3 * med_eng <= GOAL_ENGINE_MS else 'NOT met'})")
+    print(
+        f"median engine time per simulation : {1e3 * med_eng:.3f} ms   (max {1e3 * max(engine_times):.3f} ms; "
+        f"goal <= {GOAL_ENGINE_MS:g} ms: {'met' if 1e3 * med_eng <= GOAL_ENGINE_MS else 'NOT met'})"
+    )
     print(f"median reference time             : {1e3 * med_ref:.1f} ms")
-    print(f"speed-up, ratio of medians        : {med_ref / med_eng:.0f}x   (per-case min {min(ratios):.0f}x, "
-          f"median {statistics.median(ratios):.0f}x; goal >= {GOAL_SPEEDUP:g}x: "
-          f"{'met' if min(ratios) >= GOAL_SPEEDUP else 'NOT met'})")
-    print(f"theta_max/alpha agreement         : max relative difference {max(rel_diffs):.1e}, "
-          f"median {statistics.median(rel_diffs):.1e} (both at rtol {RTOL:g})")
+    print(
+        f"speed-up, ratio of medians        : {med_ref / med_eng:.0f}x   (per-case min {min(ratios):.0f}x, "
+        f"median {statistics.median(ratios):.0f}x; goal >= {GOAL_SPEEDUP:g}x: "
+        f"{'met' if min(ratios) >= GOAL_SPEEDUP else 'NOT met'})"
+    )
+    print(
+        f"theta_max/alpha agreement         : max relative difference {max(rel_diffs):.1e}, "
+        f"median {statistics.median(rel_diffs):.1e} (both at rtol {RTOL:g})"
+    )
 
 
 if __name__ == "__main__":

@@ -56,11 +56,15 @@ def main(argv=None):
             seconds, ds = timed(s, grid, workers=2, cache_dir=cache)
             total += seconds
             n_failed += int(ds.attrs["n_failed"])
-            print(f"  omega_n/p = {s!s:>5}: {per_structure} simulations in {seconds:6.1f} s "
-                  f"({per_structure / seconds:7.0f} /s)")
+            print(
+                f"  omega_n/p = {s!s:>5}: {per_structure} simulations in {seconds:6.1f} s "
+                f"({per_structure / seconds:7.0f} /s)"
+            )
         n_total = per_structure * len(STRUCTURES)
-        print(f"Fig. 15 workload, cold cache, 2 threads: {n_total} simulations in {total:.1f} s "
-              f"= {n_total / total:.0f} simulations/s ({n_failed} failed)")
+        print(
+            f"Fig. 15 workload, cold cache, 2 threads: {n_total} simulations in {total:.1f} s "
+            f"= {n_total / total:.0f} simulations/s ({n_failed} failed)"
+        )
         warm, _ = timed(STRUCTURES[0], grid, workers=2, cache_dir=cache)
         print(f"  warm cache (omega_n/p = 4 again): {warm:.2f} s")
 
@@ -68,7 +72,7 @@ def main(argv=None):
     serial, _ = timed(4.0, grid, workers=1, use_cache=False)
     threads, _ = timed(4.0, grid, workers=2, use_cache=False)
     with cf.ProcessPoolExecutor(2) as pool:
-        pool.submit(int).result()                # start the workers outside the timing
+        pool.submit(int).result()  # start the workers outside the timing
         processes, _ = timed(4.0, grid, workers=pool, use_cache=False)
     for label, seconds in (("1 worker", serial), ("2 threads", threads), ("2 processes", processes)):
         print(f"  {label:12s} {seconds:6.1f} s  {per_structure / seconds:7.0f} /s  speed-up {serial / seconds:4.2f}")

@@ -55,13 +55,15 @@ def run(workload, passes, directory):
     script = directory / f"{workload}_{passes}.py"
     script.write_text(WORKLOADS[workload].format(here=str(HERE), passes=passes))
     out = directory / f"callgrind_{workload}_{passes}.out"
-    proc = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", sys.executable,
-                           str(script)], capture_output=True, text=True)
+    proc = subprocess.run(
+        ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", sys.executable, str(script)],
+        capture_output=True,
+        text=True,
+    )
     if proc.returncode != 0:
         raise SystemExit(f"the {workload} workload failed under valgrind:\n{proc.stderr[-2000:]}")
     total = int(re.search(r"Collected : (\d+)", proc.stderr).group(1))
-    text = subprocess.run(["callgrind_annotate", "--threshold=100", str(out)], capture_output=True,
-                          text=True).stdout
+    text = subprocess.run(["callgrind_annotate", "--threshold=100", str(out)], capture_output=True, text=True).stdout
     functions = {}
     for line in text.splitlines():
         match = re.match(r"\s*([\d,]+) .*?:(\S+) \[(.*)\]", line)
@@ -83,17 +85,18 @@ def main(argv=None):
         one, f_one = run(args.workload, 1, Path(tmp))
         four, f_four = run(args.workload, 4, Path(tmp))
     per_pass = (four - one) / 3
-    print(f"{args.workload}: {per_pass / 1e6:.1f} M instructions per pass (python {sys.version.split()[0]}, "
-          f"cache {os.environ.get('ROCKING_CACHE', 'default')})")
+    print(
+        f"{args.workload}: {per_pass / 1e6:.1f} M instructions per pass (python {sys.version.split()[0]}, "
+        f"cache {os.environ.get('ROCKING_CACHE', 'default')})"
+    )
     engine_total = 0.0
     rows = []
     for name in f_four:
         cost = (f_four[name] - f_one.get(name, 0)) / 3
         engine_total += cost
         rows.append((cost, name))
-    print(f"  of which the engine library and libm: {engine_total / 1e6:.1f} M "
-          f"({100 * engine_total / per_pass:.0f} %)")
-    for cost, name in sorted(rows, reverse=True)[:args.top]:
+    print(f"  of which the engine library and libm: {engine_total / 1e6:.1f} M ({100 * engine_total / per_pass:.0f} %)")
+    for cost, name in sorted(rows, reverse=True)[: args.top]:
         print(f"  {cost / 1e6:9.2f} M  {name}")
     return 0
 

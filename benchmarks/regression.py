@@ -22,9 +22,9 @@ import numpy as np
 import rocking
 from rocking import Execution, ImpactLaw, sweep
 
-ALPHA = 0.15   # slenderness [rad]
-P = 1.5        # frequency parameter [rad/s]
-ZETA = 0.05    # damping ratio [-]
+ALPHA = 0.15  # slenderness [rad]
+P = 1.5  # frequency parameter [rad/s]
+ZETA = 0.05  # damping ratio [-]
 LAWS = ("rigid", "momentum", "sticking", "restitution")
 
 
@@ -72,9 +72,13 @@ def run_simulations():
                     kinds[e.kind] = kinds.get(e.kind, 0) + 1
                 impacts = [e.t for e in r.impacts]
                 out[key] = {
-                    "theta_max": r.theta_max, "t_theta_max": r.t_theta_max, "overturned": r.overturned,
+                    "theta_max": r.theta_max,
+                    "t_theta_max": r.t_theta_max,
+                    "overturned": r.overturned,
                     "t_overturn": r.t_overturn if r.overturned else None,
-                    "n_impacts": r.n_impacts, "n_uplifts": r.n_uplifts, "events": kinds,
+                    "n_impacts": r.n_impacts,
+                    "n_uplifts": r.n_uplifts,
+                    "events": kinds,
                     "n_energy_gain": sum(e.energy_gain for e in r.impacts),
                     "first_impact_times": impacts[:5],
                     "energy_residual": r.energy_balance_residual,
@@ -85,26 +89,37 @@ def run_simulations():
         if excitation is None:
             continue
         r = rocking.simulate(rocking.LinearOscillator(omega_n=6.0, zeta=ZETA), excitation)
-        out[f"linear | {e_label}"] = {"u_max": float(np.max(np.abs(r.u))),
-                                      "energy_residual": r.energy_balance_residual,
-                                      "n_steps": r.stats.get("n_steps")}
+        out[f"linear | {e_label}"] = {
+            "u_max": float(np.max(np.abs(r.u))),
+            "energy_residual": r.energy_balance_residual,
+            "n_steps": r.stats.get("n_steps"),
+        }
     return out
 
 
 def run_sweeps():
     out = {}
-    coords = dict(omega_n_over_p=np.array([4.0, 24.0]), omega_over_p=np.array([1.5, 4.0]),
-                  amplitude=np.array([0.4, 1.2]), gamma=np.array([1.0, 2.5]), phi=np.array([0.0, 1.5]))
+    coords = dict(
+        omega_n_over_p=np.array([4.0, 24.0]),
+        omega_over_p=np.array([1.5, 4.0]),
+        amplitude=np.array([0.4, 1.2]),
+        gamma=np.array([1.0, 2.5]),
+        phi=np.array([0.0, 1.5]),
+    )
     for law in LAWS:
-        cases = sweep.wavelet_cases(coords, alpha=ALPHA, zeta=ZETA, impact=ImpactLaw(law, 0.9 if law == "restitution" else None))
+        cases = sweep.wavelet_cases(
+            coords, alpha=ALPHA, zeta=ZETA, impact=ImpactLaw(law, 0.9 if law == "restitution" else None)
+        )
         ds = sweep.run_sweep(cases, execution=Execution(use_cache=False)).to_dataset()
-        out[f"sweep flexible | {law}"] = {k: np.asarray(ds[k]).ravel().tolist()
-                                          for k in ("theta_max_over_alpha", "n_impacts", "n_uplifts")}
+        out[f"sweep flexible | {law}"] = {
+            k: np.asarray(ds[k]).ravel().tolist() for k in ("theta_max_over_alpha", "n_impacts", "n_uplifts")
+        }
         rigid = dict(coords, omega_n_over_p="rigid")
         cases = sweep.wavelet_cases(rigid, alpha=ALPHA, impact=ImpactLaw(law, 0.9 if law == "restitution" else None))
         ds = sweep.run_sweep(cases, execution=Execution(use_cache=False)).to_dataset()
-        out[f"sweep rigid | {law}"] = {k: np.asarray(ds[k]).ravel().tolist()
-                                       for k in ("theta_max_over_alpha", "n_impacts", "n_uplifts")}
+        out[f"sweep rigid | {law}"] = {
+            k: np.asarray(ds[k]).ravel().tolist() for k in ("theta_max_over_alpha", "n_impacts", "n_uplifts")
+        }
     return out
 
 
@@ -143,8 +158,10 @@ def compare(before, after, rtol):
             d = _rel(b.get(q), a.get(q))
             if d > worst.get(q, (0.0, ""))[0]:
                 worst[q] = (d, key)
-            if q in ("theta_max", "t_theta_max", "t_overturn", "first_impact_times", "theta_max_over_alpha",
-                     "u_max") and d > rtol:
+            if (
+                q in ("theta_max", "t_theta_max", "t_overturn", "first_impact_times", "theta_max_over_alpha", "u_max")
+                and d > rtol
+            ):
                 failed = True
     print(f"{len(before)} cases compared; largest relative differences:")
     for q, (d, key) in sorted(worst.items()):

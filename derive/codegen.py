@@ -46,8 +46,10 @@ def _function_source(spec, cse_prefix="c"):
     arg_doc = "\n".join(f"    {a.name}: {a.doc}" for a in spec.inputs)
     out_doc = "\n".join(f"    {o.name}: {o.doc}" for o in spec.outputs)
     doc = textwrap.fill(spec.doc, 88, initial_indent="", subsequent_indent="    ")
-    lines.append(f'    """{doc}\n\n    Inputs, in order:\n{textwrap.indent(arg_doc, "    ")}\n'
-                 f'    Outputs:\n{textwrap.indent(out_doc, "    ")}\n    """')
+    lines.append(
+        f'    """{doc}\n\n    Inputs, in order:\n{textwrap.indent(arg_doc, "    ")}\n'
+        f'    Outputs:\n{textwrap.indent(out_doc, "    ")}\n    """'
+    )
     for arg in spec.inputs:
         if len(arg.entries) == 1:
             lines.append(f'    {arg.name} = ca.SX.sym("{arg.name}")')
@@ -67,27 +69,27 @@ def _function_source(spec, cse_prefix="c"):
     outs = []
     for out in spec.outputs:
         n = len(out.entries)
-        items = ", ".join(casadi_code(e) for e in reduced[pos:pos + n])
+        items = ", ".join(casadi_code(e) for e in reduced[pos : pos + n])
         pos += n
-        lines.append(f"    {out.name} = ca.vertcat({items})" if n > 1 else
-                     f"    {out.name} = ca.SX({items})")
+        lines.append(f"    {out.name} = ca.vertcat({items})" if n > 1 else f"    {out.name} = ca.SX({items})")
         outs.append(out.name)
     in_names = [a.name for a in spec.inputs]
     lines.append(
         f'    return ca.Function("{spec.name}", [{", ".join(in_names)}], [{", ".join(outs)}], '
-        f"{in_names!r}, {outs!r})".replace("'", '"'))
+        f"{in_names!r}, {outs!r})".replace("'", '"')
+    )
     return "\n".join(lines) + "\n"
 
 
 _MODULE_DOCS = {
     "flexible": "The flexible rocking structure in dimensionless form (tau = p t, lengths over R0, "
-                "accelerations over g).",
+    "accelerations over g).",
     "housner": "Housner's rigid rocking models (point mass and rectangular block), dimensionless.",
     "excitation": "Ground-motion pulses with closed forms, dimensionless (tau = p t, accelerations over g).",
     "multimass": "Multi-mass flexible rocking structures in dimensionless form (tau = p t with p of "
-                 "the rigid body of the same masses, lengths over its half diagonal R, masses over M).",
+    "the rigid body of the same masses, lengths over its half diagonal R, masses over M).",
     "linear": "The linear elastic oscillator, dimensionless with a reference frequency p (tau = p t, "
-              "lengths over g/p^2, accelerations over g).",
+    "lengths over g/p^2, accelerations over g).",
 }
 
 
@@ -112,15 +114,20 @@ def render(model: DerivedModel | None = None) -> dict[str, str]:
         body = "\n\n".join(_function_source(f) for f in specs)
         names = "".join(f'    "{f.name}",\n' for f in specs)
         files[f"{module}.py"] = (
-            _header(_MODULE_DOCS[module]) + "\nimport casadi as ca\n\n"
-            f"__all__ = [\n{names}]\n\n\n" + body)
+            _header(_MODULE_DOCS[module]) + f"\nimport casadi as ca\n\n__all__ = [\n{names}]\n\n\n" + body
+        )
     files["models.py"] = _models_source(model)
     registry = "\n".join(f'    "{f.name}": {f.module}.{f.name},' for f in model.functions)
     files["__init__.py"] = (
         _header("Every generated CasADi function, by name.")
-        + "\nfrom . import " + ", ".join(sorted([*modules, "models"])) + "\n\n"
+        + "\nfrom . import "
+        + ", ".join(sorted([*modules, "models"]))
+        + "\n\n"
         + "#: name -> a function that builds the casadi.Function of that name\n"
-        + "BUILDERS = {\n" + registry + "\n}\n")
+        + "BUILDERS = {\n"
+        + registry
+        + "\n}\n"
+    )
     return files
 
 
@@ -138,17 +145,21 @@ def _models_source(model):
         models[spec.name] = entry
     excitations = {e.name: dataclasses.asdict(e) for e in model.excitations}
     test_only = tuple(f.name for f in model.functions if f.test_only)
-    return (_header("The model tables the engine reads: for each model its state layout, the generated "
-                    "function of each role, the guards of each phase as data, and the impact map of "
-                    "each law; the pulses with their supports.")
-            + "\n#: The impact laws, in the engine's order.\n"
-            + f"LAWS = {_table(model.laws)}\n\n"
-            + "#: model name -> its table (see derive.model.ModelSpec)\n"
-            + f"MODELS = {_table(models)}\n\n"
-            + "#: pulse name -> its kernel and support (see derive.model.ExcitationSpec)\n"
-            + f"EXCITATIONS = {_table(excitations)}\n\n"
-            + "#: Generated functions that no engine table names: derivation pieces for tests and docs.\n"
-            + f"TEST_ONLY = {_table(test_only)}\n")
+    return (
+        _header(
+            "The model tables the engine reads: for each model its state layout, the generated "
+            "function of each role, the guards of each phase as data, and the impact map of "
+            "each law; the pulses with their supports."
+        )
+        + "\n#: The impact laws, in the engine's order.\n"
+        + f"LAWS = {_table(model.laws)}\n\n"
+        + "#: model name -> its table (see derive.model.ModelSpec)\n"
+        + f"MODELS = {_table(models)}\n\n"
+        + "#: pulse name -> its kernel and support (see derive.model.ExcitationSpec)\n"
+        + f"EXCITATIONS = {_table(excitations)}\n\n"
+        + "#: Generated functions that no engine table names: derivation pieces for tests and docs.\n"
+        + f"TEST_ONLY = {_table(test_only)}\n"
+    )
 
 
 def write(directory: str | Path, model: DerivedModel | None = None) -> list[Path]:
@@ -199,7 +210,8 @@ def stale_files(directory: str | Path, model: DerivedModel | None = None) -> lis
         write(fresh, model)
         expected = {p.name for p in fresh.iterdir()}
         present = {p.name for p in directory.glob("*.py")} if directory.is_dir() else set()
-        stale = sorted(n for n in expected if n not in present
-                       or not filecmp.cmp(fresh / n, directory / n, shallow=False))
+        stale = sorted(
+            n for n in expected if n not in present or not filecmp.cmp(fresh / n, directory / n, shallow=False)
+        )
         extra = sorted(present - expected)
     return stale + extra

@@ -42,10 +42,13 @@ def mp_wavelet() -> Pulse:
     inside = sp.Abs(tau - tau0) < sp.pi * gamma / w
     acc = sp.diff(envelope_vel, tau)
     return Pulse(
-        "mp_wavelet", "M&P wavelet", (A, w, gamma, phi, tau0),
+        "mp_wavelet",
+        "M&P wavelet",
+        (A, w, gamma, phi, tau0),
         "(A p/g [-], omega/p [-], gamma [-], phi [rad], p t0 [-])",
         sp.Piecewise((acc, inside), (0, True)),
-        sp.Piecewise((envelope_vel, inside), (0, True)))
+        sp.Piecewise((envelope_vel, inside), (0, True)),
+    )
 
 
 def _one_period(shape):
@@ -56,7 +59,8 @@ def _one_period(shape):
     vel = sp.integrate(acc.subs(tau, x), (x, 0, tau))
     final = vel.subs(tau, period)
     return sp.Piecewise((acc, inside), (0, True)), sp.Piecewise(
-        (0, tau < 0), (vel, tau <= period), (sp.simplify(final), True))
+        (0, tau < 0), (vel, tau <= period), (sp.simplify(final), True)
+    )
 
 
 def sine_pulse() -> Pulse:
@@ -93,9 +97,13 @@ def rectangular_pulse() -> Pulse:
     """
     inside = sp.And(tau >= 0, tau < dur)
     return Pulse(
-        "rectangular_pulse", "rectangular acceleration pulse", (amp, dur), "(a_p/g [-], p t1 [-])",
+        "rectangular_pulse",
+        "rectangular acceleration pulse",
+        (amp, dur),
+        "(a_p/g [-], p t1 [-])",
         sp.Piecewise((amp, inside), (0, True)),
-        sp.Piecewise((0, tau < 0), (amp * tau, tau < dur), (amp * dur, True)))
+        sp.Piecewise((0, tau < 0), (amp * tau, tau < dur), (amp * dur, True)),
+    )
 
 
 def pulses() -> list[Pulse]:

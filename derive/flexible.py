@@ -76,17 +76,17 @@ def _no_ground(expr):
 class DimensionalFlexible:
     """The dimensional pieces of the flexible model [SI units, per unit mass]."""
 
-    mass_matrix: sp.Matrix          # M(q) in M q'' = F while rocking on s
-    forcing: sp.Matrix              # F(q, q', ug'')
-    contact_forcing: sp.Expr        # u'' in full contact
-    reactions: dict                 # corner k -> vertical reaction in full contact [m/s^2]
-    kinetic: sp.Expr                # kinetic energy relative to the ground, rocking [m^2/s^2]
-    gravitational: sp.Expr          # g Y [m^2/s^2]
-    elastic: sp.Expr                # omega_n^2 u^2 / 2 [m^2/s^2]
-    angular_momentum: dict          # corner k -> angular momentum about it, rocking on s [m^2/s]
-    ground_power: sp.Expr           # -ug'' X_rel' [m^2/s^3]
-    damping_power: sp.Expr          # 2 zeta omega_n u'^2 [m^2/s^3]
-    mass_velocity: tuple            # (X_rel', Y') at theta = 0 while rocking on s [m/s]
+    mass_matrix: sp.Matrix  # M(q) in M q'' = F while rocking on s
+    forcing: sp.Matrix  # F(q, q', ug'')
+    contact_forcing: sp.Expr  # u'' in full contact
+    reactions: dict  # corner k -> vertical reaction in full contact [m/s^2]
+    kinetic: sp.Expr  # kinetic energy relative to the ground, rocking [m^2/s^2]
+    gravitational: sp.Expr  # g Y [m^2/s^2]
+    elastic: sp.Expr  # omega_n^2 u^2 / 2 [m^2/s^2]
+    angular_momentum: dict  # corner k -> angular momentum about it, rocking on s [m^2/s]
+    ground_power: sp.Expr  # -ug'' X_rel' [m^2/s^3]
+    damping_power: sp.Expr  # 2 zeta omega_n u'^2 [m^2/s^3]
+    mass_velocity: tuple  # (X_rel', Y') at theta = 0 while rocking on s [m/s]
     residuals: list = field(default_factory=list)
 
 
@@ -208,34 +208,52 @@ def derive_impact_maps() -> list[ImpactMap]:
     # component along that line (v+ = v- - mu d, v+ . d = 0).
     eqs = [*(v_plus - (v_minus - mu * d)), v_plus.dot(d)]
     sol = sp.solve(eqs, [up, tp, mu], dict=True)[0]
-    maps.append(ImpactMap(
-        "rigid",
-        "the structure acts rigidly during the impulse: an impulse through the new corner "
-        "removes the component of the mass velocity along the corner-to-mass line",
-        sol[up], sol[tp], False))
+    maps.append(
+        ImpactMap(
+            "rigid",
+            "the structure acts rigidly during the impulse: an impulse through the new corner "
+            "removes the component of the mass velocity along the corner-to-mass line",
+            sol[up],
+            sol[tp],
+            False,
+        )
+    )
     # momentum: angular momentum about the new corner conserved, u' unchanged.
     eq = ang_mom_new_corner(v_plus.subs(up, S.u_d)) - ang_mom_new_corner(v_minus)
-    maps.append(ImpactMap(
-        "momentum",
-        "angular momentum about the new corner is conserved and the elastic rate u' is unchanged",
-        S.u_d, sp.solve(eq, tp)[0], False))
+    maps.append(
+        ImpactMap(
+            "momentum",
+            "angular momentum about the new corner is conserved and the elastic rate u' is unchanged",
+            S.u_d,
+            sp.solve(eq, tp)[0],
+            False,
+        )
+    )
     # sticking: both corners land (full contact, X' = u', Y' = 0); with a massless
     # base the impulse on the mass is vertical (along the strut): v+ = v- + (0, mu).
     v_contact = sp.Matrix([up, 0])
     sol = sp.solve(list(v_contact - (v_minus + sp.Matrix([0, mu]))), [up, mu], dict=True)[0]
-    maps.append(ImpactMap(
-        "sticking",
-        "both corners land and stay down (massless base): the impulse on the mass is vertical "
-        "and destroys its vertical velocity",
-        sol[up], sp.Integer(0), True))
+    maps.append(
+        ImpactMap(
+            "sticking",
+            "both corners land and stay down (massless base): the impulse on the mass is vertical "
+            "and destroys its vertical velocity",
+            sol[up],
+            sp.Integer(0),
+            True,
+        )
+    )
     # restitution: a user coefficient r on the rotation rate.
-    maps.append(ImpactMap(
-        "restitution",
-        "a user coefficient r on the rotation rate (theta'+ = r theta'-), u' unchanged",
-        S.u_d, S.r * S.theta_d, False))
-    return [
-        ImpactMap(m.name, m.assumption, tidy(m.u_d), tidy(m.theta_d), m.full_contact) for m in maps
-    ]
+    maps.append(
+        ImpactMap(
+            "restitution",
+            "a user coefficient r on the rotation rate (theta'+ = r theta'-), u' unchanged",
+            S.u_d,
+            S.r * S.theta_d,
+            False,
+        )
+    )
+    return [ImpactMap(m.name, m.assumption, tidy(m.u_d), tidy(m.theta_d), m.full_contact) for m in maps]
 
 
 def impact_energy_change(law: ImpactMap, dim: Any) -> sp.Expr:
@@ -343,21 +361,22 @@ class DimensionlessFlexible:
     mass_matrix: sp.Matrix
     forcing: sp.Matrix
     determinant: sp.Expr
-    rhs: sp.Matrix               # d(state)/dtau while rocking on s
-    contact_rhs: sp.Matrix       # d(uh, uh_d)/dtau in full contact
-    uplift_guards: sp.Matrix     # (rock on right, rock on left): reaction / g of the corner that lifts
-    impact: dict                 # law -> (uh_d+, th_d+) at theta = 0
-    impact_full_contact: dict    # law -> bool
-    energy: sp.Matrix            # (kinetic, gravitational, elastic) / (g R0), rocking on s
-    contact_energy: sp.Matrix    # the same in full contact
+    rhs: sp.Matrix  # d(state)/dtau while rocking on s
+    contact_rhs: sp.Matrix  # d(uh, uh_d)/dtau in full contact
+    uplift_guards: sp.Matrix  # (rock on right, rock on left): reaction / g of the corner that lifts
+    impact: dict  # law -> (uh_d+, th_d+) at theta = 0
+    impact_full_contact: dict  # law -> bool
+    energy: sp.Matrix  # (kinetic, gravitational, elastic) / (g R0), rocking on s
+    contact_energy: sp.Matrix  # the same in full contact
     angular_momentum: sp.Matrix  # about (right, left) corner / (R0^2 p), rocking on s
-    power: sp.Matrix             # (ground, damping) / (g R0 p), rocking on s
-    contact_power: sp.Matrix     # the same in full contact
+    power: sp.Matrix  # (ground, damping) / (g R0 p), rocking on s
+    contact_power: sp.Matrix  # the same in full contact
     momentum_gain_indicator: sp.Expr
 
 
-def derive_dimensionless(dim: DimensionalFlexible | None = None,
-                         impacts: list[ImpactMap] | None = None) -> DimensionlessFlexible:
+def derive_dimensionless(
+    dim: DimensionalFlexible | None = None, impacts: list[ImpactMap] | None = None
+) -> DimensionlessFlexible:
     """Map the dimensional derivation to the runtime's dimensionless form.
 
     Parameters
@@ -375,16 +394,24 @@ def derive_dimensionless(dim: DimensionalFlexible | None = None,
     dim = dim or derive_dimensional()
     impacts = impacts or derive_impact_maps()
     # Row 1 of M q'' = F is an acceleration; row 2 has an extra length.
-    M = sp.Matrix([
-        [to_dimensionless(dim.mass_matrix[0, 0] * S.u_dd, "acceleration").coeff(S.uh_dd),
-         to_dimensionless(dim.mass_matrix[0, 1] * S.theta_dd, "acceleration").coeff(S.th_dd)],
-        [to_dimensionless(dim.mass_matrix[1, 0] * S.u_dd, "rotational_acceleration_row").coeff(S.uh_dd),
-         to_dimensionless(dim.mass_matrix[1, 1] * S.theta_dd, "rotational_acceleration_row").coeff(S.th_dd)],
-    ])
-    F = sp.Matrix([
-        to_dimensionless(dim.forcing[0], "acceleration"),
-        to_dimensionless(dim.forcing[1], "rotational_acceleration_row"),
-    ])
+    M = sp.Matrix(
+        [
+            [
+                to_dimensionless(dim.mass_matrix[0, 0] * S.u_dd, "acceleration").coeff(S.uh_dd),
+                to_dimensionless(dim.mass_matrix[0, 1] * S.theta_dd, "acceleration").coeff(S.th_dd),
+            ],
+            [
+                to_dimensionless(dim.mass_matrix[1, 0] * S.u_dd, "rotational_acceleration_row").coeff(S.uh_dd),
+                to_dimensionless(dim.mass_matrix[1, 1] * S.theta_dd, "rotational_acceleration_row").coeff(S.th_dd),
+            ],
+        ]
+    )
+    F = sp.Matrix(
+        [
+            to_dimensionless(dim.forcing[0], "acceleration"),
+            to_dimensionless(dim.forcing[1], "rotational_acceleration_row"),
+        ]
+    )
     # det M = (sin(alpha) - s u/R0)^2: zero when the mass is over the pivot.
     det = (sp.sin(S.alpha) - S.s * S.uh) ** 2
     if tidy(reduce_pivot_sign(sp.expand(M.det() - det))) != 0:
@@ -395,39 +422,58 @@ def derive_dimensionless(dim: DimensionalFlexible | None = None,
     rhs = sp.Matrix([S.uh_d, S.th_d, accel[0], accel[1]])
     contact_u_dd = to_dimensionless(dim.contact_forcing, "acceleration")
     contact_rhs = sp.Matrix([S.uh_d, contact_u_dd])
-    guards = sp.Matrix([
-        to_dimensionless(dim.reactions[-1], "acceleration"),  # left corner lifts: rock on right
-        to_dimensionless(dim.reactions[1], "acceleration"),   # right corner lifts: rock on left
-    ])
+    guards = sp.Matrix(
+        [
+            to_dimensionless(dim.reactions[-1], "acceleration"),  # left corner lifts: rock on right
+            to_dimensionless(dim.reactions[1], "acceleration"),  # right corner lifts: rock on left
+        ]
+    )
     impact = {}
     full = {}
     for law in impacts:
         impact[law.name] = (to_dimensionless(law.u_d, "speed"), to_dimensionless(law.theta_d, "rate"))
         full[law.name] = law.full_contact
-    energy = sp.Matrix([
-        to_dimensionless(dim.kinetic, "energy"),
-        to_dimensionless(dim.gravitational, "energy"),
-        to_dimensionless(dim.elastic, "energy"),
-    ])
-    contact_energy = sp.Matrix([
-        to_dimensionless(S.u_d**2 / 2, "energy"),
-        to_dimensionless(S.g * S.H, "energy"),
-        to_dimensionless(dim.elastic, "energy"),
-    ])
+    energy = sp.Matrix(
+        [
+            to_dimensionless(dim.kinetic, "energy"),
+            to_dimensionless(dim.gravitational, "energy"),
+            to_dimensionless(dim.elastic, "energy"),
+        ]
+    )
+    contact_energy = sp.Matrix(
+        [
+            to_dimensionless(S.u_d**2 / 2, "energy"),
+            to_dimensionless(S.g * S.H, "energy"),
+            to_dimensionless(dim.elastic, "energy"),
+        ]
+    )
     ang = sp.Matrix([to_dimensionless(dim.angular_momentum[k], "angular_momentum") for k in (1, -1)])
-    power = sp.Matrix([
-        to_dimensionless(dim.ground_power, "power"),
-        to_dimensionless(dim.damping_power, "power"),
-    ])
-    contact_power = sp.Matrix([
-        to_dimensionless(-S.ug_dd * S.u_d, "power"),
-        to_dimensionless(dim.damping_power, "power"),
-    ])
+    power = sp.Matrix(
+        [
+            to_dimensionless(dim.ground_power, "power"),
+            to_dimensionless(dim.damping_power, "power"),
+        ]
+    )
+    contact_power = sp.Matrix(
+        [
+            to_dimensionless(-S.ug_dd * S.u_d, "power"),
+            to_dimensionless(dim.damping_power, "power"),
+        ]
+    )
     indicator, _ = momentum_energy_gain_indicator()
     return DimensionlessFlexible(
-        mass_matrix=M, forcing=F, determinant=det, rhs=rhs, contact_rhs=contact_rhs,
-        uplift_guards=guards, impact=impact, impact_full_contact=full, energy=energy,
-        contact_energy=contact_energy, angular_momentum=ang, power=power,
+        mass_matrix=M,
+        forcing=F,
+        determinant=det,
+        rhs=rhs,
+        contact_rhs=contact_rhs,
+        uplift_guards=guards,
+        impact=impact,
+        impact_full_contact=full,
+        energy=energy,
+        contact_energy=contact_energy,
+        angular_momentum=ang,
+        power=power,
         contact_power=contact_power,
         momentum_gain_indicator=to_dimensionless(indicator, "energy"),
     )

@@ -15,10 +15,19 @@ from . import symbols as S
 from .model import DerivedModel, build
 
 _NAMES = {
-    S.uh: r"\hat u", S.uh_d: r"\hat u'", S.th_d: r"\theta'", S.uh_dd: r"\hat u''",
-    S.th_dd: r"\theta''", S.u_d: r"\dot u", S.theta_d: r"\dot\theta", S.u_dd: r"\ddot u",
-    S.theta_dd: r"\ddot\theta", S.ug_dd: r"\ddot u_g", S.omega_n: r"\omega_n",
-    S.Omega: r"\Omega", S.a: r"a",
+    S.uh: r"\hat u",
+    S.uh_d: r"\hat u'",
+    S.th_d: r"\theta'",
+    S.uh_dd: r"\hat u''",
+    S.th_dd: r"\theta''",
+    S.u_d: r"\dot u",
+    S.theta_d: r"\dot\theta",
+    S.u_dd: r"\ddot u",
+    S.theta_dd: r"\ddot\theta",
+    S.ug_dd: r"\ddot u_g",
+    S.omega_n: r"\omega_n",
+    S.Omega: r"\Omega",
+    S.a: r"a",
 }
 
 
@@ -43,30 +52,61 @@ def pieces(model: DerivedModel | None = None) -> list[tuple[str, str, str]]:
     dim, dl = m.dimensional, m.dimensionless
     q_dd = sp.Matrix([S.u_dd, S.theta_dd])
     out = [
-        ("rocking_dimensional", r"Rocking on corner $s$ (dimensional, $s=\pm1$)",
-         f"{_tex(dim.mass_matrix)} {_tex(q_dd)} = {_tex(dim.forcing)}"),
-        ("contact_dimensional", "Full contact (dimensional)",
-         rf"\ddot u = {_tex(dim.contact_forcing)}"),
-        ("reactions_dimensional", "Corner reactions in full contact, per unit mass",
-         (rf"\lambda_{{\mathrm{{right}}}} = {_tex(dim.reactions[1])}, \qquad "
-         rf"\lambda_{{\mathrm{{left}}}} = {_tex(dim.reactions[-1])}")),
-        ("rocking_dimensionless",
-         (r"Rocking on corner $s$ (dimensionless: $\tau = p t$, $\hat u = u/R_0$, "
-         r"$\Omega = \omega_n/p$, $a = \ddot u_g/g$)"),
-         f"{_tex(dl.mass_matrix)} {_tex(sp.Matrix([S.uh_dd, S.th_dd]))} = {_tex(dl.forcing)}"),
+        (
+            "rocking_dimensional",
+            r"Rocking on corner $s$ (dimensional, $s=\pm1$)",
+            f"{_tex(dim.mass_matrix)} {_tex(q_dd)} = {_tex(dim.forcing)}",
+        ),
+        ("contact_dimensional", "Full contact (dimensional)", rf"\ddot u = {_tex(dim.contact_forcing)}"),
+        (
+            "reactions_dimensional",
+            "Corner reactions in full contact, per unit mass",
+            (
+                rf"\lambda_{{\mathrm{{right}}}} = {_tex(dim.reactions[1])}, \qquad "
+                rf"\lambda_{{\mathrm{{left}}}} = {_tex(dim.reactions[-1])}"
+            ),
+        ),
+        (
+            "rocking_dimensionless",
+            (
+                r"Rocking on corner $s$ (dimensionless: $\tau = p t$, $\hat u = u/R_0$, "
+                r"$\Omega = \omega_n/p$, $a = \ddot u_g/g$)"
+            ),
+            f"{_tex(dl.mass_matrix)} {_tex(sp.Matrix([S.uh_dd, S.th_dd]))} = {_tex(dl.forcing)}",
+        ),
         ("determinant", "Determinant of the mass matrix", rf"\det M = {_tex(dl.determinant)}"),
-        ("uplift_guards", "Uplift guards (reaction over $g$ of the lifting corner)",
-         rf"{_tex(sp.Matrix(['g_right', 'g_left']))} = {_tex(dl.uplift_guards)}"),
+        (
+            "uplift_guards",
+            "Uplift guards (reaction over $g$ of the lifting corner)",
+            rf"{_tex(sp.Matrix(['g_right', 'g_left']))} = {_tex(dl.uplift_guards)}",
+        ),
     ]
     for law in m.impact_maps:
-        out.append((f"impact_{law.name}", f"Impact law `{law.name}`: {law.assumption}",
-                    rf"\dot u^+ = {_tex(law.u_d)}, \qquad \dot\theta^+ = {_tex(law.theta_d)}"))
-    out.append(("momentum_energy_gain", "Where the `momentum` law adds energy",
-                rf"\Delta E > 0 \iff {_tex(dl.momentum_gain_indicator)} < 0"))
+        out.append(
+            (
+                f"impact_{law.name}",
+                f"Impact law `{law.name}`: {law.assumption}",
+                rf"\dot u^+ = {_tex(law.u_d)}, \qquad \dot\theta^+ = {_tex(law.theta_d)}",
+            )
+        )
+    out.append(
+        (
+            "momentum_energy_gain",
+            "Where the `momentum` law adds energy",
+            rf"\Delta E > 0 \iff {_tex(dl.momentum_gain_indicator)} < 0",
+        )
+    )
     for name, h in m.housner.items():
-        out.append((f"housner_{name}", f"Housner {name.replace('_', ' ')}",
-                    (rf"p^2 = {_tex(h.p_squared)}, \quad \ddot\theta = {_tex(h.theta_dd)}, "
-                    rf"\quad r = {_tex(h.restitution)}")))
+        out.append(
+            (
+                f"housner_{name}",
+                f"Housner {name.replace('_', ' ')}",
+                (
+                    rf"p^2 = {_tex(h.p_squared)}, \quad \ddot\theta = {_tex(h.theta_dd)}, "
+                    rf"\quad r = {_tex(h.restitution)}"
+                ),
+            )
+        )
     return out
 
 

@@ -14,8 +14,13 @@ import sympy as sp
 from .symbols import s
 
 
-def time_derivative(expr: sp.Expr, coords: Sequence[sp.Symbol], rates: Sequence[sp.Symbol],
-                    accels: Sequence[sp.Symbol], extra: Sequence[tuple[sp.Symbol, sp.Expr]] = ()) -> sp.Expr:
+def time_derivative(
+    expr: sp.Expr,
+    coords: Sequence[sp.Symbol],
+    rates: Sequence[sp.Symbol],
+    accels: Sequence[sp.Symbol],
+    extra: Sequence[tuple[sp.Symbol, sp.Expr]] = (),
+) -> sp.Expr:
     """d(expr)/dt along the motion.
 
     Parameters
@@ -40,9 +45,14 @@ def time_derivative(expr: sp.Expr, coords: Sequence[sp.Symbol], rates: Sequence[
     return out
 
 
-def lagrange_equations(lagrangian: sp.Expr, rayleigh: sp.Expr, coords: Sequence[sp.Symbol],
-                       rates: Sequence[sp.Symbol], accels: Sequence[sp.Symbol],
-                       extra: Sequence[tuple[sp.Symbol, sp.Expr]] = ()) -> list[sp.Expr]:
+def lagrange_equations(
+    lagrangian: sp.Expr,
+    rayleigh: sp.Expr,
+    coords: Sequence[sp.Symbol],
+    rates: Sequence[sp.Symbol],
+    accels: Sequence[sp.Symbol],
+    extra: Sequence[tuple[sp.Symbol, sp.Expr]] = (),
+) -> list[sp.Expr]:
     """Lagrange's equations with Rayleigh damping, as residuals.
 
     Parameters

@@ -43,8 +43,8 @@ class Arg:
     """One input or output vector of a generated function."""
 
     name: str
-    entries: tuple   # symbols (inputs) or expressions (outputs), in order
-    doc: str         # meaning and units of each entry
+    entries: tuple  # symbols (inputs) or expressions (outputs), in order
+    doc: str  # meaning and units of each entry
 
 
 @dataclass(frozen=True)
@@ -56,7 +56,7 @@ class FunctionSpec:
     doc: str
     inputs: tuple
     outputs: tuple
-    test_only: bool = False   # a derivation piece that tests and docs check; no engine kernel
+    test_only: bool = False  # a derivation piece that tests and docs check; no engine kernel
 
 
 @dataclass(frozen=True)
@@ -69,9 +69,9 @@ class DerivedModel:
     housner: dict
     linear_oscillator: rigid.LinearOscillator
     functions: tuple
-    models: tuple       # ModelSpec of every model the engine runs
+    models: tuple  # ModelSpec of every model the engine runs
     excitations: tuple  # ExcitationSpec of every pulse with a closed form
-    laws: tuple         # the impact laws, in the engine's order
+    laws: tuple  # the impact laws, in the engine's order
     multi_mass: dict | None = None  # n -> multimass.MultiMass of every generated n
 
 
@@ -115,18 +115,18 @@ class ModelSpec:
 
     name: str
     title: str
-    state: tuple            # names of the entries of x, in order
+    state: tuple  # names of the entries of x, in order
     state_doc: str
-    theta_index: object     # int or None
-    params: tuple           # names of the entries of params, in order
+    theta_index: object  # int or None
+    params: tuple  # names of the entries of params, in order
     params_doc: str
-    kernels: dict           # role -> generated function name
-    contact_guards: tuple   # Guard entries of the contact_guards kernel's output, in order
-    rocking_guards: tuple   # the same for rocking_guards
-    impact: dict            # law -> generated function name
+    kernels: dict  # role -> generated function name
+    contact_guards: tuple  # Guard entries of the contact_guards kernel's output, in order
+    rocking_guards: tuple  # the same for rocking_guards
+    impact: dict  # law -> generated function name
     full_contact_laws: tuple
     contact_map: str
-    energy_terms: tuple     # names of the entries of the energy kernels
+    energy_terms: tuple  # names of the entries of the energy kernels
 
     @property
     def n_coordinates(self) -> int:
@@ -151,39 +151,45 @@ class ExcitationSpec:
 
 
 # --- Inputs shared by the generated functions ------------------------------------
-X_IN = Arg("x", S.STATE,
-           "state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t")
+X_IN = Arg("x", S.STATE, "state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t")
 S_IN = Arg("s", (S.s,), "pivot sign: +1 rocking on the right corner, -1 on the left [-]")
 SNEW_IN = Arg("s_new", (S.s,), "the new pivot sign [-]")
 P_IN = Arg("params", S.PARAMS, "(alpha [rad], omega_n/p [-], zeta [-])")
 A_IN = Arg("a", (S.a,), "ground acceleration ug''/g [-]")
 R_IN = Arg("r", (S.r,), "coefficient of restitution on the rotation rate, used by `restitution` only [-]")
-LIM_IN = Arg("limits", (S.theta_over, S.clearance_ratio),
-             "(overturning angle [rad], least distance of the mass from the vertical through the "
-             "pivot over B [-])")
+LIM_IN = Arg(
+    "limits",
+    (S.theta_over, S.clearance_ratio),
+    "(overturning angle [rad], least distance of the mass from the vertical through the pivot over B [-])",
+)
 XR_IN = Arg("x", S.RIGID_STATE, "state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p")
 AL_IN = Arg("params", (S.alpha,), "(alpha [rad],)")
 XL_IN = Arg("x", S.LINEAR_STATE, "state (u p^2/g [-], du/dtau p^2/g [-]), tau = p t")
 PL_IN = Arg("params", S.LINEAR_PARAMS, "(omega_n/p [-], zeta [-])")
 
 POWER_DOC = "(ground, damping) [-]"
-X_PLUS_DOC = ("the state after the impact, same order as x; theta is 0 and, after a full-contact "
-              "law, so is the rotation rate")
+X_PLUS_DOC = (
+    "the state after the impact, same order as x; theta is 0 and, after a full-contact law, so is the rotation rate"
+)
 
 
 def _rocking_guards(x_in, theta, rate, extra=()):
     """The guards of rocking on corner s: impact, overturning, peak (and the model's own)."""
     i_theta, i_rate = x_in.entries.index(theta), x_in.entries.index(rate)
     exprs = [S.s * theta, S.theta_over - S.s * theta, S.s * rate] + [e for _, e in extra]
-    guards = (Guard("impact", "s theta: theta returns to 0", state_index=i_theta),
-              Guard("overturn", "overturning angle - s theta"),
-              Guard("peak", "s dtheta/dtau: a maximum of |theta|", state_index=i_rate),
-              *(g for g, _ in extra))
+    guards = (
+        Guard("impact", "s theta: theta returns to 0", state_index=i_theta),
+        Guard("overturn", "overturning angle - s theta"),
+        Guard("peak", "s dtheta/dtau: a maximum of |theta|", state_index=i_rate),
+        *(g for g, _ in extra),
+    )
     return tuple(exprs), guards
 
 
-UPLIFT_GUARDS = (Guard("uplift", "reaction of the left corner: rocking starts on the right", pivot=1),
-                 Guard("uplift", "reaction of the right corner: rocking starts on the left", pivot=-1))
+UPLIFT_GUARDS = (
+    Guard("uplift", "reaction of the left corner: rocking starts on the right", pivot=1),
+    Guard("uplift", "reaction of the right corner: rocking starts on the left", pivot=-1),
+)
 
 
 def _return_estimate(point_mass):
@@ -220,8 +226,8 @@ def _flexible_energy_changes(dl):
     v = sp.Matrix([S.uh_d + ca_ * S.th_d, -(S.uh - S.s * sa) * S.th_d])
     d = sp.Matrix([S.uh + S.s * sa, ca_])
     return {
-        "rigid": -v.dot(d) ** 2 / (2 * d.dot(d)),
-        "sticking": -(S.uh - S.s * sa) ** 2 * S.th_d**2 / 2,
+        "rigid": -(v.dot(d) ** 2) / (2 * d.dot(d)),
+        "sticking": -((S.uh - S.s * sa) ** 2) * S.th_d**2 / 2,
         "momentum": -2 * sa * ca_ / (ca_**2 + (S.uh + S.s * sa) ** 2) * dl.momentum_gain_indicator,
     }
 
@@ -229,40 +235,77 @@ def _flexible_energy_changes(dl):
 def _flexible(dl, laws, point_mass):
     x, zero = S.STATE, sp.Integer(0)
     clearance = sp.sin(S.alpha) - S.s * S.uh  # horizontal distance of the mass from the pivot / R0
-    guard_exprs, guards = _rocking_guards(X_IN, S.theta, S.th_d, extra=[(
-        Guard("clearance", "distance of the mass from the vertical through the pivot, less "
-                           "clearance_ratio B (over R0); det M is the square of that distance"),
-        clearance - S.clearance_ratio * sp.sin(S.alpha))])
+    guard_exprs, guards = _rocking_guards(
+        X_IN,
+        S.theta,
+        S.th_d,
+        extra=[
+            (
+                Guard(
+                    "clearance",
+                    "distance of the mass from the vertical through the pivot, less "
+                    "clearance_ratio B (over R0); det M is the square of that distance",
+                ),
+                clearance - S.clearance_ratio * sp.sin(S.alpha),
+            )
+        ],
+    )
     contact_energy = dl.contact_energy
     fns = [
-        FunctionSpec("flexible", "flexible_mass_matrix",
-                     "Mass matrix M of M q'' = F while rocking on corner s, q = (u/R0, theta), "
-                     "row 1 over R0 p^2 and row 2 over R0^2 p^2.",
-                     (X_IN, S_IN, P_IN), (Arg("M", tuple(dl.mass_matrix), "M row by row [-]"),), True),
-        FunctionSpec("flexible", "flexible_forcing",
-                     "Forcing F of M q'' = F while rocking on corner s.",
-                     (X_IN, S_IN, P_IN, A_IN), (Arg("F", tuple(dl.forcing), "F [-]"),), True),
-        FunctionSpec("flexible", "flexible_rhs",
-                     "d(x)/dtau while rocking on corner s (M q'' = F solved by its adjugate), and "
-                     "the power over g R0 p of the ground motion (-ug'' X_rel') and of the damping "
-                     "(2 zeta omega_n u'^2).",
-                     (X_IN, S_IN, P_IN, A_IN),
-                     (Arg("xdot", tuple(dl.rhs), "d(x)/dtau [-]"), Arg("power", tuple(dl.power), POWER_DOC))),
-        FunctionSpec("flexible", "flexible_contact_rhs",
-                     "d(x)/dtau in full contact: the linear oscillator u'' + 2 zeta omega_n u' + "
-                     "omega_n^2 u = -ug'' (theta stays 0), and the powers.",
-                     (X_IN, P_IN, A_IN),
-                     (Arg("xdot", (S.uh_d, zero, dl.contact_rhs[1], zero), "d(x)/dtau [-]"),
-                      Arg("power", tuple(dl.contact_power), POWER_DOC))),
-        FunctionSpec("flexible", "flexible_guards",
-                     "The guards of rocking on corner s: s theta (impact), overturning angle - s "
-                     "theta, s dtheta/dtau (peak) and the pivot clearance.",
-                     (X_IN, S_IN, P_IN, A_IN, LIM_IN), (Arg("guards", guard_exprs, "[-]"),)),
-        FunctionSpec("flexible", "flexible_uplift_guards",
-                     "Vertical reaction over g of the corner that lifts, in full contact: entry 0 "
-                     "for rocking on the right corner (the left corner lifts), entry 1 for rocking "
-                     "on the left. Uplift when an entry falls to 0 from above.",
-                     (X_IN, P_IN, A_IN), (Arg("guards", tuple(dl.uplift_guards), "[-]"),)),
+        FunctionSpec(
+            "flexible",
+            "flexible_mass_matrix",
+            "Mass matrix M of M q'' = F while rocking on corner s, q = (u/R0, theta), "
+            "row 1 over R0 p^2 and row 2 over R0^2 p^2.",
+            (X_IN, S_IN, P_IN),
+            (Arg("M", tuple(dl.mass_matrix), "M row by row [-]"),),
+            True,
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_forcing",
+            "Forcing F of M q'' = F while rocking on corner s.",
+            (X_IN, S_IN, P_IN, A_IN),
+            (Arg("F", tuple(dl.forcing), "F [-]"),),
+            True,
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_rhs",
+            "d(x)/dtau while rocking on corner s (M q'' = F solved by its adjugate), and "
+            "the power over g R0 p of the ground motion (-ug'' X_rel') and of the damping "
+            "(2 zeta omega_n u'^2).",
+            (X_IN, S_IN, P_IN, A_IN),
+            (Arg("xdot", tuple(dl.rhs), "d(x)/dtau [-]"), Arg("power", tuple(dl.power), POWER_DOC)),
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_contact_rhs",
+            "d(x)/dtau in full contact: the linear oscillator u'' + 2 zeta omega_n u' + "
+            "omega_n^2 u = -ug'' (theta stays 0), and the powers.",
+            (X_IN, P_IN, A_IN),
+            (
+                Arg("xdot", (S.uh_d, zero, dl.contact_rhs[1], zero), "d(x)/dtau [-]"),
+                Arg("power", tuple(dl.contact_power), POWER_DOC),
+            ),
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_guards",
+            "The guards of rocking on corner s: s theta (impact), overturning angle - s "
+            "theta, s dtheta/dtau (peak) and the pivot clearance.",
+            (X_IN, S_IN, P_IN, A_IN, LIM_IN),
+            (Arg("guards", guard_exprs, "[-]"),),
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_uplift_guards",
+            "Vertical reaction over g of the corner that lifts, in full contact: entry 0 "
+            "for rocking on the right corner (the left corner lifts), entry 1 for rocking "
+            "on the left. Uplift when an entry falls to 0 from above.",
+            (X_IN, P_IN, A_IN),
+            (Arg("guards", tuple(dl.uplift_guards), "[-]"),),
+        ),
     ]
     energy = dl.energy
     impact = {}
@@ -277,58 +320,105 @@ def _flexible(dl, laws, point_mass):
                 raise AssertionError(f"the energy change of the {law!r} law is not {closed[law]}")
             d_e = closed[law]
         impact[law] = f"flexible_impact_{law}"
-        fns.append(FunctionSpec(
-            "flexible", impact[law],
-            f"Impact at theta = 0 under the `{law}` law; the pre-impact pivot is s, the new one "
-            f"-s{' (full contact)' if full else ''}; and the change of energy over g R0.",
-            (X_IN, S_IN, P_IN, R_IN),
-            (Arg("x_plus", (S.uh, zero, ud_plus, td_plus), X_PLUS_DOC),
-             Arg("energy_change", (d_e,), "E after - E before [-]"))))
+        fns.append(
+            FunctionSpec(
+                "flexible",
+                impact[law],
+                f"Impact at theta = 0 under the `{law}` law; the pre-impact pivot is s, the new one "
+                f"-s{' (full contact)' if full else ''}; and the change of energy over g R0.",
+                (X_IN, S_IN, P_IN, R_IN),
+                (
+                    Arg("x_plus", (S.uh, zero, ud_plus, td_plus), X_PLUS_DOC),
+                    Arg("energy_change", (d_e,), "E after - E before [-]"),
+                ),
+            )
+        )
     fns += [
-        FunctionSpec("flexible", "flexible_impact_admissibility",
-                     "s_new dtheta/dtau after an impact: rocking on the new pivot s_new is "
-                     "admissible only where this is > 0 (else the lifted corner would be driven "
-                     "into the ground).",
-                     (X_IN, SNEW_IN), (Arg("admissibility", (S.s * S.th_d,), "[-]"),)),
-        FunctionSpec("flexible", "flexible_return_estimate",
-                     "The rocking amplitude over alpha that a rigid point mass of the same p and "
-                     "alpha would reach from theta = 0 at the rate dtheta/dtau: the engine returns "
-                     "to full contact after an impact when it is below the return ratio.",
-                     (X_IN, P_IN), (Arg("amplitude", (_return_estimate(point_mass),), "[-]"),)),
-        FunctionSpec("flexible", "flexible_momentum_energy_gain",
-                     "theta'- [u'- (B + s u) + B H theta'-] over (R0 p)^2 at theta = 0: the "
-                     "`momentum` law adds energy exactly where this is < 0 (derived in "
-                     "derive.flexible.momentum_energy_gain_indicator).",
-                     (X_IN, S_IN, P_IN),
-                     (Arg("indicator", (dl.momentum_gain_indicator,), "[-]"),), True),
-        FunctionSpec("flexible", "flexible_energy",
-                     "Energies over g R0 while rocking on corner s, in the frame of the ground.",
-                     (X_IN, S_IN, P_IN),
-                     (Arg("energy", tuple(energy), "(kinetic, gravitational g Y, elastic) [-]"),)),
-        FunctionSpec("flexible", "flexible_contact_energy",
-                     "Energies over g R0 in full contact, in the frame of the ground.",
-                     (X_IN, P_IN),
-                     (Arg("energy", tuple(contact_energy), "(kinetic, gravitational g H, elastic) [-]"),)),
-        FunctionSpec("flexible", "flexible_rest_energy",
-                     "Energy over g R0 at rest in full contact.",
-                     (P_IN,), (Arg("energy", (tidy(sum(contact_energy).subs({S.uh: 0, S.uh_d: 0})),), "[-]"),)),
-        FunctionSpec("flexible", "flexible_angular_momentum",
-                     "Angular momentum of the mass about the right and the left corner over "
-                     "R0^2 p, while rocking on corner s, in the frame of the ground.",
-                     (X_IN, S_IN, P_IN),
-                     (Arg("angular_momentum", tuple(dl.angular_momentum), "(right, left) [-]"),)),
+        FunctionSpec(
+            "flexible",
+            "flexible_impact_admissibility",
+            "s_new dtheta/dtau after an impact: rocking on the new pivot s_new is "
+            "admissible only where this is > 0 (else the lifted corner would be driven "
+            "into the ground).",
+            (X_IN, SNEW_IN),
+            (Arg("admissibility", (S.s * S.th_d,), "[-]"),),
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_return_estimate",
+            "The rocking amplitude over alpha that a rigid point mass of the same p and "
+            "alpha would reach from theta = 0 at the rate dtheta/dtau: the engine returns "
+            "to full contact after an impact when it is below the return ratio.",
+            (X_IN, P_IN),
+            (Arg("amplitude", (_return_estimate(point_mass),), "[-]"),),
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_momentum_energy_gain",
+            "theta'- [u'- (B + s u) + B H theta'-] over (R0 p)^2 at theta = 0: the "
+            "`momentum` law adds energy exactly where this is < 0 (derived in "
+            "derive.flexible.momentum_energy_gain_indicator).",
+            (X_IN, S_IN, P_IN),
+            (Arg("indicator", (dl.momentum_gain_indicator,), "[-]"),),
+            True,
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_energy",
+            "Energies over g R0 while rocking on corner s, in the frame of the ground.",
+            (X_IN, S_IN, P_IN),
+            (Arg("energy", tuple(energy), "(kinetic, gravitational g Y, elastic) [-]"),),
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_contact_energy",
+            "Energies over g R0 in full contact, in the frame of the ground.",
+            (X_IN, P_IN),
+            (Arg("energy", tuple(contact_energy), "(kinetic, gravitational g H, elastic) [-]"),),
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_rest_energy",
+            "Energy over g R0 at rest in full contact.",
+            (P_IN,),
+            (Arg("energy", (tidy(sum(contact_energy).subs({S.uh: 0, S.uh_d: 0})),), "[-]"),),
+        ),
+        FunctionSpec(
+            "flexible",
+            "flexible_angular_momentum",
+            "Angular momentum of the mass about the right and the left corner over "
+            "R0^2 p, while rocking on corner s, in the frame of the ground.",
+            (X_IN, S_IN, P_IN),
+            (Arg("angular_momentum", tuple(dl.angular_momentum), "(right, left) [-]"),),
+        ),
     ]
     spec = ModelSpec(
-        "flexible", "the flexible rocking structure of the paper", tuple(str(e) for e in x), X_IN.doc,
-        x.index(S.theta), tuple(str(e) for e in S.PARAMS), P_IN.doc,
-        kernels=dict(rocking_rhs="flexible_rhs", contact_rhs="flexible_contact_rhs",
-                     rocking_energy="flexible_energy", contact_energy="flexible_contact_energy",
-                     rest_energy="flexible_rest_energy", rocking_guards="flexible_guards",
-                     contact_guards="flexible_uplift_guards", admissibility="flexible_impact_admissibility",
-                     return_estimate="flexible_return_estimate", angular_momentum="flexible_angular_momentum"),
-        contact_guards=UPLIFT_GUARDS, rocking_guards=guards, impact=impact,
+        "flexible",
+        "the flexible rocking structure of the paper",
+        tuple(str(e) for e in x),
+        X_IN.doc,
+        x.index(S.theta),
+        tuple(str(e) for e in S.PARAMS),
+        P_IN.doc,
+        kernels=dict(
+            rocking_rhs="flexible_rhs",
+            contact_rhs="flexible_contact_rhs",
+            rocking_energy="flexible_energy",
+            contact_energy="flexible_contact_energy",
+            rest_energy="flexible_rest_energy",
+            rocking_guards="flexible_guards",
+            contact_guards="flexible_uplift_guards",
+            admissibility="flexible_impact_admissibility",
+            return_estimate="flexible_return_estimate",
+            angular_momentum="flexible_angular_momentum",
+        ),
+        contact_guards=UPLIFT_GUARDS,
+        rocking_guards=guards,
+        impact=impact,
         full_contact_laws=tuple(law for law in laws if dl.impact_full_contact[law]),
-        contact_map="flexible_impact_sticking", energy_terms=("kinetic", "gravitational", "elastic"))
+        contact_map="flexible_impact_sticking",
+        energy_terms=("kinetic", "gravitational", "elastic"),
+    )
     return fns, spec
 
 
@@ -339,75 +429,135 @@ def _housner(name, m, laws):
     guard_exprs, guards = _rocking_guards(XR_IN, S.theta, S.th_d)
     contact_energy = sp.Matrix(list(m.energy)).subs({S.theta: 0, S.th_d: 0})
     fns = [
-        FunctionSpec("housner", f"{prefix}_rhs",
-                     f"d(x)/dtau of Housner's {what} rocking on corner s; tau = p t with "
-                     f"p^2 = {m.p_squared}; and the power of the ground motion over m g R p "
-                     f"(-ug'' times the horizontal velocity of the centre of mass; no damping).",
-                     (XR_IN, S_IN, AL_IN, A_IN),
-                     (Arg("xdot", tuple(m.rhs), "d(x)/dtau [-]"),
-                      Arg("power", (m.ground_power, zero), POWER_DOC))),
-        FunctionSpec("housner", f"{prefix}_contact_rhs",
-                     f"d(x)/dtau of the {what} at rest in full contact (nothing moves).",
-                     (XR_IN, AL_IN, A_IN),
-                     (Arg("xdot", (zero, zero), "d(x)/dtau [-]"), Arg("power", (zero, zero), POWER_DOC))),
-        FunctionSpec("housner", f"{prefix}_guards",
-                     f"The guards of the {what} rocking on corner s: s theta (impact), overturning "
-                     f"angle - s theta, s dtheta/dtau (peak).",
-                     (XR_IN, S_IN, AL_IN, A_IN, LIM_IN), (Arg("guards", guard_exprs, "[-]"),)),
-        FunctionSpec("housner", f"{prefix}_uplift_guards",
-                     f"Reaction over g of the corner that lifts, {what} at rest: entry 0 for "
-                     f"rocking on the right corner, entry 1 on the left.",
-                     (XR_IN, AL_IN, A_IN), (Arg("guards", tuple(m.uplift_guards), "[-]"),)),
-        FunctionSpec("housner", f"{prefix}_restitution",
-                     f"Housner's coefficient of restitution theta'+/theta'- of the {what} "
-                     f"(angular momentum about the new corner).",
-                     (AL_IN,), (Arg("r", (m.restitution,), "[-]"),), True),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_rhs",
+            f"d(x)/dtau of Housner's {what} rocking on corner s; tau = p t with "
+            f"p^2 = {m.p_squared}; and the power of the ground motion over m g R p "
+            f"(-ug'' times the horizontal velocity of the centre of mass; no damping).",
+            (XR_IN, S_IN, AL_IN, A_IN),
+            (Arg("xdot", tuple(m.rhs), "d(x)/dtau [-]"), Arg("power", (m.ground_power, zero), POWER_DOC)),
+        ),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_contact_rhs",
+            f"d(x)/dtau of the {what} at rest in full contact (nothing moves).",
+            (XR_IN, AL_IN, A_IN),
+            (Arg("xdot", (zero, zero), "d(x)/dtau [-]"), Arg("power", (zero, zero), POWER_DOC)),
+        ),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_guards",
+            f"The guards of the {what} rocking on corner s: s theta (impact), overturning "
+            f"angle - s theta, s dtheta/dtau (peak).",
+            (XR_IN, S_IN, AL_IN, A_IN, LIM_IN),
+            (Arg("guards", guard_exprs, "[-]"),),
+        ),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_uplift_guards",
+            f"Reaction over g of the corner that lifts, {what} at rest: entry 0 for "
+            f"rocking on the right corner, entry 1 on the left.",
+            (XR_IN, AL_IN, A_IN),
+            (Arg("guards", tuple(m.uplift_guards), "[-]"),),
+        ),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_restitution",
+            f"Housner's coefficient of restitution theta'+/theta'- of the {what} "
+            f"(angular momentum about the new corner).",
+            (AL_IN,),
+            (Arg("r", (m.restitution,), "[-]"),),
+            True,
+        ),
     ]
     # rigid and momentum: Housner's angular momentum about the new corner; sticking: the
     # block lands on both corners and stays; restitution: the user's r.
-    rates = {"rigid": m.restitution * S.th_d, "momentum": m.restitution * S.th_d,
-             "sticking": zero, "restitution": S.r * S.th_d}
+    rates = {
+        "rigid": m.restitution * S.th_d,
+        "momentum": m.restitution * S.th_d,
+        "sticking": zero,
+        "restitution": S.r * S.th_d,
+    }
     impact = {}
     for law in laws:
         impact[law] = f"{prefix}_impact_{law}"
-        d_e = _energy_change(m.energy, {}, {S.th_d: rates[law]},
-                             contact_energy if law == "sticking" else None)
-        fns.append(FunctionSpec(
-            "housner", impact[law],
-            f"Impact of the {what} at theta = 0 under the `{law}` law; the pre-impact pivot is "
-            f"s, the new one -s{' (full contact)' if law == 'sticking' else ''}; and the change "
-            f"of energy over m g R.",
-            (XR_IN, S_IN, AL_IN, R_IN),
-            (Arg("x_plus", (zero, rates[law]), X_PLUS_DOC),
-             Arg("energy_change", (d_e,), "E after - E before [-]"))))
+        d_e = _energy_change(m.energy, {}, {S.th_d: rates[law]}, contact_energy if law == "sticking" else None)
+        fns.append(
+            FunctionSpec(
+                "housner",
+                impact[law],
+                f"Impact of the {what} at theta = 0 under the `{law}` law; the pre-impact pivot is "
+                f"s, the new one -s{' (full contact)' if law == 'sticking' else ''}; and the change "
+                f"of energy over m g R.",
+                (XR_IN, S_IN, AL_IN, R_IN),
+                (Arg("x_plus", (zero, rates[law]), X_PLUS_DOC), Arg("energy_change", (d_e,), "E after - E before [-]")),
+            )
+        )
     fns += [
-        FunctionSpec("housner", f"{prefix}_impact_admissibility",
-                     "s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.",
-                     (XR_IN, SNEW_IN), (Arg("admissibility", (S.s * S.th_d,), "[-]"),)),
-        FunctionSpec("housner", f"{prefix}_return_estimate",
-                     f"The rocking amplitude over alpha the {what} reaches from theta = 0 at the "
-                     f"rate dtheta/dtau (its dimensionless equation is the point mass's).",
-                     (XR_IN, AL_IN), (Arg("amplitude", (_return_estimate(m),), "[-]"),)),
-        FunctionSpec("housner", f"{prefix}_energy",
-                     f"Energies of the {what} over m g R while rocking on corner s.",
-                     (XR_IN, S_IN, AL_IN),
-                     (Arg("energy", tuple(m.energy), "(kinetic, gravitational) [-]"),)),
-        FunctionSpec("housner", f"{prefix}_contact_energy",
-                     f"Energies of the {what} over m g R at rest in full contact.",
-                     (XR_IN, AL_IN), (Arg("energy", tuple(contact_energy), "(kinetic, gravitational) [-]"),)),
-        FunctionSpec("housner", f"{prefix}_rest_energy",
-                     f"Energy of the {what} over m g R at rest in full contact.",
-                     (AL_IN,), (Arg("energy", (tidy(sum(contact_energy)),), "[-]"),)),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_impact_admissibility",
+            "s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.",
+            (XR_IN, SNEW_IN),
+            (Arg("admissibility", (S.s * S.th_d,), "[-]"),),
+        ),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_return_estimate",
+            f"The rocking amplitude over alpha the {what} reaches from theta = 0 at the "
+            f"rate dtheta/dtau (its dimensionless equation is the point mass's).",
+            (XR_IN, AL_IN),
+            (Arg("amplitude", (_return_estimate(m),), "[-]"),),
+        ),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_energy",
+            f"Energies of the {what} over m g R while rocking on corner s.",
+            (XR_IN, S_IN, AL_IN),
+            (Arg("energy", tuple(m.energy), "(kinetic, gravitational) [-]"),),
+        ),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_contact_energy",
+            f"Energies of the {what} over m g R at rest in full contact.",
+            (XR_IN, AL_IN),
+            (Arg("energy", tuple(contact_energy), "(kinetic, gravitational) [-]"),),
+        ),
+        FunctionSpec(
+            "housner",
+            f"{prefix}_rest_energy",
+            f"Energy of the {what} over m g R at rest in full contact.",
+            (AL_IN,),
+            (Arg("energy", (tidy(sum(contact_energy)),), "[-]"),),
+        ),
     ]
     spec = ModelSpec(
-        name, f"Housner's {what}", tuple(str(e) for e in S.RIGID_STATE), XR_IN.doc, 0, ("alpha",), AL_IN.doc,
-        kernels=dict(rocking_rhs=f"{prefix}_rhs", contact_rhs=f"{prefix}_contact_rhs",
-                     rocking_energy=f"{prefix}_energy", contact_energy=f"{prefix}_contact_energy",
-                     rest_energy=f"{prefix}_rest_energy", rocking_guards=f"{prefix}_guards",
-                     contact_guards=f"{prefix}_uplift_guards", admissibility=f"{prefix}_impact_admissibility",
-                     return_estimate=f"{prefix}_return_estimate"),
-        contact_guards=UPLIFT_GUARDS, rocking_guards=guards, impact=impact, full_contact_laws=("sticking",),
-        contact_map=f"{prefix}_impact_sticking", energy_terms=("kinetic", "gravitational"))
+        name,
+        f"Housner's {what}",
+        tuple(str(e) for e in S.RIGID_STATE),
+        XR_IN.doc,
+        0,
+        ("alpha",),
+        AL_IN.doc,
+        kernels=dict(
+            rocking_rhs=f"{prefix}_rhs",
+            contact_rhs=f"{prefix}_contact_rhs",
+            rocking_energy=f"{prefix}_energy",
+            contact_energy=f"{prefix}_contact_energy",
+            rest_energy=f"{prefix}_rest_energy",
+            rocking_guards=f"{prefix}_guards",
+            contact_guards=f"{prefix}_uplift_guards",
+            admissibility=f"{prefix}_impact_admissibility",
+            return_estimate=f"{prefix}_return_estimate",
+        ),
+        contact_guards=UPLIFT_GUARDS,
+        rocking_guards=guards,
+        impact=impact,
+        full_contact_laws=("sticking",),
+        contact_map=f"{prefix}_impact_sticking",
+        energy_terms=("kinetic", "gravitational"),
+    )
     return fns, spec
 
 
@@ -422,24 +572,49 @@ def _linear(lo):
     energy = (S.uh_d**2 / 2, S.Omega**2 * S.uh**2 / 2)
     power = (-S.a * S.uh_d, 2 * S.zeta * S.Omega * S.uh_d**2)
     fns = [
-        FunctionSpec("linear", "linear_oscillator_rhs",
-                     "d(x)/dtau of the linear elastic oscillator u'' + 2 zeta omega_n u' + "
-                     "omega_n^2 u = -ug'' (tau = p t, u over g/p^2), and the powers over g^2/p^3.",
-                     (XL_IN, PL_IN, A_IN),
-                     (Arg("xdot", (S.uh_d, u_dd), "d(x)/dtau [-]"), Arg("power", power, POWER_DOC))),
-        FunctionSpec("linear", "linear_oscillator_energy",
-                     "Energies of the linear oscillator over g^2/p^2.",
-                     (XL_IN, PL_IN), (Arg("energy", energy, "(kinetic, elastic) [-]"),)),
-        FunctionSpec("linear", "linear_oscillator_rest_energy", "Energy of the linear oscillator at rest.",
-                     (PL_IN,), (Arg("energy", (sp.Integer(0),), "[-]"),)),
+        FunctionSpec(
+            "linear",
+            "linear_oscillator_rhs",
+            "d(x)/dtau of the linear elastic oscillator u'' + 2 zeta omega_n u' + "
+            "omega_n^2 u = -ug'' (tau = p t, u over g/p^2), and the powers over g^2/p^3.",
+            (XL_IN, PL_IN, A_IN),
+            (Arg("xdot", (S.uh_d, u_dd), "d(x)/dtau [-]"), Arg("power", power, POWER_DOC)),
+        ),
+        FunctionSpec(
+            "linear",
+            "linear_oscillator_energy",
+            "Energies of the linear oscillator over g^2/p^2.",
+            (XL_IN, PL_IN),
+            (Arg("energy", energy, "(kinetic, elastic) [-]"),),
+        ),
+        FunctionSpec(
+            "linear",
+            "linear_oscillator_rest_energy",
+            "Energy of the linear oscillator at rest.",
+            (PL_IN,),
+            (Arg("energy", (sp.Integer(0),), "[-]"),),
+        ),
     ]
     spec = ModelSpec(
-        "linear", "the linear elastic oscillator", tuple(str(e) for e in S.LINEAR_STATE), XL_IN.doc, None,
-        tuple(str(e) for e in S.LINEAR_PARAMS), PL_IN.doc,
-        kernels=dict(contact_rhs="linear_oscillator_rhs", contact_energy="linear_oscillator_energy",
-                     rest_energy="linear_oscillator_rest_energy"),
-        contact_guards=(), rocking_guards=(), impact={}, full_contact_laws=(), contact_map="",
-        energy_terms=("kinetic", "elastic"))
+        "linear",
+        "the linear elastic oscillator",
+        tuple(str(e) for e in S.LINEAR_STATE),
+        XL_IN.doc,
+        None,
+        tuple(str(e) for e in S.LINEAR_PARAMS),
+        PL_IN.doc,
+        kernels=dict(
+            contact_rhs="linear_oscillator_rhs",
+            contact_energy="linear_oscillator_energy",
+            rest_energy="linear_oscillator_rest_energy",
+        ),
+        contact_guards=(),
+        rocking_guards=(),
+        impact={},
+        full_contact_laws=(),
+        contact_map="",
+        energy_terms=("kinetic", "elastic"),
+    )
     return fns, spec
 
 
@@ -469,89 +644,188 @@ def _multi_mass(mm, laws, point_mass):
     name = multi_mass_model_name(n)
     module = "multimass"
     zero = sp.Integer(0)
-    x_in = Arg("x", sym.state, f"state (u_1/R .. u_{n}/R [-], theta [rad], their rates d/dtau [-]), "
-                               "tau = p t with p of the rigid body of the same masses, R its half diagonal")
-    p_in = Arg("params", sym.params,
-               f"(alpha [rad], m_i/M (i = 1..{n}), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) "
-               "row by row, upper triangle) [-]")
+    x_in = Arg(
+        "x",
+        sym.state,
+        f"state (u_1/R .. u_{n}/R [-], theta [rad], their rates d/dtau [-]), "
+        "tau = p t with p of the rigid body of the same masses, R its half diagonal",
+    )
+    p_in = Arg(
+        "params",
+        sym.params,
+        f"(alpha [rad], m_i/M (i = 1..{n}), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) "
+        "row by row, upper triangle) [-]",
+    )
     clearance = mm.schur - (S.clearance_ratio * sp.sin(S.alpha)) ** 2
-    guard_exprs, guards = _rocking_guards(x_in, S.theta, S.th_d, extra=[(
-        Guard("clearance", "sum m_i/M (distance of mass i from the vertical through the pivot over R)^2 "
-                           "less (clearance_ratio B/R)^2; det M is prod(m_i/M) times the sum"),
-        clearance)])
+    guard_exprs, guards = _rocking_guards(
+        x_in,
+        S.theta,
+        S.th_d,
+        extra=[
+            (
+                Guard(
+                    "clearance",
+                    "sum m_i/M (distance of mass i from the vertical through the pivot over R)^2 "
+                    "less (clearance_ratio B/R)^2; det M is prod(m_i/M) times the sum",
+                ),
+                clearance,
+            )
+        ],
+    )
     energy, contact_energy = mm.energy, mm.contact_energy
     fns = [
-        FunctionSpec(module, f"{name}_rhs",
-                     f"d(x)/dtau of the {n}-mass structure rocking on corner s (the arrow mass matrix "
-                     "solved by its Schur complement), and the power over M R^2 p^3 of the ground "
-                     "motion and of the damping.",
-                     (x_in, S_IN, p_in, A_IN),
-                     (Arg("xdot", tuple(mm.kernel_form("rhs")), "d(x)/dtau [-]"),
-                      Arg("power", tuple(mm.kernel_form("power")), POWER_DOC))),
-        FunctionSpec(module, f"{name}_contact_rhs",
-                     f"d(x)/dtau of the {n}-mass structure in full contact: the linear shear building "
-                     "M u'' + C u' + K u = -M 1 ug'' (theta stays 0), and the powers.",
-                     (x_in, p_in, A_IN),
-                     (Arg("xdot", tuple(mm.kernel_form("contact_rhs")), "d(x)/dtau [-]"),
-                      Arg("power", tuple(mm.kernel_form("contact_power")), POWER_DOC))),
-        FunctionSpec(module, f"{name}_guards",
-                     "The guards of rocking on corner s: s theta (impact), overturning angle - s theta, "
-                     "s dtheta/dtau (peak) and the pivot clearance of the masses.",
-                     (x_in, S_IN, p_in, A_IN, LIM_IN), (Arg("guards", guard_exprs, "[-]"),)),
-        FunctionSpec(module, f"{name}_uplift_guards",
-                     "Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for "
-                     "rocking on the right corner (the left corner lifts), entry 1 on the left.",
-                     (x_in, p_in, A_IN), (Arg("guards", tuple(mm.kernel_form("uplift_guards")), "[-]"),)),
+        FunctionSpec(
+            module,
+            f"{name}_rhs",
+            f"d(x)/dtau of the {n}-mass structure rocking on corner s (the arrow mass matrix "
+            "solved by its Schur complement), and the power over M R^2 p^3 of the ground "
+            "motion and of the damping.",
+            (x_in, S_IN, p_in, A_IN),
+            (
+                Arg("xdot", tuple(mm.kernel_form("rhs")), "d(x)/dtau [-]"),
+                Arg("power", tuple(mm.kernel_form("power")), POWER_DOC),
+            ),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_contact_rhs",
+            f"d(x)/dtau of the {n}-mass structure in full contact: the linear shear building "
+            "M u'' + C u' + K u = -M 1 ug'' (theta stays 0), and the powers.",
+            (x_in, p_in, A_IN),
+            (
+                Arg("xdot", tuple(mm.kernel_form("contact_rhs")), "d(x)/dtau [-]"),
+                Arg("power", tuple(mm.kernel_form("contact_power")), POWER_DOC),
+            ),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_guards",
+            "The guards of rocking on corner s: s theta (impact), overturning angle - s theta, "
+            "s dtheta/dtau (peak) and the pivot clearance of the masses.",
+            (x_in, S_IN, p_in, A_IN, LIM_IN),
+            (Arg("guards", guard_exprs, "[-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_uplift_guards",
+            "Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for "
+            "rocking on the right corner (the left corner lifts), entry 1 on the left.",
+            (x_in, p_in, A_IN),
+            (Arg("guards", tuple(mm.kernel_form("uplift_guards")), "[-]"),),
+        ),
     ]
     impact = {}
     for law in laws:
         ud_plus, td_plus = mm.impact[law]
         full = mm.impact_full_contact[law]
         impact[law] = f"{name}_impact_{law}"
-        fns.append(FunctionSpec(
-            module, impact[law],
-            f"Impact at theta = 0 under the `{law}` law ({mm.assumptions[law]}); the pre-impact "
-            f"pivot is s, the new one -s{' (full contact)' if full else ''}; and the change of energy "
-            "over M R^2 p^2.",
-            (x_in, S_IN, p_in, R_IN),
-            (Arg("x_plus", (*sym.uh, zero, *ud_plus, td_plus), X_PLUS_DOC),
-             Arg("energy_change", (mm.impact_energy_change[law],), "E after - E before [-]"))))
+        fns.append(
+            FunctionSpec(
+                module,
+                impact[law],
+                f"Impact at theta = 0 under the `{law}` law ({mm.assumptions[law]}); the pre-impact "
+                f"pivot is s, the new one -s{' (full contact)' if full else ''}; and the change of energy "
+                "over M R^2 p^2.",
+                (x_in, S_IN, p_in, R_IN),
+                (
+                    Arg("x_plus", (*sym.uh, zero, *ud_plus, td_plus), X_PLUS_DOC),
+                    Arg("energy_change", (mm.impact_energy_change[law],), "E after - E before [-]"),
+                ),
+            )
+        )
     fns += [
-        FunctionSpec(module, f"{name}_impact_admissibility",
-                     "s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.",
-                     (x_in, SNEW_IN), (Arg("admissibility", (S.s * S.th_d,), "[-]"),)),
-        FunctionSpec(module, f"{name}_return_estimate",
-                     "The rocking amplitude over alpha that the rigid body of the same masses (whose "
-                     "dimensionless equation is the point mass's, tau = p t) would reach from theta = 0 "
-                     "at the rate dtheta/dtau.",
-                     (x_in, p_in), (Arg("amplitude", (_return_estimate(point_mass),), "[-]"),)),
-        FunctionSpec(module, f"{name}_energy",
-                     "Energies over M R^2 p^2 while rocking on corner s, in the frame of the ground.",
-                     (x_in, S_IN, p_in),
-                     (Arg("energy", tuple(energy), "(kinetic, gravitational, elastic) [-]"),)),
-        FunctionSpec(module, f"{name}_contact_energy",
-                     "Energies over M R^2 p^2 in full contact, in the frame of the ground.",
-                     (x_in, p_in), (Arg("energy", tuple(contact_energy), "(kinetic, gravitational, elastic) [-]"),)),
-        FunctionSpec(module, f"{name}_rest_energy", "Energy over M R^2 p^2 at rest in full contact.",
-                     (p_in,), (Arg("energy", (sum(contact_energy).subs({**dict.fromkeys(sym.uh, 0),
-                                                                         **dict.fromkeys(sym.uh_d, 0)}),), "[-]"),)),
-        FunctionSpec(module, f"{name}_angular_momentum",
-                     "Angular momentum of the masses about the right and the left corner over M R^2 p, "
-                     "while rocking on corner s, in the frame of the ground.",
-                     (x_in, S_IN, p_in),
-                     (Arg("angular_momentum", tuple(mm.angular_momentum), "(right, left) [-]"),)),
+        FunctionSpec(
+            module,
+            f"{name}_impact_admissibility",
+            "s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.",
+            (x_in, SNEW_IN),
+            (Arg("admissibility", (S.s * S.th_d,), "[-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_return_estimate",
+            "The rocking amplitude over alpha that the rigid body of the same masses (whose "
+            "dimensionless equation is the point mass's, tau = p t) would reach from theta = 0 "
+            "at the rate dtheta/dtau.",
+            (x_in, p_in),
+            (Arg("amplitude", (_return_estimate(point_mass),), "[-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_energy",
+            "Energies over M R^2 p^2 while rocking on corner s, in the frame of the ground.",
+            (x_in, S_IN, p_in),
+            (Arg("energy", tuple(energy), "(kinetic, gravitational, elastic) [-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_contact_energy",
+            "Energies over M R^2 p^2 in full contact, in the frame of the ground.",
+            (x_in, p_in),
+            (Arg("energy", tuple(contact_energy), "(kinetic, gravitational, elastic) [-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_rest_energy",
+            "Energy over M R^2 p^2 at rest in full contact.",
+            (p_in,),
+            (
+                Arg(
+                    "energy",
+                    (sum(contact_energy).subs({**dict.fromkeys(sym.uh, 0), **dict.fromkeys(sym.uh_d, 0)}),),
+                    "[-]",
+                ),
+            ),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_angular_momentum",
+            "Angular momentum of the masses about the right and the left corner over M R^2 p, "
+            "while rocking on corner s, in the frame of the ground.",
+            (x_in, S_IN, p_in),
+            (Arg("angular_momentum", tuple(mm.angular_momentum), "(right, left) [-]"),),
+        ),
     ]
-    roles = ("rhs", "contact_rhs", "energy", "contact_energy", "rest_energy", "guards", "uplift_guards",
-             "impact_admissibility", "return_estimate", "angular_momentum")
-    kernel_roles = ("rocking_rhs", "contact_rhs", "rocking_energy", "contact_energy", "rest_energy",
-                    "rocking_guards", "contact_guards", "admissibility", "return_estimate", "angular_momentum")
+    roles = (
+        "rhs",
+        "contact_rhs",
+        "energy",
+        "contact_energy",
+        "rest_energy",
+        "guards",
+        "uplift_guards",
+        "impact_admissibility",
+        "return_estimate",
+        "angular_momentum",
+    )
+    kernel_roles = (
+        "rocking_rhs",
+        "contact_rhs",
+        "rocking_energy",
+        "contact_energy",
+        "rest_energy",
+        "rocking_guards",
+        "contact_guards",
+        "admissibility",
+        "return_estimate",
+        "angular_momentum",
+    )
     spec = ModelSpec(
-        name, f"the {n}-mass flexible rocking structure", tuple(str(e) for e in sym.state), x_in.doc,
-        sym.state.index(S.theta), tuple(str(e) for e in sym.params), p_in.doc,
+        name,
+        f"the {n}-mass flexible rocking structure",
+        tuple(str(e) for e in sym.state),
+        x_in.doc,
+        sym.state.index(S.theta),
+        tuple(str(e) for e in sym.params),
+        p_in.doc,
         kernels={role: f"{name}_{kernel}" for role, kernel in zip(kernel_roles, roles)},
-        contact_guards=UPLIFT_GUARDS, rocking_guards=guards, impact=impact,
+        contact_guards=UPLIFT_GUARDS,
+        rocking_guards=guards,
+        impact=impact,
         full_contact_laws=tuple(law for law in laws if mm.impact_full_contact[law]),
-        contact_map=f"{name}_impact_sticking", energy_terms=("kinetic", "gravitational", "elastic"))
+        contact_map=f"{name}_impact_sticking",
+        energy_terms=("kinetic", "gravitational", "elastic"),
+    )
     return fns, spec
 
 
@@ -573,18 +847,28 @@ def _excitations():
         params = Arg("params", pulse.params, pulse.params_doc)
         kernel, support = f"excitation_{pulse.name}", f"excitation_{pulse.name}_support"
         fns += [
-            FunctionSpec("excitation", kernel,
-                         f"The {pulse.title}: ground acceleration over g and ground velocity over "
-                         f"g/p at tau = p t, zero outside the pulse.",
-                         (Arg("tau", (excitation.tau,), "tau = p t [-]"), params),
-                         (Arg("a", (pulse.acceleration,), "ug''/g [-]"), Arg("v", (pulse.velocity,), "ug' p/g [-]"))),
-            FunctionSpec("excitation", support,
-                         f"Where the {pulse.title} acts: (start, end) in tau = p t, from the "
-                         f"condition of its Piecewise (the kinks at which steps must stop).",
-                         (params,), (Arg("support", _support(pulse), "(start, end) [-]"),)),
+            FunctionSpec(
+                "excitation",
+                kernel,
+                f"The {pulse.title}: ground acceleration over g and ground velocity over "
+                f"g/p at tau = p t, zero outside the pulse.",
+                (Arg("tau", (excitation.tau,), "tau = p t [-]"), params),
+                (Arg("a", (pulse.acceleration,), "ug''/g [-]"), Arg("v", (pulse.velocity,), "ug' p/g [-]")),
+            ),
+            FunctionSpec(
+                "excitation",
+                support,
+                f"Where the {pulse.title} acts: (start, end) in tau = p t, from the "
+                f"condition of its Piecewise (the kinks at which steps must stop).",
+                (params,),
+                (Arg("support", _support(pulse), "(start, end) [-]"),),
+            ),
         ]
-        specs.append(ExcitationSpec(pulse.name, pulse.title, tuple(str(p) for p in pulse.params),
-                                    pulse.params_doc, kernel, support))
+        specs.append(
+            ExcitationSpec(
+                pulse.name, pulse.title, tuple(str(p) for p in pulse.params), pulse.params_doc, kernel, support
+            )
+        )
     return fns, tuple(specs)
 
 
@@ -605,11 +889,15 @@ def build() -> DerivedModel:
     lo = rigid.derive_linear_oscillator()
     multi = {n: multimass.derive(n) for n in MULTI_MASS_COUNTS}
     functions, models = [], []
-    for fns, spec in [_flexible(dl, laws, housner["point_mass"]),
-                      *(_housner(name, m, laws) for name, m in housner.items()), _linear(lo),
-                      *(_multi_mass(mm, laws, housner["point_mass"]) for mm in multi.values())]:
+    for fns, spec in [
+        _flexible(dl, laws, housner["point_mass"]),
+        *(_housner(name, m, laws) for name, m in housner.items()),
+        _linear(lo),
+        *(_multi_mass(mm, laws, housner["point_mass"]) for mm in multi.values()),
+    ]:
         functions += fns
         models.append(spec)
     pulse_fns, excitations = _excitations()
-    return DerivedModel(dim, impacts, dl, housner, lo, tuple(functions + pulse_fns), tuple(models),
-                        excitations, laws, multi)
+    return DerivedModel(
+        dim, impacts, dl, housner, lo, tuple(functions + pulse_fns), tuple(models), excitations, laws, multi
+    )

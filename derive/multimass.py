@@ -43,8 +43,9 @@ def _expand(expr):
     """The deterministic normal form of this module: expanded, sin(theta)^2 written as
     1 - cos(theta)^2 (and so for alpha) and s reduced with s^2 = 1."""
     expr = sp.expand(expr)
-    expr = sp.expand(expr.subs({sp.sin(S.theta) ** 2: 1 - sp.cos(S.theta) ** 2,
-                                sp.sin(S.alpha) ** 2: 1 - sp.cos(S.alpha) ** 2}))
+    expr = sp.expand(
+        expr.subs({sp.sin(S.theta) ** 2: 1 - sp.cos(S.theta) ** 2, sp.sin(S.alpha) ** 2: 1 - sp.cos(S.alpha) ** 2})
+    )
     return reduce_pivot_sign(expr)
 
 
@@ -53,12 +54,12 @@ class MultiMassSymbols:
     """The symbols of the n-mass model, in the orders of the generated functions' inputs."""
 
     n: int
-    mu: tuple      # mass ratios m_i / M [-]
-    eta: tuple     # height ratios h_i / h_c [-]
-    kappa: tuple   # stiffness ratios k_i / (M p^2) [-]
-    c: tuple       # damping matrix entries C_ij / (M p), i <= j, row by row [-]
-    uh: tuple      # u_i / R [-]
-    uh_d: tuple    # d(u_i / R)/dtau [-]
+    mu: tuple  # mass ratios m_i / M [-]
+    eta: tuple  # height ratios h_i / h_c [-]
+    kappa: tuple  # stiffness ratios k_i / (M p^2) [-]
+    c: tuple  # damping matrix entries C_ij / (M p), i <= j, row by row [-]
+    uh: tuple  # u_i / R [-]
+    uh_d: tuple  # d(u_i / R)/dtau [-]
     uh_dd: tuple
 
     @property
@@ -124,26 +125,26 @@ class MultiMass:
     """Every derived piece of the n-mass model, dimensionless (see the module docstring)."""
 
     sym: MultiMassSymbols
-    gravity: sp.Expr           # J = g / (R p^2)
-    mass_matrix: sp.Matrix     # M(q) of M q'' = F while rocking on s, q = (uh_1..uh_n, theta)
-    forcing: sp.Matrix         # F(q, q', a)
-    schur: sp.Expr             # D = sum mu_i (uh_i - s sin alpha)^2: det M = prod(mu) D
-    rhs: sp.Matrix             # d(state)/dtau while rocking on s
-    contact_mass: sp.Matrix    # diag(mu): full contact M u'' + C u' + K u = -M 1 a J
-    contact_rhs: sp.Matrix     # d(state)/dtau in full contact
-    uplift_guards: sp.Matrix   # (rock on right, rock on left): reaction / (M g) of the corner that lifts
-    energy: sp.Matrix          # (kinetic, gravitational, elastic) over M R^2 p^2, rocking on s
+    gravity: sp.Expr  # J = g / (R p^2)
+    mass_matrix: sp.Matrix  # M(q) of M q'' = F while rocking on s, q = (uh_1..uh_n, theta)
+    forcing: sp.Matrix  # F(q, q', a)
+    schur: sp.Expr  # D = sum mu_i (uh_i - s sin alpha)^2: det M = prod(mu) D
+    rhs: sp.Matrix  # d(state)/dtau while rocking on s
+    contact_mass: sp.Matrix  # diag(mu): full contact M u'' + C u' + K u = -M 1 a J
+    contact_rhs: sp.Matrix  # d(state)/dtau in full contact
+    uplift_guards: sp.Matrix  # (rock on right, rock on left): reaction / (M g) of the corner that lifts
+    energy: sp.Matrix  # (kinetic, gravitational, elastic) over M R^2 p^2, rocking on s
     contact_energy: sp.Matrix
-    power: sp.Matrix           # (ground, damping) over M R^2 p^3, rocking on s
+    power: sp.Matrix  # (ground, damping) over M R^2 p^3, rocking on s
     contact_power: sp.Matrix
     angular_momentum: sp.Matrix  # about (right, left) corner over M R^2 p, rocking on s
-    impact: dict               # law -> (uh_d+ tuple, th_d+) at theta = 0, new pivot -s
+    impact: dict  # law -> (uh_d+ tuple, th_d+) at theta = 0, new pivot -s
     impact_full_contact: dict  # law -> bool
     impact_energy_change: dict  # law -> E after - E before (closed form where its sign is proved)
     rigid_restitution: sp.Expr  # theta'+ / theta'- of the rigid body (all u = u' = 0)
-    assumptions: dict          # law -> the sentence it was derived from
+    assumptions: dict  # law -> the sentence it was derived from
     compact: dict | None = None  # rhs, contact_rhs, power, contact_power, uplift_guards with J as GRAVITY:
-                               # the same equations, short (the kernels' source; J substituted unexpanded)
+    # the same equations, short (the kernels' source; J substituted unexpanded)
 
     def kernel_form(self, name: str) -> sp.Expr:
         """The compact form ``name`` of ``compact`` with J substituted, not expanded (for codegen)."""
@@ -159,8 +160,12 @@ def _positions(sym, s):
     rocking, contact = [], []
     for u, eta in zip(sym.uh, sym.eta):
         h = eta * ca
-        rocking.append((s * B + (u - s * B) * sp.cos(S.theta) + h * sp.sin(S.theta),
-                        -(u - s * B) * sp.sin(S.theta) + h * sp.cos(S.theta)))
+        rocking.append(
+            (
+                s * B + (u - s * B) * sp.cos(S.theta) + h * sp.sin(S.theta),
+                -(u - s * B) * sp.sin(S.theta) + h * sp.cos(S.theta),
+            )
+        )
         contact.append((u, h))
     return rocking, contact
 
@@ -168,8 +173,10 @@ def _positions(sym, s):
 def _velocity_at_zero(sym, rates, theta_rate, pivot):
     """Velocities (X_i', Y_i') at theta = 0 while rocking on ``pivot``."""
     ca = sp.cos(S.alpha)
-    return [sp.Matrix([ud + eta * ca * theta_rate, -(u - pivot * sp.sin(S.alpha)) * theta_rate])
-            for u, ud, eta in zip(sym.uh, rates, sym.eta)]
+    return [
+        sp.Matrix([ud + eta * ca * theta_rate, -(u - pivot * sp.sin(S.alpha)) * theta_rate])
+        for u, ud, eta in zip(sym.uh, rates, sym.eta)
+    ]
 
 
 @functools.cache
@@ -272,8 +279,10 @@ def derive(n: int) -> MultiMass:
         eqs_c = (M.subs(S.s, pivot) * qdd - F_compact.subs(S.s, pivot) - lam * grad).subs({S.theta: 0, S.th_d: 0})
         row_c = _expand(eqs_c[n].subs(dict(zip(sym.uh_dd, contact_compact))))
         lam_c = -row_c.subs(lam, 0) / sp.diff(row_c, lam)
-        if (sp.diff(row_c, lam) != sp.diff(row, lam)
-                or _expand(row_c.subs(lam, 0).subs(GRAVITY, J) - row.subs(lam, 0)) != 0):
+        if (
+            sp.diff(row_c, lam) != sp.diff(row, lam)
+            or _expand(row_c.subs(lam, 0).subs(GRAVITY, J) - row.subs(lam, 0)) != 0
+        ):
             raise AssertionError("the compact corner reaction is not the expanded one")
         compact_reactions[k] = lam_c / GRAVITY
     uplift = sp.Matrix([reactions[-1], reactions[1]])  # left lifts: rock on right; and the mirror
@@ -283,26 +292,59 @@ def derive(n: int) -> MultiMass:
     kinetic = _expand(sum(m * (vx**2 + vy**2) for m, (vx, vy) in zip(mu, vel_rel)) / 2)
     gravitational = J * sum(m * Y for m, (_, Y) in zip(mu, rocking))
     energy = sp.Matrix([kinetic, _expand(gravitational), elastic])
-    contact_energy = sp.Matrix([_expand(sum(m * ud**2 for m, ud in zip(mu, sym.uh_d)) / 2),
-                                _expand(J * sum(m * hi for m, hi in zip(mu, h))), elastic])
+    contact_energy = sp.Matrix(
+        [
+            _expand(sum(m * ud**2 for m, ud in zip(mu, sym.uh_d)) / 2),
+            _expand(J * sum(m * hi for m, hi in zip(mu, h))),
+            elastic,
+        ]
+    )
     damping_power = _expand((ud_vec.T * C * ud_vec)[0])
-    power_compact = sp.Matrix([_expand(-S.a * GRAVITY * sum(m * vx for m, (vx, _) in zip(mu, vel_rel))),
-                               damping_power])
-    contact_power_compact = sp.Matrix([_expand(-S.a * GRAVITY * sum(m * ud for m, ud in zip(mu, sym.uh_d))),
-                                       damping_power])
+    power_compact = sp.Matrix([_expand(-S.a * GRAVITY * sum(m * vx for m, (vx, _) in zip(mu, vel_rel))), damping_power])
+    contact_power_compact = sp.Matrix(
+        [_expand(-S.a * GRAVITY * sum(m * ud for m, ud in zip(mu, sym.uh_d))), damping_power]
+    )
     power, contact_power = power_compact.applyfunc(full), contact_power_compact.applyfunc(full)
-    ang = sp.Matrix([_expand(sum(m * ((X - k * sa) * vy - Y * vx)
-                                 for m, (X, Y), (vx, vy) in zip(mu, rocking, vel_rel)))
-                     for k in (1, -1)])
+    ang = sp.Matrix(
+        [
+            _expand(sum(m * ((X - k * sa) * vy - Y * vx) for m, (X, Y), (vx, vy) in zip(mu, rocking, vel_rel)))
+            for k in (1, -1)
+        ]
+    )
 
     impact, full_contact, d_energy, assumptions = _impact_maps(sym, energy, contact_energy)
-    rigid_r = sp.factor_terms(_expand(impact["momentum"][1].subs(dict.fromkeys(sym.uh, 0))
-                                      .subs(dict.fromkeys(sym.uh_d, 0)) / S.th_d))
-    compact = {"rhs": rhs_compact, "contact_rhs": contact_rhs_compact, "power": power_compact,
-               "contact_power": contact_power_compact,
-               "uplift_guards": sp.Matrix([compact_reactions[-1], compact_reactions[1]])}
-    return MultiMass(sym, J, M, F, D, rhs, sp.diag(*mu), contact_rhs, uplift, energy, contact_energy,
-                     power, contact_power, ang, impact, full_contact, d_energy, rigid_r, assumptions, compact)
+    rigid_r = sp.factor_terms(
+        _expand(impact["momentum"][1].subs(dict.fromkeys(sym.uh, 0)).subs(dict.fromkeys(sym.uh_d, 0)) / S.th_d)
+    )
+    compact = {
+        "rhs": rhs_compact,
+        "contact_rhs": contact_rhs_compact,
+        "power": power_compact,
+        "contact_power": contact_power_compact,
+        "uplift_guards": sp.Matrix([compact_reactions[-1], compact_reactions[1]]),
+    }
+    return MultiMass(
+        sym,
+        J,
+        M,
+        F,
+        D,
+        rhs,
+        sp.diag(*mu),
+        contact_rhs,
+        uplift,
+        energy,
+        contact_energy,
+        power,
+        contact_power,
+        ang,
+        impact,
+        full_contact,
+        d_energy,
+        rigid_r,
+        assumptions,
+        compact,
+    )
 
 
 def _impact_maps(sym, energy, contact_energy):
@@ -326,20 +368,25 @@ def _impact_maps(sym, energy, contact_energy):
     # mass-weighted projection of the velocities on the rigid rotation (Carnot: no gain).
     rate = _linear_root(momentum_new_corner(_velocity_at_zero(sym, zeros, tp, -S.s)) - L_minus, tp)
     maps["rigid"], full["rigid"] = (zeros, rate), False
-    assumptions["rigid"] = ("the structure acts rigidly during the impulse through the new corner: "
-                            "the elastic rates vanish and the angular momentum about the new corner "
-                            "is conserved")
+    assumptions["rigid"] = (
+        "the structure acts rigidly during the impulse through the new corner: "
+        "the elastic rates vanish and the angular momentum about the new corner "
+        "is conserved"
+    )
     # momentum: angular momentum about the new corner conserved, every u_i' unchanged.
     rate = _linear_root(momentum_new_corner(_velocity_at_zero(sym, sym.uh_d, tp, -S.s)) - L_minus, tp)
     maps["momentum"], full["momentum"] = (tuple(sym.uh_d), rate), False
-    assumptions["momentum"] = ("the angular momentum about the new corner is conserved and every "
-                               "elastic rate u_i' is unchanged")
+    assumptions["momentum"] = (
+        "the angular momentum about the new corner is conserved and every elastic rate u_i' is unchanged"
+    )
     # sticking: both corners land and stay (massless base); the impulse on each mass is vertical
     # (along the axially rigid strut) and destroys its vertical velocity: X_i' is kept.
     maps["sticking"] = (tuple(_expand(v[0]) for v in v_minus), sp.Integer(0))
     full["sticking"] = True
-    assumptions["sticking"] = ("both corners land and stay down (massless base): the impulse on each "
-                               "mass is vertical and destroys its vertical velocity")
+    assumptions["sticking"] = (
+        "both corners land and stay down (massless base): the impulse on each "
+        "mass is vertical and destroys its vertical velocity"
+    )
     maps["restitution"], full["restitution"] = (tuple(sym.uh_d), S.r * S.th_d), False
     assumptions["restitution"] = "a user coefficient r on the rotation rate, every u_i' unchanged"
 

@@ -12,10 +12,19 @@ import sympy as sp
 from sympy.printing.str import StrPrinter
 
 _FUNCTIONS = {
-    "sin": "ca.sin", "cos": "ca.cos", "tan": "ca.tan",
-    "asin": "ca.asin", "acos": "ca.acos", "atan": "ca.atan",
-    "sinh": "ca.sinh", "cosh": "ca.cosh", "tanh": "ca.tanh",
-    "exp": "ca.exp", "log": "ca.log", "sign": "ca.sign", "Abs": "ca.fabs",
+    "sin": "ca.sin",
+    "cos": "ca.cos",
+    "tan": "ca.tan",
+    "asin": "ca.asin",
+    "acos": "ca.acos",
+    "atan": "ca.atan",
+    "sinh": "ca.sinh",
+    "cosh": "ca.cosh",
+    "tanh": "ca.tanh",
+    "exp": "ca.exp",
+    "log": "ca.log",
+    "sign": "ca.sign",
+    "Abs": "ca.fabs",
 }
 
 

@@ -24,13 +24,13 @@ class HousnerModel:
     """Dimensional and dimensionless pieces of one Housner model."""
 
     name: str
-    p_squared: sp.Expr          # frequency parameter squared [rad^2/s^2]
-    theta_dd: sp.Expr           # dimensional theta'' while rocking on s [rad/s^2]
-    rhs: sp.Matrix              # d(theta, dtheta/dtau)/dtau, dimensionless with this model's p
-    restitution: sp.Expr        # theta'+ / theta'- from angular momentum about the new corner
-    uplift_guards: sp.Matrix    # (rock on right, rock on left), reaction / g of the lifting corner
-    energy: sp.Matrix           # (kinetic, gravitational) / (g R), rocking on s
-    ground_power: sp.Expr       # -ug'' X_cm' / (g R p), rocking on s
+    p_squared: sp.Expr  # frequency parameter squared [rad^2/s^2]
+    theta_dd: sp.Expr  # dimensional theta'' while rocking on s [rad/s^2]
+    rhs: sp.Matrix  # d(theta, dtheta/dtau)/dtau, dimensionless with this model's p
+    restitution: sp.Expr  # theta'+ / theta'- from angular momentum about the new corner
+    uplift_guards: sp.Matrix  # (rock on right, rock on left), reaction / g of the lifting corner
+    energy: sp.Matrix  # (kinetic, gravitational) / (g R), rocking on s
+    ground_power: sp.Expr  # -ug'' X_cm' / (g R p), rocking on s
 
 
 def _rigid_body(I_over_R2):
@@ -78,7 +78,7 @@ def derive_housner(name: str) -> HousnerModel:
     def ang_mom(rate, pivot):
         """z-component about the new corner, rotating at ``rate`` about ``pivot`` at theta = 0."""
         vx, vy = rate * S.H, pivot * S.B * rate  # centre-of-mass velocity
-        dx, dy = S.s * S.B, S.H                 # centre of mass (0, H) minus the new corner (-s B, 0)
+        dx, dy = S.s * S.B, S.H  # centre of mass (0, H) minus the new corner (-s B, 0)
         # theta > 0 turns the body clockwise: its spin about the centre of mass is -I_c theta'.
         return -I_c * rate + (dx * vy - dy * vx)
 
@@ -98,8 +98,7 @@ def derive_housner(name: str) -> HousnerModel:
     # Dimensionless form with this model's own p: tau = p t, accelerations over g.
     p = sp.Symbol("p", positive=True)
     Rs = sp.Symbol("Rs", positive=True)
-    to_dimless = {S.H: Rs * sp.cos(S.alpha), S.B: Rs * sp.sin(S.alpha), S.theta_d: p * S.th_d,
-                  S.ug_dd: S.g * S.a}
+    to_dimless = {S.H: Rs * sp.cos(S.alpha), S.B: Rs * sp.sin(S.alpha), S.theta_d: p * S.th_d, S.ug_dd: S.g * S.a}
 
     def dimless(expr, scale):
         out = sp.expand(expr.subs(to_dimless, simultaneous=True) / scale)
@@ -121,7 +120,7 @@ def derive_housner(name: str) -> HousnerModel:
 class LinearOscillator:
     """The linear elastic oscillator (the full-contact phase on its own), dimensional."""
 
-    rhs: sp.Matrix   # d(u, u')/dt [m/s, m/s^2]
+    rhs: sp.Matrix  # d(u, u')/dt [m/s, m/s^2]
 
 
 def derive_linear_oscillator() -> LinearOscillator:

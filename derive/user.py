@@ -46,17 +46,45 @@ __all__ = ["Coordinate", "Parameter", "Body", "RockingModel", "DerivedUserModel"
 
 #: Named physical dimensions of a parameter: exponents of (mass, length, time).
 DIMENSIONS = {
-    "dimensionless": (0, 0, 0), "angle": (0, 0, 0), "mass": (1, 0, 0), "length": (0, 1, 0),
-    "time": (0, 0, 1), "frequency": (0, 0, -1), "stiffness": (1, 0, -2), "damping": (1, 0, -1),
-    "inertia": (1, 2, 0), "rotational_stiffness": (1, 2, -2), "rotational_damping": (1, 2, -1),
-    "acceleration": (0, 1, -2), "force": (1, 1, -2),
+    "dimensionless": (0, 0, 0),
+    "angle": (0, 0, 0),
+    "mass": (1, 0, 0),
+    "length": (0, 1, 0),
+    "time": (0, 0, 1),
+    "frequency": (0, 0, -1),
+    "stiffness": (1, 0, -2),
+    "damping": (1, 0, -1),
+    "inertia": (1, 2, 0),
+    "rotational_stiffness": (1, 2, -2),
+    "rotational_damping": (1, 2, -1),
+    "acceleration": (0, 1, -2),
+    "force": (1, 1, -2),
 }
 #: Coordinate kinds: what their dimensionless state is (a length over R, an angle as it is).
 COORDINATE_KINDS = ("rocking", "length", "angle")
 #: Symbol names the derivation uses for itself.
-RESERVED = {"theta", "th_d", "s", "a", "r", "g", "x_g", "x_g_d", "theta_over", "clearance_ratio", "lam",
-            # the generated functions' own names: input vectors, the casadi module
-            "x", "params", "limits", "s_new", "tau", "ca", "theta_d_plus", "B_half_width"}
+RESERVED = {
+    "theta",
+    "th_d",
+    "s",
+    "a",
+    "r",
+    "g",
+    "x_g",
+    "x_g_d",
+    "theta_over",
+    "clearance_ratio",
+    "lam",
+    # the generated functions' own names: input vectors, the casadi module
+    "x",
+    "params",
+    "limits",
+    "s_new",
+    "tau",
+    "ca",
+    "theta_d_plus",
+    "B_half_width",
+}
 #: The prefix of the common subexpressions in a user model's generated code (_cse0, _cse1, ...):
 #: user names may not start with an underscore.
 CSE_PREFIX = "_cse"
@@ -169,30 +197,40 @@ def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
     coords = tuple(c for c in coords if isinstance(c, Coordinate))
     rocking = [c for c in coords if c.kind == "rocking"]
     if len(rocking) != 1:
-        problems.append(f"exactly one coordinate must be the rocking angle theta (kind='rocking'), got "
-                        f"{len(rocking)}: add Coordinate(theta, 'rocking', rate=theta_d)" if not rocking else
-                        f"exactly one coordinate may be the rocking angle, got {[str(c.symbol) for c in rocking]}")
+        problems.append(
+            f"exactly one coordinate must be the rocking angle theta (kind='rocking'), got "
+            f"{len(rocking)}: add Coordinate(theta, 'rocking', rate=theta_d)"
+            if not rocking
+            else f"exactly one coordinate may be the rocking angle, got {[str(c.symbol) for c in rocking]}"
+        )
     for c in coords:
         if c.kind not in COORDINATE_KINDS:
             problems.append(f"coordinate {c.symbol}: kind must be one of {COORDINATE_KINDS}, got {c.kind!r}")
         if not isinstance(c.symbol, sp.Symbol) or not isinstance(c.rate, sp.Symbol):
-            problems.append(f"coordinate {c.symbol!r}: the coordinate and its rate must be SymPy symbols "
-                            f"(rate={c.rate!r})")
+            problems.append(
+                f"coordinate {c.symbol!r}: the coordinate and its rate must be SymPy symbols (rate={c.rate!r})"
+            )
     others = tuple(c for c in coords if c.kind != "rocking")
     if not others:
-        problems.append("a user model needs at least one coordinate beside theta (a rigid block is "
-                        "rocking.RigidBlock)")
+        problems.append("a user model needs at least one coordinate beside theta (a rigid block is rocking.RigidBlock)")
     params = tuple(model.parameters)
     for p in params:
         if not isinstance(p, Parameter) or not isinstance(p.symbol, sp.Symbol):
             problems.append(f"parameters must be Parameter objects of SymPy symbols, got {p!r}")
         elif isinstance(p.dimension, str) and p.dimension not in DIMENSIONS:
-            problems.append(f"parameter {p.symbol}: unknown dimension {p.dimension!r}; use one of "
-                            f"{sorted(DIMENSIONS)} or the exponents (mass, length, time)")
-        elif not isinstance(p.dimension, str) and not (isinstance(p.dimension, (tuple, list)) and len(
-                p.dimension) == 3 and all(isinstance(e, int) and not isinstance(e, bool) for e in p.dimension)):
-            problems.append(f"parameter {p.symbol}: a dimension is a name or three integer exponents "
-                            f"(mass, length, time), got {p.dimension!r}")
+            problems.append(
+                f"parameter {p.symbol}: unknown dimension {p.dimension!r}; use one of "
+                f"{sorted(DIMENSIONS)} or the exponents (mass, length, time)"
+            )
+        elif not isinstance(p.dimension, str) and not (
+            isinstance(p.dimension, (tuple, list))
+            and len(p.dimension) == 3
+            and all(isinstance(e, int) and not isinstance(e, bool) for e in p.dimension)
+        ):
+            problems.append(
+                f"parameter {p.symbol}: a dimension is a name or three integer exponents "
+                f"(mass, length, time), got {p.dimension!r}"
+            )
     params = tuple(p for p in params if isinstance(p, Parameter) and isinstance(p.symbol, sp.Symbol))
     bodies = tuple(model.bodies)
     if not bodies or not all(isinstance(b, Body) for b in bodies):
@@ -203,11 +241,14 @@ def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
     if duplicates:
         problems.append(f"names used twice among coordinates, rates and parameters: {duplicates}")
     clash = sorted(n for n in names if n in RESERVED and not any(n in (str(c.symbol), str(c.rate)) for c in rocking))
-    clash += sorted(n for n in names if n.startswith("_") or keyword.iskeyword(n) or not n.isidentifier()
-                    or n.endswith("_dd_"))
+    clash += sorted(
+        n for n in names if n.startswith("_") or keyword.iskeyword(n) or not n.isidentifier() or n.endswith("_dd_")
+    )
     if clash:
-        problems.append(f"these names are the derivation's own: {clash}; rename them (gravity g is supplied "
-                        "by the toolkit and added from the bodies)")
+        problems.append(
+            f"these names are the derivation's own: {clash}; rename them (gravity g is supplied "
+            "by the toolkit and added from the bodies)"
+        )
     if len(params) + 1 > 24:  # rocking._engine.layout.MAX_PARAMS, g included
         problems.append(f"the engine takes at most 23 parameters (and g), got {len(params)}")
     if 2 * len(coords) > 16:
@@ -229,12 +270,16 @@ def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
             return
         free = expr.free_symbols
         if free & banned_theta:
-            problems.append(f"{what} depends on the rocking angle or its rate: it must be written in the "
-                            "base's frame (the toolkit adds the rocking)")
+            problems.append(
+                f"{what} depends on the rocking angle or its rate: it must be written in the "
+                "base's frame (the toolkit adds the rocking)"
+            )
         unknown = free - allowed - banned_theta
         if unknown:
-            problems.append(f"{what} uses unknown parameters {_ordered_names(unknown)}: declare each as a "
-                            "Parameter (or a Coordinate)")
+            problems.append(
+                f"{what} uses unknown parameters {_ordered_names(unknown)}: declare each as a "
+                "Parameter (or a Coordinate)"
+            )
 
     for i, b in enumerate(bodies):
         label = f"body {b.name or i}"
@@ -244,8 +289,9 @@ def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
             except (sp.SympifyError, TypeError):
                 free = set()  # check() says what is wrong with it
             if free & (q | qd):
-                problems.append(f"{label}'s {attr} depends on a coordinate or a rate: masses and inertias are "
-                                "constants")
+                problems.append(
+                    f"{label}'s {attr} depends on a coordinate or a rate: masses and inertias are constants"
+                )
                 continue
             check(getattr(b, attr), f"{label}'s {attr}", known)
         for attr in ("x", "y", "angle"):
@@ -257,7 +303,8 @@ def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
         raise ValueError("RockingModel " + repr(model.name) + ": " + "; ".join(problems))
     used = set()
     for expr in [model.half_width, model.potential, model.dissipation] + [
-            _sym(getattr(b, a)) for b in bodies for a in ("mass", "x", "y", "inertia", "angle")]:
+        _sym(getattr(b, a)) for b in bodies for a in ("mass", "x", "y", "inertia", "angle")
+    ]:
         used |= _sym(expr).free_symbols
     for c in others:
         if c.symbol not in used:
@@ -305,29 +352,29 @@ class DerivedUserModel:
     dimensionless form, see the module docstring); the state is (q, theta, q', theta')."""
 
     model: RockingModel
-    coordinates: tuple      # the coordinates other than theta, in order (Coordinate)
-    state: tuple            # (q_1..q_n, theta, q_1'..q_n', th_d)
-    params: tuple           # the parameters' symbols, then g
+    coordinates: tuple  # the coordinates other than theta, in order (Coordinate)
+    state: tuple  # (q_1..q_n, theta, q_1'..q_n', th_d)
+    params: tuple  # the parameters' symbols, then g
     mass_matrix: sp.Matrix  # rocking on s, q = (q_1..q_n, theta)
     forcing: sp.Matrix
-    pivots: list            # of the elimination of the rocking mass matrix: det M is their product
+    pivots: list  # of the elimination of the rocking mass matrix: det M is their product
     rhs: sp.Matrix
     contact_mass_matrix: sp.Matrix
     contact_forcing: sp.Matrix
     contact_rhs: sp.Matrix
     uplift_guards: sp.Matrix  # (rock on right, rock on left): reaction over M g of the corner that lifts
-    energy: sp.Matrix       # (kinetic, gravitational, elastic) rocking on s, frame of the ground
+    energy: sp.Matrix  # (kinetic, gravitational, elastic) rocking on s, frame of the ground
     contact_energy: sp.Matrix
     rest_energy: sp.Expr
-    power: sp.Matrix        # (ground, damping)
+    power: sp.Matrix  # (ground, damping)
     contact_power: sp.Matrix
     angular_momentum: sp.Matrix  # about the (right, left) corner, rocking on s
-    impact: dict            # law -> (q'+ tuple, theta'+)
+    impact: dict  # law -> (q'+ tuple, theta'+)
     impact_full_contact: dict
     impact_energy_change: dict
     assumptions: dict
-    scales: dict            # total_mass, centroid_height, R, rotational_inertia, p, alpha: of the dimensional params
-    alpha: sp.Expr          # atan(B/h_c) in the dimensionless parameters
+    scales: dict  # total_mass, centroid_height, R, rotational_inertia, p, alpha: of the dimensional params
+    alpha: sp.Expr  # atan(B/h_c) in the dimensionless parameters
     residuals: list = field(default_factory=list)
 
 
@@ -336,8 +383,13 @@ def _kinematics(bodies, s, theta):
     rocking, contact = [], []
     for b in bodies:
         x, y, phi = _sym(b.x), _sym(b.y), _sym(b.angle)
-        rocking.append((_xg + s * B_ + (x - s * B_) * sp.cos(theta) + y * sp.sin(theta),
-                        -(x - s * B_) * sp.sin(theta) + y * sp.cos(theta), phi - theta))
+        rocking.append(
+            (
+                _xg + s * B_ + (x - s * B_) * sp.cos(theta) + y * sp.sin(theta),
+                -(x - s * B_) * sp.sin(theta) + y * sp.cos(theta),
+                phi - theta,
+            )
+        )
         contact.append((_xg + x, y, phi))
     return rocking, contact
 
@@ -388,8 +440,7 @@ def _derive(model):
 
     def energies(kin):
         vel = [(d_dt(X), d_dt(Y), d_dt(phi)) for X, Y, phi in kin]
-        T = sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vel)),
-                sp.Integer(0)) / 2
+        T = sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vel)), sp.Integer(0)) / 2
         Vg = g * sum((m * Y for m, (_, Y, _) in zip(masses, kin)), sp.Integer(0))
         return vel, T, Vg
 
@@ -434,27 +485,34 @@ def _derive(model):
         return tuple(_expand(c.subs(_xg_d, 0)) for c in v)
 
     vel_rel = [relative(v) for v in vel]
-    kinetic = _expand(sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vel_rel)),
-                          sp.Integer(0)) / 2)
+    kinetic = _expand(
+        sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vel_rel)), sp.Integer(0)) / 2
+    )
     gravitational = _expand(Vg)
     energy = sp.Matrix([kinetic, gravitational, V_user])
     vel_c_rel = [relative(v) for v in vel_c]
-    contact_kinetic = _expand(sum((m * (vx**2 + vy**2) + I * w**2
-                                   for m, I, (vx, vy, w) in zip(masses, inertias, vel_c_rel)), sp.Integer(0)) / 2)
+    contact_kinetic = _expand(
+        sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vel_c_rel)), sp.Integer(0))
+        / 2
+    )
     contact_energy = sp.Matrix([contact_kinetic, _expand(Vgc), V_user])
     rest = {**dict.fromkeys(q, 0), **dict.fromkeys(qd, 0)}
     rest_energy = _expand(sum(contact_energy).subs(rest))
     damping_power = _expand(sum((r * sp.diff(R_user, r) for r in qd), sp.Integer(0)))
     ground_acc = S.a * g
-    power = sp.Matrix([_expand(-ground_acc * sum((m * v[0] for m, v in zip(masses, vel_rel)), sp.Integer(0))),
-                       damping_power])
-    contact_power = sp.Matrix([_expand(-ground_acc * sum((m * v[0] for m, v in zip(masses, vel_c_rel)),
-                                                         sp.Integer(0))), damping_power])
+    power = sp.Matrix(
+        [_expand(-ground_acc * sum((m * v[0] for m, v in zip(masses, vel_rel)), sp.Integer(0))), damping_power]
+    )
+    contact_power = sp.Matrix(
+        [_expand(-ground_acc * sum((m * v[0] for m, v in zip(masses, vel_c_rel)), sp.Integer(0))), damping_power]
+    )
     positions = [(X.subs(_xg, 0), Y) for X, Y, _ in rocking]
 
     def momentum(k, pos, vels):
-        return sum((m * ((X - k * B) * vy - Y * vx) + I * w
-                    for m, I, (X, Y), (vx, vy, w) in zip(masses, inertias, pos, vels)), sp.Integer(0))
+        return sum(
+            (m * ((X - k * B) * vy - Y * vx) + I * w for m, I, (X, Y), (vx, vy, w) in zip(masses, inertias, pos, vels)),
+            sp.Integer(0),
+        )
 
     ang = sp.Matrix([_expand(momentum(k, positions, vel_rel)) for k in (1, -1)])
 
@@ -469,13 +527,43 @@ def _derive(model):
     I_O = sum((m * (x**2 + y**2 + B**2) + I for m, I, x, y in zip(masses, inertias, xs, ys)), sp.Integer(0))
     p = sp.sqrt(g * total_mass * R / I_O)
     alpha = sp.atan(B / h_c)
-    scales = {"total_mass": total_mass, "centroid_height": h_c, "R": R, "rotational_inertia": I_O, "p": p,
-              "alpha": alpha}
+    scales = {
+        "total_mass": total_mass,
+        "centroid_height": h_c,
+        "R": R,
+        "rotational_inertia": I_O,
+        "p": p,
+        "alpha": alpha,
+    }
     state = (*q, S.theta, *qd, S.th_d)
     params = (*(prm.symbol for prm in model.parameters), g)
-    return DerivedUserModel(model, others, state, params, M, F, pivots, rhs, Mc, Fc, contact_rhs, uplift, energy,
-                            contact_energy, rest_energy, power, contact_power, ang, impact, full, d_energy,
-                            assumptions, scales, alpha, residuals)
+    return DerivedUserModel(
+        model,
+        others,
+        state,
+        params,
+        M,
+        F,
+        pivots,
+        rhs,
+        Mc,
+        Fc,
+        contact_rhs,
+        uplift,
+        energy,
+        contact_energy,
+        rest_energy,
+        power,
+        contact_power,
+        ang,
+        impact,
+        full,
+        d_energy,
+        assumptions,
+        scales,
+        alpha,
+        residuals,
+    )
 
 
 def _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum):
@@ -506,25 +594,30 @@ def _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum):
     zeros = tuple(sp.Integer(0) for _ in range(n))
     maps, full, assumptions = {}, {}, {}
     maps["rigid"], full["rigid"] = (zeros, rate_conserving_momentum(zeros)), False
-    assumptions["rigid"] = ("the structure acts rigidly during the impulse through the new corner: every "
-                            "rate but theta's vanishes and the angular momentum about the new corner is conserved")
+    assumptions["rigid"] = (
+        "the structure acts rigidly during the impulse through the new corner: every "
+        "rate but theta's vanishes and the angular momentum about the new corner is conserved"
+    )
     maps["momentum"], full["momentum"] = (tuple(qd), rate_conserving_momentum(qd)), False
-    assumptions["momentum"] = ("the angular momentum about the new corner is conserved and every other rate "
-                               "is unchanged")
+    assumptions["momentum"] = "the angular momentum about the new corner is conserved and every other rate is unchanged"
     # sticking: the impulse acts on the base at the new corner only, so its generalised impulse has
     # no component along q: M_qq (q'+ - q'-) = M_q,theta theta'- (M at theta = 0, pivot s).
     M0 = M.subs(at_zero)
     dq, _ = solve_symmetric(M0[:n, :n], M0[:n, n] * S.th_d)
     maps["sticking"], full["sticking"] = (tuple(_expand(r + d) for r, d in zip(qd, dq)), sp.Integer(0)), True
-    assumptions["sticking"] = ("both corners land and stay down (massless base): the impulse acts on the base "
-                               "only, so the momenta conjugate to the other coordinates are unchanged and theta' "
-                               "vanishes")
+    assumptions["sticking"] = (
+        "both corners land and stay down (massless base): the impulse acts on the base "
+        "only, so the momenta conjugate to the other coordinates are unchanged and theta' "
+        "vanishes"
+    )
     maps["restitution"], full["restitution"] = (tuple(qd), S.r * S.th_d), False
     assumptions["restitution"] = "a user coefficient r on the rotation rate, every other rate unchanged"
 
     def kinetic(vels):
-        return sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vels)),
-                   sp.Integer(0)) / 2
+        return (
+            sum((m * (vx**2 + vy**2) + I * w**2 for m, I, (vx, vy, w) in zip(masses, inertias, vels)), sp.Integer(0))
+            / 2
+        )
 
     d_energy = {}
     # Carnot: the rigid law is the projection of v- in the kinetic-energy metric onto the rotation
@@ -532,8 +625,9 @@ def _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum):
     # sticking: M (v+ - v-) has only a theta entry and theta'+ = 0, the same form.
     # (expanded with the post-impact rate as a symbol, which is then put in: cheap and exact)
     v_rigid = velocities(zeros, tp, -S.s)
-    d_energy["rigid"] = _expand(-kinetic([tuple(a - b for a, b in zip(u, w)) for u, w in zip(v_minus, v_rigid)])
-                                ).subs(tp, maps["rigid"][1])
+    d_energy["rigid"] = _expand(-kinetic([tuple(a - b for a, b in zip(u, w)) for u, w in zip(v_minus, v_rigid)])).subs(
+        tp, maps["rigid"][1]
+    )
     dv = sp.Matrix([*(d for d in dq), -S.th_d])
     d_energy["sticking"] = -(dv.T * M0 * dv)[0] / 2
     for law in ("momentum", "restitution"):
@@ -543,6 +637,7 @@ def _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum):
 
 
 # --- The kernels and the table ------------------------------------------------------
+
 
 def model_name(model: RockingModel) -> str:
     """The model table's name of a user model."""
@@ -573,90 +668,210 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
     module = name
     zero = sp.Integer(0)
     q_doc = ", ".join(f"{c.symbol} [{'-' if c.kind == 'length' else 'rad'}]" for c in dm.coordinates)
-    x_in = Arg("x", dm.state, f"state ({q_doc}, theta [rad], their rates d/dtau [-]); lengths over R, "
-                              "tau = p t with R and p of the rigid body of the same bodies")
+    x_in = Arg(
+        "x",
+        dm.state,
+        f"state ({q_doc}, theta [rad], their rates d/dtau [-]); lengths over R, "
+        "tau = p t with R and p of the rigid body of the same bodies",
+    )
     p_in = Arg("params", dm.params, "the parameters, each over its scale M^a R^b p^-c, then g/(R p^2) [-]")
     det = functools.reduce(lambda a, b: a * b, dm.pivots)
-    det_rest = det.subs({**dict.fromkeys(dm.state[:len(dm.coordinates)], 0)})
+    det_rest = det.subs({**dict.fromkeys(dm.state[: len(dm.coordinates)], 0)})
     clearance = det / det_rest - S.clearance_ratio**2
-    guard_exprs, guards = _rocking_guards(x_in, S.theta, S.th_d, extra=[(
-        Guard("clearance", "det M over its value at rest on the same pivot, less clearance_ratio^2: the "
-                           "rocking mass matrix becomes singular"), clearance)])
+    guard_exprs, guards = _rocking_guards(
+        x_in,
+        S.theta,
+        S.th_d,
+        extra=[
+            (
+                Guard(
+                    "clearance",
+                    "det M over its value at rest on the same pivot, less clearance_ratio^2: the "
+                    "rocking mass matrix becomes singular",
+                ),
+                clearance,
+            )
+        ],
+    )
     fns = [
-        FunctionSpec(module, f"{name}_rhs",
-                     "d(x)/dtau rocking on corner s, and the power of the ground motion and of the damping.",
-                     (x_in, S_IN, p_in, A_IN),
-                     (Arg("xdot", tuple(dm.rhs), "d(x)/dtau [-]"), Arg("power", tuple(dm.power), POWER_DOC))),
-        FunctionSpec(module, f"{name}_contact_rhs", "d(x)/dtau in full contact (theta stays 0), and the powers.",
-                     (x_in, p_in, A_IN),
-                     (Arg("xdot", tuple(dm.contact_rhs), "d(x)/dtau [-]"),
-                      Arg("power", tuple(dm.contact_power), POWER_DOC))),
-        FunctionSpec(module, f"{name}_guards",
-                     "The guards of rocking on corner s: s theta (impact), overturning angle - s theta, "
-                     "s dtheta/dtau (peak) and the clearance of the mass matrix.",
-                     (x_in, S_IN, p_in, A_IN, LIM_IN), (Arg("guards", guard_exprs, "[-]"),)),
-        FunctionSpec(module, f"{name}_uplift_guards",
-                     "Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for "
-                     "rocking on the right corner, entry 1 on the left.",
-                     (x_in, p_in, A_IN), (Arg("guards", tuple(dm.uplift_guards), "[-]"),)),
+        FunctionSpec(
+            module,
+            f"{name}_rhs",
+            "d(x)/dtau rocking on corner s, and the power of the ground motion and of the damping.",
+            (x_in, S_IN, p_in, A_IN),
+            (Arg("xdot", tuple(dm.rhs), "d(x)/dtau [-]"), Arg("power", tuple(dm.power), POWER_DOC)),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_contact_rhs",
+            "d(x)/dtau in full contact (theta stays 0), and the powers.",
+            (x_in, p_in, A_IN),
+            (Arg("xdot", tuple(dm.contact_rhs), "d(x)/dtau [-]"), Arg("power", tuple(dm.contact_power), POWER_DOC)),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_guards",
+            "The guards of rocking on corner s: s theta (impact), overturning angle - s theta, "
+            "s dtheta/dtau (peak) and the clearance of the mass matrix.",
+            (x_in, S_IN, p_in, A_IN, LIM_IN),
+            (Arg("guards", guard_exprs, "[-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_uplift_guards",
+            "Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for "
+            "rocking on the right corner, entry 1 on the left.",
+            (x_in, p_in, A_IN),
+            (Arg("guards", tuple(dm.uplift_guards), "[-]"),),
+        ),
     ]
     n = len(dm.coordinates)
     impact = {}
     for law in ("rigid", "momentum", "sticking", "restitution"):
         q_plus, td_plus = dm.impact[law]
         impact[law] = f"{name}_impact_{law}"
-        fns.append(FunctionSpec(
-            module, impact[law],
-            f"Impact at theta = 0 under the `{law}` law ({dm.assumptions[law]}); the pre-impact pivot is s, "
-            f"the new one -s; and the change of energy.",
-            (x_in, S_IN, p_in, R_IN),
-            (Arg("x_plus", (*dm.state[:n], zero, *q_plus, td_plus), X_PLUS_DOC),
-             Arg("energy_change", (dm.impact_energy_change[law],), "E after - E before [-]"))))
+        fns.append(
+            FunctionSpec(
+                module,
+                impact[law],
+                f"Impact at theta = 0 under the `{law}` law ({dm.assumptions[law]}); the pre-impact pivot is s, "
+                f"the new one -s; and the change of energy.",
+                (x_in, S_IN, p_in, R_IN),
+                (
+                    Arg("x_plus", (*dm.state[:n], zero, *q_plus, td_plus), X_PLUS_DOC),
+                    Arg("energy_change", (dm.impact_energy_change[law],), "E after - E before [-]"),
+                ),
+            )
+        )
     estimate = _point_mass_return_estimate(derive_housner, _return_estimate).subs(S.alpha, dm.alpha)
     energy_doc = "(kinetic, gravitational, elastic) [-]"
     fns += [
-        FunctionSpec(module, f"{name}_impact_admissibility",
-                     "s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.",
-                     (x_in, SNEW_IN), (Arg("admissibility", (S.s * S.th_d,), "[-]"),)),
-        FunctionSpec(module, f"{name}_return_estimate",
-                     "The rocking amplitude over alpha that the rigid body of the same bodies would reach "
-                     "from theta = 0 at the rate dtheta/dtau.",
-                     (x_in, p_in), (Arg("amplitude", (estimate,), "[-]"),)),
-        FunctionSpec(module, f"{name}_energy", "Energies rocking on corner s, in the frame of the ground.",
-                     (x_in, S_IN, p_in), (Arg("energy", tuple(dm.energy), energy_doc),)),
-        FunctionSpec(module, f"{name}_contact_energy", "Energies in full contact, in the frame of the ground.",
-                     (x_in, p_in), (Arg("energy", tuple(dm.contact_energy), energy_doc),)),
-        FunctionSpec(module, f"{name}_rest_energy", "Energy at rest in full contact.",
-                     (p_in,), (Arg("energy", (dm.rest_energy,), "[-]"),)),
-        FunctionSpec(module, f"{name}_angular_momentum",
-                     "Angular momentum about the right and the left corner while rocking on corner s, in the "
-                     "frame of the ground.",
-                     (x_in, S_IN, p_in), (Arg("angular_momentum", tuple(dm.angular_momentum), "(right, left) [-]"),)),
-        FunctionSpec(module, f"{name}_mass_matrix", "The rocking mass matrix on corner s, row by row.",
-                     (x_in, S_IN, p_in), (Arg("M", tuple(dm.mass_matrix), "[-]"),), True),
-        FunctionSpec(module, f"{name}_forcing", "The rocking forcing F of M q'' = F on corner s.",
-                     (x_in, S_IN, p_in, A_IN), (Arg("F", tuple(dm.forcing), "[-]"),), True),
-        FunctionSpec(module, f"{name}_contact_mass_matrix", "The full-contact mass matrix, row by row.",
-                     (x_in, p_in), (Arg("M", tuple(dm.contact_mass_matrix), "[-]"),), True),
-        FunctionSpec(module, f"{name}_scales",
-                     "The scales of the rigid body of the same bodies at rest, from the dimensional parameters: "
-                     "total mass M [kg], centroid height h_c [m], R [m], I_O [kg m^2], p [rad/s], alpha [rad].",
-                     (Arg("params", dm.params, "the dimensional parameters, then g [m/s^2]"),),
-                     (Arg("scales", tuple(dm.scales[k] for k in ("total_mass", "centroid_height", "R",
-                                                                  "rotational_inertia", "p", "alpha")), "[SI]"),),
-                     True),
+        FunctionSpec(
+            module,
+            f"{name}_impact_admissibility",
+            "s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.",
+            (x_in, SNEW_IN),
+            (Arg("admissibility", (S.s * S.th_d,), "[-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_return_estimate",
+            "The rocking amplitude over alpha that the rigid body of the same bodies would reach "
+            "from theta = 0 at the rate dtheta/dtau.",
+            (x_in, p_in),
+            (Arg("amplitude", (estimate,), "[-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_energy",
+            "Energies rocking on corner s, in the frame of the ground.",
+            (x_in, S_IN, p_in),
+            (Arg("energy", tuple(dm.energy), energy_doc),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_contact_energy",
+            "Energies in full contact, in the frame of the ground.",
+            (x_in, p_in),
+            (Arg("energy", tuple(dm.contact_energy), energy_doc),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_rest_energy",
+            "Energy at rest in full contact.",
+            (p_in,),
+            (Arg("energy", (dm.rest_energy,), "[-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_angular_momentum",
+            "Angular momentum about the right and the left corner while rocking on corner s, in the "
+            "frame of the ground.",
+            (x_in, S_IN, p_in),
+            (Arg("angular_momentum", tuple(dm.angular_momentum), "(right, left) [-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_mass_matrix",
+            "The rocking mass matrix on corner s, row by row.",
+            (x_in, S_IN, p_in),
+            (Arg("M", tuple(dm.mass_matrix), "[-]"),),
+            True,
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_forcing",
+            "The rocking forcing F of M q'' = F on corner s.",
+            (x_in, S_IN, p_in, A_IN),
+            (Arg("F", tuple(dm.forcing), "[-]"),),
+            True,
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_contact_mass_matrix",
+            "The full-contact mass matrix, row by row.",
+            (x_in, p_in),
+            (Arg("M", tuple(dm.contact_mass_matrix), "[-]"),),
+            True,
+        ),
+        FunctionSpec(
+            module,
+            f"{name}_scales",
+            "The scales of the rigid body of the same bodies at rest, from the dimensional parameters: "
+            "total mass M [kg], centroid height h_c [m], R [m], I_O [kg m^2], p [rad/s], alpha [rad].",
+            (Arg("params", dm.params, "the dimensional parameters, then g [m/s^2]"),),
+            (
+                Arg(
+                    "scales",
+                    tuple(
+                        dm.scales[k] for k in ("total_mass", "centroid_height", "R", "rotational_inertia", "p", "alpha")
+                    ),
+                    "[SI]",
+                ),
+            ),
+            True,
+        ),
     ]
-    roles = ("rhs", "contact_rhs", "energy", "contact_energy", "rest_energy", "guards", "uplift_guards",
-             "impact_admissibility", "return_estimate", "angular_momentum")
-    kernel_roles = ("rocking_rhs", "contact_rhs", "rocking_energy", "contact_energy", "rest_energy",
-                    "rocking_guards", "contact_guards", "admissibility", "return_estimate", "angular_momentum")
+    roles = (
+        "rhs",
+        "contact_rhs",
+        "energy",
+        "contact_energy",
+        "rest_energy",
+        "guards",
+        "uplift_guards",
+        "impact_admissibility",
+        "return_estimate",
+        "angular_momentum",
+    )
+    kernel_roles = (
+        "rocking_rhs",
+        "contact_rhs",
+        "rocking_energy",
+        "contact_energy",
+        "rest_energy",
+        "rocking_guards",
+        "contact_guards",
+        "admissibility",
+        "return_estimate",
+        "angular_momentum",
+    )
     spec = ModelSpec(
-        name, dm.model.title or f"the user-defined model {dm.model.name}", tuple(str(e) for e in dm.state), x_in.doc,
-        n, tuple(str(e) for e in dm.params), p_in.doc,
+        name,
+        dm.model.title or f"the user-defined model {dm.model.name}",
+        tuple(str(e) for e in dm.state),
+        x_in.doc,
+        n,
+        tuple(str(e) for e in dm.params),
+        p_in.doc,
         kernels={role: f"{name}_{kernel}" for role, kernel in zip(kernel_roles, roles)},
-        contact_guards=UPLIFT_GUARDS, rocking_guards=guards, impact=impact,
-        full_contact_laws=("sticking",), contact_map=f"{name}_impact_sticking",
-        energy_terms=("kinetic", "gravitational", "elastic"))
+        contact_guards=UPLIFT_GUARDS,
+        rocking_guards=guards,
+        impact=impact,
+        full_contact_laws=("sticking",),
+        contact_map=f"{name}_impact_sticking",
+        energy_terms=("kinetic", "gravitational", "elastic"),
+    )
     return tuple(fns), spec
 
 
@@ -669,8 +884,13 @@ def _point_mass_return_estimate(derive_housner, return_estimate):
 def definition_digest(model: RockingModel) -> str:
     """A digest of a model's definition [hex str] (names, kinds, dimensions and expressions)."""
     h = hashlib.sha256()
-    parts = [model.name, model.title, str(_sym(model.half_width)), sp.srepr(_sym(model.potential)),
-             sp.srepr(_sym(model.dissipation))]
+    parts = [
+        model.name,
+        model.title,
+        str(_sym(model.half_width)),
+        sp.srepr(_sym(model.potential)),
+        sp.srepr(_sym(model.dissipation)),
+    ]
     parts += [f"{c.symbol}:{c.kind}:{c.rate}" for c in model.coordinates]
     parts += [f"{p.symbol}:{p.exponents}" for p in model.parameters]
     parts += [sp.srepr(_sym(getattr(b, a))) for b in model.bodies for a in ("mass", "x", "y", "inertia", "angle")]

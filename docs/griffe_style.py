@@ -27,9 +27,27 @@ import re
 import griffe
 
 #: Modules already in standard numpydoc: their docstrings are not rewritten.
-NUMPYDOC_MODULES = (*(f"rocking.{name}" for name in (
-    "structures", "excitations", "wavelet", "intensity", "records", "fitting", "probability", "scaling",
-    "history", "caches", "paper", "demo", "derive")), "derive")  # derive/ as installed, and as a folder
+NUMPYDOC_MODULES = (
+    *(
+        f"rocking.{name}"
+        for name in (
+            "structures",
+            "excitations",
+            "wavelet",
+            "intensity",
+            "records",
+            "fitting",
+            "probability",
+            "scaling",
+            "history",
+            "caches",
+            "paper",
+            "demo",
+            "derive",
+        )
+    ),
+    "derive",
+)  # derive/ as installed, and as a folder
 
 _SECTIONS = {"parameters", "other parameters", "attributes"}
 _ITEM = re.compile(r"^(?P<name>[A-Za-z_*][\w*]*(?:\s*,\s*[A-Za-z_*][\w*]*)*(?: \[[^\]]*\])?) : (?P<desc>.*)$")
@@ -79,7 +97,7 @@ def rewrite(text):
             continue
         m = _ITEM.match(line)
         if section in _SECTIONS and not m and not line.startswith(" ") and out and not out[-1].strip():
-            out += ["Notes", "-----"]          # prose after the items: numpydoc needs a heading
+            out += ["Notes", "-----"]  # prose after the items: numpydoc needs a heading
             section = "notes"
         if m and section in _SECTIONS:
             out += [m["name"], "    " + m["desc"]]

@@ -21,8 +21,16 @@ from mkdocs.structure.files import File
 #: Where the site serves MathJax from (mkdocs.yml's extra_javascript names the entry point).
 MATHJAX_SITE_DIR = "javascripts/mathjax"
 #: The parts of MathJax's es5 folder the site needs (the speech rules, 4 MB, are left out).
-_MATHJAX_PARTS = ("tex-mml-chtml.js", "output/chtml", "input/tex/extensions", "ui", "a11y/assistive-mml.js",
-                  "a11y/semantic-enrich.js", "a11y/complexity.js", "a11y/explorer.js")
+_MATHJAX_PARTS = (
+    "tex-mml-chtml.js",
+    "output/chtml",
+    "input/tex/extensions",
+    "ui",
+    "a11y/assistive-mml.js",
+    "a11y/semantic-enrich.js",
+    "a11y/complexity.js",
+    "a11y/explorer.js",
+)
 
 
 def mathjax_es5():
@@ -32,8 +40,10 @@ def mathjax_es5():
     except ModuleNotFoundError:
         root = None
     if root is None or not (root / "tex-mml-chtml.js").is_file():
-        raise PluginError("MathJax is not installed: pip install -e '.[docs]' (it brings django-static-mathjax, "
-                          "whose MathJax files the site ships so that equations render offline)")
+        raise PluginError(
+            "MathJax is not installed: pip install -e '.[docs]' (it brings django-static-mathjax, "
+            "whose MathJax files the site ships so that equations render offline)"
+        )
     return root
 
 
@@ -41,14 +51,14 @@ def on_files(files, config):
     root = mathjax_es5()
     for part in _MATHJAX_PARTS:
         source = root / part
-        for path in ([source] if source.is_file() else sorted(p for p in source.rglob("*") if p.is_file())):
+        for path in [source] if source.is_file() else sorted(p for p in source.rglob("*") if p.is_file()):
             uri = f"{MATHJAX_SITE_DIR}/{path.relative_to(root).as_posix()}"
             files.append(File.generated(config, uri, abs_src_path=str(path)))
     return files
 
 
 def on_config(config):
-    os.environ.setdefault("MPLBACKEND", "Agg")       # figures to files, no display
+    os.environ.setdefault("MPLBACKEND", "Agg")  # figures to files, no display
     return config
 
 

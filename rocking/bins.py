@@ -11,8 +11,18 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["GAMMA_BINS", "PHI_BINS", "PHI_RANGE", "PulseBin", "BINS", "BIN_NAMES", "get_bin", "wavelet_shape",
-           "pulse_bin", "reduce_phase"]
+__all__ = [
+    "GAMMA_BINS",
+    "PHI_BINS",
+    "PHI_RANGE",
+    "PulseBin",
+    "BINS",
+    "BIN_NAMES",
+    "get_bin",
+    "wavelet_shape",
+    "pulse_bin",
+    "reduce_phase",
+]
 
 #: gamma ranges of bins 1..5 (Table 3, footnote a): [lo, hi), the last one closed.
 GAMMA_BINS = ((0.75, 1.25), (1.25, 1.75), (1.75, 2.25), (2.25, 2.75), (2.75, 4.0))
@@ -45,8 +55,9 @@ class PulseBin:
 
 
 #: The 20 bins 1A ... 5D, gamma (number) major.
-BINS = tuple(PulseBin(f"{i + 1}{letter}", g, f)
-             for i, g in enumerate(GAMMA_BINS) for letter, f in zip("ABCD", PHI_BINS))
+BINS = tuple(
+    PulseBin(f"{i + 1}{letter}", g, f) for i, g in enumerate(GAMMA_BINS) for letter, f in zip("ABCD", PHI_BINS)
+)
 BIN_NAMES = tuple(b.name for b in BINS)
 _BY_NAME = {b.name: b for b in BINS}
 
@@ -76,7 +87,7 @@ def wavelet_shape(shape: str | tuple[float, float]) -> tuple[float, float]:
 def reduce_phase(A: float, phi: float) -> tuple[float, float]:
     """(A [m/s], phi [rad]) with phi in [-pi/8, 7 pi/8): phi + pi with -A is the same pulse."""
     lo = PHI_RANGE[0]
-    phi = (phi - lo) % (2 * math.pi) + lo                      # [-pi/8, 15 pi/8)
+    phi = (phi - lo) % (2 * math.pi) + lo  # [-pi/8, 15 pi/8)
     if phi >= PHI_RANGE[1]:
         A, phi = -A, phi - math.pi
     return A, phi
@@ -88,7 +99,13 @@ def pulse_bin(gamma: float, phi: float) -> str | None:
     phi is first brought into [-pi/8, 7 pi/8) modulo pi (a sign change of A).
     """
     phi = reduce_phase(1.0, phi)[1]
-    number = next((k + 1 for k, (lo, hi) in enumerate(GAMMA_BINS)
-                   if lo <= gamma < hi or (k == len(GAMMA_BINS) - 1 and gamma == hi)), None)
+    number = next(
+        (
+            k + 1
+            for k, (lo, hi) in enumerate(GAMMA_BINS)
+            if lo <= gamma < hi or (k == len(GAMMA_BINS) - 1 and gamma == hi)
+        ),
+        None,
+    )
     letter = next(("ABCD"[k] for k, (lo, hi) in enumerate(PHI_BINS) if lo <= phi < hi), None)
     return None if number is None or letter is None else f"{number}{letter}"

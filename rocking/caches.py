@@ -128,11 +128,18 @@ def cache_info(root: str | Path | None = None) -> dict[str, Any]:
             n_files, n_bytes = _tree_size(child)
         else:
             n_files, n_bytes = 1, (child.lstat().st_size if child.is_file() and not child.is_symlink() else 0)
-        entry: dict[str, Any] = {"name": child.name, "kind": CACHE_KINDS.get(child.name, "not made by rocking"),
-                 "files": n_files, "bytes": n_bytes}
+        entry: dict[str, Any] = {
+            "name": child.name,
+            "kind": CACHE_KINDS.get(child.name, "not made by rocking"),
+            "files": n_files,
+            "bytes": n_bytes,
+        }
         if child.name == "engine" and child.is_dir():
-            entry["builds"] = [{"key": build.name, "compiler": _read_text(build / "compiler.txt")}
-                               for build in sorted(child.iterdir()) if build.is_dir()]
+            entry["builds"] = [
+                {"key": build.name, "compiler": _read_text(build / "compiler.txt")}
+                for build in sorted(child.iterdir())
+                if build.is_dir()
+            ]
         out["entries"].append(entry)
         out["total_bytes"] += n_bytes
     return out
@@ -146,8 +153,7 @@ def _read_text(path: Path, limit: int = 200) -> str:
         return ""
 
 
-def clear_cache(kinds: list[str] | tuple[str, ...] | None = None,
-                root: str | Path | None = None) -> tuple[int, int]:
+def clear_cache(kinds: list[str] | tuple[str, ...] | None = None, root: str | Path | None = None) -> tuple[int, int]:
     """Delete the caches of the given kinds.
 
     Only the folders rocking makes are removed, never anything else under the root (it may be

@@ -33,8 +33,14 @@ if TYPE_CHECKING:
 
     from .fitting import WaveletFit
 
-__all__ = ["RankCorrelation", "kendall_table", "RecordWaveletSpectra", "record_wavelet_spectra",
-           "DEFAULT_OMEGA_N_OVER_P", "TABLE2_IMS"]
+__all__ = [
+    "RankCorrelation",
+    "kendall_table",
+    "RecordWaveletSpectra",
+    "record_wavelet_spectra",
+    "DEFAULT_OMEGA_N_OVER_P",
+    "TABLE2_IMS",
+]
 
 #: omega_n/p of the dimensionless spectra [-]: 2 to 30 (covers the paper's 4, 10 and 24), steps of 0.5.
 DEFAULT_OMEGA_N_OVER_P = np.linspace(2.0, 30.0, 57)
@@ -43,6 +49,7 @@ TABLE2_IMS = ("pga_g", "a_rms_g", "miv", "pgv", "tm", "tvs", "tp")
 
 
 # ---- Kendall's tau (Table 2) ------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class RankCorrelation:
@@ -54,8 +61,12 @@ class RankCorrelation:
     n: int
 
 
-def kendall_table(records: Sequence[Record | Mapping[str, float]], sdm_values: ArrayLike,
-                  ims: Sequence[str] | None = None, **im_options: Any) -> dict[str, RankCorrelation]:
+def kendall_table(
+    records: Sequence[Record | Mapping[str, float]],
+    sdm_values: ArrayLike,
+    ims: Sequence[str] | None = None,
+    **im_options: Any,
+) -> dict[str, RankCorrelation]:
     """Kendall's rank correlation between each intensity measure and the SDM over a set of records
     (the bottom lines of Table 2).
 
@@ -100,20 +111,23 @@ def kendall_table(records: Sequence[Record | Mapping[str, float]], sdm_values: A
     for name in ims:
         missing = [k for k, row in enumerate(table) if name not in row]
         if missing:
-            raise ValueError(f"kendall_table: no intensity measure {name!r} for record {missing[0]}; "
-                             f"known: {sorted(table[missing[0]])}")
+            raise ValueError(
+                f"kendall_table: no intensity measure {name!r} for record {missing[0]}; "
+                f"known: {sorted(table[missing[0]])}"
+            )
         values = np.array([row[name] for row in table], dtype=float)
         if np.all(values == values[0]):
             out[name] = RankCorrelation(math.nan, math.nan, len(values))
             continue
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)   # a constant SDM: scipy warns and gives NaN
+            warnings.simplefilter("ignore", RuntimeWarning)  # a constant SDM: scipy warns and gives NaN
             res = kendalltau(values, sdm)
         out[name] = RankCorrelation(float(res.statistic), float(res.pvalue), len(values))
     return out
 
 
 # ---- scaled record against its wavelet (Figs. 7-9) -------------------------------------------------
+
 
 @dataclass(frozen=True)
 class RecordWaveletSpectra:
@@ -159,16 +173,28 @@ class RecordWaveletSpectra:
         dims = ("target", "omega_n_over_p")
         w, a = np.array(self.targets, dtype=float).T
         return xr.Dataset(
-            {"record_theta_max_over_alpha": (dims, self.record, {"units": "1"}),
-             "wavelet_theta_max_over_alpha": (dims, self.wavelet, {"units": "1"}),
-             "record_overturned": (dims, self.record_overturned),
-             "wavelet_overturned": (dims, self.wavelet_overturned)},
-            coords={"omega_n_over_p": ("omega_n_over_p", self.omega_n_over_p, {"units": "1"}),
-                    "omega_over_p": ("target", w, {"units": "1"}), "amplitude": ("target", a, {"units": "1"}),
-                    "p": ("target", [s.p for s in self.scaled], {"units": "rad/s"}),
-                    "factor": ("target", [s.factor for s in self.scaled], {"units": "1"})},
-            attrs=dict(gamma=self.gamma, phi=self.phi, alpha=self.alpha, zeta=self.zeta, impact=self.impact.name,
-                       record=self.scaled[0].record.name if self.scaled else ""))
+            {
+                "record_theta_max_over_alpha": (dims, self.record, {"units": "1"}),
+                "wavelet_theta_max_over_alpha": (dims, self.wavelet, {"units": "1"}),
+                "record_overturned": (dims, self.record_overturned),
+                "wavelet_overturned": (dims, self.wavelet_overturned),
+            },
+            coords={
+                "omega_n_over_p": ("omega_n_over_p", self.omega_n_over_p, {"units": "1"}),
+                "omega_over_p": ("target", w, {"units": "1"}),
+                "amplitude": ("target", a, {"units": "1"}),
+                "p": ("target", [s.p for s in self.scaled], {"units": "rad/s"}),
+                "factor": ("target", [s.factor for s in self.scaled], {"units": "1"}),
+            },
+            attrs=dict(
+                gamma=self.gamma,
+                phi=self.phi,
+                alpha=self.alpha,
+                zeta=self.zeta,
+                impact=self.impact.name,
+                record=self.scaled[0].record.name if self.scaled else "",
+            ),
+        )
 
     def plot(self, path: str | Path | None = None, *, title: str | None = None) -> Figure:
         """Draw the spectra in the style of Figs. 7-9 (see :func:`rocking.plots.spectra.plot_record_wavelet_spectra`)."""
@@ -177,12 +203,21 @@ class RecordWaveletSpectra:
         return plot_record_wavelet_spectra(self, path, title=title)
 
 
-def record_wavelet_spectra(record: Record, targets: Sequence[tuple[float, float]], *, alpha: float = PAPER_ALPHA,
-                           zeta: float = PAPER_ZETA, omega_n_over_p: ArrayLike = DEFAULT_OMEGA_N_OVER_P,
-                           fit: WaveletFit | None = None, shape: tuple[float, float] | None = None,
-                           impact: ImpactLaw | str = "rigid", g: float = G, p_max: float | None = None,
-                           options: IntegratorOptions | None = None,
-                           execution: Execution | None = None) -> RecordWaveletSpectra:
+def record_wavelet_spectra(
+    record: Record,
+    targets: Sequence[tuple[float, float]],
+    *,
+    alpha: float = PAPER_ALPHA,
+    zeta: float = PAPER_ZETA,
+    omega_n_over_p: ArrayLike = DEFAULT_OMEGA_N_OVER_P,
+    fit: WaveletFit | None = None,
+    shape: tuple[float, float] | None = None,
+    impact: ImpactLaw | str = "rigid",
+    g: float = G,
+    p_max: float | None = None,
+    options: IntegratorOptions | None = None,
+    execution: Execution | None = None,
+) -> RecordWaveletSpectra:
     """Dimensionless rocking spectra of `record`, scaled to each target intensity, and of the M&P
     wavelet with the same groups (the paper's Figs. 7-9).
 
@@ -230,25 +265,50 @@ def record_wavelet_spectra(record: Record, targets: Sequence[tuple[float, float]
     gamma, phi = (fit.gamma, fit.phi) if shape is None else (float(shape[0]), float(shape[1]))
     run = _small_chunks(execution)
     rows = []
-    for omega_over_p, amplitude in targets:     # one compiled sweep per target (each its own scaled record)
-        scaled = scale_record(record, omega_over_p=omega_over_p, amplitude=amplitude, alpha=alpha, fit=fit,
-                              g=g, p_max=p_max)
-        rec = sweep.run_sweep(sweep.excitation_cases(scaled.record, p=scaled.p, alpha=alpha, omega_n_over_p=grid,
-                                                     g=g, zeta=zeta, impact=impact,
-                                                     options=options),
-                              run, description=f"{record.name} at omega/p = {omega_over_p:g}, "
-                                               f"A p/(g tan alpha) = {amplitude:g}")
-        coords = dict(omega_n_over_p=grid, omega_over_p=omega_over_p,
-                      amplitude=math.copysign(amplitude, fit.A), gamma=gamma, phi=phi)
-        wav = sweep.run_sweep(sweep.wavelet_cases(coords, alpha=alpha, zeta=zeta, impact=impact, options=options),
-                              run,
-                              description=f"wavelet at omega/p = {omega_over_p:g}")
+    for omega_over_p, amplitude in targets:  # one compiled sweep per target (each its own scaled record)
+        scaled = scale_record(
+            record, omega_over_p=omega_over_p, amplitude=amplitude, alpha=alpha, fit=fit, g=g, p_max=p_max
+        )
+        rec = sweep.run_sweep(
+            sweep.excitation_cases(
+                scaled.record,
+                p=scaled.p,
+                alpha=alpha,
+                omega_n_over_p=grid,
+                g=g,
+                zeta=zeta,
+                impact=impact,
+                options=options,
+            ),
+            run,
+            description=f"{record.name} at omega/p = {omega_over_p:g}, A p/(g tan alpha) = {amplitude:g}",
+        )
+        coords = dict(
+            omega_n_over_p=grid,
+            omega_over_p=omega_over_p,
+            amplitude=math.copysign(amplitude, fit.A),
+            gamma=gamma,
+            phi=phi,
+        )
+        wav = sweep.run_sweep(
+            sweep.wavelet_cases(coords, alpha=alpha, zeta=zeta, impact=impact, options=options),
+            run,
+            description=f"wavelet at omega/p = {omega_over_p:g}",
+        )
         rows.append((scaled, rec, wav))
     field = lambda results, name: np.array([r.field(name) for r in results])  # noqa: E731
     recs, wavs = [r[1] for r in rows], [r[2] for r in rows]
     return RecordWaveletSpectra(
-        omega_n_over_p=grid, targets=targets,
-        record=field(recs, "theta_max") / alpha, wavelet=field(wavs, "theta_max") / alpha,
-        record_overturned=field(recs, "overturned") == 1, wavelet_overturned=field(wavs, "overturned") == 1,
-        scaled=tuple(r[0] for r in rows), gamma=gamma, phi=phi, alpha=float(alpha), zeta=float(zeta),
-        impact=impact)
+        omega_n_over_p=grid,
+        targets=targets,
+        record=field(recs, "theta_max") / alpha,
+        wavelet=field(wavs, "theta_max") / alpha,
+        record_overturned=field(recs, "overturned") == 1,
+        wavelet_overturned=field(wavs, "overturned") == 1,
+        scaled=tuple(r[0] for r in rows),
+        gamma=gamma,
+        phi=phi,
+        alpha=float(alpha),
+        zeta=float(zeta),
+        impact=impact,
+    )

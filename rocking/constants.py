@@ -5,8 +5,19 @@ Each is defined here once; the modules import it rather than retype it.
 
 from __future__ import annotations
 
-__all__ = ["G", "PAPER_P", "PAPER_ALPHA", "PAPER_OMEGA_N", "PAPER_OMEGA_N_OVER_P", "PAPER_ZETA", "DEFAULT_ZETA",
-           "PAPER_PULSE", "A_MAX", "SDM_OMEGA_N0", "SDM_OMEGA_NF"]
+__all__ = [
+    "G",
+    "PAPER_P",
+    "PAPER_ALPHA",
+    "PAPER_OMEGA_N",
+    "PAPER_OMEGA_N_OVER_P",
+    "PAPER_ZETA",
+    "DEFAULT_ZETA",
+    "PAPER_PULSE",
+    "A_MAX",
+    "SDM_OMEGA_N0",
+    "SDM_OMEGA_NF",
+]
 
 #: Standard gravitational acceleration [m/s^2].
 G = 9.81

@@ -72,8 +72,10 @@ def check_derivation() -> tuple[bool, str]:
     key = derivation_check_key()
     marker = _marker(key)
     if marker.is_file():
-        return True, (f"derivation check: generated/ matches derive/ ({len(generated.BUILDERS)} functions; "
-                      f"passed before with these sources and versions, not redone)")
+        return True, (
+            f"derivation check: generated/ matches derive/ ({len(generated.BUILDERS)} functions; "
+            f"passed before with these sources and versions, not redone)"
+        )
     _say("derivation check: regenerating generated/ from derive/ to compare (10-15 s) ...")
     start = time.perf_counter()
     stale = codegen.stale_files(Path(generated.__file__).parent)
@@ -82,10 +84,12 @@ def check_derivation() -> tuple[bool, str]:
     try:
         marker.parent.mkdir(parents=True, exist_ok=True)
         marker.write_text(f"passed {time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}\n")
-    except OSError as exc:                        # a read-only cache only costs the next run the check
+    except OSError as exc:  # a read-only cache only costs the next run the check
         print(f"note: cannot remember the check in {marker.parent} ({exc.strerror})", file=sys.stderr)
-    return True, (f"derivation check: generated/ matches derive/ ({len(generated.BUILDERS)} functions, "
-                  f"{time.perf_counter() - start:.1f} s)")
+    return True, (
+        f"derivation check: generated/ matches derive/ ({len(generated.BUILDERS)} functions, "
+        f"{time.perf_counter() - start:.1f} s)"
+    )
 
 
 def run(out_dir: str | Path = Path("rocking-demo")) -> int:
@@ -109,11 +113,14 @@ def run(out_dir: str | Path = Path("rocking-demo")) -> int:
     _say(message)
     if not passed:
         return 1
-    structure = FlexibleStructure.from_dimensionless(p=PAPER_P, alpha=PAPER_ALPHA, omega_n_over_p=PAPER_OMEGA_N_OVER_P,
-                                                     zeta=PAPER_ZETA)
+    structure = FlexibleStructure.from_dimensionless(
+        p=PAPER_P, alpha=PAPER_ALPHA, omega_n_over_p=PAPER_OMEGA_N_OVER_P, zeta=PAPER_ZETA
+    )
     pulse = MPWavelet.from_groups(structure, **PAPER_PULSE)
-    _say(f"structure: H = {structure.H:.3f} m, B = {structure.B:.3f} m, omega_n = {structure.omega_n:g} rad/s, "
-         f"zeta = {structure.zeta:g} (p = {structure.p:g} rad/s, alpha = {structure.alpha:g} rad)")
+    _say(
+        f"structure: H = {structure.H:.3f} m, B = {structure.B:.3f} m, omega_n = {structure.omega_n:g} rad/s, "
+        f"zeta = {structure.zeta:g} (p = {structure.p:g} rad/s, alpha = {structure.alpha:g} rad)"
+    )
     _say(f"excitation: M&P wavelet A = {pulse.A:.4f} m/s, omega = {pulse.omega:g} rad/s, gamma = 1, phi = 0")
     _say("simulating ...")
     start = time.perf_counter()

@@ -135,8 +135,7 @@ class EquivalentComparison:
         for name in ("theta", "base_shear", "top_acceleration", "top_displacement"):
             full = float(np.abs(getattr(self, f"{name}_full")).max())
             equivalent = float(np.abs(getattr(self, f"{name}_equivalent")).max())
-            out[name] = {"full": full, "equivalent": equivalent,
-                         "ratio": equivalent / full if full > 0 else math.nan}
+            out[name] = {"full": full, "equivalent": equivalent, "ratio": equivalent / full if full > 0 else math.nan}
         return out
 
     def to_dataset(self) -> xr.Dataset:
@@ -144,18 +143,34 @@ class EquivalentComparison:
         theta [rad], base_shear [N], top_acceleration [m/s^2], top_displacement [m] against t [s]."""
         import xarray as xr
 
-        variables = {"theta": ("rad", "rocking angle"), "base_shear": ("N", "base shear"),
-                     "top_acceleration": ("m/s^2", "horizontal absolute acceleration of the top mass"),
-                     "top_displacement": ("m", "deformation u of the top mass")}
-        data = {name: (("model", "t"), np.vstack([getattr(self, f"{name}_full"), getattr(self, f"{name}_equivalent")]),
-                       {"units": unit, "long_name": long_name}) for name, (unit, long_name) in variables.items()}
+        variables = {
+            "theta": ("rad", "rocking angle"),
+            "base_shear": ("N", "base shear"),
+            "top_acceleration": ("m/s^2", "horizontal absolute acceleration of the top mass"),
+            "top_displacement": ("m", "deformation u of the top mass"),
+        }
+        data = {
+            name: (
+                ("model", "t"),
+                np.vstack([getattr(self, f"{name}_full"), getattr(self, f"{name}_equivalent")]),
+                {"units": unit, "long_name": long_name},
+            )
+            for name, (unit, long_name) in variables.items()
+        }
         m = self.model
-        attrs = {"title": "full and equivalent model of a multi-mass rocking structure",
-                 "structure": repr(m.structure), "excitation": repr(self.full.excitation),
-                 "impact_law": self.full.impact_law, "rocking_oscillator": repr(m.rocking),
-                 "effective_masses": np.asarray(m.effective_masses), "effective_masses_units": "kg",
-                 "effective_height": m.effective_height, "effective_height_units": "m",
-                 "effective_half_width": m.effective_half_width, "effective_half_width_units": "m"}
+        attrs = {
+            "title": "full and equivalent model of a multi-mass rocking structure",
+            "structure": repr(m.structure),
+            "excitation": repr(self.full.excitation),
+            "impact_law": self.full.impact_law,
+            "rocking_oscillator": repr(m.rocking),
+            "effective_masses": np.asarray(m.effective_masses),
+            "effective_masses_units": "kg",
+            "effective_height": m.effective_height,
+            "effective_height_units": "m",
+            "effective_half_width": m.effective_half_width,
+            "effective_half_width_units": "m",
+        }
         coords = {"t": ("t", self.t, {"units": "s", "long_name": "time"}), "model": ["full", "equivalent"]}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -171,9 +186,11 @@ class EquivalentComparison:
         axes = axes[:, 0]
         axes[0].plot(self.t, self.full.ground_acceleration / g, color="0.3", lw=0.7)
         axes[0].set_ylabel(r"$\ddot u_g$ [g]")
-        rows = ((r"$\theta/\alpha$", self.theta_full / s.alpha, self.theta_equivalent / s.alpha),
-                (r"$V/(Mg)$", self.base_shear_full / weight, self.base_shear_equivalent / weight),
-                (r"$\ddot X_n$ [g]", self.top_acceleration_full / g, self.top_acceleration_equivalent / g))
+        rows = (
+            (r"$\theta/\alpha$", self.theta_full / s.alpha, self.theta_equivalent / s.alpha),
+            (r"$V/(Mg)$", self.base_shear_full / weight, self.base_shear_equivalent / weight),
+            (r"$\ddot X_n$ [g]", self.top_acceleration_full / g, self.top_acceleration_equivalent / g),
+        )
         for ax, (label, full, equivalent) in zip(axes[1:], rows):
             ax.plot(self.t, full, color="C0", lw=1.0, label="full model")
             ax.plot(self.t, equivalent, color="C1", lw=1.0, ls="--", label="equivalent model")
@@ -187,9 +204,15 @@ class EquivalentComparison:
         return fig
 
 
-def compare_equivalent(structure: MultiMassStructure, excitation: Excitation | Record, *, t_end: float | None = None,
-                       impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
-                       t_eval: ArrayLike | None = None) -> EquivalentComparison:
+def compare_equivalent(
+    structure: MultiMassStructure,
+    excitation: Excitation | Record,
+    *,
+    t_end: float | None = None,
+    impact: ImpactLaw | str = "rigid",
+    options: IntegratorOptions | None = None,
+    t_eval: ArrayLike | None = None,
+) -> EquivalentComparison:
     """Simulate ``structure`` and its equivalent model under the same excitation and impact law.
 
     Parameters
@@ -220,8 +243,9 @@ def compare_equivalent(structure: MultiMassStructure, excitation: Excitation | R
     full = simulate(structure, excitation, t_end=t_end, impact=impact, options=options, t_eval=t_eval)
     t_out, t_last = full.t, float(full.t[-1])
     rocker = simulate(model.rocking, excitation, impact=impact, t_eval=t_out, t_end=t_last, options=options)
-    higher = [simulate(oscillator, excitation, t_eval=t_out, t_end=t_last, options=options)
-              for oscillator in model.higher]
+    higher = [
+        simulate(oscillator, excitation, t_eval=t_out, t_end=t_last, options=options) for oscillator in model.higher
+    ]
     n = min(len(full.t), len(rocker.t))  # a run that overturns ends there: compare up to it
     gamma, phi_top, masses = model.participation, model.top_shape, model.effective_masses
     res = rocker.resultants
@@ -229,18 +253,37 @@ def compare_equivalent(structure: MultiMassStructure, excitation: Excitation | R
     # the first mode's part of the top mass: u_n = phi_n1 Gamma_1 u at h_n on the rocking base
     factor = phi_top[0] * gamma[0]
     top_u = factor * rocker.u[:n]
-    top_acc, _ = mass_accelerations(top_u, factor * rocker.u_dot[:n], factor * res.u_ddot[0, :n], rocker.theta[:n],
-                                    rocker.theta_dot[:n], res.theta_ddot[:n], rocker.phase[:n].astype(float),
-                                    structure.B, structure.heights[-1], rocker.ground_acceleration[:n])
+    top_acc, _ = mass_accelerations(
+        top_u,
+        factor * rocker.u_dot[:n],
+        factor * res.u_ddot[0, :n],
+        rocker.theta[:n],
+        rocker.theta_dot[:n],
+        res.theta_ddot[:n],
+        rocker.phase[:n].astype(float),
+        structure.B,
+        structure.heights[-1],
+        rocker.ground_acceleration[:n],
+    )
     for j, r in enumerate(higher, start=1):
         oscillator = model.higher[j - 1]
-        base_shear = base_shear + masses[j] * (oscillator.omega_n**2 * r.u[:n]
-                                               + 2 * oscillator.zeta * oscillator.omega_n * r.u_dot[:n])
+        base_shear = base_shear + masses[j] * (
+            oscillator.omega_n**2 * r.u[:n] + 2 * oscillator.zeta * oscillator.omega_n * r.u_dot[:n]
+        )
         top_u = top_u + phi_top[j] * gamma[j] * r.u[:n]
         top_acc = top_acc + phi_top[j] * gamma[j] * r.resultants.u_ddot[0, :n]
     return EquivalentComparison(
-        t=full.t[:n], theta_full=full.theta[:n], theta_equivalent=rocker.theta[:n],
-        base_shear_full=full.base_shear[:n], base_shear_equivalent=base_shear,
-        top_acceleration_full=full.top_acceleration[:n], top_acceleration_equivalent=top_acc,
-        top_displacement_full=np.atleast_2d(full.u)[-1, :n], top_displacement_equivalent=top_u,
-        full=full, rocking=rocker, higher=higher, model=model)
+        t=full.t[:n],
+        theta_full=full.theta[:n],
+        theta_equivalent=rocker.theta[:n],
+        base_shear_full=full.base_shear[:n],
+        base_shear_equivalent=base_shear,
+        top_acceleration_full=full.top_acceleration[:n],
+        top_acceleration_equivalent=top_acc,
+        top_displacement_full=np.atleast_2d(full.u)[-1, :n],
+        top_displacement_equivalent=top_u,
+        full=full,
+        rocking=rocker,
+        higher=higher,
+        model=model,
+    )

@@ -63,7 +63,6 @@ class Excitation:
         raise NotImplementedError
 
 
-
 def as_excitation(excitation: Any) -> Excitation:
     """An excitation for the engine, from an Excitation or a Record.
 
@@ -87,8 +86,9 @@ def as_excitation(excitation: Any) -> Excitation:
         return excitation
     if hasattr(excitation, "as_ground_acceleration"):
         return excitation.as_ground_acceleration()
-    raise ValueError(f"excitation must be an Excitation (rocking.excitations) or a Record, "
-                     f"got {type(excitation).__name__}")
+    raise ValueError(
+        f"excitation must be an Excitation (rocking.excitations) or a Record, got {type(excitation).__name__}"
+    )
 
 
 class GroundAcceleration(Excitation):
@@ -108,23 +108,26 @@ class GroundAcceleration(Excitation):
         t = np.asarray(t, dtype=float)
         a = np.asarray(a, dtype=float)
         if t.ndim != 1 or a.ndim != 1 or len(t) != len(a):
-            raise ValueError(f"GroundAcceleration: t and a must be 1-D arrays of one length, "
-                             f"got shapes {t.shape} and {a.shape}")
+            raise ValueError(
+                f"GroundAcceleration: t and a must be 1-D arrays of one length, got shapes {t.shape} and {a.shape}"
+            )
         if len(t) < 2:
             raise ValueError("GroundAcceleration: needs at least two samples")
         bad = np.flatnonzero(~np.isfinite(t) | ~np.isfinite(a))
         if bad.size:
-            raise ValueError(f"GroundAcceleration: non-finite value at sample {bad[0]} "
-                             f"(t = {t[bad[0]]!r}, a = {a[bad[0]]!r})")
+            raise ValueError(
+                f"GroundAcceleration: non-finite value at sample {bad[0]} (t = {t[bad[0]]!r}, a = {a[bad[0]]!r})"
+            )
         dt = np.diff(t)
         if np.any(dt <= 0):
             k = int(np.flatnonzero(dt <= 0)[0])
-            raise ValueError(f"GroundAcceleration: t must increase, but t[{k + 1}] = {t[k + 1]!r} "
-                             f"<= t[{k}] = {t[k]!r}")
+            raise ValueError(f"GroundAcceleration: t must increase, but t[{k + 1}] = {t[k + 1]!r} <= t[{k}] = {t[k]!r}")
         step = (t[-1] - t[0]) / (len(t) - 1)
         if np.max(np.abs(dt - step)) > 1e-6 * step:
-            raise ValueError("GroundAcceleration: t must be uniformly spaced (the engine steps from "
-                             "sample to sample); resample the record, e.g. with numpy.interp")
+            raise ValueError(
+                "GroundAcceleration: t must be uniformly spaced (the engine steps from "
+                "sample to sample); resample the record, e.g. with numpy.interp"
+            )
         self.t, self.a, self.name, self.dt = t, a, name, step
 
     def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
@@ -169,8 +172,15 @@ class MPWavelet(Excitation):
         wavelet.validate_mp(self.A, self.omega, self.gamma, self.phi, self.t0)
 
     @classmethod
-    def from_groups(cls, structure: Any, omega_over_p: float, strength: float, gamma: float = 1.0, phi: float = 0.0,
-                    t0: float | None = None) -> MPWavelet:
+    def from_groups(
+        cls,
+        structure: Any,
+        omega_over_p: float,
+        strength: float,
+        gamma: float = 1.0,
+        phi: float = 0.0,
+        t0: float | None = None,
+    ) -> MPWavelet:
         """The wavelet of the dimensionless groups of the paper's maps for ``structure``.
 
         Parameters
@@ -190,8 +200,9 @@ class MPWavelet(Excitation):
         """
         p, alpha, g = (getattr(structure, name, None) for name in ("p", "alpha", "g"))
         if p is None or alpha is None or g is None:
-            raise ValueError(f"MPWavelet.from_groups needs a rocking structure (with p, alpha and g), "
-                             f"got {type(structure).__name__}")
+            raise ValueError(
+                f"MPWavelet.from_groups needs a rocking structure (with p, alpha and g), got {type(structure).__name__}"
+            )
         A, omega = strength * g * math.tan(alpha) / p, omega_over_p * p
         return cls(A, omega, gamma, phi) if t0 is None else cls(A, omega, gamma, phi, t0)
 
@@ -328,4 +339,3 @@ class RectangularPulse(Excitation):
     def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
         t = np.asarray(t, dtype=float)
         return np.where((t >= 0) & (t < self.duration), self.amplitude, 0.0)
-

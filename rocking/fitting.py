@@ -23,7 +23,7 @@ __all__ = ["WaveletFit", "fit_wavelet", "fit_velocity", "quality_of_fit"]
 
 _GRID_GAMMA = np.arange(1.0, 4.01, 0.5)
 _GRID_OMEGA_FACTOR = np.array([0.7, 1.0, 1.4])
-_GRID_T0_SHIFT = np.linspace(-0.75, 0.75, 13)        # [T_p]
+_GRID_T0_SHIFT = np.linspace(-0.75, 0.75, 13)  # [T_p]
 
 
 @dataclass(frozen=True)
@@ -101,8 +101,9 @@ class WaveletFit:
         return d
 
 
-def quality_of_fit(t: NDArray[np.float64], v: NDArray[np.float64], A: float, omega: float, gamma: float,
-                   phi: float, t0: float) -> tuple[float, float]:
+def quality_of_fit(
+    t: NDArray[np.float64], v: NDArray[np.float64], A: float, omega: float, gamma: float, phi: float, t0: float
+) -> tuple[float, float]:
     """The quality of fit (Eqs. 4, 5) of an M&P pulse against a sampled velocity.
 
     Ep = int (v - v_p)^2 / int v^2 over the pulse window [t0 -/+ pi gamma / omega]
@@ -132,12 +133,13 @@ def quality_of_fit(t: NDArray[np.float64], v: NDArray[np.float64], A: float, ome
     lo, hi = mp_support(omega, gamma, t0)
     inside = (t >= lo) & (t <= hi)
     record_in = np.trapezoid(v[inside] ** 2, t[inside]) if inside.sum() > 1 else 0.0
-    total = np.trapezoid(v ** 2, t)
+    total = np.trapezoid(v**2, t)
     if total <= 0 or record_in <= 0:
-        raise ValueError("quality_of_fit: the velocity is zero over the pulse window or the record; "
-                         "Ep and Eth are undefined")
+        raise ValueError(
+            "quality_of_fit: the velocity is zero over the pulse window or the record; Ep and Eth are undefined"
+        )
     ep = np.trapezoid((v[inside] - v_p[inside]) ** 2, t[inside]) / record_in
-    eth = np.trapezoid(v_p ** 2, t) / total
+    eth = np.trapezoid(v_p**2, t) / total
     return float(ep), float(eth)
 
 
@@ -153,19 +155,27 @@ def _grid_search(t, v, omega_p, t_peak, t_p):
         wx = omegas[:, None, None] * x
         envelope = np.where(np.abs(wx) < np.pi * gamma, 0.5 * (1 + np.cos(wx / gamma)), 0.0)
         basis_c, basis_s = envelope * np.cos(wx), -envelope * np.sin(wx)
-        cc, ss, cs = (basis_c ** 2).sum(-1), (basis_s ** 2).sum(-1), (basis_c * basis_s).sum(-1)
+        cc, ss, cs = (basis_c**2).sum(-1), (basis_s**2).sum(-1), (basis_c * basis_s).sum(-1)
         vc, vs = (basis_c * v).sum(-1), (basis_s * v).sum(-1)
-        det = cc * ss - cs ** 2
+        det = cc * ss - cs**2
         ok = det > 1e-12 * np.maximum(cc * ss, 1e-300)
         det = np.where(ok, det, 1.0)
         c = np.where(ok, (ss * vc - cs * vs) / det, 0.0)
         s = np.where(ok, (cc * vs - cs * vc) / det, 0.0)
         # Residual sum of squares = |v|^2 - (explained part).
-        rss = np.where(ok, (v ** 2).sum() - (c * vc + s * vs), np.inf)
+        rss = np.where(ok, (v**2).sum() - (c * vc + s * vs), np.inf)
         i, j = np.unravel_index(np.argmin(rss), rss.shape)
         if rss[i, j] < best[0]:
-            best = (rss[i, j], (gamma, math.atan2(s[i, j], c[i, j]), omegas[i], t0s[j],
-                                math.copysign(1.0, math.hypot(c[i, j], s[i, j]))))
+            best = (
+                rss[i, j],
+                (
+                    gamma,
+                    math.atan2(s[i, j], c[i, j]),
+                    omegas[i],
+                    t0s[j],
+                    math.copysign(1.0, math.hypot(c[i, j], s[i, j])),
+                ),
+            )
     if best[1] is None:
         raise ValueError("wavelet fit: the grid search found no wavelet that fits the velocity window")
     return best[1]
@@ -173,6 +183,7 @@ def _grid_search(t, v, omega_p, t_peak, t_p):
 
 def _least_squares(t, v, p, t_range):
     """Eq. 3 fitted to (t, v) from the parameters p = (A, omega, gamma, phi, t0)."""
+
     def residual(q):
         return mp_velocity(t, *q) - v
 
@@ -180,14 +191,28 @@ def _least_squares(t, v, p, t_range):
     lower = [-np.inf, 0.1 * p[1], 0.5, -np.inf, t_range[0]]
     upper = [np.inf, 10 * p[1], 8.0, np.inf, t_range[1]]
     p = np.clip(p, np.nextafter(lower, np.inf), np.nextafter(upper, -np.inf))
-    sol = least_squares(residual, p, bounds=(lower, upper), x_scale=[scale, p[1], 1.0, 1.0, 1.0 / p[1]],
-                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=2000)
+    sol = least_squares(
+        residual,
+        p,
+        bounds=(lower, upper),
+        x_scale=[scale, p[1], 1.0, 1.0, 1.0 / p[1]],
+        xtol=1e-12,
+        ftol=1e-12,
+        gtol=1e-12,
+        max_nfev=2000,
+    )
     return sol.x
 
 
-def fit_velocity(t: ArrayLike, v: ArrayLike, *, window: tuple[float, float] | None = None,
-                 window_factor: float = 2.0, initial: dict[str, float] | None = None,
-                 max_iterations: int = 50) -> WaveletFit:
+def fit_velocity(
+    t: ArrayLike,
+    v: ArrayLike,
+    *,
+    window: tuple[float, float] | None = None,
+    window_factor: float = 2.0,
+    initial: dict[str, float] | None = None,
+    max_iterations: int = 50,
+) -> WaveletFit:
     """Fit the M&P wavelet (Eq. 3) to a sampled velocity (procedure: docs, *rocking.fitting*).
 
     Parameters
@@ -228,14 +253,12 @@ def fit_velocity(t: ArrayLike, v: ArrayLike, *, window: tuple[float, float] | No
     pgv, t_peak = abs(v[k_peak]), t[k_peak]
     if pgv == 0:
         raise ValueError("fit_velocity: the velocity is identically zero; there is no pulse to fit")
-    t_p = _velocity_pulse_period(v, dt) if initial is None or "omega" not in initial else \
-        2 * math.pi / initial["omega"]
+    t_p = _velocity_pulse_period(v, dt) if initial is None or "omega" not in initial else 2 * math.pi / initial["omega"]
     omega_p = 2 * math.pi / t_p
     initial = dict(initial or {})
     unknown = set(initial) - {"A", "omega", "gamma", "phi", "t0"}
     if unknown:
-        raise ValueError(f"fit_velocity: unknown initial estimates {sorted(unknown)}; "
-                         "use A, omega, gamma, phi, t0")
+        raise ValueError(f"fit_velocity: unknown initial estimates {sorted(unknown)}; use A, omega, gamma, phi, t0")
 
     lo, hi = window if window is not None else (t_peak - window_factor * t_p, t_peak + window_factor * t_p)
     lo, hi = max(lo, t[0]), min(hi, t[-1])
@@ -244,14 +267,27 @@ def fit_velocity(t: ArrayLike, v: ArrayLike, *, window: tuple[float, float] | No
     inside = (t >= lo) & (t <= hi)
 
     if "gamma" in initial and "phi" in initial:
-        gamma, phi, omega, t0 = initial["gamma"], initial["phi"], initial.get("omega", omega_p), \
-            initial.get("t0", t_peak)
+        gamma, phi, omega, t0 = (
+            initial["gamma"],
+            initial["phi"],
+            initial.get("omega", omega_p),
+            initial.get("t0", t_peak),
+        )
         sign = 1.0
     else:
-        gamma, phi, omega, t0, sign = _grid_search(t[inside], v[inside], initial.get("omega", omega_p),
-                                                   initial.get("t0", t_peak), t_p)
-    p = np.array([initial.get("A", sign * pgv), initial.get("omega", omega), initial.get("gamma", gamma),
-                  initial.get("phi", phi), initial.get("t0", t0)], dtype=float)
+        gamma, phi, omega, t0, sign = _grid_search(
+            t[inside], v[inside], initial.get("omega", omega_p), initial.get("t0", t_peak), t_p
+        )
+    p = np.array(
+        [
+            initial.get("A", sign * pgv),
+            initial.get("omega", omega),
+            initial.get("gamma", gamma),
+            initial.get("phi", phi),
+            initial.get("t0", t0),
+        ],
+        dtype=float,
+    )
     validate_mp(*p)
 
     t_range = (t[0], t[-1])
@@ -261,8 +297,10 @@ def fit_velocity(t: ArrayLike, v: ArrayLike, *, window: tuple[float, float] | No
         lo, hi = mp_support(p[1], p[2], p[4])
         inside = (t >= lo) & (t <= hi)
         if inside.sum() < 8:
-            raise ValueError(f"fit_velocity: the fitted pulse shrank to [{lo:.3f}, {hi:.3f}] s, fewer than "
-                             "8 samples; try another window or initial estimates")
+            raise ValueError(
+                f"fit_velocity: the fitted pulse shrank to [{lo:.3f}, {hi:.3f}] s, fewer than "
+                "8 samples; try another window or initial estimates"
+            )
         p_new = _least_squares(t[inside], v[inside], p, t_range)
         lo_new, hi_new = mp_support(p_new[1], p_new[2], p_new[4])
         p = p_new
@@ -272,10 +310,20 @@ def fit_velocity(t: ArrayLike, v: ArrayLike, *, window: tuple[float, float] | No
     A, phi = reduce_phase(p[0], p[3])
     omega, gamma, t0 = p[1], p[2], p[4]
     ep, eth = quality_of_fit(t, v, A, omega, gamma, phi, t0)
-    return WaveletFit(A=float(A), omega=float(omega), gamma=float(gamma), phi=float(phi), t0=float(t0),
-                      Ep=ep, Eth=eth, bin=pulse_bin(gamma, phi), good_fit=bool(ep < 0.15 and eth > 0.6),
-                      window=mp_support(omega, gamma, t0),
-                      iterations=iteration, converged=converged)
+    return WaveletFit(
+        A=float(A),
+        omega=float(omega),
+        gamma=float(gamma),
+        phi=float(phi),
+        t0=float(t0),
+        Ep=ep,
+        Eth=eth,
+        bin=pulse_bin(gamma, phi),
+        good_fit=bool(ep < 0.15 and eth > 0.6),
+        window=mp_support(omega, gamma, t0),
+        iterations=iteration,
+        converged=converged,
+    )
 
 
 def fit_wavelet(record: Record, *, n_pulses: int = 1, **options: Any) -> WaveletFit:
@@ -311,7 +359,7 @@ def fit_wavelet(record: Record, *, n_pulses: int = 1, **options: Any) -> Wavelet
         return first
     residual = v - first.velocity(t)
     second = fit_velocity(t, residual, **options)
-    total = np.trapezoid(v ** 2, t)
+    total = np.trapezoid(v**2, t)
     eth = float(np.trapezoid(second.velocity(t) ** 2, t) / total)
     second = WaveletFit(**{**second.__dict__, "Eth": eth, "good_fit": bool(second.Ep < 0.15 and eth > 0.6)})
     return WaveletFit(**{**first.__dict__, "second": second})

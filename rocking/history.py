@@ -41,8 +41,15 @@ _VARIABLES = (
 
 def _structure_attrs(structure: Any, model: str) -> dict[str, Any]:
     out: dict[str, Any] = {"model": model}
-    for name, unit in (("H", "m"), ("B", "m"), ("p", "rad/s"), ("alpha", "rad"), ("omega_n", "rad/s"),
-                       ("zeta", "1"), ("g", "m/s^2")):
+    for name, unit in (
+        ("H", "m"),
+        ("B", "m"),
+        ("p", "rad/s"),
+        ("alpha", "rad"),
+        ("omega_n", "rad/s"),
+        ("zeta", "1"),
+        ("g", "m/s^2"),
+    ):
         value = getattr(structure, name, None)
         if value is not None:  # one value per mode (a multi-mass structure's zeta) as an array
             out[f"structure_{name}"] = float(value) if np.ndim(value) == 0 else np.asarray(value, dtype=float)
@@ -77,8 +84,11 @@ def response_dataset(response: Response, inputs: Mapping[str, Any] | None = None
     for attribute, name, unit, long_name in _VARIABLES:
         values = np.asarray(getattr(r, attribute))
         dims = ("mass", "t") if values.ndim == 2 else "t"  # a multi-mass structure: u_i per mass
-        data[name] = (dims, values.astype(np.int8 if attribute == "phase" else float),
-                      {"units": unit, "long_name": long_name})
+        data[name] = (
+            dims,
+            values.astype(np.int8 if attribute == "phase" else float),
+            {"units": unit, "long_name": long_name},
+        )
     try:  # the force resultants of point-mass models (rocking.resultants)
         resultants = r.resultants
     except ValueError:
@@ -86,19 +96,33 @@ def response_dataset(response: Response, inputs: Mapping[str, Any] | None = None
     if resultants is not None:
         per_mass = "/kg" if resultants.per_unit_mass else ""
         accelerations = resultants.absolute_acceleration
-        data["absolute_acceleration"] = (("mass", "t") if np.ndim(r.u) == 2 else "t",
-                                         accelerations if np.ndim(r.u) == 2 else accelerations[0],
-                                         {"units": "m/s^2", "long_name": "horizontal absolute acceleration of the mass"})
-        data["base_shear"] = ("t", resultants.base_shear, {"units": "N" + per_mass,
-                                                           "long_name": "horizontal force of the structure on its foundation"})
+        data["absolute_acceleration"] = (
+            ("mass", "t") if np.ndim(r.u) == 2 else "t",
+            accelerations if np.ndim(r.u) == 2 else accelerations[0],
+            {"units": "m/s^2", "long_name": "horizontal absolute acceleration of the mass"},
+        )
+        data["base_shear"] = (
+            "t",
+            resultants.base_shear,
+            {"units": "N" + per_mass, "long_name": "horizontal force of the structure on its foundation"},
+        )
         if resultants.overturning_moment is not None:
-            data["overturning_moment"] = ("t", resultants.overturning_moment, {
-                "units": "N m" + per_mass, "long_name": "moment of the structure on its foundation about the base "
-                                                        "centre, positive towards positive theta"})
+            data["overturning_moment"] = (
+                "t",
+                resultants.overturning_moment,
+                {
+                    "units": "N m" + per_mass,
+                    "long_name": "moment of the structure on its foundation about the base "
+                    "centre, positive towards positive theta",
+                },
+            )
     s: Any = r.structure
     if r.model != "linear" and getattr(s, "alpha", None):
-        data["theta_over_alpha"] = ("t", np.asarray(r.theta, dtype=float) / s.alpha,
-                                    {"units": "1", "long_name": "rotation over the slenderness"})
+        data["theta_over_alpha"] = (
+            "t",
+            np.asarray(r.theta, dtype=float) / s.alpha,
+            {"units": "1", "long_name": "rotation over the slenderness"},
+        )
     attrs = {
         "title": "rocking response history",
         "rocking_version": __version__,
@@ -106,19 +130,27 @@ def response_dataset(response: Response, inputs: Mapping[str, Any] | None = None
         "excitation": repr(r.excitation),
         "impact_law": r.impact_law,
         **_structure_attrs(s, r.model),
-        "theta_max": float(r.theta_max), "theta_max_units": "rad",
+        "theta_max": float(r.theta_max),
+        "theta_max_units": "rad",
         "theta_max_over_alpha": float(r.theta_max_over_alpha),
         "overturned": int(bool(r.overturned)),
-        "t_overturn": float(r.t_overturn) if r.overturned else float("nan"), "t_overturn_units": "s",
-        "n_impacts": int(r.n_impacts), "n_uplifts": int(r.n_uplifts),
+        "t_overturn": float(r.t_overturn) if r.overturned else float("nan"),
+        "t_overturn_units": "s",
+        "n_impacts": int(r.n_impacts),
+        "n_uplifts": int(r.n_uplifts),
     }
     for key, value in (inputs or {}).items():
         if value is not None:
-            attrs[f"input_{key}"] = value if isinstance(value, (int, float, str)) and not isinstance(value, bool) \
-                else str(value)
+            attrs[f"input_{key}"] = (
+                value if isinstance(value, (int, float, str)) and not isinstance(value, bool) else str(value)
+            )
     coords: dict[str, Any] = {"t": ("t", t, {"units": "s", "long_name": "time"})}
     if np.ndim(r.u) == 2:
-        coords["mass"] = ("mass", np.arange(1, len(r.u) + 1), {"units": "1", "long_name": "mass number, from the base up"})
+        coords["mass"] = (
+            "mass",
+            np.arange(1, len(r.u) + 1),
+            {"units": "1", "long_name": "mass number, from the base up"},
+        )
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
@@ -181,7 +213,9 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> None:
             ds[name] = var.astype(np.int32).assign_attrs(var.attrs)
     targets: list[Any] = [ds, *ds.variables.values()]
     for target in targets:
-        target.attrs = {k: (v if isinstance(v, (int, float, str)) and not isinstance(v, bool) else str(v))
-                        for k, v in target.attrs.items()}
+        target.attrs = {
+            k: (v if isinstance(v, (int, float, str)) and not isinstance(v, bool) else str(v))
+            for k, v in target.attrs.items()
+        }
     # in memory, then renamed into place: a crash never leaves a half-written file at ``path``
     atomic_write(path, bytes(ds.to_netcdf(engine="scipy")), make_parents=False)

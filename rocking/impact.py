@@ -42,8 +42,10 @@ class ImpactLaw:
         r = self.restitution
         if self.name == "restitution":
             if not _is_real(r) or not 0.0 <= float(r) <= 1.0:  # type: ignore[arg-type]
-                raise ValueError("the `restitution` law needs restitution=r with 0 <= r <= 1 "
-                                 f"(the ratio of rotation rates), got {r!r}")
+                raise ValueError(
+                    "the `restitution` law needs restitution=r with 0 <= r <= 1 "
+                    f"(the ratio of rotation rates), got {r!r}"
+                )
             object.__setattr__(self, "restitution", float(r))  # type: ignore[arg-type]
         elif r is not None:
             raise ValueError(f"restitution=r is used by the `restitution` law only, not by {self.name!r}")

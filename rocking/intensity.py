@@ -24,10 +24,22 @@ from .constants import G
 from .records import Record, _cumulative_trapezoid
 
 __all__ = [
-    "pga", "pgv", "rms_acceleration", "miv", "mean_period", "response_spectrum",
-    "velocity_spectrum_period", "pulse_period", "arias_intensity", "significant_duration",
-    "intensity_measures", "IntensityMeasures", "DEFAULT_PERIODS", "PULSE_EDGE_LEVELS",
-    "BAKER_2007_PULSE_PERIODS", "pulse_period_comparison",
+    "pga",
+    "pgv",
+    "rms_acceleration",
+    "miv",
+    "mean_period",
+    "response_spectrum",
+    "velocity_spectrum_period",
+    "pulse_period",
+    "arias_intensity",
+    "significant_duration",
+    "intensity_measures",
+    "IntensityMeasures",
+    "DEFAULT_PERIODS",
+    "PULSE_EDGE_LEVELS",
+    "BAKER_2007_PULSE_PERIODS",
+    "pulse_period_comparison",
 ]
 
 #: Oscillator periods of the velocity spectrum [s]: 400 log-spaced from 0.05 to 15 s (1.4 % apart).
@@ -123,8 +135,9 @@ def arias_intensity(record: Record | ArrayLike, dt: float | None = None) -> floa
     return float(np.pi / (2 * G) * _cumulative_trapezoid(a * a, dt)[-1])
 
 
-def significant_duration(record: Record | ArrayLike, dt: float | None = None, *, start: float = 0.05,
-                         end: float = 0.95) -> float:
+def significant_duration(
+    record: Record | ArrayLike, dt: float | None = None, *, start: float = 0.05, end: float = 0.95
+) -> float:
     """Significant duration (Trifunac & Brady 1975): the time between ``start`` and ``end`` of I_a.
 
     The times at which the Husid plot (normalised cumulative integral of a^2)
@@ -152,9 +165,13 @@ def significant_duration(record: Record | ArrayLike, dt: float | None = None, *,
     return float(t2 - t1)
 
 
-def rms_acceleration(record: Record | ArrayLike, dt: float | None = None, *,
-                     window: str | tuple[float, float] = "significant",
-                     bounds: tuple[float, float] = (0.05, 0.95)) -> float:
+def rms_acceleration(
+    record: Record | ArrayLike,
+    dt: float | None = None,
+    *,
+    window: str | tuple[float, float] = "significant",
+    bounds: tuple[float, float] = (0.05, 0.95),
+) -> float:
     """Root-mean-square acceleration sqrt(1/(t2 - t1) integral_t1^t2 a^2 dt) (Table 2, footnote b).
 
     The paper does not say over which interval; see ``window``.
@@ -186,11 +203,12 @@ def rms_acceleration(record: Record | ArrayLike, dt: float | None = None, *,
     elif not isinstance(window, str) and np.size(window) == 2:
         t1, t2 = (float(x) for x in window)
     else:
-        raise ValueError(f"rms_acceleration: window must be 'significant', 'full' or (t1, t2) [s], "
-                         f"got {window!r}")
+        raise ValueError(f"rms_acceleration: window must be 'significant', 'full' or (t1, t2) [s], got {window!r}")
     if not 0 <= t1 < t2 <= dt * (a.size - 1) + 1e-9 * dt:
-        raise ValueError(f"rms_acceleration: window [{t1}, {t2}] s must lie inside the record "
-                         f"[0, {dt * (a.size - 1)}] s with t1 < t2")
+        raise ValueError(
+            f"rms_acceleration: window [{t1}, {t2}] s must lie inside the record "
+            f"[0, {dt * (a.size - 1)}] s with t1 < t2"
+        )
     # The integral of the piecewise-linear a^2 over [t1, t2], via its running integral.
     t = dt * np.arange(a.size)
     energy = _cumulative_trapezoid(a * a, dt)
@@ -202,7 +220,7 @@ def _zero_crossings(y):
     """(k, f): y changes sign between samples k and k + 1, at k + f by linear interpolation (y >= 0 is positive)."""
     positive = y >= 0
     k = np.flatnonzero(positive[1:] != positive[:-1])
-    return k, y[k] / (y[k] - y[k + 1])        # never 0/0: the two samples lie on either side of 0
+    return k, y[k] / (y[k] - y[k + 1])  # never 0/0: the two samples lie on either side of 0
 
 
 def miv(record: Record | ArrayLike, dt: float | None = None) -> float:
@@ -229,12 +247,14 @@ def miv(record: Record | ArrayLike, dt: float | None = None) -> float:
     a, dt = _signal(record, dt)
     v = _cumulative_trapezoid(a, dt)
     k, fraction = _zero_crossings(a)
-    v_cross = v[k] + a[k] * fraction * dt / 2          # v at the crossing (a linear there)
+    v_cross = v[k] + a[k] * fraction * dt / 2  # v at the crossing (a linear there)
     v_marks = np.concatenate(([0.0], v_cross, [v[-1]]))
     return float(np.max(np.abs(np.diff(v_marks))))
 
 
-def mean_period(record: Record | ArrayLike, dt: float | None = None, *, f_min: float = 0.25, f_max: float = 20.0) -> float:
+def mean_period(
+    record: Record | ArrayLike, dt: float | None = None, *, f_min: float = 0.25, f_max: float = 20.0
+) -> float:
     """Mean period T_m = sum(C_i^2 / f_i) / sum(C_i^2) (Rathje et al. 1998; Table 2, footnote d).
 
     C_i are the Fourier amplitudes of the acceleration at the discrete
@@ -261,8 +281,10 @@ def mean_period(record: Record | ArrayLike, dt: float | None = None, *, f_min: f
     c2 = np.abs(np.fft.rfft(a)) ** 2
     band = (f >= f_min) & (f <= f_max)
     if not np.any(band) or c2[band].sum() == 0:
-        raise ValueError(f"mean_period: no Fourier amplitude between {f_min} and {f_max} Hz "
-                         f"(record of {a.size} samples at dt = {dt} s)")
+        raise ValueError(
+            f"mean_period: no Fourier amplitude between {f_min} and {f_max} Hz "
+            f"(record of {a.size} samples at dt = {dt} s)"
+        )
     return float(np.sum(c2[band] / f[band]) / np.sum(c2[band]))
 
 
@@ -282,21 +304,19 @@ def _oscillator_filters(periods, damping, dt):
     # Augmented system [u, u', a_g, slope]: its exponential holds Phi and the hold terms.
     m = np.zeros((n, 4, 4))
     m[:, 0, 1] = 1.0
-    m[:, 1, 0] = -w ** 2
+    m[:, 1, 0] = -(w**2)
     m[:, 1, 1] = -2 * damping * w
     m[:, 1, 2] = -1.0
     m[:, 2, 3] = 1.0
     e = expm(m * dt)
     phi = e[:, :2, :2]
     hold_value, hold_slope = e[:, :2, 2], e[:, :2, 3] / dt
-    g0, g1 = hold_value - hold_slope, hold_slope          # x_{k+1} = phi x_k + g0 a_k + g1 a_{k+1}
+    g0, g1 = hold_value - hold_slope, hold_slope  # x_{k+1} = phi x_k + g0 a_k + g1 a_{k+1}
     p11, p12, p21, p22 = phi[:, 0, 0], phi[:, 0, 1], phi[:, 1, 0], phi[:, 1, 1]
     den = np.stack([np.ones(n), -(p11 + p22), p11 * p22 - p12 * p21], axis=1)
     # Numerators from C adj(zI - Phi) (g0 + z g1), C = [1, 0] (u) and [0, 1] (u').
-    b_u = np.stack([g1[:, 0], g0[:, 0] - p22 * g1[:, 0] + p12 * g1[:, 1],
-                    -p22 * g0[:, 0] + p12 * g0[:, 1]], axis=1)
-    b_v = np.stack([g1[:, 1], p21 * g1[:, 0] + g0[:, 1] - p11 * g1[:, 1],
-                    p21 * g0[:, 0] - p11 * g0[:, 1]], axis=1)
+    b_u = np.stack([g1[:, 0], g0[:, 0] - p22 * g1[:, 0] + p12 * g1[:, 1], -p22 * g0[:, 0] + p12 * g0[:, 1]], axis=1)
+    b_v = np.stack([g1[:, 1], p21 * g1[:, 0] + g0[:, 1] - p11 * g1[:, 1], p21 * g0[:, 0] - p11 * g0[:, 1]], axis=1)
     # x_0 = 0 = Phi x_{-1} + (G0 + G1) a_0, and likewise one step further back.
     phi_inv = np.linalg.inv(phi)
     x_m1 = -np.einsum("nij,nj->ni", phi_inv, g0 + g1)
@@ -304,8 +324,9 @@ def _oscillator_filters(periods, damping, dt):
     return b_u, b_v, den, x_m1, x_m2
 
 
-def response_spectrum(record: Record | ArrayLike, dt: float | None = None, *, periods: ArrayLike | None = None,
-                      damping: float = 0.05) -> dict[str, NDArray[np.float64]]:
+def response_spectrum(
+    record: Record | ArrayLike, dt: float | None = None, *, periods: ArrayLike | None = None, damping: float = 0.05
+) -> dict[str, NDArray[np.float64]]:
     """Elastic response spectra of a linear oscillator, exact for piecewise-linear ground acceleration.
 
     The oscillator is at rest at the first sample (as in eqsig and a direct integration),
@@ -338,7 +359,7 @@ def response_spectrum(record: Record | ArrayLike, dt: float | None = None, *, pe
     sd = np.empty(periods.size)
     sv = np.empty(periods.size)
     past_input = [a[0], a[0]]
-    for i in range(periods.size):        # a loop over periods; each filter runs over the samples in C
+    for i in range(periods.size):  # a loop over periods; each filter runs over the samples in C
         for out, b, row in ((sd, b_u, 0), (sv, b_v, 1)):
             zi = lfiltic(b[i], den[i], a[0] * np.array([x_m1[i, row], x_m2[i, row]]), past_input)
             out[i] = np.max(np.abs(lfilter(b[i], den[i], a, zi=zi)[0]))
@@ -346,8 +367,14 @@ def response_spectrum(record: Record | ArrayLike, dt: float | None = None, *, pe
     return {"periods": periods, "sd": sd, "sv": sv, "psv": w * sd, "psa": w * w * sd}
 
 
-def velocity_spectrum_period(record: Record | ArrayLike, dt: float | None = None, *, damping: float = 0.05,
-                             kind: str = "psv", periods: ArrayLike | None = None) -> float:
+def velocity_spectrum_period(
+    record: Record | ArrayLike,
+    dt: float | None = None,
+    *,
+    damping: float = 0.05,
+    kind: str = "psv",
+    periods: ArrayLike | None = None,
+) -> float:
     """T_vs: the period at which the elastic velocity spectrum peaks (Baker 2007; Table 2, footnote e).
 
     Parameters
@@ -380,16 +407,35 @@ def velocity_spectrum_period(record: Record | ArrayLike, dt: float | None = None
 #: periods), as FEMA P695 (2009) lists them for its pulse set (Table A-4), to 0.1 s. They come from
 #: a different definition (the period of Baker's largest Daubechies wavelet), so they are a
 #: reference for the order of magnitude and the outliers, not a target to match exactly.
-BAKER_2007_PULSE_PERIODS = {1: 3.8, 2: 4.2, 3: 3.3, 4: 2.3, 5: 4.5, 6: 2.7, 7: 3.0, 8: 5.1, 9: 1.2, 10: 3.1,
-                            11: 5.4, 12: 5.7, 13: 9.6, 14: 5.9}
+BAKER_2007_PULSE_PERIODS = {
+    1: 3.8,
+    2: 4.2,
+    3: 3.3,
+    4: 2.3,
+    5: 4.5,
+    6: 2.7,
+    7: 3.0,
+    8: 5.1,
+    9: 1.2,
+    10: 3.1,
+    11: 5.4,
+    12: 5.7,
+    13: 9.6,
+    14: 5.9,
+}
 
 #: Levels [-, of the PGV] of the robust pulse period: each end of the half cycle is the straight
 #: line through its points at these levels of |v|, extrapolated to v = 0 (see pulse_period).
 PULSE_EDGE_LEVELS = (0.2, 0.5)
 
 
-def pulse_period(record: Record | ArrayLike, dt: float | None = None, *, method: str = "robust",
-                 levels: tuple[float, float] = PULSE_EDGE_LEVELS) -> float:
+def pulse_period(
+    record: Record | ArrayLike,
+    dt: float | None = None,
+    *,
+    method: str = "robust",
+    levels: tuple[float, float] = PULSE_EDGE_LEVELS,
+) -> float:
     """T_p: the velocity pulse period of Bray & Rodriguez-Marek (2004) (Table 2, footnote f).
 
     Twice the duration of the velocity's largest-amplitude half cycle: the stretch between the
@@ -448,7 +494,7 @@ def _velocity_pulse_period(v, dt, *, method="half-cycle", levels=PULSE_EDGE_LEVE
     inside = np.flatnonzero((t >= start) & (t <= end))
     for seq, sign in ((inside, -1.0), (inside[::-1], 1.0)):
         t_lo, t_hi = (_first_reaching(t, y, seq, level) for level in (lo, hi))
-        edge = t_lo + sign * abs(t_hi - t_lo) * lo / (hi - lo)      # the line through both, at v = 0
+        edge = t_lo + sign * abs(t_hi - t_lo) * lo / (hi - lo)  # the line through both, at v = 0
         if sign < 0:
             start = max(start, edge)
         else:
@@ -482,15 +528,28 @@ def pulse_period_comparison() -> list[dict[str, Any]]:
     for rid, published in BAKER_2007_PULSE_PERIODS.items():
         address = f"p695:nearfield_pulse:{rid}:a"
         rec = records.load(address)
-        rows.append({"address": address, "record": rec.name, "published": published,
-                     "half_cycle": pulse_period(rec, method="half-cycle"), "robust": pulse_period(rec)})
+        rows.append(
+            {
+                "address": address,
+                "record": rec.name,
+                "published": published,
+                "half_cycle": pulse_period(rec, method="half-cycle"),
+                "robust": pulse_period(rec),
+            }
+        )
     return rows
 
 
-def intensity_measures(record: Record, *, rms_window: str | tuple[float, float] = "significant",
-                       tvs_damping: float = 0.05, tvs_kind: str = "psv",
-                       tm_band: tuple[float, float] = (0.25, 20.0), periods: ArrayLike | None = None,
-                       tp_method: str = "robust") -> IntensityMeasures:
+def intensity_measures(
+    record: Record,
+    *,
+    rms_window: str | tuple[float, float] = "significant",
+    tvs_damping: float = 0.05,
+    tvs_kind: str = "psv",
+    tm_band: tuple[float, float] = (0.25, 20.0),
+    periods: ArrayLike | None = None,
+    tp_method: str = "robust",
+) -> IntensityMeasures:
     """All the Table 2 measures of a record, plus Arias intensity and D5-95.
 
     Parameters
@@ -519,17 +578,20 @@ def intensity_measures(record: Record, *, rms_window: str | tuple[float, float] 
     if not isinstance(record, Record):
         raise ValueError("intensity_measures needs a Record; build one with Record.from_arrays(dt, a)")
     a, dt = record.acceleration, record.dt
-    return IntensityMeasures({
-        "pga_g": pga(a, dt) / G,
-        "a_rms_g": rms_acceleration(a, dt, window=rms_window) / G,
-        "miv": miv(a, dt),
-        "pgv": pgv(a, dt),
-        "tm": mean_period(a, dt, f_min=tm_band[0], f_max=tm_band[1]),
-        "tvs": velocity_spectrum_period(a, dt, damping=tvs_damping, kind=tvs_kind, periods=periods),
-        "tp": pulse_period(a, dt, method=tp_method),
-        "arias": arias_intensity(a, dt),
-        "d5_95": significant_duration(a, dt),
-    }, record=record.name)
+    return IntensityMeasures(
+        {
+            "pga_g": pga(a, dt) / G,
+            "a_rms_g": rms_acceleration(a, dt, window=rms_window) / G,
+            "miv": miv(a, dt),
+            "pgv": pgv(a, dt),
+            "tm": mean_period(a, dt, f_min=tm_band[0], f_max=tm_band[1]),
+            "tvs": velocity_spectrum_period(a, dt, damping=tvs_damping, kind=tvs_kind, periods=periods),
+            "tp": pulse_period(a, dt, method=tp_method),
+            "arias": arias_intensity(a, dt),
+            "d5_95": significant_duration(a, dt),
+        },
+        record=record.name,
+    )
 
 
 class IntensityMeasures(Mapping):
@@ -548,12 +610,29 @@ class IntensityMeasures(Mapping):
     """
 
     #: The unit of each measure.
-    UNITS: ClassVar[dict[str, str]] = {"pga_g": "g", "a_rms_g": "g", "miv": "m/s", "pgv": "m/s", "tm": "s", "tvs": "s", "tp": "s",
-             "arias": "m/s", "d5_95": "s"}
+    UNITS: ClassVar[dict[str, str]] = {
+        "pga_g": "g",
+        "a_rms_g": "g",
+        "miv": "m/s",
+        "pgv": "m/s",
+        "tm": "s",
+        "tvs": "s",
+        "tp": "s",
+        "arias": "m/s",
+        "d5_95": "s",
+    }
     #: What each measure is, for tables and plots.
-    LABELS: ClassVar[dict[str, str]] = {"pga_g": "PGA", "a_rms_g": "a_rms (5-95 % window)", "miv": "MIV", "pgv": "PGV",
-              "tm": "T_m (Rathje 1998)", "tvs": "T_vs (5 % PSV peak)", "tp": "T_p (Bray & Rodriguez-Marek 2004)",
-              "arias": "Arias intensity", "d5_95": "D5-95"}
+    LABELS: ClassVar[dict[str, str]] = {
+        "pga_g": "PGA",
+        "a_rms_g": "a_rms (5-95 % window)",
+        "miv": "MIV",
+        "pgv": "PGV",
+        "tm": "T_m (Rathje 1998)",
+        "tvs": "T_vs (5 % PSV peak)",
+        "tp": "T_p (Bray & Rodriguez-Marek 2004)",
+        "arias": "Arias intensity",
+        "d5_95": "D5-95",
+    }
 
     def __init__(self, values: Mapping[str, float], record: str = "") -> None:
         unknown = sorted(set(values) - set(self.UNITS))

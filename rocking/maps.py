@@ -41,10 +41,24 @@ from .options import Execution, IntegratorOptions
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["demand_map", "bin_maps", "bin_maps_of", "capped_demand", "bin_statistics", "sdm_map",
-           "sensitivity_regions", "sensitive_uplift_curve", "DEFAULT_OMEGA_OVER_P", "DEFAULT_AMPLITUDE",
-           "SENSITIVE_FREQUENCY", "SENSITIVE_UPLIFT", "AMPLITUDE_MIN", "EXTENDED_AMPLITUDE_MAX",
-           "permissible_amplitude", "amplitude_grid"]
+__all__ = [
+    "demand_map",
+    "bin_maps",
+    "bin_maps_of",
+    "capped_demand",
+    "bin_statistics",
+    "sdm_map",
+    "sensitivity_regions",
+    "sensitive_uplift_curve",
+    "DEFAULT_OMEGA_OVER_P",
+    "DEFAULT_AMPLITUDE",
+    "SENSITIVE_FREQUENCY",
+    "SENSITIVE_UPLIFT",
+    "AMPLITUDE_MIN",
+    "EXTENDED_AMPLITUDE_MAX",
+    "permissible_amplitude",
+    "amplitude_grid",
+]
 
 #: Lower end of the default amplitude axis A p/(g tan alpha) [-].
 AMPLITUDE_MIN = 0.1
@@ -53,8 +67,9 @@ AMPLITUDE_MIN = 0.1
 EXTENDED_AMPLITUDE_MAX = 1.5
 
 
-def permissible_amplitude(p: float = PAPER_P, alpha: float = PAPER_ALPHA, *, a_max: float = A_MAX,
-                          g: float = G) -> float:
+def permissible_amplitude(
+    p: float = PAPER_P, alpha: float = PAPER_ALPHA, *, a_max: float = A_MAX, g: float = G
+) -> float:
     """The upper end of the paper's permissible range of A p/(g tan alpha) [-]: A_max p/(g tan alpha).
 
     p : frequency parameter [rad/s] (default 1, the paper's largest); alpha : slenderness
@@ -64,13 +79,16 @@ def permissible_amplitude(p: float = PAPER_P, alpha: float = PAPER_ALPHA, *, a_m
     values = {"p": p, "alpha": alpha, "a_max": a_max, "g": g}
     bad = [f"{k} = {v!r}" for k, v in values.items() if not (isinstance(v, (int, float)) and math.isfinite(v))]
     if bad or p <= 0 or a_max <= 0 or g <= 0 or not 0 < alpha < math.pi / 2:
-        raise ValueError(f"permissible_amplitude needs p > 0 [rad/s], alpha in (0, pi/2) [rad], a_max > 0 [m/s] "
-                         f"and g > 0 [m/s^2], got {', '.join(f'{k} = {v!r}' for k, v in values.items())}")
+        raise ValueError(
+            f"permissible_amplitude needs p > 0 [rad/s], alpha in (0, pi/2) [rad], a_max > 0 [m/s] "
+            f"and g > 0 [m/s^2], got {', '.join(f'{k} = {v!r}' for k, v in values.items())}"
+        )
     return a_max * p / (g * math.tan(alpha))
 
 
-def amplitude_grid(n: int = 30, *, p: float = PAPER_P, alpha: float = PAPER_ALPHA,
-                   beyond_permissible: bool = False) -> np.ndarray:
+def amplitude_grid(
+    n: int = 30, *, p: float = PAPER_P, alpha: float = PAPER_ALPHA, beyond_permissible: bool = False
+) -> np.ndarray:
     """The default amplitude axis: ``n`` values of A p/(g tan alpha) [-] from :data:`AMPLITUDE_MIN`
     to :func:`permissible_amplitude` (p [rad/s], alpha [rad]), or to
     :data:`EXTENDED_AMPLITUDE_MAX` with ``beyond_permissible``."""
@@ -101,12 +119,14 @@ def _check_structure(omega_n_over_p):
     if isinstance(omega_n_over_p, MultiMassStructure):
         return omega_n_over_p
     if isinstance(omega_n_over_p, str):
-        sweep.model_code(omega_n_over_p)          # raises a ValueError naming the choices
+        sweep.model_code(omega_n_over_p)  # raises a ValueError naming the choices
         return omega_n_over_p
     value = float(omega_n_over_p)
     if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"omega_n_over_p must be a number > 0, 'rigid' / 'rigid-block' or a MultiMassStructure, "
-                         f"got {omega_n_over_p!r}")
+        raise ValueError(
+            f"omega_n_over_p must be a number > 0, 'rigid' / 'rigid-block' or a MultiMassStructure, "
+            f"got {omega_n_over_p!r}"
+        )
     return value
 
 
@@ -114,8 +134,9 @@ def _slenderness_of(structure, alpha):
     """alpha [rad] of a map: a MultiMassStructure's own, else ``alpha`` (default the paper's)."""
     if isinstance(structure, MultiMassStructure):
         if alpha is not None and not math.isclose(alpha, structure.alpha, rel_tol=1e-12):
-            raise ValueError(f"the MultiMassStructure has its own slenderness alpha = {structure.alpha:.6g} rad; "
-                             "leave alpha out")
+            raise ValueError(
+                f"the MultiMassStructure has its own slenderness alpha = {structure.alpha:.6g} rad; leave alpha out"
+            )
         return structure.alpha
     alpha = PAPER_ALPHA if alpha is None else alpha
     if not 0 < alpha < math.pi / 2:
@@ -129,25 +150,58 @@ def _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, *
     wavelet_cases spans an outer grid of gamma x phi; the bins pair them, so each pair is
     built by wavelet_cases and the rows are stacked (C order: ``dim`` first).
     """
-    parts = [sweep.wavelet_cases(dict(omega_n_over_p=omega_n_over_p, omega_over_p=omega_over_p,
-                                      amplitude=amplitude, gamma=g, phi=f), **case_options)
-             for g, f in shapes]
+    parts = [
+        sweep.wavelet_cases(
+            dict(omega_n_over_p=omega_n_over_p, omega_over_p=omega_over_p, amplitude=amplitude, gamma=g, phi=f),
+            **case_options,
+        )
+        for g, f in shapes
+    ]
     first = parts[0]
     attrs = {k: v for k, v in first.attrs.items() if k not in ("gamma", "phi")}
     coords = {dim: np.asarray(labels), **first.coords}
-    return sweep.Cases(np.concatenate([c.cfg for c in parts]), np.concatenate([c.icfg for c in parts]),
-                       np.concatenate([c.exc for c in parts]), (dim, *first.dims), coords, attrs=attrs)
+    return sweep.Cases(
+        np.concatenate([c.cfg for c in parts]),
+        np.concatenate([c.icfg for c in parts]),
+        np.concatenate([c.exc for c in parts]),
+        (dim, *first.dims),
+        coords,
+        attrs=attrs,
+    )
 
 
-def _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, *, alpha, zeta, impact, options, execution,
-          description):
+def _maps(
+    shapes,
+    labels,
+    dim,
+    omega_n_over_p,
+    omega_over_p,
+    amplitude,
+    *,
+    alpha,
+    zeta,
+    impact,
+    options,
+    execution,
+    description,
+):
     """Demand maps of several wavelet shapes in one sweep: a Dataset over (dim, omega_over_p, amplitude)."""
     omega_n_over_p = _check_structure(omega_n_over_p)
     alpha = _slenderness_of(omega_n_over_p, alpha)
     omega_over_p = _grid(omega_over_p, DEFAULT_OMEGA_OVER_P, "omega_over_p")
     amplitude = _grid(amplitude, amplitude_grid(alpha=alpha), "amplitude")
-    cases = _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, alpha=alpha, zeta=zeta,
-                         impact=impact, options=options)
+    cases = _shape_cases(
+        shapes,
+        omega_n_over_p,
+        omega_over_p,
+        amplitude,
+        dim,
+        labels,
+        alpha=alpha,
+        zeta=zeta,
+        impact=impact,
+        options=options,
+    )
     result = sweep.run_sweep(cases, execution, description=description)
     ds = result.to_dataset()[["theta_max_over_alpha", "overturned", "status"]]
     ds["overturned"] = ds["overturned"] > 0.5
@@ -174,10 +228,18 @@ def capped_demand(theta_max_over_alpha: xr.DataArray, overturned: xr.DataArray) 
     return demand
 
 
-def demand_map(shape: str | tuple[float, float], omega_n_over_p: float | str | MultiMassStructure, omega_over_p: ArrayLike | None = None,
-               amplitude: ArrayLike | None = None, *, alpha: float | None = None, zeta: float = DEFAULT_ZETA,
-               impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
-               execution: Execution | None = None) -> xr.Dataset:
+def demand_map(
+    shape: str | tuple[float, float],
+    omega_n_over_p: float | str | MultiMassStructure,
+    omega_over_p: ArrayLike | None = None,
+    amplitude: ArrayLike | None = None,
+    *,
+    alpha: float | None = None,
+    zeta: float = DEFAULT_ZETA,
+    impact: ImpactLaw | str = "rigid",
+    options: IntegratorOptions | None = None,
+    execution: Execution | None = None,
+) -> xr.Dataset:
     """The demand map of one wavelet shape: an xarray Dataset over (omega_over_p, amplitude).
 
     Parameters
@@ -212,14 +274,32 @@ def demand_map(shape: str | tuple[float, float], omega_n_over_p: float | str | M
         and status; gamma and phi as scalar coordinates.
     """
     label = shape.upper() if isinstance(shape, str) else "custom"
-    ds = bin_maps_of([wavelet_shape(shape)], [label], omega_n_over_p, omega_over_p, amplitude, alpha=alpha,
-                     zeta=zeta, impact=impact, options=options, execution=execution)
+    ds = bin_maps_of(
+        [wavelet_shape(shape)],
+        [label],
+        omega_n_over_p,
+        omega_over_p,
+        amplitude,
+        alpha=alpha,
+        zeta=zeta,
+        impact=impact,
+        options=options,
+        execution=execution,
+    )
     return ds.isel(bin=0)
 
 
-def bin_maps(omega_n_over_p: float | str | MultiMassStructure, omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *,
-             alpha: float | None = None, zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
-             options: IntegratorOptions | None = None, execution: Execution | None = None) -> xr.Dataset:
+def bin_maps(
+    omega_n_over_p: float | str | MultiMassStructure,
+    omega_over_p: ArrayLike | None = None,
+    amplitude: ArrayLike | None = None,
+    *,
+    alpha: float | None = None,
+    zeta: float = DEFAULT_ZETA,
+    impact: ImpactLaw | str = "rigid",
+    options: IntegratorOptions | None = None,
+    execution: Execution | None = None,
+) -> xr.Dataset:
     """The demand maps of the representative wavelets of all 20 bins, in one sweep.
 
     Parameters
@@ -251,14 +331,34 @@ def bin_maps(omega_n_over_p: float | str | MultiMassStructure, omega_over_p: Arr
         Over (bin, omega_over_p, amplitude) with the variables of :func:`demand_map`; gamma and
         phi (the representative wavelets) as coordinates along bin.
     """
-    return bin_maps_of([(b.gamma, b.phi) for b in BINS], list(BIN_NAMES), omega_n_over_p, omega_over_p,
-                       amplitude, alpha=alpha, zeta=zeta, impact=impact, options=options, execution=execution)
+    return bin_maps_of(
+        [(b.gamma, b.phi) for b in BINS],
+        list(BIN_NAMES),
+        omega_n_over_p,
+        omega_over_p,
+        amplitude,
+        alpha=alpha,
+        zeta=zeta,
+        impact=impact,
+        options=options,
+        execution=execution,
+    )
 
 
-def bin_maps_of(shapes: Sequence[str | tuple[float, float]], labels: Sequence[str], omega_n_over_p: float | str | MultiMassStructure,
-                omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *, dim: str = "bin",
-                alpha: float | None = None, zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid",
-                options: IntegratorOptions | None = None, execution: Execution | None = None) -> xr.Dataset:
+def bin_maps_of(
+    shapes: Sequence[str | tuple[float, float]],
+    labels: Sequence[str],
+    omega_n_over_p: float | str | MultiMassStructure,
+    omega_over_p: ArrayLike | None = None,
+    amplitude: ArrayLike | None = None,
+    *,
+    dim: str = "bin",
+    alpha: float | None = None,
+    zeta: float = DEFAULT_ZETA,
+    impact: ImpactLaw | str = "rigid",
+    options: IntegratorOptions | None = None,
+    execution: Execution | None = None,
+) -> xr.Dataset:
     """Demand maps of any list of (gamma [-], phi [rad]) shapes named by ``labels``, in one sweep,
     stacked along ``dim`` (e.g. the quadrature nodes of :func:`rocking.probability.exceedance_quadrature`).
 
@@ -298,11 +398,23 @@ def bin_maps_of(shapes: Sequence[str | tuple[float, float]], labels: Sequence[st
     """
     shapes = [wavelet_shape(s) for s in shapes]
     if len(shapes) == 0 or len(shapes) != len(labels):
-        raise ValueError(f"need one label per shape and at least one shape, got {len(shapes)} shapes "
-                         f"and {len(labels)} labels")
-    return _maps(shapes, labels, dim, omega_n_over_p, omega_over_p, amplitude, alpha=alpha, zeta=zeta,
-                 impact=impact, options=options, execution=execution,
-                 description=f"demand maps ({len(shapes)} shapes)")
+        raise ValueError(
+            f"need one label per shape and at least one shape, got {len(shapes)} shapes and {len(labels)} labels"
+        )
+    return _maps(
+        shapes,
+        labels,
+        dim,
+        omega_n_over_p,
+        omega_over_p,
+        amplitude,
+        alpha=alpha,
+        zeta=zeta,
+        impact=impact,
+        options=options,
+        execution=execution,
+        description=f"demand maps ({len(shapes)} shapes)",
+    )
 
 
 def bin_statistics(maps: xr.Dataset, variable: str = "demand", dim: str = "bin") -> xr.Dataset:
@@ -321,18 +433,31 @@ def bin_statistics(maps: xr.Dataset, variable: str = "demand", dim: str = "bin")
     median = x.median(dim, skipna=False)
     mad = abs(x - median).median(dim, skipna=False)
     units = {"units": x.attrs.get("units", "1")}
-    out = xr.Dataset({"median": median.assign_attrs(units, long_name=f"median of {variable} over {dim}"),
-                      "maximum": x.max(dim, skipna=False).assign_attrs(units, long_name=f"maximum over {dim}"),
-                      "mad": mad.assign_attrs(units, long_name=f"median absolute deviation over {dim}")},
-                     attrs=dict(maps.attrs) if hasattr(maps, "attrs") else {})
+    out = xr.Dataset(
+        {
+            "median": median.assign_attrs(units, long_name=f"median of {variable} over {dim}"),
+            "maximum": x.max(dim, skipna=False).assign_attrs(units, long_name=f"maximum over {dim}"),
+            "mad": mad.assign_attrs(units, long_name=f"median absolute deviation over {dim}"),
+        },
+        attrs=dict(maps.attrs) if hasattr(maps, "attrs") else {},
+    )
     return out.drop_vars([c for c in ("gamma", "phi") if c in out.coords])
 
 
-def sdm_map(shape: str | tuple[float, float] = "1A", omega_over_p: ArrayLike | None = None,
-            amplitude: ArrayLike | None = None, *, omega_n0: float = SDM_OMEGA_N0, omega_nf: float = SDM_OMEGA_NF,
-            n_omega_n: int = 49, alpha: float | None = None, zeta: float = DEFAULT_ZETA,
-            impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
-            execution: Execution | None = None) -> xr.Dataset:
+def sdm_map(
+    shape: str | tuple[float, float] = "1A",
+    omega_over_p: ArrayLike | None = None,
+    amplitude: ArrayLike | None = None,
+    *,
+    omega_n0: float = SDM_OMEGA_N0,
+    omega_nf: float = SDM_OMEGA_NF,
+    n_omega_n: int = 49,
+    alpha: float | None = None,
+    zeta: float = DEFAULT_ZETA,
+    impact: ImpactLaw | str = "rigid",
+    options: IntegratorOptions | None = None,
+    execution: Execution | None = None,
+) -> xr.Dataset:
     """The spectral demand map of Fig. 12: SDM (Eq. 2) over a grid of (omega/p, A p/(g tan alpha)).
 
     The map is dimensionless, so p is taken as 1 rad/s and omega_n [rad/s] = omega_n/p: the
@@ -346,27 +471,46 @@ def sdm_map(shape: str | tuple[float, float] = "1A", omega_over_p: ArrayLike | N
     from as ``demand`` over (omega_n_over_p, omega_over_p, amplitude).
     """
     if not (0 < omega_n0 < omega_nf and n_omega_n >= 2):
-        raise ValueError(f"need 0 < omega_n0 < omega_nf [rad/s] and n_omega_n >= 2, got "
-                         f"{omega_n0!r}, {omega_nf!r}, {n_omega_n!r}")
+        raise ValueError(
+            f"need 0 < omega_n0 < omega_nf [rad/s] and n_omega_n >= 2, got {omega_n0!r}, {omega_nf!r}, {n_omega_n!r}"
+        )
     alpha = _slenderness_of(None, alpha)
     gamma, phi = wavelet_shape(shape)
     omega_n = np.linspace(omega_n0, omega_nf, int(n_omega_n))
     omega_over_p = _grid(omega_over_p, DEFAULT_OMEGA_OVER_P, "omega_over_p")
     amplitude = _grid(amplitude, amplitude_grid(alpha=alpha), "amplitude")
-    cases = sweep.wavelet_cases(dict(omega_n_over_p=omega_n, omega_over_p=omega_over_p, amplitude=amplitude,
-                                     gamma=gamma, phi=phi), alpha=alpha, zeta=zeta, impact=impact,
-                                options=options)
+    cases = sweep.wavelet_cases(
+        dict(omega_n_over_p=omega_n, omega_over_p=omega_over_p, amplitude=amplitude, gamma=gamma, phi=phi),
+        alpha=alpha,
+        zeta=zeta,
+        impact=impact,
+        options=options,
+    )
     result = sweep.run_sweep(cases, execution, description="SDM map")
     ds = result.to_dataset()
     demand = capped_demand(ds["theta_max_over_alpha"], ds["overturned"] > 0.5)
     # Eq. 2 at every intensity: the spectrum runs along omega_n_over_p (axis 0)
-    sdm = np.apply_along_axis(lambda spectrum: spectra.spectral_demand_measure(
-        omega_n, spectrum, omega_n0=omega_n0, omega_nf=omega_nf), 0, demand.values)
+    sdm = np.apply_along_axis(
+        lambda spectrum: spectra.spectral_demand_measure(omega_n, spectrum, omega_n0=omega_n0, omega_nf=omega_nf),
+        0,
+        demand.values,
+    )
     out = demand.to_dataset(name="demand")
-    out["sdm"] = (("omega_over_p", "amplitude"), sdm,
-                  {"units": "1", "long_name": f"spectral demand measure (Eq. 2), omega_n in [{omega_n0}, {omega_nf}]"})
-    out.attrs.update(ds.attrs, gamma=gamma, phi=phi, shape=str(shape), omega_n0=omega_n0, omega_nf=omega_nf, p=1.0,
-                     permissible_amplitude=permissible_amplitude(PAPER_P, alpha))
+    out["sdm"] = (
+        ("omega_over_p", "amplitude"),
+        sdm,
+        {"units": "1", "long_name": f"spectral demand measure (Eq. 2), omega_n in [{omega_n0}, {omega_nf}]"},
+    )
+    out.attrs.update(
+        ds.attrs,
+        gamma=gamma,
+        phi=phi,
+        shape=str(shape),
+        omega_n0=omega_n0,
+        omega_nf=omega_nf,
+        p=1.0,
+        permissible_amplitude=permissible_amplitude(PAPER_P, alpha),
+    )
     return out
 
 
@@ -375,8 +519,7 @@ def sensitive_uplift_curve(omega_over_p: ArrayLike) -> np.ndarray:
     return SENSITIVE_UPLIFT / np.asarray(omega_over_p, dtype=float)
 
 
-def sensitivity_regions(omega_over_p: ArrayLike | None = None,
-                        amplitude: ArrayLike | None = None) -> xr.Dataset:
+def sensitivity_regions(omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None) -> xr.Dataset:
     """Fig. 10's regions on a grid, as boolean DataArrays over (omega_over_p, amplitude).
 
     sensitive_rocking: omega/p < 4 (small changes of intensity change the rocking a lot);
@@ -390,5 +533,6 @@ def sensitivity_regions(omega_over_p: ArrayLike | None = None,
     w = w.assign_coords(omega_over_p=w)
     a = a.assign_coords(amplitude=a)
     rocking, uplift = xr.broadcast(w < SENSITIVE_FREQUENCY, (w * a) < SENSITIVE_UPLIFT)
-    return xr.Dataset({"sensitive_rocking": rocking, "sensitive_uplift": uplift,
-                       "reliable": ~rocking & ~uplift}).transpose("omega_over_p", "amplitude")
+    return xr.Dataset(
+        {"sensitive_rocking": rocking, "sensitive_uplift": uplift, "reliable": ~rocking & ~uplift}
+    ).transpose("omega_over_p", "amplitude")

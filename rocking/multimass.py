@@ -73,11 +73,15 @@ class MultiMassStructure:
             object.__setattr__(self, name, _sequence(name, getattr(self, name), what))
         n = len(self.masses)
         if n not in MULTI_MASS_COUNTS:
-            raise ValueError(f"{what}: the engine runs {MULTI_MASS_COUNTS} masses, got {n}; "
-                             "for more, add n to derive.model.MULTI_MASS_COUNTS and run `rocking derive`")
+            raise ValueError(
+                f"{what}: the engine runs {MULTI_MASS_COUNTS} masses, got {n}; "
+                "for more, add n to derive.model.MULTI_MASS_COUNTS and run `rocking derive`"
+            )
         if len(self.heights) != n or len(self.stiffnesses) != n:
-            raise ValueError(f"{what}: heights, masses and stiffnesses need one entry per mass, got "
-                             f"{len(self.heights)}, {n} and {len(self.stiffnesses)}")
+            raise ValueError(
+                f"{what}: heights, masses and stiffnesses need one entry per mass, got "
+                f"{len(self.heights)}, {n} and {len(self.stiffnesses)}"
+            )
         if any(b <= a for a, b in zip(self.heights, self.heights[1:])):
             raise ValueError(f"{what}: heights must increase from the lowest mass up, got {self.heights}")
         if is_real(self.zeta):
@@ -93,9 +97,17 @@ class MultiMassStructure:
         _representable(self.R, self.p, what)
 
     @classmethod
-    def from_dimensionless(cls, p: float, alpha: float, mass_ratios: Sequence[float], height_ratios: Sequence[float],
-                           stiffness_ratios: Sequence[float], zeta: float | Sequence[float], g: float = G,
-                           total_mass: float = 1.0) -> MultiMassStructure:
+    def from_dimensionless(
+        cls,
+        p: float,
+        alpha: float,
+        mass_ratios: Sequence[float],
+        height_ratios: Sequence[float],
+        stiffness_ratios: Sequence[float],
+        zeta: float | Sequence[float],
+        g: float = G,
+        total_mass: float = 1.0,
+    ) -> MultiMassStructure:
         """The structure of the dimensionless groups: frequency parameter p [rad/s] of the rigid
         body, slenderness alpha [rad] of the centroid, m_i/M [-] (summing to 1), h_i/h_c [-]
         (with sum m_i h_i / (M h_c) = 1), k_i/(M p^2) [-] and the damping ratios [-];
@@ -109,12 +121,20 @@ class MultiMassStructure:
         if not (len(mu) == len(eta) == len(kappa)):
             raise ValueError(f"{what}: the mass, height and stiffness ratios need one entry per mass")
         if abs(mu.sum() - 1) > 1e-9 or abs(mu @ eta - 1) > 1e-9:
-            raise ValueError(f"{what}: the mass ratios must sum to 1 and sum(m_i h_i)/(M h_c) to 1, got "
-                             f"{mu.sum():.12g} and {mu @ eta:.12g}")
+            raise ValueError(
+                f"{what}: the mass ratios must sum to 1 and sum(m_i h_i)/(M h_c) to 1, got "
+                f"{mu.sum():.12g} and {mu @ eta:.12g}"
+            )
         J = float(mu @ (eta**2 * math.cos(alpha) ** 2 + math.sin(alpha) ** 2))
         R = _positive("g", g, what) / p / p / J  # p^2 = g M R / I_O = g / (J R)
-        return cls(R * math.sin(alpha), tuple(eta * R * math.cos(alpha)), tuple(mu * total_mass),
-                   tuple(kappa * total_mass * p * p), zeta, g)
+        return cls(
+            R * math.sin(alpha),
+            tuple(eta * R * math.cos(alpha)),
+            tuple(mu * total_mass),
+            tuple(kappa * total_mass * p * p),
+            zeta,
+            g,
+        )
 
     @property
     def n_masses(self) -> int:
@@ -203,10 +223,14 @@ class MultiMassStructure:
     def dimensionless_groups(self) -> dict[str, Any]:
         """The similitude groups: alpha [rad], m_i/M, h_i/h_c, k_i/(M p^2), omega_j/p, zeta_j [-]."""
         M, p = self.total_mass, self.p
-        return {"alpha": self.alpha, "mass_ratios": tuple(m / M for m in self.masses),
-                "height_ratios": tuple(h / self.centroid_height for h in self.heights),
-                "stiffness_ratios": tuple(k / (M * p * p) for k in self.stiffnesses),
-                "frequency_ratios": tuple(self.modal_frequencies_over_p.tolist()), "zeta": self.zeta}
+        return {
+            "alpha": self.alpha,
+            "mass_ratios": tuple(m / M for m in self.masses),
+            "height_ratios": tuple(h / self.centroid_height for h in self.heights),
+            "stiffness_ratios": tuple(k / (M * p * p) for k in self.stiffnesses),
+            "frequency_ratios": tuple(self.modal_frequencies_over_p.tolist()),
+            "zeta": self.zeta,
+        }
 
     def model_params(self) -> tuple[float, ...]:
         """The dimensionless parameters of the model table, in its order (derive.multimass)."""

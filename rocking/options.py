@@ -18,8 +18,11 @@ __all__ = ["IntegratorOptions", "Execution"]
 
 
 def _real(value: object) -> bool:
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) \
+    return (
+        isinstance(value, (int, float, np.integer, np.floating))
+        and not isinstance(value, bool)
         and math.isfinite(value)
+    )
 
 
 @dataclass(frozen=True)
@@ -65,8 +68,11 @@ class IntegratorOptions:
             value = getattr(self, name)
             if not (_real(value) and 0 <= value < 1):
                 raise ValueError(f"{name} must be in [0, 1), got {value!r}")
-        if isinstance(self.max_steps, bool) or not isinstance(self.max_steps, (int, np.integer)) \
-                or not 1 <= self.max_steps <= 10**9:
+        if (
+            isinstance(self.max_steps, bool)
+            or not isinstance(self.max_steps, (int, np.integer))
+            or not 1 <= self.max_steps <= 10**9
+        ):
             raise ValueError(f"max_steps must be an integer in [1, 1e9], got {self.max_steps!r}")
 
     @classmethod
@@ -75,8 +81,9 @@ class IntegratorOptions:
         if options is None:
             return cls()
         if not isinstance(options, cls):
-            raise ValueError(f"options must be an IntegratorOptions (e.g. IntegratorOptions(rtol=1e-8)), "
-                             f"got {options!r}")
+            raise ValueError(
+                f"options must be an IntegratorOptions (e.g. IntegratorOptions(rtol=1e-8)), got {options!r}"
+            )
         return options
 
 

@@ -47,62 +47,68 @@ P, ALPHA, OMEGA_N, ZETA = PAPER_P, PAPER_ALPHA, PAPER_OMEGA_N, PAPER_ZETA
 #: EC Diff Array's (Baker 2007: EC Diff Array 5.9 s; El Centro #7 4.2 s, #6 3.8 s), scaled with
 #: Record.scaled to the EC Diff Array's PGV; El Centro #6 unscaled (PGV 1.12 m/s) overturns the
 #: paper's structure, the opposite of the figure's point.
-NONPULSE_RECORD = "p695:nearfield_no_pulse:16:a"   # Imperial Valley 1979, Bonds Corner, FN
-FIG2_PULSE_RECORD = "p695:nearfield_pulse:2:a"     # Imperial Valley 1979, El Centro Array #7, FN
+NONPULSE_RECORD = "p695:nearfield_no_pulse:16:a"  # Imperial Valley 1979, Bonds Corner, FN
+FIG2_PULSE_RECORD = "p695:nearfield_pulse:2:a"  # Imperial Valley 1979, El Centro Array #7, FN
 #: The PGV [m/s] of the paper's EC Diff Array record (Table 2), to which Fig. 2's stand-in is scaled.
 EC_DIFF_ARRAY_PGV = 0.71
-PULSE_RECORD = "p695:nearfield_pulse:1:a"          # Imperial Valley 1979, El Centro Array #6, FN (Figs 6, 7)
+PULSE_RECORD = "p695:nearfield_pulse:1:a"  # Imperial Valley 1979, El Centro Array #6, FN (Figs 6, 7)
 PULSE_SET = [f"p695:nearfield_pulse:{i}:a" for i in range(1, 10)]
 NONPULSE_SET = [f"p695:nearfield_no_pulse:{i}:a" for i in range(15, 24)]
-FIT_RECORDS = ["p695:nearfield_pulse:8:a", "p695:nearfield_pulse:9:a", "p695:nearfield_pulse:1:a",
-               "p695:nearfield_pulse:12:a"]   # Lucerne, Rinaldi, El Centro #6, TCU065
+FIT_RECORDS = [
+    "p695:nearfield_pulse:8:a",
+    "p695:nearfield_pulse:9:a",
+    "p695:nearfield_pulse:1:a",
+    "p695:nearfield_pulse:12:a",
+]  # Lucerne, Rinaldi, El Centro #6, TCU065
 #: Fig. 5's sample: the P695 near-field pulse records, fault normal (the toolkit's Table 3).
 FIG5_RECORDS = [f"p695:nearfield_pulse:{i}:a" for i in range(1, 15)]
 #: Fig. 9's records (those of the paper that the P695 pulse set holds; Pacoima Dam is not there):
 #: (address, omega/p, what the paper shows with it). El Centro #7 (bin 3B, a good fit) stands in
 #: for the paper's unnamed 3B record of the sensitive region.
-FIG9_RECORDS = [("p695:nearfield_pulse:2:a", 3.0, "sensitive region (omega/p < 4), bin 3B"),
-                ("p695:nearfield_pulse:4:a", 5.0, "a low-frequency acceleration pulse precedes the pulse"),
-                ("p695:nearfield_pulse:7:a", 5.0, "a large acceleration pulse (E_p > 0.15)"),
-                ("p695:nearfield_pulse:3:a", 5.0, "two coherent pulses (E_th < 0.6)")]
+FIG9_RECORDS = [
+    ("p695:nearfield_pulse:2:a", 3.0, "sensitive region (omega/p < 4), bin 3B"),
+    ("p695:nearfield_pulse:4:a", 5.0, "a low-frequency acceleration pulse precedes the pulse"),
+    ("p695:nearfield_pulse:7:a", 5.0, "a large acceleration pulse (E_p > 0.15)"),
+    ("p695:nearfield_pulse:3:a", 5.0, "two coherent pulses (E_th < 0.6)"),
+]
 
 #: What the paper says each figure shows (its Sects. 3 and 4), for the gallery.
 PAPER_STATEMENTS = {
     "2": "The non-pulse record (Bonds Corner) causes repeated uplift and small rocking; the pulse-type "
-         "record (EC Diff Array) causes larger rocking for a much smaller PGA, governed by its coherent pulse; elastic "
-         "deformations excited at impacts are quickly damped out (base isolation).",
+    "record (EC Diff Array) causes larger rocking for a much smaller PGA, governed by its coherent pulse; elastic "
+    "deformations excited at impacts are quickly damped out (base isolation).",
     "3": "Pulse-type records induce larger rocking than non-pulse records of similar PGA; non-pulse "
-         "rocking is typically limited to about 0.1 alpha.",
+    "rocking is typically limited to about 0.1 alpha.",
     "4": "The M&P wavelet captures the coherent velocity pulse; large acceleration pulses distort the fit.",
     "5": "For good fits (E_p < 0.15, E_th > 0.6), least-squares lines through the origin give an almost one "
-         "to one relation between A and PGV and between omega and 2 pi/T_p; with all fits A = 0.87 PGV; "
-         "omega lies in 0.75-6.0 rad/s.",
+    "to one relation between A and PGV and between omega and 2 pi/T_p; with all fits A = 0.87 PGV; "
+    "omega lies in 0.75-6.0 rad/s.",
     "6": "Two structures of different size under the scaled record and a wavelet with the same "
-         "dimensionless groups respond differently in dimensional terms but alike in dimensionless terms.",
+    "dimensionless groups respond differently in dimensional terms but alike in dimensionless terms.",
     "7": "For a record with a good fit the wavelet's dimensionless spectra follow the record's within 0.1 alpha.",
     "8": "Records of one bin scaled to one intensity give similar dimensionless spectra to the bin's "
-         "representative wavelet, for omega/p >= 4.",
+    "representative wavelet, for omega/p >= 4.",
     "9": "Where the response is sensitive (omega/p < 4), where a low-frequency acceleration pulse precedes "
-         "the pulse, where a large acceleration pulse distorts it (E_p > 0.15) or where several pulses "
-         "dominate (E_th < 0.6), the fitted wavelet predicts the record's response poorly.",
+    "the pulse, where a large acceleration pulse distorts it (E_p > 0.15) or where several pulses "
+    "dominate (E_th < 0.6), the fitted wavelet predicts the record's response poorly.",
     "10": "Pulse analysis is sensitive for omega/p < 4 and below A omega/(g tan alpha) = 1.25.",
     "11": "Low-frequency pulses (1.5 < omega/p < 3) are the most detrimental; for omega/p < 1.5 only "
-          "flexible structures rock and overturn.",
+    "flexible structures rock and overturn.",
     "12": "The SDM map shows where a pulse shape is destructive over the whole range of omega_n.",
     "13": "Increasing gamma generally increases the rocking demand, most for omega/p < 4, less smoothly.",
     "14": "The asymmetric pulse (phi = 0) generally causes much more rocking than the symmetric one "
-          "(phi = pi/2), but not uniformly (a statement about the sensitive region omega/p < 4).",
+    "(phi = pi/2), but not uniformly (a statement about the sensitive region omega/p < 4).",
     "15": "The maximum over the 20 bins is notably above the median, especially for omega/p < 4; the "
-          "omega_n/p = 24 and rigid maps are nearly identical.",
+    "omega_n/p = 24 and rigid maps are nearly identical.",
     "16": "The median absolute deviation over the bins reaches 0.4 alpha in the sensitive region and "
-          "up to 0.15 alpha elsewhere.",
+    "up to 0.15 alpha elsewhere.",
     "17": "f(gamma) and f(phi) are Gaussians (Halldorsson et al. 2011; their parameters are not in our "
-          "copy): the toolkit fits Gaussians to its own M&P fits of the P695 near-field pulse records.",
+    "copy): the toolkit fits Gaussians to its own M&P fits of the P695 near-field pulse records.",
     "18": "Exceedance probabilities of theta_max/alpha > x over the bins, for omega_n/p = 4 and 24.",
     "table2": "For non-pulse records PGV and MIV correlate best with the SDM; for pulse-type records "
-              "PGV has the highest rank correlation.",
+    "PGV has the highest rank correlation.",
     "impact-laws": "The impact model is Acikgoz & DeJong (2012)'s; for the paper's slender structure "
-                   "(alpha = 0.15) low energy dissipation is expected at impacts (Housner's mechanism).",
+    "(alpha = 0.15) low energy dissipation is expected at impacts (Housner's mechanism).",
 }
 
 #: The verdicts, from best to worst.
@@ -192,15 +198,20 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     found: dict[str, dict[str, Any]] = {}
     pulse = records.load(FIG2_PULSE_RECORD)
     factor = EC_DIFF_ARRAY_PGV / pulse.pgv
-    cases = ((NONPULSE_RECORD, records.load(NONPULSE_RECORD), "non-pulse"),
-             (FIG2_PULSE_RECORD, pulse.scaled(factor), "pulse"))
+    cases = (
+        (NONPULSE_RECORD, records.load(NONPULSE_RECORD), "non-pulse"),
+        (FIG2_PULSE_RECORD, pulse.scaled(factor), "pulse"),
+    )
     for col, (address, rec, kind) in enumerate(cases):
         r = simulate(structure, rec, t_end=rec.duration)
         lin = simulate(LinearOscillator(OMEGA_N, ZETA), rec, t_end=rec.duration)
         t = rec.time
         axes[0, col].plot(t, rec.acceleration / G, color="0.3", lw=0.6)
-        scale = f", scaled x{factor:.3f} to PGV {EC_DIFF_ARRAY_PGV} m/s (stand-in for EC Diff Array)" \
-            if kind == "pulse" else ""
+        scale = (
+            f", scaled x{factor:.3f} to PGV {EC_DIFF_ARRAY_PGV} m/s (stand-in for EC Diff Array)"
+            if kind == "pulse"
+            else ""
+        )
         axes[0, col].set_title(textwrap.fill(rec.name + scale, 60), fontsize=8)
         axes[1, col].plot(t, rec.velocity(), color="0.3", lw=0.8)
         axes[2, col].plot(r.t, r.theta / ALPHA, lw=0.9)
@@ -210,11 +221,19 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             axes[2, col].text(r.t_overturn, 1.2, " overturns", color="C3", fontsize=8)
         axes[3, col].plot(lin.t, lin.u * 1000, color="0.6", lw=0.7, label="linear oscillator")
         axes[3, col].plot(r.t, r.u * 1000, color="C1", lw=0.9, label="rocking structure")
-        found[kind] = dict(address=address, record=rec.name, scale_factor=factor if kind == "pulse" else 1.0,
-                           pga_g=rec.pga / G, pgv=rec.pgv, theta_max_over_alpha=r.theta_max_over_alpha,
-                           n_uplifts=r.n_uplifts, n_impacts=r.n_impacts,
-                           u_max_rocking_mm=float(np.max(np.abs(r.u)) * 1000),
-                           u_max_linear_mm=float(np.max(np.abs(lin.u)) * 1000), overturned=r.overturned)
+        found[kind] = dict(
+            address=address,
+            record=rec.name,
+            scale_factor=factor if kind == "pulse" else 1.0,
+            pga_g=rec.pga / G,
+            pgv=rec.pgv,
+            theta_max_over_alpha=r.theta_max_over_alpha,
+            n_uplifts=r.n_uplifts,
+            n_impacts=r.n_impacts,
+            u_max_rocking_mm=float(np.max(np.abs(r.u)) * 1000),
+            u_max_linear_mm=float(np.max(np.abs(lin.u)) * 1000),
+            overturned=r.overturned,
+        )
     for ax, label in zip(axes[:, 0], (r"$\ddot u_g$ [g]", r"$\dot u_g$ [m/s]", r"$\theta/\alpha$", r"$u$ [mm]")):
         ax.set_ylabel(label)
     axes[3, 0].legend(fontsize=8)
@@ -225,27 +244,45 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     n, pu = found["non-pulse"], found["pulse"]
     checks = [
         check("the non-pulse record causes repeated uplift", n["n_uplifts"], n["n_uplifts"] >= 3, ">= 3 uplifts"),
-        check("the pulse-type record causes larger rocking for a smaller PGA",
-              {"theta_max/alpha pulse": pu["theta_max_over_alpha"], "non-pulse": n["theta_max_over_alpha"],
-               "PGA pulse [g]": pu["pga_g"], "non-pulse [g]": n["pga_g"]},
-              pu["theta_max_over_alpha"] > n["theta_max_over_alpha"] and pu["pga_g"] < n["pga_g"]
-              and not pu["overturned"], "larger theta_max/alpha, smaller PGA, no overturning"),
-        check("rocking limits the elastic deformation (base isolation)",
-              {"pulse": pu["u_max_rocking_mm"] / pu["u_max_linear_mm"],
-               "non-pulse": n["u_max_rocking_mm"] / n["u_max_linear_mm"]},
-              pu["u_max_rocking_mm"] < pu["u_max_linear_mm"] and n["u_max_rocking_mm"] < n["u_max_linear_mm"],
-              "max|u| rocking / max|u| linear < 1 for both records")]
-    why = (f"the paper's EC Diff Array is not in the P695 sets; {pulse.name} is the P695 record of the same event "
-           "whose published pulse period (Baker 2007: 4.2 s) is nearest the EC Diff Array's (5.9 s), scaled by "
-           f"Record.scaled x{factor:.3f} to the EC Diff Array's PGV of {EC_DIFF_ARRAY_PGV} m/s (El Centro #6, "
-           "unscaled, overturns the paper's structure, the opposite of the figure's point)")
+        check(
+            "the pulse-type record causes larger rocking for a smaller PGA",
+            {
+                "theta_max/alpha pulse": pu["theta_max_over_alpha"],
+                "non-pulse": n["theta_max_over_alpha"],
+                "PGA pulse [g]": pu["pga_g"],
+                "non-pulse [g]": n["pga_g"],
+            },
+            pu["theta_max_over_alpha"] > n["theta_max_over_alpha"]
+            and pu["pga_g"] < n["pga_g"]
+            and not pu["overturned"],
+            "larger theta_max/alpha, smaller PGA, no overturning",
+        ),
+        check(
+            "rocking limits the elastic deformation (base isolation)",
+            {
+                "pulse": pu["u_max_rocking_mm"] / pu["u_max_linear_mm"],
+                "non-pulse": n["u_max_rocking_mm"] / n["u_max_linear_mm"],
+            },
+            pu["u_max_rocking_mm"] < pu["u_max_linear_mm"] and n["u_max_rocking_mm"] < n["u_max_linear_mm"],
+            "max|u| rocking / max|u| linear < 1 for both records",
+        ),
+    ]
+    why = (
+        f"the paper's EC Diff Array is not in the P695 sets; {pulse.name} is the P695 record of the same event "
+        "whose published pulse period (Baker 2007: 4.2 s) is nearest the EC Diff Array's (5.9 s), scaled by "
+        f"Record.scaled x{factor:.3f} to the EC Diff Array's PGV of {EC_DIFF_ARRAY_PGV} m/s (El Centro #6, "
+        "unscaled, overturns the paper's structure, the opposite of the figure's point)"
+    )
     return {"files": ["fig2.png"], "found": {"stand-in": why, **found, "checks": checks}}
 
 
 def _spectra_of(addresses, omega_n, **options):
-    return [spectra.rocking_spectrum(records.load(a), p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n,
-                                     **_sweep_options(options), **_law(options))
-            for a in addresses]
+    return [
+        spectra.rocking_spectrum(
+            records.load(a), p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, **_sweep_options(options), **_law(options)
+        )
+        for a in addresses
+    ]
 
 
 def _law(options):
@@ -279,15 +316,30 @@ def figure_3(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     mean_pulse = float(np.mean([s.sdm for s in pulse]))
     mean_nonpulse = float(np.mean([s.sdm for s in nonpulse]))
     median_max = float(np.median([np.max(s.capped) for s in nonpulse]))
-    checks = [check("pulse-type records induce larger rocking than non-pulse records",
-                    {"mean SDM pulse": mean_pulse, "mean SDM non-pulse": mean_nonpulse},
-                    mean_pulse > mean_nonpulse, "mean SDM pulse > mean SDM non-pulse"),
-              check("non-pulse rocking is typically limited to about 0.1 alpha", median_max, median_max <= 0.2,
-                    "median over the non-pulse records of max theta_max/alpha <= 0.2")]
-    return {"files": ["fig3_pulse.png", "fig3_nonpulse.png"], "found": {
-        "mean_sdm_pulse": mean_pulse, "mean_sdm_nonpulse": mean_nonpulse,
-        "median_of_max_demand_nonpulse": median_max,
-        "sdm": {a: float(s.sdm) for a, s in zip(PULSE_SET + NONPULSE_SET, pulse + nonpulse)}, "checks": checks}}
+    checks = [
+        check(
+            "pulse-type records induce larger rocking than non-pulse records",
+            {"mean SDM pulse": mean_pulse, "mean SDM non-pulse": mean_nonpulse},
+            mean_pulse > mean_nonpulse,
+            "mean SDM pulse > mean SDM non-pulse",
+        ),
+        check(
+            "non-pulse rocking is typically limited to about 0.1 alpha",
+            median_max,
+            median_max <= 0.2,
+            "median over the non-pulse records of max theta_max/alpha <= 0.2",
+        ),
+    ]
+    return {
+        "files": ["fig3_pulse.png", "fig3_nonpulse.png"],
+        "found": {
+            "mean_sdm_pulse": mean_pulse,
+            "mean_sdm_nonpulse": mean_nonpulse,
+            "median_of_max_demand_nonpulse": median_max,
+            "sdm": {a: float(s.sdm) for a, s in zip(PULSE_SET + NONPULSE_SET, pulse + nonpulse)},
+            "checks": checks,
+        },
+    }
 
 
 def figure_4(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -316,15 +368,27 @@ def figure_4(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         name = f"fig4_{i + 1}.png"
         plot_wavelet_fit(rec, fit, out / name)
         files.append(name)
-        found[address] = dict(record=rec.name, good_fit=fit.good_fit,
-                              **{k: v for k, v in fit.as_dict().items()
-                                 if k in ("A", "omega", "gamma", "phi", "Ep", "Eth", "bin")})
+        found[address] = dict(
+            record=rec.name,
+            good_fit=fit.good_fit,
+            **{k: v for k, v in fit.as_dict().items() if k in ("A", "omega", "gamma", "phi", "Ep", "Eth", "bin")},
+        )
     good = [f["good_fit"] for f in found.values()]
     distorted = [f["Ep"] >= 0.15 for f in found.values()]
-    checks = [check("the M&P wavelet captures the coherent velocity pulse", float(np.mean(good)),
-                    np.mean(good) >= 0.5, "at least half the fits good (E_p < 0.15 and E_th > 0.6)"),
-              check("large acceleration pulses distort the fit of some records", int(np.sum(distorted)),
-                    any(distorted), "at least one fit with E_p >= 0.15")]
+    checks = [
+        check(
+            "the M&P wavelet captures the coherent velocity pulse",
+            float(np.mean(good)),
+            np.mean(good) >= 0.5,
+            "at least half the fits good (E_p < 0.15 and E_th > 0.6)",
+        ),
+        check(
+            "large acceleration pulses distort the fit of some records",
+            int(np.sum(distorted)),
+            any(distorted),
+            "at least one fit with E_p >= 0.15",
+        ),
+    ]
     return {"files": files, "found": {**found, "checks": checks}}
 
 
@@ -357,29 +421,64 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     for address in FIG5_RECORDS:
         rec = records.load(address)
         fit = fit_wavelet(rec)
-        rows.append(dict(address=address, record=rec.name, pgv=rec.pgv, tp=pulse_period(rec), A=fit.A,
-                         omega=fit.omega, good_fit=fit.good_fit))
+        rows.append(
+            dict(
+                address=address,
+                record=rec.name,
+                pgv=rec.pgv,
+                tp=pulse_period(rec),
+                A=fit.A,
+                omega=fit.omega,
+                good_fit=fit.good_fit,
+            )
+        )
     good = [r for r in rows if r["good_fit"]]
-    slopes = {"A/PGV": tuple(_through_origin([r["pgv"] for r in sel], [abs(r["A"]) for r in sel])
-                             for sel in (good, rows)),
-              "omega/(2 pi/T_p)": tuple(_through_origin([2 * math.pi / r["tp"] for r in sel],
-                                                        [r["omega"] for r in sel]) for sel in (good, rows))}
+    slopes = {
+        "A/PGV": tuple(_through_origin([r["pgv"] for r in sel], [abs(r["A"]) for r in sel]) for sel in (good, rows)),
+        "omega/(2 pi/T_p)": tuple(
+            _through_origin([2 * math.pi / r["tp"] for r in sel], [r["omega"] for r in sel]) for sel in (good, rows)
+        ),
+    }
     plot_pulse_regressions(rows, slopes, out / "fig5.png")
     omegas = [r["omega"] for r in rows]
-    checks = [check("A ~ PGV for good fits (almost one to one)", slopes["A/PGV"][0],
-                    0.85 <= slopes["A/PGV"][0] <= 1.15, "slope of |A| on PGV through 0 within [0.85, 1.15]"),
-              check("omega ~ 2 pi/T_p for good fits (almost one to one)", slopes["omega/(2 pi/T_p)"][0],
-                    0.85 <= slopes["omega/(2 pi/T_p)"][0] <= 1.15,
-                    "slope of omega on 2 pi/T_p through 0 within [0.85, 1.15]"),
-              check("with all fits A = 0.87 PGV", slopes["A/PGV"][1], abs(slopes["A/PGV"][1] - 0.87) <= 0.1,
-                    "slope of |A| on PGV over all fits within 0.87 +/- 0.1"),
-              check("omega lies in 0.75-6.0 rad/s", [min(omegas), max(omegas)],
-                    0.75 <= min(omegas) and max(omegas) <= 6.0, "every fitted omega in [0.75, 6.0] rad/s")]
-    return {"files": ["fig5.png"], "found": {
-        "n_records": len(rows), "n_good_fits": len(good),
-        "slopes (good fits, all fits)": {k: list(v) for k, v in slopes.items()},
-        "records": {r["address"]: {k: r[k] for k in ("record", "pgv", "tp", "A", "omega", "good_fit")} for r in rows},
-        "checks": checks}}
+    checks = [
+        check(
+            "A ~ PGV for good fits (almost one to one)",
+            slopes["A/PGV"][0],
+            0.85 <= slopes["A/PGV"][0] <= 1.15,
+            "slope of |A| on PGV through 0 within [0.85, 1.15]",
+        ),
+        check(
+            "omega ~ 2 pi/T_p for good fits (almost one to one)",
+            slopes["omega/(2 pi/T_p)"][0],
+            0.85 <= slopes["omega/(2 pi/T_p)"][0] <= 1.15,
+            "slope of omega on 2 pi/T_p through 0 within [0.85, 1.15]",
+        ),
+        check(
+            "with all fits A = 0.87 PGV",
+            slopes["A/PGV"][1],
+            abs(slopes["A/PGV"][1] - 0.87) <= 0.1,
+            "slope of |A| on PGV over all fits within 0.87 +/- 0.1",
+        ),
+        check(
+            "omega lies in 0.75-6.0 rad/s",
+            [min(omegas), max(omegas)],
+            0.75 <= min(omegas) and max(omegas) <= 6.0,
+            "every fitted omega in [0.75, 6.0] rad/s",
+        ),
+    ]
+    return {
+        "files": ["fig5.png"],
+        "found": {
+            "n_records": len(rows),
+            "n_good_fits": len(good),
+            "slopes (good fits, all fits)": {k: list(v) for k, v in slopes.items()},
+            "records": {
+                r["address"]: {k: r[k] for k in ("record", "pgv", "tp", "A", "omega", "good_fit")} for r in rows
+            },
+            "checks": checks,
+        },
+    }
 
 
 def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -432,14 +531,32 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     fig.savefig(out / "fig6.png", dpi=110)
     plt.close(fig)
     gap = abs(r1.theta_max_over_alpha - r2.theta_max_over_alpha)
-    checks = [check("the scaled record and the wavelet respond alike in dimensionless terms", gap, gap <= 0.1,
-                    "|theta_max/alpha record - wavelet| <= 0.1"),
-              check("the two structures differ in size", scaled.p / p2, abs(scaled.p / p2 - 1) > 0.2,
-                    "p of one / p of the other differs from 1 by more than 20 %")]
-    return {"files": ["fig6.png"], "found": dict(
-        record=rec.name, record_theta_max_over_alpha=r1.theta_max_over_alpha,
-        wavelet_theta_max_over_alpha=r2.theta_max_over_alpha, p_record=scaled.p, p_wavelet=p2,
-        scale_factor=scaled.factor, checks=checks)}
+    checks = [
+        check(
+            "the scaled record and the wavelet respond alike in dimensionless terms",
+            gap,
+            gap <= 0.1,
+            "|theta_max/alpha record - wavelet| <= 0.1",
+        ),
+        check(
+            "the two structures differ in size",
+            scaled.p / p2,
+            abs(scaled.p / p2 - 1) > 0.2,
+            "p of one / p of the other differs from 1 by more than 20 %",
+        ),
+    ]
+    return {
+        "files": ["fig6.png"],
+        "found": dict(
+            record=rec.name,
+            record_theta_max_over_alpha=r1.theta_max_over_alpha,
+            wavelet_theta_max_over_alpha=r2.theta_max_over_alpha,
+            p_record=scaled.p,
+            p_wavelet=p2,
+            scale_factor=scaled.factor,
+            checks=checks,
+        ),
+    }
 
 
 def _gaps(comparison):
@@ -472,19 +589,39 @@ def figure_7(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     grid = np.linspace(2, 30, 15 if quick else 57)
     found: dict[str, Any] = {"record": rec.name, "Ep": fit.Ep, "Eth": fit.Eth}
     files = []
-    for name, targets in (("fig7_amplitude.png", [(5.0, a) for a in (0.3, 0.5, 0.7, 0.9)]),
-                          ("fig7_frequency.png", [(w, 0.5) for w in (3.0, 4.0, 5.0, 6.0)])):
-        comparison = comparisons.record_wavelet_spectra(rec, targets, alpha=ALPHA, zeta=ZETA, omega_n_over_p=grid,
-                                                    fit=fit, **_sweep_options(options), **_law(options))
+    for name, targets in (
+        ("fig7_amplitude.png", [(5.0, a) for a in (0.3, 0.5, 0.7, 0.9)]),
+        ("fig7_frequency.png", [(w, 0.5) for w in (3.0, 4.0, 5.0, 6.0)]),
+    ):
+        comparison = comparisons.record_wavelet_spectra(
+            rec,
+            targets,
+            alpha=ALPHA,
+            zeta=ZETA,
+            omega_n_over_p=grid,
+            fit=fit,
+            **_sweep_options(options),
+            **_law(options),
+        )
         plot_record_wavelet_spectra(comparison, out / name)
         files.append(name)
         found[name] = dict(zip(("max |record - wavelet|", "mean |record - wavelet|"), _gaps(comparison)))
     means = [found[f]["mean |record - wavelet|"] for f in files]
     maxima = [found[f]["max |record - wavelet|"] for f in files]
-    checks = [check("the wavelet's spectra follow the record's within 0.1 alpha (on average)", max(means),
-                    max(means) <= 0.1, "mean |record - wavelet| of the capped demand <= 0.1 in both panels"),
-              check("... and everywhere", max(maxima), max(maxima) <= 0.1,
-                    "max |record - wavelet| of the capped demand <= 0.1 in both panels")]
+    checks = [
+        check(
+            "the wavelet's spectra follow the record's within 0.1 alpha (on average)",
+            max(means),
+            max(means) <= 0.1,
+            "mean |record - wavelet| of the capped demand <= 0.1 in both panels",
+        ),
+        check(
+            "... and everywhere",
+            max(maxima),
+            max(maxima) <= 0.1,
+            "max |record - wavelet| of the capped demand <= 0.1 in both panels",
+        ),
+    ]
     return {"files": files, "found": {**found, "checks": checks}}
 
 
@@ -518,9 +655,17 @@ def figure_8(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     for name in sorted(by_bin)[: 3 if quick else 6]:
         shape = bins.wavelet_shape(name)
         for k, (rec, fit) in enumerate(by_bin[name][:2]):
-            comparison = comparisons.record_wavelet_spectra(rec, [(5.0, 0.3), (5.0, 0.9)], alpha=ALPHA, zeta=ZETA,
-                                                        omega_n_over_p=grid, fit=fit, shape=shape,
-                                                        **_sweep_options(options), **_law(options))
+            comparison = comparisons.record_wavelet_spectra(
+                rec,
+                [(5.0, 0.3), (5.0, 0.9)],
+                alpha=ALPHA,
+                zeta=ZETA,
+                omega_n_over_p=grid,
+                fit=fit,
+                shape=shape,
+                **_sweep_options(options),
+                **_law(options),
+            )
             fname = f"fig8_{name}_{k + 1}.png"
             plot_record_wavelet_spectra(comparison, out / fname, title=f"bin {name}: {rec.name}")
             files.append(fname)
@@ -528,11 +673,18 @@ def figure_8(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             found[fname] = {"max |record - bin wavelet|": gap_max, "mean |record - bin wavelet|": gap_mean}
             means.append(gap_mean)
     share = float(np.mean(np.array(means) <= 0.1)) if means else float("nan")
-    checks = [check("records of one bin and the bin's wavelet give similar spectra for omega/p >= 4",
-                    share, share >= 0.75, "at omega/p = 5: mean |record - bin wavelet| <= 0.1 in >= 75 % of the "
-                                          "comparisons")]
-    return {"files": files, "found": {"bins_with_good_fits": {b: len(v) for b, v in by_bin.items()}, **found,
-                                      "checks": checks}}
+    checks = [
+        check(
+            "records of one bin and the bin's wavelet give similar spectra for omega/p >= 4",
+            share,
+            share >= 0.75,
+            "at omega/p = 5: mean |record - bin wavelet| <= 0.1 in >= 75 % of the comparisons",
+        )
+    ]
+    return {
+        "files": files,
+        "found": {"bins_with_good_fits": {b: len(v) for b, v in by_bin.items()}, **found, "checks": checks},
+    }
 
 
 def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -559,19 +711,39 @@ def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     for address, omega_over_p, why in FIG9_RECORDS:
         rec = records.load(address)
         fit = fit_wavelet(rec)
-        comparison = comparisons.record_wavelet_spectra(rec, [(omega_over_p, 0.3), (omega_over_p, 0.9)], alpha=ALPHA,
-                                                    zeta=ZETA, omega_n_over_p=grid, fit=fit,
-                                                    **_sweep_options(options), **_law(options))
+        comparison = comparisons.record_wavelet_spectra(
+            rec,
+            [(omega_over_p, 0.3), (omega_over_p, 0.9)],
+            alpha=ALPHA,
+            zeta=ZETA,
+            omega_n_over_p=grid,
+            fit=fit,
+            **_sweep_options(options),
+            **_law(options),
+        )
         panels.append(comparison)
         titles.append(f"{rec.name}\n{why}\nE_p = {fit.Ep:.2f}, E_th = {fit.Eth:.2f}, bin {fit.bin}")
         gap_max, gap_mean = _gaps(comparison)
-        found[address] = {"record": rec.name, "case": why, "Ep": fit.Ep, "Eth": fit.Eth, "bin": fit.bin,
-                          "max |record - wavelet|": gap_max, "mean |record - wavelet|": gap_mean}
+        found[address] = {
+            "record": rec.name,
+            "case": why,
+            "Ep": fit.Ep,
+            "Eth": fit.Eth,
+            "bin": fit.bin,
+            "max |record - wavelet|": gap_max,
+            "mean |record - wavelet|": gap_mean,
+        }
     plot_record_wavelet_panels(panels, titles, out / "fig9.png")
     poor = {a: f["max |record - wavelet|"] for a, f in found.items()}
-    checks = [check(f"the wavelet predicts {found[a]['record']} poorly ({found[a]['case']})", v, v > 0.1,
-                    "max |record - wavelet| of the capped demand > 0.1 (Fig. 7's bound of a good prediction)")
-              for a, v in poor.items()]
+    checks = [
+        check(
+            f"the wavelet predicts {found[a]['record']} poorly ({found[a]['case']})",
+            v,
+            v > 0.1,
+            "max |record - wavelet| of the capped demand > 0.1 (Fig. 7's bound of a good prediction)",
+        )
+        for a, v in poor.items()
+    ]
     return {"files": ["fig9.png"], "found": {**found, "checks": checks}}
 
 
@@ -608,19 +780,32 @@ def figure_10(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     regions = maps.sensitivity_regions(w, a)
     # the sensitivity itself: how fast the bin-1A demand changes with the amplitude, on either side of omega/p = 4
     grid_w, grid_a, _, _ = _grids(quick, options.get("beyond_permissible", False))
-    demand = maps.demand_map("1A", OMEGA_N / P, grid_w, grid_a, alpha=ALPHA, zeta=ZETA, **_law(options),
-                             **_sweep_options(options))["demand"]
+    demand = maps.demand_map(
+        "1A", OMEGA_N / P, grid_w, grid_a, alpha=ALPHA, zeta=ZETA, **_law(options), **_sweep_options(options)
+    )["demand"]
     slope = abs(demand.differentiate("amplitude"))
     low = float(slope.sel(omega_over_p=slope.omega_over_p[slope.omega_over_p < maps.SENSITIVE_FREQUENCY]).mean())
     high = float(slope.sel(omega_over_p=slope.omega_over_p[slope.omega_over_p >= maps.SENSITIVE_FREQUENCY]).mean())
-    checks = [check("the demand is more sensitive to the intensity for omega/p < 4",
-                    {"omega/p < 4": low, "omega/p >= 4": high}, low > high,
-                    "mean |d demand / d(A p/(g tan alpha))| of the bin-1A map (omega_n/p = 10) larger at "
-                    "omega/p < 4 than at omega/p >= 4")]
-    return {"files": ["fig10.png"], "found": {
-        **{f"share of the (omega/p, A p/(g tan alpha)) box that is {name}": float(regions[name].mean())
-           for name in ("sensitive_rocking", "sensitive_uplift", "reliable")},
-        "amplitude axis top": top, "checks": checks}}
+    checks = [
+        check(
+            "the demand is more sensitive to the intensity for omega/p < 4",
+            {"omega/p < 4": low, "omega/p >= 4": high},
+            low > high,
+            "mean |d demand / d(A p/(g tan alpha))| of the bin-1A map (omega_n/p = 10) larger at "
+            "omega/p < 4 than at omega/p >= 4",
+        )
+    ]
+    return {
+        "files": ["fig10.png"],
+        "found": {
+            **{
+                f"share of the (omega/p, A p/(g tan alpha)) box that is {name}": float(regions[name].mean())
+                for name in ("sensitive_rocking", "sensitive_uplift", "reliable")
+            },
+            "amplitude axis top": top,
+            "checks": checks,
+        },
+    }
 
 
 def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -645,8 +830,12 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     w_list = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0]
     top = _amplitude_top(options)
     amps = [round(a, 4) for a in np.linspace(0.2, top, 5)]
-    cases = sweep.wavelet_cases(dict(omega_n_over_p=ratios, omega_over_p=w_list, amplitude=amps, gamma=1.0,
-                                     phi=0.0), alpha=ALPHA, zeta=ZETA, **_law(options))
+    cases = sweep.wavelet_cases(
+        dict(omega_n_over_p=ratios, omega_over_p=w_list, amplitude=amps, gamma=1.0, phi=0.0),
+        alpha=ALPHA,
+        zeta=ZETA,
+        **_law(options),
+    )
     ds = sweep.run_sweep(cases, options.get("execution"), description="Fig. 11").to_dataset()
     demand = maps.capped_demand(ds.theta_max_over_alpha, ds.overturned > 0.5)
     fig, axes = plt.subplots(2, 3, figsize=(11, 6), sharex=True, sharey=True, constrained_layout=True)
@@ -666,16 +855,33 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     stiff = float(at_1.sel(omega_n_over_p=slice(15, None)).max())
     flexible = float(at_1.sel(omega_n_over_p=slice(None, 4)).max())
     worst = max(mean_by_w, key=lambda w: mean_by_w[w])
-    checks = [check("low-frequency pulses (1.5 < omega/p < 3) are the most detrimental", mean_by_w,
-                    1.5 <= float(worst) <= 3.0, "the omega/p of the largest mean demand lies in [1.5, 3]"),
-              check("for omega/p < 1.5 stiff structures do not rock", stiff, stiff < 0.01,
-                    "max demand at omega/p = 1, omega_n/p >= 15, <= 0.01 over the amplitude axis"),
-              check("... and flexible ones do", flexible, flexible >= 0.01,
-                    "max demand at omega/p = 1, omega_n/p <= 4, >= 0.01")]
-    return {"files": ["fig11.png"], "found": {"amplitudes": amps, "mean_demand_by_omega_over_p": mean_by_w,
-                                              "max_demand_omega_over_p_1_stiff (omega_n/p >= 15)": stiff,
-                                              "max_demand_omega_over_p_1_flexible (omega_n/p <= 4)": flexible,
-                                              "checks": checks}}
+    checks = [
+        check(
+            "low-frequency pulses (1.5 < omega/p < 3) are the most detrimental",
+            mean_by_w,
+            1.5 <= float(worst) <= 3.0,
+            "the omega/p of the largest mean demand lies in [1.5, 3]",
+        ),
+        check(
+            "for omega/p < 1.5 stiff structures do not rock",
+            stiff,
+            stiff < 0.01,
+            "max demand at omega/p = 1, omega_n/p >= 15, <= 0.01 over the amplitude axis",
+        ),
+        check(
+            "... and flexible ones do", flexible, flexible >= 0.01, "max demand at omega/p = 1, omega_n/p <= 4, >= 0.01"
+        ),
+    ]
+    return {
+        "files": ["fig11.png"],
+        "found": {
+            "amplitudes": amps,
+            "mean_demand_by_omega_over_p": mean_by_w,
+            "max_demand_omega_over_p_1_stiff (omega_n/p >= 15)": stiff,
+            "max_demand_omega_over_p_1_flexible (omega_n/p <= 4)": flexible,
+            "checks": checks,
+        },
+    }
 
 
 def _sweep_options(options):
@@ -685,8 +891,7 @@ def _sweep_options(options):
 
 def _sdm(shape, quick, options):
     w, a, _, n = _grids(quick, options.get("beyond_permissible", False))
-    return maps.sdm_map(shape, w, a, n_omega_n=n, alpha=ALPHA, zeta=ZETA, **_law(options),
-                        **_sweep_options(options))
+    return maps.sdm_map(shape, w, a, n_omega_n=n, alpha=ALPHA, zeta=ZETA, **_law(options), **_sweep_options(options))
 
 
 def _sensitive(field):
@@ -724,14 +929,30 @@ def figure_12(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     destructive = sdm.where(sdm > 0.5)
     share_destructive = float((sdm > 0.5).mean())
     where = float(sdm.omega_over_p.where(destructive.notnull()).mean()) if destructive.notnull().any() else float("nan")
-    checks = [check("the SDM grows with the pulse amplitude", grows, grows == 1.0,
-                    "SDM at the top of the amplitude axis >= SDM at its bottom, at every omega/p"),
-              check("destructive pulses (SDM > 0.5) are the low-frequency ones", where,
-                    math.isfinite(where) and where < maps.SENSITIVE_FREQUENCY,
-                    "mean omega/p of the points with SDM > 0.5 is below 4")]
-    return {"files": ["fig12.png"], "found": {"mean_sdm": float(sdm.mean()), "max_sdm": float(sdm.max()),
-                                              "share of the map with SDM > 0.5": share_destructive,
-                                              "mean omega/p where SDM > 0.5": where, "checks": checks}}
+    checks = [
+        check(
+            "the SDM grows with the pulse amplitude",
+            grows,
+            grows == 1.0,
+            "SDM at the top of the amplitude axis >= SDM at its bottom, at every omega/p",
+        ),
+        check(
+            "destructive pulses (SDM > 0.5) are the low-frequency ones",
+            where,
+            math.isfinite(where) and where < maps.SENSITIVE_FREQUENCY,
+            "mean omega/p of the points with SDM > 0.5 is below 4",
+        ),
+    ]
+    return {
+        "files": ["fig12.png"],
+        "found": {
+            "mean_sdm": float(sdm.mean()),
+            "max_sdm": float(sdm.max()),
+            "share of the map with SDM > 0.5": share_destructive,
+            "mean omega/p where SDM > 0.5": where,
+            "checks": checks,
+        },
+    }
 
 
 def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -762,14 +983,26 @@ def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         files.append(name)
         low.append(float(_sensitive(ds.sdm).mean()))
         high.append(float(_reliable(ds.sdm).mean()))
-        found[f"gamma={gamma:g}"] = {"mean_sdm": float(ds.sdm.mean()), "mean_sdm_omega_over_p<4": low[-1],
-                                     "mean_sdm_omega_over_p>=4": high[-1]}
+        found[f"gamma={gamma:g}"] = {
+            "mean_sdm": float(ds.sdm.mean()),
+            "mean_sdm_omega_over_p<4": low[-1],
+            "mean_sdm_omega_over_p>=4": high[-1],
+        }
     rises = int(np.sum(np.diff(low) > 0))
-    checks = [check("increasing gamma generally increases the demand (omega/p < 4)", rises, rises >= 2,
-                    "mean SDM at omega/p < 4 rises in at least 2 of the 3 steps of gamma"),
-              check("... most for omega/p < 4", {"omega/p < 4": low[-1] - low[0], "omega/p >= 4": high[-1] - high[0]},
-                    low[-1] - low[0] > high[-1] - high[0],
-                    "the rise of the mean SDM from gamma 1 to 2.5 is larger at omega/p < 4 than at >= 4")]
+    checks = [
+        check(
+            "increasing gamma generally increases the demand (omega/p < 4)",
+            rises,
+            rises >= 2,
+            "mean SDM at omega/p < 4 rises in at least 2 of the 3 steps of gamma",
+        ),
+        check(
+            "... most for omega/p < 4",
+            {"omega/p < 4": low[-1] - low[0], "omega/p >= 4": high[-1] - high[0]},
+            low[-1] - low[0] > high[-1] - high[0],
+            "the rise of the mean SDM from gamma 1 to 2.5 is larger at omega/p < 4 than at >= 4",
+        ),
+    ]
     return {"files": files, "found": {**found, "checks": checks}}
 
 
@@ -807,9 +1040,11 @@ def figure_14(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         plot_sdm_map(ds, out / f"fig14_{name}.png")
         files.append(f"fig14_{name}.png")
         region[name] = _fig14_region(ds.sdm)
-        found[name] = {"mean SDM (whole map)": float(ds.sdm.mean()),
-                       "mean SDM (omega/p < 4)": float(region[name].mean()),
-                       f"share with SDM > {HIGH_SDM} (omega/p < 4)": float((region[name] > HIGH_SDM).mean())}
+        found[name] = {
+            "mean SDM (whole map)": float(ds.sdm.mean()),
+            "mean SDM (omega/p < 4)": float(region[name].mean()),
+            f"share with SDM > {HIGH_SDM} (omega/p < 4)": float((region[name] > HIGH_SDM).mean()),
+        }
     found["checks"] = fig14_checks(region["1A"], region["1C"])
     return {"files": files, "found": found}
 
@@ -836,20 +1071,31 @@ def fig14_checks(sdm_asymmetric: Any, sdm_symmetric: Any) -> list[dict[str, Any]
     mean_a, mean_c = float(sdm_asymmetric.mean()), float(sdm_symmetric.mean())
     high_a, high_c = float((sdm_asymmetric > HIGH_SDM).mean()), float((sdm_symmetric > HIGH_SDM).mean())
     exceptions = float((sdm_symmetric > sdm_asymmetric).mean())
-    return [check("phi = 0 causes much higher rocking than phi = pi/2 (omega/p < 4)",
-                  {"mean SDM 1A": mean_a, "mean SDM 1C": mean_c, "ratio": mean_a / mean_c if mean_c else float("inf")},
-                  mean_a >= MUCH_HIGHER * mean_c, f"mean SDM of 1A >= {MUCH_HIGHER} x that of 1C"),
-            check("... over a larger area of high demand",
-                  {f"share SDM > {HIGH_SDM}, 1A": high_a, "1C": high_c}, high_a > high_c,
-                  f"share of the region with SDM > {HIGH_SDM} larger for 1A"),
-            check("... but not uniformly", exceptions, exceptions > 0,
-                  "some points of the region where 1C's SDM exceeds 1A's")]
+    return [
+        check(
+            "phi = 0 causes much higher rocking than phi = pi/2 (omega/p < 4)",
+            {"mean SDM 1A": mean_a, "mean SDM 1C": mean_c, "ratio": mean_a / mean_c if mean_c else float("inf")},
+            mean_a >= MUCH_HIGHER * mean_c,
+            f"mean SDM of 1A >= {MUCH_HIGHER} x that of 1C",
+        ),
+        check(
+            "... over a larger area of high demand",
+            {f"share SDM > {HIGH_SDM}, 1A": high_a, "1C": high_c},
+            high_a > high_c,
+            f"share of the region with SDM > {HIGH_SDM} larger for 1A",
+        ),
+        check(
+            "... but not uniformly", exceptions, exceptions > 0, "some points of the region where 1C's SDM exceeds 1A's"
+        ),
+    ]
 
 
 def _statistics(quick, options, structures):
     w, a, _, _ = _grids(quick, options.get("beyond_permissible", False))
-    return [maps.bin_statistics(maps.bin_maps(s, w, a, alpha=ALPHA, zeta=ZETA, **_law(options),
-                                              **_sweep_options(options))) for s in structures]
+    return [
+        maps.bin_statistics(maps.bin_maps(s, w, a, alpha=ALPHA, zeta=ZETA, **_law(options), **_sweep_options(options)))
+        for s in structures
+    ]
 
 
 #: Fig. 15: "nearly identical" read as a mean |difference| of the medians of at most this [-] ...
@@ -903,15 +1149,25 @@ def figure_15(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         gap = st["maximum"] - st["median"]
         low, high = float(_sensitive(gap).mean()), float(_reliable(gap).mean())
         found[str(s)] = {"mean(max - median), omega/p < 4": low, "mean(max - median), omega/p >= 4": high}
-        checks.append(check(f"omega_n/p = {s}: the maximum over the bins is notably above the median, most for "
-                            "omega/p < 4", {"omega/p < 4": low, "omega/p >= 4": high}, low >= 0.1 and low > high,
-                            "mean(max - median) >= 0.1 at omega/p < 4, and larger there than at omega/p >= 4"))
+        checks.append(
+            check(
+                f"omega_n/p = {s}: the maximum over the bins is notably above the median, most for omega/p < 4",
+                {"omega/p < 4": low, "omega/p >= 4": high},
+                low >= 0.1 and low > high,
+                "mean(max - median) >= 0.1 at omega/p < 4, and larger there than at omega/p >= 4",
+            )
+        )
     difference = fig15_difference(stats[2]["median"], stats[3]["median"])
     found["|median(24) - median(rigid)|"] = difference
-    checks.append(check("the omega_n/p = 24 and rigid maps are nearly identical", difference,
-                        difference["mean"] <= NEARLY_IDENTICAL_MEAN and difference["p95"] <= NEARLY_IDENTICAL_P95,
-                        f"|median(24) - median(rigid)|: mean <= {NEARLY_IDENTICAL_MEAN} and 95th percentile <= "
-                        f"{NEARLY_IDENTICAL_P95}"))
+    checks.append(
+        check(
+            "the omega_n/p = 24 and rigid maps are nearly identical",
+            difference,
+            difference["mean"] <= NEARLY_IDENTICAL_MEAN and difference["p95"] <= NEARLY_IDENTICAL_P95,
+            f"|median(24) - median(rigid)|: mean <= {NEARLY_IDENTICAL_MEAN} and 95th percentile <= "
+            f"{NEARLY_IDENTICAL_P95}",
+        )
+    )
     return {"files": ["fig15.png"], "found": {**found, "checks": checks}}
 
 
@@ -941,10 +1197,20 @@ def figure_16(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         sensitive.append(float(_sensitive(st["mad"]).max()))
         other.append(float(_reliable(st["mad"]).max()))
         found[str(s)] = {"max MAD, omega/p < 4": sensitive[-1], "max MAD, omega/p >= 4": other[-1]}
-    checks = [check("the MAD reaches 0.4 alpha in the sensitive region", max(sensitive),
-                    0.3 <= max(sensitive) <= 0.5, "largest MAD at omega/p < 4 in [0.3, 0.5]"),
-              check("... and up to 0.15 alpha elsewhere", max(other), 0.1 <= max(other) <= 0.2,
-                    "largest MAD at omega/p >= 4 in [0.1, 0.2]")]
+    checks = [
+        check(
+            "the MAD reaches 0.4 alpha in the sensitive region",
+            max(sensitive),
+            0.3 <= max(sensitive) <= 0.5,
+            "largest MAD at omega/p < 4 in [0.3, 0.5]",
+        ),
+        check(
+            "... and up to 0.15 alpha elsewhere",
+            max(other),
+            0.1 <= max(other) <= 0.2,
+            "largest MAD at omega/p >= 4 in [0.1, 0.2]",
+        ),
+    ]
     return {"files": ["fig16.png"], "found": {**found, "checks": checks}}
 
 
@@ -986,21 +1252,39 @@ def figure_17(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     plt.close(fig)
     p_bin = probability.bin_probabilities()
     plot_bin_probabilities(p_bin, out / "fig17_p_bin.png")
-    same = all(abs(fitted[k].mean() - d.mean()) <= 1e-4 and abs(fitted[k].std() - d.std()) <= 1e-4
-               for k, d in (("f_gamma", fg), ("f_phi", fp)))
-    checks = [check("f(gamma) is a Gaussian", fitted["shapiro_gamma"][1], fitted["shapiro_gamma"][1] >= 0.05,
-                    "Shapiro-Wilk p-value of the fitted gammas >= 0.05 (normality not rejected)"),
-              check("f(phi) is a Gaussian", fitted["shapiro_phi"][1], fitted["shapiro_phi"][1] >= 0.05,
-                    "Shapiro-Wilk p-value of the fitted phases >= 0.05 (normality not rejected)"),
-              check("the defaults are this fit", same, same, "DEFAULT_F_GAMMA/PHI equal the refit to 1e-4")]
-    return {"files": ["fig17.png", "fig17_p_bin.png"],
-            "found": {"sample": f"{fitted['n']} M&P fits of {', '.join(probability.SHAPE_SAMPLE[:1])} ... "
-                                f"{probability.SHAPE_SAMPLE[-1]}",
-                      "n": fitted["n"], "f_gamma": p_bin.attrs["f_gamma"], "f_phi": p_bin.attrs["f_phi"],
-                      "fitted (gamma, phi [rad]) by record": {r["record"]: [r["gamma"], r["phi"]]
-                                                               for r in fitted["rows"]},
-                      "sum P(Bin) (Eq. 11, not normalised)": float(p_bin.sum()),
-                      "most likely bin": str(p_bin.idxmax().values), "checks": checks}}
+    same = all(
+        abs(fitted[k].mean() - d.mean()) <= 1e-4 and abs(fitted[k].std() - d.std()) <= 1e-4
+        for k, d in (("f_gamma", fg), ("f_phi", fp))
+    )
+    checks = [
+        check(
+            "f(gamma) is a Gaussian",
+            fitted["shapiro_gamma"][1],
+            fitted["shapiro_gamma"][1] >= 0.05,
+            "Shapiro-Wilk p-value of the fitted gammas >= 0.05 (normality not rejected)",
+        ),
+        check(
+            "f(phi) is a Gaussian",
+            fitted["shapiro_phi"][1],
+            fitted["shapiro_phi"][1] >= 0.05,
+            "Shapiro-Wilk p-value of the fitted phases >= 0.05 (normality not rejected)",
+        ),
+        check("the defaults are this fit", same, same, "DEFAULT_F_GAMMA/PHI equal the refit to 1e-4"),
+    ]
+    return {
+        "files": ["fig17.png", "fig17_p_bin.png"],
+        "found": {
+            "sample": f"{fitted['n']} M&P fits of {', '.join(probability.SHAPE_SAMPLE[:1])} ... "
+            f"{probability.SHAPE_SAMPLE[-1]}",
+            "n": fitted["n"],
+            "f_gamma": p_bin.attrs["f_gamma"],
+            "f_phi": p_bin.attrs["f_phi"],
+            "fitted (gamma, phi [rad]) by record": {r["record"]: [r["gamma"], r["phi"]] for r in fitted["rows"]},
+            "sum P(Bin) (Eq. 11, not normalised)": float(p_bin.sum()),
+            "most likely bin": str(p_bin.idxmax().values),
+            "checks": checks,
+        },
+    }
 
 
 def figure_18(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -1023,26 +1307,48 @@ def figure_18(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     from .plots.maps import plot_exceedance
 
     w, a, _, _ = _grids(quick, options.get("beyond_permissible", False))
-    ds = probability.exceedance_maps([4.0, 24.0], [0.1, 0.25], w, a, alpha=ALPHA, zeta=ZETA, **_law(options),
-                                     **_sweep_options(options))
+    ds = probability.exceedance_maps(
+        [4.0, 24.0], [0.1, 0.25], w, a, alpha=ALPHA, zeta=ZETA, **_law(options), **_sweep_options(options)
+    )
     plot_exceedance(ds, out / "fig18.png")
     lam = ds["exceedance"]
     total = ds.attrs["sum_p_bin"]
-    span = {s: [float(lam.sel(structure=s, x=0.1).min()), float(lam.sel(structure=s, x=0.1).max())]
-            for s in ("4.0", "24.0")}
-    checks = [check(f"omega_n/p = {s}: the maps span the probabilities, from no bin to every bin exceeding x = 0.1",
-                    v, v[0] == 0 and v[1] >= total - 1e-9, f"min lambda(0.1) = 0 and max = sum P(Bin) = {total:.3f}")
-              for s, v in span.items()]
-    return {"files": ["fig18.png"], "found": {"mean exceedance": {
-        f"{dims}": float(v) for dims, v in zip(["(4, 0.1)", "(4, 0.25)", "(24, 0.1)", "(24, 0.25)"],
-                                               lam.mean(dim=("omega_over_p", "amplitude")).values.ravel())},
-        "sum P(Bin)": total, "checks": checks}}
+    span = {
+        s: [float(lam.sel(structure=s, x=0.1).min()), float(lam.sel(structure=s, x=0.1).max())] for s in ("4.0", "24.0")
+    }
+    checks = [
+        check(
+            f"omega_n/p = {s}: the maps span the probabilities, from no bin to every bin exceeding x = 0.1",
+            v,
+            v[0] == 0 and v[1] >= total - 1e-9,
+            f"min lambda(0.1) = 0 and max = sum P(Bin) = {total:.3f}",
+        )
+        for s, v in span.items()
+    ]
+    return {
+        "files": ["fig18.png"],
+        "found": {
+            "mean exceedance": {
+                f"{dims}": float(v)
+                for dims, v in zip(
+                    ["(4, 0.1)", "(4, 0.25)", "(24, 0.1)", "(24, 0.25)"],
+                    lam.mean(dim=("omega_over_p", "amplitude")).values.ravel(),
+                )
+            },
+            "sum P(Bin)": total,
+            "checks": checks,
+        },
+    }
 
 
 def _table2_sdms(addresses, omega_n, options, impact="rigid"):
     opts = {**_sweep_options(options)}
-    return [spectra.rocking_spectrum(records.load(a), p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, impact=impact,
-                                     **opts).sdm for a in addresses]
+    return [
+        spectra.rocking_spectrum(
+            records.load(a), p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, impact=impact, **opts
+        ).sdm
+        for a in addresses
+    ]
 
 
 def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -1076,15 +1382,24 @@ def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         best = ("pgv",) if label == "pulse" else ("pgv", "miv")
         others = [t for k, t in taus.items() if k not in best]
         holds = all(k in taus for k in best) and min(taus[k] for k in best) >= max(others, default=-1.0)
-        checks.append(check(f"{label} records: {' and '.join(b.upper() for b in best)} correlate best with the SDM",
-                            taus, holds, f"Kendall tau of {' and '.join(b.upper() for b in best)} >= that of "
-                                         "every other IM (ties count as best)"))
+        checks.append(
+            check(
+                f"{label} records: {' and '.join(b.upper() for b in best)} correlate best with the SDM",
+                taus,
+                holds,
+                f"Kendall tau of {' and '.join(b.upper() for b in best)} >= that of "
+                "every other IM (ties count as best)",
+            )
+        )
     (out / "table2.json").write_text(json.dumps(rows, indent=1, default=float))
     keys = ["record", "pga_g", "a_rms_g", "miv", "pgv", "tm", "tvs", "tp", "sdm"]
     lines = ["| set | " + " | ".join(keys) + " |", "|" + "---|" * (len(keys) + 1)]
     for row in rows:
-        lines.append(f"| {row['set']} | " + " | ".join(
-            f"{row[k]:.3g}" if isinstance(row[k], float) else str(row[k]) for k in keys) + " |")
+        lines.append(
+            f"| {row['set']} | "
+            + " | ".join(f"{row[k]:.3g}" if isinstance(row[k], float) else str(row[k]) for k in keys)
+            + " |"
+        )
     (out / "table2.md").write_text("\n".join(lines) + "\n")
     return {"files": ["table2.md", "table2.json"], "found": {"kendall_tau": found, "checks": checks}}
 
@@ -1113,13 +1428,23 @@ def impact_laws(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     omega_n = _grids(quick)[2]
     addresses = PULSE_SET + NONPULSE_SET
     sdm = {law: _table2_sdms(addresses, omega_n, options, impact=law) for law in COMPARED_LAWS}
-    rows = [{"set": "pulse" if a in PULSE_SET else "non-pulse", "address": a, "record": records.load(a).name,
-             **{law: float(sdm[law][k]) for law in COMPARED_LAWS}} for k, a in enumerate(addresses)]
-    lines = ["| set | record | " + " | ".join(f"SDM `{law}`" for law in COMPARED_LAWS) + " |",
-             "|---|---|" + "---:|" * len(COMPARED_LAWS)]
+    rows = [
+        {
+            "set": "pulse" if a in PULSE_SET else "non-pulse",
+            "address": a,
+            "record": records.load(a).name,
+            **{law: float(sdm[law][k]) for law in COMPARED_LAWS},
+        }
+        for k, a in enumerate(addresses)
+    ]
+    lines = [
+        "| set | record | " + " | ".join(f"SDM `{law}`" for law in COMPARED_LAWS) + " |",
+        "|---|---|" + "---:|" * len(COMPARED_LAWS),
+    ]
     for row in rows:
-        lines.append(f"| {row['set']} | {row['record']} | " + " | ".join(f"{row[law]:.3f}" for law in COMPARED_LAWS)
-                     + " |")
+        lines.append(
+            f"| {row['set']} | {row['record']} | " + " | ".join(f"{row[law]:.3f}" for law in COMPARED_LAWS) + " |"
+        )
     means = {law: float(np.mean(sdm[law])) for law in COMPARED_LAWS}
     lines.append("| | **mean** | " + " | ".join(f"**{means[law]:.3f}**" for law in COMPARED_LAWS) + " |")
     (out / "impact_laws.md").write_text("\n".join(lines) + "\n")
@@ -1128,15 +1453,30 @@ def impact_laws(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     gap_sticking = float(np.mean(np.abs(np.subtract(sdm["sticking"], sdm["rigid"]))))
     kept = impact_energy_ratios()
     housner = math.cos(2 * ALPHA) ** 2
-    checks = [check("the laws with Housner's loss (rigid, momentum) give the same SDMs", gap_momentum,
-                    gap_momentum <= 0.05, "mean |SDM momentum - SDM rigid| over the 18 records <= 0.05"),
-              check("the default law loses little energy at impacts, as the paper expects for alpha = 0.15",
-                    {"rigid": kept["rigid"], "Housner cos^2(2 alpha)": housner}, kept["rigid"] >= 0.85,
-                    "mean E+/E- over the impacts of Fig. 2's pulse response under `rigid` >= 0.85")]
-    return {"files": ["impact_laws.md", "impact_laws.json"],
-            "found": {"mean SDM": means, "mean |momentum - rigid|": gap_momentum,
-                      "mean |sticking - rigid|": gap_sticking, "mean E+/E- per impact (Fig. 2 pulse)": kept,
-                      "checks": checks}}
+    checks = [
+        check(
+            "the laws with Housner's loss (rigid, momentum) give the same SDMs",
+            gap_momentum,
+            gap_momentum <= 0.05,
+            "mean |SDM momentum - SDM rigid| over the 18 records <= 0.05",
+        ),
+        check(
+            "the default law loses little energy at impacts, as the paper expects for alpha = 0.15",
+            {"rigid": kept["rigid"], "Housner cos^2(2 alpha)": housner},
+            kept["rigid"] >= 0.85,
+            "mean E+/E- over the impacts of Fig. 2's pulse response under `rigid` >= 0.85",
+        ),
+    ]
+    return {
+        "files": ["impact_laws.md", "impact_laws.json"],
+        "found": {
+            "mean SDM": means,
+            "mean |momentum - rigid|": gap_momentum,
+            "mean |sticking - rigid|": gap_sticking,
+            "mean E+/E- per impact (Fig. 2 pulse)": kept,
+            "checks": checks,
+        },
+    }
 
 
 def impact_energy_ratios(laws: tuple[str, ...] = COMPARED_LAWS) -> dict[str, float]:
@@ -1163,16 +1503,39 @@ def impact_energy_ratios(laws: tuple[str, ...] = COMPARED_LAWS) -> dict[str, flo
     return out
 
 
-FIGURES = {"2": figure_2, "3": figure_3, "4": figure_4, "5": figure_5, "6": figure_6, "7": figure_7,
-           "8": figure_8, "9": figure_9, "10": figure_10, "11": figure_11, "12": figure_12, "13": figure_13,
-           "14": figure_14, "15": figure_15, "16": figure_16, "17": figure_17, "18": figure_18,
-           "table2": table_2, "impact-laws": impact_laws}
+FIGURES = {
+    "2": figure_2,
+    "3": figure_3,
+    "4": figure_4,
+    "5": figure_5,
+    "6": figure_6,
+    "7": figure_7,
+    "8": figure_8,
+    "9": figure_9,
+    "10": figure_10,
+    "11": figure_11,
+    "12": figure_12,
+    "13": figure_13,
+    "14": figure_14,
+    "15": figure_15,
+    "16": figure_16,
+    "17": figure_17,
+    "18": figure_18,
+    "table2": table_2,
+    "impact-laws": impact_laws,
+}
 #: What ``all`` runs: every figure and Table 2 (the impact-law comparison runs on its own).
 ALL = [name for name in FIGURES if name != "impact-laws"]
 
 
-def run(figure: str, out: str | Path = "paper", quick: bool = False, *, beyond_permissible: bool = False,
-        execution: Execution | None = None) -> dict[str, dict[str, Any]]:
+def run(
+    figure: str,
+    out: str | Path = "paper",
+    quick: bool = False,
+    *,
+    beyond_permissible: bool = False,
+    execution: Execution | None = None,
+) -> dict[str, dict[str, Any]]:
     """Draw a figure of the paper and test its statements; writes ``out/findings.json`` (merged
     with earlier runs).
 
@@ -1239,8 +1602,10 @@ def as_json(results: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
     list of dict
         One object per figure with figure, paper, found, verdict.
     """
-    return [{"figure": name, "paper": r["paper"], "found": r["found"], "verdict": r["verdict"]}
-            for name, r in results.items()]
+    return [
+        {"figure": name, "paper": r["paper"], "found": r["found"], "verdict": r["verdict"]}
+        for name, r in results.items()
+    ]
 
 
 def _short(value):
@@ -1284,8 +1649,12 @@ def format_table(results: dict[str, dict[str, Any]], width: int = 100) -> str:
         lines += textwrap.wrap("paper: " + r["paper"], width, initial_indent="  ", subsequent_indent="    ")
         for c in checks:
             mark = "[x]" if c["holds"] else "[ ]"
-            lines += textwrap.wrap(f"{mark} {c['claim']}: {_short(c['value'])} (criterion: {c['criterion']})",
-                                   width, initial_indent="  ", subsequent_indent="      ")
+            lines += textwrap.wrap(
+                f"{mark} {c['claim']}: {_short(c['value'])} (criterion: {c['criterion']})",
+                width,
+                initial_indent="  ",
+                subsequent_indent="      ",
+            )
     return "\n".join(lines)
 
 
@@ -1304,8 +1673,12 @@ def gallery_table(result: dict[str, Any]) -> str:
     """
     import html
 
-    rows = "".join(f"<tr><td>{html.escape(c['claim'])}</td><td>{html.escape(_short(c['value']))}</td>"
-                   f"<td>{html.escape(c['criterion'])}</td><td>{'holds' if c['holds'] else 'does not hold'}</td></tr>"
-                   for c in result["found"]["checks"])
-    return ("<table><thead><tr><th>claim</th><th>found</th><th>criterion</th><th></th></tr></thead>"
-            f"<tbody>{rows}</tbody></table>")
+    rows = "".join(
+        f"<tr><td>{html.escape(c['claim'])}</td><td>{html.escape(_short(c['value']))}</td>"
+        f"<td>{html.escape(c['criterion'])}</td><td>{'holds' if c['holds'] else 'does not hold'}</td></tr>"
+        for c in result["found"]["checks"]
+    )
+    return (
+        "<table><thead><tr><th>claim</th><th>found</th><th>criterion</th><th></th></tr></thead>"
+        f"<tbody>{rows}</tbody></table>"
+    )

@@ -58,8 +58,17 @@ if TYPE_CHECKING:
 #: (scipy publishes no types for frozen distributions, hence Any).
 Density: TypeAlias = Any
 
-__all__ = ["DEFAULT_F_GAMMA", "DEFAULT_F_PHI", "SHAPE_SAMPLE", "fit_shape_densities", "bin_probabilities", "exceedance", "exceedance_maps",
-           "exceedance_quadrature", "mass_inside_bins"]
+__all__ = [
+    "DEFAULT_F_GAMMA",
+    "DEFAULT_F_PHI",
+    "SHAPE_SAMPLE",
+    "fit_shape_densities",
+    "bin_probabilities",
+    "exceedance",
+    "exceedance_maps",
+    "exceedance_quadrature",
+    "mass_inside_bins",
+]
 
 #: The records whose M&P fits the default densities are fitted to: the FEMA P695 near-field
 #: pulse set, fault-normal components.
@@ -96,22 +105,34 @@ def fit_shape_densities(sample: Iterable[str] = SHAPE_SAMPLE) -> dict[str, Any]:
     for address in sample:
         rec = records.load(address)
         fit = fit_wavelet(rec)
-        rows.append({"address": address, "record": rec.name, "gamma": fit.gamma, "phi": fit.phi,
-                     "good_fit": fit.good_fit, "bin": fit.bin})
+        rows.append(
+            {
+                "address": address,
+                "record": rec.name,
+                "gamma": fit.gamma,
+                "phi": fit.phi,
+                "good_fit": fit.good_fit,
+                "bin": fit.bin,
+            }
+        )
     gamma = np.array([r["gamma"] for r in rows])
     phi = np.array([r["phi"] for r in rows])
-    return {"f_gamma": stats.norm(gamma.mean(), gamma.std(ddof=1)), "f_phi": stats.norm(phi.mean(), phi.std(ddof=1)),
-            "n": len(rows), "rows": rows,
-            "shapiro_gamma": tuple(float(v) for v in stats.shapiro(gamma)),
-            "shapiro_phi": tuple(float(v) for v in stats.shapiro(phi))}
+    return {
+        "f_gamma": stats.norm(gamma.mean(), gamma.std(ddof=1)),
+        "f_phi": stats.norm(phi.mean(), phi.std(ddof=1)),
+        "n": len(rows),
+        "rows": rows,
+        "shapiro_gamma": tuple(float(v) for v in stats.shapiro(gamma)),
+        "shapiro_phi": tuple(float(v) for v in stats.shapiro(phi)),
+    }
+
 
 _GAMMA_SPAN = (GAMMA_BINS[0][0], GAMMA_BINS[-1][1])
 _PHI_SPAN = (PHI_BINS[0][0], PHI_BINS[-1][1])
 
 
 def _densities(f_gamma, f_phi):
-    return (DEFAULT_F_GAMMA if f_gamma is None else f_gamma,
-            DEFAULT_F_PHI if f_phi is None else f_phi)
+    return (DEFAULT_F_GAMMA if f_gamma is None else f_gamma, DEFAULT_F_PHI if f_phi is None else f_phi)
 
 
 def _describe(f):
@@ -132,8 +153,9 @@ def _mass(f, lo, hi):
         raise ValueError(f"a shape density must be a scipy.stats frozen distribution or a callable pdf, got {f!r}")
     value = quad(lambda s: float(f(s)), lo, hi)[0]
     if not (math.isfinite(value) and value >= 0):
-        raise ValueError(f"the density {_describe(f)} integrates to {value!r} over [{lo}, {hi}]; a density "
-                         "must be finite and >= 0")
+        raise ValueError(
+            f"the density {_describe(f)} integrates to {value!r} over [{lo}, {hi}]; a density must be finite and >= 0"
+        )
     return value
 
 
@@ -145,8 +167,9 @@ def _pdf(f, values):
     return density
 
 
-def bin_probabilities(f_gamma: Density | None = None, f_phi: Density | None = None, *,
-                      normalize: bool = False) -> xr.DataArray:
+def bin_probabilities(
+    f_gamma: Density | None = None, f_phi: Density | None = None, *, normalize: bool = False
+) -> xr.DataArray:
     """P(Bin) of Eq. 11 for the 20 bins.
 
     Parameters
@@ -174,13 +197,25 @@ def bin_probabilities(f_gamma: Density | None = None, f_phi: Density | None = No
     total = float(p.sum())
     if normalize:
         if not total > 0:
-            raise ValueError(f"cannot normalise P(Bin): the densities put no mass inside the bins "
-                             f"(f_gamma {_describe(f_gamma)}, f_phi {_describe(f_phi)})")
+            raise ValueError(
+                f"cannot normalise P(Bin): the densities put no mass inside the bins "
+                f"(f_gamma {_describe(f_gamma)}, f_phi {_describe(f_phi)})"
+            )
         p = p / total
-    return xr.DataArray(p, dims="bin", coords={"bin": list(bins.BIN_NAMES)}, name="p_bin",
-                        attrs={"units": "1", "long_name": "P(Bin), Eq. 11" + (", normalised" if normalize else ""),
-                               "f_gamma": _describe(f_gamma), "f_phi": _describe(f_phi), "sum_p_bin": total,
-                               "normalized": int(normalize)})
+    return xr.DataArray(
+        p,
+        dims="bin",
+        coords={"bin": list(bins.BIN_NAMES)},
+        name="p_bin",
+        attrs={
+            "units": "1",
+            "long_name": "P(Bin), Eq. 11" + (", normalised" if normalize else ""),
+            "f_gamma": _describe(f_gamma),
+            "f_phi": _describe(f_phi),
+            "sum_p_bin": total,
+            "normalized": int(normalize),
+        },
+    )
 
 
 def mass_inside_bins(f_gamma: Density | None = None, f_phi: Density | None = None) -> float:
@@ -218,8 +253,9 @@ def _heaviside_sum(demand, weights, x, dim):
     return lam.where(demand.notnull().all(dim)).transpose("x", ...)
 
 
-def exceedance(maps_ds: xr.Dataset, x: ArrayLike, probabilities: xr.DataArray | None = None, *,
-               variable: str = "demand") -> xr.DataArray:
+def exceedance(
+    maps_ds: xr.Dataset, x: ArrayLike, probabilities: xr.DataArray | None = None, *, variable: str = "demand"
+) -> xr.DataArray:
     """lambda(x) of Eq. 12 on the map grid.
 
     Parameters
@@ -251,15 +287,26 @@ def exceedance(maps_ds: xr.Dataset, x: ArrayLike, probabilities: xr.DataArray | 
     lam = _heaviside_sum(maps_ds[variable], weights, x, "bin")
     lam = lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords])
     return lam.rename("exceedance").assign_attrs(
-        units="1", long_name="P(theta_max/alpha > x | A, omega), Eq. 12",
-        f_gamma=p.attrs.get("f_gamma", "given"), f_phi=p.attrs.get("f_phi", "given"),
-        sum_p_bin=float(weights.sum()), structure=maps_ds.attrs.get("structure", ""))
+        units="1",
+        long_name="P(theta_max/alpha > x | A, omega), Eq. 12",
+        f_gamma=p.attrs.get("f_gamma", "given"),
+        f_phi=p.attrs.get("f_phi", "given"),
+        sum_p_bin=float(weights.sum()),
+        structure=maps_ds.attrs.get("structure", ""),
+    )
 
 
-def exceedance_maps(omega_n_over_p: float | str | Sequence[float | str], x: ArrayLike,
-                    omega_over_p: ArrayLike | None = None, amplitude: ArrayLike | None = None, *,
-                    f_gamma: Density | None = None, f_phi: Density | None = None, normalize: bool = False,
-                    **map_options: Any) -> xr.Dataset:
+def exceedance_maps(
+    omega_n_over_p: float | str | Sequence[float | str],
+    x: ArrayLike,
+    omega_over_p: ArrayLike | None = None,
+    amplitude: ArrayLike | None = None,
+    *,
+    f_gamma: Density | None = None,
+    f_phi: Density | None = None,
+    normalize: bool = False,
+    **map_options: Any,
+) -> xr.Dataset:
     """lambda(x) (Eq. 12) for one or several structures (Fig. 18).
 
     Parameters
@@ -287,8 +334,9 @@ def exceedance_maps(omega_n_over_p: float | str | Sequence[float | str], x: Arra
     import xarray as xr
 
     x = _thresholds(x)
-    structures = ([omega_n_over_p] if isinstance(omega_n_over_p, (str, int, float, MultiMassStructure))
-                  else list(omega_n_over_p))
+    structures = (
+        [omega_n_over_p] if isinstance(omega_n_over_p, (str, int, float, MultiMassStructure)) else list(omega_n_over_p)
+    )
     if not structures:
         raise ValueError("exceedance_maps needs at least one omega_n/p")
     p = bin_probabilities(f_gamma, f_phi, normalize=normalize)
@@ -296,17 +344,28 @@ def exceedance_maps(omega_n_over_p: float | str | Sequence[float | str], x: Arra
     lam = xr.concat(layers, dim="structure", combine_attrs="drop_conflicts")
     lam = lam.assign_coords(structure=[str(s) for s in structures])
     out = xr.Dataset({"exceedance": lam, "p_bin": p})
-    out.attrs.update(f_gamma=p.attrs["f_gamma"], f_phi=p.attrs["f_phi"], sum_p_bin=p.attrs["sum_p_bin"],
-                     normalized=p.attrs["normalized"],
-                     **{k: v for k, v in map_options.items() if k in ("alpha", "zeta")},
-                     impact=ImpactLaw.of(map_options.get("impact", "rigid")).name)
+    out.attrs.update(
+        f_gamma=p.attrs["f_gamma"],
+        f_phi=p.attrs["f_phi"],
+        sum_p_bin=p.attrs["sum_p_bin"],
+        normalized=p.attrs["normalized"],
+        **{k: v for k, v in map_options.items() if k in ("alpha", "zeta")},
+        impact=ImpactLaw.of(map_options.get("impact", "rigid")).name,
+    )
     return out
 
 
-def exceedance_quadrature(omega_n_over_p: float | str, x: ArrayLike, omega_over_p: ArrayLike | None = None,
-                          amplitude: ArrayLike | None = None, *, f_gamma: Density | None = None,
-                          f_phi: Density | None = None, nodes: tuple[int, int] = (2, 2),
-                          **map_options: Any) -> xr.Dataset:
+def exceedance_quadrature(
+    omega_n_over_p: float | str,
+    x: ArrayLike,
+    omega_over_p: ArrayLike | None = None,
+    amplitude: ArrayLike | None = None,
+    *,
+    f_gamma: Density | None = None,
+    f_phi: Density | None = None,
+    nodes: tuple[int, int] = (2, 2),
+    **map_options: Any,
+) -> xr.Dataset:
     """lambda(x) of Eq. 9 by Gauss-Legendre quadrature over (gamma, phi) inside each bin [-].
 
     Each bin holds nodes[0] x nodes[1] Gauss-Legendre nodes in (gamma, phi); the response at
@@ -358,15 +417,22 @@ def exceedance_quadrature(omega_n_over_p: float | str, x: ArrayLike, omega_over_
                 shapes.append((g, f))
                 weights.append(w_gamma[i] * w_phi[j])
                 labels.append(f"{b.name}:{i}:{j}")
-    node_maps = maps.bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p, amplitude, dim="node",
-                                 **map_options)
+    node_maps = maps.bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p, amplitude, dim="node", **map_options)
     w = xr.DataArray(np.array(weights), dims="node", coords={"node": labels})
     lam = _heaviside_sum(node_maps["demand"], w, x, "node")
     lam = lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords])
-    out = xr.Dataset({"exceedance": lam.assign_attrs(units="1", long_name="P(theta_max/alpha > x | A, omega), "
-                                                      "Eq. 9 by Gauss-Legendre quadrature"),
-                      "weight": w.assign_coords(gamma=("node", [s[0] for s in shapes]),
-                                                phi=("node", [s[1] for s in shapes]))})
-    out.attrs.update(f_gamma=_describe(f_gamma), f_phi=_describe(f_phi), nodes_per_bin=f"{n_gamma}x{n_phi}",
-                     structure=str(omega_n_over_p))
+    out = xr.Dataset(
+        {
+            "exceedance": lam.assign_attrs(
+                units="1", long_name="P(theta_max/alpha > x | A, omega), Eq. 9 by Gauss-Legendre quadrature"
+            ),
+            "weight": w.assign_coords(gamma=("node", [s[0] for s in shapes]), phi=("node", [s[1] for s in shapes])),
+        }
+    )
+    out.attrs.update(
+        f_gamma=_describe(f_gamma),
+        f_phi=_describe(f_phi),
+        nodes_per_bin=f"{n_gamma}x{n_phi}",
+        structure=str(omega_n_over_p),
+    )
     return out

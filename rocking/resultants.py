@@ -87,9 +87,11 @@ def _geometry(structure, model):
         return np.ones(1), np.array([structure.H]), structure.B, True
     if model == "linear":
         return np.ones(1), None, 0.0, True
-    raise ValueError(f"base shear, overturning moment and absolute accelerations are defined for point-mass "
-                     f"models (MultiMassStructure, FlexibleStructure, a point-mass RigidBlock, "
-                     f"LinearOscillator), not for the {model!r} model (a distributed mass)")
+    raise ValueError(
+        f"base shear, overturning moment and absolute accelerations are defined for point-mass "
+        f"models (MultiMassStructure, FlexibleStructure, a point-mass RigidBlock, "
+        f"LinearOscillator), not for the {model!r} model (a distributed mass)"
+    )
 
 
 def _accelerations(model, x, phase, params, a):
@@ -103,14 +105,18 @@ def _accelerations(model, x, phase, params, a):
             continue
         kernel = BUILDERS[spec["kernels"]["rocking_rhs" if rocking else "contact_rhs"]]().map(len(where))
         params_column = np.asarray(params, dtype=float)[:, None]
-        args = ((x[:, where], phase[where][None, :].astype(float), params_column, a[where][None, :])
-                if rocking else (x[:, where], params_column, a[where][None, :]))
+        args = (
+            (x[:, where], phase[where][None, :].astype(float), params_column, a[where][None, :])
+            if rocking
+            else (x[:, where], params_column, a[where][None, :])
+        )
         xdot[:, where] = np.asarray(kernel(*args)[0])
     return xdot
 
 
-def mass_accelerations(u: Any, u_dot: Any, u_dd: Any, theta: Any, theta_dot: Any, theta_dd: Any, s: Any, B: Any, h: Any,
-                       ground: Any) -> tuple[np.ndarray, np.ndarray]:
+def mass_accelerations(
+    u: Any, u_dot: Any, u_dd: Any, theta: Any, theta_dot: Any, theta_dd: Any, s: Any, B: Any, h: Any, ground: Any
+) -> tuple[np.ndarray, np.ndarray]:
     """(X'', Y''): the absolute horizontal and the vertical acceleration [m/s^2] of point masses
     at heights ``h`` [m] translating by u [m] (u' [m/s], u'' [m/s^2]) in the frame of a base of
     half-width B [m] rocking on corner s (0 in full contact) by theta [rad] (theta' [rad/s],
@@ -119,10 +125,18 @@ def mass_accelerations(u: Any, u_dot: Any, u_dd: Any, theta: Any, theta_dot: Any
     differentiated twice. Arrays broadcast (masses along the first axis, time along the last)."""
     c, sn = np.cos(theta), np.sin(theta)
     d = u - s * B  # distance of each mass from the vertical through the pivot, across the strut
-    x_dd = (u_dd * c - 2 * u_dot * sn * theta_dot - d * (c * theta_dot**2 + sn * theta_dd)
-            + h * (-sn * theta_dot**2 + c * theta_dd)) + ground
-    y_dd = (-u_dd * sn - 2 * u_dot * c * theta_dot + d * (sn * theta_dot**2 - c * theta_dd)
-            - h * (c * theta_dot**2 + sn * theta_dd))
+    x_dd = (
+        u_dd * c
+        - 2 * u_dot * sn * theta_dot
+        - d * (c * theta_dot**2 + sn * theta_dd)
+        + h * (-sn * theta_dot**2 + c * theta_dd)
+    ) + ground
+    y_dd = (
+        -u_dd * sn
+        - 2 * u_dot * c * theta_dot
+        + d * (sn * theta_dot**2 - c * theta_dd)
+        - h * (c * theta_dot**2 + sn * theta_dd)
+    )
     return x_dd, y_dd
 
 
@@ -153,8 +167,9 @@ def response_resultants(response: Response) -> Resultants:
     ground = np.asarray(response.ground_acceleration, dtype=float)
     xdot = _accelerations(terms.model, x, phase, terms.params, ground / g)
     rates = dict(zip(names, xdot * p * p))  # d2/dt2 of each coordinate, dimensionless over tau^2
-    u_dd = np.array([rates.get("uh_d" if "uh_d" in names else f"uh_d_{i + 1}", np.zeros(n_t)) * scale
-                     for i in range(len(u))])
+    u_dd = np.array(
+        [rates.get("uh_d" if "uh_d" in names else f"uh_d_{i + 1}", np.zeros(n_t)) * scale for i in range(len(u))]
+    )
     theta_dd = rates.get("th_d", np.zeros(n_t))
 
     s = phase.astype(float)  # 0 in full contact, where theta = 0 and the terms in s vanish

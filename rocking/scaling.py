@@ -114,9 +114,18 @@ def _positive(name: str, value: object) -> None:
         raise ValueError(f"scale_record: {name} must be a finite number > 0, got {value!r}")
 
 
-def scale_record(record: Record, *, omega_over_p: float, amplitude: float, alpha: float,
-                 omega_n_over_p: float | None = None, zeta: float = DEFAULT_ZETA, fit: WaveletFit | None = None,
-                 g: float = G, p_max: float | None = None) -> ScaledRecord:
+def scale_record(
+    record: Record,
+    *,
+    omega_over_p: float,
+    amplitude: float,
+    alpha: float,
+    omega_n_over_p: float | None = None,
+    zeta: float = DEFAULT_ZETA,
+    fit: WaveletFit | None = None,
+    g: float = G,
+    p_max: float | None = None,
+) -> ScaledRecord:
     """Scale `record` and size the structure so that its fitted pulse has the target groups.
 
     Parameters
@@ -165,17 +174,33 @@ def scale_record(record: Record, *, omega_over_p: float, amplitude: float, alpha
     if not isinstance(fit, WaveletFit):
         raise ValueError(f"scale_record: fit must be a WaveletFit, got {type(fit).__name__}")
     if not (math.isfinite(fit.A) and fit.A != 0):
-        raise ValueError(f"scale_record: the fitted wavelet of {record.name!r} has amplitude A = {fit.A!r}; "
-                         "a record without a velocity pulse cannot be scaled to pulse intensities")
+        raise ValueError(
+            f"scale_record: the fitted wavelet of {record.name!r} has amplitude A = {fit.A!r}; "
+            "a record without a velocity pulse cannot be scaled to pulse intensities"
+        )
     p = fit.omega / omega_over_p
     if p_max is not None and p > p_max:
         raise ValueError(
             f"scale_record: omega/p = {omega_over_p:g} needs p = {p:.4g} rad/s for {record.name!r} "
             f"(omega = {fit.omega:.4g} rad/s), above p_max = {p_max:g} rad/s; choose omega/p >= "
-            f"{fit.omega / p_max:.4g} or raise p_max")
+            f"{fit.omega / p_max:.4g} or raise p_max"
+        )
     factor = amplitude * g * math.tan(alpha) / (abs(fit.A) * p)
-    structure = None if omega_n_over_p is None else \
-        FlexibleStructure.from_dimensionless(p, float(alpha), float(omega_n_over_p), zeta, g)
+    structure = (
+        None
+        if omega_n_over_p is None
+        else FlexibleStructure.from_dimensionless(p, float(alpha), float(omega_n_over_p), zeta, g)
+    )
     wavelet = MPWavelet(fit.A * factor, fit.omega, fit.gamma, fit.phi, fit.t0)
-    return ScaledRecord(record.scaled(factor), wavelet, p, structure, factor, fit, float(omega_over_p),
-                        float(amplitude), float(alpha), g)
+    return ScaledRecord(
+        record.scaled(factor),
+        wavelet,
+        p,
+        structure,
+        factor,
+        fit,
+        float(omega_over_p),
+        float(amplitude),
+        float(alpha),
+        g,
+    )

@@ -249,8 +249,9 @@ class Response:
             "theta_max": self.theta_max,
             # no ratio rather than a nan (the linear oscillator has no slenderness) or the
             # overturning angle over alpha (an overturned structure has no finite demand)
-            "theta_max_over_alpha": (self.theta_max_over_alpha if self.model != "linear" and not self.overturned
-                                     else None),
+            "theta_max_over_alpha": (
+                self.theta_max_over_alpha if self.model != "linear" and not self.overturned else None
+            ),
             "t_theta_max": self.t_theta_max,
             "overturned": self.overturned,
             "falling_at_end": self.falling_at_end,
@@ -307,11 +308,15 @@ def _initial_state(structure, initial, terms):
             values = None
         if values is None or len(values) != len(names):
             if terms.coordinate_scales is not None:
-                raise ValueError(f"initial must be the state {tuple(names)} of the model {terms.name!r} "
-                                 "(coordinates in m or rad, then theta [rad], then their rates [m/s or rad/s]): "
-                                 f"{len(names)} numbers")
-            raise ValueError(f"initial must be (u_1..u_{n_masses} [m], theta [rad], u_1'..u_{n_masses}' [m/s], "
-                             f"theta' [rad/s]): {len(names)} numbers")
+                raise ValueError(
+                    f"initial must be the state {tuple(names)} of the model {terms.name!r} "
+                    "(coordinates in m or rad, then theta [rad], then their rates [m/s or rad/s]): "
+                    f"{len(names)} numbers"
+                )
+            raise ValueError(
+                f"initial must be (u_1..u_{n_masses} [m], theta [rad], u_1'..u_{n_masses}' [m/s], "
+                f"theta' [rad/s]): {len(names)} numbers"
+            )
         if not all(math.isfinite(v) for v in values):
             raise ValueError(f"initial state must be finite, got {initial!r}")
         scale, p = terms.length_scale, terms.p
@@ -338,9 +343,16 @@ def _describe(structure, excitation, law):
     return f"{structure!r} under {excitation!r} with the {str(law)!r} impact law"
 
 
-def simulate(structure: Structure, excitation: Excitation | Record | None = None, *, t_end: float | None = None,
-             impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
-             t_eval: ArrayLike | None = None, initial: Sequence[float] | None = None) -> Response:
+def simulate(
+    structure: Structure,
+    excitation: Excitation | Record | None = None,
+    *,
+    t_end: float | None = None,
+    impact: ImpactLaw | str = "rigid",
+    options: IntegratorOptions | None = None,
+    t_eval: ArrayLike | None = None,
+    initial: Sequence[float] | None = None,
+) -> Response:
     """Simulate ``structure`` under ``excitation`` with event handling in compiled code.
 
     Parameters
@@ -389,32 +401,55 @@ def simulate(structure: Structure, excitation: Excitation | Record | None = None
     # t = 0, and every time is reported on the record's axis
     exc, tau_origin = starting_at_first_sample(exc)
     t_origin = tau_origin / p
-    if t_end is not None and not (isinstance(t_end, (int, float, np.integer, np.floating))
-                                  and not isinstance(t_end, bool) and math.isfinite(t_end) and t_end > t_origin):
+    if t_end is not None and not (
+        isinstance(t_end, (int, float, np.integer, np.floating))
+        and not isinstance(t_end, bool)
+        and math.isfinite(t_end)
+        and t_end > t_origin
+    ):
         raise ValueError(f"t_end must be a finite time after the start, {t_origin:g} s [s], got {t_end!r}")
     x0, phase0 = _initial_state(structure, initial, terms)
     kind = exc.kind if exc is not None else "none"
-    encoded = encode(terms.model, terms.params, law, kind, exc.params if exc else (),
-                     None if t_end is None else p * (t_end - t_origin), options, x0=x0, phase0=phase0,
-                     table=exc.table if exc is not None else None,
-                     table_tau0=exc.table_tau0 if exc is not None else 0.0,
-                     table_dtau=exc.table_dtau if exc is not None else 1.0, model_table=terms.table)
+    encoded = encode(
+        terms.model,
+        terms.params,
+        law,
+        kind,
+        exc.params if exc else (),
+        None if t_end is None else p * (t_end - t_origin),
+        options,
+        x0=x0,
+        phase0=phase0,
+        table=exc.table if exc is not None else None,
+        table_tau0=exc.table_tau0 if exc is not None else 0.0,
+        table_dtau=exc.table_dtau if exc is not None else 1.0,
+        model_table=terms.table,
+    )
     cfg, icfg = encoded.cfg[0], encoded.icfg[0]
     tau_end = float(cfg[L.CFG["TAU_END"]])
     if t_eval is None:
         n = math.ceil(tau_end / DEFAULT_OUTPUT_DTAU)
         if n + 1 > MAX_OUTPUT_POINTS:
-            raise ValueError(f"the default output grid would have {n + 1} points (> {MAX_OUTPUT_POINTS}); "
-                             "shorten t_end or pass t_eval")
+            raise ValueError(
+                f"the default output grid would have {n + 1} points (> {MAX_OUTPUT_POINTS}); "
+                "shorten t_end or pass t_eval"
+            )
         tau_out = np.linspace(0.0, tau_end, n + 1)
     else:
         t_eval = np.asarray(t_eval, dtype=float)
         tau_out = p * (t_eval - t_origin)
-        if t_eval.ndim != 1 or len(t_eval) == 0 or len(t_eval) > MAX_OUTPUT_POINTS \
-                or not np.all(np.isfinite(t_eval)) or np.any(np.diff(t_eval) < 0) \
-                or tau_out[0] < -1e-12 * tau_end or tau_out[-1] > tau_end * (1 + 1e-12):
-            raise ValueError(f"t_eval must be a non-empty, non-decreasing array of times in [{t_origin:g} s, "
-                             "t_end] [s]")
+        if (
+            t_eval.ndim != 1
+            or len(t_eval) == 0
+            or len(t_eval) > MAX_OUTPUT_POINTS
+            or not np.all(np.isfinite(t_eval))
+            or np.any(np.diff(t_eval) < 0)
+            or tau_out[0] < -1e-12 * tau_end
+            or tau_out[-1] > tau_end * (1 + 1e-12)
+        ):
+            raise ValueError(
+                f"t_eval must be a non-empty, non-decreasing array of times in [{t_origin:g} s, t_end] [s]"
+            )
         tau_out = np.clip(tau_out, 0.0, tau_end)
 
     run_cfg = cfg
@@ -429,13 +464,16 @@ def simulate(structure: Structure, excitation: Excitation | Record | None = None
         if raw.status == L.STATUS_CODES["SINGULAR"]:
             raise SimulationError(
                 f"{_describe(structure, excitation, law)}: {reason} at t = {t_fail:.6g} s; the model "
-                f"does not apply beyond this point (the elastic translation reached the base width)")
+                f"does not apply beyond this point (the elastic translation reached the base width)"
+            )
         if attempt == 1:
             raise SimulationError(
                 f"{_describe(structure, excitation, law)}: integration failed at t = {t_fail:.6g} s "
-                f"({reason}) with rtol = {options.rtol:g} and, retried, rtol = {run_cfg[L.CFG['RTOL']]:g}")
-    return _response(structure, excitation, law.name, raw, terms, g, tau_out, t_origin,
-                     float(encoded.excitation_end[0]))
+                f"({reason}) with rtol = {options.rtol:g} and, retried, rtol = {run_cfg[L.CFG['RTOL']]:g}"
+            )
+    return _response(
+        structure, excitation, law.name, raw, terms, g, tau_out, t_origin, float(encoded.excitation_end[0])
+    )
 
 
 def _falling_at_end(summary, terms, ground_end):
@@ -453,7 +491,7 @@ def _falling_at_end(summary, terms, ground_end):
     if summary[L.SUM["TAU_FINAL"]] < ground_end:
         return False  # the ground still moves
     names = terms.spec["state"]
-    x = summary[L.SUM["X_FINAL"]:L.SUM["X_FINAL"] + len(names)]
+    x = summary[L.SUM["X_FINAL"] : L.SUM["X_FINAL"] + len(names)]
     s_theta, s_rate = phase * x[names.index("theta")], phase * x[names.index("th_d")]
     return bool(s_theta > alpha and (s_rate >= 0 or s_rate**2 / 2 + math.cos(s_theta - alpha) < 1))
 
@@ -463,16 +501,20 @@ def _columns(model, values, terms):
     state; entries the model does not have are 0. For a multi-mass model u and u' hold one
     row per mass."""
     names = terms.spec["state"]
-    values = np.atleast_2d(values)[:, :len(names)]
+    values = np.atleast_2d(values)[:, : len(names)]
     scale, p = terms.length_scale, terms.p
     n_masses = _multi_mass_count(names)
     if terms.coordinate_scales is not None:  # a user model: (q, theta, q', theta'), q one row each
         c = np.array(terms.coordinate_scales)[:, None]
         n = len(c)
-        return [values[:, :n].T * c, values[:, n], values[:, n + 1:-1].T * c * p, values[:, -1] * p]
+        return [values[:, :n].T * c, values[:, n], values[:, n + 1 : -1].T * c * p, values[:, -1] * p]
     if n_masses:
-        return [values[:, :n_masses].T * scale, values[:, n_masses], values[:, n_masses + 1:-1].T * scale * p,
-                values[:, -1] * p]
+        return [
+            values[:, :n_masses].T * scale,
+            values[:, n_masses],
+            values[:, n_masses + 1 : -1].T * scale * p,
+            values[:, -1] * p,
+        ]
     factor = {"uh": scale, "theta": 1.0, "uh_d": scale * p, "th_d": p}
     out = []
     for name in ("uh", "theta", "uh_d", "th_d"):
@@ -496,8 +538,17 @@ def _events(raw_events, terms, energy_rest, energy_scale, t_origin):
     # the states of every event at once, as (u, theta, u', theta') rows
     states_before = _event_states(terms.model, raw_events[:, E.slice("X_BEFORE")], terms)
     states_after = _event_states(terms.model, raw_events[:, E.slice("X_AFTER")], terms)
-    columns = ("KIND", "TAU", "PHASE_BEFORE", "PHASE_AFTER", "ENERGY_BEFORE", "ENERGY_AFTER",
-               "ANG_MOM_BEFORE", "ANG_MOM_AFTER", "FLAGS")
+    columns = (
+        "KIND",
+        "TAU",
+        "PHASE_BEFORE",
+        "PHASE_AFTER",
+        "ENERGY_BEFORE",
+        "ENERGY_AFTER",
+        "ANG_MOM_BEFORE",
+        "ANG_MOM_AFTER",
+        "FLAGS",
+    )
     rest, momentum_scale = energy_rest, scale**2 * p
     inadmissible, returned = L.FLAGS["INADMISSIBLE"], L.FLAGS["RETURN"] | L.FLAGS["ZENO"]
     gain = L.FLAGS["ENERGY_GAIN"]
@@ -505,13 +556,23 @@ def _events(raw_events, terms, energy_rest, energy_scale, t_origin):
     events = []
     for (kind, tau, pb, pa, eb, ea, lb, la, flags), before, after in zip(rows, states_before, states_after):
         flags = int(flags)
-        events.append(Event(
-            kind=kinds[int(kind)], t=tau / p + t_origin, phase_before=int(pb), phase_after=int(pa),
-            state_before=tuple(before), state_after=tuple(after),
-            energy_before=(eb - rest) * energy_scale, energy_after=(ea - rest) * energy_scale,
-            angular_momentum_before=lb * momentum_scale, angular_momentum_after=la * momentum_scale,
-            inadmissible=bool(flags & inadmissible), returned_to_contact=bool(flags & returned),
-            energy_gain=bool(flags & gain)))
+        events.append(
+            Event(
+                kind=kinds[int(kind)],
+                t=tau / p + t_origin,
+                phase_before=int(pb),
+                phase_after=int(pa),
+                state_before=tuple(before),
+                state_after=tuple(after),
+                energy_before=(eb - rest) * energy_scale,
+                energy_after=(ea - rest) * energy_scale,
+                angular_momentum_before=lb * momentum_scale,
+                angular_momentum_after=la * momentum_scale,
+                inadmissible=bool(flags & inadmissible),
+                returned_to_contact=bool(flags & returned),
+                energy_gain=bool(flags & gain),
+            )
+        )
     return events
 
 
@@ -530,33 +591,53 @@ def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, grou
     falling = not overturned and _falling_at_end(s, terms, ground_end)
     messages = []
     if residual > ENERGY_RESIDUAL_WARNING:
-        messages.append(f"the energy balance does not close: relative residual {residual:.2g} > "
-                        f"{ENERGY_RESIDUAL_WARNING:g}; tighten rtol (docs: energy audit)")
+        messages.append(
+            f"the energy balance does not close: relative residual {residual:.2g} > "
+            f"{ENERGY_RESIDUAL_WARNING:g}; tighten rtol (docs: energy audit)"
+        )
     if falling:
-        messages.append(f"at t_end = {s[S['TAU_FINAL']] / p + t_origin:.6g} s the structure is past the "
-                        "vertical through its pivot with the ground at rest: it is falling (it would "
-                        "overturn); extend t_end to see it")
+        messages.append(
+            f"at t_end = {s[S['TAU_FINAL']] / p + t_origin:.6g} s the structure is past the "
+            "vertical through its pivot with the ground at rest: it is falling (it would "
+            "overturn); extend t_end to see it"
+        )
     for message in messages:
         warnings.warn(f"{_describe(structure, excitation, law)}: {message}", RuntimeWarning, stacklevel=3)
     u, theta, u_dot, theta_dot = _columns(terms.model, raw.y, terms)
     names = terms.spec["state"]
     n_masses = _multi_mass_count(names)
     if terms.coordinate_scales is not None:  # one maximum of |q_i| per coordinate [m or rad]
-        u_max = s[S["COORD_ABS_MAX"]:S["COORD_ABS_MAX"] + len(terms.coordinate_scales)] * np.array(
-            terms.coordinate_scales)
+        u_max = s[S["COORD_ABS_MAX"] : S["COORD_ABS_MAX"] + len(terms.coordinate_scales)] * np.array(
+            terms.coordinate_scales
+        )
     elif n_masses:  # one maximum of |u_i| per mass, located exactly by the engine
-        u_max = s[S["COORD_ABS_MAX"]:S["COORD_ABS_MAX"] + n_masses] * scale
+        u_max = s[S["COORD_ABS_MAX"] : S["COORD_ABS_MAX"] + n_masses] * scale
     else:
         u_max = float(s[S["COORD_ABS_MAX"] + names.index("uh")] * scale) if "uh" in names else 0.0
     return Response(
-        structure=structure, excitation=excitation, impact_law=law, t=t,
-        u=u, theta=theta, u_dot=u_dot, theta_dot=theta_dot,
-        phase=raw.aux[:, A["PHASE"]].astype(int), ground_acceleration=raw.aux[:, A["GROUND_ACC"]] * g,
-        energy=raw.aux[:, A["ENERGY"]] * energy_scale, ground_work=raw.aux[:, A["GROUND_WORK"]] * energy_scale,
+        structure=structure,
+        excitation=excitation,
+        impact_law=law,
+        t=t,
+        u=u,
+        theta=theta,
+        u_dot=u_dot,
+        theta_dot=theta_dot,
+        phase=raw.aux[:, A["PHASE"]].astype(int),
+        ground_acceleration=raw.aux[:, A["GROUND_ACC"]] * g,
+        energy=raw.aux[:, A["ENERGY"]] * energy_scale,
+        ground_work=raw.aux[:, A["GROUND_WORK"]] * energy_scale,
         damping_work=raw.aux[:, A["DAMPING_WORK"]] * energy_scale,
         impact_loss=raw.aux[:, A["IMPACT_LOSS"]] * energy_scale,
-        theta_max=float(s[S["THETA_MAX"]]), t_theta_max=float(s[S["TAU_THETA_MAX"]] / p + t_origin),
-        overturned=overturned, t_overturn=float(s[S["TAU_OVERTURN"]] / p + t_origin) if overturned else math.nan,
-        events=events, energy_balance_residual=residual, u_max=u_max, model=terms.name,
-        falling_at_end=falling, warnings=messages,
-        stats={"n_steps": int(s[S["N_STEPS"]]), "n_rejected_steps": int(s[S["N_REJECTED"]])})
+        theta_max=float(s[S["THETA_MAX"]]),
+        t_theta_max=float(s[S["TAU_THETA_MAX"]] / p + t_origin),
+        overturned=overturned,
+        t_overturn=float(s[S["TAU_OVERTURN"]] / p + t_origin) if overturned else math.nan,
+        events=events,
+        energy_balance_residual=residual,
+        u_max=u_max,
+        model=terms.name,
+        falling_at_end=falling,
+        warnings=messages,
+        stats={"n_steps": int(s[S["N_STEPS"]]), "n_rejected_steps": int(s[S["N_REJECTED"]])},
+    )

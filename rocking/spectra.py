@@ -48,8 +48,16 @@ if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.figure import Figure
 
-__all__ = ["RockingSpectrum", "rocking_spectrum", "structure_spectrum", "with_first_frequency",
-           "spectral_demand_measure", "capped_demand", "linear_spectrum", "DEFAULT_OMEGA_N"]
+__all__ = [
+    "RockingSpectrum",
+    "rocking_spectrum",
+    "structure_spectrum",
+    "with_first_frequency",
+    "spectral_demand_measure",
+    "capped_demand",
+    "linear_spectrum",
+    "DEFAULT_OMEGA_N",
+]
 
 #: Natural frequencies of the paper's Fig. 3 [rad/s]: 2 to 50, 1 rad/s apart.
 DEFAULT_OMEGA_N = np.linspace(SDM_OMEGA_N0, SDM_OMEGA_NF, 49)
@@ -57,7 +65,6 @@ DEFAULT_OMEGA_N = np.linspace(SDM_OMEGA_N0, SDM_OMEGA_NF, 49)
 # Cases per compiled call and cache file: a spectrum has tens of points, so the sweep's default
 # (256) would make it one chunk on one worker; 16 lets a few workers share it.
 _CHUNK_SIZE = 16
-
 
 
 def _small_chunks(execution):
@@ -72,6 +79,7 @@ _BOUND_TOLERANCE = 1e-9
 
 
 # ---- Eq. 2 --------------------------------------------------------------------------------
+
 
 def capped_demand(theta_max_over_alpha: ArrayLike, overturned: ArrayLike | None = None) -> np.ndarray:
     """The ordinate of Eq. 2 [-]: theta_max/alpha, set to 1 where theta_max >= alpha or the
@@ -93,8 +101,14 @@ def _value_at(x, y, x0):
     return (1 - w) * y[k - 1] + w * y[k]
 
 
-def spectral_demand_measure(omega_n: ArrayLike, theta_max_over_alpha: ArrayLike, omega_n0: float = 2.0,
-                            omega_nf: float = 50.0, *, overturned: ArrayLike | None = None) -> float:
+def spectral_demand_measure(
+    omega_n: ArrayLike,
+    theta_max_over_alpha: ArrayLike,
+    omega_n0: float = 2.0,
+    omega_nf: float = 50.0,
+    *,
+    overturned: ArrayLike | None = None,
+) -> float:
     """The spectral demand measure SDM of Eq. 2 [-].
 
     SDM = 1/(omega_nf - omega_n0) * integral from omega_n0 to omega_nf of theta_max/alpha
@@ -127,19 +141,24 @@ def spectral_demand_measure(omega_n: ArrayLike, theta_max_over_alpha: ArrayLike,
     w = np.asarray(omega_n, dtype=float)
     capped = capped_demand(theta_max_over_alpha, overturned)
     if w.ndim != 1 or capped.shape != w.shape or w.size < 2:
-        raise ValueError(f"spectral_demand_measure: omega_n and theta_max_over_alpha must be 1-D arrays of one "
-                         f"length >= 2, got shapes {w.shape} and {capped.shape}")
+        raise ValueError(
+            f"spectral_demand_measure: omega_n and theta_max_over_alpha must be 1-D arrays of one "
+            f"length >= 2, got shapes {w.shape} and {capped.shape}"
+        )
     if not np.all(np.isfinite(w)) or np.any(np.diff(w) <= 0):
         raise ValueError("spectral_demand_measure: omega_n must be finite and strictly increasing [rad/s]")
     if not (math.isfinite(omega_n0) and math.isfinite(omega_nf) and omega_n0 < omega_nf):
-        raise ValueError(f"spectral_demand_measure: need finite bounds omega_n0 < omega_nf [rad/s], "
-                         f"got {omega_n0!r}, {omega_nf!r}")
+        raise ValueError(
+            f"spectral_demand_measure: need finite bounds omega_n0 < omega_nf [rad/s], got {omega_n0!r}, {omega_nf!r}"
+        )
     slack = _BOUND_TOLERANCE * (w[-1] - w[0])
     if w[0] > omega_n0 + slack or w[-1] < omega_nf - slack:
-        raise ValueError(f"spectral_demand_measure: the grid [{w[0]:g}, {w[-1]:g}] rad/s does not cover the "
-                         f"bounds [{omega_n0:g}, {omega_nf:g}] rad/s of Eq. 2; extend the grid or change "
-                         "omega_n0/omega_nf")
-    lo, hi = max(omega_n0, w[0]), min(omega_nf, w[-1])     # inside the grid (within the slack)
+        raise ValueError(
+            f"spectral_demand_measure: the grid [{w[0]:g}, {w[-1]:g}] rad/s does not cover the "
+            f"bounds [{omega_n0:g}, {omega_nf:g}] rad/s of Eq. 2; extend the grid or change "
+            "omega_n0/omega_nf"
+        )
+    lo, hi = max(omega_n0, w[0]), min(omega_nf, w[-1])  # inside the grid (within the slack)
     inside = (w > lo) & (w < hi)
     x = np.concatenate(([lo], w[inside], [hi]))
     y = np.concatenate(([_value_at(w, capped, lo)], capped[inside], [_value_at(w, capped, hi)]))
@@ -148,10 +167,13 @@ def spectral_demand_measure(omega_n: ArrayLike, theta_max_over_alpha: ArrayLike,
 
 # ---- rocking spectra --------------------------------------------------------------------------
 
+
 def _label(excitation):
     if isinstance(excitation, MPWavelet):
-        return (f"M&P wavelet (A = {excitation.A:g} m/s, omega = {excitation.omega:g} rad/s, "
-                f"gamma = {excitation.gamma:g}, phi = {excitation.phi:g} rad)")
+        return (
+            f"M&P wavelet (A = {excitation.A:g} m/s, omega = {excitation.omega:g} rad/s, "
+            f"gamma = {excitation.gamma:g}, phi = {excitation.phi:g} rad)"
+        )
     return getattr(excitation, "name", type(excitation).__name__)
 
 
@@ -210,8 +232,9 @@ class RockingSpectrum:
 
     def demand(self, omega_n0: float, omega_nf: float) -> float:
         """The spectral demand measure (Eq. 2) [-] between omega_n0 and omega_nf [rad/s]."""
-        return spectral_demand_measure(self.omega_n, self.theta_max_over_alpha, omega_n0, omega_nf,
-                                       overturned=self.overturned)
+        return spectral_demand_measure(
+            self.omega_n, self.theta_max_over_alpha, omega_n0, omega_nf, overturned=self.overturned
+        )
 
     def linear(self) -> np.ndarray:
         """Peak |u| [m] of the linear elastic oscillator (omega_n, zeta) under the same excitation."""
@@ -223,10 +246,14 @@ class RockingSpectrum:
         ds = self.result.to_dataset()
         ds = ds.assign_coords(omega_n=("omega_n_over_p", self.omega_n)).swap_dims(omega_n_over_p="omega_n")
         ds["omega_n"].attrs.update(units="rad/s", long_name="natural frequency in full contact")
-        ds["theta_max_over_alpha_capped"] = ("omega_n", self.capped,
-                                             {"units": "1", "long_name": "ordinate of Eq. 2 (capped at 1)"})
-        ds.attrs.update(sdm=self.sdm, sdm_omega_n0=self.sdm_bounds[0], sdm_omega_nf=self.sdm_bounds[1],
-                        excitation=self.label)
+        ds["theta_max_over_alpha_capped"] = (
+            "omega_n",
+            self.capped,
+            {"units": "1", "long_name": "ordinate of Eq. 2 (capped at 1)"},
+        )
+        ds.attrs.update(
+            sdm=self.sdm, sdm_omega_n0=self.sdm_bounds[0], sdm_omega_nf=self.sdm_bounds[1], excitation=self.label
+        )
         return ds
 
     def as_dict(self) -> dict[str, Any]:
@@ -234,17 +261,26 @@ class RockingSpectrum:
         None, and theta_max_over_alpha None where the structure overturned (its angle there is the
         overturning angle, not a rocking amplitude; ``overturned`` says so and ``demand``, the
         capped ordinate of Eq. 2, is 1)."""
+
         def clean(values):
             return [None if not math.isfinite(v) else float(v) for v in np.asarray(values, dtype=float)]
 
         sdm = self.sdm
         rocking = np.where(self.overturned, np.nan, self.theta_max_over_alpha)
         return {
-            "excitation": self.label, "p": self.p, "alpha": self.alpha, "zeta": self.zeta,
-            "impact": self.impact.name, "restitution": self.impact.restitution, "g": self.g,
-            "omega_n": clean(self.omega_n), "theta_max_over_alpha": clean(rocking),
-            "overturned": [bool(v) for v in self.overturned], "demand": clean(self.capped),
-            "sdm": sdm if math.isfinite(sdm) else None, "sdm_bounds": list(self.sdm_bounds),
+            "excitation": self.label,
+            "p": self.p,
+            "alpha": self.alpha,
+            "zeta": self.zeta,
+            "impact": self.impact.name,
+            "restitution": self.impact.restitution,
+            "g": self.g,
+            "omega_n": clean(self.omega_n),
+            "theta_max_over_alpha": clean(rocking),
+            "overturned": [bool(v) for v in self.overturned],
+            "demand": clean(self.capped),
+            "sdm": sdm if math.isfinite(sdm) else None,
+            "sdm_bounds": list(self.sdm_bounds),
             "n_failed": int(np.sum(self.failed)),
         }
 
@@ -255,10 +291,20 @@ class RockingSpectrum:
         return plot_rocking_spectra([self], path, linear=linear, title=title)
 
 
-def rocking_spectrum(excitation: Excitation | Record, *, p: float, alpha: float, zeta: float = DEFAULT_ZETA,
-                     omega_n: ArrayLike = DEFAULT_OMEGA_N, impact: ImpactLaw | str = "rigid", g: float = G,
-                     sdm_bounds: tuple[float, float] | None = None, t_end: float | None = None,
-                     options: IntegratorOptions | None = None, execution: Execution | None = None) -> RockingSpectrum:
+def rocking_spectrum(
+    excitation: Excitation | Record,
+    *,
+    p: float,
+    alpha: float,
+    zeta: float = DEFAULT_ZETA,
+    omega_n: ArrayLike = DEFAULT_OMEGA_N,
+    impact: ImpactLaw | str = "rigid",
+    g: float = G,
+    sdm_bounds: tuple[float, float] | None = None,
+    t_end: float | None = None,
+    options: IntegratorOptions | None = None,
+    execution: Execution | None = None,
+) -> RockingSpectrum:
     """The rocking spectrum of `excitation` for structures (p, alpha, zeta) over omega_n.
 
     Parameters
@@ -292,8 +338,10 @@ def rocking_spectrum(excitation: Excitation | Record, *, p: float, alpha: float,
     RockingSpectrum
     """
     if excitation is None or not (isinstance(excitation, Excitation) or hasattr(excitation, "as_ground_acceleration")):
-        raise ValueError(f"rocking_spectrum: excitation must be a rocking.excitations object or a Record, "
-                         f"got {type(excitation).__name__}")
+        raise ValueError(
+            f"rocking_spectrum: excitation must be a rocking.excitations object or a Record, "
+            f"got {type(excitation).__name__}"
+        )
     impact = ImpactLaw.of(impact)
     if not (isinstance(zeta, numbers.Real) and 0 <= zeta < 1):
         raise ValueError(f"rocking_spectrum: zeta must be a damping ratio in [0, 1), got {zeta!r}")
@@ -301,20 +349,40 @@ def rocking_spectrum(excitation: Excitation | Record, *, p: float, alpha: float,
         raise ValueError(f"rocking_spectrum: p must be a finite number > 0 [rad/s], got {p!r}")
     omega_n = _grid(omega_n, "omega_n", "rad/s")
     bounds = (float(omega_n[0]), float(omega_n[-1])) if sdm_bounds is None else tuple(map(float, sdm_bounds))
-    cases = sweep.excitation_cases(excitation, p=p, alpha=alpha, omega_n_over_p=omega_n / p, zeta=zeta,
-                                   impact=impact, g=g, t_end=t_end, options=options)
+    cases = sweep.excitation_cases(
+        excitation,
+        p=p,
+        alpha=alpha,
+        omega_n_over_p=omega_n / p,
+        zeta=zeta,
+        impact=impact,
+        g=g,
+        t_end=t_end,
+        options=options,
+    )
     result = sweep.run_sweep(cases, _small_chunks(execution), description=f"rocking spectrum of {_label(excitation)}")
     spectrum = RockingSpectrum(
-        omega_n=omega_n, theta_max_over_alpha=result.field("theta_max") / alpha,
-        overturned=result.field("overturned") == 1, failed=result.failed.reshape(omega_n.shape),
-        p=float(p), alpha=float(alpha), zeta=float(zeta), impact=impact, g=float(g),
-        excitation=excitation, label=_label(excitation), sdm_bounds=bounds, result=result)
-    spectrum.demand(*bounds)              # bad bounds fail here, not later at .sdm
+        omega_n=omega_n,
+        theta_max_over_alpha=result.field("theta_max") / alpha,
+        overturned=result.field("overturned") == 1,
+        failed=result.failed.reshape(omega_n.shape),
+        p=float(p),
+        alpha=float(alpha),
+        zeta=float(zeta),
+        impact=impact,
+        g=float(g),
+        excitation=excitation,
+        label=_label(excitation),
+        sdm_bounds=bounds,
+        result=result,
+    )
+    spectrum.demand(*bounds)  # bad bounds fail here, not later at .sdm
     return spectrum
 
 
-def with_first_frequency(structure: FlexibleStructure | MultiMassStructure,
-                         omega_n: float) -> FlexibleStructure | MultiMassStructure:
+def with_first_frequency(
+    structure: FlexibleStructure | MultiMassStructure, omega_n: float
+) -> FlexibleStructure | MultiMassStructure:
     """``structure`` with its stiffnesses scaled by one factor so that its first natural frequency in
     full contact is ``omega_n`` [rad/s]; geometry, masses, the distribution of stiffness and the
     damping ratios are kept (and so p [rad/s] and alpha [rad])."""
@@ -323,15 +391,22 @@ def with_first_frequency(structure: FlexibleStructure | MultiMassStructure,
     if isinstance(structure, MultiMassStructure):
         scale = (float(omega_n) / float(structure.modal_frequencies[0])) ** 2
         return dataclasses.replace(structure, stiffnesses=tuple(k * scale for k in structure.stiffnesses))
-    raise ValueError(f"a structure family needs a FlexibleStructure or a MultiMassStructure, got "
-                     f"{type(structure).__name__}")
+    raise ValueError(
+        f"a structure family needs a FlexibleStructure or a MultiMassStructure, got {type(structure).__name__}"
+    )
 
 
-def structure_spectrum(excitation: Excitation | Record, structure: FlexibleStructure | MultiMassStructure, *,
-                       omega_n: ArrayLike = DEFAULT_OMEGA_N, impact: ImpactLaw | str = "rigid",
-                       sdm_bounds: tuple[float, float] | None = None, t_end: float | None = None,
-                       options: IntegratorOptions | None = None,
-                       execution: Execution | None = None) -> RockingSpectrum:
+def structure_spectrum(
+    excitation: Excitation | Record,
+    structure: FlexibleStructure | MultiMassStructure,
+    *,
+    omega_n: ArrayLike = DEFAULT_OMEGA_N,
+    impact: ImpactLaw | str = "rigid",
+    sdm_bounds: tuple[float, float] | None = None,
+    t_end: float | None = None,
+    options: IntegratorOptions | None = None,
+    execution: Execution | None = None,
+) -> RockingSpectrum:
     """The rocking spectrum of a family of structures: ``structure`` with its first natural
     frequency in full contact set to each of ``omega_n`` (:func:`with_first_frequency`).
 
@@ -356,29 +431,45 @@ def structure_spectrum(excitation: Excitation | Record, structure: FlexibleStruc
         ``zeta`` is the first mode's damping ratio [-]; ``structure`` the family's structure.
     """
     if excitation is None or not (isinstance(excitation, Excitation) or hasattr(excitation, "as_ground_acceleration")):
-        raise ValueError(f"structure_spectrum: excitation must be a rocking.excitations object or a Record, "
-                         f"got {type(excitation).__name__}")
+        raise ValueError(
+            f"structure_spectrum: excitation must be a rocking.excitations object or a Record, "
+            f"got {type(excitation).__name__}"
+        )
     impact = ImpactLaw.of(impact)
     grid = _grid(omega_n, "omega_n", "rad/s")
     family = [with_first_frequency(structure, float(w)) for w in grid]
     bounds = (float(grid[0]), float(grid[-1])) if sdm_bounds is None else (float(sdm_bounds[0]), float(sdm_bounds[1]))
-    cases = sweep.structure_cases(family, excitation, impact=impact, t_end=t_end, options=options, dim="omega_n",
-                                  coords=grid)
+    cases = sweep.structure_cases(
+        family, excitation, impact=impact, t_end=t_end, options=options, dim="omega_n", coords=grid
+    )
     masses = structure.n_masses if isinstance(structure, MultiMassStructure) else 1
-    result = sweep.run_sweep(cases, _small_chunks(execution),
-                             description=f"rocking spectrum of {_label(excitation)} ({masses} masses)")
+    result = sweep.run_sweep(
+        cases, _small_chunks(execution), description=f"rocking spectrum of {_label(excitation)} ({masses} masses)"
+    )
     # a MultiMassStructure holds one ratio per mode once made
     zeta = float(cast(tuple, structure.zeta)[0]) if isinstance(structure, MultiMassStructure) else float(structure.zeta)
     spectrum = RockingSpectrum(
-        omega_n=grid, theta_max_over_alpha=result.field("theta_max") / structure.alpha,
-        overturned=result.field("overturned") == 1, failed=result.failed.reshape(grid.shape),
-        p=float(structure.p), alpha=float(structure.alpha), zeta=float(zeta), impact=impact, g=float(structure.g),
-        excitation=excitation, label=_label(excitation), sdm_bounds=bounds, result=result, structure=structure)
+        omega_n=grid,
+        theta_max_over_alpha=result.field("theta_max") / structure.alpha,
+        overturned=result.field("overturned") == 1,
+        failed=result.failed.reshape(grid.shape),
+        p=float(structure.p),
+        alpha=float(structure.alpha),
+        zeta=float(zeta),
+        impact=impact,
+        g=float(structure.g),
+        excitation=excitation,
+        label=_label(excitation),
+        sdm_bounds=bounds,
+        result=result,
+        structure=structure,
+    )
     spectrum.demand(*bounds)
     return spectrum
 
 
 # ---- the linear oscillator beside it ------------------------------------------------------------
+
 
 def _samples(excitation, omega_n):
     """(acceleration [m/s^2], dt [s]) of the excitation from t = 0, followed by zeros for one period
@@ -400,8 +491,10 @@ def _samples(excitation, omega_n):
         dt = end / n
         a = excitation.acceleration(dt * np.arange(n + 1))
     else:
-        raise ValueError(f"linear_spectrum: excitation must be a rocking.excitations object or a Record, "
-                         f"got {type(excitation).__name__}")
+        raise ValueError(
+            f"linear_spectrum: excitation must be a rocking.excitations object or a Record, "
+            f"got {type(excitation).__name__}"
+        )
     tail = np.zeros(math.ceil(2 * math.pi / omega_n.min() / dt) + 1)
     return np.concatenate([a, tail]), dt
 

@@ -56,26 +56,39 @@ def _rigid(kind: str) -> Callable[[dict[str, Any]], RigidBlock]:
 
 def _multi_mass(v: dict[str, Any]) -> MultiMassStructure:
     if "p" in v:
-        return MultiMassStructure.from_dimensionless(v["p"], v["alpha"], v["mass_ratios"], v["height_ratios"],
-                                                     v["stiffness_ratios"], v["zeta"], v["g"])
+        return MultiMassStructure.from_dimensionless(
+            v["p"], v["alpha"], v["mass_ratios"], v["height_ratios"], v["stiffness_ratios"], v["zeta"], v["g"]
+        )
     return MultiMassStructure(v["B"], v["heights"], v["masses"], v["stiffnesses"], v["zeta"], v["g"])
 
 
 # model -> (the accepted key sets, each a way to give the structure; the keys with defaults; the maker)
 _MODELS: dict[str, tuple[tuple[frozenset[str], ...], dict[str, Any], Callable[[dict[str, Any]], Any]]] = {
-    "flexible": ((frozenset({"H", "B", "omega_n"}), frozenset({"p", "alpha", "omega_n_over_p"})),
-                 {"zeta": DEFAULT_ZETA, "g": G}, _flexible),
+    "flexible": (
+        (frozenset({"H", "B", "omega_n"}), frozenset({"p", "alpha", "omega_n_over_p"})),
+        {"zeta": DEFAULT_ZETA, "g": G},
+        _flexible,
+    ),
     "rigid": ((frozenset({"H", "B"}), frozenset({"p", "alpha"})), {"g": G}, _rigid("point-mass")),
     "rigid-block": ((frozenset({"H", "B"}), frozenset({"p", "alpha"})), {"g": G}, _rigid("rectangular")),
-    "linear": ((frozenset({"omega_n"}),), {"zeta": DEFAULT_ZETA, "g": G},
-               lambda v: LinearOscillator(v["omega_n"], v["zeta"], v["g"])),
-    "multi-mass": ((frozenset({"B", "heights", "masses", "stiffnesses"}),
-                    frozenset({"p", "alpha", "mass_ratios", "height_ratios", "stiffness_ratios"})),
-                   {"zeta": DEFAULT_ZETA, "g": G}, _multi_mass),
+    "linear": (
+        (frozenset({"omega_n"}),),
+        {"zeta": DEFAULT_ZETA, "g": G},
+        lambda v: LinearOscillator(v["omega_n"], v["zeta"], v["g"]),
+    ),
+    "multi-mass": (
+        (
+            frozenset({"B", "heights", "masses", "stiffnesses"}),
+            frozenset({"p", "alpha", "mass_ratios", "height_ratios", "stiffness_ratios"}),
+        ),
+        {"zeta": DEFAULT_ZETA, "g": G},
+        _multi_mass,
+    ),
 }
 #: The keys each model's file may hold, by model name.
 STRUCTURE_KEYS: dict[str, frozenset[str]] = {
-    model: frozenset().union(*ways, defaults, {"model"}) for model, (ways, defaults, _) in _MODELS.items()}
+    model: frozenset().union(*ways, defaults, {"model"}) for model, (ways, defaults, _) in _MODELS.items()
+}
 
 
 def structure_from_mapping(values: Mapping[str, Any], source: str = "the structure") -> Any:
@@ -101,13 +114,16 @@ def structure_from_mapping(values: Mapping[str, Any], source: str = "the structu
     given = set(values) - {"model"}
     unknown = given - STRUCTURE_KEYS[model]
     if unknown:
-        raise ValueError(f"{source}: {', '.join(sorted(unknown))} is not a key of a {model} structure; "
-                         f"it takes {', '.join(sorted(STRUCTURE_KEYS[model] - {'model'}))}")
+        raise ValueError(
+            f"{source}: {', '.join(sorted(unknown))} is not a key of a {model} structure; "
+            f"it takes {', '.join(sorted(STRUCTURE_KEYS[model] - {'model'}))}"
+        )
     chosen = [way for way in ways if way & given]
     if len(chosen) != 1 or not chosen[0] <= given:
         options = " or ".join("(" + ", ".join(sorted(way)) + ")" for way in ways)
-        raise ValueError(f"{source}: a {model} structure needs exactly one of {options}, got "
-                         f"{', '.join(sorted(given)) or 'no keys'}")
+        raise ValueError(
+            f"{source}: a {model} structure needs exactly one of {options}, got {', '.join(sorted(given)) or 'no keys'}"
+        )
     for key, value in values.items():
         if key != "model" and (isinstance(value, (bool, str, dict)) or value is None):
             raise ValueError(f"{source}: {key} must be a number or a list of numbers, got {value!r}")

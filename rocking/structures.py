@@ -61,9 +61,11 @@ def _representable(length: float, p: float, what: str) -> None:
     [m^2/s]) must be a finite number > 0 (H = 1e300 m overflows it, 1e-170 m underflows it)."""
     scale = length * length * p
     if not (math.isfinite(scale) and scale > 0):
-        raise ValueError(f"{what}: a size of {length!r} m with p = {p!r} rad/s is out of the range of floating "
-                         "point numbers (its angular momentum scale R^2 p is not a finite number > 0); use "
-                         "physical sizes")
+        raise ValueError(
+            f"{what}: a size of {length!r} m with p = {p!r} rad/s is out of the range of floating "
+            "point numbers (its angular momentum scale R^2 p is not a finite number > 0); use "
+            "physical sizes"
+        )
 
 
 def _store(obj: object, name: str, value: float) -> None:
@@ -77,8 +79,10 @@ def _length_scale(p: float, g: float, factor: float, what: str) -> float:
     length = factor * g / p / p  # not p**2, which overflows
     # its square (in R0 = hypot(H, B) and the energies) must be a finite number > 0 too
     if not (math.isfinite(length * length) and length * length > 0):
-        raise ValueError(f"{what}: p = {p!r} rad/s with g = {g!r} m/s^2 gives a length {factor:g} g/p^2 = "
-                         f"{length!r} m that cannot be represented; use p in a physical range")
+        raise ValueError(
+            f"{what}: p = {p!r} rad/s with g = {g!r} m/s^2 gives a length {factor:g} g/p^2 = "
+            f"{length!r} m that cannot be represented; use p in a physical range"
+        )
     return length
 
 
@@ -113,8 +117,9 @@ class FlexibleStructure:
         _representable(self.R0, self.p, "FlexibleStructure")
 
     @classmethod
-    def from_dimensionless(cls, p: float, alpha: float, omega_n_over_p: float, zeta: float,
-                           g: float = G) -> FlexibleStructure:
+    def from_dimensionless(
+        cls, p: float, alpha: float, omega_n_over_p: float, zeta: float, g: float = G
+    ) -> FlexibleStructure:
         """The structure of the given dimensionless groups.
 
         Parameters

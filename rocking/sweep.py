@@ -60,8 +60,15 @@ if TYPE_CHECKING:
     from .records import Record
     from .simulate import Structure
 
-__all__ = ["Cases", "wavelet_cases", "excitation_cases", "structure_cases", "run_sweep", "SweepResult",
-           "default_cache_dir"]
+__all__ = [
+    "Cases",
+    "wavelet_cases",
+    "excitation_cases",
+    "structure_cases",
+    "run_sweep",
+    "SweepResult",
+    "default_cache_dir",
+]
 
 #: The most cases of one sweep (about 1 GB of summaries) [-].
 MAX_CASES = 2_000_000
@@ -77,8 +84,12 @@ FIELDS = {
 #: The rigid models a sweep names in place of omega_n/p (rocking._engine.encoder.MODEL_TABLES).
 RIGID_MODELS = ("rigid", "rigid-block")
 # the fields read straight from one column of the engine's summary
-_SUMMARY_COLUMN = {"theta_max": "THETA_MAX", "overturned": "OVERTURNED", "n_impacts": "N_IMPACTS",
-                   "n_uplifts": "N_UPLIFTS"}
+_SUMMARY_COLUMN = {
+    "theta_max": "THETA_MAX",
+    "overturned": "OVERTURNED",
+    "n_impacts": "N_IMPACTS",
+    "n_uplifts": "N_UPLIFTS",
+}
 
 
 @dataclass
@@ -121,10 +132,15 @@ def model_code(model: str) -> str:
     return MODEL_TABLES[model]
 
 
-def wavelet_cases(coords: Mapping[str, ArrayLike | str | MultiMassStructure], *, alpha: float,
-                  zeta: float = DEFAULT_ZETA,
-                  impact: ImpactLaw | str = "rigid", options: IntegratorOptions | None = None,
-                  free_tau: float = DEFAULT_FREE_TAU) -> Cases:
+def wavelet_cases(
+    coords: Mapping[str, ArrayLike | str | MultiMassStructure],
+    *,
+    alpha: float,
+    zeta: float = DEFAULT_ZETA,
+    impact: ImpactLaw | str = "rigid",
+    options: IntegratorOptions | None = None,
+    free_tau: float = DEFAULT_FREE_TAU,
+) -> Cases:
     """Cases for M&P wavelets over a grid, all dimensionless.
 
     ``coords`` maps each of ``omega_n_over_p`` (or the string "rigid" for Housner's point
@@ -136,8 +152,7 @@ def wavelet_cases(coords: Mapping[str, ArrayLike | str | MultiMassStructure], *,
     alpha (``alpha`` must equal it) and modal damping (``zeta`` is not used).
     """
     impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
-    if not (isinstance(free_tau, (int, float, np.integer, np.floating)) and math.isfinite(free_tau)
-            and free_tau >= 0):
+    if not (isinstance(free_tau, (int, float, np.integer, np.floating)) and math.isfinite(free_tau) and free_tau >= 0):
         raise ValueError(f"free_tau must be a finite time >= 0 [-], got {free_tau!r}")
     order = ("omega_n_over_p", "omega_over_p", "amplitude", "gamma", "phi")
     unknown = set(coords) - set(order)
@@ -162,8 +177,10 @@ def wavelet_cases(coords: Mapping[str, ArrayLike | str | MultiMassStructure], *,
     rigid = isinstance(coords["omega_n_over_p"], str)
     model = model_code(str(coords["omega_n_over_p"])) if rigid else tower.model_name if tower else "flexible"
     if tower is not None and not math.isclose(alpha, tower.alpha, rel_tol=1e-12):
-        raise ValueError(f"the MultiMassStructure has its own slenderness alpha = {tower.alpha:.6g} rad; "
-                         f"pass alpha=structure.alpha, not {alpha!r}")
+        raise ValueError(
+            f"the MultiMassStructure has its own slenderness alpha = {tower.alpha:.6g} rad; "
+            f"pass alpha=structure.alpha, not {alpha!r}"
+        )
     mesh = np.meshgrid(*[values[n] for n in order], indexing="ij")
     flat = {n: m.ravel() for n, m in zip(order, mesh)}
     n = flat["omega_over_p"].size
@@ -184,8 +201,13 @@ def wavelet_cases(coords: Mapping[str, ArrayLike | str | MultiMassStructure], *,
     else:
         params = np.column_stack([np.full(n, alpha), flat["omega_n_over_p"], np.full(n, zeta)])
     encoded = encode(model, params, impact, "mp_wavelet", centred, None, options, free_tau=free_tau)
-    attrs = dict(alpha=alpha, zeta=str(tower.zeta) if tower else 0.0 if rigid else zeta,
-                 **_law_and_options_attrs(impact, options), free_tau=free_tau, model=MODEL_NAMES[model])
+    attrs = dict(
+        alpha=alpha,
+        zeta=str(tower.zeta) if tower else 0.0 if rigid else zeta,
+        **_law_and_options_attrs(impact, options),
+        free_tau=free_tau,
+        model=MODEL_NAMES[model],
+    )
     if tower is not None:
         attrs["structure"] = repr(tower)
     for name in order:
@@ -194,9 +216,18 @@ def wavelet_cases(coords: Mapping[str, ArrayLike | str | MultiMassStructure], *,
     return Cases(encoded.cfg, encoded.icfg, encoded.exc, tuple(dims), grid_coords, attrs=attrs)
 
 
-def excitation_cases(excitation: Excitation | Record, *, p: float, alpha: float, omega_n_over_p: ArrayLike | str,
-                     zeta: float = DEFAULT_ZETA, impact: ImpactLaw | str = "rigid", t_end: float | None = None,
-                     g: float = G, options: IntegratorOptions | None = None) -> Cases:
+def excitation_cases(
+    excitation: Excitation | Record,
+    *,
+    p: float,
+    alpha: float,
+    omega_n_over_p: ArrayLike | str,
+    zeta: float = DEFAULT_ZETA,
+    impact: ImpactLaw | str = "rigid",
+    t_end: float | None = None,
+    g: float = G,
+    options: IntegratorOptions | None = None,
+) -> Cases:
     """Cases for one excitation (a rocking.excitations object, e.g. a record's
     GroundAcceleration) on structures of frequency parameter p [rad/s] and slenderness alpha
     [rad] over a 1-D grid of ``omega_n_over_p`` (or "rigid" / "rigid-block" for one rigid case).
@@ -216,20 +247,36 @@ def excitation_cases(excitation: Excitation | Record, *, p: float, alpha: float,
     ratios = np.array([np.nan]) if rigid else np.atleast_1d(np.asarray(omega_n_over_p, dtype=float))
     if not rigid and (ratios.ndim != 1 or np.any(~np.isfinite(ratios)) or np.any(ratios <= 0)):
         raise ValueError("omega_n_over_p must be finite numbers > 0")
-    params = np.array([[alpha]]) if rigid else np.column_stack(
-        [np.full(len(ratios), alpha), ratios, np.full(len(ratios), zeta)])
+    params = (
+        np.array([[alpha]])
+        if rigid
+        else np.column_stack([np.full(len(ratios), alpha), ratios, np.full(len(ratios), zeta)])
+    )
     encoded = _encode_under(excitation, model, params, p, g, t_end, impact, options)
     dims, coords = ((), {}) if rigid else (("omega_n_over_p",), {"omega_n_over_p": ratios})
-    attrs = dict(p=p, alpha=alpha, zeta=0.0 if rigid else zeta, **_law_and_options_attrs(impact, options), g=g,
-                 tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]), excitation=repr(excitation),
-                 model=MODEL_NAMES[model])
+    attrs = dict(
+        p=p,
+        alpha=alpha,
+        zeta=0.0 if rigid else zeta,
+        **_law_and_options_attrs(impact, options),
+        g=g,
+        tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]),
+        excitation=repr(excitation),
+        model=MODEL_NAMES[model],
+    )
     return Cases(encoded.cfg, encoded.icfg, encoded.exc, dims, coords, table=encoded.table, attrs=attrs)
 
 
-def structure_cases(structures: Sequence[Structure], excitation: Excitation | Record, *,
-                    impact: ImpactLaw | str = "rigid", t_end: float | None = None,
-                    options: IntegratorOptions | None = None, dim: str = "structure",
-                    coords: ArrayLike | None = None) -> Cases:
+def structure_cases(
+    structures: Sequence[Structure],
+    excitation: Excitation | Record,
+    *,
+    impact: ImpactLaw | str = "rigid",
+    t_end: float | None = None,
+    options: IntegratorOptions | None = None,
+    dim: str = "structure",
+    coords: ArrayLike | None = None,
+) -> Cases:
     """Cases for one excitation on a family of structures that share one model table, one p and
     one g, such as the towers of one geometry over a range of stiffnesses
     (:meth:`rocking.MultiMassStructure.with_first_frequency`).
@@ -255,18 +302,30 @@ def structure_cases(structures: Sequence[Structure], excitation: Excitation | Re
     impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
     terms = [model_terms(s) for s in structures]
     first, g = terms[0], structures[0].g
-    if any(t.model != first.model for t in terms) or any(s.g != g for s in structures) \
-            or any(not math.isclose(t.p, first.p, rel_tol=1e-12) for t in terms):
-        raise ValueError("structure_cases: the structures must share one model, one p and one g (the "
-                         "excitation is made dimensionless once); sweep the others separately")
+    if (
+        any(t.model != first.model for t in terms)
+        or any(s.g != g for s in structures)
+        or any(not math.isclose(t.p, first.p, rel_tol=1e-12) for t in terms)
+    ):
+        raise ValueError(
+            "structure_cases: the structures must share one model, one p and one g (the "
+            "excitation is made dimensionless once); sweep the others separately"
+        )
     labels = np.arange(len(structures)) if coords is None else np.asarray(coords)
     if labels.shape != (len(structures),):
         raise ValueError(f"structure_cases: {len(structures)} structures but coords of shape {labels.shape}")
-    encoded = _encode_under(excitation, first.model, np.array([t.params for t in terms]), first.p, g, t_end,
-                            impact, options)
-    attrs = dict(p=first.p, alpha=getattr(structures[0], "alpha", math.nan), **_law_and_options_attrs(impact, options),
-                 g=g, tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]), excitation=repr(excitation),
-                 model=MODEL_NAMES[first.model])
+    encoded = _encode_under(
+        excitation, first.model, np.array([t.params for t in terms]), first.p, g, t_end, impact, options
+    )
+    attrs = dict(
+        p=first.p,
+        alpha=getattr(structures[0], "alpha", math.nan),
+        **_law_and_options_attrs(impact, options),
+        g=g,
+        tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]),
+        excitation=repr(excitation),
+        model=MODEL_NAMES[first.model],
+    )
     return Cases(encoded.cfg, encoded.icfg, encoded.exc, (dim,), {dim: labels}, table=encoded.table, attrs=attrs)
 
 
@@ -276,15 +335,30 @@ def _encode_under(excitation, model, params, p, g, t_end, impact, options):
     if t_end is not None and not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end must be a finite time > 0 [s], got {t_end!r}")
     terms, tau_origin = starting_at_first_sample(excitation_terms(excitation, p, g))
-    return encode(model, params, impact, terms.kind, terms.params, None if t_end is None else p * t_end - tau_origin,
-                  options, table=terms.table, table_tau0=terms.table_tau0, table_dtau=terms.table_dtau)
+    return encode(
+        model,
+        params,
+        impact,
+        terms.kind,
+        terms.params,
+        None if t_end is None else p * t_end - tau_origin,
+        options,
+        table=terms.table,
+        table_tau0=terms.table_tau0,
+        table_dtau=terms.table_dtau,
+    )
 
 
 def _law_and_options_attrs(impact, options):
     """The law and the integrator options as a sweep's attributes (NetCDF: numbers and strings)."""
-    return dict(impact=impact.name, restitution=impact.restitution if impact.restitution is not None else "none",
-                rtol=options.rtol, overturn_angle=options.overturn_angle, return_ratio=options.return_ratio,
-                clearance_ratio=options.clearance_ratio)
+    return dict(
+        impact=impact.name,
+        restitution=impact.restitution if impact.restitution is not None else "none",
+        rtol=options.rtol,
+        overturn_angle=options.overturn_angle,
+        return_ratio=options.return_ratio,
+        clearance_ratio=options.clearance_ratio,
+    )
 
 
 def default_cache_dir() -> Path:
@@ -348,10 +422,9 @@ def _read_entry(path, key, shape):
         os.close(fd)
     if len(data) != n_bytes or not data.startswith(_MAGIC):
         return None
-    stored_shape = tuple(np.frombuffer(data[len(_MAGIC):len(_MAGIC) + 16], dtype="<i8"))
-    payload = data[len(_MAGIC) + 16:-_DIGEST]
-    if stored_shape != tuple(shape) or not hmac.compare_digest(data[-_DIGEST:],
-                                                                _entry_digest(key, shape, payload)):
+    stored_shape = tuple(np.frombuffer(data[len(_MAGIC) : len(_MAGIC) + 16], dtype="<i8"))
+    payload = data[len(_MAGIC) + 16 : -_DIGEST]
+    if stored_shape != tuple(shape) or not hmac.compare_digest(data[-_DIGEST:], _entry_digest(key, shape, payload)):
         return None
     chunk = np.frombuffer(payload, dtype="<f8").reshape(shape).astype(np.float64)
     return chunk if _plausible(chunk) else None
@@ -362,8 +435,12 @@ def _plausible(chunk):
     to compute, never a result to keep)."""
     S = L.SUM
     status, steps = chunk[:, S["STATUS"]], chunk[:, S["N_STEPS"]]
-    return bool(np.all(np.isfinite(status)) and np.all(status == np.round(status))
-                and np.all(np.isfinite(steps)) and np.all(steps >= 0))
+    return bool(
+        np.all(np.isfinite(status))
+        and np.all(status == np.round(status))
+        and np.all(np.isfinite(steps))
+        and np.all(steps >= 0)
+    )
 
 
 def _atomic_save(path, key, array):
@@ -386,10 +463,10 @@ class SweepResult:
     """The outcome of :func:`run_sweep`: summaries by case, and how they were obtained."""
 
     cases: Cases
-    summaries: np.ndarray     # (n, SUM.n), NaN rows for cases whose chunk failed
+    summaries: np.ndarray  # (n, SUM.n), NaN rows for cases whose chunk failed
     n_cached_chunks: int
     n_computed_chunks: int
-    errors: list              # (chunk start, message) for chunks that raised
+    errors: list  # (chunk start, message) for chunks that raised
     code_version: str
 
     @property
@@ -423,20 +500,28 @@ class SweepResult:
         alpha = self.cases.attrs.get("alpha")
         data = {}
         theta = self.field("theta_max")
-        data["theta_max_over_alpha"] = (self.cases.dims, theta / alpha, {"units": "1",
-                                        "long_name": "maximum rocking angle over slenderness"})
+        data["theta_max_over_alpha"] = (
+            self.cases.dims,
+            theta / alpha,
+            {"units": "1", "long_name": "maximum rocking angle over slenderness"},
+        )
         for f in ("overturned", "n_impacts", "n_uplifts", "energy_residual", "status"):
             data[f] = (self.cases.dims, self.field(f), {"units": FIELDS[f]})
         attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in self.cases.attrs.items()}
-        attrs.update(code_version=self.code_version, rocking_version=__version__,
-                     n_failed=int(self.failed.sum()))
-        coords = {d: (d, np.asarray(self.cases.coords[d]), {"units": COORD_UNITS.get(d, "1")})
-                  for d in self.cases.dims}
+        attrs.update(code_version=self.code_version, rocking_version=__version__, n_failed=int(self.failed.sum()))
+        coords = {d: (d, np.asarray(self.cases.coords[d]), {"units": COORD_UNITS.get(d, "1")}) for d in self.cases.dims}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-COORD_UNITS = {"omega_n_over_p": "1", "omega_over_p": "1", "amplitude": "1", "gamma": "1", "phi": "rad",
-               "omega_n": "rad/s", "bin": "1"}
+COORD_UNITS = {
+    "omega_n_over_p": "1",
+    "omega_over_p": "1",
+    "amplitude": "1",
+    "gamma": "1",
+    "phi": "rad",
+    "omega_n": "rad/s",
+    "bin": "1",
+}
 
 
 def default_chunk_size(n: int) -> int:
@@ -502,8 +587,11 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
                 _atomic_save(path, key, chunk)
             except OSError as exc:  # a full disk or a read-only cache costs the caching, not the sweep
                 store[0] = False
-                warnings.warn(f"{description}: cannot write the sweep cache in {cache} ({exc}); "
-                              "going on without it", RuntimeWarning, stacklevel=3)
+                warnings.warn(
+                    f"{description}: cannot write the sweep cache in {cache} ({exc}); going on without it",
+                    RuntimeWarning,
+                    stacklevel=3,
+                )
         if bar is not None:
             bar.update(stop - start)
 
@@ -514,15 +602,16 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
         if pool is None:
             for start, stop, path, key in todo:
                 try:
-                    chunk = _run_chunk(cases.cfg[start:stop], cases.icfg[start:stop], cases.exc[start:stop],
-                                       *shared)
+                    chunk = _run_chunk(cases.cfg[start:stop], cases.icfg[start:stop], cases.exc[start:stop], *shared)
                 except Exception as exc:  # keep the other chunks
                     errors.append((start, f"{type(exc).__name__}: {exc}"))
                     continue
                 finish(start, stop, path, key, chunk)
         else:
-            futures = {pool.submit(_run_chunk, cases.cfg[a:b], cases.icfg[a:b], cases.exc[a:b], *shared):
-                       (a, b, path, key) for a, b, path, key in todo}
+            futures = {
+                pool.submit(_run_chunk, cases.cfg[a:b], cases.icfg[a:b], cases.exc[a:b], *shared): (a, b, path, key)
+                for a, b, path, key in todo
+            }
             for fut, (a, b, path, key) in futures.items():
                 try:
                     chunk = np.asarray(fut.result())
@@ -538,6 +627,9 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
     result = SweepResult(cases, sums, n_cached, len(todo) - len(errors), errors, code_version)
     n_failed = int(result.failed.sum())
     if n_failed:
-        warnings.warn(f"{description}: {n_failed} of {n} cases failed (NaN in the results; see status)",
-                      RuntimeWarning, stacklevel=2)
+        warnings.warn(
+            f"{description}: {n_failed} of {n} cases failed (NaN in the results; see status)",
+            RuntimeWarning,
+            stacklevel=2,
+        )
     return result

@@ -70,8 +70,7 @@ def mp_support(omega: float, gamma: float, t0: float = 0.0) -> tuple[float, floa
     return float(start), float(end)
 
 
-def mp_velocity(t: ArrayLike, A: float, omega: float, gamma: float, phi: float,
-                t0: float = 0.0) -> NDArray[np.float64]:
+def mp_velocity(t: ArrayLike, A: float, omega: float, gamma: float, phi: float, t0: float = 0.0) -> NDArray[np.float64]:
     """Ground velocity of the M&P wavelet (Eq. 3).
 
     Parameters
@@ -100,8 +99,9 @@ def mp_velocity(t: ArrayLike, A: float, omega: float, gamma: float, phi: float,
     return np.where(inside, v, 0.0)
 
 
-def mp_acceleration(t: ArrayLike, A: float, omega: float, gamma: float, phi: float,
-                    t0: float = 0.0) -> NDArray[np.float64]:
+def mp_acceleration(
+    t: ArrayLike, A: float, omega: float, gamma: float, phi: float, t0: float = 0.0
+) -> NDArray[np.float64]:
     """Ground acceleration of the M&P wavelet: the exact time derivative of the velocity.
 
     Parameters
@@ -126,8 +126,15 @@ def mp_acceleration(t: ArrayLike, A: float, omega: float, gamma: float, phi: flo
     """
     x = np.asarray(t, dtype=float) - t0
     inside = np.abs(x) < np.pi * gamma / omega
-    a = -A * omega / 2 * (np.sin(omega * x / gamma) / gamma * np.cos(omega * x + phi)
-                          + (1 + np.cos(omega * x / gamma)) * np.sin(omega * x + phi))
+    a = (
+        -A
+        * omega
+        / 2
+        * (
+            np.sin(omega * x / gamma) / gamma * np.cos(omega * x + phi)
+            + (1 + np.cos(omega * x / gamma)) * np.sin(omega * x + phi)
+        )
+    )
     return np.where(inside, a, 0.0)
 
 
@@ -137,8 +144,9 @@ def _int_cos(k, phi, x0, x):
     return np.cos(k * (x + x0) / 2 + phi) * (x - x0) * np.sinc(k * half / np.pi)
 
 
-def mp_displacement(t: ArrayLike, A: float, omega: float, gamma: float, phi: float,
-                    t0: float = 0.0) -> NDArray[np.float64]:
+def mp_displacement(
+    t: ArrayLike, A: float, omega: float, gamma: float, phi: float, t0: float = 0.0
+) -> NDArray[np.float64]:
     """Ground displacement of the M&P wavelet: the exact integral of the velocity.
 
     Parameters
@@ -165,6 +173,12 @@ def mp_displacement(t: ArrayLike, A: float, omega: float, gamma: float, phi: flo
     half = np.pi * gamma / omega
     xc = np.clip(x, -half, half)
     # (1 + cos(w x / g)) cos(w x + phi) = cos(w x + phi) + cos((w + w/g) x + phi)/2 + cos((w - w/g) x + phi)/2
-    return A / 2 * (_int_cos(omega, phi, -half, xc)
-                    + 0.5 * _int_cos(omega * (1 + 1 / gamma), phi, -half, xc)
-                    + 0.5 * _int_cos(omega * (1 - 1 / gamma), phi, -half, xc))
+    return (
+        A
+        / 2
+        * (
+            _int_cos(omega, phi, -half, xc)
+            + 0.5 * _int_cos(omega * (1 + 1 / gamma), phi, -half, xc)
+            + 0.5 * _int_cos(omega * (1 - 1 / gamma), phi, -half, xc)
+        )
+    )

@@ -7,18 +7,18 @@ from hypothesis import HealthCheck, settings
 
 # Derandomised and deadline-free in CI (reproducible, no flaky timing); more
 # examples in `thorough` for local runs: HYPOTHESIS_PROFILE=thorough pytest.
-settings.register_profile("ci", derandomize=True, deadline=None, max_examples=40,
-                          suppress_health_check=[HealthCheck.too_slow])
-settings.register_profile("dev", deadline=None, max_examples=40,
-                          suppress_health_check=[HealthCheck.too_slow])
-settings.register_profile("thorough", deadline=None, max_examples=500,
-                          suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile(
+    "ci", derandomize=True, deadline=None, max_examples=40, suppress_health_check=[HealthCheck.too_slow]
+)
+settings.register_profile("dev", deadline=None, max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("thorough", deadline=None, max_examples=500, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "dev"))
 
 
 def pytest_addoption(parser):
-    parser.addoption("--run-slow", action="store_true", default=False,
-                     help="run the slow, opt-in checks (marked `slow`)")
+    parser.addoption(
+        "--run-slow", action="store_true", default=False, help="run the slow, opt-in checks (marked `slow`)"
+    )
 
 
 def pytest_collection_modifyitems(config, items):

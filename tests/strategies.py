@@ -13,12 +13,12 @@ def _with_simple(lo, hi, simple):
     return st.one_of(st.sampled_from(simple), st.floats(lo, hi, allow_nan=False, allow_infinity=False))
 
 
-alpha = _with_simple(0.05, 0.4, [0.1, 0.15, 0.2, 0.3])                  # slenderness [rad]
-p = _with_simple(0.3, 5.0, [0.5, 1.0, 2.0])                              # frequency parameter [rad/s]
-omega_n_over_p = _with_simple(2.0, 50.0, [4.0, 10.0, 24.0])              # [-]
-zeta = _with_simple(0.0, 0.2, [0.0, 0.02, 0.05])                         # damping ratio [-]
-pivot = st.sampled_from([1.0, -1.0])                                     # s [-]
-rate = st.floats(-3.0, 3.0, allow_nan=False, allow_infinity=False)       # dimensionless rate [-]
+alpha = _with_simple(0.05, 0.4, [0.1, 0.15, 0.2, 0.3])  # slenderness [rad]
+p = _with_simple(0.3, 5.0, [0.5, 1.0, 2.0])  # frequency parameter [rad/s]
+omega_n_over_p = _with_simple(2.0, 50.0, [4.0, 10.0, 24.0])  # [-]
+zeta = _with_simple(0.0, 0.2, [0.0, 0.02, 0.05])  # damping ratio [-]
+pivot = st.sampled_from([1.0, -1.0])  # s [-]
+rate = st.floats(-3.0, 3.0, allow_nan=False, allow_infinity=False)  # dimensionless rate [-]
 
 
 @st.composite
@@ -31,7 +31,7 @@ def pre_impact_state(draw):
     s = draw(pivot)
     uh = draw(st.floats(-0.95, 0.95)) * math.sin(a)
     uh_d = draw(rate)
-    th_d = -s * draw(st.floats(1e-3, 3.0))   # s*theta decreasing through 0
+    th_d = -s * draw(st.floats(1e-3, 3.0))  # s*theta decreasing through 0
     return a, s, (uh, 0.0, uh_d, th_d)
 
 

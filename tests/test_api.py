@@ -28,37 +28,43 @@ def test_rigid_block_frequency_parameter():
     assert R.RigidBlock.from_dimensionless(2.0, 0.2, "rectangular").p == pytest.approx(2.0)
 
 
-@pytest.mark.parametrize("make, message", [
-    (lambda: R.FlexibleStructure(-1, 1, 3, 0.05), "H must be"),
-    (lambda: R.FlexibleStructure(1, 1, 3, 1.5), "zeta"),
-    (lambda: R.FlexibleStructure.from_dimensionless(1, 2.0, 10, 0.05), "alpha"),
-    (lambda: R.RigidBlock(1, 1, kind="cube"), "kind"),
-    (lambda: R.MPWavelet(0.5, -1.0, 1.0, 0.0), "omega"),
-    (lambda: R.MPWavelet(0.5, 1.0, 0.0, 0.0), "gamma"),
-    (lambda: R.MPWavelet(float("nan"), 1.0, 1.0, 0.0), "finite"),
-    (lambda: R.RectangularPulse(1.0, 0.0), "duration"),
-    (lambda: R.SinePulse(1.0, float("inf")), "finite"),
-    (lambda: R.GroundAcceleration([0, 1, 1], [0, 1, 2]), "increase"),
-    (lambda: R.GroundAcceleration([0, 1, 3], [0, 1, 2]), "uniformly"),
-    (lambda: R.GroundAcceleration([0, 1, 2], [0, np.nan, 2]), "non-finite"),
-])
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda: R.FlexibleStructure(-1, 1, 3, 0.05), "H must be"),
+        (lambda: R.FlexibleStructure(1, 1, 3, 1.5), "zeta"),
+        (lambda: R.FlexibleStructure.from_dimensionless(1, 2.0, 10, 0.05), "alpha"),
+        (lambda: R.RigidBlock(1, 1, kind="cube"), "kind"),
+        (lambda: R.MPWavelet(0.5, -1.0, 1.0, 0.0), "omega"),
+        (lambda: R.MPWavelet(0.5, 1.0, 0.0, 0.0), "gamma"),
+        (lambda: R.MPWavelet(float("nan"), 1.0, 1.0, 0.0), "finite"),
+        (lambda: R.RectangularPulse(1.0, 0.0), "duration"),
+        (lambda: R.SinePulse(1.0, float("inf")), "finite"),
+        (lambda: R.GroundAcceleration([0, 1, 1], [0, 1, 2]), "increase"),
+        (lambda: R.GroundAcceleration([0, 1, 3], [0, 1, 2]), "uniformly"),
+        (lambda: R.GroundAcceleration([0, 1, 2], [0, np.nan, 2]), "non-finite"),
+    ],
+)
 def test_bad_model_input_is_a_clear_value_error(make, message):
     with pytest.raises(ValueError, match=message):
         make()
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (lambda: dict(impact="elastic"), "impact law"),
-    (lambda: dict(impact="restitution"), "restitution=r"),
-    (lambda: dict(impact=R.ImpactLaw("rigid", 0.5)), "law only"),
-    (lambda: dict(impact=R.ImpactLaw("restitution", 1.5)), "0 <= r <= 1"),
-    (lambda: dict(impact=0.5), "ImpactLaw"),
-    (lambda: dict(t_end=-1.0), "t_end"),
-    (lambda: dict(options=R.IntegratorOptions(rtol=0.5)), "rtol"),
-    (lambda: dict(options={"rtol": 1e-6}), "IntegratorOptions"),
-    (lambda: dict(t_eval=[0.0, 2.0, 1.0]), "t_eval"),
-    (lambda: dict(initial=(0, 0, 0)), "initial"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (lambda: dict(impact="elastic"), "impact law"),
+        (lambda: dict(impact="restitution"), "restitution=r"),
+        (lambda: dict(impact=R.ImpactLaw("rigid", 0.5)), "law only"),
+        (lambda: dict(impact=R.ImpactLaw("restitution", 1.5)), "0 <= r <= 1"),
+        (lambda: dict(impact=0.5), "ImpactLaw"),
+        (lambda: dict(t_end=-1.0), "t_end"),
+        (lambda: dict(options=R.IntegratorOptions(rtol=0.5)), "rtol"),
+        (lambda: dict(options={"rtol": 1e-6}), "IntegratorOptions"),
+        (lambda: dict(t_eval=[0.0, 2.0, 1.0]), "t_eval"),
+        (lambda: dict(initial=(0, 0, 0)), "initial"),
+    ],
+)
 def test_bad_simulate_input_is_a_clear_value_error(kwargs, message):
     """The bundles (the law, the options) are checked where they are made or where they are used."""
     s = R.FlexibleStructure.from_dimensionless(1, 0.15, 10, 0.05)
@@ -89,10 +95,12 @@ def test_excitation_formulas_match_the_generated_pulses():
     import rocking.generated as generated
 
     p, g = 1.3, G
-    cases = [(R.MPWavelet(0.6, 2.5, 1.4, 0.3), "excitation_mp_wavelet"),
-             (R.SinePulse(2.0, 3.0), "excitation_sine_pulse"),
-             (R.CosinePulse(2.0, 3.0), "excitation_cosine_pulse"),
-             (R.RectangularPulse(2.0, 1.1), "excitation_rectangular_pulse")]
+    cases = [
+        (R.MPWavelet(0.6, 2.5, 1.4, 0.3), "excitation_mp_wavelet"),
+        (R.SinePulse(2.0, 3.0), "excitation_sine_pulse"),
+        (R.CosinePulse(2.0, 3.0), "excitation_cosine_pulse"),
+        (R.RectangularPulse(2.0, 1.1), "excitation_rectangular_pulse"),
+    ]
     t = np.linspace(-0.5, 4.0, 301)
     for exc, name in cases:
         fn = generated.BUILDERS[name]()
@@ -120,29 +128,51 @@ def _cli(*args):
 
 
 def test_cli_simulate_json_for_each_model():
-    for args in (["--model", "flexible", "--p", "1", "--alpha", "0.15", "--omega-n-over-p", "10"],
-                 ["--model", "rigid", "--H", "3", "--B", "0.6", "--pulse", "sine", "--amplitude", "3",
-                  "--omega", "4"],
-                 ["--model", "rigid-block", "--p", "2", "--alpha", "0.2", "--pulse", "rect", "--amplitude", "3",
-                  "--duration", "0.5"],
-                 ["--model", "linear", "--omega-n", "10", "--wavelet", "0.3,4,1,0"]):
+    for args in (
+        ["--model", "flexible", "--p", "1", "--alpha", "0.15", "--omega-n-over-p", "10"],
+        ["--model", "rigid", "--H", "3", "--B", "0.6", "--pulse", "sine", "--amplitude", "3", "--omega", "4"],
+        [
+            "--model",
+            "rigid-block",
+            "--p",
+            "2",
+            "--alpha",
+            "0.2",
+            "--pulse",
+            "rect",
+            "--amplitude",
+            "3",
+            "--duration",
+            "0.5",
+        ],
+        ["--model", "linear", "--omega-n", "10", "--wavelet", "0.3,4,1,0"],
+    ):
         out = _cli("simulate", *args, "--json")
         assert out.returncode == 0, out.stderr
         data = json.loads(out.stdout)
-        for key in ("theta_max", "theta_max_over_alpha", "overturned", "n_impacts", "n_uplifts",
-                    "energy_balance_residual"):
+        for key in (
+            "theta_max",
+            "theta_max_over_alpha",
+            "overturned",
+            "n_impacts",
+            "n_uplifts",
+            "energy_balance_residual",
+        ):
             assert key in data
 
 
-@pytest.mark.parametrize("args", [
-    ["simulate", "--wavelet", "1,2"],
-    ["simulate", "--impact", "restitution"],
-    ["simulate", "--H", "-1", "--B", "1", "--omega-n", "3"],
-    ["simulate", "--pulse", "sine", "--amplitude", "2"],
-    ["simulate", "--p", "1", "--H", "2"],
-    ["simulate", "--model", "cube"],
-    ["simulate", "--t-end", "abc"],
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["simulate", "--wavelet", "1,2"],
+        ["simulate", "--impact", "restitution"],
+        ["simulate", "--H", "-1", "--B", "1", "--omega-n", "3"],
+        ["simulate", "--pulse", "sine", "--amplitude", "2"],
+        ["simulate", "--p", "1", "--H", "2"],
+        ["simulate", "--model", "cube"],
+        ["simulate", "--t-end", "abc"],
+    ],
+)
 def test_cli_bad_input_is_one_line_and_exit_2(args):
     out = _cli(*args)
     assert out.returncode == 2
@@ -156,12 +186,15 @@ def test_one_vocabulary_of_model_names():
     from rocking import sweep
     from rocking.cli import build_parser
 
-    structures = {"flexible": R.FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05),
-                  "rigid": R.RigidBlock.from_dimensionless(1.0, 0.15, "point-mass"),
-                  "rigid-block": R.RigidBlock.from_dimensionless(1.0, 0.15, "rectangular"),
-                  "linear": R.LinearOscillator(6.0, 0.05),
-                  "multi-mass": R.MultiMassStructure(B=1.0, heights=[3.0, 6.0], masses=[1.0, 1.0],
-                                                     stiffnesses=[400.0, 400.0], zeta=0.05)}
+    structures = {
+        "flexible": R.FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05),
+        "rigid": R.RigidBlock.from_dimensionless(1.0, 0.15, "point-mass"),
+        "rigid-block": R.RigidBlock.from_dimensionless(1.0, 0.15, "rectangular"),
+        "linear": R.LinearOscillator(6.0, 0.05),
+        "multi-mass": R.MultiMassStructure(
+            B=1.0, heights=[3.0, 6.0], masses=[1.0, 1.0], stiffnesses=[400.0, 400.0], zeta=0.05
+        ),
+    }
     pulse = R.MPWavelet(0.3 * G * math.tan(0.15), 4.0, 1.0, 0.0)
     for name, structure in structures.items():
         response = R.simulate(structure, pulse)

@@ -107,14 +107,17 @@ def test_a_bit_flipped_entry_no_longer_changes_the_result(tmp_path, fresh):
     offset = len(sweep._MAGIC) + 16 + 8 * L.SUM["THETA_MAX"]
     data[offset + 5] ^= 0x01  # theta_max of the first case, a small change of its value
     entry.write_bytes(bytes(data))
-    np.testing.assert_array_equal(sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=8)).summaries[:8], fresh)
+    np.testing.assert_array_equal(
+        sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=8)).summaries[:8], fresh
+    )
 
 
 def test_chunks_do_not_depend_on_the_number_of_workers(tmp_path):
     """Regression: the default chunk size depended on --workers, so a sweep resumed with other
     workers recomputed everything."""
-    coords = dict(omega_n_over_p=4.0, omega_over_p=np.linspace(2, 6, 12), amplitude=np.linspace(0.3, 1.2, 8),
-                  gamma=1.0, phi=0.0)
+    coords = dict(
+        omega_n_over_p=4.0, omega_over_p=np.linspace(2, 6, 12), amplitude=np.linspace(0.3, 1.2, 8), gamma=1.0, phi=0.0
+    )
     cases = sweep.wavelet_cases(coords, alpha=0.15)
     first = sweep.run_sweep(cases, execution=Execution(workers=1, cache_dir=tmp_path))
     for workers in (2, 3):
@@ -148,6 +151,7 @@ def test_bad_chunk_size_or_workers_is_a_value_error():
 
 # ---- the output file ----------------------------------------------------------------------------
 
+
 def test_the_netcdf_output_is_written_atomically(tmp_path, monkeypatch):
     import xarray as xr
 
@@ -170,6 +174,7 @@ def test_the_netcdf_output_is_written_atomically(tmp_path, monkeypatch):
 
 
 # ---- where the caches are, info and clear -------------------------------------------------------
+
 
 def test_the_cache_root_follows_the_platform_unless_rocking_cache_is_set(monkeypatch, tmp_path):
     import platformdirs
@@ -227,8 +232,7 @@ _RUN = textwrap.dedent("""
 
 def _python(code, cache, **env):
     environment = dict(os.environ, ROCKING_CACHE=str(cache), **env)
-    return subprocess.run([sys.executable, "-c", code], env=environment, capture_output=True, text=True,
-                          timeout=300)
+    return subprocess.run([sys.executable, "-c", code], env=environment, capture_output=True, text=True, timeout=300)
 
 
 @pytest.fixture(scope="module")
@@ -312,8 +316,12 @@ def test_an_unwritable_cache_root_falls_back_to_a_temporary_build(tmp_path, kind
 def test_concurrent_first_builds_are_safe(tmp_path):
     """Regression: the first build renamed files through fixed temporary names."""
     environment = dict(os.environ, ROCKING_CACHE=str(tmp_path))
-    procs = [subprocess.Popen([sys.executable, "-c", _RUN], env=environment, stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True) for _ in range(3)]
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-c", _RUN], env=environment, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        )
+        for _ in range(3)
+    ]
     outs = [p.communicate(timeout=300) for p in procs]
     assert [p.returncode for p in procs] == [0, 0, 0], [e for _, e in outs]
     assert len({o for o, _ in outs}) == 1

@@ -11,7 +11,7 @@ from rocking.comparisons import kendall_table, record_wavelet_spectra
 from rocking.records import load
 from rocking.spectra import rocking_spectrum
 
-ALPHA, ZETA = 0.15, 0.05          # the paper's structure (Sect. 3.1.1)
+ALPHA, ZETA = 0.15, 0.05  # the paper's structure (Sect. 3.1.1)
 
 
 @pytest.fixture(scope="module")
@@ -21,13 +21,17 @@ def record():
 
 def test_kendall_table_known_ranking():
     # x against sdm: of the 6 pairs, 5 concordant and 1 discordant (the last two): tau = 4/6.
-    table = [{"pgv": 1.0, "tp": 4.0, "pga_g": 0.3}, {"pgv": 2.0, "tp": 3.0, "pga_g": 0.3},
-             {"pgv": 3.0, "tp": 2.0, "pga_g": 0.3}, {"pgv": 4.0, "tp": 1.0, "pga_g": 0.3}]
+    table = [
+        {"pgv": 1.0, "tp": 4.0, "pga_g": 0.3},
+        {"pgv": 2.0, "tp": 3.0, "pga_g": 0.3},
+        {"pgv": 3.0, "tp": 2.0, "pga_g": 0.3},
+        {"pgv": 4.0, "tp": 1.0, "pga_g": 0.3},
+    ]
     sdm = [0.1, 0.2, 0.4, 0.3]
     result = kendall_table(table, sdm, ims=("pgv", "tp", "pga_g"))
     assert result["pgv"].tau == pytest.approx(2 / 3, rel=1e-12) and result["pgv"].n == 4
     assert result["tp"].tau == pytest.approx(-2 / 3, rel=1e-12)
-    assert math.isnan(result["pga_g"].tau)                   # the same for every record: no ranking
+    assert math.isnan(result["pga_g"].tau)  # the same for every record: no ranking
     assert 0 < result["pgv"].p_value <= 1
 
 
@@ -36,7 +40,7 @@ def test_kendall_table_on_scaled_records(record):
     SDMs exactly when they grow too (tau = 1) and inversely when they fall (tau = -1)."""
     records = [record.scaled(f) for f in (0.5, 1.0, 1.5, 2.0, 3.0)]
     ims = ("pga_g", "a_rms_g", "miv", "pgv")
-    fast = dict(periods=np.array([1.0, 2.0]))     # T_vs is not ranked here: skip its 400-period spectrum
+    fast = dict(periods=np.array([1.0, 2.0]))  # T_vs is not ranked here: skip its 400-period spectrum
     rising = kendall_table(records, [0.1, 0.2, 0.3, 0.5, 0.9], ims=ims, **fast)
     falling = kendall_table(records, [0.9, 0.5, 0.3, 0.2, 0.1], ims=ims, **fast)
     assert all(rising[name].tau == pytest.approx(1.0) for name in ims)
@@ -61,12 +65,14 @@ def test_record_against_wavelet(record, tmp_path):
     grid = np.linspace(2.0, 30.0, 15)
     c = record_wavelet_spectra(record, [(5.0, 0.3)], omega_n_over_p=grid, execution=Execution(use_cache=False))
     assert c.record.shape == c.wavelet.shape == (1, grid.size)
-    assert np.max(c.record_capped) > 0.1                      # it rocks
+    assert np.max(c.record_capped) > 0.1  # it rocks
     assert np.max(np.abs(c.record_capped - c.wavelet_capped)) < 0.1
     # The record's spectrum is the rocking spectrum of the scaled record on a structure of size p
     # (omega_n = grid * p, divided by p again inside: round-off in omega_n/p, 4e-15 measured).
     s = c.scaled[0]
-    direct = rocking_spectrum(s.record, p=s.p, alpha=ALPHA, zeta=ZETA, omega_n=grid * s.p, execution=Execution(use_cache=False))
+    direct = rocking_spectrum(
+        s.record, p=s.p, alpha=ALPHA, zeta=ZETA, omega_n=grid * s.p, execution=Execution(use_cache=False)
+    )
     np.testing.assert_allclose(direct.theta_max_over_alpha, c.record[0], rtol=1e-12, atol=0)
     ds = c.to_dataset()
     assert ds["p"].values[0] == s.p and ds["record_theta_max_over_alpha"].shape == (1, grid.size)

@@ -33,11 +33,16 @@ def _derived_residuals(model, sign):
 @pytest.mark.parametrize("sign", [1, -1], ids=["right corner (upper sign)", "left corner (lower sign)"])
 def test_rocking_equations_equal_paper_eq1(model, sign):
     """Eq. 1a and 1b of the paper, upper sign = s = +1, typed in as printed."""
-    eq1a = udd + H * thdd + (sign * B - u) * thd**2 + 2 * z * wn * ud + wn**2 * u - (
-        -ug * sp.cos(th) + g * sp.sin(th))
-    eq1b = (R0**2 + u**2 - sign * 2 * B * u) * thdd + H * udd - sign * 2 * thd * ud * (B - sign * u) - (
-        ug * (-R0 * sp.cos(ALPHA - sign * th) + u * sp.sin(th))
-        + g * (-sign * R0 * sp.sin(ALPHA - sign * th) + u * sp.cos(th)))
+    eq1a = udd + H * thdd + (sign * B - u) * thd**2 + 2 * z * wn * ud + wn**2 * u - (-ug * sp.cos(th) + g * sp.sin(th))
+    eq1b = (
+        (R0**2 + u**2 - sign * 2 * B * u) * thdd
+        + H * udd
+        - sign * 2 * thd * ud * (B - sign * u)
+        - (
+            ug * (-R0 * sp.cos(ALPHA - sign * th) + u * sp.sin(th))
+            + g * (-sign * R0 * sp.sin(ALPHA - sign * th) + u * sp.cos(th))
+        )
+    )
     res_a, res_b = _derived_residuals(model, sign)
     assert _zero(res_a - eq1a)
     assert _zero(res_b - eq1b)
@@ -91,7 +96,7 @@ def test_uplift_guards_equal_closed_form(model):
     assert sp.simplify(lam[1] + lam[-1] - g) == 0
     # Dimensionless guards are the same reactions over g.
     right, _left = model.dimensionless.uplift_guards
-    closed = (sp.sin(S.alpha) - S.uh - sp.cos(S.alpha) * (S.Omega**2 * S.uh + 2 * z * S.Omega * S.uh_d))
+    closed = sp.sin(S.alpha) - S.uh - sp.cos(S.alpha) * (S.Omega**2 * S.uh + 2 * z * S.Omega * S.uh_d)
     assert sp.simplify(right * 2 * sp.sin(S.alpha) - closed) == 0
 
 
@@ -177,9 +182,17 @@ def test_dimensionless_rhs_matches_dimensional():
         acc = [float(v) for v in M.LUsolve(F)]
         R0v = (vals[H] ** 2 + vals[B] ** 2) ** 0.5
         pv = (vals[g] / R0v) ** 0.5
-        dless = {S.alpha: sp.atan(vals[B] / vals[H]), S.Omega: vals[wn] / pv, z: vals[z],
-                 S.uh: vals[u] / R0v, th: vals[th], S.uh_d: vals[ud] / (R0v * pv),
-                 S.th_d: vals[thd] / pv, S.a: vals[ug] / vals[g], S.s: sign}
+        dless = {
+            S.alpha: sp.atan(vals[B] / vals[H]),
+            S.Omega: vals[wn] / pv,
+            z: vals[z],
+            S.uh: vals[u] / R0v,
+            th: vals[th],
+            S.uh_d: vals[ud] / (R0v * pv),
+            S.th_d: vals[thd] / pv,
+            S.a: vals[ug] / vals[g],
+            S.s: sign,
+        }
         rhs = [float(e.subs(dless)) for e in dl.rhs]
         assert rhs[2] == pytest.approx(acc[0] / (R0v * pv**2), rel=1e-12)
         assert rhs[3] == pytest.approx(acc[1] / pv**2, rel=1e-12)

@@ -43,7 +43,7 @@ def nav_pages():
     """The .md files named in mkdocs.yml's nav (read as text: PyYAML is not a test dependency)."""
     text = (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
     nav = text.split("\nnav:", 1)[1]
-    nav = re.split(r"\n\S", nav, maxsplit=1)[0]             # up to the next top-level key
+    nav = re.split(r"\n\S", nav, maxsplit=1)[0]  # up to the next top-level key
     return re.findall(r":\s*([\w./-]+\.md)\s*$", nav, flags=re.M)
 
 
@@ -65,25 +65,38 @@ def test_docs_name_existing_tests():
         source = ROOT / path
         functions = set()
         if source.is_file():
-            functions = {n.name for n in ast.walk(ast.parse(source.read_text(encoding="utf-8")))
-                         if isinstance(n, ast.FunctionDef)}
+            functions = {
+                n.name
+                for n in ast.walk(ast.parse(source.read_text(encoding="utf-8")))
+                if isinstance(n, ast.FunctionDef)
+            }
         if name not in functions:
             missing.append(f"{path}::{name}")
     assert not missing, f"docs name tests that do not exist: {missing}"
 
 
-_DOCS_MISSING = [m for m in ("mkdocs", "material", "mkdocstrings_handlers", "markdown_exec", "distributed")
-                 if importlib.util.find_spec(m) is None]
+_DOCS_MISSING = [
+    m
+    for m in ("mkdocs", "material", "mkdocstrings_handlers", "markdown_exec", "distributed")
+    if importlib.util.find_spec(m) is None
+]
 
 
 # Skipped only outside CI: CI installs the docs extra (README's test command) and must build them.
-@pytest.mark.skipif(bool(_DOCS_MISSING) and not os.environ.get("CI"),
-                    reason="needs the docs extra (pip install -e '.[docs,test]')")
+@pytest.mark.skipif(
+    bool(_DOCS_MISSING) and not os.environ.get("CI"), reason="needs the docs extra (pip install -e '.[docs,test]')"
+)
 def test_docs_build_strict(tmp_path):
     site = tmp_path / "site"
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1", MPLBACKEND="Agg")
-    run = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(site)],
-                         cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    run = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(site)],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-4000:]
     for page in nav_pages():
         html = site / (page[:-3] + "/index.html" if page != "index.md" else "index.html")
@@ -134,8 +147,11 @@ def test_the_verification_map_names_tests_that_exist():
     missing = []
     for path, name in sorted(cited):
         file = root / path
-        names = ({n.name for n in ast.walk(ast.parse(file.read_text())) if isinstance(n, ast.FunctionDef)}
-                 if file.exists() else set())
+        names = (
+            {n.name for n in ast.walk(ast.parse(file.read_text())) if isinstance(n, ast.FunctionDef)}
+            if file.exists()
+            else set()
+        )
         if name not in names:
             missing.append(f"{path}::{name}")
     assert not missing, f"docs/verification.md cites tests that do not exist: {missing}"

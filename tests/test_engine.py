@@ -31,10 +31,12 @@ def test_cache_key_changes_with_the_sources_and_the_casadi_version(monkeypatch):
 
 def test_a_fresh_cache_builds_and_gives_the_same_numbers(tmp_path):
     """A new cache directory compiles from scratch in another process; results are identical."""
-    code = ("import rocking as R, json;"
-            "s = R.FlexibleStructure.from_dimensionless(1, 0.15, 10, 0.05);"
-            "r = R.simulate(s, R.MPWavelet(0.2, 4, 1, 0));"
-            "print(json.dumps([r.theta_max, r.n_impacts]))")
+    code = (
+        "import rocking as R, json;"
+        "s = R.FlexibleStructure.from_dimensionless(1, 0.15, 10, 0.05);"
+        "r = R.simulate(s, R.MPWavelet(0.2, 4, 1, 0));"
+        "print(json.dumps([r.theta_max, r.n_impacts]))"
+    )
     env = dict(os.environ, ROCKING_CACHE=str(tmp_path))
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert list((tmp_path / "engine").glob("*/engine.so"))
@@ -68,8 +70,16 @@ def test_engine_c_has_no_physics_and_no_model_names():
     code = _engine_code()
     for fn in ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "exp", "log"):
         assert not re.search(rf"\b{fn}\s*\(", code), fn
-    names = [*tables.MODELS, *(n for n in tables.LAWS if n != "restitution"), *tables.EXCITATIONS,
-             "housner", "block", "point", "wavelet", "sine"]
+    names = [
+        *tables.MODELS,
+        *(n for n in tables.LAWS if n != "restitution"),
+        *tables.EXCITATIONS,
+        "housner",
+        "block",
+        "point",
+        "wavelet",
+        "sine",
+    ]
     for name in names:
         assert not re.search(rf"\b{name}", code, flags=re.I), name
     assert not re.search(r"\bLAW_|\bMODEL_", code)
@@ -109,14 +119,16 @@ def test_compiled_kernel_equals_the_casadi_virtual_machine(name):
 
 # --- Canaries: if CasADi changes what these rely on, they fail first ------------
 
+
 def test_canary_codegen_signature_of_sx_functions():
     """engine.c calls every kernel as f(arg, res, iw, w, mem) with at most WORK doubles of w."""
     cg = ca.CodeGenerator("k.c", {"with_header": True, "casadi_real": "double"})
     fn = generated.BUILDERS["flexible_rhs"]()
     cg.add(fn)
     code = cg.dump()
-    assert ("int flexible_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, "
-            "int mem)") in code
+    assert (
+        "int flexible_rhs(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem)"
+    ) in code
     for name in engine.KERNELS:
         f = generated.BUILDERS[name]()
         assert f.sz_w() <= L.WORK and f.sz_iw() <= L.IWORK, name
@@ -167,5 +179,7 @@ def test_canary_generated_c_agrees_with_the_virtual_machine():
     assert vm == pytest.approx(-math.sin(alpha - th0), rel=1e-15)
     block = R.RigidBlock.from_dimensionless(1.0, alpha)
     dt = 1e-4
-    r = R.simulate(block, None, t_end=dt, t_eval=[0.0, dt], initial=(0, th0, 0, 0), options=IntegratorOptions(rtol=1e-12))
+    r = R.simulate(
+        block, None, t_end=dt, t_eval=[0.0, dt], initial=(0, th0, 0, 0), options=IntegratorOptions(rtol=1e-12)
+    )
     assert r.theta_dot[1] / dt == pytest.approx(vm, rel=1e-4)

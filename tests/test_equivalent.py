@@ -63,8 +63,9 @@ def test_nearly_rigid_tower_rocks_as_its_equivalent_model(amplitude):
     before = c.t < c.full.uplifts[0].t
     for name in ("base_shear", "top_acceleration", "top_displacement"):
         full, equivalent = getattr(c, f"{name}_full"), getattr(c, f"{name}_equivalent")
-        np.testing.assert_allclose(equivalent[before], full[before], atol=1e-6 * np.abs(full[before]).max(),
-                                   err_msg=name)
+        np.testing.assert_allclose(
+            equivalent[before], full[before], atol=1e-6 * np.abs(full[before]).max(), err_msg=name
+        )
 
 
 def test_flexible_tower_in_full_contact_is_the_modal_superposition():

@@ -12,14 +12,15 @@ from rocking.fitting import fit_velocity, fit_wavelet, quality_of_fit
 from rocking.records import Record, load
 from rocking.wavelet import mp_support, mp_velocity
 
-DT = 0.01   # [s]
+DT = 0.01  # [s]
 
-amplitude = st.one_of(st.sampled_from([0.5, -1.0]), st.floats(0.2, 1.5).flatmap(
-    lambda a: st.sampled_from([a, -a])))                                  # A [m/s]
-omega = st.one_of(st.sampled_from([2.0, 5.0]), st.floats(1.5, 12.0))      # [rad/s]: T = 0.5-4 s
-gamma = st.one_of(st.sampled_from([1.0, 2.0]), st.floats(1.0, 3.5))       # [-]
+amplitude = st.one_of(
+    st.sampled_from([0.5, -1.0]), st.floats(0.2, 1.5).flatmap(lambda a: st.sampled_from([a, -a]))
+)  # A [m/s]
+omega = st.one_of(st.sampled_from([2.0, 5.0]), st.floats(1.5, 12.0))  # [rad/s]: T = 0.5-4 s
+gamma = st.one_of(st.sampled_from([1.0, 2.0]), st.floats(1.0, 3.5))  # [-]
 phase = st.one_of(st.sampled_from([0.0, math.pi / 4]), st.floats(*PHI_RANGE).filter(lambda p: p < PHI_RANGE[1]))
-lead = st.floats(1.0, 6.0)                                                # quiet time before the pulse [s]
+lead = st.floats(1.0, 6.0)  # quiet time before the pulse [s]
 
 
 def _synthetic(A, w, g, p, lead, extra=None):
@@ -82,17 +83,17 @@ def _high_frequency(A, w, g, multiple):
     return lambda t: 0.1 * abs(A) * np.sin(multiple * w * (1 + 1 / g) * t)
 
 
-NOISE = 0.01        # white noise of the recovery test [|A|]
-K_SD = 20           # parameter tolerance [linear sd], see the test
-CHI2_5 = 30.0       # P(chi^2_5 > 30) = 1.6e-5
+NOISE = 0.01  # white noise of the recovery test [|A|]
+K_SD = 20  # parameter tolerance [linear sd], see the test
+CHI2_5 = 30.0  # P(chi^2_5 > 30) = 1.6e-5
 
 
-@given(amplitude, omega, gamma, phase, lead, st.floats(6.0, 12.0), st.integers(0, 2 ** 32 - 1))
+@given(amplitude, omega, gamma, phase, lead, st.floats(6.0, 12.0), st.integers(0, 2**32 - 1))
 # Counterexamples of the former construction (3 % noise, a fixed 6 Hz harmonic), with the
 # high-frequency content at its lowest multiple:
-@example(0.5, 10.0, 1.0, math.pi / 4, 1.0, 6.0, 2)           # was the omega 6 / gamma 0.5 twin
-@example(0.5, 5.0, 1.0, math.pi / 4, 1.5, 6.0, 480055425)    # was gamma 0.948
-@example(0.5, 2.0, 1.0, 1.0, 2.0, 6.0, 14212433)             # gamma -6.9 %: 6.5 linear sd, the valley's tail
+@example(0.5, 10.0, 1.0, math.pi / 4, 1.0, 6.0, 2)  # was the omega 6 / gamma 0.5 twin
+@example(0.5, 5.0, 1.0, math.pi / 4, 1.5, 6.0, 480055425)  # was gamma 0.948
+@example(0.5, 2.0, 1.0, 1.0, 2.0, 6.0, 14212433)  # gamma -6.9 %: 6.5 linear sd, the valley's tail
 def test_noisy_wavelet_is_recovered(A, w, g, p, lead, multiple, seed):
     """White noise (1 % of |A|) and 10 % high-frequency content far above the pulse's band.
 
@@ -128,11 +129,12 @@ def test_noisy_wavelet_is_recovered(A, w, g, p, lead, multiple, seed):
     assert distance <= (math.sqrt(CHI2_5) * sigma + reach) ** 2, (fit.omega, fit.gamma)
     assert fit.omega == pytest.approx(w, rel=max(0.05, allow[1] / w))
     assert fit.gamma == pytest.approx(g, rel=max(0.05, allow[2] / g))
-    assert abs(fit.A * np.exp(1j * fit.phi) - A * np.exp(1j * p)) <= \
-        max(0.1 * abs(A), math.hypot(allow[0], abs(A) * allow[3]))
+    assert abs(fit.A * np.exp(1j * fit.phi) - A * np.exp(1j * p)) <= max(
+        0.1 * abs(A), math.hypot(allow[0], abs(A) * allow[3])
+    )
     assert fit.t0 == pytest.approx(t0, abs=max(0.05 * 2 * np.pi / w, allow[4]))
     assert PHI_RANGE[0] <= fit.phi < PHI_RANGE[1]
-    assert fit.Ep < 0.05    # the disturbance's share of the window's energy: about (0.01^2 + 0.1^2 / 2) / E
+    assert fit.Ep < 0.05  # the disturbance's share of the window's energy: about (0.01^2 + 0.1^2 / 2) / E
 
 
 def test_harmonic_in_the_pulse_band():
@@ -150,13 +152,13 @@ def test_harmonic_in_the_pulse_band():
     v = truth + noise + 0.1 * abs(A) * np.sin(2 * np.pi * 6.0 * t)
     fit = fit_velocity(t, v)
     assert fit.gamma == pytest.approx(0.5) and fit.omega == pytest.approx(6.0, abs=0.1)
-    assert np.sum((fit.velocity(t) - truth) ** 2) < 2e-3 * np.sum(truth ** 2)
+    assert np.sum((fit.velocity(t) - truth) ** 2) < 2e-3 * np.sum(truth**2)
     lo, hi = mp_support(w, g, t0)
     inside = (t >= lo) & (t <= hi)
     assert np.sum((fit.velocity(t) - v)[inside] ** 2) < np.sum((truth - v)[inside] ** 2)
     from_truth = fit_velocity(t, v, initial={"A": A, "omega": w, "gamma": g, "phi": p, "t0": t0})
     assert from_truth.omega == pytest.approx(fit.omega, rel=1e-6)
-    no_harmonic = fit_velocity(t, truth + noise)        # gamma 0.936: 1.5 sd of the 3 % noise
+    no_harmonic = fit_velocity(t, truth + noise)  # gamma 0.936: 1.5 sd of the 3 % noise
     assert no_harmonic.omega == pytest.approx(w, rel=0.05) and no_harmonic.gamma == pytest.approx(g, rel=0.1)
 
 
@@ -170,6 +172,7 @@ def test_high_frequency_content_shortens_the_initial_period():
     # worse than the one at the truth. Without the content the pulse is recovered. About 1 draw in
     # 1500 of the recovery test (gamma 1.4-1.6, phi near pi/2) can meet this.
     from rocking.intensity import _velocity_pulse_period  # the T_p fit_velocity starts from
+
     A, w, g, p, lead, multiple, seed = 1.0505, 2.1802, 1.5897, 1.5284, 5.1867, 8.0015, 1428662122
     t, truth, t0 = _synthetic(A, w, g, p, lead)
     noise = NOISE * abs(A) * np.random.default_rng(seed).standard_normal(t.size)
@@ -190,6 +193,7 @@ def test_high_frequency_content_shortens_the_initial_period():
 def test_fit_wavelet_on_an_integrated_record():
     # The same wavelet through Record: acceleration -> trapezoidal velocity, O(dt^2) close to Eq. 3.
     from rocking.wavelet import mp_acceleration
+
     t = np.arange(0, 20, 0.005)
     r = Record.from_arrays(0.005, mp_acceleration(t, 0.9, 3.0, 1.8, 0.6, 8.0), units="m/s^2")
     fit = fit_wavelet(r)
@@ -208,7 +212,7 @@ def test_two_pulses():
     assert both.second is not None
     assert both.second.t0 == pytest.approx(25.0, abs=0.05)
     assert both.second.A * np.exp(1j * both.second.phi) == pytest.approx(-0.5 * np.exp(1j * 1.0), abs=0.02)
-    assert both.Eth + both.second.Eth == pytest.approx(1.0, abs=0.02)   # np.gradient's O(dt^2) error
+    assert both.Eth + both.second.Eth == pytest.approx(1.0, abs=0.02)  # np.gradient's O(dt^2) error
 
 
 def test_quality_of_fit_definitions():
@@ -224,13 +228,20 @@ def test_quality_of_fit_definitions():
     assert ep2 == pytest.approx(ep, rel=1e-12) and eth2 < eth
 
 
-@pytest.mark.parametrize("gamma, phi, expected", [
-    (1.0, math.pi / 4, "1B"), (0.75, -math.pi / 8, "1A"), (1.25, math.pi / 8, "2B"),
-    (4.0, 0.0, "5A"), (2.0, 7 * math.pi / 8 - 1e-12, "3D"),
-    (2.0, 7 * math.pi / 8, "3A"),               # 7pi/8 is -pi/8 with A's sign flipped
-    (1.0, math.pi / 4 + math.pi, "1B"),         # phi + pi: the same bin
-    (0.7, 0.0, None), (4.01, 0.0, None),
-])
+@pytest.mark.parametrize(
+    "gamma, phi, expected",
+    [
+        (1.0, math.pi / 4, "1B"),
+        (0.75, -math.pi / 8, "1A"),
+        (1.25, math.pi / 8, "2B"),
+        (4.0, 0.0, "5A"),
+        (2.0, 7 * math.pi / 8 - 1e-12, "3D"),
+        (2.0, 7 * math.pi / 8, "3A"),  # 7pi/8 is -pi/8 with A's sign flipped
+        (1.0, math.pi / 4 + math.pi, "1B"),  # phi + pi: the same bin
+        (0.7, 0.0, None),
+        (4.01, 0.0, None),
+    ],
+)
 def test_bins(gamma, phi, expected):
     assert pulse_bin(gamma, phi) == expected
 
@@ -238,8 +249,7 @@ def test_bins(gamma, phi, expected):
 @pytest.fixture(scope="module")
 def pulse_records():
     # Rinaldi FN and Lucerne FN (paper Fig. 4, bin 1B in Fig. 8), El Centro #6 FN.
-    return {a: load(a) for a in ("p695:nearfield_pulse:9:a", "p695:nearfield_pulse:8:a",
-                                 "p695:nearfield_pulse:1:a")}
+    return {a: load(a) for a in ("p695:nearfield_pulse:9:a", "p695:nearfield_pulse:8:a", "p695:nearfield_pulse:1:a")}
 
 
 def test_stable_under_window_and_initial_estimates(pulse_records):
@@ -250,19 +260,20 @@ def test_stable_under_window_and_initial_estimates(pulse_records):
     for address, r in pulse_records.items():
         ref = fit_wavelet(r)
         variants = [fit_wavelet(r, window_factor=k) for k in (1.5, 3.0)]
-        variants += [fit_wavelet(r, initial={"gamma": ref.gamma + dg, "phi": ref.phi + dp})
-                     for dg, dp in ((0.3, 0.3), (-0.3, -0.3))]
+        variants += [
+            fit_wavelet(r, initial={"gamma": ref.gamma + dg, "phi": ref.phi + dp})
+            for dg, dp in ((0.3, 0.3), (-0.3, -0.3))
+        ]
         for fit in variants:
             for name in ("A", "omega", "gamma", "phi", "t0"):
-                assert getattr(fit, name) == pytest.approx(getattr(ref, name), rel=1e-4, abs=1e-4), \
-                    (address, name)
+                assert getattr(fit, name) == pytest.approx(getattr(ref, name), rel=1e-4, abs=1e-4), (address, name)
 
 
 def test_paper_bins_of_lucerne_and_el_centro(pulse_records):
     # Lucerne FN is in bin 1B (paper Fig. 8); both are good fits of a dominant pulse.
     lucerne = fit_wavelet(pulse_records["p695:nearfield_pulse:8:a"])
     assert lucerne.bin == "1B" and lucerne.good_fit
-    assert lucerne.A > 0 and 0.8 < lucerne.omega < 1.0        # T = 2 pi / omega of about 7 s
+    assert lucerne.A > 0 and 0.8 < lucerne.omega < 1.0  # T = 2 pi / omega of about 7 s
     el_centro = fit_wavelet(pulse_records["p695:nearfield_pulse:1:a"])
     assert el_centro.good_fit
 

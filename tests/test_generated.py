@@ -36,8 +36,12 @@ def test_check_names_a_stale_file(tmp_path):
 
 def test_regeneration_is_byte_identical_under_another_hash_seed(tmp_path):
     env = dict(os.environ, PYTHONHASHSEED="4242")
-    subprocess.run([sys.executable, "-m", "rocking.cli", "derive", "--out", str(tmp_path)],
-                   check=True, env=env, capture_output=True)
+    subprocess.run(
+        [sys.executable, "-m", "rocking.cli", "derive", "--out", str(tmp_path)],
+        check=True,
+        env=env,
+        capture_output=True,
+    )
     for path in GENERATED_DIR.glob("*.py"):
         assert (tmp_path / path.name).read_bytes() == path.read_bytes(), path.name
 
@@ -66,7 +70,7 @@ def _random_inputs(spec, rng):
             elif name == "zeta":
                 values[sym] = rng.uniform(0.0, 0.2)
             elif name in ("w", "gamma", "duration"):
-                values[sym] = rng.uniform(0.5, 3.0)   # pulse frequency, half cycles, length [-]
+                values[sym] = rng.uniform(0.5, 3.0)  # pulse frequency, half cycles, length [-]
             elif name == "tau":
                 values[sym] = rng.uniform(-1.0, 6.0)  # before, inside and after the pulses
             else:
@@ -88,8 +92,7 @@ def test_generated_function_equals_sympy(spec):
     for _ in range(5):
         values = _random_inputs(spec, rng)
         args = [np.array([values[e] for e in a.entries]) for a in spec.inputs]
-        got = np.concatenate([np.asarray(o).ravel() for o in
-                              (fn(*args) if fn.n_out() > 1 else [fn(*args)])])
+        got = np.concatenate([np.asarray(o).ravel() for o in (fn(*args) if fn.n_out() > 1 else [fn(*args)])])
         want = np.array([float(sp.sympify(e).subs(values)) for o in spec.outputs for e in o.entries])
         assert np.all(np.isfinite(got))
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
@@ -101,8 +104,14 @@ def test_printer_handles_sign_piecewise_heaviside():
     from rocking.derive.printer import casadi_code
 
     x = sp.Symbol("x", real=True)
-    exprs = [sp.sign(x), sp.Piecewise((x**2, x < 0), (sp.sin(x), True)), sp.Heaviside(x),
-             sp.Abs(x) ** sp.Rational(3, 2), sp.Max(x, 0), 1 / sp.sqrt(1 + x**2)]
+    exprs = [
+        sp.sign(x),
+        sp.Piecewise((x**2, x < 0), (sp.sin(x), True)),
+        sp.Heaviside(x),
+        sp.Abs(x) ** sp.Rational(3, 2),
+        sp.Max(x, 0),
+        1 / sp.sqrt(1 + x**2),
+    ]
     xs = ca.SX.sym("x")
     for expr in exprs:
         code = casadi_code(expr)
@@ -116,10 +125,19 @@ def test_printer_handles_sign_piecewise_heaviside():
 
 # --- Impact maps, through the generated functions (the whole chain) -------------
 
-_F = {name: generated.BUILDERS[name]() for name in (
-    "flexible_impact_rigid", "flexible_impact_momentum", "flexible_impact_sticking",
-    "flexible_impact_restitution", "flexible_energy", "flexible_contact_energy",
-    "flexible_angular_momentum", "flexible_momentum_energy_gain")}
+_F = {
+    name: generated.BUILDERS[name]()
+    for name in (
+        "flexible_impact_rigid",
+        "flexible_impact_momentum",
+        "flexible_impact_sticking",
+        "flexible_impact_restitution",
+        "flexible_energy",
+        "flexible_contact_energy",
+        "flexible_angular_momentum",
+        "flexible_momentum_energy_gain",
+    )
+}
 _ROUND_OFF = 1e-12
 
 
@@ -159,8 +177,7 @@ def test_rigid_and_sticking_never_add_energy(state, law):
     assert after <= before + _ROUND_OFF * max(1.0, abs(before))
 
 
-@given(rst.pre_impact_state(), st.sampled_from(["rigid", "momentum", "sticking", "restitution"]),
-       st.floats(0.0, 1.0))
+@given(rst.pre_impact_state(), st.sampled_from(["rigid", "momentum", "sticking", "restitution"]), st.floats(0.0, 1.0))
 def test_reported_energy_change_is_after_minus_before(state, law, r):
     """The engine flags an energy gain from the map's own energy change: it must equal E+ - E-."""
     alpha, s, x = state
@@ -190,8 +207,8 @@ def test_rigid_and_momentum_conserve_angular_momentum_about_new_corner(state, la
 
 
 @given(rst.pre_impact_state())
-@example((0.15, 1.0, (0.0, 0.0, 0.0, -1.0)))       # rigid limit: loses energy
-@example((0.15, 1.0, (0.05, 0.0, 1.0, -0.2)))      # u' opposing a slow rotation: gains
+@example((0.15, 1.0, (0.0, 0.0, 0.0, -1.0)))  # rigid limit: loses energy
+@example((0.15, 1.0, (0.05, 0.0, 1.0, -0.2)))  # u' opposing a slow rotation: gains
 def test_momentum_adds_energy_exactly_where_derived(state):
     alpha, s, x = state
     before, after = _energy_before_after("momentum", alpha, s, x)

@@ -9,8 +9,8 @@ from rocking import intensity as im
 from rocking.records import G, Record, load
 from rocking.wavelet import mp_acceleration
 
-F = 2.0            # harmonic frequency [Hz]
-A0 = 3.0           # harmonic amplitude [m/s^2]
+F = 2.0  # harmonic frequency [Hz]
+A0 = 3.0  # harmonic amplitude [m/s^2]
 CYCLES = 40
 DT = 1 / (F * 200)  # 200 samples a cycle, so that the peaks fall on samples
 
@@ -28,7 +28,7 @@ def rinaldi():
 
 
 def test_harmonic_peaks(harmonic):
-    assert im.pga(harmonic) == pytest.approx(A0, rel=1e-12)           # a peak is sampled
+    assert im.pga(harmonic) == pytest.approx(A0, rel=1e-12)  # a peak is sampled
     # v = A0/w (1 - cos w t) from rest: PGV = 2 A0 / w; trapezoid error O((w dt)^2 / 12) = 8e-5.
     assert im.pgv(harmonic) == pytest.approx(2 * A0 / (2 * np.pi * F), rel=2e-4)
     # One half cycle's area 2 A0 / w, same discretisation error.
@@ -38,7 +38,7 @@ def test_harmonic_peaks(harmonic):
 def test_harmonic_energy_measures(harmonic):
     duration = CYCLES / F
     # The trapezoidal sum of sin^2 over whole periods is exactly half the length (to round-off).
-    assert im.arias_intensity(harmonic) == pytest.approx(np.pi / (2 * G) * A0 ** 2 * duration / 2, rel=1e-12)
+    assert im.arias_intensity(harmonic) == pytest.approx(np.pi / (2 * G) * A0**2 * duration / 2, rel=1e-12)
     assert im.rms_acceleration(harmonic, window="full") == pytest.approx(A0 / math.sqrt(2), rel=1e-12)
     # Husid of sin^2 is t/T - sin(4 pi F t)/(4 pi F T): each end is off by at most 1/(4 pi F) [s].
     assert im.significant_duration(harmonic) == pytest.approx(0.9 * duration, abs=2 / (4 * np.pi * F))
@@ -85,11 +85,14 @@ def test_robust_pulse_period_leaves_out_low_velocity_before_the_pulse():
     t = np.arange(0, 20, dt)
     # from rest to 0.05 m/s (5 % of the pulse), 8 s of it, a 1 m/s half-sine lobe of 1 s
     # (a 2 s pulse period), then a small opposite lobe that crosses zero at t ~ 9.08 s
-    v = (0.05 * np.minimum(t / 0.5, 1.0) + np.where((t >= 8) & (t < 9), np.sin(np.pi * (t - 8)), 0.0)
-         - np.where((t >= 9) & (t < 10), 0.2 * np.sin(np.pi * (t - 9)), 0.0))
+    v = (
+        0.05 * np.minimum(t / 0.5, 1.0)
+        + np.where((t >= 8) & (t < 9), np.sin(np.pi * (t - 8)), 0.0)
+        - np.where((t >= 9) & (t < 10), 0.2 * np.sin(np.pi * (t - 9)), 0.0)
+    )
     a = np.gradient(v, dt)
     half_cycle = im.pulse_period(a, dt, method="half-cycle")
-    assert half_cycle > 15                        # the literal rule takes in the 8 s of low velocity
+    assert half_cycle > 15  # the literal rule takes in the 8 s of low velocity
     # between twice the lobe's own length (2 s) and twice the stretch from its start to the crossing
     # (2.16 s): the 8 s of low velocity are left out
     assert 1.98 <= im.pulse_period(a, dt) <= 2.17
@@ -157,15 +160,24 @@ def test_intensity_measures_keys_and_units(rinaldi):
 def test_intensity_measures_are_labelled_with_units(rinaldi):
     d = im.intensity_measures(rinaldi)
     assert isinstance(d, im.IntensityMeasures)
-    assert d.units == {"pga_g": "g", "a_rms_g": "g", "miv": "m/s", "pgv": "m/s", "tm": "s", "tvs": "s",
-                       "tp": "s", "arias": "m/s", "d5_95": "s"}
+    assert d.units == {
+        "pga_g": "g",
+        "a_rms_g": "g",
+        "miv": "m/s",
+        "pgv": "m/s",
+        "tm": "s",
+        "tvs": "s",
+        "tp": "s",
+        "arias": "m/s",
+        "d5_95": "s",
+    }
     assert d.pgv == d["pgv"] and d.unit("tp") == "s" and d.label("pga_g") == "PGA"
     assert dict(d) == d.as_dict() and {**d}["tm"] == d.tm
     assert rinaldi.name in repr(d) and "m/s" in repr(d)
     with pytest.raises(AttributeError, match="no measure"):
         _ = d.sa_1s
     with pytest.raises(TypeError):
-        d["pgv"] = 1.0                              # read only
+        d["pgv"] = 1.0  # read only
 
 
 def test_bad_inputs():

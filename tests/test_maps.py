@@ -41,11 +41,14 @@ def test_a_map_point_is_the_single_simulation(structure, amplitude, cache):
     b = bins.get_bin("2B")
     ds = maps.demand_map("2B", structure, [1.8, 2.5], [0.3, amplitude], execution=Execution(cache_dir=cache))
     p, alpha = 1.3, 0.15
-    body = (RigidBlock.from_dimensionless(p, alpha) if structure == "rigid"
-            else FlexibleStructure.from_dimensionless(p, alpha, structure, 0.05))
+    body = (
+        RigidBlock.from_dimensionless(p, alpha)
+        if structure == "rigid"
+        else FlexibleStructure.from_dimensionless(p, alpha, structure, 0.05)
+    )
     response = simulate(body, MPWavelet(amplitude * G * math.tan(alpha) / p, 2.5 * p, b.gamma, b.phi))
     point = ds.sel(omega_over_p=2.5, amplitude=amplitude)
-    assert response.theta_max_over_alpha > 0.05          # a point that rocks, so the check means something
+    assert response.theta_max_over_alpha > 0.05  # a point that rocks, so the check means something
     assert float(point.theta_max_over_alpha) == pytest.approx(response.theta_max_over_alpha, rel=SAME_ENGINE_RTOL)
     assert bool(point.overturned) == response.overturned
 
@@ -57,10 +60,11 @@ def test_bins_in_one_sweep_are_each_bins_own_map(cache):
     assert together.demand.dims == ("bin", "omega_over_p", "amplitude") and together.sizes["bin"] == 20
     for name in ("1A", "3C", "5D"):
         alone = maps.demand_map(name, 10.0, *grid, execution=Execution(use_cache=False))
-        np.testing.assert_array_equal(together.theta_max_over_alpha.sel(bin=name).values,
-                                      alone.theta_max_over_alpha.values)
+        np.testing.assert_array_equal(
+            together.theta_max_over_alpha.sel(bin=name).values, alone.theta_max_over_alpha.values
+        )
         assert float(together.gamma.sel(bin=name)) == bins.get_bin(name).gamma
-    assert together.demand.max() > 0                      # the maps are not trivially zero
+    assert together.demand.max() > 0  # the maps are not trivially zero
 
 
 def test_demand_is_capped_at_one_and_one_when_overturned():
@@ -70,14 +74,14 @@ def test_demand_is_capped_at_one_and_one_when_overturned():
 
 
 def test_statistics_over_bins_on_known_values():
-    values = np.array([[1.0, 0.0], [2.0, 0.0], [3.0, 0.0], [4.0, 0.0], [10.0, 5.0]])   # (bin, point)
+    values = np.array([[1.0, 0.0], [2.0, 0.0], [3.0, 0.0], [4.0, 0.0], [10.0, 5.0]])  # (bin, point)
     ds = xr.Dataset({"demand": (("bin", "point"), values)}, coords={"bin": list("abcde")})
     stats = maps.bin_statistics(ds)
     np.testing.assert_array_equal(stats["median"], [3.0, 0.0])
     np.testing.assert_array_equal(stats["maximum"], [10.0, 5.0])
     # MAD: median |x - 3| of [2, 1, 0, 1, 7] = 1; median |x - 0| of [0, 0, 0, 0, 5] = 0
     np.testing.assert_array_equal(stats["mad"], [1.0, 0.0])
-    ds["demand"][0, 1] = np.nan                                            # a failed case
+    ds["demand"][0, 1] = np.nan  # a failed case
     stats = maps.bin_statistics(ds)
     assert np.isnan(stats["median"][1]) and np.isnan(stats["mad"][1]) and stats["median"][0] == 3.0
     with pytest.raises(ValueError, match="no 'bin'"):
@@ -99,7 +103,7 @@ def test_sdm_map_is_the_mean_of_its_spectra(cache):
     omega_n = ds.omega_n_over_p.values
     np.testing.assert_allclose(omega_n, [2, 18, 34, 50])
     expected = np.trapezoid(ds.demand.values, omega_n, axis=0) / 48.0
-    np.testing.assert_allclose(ds.sdm.values, expected, rtol=1e-12)     # same trapezoid sum, rounding only
+    np.testing.assert_allclose(ds.sdm.values, expected, rtol=1e-12)  # same trapezoid sum, rounding only
     assert 0 < ds.sdm.max() <= 1
     with pytest.raises(ValueError, match="omega_n0"):
         maps.sdm_map("1A", [2.0], [0.5], omega_n0=50, omega_nf=2, execution=Execution(cache_dir=cache))
@@ -122,7 +126,7 @@ def test_figures_draw(tmp_path):
     }
     for name, draw in figures.items():
         draw(tmp_path / name)
-        assert (tmp_path / name).stat().st_size > 10_000, name      # a real image, not an empty canvas
+        assert (tmp_path / name).stat().st_size > 10_000, name  # a real image, not an empty canvas
 
 
 # --- the commands -----------------------------------------------------------------------------
@@ -137,9 +141,26 @@ def test_parse_grid():
 
 def test_cli_map_writes_netcdf_that_reads_back(tmp_path, capsys):
     out, png = tmp_path / "m.nc", tmp_path / "m.png"
-    status, stdout, _ = run(["map", "--bin", "1B", "--omega-n-over-p", "4", "--omega-over-p", "2:4:3",
-                             "--amplitude", "0.4:1.2:3", "--cache", str(tmp_path / "c"), "--out", str(out),
-                             "--plot", str(png)], capsys)
+    status, stdout, _ = run(
+        [
+            "map",
+            "--bin",
+            "1B",
+            "--omega-n-over-p",
+            "4",
+            "--omega-over-p",
+            "2:4:3",
+            "--amplitude",
+            "0.4:1.2:3",
+            "--cache",
+            str(tmp_path / "c"),
+            "--out",
+            str(out),
+            "--plot",
+            str(png),
+        ],
+        capsys,
+    )
     assert status == 0 and str(out) in stdout and png.stat().st_size > 10_000
     back = xr.open_dataset(out, engine="scipy")
     direct = maps.demand_map("1B", 4.0, [2, 3, 4], [0.4, 0.8, 1.2], execution=Execution(use_cache=False))
@@ -150,30 +171,51 @@ def test_cli_map_writes_netcdf_that_reads_back(tmp_path, capsys):
 
 def test_cli_map_all_bins_and_exceedance(tmp_path, capsys):
     grid = ["--omega-over-p", "2:4:2", "--amplitude", "0.5:1:2", "--cache", str(tmp_path / "c")]
-    status, _, _ = run(["map", "--all-bins", "--omega-n-over-p", "rigid", *grid, "--out", str(tmp_path / "b.nc")],
-                       capsys)
+    status, _, _ = run(
+        ["map", "--all-bins", "--omega-n-over-p", "rigid", *grid, "--out", str(tmp_path / "b.nc")], capsys
+    )
     assert status == 0
     back = xr.open_dataset(tmp_path / "b.nc", engine="scipy")
     assert list(back.bin.values.astype(str)) == list(bins.BIN_NAMES)
     np.testing.assert_array_equal(back.median_demand.values, back.demand.median("bin").values)
-    status, stdout, _ = run(["exceedance", "--omega-n-over-p", "4,rigid", "--x", "0.1,0.25", *grid,
-                             "--out", str(tmp_path / "e.nc")], capsys)
+    status, stdout, _ = run(
+        ["exceedance", "--omega-n-over-p", "4,rigid", "--x", "0.1,0.25", *grid, "--out", str(tmp_path / "e.nc")], capsys
+    )
     assert status == 0 and "sum P(Bin) = 0.873" in stdout and "P695" in stdout
     lam = xr.open_dataset(tmp_path / "e.nc", engine="scipy").exceedance
     assert lam.dims == ("structure", "x", "omega_over_p", "amplitude") and lam.shape == (2, 2, 2, 2)
     assert float(lam.max()) > 0 and bool((lam.sel(x=0.1) >= lam.sel(x=0.25)).all())
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["map", "--omega-n-over-p", "4", "--out", "x.nc"], "pulse shape"),
-    (["map", "--gamma", "1", "--omega-n-over-p", "4", "--out", "x.nc"], "--gamma and --phi"),
-    (["map", "--bin", "9Z", "--omega-n-over-p", "4", "--out", "x.nc", "--omega-over-p", "2:3:2"], "unknown bin"),
-    (["map", "--bin", "1A", "--omega-n-over-p", "soft", "--out", "x.nc"], "omega-n-over-p"),
-    (["map", "--bin", "1A", "--omega-n-over-p", "4", "--amplitude", "1:2", "--out", "x.nc"], "START:STOP:N"),
-    (["exceedance", "--omega-n-over-p", "4", "--x", "a", "--out", "x.nc"], "--x"),
-    (["exceedance", "--omega-n-over-p", "4", "--x", "0.1", "--gamma-normal", "2", "--out", "x.nc",
-      "--omega-over-p", "2:3:1", "--amplitude", "1:1:1"], "MEAN,SD"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["map", "--omega-n-over-p", "4", "--out", "x.nc"], "pulse shape"),
+        (["map", "--gamma", "1", "--omega-n-over-p", "4", "--out", "x.nc"], "--gamma and --phi"),
+        (["map", "--bin", "9Z", "--omega-n-over-p", "4", "--out", "x.nc", "--omega-over-p", "2:3:2"], "unknown bin"),
+        (["map", "--bin", "1A", "--omega-n-over-p", "soft", "--out", "x.nc"], "omega-n-over-p"),
+        (["map", "--bin", "1A", "--omega-n-over-p", "4", "--amplitude", "1:2", "--out", "x.nc"], "START:STOP:N"),
+        (["exceedance", "--omega-n-over-p", "4", "--x", "a", "--out", "x.nc"], "--x"),
+        (
+            [
+                "exceedance",
+                "--omega-n-over-p",
+                "4",
+                "--x",
+                "0.1",
+                "--gamma-normal",
+                "2",
+                "--out",
+                "x.nc",
+                "--omega-over-p",
+                "2:3:1",
+                "--amplitude",
+                "1:1:1",
+            ],
+            "MEAN,SD",
+        ),
+    ],
+)
 def test_cli_bad_input_is_one_line_and_status_2(argv, message, capsys, tmp_path):
     status, _, err = run(argv, capsys)
     assert status == 2 and message in err and len(err.strip().splitlines()) == 1
@@ -183,8 +225,24 @@ def test_cli_sdm_map_writes_netcdf(tmp_path, capsys):
     import xarray as xr
 
     out = tmp_path / "sdm.nc"
-    status, _, err = run(["map", "--sdm", "--bin", "1A", "--omega-over-p", "2:6:2", "--amplitude", "0.5:1:2",
-                          "--omega-n", "2:50:4", "--out", str(out), "--no-cache"], capsys)
+    status, _, err = run(
+        [
+            "map",
+            "--sdm",
+            "--bin",
+            "1A",
+            "--omega-over-p",
+            "2:6:2",
+            "--amplitude",
+            "0.5:1:2",
+            "--omega-n",
+            "2:50:4",
+            "--out",
+            str(out),
+            "--no-cache",
+        ],
+        capsys,
+    )
     assert status == 0, err
     ds = xr.load_dataset(out, engine="scipy")
     assert ds.sdm.shape == (2, 2) and np.all((ds.sdm >= 0) & (ds.sdm <= 1))
@@ -220,15 +278,28 @@ def test_map_amplitude_axis_defaults_to_the_permissible_range(tmp_path, capsys):
     status, _, _ = run([*common, "--beyond-permissible", "--out", str(tmp_path / "b.nc")], capsys)
     assert status == 0
     assert xr.open_dataset(tmp_path / "b.nc", engine="scipy").amplitude.values.max() == pytest.approx(1.5)
-    status, _, err = run([*common, "--beyond-permissible", "--amplitude", "0.1:2:3", "--out",
-                          str(tmp_path / "c.nc")], capsys)
+    status, _, err = run(
+        [*common, "--beyond-permissible", "--amplitude", "0.1:2:3", "--out", str(tmp_path / "c.nc")], capsys
+    )
     assert status == 2 and "not both" in err
 
 
 def test_cli_exceedance_can_normalise_p_bin(tmp_path, capsys):
     grid = ["--omega-over-p", "2:4:2", "--amplitude", "0.5:1:2", "--cache", str(tmp_path / "c")]
-    status, stdout, _ = run(["exceedance", "--omega-n-over-p", "rigid", "--x", "0.1", *grid, "--normalize",
-                             "--out", str(tmp_path / "n.nc")], capsys)
+    status, stdout, _ = run(
+        [
+            "exceedance",
+            "--omega-n-over-p",
+            "rigid",
+            "--x",
+            "0.1",
+            *grid,
+            "--normalize",
+            "--out",
+            str(tmp_path / "n.nc"),
+        ],
+        capsys,
+    )
     assert status == 0 and "sum P(Bin) = 0.873, normalised to 1" in stdout
     ds = xr.open_dataset(tmp_path / "n.nc", engine="scipy")
     assert float(ds.p_bin.sum()) == pytest.approx(1.0, rel=1e-9) and ds.attrs["normalized"] == 1

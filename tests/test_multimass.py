@@ -24,12 +24,19 @@ def _same(a, b):
 
 # --- One mass is the paper's model, symbolically --------------------------------------
 
+
 @pytest.fixture(scope="module")
 def one_mass():
     mm, dl = multimass.derive(1), build().dimensionless
     sym = mm.sym
-    to_paper = {sym.mu[0]: 1, sym.eta[0]: 1, sym.kappa[0]: S.Omega**2, sym.c[0]: 2 * S.zeta * S.Omega,
-                sym.uh[0]: S.uh, sym.uh_d[0]: S.uh_d}
+    to_paper = {
+        sym.mu[0]: 1,
+        sym.eta[0]: 1,
+        sym.kappa[0]: S.Omega**2,
+        sym.c[0]: 2 * S.zeta * S.Omega,
+        sym.uh[0]: S.uh,
+        sym.uh_d[0]: S.uh_d,
+    }
     return mm, dl, lambda e: sp.sympify(e).subs(to_paper, simultaneous=True)
 
 
@@ -45,9 +52,13 @@ def test_one_mass_equations_of_motion_are_the_papers(one_mass):
 
 def test_one_mass_energies_powers_momenta_are_the_papers(one_mass):
     mm, dl, paper = one_mass
-    for mine, theirs in [*zip(mm.energy, dl.energy), *zip(mm.contact_energy, dl.contact_energy),
-                         *zip(mm.power, dl.power), *zip(mm.contact_power, dl.contact_power),
-                         *zip(mm.angular_momentum, dl.angular_momentum)]:
+    for mine, theirs in [
+        *zip(mm.energy, dl.energy),
+        *zip(mm.contact_energy, dl.contact_energy),
+        *zip(mm.power, dl.power),
+        *zip(mm.contact_power, dl.contact_power),
+        *zip(mm.angular_momentum, dl.angular_momentum),
+    ]:
         assert _same(paper(mine), theirs)
 
 
@@ -61,6 +72,7 @@ def test_one_mass_impact_laws_are_the_papers(one_mass, law):
 
 
 # --- Structures used below -------------------------------------------------------------
+
 
 def _tower(n, stiffness=4e7):
     heights = tuple(4.0 * (i + 1) for i in range(n))
@@ -99,7 +111,7 @@ def test_full_contact_frequencies_are_the_eigenvalues_of_K_and_M(n):
         e = np.zeros(nx)
         e[j] = 1.0  # the kernel is linear in x: one evaluation per column
         jac[:, j] = np.asarray(fn(e, params, 0.0)[0]).ravel() - np.asarray(fn(np.zeros(nx), params, 0.0)[0]).ravel()
-    stiffness_block = -jac[n + 1:2 * n + 1, :n]  # d(u'')/du = -M^-1 K over p^2
+    stiffness_block = -jac[n + 1 : 2 * n + 1, :n]  # d(u'')/du = -M^-1 K over p^2
     w2 = np.sort(np.linalg.eigvals(stiffness_block).real) * s.p**2
     np.testing.assert_allclose(np.sqrt(w2), expected, rtol=1e-10)
     # classical damping: the mode shapes diagonalise C with 2 zeta_j omega_j
@@ -120,20 +132,27 @@ def test_one_mass_structure_runs_the_papers_model():
 
 # --- The engine on the tables: energy audit and the rigid limit -------------------------
 
+
 @pytest.mark.parametrize("law, n", [(law, n) for n in (2, 3) for law in LAWS] + [("rigid", 4), ("momentum", 4)])
 def test_energy_audit_closes(law, n):
     s = _tower(n)
     law_r = rocking.ImpactLaw(law, 0.9 if law == "restitution" else None)
     x0 = (0.0,) * n + (0.6 * s.alpha,) + (0.0,) * (n + 1)
-    r = rocking.simulate(s, None, t_end=40 / s.p, impact=law_r, initial=x0,
-                        t_eval=np.linspace(0, 40 / s.p, 20001), options=IntegratorOptions(rtol=1e-8))
+    r = rocking.simulate(
+        s,
+        None,
+        t_end=40 / s.p,
+        impact=law_r,
+        initial=x0,
+        t_eval=np.linspace(0, 40 / s.p, 20001),
+        options=IntegratorOptions(rtol=1e-8),
+    )
     impacts = [e for e in r.events if e.kind == "impact"]
     assert impacts, "free rocking from 0.6 alpha must impact"
     assert r.energy_balance_residual < 1e-5
     # accumulated work: energy = initial + ground - damping - impact losses, at every output point
     e0 = r.energy[0]
-    np.testing.assert_allclose(r.energy, e0 + r.ground_work - r.damping_work - r.impact_loss,
-                               atol=1e-5 * abs(e0))
+    np.testing.assert_allclose(r.energy, e0 + r.ground_work - r.damping_work - r.impact_loss, atol=1e-5 * abs(e0))
     if law in ("rigid", "sticking"):
         assert all(e.energy_after <= e.energy_before + 1e-12 * abs(e.energy_before) for e in impacts)
     assert r.u.shape == (n, len(r.t)) and np.shape(r.u_max) == (n,)
@@ -163,7 +182,15 @@ def test_stiff_strut_rocks_as_one_rigid_body(law):
     assert s.p == pytest.approx(p, rel=1e-12) and s.alpha == pytest.approx(alpha, rel=1e-12)
     assert min(s.modal_frequencies) / p > 100
     theta0 = 0.5 * alpha
-    res = rocking.simulate(s, None, t_end=12 / p, impact=law, initial=(0, 0, theta0, 0, 0, 0), t_eval=np.linspace(0, 12 / p, 6001), options=IntegratorOptions(rtol=1e-9))
+    res = rocking.simulate(
+        s,
+        None,
+        t_end=12 / p,
+        impact=law,
+        initial=(0, 0, theta0, 0, 0, 0),
+        t_eval=np.linspace(0, 12 / p, 6001),
+        options=IntegratorOptions(rtol=1e-9),
+    )
     first = next(e for e in res.events if e.kind == "impact")
     # rigid body: E = theta'^2/2 + cos(alpha - |theta|) (tau = p t) is conserved between impacts
     rate_before = math.sqrt(2 * (math.cos(alpha - theta0) - math.cos(alpha)))
@@ -179,8 +206,15 @@ def test_stiff_strut_rocks_as_one_rigid_body(law):
 def test_rigid_restitution_of_the_derivation():
     mm = multimass.derive(3)
     sym = mm.sym
-    values = {S.alpha: 0.2, sym.mu[0]: 0.5, sym.mu[1]: 0.3, sym.mu[2]: 0.2,
-              sym.eta[0]: 0.6, sym.eta[1]: 1.2, sym.eta[2]: 0.0}
+    values = {
+        S.alpha: 0.2,
+        sym.mu[0]: 0.5,
+        sym.mu[1]: 0.3,
+        sym.mu[2]: 0.2,
+        sym.eta[0]: 0.6,
+        sym.eta[1]: 1.2,
+        sym.eta[2]: 0.0,
+    }
     values[sym.eta[2]] = (1 - 0.5 * 0.6 - 0.3 * 1.2) / 0.2
     h_c = 10.0
     heights = [float(values[e]) * h_c for e in sym.eta]
@@ -191,13 +225,17 @@ def test_rigid_restitution_of_the_derivation():
 
 # --- Input checks ---------------------------------------------------------------------
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(heights=(5.0, 4.0)), "increase"),
-    (dict(masses=(1.0, -1.0)), "masses"),
-    (dict(stiffnesses=(1.0,)), "one entry per mass"),
-    (dict(zeta=(0.05,)), "one ratio per mode"),
-    (dict(heights=(1.0, 2.0, 3.0, 4.0, 5.0), masses=(1.0,) * 5, stiffnesses=(1.0,) * 5), "engine runs"),
-])
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(heights=(5.0, 4.0)), "increase"),
+        (dict(masses=(1.0, -1.0)), "masses"),
+        (dict(stiffnesses=(1.0,)), "one entry per mass"),
+        (dict(zeta=(0.05,)), "one ratio per mode"),
+        (dict(heights=(1.0, 2.0, 3.0, 4.0, 5.0), masses=(1.0,) * 5, stiffnesses=(1.0,) * 5), "engine runs"),
+    ],
+)
 def test_bad_structures_are_refused(kwargs, message):
     base = dict(B=1.0, heights=(4.0, 8.0), masses=(1.0, 1.0), stiffnesses=(1e3, 1e3), zeta=0.05)
     with pytest.raises(ValueError, match=message):
@@ -207,8 +245,9 @@ def test_bad_structures_are_refused(kwargs, message):
 def test_from_dimensionless_round_trips():
     s = _tower(3)
     g = s.dimensionless_groups
-    t = rocking.MultiMassStructure.from_dimensionless(s.p, s.alpha, g["mass_ratios"], g["height_ratios"],
-                                                      g["stiffness_ratios"], s.zeta, total_mass=s.total_mass)
+    t = rocking.MultiMassStructure.from_dimensionless(
+        s.p, s.alpha, g["mass_ratios"], g["height_ratios"], g["stiffness_ratios"], s.zeta, total_mass=s.total_mass
+    )
     np.testing.assert_allclose(t.model_params(), s.model_params(), rtol=1e-10)
     assert t.p == pytest.approx(s.p, rel=1e-12) and t.B == pytest.approx(s.B, rel=1e-12)
     with pytest.raises(ValueError, match="sum to 1"):
@@ -250,8 +289,7 @@ def test_two_masses_agree_with_the_scipy_reference(law):
     t_end = 25 / s.p
     t_eval = np.linspace(0, t_end, 501)
     a = rocking.simulate(s, pulse, t_end=t_end, impact=law_r, t_eval=t_eval, options=IntegratorOptions(rtol=1e-10))
-    b = reference_simulate(s, pulse, t_end=t_end, impact=law, restitution=law_r.restitution, t_eval=t_eval,
-                           rtol=1e-10)
+    b = reference_simulate(s, pulse, t_end=t_end, impact=law, restitution=law_r.restitution, t_eval=t_eval, rtol=1e-10)
     assert not a.overturned and a.n_impacts >= 1
     assert [e.kind for e in a.events] == [e["kind"] for e in b.events]
     assert a.theta_max == pytest.approx(b.theta_max, rel=1e-6)
@@ -261,13 +299,28 @@ def test_two_masses_agree_with_the_scipy_reference(law):
 
 # --- The command line -------------------------------------------------------------------
 
+
 def test_cli_simulates_a_multi_mass_structure(capsys):
     import json
 
     from cli_helper import run
 
-    argv = ["simulate", "--model", "multi-mass", "--B", "1", "--heights", "4,8", "--masses", "1e5,1e5",
-            "--stiffnesses", "4e7,4e7", "--zeta", "0.05", "--json"]
+    argv = [
+        "simulate",
+        "--model",
+        "multi-mass",
+        "--B",
+        "1",
+        "--heights",
+        "4,8",
+        "--masses",
+        "1e5,1e5",
+        "--stiffnesses",
+        "4e7,4e7",
+        "--zeta",
+        "0.05",
+        "--json",
+    ]
     status, out, err = run(argv, capsys)
     assert status == 0, err
     payload = json.loads(out)
@@ -279,12 +332,15 @@ def test_cli_simulates_a_multi_mass_structure(capsys):
     assert payload["u_max"] == pytest.approx(list(expected.u_max), rel=1e-12)
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["--heights", "8,4", "--masses", "1,1", "--stiffnesses", "1e3,1e3", "--B", "1"], "increase"),
-    (["--heights", "4,8", "--masses", "1,1", "--B", "1"], "needs --stiffnesses"),
-    (["--heights", "4,8", "--masses", "1,1", "--stiffnesses", "1e3,1e3", "--B", "1", "--H", "3"], "does not apply"),
-    (["--heights", "4,x", "--masses", "1,1", "--stiffnesses", "1e3,1e3", "--B", "1"], "comma-separated"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--heights", "8,4", "--masses", "1,1", "--stiffnesses", "1e3,1e3", "--B", "1"], "increase"),
+        (["--heights", "4,8", "--masses", "1,1", "--B", "1"], "needs --stiffnesses"),
+        (["--heights", "4,8", "--masses", "1,1", "--stiffnesses", "1e3,1e3", "--B", "1", "--H", "3"], "does not apply"),
+        (["--heights", "4,x", "--masses", "1,1", "--stiffnesses", "1e3,1e3", "--B", "1"], "comma-separated"),
+    ],
+)
 def test_cli_refuses_bad_multi_mass_input(capsys, argv, message):
     from cli_helper import run
 
@@ -343,8 +399,11 @@ def test_impact_maps_keep_their_properties(case, law):
     energy = _kernel(spec["kernels"]["rocking_energy"])
     before = float(np.asarray(energy(x, s, params)).sum())
     full = law in spec["full_contact_laws"]
-    after = float(np.asarray(_kernel(spec["kernels"]["contact_energy"])(x_plus, params) if full
-                             else energy(x_plus, -s, params)).sum())
+    after = float(
+        np.asarray(
+            _kernel(spec["kernels"]["contact_energy"])(x_plus, params) if full else energy(x_plus, -s, params)
+        ).sum()
+    )
     scale = max(1.0, abs(before))
     assert d_energy == pytest.approx(after - before, abs=1e-10 * scale)
     if law in ("rigid", "sticking"):
@@ -358,7 +417,7 @@ def test_impact_maps_keep_their_properties(case, law):
     n = (len(x) - 2) // 2
     np.testing.assert_array_equal(x_plus[:n], x[:n])  # the positions do not jump
     if law == "rigid":
-        np.testing.assert_allclose(x_plus[n + 1:2 * n + 1], 0.0, atol=0)
+        np.testing.assert_allclose(x_plus[n + 1 : 2 * n + 1], 0.0, atol=0)
 
 
 # --- Similitude over the multi-mass groups (Eq. 7 generalised) ------------------------------
@@ -366,11 +425,25 @@ def test_impact_maps_keep_their_properties(case, law):
 from hypothesis import example, settings  # noqa: E402
 
 
-@given(strategies.multi_mass_groups(), st.floats(0.8, 3.0), st.floats(1.0, 8.0), st.floats(0.3, 4.0),
-       st.floats(0.5, 2e4), st.sampled_from(["sine", "wavelet"]), st.sampled_from(LAWS))
+@given(
+    strategies.multi_mass_groups(),
+    st.floats(0.8, 3.0),
+    st.floats(1.0, 8.0),
+    st.floats(0.3, 4.0),
+    st.floats(0.5, 2e4),
+    st.sampled_from(["sine", "wavelet"]),
+    st.sampled_from(LAWS),
+)
 @settings(max_examples=strategies.scaled(20), deadline=None)
-@example(groups=(0.1, (0.5, 0.5), (2 / 3, 4 / 3), (983.2935059634518, 491.6467529817259), (0.0, 0.0)), level=1.4140625,
-         frequency_ratio=1.0, scale=0.75, mass_scale=1.0, kind="sine", law="restitution")  # a chatter of 160 impacts
+@example(
+    groups=(0.1, (0.5, 0.5), (2 / 3, 4 / 3), (983.2935059634518, 491.6467529817259), (0.0, 0.0)),
+    level=1.4140625,
+    frequency_ratio=1.0,
+    scale=0.75,
+    mass_scale=1.0,
+    kind="sine",
+    law="restitution",
+)  # a chatter of 160 impacts
 def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_ratio, scale, mass_scale, kind, law):
     """Two structures of the same groups (alpha, m_i/M, h_i/h_c, k_i/(M p^2), zeta_j) but
     different size (p) and mass, under pulses of the same a/g (or A p/g) and omega/p: the same
@@ -386,11 +459,14 @@ def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_rat
         else:
             pulse = rocking.MPWavelet(level * math.tan(alpha) * s.g / p, frequency_ratio * p, 1.5, 0.0)
         tau = np.linspace(0, 30, 301)
-        r = rocking.simulate(s, pulse, t_end=30 / p, t_eval=tau / p, impact=law, options=rocking.IntegratorOptions(rtol=1e-9))
+        r = rocking.simulate(
+            s, pulse, t_end=30 / p, t_eval=tau / p, impact=law, options=rocking.IntegratorOptions(rtol=1e-9)
+        )
         results.append((s, r))
     (s1, a), (s2, b) = results
-    np.testing.assert_allclose(s1.dimensionless_groups["frequency_ratios"], s2.dimensionless_groups["frequency_ratios"],
-                               rtol=1e-10)
+    np.testing.assert_allclose(
+        s1.dimensionless_groups["frequency_ratios"], s2.dimensionless_groups["frequency_ratios"], rtol=1e-10
+    )
     # A chatter of impacts (events closer than 0.05 in p t) amplifies the round-off of the two
     # sets of parameters, and the return-to-contact decision is discontinuous in the state: the
     # histories may part there. Compare up to the first such pair, or the 20th event.
@@ -398,8 +474,9 @@ def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_rat
     k = min(20, len(a.events), len(b.events))
     k = next((i for i in range(1, k) if tau_events[i] - tau_events[i - 1] < 0.05), k)
     assert [e.kind for e in b.events[:k]] == [e.kind for e in a.events[:k]]
-    np.testing.assert_allclose([e.t * s2.p for e in b.events[:k]], [e.t * s1.p for e in a.events[:k]],
-                               rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(
+        [e.t * s2.p for e in b.events[:k]], [e.t * s1.p for e in a.events[:k]], rtol=1e-7, atol=1e-9
+    )
     few = k == len(a.events) == len(b.events)
     tau_window = 30.0 if few else (a.events[k - 1].t * s1.p if k else 0.0)
     if few:
@@ -409,8 +486,9 @@ def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_rat
         assert b.theta_max_over_alpha == pytest.approx(a.theta_max_over_alpha, rel=1e-6, abs=1e-9)
     n = min(len(a.t), len(b.t), int(np.searchsorted(a.t * s1.p, tau_window)))
     np.testing.assert_allclose(b.theta[:n] / s2.alpha, a.theta[:n] / s1.alpha, atol=1e-5)
-    np.testing.assert_allclose(b.u[:, :n] / s2.R, a.u[:, :n] / s1.R,
-                               atol=1e-5 * max(float(np.abs(a.u).max()) / s1.R, 1e-12))
+    np.testing.assert_allclose(
+        b.u[:, :n] / s2.R, a.u[:, :n] / s1.R, atol=1e-5 * max(float(np.abs(a.u).max()) / s1.R, 1e-12)
+    )
 
 
 @pytest.mark.parametrize("n", [2, 3])
@@ -419,8 +497,13 @@ def test_compact_kernel_forms_equal_the_expanded_equations(n):
     unexpanded); they are the expanded normal forms that the tests above compare, at random points."""
     mm = multimass.derive(n)
     rng = np.random.default_rng(n)
-    pairs = [("rhs", mm.rhs), ("contact_rhs", mm.contact_rhs), ("power", mm.power),
-             ("contact_power", mm.contact_power), ("uplift_guards", mm.uplift_guards)]
+    pairs = [
+        ("rhs", mm.rhs),
+        ("contact_rhs", mm.contact_rhs),
+        ("power", mm.power),
+        ("contact_power", mm.contact_power),
+        ("uplift_guards", mm.uplift_guards),
+    ]
     for name, expanded in pairs:
         compact = mm.kernel_form(name)
         symbols = sorted(set().union(*(e.free_symbols for e in (*expanded, *compact))), key=str)

@@ -27,8 +27,11 @@ def test_a_family_keeps_the_groups_but_the_first_frequency(tower):
     other = with_first_frequency(tower, 7.5)
     assert other.modal_frequencies[0] == pytest.approx(7.5, rel=1e-12)
     # one factor on every stiffness: the frequency ratios, p and alpha are kept
-    np.testing.assert_allclose(other.modal_frequencies / other.modal_frequencies[0],
-                               tower.modal_frequencies / tower.modal_frequencies[0], rtol=1e-12)
+    np.testing.assert_allclose(
+        other.modal_frequencies / other.modal_frequencies[0],
+        tower.modal_frequencies / tower.modal_frequencies[0],
+        rtol=1e-12,
+    )
     assert (other.p, other.alpha, other.zeta) == (tower.p, tower.alpha, tower.zeta)
     with pytest.raises(ValueError, match="FlexibleStructure or a MultiMassStructure"):
         with_first_frequency(R.RigidBlock(10.0, 2.0), 5.0)
@@ -51,7 +54,7 @@ def test_each_point_of_a_tower_spectrum_is_its_simulation(tower, record):
         r = R.simulate(with_first_frequency(tower, omega), record, impact="momentum")
         assert spectrum.theta_max_over_alpha[k] == pytest.approx(r.theta_max_over_alpha, rel=1e-9, abs=1e-12)
         assert bool(spectrum.overturned[k]) == r.overturned
-    assert np.max(spectrum.theta_max_over_alpha) > 0.05          # the record rocks the tower
+    assert np.max(spectrum.theta_max_over_alpha) > 0.05  # the record rocks the tower
 
 
 def test_each_point_of_a_tower_map_is_its_simulation(tower):
@@ -69,9 +72,13 @@ def test_a_tower_map_depends_on_its_groups_only(tower):
     """Eq. 7 for the multi-mass groups: a tower twice as tall and wide, with masses and stiffnesses
     scaled so that every group is kept, has the same dimensionless map."""
     scale, mass = 2.0, 3.0
-    big = R.MultiMassStructure(tower.B * scale, tuple(h * scale for h in tower.heights),
-                               tuple(m * mass for m in tower.masses),
-                               tuple(k * mass / scale for k in tower.stiffnesses), tower.zeta)
+    big = R.MultiMassStructure(
+        tower.B * scale,
+        tuple(h * scale for h in tower.heights),
+        tuple(m * mass for m in tower.masses),
+        tuple(k * mass / scale for k in tower.stiffnesses),
+        tower.zeta,
+    )
     assert big.p == pytest.approx(tower.p / math.sqrt(scale), rel=1e-12)
     a = R.maps.demand_map("2C", tower, [2.0, 5.0], [0.5, 0.9], execution=NO_CACHE)
     b = R.maps.demand_map("2C", big, [2.0, 5.0], [0.5, 0.9], execution=NO_CACHE)

@@ -82,8 +82,11 @@ def test_fig2_stand_in_does_not_overturn(tmp_path):
 
 
 def _map(values, omega_over_p, amplitude):
-    return xr.DataArray(np.asarray(values, dtype=float), dims=("omega_over_p", "amplitude"),
-                        coords={"omega_over_p": omega_over_p, "amplitude": amplitude})
+    return xr.DataArray(
+        np.asarray(values, dtype=float),
+        dims=("omega_over_p", "amplitude"),
+        coords={"omega_over_p": omega_over_p, "amplitude": amplitude},
+    )
 
 
 def test_fig14_is_judged_in_the_sensitive_permissible_region():
@@ -92,15 +95,15 @@ def test_fig14_is_judged_in_the_sensitive_permissible_region():
     w, a = np.array([1.0, 2.0, 3.0, 5.0, 7.0]), np.array([0.5, 1.0, 1.4])
     asym = np.full((5, 3), 0.3)
     sym = np.full((5, 3), 0.3)
-    asym[:3, :2] = 0.8                       # inside the region: 1A much higher
+    asym[:3, :2] = 0.8  # inside the region: 1A much higher
     sym[:3, :2] = 0.4
-    sym[0, 0] = 0.9                          # ... but not uniformly
-    sym[3:, :] = 0.9                         # outside the region 1C is higher: must not count
-    sym[:, 2] = 0.95                         # beyond the permissible bound too
+    sym[0, 0] = 0.9  # ... but not uniformly
+    sym[3:, :] = 0.9  # outside the region 1C is higher: must not count
+    sym[:, 2] = 0.95  # beyond the permissible bound too
     region_a = paper._fig14_region(_map(asym, w, a))
     region_c = paper._fig14_region(_map(sym, w, a))
     assert region_a.shape == (3, 2)
-    assert float(_map(asym, w, a).mean()) < float(_map(sym, w, a).mean())      # the whole box says the opposite
+    assert float(_map(asym, w, a).mean()) < float(_map(sym, w, a).mean())  # the whole box says the opposite
     checks = paper.fig14_checks(region_a, region_c)
     assert [c["holds"] for c in checks] == [True, True, True]
     assert paper.verdict(paper.fig14_checks(region_c, region_a)) != "agrees"
@@ -113,7 +116,10 @@ def test_fig14_claim_holds_where_the_paper_makes_it():
     # the region from the maps' left edge (omega/p = 1), 6 x 6 points: the ratio is 1.22 here,
     # 1.29 on the quick grid, 1.24 at full resolution (against MUCH_HIGHER = 1.2)
     w, a = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5], maps.amplitude_grid(6)
-    sdm = {name: paper._fig14_region(maps.sdm_map(name, w, a, n_omega_n=9, execution=Execution(workers=2)).sdm) for name in ("1A", "1C")}
+    sdm = {
+        name: paper._fig14_region(maps.sdm_map(name, w, a, n_omega_n=9, execution=Execution(workers=2)).sdm)
+        for name in ("1A", "1C")
+    }
     mean_check, area_check, _ = paper.fig14_checks(sdm["1A"], sdm["1C"])
     assert mean_check["holds"], mean_check
     assert area_check["holds"], area_check
@@ -122,7 +128,7 @@ def test_fig14_claim_holds_where_the_paper_makes_it():
 def test_fig15_reports_mean_and_percentile_not_only_the_maximum():
     a = np.zeros((10, 10))
     b = np.zeros((10, 10))
-    b[3, 4] = 0.6                            # one grid point where a median of capped values jumps
+    b[3, 4] = 0.6  # one grid point where a median of capped values jumps
     d = paper.fig15_difference(a, b)
     assert d["max"] == pytest.approx(0.6) and d["mean"] == pytest.approx(0.006) and d["p95"] == 0.0
 
@@ -131,7 +137,9 @@ def test_fig15_stiff_and_rigid_medians_are_nearly_identical():
     """Fig. 15's last rows, omega_n/p = 24 and rigid, on a small grid: mean and 95th percentile of
     |median(24) - median(rigid)| within the stated bounds."""
     w, a = [1.5, 3.0, 5.0, 7.0], np.linspace(0.2, maps.permissible_amplitude(1.0, 0.15), 4)
-    medians = [maps.bin_statistics(maps.bin_maps(s, w, a, execution=Execution(workers=2)))["median"] for s in (24.0, "rigid")]
+    medians = [
+        maps.bin_statistics(maps.bin_maps(s, w, a, execution=Execution(workers=2)))["median"] for s in (24.0, "rigid")
+    ]
     d = paper.fig15_difference(*medians)
     assert d["mean"] <= paper.NEARLY_IDENTICAL_MEAN and d["p95"] <= paper.NEARLY_IDENTICAL_P95, d
 
@@ -155,5 +163,7 @@ def test_fig11_claim_holds_in_the_permissible_range_only():
     permissible bound A p/(g tan alpha) = 1.01 (the paper's "no uplift even for the highest
     amplitude cases"), but rocks at 1.3, past it: the default range decides the finding."""
     bound = maps.permissible_amplitude(paper.P, paper.ALPHA)
-    demand = maps.demand_map("1A", 20.0, [1.0], [bound, 1.3], execution=Execution(use_cache=False))["demand"].values.ravel()
+    demand = maps.demand_map("1A", 20.0, [1.0], [bound, 1.3], execution=Execution(use_cache=False))[
+        "demand"
+    ].values.ravel()
     assert demand[0] == 0 and demand[1] > 0.01

@@ -25,7 +25,14 @@ def test_free_vibration_takes_the_steps_of_an_eighth_order_method_and_matches_th
     omega_n, u0, periods = 2 * math.pi, 0.01, 50
     oscillator = R.LinearOscillator(omega_n, 0.0)
     t = np.linspace(0, periods, 2001)
-    r = R.simulate(oscillator, None, t_end=float(periods), t_eval=t, initial=(u0, 0.0, 0.0, 0.0), options=IntegratorOptions(rtol=1e-10))
+    r = R.simulate(
+        oscillator,
+        None,
+        t_end=float(periods),
+        t_eval=t,
+        initial=(u0, 0.0, 0.0, 0.0),
+        options=IntegratorOptions(rtol=1e-10),
+    )
     np.testing.assert_allclose(r.u, u0 * np.cos(omega_n * t), rtol=0, atol=2e-8 * u0)
     assert r.stats["n_steps"] < 30 * periods
 
@@ -38,11 +45,18 @@ def test_the_step_is_not_held_at_the_pulse_limit_after_the_pulse():
     tail = 200.0
     r = R.simulate(block, pulse, t_end=2 * math.pi / 8 + tail, t_eval=np.array([0.0]))
     assert r.n_uplifts == 0
-    assert r.stats["n_steps"] < 1.2 * tail / H_MAX_CAP + 200   # held at 0.02 it would be > 10,000
+    assert r.stats["n_steps"] < 1.2 * tail / H_MAX_CAP + 200  # held at 0.02 it would be > 10,000
 
 
-@pytest.mark.parametrize("pulse", [R.MPWavelet(0.2, 3.0, 1.5, 0.4, 2.0), R.SinePulse(0.5, 3.0),
-                                   R.CosinePulse(0.5, 3.0), R.RectangularPulse(0.5, 1.3)])
+@pytest.mark.parametrize(
+    "pulse",
+    [
+        R.MPWavelet(0.2, 3.0, 1.5, 0.4, 2.0),
+        R.SinePulse(0.5, 3.0),
+        R.CosinePulse(0.5, 3.0),
+        R.RectangularPulse(0.5, 1.3),
+    ],
+)
 def test_the_ground_acceleration_is_the_pulse_inside_its_support_and_zero_outside(pulse):
     oscillator = R.LinearOscillator(4.0, 0.05)
     t = np.linspace(0.0, 6.0, 1201)
@@ -57,11 +71,11 @@ def test_events_are_built_on_first_read_and_equal_to_an_eager_build():
     wavelet = R.MPWavelet(0.9 * structure.g * math.tan(0.15), 4.0, 1.0, 0.0)
     r = R.simulate(structure, wavelet, t_end=40.0)
     assert "_deferred_events" in r.__dict__
-    unread = pickle.loads(pickle.dumps(r))           # pickles before the events are built
+    unread = pickle.loads(pickle.dumps(r))  # pickles before the events are built
     events = r.events
-    assert events is r.events                         # built once
+    assert events is r.events  # built once
     assert len(events) > 10 and [e.kind for e in events].count("impact") == r.n_impacts
-    assert unread.events == events                    # the same Event values either way
+    assert unread.events == events  # the same Event values either way
     assert pickle.loads(pickle.dumps(r)).events == events
     assert all(isinstance(e, R.Event) for e in events)
 

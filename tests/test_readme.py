@@ -23,6 +23,7 @@ def test_readme_gives_the_two_fresh_machine_commands():
 
 def test_readme_and_the_docs_index_give_one_test_command():
     """docs/index.md repeats README's set-up commands word for word (they differed once)."""
+
     def commands(text):
         section = text.split("## On a fresh machine", 1)[1].split("\n## ", 1)[0]
         return re.findall(r"```bash\n(.*?)\n```", section, re.S)

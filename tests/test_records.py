@@ -11,9 +11,11 @@ DATA = Path(__file__).parent / "data"
 # The values written in every tests/data/*.AT2 fixture [g].
 FIXTURE_G = np.array([0.0, 0.001, -0.0025, 0.004, 0.0031, -0.002, 0.0, 0.0012, -0.0007, 0.0003, 0.0001])
 
-HEADER = ("PEER NGA STRONG MOTION DATABASE RECORD\n"
-          "IMPERIAL VALLEY 10/15/79 2316, EL CENTRO ARRAY #6, 233\n"
-          "ACCELERATION TIME HISTORY IN UNITS OF G\n")
+HEADER = (
+    "PEER NGA STRONG MOTION DATABASE RECORD\n"
+    "IMPERIAL VALLEY 10/15/79 2316, EL CENTRO ARRAY #6, 233\n"
+    "ACCELERATION TIME HISTORY IN UNITS OF G\n"
+)
 
 
 def _write(tmp_path, name, text):
@@ -23,6 +25,7 @@ def _write(tmp_path, name, text):
 
 
 # ---- AT2 -------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("name", ["npts_first.AT2", "dt_first.AT2", "old_format.AT2", "lowercase.at2"])
 def test_at2_header_variants_read_the_same_record(name):
@@ -46,19 +49,22 @@ def test_at2_dt_glued_to_its_unit(tmp_path):
     assert r.dt == 0.01 and r.acceleration.size == 3
 
 
-@pytest.mark.parametrize("sampling, body, message", [
-    ("DT= 0.005 SEC\n", "1 2 3\n", "line 4.*has no NPTS"),
-    ("NPTS= 3\n", "1 2 3\n", "line 4.*has no DT"),
-    ("NPTS= 3.5, DT= 0.005\n", "1 2 3\n", "line 4.*NPTS must be an integer"),
-    ("NPTS= 3, DT= abc\n", "1 2 3\n", "line 4.*DT must be a number > 0.*'abc'"),
-    ("NPTS= 3, DT= -0.01\n", "1 2 3\n", "line 4.*DT must be a number > 0"),
-    ("NPTS= 4, DT= 0.01\n", "1 2\n3\n", r"NPTS = 4, but only 3 values follow \(file ends at line 6\)"),
-    ("NPTS= 2, DT= 0.01\n", "1 2\n3\n", "NPTS = 2, but 3 values follow; extra values begin on line 6"),
-    ("NPTS= 3, DT= 0.01\n", "1 2\n x3\n", "line 6: 'x3' is not a number"),
-    ("NPTS= 3, DT= 0.01\n", "1 2\n nan\n", "line 6: value nan"),
-    ("NPTS= 3, DT= 0.01\n", "1 inf\n 3\n", "line 5: value inf"),
-    ("no sampling line here\n", "1 2 3\n", "no NPTS/DT sampling line"),
-])
+@pytest.mark.parametrize(
+    "sampling, body, message",
+    [
+        ("DT= 0.005 SEC\n", "1 2 3\n", "line 4.*has no NPTS"),
+        ("NPTS= 3\n", "1 2 3\n", "line 4.*has no DT"),
+        ("NPTS= 3.5, DT= 0.005\n", "1 2 3\n", "line 4.*NPTS must be an integer"),
+        ("NPTS= 3, DT= abc\n", "1 2 3\n", "line 4.*DT must be a number > 0.*'abc'"),
+        ("NPTS= 3, DT= -0.01\n", "1 2 3\n", "line 4.*DT must be a number > 0"),
+        ("NPTS= 4, DT= 0.01\n", "1 2\n3\n", r"NPTS = 4, but only 3 values follow \(file ends at line 6\)"),
+        ("NPTS= 2, DT= 0.01\n", "1 2\n3\n", "NPTS = 2, but 3 values follow; extra values begin on line 6"),
+        ("NPTS= 3, DT= 0.01\n", "1 2\n x3\n", "line 6: 'x3' is not a number"),
+        ("NPTS= 3, DT= 0.01\n", "1 2\n nan\n", "line 6: value nan"),
+        ("NPTS= 3, DT= 0.01\n", "1 inf\n 3\n", "line 5: value inf"),
+        ("no sampling line here\n", "1 2 3\n", "no NPTS/DT sampling line"),
+    ],
+)
 def test_broken_at2_names_file_and_line(tmp_path, sampling, body, message):
     path = _write(tmp_path, "broken.AT2", HEADER + sampling + body)
     with pytest.raises(ValueError, match=message) as err:
@@ -72,8 +78,9 @@ def test_at2_in_other_units_is_refused(tmp_path):
         Record.from_at2(path)
 
 
-@pytest.mark.parametrize("suffix, kind", [(".VT2", "velocity"), (".DT2", "displacement"), (".AT2", "velocity"),
-                                          (".txt", "velocity")])
+@pytest.mark.parametrize(
+    "suffix, kind", [(".VT2", "velocity"), (".DT2", "displacement"), (".AT2", "velocity"), (".txt", "velocity")]
+)
 def test_velocity_and_displacement_files_are_refused_not_misread(tmp_path, suffix, kind):
     """A .VT2/.DT2 file (or one whose PEER header says so) is refused, naming the .AT2 file to load."""
     header = HEADER.replace("ACCELERATION", kind.upper()).replace("OF G", "OF CM/S" if kind == "velocity" else "OF CM")
@@ -134,6 +141,7 @@ def test_scaled_to_pga_and_pgv():
 
 # ---- text ------------------------------------------------------------------------------------
 
+
 def test_text_with_header_comments_and_commas(tmp_path):
     path = _write(tmp_path, "r.csv", "# a comment\ntime, accel\n0.00, 0.1\n0.01, -0.2  # inline\n\n0.02,0.3\n")
     r = Record.from_text(path)
@@ -153,20 +161,25 @@ def test_text_rounded_times_pass(tmp_path):
     assert Record.from_text(path).dt == pytest.approx(1 / 300, rel=1e-3)
 
 
-@pytest.mark.parametrize("text, message", [
-    ("0 1\n0.01 2\n0.01 3\n", "line 3: time 0.01 s does not increase"),
-    ("0 1\n0.01 2\n0.005 3\n", "line 3: time 0.005 s does not increase"),
-    ("0 1\n0.01 2\n0.03 3\n0.04 4\n", "line 3: time 0.03 s is 0.02 s after the previous one, not 0.01 s"),
-    # steps drifting from 0.010 to 0.012 s: each close to its neighbours, the whole off any grid
-    ("\n".join(f"{t:.6f} 0" for t in np.cumsum(np.r_[0, np.linspace(0.010, 0.012, 40)])),
-     "line [0-9]+: time [0-9.]+ s is off the uniform grid of step 0.011 s"),
-    ("0 1\n0.01 2 5\n", "line 2: expected 2 columns"),
-    ("t a\n0 1\n0.01 x\n", "line 3: 'x' is not a number"),
-    ("0 1\n0.01 nan\n", "line 2: value nan"),
-    ("0 1\n0.01 -inf\n", "line 2: value -inf"),
-    ("# nothing\n", "no data"),
-    ("0 1\n", "at least two samples"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("0 1\n0.01 2\n0.01 3\n", "line 3: time 0.01 s does not increase"),
+        ("0 1\n0.01 2\n0.005 3\n", "line 3: time 0.005 s does not increase"),
+        ("0 1\n0.01 2\n0.03 3\n0.04 4\n", "line 3: time 0.03 s is 0.02 s after the previous one, not 0.01 s"),
+        # steps drifting from 0.010 to 0.012 s: each close to its neighbours, the whole off any grid
+        (
+            "\n".join(f"{t:.6f} 0" for t in np.cumsum(np.r_[0, np.linspace(0.010, 0.012, 40)])),
+            "line [0-9]+: time [0-9.]+ s is off the uniform grid of step 0.011 s",
+        ),
+        ("0 1\n0.01 2 5\n", "line 2: expected 2 columns"),
+        ("t a\n0 1\n0.01 x\n", "line 3: 'x' is not a number"),
+        ("0 1\n0.01 nan\n", "line 2: value nan"),
+        ("0 1\n0.01 -inf\n", "line 2: value -inf"),
+        ("# nothing\n", "no data"),
+        ("0 1\n", "at least two samples"),
+    ],
+)
 def test_broken_text_names_file_and_line(tmp_path, text, message):
     path = _write(tmp_path, "bad.txt", text)
     with pytest.raises(ValueError, match=message) as err:
@@ -175,6 +188,7 @@ def test_broken_text_names_file_and_line(tmp_path, text, message):
 
 
 # ---- arrays, addresses -------------------------------------------------------------------
+
 
 def test_from_arrays_units_and_time():
     r = Record.from_arrays(0.01, [0.0, 1.0, 0.0])
@@ -193,15 +207,21 @@ def test_from_arrays_units_and_time():
         Record.from_arrays(0.0, [0, 1])
 
 
-@pytest.mark.parametrize("spec, message", [
-    ("p695:nowhere:1:a", "unknown record set 'nowhere'; valid sets are farfield, nearfield_pulse, nearfield_no_pulse"),
-    ("p695:farfield:23:a", "unknown record id '23'; valid ids are 1-22"),
-    ("p695:nearfield_no_pulse:1:a", "valid ids are 15-28"),
-    ("p695:farfield:x:a", "unknown record id 'x'"),
-    ("p695:nearfield_pulse:1:c", "unknown component 'c'; use 'a' or 'b' .a fault normal"),
-    ("p695:farfield:1", "reads p695:<set>:<id>:<component>"),
-    ("no/such/file.AT2", "neither a file nor a FEMA P695 address"),
-])
+@pytest.mark.parametrize(
+    "spec, message",
+    [
+        (
+            "p695:nowhere:1:a",
+            "unknown record set 'nowhere'; valid sets are farfield, nearfield_pulse, nearfield_no_pulse",
+        ),
+        ("p695:farfield:23:a", "unknown record id '23'; valid ids are 1-22"),
+        ("p695:nearfield_no_pulse:1:a", "valid ids are 15-28"),
+        ("p695:farfield:x:a", "unknown record id 'x'"),
+        ("p695:nearfield_pulse:1:c", "unknown component 'c'; use 'a' or 'b' .a fault normal"),
+        ("p695:farfield:1", "reads p695:<set>:<id>:<component>"),
+        ("no/such/file.AT2", "neither a file nor a FEMA P695 address"),
+    ],
+)
 def test_bad_addresses(spec, message):
     with pytest.raises(ValueError, match=message):
         load(spec)
@@ -211,9 +231,13 @@ def test_el_centro_6_fault_normal():
     # The issue's example: nearfield_pulse 1 a is Imperial Valley 1979, El Centro Array #6, FN.
     r = load("p695:nearfield_pulse:1:a")
     m = r.metadata
-    assert (m["event"], m["year"], m["station"], m["orientation"]) == \
-        ("Imperial Valley-06", 1979, "El Centro Array #6", "fault normal")
-    assert m["component_name"] == "IMPVALL/H-E06_233"     # 233 deg: the fault-normal azimuth
+    assert (m["event"], m["year"], m["station"], m["orientation"]) == (
+        "Imperial Valley-06",
+        1979,
+        "El Centro Array #6",
+        "fault normal",
+    )
+    assert m["component_name"] == "IMPVALL/H-E06_233"  # 233 deg: the fault-normal azimuth
     assert m["distance_km"] == 1.4 and r.dt == 0.005 and r.acceleration.size == 7807
 
 
@@ -253,19 +277,20 @@ def test_every_p695_record_matches_the_package_metadata():
             tolerance = _PGV_EXCEPTIONS.get((s, rid), 0.015)
             assert abs(pgv - tabulated) <= step_v / 2 + tolerance * pgv, (s, rid, pgv, tabulated)
             worst = max(worst, abs(pgv - tabulated) / tabulated)
-            for r in (a, b):     # the catalogue row is this record's own PGA and PGV
+            for r in (a, b):  # the catalogue row is this record's own PGA and PGV
                 row = rows[r.metadata["address"]]
                 assert (row["pga_g"], row["pgv"]) == (r.pga / G, r.pgv)
-    assert worst > 0.005    # not vacuous: the tabulated values do differ from ours somewhere
+    assert worst > 0.005  # not vacuous: the tabulated values do differ from ours somewhere
 
 
 # ---- transformations ---------------------------------------------------------------------
+
 
 def test_integration_is_exact_for_piecewise_linear_acceleration():
     # a = 1 m/s^2 constant: v = t, d = t^2/2 (trapezoid exact for v, O(dt^2) for d: 1e-12 abs).
     r = Record.from_arrays(0.01, np.ones(101), units="m/s^2")
     np.testing.assert_allclose(r.velocity(), r.time, atol=1e-12)
-    np.testing.assert_allclose(r.displacement(), r.time ** 2 / 2, atol=0.01 ** 2)
+    np.testing.assert_allclose(r.displacement(), r.time**2 / 2, atol=0.01**2)
     assert r.pgv == pytest.approx(1.0, rel=1e-12) and r.pga == 1.0
 
 
@@ -276,7 +301,7 @@ def test_scaled_and_trimmed():
     part = r.trimmed(2.0, 5.0)
     assert part.time[0] == pytest.approx(2.0) and part.time[-1] == pytest.approx(5.0)
     k = round(2.0 / r.dt)
-    np.testing.assert_array_equal(part.acceleration, r.acceleration[k:k + part.acceleration.size])
+    np.testing.assert_array_equal(part.acceleration, r.acceleration[k : k + part.acceleration.size])
     with pytest.raises(ValueError, match="fewer than two samples"):
         r.trimmed(100.0, 200.0)
     with pytest.raises(ValueError, match="factor must be finite"):

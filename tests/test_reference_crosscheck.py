@@ -33,10 +33,10 @@ from rocking.testing.reference import reference_simulate
 G = 9.81
 RTOL_ENGINE = 1e-9
 RTOL_REFERENCE = 1e-9
-TOL_THETA_MAX = 1e-6   # relative, on theta_max (see the module docstring)
-TOL_TAU = 1e-6         # on impact, uplift and overturning times, in tau = p t [-]
-TOL_THETA = 1e-6       # on theta(t)/alpha on the output grid [-]
-TOL_U = 1e-6           # on u(t)/B on the output grid [-]
+TOL_THETA_MAX = 1e-6  # relative, on theta_max (see the module docstring)
+TOL_TAU = 1e-6  # on impact, uplift and overturning times, in tau = p t [-]
+TOL_THETA = 1e-6  # on theta(t)/alpha on the output grid [-]
+TOL_U = 1e-6  # on u(t)/B on the output grid [-]
 
 
 def flexible(omega_n_over_p, alpha=0.15, zeta=0.05, p=1.0):
@@ -51,7 +51,7 @@ def wavelet(structure, strength, omega_over_p, gamma=1.0, phi=0.0):
 def synthetic_record(duration=6.0, dt=0.01, peak=0.4 * G, seed=1):
     """A short pulse-like record: a 0.7 Hz harmonic burst plus modulated white noise [m/s^2]."""
     t = np.arange(0.0, duration, dt)
-    envelope = np.exp(-((t - 2.5) / 1.3) ** 2)
+    envelope = np.exp(-(((t - 2.5) / 1.3) ** 2))
     noise = np.random.default_rng(seed).standard_normal(len(t))
     a = peak * envelope * (np.sin(2 * np.pi * 0.7 * t) + 0.25 * noise)
     return rocking.GroundAcceleration(t, a, name="synthetic")
@@ -60,10 +60,16 @@ def synthetic_record(duration=6.0, dt=0.01, peak=0.4 * G, seed=1):
 def run_both(structure, excitation, impact="rigid", restitution=None, **kwargs):
     """The engine and the reference on the same case; the reference takes the law as its own two
     arguments (it shares no code with the engine's ImpactLaw)."""
-    engine = rocking.simulate(structure, excitation, impact=rocking.ImpactLaw(impact, restitution),
-                              options=IntegratorOptions(rtol=RTOL_ENGINE), **kwargs)
-    reference = reference_simulate(structure, excitation, rtol=RTOL_REFERENCE, impact=impact,
-                                   restitution=restitution, **kwargs)
+    engine = rocking.simulate(
+        structure,
+        excitation,
+        impact=rocking.ImpactLaw(impact, restitution),
+        options=IntegratorOptions(rtol=RTOL_ENGINE),
+        **kwargs,
+    )
+    reference = reference_simulate(
+        structure, excitation, rtol=RTOL_REFERENCE, impact=impact, restitution=restitution, **kwargs
+    )
     return engine, reference
 
 
@@ -82,7 +88,7 @@ def assert_agree(engine, reference, compare_counts=True):
         assert len(uplifts_engine) == reference.n_uplifts
         np.testing.assert_allclose(p * impacts_engine, p * reference.impact_times, rtol=0, atol=TOL_TAU)
         np.testing.assert_allclose(p * uplifts_engine, p * reference.uplift_times, rtol=0, atol=TOL_TAU)
-    assert len(engine.t) == len(reference.t)   # both end the grid at overturning
+    assert len(engine.t) == len(reference.t)  # both end the grid at overturning
     np.testing.assert_allclose(engine.theta / alpha, reference.theta / alpha, rtol=0, atol=TOL_THETA)
     if isinstance(structure, (rocking.FlexibleStructure, rocking.LinearOscillator)):
         width = structure.B if isinstance(structure, rocking.FlexibleStructure) else structure.g
@@ -116,14 +122,17 @@ WAVELET_CASES = [
 def test_flexible_wavelet(wn_p, strength, w_p, gamma, phi, law, r):
     s = flexible(wn_p)
     engine, reference = run_both(s, wavelet(s, strength, w_p, gamma, phi), impact=law, restitution=r)
-    assert not engine.overturned and engine.n_impacts >= 4   # a case that really rocks
+    assert not engine.overturned and engine.n_impacts >= 4  # a case that really rocks
     assert_agree(engine, reference)
 
 
-@pytest.mark.parametrize("p, alpha, wn_p, strength, w_p, gamma, phi", [
-    (1.0, 0.15, 10, 2.0, 3.0, 1.0, 0.0),           # overturns after two impacts
-    (2.0, 0.25, 6, 3.0, 3.0, 2.0, math.pi / 2),     # another scale and slenderness
-])
+@pytest.mark.parametrize(
+    "p, alpha, wn_p, strength, w_p, gamma, phi",
+    [
+        (1.0, 0.15, 10, 2.0, 3.0, 1.0, 0.0),  # overturns after two impacts
+        (2.0, 0.25, 6, 3.0, 3.0, 2.0, math.pi / 2),  # another scale and slenderness
+    ],
+)
 def test_flexible_wavelet_overturning(p, alpha, wn_p, strength, w_p, gamma, phi):
     s = flexible(wn_p, alpha=alpha, zeta=0.02, p=p)
     engine, reference = run_both(s, wavelet(s, strength, w_p, gamma, phi))
@@ -170,6 +179,7 @@ def test_linear_oscillator_record():
 
 # --- Housner's rigid models ---
 
+
 @pytest.mark.parametrize("kind", ["point-mass", "rectangular"])
 @pytest.mark.parametrize("law, r", [("rigid", None), ("restitution", 0.8)])
 def test_rigid_wavelet(kind, law, r):
@@ -197,11 +207,16 @@ def test_rigid_sampled_record():
 
 # --- free rocking from an initial condition ---
 
-@pytest.mark.parametrize("structure", [
-    rocking.RigidBlock.from_dimensionless(2.0, 0.2),
-    rocking.RigidBlock.from_dimensionless(2.0, 0.2, kind="rectangular"),
-    flexible(10),
-], ids=["point-mass", "rectangular", "flexible"])
+
+@pytest.mark.parametrize(
+    "structure",
+    [
+        rocking.RigidBlock.from_dimensionless(2.0, 0.2),
+        rocking.RigidBlock.from_dimensionless(2.0, 0.2, kind="rectangular"),
+        flexible(10),
+    ],
+    ids=["point-mass", "rectangular", "flexible"],
+)
 def test_free_rocking(structure):
     theta0 = 0.5 * structure.alpha
     engine, reference = run_both(structure, None, initial=(0.0, theta0, 0.0, 0.0), t_end=20.0 / structure.p)
@@ -218,13 +233,15 @@ def test_free_rocking_flexible_moving_start():
 
 # --- the reference itself against model.md section 8's oracles (so that agreement means something) ---
 
+
 def test_reference_quarter_period_and_one_impact_amplitude():
     alpha, p, theta0 = 0.2, 2.0, 0.6 * 0.2
     block = rocking.RigidBlock.from_dimensionless(p, alpha)
     ref = reference_simulate(block, None, initial=(0.0, theta0, 0.0, 0.0), t_end=3.0, rtol=1e-11)
-    quarter, _ = quad(lambda th: 1 / math.sqrt(2 * p**2 * (math.cos(alpha - theta0) - math.cos(alpha - th))),
-                      0.0, theta0, limit=200)
-    assert ref.impact_times[0] == pytest.approx(quarter, rel=1e-7)   # quad's error bound is ~1e-9
+    quarter, _ = quad(
+        lambda th: 1 / math.sqrt(2 * p**2 * (math.cos(alpha - theta0) - math.cos(alpha - th))), 0.0, theta0, limit=200
+    )
+    assert ref.impact_times[0] == pytest.approx(quarter, rel=1e-7)  # quad's error bound is ~1e-9
     # amplitude after the first impact, r = cos(2 alpha): cos(alpha - theta1) = cos a + r^2 [...]
     r = math.cos(2 * alpha)
     theta1 = alpha - math.acos(math.cos(alpha) + r**2 * (math.cos(alpha - theta0) - math.cos(alpha)))
@@ -235,24 +252,29 @@ def test_reference_quarter_period_and_one_impact_amplitude():
 def test_reference_flexible_uplift_under_slow_acceleration():
     # model.md section 8: |ug''|/(g tan alpha) = 1 / (1 + (p/omega_n)^2 / cos(alpha)) at uplift
     s = flexible(4)
-    ramp_time = 200.0 / s.p     # quasi-static: the ramp is 200/p long, omega_n = 4 p
+    ramp_time = 200.0 / s.p  # quasi-static: the ramp is 200/p long, omega_n = 4 p
     t = np.linspace(0.0, ramp_time, 2001)
     record = rocking.GroundAcceleration(t, G * math.tan(s.alpha) * t / ramp_time)
     ref = reference_simulate(s, record, t_end=ramp_time, rtol=1e-10)
     expected = 1 / (1 + (1 / 4) ** 2 / math.cos(s.alpha))
     got = record.acceleration(ref.uplift_times[0]) / (G * math.tan(s.alpha))
-    assert got == pytest.approx(expected, rel=2e-3)   # residual dynamic response of the ramp
+    assert got == pytest.approx(expected, rel=2e-3)  # residual dynamic response of the ramp
 
 
 # --- a wider sweep (opt-in) and a small always-on variant ---
+
 
 def _sweep_cases(full, small=False):
     laws = [("rigid", None), ("momentum", None), ("sticking", None), ("restitution", 0.85)]
     if full:
         # CI runs the slow group at a small size: one omega_n/p and one strength
-        grid = [(wn, st, w, g, ph) for wn in ((10,) if small else (4, 10, 24))
-                for st in ((0.9,) if small else (0.4, 0.9)) for w in (3, 5)
-                for g, ph in ((1.0, 0.0), (2.0, math.pi / 4), (3.0, math.pi / 2))]
+        grid = [
+            (wn, st, w, g, ph)
+            for wn in ((10,) if small else (4, 10, 24))
+            for st in ((0.9,) if small else (0.4, 0.9))
+            for w in (3, 5)
+            for g, ph in ((1.0, 0.0), (2.0, math.pi / 4), (3.0, math.pi / 2))
+        ]
     else:
         grid = [(10, 0.9, 3, 1.0, 0.0), (4, 0.4, 5, 2.0, math.pi / 4)]
     return [(c, law) for c in grid for law in laws]
@@ -271,11 +293,24 @@ def _sweep_check(cases):
         s = flexible(wn_p)
         exc = wavelet(s, strength, w_p, gamma, phi)
         engine, reference = run_both(s, exc, impact=law, restitution=r)
-        ok = (engine.overturned == reference.overturned
-              and math.isclose(engine.theta_max, reference.theta_max, rel_tol=1e-5, abs_tol=1e-12))
+        ok = engine.overturned == reference.overturned and math.isclose(
+            engine.theta_max, reference.theta_max, rel_tol=1e-5, abs_tol=1e-12
+        )
         if not ok:
-            failures.append((wn_p, strength, w_p, gamma, phi, law, engine.theta_max_over_alpha,
-                             reference.theta_max_over_alpha, engine.overturned, reference.overturned))
+            failures.append(
+                (
+                    wn_p,
+                    strength,
+                    w_p,
+                    gamma,
+                    phi,
+                    law,
+                    engine.theta_max_over_alpha,
+                    reference.theta_max_over_alpha,
+                    engine.overturned,
+                    reference.overturned,
+                )
+            )
     assert not failures, failures
 
 

@@ -19,11 +19,17 @@ def _tower(n=3):
 
 
 def _rocking_run(structure, t_eval_points=40001):
-    pulse = rocking.excitations.SinePulse(amplitude=1.6 * math.tan(structure.alpha) * structure.g,
-                                          omega=4 * structure.p)
+    pulse = rocking.excitations.SinePulse(
+        amplitude=1.6 * math.tan(structure.alpha) * structure.g, omega=4 * structure.p
+    )
     t_end = 12 / structure.p
-    r = rocking.simulate(structure, pulse, t_end=t_end, t_eval=np.linspace(0, t_end, t_eval_points),
-                         options=rocking.IntegratorOptions(rtol=1e-10))
+    r = rocking.simulate(
+        structure,
+        pulse,
+        t_end=t_end,
+        t_eval=np.linspace(0, t_end, t_eval_points),
+        options=rocking.IntegratorOptions(rtol=1e-10),
+    )
     assert r.n_uplifts >= 1 and r.n_impacts >= 1 and not r.overturned
     return r
 
@@ -51,10 +57,12 @@ def test_overturning_moment_in_full_contact_is_the_corner_reactions(tower_run):
     contact = np.flatnonzero(r.phase == 0)
     guards = BUILDERS[spec["kernels"]["contact_guards"]]().map(len(contact))
     n, scale, p = s.n_masses, s.R, s.p
-    x = np.vstack([r.u[:, contact] / scale, r.theta[contact], r.u_dot[:, contact] / (scale * p),
-                   r.theta_dot[contact] / p])
-    reactions = np.asarray(guards(x, np.array(s.model_params())[:, None],
-                                  r.ground_acceleration[contact][None, :] / s.g))  # (left, right) / (M g)
+    x = np.vstack(
+        [r.u[:, contact] / scale, r.theta[contact], r.u_dot[:, contact] / (scale * p), r.theta_dot[contact] / p]
+    )
+    reactions = np.asarray(
+        guards(x, np.array(s.model_params())[:, None], r.ground_acceleration[contact][None, :] / s.g)
+    )  # (left, right) / (M g)
     expected = s.B * s.total_mass * s.g * (reactions[1] - reactions[0])
     np.testing.assert_allclose(r.overturning_moment[contact], expected, atol=1e-9 * np.abs(expected).max())
     assert n == 3
@@ -66,20 +74,26 @@ def _smooth(r, margin=3):
     ok = np.ones(len(r.t), bool)
     change = np.flatnonzero(np.diff(r.phase) != 0)
     for i in change:
-        ok[max(i - margin, 0):i + margin + 2] = False
+        ok[max(i - margin, 0) : i + margin + 2] = False
     for e in r.events:
         i = np.searchsorted(r.t, e.t)
-        ok[max(i - margin, 0):i + margin + 1] = False
+        ok[max(i - margin, 0) : i + margin + 1] = False
     pulse_end = np.searchsorted(r.t, 2 * math.pi / r.excitation.omega)  # a kink of the ground's jerk
-    ok[max(pulse_end - margin, 0):pulse_end + margin + 1] = False
+    ok[max(pulse_end - margin, 0) : pulse_end + margin + 1] = False
     ok[:margin] = ok[-margin:] = False
     return ok
 
 
-@pytest.mark.parametrize("structure", [_tower(3), _tower(2),
-                                       rocking.FlexibleStructure(H=10.0, B=1.0, omega_n=8.0, zeta=0.05),
-                                       rocking.RigidBlock(H=4.0, B=1.0)],
-                         ids=["three masses", "two masses", "one mass", "rigid point mass"])
+@pytest.mark.parametrize(
+    "structure",
+    [
+        _tower(3),
+        _tower(2),
+        rocking.FlexibleStructure(H=10.0, B=1.0, omega_n=8.0, zeta=0.05),
+        rocking.RigidBlock(H=4.0, B=1.0),
+    ],
+    ids=["three masses", "two masses", "one mass", "rigid point mass"],
+)
 def test_accelerations_and_moment_against_finite_differences(structure):
     """The masses' velocities in the ground's frame, written here from the kinematics and
     differenced numerically, against the exact accelerations; and, while rocking, the
@@ -103,8 +117,9 @@ def test_accelerations_and_moment_against_finite_differences(structure):
     np.testing.assert_allclose(r.top_acceleration, exact[-1], rtol=0)
     reaction = (masses * (structure.g + ay)).sum(axis=0)
     moment = r.overturning_moment
-    np.testing.assert_allclose(moment[rocking_points], (s * structure.B * reaction)[rocking_points],
-                               atol=2e-4 * np.abs(moment).max())
+    np.testing.assert_allclose(
+        moment[rocking_points], (s * structure.B * reaction)[rocking_points], atol=2e-4 * np.abs(moment).max()
+    )
     assert np.abs(moment[rocking_points]).min() > 0
 
 
@@ -116,8 +131,9 @@ def test_single_mass_resultants_are_per_unit_mass():
     assert a.resultants.per_unit_mass and not b.resultants.per_unit_mass
     scale = np.abs(a.base_shear).max()
     np.testing.assert_allclose(3.0 * a.base_shear, b.base_shear, atol=1e-9 * 3.0 * scale)
-    np.testing.assert_allclose(3.0 * a.overturning_moment, b.overturning_moment,
-                               atol=1e-9 * 3.0 * np.abs(a.overturning_moment).max())
+    np.testing.assert_allclose(
+        3.0 * a.overturning_moment, b.overturning_moment, atol=1e-9 * 3.0 * np.abs(a.overturning_moment).max()
+    )
     contact = a.phase == 0
     storey = f.omega_n**2 * a.u + 2 * f.zeta * f.omega_n * a.u_dot
     np.testing.assert_allclose(a.base_shear[contact], storey[contact], atol=1e-9 * scale)
@@ -127,8 +143,9 @@ def test_linear_oscillator_and_the_rectangular_block():
     pulse = rocking.excitations.SinePulse(amplitude=0.3 * 9.81, omega=2.0)
     lo = rocking.LinearOscillator(omega_n=8.0, zeta=0.05)
     r = rocking.simulate(lo, pulse)
-    np.testing.assert_allclose(r.base_shear, lo.omega_n**2 * r.u + 2 * lo.zeta * lo.omega_n * r.u_dot,
-                               atol=1e-9 * np.abs(r.base_shear).max())
+    np.testing.assert_allclose(
+        r.base_shear, lo.omega_n**2 * r.u + 2 * lo.zeta * lo.omega_n * r.u_dot, atol=1e-9 * np.abs(r.base_shear).max()
+    )
     with pytest.raises(ValueError, match="no overturning moment"):
         _ = r.overturning_moment
     with pytest.raises(ValueError, match="distributed mass"):
@@ -140,8 +157,9 @@ def test_history_dataset_carries_the_resultants(tower_run, tmp_path):
     assert ds["absolute_acceleration"].dims == ("mass", "t")
     assert ds["base_shear"].attrs["units"] == "N" and ds["overturning_moment"].attrs["units"] == "N m"
     np.testing.assert_array_equal(ds["base_shear"].values, tower_run.base_shear)
-    f = rocking.simulate(rocking.FlexibleStructure(H=10.0, B=1.0, omega_n=8.0, zeta=0.05), None, t_end=1.0,
-                         initial=(0.01, 0.0, 0.0, 0.0))
+    f = rocking.simulate(
+        rocking.FlexibleStructure(H=10.0, B=1.0, omega_n=8.0, zeta=0.05), None, t_end=1.0, initial=(0.01, 0.0, 0.0, 0.0)
+    )
     ds = f.to_dataset()
     assert ds["base_shear"].attrs["units"] == "N/kg" and ds["absolute_acceleration"].dims == ("t",)
 

@@ -23,7 +23,7 @@ ROUND_OFF = 1e-14
 
 @pytest.fixture(scope="module")
 def record():
-    return load("p695:nearfield_pulse:1:a")      # El Centro Array #6 FN: a good fit (Ep 0.04, Eth 0.92)
+    return load("p695:nearfield_pulse:1:a")  # El Centro Array #6 FN: a good fit (Ep 0.04, Eth 0.92)
 
 
 @pytest.fixture(scope="module")
@@ -31,11 +31,16 @@ def fit(record):
     return fit_wavelet(record)
 
 
-@given(omega_over_p=st.floats(0.5, 20.0), amplitude=st.floats(0.05, 3.0), alpha=st.floats(0.05, 0.4),
-       omega_n_over_p=st.floats(1.0, 50.0))
+@given(
+    omega_over_p=st.floats(0.5, 20.0),
+    amplitude=st.floats(0.05, 3.0),
+    alpha=st.floats(0.05, 0.4),
+    omega_n_over_p=st.floats(1.0, 50.0),
+)
 def test_scaling_hits_the_target_groups(record, fit, omega_over_p, amplitude, alpha, omega_n_over_p):
-    s = scale_record(record, omega_over_p=omega_over_p, amplitude=amplitude, alpha=alpha,
-                     omega_n_over_p=omega_n_over_p, fit=fit)
+    s = scale_record(
+        record, omega_over_p=omega_over_p, amplitude=amplitude, alpha=alpha, omega_n_over_p=omega_n_over_p, fit=fit
+    )
     structure = s.structure
     # Measured on the structure as built, not on the numbers that built it.
     w, a = pulse_groups(s.wavelet.A, s.wavelet.omega, structure.p, structure.alpha, structure.g)
@@ -68,7 +73,7 @@ def test_refitting_the_scaled_record_finds_the_scaled_wavelet(record, fit):
 def test_bad_input(record, fit):
     good = dict(omega_over_p=5.0, amplitude=0.5, alpha=ALPHA, fit=fit)
     with pytest.raises(ValueError, match="above p_max"):
-        scale_record(record, **{**good, "omega_over_p": 0.5}, p_max=1.0)    # p = 1.68/0.5 = 3.4 rad/s
+        scale_record(record, **{**good, "omega_over_p": 0.5}, p_max=1.0)  # p = 1.68/0.5 = 3.4 rad/s
     for key, value in (("amplitude", 0.0), ("omega_over_p", -1.0), ("alpha", 2.0), ("omega_n_over_p", math.nan)):
         with pytest.raises(ValueError, match=key):
             scale_record(record, **{**good, key: value})
@@ -85,12 +90,18 @@ def test_scaled_wavelet_on_its_structure_is_the_dimensionless_wavelet(record, fi
     s = scale_record(record, omega_over_p=5.0, amplitude=0.5, alpha=ALPHA, fit=fit)
     grid = np.linspace(2.0, 30.0, 8)
     w = s.wavelet
-    starts_at_zero = MPWavelet(w.A, w.omega, w.gamma, w.phi)     # the fit's t0 only delays it
-    dimensional = sweep.run_sweep(sweep.excitation_cases(starts_at_zero, p=s.p, alpha=ALPHA, omega_n_over_p=grid), execution=Execution(use_cache=False)).field("theta_max")
-    coords = dict(omega_n_over_p=grid, omega_over_p=5.0, amplitude=math.copysign(0.5, fit.A), gamma=fit.gamma,
-                  phi=fit.phi)
-    dimensionless = sweep.run_sweep(sweep.wavelet_cases(coords, alpha=ALPHA), execution=Execution(use_cache=False)).field("theta_max")
-    assert np.max(dimensionless) > 0.2 * ALPHA               # it rocks: the comparison is not of zeros
+    starts_at_zero = MPWavelet(w.A, w.omega, w.gamma, w.phi)  # the fit's t0 only delays it
+    dimensional = sweep.run_sweep(
+        sweep.excitation_cases(starts_at_zero, p=s.p, alpha=ALPHA, omega_n_over_p=grid),
+        execution=Execution(use_cache=False),
+    ).field("theta_max")
+    coords = dict(
+        omega_n_over_p=grid, omega_over_p=5.0, amplitude=math.copysign(0.5, fit.A), gamma=fit.gamma, phi=fit.phi
+    )
+    dimensionless = sweep.run_sweep(
+        sweep.wavelet_cases(coords, alpha=ALPHA), execution=Execution(use_cache=False)
+    ).field("theta_max")
+    assert np.max(dimensionless) > 0.2 * ALPHA  # it rocks: the comparison is not of zeros
     np.testing.assert_allclose(dimensional / ALPHA, dimensionless / ALPHA, rtol=0, atol=1e-12)
 
 
@@ -109,12 +120,14 @@ def test_similitude_of_two_scalings_of_one_record(record, fit):
     grid = np.linspace(2.0, 30.0, 8)
     base = record_wavelet_spectra(record, targets, omega_n_over_p=grid, fit=fit, execution=Execution(use_cache=False))
     exact_fit = dataclasses.replace(fit, A=fit.A * c * s, omega=fit.omega / s, t0=fit.t0 * s)
-    exact = record_wavelet_spectra(stretched, targets, omega_n_over_p=grid, fit=exact_fit, execution=Execution(use_cache=False))
+    exact = record_wavelet_spectra(
+        stretched, targets, omega_n_over_p=grid, fit=exact_fit, execution=Execution(use_cache=False)
+    )
     refit = record_wavelet_spectra(stretched, targets, omega_n_over_p=grid, execution=Execution(use_cache=False))
     p_base, p_other = base.scaled[0].p, exact.scaled[0].p
-    assert p_other == pytest.approx(p_base / s, rel=1e-14)              # a different structure size
-    assert base.scaled[0].factor != pytest.approx(exact.scaled[0].factor, rel=0.1)   # and another factor
-    assert np.any((base.record > 0.1) & (base.record < 1))               # rocking that is neither nil nor capped
+    assert p_other == pytest.approx(p_base / s, rel=1e-14)  # a different structure size
+    assert base.scaled[0].factor != pytest.approx(exact.scaled[0].factor, rel=0.1)  # and another factor
+    assert np.any((base.record > 0.1) & (base.record < 1))  # rocking that is neither nil nor capped
     np.testing.assert_allclose(exact.record, base.record, rtol=0, atol=1e-10)
     np.testing.assert_allclose(refit.record, base.record, rtol=0, atol=1e-6)
     np.testing.assert_array_equal(exact.record_overturned, base.record_overturned)

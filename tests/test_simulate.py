@@ -24,6 +24,7 @@ def _wavelet(ratio, omega_over_p, gamma, phi, structure):
 
 # --- Oracles -------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("theta0_over_alpha", [0.2, 0.6, 0.95])
 def test_free_rocking_quarter_period_nonlinear(theta0_over_alpha):
     """From rest at theta0, theta reaches 0 after the nonlinear quarter period."""
@@ -31,8 +32,9 @@ def test_free_rocking_quarter_period_nonlinear(theta0_over_alpha):
     block = R.RigidBlock.from_dimensionless(p, alpha)
     th0 = theta0_over_alpha * alpha
     r = R.simulate(block, None, t_end=20 / p, initial=(0, th0, 0, 0), options=IntegratorOptions(rtol=1e-10))
-    quarter, _ = quad(lambda th: 1 / math.sqrt(2 * p**2 * (math.cos(alpha - th0) - math.cos(alpha - th))),
-                      0, th0, limit=200)
+    quarter, _ = quad(
+        lambda th: 1 / math.sqrt(2 * p**2 * (math.cos(alpha - th0) - math.cos(alpha - th))), 0, th0, limit=200
+    )
     # rtol 1e-10 on the state; the event is located to 1e-14 on the dense output
     assert r.impacts[0].t == pytest.approx(quarter, rel=1e-8)
 
@@ -41,7 +43,13 @@ def test_free_rocking_quarter_period_linearised():
     """For a slender block the linearised quarter period arccosh(1/(1 - theta0/alpha))/p holds
     to O(alpha^2): within 0.1 % at alpha = 0.02."""
     alpha, p, ratio = 0.02, 1.0, 0.5
-    r = R.simulate(R.RigidBlock.from_dimensionless(p, alpha), None, t_end=10, initial=(0, ratio * alpha, 0, 0), options=IntegratorOptions(rtol=1e-10))
+    r = R.simulate(
+        R.RigidBlock.from_dimensionless(p, alpha),
+        None,
+        t_end=10,
+        initial=(0, ratio * alpha, 0, 0),
+        options=IntegratorOptions(rtol=1e-10),
+    )
     assert r.impacts[0].t == pytest.approx(math.acosh(1 / (1 - ratio)) / p, rel=1e-3)
     # and the history follows theta/alpha = 1 - (1 - theta0/alpha) cosh(p t) before the impact
     before = r.t < r.impacts[0].t
@@ -116,24 +124,47 @@ def test_linear_oscillator_matches_duhamel_closed_form():
     """Undamped oscillator under a rectangular pulse a: u = -(a/omega^2)(1 - cos(omega t)) inside it."""
     omega_n, a, t1 = 7.0, 1.3, 2.0
     t = np.linspace(0, t1, 401)
-    r = R.simulate(R.LinearOscillator(omega_n, 0.0), R.RectangularPulse(a, t1 + 1), t_end=t1, t_eval=t, options=IntegratorOptions(rtol=1e-10))
+    r = R.simulate(
+        R.LinearOscillator(omega_n, 0.0),
+        R.RectangularPulse(a, t1 + 1),
+        t_end=t1,
+        t_eval=t,
+        options=IntegratorOptions(rtol=1e-10),
+    )
     np.testing.assert_allclose(r.u, -(a / omega_n**2) * (1 - np.cos(omega_n * t)), atol=1e-10)
 
 
 # --- Similitude (Eq. 7) --------------------------------------------------------
 
-@given(alpha=rst.alpha, omega_n_over_p=rst.omega_n_over_p,
-       zeta=st.floats(0.02, 0.2), omega_over_p=st.floats(1.0, 8.0), ratio=st.floats(0.1, 1.5),
-       gamma=st.floats(0.75, 4.0), phi=st.floats(-math.pi / 8, 7 * math.pi / 8),
-       p1=rst.p, p2=rst.p)
+
+@given(
+    alpha=rst.alpha,
+    omega_n_over_p=rst.omega_n_over_p,
+    zeta=st.floats(0.02, 0.2),
+    omega_over_p=st.floats(1.0, 8.0),
+    ratio=st.floats(0.1, 1.5),
+    gamma=st.floats(0.75, 4.0),
+    phi=st.floats(-math.pi / 8, 7 * math.pi / 8),
+    p1=rst.p,
+    p2=rst.p,
+)
 @settings(max_examples=rst.scaled(25))
-@example(alpha=0.15, omega_n_over_p=10.0, zeta=0.05, omega_over_p=4.0, ratio=0.9, gamma=1.0, phi=0.0,
-         p1=1.0, p2=3.0)
+@example(alpha=0.15, omega_n_over_p=10.0, zeta=0.05, omega_over_p=4.0, ratio=0.9, gamma=1.0, phi=0.0, p1=1.0, p2=3.0)
 # the pulse's start rounds to tau = 1.8e-15: once stalled the integrator (step clobbered by the kink)
-@example(alpha=0.1, omega_n_over_p=4.0, zeta=0.125, omega_over_p=1.0, ratio=1.0, gamma=3.235281104086493,
-         phi=0.0, p1=0.5, p2=2.457024922557228)
+@example(
+    alpha=0.1,
+    omega_n_over_p=4.0,
+    zeta=0.125,
+    omega_over_p=1.0,
+    ratio=1.0,
+    gamma=3.235281104086493,
+    phi=0.0,
+    p1=0.5,
+    p2=2.457024922557228,
+)
 def test_similitude_dimensional_structures_agree_in_dimensionless_terms(
-        alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, p1, p2):
+    alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, p1, p2
+):
     """Two structures with equal groups, built dimensionally, give the same theta/alpha(tau).
 
     Both integrate the same dimensionless problem (every engine threshold is dimensionless),
@@ -147,8 +178,7 @@ def test_similitude_dimensional_structures_agree_in_dimensionless_terms(
     runs = []
     for p in (p1, p2):
         R0 = G / p**2
-        s = R.FlexibleStructure(H=R0 * math.cos(alpha), B=R0 * math.sin(alpha), omega_n=omega_n_over_p * p,
-                                zeta=zeta)
+        s = R.FlexibleStructure(H=R0 * math.cos(alpha), B=R0 * math.sin(alpha), omega_n=omega_n_over_p * p, zeta=zeta)
         w = R.MPWavelet(A=ratio * G * math.tan(alpha) / p, omega=omega_over_p * p, gamma=gamma, phi=phi)
         runs.append(R.simulate(s, w, t_end=30 / p, t_eval=tau / p, options=IntegratorOptions(rtol=rtol)))
     a, b = runs
@@ -162,20 +192,26 @@ def test_similitude_dimensional_structures_agree_in_dimensionless_terms(
 
 # --- Energy at impacts and the energy audit ------------------------------------
 
+
 def _drawn_response(alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, law, rtol=1e-8):
     s = R.FlexibleStructure.from_dimensionless(1.0, alpha, omega_n_over_p, zeta)
     return R.simulate(s, _wavelet(ratio, omega_over_p, gamma, phi, s), impact=law, options=IntegratorOptions(rtol=rtol))
 
 
-_drawn = dict(alpha=rst.alpha, omega_n_over_p=rst.omega_n_over_p, zeta=rst.zeta,
-              omega_over_p=st.floats(1.0, 8.0), ratio=st.floats(0.3, 1.5), gamma=st.floats(0.75, 4.0),
-              phi=st.floats(-math.pi / 8, 7 * math.pi / 8))
+_drawn = dict(
+    alpha=rst.alpha,
+    omega_n_over_p=rst.omega_n_over_p,
+    zeta=rst.zeta,
+    omega_over_p=st.floats(1.0, 8.0),
+    ratio=st.floats(0.3, 1.5),
+    gamma=st.floats(0.75, 4.0),
+    phi=st.floats(-math.pi / 8, 7 * math.pi / 8),
+)
 
 
 @given(law=st.sampled_from(["rigid", "sticking"]), **_drawn)
 @settings(max_examples=rst.scaled(25))
-def test_rigid_and_sticking_impacts_lose_energy(law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma,
-                                               phi):
+def test_rigid_and_sticking_impacts_lose_energy(law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi):
     r = _drawn_response(alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, law)
     scale = G * r.structure.R0
     for e in r.impacts:
@@ -187,7 +223,8 @@ def test_rigid_and_sticking_impacts_lose_energy(law, alpha, omega_n_over_p, zeta
 @given(law=st.sampled_from(["rigid", "momentum"]), **_drawn)
 @settings(max_examples=rst.scaled(25))
 def test_rigid_and_momentum_conserve_angular_momentum_about_the_impacting_corner(
-        law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi):
+    law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi
+):
     r = _drawn_response(alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi, law)
     scale = r.structure.R0**2 * r.structure.p
     for e in r.impacts:
@@ -203,11 +240,15 @@ AUDIT_BOUND = 1e-5
 
 @given(law=st.sampled_from(list(R.IMPACT_LAWS)), **_drawn)
 @settings(max_examples=rst.scaled(25))
-@example(law="rigid", alpha=0.15, omega_n_over_p=10.0, zeta=0.05, omega_over_p=4.0, ratio=0.9, gamma=1.0,
-         phi=0.0)
+@example(law="rigid", alpha=0.15, omega_n_over_p=10.0, zeta=0.05, omega_over_p=4.0, ratio=0.9, gamma=1.0, phi=0.0)
 def test_energy_audit_residual_is_small(law, alpha, omega_n_over_p, zeta, omega_over_p, ratio, gamma, phi):
     s = R.FlexibleStructure.from_dimensionless(1.0, alpha, omega_n_over_p, zeta)
-    r = R.simulate(s, _wavelet(ratio, omega_over_p, gamma, phi, s), impact=ImpactLaw(law, 0.9 if law == "restitution" else None), options=IntegratorOptions(rtol=1e-8))
+    r = R.simulate(
+        s,
+        _wavelet(ratio, omega_over_p, gamma, phi, s),
+        impact=ImpactLaw(law, 0.9 if law == "restitution" else None),
+        options=IntegratorOptions(rtol=1e-8),
+    )
     assert r.energy_balance_residual < AUDIT_BOUND
     # the balance on the grid: E(t) - E(0) = W - D - impact losses
     balance = r.energy - r.energy[0] - (r.ground_work - r.damping_work - r.impact_loss)
@@ -250,6 +291,7 @@ def test_momentum_law_energy_gain_check_fails_when_the_property_breaks(breakage)
 
 # --- The rigid limit -------------------------------------------------------------
 
+
 @given(omega_over_p=st.floats(1.5, 3.5), ratio=st.floats(0.6, 1.2), alpha=st.floats(0.1, 0.25))
 @settings(max_examples=rst.scaled(6))
 @example(omega_over_p=2.0, ratio=0.8, alpha=0.15)
@@ -259,8 +301,11 @@ def test_rigid_limit_flexible_approaches_housner_point_mass(omega_over_p, ratio,
     2 % of alpha at 1000 (measured: ~1e-4). Draws stay away from overturning and from small
     rocking, where theta_max is sensitive to the details of uplift."""
     p = 1.0
-    rigid = R.simulate(R.RigidBlock.from_dimensionless(p, alpha), _wavelet(
-        ratio, omega_over_p, 1.0, 0.0, R.RigidBlock.from_dimensionless(p, alpha)), t_end=30)
+    rigid = R.simulate(
+        R.RigidBlock.from_dimensionless(p, alpha),
+        _wavelet(ratio, omega_over_p, 1.0, 0.0, R.RigidBlock.from_dimensionless(p, alpha)),
+        t_end=30,
+    )
     assume(not rigid.overturned and 0.2 < rigid.theta_max_over_alpha < 0.8)
     errors = []
     for omega_n_over_p in (100.0, 1000.0):
@@ -278,11 +323,18 @@ def test_a_record_that_starts_late_with_a_jump_is_integrated_exactly():
     t0, a, omega_n = 2.0, 3.0, 7.0
     t = t0 + np.arange(0, 3, 0.01)
     grid = np.linspace(t0, 4.0, 201)
-    r = R.simulate(R.LinearOscillator(omega_n, 0.0), R.GroundAcceleration(t, np.full_like(t, a)), t_end=4.0, t_eval=grid, options=IntegratorOptions(rtol=1e-10))
+    r = R.simulate(
+        R.LinearOscillator(omega_n, 0.0),
+        R.GroundAcceleration(t, np.full_like(t, a)),
+        t_end=4.0,
+        t_eval=grid,
+        options=IntegratorOptions(rtol=1e-10),
+    )
     np.testing.assert_allclose(r.u, -(a / omega_n**2) * (1 - np.cos(omega_n * (grid - t0))), atol=1e-9)
 
 
 # --- Extrema located exactly ----------------------------------------------------
+
 
 @pytest.mark.parametrize("omega_n_over_p", [4.0, 40.0])
 def test_u_max_is_located_exactly_not_read_off_the_grid(omega_n_over_p):
@@ -302,6 +354,7 @@ def test_u_max_is_located_exactly_not_read_off_the_grid(omega_n_over_p):
 
 
 # --- Wrong answers that must not come back (issue "Reliability") ------------------
+
 
 def test_a_record_that_starts_before_zero_is_simulated_from_its_first_sample():
     """The record's time origin is its own: shifting it shifts the response, nothing is lost."""
@@ -359,9 +412,17 @@ def test_restitution_one_on_housner_gains_no_energy_by_round_off():
     assert r.n_impacts >= 5 and not any(e.energy_gain for e in r.impacts)
 
 
-@pytest.mark.parametrize("options, message", [
-    (dict(atol=10.0), "atol"), (dict(atol=0.0), "atol"), (dict(atol=math.nan), "atol"),
-    (dict(max_steps=0), "max_steps"), (dict(rtol=1e-20), "rtol"), (dict(overturn_angle=4.0), "overturn_angle")])
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        (dict(atol=10.0), "atol"),
+        (dict(atol=0.0), "atol"),
+        (dict(atol=math.nan), "atol"),
+        (dict(max_steps=0), "max_steps"),
+        (dict(rtol=1e-20), "rtol"),
+        (dict(overturn_angle=4.0), "overturn_angle"),
+    ],
+)
 def test_integrator_options_are_validated(options, message):
     with pytest.raises(ValueError, match=message):
         IntegratorOptions(**options)

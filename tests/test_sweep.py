@@ -15,8 +15,7 @@ G = 9.81
 
 
 def _small_cases(**over):
-    coords = dict(omega_n_over_p=[4.0, 24.0], omega_over_p=[2.0, 5.0], amplitude=[0.4, 1.2], gamma=1.0,
-                  phi=0.3)
+    coords = dict(omega_n_over_p=[4.0, 24.0], omega_over_p=[2.0, 5.0], amplitude=[0.4, 1.2], gamma=1.0, phi=0.3)
     coords.update(over)
     return sweep.wavelet_cases(coords, alpha=0.15, zeta=0.05)
 
@@ -34,8 +33,9 @@ def test_a_sweep_point_equals_the_single_simulation(tmp_path):
 
 
 def test_rigid_sweep_point_equals_housner_simulation():
-    cases = sweep.wavelet_cases(dict(omega_n_over_p="rigid", omega_over_p=[3.0], amplitude=[0.8], gamma=1.0,
-                                     phi=0.0), alpha=0.2)
+    cases = sweep.wavelet_cases(
+        dict(omega_n_over_p="rigid", omega_over_p=[3.0], amplitude=[0.8], gamma=1.0, phi=0.0), alpha=0.2
+    )
     value = float(sweep.run_sweep(cases, execution=Execution(use_cache=False)).to_dataset().theta_max_over_alpha[0, 0])
     one = R.simulate(R.RigidBlock.from_dimensionless(1.0, 0.2), R.MPWavelet(0.8 * G * math.tan(0.2), 3.0, 1.0, 0.0))
     assert value == pytest.approx(one.theta_max_over_alpha, rel=1e-12)
@@ -135,8 +135,10 @@ def test_a_dask_local_cluster_run_equals_the_local_run():
     distributed = pytest.importorskip("distributed")
     cases = _small_cases()
     local = sweep.run_sweep(cases, execution=Execution(use_cache=False, chunk_size=3)).summaries
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=None) as cl, \
-            distributed.Client(cl) as client:
+    with (
+        distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=None) as cl,
+        distributed.Client(cl) as client,
+    ):
         remote = sweep.run_sweep(cases, execution=Execution(workers=client, use_cache=False, chunk_size=3)).summaries
     np.testing.assert_array_equal(local, remote)
 
@@ -154,21 +156,31 @@ def test_dataset_has_coordinates_units_and_parameters(tmp_path):
     np.testing.assert_array_equal(back.theta_max_over_alpha.values, ds.theta_max_over_alpha.values)
 
 
-@pytest.mark.parametrize("coords, message", [
-    (dict(omega_n_over_p=4.0, omega_over_p=[-1.0], amplitude=1.0, gamma=1.0, phi=0.0), "omega/p"),
-    (dict(omega_n_over_p="elastic", omega_over_p=[2.0], amplitude=1.0, gamma=1.0, phi=0.0), "model"),
-    (dict(omega_n_over_p=4.0, omega_over_p=[2.0], amplitude=1.0, gamma=1.0), "phi"),
-    (dict(omega_n_over_p=4.0, omega_over_p=[np.nan], amplitude=1.0, gamma=1.0, phi=0.0), "finite"),
-    (dict(omega_n_over_p=4.0, omega_over_p=[2.0], amplitude=1.0, gamma=1.0, phi=0.0, beta=1), "unknown"),
-])
+@pytest.mark.parametrize(
+    "coords, message",
+    [
+        (dict(omega_n_over_p=4.0, omega_over_p=[-1.0], amplitude=1.0, gamma=1.0, phi=0.0), "omega/p"),
+        (dict(omega_n_over_p="elastic", omega_over_p=[2.0], amplitude=1.0, gamma=1.0, phi=0.0), "model"),
+        (dict(omega_n_over_p=4.0, omega_over_p=[2.0], amplitude=1.0, gamma=1.0), "phi"),
+        (dict(omega_n_over_p=4.0, omega_over_p=[np.nan], amplitude=1.0, gamma=1.0, phi=0.0), "finite"),
+        (dict(omega_n_over_p=4.0, omega_over_p=[2.0], amplitude=1.0, gamma=1.0, phi=0.0, beta=1), "unknown"),
+    ],
+)
 def test_bad_sweep_input_is_a_clear_value_error(coords, message):
     with pytest.raises(ValueError, match=message):
         sweep.wavelet_cases(coords, alpha=0.15)
 
 
-@pytest.mark.parametrize("bad, message", [
-    (dict(alpha=2.0), "alpha"), (dict(alpha=-0.1), "alpha"), (dict(options=IntegratorOptions), "IntegratorOptions"),
-    (dict(free_tau=-5.0), "free_tau"), (dict(zeta=5.0), "zeta")])
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        (dict(alpha=2.0), "alpha"),
+        (dict(alpha=-0.1), "alpha"),
+        (dict(options=IntegratorOptions), "IntegratorOptions"),
+        (dict(free_tau=-5.0), "free_tau"),
+        (dict(zeta=5.0), "zeta"),
+    ],
+)
 def test_wavelet_cases_validate_as_simulate_does(bad, message):
     coords = dict(omega_n_over_p=4.0, omega_over_p=[2.0], amplitude=0.5, gamma=1.0, phi=0.0)
     with pytest.raises(ValueError, match=message):

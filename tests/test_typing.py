@@ -12,13 +12,43 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The modules whose public functions carry full type hints and numpydoc docstrings.
-TYPED = [*(ROOT / "rocking" / f"{name}.py" for name in (
-    "structures", "excitations", "wavelet", "intensity", "records", "fitting", "probability",
-    "scaling", "history", "caches", "paper", "demo", "bins", "comparisons", "constants", "impact", "maps",
-    "options", "simulate", "spectra", "structure_files", "sweep", "usermodel", "multimass", "equivalent",
-    "resultants")), ROOT / "rocking" / "testing" / "reference.py",
-    *sorted((ROOT / "rocking" / "cli").glob("*.py")), *sorted((ROOT / "rocking" / "plots").glob("*.py")),
-    *sorted((ROOT / "derive").glob("*.py"))]
+TYPED = [
+    *(
+        ROOT / "rocking" / f"{name}.py"
+        for name in (
+            "structures",
+            "excitations",
+            "wavelet",
+            "intensity",
+            "records",
+            "fitting",
+            "probability",
+            "scaling",
+            "history",
+            "caches",
+            "paper",
+            "demo",
+            "bins",
+            "comparisons",
+            "constants",
+            "impact",
+            "maps",
+            "options",
+            "simulate",
+            "spectra",
+            "structure_files",
+            "sweep",
+            "usermodel",
+            "multimass",
+            "equivalent",
+            "resultants",
+        )
+    ),
+    ROOT / "rocking" / "testing" / "reference.py",
+    *sorted((ROOT / "rocking" / "cli").glob("*.py")),
+    *sorted((ROOT / "rocking" / "plots").glob("*.py")),
+    *sorted((ROOT / "derive").glob("*.py")),
+]
 
 _SECTION = re.compile(r"^(Parameters|Attributes|Other Parameters)\n-+\n(.*?)(?:\n\n(?=\S+\n-+\n)|\Z)", re.S | re.M)
 
@@ -71,8 +101,11 @@ def test_public_functions_have_type_hints(path):
 def test_docstring_parameters_are_numpydoc(path):
     tree = ast.parse(path.read_text())
     nodes = [tree, *(n for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.ClassDef)))]
-    bad = {getattr(n, "name", "module"): items for n in nodes
-           if (doc := ast.get_docstring(n)) and (items := _old_style_items(doc))}
+    bad = {
+        getattr(n, "name", "module"): items
+        for n in nodes
+        if (doc := ast.get_docstring(n)) and (items := _old_style_items(doc))
+    }
     assert bad == {}
 
 

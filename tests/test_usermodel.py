@@ -30,10 +30,18 @@ def paper_model(name="paper"):
     return um.RockingModel(
         name,
         coordinates=(um.Coordinate(theta, "rocking", theta_d), um.Coordinate(u, "length", u_d)),
-        bodies=(um.Body(m, u, H),), half_width=B,
-        parameters=(um.Parameter(H, "length"), um.Parameter(B, "length"), um.Parameter(m, "mass"),
-                    um.Parameter(omega_n, "frequency"), um.Parameter(zeta, "dimensionless")),
-        potential=m * omega_n**2 * u**2 / 2, dissipation=m * 2 * zeta * omega_n * u_d**2 / 2)
+        bodies=(um.Body(m, u, H),),
+        half_width=B,
+        parameters=(
+            um.Parameter(H, "length"),
+            um.Parameter(B, "length"),
+            um.Parameter(m, "mass"),
+            um.Parameter(omega_n, "frequency"),
+            um.Parameter(zeta, "dimensionless"),
+        ),
+        potential=m * omega_n**2 * u**2 / 2,
+        dissipation=m * 2 * zeta * omega_n * u_d**2 / 2,
+    )
 
 
 def tmd_model(name="tmd_block", dissipation=None):
@@ -43,11 +51,19 @@ def tmd_model(name="tmd_block", dissipation=None):
         coordinates=(um.Coordinate(theta, "rocking", theta_d), um.Coordinate(v, "length", v_d, "TMD travel")),
         bodies=(um.Body(m_b, 0, h, inertia=m_b * (B**2 + h**2) / 3, name="block"), um.Body(m_d, v, h_d)),
         half_width=B,
-        parameters=(um.Parameter(B, "length"), um.Parameter(h, "length"), um.Parameter(m_b, "mass"),
-                    um.Parameter(m_d, "mass"), um.Parameter(h_d, "length"), um.Parameter(k_d, "stiffness"),
-                    um.Parameter(c_d, "damping")),
-        potential=k_d * v**2 / 2, dissipation=c_d * v_d**2 / 2 if dissipation is None else dissipation,
-        title="a rocking block carrying a tuned mass damper")
+        parameters=(
+            um.Parameter(B, "length"),
+            um.Parameter(h, "length"),
+            um.Parameter(m_b, "mass"),
+            um.Parameter(m_d, "mass"),
+            um.Parameter(h_d, "length"),
+            um.Parameter(k_d, "stiffness"),
+            um.Parameter(c_d, "damping"),
+        ),
+        potential=k_d * v**2 / 2,
+        dissipation=c_d * v_d**2 / 2 if dissipation is None else dissipation,
+        title="a rocking block carrying a tuned mass damper",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -70,9 +86,22 @@ def tmd_structure(model, mass_ratio=0.05, frequency_ratio=1.0, damping_ratio=0.1
 
 # --- The paper's model through the API -------------------------------------------------
 
+
 def _per_unit_mass(expr):
-    return sp.sympify(expr).subs({H: S.H, B: S.B, omega_n: S.omega_n, zeta: S.zeta, u: S.u, u_d: S.u_d,
-                                  S.th_d: S.theta_d, U.GRAVITY: S.g, S.a: S.ug_dd / S.g, m: 1})
+    return sp.sympify(expr).subs(
+        {
+            H: S.H,
+            B: S.B,
+            omega_n: S.omega_n,
+            zeta: S.zeta,
+            u: S.u,
+            u_d: S.u_d,
+            S.th_d: S.theta_d,
+            U.GRAVITY: S.g,
+            S.a: S.ug_dd / S.g,
+            m: 1,
+        }
+    )
 
 
 def _same(a, b):
@@ -115,9 +144,9 @@ def _events(response):
 EXCITATIONS = {
     "wavelet": lambda p: R.MPWavelet(A=0.6, omega=3 * p, gamma=2.0, phi=0.5, t0=4.0),
     "sine": lambda p: R.SinePulse(amplitude=0.2 * 9.81, omega=4 * p),
-    "record": lambda p: R.GroundAcceleration(np.arange(0, 12, 0.01),
-                                             1.8 * np.sin(2.1 * np.arange(0, 12, 0.01)) * np.exp(
-                                                 -0.2 * np.arange(0, 12, 0.01))),
+    "record": lambda p: R.GroundAcceleration(
+        np.arange(0, 12, 0.01), 1.8 * np.sin(2.1 * np.arange(0, 12, 0.01)) * np.exp(-0.2 * np.arange(0, 12, 0.01))
+    ),
 }
 
 
@@ -162,6 +191,7 @@ def test_free_rocking_from_an_initial_state_equals_flexible_structure(paper):
 
 # --- A model the toolkit does not ship: a rocking block with a tuned mass damper ---------
 
+
 @pytest.mark.parametrize("law, restitution", LAWS)
 def test_tmd_block_simulates_and_closes_its_energy_audit(tmd, law, restitution):
     structure = tmd_structure(tmd)
@@ -171,8 +201,9 @@ def test_tmd_block_simulates_and_closes_its_energy_audit(tmd, law, restitution):
     assert response.u.shape == (1, len(response.t))
     assert response.energy_balance_residual < 1e-5
     # the balance itself: E(t) - E(0) = W_ground - D_damping - impact losses, at every output point
-    balance = response.energy - response.energy[0] - (response.ground_work - response.damping_work
-                                                      - response.impact_loss)
+    balance = (
+        response.energy - response.energy[0] - (response.ground_work - response.damping_work - response.impact_loss)
+    )
     assert np.max(np.abs(balance)) < 1e-5 * np.max(np.abs(response.energy))
     assert response.damping_work[-1] > 0
     for event in response.impacts:
@@ -236,15 +267,22 @@ def test_similitude_holds_for_a_user_model(tmd):
         assert large.dimensionless_groups[name] == pytest.approx(value, rel=1e-12)
     runs = []
     for structure in (small, large):
-        excitation = R.MPWavelet(A=1.2 * math.sqrt(3.0) if structure is large else 1.2, omega=4 * structure.p,
-                                 gamma=2.0, phi=0.5, t0=3.0 * small.p / structure.p)
-        runs.append(R.simulate(structure, excitation, t_end=40 / structure.p,
-                               t_eval=np.linspace(0, 40, 401) / structure.p))
+        excitation = R.MPWavelet(
+            A=1.2 * math.sqrt(3.0) if structure is large else 1.2,
+            omega=4 * structure.p,
+            gamma=2.0,
+            phi=0.5,
+            t0=3.0 * small.p / structure.p,
+        )
+        runs.append(
+            R.simulate(structure, excitation, t_end=40 / structure.p, t_eval=np.linspace(0, 40, 401) / structure.p)
+        )
     np.testing.assert_allclose(runs[1].theta, runs[0].theta, atol=1e-9)
     assert runs[1].u_max[0] / large.R == pytest.approx(runs[0].u_max[0] / small.R, rel=1e-8)
 
 
 # --- Generation, compilation and the cache ------------------------------------------------
+
 
 def test_the_compiled_model_is_cached_and_never_reused_after_a_change(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("ROCKING_CACHE", str(tmp_path / "cache"))  # an empty cache: every build shows
@@ -286,6 +324,7 @@ def test_generation_is_deterministic(tmp_path):
 
 # --- Bad input ---------------------------------------------------------------------------
 
+
 def _replace(model, **changes):
     import dataclasses
 
@@ -312,8 +351,11 @@ def test_positions_must_be_in_the_base_frame():
 
 def test_a_coordinate_without_inertia_is_refused():
     w = sp.Symbol("w", real=True)
-    model = _replace(tmd_model(), coordinates=(*tmd_model().coordinates, um.Coordinate(w, "length", sp.Symbol("w_d"))),
-                     potential=k_d * v**2 / 2 + k_d * w**2 / 2)
+    model = _replace(
+        tmd_model(),
+        coordinates=(*tmd_model().coordinates, um.Coordinate(w, "length", sp.Symbol("w_d"))),
+        potential=k_d * v**2 / 2 + k_d * w**2 / 2,
+    )
     with pytest.raises(ValueError, match="singular"):
         um.derive(model)
 
@@ -370,14 +412,23 @@ def two_mass_model():
     h1, h2, m1, m2, k1, k2, c11, c12, c22 = sp.symbols("h1 h2 m1 m2 k1 k2 c11 c12 c22", real=True)
     return um.RockingModel(
         "two_mass",
-        coordinates=(um.Coordinate(theta, "rocking", theta_d), um.Coordinate(u1, "length", u1_d),
-                     um.Coordinate(u2, "length", u2_d)),
-        bodies=(um.Body(m1, u1, h1), um.Body(m2, u2, h2)), half_width=B,
-        parameters=(um.Parameter(B, "length"), *(um.Parameter(x, "length") for x in (h1, h2)),
-                    *(um.Parameter(x, "mass") for x in (m1, m2)), *(um.Parameter(x, "stiffness") for x in (k1, k2)),
-                    *(um.Parameter(x, "damping") for x in (c11, c12, c22))),
-        potential=k1 * u1**2 / 2 + k2 * (u2 - u1)**2 / 2,
-        dissipation=(c11 * u1_d**2 + 2 * c12 * u1_d * u2_d + c22 * u2_d**2) / 2)
+        coordinates=(
+            um.Coordinate(theta, "rocking", theta_d),
+            um.Coordinate(u1, "length", u1_d),
+            um.Coordinate(u2, "length", u2_d),
+        ),
+        bodies=(um.Body(m1, u1, h1), um.Body(m2, u2, h2)),
+        half_width=B,
+        parameters=(
+            um.Parameter(B, "length"),
+            *(um.Parameter(x, "length") for x in (h1, h2)),
+            *(um.Parameter(x, "mass") for x in (m1, m2)),
+            *(um.Parameter(x, "stiffness") for x in (k1, k2)),
+            *(um.Parameter(x, "damping") for x in (c11, c12, c22)),
+        ),
+        potential=k1 * u1**2 / 2 + k2 * (u2 - u1) ** 2 / 2,
+        dissipation=(c11 * u1_d**2 + 2 * c12 * u1_d * u2_d + c22 * u2_d**2) / 2,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -391,8 +442,9 @@ def test_the_two_mass_lagrangian_reproduces_multi_mass_structure(two_mass, law, 
     model = two_mass
     shipped = R.MultiMassStructure(B=1.5, heights=(6.0, 12.0), masses=(2e4, 1e4), stiffnesses=(4e6, 2e6), zeta=0.05)
     C = shipped.damping_matrix
-    user = model.structure(B=1.5, h1=6.0, h2=12.0, m1=2e4, m2=1e4, k1=4e6, k2=2e6, c11=C[0, 0], c12=C[0, 1],
-                           c22=C[1, 1])
+    user = model.structure(
+        B=1.5, h1=6.0, h2=12.0, m1=2e4, m2=1e4, k1=4e6, k2=2e6, c11=C[0, 0], c12=C[0, 1], c22=C[1, 1]
+    )
     assert user.p == pytest.approx(shipped.p, rel=1e-14) and user.R == pytest.approx(shipped.R, rel=1e-14)
     excitation = R.MPWavelet(A=0.8, omega=3 * shipped.p, gamma=2.0, phi=0.5, t0=4.0)
     a = R.simulate(shipped, excitation, impact=R.ImpactLaw(law, restitution))

@@ -36,10 +36,17 @@ from . import layout as L
 def kernel_names(models, excitations=None):
     """Every generated function a set of model tables and the pulses name, in order [str]."""
     excitations = tables.EXCITATIONS if excitations is None else excitations
-    return tuple(dict.fromkeys(
-        [name for spec in models.values()
-         for name in (*spec["kernels"].values(), *spec["impact"].values(), spec["contact_map"]) if name]
-        + [name for pulse in excitations.values() for name in (pulse["kernel"], pulse["support"])]))
+    return tuple(
+        dict.fromkeys(
+            [
+                name
+                for spec in models.values()
+                for name in (*spec["kernels"].values(), *spec["impact"].values(), spec["contact_map"])
+                if name
+            ]
+            + [name for pulse in excitations.values() for name in (pulse["kernel"], pulse["support"])]
+        )
+    )
 
 
 #: The kernels the engine calls, by name: every function a model table or a pulse names.
@@ -92,13 +99,21 @@ def model_table_source(models=None, builders=None):
     entries = []
     for name, spec in models.items():
         nx = len(spec["state"])
-        if nx > L.MAX_NX or len(spec["params"]) > L.MAX_PARAMS or len(spec["energy_terms"]) > L.MAX_ENERGY_TERMS \
-                or max(len(spec["rocking_guards"]), len(spec["contact_guards"])) > L.MAX_GUARDS:
+        if (
+            nx > L.MAX_NX
+            or len(spec["params"]) > L.MAX_PARAMS
+            or len(spec["energy_terms"]) > L.MAX_ENERGY_TERMS
+            or max(len(spec["rocking_guards"]), len(spec["contact_guards"])) > L.MAX_GUARDS
+        ):
             raise RuntimeError(f"model {name!r} is larger than the engine's limits (rocking/_engine/layout.py)")
         roles = dict(spec["kernels"], contact_map=spec["contact_map"])
-        fields = [f".nx = {nx}", f".nq = {nx // 2}", f".n_params = {len(spec['params'])}",
-                  f".theta_index = {-1 if spec['theta_index'] is None else spec['theta_index']}",
-                  f".n_energy_terms = {len(spec['energy_terms'])}"]
+        fields = [
+            f".nx = {nx}",
+            f".nq = {nx // 2}",
+            f".n_params = {len(spec['params'])}",
+            f".theta_index = {-1 if spec['theta_index'] is None else spec['theta_index']}",
+            f".n_energy_terms = {len(spec['energy_terms'])}",
+        ]
         fields += [f".{role} = {roles.get(role) or 'NULL'}" for role in L.KERNEL_ROLES]
         for phase, role in (("rocking", "rocking_guards"), ("contact", "contact_guards")):
             guards = spec[role]
@@ -112,10 +127,11 @@ def model_table_source(models=None, builders=None):
         full = [str(int(law in spec["full_contact_laws"])) for law in L.LAWS]
         fields.append(f".full_contact_law = {{{', '.join(full)}}}")
         entries.append(f"    /* {name} */ {{" + ", ".join(fields) + "}")
-    lines += ['#include "rocking_kernels.h"',
-              "const model_t rk_models[N_MODELS] = {", ",\n".join(entries), "};"]
-    pulses = [f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}}}"
-              for name, p in tables.EXCITATIONS.items()]
+    lines += ['#include "rocking_kernels.h"', "const model_t rk_models[N_MODELS] = {", ",\n".join(entries), "};"]
+    pulses = [
+        f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}}}"
+        for name, p in tables.EXCITATIONS.items()
+    ]
     lines += ["const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE] = {", ",\n".join(pulses), "};", ""]
     return "\n".join(lines)
 
@@ -125,8 +141,10 @@ def _compiler():
     return os.environ.get("CC", "").strip() or "cc"
 
 
-_NO_COMPILER_HELP = ("install a C compiler (Debian/Ubuntu: `apt install gcc`, Fedora: `dnf install gcc`, "
-                     "macOS: `xcode-select --install`, conda: `conda install c-compiler`) or set CC")
+_NO_COMPILER_HELP = (
+    "install a C compiler (Debian/Ubuntu: `apt install gcc`, Fedora: `dnf install gcc`, "
+    "macOS: `xcode-select --install`, conda: `conda install c-compiler`) or set CC"
+)
 
 
 class EngineError(RuntimeError):
@@ -137,11 +155,13 @@ def _compiler_version(cc):
     """The first line of ``cc --version`` [str]; EngineError when there is no working compiler.
     Run only when building: a verified build records it (compiler.txt in its folder)."""
     try:
-        out = subprocess.run([*shlex.split(cc), "--version"], capture_output=True, text=True, check=True,
-                             timeout=60).stdout
+        out = subprocess.run(
+            [*shlex.split(cc), "--version"], capture_output=True, text=True, check=True, timeout=60
+        ).stdout
     except (OSError, ValueError, subprocess.SubprocessError) as exc:  # ValueError: CC that shlex cannot split
-        raise EngineError(f"no working C compiler ({cc!r}) to build the engine on first use: "
-                          f"{_NO_COMPILER_HELP}") from exc
+        raise EngineError(
+            f"no working C compiler ({cc!r}) to build the engine on first use: {_NO_COMPILER_HELP}"
+        ) from exc
     return (out.strip().splitlines() or [cc])[0]
 
 
@@ -237,16 +257,18 @@ def _build(directory, engine_source, kernels_c, kernels_h):
         return found
     cc = _compiler()
     version = _compiler_version(cc)
-    print(f"rocking: compiling the engine with {cc} (first run, or the sources changed); "
-          f"this takes a few seconds and is cached in {directory.parent}", file=sys.stderr)
+    print(
+        f"rocking: compiling the engine with {cc} (first run, or the sources changed); "
+        f"this takes a few seconds and is cached in {directory.parent}",
+        file=sys.stderr,
+    )
     with tempfile.TemporaryDirectory(dir=directory, prefix=".build-") as tmp:
         tmp = Path(tmp)
         sources = {"engine.c": engine_source, "rocking_kernels.c": kernels_c, "rocking_kernels.h": kernels_h}
         for name, text in sources.items():
             (tmp / name).write_text(text)
         out = tmp / _LIBRARY
-        cmd = [*shlex.split(cc), *_FLAGS, "-o", str(out), str(tmp / "engine.c"), str(tmp / "rocking_kernels.c"),
-               "-lm"]
+        cmd = [*shlex.split(cc), *_FLAGS, "-o", str(out), str(tmp / "engine.c"), str(tmp / "rocking_kernels.c"), "-lm"]
         try:
             proc = subprocess.run(cmd, capture_output=True, text=True)
         except OSError as exc:
@@ -263,8 +285,10 @@ def _build(directory, engine_source, kernels_c, kernels_h):
         atomic_write(directory / _MANIFEST, f"{digest}  {_LIBRARY}\n".encode())
     found = _verified(directory)
     if found is None:
-        raise EngineError(f"the engine built in {directory} does not match its digest (another process "
-                          "is writing there, or the disk is failing); run again")
+        raise EngineError(
+            f"the engine built in {directory} does not match its digest (another process "
+            "is writing there, or the disk is failing); run again"
+        )
     return found
 
 
@@ -277,9 +301,11 @@ def _library_dir(key):
     fallback = Path(tempfile.mkdtemp(prefix="rocking-engine-")) / key
     fallback.mkdir()
     atexit.register(shutil.rmtree, fallback.parent, ignore_errors=True)  # a loaded library may go
-    print(f"rocking: the cache folder {cache_root()} cannot be written; building the engine in "
-          f"{fallback.parent} for this run (set ROCKING_CACHE to a writable folder to keep it)",
-          file=sys.stderr)
+    print(
+        f"rocking: the cache folder {cache_root()} cannot be written; building the engine in "
+        f"{fallback.parent} for this run (set ROCKING_CACHE to a writable folder to keep it)",
+        file=sys.stderr,
+    )
     return fallback
 
 
@@ -289,13 +315,14 @@ def _open(directory, path):
     try:
         lib = ctypes.CDLL(str(path))
     except OSError as exc:  # verified bytes that still do not load: another platform's build
-        raise EngineError(f"cannot load the compiled engine {path} ({exc}); remove it with "
-                          "`rocking cache clear --engine --yes` and run again") from None
+        raise EngineError(
+            f"cannot load the compiled engine {path} ({exc}); remove it with "
+            "`rocking cache clear --engine --yes` and run again"
+        ) from None
     dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
     lp = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
     lib.rk_simulate.restype = ctypes.c_int
-    lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, dp, dp,
-                                ctypes.c_long, dp]
+    lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, dp, dp, ctypes.c_long, dp]
     lib.rk_simulate_batch.restype = ctypes.c_int
     lib.rk_simulate_batch.argtypes = [ctypes.c_long, dp, lp, dp, ctypes.c_long, dp, ctypes.c_long, dp]
     # the compiler that made this build (recorded, not run) is part of the code version
@@ -368,10 +395,10 @@ class RawRun:
     """What one engine call returns (dimensionless; layouts in rocking._engine.layout)."""
 
     status: int
-    summary: np.ndarray     # SUM layout
-    y: np.ndarray           # (n_filled, nx): the model's state on the output grid
-    aux: np.ndarray         # (n_filled, AUX.n)
-    events: np.ndarray      # (n_events, EV.n)
+    summary: np.ndarray  # SUM layout
+    y: np.ndarray  # (n_filled, nx): the model's state on the output grid
+    aux: np.ndarray  # (n_filled, AUX.n)
+    events: np.ndarray  # (n_events, EV.n)
     n_events_total: int
 
 
@@ -405,8 +432,9 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None)
         out_aux = np.empty((n_out, L.AUX.n))
         ev = np.empty((event_capacity, L.EV.n))
         summary = np.empty(L.SUM.n)
-        status = lib.rk_simulate(cfg, icfg, exc_params, table, n_table, out_tau, n_out, out_y, out_aux, ev,
-                                 event_capacity, summary)
+        status = lib.rk_simulate(
+            cfg, icfg, exc_params, table, n_table, out_tau, n_out, out_y, out_aux, ev, event_capacity, summary
+        )
         n_ev = int(summary[L.SUM["N_EVENTS"]])
         if n_ev <= event_capacity:
             break

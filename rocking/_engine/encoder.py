@@ -27,8 +27,7 @@ from . import layout as L
 #: models a sweep names in place of omega_n/p), and the model table each runs on. A RigidBlock
 #: of kind "point-mass" is the model "rigid", of kind "rectangular" the model "rigid-block"; a
 #: MultiMassStructure is the model "multi-mass" (one table per number of masses).
-MODEL_TABLES = {"flexible": "flexible", "rigid": "point_mass", "rigid-block": "rectangular_block",
-                "linear": "linear"}
+MODEL_TABLES = {"flexible": "flexible", "rigid": "point_mass", "rigid-block": "rectangular_block", "linear": "linear"}
 MODEL_NAMES = {table: name for name, table in MODEL_TABLES.items()}
 # a MultiMassStructure of n masses runs on the table multi_mass_<n>; all are the model "multi-mass"
 MODEL_NAMES.update({table: "multi-mass" for table in tables.MODELS if table.startswith("multi_mass_")})
@@ -49,11 +48,15 @@ ENERGY_RESIDUAL_WARNING = 1e-3
 
 
 def _real(value):
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) \
+    return (
+        isinstance(value, (int, float, np.integer, np.floating))
+        and not isinstance(value, bool)
         and math.isfinite(value)
+    )
 
 
 # --- Structures and excitations in the tables' terms --------------------------------
+
 
 @dataclass(frozen=True)
 class ModelTerms:
@@ -103,20 +106,29 @@ def model_terms(structure):
         return structure.model_terms()
     if isinstance(structure, MultiMassStructure):
         # energies of the multi-mass tables are over M R^2 p^2 (derive/multimass.py)
-        return ModelTerms(structure.model_name, structure.model_params(), structure.p, structure.R,
-                          structure.R**2 * structure.p**2 if structure.n_masses > 1 else None)
+        return ModelTerms(
+            structure.model_name,
+            structure.model_params(),
+            structure.p,
+            structure.R,
+            structure.R**2 * structure.p**2 if structure.n_masses > 1 else None,
+        )
 
     if isinstance(structure, FlexibleStructure):
-        return ModelTerms("flexible", (structure.alpha, structure.omega_n_over_p, structure.zeta),
-                          structure.p, structure.R0)
+        return ModelTerms(
+            "flexible", (structure.alpha, structure.omega_n_over_p, structure.zeta), structure.p, structure.R0
+        )
     if isinstance(structure, RigidBlock):
         model = MODEL_TABLES["rigid" if structure.kind == "point-mass" else "rigid-block"]
         return ModelTerms(model, (structure.alpha,), structure.p, structure.R)
     if isinstance(structure, LinearOscillator):
-        return ModelTerms("linear", (structure.omega_n / structure.p, structure.zeta), structure.p,
-                          structure.g / structure.p**2)
-    raise ValueError(f"structure must be a FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure, "
-                     f"got {type(structure).__name__}")
+        return ModelTerms(
+            "linear", (structure.omega_n / structure.p, structure.zeta), structure.p, structure.g / structure.p**2
+        )
+    raise ValueError(
+        f"structure must be a FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure, "
+        f"got {type(structure).__name__}"
+    )
 
 
 @dataclass(frozen=True)
@@ -139,11 +151,14 @@ def excitation_terms(excitation, p, g):
     if excitation is None:
         return None
     if isinstance(excitation, E.GroundAcceleration):
-        return ExcitationTerms("table", table=excitation.a / g, table_tau0=p * excitation.t[0],
-                               table_dtau=p * excitation.dt)
+        return ExcitationTerms(
+            "table", table=excitation.a / g, table_tau0=p * excitation.t[0], table_dtau=p * excitation.dt
+        )
     if isinstance(excitation, E.MPWavelet):
-        return ExcitationTerms("mp_wavelet", (excitation.A * p / g, excitation.omega / p, excitation.gamma,
-                                              excitation.phi, p * excitation.t0))
+        return ExcitationTerms(
+            "mp_wavelet",
+            (excitation.A * p / g, excitation.omega / p, excitation.gamma, excitation.phi, p * excitation.t0),
+        )
     if isinstance(excitation, E.SinePulse):
         return ExcitationTerms("sine_pulse", (excitation.amplitude / g, excitation.omega / p))
     if isinstance(excitation, E.CosinePulse):
@@ -182,8 +197,7 @@ def energy_residual(summaries, alpha=None):
             scale = max(scale, float(1.0 - np.cos(alpha)))
         return np.array([float(summaries[S["RESIDUAL_MAX"]]) / scale if scale > 0 else 0.0])
     s = np.atleast_2d(summaries)
-    scale = np.max(np.abs(s[:, [S[k] for k in _RESIDUAL_SCALE_FIELDS]]),
-                   axis=1)
+    scale = np.max(np.abs(s[:, [S[k] for k in _RESIDUAL_SCALE_FIELDS]]), axis=1)
     if alpha is not None:
         scale = np.maximum(scale, 1.0 - np.cos(alpha))
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -262,6 +276,7 @@ def _check_parameters(names, values, what):
 
 # --- The engine's arrays -------------------------------------------------------------
 
+
 @dataclass
 class Encoded:
     """The engine's arrays for n cases: cfg (n, CFG.n), icfg (n, ICFG.n), exc (n, k) and the
@@ -279,8 +294,23 @@ def _rows(array, n):
     return array if array.shape[0] == n else np.broadcast_to(array, (n, array.shape[1]))
 
 
-def encode(model, params, impact, excitation, exc_params, tau_end, options, *,
-           x0=None, phase0=0, table=None, table_tau0=0.0, table_dtau=1.0, free_tau=None, model_table=None):
+def encode(
+    model,
+    params,
+    impact,
+    excitation,
+    exc_params,
+    tau_end,
+    options,
+    *,
+    x0=None,
+    phase0=0,
+    table=None,
+    table_tau0=0.0,
+    table_dtau=1.0,
+    free_tau=None,
+    model_table=None,
+):
     """Lay n cases of one model under one kind of excitation into the engine's arrays.
 
     model : a model table name; params (n, k) or (k,): its dimensionless parameters;
@@ -300,8 +330,9 @@ def encode(model, params, impact, excitation, exc_params, tau_end, options, *,
     params = np.atleast_2d(np.asarray(params, dtype=float))
     if params.shape[1] != len(spec["params"]):
         raise ValueError(f"model {model!r} takes parameters {spec['params']}, got {params.shape[1]}")
-    exc_params = np.atleast_2d(np.asarray(exc_params if exc_params is not None and len(exc_params) else [0.0],
-                                          dtype=float))
+    exc_params = np.atleast_2d(
+        np.asarray(exc_params if exc_params is not None and len(exc_params) else [0.0], dtype=float)
+    )
     n = max(len(params), len(exc_params), np.size(tau_end) if tau_end is not None else 1)
     params = _rows(params, n)
     exc_params = _rows(exc_params, n)
@@ -316,8 +347,9 @@ def encode(model, params, impact, excitation, exc_params, tau_end, options, *,
         excitation_end, h_max = support[:, 1], pulse_h_max(excitation, exc_params)
         # a pulse the run would cut (round-off of a start at 0 aside) is refused, not cut
         if np.any(support[:, 0] < -1e-9 * np.maximum(1.0, np.abs(support[:, 1]))):
-            raise ValueError(f"pulse {excitation!r} starts before t = 0 (at tau = {support[:, 0].min():.6g}); "
-                             "start it at or after 0")
+            raise ValueError(
+                f"pulse {excitation!r} starts before t = 0 (at tau = {support[:, 0].min():.6g}); start it at or after 0"
+            )
     elif excitation == "table":
         if table is None or len(table) < 2 or not np.all(np.isfinite(table)):
             raise ValueError("a record table needs at least two finite samples")
@@ -335,8 +367,9 @@ def encode(model, params, impact, excitation, exc_params, tau_end, options, *,
     if not np.all(np.isfinite(tau_end) & (tau_end > 0)):
         raise ValueError("the end time must be finite and > 0")
     if np.any(tau_end > MAX_TAU_END):
-        raise ValueError(f"the run is too long: p t_end = {tau_end.max():.3g} > {MAX_TAU_END:.0e}; "
-                         "shorten t_end (or the excitation)")
+        raise ValueError(
+            f"the run is too long: p t_end = {tau_end.max():.3g} > {MAX_TAU_END:.0e}; shorten t_end (or the excitation)"
+        )
 
     nx = len(spec["state"])
     if x0 is None:
@@ -348,26 +381,41 @@ def encode(model, params, impact, excitation, exc_params, tau_end, options, *,
     C, I = L.CFG, L.ICFG
     # what every case shares, written once as a row and copied to all (cheap for one case)
     shared = np.zeros(C.n)
-    for name, value in (("RESTITUTION", impact.coefficient),
-                        ("OVERTURN_ANGLE", options.overturn_angle), ("RETURN_RATIO", options.return_ratio),
-                        ("CLEARANCE_RATIO", options.clearance_ratio), ("RTOL", options.rtol),
-                        ("ATOL", options.atol), ("H_MAX_FREE", H_MAX_CAP), ("TABLE_TAU0", table_tau0),
-                        ("TABLE_DTAU", table_dtau), ("ZENO_DTAU", ZENO_DTAU)):
+    for name, value in (
+        ("RESTITUTION", impact.coefficient),
+        ("OVERTURN_ANGLE", options.overturn_angle),
+        ("RETURN_RATIO", options.return_ratio),
+        ("CLEARANCE_RATIO", options.clearance_ratio),
+        ("RTOL", options.rtol),
+        ("ATOL", options.atol),
+        ("H_MAX_FREE", H_MAX_CAP),
+        ("TABLE_TAU0", table_tau0),
+        ("TABLE_DTAU", table_dtau),
+        ("ZENO_DTAU", ZENO_DTAU),
+    ):
         shared[C[name]] = value
     cfg = np.tile(shared, (n, 1))
     cfg[:, C["H_MAX"]] = np.minimum(h_max, H_MAX_CAP)
     cfg[:, C["TAU_END"]] = tau_end
-    cfg[:, C["PARAMS"]:C["PARAMS"] + params.shape[1]] = params
-    cfg[:, C["X0"]:C["X0"] + nx] = x0
+    cfg[:, C["PARAMS"] : C["PARAMS"] + params.shape[1]] = params
+    cfg[:, C["X0"] : C["X0"] + nx] = x0
     icfg_row = np.zeros(I.n, dtype=np.int64)
-    for name, value in (("MODEL", L.MODELS[model] if model_table is None else 0), ("LAW", L.LAWS[impact.name]),
-                        ("EXCITATION", L.EXCITATIONS[excitation]), ("PHASE0", phase0),
-                        ("MAX_STEPS", options.max_steps)):
+    for name, value in (
+        ("MODEL", L.MODELS[model] if model_table is None else 0),
+        ("LAW", L.LAWS[impact.name]),
+        ("EXCITATION", L.EXCITATIONS[excitation]),
+        ("PHASE0", phase0),
+        ("MAX_STEPS", options.max_steps),
+    ):
         icfg_row[I[name]] = value
     icfg = np.tile(icfg_row, (n, 1))
-    return Encoded(cfg, icfg, np.ascontiguousarray(exc_params),
-                   np.asarray(table if table is not None else np.zeros(0), dtype=float),
-                   np.asarray(excitation_end, dtype=float))
+    return Encoded(
+        cfg,
+        icfg,
+        np.ascontiguousarray(exc_params),
+        np.asarray(table if table is not None else np.zeros(0), dtype=float),
+        np.asarray(excitation_end, dtype=float),
+    )
 
 
 def tighter(cfg, factor=10.0):

@@ -54,16 +54,18 @@ def _layout(prefix, *fields):
 #: The double configuration of one simulation.
 CFG = _layout(
     "CFG",
-    "RESTITUTION",       # r of the `restitution` law [-]
-    "OVERTURN_ANGLE",    # |theta| at which the run ends, overturned [rad]
-    "RETURN_RATIO",      # back to full contact when the reachable amplitude is below this x alpha [-]
-    "CLEARANCE_RATIO",   # the model ends when the mass comes this close (x B) to the pivot's vertical [-]
-    "RTOL", "ATOL",
-    "H_MAX",             # the longest step while the excitation acts [-]
-    "H_MAX_FREE",        # the longest step once a pulse has ended [-]
+    "RESTITUTION",  # r of the `restitution` law [-]
+    "OVERTURN_ANGLE",  # |theta| at which the run ends, overturned [rad]
+    "RETURN_RATIO",  # back to full contact when the reachable amplitude is below this x alpha [-]
+    "CLEARANCE_RATIO",  # the model ends when the mass comes this close (x B) to the pivot's vertical [-]
+    "RTOL",
+    "ATOL",
+    "H_MAX",  # the longest step while the excitation acts [-]
+    "H_MAX_FREE",  # the longest step once a pulse has ended [-]
     "TAU_END",
-    "TABLE_TAU0", "TABLE_DTAU",  # the first sample of a record and its interval [-]
-    "ZENO_DTAU",         # impacts closer than this in tau end the rocking [-]
+    "TABLE_TAU0",
+    "TABLE_DTAU",  # the first sample of a record and its interval [-]
+    "ZENO_DTAU",  # impacts closer than this in tau end the rocking [-]
     ("PARAMS", MAX_PARAMS),
     ("X0", MAX_NX),
 )
@@ -72,15 +74,48 @@ ICFG = _layout("ICFG", "MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS")
 #: Per output point, beside the state.
 AUX = _layout("AUX", "PHASE", "GROUND_ACC", "ENERGY", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS")
 #: One event row.
-EV = _layout("EV", "KIND", "TAU", "PHASE_BEFORE", "PHASE_AFTER", ("X_BEFORE", MAX_NX), ("X_AFTER", MAX_NX),
-             "ENERGY_BEFORE", "ENERGY_AFTER", "ANG_MOM_BEFORE", "ANG_MOM_AFTER", "FLAGS")
+EV = _layout(
+    "EV",
+    "KIND",
+    "TAU",
+    "PHASE_BEFORE",
+    "PHASE_AFTER",
+    ("X_BEFORE", MAX_NX),
+    ("X_AFTER", MAX_NX),
+    "ENERGY_BEFORE",
+    "ENERGY_AFTER",
+    "ANG_MOM_BEFORE",
+    "ANG_MOM_AFTER",
+    "FLAGS",
+)
 #: The summary of one simulation.
 SUM = _layout(
-    "SUM", "STATUS", "TAU_FINAL", "THETA_MAX", "TAU_THETA_MAX", "OVERTURNED", "TAU_OVERTURN",
-    "N_IMPACTS", "N_UPLIFTS", "N_RETURNS", "N_STEPS", "N_REJECTED", "N_ENERGY_GAIN",
-    "ENERGY_INITIAL", "ENERGY_REST", "ENERGY_MAX", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS",
-    "RESIDUAL_MAX", "N_EVENTS", "N_FILLED", "PHASE_FINAL",
-    ("COORD_ABS_MAX", MAX_NX // 2), ("TAU_COORD_ABS_MAX", MAX_NX // 2), ("X_FINAL", MAX_NX),
+    "SUM",
+    "STATUS",
+    "TAU_FINAL",
+    "THETA_MAX",
+    "TAU_THETA_MAX",
+    "OVERTURNED",
+    "TAU_OVERTURN",
+    "N_IMPACTS",
+    "N_UPLIFTS",
+    "N_RETURNS",
+    "N_STEPS",
+    "N_REJECTED",
+    "N_ENERGY_GAIN",
+    "ENERGY_INITIAL",
+    "ENERGY_REST",
+    "ENERGY_MAX",
+    "GROUND_WORK",
+    "DAMPING_WORK",
+    "IMPACT_LOSS",
+    "RESIDUAL_MAX",
+    "N_EVENTS",
+    "N_FILLED",
+    "PHASE_FINAL",
+    ("COORD_ABS_MAX", MAX_NX // 2),
+    ("TAU_COORD_ABS_MAX", MAX_NX // 2),
+    ("X_FINAL", MAX_NX),
 )
 
 #: Event kinds (an impact that lands in full contact is an impact; its flags say why).
@@ -90,11 +125,24 @@ FLAGS = {"INADMISSIBLE": 1, "RETURN": 2, "ZENO": 4, "ENERGY_GAIN": 8}
 #: Guard kinds of the model tables (derive.model.GUARD_KINDS says what each does).
 GUARD_KINDS = {"uplift": 1, "impact": 2, "overturn": 3, "peak": 4, "clearance": 5}
 #: Status of a run: 0 is success.
-STATUS = {0: "ok", -1: "maximum number of steps reached", -2: "step size underflow",
-          -3: "non-finite state", -4: "the mass reached the vertical through the pivot (|u| -> B)",
-          -5: "transitions did not settle at one instant", -6: "bad input"}
-STATUS_CODES = {"OK": 0, "MAX_STEPS": -1, "STEP_UNDERFLOW": -2, "NONFINITE": -3, "SINGULAR": -4,
-                "CHAIN": -5, "BAD_INPUT": -6}
+STATUS = {
+    0: "ok",
+    -1: "maximum number of steps reached",
+    -2: "step size underflow",
+    -3: "non-finite state",
+    -4: "the mass reached the vertical through the pivot (|u| -> B)",
+    -5: "transitions did not settle at one instant",
+    -6: "bad input",
+}
+STATUS_CODES = {
+    "OK": 0,
+    "MAX_STEPS": -1,
+    "STEP_UNDERFLOW": -2,
+    "NONFINITE": -3,
+    "SINGULAR": -4,
+    "CHAIN": -5,
+    "BAD_INPUT": -6,
+}
 
 #: The models, laws and excitations, each numbered in the order of its table.
 MODELS = {name: i for i, name in enumerate(_tables.MODELS)}
@@ -102,9 +150,19 @@ LAWS = {name: i for i, name in enumerate(_tables.LAWS)}
 EXCITATIONS = {"none": 0, "table": 1, **{name: 2 + i for i, name in enumerate(_tables.EXCITATIONS)}}
 
 #: The roles of a model's kernels, in the order of the C struct's members.
-KERNEL_ROLES = ("rocking_rhs", "contact_rhs", "rocking_energy", "contact_energy", "rest_energy",
-                "rocking_guards", "contact_guards", "admissibility", "return_estimate",
-                "angular_momentum", "contact_map")
+KERNEL_ROLES = (
+    "rocking_rhs",
+    "contact_rhs",
+    "rocking_energy",
+    "contact_energy",
+    "rest_energy",
+    "rocking_guards",
+    "contact_guards",
+    "admissibility",
+    "return_estimate",
+    "angular_momentum",
+    "contact_map",
+)
 
 
 def _enum(layout):

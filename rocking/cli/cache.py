@@ -67,8 +67,9 @@ def _clear(args):
     n_files, n_bytes = sum(e["files"] for e in chosen), sum(e["bytes"] for e in chosen)
     what = " and ".join(CACHE_KINDS[k] for k in kinds)
     if not args.yes:
-        raise ValueError(f"this would delete the {what} under {info['root']} ({n_files} files, "
-                         f"{_size(n_bytes)}); add --yes to do it")
+        raise ValueError(
+            f"this would delete the {what} under {info['root']} ({n_files} files, {_size(n_bytes)}); add --yes to do it"
+        )
     n_files, n_bytes = clear_cache(kinds)
     print(f"deleted the {what} under {info['root']}: {n_files} files, {_size(n_bytes)}")
     return 0

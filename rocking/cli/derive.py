@@ -19,11 +19,13 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         The sub-command action of the main parser (``parser.add_subparsers()``).
     """
     p = subparsers.add_parser("derive", help="regenerate generated/ from the symbolic derivation")
-    p.add_argument("--check", action="store_true",
-                   help="regenerate into a temporary place and exit 1 naming each stale file")
+    p.add_argument(
+        "--check", action="store_true", help="regenerate into a temporary place and exit 1 naming each stale file"
+    )
     p.add_argument("--latex", metavar="DIR", help="also write the equations as LaTeX into DIR")
-    p.add_argument("--out", metavar="DIR",
-                   help="directory of the generated package (default: the installed rocking.generated)")
+    p.add_argument(
+        "--out", metavar="DIR", help="directory of the generated package (default: the installed rocking.generated)"
+    )
     p.set_defaults(func=cmd_derive)
 
 

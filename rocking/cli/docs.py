@@ -10,15 +10,16 @@ __all__ = ["reference_markdown", "commands"]
 
 def _subcommands(parser):
     """(name, parser, help) of each sub-command of ``parser``, in the order they were added."""
-    for action in parser._actions:                       # argparse keeps no public list of them
+    for action in parser._actions:  # argparse keeps no public list of them
         if isinstance(action, argparse._SubParsersAction):
             helps = {a.dest: a.help for a in action._choices_actions}
             for name, sub in action.choices.items():
                 yield name, sub, helps.get(name, "")
 
 
-def commands(parser: argparse.ArgumentParser | None = None,
-             prefix: str = "rocking") -> list[tuple[str, argparse.ArgumentParser, str]]:
+def commands(
+    parser: argparse.ArgumentParser | None = None, prefix: str = "rocking"
+) -> list[tuple[str, argparse.ArgumentParser, str]]:
     """Every command as (full name, parser, one-line help), sub-commands after their parent.
 
     Parameters
@@ -88,7 +89,7 @@ def reference_markdown(parser: argparse.ArgumentParser | None = None) -> str:
     from .main import build_parser
 
     previous = os.environ.get("COLUMNS")
-    os.environ["COLUMNS"] = "88"                          # usage lines wrapped alike on every machine
+    os.environ["COLUMNS"] = "88"  # usage lines wrapped alike on every machine
     try:
         return _reference(parser or build_parser())
     finally:
@@ -99,15 +100,33 @@ def reference_markdown(parser: argparse.ArgumentParser | None = None) -> str:
 
 
 def _reference(parser):
-    lines = [("Every command prints a one-line message and exits with status 2 on bad input. "
-             "`--json` objects carry `rocking_version`, `inputs` and `units`. Figures are written "
-             "in the format of their suffix (.png, or .pdf and .svg for vector figures); `--dpi` sets "
-             "the resolution of PNG files."), "",
-             "## rocking", "", "```text", parser.format_usage().strip(), "```", ""]
+    lines = [
+        (
+            "Every command prints a one-line message and exits with status 2 on bad input. "
+            "`--json` objects carry `rocking_version`, `inputs` and `units`. Figures are written "
+            "in the format of their suffix (.png, or .pdf and .svg for vector figures); `--dpi` sets "
+            "the resolution of PNG files."
+        ),
+        "",
+        "## rocking",
+        "",
+        "```text",
+        parser.format_usage().strip(),
+        "```",
+        "",
+    ]
     lines += ["| argument | meaning |", "| --- | --- |", *_option_rows(parser), ""]
     for full, sub, help_text in commands(parser):
-        lines += [f"## {full}", "", _escape(help_text[:1].upper() + help_text[1:]) + ".", "",
-                  "```text", sub.format_usage().strip(), "```", ""]
+        lines += [
+            f"## {full}",
+            "",
+            _escape(help_text[:1].upper() + help_text[1:]) + ".",
+            "",
+            "```text",
+            sub.format_usage().strip(),
+            "```",
+            "",
+        ]
         rows = _option_rows(sub)
         if rows:
             lines += ["| argument | meaning |", "| --- | --- |", *rows, ""]

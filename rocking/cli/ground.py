@@ -36,27 +36,36 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     records = subparsers.add_parser("records", help="the FEMA P695 ground-motion records available")
     records_sub = records.add_subparsers(dest="records_command", metavar="{list}", required=True)
     listing = records_sub.add_parser("list", help="list the records: address, event, station, component, PGA, PGV")
-    listing.add_argument("--set", choices=("farfield", "nearfield_pulse", "nearfield_no_pulse"),
-                         help="only this record set")
-    listing.add_argument("--json", action="store_true",
-                         help="print one JSON object: the rows under 'records', with version, inputs and units")
+    listing.add_argument(
+        "--set", choices=("farfield", "nearfield_pulse", "nearfield_no_pulse"), help="only this record set"
+    )
+    listing.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object: the rows under 'records', with version, inputs and units",
+    )
     listing.set_defaults(func=_records_list)
 
     ims = subparsers.add_parser("ims", help="intensity measures of a record (the paper's Table 2)")
     ims.add_argument("record", metavar="RECORD", help=RECORD_HELP)
     ims.add_argument("--json", action="store_true", help="print one JSON object (with version, inputs and units)")
     add_record_options(ims)
-    ims.add_argument("--tp-method", choices=("robust", "half-cycle"), default="robust",
-                     help="T_p's rule: robust (default; the half cycle ends where the pulse does) or "
-                          "half-cycle (zero crossing to zero crossing); see docs/intensity-measures.md")
+    ims.add_argument(
+        "--tp-method",
+        choices=("robust", "half-cycle"),
+        default="robust",
+        help="T_p's rule: robust (default; the half cycle ends where the pulse does) or "
+        "half-cycle (zero crossing to zero crossing); see docs/intensity-measures.md",
+    )
     ims.set_defaults(func=_ims)
 
     fit = subparsers.add_parser("fit", help="fit the M&P wavelet to a record's velocity pulse (Sect. 3.2.2)")
     fit.add_argument("record", metavar="RECORD", help=RECORD_HELP)
     fit.add_argument("--json", action="store_true", help="print one JSON object")
     fit.add_argument("--plot", metavar="FILE", help="draw the paper's Fig. 4 panel to FILE (e.g. fit.png)")
-    fit.add_argument("--pulses", type=int, choices=(1, 2), default=1,
-                     help="also fit a second pulse to the residual (2)")
+    fit.add_argument(
+        "--pulses", type=int, choices=(1, 2), default=1, help="also fit a second pulse to the residual (2)"
+    )
     add_figure_options(fit)
     add_record_options(fit)
     fit.set_defaults(func=_fit)
@@ -64,25 +73,37 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
 
 def _records_list(args):
     from ..records import list_records
+
     rows = list_records(args.set)
     if args.json:
         print(json.dumps(envelope({"records": list(rows)}, {"set": args.set or "all"}), indent=1))
         return 0
-    print(f"{'address':28s} {'event':24s} {'year':>4s} {'station':26s} {'component':17s} "
-          f"{'PGA [g]':>7s} {'PGV [m/s]':>9s}")
+    print(
+        f"{'address':28s} {'event':24s} {'year':>4s} {'station':26s} {'component':17s} "
+        f"{'PGA [g]':>7s} {'PGV [m/s]':>9s}"
+    )
     for r in rows:
-        print(f"{r['address']:28s} {r['event'][:24]:24s} {r['year']:4d} {r['station'][:26]:26s} "
-              f"{r['component'] + ' ' + r['orientation']:17s} {r['pga_g']:7.3f} {r['pgv']:9.3f}")
+        print(
+            f"{r['address']:28s} {r['event'][:24]:24s} {r['year']:4d} {r['station'][:26]:26s} "
+            f"{r['component'] + ' ' + r['orientation']:17s} {r['pga_g']:7.3f} {r['pgv']:9.3f}"
+        )
     return 0
 
 
 def _ims(args):
     from ..intensity import intensity_measures
+
     record = record_from_args(args.record, args)
     values = intensity_measures(record, tp_method=args.tp_method)
     if args.json:
-        print(json.dumps(envelope({"record": args.record, "name": record.name, **values.as_dict()},
-                                  record_inputs(args.record, args, record))))
+        print(
+            json.dumps(
+                envelope(
+                    {"record": args.record, "name": record.name, **values.as_dict()},
+                    record_inputs(args.record, args, record),
+                )
+            )
+        )
         return 0
     print(record.name)
     for key, value in values.items():
@@ -92,11 +113,13 @@ def _ims(args):
 
 def _fit(args):
     from ..fitting import fit_wavelet
+
     check_plot_file(args.plot)
     record = record_from_args(args.record, args)
     fit = fit_wavelet(record, n_pulses=args.pulses)
     if args.plot:
         from ..plots.ground import plot_wavelet_fit
+
         with figure_dpi(args):
             plot_wavelet_fit(record, fit, args.plot)
     if args.json:
@@ -107,10 +130,14 @@ def _fit(args):
     for label, f in (("pulse", fit), ("second pulse", fit.second)):
         if f is None:
             continue
-        print(f"  {label}: A = {f.A:.4f} m/s, omega = {f.omega:.4f} rad/s (T = {f.period:.3f} s), "
-              f"gamma = {f.gamma:.3f}, phi = {f.phi:.4f} rad ({f.phi / math.pi:.3f} pi), t0 = {f.t0:.3f} s")
-        print(f"    window [{f.window[0]:.3f}, {f.window[1]:.3f}] s, Ep = {f.Ep:.3f}, Eth = {f.Eth:.3f}, "
-              f"bin {f.bin or 'outside'}, good fit (Ep < 0.15 and Eth > 0.6): {'yes' if f.good_fit else 'no'}")
+        print(
+            f"  {label}: A = {f.A:.4f} m/s, omega = {f.omega:.4f} rad/s (T = {f.period:.3f} s), "
+            f"gamma = {f.gamma:.3f}, phi = {f.phi:.4f} rad ({f.phi / math.pi:.3f} pi), t0 = {f.t0:.3f} s"
+        )
+        print(
+            f"    window [{f.window[0]:.3f}, {f.window[1]:.3f}] s, Ep = {f.Ep:.3f}, Eth = {f.Eth:.3f}, "
+            f"bin {f.bin or 'outside'}, good fit (Ep < 0.15 and Eth > 0.6): {'yes' if f.good_fit else 'no'}"
+        )
     if args.plot:
         print(f"  figure: {args.plot}")
     return 0

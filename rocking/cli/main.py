@@ -34,8 +34,8 @@ def build_parser() -> argparse.ArgumentParser:
     from .. import __version__
 
     parser = _Parser(
-        prog="rocking",
-        description="Rocking response of large flexible structures (Acikgoz & DeJong 2014).")
+        prog="rocking", description="Rocking response of large flexible structures (Acikgoz & DeJong 2014)."
+    )
     parser.add_argument("--version", action="version", version=f"rocking {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for family in COMMAND_FAMILIES:
@@ -93,7 +93,8 @@ def main(argv: list[str] | None = None) -> int:
     with warnings.catch_warnings():
         # a warning (e.g. failed cases of a sweep) is one line too, without the source line
         warnings.showwarning = lambda message, *rest, **kw: print(
-            f"rocking {args.command}: warning: {_one_line(message)}", file=sys.stderr)
+            f"rocking {args.command}: warning: {_one_line(message)}", file=sys.stderr
+        )
         return _run(args)
 
 
@@ -112,8 +113,7 @@ def _run(args):
         print(f"rocking {args.command}: failed: {_one_line(exc)}", file=sys.stderr)
         return 1
     except MemoryError:
-        print(f"rocking {args.command}: failed: out of memory; use smaller grids or a shorter run",
-              file=sys.stderr)
+        print(f"rocking {args.command}: failed: out of memory; use smaller grids or a shorter run", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print(f"rocking {args.command}: interrupted", file=sys.stderr)

@@ -65,17 +65,25 @@ def parse_structures(text: str) -> list[float | str]:
 
 
 def _common(parser):
-    parser.add_argument("--omega-over-p", default="1:8:30", metavar="START:STOP:N",
-                        help="grid of omega/p [-] (default 1:8:30)")
-    parser.add_argument("--amplitude", metavar="START:STOP:N",
-                        help="grid of A p/(g tan alpha) [-] (default 30 points from 0.1 to the paper's "
-                             "permissible bound A_max p/(g tan alpha), A_max = 1.5 m/s, p = 1 rad/s: "
-                             "1.01 at alpha = 0.15)")
-    parser.add_argument("--beyond-permissible", action="store_true",
-                        help="extend the default amplitude grid past the permissible bound, to 1.5")
+    parser.add_argument(
+        "--omega-over-p", default="1:8:30", metavar="START:STOP:N", help="grid of omega/p [-] (default 1:8:30)"
+    )
+    parser.add_argument(
+        "--amplitude",
+        metavar="START:STOP:N",
+        help="grid of A p/(g tan alpha) [-] (default 30 points from 0.1 to the paper's "
+        "permissible bound A_max p/(g tan alpha), A_max = 1.5 m/s, p = 1 rad/s: "
+        "1.01 at alpha = 0.15)",
+    )
+    parser.add_argument(
+        "--beyond-permissible",
+        action="store_true",
+        help="extend the default amplitude grid past the permissible bound, to 1.5",
+    )
     parser.add_argument("--alpha", type=float, default=PAPER_ALPHA, help=f"slenderness [rad] (default {PAPER_ALPHA:g})")
-    parser.add_argument("--zeta", type=float,
-                        help=f"damping ratio [-] of the flexible structures (default {DEFAULT_ZETA:g})")
+    parser.add_argument(
+        "--zeta", type=float, help=f"damping ratio [-] of the flexible structures (default {DEFAULT_ZETA:g})"
+    )
     add_impact_options(parser)
     parser.add_argument("--out", required=True, metavar="FILE.nc", help="NetCDF file to write")
     parser.add_argument("--plot", metavar="FILE.png", help="also draw the figure to FILE (.png, .pdf, .svg)")
@@ -94,30 +102,52 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     m = subparsers.add_parser("map", help="dimensionless demand map(s) theta_max/alpha (Figs 12, 15, 16)")
     shape = m.add_mutually_exclusive_group()
     shape.add_argument("--bin", help="one bin's representative wavelet, 1A ... 5D")
-    shape.add_argument("--all-bins", action="store_true",
-                       help="all 20 bins in one sweep, with their median, maximum and MAD")
+    shape.add_argument(
+        "--all-bins", action="store_true", help="all 20 bins in one sweep, with their median, maximum and MAD"
+    )
     shape.add_argument("--gamma", type=float, help="the wavelet's gamma [-] (with --phi)")
     m.add_argument("--phi", type=float, help="the wavelet's phi [rad] (with --gamma)")
-    m.add_argument("--omega-n-over-p", metavar="R|rigid",
-                   help="relative stiffness omega_n/p [-], or rigid / rigid-block (not with --sdm)")
-    m.add_argument("--sdm", action="store_true",
-                   help="the spectral demand map (Eq. 2, Fig. 12) over --omega-n instead of one omega_n/p")
-    m.add_argument("--omega-n", metavar="START:STOP:N",
-                   help="with --sdm: the omega_n grid [rad/s] at p = 1 rad/s (default 2:50:49)")
+    m.add_argument(
+        "--omega-n-over-p",
+        metavar="R|rigid",
+        help="relative stiffness omega_n/p [-], or rigid / rigid-block (not with --sdm)",
+    )
+    m.add_argument(
+        "--sdm",
+        action="store_true",
+        help="the spectral demand map (Eq. 2, Fig. 12) over --omega-n instead of one omega_n/p",
+    )
+    m.add_argument(
+        "--omega-n",
+        metavar="START:STOP:N",
+        help="with --sdm: the omega_n grid [rad/s] at p = 1 rad/s (default 2:50:49)",
+    )
     _common(m)
     m.set_defaults(func=_map)
 
     e = subparsers.add_parser("exceedance", help="P(theta_max/alpha > x | A, omega), Eq. 12 (Fig. 18)")
-    e.add_argument("--omega-n-over-p", required=True, metavar="R[,R...]",
-                   help="comma-separated omega_n/p [-] values and/or rigid, e.g. 4,24")
+    e.add_argument(
+        "--omega-n-over-p",
+        required=True,
+        metavar="R[,R...]",
+        help="comma-separated omega_n/p [-] values and/or rigid, e.g. 4,24",
+    )
     e.add_argument("--x", required=True, metavar="X[,X...]", help="thresholds of theta_max/alpha [-], e.g. 0.1,0.25")
-    e.add_argument("--gamma-normal", metavar="MEAN,SD",
-                   help="f(gamma) as a Gaussian (default: fitted to the P695 near-field pulse records, "
-                        "see rocking.probability)")
-    e.add_argument("--phi-normal", metavar="MEAN,SD",
-                   help="f(phi) as a Gaussian [rad] (default: fitted to the P695 near-field pulse records)")
-    e.add_argument("--normalize", action="store_true",
-                   help="divide P(Bin) by their sum (Eq. 11 sums to less than 1: mass outside the bins)")
+    e.add_argument(
+        "--gamma-normal",
+        metavar="MEAN,SD",
+        help="f(gamma) as a Gaussian (default: fitted to the P695 near-field pulse records, see rocking.probability)",
+    )
+    e.add_argument(
+        "--phi-normal",
+        metavar="MEAN,SD",
+        help="f(phi) as a Gaussian [rad] (default: fitted to the P695 near-field pulse records)",
+    )
+    e.add_argument(
+        "--normalize",
+        action="store_true",
+        help="divide P(Bin) by their sum (Eq. 11 sums to less than 1: mass outside the bins)",
+    )
     _common(e)
     e.set_defaults(func=_exceedance)
 
@@ -125,8 +155,12 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
 def _map_options(args):
     import sys
 
-    return dict(alpha=args.alpha, zeta=DEFAULT_ZETA if args.zeta is None else args.zeta,
-                impact=impact_from_args(args), execution=execution_from_args(args, progress=sys.stderr.isatty()))
+    return dict(
+        alpha=args.alpha,
+        zeta=DEFAULT_ZETA if args.zeta is None else args.zeta,
+        impact=impact_from_args(args),
+        execution=execution_from_args(args, progress=sys.stderr.isatty()),
+    )
 
 
 def _grids(args, n_other=1):
@@ -146,8 +180,12 @@ def _grids(args, n_other=1):
         for grid, option in zip(grids, ("--omega-over-p", "--amplitude")):
             if len(grid) < 2 or grid[0] == grid[-1]:
                 raise ValueError(f"--plot draws contours over the grid: {option} needs START != STOP and N >= 2")
-    check_count(len(grids[0]) * len(grids[1]) * n_other, MAX_SWEEP_CASES, "the number of cases of this sweep",
-                "use coarser grids")
+    check_count(
+        len(grids[0]) * len(grids[1]) * n_other,
+        MAX_SWEEP_CASES,
+        "the number of cases of this sweep",
+        "use coarser grids",
+    )
     return grids
 
 
@@ -204,8 +242,9 @@ def _sdm_map(args):
     from .. import maps
 
     if args.omega_n_over_p is not None or args.all_bins:
-        raise ValueError("--sdm maps one pulse shape over --omega-n: give --bin or --gamma/--phi, "
-                         "not --omega-n-over-p or --all-bins")
+        raise ValueError(
+            "--sdm maps one pulse shape over --omega-n: give --bin or --gamma/--phi, not --omega-n-over-p or --all-bins"
+        )
     if (args.gamma is None) != (args.phi is None):
         raise ValueError("--gamma and --phi go together")
     shape = args.bin if args.bin else ((args.gamma, args.phi) if args.gamma is not None else None)
@@ -213,11 +252,17 @@ def _sdm_map(args):
         raise ValueError("give the pulse shape: --bin NAME or --gamma G --phi P")
     omega_n = parse_grid(args.omega_n or "2:50:49", "--omega-n")
     if len(omega_n) < 2 or not 0 < omega_n[0] < omega_n[-1]:
-        raise ValueError(f"--omega-n takes START:STOP:N with 0 < START < STOP [rad/s] and N >= 2, "
-                         f"got {args.omega_n!r}")
+        raise ValueError(f"--omega-n takes START:STOP:N with 0 < START < STOP [rad/s] and N >= 2, got {args.omega_n!r}")
     omega_over_p, amplitude = _grids(args, len(omega_n))
-    ds = maps.sdm_map(shape, omega_over_p, amplitude, omega_n0=omega_n[0], omega_nf=omega_n[-1],
-                      n_omega_n=len(omega_n), **_map_options(args))
+    ds = maps.sdm_map(
+        shape,
+        omega_over_p,
+        amplitude,
+        omega_n0=omega_n[0],
+        omega_nf=omega_n[-1],
+        n_omega_n=len(omega_n),
+        **_map_options(args),
+    )
     write_netcdf(ds, args.out)
     print(f"wrote {args.out}")
     if args.plot:
@@ -265,17 +310,28 @@ def _exceedance(args):
     f_gamma, f_phi = _normal(args.gamma_normal, "--gamma-normal"), _normal(args.phi_normal, "--phi-normal")
     inside = probability.mass_inside_bins(f_gamma, f_phi)
     if not inside >= _MIN_MASS_INSIDE_BINS:
-        raise ValueError(f"these densities put {inside:.3g} of the probability of (gamma, phi) inside the bins "
-                         "(gamma in [0.75, 4], phi in [-pi/8, 7pi/8)): every exceedance would be 0; move "
-                         "--gamma-normal / --phi-normal onto the bins")
+        raise ValueError(
+            f"these densities put {inside:.3g} of the probability of (gamma, phi) inside the bins "
+            "(gamma in [0.75, 4], phi in [-pi/8, 7pi/8)): every exceedance would be 0; move "
+            "--gamma-normal / --phi-normal onto the bins"
+        )
     omega_over_p, amplitude = _grids(args, len(structures) * len(bins.BINS))
-    ds = probability.exceedance_maps(structures, x, omega_over_p, amplitude, f_gamma=f_gamma, f_phi=f_phi,
-                                     normalize=args.normalize,
-                                     **_map_options(args))
+    ds = probability.exceedance_maps(
+        structures,
+        x,
+        omega_over_p,
+        amplitude,
+        f_gamma=f_gamma,
+        f_phi=f_phi,
+        normalize=args.normalize,
+        **_map_options(args),
+    )
     write_netcdf(ds, args.out)
-    print(f"wrote {args.out} (sum P(Bin) = {ds.attrs['sum_p_bin']:.3f}"
-          f"{', normalised to 1' if args.normalize else ''}; f(gamma): {ds.attrs['f_gamma']}, "
-          f"f(phi): {ds.attrs['f_phi']})")
+    print(
+        f"wrote {args.out} (sum P(Bin) = {ds.attrs['sum_p_bin']:.3f}"
+        f"{', normalised to 1' if args.normalize else ''}; f(gamma): {ds.attrs['f_gamma']}, "
+        f"f(phi): {ds.attrs['f_phi']})"
+    )
     if args.plot:
         from ..plots import maps as plot_maps
 

@@ -27,10 +27,8 @@ if TYPE_CHECKING:
     from ..records import Record
 
 
-
 class UsageError(Exception):
     """Bad command-line input: printed as one line, exit status 2."""
-
 
 
 #: The most output samples of one `rocking simulate` (each ~80 bytes) [-].
@@ -39,7 +37,6 @@ MAX_OUTPUT_POINTS = 2_000_000
 MAX_SWEEP_CASES = 1_000_000
 #: The most threads of --workers [-].
 MAX_WORKERS = 1024
-
 
 
 # ---- checks made before any work ------------------------------------------------------------
@@ -85,8 +82,9 @@ def check_workers(workers: int | None) -> None:
         raise UsageError(f"--workers must be from 1 to {MAX_WORKERS} threads, got {workers}")
 
 
-def check_output_file(path: str | Path | None, option: str, suffixes: Sequence[str] | None = None,
-                      example: str = "result.nc") -> None:
+def check_output_file(
+    path: str | Path | None, option: str, suffixes: Sequence[str] | None = None, example: str = "result.nc"
+) -> None:
     """UsageError unless ``path`` can be written as a file: not a folder, in a folder that exists,
     and (if ``suffixes`` is given) with one of those extensions. Checked before any work.
 
@@ -318,6 +316,7 @@ def parse_range(text: str, what: str = "--omega-n") -> np.ndarray:
 
 # ---- the impact law -------------------------------------------------------------------------
 
+
 def add_impact_options(parser: argparse.ArgumentParser) -> None:
     """Add --impact LAW and --restitution R.
 
@@ -358,6 +357,7 @@ def impact_from_args(args: argparse.Namespace) -> ImpactLaw:
 
 # ---- execution of sweeps --------------------------------------------------------------------
 
+
 def add_execution_options(parser: argparse.ArgumentParser, workers: int | None = 1) -> None:
     """Add --workers N, --cache DIR and --no-cache.
 
@@ -395,15 +395,17 @@ def execution_from_args(args: argparse.Namespace, progress: bool = False) -> Exe
 # ---- records --------------------------------------------------------------------------------
 
 
-
-RECORD_HELP = ("p695:<set>:<id>:<component> (e.g. p695:nearfield_pulse:1:a; see `rocking records list`), "
-                "a PEER .AT2 file, a CSMIP .V2 file, or a two-column text/CSV file of time [s] and "
-                "acceleration [g, or --units]")
+RECORD_HELP = (
+    "p695:<set>:<id>:<component> (e.g. p695:nearfield_pulse:1:a; see `rocking records list`), "
+    "a PEER .AT2 file, a CSMIP .V2 file, or a two-column text/CSV file of time [s] and "
+    "acceleration [g, or --units]"
+)
 
 
 #: RECORD_HELP, or an M&P wavelet (commands that take either).
-RECORD_OR_WAVELET_HELP = (RECORD_HELP + ", or wavelet:A,omega,gamma,phi (an M&P wavelet: A [m/s], "
-                          "omega [rad/s], gamma [-], phi [rad])")
+RECORD_OR_WAVELET_HELP = (
+    RECORD_HELP + ", or wavelet:A,omega,gamma,phi (an M&P wavelet: A [m/s], omega [rad/s], gamma [-], phi [rad])"
+)
 
 
 def add_record_options(parser: argparse.ArgumentParser) -> None:
@@ -415,9 +417,12 @@ def add_record_options(parser: argparse.ArgumentParser) -> None:
         The command's parser (the options go in a group of their own).
     """
     group = parser.add_argument_group("record options")
-    group.add_argument("--units", metavar="UNIT",
-                       help="acceleration unit of a two-column text record: g (the default), m/s^2 or cm/s^2 "
-                            "(P695, PEER and CSMIP records give their own)")
+    group.add_argument(
+        "--units",
+        metavar="UNIT",
+        help="acceleration unit of a two-column text record: g (the default), m/s^2 or cm/s^2 "
+        "(P695, PEER and CSMIP records give their own)",
+    )
     scale = group.add_mutually_exclusive_group()
     scale.add_argument("--scale", type=float, metavar="FACTOR", help="multiply the record's acceleration by FACTOR [-]")
     scale.add_argument("--scale-to-pga", type=float, metavar="PGA", help="scale the record to this PGA [g]")
@@ -508,8 +513,12 @@ def add_figure_options(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The command's parser.
     """
-    parser.add_argument("--dpi", type=float, metavar="DPI",
-                        help="resolution of PNG figures [dots per inch] (default 200); .pdf and .svg files are vector")
+    parser.add_argument(
+        "--dpi",
+        type=float,
+        metavar="DPI",
+        help="resolution of PNG figures [dots per inch] (default 200); .pdf and .svg files are vector",
+    )
 
 
 def figure_dpi(args: argparse.Namespace) -> AbstractContextManager[None]:

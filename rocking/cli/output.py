@@ -19,23 +19,66 @@ __all__ = ["UNITS", "envelope", "numeric_keys"]
 #: The unit of each numeric key a command prints [unit string]; "-" is dimensionless or a count.
 UNITS = {
     # structures and excitations
-    "p": "rad/s", "alpha": "rad", "zeta": "-", "omega_n": "rad/s", "omega_n_over_p": "-", "H": "m", "B": "m",
-    "g": "m/s^2", "restitution": "-", "rtol": "-", "t_end": "s", "scale": "-", "scale_to_pga": "g",
-    "scale_to_pgv": "m/s", "amplitude": "m/s^2", "omega": "rad/s", "duration": "s",
+    "p": "rad/s",
+    "alpha": "rad",
+    "zeta": "-",
+    "omega_n": "rad/s",
+    "omega_n_over_p": "-",
+    "H": "m",
+    "B": "m",
+    "g": "m/s^2",
+    "restitution": "-",
+    "rtol": "-",
+    "t_end": "s",
+    "scale": "-",
+    "scale_to_pga": "g",
+    "scale_to_pgv": "m/s",
+    "amplitude": "m/s^2",
+    "omega": "rad/s",
+    "duration": "s",
     # a simulation's summary
-    "theta_max": "rad", "theta_max_over_alpha": "-", "t_theta_max": "s", "t_overturn": "s",
-    "n_impacts": "-", "n_uplifts": "-", "n_energy_gaining_impacts": "-", "u_max": "m",
-    "energy_balance_residual": "-", "n_steps": "-", "n_rejected_steps": "-",
+    "theta_max": "rad",
+    "theta_max_over_alpha": "-",
+    "t_theta_max": "s",
+    "t_overturn": "s",
+    "n_impacts": "-",
+    "n_uplifts": "-",
+    "n_energy_gaining_impacts": "-",
+    "u_max": "m",
+    "energy_balance_residual": "-",
+    "n_steps": "-",
+    "n_rejected_steps": "-",
     # spectra
-    "sdm": "-", "sdm_bounds": "rad/s", "n_failed": "-", "u_max_linear": "m", "demand": "-",
+    "sdm": "-",
+    "sdm_bounds": "rad/s",
+    "n_failed": "-",
+    "u_max_linear": "m",
+    "demand": "-",
     # intensity measures
-    "pga_g": "g", "a_rms_g": "g", "miv": "m/s", "pgv": "m/s", "tm": "s", "tvs": "s", "tp": "s",
-    "arias": "m/s", "d5_95": "s",
+    "pga_g": "g",
+    "a_rms_g": "g",
+    "miv": "m/s",
+    "pgv": "m/s",
+    "tm": "s",
+    "tvs": "s",
+    "tp": "s",
+    "arias": "m/s",
+    "d5_95": "s",
     # wavelet fits
-    "A": "m/s", "gamma": "-", "phi": "rad", "t0": "s", "window": "s", "Ep": "-", "Eth": "-", "period": "s",
+    "A": "m/s",
+    "gamma": "-",
+    "phi": "rad",
+    "t0": "s",
+    "window": "s",
+    "Ep": "-",
+    "Eth": "-",
+    "period": "s",
     # the record catalogue
     "iterations": "-",
-    "year": "-", "distance_km": "km", "id": "-", "pulses": "-",
+    "year": "-",
+    "distance_km": "km",
+    "id": "-",
+    "pulses": "-",
 }
 
 
@@ -65,9 +108,16 @@ def numeric_keys(obj: object, prefix: str = "") -> set[str]:
     if isinstance(obj, dict):
         for key, value in obj.items():
             name = f"{prefix}{key}"
-            if _is_number(value) or (value is None and key in UNITS) or (isinstance(value, (list, tuple)) and value
-                                     and all(_is_number(v) or v is None for v in value)
-                                     and any(_is_number(v) for v in value)):
+            if (
+                _is_number(value)
+                or (value is None and key in UNITS)
+                or (
+                    isinstance(value, (list, tuple))
+                    and value
+                    and all(_is_number(v) or v is None for v in value)
+                    and any(_is_number(v) for v in value)
+                )
+            ):
                 found.add(name)
             elif isinstance(value, dict):
                 found |= numeric_keys(value, name + ".")
@@ -81,8 +131,9 @@ def _is_number(value):
     return isinstance(value, numbers.Number) and not isinstance(value, bool)
 
 
-def envelope(payload: Mapping[str, Any], inputs: Mapping[str, Any],
-             described: Mapping[str, str] | None = None) -> dict[str, Any]:
+def envelope(
+    payload: Mapping[str, Any], inputs: Mapping[str, Any], described: Mapping[str, str] | None = None
+) -> dict[str, Any]:
     """``payload`` with ``rocking_version``, ``inputs`` and ``units`` added: the unit of every
     numeric key of the payload and of the inputs, by its last name in :data:`UNITS`.
 
@@ -117,4 +168,3 @@ def envelope(payload: Mapping[str, Any], inputs: Mapping[str, Any],
             raise ValueError(f"no unit for the output key {name!r}; add it to rocking.cli.output.UNITS")
         units[name.removeprefix("inputs.") if name.startswith("inputs.") else name] = UNITS[leaf]
     return {"rocking_version": _version(), "inputs": inputs, "units": units, **payload}
-

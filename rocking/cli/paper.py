@@ -22,22 +22,32 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         The sub-command action of the main parser (``parser.add_subparsers()``).
     """
     p = subparsers.add_parser("paper", help="regenerate one of the paper's figures (or all, or table2)")
-    p.add_argument("figure", help="2-18, table2, all (the figures and Table 2) or impact-laws "
-                                  "(Table 2's SDMs under each impact law)")
+    p.add_argument(
+        "figure",
+        help="2-18, table2, all (the figures and Table 2) or impact-laws (Table 2's SDMs under each impact law)",
+    )
     p.add_argument("--quick", action="store_true", help="coarse grids that run in minutes")
-    p.add_argument("--beyond-permissible", action="store_true",
-                   help="extend the amplitude axes past the paper's permissible range "
-                        "A p/(g tan alpha) <= 1.5 m/s p/(g tan alpha) (1.01) to 1.5")
-    p.add_argument("--json", action="store_true",
-                   help="print one JSON list: per figure its figure, paper, found and verdict")
+    p.add_argument(
+        "--beyond-permissible",
+        action="store_true",
+        help="extend the amplitude axes past the paper's permissible range "
+        "A p/(g tan alpha) <= 1.5 m/s p/(g tan alpha) (1.01) to 1.5",
+    )
+    p.add_argument(
+        "--json", action="store_true", help="print one JSON list: per figure its figure, paper, found and verdict"
+    )
     p.add_argument("--out", default="paper", metavar="DIR", help="output folder (default ./paper)")
     add_execution_options(p, workers=1)
     add_figure_options(p)
     p.set_defaults(func=cmd_paper)
 
     p = subparsers.add_parser("demo", help="the main job on built-in defaults: check, then demonstrate")
-    p.add_argument("--out", metavar="DIR", default="rocking-demo",
-                   help="directory for the demo's outputs (default: ./rocking-demo)")
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        default="rocking-demo",
+        help="directory for the demo's outputs (default: ./rocking-demo)",
+    )
     add_figure_options(p)
     p.set_defaults(func=cmd_demo)
 
@@ -59,15 +69,28 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
     check_output_dir(args.out, "--out")
     with figure_dpi(args):
-        results = paper.run(args.figure, out=args.out, quick=args.quick,
-                            beyond_permissible=args.beyond_permissible,
-                            execution=execution_from_args(args, progress=sys.stderr.isatty()))
+        results = paper.run(
+            args.figure,
+            out=args.out,
+            quick=args.quick,
+            beyond_permissible=args.beyond_permissible,
+            execution=execution_from_args(args, progress=sys.stderr.isatty()),
+        )
     if args.json:
         inputs = {"figure": args.figure, "quick": args.quick, "beyond_permissible": args.beyond_permissible}
         payload = json.loads(json.dumps({"figures": paper.as_json(results)}, default=paper._plain))
-        print(json.dumps(envelope(payload, inputs, described={
-            "figures.": "each figure's checks name their quantities: theta/alpha, SDM, ratios and "
-                        "fractions are dimensionless [-], omega/p [-], periods [s], PGV [m/s]"})))
+        print(
+            json.dumps(
+                envelope(
+                    payload,
+                    inputs,
+                    described={
+                        "figures.": "each figure's checks name their quantities: theta/alpha, SDM, ratios and "
+                        "fractions are dimensionless [-], omega/p [-], periods [s], PGV [m/s]"
+                    },
+                )
+            )
+        )
         return 0
     print(paper.format_table(results))
     print()

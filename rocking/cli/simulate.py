@@ -37,44 +37,62 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         The sub-command action of the main parser (``parser.add_subparsers()``).
     """
     p = subparsers.add_parser("simulate", help="simulate one structure under one excitation")
-    p.add_argument("--structure", metavar="FILE.toml",
-                   help="the structure from a TOML file (model and parameters; see rocking.structure_files) "
-                        "instead of the options below")
-    p.add_argument("--model", choices=["flexible", "rigid", "rigid-block", "linear", "multi-mass"],
-                   help="flexible structure (the default), Housner point mass (rigid), rectangular block, linear "
-                        "oscillator, or n masses on a flexible shear-type strut (multi-mass)")
+    p.add_argument(
+        "--structure",
+        metavar="FILE.toml",
+        help="the structure from a TOML file (model and parameters; see rocking.structure_files) "
+        "instead of the options below",
+    )
+    p.add_argument(
+        "--model",
+        choices=["flexible", "rigid", "rigid-block", "linear", "multi-mass"],
+        help="flexible structure (the default), Housner point mass (rigid), rectangular block, linear "
+        "oscillator, or n masses on a flexible shear-type strut (multi-mass)",
+    )
     p.add_argument("--heights", metavar="h1,h2,...", help="multi-mass: heights of the masses, increasing [m]")
     p.add_argument("--masses", metavar="m1,m2,...", help="multi-mass: the masses, from the base up [kg]")
-    p.add_argument("--stiffnesses", metavar="k1,k2,...",
-                   help="multi-mass: storey stiffnesses, k1 from the base to mass 1 [N/m]")
+    p.add_argument(
+        "--stiffnesses", metavar="k1,k2,...", help="multi-mass: storey stiffnesses, k1 from the base to mass 1 [N/m]"
+    )
     p.add_argument("--H", type=float, help="height of the mass [m]")
     p.add_argument("--B", type=float, help="half width of the base [m]")
     p.add_argument("--omega-n", type=float, help="natural frequency in full contact [rad/s]")
-    p.add_argument("--zeta", type=float, help="damping ratio [-] of the flexible structure or the linear "
-                   f"oscillator (default {DEFAULT_ZETA:g})")
+    p.add_argument(
+        "--zeta",
+        type=float,
+        help=f"damping ratio [-] of the flexible structure or the linear oscillator (default {DEFAULT_ZETA:g})",
+    )
     p.add_argument("--g", type=float, help=f"gravitational acceleration [m/s^2] (default {G:g})")
     p.add_argument("--p", type=float, help="frequency parameter sqrt(g/R0) [rad/s]")
     p.add_argument("--alpha", type=float, help="slenderness [rad]")
     p.add_argument("--omega-n-over-p", type=float, help="omega_n / p [-]")
-    p.add_argument("--wavelet", metavar="A,omega,gamma,phi[,t0]",
-                   help="M&P wavelet: A [m/s], omega [rad/s], gamma [-], phi [rad], t0 [s]")
+    p.add_argument(
+        "--wavelet",
+        metavar="A,omega,gamma,phi[,t0]",
+        help="M&P wavelet: A [m/s], omega [rad/s], gamma [-], phi [rad], t0 [s]",
+    )
     p.add_argument("--pulse", choices=["sine", "cosine", "rect"], help="one acceleration pulse")
     p.add_argument("--amplitude", type=float, help="pulse amplitude [m/s^2]")
     p.add_argument("--omega", type=float, help="pulse frequency [rad/s] (sine, cosine)")
     p.add_argument("--duration", type=float, help="pulse duration [s] (rect)")
-    p.add_argument("--record", metavar="RECORD",
-                   help="a ground-motion record: a file (two columns: time [s], acceleration [g, or --units]; "
-                        "PEER .AT2; CSMIP .V2) or a p695:<set>:<id>:<component> address")
+    p.add_argument(
+        "--record",
+        metavar="RECORD",
+        help="a ground-motion record: a file (two columns: time [s], acceleration [g, or --units]; "
+        "PEER .AT2; CSMIP .V2) or a p695:<set>:<id>:<component> address",
+    )
     add_impact_options(p)
     p.add_argument("--t-end", type=float, help="end time [s] (default: end of excitation + 20/p)")
     p.add_argument("--rtol", type=float, default=IntegratorOptions().rtol, help="relative tolerance [-]")
     p.add_argument("--plot", metavar="FILE", help="draw the Fig. 2 style history to FILE (.png, .pdf, .svg)")
     add_figure_options(p)
-    p.add_argument("--out", metavar="FILE",
-                   help="write the history (t, theta, u, rates, phase, ground acceleration, energies) "
-                        "to FILE: .nc (NetCDF) or .csv")
-    p.add_argument("--json", action="store_true",
-                   help="print one JSON object (with rocking_version, inputs and units)")
+    p.add_argument(
+        "--out",
+        metavar="FILE",
+        help="write the history (t, theta, u, rates, phase, ground acceleration, energies) "
+        "to FILE: .nc (NetCDF) or .csv",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object (with rocking_version, inputs and units)")
     add_record_options(p)
     p.set_defaults(func=cmd_simulate)
 
@@ -83,13 +101,31 @@ def _multi_mass_from_args(args):
     """The MultiMassStructure of --B, --heights, --masses, --stiffnesses and --zeta."""
     from .. import MultiMassStructure
 
-    extra = [o for o, v in (("--H", args.H), ("--omega-n", args.omega_n), ("--p", args.p),
-                            ("--alpha", args.alpha), ("--omega-n-over-p", args.omega_n_over_p)) if v is not None]
+    extra = [
+        o
+        for o, v in (
+            ("--H", args.H),
+            ("--omega-n", args.omega_n),
+            ("--p", args.p),
+            ("--alpha", args.alpha),
+            ("--omega-n-over-p", args.omega_n_over_p),
+        )
+        if v is not None
+    ]
     if extra:
-        raise UsageError(f"--model multi-mass takes --B, --heights, --masses and --stiffnesses: "
-                         f"{', '.join(extra)} does not apply")
-    missing = [o for o, v in (("--B", args.B), ("--heights", args.heights), ("--masses", args.masses),
-                              ("--stiffnesses", args.stiffnesses)) if v is None]
+        raise UsageError(
+            f"--model multi-mass takes --B, --heights, --masses and --stiffnesses: {', '.join(extra)} does not apply"
+        )
+    missing = [
+        o
+        for o, v in (
+            ("--B", args.B),
+            ("--heights", args.heights),
+            ("--masses", args.masses),
+            ("--stiffnesses", args.stiffnesses),
+        )
+        if v is None
+    ]
     if missing:
         raise UsageError(f"--model multi-mass needs {', '.join(missing)}")
     check_finite(args.g, "--g [m/s^2]", positive=True)
@@ -104,17 +140,30 @@ def _multi_mass_from_args(args):
 
 
 # the options that describe a structure on the command line, which a --structure file replaces
-_STRUCTURE_OPTIONS = (("--model", "model"), ("--H", "H"), ("--B", "B"), ("--omega-n", "omega_n"), ("--p", "p"),
-                      ("--alpha", "alpha"), ("--omega-n-over-p", "omega_n_over_p"), ("--heights", "heights"),
-                      ("--masses", "masses"), ("--stiffnesses", "stiffnesses"), ("--zeta", "zeta"), ("--g", "g"))
+_STRUCTURE_OPTIONS = (
+    ("--model", "model"),
+    ("--H", "H"),
+    ("--B", "B"),
+    ("--omega-n", "omega_n"),
+    ("--p", "p"),
+    ("--alpha", "alpha"),
+    ("--omega-n-over-p", "omega_n_over_p"),
+    ("--heights", "heights"),
+    ("--masses", "masses"),
+    ("--stiffnesses", "stiffnesses"),
+    ("--zeta", "zeta"),
+    ("--g", "g"),
+)
 
 
 def _structure_from_args(args):
     if args.structure is not None:
         given = [option for option, key in _STRUCTURE_OPTIONS if getattr(args, key) is not None]
         if given:
-            raise UsageError(f"--structure FILE describes the whole structure: {', '.join(given)} does not go with "
-                             "it (put it in the file)")
+            raise UsageError(
+                f"--structure FILE describes the whole structure: {', '.join(given)} does not go with "
+                "it (put it in the file)"
+            )
         from ..structure_files import load_structure
 
         return load_structure(args.structure)
@@ -134,8 +183,10 @@ def _structure_from_options(args):
     dimensional = [args.H, args.B, args.omega_n]
     dimensionless = [args.p, args.alpha, args.omega_n_over_p]
     if any(v is not None for v in dimensional) and any(v is not None for v in dimensionless):
-        raise UsageError("give the structure either dimensionally (--H --B --omega-n) or "
-                         "dimensionlessly (--p --alpha --omega-n-over-p), not both")
+        raise UsageError(
+            "give the structure either dimensionally (--H --B --omega-n) or "
+            "dimensionlessly (--p --alpha --omega-n-over-p), not both"
+        )
     g = args.g
     check_finite(g, "--g [m/s^2]", positive=True)
     if args.model == "linear":
@@ -146,11 +197,16 @@ def _structure_from_options(args):
             raise UsageError(f"--model linear has no geometry: {', '.join(extra)} does not apply")
         return LinearOscillator(args.omega_n, DEFAULT_ZETA if args.zeta is None else args.zeta, g)
     if args.model in ("rigid", "rigid-block"):
-        extra = [o for o, v in (("--omega-n", args.omega_n), ("--omega-n-over-p", args.omega_n_over_p),
-                                ("--zeta", args.zeta)) if v is not None]
+        extra = [
+            o
+            for o, v in (("--omega-n", args.omega_n), ("--omega-n-over-p", args.omega_n_over_p), ("--zeta", args.zeta))
+            if v is not None
+        ]
         if extra:
-            raise UsageError(f"--model {args.model} has no elastic part: {', '.join(extra)} does not apply "
-                             "(it belongs to the flexible structure)")
+            raise UsageError(
+                f"--model {args.model} has no elastic part: {', '.join(extra)} does not apply "
+                "(it belongs to the flexible structure)"
+            )
         kind = "point-mass" if args.model == "rigid" else "rectangular"
         if args.p is not None or args.alpha is not None:
             if args.p is None or args.alpha is None:
@@ -168,8 +224,7 @@ def _structure_from_options(args):
             raise UsageError("the dimensionless flexible structure needs --p, --alpha and --omega-n-over-p")
         return FlexibleStructure.from_dimensionless(args.p, args.alpha, args.omega_n_over_p, zeta, g)
     if None in dimensional:
-        raise UsageError("the flexible structure needs --H, --B and --omega-n (or --p, --alpha, "
-                         "--omega-n-over-p)")
+        raise UsageError("the flexible structure needs --H, --B and --omega-n (or --p, --alpha, --omega-n-over-p)")
     return FlexibleStructure(args.H, args.B, args.omega_n, zeta, g)
 
 
@@ -180,11 +235,15 @@ def _excitation_from_args(args):
     if len(given) > 1:
         raise UsageError("give one excitation: --wavelet, --pulse or --record")
     if args.pulse is None:
-        extra = [o for o, v in (("--amplitude", args.amplitude), ("--omega", args.omega),
-                                ("--duration", args.duration)) if v is not None]
+        extra = [
+            o
+            for o, v in (("--amplitude", args.amplitude), ("--omega", args.omega), ("--duration", args.duration))
+            if v is not None
+        ]
         if extra:
-            raise UsageError(f"{', '.join(extra)} describe(s) a --pulse; give --pulse sine|cosine|rect or "
-                             "leave them out")
+            raise UsageError(
+                f"{', '.join(extra)} describe(s) a --pulse; give --pulse sine|cosine|rect or leave them out"
+            )
     if args.wavelet is not None:
         A, omega, gamma, phi, *t0 = parse_floats(args.wavelet, 4, 5, "--wavelet A,omega,gamma,phi[,t0]")
         return MPWavelet(A, omega, gamma, phi, t0[0] if t0 else None)
@@ -209,10 +268,17 @@ def _simulate_inputs(args, structure, excitation):
     """The ``inputs`` of simulate's JSON and history: what produced the result."""
     from .._engine.encoder import model_terms
 
-    inputs = {"structure": repr(structure), "model": model_terms(structure).name, "structure_file": args.structure,
-              "excitation": repr(excitation),
-              "impact_law": args.impact, "restitution": args.restitution, "rtol": args.rtol,
-              "t_end": args.t_end, "g": structure.g}
+    inputs = {
+        "structure": repr(structure),
+        "model": model_terms(structure).name,
+        "structure_file": args.structure,
+        "excitation": repr(excitation),
+        "impact_law": args.impact,
+        "restitution": args.restitution,
+        "rtol": args.rtol,
+        "t_end": args.t_end,
+        "g": structure.g,
+    }
     if args.record is not None:
         inputs.update(record_inputs(args.record, args))
     return {k: v for k, v in inputs.items() if v is not None}
@@ -239,15 +305,21 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     excitation = _excitation_from_args(args)
     if excitation is None:
         # the paper's pulse; the linear oscillator has no alpha: that of the paper's structure
-        groups_of = structure if hasattr(structure, "alpha") else FlexibleStructure.from_dimensionless(
-            structure.p, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_ZETA, structure.g)
+        groups_of = (
+            structure
+            if hasattr(structure, "alpha")
+            else FlexibleStructure.from_dimensionless(
+                structure.p, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_ZETA, structure.g
+            )
+        )
         excitation = MPWavelet.from_groups(groups_of, **PAPER_PULSE)
     impact = impact_from_args(args)
     if args.out is not None and Path(args.out).suffix.lower() not in (".nc", ".csv"):
         raise UsageError(f"--out {args.out}: the history is written as .nc (NetCDF) or .csv")
     _check_run_length(structure, excitation, args.t_end)
-    response = simulate(structure, excitation, t_end=args.t_end, impact=impact,
-                        options=IntegratorOptions(rtol=args.rtol))
+    response = simulate(
+        structure, excitation, t_end=args.t_end, impact=impact, options=IntegratorOptions(rtol=args.rtol)
+    )
     inputs = _simulate_inputs(args, structure, excitation)
     if args.plot:
         with figure_dpi(args):
@@ -281,6 +353,9 @@ def _check_run_length(structure, excitation, t_end):
     p = model_terms(structure).p
     excitation_end = excitation_extent(excitation_terms(excitation, p, structure.g))[0]
     tau_end = p * t_end if t_end is not None else excitation_end + DEFAULT_FREE_TAU
-    check_count(tau_end / DEFAULT_OUTPUT_DTAU, MAX_OUTPUT_POINTS, "the output grid of this run (p t_end / "
-                f"{DEFAULT_OUTPUT_DTAU:g}, t_end = {tau_end / p:.6g} s)",
-                "shorten --t-end, or the excitation (its end sets the default t_end)")
+    check_count(
+        tau_end / DEFAULT_OUTPUT_DTAU,
+        MAX_OUTPUT_POINTS,
+        f"the output grid of this run (p t_end / {DEFAULT_OUTPUT_DTAU:g}, t_end = {tau_end / p:.6g} s)",
+        "shorten --t-end, or the excitation (its end sets the default t_end)",
+    )

@@ -44,20 +44,27 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     subparsers : argparse._SubParsersAction
         The sub-command action of the main parser (``parser.add_subparsers()``).
     """
-    p = subparsers.add_parser("spectrum",
-                              help="rocking spectrum theta_max/alpha over omega_n and its SDM (Fig. 3, Eq. 2)")
+    p = subparsers.add_parser(
+        "spectrum", help="rocking spectrum theta_max/alpha over omega_n and its SDM (Fig. 3, Eq. 2)"
+    )
     p.add_argument("record", metavar="RECORD", help=RECORD_OR_WAVELET_HELP)
-    p.add_argument("--p", type=float, default=PAPER_P,
-                   help="frequency parameter sqrt(g/R0) [rad/s] (default 1, Sect. 3.1.1)")
+    p.add_argument(
+        "--p", type=float, default=PAPER_P, help="frequency parameter sqrt(g/R0) [rad/s] (default 1, Sect. 3.1.1)"
+    )
     p.add_argument("--alpha", type=float, default=PAPER_ALPHA, help=f"slenderness [rad] (default {PAPER_ALPHA:g})")
     p.add_argument("--zeta", type=float, default=DEFAULT_ZETA, help=f"damping ratio [-] (default {DEFAULT_ZETA:g})")
-    p.add_argument("--omega-n", default="2:50:49", metavar="START:STOP:N",
-                   help="N natural frequencies from START to STOP [rad/s], evenly spaced (default 2:50:49); "
-                        "the SDM integrates over [START, STOP]")
+    p.add_argument(
+        "--omega-n",
+        default="2:50:49",
+        metavar="START:STOP:N",
+        help="N natural frequencies from START to STOP [rad/s], evenly spaced (default 2:50:49); "
+        "the SDM integrates over [START, STOP]",
+    )
     add_impact_options(p)
     p.add_argument("--g", type=float, default=G, help="gravitational acceleration [m/s^2]")
-    p.add_argument("--linear", action="store_true",
-                   help="also report the linear elastic oscillator's peak |u| [m] per omega_n")
+    p.add_argument(
+        "--linear", action="store_true", help="also report the linear elastic oscillator's peak |u| [m] per omega_n"
+    )
     p.add_argument("--plot", metavar="FILE", help="draw the Fig. 3 style spectrum (and the linear one) to FILE")
     add_figure_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (with version, inputs and units)")
@@ -97,10 +104,13 @@ def parse_excitation(spec: str, args: argparse.Namespace | None = None) -> Recor
         except ValueError:
             values = []
         if len(values) != 4:
-            raise ValueError(f"{spec!r}: an M&P wavelet reads wavelet:A,omega,gamma,phi (A [m/s], omega [rad/s], "
-                             "gamma [-], phi [rad]), e.g. wavelet:0.5,4,1,0")
-        if args is not None and any(getattr(args, k) is not None
-                                    for k in ("units", "scale", "scale_to_pga", "scale_to_pgv")):
+            raise ValueError(
+                f"{spec!r}: an M&P wavelet reads wavelet:A,omega,gamma,phi (A [m/s], omega [rad/s], "
+                "gamma [-], phi [rad]), e.g. wavelet:0.5,4,1,0"
+            )
+        if args is not None and any(
+            getattr(args, k) is not None for k in ("units", "scale", "scale_to_pga", "scale_to_pgv")
+        ):
             raise ValueError("--units and the --scale options are for records; scale a wavelet with its A")
         return MPWavelet(*values)
     if args is not None:
@@ -118,8 +128,16 @@ def _spectrum(args):
     excitation = parse_excitation(args.record, args)
     omega_n = parse_range(args.omega_n)
     impact = impact_from_args(args)
-    spectrum = rocking_spectrum(excitation, p=args.p, alpha=args.alpha, zeta=args.zeta, omega_n=omega_n, g=args.g,
-                                impact=impact, execution=execution_from_args(args))
+    spectrum = rocking_spectrum(
+        excitation,
+        p=args.p,
+        alpha=args.alpha,
+        zeta=args.zeta,
+        omega_n=omega_n,
+        g=args.g,
+        impact=impact,
+        execution=execution_from_args(args),
+    )
     summary = {"record": args.record, **spectrum.as_dict()}
     if args.linear:
         summary["u_max_linear"] = [float(u) for u in spectrum.linear()]
@@ -127,24 +145,38 @@ def _spectrum(args):
         with figure_dpi(args):
             spectrum.plot(args.plot)
     if args.json:
-        excitation_inputs = ({"excitation": args.record} if args.record.lower().startswith("wavelet:")
-                             else record_inputs(args.record, args))
-        inputs = {**excitation_inputs, "p": args.p, "alpha": args.alpha, "zeta": args.zeta,
-                  "omega_n": args.omega_n, "impact_law": args.impact, "restitution": args.restitution, "g": args.g}
+        excitation_inputs = (
+            {"excitation": args.record}
+            if args.record.lower().startswith("wavelet:")
+            else record_inputs(args.record, args)
+        )
+        inputs = {
+            **excitation_inputs,
+            "p": args.p,
+            "alpha": args.alpha,
+            "zeta": args.zeta,
+            "omega_n": args.omega_n,
+            "impact_law": args.impact,
+            "restitution": args.restitution,
+            "g": args.g,
+        }
         print(json.dumps(envelope(summary, {k: v for k, v in inputs.items() if v is not None})))
         return 0
     print(spectrum.label)
     print(f"  p = {args.p:g} rad/s, alpha = {args.alpha:g} rad, zeta = {args.zeta:g}, {impact} impact law")
     sdm = summary["sdm"]
-    print(f"  SDM (Eq. 2, omega_n {spectrum.sdm_bounds[0]:g}-{spectrum.sdm_bounds[1]:g} rad/s) = "
-          + (f"{sdm:.4f}" if sdm is not None else "undefined (failed cases)"))
-    print(f"  {'omega_n [rad/s]':>16s} {'theta_max/alpha':>16s} {'Eq. 2 ordinate':>15s}  {'note':12s}"
-          + (" max|u| linear [m]" if args.linear else "").rstrip())
+    print(
+        f"  SDM (Eq. 2, omega_n {spectrum.sdm_bounds[0]:g}-{spectrum.sdm_bounds[1]:g} rad/s) = "
+        + (f"{sdm:.4f}" if sdm is not None else "undefined (failed cases)")
+    )
+    print(
+        f"  {'omega_n [rad/s]':>16s} {'theta_max/alpha':>16s} {'Eq. 2 ordinate':>15s}  {'note':12s}"
+        + (" max|u| linear [m]" if args.linear else "").rstrip()
+    )
     capped = spectrum.capped
     for k, w in enumerate(spectrum.omega_n):
         ratio = spectrum.theta_max_over_alpha[k]
-        note = ("failed" if spectrum.failed[k] else "beyond alpha" if ratio >= 1 and not spectrum.overturned[k]
-                else "")
+        note = "failed" if spectrum.failed[k] else "beyond alpha" if ratio >= 1 and not spectrum.overturned[k] else ""
         # an overturned structure has no rocking amplitude: say so instead of printing the overturning angle
         shown = f"{'overturned':>16s}" if spectrum.overturned[k] else f"{ratio:16.4f}"
         line = f"  {w:16.4g} {shown} {capped[k]:15.4f}  {note:12s}"

@@ -32,9 +32,19 @@ if TYPE_CHECKING:
     from matplotlib.legend import Legend
     from matplotlib.transforms import Bbox
 
-__all__ = ["DEFAULT_DPI", "new_figure", "subplots", "save", "output_dpi", "panel_letters",
-           "shorten", "legend_below", "pyplot", "text_outside_figure",
-           "overlapping_tick_labels"]
+__all__ = [
+    "DEFAULT_DPI",
+    "new_figure",
+    "subplots",
+    "save",
+    "output_dpi",
+    "panel_letters",
+    "shorten",
+    "legend_below",
+    "pyplot",
+    "text_outside_figure",
+    "overlapping_tick_labels",
+]
 
 #: Resolution of raster figures [dots per inch] unless a caller or :func:`output_dpi` says otherwise.
 DEFAULT_DPI = 200
@@ -43,8 +53,12 @@ _DPI = contextvars.ContextVar("rocking_output_dpi", default=None)
 
 
 def _check_dpi(dpi):
-    if isinstance(dpi, bool) or not isinstance(dpi, (int, float, np.integer, np.floating)) \
-            or not math.isfinite(dpi) or not 10 <= dpi <= 2400:
+    if (
+        isinstance(dpi, bool)
+        or not isinstance(dpi, (int, float, np.integer, np.floating))
+        or not math.isfinite(dpi)
+        or not 10 <= dpi <= 2400
+    ):
         raise ValueError(f"dpi must be a number from 10 to 2400 [dots per inch], got {dpi!r}")
     return float(dpi)
 
@@ -88,18 +102,20 @@ class _Figure(Figure):
         _check_format(self, fname)
         try:
             return super().savefig(fname, *args, **kwargs)
-        except OSError as exc:                        # a missing folder, no permission: the user's to fix
+        except OSError as exc:  # a missing folder, no permission: the user's to fix
             raise ValueError(f"cannot write the figure {fname}: {exc.strerror or exc}") from None
 
 
 def _check_format(fig, fname):
     if not isinstance(fname, (str, Path)):
-        return                                        # a file object: matplotlib's format argument rules
+        return  # a file object: matplotlib's format argument rules
     suffix = Path(fname).suffix.lower().lstrip(".")
     supported = fig.canvas.get_supported_filetypes()
     if suffix not in supported:
-        raise ValueError(f"{fname}: cannot tell the figure format from the suffix {('.' + suffix) if suffix else '(none)'}; "
-                         f"use one of {', '.join('.' + s for s in sorted(supported))} (e.g. .png, .pdf, .svg)")
+        raise ValueError(
+            f"{fname}: cannot tell the figure format from the suffix {('.' + suffix) if suffix else '(none)'}; "
+            f"use one of {', '.join('.' + s for s in sorted(supported))} (e.g. .png, .pdf, .svg)"
+        )
 
 
 def new_figure(figsize: tuple[float, float] | None, **kwargs: Any) -> Figure:
@@ -121,8 +137,15 @@ def new_figure(figsize: tuple[float, float] | None, **kwargs: Any) -> Figure:
     return _Figure(figsize=figsize, **kwargs)
 
 
-def subplots(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] | None, squeeze: bool = True,
-             layout: str | None = "constrained", **kwargs: Any) -> tuple[Figure, Any]:
+def subplots(
+    nrows: int = 1,
+    ncols: int = 1,
+    *,
+    figsize: tuple[float, float] | None,
+    squeeze: bool = True,
+    layout: str | None = "constrained",
+    **kwargs: Any,
+) -> tuple[Figure, Any]:
     """(figure, axes) like ``pyplot.subplots``, without pyplot.
 
     Parameters
@@ -233,8 +256,7 @@ def legend_below(fig: Figure, handles: Sequence[Artist], fontsize: float = 7, ma
     matplotlib.legend.Legend
     """
     for ncol in range(min(max_columns, max(len(handles), 1)), 0, -1):
-        legend = fig.legend(handles=handles, fontsize=fontsize, frameon=False, loc="outside lower center",
-                            ncol=ncol)
+        legend = fig.legend(handles=handles, fontsize=fontsize, frameon=False, loc="outside lower center", ncol=ncol)
         renderer = _renderer(fig)
         if legend.get_window_extent(renderer).width <= 0.98 * fig.bbox.width or ncol == 1:
             return legend
@@ -272,7 +294,7 @@ def text_outside_figure(fig: Figure, tolerance: float = 1.0) -> list[tuple[Artis
     from matplotlib.text import Text
 
     renderer = _renderer(fig)
-    fig.draw(renderer)                                # lays out the figure as saving would
+    fig.draw(renderer)  # lays out the figure as saving would
     bounds = fig.bbox
     # Tick labels exist for ticks outside the view too; an axis' tight box holds the drawn ones.
     tick_labels: set[int] = set()
@@ -286,16 +308,28 @@ def text_outside_figure(fig: Figure, tolerance: float = 1.0) -> list[tuple[Artis
                 if box is not None:
                     boxes.append((axis, box))
     for artist in fig.findobj(lambda a: isinstance(a, (Text, Legend))):
-        if id(artist) in tick_labels or not artist.get_visible() \
-                or (isinstance(artist, Text) and not artist.get_text().strip()):
+        if (
+            id(artist) in tick_labels
+            or not artist.get_visible()
+            or (isinstance(artist, Text) and not artist.get_text().strip())
+        ):
             continue
-        if isinstance(artist, Text) and artist.get_clip_on() and artist.axes is not None \
-                and artist.get_clip_box() is not None:
-            continue                                  # clipped to its axes: never drawn outside them
+        if (
+            isinstance(artist, Text)
+            and artist.get_clip_on()
+            and artist.axes is not None
+            and artist.get_clip_box() is not None
+        ):
+            continue  # clipped to its axes: never drawn outside them
         boxes.append((artist, artist.get_window_extent(renderer)))
-    return [(artist, box) for artist, box in boxes
-            if box.x0 < bounds.x0 - tolerance or box.y0 < bounds.y0 - tolerance
-            or box.x1 > bounds.x1 + tolerance or box.y1 > bounds.y1 + tolerance]
+    return [
+        (artist, box)
+        for artist, box in boxes
+        if box.x0 < bounds.x0 - tolerance
+        or box.y0 < bounds.y0 - tolerance
+        or box.x1 > bounds.x1 + tolerance
+        or box.y1 > bounds.y1 + tolerance
+    ]
 
 
 def overlapping_tick_labels(fig: Figure, tolerance: float = 0.5) -> list[tuple[str, str]]:
@@ -327,7 +361,7 @@ def overlapping_tick_labels(fig: Figure, tolerance: float = 0.5) -> list[tuple[s
                 box = label.get_window_extent(renderer)
                 centre = box.x0 + box.width / 2 if axis is ax.xaxis else box.y0 + box.height / 2
                 low, high = (ax.bbox.x0, ax.bbox.x1) if axis is ax.xaxis else (ax.bbox.y0, ax.bbox.y1)
-                if low - 1 <= centre <= high + 1:           # a tick inside the view: drawn
+                if low - 1 <= centre <= high + 1:  # a tick inside the view: drawn
                     shown.append((centre, label, box))
             shown.sort(key=lambda item: item[0])
             for (_, a, box_a), (_, b, box_b) in itertools.pairwise(shown):

@@ -20,8 +20,14 @@ if TYPE_CHECKING:
 __all__ = ["plot_wavelet_fit"]
 
 
-def plot_wavelet_fit(record: Record, fit: WaveletFit, path: str | Path | None = None, *,
-                     span: tuple[float, float] | None = None, dpi: float | None = None) -> Figure:
+def plot_wavelet_fit(
+    record: Record,
+    fit: WaveletFit,
+    path: str | Path | None = None,
+    *,
+    span: tuple[float, float] | None = None,
+    dpi: float | None = None,
+) -> Figure:
     """Draw velocity (left) and acceleration (right) of `record` with `fit` and its derivative.
 
     Parameters
@@ -63,11 +69,20 @@ def plot_wavelet_fit(record: Record, fit: WaveletFit, path: str | Path | None = 
     ax_a.set(xlabel=r"$t$ [s]", ylabel=r"$\ddot u_g$ [g]", xlim=(t1, t2), title="ground acceleration")
     for ax in (ax_v, ax_a):
         ax.axhline(0, color="0.85", lw=0.5, zorder=0)
-    text = (f"A = {fit.A:.2f} m/s, $\\omega$ = {fit.omega:.2f} rad/s\n"
-            f"$\\gamma$ = {fit.gamma:.2f}, $\\phi$ = {fit.phi / math.pi:.2f}$\\pi$ rad\n"
-            f"bin {fit.bin or 'outside'}, $E_p$ = {fit.Ep:.2f}, $E_{{th}}$ = {fit.Eth:.2f}")
-    ax_v.text(0.02, 0.97, text, transform=ax_v.transAxes, va="top", fontsize=8,
-              bbox=dict(boxstyle="round", fc="white", ec="0.8", alpha=0.9))
+    text = (
+        f"A = {fit.A:.2f} m/s, $\\omega$ = {fit.omega:.2f} rad/s\n"
+        f"$\\gamma$ = {fit.gamma:.2f}, $\\phi$ = {fit.phi / math.pi:.2f}$\\pi$ rad\n"
+        f"bin {fit.bin or 'outside'}, $E_p$ = {fit.Ep:.2f}, $E_{{th}}$ = {fit.Eth:.2f}"
+    )
+    ax_v.text(
+        0.02,
+        0.97,
+        text,
+        transform=ax_v.transAxes,
+        va="top",
+        fontsize=8,
+        bbox=dict(boxstyle="round", fc="white", ec="0.8", alpha=0.9),
+    )
     ax_a.legend(loc="upper right", fontsize=8, frameon=False)
     for ax in (ax_v, ax_a):
         ax.title.set_fontsize(9)

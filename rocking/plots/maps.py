@@ -25,8 +25,18 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["plot_demand_map", "plot_bin_statistics", "plot_mad", "plot_sdm_map", "plot_exceedance",
-           "plot_bin_probabilities", "add_sensitivity_overlay", "DEMAND_LEVELS", "MAD_LEVELS", "PROBABILITY_LEVELS"]
+__all__ = [
+    "plot_demand_map",
+    "plot_bin_statistics",
+    "plot_mad",
+    "plot_sdm_map",
+    "plot_exceedance",
+    "plot_bin_probabilities",
+    "add_sensitivity_overlay",
+    "DEMAND_LEVELS",
+    "MAD_LEVELS",
+    "PROBABILITY_LEVELS",
+]
 
 #: Contour levels of theta_max/alpha [-] (the paper singles out 0.9 in Sect. 4.1.3).
 DEMAND_LEVELS = (0.05, 0.1, 0.25, 0.5, 0.75, 0.9)
@@ -39,10 +49,9 @@ _XLABEL = r"$\omega/p$ [-]"
 _YLABEL = r"$Ap/(g\tan\alpha)$ [-]"
 
 
-
-
-def add_sensitivity_overlay(ax: Axes, omega_over_p: Sequence[float] | np.ndarray,
-                            amplitude: Sequence[float] | np.ndarray, labels: bool = True) -> None:
+def add_sensitivity_overlay(
+    ax: Axes, omega_over_p: Sequence[float] | np.ndarray, amplitude: Sequence[float] | np.ndarray, labels: bool = True
+) -> None:
     """Fig. 10's regions on a map's axes: omega/p < 4 (dashed border) and below
     A omega/(g tan alpha) = 1.25 (dotted border, hatched).
 
@@ -64,13 +73,19 @@ def add_sensitivity_overlay(ax: Axes, omega_over_p: Sequence[float] | np.ndarray
     ax.plot(w, top, color="k", ls=":", lw=1.5)
     ax.fill_between(w, a_lo, np.clip(top, a_lo, a_hi), facecolor="none", edgecolor="0.6", hatch="//", lw=0)
     if labels:
-        style: dict[str, Any] = dict(fontsize=7, ha="center", va="center", color="0.15",
-                                     bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+        style: dict[str, Any] = dict(
+            fontsize=7,
+            ha="center",
+            va="center",
+            color="0.15",
+            bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8),
+        )
         ax.text(0.5 * (min(w) + maps.SENSITIVE_FREQUENCY), 0.92 * a_hi, "sensitive\nrocking", **style)
         ax.text(0.5 * (maps.SENSITIVE_FREQUENCY + max(w)), 0.92 * a_hi, "reliable", **style)
         w_label = min(max(w), 0.5 * (maps.SENSITIVE_FREQUENCY + max(w)))
-        ax.text(w_label, 0.5 * (a_lo + max(a_lo, float(maps.sensitive_uplift_curve(w_label)))),
-                "sensitive uplift", **style)
+        ax.text(
+            w_label, 0.5 * (a_lo + max(a_lo, float(maps.sensitive_uplift_curve(w_label)))), "sensitive uplift", **style
+        )
     ax.set_ylim(a_lo, a_hi)
 
 
@@ -107,9 +122,16 @@ def _structure_label(ds):
 _DEMAND = r"$\theta_{max}/\alpha$ [-]"
 
 
-def plot_demand_map(ds: xr.Dataset, path: str | Path | None = None, *, variable: str = "demand",
-                    levels: Sequence[float] = DEMAND_LEVELS, overlay: bool = True, title: str | None = None,
-                    dpi: float | None = None) -> Figure:
+def plot_demand_map(
+    ds: xr.Dataset,
+    path: str | Path | None = None,
+    *,
+    variable: str = "demand",
+    levels: Sequence[float] = DEMAND_LEVELS,
+    overlay: bool = True,
+    title: str | None = None,
+    dpi: float | None = None,
+) -> Figure:
     """One demand map: contours of theta_max/alpha [-] over omega/p [-] and A p/(g tan alpha) [-].
 
     Parameters
@@ -137,17 +159,24 @@ def plot_demand_map(ds: xr.Dataset, path: str | Path | None = None, *, variable:
     _contour(ax, ds[variable], levels, overlay, _DEMAND)
     if title is None:
         shape = f"bin {ds['bin'].item()}" if "bin" in ds.coords and ds["bin"].item() != "custom" else ""
-        title = (rf"$\theta_{{max}}/\alpha$, {shape} ($\gamma$ = {float(ds.gamma):.3g}, "
-                 rf"$\phi$ = {_in_pi(float(ds.phi))}), {_structure_label(ds)}")
+        title = (
+            rf"$\theta_{{max}}/\alpha$, {shape} ($\gamma$ = {float(ds.gamma):.3g}, "
+            rf"$\phi$ = {_in_pi(float(ds.phi))}), {_structure_label(ds)}"
+        )
     ax.set_title(title, fontsize=9)
     if overlay:
         add_sensitivity_overlay(ax, ds.omega_over_p.values, ds.amplitude.values, labels=True)
     return save(fig, path, dpi)
 
 
-def plot_bin_statistics(statistics: Sequence[xr.Dataset], path: str | Path | None = None, *,
-                        levels: Sequence[float] = DEMAND_LEVELS, overlay: bool = True,
-                        dpi: float | None = None) -> Figure:
+def plot_bin_statistics(
+    statistics: Sequence[xr.Dataset],
+    path: str | Path | None = None,
+    *,
+    levels: Sequence[float] = DEMAND_LEVELS,
+    overlay: bool = True,
+    dpi: float | None = None,
+) -> Figure:
     """Fig. 15: the median (left) and maximum (right) over the 20 bins of theta_max/alpha [-],
     one row per structure.
 
@@ -178,8 +207,14 @@ def plot_bin_statistics(statistics: Sequence[xr.Dataset], path: str | Path | Non
     return save(fig, path, dpi)
 
 
-def plot_mad(statistics: Sequence[xr.Dataset], path: str | Path | None = None, *,
-             levels: Sequence[float] = MAD_LEVELS, overlay: bool = True, dpi: float | None = None) -> Figure:
+def plot_mad(
+    statistics: Sequence[xr.Dataset],
+    path: str | Path | None = None,
+    *,
+    levels: Sequence[float] = MAD_LEVELS,
+    overlay: bool = True,
+    dpi: float | None = None,
+) -> Figure:
     """Fig. 16: the median absolute deviation over the bins of theta_max/alpha [-], one panel per
     structure (unequally spaced contours).
 
@@ -210,9 +245,14 @@ def plot_mad(statistics: Sequence[xr.Dataset], path: str | Path | None = None, *
     return save(fig, path, dpi)
 
 
-def plot_sdm_map(ds: xr.Dataset, path: str | Path | None = None, *,
-                 levels: Sequence[float] = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9), overlay: bool = True,
-                 dpi: float | None = None) -> Figure:
+def plot_sdm_map(
+    ds: xr.Dataset,
+    path: str | Path | None = None,
+    *,
+    levels: Sequence[float] = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9),
+    overlay: bool = True,
+    dpi: float | None = None,
+) -> Figure:
     """Fig. 12: contours of the spectral demand measure [-].
 
     Parameters
@@ -235,15 +275,23 @@ def plot_sdm_map(ds: xr.Dataset, path: str | Path | None = None, *,
     fig, ax = subplots(figsize=(5.4, 4.0))
     _contour(ax, ds["sdm"], levels, overlay, "SDM [-]")
     shape = ds.attrs.get("shape", "")
-    label = f"bin {shape}" if shape and not shape.startswith("(") else (
-        rf"$\gamma$ = {ds.attrs['gamma']:.3g}, $\phi$ = {_in_pi(ds.attrs['phi'])}")
-    ax.set_title(rf"SDM, {label}, $\omega_n/p \in$ [{ds.attrs['omega_n0']:g}, {ds.attrs['omega_nf']:g}]",
-                 fontsize=9)
+    label = (
+        f"bin {shape}"
+        if shape and not shape.startswith("(")
+        else (rf"$\gamma$ = {ds.attrs['gamma']:.3g}, $\phi$ = {_in_pi(ds.attrs['phi'])}")
+    )
+    ax.set_title(rf"SDM, {label}, $\omega_n/p \in$ [{ds.attrs['omega_n0']:g}, {ds.attrs['omega_nf']:g}]", fontsize=9)
     return save(fig, path, dpi)
 
 
-def plot_exceedance(ds: xr.Dataset, path: str | Path | None = None, *, levels: Sequence[float] = PROBABILITY_LEVELS,
-                    overlay: bool = True, dpi: float | None = None) -> Figure:
+def plot_exceedance(
+    ds: xr.Dataset,
+    path: str | Path | None = None,
+    *,
+    levels: Sequence[float] = PROBABILITY_LEVELS,
+    overlay: bool = True,
+    dpi: float | None = None,
+) -> Figure:
     """Fig. 18: contours of lambda(x) [-], one row per structure and one column per threshold x.
 
     Parameters
@@ -266,8 +314,14 @@ def plot_exceedance(ds: xr.Dataset, path: str | Path | None = None, *, levels: S
     lam = ds["exceedance"]
     structures = lam["structure"].values if "structure" in lam.dims else [None]
     xs = lam["x"].values
-    fig, axes = subplots(len(structures), len(xs), figsize=(4.8 * len(xs), 3.4 * len(structures) + 0.4),
-                         squeeze=False, sharex=True, sharey=True)
+    fig, axes = subplots(
+        len(structures),
+        len(xs),
+        figsize=(4.8 * len(xs), 3.4 * len(structures) + 0.4),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+    )
     for row, s in zip(axes, structures):
         layer = lam.sel(structure=s) if s is not None else lam
         for ax, x in zip(row, xs):
@@ -277,8 +331,12 @@ def plot_exceedance(ds: xr.Dataset, path: str | Path | None = None, *, levels: S
     if axes.size > 1:
         panel_letters(axes)
     if "p_bin" in ds:
-        fig.suptitle(rf"$\sum$ P(Bin) = {float(ds['p_bin'].sum()):.3f}; $f(\gamma)$: {ds.attrs.get('f_gamma', '?')}, "
-                     rf"$f(\phi)$: {ds.attrs.get('f_phi', '?')}", fontsize=8, wrap=True)
+        fig.suptitle(
+            rf"$\sum$ P(Bin) = {float(ds['p_bin'].sum()):.3f}; $f(\gamma)$: {ds.attrs.get('f_gamma', '?')}, "
+            rf"$f(\phi)$: {ds.attrs.get('f_phi', '?')}",
+            fontsize=8,
+            wrap=True,
+        )
     return save(fig, path, dpi)
 
 
@@ -304,8 +362,10 @@ def plot_bin_probabilities(p_bin: xr.DataArray, path: str | Path | None = None, 
     image = ax.imshow(values, cmap="Greys", vmin=0, vmax=max(values.max(), 1e-12) * 1.25)
     for (i, j), v in np.ndenumerate(values):
         ax.text(j, i, f"{bins.BIN_NAMES[4 * i + j]}\n{v:.3f}", ha="center", va="center", fontsize=8)
-    phi_ticks = [rf"{lo / np.pi:.3g}$\pi$ to" + "\n" + rf"{hi / np.pi:.3g}$\pi$"          # two lines: they fit
-                 for lo, hi in (b.phi_range for b in bins.BINS[:4])]
+    phi_ticks = [
+        rf"{lo / np.pi:.3g}$\pi$ to" + "\n" + rf"{hi / np.pi:.3g}$\pi$"  # two lines: they fit
+        for lo, hi in (b.phi_range for b in bins.BINS[:4])
+    ]
     gamma_ticks = [f"{b.gamma_range[0]:g}-{b.gamma_range[1]:g}" for b in bins.BINS[::4]]
     ax.set_xticks(range(4), phi_ticks, fontsize=7)
     ax.set_yticks(range(5), gamma_ticks, fontsize=7)
@@ -313,6 +373,7 @@ def plot_bin_probabilities(p_bin: xr.DataArray, path: str | Path | None = None, 
     bar = fig.colorbar(image, ax=ax, shrink=0.8)
     bar.set_label("P(Bin) [-]", fontsize=8)
     bar.ax.tick_params(labelsize=7)
-    ax.set_title(f"P(Bin), Eq. 11 (sum {values.sum():.3f})\n" + rf"$f(\gamma)$: {p_bin.attrs.get('f_gamma', '?')}",
-                 fontsize=8)
+    ax.set_title(
+        f"P(Bin), Eq. 11 (sum {values.sum():.3f})\n" + rf"$f(\gamma)$: {p_bin.attrs.get('f_gamma', '?')}", fontsize=8
+    )
     return save(fig, path, dpi)

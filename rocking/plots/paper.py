@@ -24,8 +24,9 @@ if TYPE_CHECKING:
 __all__ = ["plot_pulse_regressions", "plot_record_wavelet_panels"]
 
 
-def plot_pulse_regressions(rows: Sequence[Mapping[str, Any]], slopes: Mapping[str, tuple[float, float]],
-                           path: str | Path | None = None) -> Figure:
+def plot_pulse_regressions(
+    rows: Sequence[Mapping[str, Any]], slopes: Mapping[str, tuple[float, float]], path: str | Path | None = None
+) -> Figure:
     """Fig. 5: fitted |A| [m/s] against PGV [m/s] and fitted omega [rad/s] against 2 pi / T_p
     [rad/s], good fits filled and the others open, with the regression lines through the origin.
 
@@ -47,10 +48,16 @@ def plot_pulse_regressions(rows: Sequence[Mapping[str, Any]], slopes: Mapping[st
     plt = pyplot(path)
     fig, axes = plt.subplots(1, 2, figsize=(9.0, 4.0), constrained_layout=True)
     good = np.array([r["good_fit"] for r in rows], dtype=bool)
-    panels = ((np.array([r["pgv"] for r in rows]), np.abs([r["A"] for r in rows]), "A/PGV",
-               "PGV [m/s]", "|A| [m/s]"),
-              (2 * np.pi / np.array([r["tp"] for r in rows]), np.array([r["omega"] for r in rows]),
-               "omega/(2 pi/T_p)", r"$2\pi/T_p$ [rad/s]", r"$\omega$ [rad/s]"))
+    panels = (
+        (np.array([r["pgv"] for r in rows]), np.abs([r["A"] for r in rows]), "A/PGV", "PGV [m/s]", "|A| [m/s]"),
+        (
+            2 * np.pi / np.array([r["tp"] for r in rows]),
+            np.array([r["omega"] for r in rows]),
+            "omega/(2 pi/T_p)",
+            r"$2\pi/T_p$ [rad/s]",
+            r"$\omega$ [rad/s]",
+        ),
+    )
     for ax, (x, y, key, xlabel, ylabel) in zip(axes, panels):
         ax.plot(x[good], y[good], "ko", ms=5, label="good fit ($E_p < 0.15$, $E_{th} > 0.6$)")
         ax.plot(x[~good], y[~good], "o", mfc="none", color="0.4", ms=5, label="other fits")
@@ -69,8 +76,9 @@ def plot_pulse_regressions(rows: Sequence[Mapping[str, Any]], slopes: Mapping[st
     return fig
 
 
-def plot_record_wavelet_panels(comparisons: Sequence[RecordWaveletSpectra], titles: Sequence[str],
-                               path: str | Path | None = None) -> Figure:
+def plot_record_wavelet_panels(
+    comparisons: Sequence[RecordWaveletSpectra], titles: Sequence[str], path: str | Path | None = None
+) -> Figure:
     """Fig. 9: several scaled records against their fitted wavelets, one panel each
     (each panel as :func:`rocking.plots.spectra.plot_record_wavelet_spectra`).
 
@@ -94,7 +102,7 @@ def plot_record_wavelet_panels(comparisons: Sequence[RecordWaveletSpectra], titl
     fig, axes = plt.subplots(rows, 2, figsize=(13.0, 3.4 * rows), constrained_layout=True, squeeze=False)
     for ax, comparison, title in zip(axes.ravel(), comparisons, titles):
         plot_record_wavelet_spectra(comparison, ax=ax, title=title)
-    for ax in axes.ravel()[len(comparisons):]:
+    for ax in axes.ravel()[len(comparisons) :]:
         ax.set_visible(False)
     if path is not None:
         fig.savefig(path, dpi=110)

@@ -48,8 +48,9 @@ def _structure_title(structure, model_name):
     return text
 
 
-def plot_response(response: Response, path: str | Path | None = None, title: str | None = None, *,
-                  dpi: float | None = None) -> Figure:
+def plot_response(
+    response: Response, path: str | Path | None = None, title: str | None = None, *, dpi: float | None = None
+) -> Figure:
     """The ground acceleration [g], theta/alpha [-] and (flexible model) u [mm] against t [s],
     as in the paper's Fig. 2 (its 1st, 3rd and 4th rows).
 
@@ -74,7 +75,7 @@ def plot_response(response: Response, path: str | Path | None = None, title: str
     matplotlib.figure.Figure
     """
     r = response
-    s: Any = r.structure                      # Response.structure is typed object: any of the structures
+    s: Any = r.structure  # Response.structure is typed object: any of the structures
     flexible = r.model == "flexible"
     rocking_model = r.model != "linear"
     rows = 1 + rocking_model + (flexible or not rocking_model)
@@ -94,19 +95,43 @@ def plot_response(response: Response, path: str | Path | None = None, title: str
         for level in (-1, 1):
             ax.axhline(level, color="C3", lw=0.6, ls="--")
         # labelled at the left, where the history has not yet left them (an overturn is marked at the right)
-        ax.text(0.005, 1, r"$\theta = +\alpha$", transform=ax.get_yaxis_transform(), ha="left",
-                va="bottom", fontsize=7, color="C3")
-        ax.text(0.005, -1, r"$\theta = -\alpha$", transform=ax.get_yaxis_transform(), ha="left",
-                va="top", fontsize=7, color="C3")
+        ax.text(
+            0.005,
+            1,
+            r"$\theta = +\alpha$",
+            transform=ax.get_yaxis_transform(),
+            ha="left",
+            va="bottom",
+            fontsize=7,
+            color="C3",
+        )
+        ax.text(
+            0.005,
+            -1,
+            r"$\theta = -\alpha$",
+            transform=ax.get_yaxis_transform(),
+            ha="left",
+            va="top",
+            fontsize=7,
+            color="C3",
+        )
         low, high = ax.get_ylim()
         ax.set_ylim(min(low, -1.25), max(high, 1.25))
         ax.set_ylabel(r"$\theta/\alpha$ [-]")
         ax.set_title("rotation", fontsize=9)
         if r.overturned:
             ax.axvline(r.t_overturn, color="C3", lw=0.8)
-            ax.text(r.t_overturn, 0.5, f"overturned at $t$ = {r.t_overturn:.3g} s ", color="C3", va="center",
-                    ha="right", fontsize=8, transform=ax.get_xaxis_transform(),
-                    bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
+            ax.text(
+                r.t_overturn,
+                0.5,
+                f"overturned at $t$ = {r.t_overturn:.3g} s ",
+                color="C3",
+                va="center",
+                ha="right",
+                fontsize=8,
+                transform=ax.get_xaxis_transform(),
+                bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
+            )
         row += 1
     if row < rows:
         ax = axes[row]

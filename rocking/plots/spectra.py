@@ -42,15 +42,25 @@ def _mark_cap(ax, x, raw, overturned, color):
 def _cap_legend():
     from matplotlib.lines import Line2D
 
-    handles = [Line2D([], [], ls="none", marker="x", color="0.3", label="overturned"),
-               Line2D([], [], ls="none", marker="o", mfc="none", color="0.3",
-                      label=r"$\theta_{max} \geq \alpha$, no overturning"),
-               Line2D([], [], color="0.6", lw=0.6, ls="--", label=r"cap $\theta_{max}/\alpha$ = 1 (Eq. 2)")]
+    handles = [
+        Line2D([], [], ls="none", marker="x", color="0.3", label="overturned"),
+        Line2D(
+            [], [], ls="none", marker="o", mfc="none", color="0.3", label=r"$\theta_{max} \geq \alpha$, no overturning"
+        ),
+        Line2D([], [], color="0.6", lw=0.6, ls="--", label=r"cap $\theta_{max}/\alpha$ = 1 (Eq. 2)"),
+    ]
     return handles
 
 
-def plot_rocking_spectra(spectra: Iterable[RockingSpectrum], path: str | Path | None = None, *, linear: bool = True,
-                         title: str | None = None, max_legend: int = 12, dpi: float | None = None) -> Figure:
+def plot_rocking_spectra(
+    spectra: Iterable[RockingSpectrum],
+    path: str | Path | None = None,
+    *,
+    linear: bool = True,
+    title: str | None = None,
+    max_legend: int = 12,
+    dpi: float | None = None,
+) -> Figure:
     """Rocking spectra theta_max/alpha against omega_n [rad/s] (Fig. 3), the linear elastic
     oscillator's peak |u| [mm] beside them.
 
@@ -93,8 +103,12 @@ def plot_rocking_spectra(spectra: Iterable[RockingSpectrum], path: str | Path | 
         label = textwrap.fill(f"{shorten(s.label, 84)} ({sdm})", 48) if k < max_legend else None
         ax.plot(s.omega_n, s.capped, "-", color=color, lw=1.1, label=label)
         _mark_cap(ax, s.omega_n, s.theta_max_over_alpha, s.overturned, color)
-    ax.set(xlabel=r"$\omega_n$ [rad/s]", ylabel=r"$\theta_{max}/\alpha$ [-]", ylim=(0, 1.08),
-           xlim=(min(s.omega_n[0] for s in spectra), max(s.omega_n[-1] for s in spectra)))
+    ax.set(
+        xlabel=r"$\omega_n$ [rad/s]",
+        ylabel=r"$\theta_{max}/\alpha$ [-]",
+        ylim=(0, 1.08),
+        xlim=(min(s.omega_n[0] for s in spectra), max(s.omega_n[-1] for s in spectra)),
+    )
     _cap_line(ax)
     handles, _ = ax.get_legend_handles_labels()
     ax.set_title("rocking spectrum", fontsize=9)
@@ -102,8 +116,7 @@ def plot_rocking_spectra(spectra: Iterable[RockingSpectrum], path: str | Path | 
         ax = axes[0, 1]
         for k, s in enumerate(spectra):
             ax.plot(s.omega_n, 1000 * s.linear(), "-", color=f"C{k % 10}", lw=1.1)
-        ax.set(xlabel=r"$\omega_n$ [rad/s]", ylabel=r"$\max|u|$ [mm]", yscale="log",
-               xlim=axes[0, 0].get_xlim())
+        ax.set(xlabel=r"$\omega_n$ [rad/s]", ylabel=r"$\max|u|$ [mm]", yscale="log", xlim=axes[0, 0].get_xlim())
         ax.set_title(rf"linear elastic oscillator ($\zeta$ = {spectra[0].zeta:g})", fontsize=9)
     for a in axes.ravel():
         a.grid(True, lw=0.3, alpha=0.5)
@@ -111,8 +124,10 @@ def plot_rocking_spectra(spectra: Iterable[RockingSpectrum], path: str | Path | 
         panel_letters(axes)
     legend_below(fig, handles + _cap_legend(), max_columns=2)
     s = spectra[0]
-    fig.suptitle(title or (f"$p$ = {s.p:g} rad/s, $\\alpha$ = {s.alpha:g} rad, $\\zeta$ = {s.zeta:g}, "
-                           f"{s.impact} impact law"), fontsize=9)
+    fig.suptitle(
+        title or (f"$p$ = {s.p:g} rad/s, $\\alpha$ = {s.alpha:g} rad, $\\zeta$ = {s.zeta:g}, {s.impact} impact law"),
+        fontsize=9,
+    )
     return save(fig, path, dpi)
 
 
@@ -128,7 +143,7 @@ def _inset(ax, scaled):
     lo, hi = fit.window
     t = record.time
     shown = (t >= lo - 0.5 * (hi - lo)) & (t <= hi + 0.5 * (hi - lo))
-    inset = ax.inset_axes([0.55, 0.75, 0.43, 0.19])      # above the cap at theta_max/alpha = 1
+    inset = ax.inset_axes([0.55, 0.75, 0.43, 0.19])  # above the cap at theta_max/alpha = 1
     inset.plot(t[shown], record.acceleration[shown] / factor / G, color="0.6", lw=0.5)
     inset.plot(t[shown], mp_acceleration(t[shown], fit.A, fit.omega, fit.gamma, fit.phi, fit.t0) / G, "k", lw=1.0)
     inset.set_xticks([])
@@ -136,9 +151,15 @@ def _inset(ax, scaled):
     inset.set_title(r"$\ddot u_g$, record and wavelet", fontsize=6, pad=2)
 
 
-def plot_record_wavelet_spectra(comparison: RecordWaveletSpectra, path: str | Path | None = None, *,
-                                title: str | None = None, ax: Axes | None = None, inset: bool = True,
-                                dpi: float | None = None) -> Figure:
+def plot_record_wavelet_spectra(
+    comparison: RecordWaveletSpectra,
+    path: str | Path | None = None,
+    *,
+    title: str | None = None,
+    ax: Axes | None = None,
+    inset: bool = True,
+    dpi: float | None = None,
+) -> Figure:
     """Dimensionless spectra theta_max/alpha against omega_n/p of a scaled record (solid) and its
     fitted or representative wavelet (dashed), one colour per target intensity (Figs. 7-9).
 
@@ -178,15 +199,33 @@ def plot_record_wavelet_spectra(comparison: RecordWaveletSpectra, path: str | Pa
         _mark_cap(ax, x, c.wavelet[k], c.wavelet_overturned[k], color)
     from matplotlib.lines import Line2D
 
-    styles = [Line2D([], [], color="0.3", ls="-", label="scaled record"),
-              Line2D([], [], color="0.3", ls="--", label=rf"M&P wavelet ($\gamma$ = {c.gamma:.2f}, "
-                                                           rf"$\phi$ = {c.phi / np.pi:.2f}$\pi$)")]
+    styles = [
+        Line2D([], [], color="0.3", ls="-", label="scaled record"),
+        Line2D(
+            [],
+            [],
+            color="0.3",
+            ls="--",
+            label=rf"M&P wavelet ($\gamma$ = {c.gamma:.2f}, "
+            rf"$\phi$ = {c.phi / np.pi:.2f}$\pi$)",
+        ),
+    ]
     handles, _ = ax.get_legend_handles_labels()
-    ax.legend(handles=handles + styles + _cap_legend(), fontsize=7, frameon=False, loc="center left",
-              bbox_to_anchor=(1.02, 0.5))
+    ax.legend(
+        handles=handles + styles + _cap_legend(),
+        fontsize=7,
+        frameon=False,
+        loc="center left",
+        bbox_to_anchor=(1.02, 0.5),
+    )
     _cap_line(ax)
-    ax.set(xlabel=r"$\omega_n/p$ [-]", ylabel=r"$\theta_{max}/\alpha$ [-]", ylim=(0, 1.4), xlim=(x[0], x[-1]),
-           yticks=np.arange(0, 1.01, 0.2))                      # the space above 1 is the inset's
+    ax.set(
+        xlabel=r"$\omega_n/p$ [-]",
+        ylabel=r"$\theta_{max}/\alpha$ [-]",
+        ylim=(0, 1.4),
+        xlim=(x[0], x[-1]),
+        yticks=np.arange(0, 1.01, 0.2),
+    )  # the space above 1 is the inset's
     ax.grid(True, lw=0.3, alpha=0.5)
     name = c.scaled[0].record.name if c.scaled else ""
     ax.set_title(title or f"{shorten(name, 80)}\n$\\alpha$ = {c.alpha:g} rad, $\\zeta$ = {c.zeta:g}", fontsize=8)

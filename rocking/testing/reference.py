@@ -47,11 +47,11 @@ __all__ = ["reference_simulate", "ReferenceResult", "ReferenceSimulationError"]
 IMPACT_LAWS = ("rigid", "momentum", "sticking", "restitution")
 
 #: Dimensionless defaults, the same values that simulate() documents.
-DEFAULT_FREE_TAU = 20.0        # free motion after the excitation ends [-] (times 1/p)
-DEFAULT_OUTPUT_DTAU = 0.02     # default output spacing [-] (times 1/p)
-ZENO_DTAU = 1e-9               # two impacts closer than this (times 1/p) end the rocking [-]
-MAX_STEP_TAU = 0.25            # largest step [-] (times 1/p): events cannot hide inside a step
-MAX_INSTANT_TRANSITIONS = 8    # transitions at one instant before giving up (a chattering guard)
+DEFAULT_FREE_TAU = 20.0  # free motion after the excitation ends [-] (times 1/p)
+DEFAULT_OUTPUT_DTAU = 0.02  # default output spacing [-] (times 1/p)
+ZENO_DTAU = 1e-9  # two impacts closer than this (times 1/p) end the rocking [-]
+MAX_STEP_TAU = 0.25  # largest step [-] (times 1/p): events cannot hide inside a step
+MAX_INSTANT_TRANSITIONS = 8  # transitions at one instant before giving up (a chattering guard)
 
 
 class ReferenceSimulationError(RuntimeError):
@@ -112,6 +112,7 @@ class ReferenceResult:
 
 # --- the models, dimensional ---------------------------------------------------------------
 
+
 class _Model:
     """Right-hand sides, guards and impact maps of one structure. State y = (u, theta, u', theta')."""
 
@@ -121,8 +122,7 @@ class _Model:
         self.g = structure.g
         self.p = structure.p
         self.alpha = getattr(structure, "alpha", None)  # the linear oscillator does not rock
-        self.ground = (lambda t: 0.0) if excitation is None else (
-            lambda t: float(excitation.acceleration(t)))
+        self.ground = (lambda t: 0.0) if excitation is None else (lambda t: float(excitation.acceleration(t)))
         self.n_rhs = 0
 
     def rhs(self, phase):
@@ -156,12 +156,15 @@ class _Flexible(_Model):
             f1 = -ag * math.cos(th) + g * math.sin(th) - (s * B - u) * thd**2 - 2 * zeta * wn * ud - wn**2 * u
             # Eq. 1b:  (R0^2 + u^2 - 2 s B u) th'' + H u'' - s 2 th' u' (B - s u)
             #          = ag (-R0 cos(alpha - s th) + u sin th) + g (-s R0 sin(alpha - s th) + u cos th)
-            f2 = (s * 2 * thd * ud * (B - s * u)
-                  + ag * (-R0 * math.cos(alpha - s * th) + u * math.sin(th))
-                  + g * (-s * R0 * math.sin(alpha - s * th) + u * math.cos(th)))
+            f2 = (
+                s * 2 * thd * ud * (B - s * u)
+                + ag * (-R0 * math.cos(alpha - s * th) + u * math.sin(th))
+                + g * (-s * R0 * math.sin(alpha - s * th) + u * math.cos(th))
+            )
             mass = np.array([[1.0, H], [H, R0**2 + u**2 - 2 * s * B * u]])
             udd, thdd = np.linalg.solve(mass, np.array([f1, f2]))
             return np.array([ud, thd, udd, thdd])
+
         return f
 
     def rhs(self, phase):
@@ -169,6 +172,7 @@ class _Flexible(_Model):
 
     def uplift_guards(self):
         H, B, g, wn, zeta = self.H, self.B, self.g, self.wn, self.zeta
+
         # model.md section 2: rocking starts on the right when H (wn^2 u + 2 zeta wn u') >= g (B - u),
         # on the left when it is <= -g (B + u). Divided by g B so the values are O(1).
         def right(t, y):
@@ -176,6 +180,7 @@ class _Flexible(_Model):
 
         def left(t, y):
             return (g * (B + y[0]) + H * (wn**2 * y[0] + 2 * zeta * wn * y[2])) / (g * B)
+
         return right, left
 
     def guard_rate(self):
@@ -185,6 +190,7 @@ class _Flexible(_Model):
         def rate(t, y):
             udd = -self.ground(t) - 2 * zeta * wn * y[2] - wn**2 * y[0]
             return (-g * y[2] - H * (wn**2 * y[2] + 2 * zeta * wn * udd)) / (g * B)
+
         return rate
 
     def pivot_clearance(self, s, clearance_ratio):
@@ -203,10 +209,10 @@ class _Flexible(_Model):
             return None
         if self.law == "rigid":
             ud_plus = 0.0
-            thd_plus = (H * ud + (H**2 + u**2 - B**2) * thd) / (H**2 + (u + s * B)**2)
+            thd_plus = (H * ud + (H**2 + u**2 - B**2) * thd) / (H**2 + (u + s * B) ** 2)
         elif self.law == "momentum":
             ud_plus = ud
-            thd_plus = (H**2 + u**2 - B**2) / (H**2 + (u + s * B)**2) * thd
+            thd_plus = (H**2 + u**2 - B**2) / (H**2 + (u + s * B) ** 2) * thd
         else:  # restitution
             ud_plus, thd_plus = ud, self.r * thd
         return np.array([u, 0.0, ud_plus, thd_plus])
@@ -217,13 +223,15 @@ class _Housner(_Model):
         super().__init__(structure, excitation, law, restitution)
         a = self.alpha
         # Housner's coefficients (model.md section 4)
-        self.housner_r = math.cos(2 * a) if structure.kind == "point-mass" else 1 - 1.5 * math.sin(a)**2
+        self.housner_r = math.cos(2 * a) if structure.kind == "point-mass" else 1 - 1.5 * math.sin(a) ** 2
 
     def rhs(self, phase):
         if phase == 0:
+
             def rest(t, y):
                 self.n_rhs += 1
                 return np.zeros(4)
+
             return rest
         s, p2, g, alpha = phase, self.p**2, self.g, self.alpha
 
@@ -233,13 +241,13 @@ class _Housner(_Model):
             # theta'' = -p^2 [sin(s alpha - theta) + (ug''/g) cos(s alpha - theta)]
             thdd = -p2 * (math.sin(s * alpha - th) + self.ground(t) / g * math.cos(s * alpha - th))
             return np.array([0.0, y[3], 0.0, thdd])
+
         return f
 
     def uplift_guards(self):
         tan_a, g = math.tan(self.alpha), self.g
         # uplift from rest when |ug''| > g tan(alpha); ug'' > 0 starts rocking on the left corner
-        return (lambda t, y: 1.0 + self.ground(t) / (g * tan_a),
-                lambda t, y: 1.0 - self.ground(t) / (g * tan_a))
+        return (lambda t, y: 1.0 + self.ground(t) / (g * tan_a), lambda t, y: 1.0 - self.ground(t) / (g * tan_a))
 
     def sticking(self, y):
         return np.zeros(4)
@@ -279,7 +287,7 @@ class _MultiMass(_Flexible):
 
     def _split(self, y):
         n = self.n_masses
-        return y[:n], y[n], y[n + 1:2 * n + 1], y[2 * n + 1]
+        return y[:n], y[n], y[n + 1 : 2 * n + 1], y[2 * n + 1]
 
     def contact_rhs(self, t, y):
         self.n_rhs += 1
@@ -307,11 +315,13 @@ class _MultiMass(_Flexible):
             mass[n, n] = np.sum(m * (h**2 + d**2))
             acc = np.linalg.solve(mass, np.concatenate([f1, [f2]]))
             return np.concatenate([ud, [thd], acc[:n], [acc[n]]])
+
         return f
 
     def uplift_guards(self):
         m, h, B, g = self.m, self.h, self.B, self.g
         scale = g * B * np.sum(m)
+
         # moments about the corner that stays down (d'Alembert, massless base): the other
         # corner's reaction is [sum m g (B -+ u) -+ sum h (K u + C u')] / (2B)
         def right(t, y):
@@ -321,6 +331,7 @@ class _MultiMass(_Flexible):
         def left(t, y):
             u, _, ud, _ = self._split(y)
             return (g * np.sum(m * (B + u)) + h @ (self.K @ u + self.C @ ud)) / scale
+
         return right, left
 
     def guard_rate(self):
@@ -331,12 +342,13 @@ class _MultiMass(_Flexible):
             u, _, ud, _ = self._split(y)
             udd = -self.ground(t) - (self.K @ u + self.C @ ud) / m
             return (-g * np.sum(m * ud) - h @ (self.K @ ud + self.C @ udd)) / scale
+
         return rate
 
     def pivot_clearance(self, s, clearance_ratio):
         # the rocking mass matrix is singular only when every mass is over the pivot
         m, B = self.m, self.B
-        return lambda t, y: np.sum(m * (y[:self.n_masses] - s * B) ** 2) / np.sum(m) / B**2 - clearance_ratio**2
+        return lambda t, y: np.sum(m * (y[: self.n_masses] - s * B) ** 2) / np.sum(m) / B**2 - clearance_ratio**2
 
     def sticking(self, y):
         u, _, ud, thd = self._split(y)
@@ -351,7 +363,7 @@ class _MultiMass(_Flexible):
         inertia = np.sum(m * (arm**2 + h**2))
         # angular momentum about the new corner before: velocities (u' + h th', -(u - s B) th')
         before = np.sum(m * (arm * (-(u - s * B) * thd) - h * (ud + h * thd)))
-        if self.law == "rigid":    # rotation about the new corner: v = (h th+, -arm th+)
+        if self.law == "rigid":  # rotation about the new corner: v = (h th+, -arm th+)
             ud_plus, thd_plus = np.zeros_like(ud), -before / inertia
         elif self.law == "momentum":  # u' kept: L+ = -inertia th+ - sum m h u'
             ud_plus, thd_plus = ud, -(before + np.sum(m * h * ud)) / inertia
@@ -399,11 +411,20 @@ def _amplitude_ratio(alpha, theta_dot_over_p):
     return 1.0 if arg >= 1.0 else (alpha - math.acos(arg)) / alpha
 
 
-def reference_simulate(structure: Any, excitation: Excitation | None = None, t_end: float | None = None,
-                       impact: str = "rigid", restitution: float | None = None, t_eval: ArrayLike | None = None,
-                       rtol: float = 1e-9, atol: float | None = None, overturn_angle: float = math.pi / 2,
-                       return_ratio: float = 1e-4, initial: Sequence[float] | None = None,
-                       clearance_ratio: float = 1e-3) -> ReferenceResult:
+def reference_simulate(
+    structure: Any,
+    excitation: Excitation | None = None,
+    t_end: float | None = None,
+    impact: str = "rigid",
+    restitution: float | None = None,
+    t_eval: ArrayLike | None = None,
+    rtol: float = 1e-9,
+    atol: float | None = None,
+    overturn_angle: float = math.pi / 2,
+    return_ratio: float = 1e-4,
+    initial: Sequence[float] | None = None,
+    clearance_ratio: float = 1e-3,
+) -> ReferenceResult:
     """Simulate like :func:`rocking.simulate`, slowly and independently (SciPy DOP853).
 
     Parameters
@@ -468,7 +489,7 @@ def reference_simulate(structure: Any, excitation: Excitation | None = None, t_e
         t_eval = np.linspace(0.0, p * t_end, n + 1) / p
     t_eval = np.asarray(t_eval, dtype=float)
     nq = getattr(model, "n_masses", 1)  # the state is (u_1..u_nq, theta, their rates)
-    it, ir = nq, 2 * nq + 1               # where theta and theta' are
+    it, ir = nq, 2 * nq + 1  # where theta and theta' are
     atol_scaled = (rtol * 1e-3 if atol is None else atol) * np.array([length] * nq + [1.0] + [length * p] * nq + [p])
     max_step = min(MAX_STEP_TAU / p, _resolving_step(excitation))
     breaks = _breakpoints(excitation)
@@ -496,9 +517,17 @@ def reference_simulate(structure: Any, excitation: Excitation | None = None, t_e
             theta_max, t_theta_max = abs(th), tt
 
     def log(kind, tt, before_phase, after_phase, yb, ya, **extra):
-        events.append(dict(kind=kind, t=tt, phase_before=before_phase, phase_after=after_phase,
-                           state_before=tuple(float(v) for v in yb), state_after=tuple(float(v) for v in ya),
-                           **extra))
+        events.append(
+            dict(
+                kind=kind,
+                t=tt,
+                phase_before=before_phase,
+                phase_after=after_phase,
+                state_before=tuple(float(v) for v in yb),
+                state_after=tuple(float(v) for v in ya),
+                **extra,
+            )
+        )
 
     def immediate_uplift(tt, yy):
         guards = model.uplift_guards()
@@ -530,21 +559,23 @@ def reference_simulate(structure: Any, excitation: Excitation | None = None, t_e
         nxt = breaks[breaks > t * (1 + 1e-15) + 1e-300]
         t_stop = min(t_end, nxt[0]) if len(nxt) else t_end
         if phase == 0:
-            up = to_contact_and_maybe_uplift(t, y)   # a guard can jump below 0 at a break
+            up = to_contact_and_maybe_uplift(t, y)  # a guard can jump below 0 at a break
             if up:
                 phase, started_by_uplift = up, True
                 continue
             guards = model.uplift_guards()
             evs = [_event(guards[0], -1, True), _event(guards[1], -1, True)] if guards else []
-            names = ["uplift_right", "uplift_left"][:len(evs)]
+            names = ["uplift_right", "uplift_left"][: len(evs)]
             if isinstance(model, _Flexible) and guards:
                 evs.append(_event(model.guard_rate(), 0, False))
                 names.append("guard_extremum")
         else:
             s = phase
-            evs = [_event(lambda tt, yy, s=s: s * yy[it], -1, True),
-                   _event(lambda tt, yy, s=s: overturn_angle - s * yy[it], -1, True),
-                   _event(lambda tt, yy: yy[ir], 0, False)]
+            evs = [
+                _event(lambda tt, yy, s=s: s * yy[it], -1, True),
+                _event(lambda tt, yy, s=s: overturn_angle - s * yy[it], -1, True),
+                _event(lambda tt, yy: yy[ir], 0, False),
+            ]
             names = ["impact", "overturn", "peak"]
             if isinstance(model, _Flexible):
                 evs.append(_event(model.pivot_clearance(s, clearance_ratio), -1, True))
@@ -558,10 +589,25 @@ def reference_simulate(structure: Any, excitation: Excitation | None = None, t_e
             excursion = 2 * abs(y[ir]) / (p**2 * math.sin(alpha))
             first_step = min(1e-3 / p, max(excursion / 20, 1e-9 / p), t_stop - t)
         for _retry in range(6):
-            sol = solve_ivp(model.rhs(phase), (t, t_stop), y, method="DOP853", rtol=rtol, atol=atol_scaled,
-                            events=evs, dense_output=True, max_step=max_step, first_step=first_step)
-            spurious = (phase != 0 and not started_by_uplift and sol.status == 1
-                        and len(sol.t_events[0]) and sol.t_events[0][-1] == t)
+            sol = solve_ivp(
+                model.rhs(phase),
+                (t, t_stop),
+                y,
+                method="DOP853",
+                rtol=rtol,
+                atol=atol_scaled,
+                events=evs,
+                dense_output=True,
+                max_step=max_step,
+                first_step=first_step,
+            )
+            spurious = (
+                phase != 0
+                and not started_by_uplift
+                and sol.status == 1
+                and len(sol.t_events[0])
+                and sol.t_events[0][-1] == t
+            )
             if not spurious:
                 break
             first_step = (first_step or 1e-3 / p) / 100  # the root at t was the excursion's start
@@ -581,22 +627,27 @@ def reference_simulate(structure: Any, excitation: Excitation | None = None, t_e
         # transition is then the root between the last step point and that extremum.
         if phase != 0:
             s = phase
-            checks = [("impact", lambda tt, yy, s=s: s * yy[it], 2),
-                      ("overturn", lambda tt, yy, s=s: overturn_angle - s * yy[it], 2)]
+            checks = [
+                ("impact", lambda tt, yy, s=s: s * yy[it], 2),
+                ("overturn", lambda tt, yy, s=s: overturn_angle - s * yy[it], 2),
+            ]
         elif "guard_extremum" in names:
             checks = [("uplift_right", evs[0], 2), ("uplift_left", evs[1], 2)]
         else:
             checks = []
         for name, indicator, k in checks:
-            dips = [tt for tt, yy in zip(sol.t_events[k], sol.y_events[k])
-                    if indicator(tt, yy) < 0 and t < tt < t_new]
+            dips = [tt for tt, yy in zip(sol.t_events[k], sol.y_events[k]) if indicator(tt, yy) < 0 and t < tt < t_new]
             if not dips:
                 continue
             t_b = dips[0]
             t_a = max(tt for tt in sol.t if tt < t_b)
-            t_root = brentq(lambda tt, indicator=indicator, sol=sol: indicator(tt, sol.sol(tt)), t_a, t_b,
-                            xtol=1e-15 * max(1.0, t_b),
-                            rtol=1e-15)
+            t_root = brentq(
+                lambda tt, indicator=indicator, sol=sol: indicator(tt, sol.sol(tt)),
+                t_a,
+                t_b,
+                xtol=1e-15 * max(1.0, t_b),
+                rtol=1e-15,
+            )
             if t_root < t_new:
                 t_new, y_new, which = float(t_root), sol.sol(t_root), name
         # outputs in (t, t_new] come from this phase's dense output (as the engine: pre-event state)
@@ -652,9 +703,9 @@ def reference_simulate(structure: Any, excitation: Excitation | None = None, t_e
         inadmissible = returned = False
         if y_after is not None:
             if -s * y_after[ir] <= 0.0:
-                inadmissible = True           # would drive the lifted corner into the ground
+                inadmissible = True  # would drive the lifted corner into the ground
             elif _amplitude_ratio(alpha, y_after[ir] / p) < return_ratio:
-                returned = True               # the Zeno tail: too little rocking to go on
+                returned = True  # the Zeno tail: too little rocking to go on
             elif t - t_last_impact < ZENO_DTAU / p:
                 returned = True
         full_contact = y_after is None or inadmissible or returned
@@ -667,10 +718,21 @@ def reference_simulate(structure: Any, excitation: Excitation | None = None, t_e
         started_by_uplift = full_contact and phase != 0
 
     n_out = n_filled if overturned else len(t_eval)
-    if not overturned and n_filled < len(t_eval):   # points at exactly t_end
+    if not overturned and n_filled < len(t_eval):  # points at exactly t_end
         out[n_filled:], out_phase[n_filled:] = y, phase
     out, out_phase = out[:n_out], out_phase[:n_out]
     return ReferenceResult(
-        structure=structure, t=t_eval[:n_out].copy(), u=out[:, 0] if nq == 1 else out[:, :nq].T, theta=out[:, it],
-        u_dot=out[:, it + 1] if nq == 1 else out[:, it + 1:ir].T, theta_dot=out[:, ir], phase=out_phase, theta_max=float(theta_max), t_theta_max=float(t_theta_max),
-        overturned=overturned, t_overturn=t_overturn, events=events, n_rhs_calls=model.n_rhs)
+        structure=structure,
+        t=t_eval[:n_out].copy(),
+        u=out[:, 0] if nq == 1 else out[:, :nq].T,
+        theta=out[:, it],
+        u_dot=out[:, it + 1] if nq == 1 else out[:, it + 1 : ir].T,
+        theta_dot=out[:, ir],
+        phase=out_phase,
+        theta_max=float(theta_max),
+        t_theta_max=float(t_theta_max),
+        overturned=overturned,
+        t_overturn=t_overturn,
+        events=events,
+        n_rhs_calls=model.n_rhs,
+    )

@@ -22,8 +22,28 @@ from hypothesis import strategies as st
 from rocking.cli import main
 
 # text for numbers: the whole float range, the special values, and things that are no number
-SPECIAL = ["0", "-0", "nan", "-nan", "inf", "-inf", "1e308", "-1e308", "5e-324", "1e200", "-1e200", "1e12",
-           "1e-300", "True", "abc", "", ",", "1,2", "0x10", "1_0"]
+SPECIAL = [
+    "0",
+    "-0",
+    "nan",
+    "-nan",
+    "inf",
+    "-inf",
+    "1e308",
+    "-1e308",
+    "5e-324",
+    "1e200",
+    "-1e200",
+    "1e12",
+    "1e-300",
+    "True",
+    "abc",
+    "",
+    ",",
+    "1,2",
+    "0x10",
+    "1_0",
+]
 any_float = st.floats(allow_nan=True, allow_infinity=True).map(repr)
 number = st.one_of(st.sampled_from(SPECIAL), any_float, st.floats(-10, 10).map(lambda v: f"{v:.3g}"))
 positive = st.one_of(number, st.floats(0.05, 5).map(lambda v: f"{v:.3g}"))
@@ -33,15 +53,15 @@ count = st.one_of(st.integers(-3, 3).map(str), st.sampled_from(["0", "1e8", "100
 def _grid(lo, hi):
     """START:STOP:N with a tiny N mostly, and the odd huge, negative or malformed one."""
     simple = st.tuples(st.floats(lo, hi), st.floats(lo, hi), st.integers(1, 3)).map(
-        lambda t: f"{t[0]:.3g}:{t[1]:.3g}:{t[2]}")
+        lambda t: f"{t[0]:.3g}:{t[1]:.3g}:{t[2]}"
+    )
     wild = st.tuples(number, number, count).map(":".join)
     return st.one_of(simple, wild, st.sampled_from(["1:2", "a:b:c", "1:2:3:4", "-5:50:10", "1:2:0"]))
 
 
 # Valid runs that take seconds (long free motion, very stiff or very tight tolerances) are left to
 # the tests that mean them; the fuzz test is about bad input.
-_SLOW = {"--t-end": (200, 1e5), "--omega-n-over-p": (300, 1e9), "--omega-n": (300, 1e9),
-         "--rtol": (0, 1e-10)}
+_SLOW = {"--t-end": (200, 1e5), "--omega-n-over-p": (300, 1e9), "--omega-n": (300, 1e9), "--rtol": (0, 1e-10)}
 
 
 def _fast_enough(argv):
@@ -92,10 +112,13 @@ def files(tmp_path_factory):
     (d / "cache_file").write_text("a file where a folder should be")
     record_args = [str(d / n) for n in [*records, "binary.txt", "folder", "fifo.txt", "missing.txt"]]
     record_args += ["p695:nearfield_pulse:1:a", "p695:nope:1:a", "p695:farfield:999:a", "p695:", "-", ""]
-    return dict(dir=d, records=record_args,
-                nc=[str(d / "out.nc"), str(d), str(d / "missing" / "out.nc"), str(d / "out.txt"), ""],
-                png=[str(d / "fig.png"), str(d), str(d / "missing" / "fig.png"), str(d / "fig"), str(d / "f.xyz")],
-                cache=[str(d / "cache"), str(d / "cache_file")])
+    return dict(
+        dir=d,
+        records=record_args,
+        nc=[str(d / "out.nc"), str(d), str(d / "missing" / "out.nc"), str(d / "out.txt"), ""],
+        png=[str(d / "fig.png"), str(d), str(d / "missing" / "fig.png"), str(d / "fig"), str(d / "f.xyz")],
+        cache=[str(d / "cache"), str(d / "cache_file")],
+    )
 
 
 def _g(lo, hi):
@@ -106,8 +129,9 @@ def _g(lo, hi):
 def _options(draw, table, flags=(), required=()):
     """Options of ``table`` (option -> (good strategy, bad strategy)): the ``required`` ones and
     a few more; all with good values, or all but one (half the time), or each either way."""
-    chosen = list(required) + draw(st.lists(st.sampled_from(sorted(set(table) - set(required))), unique=True,
-                                            max_size=3))
+    chosen = list(required) + draw(
+        st.lists(st.sampled_from(sorted(set(table) - set(required))), unique=True, max_size=3)
+    )
     mode = draw(st.sampled_from(["good", "one bad", "one bad", "any"]))
     bad = draw(st.sampled_from(chosen)) if chosen and mode == "one bad" else None
     argv = []
@@ -127,36 +151,60 @@ def _pair(good, bad=None):
 @st.composite
 def simulate_args(draw, files):
     model = draw(st.sampled_from(["flexible", "rigid", "rigid-block", "linear"]))
-    table = {"--zeta": _pair(_g(0, 0.3)), "--g": _pair(_g(1, 20)),
-             "--wavelet": _pair(st.tuples(_g(0.05, 1), _g(1, 8), _g(0.5, 3), _g(-3, 3)).map(",".join),
-                                st.lists(number, min_size=3, max_size=6).map(",".join)),
-             "--pulse": _pair(st.sampled_from(["sine", "cosine", "rect"]), st.sampled_from(["triangle", ""])),
-             "--amplitude": _pair(_g(-3, 3)), "--omega": _pair(_g(0.5, 10)), "--duration": _pair(_g(0.1, 3)),
-             "--record": _pair(st.sampled_from(files["records"]), st.sampled_from(files["records"])),
-             "--impact": _pair(st.sampled_from(["rigid", "momentum", "sticking"]),
-                               st.sampled_from(["restitution", "elastic"])),
-             "--restitution": _pair(_g(0, 1)), "--t-end": _pair(_g(0.1, 30)),
-             "--rtol": _pair(st.sampled_from(["1e-4", "1e-6", "1e-8"]), st.one_of(number, st.just("0.5"))),
-             "--plot": _pair(st.just(files["png"][0]), st.sampled_from(files["png"][1:])), "--model": _pair(
-                 st.just(model), st.sampled_from(["elastic", "flexible", "rigid", "linear"]))}
-    geometry = {"flexible": ["--p", "--alpha", "--omega-n-over-p"], "rigid": ["--H", "--B"],
-                "rigid-block": ["--p", "--alpha"], "linear": ["--omega-n"]}[model]
-    table.update({"--H": _pair(_g(1, 30), positive), "--B": _pair(_g(0.5, 5), positive),
-                  "--omega-n": _pair(_g(1, 50), positive), "--p": _pair(_g(0.3, 5), positive),
-                  "--alpha": _pair(_g(0.05, 0.5)), "--omega-n-over-p": _pair(_g(1, 50), positive)})
+    table = {
+        "--zeta": _pair(_g(0, 0.3)),
+        "--g": _pair(_g(1, 20)),
+        "--wavelet": _pair(
+            st.tuples(_g(0.05, 1), _g(1, 8), _g(0.5, 3), _g(-3, 3)).map(",".join),
+            st.lists(number, min_size=3, max_size=6).map(",".join),
+        ),
+        "--pulse": _pair(st.sampled_from(["sine", "cosine", "rect"]), st.sampled_from(["triangle", ""])),
+        "--amplitude": _pair(_g(-3, 3)),
+        "--omega": _pair(_g(0.5, 10)),
+        "--duration": _pair(_g(0.1, 3)),
+        "--record": _pair(st.sampled_from(files["records"]), st.sampled_from(files["records"])),
+        "--impact": _pair(
+            st.sampled_from(["rigid", "momentum", "sticking"]), st.sampled_from(["restitution", "elastic"])
+        ),
+        "--restitution": _pair(_g(0, 1)),
+        "--t-end": _pair(_g(0.1, 30)),
+        "--rtol": _pair(st.sampled_from(["1e-4", "1e-6", "1e-8"]), st.one_of(number, st.just("0.5"))),
+        "--plot": _pair(st.just(files["png"][0]), st.sampled_from(files["png"][1:])),
+        "--model": _pair(st.just(model), st.sampled_from(["elastic", "flexible", "rigid", "linear"])),
+    }
+    geometry = {
+        "flexible": ["--p", "--alpha", "--omega-n-over-p"],
+        "rigid": ["--H", "--B"],
+        "rigid-block": ["--p", "--alpha"],
+        "linear": ["--omega-n"],
+    }[model]
+    table.update(
+        {
+            "--H": _pair(_g(1, 30), positive),
+            "--B": _pair(_g(0.5, 5), positive),
+            "--omega-n": _pair(_g(1, 50), positive),
+            "--p": _pair(_g(0.3, 5), positive),
+            "--alpha": _pair(_g(0.05, 0.5)),
+            "--omega-n-over-p": _pair(_g(1, 50), positive),
+        }
+    )
     required = ["--model", *geometry] if draw(st.booleans()) else ["--model"]
     return ["simulate", *_options(draw, table, ["--json"], required)]
 
 
 def _sweep_options(files):
-    return {"--omega-over-p": _pair(_grid(0.5, 8)), "--amplitude": _pair(_grid(0.05, 1.5)),
-            "--alpha": _pair(_g(0.05, 0.5)), "--zeta": _pair(_g(0, 0.3)),
-            "--impact": _pair(st.sampled_from(["rigid", "momentum", "sticking"]),
-                              st.sampled_from(["restitution", "x"])),
-            "--restitution": _pair(_g(0, 1)), "--out": _pair(st.just(files["nc"][0]), st.sampled_from(files["nc"])),
-            "--plot": _pair(st.just(files["png"][0]), st.sampled_from(files["png"])),
-            "--workers": _pair(st.sampled_from(["1", "2"]), count),
-            "--cache": _pair(st.just(files["cache"][0]), st.sampled_from(files["cache"]))}
+    return {
+        "--omega-over-p": _pair(_grid(0.5, 8)),
+        "--amplitude": _pair(_grid(0.05, 1.5)),
+        "--alpha": _pair(_g(0.05, 0.5)),
+        "--zeta": _pair(_g(0, 0.3)),
+        "--impact": _pair(st.sampled_from(["rigid", "momentum", "sticking"]), st.sampled_from(["restitution", "x"])),
+        "--restitution": _pair(_g(0, 1)),
+        "--out": _pair(st.just(files["nc"][0]), st.sampled_from(files["nc"])),
+        "--plot": _pair(st.just(files["png"][0]), st.sampled_from(files["png"])),
+        "--workers": _pair(st.sampled_from(["1", "2"]), count),
+        "--cache": _pair(st.just(files["cache"][0]), st.sampled_from(files["cache"])),
+    }
 
 
 def _tiny(argv, defaults):
@@ -169,31 +217,48 @@ def _tiny(argv, defaults):
 
 @st.composite
 def map_args(draw, files):
-    table = {**_sweep_options(files), "--bin": _pair(st.sampled_from(["1A", "3C", "5D"]),
-                                                     st.sampled_from(["9Z", "", "rigid"])),
-             "--gamma": _pair(_g(0.5, 4), positive), "--phi": _pair(_g(-1, 3)),
-             "--omega-n-over-p": _pair(st.one_of(_g(1, 50), st.sampled_from(["rigid", "rigid-block"])),
-                                       st.one_of(positive, st.just("4,10"))),
-             "--omega-n": _pair(_grid(1, 60))}
+    table = {
+        **_sweep_options(files),
+        "--bin": _pair(st.sampled_from(["1A", "3C", "5D"]), st.sampled_from(["9Z", "", "rigid"])),
+        "--gamma": _pair(_g(0.5, 4), positive),
+        "--phi": _pair(_g(-1, 3)),
+        "--omega-n-over-p": _pair(
+            st.one_of(_g(1, 50), st.sampled_from(["rigid", "rigid-block"])), st.one_of(positive, st.just("4,10"))
+        ),
+        "--omega-n": _pair(_grid(1, 60)),
+    }
     mode = draw(st.sampled_from([["--bin"], ["--gamma", "--phi"], ["--all-bins"], ["--sdm", "--bin"]]))
     flags = [m for m in mode if m in ("--all-bins", "--sdm")]
     required = ["--out"] + [m for m in mode if m not in flags] + ([] if "--sdm" in mode else ["--omega-n-over-p"])
     argv = ["map", *flags, *_options(draw, table, ["--all-bins", "--sdm", "--no-cache"], required)]
-    return _tiny(argv, {"--omega-over-p": "1:4:2", "--amplitude": "0.3:1:2",
-                        **({"--omega-n": "2:50:3"} if "--sdm" in argv else {})})
+    return _tiny(
+        argv,
+        {"--omega-over-p": "1:4:2", "--amplitude": "0.3:1:2", **({"--omega-n": "2:50:3"} if "--sdm" in argv else {})},
+    )
 
 
 @st.composite
 def exceedance_args(draw, files):
     normal = st.tuples(_g(-1, 3), _g(0.1, 2)).map(",".join)
-    table = {**_sweep_options(files),
-             "--omega-n-over-p": _pair(st.one_of(_g(1, 50), st.sampled_from(["rigid", "4,rigid"])),
-                                       st.one_of(positive, st.sampled_from(["4,-1", ""]))),
-             "--x": _pair(st.lists(_g(0, 3), min_size=1, max_size=3).map(",".join),
-                          st.lists(number, min_size=1, max_size=3).map(",".join)),
-             "--gamma-normal": _pair(normal, st.lists(number, min_size=1, max_size=3).map(",".join)),
-             "--phi-normal": _pair(normal, st.one_of(st.lists(number, min_size=1, max_size=3).map(",".join),
-                                                     st.sampled_from(["0,inf", "0,1e-300", "100,0.1"])))}
+    table = {
+        **_sweep_options(files),
+        "--omega-n-over-p": _pair(
+            st.one_of(_g(1, 50), st.sampled_from(["rigid", "4,rigid"])),
+            st.one_of(positive, st.sampled_from(["4,-1", ""])),
+        ),
+        "--x": _pair(
+            st.lists(_g(0, 3), min_size=1, max_size=3).map(",".join),
+            st.lists(number, min_size=1, max_size=3).map(",".join),
+        ),
+        "--gamma-normal": _pair(normal, st.lists(number, min_size=1, max_size=3).map(",".join)),
+        "--phi-normal": _pair(
+            normal,
+            st.one_of(
+                st.lists(number, min_size=1, max_size=3).map(",".join),
+                st.sampled_from(["0,inf", "0,1e-300", "100,0.1"]),
+            ),
+        ),
+    }
     table.pop("--omega-over-p"), table.pop("--amplitude"), table.pop("--workers")
     argv = ["exceedance", *_options(draw, table, ["--no-cache"], ["--omega-n-over-p", "--x", "--out"])]
     # the exceedance integrates over 20 bins: one grid point keeps it short
@@ -204,13 +269,18 @@ def exceedance_args(draw, files):
 def spectrum_args(draw, files):
     wavelet = st.tuples(_g(0.05, 1), _g(1, 8), _g(0.5, 3), _g(-3, 3)).map(lambda v: "wavelet:" + ",".join(v))
     bad_wavelet = st.lists(number, min_size=3, max_size=5).map(lambda v: "wavelet:" + ",".join(v))
-    table = {"--p": _pair(_g(0.3, 5), positive), "--alpha": _pair(_g(0.05, 0.5)), "--zeta": _pair(_g(0, 0.3)),
-             "--omega-n": _pair(_grid(1, 60)),
-             "--impact": _pair(st.sampled_from(["rigid", "momentum"]), st.sampled_from(["restitution", "x"])),
-             "--restitution": _pair(_g(0, 1)), "--g": _pair(_g(1, 20)),
-             "--plot": _pair(st.just(files["png"][0]), st.sampled_from(files["png"])),
-             "--workers": _pair(st.sampled_from(["1", "2"]), count),
-             "--cache": _pair(st.just(files["cache"][0]), st.sampled_from(files["cache"]))}
+    table = {
+        "--p": _pair(_g(0.3, 5), positive),
+        "--alpha": _pair(_g(0.05, 0.5)),
+        "--zeta": _pair(_g(0, 0.3)),
+        "--omega-n": _pair(_grid(1, 60)),
+        "--impact": _pair(st.sampled_from(["rigid", "momentum"]), st.sampled_from(["restitution", "x"])),
+        "--restitution": _pair(_g(0, 1)),
+        "--g": _pair(_g(1, 20)),
+        "--plot": _pair(st.just(files["png"][0]), st.sampled_from(files["png"])),
+        "--workers": _pair(st.sampled_from(["1", "2"]), count),
+        "--cache": _pair(st.just(files["cache"][0]), st.sampled_from(files["cache"])),
+    }
     record = draw(st.one_of(st.sampled_from(files["records"]), wavelet, bad_wavelet))
     argv = ["spectrum", record, *_options(draw, table, ["--linear", "--json", "--no-cache"])]
     return _tiny(argv, {"--omega-n": "2:50:3"})
@@ -222,25 +292,46 @@ def ground_args(draw, files):
     if command in ("ims", "fit"):
         argv = [command, draw(st.sampled_from(files["records"]))]
         if command == "fit":
-            argv += _options(draw, {"--plot": _pair(st.just(files["png"][0]), st.sampled_from(files["png"])),
-                                    "--pulses": _pair(st.sampled_from(["1", "2"]), count)})
+            argv += _options(
+                draw,
+                {
+                    "--plot": _pair(st.just(files["png"][0]), st.sampled_from(files["png"])),
+                    "--pulses": _pair(st.sampled_from(["1", "2"]), count),
+                },
+            )
         return argv + draw(st.lists(st.just("--json"), max_size=1))
     if command == "records":
-        return ["records", *draw(st.sampled_from([["list"], ["list", "--set", "farfield"], ["list", "--set", "x"],
-                                                   [], ["show"]]))]
+        return [
+            "records",
+            *draw(st.sampled_from([["list"], ["list", "--set", "farfield"], ["list", "--set", "x"], [], ["show"]])),
+        ]
     if command == "cache":
-        return ["cache", *draw(st.sampled_from([["info"], ["info", "--json"], ["clear"], ["clear", "--engine"],
-                                                 ["wipe"], []]))]
+        return [
+            "cache",
+            *draw(st.sampled_from([["info"], ["info", "--json"], ["clear"], ["clear", "--engine"], ["wipe"], []])),
+        ]
     if command == "paper":  # figures that do not exist, with options: refused before any work
         figure = draw(st.sampled_from(["99", "", "table3", "1", "2.5"]))
-        return ["paper", figure, *_options(draw, {"--workers": _pair(count), "--out": _pair(
-            st.sampled_from(files["nc"])), "--cache": _pair(st.sampled_from(files["cache"]))},
-            ["--quick", "--no-cache"])]
+        return [
+            "paper",
+            figure,
+            *_options(
+                draw,
+                {
+                    "--workers": _pair(count),
+                    "--out": _pair(st.sampled_from(files["nc"])),
+                    "--cache": _pair(st.sampled_from(files["cache"])),
+                },
+                ["--quick", "--no-cache"],
+            ),
+        ]
     return ["derive", *draw(st.sampled_from([["--bogus"], ["--out"], ["--check", "--bogus"]]))]
 
 
-NUMERICAL_FAILURE = re.compile(r"integration failed|does not apply beyond|no working C compiler|"
-                               r"compiling the engine failed")
+NUMERICAL_FAILURE = re.compile(
+    r"integration failed|does not apply beyond|no working C compiler|"
+    r"compiling the engine failed"
+)
 EXAMPLES = {"count": 0}
 
 
@@ -250,6 +341,7 @@ class _Hang(Exception):
 
 def _run_cli(argv, capsys):
     """(status, stdout, stderr) of ``rocking ARGV`` in this process; a run over 60 s is a hang."""
+
     def alarm(*_):
         raise _Hang(f"`rocking {' '.join(argv)}` ran for more than 60 s")
 
@@ -288,12 +380,22 @@ def _check(argv, capsys):
         pytest.fail(f"exit status {status}: {where}")
 
 
-_FUZZ = dict(suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture,
-                                    HealthCheck.data_too_large, HealthCheck.filter_too_much], deadline=None)
+_FUZZ = dict(
+    suppress_health_check=[
+        HealthCheck.too_slow,
+        HealthCheck.function_scoped_fixture,
+        HealthCheck.data_too_large,
+        HealthCheck.filter_too_much,
+    ],
+    deadline=None,
+)
 
 
-@pytest.mark.parametrize("strategy", [simulate_args, map_args, exceedance_args, spectrum_args, ground_args],
-                         ids=["simulate", "map", "exceedance", "spectrum", "ground-cache-paper-derive"])
+@pytest.mark.parametrize(
+    "strategy",
+    [simulate_args, map_args, exceedance_args, spectrum_args, ground_args],
+    ids=["simulate", "map", "exceedance", "spectrum", "ground-cache-paper-derive"],
+)
 def test_the_command_line_never_tracebacks(strategy, files, capsys, monkeypatch, tmp_path):
     monkeypatch.setenv("ROCKING_CACHE", os.environ.get("ROCKING_CACHE") or str(tmp_path))
     monkeypatch.chdir(files["dir"])  # `paper --out ''` and friends write here, not in the repository
@@ -313,7 +415,8 @@ def test_the_fuzz_test_ran_examples():
     """The count of examples the fuzz tests ran in this session (at least the default profile's)."""
     if EXAMPLES["count"] == 0:
         pytest.skip("run with the fuzz tests")
-    print(f"fuzz examples run: {EXAMPLES['count']}; by (command, exit status): "
-          f"{dict(sorted((k, v) for k, v in EXAMPLES.items() if k != 'count'))}")
+    print(
+        f"fuzz examples run: {EXAMPLES['count']}; by (command, exit status): "
+        f"{dict(sorted((k, v) for k, v in EXAMPLES.items() if k != 'count'))}"
+    )
     assert EXAMPLES["count"] >= 5 * 20
-

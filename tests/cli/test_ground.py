@@ -17,7 +17,7 @@ def test_records_list(capsys):
     assert status == 0 and len(rows) == 28
     assert rows[0]["address"] == "p695:nearfield_pulse:1:a" and rows[0]["station"] == "El Centro Array #6"
     status, out, _ = run(["records", "list"], capsys)
-    assert status == 0 and len(out.strip().splitlines()) == 101          # header + 100 components
+    assert status == 0 and len(out.strip().splitlines()) == 101  # header + 100 components
     assert run(["records", "list", "--set", "nowhere"], capsys)[0] == 2  # argparse choices
 
 
@@ -26,7 +26,7 @@ def test_ims_json(capsys):
     d = json.loads(out)
     assert status == 0
     assert {"pga_g", "a_rms_g", "miv", "pgv", "tm", "tvs", "tp", "arias", "d5_95"} <= set(d)
-    assert d["pga_g"] == pytest.approx(0.87, abs=0.005)        # Rinaldi FN, package metadata 0.87 g
+    assert d["pga_g"] == pytest.approx(0.87, abs=0.005)  # Rinaldi FN, package metadata 0.87 g
 
 
 def test_ims_tp_rule_is_a_choice(capsys):
@@ -55,11 +55,17 @@ def test_fit_two_pulses_text(capsys):
     assert status == 0 and "second pulse: A =" in out and "bin" in out
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["ims", "p695:farfield:99:a"], "rocking ims: error: p695:farfield: unknown record id '99'; valid ids are 1-22"),
-    (["fit", "p695:bogus:1:a"], "rocking fit: error: p695: unknown record set 'bogus'"),
-    (["ims", "missing.AT2"], "neither a file nor a FEMA P695 address"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (
+            ["ims", "p695:farfield:99:a"],
+            "rocking ims: error: p695:farfield: unknown record id '99'; valid ids are 1-22",
+        ),
+        (["fit", "p695:bogus:1:a"], "rocking fit: error: p695: unknown record set 'bogus'"),
+        (["ims", "missing.AT2"], "neither a file nor a FEMA P695 address"),
+    ],
+)
 def test_bad_input_exits_2(capsys, argv, message):
     status, _, err = run(argv, capsys)
     assert status == 2 and message in err

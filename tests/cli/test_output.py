@@ -23,15 +23,18 @@ def _check_envelope(d):
         assert key in d["units"], key
 
 
-@pytest.mark.parametrize("argv", [
-    ["simulate", "--json"],
-    ["simulate", "--json", "--record", RECORD, "--t-end", "3", "--scale", "0.5"],
-    ["simulate", "--json", "--model", "rigid", "--p", "1", "--alpha", "0.15", "--wavelet", "3,3,1,0"],
-    ["ims", RECORD, "--json", "--scale-to-pgv", "0.5"],
-    ["fit", RECORD, "--json", "--pulses", "2"],
-    ["spectrum", "wavelet:0.5,4,1,0", "--omega-n", "4:20:3", "--json", "--no-cache", "--linear"],
-    ["records", "list", "--set", "farfield", "--json"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["simulate", "--json"],
+        ["simulate", "--json", "--record", RECORD, "--t-end", "3", "--scale", "0.5"],
+        ["simulate", "--json", "--model", "rigid", "--p", "1", "--alpha", "0.15", "--wavelet", "3,3,1,0"],
+        ["ims", RECORD, "--json", "--scale-to-pgv", "0.5"],
+        ["fit", RECORD, "--json", "--pulses", "2"],
+        ["spectrum", "wavelet:0.5,4,1,0", "--omega-n", "4:20:3", "--json", "--no-cache", "--linear"],
+        ["records", "list", "--set", "farfield", "--json"],
+    ],
+)
 def test_every_json_carries_version_inputs_and_units(argv, capsys):
     status, out, err = run(argv, capsys)
     assert status == 0, err
@@ -82,7 +85,7 @@ def test_history_to_netcdf_and_csv(tmp_path, capsys):
     lines = csv.read_text().splitlines()
     header = next(line for line in lines if not line.startswith("#"))
     assert header.startswith("t [s],theta [rad],theta_dot [rad/s],u [m]")
-    table = np.loadtxt(lines[lines.index(header) + 1:], delimiter=",")
+    table = np.loadtxt(lines[lines.index(header) + 1 :], delimiter=",")
     np.testing.assert_allclose(table[:, 0], ds["t"].values)
     np.testing.assert_allclose(table[:, 1], ds["theta"].values, rtol=1e-9, atol=1e-15)
     ds.close()
@@ -94,21 +97,34 @@ def test_to_dataset_in_the_api():
     ds = r.to_dataset({"rtol": 1e-6})
     np.testing.assert_array_equal(ds["theta"].values, r.theta)
     np.testing.assert_array_equal(ds["t"].values, r.t)
-    assert set(ds.data_vars) >= {"theta", "u", "theta_dot", "u_dot", "phase", "ground_acceleration", "energy",
-                                 "ground_work", "damping_work", "impact_loss"}
+    assert set(ds.data_vars) >= {
+        "theta",
+        "u",
+        "theta_dot",
+        "u_dot",
+        "phase",
+        "ground_acceleration",
+        "energy",
+        "ground_work",
+        "damping_work",
+        "impact_loss",
+    }
     assert ds.attrs["input_rtol"] == 1e-6 and "FlexibleStructure" in ds.attrs["structure"]
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["simulate", "--scale", "2"], "go with --record"),
-    (["simulate", "--record", RECORD, "--scale", "0"], "--scale must be"),
-    (["simulate", "--record", RECORD, "--scale-to-pga", "-1"], "--scale-to-pga must be"),
-    (["simulate", "--record", RECORD, "--units", "furlongs"], "unknown acceleration unit"),
-    (["spectrum", "wavelet:0.5,4,1,0", "--scale", "2"], "for records"),
-    (["simulate", "--plot", "x.png", "--dpi", "0"], "dpi must be"),
-    (["simulate", "--plot", "no/such/folder/x.png"], "does not exist"),
-    (["simulate", "--out", "no/such/folder/h.nc"], "does not exist"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["simulate", "--scale", "2"], "go with --record"),
+        (["simulate", "--record", RECORD, "--scale", "0"], "--scale must be"),
+        (["simulate", "--record", RECORD, "--scale-to-pga", "-1"], "--scale-to-pga must be"),
+        (["simulate", "--record", RECORD, "--units", "furlongs"], "unknown acceleration unit"),
+        (["spectrum", "wavelet:0.5,4,1,0", "--scale", "2"], "for records"),
+        (["simulate", "--plot", "x.png", "--dpi", "0"], "dpi must be"),
+        (["simulate", "--plot", "no/such/folder/x.png"], "does not exist"),
+        (["simulate", "--out", "no/such/folder/h.nc"], "does not exist"),
+    ],
+)
 def test_bad_record_and_figure_options(argv, message, capsys):
     status, _, err = run(argv, capsys)
     assert status == 2 and message in err and len(err.strip().splitlines()) == 1

@@ -29,11 +29,14 @@ def test_a_structure_file_simulates_as_the_api_does(tmp_path, capsys):
     assert payload["u_max"] == pytest.approx(list(expected.u_max), rel=1e-12)
 
 
-@pytest.mark.parametrize("extra, message", [
-    (["--H", "10"], "--H does not go with it"),
-    (["--model", "flexible"], "--model does not go with it"),
-    (["--g", "9.8"], "--g does not go with it"),
-])
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--H", "10"], "--H does not go with it"),
+        (["--model", "flexible"], "--model does not go with it"),
+        (["--g", "9.8"], "--g does not go with it"),
+    ],
+)
 def test_a_structure_file_is_the_whole_structure(tmp_path, capsys, extra, message):
     path = tmp_path / "tower.toml"
     path.write_text(TOWER)
@@ -41,11 +44,14 @@ def test_a_structure_file_is_the_whole_structure(tmp_path, capsys, extra, messag
     assert status == 2 and message in err and len(err.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("text, message", [
-    ("model = tower\n", "not valid TOML"),
-    ('model = "tower"\n', "model must be one of"),
-    (TOWER + "colour = 3\n", "colour is not a key"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("model = tower\n", "not valid TOML"),
+        ('model = "tower"\n', "model must be one of"),
+        (TOWER + "colour = 3\n", "colour is not a key"),
+    ],
+)
 def test_a_bad_structure_file_is_one_line_and_status_2(tmp_path, capsys, text, message):
     path = tmp_path / "bad.toml"
     path.write_text(text)

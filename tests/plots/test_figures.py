@@ -17,8 +17,9 @@ from map_fixtures import synthetic_bin_maps
 def _assert_reads_whole(fig):
     """Drawn, every title, label, tick label, legend and annotation lies inside the figure."""
     outside = plotting.text_outside_figure(fig)
-    assert not outside, [(type(a).__name__, getattr(a, "get_text", lambda: "legend")(), box.bounds)
-                         for a, box in outside]
+    assert not outside, [
+        (type(a).__name__, getattr(a, "get_text", lambda: "legend")(), box.bounds) for a, box in outside
+    ]
     assert not plotting.overlapping_tick_labels(fig)
 
 
@@ -33,8 +34,10 @@ def spectra(record):
 
     other = records.load("p695:nearfield_pulse:2:a")
     omega_n = np.linspace(2.0, 50.0, 4)
-    return [rocking_spectrum(r, p=1.0, alpha=0.15, zeta=0.05, omega_n=omega_n, execution=Execution(use_cache=False))
-            for r in (record, other)]
+    return [
+        rocking_spectrum(r, p=1.0, alpha=0.15, zeta=0.05, omega_n=omega_n, execution=Execution(use_cache=False))
+        for r in (record, other)
+    ]
 
 
 def test_map_figures_read_whole_with_colorbars():
@@ -46,8 +49,10 @@ def test_map_figures_read_whole_with_colorbars():
     stats = maps.bin_statistics(maps_ds)
     lam = probability.exceedance(maps_ds, [0.1, 0.25]).expand_dims(structure=["4.0"])
     sdm = xr.Dataset({"sdm": one["demand"]}, attrs={"shape": "1A", "omega_n0": 2.0, "omega_nf": 50.0})
-    exceedance = xr.Dataset({"exceedance": lam, "p_bin": probability.bin_probabilities()},
-                            attrs={"f_gamma": "normal(1.5, 0.5)", "f_phi": "normal(0, 1)"})
+    exceedance = xr.Dataset(
+        {"exceedance": lam, "p_bin": probability.bin_probabilities()},
+        attrs={"f_gamma": "normal(1.5, 0.5)", "f_phi": "normal(0, 1)"},
+    )
     figures = {
         "map": (plot_maps.plot_demand_map(one), 1),
         "fig12": (plot_maps.plot_sdm_map(sdm), 1),
@@ -62,7 +67,7 @@ def test_map_figures_read_whole_with_colorbars():
         assert len(colorbars) == n_maps, name
         titles = [ax.get_title(loc="left") for ax in fig.axes if ax.get_label() != "<colorbar>"]
         if n_maps > 1 and name != "pbin":
-            assert [t[:len(r"$\mathbf{(a)}$")] for t in titles][:2] == [r"$\mathbf{(a)}$", r"$\mathbf{(b)}$"], name
+            assert [t[: len(r"$\mathbf{(a)}$")] for t in titles][:2] == [r"$\mathbf{(a)}$", r"$\mathbf{(b)}$"], name
         from matplotlib.text import Text
 
         text = " ".join(t.get_text() for t in fig.findobj(Text))
@@ -91,9 +96,11 @@ def test_spectrum_figures_read_whole(spectra, record):
     _assert_reads_whole(fig)
     legend_text = [t.get_text() for t in fig.legends[0].get_texts()]
     assert all(len(line) <= 48 for t in legend_text for line in t.splitlines())
-    assert not any(t.endswith(("Cent", "Arr")) for t in legend_text)        # cut at words, not inside one
+    assert not any(t.endswith(("Cent", "Arr")) for t in legend_text)  # cut at words, not inside one
     _assert_reads_whole(plot_rocking_spectra(spectra[:1], linear=False))
-    comparison = record_wavelet_spectra(record, [(5.0, 0.3), (3.0, 0.5)], omega_n_over_p=np.linspace(2, 30, 3), execution=Execution(use_cache=False))
+    comparison = record_wavelet_spectra(
+        record, [(5.0, 0.3), (3.0, 0.5)], omega_n_over_p=np.linspace(2, 30, 3), execution=Execution(use_cache=False)
+    )
     _assert_reads_whole(plot_record_wavelet_spectra(comparison))
 
 
@@ -107,8 +114,11 @@ def test_wavelet_fit_figure_reads_whole(record):
 
 def test_response_figures_read_whole_for_every_model():
     pulse = MPWavelet(0.9 * G * math.tan(0.15) / 1.0, 4.0, 1.0, 0.0)
-    for structure in (FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05),
-                      RigidBlock.from_dimensionless(1.0, 0.15), LinearOscillator(10.0, 0.05)):
+    for structure in (
+        FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05),
+        RigidBlock.from_dimensionless(1.0, 0.15),
+        LinearOscillator(10.0, 0.05),
+    ):
         fig = simulate(structure, pulse).plot()
         _assert_reads_whole(fig)
 
@@ -140,8 +150,7 @@ def test_overturning_marker_inside_the_axes():
 
 
 def test_pm1_lines_are_labelled():
-    fig = simulate(FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05),
-                   MPWavelet(0.5, 4.0, 1.0, 0.0)).plot()
+    fig = simulate(FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05), MPWavelet(0.5, 4.0, 1.0, 0.0)).plot()
     texts = [t.get_text() for t in fig.axes[1].texts]
     assert r"$\theta = +\alpha$" in texts and r"$\theta = -\alpha$" in texts
 
@@ -152,7 +161,7 @@ def test_dpi_and_formats(tmp_path):
 
     plotting.save(fig, tmp_path / "a.png", dpi=100)
     with plotting.output_dpi(50):
-        plotting.save(fig, tmp_path / "b.png", dpi=100)         # the block's choice (the CLI's) wins
+        plotting.save(fig, tmp_path / "b.png", dpi=100)  # the block's choice (the CLI's) wins
     width_a = Image.open(tmp_path / "a.png").size[0]
     width_b = Image.open(tmp_path / "b.png").size[0]
     assert width_a == pytest.approx(2 * width_b, abs=2)
