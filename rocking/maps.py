@@ -116,7 +116,7 @@ def _grid(values, default, name):
 
 
 def _check_structure(omega_n_over_p):
-    if isinstance(omega_n_over_p, MultiMassStructure):
+    if sweep.is_structure(omega_n_over_p):
         return omega_n_over_p
     if isinstance(omega_n_over_p, str):
         sweep.model_code(omega_n_over_p)  # raises a ValueError naming the choices
@@ -131,11 +131,13 @@ def _check_structure(omega_n_over_p):
 
 
 def _slenderness_of(structure, alpha):
-    """alpha [rad] of a map: a MultiMassStructure's own, else ``alpha`` (default the paper's)."""
-    if isinstance(structure, MultiMassStructure):
+    """alpha [rad] of a map: a structure's own (a MultiMassStructure's or a user model's), else
+    ``alpha`` (default the paper's)."""
+    if sweep.is_structure(structure):
         if alpha is not None and not math.isclose(alpha, structure.alpha, rel_tol=1e-12):
             raise ValueError(
-                f"the MultiMassStructure has its own slenderness alpha = {structure.alpha:.6g} rad; leave alpha out"
+                f"the {type(structure).__name__} has its own slenderness alpha = {structure.alpha:.6g} rad; "
+                "leave alpha out"
             )
         return structure.alpha
     alpha = PAPER_ALPHA if alpha is None else alpha
@@ -167,6 +169,7 @@ def _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, *
         (dim, *first.dims),
         coords,
         attrs=attrs,
+        library=first.library,  # a user model's own engine build (None: the shipped engine)
     )
 
 
@@ -212,6 +215,8 @@ def _maps(
     ds.attrs["omega_n_over_p"] = omega_n_over_p if isinstance(omega_n_over_p, float) else "none"
     if isinstance(omega_n_over_p, MultiMassStructure):
         ds.attrs.update(structure=repr(omega_n_over_p), n_masses=omega_n_over_p.n_masses)
+    elif sweep.is_structure(omega_n_over_p):
+        ds.attrs["structure"] = repr(omega_n_over_p)
     else:
         ds.attrs["structure"] = str(omega_n_over_p)
     ds.omega_over_p.attrs["long_name"] = "omega/p"
@@ -248,7 +253,8 @@ def demand_map(
         A bin name ("1B": its representative wavelet) or a (gamma [-], phi [rad]) pair.
     omega_n_over_p : float, str or MultiMassStructure
         Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
-        (rectangular block), or a MultiMassStructure (the map of its dimensionless groups).
+        (rectangular block), or a MultiMassStructure or a user model's structure
+        (:mod:`rocking.usermodel`): the map of its dimensionless groups.
     omega_over_p : array_like, optional
         Grid of omega/p [-]; default 30 points in [1, 8].
     amplitude : array_like, optional
@@ -306,7 +312,8 @@ def bin_maps(
     ----------
     omega_n_over_p : float, str or MultiMassStructure
         Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
-        (rectangular block), or a MultiMassStructure (the map of its dimensionless groups).
+        (rectangular block), or a MultiMassStructure or a user model's structure
+        (:mod:`rocking.usermodel`): the map of its dimensionless groups.
     omega_over_p : array_like, optional
         Grid of omega/p [-]; default 30 points in [1, 8].
     amplitude : array_like, optional
@@ -370,7 +377,8 @@ def bin_maps_of(
         One label per shape, the coordinate along ``dim``.
     omega_n_over_p : float, str or MultiMassStructure
         Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
-        (rectangular block), or a MultiMassStructure (the map of its dimensionless groups).
+        (rectangular block), or a MultiMassStructure or a user model's structure
+        (:mod:`rocking.usermodel`): the map of its dimensionless groups.
     omega_over_p : array_like, optional
         Grid of omega/p [-]; default 30 points in [1, 8].
     amplitude : array_like, optional

@@ -163,7 +163,7 @@ def wavelet_cases(
         if name not in coords:
             raise ValueError(f"wavelet_cases needs {name!r}")
         v = coords[name]
-        if name == "omega_n_over_p" and isinstance(v, (str, MultiMassStructure)):
+        if name == "omega_n_over_p" and (isinstance(v, str) or is_structure(v)):
             values[name] = np.array([np.nan])  # one structure of its own model, not a grid of omega_n/p
             continue
         arr = np.atleast_1d(np.asarray(v, dtype=float))
@@ -173,12 +173,14 @@ def wavelet_cases(
         if np.ndim(v) > 0:  # type: ignore[arg-type]  # str and structures were handled above
             dims.append(name)
             grid_coords[name] = arr
-    tower = coords["omega_n_over_p"] if isinstance(coords["omega_n_over_p"], MultiMassStructure) else None
-    rigid = isinstance(coords["omega_n_over_p"], str)
-    model = model_code(str(coords["omega_n_over_p"])) if rigid else tower.model_name if tower else "flexible"
+    given = coords["omega_n_over_p"]
+    tower: Any = given if is_structure(given) else None
+    terms = model_terms(tower) if tower is not None else None
+    rigid = isinstance(given, str)
+    model = model_code(str(given)) if rigid else terms.model if terms is not None else "flexible"
     if tower is not None and not math.isclose(alpha, tower.alpha, rel_tol=1e-12):
         raise ValueError(
-            f"the MultiMassStructure has its own slenderness alpha = {tower.alpha:.6g} rad; "
+            f"the {type(tower).__name__} has its own slenderness alpha = {tower.alpha:.6g} rad; "
             f"pass alpha=structure.alpha, not {alpha!r}"
         )
     mesh = np.meshgrid(*[values[n] for n in order], indexing="ij")
@@ -194,26 +196,50 @@ def wavelet_cases(
     # each pulse centred so that it starts at tau = 0: its half duration from its support
     centred = np.column_stack([flat["amplitude"] * math.tan(alpha), w, gam, flat["phi"], np.zeros(n)])
     centred[:, 4] = -pulse_support("mp_wavelet", centred)[:, 0]
-    if tower is not None:
-        params = np.array([tower.model_params()])
+    if terms is not None:
+        params = np.array([terms.params])
     elif rigid:
         params = np.array([[alpha]])
     else:
         params = np.column_stack([np.full(n, alpha), flat["omega_n_over_p"], np.full(n, zeta)])
-    encoded = encode(model, params, impact, "mp_wavelet", centred, None, options, free_tau=free_tau)
+    encoded = encode(
+        model,
+        params,
+        impact,
+        "mp_wavelet",
+        centred,
+        None,
+        options,
+        free_tau=free_tau,
+        model_table=terms.table if terms is not None else None,
+    )
     attrs = dict(
         alpha=alpha,
-        zeta=str(tower.zeta) if tower else 0.0 if rigid else zeta,
+        zeta=str(getattr(tower, "zeta", "none")) if tower is not None else 0.0 if rigid else zeta,
         **_law_and_options_attrs(impact, options),
         free_tau=free_tau,
-        model=MODEL_NAMES[model],
+        model=terms.name if terms is not None else MODEL_NAMES[model],
     )
     if tower is not None:
         attrs["structure"] = repr(tower)
     for name in order:
         if name not in dims and not (name == "omega_n_over_p" and (rigid or tower)):
             attrs[name] = float(values[name][0])
-    return Cases(encoded.cfg, encoded.icfg, encoded.exc, tuple(dims), grid_coords, attrs=attrs)
+    return Cases(
+        encoded.cfg,
+        encoded.icfg,
+        encoded.exc,
+        tuple(dims),
+        grid_coords,
+        attrs=attrs,
+        library=terms.library if terms is not None else None,
+    )
+
+
+def is_structure(value: object) -> bool:
+    """Whether a sweep's ``omega_n_over_p`` is a structure standing for its own dimensionless
+    groups: a MultiMassStructure, or a structure of a user-defined model (rocking.usermodel)."""
+    return isinstance(value, MultiMassStructure) or hasattr(value, "model_terms")
 
 
 def excitation_cases(
@@ -284,8 +310,9 @@ def structure_cases(
     Parameters
     ----------
     structures : sequence of structures
-        FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure, all of one model
-        table (e.g. all towers of n masses) and one frequency parameter p [rad/s].
+        FlexibleStructure, RigidBlock, LinearOscillator, MultiMassStructure or a user model's
+        structures, all of one model table (e.g. all towers of n masses) and one frequency
+        parameter p [rad/s].
     excitation : Excitation or Record
         The ground motion, the same for every structure.
     impact, t_end, options
@@ -315,7 +342,7 @@ def structure_cases(
     if labels.shape != (len(structures),):
         raise ValueError(f"structure_cases: {len(structures)} structures but coords of shape {labels.shape}")
     encoded = _encode_under(
-        excitation, first.model, np.array([t.params for t in terms]), first.p, g, t_end, impact, options
+        excitation, first.model, np.array([t.params for t in terms]), first.p, g, t_end, impact, options, first.table
     )
     attrs = dict(
         p=first.p,
@@ -324,14 +351,24 @@ def structure_cases(
         g=g,
         tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]),
         excitation=repr(excitation),
-        model=MODEL_NAMES[first.model],
+        model=first.name,
     )
-    return Cases(encoded.cfg, encoded.icfg, encoded.exc, (dim,), {dim: labels}, table=encoded.table, attrs=attrs)
+    return Cases(
+        encoded.cfg,
+        encoded.icfg,
+        encoded.exc,
+        (dim,),
+        {dim: labels},
+        table=encoded.table,
+        attrs=attrs,
+        library=first.library,
+    )
 
 
-def _encode_under(excitation, model, params, p, g, t_end, impact, options):
-    """Encode the rows ``params`` of ``model`` under ``excitation`` made dimensionless with p [rad/s]
-    and g [m/s^2], from its first sample, until t_end [s] (default: its end plus 20/p)."""
+def _encode_under(excitation, model, params, p, g, t_end, impact, options, model_table=None):
+    """Encode the rows ``params`` of ``model`` (a user model's ``model_table``) under ``excitation``
+    made dimensionless with p [rad/s] and g [m/s^2], from its first sample, until t_end [s]
+    (default: its end plus 20/p)."""
     if t_end is not None and not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end must be a finite time > 0 [s], got {t_end!r}")
     terms, tau_origin = starting_at_first_sample(excitation_terms(excitation, p, g))
@@ -346,6 +383,7 @@ def _encode_under(excitation, model, params, p, g, t_end, impact, options):
         table=terms.table,
         table_tau0=terms.table_tau0,
         table_dtau=terms.table_dtau,
+        model_table=model_table,
     )
 
 
@@ -553,6 +591,10 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
         What the progress bar and the warnings call the sweep.
     """
     execution = Execution.of(execution)
+    model = cases.attrs.get("model")
+    if cases.library is None and model is not None and model not in set(MODEL_NAMES.values()):
+        # a user model's cases on the shipped engine would run another model's equations
+        raise ValueError(f"the cases of the user-defined model {model!r} need its engine build: Cases.library")
     workers, use_cache = execution.workers, execution.use_cache
     code_version = engine.code_version() if cases.library is None else cases.library.code_version
     n = len(cases)

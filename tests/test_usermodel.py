@@ -472,3 +472,41 @@ def test_masses_are_constants_and_dimensions_are_checked():
         um.derive(_replace(tmd_model(), parameters=(um.Parameter(B, 5), *tmd_model().parameters[1:])))
     with pytest.raises(ValueError, match="not a SymPy expression"):
         um.derive(_replace(tmd_model(), potential="k_d * (v"))
+
+
+def test_a_demand_map_of_a_user_model_is_its_simulations(tmd):
+    """maps.demand_map over a user model's dimensionless groups: each point is simulate() of the
+    structure under the wavelet of those groups; the map runs on the model's own engine build."""
+    structure = tmd_structure(tmd)
+    b = R.bins.get_bin("1B")
+    ds = R.maps.demand_map("1B", structure, [2.0, 4.0], [0.5, 1.0], execution=R.Execution(use_cache=False))
+    assert ds.attrs["model"] == tmd.name and ds.attrs["alpha"] == structure.alpha
+    for w, a in [(2.0, 1.0), (4.0, 1.0), (4.0, 0.5)]:
+        r = R.simulate(structure, R.MPWavelet.from_groups(structure, w, a, b.gamma, b.phi))
+        point = float(ds["theta_max_over_alpha"].sel(omega_over_p=w, amplitude=a))
+        assert point == pytest.approx(r.theta_max_over_alpha, rel=1e-9, abs=1e-12)
+    assert float(ds["theta_max_over_alpha"].max()) > 0.05
+    with pytest.raises(ValueError, match="its own slenderness"):
+        R.maps.demand_map("1B", structure, [2.0], [0.5], alpha=0.3)
+
+
+def test_structure_cases_of_a_user_model_family(tmd):
+    """sweep.structure_cases takes user structures of one model and one p (here the damper's mass
+    ratio varied, which keeps p only when the total mass is kept: so vary its damping instead)."""
+    family = [tmd_structure(tmd, damping_ratio=z) for z in (0.05, 0.1, 0.2)]
+    pulse = R.MPWavelet.from_groups(family[0], 3.0, 1.0)
+    result = R.sweep.run_sweep(
+        R.sweep.structure_cases(family, pulse, dim="zeta_d", coords=[0.05, 0.1, 0.2]), R.Execution(use_cache=False)
+    )
+    singles = [R.simulate(s, pulse).theta_max for s in family]
+    np.testing.assert_allclose(result.field("theta_max"), singles, rtol=1e-12)
+
+
+def test_user_model_cases_without_their_library_are_refused(tmd):
+    """Run on the shipped engine, a user model's cases would integrate another model's equations."""
+    import dataclasses
+
+    structure = tmd_structure(tmd)
+    cases = R.sweep.structure_cases([structure], R.MPWavelet.from_groups(structure, 3.0, 1.0))
+    with pytest.raises(ValueError, match="need its engine build"):
+        R.sweep.run_sweep(dataclasses.replace(cases, library=None), R.Execution(use_cache=False))

@@ -116,6 +116,8 @@ def _structure_label(ds):
     s = ds.attrs.get("structure", "")
     if "n_masses" in ds.attrs:
         return rf"{ds.attrs['n_masses']}-mass tower, $\alpha$ = {ds.attrs['alpha']:.3g}"
+    if s.startswith("UserStructure"):
+        return rf"{ds.attrs.get('model', 'user model')}, $\alpha$ = {ds.attrs['alpha']:.3g}"
     return "rigid" if s.startswith("rigid") else rf"$\omega_n/p$ = {float(s):g}" if s else ""
 
 
