@@ -361,6 +361,15 @@ def _run_cli(argv, capsys):
     return status, out.out, out.err
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _engine_built():
+    """The engine compiled before the fuzzing: on a fresh cache the first command prints the
+    one-time compile notice on stderr, which is not output of the command under test."""
+    from rocking._engine import build
+
+    build.load()
+
+
 def _check(argv, capsys):
     EXAMPLES["count"] += 1
     status, out, err = _run_cli(argv, capsys)
