@@ -638,6 +638,27 @@ def multi_mass_model_name(n: int) -> str:
     return f"multi_mass_{n}"
 
 
+#: The kernel of each role of the models whose generated functions are named ``<model>_<suffix>``
+#: by phase-free suffixes (the multi-mass and the user-defined models): role -> suffix.
+SUFFIX_OF_ROLE = {
+    "rocking_rhs": "rhs",
+    "contact_rhs": "contact_rhs",
+    "rocking_energy": "energy",
+    "contact_energy": "contact_energy",
+    "rest_energy": "rest_energy",
+    "rocking_guards": "guards",
+    "contact_guards": "uplift_guards",
+    "admissibility": "impact_admissibility",
+    "return_estimate": "return_estimate",
+    "angular_momentum": "angular_momentum",
+}
+
+
+def suffixed_kernels(name: str) -> dict[str, str]:
+    """The ``kernels`` of a ModelSpec whose functions are ``<name>_<suffix>`` (:data:`SUFFIX_OF_ROLE`)."""
+    return {role: f"{name}_{suffix}" for role, suffix in SUFFIX_OF_ROLE.items()}
+
+
 def _multi_mass(mm, laws, point_mass):
     """The function specifications and the table of the n-mass structure (derive.multimass)."""
     sym, n = mm.sym, mm.sym.n
@@ -786,30 +807,6 @@ def _multi_mass(mm, laws, point_mass):
             (Arg("angular_momentum", tuple(mm.angular_momentum), "(right, left) [-]"),),
         ),
     ]
-    roles = (
-        "rhs",
-        "contact_rhs",
-        "energy",
-        "contact_energy",
-        "rest_energy",
-        "guards",
-        "uplift_guards",
-        "impact_admissibility",
-        "return_estimate",
-        "angular_momentum",
-    )
-    kernel_roles = (
-        "rocking_rhs",
-        "contact_rhs",
-        "rocking_energy",
-        "contact_energy",
-        "rest_energy",
-        "rocking_guards",
-        "contact_guards",
-        "admissibility",
-        "return_estimate",
-        "angular_momentum",
-    )
     spec = ModelSpec(
         name,
         f"the {n}-mass flexible rocking structure",
@@ -818,7 +815,7 @@ def _multi_mass(mm, laws, point_mass):
         sym.state.index(S.theta),
         tuple(str(e) for e in sym.params),
         p_in.doc,
-        kernels={role: f"{name}_{kernel}" for role, kernel in zip(kernel_roles, roles)},
+        kernels=suffixed_kernels(name),
         contact_guards=UPLIFT_GUARDS,
         rocking_guards=guards,
         impact=impact,

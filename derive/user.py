@@ -661,6 +661,7 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
         ModelSpec,
         _return_estimate,
         _rocking_guards,
+        suffixed_kernels,
     )
     from .rigid import derive_housner
 
@@ -832,30 +833,6 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
             True,
         ),
     ]
-    roles = (
-        "rhs",
-        "contact_rhs",
-        "energy",
-        "contact_energy",
-        "rest_energy",
-        "guards",
-        "uplift_guards",
-        "impact_admissibility",
-        "return_estimate",
-        "angular_momentum",
-    )
-    kernel_roles = (
-        "rocking_rhs",
-        "contact_rhs",
-        "rocking_energy",
-        "contact_energy",
-        "rest_energy",
-        "rocking_guards",
-        "contact_guards",
-        "admissibility",
-        "return_estimate",
-        "angular_momentum",
-    )
     spec = ModelSpec(
         name,
         dm.model.title or f"the user-defined model {dm.model.name}",
@@ -864,7 +841,7 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
         n,
         tuple(str(e) for e in dm.params),
         p_in.doc,
-        kernels={role: f"{name}_{kernel}" for role, kernel in zip(kernel_roles, roles)},
+        kernels=suffixed_kernels(name),
         contact_guards=UPLIFT_GUARDS,
         rocking_guards=guards,
         impact=impact,
