@@ -7,8 +7,10 @@ simulators at rtol = 1e-6. p = 1 rad/s (similitude, Eq. 7, makes the choice imma
 
 Run: python benchmarks/bench_simulate.py [--repeats N] [--all-cores]
 
-Goals: a median of at most 2 ms per engine simulation on one core, and at least 30 times
-faster than the reference. The process is pinned to one core unless --all-cores.
+Goals: a median of at most 0.4 ms per ``simulate()`` call on one core (issue 15; the earlier
+goal was 2 ms), at least 30 times faster than the reference, and theta_max/alpha within 1e-5
+(relative) of the reference. Each case also reports the engine's steps (accepted/rejected)
+and the time per accepted step. The process is pinned to one core unless --all-cores.
 """
 
 import argparse
@@ -33,7 +35,8 @@ RTOL = 1e-6  # both simulators [-]
 OMEGA_N_OVER_P = (4.0, 10.0, 24.0)
 OMEGA_OVER_P = (2.0, 4.0, 6.0)
 STRENGTH = (0.3, 0.9)  # A p / (g tan alpha) [-]
-GOAL_ENGINE_MS = 2.0
+GOAL_ENGINE_MS = 0.4
+GOAL_AGREEMENT = 1e-5
 GOAL_SPEEDUP = 30.0
 
 
@@ -101,11 +104,11 @@ def main(argv=None):
 
     header = (
         f"{'case':32s} {'engine [ms]':>11s} {'reference [ms]':>14s} {'ratio':>7s} "
-        f"{'theta/alpha eng':>15s} {'ref':>10s} {'rel.diff':>9s} {'impacts':>9s}"
+        f"{'theta/alpha eng':>15s} {'ref':>10s} {'rel.diff':>9s} {'impacts':>9s} {'steps':>10s} {'us/step':>8s}"
     )
     print(header)
     print("-" * len(header))
-    engine_times, reference_times, rel_diffs = [], [], []
+    engine_times, reference_times, rel_diffs, steps, residuals = [], [], [], [], []
     for label, structure, wavelet in all_cases:
         t_eng, eng = median_time(
             lambda structure=structure, wavelet=wavelet: rocking.simulate(
@@ -122,9 +125,13 @@ def main(argv=None):
         engine_times.append(t_eng)
         reference_times.append(t_ref)
         rel_diffs.append(rel)
+        n_steps, n_rejected = eng.stats["n_steps"], eng.stats["n_rejected_steps"]
+        steps.append(n_steps)
+        residuals.append(eng.energy_balance_residual)
         print(
             f"{label:32s} {1e3 * t_eng:11.3f} {1e3 * t_ref:14.1f} {t_ref / t_eng:7.0f} "
-            f"{a:15.8f} {b:10.6f} {rel:9.1e} {eng.n_impacts:>4d}/{ref.n_impacts:<4d}"
+            f"{a:15.8f} {b:10.6f} {rel:9.1e} {eng.n_impacts:>4d}/{ref.n_impacts:<4d} "
+            f"{n_steps:>5d}/{n_rejected:<4d} {1e6 * t_eng / max(n_steps, 1):8.2f}"
         )
 
     med_eng = statistics.median(engine_times)
@@ -143,8 +150,16 @@ def main(argv=None):
     )
     print(
         f"theta_max/alpha agreement         : max relative difference {max(rel_diffs):.1e}, "
-        f"median {statistics.median(rel_diffs):.1e} (both at rtol {RTOL:g})"
+        f"median {statistics.median(rel_diffs):.1e} (both at rtol {RTOL:g}; goal <= {GOAL_AGREEMENT:g}: "
+        f"{'met' if max(rel_diffs) <= GOAL_AGREEMENT else 'NOT met'})"
     )
+    per_step = [t / max(n, 1) for t, n in zip(engine_times, steps)]
+    print(
+        f"steps per simulation (accepted)   : median {statistics.median(steps):.0f}, mean "
+        f"{statistics.mean(steps):.0f}, total {sum(steps)}; time per step (whole call) median "
+        f"{1e6 * statistics.median(per_step):.2f} us"
+    )
+    print(f"energy audit                      : max residual {max(residuals):.1e}")
 
 
 if __name__ == "__main__":
