@@ -167,31 +167,53 @@ typedef struct {
     double tau0, h, y0[MAX_NY], k[16][MAX_NY], r[7][MAX_NY];  /* k: the 16 stages */
 } dense_t;
 
+/* A row of weights over the stages with its zeros dropped: the stages j[0..n) and their weights */
+typedef struct { int n; int j[16]; double w[16]; } weights_t;
+
+static weights_t compact(const double *w, int n) {
+    weights_t r = {0, {0}, {0.0}};
+    for (int j = 0; j < n; j++)
+        if (w[j] != 0.0) { r.j[r.n] = j; r.w[r.n] = w[j]; r.n++; }
+    return r;
+}
+
+/* The weights of DOP853 without their zeros: stages 1..15, the solution, the two error
+ * estimates and the four rows of the dense output; made when the library is loaded, before
+ * any thread runs a simulation. */
+static struct { weights_t a[16], b, e5, e3, d[4]; } W8;
+__attribute__((constructor)) static void make_weights(void) {
+    for (int s = 1; s < 16; s++) W8.a[s] = compact(RK8_A[s], s);
+    W8.b = compact(RK8_B, RK8_STAGES);
+    W8.e5 = compact(RK8_E5, RK8_STAGES + 1);
+    W8.e3 = compact(RK8_E3, RK8_STAGES + 1);
+    for (int m = 0; m < 4; m++) W8.d[m] = compact(RK8_D[m], 16);
+}
+
+/* out[i] = the sum over the row's stages of w k[j][i], added in the order of the stages; one
+ * register per entry (accumulating in memory stalled on store forwarding) */
+static void stage_sums(const weights_t *row, double (*k)[MAX_NY], int ny, double *out) {
+    for (int i = 0; i < ny; i++) {
+        double sum = 0.0;
+        for (int n = 0; n < row->n; n++) sum += row->w[n] * k[row->j[n]][i];
+        out[i] = sum;
+    }
+}
+
 /* the three extra stages and the coefficients of the 7th-order interpolant */
 static void dense_complete(dense_t *d) {
     if (d->full) return;
     int ny = d->ny;
     double yt[MAX_NY];
     for (int s = RK8_STAGES + 1; s < 16; s++) {
-        for (int i = 0; i < ny; i++) yt[i] = 0.0;
-        for (int j = 0; j < s; j++) {
-            double a = RK8_A[s][j];
-            if (a == 0.0) continue;
-            for (int i = 0; i < ny; i++) yt[i] += a * d->k[j][i];
-        }
+        stage_sums(&W8.a[s], d->k, ny, yt);
         for (int i = 0; i < ny; i++) yt[i] = d->y0[i] + d->h * yt[i];
         rhs(d->c, d->phase, d->tau0 + RK8_C[s] * d->h, yt, d->k[s]);
     }
-    /* the sums of the stages in the order of the stages, over the non-zero coefficients */
-    double acc[4][MAX_NY] = {{0.0}};
-    for (int j = 0; j < 16; j++)
-        for (int m = 0; m < 4; m++) {
-            double dm = RK8_D[m][j];
-            if (dm == 0.0) continue;
-            for (int i = 0; i < ny; i++) acc[m][i] += dm * d->k[j][i];
-        }
-    for (int m = 0; m < 4; m++)
-        for (int i = 0; i < ny; i++) d->r[3 + m][i] = d->h * acc[m][i];
+    double acc[MAX_NY];
+    for (int m = 0; m < 4; m++) {
+        stage_sums(&W8.d[m], d->k, ny, acc);
+        for (int i = 0; i < ny; i++) d->r[3 + m][i] = d->h * acc[i];
+    }
     d->full = 1;
 }
 
@@ -231,29 +253,17 @@ static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y
     memcpy(d->y0, y, sizeof(double) * ny);
     memcpy(d->k[0], k1, sizeof(double) * ny);
     for (int s = 1; s < RK8_STAGES; s++) {
-        for (i = 0; i < ny; i++) yt[i] = 0.0;
-        for (int j = 0; j < s; j++) {
-            double a = RK8_A[s][j];
-            if (a == 0.0) continue;
-            for (i = 0; i < ny; i++) yt[i] += a * d->k[j][i];
-        }
+        stage_sums(&W8.a[s], d->k, ny, yt);
         for (i = 0; i < ny; i++) yt[i] = y[i] + h * yt[i];
         rhs(c, phase, tau + RK8_C[s] * h, yt, d->k[s]);
     }
-    /* the sums over the stages in their order, over the non-zero weights only */
-    double acc[MAX_NY] = {0.0}, a5[MAX_NY] = {0.0}, a3[MAX_NY] = {0.0};
-    for (int j = 0; j < RK8_STAGES; j++) {
-        double b = RK8_B[j];
-        if (b != 0.0) for (i = 0; i < ny; i++) acc[i] += b * d->k[j][i];
-    }
+    double acc[MAX_NY], a5[MAX_NY], a3[MAX_NY];
+    stage_sums(&W8.b, d->k, ny, acc);
     for (i = 0; i < ny; i++) y1[i] = y[i] + h * acc[i];
     rhs(c, phase, tau + h, y1, d->k[RK8_STAGES]);
     memcpy(k13, d->k[RK8_STAGES], sizeof(double) * ny);
-    for (int j = 0; j <= RK8_STAGES; j++) {
-        double w5 = RK8_E5[j], w3 = RK8_E3[j];
-        if (w5 != 0.0) for (i = 0; i < ny; i++) a5[i] += w5 * d->k[j][i];
-        if (w3 != 0.0) for (i = 0; i < ny; i++) a3[i] += w3 * d->k[j][i];
-    }
+    stage_sums(&W8.e5, d->k, ny, a5);
+    stage_sums(&W8.e3, d->k, ny, a3);
     double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], e5 = 0.0, e3 = 0.0;
     for (i = 0; i < ny; i++) {
         double sc = atol + rtol * fmax(fabs(y[i]), fabs(y1[i]));
