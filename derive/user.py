@@ -249,8 +249,8 @@ def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
             f"these names are the derivation's own: {clash}; rename them (gravity g is supplied "
             "by the toolkit and added from the bodies)"
         )
-    if len(params) + 1 > 24:  # rocking._engine.layout.MAX_PARAMS, g included
-        problems.append(f"the engine takes at most 23 parameters (and g), got {len(params)}")
+    if len(params) + 1 > 50:  # rocking._engine.layout.MAX_PARAMS, g included
+        problems.append(f"the engine takes at most 49 parameters (and g), got {len(params)}")
     if 2 * len(coords) > 16:
         problems.append(f"the engine takes at most 8 coordinates, got {len(coords)}")
     if problems:

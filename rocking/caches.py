@@ -3,8 +3,9 @@
 Everything rocking caches sits under one root (:func:`cache_root`): the platform's user cache
 folder (``platformdirs``: ``~/.cache/rocking`` on Linux, ``~/Library/Caches/rocking`` on macOS,
 ``%LOCALAPPDATA%\\rocking\\Cache`` on Windows), or ``$ROCKING_CACHE`` when set. Under it,
-``engine/`` holds the compiled engine (one folder per build key) and ``sweeps/`` the chunks of
-sweeps. Both can be deleted at any time: they are rebuilt on demand. ``rocking cache info`` and
+``engine/`` holds the compiled engine (one folder per build key), ``sweeps/`` the chunks of
+sweeps and ``models/`` the multi-mass models generated on demand (rocking.ondemand). All can
+be deleted at any time: they are rebuilt on demand. ``rocking cache info`` and
 ``rocking cache clear`` show and empty them.
 """
 
@@ -22,7 +23,11 @@ _UMASK = os.umask(0o022)
 os.umask(_UMASK)
 
 #: The kinds of entries under the cache root, by folder, with what they are.
-CACHE_KINDS = {"engine": "compiled engine builds", "sweeps": "sweep chunks"}
+CACHE_KINDS = {
+    "engine": "compiled engine builds",
+    "sweeps": "sweep chunks",
+    "models": "multi-mass models generated on demand",
+}
 
 
 def cache_root() -> Path:

@@ -2,7 +2,9 @@
 
 n point masses on an axially rigid, laterally flexible shear-type strut over a rigid base;
 derive/multimass.py derives the model from its Lagrangian and generated/ holds it for the
-numbers of masses in ``MULTI_MASS_COUNTS`` (one mass is the paper's FlexibleStructure).
+numbers of masses in ``MULTI_MASS_COUNTS`` (one mass is the paper's FlexibleStructure); more
+masses, up to ``rocking.ondemand.MAX_MASSES``, run on a model derived and compiled on their
+first use and cached (:mod:`rocking.ondemand`).
 The engine integrates it dimensionless: tau = p t with p of the rigid body of the same
 point masses, lengths over that body's half diagonal R, masses over the total mass M.
 """
@@ -21,7 +23,8 @@ from .structures import _damping, _positive, _representable, _slenderness, is_re
 
 __all__ = ["MultiMassStructure", "MULTI_MASS_COUNTS"]
 
-#: The numbers of masses the engine runs (derive.model.MULTI_MASS_COUNTS; one mass: FlexibleStructure).
+#: The numbers of masses generated/ holds (derive.model.MULTI_MASS_COUNTS; one mass: FlexibleStructure);
+#: others run on a model generated on demand (rocking.ondemand).
 MULTI_MASS_COUNTS = (1, 2, 3, 4)
 
 
@@ -73,10 +76,9 @@ class MultiMassStructure:
             object.__setattr__(self, name, _sequence(name, getattr(self, name), what))
         n = len(self.masses)
         if n not in MULTI_MASS_COUNTS:
-            raise ValueError(
-                f"{what}: the engine runs {MULTI_MASS_COUNTS} masses, got {n}; "
-                "for more, add n to derive.model.MULTI_MASS_COUNTS and run `rocking derive`"
-            )
+            from .ondemand import check_count
+
+            check_count(n, what)  # more masses than the engine's arrays hold: a ValueError saying why
         if len(self.heights) != n or len(self.stiffnesses) != n:
             raise ValueError(
                 f"{what}: heights, masses and stiffnesses need one entry per mass, got "
@@ -246,3 +248,8 @@ class MultiMassStructure:
     def model_name(self) -> str:
         """The engine's model table of this structure."""
         return "flexible" if self.n_masses == 1 else f"multi_mass_{self.n_masses}"
+
+    @property
+    def generated_on_demand(self) -> bool:
+        """Whether its model is not in generated/ but derived on its first use (rocking.ondemand) [bool]."""
+        return self.n_masses not in MULTI_MASS_COUNTS

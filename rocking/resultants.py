@@ -37,7 +37,6 @@ import numpy as np
 
 from ._engine.encoder import model_terms
 from .generated import BUILDERS
-from .generated import models as tables
 
 if TYPE_CHECKING:
     from .simulate import Response
@@ -94,16 +93,23 @@ def _geometry(structure, model):
     )
 
 
-def _accelerations(model, x, phase, params, a):
+def _builders_of(structure):
+    """The kernels of a structure's model generated outside generated/ (rocking.ondemand)."""
+    from .ondemand import model
+
+    return model(structure.n_masses).builders
+
+
+def _accelerations(spec, builders, x, phase, params, a):
     """d(x)/dtau of the dimensionless states ``x`` (one column per point) from the generated
-    kernels of each point's phase, all points of a phase in one mapped call."""
-    spec = tables.MODELS[model]
+    kernels (``builders``: name -> casadi.Function maker) of each point's phase named by the model
+    table ``spec``, all points of a phase in one mapped call."""
     xdot = np.zeros_like(x)
     for rocking in (False, True):
         where = np.flatnonzero(phase != 0) if rocking else np.flatnonzero(phase == 0)
         if not len(where):
             continue
-        kernel = BUILDERS[spec["kernels"]["rocking_rhs" if rocking else "contact_rhs"]]().map(len(where))
+        kernel = builders[spec["kernels"]["rocking_rhs" if rocking else "contact_rhs"]]().map(len(where))
         params_column = np.asarray(params, dtype=float)[:, None]
         args = (
             (x[:, where], phase[where][None, :].astype(float), params_column, a[where][None, :])
@@ -150,7 +156,9 @@ def response_resultants(response: Response) -> Resultants:
     structure = response.structure
     terms = model_terms(structure)
     masses, heights, B, per_unit_mass = _geometry(structure, terms.model)
-    names = tables.MODELS[terms.model]["state"]
+    spec = terms.spec  # a multi-mass model generated on demand has its own table and kernels
+    builders = BUILDERS if terms.table is None else _builders_of(structure)
+    names = spec["state"]
     n_t = len(response.t)
     p, scale, g = terms.p, terms.length_scale, structure.g
     elastic = "uh" in names or "uh_1" in names  # the rigid block has no u: one mass at u = 0
@@ -165,7 +173,7 @@ def response_resultants(response: Response) -> Resultants:
     x = np.array([values[name] for name in names], dtype=float).reshape(len(names), n_t)
     phase = np.asarray(response.phase, dtype=int)
     ground = np.asarray(response.ground_acceleration, dtype=float)
-    xdot = _accelerations(terms.model, x, phase, terms.params, ground / g)
+    xdot = _accelerations(spec, builders, x, phase, terms.params, ground / g)
     rates = dict(zip(names, xdot * p * p))  # d2/dt2 of each coordinate, dimensionless over tau^2
     u_dd = np.array(
         [rates.get("uh_d" if "uh_d" in names else f"uh_d_{i + 1}", np.zeros(n_t)) * scale for i in range(len(u))]

@@ -104,6 +104,22 @@ def model_terms(structure):
 
     if hasattr(structure, "model_terms"):  # a user-defined model (rocking.usermodel) knows its own
         return structure.model_terms()
+    if isinstance(structure, MultiMassStructure) and structure.generated_on_demand:
+        # more masses than generated/ holds: the model derived on demand, with its own engine build
+        from ..ondemand import model
+
+        built = model(structure.n_masses)
+        return ModelTerms(
+            structure.model_name,
+            structure.model_params(),
+            structure.p,
+            structure.R,
+            structure.R**2 * structure.p**2,
+            table=built.table,
+            library=built.library,
+            rocking_alpha=structure.alpha,
+            label="multi-mass",
+        )
     if isinstance(structure, MultiMassStructure):
         # energies of the multi-mass tables are over M R^2 p^2 (derive/multimass.py)
         return ModelTerms(

@@ -14,8 +14,10 @@ from ..generated import models as _tables
 
 #: Largest state (coordinates and rates) of any model the engine runs [-].
 MAX_NX = 16
-#: Largest number of parameters of a model [-].
-MAX_PARAMS = 24
+#: Largest number of parameters of a model [-]: the tower of MAX_NX / 2 - 1 = 7 masses, generated on
+#: demand (rocking.ondemand), takes 1 + 3 n + n (n + 1) / 2 = 50 (alpha, the mass, height and
+#: stiffness ratios and the upper triangle of its damping matrix).
+MAX_PARAMS = 50
 #: Largest number of guards of one phase, and of energy terms [-].
 MAX_GUARDS = 8
 MAX_ENERGY_TERMS = 8

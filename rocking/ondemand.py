@@ -1,0 +1,216 @@
+"""Multi-mass models generated on demand: the n-mass tower for numbers of masses that generated/
+does not hold (docs: *Model and derivation*, multi-mass structures).
+
+generated/ holds the multi-mass models of ``rocking.derive.model.MULTI_MASS_COUNTS`` (n = 2, 3,
+4). A :class:`rocking.MultiMassStructure` of more masses runs on a model made here on its first
+use, by the same chain as the shipped ones: ``rocking.derive.multimass.derive(n)`` derives it
+from its Lagrangian, ``rocking.derive.model`` makes its kernels and its model table (the very
+functions ``rocking derive`` would write into generated/ for that n), and they are written into
+a folder of the cache (``<cache root>/models/``, never the package) and compiled with the engine
+into a library of their own, as a user-defined model is (:mod:`rocking.usermodel`). The folder
+is keyed by the code version of the derivation (the sources of ``rocking.derive``, SymPy's,
+CasADi's and the package's versions), its files are written atomically and their content digest
+keys the engine build: a change of the derivation derives anew, never reuses an old model.
+
+Deriving takes tens of seconds (measured: about 20 s for n = 5 and 25 s for n = 6 on two shared
+cores) and is announced on stderr; later calls, in this process or another, find the folder.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import sys
+import threading
+import time
+from importlib import resources
+from pathlib import Path
+
+from .caches import atomic_write, cache_root
+from .usermodel import KERNELS_FILE, TABLE_FILE, GeneratedModel, load_folder, render_files
+
+__all__ = [
+    "MAX_MASSES",
+    "MultiMassModel",
+    "check_count",
+    "code_version",
+    "model",
+    "model_folder",
+    "n_parameters",
+    "render",
+]
+
+#: The cache folder of the models generated here, under the cache root.
+CACHE_FOLDER = "models"
+
+
+def n_parameters(n: int) -> int:
+    """The number of parameters of the n-mass model table [-]: alpha, the n mass, height and
+    stiffness ratios and the n (n + 1) / 2 entries of the upper triangle of the damping matrix."""
+    return 1 + 3 * n + n * (n + 1) // 2
+
+
+def _limits():
+    from ._engine import layout as L
+
+    return L.MAX_NX, L.MAX_PARAMS
+
+
+def _max_masses():
+    max_nx, max_params = _limits()
+    n = 1
+    while 2 * (n + 2) <= max_nx and n_parameters(n + 1) <= max_params:
+        n += 1
+    return n
+
+
+#: The most masses the engine runs [-]: the state of n masses has 2 (n + 1) entries (at most
+#: rocking._engine.layout.MAX_NX) and the model n_parameters(n) parameters (at most MAX_PARAMS).
+MAX_MASSES = _max_masses()
+
+
+def check_count(n: object, what: str = "MultiMassStructure") -> int:
+    """``n`` if the engine can run a tower of n masses; else a ValueError that says what limits it.
+
+    Parameters
+    ----------
+    n : int
+        The number of masses [-].
+    what : str
+        Who asks (the start of the message).
+
+    Returns
+    -------
+    int
+        n.
+    """
+    if not (isinstance(n, int) and not isinstance(n, bool)) or n < 1:
+        raise ValueError(f"{what}: the number of masses must be an integer >= 1, got {n!r}")
+    if n > MAX_MASSES:
+        max_nx, max_params = _limits()
+        raise ValueError(
+            f"{what}: the engine runs towers of at most {MAX_MASSES} masses, got {n}: the state of n masses "
+            f"has 2 (n + 1) entries ({2 * (n + 1)} > {max_nx}, rocking._engine.layout.MAX_NX) and the model "
+            f"{n_parameters(n)} parameters (limit {max_params}, MAX_PARAMS); model a taller structure with "
+            "fewer, lumped masses"
+        )
+    return n
+
+
+def code_version() -> str:
+    """The version of the code that derives and writes a model here [hex str]: a digest of the
+    sources of ``rocking.derive`` and of the versions of SymPy, CasADi and rocking."""
+    import casadi
+    import sympy
+
+    from . import __version__
+
+    h = hashlib.sha256()
+    for part in (sympy.__version__, casadi.__version__, __version__):
+        h.update(part.encode())
+        h.update(b"\0")
+    package = resources.files("rocking.derive")
+    for name in sorted(p.name for p in package.iterdir() if p.name.endswith(".py")):
+        h.update(name.encode())
+        h.update(package.joinpath(name).read_bytes())
+        h.update(b"\0")
+    h.update(Path(__file__).read_bytes())  # this module writes the files
+    return h.hexdigest()[:20]
+
+
+def model_folder(n: int) -> Path:
+    """The cache folder of the generated n-mass model [path] (it may not exist yet)."""
+    from .derive.model import multi_mass_model_name
+
+    return cache_root() / CACHE_FOLDER / f"{multi_mass_model_name(n)}-{code_version()}"
+
+
+class MultiMassModel(GeneratedModel):
+    """The n-mass model generated on demand, loaded from its cache folder (see :func:`model`):
+    ``n_masses``, ``table`` (the engine's model table), its kernels (:meth:`function`) and its
+    own engine build (:attr:`library`)."""
+
+    @property
+    def n_masses(self) -> int:
+        """The number of masses [-]."""
+        return len(self.table["state"]) // 2 - 1
+
+
+def render(n: int) -> dict[str, str]:
+    """{file name: source text} of the generated folder of the n-mass model (deterministic):
+    the derivation of ``rocking.derive.multimass.derive(n)`` as ``rocking derive`` writes it for
+    generated/, as kernels.py (every function of the model) and table.py (its model table).
+
+    Parameters
+    ----------
+    n : int
+        The number of masses, 2 <= n <= MAX_MASSES [-].
+
+    Returns
+    -------
+    dict of str to str
+    """
+    from .derive import flexible, multimass, rigid
+    from .derive.model import _multi_mass
+
+    n = check_count(n, "render")
+    if n < 2:
+        raise ValueError("render: one mass is the `flexible` model of generated/ (FlexibleStructure)")
+    laws = tuple(m.name for m in flexible.derive_impact_maps())
+    functions, spec = _multi_mass(multimass.derive(n), laws, rigid.derive_housner("point_mass"))
+    provenance = (
+        f"Generated on demand by rocking.ondemand from rocking.derive.multimass.derive({n}) -- do not edit by "
+        f"hand.\nCode version of the derivation: {code_version()}."
+    )
+    return render_files(functions, spec, spec.name, spec.title, provenance, cse_prefix="c")
+
+
+_LOCK = threading.Lock()
+_MODELS: dict[tuple[int, str], MultiMassModel] = {}
+
+
+def _generate(n: int, folder: Path) -> None:
+    """Derive the n-mass model and write it into ``folder`` (each file atomically, the table last:
+    a folder with a table holds the whole model)."""
+    print(
+        f"rocking: deriving the {n}-mass model from its Lagrangian (its first use with this code); "
+        f"this takes a minute or so and is cached in {folder.parent}",
+        file=sys.stderr,
+        flush=True,
+    )
+    start = time.perf_counter()
+    files = render(n)
+    for name in (KERNELS_FILE, TABLE_FILE):
+        atomic_write(folder / name, files[name].encode("utf-8"))
+    print(f"rocking: the {n}-mass model is derived ({time.perf_counter() - start:.0f} s)", file=sys.stderr, flush=True)
+
+
+def model(n: int) -> MultiMassModel:
+    """The generated n-mass model: read from its cache folder, derived and written there first if
+    it is not yet (announced on stderr; tens of seconds). Its engine is compiled on first use of
+    :attr:`MultiMassModel.library` and cached like every engine build.
+
+    Parameters
+    ----------
+    n : int
+        The number of masses, 2 <= n <= MAX_MASSES [-] (also those generated/ holds: the same
+        equations, derived again).
+
+    Returns
+    -------
+    MultiMassModel
+    """
+    n = check_count(n, "rocking.ondemand.model")
+    if n < 2:
+        raise ValueError("rocking.ondemand.model: one mass is the `flexible` model (FlexibleStructure)")
+    version = code_version()
+    with _LOCK:  # one derivation per n in this process; others wait for it
+        found = _MODELS.get((n, version))
+        if found is not None:
+            return found
+        folder = model_folder(n)
+        if not (folder / TABLE_FILE).is_file() or not (folder / KERNELS_FILE).is_file():
+            _generate(n, folder)
+        loaded = load_folder(folder, MultiMassModel, f"rocking.ondemand.model({n})")
+        assert isinstance(loaded, MultiMassModel)
+        _MODELS[(n, version)] = loaded
+        return loaded
