@@ -18,8 +18,11 @@ cores) and is announced on stderr; later calls, in this process or another, find
 
 from __future__ import annotations
 
+import atexit
 import hashlib
+import shutil
 import sys
+import tempfile
 import threading
 import time
 from importlib import resources
@@ -168,9 +171,10 @@ _LOCK = threading.Lock()
 _MODELS: dict[tuple[int, str], MultiMassModel] = {}
 
 
-def _generate(n: int, folder: Path) -> None:
+def _generate(n: int, folder: Path) -> Path:
     """Derive the n-mass model and write it into ``folder`` (each file atomically, the table last:
-    a folder with a table holds the whole model)."""
+    a folder with a table holds the whole model); returns the folder written, a private temporary
+    one when ``folder`` cannot be written (a read-only cache: then derived again by each process)."""
     print(
         f"rocking: deriving the {n}-mass model from its Lagrangian (its first use with this code); "
         f"this takes a minute or so and is cached in {folder.parent}",
@@ -179,9 +183,25 @@ def _generate(n: int, folder: Path) -> None:
     )
     start = time.perf_counter()
     files = render(n)
+    try:
+        _write(folder, files)
+    except OSError as exc:
+        fallback = Path(tempfile.mkdtemp(prefix="rocking-models-")) / folder.name
+        atexit.register(shutil.rmtree, fallback.parent, ignore_errors=True)
+        print(
+            f"rocking: cannot write the model cache {folder.parent} ({exc}); keeping the {n}-mass model in "
+            f"{fallback.parent} for this run (set ROCKING_CACHE to a writable folder to keep it)",
+            file=sys.stderr,
+        )
+        folder = fallback
+        _write(folder, files)
+    print(f"rocking: the {n}-mass model is derived ({time.perf_counter() - start:.0f} s)", file=sys.stderr, flush=True)
+    return folder
+
+
+def _write(folder: Path, files: dict[str, str]) -> None:
     for name in (KERNELS_FILE, TABLE_FILE):
         atomic_write(folder / name, files[name].encode("utf-8"))
-    print(f"rocking: the {n}-mass model is derived ({time.perf_counter() - start:.0f} s)", file=sys.stderr, flush=True)
 
 
 def model(n: int) -> MultiMassModel:
@@ -209,7 +229,7 @@ def model(n: int) -> MultiMassModel:
             return found
         folder = model_folder(n)
         if not (folder / TABLE_FILE).is_file() or not (folder / KERNELS_FILE).is_file():
-            _generate(n, folder)
+            folder = _generate(n, folder)
         loaded = load_folder(folder, MultiMassModel, f"rocking.ondemand.model({n})")
         assert isinstance(loaded, MultiMassModel)
         _MODELS[(n, version)] = loaded

@@ -45,8 +45,12 @@ from .records import Record
 from .structures import FlexibleStructure
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     import xarray as xr
     from matplotlib.figure import Figure
+
+    from .usermodel import UserStructure
 
 __all__ = [
     "RockingSpectrum",
@@ -381,24 +385,43 @@ def rocking_spectrum(
 
 
 def with_first_frequency(
-    structure: FlexibleStructure | MultiMassStructure, omega_n: float
-) -> FlexibleStructure | MultiMassStructure:
+    structure: FlexibleStructure | MultiMassStructure | UserStructure,
+    omega_n: float,
+    *,
+    stiffness: str | Sequence[str] | None = None,
+    damping: str | Sequence[str] | None = None,
+) -> FlexibleStructure | MultiMassStructure | UserStructure:
     """``structure`` with its stiffnesses scaled by one factor so that its first natural frequency in
     full contact is ``omega_n`` [rad/s]; geometry, masses, the distribution of stiffness and the
-    damping ratios are kept (and so p [rad/s] and alpha [rad])."""
+    damping ratios are kept (and so p [rad/s] and alpha [rad]).
+
+    A user model's structure (:mod:`rocking.usermodel`) scales the parameters it declares as
+    stiffnesses, and its dashpots with the square root of the factor, or those named by
+    ``stiffness`` and ``damping`` (:meth:`rocking.usermodel.UserStructure.with_first_frequency`);
+    its first frequency comes from the linearisation of its generated full-contact equations.
+    """
+    if (stiffness is not None or damping is not None) and isinstance(
+        structure, (FlexibleStructure, MultiMassStructure)
+    ):
+        raise ValueError("stiffness= and damping= name the parameters of a user model's structure to scale")
     if isinstance(structure, FlexibleStructure):
         return dataclasses.replace(structure, omega_n=float(omega_n))
     if isinstance(structure, MultiMassStructure):
         scale = (float(omega_n) / float(structure.modal_frequencies[0])) ** 2
         return dataclasses.replace(structure, stiffnesses=tuple(k * scale for k in structure.stiffnesses))
+    from .usermodel import UserStructure  # SymPy comes with it: only for a user model
+
+    if isinstance(structure, UserStructure):
+        return structure.with_first_frequency(omega_n, stiffness=stiffness, damping=damping)
     raise ValueError(
-        f"a structure family needs a FlexibleStructure or a MultiMassStructure, got {type(structure).__name__}"
+        "a structure family needs a FlexibleStructure, a MultiMassStructure or a user model's structure, "
+        f"got {type(structure).__name__}"
     )
 
 
 def structure_spectrum(
     excitation: Excitation | Record,
-    structure: FlexibleStructure | MultiMassStructure,
+    structure: FlexibleStructure | MultiMassStructure | UserStructure,
     *,
     omega_n: ArrayLike = DEFAULT_OMEGA_N,
     impact: ImpactLaw | str = "rigid",
@@ -406,24 +429,30 @@ def structure_spectrum(
     t_end: float | None = None,
     options: IntegratorOptions | None = None,
     execution: Execution | None = None,
+    stiffness: str | Sequence[str] | None = None,
+    damping: str | Sequence[str] | None = None,
 ) -> RockingSpectrum:
     """The rocking spectrum of a family of structures: ``structure`` with its first natural
     frequency in full contact set to each of ``omega_n`` (:func:`with_first_frequency`).
 
     For a FlexibleStructure this is :func:`rocking_spectrum` of its p, alpha and zeta; for a
     MultiMassStructure it is the spectrum of its dimensionless groups with the stiffness
-    distribution, mass and height ratios and modal damping kept, over its first-mode frequency.
+    distribution, mass and height ratios and modal damping kept, over its first-mode frequency;
+    for a user model's structure, the family scales its stiffness parameters (and its dashpots)
+    as :meth:`rocking.usermodel.UserStructure.with_first_frequency` says.
 
     Parameters
     ----------
     excitation : Excitation or Record
         The ground motion.
-    structure : FlexibleStructure or MultiMassStructure
+    structure : FlexibleStructure, MultiMassStructure or UserStructure
         The family's geometry, masses, stiffness distribution and damping.
     omega_n : array_like
         First natural frequencies [rad/s], strictly increasing (default the paper's 2-50 rad/s).
     impact, sdm_bounds, t_end, options, execution
         As in :func:`rocking_spectrum`.
+    stiffness, damping : str or sequence of str, optional
+        A user model's parameters to scale (:func:`with_first_frequency`); not for the others.
 
     Returns
     -------
@@ -437,17 +466,20 @@ def structure_spectrum(
         )
     impact = ImpactLaw.of(impact)
     grid = _grid(omega_n, "omega_n", "rad/s")
-    family = [with_first_frequency(structure, float(w)) for w in grid]
+    family = [with_first_frequency(structure, float(w), stiffness=stiffness, damping=damping) for w in grid]
     bounds = (float(grid[0]), float(grid[-1])) if sdm_bounds is None else (float(sdm_bounds[0]), float(sdm_bounds[1]))
     cases = sweep.structure_cases(
         family, excitation, impact=impact, t_end=t_end, options=options, dim="omega_n", coords=grid
     )
-    masses = structure.n_masses if isinstance(structure, MultiMassStructure) else 1
+    if isinstance(structure, (FlexibleStructure, MultiMassStructure)):
+        what = f"{structure.n_masses if isinstance(structure, MultiMassStructure) else 1} masses"
+        # a MultiMassStructure holds one ratio per mode once made
+        zeta = float(cast(tuple, structure.zeta)[0]) if isinstance(structure, MultiMassStructure) else structure.zeta
+    else:  # a user model's structure: the first mode's ratio of its linearised equations
+        what, zeta = f"the model {structure.model.name}", structure.first_mode_damping_ratio()
     result = sweep.run_sweep(
-        cases, _small_chunks(execution), description=f"rocking spectrum of {_label(excitation)} ({masses} masses)"
+        cases, _small_chunks(execution), description=f"rocking spectrum of {_label(excitation)} ({what})"
     )
-    # a MultiMassStructure holds one ratio per mode once made
-    zeta = float(cast(tuple, structure.zeta)[0]) if isinstance(structure, MultiMassStructure) else float(structure.zeta)
     spectrum = RockingSpectrum(
         omega_n=grid,
         theta_max_over_alpha=result.field("theta_max") / structure.alpha,

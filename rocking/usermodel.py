@@ -293,6 +293,22 @@ class UserModel(GeneratedModel):
         """The names of the parameters, in order (gravity g is not one: it is the structure's)."""
         return tuple(p[0] for p in self.parameters)
 
+    def contact_jacobian(self) -> Any:
+        """The casadi.Function (x, params, a) -> d(xdot)/dx of the full-contact equations (the
+        generated ``contact_rhs``): their linearisation, dimensionless (tau = p t)."""
+        if "contact_jacobian" not in self._functions:
+            import casadi as ca
+
+            rhs = self.function("contact_rhs")
+            x = ca.SX.sym("x", rhs.size1_in(0))
+            params = ca.SX.sym("params", rhs.size1_in(1))
+            a = ca.SX.sym("a")
+            xdot = rhs(x, params, a)[0]
+            self._functions["contact_jacobian"] = ca.Function(
+                "contact_jacobian", [x, params, a], [ca.jacobian(xdot, x)], ["x", "params", "a"], ["jacobian"]
+            )
+        return self._functions["contact_jacobian"]
+
     def structure(self, g: float = G, **values: float) -> UserStructure:
         """A structure of this model with the parameter ``values`` (by name, in SI units) under
         gravity ``g`` [m/s^2]; ValueError for a missing, unknown or invalid value."""
@@ -377,6 +393,144 @@ class UserStructure:
                     f"(eigenvalues over M and R: {np.round(eig, 12).tolist()}); every coordinate "
                     "must move a mass (or turn an inertia) and the masses and inertias must be > 0"
                 )
+
+    def _contact_linearisation(self):
+        """The Jacobian of the full-contact equations at rest (a = 0) restricted to the coordinates
+        beside theta and their rates, and n: the rows and columns (q, q') [-], tau = p t."""
+        n = len(self.model.coordinates)
+        jac = np.asarray(self.model.contact_jacobian()(np.zeros(2 * n + 2), self._params, 0.0))
+        keep = [*range(n), *range(n + 1, 2 * n + 1)]  # theta and its rate stay 0 in full contact
+        return jac[np.ix_(keep, keep)], n
+
+    def natural_frequencies(self) -> np.ndarray:
+        """The undamped natural frequencies in full contact, ascending [rad/s]: the square roots of
+        the eigenvalues of K M^-1 of the linearised full-contact equations at rest (springs and
+        gravity both give stiffness), computed from the generated ``contact_rhs``.
+
+        Raises
+        ------
+        ValueError
+            When full contact at rest is not a stable equilibrium (a negative stiffness).
+        """
+        jac, n = self._contact_linearisation()
+        w2 = np.linalg.eigvals(-jac[n:, :n])  # -d(q'')/dq = M^-1 K over p^2
+        scale = max(1.0, float(np.max(np.abs(w2))))
+        if np.any(np.abs(w2.imag) > 1e-9 * scale) or np.any(w2.real < -1e-12 * scale):
+            raise ValueError(
+                f"model {self.model.name!r}: full contact at rest is not a stable equilibrium of {self} "
+                f"(eigenvalues of K M^-1 over p^2: {np.round(w2, 9).tolist()}); it has no natural frequencies"
+            )
+        return np.sqrt(np.sort(np.maximum(w2.real, 0.0))) * self.p
+
+    def first_mode_damping_ratio(self) -> float:
+        """The damping ratio of the first mode in full contact [-]: -Re(lambda)/|lambda| of the
+        eigenvalue of the linearised equations (coordinates and rates) nearest the first natural
+        frequency; 1 for a first mode that does not oscillate (critically or over-damped)."""
+        jac, _ = self._contact_linearisation()
+        first = self.natural_frequencies()[0] / self.p
+        lam = np.linalg.eigvals(jac)
+        oscillating = lam[lam.imag > 1e-12 * max(first, 1e-300)]
+        if first <= 0 or not len(oscillating):
+            return 1.0
+        nearest = oscillating[np.argmin(np.abs(np.abs(oscillating) - first))]
+        return float(-nearest.real / abs(nearest))
+
+    def _names_of(self, given, dimensions, what, option):
+        """The parameter names ``given`` (a name or names), checked, or by default those of the
+        declared ``dimensions``."""
+        exponents = {name: tuple(e) for name, e, _doc in self.model.parameters}
+        if given is None:
+            return tuple(name for name, e in exponents.items() if e in dimensions)
+        names = (given,) if isinstance(given, str) else tuple(given)
+        unknown = [name for name in names if name not in exponents]
+        if unknown or not all(isinstance(name, str) for name in names):
+            raise ValueError(
+                f"{option}: {unknown or names} are not parameters of the model {self.model.name!r} "
+                f"({list(exponents)}); name the {what} parameters to scale"
+            )
+        return names
+
+    def with_first_frequency(
+        self,
+        omega_n: float,
+        *,
+        stiffness: str | Sequence[str] | None = None,
+        damping: str | Sequence[str] | None = None,
+    ) -> UserStructure:
+        """This structure with its stiffness scaled by one factor f so that its first natural
+        frequency in full contact (:meth:`natural_frequencies`) is ``omega_n`` [rad/s].
+
+        Parameters
+        ----------
+        omega_n : float
+            The first natural frequency to reach [rad/s].
+        stiffness : str or sequence of str, optional
+            The parameters multiplied by f; default every parameter declared with the dimension
+            "stiffness" [N/m] or "rotational_stiffness" [N m/rad].
+        damping : str or sequence of str, optional
+            The parameters multiplied by sqrt(f), which keeps the damping ratios where the springs
+            alone give the stiffness; default every parameter declared "damping" [N s/m] or
+            "rotational_damping" [N m s/rad]; ``()`` keeps the dashpots as they are. A damping
+            ratio declared as a dimensionless parameter is kept as it is.
+
+        Returns
+        -------
+        UserStructure
+            The geometry, masses and every other parameter (so p [rad/s] and alpha [rad]) kept.
+
+        Notes
+        -----
+        Where only springs give stiffness, f = (omega_n / omega_1)^2; where gravity adds some (a
+        pendulum), f is found by root finding on the first frequency.
+        """
+        what = f"with_first_frequency of {self!r}"
+        if not (_finite(omega_n) and omega_n > 0):
+            raise ValueError(f"{what}: omega_n must be a finite number > 0 [rad/s], got {omega_n!r}")
+        springs = self._names_of(stiffness, ((1, 0, -2), (1, 2, -2)), "stiffness", what)
+        dashpots = self._names_of(damping, ((1, 0, -1), (1, 2, -1)), "damping", what)
+        if not springs:
+            raise ValueError(
+                f"{what}: the model declares no parameter of dimension 'stiffness' or 'rotational_stiffness'; "
+                "name the parameters that set its stiffness with stiffness=..."
+            )
+        if set(springs) & set(dashpots):
+            raise ValueError(f"{what}: {sorted(set(springs) & set(dashpots))} cannot be both stiffness and damping")
+
+        def scaled(f):
+            values = dict(self.values)
+            for name in springs:
+                values[name] *= f
+            for name in dashpots:
+                values[name] *= math.sqrt(f)
+            return UserStructure(self.model, values, self.g)
+
+        def first(f):
+            return float(scaled(f).natural_frequencies()[0])
+
+        now = first(1.0)
+        if not now > 0:
+            raise ValueError(
+                f"{what}: its first natural frequency in full contact is 0 (a coordinate without stiffness)"
+            )
+        f = (omega_n / now) ** 2  # exact where the springs alone give stiffness
+        if math.isclose(first(f), omega_n, rel_tol=1e-12):
+            return scaled(f)
+        from scipy.optimize import brentq
+
+        def gap(log_f):
+            return math.log(first(math.exp(log_f)) / omega_n)
+
+        lo, hi = math.log(f) - 1.0, math.log(f) + 1.0
+        for _ in range(60):  # widen the bracket until the first frequency crosses omega_n
+            if gap(lo) < 0 < gap(hi):
+                break
+            lo, hi = lo - 2.0, hi + 2.0
+        else:
+            raise ValueError(
+                f"{what}: scaling {list(springs)} does not bring the first natural frequency to {omega_n:g} rad/s "
+                "(it does not depend on them enough); name the parameters that set it with stiffness=..."
+            )
+        return scaled(math.exp(brentq(gap, lo, hi, xtol=1e-14, rtol=1e-14)))
 
     def __repr__(self):
         values = ", ".join(f"{k}={v:g}" for k, v in self.values.items())

@@ -233,7 +233,10 @@ def test_rigid_restitution_of_the_derivation():
         (dict(masses=(1.0, -1.0)), "masses"),
         (dict(stiffnesses=(1.0,)), "one entry per mass"),
         (dict(zeta=(0.05,)), "one ratio per mode"),
-        (dict(heights=(1.0, 2.0, 3.0, 4.0, 5.0), masses=(1.0,) * 5, stiffnesses=(1.0,) * 5), "engine runs"),
+        (
+            dict(heights=tuple(float(h) for h in range(1, 9)), masses=(1.0,) * 8, stiffnesses=(1.0,) * 8),
+            "at most 7 masses",
+        ),
     ],
 )
 def test_bad_structures_are_refused(kwargs, message):
