@@ -510,3 +510,70 @@ def test_user_model_cases_without_their_library_are_refused(tmd):
     cases = R.sweep.structure_cases([structure], R.MPWavelet.from_groups(structure, 3.0, 1.0))
     with pytest.raises(ValueError, match="need its engine build"):
         R.sweep.run_sweep(dataclasses.replace(cases, library=None), R.Execution(use_cache=False))
+
+
+# --- Spectra over a user model: its first natural frequency and how it is scaled ----------
+
+
+def test_first_frequency_and_damping_of_the_tmd_block_from_its_linearisation(tmd):
+    s = tmd_structure(tmd, frequency_ratio=3.0, damping_ratio=0.2)
+    # in full contact the block stands still: the damper alone, on its spring and dashpot
+    w = math.sqrt(s.values["k_d"] / s.values["m_d"])
+    np.testing.assert_allclose(s.natural_frequencies(), [w], rtol=1e-12)
+    assert s.first_mode_damping_ratio() == pytest.approx(0.2, rel=1e-12)
+    t = R.spectra.with_first_frequency(s, 2 * w)
+    assert t.natural_frequencies()[0] == pytest.approx(2 * w, rel=1e-12)
+    assert t.values["k_d"] == pytest.approx(4 * s.values["k_d"], rel=1e-12)
+    assert t.values["c_d"] == pytest.approx(2 * s.values["c_d"], rel=1e-12)  # the damping ratio kept
+    assert t.first_mode_damping_ratio() == pytest.approx(0.2, rel=1e-12)
+    assert (t.p, t.alpha, t.values["m_d"], t.values["h_d"]) == (s.p, s.alpha, s.values["m_d"], s.values["h_d"])
+    kept = s.with_first_frequency(2 * w, damping=())
+    assert kept.values["c_d"] == s.values["c_d"] and kept.first_mode_damping_ratio() == pytest.approx(0.1)
+
+
+def test_a_spectrum_of_the_paper_lagrangian_is_flexible_structures(paper):
+    """The paper's model through the user API, scaled through its omega_n parameter (found by root
+    finding: it is not a stiffness), gives FlexibleStructure's spectrum."""
+    user = paper.structure(H=10.0, B=1.5, m=1000.0, omega_n=8.0, zeta=0.05)
+    flexible = R.FlexibleStructure(H=10.0, B=1.5, omega_n=8.0, zeta=0.05)
+    with pytest.raises(ValueError, match="declares no parameter of dimension 'stiffness'"):
+        R.spectra.with_first_frequency(user, 12.0)
+    pulse = R.MPWavelet(A=0.6, omega=2.5, gamma=2.0, phi=0.0, t0=3.0)
+    grid = np.array([3.0, 8.0, 20.0])
+    mine = R.spectra.structure_spectrum(pulse, user, omega_n=grid, stiffness="omega_n", damping=())
+    theirs = R.spectra.structure_spectrum(pulse, flexible, omega_n=grid)
+    assert mine.zeta == pytest.approx(0.05, rel=1e-10) and mine.p == pytest.approx(theirs.p, rel=1e-12)
+    np.testing.assert_allclose(
+        [s.values["omega_n"] for s in (user.with_first_frequency(w, stiffness="omega_n") for w in grid)],
+        grid,
+        rtol=1e-11,
+    )
+    assert np.any(theirs.theta_max_over_alpha > 0)
+    np.testing.assert_allclose(mine.theta_max_over_alpha, theirs.theta_max_over_alpha, rtol=1e-8, atol=1e-12)
+
+
+def test_a_spectrum_of_the_tmd_block_is_its_simulations(tmd):
+    s = tmd_structure(tmd, frequency_ratio=3.0, damping_ratio=0.2)
+    pulse = R.MPWavelet(A=1.0, omega=4 * s.p, gamma=2.0, phi=0.5, t0=3.0)
+    grid = np.array([2.0, 6.0, 15.0])
+    spectrum = R.spectra.structure_spectrum(pulse, s, omega_n=grid)
+    assert spectrum.result.cases.library is tmd.library and spectrum.zeta == pytest.approx(0.2, rel=1e-12)
+    direct = [R.simulate(R.spectra.with_first_frequency(s, w), pulse).theta_max / s.alpha for w in grid]
+    np.testing.assert_allclose(spectrum.theta_max_over_alpha, direct, rtol=1e-9, atol=1e-12)
+    assert len(set(np.round(direct, 9))) > 1  # the damper's frequency matters
+
+
+def test_bad_frequency_scalings_are_refused(tmd):
+    s = tmd_structure(tmd)
+    for kwargs, message in [
+        (dict(stiffness="k_3"), "not parameters"),
+        (dict(stiffness="k_d", damping="k_d"), "both stiffness and damping"),
+        (dict(stiffness="h"), "does not bring"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            s.with_first_frequency(5.0, **kwargs)
+    for bad in (0.0, -1.0, math.nan):
+        with pytest.raises(ValueError, match="omega_n"):
+            s.with_first_frequency(bad)
+    with pytest.raises(ValueError, match="user model"):
+        R.spectra.with_first_frequency(R.FlexibleStructure(H=10.0, B=1.0, omega_n=8.0, zeta=0.05), 5.0, stiffness="k")
