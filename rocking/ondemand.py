@@ -19,6 +19,7 @@ cores) and is announced on stderr; later calls, in this process or another, find
 from __future__ import annotations
 
 import atexit
+import functools
 import hashlib
 import shutil
 import sys
@@ -91,24 +92,23 @@ def check_count(n: object, what: str = "MultiMassStructure") -> int:
     if n > MAX_MASSES:
         max_nx, max_params = _limits()
         raise ValueError(
-            f"{what}: the engine runs towers of at most {MAX_MASSES} masses, got {n}: the state of n masses "
-            f"has 2 (n + 1) entries ({2 * (n + 1)} > {max_nx}, rocking._engine.layout.MAX_NX) and the model "
-            f"{n_parameters(n)} parameters (limit {max_params}, MAX_PARAMS); model a taller structure with "
+            f"{what}: the engine runs towers of at most {MAX_MASSES} masses, got {n}: the state of {n} masses has "
+            f"{2 * (n + 1)} entries (limit rocking._engine.layout.MAX_NX = {max_nx}) and the model "
+            f"{n_parameters(n)} parameters (limit MAX_PARAMS = {max_params}); model the structure with "
             "fewer, lumped masses"
         )
     return n
 
 
+@functools.cache
 def code_version() -> str:
     """The version of the code that derives and writes a model here [hex str]: a digest of the
     sources of ``rocking.derive`` and of the versions of SymPy, CasADi and rocking."""
-    import casadi
-    import sympy
-
     from . import __version__
+    from .derive.codegen import _versions
 
     h = hashlib.sha256()
-    for part in (sympy.__version__, casadi.__version__, __version__):
+    for part in (_versions(), __version__):
         h.update(part.encode())
         h.update(b"\0")
     package = resources.files("rocking.derive")
@@ -116,7 +116,8 @@ def code_version() -> str:
         h.update(name.encode())
         h.update(package.joinpath(name).read_bytes())
         h.update(b"\0")
-    h.update(Path(__file__).read_bytes())  # this module writes the files
+    for writer in (Path(__file__), Path(__file__).with_name("usermodel.py")):  # they write the files
+        h.update(writer.read_bytes())
     return h.hexdigest()[:20]
 
 

@@ -469,7 +469,7 @@ def structure_spectrum(
     family = [with_first_frequency(structure, float(w), stiffness=stiffness, damping=damping) for w in grid]
     bounds = (float(grid[0]), float(grid[-1])) if sdm_bounds is None else (float(sdm_bounds[0]), float(sdm_bounds[1]))
     cases = sweep.structure_cases(
-        family, excitation, impact=impact, t_end=t_end, options=options, dim="omega_n", coords=grid
+        cast(list, family), excitation, impact=impact, t_end=t_end, options=options, dim="omega_n", coords=grid
     )
     if isinstance(structure, (FlexibleStructure, MultiMassStructure)):
         what = f"{structure.n_masses if isinstance(structure, MultiMassStructure) else 1} masses"
