@@ -180,13 +180,20 @@ def _velocity_at_zero(sym, rates, theta_rate, pivot):
 
 
 @functools.cache
-def derive(n: int) -> MultiMass:
-    """Derive the n-mass model (fast: about a second for n = 3); cached per n.
+def derive(n: int, expanded: bool = True) -> MultiMass:
+    """Derive the n-mass model (seconds for n = 3, tens of seconds for n = 5 to 7); cached per n.
 
     Parameters
     ----------
     n : int
         The number of masses, >= 1.
+    expanded : bool
+        Also form the expanded normal forms of the equations of motion, powers and corner
+        reactions and check the compact forms (gravity J one symbol, the kernels' source)
+        against them. False keeps only the compact forms, with J substituted unexpanded, in
+        ``forcing``, ``rhs``, ``contact_rhs``, ``power``, ``contact_power`` and
+        ``uplift_guards``, and checks the constrained equations against full contact on them:
+        the same kernels in a fifth less time (rocking.ondemand's models).
 
     Returns
     -------
@@ -210,7 +217,7 @@ def derive(n: int) -> MultiMass:
     to_a = {_A: S.a * GRAVITY}
 
     def full(expr):
-        return _expand(expr.subs(GRAVITY, J))
+        return _expand(expr.subs(GRAVITY, J)) if expanded else expr.subs(GRAVITY, J)
 
     def d_dt(expr):
         return time_derivative(expr, coords, rates, accels, ground[:1])
@@ -267,6 +274,18 @@ def derive(n: int) -> MultiMass:
         phi = -(k * sa - pivot * sa) * sp.sin(S.theta)
         grad = sp.Matrix([sp.diff(phi, q) for q in coords])
         qdd = sp.Matrix([*sym.uh_dd, 0])
+        # the same reaction from the compact forms (gravity one symbol), for the kernel
+        eqs_c = (M.subs(S.s, pivot) * qdd - F_compact.subs(S.s, pivot) - lam * grad).subs({S.theta: 0, S.th_d: 0})
+        row_c = _expand(eqs_c[n].subs(dict(zip(sym.uh_dd, contact_compact))))
+        lam_c = -row_c.subs(lam, 0) / sp.diff(row_c, lam)
+        compact_reactions[k] = lam_c / GRAVITY
+        if not expanded:  # the u rows carry no multiplier: they are the full-contact equations
+            for i in range(n):
+                residual = _expand(eqs_c[i].subs(sym.uh_dd[i], contact_compact[i]))
+                if residual != 0 or eqs_c[i].has(lam):
+                    raise AssertionError(f"the constrained rocking equations disagree with full contact: {residual}")
+            reactions[k] = compact_reactions[k].subs(GRAVITY, J)
+            continue
         eqs = (M.subs(S.s, pivot) * qdd - F.subs(S.s, pivot) - lam * grad).subs({S.theta: 0, S.th_d: 0})
         for i in range(n):  # the u rows carry no multiplier: they are the full-contact equations
             residual = _expand(eqs[i].subs(sym.uh_dd[i], contact_u_dd[i]))
@@ -275,16 +294,11 @@ def derive(n: int) -> MultiMass:
         row = _expand(eqs[n].subs(dict(zip(sym.uh_dd, contact_u_dd))))
         sol = {lam: -row.subs(lam, 0) / sp.diff(row, lam)}
         reactions[k] = sp.factor_terms(_expand(sol[lam] / J))
-        # the same reaction from the compact forms (gravity one symbol), for the kernel
-        eqs_c = (M.subs(S.s, pivot) * qdd - F_compact.subs(S.s, pivot) - lam * grad).subs({S.theta: 0, S.th_d: 0})
-        row_c = _expand(eqs_c[n].subs(dict(zip(sym.uh_dd, contact_compact))))
-        lam_c = -row_c.subs(lam, 0) / sp.diff(row_c, lam)
         if (
             sp.diff(row_c, lam) != sp.diff(row, lam)
             or _expand(row_c.subs(lam, 0).subs(GRAVITY, J) - row.subs(lam, 0)) != 0
         ):
             raise AssertionError("the compact corner reaction is not the expanded one")
-        compact_reactions[k] = lam_c / GRAVITY
     uplift = sp.Matrix([reactions[-1], reactions[1]])  # left lifts: rock on right; and the mirror
 
     # Energies, powers and angular momenta in the frame of the ground.

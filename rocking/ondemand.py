@@ -160,7 +160,7 @@ def render(n: int) -> dict[str, str]:
     if n < 2:
         raise ValueError("render: one mass is the `flexible` model of generated/ (FlexibleStructure)")
     laws = tuple(m.name for m in flexible.derive_impact_maps())
-    functions, spec = _multi_mass(multimass.derive(n), laws, rigid.derive_housner("point_mass"))
+    functions, spec = _multi_mass(multimass.derive(n, expanded=False), laws, rigid.derive_housner("point_mass"))
     provenance = (
         f"Generated on demand by rocking.ondemand from rocking.derive.multimass.derive({n}) -- do not edit by "
         f"hand.\nCode version of the derivation: {code_version()}."
