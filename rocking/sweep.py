@@ -65,6 +65,7 @@ __all__ = [
     "wavelet_cases",
     "excitation_cases",
     "structure_cases",
+    "family_cases",
     "run_sweep",
     "SweepResult",
     "default_cache_dir",
@@ -322,44 +323,82 @@ def structure_cases(
     coords : array_like, optional
         Its coordinate, one value per structure (default 0, 1, ...).
     """
+    return family_cases(structures, excitation, impact=impact, t_end=t_end, options=options, dim=dim, coords=coords)
+
+
+def family_cases(
+    structures: Sequence[Structure],
+    excitation: Excitation | Record,
+    *,
+    impact: ImpactLaw | str = "rigid",
+    t_end: float | None = None,
+    options: IntegratorOptions | None = None,
+    dim: str = "structure",
+    coords: ArrayLike | None = None,
+    one_p: bool = True,
+    what: str = "structure_cases",
+) -> Cases:
+    """The cases of :func:`structure_cases` (``one_p``: the structures share one p [rad/s], and the
+    excitation is made dimensionless once) and of :func:`rocking.usermodel.sweep_cases` (each
+    structure with its own p: the excitation made dimensionless for each; end times default to
+    the end of the excitation plus 20/p of each). ``what`` names the caller in messages. The
+    attributes p [rad/s], alpha [rad] and tau_end [-] are one number when every case has the
+    same, else one per case."""
     structures = list(structures)
     if not structures:
-        raise ValueError("structure_cases needs at least one structure")
+        raise ValueError(f"{what} needs at least one structure")
     excitation = as_excitation(excitation)
     impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
     terms = [model_terms(s) for s in structures]
     first, g = terms[0], structures[0].g
-    if (
-        any(t.model != first.model for t in terms)
-        or any(s.g != g for s in structures)
-        or any(not math.isclose(t.p, first.p, rel_tol=1e-12) for t in terms)
-    ):
+    same_p = all(math.isclose(t.p, first.p, rel_tol=1e-12) for t in terms)
+    if any(t.model != first.model for t in terms) or any(s.g != g for s in structures) or (one_p and not same_p):
         raise ValueError(
-            "structure_cases: the structures must share one model, one p and one g (the "
+            f"{what}: the structures must share one model, one p and one g (the "
             "excitation is made dimensionless once); sweep the others separately"
+            if one_p
+            else f"{what}: the structures must share one model (one engine build) and one g (the record is shared)"
         )
     labels = np.arange(len(structures)) if coords is None else np.asarray(coords)
     if labels.shape != (len(structures),):
-        raise ValueError(f"structure_cases: {len(structures)} structures but coords of shape {labels.shape}")
-    encoded = _encode_under(
-        excitation, first.model, np.array([t.params for t in terms]), first.p, g, t_end, impact, options, first.table
-    )
+        raise ValueError(f"{what}: {len(structures)} structures but coords of shape {labels.shape}")
+    groups = [terms] if same_p else [[t] for t in terms]  # one encoding per frequency parameter p
+    parts = [
+        _encode_under(
+            excitation,
+            first.model,
+            np.array([t.params for t in group]),
+            group[0].p,
+            g,
+            t_end,
+            impact,
+            options,
+            first.table,
+        )
+        for group in groups
+    ]
+    cfg = np.vstack([e.cfg for e in parts])
+
+    def one_or_each(values):
+        values = np.asarray(values, dtype=float)
+        return float(values[0]) if np.all(values == values[0]) else values
+
     attrs = dict(
-        p=first.p,
-        alpha=getattr(structures[0], "alpha", math.nan),
+        p=one_or_each([t.p for t in terms]),
+        alpha=one_or_each([getattr(s, "alpha", math.nan) for s in structures]),
         **_law_and_options_attrs(impact, options),
         g=g,
-        tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]),
+        tau_end=one_or_each(cfg[:, L.CFG["TAU_END"]]),
         excitation=repr(excitation),
         model=first.name,
     )
     return Cases(
-        encoded.cfg,
-        encoded.icfg,
-        encoded.exc,
+        cfg,
+        np.vstack([e.icfg for e in parts]),
+        np.vstack([e.exc for e in parts]),
         (dim,),
         {dim: labels},
-        table=encoded.table,
+        table=parts[0].table,
         attrs=attrs,
         library=first.library,
     )
@@ -372,6 +411,8 @@ def _encode_under(excitation, model, params, p, g, t_end, impact, options, model
     if t_end is not None and not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end must be a finite time > 0 [s], got {t_end!r}")
     terms, tau_origin = starting_at_first_sample(excitation_terms(excitation, p, g))
+    if t_end is not None and not t_end > tau_origin / p:
+        raise ValueError(f"t_end must be a finite time after the start [s], got {t_end!r}")
     return encode(
         model,
         params,

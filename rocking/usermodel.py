@@ -583,60 +583,21 @@ def sweep_cases(
     impact and options are as in :func:`rocking.simulate`. Sweeps of user models run in this
     process or on threads (``Execution(workers=<int>)``): their engine is a library of this process.
     """
-    from ._engine.encoder import encode, excitation_terms, starting_at_first_sample
-    from .excitations import as_excitation
-    from .sweep import Cases
+    from .sweep import family_cases
 
     structures = list(structures)
     if not structures or not all(isinstance(s, UserStructure) for s in structures):
         raise ValueError("sweep_cases: structures must be a non-empty sequence of UserStructure objects")
-    models = {s.model.digest for s in structures}
-    if len(models) != 1:
+    if len({s.model.digest for s in structures}) != 1:
         raise ValueError("sweep_cases: every structure must be of one generated model (one engine build)")
-    if len({s.g for s in structures}) != 1:
-        raise ValueError("sweep_cases: every structure must have the same g (the record is shared)")
-    excitation = as_excitation(excitation)
-    impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
-    rows = []
-    for s in structures:
-        terms = s.model_terms()
-        exc, tau_origin = starting_at_first_sample(excitation_terms(excitation, s.p, s.g))
-        if t_end is not None and not (_finite(t_end) and t_end > tau_origin / s.p):
-            raise ValueError(f"sweep_cases: t_end must be a finite time after the start [s], got {t_end!r}")
-        rows.append(
-            encode(
-                terms.model,
-                terms.params,
-                impact,
-                exc.kind,
-                exc.params,
-                None if t_end is None else s.p * t_end - tau_origin,
-                options,
-                table=exc.table,
-                table_tau0=exc.table_tau0,
-                table_dtau=exc.table_dtau,
-                model_table=terms.table,
-            )
-        )
-    coords = np.arange(len(structures)) if coords is None else np.asarray(coords)
-    if coords.shape != (len(structures),):
-        raise ValueError(f"sweep_cases: coords needs one value per structure ({len(structures)})")
-    alphas = np.array([s.alpha for s in structures])
-    attrs = dict(
-        model=structures[0].model.name,
-        impact=impact.name,
-        rtol=options.rtol,
-        excitation=repr(excitation),
-        restitution=impact.restitution if impact.restitution is not None else "none",
-        alpha=alphas,
-    )
-    return Cases(
-        np.vstack([r.cfg for r in rows]),
-        np.vstack([r.icfg for r in rows]),
-        np.vstack([r.exc for r in rows]),
-        (dim,),
-        {dim: coords},
-        table=rows[0].table,
-        attrs=attrs,
-        library=structures[0].model.library,
+    return family_cases(
+        structures,  # type: ignore[arg-type]  # user structures are structures of their own model
+        excitation,
+        impact=impact,
+        t_end=t_end,
+        options=options,
+        dim=dim,
+        coords=coords,
+        one_p=False,
+        what="sweep_cases",
     )

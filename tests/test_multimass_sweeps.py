@@ -33,7 +33,7 @@ def test_a_family_keeps_the_groups_but_the_first_frequency(tower):
         rtol=1e-12,
     )
     assert (other.p, other.alpha, other.zeta) == (tower.p, tower.alpha, tower.zeta)
-    with pytest.raises(ValueError, match="FlexibleStructure or a MultiMassStructure"):
+    with pytest.raises(ValueError, match="FlexibleStructure, a MultiMassStructure or a user model"):
         with_first_frequency(R.RigidBlock(10.0, 2.0), 5.0)
 
 
