@@ -46,6 +46,7 @@ nav:
       - rocking: api/rocking.md
       - rocking.structures: api/structures.md
       - rocking.multimass: api/multimass.md
+      - rocking.ondemand: api/ondemand.md
       - rocking.structure_files: api/structure_files.md
       - rocking.usermodel: api/usermodel.md
       - rocking.equivalent: api/equivalent.md
