@@ -4,6 +4,7 @@ build of their own by simulate, sweeps, spectra and demand maps."""
 
 import inspect
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,6 +16,9 @@ from rocking._engine import layout as L
 from rocking._engine.encoder import model_terms
 from rocking.generated import models as tables
 from rocking.options import IntegratorOptions
+from rocking.usermodel import KERNELS_FILE, TABLE_FILE
+
+from cli_helper import run
 
 
 def _tower(n, stiffness=4e7):
@@ -82,6 +86,31 @@ def test_the_cache_folder_is_keyed_by_the_code_version(monkeypatch, tmp_path):
     assert folder.parent == tmp_path / ondemand.CACHE_FOLDER
     assert folder.name == f"multi_mass_5-{ondemand.code_version()}"
     assert ondemand.model_folder(6) != folder
+
+
+def test_the_command_line_refuses_too_many_masses_in_one_line(capsys):
+    eight = ",".join(["1"] * 8)
+    argv = ["simulate", "--model", "multi-mass", "--B", "1", "--heights", "1,2,3,4,5,6,7,8"]
+    status, out, err = run([*argv, "--masses", eight, "--stiffnesses", eight], capsys)
+    assert status == 2 and not out and len(err.strip().splitlines()) == 1 and "at most 7 masses" in err
+
+
+def test_an_unwritable_cache_keeps_the_model_in_a_private_folder(monkeypatch, tmp_path, capsys):
+    files = {KERNELS_FILE: "kernels", TABLE_FILE: "table"}
+    monkeypatch.setattr(ondemand, "render", lambda n: files)
+    cached = tmp_path / "models" / "multi_mass_5-x"
+    real = ondemand.atomic_write
+
+    def refuse_the_cache(path, data, make_parents=True):
+        if cached in Path(path).parents:
+            raise PermissionError("read-only")
+        real(path, data, make_parents)
+
+    monkeypatch.setattr(ondemand, "atomic_write", refuse_the_cache)
+    written = ondemand._generate(5, cached)
+    assert written != cached and written.name == cached.name and not cached.exists()
+    assert {p.name: p.read_text() for p in written.iterdir()} == files
+    assert "cannot write the model cache" in capsys.readouterr().err
 
 
 # --- Slow: derive n = 5 and run it -----------------------------------------------------
@@ -190,7 +219,6 @@ def test_sweeps_spectra_and_maps_of_five_masses_run_on_its_build(test_size):
 def test_the_on_demand_four_mass_model_is_the_generated_one():
     """Derived again on demand, n = 4 gives generated/'s kernels byte for byte and its table."""
     from rocking.generated import multimass as generated_multimass
-    from rocking.usermodel import KERNELS_FILE, TABLE_FILE
 
     files = ondemand.render(4)
     names = [f for f in generated_multimass.__all__ if f.startswith("multi_mass_4_")]
