@@ -58,7 +58,9 @@ class MultiMassStructure:
     Notes
     -----
     Each mass translates by u_i perpendicular to the strut, in the base's frame, exactly as
-    the paper's single mass does.
+    the paper's single mass does. generated/ holds the models of 1 to 4 masses; 5 up to
+    ``rocking.ondemand.MAX_MASSES`` (7, the engine's array sizes) run on a model derived and
+    compiled on first use and cached (:mod:`rocking.ondemand`); more is a ValueError.
     """
 
     B: float
