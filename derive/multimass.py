@@ -421,13 +421,51 @@ def _impact_maps(sym, energy, contact_energy):
     }
     for law, form in closed.items():
         num, den = sp.fraction(maps[law][1]) if maps[law][1] != 0 else (sp.Integer(0), sp.Integer(1))
-        poly = sp.Poly(_expand(form - in_rate[law]), tp)
-        degree = max(poly.degree(), 0)
-        cleared = 0 if poly.is_zero else sum(coeff * num**k * den ** (degree - k) for (k,), coeff in poly.terms())
-        if _expand(cleared) != 0:
-            raise AssertionError(f"the energy change of the {law!r} law is not its closed form: {_expand(cleared)}")
+        if not vanishes_at(_expand(form - in_rate[law]), tp, num, den):
+            raise AssertionError(f"the energy change of the {law!r} law is not its closed form")
         d_energy[law] = form.subs(tp, maps[law][1])
     return maps, full, d_energy, assumptions
+
+
+def vanishes_at(expr: sp.Expr, x: sp.Symbol, num: sp.Expr, den: sp.Expr) -> bool:
+    """Whether the polynomial ``expr`` in ``x`` vanishes at x = num/den on s^2 = 1 and
+    sin(alpha)^2 + cos(alpha)^2 = 1: its numerator sum_k c_k num^k den^(d-k), formed in SymPy's
+    polynomial ring (far cheaper than expanding expressions), reduces to 0 modulo those two
+    relations (a Groebner basis: their leading terms are coprime). An exact proof, not a test
+    at points.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        A polynomial in ``x`` (coefficients polynomial in the other symbols, sin and cos of alpha).
+    x : sympy.Symbol
+        Its variable.
+    num, den : sympy.Expr
+        The root's numerator and denominator (polynomials).
+
+    Returns
+    -------
+    bool
+    """
+    from sympy.polys.domains import QQ
+    from sympy.polys.rings import ring
+
+    sa, ca = sp.Symbol("sin_alpha"), sp.Symbol("cos_alpha")
+    trig = {sp.sin(S.alpha): sa, sp.cos(S.alpha): ca}
+    expr, num, den = (sp.sympify(e).subs(trig) for e in (expr, num, den))
+    others = (expr.free_symbols | num.free_symbols | den.free_symbols) - {x, sa, ca}
+    R, *gens = ring((x, sa, ca, *sorted(others, key=str)), QQ)
+    poly, N, D = R(expr), R(num), R(den)
+    if not poly:
+        return True
+    degree = poly.degree(gens[0])
+    cleared = R(0)
+    for monom, coeff in poly.terms():
+        k = monom[0]
+        cleared += R({(0, *monom[1:]): coeff}) * N**k * D ** (degree - k)
+    s_gen = gens[3 + sorted(others, key=str).index(S.s)] if S.s in others else None
+    relations = [gens[1] ** 2 + gens[2] ** 2 - 1] + ([s_gen**2 - 1] if s_gen is not None else [])
+    return not cleared.rem(relations)
 
 
 def _linear_root(expr, x):

@@ -515,3 +515,15 @@ def test_compact_kernel_forms_equal_the_expanded_equations(n):
             a = np.array([float(e.subs(values)) for e in compact])
             b = np.array([float(e.subs(values)) for e in expanded])
             np.testing.assert_allclose(a, b, rtol=1e-11, atol=1e-12, err_msg=name)
+
+
+def test_the_closed_form_check_proves_and_refutes():
+    """derive.multimass.vanishes_at: the exact check that a law's energy change is its closed form."""
+    x, m = sp.Symbol("x"), sp.Symbol("m", positive=True)
+    sa, ca = sp.sin(S.alpha), sp.cos(S.alpha)
+    assert multimass.vanishes_at(x * (sa**2 + ca**2) - 1, x, sp.Integer(1), sp.Integer(1))
+    assert multimass.vanishes_at(m * x**2 * S.s**2 - m * x, x, sp.Integer(1), sp.Integer(1))
+    assert multimass.vanishes_at((m + 1) * x - m, x, m, m + 1)
+    assert not multimass.vanishes_at(x - 2, x, sp.Integer(1), sp.Integer(1))
+    assert not multimass.vanishes_at(x * sa**2 - 1, x, sp.Integer(1), sp.Integer(1))
+    assert not multimass.vanishes_at((m + 1) * x - m, x, m + 1, m)
