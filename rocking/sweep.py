@@ -637,6 +637,13 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
         # a user model's cases on the shipped engine would run another model's equations
         raise ValueError(f"the cases of the user-defined model {model!r} need its engine build: Cases.library")
     workers, use_cache = execution.workers, execution.use_cache
+    if cases.library is not None and not (workers is None or isinstance(workers, (int, cf.ThreadPoolExecutor))):
+        # its engine build is a library loaded in this process: it cannot be sent to another
+        raise ValueError(
+            f"{description}: the model {model!r} runs on an engine build of its own (a user model or a tower "
+            "generated on demand), loaded in this process: run its sweep here or on threads "
+            "(Execution(workers=<int>)), not on processes or a cluster"
+        )
     code_version = engine.code_version() if cases.library is None else cases.library.code_version
     n = len(cases)
     chunk_size = execution.chunk_size or default_chunk_size(n)

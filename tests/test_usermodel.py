@@ -577,3 +577,11 @@ def test_bad_frequency_scalings_are_refused(tmd):
             s.with_first_frequency(bad)
     with pytest.raises(ValueError, match="user model"):
         R.spectra.with_first_frequency(R.FlexibleStructure(H=10.0, B=1.0, omega_n=8.0, zeta=0.05), 5.0, stiffness="k")
+
+
+def test_a_user_model_sweep_on_processes_is_refused_saying_why(tmd):
+    import concurrent.futures as cf
+
+    cases = um.sweep_cases([tmd_structure(tmd)], R.MPWavelet(A=1.0, omega=5.0, gamma=2.0, phi=0.5, t0=3.0))
+    with cf.ProcessPoolExecutor(1) as pool, pytest.raises(ValueError, match="on threads"):
+        R.sweep.run_sweep(cases, R.Execution(workers=pool, use_cache=False))
