@@ -211,6 +211,12 @@ def test_sweeps_spectra_and_maps_of_five_masses_run_on_its_build(test_size):
     tower = rocking.spectra.with_first_frequency(s, float(grid[-1]))
     direct = rocking.simulate(tower, pulse)
     assert spectrum.theta_max_over_alpha[-1] == pytest.approx(direct.theta_max / s.alpha, rel=1e-9, abs=1e-12)
+    # the base shear from the generated kernels: in full contact the first storey's k_1 u_1 + sum(C u')
+    contact = direct.phase == 0
+    assert contact.sum() > 10
+    expected = tower.stiffnesses[0] * direct.u[0] + (tower.damping_matrix @ direct.u_dot).sum(axis=0)
+    scale = np.abs(expected[contact]).max()
+    np.testing.assert_allclose(direct.base_shear[contact], expected[contact], atol=1e-8 * scale)
     ds = rocking.maps.demand_map((2.0, 0.0), s, omega_over_p=[2.0, 4.0], amplitude=[0.5, 1.0])
     assert ds.attrs["n_masses"] == 5 and np.all(np.isfinite(ds["demand"].values))
 
