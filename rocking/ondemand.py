@@ -12,11 +12,10 @@ is keyed by the code version of the derivation (the sources of ``rocking.derive`
 CasADi's and the package's versions), its files are written atomically and their content digest
 keys the engine build: a change of the derivation derives anew, never reuses an old model.
 
-Deriving takes seconds to tens of seconds (the compact derivation,
-``rocking.derive.multimass.derive(n, expanded=False)``: measured 5.5 s for n = 5, 8.4 s for
-n = 6 and 11.5 s for n = 7 on two shared cores; the first use of a five-mass tower, compilation
-included, 10 s) and is announced on stderr; later calls, in this process or another, find the
-folder.
+Deriving takes seconds (the compact derivation, ``rocking.derive.multimass.derive(n,
+expanded=False)``: measured 5.6 s for n = 5, 7.5 s for n = 6 and 9.1 s for n = 7 on two shared
+cores; the first use of a five-mass tower, compilation included, 9 s) and is announced on
+stderr; later calls, in this process or another, find the folder.
 """
 
 from __future__ import annotations
@@ -182,7 +181,7 @@ def _generate(n: int, folder: Path) -> Path:
     one when ``folder`` cannot be written (a read-only cache: then derived again by each process)."""
     print(
         f"rocking: deriving the {n}-mass model from its Lagrangian (its first use with this code); "
-        f"this takes tens of seconds and is cached in {folder.parent}",
+        f"this takes some seconds and is cached in {folder.parent}",
         file=sys.stderr,
         flush=True,
     )

@@ -306,7 +306,7 @@ def structure_cases(
 ) -> Cases:
     """Cases for one excitation on a family of structures that share one model table, one p and
     one g, such as the towers of one geometry over a range of stiffnesses
-    (:meth:`rocking.MultiMassStructure.with_first_frequency`).
+    (:func:`rocking.spectra.with_first_frequency`).
 
     Parameters
     ----------
