@@ -210,7 +210,7 @@ def _write(folder: Path, files: dict[str, str]) -> None:
 
 def model(n: int) -> MultiMassModel:
     """The generated n-mass model: read from its cache folder, derived and written there first if
-    it is not yet (announced on stderr; tens of seconds). Its engine is compiled on first use of
+    it is not yet (announced on stderr; seconds). Its engine is compiled on first use of
     :attr:`MultiMassModel.library` and cached like every engine build.
 
     Parameters
