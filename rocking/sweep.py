@@ -338,12 +338,26 @@ def family_cases(
     one_p: bool = True,
     what: str = "structure_cases",
 ) -> Cases:
-    """The cases of :func:`structure_cases` (``one_p``: the structures share one p [rad/s], and the
-    excitation is made dimensionless once) and of :func:`rocking.usermodel.sweep_cases` (each
-    structure with its own p: the excitation made dimensionless for each; end times default to
-    the end of the excitation plus 20/p of each). ``what`` names the caller in messages. The
-    attributes p [rad/s], alpha [rad] and tau_end [-] are one number when every case has the
-    same, else one per case."""
+    """The cases of a family of structures of one model under one excitation: the one
+    implementation of :func:`structure_cases` and :func:`rocking.usermodel.sweep_cases`.
+
+    Parameters
+    ----------
+    structures, excitation, impact, t_end, options, dim, coords
+        As in :func:`structure_cases` (t_end [s]; default the end of the excitation plus 20/p
+        of each structure).
+    one_p : bool
+        The structures must share one p [rad/s] (the excitation is made dimensionless once);
+        False: each has its own, and the excitation is made dimensionless for each.
+    what : str
+        The caller's name, in messages.
+
+    Returns
+    -------
+    Cases
+        The attributes p [rad/s], alpha [rad] and tau_end [-] are one number when every case
+        has the same, else one per case.
+    """
     structures = list(structures)
     if not structures:
         raise ValueError(f"{what} needs at least one structure")

@@ -95,11 +95,29 @@ def render_files(
     extra: Sequence[tuple[str, str, Any]] = (),
     cse_prefix: str = "",
 ) -> dict[str, str]:
-    """{file name: source text} of a generated model folder (deterministic): ``kernels.py`` with
-    the CasADi functions of ``functions`` (derive.model.FunctionSpec) and ``table.py`` with the
-    model table ``spec`` (derive.model.ModelSpec), NAME (``name``), TITLE, TEST_ONLY and the ``extra``
-    (comment, name, value) entries. ``provenance`` says what generated them (one line, in both
-    headers); ``cse_prefix`` names the common subexpressions (default the user models' own)."""
+    """The files of a generated model folder (deterministic), for user models and the multi-mass
+    models generated on demand (rocking.ondemand).
+
+    Parameters
+    ----------
+    functions : sequence of derive.model.FunctionSpec
+        Every function of the model, written into ``kernels.py`` with a ``BUILDERS`` registry.
+    spec : derive.model.ModelSpec
+        The model table, written into ``table.py`` as ``MODEL``.
+    name, title : str
+        ``NAME`` and ``TITLE`` of ``table.py``.
+    provenance : str
+        What generated the files (in both headers).
+    extra : sequence of (str, str, object)
+        Further entries of ``table.py``: (comment, name, value).
+    cse_prefix : str
+        The prefix of the common subexpressions (default the user models' own).
+
+    Returns
+    -------
+    dict of str to str
+        File name -> source text.
+    """
     from .derive.codegen import _function_source, _versions
     from .derive.user import CSE_PREFIX
 
@@ -194,9 +212,22 @@ def load(folder: str | Path) -> UserModel:
 
 
 def load_folder(folder: str | Path, kind: type[GeneratedModel], how: str) -> GeneratedModel:
-    """The generated model in ``folder`` (``kernels.py`` and ``table.py``) as a ``kind`` (a
-    :class:`GeneratedModel` class), read once per content digest of its files; ``how`` says how
-    such a folder is written (for the message when it holds none)."""
+    """The generated model in a folder, read once per content digest of its files.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        Holds ``kernels.py`` and ``table.py`` (:func:`render_files`).
+    kind : type
+        The :class:`GeneratedModel` class to make.
+    how : str
+        How such a folder is written (for the message when it holds none).
+
+    Returns
+    -------
+    GeneratedModel
+        A ``kind``; its ``digest`` keys its engine build.
+    """
     folder = Path(folder)
     paths = [folder / KERNELS_FILE, folder / TABLE_FILE]
     missing = [p.name for p in paths if not p.is_file()]

@@ -40,6 +40,7 @@ TYPED = [
             "sweep",
             "usermodel",
             "multimass",
+            "ondemand",
             "equivalent",
             "resultants",
         )
