@@ -65,6 +65,7 @@ __all__ = [
     "wavelet_cases",
     "excitation_cases",
     "structure_cases",
+    "family_cases",
     "run_sweep",
     "SweepResult",
     "default_cache_dir",
@@ -305,7 +306,7 @@ def structure_cases(
 ) -> Cases:
     """Cases for one excitation on a family of structures that share one model table, one p and
     one g, such as the towers of one geometry over a range of stiffnesses
-    (:meth:`rocking.MultiMassStructure.with_first_frequency`).
+    (:func:`rocking.spectra.with_first_frequency`).
 
     Parameters
     ----------
@@ -322,44 +323,96 @@ def structure_cases(
     coords : array_like, optional
         Its coordinate, one value per structure (default 0, 1, ...).
     """
+    return family_cases(structures, excitation, impact=impact, t_end=t_end, options=options, dim=dim, coords=coords)
+
+
+def family_cases(
+    structures: Sequence[Structure],
+    excitation: Excitation | Record,
+    *,
+    impact: ImpactLaw | str = "rigid",
+    t_end: float | None = None,
+    options: IntegratorOptions | None = None,
+    dim: str = "structure",
+    coords: ArrayLike | None = None,
+    one_p: bool = True,
+    what: str = "structure_cases",
+) -> Cases:
+    """The cases of a family of structures of one model under one excitation: the one
+    implementation of :func:`structure_cases` and :func:`rocking.usermodel.sweep_cases`.
+
+    Parameters
+    ----------
+    structures, excitation, impact, t_end, options, dim, coords
+        As in :func:`structure_cases` (t_end [s]; default the end of the excitation plus 20/p
+        of each structure).
+    one_p : bool
+        The structures must share one p [rad/s] (the excitation is made dimensionless once);
+        False: each has its own, and the excitation is made dimensionless for each.
+    what : str
+        The caller's name, in messages.
+
+    Returns
+    -------
+    Cases
+        The attributes p [rad/s], alpha [rad] and tau_end [-] are one number when every case
+        has the same, else one per case.
+    """
     structures = list(structures)
     if not structures:
-        raise ValueError("structure_cases needs at least one structure")
+        raise ValueError(f"{what} needs at least one structure")
     excitation = as_excitation(excitation)
     impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
     terms = [model_terms(s) for s in structures]
     first, g = terms[0], structures[0].g
-    if (
-        any(t.model != first.model for t in terms)
-        or any(s.g != g for s in structures)
-        or any(not math.isclose(t.p, first.p, rel_tol=1e-12) for t in terms)
-    ):
+    same_p = all(math.isclose(t.p, first.p, rel_tol=1e-12) for t in terms)
+    if any(t.model != first.model for t in terms) or any(s.g != g for s in structures) or (one_p and not same_p):
         raise ValueError(
-            "structure_cases: the structures must share one model, one p and one g (the "
+            f"{what}: the structures must share one model, one p and one g (the "
             "excitation is made dimensionless once); sweep the others separately"
+            if one_p
+            else f"{what}: the structures must share one model (one engine build) and one g (the record is shared)"
         )
     labels = np.arange(len(structures)) if coords is None else np.asarray(coords)
     if labels.shape != (len(structures),):
-        raise ValueError(f"structure_cases: {len(structures)} structures but coords of shape {labels.shape}")
-    encoded = _encode_under(
-        excitation, first.model, np.array([t.params for t in terms]), first.p, g, t_end, impact, options, first.table
-    )
+        raise ValueError(f"{what}: {len(structures)} structures but coords of shape {labels.shape}")
+    groups = [terms] if same_p else [[t] for t in terms]  # one encoding per frequency parameter p
+    parts = [
+        _encode_under(
+            excitation,
+            first.model,
+            np.array([t.params for t in group]),
+            group[0].p,
+            g,
+            t_end,
+            impact,
+            options,
+            first.table,
+        )
+        for group in groups
+    ]
+    cfg = np.vstack([e.cfg for e in parts])
+
+    def one_or_each(values):
+        values = np.asarray(values, dtype=float)
+        return float(values[0]) if np.all(values == values[0]) else values
+
     attrs = dict(
-        p=first.p,
-        alpha=getattr(structures[0], "alpha", math.nan),
+        p=one_or_each([t.p for t in terms]),
+        alpha=one_or_each([getattr(s, "alpha", math.nan) for s in structures]),
         **_law_and_options_attrs(impact, options),
         g=g,
-        tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]),
+        tau_end=one_or_each(cfg[:, L.CFG["TAU_END"]]),
         excitation=repr(excitation),
         model=first.name,
     )
     return Cases(
-        encoded.cfg,
-        encoded.icfg,
-        encoded.exc,
+        cfg,
+        np.vstack([e.icfg for e in parts]),
+        np.vstack([e.exc for e in parts]),
         (dim,),
         {dim: labels},
-        table=encoded.table,
+        table=parts[0].table,
         attrs=attrs,
         library=first.library,
     )
@@ -372,6 +425,8 @@ def _encode_under(excitation, model, params, p, g, t_end, impact, options, model
     if t_end is not None and not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end must be a finite time > 0 [s], got {t_end!r}")
     terms, tau_origin = starting_at_first_sample(excitation_terms(excitation, p, g))
+    if t_end is not None and not t_end > tau_origin / p:
+        raise ValueError(f"t_end must be a finite time after the start [s], got {t_end!r}")
     return encode(
         model,
         params,
@@ -596,6 +651,13 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
         # a user model's cases on the shipped engine would run another model's equations
         raise ValueError(f"the cases of the user-defined model {model!r} need its engine build: Cases.library")
     workers, use_cache = execution.workers, execution.use_cache
+    if cases.library is not None and not (workers is None or isinstance(workers, (int, cf.ThreadPoolExecutor))):
+        # its engine build is a library loaded in this process: it cannot be sent to another
+        raise ValueError(
+            f"{description}: the model {model!r} runs on an engine build of its own (a user model or a tower "
+            "generated on demand), loaded in this process: run its sweep here or on threads "
+            "(Execution(workers=<int>)), not on processes or a cluster"
+        )
     code_version = engine.code_version() if cases.library is None else cases.library.code_version
     n = len(cases)
     chunk_size = execution.chunk_size or default_chunk_size(n)

@@ -233,7 +233,10 @@ def test_rigid_restitution_of_the_derivation():
         (dict(masses=(1.0, -1.0)), "masses"),
         (dict(stiffnesses=(1.0,)), "one entry per mass"),
         (dict(zeta=(0.05,)), "one ratio per mode"),
-        (dict(heights=(1.0, 2.0, 3.0, 4.0, 5.0), masses=(1.0,) * 5, stiffnesses=(1.0,) * 5), "engine runs"),
+        (
+            dict(heights=tuple(float(h) for h in range(1, 9)), masses=(1.0,) * 8, stiffnesses=(1.0,) * 8),
+            "at most 7 masses",
+        ),
     ],
 )
 def test_bad_structures_are_refused(kwargs, message):
@@ -512,3 +515,15 @@ def test_compact_kernel_forms_equal_the_expanded_equations(n):
             a = np.array([float(e.subs(values)) for e in compact])
             b = np.array([float(e.subs(values)) for e in expanded])
             np.testing.assert_allclose(a, b, rtol=1e-11, atol=1e-12, err_msg=name)
+
+
+def test_the_closed_form_check_proves_and_refutes():
+    """derive.multimass.vanishes_at: the exact check that a law's energy change is its closed form."""
+    x, m = sp.Symbol("x"), sp.Symbol("m", positive=True)
+    sa, ca = sp.sin(S.alpha), sp.cos(S.alpha)
+    assert multimass.vanishes_at(x * (sa**2 + ca**2) - 1, x, sp.Integer(1), sp.Integer(1))
+    assert multimass.vanishes_at(m * x**2 * S.s**2 - m * x, x, sp.Integer(1), sp.Integer(1))
+    assert multimass.vanishes_at((m + 1) * x - m, x, m, m + 1)
+    assert not multimass.vanishes_at(x - 2, x, sp.Integer(1), sp.Integer(1))
+    assert not multimass.vanishes_at(x * sa**2 - 1, x, sp.Integer(1), sp.Integer(1))
+    assert not multimass.vanishes_at((m + 1) * x - m, x, m + 1, m)
