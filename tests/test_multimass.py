@@ -447,6 +447,21 @@ from hypothesis import example, settings  # noqa: E402
     kind="sine",
     law="restitution",
 )  # a chatter of 160 impacts
+@example(
+    groups=(
+        0.15,
+        (1 / 3,) * 3,
+        (0.573134328358209, 0.9268656716417911, 1.5000000000000002),
+        (814.5586641095983,) * 3,
+        (0.0,) * 3,
+    ),
+    level=2.0,
+    frequency_ratio=5.0,
+    scale=0.375,
+    mass_scale=1.0,
+    kind="sine",
+    law="rigid",
+)  # undamped: the 13th event time moves by 6e-7 between rtol 1e-9 and 1e-11
 def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_ratio, scale, mass_scale, kind, law):
     """Two structures of the same groups (alpha, m_i/M, h_i/h_c, k_i/(M p^2), zeta_j) but
     different size (p) and mass, under pulses of the same a/g (or A p/g) and omega/p: the same
@@ -465,8 +480,8 @@ def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_rat
         r = rocking.simulate(
             s, pulse, t_end=30 / p, t_eval=tau / p, impact=law, options=rocking.IntegratorOptions(rtol=1e-9)
         )
-        results.append((s, r))
-    (s1, a), (s2, b) = results
+        results.append((s, r, pulse))
+    (s1, a, pulse1), (s2, b, _) = results
     np.testing.assert_allclose(
         s1.dimensionless_groups["frequency_ratios"], s2.dimensionless_groups["frequency_ratios"], rtol=1e-10
     )
@@ -476,6 +491,18 @@ def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_rat
     tau_events = [e.t * s1.p for e in a.events]
     k = min(20, len(a.events), len(b.events))
     k = next((i for i in range(1, k) if tau_events[i] - tau_events[i - 1] < 0.05), k)
+    # Impacts amplify every difference: an undamped tower may lose 1e-6 of its event times to
+    # a hundredfold tighter tolerance within ten impacts. Similitude is checked over the events
+    # the integration itself resolves: those on which a run at rtol 1e-11 agrees to 1e-8.
+    tight = rocking.simulate(s1, pulse1, t_end=30 / s1.p, impact=law, options=rocking.IntegratorOptions(rtol=1e-11))
+    k = next(
+        (
+            i
+            for i, (e, f) in enumerate(zip(a.events[:k], tight.events))
+            if e.kind != f.kind or abs(e.t - f.t) > 1e-8 * max(1.0, abs(f.t))
+        ),
+        min(k, len(tight.events)),
+    )
     assert [e.kind for e in b.events[:k]] == [e.kind for e in a.events[:k]]
     np.testing.assert_allclose(
         [e.t * s2.p for e in b.events[:k]], [e.t * s1.p for e in a.events[:k]], rtol=1e-7, atol=1e-9
