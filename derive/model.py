@@ -25,7 +25,11 @@ impact (each law)   x, s, params, r                        x_plus, energy change
 admissibility       x, s_new                               > 0 where rocking on s_new may go on
 return_estimate     x, params                              reachable amplitude over alpha
 angular_momentum    x, s, params                           about the (right, left) corner
+settle_potential    theta_m, params                        least potential at +-theta_m
+uplift_margin       x, params                              reach of each uplift guard
 ==================  =====================================  ==========================
+
+The last two are optional (NULL: the model never settles); see derive.settle.
 """
 
 import functools
@@ -33,7 +37,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import excitation, flexible, multimass, rigid
+from . import excitation, flexible, multimass, rigid, settle
 from . import symbols as S
 from .mechanics import reduce_pivot_sign, tidy
 
@@ -127,6 +131,9 @@ class ModelSpec:
     full_contact_laws: tuple
     contact_map: str
     energy_terms: tuple  # names of the entries of the energy kernels
+    #: the laws under which the settled-demand certificate holds: their impact maps, and the
+    #: contact map, provably never add energy (derive.settle; empty: the model never settles)
+    settle_laws: tuple = ()
 
     @property
     def n_coordinates(self) -> int:
@@ -162,6 +169,7 @@ LIM_IN = Arg(
     (S.theta_over, S.clearance_ratio),
     "(overturning angle [rad], least distance of the mass from the vertical through the pivot over B [-])",
 )
+THM_IN = Arg("theta_m", (S.theta,), "the largest |theta| so far, theta_m >= 0 [rad]")
 XR_IN = Arg("x", S.RIGID_STATE, "state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p")
 AL_IN = Arg("params", (S.alpha,), "(alpha [rad],)")
 XL_IN = Arg("x", S.LINEAR_STATE, "state (u p^2/g [-], du/dtau p^2/g [-]), tau = p t")
@@ -230,6 +238,46 @@ def _flexible_energy_changes(dl):
         "sticking": -((S.uh - S.s * sa) ** 2) * S.th_d**2 / 2,
         "momentum": -2 * sa * ca_ / (ca_**2 + (S.uh + S.s * sa) ** 2) * dl.momentum_gain_indicator,
     }
+
+
+SETTLE_POTENTIAL_DOC = (
+    "(on the right corner at theta = theta_m, on the left at theta = -theta_m): the least "
+    "potential energy over the flexible coordinates [-]"
+)
+
+
+def _settle_functions(module, prefix, x_in, p_in, pieces, what):
+    """The two kernels of the settled-demand certificate (derive.settle) of one model."""
+    return [
+        FunctionSpec(
+            module,
+            f"{prefix}_settle_potential",
+            f"The least potential energy of the {what} over its flexible coordinates with "
+            "|theta| = theta_m, on each corner (derive.settle): while the energy is below both, "
+            "|theta| can never again reach theta_m once the energy cannot grow.",
+            (THM_IN, p_in),
+            (Arg("potential", pieces.potential, SETTLE_POTENTIAL_DOC),),
+        ),
+        FunctionSpec(
+            module,
+            f"{prefix}_uplift_margin",
+            f"For each uplift guard of the {what} in full contact with the ground at rest, "
+            "1 - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot "
+            "reach 0 while the energy above rest does not grow.",
+            (x_in, p_in),
+            (Arg("margin", pieces.uplift_margin, "(one per uplift guard) [-]"),),
+        ),
+    ]
+
+
+def _never_gains(d_e, kinetic, rates):
+    """Whether an impact's energy change d_e is provably <= 0: d_e = (rho^2 - 1) kinetic with rho
+    free of the state and rho^2 <= 1 for alpha in [0, pi/2] (the rigid models: the rate is
+    scaled by rho)."""
+    ratio = sp.cancel(d_e / kinetic) if kinetic != 0 else None
+    if ratio is None or ratio.has(*rates) or ratio.free_symbols - {S.alpha}:
+        return False  # e.g. the user's r of `restitution`
+    return bool(sp.maximum(ratio, S.alpha, sp.Interval(0, sp.pi / 2)) <= 0)
 
 
 def _flexible(dl, laws, point_mass):
@@ -392,6 +440,16 @@ def _flexible(dl, laws, point_mass):
             (Arg("angular_momentum", tuple(dl.angular_momentum), "(right, left) [-]"),),
         ),
     ]
+    pieces = settle.settle_pieces(
+        sum(energy[1:]).subs({S.uh_d: 0, S.th_d: 0}),
+        (S.uh,),
+        sum(contact_energy) - sum(contact_energy).subs({S.uh: 0, S.uh_d: 0}),
+        [g.subs(S.a, 0) for g in dl.uplift_guards],
+        S.CONTACT_STATE,
+    )
+    if pieces is None:
+        raise AssertionError("the settled-demand certificate does not apply to the flexible model")
+    fns += _settle_functions("flexible", "flexible", X_IN, P_IN, pieces, "flexible structure")
     spec = ModelSpec(
         "flexible",
         "the flexible rocking structure of the paper",
@@ -411,6 +469,8 @@ def _flexible(dl, laws, point_mass):
             admissibility="flexible_impact_admissibility",
             return_estimate="flexible_return_estimate",
             angular_momentum="flexible_angular_momentum",
+            settle_potential="flexible_settle_potential",
+            uplift_margin="flexible_uplift_margin",
         ),
         contact_guards=UPLIFT_GUARDS,
         rocking_guards=guards,
@@ -418,6 +478,7 @@ def _flexible(dl, laws, point_mass):
         full_contact_laws=tuple(law for law in laws if dl.impact_full_contact[law]),
         contact_map="flexible_impact_sticking",
         energy_terms=("kinetic", "gravitational", "elastic"),
+        settle_laws=_proved_laws(laws, "sticking"),
     )
     return fns, spec
 
@@ -479,10 +540,12 @@ def _housner(name, m, laws):
         "sticking": zero,
         "restitution": S.r * S.th_d,
     }
-    impact = {}
+    impact, _energy_of_law = {}, {}
     for law in laws:
         impact[law] = f"{prefix}_impact_{law}"
-        d_e = _energy_change(m.energy, {}, {S.th_d: rates[law]}, contact_energy if law == "sticking" else None)
+        d_e = _energy_of_law[law] = _energy_change(
+            m.energy, {}, {S.th_d: rates[law]}, contact_energy if law == "sticking" else None
+        )
         fns.append(
             FunctionSpec(
                 "housner",
@@ -532,6 +595,12 @@ def _housner(name, m, laws):
             (Arg("energy", (tidy(sum(contact_energy)),), "[-]"),),
         ),
     ]
+    pieces = settle.settle_pieces(m.energy[1], (), sp.Integer(0), [g.subs(S.a, 0) for g in m.uplift_guards], ())
+    if pieces is None:
+        raise AssertionError(f"the settled-demand certificate does not apply to the {what}")
+    fns += _settle_functions("housner", prefix, XR_IN, AL_IN, pieces, what)
+    kinetic = m.energy[0]
+    never_gains = {law: _never_gains(_energy_of_law[law], kinetic, (S.th_d,)) for law in laws}
     spec = ModelSpec(
         name,
         f"Housner's {what}",
@@ -550,6 +619,8 @@ def _housner(name, m, laws):
             contact_guards=f"{prefix}_uplift_guards",
             admissibility=f"{prefix}_impact_admissibility",
             return_estimate=f"{prefix}_return_estimate",
+            settle_potential=f"{prefix}_settle_potential",
+            uplift_margin=f"{prefix}_uplift_margin",
         ),
         contact_guards=UPLIFT_GUARDS,
         rocking_guards=guards,
@@ -557,6 +628,8 @@ def _housner(name, m, laws):
         full_contact_laws=("sticking",),
         contact_map=f"{prefix}_impact_sticking",
         energy_terms=("kinetic", "gravitational"),
+        # restitution: the user's r may exceed 1 in magnitude, so it is never proved
+        settle_laws=tuple(law for law in laws if never_gains[law]) if never_gains["sticking"] else (),
     )
     return fns, spec
 
@@ -657,6 +730,50 @@ SUFFIX_OF_ROLE = {
 def suffixed_kernels(name: str) -> dict[str, str]:
     """The ``kernels`` of a ModelSpec whose functions are ``<name>_<suffix>`` (:data:`SUFFIX_OF_ROLE`)."""
     return {role: f"{name}_{suffix}" for role, suffix in SUFFIX_OF_ROLE.items()}
+
+
+#: The laws whose energy change derive/ writes as minus a square over a positive (the closed forms
+#: of _flexible_energy_changes and of derive.multimass): `rigid` removes the velocity component
+#: along the corner-to-mass line, `sticking` the vertical velocity. `momentum` can add energy and
+#: `restitution` takes the user's r: neither is ever proved.
+NON_POSITIVE_LAWS = ("rigid", "sticking")
+
+
+def _proved_laws(laws, contact_law):
+    """The laws under which the settled-demand certificate holds for a flexible model: those of
+    NON_POSITIVE_LAWS, provided the map to full contact (that of ``contact_law``) is one too."""
+    if contact_law not in NON_POSITIVE_LAWS:
+        return ()
+    return tuple(law for law in laws if law in NON_POSITIVE_LAWS)
+
+
+def _multi_mass_settle(mm):
+    """derive.settle's pieces of the n-mass structure, derived with gravity J as the symbol
+    GRAVITY (short forms) and J substituted unexpanded at the end."""
+    sym = mm.sym
+    K = sym.stiffness_matrix()
+    u = sp.Matrix(sym.uh)
+    rocking, _ = multimass._positions(sym, S.s)
+    potential = multimass.GRAVITY * sum(m * Y for m, (_, Y) in zip(sym.mu, rocking)) + (u.T * K * u)[0] / 2
+    at_rest = {**dict.fromkeys(sym.uh_d, 0), S.th_d: 0}
+    difference = sp.expand(potential.subs(multimass.GRAVITY, mm.gravity) - sum(mm.energy[1:]).subs(at_rest))
+    if sp.expand(difference.subs(sp.sin(S.alpha) ** 2, 1 - sp.cos(S.alpha) ** 2)) != 0:
+        raise AssertionError("the multi-mass potential is not the derived energy at rest")
+    contact = (*sym.uh, *sym.uh_d)
+    energy_above_rest = sum(mm.contact_energy) - sum(mm.contact_energy).subs(dict.fromkeys(contact, 0))
+    guards = [g.subs(S.a, 0) for g in mm.compact["uplift_guards"]]
+    pieces = settle.settle_pieces(potential, sym.uh, energy_above_rest, guards, contact)
+    if pieces is None:
+        raise AssertionError("the settled-demand certificate does not apply to the multi-mass model")
+
+    def full(e):
+        return e.subs(multimass.GRAVITY, mm.gravity)
+
+    return settle.SettlePieces(
+        tuple(full(v) for v in pieces.potential),
+        tuple(full(v) for v in pieces.uplift_margin),
+        tuple(tuple(full(q) for q in qs) for qs in pieces.minimiser),
+    )
 
 
 def _multi_mass(mm, laws, point_mass):
@@ -807,6 +924,7 @@ def _multi_mass(mm, laws, point_mass):
             (Arg("angular_momentum", tuple(mm.angular_momentum), "(right, left) [-]"),),
         ),
     ]
+    fns += _settle_functions(module, name, x_in, p_in, _multi_mass_settle(mm), f"{n}-mass structure")
     spec = ModelSpec(
         name,
         f"the {n}-mass flexible rocking structure",
@@ -815,13 +933,18 @@ def _multi_mass(mm, laws, point_mass):
         sym.state.index(S.theta),
         tuple(str(e) for e in sym.params),
         p_in.doc,
-        kernels=suffixed_kernels(name),
+        kernels={
+            **suffixed_kernels(name),
+            "settle_potential": f"{name}_settle_potential",
+            "uplift_margin": f"{name}_uplift_margin",
+        },
         contact_guards=UPLIFT_GUARDS,
         rocking_guards=guards,
         impact=impact,
         full_contact_laws=tuple(law for law in laws if mm.impact_full_contact[law]),
         contact_map=f"{name}_impact_sticking",
         energy_terms=("kinetic", "gravitational", "elastic"),
+        settle_laws=_proved_laws(laws, "sticking"),
     )
     return fns, spec
 

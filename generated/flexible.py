@@ -25,6 +25,8 @@ __all__ = [
     "flexible_contact_energy",
     "flexible_rest_energy",
     "flexible_angular_momentum",
+    "flexible_settle_potential",
+    "flexible_uplift_margin",
 ]
 
 
@@ -442,3 +444,49 @@ def flexible_angular_momentum():
     c6 = ca.sin(alpha - theta)
     angular_momentum = ca.vertcat(c0*c1*th_d - c1*c3*s + c2 + c4 - c5, c0*c6*s*th_d + c0*c6*th_d - c2 - c4 - c5)
     return ca.Function("flexible_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])
+
+
+def flexible_settle_potential():
+    """The least potential energy of the flexible structure over its flexible coordinates with
+    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
+    |theta| can never again reach theta_m once the energy cannot grow.
+
+    Inputs, in order:
+        theta_m: the largest |theta| so far, theta_m >= 0 [rad]
+        params: (alpha [rad], omega_n/p [-], zeta [-])
+    Outputs:
+        potential: (on the right corner at theta = theta_m, on the left at theta = -theta_m): the least potential energy over the flexible coordinates [-]
+    """
+    theta_m = ca.SX.sym("theta_m")
+    params = ca.SX.sym("params", 3)
+    theta = theta_m
+    alpha, Omega, zeta = ca.vertsplit(params)
+    c0 = ca.sin(theta)
+    c1 = c0*ca.sin(alpha) + ca.cos(alpha)*ca.cos(theta) - c0**2/(2*Omega**2)
+    potential = ca.vertcat(c1, c1)
+    return ca.Function("flexible_settle_potential", [theta_m, params], [potential], ["theta_m", "params"], ["potential"])
+
+
+def flexible_uplift_margin():
+    """For each uplift guard of the flexible structure in full contact with the ground at rest,
+    1 - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach
+    0 while the energy above rest does not grow.
+
+    Inputs, in order:
+        x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
+        params: (alpha [rad], omega_n/p [-], zeta [-])
+    Outputs:
+        margin: (one per uplift guard) [-]
+    """
+    x = ca.SX.sym("x", 4)
+    params = ca.SX.sym("params", 3)
+    uh, theta, uh_d, th_d = ca.vertsplit(x)
+    alpha, Omega, zeta = ca.vertsplit(params)
+    c0 = Omega**2
+    c1 = ca.tan(alpha)
+    c2 = c0*zeta**2/c1**2
+    c3 = 1/c0
+    c4 = c0/(2*c1) + 1/(2*ca.sin(alpha))
+    c5 = 2*ca.sqrt(c0*uh**2 + uh_d**2)
+    margin = ca.vertcat(-c5*ca.sqrt(c2 + c3*c4**2) + 1, -c5*ca.sqrt(c2 + c3*c4**2) + 1)
+    return ca.Function("flexible_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])

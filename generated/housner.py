@@ -22,6 +22,8 @@ __all__ = [
     "housner_point_mass_energy",
     "housner_point_mass_contact_energy",
     "housner_point_mass_rest_energy",
+    "housner_point_mass_settle_potential",
+    "housner_point_mass_uplift_margin",
     "housner_rectangular_block_rhs",
     "housner_rectangular_block_contact_rhs",
     "housner_rectangular_block_guards",
@@ -36,6 +38,8 @@ __all__ = [
     "housner_rectangular_block_energy",
     "housner_rectangular_block_contact_energy",
     "housner_rectangular_block_rest_energy",
+    "housner_rectangular_block_settle_potential",
+    "housner_rectangular_block_uplift_margin",
 ]
 
 
@@ -335,6 +339,45 @@ def housner_point_mass_rest_energy():
     return ca.Function("housner_point_mass_rest_energy", [params], [energy], ["params"], ["energy"])
 
 
+def housner_point_mass_settle_potential():
+    """The least potential energy of the point mass over its flexible coordinates with |theta|
+    = theta_m, on each corner (derive.settle): while the energy is below both, |theta|
+    can never again reach theta_m once the energy cannot grow.
+
+    Inputs, in order:
+        theta_m: the largest |theta| so far, theta_m >= 0 [rad]
+        params: (alpha [rad],)
+    Outputs:
+        potential: (on the right corner at theta = theta_m, on the left at theta = -theta_m): the least potential energy over the flexible coordinates [-]
+    """
+    theta_m = ca.SX.sym("theta_m")
+    params = ca.SX.sym("params")
+    theta = theta_m
+    alpha = params
+    c0 = ca.sin(alpha)*ca.sin(theta) + ca.cos(alpha)*ca.cos(theta)
+    potential = ca.vertcat(c0, c0)
+    return ca.Function("housner_point_mass_settle_potential", [theta_m, params], [potential], ["theta_m", "params"], ["potential"])
+
+
+def housner_point_mass_uplift_margin():
+    """For each uplift guard of the point mass in full contact with the ground at rest, 1 -
+    sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0
+    while the energy above rest does not grow.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        params: (alpha [rad],)
+    Outputs:
+        margin: (one per uplift guard) [-]
+    """
+    x = ca.SX.sym("x", 2)
+    params = ca.SX.sym("params")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    margin = ca.vertcat(1, 1)
+    return ca.Function("housner_point_mass_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
+
+
 def housner_rectangular_block_rhs():
     """d(x)/dtau of Housner's rectangular block rocking on corner s; tau = p t with p^2 =
     3*g/(4*sqrt(B**2 + H**2)); and the power of the ground motion over m g R p (-ug''
@@ -631,3 +674,42 @@ def housner_rectangular_block_rest_energy():
     alpha = params
     energy = ca.SX(ca.cos(alpha))
     return ca.Function("housner_rectangular_block_rest_energy", [params], [energy], ["params"], ["energy"])
+
+
+def housner_rectangular_block_settle_potential():
+    """The least potential energy of the rectangular block over its flexible coordinates with
+    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
+    |theta| can never again reach theta_m once the energy cannot grow.
+
+    Inputs, in order:
+        theta_m: the largest |theta| so far, theta_m >= 0 [rad]
+        params: (alpha [rad],)
+    Outputs:
+        potential: (on the right corner at theta = theta_m, on the left at theta = -theta_m): the least potential energy over the flexible coordinates [-]
+    """
+    theta_m = ca.SX.sym("theta_m")
+    params = ca.SX.sym("params")
+    theta = theta_m
+    alpha = params
+    c0 = ca.sin(alpha)*ca.sin(theta) + ca.cos(alpha)*ca.cos(theta)
+    potential = ca.vertcat(c0, c0)
+    return ca.Function("housner_rectangular_block_settle_potential", [theta_m, params], [potential], ["theta_m", "params"], ["potential"])
+
+
+def housner_rectangular_block_uplift_margin():
+    """For each uplift guard of the rectangular block in full contact with the ground at rest,
+    1 - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach
+    0 while the energy above rest does not grow.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        params: (alpha [rad],)
+    Outputs:
+        margin: (one per uplift guard) [-]
+    """
+    x = ca.SX.sym("x", 2)
+    params = ca.SX.sym("params")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    margin = ca.vertcat(1, 1)
+    return ca.Function("housner_rectangular_block_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])

@@ -22,6 +22,8 @@ __all__ = [
     "multi_mass_2_contact_energy",
     "multi_mass_2_rest_energy",
     "multi_mass_2_angular_momentum",
+    "multi_mass_2_settle_potential",
+    "multi_mass_2_uplift_margin",
     "multi_mass_3_rhs",
     "multi_mass_3_contact_rhs",
     "multi_mass_3_guards",
@@ -36,6 +38,8 @@ __all__ = [
     "multi_mass_3_contact_energy",
     "multi_mass_3_rest_energy",
     "multi_mass_3_angular_momentum",
+    "multi_mass_3_settle_potential",
+    "multi_mass_3_uplift_margin",
     "multi_mass_4_rhs",
     "multi_mass_4_contact_rhs",
     "multi_mass_4_guards",
@@ -50,6 +54,8 @@ __all__ = [
     "multi_mass_4_contact_energy",
     "multi_mass_4_rest_energy",
     "multi_mass_4_angular_momentum",
+    "multi_mass_4_settle_potential",
+    "multi_mass_4_uplift_margin",
 ]
 
 
@@ -578,6 +584,93 @@ def multi_mass_2_angular_momentum():
     c26 = c15 + c16 - c6 - c8
     angular_momentum = ca.vertcat(c12 + c17 + c18 + c19 - c20 - c21 - c22 - c23 - c24 - c25 - c5 - c7 + s*(-c13 - c17), -c12 + c14*mu_1*th_d + c14*mu_2*th_d - c20 - c21 - c22 - c23 - c24 - c25 - c26 - c5 - c7 + s*(-c13 - c26))
     return ca.Function("multi_mass_2_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])
+
+
+def multi_mass_2_settle_potential():
+    """The least potential energy of the 2-mass structure over its flexible coordinates with
+    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
+    |theta| can never again reach theta_m once the energy cannot grow.
+
+    Inputs, in order:
+        theta_m: the largest |theta| so far, theta_m >= 0 [rad]
+        params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        potential: (on the right corner at theta = theta_m, on the left at theta = -theta_m): the least potential energy over the flexible coordinates [-]
+    """
+    theta_m = ca.SX.sym("theta_m")
+    params = ca.SX.sym("params", 10)
+    theta = theta_m
+    alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0**2
+    c2 = ca.cos(alpha)
+    c3 = c2**2
+    c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2)
+    c5 = c4*ca.sin(theta)
+    c6 = c5*mu_1
+    c7 = c5*mu_2
+    c8 = 1/(kappa_1 + kappa_2)
+    c9 = c6*c8
+    c10 = c7 + c9*kappa_2
+    c11 = -c10
+    c12 = 1/(-c8*kappa_2**2 + kappa_2)
+    c13 = c12*kappa_2
+    c14 = c9/2
+    c15 = c12*c7/2
+    c16 = c2*c4*ca.cos(theta)
+    c17 = c0*c6 + c0*c7 + c16*eta_1*mu_1 + c16*eta_2*mu_2
+    potential = ca.vertcat(c11*c15 + c14*(c11*c13 - c6) + c17, -c10*c15 - c14*(c10*c13 + c6) + c17)
+    return ca.Function("multi_mass_2_settle_potential", [theta_m, params], [potential], ["theta_m", "params"], ["potential"])
+
+
+def multi_mass_2_uplift_margin():
+    """For each uplift guard of the 2-mass structure in full contact with the ground at rest, 1
+    - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0
+    while the energy above rest does not grow.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        margin: (one per uplift guard) [-]
+    """
+    x = ca.SX.sym("x", 6)
+    params = ca.SX.sym("params", 10)
+    uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
+    c0 = kappa_2*uh_2
+    c1 = kappa_1 + kappa_2
+    c2 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + uh_1*(-c0 + c1*uh_1) + uh_2*(c0 - kappa_2*uh_1)
+    c3 = 1/mu_1
+    c4 = ca.sin(alpha)
+    c5 = c4**2
+    c6 = 1/c5
+    c7 = ca.cos(alpha)
+    c8 = c7*eta_1
+    c9 = c7*eta_2
+    c10 = (c8*c_1_1 + c9*c_1_2)**2
+    c11 = c7**2
+    c12 = mu_1*(c11*eta_1**2 + c5) + mu_2*(c11*eta_2**2 + c5)
+    c13 = 1/c12**2
+    c14 = 1/mu_2
+    c15 = (c8*c_1_2 + c9*c_2_2)**2
+    c16 = c7*kappa_2
+    c17 = c16*eta_2
+    c18 = c16*eta_1
+    c19 = 1/(2*c12*c4)
+    c20 = c19*(c12*mu_2 + c17 - c18)
+    c21 = 1/c1
+    c22 = 1/(-c21*kappa_2**2 + kappa_2)
+    c23 = c21*kappa_2
+    c24 = c19*(c12*mu_1 - c17 + c18 + c8*kappa_1)
+    c25 = c20 + c23*c24
+    c26 = -c22*c25
+    c27 = c21*c24
+    c28 = 2/(mu_1 + mu_2)
+    c29 = c13*c6/4
+    c30 = c22*c25
+    margin = ca.vertcat(-c28*ca.sqrt(c2*(c10*c13*c3*c6/4 + c13*c14*c15*c6/4 - c20*c26 - c24*(c23*c26 - c27))) + 1, -c28*ca.sqrt(c2*(c10*c29*c3 + c14*c15*c29 + c20*c30 + c24*(c23*c30 + c27))) + 1)
+    return ca.Function("multi_mass_2_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
 
 
 def multi_mass_3_rhs():
@@ -1221,6 +1314,112 @@ def multi_mass_3_angular_momentum():
     c35 = -c11 + c19 + c20 + c21 - c7 - c9
     angular_momentum = ca.vertcat(-c10 + c16 + c22 + c23 + c24 + c25 - c26 - c27 - c28 - c29 - c30 - c31 - c32 - c33 - c34 - c6 - c8 + s*(-c17 - c22), -c10 - c16 + c18*mu_1*th_d + c18*mu_2*th_d + c18*mu_3*th_d - c26 - c27 - c28 - c29 - c30 - c31 - c32 - c33 - c34 - c35 - c6 - c8 + s*(-c17 - c35))
     return ca.Function("multi_mass_3_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])
+
+
+def multi_mass_3_settle_potential():
+    """The least potential energy of the 3-mass structure over its flexible coordinates with
+    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
+    |theta| can never again reach theta_m once the energy cannot grow.
+
+    Inputs, in order:
+        theta_m: the largest |theta| so far, theta_m >= 0 [rad]
+        params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        potential: (on the right corner at theta = theta_m, on the left at theta = -theta_m): the least potential energy over the flexible coordinates [-]
+    """
+    theta_m = ca.SX.sym("theta_m")
+    params = ca.SX.sym("params", 16)
+    theta = theta_m
+    alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0**2
+    c2 = ca.cos(alpha)
+    c3 = c2**2
+    c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2) + mu_3*(c1 + c3*eta_3**2)
+    c5 = c4*ca.sin(theta)
+    c6 = c5*mu_1
+    c7 = c5*mu_3
+    c8 = c5*mu_2
+    c9 = 1/(kappa_1 + kappa_2)
+    c10 = c6*c9
+    c11 = 1/kappa_3
+    c12 = c9*kappa_2**2
+    c13 = c10*kappa_2 + c11*c7*(-c12 + kappa_2 + kappa_3) + c8
+    c14 = -c13
+    c15 = 1/(-c12 + kappa_2)
+    c16 = c15*kappa_3
+    c17 = -c14*c16 - c7
+    c18 = c11*kappa_2
+    c19 = c10/2
+    c20 = c15*c7/2
+    c21 = c11*c8/2
+    c22 = c2*c4*ca.cos(theta)
+    c23 = c0*c6 + c0*c7 + c0*c8 + c22*eta_1*mu_1 + c22*eta_2*mu_2 + c22*eta_3*mu_3
+    c24 = -c13*c16 + c7
+    potential = ca.vertcat(c14*c20 - c17*c21 + c19*(-c17*c18 - c6) + c23, -c13*c20 - c19*(-c18*c24 + c6) + c21*c24 + c23)
+    return ca.Function("multi_mass_3_settle_potential", [theta_m, params], [potential], ["theta_m", "params"], ["potential"])
+
+
+def multi_mass_3_uplift_margin():
+    """For each uplift guard of the 3-mass structure in full contact with the ground at rest, 1
+    - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0
+    while the energy above rest does not grow.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        margin: (one per uplift guard) [-]
+    """
+    x = ca.SX.sym("x", 8)
+    params = ca.SX.sym("params", 16)
+    uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
+    c0 = kappa_3*uh_3
+    c1 = kappa_1 + kappa_2
+    c2 = kappa_2 + kappa_3
+    c3 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + mu_3*uh_d_3**2 + uh_1*(c1*uh_1 - kappa_2*uh_2) + uh_2*(-c0 + c2*uh_2 - kappa_2*uh_1) + uh_3*(c0 - kappa_3*uh_2)
+    c4 = 1/mu_1
+    c5 = ca.sin(alpha)
+    c6 = c5**2
+    c7 = 1/c6
+    c8 = ca.cos(alpha)
+    c9 = c8*eta_1
+    c10 = c8*eta_2
+    c11 = c8*eta_3
+    c12 = (c10*c_1_2 + c11*c_1_3 + c9*c_1_1)**2
+    c13 = c8**2
+    c14 = mu_1*(c13*eta_1**2 + c6) + mu_2*(c13*eta_2**2 + c6) + mu_3*(c13*eta_3**2 + c6)
+    c15 = 1/c14**2
+    c16 = 1/mu_2
+    c17 = (c10*c_2_2 + c11*c_2_3 + c9*c_1_2)**2
+    c18 = 1/mu_3
+    c19 = (c10*c_2_3 + c11*c_3_3 + c9*c_1_3)**2
+    c20 = c11*kappa_3
+    c21 = c10*kappa_3
+    c22 = 1/(2*c14*c5)
+    c23 = c22*(c14*mu_3 + c20 - c21)
+    c24 = 1/c1
+    c25 = 1/(c2 - c24*kappa_2**2)
+    c26 = 1/(-c25*kappa_3**2 + kappa_3)
+    c27 = c10*kappa_2
+    c28 = c9*kappa_2
+    c29 = c22*(c14*mu_2 - c20 + c21 + c27 - c28)
+    c30 = c24*kappa_2
+    c31 = c22*(c14*mu_1 - c27 + c28 + c9*kappa_1)
+    c32 = c29 + c30*c31
+    c33 = -c25*c32
+    c34 = c26*(-c23 + c33*kappa_3)
+    c35 = c25*kappa_3
+    c36 = c33 + c34*c35
+    c37 = c24*c31
+    c38 = 2/(mu_1 + mu_2 + mu_3)
+    c39 = c15*c7/4
+    c40 = c25*c32
+    c41 = c26*(c23 + c40*kappa_3)
+    c42 = c35*c41 + c40
+    margin = ca.vertcat(-c38*ca.sqrt(c3*(c12*c15*c4*c7/4 + c15*c16*c17*c7/4 + c15*c18*c19*c7/4 - c23*c34 - c29*c36 - c31*(c30*c36 - c37))) + 1, -c38*ca.sqrt(c3*(c12*c39*c4 + c16*c17*c39 + c18*c19*c39 + c23*c41 + c29*c42 + c31*(c30*c42 + c37))) + 1)
+    return ca.Function("multi_mass_3_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
 
 
 def multi_mass_4_rhs():
@@ -1985,3 +2184,133 @@ def multi_mass_4_angular_momentum():
     c44 = -c10 - c12 - c14 + c23 + c24 + c25 + c26 - c8
     angular_momentum = ca.vertcat(-c11 - c13 + c20 + c27 + c28 + c29 + c30 + c31 - c32 - c33 - c34 - c35 - c36 - c37 - c38 - c39 - c40 - c41 - c42 - c43 - c7 - c9 + s*(-c21 - c27), -c11 - c13 - c20 + c22*mu_1*th_d + c22*mu_2*th_d + c22*mu_3*th_d + c22*mu_4*th_d - c32 - c33 - c34 - c35 - c36 - c37 - c38 - c39 - c40 - c41 - c42 - c43 - c44 - c7 - c9 + s*(-c21 - c44))
     return ca.Function("multi_mass_4_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])
+
+
+def multi_mass_4_settle_potential():
+    """The least potential energy of the 4-mass structure over its flexible coordinates with
+    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
+    |theta| can never again reach theta_m once the energy cannot grow.
+
+    Inputs, in order:
+        theta_m: the largest |theta| so far, theta_m >= 0 [rad]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        potential: (on the right corner at theta = theta_m, on the left at theta = -theta_m): the least potential energy over the flexible coordinates [-]
+    """
+    theta_m = ca.SX.sym("theta_m")
+    params = ca.SX.sym("params", 23)
+    theta = theta_m
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0**2
+    c2 = ca.cos(alpha)
+    c3 = c2**2
+    c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2) + mu_3*(c1 + c3*eta_3**2) + mu_4*(c1 + c3*eta_4**2)
+    c5 = c4*ca.sin(theta)
+    c6 = c5*mu_1
+    c7 = c5*mu_3
+    c8 = c5*mu_2
+    c9 = 1/(kappa_1 + kappa_2)
+    c10 = c6*c9
+    c11 = 1/kappa_3
+    c12 = -c9*kappa_2**2 + kappa_2 + kappa_3
+    c13 = c11*c12
+    c14 = 1/kappa_4
+    c15 = kappa_3 + kappa_4
+    c16 = -c11*c12*c15 + kappa_3
+    c17 = c5*mu_4
+    c18 = c10*kappa_2 + c13*c7 - c14*c16*c17 + c8
+    c19 = -c18
+    c20 = 1/(-c13*kappa_4 - c16)
+    c21 = c20*kappa_4
+    c22 = c19*c21
+    c23 = -c17 - c22
+    c24 = c14*c15
+    c25 = c22 + c23*c24 - c7
+    c26 = c11*kappa_2
+    c27 = c10/2
+    c28 = c17*c20/2
+    c29 = c11*c8/2
+    c30 = c14*c7/2
+    c31 = c2*c4*ca.cos(theta)
+    c32 = c0*c17 + c0*c6 + c0*c7 + c0*c8 + c31*eta_1*mu_1 + c31*eta_2*mu_2 + c31*eta_3*mu_3 + c31*eta_4*mu_4
+    c33 = c18*c21
+    c34 = c17 - c33
+    c35 = c24*c34 + c33 + c7
+    potential = ca.vertcat(c19*c28 - c23*c30 - c25*c29 + c27*(-c25*c26 - c6) + c32, -c18*c28 - c27*(-c26*c35 + c6) + c29*c35 + c30*c34 + c32)
+    return ca.Function("multi_mass_4_settle_potential", [theta_m, params], [potential], ["theta_m", "params"], ["potential"])
+
+
+def multi_mass_4_uplift_margin():
+    """For each uplift guard of the 4-mass structure in full contact with the ground at rest, 1
+    - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0
+    while the energy above rest does not grow.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        margin: (one per uplift guard) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = kappa_4*uh_4
+    c1 = kappa_1 + kappa_2
+    c2 = kappa_2 + kappa_3
+    c3 = kappa_3 + kappa_4
+    c4 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + mu_3*uh_d_3**2 + mu_4*uh_d_4**2 + uh_1*(c1*uh_1 - kappa_2*uh_2) + uh_2*(c2*uh_2 - kappa_2*uh_1 - kappa_3*uh_3) + uh_3*(-c0 + c3*uh_3 - kappa_3*uh_2) + uh_4*(c0 - kappa_4*uh_3)
+    c5 = 1/mu_1
+    c6 = ca.sin(alpha)
+    c7 = c6**2
+    c8 = 1/c7
+    c9 = ca.cos(alpha)
+    c10 = c9*eta_1
+    c11 = c9*eta_2
+    c12 = c9*eta_3
+    c13 = c9*eta_4
+    c14 = (c10*c_1_1 + c11*c_1_2 + c12*c_1_3 + c13*c_1_4)**2
+    c15 = c9**2
+    c16 = mu_1*(c15*eta_1**2 + c7) + mu_2*(c15*eta_2**2 + c7) + mu_3*(c15*eta_3**2 + c7) + mu_4*(c15*eta_4**2 + c7)
+    c17 = 1/c16**2
+    c18 = 1/mu_2
+    c19 = (c10*c_1_2 + c11*c_2_2 + c12*c_2_3 + c13*c_2_4)**2
+    c20 = 1/mu_3
+    c21 = (c10*c_1_3 + c11*c_2_3 + c12*c_3_3 + c13*c_3_4)**2
+    c22 = 1/mu_4
+    c23 = (c10*c_1_4 + c11*c_2_4 + c12*c_3_4 + c13*c_4_4)**2
+    c24 = c13*kappa_4
+    c25 = c12*kappa_4
+    c26 = 1/(2*c16*c6)
+    c27 = c26*(c16*mu_4 + c24 - c25)
+    c28 = 1/c1
+    c29 = 1/(c2 - c28*kappa_2**2)
+    c30 = 1/(-c29*kappa_3**2 + c3)
+    c31 = 1/(-c30*kappa_4**2 + kappa_4)
+    c32 = c12*kappa_3
+    c33 = c11*kappa_3
+    c34 = c26*(c16*mu_3 - c24 + c25 + c32 - c33)
+    c35 = c11*kappa_2
+    c36 = c10*kappa_2
+    c37 = c26*(c16*mu_2 - c32 + c33 + c35 - c36)
+    c38 = c28*kappa_2
+    c39 = c26*(c10*kappa_1 + c16*mu_1 - c35 + c36)
+    c40 = c37 + c38*c39
+    c41 = -c29*c40
+    c42 = c30*(-c34 + c41*kappa_3)
+    c43 = c31*(-c27 + c42*kappa_4)
+    c44 = c30*kappa_4
+    c45 = c42 + c43*c44
+    c46 = c29*kappa_3
+    c47 = c41 + c45*c46
+    c48 = c28*c39
+    c49 = 2/(mu_1 + mu_2 + mu_3 + mu_4)
+    c50 = c17*c8/4
+    c51 = c29*c40
+    c52 = c30*(c34 + c51*kappa_3)
+    c53 = c31*(c27 + c52*kappa_4)
+    c54 = c44*c53 + c52
+    c55 = c46*c54 + c51
+    margin = ca.vertcat(-c49*ca.sqrt(c4*(c14*c17*c5*c8/4 + c17*c18*c19*c8/4 + c17*c20*c21*c8/4 + c17*c22*c23*c8/4 - c27*c43 - c34*c45 - c37*c47 - c39*(c38*c47 - c48))) + 1, -c49*ca.sqrt(c4*(c14*c5*c50 + c18*c19*c50 + c20*c21*c50 + c22*c23*c50 + c27*c53 + c34*c54 + c37*c55 + c39*(c38*c55 + c48))) + 1)
+    return ca.Function("multi_mass_4_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])

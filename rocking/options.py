@@ -7,6 +7,7 @@ sweeps takes ``execution=Execution(...)`` (None: the defaults).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,6 +47,14 @@ class IntegratorOptions:
         vertical through the pivot (|u| -> B, where the mass matrix is singular) [-].
     max_steps : int
         The most integration steps before giving up [-].
+    stop_when_settled : bool, optional
+        End a summary-only run (a sweep's case) as soon as it is certified that its largest
+        rocking angle can no longer grow and that it can no longer overturn (docs: *Phases and
+        transitions*, "Settled demand"): theta_max, its time and the overturning flag are then
+        those of the full run, while the counts and energies are only those up to settling.
+        None (default): the caller decides (on in demand maps, bin maps, exceedance maps and
+        rocking spectra, whose outputs are theta_max/alpha and overturning; off elsewhere).
+        ``simulate()``, which returns the time history, refuses True.
     """
 
     rtol: float = 1e-6
@@ -54,8 +63,11 @@ class IntegratorOptions:
     return_ratio: float = 1e-4
     clearance_ratio: float = 1e-3
     max_steps: int = 2_000_000
+    stop_when_settled: bool | None = None
 
     def __post_init__(self) -> None:
+        if self.stop_when_settled is not None and not isinstance(self.stop_when_settled, (bool, np.bool_)):
+            raise ValueError(f"stop_when_settled must be True, False or None, got {self.stop_when_settled!r}")
         if not (_real(self.rtol) and 1e-14 <= self.rtol < 0.1):
             raise ValueError(f"rtol must be in [1e-14, 0.1), got {self.rtol!r}")
         if self.atol is None:
@@ -74,6 +86,23 @@ class IntegratorOptions:
             or not 1 <= self.max_steps <= 10**9
         ):
             raise ValueError(f"max_steps must be an integer in [1, 1e9], got {self.max_steps!r}")
+
+    def settling(self, default: bool) -> IntegratorOptions:
+        """These options with ``stop_when_settled`` resolved: ``default`` where it is None.
+
+        Parameters
+        ----------
+        default : bool
+            Whether the caller's runs stop when settled unless the user chose otherwise.
+
+        Returns
+        -------
+        IntegratorOptions
+            The same options with ``stop_when_settled`` True or False.
+        """
+        if self.stop_when_settled is not None:
+            return self
+        return dataclasses.replace(self, stop_when_settled=bool(default))
 
     @classmethod
     def of(cls, options: IntegratorOptions | None) -> IntegratorOptions:

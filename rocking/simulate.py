@@ -392,6 +392,12 @@ def simulate(
         excitation = as_excitation(excitation)
     law = ImpactLaw.of(impact)
     options = IntegratorOptions.of(options)
+    if options.stop_when_settled:
+        raise ValueError(
+            "simulate() returns the whole time history, so it cannot stop when the demand is settled; "
+            "stop_when_settled is for summary-only sweeps (rocking.sweep, demand maps, spectra): "
+            "leave it None or False here"
+        )
     if not options.overturn_angle <= math.pi / 2 + getattr(structure, "alpha", 0.0):
         raise ValueError(f"overturn_angle must be in (0, pi/2 + alpha] [rad], got {options.overturn_angle!r}")
 

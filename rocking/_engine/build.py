@@ -126,6 +126,8 @@ def model_table_source(models=None, builders=None):
         fields.append(f".impact = {{{', '.join(impacts)}}}")
         full = [str(int(law in spec["full_contact_laws"])) for law in L.LAWS]
         fields.append(f".full_contact_law = {{{', '.join(full)}}}")
+        settle = [str(int(law in spec.get("settle_laws", ()))) for law in L.LAWS]
+        fields.append(f".settle_law = {{{', '.join(settle)}}}")
         entries.append(f"    /* {name} */ {{" + ", ".join(fields) + "}")
     lines += ['#include "rocking_kernels.h"', "const model_t rk_models[N_MODELS] = {", ",\n".join(entries), "};"]
     pulses = [

@@ -42,6 +42,12 @@ H_MAX_CAP = 0.25
 STEPS_PER_PULSE_PERIOD = 40
 #: The most simulated time in tau, against a run that would exhaust memory or time [-].
 MAX_TAU_END = 1e7
+#: The settled-demand certificate's margins (docs: *Phases and transitions*, "Settled demand"):
+#: the energy must stay below the least potential at theta_max by this fraction of that potential
+#: above rest, plus this many times the energy-balance residual so far; in contact every uplift
+#: guard's margin must exceed the same fraction [-].
+SETTLE_MARGIN = 1e-3
+SETTLE_RESIDUAL = 10.0
 #: A relative energy-balance residual above this is reported (docs: *Model and derivation*,
 #: energy audit); at the default rtol = 1e-6 measured residuals stay below about 1e-4 [-].
 ENERGY_RESIDUAL_WARNING = 1e-3
@@ -392,6 +398,8 @@ def encode(
         ("TABLE_TAU0", table_tau0),
         ("TABLE_DTAU", table_dtau),
         ("ZENO_DTAU", ZENO_DTAU),
+        ("SETTLE_MARGIN", SETTLE_MARGIN),
+        ("SETTLE_RESIDUAL", SETTLE_RESIDUAL),
     ):
         shared[C[name]] = value
     cfg = np.tile(shared, (n, 1))
@@ -406,6 +414,8 @@ def encode(
         ("EXCITATION", L.EXCITATIONS[excitation]),
         ("PHASE0", phase0),
         ("MAX_STEPS", options.max_steps),
+        # the engine also requires no output grid, and a model and law that allow the certificate
+        ("STOP_WHEN_SETTLED", int(bool(options.stop_when_settled))),
     ):
         icfg_row[I[name]] = value
     icfg = np.tile(icfg_row, (n, 1))

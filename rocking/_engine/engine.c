@@ -410,13 +410,51 @@ static void note_theta(out_t *o, double theta, double tau) {
     if (fabs(theta) > o->sum[SUM_THETA_MAX]) { o->sum[SUM_THETA_MAX] = fabs(theta); o->sum[SUM_TAU_THETA_MAX] = tau; }
 }
 
-static void track(ctx_t *c, out_t *o, int phase, double tau, const double *y) {
+static double track(ctx_t *c, out_t *o, int phase, double tau, const double *y) {
     if (c->m->theta_index >= 0) note_theta(o, y[c->m->theta_index], tau);
     for (int i = 0; i < c->nq; i++) note_coordinate(o, i, y[i], tau);
     double E = energy(c, phase, y);
     if (E - o->E_rest > o->sum[SUM_ENERGY_MAX]) o->sum[SUM_ENERGY_MAX] = E - o->E_rest;
     double res = fabs((E - o->E0) - (y[c->nx] - y[c->nx + 1] - o->L_total));
     if (res > o->sum[SUM_RESIDUAL_MAX]) o->sum[SUM_RESIDUAL_MAX] = res;
+    return E;
+}
+
+/* The settled-demand certificate (derive/settle.py; docs: Phases and transitions). Once the
+ * ground is at rest for good (tau > quiet), under a law whose maps never add energy and with
+ * damping that only dissipates (the encoder's checks), the energy E never grows. Then
+ * - E below the least potential over the flexible coordinates at |theta| = theta_m on either
+ *   corner (the model's settle_potential kernel) means |theta| never again reaches theta_m:
+ *   theta_max is final and the structure cannot overturn;
+ * - in full contact, every uplift guard's margin (the uplift_margin kernel: 1 - the reach of the
+ *   guard over the ellipsoid of the contact energy, over its value at rest) above the margin
+ *   means the structure never lifts again: theta stays 0.
+ * Both must clear a margin for the rounding and the integration error: relative to the energy
+ * gap above rest, and a multiple of the energy-balance residual so far. */
+typedef struct { int enabled; double quiet, theta_m, potential; } settle_t;
+
+static int settled(ctx_t *c, out_t *o, settle_t *st, int phase, double tau, const double *y, double E) {
+    if (!(tau > st->quiet)) return 0;
+    double theta_m = o->sum[SUM_THETA_MAX], margin = c->cfg[CFG_SETTLE_MARGIN];
+    if (theta_m > 0.0) {
+        if (theta_m != st->theta_m) {  /* the kernel only when theta_m has grown */
+            double v[2];
+            const double *arg[2] = {&theta_m, c->params};
+            double *res[1] = {v};
+            call(c, c->m->settle_potential, arg, res);
+            st->potential = fmin(v[0], v[1]); st->theta_m = theta_m;
+        }
+        double need = margin * fabs(st->potential - o->E_rest) + c->cfg[CFG_SETTLE_RESIDUAL] * o->sum[SUM_RESIDUAL_MAX];
+        if (st->potential - E > need) return 1;
+    }
+    if (rocking(phase)) return 0;
+    double g[MAX_GUARDS];
+    const double *arg[2] = {y, c->params};
+    double *res[1] = {g};
+    call(c, c->m->uplift_margin, arg, res);
+    for (int k = 0; k < c->m->n_contact_guards; k++)
+        if (!(g[k] > margin)) return 0;
+    return 1;
 }
 
 /* The extrema of every coordinate inside an accepted step [ta, tb] of the dense output: where
@@ -535,6 +573,12 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         c.support_margin = 1e-9 * fmax(1.0, fmax(fabs(breaks[0]), fabs(breaks[1])));
     }
     out_t o = {out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, 0, 0.0, 0.0, 0.0};
+    /* the certificate: asked for, summary only (no output grid), and the model and law allow it */
+    settle_t st = {icfg[ICFG_STOP_WHEN_SETTLED] != 0 && n_out == 0 && c.m->theta_index >= 0
+                       && c.m->settle_potential != NULL && c.m->uplift_margin != NULL && c.m->settle_law[c.law],
+                   -INFINITY, -1.0, 0.0};
+    if (c.exc_kind == EXC_TABLE) st.quiet = cfg[CFG_TABLE_TAU0] + cfg[CFG_TABLE_DTAU] * (double)(n_table - 1);
+    else if (c.pulse != NULL) st.quiet = c.support[1] + c.support_margin;
 
     double y[MAX_NY] = {0}, k1[MAX_NY], y1[MAX_NY], k7[MAX_NY];
     for (int i = 0; i < c.nx; i++) y[i] = cfg[CFG_X0 + i];
@@ -548,7 +592,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     }
     o.E0 = energy(&c, phase, y);
     sum[SUM_ENERGY_INITIAL] = o.E0; sum[SUM_ENERGY_REST] = o.E_rest;
-    int status = ST_OK, fresh = 1, chain = 0, g_start_valid = 0;
+    int status = ST_OK, fresh = 1, chain = 0, g_start_valid = 0, did_settle = 0;
     double g_start[MAX_GUARDS];  /* the guards at (tau, y) in `phase`, when g_start_valid */
     double tau_chain = -INFINITY;  /* the instant of the current chain of transitions */
     dense_t d;
@@ -668,8 +712,9 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             memcpy(y, y1, sizeof(double) * c.ny);
             memcpy(k1, k7, sizeof(double) * c.ny);  /* also at a kink: k7 is f at the same (tau, y) */
             memcpy(g_start, g1, sizeof(double) * MAX_GUARDS); g_start_valid = 1;
-            track(&c, &o, phase, tau, y);
+            double E = track(&c, &o, phase, tau, y);
             h = h_next;
+            if (st.enabled && settled(&c, &o, &st, phase, tau, y, E)) { did_settle = 1; break; }
             continue;
         }
         /* advance to the event */
@@ -736,8 +781,10 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
                 sum[SUM_N_UPLIFTS] += 1; phase = up;
             }
         }
-        track(&c, &o, phase, tau, y);
+        double E = track(&c, &o, phase, tau, y);
+        if (st.enabled && settled(&c, &o, &st, phase, tau, y, E)) { did_settle = 1; break; }
     }
+    if (did_settle) { sum[SUM_SETTLED] = 1; sum[SUM_TAU_SETTLED] = tau; }
     fill_outputs(&c, &o, phase, &d, tau, y, 0);  /* only reached for points at the final time */
     sum[SUM_STATUS] = status; sum[SUM_TAU_FINAL] = tau;
     sum[SUM_GROUND_WORK] = y[c.nx]; sum[SUM_DAMPING_WORK] = y[c.nx + 1]; sum[SUM_IMPACT_LOSS] = o.L_total;

@@ -66,11 +66,13 @@ CFG = _layout(
     "TABLE_TAU0",
     "TABLE_DTAU",  # the first sample of a record and its interval [-]
     "ZENO_DTAU",  # impacts closer than this in tau end the rocking [-]
+    "SETTLE_MARGIN",  # the settled-demand certificate's relative margin (energy gap, uplift reach) [-]
+    "SETTLE_RESIDUAL",  # ... and its margin in multiples of the energy-balance residual so far [-]
     ("PARAMS", MAX_PARAMS),
     ("X0", MAX_NX),
 )
 #: The integer configuration.
-ICFG = _layout("ICFG", "MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS")
+ICFG = _layout("ICFG", "MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED")
 #: Per output point, beside the state.
 AUX = _layout("AUX", "PHASE", "GROUND_ACC", "ENERGY", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS")
 #: One event row.
@@ -113,6 +115,8 @@ SUM = _layout(
     "N_EVENTS",
     "N_FILLED",
     "PHASE_FINAL",
+    "SETTLED",  # 1: the run ended early, its theta_max and overturning certified final
+    "TAU_SETTLED",  # when it did [-]
     ("COORD_ABS_MAX", MAX_NX // 2),
     ("TAU_COORD_ABS_MAX", MAX_NX // 2),
     ("X_FINAL", MAX_NX),
@@ -162,6 +166,8 @@ KERNEL_ROLES = (
     "return_estimate",
     "angular_momentum",
     "contact_map",
+    "settle_potential",
+    "uplift_margin",
 )
 
 
@@ -221,6 +227,7 @@ typedef struct {{
     guard_t rocking_guard[MAX_GUARDS], contact_guard[MAX_GUARDS];
     kernel_fn impact[N_LAWS];
     int full_contact_law[N_LAWS];
+    int settle_law[N_LAWS];  /* the laws under which the settled-demand certificate holds */
 }} model_t;
 
 /* One pulse with a closed form: acceleration (and velocity) at tau, and its support. */
