@@ -278,7 +278,7 @@ def record_wavelet_spectra(
                 g=g,
                 zeta=zeta,
                 impact=impact,
-                options=options,
+                options=sweep.summary_options(options),
             ),
             run,
             description=f"{record.name} at omega/p = {omega_over_p:g}, A p/(g tan alpha) = {amplitude:g}",
@@ -291,7 +291,7 @@ def record_wavelet_spectra(
             phi=phi,
         )
         wav = sweep.run_sweep(
-            sweep.wavelet_cases(coords, alpha=alpha, zeta=zeta, impact=impact, options=options),
+            sweep.wavelet_cases(coords, alpha=alpha, zeta=zeta, impact=impact, options=sweep.summary_options(options)),
             run,
             description=f"wavelet at omega/p = {omega_over_p:g}",
         )

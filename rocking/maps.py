@@ -203,10 +203,12 @@ def _maps(
         alpha=alpha,
         zeta=zeta,
         impact=impact,
-        options=options,
+        options=sweep.summary_options(options),
     )
     result = sweep.run_sweep(cases, execution, description=description)
     ds = result.to_dataset()[["theta_max_over_alpha", "overturned", "status"]]
+    # runs that stopped early, their theta_max and overturning certified final (stop_when_settled)
+    ds.attrs["n_settled"] = int(np.nansum(result.field("settled")))
     ds["overturned"] = ds["overturned"] > 0.5
     ds["demand"] = capped_demand(ds["theta_max_over_alpha"], ds["overturned"])
     ds["gamma"] = (dim, np.array([s[0] for s in shapes]), {"units": "1", "long_name": "number of half cycles"})
@@ -492,7 +494,7 @@ def sdm_map(
         alpha=alpha,
         zeta=zeta,
         impact=impact,
-        options=options,
+        options=sweep.summary_options(options),
     )
     result = sweep.run_sweep(cases, execution, description="SDM map")
     ds = result.to_dataset()

@@ -835,6 +835,7 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         alpha=ALPHA,
         zeta=ZETA,
         **_law(options),
+        options=sweep.summary_options(None),  # Fig. 11 reads theta_max/alpha and overturning only
     )
     ds = sweep.run_sweep(cases, options.get("execution"), description="Fig. 11").to_dataset()
     demand = maps.capped_demand(ds.theta_max_over_alpha, ds.overturned > 0.5)

@@ -358,7 +358,7 @@ def rocking_spectrum(
         impact=impact,
         g=g,
         t_end=t_end,
-        options=options,
+        options=sweep.summary_options(options),
     )
     result = sweep.run_sweep(cases, _small_chunks(execution), description=f"rocking spectrum of {_label(excitation)}")
     spectrum = RockingSpectrum(
@@ -440,7 +440,13 @@ def structure_spectrum(
     family = [with_first_frequency(structure, float(w)) for w in grid]
     bounds = (float(grid[0]), float(grid[-1])) if sdm_bounds is None else (float(sdm_bounds[0]), float(sdm_bounds[1]))
     cases = sweep.structure_cases(
-        family, excitation, impact=impact, t_end=t_end, options=options, dim="omega_n", coords=grid
+        family,
+        excitation,
+        impact=impact,
+        t_end=t_end,
+        options=sweep.summary_options(options),
+        dim="omega_n",
+        coords=grid,
     )
     masses = structure.n_masses if isinstance(structure, MultiMassStructure) else 1
     result = sweep.run_sweep(

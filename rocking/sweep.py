@@ -80,6 +80,19 @@ FIELDS = {
     "n_uplifts": "1",
     "energy_residual": "1",
     "status": "1",
+    "settled": "1",
+}
+#: The fields that are final only for a run that went to its end: NaN where it stopped when
+#: settled (IntegratorOptions.stop_when_settled), whose theta_max and overturning are final but
+#: whose counts of the rest of the run are not known.
+UNSETTLED_ONLY = ("n_impacts", "n_uplifts")
+#: What a sweep's dataset says of each field where runs stopped when settled.
+SETTLED_NOTES = {
+    "n_impacts": "NaN where the run stopped when settled (stop_when_settled): the rest of its impacts are not counted",
+    "n_uplifts": "NaN where the run stopped when settled (stop_when_settled): the rest of its uplifts are not counted",
+    "energy_residual": "of the integrated part: up to settling where the run stopped when settled",
+    "settled": "1 where the run stopped early, certified that theta_max and overturning are final "
+    "(docs: Phases and transitions, settled demand)",
 }
 #: The rigid models a sweep names in place of omega_n/p (rocking._engine.encoder.MODEL_TABLES).
 RIGID_MODELS = ("rigid", "rigid-block")
@@ -89,7 +102,25 @@ _SUMMARY_COLUMN = {
     "overturned": "OVERTURNED",
     "n_impacts": "N_IMPACTS",
     "n_uplifts": "N_UPLIFTS",
+    "settled": "SETTLED",
 }
+
+
+def summary_options(options: IntegratorOptions | None) -> IntegratorOptions:
+    """The integrator options of a sweep whose outputs are theta_max and overturning only (demand
+    maps, spectra): ``stop_when_settled`` on unless the user set it.
+
+    Parameters
+    ----------
+    options : IntegratorOptions or None
+        The user's options (None: the defaults).
+
+    Returns
+    -------
+    IntegratorOptions
+        The same options with ``stop_when_settled`` True where it was None.
+    """
+    return IntegratorOptions.of(options).settling(True)
 
 
 @dataclass
@@ -396,6 +427,7 @@ def _law_and_options_attrs(impact, options):
         overturn_angle=options.overturn_angle,
         return_ratio=options.return_ratio,
         clearance_ratio=options.clearance_ratio,
+        stop_when_settled=int(bool(options.stop_when_settled)),
     )
 
 
@@ -515,7 +547,8 @@ class SweepResult:
 
     def field(self, name: str) -> np.ndarray:
         """One summary field on the grid: theta_max [rad], overturned, n_impacts, n_uplifts,
-        energy_residual (relative), status; NaN where the case failed."""
+        energy_residual (relative), status, settled; NaN where the case failed, and n_impacts
+        and n_uplifts NaN where the run stopped when settled (:data:`UNSETTLED_ONLY`)."""
         S = L.SUM
         s = self.summaries
         if name == "status":
@@ -526,6 +559,8 @@ class SweepResult:
             out = energy_residual(s, alpha)
         elif name in _SUMMARY_COLUMN:
             out = s[:, S[_SUMMARY_COLUMN[name]]].copy()
+            if name in UNSETTLED_ONLY:
+                out[s[:, S["SETTLED"]] == 1] = np.nan  # counted up to settling only: not the run's
         else:
             raise ValueError(f"unknown field {name!r}; choose from {sorted(FIELDS)}")
         out[self.failed] = np.nan
@@ -543,8 +578,12 @@ class SweepResult:
             theta / alpha,
             {"units": "1", "long_name": "maximum rocking angle over slenderness"},
         )
-        for f in ("overturned", "n_impacts", "n_uplifts", "energy_residual", "status"):
-            data[f] = (self.cases.dims, self.field(f), {"units": FIELDS[f]})
+        any_settled = bool(np.any(self.summaries[:, L.SUM["SETTLED"]] == 1))
+        for f in ("overturned", "n_impacts", "n_uplifts", "energy_residual", "status", "settled"):
+            meta = {"units": FIELDS[f]}
+            if f in SETTLED_NOTES and (any_settled or f == "settled"):
+                meta["note"] = SETTLED_NOTES[f]
+            data[f] = (self.cases.dims, self.field(f), meta)
         attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in self.cases.attrs.items()}
         attrs.update(code_version=self.code_version, rocking_version=__version__, n_failed=int(self.failed.sum()))
         coords = {d: (d, np.asarray(self.cases.coords[d]), {"units": COORD_UNITS.get(d, "1")}) for d in self.cases.dims}
