@@ -272,12 +272,17 @@ def _settle_functions(module, prefix, x_in, p_in, pieces, what):
 
 def _never_gains(d_e, kinetic, rates):
     """Whether an impact's energy change d_e is provably <= 0: d_e = (rho^2 - 1) kinetic with rho
-    free of the state and rho^2 <= 1 for alpha in [0, pi/2] (the rigid models: the rate is
-    scaled by rho)."""
+    free of the state and rho^2 <= 1 for alpha in [0, pi/2], or for the user's r in [0, 1] (the
+    range rocking.ImpactLaw accepts) (the rigid models: the law scales the rate by rho)."""
     ratio = sp.cancel(d_e / kinetic) if kinetic != 0 else None
-    if ratio is None or ratio.has(*rates) or ratio.free_symbols - {S.alpha}:
-        return False  # e.g. the user's r of `restitution`
-    return bool(sp.maximum(ratio, S.alpha, sp.Interval(0, sp.pi / 2)) <= 0)
+    if ratio is None or ratio.has(*rates):
+        return False
+    free = ratio.free_symbols
+    if free <= {S.alpha}:
+        return bool(sp.maximum(ratio, S.alpha, sp.Interval(0, sp.pi / 2)) <= 0)
+    if free == {S.r}:
+        return bool(sp.maximum(ratio, S.r, sp.Interval(0, 1)) <= 0)
+    return False
 
 
 def _flexible(dl, laws, point_mass):
@@ -628,7 +633,6 @@ def _housner(name, m, laws):
         full_contact_laws=("sticking",),
         contact_map=f"{prefix}_impact_sticking",
         energy_terms=("kinetic", "gravitational"),
-        # restitution: the user's r may exceed 1 in magnitude, so it is never proved
         settle_laws=tuple(law for law in laws if never_gains[law]) if never_gains["sticking"] else (),
     )
     return fns, spec

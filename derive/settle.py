@@ -24,6 +24,7 @@ assumption on the way (quadratic, positive definite, affine, c0 > 0) and returni
 fails (the model then never settles). Nothing here is numerical.
 """
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import sympy as sp
@@ -79,7 +80,9 @@ def _quadratic(expr, x):
     return c, b, K
 
 
-def least_potential(potential, coordinates, theta=S.theta, s=S.s):
+def least_potential(
+    potential: sp.Expr, coordinates: Sequence[sp.Symbol], theta: sp.Symbol = S.theta, s: sp.Symbol = S.s
+) -> tuple[tuple, tuple] | None:
     """V*_s(theta_m) = min over the flexible coordinates of the potential, on each corner, or None.
 
     Parameters
@@ -116,7 +119,9 @@ def least_potential(potential, coordinates, theta=S.theta, s=S.s):
     return tuple(values), tuple(minimisers)
 
 
-def uplift_margins(energy_above_rest, guards, contact_state):
+def uplift_margins(
+    energy_above_rest: sp.Expr, guards: Sequence[sp.Expr], contact_state: Sequence[sp.Symbol]
+) -> tuple[sp.Expr, ...] | None:
     """1 - sqrt(2 E_el G P^-1 G^T) / c0 of each uplift guard in full contact, or None.
 
     Parameters
@@ -162,7 +167,13 @@ def uplift_margins(energy_above_rest, guards, contact_state):
     return tuple(margins)
 
 
-def settle_pieces(potential, coordinates, energy_above_rest, guards, contact_state):
+def settle_pieces(
+    potential: sp.Expr,
+    coordinates: Sequence[sp.Symbol],
+    energy_above_rest: sp.Expr,
+    guards: Sequence[sp.Expr],
+    contact_state: Sequence[sp.Symbol],
+) -> SettlePieces | None:
     """Both bounds of the certificate for one model (see the module docstring), or None.
 
     Parameters

@@ -71,6 +71,10 @@ def _random_inputs(spec, rng):
                 values[sym] = rng.uniform(0.0, 0.2)
             elif name in ("w", "gamma", "duration"):
                 values[sym] = rng.uniform(0.5, 3.0)  # pulse frequency, half cycles, length [-]
+            elif name.startswith(("mu_", "eta_", "kappa_")):
+                # masses, heights and stiffnesses of a multi-mass structure are > 0 (the settle
+                # kernels' square roots hold for a positive definite stiffness and mass only)
+                values[sym] = rng.uniform(0.2, 2.0)
             elif name == "tau":
                 values[sym] = rng.uniform(-1.0, 6.0)  # before, inside and after the pulses
             else:
