@@ -83,13 +83,16 @@ FIELDS = {
     "settled": "1",
 }
 #: The fields that are final only for a run that went to its end: NaN where it stopped when
-#: settled (IntegratorOptions.stop_when_settled), whose theta_max and overturning are final but
-#: whose counts of the rest of the run are not known.
+#: settled (IntegratorOptions.stop_when_settled) after it had rocked, whose theta_max and
+#: overturning are final but whose counts of the rest of the run are not known (a run that
+#: settled without ever lifting is certified never to lift: its counts, 0, are final).
 UNSETTLED_ONLY = ("n_impacts", "n_uplifts")
 #: What a sweep's dataset says of each field where runs stopped when settled.
 SETTLED_NOTES = {
-    "n_impacts": "NaN where the run stopped when settled (stop_when_settled): the rest of its impacts are not counted",
-    "n_uplifts": "NaN where the run stopped when settled (stop_when_settled): the rest of its uplifts are not counted",
+    "n_impacts": "NaN where the run stopped when settled (stop_when_settled) after it had rocked: "
+    "the rest of its impacts are not counted",
+    "n_uplifts": "NaN where the run stopped when settled (stop_when_settled) after it had rocked: "
+    "the rest of its uplifts are not counted",
     "energy_residual": "of the integrated part: up to settling where the run stopped when settled",
     "settled": "1 where the run stopped early, certified that theta_max and overturning are final "
     "(docs: Phases and transitions, settled demand)",
@@ -548,7 +551,8 @@ class SweepResult:
     def field(self, name: str) -> np.ndarray:
         """One summary field on the grid: theta_max [rad], overturned, n_impacts, n_uplifts,
         energy_residual (relative), status, settled; NaN where the case failed, and n_impacts
-        and n_uplifts NaN where the run stopped when settled (:data:`UNSETTLED_ONLY`)."""
+        and n_uplifts NaN where the run stopped when settled after it had rocked
+        (:data:`UNSETTLED_ONLY`)."""
         S = L.SUM
         s = self.summaries
         if name == "status":
@@ -560,7 +564,9 @@ class SweepResult:
         elif name in _SUMMARY_COLUMN:
             out = s[:, S[_SUMMARY_COLUMN[name]]].copy()
             if name in UNSETTLED_ONLY:
-                out[s[:, S["SETTLED"]] == 1] = np.nan  # counted up to settling only: not the run's
+                # counted up to settling only, not the run's; a run that settled without ever
+                # lifting (theta_max = 0) is certified never to lift: its counts stay 0
+                out[(s[:, S["SETTLED"]] == 1) & (s[:, S["THETA_MAX"]] > 0)] = np.nan
         else:
             raise ValueError(f"unknown field {name!r}; choose from {sorted(FIELDS)}")
         out[self.failed] = np.nan

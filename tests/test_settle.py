@@ -315,7 +315,7 @@ def test_options_validate_and_resolve_the_flag():
 
 
 def test_sweep_masks_counts_of_settled_runs_and_keys_the_cache_by_the_flag(tmp_path):
-    coords = dict(omega_n_over_p=4.0, omega_over_p=[2.0, 5.0], amplitude=[0.3, 1.2], gamma=1.5, phi=0.3)
+    coords = dict(omega_n_over_p=4.0, omega_over_p=[2.0, 5.0], amplitude=[0.1, 0.3, 1.2], gamma=1.5, phi=0.3)
     results = {}
     for settle in (False, True):
         cases = sweep.wavelet_cases(coords, alpha=0.15, options=rocking.IntegratorOptions(stop_when_settled=settle))
@@ -325,8 +325,12 @@ def test_sweep_masks_counts_of_settled_runs_and_keys_the_cache_by_the_flag(tmp_p
     np.testing.assert_array_equal(early.theta_max_over_alpha, full.theta_max_over_alpha)
     np.testing.assert_array_equal(early.overturned, full.overturned)
     settled = early.settled.values == 1
-    assert settled.any() and not full.settled.values.any()
-    assert np.all(np.isnan(early.n_impacts.values[settled])) and np.all(np.isnan(early.n_uplifts.values[settled]))
+    rocked = early.theta_max_over_alpha.values > 0
+    assert (settled & rocked).any() and (settled & ~rocked).any() and not full.settled.values.any()
+    for count in ("n_impacts", "n_uplifts"):
+        assert np.all(np.isnan(early[count].values[settled & rocked]))
+        # settled without lifting: certified never to lift, the counts (0) are final
+        np.testing.assert_array_equal(early[count].values[~(settled & rocked)], full[count].values[~(settled & rocked)])
     assert np.all(np.isfinite(full.n_impacts.values))
     assert "settled" in early.n_impacts.attrs["note"] and early.attrs["stop_when_settled"] == 1
 
