@@ -7,7 +7,7 @@ batch entry point). Each runs under callgrind with 1 and with 4 passes; the diff
 is the cost of one pass without the interpreter's start-up. The engine's own functions (self
 cost, per pass) follow.
 
-    python benchmarks/profile_engine.py [simulate|sweep] [--top N]
+    python benchmarks/profile_engine.py [simulate|sweep] [--top N] [--settle]
 
 Needs valgrind (callgrind_annotate) on the PATH; a sweep pass takes about a minute under it.
 """
@@ -37,11 +37,12 @@ for _ in range({passes}):
 """,
     "sweep": """
 import numpy as np
-from rocking import sweep
+from rocking import IntegratorOptions, sweep
 from rocking._engine import build as engine
 grid = dict(omega_over_p=np.linspace(1, 8, 6), amplitude=np.linspace(0.1, 1.5, 6), gamma=np.array([1.0, 2.0]),
             phi=np.array([0.0, np.pi / 2]))
-cases = [sweep.wavelet_cases(dict(omega_n_over_p=s, **grid), alpha=0.15) for s in (4.0, 24.0, "rigid")]
+options = IntegratorOptions(stop_when_settled={settle})
+cases = [sweep.wavelet_cases(dict(omega_n_over_p=s, **grid), alpha=0.15, options=options) for s in (4.0, 24.0, "rigid")]
 engine.load()
 for _ in range({passes}):
     for c in cases:
@@ -50,10 +51,10 @@ for _ in range({passes}):
 }
 
 
-def run(workload, passes, directory):
+def run(workload, passes, directory, settle=False):
     """(total instructions, {engine function: self instructions}) of one callgrind run."""
     script = directory / f"{workload}_{passes}.py"
-    script.write_text(WORKLOADS[workload].format(here=str(HERE), passes=passes))
+    script.write_text(WORKLOADS[workload].format(here=str(HERE), passes=passes, settle=settle))
     out = directory / f"callgrind_{workload}_{passes}.out"
     proc = subprocess.run(
         ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", sys.executable, str(script)],
@@ -77,13 +78,16 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("workload", nargs="?", default="simulate", choices=sorted(WORKLOADS))
     parser.add_argument("--top", type=int, default=20, help="engine functions to list")
+    parser.add_argument(
+        "--settle", action="store_true", help="sweep: stop each run once its demand is settled (stop_when_settled)"
+    )
     args = parser.parse_args(argv)
     if shutil.which("valgrind") is None or shutil.which("callgrind_annotate") is None:
         print("profile_engine: needs valgrind and callgrind_annotate on the PATH", file=sys.stderr)
         return 2
     with tempfile.TemporaryDirectory(prefix="profile-engine-") as tmp:
-        one, f_one = run(args.workload, 1, Path(tmp))
-        four, f_four = run(args.workload, 4, Path(tmp))
+        one, f_one = run(args.workload, 1, Path(tmp), args.settle)
+        four, f_four = run(args.workload, 4, Path(tmp), args.settle)
     per_pass = (four - one) / 3
     print(
         f"{args.workload}: {per_pass / 1e6:.1f} M instructions per pass (python {sys.version.split()[0]}, "
