@@ -362,7 +362,7 @@ def rocking_spectrum(
         impact=impact,
         g=g,
         t_end=t_end,
-        options=options,
+        options=sweep.summary_options(options),
     )
     result = sweep.run_sweep(cases, _small_chunks(execution), description=f"rocking spectrum of {_label(excitation)}")
     spectrum = RockingSpectrum(
@@ -469,7 +469,13 @@ def structure_spectrum(
     family = [with_first_frequency(structure, float(w), stiffness=stiffness, damping=damping) for w in grid]
     bounds = (float(grid[0]), float(grid[-1])) if sdm_bounds is None else (float(sdm_bounds[0]), float(sdm_bounds[1]))
     cases = sweep.structure_cases(
-        cast(list, family), excitation, impact=impact, t_end=t_end, options=options, dim="omega_n", coords=grid
+        cast(list, family),
+        excitation,
+        impact=impact,
+        t_end=t_end,
+        options=sweep.summary_options(options),
+        dim="omega_n",
+        coords=grid,
     )
     if isinstance(structure, (FlexibleStructure, MultiMassStructure)):
         what = f"{structure.n_masses if isinstance(structure, MultiMassStructure) else 1} masses"
