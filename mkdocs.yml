@@ -31,6 +31,7 @@ nav:
       - Nomenclature: nomenclature.md
   - Command line: cli.md
   - Verification: verification.md
+  - Performance: performance.md
   - Tutorials:
       - Simulate a record: tutorials/simulate.md
       - Fit a wavelet: tutorials/fit-wavelet.md
