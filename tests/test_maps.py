@@ -169,6 +169,21 @@ def test_cli_map_writes_netcdf_that_reads_back(tmp_path, capsys):
     assert back.attrs["structure"] == "4.0"
 
 
+def test_cli_map_full_runs_turns_the_early_stop_off(tmp_path, capsys):
+    """`rocking map` stops runs whose demand is settled unless --full-runs; both give the same
+    theta_max, only the full runs count every impact."""
+    grid = ["--bin", "1B", "--omega-n-over-p", "4", "--omega-over-p", "2:4:2", "--amplitude", "0.6:1.0:2", "--no-cache"]
+    maps_of = {}
+    for extra in ([], ["--full-runs"]):
+        out = tmp_path / f"m{len(extra)}.nc"
+        status, _, _ = run(["map", *grid, "--out", str(out), *extra], capsys)
+        assert status == 0
+        maps_of[bool(extra)] = xr.open_dataset(out, engine="scipy")
+    stopped, full = maps_of[False], maps_of[True]
+    assert stopped.attrs["n_settled"] > 0 and full.attrs["n_settled"] == 0
+    np.testing.assert_array_equal(stopped.theta_max_over_alpha.values, full.theta_max_over_alpha.values)
+
+
 def test_cli_map_all_bins_and_exceedance(tmp_path, capsys):
     grid = ["--omega-over-p", "2:4:2", "--amplitude", "0.5:1:2", "--cache", str(tmp_path / "c")]
     status, _, _ = run(

@@ -19,6 +19,7 @@ from .options import (
     MAX_SWEEP_CASES,
     add_execution_options,
     add_figure_options,
+    add_full_runs_option,
     add_impact_options,
     check_count,
     check_output_file,
@@ -26,6 +27,7 @@ from .options import (
     execution_from_args,
     impact_from_args,
     parse_grid,
+    summary_options_from_args,
 )
 
 __all__ = ["add_commands", "parse_structures"]
@@ -89,6 +91,7 @@ def _common(parser):
     parser.add_argument("--plot", metavar="FILE.png", help="also draw the figure to FILE (.png, .pdf, .svg)")
     add_figure_options(parser)
     add_execution_options(parser, workers=1)
+    add_full_runs_option(parser)
 
 
 def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -159,6 +162,7 @@ def _map_options(args):
         alpha=args.alpha,
         zeta=DEFAULT_ZETA if args.zeta is None else args.zeta,
         impact=impact_from_args(args),
+        options=summary_options_from_args(args),
         execution=execution_from_args(args, progress=sys.stderr.isatty()),
     )
 

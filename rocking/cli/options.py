@@ -18,7 +18,7 @@ import numpy as np
 
 from ..constants import G
 from ..impact import IMPACT_LAWS, ImpactLaw
-from ..options import Execution
+from ..options import Execution, IntegratorOptions
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -390,6 +390,38 @@ def execution_from_args(args: argparse.Namespace, progress: bool = False) -> Exe
     rocking.options.Execution
     """
     return Execution(workers=args.workers, cache_dir=args.cache, use_cache=not args.no_cache, progress=progress)
+
+
+def add_full_runs_option(parser: argparse.ArgumentParser) -> None:
+    """Add --full-runs (the summary sweeps of maps and spectra stop a run once its demand is
+    settled unless it is given).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
+    parser.add_argument(
+        "--full-runs",
+        action="store_true",
+        help="integrate every run to its end instead of stopping once theta_max is certified final "
+        "(slower; the same theta_max, plus final impact counts)",
+    )
+
+
+def summary_options_from_args(args: argparse.Namespace) -> IntegratorOptions | None:
+    """The IntegratorOptions of --full-runs: early stop off, or None for the sweeps' default (on).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``full_runs`` [bool].
+
+    Returns
+    -------
+    rocking.options.IntegratorOptions or None
+    """
+    return IntegratorOptions(stop_when_settled=False) if args.full_runs else None
 
 
 # ---- records --------------------------------------------------------------------------------

@@ -16,6 +16,7 @@ from .options import (
     RECORD_OR_WAVELET_HELP,
     add_execution_options,
     add_figure_options,
+    add_full_runs_option,
     add_impact_options,
     add_record_options,
     check_finite,
@@ -26,6 +27,7 @@ from .options import (
     parse_range,
     record_from_args,
     record_inputs,
+    summary_options_from_args,
 )
 from .output import envelope
 
@@ -69,6 +71,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     add_figure_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (with version, inputs and units)")
     add_execution_options(p, workers=None)
+    add_full_runs_option(p)
     add_record_options(p)
     p.set_defaults(func=_spectrum)
 
@@ -136,6 +139,7 @@ def _spectrum(args):
         omega_n=omega_n,
         g=args.g,
         impact=impact,
+        options=summary_options_from_args(args),
         execution=execution_from_args(args),
     )
     summary = {"record": args.record, **spectrum.as_dict()}
