@@ -108,11 +108,18 @@ def test_compiled_kernel_equals_the_casadi_virtual_machine(name):
     path = engine.load()._name
     compiled = ca.external(name, path)
     vm = generated.BUILDERS[name]()
+    # a model's kernels read its parameter vector (the parameters and their hoisted parts)
+    owner = [model for model, spec in tables.MODELS.items() if name in engine.model_kernel_names(spec)]
+    prepare = ca.external(f"{owner[0]}_kernel_params", path) if owner else None
     rng = np.random.default_rng(abs(hash(name)) % 2**32)
     for _ in range(5):
         args = [_random_argument(vm.name_in(i), vm.size1_in(i), rng) for i in range(vm.n_in())]
         want = vm.call(args)
-        got = compiled.call(args)
+        compiled_args = list(args)
+        if prepare is not None and "params" in vm.name_in():
+            at = vm.name_in().index("params")
+            compiled_args[at] = prepare.call([args[at]])[0]
+        got = compiled.call(compiled_args)
         for w, g in zip(want, got):
             np.testing.assert_allclose(np.asarray(g), np.asarray(w), rtol=1e-13, atol=1e-15, err_msg=name)
 
@@ -183,3 +190,44 @@ def test_canary_generated_c_agrees_with_the_virtual_machine():
         block, None, t_end=dt, t_eval=[0.0, dt], initial=(0, th0, 0, 0), options=IntegratorOptions(rtol=1e-12)
     )
     assert r.theta_dot[1] / dt == pytest.approx(vm, rel=1e-4)
+
+
+def _trig_operations(fn):
+    """The number of sin, cos and tan operations of an SX function [-]."""
+    return sum(fn.instruction_id(k) in (ca.OP_SIN, ca.OP_COS, ca.OP_TAN) for k in range(fn.n_instructions()))
+
+
+@pytest.mark.parametrize("model", list(tables.MODELS))
+def test_hoisted_kernels_give_bitwise_the_original_values(model):
+    """build.hoist_parameters: each kernel reading the prepared parameter vector returns exactly
+    (bitwise) what the original kernel returns, and no parameter-only work is left in it."""
+    spec = tables.MODELS[model]
+    originals = [generated.BUILDERS[name]() for name in engine.model_kernel_names(spec)]
+    prepare, hoisted = engine.hoist_parameters(originals, len(spec["params"]), f"{model}_kernel_params")
+    assert prepare is not None and [fn.name() for fn in hoisted] == [fn.name() for fn in originals]
+    rng = np.random.default_rng(7)
+    for original, fn in zip(originals, hoisted):
+        assert fn.name_in() == original.name_in() and fn.name_out() == original.name_out()
+        for _ in range(3):
+            args = [_random_argument(original.name_in(i), original.size1_in(i), rng) for i in range(original.n_in())]
+            hoisted_args = list(args)
+            if "params" in original.name_in():
+                at = original.name_in().index("params")
+                hoisted_args[at] = prepare.call([args[at]])[0]
+            for want, got in zip(original.call(args), fn.call(hoisted_args)):
+                np.testing.assert_array_equal(np.asarray(got), np.asarray(want), err_msg=fn.name())
+    again, _ = engine.hoist_parameters(hoisted, prepare.size1_out(0), "again")
+    assert again is None, "a parameter-only subexpression was left in a kernel"
+
+
+def test_hoisting_takes_the_slenderness_trigonometry_out_of_the_flexible_kernels():
+    """sin(alpha), cos(alpha) and tan(alpha) are computed once per simulation, not per call: the
+    rocking equations keep only the trigonometry of theta."""
+    spec = tables.MODELS["flexible"]
+    originals = [generated.BUILDERS[name]() for name in engine.model_kernel_names(spec)]
+    _, hoisted = engine.hoist_parameters(originals, len(spec["params"]), "flexible_kernel_params")
+    by_name = {fn.name(): fn for fn in hoisted}
+    assert _trig_operations(generated.BUILDERS["flexible_rhs"]()) == 4
+    assert _trig_operations(by_name["flexible_rhs"]) == 2  # sin(theta), cos(theta)
+    assert _trig_operations(by_name["flexible_uplift_guards"]) == 0
+    assert _trig_operations(by_name["flexible_contact_rhs"]) == 0

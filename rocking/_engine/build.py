@@ -64,6 +64,72 @@ def _kernel_functions(names=KERNELS, builders=None):
     return [builders[name]() for name in names]
 
 
+def model_kernel_names(spec):
+    """The kernels of one model table, in order [str]."""
+    names = (*spec["kernels"].values(), *spec["impact"].values(), spec["contact_map"])
+    return list(dict.fromkeys(name for name in names if name))
+
+
+def hoist_parameters(functions, n_params, name):
+    """The kernels of one model with their parameter-only subexpressions computed once.
+
+    Every kernel of a model takes the model's parameters as its input ``params``; many of its
+    operations depend on nothing else (sin(alpha), cos(alpha), tan(alpha), products of
+    parameters), yet the engine would compute them at every call, a dozen times per step.
+    CasADi's ``extract_parametric`` takes them out of all the kernels at once. Returns
+    ``(prepare, kernels)``: ``prepare`` maps ``params`` to the kernels' parameter vector (the
+    parameters, then the values of the extracted subexpressions), and ``kernels`` are the
+    same functions (names, inputs and outputs) reading that vector as their ``params``. Only
+    whole subexpressions are replaced, each by the value of the same operations, so that
+    results are bitwise those of the original kernels. ``(None, functions)`` when there is
+    nothing to hoist.
+    """
+    params = ca.SX.sym("params", n_params)
+    calls = []
+    for fn in functions:
+        names = fn.name_in()
+        args = [params if arg == "params" else ca.SX.sym(arg, fn.sparsity_in(i)) for i, arg in enumerate(names)]
+        calls.append((fn, args, fn.call(args)))
+    # one node for each repeated parameter-only subexpression (sin(alpha) appears in most kernels)
+    nonzeros = ca.cse(ca.vertcat(*[out.nz[:] for _, _, outs in calls for out in outs]))
+    expr, symbols, values = ca.extract_parametric(nonzeros, params)
+    if not symbols:
+        return None, list(functions)
+    derived = ca.vertcat(*symbols)
+    kernel_params = ca.SX.sym("params", n_params + derived.numel())
+    expr = ca.substitute(expr, ca.vertcat(params, derived), kernel_params)
+    kernels, offset = [], 0
+    for fn, args, outs in calls:
+        new_outs = []
+        for i, out in enumerate(outs):
+            nnz = out.nnz()
+            new_outs.append(ca.SX(fn.sparsity_out(i), expr[offset : offset + nnz]))
+            offset += nnz
+        new_args = [kernel_params if a is params else a for a in args]
+        kernels.append(ca.Function(fn.name(), new_args, new_outs, fn.name_in(), fn.name_out()))
+    prepare = ca.Function(name, [params], [ca.vertcat(params, *values)], ["params"], ["kernel_params"])
+    return prepare, kernels
+
+
+def _model_kernels(models, builders):
+    """The kernels of ``models`` (and the pulses'), each model's with its parameter-only work
+    hoisted (:func:`hoist_parameters`), and for each model the name of its ``prepare`` kernel
+    (or None) and the length of its kernels' parameter vector."""
+    functions, prepared = [], {}
+    for model, spec in models.items():
+        prepare, kernels = hoist_parameters(
+            _kernel_functions(model_kernel_names(spec), builders), len(spec["params"]), f"{model}_kernel_params"
+        )
+        functions += kernels
+        if prepare is not None:
+            functions.append(prepare)
+        size = prepare.size1_out(0) if prepare is not None else len(spec["params"])
+        prepared[model] = (None if prepare is None else prepare.name(), size)
+    pulses = [name for pulse in tables.EXCITATIONS.values() for name in (pulse["kernel"], pulse["support"])]
+    functions += _kernel_functions(list(dict.fromkeys(pulses)), builders)
+    return functions, prepared
+
+
 def _kernel_sources(models=None, builders=None):
     """The kernels as C (source, header), written by CasADi's code generator, with the engine's
     interface (rocking_interface.h, from rocking._engine.layout) appended to the header and the model
@@ -71,16 +137,21 @@ def _kernel_sources(models=None, builders=None):
     tables (rocking.generated); a user-defined model brings its own (rocking.usermodel)."""
     models = tables.MODELS if models is None else models
     builders = generated.BUILDERS if builders is None else builders
+    functions, prepared = _model_kernels(models, builders)
     with tempfile.TemporaryDirectory() as tmp:
         cg = ca.CodeGenerator("rocking_kernels.c", {"with_header": True, "casadi_real": "double"})
-        for fn in _kernel_functions(kernel_names(models), builders):
+        for fn in functions:
             if fn.sz_w() > L.WORK or fn.sz_iw() > L.IWORK:
                 raise RuntimeError(f"kernel {fn.name()} needs more work memory than engine.c provides")
             cg.add(fn)
         cg.generate(tmp + os.sep)
         kernels_c = Path(tmp, "rocking_kernels.c").read_text()
         kernels_h = Path(tmp, "rocking_kernels.h").read_text()
-    return kernels_c + model_table_source(models, builders), kernels_h + "\n" + L.c_header(len(models))
+    max_kernel_params = max(size for _, size in prepared.values())
+    return (
+        kernels_c + model_table_source(models, builders, prepared),
+        kernels_h + "\n" + L.c_header(len(models), max_kernel_params),
+    )
 
 
 def _depends_on_acceleration(name, builders=None):
@@ -91,10 +162,12 @@ def _depends_on_acceleration(name, builders=None):
     return bool(ca.depends_on(fn.call(args)[0], a))
 
 
-def model_table_source(models=None, builders=None):
+def model_table_source(models=None, builders=None, prepared=None):
     """rocking_models.c: the model and pulse tables of rocking.generated.models (or of ``models``,
-    whose kernels ``builders`` makes) as C data."""
+    whose kernels ``builders`` makes) as C data; ``prepared`` names each model's kernel of its
+    parameter vector and that vector's length (:func:`_model_kernels`; default: none)."""
     models = tables.MODELS if models is None else models
+    prepared = prepared or {}
     lines = ["", "/* The model tables, written by rocking/_engine/build.py from rocking.generated.models. */"]
     entries = []
     for name, spec in models.items():
@@ -115,6 +188,8 @@ def model_table_source(models=None, builders=None):
             f".n_energy_terms = {len(spec['energy_terms'])}",
         ]
         fields += [f".{role} = {roles.get(role) or 'NULL'}" for role in L.KERNEL_ROLES]
+        prepare, n_kernel_params = prepared.get(name, (None, len(spec["params"])))
+        fields += [f".kernel_params = {prepare or 'NULL'}", f".n_kernel_params = {n_kernel_params}"]
         for phase, role in (("rocking", "rocking_guards"), ("contact", "contact_guards")):
             guards = spec[role]
             fields.append(f".n_{phase}_guards = {len(guards)}")

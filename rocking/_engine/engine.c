@@ -30,6 +30,7 @@ typedef struct {
      * end and the next step's first stage all read it at the same instant */
     double acc_tau, acc_value; int acc_valid;
     double support[2], support_margin;  /* where a pulse acts, in tau */
+    double kernel_params[MAX_KERNEL_PARAMS];  /* the model's kernel_params, when it has that kernel */
     double w[WORK]; casadi_int iw[IWORK];
 } ctx_t;
 
@@ -564,6 +565,12 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     c.m = &rk_models[model]; c.law = (int)law; c.exc_kind = (int)exc_kind;
     c.pulse = exc_kind >= EXC_FIRST_PULSE ? &rk_pulses[exc_kind - EXC_FIRST_PULSE] : NULL;
     c.params = cfg + CFG_PARAMS; c.restitution = cfg[CFG_RESTITUTION];
+    if (c.m->kernel_params != NULL) {  /* the parameter-only work of every kernel, once */
+        const double *arg[1] = {c.params};
+        double *res[1] = {c.kernel_params};
+        call(&c, c.m->kernel_params, arg, res);
+        c.params = c.kernel_params;
+    }
     c.limits[0] = cfg[CFG_OVERTURN_ANGLE]; c.limits[1] = cfg[CFG_CLEARANCE_RATIO];
     c.nx = c.m->nx; c.nq = c.m->nq; c.ny = c.nx + 2;
     int phase = (int)icfg[ICFG_PHASE0];

@@ -182,10 +182,11 @@ def _codes(prefix, codes):
     return "enum { " + ", ".join(f"{prefix}_{k.upper()} = {v}" for k, v in codes.items()) + " };"
 
 
-def c_header(n_models=None):
+def c_header(n_models=None, max_kernel_params=MAX_PARAMS):
     """rocking_interface.h: the layouts, codes and table types above, as C; ``n_models`` is the
     length of the model table compiled with it (default: the shipped tables; a user-defined model
-    is compiled with a table of its own)."""
+    is compiled with a table of its own), ``max_kernel_params`` the longest parameter vector of
+    its kernels (the parameters and their hoisted subexpressions) [-]."""
     n_models = len(MODELS) if n_models is None else n_models
     kernels = "\n".join(f"    kernel_fn {role};" for role in KERNEL_ROLES)
     return f"""/* The engine's interface, generated from rocking/_engine/layout.py: do not edit. It follows
@@ -197,6 +198,7 @@ def c_header(n_models=None):
 #define MAX_NX {MAX_NX}
 #define MAX_NY (MAX_NX + 2)
 #define MAX_PARAMS {MAX_PARAMS}
+#define MAX_KERNEL_PARAMS {max_kernel_params}
 #define MAX_GUARDS {MAX_GUARDS}
 #define MAX_ENERGY_TERMS {MAX_ENERGY_TERMS}
 #define WORK {WORK}
@@ -225,6 +227,10 @@ typedef struct {{ int kind, pivot, state_index; }} guard_t;
 typedef struct {{
     int nx, nq, n_params, theta_index, n_energy_terms;
 {kernels}
+    /* params -> the kernels' parameter vector: params, then their parameter-only
+     * subexpressions (build.py hoists them out of the kernels); NULL: params itself */
+    kernel_fn kernel_params;
+    int n_kernel_params;
     int n_rocking_guards, n_contact_guards, rocking_guards_need_a, contact_guards_need_a;
     guard_t rocking_guard[MAX_GUARDS], contact_guard[MAX_GUARDS];
     kernel_fn impact[N_LAWS];
