@@ -55,7 +55,35 @@ def test_interface_is_generated_from_the_one_layout():
     for kind, code in L.GUARD_KINDS.items():
         assert f"GUARD_{kind.upper()} = {code}" in header
     engine_c = _engine_code()
-    assert "enum" not in engine_c and "#define" not in engine_c.replace("#define MAX_CHAIN", "")
+    defined = set(re.findall(r"#define\s+(\w+)", engine_c))
+    assert "enum" not in engine_c and defined <= {"MAX_CHAIN", "STAGES", "ROW", "STAGE"}, defined
+
+
+def _c_array(source, name):
+    """The rows of a `static const double name[...]` array of engine.c [list of lists of float]."""
+    body = re.search(rf"static const double {name}\[[^=]*= \{{(.*?)\}};", source, flags=re.S).group(1)
+    rows = re.findall(r"\{([^{}]*)\}", body) or [body]
+    return [[float(v) for v in row.split(",")] for row in rows]
+
+
+def test_each_dop853_row_lists_exactly_the_nonzero_weights():
+    """engine.c spells out the stages of each DOP853 row (STAGE, ROW): those lists must be exactly
+    the stages whose weight is not 0, in order, for every row of the method and its dense output."""
+    code = _engine_code()
+    tables_c = {name: _c_array(code, name) for name in ("RK8_A", "RK8_B", "RK8_E5", "RK8_E3", "RK8_D")}
+    listed = {}
+    for s, stages in re.findall(r"STAGE\((\d+), ([\d, ]+)\);", code):
+        listed[("RK8_A", int(s))] = [int(j) for j in stages.split(",")]
+    for name, stages in re.findall(r"ROW\((RK8_\w+?)(?:\[m\])?, \w+, ([\d, ]+)\);", code):
+        rows = range(4) if name == "RK8_D" else [0]
+        for m in rows:
+            listed[(name, m)] = [int(j) for j in stages.split(",")]
+    want_rows = [("RK8_A", s) for s in (*range(1, 12), 13, 14, 15)]
+    want_rows += [("RK8_B", 0), ("RK8_E5", 0), ("RK8_E3", 0), *(("RK8_D", m) for m in range(4))]
+    assert sorted(listed) == sorted(want_rows)
+    for (name, row), stages in listed.items():
+        weights = tables_c[name][row]
+        assert stages == [j for j, w in enumerate(weights) if w != 0.0], (name, row)
 
 
 def _engine_code():

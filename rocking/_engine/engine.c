@@ -168,52 +168,42 @@ typedef struct {
     double tau0, h, y0[MAX_NY], k[16][MAX_NY], r[7][MAX_NY];  /* k: the 16 stages */
 } dense_t;
 
-/* A row of weights over the stages with its zeros dropped: the stages j[0..n) and their weights */
-typedef struct { int n; int j[16]; double w[16]; } weights_t;
-
-static weights_t compact(const double *w, int n) {
-    weights_t r = {0, {0}, {0.0}};
-    for (int j = 0; j < n; j++)
-        if (w[j] != 0.0) { r.j[r.n] = j; r.w[r.n] = w[j]; r.n++; }
-    return r;
-}
-
-/* The weights of DOP853 without their zeros: stages 1..15, the solution, the two error
- * estimates and the four rows of the dense output; made when the library is loaded, before
- * any thread runs a simulation. */
-static struct { weights_t a[16], b, e5, e3, d[4]; } W8;
-__attribute__((constructor)) static void make_weights(void) {
-    for (int s = 1; s < 16; s++) W8.a[s] = compact(RK8_A[s], s);
-    W8.b = compact(RK8_B, RK8_STAGES);
-    W8.e5 = compact(RK8_E5, RK8_STAGES + 1);
-    W8.e3 = compact(RK8_E3, RK8_STAGES + 1);
-    for (int m = 0; m < 4; m++) W8.d[m] = compact(RK8_D[m], 16);
-}
-
-/* out[i] = the sum over the row's stages of w k[j][i], added in the order of the stages; one
- * register per entry (accumulating in memory stalled on store forwarding) */
-static void stage_sums(const weights_t *row, double (*k)[MAX_NY], int ny, double *out) {
+/* out[i] = the sum over the stages j[0..n) of w[j] k[j][i], added in the order of the stages,
+ * one register per entry. Inlined at each call with its row's stages spelled out (ROW below),
+ * so that the weights and stages are constants of the code: no index tables, no zero terms. */
+static inline __attribute__((always_inline)) void row_sums(const double *w, const int *j, int n,
+                                                           double (*k)[MAX_NY], int ny, double *out) {
     for (int i = 0; i < ny; i++) {
         double sum = 0.0;
-        for (int n = 0; n < row->n; n++) sum += row->w[n] * k[row->j[n]][i];
+        for (int m = 0; m < n; m++) sum += w[j[m]] * k[j[m]][i];
         out[i] = sum;
     }
 }
 
+/* row_sums of the weights w over the stages listed (those where w is not 0) */
+#define STAGES(...) (const int[]){__VA_ARGS__}, (int)(sizeof((const int[]){__VA_ARGS__}) / sizeof(int))
+#define ROW(w, out, ...) row_sums(w, STAGES(__VA_ARGS__), k, ny, out)
+
+/* stage s of a step: its argument y0 + h sum_j a[s][j] k[j], then k[s] = f there */
+#define STAGE(s, ...)                                                      \
+    do {                                                                   \
+        ROW(RK8_A[s], yt, __VA_ARGS__);                                    \
+        for (int i_ = 0; i_ < ny; i_++) yt[i_] = y0[i_] + h * yt[i_];      \
+        rhs(c, phase, tau0 + RK8_C[s] * h, yt, k[s]);                      \
+    } while (0)
+
 /* the three extra stages and the coefficients of the 7th-order interpolant */
 static void dense_complete(dense_t *d) {
     if (d->full) return;
-    int ny = d->ny;
-    double yt[MAX_NY];
-    for (int s = RK8_STAGES + 1; s < 16; s++) {
-        stage_sums(&W8.a[s], d->k, ny, yt);
-        for (int i = 0; i < ny; i++) yt[i] = d->y0[i] + d->h * yt[i];
-        rhs(d->c, d->phase, d->tau0 + RK8_C[s] * d->h, yt, d->k[s]);
-    }
-    double acc[MAX_NY];
+    ctx_t *c = d->c;
+    int ny = d->ny, phase = d->phase;
+    double yt[MAX_NY], acc[MAX_NY], (*k)[MAX_NY] = d->k, *y0 = d->y0, h = d->h, tau0 = d->tau0;
+    STAGE(13, 0, 6, 7, 8, 9, 10, 11, 12);
+    STAGE(14, 0, 5, 6, 7, 10, 11, 12, 13);
+    STAGE(15, 0, 5, 6, 7, 8, 12, 13, 14);
     for (int m = 0; m < 4; m++) {
-        stage_sums(&W8.d[m], d->k, ny, acc);
-        for (int i = 0; i < ny; i++) d->r[3 + m][i] = d->h * acc[i];
+        ROW(RK8_D[m], acc, 0, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        for (int i = 0; i < ny; i++) d->r[3 + m][i] = h * acc[i];
     }
     d->full = 1;
 }
@@ -249,22 +239,28 @@ static void dense_eval(dense_t *d, double tau, double *y) { dense_eval_n(d, tau,
 static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y, const double *k1,
                       double *y1, double *k13, dense_t *d) {
     int i, ny = c->ny;
-    double yt[MAX_NY];
+    double yt[MAX_NY], (*k)[MAX_NY] = d->k, *y0 = d->y0, tau0 = tau;
     d->c = c; d->phase = phase; d->ny = ny; d->full = 0; d->tau0 = tau; d->h = h;
-    memcpy(d->y0, y, sizeof(double) * ny);
-    memcpy(d->k[0], k1, sizeof(double) * ny);
-    for (int s = 1; s < RK8_STAGES; s++) {
-        stage_sums(&W8.a[s], d->k, ny, yt);
-        for (i = 0; i < ny; i++) yt[i] = y[i] + h * yt[i];
-        rhs(c, phase, tau + RK8_C[s] * h, yt, d->k[s]);
-    }
+    memcpy(y0, y, sizeof(double) * ny);
+    memcpy(k[0], k1, sizeof(double) * ny);
+    STAGE(1, 0);
+    STAGE(2, 0, 1);
+    STAGE(3, 0, 2);
+    STAGE(4, 0, 2, 3);
+    STAGE(5, 0, 3, 4);
+    STAGE(6, 0, 3, 4, 5);
+    STAGE(7, 0, 3, 4, 5, 6);
+    STAGE(8, 0, 3, 4, 5, 6, 7);
+    STAGE(9, 0, 3, 4, 5, 6, 7, 8);
+    STAGE(10, 0, 3, 4, 5, 6, 7, 8, 9);
+    STAGE(11, 0, 3, 4, 5, 6, 7, 8, 9, 10);
     double acc[MAX_NY], a5[MAX_NY], a3[MAX_NY];
-    stage_sums(&W8.b, d->k, ny, acc);
+    ROW(RK8_B, acc, 0, 5, 6, 7, 8, 9, 10, 11);
     for (i = 0; i < ny; i++) y1[i] = y[i] + h * acc[i];
-    rhs(c, phase, tau + h, y1, d->k[RK8_STAGES]);
-    memcpy(k13, d->k[RK8_STAGES], sizeof(double) * ny);
-    stage_sums(&W8.e5, d->k, ny, a5);
-    stage_sums(&W8.e3, d->k, ny, a3);
+    rhs(c, phase, tau + h, y1, k[RK8_STAGES]);
+    memcpy(k13, k[RK8_STAGES], sizeof(double) * ny);
+    ROW(RK8_E5, a5, 0, 5, 6, 7, 8, 9, 10, 11);
+    ROW(RK8_E3, a3, 0, 5, 6, 7, 8, 9, 10, 11);
     double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], e5 = 0.0, e3 = 0.0;
     for (i = 0; i < ny; i++) {
         double sc = atol + rtol * fmax(fabs(y[i]), fabs(y1[i]));
