@@ -259,3 +259,19 @@ def test_hoisting_takes_the_slenderness_trigonometry_out_of_the_flexible_kernels
     assert _trig_operations(by_name["flexible_rhs"]) == 2  # sin(theta), cos(theta)
     assert _trig_operations(by_name["flexible_uplift_guards"]) == 0
     assert _trig_operations(by_name["flexible_contact_rhs"]) == 0
+
+
+def test_kernel_sources_read_inputs_without_null_checks_and_write_dense_outputs():
+    """build.py's rewrite of CasADi's C: inputs read directly (the engine passes every input), and
+    every model kernel's outputs dense (the engine does not clear result arrays)."""
+    assert engine._without_input_checks("a0=arg[2]? arg[2][13] : 0;") == "a0=arg[2][13];"
+    kernels_c, _ = engine._kernel_sources()
+    assert "? arg[" not in kernels_c and "arg[0][1]" in kernels_c
+    x = ca.SX.sym("x", 2)
+    sparse = ca.Function("f", [x], [ca.vertcat(x[0], ca.SX(1, 1))], ["x"], ["y"])
+    assert not sparse.sparsity_out(0).is_dense()
+    dense = engine._with_dense_outputs(sparse)
+    assert dense.sparsity_out(0).is_dense() and dense.name_out() == ["y"]
+    np.testing.assert_array_equal(np.asarray(dense([3.0, 4.0])).ravel(), [3.0, 0.0])
+    flexible_rhs = generated.BUILDERS["flexible_rhs"]()
+    assert engine._with_dense_outputs(flexible_rhs) is flexible_rhs

@@ -12,6 +12,7 @@ import atexit
 import ctypes
 import hashlib
 import os
+import re
 import shlex
 import shutil
 import stat
@@ -111,6 +112,16 @@ def hoist_parameters(functions, n_params, name):
     return prepare, kernels
 
 
+def _with_dense_outputs(fn):
+    """``fn`` with every output dense (its structural zeros written as 0), so that the engine
+    can pass result arrays without clearing them first."""
+    if all(fn.sparsity_out(i).is_dense() for i in range(fn.n_out())):
+        return fn
+    args = fn.sx_in()
+    outs = [ca.densify(out) for out in fn.call(args)]
+    return ca.Function(fn.name(), args, outs, fn.name_in(), fn.name_out())
+
+
 def _model_kernels(models, builders):
     """The kernels of ``models`` (and the pulses'), each model's with its parameter-only work
     hoisted (:func:`hoist_parameters`), and for each model the name of its ``prepare`` kernel
@@ -120,7 +131,7 @@ def _model_kernels(models, builders):
         prepare, kernels = hoist_parameters(
             _kernel_functions(model_kernel_names(spec), builders), len(spec["params"]), f"{model}_kernel_params"
         )
-        functions += kernels
+        functions += [_with_dense_outputs(fn) for fn in kernels]
         if prepare is not None:
             functions.append(prepare)
         size = prepare.size1_out(0) if prepare is not None else len(spec["params"])
@@ -128,6 +139,17 @@ def _model_kernels(models, builders):
     pulses = [name for pulse in tables.EXCITATIONS.values() for name in (pulse["kernel"], pulse["support"])]
     functions += _kernel_functions(list(dict.fromkeys(pulses)), builders)
     return functions, prepared
+
+
+_INPUT_READ = re.compile(r"arg\[(\d+)\]\? arg\[\1\]\[(\d+)\] : 0")
+
+
+def _without_input_checks(kernels_c):
+    """CasADi's C reads each input as ``arg[i]? arg[i][j] : 0`` (an input may be left out);
+    the engine passes every input of every kernel, so the reads become ``arg[i][j]``. Without
+    the branches the compiler can pair sin and cos of one angle into one sincos call (it does
+    not across them): the same values, fewer instructions."""
+    return _INPUT_READ.sub(r"arg[\1][\2]", kernels_c)
 
 
 def _kernel_sources(models=None, builders=None):
@@ -145,7 +167,7 @@ def _kernel_sources(models=None, builders=None):
                 raise RuntimeError(f"kernel {fn.name()} needs more work memory than engine.c provides")
             cg.add(fn)
         cg.generate(tmp + os.sep)
-        kernels_c = Path(tmp, "rocking_kernels.c").read_text()
+        kernels_c = _without_input_checks(Path(tmp, "rocking_kernels.c").read_text())
         kernels_h = Path(tmp, "rocking_kernels.h").read_text()
     max_kernel_params = max(size for _, size in prepared.values())
     return (

@@ -70,9 +70,8 @@ static double accel(ctx_t *c, double tau) {
 static int rocking(int phase) { return phase != 0; }
 
 static void rhs(ctx_t *c, int phase, double tau, const double *y, double *dy) {
-    double a = accel(c, tau), s = (double)phase, power[2] = {0.0, 0.0};
-    memset(dy, 0, sizeof(double) * c->ny);
-    double *res[2] = {dy, power};
+    double a = accel(c, tau), s = (double)phase, power[2];
+    double *res[2] = {dy, power};  /* every kernel writes all of its outputs (build.py makes them dense) */
     if (rocking(phase)) {
         const double *arg[4] = {y, &s, c->params, &a};
         call(c, c->m->rocking_rhs, arg, res);
