@@ -138,6 +138,8 @@ class Response:
     t [s], u [m], theta [rad], u_dot [m/s], theta_dot [rad/s], phase (0, +1, -1),
     ground_acceleration [m/s^2] on the output grid; energy [J/kg] above rest, ground_work,
     damping_work and impact_loss [J/kg] accumulated from t = 0 (per unit of the total mass).
+    The energy and the ground acceleration are computed by the engine's kernels when first read
+    (both in one call), the Event objects when ``events`` is first read.
     For a MultiMassStructure u and u_dot hold one row per mass (shape (n, len(t))) and u_max
     one maximum of |u_i| per mass [m], located exactly by the engine. For a user-defined model
     (rocking.usermodel) u, u_dot and u_max hold one row (one maximum) per coordinate beside
@@ -153,8 +155,6 @@ class Response:
     u_dot: np.ndarray
     theta_dot: np.ndarray
     phase: np.ndarray
-    ground_acceleration: np.ndarray
-    energy: np.ndarray
     ground_work: np.ndarray
     damping_work: np.ndarray
     impact_loss: np.ndarray
@@ -162,7 +162,10 @@ class Response:
     t_theta_max: float
     overturned: bool
     t_overturn: float
-    # a required field (the descriptor gives no class default); mypy reads it as a default
+    # required fields built when first read (most callers never read them); the descriptor gives
+    # no class default, but mypy reads it as one
+    ground_acceleration: np.ndarray = _DeferredField()  # type: ignore[assignment]
+    energy: np.ndarray = _DeferredField()  # type: ignore[assignment]
     events: list[Event] = _DeferredField()  # type: ignore[assignment]
     energy_balance_residual: float  # type: ignore[misc]  # (see events)
     u_max: object = 0.0  # [m]: a float, or one per mass (an array) for a MultiMassStructure
@@ -477,8 +480,9 @@ def simulate(
                 f"{_describe(structure, excitation, law)}: integration failed at t = {t_fail:.6g} s "
                 f"({reason}) with rtol = {options.rtol:g} and, retried, rtol = {run_cfg[L.CFG['RTOL']]:g}"
             )
+    run = (run_cfg, icfg, encoded.exc[0], encoded.table)
     return _response(
-        structure, excitation, law.name, raw, terms, g, tau_out, t_origin, float(encoded.excitation_end[0])
+        structure, excitation, law.name, raw, terms, g, tau_out, t_origin, float(encoded.excitation_end[0]), run
     )
 
 
@@ -582,7 +586,24 @@ def _events(raw_events, terms, energy_rest, energy_scale, t_origin):
     return events
 
 
-def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, ground_end):
+class _OutputValues:
+    """The energy [J/kg] and the ground acceleration [m/s^2] on a run's output grid, computed
+    together by the engine (rocking._engine.build.output_values) when either is first read."""
+
+    __slots__ = ("args", "values")
+
+    def __init__(self, run, tau, phase, x, terms, energy_scale, g):
+        self.args, self.values = (run, tau, phase, x, terms, energy_scale, g), None
+
+    def get(self, which):
+        if self.values is None:
+            run, tau, phase, x, terms, energy_scale, g = self.args
+            energy, ground = engine.output_values(*run, tau, phase, x, library=terms.library)
+            self.values = {"energy": energy * energy_scale, "ground_acceleration": ground * g}
+        return self.values[which]
+
+
+def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, ground_end, run):
     S, A = L.SUM, L.AUX
     s = raw.summary
     p, scale = terms.p, terms.length_scale
@@ -610,6 +631,7 @@ def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, grou
     for message in messages:
         warnings.warn(f"{_describe(structure, excitation, law)}: {message}", RuntimeWarning, stacklevel=3)
     u, theta, u_dot, theta_dot = _columns(terms.model, raw.y, terms)
+    outputs = _OutputValues(run, tau_out[:n], raw.aux[:, A["PHASE"]], raw.y, terms, energy_scale, g)
     names = terms.spec["state"]
     n_masses = _multi_mass_count(names)
     if terms.coordinate_scales is not None:  # one maximum of |q_i| per coordinate [m or rad]
@@ -630,8 +652,8 @@ def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, grou
         u_dot=u_dot,
         theta_dot=theta_dot,
         phase=raw.aux[:, A["PHASE"]].astype(int),
-        ground_acceleration=raw.aux[:, A["GROUND_ACC"]] * g,
-        energy=raw.aux[:, A["ENERGY"]] * energy_scale,
+        ground_acceleration=_Deferred(outputs.get, "ground_acceleration"),
+        energy=_Deferred(outputs.get, "energy"),
         ground_work=raw.aux[:, A["GROUND_WORK"]] * energy_scale,
         damping_work=raw.aux[:, A["DAMPING_WORK"]] * energy_scale,
         impact_loss=raw.aux[:, A["IMPACT_LOSS"]] * energy_scale,

@@ -95,3 +95,41 @@ def test_an_excursion_that_starts_and_ends_inside_the_step_after_an_impact_is_fo
     # theta keeps the sign of the phase while rocking (no crossing of 0 went unseen)
     rocking_phase = r.phase != 0
     assert np.all(r.theta[rocking_phase] * r.phase[rocking_phase] >= -1e-12)
+
+
+def test_energy_and_ground_acceleration_are_computed_when_first_read():
+    """simulate() leaves the energy and the ground acceleration on the output grid to the first
+    read (one engine call for both); they are the energy kernels' values at the output states,
+    and a Response pickles before they are computed."""
+    from rocking import generated
+    from rocking._engine.encoder import model_terms
+    from rocking.generated import models as tables
+    from rocking.simulate import _Deferred
+
+    structure = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05)
+    wavelet = R.MPWavelet(0.9 * structure.g * math.tan(0.15), 4.0, 1.0, 0.0)
+    r = R.simulate(structure, wavelet, t_end=40.0)
+    assert isinstance(r.__dict__["_deferred_energy"], _Deferred)
+    assert isinstance(r.__dict__["_deferred_ground_acceleration"], _Deferred)
+    unread = pickle.loads(pickle.dumps(r))
+    energy = r.energy
+    assert energy is r.energy
+    np.testing.assert_array_equal(unread.energy, energy)
+    np.testing.assert_array_equal(unread.ground_acceleration, r.ground_acceleration)
+    np.testing.assert_allclose(r.ground_acceleration, wavelet.acceleration(r.t), rtol=1e-12, atol=1e-15)
+
+    terms = model_terms(structure)
+    kernels = tables.MODELS["flexible"]["kernels"]
+    rocking_energy, contact_energy, rest_energy = (
+        generated.BUILDERS[kernels[role]]() for role in ("rocking_energy", "contact_energy", "rest_energy")
+    )
+    params = list(terms.params)
+    scale, p = terms.length_scale, terms.p
+    rest = float(rest_energy(params))
+    expected = []
+    for u, theta, u_dot, theta_dot, phase in zip(r.u, r.theta, r.u_dot, r.theta_dot, r.phase):
+        x = [u / scale, theta, u_dot / (scale * p), theta_dot / p]
+        terms_e = rocking_energy(x, float(phase), params) if phase else contact_energy(x, params)
+        expected.append(float(np.sum(np.asarray(terms_e))) - rest)
+    assert np.ptp(energy) > 0 and np.any(r.phase != 0)
+    np.testing.assert_allclose(energy, np.array(expected) * structure.g * scale, rtol=1e-10, atol=1e-13)

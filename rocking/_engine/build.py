@@ -424,6 +424,8 @@ def _open(directory, path):
     lp = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
     lib.rk_simulate.restype = ctypes.c_int
     lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, dp, dp, ctypes.c_long, dp]
+    lib.rk_output_values.restype = ctypes.c_int
+    lib.rk_output_values.argtypes = [dp, lp, dp, dp, ctypes.c_long, ctypes.c_long, dp, dp, dp, dp, dp]
     lib.rk_simulate_batch.restype = ctypes.c_int
     lib.rk_simulate_batch.argtypes = [ctypes.c_long, dp, lp, dp, ctypes.c_long, dp, ctypes.c_long, dp]
     # the compiler that made this build (recorded, not run) is part of the code version
@@ -512,17 +514,24 @@ def state_size(model):
 _STATE_SIZES = tuple(state_size(model) for model in L.MODELS)
 
 
+def _run_inputs(cfg, icfg, exc_params, table, caller):
+    """One run's arrays as the engine's entry points take them, and the length of its record
+    table (0 unless the excitation is a record)."""
+    cfg = np.ascontiguousarray(cfg, dtype=np.float64)
+    icfg = np.ascontiguousarray(icfg, dtype=np.int64)
+    if cfg.shape != (L.CFG.n,) or icfg.shape != (L.ICFG.n,):
+        raise ValueError(f"{caller}: cfg and icfg must follow rocking._engine.layout.CFG and ICFG")
+    exc_params = np.ascontiguousarray(exc_params if len(exc_params) else [0.0], dtype=np.float64)
+    table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
+    n_table = len(table) if icfg[L.ICFG["EXCITATION"]] == L.EXCITATIONS["table"] else 0
+    return cfg, icfg, exc_params, table, n_table
+
+
 def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None):
     """One call of the compiled engine (or of a user model's ``library``, a :class:`Library`);
     grows the event log and calls again if it overflowed."""
     lib = load() if library is None else library.lib
-    cfg = np.ascontiguousarray(cfg, dtype=np.float64)
-    icfg = np.ascontiguousarray(icfg, dtype=np.int64)
-    if cfg.shape != (L.CFG.n,) or icfg.shape != (L.ICFG.n,):
-        raise ValueError("run: cfg and icfg must follow rocking._engine.layout.CFG and ICFG")
-    exc_params = np.ascontiguousarray(exc_params if len(exc_params) else [0.0], dtype=np.float64)
-    table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
-    n_table = len(table) if icfg[L.ICFG["EXCITATION"]] == L.EXCITATIONS["table"] else 0
+    cfg, icfg, exc_params, table, n_table = _run_inputs(cfg, icfg, exc_params, table, "run")
     out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
     n_out = len(out_tau)
     index = int(icfg[L.ICFG["MODEL"]])
@@ -542,6 +551,30 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None)
         event_capacity = n_ev
     filled = int(summary[L.SUM["N_FILLED"]])
     return RawRun(status, summary, out_y[:filled], out_aux[:filled], ev[:n_ev], n_ev)
+
+
+def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, library=None):
+    """The energy above rest [-] and the ground acceleration over g [-] at the rows of a run's
+    output: its times tau [-], phases and dimensionless states (one row each), with the run's
+    own arrays. The engine's kernels compute them (``rk_output_values``), so they are the values
+    the run would have written; a Response computes them when they are first read."""
+    lib = load() if library is None else library.lib
+    cfg, icfg, exc_params, table, n_table = _run_inputs(cfg, icfg, exc_params, table, "output_values")
+    out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
+    out_phase = np.ascontiguousarray(out_phase, dtype=np.float64)
+    out_x = np.ascontiguousarray(out_x, dtype=np.float64)
+    index = int(icfg[L.ICFG["MODEL"]])
+    nx = _STATE_SIZES[index] if library is None else library.state_size(index)
+    n = len(out_tau)
+    if out_phase.shape != (n,) or out_x.shape != (n, nx):
+        raise ValueError(f"output_values: {n} times need {n} phases and an ({n}, {nx}) array of states")
+    energy, ground_acceleration = np.empty(n), np.empty(n)
+    status = lib.rk_output_values(
+        cfg, icfg, exc_params, table, n_table, n, out_tau, out_phase, out_x, energy, ground_acceleration
+    )
+    if status != L.STATUS_CODES["OK"]:
+        raise ValueError(f"output_values: the engine refused the run's arrays ({L.STATUS.get(status, status)})")
+    return energy, ground_acceleration
 
 
 def run_batch(cfgs, icfgs, exc_params, table=(), library=None):

@@ -501,7 +501,7 @@ static void fill_outputs(ctx_t *c, out_t *o, int phase, dense_t *d, double tau_t
         if (use_dense) dense_eval(d, t, y); else memcpy(y, y_to, sizeof(double) * c->ny);
         double *row = o->out_y + o->filled * c->nx, *aux = o->out_aux + o->filled * AUX_N;
         for (int i = 0; i < c->nx; i++) row[i] = y[i];
-        aux[AUX_PHASE] = phase; aux[AUX_GROUND_ACC] = accel(c, t); aux[AUX_ENERGY] = energy(c, phase, y) - o->E_rest;
+        aux[AUX_PHASE] = phase;  /* the energy and the ground acceleration: rk_output_values() */
         aux[AUX_GROUND_WORK] = y[c->nx]; aux[AUX_DAMPING_WORK] = y[c->nx + 1]; aux[AUX_IMPACT_LOSS] = o->L_total;
         o->filled++;
     }
@@ -545,45 +545,58 @@ static int immediate_uplift(ctx_t *c, double tau, const double *y) {
     return best < 0 ? 0 : c->m->contact_guard[best].pivot;
 }
 
+/* The context of one run: its model, law and excitation, the kernels' parameter vector and a
+ * pulse's support, from the run's arrays. Returns ST_OK, or ST_BAD_INPUT for a model, law,
+ * excitation or starting phase out of range. */
+static int open_run(ctx_t *c, const double *cfg, const long *icfg, const double *exc, const double *table,
+                    long n_table) {
+    long model = icfg[ICFG_MODEL], law = icfg[ICFG_LAW], exc_kind = icfg[ICFG_EXCITATION];
+    if (model < 0 || model >= N_MODELS || law < 0 || law >= N_LAWS || exc_kind < 0 || exc_kind >= N_EXCITATIONS)
+        return ST_BAD_INPUT;
+    c->cfg = cfg; c->icfg = icfg; c->exc = exc; c->table = table; c->n_table = n_table;
+    c->m = &rk_models[model]; c->law = (int)law; c->exc_kind = (int)exc_kind;
+    c->pulse = exc_kind >= EXC_FIRST_PULSE ? &rk_pulses[exc_kind - EXC_FIRST_PULSE] : NULL;
+    c->params = cfg + CFG_PARAMS; c->restitution = cfg[CFG_RESTITUTION];
+    if (c->m->kernel_params != NULL) {  /* the parameter-only work of every kernel, once */
+        const double *arg[1] = {c->params};
+        double *res[1] = {c->kernel_params};
+        call(c, c->m->kernel_params, arg, res);
+        c->params = c->kernel_params;
+    }
+    c->limits[0] = cfg[CFG_OVERTURN_ANGLE]; c->limits[1] = cfg[CFG_CLEARANCE_RATIO];
+    c->nx = c->m->nx; c->nq = c->m->nq; c->ny = c->nx + 2;
+    int phase = (int)icfg[ICFG_PHASE0];
+    if (phase != 0 && (c->m->theta_index < 0 || phase * phase != 1)) return ST_BAD_INPUT;
+    if (c->pulse != NULL) {
+        const double *arg[1] = {exc};
+        double *res[1] = {c->support};
+        call(c, c->pulse->support, arg, res);
+        c->support_margin = 1e-9 * fmax(1.0, fmax(fabs(c->support[0]), fabs(c->support[1])));
+    }
+    return ST_OK;
+}
+
+static double rest_energy(ctx_t *c) {
+    double E;
+    const double *arg[1] = {c->params};
+    double *res[1] = {&E};
+    call(c, c->m->rest_energy, arg, res);
+    return E;
+}
+
 int rk_simulate(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
                 const double *out_tau, long n_out, double *out_y, double *out_aux, double *ev, long ev_cap,
                 double *sum) {
     static ctx_t proto;  /* zeroed template; the context itself lives on the stack */
     ctx_t c = proto;
     memset(sum, 0, sizeof(double) * SUM_N);
-    long model = icfg[ICFG_MODEL], law = icfg[ICFG_LAW], exc_kind = icfg[ICFG_EXCITATION];
-    if (model < 0 || model >= N_MODELS || law < 0 || law >= N_LAWS || exc_kind < 0 || exc_kind >= N_EXCITATIONS) {
+    if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK) {
         sum[SUM_STATUS] = ST_BAD_INPUT;
         return ST_BAD_INPUT;
     }
-    c.cfg = cfg; c.icfg = icfg; c.exc = exc; c.table = table; c.n_table = n_table;
-    c.m = &rk_models[model]; c.law = (int)law; c.exc_kind = (int)exc_kind;
-    c.pulse = exc_kind >= EXC_FIRST_PULSE ? &rk_pulses[exc_kind - EXC_FIRST_PULSE] : NULL;
-    c.params = cfg + CFG_PARAMS; c.restitution = cfg[CFG_RESTITUTION];
-    if (c.m->kernel_params != NULL) {  /* the parameter-only work of every kernel, once */
-        const double *arg[1] = {c.params};
-        double *res[1] = {c.kernel_params};
-        call(&c, c.m->kernel_params, arg, res);
-        c.params = c.kernel_params;
-    }
-    c.limits[0] = cfg[CFG_OVERTURN_ANGLE]; c.limits[1] = cfg[CFG_CLEARANCE_RATIO];
-    c.nx = c.m->nx; c.nq = c.m->nq; c.ny = c.nx + 2;
     int phase = (int)icfg[ICFG_PHASE0];
-    if (phase != 0 && (c.m->theta_index < 0 || phase * phase != 1)) {
-        sum[SUM_STATUS] = ST_BAD_INPUT;
-        return ST_BAD_INPUT;
-    }
-
-    double breaks[2];
-    long n_breaks = 0, bp = 0;
-    if (c.pulse != NULL) {
-        const double *arg[1] = {exc};
-        double *res[1] = {breaks};
-        call(&c, c.pulse->support, arg, res);
-        n_breaks = 2;
-        c.support[0] = breaks[0]; c.support[1] = breaks[1];
-        c.support_margin = 1e-9 * fmax(1.0, fmax(fabs(breaks[0]), fabs(breaks[1])));
-    }
+    double breaks[2] = {c.support[0], c.support[1]};  /* where a pulse starts and ends */
+    long n_breaks = c.pulse != NULL ? 2 : 0, bp = 0;
     out_t o = {out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, 0, 0.0, 0.0, 0.0};
     /* the certificate: asked for, summary only (no output grid), and the model and law allow it */
     settle_t st = {icfg[ICFG_STOP_WHEN_SETTLED] != 0 && n_out == 0 && c.m->theta_index >= 0
@@ -597,11 +610,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     double tau = 0.0, tau_end = cfg[CFG_TAU_END], h_max = cfg[CFG_H_MAX], h_max_free = cfg[CFG_H_MAX_FREE];
     double h = fmin(h_max, 1e-3), tau_last_impact = -INFINITY;
     long max_steps = icfg[ICFG_MAX_STEPS];
-    {
-        const double *arg[1] = {c.params};
-        double *res[1] = {&o.E_rest};
-        call(&c, c.m->rest_energy, arg, res);
-    }
+    o.E_rest = rest_energy(&c);
     o.E0 = energy(&c, phase, y);
     sum[SUM_ENERGY_INITIAL] = o.E0; sum[SUM_ENERGY_REST] = o.E_rest;
     int status = ST_OK, fresh = 1, chain = 0, g_start_valid = 0, did_settle = 0;
@@ -804,6 +813,23 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     sum[SUM_PHASE_FINAL] = phase;
     for (int i = 0; i < c.nx; i++) sum[SUM_X_FINAL + i] = y[i];
     return status;
+}
+
+/* The energy above rest and the ground acceleration over g [-] at n rows of a run's output (its
+ * times, phases and states x, nx a row, as rk_simulate wrote them), from the same kernels as
+ * the run: what a Response computes when they are first read. Either output may be NULL. */
+int rk_output_values(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
+                     long n, const double *out_tau, const double *out_phase, const double *out_x,
+                     double *out_energy, double *out_ground_acc) {
+    static ctx_t proto;
+    ctx_t c = proto;
+    if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK) return ST_BAD_INPUT;
+    double E_rest = rest_energy(&c);
+    for (long r = 0; r < n; r++) {
+        if (out_energy != NULL) out_energy[r] = energy(&c, (int)out_phase[r], out_x + r * c.nx) - E_rest;
+        if (out_ground_acc != NULL) out_ground_acc[r] = accel(&c, out_tau[r]);
+    }
+    return ST_OK;
 }
 
 /* n simulations with summaries only (no output grid, events counted but not logged): the

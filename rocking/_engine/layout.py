@@ -76,7 +76,7 @@ CFG = _layout(
 #: The integer configuration.
 ICFG = _layout("ICFG", "MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED")
 #: Per output point, beside the state.
-AUX = _layout("AUX", "PHASE", "GROUND_ACC", "ENERGY", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS")
+AUX = _layout("AUX", "PHASE", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS")
 #: One event row.
 EV = _layout(
     "EV",
