@@ -545,6 +545,10 @@ static int immediate_uplift(ctx_t *c, double tau, const double *y) {
     return best < 0 ? 0 : c->m->contact_guard[best].pivot;
 }
 
+/* A context on the stack, zeroed but for its buffers (kernel parameters, work memory), which are
+ * written before they are read: clearing those too cost a 17 kB store per run. */
+static void clear_context(ctx_t *c) { memset(c, 0, offsetof(ctx_t, kernel_params)); }
+
 /* The context of one run: its model, law and excitation, the kernels' parameter vector and a
  * pulse's support, from the run's arrays. Returns ST_OK, or ST_BAD_INPUT for a model, law,
  * excitation or starting phase out of range. */
@@ -587,8 +591,8 @@ static double rest_energy(ctx_t *c) {
 int rk_simulate(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
                 const double *out_tau, long n_out, double *out_y, double *out_aux, double *ev, long ev_cap,
                 double *sum) {
-    static ctx_t proto;  /* zeroed template; the context itself lives on the stack */
-    ctx_t c = proto;
+    ctx_t c;
+    clear_context(&c);
     memset(sum, 0, sizeof(double) * SUM_N);
     if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK) {
         sum[SUM_STATUS] = ST_BAD_INPUT;
@@ -821,8 +825,8 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
 int rk_output_values(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
                      long n, const double *out_tau, const double *out_phase, const double *out_x,
                      double *out_energy, double *out_ground_acc) {
-    static ctx_t proto;
-    ctx_t c = proto;
+    ctx_t c;
+    clear_context(&c);
     if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK) return ST_BAD_INPUT;
     double E_rest = rest_energy(&c);
     for (long r = 0; r < n; r++) {
