@@ -341,11 +341,26 @@ static int hidden_dip(ctx_t *c, int phase, dense_t *d, int k, double t0, double 
     double s0 = near_end(c, phase, d, k, t0, t1, 0, near) - g0;
     double s1 = g1 - near_end(c, phase, d, k, t0, t1, 1, near);
     if (!(s0 < 0.0 && s1 > 0.0)) return 0;  /* no interior minimum */
-    double a = t0, b = t1;
+    /* the minimum, where the slope (a difference over delta: < 0 at a, > 0 at b) changes sign,
+     * by Illinois regula falsi on the slope: a handful of guard evaluations where bisection
+     * took forty; a point of the search with the guard <= 0 is a dip */
+    double a = t0, b = t1, sa = s0, sb = s1;
+    int side = 0;
     for (int it = 0; it < 40 && b - a > 1e-6 * h; it++) {
-        double m = 0.5 * (a + b), gm = indicator_at(c, phase, d, k, m);
+        double m = (a * sb - b * sa) / (sb - sa);
+        if (!(m > a && m < b)) m = 0.5 * (a + b);
+        double gm = indicator_at(c, phase, d, k, m);
         if (gm <= 0.0) { *tb = m; *gb = gm; return 1; }
-        if (indicator_at(c, phase, d, k, m + delta) - gm < 0.0) a = m; else b = m;
+        double sm = indicator_at(c, phase, d, k, m + delta) - gm;
+        if (sm < 0.0) {
+            a = m; sa = sm;
+            if (side == 1) sb *= 0.5;
+            side = 1;
+        } else {
+            b = m; sb = sm;
+            if (side == -1) sa *= 0.5;
+            side = -1;
+        }
     }
     return 0;
 }
