@@ -29,9 +29,11 @@ from ._engine.encoder import (
     energy_residual,
     excitation_terms,
     model_terms,
+    run_energy_residual,
     starting_at_first_sample,
     tighter,
 )
+from ._engine.memo import per_object
 from .excitations import as_excitation
 from .impact import ImpactLaw
 from .options import IntegratorOptions
@@ -152,16 +154,17 @@ class Response:
     theta: np.ndarray
     u_dot: np.ndarray
     theta_dot: np.ndarray
-    phase: np.ndarray
-    ground_acceleration: np.ndarray
-    energy: np.ndarray
-    ground_work: np.ndarray
-    damping_work: np.ndarray
-    impact_loss: np.ndarray
-    theta_max: float
-    t_theta_max: float
-    overturned: bool
-    t_overturn: float
+    # the rarely read columns are built when first read (required fields: see events)
+    phase: np.ndarray = _DeferredField()  # type: ignore[assignment]
+    ground_acceleration: np.ndarray = _DeferredField()  # type: ignore[assignment]
+    energy: np.ndarray = _DeferredField()  # type: ignore[assignment]
+    ground_work: np.ndarray = _DeferredField()  # type: ignore[assignment]
+    damping_work: np.ndarray = _DeferredField()  # type: ignore[assignment]
+    impact_loss: np.ndarray = _DeferredField()  # type: ignore[assignment]
+    theta_max: float  # type: ignore[misc]
+    t_theta_max: float  # type: ignore[misc]
+    overturned: bool  # type: ignore[misc]
+    t_overturn: float  # type: ignore[misc]
     # a required field (the descriptor gives no class default); mypy reads it as a default
     events: list[Event] = _DeferredField()  # type: ignore[assignment]
     energy_balance_residual: float  # type: ignore[misc]  # (see events)
@@ -297,9 +300,9 @@ def _multi_mass_count(names):
 
 def _initial_state(structure, initial, terms):
     """The model's dimensionless initial state and the starting phase."""
-    names = terms.spec["state"]
     if initial is None:
-        return np.zeros(len(names)), 0
+        return None, 0  # at rest (encode() writes zeros)
+    names = terms.spec["state"]
     n_masses = _multi_mass_count(names) or (len(names) // 2 - 1 if terms.coordinate_scales is not None else 0)
     if n_masses:
         try:
@@ -387,7 +390,8 @@ def simulate(
     ValueError for bad input; SimulationError when the integration fails even after retrying
     with a tenfold tighter tolerance.
     """
-    terms = model_terms(structure)
+    plan = _plan(structure)
+    terms = plan.terms
     if excitation is not None:
         excitation = as_excitation(excitation)
     law = ImpactLaw.of(impact)
@@ -398,7 +402,7 @@ def simulate(
             "stop_when_settled is for summary-only sweeps (rocking.sweep, demand maps, spectra): "
             "leave it None or False here"
         )
-    if not options.overturn_angle <= math.pi / 2 + getattr(structure, "alpha", 0.0):
+    if not options.overturn_angle <= plan.overturn_limit:
         raise ValueError(f"overturn_angle must be in (0, pi/2 + alpha] [rad], got {options.overturn_angle!r}")
 
     p, g = terms.p, structure.g
@@ -432,7 +436,7 @@ def simulate(
         model_table=terms.table,
     )
     cfg, icfg = encoded.cfg[0], encoded.icfg[0]
-    tau_end = float(cfg[L.CFG["TAU_END"]])
+    tau_end = float(cfg[_CFG_TAU_END])
     if t_eval is None:
         n = math.ceil(tau_end / DEFAULT_OUTPUT_DTAU)
         if n + 1 > MAX_OUTPUT_POINTS:
@@ -440,7 +444,7 @@ def simulate(
                 f"the default output grid would have {n + 1} points (> {MAX_OUTPUT_POINTS}); "
                 "shorten t_end or pass t_eval"
             )
-        tau_out = np.linspace(0.0, tau_end, n + 1)
+        tau_out = _uniform_grid(tau_end, n + 1)
     else:
         t_eval = np.asarray(t_eval, dtype=float)
         tau_out = p * (t_eval - t_origin)
@@ -477,12 +481,69 @@ def simulate(
                 f"{_describe(structure, excitation, law)}: integration failed at t = {t_fail:.6g} s "
                 f"({reason}) with rtol = {options.rtol:g} and, retried, rtol = {run_cfg[L.CFG['RTOL']]:g}"
             )
-    return _response(
-        structure, excitation, law.name, raw, terms, g, tau_out, t_origin, float(encoded.excitation_end[0])
-    )
+    return _response(structure, excitation, law.name, raw, plan, g, tau_out, t_origin, float(encoded.excitation_end[0]))
 
 
-def _falling_at_end(summary, terms, ground_end):
+def _uniform_grid(end, num):
+    """``np.linspace(0.0, end, num)`` (the same floats: its arithmetic for a start at 0 and
+    num >= 2), without its generic overhead [same unit as ``end``]."""
+    grid = np.arange(num, dtype=float)
+    grid *= end / (num - 1)
+    grid[-1] = end
+    return grid
+
+
+_CFG_TAU_END = L.CFG["TAU_END"]
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """What simulate() derives from a structure alone: its model terms and where its outputs
+    are in the engine's arrays (derived once per built-in structure object, see :func:`_plan`)."""
+
+    terms: Any
+    names: tuple  # the model's state names
+    n_masses: int  # masses of a multi-mass model (0 for every other)
+    alpha: float | None  # slenderness of a rocking model [rad]
+    overturn_limit: float  # the largest overturn_angle, pi/2 + alpha [rad]
+    theta_index: int | None  # theta and its rate in the state (None: the model does not rock)
+    rate_index: int | None
+    uh_index: int | None  # the elastic translation in the state (single-mass models)
+    column_indices: tuple  # see _column_indices
+    name: str  # the model's name (Response.model)
+
+    @classmethod
+    def of(cls, structure):
+        terms = model_terms(structure)
+        names = tuple(terms.spec["state"])
+        rocks = "theta" in names and "th_d" in names
+        return cls(
+            terms=terms,
+            names=names,
+            n_masses=_multi_mass_count(names),
+            alpha=terms.alpha,
+            overturn_limit=math.pi / 2 + getattr(structure, "alpha", 0.0),
+            theta_index=names.index("theta") if rocks else None,
+            rate_index=names.index("th_d") if rocks else None,
+            uh_index=names.index("uh") if "uh" in names else None,
+            column_indices=_column_indices(names),
+            name=terms.name,
+        )
+
+
+#: The plan of a built-in structure (a frozen dataclass), kept while the structure lives.
+_builtin_plan = per_object(_Plan.of)
+
+
+def _plan(structure):
+    """The :class:`_Plan` of ``structure``; a user-defined model's (which has its own
+    ``model_terms()``) is derived on every call."""
+    if hasattr(structure, "model_terms"):
+        return _Plan.of(structure)
+    return _builtin_plan(structure)
+
+
+def _falling_at_end(summary, plan, ground_end):
     """Whether the run ended (at t_end) rocking past the vertical through the pivot with the
     ground at rest and without the energy to come back: the structure is falling.
 
@@ -490,26 +551,25 @@ def _falling_at_end(summary, terms, ground_end):
     it neglects u): s theta > alpha, and either moving away from the vertical (s theta' >= 0)
     or, moving back, with too little energy to climb over it: th_d^2/2 + cos(s theta - alpha) < 1.
     """
-    phase = int(summary[L.SUM["PHASE_FINAL"]])
-    alpha = terms.alpha
+    phase = int(summary[_S_PHASE_FINAL])
+    alpha = plan.alpha
     if phase == 0 or alpha is None:
         return False
-    if summary[L.SUM["TAU_FINAL"]] < ground_end:
+    if summary[_S_TAU_FINAL] < ground_end:
         return False  # the ground still moves
-    names = terms.spec["state"]
-    x = summary[L.SUM["X_FINAL"] : L.SUM["X_FINAL"] + len(names)]
-    s_theta, s_rate = phase * x[names.index("theta")], phase * x[names.index("th_d")]
+    s_theta = phase * summary[_S_X_FINAL + plan.theta_index]
+    s_rate = phase * summary[_S_X_FINAL + plan.rate_index]
     return bool(s_theta > alpha and (s_rate >= 0 or s_rate**2 / 2 + math.cos(s_theta - alpha) < 1))
 
 
-def _columns(model, values, terms):
+def _columns(model, values, terms, plan=None):
     """(u [m], theta [rad], u' [m/s], theta' [rad/s]) from rows of a model's dimensionless
     state; entries the model does not have are 0. For a multi-mass model u and u' hold one
-    row per mass."""
-    names = terms.spec["state"]
+    row per mass. ``plan``: the structure's :class:`_Plan`, if at hand (it knows the names)."""
+    names = terms.spec["state"] if plan is None else plan.names
     values = np.atleast_2d(values)[:, : len(names)]
     scale, p = terms.length_scale, terms.p
-    n_masses = _multi_mass_count(names)
+    n_masses = _multi_mass_count(names) if plan is None else plan.n_masses
     if terms.coordinate_scales is not None:  # a user model: (q, theta, q', theta'), q one row each
         c = np.array(terms.coordinate_scales)[:, None]
         n = len(c)
@@ -521,11 +581,16 @@ def _columns(model, values, terms):
             values[:, n_masses + 1 : -1].T * scale * p,
             values[:, -1] * p,
         ]
-    factor = {"uh": scale, "theta": 1.0, "uh_d": scale * p, "th_d": p}
-    out = []
-    for name in ("uh", "theta", "uh_d", "th_d"):
-        out.append(values[:, names.index(name)] * factor[name] if name in names else np.zeros(len(values)))
-    return out
+    factors = (scale, 1.0, scale * p, p)
+    indices = _column_indices(names) if plan is None else plan.column_indices
+    return [
+        np.zeros(len(values)) if index is None else values[:, index] * factor for index, factor in zip(indices, factors)
+    ]
+
+
+def _column_indices(names):
+    """Where (uh, theta, uh_d, th_d) are in a single-mass model's state (None: not there)."""
+    return tuple(names.index(name) if name in names else None for name in ("uh", "theta", "uh_d", "th_d"))
 
 
 def _event_states(model, values, terms):
@@ -582,19 +647,36 @@ def _events(raw_events, terms, energy_rest, energy_scale, t_origin):
     return events
 
 
-def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, ground_end):
+_S_PHASE_FINAL, _S_TAU_FINAL, _S_X_FINAL = L.SUM["PHASE_FINAL"], L.SUM["TAU_FINAL"], L.SUM["X_FINAL"]
+
+
+def _aux_column(aux, index, factor):
+    """One column of the engine's aux rows, scaled (a deferred Response column)."""
+    return aux[:, index] * factor
+
+
+def _phase_column(aux, index):
+    """The phase column of the engine's aux rows, as integers (a deferred Response column)."""
+    return aux[:, index].astype(int)
+
+
+def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, ground_end):
     S, A = L.SUM, L.AUX
-    s = raw.summary
+    terms = plan.terms
+    s = raw.summary.tolist()  # plain floats: cheaper to read one by one than the array
     p, scale = terms.p, terms.length_scale
     energy_scale = g * scale if terms.energy_scale is None else terms.energy_scale
     n = len(raw.y)
-    t = tau_out[:n] / p + t_origin
+    t = tau_out[:n] / p
+    t += t_origin
     # the Event objects are built when Response.events is first read
-    events = _Deferred(_events, raw.events, terms, s[S["ENERGY_REST"]], energy_scale, t_origin)
-    alpha = terms.alpha
-    residual = float(energy_residual(s, alpha)[0])
+    events = _Deferred(_events, raw.events, terms, raw.summary[S["ENERGY_REST"]], energy_scale, t_origin)
+    alpha = plan.alpha
+    residual = run_energy_residual(s, alpha)
+    if residual is None:  # a scale that is not finite: the array form decides
+        residual = float(energy_residual(raw.summary, alpha)[0])
     overturned = bool(s[S["OVERTURNED"]])
-    falling = not overturned and _falling_at_end(s, terms, ground_end)
+    falling = not overturned and _falling_at_end(s, plan, ground_end)
     messages = []
     if residual > ENERGY_RESIDUAL_WARNING:
         messages.append(
@@ -609,17 +691,17 @@ def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, grou
         )
     for message in messages:
         warnings.warn(f"{_describe(structure, excitation, law)}: {message}", RuntimeWarning, stacklevel=3)
-    u, theta, u_dot, theta_dot = _columns(terms.model, raw.y, terms)
-    names = terms.spec["state"]
-    n_masses = _multi_mass_count(names)
+    u, theta, u_dot, theta_dot = _columns(terms.model, raw.y, terms, plan)
+    n_masses = plan.n_masses
     if terms.coordinate_scales is not None:  # one maximum of |q_i| per coordinate [m or rad]
-        u_max = s[S["COORD_ABS_MAX"] : S["COORD_ABS_MAX"] + len(terms.coordinate_scales)] * np.array(
+        u_max = raw.summary[S["COORD_ABS_MAX"] : S["COORD_ABS_MAX"] + len(terms.coordinate_scales)] * np.array(
             terms.coordinate_scales
         )
     elif n_masses:  # one maximum of |u_i| per mass, located exactly by the engine
-        u_max = s[S["COORD_ABS_MAX"] : S["COORD_ABS_MAX"] + n_masses] * scale
+        u_max = raw.summary[S["COORD_ABS_MAX"] : S["COORD_ABS_MAX"] + n_masses] * scale
     else:
-        u_max = float(s[S["COORD_ABS_MAX"] + names.index("uh")] * scale) if "uh" in names else 0.0
+        u_max = s[S["COORD_ABS_MAX"] + plan.uh_index] * scale if plan.uh_index is not None else 0.0
+    aux = raw.aux
     return Response(
         structure=structure,
         excitation=excitation,
@@ -629,20 +711,20 @@ def _response(structure, excitation, law, raw, terms, g, tau_out, t_origin, grou
         theta=theta,
         u_dot=u_dot,
         theta_dot=theta_dot,
-        phase=raw.aux[:, A["PHASE"]].astype(int),
-        ground_acceleration=raw.aux[:, A["GROUND_ACC"]] * g,
-        energy=raw.aux[:, A["ENERGY"]] * energy_scale,
-        ground_work=raw.aux[:, A["GROUND_WORK"]] * energy_scale,
-        damping_work=raw.aux[:, A["DAMPING_WORK"]] * energy_scale,
-        impact_loss=raw.aux[:, A["IMPACT_LOSS"]] * energy_scale,
-        theta_max=float(s[S["THETA_MAX"]]),
+        phase=_Deferred(_phase_column, aux, A["PHASE"]),
+        ground_acceleration=_Deferred(_aux_column, aux, A["GROUND_ACC"], g),
+        energy=_Deferred(_aux_column, aux, A["ENERGY"], energy_scale),
+        ground_work=_Deferred(_aux_column, aux, A["GROUND_WORK"], energy_scale),
+        damping_work=_Deferred(_aux_column, aux, A["DAMPING_WORK"], energy_scale),
+        impact_loss=_Deferred(_aux_column, aux, A["IMPACT_LOSS"], energy_scale),
+        theta_max=s[S["THETA_MAX"]],
         t_theta_max=float(s[S["TAU_THETA_MAX"]] / p + t_origin),
         overturned=overturned,
         t_overturn=float(s[S["TAU_OVERTURN"]] / p + t_origin) if overturned else math.nan,
         events=events,
         energy_balance_residual=residual,
         u_max=u_max,
-        model=terms.name,
+        model=plan.name,
         falling_at_end=falling,
         warnings=messages,
         stats={"n_steps": int(s[S["N_STEPS"]]), "n_rejected_steps": int(s[S["N_REJECTED"]])},

@@ -22,6 +22,7 @@ from ..generated import models as tables
 from ..impact import ImpactLaw
 from ..options import IntegratorOptions
 from . import layout as L
+from .memo import per_object
 
 #: The one vocabulary of model names (the API's outputs, the command line's --model, the rigid
 #: models a sweep names in place of omega_n/p), and the model table each runs on. A RigidBlock
@@ -104,12 +105,17 @@ class ModelTerms:
 
 def model_terms(structure):
     """The :class:`ModelTerms` of a FlexibleStructure, RigidBlock, LinearOscillator or
-    MultiMassStructure."""
+    MultiMassStructure (derived once per structure object: they are frozen)."""
+    if hasattr(structure, "model_terms"):  # a user-defined model (rocking.usermodel) knows its own
+        return structure.model_terms()
+    return _builtin_model_terms(structure)
+
+
+@per_object
+def _builtin_model_terms(structure):
     from ..multimass import MultiMassStructure
     from ..structures import FlexibleStructure, LinearOscillator, RigidBlock
 
-    if hasattr(structure, "model_terms"):  # a user-defined model (rocking.usermodel) knows its own
-        return structure.model_terms()
     if isinstance(structure, MultiMassStructure) and structure.generated_on_demand:
         # more masses than generated/ holds: the model derived on demand, with its own engine build
         from ..ondemand import model
@@ -200,6 +206,17 @@ def starting_at_first_sample(terms):
 
 
 _RESIDUAL_SCALE_FIELDS = ("ENERGY_MAX", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS")
+_RESIDUAL_SCALE_INDEX = tuple(L.SUM[k] for k in _RESIDUAL_SCALE_FIELDS)
+_RESIDUAL_MAX = L.SUM["RESIDUAL_MAX"]
+
+
+def _lift_energy(alpha):
+    # 1 - cos(alpha): the energy over g R0 that lifts a rigid point mass to the vertical
+    return float(1.0 - np.cos(alpha))
+
+
+# a Python float's (a structure's slenderness), kept: np.cos of a scalar costs a microsecond
+_lift_energy_of_float = functools.lru_cache(maxsize=1024)(_lift_energy)
 
 
 def energy_residual(summaries, alpha=None):
@@ -211,19 +228,29 @@ def energy_residual(summaries, alpha=None):
     not rock, else a scalar or one value per row.
     """
     S = L.SUM
-    values = [abs(float(summaries[S[k]])) for k in _RESIDUAL_SCALE_FIELDS] if np.ndim(summaries) == 1 else None
-    if values is not None and np.ndim(alpha) == 0 and math.isfinite(sum(values)):
-        # one run (simulate()): the same operations on plain floats, without array overhead
-        scale = max(values)
-        if alpha is not None:
-            scale = max(scale, float(1.0 - np.cos(alpha)))
-        return np.array([float(summaries[S["RESIDUAL_MAX"]]) / scale if scale > 0 else 0.0])
+    if np.ndim(summaries) == 1 and np.ndim(alpha) == 0:
+        one = run_energy_residual(np.asarray(summaries).tolist(), alpha)
+        if one is not None:
+            return np.array([one])
     s = np.atleast_2d(summaries)
     scale = np.max(np.abs(s[:, [S[k] for k in _RESIDUAL_SCALE_FIELDS]]), axis=1)
     if alpha is not None:
         scale = np.maximum(scale, 1.0 - np.cos(alpha))
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(scale > 0, s[:, S["RESIDUAL_MAX"]] / scale, 0.0)
+
+
+def run_energy_residual(summary, alpha=None):
+    """:func:`energy_residual` of one run on plain floats (what ``simulate()`` needs, without
+    array overhead): ``summary`` a sequence of the SUM.n floats, ``alpha`` [rad] a float or
+    None; None when a scale is not finite (then :func:`energy_residual` decides) [-]."""
+    values = [abs(summary[k]) for k in _RESIDUAL_SCALE_INDEX]
+    if not math.isfinite(sum(values)):
+        return None
+    scale = max(values)
+    if alpha is not None:
+        scale = max(scale, _lift_energy_of_float(alpha) if type(alpha) is float else _lift_energy(alpha))
+    return summary[_RESIDUAL_MAX] / scale if scale > 0 else 0.0
 
 
 @functools.cache
@@ -281,19 +308,47 @@ _PARAMETER_RULES = {
 
 
 def _check_parameters(names, values, what):
-    values = np.asarray(values, dtype=float)
+    """ValueError unless every row of ``values`` (n, k), parameters ``names``, is finite and
+    within the rules of its names."""
     rows = values.tolist() if len(values) == 1 else None  # one case: plain floats are faster
-    if not (all(math.isfinite(v) for v in rows[0]) if rows else np.all(np.isfinite(values))):
+    if rows:
+        row = rows[0]
+        if not all(map(math.isfinite, row)):
+            raise ValueError(f"{what}: every parameter must be a finite number")
+        for name, value in zip(names, row):
+            rule = _PARAMETER_RULES.get(name)
+            if rule is not None and not rule[0](value):
+                raise ValueError(f"{what}: {rule[1]}, got {float(value)!r}")
+        return
+    if not np.all(np.isfinite(values)):
         raise ValueError(f"{what}: every parameter must be a finite number")
     for j, name in enumerate(names):
         rule = _PARAMETER_RULES.get(name)
         if rule is None:
             continue
-        column = rows[0][j] if rows else values[:, j]
-        ok = rule[0](column)
-        if not (ok if rows else np.all(ok)):
-            bad = column if rows else values[~ok, j][0]
-            raise ValueError(f"{what}: {rule[1]}, got {float(bad)!r}")
+        ok = rule[0](values[:, j])
+        if not np.all(ok):
+            raise ValueError(f"{what}: {rule[1]}, got {float(values[~ok, j][0])!r}")
+
+
+def _pulse_extent(kind, params):
+    """(end in tau, longest step [-]) of n pulses of one kind, params (n, k) checked by
+    _check_parameters; ValueError for a pulse that starts before t = 0."""
+    support = pulse_support(kind, params)
+    # a pulse the run would cut (round-off of a start at 0 aside) is refused, not cut
+    if np.any(support[:, 0] < -1e-9 * np.maximum(1.0, np.abs(support[:, 1]))):
+        raise ValueError(
+            f"pulse {kind!r} starts before t = 0 (at tau = {support[:, 0].min():.6g}); start it at or after 0"
+        )
+    return support[:, 1], pulse_h_max(kind, params)
+
+
+@functools.lru_cache(maxsize=4096)
+def _one_pulse_extent(kind, params):
+    # one pulse (a tuple of floats): a pure function of its arguments, so a repeated excitation
+    # is not evaluated again (an error is not cached: it is raised again)
+    end, h_max = _pulse_extent(kind, np.array([params]))
+    return float(end[0]), float(h_max[0])
 
 
 # --- The engine's arrays -------------------------------------------------------------
@@ -309,6 +364,28 @@ class Encoded:
     exc: np.ndarray
     table: np.ndarray
     excitation_end: np.ndarray  # where the ground comes to rest, in tau, per case
+
+
+#: The columns of cfg and icfg that every case of an encode() call shares, in the order encode()
+#: writes them.
+_SHARED_CFG = [
+    L.CFG[name]
+    for name in (
+        "RESTITUTION",
+        "OVERTURN_ANGLE",
+        "RETURN_RATIO",
+        "CLEARANCE_RATIO",
+        "RTOL",
+        "ATOL",
+        "H_MAX_FREE",
+        "TABLE_TAU0",
+        "TABLE_DTAU",
+        "ZENO_DTAU",
+        "SETTLE_MARGIN",
+        "SETTLE_RESIDUAL",
+    )
+]
+_SHARED_ICFG = [L.ICFG[name] for name in ("MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED")]
 
 
 def _rows(array, n):
@@ -355,7 +432,8 @@ def encode(
     exc_params = np.atleast_2d(
         np.asarray(exc_params if exc_params is not None and len(exc_params) else [0.0], dtype=float)
     )
-    n = max(len(params), len(exc_params), np.size(tau_end) if tau_end is not None else 1)
+    tau_end = None if tau_end is None else np.asarray(tau_end, dtype=float)
+    n = max(len(params), len(exc_params), 1 if tau_end is None else tau_end.size)
     params = _rows(params, n)
     exc_params = _rows(exc_params, n)
     _check_parameters(spec["params"] if model_table is None else (), params, f"model {model!r}")
@@ -365,82 +443,74 @@ def encode(
         if exc_params.shape[1] != len(names):
             raise ValueError(f"pulse {excitation!r} takes parameters {names}, got {exc_params.shape[1]}")
         _check_parameters(names, exc_params, f"pulse {excitation!r}")
-        support = pulse_support(excitation, exc_params)
-        excitation_end, h_max = support[:, 1], pulse_h_max(excitation, exc_params)
-        # a pulse the run would cut (round-off of a start at 0 aside) is refused, not cut
-        if np.any(support[:, 0] < -1e-9 * np.maximum(1.0, np.abs(support[:, 1]))):
-            raise ValueError(
-                f"pulse {excitation!r} starts before t = 0 (at tau = {support[:, 0].min():.6g}); start it at or after 0"
-            )
+        if n == 1:
+            excitation_end, h_max = _one_pulse_extent(excitation, tuple(exc_params[0].tolist()))
+        else:
+            excitation_end, h_max = _pulse_extent(excitation, exc_params)
     elif excitation == "table":
         if table is None or len(table) < 2 or not np.all(np.isfinite(table)):
             raise ValueError("a record table needs at least two finite samples")
         if not (_real(table_tau0) and _real(table_dtau) and table_dtau > 0):
             raise ValueError("a record needs a finite start and a sampling interval > 0")
-        excitation_end = np.full(n, table_tau0 + table_dtau * (len(table) - 1))
-        h_max = np.full(n, math.inf)
+        excitation_end, h_max = table_tau0 + table_dtau * (len(table) - 1), math.inf
     elif excitation == "none":
-        excitation_end, h_max = np.zeros(n), np.full(n, math.inf)
+        excitation_end, h_max = 0.0, math.inf
     else:
         raise ValueError(f"unknown excitation {excitation!r}")
+    # one value for every case (a float) or one per case
+    excitation_end = np.broadcast_to(np.asarray(excitation_end, dtype=float), (n,))
     if tau_end is None:
         tau_end = excitation_end + (DEFAULT_FREE_TAU if free_tau is None else free_tau)
-    tau_end = np.broadcast_to(np.asarray(tau_end, dtype=float), (n,))
-    if not np.all(np.isfinite(tau_end) & (tau_end > 0)):
+    ends = tau_end.ravel().tolist() if tau_end.size == 1 else None  # one case: plain floats
+    if not (math.isfinite(ends[0]) and ends[0] > 0 if ends else np.all(np.isfinite(tau_end) & (tau_end > 0))):
         raise ValueError("the end time must be finite and > 0")
-    if np.any(tau_end > MAX_TAU_END):
+    if ends[0] > MAX_TAU_END if ends else np.any(tau_end > MAX_TAU_END):
         raise ValueError(
-            f"the run is too long: p t_end = {tau_end.max():.3g} > {MAX_TAU_END:.0e}; shorten t_end (or the excitation)"
+            f"the run is too long: p t_end = {np.max(tau_end):.3g} > {MAX_TAU_END:.0e}; shorten t_end (or the excitation)"
         )
 
     nx = len(spec["state"])
-    if x0 is None:
-        x0 = np.zeros(nx)
-    x0 = _rows(np.atleast_2d(np.asarray(x0, dtype=float)), n)
     if phase0 not in (0, 1, -1) or (phase0 and spec["theta_index"] is None):
         raise ValueError(f"model {model!r} cannot start in phase {phase0!r}")
 
     C, I = L.CFG, L.ICFG
-    # what every case shares, written once as a row and copied to all (cheap for one case)
-    shared = np.zeros(C.n)
-    for name, value in (
-        ("RESTITUTION", impact.coefficient),
-        ("OVERTURN_ANGLE", options.overturn_angle),
-        ("RETURN_RATIO", options.return_ratio),
-        ("CLEARANCE_RATIO", options.clearance_ratio),
-        ("RTOL", options.rtol),
-        ("ATOL", options.atol),
-        ("H_MAX_FREE", H_MAX_CAP),
-        ("TABLE_TAU0", table_tau0),
-        ("TABLE_DTAU", table_dtau),
-        ("ZENO_DTAU", ZENO_DTAU),
-        ("SETTLE_MARGIN", SETTLE_MARGIN),
-        ("SETTLE_RESIDUAL", SETTLE_RESIDUAL),
-    ):
-        shared[C[name]] = value
-    cfg = np.tile(shared, (n, 1))
+    cfg = np.zeros((n, C.n))
+    # what every case shares, in one assignment
+    cfg[:, _SHARED_CFG] = (
+        impact.coefficient,
+        options.overturn_angle,
+        options.return_ratio,
+        options.clearance_ratio,
+        options.rtol,
+        options.atol,
+        H_MAX_CAP,
+        table_tau0,
+        table_dtau,
+        ZENO_DTAU,
+        SETTLE_MARGIN,
+        SETTLE_RESIDUAL,
+    )
     cfg[:, C["H_MAX"]] = np.minimum(h_max, H_MAX_CAP)
     cfg[:, C["TAU_END"]] = tau_end
     cfg[:, C["PARAMS"] : C["PARAMS"] + params.shape[1]] = params
-    cfg[:, C["X0"] : C["X0"] + nx] = x0
-    icfg_row = np.zeros(I.n, dtype=np.int64)
-    for name, value in (
-        ("MODEL", L.MODELS[model] if model_table is None else 0),
-        ("LAW", L.LAWS[impact.name]),
-        ("EXCITATION", L.EXCITATIONS[excitation]),
-        ("PHASE0", phase0),
-        ("MAX_STEPS", options.max_steps),
+    if x0 is not None:  # None: at rest (the zeros already there)
+        cfg[:, C["X0"] : C["X0"] + nx] = _rows(np.atleast_2d(np.asarray(x0, dtype=float)), n)
+    icfg = np.zeros((n, I.n), dtype=np.int64)
+    icfg[:, _SHARED_ICFG] = (
+        L.MODELS[model] if model_table is None else 0,
+        L.LAWS[impact.name],
+        L.EXCITATIONS[excitation],
+        phase0,
+        options.max_steps,
         # the engine also requires no output grid, and a model and law that allow the certificate
-        ("STOP_WHEN_SETTLED", int(bool(options.stop_when_settled))),
-    ):
-        icfg_row[I[name]] = value
-    icfg = np.tile(icfg_row, (n, 1))
+        int(bool(options.stop_when_settled)),
+    )
     return Encoded(
         cfg,
         icfg,
         np.ascontiguousarray(exc_params),
         np.asarray(table if table is not None else np.zeros(0), dtype=float),
-        np.asarray(excitation_end, dtype=float),
+        np.array(excitation_end),
     )
 
 
