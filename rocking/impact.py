@@ -56,7 +56,10 @@ class ImpactLaw:
         if isinstance(law, ImpactLaw):
             return law
         if isinstance(law, str):
-            return cls(law)
+            named = _NAMED.get(law)
+            if named is None:  # made (and checked) once per name: a law is an immutable value
+                named = _NAMED[law] = cls(law)
+            return named
         raise ValueError(f"impact must be an ImpactLaw or one of {IMPACT_LAWS}, got {law!r}")
 
     @property
@@ -71,6 +74,10 @@ class ImpactLaw:
 
     def __str__(self) -> str:
         return self.name if self.restitution is None else f"{self.name} (r = {self.restitution:g})"
+
+
+#: The laws made by name through :meth:`ImpactLaw.of` (at most one per name in IMPACT_LAWS).
+_NAMED: dict[str, ImpactLaw] = {}
 
 
 def _is_real(value: object) -> bool:

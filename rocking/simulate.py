@@ -152,9 +152,9 @@ class Response:
     t: np.ndarray
     u: np.ndarray
     theta: np.ndarray
-    u_dot: np.ndarray
-    theta_dot: np.ndarray
     # the rarely read columns are built when first read (required fields: see events)
+    u_dot: np.ndarray = _DeferredField()  # type: ignore[assignment]
+    theta_dot: np.ndarray = _DeferredField()  # type: ignore[assignment]
     phase: np.ndarray = _DeferredField()  # type: ignore[assignment]
     ground_acceleration: np.ndarray = _DeferredField()  # type: ignore[assignment]
     energy: np.ndarray = _DeferredField()  # type: ignore[assignment]
@@ -509,7 +509,7 @@ class _Plan:
     theta_index: int | None  # theta and its rate in the state (None: the model does not rock)
     rate_index: int | None
     uh_index: int | None  # the elastic translation in the state (single-mass models)
-    column_indices: tuple  # see _column_indices
+    columns: _StateColumns  # the state's columns in the Response's units
     name: str  # the model's name (Response.model)
 
     @classmethod
@@ -526,7 +526,7 @@ class _Plan:
             theta_index=names.index("theta") if rocks else None,
             rate_index=names.index("th_d") if rocks else None,
             uh_index=names.index("uh") if "uh" in names else None,
-            column_indices=_column_indices(names),
+            columns=_StateColumns.of(terms, names),
             name=terms.name,
         )
 
@@ -562,35 +562,69 @@ def _falling_at_end(summary, plan, ground_end):
     return bool(s_theta > alpha and (s_rate >= 0 or s_rate**2 / 2 + math.cos(s_theta - alpha) < 1))
 
 
-def _columns(model, values, terms, plan=None):
+def _columns(model, values, terms):
     """(u [m], theta [rad], u' [m/s], theta' [rad/s]) from rows of a model's dimensionless
     state; entries the model does not have are 0. For a multi-mass model u and u' hold one
-    row per mass. ``plan``: the structure's :class:`_Plan`, if at hand (it knows the names)."""
-    names = terms.spec["state"] if plan is None else plan.names
-    values = np.atleast_2d(values)[:, : len(names)]
-    scale, p = terms.length_scale, terms.p
-    n_masses = _multi_mass_count(names) if plan is None else plan.n_masses
-    if terms.coordinate_scales is not None:  # a user model: (q, theta, q', theta'), q one row each
-        c = np.array(terms.coordinate_scales)[:, None]
-        n = len(c)
-        return [values[:, :n].T * c, values[:, n], values[:, n + 1 : -1].T * c * p, values[:, -1] * p]
-    if n_masses:
-        return [
-            values[:, :n_masses].T * scale,
-            values[:, n_masses],
-            values[:, n_masses + 1 : -1].T * scale * p,
-            values[:, -1] * p,
-        ]
-    factors = (scale, 1.0, scale * p, p)
-    indices = _column_indices(names) if plan is None else plan.column_indices
-    return [
-        np.zeros(len(values)) if index is None else values[:, index] * factor for index, factor in zip(indices, factors)
-    ]
+    row per mass."""
+    return _StateColumns.of(terms).all(values)
 
 
-def _column_indices(names):
-    """Where (uh, theta, uh_d, th_d) are in a single-mass model's state (None: not there)."""
-    return tuple(names.index(name) if name in names else None for name in ("uh", "theta", "uh_d", "th_d"))
+@dataclass(frozen=True)
+class _StateColumns:
+    """How (u, theta, u', theta') come from rows of a model's dimensionless state (plain values,
+    so that a deferred column of a Response pickles)."""
+
+    width: int  # the state's size
+    n_masses: int  # masses of a multi-mass model (0 for every other)
+    coordinate_scales: tuple | None  # a user model's scale of each coordinate [m or 1]
+    indices: tuple  # where (uh, theta, uh_d, th_d) are in a single-mass model's state (None: not there)
+    scale: float  # the length scale [m]
+    p: float  # the frequency parameter [rad/s]
+
+    @classmethod
+    def of(cls, terms, names=None):
+        names = terms.spec["state"] if names is None else names
+        return cls(
+            width=len(names),
+            n_masses=_multi_mass_count(names),
+            coordinate_scales=None if terms.coordinate_scales is None else tuple(terms.coordinate_scales),
+            indices=tuple(names.index(name) if name in names else None for name in ("uh", "theta", "uh_d", "th_d")),
+            scale=terms.length_scale,
+            p=terms.p,
+        )
+
+    def all(self, values):
+        """The four columns (u, theta, u', theta')."""
+        return [self.column(values, k) for k in range(4)]
+
+    def column(self, values, k):
+        """Column k of (u [m], theta [rad], u' [m/s], theta' [rad/s]); u and u' one row per
+        mass (per coordinate) for a multi-mass (a user) model."""
+        values = np.atleast_2d(values)[:, : self.width]
+        scale, p = self.scale, self.p
+        if self.coordinate_scales is not None:  # a user model: (q, theta, q', theta'), q one row each
+            c = np.array(self.coordinate_scales)[:, None]
+            n = len(c)
+            if k == 0:
+                return values[:, :n].T * c
+            if k == 1:
+                return values[:, n]
+            if k == 2:
+                return values[:, n + 1 : -1].T * c * p
+            return values[:, -1] * p
+        n_masses = self.n_masses
+        if n_masses:
+            if k == 0:
+                return values[:, :n_masses].T * scale
+            if k == 1:
+                return values[:, n_masses]
+            if k == 2:
+                return values[:, n_masses + 1 : -1].T * scale * p
+            return values[:, -1] * p
+        index = self.indices[k]
+        if index is None:
+            return np.zeros(len(values))
+        return values[:, index] * (scale, 1.0, scale * p, p)[k]
 
 
 def _event_states(model, values, terms):
@@ -666,8 +700,9 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
     s = raw.summary.tolist()  # plain floats: cheaper to read one by one than the array
     p, scale = terms.p, terms.length_scale
     energy_scale = g * scale if terms.energy_scale is None else terms.energy_scale
-    n = len(raw.y)
-    t = tau_out[:n] / p
+    # tau_out is this call's own array (the grid or the clipped t_eval): t is computed in place
+    t = tau_out[: len(raw.y)]
+    t /= p
     t += t_origin
     # the Event objects are built when Response.events is first read
     events = _Deferred(_events, raw.events, terms, raw.summary[S["ENERGY_REST"]], energy_scale, t_origin)
@@ -691,7 +726,7 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
         )
     for message in messages:
         warnings.warn(f"{_describe(structure, excitation, law)}: {message}", RuntimeWarning, stacklevel=3)
-    u, theta, u_dot, theta_dot = _columns(terms.model, raw.y, terms, plan)
+    columns, y = plan.columns, raw.y
     n_masses = plan.n_masses
     if terms.coordinate_scales is not None:  # one maximum of |q_i| per coordinate [m or rad]
         u_max = raw.summary[S["COORD_ABS_MAX"] : S["COORD_ABS_MAX"] + len(terms.coordinate_scales)] * np.array(
@@ -707,10 +742,10 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
         excitation=excitation,
         impact_law=law,
         t=t,
-        u=u,
-        theta=theta,
-        u_dot=u_dot,
-        theta_dot=theta_dot,
+        u=columns.column(y, 0),
+        theta=columns.column(y, 1),
+        u_dot=_Deferred(columns.column, y, 2),
+        theta_dot=_Deferred(columns.column, y, 3),
         phase=_Deferred(_phase_column, aux, A["PHASE"]),
         ground_acceleration=_Deferred(_aux_column, aux, A["GROUND_ACC"], g),
         energy=_Deferred(_aux_column, aux, A["ENERGY"], energy_scale),

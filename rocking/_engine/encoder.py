@@ -310,15 +310,8 @@ _PARAMETER_RULES = {
 def _check_parameters(names, values, what):
     """ValueError unless every row of ``values`` (n, k), parameters ``names``, is finite and
     within the rules of its names."""
-    rows = values.tolist() if len(values) == 1 else None  # one case: plain floats are faster
-    if rows:
-        row = rows[0]
-        if not all(map(math.isfinite, row)):
-            raise ValueError(f"{what}: every parameter must be a finite number")
-        for name, value in zip(names, row):
-            rule = _PARAMETER_RULES.get(name)
-            if rule is not None and not rule[0](value):
-                raise ValueError(f"{what}: {rule[1]}, got {float(value)!r}")
+    if len(values) == 1:  # one case: plain floats are faster
+        _check_row(tuple(names), tuple(values[0].tolist()), what)
         return
     if not np.all(np.isfinite(values)):
         raise ValueError(f"{what}: every parameter must be a finite number")
@@ -329,6 +322,19 @@ def _check_parameters(names, values, what):
         ok = rule[0](values[:, j])
         if not np.all(ok):
             raise ValueError(f"{what}: {rule[1]}, got {float(values[~ok, j][0])!r}")
+
+
+@functools.lru_cache(maxsize=4096)
+def _check_row(names, row, what):
+    # _check_parameters of one case, on plain floats; kept, as a pure function of its
+    # arguments (a rule gives the same verdict for 0.0 and -0.0, the only equal floats that
+    # differ; an error is not cached: it is raised again)
+    if not all(map(math.isfinite, row)):
+        raise ValueError(f"{what}: every parameter must be a finite number")
+    for name, value in zip(names, row):
+        rule = _PARAMETER_RULES.get(name)
+        if rule is not None and not rule[0](value):
+            raise ValueError(f"{what}: {rule[1]}, got {float(value)!r}")
 
 
 def _pulse_extent(kind, params):
@@ -457,8 +463,8 @@ def encode(
         excitation_end, h_max = 0.0, math.inf
     else:
         raise ValueError(f"unknown excitation {excitation!r}")
-    # one value for every case (a float) or one per case
-    excitation_end = np.broadcast_to(np.asarray(excitation_end, dtype=float), (n,))
+    if not isinstance(excitation_end, np.ndarray):  # one value for every case
+        excitation_end = np.full(n, excitation_end, dtype=float)
     if tau_end is None:
         tau_end = excitation_end + (DEFAULT_FREE_TAU if free_tau is None else free_tau)
     ends = tau_end.ravel().tolist() if tau_end.size == 1 else None  # one case: plain floats
@@ -510,7 +516,7 @@ def encode(
         icfg,
         np.ascontiguousarray(exc_params),
         np.asarray(table if table is not None else np.zeros(0), dtype=float),
-        np.array(excitation_end),
+        excitation_end,
     )
 
 
