@@ -600,7 +600,7 @@ class _StateColumns:
     def column(self, values, k):
         """Column k of (u [m], theta [rad], u' [m/s], theta' [rad/s]); u and u' one row per
         mass (per coordinate) for a multi-mass (a user) model."""
-        values = np.atleast_2d(values)[:, : self.width]
+        values = (values if values.ndim == 2 else np.atleast_2d(values))[:, : self.width]
         scale, p = self.scale, self.p
         if self.coordinate_scales is not None:  # a user model: (q, theta, q', theta'), q one row each
             c = np.array(self.coordinate_scales)[:, None]

@@ -338,15 +338,15 @@ def _check_row(names, row, what):
 
 
 def _pulse_extent(kind, params):
-    """(end in tau, longest step [-]) of n pulses of one kind, params (n, k) checked by
-    _check_parameters; ValueError for a pulse that starts before t = 0."""
+    """(end in tau, longest step [-], at most H_MAX_CAP) of n pulses of one kind, params (n, k)
+    checked by _check_parameters; ValueError for a pulse that starts before t = 0."""
     support = pulse_support(kind, params)
     # a pulse the run would cut (round-off of a start at 0 aside) is refused, not cut
     if np.any(support[:, 0] < -1e-9 * np.maximum(1.0, np.abs(support[:, 1]))):
         raise ValueError(
             f"pulse {kind!r} starts before t = 0 (at tau = {support[:, 0].min():.6g}); start it at or after 0"
         )
-    return support[:, 1], pulse_h_max(kind, params)
+    return support[:, 1], np.minimum(pulse_h_max(kind, params), H_MAX_CAP)
 
 
 @functools.lru_cache(maxsize=4096)
@@ -394,6 +394,12 @@ _SHARED_CFG = [
 _SHARED_ICFG = [L.ICFG[name] for name in ("MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED")]
 
 
+def _as_rows(values):
+    """``values`` (k,) or (n, k) as a 2-D float array: np.atleast_2d(np.asarray(values, float))."""
+    array = np.asarray(values, dtype=float)
+    return array[None] if array.ndim == 1 else np.atleast_2d(array)
+
+
 def _rows(array, n):
     """A 2-D array with n rows: itself if it has them, else broadcast (one row for every case)."""
     return array if array.shape[0] == n else np.broadcast_to(array, (n, array.shape[1]))
@@ -432,12 +438,10 @@ def encode(
     spec = tables.MODELS[model] if model_table is None else model_table
     impact = ImpactLaw.of(impact)
     options = IntegratorOptions.of(options)
-    params = np.atleast_2d(np.asarray(params, dtype=float))
+    params = _as_rows(params)
     if params.shape[1] != len(spec["params"]):
         raise ValueError(f"model {model!r} takes parameters {spec['params']}, got {params.shape[1]}")
-    exc_params = np.atleast_2d(
-        np.asarray(exc_params if exc_params is not None and len(exc_params) else [0.0], dtype=float)
-    )
+    exc_params = _as_rows(exc_params if exc_params is not None and len(exc_params) else (0.0,))
     tau_end = None if tau_end is None else np.asarray(tau_end, dtype=float)
     n = max(len(params), len(exc_params), 1 if tau_end is None else tau_end.size)
     params = _rows(params, n)
@@ -458,9 +462,9 @@ def encode(
             raise ValueError("a record table needs at least two finite samples")
         if not (_real(table_tau0) and _real(table_dtau) and table_dtau > 0):
             raise ValueError("a record needs a finite start and a sampling interval > 0")
-        excitation_end, h_max = table_tau0 + table_dtau * (len(table) - 1), math.inf
+        excitation_end, h_max = table_tau0 + table_dtau * (len(table) - 1), H_MAX_CAP
     elif excitation == "none":
-        excitation_end, h_max = 0.0, math.inf
+        excitation_end, h_max = 0.0, H_MAX_CAP
     else:
         raise ValueError(f"unknown excitation {excitation!r}")
     if not isinstance(excitation_end, np.ndarray):  # one value for every case
@@ -496,11 +500,11 @@ def encode(
         SETTLE_MARGIN,
         SETTLE_RESIDUAL,
     )
-    cfg[:, C["H_MAX"]] = np.minimum(h_max, H_MAX_CAP)
+    cfg[:, C["H_MAX"]] = h_max
     cfg[:, C["TAU_END"]] = tau_end
     cfg[:, C["PARAMS"] : C["PARAMS"] + params.shape[1]] = params
     if x0 is not None:  # None: at rest (the zeros already there)
-        cfg[:, C["X0"] : C["X0"] + nx] = _rows(np.atleast_2d(np.asarray(x0, dtype=float)), n)
+        cfg[:, C["X0"] : C["X0"] + nx] = _rows(_as_rows(x0), n)
     icfg = np.zeros((n, I.n), dtype=np.int64)
     icfg[:, _SHARED_ICFG] = (
         L.MODELS[model] if model_table is None else 0,
