@@ -394,6 +394,11 @@ _SHARED_CFG = [
 _SHARED_ICFG = [L.ICFG[name] for name in ("MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED")]
 
 
+#: The record table of cases without a record (read-only: shared by every Encoded).
+_NO_TABLE = np.zeros(0)
+_NO_TABLE.flags.writeable = False
+
+
 def _as_rows(values):
     """``values`` (k,) or (n, k) as a 2-D float array: np.atleast_2d(np.asarray(values, float))."""
     array = np.asarray(values, dtype=float)
@@ -519,7 +524,7 @@ def encode(
         cfg,
         icfg,
         np.ascontiguousarray(exc_params),
-        np.asarray(table if table is not None else np.zeros(0), dtype=float),
+        _NO_TABLE if table is None else np.asarray(table, dtype=float),
         excitation_end,
     )
 
