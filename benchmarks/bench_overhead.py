@@ -38,15 +38,16 @@ T_END = 40.0  # [s], with p = 1 rad/s: tau_end = 40 as in bench_simulate.py
 DTAU = 0.02  # the default output interval in tau [-]
 
 
-def median_us(fn, repeats):
-    """Median wall time of fn() over ``repeats`` calls, after one warm-up call [us]."""
+def times_us(fn, repeats):
+    """(median, least) wall time of fn() over ``repeats`` calls, after one warm-up call [us]; the
+    least is the figure least disturbed by other work on a shared machine."""
     fn()
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
         fn()
         times.append(time.perf_counter() - start)
-    return statistics.median(times) * 1e6
+    return statistics.median(times) * 1e6, min(times) * 1e6
 
 
 def engine_inputs(structure, wavelet, options):
@@ -86,27 +87,28 @@ def main(argv=None):
         def call(structure=structure, wavelet=wavelet):
             return rocking.simulate(structure, wavelet, t_end=T_END, options=options)
 
-        t_sim = median_us(call, args.repeats)
-        t_eng = median_us(lambda inputs=inputs: real_run(*inputs), args.repeats)
+        t_sim = times_us(call, args.repeats)
+        t_eng = times_us(lambda inputs=inputs: real_run(*inputs), args.repeats)
         recorded = real_run(*inputs)
         engine.run = lambda *a, recorded=recorded, **k: recorded
         try:
-            t_stub = median_us(call, args.repeats)
+            t_stub = times_us(call, args.repeats)
         finally:
             engine.run = real_run
-        rows.append((t_sim, t_eng, t_sim - t_eng, t_stub))
+        # (median, least) of each, then the share from either
+        rows.append([*t_sim, *t_eng, t_sim[0] - t_eng[0], t_sim[1] - t_eng[1], *t_stub])
         print(
-            f"{label}: simulate {t_sim:7.1f} us, engine.run {t_eng:7.1f} us, "
-            f"share {t_sim - t_eng:6.1f} us, stubbed {t_stub:6.1f} us"
+            f"{label}: simulate {t_sim[0]:7.1f} us, engine.run {t_eng[0]:7.1f} us, "
+            f"share {t_sim[0] - t_eng[0]:6.1f} us, stubbed {t_stub[0]:6.1f} us (medians)"
         )
     columns = np.array(rows)
     print(f"machine: {bench_simulate.cpu_model()}, Python {platform.python_version()}, numpy {np.__version__}")
     print(f"load average: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    for name, fn in (("median", np.median), ("mean", np.mean)):
-        sim, eng, share, stub = fn(columns, axis=0)
+    for statistic, take in (("medians", 0), ("least times", 1)):
+        sim, eng, share, stub = (np.median(columns[:, 2 * k + take]) for k in range(4))
         print(
-            f"{name} over the {len(rows)} cases: simulate {sim:.1f} us | engine.run {eng:.1f} us | "
-            f"Python share (simulate - engine.run) {share:.1f} us | Python alone (engine stubbed) {stub:.1f} us"
+            f"median over the {len(rows)} cases of the {statistic}: simulate {sim:.1f} us | engine.run {eng:.1f} us"
+            f" | Python share (simulate - engine.run) {share:.1f} us | Python alone (engine stubbed) {stub:.1f} us"
         )
 
 

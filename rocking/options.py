@@ -8,6 +8,7 @@ sweeps takes ``execution=Execution(...)`` (None: the defaults).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -108,12 +109,18 @@ class IntegratorOptions:
     def of(cls, options: IntegratorOptions | None) -> IntegratorOptions:
         """``options``, or the defaults for None."""
         if options is None:
-            return cls()
+            return _default_options() if cls is IntegratorOptions else cls()
         if not isinstance(options, cls):
             raise ValueError(
                 f"options must be an IntegratorOptions (e.g. IntegratorOptions(rtol=1e-8)), got {options!r}"
             )
         return options
+
+
+@functools.cache
+def _default_options() -> IntegratorOptions:
+    # made and checked once: the options are an immutable value
+    return IntegratorOptions()
 
 
 @dataclass(frozen=True)

@@ -681,7 +681,13 @@ def _events(raw_events, terms, energy_rest, energy_scale, t_origin):
     return events
 
 
+# the summary's and aux rows' fields read per run, looked up once (hot: every simulate() call)
 _S_PHASE_FINAL, _S_TAU_FINAL, _S_X_FINAL = L.SUM["PHASE_FINAL"], L.SUM["TAU_FINAL"], L.SUM["X_FINAL"]
+_S_ENERGY_REST, _S_OVERTURNED, _S_COORD_ABS_MAX = L.SUM["ENERGY_REST"], L.SUM["OVERTURNED"], L.SUM["COORD_ABS_MAX"]
+_S_THETA_MAX, _S_TAU_THETA_MAX, _S_TAU_OVERTURN = L.SUM["THETA_MAX"], L.SUM["TAU_THETA_MAX"], L.SUM["TAU_OVERTURN"]
+_S_N_STEPS, _S_N_REJECTED = L.SUM["N_STEPS"], L.SUM["N_REJECTED"]
+_A_PHASE, _A_GROUND_ACC, _A_ENERGY = L.AUX["PHASE"], L.AUX["GROUND_ACC"], L.AUX["ENERGY"]
+_A_GROUND_WORK, _A_DAMPING_WORK, _A_IMPACT_LOSS = L.AUX["GROUND_WORK"], L.AUX["DAMPING_WORK"], L.AUX["IMPACT_LOSS"]
 
 
 def _aux_column(aux, index, factor):
@@ -695,7 +701,6 @@ def _phase_column(aux, index):
 
 
 def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, ground_end):
-    S, A = L.SUM, L.AUX
     terms = plan.terms
     s = raw.summary.tolist()  # plain floats: cheaper to read one by one than the array
     p, scale = terms.p, terms.length_scale
@@ -705,12 +710,12 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
     t /= p
     t += t_origin
     # the Event objects are built when Response.events is first read
-    events = _Deferred(_events, raw.events, terms, raw.summary[S["ENERGY_REST"]], energy_scale, t_origin)
+    events = _Deferred(_events, raw.events, terms, raw.summary[_S_ENERGY_REST], energy_scale, t_origin)
     alpha = plan.alpha
     residual = run_energy_residual(s, alpha)
     if residual is None:  # a scale that is not finite: the array form decides
         residual = float(energy_residual(raw.summary, alpha)[0])
-    overturned = bool(s[S["OVERTURNED"]])
+    overturned = bool(s[_S_OVERTURNED])
     falling = not overturned and _falling_at_end(s, plan, ground_end)
     messages = []
     if residual > ENERGY_RESIDUAL_WARNING:
@@ -720,7 +725,7 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
         )
     if falling:
         messages.append(
-            f"at t_end = {s[S['TAU_FINAL']] / p + t_origin:.6g} s the structure is past the "
+            f"at t_end = {s[_S_TAU_FINAL] / p + t_origin:.6g} s the structure is past the "
             "vertical through its pivot with the ground at rest: it is falling (it would "
             "overturn); extend t_end to see it"
         )
@@ -729,13 +734,13 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
     columns, y = plan.columns, raw.y
     n_masses = plan.n_masses
     if terms.coordinate_scales is not None:  # one maximum of |q_i| per coordinate [m or rad]
-        u_max = raw.summary[S["COORD_ABS_MAX"] : S["COORD_ABS_MAX"] + len(terms.coordinate_scales)] * np.array(
+        u_max = raw.summary[_S_COORD_ABS_MAX : _S_COORD_ABS_MAX + len(terms.coordinate_scales)] * np.array(
             terms.coordinate_scales
         )
     elif n_masses:  # one maximum of |u_i| per mass, located exactly by the engine
-        u_max = raw.summary[S["COORD_ABS_MAX"] : S["COORD_ABS_MAX"] + n_masses] * scale
+        u_max = raw.summary[_S_COORD_ABS_MAX : _S_COORD_ABS_MAX + n_masses] * scale
     else:
-        u_max = s[S["COORD_ABS_MAX"] + plan.uh_index] * scale if plan.uh_index is not None else 0.0
+        u_max = s[_S_COORD_ABS_MAX + plan.uh_index] * scale if plan.uh_index is not None else 0.0
     aux = raw.aux
     return Response(
         structure=structure,
@@ -746,21 +751,21 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
         theta=columns.column(y, 1),
         u_dot=_Deferred(columns.column, y, 2),
         theta_dot=_Deferred(columns.column, y, 3),
-        phase=_Deferred(_phase_column, aux, A["PHASE"]),
-        ground_acceleration=_Deferred(_aux_column, aux, A["GROUND_ACC"], g),
-        energy=_Deferred(_aux_column, aux, A["ENERGY"], energy_scale),
-        ground_work=_Deferred(_aux_column, aux, A["GROUND_WORK"], energy_scale),
-        damping_work=_Deferred(_aux_column, aux, A["DAMPING_WORK"], energy_scale),
-        impact_loss=_Deferred(_aux_column, aux, A["IMPACT_LOSS"], energy_scale),
-        theta_max=s[S["THETA_MAX"]],
-        t_theta_max=float(s[S["TAU_THETA_MAX"]] / p + t_origin),
+        phase=_Deferred(_phase_column, aux, _A_PHASE),
+        ground_acceleration=_Deferred(_aux_column, aux, _A_GROUND_ACC, g),
+        energy=_Deferred(_aux_column, aux, _A_ENERGY, energy_scale),
+        ground_work=_Deferred(_aux_column, aux, _A_GROUND_WORK, energy_scale),
+        damping_work=_Deferred(_aux_column, aux, _A_DAMPING_WORK, energy_scale),
+        impact_loss=_Deferred(_aux_column, aux, _A_IMPACT_LOSS, energy_scale),
+        theta_max=s[_S_THETA_MAX],
+        t_theta_max=float(s[_S_TAU_THETA_MAX] / p + t_origin),
         overturned=overturned,
-        t_overturn=float(s[S["TAU_OVERTURN"]] / p + t_origin) if overturned else math.nan,
+        t_overturn=float(s[_S_TAU_OVERTURN] / p + t_origin) if overturned else math.nan,
         events=events,
         energy_balance_residual=residual,
         u_max=u_max,
         model=plan.name,
         falling_at_end=falling,
         warnings=messages,
-        stats={"n_steps": int(s[S["N_STEPS"]]), "n_rejected_steps": int(s[S["N_REJECTED"]])},
+        stats={"n_steps": int(s[_S_N_STEPS]), "n_rejected_steps": int(s[_S_N_REJECTED])},
     )

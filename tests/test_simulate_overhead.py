@@ -101,6 +101,13 @@ def test_impact_laws_by_name_are_checked_values():
             ImpactLaw.of("elastic")
 
 
+def test_default_options_are_the_defaults():
+    assert IntegratorOptions.of(None) == IntegratorOptions()
+    assert IntegratorOptions.of(None) is IntegratorOptions.of(None)
+    custom = IntegratorOptions(rtol=1e-8)
+    assert IntegratorOptions.of(custom) is custom
+
+
 def test_cached_checks_raise_again():
     structure = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05)
     terms = model_terms(structure)

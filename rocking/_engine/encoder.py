@@ -392,6 +392,8 @@ _SHARED_CFG = [
     )
 ]
 _SHARED_ICFG = [L.ICFG[name] for name in ("MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED")]
+#: The columns encode() writes per case.
+_CFG_H_MAX, _CFG_TAU_END, _CFG_PARAMS, _CFG_X0 = (L.CFG[name] for name in ("H_MAX", "TAU_END", "PARAMS", "X0"))
 
 
 #: The record table of cases without a record (read-only: shared by every Encoded).
@@ -488,8 +490,7 @@ def encode(
     if phase0 not in (0, 1, -1) or (phase0 and spec["theta_index"] is None):
         raise ValueError(f"model {model!r} cannot start in phase {phase0!r}")
 
-    C, I = L.CFG, L.ICFG
-    cfg = np.zeros((n, C.n))
+    cfg = np.zeros((n, L.CFG.n))
     # what every case shares, in one assignment
     cfg[:, _SHARED_CFG] = (
         impact.coefficient,
@@ -505,12 +506,12 @@ def encode(
         SETTLE_MARGIN,
         SETTLE_RESIDUAL,
     )
-    cfg[:, C["H_MAX"]] = h_max
-    cfg[:, C["TAU_END"]] = tau_end
-    cfg[:, C["PARAMS"] : C["PARAMS"] + params.shape[1]] = params
+    cfg[:, _CFG_H_MAX] = h_max
+    cfg[:, _CFG_TAU_END] = tau_end
+    cfg[:, _CFG_PARAMS : _CFG_PARAMS + params.shape[1]] = params
     if x0 is not None:  # None: at rest (the zeros already there)
-        cfg[:, C["X0"] : C["X0"] + nx] = _rows(_as_rows(x0), n)
-    icfg = np.zeros((n, I.n), dtype=np.int64)
+        cfg[:, _CFG_X0 : _CFG_X0 + nx] = _rows(_as_rows(x0), n)
+    icfg = np.zeros((n, L.ICFG.n), dtype=np.int64)
     icfg[:, _SHARED_ICFG] = (
         L.MODELS[model] if model_table is None else 0,
         L.LAWS[impact.name],
