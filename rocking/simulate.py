@@ -115,8 +115,9 @@ class _Deferred:
 
 class _DeferredField:
     """A dataclass field whose value may be given as a :class:`_Deferred`: it is built when the
-    attribute is first read, then stored (``simulate()`` defers the Event objects, which most
-    callers never read, to that moment)."""
+    attribute is first read, then stored (``simulate()`` defers to that moment what most callers
+    never read: the Event objects, the rates and the phase, ground acceleration and energy
+    columns, each the same array an eager build gives)."""
 
     def __set_name__(self, owner, name):
         self.slot = "_deferred_" + name
@@ -508,7 +509,6 @@ class _Plan:
     overturn_limit: float  # the largest overturn_angle, pi/2 + alpha [rad]
     theta_index: int | None  # theta and its rate in the state (None: the model does not rock)
     rate_index: int | None
-    uh_index: int | None  # the elastic translation in the state (single-mass models)
     columns: _StateColumns  # the state's columns in the Response's units
     name: str  # the model's name (Response.model)
 
@@ -525,7 +525,6 @@ class _Plan:
             overturn_limit=math.pi / 2 + getattr(structure, "alpha", 0.0),
             theta_index=names.index("theta") if rocks else None,
             rate_index=names.index("th_d") if rocks else None,
-            uh_index=names.index("uh") if "uh" in names else None,
             columns=_StateColumns.of(terms, names),
             name=terms.name,
         )
@@ -740,7 +739,8 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
     elif n_masses:  # one maximum of |u_i| per mass, located exactly by the engine
         u_max = raw.summary[_S_COORD_ABS_MAX : _S_COORD_ABS_MAX + n_masses] * scale
     else:
-        u_max = s[_S_COORD_ABS_MAX + plan.uh_index] * scale if plan.uh_index is not None else 0.0
+        uh_index = columns.indices[0]  # the elastic translation's place in the state
+        u_max = s[_S_COORD_ABS_MAX + uh_index] * scale if uh_index is not None else 0.0
     aux = raw.aux
     return Response(
         structure=structure,
