@@ -71,7 +71,18 @@ def run(workload, passes, directory, settle=False):
         if match and ("engine.so" in match.group(3) or "libm.so" in match.group(3)):
             name = match.group(2) + (" (libm)" if "libm.so" in match.group(3) else "")
             functions[name] = functions.get(name, 0) + int(match.group(1).replace(",", ""))
+    # everything the compiled calls cost, inclusive: callgrind does not name the entry points'
+    # own code (it books it to an unnamed libffi address), so the list above misses it
+    inclusive = subprocess.run(
+        ["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(out)], capture_output=True, text=True
+    ).stdout
+    calls = re.search(r"^\s*([\d,]+) .*?:ffi_call \[", inclusive, flags=re.M)
+    functions[COMPILED] = int(calls.group(1).replace(",", "")) if calls else 0
     return total, functions
+
+
+#: the key of the compiled calls' inclusive cost in run()'s functions
+COMPILED = "(all compiled calls, inclusive)"
 
 
 def main(argv=None):
@@ -93,13 +104,18 @@ def main(argv=None):
         f"{args.workload}: {per_pass / 1e6:.1f} M instructions per pass (python {sys.version.split()[0]}, "
         f"cache {os.environ.get('ROCKING_CACHE', 'default')})"
     )
+    compiled = (f_four.pop(COMPILED) - f_one.pop(COMPILED)) / 3
+    print(f"  of which the compiled calls (inclusive): {compiled / 1e6:.1f} M ({100 * compiled / per_pass:.0f} %)")
     engine_total = 0.0
     rows = []
     for name in f_four:
         cost = (f_four[name] - f_one.get(name, 0)) / 3
         engine_total += cost
         rows.append((cost, name))
-    print(f"  of which the engine library and libm: {engine_total / 1e6:.1f} M ({100 * engine_total / per_pass:.0f} %)")
+    print(
+        f"  the named functions of the engine library and libm (self): {engine_total / 1e6:.1f} M; "
+        "the entry points' own code is the rest"
+    )
     for cost, name in sorted(rows, reverse=True)[: args.top]:
         print(f"  {cost / 1e6:9.2f} M  {name}")
     return 0

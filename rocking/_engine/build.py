@@ -420,14 +420,15 @@ def _open(directory, path):
             f"cannot load the compiled engine {path} ({exc}); remove it with "
             "`rocking cache clear --engine --yes` and run again"
         ) from None
-    dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
-    lp = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
+    # arrays go in as addresses (_address): the callers make them contiguous and of the C types
+    # (float64, int64) first; numpy's ndpointer checked that again at about 2 us an argument
+    vp, n = ctypes.c_void_p, ctypes.c_long
     lib.rk_simulate.restype = ctypes.c_int
-    lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, dp, dp, ctypes.c_long, dp]
+    lib.rk_simulate.argtypes = [vp, vp, vp, vp, n, vp, n, vp, vp, vp, n, vp]
     lib.rk_output_values.restype = ctypes.c_int
-    lib.rk_output_values.argtypes = [dp, lp, dp, dp, ctypes.c_long, ctypes.c_long, dp, dp, dp, dp, dp]
+    lib.rk_output_values.argtypes = [vp, vp, vp, vp, n, n, vp, vp, vp, vp, vp]
     lib.rk_simulate_batch.restype = ctypes.c_int
-    lib.rk_simulate_batch.argtypes = [ctypes.c_long, dp, lp, dp, ctypes.c_long, dp, ctypes.c_long, dp]
+    lib.rk_simulate_batch.argtypes = [n, vp, vp, vp, n, vp, n, vp]
     # the compiler that made this build (recorded, not run) is part of the code version
     compiler = _read_regular(directory / "compiler.txt", 4096)
     return lib, directory.name + "-" + hashlib.sha256(compiler).hexdigest()[:8]
@@ -514,6 +515,16 @@ def state_size(model):
 _STATE_SIZES = tuple(state_size(model) for model in L.MODELS)
 
 
+def _address(array):
+    """The address of a contiguous array's data, for the engine's entry points (the caller keeps
+    the array alive during the call). ctypes' view of a writable buffer is the cheap way
+    (0.4 us; ``array.ctypes.data`` takes 1 us); a read-only array takes the other."""
+    try:
+        return ctypes.addressof(ctypes.c_char.from_buffer(array))
+    except (TypeError, ValueError):  # read-only, or empty
+        return array.ctypes.data
+
+
 def _run_inputs(cfg, icfg, exc_params, table, caller):
     """One run's arrays as the engine's entry points take them, and the length of its record
     table (0 unless the excitation is a record)."""
@@ -543,7 +554,13 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None)
         ev = np.empty((event_capacity, L.EV.n))
         summary = np.empty(L.SUM.n)
         status = lib.rk_simulate(
-            cfg, icfg, exc_params, table, n_table, out_tau, n_out, out_y, out_aux, ev, event_capacity, summary
+            *map(_address, (cfg, icfg, exc_params, table)),
+            n_table,
+            _address(out_tau),
+            n_out,
+            *map(_address, (out_y, out_aux, ev)),
+            event_capacity,
+            _address(summary),
         )
         n_ev = int(summary[L.SUM["N_EVENTS"]])
         if n_ev <= event_capacity:
@@ -570,7 +587,10 @@ def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, libra
         raise ValueError(f"output_values: {n} times need {n} phases and an ({n}, {nx}) array of states")
     energy, ground_acceleration = np.empty(n), np.empty(n)
     status = lib.rk_output_values(
-        cfg, icfg, exc_params, table, n_table, n, out_tau, out_phase, out_x, energy, ground_acceleration
+        *map(_address, (cfg, icfg, exc_params, table)),
+        n_table,
+        n,
+        *map(_address, (out_tau, out_phase, out_x, energy, ground_acceleration)),
     )
     if status != L.STATUS_CODES["OK"]:
         raise ValueError(f"output_values: the engine refused the run's arrays ({L.STATUS.get(status, status)})")
@@ -597,5 +617,7 @@ def run_batch(cfgs, icfgs, exc_params, table=(), library=None):
     if not (cfgs.shape == (n, L.CFG.n) and icfgs.shape == (n, L.ICFG.n) and len(exc_params) == n):
         raise ValueError("run_batch: cfgs, icfgs and exc_params must have one row per case")
     sums = np.zeros((n, L.SUM.n))
-    lib.rk_simulate_batch(n, cfgs, icfgs, exc_params, exc_params.shape[1], table, n_table, sums)
+    lib.rk_simulate_batch(
+        n, *map(_address, (cfgs, icfgs, exc_params)), exc_params.shape[1], _address(table), n_table, _address(sums)
+    )
     return sums
