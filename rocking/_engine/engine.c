@@ -70,8 +70,10 @@ static double accel(ctx_t *c, double tau) {
 static int rocking(int phase) { return phase != 0; }
 
 static void rhs(ctx_t *c, int phase, double tau, const double *y, double *dy) {
-    double a = accel(c, tau), s = (double)phase, power[2];
-    double *res[2] = {dy, power};  /* every kernel writes all of its outputs (build.py makes them dense) */
+    double a = accel(c, tau), s = (double)phase;
+    /* the rates, then the two powers (ground, damping) in place: every kernel writes all of its
+     * outputs (build.py makes them dense); copying the powers over stalled on store forwarding */
+    double *res[2] = {dy, dy + c->nx};
     if (rocking(phase)) {
         const double *arg[4] = {y, &s, c->params, &a};
         call(c, c->m->rocking_rhs, arg, res);
@@ -79,7 +81,6 @@ static void rhs(ctx_t *c, int phase, double tau, const double *y, double *dy) {
         const double *arg[3] = {y, c->params, &a};
         call(c, c->m->contact_rhs, arg, res);
     }
-    dy[c->nx] = power[0]; dy[c->nx + 1] = power[1];
 }
 
 static double energy(ctx_t *c, int phase, const double *y) {
