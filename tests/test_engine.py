@@ -55,7 +55,35 @@ def test_interface_is_generated_from_the_one_layout():
     for kind, code in L.GUARD_KINDS.items():
         assert f"GUARD_{kind.upper()} = {code}" in header
     engine_c = _engine_code()
-    assert "enum" not in engine_c and "#define" not in engine_c.replace("#define MAX_CHAIN", "")
+    defined = set(re.findall(r"#define\s+(\w+)", engine_c))
+    assert "enum" not in engine_c and defined <= {"MAX_CHAIN", "STAGES", "ROW", "STAGE"}, defined
+
+
+def _c_array(source, name):
+    """The rows of a `static const double name[...]` array of engine.c [list of lists of float]."""
+    body = re.search(rf"static const double {name}\[[^=]*= \{{(.*?)\}};", source, flags=re.S).group(1)
+    rows = re.findall(r"\{([^{}]*)\}", body) or [body]
+    return [[float(v) for v in row.split(",")] for row in rows]
+
+
+def test_each_dop853_row_lists_exactly_the_nonzero_weights():
+    """engine.c spells out the stages of each DOP853 row (STAGE, ROW): those lists must be exactly
+    the stages whose weight is not 0, in order, for every row of the method and its dense output."""
+    code = _engine_code()
+    tables_c = {name: _c_array(code, name) for name in ("RK8_A", "RK8_B", "RK8_E5", "RK8_E3", "RK8_D")}
+    listed = {}
+    for s, stages in re.findall(r"STAGE\((\d+), ([\d, ]+)\);", code):
+        listed[("RK8_A", int(s))] = [int(j) for j in stages.split(",")]
+    for name, stages in re.findall(r"ROW\((RK8_\w+?)(?:\[m\])?, \w+, ([\d, ]+)\);", code):
+        rows = range(4) if name == "RK8_D" else [0]
+        for m in rows:
+            listed[(name, m)] = [int(j) for j in stages.split(",")]
+    want_rows = [("RK8_A", s) for s in (*range(1, 12), 13, 14, 15)]
+    want_rows += [("RK8_B", 0), ("RK8_E5", 0), ("RK8_E3", 0), *(("RK8_D", m) for m in range(4))]
+    assert sorted(listed) == sorted(want_rows)
+    for (name, row), stages in listed.items():
+        weights = tables_c[name][row]
+        assert stages == [j for j, w in enumerate(weights) if w != 0.0], (name, row)
 
 
 def _engine_code():
@@ -108,11 +136,18 @@ def test_compiled_kernel_equals_the_casadi_virtual_machine(name):
     path = engine.load()._name
     compiled = ca.external(name, path)
     vm = generated.BUILDERS[name]()
+    # a model's kernels read its parameter vector (the parameters and their hoisted parts)
+    owner = [model for model, spec in tables.MODELS.items() if name in engine.model_kernel_names(spec)]
+    prepare = ca.external(f"{owner[0]}_kernel_params", path) if owner else None
     rng = np.random.default_rng(abs(hash(name)) % 2**32)
     for _ in range(5):
         args = [_random_argument(vm.name_in(i), vm.size1_in(i), rng) for i in range(vm.n_in())]
         want = vm.call(args)
-        got = compiled.call(args)
+        compiled_args = list(args)
+        if prepare is not None and "params" in vm.name_in():
+            at = vm.name_in().index("params")
+            compiled_args[at] = prepare.call([args[at]])[0]
+        got = compiled.call(compiled_args)
         for w, g in zip(want, got):
             np.testing.assert_allclose(np.asarray(g), np.asarray(w), rtol=1e-13, atol=1e-15, err_msg=name)
 
@@ -183,3 +218,60 @@ def test_canary_generated_c_agrees_with_the_virtual_machine():
         block, None, t_end=dt, t_eval=[0.0, dt], initial=(0, th0, 0, 0), options=IntegratorOptions(rtol=1e-12)
     )
     assert r.theta_dot[1] / dt == pytest.approx(vm, rel=1e-4)
+
+
+def _trig_operations(fn):
+    """The number of sin, cos and tan operations of an SX function [-]."""
+    return sum(fn.instruction_id(k) in (ca.OP_SIN, ca.OP_COS, ca.OP_TAN) for k in range(fn.n_instructions()))
+
+
+@pytest.mark.parametrize("model", list(tables.MODELS))
+def test_hoisted_kernels_give_bitwise_the_original_values(model):
+    """build.hoist_parameters: each kernel reading the prepared parameter vector returns exactly
+    (bitwise) what the original kernel returns, and no parameter-only work is left in it."""
+    spec = tables.MODELS[model]
+    originals = [generated.BUILDERS[name]() for name in engine.model_kernel_names(spec)]
+    prepare, hoisted = engine.hoist_parameters(originals, len(spec["params"]), f"{model}_kernel_params")
+    assert prepare is not None and [fn.name() for fn in hoisted] == [fn.name() for fn in originals]
+    rng = np.random.default_rng(7)
+    for original, fn in zip(originals, hoisted):
+        assert fn.name_in() == original.name_in() and fn.name_out() == original.name_out()
+        for _ in range(3):
+            args = [_random_argument(original.name_in(i), original.size1_in(i), rng) for i in range(original.n_in())]
+            hoisted_args = list(args)
+            if "params" in original.name_in():
+                at = original.name_in().index("params")
+                hoisted_args[at] = prepare.call([args[at]])[0]
+            for want, got in zip(original.call(args), fn.call(hoisted_args)):
+                np.testing.assert_array_equal(np.asarray(got), np.asarray(want), err_msg=fn.name())
+    again, _ = engine.hoist_parameters(hoisted, prepare.size1_out(0), "again")
+    assert again is None, "a parameter-only subexpression was left in a kernel"
+
+
+def test_hoisting_takes_the_slenderness_trigonometry_out_of_the_flexible_kernels():
+    """sin(alpha), cos(alpha) and tan(alpha) are computed once per simulation, not per call: the
+    rocking equations keep only the trigonometry of theta."""
+    spec = tables.MODELS["flexible"]
+    originals = [generated.BUILDERS[name]() for name in engine.model_kernel_names(spec)]
+    _, hoisted = engine.hoist_parameters(originals, len(spec["params"]), "flexible_kernel_params")
+    by_name = {fn.name(): fn for fn in hoisted}
+    assert _trig_operations(generated.BUILDERS["flexible_rhs"]()) == 4
+    assert _trig_operations(by_name["flexible_rhs"]) == 2  # sin(theta), cos(theta)
+    assert _trig_operations(by_name["flexible_uplift_guards"]) == 0
+    assert _trig_operations(by_name["flexible_contact_rhs"]) == 0
+
+
+def test_kernel_sources_read_inputs_without_null_checks_and_write_dense_outputs():
+    """build.py's rewrite of CasADi's C: inputs read directly (the engine passes every input), and
+    every model kernel's outputs dense (the engine does not clear result arrays)."""
+    assert engine._without_input_checks("a0=arg[2]? arg[2][13] : 0;") == "a0=arg[2][13];"
+    kernels_c, _ = engine._kernel_sources()
+    assert "? arg[" not in kernels_c and "arg[0][1]" in kernels_c
+    x = ca.SX.sym("x", 2)
+    sparse = ca.Function("f", [x], [ca.vertcat(x[0], ca.SX(1, 1))], ["x"], ["y"])
+    assert not sparse.sparsity_out(0).is_dense()
+    dense = engine._with_dense_outputs(sparse)
+    assert dense.sparsity_out(0).is_dense() and dense.name_out() == ["y"]
+    np.testing.assert_array_equal(np.asarray(dense([3.0, 4.0])).ravel(), [3.0, 0.0])
+    flexible_rhs = generated.BUILDERS["flexible_rhs"]()
+    assert engine._with_dense_outputs(flexible_rhs) is flexible_rhs

@@ -12,6 +12,7 @@ import atexit
 import ctypes
 import hashlib
 import os
+import re
 import shlex
 import shutil
 import stat
@@ -64,6 +65,93 @@ def _kernel_functions(names=KERNELS, builders=None):
     return [builders[name]() for name in names]
 
 
+def model_kernel_names(spec):
+    """The kernels of one model table, in order [str]."""
+    names = (*spec["kernels"].values(), *spec["impact"].values(), spec["contact_map"])
+    return list(dict.fromkeys(name for name in names if name))
+
+
+def hoist_parameters(functions, n_params, name):
+    """The kernels of one model with their parameter-only subexpressions computed once.
+
+    Every kernel of a model takes the model's parameters as its input ``params``; many of its
+    operations depend on nothing else (sin(alpha), cos(alpha), tan(alpha), products of
+    parameters), yet the engine would compute them at every call, a dozen times per step.
+    CasADi's ``extract_parametric`` takes them out of all the kernels at once. Returns
+    ``(prepare, kernels)``: ``prepare`` maps ``params`` to the kernels' parameter vector (the
+    parameters, then the values of the extracted subexpressions), and ``kernels`` are the
+    same functions (names, inputs and outputs) reading that vector as their ``params``. Only
+    whole subexpressions are replaced, each by the value of the same operations, so that
+    results are bitwise those of the original kernels. ``(None, functions)`` when there is
+    nothing to hoist.
+    """
+    params = ca.SX.sym("params", n_params)
+    calls = []
+    for fn in functions:
+        names = fn.name_in()
+        args = [params if arg == "params" else ca.SX.sym(arg, fn.sparsity_in(i)) for i, arg in enumerate(names)]
+        calls.append((fn, args, fn.call(args)))
+    # one node for each repeated parameter-only subexpression (sin(alpha) appears in most kernels)
+    nonzeros = ca.cse(ca.vertcat(*[out.nz[:] for _, _, outs in calls for out in outs]))
+    expr, symbols, values = ca.extract_parametric(nonzeros, params)
+    if not symbols:
+        return None, list(functions)
+    derived = ca.vertcat(*symbols)
+    kernel_params = ca.SX.sym("params", n_params + derived.numel())
+    expr = ca.substitute(expr, ca.vertcat(params, derived), kernel_params)
+    kernels, offset = [], 0
+    for fn, args, outs in calls:
+        new_outs = []
+        for i, out in enumerate(outs):
+            nnz = out.nnz()
+            new_outs.append(ca.SX(fn.sparsity_out(i), expr[offset : offset + nnz]))
+            offset += nnz
+        new_args = [kernel_params if a is params else a for a in args]
+        kernels.append(ca.Function(fn.name(), new_args, new_outs, fn.name_in(), fn.name_out()))
+    prepare = ca.Function(name, [params], [ca.vertcat(params, *values)], ["params"], ["kernel_params"])
+    return prepare, kernels
+
+
+def _with_dense_outputs(fn):
+    """``fn`` with every output dense (its structural zeros written as 0), so that the engine
+    can pass result arrays without clearing them first."""
+    if all(fn.sparsity_out(i).is_dense() for i in range(fn.n_out())):
+        return fn
+    args = fn.sx_in()
+    outs = [ca.densify(out) for out in fn.call(args)]
+    return ca.Function(fn.name(), args, outs, fn.name_in(), fn.name_out())
+
+
+def _model_kernels(models, builders):
+    """The kernels of ``models`` (and the pulses'), each model's with its parameter-only work
+    hoisted (:func:`hoist_parameters`), and for each model the name of its ``prepare`` kernel
+    (or None) and the length of its kernels' parameter vector."""
+    functions, prepared = [], {}
+    for model, spec in models.items():
+        prepare, kernels = hoist_parameters(
+            _kernel_functions(model_kernel_names(spec), builders), len(spec["params"]), f"{model}_kernel_params"
+        )
+        functions += [_with_dense_outputs(fn) for fn in kernels]
+        if prepare is not None:
+            functions.append(prepare)
+        size = prepare.size1_out(0) if prepare is not None else len(spec["params"])
+        prepared[model] = (None if prepare is None else prepare.name(), size)
+    pulses = [name for pulse in tables.EXCITATIONS.values() for name in (pulse["kernel"], pulse["support"])]
+    functions += _kernel_functions(list(dict.fromkeys(pulses)), builders)
+    return functions, prepared
+
+
+_INPUT_READ = re.compile(r"arg\[(\d+)\]\? arg\[\1\]\[(\d+)\] : 0")
+
+
+def _without_input_checks(kernels_c):
+    """CasADi's C reads each input as ``arg[i]? arg[i][j] : 0`` (an input may be left out);
+    the engine passes every input of every kernel, so the reads become ``arg[i][j]``. Without
+    the branches the compiler can pair sin and cos of one angle into one sincos call (it does
+    not across them): the same values, fewer instructions."""
+    return _INPUT_READ.sub(r"arg[\1][\2]", kernels_c)
+
+
 def _kernel_sources(models=None, builders=None):
     """The kernels as C (source, header), written by CasADi's code generator, with the engine's
     interface (rocking_interface.h, from rocking._engine.layout) appended to the header and the model
@@ -71,16 +159,21 @@ def _kernel_sources(models=None, builders=None):
     tables (rocking.generated); a user-defined model brings its own (rocking.usermodel)."""
     models = tables.MODELS if models is None else models
     builders = generated.BUILDERS if builders is None else builders
+    functions, prepared = _model_kernels(models, builders)
     with tempfile.TemporaryDirectory() as tmp:
         cg = ca.CodeGenerator("rocking_kernels.c", {"with_header": True, "casadi_real": "double"})
-        for fn in _kernel_functions(kernel_names(models), builders):
+        for fn in functions:
             if fn.sz_w() > L.WORK or fn.sz_iw() > L.IWORK:
                 raise RuntimeError(f"kernel {fn.name()} needs more work memory than engine.c provides")
             cg.add(fn)
         cg.generate(tmp + os.sep)
-        kernels_c = Path(tmp, "rocking_kernels.c").read_text()
+        kernels_c = _without_input_checks(Path(tmp, "rocking_kernels.c").read_text())
         kernels_h = Path(tmp, "rocking_kernels.h").read_text()
-    return kernels_c + model_table_source(models, builders), kernels_h + "\n" + L.c_header(len(models))
+    max_kernel_params = max(size for _, size in prepared.values())
+    return (
+        kernels_c + model_table_source(models, builders, prepared),
+        kernels_h + "\n" + L.c_header(len(models), max_kernel_params),
+    )
 
 
 def _depends_on_acceleration(name, builders=None):
@@ -91,10 +184,12 @@ def _depends_on_acceleration(name, builders=None):
     return bool(ca.depends_on(fn.call(args)[0], a))
 
 
-def model_table_source(models=None, builders=None):
+def model_table_source(models=None, builders=None, prepared=None):
     """rocking_models.c: the model and pulse tables of rocking.generated.models (or of ``models``,
-    whose kernels ``builders`` makes) as C data."""
+    whose kernels ``builders`` makes) as C data; ``prepared`` names each model's kernel of its
+    parameter vector and that vector's length (:func:`_model_kernels`; default: none)."""
     models = tables.MODELS if models is None else models
+    prepared = prepared or {}
     lines = ["", "/* The model tables, written by rocking/_engine/build.py from rocking.generated.models. */"]
     entries = []
     for name, spec in models.items():
@@ -115,6 +210,8 @@ def model_table_source(models=None, builders=None):
             f".n_energy_terms = {len(spec['energy_terms'])}",
         ]
         fields += [f".{role} = {roles.get(role) or 'NULL'}" for role in L.KERNEL_ROLES]
+        prepare, n_kernel_params = prepared.get(name, (None, len(spec["params"])))
+        fields += [f".kernel_params = {prepare or 'NULL'}", f".n_kernel_params = {n_kernel_params}"]
         for phase, role in (("rocking", "rocking_guards"), ("contact", "contact_guards")):
             guards = spec[role]
             fields.append(f".n_{phase}_guards = {len(guards)}")
@@ -323,12 +420,15 @@ def _open(directory, path):
             f"cannot load the compiled engine {path} ({exc}); remove it with "
             "`rocking cache clear --engine --yes` and run again"
         ) from None
-    dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
-    lp = np.ctypeslib.ndpointer(dtype=np.int64, flags="C_CONTIGUOUS")
+    # arrays go in as addresses (_address): the callers make them contiguous and of the C types
+    # (float64, int64) first; numpy's ndpointer checked that again at about 2 us an argument
+    vp, n = ctypes.c_void_p, ctypes.c_long
     lib.rk_simulate.restype = ctypes.c_int
-    lib.rk_simulate.argtypes = [dp, lp, dp, dp, ctypes.c_long, dp, ctypes.c_long, dp, dp, dp, ctypes.c_long, dp]
+    lib.rk_simulate.argtypes = [vp, vp, vp, vp, n, vp, n, vp, vp, vp, n, vp]
+    lib.rk_output_values.restype = ctypes.c_int
+    lib.rk_output_values.argtypes = [vp, vp, vp, vp, n, n, vp, vp, vp, vp, vp]
     lib.rk_simulate_batch.restype = ctypes.c_int
-    lib.rk_simulate_batch.argtypes = [ctypes.c_long, dp, lp, dp, ctypes.c_long, dp, ctypes.c_long, dp]
+    lib.rk_simulate_batch.argtypes = [n, vp, vp, vp, n, vp, n, vp]
     # the compiler that made this build (recorded, not run) is part of the code version
     compiler = _read_regular(directory / "compiler.txt", 4096)
     return lib, directory.name + "-" + hashlib.sha256(compiler).hexdigest()[:8]
@@ -415,17 +515,34 @@ def state_size(model):
 _STATE_SIZES = tuple(state_size(model) for model in L.MODELS)
 
 
+def _address(array):
+    """The address of a contiguous array's data, for the engine's entry points (the caller keeps
+    the array alive during the call). ctypes' view of a writable buffer is the cheap way
+    (0.4 us; ``array.ctypes.data`` takes 1 us); a read-only array takes the other."""
+    try:
+        return ctypes.addressof(ctypes.c_char.from_buffer(array))
+    except (TypeError, ValueError):  # read-only, or empty
+        return array.ctypes.data
+
+
+def _run_inputs(cfg, icfg, exc_params, table, caller):
+    """One run's arrays as the engine's entry points take them, and the length of its record
+    table (0 unless the excitation is a record)."""
+    cfg = np.ascontiguousarray(cfg, dtype=np.float64)
+    icfg = np.ascontiguousarray(icfg, dtype=np.int64)
+    if cfg.shape != (L.CFG.n,) or icfg.shape != (L.ICFG.n,):
+        raise ValueError(f"{caller}: cfg and icfg must follow rocking._engine.layout.CFG and ICFG")
+    exc_params = np.ascontiguousarray(exc_params if len(exc_params) else [0.0], dtype=np.float64)
+    table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
+    n_table = len(table) if icfg[L.ICFG["EXCITATION"]] == L.EXCITATIONS["table"] else 0
+    return cfg, icfg, exc_params, table, n_table
+
+
 def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None):
     """One call of the compiled engine (or of a user model's ``library``, a :class:`Library`);
     grows the event log and calls again if it overflowed."""
     lib = load() if library is None else library.lib
-    cfg = np.ascontiguousarray(cfg, dtype=np.float64)
-    icfg = np.ascontiguousarray(icfg, dtype=np.int64)
-    if cfg.shape != (L.CFG.n,) or icfg.shape != (L.ICFG.n,):
-        raise ValueError("run: cfg and icfg must follow rocking._engine.layout.CFG and ICFG")
-    exc_params = np.ascontiguousarray(exc_params if len(exc_params) else [0.0], dtype=np.float64)
-    table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
-    n_table = len(table) if icfg[L.ICFG["EXCITATION"]] == L.EXCITATIONS["table"] else 0
+    cfg, icfg, exc_params, table, n_table = _run_inputs(cfg, icfg, exc_params, table, "run")
     out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
     n_out = len(out_tau)
     index = int(icfg[L.ICFG["MODEL"]])
@@ -437,7 +554,13 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None)
         ev = np.empty((event_capacity, L.EV.n))
         summary = np.empty(L.SUM.n)
         status = lib.rk_simulate(
-            cfg, icfg, exc_params, table, n_table, out_tau, n_out, out_y, out_aux, ev, event_capacity, summary
+            *map(_address, (cfg, icfg, exc_params, table)),
+            n_table,
+            _address(out_tau),
+            n_out,
+            *map(_address, (out_y, out_aux, ev)),
+            event_capacity,
+            _address(summary),
         )
         n_ev = int(summary[L.SUM["N_EVENTS"]])
         if n_ev <= event_capacity:
@@ -445,6 +568,33 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None)
         event_capacity = n_ev
     filled = int(summary[L.SUM["N_FILLED"]])
     return RawRun(status, summary, out_y[:filled], out_aux[:filled], ev[:n_ev], n_ev)
+
+
+def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, library=None):
+    """The energy above rest [-] and the ground acceleration over g [-] at the rows of a run's
+    output: its times tau [-], phases and dimensionless states (one row each), with the run's
+    own arrays. The engine's kernels compute them (``rk_output_values``), so they are the values
+    the run would have written; a Response computes them when they are first read."""
+    lib = load() if library is None else library.lib
+    cfg, icfg, exc_params, table, n_table = _run_inputs(cfg, icfg, exc_params, table, "output_values")
+    out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
+    out_phase = np.ascontiguousarray(out_phase, dtype=np.float64)
+    out_x = np.ascontiguousarray(out_x, dtype=np.float64)
+    index = int(icfg[L.ICFG["MODEL"]])
+    nx = _STATE_SIZES[index] if library is None else library.state_size(index)
+    n = len(out_tau)
+    if out_phase.shape != (n,) or out_x.shape != (n, nx):
+        raise ValueError(f"output_values: {n} times need {n} phases and an ({n}, {nx}) array of states")
+    energy, ground_acceleration = np.empty(n), np.empty(n)
+    status = lib.rk_output_values(
+        *map(_address, (cfg, icfg, exc_params, table)),
+        n_table,
+        n,
+        *map(_address, (out_tau, out_phase, out_x, energy, ground_acceleration)),
+    )
+    if status != L.STATUS_CODES["OK"]:
+        raise ValueError(f"output_values: the engine refused the run's arrays ({L.STATUS.get(status, status)})")
+    return energy, ground_acceleration
 
 
 def run_batch(cfgs, icfgs, exc_params, table=(), library=None):
@@ -467,5 +617,7 @@ def run_batch(cfgs, icfgs, exc_params, table=(), library=None):
     if not (cfgs.shape == (n, L.CFG.n) and icfgs.shape == (n, L.ICFG.n) and len(exc_params) == n):
         raise ValueError("run_batch: cfgs, icfgs and exc_params must have one row per case")
     sums = np.zeros((n, L.SUM.n))
-    lib.rk_simulate_batch(n, cfgs, icfgs, exc_params, exc_params.shape[1], table, n_table, sums)
+    lib.rk_simulate_batch(
+        n, *map(_address, (cfgs, icfgs, exc_params)), exc_params.shape[1], _address(table), n_table, _address(sums)
+    )
     return sums

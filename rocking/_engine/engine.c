@@ -30,6 +30,7 @@ typedef struct {
      * end and the next step's first stage all read it at the same instant */
     double acc_tau, acc_value; int acc_valid;
     double support[2], support_margin;  /* where a pulse acts, in tau */
+    double kernel_params[MAX_KERNEL_PARAMS];  /* the model's kernel_params, when it has that kernel */
     double w[WORK]; casadi_int iw[IWORK];
 } ctx_t;
 
@@ -69,9 +70,10 @@ static double accel(ctx_t *c, double tau) {
 static int rocking(int phase) { return phase != 0; }
 
 static void rhs(ctx_t *c, int phase, double tau, const double *y, double *dy) {
-    double a = accel(c, tau), s = (double)phase, power[2] = {0.0, 0.0};
-    memset(dy, 0, sizeof(double) * c->ny);
-    double *res[2] = {dy, power};
+    double a = accel(c, tau), s = (double)phase;
+    /* the rates, then the two powers (ground, damping) in place: every kernel writes all of its
+     * outputs (build.py makes them dense); copying the powers over stalled on store forwarding */
+    double *res[2] = {dy, dy + c->nx};
     if (rocking(phase)) {
         const double *arg[4] = {y, &s, c->params, &a};
         call(c, c->m->rocking_rhs, arg, res);
@@ -79,7 +81,6 @@ static void rhs(ctx_t *c, int phase, double tau, const double *y, double *dy) {
         const double *arg[3] = {y, c->params, &a};
         call(c, c->m->contact_rhs, arg, res);
     }
-    dy[c->nx] = power[0]; dy[c->nx + 1] = power[1];
 }
 
 static double energy(ctx_t *c, int phase, const double *y) {
@@ -167,52 +168,42 @@ typedef struct {
     double tau0, h, y0[MAX_NY], k[16][MAX_NY], r[7][MAX_NY];  /* k: the 16 stages */
 } dense_t;
 
-/* A row of weights over the stages with its zeros dropped: the stages j[0..n) and their weights */
-typedef struct { int n; int j[16]; double w[16]; } weights_t;
-
-static weights_t compact(const double *w, int n) {
-    weights_t r = {0, {0}, {0.0}};
-    for (int j = 0; j < n; j++)
-        if (w[j] != 0.0) { r.j[r.n] = j; r.w[r.n] = w[j]; r.n++; }
-    return r;
-}
-
-/* The weights of DOP853 without their zeros: stages 1..15, the solution, the two error
- * estimates and the four rows of the dense output; made when the library is loaded, before
- * any thread runs a simulation. */
-static struct { weights_t a[16], b, e5, e3, d[4]; } W8;
-__attribute__((constructor)) static void make_weights(void) {
-    for (int s = 1; s < 16; s++) W8.a[s] = compact(RK8_A[s], s);
-    W8.b = compact(RK8_B, RK8_STAGES);
-    W8.e5 = compact(RK8_E5, RK8_STAGES + 1);
-    W8.e3 = compact(RK8_E3, RK8_STAGES + 1);
-    for (int m = 0; m < 4; m++) W8.d[m] = compact(RK8_D[m], 16);
-}
-
-/* out[i] = the sum over the row's stages of w k[j][i], added in the order of the stages; one
- * register per entry (accumulating in memory stalled on store forwarding) */
-static void stage_sums(const weights_t *row, double (*k)[MAX_NY], int ny, double *out) {
+/* out[i] = the sum over the stages j[0..n) of w[j] k[j][i], added in the order of the stages,
+ * one register per entry. Inlined at each call with its row's stages spelled out (ROW below),
+ * so that the weights and stages are constants of the code: no index tables, no zero terms. */
+static inline __attribute__((always_inline)) void row_sums(const double *w, const int *j, int n,
+                                                           double (*k)[MAX_NY], int ny, double *out) {
     for (int i = 0; i < ny; i++) {
         double sum = 0.0;
-        for (int n = 0; n < row->n; n++) sum += row->w[n] * k[row->j[n]][i];
+        for (int m = 0; m < n; m++) sum += w[j[m]] * k[j[m]][i];
         out[i] = sum;
     }
 }
 
+/* row_sums of the weights w over the stages listed (those where w is not 0) */
+#define STAGES(...) (const int[]){__VA_ARGS__}, (int)(sizeof((const int[]){__VA_ARGS__}) / sizeof(int))
+#define ROW(w, out, ...) row_sums(w, STAGES(__VA_ARGS__), k, ny, out)
+
+/* stage s of a step: its argument y0 + h sum_j a[s][j] k[j], then k[s] = f there */
+#define STAGE(s, ...)                                                      \
+    do {                                                                   \
+        ROW(RK8_A[s], yt, __VA_ARGS__);                                    \
+        for (int i_ = 0; i_ < ny; i_++) yt[i_] = y0[i_] + h * yt[i_];      \
+        rhs(c, phase, tau0 + RK8_C[s] * h, yt, k[s]);                      \
+    } while (0)
+
 /* the three extra stages and the coefficients of the 7th-order interpolant */
 static void dense_complete(dense_t *d) {
     if (d->full) return;
-    int ny = d->ny;
-    double yt[MAX_NY];
-    for (int s = RK8_STAGES + 1; s < 16; s++) {
-        stage_sums(&W8.a[s], d->k, ny, yt);
-        for (int i = 0; i < ny; i++) yt[i] = d->y0[i] + d->h * yt[i];
-        rhs(d->c, d->phase, d->tau0 + RK8_C[s] * d->h, yt, d->k[s]);
-    }
-    double acc[MAX_NY];
+    ctx_t *c = d->c;
+    int ny = d->ny, phase = d->phase;
+    double yt[MAX_NY], acc[MAX_NY], (*k)[MAX_NY] = d->k, *y0 = d->y0, h = d->h, tau0 = d->tau0;
+    STAGE(13, 0, 6, 7, 8, 9, 10, 11, 12);
+    STAGE(14, 0, 5, 6, 7, 10, 11, 12, 13);
+    STAGE(15, 0, 5, 6, 7, 8, 12, 13, 14);
     for (int m = 0; m < 4; m++) {
-        stage_sums(&W8.d[m], d->k, ny, acc);
-        for (int i = 0; i < ny; i++) d->r[3 + m][i] = d->h * acc[i];
+        ROW(RK8_D[m], acc, 0, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        for (int i = 0; i < ny; i++) d->r[3 + m][i] = h * acc[i];
     }
     d->full = 1;
 }
@@ -248,22 +239,28 @@ static void dense_eval(dense_t *d, double tau, double *y) { dense_eval_n(d, tau,
 static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y, const double *k1,
                       double *y1, double *k13, dense_t *d) {
     int i, ny = c->ny;
-    double yt[MAX_NY];
+    double yt[MAX_NY], (*k)[MAX_NY] = d->k, *y0 = d->y0, tau0 = tau;
     d->c = c; d->phase = phase; d->ny = ny; d->full = 0; d->tau0 = tau; d->h = h;
-    memcpy(d->y0, y, sizeof(double) * ny);
-    memcpy(d->k[0], k1, sizeof(double) * ny);
-    for (int s = 1; s < RK8_STAGES; s++) {
-        stage_sums(&W8.a[s], d->k, ny, yt);
-        for (i = 0; i < ny; i++) yt[i] = y[i] + h * yt[i];
-        rhs(c, phase, tau + RK8_C[s] * h, yt, d->k[s]);
-    }
+    memcpy(y0, y, sizeof(double) * ny);
+    memcpy(k[0], k1, sizeof(double) * ny);
+    STAGE(1, 0);
+    STAGE(2, 0, 1);
+    STAGE(3, 0, 2);
+    STAGE(4, 0, 2, 3);
+    STAGE(5, 0, 3, 4);
+    STAGE(6, 0, 3, 4, 5);
+    STAGE(7, 0, 3, 4, 5, 6);
+    STAGE(8, 0, 3, 4, 5, 6, 7);
+    STAGE(9, 0, 3, 4, 5, 6, 7, 8);
+    STAGE(10, 0, 3, 4, 5, 6, 7, 8, 9);
+    STAGE(11, 0, 3, 4, 5, 6, 7, 8, 9, 10);
     double acc[MAX_NY], a5[MAX_NY], a3[MAX_NY];
-    stage_sums(&W8.b, d->k, ny, acc);
+    ROW(RK8_B, acc, 0, 5, 6, 7, 8, 9, 10, 11);
     for (i = 0; i < ny; i++) y1[i] = y[i] + h * acc[i];
-    rhs(c, phase, tau + h, y1, d->k[RK8_STAGES]);
-    memcpy(k13, d->k[RK8_STAGES], sizeof(double) * ny);
-    stage_sums(&W8.e5, d->k, ny, a5);
-    stage_sums(&W8.e3, d->k, ny, a3);
+    rhs(c, phase, tau + h, y1, k[RK8_STAGES]);
+    memcpy(k13, k[RK8_STAGES], sizeof(double) * ny);
+    ROW(RK8_E5, a5, 0, 5, 6, 7, 8, 9, 10, 11);
+    ROW(RK8_E3, a3, 0, 5, 6, 7, 8, 9, 10, 11);
     double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], e5 = 0.0, e3 = 0.0;
     for (i = 0; i < ny; i++) {
         double sc = atol + rtol * fmax(fabs(y[i]), fabs(y1[i]));
@@ -345,11 +342,26 @@ static int hidden_dip(ctx_t *c, int phase, dense_t *d, int k, double t0, double 
     double s0 = near_end(c, phase, d, k, t0, t1, 0, near) - g0;
     double s1 = g1 - near_end(c, phase, d, k, t0, t1, 1, near);
     if (!(s0 < 0.0 && s1 > 0.0)) return 0;  /* no interior minimum */
-    double a = t0, b = t1;
+    /* the minimum, where the slope (a difference over delta: < 0 at a, > 0 at b) changes sign,
+     * by Illinois regula falsi on the slope: a handful of guard evaluations where bisection
+     * took forty; a point of the search with the guard <= 0 is a dip */
+    double a = t0, b = t1, sa = s0, sb = s1;
+    int side = 0;
     for (int it = 0; it < 40 && b - a > 1e-6 * h; it++) {
-        double m = 0.5 * (a + b), gm = indicator_at(c, phase, d, k, m);
+        double m = (a * sb - b * sa) / (sb - sa);
+        if (!(m > a && m < b)) m = 0.5 * (a + b);
+        double gm = indicator_at(c, phase, d, k, m);
         if (gm <= 0.0) { *tb = m; *gb = gm; return 1; }
-        if (indicator_at(c, phase, d, k, m + delta) - gm < 0.0) a = m; else b = m;
+        double sm = indicator_at(c, phase, d, k, m + delta) - gm;
+        if (sm < 0.0) {
+            a = m; sa = sm;
+            if (side == 1) sb *= 0.5;
+            side = 1;
+        } else {
+            b = m; sb = sm;
+            if (side == -1) sa *= 0.5;
+            side = -1;
+        }
     }
     return 0;
 }
@@ -505,7 +517,7 @@ static void fill_outputs(ctx_t *c, out_t *o, int phase, dense_t *d, double tau_t
         if (use_dense) dense_eval(d, t, y); else memcpy(y, y_to, sizeof(double) * c->ny);
         double *row = o->out_y + o->filled * c->nx, *aux = o->out_aux + o->filled * AUX_N;
         for (int i = 0; i < c->nx; i++) row[i] = y[i];
-        aux[AUX_PHASE] = phase; aux[AUX_GROUND_ACC] = accel(c, t); aux[AUX_ENERGY] = energy(c, phase, y) - o->E_rest;
+        aux[AUX_PHASE] = phase;  /* the energy and the ground acceleration: rk_output_values() */
         aux[AUX_GROUND_WORK] = y[c->nx]; aux[AUX_DAMPING_WORK] = y[c->nx + 1]; aux[AUX_IMPACT_LOSS] = o->L_total;
         o->filled++;
     }
@@ -549,39 +561,62 @@ static int immediate_uplift(ctx_t *c, double tau, const double *y) {
     return best < 0 ? 0 : c->m->contact_guard[best].pivot;
 }
 
+/* A context on the stack, zeroed but for its buffers (kernel parameters, work memory), which are
+ * written before they are read: clearing those too cost a 17 kB store per run. */
+static void clear_context(ctx_t *c) { memset(c, 0, offsetof(ctx_t, kernel_params)); }
+
+/* The context of one run: its model, law and excitation, the kernels' parameter vector and a
+ * pulse's support, from the run's arrays. Returns ST_OK, or ST_BAD_INPUT for a model, law,
+ * excitation or starting phase out of range. */
+static int open_run(ctx_t *c, const double *cfg, const long *icfg, const double *exc, const double *table,
+                    long n_table) {
+    long model = icfg[ICFG_MODEL], law = icfg[ICFG_LAW], exc_kind = icfg[ICFG_EXCITATION];
+    if (model < 0 || model >= N_MODELS || law < 0 || law >= N_LAWS || exc_kind < 0 || exc_kind >= N_EXCITATIONS)
+        return ST_BAD_INPUT;
+    c->cfg = cfg; c->icfg = icfg; c->exc = exc; c->table = table; c->n_table = n_table;
+    c->m = &rk_models[model]; c->law = (int)law; c->exc_kind = (int)exc_kind;
+    c->pulse = exc_kind >= EXC_FIRST_PULSE ? &rk_pulses[exc_kind - EXC_FIRST_PULSE] : NULL;
+    c->params = cfg + CFG_PARAMS; c->restitution = cfg[CFG_RESTITUTION];
+    if (c->m->kernel_params != NULL) {  /* the parameter-only work of every kernel, once */
+        const double *arg[1] = {c->params};
+        double *res[1] = {c->kernel_params};
+        call(c, c->m->kernel_params, arg, res);
+        c->params = c->kernel_params;
+    }
+    c->limits[0] = cfg[CFG_OVERTURN_ANGLE]; c->limits[1] = cfg[CFG_CLEARANCE_RATIO];
+    c->nx = c->m->nx; c->nq = c->m->nq; c->ny = c->nx + 2;
+    int phase = (int)icfg[ICFG_PHASE0];
+    if (phase != 0 && (c->m->theta_index < 0 || phase * phase != 1)) return ST_BAD_INPUT;
+    if (c->pulse != NULL) {
+        const double *arg[1] = {exc};
+        double *res[1] = {c->support};
+        call(c, c->pulse->support, arg, res);
+        c->support_margin = 1e-9 * fmax(1.0, fmax(fabs(c->support[0]), fabs(c->support[1])));
+    }
+    return ST_OK;
+}
+
+static double rest_energy(ctx_t *c) {
+    double E;
+    const double *arg[1] = {c->params};
+    double *res[1] = {&E};
+    call(c, c->m->rest_energy, arg, res);
+    return E;
+}
+
 int rk_simulate(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
                 const double *out_tau, long n_out, double *out_y, double *out_aux, double *ev, long ev_cap,
                 double *sum) {
-    static ctx_t proto;  /* zeroed template; the context itself lives on the stack */
-    ctx_t c = proto;
+    ctx_t c;
+    clear_context(&c);
     memset(sum, 0, sizeof(double) * SUM_N);
-    long model = icfg[ICFG_MODEL], law = icfg[ICFG_LAW], exc_kind = icfg[ICFG_EXCITATION];
-    if (model < 0 || model >= N_MODELS || law < 0 || law >= N_LAWS || exc_kind < 0 || exc_kind >= N_EXCITATIONS) {
+    if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK) {
         sum[SUM_STATUS] = ST_BAD_INPUT;
         return ST_BAD_INPUT;
     }
-    c.cfg = cfg; c.icfg = icfg; c.exc = exc; c.table = table; c.n_table = n_table;
-    c.m = &rk_models[model]; c.law = (int)law; c.exc_kind = (int)exc_kind;
-    c.pulse = exc_kind >= EXC_FIRST_PULSE ? &rk_pulses[exc_kind - EXC_FIRST_PULSE] : NULL;
-    c.params = cfg + CFG_PARAMS; c.restitution = cfg[CFG_RESTITUTION];
-    c.limits[0] = cfg[CFG_OVERTURN_ANGLE]; c.limits[1] = cfg[CFG_CLEARANCE_RATIO];
-    c.nx = c.m->nx; c.nq = c.m->nq; c.ny = c.nx + 2;
     int phase = (int)icfg[ICFG_PHASE0];
-    if (phase != 0 && (c.m->theta_index < 0 || phase * phase != 1)) {
-        sum[SUM_STATUS] = ST_BAD_INPUT;
-        return ST_BAD_INPUT;
-    }
-
-    double breaks[2];
-    long n_breaks = 0, bp = 0;
-    if (c.pulse != NULL) {
-        const double *arg[1] = {exc};
-        double *res[1] = {breaks};
-        call(&c, c.pulse->support, arg, res);
-        n_breaks = 2;
-        c.support[0] = breaks[0]; c.support[1] = breaks[1];
-        c.support_margin = 1e-9 * fmax(1.0, fmax(fabs(breaks[0]), fabs(breaks[1])));
-    }
+    double breaks[2] = {c.support[0], c.support[1]};  /* where a pulse starts and ends */
+    long n_breaks = c.pulse != NULL ? 2 : 0, bp = 0;
     out_t o = {out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, 0, 0.0, 0.0, 0.0};
     /* the certificate: asked for, summary only (no output grid), and the model and law allow it */
     settle_t st = {icfg[ICFG_STOP_WHEN_SETTLED] != 0 && n_out == 0 && c.m->theta_index >= 0
@@ -595,11 +630,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     double tau = 0.0, tau_end = cfg[CFG_TAU_END], h_max = cfg[CFG_H_MAX], h_max_free = cfg[CFG_H_MAX_FREE];
     double h = fmin(h_max, 1e-3), tau_last_impact = -INFINITY;
     long max_steps = icfg[ICFG_MAX_STEPS];
-    {
-        const double *arg[1] = {c.params};
-        double *res[1] = {&o.E_rest};
-        call(&c, c.m->rest_energy, arg, res);
-    }
+    o.E_rest = rest_energy(&c);
     o.E0 = energy(&c, phase, y);
     sum[SUM_ENERGY_INITIAL] = o.E0; sum[SUM_ENERGY_REST] = o.E_rest;
     int status = ST_OK, fresh = 1, chain = 0, g_start_valid = 0, did_settle = 0;
@@ -802,6 +833,23 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     sum[SUM_PHASE_FINAL] = phase;
     for (int i = 0; i < c.nx; i++) sum[SUM_X_FINAL + i] = y[i];
     return status;
+}
+
+/* The energy above rest and the ground acceleration over g [-] at n rows of a run's output (its
+ * times, phases and states x, nx a row, as rk_simulate wrote them), from the same kernels as
+ * the run: what a Response computes when they are first read. Either output may be NULL. */
+int rk_output_values(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
+                     long n, const double *out_tau, const double *out_phase, const double *out_x,
+                     double *out_energy, double *out_ground_acc) {
+    ctx_t c;
+    clear_context(&c);
+    if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK) return ST_BAD_INPUT;
+    double E_rest = rest_energy(&c);
+    for (long r = 0; r < n; r++) {
+        if (out_energy != NULL) out_energy[r] = energy(&c, (int)out_phase[r], out_x + r * c.nx) - E_rest;
+        if (out_ground_acc != NULL) out_ground_acc[r] = accel(&c, out_tau[r]);
+    }
+    return ST_OK;
 }
 
 /* n simulations with summaries only (no output grid, events counted but not logged): the
