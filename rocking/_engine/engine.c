@@ -272,28 +272,42 @@ static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y
     return fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * ny);
 }
 
+/* Illinois regula falsi, shared by the searches below: a bracket [a, b] with its values (or
+ * slopes) fa, fb of opposite signs, and the side that moved last. */
+typedef struct { double a, fa, b, fb; int side; } bracket_t;
+
+/* The secant's zero in the bracket, or its middle where rounding puts it outside. */
+static double secant_point(const bracket_t *br) {
+    double m = (br->a * br->fb - br->b * br->fa) / (br->fb - br->fa);
+    return m > br->a && m < br->b ? m : 0.5 * (br->a + br->b);
+}
+
+/* The bracket with the value fm at m: m replaces a (to_a: fm has fa's sign) or b; the end that
+ * stays has its value halved when the same end moved twice (Illinois). */
+static void narrow(bracket_t *br, double m, double fm, int to_a) {
+    if (to_a) {
+        br->a = m; br->fa = fm;
+        if (br->side == 1) br->fb *= 0.5;
+        br->side = 1;
+    } else {
+        br->b = m; br->fb = fm;
+        if (br->side == -1) br->fa *= 0.5;
+        br->side = -1;
+    }
+}
+
 /* Root of indicator `which` on the dense output between ta (value ga > 0) and tb (gb <= 0). */
 static double locate(ctx_t *c, int phase, dense_t *d, int which, double ta, double ga, double tb,
                      double gb) {
     double y[MAX_NY], g[MAX_GUARDS];
-    int side = 0;
-    for (int it = 0; it < 100 && tb - ta > 1e-14 * fmax(1.0, fabs(tb)); it++) {
-        double tm = (ta * gb - tb * ga) / (gb - ga); /* Illinois regula falsi */
-        if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
+    bracket_t br = {ta, ga, tb, gb, 0};
+    for (int it = 0; it < 100 && br.b - br.a > 1e-14 * fmax(1.0, fabs(br.b)); it++) {
+        double tm = secant_point(&br);
         dense_eval_n(d, tm, y, c->nx);
         indicators(c, phase, tm, y, g);
-        double gm = g[which];
-        if (gm > 0.0) {
-            ta = tm; ga = gm;
-            if (side == 1) gb *= 0.5;
-            side = 1;
-        } else {
-            tb = tm; gb = gm;
-            if (side == -1) ga *= 0.5;
-            side = -1;
-        }
+        narrow(&br, tm, g[which], g[which] > 0.0);
     }
-    return tb; /* the first point known to be at or past the crossing */
+    return br.b; /* the first point known to be at or past the crossing */
 }
 
 static double indicator_at(ctx_t *c, int phase, dense_t *d, int k, double t) {
@@ -345,23 +359,12 @@ static int hidden_dip(ctx_t *c, int phase, dense_t *d, int k, double t0, double 
     /* the minimum, where the slope (a difference over delta: < 0 at a, > 0 at b) changes sign,
      * by Illinois regula falsi on the slope: a handful of guard evaluations where bisection
      * took forty; a point of the search with the guard <= 0 is a dip */
-    double a = t0, b = t1, sa = s0, sb = s1;
-    int side = 0;
-    for (int it = 0; it < 40 && b - a > 1e-6 * h; it++) {
-        double m = (a * sb - b * sa) / (sb - sa);
-        if (!(m > a && m < b)) m = 0.5 * (a + b);
-        double gm = indicator_at(c, phase, d, k, m);
+    bracket_t br = {t0, s0, t1, s1, 0};
+    for (int it = 0; it < 40 && br.b - br.a > 1e-6 * h; it++) {
+        double m = secant_point(&br), gm = indicator_at(c, phase, d, k, m);
         if (gm <= 0.0) { *tb = m; *gb = gm; return 1; }
         double sm = indicator_at(c, phase, d, k, m + delta) - gm;
-        if (sm < 0.0) {
-            a = m; sa = sm;
-            if (side == 1) sb *= 0.5;
-            side = 1;
-        } else {
-            b = m; sb = sm;
-            if (side == -1) sa *= 0.5;
-            side = -1;
-        }
+        narrow(&br, m, sm, sm < 0.0);
     }
     return 0;
 }
@@ -486,25 +489,14 @@ static void track_extrema(ctx_t *c, out_t *o, dense_t *d, double ta, const doubl
                           const double *yb) {
     for (int i = 0; i < c->nq; i++) {
         int r = c->nq + i;
-        double a = ta, b = tb, fa = ya[r], fb = yb[r];
-        if (!(fa * fb < 0.0)) continue;
-        int side = 0;
-        for (int it = 0; it < 60 && b - a > 1e-14 * fmax(1.0, fabs(b)); it++) {
-            double m = (a * fb - b * fa) / (fb - fa);  /* Illinois regula falsi, as locate() */
-            if (!(m > a && m < b)) m = 0.5 * (a + b);
-            double fm = dense_component(d, m, r);
-            if (fm == 0.0) { a = b = m; break; }
-            if ((fm < 0.0) == (fa < 0.0)) {
-                a = m; fa = fm;
-                if (side == 1) fb *= 0.5;
-                side = 1;
-            } else {
-                b = m; fb = fm;
-                if (side == -1) fa *= 0.5;
-                side = -1;
-            }
+        bracket_t br = {ta, ya[r], tb, yb[r], 0};
+        if (!(br.fa * br.fb < 0.0)) continue;
+        for (int it = 0; it < 60 && br.b - br.a > 1e-14 * fmax(1.0, fabs(br.b)); it++) {
+            double m = secant_point(&br), fm = dense_component(d, m, r);
+            if (fm == 0.0) { br.a = br.b = m; break; }
+            narrow(&br, m, fm, (fm < 0.0) == (br.fa < 0.0));
         }
-        double t = 0.5 * (a + b), value = dense_component(d, t, i);
+        double t = 0.5 * (br.a + br.b), value = dense_component(d, t, i);
         note_coordinate(o, i, value, t);
         if (i == c->m->theta_index) note_theta(o, value, t);
     }
