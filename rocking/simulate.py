@@ -726,11 +726,10 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
     s = raw.summary.tolist()  # plain floats: cheaper to read one by one than the array
     p, scale = terms.p, terms.length_scale
     energy_scale = g * scale if terms.energy_scale is None else terms.energy_scale
-    # the energy and the ground acceleration, computed when first read, need the grid in tau
-    outputs = _OutputValues(run, tau_out[: len(raw.y)].copy(), raw.aux[:, _A_PHASE], raw.y, terms, energy_scale, g)
-    # tau_out is this call's own array (the grid or the clipped t_eval): t is computed in place
-    t = tau_out[: len(raw.y)]
-    t /= p
+    # tau stays for the energy and the ground acceleration (computed when first read)
+    tau = tau_out[: len(raw.y)]
+    outputs = _OutputValues(run, tau, raw.aux[:, _A_PHASE], raw.y, terms, energy_scale, g)
+    t = tau / p
     t += t_origin
     # the Event objects are built when Response.events is first read
     events = _Deferred(_events, raw.events, terms, raw.summary[_S_ENERGY_REST], energy_scale, t_origin)

@@ -34,20 +34,22 @@ from ..caches import atomic_write, cache_root
 from . import layout as L
 
 
+def model_kernel_names(spec):
+    """The kernels of one model table, in order [str]."""
+    names = (*spec["kernels"].values(), *spec["impact"].values(), spec["contact_map"])
+    return list(dict.fromkeys(name for name in names if name))
+
+
+def pulse_kernel_names(excitations=None):
+    """The kernels of the pulses (each one's acceleration and support), in order [str]."""
+    excitations = tables.EXCITATIONS if excitations is None else excitations
+    return list(dict.fromkeys(name for pulse in excitations.values() for name in (pulse["kernel"], pulse["support"])))
+
+
 def kernel_names(models, excitations=None):
     """Every generated function a set of model tables and the pulses name, in order [str]."""
-    excitations = tables.EXCITATIONS if excitations is None else excitations
-    return tuple(
-        dict.fromkeys(
-            [
-                name
-                for spec in models.values()
-                for name in (*spec["kernels"].values(), *spec["impact"].values(), spec["contact_map"])
-                if name
-            ]
-            + [name for pulse in excitations.values() for name in (pulse["kernel"], pulse["support"])]
-        )
-    )
+    model_names = [name for spec in models.values() for name in model_kernel_names(spec)]
+    return tuple(dict.fromkeys(model_names + pulse_kernel_names(excitations)))
 
 
 #: The kernels the engine calls, by name: every function a model table or a pulse names.
@@ -63,12 +65,6 @@ _LIBRARIES: dict[str, "Library"] = {}
 def _kernel_functions(names=KERNELS, builders=None):
     builders = generated.BUILDERS if builders is None else builders
     return [builders[name]() for name in names]
-
-
-def model_kernel_names(spec):
-    """The kernels of one model table, in order [str]."""
-    names = (*spec["kernels"].values(), *spec["impact"].values(), spec["contact_map"])
-    return list(dict.fromkeys(name for name in names if name))
 
 
 def hoist_parameters(functions, n_params, name):
@@ -136,8 +132,7 @@ def _model_kernels(models, builders):
             functions.append(prepare)
         size = prepare.size1_out(0) if prepare is not None else len(spec["params"])
         prepared[model] = (None if prepare is None else prepare.name(), size)
-    pulses = [name for pulse in tables.EXCITATIONS.values() for name in (pulse["kernel"], pulse["support"])]
-    functions += _kernel_functions(list(dict.fromkeys(pulses)), builders)
+    functions += _kernel_functions(pulse_kernel_names(), builders)
     return functions, prepared
 
 
@@ -515,6 +510,13 @@ def state_size(model):
 _STATE_SIZES = tuple(state_size(model) for model in L.MODELS)
 
 
+def _run_state_size(icfg, library):
+    """The number of entries of the state of a run's model (its ICFG MODEL slot), in the shipped
+    engine or in a user model's ``library`` [-]."""
+    index = int(icfg[L.ICFG["MODEL"]])
+    return _STATE_SIZES[index] if library is None else library.state_size(index)
+
+
 def _address(array):
     """The address of a contiguous array's data, for the engine's entry points (the caller keeps
     the array alive during the call). ctypes' view of a writable buffer is the cheap way
@@ -545,8 +547,7 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None)
     cfg, icfg, exc_params, table, n_table = _run_inputs(cfg, icfg, exc_params, table, "run")
     out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
     n_out = len(out_tau)
-    index = int(icfg[L.ICFG["MODEL"]])
-    nx = _STATE_SIZES[index] if library is None else library.state_size(index)
+    nx = _run_state_size(icfg, library)
     while True:
         # the engine writes every row it reports (filled rows, logged events, the summary)
         out_y = np.empty((n_out, nx))
@@ -580,8 +581,7 @@ def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, libra
     out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
     out_phase = np.ascontiguousarray(out_phase, dtype=np.float64)
     out_x = np.ascontiguousarray(out_x, dtype=np.float64)
-    index = int(icfg[L.ICFG["MODEL"]])
-    nx = _STATE_SIZES[index] if library is None else library.state_size(index)
+    nx = _run_state_size(icfg, library)
     n = len(out_tau)
     if out_phase.shape != (n,) or out_x.shape != (n, nx):
         raise ValueError(f"output_values: {n} times need {n} phases and an ({n}, {nx}) array of states")
