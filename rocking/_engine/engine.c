@@ -234,11 +234,14 @@ static void hermite_eval_n(dense_t *d, double tau, double *y, int n) {
 
 static void dense_eval(dense_t *d, double tau, double *y) { dense_eval_n(d, tau, y, d->ny); }
 
-/* One attempted step from (tau, y) with k1 = f(tau, y): y1, k13 (= f(tau+h, y1)), the error
- * norm; d keeps the stages for the dense output. */
-static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y, const double *k1,
-                      double *y1, double *k13, dense_t *d) {
-    int i, ny = c->ny;
+/* One attempted step from (tau, y) with k1 = f(tau, y): y1 and the error norm; if the step is
+ * accepted (norm <= 1), also k13 = f(tau+h, y1), which the error does not need, so a rejected
+ * step spares that stage. d keeps the stages for the dense output. Inlined with ny a constant
+ * of the call (rk_step below), so that every loop over the state has a known length. */
+static inline __attribute__((always_inline)) double rk_step_n(ctx_t *c, int phase, double tau, double h,
+                                                             const double *y, const double *k1, double *y1,
+                                                             double *k13, dense_t *d, const int ny) {
+    int i;
     double yt[MAX_NY], (*k)[MAX_NY] = d->k, *y0 = d->y0, tau0 = tau;
     d->c = c; d->phase = phase; d->ny = ny; d->full = 0; d->tau0 = tau; d->h = h;
     memcpy(y0, y, sizeof(double) * ny);
@@ -257,19 +260,33 @@ static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y
     double acc[MAX_NY], a5[MAX_NY], a3[MAX_NY];
     ROW(RK8_B, acc, 0, 5, 6, 7, 8, 9, 10, 11);
     for (i = 0; i < ny; i++) y1[i] = y[i] + h * acc[i];
-    rhs(c, phase, tau + h, y1, k[RK8_STAGES]);
-    memcpy(k13, k[RK8_STAGES], sizeof(double) * ny);
     ROW(RK8_E5, a5, 0, 5, 6, 7, 8, 9, 10, 11);
     ROW(RK8_E3, a3, 0, 5, 6, 7, 8, 9, 10, 11);
-    double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], e5 = 0.0, e3 = 0.0;
+    double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], e5 = 0.0, e3 = 0.0, err = 0.0;
     for (i = 0; i < ny; i++) {
         double sc = atol + rtol * fmax(fabs(y[i]), fabs(y1[i]));
         e5 += (a5[i] / sc) * (a5[i] / sc); e3 += (a3[i] / sc) * (a3[i] / sc);
+    }
+    if (!(e5 == 0.0 && e3 == 0.0)) err = fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * ny);
+    if (!(err <= 1.0)) return err;  /* rejected (or not finite) */
+    rhs(c, phase, tau + h, y1, k[RK8_STAGES]);
+    memcpy(k13, k[RK8_STAGES], sizeof(double) * ny);
+    for (i = 0; i < ny; i++) {
         double dy = y1[i] - y[i];
         d->r[0][i] = dy; d->r[1][i] = h * k1[i] - dy; d->r[2][i] = 2.0 * dy - h * (k1[i] + k13[i]);
     }
-    if (e5 == 0.0 && e3 == 0.0) return 0.0;
-    return fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * ny);
+    return err;
+}
+
+/* rk_step_n for the state sizes of the shipped models (the flexible structure's 6, the rigid
+ * models' 4), and any other size */
+static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y, const double *k1,
+                      double *y1, double *k13, dense_t *d) {
+    switch (c->ny) {
+    case 6: return rk_step_n(c, phase, tau, h, y, k1, y1, k13, d, 6);
+    case 4: return rk_step_n(c, phase, tau, h, y, k1, y1, k13, d, 4);
+    default: return rk_step_n(c, phase, tau, h, y, k1, y1, k13, d, c->ny);
+    }
 }
 
 /* Illinois regula falsi, shared by the searches below: a bracket [a, b] with its values (or
@@ -347,6 +364,14 @@ static double near_end(ctx_t *c, int phase, dense_t *d, int k, double t0, double
     return near->g[end][k];
 }
 
+/* A lower bound of a convex function on [a, b] from its values ga, gb and slopes sa < 0 < sb
+ * (differences over delta) at the ends: the value where the two tangents meet; -inf where they
+ * do not meet inside the interval (the function is not convex there). */
+static double tangent_floor(double a, double ga, double sa, double b, double gb, double sb, double delta) {
+    double w = b - a, u = (delta * (gb - ga) - sb * w) / (sa - sb);  /* the meeting point - a */
+    return u >= 0.0 && u <= w ? ga + sa * u / delta : -INFINITY;
+}
+
 /* An excursion of indicator k below zero that starts and ends inside one step (both ends
  * positive): found through the minimum between the ends, where the slope changes sign.
  * Returns 1 with a point *tb whose value *gb <= 0 if there is one. */
@@ -360,11 +385,17 @@ static int hidden_dip(ctx_t *c, int phase, dense_t *d, int k, double t0, double 
      * by Illinois regula falsi on the slope: a handful of guard evaluations where bisection
      * took forty; a point of the search with the guard <= 0 is a dip */
     bracket_t br = {t0, s0, t1, s1, 0};
+    double ga = g0, sa = s0, gb_ = g1, sb = s1;  /* the guard and its slope at the bracket's ends */
     for (int it = 0; it < 40 && br.b - br.a > 1e-6 * h; it++) {
         double m = secant_point(&br), gm = indicator_at(c, phase, d, k, m);
         if (gm <= 0.0) { *tb = m; *gb = gm; return 1; }
         double sm = indicator_at(c, phase, d, k, m + delta) - gm;
         narrow(&br, m, sm, sm < 0.0);
+        if (sm < 0.0) { ga = gm; sa = sm; } else { gb_ = gm; sb = sm; }
+        /* no dip once the guard is bounded above 0 on the bracket: after two narrowings the
+         * bracket holds only the minimum's neighbourhood, where the guard is convex, and its
+         * tangents at the ends bound it from below */
+        if (it >= 1 && tangent_floor(br.a, ga, sa, br.b, gb_, sb, delta) > 0.0) return 0;
     }
     return 0;
 }
