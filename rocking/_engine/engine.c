@@ -513,15 +513,48 @@ static int settled(ctx_t *c, out_t *o, settle_t *st, int phase, double tau, cons
     return 1;
 }
 
+/* An upper bound of |component i| of the dense output over its whole step, with a margin for
+ * rounding: the largest Bernstein coefficient of its polynomial in x (the curve lies in their
+ * hull), from its coefficients in powers of x. */
+static double dense_bound(dense_t *d, int i) {
+    dense_complete(d);
+    /* the nested form y0 + x (r0 + x1 (r1 + x (r2 + ... + x1 (r5 + x r6)))), x1 = 1 - x, expanded
+     * from the inside: a factor x shifts the powers up, a factor x1 also subtracts the shift */
+    double a[8] = {d->r[6][i]}, size = fabs(d->y0[i]);
+    for (int j = 5; j >= -1; j--) {
+        int deg = 5 - j, m;  /* of a before this factor */
+        if (j % 2 != 0) { for (m = deg + 1; m >= 1; m--) a[m] = a[m - 1]; a[0] = 0.0; }  /* times x */
+        else for (m = deg + 1; m >= 1; m--) a[m] -= a[m - 1];                           /* times x1 */
+        a[0] += j >= 0 ? d->r[j][i] : d->y0[i];
+    }
+    for (int j = 0; j < 7; j++) size += fabs(d->r[j][i]);
+    /* b_k = sum_{j <= k} C(k, j) / C(7, j) a_j */
+    static const double W[8][8] = {
+        {1}, {1, 1. / 7}, {1, 2. / 7, 1. / 21}, {1, 3. / 7, 3. / 21, 1. / 35}, {1, 4. / 7, 6. / 21, 4. / 35, 1. / 35},
+        {1, 5. / 7, 10. / 21, 10. / 35, 5. / 35, 1. / 21}, {1, 6. / 7, 15. / 21, 20. / 35, 15. / 35, 6. / 21, 1. / 7},
+        {1, 1, 1, 1, 1, 1, 1, 1}};
+    double bound = 0.0;
+    for (int k = 0; k <= 7; k++) {
+        double b = 0.0;
+        for (int j = 0; j <= k; j++) b += W[k][j] * a[j];
+        bound = fmax(bound, fabs(b));
+    }
+    return bound + 1e-12 * size;
+}
+
 /* The extrema of every coordinate inside an accepted step [ta, tb] of the dense output: where
  * its rate changes sign, the root of the rate (a non-terminal event: the step goes on). The
- * peaks of |theta| (the `peak` guards) are found here too. */
+ * peaks of |theta| (the `peak` guards) are found here too. Only an extremum that can set a new
+ * largest |value| is located: the others are bounded below it by dense_bound(). */
 static void track_extrema(ctx_t *c, out_t *o, dense_t *d, double ta, const double *ya, double tb,
                           const double *yb) {
     for (int i = 0; i < c->nq; i++) {
         int r = c->nq + i;
         bracket_t br = {ta, ya[r], tb, yb[r], 0};
         if (!(br.fa * br.fb < 0.0)) continue;
+        double largest = o->sum[SUM_COORD_ABS_MAX + i];
+        if (i == c->m->theta_index) largest = fmin(largest, o->sum[SUM_THETA_MAX]);
+        if (dense_bound(d, i) < largest) continue;
         for (int it = 0; it < 60 && br.b - br.a > 1e-14 * fmax(1.0, fabs(br.b)); it++) {
             double m = secant_point(&br), fm = dense_component(d, m, r);
             if (fm == 0.0) { br.a = br.b = m; break; }
