@@ -7,6 +7,11 @@ simulators at rtol = 1e-6. p = 1 rad/s (similitude, Eq. 7, makes the choice imma
 
 Run: python benchmarks/bench_simulate.py [--repeats N] [--all-cores]
 
+The engine's calls are timed in N rounds, each of which runs every case once, so that a burst of
+other work on a shared machine slows all cases alike instead of a few. A case's time is the
+median of its N calls (the goal's figure); the median over the cases of each case's least time
+is printed too, as the figure least disturbed by other work.
+
 Goals: a median of at most 0.4 ms per ``simulate()`` call on one core (issue 15; the earlier
 goal was 2 ms), at least 30 times faster than the reference, and theta_max/alpha within 1e-5
 (relative) of the reference. Each case also reports the engine's steps (accepted/rejected)
@@ -71,7 +76,9 @@ def median_time(fn, repeats):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=21, help="engine repeats per case (median)")
+    parser.add_argument(
+        "--repeats", type=int, default=21, help="engine calls per case, in rounds over all cases (median)"
+    )
     parser.add_argument("--reference-repeats", type=int, default=3, help="reference repeats per case")
     parser.add_argument("--all-cores", action="store_true", help="do not pin the process to one core")
     args = parser.parse_args(argv)
@@ -108,21 +115,29 @@ def main(argv=None):
     )
     print(header)
     print("-" * len(header))
-    engine_times, reference_times, rel_diffs, steps, residuals = [], [], [], [], []
-    for label, structure, wavelet in all_cases:
-        t_eng, eng = median_time(
-            lambda structure=structure, wavelet=wavelet: rocking.simulate(
-                structure, wavelet, t_end=t_end, options=IntegratorOptions(rtol=RTOL)
-            ),
-            args.repeats,
+    calls = [
+        lambda structure=structure, wavelet=wavelet: rocking.simulate(
+            structure, wavelet, t_end=t_end, options=IntegratorOptions(rtol=RTOL)
         )
+        for _label, structure, wavelet in all_cases
+    ]
+    times = [[] for _ in all_cases]
+    responses = [call() for call in calls]
+    for _ in range(args.repeats):  # rounds over all cases
+        for call, case_times in zip(calls, times):
+            start = time.perf_counter()
+            call()
+            case_times.append(time.perf_counter() - start)
+    engine_times = [statistics.median(case_times) for case_times in times]
+    least_times = [min(case_times) for case_times in times]
+    reference_times, rel_diffs, steps, residuals = [], [], [], []
+    for (label, structure, wavelet), t_eng, eng in zip(all_cases, engine_times, responses):
         t_ref, ref = median_time(
             lambda structure=structure, wavelet=wavelet: reference_simulate(structure, wavelet, t_end=t_end, rtol=RTOL),
             args.reference_repeats,
         )
         a, b = eng.theta_max_over_alpha, ref.theta_max_over_alpha
         rel = abs(a - b) / max(abs(b), 1e-300) if (a or b) else 0.0
-        engine_times.append(t_eng)
         reference_times.append(t_ref)
         rel_diffs.append(rel)
         n_steps, n_rejected = eng.stats["n_steps"], eng.stats["n_rejected_steps"]
@@ -142,6 +157,10 @@ def main(argv=None):
         f"median engine time per simulation : {1e3 * med_eng:.3f} ms   (max {1e3 * max(engine_times):.3f} ms; "
         f"goal <= {GOAL_ENGINE_MS:g} ms: {'met' if 1e3 * med_eng <= GOAL_ENGINE_MS else 'NOT met'})"
     )
+    print(
+        f"median of the least times         : {1e3 * statistics.median(least_times):.3f} ms   "
+        f"(each case's fastest of its {args.repeats} calls)"
+    )
     print(f"median reference time             : {1e3 * med_ref:.1f} ms")
     print(
         f"speed-up, ratio of medians        : {med_ref / med_eng:.0f}x   (per-case min {min(ratios):.0f}x, "
@@ -158,6 +177,9 @@ def main(argv=None):
         f"steps per simulation (accepted)   : median {statistics.median(steps):.0f}, mean "
         f"{statistics.mean(steps):.0f}, total {sum(steps)}; time per step (whole call) median "
         f"{1e6 * statistics.median(per_step):.2f} us"
+    )
+    print(
+        f"steps attempted (accepted + rejected): total {sum(steps) + sum(r.stats['n_rejected_steps'] for r in responses)}"
     )
     print(f"energy audit                      : max residual {max(residuals):.1e}")
 

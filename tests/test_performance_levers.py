@@ -6,6 +6,12 @@
 - A pulse is zero outside its support (the engine no longer calls its kernel there).
 - simulate() builds its Event objects when Response.events is first read; they are the same
   objects as before, and a Response pickles before and after.
+- A hidden dip of an uplift guard (a grazing uplift inside one step) is still found, at any
+  tolerance, now that its search stops once the guard is bounded above 0.
+- An extremum of a coordinate is located only where it can beat the largest value so far: the
+  largest values still bound every point of a fine output grid.
+- The step-size controller does not grow a step on an error estimate that passes near 0: few
+  steps are rejected on the benchmark's cases.
 """
 
 import math
@@ -133,3 +139,72 @@ def test_energy_and_ground_acceleration_are_computed_when_first_read():
         expected.append(float(np.sum(np.asarray(terms_e))) - rest)
     assert np.ptp(energy) > 0 and np.any(r.phase != 0)
     np.testing.assert_allclose(energy, np.array(expected) * structure.g * scale, rtol=1e-10, atol=1e-13)
+
+
+@pytest.mark.parametrize("kind", ["point-mass", "rectangular"])
+@pytest.mark.parametrize("rtol", [1e-3, 1e-6, 1e-9])
+def test_a_grazing_uplift_inside_one_step_is_found_and_a_near_miss_is_not(kind, rtol):
+    """A rigid block lifts iff |ug''| exceeds g tan(alpha). A sine pulse 1e-6 above that dips the
+    uplift guards below 0 for about 1e-3 of its half period, inside one of the 40 steps a period:
+    both corners lift; 1e-6 below, neither does (the dip search must then reach the minimum)."""
+    alpha, omega = 0.15, 8.0
+    block = R.RigidBlock.from_dimensionless(1.0, alpha, kind)
+    options = IntegratorOptions(rtol=rtol)
+    uplifts = [
+        R.simulate(block, R.SinePulse(ratio * block.g * math.tan(alpha), omega), t_end=3.0, options=options).n_uplifts
+        for ratio in (1 + 1e-6, 1 - 1e-6)
+    ]
+    assert uplifts == [2, 0]
+
+
+def test_the_flexible_uplift_threshold_does_not_depend_on_the_tolerance():
+    """The sine pulse amplitude at which the flexible structure first lifts, bisected at rtol
+    1e-10, decides lift / no lift 1e-4 to either side at every tolerance (where the steps, and so
+    where the guard's minimum falls inside them, differ)."""
+    alpha = 0.15
+    structure = R.FlexibleStructure.from_dimensionless(1.0, alpha, 10.0, 0.05)
+
+    def lifts(ratio, rtol):
+        pulse = R.SinePulse(ratio * structure.g * math.tan(alpha), 3.0)
+        return R.simulate(structure, pulse, t_end=6.0, options=IntegratorOptions(rtol=rtol)).n_uplifts > 0
+
+    low, high = 0.5, 1.0
+    assert lifts(high, 1e-10) and not lifts(low, 1e-10)
+    while high - low > 1e-7:
+        middle = 0.5 * (low + high)
+        low, high = (low, middle) if lifts(middle, 1e-10) else (middle, high)
+    for rtol in (1e-3, 1e-4, 1e-6, 1e-8):
+        assert lifts(high * (1 + 1e-4), rtol) and not lifts(low * (1 - 1e-4), rtol), rtol
+
+
+@pytest.mark.parametrize("omega_n_over_p", [4.0, 24.0, None])
+def test_the_largest_values_bound_a_fine_output_grid(omega_n_over_p):
+    """theta_max and u_max are at least the largest |theta|, |u| on a grid of 1e-4/p and exceed
+    it by less than its resolution allows (the peaks between its points)."""
+    alpha = 0.15
+    if omega_n_over_p is None:
+        structure = R.RigidBlock.from_dimensionless(1.0, alpha)
+    else:
+        structure = R.FlexibleStructure.from_dimensionless(1.0, alpha, omega_n_over_p, 0.05)
+    wavelet = R.MPWavelet.from_groups(structure, 4.0, 0.9)
+    t = np.linspace(0.0, 40.0, 400_001)
+    r = R.simulate(structure, wavelet, t_end=40.0, t_eval=t)
+    grid_theta = np.max(np.abs(r.theta))
+    assert r.n_impacts > 5 and grid_theta <= r.theta_max <= grid_theta * (1 + 1e-6)
+    if omega_n_over_p is not None:
+        grid_u = np.max(np.abs(r.u))
+        assert grid_u <= r.u_max <= grid_u * (1 + 1e-5)
+
+
+def test_few_steps_are_rejected():
+    """bench_simulate.py's cases of omega_n/p = 10 and 24 under the strong wavelet: 14 % of the
+    attempted steps were rejected when a step grew on an error estimate near 0; 6 % now."""
+    attempted = rejected = 0
+    for omega_n_over_p in (10.0, 24.0):
+        structure = R.FlexibleStructure.from_dimensionless(1.0, 0.15, omega_n_over_p, 0.05)
+        for omega_over_p in (4.0, 6.0):
+            wavelet = R.MPWavelet.from_groups(structure, omega_over_p, 0.9)
+            stats = R.simulate(structure, wavelet, t_end=40.0).stats
+            attempted += stats["n_steps"] + stats["n_rejected_steps"]
+            rejected += stats["n_rejected_steps"]
+    assert rejected < 0.09 * attempted

@@ -3,7 +3,10 @@
 The recording (tests/data/engine_regression.json) was made with the DOP853 engine of issue 15
 (re-recorded from the Dormand-Prince 5(4) engine of "Models as data": every case that moved was
 checked against the SciPy reference at rtol 1e-10 and is closer to it but for 8 stiff-structure
-cases within 2.4e-6; see the closing note of issue 15). A
+cases within 2.4e-6; see the closing note of issue 15), and re-recorded again for the
+step-size controller's error floor (session 5 of issue 15: 21 cases moved by more than 1e-8
+relative, at most 6e-7; against the reference at rtol 1e-10 the largest error fell from 2.4e-6 to
+1.9e-6 and the median of those 21 from 1.6e-7 to 1.1e-7; no count changed). A
 change of the engine that moves theta_max or a time by more than 1e-6 relative, or any event
 count, fails here; re-record deliberately (``python benchmarks/regression.py --record``) and
 say why in the change.

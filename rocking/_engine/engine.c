@@ -161,6 +161,10 @@ static const double RK8_D[4][16] = {
     {19.985053242002433, 0.0, 0.0, 0.0, 0.0, -387.0373087493518, -189.17813819516758, 527.8081592054236, -11.57390253995963, 6.8812326946963, -1.0006050966910838, 0.7777137798053443, -2.778205752353508, -60.19669523126412, 84.32040550667716, 11.99229113618279},
     {-25.69393346270375, 0.0, 0.0, 0.0, 0.0, -154.18974869023643, -231.5293791760455, 357.6391179106141, 93.40532418362432, -37.45832313645163, 104.0996495089623, 29.8402934266605, -43.53345659001114, 96.32455395918828, -39.17726167561544, -149.72683625798564}};
 
+/* the fraction of the error that the last accepted step predicts for the next, below which a
+ * step's own estimate is not trusted to grow the next step (h_next in rk_simulate) */
+static const double ERR_FLOOR = 0.5;
+
 static const int RK8_STAGES = 12;  /* the stages of a step; 13 with f at its end, 16 with the dense output's */
 
 typedef struct {
@@ -685,6 +689,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     for (int i = 0; i < c.nx; i++) y[i] = cfg[CFG_X0 + i];
     double tau = 0.0, tau_end = cfg[CFG_TAU_END], h_max = cfg[CFG_H_MAX], h_max_free = cfg[CFG_H_MAX_FREE];
     double h = fmin(h_max, 1e-3), tau_last_impact = -INFINITY;
+    double err_last = 0.0, h_last = 1.0;  /* the last accepted step's error norm and size */
     long max_steps = icfg[ICFG_MAX_STEPS];
     o.E_rest = rest_energy(&c);
     o.E0 = energy(&c, phase, y);
@@ -748,7 +753,13 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         sum[SUM_N_STEPS] += 1;
         for (int i = 0; i < c.ny; i++) if (!isfinite(y1[i])) status = ST_NONFINITE;
         if (status) break;
-        double h_next = h * fmin(5.0, fmax(0.2, 0.9 * pow(fmax(err, 1e-10), -0.125)));
+        /* the next step from this one's error, or from the error that the last step's predicts
+         * for this one's size (error ~ h^8) where that is larger: the estimate of an oscillating
+         * error passes near 0 now and then, and a step grown on such a low estimate fails */
+        double ratio = h / h_last, ratio2 = ratio * ratio, ratio4 = ratio2 * ratio2;
+        double err_floor = ERR_FLOOR * err_last * (ratio4 * ratio4);
+        err_last = err; h_last = h;
+        double h_next = h * fmin(5.0, fmax(0.2, 0.9 * pow(fmax(fmax(err, err_floor), 1e-10), -0.125)));
         if (to_limit) h_next = fmax(h_next, h_wanted);
 
         /* events on this step: the earliest falling crossing. The guards at its start are the
