@@ -27,9 +27,12 @@ return_estimate     x, params                              reachable amplitude o
 angular_momentum    x, s, params                           about the (right, left) corner
 settle_potential    theta_m, params                        least potential at +-theta_m
 uplift_margin       x, params                              reach of each uplift guard
+contact_matrix      params                                 A of d(x)/dtau = A x in contact
+coordinate_reach    x, params                              reach of each coordinate
 ==================  =====================================  ==========================
 
-The last two are optional (NULL: the model never settles); see derive.settle.
+The last four are optional: without the first two (NULL) the model never settles, without the
+last two its free vibration in full contact is integrated step by step; see derive.settle.
 """
 
 import functools
@@ -246,9 +249,10 @@ SETTLE_POTENTIAL_DOC = (
 )
 
 
-def _settle_functions(module, prefix, x_in, p_in, pieces, what):
-    """The two kernels of the settled-demand certificate (derive.settle) of one model."""
-    return [
+def _settle_functions(module, prefix, x_in, p_in, pieces, what, free=None):
+    """The two kernels of the settled-demand certificate (derive.settle) of one model, and the
+    two of its free vibration in full contact where ``free`` (a settle.FreeContact) is given."""
+    fns = [
         FunctionSpec(
             module,
             f"{prefix}_settle_potential",
@@ -268,6 +272,28 @@ def _settle_functions(module, prefix, x_in, p_in, pieces, what):
             (Arg("margin", pieces.uplift_margin, "(one per uplift guard) [-]"),),
         ),
     ]
+    if free is not None:
+        fns += [
+            FunctionSpec(
+                module,
+                f"{prefix}_contact_matrix",
+                f"The constant matrix A of the {what} in full contact with the ground at rest, "
+                "d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free "
+                "vibration.",
+                (p_in,),
+                (Arg("matrix", free.matrix, "A, row by row over the state [-]"),),
+            ),
+            FunctionSpec(
+                module,
+                f"{prefix}_coordinate_reach",
+                f"For each coordinate of the {what} in full contact, the largest |q_i| over the "
+                "ellipsoid of its energy above rest (derive.settle.free_contact): q_i never "
+                "exceeds it again while that energy does not grow.",
+                (x_in, p_in),
+                (Arg("reach", free.reach, "(one per coordinate, in the units of x) [-]"),),
+            ),
+        ]
+    return fns
 
 
 def _never_gains(d_e, kinetic, rates):
@@ -454,7 +480,16 @@ def _flexible(dl, laws, point_mass):
     )
     if pieces is None:
         raise AssertionError("the settled-demand certificate does not apply to the flexible model")
-    fns += _settle_functions("flexible", "flexible", X_IN, P_IN, pieces, "flexible structure")
+    free = settle.free_contact(
+        [e.subs(S.a, 0) for e in (S.uh_d, zero, dl.contact_rhs[1], zero)],
+        S.STATE,
+        (S.uh, S.theta),
+        sum(contact_energy) - sum(contact_energy).subs({S.uh: 0, S.uh_d: 0}),
+        S.CONTACT_STATE,
+    )
+    if free is None:
+        raise AssertionError("the flexible model's full contact is not a linear free vibration")
+    fns += _settle_functions("flexible", "flexible", X_IN, P_IN, pieces, "flexible structure", free)
     spec = ModelSpec(
         "flexible",
         "the flexible rocking structure of the paper",
@@ -476,6 +511,8 @@ def _flexible(dl, laws, point_mass):
             angular_momentum="flexible_angular_momentum",
             settle_potential="flexible_settle_potential",
             uplift_margin="flexible_uplift_margin",
+            contact_matrix="flexible_contact_matrix",
+            coordinate_reach="flexible_coordinate_reach",
         ),
         contact_guards=UPLIFT_GUARDS,
         rocking_guards=guards,
@@ -603,7 +640,8 @@ def _housner(name, m, laws):
     pieces = settle.settle_pieces(m.energy[1], (), sp.Integer(0), [g.subs(S.a, 0) for g in m.uplift_guards], ())
     if pieces is None:
         raise AssertionError(f"the settled-demand certificate does not apply to the {what}")
-    fns += _settle_functions("housner", prefix, XR_IN, AL_IN, pieces, what)
+    free = settle.free_contact((zero, zero), S.RIGID_STATE, (S.theta,), sp.Integer(0), ())
+    fns += _settle_functions("housner", prefix, XR_IN, AL_IN, pieces, what, free)
     kinetic = m.energy[0]
     never_gains = {law: _never_gains(_energy_of_law[law], kinetic, (S.th_d,)) for law in laws}
     spec = ModelSpec(
@@ -626,6 +664,8 @@ def _housner(name, m, laws):
             return_estimate=f"{prefix}_return_estimate",
             settle_potential=f"{prefix}_settle_potential",
             uplift_margin=f"{prefix}_uplift_margin",
+            contact_matrix=f"{prefix}_contact_matrix",
+            coordinate_reach=f"{prefix}_coordinate_reach",
         ),
         contact_guards=UPLIFT_GUARDS,
         rocking_guards=guards,
@@ -928,7 +968,18 @@ def _multi_mass(mm, laws, point_mass):
             (Arg("angular_momentum", tuple(mm.angular_momentum), "(right, left) [-]"),),
         ),
     ]
-    fns += _settle_functions(module, name, x_in, p_in, _multi_mass_settle(mm), f"{n}-mass structure")
+    contact = (*sym.uh, *sym.uh_d)
+    free = settle.free_contact(
+        [e.subs(S.a, 0) for e in mm.kernel_form("contact_rhs")],
+        sym.state,
+        (*sym.uh, S.theta),
+        sum(contact_energy) - sum(contact_energy).subs(dict.fromkeys(contact, 0)),
+        contact,
+    )
+    if free is None:
+        raise AssertionError(f"the {n}-mass structure's full contact is not a linear free vibration")
+    free = settle.FreeContact(tuple(e.subs(multimass.GRAVITY, mm.gravity) for e in free.matrix), free.reach)
+    fns += _settle_functions(module, name, x_in, p_in, _multi_mass_settle(mm), f"{n}-mass structure", free)
     spec = ModelSpec(
         name,
         f"the {n}-mass flexible rocking structure",
@@ -941,6 +992,8 @@ def _multi_mass(mm, laws, point_mass):
             **suffixed_kernels(name),
             "settle_potential": f"{name}_settle_potential",
             "uplift_margin": f"{name}_uplift_margin",
+            "contact_matrix": f"{name}_contact_matrix",
+            "coordinate_reach": f"{name}_coordinate_reach",
         },
         contact_guards=UPLIFT_GUARDS,
         rocking_guards=guards,

@@ -80,6 +80,19 @@ def _quadratic(expr, x):
     return c, b, K
 
 
+def _energy_form(energy_above_rest, contact_state):
+    """(P, x_c^T P x_c / 2) with E_el = x_c^T P x_c / 2 exactly and P provably positive definite
+    ((None, 0) for an empty contact state and E_el = 0), or None."""
+    x = list(contact_state)
+    if not x:
+        return (None, sp.Integer(0)) if _expand(energy_above_rest) == 0 else None
+    parts = _quadratic(_expand(energy_above_rest), x)
+    if parts is None or parts[0] != 0 or any(e != 0 for e in parts[1]) or not _positive_definite(parts[2]):
+        return None
+    P, xv = parts[2], sp.Matrix(x)
+    return P, (xv.T * P * xv)[0] / 2  # E_el from the state itself: no cancellation of energies
+
+
 def least_potential(
     potential: sp.Expr, coordinates: Sequence[sp.Symbol], theta: sp.Symbol = S.theta, s: sp.Symbol = S.s
 ) -> tuple[tuple, tuple] | None:
@@ -141,15 +154,10 @@ def uplift_margins(
         at rest c0 is not provably > 0.
     """
     x = list(contact_state)
-    if x:
-        parts = _quadratic(_expand(energy_above_rest), x)
-        if parts is None or parts[0] != 0 or any(e != 0 for e in parts[1]) or not _positive_definite(parts[2]):
-            return None
-        P = parts[2]
-        xv = sp.Matrix(x)
-        e_form = (xv.T * P * xv)[0] / 2  # E_el from the state itself: no cancellation of energies
-    elif _expand(energy_above_rest) != 0:
+    form = _energy_form(energy_above_rest, x)
+    if form is None:
         return None
+    P, e_form = form
     margins = []
     for guard in guards:
         zero = dict.fromkeys(x, 0)
@@ -193,3 +201,66 @@ def settle_pieces(
     if least is None or margins is None:
         return None
     return SettlePieces(least[0], margins, least[1])
+
+
+@dataclass(frozen=True)
+class FreeContact:
+    """The free vibration in full contact with the ground at rest, for the engine's closed-form
+    finish of a run (docs: *Phases and transitions*, "The free vibration in full contact").
+
+    ``matrix``: the entries of the constant A with d(x)/dtau = A x, row by row over the state.
+    ``reach``: for each coordinate q_i, the largest |q_i| over the ellipsoid
+    x_c^T P x_c <= 2 E_el of the present contact state x_c: sqrt(2 E_el (P^-1)_ii) for a
+    coordinate that moves in contact, 0 for one held at 0 (theta). While E_el does not grow, q_i
+    never again exceeds its reach.
+    """
+
+    matrix: tuple
+    reach: tuple
+
+
+def free_contact(
+    xdot: Sequence[sp.Expr],
+    state: Sequence[sp.Symbol],
+    coordinates: Sequence[sp.Symbol],
+    energy_above_rest: sp.Expr,
+    contact_state: Sequence[sp.Symbol],
+) -> FreeContact | None:
+    """A and the coordinates' reach of a model in full contact with the ground at rest, or None.
+
+    Parameters
+    ----------
+    xdot : sequence of sympy.Expr
+        d(x)/dtau in full contact with the ground at rest (a = 0), one entry per state entry [-].
+    state : sequence of sympy.Symbol
+        The model's state x.
+    coordinates : sequence of sympy.Symbol
+        Its generalised coordinates (the first entries of the state).
+    energy_above_rest, contact_state
+        As in :func:`uplift_margins`.
+
+    Returns
+    -------
+    FreeContact or None
+        None where xdot is not linear in the state with constant coefficients (or not 0 at
+        x = 0), or E_el is not a quadratic form of the contact state with a provably positive
+        definite matrix.
+    """
+    x = list(state)
+    zero = dict.fromkeys(x, 0)
+    J = sp.Matrix([[_expand(sp.diff(f, xi)) for xi in x] for f in xdot])
+    if any(entry.has(*x) for entry in J) or any(sp.cancel(_expand(f.subs(zero))) != 0 for f in xdot):
+        return None
+    xc = list(contact_state)
+    form = _energy_form(energy_above_rest, xc)
+    if form is None:
+        return None
+    P, e_form = form
+    reach = []
+    for q in coordinates:
+        if q not in xc:  # held at 0 in full contact
+            reach.append(sp.Integer(0))
+            continue
+        unit = sp.Matrix([1 if xi == q else 0 for xi in xc])
+        reach.append(sp.sqrt(2 * e_form * P.LDLsolve(unit)[xc.index(q)]))  # (P^-1)_ii
+    return FreeContact(tuple(J), tuple(reach))

@@ -27,6 +27,8 @@ __all__ = [
     "flexible_angular_momentum",
     "flexible_settle_potential",
     "flexible_uplift_margin",
+    "flexible_contact_matrix",
+    "flexible_coordinate_reach",
 ]
 
 
@@ -490,3 +492,38 @@ def flexible_uplift_margin():
     c5 = 2*ca.sqrt(c0*uh**2 + uh_d**2)
     margin = ca.vertcat(-c5*ca.sqrt(c2 + c3*c4**2) + 1, -c5*ca.sqrt(c2 + c3*c4**2) + 1)
     return ca.Function("flexible_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
+
+
+def flexible_contact_matrix():
+    """The constant matrix A of the flexible structure in full contact with the ground at rest,
+    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
+    vibration.
+
+    Inputs, in order:
+        params: (alpha [rad], omega_n/p [-], zeta [-])
+    Outputs:
+        matrix: A, row by row over the state [-]
+    """
+    params = ca.SX.sym("params", 3)
+    alpha, Omega, zeta = ca.vertsplit(params)
+    matrix = ca.vertcat(0, 0, 1, 0, 0, 0, 0, 0, -Omega**2, 0, -2*Omega*zeta, 0, 0, 0, 0, 0)
+    return ca.Function("flexible_contact_matrix", [params], [matrix], ["params"], ["matrix"])
+
+
+def flexible_coordinate_reach():
+    """For each coordinate of the flexible structure in full contact, the largest |q_i| over
+    the ellipsoid of its energy above rest (derive.settle.free_contact): q_i never
+    exceeds it again while that energy does not grow.
+
+    Inputs, in order:
+        x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
+        params: (alpha [rad], omega_n/p [-], zeta [-])
+    Outputs:
+        reach: (one per coordinate, in the units of x) [-]
+    """
+    x = ca.SX.sym("x", 4)
+    params = ca.SX.sym("params", 3)
+    uh, theta, uh_d, th_d = ca.vertsplit(x)
+    alpha, Omega, zeta = ca.vertsplit(params)
+    reach = ca.vertcat(ca.sqrt(Omega**2*uh**2 + uh_d**2)/Omega, 0)
+    return ca.Function("flexible_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])

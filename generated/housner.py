@@ -24,6 +24,8 @@ __all__ = [
     "housner_point_mass_rest_energy",
     "housner_point_mass_settle_potential",
     "housner_point_mass_uplift_margin",
+    "housner_point_mass_contact_matrix",
+    "housner_point_mass_coordinate_reach",
     "housner_rectangular_block_rhs",
     "housner_rectangular_block_contact_rhs",
     "housner_rectangular_block_guards",
@@ -40,6 +42,8 @@ __all__ = [
     "housner_rectangular_block_rest_energy",
     "housner_rectangular_block_settle_potential",
     "housner_rectangular_block_uplift_margin",
+    "housner_rectangular_block_contact_matrix",
+    "housner_rectangular_block_coordinate_reach",
 ]
 
 
@@ -378,6 +382,41 @@ def housner_point_mass_uplift_margin():
     return ca.Function("housner_point_mass_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
 
 
+def housner_point_mass_contact_matrix():
+    """The constant matrix A of the point mass in full contact with the ground at rest,
+    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
+    vibration.
+
+    Inputs, in order:
+        params: (alpha [rad],)
+    Outputs:
+        matrix: A, row by row over the state [-]
+    """
+    params = ca.SX.sym("params")
+    alpha = params
+    matrix = ca.vertcat(0, 0, 0, 0)
+    return ca.Function("housner_point_mass_contact_matrix", [params], [matrix], ["params"], ["matrix"])
+
+
+def housner_point_mass_coordinate_reach():
+    """For each coordinate of the point mass in full contact, the largest |q_i| over the
+    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
+    it again while that energy does not grow.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        params: (alpha [rad],)
+    Outputs:
+        reach: (one per coordinate, in the units of x) [-]
+    """
+    x = ca.SX.sym("x", 2)
+    params = ca.SX.sym("params")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    reach = ca.SX(0)
+    return ca.Function("housner_point_mass_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])
+
+
 def housner_rectangular_block_rhs():
     """d(x)/dtau of Housner's rectangular block rocking on corner s; tau = p t with p^2 =
     3*g/(4*sqrt(B**2 + H**2)); and the power of the ground motion over m g R p (-ug''
@@ -713,3 +752,38 @@ def housner_rectangular_block_uplift_margin():
     alpha = params
     margin = ca.vertcat(1, 1)
     return ca.Function("housner_rectangular_block_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
+
+
+def housner_rectangular_block_contact_matrix():
+    """The constant matrix A of the rectangular block in full contact with the ground at rest,
+    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
+    vibration.
+
+    Inputs, in order:
+        params: (alpha [rad],)
+    Outputs:
+        matrix: A, row by row over the state [-]
+    """
+    params = ca.SX.sym("params")
+    alpha = params
+    matrix = ca.vertcat(0, 0, 0, 0)
+    return ca.Function("housner_rectangular_block_contact_matrix", [params], [matrix], ["params"], ["matrix"])
+
+
+def housner_rectangular_block_coordinate_reach():
+    """For each coordinate of the rectangular block in full contact, the largest |q_i| over the
+    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
+    it again while that energy does not grow.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        params: (alpha [rad],)
+    Outputs:
+        reach: (one per coordinate, in the units of x) [-]
+    """
+    x = ca.SX.sym("x", 2)
+    params = ca.SX.sym("params")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    reach = ca.SX(0)
+    return ca.Function("housner_rectangular_block_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])

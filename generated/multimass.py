@@ -24,6 +24,8 @@ __all__ = [
     "multi_mass_2_angular_momentum",
     "multi_mass_2_settle_potential",
     "multi_mass_2_uplift_margin",
+    "multi_mass_2_contact_matrix",
+    "multi_mass_2_coordinate_reach",
     "multi_mass_3_rhs",
     "multi_mass_3_contact_rhs",
     "multi_mass_3_guards",
@@ -40,6 +42,8 @@ __all__ = [
     "multi_mass_3_angular_momentum",
     "multi_mass_3_settle_potential",
     "multi_mass_3_uplift_margin",
+    "multi_mass_3_contact_matrix",
+    "multi_mass_3_coordinate_reach",
     "multi_mass_4_rhs",
     "multi_mass_4_contact_rhs",
     "multi_mass_4_guards",
@@ -56,6 +60,8 @@ __all__ = [
     "multi_mass_4_angular_momentum",
     "multi_mass_4_settle_potential",
     "multi_mass_4_uplift_margin",
+    "multi_mass_4_contact_matrix",
+    "multi_mass_4_coordinate_reach",
 ]
 
 
@@ -671,6 +677,51 @@ def multi_mass_2_uplift_margin():
     c30 = c22*c25
     margin = ca.vertcat(-c28*ca.sqrt(c2*(c10*c13*c3*c6/4 + c13*c14*c15*c6/4 - c20*c26 - c24*(c23*c26 - c27))) + 1, -c28*ca.sqrt(c2*(c10*c29*c3 + c14*c15*c29 + c20*c30 + c24*(c23*c30 + c27))) + 1)
     return ca.Function("multi_mass_2_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
+
+
+def multi_mass_2_contact_matrix():
+    """The constant matrix A of the 2-mass structure in full contact with the ground at rest,
+    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
+    vibration.
+
+    Inputs, in order:
+        params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        matrix: A, row by row over the state [-]
+    """
+    params = ca.SX.sym("params", 10)
+    alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
+    c0 = 1/mu_1
+    c1 = c0*kappa_2
+    c2 = 1/mu_2
+    c3 = c2*kappa_2
+    matrix = ca.vertcat(0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, -c0*kappa_1 - c1, c1, 0, -c0*c_1_1, -c0*c_1_2, 0, c3, -c3, 0, -c2*c_1_2, -c2*c_2_2, 0, 0, 0, 0, 0, 0, 0)
+    return ca.Function("multi_mass_2_contact_matrix", [params], [matrix], ["params"], ["matrix"])
+
+
+def multi_mass_2_coordinate_reach():
+    """For each coordinate of the 2-mass structure in full contact, the largest |q_i| over the
+    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
+    it again while that energy does not grow.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        reach: (one per coordinate, in the units of x) [-]
+    """
+    x = ca.SX.sym("x", 6)
+    params = ca.SX.sym("params", 10)
+    uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
+    c0 = kappa_1 + kappa_2
+    c1 = 1/c0
+    c2 = kappa_2**2
+    c3 = 1/(-c1*c2 + kappa_2)
+    c4 = kappa_2*uh_2
+    c5 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + uh_1*(c0*uh_1 - c4) + uh_2*(c4 - kappa_2*uh_1)
+    reach = ca.vertcat(ca.sqrt(c5*(c1 + c2*c3/c0**2)), ca.sqrt(c3*c5), 0)
+    return ca.Function("multi_mass_2_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])
 
 
 def multi_mass_3_rhs():
@@ -1420,6 +1471,59 @@ def multi_mass_3_uplift_margin():
     c42 = c35*c41 + c40
     margin = ca.vertcat(-c38*ca.sqrt(c3*(c12*c15*c4*c7/4 + c15*c16*c17*c7/4 + c15*c18*c19*c7/4 - c23*c34 - c29*c36 - c31*(c30*c36 - c37))) + 1, -c38*ca.sqrt(c3*(c12*c39*c4 + c16*c17*c39 + c18*c19*c39 + c23*c41 + c29*c42 + c31*(c30*c42 + c37))) + 1)
     return ca.Function("multi_mass_3_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
+
+
+def multi_mass_3_contact_matrix():
+    """The constant matrix A of the 3-mass structure in full contact with the ground at rest,
+    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
+    vibration.
+
+    Inputs, in order:
+        params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        matrix: A, row by row over the state [-]
+    """
+    params = ca.SX.sym("params", 16)
+    alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
+    c0 = 1/mu_1
+    c1 = c0*kappa_2
+    c2 = 1/mu_2
+    c3 = c2*kappa_2
+    c4 = c2*kappa_3
+    c5 = 1/mu_3
+    c6 = c5*kappa_3
+    matrix = ca.vertcat(0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, -c0*kappa_1 - c1, c1, 0, 0, -c0*c_1_1, -c0*c_1_2, -c0*c_1_3, 0, c3, -c3 - c4, c4, 0, -c2*c_1_2, -c2*c_2_2, -c2*c_2_3, 0, 0, c6, -c6, 0, -c5*c_1_3, -c5*c_2_3, -c5*c_3_3, 0, 0, 0, 0, 0, 0, 0, 0, 0)
+    return ca.Function("multi_mass_3_contact_matrix", [params], [matrix], ["params"], ["matrix"])
+
+
+def multi_mass_3_coordinate_reach():
+    """For each coordinate of the 3-mass structure in full contact, the largest |q_i| over the
+    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
+    it again while that energy does not grow.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        reach: (one per coordinate, in the units of x) [-]
+    """
+    x = ca.SX.sym("x", 8)
+    params = ca.SX.sym("params", 16)
+    uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
+    c0 = kappa_3*uh_3
+    c1 = kappa_1 + kappa_2
+    c2 = kappa_2 + kappa_3
+    c3 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + mu_3*uh_d_3**2 + uh_1*(c1*uh_1 - kappa_2*uh_2) + uh_2*(-c0 + c2*uh_2 - kappa_2*uh_1) + uh_3*(c0 - kappa_3*uh_2)
+    c4 = 1/c1
+    c5 = c2 - c4*kappa_2**2
+    c6 = 1/c5
+    c7 = c4*kappa_2
+    c8 = kappa_3**2
+    c9 = 1/(-c6*c8 + kappa_3)
+    c10 = c8*c9/c5**2
+    reach = ca.vertcat(ca.sqrt(c3*(c4 + c7*(c10*c7 + c6*c7))), ca.sqrt(c3*(c10 + c6)), ca.sqrt(c3*c9), 0)
+    return ca.Function("multi_mass_3_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])
 
 
 def multi_mass_4_rhs():
@@ -2314,3 +2418,64 @@ def multi_mass_4_uplift_margin():
     c55 = c46*c54 + c51
     margin = ca.vertcat(-c49*ca.sqrt(c4*(c14*c17*c5*c8/4 + c17*c18*c19*c8/4 + c17*c20*c21*c8/4 + c17*c22*c23*c8/4 - c27*c43 - c34*c45 - c37*c47 - c39*(c38*c47 - c48))) + 1, -c49*ca.sqrt(c4*(c14*c5*c50 + c18*c19*c50 + c20*c21*c50 + c22*c23*c50 + c27*c53 + c34*c54 + c37*c55 + c39*(c38*c55 + c48))) + 1)
     return ca.Function("multi_mass_4_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
+
+
+def multi_mass_4_contact_matrix():
+    """The constant matrix A of the 4-mass structure in full contact with the ground at rest,
+    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
+    vibration.
+
+    Inputs, in order:
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        matrix: A, row by row over the state [-]
+    """
+    params = ca.SX.sym("params", 23)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = 1/mu_1
+    c1 = c0*kappa_2
+    c2 = 1/mu_2
+    c3 = c2*kappa_2
+    c4 = c2*kappa_3
+    c5 = 1/mu_3
+    c6 = c5*kappa_3
+    c7 = c5*kappa_4
+    c8 = 1/mu_4
+    c9 = c8*kappa_4
+    matrix = ca.vertcat(0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -c0*kappa_1 - c1, c1, 0, 0, 0, -c0*c_1_1, -c0*c_1_2, -c0*c_1_3, -c0*c_1_4, 0, c3, -c3 - c4, c4, 0, 0, -c2*c_1_2, -c2*c_2_2, -c2*c_2_3, -c2*c_2_4, 0, 0, c6, -c6 - c7, c7, 0, -c5*c_1_3, -c5*c_2_3, -c5*c_3_3, -c5*c_3_4, 0, 0, 0, c9, -c9, 0, -c8*c_1_4, -c8*c_2_4, -c8*c_3_4, -c8*c_4_4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
+    return ca.Function("multi_mass_4_contact_matrix", [params], [matrix], ["params"], ["matrix"])
+
+
+def multi_mass_4_coordinate_reach():
+    """For each coordinate of the 4-mass structure in full contact, the largest |q_i| over the
+    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
+    it again while that energy does not grow.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        reach: (one per coordinate, in the units of x) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = kappa_4*uh_4
+    c1 = kappa_1 + kappa_2
+    c2 = kappa_2 + kappa_3
+    c3 = kappa_3 + kappa_4
+    c4 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + mu_3*uh_d_3**2 + mu_4*uh_d_4**2 + uh_1*(c1*uh_1 - kappa_2*uh_2) + uh_2*(c2*uh_2 - kappa_2*uh_1 - kappa_3*uh_3) + uh_3*(-c0 + c3*uh_3 - kappa_3*uh_2) + uh_4*(c0 - kappa_4*uh_3)
+    c5 = 1/c1
+    c6 = 1/(c2 - c5*kappa_2**2)
+    c7 = c5*kappa_2
+    c8 = c6*c7
+    c9 = c3 - c6*kappa_3**2
+    c10 = 1/c9
+    c11 = c8*kappa_3
+    c12 = kappa_4**2
+    c13 = 1/(-c10*c12 + kappa_4)
+    c14 = c12*c13/c9**2
+    c15 = c6*kappa_3
+    reach = ca.vertcat(ca.sqrt(c4*(c5 + c7*(c15*(c10*c11 + c11*c14) + c8))), ca.sqrt(c4*(c15*(c10*c15 + c14*c15) + c6)), ca.sqrt(c4*(c10 + c14)), ca.sqrt(c13*c4), 0)
+    return ca.Function("multi_mass_4_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])

@@ -147,6 +147,9 @@ class Response:
     one maximum of |u_i| per mass [m], located exactly by the engine. For a user-defined model
     (rocking.usermodel) u, u_dot and u_max hold one row (one maximum) per coordinate beside
     theta, in its own unit (m for a length, rad for an angle).
+    ``stats``: the engine's accepted and rejected steps (n_steps, n_rejected_steps), and
+    t_free_contact [s]: from when on the response is the closed-form free vibration in full
+    contact (docs: *Phases and transitions*), or None.
     """
 
     structure: Structure
@@ -689,6 +692,7 @@ def _events(raw_events, terms, energy_rest, energy_scale, t_origin):
 _S_PHASE_FINAL, _S_TAU_FINAL, _S_X_FINAL = L.SUM["PHASE_FINAL"], L.SUM["TAU_FINAL"], L.SUM["X_FINAL"]
 _S_ENERGY_REST, _S_OVERTURNED, _S_COORD_ABS_MAX = L.SUM["ENERGY_REST"], L.SUM["OVERTURNED"], L.SUM["COORD_ABS_MAX"]
 _S_THETA_MAX, _S_TAU_THETA_MAX, _S_TAU_OVERTURN = L.SUM["THETA_MAX"], L.SUM["TAU_THETA_MAX"], L.SUM["TAU_OVERTURN"]
+_S_TAU_FREE_CONTACT = L.SUM["TAU_FREE_CONTACT"]
 _S_N_STEPS, _S_N_REJECTED = L.SUM["N_STEPS"], L.SUM["N_REJECTED"]
 _A_PHASE = L.AUX["PHASE"]
 _A_GROUND_WORK, _A_DAMPING_WORK, _A_IMPACT_LOSS = L.AUX["GROUND_WORK"], L.AUX["DAMPING_WORK"], L.AUX["IMPACT_LOSS"]
@@ -790,5 +794,10 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
         model=plan.name,
         falling_at_end=falling,
         warnings=messages,
-        stats={"n_steps": int(s[_S_N_STEPS]), "n_rejected_steps": int(s[_S_N_REJECTED])},
+        stats={
+            "n_steps": int(s[_S_N_STEPS]),
+            "n_rejected_steps": int(s[_S_N_REJECTED]),
+            # from when on the run was the closed-form free vibration in full contact, or None
+            "t_free_contact": float(s[_S_TAU_FREE_CONTACT] / p + t_origin) if s[_S_TAU_FREE_CONTACT] >= 0 else None,
+        },
     )

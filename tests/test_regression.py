@@ -6,7 +6,9 @@ checked against the SciPy reference at rtol 1e-10 and is closer to it but for 8 
 cases within 2.4e-6; see the closing note of issue 15), and re-recorded again for the
 step-size controller's error floor (session 5 of issue 15: 21 cases moved by more than 1e-8
 relative, at most 6e-7; against the reference at rtol 1e-10 the largest error fell from 2.4e-6 to
-1.9e-6 and the median of those 21 from 1.6e-7 to 1.1e-7; no count changed). A
+1.9e-6 and the median of those 21 from 1.6e-7 to 1.1e-7; no count changed), and once more for the
+closed-form finish in full contact (its step counts and energy residuals: theta_max, the times and
+the counts did not move). A
 change of the engine that moves theta_max or a time by more than 1e-6 relative, or any event
 count, fails here; re-record deliberately (``python benchmarks/regression.py --record``) and
 say why in the change.

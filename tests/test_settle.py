@@ -75,7 +75,9 @@ def _assert_same_demand(full, early):
         np.testing.assert_allclose(early[S[k]], full[S[k]], rtol=1e-12, atol=0, err_msg=k)
     if early[S["SETTLED"]]:
         assert early[S["TAU_SETTLED"]] == early[S["TAU_FINAL"]] < full[S["TAU_FINAL"]]
-        assert early[S["N_STEPS"]] < full[S["N_STEPS"]]
+        # the full run may finish in closed form from the same step (docs: the free vibration
+        # in full contact), so it takes at least as many steps, not always more
+        assert early[S["N_STEPS"]] <= full[S["N_STEPS"]]
     else:  # not settled: the same run, step for step
         np.testing.assert_array_equal(early, full)
 

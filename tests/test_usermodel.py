@@ -173,8 +173,18 @@ def test_the_paper_lagrangian_reproduces_flexible_structure(paper, law, restitut
     assert b.t_theta_max == pytest.approx(a.t_theta_max, abs=1e-12)
     assert b.u_max[0] == pytest.approx(a.u_max, rel=5e-12)
     np.testing.assert_allclose(b.theta, a.theta, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(b.u[0], a.u, rtol=0, atol=5e-10 * a.u_max)
-    np.testing.assert_allclose(b.energy, a.energy, rtol=0, atol=1e-9 * np.max(np.abs(a.energy)))
+    # the flexible structure finishes in closed form once settled in full contact (docs: *Phases
+    # and transitions*); the user model has no such kernels and integrates on, so from then on
+    # the two differ by its integration error at rtol 1e-6, not by rounding (measured: u within
+    # 2.2e-6 of u_max, the energy within 2.2e-7 of its largest value)
+    t_free = a.stats["t_free_contact"]
+    assert b.stats["t_free_contact"] is None
+    same = a.t <= t_free if t_free is not None else np.ones(len(a.t), dtype=bool)
+    energy_scale = np.max(np.abs(a.energy))
+    np.testing.assert_allclose(b.u[0][same], a.u[same], rtol=0, atol=5e-10 * a.u_max)
+    np.testing.assert_allclose(b.energy[same], a.energy[same], rtol=0, atol=1e-9 * energy_scale)
+    np.testing.assert_allclose(b.u[0], a.u, rtol=0, atol=1e-5 * a.u_max)
+    np.testing.assert_allclose(b.energy, a.energy, rtol=0, atol=1e-6 * energy_scale)
     assert b.model == "paper"
 
 

@@ -517,6 +517,121 @@ static int settled(ctx_t *c, out_t *o, settle_t *st, int phase, double tau, cons
     return 1;
 }
 
+/* --- The free vibration in full contact ----------------------------------------
+ * Once the ground is at rest for good, a model whose full contact derive/ proved to be a linear
+ * free vibration, d(x)/dtau = A x (the contact_matrix kernel), follows it in closed form: once
+ * the uplift guards' margins show that it never lifts again (as for the settled-demand
+ * certificate) and no coordinate can again exceed its largest |value| so far (the
+ * coordinate_reach kernel: its reach over the ellipsoid of the energy, which does not grow),
+ * the rest of the run is x(tau + dt) = exp(A dt) x(tau), at the output points and the end. The
+ * ground's work stays, and the damping's follows from the energy balance. */
+typedef struct { int enabled; double A[MAX_NX * MAX_NX]; } free_contact_t;
+
+/* E = exp(M) of an n x n matrix (row by row): its Taylor series at M / 2^s, |M / 2^s| <= 1/2,
+ * to the last term that still counts, squared s times */
+static void expm(const double *M, int n, double *E) {
+    double norm = 0.0, X[MAX_NX * MAX_NX], T[MAX_NX * MAX_NX], U[MAX_NX * MAX_NX];
+    for (int i = 0; i < n; i++) {
+        double row = 0.0;
+        for (int j = 0; j < n; j++) row += fabs(M[i * n + j]);
+        norm = fmax(norm, row);
+    }
+    int s = 0;
+    while (norm > 0.5 && s < 1000) { norm *= 0.5; s++; }
+    double scale = ldexp(1.0, -s);
+    for (int i = 0; i < n * n; i++) { X[i] = M[i] * scale; T[i] = E[i] = 0.0; }
+    for (int i = 0; i < n; i++) T[i * n + i] = E[i * n + i] = 1.0;
+    for (int k = 1; k <= 30; k++) {  /* T = X^k / k! */
+        double size = 0.0;
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                double sum = 0.0;
+                for (int m = 0; m < n; m++) sum += T[i * n + m] * X[m * n + j];
+                U[i * n + j] = sum / k;
+            }
+        for (int i = 0; i < n * n; i++) { T[i] = U[i]; E[i] += T[i]; size = fmax(size, fabs(T[i])); }
+        if (size < 1e-18) break;  /* |E| >= about 1/2 here: the next terms are below rounding */
+    }
+    for (int q = 0; q < s; q++) {
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                double sum = 0.0;
+                for (int m = 0; m < n; m++) sum += E[i * n + m] * E[m * n + j];
+                U[i * n + j] = sum;
+            }
+        memcpy(E, U, sizeof(double) * n * n);
+    }
+}
+
+/* Whether the run may finish as the free vibration now (phase 0, ground at rest for good): no
+ * uplift guard can reach 0 and no coordinate can beat its largest |value|, both by the margin
+ * of the settled-demand certificate. */
+static int free_contact_now(ctx_t *c, out_t *o, const double *y) {
+    double g[MAX_GUARDS], reach[MAX_NX], margin = c->cfg[CFG_SETTLE_MARGIN];
+    const double *arg[2] = {y, c->params};
+    double *res[1] = {g};
+    call(c, c->m->uplift_margin, arg, res);
+    for (int k = 0; k < c->m->n_contact_guards; k++)
+        if (!(g[k] > margin)) return 0;
+    res[0] = reach;
+    call(c, c->m->coordinate_reach, arg, res);
+    for (int i = 0; i < c->nq; i++)
+        if (!(reach[i] * (1.0 + margin) <= o->sum[SUM_COORD_ABS_MAX + i])) return 0;
+    return 1;
+}
+
+/* x = exp(A dt) x, with phi = exp(A h) kept between calls: made again when dt is not h, and used
+ * with the first-order correction exp(A dt) = exp(A h) (1 + A (dt - h)) when dt is h but for
+ * rounding (the spacings of an even grid) */
+static void free_advance(const free_contact_t *fc, int n, double *x, double dt, double *phi, double *h) {
+    double M[MAX_NX * MAX_NX], xn[MAX_NX];
+    if (dt == 0.0) return;
+    int near = isfinite(*h) && fabs(dt - *h) <= 1e-9 * fabs(*h);
+    if (!near) {
+        for (int i = 0; i < n * n; i++) M[i] = fc->A[i] * dt;
+        expm(M, n, phi);
+        *h = dt;
+    }
+    for (int i = 0; i < n; i++) {
+        double sum = 0.0;
+        for (int j = 0; j < n; j++) sum += phi[i * n + j] * x[j];
+        xn[i] = sum;
+    }
+    if (near && dt != *h) {
+        double delta = dt - *h;
+        for (int i = 0; i < n; i++) {
+            double sum = 0.0;
+            for (int j = 0; j < n; j++) sum += fc->A[i * n + j] * xn[j];
+            x[i] = xn[i] + delta * sum;
+        }
+    } else {
+        memcpy(x, xn, sizeof(double) * n);
+    }
+}
+
+/* The rest of the run from (tau, y) in phase 0 as the free vibration: the output points after
+ * tau and the state at tau_end (y becomes it, with W kept and D from the energy balance). */
+static void finish_free_contact(ctx_t *c, out_t *o, const free_contact_t *fc, double tau, double *y,
+                                double tau_end) {
+    int n = c->nx;
+    double phi[MAX_NX * MAX_NX], h = NAN, x[MAX_NX], t_prev = tau;
+    double E_start = energy(c, 0, y), W = y[n], D_start = y[n + 1];
+    memcpy(x, y, sizeof(double) * n);
+    while (o->filled < o->n_out && o->out_tau[o->filled] <= tau_end) {
+        double t = o->out_tau[o->filled];
+        free_advance(fc, n, x, t - t_prev, phi, &h);
+        double *row = o->out_y + o->filled * n, *aux = o->out_aux + o->filled * AUX_N;
+        for (int i = 0; i < n; i++) row[i] = x[i];
+        aux[AUX_PHASE] = 0; aux[AUX_GROUND_WORK] = W;
+        aux[AUX_DAMPING_WORK] = D_start + (E_start - energy(c, 0, x)); aux[AUX_IMPACT_LOSS] = o->L_total;
+        o->filled++;
+        t_prev = t;
+    }
+    free_advance(fc, n, x, tau_end - t_prev, phi, &h);
+    memcpy(y, x, sizeof(double) * n);
+    y[n + 1] = D_start + (E_start - energy(c, 0, x));
+}
+
 /* An upper bound of |component i| of the dense output over its whole step, with a margin for
  * rounding: the largest Bernstein coefficient of its polynomial in x (the curve lies in their
  * hull), from its coefficients in powers of x. */
@@ -684,6 +799,14 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
                    -INFINITY, -1.0, 0.0};
     if (c.exc_kind == EXC_TABLE) st.quiet = cfg[CFG_TABLE_TAU0] + cfg[CFG_TABLE_DTAU] * (double)(n_table - 1);
     else if (c.pulse != NULL) st.quiet = c.support[1] + c.support_margin;
+    free_contact_t fc;
+    fc.enabled = c.m->contact_matrix != NULL && c.m->coordinate_reach != NULL && c.m->uplift_margin != NULL;
+    if (fc.enabled) {
+        const double *arg[1] = {c.params};
+        double *res[1] = {fc.A};
+        call(&c, c.m->contact_matrix, arg, res);
+    }
+    sum[SUM_TAU_FREE_CONTACT] = -1.0;
 
     double y[MAX_NY] = {0}, k1[MAX_NY], y1[MAX_NY], k7[MAX_NY];
     for (int i = 0; i < c.nx; i++) y[i] = cfg[CFG_X0 + i];
@@ -823,6 +946,12 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             double E = track(&c, &o, phase, tau, y);
             h = h_next;
             if (st.enabled && settled(&c, &o, &st, phase, tau, y, E)) { did_settle = 1; break; }
+            if (fc.enabled && phase == 0 && tau > st.quiet && tau < tau_end && free_contact_now(&c, &o, y)) {
+                sum[SUM_TAU_FREE_CONTACT] = tau;
+                finish_free_contact(&c, &o, &fc, tau, y, tau_end);
+                tau = tau_end;
+                break;
+            }
             continue;
         }
         /* advance to the event */

@@ -119,6 +119,7 @@ SUM = _layout(
     "PHASE_FINAL",
     "SETTLED",  # 1: the run ended early, its theta_max and overturning certified final
     "TAU_SETTLED",  # when it did [-]
+    "TAU_FREE_CONTACT",  # from when on the run was the closed-form free vibration in contact (else -1) [-]
     ("COORD_ABS_MAX", MAX_NX // 2),
     ("TAU_COORD_ABS_MAX", MAX_NX // 2),
     ("X_FINAL", MAX_NX),
@@ -170,6 +171,8 @@ KERNEL_ROLES = (
     "contact_map",
     "settle_potential",
     "uplift_margin",
+    "contact_matrix",
+    "coordinate_reach",
 )
 
 

@@ -48,6 +48,7 @@ UNITS = {
     "energy_balance_residual": "-",
     "n_steps": "-",
     "n_rejected_steps": "-",
+    "t_free_contact": "s",
     # spectra
     "sdm": "-",
     "sdm_bounds": "rad/s",
