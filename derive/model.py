@@ -272,28 +272,31 @@ def _settle_functions(module, prefix, x_in, p_in, pieces, what, free=None):
             (Arg("margin", pieces.uplift_margin, "(one per uplift guard) [-]"),),
         ),
     ]
-    if free is not None:
-        fns += [
-            FunctionSpec(
-                module,
-                f"{prefix}_contact_matrix",
-                f"The constant matrix A of the {what} in full contact with the ground at rest, "
-                "d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free "
-                "vibration.",
-                (p_in,),
-                (Arg("matrix", free.matrix, "A, row by row over the state [-]"),),
-            ),
-            FunctionSpec(
-                module,
-                f"{prefix}_coordinate_reach",
-                f"For each coordinate of the {what} in full contact, the largest |q_i| over the "
-                "ellipsoid of its energy above rest (derive.settle.free_contact): q_i never "
-                "exceeds it again while that energy does not grow.",
-                (x_in, p_in),
-                (Arg("reach", free.reach, "(one per coordinate, in the units of x) [-]"),),
-            ),
-        ]
-    return fns
+    return fns + (_free_contact_functions(module, prefix, x_in, p_in, free, what) if free is not None else [])
+
+
+def _free_contact_functions(module, prefix, x_in, p_in, free, what):
+    """The two kernels of the free vibration in full contact (derive.settle.free_contact)."""
+    return [
+        FunctionSpec(
+            module,
+            f"{prefix}_contact_matrix",
+            f"The constant matrix A of the {what} in full contact with the ground at rest, "
+            "d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free "
+            "vibration.",
+            (p_in,),
+            (Arg("matrix", free.matrix, "A, row by row over the state [-]"),),
+        ),
+        FunctionSpec(
+            module,
+            f"{prefix}_coordinate_reach",
+            f"For each coordinate of the {what} in full contact, the largest |q_i| over the "
+            "ellipsoid of its energy above rest (derive.settle.free_contact): q_i never "
+            "exceeds it again while that energy does not grow.",
+            (x_in, p_in),
+            (Arg("reach", free.reach, "(one per coordinate, in the units of x) [-]"),),
+        ),
+    ]
 
 
 def _never_gains(d_e, kinetic, rates):
@@ -712,6 +715,12 @@ def _linear(lo):
             (Arg("energy", (sp.Integer(0),), "[-]"),),
         ),
     ]
+    free = settle.free_contact(
+        [e.subs(S.a, 0) for e in (S.uh_d, u_dd)], S.LINEAR_STATE, (S.uh,), sum(energy), S.LINEAR_STATE
+    )
+    if free is None:
+        raise AssertionError("the linear oscillator's free motion is not a linear free vibration")
+    fns += _free_contact_functions("linear", "linear_oscillator", XL_IN, PL_IN, free, "linear oscillator")
     spec = ModelSpec(
         "linear",
         "the linear elastic oscillator",
@@ -724,6 +733,8 @@ def _linear(lo):
             contact_rhs="linear_oscillator_rhs",
             contact_energy="linear_oscillator_energy",
             rest_energy="linear_oscillator_rest_energy",
+            contact_matrix="linear_oscillator_contact_matrix",
+            coordinate_reach="linear_oscillator_coordinate_reach",
         ),
         contact_guards=(),
         rocking_guards=(),

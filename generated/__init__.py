@@ -69,6 +69,8 @@ BUILDERS = {
     "linear_oscillator_rhs": linear.linear_oscillator_rhs,
     "linear_oscillator_energy": linear.linear_oscillator_energy,
     "linear_oscillator_rest_energy": linear.linear_oscillator_rest_energy,
+    "linear_oscillator_contact_matrix": linear.linear_oscillator_contact_matrix,
+    "linear_oscillator_coordinate_reach": linear.linear_oscillator_coordinate_reach,
     "multi_mass_2_rhs": multimass.multi_mass_2_rhs,
     "multi_mass_2_contact_rhs": multimass.multi_mass_2_contact_rhs,
     "multi_mass_2_guards": multimass.multi_mass_2_guards,

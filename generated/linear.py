@@ -11,6 +11,8 @@ __all__ = [
     "linear_oscillator_rhs",
     "linear_oscillator_energy",
     "linear_oscillator_rest_energy",
+    "linear_oscillator_contact_matrix",
+    "linear_oscillator_coordinate_reach",
 ]
 
 
@@ -66,3 +68,38 @@ def linear_oscillator_rest_energy():
     Omega, zeta = ca.vertsplit(params)
     energy = ca.SX(0)
     return ca.Function("linear_oscillator_rest_energy", [params], [energy], ["params"], ["energy"])
+
+
+def linear_oscillator_contact_matrix():
+    """The constant matrix A of the linear oscillator in full contact with the ground at rest,
+    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
+    vibration.
+
+    Inputs, in order:
+        params: (omega_n/p [-], zeta [-])
+    Outputs:
+        matrix: A, row by row over the state [-]
+    """
+    params = ca.SX.sym("params", 2)
+    Omega, zeta = ca.vertsplit(params)
+    matrix = ca.vertcat(0, 1, -Omega**2, -2*Omega*zeta)
+    return ca.Function("linear_oscillator_contact_matrix", [params], [matrix], ["params"], ["matrix"])
+
+
+def linear_oscillator_coordinate_reach():
+    """For each coordinate of the linear oscillator in full contact, the largest |q_i| over the
+    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
+    it again while that energy does not grow.
+
+    Inputs, in order:
+        x: state (u p^2/g [-], du/dtau p^2/g [-]), tau = p t
+        params: (omega_n/p [-], zeta [-])
+    Outputs:
+        reach: (one per coordinate, in the units of x) [-]
+    """
+    x = ca.SX.sym("x", 2)
+    params = ca.SX.sym("params", 2)
+    uh, uh_d = ca.vertsplit(x)
+    Omega, zeta = ca.vertsplit(params)
+    reach = ca.SX(ca.sqrt(Omega**2*uh**2 + uh_d**2)/Omega)
+    return ca.Function("linear_oscillator_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])

@@ -116,3 +116,17 @@ def test_the_summary_reports_the_switch():
     r = R.simulate(s, R.MPWavelet.from_groups(s, 2.0, 0.3), t_end=40.0)
     summary = r.summary()
     assert summary["t_free_contact"] == r.stats["t_free_contact"] and 0 < summary["t_free_contact"] < 40.0
+
+
+def test_a_linear_oscillator_finishes_in_closed_form():
+    """The linear oscillator has no guards: its free vibration is in closed form once its
+    coordinate is bounded below its first peak, and is the damped oscillator's to 1e-9."""
+    oscillator = R.LinearOscillator(omega_n=2 * math.pi, zeta=0.02)
+    u0 = 0.01
+    t = np.linspace(0.0, 20.0, 2001)
+    r = R.simulate(
+        oscillator, None, t_end=20.0, t_eval=t, initial=(u0, 0.0, 0.0, 0.0), options=IntegratorOptions(rtol=1e-11)
+    )
+    assert r.stats["t_free_contact"] is not None and r.stats["t_free_contact"] < 2.0
+    np.testing.assert_allclose(r.u, damped(t, u0, oscillator.omega_n, oscillator.zeta), rtol=0, atol=1e-9 * u0)
+    assert r.u_max == pytest.approx(u0, rel=1e-12)

@@ -570,9 +570,11 @@ static int free_contact_now(ctx_t *c, out_t *o, const double *y) {
     double g[MAX_GUARDS], reach[MAX_NX], margin = c->cfg[CFG_SETTLE_MARGIN];
     const double *arg[2] = {y, c->params};
     double *res[1] = {g};
-    call(c, c->m->uplift_margin, arg, res);
-    for (int k = 0; k < c->m->n_contact_guards; k++)
-        if (!(g[k] > margin)) return 0;
+    if (c->m->n_contact_guards > 0) {  /* a model without guards (the linear oscillator) never lifts */
+        call(c, c->m->uplift_margin, arg, res);
+        for (int k = 0; k < c->m->n_contact_guards; k++)
+            if (!(g[k] > margin)) return 0;
+    }
     res[0] = reach;
     call(c, c->m->coordinate_reach, arg, res);
     for (int i = 0; i < c->nq; i++)
@@ -800,7 +802,8 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     if (c.exc_kind == EXC_TABLE) st.quiet = cfg[CFG_TABLE_TAU0] + cfg[CFG_TABLE_DTAU] * (double)(n_table - 1);
     else if (c.pulse != NULL) st.quiet = c.support[1] + c.support_margin;
     free_contact_t fc;
-    fc.enabled = c.m->contact_matrix != NULL && c.m->coordinate_reach != NULL && c.m->uplift_margin != NULL;
+    fc.enabled = c.m->contact_matrix != NULL && c.m->coordinate_reach != NULL
+                 && (c.m->uplift_margin != NULL || c.m->n_contact_guards == 0);
     if (fc.enabled) {
         const double *arg[1] = {c.params};
         double *res[1] = {fc.A};
