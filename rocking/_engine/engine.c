@@ -879,7 +879,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         sum[SUM_N_STEPS] += 1;
         for (int i = 0; i < c.ny; i++) if (!isfinite(y1[i])) status = ST_NONFINITE;
         if (status) break;
-        /* the next step from this one's error, or from the error that the last step's predicts
+        /* the next step from this one's error, or from the error that the last step predicts
          * for this one's size (error ~ h^8) where that is larger: the estimate of an oscillating
          * error passes near 0 now and then, and a step grown on such a low estimate fails */
         double ratio = h / h_last, ratio2 = ratio * ratio, ratio4 = ratio2 * ratio2;
