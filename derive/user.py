@@ -659,6 +659,7 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
         FunctionSpec,
         Guard,
         ModelSpec,
+        _free_contact_functions,
         _return_estimate,
         _rocking_guards,
         suffixed_kernels,
@@ -833,6 +834,27 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
             True,
         ),
     ]
+    kernels = suffixed_kernels(name)
+    free = _free_contact(dm)
+    if free is not None:  # the closed-form finish in full contact (derive.settle.free_contact)
+        margins, free = free
+        fns.append(
+            FunctionSpec(
+                module,
+                f"{name}_uplift_margin",
+                "For each uplift guard in full contact with the ground at rest, 1 - sqrt(2 E_el G P^-1 "
+                "G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0 while the energy above "
+                "rest does not grow.",
+                (x_in, p_in),
+                (Arg("margin", margins, "(one per uplift guard) [-]"),),
+            )
+        )
+        fns += _free_contact_functions(module, name, x_in, p_in, free, "model")
+        kernels.update(
+            uplift_margin=f"{name}_uplift_margin",
+            contact_matrix=f"{name}_contact_matrix",
+            coordinate_reach=f"{name}_coordinate_reach",
+        )
     spec = ModelSpec(
         name,
         dm.model.title or f"the user-defined model {dm.model.name}",
@@ -841,7 +863,7 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
         n,
         tuple(str(e) for e in dm.params),
         p_in.doc,
-        kernels=suffixed_kernels(name),
+        kernels=kernels,
         contact_guards=UPLIFT_GUARDS,
         rocking_guards=guards,
         impact=impact,
@@ -850,6 +872,24 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
         energy_terms=("kinetic", "gravitational", "elastic"),
     )
     return tuple(fns), spec
+
+
+def _free_contact(dm):
+    """(uplift margins, settle.FreeContact) of a user model whose full contact with the ground at
+    rest derive.settle proves a linear free vibration with guards it bounds, or None."""
+    from . import settle
+
+    n = len(dm.coordinates)
+    q, theta = dm.state[:n], dm.state[n]
+    contact = (*q, *dm.state[n + 1 : 2 * n + 1])
+    energy_above_rest = sum(dm.contact_energy) - dm.rest_energy
+    margins = settle.uplift_margins(energy_above_rest, [g.subs(S.a, 0) for g in dm.uplift_guards], contact)
+    if margins is None:
+        return None
+    free = settle.free_contact(
+        [e.subs(S.a, 0) for e in dm.contact_rhs], dm.state, (*q, theta), energy_above_rest, contact
+    )
+    return None if free is None else (margins, free)
 
 
 @functools.lru_cache(maxsize=1)

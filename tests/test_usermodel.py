@@ -173,18 +173,12 @@ def test_the_paper_lagrangian_reproduces_flexible_structure(paper, law, restitut
     assert b.t_theta_max == pytest.approx(a.t_theta_max, abs=1e-12)
     assert b.u_max[0] == pytest.approx(a.u_max, rel=5e-12)
     np.testing.assert_allclose(b.theta, a.theta, rtol=0, atol=1e-12)
-    # the flexible structure finishes in closed form once settled in full contact (docs: *Phases
-    # and transitions*); the user model has no such kernels and integrates on, so from then on
-    # the two differ by its integration error at rtol 1e-6, not by rounding (measured: u within
-    # 2.2e-6 of u_max, the energy within 2.2e-7 of its largest value)
+    # both finish in closed form once settled in full contact (docs: *Phases and transitions*),
+    # from the same step
     t_free = a.stats["t_free_contact"]
-    assert b.stats["t_free_contact"] is None
-    same = a.t <= t_free if t_free is not None else np.ones(len(a.t), dtype=bool)
-    energy_scale = np.max(np.abs(a.energy))
-    np.testing.assert_allclose(b.u[0][same], a.u[same], rtol=0, atol=5e-10 * a.u_max)
-    np.testing.assert_allclose(b.energy[same], a.energy[same], rtol=0, atol=1e-9 * energy_scale)
-    np.testing.assert_allclose(b.u[0], a.u, rtol=0, atol=1e-5 * a.u_max)
-    np.testing.assert_allclose(b.energy, a.energy, rtol=0, atol=1e-6 * energy_scale)
+    assert b.stats["t_free_contact"] == (None if t_free is None else pytest.approx(t_free, rel=1e-10))
+    np.testing.assert_allclose(b.u[0], a.u, rtol=0, atol=5e-10 * a.u_max)
+    np.testing.assert_allclose(b.energy, a.energy, rtol=0, atol=1e-9 * np.max(np.abs(a.energy)))
     assert b.model == "paper"
 
 
@@ -595,3 +589,28 @@ def test_a_user_model_sweep_on_processes_is_refused_saying_why(tmd):
     cases = um.sweep_cases([tmd_structure(tmd)], R.MPWavelet(A=1.0, omega=5.0, gamma=2.0, phi=0.5, t0=3.0))
     with cf.ProcessPoolExecutor(1) as pool, pytest.raises(ValueError, match="on threads"):
         R.sweep.run_sweep(cases, R.Execution(workers=pool, use_cache=False))
+
+
+@pytest.mark.parametrize(
+    "model, closed_form",
+    [(paper_model, True), (tmd_model, True), (two_mass_model, False)],
+    ids=lambda v: getattr(v, "__name__", v),
+)
+def test_a_user_model_finishes_in_closed_form_where_derive_proves_it(model, closed_form):
+    """derive.settle.free_contact proves the full contact of the paper's Lagrangian and of the TMD
+    block a linear free vibration with bounded guards (they get the contact_matrix and
+    coordinate_reach kernels, docs: *Phases and transitions*); of the two-mass example it does not
+    (its kernels are absent, and it is integrated to its end)."""
+    from rocking.derive import user
+
+    _, spec = user.function_specs(user.derive(model()))
+    assert ("contact_matrix" in spec.kernels) is closed_form
+    assert ("coordinate_reach" in spec.kernels) is closed_form
+
+
+def test_the_tmd_block_finishes_in_closed_form_with_its_energy_balance(tmd):
+    structure = tmd_structure(tmd)
+    pulse = R.SinePulse(0.5 * 9.81 * structure.alpha, 2 * structure.p)
+    r = R.simulate(structure, pulse, t_end=60.0 / structure.p)
+    assert r.n_uplifts == 0 and r.stats["t_free_contact"] is not None
+    assert r.energy_balance_residual < 1e-6
