@@ -262,17 +262,22 @@ def _settle_functions(module, prefix, x_in, p_in, pieces, what, free=None):
             (THM_IN, p_in),
             (Arg("potential", pieces.potential, SETTLE_POTENTIAL_DOC),),
         ),
-        FunctionSpec(
-            module,
-            f"{prefix}_uplift_margin",
-            f"For each uplift guard of the {what} in full contact with the ground at rest, "
-            "1 - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot "
-            "reach 0 while the energy above rest does not grow.",
-            (x_in, p_in),
-            (Arg("margin", pieces.uplift_margin, "(one per uplift guard) [-]"),),
-        ),
+        _uplift_margin_function(module, prefix, x_in, p_in, pieces.uplift_margin, what),
     ]
     return fns + (_free_contact_functions(module, prefix, x_in, p_in, free, what) if free is not None else [])
+
+
+def _uplift_margin_function(module, prefix, x_in, p_in, margins, what):
+    """The kernel of the uplift margins (derive.settle.uplift_margins) of one model."""
+    return FunctionSpec(
+        module,
+        f"{prefix}_uplift_margin",
+        f"For each uplift guard of the {what} in full contact with the ground at rest, "
+        "1 - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot "
+        "reach 0 while the energy above rest does not grow.",
+        (x_in, p_in),
+        (Arg("margin", margins, "(one per uplift guard) [-]"),),
+    )
 
 
 def _free_contact_functions(module, prefix, x_in, p_in, free, what):

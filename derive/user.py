@@ -662,6 +662,7 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
         _free_contact_functions,
         _return_estimate,
         _rocking_guards,
+        _uplift_margin_function,
         suffixed_kernels,
     )
     from .rigid import derive_housner
@@ -838,17 +839,7 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
     free = _free_contact(dm)
     if free is not None:  # the closed-form finish in full contact (derive.settle.free_contact)
         margins, free = free
-        fns.append(
-            FunctionSpec(
-                module,
-                f"{name}_uplift_margin",
-                "For each uplift guard in full contact with the ground at rest, 1 - sqrt(2 E_el G P^-1 "
-                "G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0 while the energy above "
-                "rest does not grow.",
-                (x_in, p_in),
-                (Arg("margin", margins, "(one per uplift guard) [-]"),),
-            )
-        )
+        fns.append(_uplift_margin_function(module, name, x_in, p_in, margins, "model"))
         fns += _free_contact_functions(module, name, x_in, p_in, free, "model")
         kernels.update(
             uplift_margin=f"{name}_uplift_margin",
