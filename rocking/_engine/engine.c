@@ -517,6 +517,16 @@ static int settled(ctx_t *c, out_t *o, settle_t *st, int phase, double tau, cons
     return 1;
 }
 
+/* The next output row: the state x, and the phase, W and D of y = (x, W, D) (the energy and the
+ * ground acceleration: rk_output_values()). */
+static void put_output(ctx_t *c, out_t *o, int phase, const double *y) {
+    double *row = o->out_y + o->filled * c->nx, *aux = o->out_aux + o->filled * AUX_N;
+    for (int i = 0; i < c->nx; i++) row[i] = y[i];
+    aux[AUX_PHASE] = phase;
+    aux[AUX_GROUND_WORK] = y[c->nx]; aux[AUX_DAMPING_WORK] = y[c->nx + 1]; aux[AUX_IMPACT_LOSS] = o->L_total;
+    o->filled++;
+}
+
 /* --- The free vibration in full contact ----------------------------------------
  * Once the ground is at rest for good, a model whose full contact derive/ proved to be a linear
  * free vibration, d(x)/dtau = A x (the contact_matrix kernel), follows it in closed form: once
@@ -616,22 +626,17 @@ static void free_advance(const free_contact_t *fc, int n, double *x, double dt, 
 static void finish_free_contact(ctx_t *c, out_t *o, const free_contact_t *fc, double tau, double *y,
                                 double tau_end) {
     int n = c->nx;
-    double phi[MAX_NX * MAX_NX], h = NAN, x[MAX_NX], t_prev = tau;
-    double E_start = energy(c, 0, y), W = y[n], D_start = y[n + 1];
-    memcpy(x, y, sizeof(double) * n);
+    double phi[MAX_NX * MAX_NX], h = NAN, t_prev = tau;
+    double E_start = energy(c, 0, y), D_start = y[n + 1];  /* W = y[n] stays */
     while (o->filled < o->n_out && o->out_tau[o->filled] <= tau_end) {
         double t = o->out_tau[o->filled];
-        free_advance(fc, n, x, t - t_prev, phi, &h);
-        double *row = o->out_y + o->filled * n, *aux = o->out_aux + o->filled * AUX_N;
-        for (int i = 0; i < n; i++) row[i] = x[i];
-        aux[AUX_PHASE] = 0; aux[AUX_GROUND_WORK] = W;
-        aux[AUX_DAMPING_WORK] = D_start + (E_start - energy(c, 0, x)); aux[AUX_IMPACT_LOSS] = o->L_total;
-        o->filled++;
+        free_advance(fc, n, y, t - t_prev, phi, &h);
+        y[n + 1] = D_start + (E_start - energy(c, 0, y));
+        put_output(c, o, 0, y);
         t_prev = t;
     }
-    free_advance(fc, n, x, tau_end - t_prev, phi, &h);
-    memcpy(y, x, sizeof(double) * n);
-    y[n + 1] = D_start + (E_start - energy(c, 0, x));
+    free_advance(fc, n, y, tau_end - t_prev, phi, &h);
+    y[n + 1] = D_start + (E_start - energy(c, 0, y));
 }
 
 /* An upper bound of |component i| of the dense output over its whole step, with a margin for
@@ -692,11 +697,7 @@ static void fill_outputs(ctx_t *c, out_t *o, int phase, dense_t *d, double tau_t
     while (o->filled < o->n_out && o->out_tau[o->filled] <= tau_to) {
         double t = o->out_tau[o->filled], y[MAX_NY];
         if (use_dense) dense_eval(d, t, y); else memcpy(y, y_to, sizeof(double) * c->ny);
-        double *row = o->out_y + o->filled * c->nx, *aux = o->out_aux + o->filled * AUX_N;
-        for (int i = 0; i < c->nx; i++) row[i] = y[i];
-        aux[AUX_PHASE] = phase;  /* the energy and the ground acceleration: rk_output_values() */
-        aux[AUX_GROUND_WORK] = y[c->nx]; aux[AUX_DAMPING_WORK] = y[c->nx + 1]; aux[AUX_IMPACT_LOSS] = o->L_total;
-        o->filled++;
+        put_output(c, o, phase, y);
     }
 }
 
@@ -802,7 +803,9 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     if (c.exc_kind == EXC_TABLE) st.quiet = cfg[CFG_TABLE_TAU0] + cfg[CFG_TABLE_DTAU] * (double)(n_table - 1);
     else if (c.pulse != NULL) st.quiet = c.support[1] + c.support_margin;
     free_contact_t fc;
-    fc.enabled = c.m->contact_matrix != NULL && c.m->coordinate_reach != NULL
+    /* not where the settled-demand certificate is on: in contact it stops the run first, under
+     * the same margins, so the free-contact test would only repeat its kernel call */
+    fc.enabled = !st.enabled && c.m->contact_matrix != NULL && c.m->coordinate_reach != NULL
                  && (c.m->uplift_margin != NULL || c.m->n_contact_guards == 0);
     if (fc.enabled) {
         const double *arg[1] = {c.params};
