@@ -81,6 +81,8 @@ def _function_source(spec, cse_prefix="c"):
     return "\n".join(lines) + "\n"
 
 
+#: The modules of generated/ by name, with their docstrings (the files of :func:`render`: these
+#: and models.py and __init__.py, checked before the derivation starts).
 _MODULE_DOCS = {
     "flexible": "The flexible rocking structure in dimensionless form (tau = p t, lengths over R0, "
     "accelerations over g).",
@@ -91,6 +93,9 @@ _MODULE_DOCS = {
     "linear": "The linear elastic oscillator, dimensionless with a reference frequency p (tau = p t, "
     "lengths over g/p^2, accelerations over g).",
 }
+
+#: The files of generated/ (the keys of :func:`render`).
+FILE_NAMES = (*(f"{module}.py" for module in _MODULE_DOCS), "models.py", "__init__.py")
 
 
 def render(model: DerivedModel | None = None) -> dict[str, str]:
@@ -168,7 +173,8 @@ def write(directory: str | Path, model: DerivedModel | None = None) -> list[Path
     Parameters
     ----------
     directory : str or pathlib.Path
-        The folder (created if needed).
+        The folder (created if needed); a file there of a name it writes is replaced only if it
+        is a generated one (:mod:`rocking.outputs`).
     model : DerivedModel, optional
         The derivation; by default :func:`derive.model.build`.
 
@@ -177,16 +183,15 @@ def write(directory: str | Path, model: DerivedModel | None = None) -> list[Path
     list of pathlib.Path
         The files written.
     """
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for name, text in render(model).items():
-        path = directory / name
-        tmp = path.with_suffix(".tmp")
-        tmp.write_text(text, encoding="utf-8", newline="\n")
-        tmp.replace(path)
-        paths.append(path)
-    return paths
+    # the toolkit's one file-safety rule (a bottom module of rocking, importing no science)
+    from rocking.outputs import check_folder, check_target, write_text
+
+    folder = check_folder(directory, what="the generated package")
+    folder.mkdir(parents=True, exist_ok=True)
+    files = render(model)
+    for name in files:  # all checked before any is written
+        check_target(folder / name, what="the generated package")
+    return [write_text(folder / name, text, what="the generated package") for name, text in files.items()]
 
 
 def stale_files(directory: str | Path, model: DerivedModel | None = None) -> list[str]:

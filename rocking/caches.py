@@ -4,29 +4,46 @@ Everything rocking caches sits under one root (:func:`cache_root`): the platform
 folder (``platformdirs``: ``~/.cache/rocking`` on Linux, ``~/Library/Caches/rocking`` on macOS,
 ``%LOCALAPPDATA%\\rocking\\Cache`` on Windows), or ``$ROCKING_CACHE`` when set. Under it,
 ``engine/`` holds the compiled engine (one folder per build key), ``sweeps/`` the chunks of
-sweeps and ``models/`` the multi-mass models generated on demand (rocking.ondemand). All can
-be deleted at any time: they are rebuilt on demand. ``rocking cache info`` and
-``rocking cache clear`` show and empty them.
+sweeps, ``models/`` the multi-mass models generated on demand (rocking.ondemand) and
+``derivation-check/`` the remembered passes of the demo's derivation check. All can be deleted
+at any time: they are rebuilt on demand. ``rocking cache info`` and ``rocking cache clear`` show
+and empty them; clearing removes only what rocking can prove it made (:func:`made_by_rocking`).
 """
 
+import contextlib
 import os
-import shutil
+import re
 import stat
 import tempfile
+import time
 from pathlib import Path
 from typing import Any
 
-__all__ = ["cache_root", "cache_info", "clear_cache", "atomic_write", "CACHE_KINDS"]
+__all__ = [
+    "cache_root",
+    "cache_info",
+    "clear_cache",
+    "made_by_rocking",
+    "atomic_write",
+    "ENGINE_BUILD_FILES",
+    "sweep_stale_temporaries",
+    "CACHE_KINDS",
+]
 
 # mkstemp makes files private (0600); the files written here get the user's usual permissions
 _UMASK = os.umask(0o022)
 os.umask(_UMASK)
+
+#: The name of every temporary file atomic_write makes starts so (then its process id and a dash).
+TEMPORARY_PREFIX = ".tmp-"
+_TEMPORARY = re.compile(re.escape(TEMPORARY_PREFIX) + r"(\d+)-[A-Za-z0-9_]+(\.[A-Za-z0-9]+)?$")
 
 #: The kinds of entries under the cache root, by folder, with what they are.
 CACHE_KINDS = {
     "engine": "compiled engine builds",
     "sweeps": "sweep chunks",
     "models": "multi-mass models generated on demand",
+    "derivation-check": "remembered passes of the derivation check",
 }
 
 
@@ -63,11 +80,10 @@ def atomic_write(path: str | Path, data: bytes, make_parents: bool = True) -> No
         Create the folder if needed; else it must exist (FileNotFoundError).
     """
     path = Path(path)
-    if path.is_dir():
-        raise IsADirectoryError(f"{path} is a folder, not a file")
+    _refuse_non_regular(path)
     if make_parents:
         path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=path.suffix)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f"{TEMPORARY_PREFIX}{os.getpid()}-", suffix=path.suffix)
     try:
         os.chmod(tmp, 0o666 & ~_UMASK)
         with os.fdopen(fd, "wb") as f:
@@ -80,6 +96,69 @@ def atomic_write(path: str | Path, data: bytes, make_parents: bool = True) -> No
             os.unlink(tmp)
         raise
     _fsync_dir(path.parent)
+
+
+def _refuse_non_regular(path: Path) -> None:
+    """IsADirectoryError / FileExistsError if ``path`` exists and is not a regular file: renaming
+    over a device, a link or a folder would replace it, not write into it."""
+    try:
+        mode = os.lstat(path).st_mode
+    except FileNotFoundError:
+        return
+    if stat.S_ISDIR(mode):
+        raise IsADirectoryError(f"{path} is a folder, not a file")
+    if not stat.S_ISREG(mode):
+        raise FileExistsError(
+            f"{path} exists and is not a regular file (a device, a link, a FIFO); rocking never replaces it"
+        )
+
+
+def sweep_stale_temporaries(folder: str | Path, max_age: float = 86400.0) -> int:
+    """Remove the temporary files :func:`atomic_write` left in ``folder`` when its process died
+    (kill -9, power loss): those of a process that no longer runs, or older than ``max_age``.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        A folder rocking writes into (a cache folder).
+    max_age : float
+        Age [s] past which a temporary file is stale whatever its process.
+
+    Returns
+    -------
+    int
+        The number of files removed [-].
+    """
+    removed = 0
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return 0
+    now = time.time()
+    for entry in entries:
+        match = _TEMPORARY.match(entry.name)
+        if match is None or not entry.is_file(follow_symlinks=False):
+            continue
+        try:
+            stale = now - entry.stat(follow_symlinks=False).st_mtime > max_age or not _process_alive(int(match[1]))
+            if stale:
+                os.unlink(entry.path)
+                removed += 1
+        except OSError:
+            continue  # another process swept it, or it is not ours to remove
+    return removed
+
+
+def _process_alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):
+        return True  # it exists (another user's), or this platform cannot tell: keep the file
+    return True
 
 
 def _fsync_dir(directory: Path) -> None:
@@ -159,10 +238,14 @@ def _read_text(path: Path, limit: int = 200) -> str:
 
 
 def clear_cache(kinds: list[str] | tuple[str, ...] | None = None, root: str | Path | None = None) -> tuple[int, int]:
-    """Delete the caches of the given kinds.
+    """Delete the cache entries of the given kinds that rocking can prove it made.
 
-    Only the folders rocking makes are removed, never anything else under the root (it may be
-    a folder the user shares).
+    An entry is removed only if its name and contents are those rocking writes
+    (:func:`made_by_rocking`): engine builds (a build-key folder of the build's own files),
+    sweep chunks (checksummed chunk files), models generated on demand (a versioned folder of
+    generated files), remembered derivation checks, and temporary files left by a process that
+    was killed. Anything else under the root (a user's own files, a folder they share) is left
+    where it is, and folders are removed only once empty.
 
     Parameters
     ----------
@@ -189,13 +272,105 @@ def clear_cache(kinds: list[str] | tuple[str, ...] | None = None, root: str | Pa
     n_files, n_bytes = 0, 0
     for kind in kinds:
         folder = root / kind
-        if folder.is_symlink() or folder.is_file():
-            size = _tree_size(folder) if folder.is_dir() else (1, 0)
-            folder.unlink()
-        elif folder.is_dir():
-            size = _tree_size(folder)
-            shutil.rmtree(folder)
-        else:
-            continue
-        n_files, n_bytes = n_files + size[0], n_bytes + size[1]
+        if folder.is_symlink() or not folder.is_dir():
+            continue  # a link or a file in the place of a cache folder is not ours to follow or remove
+        for dirpath, dirnames, filenames in os.walk(folder, topdown=False):
+            here = Path(dirpath)
+            for name in filenames:
+                path = here / name
+                try:
+                    info = os.lstat(path)
+                except OSError:
+                    continue
+                if stat.S_ISREG(info.st_mode) and made_by_rocking(kind, path.relative_to(folder), path):
+                    try:
+                        os.unlink(path)
+                    except OSError:
+                        continue
+                    n_files, n_bytes = n_files + 1, n_bytes + info.st_size
+            for name in dirnames:
+                path = here / name
+                if not path.is_symlink() and _removable_folder(kind, path.relative_to(folder)):
+                    with contextlib.suppress(OSError):  # not empty: it holds what is not ours
+                        os.rmdir(path)
+        with contextlib.suppress(OSError):
+            os.rmdir(folder)
     return n_files, n_bytes
+
+
+#: The files of an engine build folder (rocking._engine.build) and of a generated model folder.
+#: The files an engine build folder holds (rocking._engine.build writes exactly these).
+ENGINE_BUILD_FILES = (
+    "engine.so",
+    "engine.sha256",
+    "engine.c",
+    "rocking_kernels.c",
+    "rocking_kernels.h",
+    "compiler.txt",
+)
+_MODEL_FILES = {"kernels.py", "table.py", "manifest.sha256"}
+_BUILD_KEY = re.compile(r"[0-9a-f]{20}$")
+_MODEL_FOLDER = re.compile(r"[A-Za-z0-9_.]+-[0-9a-f]{20}$")
+_CHUNK = re.compile(r"[0-9a-f]{32}\.chunk$")
+#: The first bytes of a sweep chunk file (rocking.sweep).
+CHUNK_MAGIC = b"ROCKING-CHUNK-1\n"
+
+
+def _head(path: Path, n: int = 4096) -> bytes:
+    try:
+        with open(path, "rb") as f:
+            return f.read(n)
+    except OSError:
+        return b""
+
+
+def made_by_rocking(kind: str, relative: Path, path: Path) -> bool:
+    """Whether the regular file ``path`` (``relative`` to the cache folder of ``kind``) is one
+    rocking writes there: its name has the form rocking gives it and its contents the form
+    rocking writes (see :func:`clear_cache`).
+
+    Parameters
+    ----------
+    kind : str
+        A key of :data:`CACHE_KINDS`.
+    relative : pathlib.Path
+        The file's path under ``<root>/<kind>``.
+    path : pathlib.Path
+        The file itself.
+
+    Returns
+    -------
+    bool
+        True only for a file rocking can prove it made.
+    """
+    parts = relative.parts
+    if _TEMPORARY.match(parts[-1]) and all(_removable_folder(kind, Path(*parts[:k])) for k in range(1, len(parts))):
+        return True  # a temporary file of atomic_write: only ever in folders of rocking's own
+    if kind == "engine":
+        build = len(parts) == 2 and _BUILD_KEY.match(parts[0])
+        in_build = len(parts) == 3 and _BUILD_KEY.match(parts[0]) and parts[1].startswith(".build-")
+        return bool((build or in_build) and parts[-1] in ENGINE_BUILD_FILES)
+    if kind == "sweeps":
+        return len(parts) == 1 and bool(_CHUNK.match(parts[0])) and _head(path, len(CHUNK_MAGIC)) == CHUNK_MAGIC
+    if kind == "models":
+        if len(parts) == 3 and parts[1] == "__pycache__" and _MODEL_FOLDER.match(parts[0]):
+            return parts[2].split(".")[0] in {Path(f).stem for f in _MODEL_FILES} and parts[2].endswith(".pyc")
+        if len(parts) != 2 or not _MODEL_FOLDER.match(parts[0]) or parts[1] not in _MODEL_FILES:
+            return False
+        head = _head(path).lower()
+        return b"generated" in head and b"rocking" in head
+    if kind == "derivation-check":
+        return len(parts) == 1 and parts[0].endswith(".passed") and _head(path, 7) == b"passed "
+    return False
+
+
+def _removable_folder(kind: str, relative: Path) -> bool:
+    """Whether a folder under ``<root>/<kind>`` has a name rocking gives (it is removed when empty)."""
+    parts = relative.parts
+    if kind == "engine":
+        return bool(_BUILD_KEY.match(parts[0])) and (
+            len(parts) == 1 or (len(parts) == 2 and parts[1].startswith(".build-"))
+        )
+    if kind == "models":
+        return bool(_MODEL_FOLDER.match(parts[0])) and (len(parts) == 1 or parts[1:] == ("__pycache__",))
+    return False

@@ -67,6 +67,7 @@ def check_derivation() -> tuple[bool, str]:
     tuple
         (passed, message): a bool and a line to print.
     """
+    from rocking.caches import atomic_write
     from rocking.derive import codegen
 
     key = derivation_check_key()
@@ -82,8 +83,8 @@ def check_derivation() -> tuple[bool, str]:
     if stale:
         return False, "generated/ is stale: " + ", ".join(stale) + " (run `rocking derive`)"
     try:
-        marker.parent.mkdir(parents=True, exist_ok=True)
-        marker.write_text(f"passed {time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}\n")
+        stamp = f"passed {time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}\n"
+        atomic_write(marker, stamp.encode())  # never over a link or a device put there
     except OSError as exc:  # a read-only cache only costs the next run the check
         print(f"note: cannot remember the check in {marker.parent} ({exc.strerror})", file=sys.stderr)
     return True, (
@@ -107,8 +108,12 @@ def run(out_dir: str | Path = Path("rocking-demo")) -> int:
     """
     from rocking import FlexibleStructure, MPWavelet, simulate
     from rocking.constants import PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA
+    from rocking.outputs import check_folder, check_target
 
-    out_dir = Path(out_dir)
+    out_dir = check_folder(out_dir, what="the demo's figure")
+    figure = out_dir / "demo_history.png"
+    if out_dir.is_dir():
+        check_target(figure, what="the demo's figure")  # before the minutes of the derivation check
     passed, message = check_derivation()
     _say(message)
     if not passed:
@@ -130,7 +135,6 @@ def run(out_dir: str | Path = Path("rocking-demo")) -> int:
         print(f"  {key}: {value:.6g}" if isinstance(value, float) else f"  {key}: {value}")
     _say(f"  wall time: {elapsed * 1000:.1f} ms (including loading the compiled engine)")
     out_dir.mkdir(parents=True, exist_ok=True)
-    figure = out_dir / "demo_history.png"
     response.plot(figure)
     _say(f"output folder: {out_dir.resolve()} (choose another with --out DIR)")
     _say(f"figure: {figure}")

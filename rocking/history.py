@@ -9,13 +9,14 @@ structure, the excitation, the impact law and the headline results in the attrib
 
 from __future__ import annotations
 
+import io
 from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .caches import atomic_write
+from .outputs import check_target, write_bytes, write_text
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -174,30 +175,32 @@ def write_history(dataset: xr.Dataset, path: str | Path) -> Path:
     Raises
     ------
     ValueError
-        For another suffix, or when the folder does not exist.
+        For another suffix, when the folder does not exist, or when ``path`` is something
+        rocking does not replace (:func:`rocking.outputs.check_target`: a device, a link, a file
+        of another kind).
     """
-    path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix in (".nc", ".csv") and not path.parent.is_dir():
-        raise ValueError(f"cannot write the history {path}: the folder {path.parent} does not exist")
-    if suffix == ".nc":
+    path = check_target(path, suffixes=(".nc", ".csv"), what="the history")
+    if path.suffix.lower() == ".nc":
         write_netcdf(dataset, path)
-    elif suffix == ".csv":
-        header, columns = [], []
-        for name in ["t", *dataset.data_vars]:
-            values, unit = np.asarray(dataset[name].values, dtype=float), dataset[name].attrs.get("units", "")
-            if values.ndim == 2:  # one row per mass: a column per mass, u_1 from the base up
-                header += [f"{name}_{i + 1} [{unit}]" for i in range(len(values))]
-                columns += list(values)
-            else:
-                header.append(f"{name} [{unit}]")
-                columns.append(values)
-        comments = "\n".join(f"# {k}: {v}" for k, v in dataset.attrs.items())
-        with path.open("w") as f:
-            f.write(comments + "\n" + ",".join(header) + "\n")
-            np.savetxt(f, np.column_stack(columns), delimiter=",", fmt="%.10g")
-    else:
-        raise ValueError(f"{path}: write a history as .nc (NetCDF) or .csv, not {suffix or 'no suffix'!r}")
+        return path
+    header, columns = [], []
+    for name in ["t", *dataset.data_vars]:
+        values, unit = np.asarray(dataset[name].values, dtype=float), dataset[name].attrs.get("units", "")
+        if values.ndim == 2:  # one row per mass: a column per mass, u_1 from the base up
+            header += [f"{name}_{i + 1} [{unit}]" for i in range(len(values))]
+            columns += list(values)
+        else:
+            header.append(f"{name} [{unit}]")
+            columns.append(values)
+    # the provenance first: it is what marks the file as rocking's (rocking.outputs)
+    from . import __version__
+
+    attrs = {"rocking_version": __version__, **dataset.attrs}
+    comments = "\n".join(f"# {k}: {v}" for k, v in attrs.items())
+    text = io.StringIO()
+    text.write(comments + "\n" + ",".join(header) + "\n")
+    np.savetxt(text, np.column_stack(columns), delimiter=",", fmt="%.10g")
+    write_text(path, text.getvalue(), what="the history")
     return path
 
 
@@ -217,5 +220,8 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> None:
             k: (v if isinstance(v, (int, float, str)) and not isinstance(v, bool) else str(v))
             for k, v in target.attrs.items()
         }
+    from . import __version__
+
+    ds.attrs = {"rocking_version": __version__, **ds.attrs}  # the provenance (rocking.outputs)
     # in memory, then renamed into place: a crash never leaves a half-written file at ``path``
-    atomic_write(path, bytes(ds.to_netcdf(engine="scipy")), make_parents=False)
+    write_bytes(path, bytes(ds.to_netcdf(engine="scipy")), what="the dataset")

@@ -22,18 +22,20 @@ finding says which.
 
 import json
 import math
+import re
 import textwrap
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from . import bins, comparisons, maps, probability, records, spectra, sweep
+from . import __version__, bins, comparisons, maps, probability, records, spectra, sweep
 from .constants import PAPER_ALPHA, PAPER_OMEGA_N, PAPER_P, PAPER_ZETA, G
 from .excitations import MPWavelet
 from .fitting import fit_wavelet
 from .intensity import intensity_measures, pulse_period
 from .options import Execution
+from .outputs import check_folder, check_target, write_text
 from .plots.base import pyplot
 from .scaling import scale_record
 from .simulate import simulate
@@ -1392,7 +1394,7 @@ def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
                 "every other IM (ties count as best)",
             )
         )
-    (out / "table2.json").write_text(json.dumps(rows, indent=1, default=float))
+    _write_json(out / "table2.json", {"rows": rows})
     keys = ["record", "pga_g", "a_rms_g", "miv", "pgv", "tm", "tvs", "tp", "sdm"]
     lines = ["| set | " + " | ".join(keys) + " |", "|" + "---|" * (len(keys) + 1)]
     for row in rows:
@@ -1401,7 +1403,7 @@ def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             + " | ".join(f"{row[k]:.3g}" if isinstance(row[k], float) else str(row[k]) for k in keys)
             + " |"
         )
-    (out / "table2.md").write_text("\n".join(lines) + "\n")
+    _write_markdown(out / "table2.md", lines, "table2")
     return {"files": ["table2.md", "table2.json"], "found": {"kendall_tau": found, "checks": checks}}
 
 
@@ -1448,8 +1450,8 @@ def impact_laws(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         )
     means = {law: float(np.mean(sdm[law])) for law in COMPARED_LAWS}
     lines.append("| | **mean** | " + " | ".join(f"**{means[law]:.3f}**" for law in COMPARED_LAWS) + " |")
-    (out / "impact_laws.md").write_text("\n".join(lines) + "\n")
-    (out / "impact_laws.json").write_text(json.dumps(rows, indent=1))
+    _write_markdown(out / "impact_laws.md", lines, "impact-laws")
+    _write_json(out / "impact_laws.json", {"rows": rows})
     gap_momentum = float(np.mean(np.abs(np.subtract(sdm["momentum"], sdm["rigid"]))))
     gap_sticking = float(np.mean(np.abs(np.subtract(sdm["sticking"], sdm["rigid"]))))
     kept = impact_energy_ratios()
@@ -1563,10 +1565,10 @@ def run(
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ValueError(f"unknown figure {unknown[0]!r}; choose from {', '.join(FIGURES)} or all")
-    out = Path(out)
+    out = check_output_folder(out)
     out.mkdir(parents=True, exist_ok=True)
     findings_path = out / "findings.json"
-    findings = json.loads(findings_path.read_text()) if findings_path.exists() else {}
+    findings = json.loads(findings_path.read_text()).get("figures", {}) if findings_path.exists() else {}
     results = {}
     for name in names:
         result = FIGURES[name](out, quick, beyond_permissible=beyond_permissible, execution=execution)
@@ -1575,10 +1577,52 @@ def run(
         result["quick"] = quick
         result["beyond_permissible"] = beyond_permissible
         results[name] = findings[name] = result
-        tmp = findings_path.with_suffix(".tmp")
-        tmp.write_text(json.dumps(findings, indent=1, default=_plain))
-        tmp.replace(findings_path)
+        _write_json(findings_path, {"figures": findings})
     return results
+
+
+#: The names of the files :func:`run` may write in its folder (each figure's, the tables, the findings).
+OUTPUT_NAME = re.compile(r"(fig\d+\w*\.png|table2\.(md|json)|impact_laws\.(md|json)|findings\.json)$")
+
+
+def check_output_folder(out: str | Path) -> Path:
+    """The folder ``out`` if :func:`run` may write into it: a folder (or one it can make) in which
+    every file of a name it writes is one it wrote before (:mod:`rocking.outputs`). Checked
+    before any work.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        The output folder [folder name].
+
+    Returns
+    -------
+    pathlib.Path
+        ``out``.
+
+    Raises
+    ------
+    rocking.outputs.OutputRefused
+        For a folder that is not one, or a file there of a name :func:`run` writes that rocking
+        did not write (a device, a link, a file of another kind, unless replacing is allowed).
+    """
+    out = check_folder(out, what="the paper's figures")
+    if out.is_dir():
+        for entry in sorted(out.iterdir()):
+            if OUTPUT_NAME.match(entry.name):
+                check_target(entry, what="the paper's output")
+    return out
+
+
+def _write_json(path: Path, payload: dict[str, Any]) -> None:
+    """``payload`` as JSON at ``path``, with the rocking_version that marks it as rocking's."""
+    write_text(path, json.dumps({"rocking_version": __version__, **payload}, indent=1, default=_plain) + "\n")
+
+
+def _write_markdown(path: Path, lines: list[str], command: str) -> None:
+    """A Markdown table at ``path``, its first line saying what generated it."""
+    stamp = f"<!-- generated by rocking {__version__} (`rocking paper {command}`); do not edit -->"
+    write_text(path, "\n".join([stamp, *lines]) + "\n")
 
 
 def _plain(value):

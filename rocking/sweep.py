@@ -46,7 +46,7 @@ from ._engine.encoder import (
     starting_at_first_sample,
     tighter,
 )
-from .caches import atomic_write
+from .caches import CHUNK_MAGIC, atomic_write, sweep_stale_temporaries
 from .constants import DEFAULT_ZETA, G
 from .excitations import as_excitation
 from .impact import ImpactLaw
@@ -509,7 +509,7 @@ def _chunk_key(cases, start, stop, code_version):
 # A cache entry is a header, the chunk's summaries as little-endian float64 and a SHA-256 over
 # the key, the shape and those bytes: an entry that was cut, padded, zeroed, written by another
 # program or with another key fails the check and is recomputed.
-_MAGIC = b"ROCKING-CHUNK-1\n"
+_MAGIC = CHUNK_MAGIC
 _DIGEST = 32
 CHUNK_SUFFIX = ".chunk"
 
@@ -709,6 +709,8 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
     sums = np.full((n, L.SUM.n), np.nan)
     cache = Path(execution.cache_dir) if execution.cache_dir is not None else default_cache_dir()
     todo, n_cached = [], 0
+    if use_cache:
+        sweep_stale_temporaries(cache)  # what a killed run left behind
     for start in range(0, n, chunk_size):
         stop = min(start + chunk_size, n)
         key = _chunk_key(cases, start, stop, code_version)

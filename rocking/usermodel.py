@@ -187,11 +187,18 @@ def generate(model: RockingModel, folder: str | Path) -> Path:
     Derivation takes seconds for a few coordinates; :func:`load` reads the folder back."""
     if not isinstance(model, RockingModel):
         raise ValueError(f"generate: model must be a RockingModel, got {type(model).__name__}")
-    folder = Path(folder)
-    if folder.exists() and not folder.is_dir():
-        raise ValueError(f"generate: {folder} exists and is not a folder")
-    for name, text in render(model).items():
-        atomic_write(folder / name, text.encode("utf-8"))
+    from .outputs import check_folder, check_target
+
+    folder = check_folder(folder, what="the generated model")
+    if folder.is_dir():
+        for name in (KERNELS_FILE, TABLE_FILE):  # a file there that is not a generated one is the user's
+            check_target(folder / name, what="the generated model")
+    files = render(model)
+    try:
+        for name, text in files.items():
+            atomic_write(folder / name, text.encode("utf-8"))
+    except OSError as exc:
+        raise ValueError(f"generate: cannot write the model into {str(folder)!r} ({exc.strerror or exc})") from None
     return folder
 
 

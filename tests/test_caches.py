@@ -75,7 +75,28 @@ def _folder(path):
     path.mkdir()
 
 
-DAMAGES = [_flip_bit, _truncate, _zero_bytes, _all_zero, _foreign_npy, _valid_nan_entry, _other_key, _fifo, _folder]
+def _symlink(path):
+    # a link to a file of the user's: following it would replace their file
+    target = path.parent / "users-notes.txt"
+    target.write_text("mine\n")
+    path.unlink()
+    path.symlink_to(target)
+
+
+DAMAGES = [
+    _flip_bit,
+    _truncate,
+    _zero_bytes,
+    _all_zero,
+    _foreign_npy,
+    _valid_nan_entry,
+    _other_key,
+    _fifo,
+    _folder,
+    _symlink,
+]
+#: Damages that are not regular files: never replaced (rocking.outputs), said, and the sweep goes on.
+NOT_REPLACED = (_fifo, _folder, _symlink)
 
 
 @pytest.mark.parametrize("damage", DAMAGES, ids=[d.__name__.strip("_") for d in DAMAGES])
@@ -85,17 +106,19 @@ def test_a_damaged_chunk_is_recomputed_and_the_result_equals_a_fresh_run(tmp_pat
     entries = sorted(tmp_path.glob("*" + sweep.CHUNK_SUFFIX))
     assert len(entries) == 2
     damage(entries[0])
-    if damage is _folder:  # a folder in the way cannot be replaced: said, and the sweep goes on
+    if damage in NOT_REPLACED:
         with pytest.warns(RuntimeWarning, match="cannot write the sweep cache"):
             again = sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=4))
     else:
         again = sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=4))
     assert again.n_cached_chunks == 1 and again.n_computed_chunks == 1
     np.testing.assert_array_equal(again.summaries, fresh)
-    if damage is not _folder:
+    if damage not in NOT_REPLACED:
         third = sweep.run_sweep(cases, execution=Execution(cache_dir=tmp_path, chunk_size=4))
         assert third.n_cached_chunks == 2  # the damaged entry was replaced by a good one
         np.testing.assert_array_equal(third.summaries, fresh)
+    elif damage is _symlink:
+        assert (tmp_path / "users-notes.txt").read_text() == "mine\n" and entries[0].is_symlink()
 
 
 def test_a_bit_flipped_entry_no_longer_changes_the_result(tmp_path, fresh):
@@ -158,8 +181,9 @@ def test_the_netcdf_output_is_written_atomically(tmp_path, monkeypatch):
     from rocking.history import write_netcdf
 
     path = tmp_path / "map.nc"
-    path.write_bytes(b"the previous result")
     ds = xr.Dataset({"a": ("x", np.arange(3.0))})
+    write_netcdf(xr.Dataset({"a": ("x", np.zeros(2))}), path)  # the previous result, rocking's
+    previous = path.read_bytes()
 
     def dies(*args):
         raise OSError("disk full")
@@ -167,7 +191,7 @@ def test_the_netcdf_output_is_written_atomically(tmp_path, monkeypatch):
     monkeypatch.setattr(caches.os, "replace", dies)
     with pytest.raises(OSError):
         write_netcdf(ds, path)
-    assert path.read_bytes() == b"the previous result" and os.listdir(tmp_path) == ["map.nc"]
+    assert path.read_bytes() == previous and os.listdir(tmp_path) == ["map.nc"]
     monkeypatch.undo()
     write_netcdf(ds, path)
     np.testing.assert_array_equal(xr.load_dataset(path, engine="scipy").a.values, ds.a.values)
@@ -191,7 +215,7 @@ def test_the_cache_root_follows_the_platform_unless_rocking_cache_is_set(monkeyp
 def test_cache_info_and_clear(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("ROCKING_CACHE", str(tmp_path))
     sweep.run_sweep(_cases(), execution=Execution(chunk_size=4))  # into <root>/sweeps
-    build = tmp_path / "engine" / "k1"
+    build = tmp_path / "engine" / "0123456789abcdef0123"  # a build key's form
     build.mkdir(parents=True)
     (build / "engine.so").write_bytes(b"x" * 100)
     (build / "compiler.txt").write_text("cc: gcc (Debian 12.2.0-14) 12.2.0\nCopyright\n")
@@ -202,7 +226,9 @@ def test_cache_info_and_clear(tmp_path, monkeypatch, capsys):
     assert status == 0 and info["root"] == str(tmp_path)
     by_name = {e["name"]: e for e in info["entries"]}
     assert by_name["sweeps"]["files"] == 2 and by_name["sweeps"]["kind"] == "sweep chunks"
-    assert by_name["engine"]["builds"] == [{"key": "k1", "compiler": "cc: gcc (Debian 12.2.0-14) 12.2.0"}]
+    assert by_name["engine"]["builds"] == [
+        {"key": "0123456789abcdef0123", "compiler": "cc: gcc (Debian 12.2.0-14) 12.2.0"}
+    ]
     assert by_name["notes.txt"]["kind"] == "not made by rocking"
     assert info["total_bytes"] == sum(e["bytes"] for e in info["entries"])
     status, out, err = run(["cache", "info"], capsys)
@@ -283,7 +309,11 @@ def test_a_damaged_engine_library_is_rebuilt(built, tmp_path, damage):
     proc = _python(_RUN, cache)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == numbers and "compiling the engine" in proc.stderr
-    assert _python(_RUN, cache).stderr == ""  # and verified, it is reused
+    if damage == "fifo":  # never replaced: built for the run elsewhere, and said
+        assert stat.S_ISFIFO(os.lstat(library.parent / "engine.sha256").st_mode)
+        assert "is not a regular file" in proc.stderr and "for this run" in proc.stderr
+    else:
+        assert _python(_RUN, cache).stderr == ""  # and verified, it is reused
 
 
 def test_without_a_compiler_the_first_run_says_what_to_install(tmp_path):

@@ -13,8 +13,9 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 import rocking.generated as generated
-from rocking.derive import codegen
+from rocking.derive import codegen, latex
 from rocking.derive.model import build
+from rocking.outputs import written_by_rocking
 
 import strategies as rst
 
@@ -27,11 +28,20 @@ def test_generated_is_up_to_date():
 
 
 def test_check_names_a_stale_file(tmp_path):
-    codegen.write(tmp_path)
+    written = codegen.write(tmp_path)
+    # the names the CLI checks before it derives, each stamped as rocking's (never a user's file)
+    assert sorted(p.name for p in written) == sorted(codegen.FILE_NAMES)
+    assert all(written_by_rocking(p) for p in written)
     path = tmp_path / "housner.py"
     path.write_text(path.read_text() + "# edited by hand\n")
     (tmp_path / "leftover.py").write_text("")
     assert codegen.stale_files(tmp_path) == ["housner.py", "leftover.py"]
+
+
+def test_the_latex_files_are_the_ones_checked_before_the_derivation_and_stamped(tmp_path):
+    written = latex.write(tmp_path)
+    assert all(latex.OUTPUT_NAME.match(p.name) and written_by_rocking(p) for p in written)
+    assert latex.write(tmp_path) == written  # its own files: replaced
 
 
 def test_regeneration_is_byte_identical_under_another_hash_seed(tmp_path):

@@ -30,7 +30,7 @@ import numpy as np
 import rocking.generated as generated
 from rocking.generated import models as tables
 
-from ..caches import atomic_write, cache_root
+from ..caches import ENGINE_BUILD_FILES, atomic_write, cache_root, sweep_stale_temporaries
 from . import layout as L
 
 
@@ -351,6 +351,7 @@ def _build(directory, engine_source, kernels_c, kernels_h):
     found = _verified(directory)
     if found is not None:
         return found
+    sweep_stale_temporaries(directory)  # what a killed build left behind
     cc = _compiler()
     version = _compiler_version(cc)
     print(
@@ -388,20 +389,35 @@ def _build(directory, engine_source, kernels_c, kernels_h):
     return found
 
 
+def _in_the_way(directory):
+    """The first of a build's own file names in ``directory`` taken by something that is not a
+    regular file (a FIFO, a link, a folder), or None: rocking never replaces such an entry."""
+    for name in ENGINE_BUILD_FILES:
+        try:
+            if not stat.S_ISREG(os.lstat(directory / name).st_mode):
+                return directory / name
+        except OSError:
+            continue
+    return None
+
+
 def _library_dir(key):
     """The build folder of ``key`` under the cache root, or a private temporary one when the
-    cache root cannot be written (read-only, a file, ...): built there for this process only."""
+    cache folder cannot be written (read-only, a file, ...) or holds an entry that is not a
+    regular file at a build file's name: built there for this process only."""
     directory = cache_root() / "engine" / key
-    if _verified(directory) is not None or _writable_dir(directory) is not None:
+    blocked = _in_the_way(directory)
+    if blocked is None and (_verified(directory) is not None or _writable_dir(directory) is not None):
         return directory
     fallback = Path(tempfile.mkdtemp(prefix="rocking-engine-")) / key
     fallback.mkdir()
     atexit.register(shutil.rmtree, fallback.parent, ignore_errors=True)  # a loaded library may go
-    print(
-        f"rocking: the cache folder {cache_root()} cannot be written; building the engine in "
-        f"{fallback.parent} for this run (set ROCKING_CACHE to a writable folder to keep it)",
-        file=sys.stderr,
+    why = (
+        f"{blocked} is not a regular file (rocking never replaces it; remove it to keep the build)"
+        if blocked is not None
+        else f"the cache folder {cache_root()} cannot be written (set ROCKING_CACHE to a writable folder to keep it)"
     )
+    print(f"rocking: {why}; building the engine in {fallback.parent} for this run", file=sys.stderr)
     return fallback
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from .options import check_output_dir
+from .options import add_force_option, check_output_dir, check_output_file
 
 __all__ = ["add_commands"]
 
@@ -26,6 +26,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     p.add_argument(
         "--out", metavar="DIR", help="directory of the generated package (default: the installed rocking.generated)"
     )
+    add_force_option(p)
     p.set_defaults(func=cmd_derive)
 
 
@@ -52,7 +53,15 @@ def cmd_derive(args: argparse.Namespace) -> int:
 
     check_output_dir(args.out, "--out")
     check_output_dir(args.latex, "--latex")
-    target = Path(args.out) if args.out else _generated_dir()
+    target = Path(args.out) if args.out is not None else _generated_dir()
+    # the files a run writes, checked before the minutes of the derivation (rocking.outputs)
+    if not args.check:
+        for name in codegen.FILE_NAMES:
+            check_output_file(str(target / name), "--out")
+    if args.latex:
+        for entry in sorted(Path(args.latex).iterdir()):
+            if latex.OUTPUT_NAME.match(entry.name):
+                check_output_file(str(entry), "--latex")
     if args.check:
         stale = codegen.stale_files(target)
         for name in stale:

@@ -14,6 +14,7 @@ import re
 import sys
 import warnings
 
+from ..outputs import replacing_allowed
 from . import cache, derive, ground, maps, paper, simulate, spectra
 from .options import UsageError, check_cache_options, check_workers
 
@@ -105,7 +106,8 @@ def _run(args):
     try:
         check_workers(getattr(args, "workers", None))
         check_cache_options(args)
-        return args.func(args) or 0
+        with replacing_allowed(getattr(args, "force", False)):
+            return args.func(args) or 0
     except (UsageError, ValueError) as exc:
         print(f"rocking {args.command}: error: {_one_line(exc)}", file=sys.stderr)
         return 2

@@ -194,7 +194,7 @@ def _grids(args, n_other=1):
 
 
 def _check_outputs(args):
-    check_output_file(args.out, "--out")
+    check_output_file(args.out, "--out", (".nc",), example="map.nc")  # every map command writes NetCDF
     check_plot_file(args.plot)
     impact_from_args(args)
 

@@ -85,8 +85,10 @@ def check_workers(workers: int | None) -> None:
 def check_output_file(
     path: str | Path | None, option: str, suffixes: Sequence[str] | None = None, example: str = "result.nc"
 ) -> None:
-    """UsageError unless ``path`` can be written as a file: not a folder, in a folder that exists,
-    and (if ``suffixes`` is given) with one of those extensions. Checked before any work.
+    """UsageError unless rocking may write ``path`` (:func:`rocking.outputs.check_target`): a new
+    file or one of its own kind that rocking wrote (or any regular file under --force), never a
+    device, a folder or a link, in a folder that exists, with one of ``suffixes``. Checked before
+    any work.
 
     Parameters
     ----------
@@ -102,20 +104,16 @@ def check_output_file(
     Raises
     ------
     UsageError
-        If ``path`` is empty, a folder, in a folder that does not exist, or has another suffix.
+        If rocking would not write ``path``, with why and what to do.
     """
+    from ..outputs import OutputRefused, check_target
+
     if path is None:
         return
-    target = Path(path)
-    if not str(path).strip():
-        raise UsageError(f"{option} needs a file name (e.g. {option} {example})")
-    if target.is_dir() or str(path).endswith(("/", "\\")):
-        raise UsageError(f"{option} {path!r} is a folder; give a file name (e.g. {option} {example})")
-    parent = target.parent
-    if not parent.is_dir():
-        raise UsageError(f"{option} {path!r}: the folder {str(parent)!r} does not exist; create it first")
-    if suffixes is not None and target.suffix.lower() not in suffixes:
-        raise UsageError(f"{option} {path!r} needs one of the extensions {', '.join(suffixes)}")
+    try:
+        check_target(path, suffixes=suffixes, option=option)
+    except OutputRefused as exc:
+        raise UsageError(f"{exc} (e.g. {option} {example})" if "give a" in str(exc) else str(exc)) from None
 
 
 def figure_suffixes() -> list[str]:
@@ -152,7 +150,8 @@ def check_plot_file(path: str | Path | None, option: str = "--plot") -> None:
 
 
 def check_output_dir(path: str | Path | None, option: str) -> None:
-    """UsageError if ``path`` exists and is not a folder (a folder is created when missing).
+    """UsageError unless ``path`` is a folder rocking can write into (it is created when missing):
+    checked, by creating it and a file in it, before any work.
 
     Parameters
     ----------
@@ -164,10 +163,42 @@ def check_output_dir(path: str | Path | None, option: str) -> None:
     Raises
     ------
     UsageError
-        If ``path`` is an existing file.
+        If ``path`` is empty, is not a folder, or cannot be made or written.
     """
-    if path is not None and Path(path).exists() and not Path(path).is_dir():
-        raise UsageError(f"{option} {path!r} is a file; give a folder")
+    import tempfile
+
+    from ..outputs import OutputRefused, check_folder
+
+    if path is None:
+        return
+    try:
+        check_folder(path, option=option)
+    except OutputRefused as exc:
+        raise UsageError(str(exc)) from None
+    try:
+        Path(path).mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        raise UsageError(
+            f"{option} {str(path)!r}: cannot write there ({exc.strerror or exc}); choose another folder"
+        ) from None
+
+
+def add_force_option(parser: argparse.ArgumentParser) -> None:
+    """Add --force for a command that writes files: replace an existing regular file that rocking
+    did not write (never a device, a folder or a link; see :mod:`rocking.outputs`).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+    """
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="replace an output file even if rocking did not write it (never a device, folder or link)",
+    )
 
 
 def check_cache_options(args: argparse.Namespace) -> None:
@@ -538,7 +569,8 @@ def record_inputs(spec: str, args: argparse.Namespace, record: Record | None = N
 
 
 def add_figure_options(parser: argparse.ArgumentParser) -> None:
-    """Add --dpi for a command that draws figures.
+    """Add --dpi for a command that draws figures, and --force (:func:`add_force_option`: such a
+    command writes files).
 
     Parameters
     ----------
@@ -551,6 +583,7 @@ def add_figure_options(parser: argparse.ArgumentParser) -> None:
         metavar="DPI",
         help="resolution of PNG figures [dots per inch] (default 200); .pdf and .svg files are vector",
     )
+    add_force_option(parser)
 
 
 def figure_dpi(args: argparse.Namespace) -> AbstractContextManager[None]:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
 from ..constants import DEFAULT_ZETA, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA, G
 from ..options import IntegratorOptions
@@ -16,6 +15,7 @@ from .options import (
     add_record_options,
     check_count,
     check_finite,
+    check_output_file,
     check_plot_file,
     figure_dpi,
     impact_from_args,
@@ -314,8 +314,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         )
         excitation = MPWavelet.from_groups(groups_of, **PAPER_PULSE)
     impact = impact_from_args(args)
-    if args.out is not None and Path(args.out).suffix.lower() not in (".nc", ".csv"):
-        raise UsageError(f"--out {args.out}: the history is written as .nc (NetCDF) or .csv")
+    check_output_file(args.out, "--out", (".nc", ".csv"), example="history.nc")
     _check_run_length(structure, excitation, args.t_end)
     response = simulate(
         structure, excitation, t_end=args.t_end, impact=impact, options=IntegratorOptions(rtol=args.rtol)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import io
 import itertools
 import math
 import string
@@ -23,6 +24,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.figure import Figure
+
+from ..outputs import check_target, write_bytes
 
 if TYPE_CHECKING:
     from collections.abc import Iterable, Iterator, Sequence
@@ -100,6 +103,18 @@ class _Figure(Figure):
         elif kwargs.get("dpi") is None:
             kwargs["dpi"] = DEFAULT_DPI
         _check_format(self, fname)
+        if isinstance(fname, (str, Path)):
+            # never over a device, a link or a file of another kind (rocking.outputs); the figure
+            # is drawn in memory and renamed into place, so that a failure leaves no half file
+            path = check_target(fname, what="the figure")
+            buffer = io.BytesIO()
+            kwargs.setdefault("format", path.suffix.lower().lstrip("."))
+            result = super().savefig(buffer, *args, **kwargs)
+            try:
+                write_bytes(path, buffer.getvalue(), what="the figure")
+            except OSError as exc:  # a missing folder, no permission: the user's to fix
+                raise ValueError(f"cannot write the figure {fname}: {exc.strerror or exc}") from None
+            return result
         try:
             return super().savefig(fname, *args, **kwargs)
         except OSError as exc:  # a missing folder, no permission: the user's to fix
