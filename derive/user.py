@@ -184,12 +184,24 @@ def _ordered_names(symbols):
     return sorted(str(x) for x in symbols)
 
 
+#: The longest model name [characters]: it names the model's files, cache folders and C symbols.
+MAX_NAME_LENGTH = 64
+#: The longest title [characters].
+MAX_TITLE_LENGTH = 300
+
+
 def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
     """Collect every problem of a :class:`RockingModel` into one ValueError; returns the
     (theta coordinate, other coordinates) on success."""
     problems = []
     if not (isinstance(model.name, str) and model.name.isidentifier() and model.name.isascii()):
         problems.append(f"name must be a Python identifier, got {model.name!r}")
+    elif len(model.name) > MAX_NAME_LENGTH:  # it names files, folders and C symbols
+        problems.append(f"name must have at most {MAX_NAME_LENGTH} characters, got {len(model.name)}")
+    if not isinstance(model.title, str) or len(model.title) > MAX_TITLE_LENGTH:
+        problems.append(
+            f"title must be a text of at most {MAX_TITLE_LENGTH} characters, got {str(model.title)[:40]!r}..."
+        )
     coords = tuple(model.coordinates)
     for c in coords:
         if not isinstance(c, Coordinate):
@@ -242,7 +254,13 @@ def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
         problems.append(f"names used twice among coordinates, rates and parameters: {duplicates}")
     clash = sorted(n for n in names if n in RESERVED and not any(n in (str(c.symbol), str(c.rate)) for c in rocking))
     clash += sorted(
-        n for n in names if n.startswith("_") or keyword.iskeyword(n) or not n.isidentifier() or n.endswith("_dd_")
+        n
+        for n in names
+        if n.startswith("_")
+        or keyword.iskeyword(n)
+        or not n.isidentifier()
+        or n.endswith("_dd_")
+        or len(n) > MAX_NAME_LENGTH
     )
     if clash:
         problems.append(

@@ -31,8 +31,8 @@ import time
 from importlib import resources
 from pathlib import Path
 
-from .caches import atomic_write, cache_root
-from .usermodel import KERNELS_FILE, TABLE_FILE, GeneratedModel, load_folder, render_files
+from .caches import cache_root
+from .model_folders import DamagedModelFolder, GeneratedModel, load_folder, render_files, write_folder
 
 __all__ = [
     "MAX_MASSES",
@@ -118,7 +118,7 @@ def code_version() -> str:
         h.update(name.encode())
         h.update(package.joinpath(name).read_bytes())
         h.update(b"\0")
-    for writer in (Path(__file__), Path(__file__).with_name("usermodel.py")):  # they write the files
+    for writer in (Path(__file__), Path(__file__).with_name("model_folders.py")):  # they write the files
         h.update(writer.read_bytes())
     return h.hexdigest()[:20]
 
@@ -176,8 +176,8 @@ _MODELS: dict[tuple[int, str], MultiMassModel] = {}
 
 
 def _generate(n: int, folder: Path) -> Path:
-    """Derive the n-mass model and write it into ``folder`` (each file atomically, the table last:
-    a folder with a table holds the whole model); returns the folder written, a private temporary
+    """Derive the n-mass model and write it into ``folder`` (each file atomically, the manifest
+    last: a folder with a manifest holds the whole model); returns the folder written, a private temporary
     one when ``folder`` cannot be written (a read-only cache: then derived again by each process)."""
     print(
         f"rocking: deriving the {n}-mass model from its Lagrangian (its first use with this code); "
@@ -188,7 +188,7 @@ def _generate(n: int, folder: Path) -> Path:
     start = time.perf_counter()
     files = render(n)
     try:
-        _write(folder, files)
+        write_folder(folder, files)
     except OSError as exc:
         fallback = Path(tempfile.mkdtemp(prefix="rocking-models-")) / folder.name
         atexit.register(shutil.rmtree, fallback.parent, ignore_errors=True)
@@ -198,14 +198,9 @@ def _generate(n: int, folder: Path) -> Path:
             file=sys.stderr,
         )
         folder = fallback
-        _write(folder, files)
+        write_folder(folder, files)
     print(f"rocking: the {n}-mass model is derived ({time.perf_counter() - start:.0f} s)", file=sys.stderr, flush=True)
     return folder
-
-
-def _write(folder: Path, files: dict[str, str]) -> None:
-    for name in (KERNELS_FILE, TABLE_FILE):
-        atomic_write(folder / name, files[name].encode("utf-8"))
 
 
 def model(n: int) -> MultiMassModel:
@@ -232,9 +227,13 @@ def model(n: int) -> MultiMassModel:
         if found is not None:
             return found
         folder = model_folder(n)
-        if not (folder / TABLE_FILE).is_file() or not (folder / KERNELS_FILE).is_file():
-            folder = _generate(n, folder)
-        loaded = load_folder(folder, MultiMassModel, f"rocking.ondemand.model({n})")
+        how = f"rocking.ondemand.model({n})"
+        try:
+            loaded = load_folder(folder, MultiMassModel, how)
+        except DamagedModelFolder as exc:
+            if folder.exists():  # not the first use: the folder was cut short, edited or damaged
+                print(f"rocking: {exc}; deriving it again", file=sys.stderr, flush=True)
+            loaded = load_folder(_generate(n, folder), MultiMassModel, how)
         assert isinstance(loaded, MultiMassModel)
         _MODELS[(n, version)] = loaded
         return loaded

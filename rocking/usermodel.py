@@ -26,29 +26,31 @@ excitation, and :func:`sweep_cases` lays many of them into a sweep for :func:`ro
 
 from __future__ import annotations
 
-import hashlib
-import importlib.util
 import math
-import pprint
-import threading
 from collections.abc import Sequence
-from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .caches import atomic_write
 from .constants import G
 from .derive.user import DIMENSIONS, Body, Coordinate, Parameter, RockingModel, definition_digest, function_specs
 from .derive.user import derive as _derive
 from .impact import ImpactLaw
+from .model_folders import (
+    KERNELS_FILE,
+    MANIFEST_FILE,
+    TABLE_FILE,
+    GeneratedModel,
+    load_folder,
+    render_files,
+    write_folder,
+)
 from .options import IntegratorOptions
 from .structures import is_real
 
 if TYPE_CHECKING:
-    from ._engine.build import Library
     from ._engine.encoder import ModelTerms
     from .excitations import Excitation
     from .records import Record
@@ -68,90 +70,11 @@ __all__ = [
     "sweep_cases",
 ]
 
-#: The files a generated model folder holds.
-KERNELS_FILE = "kernels.py"
-TABLE_FILE = "table.py"
-
-_LOCK = threading.Lock()
-_LOADED: dict[str, GeneratedModel] = {}  # digest of the generated files -> the loaded model
-
 
 def derive(model: RockingModel) -> Any:
     """The derived pieces of a :class:`RockingModel` (SymPy; see ``rocking.derive.user``), after
     checking the definition (ValueError listing every problem found)."""
     return _derive(model)
-
-
-def _table_source(value):
-    return pprint.pformat(value, width=100, sort_dicts=False)
-
-
-def render_files(
-    functions: Sequence[Any],
-    spec: Any,
-    name: str,
-    title: str,
-    provenance: str,
-    extra: Sequence[tuple[str, str, Any]] = (),
-    cse_prefix: str = "",
-) -> dict[str, str]:
-    """The files of a generated model folder (deterministic), for user models and the multi-mass
-    models generated on demand (rocking.ondemand).
-
-    Parameters
-    ----------
-    functions : sequence of derive.model.FunctionSpec
-        Every function of the model, written into ``kernels.py`` with a ``BUILDERS`` registry.
-    spec : derive.model.ModelSpec
-        The model table, written into ``table.py`` as ``MODEL``.
-    name, title : str
-        ``NAME`` and ``TITLE`` of ``table.py``.
-    provenance : str
-        What generated the files (in both headers).
-    extra : sequence of (str, str, object)
-        Further entries of ``table.py``: (comment, name, value).
-    cse_prefix : str
-        The prefix of the common subexpressions (default the user models' own).
-
-    Returns
-    -------
-    dict of str to str
-        File name -> source text.
-    """
-    from .derive.codegen import _function_source, _versions
-    from .derive.user import CSE_PREFIX
-
-    header = '"""{what}\n\n' + provenance + "\n" + f"Versions: {_versions()}.\n" + '"""\n'
-    names = "".join(f'    "{f.name}",\n' for f in functions)
-    body = "\n\n".join(_function_source(f, cse_prefix or CSE_PREFIX) for f in functions)
-    registry = "\n".join(f'    "{f.name}": {f.name},' for f in functions)
-    kernels = (
-        header.format(what=f"CasADi functions of {title} (dimensionless: tau = p t, lengths over R, masses over M).")
-        + "\nimport casadi as ca\n\n"
-        + f'__all__ = [\n{names}    "BUILDERS",\n]\n\n\n'
-        + body
-        + "\n\n#: name -> a function that builds the casadi.Function of that name\n"
-        + "BUILDERS = {\n"
-        + registry
-        + "\n}\n"
-    )
-    entry = asdict(spec)
-    for phase in ("contact_guards", "rocking_guards"):
-        entry[phase] = tuple(entry[phase])
-    test_only = tuple(f.name for f in functions if f.test_only)
-    table = (
-        header.format(
-            what=f"The model table of {title}: what the engine reads, and what the structure object needs to scale it."
-        )
-        + f"\nNAME = {name!r}\n"
-        + f"TITLE = {title!r}\n"
-        + "\n#: the model table (see rocking.derive.model.ModelSpec)\n"
-        + f"MODEL = {_table_source(entry)}\n"
-        + "".join(f"\n#: {comment}\n{key} = {_table_source(value)}\n" for comment, key, value in extra)
-        + "\n#: the functions that no engine table names\n"
-        + f"TEST_ONLY = {_table_source(test_only)}\n"
-    )
-    return {KERNELS_FILE: kernels, TABLE_FILE: table}
 
 
 def render(model: RockingModel) -> dict[str, str]:
@@ -191,22 +114,14 @@ def generate(model: RockingModel, folder: str | Path) -> Path:
 
     folder = check_folder(folder, what="the generated model")
     if folder.is_dir():
-        for name in (KERNELS_FILE, TABLE_FILE):  # a file there that is not a generated one is the user's
+        for name in (KERNELS_FILE, TABLE_FILE, MANIFEST_FILE):  # a file there not generated is the user's
             check_target(folder / name, what="the generated model")
     files = render(model)
     try:
-        for name, text in files.items():
-            atomic_write(folder / name, text.encode("utf-8"))
+        write_folder(folder, files)
     except OSError as exc:
         raise ValueError(f"generate: cannot write the model into {str(folder)!r} ({exc.strerror or exc})") from None
     return folder
-
-
-def _import(path, label):
-    spec = importlib.util.spec_from_file_location(label, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def load(folder: str | Path) -> UserModel:
@@ -218,98 +133,6 @@ def load(folder: str | Path) -> UserModel:
     return model
 
 
-def load_folder(folder: str | Path, kind: type[GeneratedModel], how: str) -> GeneratedModel:
-    """The generated model in a folder, read once per content digest of its files.
-
-    Parameters
-    ----------
-    folder : str or pathlib.Path
-        Holds ``kernels.py`` and ``table.py`` (:func:`render_files`).
-    kind : type
-        The :class:`GeneratedModel` class to make.
-    how : str
-        How such a folder is written (for the message when it holds none).
-
-    Returns
-    -------
-    GeneratedModel
-        A ``kind``; its ``digest`` keys its engine build.
-    """
-    folder = Path(folder)
-    paths = [folder / KERNELS_FILE, folder / TABLE_FILE]
-    missing = [p.name for p in paths if not p.is_file()]
-    if missing:
-        raise ValueError(
-            f"load: {folder} holds no generated model (missing {', '.join(missing)}); write one with {how}"
-        )
-    h = hashlib.sha256()
-    for path in paths:
-        h.update(path.read_bytes())
-        h.update(b"\0")
-    digest = h.hexdigest()
-    with _LOCK:
-        found = _LOADED.get(digest)
-        if found is None or type(found) is not kind:
-            label = f"rocking_user_model_{digest[:16]}"
-            table = _import(paths[1], label + "_table")
-            kernels = _import(paths[0], label + "_kernels")
-            found = kind(table, kernels.BUILDERS, digest, folder)
-            _LOADED[digest] = found
-    return found
-
-
-class GeneratedModel:
-    """A model generated outside the package (a user-defined model, a multi-mass model generated
-    on demand), loaded from its folder: ``name``, ``title``, ``table`` (the engine's model
-    table), ``digest`` (of the generated files), ``folder``; its kernels (:meth:`function`) and
-    its own engine build (:attr:`library`)."""
-
-    def __init__(self, table_module: Any, builders: Any, digest: str, folder: Path) -> None:
-        self.name = table_module.NAME
-        self.title = table_module.TITLE
-        self.table = table_module.MODEL
-        self.digest = digest
-        self.folder = Path(folder)
-        self._builders = dict(builders)
-        self._functions: dict[str, Any] = {}
-        self._library: Library | None = None
-
-    def __repr__(self):
-        return f"{type(self).__name__}({self.name!r}, folder={str(self.folder)!r})"
-
-    @property
-    def builders(self) -> dict[str, Any]:
-        """name -> a function that builds the casadi.Function of that name."""
-        return dict(self._builders)
-
-    def function(self, role: str) -> Any:
-        """The casadi.Function ``<table name>_<role>`` (e.g. "rhs", "contact_rhs", "mass_matrix")."""
-        name = f"{self.table['name']}_{role}"
-        if name not in self._builders:
-            raise ValueError(
-                f"model {self.name!r} has no function {role!r}; it has "
-                f"{sorted(n[len(self.table['name']) + 1 :] for n in self._builders)}"
-            )
-        if name not in self._functions:
-            self._functions[name] = self._builders[name]()
-        return self._functions[name]
-
-    @property
-    def library(self) -> Library:
-        """The engine compiled with this model (built on first use, then cached on disk)."""
-        if self._library is None:
-            from ._engine import build
-
-            self._library = build.load_models(
-                {self.table["name"]: self.table}, self._builders, self.table["name"], self.digest
-            )
-        return self._library
-
-    def compile(self) -> str:
-        """Build (or find in the cache) the engine of this model now; returns its code version [str]."""
-        return self.library.code_version
-
-
 class UserModel(GeneratedModel):
     """A generated user-defined model, loaded from its folder (see :func:`load`).
 
@@ -317,6 +140,8 @@ class UserModel(GeneratedModel):
     ((name, dimension exponents, doc) of each), ``coordinates`` ((name, kind, doc) of each
     coordinate beside theta, in the state's order), ``digest`` (of the generated files).
     """
+
+    TABLE_NAMES = (*GeneratedModel.TABLE_NAMES, "PARAMETERS", "COORDINATES")
 
     def __init__(self, table_module: Any, builders: Any, digest: str, folder: Path) -> None:
         super().__init__(table_module, builders, digest, folder)

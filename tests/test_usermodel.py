@@ -4,6 +4,7 @@ not ship (a rocking block carrying a tuned mass damper) derives, compiles, simul
 its energy audit under every law; the compiled engine is never reused after the model changes;
 bad definitions and values give a clear ValueError."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -11,6 +12,7 @@ import pytest
 import sympy as sp
 
 import rocking as R
+from rocking import model_folders
 from rocking import usermodel as um
 from rocking._engine import build
 from rocking.derive import flexible
@@ -296,7 +298,7 @@ def test_the_compiled_model_is_cached_and_never_reused_after_a_change(tmp_path, 
     path = first.library.path
     assert "tmd_cache" in path and str(build.cache_root()) in path
     # the same folder, read again by a new process (the in-memory caches emptied): reused from disk
-    um._LOADED.clear()
+    model_folders._LOADED.clear()
     build._LIBRARIES.clear()
     capsys.readouterr()
     again = um.load(folder)
@@ -313,10 +315,29 @@ def test_the_compiled_model_is_cached_and_never_reused_after_a_change(tmp_path, 
     assert "compiling" in capsys.readouterr().err
     after = R.simulate(tmd_structure(changed), excitation)
     assert after.damping_work[-1] != pytest.approx(before.damping_work[-1], rel=0.1)
-    # a generated file edited by hand is a change too
+    # a generated file edited by hand is refused, never compiled (the manifest is the check)
     kernels = folder / um.KERNELS_FILE
     kernels.write_text(kernels.read_text() + "\n# edited\n")
-    assert um.load(folder).compile() != changed.compile()
+    with pytest.raises(ValueError, match="does not match the manifest"):
+        um.load(folder)
+
+
+def test_a_user_folder_is_verified_before_it_runs_and_any_title_is_safe(tmp_path):
+    title = 'C:\\models\\tmd """ raise SystemExit(3) """ "quoted"'
+    folder = tmp_path / "tmd"
+    model = dataclasses.replace(tmd_model("tmd_title"), title=title)
+    loaded = um.load(um.generate(model, folder))
+    assert loaded.title == title and (folder / model_folders.MANIFEST_FILE).is_file()
+    kernels = folder / model_folders.KERNELS_FILE
+    good = kernels.read_bytes()
+    for damaged in (good.replace(b"ca.", b"cb.", 1), good + b"\nraise SystemExit(0)\n"):
+        kernels.write_bytes(damaged)
+        model_folders._LOADED.clear()
+        with pytest.raises(ValueError, match=r"does not match the manifest.*nothing of it was run"):
+            um.load(folder)
+    with pytest.raises(ValueError, match="at most 64 characters"):
+        um.generate(tmd_model("m" * 250), tmp_path / "long")
+    assert not (tmp_path / "long").exists()
 
 
 def test_generation_is_deterministic(tmp_path):
@@ -383,7 +404,7 @@ def test_bad_values_of_a_structure_are_refused(tmd):
         tmd.structure(**{**good, "h": math.nan})
     with pytest.raises(ValueError, match="not positive definite"):
         tmd.structure(**{**good, "m_d": -10.0})
-    with pytest.raises(ValueError, match="no generated model"):
+    with pytest.raises(ValueError, match="not a folder; write a generated model"):
         um.load(tmd.folder / "nowhere")
     structure = tmd.structure(**good)
     with pytest.raises(ValueError, match="initial must be the state"):

@@ -102,7 +102,7 @@ def test_empty_names_are_refused(tmp_path, capsys, monkeypatch):
     "argv, name",
     [
         (["paper", "2", "--quick"], "findings.json"),
-        (["paper", "2", "--quick"], "fig02.png"),
+        (["paper", "2", "--quick"], "fig2.png"),
         (["demo"], "demo_history.png"),
         (["derive", "--latex", "{dir}"], "equations.md"),
     ],
