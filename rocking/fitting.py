@@ -18,7 +18,7 @@ from .intensity import _velocity_pulse_period
 from .records import Record
 from .wavelet import mp_support, mp_velocity, validate_mp
 
-__all__ = ["WaveletFit", "fit_wavelet", "fit_velocity", "quality_of_fit"]
+__all__ = ["WaveletFit", "fit_wavelet", "fit_velocity", "outside_record", "quality_of_fit"]
 
 
 _GRID_GAMMA = np.arange(1.0, 4.01, 0.5)
@@ -58,6 +58,10 @@ class WaveletFit:
         Whether the window stopped moving.
     second : WaveletFit or None
         The fit of a second pulse to the residual, or None.
+    outside_record : str or None
+        Why the pulse is not a pulse of this record (its centre outside the record, most of its
+        window outside, or a period longer than the record), or None; such a fit is never
+        ``good_fit``, whatever Ep and Eth say.
     """
 
     A: float
@@ -73,6 +77,7 @@ class WaveletFit:
     iterations: int
     converged: bool
     second: WaveletFit | None = None
+    outside_record: str | None = None
 
     @property
     def period(self) -> float:
@@ -310,6 +315,7 @@ def fit_velocity(
     A, phi = reduce_phase(p[0], p[3])
     omega, gamma, t0 = p[1], p[2], p[4]
     ep, eth = quality_of_fit(t, v, A, omega, gamma, phi, t0)
+    outside = outside_record(t_range, omega, gamma, t0)
     return WaveletFit(
         A=float(A),
         omega=float(omega),
@@ -319,11 +325,41 @@ def fit_velocity(
         Ep=ep,
         Eth=eth,
         bin=pulse_bin(gamma, phi),
-        good_fit=bool(ep < 0.15 and eth > 0.6),
+        good_fit=bool(ep < 0.15 and eth > 0.6 and outside is None),
         window=mp_support(omega, gamma, t0),
         iterations=iteration,
         converged=converged,
+        outside_record=outside,
     )
+
+
+def outside_record(t_range: tuple[float, float], omega: float, gamma: float, t0: float) -> str | None:
+    """Why a fitted M&P pulse is not a pulse of the record spanning ``t_range``, or None: its centre
+    lies outside the record, less than half its window lies inside, or its period is longer
+    than the record (a fit that then explains the record's energy by a pulse it does not hold).
+
+    Parameters
+    ----------
+    t_range : tuple of float
+        The record's first and last times [s].
+    omega, gamma, t0 : float
+        The pulse's circular frequency [rad/s], oscillatory character [-] and centre [s].
+
+    Returns
+    -------
+    str or None
+    """
+    start, end = (float(x) for x in t_range)
+    lo, hi = mp_support(omega, gamma, t0)
+    period, duration = 2 * math.pi / omega, end - start
+    inside = max(0.0, min(hi, end) - max(lo, start)) / (hi - lo)
+    if not start <= t0 <= end:
+        return f"its centre t0 = {t0:.4g} s lies outside the record [{start:.4g}, {end:.4g}] s"
+    if inside < 0.5:
+        return f"only {inside:.0%} of its window [{lo:.4g}, {hi:.4g}] s lies in the record [{start:.4g}, {end:.4g}] s"
+    if period > duration:
+        return f"its period {period:.4g} s is longer than the record ({duration:.4g} s)"
+    return None
 
 
 def fit_wavelet(record: Record, *, n_pulses: int = 1, **options: Any) -> WaveletFit:
@@ -361,5 +397,6 @@ def fit_wavelet(record: Record, *, n_pulses: int = 1, **options: Any) -> Wavelet
     second = fit_velocity(t, residual, **options)
     total = np.trapezoid(v**2, t)
     eth = float(np.trapezoid(second.velocity(t) ** 2, t) / total)
-    second = WaveletFit(**{**second.__dict__, "Eth": eth, "good_fit": bool(second.Ep < 0.15 and eth > 0.6)})
+    good = bool(second.Ep < 0.15 and eth > 0.6 and second.outside_record is None)
+    second = WaveletFit(**{**second.__dict__, "Eth": eth, "good_fit": good})
     return WaveletFit(**{**first.__dict__, "second": second})

@@ -336,7 +336,13 @@ class Record:
         for j in range(k + 1, len(lines)):
             if re.search(r"points of", lines[j], re.IGNORECASE) or len(values) >= npts:
                 break
-            values.extend(float(v) for v in _FIXED_NUMBER.findall(lines[j]))
+            left = _FIXED_NUMBER.sub(" ", lines[j]).strip()
+            if left:
+                raise ValueError(
+                    f"{path}, line {j + 1}: {left[:24]!r} is not a number of the acceleration block "
+                    "(values like -12.345, 1.2E-03 or 1.2D-03)"
+                )
+            values.extend(float(v.replace("D", "E").replace("d", "e")) for v in _FIXED_NUMBER.findall(lines[j]))
         if len(values) != npts:
             raise ValueError(
                 f"{path}, line {k + 1}: the header says {npts} acceleration values, but "
@@ -671,7 +677,9 @@ _CSMIP_ACCEL = re.compile(
     re.IGNORECASE,
 )
 # Fixed-width values carry a decimal point, so that run-together columns still split.
-_FIXED_NUMBER = re.compile(r"[-+]?\d*\.\d*(?:[eE][-+]?\d+)?")
+#: A number of a fixed-width Fortran column (values may run together, e.g. ``-12.345-6.789``),
+#: with an E or Fortran D exponent (``1.234D-02``).
+_FIXED_NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+)(?:[eEdD][-+]?\d+)?")
 
 
 def _refuse_velocity_or_displacement(path, lines, suffix=None):

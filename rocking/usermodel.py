@@ -231,6 +231,7 @@ class UserStructure:
         self.dimensionless_groups = groups
         self._params = (*groups.values(), self.g / (R * p * p))
         self._check_mass_matrices(what)
+        self._check_standing(what)
 
     def _check_mass_matrices(self, what):
         """ValueError unless the mass matrices at rest (full contact, and rocking on either
@@ -257,6 +258,28 @@ class UserStructure:
                     "must move a mass (or turn an inertia) and the masses and inertias must be > 0"
                 )
 
+    def _suspects(self, time_exponent):
+        """The parameters that may be to blame for a bad stiffness (time exponent -2) or damping
+        (-1): the negative ones, else all of that kind, as 'name = value' [SI]."""
+        of_kind = [name for name, (_, _, c), _doc in self.model.parameters if c == time_exponent]
+        negative = [name for name in self.model.parameter_names if self.values[name] < 0]
+        return ", ".join(f"{name} = {self.values[name]:.6g}" for name in (negative or of_kind)) or "its parameters"
+
+    def _check_standing(self, what):
+        """ValueError unless full contact at rest is a stable equilibrium (the check of
+        :meth:`natural_frequencies`) and the linearised damping dissipates (no negative dashpot)."""
+        jac, n = self._contact_linearisation()
+        self._stiffness_eigenvalues(what)
+        x = np.zeros(len(self.model.table["state"]))
+        mass = np.asarray(self.model.function("contact_mass_matrix")(x, self._params)).reshape(n, n)
+        damping = mass @ -jac[n:, n:]  # C over M p, symmetrised: its energy rate is -q'^T C q'
+        rates = np.linalg.eigvalsh((damping + damping.T) / 2)
+        if np.any(rates < -1e-12 * max(1.0, float(np.max(np.abs(rates))))):
+            raise ValueError(
+                f"{what}: the damping in full contact adds energy (eigenvalues of the damping matrix over M p: "
+                f"{np.round(rates, 9).tolist()}): a negative dashpot; check {self._suspects(-1)}"
+            )
+
     def _contact_linearisation(self):
         """The Jacobian of the full-contact equations at rest (a = 0) restricted to the coordinates
         beside theta and their rates, and n: the rows and columns (q, q') [-], tau = p t."""
@@ -275,15 +298,22 @@ class UserStructure:
         ValueError
             When full contact at rest is not a stable equilibrium (a negative stiffness).
         """
+        w2 = self._stiffness_eigenvalues(f"model {self.model.name!r}")
+        return np.sqrt(np.sort(np.maximum(w2, 0.0))) * self.p
+
+    def _stiffness_eigenvalues(self, what):
+        """The eigenvalues of K M^-1 over p^2 of the linearised full contact at rest (real, >= 0);
+        ValueError naming the suspect parameters when that rest is not a stable equilibrium."""
         jac, n = self._contact_linearisation()
         w2 = np.linalg.eigvals(-jac[n:, :n])  # -d(q'')/dq = M^-1 K over p^2
-        scale = max(1.0, float(np.max(np.abs(w2))))
-        if np.any(np.abs(w2.imag) > 1e-9 * scale) or np.any(w2.real < -1e-12 * scale):
+        scale = max(1.0, float(np.max(np.abs(w2)))) if np.all(np.isfinite(w2)) else math.inf
+        if not math.isfinite(scale) or np.any(np.abs(w2.imag) > 1e-9 * scale) or np.any(w2.real < -1e-12 * scale):
             raise ValueError(
-                f"model {self.model.name!r}: full contact at rest is not a stable equilibrium of {self} "
-                f"(eigenvalues of K M^-1 over p^2: {np.round(w2, 9).tolist()}); it has no natural frequencies"
+                f"{what}: full contact at rest is not a stable equilibrium (eigenvalues of K M^-1 over p^2: "
+                f"{np.round(w2, 9).tolist()}): a negative stiffness, or gravity the springs do not hold; "
+                f"check {self._suspects(-2)}"
             )
-        return np.sqrt(np.sort(np.maximum(w2.real, 0.0))) * self.p
+        return w2.real
 
     def first_mode_damping_ratio(self) -> float:
         """The damping ratio of the first mode in full contact [-]: -Re(lambda)/|lambda| of the

@@ -8,7 +8,7 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 from rocking.bins import PHI_RANGE, pulse_bin
-from rocking.fitting import fit_velocity, fit_wavelet, quality_of_fit
+from rocking.fitting import fit_velocity, fit_wavelet, outside_record, quality_of_fit
 from rocking.records import Record, load
 from rocking.wavelet import mp_support, mp_velocity
 
@@ -275,7 +275,30 @@ def test_paper_bins_of_lucerne_and_el_centro(pulse_records):
     assert lucerne.bin == "1B" and lucerne.good_fit
     assert lucerne.A > 0 and 0.8 < lucerne.omega < 1.0  # T = 2 pi / omega of about 7 s
     el_centro = fit_wavelet(pulse_records["p695:nearfield_pulse:1:a"])
-    assert el_centro.good_fit
+    assert el_centro.good_fit and el_centro.outside_record is None
+
+
+def test_a_pulse_mostly_outside_a_record_cut_short_is_never_a_good_fit(pulse_records):
+    # regression: El Centro #6's first 2 s fitted T = 2430 s, window +-9275 s, "good fit: yes"
+    short = pulse_records["p695:nearfield_pulse:1:a"].trimmed(t_end=2.0)
+    fit = fit_wavelet(short)
+    assert fit.Ep < 0.15 and fit.Eth > 0.6  # the paper's numbers alone would call it good
+    assert not fit.good_fit and "of its window" in fit.outside_record
+
+
+@pytest.mark.parametrize(
+    "t_range, omega, gamma, t0, reason",
+    [
+        ((0.0, 10.0), 2.0, 2.0, 5.0, None),
+        ((0.0, 10.0), 2.0, 2.0, 12.0, "centre"),
+        ((0.0, 10.0), 2.0, 2.0, 9.5, None),  # 58 % of its window inside
+        ((0.0, 10.0), 0.2, 1.0, 5.0, "of its window"),
+        ((0.0, 10.0), 0.5, 0.5, 5.0, "period"),
+    ],
+)
+def test_outside_record_says_why(t_range, omega, gamma, t0, reason):
+    found = outside_record(t_range, omega, gamma, t0)
+    assert found is None if reason is None else reason in found
 
 
 def test_bad_input():

@@ -129,6 +129,19 @@ def test_csmip_v2_acceleration_block(tmp_path):
         load(two)
 
 
+def test_csmip_v2_fortran_d_exponents_and_bad_numbers_name_the_line(tmp_path):
+    fortran = CSMIP_V2.replace("    .000    1.000   -2.000", "  .0D+00 1.000D+00-2.000d0")
+    r = load(_write(tmp_path, "fortran.V2", fortran))
+    np.testing.assert_allclose(r.acceleration[:3], np.array([0, 1, -2]) * 0.01)  # never 10x too small
+    assert r.pga == pytest.approx(0.1234)
+    for bad in ("1.0Q+00", "12", "-.", "1.5e"):
+        text = CSMIP_V2.replace(
+            "   0.500   -0.250\n       10 points of veloc", f"   0.500 {bad}\n       10 points of veloc"
+        )
+        with pytest.raises(ValueError, match=r"chan1\.V2, line 9: .* is not a number"):
+            load(_write(tmp_path, "chan1.V2", text))
+
+
 def test_scaled_to_pga_and_pgv():
     r = Record.from_arrays(0.01, [0.0, 0.1, -0.3, 0.2, 0.0])
     assert r.scaled_to(pga=0.5 * G).pga == pytest.approx(0.5 * G, rel=1e-12)

@@ -394,6 +394,21 @@ def test_reserved_and_repeated_names_are_refused():
         um.derive(_replace(tmd_model(), parameters=(um.Parameter(B, "furlong"), *tmd_model().parameters[1:])))
 
 
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (dict(k_d=-1744.0), r"not a stable equilibrium.*k_d = -1744"),
+        (dict(c_d=-264.0), r"adds energy.*negative dashpot; check c_d = -264"),
+        (dict(k_d=-1e-3 * 1744.0), r"not a stable equilibrium"),
+    ],
+)
+def test_a_structure_that_cannot_stand_is_refused_naming_its_parameters(tmd, change, message):
+    good = tmd_structure(tmd)
+    with pytest.raises(ValueError, match=message):
+        tmd.structure(**{**good.values, **change})
+    tmd.structure(**{**good.values, "c_d": 0.0})  # no damping stands (and rocks for ever)
+
+
 def test_bad_values_of_a_structure_are_refused(tmd):
     good = dict(B=1.0, h=4.0, m_b=2e4, m_d=1e3, h_d=7.0, k_d=1e3, c_d=1e2)
     with pytest.raises(ValueError, match=r"unknown parameters \['k'\]"):

@@ -138,6 +138,8 @@ def _fit(args):
             f"    window [{f.window[0]:.3f}, {f.window[1]:.3f}] s, Ep = {f.Ep:.3f}, Eth = {f.Eth:.3f}, "
             f"bin {f.bin or 'outside'}, good fit (Ep < 0.15 and Eth > 0.6): {'yes' if f.good_fit else 'no'}"
         )
+        if f.outside_record:
+            print(f"    not a pulse of this record: {f.outside_record}")
     if args.plot:
         print(f"  figure: {args.plot}")
     return 0

@@ -244,6 +244,20 @@ def _excitation_from_args(args):
             raise UsageError(
                 f"{', '.join(extra)} describe(s) a --pulse; give --pulse sine|cosine|rect or leave them out"
             )
+    record_only = [
+        option
+        for option, key in (
+            ("--units", "units"),
+            ("--scale", "scale"),
+            ("--scale-to-pga", "scale_to_pga"),
+            ("--scale-to-pgv", "scale_to_pgv"),
+        )
+        if getattr(args, key) is not None
+    ]
+    if record_only and args.record is None:
+        raise UsageError(
+            f"{', '.join(record_only)}: options that go with --record only; a --wavelet or --pulse has its own amplitude"
+        )
     if args.wavelet is not None:
         A, omega, gamma, phi, *t0 = parse_floats(args.wavelet, 4, 5, "--wavelet A,omega,gamma,phi[,t0]")
         return MPWavelet(A, omega, gamma, phi, t0[0] if t0 else None)
@@ -259,8 +273,6 @@ def _excitation_from_args(args):
         return (SinePulse if args.pulse == "sine" else CosinePulse)(args.amplitude, args.omega)
     if args.record is not None:
         return record_from_args(args.record, args).as_ground_acceleration()
-    if any(getattr(args, k) is not None for k in ("units", "scale", "scale_to_pga", "scale_to_pgv")):
-        raise UsageError("--units, --scale, --scale-to-pga and --scale-to-pgv go with --record")
     return None
 
 
@@ -300,6 +312,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from .. import FlexibleStructure, MPWavelet, simulate
 
     check_plot_file(args.plot)
+    check_output_file(args.out, "--out", (".nc", ".csv"), example="history.nc")
     check_finite(args.t_end, "--t-end [s]", positive=True)
     structure = _structure_from_args(args)
     excitation = _excitation_from_args(args)
@@ -314,7 +327,6 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         )
         excitation = MPWavelet.from_groups(groups_of, **PAPER_PULSE)
     impact = impact_from_args(args)
-    check_output_file(args.out, "--out", (".nc", ".csv"), example="history.nc")
     _check_run_length(structure, excitation, args.t_end)
     response = simulate(
         structure, excitation, t_end=args.t_end, impact=impact, options=IntegratorOptions(rtol=args.rtol)

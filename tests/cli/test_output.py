@@ -116,6 +116,10 @@ def test_to_dataset_in_the_api():
     "argv, message",
     [
         (["simulate", "--scale", "2"], "go with --record"),
+        (["simulate", "--wavelet", "1,6,2,0", "--scale", "2"], "--scale: options that go with --record"),
+        (["simulate", "--wavelet", "1,6,2,0", "--scale-to-pga", "0.3"], "go with --record"),
+        (["simulate", "--pulse", "sine", "--amplitude", "1", "--omega", "6", "--scale-to-pgv", "0.3"], "go with"),
+        (["simulate", "--pulse", "sine", "--amplitude", "1", "--omega", "6", "--units", "g"], "--units: options"),
         (["simulate", "--record", RECORD, "--scale", "0"], "--scale must be"),
         (["simulate", "--record", RECORD, "--scale-to-pga", "-1"], "--scale-to-pga must be"),
         (["simulate", "--record", RECORD, "--units", "furlongs"], "unknown acceleration unit"),
