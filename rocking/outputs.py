@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import errno
 import os
 import stat
 from collections.abc import Callable, Iterator, Sequence
@@ -39,12 +40,18 @@ __all__ = [
     "write_text",
     "replacing_allowed",
     "KINDS",
+    "MACHINE_ERRNOS",
 ]
 
 #: How much of a file is read to tell its kind [B].
 _HEAD = 65536
 
 _FORCE: contextvars.ContextVar[bool] = contextvars.ContextVar("rocking_replace_allowed", default=False)
+
+
+#: OSError numbers that are a failure of the machine (a full disk, a failing device), not of the
+#: name the user gave: the command line exits 1 for them, 2 for the others (no permission, ...).
+MACHINE_ERRNOS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.ENOMEM, errno.EFBIG})
 
 
 class OutputRefused(ValueError):

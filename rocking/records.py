@@ -26,7 +26,9 @@ exact for the piecewise-linear acceleration the engine uses between samples.
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
@@ -658,11 +660,50 @@ def _p695_data(set):
 # ---- parsing helpers ----------------------------------------------------------------------
 
 
-def _read_lines(path):
+#: The largest record file read [B] (the longest records are a few MB of text).
+MAX_RECORD_BYTES = 256 * 2**20
+
+
+def read_input_text(path: str | Path, max_bytes: int, what: str, errors: str = "strict") -> str:
+    """The text of an input file, refused (ValueError) unless it is a regular file of at most
+    ``max_bytes``: a device such as /dev/zero or a FIFO is never read until memory runs out.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    max_bytes : int
+        The largest size accepted [B].
+    what : str
+        What the file is, for the message (e.g. "the structure file").
+    errors : str
+        How undecodable bytes are handled (``str.decode``'s ``errors``).
+
+    Returns
+    -------
+    str
+    """
+    path = Path(path)
     try:
-        return path.read_text(errors="replace").splitlines()
+        info = os.stat(path)
+        if not stat.S_ISREG(info.st_mode):
+            raise ValueError(f"{what} {str(path)!r} is not a regular file (a device, a FIFO or a folder); give a file")
+        if info.st_size > max_bytes:
+            raise ValueError(f"{what} {str(path)!r} is {info.st_size} bytes, more than the {max_bytes} accepted")
+        with open(path, "rb") as f:
+            data = f.read(max_bytes + 1)
     except OSError as exc:
-        raise ValueError(f"{path}: cannot read the file ({exc.strerror})") from exc
+        raise ValueError(f"cannot read {what} {str(path)!r} ({exc.strerror or exc})") from None
+    if len(data) > max_bytes:  # it grew while read
+        raise ValueError(f"{what} {str(path)!r} is more than the {max_bytes} bytes accepted")
+    try:
+        return data.decode("utf-8", errors=errors)
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{what} {str(path)!r} is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+
+
+def _read_lines(path):
+    return read_input_text(path, MAX_RECORD_BYTES, "the record file", errors="replace").splitlines()
 
 
 _NUMBER = r"([-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?)"

@@ -135,6 +135,10 @@ def structure_from_mapping(values: Mapping[str, Any], source: str = "the structu
         raise ValueError(f"{source}: a value has the wrong form ({error})") from None
 
 
+#: The largest structure file read [B] (a tower of the most masses is a few kB).
+MAX_STRUCTURE_BYTES = 2**20
+
+
 def load_structure(path: str | Path) -> Any:
     """The structure described by the TOML file at ``path`` (see the module notes).
 
@@ -147,13 +151,14 @@ def load_structure(path: str | Path) -> Any:
     -------
     FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure
     """
+    from .records import read_input_text
+
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise ValueError(f"cannot read the structure file {str(path)!r}: {error}") from None
+    text = read_input_text(path, MAX_STRUCTURE_BYTES, "the structure file")
     try:
         values = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ValueError(f"the structure file {str(path)!r} is not valid TOML: {error}") from None
+    except RecursionError:
+        raise ValueError(f"the structure file {str(path)!r} is nested too deeply to be a structure") from None
     return structure_from_mapping(values, source=f"structure file {str(path)!r}")

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import sys
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -29,9 +30,12 @@ def is_real(value: object) -> bool:
     -------
     bool
         True for Python's int and float and numpy's real scalars; False for a bool (True is no
-        height), a complex number or an array.
+        height), a complex number, an array, or an integer beyond the float range.
     """
-    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        return False
+    # an integer beyond the float range is no number the toolkit can compute with
+    return not isinstance(value, numbers.Integral) or abs(int(value)) <= sys.float_info.max
 
 
 def _positive(name: str, value: Any, what: str) -> float:

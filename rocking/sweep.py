@@ -586,6 +586,23 @@ def _run_chunk(cfg, icfg, exc, table, library=None):
     return sums
 
 
+class SweepFailed(RuntimeError):
+    """A sweep in which no case gave a result; the message counts the reasons."""
+
+
+def _failure_reasons(result: SweepResult) -> str:
+    """The reasons the failed cases of ``result`` failed, most frequent first, with counts."""
+    status = result.summaries[result.failed, L.SUM["STATUS"]]
+    counts: dict[str, int] = {}
+    for code in status:
+        reason = L.STATUS.get(int(code), f"status {int(code)}") if np.isfinite(code) else "no result (the chunk raised)"
+        counts[reason] = counts.get(reason, 0) + 1
+    reasons = [f"{reason} ({count})" for reason, count in sorted(counts.items(), key=lambda kv: -kv[1])]
+    if result.errors:
+        reasons.append(f"first error: {result.errors[0][1]}")
+    return "; ".join(reasons)
+
+
 @dataclass
 class SweepResult:
     """The outcome of :func:`run_sweep`: summaries by case, and how they were obtained."""
@@ -777,6 +794,8 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
             bar.close()
     result = SweepResult(cases, sums, n_cached, len(todo) - len(errors), errors, code_version)
     n_failed = int(result.failed.sum())
+    if n and n_failed == n:
+        raise SweepFailed(f"{description}: every one of the {n} cases failed: {_failure_reasons(result)}")
     if n_failed:
         warnings.warn(
             f"{description}: {n_failed} of {n} cases failed (NaN in the results; see status)",

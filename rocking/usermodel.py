@@ -110,7 +110,7 @@ def generate(model: RockingModel, folder: str | Path) -> Path:
     Derivation takes seconds for a few coordinates; :func:`load` reads the folder back."""
     if not isinstance(model, RockingModel):
         raise ValueError(f"generate: model must be a RockingModel, got {type(model).__name__}")
-    from .outputs import check_folder, check_target
+    from .outputs import MACHINE_ERRNOS, check_folder, check_target
 
     folder = check_folder(folder, what="the generated model")
     if folder.is_dir():
@@ -120,6 +120,8 @@ def generate(model: RockingModel, folder: str | Path) -> Path:
     try:
         write_folder(folder, files)
     except OSError as exc:
+        if exc.errno in MACHINE_ERRNOS:
+            raise  # a full disk is the machine's failure, not a bad folder
         raise ValueError(f"generate: cannot write the model into {str(folder)!r} ({exc.strerror or exc})") from None
     return folder
 

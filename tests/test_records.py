@@ -342,3 +342,19 @@ def test_a_unit_for_a_file_that_gives_its_own_is_refused(tmp_path):
         load(path, units="g")
     with pytest.raises(ValueError, match=r"CSMIP \.V1 file"):
         load(_write(tmp_path, "chan1.V1", CSMIP_V2))
+
+
+def test_a_record_that_is_a_pipe_or_too_large_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    import os
+
+    from rocking import records
+
+    if hasattr(os, "mkfifo"):
+        os.mkfifo(tmp_path / "pipe.AT2")
+        with pytest.raises(ValueError, match="is neither a file"):
+            load(tmp_path / "pipe.AT2")  # refused unread (reading would wait for a writer)
+        with pytest.raises(ValueError, match="not a regular file"):
+            records.read_input_text(tmp_path / "pipe.AT2", 100, "the record file")
+    monkeypatch.setattr(records, "MAX_RECORD_BYTES", 100)
+    with pytest.raises(ValueError, match="more than the 100 accepted"):
+        load(_write(tmp_path, "chan1.V2", CSMIP_V2))

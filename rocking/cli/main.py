@@ -14,7 +14,7 @@ import re
 import sys
 import warnings
 
-from ..outputs import replacing_allowed
+from ..outputs import MACHINE_ERRNOS, replacing_allowed
 from . import cache, derive, ground, maps, paper, simulate, spectra
 from .options import UsageError, check_cache_options, check_workers
 
@@ -102,6 +102,7 @@ def main(argv: list[str] | None = None) -> int:
 def _run(args):
     from .._engine.build import EngineError
     from ..simulate import SimulationError
+    from ..sweep import SweepFailed
 
     try:
         check_workers(getattr(args, "workers", None))
@@ -111,7 +112,10 @@ def _run(args):
     except (UsageError, ValueError) as exc:
         print(f"rocking {args.command}: error: {_one_line(exc)}", file=sys.stderr)
         return 2
-    except (SimulationError, EngineError) as exc:
+    except OverflowError as exc:  # an input number no float holds, wherever it was first used
+        print(f"rocking {args.command}: error: a number is out of the floating-point range ({exc})", file=sys.stderr)
+        return 2
+    except (SimulationError, EngineError, SweepFailed) as exc:
         print(f"rocking {args.command}: failed: {_one_line(exc)}", file=sys.stderr)
         return 1
     except MemoryError:
@@ -124,6 +128,9 @@ def _run(args):
         # the reader of our output went away (e.g. `rocking records list | head`)
         sys.stderr.close()
         return 0
-    except OSError as exc:  # an output that cannot be written (permissions, a full disk, ...)
-        print(f"rocking {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+    except OSError as exc:
+        if exc.errno in MACHINE_ERRNOS:  # a full disk, a failing device: the run failed, not the input
+            print(f"rocking {args.command}: failed: {_one_line(exc)}", file=sys.stderr)
+            return 1
+        print(f"rocking {args.command}: error: {_one_line(exc)}", file=sys.stderr)  # e.g. no permission
         return 2

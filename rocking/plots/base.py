@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..outputs import check_target, write_bytes
+from ..outputs import MACHINE_ERRNOS, check_target, write_bytes
 
 if TYPE_CHECKING:
     from collections.abc import Iterable, Iterator, Sequence
@@ -113,6 +113,8 @@ class _Figure(Figure):
             try:
                 write_bytes(path, buffer.getvalue(), what="the figure")
             except OSError as exc:  # a missing folder, no permission: the user's to fix
+                if exc.errno in MACHINE_ERRNOS:
+                    raise  # a full disk is the machine's failure, not a bad name
                 raise ValueError(f"cannot write the figure {fname}: {exc.strerror or exc}") from None
             return result
         try:

@@ -10,9 +10,12 @@ Sizes are kept tiny (grids of 1-3 points, short runs) so that the default profil
 under a minute; HYPOTHESIS_PROFILE=thorough runs 500 examples per subcommand.
 """
 
+import hashlib
 import os
 import re
 import signal
+import stat
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -77,6 +80,32 @@ def _fast_enough(argv):
     return True
 
 
+REPOSITORY = Path(__file__).resolve().parents[2]
+_NOT_SOURCES = {".git", ".venv", "venv", "__pycache__", ".hypothesis", ".pytest_cache", ".mypy_cache", ".ruff_cache"}
+
+
+def _kind_and_bytes(path):
+    """What a path is and holds, to compare before and after the fuzz (a link by its target)."""
+    info = os.lstat(path)
+    if stat.S_ISLNK(info.st_mode):
+        return "link", os.readlink(path)
+    if stat.S_ISREG(info.st_mode):
+        return "file", hashlib.sha256(path.read_bytes()).hexdigest()
+    return stat.S_IFMT(info.st_mode), None
+
+
+def _tree_state(root):
+    """(path, size, mtime) of every file of the repository but the environments and caches."""
+    state = {}
+    for dirpath, dirnames, filenames in os.walk(root):
+        dirnames[:] = [n for n in dirnames if n not in _NOT_SOURCES and not n.endswith(".egg-info")]
+        for name in filenames:
+            path = Path(dirpath) / name
+            info = os.lstat(path)
+            state[str(path.relative_to(root))] = (info.st_size, info.st_mtime_ns)
+    return state
+
+
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     """Malformed (and a few good) records and output paths, by name."""
@@ -110,13 +139,27 @@ def files(tmp_path_factory):
     if hasattr(os, "mkfifo"):
         os.mkfifo(d / "fifo.txt")
     (d / "cache_file").write_text("a file where a folder should be")
+    # output targets that are not rocking's: never replaced, whatever the options (checked at the end)
+    (d / "users-notes.txt").write_text("the user's notes\n")
+    (d / "notes.nc").write_text("the user's notes, named .nc\n")
+    (d / "notes.png").write_text("the user's notes, named .png\n")
+    (d / "link.nc").symlink_to(d / "users-notes.txt")
+    foreign = ["notes.nc", "notes.png", "link.nc"]
+    if hasattr(os, "mkfifo"):
+        for name in ("pipe.nc", "pipe.png"):
+            os.mkfifo(d / name)
+            foreign.append(name)
     record_args = [str(d / n) for n in [*records, "binary.txt", "folder", "fifo.txt", "missing.txt"]]
     record_args += ["p695:nearfield_pulse:1:a", "p695:nope:1:a", "p695:farfield:999:a", "p695:", "-", ""]
     return dict(
         dir=d,
         records=record_args,
-        nc=[str(d / "out.nc"), str(d), str(d / "missing" / "out.nc"), str(d / "out.txt"), ""],
-        png=[str(d / "fig.png"), str(d), str(d / "missing" / "fig.png"), str(d / "fig"), str(d / "f.xyz")],
+        nc=[str(d / "out.nc"), str(d), str(d / "missing" / "out.nc"), str(d / "out.txt"), ""]
+        + [str(d / n) for n in foreign if n.endswith(".nc")],
+        png=[str(d / "fig.png"), str(d), str(d / "missing" / "fig.png"), str(d / "fig"), str(d / "f.xyz")]
+        + [str(d / n) for n in foreign if n.endswith(".png")],
+        protected={name: _kind_and_bytes(d / name) for name in [*foreign, "users-notes.txt"]},
+        repository=_tree_state(REPOSITORY),
         cache=[str(d / "cache"), str(d / "cache_file")],
     )
 
@@ -418,6 +461,16 @@ def test_the_command_line_never_tracebacks(strategy, files, capsys, monkeypatch,
         _check(argv, capsys)
 
     fuzz()
+
+
+def test_the_fuzz_changed_nothing_it_did_not_write(files):
+    """After every fuzz example: the user's files among the targets are as they were (a FIFO a
+    FIFO, a link a link to the same file), and no file of the repository changed or appeared."""
+    if EXAMPLES["count"] == 0:
+        pytest.skip("run with the fuzz tests")
+    d = files["dir"]
+    assert {name: _kind_and_bytes(d / name) for name in files["protected"]} == files["protected"]
+    assert _tree_state(REPOSITORY) == files["repository"]
 
 
 def test_the_fuzz_test_ran_examples():

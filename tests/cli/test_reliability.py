@@ -265,6 +265,40 @@ def test_sweep_warnings_are_one_line(tmp_path, capsys, monkeypatch):
     assert status == 0 and len(err.splitlines()) == 1 and "warning: " in err and "cases failed" in err
 
 
+def test_a_sweep_in_which_every_case_failed_exits_1_saying_why(tmp_path, capsys, monkeypatch):
+    from rocking import sweep
+
+    real = sweep._run_chunk
+
+    def all_fail(cfg, icfg, exc, table):
+        sums = real(cfg, icfg, exc, table)
+        sums[:, L.SUM["STATUS"]] = L.STATUS_CODES["MAX_STEPS"]
+        return sums
+
+    monkeypatch.setattr(sweep, "_run_chunk", all_fail)
+    out = tmp_path / "m.nc"
+    status, _out, err = run(
+        ["map", "--bin", "1A", "--omega-n-over-p", "4", "--out", str(out), "--no-cache", *GRID], capsys
+    )
+    assert status == 1 and len(err.splitlines()) == 1, err
+    assert "every one of the 4 cases failed" in err and "maximum number of steps reached (4)" in err
+    assert not out.exists()
+
+
+def test_a_full_disk_is_a_failure_of_the_run_not_bad_input(tmp_path, capsys, monkeypatch):
+    import errno
+
+    from rocking import caches
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(caches.os, "replace", full)
+    for option, name in (("--out", "h.nc"), ("--plot", "f.png")):
+        status, _out, err = run(["simulate", "--t-end", "0.5", option, str(tmp_path / name)], capsys)
+        assert status == 1 and "failed" in err and "No space left" in err and len(err.splitlines()) == 1, err
+
+
 # ---- the Python API's small validation helpers --------------------------------------------------
 
 

@@ -62,3 +62,29 @@ def test_a_bad_structure_file_is_one_line_and_status_2(tmp_path, capsys, text, m
 def test_a_missing_structure_file_is_status_2(tmp_path, capsys):
     status, _, err = run(["simulate", "--structure", str(tmp_path / "none.toml")], capsys)
     assert status == 2 and "cannot read the structure file" in err
+
+
+def test_huge_integers_deep_nesting_and_devices_are_refused_in_one_line(tmp_path, capsys):
+    import os
+
+    big = tmp_path / "big.toml"
+    big.write_text('model = "flexible"\nH = 1' + "0" * 400 + "\nB = 2.0\nomega_n = 10.0\nzeta = 0.05\n")
+    deep = tmp_path / "deep.toml"
+    deep.write_text('model = "flexible"\nx = ' + "[" * 5000 + "]" * 5000 + "\n")
+    cases = [(big, "H must be a finite number"), (deep, "nested too deeply")]
+    if hasattr(os, "mkfifo"):  # a device or a pipe is never read until memory runs out
+        os.mkfifo(tmp_path / "pipe.toml")
+        cases.append((tmp_path / "pipe.toml", "not a regular file"))
+    huge = tmp_path / "huge.toml"
+    huge.write_bytes(b"# " + b"x" * (2**20 + 10) + b"\n")
+    cases.append((huge, "more than the 1048576 accepted"))
+    for path, message in cases:
+        status, _, err = run(["simulate", "--structure", str(path), "--t-end", "0.1"], capsys)
+        assert status == 2 and len(err.splitlines()) == 1 and message in err, err
+
+
+def test_an_integer_beyond_the_float_range_is_a_value_error():
+    import rocking as R
+
+    with pytest.raises(ValueError, match="H must be a finite number"):
+        R.FlexibleStructure(H=10**400, B=2.0, omega_n=10.0, zeta=0.05)
