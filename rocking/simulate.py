@@ -348,6 +348,40 @@ def _initial_state(structure, initial, terms):
     return _state_values(names, u, theta, u_dot, theta_dot, terms.length_scale, terms.p), phase
 
 
+_STEP_LIMITS = (L.STATUS_CODES["MAX_STEPS"], L.STATUS_CODES["STEP_UNDERFLOW"])
+#: From this omega_n/p on, the rigid model is the flexible one to within (p/omega_n)^2 <= 1e-8 [-].
+RIGID_LIMIT_OMEGA_N_OVER_P = 1e4
+
+
+def _step_limit_advice(structure, t_end, options):
+    """What made a valid run hit the step limit, and what to do: '; ' and a sentence, or ''.
+
+    The scales that make a rocking run stiff or long are named from the structure's own
+    dimensionless groups (omega_n/p, zeta, alpha) and the run's length [s]."""
+    ratio = getattr(structure, "omega_n_over_p", None)
+    zeta = getattr(structure, "zeta", None)
+    alpha = getattr(structure, "alpha", None)
+    p = getattr(structure, "p", None)
+    hints = []
+    if isinstance(ratio, float) and ratio >= RIGID_LIMIT_OMEGA_N_OVER_P:
+        hints.append(
+            f"the elastic mode is {ratio:.3g} times faster than rocking (omega_n/p): the rigid model "
+            f"(RigidBlock, `--model rigid` with the same --p and --alpha) gives the same rocking to within "
+            f"(p/omega_n)^2 = {ratio**-2:.1e}"
+        )
+    elif isinstance(ratio, float) and isinstance(p, float):
+        periods = ratio * p * t_end / (2 * math.pi)
+        damped = f", with zeta = {zeta:g}" if isinstance(zeta, float) else ""
+        hints.append(f"the run spans {periods:.3g} periods of the elastic mode (omega_n/p = {ratio:.3g}{damped})")
+    if isinstance(alpha, float) and alpha < 0.01:
+        hints.append(f"alpha = {alpha:.3g} rad is so slender that impacts follow each other within tiny times")
+    hints.append(
+        f"a looser tolerance (rtol = {10 * options.rtol:g}), a shorter run than t_end = {t_end:.6g} s, or "
+        f"more steps (IntegratorOptions(max_steps=...), now {options.max_steps})"
+    )
+    return "; " + "; ".join(hints)
+
+
 def _describe(structure, excitation, law):
     return f"{structure!r} under {excitation!r} with the {str(law)!r} impact law"
 
@@ -483,9 +517,10 @@ def simulate(
                 f"does not apply beyond this point (the elastic translation reached the base width)"
             )
         if attempt == 1:
+            advice = _step_limit_advice(structure, tau_end / p, options) if raw.status in _STEP_LIMITS else ""
             raise SimulationError(
                 f"{_describe(structure, excitation, law)}: integration failed at t = {t_fail:.6g} s "
-                f"({reason}) with rtol = {options.rtol:g} and, retried, rtol = {run_cfg[L.CFG['RTOL']]:g}"
+                f"({reason}) with rtol = {options.rtol:g} and, retried, rtol = {run_cfg[L.CFG['RTOL']]:g}{advice}"
             )
     run = (run_cfg, icfg, encoded.exc[0], encoded.table)
     return _response(

@@ -439,3 +439,19 @@ def test_an_overturned_summary_shows_no_demand_number():
     block = R.RigidBlock.from_dimensionless(1.0, 0.2)
     r = R.simulate(block, R.RectangularPulse(3.0 * G * math.tan(0.2), 2.0))
     assert r.overturned and r.summary()["theta_max_over_alpha"] is None and r.summary()["overturned"]
+
+
+def test_a_step_limit_on_a_valid_input_says_which_scale_and_what_to_do():
+    from rocking.options import IntegratorOptions
+
+    stiff = R.FlexibleStructure.from_dimensionless(2.0, 0.15, 1e5, 0.05)
+    pulse = R.MPWavelet(A=1.0, omega=6.0, gamma=2.0, phi=0.0)
+    with pytest.raises(R.SimulationError, match=r"maximum number of steps") as caught:
+        R.simulate(stiff, pulse, options=IntegratorOptions(max_steps=2000))
+    message = str(caught.value)
+    assert "1e+05 times faster than rocking" in message and "(p/omega_n)^2 = 1.0e-10" in message
+    assert "rtol = 1e-05" in message and "max_steps" in message and "\n" not in message
+    # and the advice is right: the rigid model runs, and rocks as the stiff structure does
+    rigid = R.RigidBlock.from_dimensionless(2.0, 0.15, kind="point-mass")
+    flexible = R.simulate(R.FlexibleStructure.from_dimensionless(2.0, 0.15, 1e3, 0.05), pulse)
+    assert R.simulate(rigid, pulse).theta_max == pytest.approx(flexible.theta_max, rel=1e-3)
