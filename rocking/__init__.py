@@ -12,8 +12,6 @@ probability, paper); the command line is :mod:`rocking.cli`, the figures :mod:`r
 the independent SciPy oracle :mod:`rocking.testing.reference`.
 """
 
-__version__ = "0.1.0"
-
 from . import bins as bins
 from . import comparisons as comparisons
 from . import constants as constants
@@ -25,6 +23,7 @@ from . import records as records
 from . import scaling as scaling
 from . import spectra as spectra
 from . import sweep as sweep
+from ._version import __version__ as __version__
 from .constants import G as G
 from .excitations import CosinePulse as CosinePulse
 from .excitations import GroundAcceleration as GroundAcceleration

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import wavelet
+from ._engine.terms import ExcitationTerms
 from .structures import is_real
 
 __all__ = ["GroundAcceleration", "MPWavelet", "SinePulse", "CosinePulse", "RectangularPulse"]
@@ -61,6 +62,11 @@ class Excitation:
     def end(self) -> float:
         """Time after which the ground is at rest [s]."""
         raise NotImplementedError
+
+    def engine_terms(self, p: float, g: float) -> ExcitationTerms:
+        """The excitation as the engine sees it for a structure of frequency ``p`` [rad/s] under
+        gravity ``g`` [m/s^2]: dimensionless, tau = p t, accelerations over g."""
+        raise ValueError(f"excitation must be one of rocking.excitations, got {type(self).__name__}")
 
 
 def as_excitation(excitation: Any) -> Excitation:
@@ -136,6 +142,9 @@ class GroundAcceleration(Excitation):
     @property
     def end(self) -> float:
         return float(self.t[-1])
+
+    def engine_terms(self, p: float, g: float) -> ExcitationTerms:
+        return ExcitationTerms("table", table=self.a / g, table_tau0=p * self.t[0], table_dtau=p * self.dt)
 
     def __repr__(self) -> str:
         return f"GroundAcceleration({self.name!r}, {len(self.t)} samples, dt = {self.dt:g} s)"
@@ -250,6 +259,9 @@ class MPWavelet(Excitation):
     def end(self) -> float:
         return self.support[1]
 
+    def engine_terms(self, p: float, g: float) -> ExcitationTerms:
+        return ExcitationTerms("mp_wavelet", (self.A * p / g, self.omega / p, self.gamma, self.phi, p * self.t0))
+
 
 @dataclass(frozen=True)
 class _OnePeriodPulse(Excitation):
@@ -265,8 +277,13 @@ class _OnePeriodPulse(Excitation):
     def end(self) -> float:
         return 2 * math.pi / self.omega
 
+    _kind = ""  # the engine's table of the pulse
+
     def _shape(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         raise NotImplementedError
+
+    def engine_terms(self, p: float, g: float) -> ExcitationTerms:
+        return ExcitationTerms(self._kind, (self.amplitude / g, self.omega / p))
 
     def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
         t = np.asarray(t, dtype=float)
@@ -335,6 +352,9 @@ class RectangularPulse(Excitation):
     @property
     def end(self) -> float:
         return self.duration
+
+    def engine_terms(self, p: float, g: float) -> ExcitationTerms:
+        return ExcitationTerms("rectangular_pulse", (self.amplitude / g, p * self.duration))
 
     def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
         t = np.asarray(t, dtype=float)

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ._version import __version__
 from .outputs import check_target, write_bytes, write_text
 
 if TYPE_CHECKING:
@@ -76,8 +77,6 @@ def response_dataset(response: Response, inputs: Mapping[str, Any] | None = None
         acceleration [m/s^2] and the energies [J/kg] as variables, with their units.
     """
     import xarray as xr
-
-    from . import __version__
 
     r = response
     t = np.asarray(r.t, dtype=float)
@@ -193,8 +192,6 @@ def write_history(dataset: xr.Dataset, path: str | Path) -> Path:
             header.append(f"{name} [{unit}]")
             columns.append(values)
     # the provenance first: it is what marks the file as rocking's (rocking.outputs)
-    from . import __version__
-
     attrs = {"rocking_version": __version__, **dataset.attrs}
     comments = "\n".join(f"# {k}: {v}" for k, v in attrs.items())
     text = io.StringIO()
@@ -220,8 +217,6 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> None:
             k: (v if isinstance(v, (int, float, str)) and not isinstance(v, bool) else str(v))
             for k, v in target.attrs.items()
         }
-    from . import __version__
-
     ds.attrs = {"rocking_version": __version__, **ds.attrs}  # the provenance (rocking.outputs)
     # in memory, then renamed into place: a crash never leaves a half-written file at ``path``
     write_bytes(path, bytes(ds.to_netcdf(engine="scipy")), what="the dataset")

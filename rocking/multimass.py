@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from ._engine.terms import ModelTerms
 from .constants import DEFAULT_ZETA, G
 from .structures import _damping, _positive, _representable, _slenderness, is_real
 
@@ -255,3 +256,26 @@ class MultiMassStructure:
     def generated_on_demand(self) -> bool:
         """Whether its model is not in generated/ but derived on its first use (rocking.ondemand) [bool]."""
         return self.n_masses not in MULTI_MASS_COUNTS
+
+    def model_terms(self) -> ModelTerms:
+        """The tower as the engine sees it: its multi-mass table (the ``flexible`` one for one
+        mass) with :meth:`model_params`, tau = p t, lengths over R [m], energies over M R^2 p^2
+        (derive/multimass.py); a tower of more masses than generated/ holds runs on the model
+        derived on demand, with its own engine build."""
+        if self.generated_on_demand:
+            from .ondemand import model
+
+            built = model(self.n_masses)
+            return ModelTerms(
+                self.model_name,
+                self.model_params(),
+                self.p,
+                self.R,
+                self.R**2 * self.p**2,
+                table=built.table,
+                library=built.library,
+                rocking_alpha=self.alpha,
+                label="multi-mass",
+            )
+        energy_scale = self.R**2 * self.p**2 if self.n_masses > 1 else None
+        return ModelTerms(self.model_name, self.model_params(), self.p, self.R, energy_scale)

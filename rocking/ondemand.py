@@ -106,7 +106,7 @@ def check_count(n: object, what: str = "MultiMassStructure") -> int:
 def code_version() -> str:
     """The version of the code that derives and writes a model here [hex str]: a digest of the
     sources of ``rocking.derive`` and of the versions of SymPy, CasADi and rocking."""
-    from . import __version__
+    from ._version import __version__
     from .derive.codegen import _versions
 
     h = hashlib.sha256()

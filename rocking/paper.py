@@ -29,7 +29,8 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__, bins, comparisons, maps, probability, records, spectra, sweep
+from . import bins, comparisons, maps, probability, records, spectra, sweep
+from ._version import __version__
 from .constants import PAPER_ALPHA, PAPER_OMEGA_N, PAPER_P, PAPER_ZETA, G
 from .excitations import MPWavelet
 from .fitting import fit_wavelet

@@ -33,7 +33,7 @@ from ._engine.encoder import (
     starting_at_first_sample,
     tighter,
 )
-from ._engine.memo import per_object
+from ._engine.memo import per_frozen_object
 from .excitations import as_excitation
 from .impact import ImpactLaw
 from .options import IntegratorOptions
@@ -573,16 +573,9 @@ class _Plan:
         )
 
 
-#: The plan of a built-in structure (a frozen dataclass), kept while the structure lives.
-_builtin_plan = per_object(_Plan.of)
-
-
-def _plan(structure):
-    """The :class:`_Plan` of ``structure``; a user-defined model's (which has its own
-    ``model_terms()``) is derived on every call."""
-    if hasattr(structure, "model_terms"):
-        return _Plan.of(structure)
-    return _builtin_plan(structure)
+#: The :class:`_Plan` of a structure, kept while the structure lives when it is frozen (the
+#: built-in ones); a user-defined model's is derived on every call.
+_plan = per_frozen_object(_Plan.of)
 
 
 def _falling_at_end(summary, plan, ground_end):

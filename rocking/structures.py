@@ -13,6 +13,7 @@ import sys
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
+from ._engine.terms import ModelTerms
 from .constants import G
 
 __all__ = ["FlexibleStructure", "RigidBlock", "LinearOscillator"]
@@ -170,6 +171,11 @@ class FlexibleStructure:
         """omega_n / p [-]."""
         return self.omega_n / self.p
 
+    def model_terms(self) -> ModelTerms:
+        """The structure as the engine sees it: the ``flexible`` table of (alpha [rad],
+        omega_n/p [-], zeta [-]), tau = p t, lengths over R0 [m]."""
+        return ModelTerms("flexible", (self.alpha, self.omega_n_over_p, self.zeta), self.p, self.R0)
+
 
 _KINDS = {"point-mass": "point_mass", "rectangular": "rectangular_block"}
 #: p^2 R / g of each kind, as derive/rigid.py derives it: g R / (R^2 + I_c) with I_c = 0 or R^2/3.
@@ -248,6 +254,11 @@ class RigidBlock:
         """Frequency parameter [rad/s]: sqrt(g/R) (point mass) or sqrt(3g/(4R)) (rectangular)."""
         return math.sqrt(_P_SQUARED_R_OVER_G[self.kind] * self.g / self.R)
 
+    def model_terms(self) -> ModelTerms:
+        """The block as the engine sees it: Housner's table of its kind with (alpha [rad],),
+        tau = p t, lengths over R [m]."""
+        return ModelTerms(_KINDS[self.kind], (self.alpha,), self.p, self.R)
+
 
 @dataclass(frozen=True)
 class LinearOscillator:
@@ -274,3 +285,8 @@ class LinearOscillator:
 
     #: The reference frequency of its dimensionless form [rad/s]: tau = p t, lengths over g/p^2.
     p: ClassVar[float] = 1.0
+
+    def model_terms(self) -> ModelTerms:
+        """The oscillator as the engine sees it: the ``linear`` table of (omega_n/p [-], zeta [-]),
+        tau = p t, lengths over g/p^2 [m]."""
+        return ModelTerms("linear", (self.omega_n / self.p, self.zeta), self.p, self.g / self.p**2)

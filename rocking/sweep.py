@@ -31,13 +31,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import __version__
 from ._engine import build as engine
 from ._engine import layout as L
 from ._engine.encoder import (
     DEFAULT_FREE_TAU,
-    MODEL_NAMES,
-    MODEL_TABLES,
     encode,
     energy_residual,
     excitation_terms,
@@ -46,6 +43,8 @@ from ._engine.encoder import (
     starting_at_first_sample,
     tighter,
 )
+from ._engine.terms import MODEL_NAMES, MODEL_TABLES
+from ._version import __version__
 from .caches import CHUNK_MAGIC, atomic_write, sweep_stale_temporaries
 from .constants import DEFAULT_ZETA, G
 from .excitations import as_excitation
@@ -163,7 +162,10 @@ def model_code(model: str) -> str:
     """The model table of a rigid model named in a sweep: 'rigid' (Housner's point mass) or
     'rigid-block' (the rectangular block)."""
     if model not in RIGID_MODELS:
-        raise ValueError(f"model must be 'flexible', 'rigid' (Housner point mass) or 'rigid-block', got {model!r}")
+        raise ValueError(
+            f"omega_n_over_p names a rigid model, 'rigid' (Housner's point mass) or 'rigid-block', got {model!r}; "
+            "for the flexible structure give its omega_n/p as numbers (or pass a structure)"
+        )
     return MODEL_TABLES[model]
 
 

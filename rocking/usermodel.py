@@ -51,7 +51,7 @@ from .options import IntegratorOptions
 from .structures import is_real
 
 if TYPE_CHECKING:
-    from ._engine.encoder import ModelTerms
+    from ._engine.terms import ModelTerms
     from .excitations import Excitation
     from .records import Record
     from .sweep import Cases
@@ -442,7 +442,7 @@ class UserStructure:
 
     def model_terms(self) -> ModelTerms:
         """The structure as the engine sees it (rocking._engine.encoder.ModelTerms)."""
-        from ._engine.encoder import ModelTerms
+        from ._engine.terms import ModelTerms
 
         return ModelTerms(
             self.model.table["name"],

@@ -318,3 +318,11 @@ def test_cli_exceedance_can_normalise_p_bin(tmp_path, capsys):
     assert status == 0 and "sum P(Bin) = 0.873, normalised to 1" in stdout
     ds = xr.open_dataset(tmp_path / "n.nc", engine="scipy")
     assert float(ds.p_bin.sum()) == pytest.approx(1.0, rel=1e-9) and ds.attrs["normalized"] == 1
+
+
+def test_a_model_name_in_place_of_omega_n_over_p_says_what_it_takes():
+    # regression: "model must be 'flexible', ... got 'flexible'"
+    from rocking import maps
+
+    with pytest.raises(ValueError, match=r"got 'flexible'; for the flexible structure give its omega_n/p as numbers"):
+        maps.demand_map("1B", "flexible", [2.0], [0.5])

@@ -22,12 +22,12 @@ from rocking import ImpactLaw, IntegratorOptions
 from rocking._engine import build as engine
 from rocking._engine import layout as L
 from rocking._engine import memo
-from rocking._engine.encoder import _builtin_model_terms, encode, excitation_terms, model_terms
-from rocking.simulate import _builtin_plan, _plan, _uniform_grid
+from rocking._engine.encoder import encode, excitation_terms, model_terms
+from rocking.simulate import _plan, _uniform_grid
 
 
 def _fresh_terms(structure):
-    return _builtin_model_terms.__wrapped__(structure)
+    return model_terms.__wrapped__(structure)
 
 
 def test_model_terms_are_not_reused_for_another_structure():
@@ -64,14 +64,14 @@ def test_an_id_reused_after_collection_never_hits_an_old_entry():
 
 def test_entries_are_dropped_with_their_structure():
     gc.collect()
-    before = _builtin_plan.cache_size()
+    before = _plan.cache_size()
     structures = [R.RigidBlock(1.0 + k, 0.3) for k in range(5)]
     for s in structures:
         _plan(s)
-    assert _builtin_plan.cache_size() == before + 5
+    assert _plan.cache_size() == before + 5
     del structures, s
     gc.collect()
-    assert _builtin_plan.cache_size() == before
+    assert _plan.cache_size() == before
 
 
 def test_per_object_derives_again_what_takes_no_weak_reference():

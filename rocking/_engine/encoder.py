@@ -13,7 +13,6 @@ import dataclasses
 import functools
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -22,16 +21,8 @@ from ..generated import models as tables
 from ..impact import ImpactLaw
 from ..options import IntegratorOptions
 from . import layout as L
-from .memo import per_object
+from .memo import per_frozen_object
 
-#: The one vocabulary of model names (the API's outputs, the command line's --model, the rigid
-#: models a sweep names in place of omega_n/p), and the model table each runs on. A RigidBlock
-#: of kind "point-mass" is the model "rigid", of kind "rectangular" the model "rigid-block"; a
-#: MultiMassStructure is the model "multi-mass" (one table per number of masses).
-MODEL_TABLES = {"flexible": "flexible", "rigid": "point_mass", "rigid-block": "rectangular_block", "linear": "linear"}
-MODEL_NAMES = {table: name for name, table in MODEL_TABLES.items()}
-# a MultiMassStructure of n masses runs on the table multi_mass_<n>; all are the model "multi-mass"
-MODEL_NAMES.update({table: "multi-mass" for table in tables.MODELS if table.startswith("multi_mass_")})
 #: Free motion after the excitation ends when no end time is given, times 1/p [-].
 DEFAULT_FREE_TAU = 20.0
 #: Impacts closer than this in tau end the rocking (the Zeno guard) [-].
@@ -65,135 +56,32 @@ def _real(value):
 # --- Structures and excitations in the tables' terms --------------------------------
 
 
-@dataclass(frozen=True)
-class ModelTerms:
-    """A structure as the engine sees it: its model table, dimensionless parameters, the
-    frequency p [rad/s] of tau = p t and the length scale [m] of its dimensionless state;
-    energy_scale [J/kg] turns the model's dimensionless energies into energies per unit of the
-    total mass (None: g times the length scale, as for every model whose g is 1 in its units)."""
-
-    model: str
-    params: tuple
-    p: float
-    length_scale: float
-    energy_scale: float | None = None
-    #: a user-defined model (rocking.usermodel): its own table, compiled library, slenderness
-    #: [rad], the scale of each coordinate of its state [m or 1] and its name
-    table: dict | None = None
-    library: Any = None
-    rocking_alpha: float | None = None
-    coordinate_scales: tuple | None = None
-    label: str | None = None
-
-    @property
-    def name(self):
-        """The model's name in the one vocabulary (MODEL_TABLES), or a user model's name."""
-        return self.label if self.table is not None else MODEL_NAMES[self.model]
-
-    @property
-    def spec(self):
-        """The model's table (rocking.generated.models, or a user model's own)."""
-        return self.table if self.table is not None else tables.MODELS[self.model]
-
-    @property
-    def alpha(self):
-        """The slenderness of a rocking model [rad]; None for a model that does not rock."""
-        if self.rocking_alpha is not None:
-            return self.rocking_alpha
-        return self.params[0] if self.spec["theta_index"] is not None else None
+def _terms_of(structure):
+    try:
+        terms = structure.model_terms
+    except AttributeError:
+        raise ValueError(
+            f"structure must be a FlexibleStructure, RigidBlock, LinearOscillator, MultiMassStructure or a "
+            f"user-defined model's structure, got {type(structure).__name__}"
+        ) from None
+    return terms()
 
 
-def model_terms(structure):
-    """The :class:`ModelTerms` of a FlexibleStructure, RigidBlock, LinearOscillator or
-    MultiMassStructure (derived once per structure object: they are frozen)."""
-    if hasattr(structure, "model_terms"):  # a user-defined model (rocking.usermodel) knows its own
-        return structure.model_terms()
-    return _builtin_model_terms(structure)
-
-
-@per_object
-def _builtin_model_terms(structure):
-    from ..multimass import MultiMassStructure
-    from ..structures import FlexibleStructure, LinearOscillator, RigidBlock
-
-    if isinstance(structure, MultiMassStructure) and structure.generated_on_demand:
-        # more masses than generated/ holds: the model derived on demand, with its own engine build
-        from ..ondemand import model
-
-        built = model(structure.n_masses)
-        return ModelTerms(
-            structure.model_name,
-            structure.model_params(),
-            structure.p,
-            structure.R,
-            structure.R**2 * structure.p**2,
-            table=built.table,
-            library=built.library,
-            rocking_alpha=structure.alpha,
-            label="multi-mass",
-        )
-    if isinstance(structure, MultiMassStructure):
-        # energies of the multi-mass tables are over M R^2 p^2 (derive/multimass.py)
-        return ModelTerms(
-            structure.model_name,
-            structure.model_params(),
-            structure.p,
-            structure.R,
-            structure.R**2 * structure.p**2 if structure.n_masses > 1 else None,
-        )
-
-    if isinstance(structure, FlexibleStructure):
-        return ModelTerms(
-            "flexible", (structure.alpha, structure.omega_n_over_p, structure.zeta), structure.p, structure.R0
-        )
-    if isinstance(structure, RigidBlock):
-        model = MODEL_TABLES["rigid" if structure.kind == "point-mass" else "rigid-block"]
-        return ModelTerms(model, (structure.alpha,), structure.p, structure.R)
-    if isinstance(structure, LinearOscillator):
-        return ModelTerms(
-            "linear", (structure.omega_n / structure.p, structure.zeta), structure.p, structure.g / structure.p**2
-        )
-    raise ValueError(
-        f"structure must be a FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure, "
-        f"got {type(structure).__name__}"
-    )
-
-
-@dataclass(frozen=True)
-class ExcitationTerms:
-    """An excitation as the engine sees it (dimensionless, tau = p t, accelerations over g):
-    a pulse's table name and parameters, or a record's samples."""
-
-    kind: str
-    params: tuple = ()
-    table: np.ndarray | None = None
-    table_tau0: float = 0.0
-    table_dtau: float = 1.0
+#: The :class:`ModelTerms` of a structure: its own ``model_terms()``, derived once per object for a
+#: frozen structure (the built-in ones are frozen dataclasses) and on every call for others.
+model_terms = per_frozen_object(_terms_of)
 
 
 def excitation_terms(excitation, p, g):
-    """The :class:`ExcitationTerms` of an excitation for a structure of frequency p [rad/s]
-    under gravity g [m/s^2]; None for free motion."""
-    from .. import excitations as E
-
+    """The :class:`ExcitationTerms` of an excitation (its own ``engine_terms(p, g)``) for a
+    structure of frequency p [rad/s] under gravity g [m/s^2]; None for free motion."""
     if excitation is None:
         return None
-    if isinstance(excitation, E.GroundAcceleration):
-        return ExcitationTerms(
-            "table", table=excitation.a / g, table_tau0=p * excitation.t[0], table_dtau=p * excitation.dt
-        )
-    if isinstance(excitation, E.MPWavelet):
-        return ExcitationTerms(
-            "mp_wavelet",
-            (excitation.A * p / g, excitation.omega / p, excitation.gamma, excitation.phi, p * excitation.t0),
-        )
-    if isinstance(excitation, E.SinePulse):
-        return ExcitationTerms("sine_pulse", (excitation.amplitude / g, excitation.omega / p))
-    if isinstance(excitation, E.CosinePulse):
-        return ExcitationTerms("cosine_pulse", (excitation.amplitude / g, excitation.omega / p))
-    if isinstance(excitation, E.RectangularPulse):
-        return ExcitationTerms("rectangular_pulse", (excitation.amplitude / g, p * excitation.duration))
-    raise ValueError(f"excitation must be one of rocking.excitations, got {type(excitation).__name__}")
+    try:
+        terms = excitation.engine_terms
+    except AttributeError:
+        raise ValueError(f"excitation must be one of rocking.excitations, got {type(excitation).__name__}") from None
+    return terms(p, g)
 
 
 def starting_at_first_sample(terms):

@@ -55,3 +55,35 @@ def per_object(derive: Callable[[Any], T]) -> Callable[[Any], T]:
     cached.cache_clear = entries.clear  # type: ignore[attr-defined]
     cached.cache_size = entries.__len__  # type: ignore[attr-defined]
     return cached
+
+
+def is_frozen(obj: Any) -> bool:
+    """Whether ``obj`` is an instance of a frozen dataclass (so what is derived from it cannot go
+    stale): the built-in structures and excitations are; a user model's structure is not."""
+    params = getattr(type(obj), "__dataclass_params__", None)
+    return params is not None and bool(params.frozen)
+
+
+def per_frozen_object(derive: Callable[[Any], T]) -> Callable[[Any], T]:
+    """``derive`` kept per object (:func:`per_object`) for frozen dataclasses, and computed on every
+    call for any other object (which might change between calls).
+
+    Parameters
+    ----------
+    derive : callable
+        A pure function of one object.
+
+    Returns
+    -------
+    callable
+        With ``.cache_clear()``, ``.cache_size()`` and ``.__wrapped__`` (``derive``).
+    """
+    kept = per_object(derive)
+
+    @functools.wraps(derive)
+    def cached(obj: Any) -> T:
+        return kept(obj) if is_frozen(obj) else derive(obj)
+
+    cached.cache_clear = kept.cache_clear  # type: ignore[attr-defined]
+    cached.cache_size = kept.cache_size  # type: ignore[attr-defined]
+    return cached

@@ -32,7 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     argparse.ArgumentParser
         Its usage errors are one line on stderr and exit status 2.
     """
-    from .. import __version__
+    from .._version import __version__
 
     parser = _Parser(
         prog="rocking", description="Rocking response of large flexible structures (Acikgoz & DeJong 2014)."

@@ -84,7 +84,7 @@ UNITS = {
 
 
 def _version():
-    from rocking import __version__
+    from rocking._version import __version__
 
     return __version__
 

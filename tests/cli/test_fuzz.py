@@ -373,7 +373,7 @@ def ground_args(draw, files):
 
 NUMERICAL_FAILURE = re.compile(
     r"integration failed|does not apply beyond|no working C compiler|"
-    r"compiling the engine failed"
+    r"compiling the engine failed|every one of the \d+ cases failed"
 )
 EXAMPLES = {"count": 0}
 
