@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import filecmp
+import hashlib
 import pprint
 import tempfile
 import textwrap
@@ -98,6 +99,36 @@ _MODULE_DOCS = {
 FILE_NAMES = (*(f"{module}.py" for module in _MODULE_DOCS), "models.py", "__init__.py")
 
 
+# generated/__init__.py checks its modules against the digests written with them before it
+# imports any (rocking.model_folders does the same for generated model folders)
+_VERIFY_SOURCE = """
+import hashlib as _hashlib
+from pathlib import Path as _Path
+
+#: The SHA-256 of each module of this package, as `rocking derive` wrote it.
+DIGESTS = {{
+{digests}}}
+
+
+def _verify():
+    folder = _Path(__file__).parent
+    changed = []
+    for name, digest in DIGESTS.items():
+        path = folder / name
+        if not path.is_file() or _hashlib.sha256(path.read_bytes()).hexdigest() != digest:
+            changed.append(name)
+    if changed:
+        raise ImportError(
+            f"rocking's generated models in {{folder}} do not match the digests written with them "
+            f"({{', '.join(changed)}}: edited or damaged); none of them was run. Reinstall rocking, or in "
+            "a checkout restore generated/ (git checkout generated/)"
+        )
+
+
+_verify()
+"""
+
+
 def render(model: DerivedModel | None = None) -> dict[str, str]:
     """The source of the whole generated/ package.
 
@@ -123,8 +154,12 @@ def render(model: DerivedModel | None = None) -> dict[str, str]:
         )
     files["models.py"] = _models_source(model)
     registry = "\n".join(f'    "{f.name}": {f.module}.{f.name},' for f in model.functions)
+    digests = "".join(
+        f'    "{name}": "{hashlib.sha256(text.encode("utf-8")).hexdigest()}",\n' for name, text in sorted(files.items())
+    )
     files["__init__.py"] = (
         _header("Every generated CasADi function, by name.")
+        + _VERIFY_SOURCE.format(digests=digests)
         + "\nfrom . import "
         + ", ".join(sorted([*modules, "models"]))
         + "\n\n"

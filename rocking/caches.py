@@ -309,7 +309,8 @@ ENGINE_BUILD_FILES = (
     "compiler.txt",
 )
 _MODEL_FILES = {"kernels.py", "table.py", "manifest.sha256"}
-_BUILD_KEY = re.compile(r"[0-9a-f]{20}$")
+#: an engine build's folder: its key, after the model's name for a model of its own (user, on demand)
+_BUILD_KEY = re.compile(r"(?:[A-Za-z0-9_.]+-)?[0-9a-f]{20}$")
 _MODEL_FOLDER = re.compile(r"[A-Za-z0-9_.]+-[0-9a-f]{20}$")
 _CHUNK = re.compile(r"[0-9a-f]{32}\.chunk$")
 #: The first bytes of a sweep chunk file (rocking.sweep).

@@ -100,6 +100,15 @@ class MultiMassStructure:
                 raise ValueError(f"{what}: zeta needs one ratio per mode ({n}), got {len(zetas)}")
         object.__setattr__(self, "zeta", tuple(_damping(z, what) for z in zetas))
         _representable(self.R, self.p, what)
+        # the modes' w^2 in the round-off of the largest: a storey without stiffness does not stand
+        m_half = 1 / np.sqrt(np.array(self.masses))
+        w2 = np.linalg.eigvalsh(m_half[:, None] * self.stiffness_matrix * m_half[None, :])
+        if not (np.all(np.isfinite(w2)) and w2[0] > 1e-12 * w2[-1] and w2[0] / self.p**2 > 1e-12):
+            raise ValueError(
+                f"{what}: the stiffnesses {self.stiffnesses} N/m give a first natural frequency of "
+                f"{math.sqrt(max(float(w2[0]), 0.0)):.6g} rad/s, no stable full contact (a storey that does "
+                "not hold its masses); give each storey a physical stiffness"
+            )
 
     @classmethod
     def from_dimensionless(

@@ -86,7 +86,7 @@ def _length_scale(p: float, g: float, factor: float, what: str) -> float:
     if not (math.isfinite(length * length) and length * length > 0):
         raise ValueError(
             f"{what}: p = {p!r} rad/s with g = {g!r} m/s^2 gives a length {factor:g} g/p^2 = "
-            f"{length!r} m that cannot be represented; use p in a physical range"
+            f"{length!r} m that cannot be represented; use p and g in physical ranges"
         )
     return length
 

@@ -243,3 +243,26 @@ def test_rigid_limit_of_generated_maps_is_cos_2alpha():
         for s in (1.0, -1.0):
             xp, _ = _impact(law, 0.15, s, [0.0, 0.0, 0.0, -s * 0.8])
             assert xp[3] / (-s * 0.8) == pytest.approx(math.cos(0.3), rel=1e-14)
+
+
+@pytest.mark.parametrize("damage", ["flip", "exit", "missing"])
+def test_the_generated_package_refuses_a_damaged_module_before_any_runs(tmp_path, damage):
+    import shutil
+
+    copy = tmp_path / "generated_copy"
+    shutil.copytree(GENERATED_DIR, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    target = copy / "multimass.py"
+    if damage == "flip":
+        data = bytearray(target.read_bytes())
+        data[len(data) // 2] ^= 0x01
+        target.write_bytes(bytes(data))
+    elif damage == "exit":
+        target.write_text(target.read_text() + "\nraise SystemExit(0)\n")
+    else:
+        target.unlink()
+    code = "import generated_copy"
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 1 and "ImportError" in proc.stderr and "multimass.py" in proc.stderr, proc.stderr
+    assert "do not match the digests" in proc.stderr
+    shutil.copy2(GENERATED_DIR / "multimass.py", target)  # as written: it imports
+    assert subprocess.run([sys.executable, "-c", code], cwd=tmp_path).returncode == 0

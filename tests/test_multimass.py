@@ -554,3 +554,12 @@ def test_the_closed_form_check_proves_and_refutes():
     assert not multimass.vanishes_at(x - 2, x, sp.Integer(1), sp.Integer(1))
     assert not multimass.vanishes_at(x * sa**2 - 1, x, sp.Integer(1), sp.Integer(1))
     assert not multimass.vanishes_at((m + 1) * x - m, x, m + 1, m)
+
+
+@pytest.mark.parametrize("n", [2, 3, 5])
+def test_a_storey_without_stiffness_is_refused_for_any_number_of_masses(n):
+    # regression: k_1 = 1e-300 ran for 2 masses and was refused for 5 with an unrelated message
+    with pytest.raises(ValueError, match=r"first natural frequency of .* no stable full contact"):
+        rocking.MultiMassStructure(
+            1.0, tuple(4.0 * (i + 1) for i in range(n)), (1e5,) * n, (1e-300,) + (4e7,) * (n - 1)
+        )

@@ -125,6 +125,8 @@ def test_to_dataset_in_the_api():
         (["simulate", "--record", RECORD, "--units", "furlongs"], "unknown acceleration unit"),
         (["spectrum", "wavelet:0.5,4,1,0", "--scale", "2"], "for records"),
         (["simulate", "--plot", "x.png", "--dpi", "0"], "dpi must be"),
+        (["simulate", "--dpi", "nan"], "dpi must be"),  # checked when no figure is drawn too
+        (["simulate", "--g", "1e-320"], "use p and g in physical ranges"),
         (["simulate", "--plot", "no/such/folder/x.png"], "does not exist"),
         (["simulate", "--out", "no/such/folder/h.nc"], "does not exist"),
     ],

@@ -167,6 +167,7 @@ def test_cache_clear_removes_only_what_rocking_made(tmp_path, capsys, monkeypatc
     ours = {
         f"engine/{key}/engine.so": b"\x7fELF",
         f"engine/{key}/compiler.txt": b"cc: gcc\n",
+        f"engine/user_tmd-{key}/engine.so": b"\x7fELF",  # a user model's own build
         f"models/tower5-{key}/kernels.py": b'"""Generated on demand by rocking.ondemand -- do not edit"""\n',
         "sweeps/" + "a" * 32 + ".chunk": caches.CHUNK_MAGIC + b"rest",
         "derivation-check/" + "b" * 32 + ".passed": b"passed 2026-12-23T00:00:00Z\n",
