@@ -24,6 +24,7 @@ __all__ = [
     "cache_info",
     "clear_cache",
     "made_by_rocking",
+    "read_regular",
     "atomic_write",
     "ENGINE_BUILD_FILES",
     "sweep_stale_temporaries",
@@ -317,12 +318,34 @@ _CHUNK = re.compile(r"[0-9a-f]{32}\.chunk$")
 CHUNK_MAGIC = b"ROCKING-CHUNK-1\n"
 
 
-def _head(path: Path, n: int = 4096) -> bytes:
+def read_regular(path: str | Path, limit: int, follow_links: bool = True) -> bytes:
+    """Up to ``limit`` bytes of ``path`` if it is a regular file, else b"" (missing, a folder, a
+    device, a FIFO: never waits on one; a link too unless ``follow_links``).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    limit : int
+        The most bytes read [B].
+    follow_links : bool
+        Whether a symbolic link is followed [-].
+
+    Returns
+    -------
+    bytes
+    """
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | (0 if follow_links else getattr(os, "O_NOFOLLOW", 0))
     try:
-        with open(path, "rb") as f:
-            return f.read(n)
+        fd = os.open(path, flags)
     except OSError:
         return b""
+    try:
+        return os.read(fd, limit) if stat.S_ISREG(os.fstat(fd).st_mode) else b""
+    except OSError:
+        return b""
+    finally:
+        os.close(fd)
 
 
 def made_by_rocking(kind: str, relative: Path, path: Path) -> bool:
@@ -352,16 +375,16 @@ def made_by_rocking(kind: str, relative: Path, path: Path) -> bool:
         in_build = len(parts) == 3 and _BUILD_KEY.match(parts[0]) and parts[1].startswith(".build-")
         return bool((build or in_build) and parts[-1] in ENGINE_BUILD_FILES)
     if kind == "sweeps":
-        return len(parts) == 1 and bool(_CHUNK.match(parts[0])) and _head(path, len(CHUNK_MAGIC)) == CHUNK_MAGIC
+        return len(parts) == 1 and bool(_CHUNK.match(parts[0])) and read_regular(path, len(CHUNK_MAGIC)) == CHUNK_MAGIC
     if kind == "models":
         if len(parts) == 3 and parts[1] == "__pycache__" and _MODEL_FOLDER.match(parts[0]):
             return parts[2].split(".")[0] in {Path(f).stem for f in _MODEL_FILES} and parts[2].endswith(".pyc")
         if len(parts) != 2 or not _MODEL_FOLDER.match(parts[0]) or parts[1] not in _MODEL_FILES:
             return False
-        head = _head(path).lower()
+        head = read_regular(path, 4096).lower()
         return b"generated" in head and b"rocking" in head
     if kind == "derivation-check":
-        return len(parts) == 1 and parts[0].endswith(".passed") and _head(path, 7) == b"passed "
+        return len(parts) == 1 and parts[0].endswith(".passed") and read_regular(path, 7) == b"passed "
     return False
 
 

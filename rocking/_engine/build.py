@@ -30,7 +30,7 @@ import numpy as np
 import rocking.generated as generated
 from rocking.generated import models as tables
 
-from ..caches import ENGINE_BUILD_FILES, atomic_write, cache_root, sweep_stale_temporaries
+from ..caches import ENGINE_BUILD_FILES, atomic_write, cache_root, read_regular, sweep_stale_temporaries
 from . import layout as L
 
 
@@ -310,24 +310,10 @@ def _verified(directory):
     """The library in ``directory`` if its bytes match the digest written when it was built,
     else None (missing, cut short, overwritten: then it is rebuilt, never loaded)."""
     target = directory / _LIBRARY
-    recorded = _read_regular(directory / _MANIFEST, 4096).decode("ascii", errors="replace").split()
+    recorded = read_regular(directory / _MANIFEST, 4096).decode("ascii", errors="replace").split()
     if not recorded or _file_digest(target) != recorded[0]:
         return None
     return target
-
-
-def _read_regular(path, limit):
-    """Up to ``limit`` bytes of ``path`` if it is a regular file, else b"" (never waits on a FIFO)."""
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except OSError:
-        return b""
-    try:
-        return os.read(fd, limit) if stat.S_ISREG(os.fstat(fd).st_mode) else b""
-    except OSError:
-        return b""
-    finally:
-        os.close(fd)
 
 
 def _writable_dir(directory):
@@ -441,7 +427,7 @@ def _open(directory, path):
     lib.rk_simulate_batch.restype = ctypes.c_int
     lib.rk_simulate_batch.argtypes = [n, vp, vp, vp, n, vp, n, vp]
     # the compiler that made this build (recorded, not run) is part of the code version
-    compiler = _read_regular(directory / "compiler.txt", 4096)
+    compiler = read_regular(directory / "compiler.txt", 4096)
     return lib, directory.name + "-" + hashlib.sha256(compiler).hexdigest()[:8]
 
 
