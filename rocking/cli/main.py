@@ -16,7 +16,7 @@ import warnings
 
 from ..outputs import MACHINE_ERRNOS, replacing_allowed
 from . import cache, derive, ground, maps, paper, simulate, spectra
-from .options import UsageError, check_cache_options, check_workers, figure_dpi
+from .options import UsageError, check_cache_options, check_output_options, check_workers, figure_dpi
 
 __all__ = ["build_parser", "main"]
 
@@ -107,8 +107,9 @@ def _run(args):
     try:
         check_workers(getattr(args, "workers", None))
         check_cache_options(args)
-        with figure_dpi(args):  # --dpi is checked whether or not a figure is drawn
+        with figure_dpi(args):  # --dpi's value is checked before any work
             pass
+        check_output_options(args)
         with replacing_allowed(getattr(args, "force", False)):
             return args.func(args) or 0
     except (UsageError, ValueError) as exc:

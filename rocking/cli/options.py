@@ -201,6 +201,32 @@ def add_force_option(parser: argparse.ArgumentParser) -> None:
     )
 
 
+#: The commands that always write files into their --out folder (it has a default): --force and
+#: --dpi always apply to them.
+ALWAYS_WRITING = ("paper", "demo")
+
+
+def check_output_options(args: argparse.Namespace) -> None:
+    """UsageError for --dpi or --force given where they change nothing: --dpi without a --plot
+    figure, --force without an output (``rocking derive --check`` writes generated/ nowhere).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    """
+    if getattr(args, "command", None) in ALWAYS_WRITING:
+        return
+    if getattr(args, "dpi", None) is not None and getattr(args, "plot", None) is None:
+        raise UsageError("--dpi sets the resolution of the --plot figure: give --plot FILE or leave --dpi out")
+    if getattr(args, "force", False):
+        writes = [getattr(args, name, None) for name in ("out", "plot", "latex")]
+        if args.command == "derive":
+            writes.append(None if args.check else "generated/")
+        if not any(w is not None for w in writes):
+            raise UsageError("--force replaces an existing output file, and this command writes none; leave it out")
+
+
 def check_cache_options(args: argparse.Namespace) -> None:
     """--cache DIR and --no-cache exclude each other; DIR must be a folder if it exists.
 
@@ -356,7 +382,7 @@ def add_impact_options(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The command's parser.
     """
-    parser.add_argument("--impact", choices=IMPACT_LAWS, default="rigid", help="impact law (default rigid)")
+    parser.add_argument("--impact", choices=IMPACT_LAWS, help="impact law (default rigid)")
     parser.add_argument("--restitution", type=float, help="coefficient r for --impact restitution [-]")
 
 
@@ -381,6 +407,8 @@ def impact_from_args(args: argparse.Namespace) -> ImpactLaw:
     """
     if args.restitution is not None and args.impact != "restitution":
         raise UsageError("--restitution goes with --impact restitution")
+    if args.impact is None:
+        return ImpactLaw("rigid")
     if args.impact == "restitution" and args.restitution is None:
         raise UsageError("--impact restitution needs --restitution R (0 <= R <= 1)")
     return ImpactLaw(args.impact, args.restitution)

@@ -285,7 +285,7 @@ def _simulate_inputs(args, structure, excitation):
         "model": model_terms(structure).name,
         "structure_file": args.structure,
         "excitation": repr(excitation),
-        "impact_law": args.impact,
+        "impact_law": args.impact or "rigid",
         "restitution": args.restitution,
         "rtol": args.rtol,
         "t_end": args.t_end,
@@ -310,6 +310,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         The exit status: 0.
     """
     from .. import FlexibleStructure, MPWavelet, simulate
+    from .._engine.encoder import model_terms
 
     check_plot_file(args.plot)
     check_output_file(args.out, "--out", (".nc", ".csv"), example="history.nc")
@@ -327,6 +328,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         )
         excitation = MPWavelet.from_groups(groups_of, **PAPER_PULSE)
     impact = impact_from_args(args)
+    if args.impact is not None and model_terms(structure).spec["theta_index"] is None:
+        raise UsageError(
+            f"{model_terms(structure).name!r} does not rock, so it has no impacts: --impact does not apply"
+        )
     _check_run_length(structure, excitation, args.t_end)
     response = simulate(
         structure, excitation, t_end=args.t_end, impact=impact, options=IntegratorOptions(rtol=args.rtol)

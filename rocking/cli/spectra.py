@@ -160,7 +160,7 @@ def _spectrum(args):
             "alpha": args.alpha,
             "zeta": args.zeta,
             "omega_n": args.omega_n,
-            "impact_law": args.impact,
+            "impact_law": args.impact or "rigid",
             "restitution": args.restitution,
             "g": args.g,
         }
