@@ -131,15 +131,15 @@ def _check_structure(omega_n_over_p):
 
 
 def _slenderness_of(structure, alpha):
-    """alpha [rad] of a map: a structure's own (a MultiMassStructure's or a user model's), else
+    """alpha [rad] of a map: a structure's own (any rocking structure's), else
     ``alpha`` (default the paper's)."""
     if sweep.is_structure(structure):
-        if alpha is not None and not math.isclose(alpha, structure.alpha, rel_tol=1e-12):
+        own = sweep.structure_alpha(structure)
+        if alpha is not None and not math.isclose(alpha, own, rel_tol=1e-12):
             raise ValueError(
-                f"the {type(structure).__name__} has its own slenderness alpha = {structure.alpha:.6g} rad; "
-                "leave alpha out"
+                f"the {type(structure).__name__} has its own slenderness alpha = {own:.6g} rad; leave alpha out"
             )
-        return structure.alpha
+        return own
     alpha = PAPER_ALPHA if alpha is None else alpha
     if not 0 < alpha < math.pi / 2:
         raise ValueError(f"alpha must be in (0, pi/2) [rad], got {alpha!r}")

@@ -213,11 +213,13 @@ def wavelet_cases(
     given = coords["omega_n_over_p"]
     tower: Any = given if is_structure(given) else None
     terms = model_terms(tower) if tower is not None else None
+    if tower is not None:
+        structure_alpha(tower)  # a rocking structure
     rigid = isinstance(given, str)
     model = model_code(str(given)) if rigid else terms.model if terms is not None else "flexible"
-    if tower is not None and not math.isclose(alpha, tower.alpha, rel_tol=1e-12):
+    if terms is not None and not math.isclose(alpha, terms.alpha, rel_tol=1e-12):
         raise ValueError(
-            f"the {type(tower).__name__} has its own slenderness alpha = {tower.alpha:.6g} rad; "
+            f"the {type(tower).__name__} has its own slenderness alpha = {terms.alpha:.6g} rad; "
             f"pass alpha=structure.alpha, not {alpha!r}"
         )
     mesh = np.meshgrid(*[values[n] for n in order], indexing="ij")
@@ -273,10 +275,21 @@ def wavelet_cases(
     )
 
 
+def structure_alpha(structure: Any) -> float:
+    """The slenderness [rad] of a structure standing in a sweep for its own groups; ValueError
+    for one that does not rock (the linear oscillator)."""
+    alpha = model_terms(structure).alpha
+    if alpha is None:
+        raise ValueError(
+            f"the {type(structure).__name__} does not rock: a sweep of rocking demand needs a rocking structure"
+        )
+    return float(alpha)
+
+
 def is_structure(value: object) -> bool:
     """Whether a sweep's ``omega_n_over_p`` is a structure standing for its own dimensionless
-    groups: a MultiMassStructure, or a structure of a user-defined model (rocking.usermodel)."""
-    return isinstance(value, MultiMassStructure) or hasattr(value, "model_terms")
+    groups (any structure: it gives its own model terms)."""
+    return hasattr(value, "model_terms")
 
 
 def excitation_cases(

@@ -326,3 +326,20 @@ def test_a_model_name_in_place_of_omega_n_over_p_says_what_it_takes():
 
     with pytest.raises(ValueError, match=r"got 'flexible'; for the flexible structure give its omega_n/p as numbers"):
         maps.demand_map("1B", "flexible", [2.0], [0.5])
+
+
+def test_any_rocking_structure_stands_for_its_own_groups_in_a_map():
+    # a FlexibleStructure passed in place of omega_n_over_p is the map of its own omega_n/p
+    import rocking as R
+    from rocking import maps
+
+    s = R.FlexibleStructure.from_dimensionless(2.0, 0.15, 4.0, 0.05)
+    by_structure = maps.demand_map("1B", s, [2.0, 3.0], [0.3, 0.6], alpha=s.alpha, zeta=s.zeta)
+    by_numbers = maps.demand_map("1B", 4.0, [2.0, 3.0], [0.3, 0.6], alpha=s.alpha, zeta=s.zeta)
+    np.testing.assert_allclose(
+        by_structure["theta_max_over_alpha"].values.ravel(),
+        by_numbers["theta_max_over_alpha"].values.ravel(),
+        rtol=1e-12,
+    )
+    with pytest.raises(ValueError, match="does not rock"):
+        maps.demand_map("1B", R.LinearOscillator(5.0, 0.05), [2.0], [0.5], alpha=0.15)
