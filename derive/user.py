@@ -670,7 +670,9 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
         POWER_DOC,
         R_IN,
         S_IN,
+        SETTLE_POTENTIAL_DOC,
         SNEW_IN,
+        THM_IN,
         UPLIFT_GUARDS,
         X_PLUS_DOC,
         Arg,
@@ -855,6 +857,7 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
     ]
     kernels = suffixed_kernels(name)
     free = _free_contact(dm)
+    settle_laws: tuple[str, ...] = ()
     if free is not None:  # the closed-form finish in full contact (derive.settle.free_contact)
         margins, free = free
         fns.append(_uplift_margin_function(module, name, x_in, p_in, margins, "model"))
@@ -864,6 +867,21 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
             contact_matrix=f"{name}_contact_matrix",
             coordinate_reach=f"{name}_coordinate_reach",
         )
+        least = _least_potential(dm)
+        if least is not None:  # the settled-demand certificate (derive.settle)
+            fns.append(
+                FunctionSpec(
+                    module,
+                    f"{name}_settle_potential",
+                    "The least potential energy over the coordinates beside theta with |theta| = theta_m, "
+                    "on each corner (derive.settle): while the energy is below both, |theta| can never "
+                    "again reach theta_m once the energy cannot grow.",
+                    (THM_IN, p_in),
+                    (Arg("potential", least, SETTLE_POTENTIAL_DOC),),
+                )
+            )
+            kernels["settle_potential"] = f"{name}_settle_potential"
+            settle_laws = NEVER_GAINING_LAWS
     spec = ModelSpec(
         name,
         dm.model.title or f"the user-defined model {dm.model.name}",
@@ -878,6 +896,7 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
         impact=impact,
         full_contact_laws=("sticking",),
         contact_map=f"{name}_impact_sticking",
+        settle_laws=settle_laws,
         energy_terms=("kinetic", "gravitational", "elastic"),
     )
     return tuple(fns), spec
@@ -899,6 +918,26 @@ def _free_contact(dm):
         [e.subs(S.a, 0) for e in dm.contact_rhs], dm.state, (*q, theta), energy_above_rest, contact
     )
     return None if free is None else (margins, free)
+
+
+#: The laws whose energy change _impact_maps writes as minus a kinetic energy (of the velocity
+#: change, in the bodies' own metric): they never add energy where every mass and rotational
+#: inertia is >= 0. `sticking` is also the map to full contact. `momentum` can add energy and
+#: `restitution` takes the user's r: neither is ever proved.
+NEVER_GAINING_LAWS = ("rigid", "sticking")
+
+
+def _least_potential(dm):
+    """settle.least_potential of a user model's potential (gravity and the user's energy) on
+    each corner, or None where it does not apply, or where a body's mass or rotational inertia
+    is not provably >= 0 (then the kinetic form of NEVER_GAINING_LAWS proves nothing)."""
+    from . import settle
+
+    weights = [_sym(b.mass) for b in dm.model.bodies] + [_sym(b.inertia) for b in dm.model.bodies]
+    if not all(w == 0 or w.is_nonnegative for w in weights):
+        return None
+    least = settle.least_potential(dm.energy[1] + dm.energy[2], dm.state[: len(dm.coordinates)])
+    return None if least is None else least[0]
 
 
 @functools.lru_cache(maxsize=1)

@@ -1,7 +1,8 @@
 """A simulation's history as a labelled xarray Dataset, and its files (NetCDF, CSV).
 
 :func:`response_dataset` is what :meth:`rocking.simulate.Response.to_dataset` returns: one
-time coordinate t [s]; theta [rad], u [m], their rates, the phase, the ground acceleration
+time coordinate t [s]; theta [rad], u [m] (a user-defined model: each coordinate beside theta
+by its own symbol, in m or rad, with its doc), their rates, the phase, the ground acceleration
 [m/s^2], the energies [J/kg], the base shear [N], the overturning moment [N m] and the
 absolute accelerations [m/s^2] (rocking.resultants) as variables, each with ``units`` and ``long_name``; the
 structure, the excitation, the impact law and the headline results in the attributes.
@@ -39,6 +40,28 @@ _VARIABLES = (
     ("damping_work", "damping_work", "J/kg", "energy dissipated by damping per unit mass, from t = 0"),
     ("impact_loss", "impact_loss", "J/kg", "energy lost at impacts per unit mass, from t = 0"),
 )
+
+
+#: The names of the history's own variables (u and u_dot are not written for a model that names
+#: its coordinates): a coordinate of one of these names is exported as ``q_<name>``.
+_OWN_NAMES = frozenset(
+    {"t", "mass", "theta_over_alpha", "absolute_acceleration", "base_shear", "overturning_moment"}
+    | {name for _, name, _, _ in _VARIABLES if name not in ("u", "u_dot")}
+    | {name + "_dot" for _, name, _, _ in _VARIABLES if name not in ("u", "u_dot")}
+)
+
+
+def _own_coordinates(response: Response) -> tuple[tuple[str, str, str], ...] | None:
+    """(variable name, unit, long name) of each coordinate beside theta of a model that names
+    its own (a user-defined model); None for the shipped ones (u [m], one row per mass)."""
+    named = response.structure.model_terms().coordinates
+    if named is None:
+        return None
+    out = []
+    for name, unit, doc in named:
+        variable = f"q_{name}" if name in _OWN_NAMES or f"{name}_dot" in _OWN_NAMES else name
+        out.append((variable, unit, doc))
+    return tuple(out)
 
 
 def _structure_attrs(structure: Any, model: str) -> dict[str, Any]:
@@ -81,13 +104,23 @@ def response_dataset(response: Response, inputs: Mapping[str, Any] | None = None
     r = response
     t = np.asarray(r.t, dtype=float)
     data: dict[str, Any] = {}
+    own = _own_coordinates(r)
     for attribute, name, unit, long_name in _VARIABLES:
+        if own is not None and attribute in ("u", "u_dot"):
+            continue  # named by the model itself, below
         values = np.asarray(getattr(r, attribute))
         dims = ("mass", "t") if values.ndim == 2 else "t"  # a multi-mass structure: u_i per mass
         data[name] = (
             dims,
             values.astype(np.int8 if attribute == "phase" else float),
             {"units": unit, "long_name": long_name},
+        )
+    for i, (name, unit, doc) in enumerate(own or ()):
+        data[name] = ("t", np.asarray(r.u[i], dtype=float), {"units": unit, "long_name": doc})
+        data[f"{name}_dot"] = (
+            "t",
+            np.asarray(r.u_dot[i], dtype=float),
+            {"units": f"{unit}/s", "long_name": f"rate of {name}"},
         )
     try:  # the force resultants of point-mass models (rocking.resultants)
         resultants = r.resultants
@@ -145,7 +178,7 @@ def response_dataset(response: Response, inputs: Mapping[str, Any] | None = None
                 value if isinstance(value, (int, float, str)) and not isinstance(value, bool) else str(value)
             )
     coords: dict[str, Any] = {"t": ("t", t, {"units": "s", "long_name": "time"})}
-    if np.ndim(r.u) == 2:
+    if any(variable[0] == ("mass", "t") for variable in data.values()):
         coords["mass"] = (
             "mass",
             np.arange(1, len(r.u) + 1),

@@ -169,7 +169,7 @@ def _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, *
         (dim, *first.dims),
         coords,
         attrs=attrs,
-        library=first.library,  # a user model's own engine build (None: the shipped engine)
+        source=first.source,  # a model's own generated source (None: the shipped engine)
     )
 
 

@@ -33,7 +33,7 @@ import stat
 import threading
 import types
 from collections.abc import Sequence
-from dataclasses import asdict
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -49,6 +49,7 @@ __all__ = [
     "MAX_FILE_BYTES",
     "DamagedModelFolder",
     "GeneratedModel",
+    "ModelSource",
     "docstring_text",
     "load_folder",
     "manifest_text",
@@ -68,6 +69,7 @@ _MANIFEST_LINE = re.compile(r"([0-9a-f]{64})  ([A-Za-z0-9_.]+)$")
 
 _LOCK = threading.Lock()
 _LOADED: dict[str, GeneratedModel] = {}  # digest of the generated files -> the loaded model
+_ENGINE_BUILDS: dict[str, Library] = {}  # digest -> the engine built from files of that digest
 
 
 class DamagedModelFolder(ValueError):
@@ -258,23 +260,57 @@ def _verified_files(folder: Path, how: str) -> dict[str, bytes]:
     return files
 
 
-def _module(source: bytes, path: Path, label: str, folder: Path, how: str, names: Sequence[str]) -> types.ModuleType:
+def _module(source: bytes, path: Path, label: str, where: object, how: str, names: Sequence[str]) -> types.ModuleType:
     """Run verified source as a module; any failure (or a missing name) is a DamagedModelFolder."""
     module = types.ModuleType(label)
     module.__file__ = str(path)
     try:
-        exec(compile(source, str(path), "exec"), module.__dict__)  # the bytes verified against the manifest
+        exec(compile(source, str(path), "exec"), module.__dict__)  # the bytes verified against their digest
     except (Exception, SystemExit) as exc:  # generated code that does not run: report, never crash or exit
         raise DamagedModelFolder(
-            f"{folder}: {path.name} does not load ({type(exc).__name__}: {exc}); write the folder again with {how}"
+            f"{where}: {path.name} does not load ({type(exc).__name__}: {exc}); write the folder again with {how}"
         ) from None
     missing = [name for name in names if name not in module.__dict__]
     if missing:
         raise DamagedModelFolder(
-            f"{folder}: {path.name} lacks {', '.join(missing)} (not a generated model of this version); "
+            f"{where}: {path.name} lacks {', '.join(missing)} (not a generated model of this version); "
             f"write the folder again with {how}"
         )
     return module
+
+
+def _digest(files: dict[str, bytes]) -> str:
+    """The content digest of a generated model: its engine builds and caches are keyed by it."""
+    h = hashlib.sha256()
+    for name in (KERNELS_FILE, TABLE_FILE):
+        h.update(files[name])
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+def _load(
+    files: dict[str, bytes], digest: str, kind: type[GeneratedModel], folder: Path | None, where: object, how: str
+) -> GeneratedModel:
+    """The model of verified ``files`` as a ``kind``, run once per digest in this process (a
+    worker that asks for the base GeneratedModel takes whichever kind is loaded)."""
+    with _LOCK:
+        found = _LOADED.get(digest)
+        if found is not None and (type(found) is kind or kind is GeneratedModel):
+            return found
+        label = f"rocking_generated_model_{digest[:16]}"
+        base = folder if folder is not None else Path(f"<{where}>")
+        table = _module(files[TABLE_FILE], base / TABLE_FILE, label + "_table", where, how, kind.TABLE_NAMES)
+        kernels = _module(files[KERNELS_FILE], base / KERNELS_FILE, label + "_kernels", where, how, ("BUILDERS",))
+        try:
+            found = kind(table, kernels.BUILDERS, digest, folder)
+        except (TypeError, KeyError, AttributeError, ValueError) as exc:
+            raise DamagedModelFolder(
+                f"{where}: its table is not a model table of this version ({type(exc).__name__}: {exc}); "
+                f"write the folder again with {how}"
+            ) from None
+        found.source = ModelSource(found.table["name"], digest, files[KERNELS_FILE], files[TABLE_FILE])
+        _LOADED[digest] = found
+        return found
 
 
 def load_folder(folder: str | Path, kind: type[GeneratedModel], how: str) -> GeneratedModel:
@@ -302,28 +338,46 @@ def load_folder(folder: str | Path, kind: type[GeneratedModel], how: str) -> Gen
     """
     folder = Path(folder)
     files = _verified_files(folder, how)
-    h = hashlib.sha256()
-    for name in (KERNELS_FILE, TABLE_FILE):
-        h.update(files[name])
-        h.update(b"\0")
-    digest = h.hexdigest()
-    with _LOCK:
-        found = _LOADED.get(digest)
-        if found is None or type(found) is not kind:
-            label = f"rocking_generated_model_{digest[:16]}"
-            table = _module(files[TABLE_FILE], folder / TABLE_FILE, label + "_table", folder, how, kind.TABLE_NAMES)
-            kernels = _module(
-                files[KERNELS_FILE], folder / KERNELS_FILE, label + "_kernels", folder, how, ("BUILDERS",)
+    return _load(files, _digest(files), kind, folder, folder, how)
+
+
+@dataclass(frozen=True)
+class ModelSource:
+    """A generated model as the verified bytes of its two files: what a worker (another process,
+    a cluster's machine) needs to build and run the model's engine. It pickles as its bytes;
+    :attr:`library` checks them against :attr:`digest` before any of them runs, and builds the
+    engine once per process (then from the on-disk engine cache, keyed like every build), so that
+    every worker runs the very model, compiled from the very source, of the process that sent it.
+
+    name : the model table's name; digest : SHA-256 of the files (:attr:`GeneratedModel.digest`);
+    kernels, table : the contents of kernels.py and table.py.
+    """
+
+    name: str
+    digest: str
+    kernels: bytes = field(repr=False)
+    table: bytes = field(repr=False)
+
+    @property
+    def library(self) -> Library:
+        """The engine compiled with this model (built on the first use in a process)."""
+        built = _ENGINE_BUILDS.get(self.digest)
+        if built is not None:  # built from bytes that matched this digest
+            return built
+        files = {KERNELS_FILE: self.kernels, TABLE_FILE: self.table}
+        where = f"the generated model {self.name!r} sent to this worker"
+        if _digest(files) != self.digest:
+            raise DamagedModelFolder(
+                f"{where} does not match its digest {self.digest[:16]}: nothing of it was run; send it again"
             )
-            try:
-                found = kind(table, kernels.BUILDERS, digest, folder)
-            except (TypeError, KeyError, AttributeError, ValueError) as exc:
-                raise DamagedModelFolder(
-                    f"{folder}: its table is not a model table of this version ({type(exc).__name__}: {exc}); "
-                    f"write the folder again with {how}"
-                ) from None
-            _LOADED[digest] = found
-    return found
+        built = _load(files, self.digest, GeneratedModel, None, where, "its generator").library
+        _ENGINE_BUILDS[self.digest] = built
+        return built
+
+    @property
+    def code_version(self) -> str:
+        """The code version of this model's engine build [str] (builds it if needed)."""
+        return self.library.code_version
 
 
 class GeneratedModel:
@@ -335,14 +389,16 @@ class GeneratedModel:
     #: The names ``table.py`` must define for this kind.
     TABLE_NAMES: tuple[str, ...] = ("NAME", "TITLE", "MODEL")
 
-    def __init__(self, table_module: Any, builders: Any, digest: str, folder: Path) -> None:
+    def __init__(self, table_module: Any, builders: Any, digest: str, folder: Path | None) -> None:
         self.name = table_module.NAME
         self.title = table_module.TITLE
         self.table = table_module.MODEL
         if not (isinstance(self.table, dict) and isinstance(self.table.get("name"), str)):
             raise ValueError("MODEL is not a model table")
         self.digest = digest
-        self.folder = Path(folder)
+        self.folder = Path(folder) if folder is not None else None  # None: sent to a worker as its source
+        #: the verified bytes this model was loaded from, for workers elsewhere (set when loaded)
+        self.source: ModelSource | None = None
         self._builders = dict(builders)
         self._functions: dict[str, Any] = {}
         self._library: Library | None = None

@@ -282,7 +282,7 @@ class MultiMassStructure:
                 self.R,
                 self.R**2 * self.p**2,
                 table=built.table,
-                library=built.library,
+                source=built.source,
                 rocking_alpha=self.alpha,
                 label="multi-mass",
             )

@@ -142,8 +142,9 @@ class Cases:
     coords: dict
     table: np.ndarray = field(default_factory=lambda: np.zeros(0))
     attrs: dict = field(default_factory=dict)
-    #: the compiled engine of a user-defined model (rocking.usermodel.sweep_cases); None: the shipped one
-    library: Any = None
+    #: the generated source of a model with an engine build of its own (a user-defined model, a
+    #: tower derived on demand: rocking.model_folders.ModelSource); None: the shipped engine
+    source: Any = None
 
     def __post_init__(self):
         n = int(np.prod([len(self.coords[d]) for d in self.dims])) if self.dims else 1
@@ -156,6 +157,11 @@ class Cases:
     @property
     def shape(self) -> tuple[int, ...]:
         return tuple(len(self.coords[d]) for d in self.dims)
+
+    @property
+    def library(self) -> Any:
+        """The engine build the cases run on (compiled on first use); None: the shipped engine."""
+        return self.source.library if self.source is not None else None
 
 
 def model_code(model: str) -> str:
@@ -271,7 +277,7 @@ def wavelet_cases(
         tuple(dims),
         grid_coords,
         attrs=attrs,
-        library=terms.library if terms is not None else None,
+        source=terms.source if terms is not None else None,
     )
 
 
@@ -463,7 +469,7 @@ def family_cases(
         {dim: labels},
         table=parts[0].table,
         attrs=attrs,
-        library=first.library,
+        source=first.source,
     )
 
 
@@ -591,8 +597,11 @@ def _atomic_save(path, key, array):
     atomic_write(path, _encode_entry(key, array))
 
 
-def _run_chunk(cfg, icfg, exc, table, library=None):
-    """One chunk in compiled code, failed cases retried once with a tenfold tighter tolerance."""
+def _run_chunk(cfg, icfg, exc, table, source=None):
+    """One chunk in compiled code, failed cases retried once with a tenfold tighter tolerance; a
+    model with a ``source`` of its own runs on its engine build, made in this process on its
+    first use (a worker's process, a cluster's machine) from the verified source."""
+    library = source.library if source is not None else None
     sums = engine.run_batch(cfg, icfg, exc, table, library=library)
     status = sums[:, L.SUM["STATUS"]]
     retry = (status < 0) & (status != L.STATUS_CODES["SINGULAR"])
@@ -646,7 +655,7 @@ class SweepResult:
             return s[:, S["STATUS"]].reshape(self.cases.shape)
         if name == "energy_residual":
             # alpha: every sweep model rocks; a user model's cases carry theirs
-            alpha = self.cases.cfg[:, L.CFG["PARAMS"]] if self.cases.library is None else self.cases.attrs["alpha"]
+            alpha = self.cases.cfg[:, L.CFG["PARAMS"]] if self.cases.source is None else self.cases.attrs["alpha"]
             out = energy_residual(s, alpha)
         elif name in _SUMMARY_COLUMN:
             out = s[:, S[_SUMMARY_COLUMN[name]]].copy()
@@ -724,18 +733,11 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
     """
     execution = Execution.of(execution)
     model = cases.attrs.get("model")
-    if cases.library is None and model is not None and model not in set(MODEL_NAMES.values()):
+    if cases.source is None and model is not None and model not in set(MODEL_NAMES.values()):
         # a user model's cases on the shipped engine would run another model's equations
-        raise ValueError(f"the cases of the user-defined model {model!r} need its engine build: Cases.library")
+        raise ValueError(f"the cases of the user-defined model {model!r} need its engine build: Cases.source")
     workers, use_cache = execution.workers, execution.use_cache
-    if cases.library is not None and not (workers is None or isinstance(workers, (int, cf.ThreadPoolExecutor))):
-        # its engine build is a library loaded in this process: it cannot be sent to another
-        raise ValueError(
-            f"{description}: the model {model!r} runs on an engine build of its own (a user model or a tower "
-            "generated on demand), loaded in this process: run its sweep here or on threads "
-            "(Execution(workers=<int>)), not on processes or a cluster"
-        )
-    code_version = engine.code_version() if cases.library is None else cases.library.code_version
+    code_version = engine.code_version() if cases.source is None else cases.source.code_version
     n = len(cases)
     chunk_size = execution.chunk_size or default_chunk_size(n)
     sums = np.full((n, L.SUM.n), np.nan)
@@ -778,8 +780,8 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
         if bar is not None:
             bar.update(stop - start)
 
-    # the record, and a user model's engine build (only then: the shipped engine is every worker's own)
-    shared = (cases.table,) if cases.library is None else (cases.table, cases.library)
+    # the record, and a model's own source (only then: the shipped engine is every worker's own)
+    shared = (cases.table,) if cases.source is None else (cases.table, cases.source)
     pool = _executor(workers)
     try:
         if pool is None:

@@ -451,10 +451,14 @@ class UserStructure:
             self.R,
             self.R**2 * self.p**2,
             table=self.model.table,
-            library=self.model.library,
+            source=self.model.source,
             rocking_alpha=self.alpha,
             coordinate_scales=self.coordinate_scales,
             label=self.model.name,
+            coordinates=tuple(
+                (name, "m" if kind == "length" else "rad", doc or f"the coordinate {name} ({kind})")
+                for name, kind, doc in self.model.coordinates
+            ),
         )
 
 
@@ -475,8 +479,9 @@ def sweep_cases(
     structures : UserStructure objects of one model; excitation : the ground motion;
     t_end : end time [s] (default the end of the excitation plus 20/p of each structure);
     dim, coords : the grid's dimension name and its coordinate values (default 0, 1, ...);
-    impact and options are as in :func:`rocking.simulate`. Sweeps of user models run in this
-    process or on threads (``Execution(workers=<int>)``): their engine is a library of this process.
+    impact and options are as in :func:`rocking.simulate`. Like every sweep they run here, on
+    threads, on processes or on a Dask cluster: the cases carry the model's verified source
+    (:class:`rocking.model_folders.ModelSource`), from which each worker builds its engine once.
     """
     from .sweep import family_cases
 

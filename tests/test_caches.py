@@ -289,7 +289,11 @@ def test_a_built_engine_loads_without_compiling_or_a_compiler(built, tmp_path):
     assert proc.stdout == numbers and "compiling" not in proc.stderr
 
 
-@pytest.mark.parametrize("damage", ["truncated", "random bytes", "empty", "digest", "fifo"])
+@pytest.mark.parametrize(
+    "damage",
+    # each rebuilds the engine in a subprocess: one in the main suite, the others in the slow group
+    ["truncated", *(pytest.param(d, marks=pytest.mark.slow) for d in ("random bytes", "empty", "digest", "fifo"))],
+)
 def test_a_damaged_engine_library_is_rebuilt(built, tmp_path, damage):
     """Regression: a half-truncated library died with a bus error, random bytes with a traceback."""
     cache, library, numbers = _copy_cache(built, tmp_path)
@@ -343,6 +347,7 @@ def test_an_unwritable_cache_root_falls_back_to_a_temporary_build(tmp_path, kind
     assert "cannot be written" in proc.stderr and "Traceback" not in proc.stderr
 
 
+@pytest.mark.slow  # two processes compile the engine at once
 def test_concurrent_first_builds_are_safe(tmp_path):
     """Regression: the first build renamed files through fixed temporary names."""
     environment = dict(os.environ, ROCKING_CACHE=str(tmp_path))

@@ -86,6 +86,7 @@ _DOCS_MISSING = [
 @pytest.mark.skipif(
     bool(_DOCS_MISSING) and not os.environ.get("CI"), reason="needs the docs extra (pip install -e '.[docs,test]')"
 )
+@pytest.mark.slow  # executes every tutorial (minutes); CI runs the slow group
 def test_docs_build_strict(tmp_path):
     site = tmp_path / "site"
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1", MPLBACKEND="Agg")

@@ -44,6 +44,7 @@ def test_the_latex_files_are_the_ones_checked_before_the_derivation_and_stamped(
     assert latex.write(tmp_path) == written  # its own files: replaced
 
 
+@pytest.mark.slow  # a whole derivation (minutes); CI also runs `rocking derive --check`
 def test_regeneration_is_byte_identical_under_another_hash_seed(tmp_path):
     env = dict(os.environ, PYTHONHASHSEED="4242")
     subprocess.run(
@@ -96,7 +97,12 @@ def _random_inputs(spec, rng):
     return values
 
 
-@pytest.mark.parametrize("spec", build().functions, ids=lambda f: f.name)
+@pytest.mark.parametrize(
+    "spec",
+    # the four-mass kernels take a minute of SymPy evaluation: in the slow group
+    [pytest.param(f, marks=pytest.mark.slow) if f.name.startswith("multi_mass_4") else f for f in build().functions],
+    ids=lambda f: f.name,
+)
 def test_generated_function_equals_sympy(spec):
     """Each generated CasADi function equals its SymPy expressions at random points."""
     fn = generated.BUILDERS[spec.name]()

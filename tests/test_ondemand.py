@@ -223,6 +223,24 @@ def test_sweeps_spectra_and_maps_of_five_masses_run_on_its_build(test_size):
 
 
 @pytest.mark.slow
+def test_a_tower_derived_on_demand_sweeps_on_processes_as_on_threads():
+    """A spawned worker has no derivation and no build in memory: it builds the five-mass engine
+    from the source the cases carry, and its summaries equal the threaded run bit for bit."""
+    import concurrent.futures as cf
+    import multiprocessing
+
+    towers = [_tower(5, stiffness) for stiffness in (2e7, 4e7, 8e7)]
+    pulse = rocking.MPWavelet(A=0.5, omega=2 * towers[0].p, gamma=2.0, phi=0.0, t0=8.0)
+    cases = rocking.sweep.structure_cases(towers, pulse, dim="k", coords=[2e7, 4e7, 8e7])
+    assert cases.source == ondemand.model(5).source
+    threads = rocking.sweep.run_sweep(cases, rocking.Execution(workers=2, use_cache=False, chunk_size=1))
+    assert not threads.failed.any()
+    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        procs = rocking.sweep.run_sweep(cases, rocking.Execution(workers=pool, use_cache=False, chunk_size=1))
+    np.testing.assert_array_equal(procs.summaries, threads.summaries)
+
+
+@pytest.mark.slow
 def test_the_on_demand_four_mass_model_is_the_generated_one():
     """Derived again on demand, n = 4 gives generated/'s kernels byte for byte and its table."""
     from rocking.generated import multimass as generated_multimass

@@ -14,7 +14,7 @@ import sympy as sp
 import rocking as R
 from rocking import model_folders
 from rocking import usermodel as um
-from rocking._engine import build
+from rocking._engine import build, layout
 from rocking.derive import flexible
 from rocking.derive import symbols as S
 from rocking.derive import user as U
@@ -549,7 +549,7 @@ def test_user_model_cases_without_their_library_are_refused(tmd):
     structure = tmd_structure(tmd)
     cases = R.sweep.structure_cases([structure], R.MPWavelet.from_groups(structure, 3.0, 1.0))
     with pytest.raises(ValueError, match="need its engine build"):
-        R.sweep.run_sweep(dataclasses.replace(cases, library=None), R.Execution(use_cache=False))
+        R.sweep.run_sweep(dataclasses.replace(cases, source=None), R.Execution(use_cache=False))
 
 
 # --- Spectra over a user model: its first natural frequency and how it is scaled ----------
@@ -619,12 +619,39 @@ def test_bad_frequency_scalings_are_refused(tmd):
         R.spectra.with_first_frequency(R.FlexibleStructure(H=10.0, B=1.0, omega_n=8.0, zeta=0.05), 5.0, stiffness="k")
 
 
-def test_a_user_model_sweep_on_processes_is_refused_saying_why(tmd):
+def test_a_user_model_sweep_on_processes_and_on_a_cluster_equals_the_threaded_run(tmd):
+    """Each worker builds the model's engine from the verified source the cases carry (a spawned
+    process has nothing of this one in memory): the summaries equal the threaded run bit for bit."""
     import concurrent.futures as cf
+    import multiprocessing
+    import pickle
 
-    cases = um.sweep_cases([tmd_structure(tmd)], R.MPWavelet(A=1.0, omega=5.0, gamma=2.0, phi=0.5, t0=3.0))
-    with cf.ProcessPoolExecutor(1) as pool, pytest.raises(ValueError, match="on threads"):
-        R.sweep.run_sweep(cases, R.Execution(workers=pool, use_cache=False))
+    structures = [tmd_structure(tmd, mass_ratio=r) for r in (0.02, 0.05, 0.1, 0.2)]
+    cases = um.sweep_cases(structures, R.MPWavelet(A=1.0, omega=5.0, gamma=2.0, phi=0.5, t0=3.0))
+    sent = pickle.loads(pickle.dumps(cases.source))
+    assert sent == tmd.source and sent.digest == tmd.digest and b"BUILDERS" in sent.kernels
+    threads = R.sweep.run_sweep(cases, R.Execution(workers=2, use_cache=False, chunk_size=1)).summaries
+    assert np.all(threads[:, layout.SUM["STATUS"]] >= 0)
+    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        procs = R.sweep.run_sweep(cases, R.Execution(workers=pool, use_cache=False, chunk_size=1)).summaries
+    np.testing.assert_array_equal(procs, threads)
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=None) as cl,
+        distributed.Client(cl) as client,
+    ):
+        remote = R.sweep.run_sweep(cases, R.Execution(workers=client, use_cache=False, chunk_size=1)).summaries
+    np.testing.assert_array_equal(remote, threads)
+
+
+def test_a_model_source_that_does_not_match_its_digest_is_never_run(tmd):
+    """What a worker receives is checked before any of it runs: changed bytes are refused."""
+    changed = dataclasses.replace(tmd.source, digest="0" * 64)
+    with pytest.raises(model_folders.DamagedModelFolder, match="does not match its digest"):
+        _ = changed.library
+    planted = dataclasses.replace(tmd.source, digest="1" * 64, kernels=b"raise SystemExit('ran')\n")
+    with pytest.raises(model_folders.DamagedModelFolder, match="nothing of it was run"):
+        _ = planted.library
 
 
 @pytest.mark.parametrize(
@@ -642,6 +669,64 @@ def test_a_user_model_finishes_in_closed_form_where_derive_proves_it(model, clos
     _, spec = user.function_specs(user.derive(model()))
     assert ("contact_matrix" in spec.kernels) is closed_form
     assert ("coordinate_reach" in spec.kernels) is closed_form
+    # the settled-demand certificate needs that proof and the least potential at an angle
+    assert ("settle_potential" in spec.kernels) is closed_form
+    assert spec.settle_laws == (("rigid", "sticking") if closed_form else ())
+
+
+def test_a_model_whose_masses_are_not_provably_positive_gets_no_certificate():
+    """The `rigid` and `sticking` laws never add energy because their change is minus a kinetic
+    energy: a sum of squares weighted by the masses and inertias. With a mass symbol of no
+    sign, that proves nothing, and the model never stops early."""
+    from rocking.derive import user
+
+    m_any = sp.Symbol("m", real=True)
+    model = dataclasses.replace(
+        paper_model("unsigned"),
+        bodies=(um.Body(m_any, u, H),),
+        parameters=(*paper_model().parameters[:2], um.Parameter(m_any, "mass"), *paper_model().parameters[3:]),
+        potential=m_any * omega_n**2 * u**2 / 2,
+        dissipation=m_any * 2 * zeta * omega_n * u_d**2 / 2,
+    )
+    _, spec = user.function_specs(user.derive(model))
+    assert "settle_potential" not in spec.kernels and spec.settle_laws == ()
+
+
+@pytest.mark.parametrize("law", ["rigid", "sticking", "momentum"])
+def test_the_paper_lagrangian_stops_early_where_flexible_structure_does(paper, law):
+    """A user model gets the settled-demand certificate from the same derivation as the shipped
+    models: its sweeps stop where FlexibleStructure's do, under the laws proved never to gain
+    energy only, and the theta_max of a run that stopped early is that of the whole run."""
+    grid = (2.0, 5.0, 8.0, 12.0, 20.0)
+    users = [paper.structure(H=10.0, B=1.5, m=1000.0, omega_n=w, zeta=0.05) for w in grid]
+    flexible = [R.FlexibleStructure(H=10.0, B=1.5, omega_n=w, zeta=0.05) for w in grid]
+    early = R.IntegratorOptions(stop_when_settled=True)
+    execution = R.Execution(use_cache=False)
+    for A in (1.0, 1.5):
+        pulse = R.MPWavelet(A=A, omega=3.0, gamma=2.0, phi=0.0, t0=5.0)
+        mine, theirs, whole = (
+            R.sweep.run_sweep(R.sweep.structure_cases(family, pulse, impact=law, t_end=200.0, options=o), execution)
+            for family, o in ((users, early), (flexible, early), (users, None))
+        )
+        np.testing.assert_array_equal(mine.field("settled"), theirs.field("settled"))
+        assert bool(mine.field("settled").any()) is (law != "momentum")
+        assert not whole.field("settled").any()
+        np.testing.assert_allclose(mine.field("theta_max"), theirs.field("theta_max"), rtol=1e-10)
+        np.testing.assert_array_equal(mine.field("theta_max"), whole.field("theta_max"))
+        np.testing.assert_array_equal(mine.field("overturned"), whole.field("overturned"))
+
+
+def test_a_tmd_block_sweep_stops_early_with_its_whole_runs_demand(tmd):
+    family = [tmd_structure(tmd, damping_ratio=z) for z in (0.02, 0.05, 0.1)]
+    pulse = R.MPWavelet(A=1.0, omega=5.0, gamma=2.0, phi=0.5, t0=3.0)
+    early = R.IntegratorOptions(stop_when_settled=True)
+    result = R.sweep.run_sweep(
+        R.sweep.structure_cases(family, pulse, t_end=200.0, options=early), R.Execution(use_cache=False)
+    )
+    assert np.all(result.field("settled") == 1)
+    whole = [R.simulate(s, pulse, t_end=200.0) for s in family]
+    assert all(r.n_impacts > 0 for r in whole)
+    np.testing.assert_array_equal(result.field("theta_max"), [r.theta_max for r in whole])
 
 
 def test_the_tmd_block_finishes_in_closed_form_with_its_energy_balance(tmd):
@@ -650,3 +735,55 @@ def test_the_tmd_block_finishes_in_closed_form_with_its_energy_balance(tmd):
     r = R.simulate(structure, pulse, t_end=60.0 / structure.p)
     assert r.n_uplifts == 0 and r.stats["t_free_contact"] is not None
     assert r.energy_balance_residual < 1e-6
+
+
+def flywheel_model():
+    """A block carrying a flywheel on a torsional spring: a coordinate that is an angle."""
+    phi, phi_d = sp.symbols("phi phi_d", real=True)
+    m_f, h_f, I_f, k_f, c_f = sp.symbols("m_f h_f I_f k_f c_f", positive=True)
+    return um.RockingModel(
+        "flywheel_block",
+        coordinates=(
+            um.Coordinate(theta, "rocking", theta_d),
+            um.Coordinate(phi, "angle", phi_d, "rotation of the flywheel relative to the block"),
+        ),
+        bodies=(
+            um.Body(m_b, 0, h, inertia=m_b * (B**2 + h**2) / 3, name="block"),
+            um.Body(m_f, 0, h_f, inertia=I_f, angle=phi, name="flywheel"),
+        ),
+        half_width=B,
+        parameters=(
+            um.Parameter(B, "length"),
+            um.Parameter(h, "length"),
+            um.Parameter(m_b, "mass"),
+            um.Parameter(m_f, "mass"),
+            um.Parameter(h_f, "length"),
+            um.Parameter(I_f, (1, 2, 0)),
+            um.Parameter(k_f, (1, 2, -2)),
+            um.Parameter(c_f, (1, 2, -1)),
+        ),
+        potential=k_f * phi**2 / 2,
+        dissipation=c_f * phi_d**2 / 2,
+    )
+
+
+def test_exports_name_each_coordinate_by_its_symbol_and_unit(tmp_path):
+    """An angle beside theta is exported as itself in rad, not as u [m]; a length as itself in m."""
+    from rocking.history import _own_coordinates, write_history
+
+    model = um.load(um.generate(flywheel_model(), tmp_path / "flywheel"))
+    s = model.structure(B=1.0, h=4.0, m_b=2e4, m_f=500.0, h_f=6.0, I_f=300.0, k_f=3e4, c_f=600.0)
+    r = R.simulate(s, R.MPWavelet(A=1.0, omega=5.0, gamma=2.0, phi=0.5, t0=3.0), t_end=12.0)
+    assert r.n_uplifts > 0 and np.abs(r.u[0]).max() > 0
+    ds = r.to_dataset()
+    assert "u" not in ds and "u_dot" not in ds and "mass" not in ds.coords
+    assert ds["phi"].attrs == {"units": "rad", "long_name": "rotation of the flywheel relative to the block"}
+    assert ds["phi_dot"].attrs["units"] == "rad/s"
+    np.testing.assert_array_equal(ds["phi"].values, r.u[0])
+    header = write_history(ds, tmp_path / "h.csv").read_text().splitlines()
+    columns = next(line for line in header if not line.startswith("#")).split(",")
+    assert "phi [rad]" in columns and "phi_dot [rad/s]" in columns and not any(c.startswith("u ") for c in columns)
+    # a coordinate named like one of the history's own variables keeps both
+    terms = dataclasses.replace(s.model_terms(), coordinates=(("energy", "m", "a length"),))
+    stand_in = type("Stand", (), {"model_terms": lambda self: terms})()
+    assert _own_coordinates(type("R", (), {"structure": stand_in})()) == (("q_energy", "m", "a length"),)

@@ -42,18 +42,28 @@ class ModelTerms:
     length_scale: float
     energy_scale: float | None = None
     #: a model with a table of its own (a user-defined model, a tower derived on demand): the
-    #: table, its compiled library, the slenderness [rad], the scale of each coordinate of its
-    #: state [m or 1] and its name
+    #: table, its generated source (rocking.model_folders.ModelSource: picklable, it builds the
+    #: model's engine on first use in a process), the slenderness [rad], the scale of each
+    #: coordinate of its state [m or 1] and its name
     table: dict | None = None
-    library: Any = None
+    source: Any = None
     rocking_alpha: float | None = None
     coordinate_scales: tuple | None = None
     label: str | None = None
+    #: (symbol, unit, doc) of each coordinate beside theta, for a model that names its own (a
+    #: user-defined model): exports name them so; None: the shipped vocabulary (u [m] per mass)
+    coordinates: tuple | None = None
 
     @property
     def name(self):
         """The model's name in the one vocabulary (MODEL_TABLES), or a user model's name."""
         return self.label if self.table is not None else MODEL_NAMES[self.model]
+
+    @property
+    def library(self):
+        """The engine build of a model with a source of its own (compiled on first use); None:
+        the shipped engine."""
+        return self.source.library if self.source is not None else None
 
     @property
     def spec(self):
