@@ -150,7 +150,7 @@ def response_dataset(response: Response, inputs: Mapping[str, Any] | None = None
                 },
             )
     s: Any = r.structure
-    if r.model != "linear" and getattr(s, "alpha", None):
+    if s.model_terms().alpha is not None:  # a model that rocks
         data["theta_over_alpha"] = (
             "t",
             np.asarray(r.theta, dtype=float) / s.alpha,

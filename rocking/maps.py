@@ -26,16 +26,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from . import spectra, sweep
+from ._engine.terms import StructureLike
 from .bins import BIN_NAMES, BINS, wavelet_shape
 from .constants import A_MAX, DEFAULT_ZETA, PAPER_ALPHA, PAPER_P, SDM_OMEGA_N0, SDM_OMEGA_NF, G
 from .impact import ImpactLaw
-from .multimass import MultiMassStructure
 from .options import Execution, IntegratorOptions
 
 if TYPE_CHECKING:
@@ -115,6 +115,25 @@ def _grid(values, default, name):
     return arr
 
 
+def _structure_or_grid(omega_n_over_p: Any, structure: Any) -> Any:
+    """What a map is of: ``structure`` (a rocking structure), or the paper's ``omega_n_over_p``
+    (a number or a rigid model's name); one of the two."""
+    if structure is None:
+        if omega_n_over_p is None:
+            raise ValueError(
+                "a demand map needs omega_n_over_p (omega_n/p [-], 'rigid' or 'rigid-block') or structure="
+            )
+        return omega_n_over_p
+    if omega_n_over_p is not None:
+        raise ValueError("give omega_n_over_p (the paper's grid) or structure=, not both")
+    if not sweep.is_structure(structure):
+        raise ValueError(
+            f"structure= takes a rocking structure (FlexibleStructure, RigidBlock, MultiMassStructure, a user "
+            f"model's), got {structure!r}; a value of omega_n/p goes in omega_n_over_p"
+        )
+    return structure
+
+
 def _check_structure(omega_n_over_p):
     if sweep.is_structure(omega_n_over_p):
         return omega_n_over_p
@@ -124,7 +143,7 @@ def _check_structure(omega_n_over_p):
     value = float(omega_n_over_p)
     if not (math.isfinite(value) and value > 0):
         raise ValueError(
-            f"omega_n_over_p must be a number > 0, 'rigid' / 'rigid-block' or a MultiMassStructure, "
+            f"omega_n_over_p must be a number > 0, 'rigid' / 'rigid-block' or a rocking structure, "
             f"got {omega_n_over_p!r}"
         )
     return value
@@ -215,16 +234,28 @@ def _maps(
     ds["phi"] = (dim, np.array([s[1] for s in shapes]), {"units": "rad", "long_name": "phase"})
     ds = ds.set_coords(["gamma", "phi"])
     ds.attrs["omega_n_over_p"] = omega_n_over_p if isinstance(omega_n_over_p, float) else "none"
-    if isinstance(omega_n_over_p, MultiMassStructure):
-        ds.attrs.update(structure=repr(omega_n_over_p), n_masses=omega_n_over_p.n_masses)
-    elif sweep.is_structure(omega_n_over_p):
-        ds.attrs["structure"] = repr(omega_n_over_p)
-    else:
-        ds.attrs["structure"] = str(omega_n_over_p)
+    ds.attrs.update(_structure_attrs(omega_n_over_p, alpha))
     ds.omega_over_p.attrs["long_name"] = "omega/p"
     ds.amplitude.attrs["long_name"] = "A p/(g tan alpha)"
     ds.attrs["permissible_amplitude"] = permissible_amplitude(PAPER_P, alpha)
     return ds
+
+
+def _structure_attrs(omega_n_over_p: Any, alpha: float) -> dict[str, Any]:
+    """What a map's attributes say of its structure: ``structure`` (its repr, a rigid model's
+    name or the value of omega_n/p), ``n_masses`` for a tower, and ``structure_label``, the
+    figure's words for it."""
+    if not sweep.is_structure(omega_n_over_p):
+        text = str(omega_n_over_p)
+        label = text if isinstance(omega_n_over_p, str) else rf"$\omega_n/p$ = {float(omega_n_over_p):g}"
+        return {"structure": text, "structure_label": label}
+    attrs: dict[str, Any] = {"structure": repr(omega_n_over_p)}
+    n_masses = getattr(omega_n_over_p, "n_masses", None)
+    if n_masses is not None:
+        attrs["n_masses"] = n_masses
+    what = f"{n_masses}-mass tower" if n_masses is not None else omega_n_over_p.model_terms().name
+    attrs["structure_label"] = rf"{what}, $\alpha$ = {alpha:.3g}"
+    return attrs
 
 
 def capped_demand(theta_max_over_alpha: xr.DataArray, overturned: xr.DataArray) -> xr.DataArray:
@@ -237,10 +268,11 @@ def capped_demand(theta_max_over_alpha: xr.DataArray, overturned: xr.DataArray) 
 
 def demand_map(
     shape: str | tuple[float, float],
-    omega_n_over_p: float | str | MultiMassStructure,
+    omega_n_over_p: float | str | StructureLike | None = None,
     omega_over_p: ArrayLike | None = None,
     amplitude: ArrayLike | None = None,
     *,
+    structure: StructureLike | None = None,
     alpha: float | None = None,
     zeta: float = DEFAULT_ZETA,
     impact: ImpactLaw | str = "rigid",
@@ -253,21 +285,24 @@ def demand_map(
     ----------
     shape : str or tuple
         A bin name ("1B": its representative wavelet) or a (gamma [-], phi [rad]) pair.
-    omega_n_over_p : float, str or MultiMassStructure
-        Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
-        (rectangular block), or a MultiMassStructure or a user model's structure
-        (:mod:`rocking.usermodel`): the map of its dimensionless groups.
+    omega_n_over_p : float or str, optional
+        The paper's grid: relative stiffness omega_n/p [-] of the flexible structure, or
+        "rigid" (Housner's point mass) or "rigid-block" (rectangular block).
     omega_over_p : array_like, optional
         Grid of omega/p [-]; default 30 points in [1, 8].
     amplitude : array_like, optional
         Grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's permissible
         bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01 for
         alpha = 0.15 rad); pass a grid to go past it.
+    structure : a rocking structure, optional
+        Instead of ``omega_n_over_p``: the map of this structure's dimensionless groups (a
+        FlexibleStructure, RigidBlock, MultiMassStructure or a user model's structure,
+        :mod:`rocking.usermodel`), its own alpha and damping kept.
     alpha : float, optional
-        Slenderness [rad]; default the paper's 0.15 rad (a MultiMassStructure has its own).
+        Slenderness [rad]; default the paper's 0.15 rad (a structure has its own).
     zeta : float
-        Damping ratio [-] (not used by the rigid models nor by a MultiMassStructure, which has
-        its modal damping).
+        Damping ratio [-] (not used by the rigid models nor by a structure, which has its own
+        damping).
     impact : ImpactLaw or str
         The impact law, as in :func:`rocking.simulate`.
     options : IntegratorOptions, optional
@@ -288,6 +323,7 @@ def demand_map(
         omega_n_over_p,
         omega_over_p,
         amplitude,
+        structure=structure,
         alpha=alpha,
         zeta=zeta,
         impact=impact,
@@ -298,10 +334,11 @@ def demand_map(
 
 
 def bin_maps(
-    omega_n_over_p: float | str | MultiMassStructure,
+    omega_n_over_p: float | str | StructureLike | None = None,
     omega_over_p: ArrayLike | None = None,
     amplitude: ArrayLike | None = None,
     *,
+    structure: StructureLike | None = None,
     alpha: float | None = None,
     zeta: float = DEFAULT_ZETA,
     impact: ImpactLaw | str = "rigid",
@@ -312,21 +349,24 @@ def bin_maps(
 
     Parameters
     ----------
-    omega_n_over_p : float, str or MultiMassStructure
-        Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
-        (rectangular block), or a MultiMassStructure or a user model's structure
-        (:mod:`rocking.usermodel`): the map of its dimensionless groups.
+    omega_n_over_p : float or str, optional
+        The paper's grid: relative stiffness omega_n/p [-] of the flexible structure, or
+        "rigid" (Housner's point mass) or "rigid-block" (rectangular block).
     omega_over_p : array_like, optional
         Grid of omega/p [-]; default 30 points in [1, 8].
     amplitude : array_like, optional
         Grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's permissible
         bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01 for
         alpha = 0.15 rad); pass a grid to go past it.
+    structure : a rocking structure, optional
+        Instead of ``omega_n_over_p``: the map of this structure's dimensionless groups (a
+        FlexibleStructure, RigidBlock, MultiMassStructure or a user model's structure,
+        :mod:`rocking.usermodel`), its own alpha and damping kept.
     alpha : float, optional
-        Slenderness [rad]; default the paper's 0.15 rad (a MultiMassStructure has its own).
+        Slenderness [rad]; default the paper's 0.15 rad (a structure has its own).
     zeta : float
-        Damping ratio [-] (not used by the rigid models nor by a MultiMassStructure, which has
-        its modal damping).
+        Damping ratio [-] (not used by the rigid models nor by a structure, which has its own
+        damping).
     impact : ImpactLaw or str
         The impact law, as in :func:`rocking.simulate`.
     options : IntegratorOptions, optional
@@ -346,6 +386,7 @@ def bin_maps(
         omega_n_over_p,
         omega_over_p,
         amplitude,
+        structure=structure,
         alpha=alpha,
         zeta=zeta,
         impact=impact,
@@ -357,10 +398,11 @@ def bin_maps(
 def bin_maps_of(
     shapes: Sequence[str | tuple[float, float]],
     labels: Sequence[str],
-    omega_n_over_p: float | str | MultiMassStructure,
+    omega_n_over_p: float | str | StructureLike | None = None,
     omega_over_p: ArrayLike | None = None,
     amplitude: ArrayLike | None = None,
     *,
+    structure: StructureLike | None = None,
     dim: str = "bin",
     alpha: float | None = None,
     zeta: float = DEFAULT_ZETA,
@@ -377,21 +419,24 @@ def bin_maps_of(
         Bin names or (gamma [-], phi [rad]) pairs.
     labels : sequence of str
         One label per shape, the coordinate along ``dim``.
-    omega_n_over_p : float, str or MultiMassStructure
-        Relative stiffness omega_n/p [-], or "rigid" (Housner's point mass) or "rigid-block"
-        (rectangular block), or a MultiMassStructure or a user model's structure
-        (:mod:`rocking.usermodel`): the map of its dimensionless groups.
+    omega_n_over_p : float or str, optional
+        The paper's grid: relative stiffness omega_n/p [-] of the flexible structure, or
+        "rigid" (Housner's point mass) or "rigid-block" (rectangular block).
     omega_over_p : array_like, optional
         Grid of omega/p [-]; default 30 points in [1, 8].
     amplitude : array_like, optional
         Grid of A p/(g tan alpha) [-]; default 30 points from 0.1 to the paper's permissible
         bound A_MAX p/(g tan alpha) at p = 1 rad/s (:func:`amplitude_grid`; 1.01 for
         alpha = 0.15 rad); pass a grid to go past it.
+    structure : a rocking structure, optional
+        Instead of ``omega_n_over_p``: the map of this structure's dimensionless groups (a
+        FlexibleStructure, RigidBlock, MultiMassStructure or a user model's structure,
+        :mod:`rocking.usermodel`), its own alpha and damping kept.
     alpha : float, optional
-        Slenderness [rad]; default the paper's 0.15 rad (a MultiMassStructure has its own).
+        Slenderness [rad]; default the paper's 0.15 rad (a structure has its own).
     zeta : float
-        Damping ratio [-] (not used by the rigid models nor by a MultiMassStructure, which has
-        its modal damping).
+        Damping ratio [-] (not used by the rigid models nor by a structure, which has its own
+        damping).
     impact : ImpactLaw or str
         The impact law, as in :func:`rocking.simulate`.
     options : IntegratorOptions, optional
@@ -415,7 +460,7 @@ def bin_maps_of(
         shapes,
         labels,
         dim,
-        omega_n_over_p,
+        _structure_or_grid(omega_n_over_p, structure),
         omega_over_p,
         amplitude,
         alpha=alpha,

@@ -358,20 +358,23 @@ class ModelSource:
     kernels: bytes = field(repr=False)
     table: bytes = field(repr=False)
 
-    @property
-    def library(self) -> Library:
-        """The engine compiled with this model (built on the first use in a process)."""
-        built = _ENGINE_BUILDS.get(self.digest)
-        if built is not None:  # built from bytes that matched this digest
-            return built
+    def model(self) -> GeneratedModel:
+        """The model of these bytes, checked against :attr:`digest` before any of them runs
+        (loaded once per process)."""
         files = {KERNELS_FILE: self.kernels, TABLE_FILE: self.table}
         where = f"the generated model {self.name!r} sent to this worker"
         if _digest(files) != self.digest:
             raise DamagedModelFolder(
                 f"{where} does not match its digest {self.digest[:16]}: nothing of it was run; send it again"
             )
-        built = _load(files, self.digest, GeneratedModel, None, where, "its generator").library
-        _ENGINE_BUILDS[self.digest] = built
+        return _load(files, self.digest, GeneratedModel, None, where, "its generator")
+
+    @property
+    def library(self) -> Library:
+        """The engine compiled with this model (built on the first use in a process)."""
+        built = _ENGINE_BUILDS.get(self.digest)
+        if built is None:  # else built from bytes that matched this digest
+            built = _ENGINE_BUILDS[self.digest] = self.model().library
         return built
 
     @property

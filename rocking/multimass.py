@@ -11,6 +11,7 @@ point masses, lengths over that body's half diagonal R, masses over the total ma
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -20,7 +21,7 @@ import numpy as np
 
 from ._engine.terms import ModelTerms
 from .constants import DEFAULT_ZETA, G
-from .structures import _damping, _positive, _representable, _slenderness, is_real
+from .structures import PointMasses, _damping, _no_parameters_to_name, _positive, _representable, _slenderness, is_real
 
 __all__ = ["MultiMassStructure", "MULTI_MASS_COUNTS"]
 
@@ -265,6 +266,25 @@ class MultiMassStructure:
     def generated_on_demand(self) -> bool:
         """Whether its model is not in generated/ but derived on its first use (rocking.ondemand) [bool]."""
         return self.n_masses not in MULTI_MASS_COUNTS
+
+    def with_first_frequency(
+        self, omega_n: float, *, stiffness: object = None, damping: object = None
+    ) -> MultiMassStructure:
+        """This tower with every stiffness scaled by one factor so that its first modal frequency
+        is ``omega_n`` [rad/s]; geometry, masses, the distribution of stiffness and the modal
+        damping ratios are kept (rocking.spectra.structure_spectrum). ``stiffness`` and
+        ``damping`` name a user model's parameters to scale: not for a tower."""
+        _no_parameters_to_name(stiffness, damping)
+        scale = (float(omega_n) / float(self.modal_frequencies[0])) ** 2
+        return dataclasses.replace(self, stiffnesses=tuple(k * scale for k in self.stiffnesses))
+
+    def first_mode_damping_ratio(self) -> float:
+        """The damping ratio of the first mode in full contact [-]."""
+        return float(self.zeta[0])
+
+    def point_masses(self) -> PointMasses:
+        """Its masses [kg] at their heights [m] on the base of half width B [m]."""
+        return PointMasses(np.array(self.masses), np.array(self.heights), self.B, False)
 
     def model_terms(self) -> ModelTerms:
         """The tower as the engine sees it: its multi-mass table (the ``flexible`` one for one

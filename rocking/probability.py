@@ -46,10 +46,10 @@ from numpy.typing import ArrayLike
 from scipy import stats
 from scipy.integrate import quad
 
-from . import bins, maps
+from . import bins, maps, sweep
+from ._engine.terms import StructureLike
 from .bins import GAMMA_BINS, PHI_BINS
 from .impact import ImpactLaw
-from .multimass import MultiMassStructure
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -297,11 +297,12 @@ def exceedance(
 
 
 def exceedance_maps(
-    omega_n_over_p: float | str | Sequence[float | str],
-    x: ArrayLike,
+    omega_n_over_p: float | str | Sequence[float | str] | None = None,
+    x: ArrayLike | None = None,
     omega_over_p: ArrayLike | None = None,
     amplitude: ArrayLike | None = None,
     *,
+    structure: StructureLike | Sequence[StructureLike] | None = None,
     f_gamma: Density | None = None,
     f_phi: Density | None = None,
     normalize: bool = False,
@@ -311,11 +312,14 @@ def exceedance_maps(
 
     Parameters
     ----------
-    omega_n_over_p : float, str or sequence of them
-        omega_n/p [-] and/or "rigid" / "rigid-block"; each is one sweep of the 20 bins
-        (:func:`rocking.maps.bin_maps`).
+    omega_n_over_p : float, str or sequence of them, optional
+        The paper's grid: omega_n/p [-] and/or "rigid" / "rigid-block"; each is one sweep of
+        the 20 bins (:func:`rocking.maps.bin_maps`).
     x : array_like
         Thresholds of theta_max/alpha [-].
+    structure : a rocking structure or a sequence of them, optional
+        Instead of ``omega_n_over_p``: the structures themselves (towers, user models, ...),
+        each the maps of its own dimensionless groups.
     omega_over_p, amplitude : array_like, optional
         The map grid, omega/p [-] and A p/(g tan alpha) [-]; by default the maps' own.
     f_gamma, f_phi : scipy.stats frozen distribution or callable, optional
@@ -333,14 +337,22 @@ def exceedance_maps(
     """
     import xarray as xr
 
+    if x is None:
+        raise ValueError("exceedance_maps needs the thresholds x of theta_max/alpha [-]")
     x = _thresholds(x)
-    structures = (
-        [omega_n_over_p] if isinstance(omega_n_over_p, (str, int, float, MultiMassStructure)) else list(omega_n_over_p)
-    )
+    if (omega_n_over_p is None) == (structure is None):
+        raise ValueError("exceedance_maps needs omega_n_over_p (the paper's grid) or structure=, one of the two")
+    given: Any = omega_n_over_p if structure is None else structure
+    one = isinstance(given, (str, int, float)) or sweep.is_structure(given)
+    structures = [given] if one else list(given)
     if not structures:
-        raise ValueError("exceedance_maps needs at least one omega_n/p")
+        raise ValueError("exceedance_maps needs at least one omega_n/p or structure")
+    key = "omega_n_over_p" if structure is None else "structure"
     p = bin_probabilities(f_gamma, f_phi, normalize=normalize)
-    layers = [exceedance(maps.bin_maps(s, omega_over_p, amplitude, **map_options), x, p) for s in structures]
+    layers = [
+        exceedance(maps.bin_maps(omega_over_p=omega_over_p, amplitude=amplitude, **{key: s}, **map_options), x, p)
+        for s in structures
+    ]
     lam = xr.concat(layers, dim="structure", combine_attrs="drop_conflicts")
     lam = lam.assign_coords(structure=[str(s) for s in structures])
     out = xr.Dataset({"exceedance": lam, "p_bin": p})

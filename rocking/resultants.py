@@ -76,28 +76,16 @@ class Resultants:
         return self.absolute_acceleration[-1]
 
 
-def _geometry(structure, model):
-    """(masses [kg], heights [m], B [m], per unit mass) of the point masses of a model."""
-    from .multimass import MultiMassStructure
-
-    if isinstance(structure, MultiMassStructure):
-        return np.array(structure.masses), np.array(structure.heights), structure.B, False
-    if model in ("flexible", "point_mass"):
-        return np.ones(1), np.array([structure.H]), structure.B, True
-    if model == "linear":
-        return np.ones(1), None, 0.0, True
-    raise ValueError(
-        f"base shear, overturning moment and absolute accelerations are defined for point-mass "
-        f"models (MultiMassStructure, FlexibleStructure, a point-mass RigidBlock, "
-        f"LinearOscillator), not for the {model!r} model (a distributed mass)"
-    )
-
-
-def _builders_of(structure):
-    """The kernels of a structure's model generated outside generated/ (rocking.ondemand)."""
-    from .ondemand import model
-
-    return model(structure.n_masses).builders
+def _point_masses(structure):
+    """The structure's PointMasses; a ValueError that says which structures have them."""
+    point_masses = getattr(structure, "point_masses", None)
+    if point_masses is None:
+        raise ValueError(
+            "base shear, overturning moment and absolute accelerations are defined for point-mass "
+            "models (MultiMassStructure, FlexibleStructure, a point-mass RigidBlock, LinearOscillator), "
+            f"not for a {type(structure).__name__}"
+        )
+    return point_masses()
 
 
 def _accelerations(spec, builders, x, phase, params, a):
@@ -155,9 +143,9 @@ def response_resultants(response: Response) -> Resultants:
     """
     structure = response.structure
     terms = model_terms(structure)
-    masses, heights, B, per_unit_mass = _geometry(structure, terms.model)
+    masses, heights, B, per_unit_mass = _point_masses(structure)
     spec = terms.spec  # a multi-mass model generated on demand has its own table and kernels
-    builders = BUILDERS if terms.table is None else _builders_of(structure)
+    builders = BUILDERS if terms.source is None else terms.source.model().builders
     names = spec["state"]
     n_t = len(response.t)
     p, scale, g = terms.p, terms.length_scale, structure.g

@@ -259,7 +259,9 @@ class Response:
             # no ratio rather than a nan (the linear oscillator has no slenderness) or the
             # overturning angle over alpha (an overturned structure has no finite demand)
             "theta_max_over_alpha": (
-                self.theta_max_over_alpha if self.model != "linear" and not self.overturned else None
+                self.theta_max_over_alpha
+                if self.structure.model_terms().alpha is not None and not self.overturned
+                else None
             ),
             "t_theta_max": self.t_theta_max,
             "overturned": self.overturned,
@@ -340,10 +342,11 @@ def _initial_state(structure, initial, terms):
         raise ValueError("initial must be (u [m], theta [rad], u' [m/s], theta' [rad/s])") from None
     if not all(math.isfinite(v) for v in (u, theta, u_dot, theta_dot)):
         raise ValueError(f"initial state must be finite, got {initial!r}")
-    if isinstance(structure, RigidBlock) and (u or u_dot):
-        raise ValueError("a rigid block has no elastic translation: initial u and u' must be 0")
-    if isinstance(structure, LinearOscillator) and (theta or theta_dot):
-        raise ValueError("the linear oscillator does not rock: initial theta and theta' must be 0")
+    # what the model's state holds decides, not its class
+    if (u or u_dot) and "uh" not in names:
+        raise ValueError(f"the {terms.name} model has no elastic translation: initial u and u' must be 0")
+    if (theta or theta_dot) and terms.spec["theta_index"] is None:
+        raise ValueError(f"the {terms.name} model does not rock: initial theta and theta' must be 0")
     phase = int(np.sign(theta)) if theta else int(np.sign(theta_dot))
     return _state_values(names, u, theta, u_dot, theta_dot, terms.length_scale, terms.p), phase
 

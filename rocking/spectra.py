@@ -400,23 +400,13 @@ def with_first_frequency(
     ``stiffness`` and ``damping`` (:meth:`rocking.usermodel.UserStructure.with_first_frequency`);
     its first frequency comes from the linearisation of its generated full-contact equations.
     """
-    if (stiffness is not None or damping is not None) and isinstance(
-        structure, (FlexibleStructure, MultiMassStructure)
-    ):
-        raise ValueError("stiffness= and damping= name the parameters of a user model's structure to scale")
-    if isinstance(structure, FlexibleStructure):
-        return dataclasses.replace(structure, omega_n=float(omega_n))
-    if isinstance(structure, MultiMassStructure):
-        scale = (float(omega_n) / float(structure.modal_frequencies[0])) ** 2
-        return dataclasses.replace(structure, stiffnesses=tuple(k * scale for k in structure.stiffnesses))
-    from .usermodel import UserStructure  # SymPy comes with it: only for a user model
-
-    if isinstance(structure, UserStructure):
-        return structure.with_first_frequency(omega_n, stiffness=stiffness, damping=damping)
-    raise ValueError(
-        "a structure family needs a FlexibleStructure, a MultiMassStructure or a user model's structure, "
-        f"got {type(structure).__name__}"
-    )
+    scaled = getattr(structure, "with_first_frequency", None)
+    if scaled is None:
+        raise ValueError(
+            "a structure family needs a structure with a natural frequency in full contact (a FlexibleStructure, "
+            f"a MultiMassStructure or a user model's structure), got {type(structure).__name__}"
+        )
+    return scaled(omega_n, stiffness=stiffness, damping=damping)
 
 
 def structure_spectrum(
@@ -477,12 +467,9 @@ def structure_spectrum(
         dim="omega_n",
         coords=grid,
     )
-    if isinstance(structure, (FlexibleStructure, MultiMassStructure)):
-        what = f"{structure.n_masses if isinstance(structure, MultiMassStructure) else 1} masses"
-        # a MultiMassStructure holds one ratio per mode once made
-        zeta = float(cast(tuple, structure.zeta)[0]) if isinstance(structure, MultiMassStructure) else structure.zeta
-    else:  # a user model's structure: the first mode's ratio of its linearised equations
-        what, zeta = f"the model {structure.model.name}", structure.first_mode_damping_ratio()
+    # the first mode's damping ratio, as the family keeps it (a user model: of its linearisation)
+    zeta = structure.first_mode_damping_ratio()
+    what = f"the {structure.model_terms().name} model"
     result = sweep.run_sweep(
         cases, _small_chunks(execution), description=f"rocking spectrum of {_label(excitation)} ({what})"
     )

@@ -19,7 +19,20 @@ The keys of each model (units in brackets; ``g`` [m/s^2] is optional everywhere)
 - ``linear``: ``omega_n`` [rad/s], ``zeta`` [-];
 - ``multi-mass``: ``B``, ``heights``, ``masses``, ``stiffnesses``, ``zeta`` as above; or ``p``
   [rad/s], ``alpha`` [rad], ``mass_ratios``, ``height_ratios``, ``stiffness_ratios``, ``zeta``
-  [-] (see :meth:`rocking.MultiMassStructure.from_dimensionless`).
+  [-] (see :meth:`rocking.MultiMassStructure.from_dimensionless`);
+- ``user``: a user-defined model (:mod:`rocking.usermodel`): ``folder``, the model's generated
+  folder (``rocking.usermodel.generate``; relative to the file), and ``values``, a table of its
+  parameters in SI units, for example::
+
+      model = "user"
+      folder = "tmd_block"              # written by rocking.usermodel.generate
+      [values]
+      B = 1.0
+      h = 4.0
+      m_b = 2e4
+
+  A generated folder is Python that is run once its files match their manifest: name only
+  folders you generated or trust.
 
 Anything else (an unknown model or key, a missing or mistyped value) is a ValueError that says
 what is wrong and what the file may hold.
@@ -91,7 +104,38 @@ STRUCTURE_KEYS: dict[str, frozenset[str]] = {
 }
 
 
-def structure_from_mapping(values: Mapping[str, Any], source: str = "the structure") -> Any:
+#: The keys of a user model's structure file.
+USER_KEYS = frozenset({"model", "folder", "values", "g"})
+
+
+def _user_structure(values: Mapping[str, Any], source: str, base: Path | None) -> Any:
+    """The structure of a user-defined model that a mapping names (see the module notes)."""
+    unknown = set(values) - USER_KEYS
+    if unknown:
+        raise ValueError(
+            f"{source}: {', '.join(sorted(unknown))} is not a key of a user model's structure; "
+            f"it takes {', '.join(sorted(USER_KEYS - {'model'}))}"
+        )
+    folder, parameters, g = values.get("folder"), values.get("values"), values.get("g", G)
+    if not isinstance(folder, str) or not folder:
+        raise ValueError(f"{source}: folder must name the model's generated folder (a string), got {folder!r}")
+    if not isinstance(parameters, Mapping):
+        raise ValueError(f"{source}: values must be a table of the model's parameters [SI], got {parameters!r}")
+    for key, value in (*parameters.items(), ("g", g)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(f"{source}: {key} must be a number, got {value!r}")
+    path = Path(folder)
+    if base is not None and not path.is_absolute():
+        path = base / path
+    from .usermodel import load
+
+    try:
+        return load(path).structure(g=g, **parameters)
+    except ValueError as error:  # a damaged or missing folder, unknown or missing parameters
+        raise ValueError(f"{source}: {error}") from None
+
+
+def structure_from_mapping(values: Mapping[str, Any], source: str = "the structure", base: Path | None = None) -> Any:
     """The structure a mapping describes (the table of a structure file).
 
     Parameters
@@ -100,16 +144,21 @@ def structure_from_mapping(values: Mapping[str, Any], source: str = "the structu
         ``model`` and the model's keys (see the module notes).
     source : str
         What to call the mapping in error messages (e.g. the file's name).
+    base : pathlib.Path, optional
+        The folder a user model's relative ``folder`` is in (the file's); default the
+        working directory.
 
     Returns
     -------
-    FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure
+    FlexibleStructure, RigidBlock, LinearOscillator, MultiMassStructure or UserStructure
     """
     if not isinstance(values, Mapping):
         raise ValueError(f"{source}: a structure is a table of keys, got {type(values).__name__}")
     model = values.get("model")
+    if model == "user":
+        return _user_structure(values, source, base)
     if model not in _MODELS:
-        raise ValueError(f"{source}: model must be one of {', '.join(_MODELS)}, got {model!r}")
+        raise ValueError(f"{source}: model must be one of {', '.join([*_MODELS, 'user'])}, got {model!r}")
     ways, defaults, make = _MODELS[model]
     given = set(values) - {"model"}
     unknown = given - STRUCTURE_KEYS[model]
@@ -149,7 +198,7 @@ def load_structure(path: str | Path) -> Any:
 
     Returns
     -------
-    FlexibleStructure, RigidBlock, LinearOscillator or MultiMassStructure
+    FlexibleStructure, RigidBlock, LinearOscillator, MultiMassStructure or UserStructure
     """
     from .records import read_input_text
 
@@ -161,4 +210,4 @@ def load_structure(path: str | Path) -> Any:
         raise ValueError(f"the structure file {str(path)!r} is not valid TOML: {error}") from None
     except RecursionError:
         raise ValueError(f"the structure file {str(path)!r} is nested too deeply to be a structure") from None
-    return structure_from_mapping(values, source=f"structure file {str(path)!r}")
+    return structure_from_mapping(values, source=f"structure file {str(path)!r}", base=path.parent)

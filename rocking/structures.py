@@ -7,11 +7,14 @@ length scale [m] (R0, or R for a block).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 import sys
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
+
+import numpy as np
 
 from ._engine.terms import ModelTerms
 from .constants import G
@@ -71,6 +74,24 @@ def _representable(length: float, p: float, what: str) -> None:
             "point numbers (its angular momentum scale R^2 p is not a finite number > 0); use "
             "physical sizes"
         )
+
+
+class PointMasses(NamedTuple):
+    """The point masses of a structure, for its force resultants (rocking.resultants): the
+    masses [kg, or 1 per unit mass], their heights above the base [m] (None: no overturning
+    moment, as for the linear oscillator), the base's half width B [m], and whether the
+    resultants are per unit of the total mass (a structure that gives no mass)."""
+
+    masses: np.ndarray
+    heights: np.ndarray | None
+    B: float
+    per_unit_mass: bool
+
+
+def _no_parameters_to_name(stiffness: object, damping: object) -> None:
+    """ValueError where a family scaling of a shipped structure is given parameters to scale."""
+    if stiffness is not None or damping is not None:
+        raise ValueError("stiffness= and damping= name the parameters of a user model's structure to scale")
 
 
 def _store(obj: object, name: str, value: float) -> None:
@@ -176,6 +197,23 @@ class FlexibleStructure:
         omega_n/p [-], zeta [-]), tau = p t, lengths over R0 [m]."""
         return ModelTerms("flexible", (self.alpha, self.omega_n_over_p, self.zeta), self.p, self.R0)
 
+    def with_first_frequency(
+        self, omega_n: float, *, stiffness: object = None, damping: object = None
+    ) -> FlexibleStructure:
+        """This structure with the natural frequency ``omega_n`` [rad/s] (the family of a rocking
+        spectrum: rocking.spectra.structure_spectrum); H, B and zeta are kept. ``stiffness`` and
+        ``damping`` name a user model's parameters to scale: not for this structure."""
+        _no_parameters_to_name(stiffness, damping)
+        return dataclasses.replace(self, omega_n=float(omega_n))
+
+    def first_mode_damping_ratio(self) -> float:
+        """The damping ratio of its mode in full contact, zeta [-]."""
+        return self.zeta
+
+    def point_masses(self) -> PointMasses:
+        """Its one mass, at height H [m], per unit mass."""
+        return PointMasses(np.ones(1), np.array([self.H]), self.B, True)
+
 
 _KINDS = {"point-mass": "point_mass", "rectangular": "rectangular_block"}
 #: p^2 R / g of each kind, as derive/rigid.py derives it: g R / (R^2 + I_c) with I_c = 0 or R^2/3.
@@ -259,6 +297,17 @@ class RigidBlock:
         tau = p t, lengths over R [m]."""
         return ModelTerms(_KINDS[self.kind], (self.alpha,), self.p, self.R)
 
+    def point_masses(self) -> PointMasses:
+        """Housner's point mass at height H [m], per unit mass; ValueError for the rectangular
+        block, whose mass is distributed."""
+        if self.kind != "point-mass":
+            raise ValueError(
+                "base shear, overturning moment and absolute accelerations are defined for point masses "
+                "(MultiMassStructure, FlexibleStructure, a point-mass RigidBlock, LinearOscillator), not for "
+                "the rectangular block (a distributed mass)"
+            )
+        return PointMasses(np.ones(1), np.array([self.H]), self.B, True)
+
 
 @dataclass(frozen=True)
 class LinearOscillator:
@@ -290,3 +339,7 @@ class LinearOscillator:
         """The oscillator as the engine sees it: the ``linear`` table of (omega_n/p [-], zeta [-]),
         tau = p t, lengths over g/p^2 [m]."""
         return ModelTerms("linear", (self.omega_n / self.p, self.zeta), self.p, self.g / self.p**2)
+
+    def point_masses(self) -> PointMasses:
+        """Its one mass, per unit mass, with no height (no overturning moment) and no base."""
+        return PointMasses(np.ones(1), None, 0.0, True)

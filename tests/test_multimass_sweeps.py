@@ -101,3 +101,25 @@ def test_exceedance_over_a_tower(tower):
     ds = R.probability.exceedance_maps(tower, [0.1], [2.0, 4.0], [0.5, 0.9], execution=NO_CACHE)
     lam = ds["exceedance"]
     assert lam.dims[0] == "structure" and np.all((lam >= 0) & (lam <= 1))
+
+
+def test_a_structure_is_its_own_argument_to_maps_and_exceedance(tower):
+    """structure= names what a map or an exceedance map is of, beside omega_n_over_p= for the
+    paper's grid: the same sweep as the structure in the omega_n_over_p place."""
+    grid = dict(omega_over_p=[2.0, 4.0], amplitude=[0.5, 0.9], execution=NO_CACHE)
+    by_keyword = R.maps.demand_map("1B", structure=tower, **grid)
+    by_place = R.maps.demand_map("1B", tower, **grid)
+    np.testing.assert_array_equal(by_keyword["theta_max_over_alpha"].values, by_place["theta_max_over_alpha"].values)
+    assert by_keyword.attrs["structure_label"].startswith("3-mass tower")
+    lam = R.probability.exceedance_maps(x=[0.1], structure=tower, **grid)["exceedance"]
+    alone = R.probability.exceedance(R.maps.bin_maps(structure=tower, **grid), [0.1], R.probability.bin_probabilities())
+    np.testing.assert_array_equal(lam.isel(structure=0).values, alone.values)
+    for call, message in [
+        (lambda: R.maps.demand_map("1B", 4.0, structure=tower, **grid), "not both"),
+        (lambda: R.maps.demand_map("1B", **grid), "needs omega_n_over_p"),
+        (lambda: R.maps.demand_map("1B", structure=4.0, **grid), "takes a rocking structure"),
+        (lambda: R.probability.exceedance_maps(x=[0.1], **grid), "one of the two"),
+        (lambda: R.probability.exceedance_maps(structure=tower, **grid), "thresholds"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            call()

@@ -11,13 +11,13 @@ This module is at the bottom of the engine: it imports only the generated model 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from ..generated import models as tables
 
-__all__ = ["ExcitationTerms", "MODEL_NAMES", "MODEL_TABLES", "ModelTerms"]
+__all__ = ["ExcitationTerms", "MODEL_NAMES", "MODEL_TABLES", "ModelTerms", "StructureLike"]
 
 #: The one vocabulary of model names (the API's outputs, the command line's --model, the rigid
 #: models a sweep names in place of omega_n/p), and the model table each runs on. A RigidBlock
@@ -76,6 +76,13 @@ class ModelTerms:
         if self.rocking_alpha is not None:
             return self.rocking_alpha
         return self.params[0] if self.spec["theta_index"] is not None else None
+
+
+class StructureLike(Protocol):
+    """The one structure protocol: anything that gives its own :class:`ModelTerms` is a
+    structure to simulate, sweep and map (the shipped structures, towers, user models)."""
+
+    def model_terms(self) -> ModelTerms: ...
 
 
 @dataclass(frozen=True)

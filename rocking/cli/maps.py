@@ -82,7 +82,7 @@ def _common(parser):
         action="store_true",
         help="extend the default amplitude grid past the permissible bound, to 1.5",
     )
-    parser.add_argument("--alpha", type=float, default=PAPER_ALPHA, help=f"slenderness [rad] (default {PAPER_ALPHA:g})")
+    parser.add_argument("--alpha", type=float, help=f"slenderness [rad] (default {PAPER_ALPHA:g})")
     parser.add_argument(
         "--zeta", type=float, help=f"damping ratio [-] of the flexible structures (default {DEFAULT_ZETA:g})"
     )
@@ -114,6 +114,12 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         "--omega-n-over-p",
         metavar="R|rigid",
         help="relative stiffness omega_n/p [-], or rigid / rigid-block (not with --sdm)",
+    )
+    m.add_argument(
+        "--structure",
+        metavar="FILE.toml",
+        help="the map of this structure's dimensionless groups (a tower, a user model, ... in a TOML file; "
+        "see rocking.structure_files) instead of --omega-n-over-p, --alpha and --zeta",
     )
     m.add_argument(
         "--sdm",
@@ -159,7 +165,7 @@ def _map_options(args):
     import sys
 
     return dict(
-        alpha=args.alpha,
+        alpha=PAPER_ALPHA if args.alpha is None else args.alpha,
         zeta=DEFAULT_ZETA if args.zeta is None else args.zeta,
         impact=impact_from_args(args),
         options=summary_options_from_args(args),
@@ -176,7 +182,8 @@ def _grids(args, n_other=1):
     if args.amplitude is not None and args.beyond_permissible:
         raise ValueError("give --amplitude or --beyond-permissible, not both")
     if args.amplitude is None:
-        amplitude = maps.amplitude_grid(30, alpha=args.alpha, beyond_permissible=args.beyond_permissible)
+        alpha = PAPER_ALPHA if args.alpha is None else args.alpha
+        amplitude = maps.amplitude_grid(30, alpha=alpha, beyond_permissible=args.beyond_permissible)
     else:
         amplitude = parse_grid(args.amplitude, "--amplitude")
     grids = parse_grid(args.omega_over_p, "--omega-over-p"), amplitude
@@ -199,17 +206,38 @@ def _check_outputs(args):
     impact_from_args(args)
 
 
-def _map(args):
+def _map(args: argparse.Namespace) -> int:
     from .. import maps
 
     _check_outputs(args)
+    if args.structure is not None:
+        given = [
+            o
+            for o, v in (
+                ("--omega-n-over-p", args.omega_n_over_p),
+                ("--alpha", args.alpha),
+                ("--zeta", args.zeta),
+                ("--sdm", args.sdm or None),
+            )
+            if v is not None
+        ]
+        if given:
+            raise ValueError(f"--structure FILE describes the whole structure: {', '.join(given)} does not go with it")
     if args.sdm:
         return _sdm_map(args)
     if args.omega_n is not None:
         raise ValueError("--omega-n is the grid of the spectral demand map: it goes with --sdm")
-    if args.omega_n_over_p is None:
-        raise ValueError("map needs --omega-n-over-p R (or --sdm for the spectral demand map)")
-    structures = parse_structures(args.omega_n_over_p)
+    if args.structure is not None:
+        from ..structure_files import load_structure
+        from ..sweep import structure_alpha
+
+        structure = load_structure(args.structure)
+        args.alpha = structure_alpha(structure)  # a structure that does not rock is refused here
+        structures = [structure]
+    elif args.omega_n_over_p is None:
+        raise ValueError("map needs --omega-n-over-p R or --structure FILE (or --sdm for the spectral demand map)")
+    else:
+        structures = parse_structures(args.omega_n_over_p)
     if len(structures) != 1:
         raise ValueError("map takes one --omega-n-over-p (use `rocking exceedance` for several)")
     if (args.gamma is None) != (args.phi is None):

@@ -51,10 +51,15 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     )
     p.add_argument("record", metavar="RECORD", help=RECORD_OR_WAVELET_HELP)
     p.add_argument(
-        "--p", type=float, default=PAPER_P, help="frequency parameter sqrt(g/R0) [rad/s] (default 1, Sect. 3.1.1)"
+        "--structure",
+        metavar="FILE.toml",
+        help="the spectrum of this structure's family (a tower, a user model, ... in a TOML file; see "
+        "rocking.structure_files): its first frequency in full contact set to each --omega-n, "
+        "instead of --p/--alpha/--zeta/--g",
     )
-    p.add_argument("--alpha", type=float, default=PAPER_ALPHA, help=f"slenderness [rad] (default {PAPER_ALPHA:g})")
-    p.add_argument("--zeta", type=float, default=DEFAULT_ZETA, help=f"damping ratio [-] (default {DEFAULT_ZETA:g})")
+    p.add_argument("--p", type=float, help="frequency parameter sqrt(g/R0) [rad/s] (default 1, Sect. 3.1.1)")
+    p.add_argument("--alpha", type=float, help=f"slenderness [rad] (default {PAPER_ALPHA:g})")
+    p.add_argument("--zeta", type=float, help=f"damping ratio [-] (default {DEFAULT_ZETA:g})")
     p.add_argument(
         "--omega-n",
         default="2:50:49",
@@ -63,7 +68,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         "the SDM integrates over [START, STOP]",
     )
     add_impact_options(p)
-    p.add_argument("--g", type=float, default=G, help="gravitational acceleration [m/s^2]")
+    p.add_argument("--g", type=float, help=f"gravitational acceleration [m/s^2] (default {G:g})")
     p.add_argument(
         "--linear", action="store_true", help="also report the linear elastic oscillator's peak |u| [m] per omega_n"
     )
@@ -123,25 +128,41 @@ def parse_excitation(spec: str, args: argparse.Namespace | None = None) -> Recor
     return load(spec)
 
 
+#: The options that describe the paper's structure, which a --structure file replaces, and their defaults.
+_PAPER_STRUCTURE = {"p": PAPER_P, "alpha": PAPER_ALPHA, "zeta": DEFAULT_ZETA, "g": G}
+
+
 def _spectrum(args):
-    from ..spectra import rocking_spectrum
+    from ..spectra import rocking_spectrum, structure_spectrum
 
     check_plot_file(args.plot)
-    check_finite(args.g, "--g [m/s^2]", positive=True)
+    structure = None
+    if args.structure is not None:
+        given = [f"--{name}" for name in _PAPER_STRUCTURE if getattr(args, name) is not None]
+        if given:
+            raise ValueError(
+                f"--structure FILE describes the whole structure: {', '.join(given)} does not go with it "
+                "(put it in the file)"
+            )
+        from ..structure_files import load_structure
+
+        structure = load_structure(args.structure)
+    for name, default in _PAPER_STRUCTURE.items():
+        if getattr(args, name) is None:
+            setattr(args, name, default if structure is None else getattr(structure, name, None))
+    if structure is None:
+        check_finite(args.g, "--g [m/s^2]", positive=True)
     excitation = parse_excitation(args.record, args)
     omega_n = parse_range(args.omega_n)
     impact = impact_from_args(args)
-    spectrum = rocking_spectrum(
-        excitation,
-        p=args.p,
-        alpha=args.alpha,
-        zeta=args.zeta,
-        omega_n=omega_n,
-        g=args.g,
-        impact=impact,
-        options=summary_options_from_args(args),
-        execution=execution_from_args(args),
-    )
+    run_options = dict(impact=impact, options=summary_options_from_args(args), execution=execution_from_args(args))
+    if structure is None:
+        spectrum = rocking_spectrum(
+            excitation, p=args.p, alpha=args.alpha, zeta=args.zeta, omega_n=omega_n, g=args.g, **run_options
+        )
+    else:
+        spectrum = structure_spectrum(excitation, structure, omega_n=omega_n, **run_options)
+        args.zeta = spectrum.zeta  # the first mode's, as the family keeps it
     summary = {"record": args.record, **spectrum.as_dict()}
     if args.linear:
         summary["u_max_linear"] = [float(u) for u in spectrum.linear()]
@@ -156,6 +177,7 @@ def _spectrum(args):
         )
         inputs = {
             **excitation_inputs,
+            "structure_file": args.structure,
             "p": args.p,
             "alpha": args.alpha,
             "zeta": args.zeta,
@@ -167,6 +189,8 @@ def _spectrum(args):
         print(json.dumps(envelope(summary, {k: v for k, v in inputs.items() if v is not None})))
         return 0
     print(spectrum.label)
+    if structure is not None:
+        print(f"  structure: {structure!r} ({args.structure}), its first frequency set to each omega_n")
     print(f"  p = {args.p:g} rad/s, alpha = {args.alpha:g} rad, zeta = {args.zeta:g}, {impact} impact law")
     sdm = summary["sdm"]
     print(

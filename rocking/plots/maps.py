@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import bins, maps
-from .base import panel_letters, save, subplots
+from .base import panel_letters, save, shorten, subplots
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -113,12 +113,26 @@ def _in_pi(phi):
 
 
 def _structure_label(ds):
-    s = ds.attrs.get("structure", "")
+    if "structure_label" in ds.attrs:  # what the map says of its structure (rocking.maps)
+        return ds.attrs["structure_label"]
+    s = ds.attrs.get("structure", "")  # a map written before the label was
     if "n_masses" in ds.attrs:
         return rf"{ds.attrs['n_masses']}-mass tower, $\alpha$ = {ds.attrs['alpha']:.3g}"
     if s.startswith("UserStructure"):
         return rf"{ds.attrs.get('model', 'user model')}, $\alpha$ = {ds.attrs['alpha']:.3g}"
     return "rigid" if s.startswith("rigid") else rf"$\omega_n/p$ = {float(s):g}" if s else ""
+
+
+def _layer_label(layer):
+    """The words for one structure layer of an exceedance map: its omega_n/p, a rigid model's
+    name, or (a structure's repr) its text shortened."""
+    if layer is None:
+        return ""
+    text = str(layer)
+    try:
+        return rf"$\omega_n/p$ = {float(text):g}"
+    except ValueError:
+        return shorten(text, 40)
 
 
 _DEMAND = r"$\theta_{max}/\alpha$ [-]"
@@ -328,7 +342,7 @@ def plot_exceedance(
         layer = lam.sel(structure=s) if s is not None else lam
         for ax, x in zip(row, xs):
             _contour(ax, layer.sel(x=x), levels, overlay, "probability [-]", fills="Greys")
-            who = "rigid" if str(s).startswith("rigid") else rf"$\omega_n/p$ = {float(s):g}" if s is not None else ""
+            who = _layer_label(s)
             ax.set_title(rf"P($\theta_{{max}}/\alpha$ > {x:g}), {who}", fontsize=9)
     if axes.size > 1:
         panel_letters(axes)

@@ -37,15 +37,43 @@ def _ground_acceleration_samples(response):
     return t, np.asarray(excitation.acceleration(t), dtype=float)
 
 
-def _structure_title(structure, model_name):
+def _structure_title(structure, terms):
+    """The model's name and the parameters it has: p and alpha where it rocks, omega_n and zeta
+    where it has one of each (the flexible structure, the linear oscillator)."""
     s = structure
-    model = model_name.replace("_", " ")
-    if model_name == "linear":
-        return rf"{model}: $\omega_n$ = {s.omega_n:.3g} rad/s, $\zeta$ = {s.zeta:.3g}"
-    text = rf"{model}: $p$ = {s.p:.3g} rad/s, $\alpha$ = {s.alpha:.3g} rad"
-    if model_name == "flexible":
-        text += rf", $\omega_n$ = {s.omega_n:.3g} rad/s, $\zeta$ = {s.zeta:.3g}"
-    return text
+    parts = [rf"$p$ = {s.p:.3g} rad/s", rf"$\alpha$ = {terms.alpha:.3g} rad"] if terms.alpha is not None else []
+    omega_n, zeta = getattr(s, "omega_n", None), getattr(s, "zeta", None)
+    if omega_n is not None and zeta is not None and np.ndim(omega_n) == 0 and np.ndim(zeta) == 0:
+        parts += [rf"$\omega_n$ = {s.omega_n:.3g} rad/s", rf"$\zeta$ = {s.zeta:.3g}"]
+    n_masses = getattr(s, "n_masses", None)
+    if n_masses is not None and n_masses > 1:
+        parts.insert(0, f"{n_masses} masses")
+    return f"{terms.name}: " + ", ".join(parts)
+
+
+def _coordinate_panels(response: Any, terms: Any) -> list[tuple[str, str, list]]:
+    """The panels of the coordinates beside theta, as (ylabel, title, [(values, scale, label)]):
+    the shipped models' u in mm (one curve per mass), a user model's own coordinates by their
+    names and docs, one panel per unit (lengths in mm, angles in mrad)."""
+    n_coordinates = len(terms.spec["state"]) // 2 - (terms.spec["theta_index"] is not None)
+    if n_coordinates == 0:
+        return []
+    u = np.atleast_2d(np.asarray(response.u, dtype=float))
+    if terms.coordinates is None:
+        labels = [f"$u_{{{i + 1}}}$" for i in range(len(u))] if len(u) > 1 else [None]
+        return [(r"$u$ [mm]", "deformation", [(row, 1000.0, label) for row, label in zip(u, labels)])]
+    groups: dict[str, list] = {}
+    for row, (name, unit, doc) in zip(u, terms.coordinates):
+        groups.setdefault(unit, []).append((row, 1000.0, name, doc))
+    panels = []
+    for unit, curves in groups.items():
+        shown = "[mm]" if unit == "m" else "[mrad]"
+        if len(curves) == 1:
+            row, scale, name, doc = curves[0]
+            panels.append((f"{name} {shown}", doc, [(row, scale, None)]))
+        else:
+            panels.append((shown, "coordinates", [(row, scale, name) for row, scale, name, _ in curves]))
+    return panels
 
 
 def plot_response(
@@ -76,9 +104,10 @@ def plot_response(
     """
     r = response
     s: Any = r.structure  # Response.structure is typed object: any of the structures
-    flexible = r.model == "flexible"
-    rocking_model = r.model != "linear"
-    rows = 1 + rocking_model + (flexible or not rocking_model)
+    terms = s.model_terms()
+    rocking_model = terms.alpha is not None
+    panels = _coordinate_panels(r, terms)
+    rows = 1 + rocking_model + len(panels)
     fig, axes = subplots(rows, 1, figsize=(7.0, 1.6 + 1.7 * rows), sharex=True, squeeze=False)
     axes = axes[:, 0]
     t_ground, a_ground = _ground_acceleration_samples(r)
@@ -133,16 +162,15 @@ def plot_response(
                 bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
             )
         row += 1
-    if row < rows:
+    for ylabel, panel_title, curves in panels:
         ax = axes[row]
-        if np.ndim(r.u) == 2:  # a multi-mass structure: one curve per mass
-            for i, u in enumerate(r.u):
-                ax.plot(r.t, u * 1000, color=f"C{1 + i}", lw=1.0, label=f"$u_{{{i + 1}}}$")
+        for k, (values, scale, label) in enumerate(curves):
+            ax.plot(r.t, values * scale, color=f"C{1 + k}", lw=1.0, label=label)
+        if len(curves) > 1:
             ax.legend(fontsize=7, loc="upper right")
-        else:
-            ax.plot(r.t, r.u * 1000, color="C1", lw=1.0)
-        ax.set_ylabel(r"$u$ [mm]")
-        ax.set_title("deformation", fontsize=9)
+        ax.set_ylabel(ylabel)
+        ax.set_title(panel_title, fontsize=9)
+        row += 1
     axes[-1].set_xlabel(r"$t$ [s]")
     for ax in axes:
         ax.grid(True, lw=0.3, alpha=0.5)
@@ -151,7 +179,7 @@ def plot_response(
     if len(axes) > 1:
         panel_letters(axes)
     if title is None:
-        title = _structure_title(s, r.model)
+        title = _structure_title(s, terms)
         if rocking_model:
             title += "\n" + rf"$\theta_{{max}}/\alpha$ = {r.theta_max_over_alpha:.3f}, {r.impact_law} impact law"
             if r.overturned:

@@ -17,6 +17,9 @@ REC = "p695:nearfield_pulse:1:a"
 WAVELET = "wavelet:0.5,4,1,0"
 GRID = ["--omega-over-p", "1:2:2", "--amplitude", "0.5:1:2", "--no-cache"]
 MAP = ["map", "--bin", "1A", "--omega-n-over-p", "4", "--out", "{tmp}/m.nc", *GRID]
+MAP_FILE = ["map", "--bin", "1A", "--structure", "{tmp}/s.toml", "--out", "{tmp}/m.nc", *GRID]
+SPECTRUM_FILE = ["spectrum", WAVELET, "--structure", "{tmp}/s.toml"]
+WHOLE = "describes the whole structure"
 EXCEEDANCE = ["exceedance", "--omega-n-over-p", "4", "--x", "0.5", "--out", "{tmp}/m.nc", *GRID]
 SIM = ["simulate", "--t-end", "0.2"]
 ALWAYS = "always"
@@ -79,7 +82,9 @@ APPLIES = {
         **dict.fromkeys(("--units", "--scale", "--scale-to-pga", "--scale-to-pgv"), ALWAYS),
     },
     "spectrum": {
-        **dict.fromkeys(("--p", "--alpha", "--zeta", "--omega-n", "--impact", "--g", "--linear", "--plot"), ALWAYS),
+        "--structure": ALWAYS,
+        **{o: ([*SPECTRUM_FILE, o, "0.2"], WHOLE) for o in ("--p", "--alpha", "--zeta", "--g")},
+        **dict.fromkeys(("--omega-n", "--impact", "--linear", "--plot"), ALWAYS),
         "--restitution": (["spectrum", WAVELET, "--restitution", "0.5"], "goes with --impact restitution"),
         "--dpi": (["spectrum", WAVELET, "--dpi", "100"], DPI),
         "--force": (["spectrum", WAVELET, "--force"], FORCE),
@@ -99,13 +104,14 @@ APPLIES = {
         "--all-bins": ([*MAP, "--all-bins"], "not allowed with argument --bin"),
         "--gamma": ([*MAP, "--gamma", "2"], "not allowed with argument --bin"),
         "--phi": ([*MAP, "--phi", "0.5"], "--gamma and --phi go together"),
-        "--omega-n-over-p": ALWAYS,
+        "--omega-n-over-p": ([*MAP_FILE, "--omega-n-over-p", "4"], WHOLE),
+        "--structure": ALWAYS,
         "--sdm": ([*MAP, "--sdm"], "--sdm maps one pulse shape"),
         "--omega-n": ([*MAP, "--omega-n", "10"], "goes with --sdm"),
         "--omega-over-p": ALWAYS,
         "--amplitude": ALWAYS,
         "--beyond-permissible": ALWAYS,
-        "--alpha": ALWAYS,
+        "--alpha": ([*MAP_FILE, "--alpha", "0.2"], WHOLE),
         "--zeta": (
             ["map", "--bin", "1A", "--omega-n-over-p", "rigid", "--out", "{tmp}/m.nc", *GRID, "--zeta", "0.1"],
             "not",

@@ -7,7 +7,17 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rocking import Execution, FlexibleStructure, LinearOscillator, MPWavelet, RigidBlock, maps, records, simulate
+from rocking import (
+    Execution,
+    FlexibleStructure,
+    LinearOscillator,
+    MPWavelet,
+    MultiMassStructure,
+    RigidBlock,
+    maps,
+    records,
+    simulate,
+)
 from rocking.plots import base as plotting
 from rocking.structures import G
 
@@ -113,14 +123,24 @@ def test_wavelet_fit_figure_reads_whole(record):
 
 
 def test_response_figures_read_whole_for_every_model():
+    """Every model's history has the panels its state has: the ground, theta/alpha where it
+    rocks, u where it deforms (a tower: one curve per mass, in its own panel row)."""
     pulse = MPWavelet(0.9 * G * math.tan(0.15) / 1.0, 4.0, 1.0, 0.0)
-    for structure in (
-        FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05),
-        RigidBlock.from_dimensionless(1.0, 0.15),
-        LinearOscillator(10.0, 0.05),
+    tower = MultiMassStructure(1.0, (4.0, 8.0, 12.0), (1e5, 1e5, 1e5), (4e7,) * 3, 0.05)
+    for structure, titles, n_curves in (
+        (FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05), ["ground", "rotation", "deformation"], 1),
+        (RigidBlock.from_dimensionless(1.0, 0.15), ["ground", "rotation"], 0),
+        (LinearOscillator(10.0, 0.05), ["ground", "deformation"], 1),
+        (tower, ["ground", "rotation", "deformation"], 3),
     ):
-        fig = simulate(structure, pulse).plot()
+        response = simulate(structure, pulse)
+        fig = response.plot()
         _assert_reads_whole(fig)
+        assert [ax.get_title(loc="left").split()[1] for ax in fig.axes] == titles, structure
+        if n_curves:
+            drawn = [line.get_ydata() for line in fig.axes[-1].get_lines()]
+            assert len(drawn) == n_curves
+            np.testing.assert_allclose(drawn, 1000 * np.atleast_2d(response.u))
 
 
 def test_ground_panel_is_drawn_from_the_record_samples(record):
