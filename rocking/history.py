@@ -23,7 +23,7 @@ from .outputs import check_target, write_bytes, write_text
 if TYPE_CHECKING:
     import xarray as xr
 
-    from .simulate import Response
+    from ._types import ResponseLike
 
 __all__ = ["response_dataset", "write_history", "write_netcdf"]
 
@@ -51,7 +51,7 @@ _OWN_NAMES = frozenset(
 )
 
 
-def _own_coordinates(response: Response) -> tuple[tuple[str, str, str], ...] | None:
+def _own_coordinates(response: ResponseLike) -> tuple[tuple[str, str, str], ...] | None:
     """(variable name, unit, long name) of each coordinate beside theta of a model that names
     its own (a user-defined model); None for the shipped ones (u [m], one row per mass)."""
     named = response.structure.model_terms().coordinates
@@ -82,7 +82,7 @@ def _structure_attrs(structure: Any, model: str) -> dict[str, Any]:
     return out
 
 
-def response_dataset(response: Response, inputs: Mapping[str, Any] | None = None) -> xr.Dataset:
+def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = None) -> xr.Dataset:
     """The history of ``response`` as an xarray Dataset (see the module docstring).
 
     Parameters

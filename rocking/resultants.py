@@ -39,7 +39,7 @@ from ._engine.encoder import model_terms
 from .generated import BUILDERS
 
 if TYPE_CHECKING:
-    from .simulate import Response
+    from ._types import ResponseLike
 
 __all__ = ["Resultants", "response_resultants", "mass_accelerations"]
 
@@ -134,7 +134,7 @@ def mass_accelerations(
     return x_dd, y_dd
 
 
-def response_resultants(response: Response) -> Resultants:
+def response_resultants(response: ResponseLike) -> Resultants:
     """The :class:`Resultants` of a :class:`rocking.simulate.Response` (see the module docstring).
 
     Raises

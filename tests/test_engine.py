@@ -275,3 +275,14 @@ def test_kernel_sources_read_inputs_without_null_checks_and_write_dense_outputs(
     np.testing.assert_array_equal(np.asarray(dense([3.0, 4.0])).ravel(), [3.0, 0.0])
     flexible_rhs = generated.BUILDERS["flexible_rhs"]()
     assert engine._with_dense_outputs(flexible_rhs) is flexible_rhs
+
+
+def test_a_law_missing_from_a_models_table_is_refused_before_the_engine():
+    """A table without a law's impact map would reach a NULL kernel: the encoder refuses it."""
+    from rocking._engine.encoder import encode
+    from rocking.generated import models as tables
+
+    table = {**tables.MODELS["point_mass"], "impact": {"rigid": tables.MODELS["point_mass"]["impact"]["rigid"]}}
+    encode("point_mass", (0.2,), "rigid", "none", None, 10.0, None, model_table=table)
+    with pytest.raises(ValueError, match="has no impact map for the 'momentum' law; it has \\['rigid'\\]"):
+        encode("point_mass", (0.2,), "momentum", "none", None, 10.0, None, model_table=table)

@@ -137,18 +137,11 @@ def test_the_module_level_imports_form_no_circle():
     assert _cycles(_graph(module_level_only=True)) == []
 
 
-#: Circles that remain through deferred imports only: a TYPE_CHECKING import of Response or of the
-#: spectrum types back into the modules that draw or summarise them (issue 22 removes them with
-#: protocols). No other circle may appear, deferred or not.
-KNOWN_DEFERRED_CIRCLES = [
-    ["rocking.history", "rocking.plots.response", "rocking.resultants", "rocking.simulate"],
-    ["rocking.comparisons", "rocking.plots.spectra", "rocking.spectra"],
-]
-
-
-def test_no_new_circle_through_deferred_imports():
-    found = _cycles(_graph(module_level_only=False))
-    assert all(c in KNOWN_DEFERRED_CIRCLES for c in found), found
+def test_no_circle_through_deferred_imports_either():
+    """Counting every import (module level, inside functions, for type checking only), the
+    modules form no circle: what the exports, resultants and figures read of a Response or a
+    spectrum is typed by the Protocols of rocking._types."""
+    assert _cycles(_graph(module_level_only=False)) == []
 
 
 def test_the_layering_test_sees_imports():

@@ -332,6 +332,12 @@ def encode(
         raise ValueError(f"unknown model {model!r}; the engine runs {sorted(tables.MODELS)}")
     spec = tables.MODELS[model] if model_table is None else model_table
     impact = ImpactLaw.of(impact)
+    if spec["theta_index"] is not None and impact.name not in spec["impact"]:
+        # the engine would call a NULL kernel: every law a model runs is one its table has
+        raise ValueError(
+            f"the model {spec.get('name', model)!r} has no impact map for the {impact.name!r} law; "
+            f"it has {sorted(spec['impact'])}"
+        )
     options = IntegratorOptions.of(options)
     params = _as_rows(params)
     if params.shape[1] != len(spec["params"]):

@@ -19,7 +19,7 @@ if TYPE_CHECKING:
 
     from matplotlib.figure import Figure
 
-    from ..comparisons import RecordWaveletSpectra
+    from .._types import ComparisonLike
 
 __all__ = ["plot_pulse_regressions", "plot_record_wavelet_panels"]
 
@@ -77,7 +77,7 @@ def plot_pulse_regressions(
 
 
 def plot_record_wavelet_panels(
-    comparisons: Sequence[RecordWaveletSpectra], titles: Sequence[str], path: str | Path | None = None
+    comparisons: Sequence[ComparisonLike], titles: Sequence[str], path: str | Path | None = None
 ) -> Figure:
     """Fig. 9: several scaled records against their fitted wavelets, one panel each
     (each panel as :func:`rocking.plots.spectra.plot_record_wavelet_spectra`).

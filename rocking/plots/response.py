@@ -14,7 +14,7 @@ if TYPE_CHECKING:
 
     from matplotlib.figure import Figure
 
-    from ..simulate import Response
+    from .._types import ResponseLike
 
 __all__ = ["plot_response"]
 
@@ -77,7 +77,7 @@ def _coordinate_panels(response: Any, terms: Any) -> list[tuple[str, str, list]]
 
 
 def plot_response(
-    response: Response, path: str | Path | None = None, title: str | None = None, *, dpi: float | None = None
+    response: ResponseLike, path: str | Path | None = None, title: str | None = None, *, dpi: float | None = None
 ) -> Figure:
     """The ground acceleration [g], theta/alpha [-] and (flexible model) u [mm] against t [s],
     as in the paper's Fig. 2 (its 1st, 3rd and 4th rows).

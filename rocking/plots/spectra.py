@@ -24,8 +24,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from ..comparisons import RecordWaveletSpectra
-    from ..spectra import RockingSpectrum
+    from .._types import ComparisonLike, SpectrumLike
 
 __all__ = ["plot_rocking_spectra", "plot_record_wavelet_spectra"]
 
@@ -53,7 +52,7 @@ def _cap_legend():
 
 
 def plot_rocking_spectra(
-    spectra: Iterable[RockingSpectrum],
+    spectra: Iterable[SpectrumLike],
     path: str | Path | None = None,
     *,
     linear: bool = True,
@@ -152,7 +151,7 @@ def _inset(ax, scaled):
 
 
 def plot_record_wavelet_spectra(
-    comparison: RecordWaveletSpectra,
+    comparison: ComparisonLike,
     path: str | Path | None = None,
     *,
     title: str | None = None,
