@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from . import bins, comparisons, maps, probability, records, spectra, sweep
+from . import bins, comparisons, maps, paper_numbers, probability, records, spectra, sweep
 from ._version import __version__
 from .constants import PAPER_ALPHA, PAPER_OMEGA_N, PAPER_P, PAPER_ZETA, G
 from .excitations import MPWavelet
@@ -421,9 +421,10 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     from .plots.paper import plot_pulse_regressions
 
     rows: list[dict[str, Any]] = []
+    fits = {}
     for address in FIG5_RECORDS:
         rec = records.load(address)
-        fit = fit_wavelet(rec)
+        fit = fits[address] = fit_wavelet(rec)
         rows.append(
             dict(
                 address=address,
@@ -470,9 +471,12 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             "every fitted omega in [0.75, 6.0] rad/s",
         ),
     ]
+    table3_checks, table3 = _table3_printed_checks(fits)
+    checks += table3_checks
     return {
         "files": ["fig5.png"],
         "found": {
+            "Table 3 as printed": table3,
             "n_records": len(rows),
             "n_good_fits": len(good),
             "slopes (good fits, all fits)": {k: list(v) for k, v in slopes.items()},
@@ -482,6 +486,46 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             "checks": checks,
         },
     }
+
+
+def _table3_printed_checks(fits: dict[str, Any]) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """One check per legible row of Table 3 whose record the toolkit fits: the fitted wavelet
+    (|A| [m/s], omega [rad/s], gamma [-], phi [rad], E_p, E_th [-], bin) against the printed one,
+    within rocking.paper_numbers.TABLE3_TOLERANCES; and the numbers compared."""
+    checks, found = [], {}
+    for station, address in paper_numbers.TABLE3_COUNTERPARTS:
+        printed = next(row for row in paper_numbers.TABLE3 if row["station"] == station)
+        fit = fits[address].as_dict()
+        mine = {"A": abs(fit["A"]), **{k: fit[k] for k in ("omega", "gamma", "phi", "Ep", "Eth")}}
+        off = []
+        for key, (kind, tolerance) in paper_numbers.TABLE3_TOLERANCES.items():
+            reference = abs(printed[key]) if key == "A" else printed[key]
+            gap = mine[key] / reference - 1 if kind == "relative" else mine[key] - reference
+            if abs(gap) > tolerance:
+                off.append(f"{key} {mine[key]:.3g} against {reference:g}")
+        if fit["bin"] != printed["bin"]:
+            off.append(f"bin {fit['bin']} against {printed['bin']}")
+        polarity = "the same" if (fit["A"] > 0) == (printed["A"] > 0) else "the opposite (a record's sign)"
+        found[station] = {
+            "address": address,
+            "toolkit": {**mine, "A (signed)": fit["A"], "bin": fit["bin"]},
+            "paper": {k: printed[k] for k in ("A", "omega", "gamma", "phi", "Ep", "Eth", "bin")},
+            "polarity": polarity,
+            "outside the tolerances": off,
+        }
+        checks.append(
+            check(
+                f"Table 3, {station}: the fitted M&P wavelet is the printed one (A = {printed['A']:g} m/s, "
+                f"omega = {printed['omega']:g} rad/s, gamma = {printed['gamma']:g}, phi = {printed['phi']:g} rad, "
+                f"E_p = {printed['Ep']:g}, E_th = {printed['Eth']:g}, bin {printed['bin']})",
+                {**{k: round(v, 3) for k, v in mine.items()}, "bin": fit["bin"]},
+                not off,
+                "|A| and omega within 5 %, gamma and phi within 0.05, E_p and E_th within 0.03, the same bin "
+                f"(rocking.paper_numbers.TABLE3_TOLERANCES); polarity {polarity}"
+                + (f"; outside: {', '.join(off)}" if off else ""),
+            )
+        )
+    return checks, found
 
 
 def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -1355,6 +1399,58 @@ def _table2_sdms(addresses, omega_n, options, impact="rigid"):
     ]
 
 
+#: The omega_n grid [rad/s] of the SDMs compared with Table 2's printed values: the paper's, at
+#: either resolution (a few records: the quick grid would move the SDM by several per cent).
+PRINTED_SDM_OMEGA_N = np.linspace(2.0, 50.0, 49)
+
+
+def _table2_printed_checks(options: dict[str, Any]) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """Two checks per row of Table 2 whose record the toolkit holds (the IMs of its copy; the
+    SDM under the model run), within rocking.paper_numbers.TABLE2_TOLERANCES; and every number
+    compared, the rows of another component reported only."""
+    checks, found = [], {}
+    for set_name, station, address, judged, note in paper_numbers.TABLE2_COUNTERPARTS:
+        printed = next(row for row in paper_numbers.TABLE2[set_name] if row["station"] == station)
+        measures = intensity_measures(records.load(address))
+        sdm = _table2_sdms([address], PRINTED_SDM_OMEGA_N, options, **_law(options))[0]
+        mine = {**{k: float(measures[k]) for k in paper_numbers.TABLE2_IMS}, "sdm": float(sdm)}
+        gaps = {k: mine[k] / printed[k] - 1 for k in mine}
+        found[station] = {
+            "set": set_name,
+            "address": address,
+            "note": note,
+            "toolkit": mine,
+            "paper": {k: printed[k] for k in mine},
+            "relative difference": gaps,
+        }
+        if not judged:
+            continue
+        tolerance = paper_numbers.TABLE2_TOLERANCES
+        off = [k for k in paper_numbers.TABLE2_IMS if abs(gaps[k]) > tolerance[k]]
+        checks.append(
+            check(
+                f"Table 2, {station}: the IMs of the P695 copy are the printed ones ("
+                + ", ".join(f"{k} {printed[k]:g}" for k in paper_numbers.TABLE2_IMS)
+                + ")",
+                {k: round(mine[k], 3) for k in paper_numbers.TABLE2_IMS},
+                not off,
+                "each within its relative tolerance (PGA, MIV, PGV, T_m, T_p 10 %; a_rms, T_vs 15 %: "
+                f"rocking.paper_numbers.TABLE2_TOLERANCES); {note}"
+                + (f"; outside: {', '.join(f'{k} {gaps[k]:+.0%}' for k in off)}" if off else ""),
+            )
+        )
+        checks.append(
+            check(
+                f"Table 2, {station}: SDM = {printed['sdm']:g}",
+                round(mine["sdm"], 4),
+                abs(gaps["sdm"]) <= tolerance["sdm"],
+                "within 10 % of the printed SDM (the copies' PGV differ by up to 10 %), over the paper's "
+                f"omega_n grid (2-50 rad/s, 49 points) whatever the resolution; {gaps['sdm']:+.1%}",
+            )
+        )
+    return checks, found
+
+
 def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     """Intensity measures and SDM of nine pulse-type and nine non-pulse records, with Kendall's tau.
 
@@ -1395,6 +1491,8 @@ def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
                 "every other IM (ties count as best)",
             )
         )
+    printed_checks, found["as printed"] = _table2_printed_checks(options)
+    checks += printed_checks
     _write_json(out / "table2.json", {"rows": rows})
     keys = ["record", "pga_g", "a_rms_g", "miv", "pgv", "tm", "tvs", "tp", "sdm"]
     lines = ["| set | " + " | ".join(keys) + " |", "|" + "---|" * (len(keys) + 1)]
