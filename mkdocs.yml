@@ -50,6 +50,7 @@ nav:
       - rocking.ondemand: api/ondemand.md
       - rocking.structure_files: api/structure_files.md
       - rocking.usermodel: api/usermodel.md
+      - rocking.model_folders: api/model_folders.md
       - rocking.equivalent: api/equivalent.md
       - rocking.resultants: api/resultants.md
       - rocking.excitations: api/excitations.md
@@ -72,6 +73,7 @@ nav:
       - rocking.maps: api/maps.md
       - rocking.probability: api/probability.md
       - rocking.paper: api/paper.md
+      - rocking.paper_numbers: api/paper_numbers.md
       - rocking.testing.reference: api/testing.md
       - rocking.derive.model: api/derive-model.md
       - rocking.derive.printer: api/derive-printer.md

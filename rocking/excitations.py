@@ -108,9 +108,14 @@ class GroundAcceleration(Excitation):
         Ground acceleration at those times [m/s^2].
     name : str
         A label for plots and reports.
+    metadata : dict, optional
+        What is known of the record it came from (address, file, scale, units, station, ...:
+        rocking.records.Record.metadata), carried into the exports.
     """
 
-    def __init__(self, t: ArrayLike, a: ArrayLike, name: str = "record") -> None:
+    def __init__(
+        self, t: ArrayLike, a: ArrayLike, name: str = "record", metadata: dict[str, Any] | None = None
+    ) -> None:
         t = np.asarray(t, dtype=float)
         a = np.asarray(a, dtype=float)
         if t.ndim != 1 or a.ndim != 1 or len(t) != len(a):
@@ -135,6 +140,7 @@ class GroundAcceleration(Excitation):
                 "sample to sample); resample the record, e.g. with numpy.interp"
             )
         self.t, self.a, self.name, self.dt = t, a, name, step
+        self.metadata = dict(metadata or {})
 
     def acceleration(self, t: ArrayLike) -> NDArray[np.float64]:
         return np.interp(np.asarray(t, dtype=float), self.t, self.a, left=0.0, right=0.0)

@@ -5,7 +5,9 @@ time coordinate t [s]; theta [rad], u [m] (a user-defined model: each coordinate
 by its own symbol, in m or rad, with its doc), their rates, the phase, the ground acceleration
 [m/s^2], the energies [J/kg], the base shear [N], the overturning moment [N m] and the
 absolute accelerations [m/s^2] (rocking.resultants) as variables, each with ``units`` and ``long_name``; the
-structure, the excitation, the impact law and the headline results in the attributes.
+events (uplifts, impacts, ...) along a dimension ``event``: their kind, time, phases, energy
+change and states before and after; the structure, the excitation, the impact law and the
+headline results in the attributes.
 """
 
 from __future__ import annotations
@@ -64,6 +66,66 @@ def _own_coordinates(response: ResponseLike) -> tuple[tuple[str, str, str], ...]
     return tuple(out)
 
 
+def _event_state_labels(response: ResponseLike, n_entries: int) -> list[tuple[str, str]]:
+    """(name, unit) of each entry of an event's state: the coordinates beside theta (a user
+    model's by their own names, else u or u_1..u_n [m]), theta [rad], then their rates."""
+    own = _own_coordinates(response)
+    if own is not None:
+        coordinates = [(name, unit) for name, unit, _ in own]
+    else:
+        n = (n_entries - 2) // 2
+        coordinates = [("u" if n == 1 else f"u_{i + 1}", "m") for i in range(n)]
+    return [
+        *coordinates,
+        ("theta", "rad"),
+        *((f"{name}_dot", f"{unit}/s") for name, unit in coordinates),
+        ("theta_dot", "rad/s"),
+    ]
+
+
+def _event_variables(response: ResponseLike) -> dict[str, Any]:
+    """The events of a run as variables along the dimension ``event``, in time order: kind, t
+    [s], the phases before and after, the energy change [J/kg], the flags, and each state entry
+    before and after (``event_<name>_before`` / ``_after``, in its unit)."""
+    events = list(response.events)
+    n_entries = len(events[0].state_before) if events else 2 * (1 + len(np.atleast_2d(response.u)))
+    labels = _event_state_labels(response, n_entries)
+    dim = "event"
+    out: dict[str, Any] = {
+        "event_kind": (dim, np.array([e.kind for e in events], dtype=str), {"long_name": "kind of the event"}),
+        "event_t": (dim, np.array([e.t for e in events], dtype=float), {"units": "s", "long_name": "time"}),
+    }
+    for when in ("before", "after"):
+        out[f"event_phase_{when}"] = (
+            dim,
+            np.array([getattr(e, f"phase_{when}") for e in events], dtype=np.int8),
+            {"units": "1", "long_name": f"contact phase {when} (0 full contact, +1/-1 rocking on the right/left)"},
+        )
+    out["event_energy_change"] = (
+        dim,
+        np.array([e.energy_after - e.energy_before for e in events], dtype=float),
+        {"units": "J/kg", "long_name": "energy after less energy before, per unit mass"},
+    )
+    for flag, meaning in (
+        ("inadmissible", "the law's state would drive the lifted corner into the ground"),
+        ("energy_gain", "the impact added energy"),
+    ):
+        out[f"event_{flag}"] = (
+            dim,
+            np.array([bool(getattr(e, flag)) for e in events], dtype=np.int8),
+            {"units": "1", "long_name": meaning, "flag_values": "0 1"},
+        )
+    for k, (name, unit) in enumerate(labels):
+        for when in ("before", "after"):
+            values = [float(getattr(e, f"state_{when}")[k]) for e in events]
+            out[f"event_{name}_{when}"] = (
+                dim,
+                np.array(values, dtype=float),
+                {"units": unit, "long_name": f"{name} {when} the event"},
+            )
+    return out
+
+
 def _structure_attrs(structure: Any, model: str) -> dict[str, Any]:
     out: dict[str, Any] = {"model": model}
     for name, unit in (
@@ -97,7 +159,9 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
     -------
     xarray.Dataset
         Time coordinate t [s]; theta [rad], u [m], their rates, the phase, the ground
-        acceleration [m/s^2] and the energies [J/kg] as variables, with their units.
+        acceleration [m/s^2] and the energies [J/kg] as variables, with their units; the events
+        along ``event`` (``event_kind``, ``event_t`` [s], ``event_phase_before``/``_after``,
+        ``event_energy_change`` [J/kg], ``event_<state entry>_before``/``_after``).
     """
     import xarray as xr
 
@@ -149,6 +213,7 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
                     "centre, positive towards positive theta",
                 },
             )
+    data.update(_event_variables(r))
     s: Any = r.structure
     if s.model_terms().alpha is not None:  # a model that rocks
         data["theta_over_alpha"] = (
@@ -165,19 +230,34 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
         **_structure_attrs(s, r.model),
         "theta_max": float(r.theta_max),
         "theta_max_units": "rad",
-        "theta_max_over_alpha": float(r.theta_max_over_alpha),
+        # as Response.summary(): no demand where the structure overturned (theta_max is then the
+        # overturning angle) or does not rock (NaN here, None there)
+        "theta_max_over_alpha": (
+            float(r.theta_max_over_alpha) if s.model_terms().alpha is not None and not r.overturned else float("nan")
+        ),
         "overturned": int(bool(r.overturned)),
         "t_overturn": float(r.t_overturn) if r.overturned else float("nan"),
         "t_overturn_units": "s",
         "n_impacts": int(r.n_impacts),
         "n_uplifts": int(r.n_uplifts),
     }
+    # a record's provenance, as it came through every transform (address, file, scale, units)
+    for key, value in (getattr(r.excitation, "metadata", None) or {}).items():
+        if isinstance(value, (int, float, str)) and not isinstance(value, bool):
+            attrs[f"record_{key}"] = value
     for key, value in (inputs or {}).items():
         if value is not None:
             attrs[f"input_{key}"] = (
                 value if isinstance(value, (int, float, str)) and not isinstance(value, bool) else str(value)
             )
-    coords: dict[str, Any] = {"t": ("t", t, {"units": "s", "long_name": "time"})}
+    coords: dict[str, Any] = {
+        "t": ("t", t, {"units": "s", "long_name": "time"}),
+        "event": (
+            "event",
+            np.arange(len(data["event_t"][1])),
+            {"units": "1", "long_name": "event number, in time order"},
+        ),
+    }
     if any(variable[0] == ("mass", "t") for variable in data.values()):
         coords["mass"] = (
             "mass",
@@ -195,9 +275,10 @@ def write_history(dataset: xr.Dataset, path: str | Path) -> Path:
     dataset : xarray.Dataset
         A history, as :func:`response_dataset` returns it.
     path : str or pathlib.Path
-        The file: ``.nc`` (NetCDF) or ``.csv`` (one column a variable, one per mass (u_1, u_2, ...)
-        for a multi-mass structure, its unit in the header as ``name [unit]``, the attributes as
-        leading ``#`` lines).
+        The file: ``.nc`` (NetCDF, everything) or ``.csv`` (the time series: one column a
+        variable, one per mass (u_1, u_2, ...) for a multi-mass structure, its unit in the header
+        as ``name [unit]``, the attributes as leading ``#`` lines; the events are in the NetCDF
+        file).
 
     Returns
     -------
@@ -216,7 +297,8 @@ def write_history(dataset: xr.Dataset, path: str | Path) -> Path:
         write_netcdf(dataset, path)
         return path
     header, columns = [], []
-    for name in ["t", *dataset.data_vars]:
+    series = [name for name in dataset.data_vars if "t" in dataset[name].dims]  # the events are NetCDF's
+    for name in ["t", *series]:
         values, unit = np.asarray(dataset[name].values, dtype=float), dataset[name].attrs.get("units", "")
         if values.ndim == 2:  # one row per mass: a column per mass, u_1 from the base up
             header += [f"{name}_{i + 1} [{unit}]" for i in range(len(values))]

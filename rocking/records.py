@@ -530,7 +530,7 @@ class Record:
         """This record as an excitation for :func:`rocking.simulate`: GroundAcceleration(t [s], a [m/s^2])."""
         from .excitations import GroundAcceleration  # lazily: records do not need the engine
 
-        return GroundAcceleration(self.time, self.acceleration, name=self.name)
+        return GroundAcceleration(self.time, self.acceleration, name=self.name, metadata=self.metadata)
 
     def __repr__(self) -> str:
         return f"Record({self.name!r}, n={self.acceleration.size}, dt={self.dt:g} s, pga={self.pga / G:.3f} g)"

@@ -47,6 +47,23 @@ def nav_pages():
     return re.findall(r":\s*([\w./-]+\.md)\s*$", nav, flags=re.M)
 
 
+def test_the_readme_links_every_page_but_the_api_reference():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    linked = set(re.findall(r"\]\(docs/([\w./-]+\.md)\)", readme))
+    missing = [p for p in nav_pages() if not p.startswith("api/") and p not in linked]
+    assert not missing, f"README.md's list of pages misses {missing}"
+
+
+def test_the_docs_sources_hold_no_control_characters():
+    """A tab in a page turns a formula's \\theta into a tab and "heta" (it happened)."""
+    bad = []
+    for page in sorted(DOCS.rglob("*.md")):
+        for number, line in enumerate(page.read_text(encoding="utf-8").splitlines(), 1):
+            if re.search(r"[\x00-\x08\x0b-\x1f\x7f]|\t", line):
+                bad.append(f"{page.relative_to(ROOT)}:{number}")
+    assert not bad, f"control characters in {bad}"
+
+
 def test_nav_pages_exist():
     pages = nav_pages()
     assert len(pages) >= 10
@@ -99,6 +116,9 @@ def test_docs_build_strict(tmp_path):
         timeout=600,
     )
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-4000:]
+    # a block's output belongs on its page: whatever reached the build's own stdout was lost
+    stray = [line for line in run.stdout.splitlines() if line.strip() and not re.match(r"(INFO|WARNING|DEBUG)\b", line)]
+    assert not stray, f"printed to the build's terminal instead of a page: {stray[:5]}"
     for page in nav_pages():
         html = site / (page[:-3] + "/index.html" if page != "index.md" else "index.html")
         assert html.is_file(), html
@@ -109,6 +129,23 @@ def test_docs_build_strict(tmp_path):
     assert 'class="arithmatex"' in model and "Where the <code>momentum</code> law adds energy" in model
     _check_offline(site)
     _check_cli_page(site)
+    _check_rendered(site)
+
+
+def _check_rendered(site):
+    """What a reader sees: no HTML a block printed as text (escaped, as the multi-mass tutorial's
+    figures once were), and every figure written beside a page shown on it."""
+    shown = set()
+    for page in site.rglob("*.html"):
+        html = page.read_text(encoding="utf-8")
+        # (a docstring may name "<table name>": only the tags a block prints count)
+        escaped = re.findall(r"&lt;(?:figure|img|details)\b|&lt;/(?:table|figure|details)&gt;", html)
+        assert not escaped, (page, escaped[:3])
+        for src in re.findall(r"<img[^>]+src=\"([^\"]+)\"", html):
+            shown.add((page.parent / src).resolve())
+    written = [p.resolve() for p in site.rglob("*.png") if "assets" not in p.parts and "javascripts" not in p.parts]
+    unseen = [str(p.relative_to(site.resolve())) for p in written if p not in shown]
+    assert not unseen, f"figures no page shows: {unseen}"
 
 
 def _check_offline(site):

@@ -439,6 +439,10 @@ def test_an_overturned_summary_shows_no_demand_number():
     block = R.RigidBlock.from_dimensionless(1.0, 0.2)
     r = R.simulate(block, R.RectangularPulse(3.0 * G * math.tan(0.2), 2.0))
     assert r.overturned and r.summary()["theta_max_over_alpha"] is None and r.summary()["overturned"]
+    # the dataset says the same: no demand (NaN), overturned, theta_max the angle it reached
+    attrs = r.to_dataset().attrs
+    assert math.isnan(attrs["theta_max_over_alpha"]) and attrs["overturned"] == 1
+    assert attrs["theta_max"] == pytest.approx(r.theta_max)
 
 
 def test_a_step_limit_on_a_valid_input_says_which_scale_and_what_to_do():

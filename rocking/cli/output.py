@@ -2,8 +2,8 @@
 
 Every ``--json`` object is built by :func:`envelope`: the command's own keys, plus
 ``rocking_version``, ``inputs`` (what produced it: structure, excitation or record, law,
-tolerances) and ``units`` (a unit for every numeric key, "-" for dimensionless numbers and
-counts). Units come from one table, :data:`UNITS`, so that a key means the same everywhere.
+tolerances) and ``units`` (a unit for every numeric key, "1" for dimensionless numbers and
+counts, as NetCDF and CSV write it: UDUNITS). Units come from one table, :data:`UNITS`, so that a key means the same everywhere.
 """
 
 from __future__ import annotations
@@ -16,21 +16,22 @@ if TYPE_CHECKING:
 
 __all__ = ["UNITS", "envelope", "numeric_keys"]
 
-#: The unit of each numeric key a command prints [unit string]; "-" is dimensionless or a count.
+#: The unit of each numeric key a command prints [unit string]; "1" is dimensionless or a count
+#: (UDUNITS, as the NetCDF and CSV outputs write it).
 UNITS = {
     # structures and excitations
     "p": "rad/s",
     "alpha": "rad",
-    "zeta": "-",
+    "zeta": "1",
     "omega_n": "rad/s",
-    "omega_n_over_p": "-",
+    "omega_n_over_p": "1",
     "H": "m",
     "B": "m",
     "g": "m/s^2",
-    "restitution": "-",
-    "rtol": "-",
+    "restitution": "1",
+    "rtol": "1",
     "t_end": "s",
-    "scale": "-",
+    "scale": "1",
     "scale_to_pga": "g",
     "scale_to_pgv": "m/s",
     "amplitude": "m/s^2",
@@ -38,23 +39,23 @@ UNITS = {
     "duration": "s",
     # a simulation's summary
     "theta_max": "rad",
-    "theta_max_over_alpha": "-",
+    "theta_max_over_alpha": "1",
     "t_theta_max": "s",
     "t_overturn": "s",
-    "n_impacts": "-",
-    "n_uplifts": "-",
-    "n_energy_gaining_impacts": "-",
+    "n_impacts": "1",
+    "n_uplifts": "1",
+    "n_energy_gaining_impacts": "1",
     "u_max": "m",
-    "energy_balance_residual": "-",
-    "n_steps": "-",
-    "n_rejected_steps": "-",
+    "energy_balance_residual": "1",
+    "n_steps": "1",
+    "n_rejected_steps": "1",
     "t_free_contact": "s",
     # spectra
-    "sdm": "-",
+    "sdm": "1",
     "sdm_bounds": "rad/s",
-    "n_failed": "-",
+    "n_failed": "1",
     "u_max_linear": "m",
-    "demand": "-",
+    "demand": "1",
     # intensity measures
     "pga_g": "g",
     "a_rms_g": "g",
@@ -67,19 +68,19 @@ UNITS = {
     "d5_95": "s",
     # wavelet fits
     "A": "m/s",
-    "gamma": "-",
+    "gamma": "1",
     "phi": "rad",
     "t0": "s",
     "window": "s",
-    "Ep": "-",
-    "Eth": "-",
+    "Ep": "1",
+    "Eth": "1",
     "period": "s",
     # the record catalogue
-    "iterations": "-",
-    "year": "-",
+    "iterations": "1",
+    "year": "1",
     "distance_km": "km",
-    "id": "-",
-    "pulses": "-",
+    "id": "1",
+    "pulses": "1",
 }
 
 

@@ -38,17 +38,40 @@ def _mark_cap(ax, x, raw, overturned, color):
         ax.plot(x[beyond], np.ones(beyond.sum()), "o", mfc="none", color=color, ms=5)
 
 
-def _cap_legend():
+def _cap_legend(overturned=True, beyond=True):
+    """The legend entries of the cap line and of the markers drawn (a marker that no spectrum
+    draws has no entry)."""
     from matplotlib.lines import Line2D
 
-    handles = [
-        Line2D([], [], ls="none", marker="x", color="0.3", label="overturned"),
-        Line2D(
-            [], [], ls="none", marker="o", mfc="none", color="0.3", label=r"$\theta_{max} \geq \alpha$, no overturning"
-        ),
-        Line2D([], [], color="0.6", lw=0.6, ls="--", label=r"cap $\theta_{max}/\alpha$ = 1 (Eq. 2)"),
-    ]
+    handles = []
+    if overturned:
+        handles.append(Line2D([], [], ls="none", marker="x", color="0.3", label="overturned"))
+    if beyond:
+        handles.append(
+            Line2D(
+                [],
+                [],
+                ls="none",
+                marker="o",
+                mfc="none",
+                color="0.3",
+                label=r"$\theta_{max} \geq \alpha$, no overturning",
+            )
+        )
+    handles.append(Line2D([], [], color="0.6", lw=0.6, ls="--", label=r"cap $\theta_{max}/\alpha$ = 1 (Eq. 2)"))
     return handles
+
+
+def _family(spectrum):
+    """(x-axis symbol, damping symbol, the structure's name) of a spectrum: omega_n and zeta for
+    the paper's single-mass family, omega_1 and zeta_1 (the first mode's) for a structure of
+    several modes (a tower, a user model)."""
+    structure = getattr(spectrum, "structure", None)
+    if structure is None:
+        return r"\omega_n", r"\zeta", None
+    terms = structure.model_terms()
+    several = getattr(structure, "n_masses", 1) > 1 or terms.coordinates is not None
+    return (r"\omega_1", r"\zeta_1", terms.name) if several else (r"\omega_n", r"\zeta", terms.name)
 
 
 def plot_rocking_spectra(
@@ -96,6 +119,7 @@ def plot_rocking_spectra(
     legend_rows = math.ceil((min(len(spectra), max_legend) + 3) / 2)
     fig, axes = subplots(1, ncols, figsize=(5.2 * ncols, 3.8 + 0.36 * legend_rows), squeeze=False)
     ax = axes[0, 0]
+    omega, zeta, name = _family(spectra[0])
     for k, s in enumerate(spectra):
         color = f"C{k % 10}"
         sdm = f"SDM = {s.sdm:.2f}" if s.sdm is not None else "SDM undefined"
@@ -103,7 +127,7 @@ def plot_rocking_spectra(
         ax.plot(s.omega_n, s.capped, "-", color=color, lw=1.1, label=label)
         _mark_cap(ax, s.omega_n, s.theta_max_over_alpha, s.overturned, color)
     ax.set(
-        xlabel=r"$\omega_n$ [rad/s]",
+        xlabel=rf"${omega}$ [rad/s]",
         ylabel=r"$\theta_{max}/\alpha$ [-]",
         ylim=(0, 1.08),
         xlim=(min(s.omega_n[0] for s in spectra), max(s.omega_n[-1] for s in spectra)),
@@ -115,18 +139,18 @@ def plot_rocking_spectra(
         ax = axes[0, 1]
         for k, s in enumerate(spectra):
             ax.plot(s.omega_n, 1000 * s.linear(), "-", color=f"C{k % 10}", lw=1.1)
-        ax.set(xlabel=r"$\omega_n$ [rad/s]", ylabel=r"$\max|u|$ [mm]", yscale="log", xlim=axes[0, 0].get_xlim())
-        ax.set_title(rf"linear elastic oscillator ($\zeta$ = {spectra[0].zeta:g})", fontsize=9)
+        ax.set(xlabel=rf"${omega}$ [rad/s]", ylabel=r"$\max|u|$ [mm]", yscale="log", xlim=axes[0, 0].get_xlim())
+        ax.set_title(rf"linear elastic oscillator ($\zeta$ = {spectra[0].zeta:.3g})", fontsize=9)
     for a in axes.ravel():
         a.grid(True, lw=0.3, alpha=0.5)
     if linear:
         panel_letters(axes)
-    legend_below(fig, handles + _cap_legend(), max_columns=2)
+    drawn_overturned = any(np.any(s.overturned) for s in spectra)
+    drawn_beyond = any(np.any((np.asarray(s.theta_max_over_alpha) >= 1.0) & ~s.overturned) for s in spectra)
+    legend_below(fig, handles + _cap_legend(drawn_overturned, drawn_beyond), max_columns=2)
     s = spectra[0]
-    fig.suptitle(
-        title or (f"$p$ = {s.p:g} rad/s, $\\alpha$ = {s.alpha:g} rad, $\\zeta$ = {s.zeta:g}, {s.impact} impact law"),
-        fontsize=9,
-    )
+    default = f"$p$ = {s.p:.3g} rad/s, $\\alpha$ = {s.alpha:.3g} rad, ${zeta}$ = {s.zeta:.3g}, {s.impact} impact law"
+    fig.suptitle(title or (f"{name}: {default}" if name else default), fontsize=9)
     return save(fig, path, dpi)
 
 
@@ -210,8 +234,15 @@ def plot_record_wavelet_spectra(
         ),
     ]
     handles, _ = ax.get_legend_handles_labels()
+    overturned = np.concatenate([np.ravel(c.record_overturned), np.ravel(c.wavelet_overturned)])
+    beyond = np.concatenate(
+        [
+            np.ravel((np.asarray(c.record) >= 1.0) & ~np.asarray(c.record_overturned)),
+            np.ravel((np.asarray(c.wavelet) >= 1.0) & ~np.asarray(c.wavelet_overturned)),
+        ]
+    )
     ax.legend(
-        handles=handles + styles + _cap_legend(),
+        handles=handles + styles + _cap_legend(bool(overturned.any()), bool(beyond.any())),
         fontsize=7,
         frameon=False,
         loc="center left",

@@ -42,7 +42,7 @@ def test_every_json_carries_version_inputs_and_units(argv, capsys):
 
 
 def test_envelope_refuses_a_number_without_a_unit():
-    assert envelope({"theta_max": 0.1}, {"rtol": 1e-6})["units"] == {"theta_max": "rad", "rtol": "-"}
+    assert envelope({"theta_max": 0.1}, {"rtol": 1e-6})["units"] == {"theta_max": "rad", "rtol": "1"}
     with pytest.raises(ValueError, match="no unit for the output key 'mystery'"):
         envelope({"mystery": 1.0}, {})
     assert UNITS["pga_g"] == "g"
@@ -149,3 +149,61 @@ def test_version_and_dpi(tmp_path, capsys):
         assert run(["simulate", "--plot", str(png), "--dpi", dpi], capsys)[0] == 0
         sizes.append(Image.open(png).size[0])
     assert sizes[1] == pytest.approx(2 * sizes[0], abs=2)
+
+
+def test_one_unit_spelling_for_dimensionless_numbers_in_json_netcdf_and_csv():
+    """UDUNITS' "1" for a dimensionless number or a count, in the JSON units as in the datasets."""
+    import rocking as R
+    from rocking.cli.output import UNITS
+
+    assert "-" not in set(UNITS.values()) and UNITS["theta_max_over_alpha"] == "1" and UNITS["n_impacts"] == "1"
+    ds = R.simulate(
+        R.FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05), R.MPWavelet(0.5, 4.0, 1.0, 0.0)
+    ).to_dataset()
+    assert ds["theta_over_alpha"].attrs["units"] == "1" and ds["phase"].attrs["units"] == "1"
+
+
+def test_the_dataset_lists_the_events_with_their_states_and_units(tmp_path):
+    """Every event of the run, in the dataset and its NetCDF file: kind, time, phases, energy
+    change and each state entry before and after, in its own unit; the CSV keeps the series."""
+    import xarray as xr
+
+    import rocking as R
+    from rocking.history import write_history
+
+    tower = R.MultiMassStructure(1.0, (4.0, 8.0), (1e5, 1e5), (4e7, 4e7), 0.05)
+    for structure, first in ((tower, "u_1"), (R.RigidBlock.from_dimensionless(1.0, 0.15), "u")):
+        r = R.simulate(structure, R.MPWavelet(1.0, 5.0, 2.0, 0.5, 3.0))
+        ds = r.to_dataset()
+        assert ds.sizes["event"] == len(r.events) > 2
+        assert list(ds["event_kind"].values) == [e.kind for e in r.events]
+        np.testing.assert_array_equal(ds["event_t"].values, [e.t for e in r.events])
+        impact = next(i for i, e in enumerate(r.events) if e.kind == "impact")
+        e = r.events[impact]
+        assert ds["event_theta_dot_before"].values[impact] == e.state_before[len(e.state_before) // 2 * 2 - 1]
+        assert (
+            ds["event_theta_dot_after"].attrs["units"] == "rad/s" and ds[f"event_{first}_before"].attrs["units"] == "m"
+        )
+        assert ds["event_energy_change"].values[impact] == pytest.approx(e.energy_after - e.energy_before)
+        path = write_history(ds, tmp_path / f"{first}.nc")
+        back = xr.load_dataset(path, engine="scipy")
+        assert list(back["event_kind"].values) == list(ds["event_kind"].values)
+        lines = write_history(ds, tmp_path / f"{first}.csv").read_text().splitlines()
+        header = next(line for line in lines if not line.startswith("#")).split(",")
+        assert header[0] == "t [s]" and not any(column.startswith("event") for column in header)
+
+
+def test_a_record_keeps_its_address_and_scale_into_the_dataset(tmp_path):
+    """A record scaled and trimmed in Python says in the exported history which record it was
+    and at which scale (its metadata, through every transform)."""
+    import xarray as xr
+
+    import rocking as R
+    from rocking.history import write_history
+
+    record = R.records.load("p695:nearfield_pulse:1:a").scaled(1.5).scaled(2.0).trimmed(0.0, 10.0)
+    ds = R.simulate(R.RigidBlock.from_dimensionless(1.0, 0.15), record).to_dataset()
+    assert ds.attrs["record_address"] == "p695:nearfield_pulse:1:a" and ds.attrs["record_scale"] == 3.0
+    back = xr.load_dataset(write_history(ds, tmp_path / "h.nc"), engine="scipy")
+    assert back.attrs["record_address"] == "p695:nearfield_pulse:1:a" and back.attrs["record_scale"] == 3.0
+    assert back.attrs["record_station"] == "El Centro Array #6"

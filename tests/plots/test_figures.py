@@ -221,3 +221,27 @@ def test_paper_figures_read_whole(figure, tmp_path, monkeypatch):
     assert saved
     for fig in saved:
         _assert_reads_whole(fig)
+
+
+def test_a_tower_spectrum_says_what_it_sweeps_and_lists_only_what_it_draws():
+    """Issue 26: a tower's spectrum runs over its first frequency omega_1 with the first mode's
+    damping zeta_1; the title has three significant digits; the legend has no marker no curve
+    draws."""
+    import re
+
+    from rocking.spectra import structure_spectrum
+
+    tower = MultiMassStructure(2.0, (5.0, 10.0, 15.0), (1e5,) * 3, (4e7, 3e7, 2e7), (0.05, 0.03, 0.03))
+    spectrum = structure_spectrum(
+        MPWavelet(0.4, 3.0, 2.0, 0.0), tower, omega_n=[4.0, 12.0, 20.0], execution=Execution(use_cache=False)
+    )
+    fig = spectrum.plot(linear=False)
+    _assert_reads_whole(fig)
+    assert fig.axes[0].get_xlabel() == r"$\omega_1$ [rad/s]"
+    title = fig._suptitle.get_text()
+    assert title.startswith("multi-mass:") and r"$\zeta_1$ = 0.05" in title
+    assert not re.search(r"\d\.\d{4,}", title), title
+    drawn = {line.get_marker() for ax in fig.axes for line in ax.get_lines() if len(line.get_xdata())}
+    for text, handle in zip(fig.legends[0].get_texts(), fig.legends[0].legend_handles):
+        marker = handle.get_marker() if hasattr(handle, "get_marker") else "None"
+        assert marker in ("None", "", None) or marker in drawn, (text.get_text(), marker)
