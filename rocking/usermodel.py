@@ -257,13 +257,19 @@ class UserStructure:
                 raise ValueError(
                     f"{what}: the mass matrix in {phase} at rest is not positive definite "
                     f"(eigenvalues over M and R: {np.round(eig, 12).tolist()}); every coordinate "
-                    "must move a mass (or turn an inertia) and the masses and inertias must be > 0"
+                    f"must move a mass (or turn an inertia) and the masses and inertias must be > 0: "
+                    f"check {self._suspects(0, mass=1)}"
                 )
 
-    def _suspects(self, time_exponent):
-        """The parameters that may be to blame for a bad stiffness (time exponent -2) or damping
-        (-1): the negative ones, else all of that kind, as 'name = value' [SI]."""
-        of_kind = [name for name, (_, _, c), _doc in self.model.parameters if c == time_exponent]
+    def _suspects(self, time_exponent, mass=None):
+        """The parameters that may be to blame for a bad stiffness (time exponent -2), damping
+        (-1) or mass matrix (0, with mass exponent 1: masses and inertias): the negative ones,
+        else all of that kind, as 'name = value' [SI]."""
+        of_kind = [
+            name
+            for name, (a, _, c), _doc in self.model.parameters
+            if c == time_exponent and (mass is None or a == mass)
+        ]
         negative = [name for name in self.model.parameter_names if self.values[name] < 0]
         return ", ".join(f"{name} = {self.values[name]:.6g}" for name in (negative or of_kind)) or "its parameters"
 

@@ -417,7 +417,7 @@ def test_bad_values_of_a_structure_are_refused(tmd):
         tmd.structure(**{k: val for k, val in good.items() if k != "c_d"})
     with pytest.raises(ValueError, match="finite"):
         tmd.structure(**{**good, "h": math.nan})
-    with pytest.raises(ValueError, match="not positive definite"):
+    with pytest.raises(ValueError, match=r"not positive definite.*check m_d = -10$"):
         tmd.structure(**{**good, "m_d": -10.0})
     with pytest.raises(ValueError, match="not a folder; write a generated model"):
         um.load(tmd.folder / "nowhere")

@@ -54,8 +54,12 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     p.add_argument(
         "--stiffnesses", metavar="k1,k2,...", help="multi-mass: storey stiffnesses, k1 from the base to mass 1 [N/m]"
     )
-    p.add_argument("--H", type=float, help="height of the mass [m]")
-    p.add_argument("--B", type=float, help="half width of the base [m]")
+    p.add_argument(
+        "--H",
+        type=float,
+        help="height of the mass above the base [m] (flexible, rigid); half the height of the block (rigid-block)",
+    )
+    p.add_argument("--B", type=float, help="half width of the base [m] (of the block, rigid-block)")
     p.add_argument("--omega-n", type=float, help="natural frequency in full contact [rad/s]")
     p.add_argument(
         "--zeta",
