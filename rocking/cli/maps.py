@@ -66,7 +66,7 @@ def parse_structures(text: str) -> list[float | str]:
     return out
 
 
-def _common(parser):
+def _common(parser, out_required=True):
     parser.add_argument(
         "--omega-over-p", default="1:8:30", metavar="START:STOP:N", help="grid of omega/p [-] (default 1:8:30)"
     )
@@ -87,7 +87,8 @@ def _common(parser):
         "--zeta", type=float, help=f"damping ratio [-] of the flexible structures (default {DEFAULT_ZETA:g})"
     )
     add_impact_options(parser)
-    parser.add_argument("--out", required=True, metavar="FILE.nc", help="NetCDF file to write")
+    # map reports --out with its other required choices, in one message (its usage line shows them)
+    parser.add_argument("--out", required=out_required, metavar="FILE.nc", help="NetCDF file to write (required)")
     parser.add_argument("--plot", metavar="FILE.png", help="also draw the figure to FILE (.png, .pdf, .svg)")
     add_figure_options(parser)
     add_execution_options(parser, workers=1)
@@ -102,7 +103,12 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     subparsers : argparse._SubParsersAction
         The sub-command action of the main parser (``parser.add_subparsers()``).
     """
-    m = subparsers.add_parser("map", help="dimensionless demand map(s) theta_max/alpha (Figs 12, 15, 16)")
+    m = subparsers.add_parser(
+        "map",
+        help="dimensionless demand map(s) theta_max/alpha (Figs 12, 15, 16)",
+        usage="rocking map (--bin NAME | --all-bins | --gamma G --phi P | --sdm) "
+        "(--omega-n-over-p R | --structure FILE.toml) --out FILE.nc [options]",
+    )
     shape = m.add_mutually_exclusive_group()
     shape.add_argument("--bin", help="one bin's representative wavelet, 1A ... 5D")
     shape.add_argument(
@@ -131,7 +137,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         metavar="START:STOP:N",
         help="with --sdm: the omega_n grid [rad/s] at p = 1 rad/s (default 2:50:49)",
     )
-    _common(m)
+    _common(m, out_required=False)
     m.set_defaults(func=_map)
 
     e = subparsers.add_parser("exceedance", help="P(theta_max/alpha > x | A, omega), Eq. 12 (Fig. 18)")
@@ -206,9 +212,25 @@ def _check_outputs(args):
     impact_from_args(args)
 
 
+def _missing_map_options(args: argparse.Namespace) -> list[str]:
+    """What `map` needs and was not given, all of it (one message, not one at a time)."""
+    missing = []
+    if args.out is None:
+        missing.append("--out FILE.nc")
+    if not args.sdm:
+        if args.omega_n_over_p is None and args.structure is None:
+            missing.append("the structure: --omega-n-over-p R or --structure FILE.toml")
+        if not (args.all_bins or args.bin or args.gamma is not None or args.phi is not None):
+            missing.append("the pulse shape: --bin NAME, --all-bins or --gamma G --phi P")
+    return missing
+
+
 def _map(args: argparse.Namespace) -> int:
     from .. import maps
 
+    missing = _missing_map_options(args)
+    if missing:
+        raise ValueError("map needs " + "; ".join(missing) + " (or --sdm for the spectral demand map)")
     _check_outputs(args)
     if args.structure is not None:
         given = [

@@ -219,7 +219,7 @@ def check_output_options(args: argparse.Namespace) -> None:
         return
     if getattr(args, "dpi", None) is not None and getattr(args, "plot", None) is None:
         raise UsageError("--dpi sets the resolution of the --plot figure: give --plot FILE or leave --dpi out")
-    if getattr(args, "force", False):
+    if getattr(args, "force", False) and not (args.command == "map" and args.out is None):  # map says it needs --out
         writes = [getattr(args, name, None) for name in ("out", "plot", "latex")]
         if args.command == "derive":
             writes.append(None if args.check else "generated/")

@@ -188,3 +188,15 @@ def test_an_option_that_does_not_apply_is_refused_in_one_line(command, option, a
     status, out, err = run(argv, capsys)
     assert status == 2 and len(err.splitlines()) == 1 and fragment in err, err
     assert out == "" and not (tmp_path / "m.nc").exists()
+
+
+def test_map_reports_every_missing_choice_at_once_and_its_usage_shows_them(capsys):
+    status, _, err = run(["map"], capsys)
+    assert status == 2 and len(err.strip().splitlines()) == 1, err
+    for fragment in ("--out FILE.nc", "--omega-n-over-p R or --structure FILE.toml", "--bin NAME, --all-bins"):
+        assert fragment in err, err
+    status, _, err = run(["map", "--bin", "1A", "--omega-n-over-p", "4"], capsys)
+    assert status == 2 and "map needs --out FILE.nc (or --sdm" in err and "pulse shape" not in err, err
+    commands = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    usage = commands.choices["map"].format_usage()
+    assert "(--bin NAME | --all-bins | --gamma G --phi P | --sdm)" in usage and "--out FILE.nc" in usage
