@@ -521,7 +521,7 @@ def test_similitude_holds_for_the_multi_mass_groups(groups, level, frequency_rat
     )
 
 
-@pytest.mark.parametrize("n", [2, 3])
+@pytest.mark.parametrize("n", [2, pytest.param(3, marks=pytest.mark.slow)])  # n = 3 expands for 20 s
 def test_compact_kernel_forms_equal_the_expanded_equations(n):
     """The kernels are generated from the compact forms (gravity one symbol, substituted
     unexpanded); they are the expanded normal forms that the tests above compare, at random points."""

@@ -201,7 +201,7 @@ def _potential(model, params, theta, q, s):
         ("flexible", (0.15, 4.0, 0.05)),
         ("flexible", (0.3, 1.2, 0.0)),
         ("multi_mass_2", None),
-        ("multi_mass_3", None),
+        pytest.param("multi_mass_3", None, marks=pytest.mark.slow),  # 30 s of minimisation: the slow group
         ("point_mass", (0.2,)),
     ],
 )
