@@ -66,10 +66,10 @@ def _own_coordinates(response: ResponseLike) -> tuple[tuple[str, str, str], ...]
     return tuple(out)
 
 
-def _event_state_labels(response: ResponseLike, n_entries: int) -> list[tuple[str, str]]:
+def _event_state_labels(own: tuple[tuple[str, str, str], ...] | None, n_entries: int) -> list[tuple[str, str]]:
     """(name, unit) of each entry of an event's state: the coordinates beside theta (a user
-    model's by their own names, else u or u_1..u_n [m]), theta [rad], then their rates."""
-    own = _own_coordinates(response)
+    model's by their own names, ``own`` from :func:`_own_coordinates`, else u or u_1..u_n [m]),
+    theta [rad], then their rates."""
     if own is not None:
         coordinates = [(name, unit) for name, unit, _ in own]
     else:
@@ -83,13 +83,13 @@ def _event_state_labels(response: ResponseLike, n_entries: int) -> list[tuple[st
     ]
 
 
-def _event_variables(response: ResponseLike) -> dict[str, Any]:
+def _event_variables(response: ResponseLike, own: tuple[tuple[str, str, str], ...] | None) -> dict[str, Any]:
     """The events of a run as variables along the dimension ``event``, in time order: kind, t
     [s], the phases before and after, the energy change [J/kg], the flags, and each state entry
     before and after (``event_<name>_before`` / ``_after``, in its unit)."""
     events = list(response.events)
     n_entries = len(events[0].state_before) if events else 2 * (1 + len(np.atleast_2d(response.u)))
-    labels = _event_state_labels(response, n_entries)
+    labels = _event_state_labels(own, n_entries)
     dim = "event"
     out: dict[str, Any] = {
         "event_kind": (dim, np.array([e.kind for e in events], dtype=str), {"long_name": "kind of the event"}),
@@ -213,9 +213,10 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
                     "centre, positive towards positive theta",
                 },
             )
-    data.update(_event_variables(r))
+    data.update(_event_variables(r, own))
     s: Any = r.structure
-    if s.model_terms().alpha is not None:  # a model that rocks
+    rocks = s.model_terms().alpha is not None
+    if rocks:
         data["theta_over_alpha"] = (
             "t",
             np.asarray(r.theta, dtype=float) / s.alpha,
@@ -232,9 +233,7 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
         "theta_max_units": "rad",
         # as Response.summary(): no demand where the structure overturned (theta_max is then the
         # overturning angle) or does not rock (NaN here, None there)
-        "theta_max_over_alpha": (
-            float(r.theta_max_over_alpha) if s.model_terms().alpha is not None and not r.overturned else float("nan")
-        ),
+        "theta_max_over_alpha": (float(r.theta_max_over_alpha) if rocks and not r.overturned else float("nan")),
         "overturned": int(bool(r.overturned)),
         "t_overturn": float(r.t_overturn) if r.overturned else float("nan"),
         "t_overturn_units": "s",
