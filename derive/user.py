@@ -32,15 +32,13 @@ import functools
 import hashlib
 import keyword
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import sympy as sp
 
 from . import symbols as S
+from .builder import TableForm, write
 from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, time_derivative
-
-if TYPE_CHECKING:
-    from .model import FunctionSpec, ModelSpec
+from .tables import Arg, FunctionSpec, Guard, ModelSpec
 
 __all__ = ["Coordinate", "Parameter", "Body", "RockingModel", "DerivedUserModel", "derive", "DIMENSIONS"]
 
@@ -190,9 +188,10 @@ MAX_NAME_LENGTH = 64
 MAX_TITLE_LENGTH = 300
 
 
-def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
+def validate(model: RockingModel, allow_rigid: bool = False) -> tuple[Coordinate, tuple[Coordinate, ...]]:
     """Collect every problem of a :class:`RockingModel` into one ValueError; returns the
-    (theta coordinate, other coordinates) on success."""
+    (theta coordinate, other coordinates) on success. ``allow_rigid`` admits a model with no
+    coordinate beside theta (the catalogue's rigid bodies; the runtime's user models have one)."""
     problems = []
     if not (isinstance(model.name, str) and model.name.isidentifier() and model.name.isascii()):
         problems.append(f"name must be a Python identifier, got {model.name!r}")
@@ -223,7 +222,7 @@ def validate(model: RockingModel) -> tuple[Coordinate, tuple[Coordinate, ...]]:
                 f"coordinate {c.symbol!r}: the coordinate and its rate must be SymPy symbols (rate={c.rate!r})"
             )
     others = tuple(c for c in coords if c.kind != "rocking")
-    if not others:
+    if not others and not allow_rigid:
         problems.append("a user model needs at least one coordinate beside theta (a rigid block is rocking.RigidBlock)")
     params = tuple(model.parameters)
     for p in params:
@@ -416,22 +415,23 @@ B_ = sp.Symbol("B_half_width", positive=True)  # placeholder for the half-width 
 
 
 @functools.lru_cache(maxsize=32)
-def _derive_cached(model):
-    return _derive(model)
+def _derive_cached(model, allow_rigid):
+    return _derive(model, allow_rigid)
 
 
-def derive(model: RockingModel) -> DerivedUserModel:
-    """Derive a :class:`RockingModel` (ValueError on bad input); cached per definition."""
-    validate(model)
+def derive(model: RockingModel, allow_rigid: bool = False) -> DerivedUserModel:
+    """Derive a :class:`RockingModel` (ValueError on bad input); cached per definition.
+    ``allow_rigid`` admits a model with no coordinate beside theta (see :func:`validate`)."""
+    validate(model, allow_rigid)
     try:
         hash(model)
     except TypeError:  # an unhashable definition (lists inside): derive without the cache
-        return _derive(model)
-    return _derive_cached(model)
+        return _derive(model, allow_rigid)
+    return _derive_cached(model, allow_rigid)
 
 
-def _derive(model):
-    theta_c, others = validate(model)
+def _derive(model, allow_rigid=False):
+    theta_c, others = validate(model, allow_rigid)
     to_std = {theta_c.symbol: S.theta, theta_c.rate: S.th_d}
     subs = {**to_std, B_: _sym(model.half_width)}
     bodies = tuple(model.bodies)
@@ -475,9 +475,12 @@ def _derive(model):
 
     # Full contact: the base stays down, theta = 0.
     vel_c, Tc, Vgc = energies(contact)
-    c_res = lagrange_equations(Tc - Vgc - V_user, R_user, q, qd, qdd, ground)
-    Mc, Fc = mass_matrix_form([_expand(r) for r in c_res], qdd)
-    Mc, Fc = Mc.applyfunc(_expand), Fc.applyfunc(_expand)
+    if n:
+        c_res = lagrange_equations(Tc - Vgc - V_user, R_user, q, qd, qdd, ground)
+        Mc, Fc = mass_matrix_form([_expand(r) for r in c_res], qdd)
+        Mc, Fc = Mc.applyfunc(_expand), Fc.applyfunc(_expand)
+    else:  # a rigid body: nothing moves in full contact
+        Mc, Fc = sp.zeros(0, 0), sp.zeros(0, 1)
     at_rest_angle = {S.theta: 0, S.th_d: 0}
     for i in range(n):  # the rocking equations at theta = theta' = theta'' = 0 are full contact's
         for j in range(n):
@@ -663,33 +666,17 @@ def model_name(model: RockingModel) -> str:
 
 
 def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], ModelSpec]:
-    """The FunctionSpecs and the ModelSpec of a derived user model (derive.model's types)."""
-    from .model import (
-        A_IN,
-        LIM_IN,
-        POWER_DOC,
-        R_IN,
-        S_IN,
-        SETTLE_POTENTIAL_DOC,
-        SNEW_IN,
-        THM_IN,
-        UPLIFT_GUARDS,
-        X_PLUS_DOC,
-        Arg,
-        FunctionSpec,
-        Guard,
-        ModelSpec,
-        _free_contact_functions,
-        _return_estimate,
-        _rocking_guards,
-        _uplift_margin_function,
-        suffixed_kernels,
-    )
-    from .rigid import derive_housner
+    """The FunctionSpecs and the ModelSpec of a derived user model (derive.builder.write)."""
+    return write(dm, user_form(dm))
+
+
+def user_form(dm: DerivedUserModel) -> TableForm:
+    """A user model's table form: its own names, the derivation's expressions as they are (no
+    normal form: large models would take long), the clearance of the mass matrix and the Carnot
+    forms of the energy changes (derive.user._impact_maps)."""
 
     name = model_name(dm.model)
-    module = name
-    zero = sp.Integer(0)
+    n = len(dm.coordinates)
     q_doc = ", ".join(f"{c.symbol} [{'-' if c.kind == 'length' else 'rad'}]" for c in dm.coordinates)
     x_in = Arg(
         "x",
@@ -699,225 +686,58 @@ def function_specs(dm: DerivedUserModel) -> tuple[tuple[FunctionSpec, ...], Mode
     )
     p_in = Arg("params", dm.params, "the parameters, each over its scale M^a R^b p^-c, then g/(R p^2) [-]")
     det = functools.reduce(lambda a, b: a * b, dm.pivots)
-    det_rest = det.subs({**dict.fromkeys(dm.state[: len(dm.coordinates)], 0)})
-    clearance = det / det_rest - S.clearance_ratio**2
-    guard_exprs, guards = _rocking_guards(
-        x_in,
-        S.theta,
-        S.th_d,
-        extra=[
-            (
-                Guard(
-                    "clearance",
-                    "det M over its value at rest on the same pivot, less clearance_ratio^2: the "
-                    "rocking mass matrix becomes singular",
-                ),
-                clearance,
-            )
-        ],
+    det_rest = det.subs(dict.fromkeys(dm.state[:n], 0))
+    clearance = (
+        Guard(
+            "clearance",
+            "det M over its value at rest on the same pivot, less clearance_ratio^2: the "
+            "rocking mass matrix becomes singular",
+        ),
+        det / det_rest - S.clearance_ratio**2,
     )
-    fns = [
-        FunctionSpec(
-            module,
-            f"{name}_rhs",
-            "d(x)/dtau rocking on corner s, and the power of the ground motion and of the damping.",
-            (x_in, S_IN, p_in, A_IN),
-            (Arg("xdot", tuple(dm.rhs), "d(x)/dtau [-]"), Arg("power", tuple(dm.power), POWER_DOC)),
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_contact_rhs",
-            "d(x)/dtau in full contact (theta stays 0), and the powers.",
-            (x_in, p_in, A_IN),
-            (Arg("xdot", tuple(dm.contact_rhs), "d(x)/dtau [-]"), Arg("power", tuple(dm.contact_power), POWER_DOC)),
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_guards",
-            "The guards of rocking on corner s: s theta (impact), overturning angle - s theta, "
-            "s dtheta/dtau (peak) and the clearance of the mass matrix.",
-            (x_in, S_IN, p_in, A_IN, LIM_IN),
-            (Arg("guards", guard_exprs, "[-]"),),
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_uplift_guards",
-            "Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for "
-            "rocking on the right corner, entry 1 on the left.",
-            (x_in, p_in, A_IN),
-            (Arg("guards", tuple(dm.uplift_guards), "[-]"),),
-        ),
-    ]
-    n = len(dm.coordinates)
-    impact = {}
-    for law in ("rigid", "momentum", "sticking", "restitution"):
-        q_plus, td_plus = dm.impact[law]
-        impact[law] = f"{name}_impact_{law}"
-        fns.append(
+
+    def extra(form, out, dm_):
+        return (
             FunctionSpec(
-                module,
-                impact[law],
-                f"Impact at theta = 0 under the `{law}` law ({dm.assumptions[law]}); the pre-impact pivot is s, "
-                f"the new one -s; and the change of energy.",
-                (x_in, S_IN, p_in, R_IN),
-                (
-                    Arg("x_plus", (*dm.state[:n], zero, *q_plus, td_plus), X_PLUS_DOC),
-                    Arg("energy_change", (dm.impact_energy_change[law],), "E after - E before [-]"),
-                ),
-            )
-        )
-    estimate = _point_mass_return_estimate(derive_housner, _return_estimate).subs(S.alpha, dm.alpha)
-    energy_doc = "(kinetic, gravitational, elastic) [-]"
-    fns += [
-        FunctionSpec(
-            module,
-            f"{name}_impact_admissibility",
-            "s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.",
-            (x_in, SNEW_IN),
-            (Arg("admissibility", (S.s * S.th_d,), "[-]"),),
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_return_estimate",
-            "The rocking amplitude over alpha that the rigid body of the same bodies would reach "
-            "from theta = 0 at the rate dtheta/dtau.",
-            (x_in, p_in),
-            (Arg("amplitude", (estimate,), "[-]"),),
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_energy",
-            "Energies rocking on corner s, in the frame of the ground.",
-            (x_in, S_IN, p_in),
-            (Arg("energy", tuple(dm.energy), energy_doc),),
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_contact_energy",
-            "Energies in full contact, in the frame of the ground.",
-            (x_in, p_in),
-            (Arg("energy", tuple(dm.contact_energy), energy_doc),),
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_rest_energy",
-            "Energy at rest in full contact.",
-            (p_in,),
-            (Arg("energy", (dm.rest_energy,), "[-]"),),
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_angular_momentum",
-            "Angular momentum about the right and the left corner while rocking on corner s, in the "
-            "frame of the ground.",
-            (x_in, S_IN, p_in),
-            (Arg("angular_momentum", tuple(dm.angular_momentum), "(right, left) [-]"),),
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_mass_matrix",
-            "The rocking mass matrix on corner s, row by row.",
-            (x_in, S_IN, p_in),
-            (Arg("M", tuple(dm.mass_matrix), "[-]"),),
-            True,
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_forcing",
-            "The rocking forcing F of M q'' = F on corner s.",
-            (x_in, S_IN, p_in, A_IN),
-            (Arg("F", tuple(dm.forcing), "[-]"),),
-            True,
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_contact_mass_matrix",
-            "The full-contact mass matrix, row by row.",
-            (x_in, p_in),
-            (Arg("M", tuple(dm.contact_mass_matrix), "[-]"),),
-            True,
-        ),
-        FunctionSpec(
-            module,
-            f"{name}_scales",
-            "The scales of the rigid body of the same bodies at rest, from the dimensional parameters: "
-            "total mass M [kg], centroid height h_c [m], R [m], I_O [kg m^2], p [rad/s], alpha [rad].",
-            (Arg("params", dm.params, "the dimensional parameters, then g [m/s^2]"),),
-            (
-                Arg(
-                    "scales",
-                    tuple(
-                        dm.scales[k] for k in ("total_mass", "centroid_height", "R", "rotational_inertia", "p", "alpha")
-                    ),
-                    "[SI]",
-                ),
+                name,
+                f"{name}_contact_mass_matrix",
+                "The full-contact mass matrix, row by row.",
+                (x_in, p_in),
+                (Arg("M", tuple(dm.contact_mass_matrix), "[-]"),),
+                True,
             ),
-            True,
-        ),
-    ]
-    kernels = suffixed_kernels(name)
-    free = _free_contact(dm)
-    settle_laws: tuple[str, ...] = ()
-    if free is not None:  # the closed-form finish in full contact (derive.settle.free_contact)
-        margins, free = free
-        fns.append(_uplift_margin_function(module, name, x_in, p_in, margins, "model"))
-        fns += _free_contact_functions(module, name, x_in, p_in, free, "model")
-        kernels.update(
-            uplift_margin=f"{name}_uplift_margin",
-            contact_matrix=f"{name}_contact_matrix",
-            coordinate_reach=f"{name}_coordinate_reach",
+            FunctionSpec(
+                name,
+                f"{name}_scales",
+                "The scales of the rigid body of the same bodies at rest, from the dimensional parameters: "
+                "total mass M [kg], centroid height h_c [m], R [m], I_O [kg m^2], p [rad/s], alpha [rad].",
+                (Arg("params", dm.params, "the dimensional parameters, then g [m/s^2]"),),
+                (
+                    Arg(
+                        "scales",
+                        tuple(
+                            dm.scales[k]
+                            for k in ("total_mass", "centroid_height", "R", "rotational_inertia", "p", "alpha")
+                        ),
+                        "[SI]",
+                    ),
+                ),
+                True,
+            ),
         )
-        least = _least_potential(dm)
-        if least is not None:  # the settled-demand certificate (derive.settle)
-            fns.append(
-                FunctionSpec(
-                    module,
-                    f"{name}_settle_potential",
-                    "The least potential energy over the coordinates beside theta with |theta| = theta_m, "
-                    "on each corner (derive.settle): while the energy is below both, |theta| can never "
-                    "again reach theta_m once the energy cannot grow.",
-                    (THM_IN, p_in),
-                    (Arg("potential", least, SETTLE_POTENTIAL_DOC),),
-                )
-            )
-            kernels["settle_potential"] = f"{name}_settle_potential"
-            settle_laws = NEVER_GAINING_LAWS
-    spec = ModelSpec(
-        name,
-        dm.model.title or f"the user-defined model {dm.model.name}",
-        tuple(str(e) for e in dm.state),
-        x_in.doc,
-        n,
-        tuple(str(e) for e in dm.params),
-        p_in.doc,
-        kernels=kernels,
-        contact_guards=UPLIFT_GUARDS,
-        rocking_guards=guards,
-        impact=impact,
-        full_contact_laws=("sticking",),
-        contact_map=f"{name}_impact_sticking",
-        settle_laws=settle_laws,
-        energy_terms=("kinetic", "gravitational", "elastic"),
+
+    return TableForm(
+        name=name,
+        module=name,
+        title=dm.model.title or f"the user-defined model {dm.model.name}",
+        x_in=x_in,
+        p_in=p_in,
+        canonical=False,
+        clearance=clearance,
+        energy_changes=dm.impact_energy_change,
+        proved=NEVER_GAINING_LAWS,
+        extra=extra,
     )
-    return tuple(fns), spec
-
-
-def _free_contact(dm):
-    """(uplift margins, settle.FreeContact) of a user model whose full contact with the ground at
-    rest derive.settle proves a linear free vibration with guards it bounds, or None."""
-    from . import settle
-
-    n = len(dm.coordinates)
-    q, theta = dm.state[:n], dm.state[n]
-    contact = (*q, *dm.state[n + 1 : 2 * n + 1])
-    energy_above_rest = sum(dm.contact_energy) - dm.rest_energy
-    margins = settle.uplift_margins(energy_above_rest, [g.subs(S.a, 0) for g in dm.uplift_guards], contact)
-    if margins is None:
-        return None
-    free = settle.free_contact(
-        [e.subs(S.a, 0) for e in dm.contact_rhs], dm.state, (*q, theta), energy_above_rest, contact
-    )
-    return None if free is None else (margins, free)
 
 
 #: The laws whose energy change _impact_maps writes as minus a kinetic energy (of the velocity
@@ -925,25 +745,6 @@ def _free_contact(dm):
 #: inertia is >= 0. `sticking` is also the map to full contact. `momentum` can add energy and
 #: `restitution` takes the user's r: neither is ever proved.
 NEVER_GAINING_LAWS = ("rigid", "sticking")
-
-
-def _least_potential(dm):
-    """settle.least_potential of a user model's potential (gravity and the user's energy) on
-    each corner, or None where it does not apply, or where a body's mass or rotational inertia
-    is not provably >= 0 (then the kinetic form of NEVER_GAINING_LAWS proves nothing)."""
-    from . import settle
-
-    weights = [_sym(b.mass) for b in dm.model.bodies] + [_sym(b.inertia) for b in dm.model.bodies]
-    if not all(w == 0 or w.is_nonnegative for w in weights):
-        return None
-    least = settle.least_potential(dm.energy[1] + dm.energy[2], dm.state[: len(dm.coordinates)])
-    return None if least is None else least[0]
-
-
-@functools.lru_cache(maxsize=1)
-def _point_mass_return_estimate(derive_housner, return_estimate):
-    """The rigid point mass's reachable amplitude over alpha (derive.model), derived once."""
-    return return_estimate(derive_housner("point_mass"))
 
 
 def definition_digest(model: RockingModel) -> str:

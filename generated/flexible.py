@@ -196,8 +196,10 @@ def flexible_uplift_guards():
 
 
 def flexible_impact_rigid():
-    """Impact at theta = 0 under the `rigid` law; the pre-impact pivot is s, the new one -s;
-    and the change of energy over g R0.
+    """Impact at theta = 0 under the `rigid` law (the structure acts rigidly during the impulse
+    through the new corner: every rate but theta's vanishes and the angular momentum
+    about the new corner is conserved); the pre-impact pivot is s, the new one -s; and
+    the change of energy over g R0.
 
     Inputs, in order:
         x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
@@ -226,8 +228,9 @@ def flexible_impact_rigid():
 
 
 def flexible_impact_momentum():
-    """Impact at theta = 0 under the `momentum` law; the pre-impact pivot is s, the new one -s;
-    and the change of energy over g R0.
+    """Impact at theta = 0 under the `momentum` law (the angular momentum about the new corner
+    is conserved and every other rate is unchanged); the pre-impact pivot is s, the new
+    one -s; and the change of energy over g R0.
 
     Inputs, in order:
         x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
@@ -255,8 +258,10 @@ def flexible_impact_momentum():
 
 
 def flexible_impact_sticking():
-    """Impact at theta = 0 under the `sticking` law; the pre-impact pivot is s, the new one -s
-    (full contact); and the change of energy over g R0.
+    """Impact at theta = 0 under the `sticking` law (both corners land and stay down (massless
+    base): the impulse acts on the base only, so the momenta conjugate to the other
+    coordinates are unchanged and theta' vanishes); the pre-impact pivot is s, the new
+    one -s (full contact); and the change of energy over g R0.
 
     Inputs, in order:
         x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
@@ -279,8 +284,9 @@ def flexible_impact_sticking():
 
 
 def flexible_impact_restitution():
-    """Impact at theta = 0 under the `restitution` law; the pre-impact pivot is s, the new one
-    -s; and the change of energy over g R0.
+    """Impact at theta = 0 under the `restitution` law (a user coefficient r on the rotation
+    rate, every other rate unchanged); the pre-impact pivot is s, the new one -s; and
+    the change of energy over g R0.
 
     Inputs, in order:
         x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
@@ -325,7 +331,7 @@ def flexible_impact_admissibility():
 
 
 def flexible_return_estimate():
-    """The rocking amplitude over alpha that a rigid point mass of the same p and alpha would
+    """The rocking amplitude over alpha that the rigid point mass of the same p and alpha would
     reach from theta = 0 at the rate dtheta/dtau: the engine returns to full contact
     after an impact when it is below the return ratio.
 
@@ -373,7 +379,7 @@ def flexible_energy():
         s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
         params: (alpha [rad], omega_n/p [-], zeta [-])
     Outputs:
-        energy: (kinetic, gravitational g Y, elastic) [-]
+        energy: (kinetic, gravitational, elastic) [-]
     """
     x = ca.SX.sym("x", 4)
     s = ca.SX.sym("s")
@@ -397,7 +403,7 @@ def flexible_contact_energy():
         x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
         params: (alpha [rad], omega_n/p [-], zeta [-])
     Outputs:
-        energy: (kinetic, gravitational g H, elastic) [-]
+        energy: (kinetic, gravitational, elastic) [-]
     """
     x = ca.SX.sym("x", 4)
     params = ca.SX.sym("params", 3)
@@ -449,9 +455,9 @@ def flexible_angular_momentum():
 
 
 def flexible_settle_potential():
-    """The least potential energy of the flexible structure over its flexible coordinates with
-    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
-    |theta| can never again reach theta_m once the energy cannot grow.
+    """The least potential energy over the coordinates beside theta with |theta| = theta_m, on
+    each corner (derive.settle): while the energy is below both, |theta| can never again
+    reach theta_m once the energy cannot grow.
 
     Inputs, in order:
         theta_m: the largest |theta| so far, theta_m >= 0 [rad]
@@ -470,9 +476,9 @@ def flexible_settle_potential():
 
 
 def flexible_uplift_margin():
-    """For each uplift guard of the flexible structure in full contact with the ground at rest,
-    1 - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach
-    0 while the energy above rest does not grow.
+    """For each uplift guard of the model in full contact with the ground at rest, 1 - sqrt(2
+    E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0 while the
+    energy above rest does not grow.
 
     Inputs, in order:
         x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
@@ -495,9 +501,8 @@ def flexible_uplift_margin():
 
 
 def flexible_contact_matrix():
-    """The constant matrix A of the flexible structure in full contact with the ground at rest,
-    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
-    vibration.
+    """The constant matrix A of the model in full contact with the ground at rest, d(x)/dtau =
+    A x (derive.settle.free_contact): the engine's closed-form free vibration.
 
     Inputs, in order:
         params: (alpha [rad], omega_n/p [-], zeta [-])
@@ -511,9 +516,9 @@ def flexible_contact_matrix():
 
 
 def flexible_coordinate_reach():
-    """For each coordinate of the flexible structure in full contact, the largest |q_i| over
-    the ellipsoid of its energy above rest (derive.settle.free_contact): q_i never
-    exceeds it again while that energy does not grow.
+    """For each coordinate of the model in full contact, the largest |q_i| over the ellipsoid
+    of its energy above rest (derive.settle.free_contact): q_i never exceeds it again
+    while that energy does not grow.
 
     Inputs, in order:
         x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t

@@ -8,17 +8,19 @@ Versions: sympy 1.14.0, casadi 3.8.2.
 import casadi as ca
 
 __all__ = [
+    "housner_point_mass_mass_matrix",
+    "housner_point_mass_forcing",
     "housner_point_mass_rhs",
     "housner_point_mass_contact_rhs",
     "housner_point_mass_guards",
     "housner_point_mass_uplift_guards",
-    "housner_point_mass_restitution",
     "housner_point_mass_impact_rigid",
     "housner_point_mass_impact_momentum",
     "housner_point_mass_impact_sticking",
     "housner_point_mass_impact_restitution",
     "housner_point_mass_impact_admissibility",
     "housner_point_mass_return_estimate",
+    "housner_point_mass_restitution",
     "housner_point_mass_energy",
     "housner_point_mass_contact_energy",
     "housner_point_mass_rest_energy",
@@ -26,17 +28,19 @@ __all__ = [
     "housner_point_mass_uplift_margin",
     "housner_point_mass_contact_matrix",
     "housner_point_mass_coordinate_reach",
+    "housner_rectangular_block_mass_matrix",
+    "housner_rectangular_block_forcing",
     "housner_rectangular_block_rhs",
     "housner_rectangular_block_contact_rhs",
     "housner_rectangular_block_guards",
     "housner_rectangular_block_uplift_guards",
-    "housner_rectangular_block_restitution",
     "housner_rectangular_block_impact_rigid",
     "housner_rectangular_block_impact_momentum",
     "housner_rectangular_block_impact_sticking",
     "housner_rectangular_block_impact_restitution",
     "housner_rectangular_block_impact_admissibility",
     "housner_rectangular_block_return_estimate",
+    "housner_rectangular_block_restitution",
     "housner_rectangular_block_energy",
     "housner_rectangular_block_contact_energy",
     "housner_rectangular_block_rest_energy",
@@ -47,10 +51,53 @@ __all__ = [
 ]
 
 
+def housner_point_mass_mass_matrix():
+    """The rocking mass matrix M of M q'' = F on corner s, row by row.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad],)
+    Outputs:
+        M: M row by row [-]
+    """
+    x = ca.SX.sym("x", 2)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    M = ca.SX(1)
+    return ca.Function("housner_point_mass_mass_matrix", [x, s, params], [M], ["x", "s", "params"], ["M"])
+
+
+def housner_point_mass_forcing():
+    """The rocking forcing F of M q'' = F on corner s.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        F: F [-]
+    """
+    x = ca.SX.sym("x", 2)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    c0 = ca.sin(theta)
+    c1 = ca.cos(alpha)
+    c2 = ca.cos(theta)
+    c3 = s*ca.sin(alpha)
+    F = ca.SX(-a*c0*c3 - a*c1*c2 + c0*c1 - c2*c3)
+    return ca.Function("housner_point_mass_forcing", [x, s, params, a], [F], ["x", "s", "params", "a"], ["F"])
+
+
 def housner_point_mass_rhs():
-    """d(x)/dtau of Housner's point mass rocking on corner s; tau = p t with p^2 = g/sqrt(B**2
-    + H**2); and the power of the ground motion over m g R p (-ug'' times the horizontal
-    velocity of the centre of mass; no damping).
+    """d(x)/dtau rocking on corner s, and the power over m g R p of the ground motion and of
+    the damping.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -79,7 +126,7 @@ def housner_point_mass_rhs():
 
 
 def housner_point_mass_contact_rhs():
-    """d(x)/dtau of the point mass at rest in full contact (nothing moves).
+    """d(x)/dtau in full contact (theta stays 0), and the powers.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -100,8 +147,8 @@ def housner_point_mass_contact_rhs():
 
 
 def housner_point_mass_guards():
-    """The guards of the point mass rocking on corner s: s theta (impact), overturning angle -
-    s theta, s dtheta/dtau (peak).
+    """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
+    dtheta/dtau (peak).
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -126,8 +173,8 @@ def housner_point_mass_guards():
 
 
 def housner_point_mass_uplift_guards():
-    """Reaction over g of the corner that lifts, point mass at rest: entry 0 for rocking on the
-    right corner, entry 1 on the left.
+    """Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for
+    rocking on the right corner (the left corner lifts), entry 1 on the left.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -146,24 +193,11 @@ def housner_point_mass_uplift_guards():
     return ca.Function("housner_point_mass_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
 
 
-def housner_point_mass_restitution():
-    """Housner's coefficient of restitution theta'+/theta'- of the point mass (angular momentum
-    about the new corner).
-
-    Inputs, in order:
-        params: (alpha [rad],)
-    Outputs:
-        r: [-]
-    """
-    params = ca.SX.sym("params")
-    alpha = params
-    r = ca.SX(ca.cos(2*alpha))
-    return ca.Function("housner_point_mass_restitution", [params], [r], ["params"], ["r"])
-
-
 def housner_point_mass_impact_rigid():
-    """Impact of the point mass at theta = 0 under the `rigid` law; the pre-impact pivot is s,
-    the new one -s; and the change of energy over m g R.
+    """Impact at theta = 0 under the `rigid` law (the structure acts rigidly during the impulse
+    through the new corner: every rate but theta's vanishes and the angular momentum
+    about the new corner is conserved); the pre-impact pivot is s, the new one -s; and
+    the change of energy over m g R.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -186,8 +220,9 @@ def housner_point_mass_impact_rigid():
 
 
 def housner_point_mass_impact_momentum():
-    """Impact of the point mass at theta = 0 under the `momentum` law; the pre-impact pivot is
-    s, the new one -s; and the change of energy over m g R.
+    """Impact at theta = 0 under the `momentum` law (the angular momentum about the new corner
+    is conserved and every other rate is unchanged); the pre-impact pivot is s, the new
+    one -s; and the change of energy over m g R.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -210,8 +245,10 @@ def housner_point_mass_impact_momentum():
 
 
 def housner_point_mass_impact_sticking():
-    """Impact of the point mass at theta = 0 under the `sticking` law; the pre-impact pivot is
-    s, the new one -s (full contact); and the change of energy over m g R.
+    """Impact at theta = 0 under the `sticking` law (both corners land and stay down (massless
+    base): the impulse acts on the base only, so the momenta conjugate to the other
+    coordinates are unchanged and theta' vanishes); the pre-impact pivot is s, the new
+    one -s (full contact); and the change of energy over m g R.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -234,8 +271,9 @@ def housner_point_mass_impact_sticking():
 
 
 def housner_point_mass_impact_restitution():
-    """Impact of the point mass at theta = 0 under the `restitution` law; the pre-impact pivot
-    is s, the new one -s; and the change of energy over m g R.
+    """Impact at theta = 0 under the `restitution` law (a user coefficient r on the rotation
+    rate, every other rate unchanged); the pre-impact pivot is s, the new one -s; and
+    the change of energy over m g R.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -258,7 +296,8 @@ def housner_point_mass_impact_restitution():
 
 
 def housner_point_mass_impact_admissibility():
-    """s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.
+    """s_new dtheta/dtau after an impact: rocking on the new pivot s_new is admissible only
+    where this is > 0 (else the lifted corner would be driven into the ground).
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -275,8 +314,9 @@ def housner_point_mass_impact_admissibility():
 
 
 def housner_point_mass_return_estimate():
-    """The rocking amplitude over alpha the point mass reaches from theta = 0 at the rate
-    dtheta/dtau (its dimensionless equation is the point mass's).
+    """The rocking amplitude over alpha that the rigid point mass of the same p and alpha would
+    reach from theta = 0 at the rate dtheta/dtau: the engine returns to full contact
+    after an impact when it is below the return ratio.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -293,8 +333,23 @@ def housner_point_mass_return_estimate():
     return ca.Function("housner_point_mass_return_estimate", [x, params], [amplitude], ["x", "params"], ["amplitude"])
 
 
+def housner_point_mass_restitution():
+    """Housner's coefficient of restitution theta'+/theta'- of the point mass (angular momentum
+    about the new corner).
+
+    Inputs, in order:
+        params: (alpha [rad],)
+    Outputs:
+        r: [-]
+    """
+    params = ca.SX.sym("params")
+    alpha = params
+    r = ca.SX(ca.cos(2*alpha))
+    return ca.Function("housner_point_mass_restitution", [params], [r], ["params"], ["r"])
+
+
 def housner_point_mass_energy():
-    """Energies of the point mass over m g R while rocking on corner s.
+    """Energies over m g R while rocking on corner s, in the frame of the ground.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -313,7 +368,7 @@ def housner_point_mass_energy():
 
 
 def housner_point_mass_contact_energy():
-    """Energies of the point mass over m g R at rest in full contact.
+    """Energies over m g R in full contact, in the frame of the ground.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -330,7 +385,7 @@ def housner_point_mass_contact_energy():
 
 
 def housner_point_mass_rest_energy():
-    """Energy of the point mass over m g R at rest in full contact.
+    """Energy over m g R at rest in full contact.
 
     Inputs, in order:
         params: (alpha [rad],)
@@ -344,9 +399,9 @@ def housner_point_mass_rest_energy():
 
 
 def housner_point_mass_settle_potential():
-    """The least potential energy of the point mass over its flexible coordinates with |theta|
-    = theta_m, on each corner (derive.settle): while the energy is below both, |theta|
-    can never again reach theta_m once the energy cannot grow.
+    """The least potential energy over the coordinates beside theta with |theta| = theta_m, on
+    each corner (derive.settle): while the energy is below both, |theta| can never again
+    reach theta_m once the energy cannot grow.
 
     Inputs, in order:
         theta_m: the largest |theta| so far, theta_m >= 0 [rad]
@@ -364,9 +419,9 @@ def housner_point_mass_settle_potential():
 
 
 def housner_point_mass_uplift_margin():
-    """For each uplift guard of the point mass in full contact with the ground at rest, 1 -
-    sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0
-    while the energy above rest does not grow.
+    """For each uplift guard of the model in full contact with the ground at rest, 1 - sqrt(2
+    E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0 while the
+    energy above rest does not grow.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -383,9 +438,8 @@ def housner_point_mass_uplift_margin():
 
 
 def housner_point_mass_contact_matrix():
-    """The constant matrix A of the point mass in full contact with the ground at rest,
-    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
-    vibration.
+    """The constant matrix A of the model in full contact with the ground at rest, d(x)/dtau =
+    A x (derive.settle.free_contact): the engine's closed-form free vibration.
 
     Inputs, in order:
         params: (alpha [rad],)
@@ -399,9 +453,9 @@ def housner_point_mass_contact_matrix():
 
 
 def housner_point_mass_coordinate_reach():
-    """For each coordinate of the point mass in full contact, the largest |q_i| over the
-    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
-    it again while that energy does not grow.
+    """For each coordinate of the model in full contact, the largest |q_i| over the ellipsoid
+    of its energy above rest (derive.settle.free_contact): q_i never exceeds it again
+    while that energy does not grow.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -417,10 +471,53 @@ def housner_point_mass_coordinate_reach():
     return ca.Function("housner_point_mass_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])
 
 
+def housner_rectangular_block_mass_matrix():
+    """The rocking mass matrix M of M q'' = F on corner s, row by row.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad],)
+    Outputs:
+        M: M row by row [-]
+    """
+    x = ca.SX.sym("x", 2)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    M = ca.SX((4/3))
+    return ca.Function("housner_rectangular_block_mass_matrix", [x, s, params], [M], ["x", "s", "params"], ["M"])
+
+
+def housner_rectangular_block_forcing():
+    """The rocking forcing F of M q'' = F on corner s.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        F: F [-]
+    """
+    x = ca.SX.sym("x", 2)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    c0 = ca.sin(theta)
+    c1 = ca.cos(alpha)
+    c2 = ca.cos(theta)
+    c3 = 4*s*ca.sin(alpha)/3
+    F = ca.SX(-a*c0*c3 - 4*a*c1*c2/3 + 4*c0*c1/3 - c2*c3)
+    return ca.Function("housner_rectangular_block_forcing", [x, s, params, a], [F], ["x", "s", "params", "a"], ["F"])
+
+
 def housner_rectangular_block_rhs():
-    """d(x)/dtau of Housner's rectangular block rocking on corner s; tau = p t with p^2 =
-    3*g/(4*sqrt(B**2 + H**2)); and the power of the ground motion over m g R p (-ug''
-    times the horizontal velocity of the centre of mass; no damping).
+    """d(x)/dtau rocking on corner s, and the power over m g R p of the ground motion and of
+    the damping.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -449,7 +546,7 @@ def housner_rectangular_block_rhs():
 
 
 def housner_rectangular_block_contact_rhs():
-    """d(x)/dtau of the rectangular block at rest in full contact (nothing moves).
+    """d(x)/dtau in full contact (theta stays 0), and the powers.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -470,8 +567,8 @@ def housner_rectangular_block_contact_rhs():
 
 
 def housner_rectangular_block_guards():
-    """The guards of the rectangular block rocking on corner s: s theta (impact), overturning
-    angle - s theta, s dtheta/dtau (peak).
+    """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
+    dtheta/dtau (peak).
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -496,8 +593,8 @@ def housner_rectangular_block_guards():
 
 
 def housner_rectangular_block_uplift_guards():
-    """Reaction over g of the corner that lifts, rectangular block at rest: entry 0 for rocking
-    on the right corner, entry 1 on the left.
+    """Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for
+    rocking on the right corner (the left corner lifts), entry 1 on the left.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -516,24 +613,11 @@ def housner_rectangular_block_uplift_guards():
     return ca.Function("housner_rectangular_block_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
 
 
-def housner_rectangular_block_restitution():
-    """Housner's coefficient of restitution theta'+/theta'- of the rectangular block (angular
-    momentum about the new corner).
-
-    Inputs, in order:
-        params: (alpha [rad],)
-    Outputs:
-        r: [-]
-    """
-    params = ca.SX.sym("params")
-    alpha = params
-    r = ca.SX(1 - 3*ca.sin(alpha)**2/2)
-    return ca.Function("housner_rectangular_block_restitution", [params], [r], ["params"], ["r"])
-
-
 def housner_rectangular_block_impact_rigid():
-    """Impact of the rectangular block at theta = 0 under the `rigid` law; the pre-impact pivot
-    is s, the new one -s; and the change of energy over m g R.
+    """Impact at theta = 0 under the `rigid` law (the structure acts rigidly during the impulse
+    through the new corner: every rate but theta's vanishes and the angular momentum
+    about the new corner is conserved); the pre-impact pivot is s, the new one -s; and
+    the change of energy over m g R.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -551,14 +635,16 @@ def housner_rectangular_block_impact_rigid():
     theta, th_d = ca.vertsplit(x)
     alpha = params
     c0 = ca.sin(alpha)**2
-    x_plus = ca.vertcat(0, th_d*(1 - 3*c0/2))
-    energy_change = ca.SX(3*c0*th_d**2*(3*c0 - 4)/8)
+    c1 = 3*c0
+    x_plus = ca.vertcat(0, th_d*(2 - c1)/2)
+    energy_change = ca.SX(3*c0*th_d**2*(c1 - 4)/8)
     return ca.Function("housner_rectangular_block_impact_rigid", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def housner_rectangular_block_impact_momentum():
-    """Impact of the rectangular block at theta = 0 under the `momentum` law; the pre-impact
-    pivot is s, the new one -s; and the change of energy over m g R.
+    """Impact at theta = 0 under the `momentum` law (the angular momentum about the new corner
+    is conserved and every other rate is unchanged); the pre-impact pivot is s, the new
+    one -s; and the change of energy over m g R.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -576,14 +662,17 @@ def housner_rectangular_block_impact_momentum():
     theta, th_d = ca.vertsplit(x)
     alpha = params
     c0 = ca.sin(alpha)**2
-    x_plus = ca.vertcat(0, th_d*(1 - 3*c0/2))
-    energy_change = ca.SX(3*c0*th_d**2*(3*c0 - 4)/8)
+    c1 = 3*c0
+    x_plus = ca.vertcat(0, th_d*(2 - c1)/2)
+    energy_change = ca.SX(3*c0*th_d**2*(c1 - 4)/8)
     return ca.Function("housner_rectangular_block_impact_momentum", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def housner_rectangular_block_impact_sticking():
-    """Impact of the rectangular block at theta = 0 under the `sticking` law; the pre-impact
-    pivot is s, the new one -s (full contact); and the change of energy over m g R.
+    """Impact at theta = 0 under the `sticking` law (both corners land and stay down (massless
+    base): the impulse acts on the base only, so the momenta conjugate to the other
+    coordinates are unchanged and theta' vanishes); the pre-impact pivot is s, the new
+    one -s (full contact); and the change of energy over m g R.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -606,8 +695,9 @@ def housner_rectangular_block_impact_sticking():
 
 
 def housner_rectangular_block_impact_restitution():
-    """Impact of the rectangular block at theta = 0 under the `restitution` law; the pre-impact
-    pivot is s, the new one -s; and the change of energy over m g R.
+    """Impact at theta = 0 under the `restitution` law (a user coefficient r on the rotation
+    rate, every other rate unchanged); the pre-impact pivot is s, the new one -s; and
+    the change of energy over m g R.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -630,7 +720,8 @@ def housner_rectangular_block_impact_restitution():
 
 
 def housner_rectangular_block_impact_admissibility():
-    """s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.
+    """s_new dtheta/dtau after an impact: rocking on the new pivot s_new is admissible only
+    where this is > 0 (else the lifted corner would be driven into the ground).
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -647,8 +738,9 @@ def housner_rectangular_block_impact_admissibility():
 
 
 def housner_rectangular_block_return_estimate():
-    """The rocking amplitude over alpha the rectangular block reaches from theta = 0 at the
-    rate dtheta/dtau (its dimensionless equation is the point mass's).
+    """The rocking amplitude over alpha that the rigid point mass of the same p and alpha would
+    reach from theta = 0 at the rate dtheta/dtau: the engine returns to full contact
+    after an impact when it is below the return ratio.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -665,8 +757,23 @@ def housner_rectangular_block_return_estimate():
     return ca.Function("housner_rectangular_block_return_estimate", [x, params], [amplitude], ["x", "params"], ["amplitude"])
 
 
+def housner_rectangular_block_restitution():
+    """Housner's coefficient of restitution theta'+/theta'- of the rectangular block (angular
+    momentum about the new corner).
+
+    Inputs, in order:
+        params: (alpha [rad],)
+    Outputs:
+        r: [-]
+    """
+    params = ca.SX.sym("params")
+    alpha = params
+    r = ca.SX(1 - 3*ca.sin(alpha)**2/2)
+    return ca.Function("housner_rectangular_block_restitution", [params], [r], ["params"], ["r"])
+
+
 def housner_rectangular_block_energy():
-    """Energies of the rectangular block over m g R while rocking on corner s.
+    """Energies over m g R while rocking on corner s, in the frame of the ground.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -685,7 +792,7 @@ def housner_rectangular_block_energy():
 
 
 def housner_rectangular_block_contact_energy():
-    """Energies of the rectangular block over m g R at rest in full contact.
+    """Energies over m g R in full contact, in the frame of the ground.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -702,7 +809,7 @@ def housner_rectangular_block_contact_energy():
 
 
 def housner_rectangular_block_rest_energy():
-    """Energy of the rectangular block over m g R at rest in full contact.
+    """Energy over m g R at rest in full contact.
 
     Inputs, in order:
         params: (alpha [rad],)
@@ -716,9 +823,9 @@ def housner_rectangular_block_rest_energy():
 
 
 def housner_rectangular_block_settle_potential():
-    """The least potential energy of the rectangular block over its flexible coordinates with
-    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
-    |theta| can never again reach theta_m once the energy cannot grow.
+    """The least potential energy over the coordinates beside theta with |theta| = theta_m, on
+    each corner (derive.settle): while the energy is below both, |theta| can never again
+    reach theta_m once the energy cannot grow.
 
     Inputs, in order:
         theta_m: the largest |theta| so far, theta_m >= 0 [rad]
@@ -736,9 +843,9 @@ def housner_rectangular_block_settle_potential():
 
 
 def housner_rectangular_block_uplift_margin():
-    """For each uplift guard of the rectangular block in full contact with the ground at rest,
-    1 - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach
-    0 while the energy above rest does not grow.
+    """For each uplift guard of the model in full contact with the ground at rest, 1 - sqrt(2
+    E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0 while the
+    energy above rest does not grow.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
@@ -755,9 +862,8 @@ def housner_rectangular_block_uplift_margin():
 
 
 def housner_rectangular_block_contact_matrix():
-    """The constant matrix A of the rectangular block in full contact with the ground at rest,
-    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
-    vibration.
+    """The constant matrix A of the model in full contact with the ground at rest, d(x)/dtau =
+    A x (derive.settle.free_contact): the engine's closed-form free vibration.
 
     Inputs, in order:
         params: (alpha [rad],)
@@ -771,9 +877,9 @@ def housner_rectangular_block_contact_matrix():
 
 
 def housner_rectangular_block_coordinate_reach():
-    """For each coordinate of the rectangular block in full contact, the largest |q_i| over the
-    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
-    it again while that energy does not grow.
+    """For each coordinate of the model in full contact, the largest |q_i| over the ellipsoid
+    of its energy above rest (derive.settle.free_contact): q_i never exceeds it again
+    while that energy does not grow.
 
     Inputs, in order:
         x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p

@@ -1,0 +1,377 @@
+"""The one table writer: a model derived from its Lagrangian (derive.user) -> its kernels and table.
+
+Every rocking model the engine runs, shipped or user-defined, is written here from a
+:class:`derive.user.DerivedUserModel`: the kernels of each role (derive.model's docstring lists
+them), the four impact laws of derive.user (each written once there), the guards, the energies
+and the settled-demand certificate where derive.settle proves it. What differs between models is
+data, a :class:`TableForm`:
+
+* the table's own names, inputs and parameters, and the substitution that writes the
+  definition's parameters in them (the paper's (alpha, omega_n/p, zeta) for the flexible
+  structure, say);
+* hand-chosen forms, each checked against the derivation before it is used: the rocking mass
+  matrix solved by its adjugate over a factored determinant, a clearance guard, and closed forms
+  of an impact's energy change that show its sign;
+* with ``canonical``, every output brought to derive.mechanics.tidy's normal form, so that two
+  derivations of one model give the same expressions, term for term (the catalogue's tables
+  equal those of the independent derivations in derive/flexible.py and derive/rigid.py).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import sympy as sp
+
+from . import settle
+from . import symbols as S
+from .mechanics import reduce_pivot_sign, tidy
+from .tables import (
+    A_IN,
+    LIM_IN,
+    POWER_DOC,
+    R_IN,
+    S_IN,
+    SETTLE_POTENTIAL_DOC,
+    SNEW_IN,
+    THM_IN,
+    UPLIFT_GUARDS,
+    X_PLUS_DOC,
+    Arg,
+    FunctionSpec,
+    ModelSpec,
+    energy_change,
+    free_contact_functions,
+    never_gains,
+    return_estimate,
+    rocking_guards,
+    suffixed_kernels,
+    uplift_margin_function,
+)
+
+if TYPE_CHECKING:
+    from .user import DerivedUserModel
+
+#: The impact laws, in the engine's order.
+LAWS = ("rigid", "momentum", "sticking", "restitution")
+
+
+@dataclass(frozen=True)
+class TableForm:
+    """How one derived model is written as a model table (see the module docstring).
+
+    ``substitutions`` maps the definition's symbols (parameters, coordinates, rates and g) to
+    the table's; ``alpha`` is the slenderness atan(B/h_c) in the table's parameters. Energies and
+    powers are over M R^2 p^2 (M R^2 p^3) of the rigid body of the same bodies (derive.user),
+    divided further by ``energy_scale``. ``determinant`` (det M in a factored form) has the
+    rocking equations solved by the adjugate; ``clearance`` is the (Guard, expression) of the
+    clearance guard, or None for none. ``energy_changes`` are closed forms (law -> E after - E
+    before), checked against the change of the derived energies; ``proved`` the laws among them
+    that provably never add energy. ``docs`` overrides the docstring of a function by its suffix.
+    ``extra`` adds test-only functions: extra(form, out, dm) -> FunctionSpecs, with out(expr) the
+    definition's expression in the table's symbols.
+    """
+
+    name: str
+    module: str
+    title: str
+    x_in: Arg
+    p_in: Arg
+    substitutions: Mapping = field(default_factory=dict)
+    alpha: object = None
+    canonical: bool = True
+    energy_scale: object = 1
+    energy_unit: str = "M R^2 p^2"
+    determinant: object = None
+    clearance: tuple | None = None
+    energy_changes: Mapping = field(default_factory=dict)
+    proved: tuple = ()
+    docs: Mapping = field(default_factory=dict)
+    extra: Callable | None = None
+    prefix: str = ""  # of the generated functions' names (default: the table's name)
+
+
+def _normal(expr):
+    return tidy(reduce_pivot_sign(sp.expand(expr)))
+
+
+def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ...], ModelSpec]:
+    """The FunctionSpecs and the ModelSpec of a derived model in the given form.
+
+    Parameters
+    ----------
+    dm : derive.user.DerivedUserModel
+        The model derived from its Lagrangian.
+    form : TableForm
+        The table's names, parameters and hand-chosen forms.
+
+    Returns
+    -------
+    tuple
+        (FunctionSpecs in generated order, ModelSpec).
+    """
+    n = len(dm.coordinates)
+    subs = dict(form.substitutions)
+
+    def out(expr, scale=1):
+        """An output of the table: the definition's expression in the table's symbols."""
+        expr = sp.sympify(expr)
+        if not form.canonical:
+            return expr
+        return tidy(sp.expand(expr.subs(subs, simultaneous=True) / scale))
+
+    def outs(exprs, scale=1):
+        return tuple(out(e, scale) for e in exprs)
+
+    x_in, p_in, module = form.x_in, form.p_in, form.module
+    name = form.prefix or form.name  # of the functions
+    state = x_in.entries
+    q, rates = state[:n], state[n + 1 : 2 * n + 1]  # the coordinates beside theta and their rates
+    theta, th_d = state[n], state[-1]
+    if (theta, th_d) != (S.theta, S.th_d):
+        raise AssertionError("a table's rocking angle and its rate are symbols.theta and symbols.th_d")
+    energy_scale = form.energy_scale
+    energy = outs(dm.energy, energy_scale)
+    contact_energy = outs(dm.contact_energy, energy_scale)
+    has_elastic = n > 0
+    if not has_elastic:  # a rigid body: no elastic energy to report
+        if any(sp.sympify(e) != 0 for e in (energy[2], contact_energy[2])):
+            raise AssertionError("a model with no coordinate beside theta stores elastic energy")
+        energy, contact_energy = energy[:2], contact_energy[:2]
+    energy_doc = "(kinetic, gravitational, elastic) [-]" if has_elastic else "(kinetic, gravitational) [-]"
+    mass_matrix, forcing = outs(dm.mass_matrix), outs(dm.forcing)
+    if form.determinant is not None:  # the hand-chosen solve: adjugate over a factored determinant
+        M, F = sp.Matrix(n + 1, n + 1, mass_matrix), sp.Matrix(forcing)
+        if _normal(M.det() - form.determinant) != 0:
+            raise AssertionError(f"{name}: the rocking mass matrix's determinant is not {form.determinant}")
+        accel = M.adjugate() * F / form.determinant
+        rhs = (*rates, th_d, *accel)
+    else:
+        rhs = outs(dm.rhs)
+    contact_rhs = outs(dm.contact_rhs)
+    power, contact_power = outs(dm.power, energy_scale), outs(dm.contact_power, energy_scale)
+    uplift = outs(dm.uplift_guards)
+    angular_momentum = outs(dm.angular_momentum)
+    if form.clearance is not None and form.canonical:  # it must vanish where det M does
+        at_zero = form.clearance[1].subs(S.clearance_ratio, 0)
+        det_m = reduce_pivot_sign(sp.expand(sp.Matrix(n + 1, n + 1, mass_matrix).det()))
+        if not any(not tidy(reduce_pivot_sign(sp.expand(at_zero**k)) / det_m).has(*state) for k in (1, 2)):
+            raise AssertionError(f"{name}: the clearance guard does not vanish where det M does")
+    guard_exprs, guards = rocking_guards(x_in, theta, th_d, extra=[form.clearance] if form.clearance else ())
+
+    def doc(suffix, default):
+        return form.docs.get(suffix, default)
+
+    def spec(suffix, default_doc, inputs, outputs, test_only=False):
+        return FunctionSpec(module, f"{name}_{suffix}", doc(suffix, default_doc), inputs, outputs, test_only)
+
+    eu = form.energy_unit
+    fns = [
+        spec(
+            "mass_matrix",
+            "The rocking mass matrix M of M q'' = F on corner s, row by row.",
+            (x_in, S_IN, p_in),
+            (Arg("M", mass_matrix, "M row by row [-]"),),
+            True,
+        ),
+        spec(
+            "forcing",
+            "The rocking forcing F of M q'' = F on corner s.",
+            (x_in, S_IN, p_in, A_IN),
+            (Arg("F", forcing, "F [-]"),),
+            True,
+        ),
+        spec(
+            "rhs",
+            f"d(x)/dtau rocking on corner s, and the power over {eu} p of the ground motion and of the damping.",
+            (x_in, S_IN, p_in, A_IN),
+            (Arg("xdot", tuple(rhs), "d(x)/dtau [-]"), Arg("power", power, POWER_DOC)),
+        ),
+        spec(
+            "contact_rhs",
+            "d(x)/dtau in full contact (theta stays 0), and the powers.",
+            (x_in, p_in, A_IN),
+            (Arg("xdot", contact_rhs, "d(x)/dtau [-]"), Arg("power", contact_power, POWER_DOC)),
+        ),
+        spec(
+            "guards",
+            "The guards of rocking on corner s: s theta (impact), overturning angle - s theta, "
+            "s dtheta/dtau (peak)" + (f" and the clearance ({form.clearance[0].doc})" if form.clearance else "") + ".",
+            (x_in, S_IN, p_in, A_IN, LIM_IN),
+            (Arg("guards", guard_exprs, "[-]"),),
+        ),
+        spec(
+            "uplift_guards",
+            "Vertical reaction over M g of the corner that lifts, in full contact: entry 0 for "
+            "rocking on the right corner (the left corner lifts), entry 1 on the left.",
+            (x_in, p_in, A_IN),
+            (Arg("guards", uplift, "[-]"),),
+        ),
+    ]
+    impact, changes, full_contact_laws = {}, {}, []
+    for law in LAWS:
+        q_plus, rate_plus = dm.impact[law]
+        q_plus, rate_plus = outs(q_plus), out(rate_plus)
+        full = bool(dm.impact_full_contact[law])
+        if full:
+            full_contact_laws.append(law)
+        if form.canonical:  # the change of the derived energies, and the closed form checked against it
+            plus = {**dict(zip(rates, q_plus)), th_d: rate_plus}
+            d_e = energy_change(sp.Matrix(energy), {}, plus, sp.Matrix(contact_energy) if full else None)
+            closed = form.energy_changes.get(law)
+            if closed is not None:
+                if _normal(sp.together(closed - d_e)) != 0:
+                    raise AssertionError(f"{name}: the energy change of the {law!r} law is not {closed}")
+                d_e = closed
+        else:
+            d_e = form.energy_changes[law]
+        changes[law] = d_e
+        impact[law] = f"{name}_impact_{law}"
+        fns.append(
+            spec(
+                f"impact_{law}",
+                f"Impact at theta = 0 under the `{law}` law ({dm.assumptions[law]}); the pre-impact pivot is s, "
+                f"the new one -s{' (full contact)' if full else ''}; and the change of energy over {eu}.",
+                (x_in, S_IN, p_in, R_IN),
+                (
+                    Arg("x_plus", (*q, sp.Integer(0), *q_plus, rate_plus), X_PLUS_DOC),
+                    Arg("energy_change", (d_e,), "E after - E before [-]"),
+                ),
+            )
+        )
+    alpha = form.alpha if form.alpha is not None else dm.alpha
+    fns += [
+        spec(
+            "impact_admissibility",
+            "s_new dtheta/dtau after an impact: rocking on the new pivot s_new is admissible only where "
+            "this is > 0 (else the lifted corner would be driven into the ground).",
+            (x_in, SNEW_IN),
+            (Arg("admissibility", (S.s * th_d,), "[-]"),),
+        ),
+        spec(
+            "return_estimate",
+            "The rocking amplitude over alpha that the rigid point mass of the same p and alpha would "
+            "reach from theta = 0 at the rate dtheta/dtau: the engine returns to full contact after an "
+            "impact when it is below the return ratio.",
+            (x_in, p_in),
+            (Arg("amplitude", (_point_mass_return_estimate().subs(S.alpha, alpha),), "[-]"),),
+        ),
+        *(form.extra(form, out, dm) if form.extra else ()),
+        spec(
+            "energy",
+            f"Energies over {eu} while rocking on corner s, in the frame of the ground.",
+            (x_in, S_IN, p_in),
+            (Arg("energy", energy, energy_doc),),
+        ),
+        spec(
+            "contact_energy",
+            f"Energies over {eu} in full contact, in the frame of the ground.",
+            (x_in, p_in),
+            (Arg("energy", contact_energy, energy_doc),),
+        ),
+    ]
+    rest = {**dict.fromkeys(q, 0), **dict.fromkeys(rates, 0)}
+    rest_energy = tidy(_total(contact_energy).subs(rest)) if form.canonical else dm.rest_energy
+    fns.append(
+        spec(
+            "rest_energy",
+            f"Energy over {eu} at rest in full contact.",
+            (p_in,),
+            (Arg("energy", (rest_energy,), "[-]"),),
+        )
+    )
+    kernels = suffixed_kernels(name)
+    if n > 0:
+        fns.append(
+            spec(
+                "angular_momentum",
+                "Angular momentum about the right and the left corner while rocking on corner s, in the "
+                "frame of the ground.",
+                (x_in, S_IN, p_in),
+                (Arg("angular_momentum", angular_momentum, "(right, left) [-]"),),
+            )
+        )
+    else:
+        del kernels["angular_momentum"]
+
+    # The settled-demand certificate and the closed-form finish in full contact (derive.settle).
+    contact = (*q, *rates)
+    energy_above_rest = _total(contact_energy) - _total(contact_energy).subs(rest)
+    contact_at_rest = [e.subs(S.a, 0) for e in contact_rhs]
+    margins = settle.uplift_margins(energy_above_rest, [g.subs(S.a, 0) for g in uplift], contact)
+    free = (
+        None
+        if margins is None
+        else settle.free_contact(contact_at_rest, state, (*q, theta), energy_above_rest, contact)
+    )
+    least = None
+    if free is not None and _weights_nonnegative(dm):
+        potential = _total(energy[1:]).subs(dict.fromkeys((*rates, th_d), 0))
+        found = settle.least_potential(potential, q)
+        least = None if found is None else found[0]
+    settle_laws: tuple[str, ...] = ()
+    if least is not None:
+        fns.append(
+            spec(
+                "settle_potential",
+                "The least potential energy over the coordinates beside theta with |theta| = theta_m, "
+                "on each corner (derive.settle): while the energy is below both, |theta| can never "
+                "again reach theta_m once the energy cannot grow.",
+                (THM_IN, p_in),
+                (Arg("potential", least, SETTLE_POTENTIAL_DOC),),
+            )
+        )
+        kernels["settle_potential"] = f"{name}_settle_potential"
+        kinetic = energy[0]
+        proved = {law for law in LAWS if law in form.proved or never_gains(changes[law], kinetic, (*rates, th_d))}
+        if "sticking" in proved:  # the map to full contact must never gain either
+            settle_laws = tuple(law for law in LAWS if law in proved)
+    if free is not None:
+        fns.append(uplift_margin_function(module, name, x_in, p_in, margins, "model"))
+        fns += free_contact_functions(module, name, x_in, p_in, free, "model")
+        kernels.update(
+            uplift_margin=f"{name}_uplift_margin",
+            contact_matrix=f"{name}_contact_matrix",
+            coordinate_reach=f"{name}_coordinate_reach",
+        )
+    table = ModelSpec(
+        form.name,
+        form.title,
+        tuple(str(e) for e in state),
+        x_in.doc,
+        n,
+        tuple(str(e) for e in p_in.entries),
+        p_in.doc,
+        kernels=kernels,
+        contact_guards=UPLIFT_GUARDS,
+        rocking_guards=guards,
+        impact=impact,
+        full_contact_laws=tuple(full_contact_laws),
+        contact_map=f"{name}_impact_sticking",
+        energy_terms=("kinetic", "gravitational", "elastic") if has_elastic else ("kinetic", "gravitational"),
+        settle_laws=settle_laws,
+    )
+    return tuple(fns), table
+
+
+def _total(terms) -> sp.Expr:
+    """The sum of energy terms, as a SymPy expression [-]."""
+    return sp.Add(*terms)
+
+
+def _weights_nonnegative(dm):
+    """Whether every body's mass and rotational inertia is provably >= 0: only then do the Carnot
+    forms of derive.user (minus a kinetic energy in the bodies' metric) prove anything."""
+    weights = [sp.sympify(b.mass) for b in dm.model.bodies] + [sp.sympify(b.inertia) for b in dm.model.bodies]
+    return all(w == 0 or w.is_nonnegative for w in weights)
+
+
+@functools.lru_cache(maxsize=1)
+def _point_mass_return_estimate():
+    """The rigid point mass's reachable amplitude over alpha (tables.return_estimate), derived once."""
+    from .rigid import derive_housner
+
+    return return_estimate(derive_housner("point_mass"))

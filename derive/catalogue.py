@@ -1,0 +1,247 @@
+"""The shipped models as Lagrangian definitions, each with the form its table is written in.
+
+Every shipped rocking model is a :class:`derive.user.RockingModel`, derived by derive.user and
+written by derive.builder like any user model. A :class:`derive.builder.TableForm` adds what is
+the model's own: its names, its dimensionless parameters (the substitution that writes the
+definition's parameters in them) and the hand-chosen forms (the adjugate solve, the clearance
+guard, closed forms of the energy changes), each checked by the builder against the derivation.
+derive/flexible.py and derive/rigid.py derive the same models independently; the tests compare
+the tables with them ("derive twice").
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import sympy as sp
+
+from . import symbols as S
+from .builder import TableForm, write
+from .mechanics import tidy
+from .tables import S_IN, Arg, FunctionSpec, Guard, ModelSpec
+from .user import GRAVITY, Body, Coordinate, Parameter, RockingModel, derive
+
+_m = sp.Symbol("m", positive=True)  # the mass [kg]
+
+
+@dataclass(frozen=True)
+class Entry:
+    """A shipped model: its definition and the form of its table."""
+
+    definition: RockingModel
+    form: TableForm
+    allow_rigid: bool = False  # theta is its only coordinate
+
+    def write(self) -> tuple[tuple[FunctionSpec, ...], ModelSpec]:
+        """Derive the definition and write its table (derive.builder.write)."""
+        return write(derive(self.definition, self.allow_rigid), self.form)
+
+
+# --- The flexible structure of the paper ------------------------------------------
+
+FLEXIBLE_X_IN = Arg("x", S.STATE, "state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t")
+FLEXIBLE_P_IN = Arg("params", S.PARAMS, "(alpha [rad], omega_n/p [-], zeta [-])")
+
+
+def flexible_definition() -> RockingModel:
+    """The paper's flexible structure (model.md section 1): a mass m at height H on a massless
+    rigid base of half-width B, moving u relative to it against a spring of frequency omega_n
+    and a dashpot of damping ratio zeta."""
+    return RockingModel(
+        "flexible",
+        coordinates=(
+            Coordinate(S.theta, "rocking", S.theta_d),
+            Coordinate(S.u, "length", S.u_d, "elastic displacement"),
+        ),
+        bodies=(Body(_m, S.u, S.H, name="mass"),),
+        half_width=S.B,
+        parameters=(
+            Parameter(S.H, "length"),
+            Parameter(S.B, "length"),
+            Parameter(_m, "mass"),
+            Parameter(S.omega_n, "frequency"),
+            Parameter(S.zeta, "dimensionless"),
+        ),
+        potential=_m * S.omega_n**2 * S.u**2 / 2,
+        dissipation=_m * S.zeta * S.omega_n * S.u_d**2,
+        title="the flexible rocking structure of the paper",
+    )
+
+
+def _flexible_energy_changes():
+    """Energy change over g R0 of the laws whose sign is proved, in the form that shows it.
+
+    With v- the pre-impact mass velocity and d the line from the new corner to the mass (over
+    R0 p and R0): `rigid` removes the component of v- along d, -(v-.d)^2 / (2 d.d) <= 0;
+    `sticking` destroys the vertical velocity, -(u/R0 - s sin alpha)^2 th_d^2 / 2 <= 0;
+    `momentum` is -(positive factor) x (the indicator of :func:`_momentum_gain_indicator`).
+    """
+    sa, ca_ = sp.sin(S.alpha), sp.cos(S.alpha)
+    v = sp.Matrix([S.uh_d + ca_ * S.th_d, -(S.uh - S.s * sa) * S.th_d])
+    d = sp.Matrix([S.uh + S.s * sa, ca_])
+    return {
+        "rigid": -(v.dot(d) ** 2) / (2 * d.dot(d)),
+        "sticking": -((S.uh - S.s * sa) ** 2) * S.th_d**2 / 2,
+        "momentum": -2 * sa * ca_ / (ca_**2 + (S.uh + S.s * sa) ** 2) * _momentum_gain_indicator(),
+    }
+
+
+def _momentum_gain_indicator():
+    """theta'- [u'- (B + s u) + B H theta'-] over (R0 p)^2: the `momentum` law adds energy exactly
+    where it is < 0 (derive.flexible.momentum_energy_gain_indicator derives it on its own)."""
+    sa, ca_ = sp.sin(S.alpha), sp.cos(S.alpha)
+    return tidy(S.th_d * (S.uh_d * (sa + S.s * S.uh) + sa * ca_ * S.th_d))
+
+
+def _flexible_extra(form, out, dm):
+    return (
+        FunctionSpec(
+            form.module,
+            "flexible_momentum_energy_gain",
+            "theta'- [u'- (B + s u) + B H theta'-] over (R0 p)^2 at theta = 0: the "
+            "`momentum` law adds energy exactly where this is < 0 (derived in "
+            "derive.flexible.momentum_energy_gain_indicator).",
+            (form.x_in, S_IN, form.p_in),
+            (Arg("indicator", (_momentum_gain_indicator(),), "[-]"),),
+            True,
+        ),
+    )
+
+
+FLEXIBLE_DOCS = {
+    "guards": "The guards of rocking on corner s: s theta (impact), overturning angle - s "
+    "theta, s dtheta/dtau (peak) and the pivot clearance.",
+    "mass_matrix": "Mass matrix M of M q'' = F while rocking on corner s, q = (u/R0, theta), "
+    "row 1 over R0 p^2 and row 2 over R0^2 p^2.",
+    "forcing": "Forcing F of M q'' = F while rocking on corner s.",
+    "rhs": "d(x)/dtau while rocking on corner s (M q'' = F solved by its adjugate), and "
+    "the power over g R0 p of the ground motion (-ug'' X_rel') and of the damping "
+    "(2 zeta omega_n u'^2).",
+    "contact_rhs": "d(x)/dtau in full contact: the linear oscillator u'' + 2 zeta omega_n u' + "
+    "omega_n^2 u = -ug'' (theta stays 0), and the powers.",
+    "uplift_guards": "Vertical reaction over g of the corner that lifts, in full contact: entry 0 "
+    "for rocking on the right corner (the left corner lifts), entry 1 for rocking "
+    "on the left. Uplift when an entry falls to 0 from above.",
+    "angular_momentum": "Angular momentum of the mass about the right and the left corner over "
+    "R0^2 p, while rocking on corner s, in the frame of the ground.",
+}
+
+
+def flexible() -> Entry:
+    """The paper's flexible structure and its table ``flexible`` (lengths over R0, tau = p t
+    with p^2 = g/R0, parameters (alpha, omega_n/p, zeta))."""
+    sa, ca_ = sp.sin(S.alpha), sp.cos(S.alpha)
+    form = TableForm(
+        name="flexible",
+        module="flexible",
+        title="the flexible rocking structure of the paper",
+        x_in=FLEXIBLE_X_IN,
+        p_in=FLEXIBLE_P_IN,
+        substitutions={
+            S.H: ca_,
+            S.B: sa,
+            _m: 1,
+            S.omega_n: S.Omega,
+            GRAVITY: 1,
+            S.u: S.uh,
+            S.u_d: S.uh_d,
+        },
+        alpha=S.alpha,
+        energy_unit="g R0",
+        determinant=(sa - S.s * S.uh) ** 2,
+        clearance=(
+            Guard(
+                "clearance",
+                "distance of the mass from the vertical through the pivot, less "
+                "clearance_ratio B (over R0); det M is the square of that distance",
+            ),
+            sa - S.s * S.uh - S.clearance_ratio * sa,
+        ),
+        energy_changes=_flexible_energy_changes(),
+        proved=("rigid", "sticking"),
+        docs=FLEXIBLE_DOCS,
+        extra=_flexible_extra,
+    )
+    return Entry(flexible_definition(), form)
+
+
+# --- Housner's rigid models ---------------------------------------------------------
+
+HOUSNER_X_IN = Arg("x", S.RIGID_STATE, "state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p")
+HOUSNER_P_IN = Arg("params", (S.alpha,), "(alpha [rad],)")
+#: The rotational inertia about the centre of mass over m R^2 of each of Housner's models [-].
+HOUSNER_INERTIA_OVER_R2 = {"point_mass": sp.Integer(0), "rectangular_block": sp.Rational(1, 3)}
+
+
+def housner_definition(name: str) -> RockingModel:
+    """Housner's rigid model ``name`` (a key of :data:`HOUSNER_INERTIA_OVER_R2`): a body of mass m
+    whose centre of mass is at height H over the middle of a base of half-width B, with the
+    rotational inertia of that key times m (B^2 + H^2)."""
+    inertia = HOUSNER_INERTIA_OVER_R2[name] * _m * (S.B**2 + S.H**2)
+    return RockingModel(
+        name,
+        coordinates=(Coordinate(S.theta, "rocking", S.theta_d),),
+        bodies=(Body(_m, 0, S.H, inertia=inertia, name=name),),
+        half_width=S.B,
+        parameters=(Parameter(S.H, "length"), Parameter(S.B, "length"), Parameter(_m, "mass")),
+        title=f"Housner's {name.replace('_', ' ')}",
+    )
+
+
+def _housner_extra(form, out, dm):
+    """Housner's coefficient of restitution: theta'+/theta'- of the `rigid` law (test-only)."""
+    prefix = form.prefix
+    rate_plus = out(dm.impact["rigid"][1])
+    return (
+        FunctionSpec(
+            form.module,
+            f"{prefix}_restitution",
+            f"Housner's coefficient of restitution theta'+/theta'- of the {form.title[10:]} "
+            "(angular momentum about the new corner).",
+            (form.p_in,),
+            (Arg("r", (tidy(sp.cancel(rate_plus / S.th_d)),), "[-]"),),
+            True,
+        ),
+    )
+
+
+def housner(name: str) -> Entry:
+    """Housner's rigid model ``name`` and its table (tau = p t with p^2 = g m R / I_O, energies
+    over m g R, parameter alpha)."""
+    ratio = HOUSNER_INERTIA_OVER_R2[name]
+    gravity = 1 + ratio  # g / (R p^2) = I_O / (m R^2)
+    sa, ca_ = sp.sin(S.alpha), sp.cos(S.alpha)
+    form = TableForm(
+        name=name,
+        prefix=f"housner_{name}",
+        module="housner",
+        title=f"Housner's {name.replace('_', ' ')}",
+        x_in=HOUSNER_X_IN,
+        p_in=HOUSNER_P_IN,
+        substitutions={S.H: ca_, S.B: sa, _m: 1, GRAVITY: gravity},
+        alpha=S.alpha,
+        energy_scale=gravity,
+        energy_unit="m g R",
+        extra=_housner_extra,
+    )
+    return Entry(housner_definition(name), form, allow_rigid=True)
+
+
+def entries() -> tuple[Entry, ...]:
+    """Every shipped model of the catalogue, in the engine's order."""
+    return (flexible(), *(housner(name) for name in HOUSNER_INERTIA_OVER_R2))
+
+
+#: The table names of the catalogue's models, in the engine's order.
+NAMES = ("flexible", *HOUSNER_INERTIA_OVER_R2)
+
+
+@functools.cache
+def written(name: str) -> tuple[tuple[FunctionSpec, ...], ModelSpec]:
+    """The kernels and the table of the catalogue's model ``name`` (a key of :data:`NAMES`),
+    derived and written once per process (a minute for the flexible structure)."""
+    for entry in entries():
+        if entry.form.name == name:
+            return entry.write()
+    raise KeyError(f"no catalogue model {name!r}; the catalogue has {NAMES}")

@@ -1,0 +1,106 @@
+"""Derive twice: the shipped tables come from the one builder (derive.catalogue through
+derive.user and derive.builder), and equal, term for term, the independent derivations of
+derive/flexible.py and derive/rigid.py; the builder refuses a hand-chosen form that the
+derivation does not bear out."""
+
+import dataclasses
+
+import pytest
+import sympy as sp
+
+from rocking.derive import catalogue, flexible, rigid
+from rocking.derive import symbols as S
+from rocking.derive.builder import write
+from rocking.derive.mechanics import reduce_pivot_sign, tidy
+from rocking.derive.model import build
+from rocking.derive.user import derive
+
+
+def _same(a, b):
+    """Equal as expressions (s^2 = 1), whatever the form."""
+    return tidy(reduce_pivot_sign(sp.expand(sp.sympify(a) - sp.sympify(b)))) == 0
+
+
+@pytest.fixture(scope="module")
+def tables():
+    model = build()
+    functions = {f.name: f for f in model.functions}
+    return model, functions, {m.name: m for m in model.models}
+
+
+def _outputs(functions, name):
+    return [tuple(o.entries) for o in functions[name].outputs]
+
+
+def test_every_rocking_table_but_the_towers_comes_from_the_catalogue(tables):
+    model, functions, models = tables
+    assert [e.form.name for e in catalogue.entries()] == list(catalogue.NAMES)
+    for name in catalogue.NAMES:
+        fns, spec = catalogue.written(name)
+        assert models[name] is spec
+        assert all(functions[f.name] is f for f in fns)
+    rocking = {m.name for m in model.models if m.theta_index is not None}
+    assert rocking - set(catalogue.NAMES) == {f"multi_mass_{n}" for n in (2, 3, 4)}  # the towers: next
+
+
+def test_the_flexible_table_equals_derive_flexible_term_for_term(tables):
+    _, functions, models = tables
+    dl = flexible.derive_dimensionless()
+    assert _outputs(functions, "flexible_mass_matrix") == [tuple(dl.mass_matrix)]
+    assert _outputs(functions, "flexible_forcing") == [tuple(dl.forcing)]
+    assert _outputs(functions, "flexible_rhs") == [tuple(dl.rhs), tuple(dl.power)]
+    xdot, power = _outputs(functions, "flexible_contact_rhs")
+    assert xdot == (S.uh_d, 0, dl.contact_rhs[1], 0) and power == tuple(dl.contact_power)
+    assert _outputs(functions, "flexible_uplift_guards") == [tuple(dl.uplift_guards)]
+    assert _outputs(functions, "flexible_energy") == [tuple(dl.energy)]
+    assert _outputs(functions, "flexible_contact_energy") == [tuple(dl.contact_energy)]
+    assert _outputs(functions, "flexible_angular_momentum") == [tuple(dl.angular_momentum)]
+    for law, (u_plus, rate_plus) in dl.impact.items():
+        (x_plus, _), full = _outputs(functions, f"flexible_impact_{law}"), dl.impact_full_contact[law]
+        assert x_plus == (S.uh, 0, u_plus, rate_plus)
+        assert (law in models["flexible"].full_contact_laws) == full
+    # the indicator the catalogue writes by hand is the one derive.flexible derives
+    ((indicator,),) = _outputs(functions, "flexible_momentum_energy_gain")
+    assert _same(indicator, dl.momentum_gain_indicator)
+
+
+@pytest.mark.parametrize("name", sorted(rigid.INERTIA_OVER_R2))
+def test_housner_tables_equal_derive_rigid(tables, name):
+    _, functions, models = tables
+    m = rigid.derive_housner(name)
+    prefix = f"housner_{name}"
+    xdot, power = _outputs(functions, f"{prefix}_rhs")
+    assert xdot == tuple(m.rhs) and _same(power[0], m.ground_power) and power[1] == 0
+    assert _outputs(functions, f"{prefix}_uplift_guards") == [tuple(m.uplift_guards)]
+    assert _outputs(functions, f"{prefix}_energy") == [tuple(m.energy)]
+    ((r,),) = _outputs(functions, f"{prefix}_restitution")
+    assert _same(r, m.restitution)
+    for law, rate in [("rigid", m.restitution * S.th_d), ("momentum", m.restitution * S.th_d), ("sticking", 0)]:
+        (x_plus, _) = _outputs(functions, f"{prefix}_impact_{law}")
+        assert x_plus[0] == 0 and _same(x_plus[1], rate)
+    assert models[name].energy_terms == ("kinetic", "gravitational")
+    assert set(models[name].settle_laws) == {"rigid", "momentum", "sticking", "restitution"}
+
+
+def test_the_flexible_table_settles_under_the_laws_proved_never_to_gain(tables):
+    _, _, models = tables
+    flexible_table = models["flexible"]
+    assert flexible_table.settle_laws == ("rigid", "sticking")
+    assert flexible_table.full_contact_laws == ("sticking",)
+    assert {"settle_potential", "uplift_margin", "contact_matrix", "coordinate_reach"} <= set(flexible_table.kernels)
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        {"determinant": S.alpha},  # det M of the point mass is 1
+        {"energy_changes": {"rigid": sp.Integer(0)}},  # the rigid law loses energy
+        {"clearance": (catalogue.Guard("clearance", "a guard that never vanishes with det M"), 1 + S.theta)},
+    ],
+    ids=["determinant", "energy change", "clearance"],
+)
+def test_the_builder_refuses_a_hand_chosen_form_the_derivation_does_not_bear_out(change):
+    entry = catalogue.housner("point_mass")
+    form = dataclasses.replace(entry.form, **change)
+    with pytest.raises(AssertionError):
+        write(derive(entry.definition, allow_rigid=True), form)
