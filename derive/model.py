@@ -49,9 +49,8 @@ import sympy as sp
 from . import builder, catalogue, excitation, flexible, multimass, rigid, settle
 from . import symbols as S
 from .mechanics import tidy
-from .tables import (  # noqa: F401  (re-exported: the table types are read from here too)
+from .tables import (
     A_IN,
-    GUARD_KINDS,
     LIM_IN,
     POWER_DOC,
     R_IN,
@@ -64,9 +63,7 @@ from .tables import (  # noqa: F401  (re-exported: the table types are read from
     FunctionSpec,
     Guard,
     ModelSpec,
-    energy_change,
     free_contact_functions,
-    never_gains,
     return_estimate,
     rocking_guards,
     settle_functions,

@@ -129,7 +129,7 @@ SUM = _layout(
 EVENT_KINDS = {"uplift": 1, "impact": 2, "overturn": 4, "aborted_uplift": 5}
 #: Bits of an event's flags.
 FLAGS = {"INADMISSIBLE": 1, "RETURN": 2, "ZENO": 4, "ENERGY_GAIN": 8}
-#: Guard kinds of the model tables (derive.model.GUARD_KINDS says what each does).
+#: Guard kinds of the model tables (derive.tables.GUARD_KINDS says what each does).
 GUARD_KINDS = {"uplift": 1, "impact": 2, "overturn": 3, "peak": 4, "clearance": 5}
 #: Status of a run: 0 is success.
 STATUS = {
