@@ -72,7 +72,10 @@ class TableForm:
     before), checked against the change of the derived energies; ``proved`` the laws among them
     that provably never add energy. ``docs`` overrides the docstring of a function by its suffix.
     ``extra`` adds test-only functions: extra(form, out, dm) -> FunctionSpecs, with out(expr) the
-    definition's expression in the table's symbols.
+    definition's expression in the table's symbols. With ``canonical`` False (user models: the
+    normal form of a large model would take long) the derivation's expressions are written as
+    they are, and ``substitutions``, ``energy_scale`` and the checks of the closed forms do not
+    apply: ``energy_changes`` must then give every law's change.
     """
 
     name: str
@@ -95,6 +98,7 @@ class TableForm:
 
 
 def _normal(expr):
+    """The normal form of an expression of the pivot sign s (s^2 = 1), for exact comparisons."""
     return tidy(reduce_pivot_sign(sp.expand(expr)))
 
 
@@ -211,13 +215,15 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
             (Arg("guards", uplift, "[-]"),),
         ),
     ]
-    impact, changes, full_contact_laws = {}, {}, []
+    impact, changes, full_contact_laws, coefficient_laws = {}, {}, [], []
     for law in LAWS:
         q_plus, rate_plus = dm.impact[law]
         q_plus, rate_plus = outs(q_plus), out(rate_plus)
         full = bool(dm.impact_full_contact[law])
         if full:
             full_contact_laws.append(law)
+        if any(sp.sympify(e).has(S.r) for e in (*q_plus, rate_plus)):
+            coefficient_laws.append(law)
         if form.canonical:  # the change of the derived energies, and the closed form checked against it
             plus = {**dict(zip(rates, q_plus)), th_d: rate_plus}
             d_e = energy_change(sp.Matrix(energy), {}, plus, sp.Matrix(contact_energy) if full else None)
@@ -257,7 +263,7 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
             "reach from theta = 0 at the rate dtheta/dtau: the engine returns to full contact after an "
             "impact when it is below the return ratio.",
             (x_in, p_in),
-            (Arg("amplitude", (_point_mass_return_estimate().subs(S.alpha, alpha),), "[-]"),),
+            (Arg("amplitude", (point_mass_return_estimate().subs(S.alpha, alpha),), "[-]"),),
         ),
         *(form.extra(form, out, dm) if form.extra else ()),
         spec(
@@ -329,7 +335,7 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
         proved = {law for law in LAWS if law in form.proved or never_gains(changes[law], kinetic, (*rates, th_d))}
         if "sticking" in proved:  # the map to full contact must never gain either
             settle_laws = tuple(law for law in LAWS if law in proved)
-    if free is not None:
+    if free is not None and margins is not None:
         fns.append(uplift_margin_function(module, name, x_in, p_in, margins, "model"))
         fns += free_contact_functions(module, name, x_in, p_in, free, "model")
         kernels.update(
@@ -353,6 +359,7 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
         contact_map=f"{name}_impact_sticking",
         energy_terms=("kinetic", "gravitational", "elastic") if has_elastic else ("kinetic", "gravitational"),
         settle_laws=settle_laws,
+        coefficient_laws=tuple(coefficient_laws),
     )
     return tuple(fns), table
 
@@ -370,8 +377,17 @@ def _weights_nonnegative(dm):
 
 
 @functools.lru_cache(maxsize=1)
-def _point_mass_return_estimate():
-    """The rigid point mass's reachable amplitude over alpha (tables.return_estimate), derived once."""
-    from .rigid import derive_housner
+def point_mass_return_estimate() -> sp.Expr:
+    """theta_max/alpha that Housner's point mass reaches from theta = 0 at the rate th_d
+    (tables.return_estimate), from the catalogue's own point mass: its energies in the table's
+    symbols, derived once [-]."""
+    from types import SimpleNamespace
 
-    return return_estimate(derive_housner("point_mass"))
+    from . import catalogue  # imported here: the catalogue writes its tables with this module
+    from .user import derive
+
+    entry = catalogue.housner("point_mass")
+    dm = derive(entry.definition, allow_rigid=True)
+    subs = entry.form.substitutions
+    energy = sp.Matrix([tidy(sp.expand(sp.sympify(e).subs(subs, simultaneous=True))) for e in dm.energy[:2]])
+    return return_estimate(SimpleNamespace(energy=energy))

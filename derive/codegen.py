@@ -193,6 +193,9 @@ def _models_source(model):
         )
         + "\n#: The impact laws, in the engine's order.\n"
         + f"LAWS = {_table(model.laws)}\n\n"
+        + "#: The laws whose impact map takes the user's coefficient r (derived: the post-impact state\n"
+        + "#: depends on it), the same for every model.\n"
+        + f"COEFFICIENT_LAWS = {_table(model.coefficient_laws)}\n\n"
         + "#: model name -> its table (see derive.model.ModelSpec)\n"
         + f"MODELS = {_table(models)}\n\n"
         + "#: pulse name -> its kernel and support (see derive.model.ExcitationSpec)\n"

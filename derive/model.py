@@ -42,6 +42,7 @@ last two its free vibration in full contact is integrated step by step; see deri
 """
 
 import functools
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import sympy as sp
@@ -64,7 +65,6 @@ from .tables import (
     Guard,
     ModelSpec,
     free_contact_functions,
-    return_estimate,
     rocking_guards,
     settle_functions,
     suffixed_kernels,
@@ -85,6 +85,7 @@ class DerivedModel:
     excitations: tuple  # ExcitationSpec of every pulse with a closed form
     laws: tuple  # the impact laws, in the engine's order
     multi_mass: dict | None = None  # n -> multimass.MultiMass of every generated n
+    coefficient_laws: tuple = ()  # the laws that take the user's coefficient r
 
 
 # --- Inputs of the tables written here ------------------------------------------
@@ -223,7 +224,7 @@ def _multi_mass_settle(mm):
     )
 
 
-def _multi_mass(mm, laws, point_mass):
+def _multi_mass(mm, laws):
     """The function specifications and the table of the n-mass structure (derive.multimass)."""
     sym, n = mm.sym, mm.sym.n
     name = multi_mass_model_name(n)
@@ -333,7 +334,7 @@ def _multi_mass(mm, laws, point_mass):
             "dimensionless equation is the point mass's, tau = p t) would reach from theta = 0 "
             "at the rate dtheta/dtau.",
             (x_in, p_in),
-            (Arg("amplitude", (return_estimate(point_mass),), "[-]"),),
+            (Arg("amplitude", (builder.point_mass_return_estimate(),), "[-]"),),
         ),
         FunctionSpec(
             module,
@@ -405,6 +406,9 @@ def _multi_mass(mm, laws, point_mass):
         contact_map=f"{name}_impact_sticking",
         energy_terms=("kinetic", "gravitational", "elastic"),
         settle_laws=_proved_laws(laws, "sticking"),
+        coefficient_laws=tuple(
+            law for law in laws if any(sp.sympify(e).has(S.r) for e in (*mm.impact[law][0], mm.impact[law][1]))
+        ),
     )
     return fns, spec
 
@@ -475,11 +479,33 @@ def build() -> DerivedModel:
     for fns, spec in [
         *(catalogue.written(name) for name in catalogue.NAMES),
         _linear(lo),
-        *(_multi_mass(mm, laws, housner["point_mass"]) for mm in multi.values()),
+        *(_multi_mass(mm, laws) for mm in multi.values()),
     ]:
         functions += fns
         models.append(spec)
+    coefficient_laws = coefficient_laws_of(models)
     pulse_fns, excitations = _excitations()
     return DerivedModel(
-        dim, impacts, dl, housner, lo, tuple(functions + pulse_fns), tuple(models), excitations, laws, multi
+        dim,
+        impacts,
+        dl,
+        housner,
+        lo,
+        tuple(functions + pulse_fns),
+        tuple(models),
+        excitations,
+        laws,
+        multi,
+        coefficient_laws,
     )
+
+
+def coefficient_laws_of(models: Sequence[ModelSpec]) -> tuple[str, ...]:
+    """The laws that take the user's coefficient r, which every table must agree on (a law is one
+    thing for every model): the union of the tables' ``coefficient_laws``, in the engine's order."""
+    laws = builder.LAWS
+    takes = {law: {law in m.coefficient_laws for m in models if law in m.impact} for law in laws}
+    split = [law for law, values in takes.items() if len(values) > 1]
+    if split:
+        raise AssertionError(f"the tables disagree on whether {split} take a coefficient")
+    return tuple(law for law in laws if True in takes[law])

@@ -7,7 +7,9 @@ signature are listed in ``derive.model``'s docstring.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import sympy as sp
 
@@ -91,6 +93,9 @@ class ModelSpec:
     #: the laws under which the settled-demand certificate holds: their impact maps, and the
     #: contact map, provably never add energy (derive.settle; empty: the model never settles)
     settle_laws: tuple = ()
+    #: the laws whose impact map takes the user's coefficient r (the `r` input): derived, as the
+    #: laws whose post-impact state depends on r
+    coefficient_laws: tuple = ()
 
     @property
     def n_coordinates(self) -> int:
@@ -132,7 +137,9 @@ X_PLUS_DOC = (
 )
 
 
-def rocking_guards(x_in, theta, rate, extra=()):
+def rocking_guards(
+    x_in: Arg, theta: sp.Symbol, rate: sp.Symbol, extra: Sequence[tuple[Guard, sp.Expr]] = ()
+) -> tuple[tuple[sp.Expr, ...], tuple[Guard, ...]]:
     """The guards of rocking on corner s: impact, overturning, peak (and the model's own)."""
     i_theta, i_rate = x_in.entries.index(theta), x_in.entries.index(rate)
     exprs = [S.s * theta, S.theta_over - S.s * theta, S.s * rate] + [e for _, e in extra]
@@ -151,13 +158,13 @@ UPLIFT_GUARDS = (
 )
 
 
-def return_estimate(point_mass):
+def return_estimate(point_mass: Any) -> sp.Expr:
     """theta_max/alpha that a rigid point mass leaving theta = 0 at rate th_d would reach.
 
     From its energy: cos(alpha - theta_1) = E(theta = 0, th_d) at the peak theta_1 (1 where
     the rate suffices to reach the vertical through the pivot).
     """
-    e0 = sp.expand(sum(point_mass.energy).subs({S.theta: 0, S.s: 1}))
+    e0 = sp.expand(sp.Add(*point_mass.energy).subs({S.theta: 0, S.s: 1}))
     theta_1 = S.alpha - sp.acos(e0)
     gravitational = point_mass.energy[1].subs({S.s: 1, S.theta: theta_1})
     if sp.simplify(gravitational - e0) != 0:
@@ -165,11 +172,13 @@ def return_estimate(point_mass):
     return sp.Piecewise((1, e0 >= 1), (theta_1 / S.alpha, True))
 
 
-def energy_change(energy, x_minus_subs, x_plus_subs, contact_energy=None):
+def energy_change(
+    energy: sp.Matrix, x_minus_subs: dict, x_plus_subs: dict, contact_energy: sp.Matrix | None = None
+) -> sp.Expr:
     """E(after) - E(before) of an impact at theta = 0, reduced with s^2 = 1."""
-    before = sum(energy).subs(S.theta, 0)
+    before = sp.Add(*energy).subs(S.theta, 0)
     after_energy = contact_energy if contact_energy is not None else energy.subs(S.s, -S.s)
-    after = sum(after_energy).subs(S.theta, 0).subs(x_plus_subs, simultaneous=True)
+    after = sp.Add(*after_energy).subs(S.theta, 0).subs(x_plus_subs, simultaneous=True)
     return tidy(reduce_pivot_sign(sp.expand(after - before.subs(x_minus_subs))))
 
 
@@ -179,7 +188,9 @@ SETTLE_POTENTIAL_DOC = (
 )
 
 
-def settle_functions(module, prefix, x_in, p_in, pieces, what, free=None):
+def settle_functions(
+    module: str, prefix: str, x_in: Arg, p_in: Arg, pieces: Any, what: str, free: Any = None
+) -> list[FunctionSpec]:
     """The two kernels of the settled-demand certificate (derive.settle) of one model, and the
     two of its free vibration in full contact where ``free`` (a settle.FreeContact) is given."""
     fns = [
@@ -197,7 +208,9 @@ def settle_functions(module, prefix, x_in, p_in, pieces, what, free=None):
     return fns + (free_contact_functions(module, prefix, x_in, p_in, free, what) if free is not None else [])
 
 
-def uplift_margin_function(module, prefix, x_in, p_in, margins, what):
+def uplift_margin_function(
+    module: str, prefix: str, x_in: Arg, p_in: Arg, margins: Sequence[sp.Expr], what: str
+) -> FunctionSpec:
     """The kernel of the uplift margins (derive.settle.uplift_margins) of one model."""
     return FunctionSpec(
         module,
@@ -206,11 +219,11 @@ def uplift_margin_function(module, prefix, x_in, p_in, margins, what):
         "1 - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot "
         "reach 0 while the energy above rest does not grow.",
         (x_in, p_in),
-        (Arg("margin", margins, "(one per uplift guard) [-]"),),
+        (Arg("margin", tuple(margins), "(one per uplift guard) [-]"),),
     )
 
 
-def free_contact_functions(module, prefix, x_in, p_in, free, what):
+def free_contact_functions(module: str, prefix: str, x_in: Arg, p_in: Arg, free: Any, what: str) -> list[FunctionSpec]:
     """The two kernels of the free vibration in full contact (derive.settle.free_contact)."""
     return [
         FunctionSpec(
@@ -234,7 +247,7 @@ def free_contact_functions(module, prefix, x_in, p_in, free, what):
     ]
 
 
-def never_gains(d_e, kinetic, rates):
+def never_gains(d_e: sp.Expr, kinetic: sp.Expr, rates: Sequence[sp.Symbol]) -> bool:
     """Whether an impact's energy change d_e is provably <= 0: d_e = (rho^2 - 1) kinetic with rho
     free of the state and rho^2 <= 1 for alpha in [0, pi/2], or for the user's r in [0, 1] (the
     range rocking.ImpactLaw accepts) (the rigid models: the law scales the rate by rho)."""

@@ -14,7 +14,7 @@ DIGESTS = {
     "flexible.py": "54c5dbd3f926c1e0237cd63f9b6299d9c9849167f2315d09390408f7b4d2e939",
     "housner.py": "317734134c2857a5038af36260a928ba47a65753b9960fbfd06d303bce6765e9",
     "linear.py": "cdcf1ee3be0bc739ca58884c9df869c70801dfbced83a89db9872d8ce3ebba2a",
-    "models.py": "44e291c221ce4d85937cc5a994d16f78ffdbbb25eea51dedba464528adc5549e",
+    "models.py": "ad46534ebb9fadb660bf54b15c2e9143b60eb3d835cec9e922f959324af9393e",
     "multimass.py": "01c2a731c05a8d1d9d323bd8f464b86c22ab97da3b05085caec0f313178cbbc1",
 }
 

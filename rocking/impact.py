@@ -11,10 +11,12 @@ from dataclasses import dataclass
 
 from .generated import models as _tables
 
-__all__ = ["IMPACT_LAWS", "ImpactLaw"]
+__all__ = ["COEFFICIENT_LAWS", "IMPACT_LAWS", "ImpactLaw"]
 
 #: The impact laws the derivation generates, by name (docs: *Impact laws*).
 IMPACT_LAWS: tuple[str, ...] = tuple(_tables.LAWS)
+#: The laws that take a coefficient (``restitution=r``): those whose derived map reads r.
+COEFFICIENT_LAWS: tuple[str, ...] = tuple(_tables.COEFFICIENT_LAWS)
 
 
 @dataclass(frozen=True)
@@ -40,15 +42,16 @@ class ImpactLaw:
         if self.name not in IMPACT_LAWS:
             raise ValueError(f"impact law must be one of {IMPACT_LAWS}, got {self.name!r}")
         r = self.restitution
-        if self.name == "restitution":
+        if self.name in COEFFICIENT_LAWS:
             if not _is_real(r) or not 0.0 <= float(r) <= 1.0:  # type: ignore[arg-type]
                 raise ValueError(
-                    "the `restitution` law needs restitution=r with 0 <= r <= 1 "
+                    f"the `{self.name}` law needs restitution=r with 0 <= r <= 1 "
                     f"(the ratio of rotation rates), got {r!r}"
                 )
             object.__setattr__(self, "restitution", float(r))  # type: ignore[arg-type]
         elif r is not None:
-            raise ValueError(f"restitution=r is used by the `restitution` law only, not by {self.name!r}")
+            takes = " and ".join(f"`{law}`" for law in COEFFICIENT_LAWS)
+            raise ValueError(f"restitution=r is used by the {takes} law only, not by {self.name!r}")
 
     @classmethod
     def of(cls, law: ImpactLaw | str) -> ImpactLaw:
@@ -69,7 +72,7 @@ class ImpactLaw:
 
     @property
     def coefficient(self) -> float:
-        """The number the engine's impact map takes: r for ``restitution``, else 0 [-]."""
+        """The number the engine's impact map takes: r for a law of :data:`COEFFICIENT_LAWS`, else 0 [-]."""
         return 0.0 if self.restitution is None else self.restitution
 
     def __str__(self) -> str:

@@ -156,14 +156,14 @@ def render(n: int) -> dict[str, str]:
     dict of str to str
     """
     from ._engine import layout as L
-    from .derive import multimass, rigid
+    from .derive import multimass
     from .derive.model import _multi_mass
 
     n = check_count(n, "render")
     if n < 2:
         raise ValueError("render: one mass is the `flexible` model of generated/ (FlexibleStructure)")
     laws = tuple(L.LAWS)  # the engine's laws, in its order (derive.flexible's, through generated/)
-    functions, spec = _multi_mass(multimass.derive(n, expanded=False), laws, rigid.derive_housner("point_mass"))
+    functions, spec = _multi_mass(multimass.derive(n, expanded=False), laws)
     provenance = (
         f"Generated on demand by rocking.ondemand from rocking.derive.multimass.derive({n}) -- do not edit by "
         f"hand.\nCode version of the derivation: {code_version()}."

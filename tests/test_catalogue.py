@@ -104,3 +104,17 @@ def test_the_builder_refuses_a_hand_chosen_form_the_derivation_does_not_bear_out
     form = dataclasses.replace(entry.form, **change)
     with pytest.raises(AssertionError):
         write(derive(entry.definition, allow_rigid=True), form)
+
+
+def test_which_laws_take_a_coefficient_is_derived_once_and_read_by_the_runtime(tables):
+    model, _, _ = tables
+    from rocking import impact
+    from rocking.generated import models as generated_tables
+
+    assert model.coefficient_laws == generated_tables.COEFFICIENT_LAWS == impact.COEFFICIENT_LAWS == ("restitution",)
+    for spec in model.models:  # every table that has the law agrees
+        assert spec.coefficient_laws == tuple(law for law in spec.impact if law in model.coefficient_laws)
+    with pytest.raises(ValueError, match="needs restitution=r"):
+        impact.ImpactLaw("restitution")
+    with pytest.raises(ValueError, match="used by the `restitution` law only"):
+        impact.ImpactLaw("rigid", 0.5)

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..constants import G
-from ..impact import IMPACT_LAWS, ImpactLaw
+from ..impact import COEFFICIENT_LAWS, IMPACT_LAWS, ImpactLaw
 from ..options import Execution, IntegratorOptions
 
 if TYPE_CHECKING:
@@ -405,12 +405,12 @@ def impact_from_args(args: argparse.Namespace) -> ImpactLaw:
     ValueError
         If the coefficient is outside [0, 1] (from :class:`rocking.impact.ImpactLaw`).
     """
-    if args.restitution is not None and args.impact != "restitution":
-        raise UsageError("--restitution goes with --impact restitution")
+    if args.restitution is not None and args.impact not in COEFFICIENT_LAWS:
+        raise UsageError(f"--restitution goes with --impact {' or '.join(COEFFICIENT_LAWS)}")
     if args.impact is None:
         return ImpactLaw("rigid")
-    if args.impact == "restitution" and args.restitution is None:
-        raise UsageError("--impact restitution needs --restitution R (0 <= R <= 1)")
+    if args.impact in COEFFICIENT_LAWS and args.restitution is None:
+        raise UsageError(f"--impact {args.impact} needs --restitution R (0 <= R <= 1)")
     return ImpactLaw(args.impact, args.restitution)
 
 
