@@ -95,6 +95,9 @@ class TableForm:
     docs: Mapping = field(default_factory=dict)
     extra: Callable | None = None
     prefix: str = ""  # of the generated functions' names (default: the table's name)
+    #: a shipped model must get the settled-demand certificate and the closed-form finish:
+    #: their absence is then an error of the derivation, not a model that never settles
+    must_settle: bool = False
 
 
 def _normal(expr):
@@ -119,6 +122,7 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
     """
     n = len(dm.coordinates)
     subs = dict(form.substitutions)
+    _check_form(form)
 
     def out(expr, scale=1):
         """An output of the table: the definition's expression in the table's symbols."""
@@ -162,7 +166,8 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
     if form.clearance is not None and form.canonical:  # it must vanish where det M does
         at_zero = form.clearance[1].subs(S.clearance_ratio, 0)
         det_m = reduce_pivot_sign(sp.expand(sp.Matrix(n + 1, n + 1, mass_matrix).det()))
-        if not any(not tidy(reduce_pivot_sign(sp.expand(at_zero**k)) / det_m).has(*state) for k in (1, 2)):
+        ratios = [tidy(reduce_pivot_sign(sp.expand(at_zero**k)) / det_m) for k in (1, 2)]
+        if not any(r != 0 and not r.has(*state) for r in ratios):
             raise AssertionError(f"{name}: the clearance guard does not vanish where det M does")
     guard_exprs, guards = rocking_guards(x_in, theta, th_d, extra=[form.clearance] if form.clearance else ())
 
@@ -332,9 +337,15 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
         )
         kernels["settle_potential"] = f"{name}_settle_potential"
         kinetic = energy[0]
-        proved = {law for law in LAWS if law in form.proved or never_gains(changes[law], kinetic, (*rates, th_d))}
+        proved = {  # (a user model's unsimplified energies prove nothing more: not tried)
+            law
+            for law in LAWS
+            if law in form.proved or (form.canonical and never_gains(changes[law], kinetic, (*rates, th_d)))
+        }
         if "sticking" in proved:  # the map to full contact must never gain either
             settle_laws = tuple(law for law in LAWS if law in proved)
+    if form.must_settle and (least is None or free is None or not settle_laws):
+        raise AssertionError(f"{name}: derive.settle proves no certificate or no closed-form finish for it")
     if free is not None and margins is not None:
         fns.append(uplift_margin_function(module, name, x_in, p_in, margins, "model"))
         fns += free_contact_functions(module, name, x_in, p_in, free, "model")
@@ -364,6 +375,21 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
     return tuple(fns), table
 
 
+def _check_form(form: TableForm) -> None:
+    """Refuse a form whose hints cannot be what they say (a misspelt law, a proof without its form,
+    a substitution that a form without the normal form would silently skip)."""
+    unknown = set(form.energy_changes) - set(LAWS)
+    if unknown:
+        raise AssertionError(f"{form.name}: energy_changes of unknown laws {sorted(unknown)}")
+    if form.canonical and not set(form.proved) <= set(form.energy_changes):
+        raise AssertionError(f"{form.name}: a law is proved never to gain energy without its closed form")
+    if not form.canonical and (form.substitutions or form.energy_scale != 1 or set(form.energy_changes) != set(LAWS)):
+        raise AssertionError(
+            f"{form.name}: without the normal form the derivation's expressions are written as they are: "
+            "no substitutions or energy scale, and every law's energy change given"
+        )
+
+
 def _total(terms) -> sp.Expr:
     """The sum of energy terms, as a SymPy expression [-]."""
     return sp.Add(*terms)
@@ -379,15 +405,13 @@ def _weights_nonnegative(dm):
 @functools.lru_cache(maxsize=1)
 def point_mass_return_estimate() -> sp.Expr:
     """theta_max/alpha that Housner's point mass reaches from theta = 0 at the rate th_d
-    (tables.return_estimate), from the catalogue's own point mass: its energies in the table's
-    symbols, derived once [-]."""
-    from types import SimpleNamespace
-
+    (tables.return_estimate), from the catalogue's own point mass: its derived energies in the
+    table's symbols, derived once [-]."""
     from . import catalogue  # imported here: the catalogue writes its tables with this module
     from .user import derive
 
     entry = catalogue.housner("point_mass")
-    dm = derive(entry.definition, allow_rigid=True)
-    subs = entry.form.substitutions
-    energy = sp.Matrix([tidy(sp.expand(sp.sympify(e).subs(subs, simultaneous=True))) for e in dm.energy[:2]])
-    return return_estimate(SimpleNamespace(energy=energy))
+    dm = derive(entry.definition, entry.allow_rigid)
+    subs, scale = entry.form.substitutions, entry.form.energy_scale
+    energy = [tidy(sp.expand(sp.sympify(e).subs(subs, simultaneous=True) / scale)) for e in dm.energy[:2]]
+    return return_estimate(energy)

@@ -162,6 +162,7 @@ def flexible() -> Entry:
         proved=("rigid", "sticking"),
         docs=FLEXIBLE_DOCS,
         extra=_flexible_extra,
+        must_settle=True,
     )
     return Entry(flexible_definition(), form)
 
@@ -191,13 +192,13 @@ def housner_definition(name: str) -> RockingModel:
 
 def _housner_extra(form, out, dm):
     """Housner's coefficient of restitution: theta'+/theta'- of the `rigid` law (test-only)."""
-    prefix = form.prefix
+    prefix = form.prefix or form.name
     rate_plus = out(dm.impact["rigid"][1])
     return (
         FunctionSpec(
             form.module,
             f"{prefix}_restitution",
-            f"Housner's coefficient of restitution theta'+/theta'- of the {form.title[10:]} "
+            f"Housner's coefficient of restitution theta'+/theta'- of the {dm.model.name.replace('_', ' ')} "
             "(angular momentum about the new corner).",
             (form.p_in,),
             (Arg("r", (tidy(sp.cancel(rate_plus / S.th_d)),), "[-]"),),
@@ -224,6 +225,7 @@ def housner(name: str) -> Entry:
         energy_scale=gravity,
         energy_unit="m g R",
         extra=_housner_extra,
+        must_settle=True,
     )
     return Entry(housner_definition(name), form, allow_rigid=True)
 

@@ -1,6 +1,6 @@
 """Write generated/ from the derived model, and check it for staleness.
 
-Each generated module holds one Python function per :class:`~derive.model.FunctionSpec`
+Each generated module holds one Python function per :class:`~derive.tables.FunctionSpec`
 that builds and returns a ``casadi.Function`` of SX expressions. The code is
 deterministic: common subexpressions are numbered in a fixed order, symbol
 orders come from derive/symbols.py, and nothing depends on the hash seed.
@@ -196,9 +196,9 @@ def _models_source(model):
         + "#: The laws whose impact map takes the user's coefficient r (derived: the post-impact state\n"
         + "#: depends on it), the same for every model.\n"
         + f"COEFFICIENT_LAWS = {_table(model.coefficient_laws)}\n\n"
-        + "#: model name -> its table (see derive.model.ModelSpec)\n"
+        + "#: model name -> its table (see derive.tables.ModelSpec)\n"
         + f"MODELS = {_table(models)}\n\n"
-        + "#: pulse name -> its kernel and support (see derive.model.ExcitationSpec)\n"
+        + "#: pulse name -> its kernel and support (see derive.tables.ExcitationSpec)\n"
         + f"EXCITATIONS = {_table(excitations)}\n\n"
         + "#: Generated functions that no engine table names: derivation pieces for tests and docs.\n"
         + f"TEST_ONLY = {_table(test_only)}\n"

@@ -45,8 +45,6 @@ PARAMS = (alpha, Omega, zeta)
 STATE = (uh, theta, uh_d, th_d)
 #: Dimensionless state of the rigid models (theta, dtheta/dtau).
 RIGID_STATE = (theta, th_d)
-#: Dimensionless state of full contact (u/R0, d(u/R0)/dtau).
-CONTACT_STATE = (uh, uh_d)
 
 # --- Engine limits passed to the guards (dimensionless) ------------------------
 theta_over = sp.Symbol("theta_over", positive=True)  # overturning angle [rad]

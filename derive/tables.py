@@ -67,7 +67,8 @@ class Guard:
 
 @dataclass(frozen=True)
 class ModelSpec:
-    """What the engine needs to know of one model, all of it data.
+    """What the engine needs to know of one model, all of it data (derive.model's docstring lists
+    the kernel roles and their signatures).
 
     The state is x = (q, q'), the generalised coordinates then their rates, each
     dimensionless; ``theta_index`` is the entry of x that is the rocking angle (None for a
@@ -158,15 +159,15 @@ UPLIFT_GUARDS = (
 )
 
 
-def return_estimate(point_mass: Any) -> sp.Expr:
+def return_estimate(energy: Sequence[sp.Expr]) -> sp.Expr:
     """theta_max/alpha that a rigid point mass leaving theta = 0 at rate th_d would reach.
 
-    From its energy: cos(alpha - theta_1) = E(theta = 0, th_d) at the peak theta_1 (1 where
-    the rate suffices to reach the vertical through the pivot).
+    From its energy (kinetic, gravitational) over m g R: cos(alpha - theta_1) = E(theta = 0,
+    th_d) at the peak theta_1 (1 where the rate suffices to reach the vertical through the pivot).
     """
-    e0 = sp.expand(sp.Add(*point_mass.energy).subs({S.theta: 0, S.s: 1}))
+    e0 = sp.expand(sp.Add(*energy).subs({S.theta: 0, S.s: 1}))
     theta_1 = S.alpha - sp.acos(e0)
-    gravitational = point_mass.energy[1].subs({S.s: 1, S.theta: theta_1})
+    gravitational = energy[1].subs({S.s: 1, S.theta: theta_1})
     if sp.simplify(gravitational - e0) != 0:
         raise AssertionError("the reachable amplitude does not follow from the point-mass energy")
     return sp.Piecewise((1, e0 >= 1), (theta_1 / S.alpha, True))

@@ -12,7 +12,7 @@ LAWS = ('rigid', 'momentum', 'sticking', 'restitution')
 #: depends on it), the same for every model.
 COEFFICIENT_LAWS = ('restitution',)
 
-#: model name -> its table (see derive.model.ModelSpec)
+#: model name -> its table (see derive.tables.ModelSpec)
 MODELS = {'flexible': {'name': 'flexible',
               'title': 'the flexible rocking structure of the paper',
               'state': ('uh', 'theta', 'uh_d', 'th_d'),
@@ -433,7 +433,7 @@ MODELS = {'flexible': {'name': 'flexible',
                   'settle_laws': ('rigid', 'sticking'),
                   'coefficient_laws': ('restitution',)}}
 
-#: pulse name -> its kernel and support (see derive.model.ExcitationSpec)
+#: pulse name -> its kernel and support (see derive.tables.ExcitationSpec)
 EXCITATIONS = {'mp_wavelet': {'name': 'mp_wavelet',
                 'title': 'M&P wavelet',
                 'params': ('A', 'w', 'gamma', 'phi', 'tau0'),

@@ -50,8 +50,9 @@ class ImpactLaw:
                 )
             object.__setattr__(self, "restitution", float(r))  # type: ignore[arg-type]
         elif r is not None:
-            takes = " and ".join(f"`{law}`" for law in COEFFICIENT_LAWS)
-            raise ValueError(f"restitution=r is used by the {takes} law only, not by {self.name!r}")
+            takes = " and ".join(f"`{law}`" for law in COEFFICIENT_LAWS) or "no"
+            plural = "laws" if len(COEFFICIENT_LAWS) != 1 else "law"
+            raise ValueError(f"restitution=r is used by the {takes} {plural} only, not by {self.name!r}")
 
     @classmethod
     def of(cls, law: ImpactLaw | str) -> ImpactLaw:

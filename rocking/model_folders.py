@@ -121,9 +121,9 @@ def render_files(
 
     Parameters
     ----------
-    functions : sequence of derive.model.FunctionSpec
+    functions : sequence of derive.tables.FunctionSpec
         Every function of the model, written into ``kernels.py`` with a ``BUILDERS`` registry.
-    spec : derive.model.ModelSpec
+    spec : derive.tables.ModelSpec
         The model table, written into ``table.py`` as ``MODEL``.
     name, title : str
         ``NAME`` and ``TITLE`` of ``table.py`` (``name`` an identifier; ``title`` any text, escaped).
@@ -171,7 +171,7 @@ def render_files(
         header(f"The model table of {title}: what the engine reads, and what the structure object needs to scale it.")
         + f"\nNAME = {name!r}\n"
         + f"TITLE = {title!r}\n"
-        + "\n#: the model table (see rocking.derive.model.ModelSpec)\n"
+        + "\n#: the model table (see rocking.derive.tables.ModelSpec)\n"
         + f"MODEL = {_table_source(entry)}\n"
         + "".join(f"\n#: {comment}\n{key} = {_table_source(value)}\n" for comment, key, value in extra)
         + "\n#: the functions that no engine table names\n"

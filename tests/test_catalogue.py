@@ -8,11 +8,12 @@ import dataclasses
 import pytest
 import sympy as sp
 
-from rocking.derive import catalogue, flexible, rigid
+from rocking.derive import catalogue, rigid
 from rocking.derive import symbols as S
 from rocking.derive.builder import write
 from rocking.derive.mechanics import reduce_pivot_sign, tidy
 from rocking.derive.model import build
+from rocking.derive.tables import return_estimate
 from rocking.derive.user import derive
 
 
@@ -44,8 +45,8 @@ def test_every_rocking_table_but_the_towers_comes_from_the_catalogue(tables):
 
 
 def test_the_flexible_table_equals_derive_flexible_term_for_term(tables):
-    _, functions, models = tables
-    dl = flexible.derive_dimensionless()
+    model, functions, models = tables
+    dl = model.dimensionless
     assert _outputs(functions, "flexible_mass_matrix") == [tuple(dl.mass_matrix)]
     assert _outputs(functions, "flexible_forcing") == [tuple(dl.forcing)]
     assert _outputs(functions, "flexible_rhs") == [tuple(dl.rhs), tuple(dl.power)]
@@ -62,12 +63,25 @@ def test_the_flexible_table_equals_derive_flexible_term_for_term(tables):
     # the indicator the catalogue writes by hand is the one derive.flexible derives
     ((indicator,),) = _outputs(functions, "flexible_momentum_energy_gain")
     assert _same(indicator, dl.momentum_gain_indicator)
+    # the guards (the clearance is the distance of the mass from the vertical, less its margin)
+    ((impact, overturn, peak, clearance),) = _outputs(functions, "flexible_guards")
+    assert (impact, overturn, peak) == (S.s * S.theta, S.theta_over - S.s * S.theta, S.s * S.th_d)
+    assert _same(clearance.subs(S.clearance_ratio, 0) ** 2, dl.determinant)
+    ((rest,),) = _outputs(functions, "flexible_rest_energy")
+    assert _same(rest, sum(dl.contact_energy).subs({S.uh: 0, S.uh_d: 0}))
+    # each law's energy change is the change of derive.flexible's energies
+    for law, (u_plus, rate_plus) in dl.impact.items():
+        (_, (d_e,)) = _outputs(functions, f"flexible_impact_{law}")
+        after = dl.contact_energy if dl.impact_full_contact[law] else dl.energy.subs(S.s, -S.s)
+        plus = {S.uh_d: u_plus, S.th_d: rate_plus}
+        change = sum(after).subs(S.theta, 0).subs(plus, simultaneous=True) - sum(dl.energy).subs(S.theta, 0)
+        assert _same(sp.together(d_e - change), 0), law
 
 
 @pytest.mark.parametrize("name", sorted(rigid.INERTIA_OVER_R2))
 def test_housner_tables_equal_derive_rigid(tables, name):
-    _, functions, models = tables
-    m = rigid.derive_housner(name)
+    model, functions, models = tables
+    m = model.housner[name]
     prefix = f"housner_{name}"
     xdot, power = _outputs(functions, f"{prefix}_rhs")
     assert xdot == tuple(m.rhs) and _same(power[0], m.ground_power) and power[1] == 0
@@ -75,9 +89,16 @@ def test_housner_tables_equal_derive_rigid(tables, name):
     assert _outputs(functions, f"{prefix}_energy") == [tuple(m.energy)]
     ((r,),) = _outputs(functions, f"{prefix}_restitution")
     assert _same(r, m.restitution)
-    for law, rate in [("rigid", m.restitution * S.th_d), ("momentum", m.restitution * S.th_d), ("sticking", 0)]:
-        (x_plus, _) = _outputs(functions, f"{prefix}_impact_{law}")
+    rates = [("rigid", m.restitution * S.th_d), ("momentum", m.restitution * S.th_d), ("sticking", 0)]
+    for law, rate in [*rates, ("restitution", S.r * S.th_d)]:
+        (x_plus, (d_e,)) = _outputs(functions, f"{prefix}_impact_{law}")
         assert x_plus[0] == 0 and _same(x_plus[1], rate)
+        after = m.energy.subs({S.theta: 0, S.th_d: 0}) if law == "sticking" else m.energy.subs(S.s, -S.s)
+        change = sum(after).subs(S.theta, 0).subs(S.th_d, rate) - sum(m.energy).subs(S.theta, 0)
+        assert _same(d_e, change), law
+    # the return estimate, from the catalogue's point mass, equals the one from derive.rigid's
+    ((estimate,),) = _outputs(functions, f"{prefix}_return_estimate")
+    assert estimate == return_estimate(list(model.housner["point_mass"].energy))
     assert models[name].energy_terms == ("kinetic", "gravitational")
     assert set(models[name].settle_laws) == {"rigid", "momentum", "sticking", "restitution"}
 
@@ -91,18 +112,22 @@ def test_the_flexible_table_settles_under_the_laws_proved_never_to_gain(tables):
 
 
 @pytest.mark.parametrize(
-    "change",
+    ("change", "match"),
     [
-        {"determinant": S.alpha},  # det M of the point mass is 1
-        {"energy_changes": {"rigid": sp.Integer(0)}},  # the rigid law loses energy
-        {"clearance": (catalogue.Guard("clearance", "a guard that never vanishes with det M"), 1 + S.theta)},
+        ({"determinant": S.alpha}, "determinant"),  # det M of the point mass is 1
+        ({"energy_changes": {"rigid": sp.Integer(0)}}, "energy change"),  # the rigid law loses energy
+        ({"clearance": (catalogue.Guard("clearance", "never vanishes with det M"), 1 + S.theta)}, "clearance"),
+        ({"clearance": (catalogue.Guard("clearance", "identically zero"), sp.Integer(0))}, "clearance"),
+        ({"energy_changes": {"rigid_law": sp.Integer(0)}}, "unknown laws"),
+        ({"proved": ("rigid",)}, "without its closed form"),
+        ({"canonical": False}, "without the normal form"),
     ],
-    ids=["determinant", "energy change", "clearance"],
+    ids=["determinant", "energy change", "clearance", "zero clearance", "unknown law", "unproved", "no normal form"],
 )
-def test_the_builder_refuses_a_hand_chosen_form_the_derivation_does_not_bear_out(change):
+def test_the_builder_refuses_a_hand_chosen_form_the_derivation_does_not_bear_out(change, match):
     entry = catalogue.housner("point_mass")
     form = dataclasses.replace(entry.form, **change)
-    with pytest.raises(AssertionError):
+    with pytest.raises(AssertionError, match=match):
         write(derive(entry.definition, allow_rigid=True), form)
 
 
