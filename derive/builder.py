@@ -12,15 +12,21 @@ data, a :class:`TableForm`:
 * hand-chosen forms, each checked against the derivation before it is used: the rocking mass
   matrix solved by its adjugate over a factored determinant, a clearance guard, and closed forms
   of an impact's energy change that show its sign;
-* with ``canonical``, every output brought to derive.mechanics.tidy's normal form, so that two
-  derivations of one model give the same expressions, term for term (the catalogue's tables
-  equal those of the independent derivations in derive/flexible.py and derive/rigid.py).
+* the normal form of the outputs (``normal``): derive.mechanics.tidy's, so that two derivations
+  of one model give the same expressions, term for term (the catalogue's tables equal those of
+  the independent derivations in derive/flexible.py and derive/rigid.py); the expanded
+  polynomial form, with the substitutions put in unexpanded at the end (the towers: short
+  kernels, written in seconds where tidy would take hours); or the derivation's own (user
+  models);
+* for an arrow mass matrix (diagonal over the coordinates beside theta), its Schur complement:
+  the solve is then explicit for any number of coordinates.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -28,7 +34,7 @@ import sympy as sp
 
 from . import settle
 from . import symbols as S
-from .mechanics import reduce_pivot_sign, tidy
+from .mechanics import polynomial_normal, reduce_pivot_sign, tidy
 from .tables import (
     A_IN,
     LIM_IN,
@@ -57,6 +63,8 @@ if TYPE_CHECKING:
 
 #: The impact laws, in the engine's order.
 LAWS = ("rigid", "momentum", "sticking", "restitution")
+#: The normal forms a table's outputs may take (TableForm.normal).
+NORMAL_FORMS = ("tidy", "polynomial", "as-derived")
 
 
 @dataclass(frozen=True)
@@ -72,10 +80,22 @@ class TableForm:
     before), checked against the change of the derived energies; ``proved`` the laws among them
     that provably never add energy. ``docs`` overrides the docstring of a function by its suffix.
     ``extra`` adds test-only functions: extra(form, out, dm) -> FunctionSpecs, with out(expr) the
-    definition's expression in the table's symbols. With ``canonical`` False (user models: the
-    normal form of a large model would take long) the derivation's expressions are written as
-    they are, and ``substitutions``, ``energy_scale`` and the checks of the closed forms do not
-    apply: ``energy_changes`` must then give every law's change.
+    definition's expression in the table's symbols.
+
+    ``normal`` (one of NORMAL_FORMS) is the form of the outputs: "tidy" (derive.mechanics.tidy,
+    substitutions first); "polynomial" (derive.mechanics.polynomial_normal of the derivation's
+    expressions, impact rates as ratios of such, the substitutions put in unexpanded at the end:
+    gravity J stays one symbol while the kernels are formed, as in derive/multimass.py, and the
+    hints are in the definition's symbols); or
+    "as-derived" (user models: the derivation's expressions as they are, no substitutions or
+    energy scale, and ``energy_changes`` gives every law's change). Closed forms of the energy
+    changes are checked in the tidy form only; in the others the derivation's own (Carnot forms
+    for the laws of derive.user.NEVER_GAINING_LAWS) are written. ``schur``: the rocking mass
+    matrix is an arrow matrix (diagonal over the coordinates beside theta), and this is its Schur
+    complement in a factored form (checked): theta'' = (F_theta - sum_i M_theta,i F_i / M_ii) /
+    schur and q_i'' = (F_i - M_theta,i theta'') / M_ii. ``total_mass``: the total mass in the
+    table's parameters where a relation among them fixes it (1 for mass ratios m_i/M), which the
+    uplift guards (reactions over M g) then use.
     """
 
     name: str
@@ -85,10 +105,12 @@ class TableForm:
     p_in: Arg
     substitutions: Mapping = field(default_factory=dict)
     alpha: object = None
-    canonical: bool = True
+    normal: str = "tidy"
     energy_scale: object = 1
     energy_unit: str = "M R^2 p^2"
     determinant: object = None
+    schur: object = None
+    total_mass: object = None
     clearance: tuple | None = None
     energy_changes: Mapping = field(default_factory=dict)
     proved: tuple = ()
@@ -124,15 +146,28 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
     subs = dict(form.substitutions)
     _check_form(form)
 
+    tidy_form, polynomial = form.normal == "tidy", form.normal == "polynomial"
+
     def out(expr, scale=1):
-        """An output of the table: the definition's expression in the table's symbols."""
+        """An output of the table: the definition's expression in the table's symbols (in the
+        polynomial form, the substitutions are put in at the end, by _substituted)."""
         expr = sp.sympify(expr)
-        if not form.canonical:
+        if polynomial:
+            return polynomial_normal(expr / scale)
+        if not tidy_form:
             return expr
         return tidy(sp.expand(expr.subs(subs, simultaneous=True) / scale))
 
     def outs(exprs, scale=1):
         return tuple(out(e, scale) for e in exprs)
+
+    def ratio(expr):
+        """An output that is a ratio (an impact's rate): in the polynomial form, numerator and
+        denominator each in that form, common factors taken out."""
+        if not polynomial:
+            return out(expr)
+        num, den = sp.fraction(sp.sympify(expr))
+        return sp.factor_terms(polynomial_normal(num)) / sp.factor_terms(polynomial_normal(den))
 
     x_in, p_in, module = form.x_in, form.p_in, form.module
     name = form.prefix or form.name  # of the functions
@@ -157,13 +192,19 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
             raise AssertionError(f"{name}: the rocking mass matrix's determinant is not {form.determinant}")
         accel = M.adjugate() * F / form.determinant
         rhs = (*rates, th_d, *accel)
+    elif form.schur is not None:  # the arrow solve by the Schur complement
+        rhs = (*rates, th_d, *_arrow_solve(sp.Matrix(n + 1, n + 1, mass_matrix), forcing, form.schur, name))
     else:
         rhs = outs(dm.rhs)
     contact_rhs = outs(dm.contact_rhs)
     power, contact_power = outs(dm.power, energy_scale), outs(dm.contact_power, energy_scale)
-    uplift = outs(dm.uplift_guards)
+    total_mass = dm.scales["total_mass"] / form.total_mass if form.total_mass is not None else 1
+    uplift = tuple(ratio(g * total_mass) for g in dm.uplift_guards)
     angular_momentum = outs(dm.angular_momentum)
-    if form.clearance is not None and form.canonical:  # it must vanish where det M does
+    if form.clearance is not None and form.schur is not None:  # det M = prod(M_ii) schur, M_ii > 0
+        if polynomial_normal(form.clearance[1].subs(S.clearance_ratio, 0) - form.schur) != 0:
+            raise AssertionError(f"{name}: the clearance guard is not the Schur complement at zero clearance")
+    elif form.clearance is not None and tidy_form:  # it must vanish where det M does
         at_zero = form.clearance[1].subs(S.clearance_ratio, 0)
         det_m = reduce_pivot_sign(sp.expand(sp.Matrix(n + 1, n + 1, mass_matrix).det()))
         ratios = [tidy(reduce_pivot_sign(sp.expand(at_zero**k)) / det_m) for k in (1, 2)]
@@ -223,13 +264,13 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
     impact, changes, full_contact_laws, coefficient_laws = {}, {}, [], []
     for law in LAWS:
         q_plus, rate_plus = dm.impact[law]
-        q_plus, rate_plus = outs(q_plus), out(rate_plus)
+        q_plus, rate_plus = outs(q_plus), ratio(rate_plus)
         full = bool(dm.impact_full_contact[law])
         if full:
             full_contact_laws.append(law)
         if any(sp.sympify(e).has(S.r) for e in (*q_plus, rate_plus)):
             coefficient_laws.append(law)
-        if form.canonical:  # the change of the derived energies, and the closed form checked against it
+        if tidy_form:  # the change of the derived energies, and the closed form checked against it
             plus = {**dict(zip(rates, q_plus)), th_d: rate_plus}
             d_e = energy_change(sp.Matrix(energy), {}, plus, sp.Matrix(contact_energy) if full else None)
             closed = form.energy_changes.get(law)
@@ -237,6 +278,8 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
                 if _normal(sp.together(closed - d_e)) != 0:
                     raise AssertionError(f"{name}: the energy change of the {law!r} law is not {closed}")
                 d_e = closed
+        elif polynomial:  # the derivation's own (Carnot forms where derive.user proves them)
+            d_e = sp.sympify(dm.impact_energy_change[law]) / energy_scale
         else:
             d_e = form.energy_changes[law]
         changes[law] = d_e
@@ -285,7 +328,9 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
         ),
     ]
     rest = {**dict.fromkeys(q, 0), **dict.fromkeys(rates, 0)}
-    rest_energy = tidy(_total(contact_energy).subs(rest)) if form.canonical else dm.rest_energy
+    rest_energy = dm.rest_energy if form.normal == "as-derived" else _total(contact_energy).subs(rest)
+    if tidy_form:
+        rest_energy = tidy(rest_energy)
     fns.append(
         spec(
             "rest_energy",
@@ -340,7 +385,7 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
         proved = {  # (a user model's unsimplified energies prove nothing more: not tried)
             law
             for law in LAWS
-            if law in form.proved or (form.canonical and never_gains(changes[law], kinetic, (*rates, th_d)))
+            if law in form.proved or (tidy_form and never_gains(changes[law], kinetic, (*rates, th_d)))
         }
         if "sticking" in proved:  # the map to full contact must never gain either
             settle_laws = tuple(law for law in LAWS if law in proved)
@@ -354,6 +399,8 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
             contact_matrix=f"{name}_contact_matrix",
             coordinate_reach=f"{name}_coordinate_reach",
         )
+    if polynomial:
+        fns = [_substituted(f, subs) for f in fns]
     table = ModelSpec(
         form.name,
         form.title,
@@ -377,17 +424,55 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
 
 def _check_form(form: TableForm) -> None:
     """Refuse a form whose hints cannot be what they say (a misspelt law, a proof without its form,
-    a substitution that a form without the normal form would silently skip)."""
+    a substitution that the derivation's own form would silently skip, a hint its form does not
+    check)."""
+    from .user import NEVER_GAINING_LAWS  # imported here: derive.user writes its tables with this module
+
+    if form.normal not in NORMAL_FORMS:
+        raise AssertionError(f"{form.name}: normal must be one of {NORMAL_FORMS}, got {form.normal!r}")
     unknown = set(form.energy_changes) - set(LAWS)
     if unknown:
         raise AssertionError(f"{form.name}: energy_changes of unknown laws {sorted(unknown)}")
-    if form.canonical and not set(form.proved) <= set(form.energy_changes):
+    if form.normal == "tidy" and not set(form.proved) <= set(form.energy_changes):
         raise AssertionError(f"{form.name}: a law is proved never to gain energy without its closed form")
-    if not form.canonical and (form.substitutions or form.energy_scale != 1 or set(form.energy_changes) != set(LAWS)):
+    if form.normal == "polynomial":
+        if form.energy_changes or form.determinant is not None:
+            raise AssertionError(
+                f"{form.name}: the polynomial form checks no closed energy change or determinant: give none"
+            )
+        if not set(form.proved) <= set(NEVER_GAINING_LAWS):
+            raise AssertionError(f"{form.name}: only the laws of derive.user.NEVER_GAINING_LAWS are proved here")
+    if form.normal == "as-derived" and (
+        form.substitutions or form.energy_scale != 1 or set(form.energy_changes) != set(LAWS)
+    ):
         raise AssertionError(
-            f"{form.name}: without the normal form the derivation's expressions are written as they are: "
+            f"{form.name}: without a normal form the derivation's expressions are written as they are: "
             "no substitutions or energy scale, and every law's energy change given"
         )
+
+
+def _arrow_solve(M: sp.Matrix, F: Sequence, schur: sp.Expr, name: str) -> list[sp.Expr]:
+    """(q_1''..q_n'', theta'') of M q'' = F for an arrow matrix M (diagonal over q_1..q_n, dense
+    in theta's row and column) whose Schur complement is ``schur`` (both checked)."""
+    n = M.rows - 1
+    if any(M[i, j] != 0 for i in range(n) for j in range(n) if i != j):
+        raise AssertionError(f"{name}: the rocking mass matrix is not an arrow matrix")
+    arms = [M[n, i] / M[i, i] for i in range(n)]
+    if polynomial_normal(M[n, n] - sum(a * M[n, i] for a, i in zip(arms, range(n))) - schur) != 0:
+        raise AssertionError(f"{name}: the rocking mass matrix's Schur complement is not {schur}")
+    th_dd = (F[n] - sum(a * F[i] for i, a in enumerate(arms))) / schur
+    return [*(F[i] / M[i, i] - arms[i] * th_dd for i in range(n)), th_dd]
+
+
+def _substituted(fn: FunctionSpec, subs: Mapping) -> FunctionSpec:
+    """A function with the substitutions put into its outputs, unexpanded."""
+    if not subs:
+        return fn
+    outputs = tuple(
+        dataclasses.replace(a, entries=tuple(sp.sympify(e).subs(subs, simultaneous=True) for e in a.entries))
+        for a in fn.outputs
+    )
+    return dataclasses.replace(fn, outputs=outputs)
 
 
 def _total(terms) -> sp.Expr:
@@ -411,7 +496,7 @@ def point_mass_return_estimate() -> sp.Expr:
     from .user import derive
 
     entry = catalogue.housner("point_mass")
-    dm = derive(entry.definition, entry.allow_rigid)
+    dm = derive(entry.definition, shipped=True)
     subs, scale = entry.form.substitutions, entry.form.energy_scale
     energy = [tidy(sp.expand(sp.sympify(e).subs(subs, simultaneous=True) / scale)) for e in dm.energy[:2]]
     return return_estimate(energy)

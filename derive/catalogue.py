@@ -5,8 +5,8 @@ written by derive.builder like any user model. A :class:`derive.builder.TableFor
 the model's own: its names, its dimensionless parameters (the substitution that writes the
 definition's parameters in them) and the hand-chosen forms (the adjugate solve, the clearance
 guard, closed forms of the energy changes), each checked by the builder against the derivation.
-derive/flexible.py and derive/rigid.py derive the same models independently; the tests compare
-the tables with them ("derive twice").
+derive/flexible.py, derive/rigid.py and derive/multimass.py derive the same models
+independently; the tests compare the tables with them ("derive twice").
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from . import symbols as S
 from .builder import TableForm, write
 from .mechanics import tidy
 from .tables import S_IN, Arg, FunctionSpec, Guard, ModelSpec
-from .user import GRAVITY, Body, Coordinate, Parameter, RockingModel, derive
+from .user import GRAVITY, NEVER_GAINING_LAWS, Body, Coordinate, Parameter, RockingModel, derive
 
 _m = sp.Symbol("m", positive=True)  # the mass [kg]
 
@@ -31,11 +31,10 @@ class Entry:
 
     definition: RockingModel
     form: TableForm
-    allow_rigid: bool = False  # theta is its only coordinate
 
     def write(self) -> tuple[tuple[FunctionSpec, ...], ModelSpec]:
         """Derive the definition and write its table (derive.builder.write)."""
-        return write(derive(self.definition, self.allow_rigid), self.form)
+        return write(derive(self.definition, shipped=True), self.form)
 
 
 # --- The flexible structure of the paper ------------------------------------------
@@ -227,16 +226,128 @@ def housner(name: str) -> Entry:
         extra=_housner_extra,
         must_settle=True,
     )
-    return Entry(housner_definition(name), form, allow_rigid=True)
+    return Entry(housner_definition(name), form)
+
+
+# --- The n-mass towers (model.md section 10) ----------------------------------------
+
+#: The numbers of masses of the towers written into generated/ (one mass is `flexible`); others
+#: are written on demand (rocking.ondemand), by :func:`tower` too.
+MULTI_MASS_COUNTS = (2, 3, 4)
+
+
+def multi_mass_model_name(n: int) -> str:
+    """The model table name of the n-mass tower.
+
+    Parameters
+    ----------
+    n : int
+        The number of masses.
+
+    Returns
+    -------
+    str
+        ``multi_mass_<n>``.
+    """
+    return f"multi_mass_{n}"
+
+
+def tower_gravity(sym: S.MultiMassSymbols) -> sp.Expr:
+    """J = g/(R p^2) = I_O/(M R^2) = sum mu_i (eta_i^2 cos^2 alpha + sin^2 alpha) of the n-mass
+    tower in its table's parameters [-] (p of the rigid body of the same masses)."""
+    sa, ca_ = sp.sin(S.alpha), sp.cos(S.alpha)
+    return sum(m * (e**2 * ca_**2 + sa**2) for m, e in zip(sym.mu, sym.eta))
+
+
+def tower_definition(n: int) -> RockingModel:
+    """The n-mass tower (model.md section 10) in the units of its table: the total mass M, the half
+    diagonal R of the centroid and 1/p of the rigid body of the same masses. n point masses mu_i
+    at (uh_i, eta_i cos alpha) in the base's frame (they translate by uh_i across the axially rigid
+    strut), a base of half-width sin alpha, the storey springs uh^T K uh/2 of a shear building and
+    the dissipation uh'^T C uh'/2 of the damping matrix C; g is J (:func:`tower_gravity`)."""
+    sym = S.multi_mass_symbols(n)
+    ca_ = sp.cos(S.alpha)
+    K, C = sym.stiffness_matrix(), sym.damping_matrix()
+    u, ud = sp.Matrix(sym.uh), sp.Matrix(sym.uh_d)
+    return RockingModel(
+        multi_mass_model_name(n),
+        coordinates=(
+            Coordinate(S.theta, "rocking", S.th_d),
+            *(
+                Coordinate(q, "length", rate, f"displacement of mass {i} over R")
+                for i, (q, rate) in enumerate(zip(sym.uh, sym.uh_d), 1)
+            ),
+        ),
+        bodies=tuple(
+            Body(m, q, e * ca_, name=f"mass {i}") for i, (m, q, e) in enumerate(zip(sym.mu, sym.uh, sym.eta), 1)
+        ),
+        half_width=sp.sin(S.alpha),
+        parameters=(
+            Parameter(S.alpha, "angle"),
+            *(Parameter(v, "dimensionless") for v in (*sym.mu, *sym.eta, *sym.kappa, *sym.c)),
+        ),
+        potential=(u.T * K * u)[0] / 2,
+        dissipation=(ud.T * C * ud)[0] / 2,
+        title=f"the {n}-mass flexible rocking structure",
+    )
+
+
+def tower(n: int) -> Entry:
+    """The n-mass tower and its table ``multi_mass_<n>``: the polynomial normal form with gravity J
+    one symbol until the end (the kernels stay short for any n), the arrow mass matrix solved by
+    its Schur complement, the clearance of the masses, and the mass ratios' relation sum mu_i = 1
+    (the total mass is the unit)."""
+    sym = S.multi_mass_symbols(n)
+    sa = sp.sin(S.alpha)
+    schur = sum(m * (sa - S.s * q) ** 2 for m, q in zip(sym.mu, sym.uh))  # det M = prod(mu_i) schur
+    form = TableForm(
+        name=multi_mass_model_name(n),
+        module="multimass",
+        title=f"the {n}-mass flexible rocking structure",
+        x_in=Arg(
+            "x",
+            sym.state,
+            f"state (u_1/R .. u_{n}/R [-], theta [rad], their rates d/dtau [-]), "
+            "tau = p t with p of the rigid body of the same masses, R its half diagonal",
+        ),
+        p_in=Arg(
+            "params",
+            sym.params,
+            f"(alpha [rad], m_i/M (i = 1..{n}), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) "
+            "row by row, upper triangle) [-]",
+        ),
+        substitutions={GRAVITY: tower_gravity(sym)},
+        alpha=S.alpha,
+        normal="polynomial",
+        schur=schur,
+        total_mass=1,
+        clearance=(
+            Guard(
+                "clearance",
+                "sum m_i/M (distance of mass i from the vertical through the pivot over R)^2 "
+                "less (clearance_ratio B/R)^2; det M is prod(m_i/M) times the sum",
+            ),
+            schur - (S.clearance_ratio * sa) ** 2,
+        ),
+        proved=NEVER_GAINING_LAWS,  # derive.user's Carnot forms: the map to full contact among them
+        docs={
+            "rhs": f"d(x)/dtau of the {n}-mass structure rocking on corner s (the arrow mass matrix solved by "
+            "its Schur complement), and the power over M R^2 p^3 of the ground motion and of the damping.",
+            "contact_rhs": f"d(x)/dtau of the {n}-mass structure in full contact: the linear shear building "
+            "M u'' + C u' + K u = -M 1 ug'' (theta stays 0), and the powers.",
+        },
+        must_settle=True,
+    )
+    return Entry(tower_definition(n), form)
 
 
 def entries() -> tuple[Entry, ...]:
     """Every shipped model of the catalogue, in the engine's order."""
-    return (flexible(), *(housner(name) for name in HOUSNER_INERTIA_OVER_R2))
+    return (flexible(), *(housner(name) for name in HOUSNER_INERTIA_OVER_R2), *(tower(n) for n in MULTI_MASS_COUNTS))
 
 
 #: The table names of the catalogue's models, in the engine's order.
-NAMES = ("flexible", *HOUSNER_INERTIA_OVER_R2)
+NAMES = ("flexible", *HOUSNER_INERTIA_OVER_R2, *(multi_mass_model_name(n) for n in MULTI_MASS_COUNTS))
 
 
 @functools.cache

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import sympy as sp
 
-from .symbols import s
+from .symbols import alpha, s, theta
 
 
 def time_derivative(
@@ -120,6 +120,28 @@ def reduce_pivot_sign(expr: sp.Expr) -> sp.Expr:
     num = sp.rem(sp.expand(num), s**2 - 1, s) if sp.Poly(num, s).degree() > 1 else num
     den = sp.rem(sp.expand(den), s**2 - 1, s) if den.has(s) and sp.Poly(den, s).degree() > 1 else den
     return num / den
+
+
+def polynomial_normal(expr: sp.Expr) -> sp.Expr:
+    """A deterministic normal form of polynomials, far cheaper than :func:`tidy` for large models:
+    expanded, sin(theta)^2 written as 1 - cos(theta)^2 (and so for alpha) and the pivot sign
+    reduced with s^2 = 1.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        An expression, polynomial in the sines and cosines of theta and alpha.
+
+    Returns
+    -------
+    sympy.Expr
+        Its expanded normal form.
+    """
+    expr = sp.expand(expr)
+    expr = sp.expand(
+        expr.subs({sp.sin(theta) ** 2: 1 - sp.cos(theta) ** 2, sp.sin(alpha) ** 2: 1 - sp.cos(alpha) ** 2})
+    )
+    return reduce_pivot_sign(expr)
 
 
 def tidy(expr: sp.Expr) -> sp.Expr:

@@ -24,6 +24,9 @@ angular momenta over M R^2 p, reactions over M g.
 
 Because the Lagrangian is written in these units, no dimensional mapping is needed: the
 derivation below is the dimensional one with M = R = p = 1.
+
+This is the towers' independent derivation: their tables are written from derive.catalogue.tower
+by derive.builder, and tests/test_catalogue.py compares the two ("derive twice").
 """
 
 import functools
@@ -32,92 +35,13 @@ from dataclasses import dataclass
 import sympy as sp
 
 from . import symbols as S
-from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, time_derivative
+from .mechanics import lagrange_equations, mass_matrix_form, time_derivative
+from .mechanics import polynomial_normal as _expand
+from .symbols import MultiMassSymbols, multi_mass_symbols
 
 _xg, _xg_d = sp.symbols("x_g x_g_d", real=True)
 _A = sp.Symbol("A_g", real=True)  # ground acceleration in units R p^2 (= a J)
 GRAVITY = sp.Symbol("J_gravity", positive=True)  # g / (R p^2) = J while deriving (substituted at the end)
-
-
-def _expand(expr):
-    """The deterministic normal form of this module: expanded, sin(theta)^2 written as
-    1 - cos(theta)^2 (and so for alpha) and s reduced with s^2 = 1."""
-    expr = sp.expand(expr)
-    expr = sp.expand(
-        expr.subs({sp.sin(S.theta) ** 2: 1 - sp.cos(S.theta) ** 2, sp.sin(S.alpha) ** 2: 1 - sp.cos(S.alpha) ** 2})
-    )
-    return reduce_pivot_sign(expr)
-
-
-@dataclass(frozen=True)
-class MultiMassSymbols:
-    """The symbols of the n-mass model, in the orders of the generated functions' inputs."""
-
-    n: int
-    mu: tuple  # mass ratios m_i / M [-]
-    eta: tuple  # height ratios h_i / h_c [-]
-    kappa: tuple  # stiffness ratios k_i / (M p^2) [-]
-    c: tuple  # damping matrix entries C_ij / (M p), i <= j, row by row [-]
-    uh: tuple  # u_i / R [-]
-    uh_d: tuple  # d(u_i / R)/dtau [-]
-    uh_dd: tuple
-
-    @property
-    def params(self) -> tuple[sp.Symbol, ...]:
-        """The parameter inputs, in order: alpha, mu, eta, kappa, c."""
-        return (S.alpha, *self.mu, *self.eta, *self.kappa, *self.c)
-
-    @property
-    def state(self) -> tuple[sp.Symbol, ...]:
-        """The state, in order: u_i/R, theta, their tau-rates."""
-        return (*self.uh, S.theta, *self.uh_d, S.th_d)
-
-    def damping_matrix(self) -> sp.Matrix:
-        """The symmetric damping matrix C / (M p) [-] from its upper-triangle entries ``c``."""
-        n, it = self.n, iter(self.c)
-        C = sp.zeros(n, n)
-        for i in range(n):
-            for j in range(i, n):
-                C[i, j] = C[j, i] = next(it)
-        return C
-
-    def stiffness_matrix(self) -> sp.Matrix:
-        """The storey stiffness matrix K / (M p^2) [-] of a shear building from ``kappa``."""
-        n, K = self.n, sp.zeros(self.n, self.n)
-        for i in range(n):
-            K[i, i] += self.kappa[i]
-            if i + 1 < n:
-                K[i, i] += self.kappa[i + 1]
-                K[i, i + 1] = K[i + 1, i] = -self.kappa[i + 1]
-        return K
-
-
-def multi_mass_symbols(n: int) -> MultiMassSymbols:
-    """The symbols of the n-mass model.
-
-    Parameters
-    ----------
-    n : int
-        The number of masses, >= 1.
-
-    Returns
-    -------
-    MultiMassSymbols
-        1-based names: mu_1, uh_1, c_1_2, ...
-    """
-    if not (isinstance(n, int) and n >= 1):
-        raise ValueError(f"the number of masses must be an integer >= 1, got {n!r}")
-    idx = range(1, n + 1)
-    return MultiMassSymbols(
-        n,
-        mu=tuple(sp.Symbol(f"mu_{i}", positive=True) for i in idx),
-        eta=tuple(sp.Symbol(f"eta_{i}", positive=True) for i in idx),
-        kappa=tuple(sp.Symbol(f"kappa_{i}", positive=True) for i in idx),
-        c=tuple(sp.Symbol(f"c_{i}_{j}", real=True) for i in idx for j in idx if j >= i),
-        uh=tuple(sp.Symbol(f"uh_{i}", real=True) for i in idx),
-        uh_d=tuple(sp.Symbol(f"uh_d_{i}", real=True) for i in idx),
-        uh_dd=tuple(sp.Symbol(f"uh_dd_{i}", real=True) for i in idx),
-    )
 
 
 @dataclass
@@ -144,7 +68,7 @@ class MultiMass:
     rigid_restitution: sp.Expr  # theta'+ / theta'- of the rigid body (all u = u' = 0)
     assumptions: dict  # law -> the sentence it was derived from
     compact: dict | None = None  # rhs, contact_rhs, power, contact_power, uplift_guards with J as GRAVITY:
-    # the same equations, short (the kernels' source; J substituted unexpanded)
+    # the same equations, short (J substituted unexpanded): the catalogue's tower kernels equal these
 
     def kernel_form(self, name: str) -> sp.Expr:
         """The compact form ``name`` of ``compact`` with J substituted, not expanded (for codegen)."""
@@ -189,11 +113,11 @@ def derive(n: int, expanded: bool = True) -> MultiMass:
         The number of masses, >= 1.
     expanded : bool
         Also form the expanded normal forms of the equations of motion, powers and corner
-        reactions and check the compact forms (gravity J one symbol, the kernels' source)
-        against them. False keeps only the compact forms, with J substituted unexpanded, in
+        reactions and check the compact forms (gravity J one symbol, the form the catalogue's
+        tower kernels take) against them. False keeps only the compact forms, with J substituted unexpanded, in
         ``forcing``, ``rhs``, ``contact_rhs``, ``power``, ``contact_power`` and
         ``uplift_guards``, and checks the constrained equations against full contact on them:
-        the same kernels in a fifth less time (rocking.ondemand's models).
+        the same forms in a fifth less time.
 
     Returns
     -------

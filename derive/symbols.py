@@ -4,6 +4,8 @@ Never rely on ``expr.free_symbols`` for an order: it changes with the hash seed.
 Every tuple below is the order of an input vector of a generated function.
 """
 
+from dataclasses import dataclass
+
 import sympy as sp
 
 # --- Dimensional symbols [SI units] -----------------------------------------
@@ -55,3 +57,77 @@ clearance_ratio = sp.Symbol(
 LINEAR_STATE = (uh, uh_d)
 #: Dimensionless parameters of the linear oscillator (omega_n/p, zeta).
 LINEAR_PARAMS = (Omega, zeta)
+
+
+# --- The n-mass towers (derive/multimass.py, derive.catalogue) -------------------
+
+
+@dataclass(frozen=True)
+class MultiMassSymbols:
+    """The symbols of the n-mass model, in the orders of the generated functions' inputs."""
+
+    n: int
+    mu: tuple  # mass ratios m_i / M [-]
+    eta: tuple  # height ratios h_i / h_c [-]
+    kappa: tuple  # stiffness ratios k_i / (M p^2) [-]
+    c: tuple  # damping matrix entries C_ij / (M p), i <= j, row by row [-]
+    uh: tuple  # u_i / R [-]
+    uh_d: tuple  # d(u_i / R)/dtau [-]
+    uh_dd: tuple
+
+    @property
+    def params(self) -> tuple[sp.Symbol, ...]:
+        """The parameter inputs, in order: alpha, mu, eta, kappa, c."""
+        return (alpha, *self.mu, *self.eta, *self.kappa, *self.c)
+
+    @property
+    def state(self) -> tuple[sp.Symbol, ...]:
+        """The state, in order: u_i/R, theta, their tau-rates."""
+        return (*self.uh, theta, *self.uh_d, th_d)
+
+    def damping_matrix(self) -> sp.Matrix:
+        """The symmetric damping matrix C / (M p) [-] from its upper-triangle entries ``c``."""
+        n, it = self.n, iter(self.c)
+        C = sp.zeros(n, n)
+        for i in range(n):
+            for j in range(i, n):
+                C[i, j] = C[j, i] = next(it)
+        return C
+
+    def stiffness_matrix(self) -> sp.Matrix:
+        """The storey stiffness matrix K / (M p^2) [-] of a shear building from ``kappa``."""
+        n, K = self.n, sp.zeros(self.n, self.n)
+        for i in range(n):
+            K[i, i] += self.kappa[i]
+            if i + 1 < n:
+                K[i, i] += self.kappa[i + 1]
+                K[i, i + 1] = K[i + 1, i] = -self.kappa[i + 1]
+        return K
+
+
+def multi_mass_symbols(n: int) -> MultiMassSymbols:
+    """The symbols of the n-mass model.
+
+    Parameters
+    ----------
+    n : int
+        The number of masses, >= 1.
+
+    Returns
+    -------
+    MultiMassSymbols
+        1-based names: mu_1, uh_1, c_1_2, ...
+    """
+    if not (isinstance(n, int) and n >= 1):
+        raise ValueError(f"the number of masses must be an integer >= 1, got {n!r}")
+    idx = range(1, n + 1)
+    return MultiMassSymbols(
+        n,
+        mu=tuple(sp.Symbol(f"mu_{i}", positive=True) for i in idx),
+        eta=tuple(sp.Symbol(f"eta_{i}", positive=True) for i in idx),
+        kappa=tuple(sp.Symbol(f"kappa_{i}", positive=True) for i in idx),
+        c=tuple(sp.Symbol(f"c_{i}_{j}", real=True) for i in idx for j in idx if j >= i),
+        uh=tuple(sp.Symbol(f"uh_{i}", real=True) for i in idx),
+        uh_d=tuple(sp.Symbol(f"uh_d_{i}", real=True) for i in idx),
+        uh_dd=tuple(sp.Symbol(f"uh_dd_{i}", real=True) for i in idx),
+    )

@@ -189,26 +189,6 @@ SETTLE_POTENTIAL_DOC = (
 )
 
 
-def settle_functions(
-    module: str, prefix: str, x_in: Arg, p_in: Arg, pieces: Any, what: str, free: Any = None
-) -> list[FunctionSpec]:
-    """The two kernels of the settled-demand certificate (derive.settle) of one model, and the
-    two of its free vibration in full contact where ``free`` (a settle.FreeContact) is given."""
-    fns = [
-        FunctionSpec(
-            module,
-            f"{prefix}_settle_potential",
-            f"The least potential energy of the {what} over its flexible coordinates with "
-            "|theta| = theta_m, on each corner (derive.settle): while the energy is below both, "
-            "|theta| can never again reach theta_m once the energy cannot grow.",
-            (THM_IN, p_in),
-            (Arg("potential", pieces.potential, SETTLE_POTENTIAL_DOC),),
-        ),
-        uplift_margin_function(module, prefix, x_in, p_in, pieces.uplift_margin, what),
-    ]
-    return fns + (free_contact_functions(module, prefix, x_in, p_in, free, what) if free is not None else [])
-
-
 def uplift_margin_function(
     module: str, prefix: str, x_in: Arg, p_in: Arg, margins: Sequence[sp.Expr], what: str
 ) -> FunctionSpec:

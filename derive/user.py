@@ -188,10 +188,11 @@ MAX_NAME_LENGTH = 64
 MAX_TITLE_LENGTH = 300
 
 
-def validate(model: RockingModel, allow_rigid: bool = False) -> tuple[Coordinate, tuple[Coordinate, ...]]:
+def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tuple[Coordinate, ...]]:
     """Collect every problem of a :class:`RockingModel` into one ValueError; returns the
-    (theta coordinate, other coordinates) on success. ``allow_rigid`` admits a model with no
-    coordinate beside theta (the catalogue's rigid bodies; the runtime's user models have one)."""
+    (theta coordinate, other coordinates) on success. ``shipped``: a model of derive.catalogue,
+    which may have no coordinate beside theta (the rigid bodies; the runtime's user models have
+    one) and whose table writes g in its own parameters (a user model's table has g as its last)."""
     problems = []
     if not (isinstance(model.name, str) and model.name.isidentifier() and model.name.isascii()):
         problems.append(f"name must be a Python identifier, got {model.name!r}")
@@ -222,7 +223,7 @@ def validate(model: RockingModel, allow_rigid: bool = False) -> tuple[Coordinate
                 f"coordinate {c.symbol!r}: the coordinate and its rate must be SymPy symbols (rate={c.rate!r})"
             )
     others = tuple(c for c in coords if c.kind != "rocking")
-    if not others and not allow_rigid:
+    if not others and not shipped:
         problems.append("a user model needs at least one coordinate beside theta (a rigid block is rocking.RigidBlock)")
     params = tuple(model.parameters)
     for p in params:
@@ -266,7 +267,7 @@ def validate(model: RockingModel, allow_rigid: bool = False) -> tuple[Coordinate
             f"these names are the derivation's own: {clash}; rename them (gravity g is supplied "
             "by the toolkit and added from the bodies)"
         )
-    if len(params) + 1 > 50:  # rocking._engine.layout.MAX_PARAMS, g included
+    if len(params) + (0 if shipped else 1) > 50:  # rocking._engine.layout.MAX_PARAMS, g included
         problems.append(f"the engine takes at most 49 parameters (and g), got {len(params)}")
     if 2 * len(coords) > 16:
         problems.append(f"the engine takes at most 8 coordinates, got {len(coords)}")
@@ -415,23 +416,23 @@ B_ = sp.Symbol("B_half_width", positive=True)  # placeholder for the half-width 
 
 
 @functools.lru_cache(maxsize=32)
-def _derive_cached(model, allow_rigid):
-    return _derive(model, allow_rigid)
+def _derive_cached(model, shipped):
+    return _derive(model, shipped)
 
 
-def derive(model: RockingModel, allow_rigid: bool = False) -> DerivedUserModel:
+def derive(model: RockingModel, shipped: bool = False) -> DerivedUserModel:
     """Derive a :class:`RockingModel` (ValueError on bad input); cached per definition.
-    ``allow_rigid`` admits a model with no coordinate beside theta (see :func:`validate`)."""
-    validate(model, allow_rigid)
+    ``shipped``: a model of derive.catalogue (see :func:`validate`)."""
+    validate(model, shipped)
     try:
         hash(model)
     except TypeError:  # an unhashable definition (lists inside): derive without the cache
-        return _derive(model, allow_rigid)
-    return _derive_cached(model, allow_rigid)
+        return _derive(model, shipped)
+    return _derive_cached(model, shipped)
 
 
-def _derive(model, allow_rigid=False):
-    theta_c, others = validate(model, allow_rigid)
+def _derive(model, shipped=False):
+    theta_c, others = validate(model, shipped)
     to_std = {theta_c.symbol: S.theta, theta_c.rate: S.th_d}
     subs = {**to_std, B_: _sym(model.half_width)}
     bodies = tuple(model.bodies)
@@ -732,7 +733,7 @@ def user_form(dm: DerivedUserModel) -> TableForm:
         title=dm.model.title or f"the user-defined model {dm.model.name}",
         x_in=x_in,
         p_in=p_in,
-        canonical=False,
+        normal="as-derived",
         clearance=clearance,
         energy_changes=dm.impact_energy_change,
         proved=NEVER_GAINING_LAWS,

@@ -14,8 +14,8 @@ DIGESTS = {
     "flexible.py": "54c5dbd3f926c1e0237cd63f9b6299d9c9849167f2315d09390408f7b4d2e939",
     "housner.py": "317734134c2857a5038af36260a928ba47a65753b9960fbfd06d303bce6765e9",
     "linear.py": "cdcf1ee3be0bc739ca58884c9df869c70801dfbced83a89db9872d8ce3ebba2a",
-    "models.py": "849173182979a330ba0d919f60691036f93a4e65a1f504dc071360b3b6465f75",
-    "multimass.py": "01c2a731c05a8d1d9d323bd8f464b86c22ab97da3b05085caec0f313178cbbc1",
+    "models.py": "184319c3ac0d925025b889397f2635cf46cbe2a3db707e634f179c592329298c",
+    "multimass.py": "12e278e572daabc6426a1034aa21a4bd32226523b9ef09eb97c9515c133ac132",
 }
 
 
@@ -106,6 +106,8 @@ BUILDERS = {
     "linear_oscillator_rest_energy": linear.linear_oscillator_rest_energy,
     "linear_oscillator_contact_matrix": linear.linear_oscillator_contact_matrix,
     "linear_oscillator_coordinate_reach": linear.linear_oscillator_coordinate_reach,
+    "multi_mass_2_mass_matrix": multimass.multi_mass_2_mass_matrix,
+    "multi_mass_2_forcing": multimass.multi_mass_2_forcing,
     "multi_mass_2_rhs": multimass.multi_mass_2_rhs,
     "multi_mass_2_contact_rhs": multimass.multi_mass_2_contact_rhs,
     "multi_mass_2_guards": multimass.multi_mass_2_guards,
@@ -124,6 +126,8 @@ BUILDERS = {
     "multi_mass_2_uplift_margin": multimass.multi_mass_2_uplift_margin,
     "multi_mass_2_contact_matrix": multimass.multi_mass_2_contact_matrix,
     "multi_mass_2_coordinate_reach": multimass.multi_mass_2_coordinate_reach,
+    "multi_mass_3_mass_matrix": multimass.multi_mass_3_mass_matrix,
+    "multi_mass_3_forcing": multimass.multi_mass_3_forcing,
     "multi_mass_3_rhs": multimass.multi_mass_3_rhs,
     "multi_mass_3_contact_rhs": multimass.multi_mass_3_contact_rhs,
     "multi_mass_3_guards": multimass.multi_mass_3_guards,
@@ -142,6 +146,8 @@ BUILDERS = {
     "multi_mass_3_uplift_margin": multimass.multi_mass_3_uplift_margin,
     "multi_mass_3_contact_matrix": multimass.multi_mass_3_contact_matrix,
     "multi_mass_3_coordinate_reach": multimass.multi_mass_3_coordinate_reach,
+    "multi_mass_4_mass_matrix": multimass.multi_mass_4_mass_matrix,
+    "multi_mass_4_forcing": multimass.multi_mass_4_forcing,
     "multi_mass_4_rhs": multimass.multi_mass_4_rhs,
     "multi_mass_4_contact_rhs": multimass.multi_mass_4_contact_rhs,
     "multi_mass_4_guards": multimass.multi_mass_4_guards,

@@ -468,4 +468,10 @@ TEST_ONLY = ('flexible_mass_matrix',
  'housner_point_mass_restitution',
  'housner_rectangular_block_mass_matrix',
  'housner_rectangular_block_forcing',
- 'housner_rectangular_block_restitution')
+ 'housner_rectangular_block_restitution',
+ 'multi_mass_2_mass_matrix',
+ 'multi_mass_2_forcing',
+ 'multi_mass_3_mass_matrix',
+ 'multi_mass_3_forcing',
+ 'multi_mass_4_mass_matrix',
+ 'multi_mass_4_forcing')

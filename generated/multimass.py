@@ -8,6 +8,8 @@ Versions: sympy 1.14.0, casadi 3.8.2.
 import casadi as ca
 
 __all__ = [
+    "multi_mass_2_mass_matrix",
+    "multi_mass_2_forcing",
     "multi_mass_2_rhs",
     "multi_mass_2_contact_rhs",
     "multi_mass_2_guards",
@@ -26,6 +28,8 @@ __all__ = [
     "multi_mass_2_uplift_margin",
     "multi_mass_2_contact_matrix",
     "multi_mass_2_coordinate_reach",
+    "multi_mass_3_mass_matrix",
+    "multi_mass_3_forcing",
     "multi_mass_3_rhs",
     "multi_mass_3_contact_rhs",
     "multi_mass_3_guards",
@@ -44,6 +48,8 @@ __all__ = [
     "multi_mass_3_uplift_margin",
     "multi_mass_3_contact_matrix",
     "multi_mass_3_coordinate_reach",
+    "multi_mass_4_mass_matrix",
+    "multi_mass_4_forcing",
     "multi_mass_4_rhs",
     "multi_mass_4_contact_rhs",
     "multi_mass_4_guards",
@@ -63,6 +69,71 @@ __all__ = [
     "multi_mass_4_contact_matrix",
     "multi_mass_4_coordinate_reach",
 ]
+
+
+def multi_mass_2_mass_matrix():
+    """The rocking mass matrix M of M q'' = F on corner s, row by row.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        M: M row by row [-]
+    """
+    x = ca.SX.sym("x", 6)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 10)
+    uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
+    c0 = ca.cos(alpha)
+    c1 = c0*eta_1*mu_1
+    c2 = c0*eta_2*mu_2
+    c3 = c0**2
+    c4 = c3*mu_1
+    c5 = c3*mu_2
+    c6 = 2*s*ca.sin(alpha)
+    M = ca.vertcat(mu_1, 0, c1, 0, mu_2, c2, c1, c2, c4*eta_1**2 - c4 + c5*eta_2**2 - c5 - c6*mu_1*uh_1 - c6*mu_2*uh_2 + mu_1*uh_1**2 + mu_1 + mu_2*uh_2**2 + mu_2)
+    return ca.Function("multi_mass_2_mass_matrix", [x, s, params], [M], ["x", "s", "params"], ["M"])
+
+
+def multi_mass_2_forcing():
+    """The rocking forcing F of M q'' = F on corner s.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        F: F [-]
+    """
+    x = ca.SX.sym("x", 6)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 10)
+    a = ca.SX.sym("a")
+    uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
+    c0 = kappa_2*uh_1
+    c1 = kappa_2*uh_2
+    c2 = th_d**2
+    c3 = ca.sin(alpha)
+    c4 = c3*s
+    c5 = ca.sin(theta)
+    c6 = c3**2
+    c7 = ca.cos(alpha)
+    c8 = c7**2
+    c9 = mu_1*(c6 + c8*eta_1**2) + mu_2*(c6 + c8*eta_2**2)
+    c10 = ca.cos(theta)
+    c11 = c10*c9
+    c12 = a*c11
+    c13 = c12*mu_1
+    c14 = c12*mu_2
+    c15 = 2*th_d
+    c16 = c11*c4
+    c17 = c5*c9
+    F = ca.vertcat(-c0 + c1 - c13 - c2*c4*mu_1 + c2*mu_1*uh_1 + c5*c9*mu_1 - c_1_1*uh_d_1 - c_1_2*uh_d_2 - kappa_1*uh_1, c0 - c1 - c14 - c2*c4*mu_2 + c2*mu_2*uh_2 + c5*c9*mu_2 - c_1_2*uh_d_1 - c_2_2*uh_d_2, -a*c17*c4*mu_1 - a*c17*c4*mu_2 + a*c5*c9*mu_1*uh_1 + a*c5*c9*mu_2*uh_2 + c10*c9*mu_1*uh_1 + c10*c9*mu_2*uh_2 - c13*c7*eta_1 - c14*c7*eta_2 - c15*mu_1*uh_1*uh_d_1 - c15*mu_2*uh_2*uh_d_2 - c16*mu_1 - c16*mu_2 + 2*c3*mu_1*s*th_d*uh_d_1 + 2*c3*mu_2*s*th_d*uh_d_2 + c5*c7*c9*eta_1*mu_1 + c5*c7*c9*eta_2*mu_2)
+    return ca.Function("multi_mass_2_forcing", [x, s, params, a], [F], ["x", "s", "params", "a"], ["F"])
 
 
 def multi_mass_2_rhs():
@@ -146,7 +217,9 @@ def multi_mass_2_contact_rhs():
 
 def multi_mass_2_guards():
     """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
-    dtheta/dtau (peak) and the pivot clearance of the masses.
+    dtheta/dtau (peak) and the clearance (sum m_i/M (distance of mass i from the
+    vertical through the pivot over R)^2 less (clearance_ratio B/R)^2; det M is
+    prod(m_i/M) times the sum).
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -193,27 +266,23 @@ def multi_mass_2_uplift_guards():
     c2 = ca.cos(alpha)
     c3 = c2**2
     c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2)
-    c5 = c4*mu_1
-    c6 = c0*c5
-    c7 = c4*mu_2
-    c8 = c0*c7
-    c9 = c2*uh_d_1
-    c10 = c2*uh_d_2
-    c11 = c2*uh_1
-    c12 = c11*eta_1
-    c13 = eta_2*kappa_2
-    c14 = c2*uh_2
-    c15 = c10*c_1_2*eta_1 + c10*c_2_2*eta_2 - c11*c13 + c12*kappa_1 + c12*kappa_2 + c13*c14 - c14*eta_1*kappa_2 + c5*uh_1 + c7*uh_2 + c9*c_1_1*eta_1 + c9*c_1_2*eta_2
-    c16 = 1/(2*c0*c4)
-    guards = ca.vertcat(-c16*(c15 - c6 - c8), c16*(c15 + c6 + c8))
+    c5 = c2*uh_d_1
+    c6 = c2*uh_d_2
+    c7 = c2*kappa_2
+    c8 = c7*uh_1
+    c9 = c7*uh_2
+    c10 = c2*eta_1*kappa_1*uh_1 + c4*mu_1*uh_1 + c4*mu_2*uh_2 + c5*c_1_1*eta_1 + c5*c_1_2*eta_2 + c6*c_1_2*eta_1 + c6*c_2_2*eta_2 + c8*eta_1 - c8*eta_2 - c9*eta_1 + c9*eta_2
+    c11 = 1/(2*c0*c4)
+    c12 = c0*c4
+    guards = ca.vertcat(c11*(c0*c4*mu_1 + c0*c4*mu_2 - c10), c11*(c10 + c12*mu_1 + c12*mu_2))
     return ca.Function("multi_mass_2_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
 
 
 def multi_mass_2_impact_rigid():
     """Impact at theta = 0 under the `rigid` law (the structure acts rigidly during the impulse
-    through the new corner: the elastic rates vanish and the angular momentum about the
-    new corner is conserved); the pre-impact pivot is s, the new one -s; and the change
-    of energy over M R^2 p^2.
+    through the new corner: every rate but theta's vanishes and the angular momentum
+    about the new corner is conserved); the pre-impact pivot is s, the new one -s; and
+    the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -230,29 +299,51 @@ def multi_mass_2_impact_rigid():
     r = ca.SX.sym("r")
     uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
-    c0 = mu_1*uh_1**2
-    c1 = mu_2*uh_2**2
-    c2 = ca.cos(alpha)
-    c3 = c2**2
-    c4 = s*ca.sin(alpha)
-    c5 = 2*c4
-    c6 = c3*mu_1
-    c7 = c6*eta_1**2
-    c8 = c3*mu_2
-    c9 = c8*eta_2**2
-    c10 = c2*eta_1
-    c11 = c2*eta_2
-    c12 = (-c0*th_d - c1*th_d - c10*mu_1*uh_d_1 - c11*mu_2*uh_d_2 - c6*th_d - c7*th_d - c8*th_d - c9*th_d + mu_1*th_d + mu_2*th_d)/(-c0 - c1 + c3*mu_1 + c3*mu_2 - c5*mu_1*uh_1 - c5*mu_2*uh_2 - c7 - c9 - mu_1 - mu_2)
-    c13 = c2*th_d
-    x_plus = ca.vertcat(uh_1, uh_2, 0, 0, 0, c12)
-    energy_change = ca.SX(-mu_1*((-c12*(-c4 - uh_1) + th_d*(c4 - uh_1))**2 + (-c10*c12 + c13*eta_1 + uh_d_1)**2)/2 - mu_2*((-c12*(-c4 - uh_2) + th_d*(c4 - uh_2))**2 + (-c11*c12 + c13*eta_2 + uh_d_2)**2)/2)
+    c0 = ca.cos(alpha)
+    c1 = c0**2
+    c2 = uh_1**2
+    c3 = c2*mu_1
+    c4 = uh_2**2
+    c5 = c4*mu_2
+    c6 = eta_1**2
+    c7 = c1*mu_1
+    c8 = c6*c7
+    c9 = eta_2**2
+    c10 = c1*mu_2
+    c11 = c10*c9
+    c12 = ca.sin(alpha)
+    c13 = 2*c12
+    c14 = c13*s
+    c15 = mu_1*uh_1
+    c16 = mu_2*uh_2
+    c17 = c11 + c14*c15 + c14*c16 + c3 + c5 + c8
+    c18 = c0*eta_1*uh_d_1
+    c19 = c0*eta_2*uh_d_2
+    c20 = c11*th_d + c18*mu_1 + c19*mu_2 + c3*th_d + c5*th_d + c8*th_d
+    c21 = mu_1*th_d
+    c22 = mu_2*th_d
+    c23 = th_d**2
+    c24 = c23/2
+    c25 = c12**2
+    c26 = c25*mu_1
+    c27 = c25*mu_2
+    c28 = -c17 - c26 - c27
+    c29 = 1/c28
+    c30 = -c20 + c25*mu_1*th_d + c25*mu_2*th_d
+    c31 = c29*c30
+    c32 = c30**2/c28**2
+    c33 = c32/2
+    c34 = c13*c23
+    c35 = c13*c32
+    x_plus = ca.vertcat(uh_1, uh_2, 0, 0, 0, (-c10*th_d - c20 - c7*th_d + mu_1*th_d + mu_2*th_d)/(c1*mu_1 + c1*mu_2 - c17 - mu_1 - mu_2))
+    energy_change = ca.SX(c0*c29*c30*eta_1*mu_1*uh_d_1 + c0*c29*c30*eta_2*mu_2*uh_d_2 + c1*c29*c30*c6*mu_1*th_d + c1*c29*c30*c9*mu_2*th_d - c11*c24 - c11*c33 - c18*c21 - c19*c22 + c2*c29*c30*mu_1*th_d - c21*c25*c31 - c22*c25*c31 - c24*c26 - c24*c27 - c24*c3 - c24*c5 - c24*c8 - c26*c33 - c27*c33 + c29*c30*c4*mu_2*th_d - c3*c33 - c33*c5 - c33*c8 - mu_1*uh_d_1**2/2 - mu_2*uh_d_2**2/2 + s*(c15*c34 - c15*c35 + c16*c34 - c16*c35)/2)
     return ca.Function("multi_mass_2_impact_rigid", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_2_impact_momentum():
     """Impact at theta = 0 under the `momentum` law (the angular momentum about the new corner
-    is conserved and every elastic rate u_i' is unchanged); the pre-impact pivot is s,
-    the new one -s; and the change of energy over M R^2 p^2.
+    is conserved and every other rate is unchanged); the pre-impact pivot is s, the new
+    one -s; and the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -278,41 +369,37 @@ def multi_mass_2_impact_momentum():
     c6 = c2*eta_1**2
     c7 = c3*eta_2**2
     c8 = c4 + c5 + c6 + c7
-    c9 = -c2 - c3 - c8 + mu_1 + mu_2
-    c10 = s*ca.sin(alpha)
-    c11 = 2*c10
+    c9 = ca.sin(alpha)
+    c10 = 2*c9
+    c11 = c10*s
     c12 = mu_1*uh_1
     c13 = mu_2*uh_2
-    c14 = -c11*c12 - c11*c13 + c2 + c3 - c8 - mu_1 - mu_2
-    c15 = c9*th_d/c14
-    c16 = th_d**2
-    c17 = c16/2
-    c18 = c17*mu_1
-    c19 = c17*mu_2
-    c20 = c0*th_d
-    c21 = eta_1*mu_1*uh_d_1
-    c22 = eta_2*mu_2*uh_d_2
-    c23 = c17*c4
-    c24 = c17*c5
-    c25 = c10*c16
-    c26 = c12*c25
-    c27 = c13*c25
-    c28 = c17*c2
-    c29 = c17*c3
-    c30 = c17*c6
-    c31 = c17*c7
-    c32 = c0*c15
-    c33 = c9**2/c14**2
-    x_plus = ca.vertcat(uh_1, uh_2, 0, uh_d_1, uh_d_2, c15)
-    energy_change = ca.SX(c18*c33 - c18 + c19*c33 - c19 - c20*c21 - c20*c22 + c21*c32 + c22*c32 + c23*c33 - c23 + c24*c33 - c24 + c26*c33 + c26 + c27*c33 + c27 - c28*c33 + c28 - c29*c33 + c29 + c30*c33 - c30 + c31*c33 - c31)
+    c14 = c11*c12 + c11*c13 + c8
+    c15 = c0*th_d
+    c16 = eta_1*mu_1*uh_d_1
+    c17 = eta_2*mu_2*uh_d_2
+    c18 = th_d**2
+    c19 = c18/2
+    c20 = c9**2
+    c21 = c20*mu_1
+    c22 = c20*mu_2
+    c23 = -c14 - c21 - c22
+    c24 = c20*mu_1*th_d + c20*mu_2*th_d - c4*th_d - c5*th_d - c6*th_d - c7*th_d
+    c25 = c0*c24/c23
+    c26 = c24**2/c23**2
+    c27 = c26/2
+    c28 = c10*c18
+    c29 = c10*c26
+    x_plus = ca.vertcat(uh_1, uh_2, 0, uh_d_1, uh_d_2, th_d*(-c2 - c3 - c8 + mu_1 + mu_2)/(-c14 + c2 + c3 - mu_1 - mu_2))
+    energy_change = ca.SX(-c15*c16 - c15*c17 + c16*c25 + c17*c25 - c19*c21 - c19*c22 - c19*c4 - c19*c5 - c19*c6 - c19*c7 + c21*c27 + c22*c27 + c27*c4 + c27*c5 + c27*c6 + c27*c7 + s*(c12*c28 + c12*c29 + c13*c28 + c13*c29)/2)
     return ca.Function("multi_mass_2_impact_momentum", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_2_impact_sticking():
     """Impact at theta = 0 under the `sticking` law (both corners land and stay down (massless
-    base): the impulse on each mass is vertical and destroys its vertical velocity); the
-    pre-impact pivot is s, the new one -s (full contact); and the change of energy over
-    M R^2 p^2.
+    base): the impulse acts on the base only, so the momenta conjugate to the other
+    coordinates are unchanged and theta' vanishes); the pre-impact pivot is s, the new
+    one -s (full contact); and the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -329,18 +416,23 @@ def multi_mass_2_impact_sticking():
     r = ca.SX.sym("r")
     uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
-    c0 = th_d*ca.cos(alpha)
-    c1 = s*ca.sin(alpha)
-    c2 = th_d**2/2
-    x_plus = ca.vertcat(uh_1, uh_2, 0, c0*eta_1 + uh_d_1, c0*eta_2 + uh_d_2, 0)
-    energy_change = ca.SX(-c2*mu_1*(c1 - uh_1)**2 - c2*mu_2*(c1 - uh_2)**2)
+    c0 = ca.cos(alpha)
+    c1 = c0*th_d
+    c2 = c0**2
+    c3 = c2*eta_1**2*mu_1
+    c4 = c2*eta_2**2*mu_2
+    c5 = ca.sin(alpha)
+    c6 = c5**2
+    c7 = 2*c5*s
+    x_plus = ca.vertcat(uh_1, uh_2, 0, c1*eta_1 + uh_d_1, c1*eta_2 + uh_d_2, 0)
+    energy_change = ca.SX(th_d*(c3*th_d + c4*th_d - th_d*(c3 + c4 + c6*mu_1 + c6*mu_2 - c7*mu_1*uh_1 - c7*mu_2*uh_2 + mu_1*uh_1**2 + mu_2*uh_2**2))/2)
     return ca.Function("multi_mass_2_impact_sticking", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_2_impact_restitution():
     """Impact at theta = 0 under the `restitution` law (a user coefficient r on the rotation
-    rate, every u_i' unchanged); the pre-impact pivot is s, the new one -s; and the
-    change of energy over M R^2 p^2.
+    rate, every other rate unchanged); the pre-impact pivot is s, the new one -s; and
+    the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -358,37 +450,36 @@ def multi_mass_2_impact_restitution():
     uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
     c0 = r*th_d
-    c1 = th_d**2
-    c2 = c1/2
-    c3 = c2*mu_1
-    c4 = c2*mu_2
-    c5 = ca.cos(alpha)
-    c6 = c5*th_d
-    c7 = eta_1*mu_1*uh_d_1
-    c8 = eta_2*mu_2*uh_d_2
-    c9 = c0*c5
-    c10 = r**2
-    c11 = c10*c3
-    c12 = uh_1**2
-    c13 = c10*c4
-    c14 = uh_2**2
-    c15 = c1*s*ca.sin(alpha)
-    c16 = c15*mu_1*uh_1
-    c17 = c15*mu_2*uh_2
-    c18 = c5**2
-    c19 = c18*c3
-    c20 = c18*c4
-    c21 = eta_1**2
-    c22 = eta_2**2
-    c23 = c11*c18
-    c24 = c13*c18
+    c1 = ca.cos(alpha)
+    c2 = c1*th_d
+    c3 = eta_1*mu_1*uh_d_1
+    c4 = eta_2*mu_2*uh_d_2
+    c5 = c0*c1
+    c6 = th_d**2
+    c7 = c6/2
+    c8 = c7*mu_1
+    c9 = c8*uh_1**2
+    c10 = c7*mu_2
+    c11 = c10*uh_2**2
+    c12 = ca.sin(alpha)
+    c13 = c12**2
+    c14 = c13*c8
+    c15 = c10*c13
+    c16 = r**2
+    c17 = c1**2
+    c18 = c17*c8*eta_1**2
+    c19 = c10*c17*eta_2**2
+    c20 = 2*c12*c6
+    c21 = c20*mu_1*uh_1
+    c22 = c20*mu_2*uh_2
     x_plus = ca.vertcat(uh_1, uh_2, 0, uh_d_1, uh_d_2, c0)
-    energy_change = ca.SX(c10*c16 + c10*c17 + c11*c12 + c11 - c12*c3 + c13*c14 + c13 - c14*c4 + c16 + c17 - c19*c21 + c19 - c20*c22 + c20 + c21*c23 + c22*c24 - c23 - c24 - c3 - c4 - c6*c7 - c6*c8 + c7*c9 + c8*c9)
+    energy_change = ca.SX(c11*c16 - c11 + c14*c16 - c14 + c15*c16 - c15 + c16*c18 + c16*c19 + c16*c9 - c18 - c19 - c2*c3 - c2*c4 + c3*c5 + c4*c5 - c9 + s*(c16*c21 + c16*c22 + c21 + c22)/2)
     return ca.Function("multi_mass_2_impact_restitution", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_2_impact_admissibility():
-    """s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.
+    """s_new dtheta/dtau after an impact: rocking on the new pivot s_new is admissible only
+    where this is > 0 (else the lifted corner would be driven into the ground).
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -405,9 +496,9 @@ def multi_mass_2_impact_admissibility():
 
 
 def multi_mass_2_return_estimate():
-    """The rocking amplitude over alpha that the rigid body of the same masses (whose
-    dimensionless equation is the point mass's, tau = p t) would reach from theta = 0 at
-    the rate dtheta/dtau.
+    """The rocking amplitude over alpha that the rigid point mass of the same p and alpha would
+    reach from theta = 0 at the rate dtheta/dtau: the engine returns to full contact
+    after an impact when it is below the return ratio.
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -444,50 +535,25 @@ def multi_mass_2_energy():
     c2 = c0*c1
     c3 = mu_2/2
     c4 = c0*c3
-    c5 = ca.cos(alpha)
-    c6 = c5*th_d
-    c7 = eta_1*mu_1
+    c5 = eta_1*mu_1
+    c6 = ca.cos(alpha)
+    c7 = c6*th_d
     c8 = eta_2*mu_2
     c9 = uh_1**2
     c10 = uh_2**2
-    c11 = c5**2
-    c12 = c11*c2
-    c13 = c11*c4
-    c14 = eta_1**2
-    c15 = eta_2**2
-    c16 = mu_1*uh_1
-    c17 = ca.sin(alpha)
-    c18 = 2*c0*c17
-    c19 = ca.sin(theta)
-    c20 = c19*mu_2
-    c21 = c16*c20
-    c22 = c20*mu_1
-    c23 = c22*uh_2
-    c24 = mu_1**2
-    c25 = c19*c24
-    c26 = c25*uh_1
-    c27 = mu_2**2
-    c28 = c19*c27
-    c29 = c28*uh_2
-    c30 = ca.cos(theta)
-    c31 = c30*c5
-    c32 = c7*mu_2
-    c33 = c8*mu_1
-    c34 = c24*eta_1
-    c35 = c27*eta_2
-    c36 = c11*c21
-    c37 = c11*c23
-    c38 = c17**3*s
-    c39 = c11*c26
-    c40 = c11*c29
-    c41 = c30*c5**3
-    c42 = c32*c41
-    c43 = c33*c41
-    c44 = c11*c17*s
-    c45 = c14*c44
-    c46 = c15*c44
-    c47 = c9/2
-    energy = ca.vertcat(c1*uh_d_1**2 + c10*c4 + c12*c14 - c12 + c13*c15 - c13 + c2*c9 + c2 + c3*uh_d_2**2 + c4 + c6*c7*uh_d_1 + c6*c8*uh_d_2 + s*(-c16*c18 - c18*mu_2*uh_2)/2, -c14*c37 - c14*c39 + c14*c43 - c15*c36 - c15*c40 + c15*c42 - c21 + 2*c22*c38 + c22*c45 + c22*c46 - c23 + c24*c41*eta_1**3 + c25*c38 + c25*c45 - c26 + c27*c41*eta_2**3 + c28*c38 + c28*c46 - c29 + c31*c32 + c31*c33 + c31*c34 + c31*c35 - c34*c41 - c35*c41 + c36 + c37 + c39 + c40 - c42 - c43, c10*kappa_2/2 + c47*kappa_1 + c47*kappa_2 - kappa_2*uh_1*uh_2)
+    c11 = c6**2
+    c12 = ca.sin(alpha)
+    c13 = c12*s
+    c14 = c0*c13
+    c15 = c11*eta_1**2
+    c16 = c11*eta_2**2
+    c17 = c12**2
+    c18 = ca.sin(theta)
+    c19 = c18*mu_1
+    c20 = c18*mu_2
+    c21 = c6*ca.cos(theta)
+    c22 = c9/2
+    energy = ca.vertcat(c1*uh_d_1**2 + c10*c4 - c11*c2 - c11*c4 - c14*mu_1*uh_1 - c14*mu_2*uh_2 + c15*c2 + c16*c4 + c2*c9 + c2 + c3*uh_d_2**2 + c4 + c5*c7*uh_d_1 + c7*c8*uh_d_2, (mu_1*(c15 + c17) + mu_2*(c16 + c17))*(c13*c19 + c13*c20 - c19*uh_1 - c20*uh_2 + c21*c5 + c21*c8), c10*kappa_2/2 + c22*kappa_1 + c22*kappa_2 - kappa_2*uh_1*uh_2)
     return ca.Function("multi_mass_2_energy", [x, s, params], [energy], ["x", "s", "params"], ["energy"])
 
 
@@ -504,19 +570,12 @@ def multi_mass_2_contact_energy():
     params = ca.SX.sym("params", 10)
     uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
-    c0 = ca.cos(alpha)
-    c1 = mu_1*mu_2
-    c2 = c0*c1
-    c3 = mu_1**2
-    c4 = c3*eta_1
-    c5 = mu_2**2
-    c6 = c5*eta_2
-    c7 = c0**3
-    c8 = c1*c7
-    c9 = c8*eta_1
-    c10 = c8*eta_2
-    c11 = uh_1**2/2
-    energy = ca.vertcat(mu_1*uh_d_1**2/2 + mu_2*uh_d_2**2/2, c0*c4 + c0*c6 + c10*eta_1**2 - c10 + c2*eta_1 + c2*eta_2 + c3*c7*eta_1**3 - c4*c7 + c5*c7*eta_2**3 - c6*c7 + c9*eta_2**2 - c9, c11*kappa_1 + c11*kappa_2 - kappa_2*uh_1*uh_2 + kappa_2*uh_2**2/2)
+    c0 = ca.sin(alpha)**2
+    c1 = ca.cos(alpha)
+    c2 = c1**2
+    c3 = c1*(mu_1*(c0 + c2*eta_1**2) + mu_2*(c0 + c2*eta_2**2))
+    c4 = uh_1**2/2
+    energy = ca.vertcat(mu_1*uh_d_1**2/2 + mu_2*uh_d_2**2/2, c3*eta_1*mu_1 + c3*eta_2*mu_2, c4*kappa_1 + c4*kappa_2 - kappa_2*uh_1*uh_2 + kappa_2*uh_2**2/2)
     return ca.Function("multi_mass_2_contact_energy", [x, params], [energy], ["x", "params"], ["energy"])
 
 
@@ -530,24 +589,17 @@ def multi_mass_2_rest_energy():
     """
     params = ca.SX.sym("params", 10)
     alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
-    c0 = ca.cos(alpha)
-    c1 = mu_1*mu_2
-    c2 = c0*c1
-    c3 = mu_1**2
-    c4 = c3*eta_1
-    c5 = mu_2**2
-    c6 = c5*eta_2
-    c7 = c0**3
-    c8 = c1*c7
-    c9 = c8*eta_1
-    c10 = c8*eta_2
-    energy = ca.SX(c0*c4 + c0*c6 + c10*eta_1**2 - c10 + c2*eta_1 + c2*eta_2 + c3*c7*eta_1**3 - c4*c7 + c5*c7*eta_2**3 - c6*c7 + c9*eta_2**2 - c9)
+    c0 = ca.sin(alpha)**2
+    c1 = ca.cos(alpha)
+    c2 = c1**2
+    c3 = c1*(mu_1*(c0 + c2*eta_1**2) + mu_2*(c0 + c2*eta_2**2))
+    energy = ca.SX(c3*eta_1*mu_1 + c3*eta_2*mu_2)
     return ca.Function("multi_mass_2_rest_energy", [params], [energy], ["params"], ["energy"])
 
 
 def multi_mass_2_angular_momentum():
-    """Angular momentum of the masses about the right and the left corner over M R^2 p, while
-    rocking on corner s, in the frame of the ground.
+    """Angular momentum about the right and the left corner while rocking on corner s, in the
+    frame of the ground.
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -561,41 +613,44 @@ def multi_mass_2_angular_momentum():
     params = ca.SX.sym("params", 10)
     uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
-    c0 = ca.sin(alpha)
-    c1 = c0*ca.sin(theta)
-    c2 = mu_1*uh_d_1
-    c3 = mu_2*uh_d_2
-    c4 = ca.cos(theta)
-    c5 = mu_1*th_d
-    c6 = c4*c5
-    c7 = mu_2*th_d
-    c8 = c4*c7
-    c9 = ca.cos(alpha)
-    c10 = c9*eta_1
-    c11 = c9*eta_2
-    c12 = c0*c6*uh_1 + c0*c8*uh_2 + c1*c10*c5 + c1*c11*c7 + c1*c2 + c1*c3
-    c13 = -2*c0*mu_1*th_d*uh_1 - 2*c0*mu_2*th_d*uh_2 + c12
-    c14 = c9**2
-    c15 = c14*c6
-    c16 = c14*c8
-    c17 = -c15 - c16 + c6 + c8
-    c18 = c14*c5
-    c19 = c14*c7
-    c20 = c5*uh_1**2
-    c21 = c7*uh_2**2
-    c22 = c18*eta_1**2
-    c23 = c19*eta_2**2
-    c24 = c10*c2
-    c25 = c11*c3
-    c26 = c15 + c16 - c6 - c8
-    angular_momentum = ca.vertcat(c12 + c17 + c18 + c19 - c20 - c21 - c22 - c23 - c24 - c25 - c5 - c7 + s*(-c13 - c17), -c12 + c14*mu_1*th_d + c14*mu_2*th_d - c20 - c21 - c22 - c23 - c24 - c25 - c26 - c5 - c7 + s*(-c13 - c26))
+    c0 = ca.cos(theta)
+    c1 = mu_1*th_d
+    c2 = c0*c1
+    c3 = c2*s
+    c4 = mu_2*th_d
+    c5 = c0*c4
+    c6 = c5*s
+    c7 = ca.sin(alpha)
+    c8 = c7*ca.sin(theta)
+    c9 = mu_1*uh_d_1
+    c10 = c8*c9
+    c11 = mu_2*uh_d_2
+    c12 = c11*c8
+    c13 = ca.cos(alpha)
+    c14 = c13**2
+    c15 = c1*c14
+    c16 = c0*c15
+    c17 = c16*s
+    c18 = c14*c4
+    c19 = c0*c18
+    c20 = c19*s
+    c21 = c7*uh_1
+    c22 = c2*c21
+    c23 = c7*uh_2
+    c24 = c23*c5
+    c25 = c13*eta_1
+    c26 = c1*c25*c8
+    c27 = c13*eta_2
+    c28 = c27*c4*c8
+    c29 = -c0*mu_1*th_d - c0*mu_2*th_d + c1*uh_1**2 + c1 + c10*s + c11*c27 + c12*s - c14*mu_1*th_d - c14*mu_2*th_d + c15*eta_1**2 + c16 + c18*eta_2**2 + c19 + c21*c3 + c23*c6 + c25*c9 + c26*s + c28*s + c4*uh_2**2 + c4 - 2*c7*mu_1*s*th_d*uh_1 - 2*c7*mu_2*s*th_d*uh_2
+    angular_momentum = ca.vertcat(c10 + c12 + c17 + c20 + c22 + c24 + c26 + c28 - c29 - c3 - c6, -c10 - c12 - c17 - c20 - c22 - c24 - c26 - c28 - c29 + c3 + c6)
     return ca.Function("multi_mass_2_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])
 
 
 def multi_mass_2_settle_potential():
-    """The least potential energy of the 2-mass structure over its flexible coordinates with
-    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
-    |theta| can never again reach theta_m once the energy cannot grow.
+    """The least potential energy over the coordinates beside theta with |theta| = theta_m, on
+    each corner (derive.settle): while the energy is below both, |theta| can never again
+    reach theta_m once the energy cannot grow.
 
     Inputs, in order:
         theta_m: the largest |theta| so far, theta_m >= 0 [rad]
@@ -630,9 +685,9 @@ def multi_mass_2_settle_potential():
 
 
 def multi_mass_2_uplift_margin():
-    """For each uplift guard of the 2-mass structure in full contact with the ground at rest, 1
-    - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0
-    while the energy above rest does not grow.
+    """For each uplift guard of the model in full contact with the ground at rest, 1 - sqrt(2
+    E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0 while the
+    energy above rest does not grow.
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -647,42 +702,41 @@ def multi_mass_2_uplift_margin():
     c0 = kappa_2*uh_2
     c1 = kappa_1 + kappa_2
     c2 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + uh_1*(-c0 + c1*uh_1) + uh_2*(c0 - kappa_2*uh_1)
-    c3 = 1/mu_1
-    c4 = ca.sin(alpha)
-    c5 = c4**2
-    c6 = 1/c5
-    c7 = ca.cos(alpha)
-    c8 = c7*eta_1
-    c9 = c7*eta_2
-    c10 = (c8*c_1_1 + c9*c_1_2)**2
-    c11 = c7**2
-    c12 = mu_1*(c11*eta_1**2 + c5) + mu_2*(c11*eta_2**2 + c5)
-    c13 = 1/c12**2
-    c14 = 1/mu_2
-    c15 = (c8*c_1_2 + c9*c_2_2)**2
-    c16 = c7*kappa_2
-    c17 = c16*eta_2
-    c18 = c16*eta_1
-    c19 = 1/(2*c12*c4)
-    c20 = c19*(c12*mu_2 + c17 - c18)
+    c3 = ca.cos(alpha)
+    c4 = c3*eta_1
+    c5 = c3*eta_2
+    c6 = c4*c_1_1 + c5*c_1_2
+    c7 = ca.sin(alpha)
+    c8 = c7**2
+    c9 = c3**2
+    c10 = mu_1*(c8 + c9*eta_1**2) + mu_2*(c8 + c9*eta_2**2)
+    c11 = 1/(4*c10**2*c8)
+    c12 = c11/mu_1
+    c13 = c4*c_1_2 + c5*c_2_2
+    c14 = c11/mu_2
+    c15 = c3*kappa_2
+    c16 = c15*eta_2
+    c17 = c15*eta_1
+    c18 = c10*mu_2 + c16 - c17
+    c19 = 1/(2*c10*c7)
+    c20 = -c18*c19
     c21 = 1/c1
     c22 = 1/(-c21*kappa_2**2 + kappa_2)
     c23 = c21*kappa_2
-    c24 = c19*(c12*mu_1 - c17 + c18 + c8*kappa_1)
-    c25 = c20 + c23*c24
-    c26 = -c22*c25
-    c27 = c21*c24
-    c28 = 2/(mu_1 + mu_2)
-    c29 = c13*c6/4
-    c30 = c22*c25
-    margin = ca.vertcat(-c28*ca.sqrt(c2*(c10*c13*c3*c6/4 + c13*c14*c15*c6/4 - c20*c26 - c24*(c23*c26 - c27))) + 1, -c28*ca.sqrt(c2*(c10*c29*c3 + c14*c15*c29 + c20*c30 + c24*(c23*c30 + c27))) + 1)
+    c24 = c10*mu_1 - c16 + c17 + c4*kappa_1
+    c25 = -c19*c24
+    c26 = c22*(c20 + c23*c25)
+    c27 = 2/(mu_1 + mu_2)
+    c28 = c18*c19
+    c29 = c19*c24
+    c30 = c22*(c23*c29 + c28)
+    margin = ca.vertcat(-c27*ca.sqrt(c2*(c12*c6**2 + c13**2*c14 + c20*c26 + c25*(c21*c25 + c23*c26))) + 1, -c27*ca.sqrt(c2*(c12*c6**2 + c13**2*c14 + c28*c30 + c29*(c21*c29 + c23*c30))) + 1)
     return ca.Function("multi_mass_2_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
 
 
 def multi_mass_2_contact_matrix():
-    """The constant matrix A of the 2-mass structure in full contact with the ground at rest,
-    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
-    vibration.
+    """The constant matrix A of the model in full contact with the ground at rest, d(x)/dtau =
+    A x (derive.settle.free_contact): the engine's closed-form free vibration.
 
     Inputs, in order:
         params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
@@ -700,9 +754,9 @@ def multi_mass_2_contact_matrix():
 
 
 def multi_mass_2_coordinate_reach():
-    """For each coordinate of the 2-mass structure in full contact, the largest |q_i| over the
-    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
-    it again while that energy does not grow.
+    """For each coordinate of the model in full contact, the largest |q_i| over the ellipsoid
+    of its energy above rest (derive.settle.free_contact): q_i never exceeds it again
+    while that energy does not grow.
 
     Inputs, in order:
         x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -722,6 +776,76 @@ def multi_mass_2_coordinate_reach():
     c5 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + uh_1*(c0*uh_1 - c4) + uh_2*(c4 - kappa_2*uh_1)
     reach = ca.vertcat(ca.sqrt(c5*(c1 + c2*c3/c0**2)), ca.sqrt(c3*c5), 0)
     return ca.Function("multi_mass_2_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])
+
+
+def multi_mass_3_mass_matrix():
+    """The rocking mass matrix M of M q'' = F on corner s, row by row.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        M: M row by row [-]
+    """
+    x = ca.SX.sym("x", 8)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 16)
+    uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
+    c0 = ca.cos(alpha)
+    c1 = c0*eta_1*mu_1
+    c2 = c0*eta_2*mu_2
+    c3 = c0*eta_3*mu_3
+    c4 = c0**2
+    c5 = c4*mu_1
+    c6 = c4*mu_2
+    c7 = c4*mu_3
+    c8 = 2*s*ca.sin(alpha)
+    M = ca.vertcat(mu_1, 0, 0, c1, 0, mu_2, 0, c2, 0, 0, mu_3, c3, c1, c2, c3, c5*eta_1**2 - c5 + c6*eta_2**2 - c6 + c7*eta_3**2 - c7 - c8*mu_1*uh_1 - c8*mu_2*uh_2 - c8*mu_3*uh_3 + mu_1*uh_1**2 + mu_1 + mu_2*uh_2**2 + mu_2 + mu_3*uh_3**2 + mu_3)
+    return ca.Function("multi_mass_3_mass_matrix", [x, s, params], [M], ["x", "s", "params"], ["M"])
+
+
+def multi_mass_3_forcing():
+    """The rocking forcing F of M q'' = F on corner s.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        F: F [-]
+    """
+    x = ca.SX.sym("x", 8)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 16)
+    a = ca.SX.sym("a")
+    uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
+    c0 = kappa_2*uh_1
+    c1 = kappa_2*uh_2
+    c2 = th_d**2
+    c3 = ca.sin(alpha)
+    c4 = c3*s
+    c5 = ca.sin(theta)
+    c6 = c3**2
+    c7 = ca.cos(alpha)
+    c8 = c7**2
+    c9 = mu_1*(c6 + c8*eta_1**2) + mu_2*(c6 + c8*eta_2**2) + mu_3*(c6 + c8*eta_3**2)
+    c10 = ca.cos(theta)
+    c11 = c10*c9
+    c12 = a*c11
+    c13 = c12*mu_1
+    c14 = kappa_3*uh_2
+    c15 = kappa_3*uh_3
+    c16 = c12*mu_2
+    c17 = c12*mu_3
+    c18 = 2*th_d
+    c19 = c11*c4
+    c20 = c5*c9
+    F = ca.vertcat(-c0 + c1 - c13 - c2*c4*mu_1 + c2*mu_1*uh_1 + c5*c9*mu_1 - c_1_1*uh_d_1 - c_1_2*uh_d_2 - c_1_3*uh_d_3 - kappa_1*uh_1, c0 - c1 - c14 + c15 - c16 - c2*c4*mu_2 + c2*mu_2*uh_2 + c5*c9*mu_2 - c_1_2*uh_d_1 - c_2_2*uh_d_2 - c_2_3*uh_d_3, c14 - c15 - c17 - c2*c4*mu_3 + c2*mu_3*uh_3 + c5*c9*mu_3 - c_1_3*uh_d_1 - c_2_3*uh_d_2 - c_3_3*uh_d_3, -a*c20*c4*mu_1 - a*c20*c4*mu_2 - a*c20*c4*mu_3 + a*c5*c9*mu_1*uh_1 + a*c5*c9*mu_2*uh_2 + a*c5*c9*mu_3*uh_3 + c10*c9*mu_1*uh_1 + c10*c9*mu_2*uh_2 + c10*c9*mu_3*uh_3 - c13*c7*eta_1 - c16*c7*eta_2 - c17*c7*eta_3 - c18*mu_1*uh_1*uh_d_1 - c18*mu_2*uh_2*uh_d_2 - c18*mu_3*uh_3*uh_d_3 - c19*mu_1 - c19*mu_2 - c19*mu_3 + 2*c3*mu_1*s*th_d*uh_d_1 + 2*c3*mu_2*s*th_d*uh_d_2 + 2*c3*mu_3*s*th_d*uh_d_3 + c5*c7*c9*eta_1*mu_1 + c5*c7*c9*eta_2*mu_2 + c5*c7*c9*eta_3*mu_3)
+    return ca.Function("multi_mass_3_forcing", [x, s, params, a], [F], ["x", "s", "params", "a"], ["F"])
 
 
 def multi_mass_3_rhs():
@@ -818,7 +942,9 @@ def multi_mass_3_contact_rhs():
 
 def multi_mass_3_guards():
     """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
-    dtheta/dtau (peak) and the pivot clearance of the masses.
+    dtheta/dtau (peak) and the clearance (sum m_i/M (distance of mass i from the
+    vertical through the pivot over R)^2 less (clearance_ratio B/R)^2; det M is
+    prod(m_i/M) times the sum).
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -865,33 +991,28 @@ def multi_mass_3_uplift_guards():
     c2 = ca.cos(alpha)
     c3 = c2**2
     c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2) + mu_3*(c1 + c3*eta_3**2)
-    c5 = c4*mu_1
-    c6 = c0*c5
-    c7 = c4*mu_2
-    c8 = c0*c7
-    c9 = c4*mu_3
-    c10 = c0*c9
-    c11 = c2*uh_d_1
-    c12 = c2*eta_1
-    c13 = c2*uh_d_2
-    c14 = c2*uh_d_3
-    c15 = c12*uh_1
-    c16 = kappa_2*uh_2
-    c17 = c2*eta_2
-    c18 = kappa_3*uh_2
-    c19 = c2*eta_3
-    c20 = kappa_3*uh_3
-    c21 = c11*c_1_1*eta_1 + c11*c_1_2*eta_2 + c11*c_1_3*eta_3 - c12*c16 + c12*c_1_2*uh_d_2 + c12*c_1_3*uh_d_3 + c13*c_2_2*eta_2 + c13*c_2_3*eta_3 + c14*c_2_3*eta_2 + c14*c_3_3*eta_3 + c15*kappa_1 + c15*kappa_2 + c16*c17 + c17*c18 - c17*c20 - c17*kappa_2*uh_1 - c18*c19 + c19*c20 + c5*uh_1 + c7*uh_2 + c9*uh_3
-    c22 = 1/(2*c0*c4)
-    guards = ca.vertcat(-c22*(-c10 + c21 - c6 - c8), c22*(c10 + c21 + c6 + c8))
+    c5 = c2*uh_d_1
+    c6 = c2*eta_1
+    c7 = c2*uh_d_2
+    c8 = c2*uh_d_3
+    c9 = c2*kappa_2
+    c10 = c9*uh_1
+    c11 = c9*uh_2
+    c12 = c2*kappa_3
+    c13 = c12*uh_2
+    c14 = c12*uh_3
+    c15 = c10*eta_1 - c10*eta_2 - c11*eta_1 + c11*eta_2 + c13*eta_2 - c13*eta_3 - c14*eta_2 + c14*eta_3 + c4*mu_1*uh_1 + c4*mu_2*uh_2 + c4*mu_3*uh_3 + c5*c_1_1*eta_1 + c5*c_1_2*eta_2 + c5*c_1_3*eta_3 + c6*c_1_2*uh_d_2 + c6*c_1_3*uh_d_3 + c6*kappa_1*uh_1 + c7*c_2_2*eta_2 + c7*c_2_3*eta_3 + c8*c_2_3*eta_2 + c8*c_3_3*eta_3
+    c16 = 1/(2*c0*c4)
+    c17 = c0*c4
+    guards = ca.vertcat(c16*(c0*c4*mu_1 + c0*c4*mu_2 + c0*c4*mu_3 - c15), c16*(c15 + c17*mu_1 + c17*mu_2 + c17*mu_3))
     return ca.Function("multi_mass_3_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
 
 
 def multi_mass_3_impact_rigid():
     """Impact at theta = 0 under the `rigid` law (the structure acts rigidly during the impulse
-    through the new corner: the elastic rates vanish and the angular momentum about the
-    new corner is conserved); the pre-impact pivot is s, the new one -s; and the change
-    of energy over M R^2 p^2.
+    through the new corner: every rate but theta's vanishes and the angular momentum
+    about the new corner is conserved); the pre-impact pivot is s, the new one -s; and
+    the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -908,33 +1029,60 @@ def multi_mass_3_impact_rigid():
     r = ca.SX.sym("r")
     uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
-    c0 = mu_1*uh_1**2
-    c1 = mu_2*uh_2**2
-    c2 = mu_3*uh_3**2
-    c3 = ca.cos(alpha)
-    c4 = c3**2
-    c5 = s*ca.sin(alpha)
-    c6 = 2*c5
-    c7 = c4*mu_1
-    c8 = c7*eta_1**2
-    c9 = c4*mu_2
-    c10 = c9*eta_2**2
-    c11 = c4*mu_3
-    c12 = c11*eta_3**2
-    c13 = c3*eta_1
-    c14 = c3*eta_2
-    c15 = c3*eta_3
-    c16 = (-c0*th_d - c1*th_d - c10*th_d - c11*th_d - c12*th_d - c13*mu_1*uh_d_1 - c14*mu_2*uh_d_2 - c15*mu_3*uh_d_3 - c2*th_d - c7*th_d - c8*th_d - c9*th_d + mu_1*th_d + mu_2*th_d + mu_3*th_d)/(-c0 - c1 - c10 - c12 - c2 + c4*mu_1 + c4*mu_2 + c4*mu_3 - c6*mu_1*uh_1 - c6*mu_2*uh_2 - c6*mu_3*uh_3 - c8 - mu_1 - mu_2 - mu_3)
-    c17 = c3*th_d
-    x_plus = ca.vertcat(uh_1, uh_2, uh_3, 0, 0, 0, 0, c16)
-    energy_change = ca.SX(-mu_1*((-c16*(-c5 - uh_1) + th_d*(c5 - uh_1))**2 + (-c13*c16 + c17*eta_1 + uh_d_1)**2)/2 - mu_2*((-c16*(-c5 - uh_2) + th_d*(c5 - uh_2))**2 + (-c14*c16 + c17*eta_2 + uh_d_2)**2)/2 - mu_3*((-c16*(-c5 - uh_3) + th_d*(c5 - uh_3))**2 + (-c15*c16 + c17*eta_3 + uh_d_3)**2)/2)
+    c0 = ca.cos(alpha)
+    c1 = c0**2
+    c2 = uh_1**2
+    c3 = c2*mu_1
+    c4 = uh_2**2
+    c5 = c4*mu_2
+    c6 = uh_3**2
+    c7 = c6*mu_3
+    c8 = eta_1**2
+    c9 = c1*mu_1
+    c10 = c8*c9
+    c11 = eta_2**2
+    c12 = c1*mu_2
+    c13 = c11*c12
+    c14 = eta_3**2
+    c15 = c1*mu_3
+    c16 = c14*c15
+    c17 = ca.sin(alpha)
+    c18 = 2*c17
+    c19 = c18*s
+    c20 = mu_1*uh_1
+    c21 = mu_2*uh_2
+    c22 = mu_3*uh_3
+    c23 = c10 + c13 + c16 + c19*c20 + c19*c21 + c19*c22 + c3 + c5 + c7
+    c24 = c0*eta_1*uh_d_1
+    c25 = c0*eta_2*uh_d_2
+    c26 = c0*eta_3*uh_d_3
+    c27 = c10*th_d + c13*th_d + c16*th_d + c24*mu_1 + c25*mu_2 + c26*mu_3 + c3*th_d + c5*th_d + c7*th_d
+    c28 = mu_1*th_d
+    c29 = mu_2*th_d
+    c30 = mu_3*th_d
+    c31 = th_d**2
+    c32 = c31/2
+    c33 = c17**2
+    c34 = c33*mu_1
+    c35 = c33*mu_2
+    c36 = c33*mu_3
+    c37 = -c23 - c34 - c35 - c36
+    c38 = 1/c37
+    c39 = -c27 + c33*mu_1*th_d + c33*mu_2*th_d + c33*mu_3*th_d
+    c40 = c38*c39
+    c41 = c39**2/c37**2
+    c42 = c41/2
+    c43 = c18*c31
+    c44 = c18*c41
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, 0, 0, 0, 0, (-c12*th_d - c15*th_d - c27 - c9*th_d + mu_1*th_d + mu_2*th_d + mu_3*th_d)/(c1*mu_1 + c1*mu_2 + c1*mu_3 - c23 - mu_1 - mu_2 - mu_3))
+    energy_change = ca.SX(c0*c38*c39*eta_1*mu_1*uh_d_1 + c0*c38*c39*eta_2*mu_2*uh_d_2 + c0*c38*c39*eta_3*mu_3*uh_d_3 + c1*c11*c38*c39*mu_2*th_d + c1*c14*c38*c39*mu_3*th_d + c1*c38*c39*c8*mu_1*th_d - c10*c32 - c10*c42 - c13*c32 - c13*c42 - c16*c32 - c16*c42 + c2*c38*c39*mu_1*th_d - c24*c28 - c25*c29 - c26*c30 - c28*c33*c40 - c29*c33*c40 - c3*c32 - c3*c42 - c30*c33*c40 - c32*c34 - c32*c35 - c32*c36 - c32*c5 - c32*c7 - c34*c42 - c35*c42 - c36*c42 + c38*c39*c4*mu_2*th_d + c38*c39*c6*mu_3*th_d - c42*c5 - c42*c7 - mu_1*uh_d_1**2/2 - mu_2*uh_d_2**2/2 - mu_3*uh_d_3**2/2 + s*(c20*c43 - c20*c44 + c21*c43 - c21*c44 + c22*c43 - c22*c44)/2)
     return ca.Function("multi_mass_3_impact_rigid", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_3_impact_momentum():
     """Impact at theta = 0 under the `momentum` law (the angular momentum about the new corner
-    is conserved and every elastic rate u_i' is unchanged); the pre-impact pivot is s,
-    the new one -s; and the change of energy over M R^2 p^2.
+    is conserved and every other rate is unchanged); the pre-impact pivot is s, the new
+    one -s; and the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -963,48 +1111,40 @@ def multi_mass_3_impact_momentum():
     c9 = c3*eta_2**2
     c10 = c4*eta_3**2
     c11 = c10 + c5 + c6 + c7 + c8 + c9
-    c12 = -c11 - c2 - c3 - c4 + mu_1 + mu_2 + mu_3
-    c13 = s*ca.sin(alpha)
-    c14 = 2*c13
+    c12 = ca.sin(alpha)
+    c13 = 2*c12
+    c14 = c13*s
     c15 = mu_1*uh_1
     c16 = mu_2*uh_2
     c17 = mu_3*uh_3
-    c18 = -c11 - c14*c15 - c14*c16 - c14*c17 + c2 + c3 + c4 - mu_1 - mu_2 - mu_3
-    c19 = c12*th_d/c18
-    c20 = th_d**2
-    c21 = c20/2
-    c22 = c21*mu_1
-    c23 = c21*mu_2
-    c24 = c21*mu_3
-    c25 = c0*th_d
-    c26 = eta_1*mu_1*uh_d_1
-    c27 = eta_2*mu_2*uh_d_2
-    c28 = eta_3*mu_3*uh_d_3
-    c29 = c21*c5
-    c30 = c21*c6
-    c31 = c21*c7
-    c32 = c13*c20
-    c33 = c15*c32
-    c34 = c16*c32
-    c35 = c17*c32
-    c36 = c2*c21
-    c37 = c21*c3
-    c38 = c21*c4
-    c39 = c21*c8
-    c40 = c21*c9
-    c41 = c10*c21
-    c42 = c0*c19
-    c43 = c12**2/c18**2
-    x_plus = ca.vertcat(uh_1, uh_2, uh_3, 0, uh_d_1, uh_d_2, uh_d_3, c19)
-    energy_change = ca.SX(c22*c43 - c22 + c23*c43 - c23 + c24*c43 - c24 - c25*c26 - c25*c27 - c25*c28 + c26*c42 + c27*c42 + c28*c42 + c29*c43 - c29 + c30*c43 - c30 + c31*c43 - c31 + c33*c43 + c33 + c34*c43 + c34 + c35*c43 + c35 - c36*c43 + c36 - c37*c43 + c37 - c38*c43 + c38 + c39*c43 - c39 + c40*c43 - c40 + c41*c43 - c41)
+    c18 = c11 + c14*c15 + c14*c16 + c14*c17
+    c19 = c0*th_d
+    c20 = eta_1*mu_1*uh_d_1
+    c21 = eta_2*mu_2*uh_d_2
+    c22 = eta_3*mu_3*uh_d_3
+    c23 = th_d**2
+    c24 = c23/2
+    c25 = c12**2
+    c26 = c25*mu_1
+    c27 = c25*mu_2
+    c28 = c25*mu_3
+    c29 = -c18 - c26 - c27 - c28
+    c30 = -c10*th_d + c25*mu_1*th_d + c25*mu_2*th_d + c25*mu_3*th_d - c5*th_d - c6*th_d - c7*th_d - c8*th_d - c9*th_d
+    c31 = c0*c30/c29
+    c32 = c30**2/c29**2
+    c33 = c32/2
+    c34 = c13*c23
+    c35 = c13*c32
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, 0, uh_d_1, uh_d_2, uh_d_3, th_d*(-c11 - c2 - c3 - c4 + mu_1 + mu_2 + mu_3)/(-c18 + c2 + c3 + c4 - mu_1 - mu_2 - mu_3))
+    energy_change = ca.SX(-c10*c24 + c10*c33 - c19*c20 - c19*c21 - c19*c22 + c20*c31 + c21*c31 + c22*c31 - c24*c26 - c24*c27 - c24*c28 - c24*c5 - c24*c6 - c24*c7 - c24*c8 - c24*c9 + c26*c33 + c27*c33 + c28*c33 + c33*c5 + c33*c6 + c33*c7 + c33*c8 + c33*c9 + s*(c15*c34 + c15*c35 + c16*c34 + c16*c35 + c17*c34 + c17*c35)/2)
     return ca.Function("multi_mass_3_impact_momentum", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_3_impact_sticking():
     """Impact at theta = 0 under the `sticking` law (both corners land and stay down (massless
-    base): the impulse on each mass is vertical and destroys its vertical velocity); the
-    pre-impact pivot is s, the new one -s (full contact); and the change of energy over
-    M R^2 p^2.
+    base): the impulse acts on the base only, so the momenta conjugate to the other
+    coordinates are unchanged and theta' vanishes); the pre-impact pivot is s, the new
+    one -s (full contact); and the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1021,18 +1161,24 @@ def multi_mass_3_impact_sticking():
     r = ca.SX.sym("r")
     uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
-    c0 = th_d*ca.cos(alpha)
-    c1 = s*ca.sin(alpha)
-    c2 = th_d**2/2
-    x_plus = ca.vertcat(uh_1, uh_2, uh_3, 0, c0*eta_1 + uh_d_1, c0*eta_2 + uh_d_2, c0*eta_3 + uh_d_3, 0)
-    energy_change = ca.SX(-c2*mu_1*(c1 - uh_1)**2 - c2*mu_2*(c1 - uh_2)**2 - c2*mu_3*(c1 - uh_3)**2)
+    c0 = ca.cos(alpha)
+    c1 = c0*th_d
+    c2 = c0**2
+    c3 = c2*eta_1**2*mu_1
+    c4 = c2*eta_2**2*mu_2
+    c5 = c2*eta_3**2*mu_3
+    c6 = ca.sin(alpha)
+    c7 = c6**2
+    c8 = 2*c6*s
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, 0, c1*eta_1 + uh_d_1, c1*eta_2 + uh_d_2, c1*eta_3 + uh_d_3, 0)
+    energy_change = ca.SX(th_d*(c3*th_d + c4*th_d + c5*th_d - th_d*(c3 + c4 + c5 + c7*mu_1 + c7*mu_2 + c7*mu_3 - c8*mu_1*uh_1 - c8*mu_2*uh_2 - c8*mu_3*uh_3 + mu_1*uh_1**2 + mu_2*uh_2**2 + mu_3*uh_3**2))/2)
     return ca.Function("multi_mass_3_impact_sticking", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_3_impact_restitution():
     """Impact at theta = 0 under the `restitution` law (a user coefficient r on the rotation
-    rate, every u_i' unchanged); the pre-impact pivot is s, the new one -s; and the
-    change of energy over M R^2 p^2.
+    rate, every other rate unchanged); the pre-impact pivot is s, the new one -s; and
+    the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1050,45 +1196,42 @@ def multi_mass_3_impact_restitution():
     uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
     c0 = r*th_d
-    c1 = th_d**2
-    c2 = c1/2
-    c3 = c2*mu_1
-    c4 = c2*mu_2
-    c5 = c2*mu_3
-    c6 = ca.cos(alpha)
-    c7 = c6*th_d
-    c8 = eta_1*mu_1*uh_d_1
-    c9 = eta_2*mu_2*uh_d_2
-    c10 = eta_3*mu_3*uh_d_3
-    c11 = c0*c6
-    c12 = r**2
-    c13 = c12*c3
-    c14 = uh_1**2
-    c15 = c12*c4
-    c16 = uh_2**2
-    c17 = c12*c5
-    c18 = uh_3**2
-    c19 = c1*s*ca.sin(alpha)
-    c20 = c19*mu_1*uh_1
-    c21 = c19*mu_2*uh_2
-    c22 = c19*mu_3*uh_3
-    c23 = c6**2
-    c24 = c23*c3
-    c25 = c23*c4
-    c26 = c23*c5
-    c27 = eta_1**2
-    c28 = eta_2**2
-    c29 = eta_3**2
-    c30 = c13*c23
-    c31 = c15*c23
-    c32 = c17*c23
+    c1 = ca.cos(alpha)
+    c2 = c1*th_d
+    c3 = eta_1*mu_1*uh_d_1
+    c4 = eta_2*mu_2*uh_d_2
+    c5 = eta_3*mu_3*uh_d_3
+    c6 = c0*c1
+    c7 = th_d**2
+    c8 = c7/2
+    c9 = c8*mu_1
+    c10 = c9*uh_1**2
+    c11 = c8*mu_2
+    c12 = c11*uh_2**2
+    c13 = c8*mu_3
+    c14 = c13*uh_3**2
+    c15 = ca.sin(alpha)
+    c16 = c15**2
+    c17 = c16*c9
+    c18 = c11*c16
+    c19 = c13*c16
+    c20 = r**2
+    c21 = c1**2
+    c22 = c21*c9*eta_1**2
+    c23 = c11*c21*eta_2**2
+    c24 = c13*c21*eta_3**2
+    c25 = 2*c15*c7
+    c26 = c25*mu_1*uh_1
+    c27 = c25*mu_2*uh_2
+    c28 = c25*mu_3*uh_3
     x_plus = ca.vertcat(uh_1, uh_2, uh_3, 0, uh_d_1, uh_d_2, uh_d_3, c0)
-    energy_change = ca.SX(c10*c11 - c10*c7 + c11*c8 + c11*c9 + c12*c20 + c12*c21 + c12*c22 + c13*c14 + c13 - c14*c3 + c15*c16 + c15 - c16*c4 + c17*c18 + c17 - c18*c5 + c20 + c21 + c22 - c24*c27 + c24 - c25*c28 + c25 - c26*c29 + c26 + c27*c30 + c28*c31 + c29*c32 - c3 - c30 - c31 - c32 - c4 - c5 - c7*c8 - c7*c9)
+    energy_change = ca.SX(c10*c20 - c10 + c12*c20 - c12 + c14*c20 - c14 + c17*c20 - c17 + c18*c20 - c18 + c19*c20 - c19 - c2*c3 - c2*c4 - c2*c5 + c20*c22 + c20*c23 + c20*c24 - c22 - c23 - c24 + c3*c6 + c4*c6 + c5*c6 + s*(c20*c26 + c20*c27 + c20*c28 + c26 + c27 + c28)/2)
     return ca.Function("multi_mass_3_impact_restitution", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_3_impact_admissibility():
-    """s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.
+    """s_new dtheta/dtau after an impact: rocking on the new pivot s_new is admissible only
+    where this is > 0 (else the lifted corner would be driven into the ground).
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1105,9 +1248,9 @@ def multi_mass_3_impact_admissibility():
 
 
 def multi_mass_3_return_estimate():
-    """The rocking amplitude over alpha that the rigid body of the same masses (whose
-    dimensionless equation is the point mass's, tau = p t) would reach from theta = 0 at
-    the rate dtheta/dtau.
+    """The rocking amplitude over alpha that the rigid point mass of the same p and alpha would
+    reach from theta = 0 at the rate dtheta/dtau: the engine returns to full contact
+    after an impact when it is below the return ratio.
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1146,83 +1289,30 @@ def multi_mass_3_energy():
     c4 = c0*c3
     c5 = mu_3/2
     c6 = c0*c5
-    c7 = ca.cos(alpha)
-    c8 = c7*th_d
-    c9 = eta_1*mu_1
+    c7 = eta_1*mu_1
+    c8 = ca.cos(alpha)
+    c9 = c8*th_d
     c10 = eta_2*mu_2
     c11 = eta_3*mu_3
     c12 = uh_1**2
     c13 = uh_2**2
     c14 = uh_3**2
-    c15 = c7**2
-    c16 = c15*c2
-    c17 = c15*c4
-    c18 = c15*c6
-    c19 = eta_1**2
-    c20 = eta_2**2
-    c21 = eta_3**2
-    c22 = mu_1*uh_1
-    c23 = ca.sin(alpha)
-    c24 = 2*c0*c23
-    c25 = mu_3*uh_3
-    c26 = ca.sin(theta)
-    c27 = c26*mu_2
-    c28 = c22*c27
-    c29 = c27*uh_2
-    c30 = c29*mu_1
-    c31 = c26*mu_3
-    c32 = c22*c31
-    c33 = c31*mu_1
-    c34 = c33*uh_3
-    c35 = c29*mu_3
-    c36 = c25*c27
-    c37 = mu_1**2
-    c38 = c26*c37
-    c39 = c38*uh_1
-    c40 = mu_2**2
-    c41 = c26*c40
-    c42 = c41*uh_2
-    c43 = mu_3**2
-    c44 = c26*c43
-    c45 = c44*uh_3
-    c46 = ca.cos(theta)
-    c47 = c46*c7
-    c48 = c47*c9
-    c49 = c10*c47
-    c50 = c11*c47
-    c51 = c37*eta_1
-    c52 = c40*eta_2
-    c53 = c43*eta_3
-    c54 = c15*c28
-    c55 = c15*c30
-    c56 = c15*c32
-    c57 = c15*c34
-    c58 = c15*c35
-    c59 = c15*c36
-    c60 = c23**3*s
-    c61 = c15*c39
-    c62 = c15*c42
-    c63 = c15*c45
-    c64 = c46*c7**3
-    c65 = c64*c9
-    c66 = c65*mu_2
-    c67 = c65*mu_3
-    c68 = c10*c64
-    c69 = c68*mu_1
-    c70 = c68*mu_3
-    c71 = c11*c64
-    c72 = c71*mu_1
-    c73 = c71*mu_2
-    c74 = 2*c60
-    c75 = c27*mu_1
-    c76 = c27*mu_3
-    c77 = c15*c23*s
-    c78 = c19*c77
-    c79 = c20*c77
-    c80 = c21*c77
-    c81 = c12/2
-    c82 = c13/2
-    energy = ca.vertcat(c1*uh_d_1**2 + c10*c8*uh_d_2 + c11*c8*uh_d_3 + c12*c2 + c13*c4 + c14*c6 + c16*c19 - c16 + c17*c20 - c17 + c18*c21 - c18 + c2 + c3*uh_d_2**2 + c4 + c5*uh_d_3**2 + c6 + c8*c9*uh_d_1 + s*(-c22*c24 - c24*c25 - c24*mu_2*uh_2)/2, -c19*c55 - c19*c57 - c19*c61 + c19*c69 + c19*c72 - c20*c54 - c20*c59 - c20*c62 + c20*c66 + c20*c73 - c21*c56 - c21*c58 - c21*c63 + c21*c67 + c21*c70 - c28 - c30 - c32 + c33*c74 + c33*c78 + c33*c80 - c34 - c35 - c36 + c37*c64*eta_1**3 + c38*c60 + c38*c78 - c39 + c40*c64*eta_2**3 + c41*c60 + c41*c79 - c42 + c43*c64*eta_3**3 + c44*c60 + c44*c80 - c45 + c47*c51 + c47*c52 + c47*c53 + c48*mu_2 + c48*mu_3 + c49*mu_1 + c49*mu_3 + c50*mu_1 + c50*mu_2 - c51*c64 - c52*c64 - c53*c64 + c54 + c55 + c56 + c57 + c58 + c59 + c61 + c62 + c63 - c66 - c67 - c69 - c70 - c72 - c73 + c74*c75 + c74*c76 + c75*c78 + c75*c79 + c76*c79 + c76*c80, c14*kappa_3/2 + c81*kappa_1 + c81*kappa_2 + c82*kappa_2 + c82*kappa_3 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3)
+    c15 = c8**2
+    c16 = ca.sin(alpha)
+    c17 = c16*s
+    c18 = c0*c17
+    c19 = c15*eta_1**2
+    c20 = c15*eta_2**2
+    c21 = c15*eta_3**2
+    c22 = c16**2
+    c23 = ca.sin(theta)
+    c24 = c23*mu_1
+    c25 = c23*mu_2
+    c26 = c23*mu_3
+    c27 = c8*ca.cos(theta)
+    c28 = c12/2
+    c29 = c13/2
+    energy = ca.vertcat(c1*uh_d_1**2 + c10*c9*uh_d_2 + c11*c9*uh_d_3 + c12*c2 + c13*c4 + c14*c6 - c15*c2 - c15*c4 - c15*c6 - c18*mu_1*uh_1 - c18*mu_2*uh_2 - c18*mu_3*uh_3 + c19*c2 + c2 + c20*c4 + c21*c6 + c3*uh_d_2**2 + c4 + c5*uh_d_3**2 + c6 + c7*c9*uh_d_1, (mu_1*(c19 + c22) + mu_2*(c20 + c22) + mu_3*(c21 + c22))*(c10*c27 + c11*c27 + c17*c24 + c17*c25 + c17*c26 - c24*uh_1 - c25*uh_2 - c26*uh_3 + c27*c7), c14*kappa_3/2 + c28*kappa_1 + c28*kappa_2 + c29*kappa_2 + c29*kappa_3 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3)
     return ca.Function("multi_mass_3_energy", [x, s, params], [energy], ["x", "s", "params"], ["energy"])
 
 
@@ -1239,35 +1329,13 @@ def multi_mass_3_contact_energy():
     params = ca.SX.sym("params", 16)
     uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
-    c0 = ca.cos(alpha)
-    c1 = c0*mu_2
-    c2 = eta_1*mu_1
-    c3 = c0*mu_3
-    c4 = c1*eta_2
-    c5 = eta_3*mu_1
-    c6 = eta_3*mu_3
-    c7 = mu_1**2
-    c8 = c7*eta_1
-    c9 = mu_2**2
-    c10 = c9*eta_2
-    c11 = mu_3**2
-    c12 = c11*eta_3
-    c13 = c0**3
-    c14 = c13*c2
-    c15 = c14*mu_2
-    c16 = c14*mu_3
-    c17 = c13*mu_2
-    c18 = c17*eta_2
-    c19 = c18*mu_1
-    c20 = c18*mu_3
-    c21 = c13*c5*mu_3
-    c22 = c17*c6
-    c23 = eta_2**2
-    c24 = eta_3**2
-    c25 = eta_1**2
-    c26 = uh_1**2/2
-    c27 = uh_2**2/2
-    energy = ca.vertcat(mu_1*uh_d_1**2/2 + mu_2*uh_d_2**2/2 + mu_3*uh_d_3**2/2, c0*c10 + c0*c12 + c0*c8 + c1*c2 + c1*c6 - c10*c13 + c11*c13*eta_3**3 - c12*c13 + c13*c7*eta_1**3 - c13*c8 + c13*c9*eta_2**3 + c15*c23 - c15 + c16*c24 - c16 + c19*c25 - c19 + c2*c3 + c20*c24 - c20 + c21*c25 - c21 + c22*c23 - c22 + c3*c5 + c4*mu_1 + c4*mu_3, c26*kappa_1 + c26*kappa_2 + c27*kappa_2 + c27*kappa_3 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 + kappa_3*uh_3**2/2)
+    c0 = ca.sin(alpha)**2
+    c1 = ca.cos(alpha)
+    c2 = c1**2
+    c3 = c1*(mu_1*(c0 + c2*eta_1**2) + mu_2*(c0 + c2*eta_2**2) + mu_3*(c0 + c2*eta_3**2))
+    c4 = uh_1**2/2
+    c5 = uh_2**2/2
+    energy = ca.vertcat(mu_1*uh_d_1**2/2 + mu_2*uh_d_2**2/2 + mu_3*uh_d_3**2/2, c3*eta_1*mu_1 + c3*eta_2*mu_2 + c3*eta_3*mu_3, c4*kappa_1 + c4*kappa_2 + c5*kappa_2 + c5*kappa_3 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 + kappa_3*uh_3**2/2)
     return ca.Function("multi_mass_3_contact_energy", [x, params], [energy], ["x", "params"], ["energy"])
 
 
@@ -1281,39 +1349,17 @@ def multi_mass_3_rest_energy():
     """
     params = ca.SX.sym("params", 16)
     alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
-    c0 = ca.cos(alpha)
-    c1 = c0*mu_2
-    c2 = eta_1*mu_1
-    c3 = c0*mu_3
-    c4 = c1*eta_2
-    c5 = eta_3*mu_1
-    c6 = eta_3*mu_3
-    c7 = mu_1**2
-    c8 = c7*eta_1
-    c9 = mu_2**2
-    c10 = c9*eta_2
-    c11 = mu_3**2
-    c12 = c11*eta_3
-    c13 = c0**3
-    c14 = c13*c2
-    c15 = c14*mu_2
-    c16 = c14*mu_3
-    c17 = c13*mu_2
-    c18 = c17*eta_2
-    c19 = c18*mu_1
-    c20 = c18*mu_3
-    c21 = c13*c5*mu_3
-    c22 = c17*c6
-    c23 = eta_2**2
-    c24 = eta_3**2
-    c25 = eta_1**2
-    energy = ca.SX(c0*c10 + c0*c12 + c0*c8 + c1*c2 + c1*c6 - c10*c13 + c11*c13*eta_3**3 - c12*c13 + c13*c7*eta_1**3 - c13*c8 + c13*c9*eta_2**3 + c15*c23 - c15 + c16*c24 - c16 + c19*c25 - c19 + c2*c3 + c20*c24 - c20 + c21*c25 - c21 + c22*c23 - c22 + c3*c5 + c4*mu_1 + c4*mu_3)
+    c0 = ca.sin(alpha)**2
+    c1 = ca.cos(alpha)
+    c2 = c1**2
+    c3 = c1*(mu_1*(c0 + c2*eta_1**2) + mu_2*(c0 + c2*eta_2**2) + mu_3*(c0 + c2*eta_3**2))
+    energy = ca.SX(c3*eta_1*mu_1 + c3*eta_2*mu_2 + c3*eta_3*mu_3)
     return ca.Function("multi_mass_3_rest_energy", [params], [energy], ["params"], ["energy"])
 
 
 def multi_mass_3_angular_momentum():
-    """Angular momentum of the masses about the right and the left corner over M R^2 p, while
-    rocking on corner s, in the frame of the ground.
+    """Angular momentum about the right and the left corner while rocking on corner s, in the
+    frame of the ground.
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1327,50 +1373,56 @@ def multi_mass_3_angular_momentum():
     params = ca.SX.sym("params", 16)
     uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
-    c0 = ca.sin(alpha)
-    c1 = c0*ca.sin(theta)
-    c2 = mu_1*uh_d_1
-    c3 = mu_2*uh_d_2
-    c4 = mu_3*uh_d_3
-    c5 = ca.cos(theta)
-    c6 = mu_1*th_d
-    c7 = c5*c6
-    c8 = mu_2*th_d
-    c9 = c5*c8
-    c10 = mu_3*th_d
-    c11 = c10*c5
-    c12 = ca.cos(alpha)
-    c13 = c12*eta_1
-    c14 = c12*eta_2
-    c15 = c12*eta_3
-    c16 = c0*c11*uh_3 + c0*c7*uh_1 + c0*c9*uh_2 + c1*c10*c15 + c1*c13*c6 + c1*c14*c8 + c1*c2 + c1*c3 + c1*c4
-    c17 = -2*c0*mu_1*th_d*uh_1 - 2*c0*mu_2*th_d*uh_2 - 2*c0*mu_3*th_d*uh_3 + c16
-    c18 = c12**2
-    c19 = c18*c7
-    c20 = c18*c9
-    c21 = c11*c18
-    c22 = c11 - c19 - c20 - c21 + c7 + c9
-    c23 = c18*c6
-    c24 = c18*c8
-    c25 = c10*c18
-    c26 = c6*uh_1**2
-    c27 = c8*uh_2**2
-    c28 = c10*uh_3**2
-    c29 = c23*eta_1**2
-    c30 = c24*eta_2**2
-    c31 = c25*eta_3**2
-    c32 = c13*c2
-    c33 = c14*c3
-    c34 = c15*c4
-    c35 = -c11 + c19 + c20 + c21 - c7 - c9
-    angular_momentum = ca.vertcat(-c10 + c16 + c22 + c23 + c24 + c25 - c26 - c27 - c28 - c29 - c30 - c31 - c32 - c33 - c34 - c6 - c8 + s*(-c17 - c22), -c10 - c16 + c18*mu_1*th_d + c18*mu_2*th_d + c18*mu_3*th_d - c26 - c27 - c28 - c29 - c30 - c31 - c32 - c33 - c34 - c35 - c6 - c8 + s*(-c17 - c35))
+    c0 = ca.cos(theta)
+    c1 = mu_1*th_d
+    c2 = c0*c1
+    c3 = c2*s
+    c4 = mu_2*th_d
+    c5 = c0*c4
+    c6 = c5*s
+    c7 = mu_3*th_d
+    c8 = c0*c7
+    c9 = c8*s
+    c10 = ca.sin(alpha)
+    c11 = c10*ca.sin(theta)
+    c12 = mu_1*uh_d_1
+    c13 = c11*c12
+    c14 = mu_2*uh_d_2
+    c15 = c11*c14
+    c16 = mu_3*uh_d_3
+    c17 = c11*c16
+    c18 = ca.cos(alpha)
+    c19 = c18**2
+    c20 = c1*c19
+    c21 = c0*c20
+    c22 = c21*s
+    c23 = c19*c4
+    c24 = c0*c23
+    c25 = c24*s
+    c26 = c19*c7
+    c27 = c0*c26
+    c28 = c27*s
+    c29 = c10*uh_1
+    c30 = c2*c29
+    c31 = c10*uh_2
+    c32 = c31*c5
+    c33 = c10*uh_3
+    c34 = c33*c8
+    c35 = c18*eta_1
+    c36 = c1*c11*c35
+    c37 = c18*eta_2
+    c38 = c11*c37*c4
+    c39 = c18*eta_3
+    c40 = c11*c39*c7
+    c41 = -c0*mu_1*th_d - c0*mu_2*th_d - c0*mu_3*th_d + c1*uh_1**2 + c1 - 2*c10*mu_1*s*th_d*uh_1 - 2*c10*mu_2*s*th_d*uh_2 - 2*c10*mu_3*s*th_d*uh_3 + c12*c35 + c13*s + c14*c37 + c15*s + c16*c39 + c17*s - c19*mu_1*th_d - c19*mu_2*th_d - c19*mu_3*th_d + c20*eta_1**2 + c21 + c23*eta_2**2 + c24 + c26*eta_3**2 + c27 + c29*c3 + c31*c6 + c33*c9 + c36*s + c38*s + c4*uh_2**2 + c4 + c40*s + c7*uh_3**2 + c7
+    angular_momentum = ca.vertcat(c13 + c15 + c17 + c22 + c25 + c28 - c3 + c30 + c32 + c34 + c36 + c38 + c40 - c41 - c6 - c9, -c13 - c15 - c17 - c22 - c25 - c28 + c3 - c30 - c32 - c34 - c36 - c38 - c40 - c41 + c6 + c9)
     return ca.Function("multi_mass_3_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])
 
 
 def multi_mass_3_settle_potential():
-    """The least potential energy of the 3-mass structure over its flexible coordinates with
-    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
-    |theta| can never again reach theta_m once the energy cannot grow.
+    """The least potential energy over the coordinates beside theta with |theta| = theta_m, on
+    each corner (derive.settle): while the energy is below both, |theta| can never again
+    reach theta_m once the energy cannot grow.
 
     Inputs, in order:
         theta_m: the largest |theta| so far, theta_m >= 0 [rad]
@@ -1412,9 +1464,9 @@ def multi_mass_3_settle_potential():
 
 
 def multi_mass_3_uplift_margin():
-    """For each uplift guard of the 3-mass structure in full contact with the ground at rest, 1
-    - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0
-    while the energy above rest does not grow.
+    """For each uplift guard of the model in full contact with the ground at rest, 1 - sqrt(2
+    E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0 while the
+    energy above rest does not grow.
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1430,53 +1482,56 @@ def multi_mass_3_uplift_margin():
     c1 = kappa_1 + kappa_2
     c2 = kappa_2 + kappa_3
     c3 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + mu_3*uh_d_3**2 + uh_1*(c1*uh_1 - kappa_2*uh_2) + uh_2*(-c0 + c2*uh_2 - kappa_2*uh_1) + uh_3*(c0 - kappa_3*uh_2)
-    c4 = 1/mu_1
-    c5 = ca.sin(alpha)
-    c6 = c5**2
-    c7 = 1/c6
-    c8 = ca.cos(alpha)
-    c9 = c8*eta_1
-    c10 = c8*eta_2
-    c11 = c8*eta_3
-    c12 = (c10*c_1_2 + c11*c_1_3 + c9*c_1_1)**2
-    c13 = c8**2
-    c14 = mu_1*(c13*eta_1**2 + c6) + mu_2*(c13*eta_2**2 + c6) + mu_3*(c13*eta_3**2 + c6)
-    c15 = 1/c14**2
-    c16 = 1/mu_2
-    c17 = (c10*c_2_2 + c11*c_2_3 + c9*c_1_2)**2
-    c18 = 1/mu_3
-    c19 = (c10*c_2_3 + c11*c_3_3 + c9*c_1_3)**2
-    c20 = c11*kappa_3
-    c21 = c10*kappa_3
-    c22 = 1/(2*c14*c5)
-    c23 = c22*(c14*mu_3 + c20 - c21)
-    c24 = 1/c1
-    c25 = 1/(c2 - c24*kappa_2**2)
-    c26 = 1/(-c25*kappa_3**2 + kappa_3)
-    c27 = c10*kappa_2
-    c28 = c9*kappa_2
-    c29 = c22*(c14*mu_2 - c20 + c21 + c27 - c28)
-    c30 = c24*kappa_2
-    c31 = c22*(c14*mu_1 - c27 + c28 + c9*kappa_1)
-    c32 = c29 + c30*c31
-    c33 = -c25*c32
-    c34 = c26*(-c23 + c33*kappa_3)
-    c35 = c25*kappa_3
-    c36 = c33 + c34*c35
-    c37 = c24*c31
-    c38 = 2/(mu_1 + mu_2 + mu_3)
-    c39 = c15*c7/4
-    c40 = c25*c32
-    c41 = c26*(c23 + c40*kappa_3)
-    c42 = c35*c41 + c40
-    margin = ca.vertcat(-c38*ca.sqrt(c3*(c12*c15*c4*c7/4 + c15*c16*c17*c7/4 + c15*c18*c19*c7/4 - c23*c34 - c29*c36 - c31*(c30*c36 - c37))) + 1, -c38*ca.sqrt(c3*(c12*c39*c4 + c16*c17*c39 + c18*c19*c39 + c23*c41 + c29*c42 + c31*(c30*c42 + c37))) + 1)
+    c4 = ca.cos(alpha)
+    c5 = c4*eta_1
+    c6 = c4*eta_2
+    c7 = c4*eta_3
+    c8 = c5*c_1_1 + c6*c_1_2 + c7*c_1_3
+    c9 = ca.sin(alpha)
+    c10 = c9**2
+    c11 = c4**2
+    c12 = mu_1*(c10 + c11*eta_1**2) + mu_2*(c10 + c11*eta_2**2) + mu_3*(c10 + c11*eta_3**2)
+    c13 = 1/(4*c10*c12**2)
+    c14 = c13/mu_1
+    c15 = c5*c_1_2 + c6*c_2_2 + c7*c_2_3
+    c16 = c13/mu_2
+    c17 = c5*c_1_3 + c6*c_2_3 + c7*c_3_3
+    c18 = c13/mu_3
+    c19 = c4*kappa_3
+    c20 = c19*eta_3
+    c21 = c19*eta_2
+    c22 = c12*mu_3 + c20 - c21
+    c23 = 1/(2*c12*c9)
+    c24 = -c22*c23
+    c25 = 1/c1
+    c26 = 1/(c2 - c25*kappa_2**2)
+    c27 = 1/(-c26*kappa_3**2 + kappa_3)
+    c28 = c4*kappa_2
+    c29 = c28*eta_2
+    c30 = c28*eta_1
+    c31 = c12*mu_2 - c20 + c21 + c29 - c30
+    c32 = -c23*c31
+    c33 = c25*kappa_2
+    c34 = c12*mu_1 - c29 + c30 + c5*kappa_1
+    c35 = -c23*c34
+    c36 = c26*(c32 + c33*c35)
+    c37 = c27*(c24 + c36*kappa_3)
+    c38 = c26*kappa_3
+    c39 = c36 + c37*c38
+    c40 = 2/(mu_1 + mu_2 + mu_3)
+    c41 = c22*c23
+    c42 = c23*c31
+    c43 = c23*c34
+    c44 = c26*(c33*c43 + c42)
+    c45 = c27*(c41 + c44*kappa_3)
+    c46 = c38*c45 + c44
+    margin = ca.vertcat(-c40*ca.sqrt(c3*(c14*c8**2 + c15**2*c16 + c17**2*c18 + c24*c37 + c32*c39 + c35*(c25*c35 + c33*c39))) + 1, -c40*ca.sqrt(c3*(c14*c8**2 + c15**2*c16 + c17**2*c18 + c41*c45 + c42*c46 + c43*(c25*c43 + c33*c46))) + 1)
     return ca.Function("multi_mass_3_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
 
 
 def multi_mass_3_contact_matrix():
-    """The constant matrix A of the 3-mass structure in full contact with the ground at rest,
-    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
-    vibration.
+    """The constant matrix A of the model in full contact with the ground at rest, d(x)/dtau =
+    A x (derive.settle.free_contact): the engine's closed-form free vibration.
 
     Inputs, in order:
         params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
@@ -1497,9 +1552,9 @@ def multi_mass_3_contact_matrix():
 
 
 def multi_mass_3_coordinate_reach():
-    """For each coordinate of the 3-mass structure in full contact, the largest |q_i| over the
-    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
-    it again while that energy does not grow.
+    """For each coordinate of the model in full contact, the largest |q_i| over the ellipsoid
+    of its energy above rest (derive.settle.free_contact): q_i never exceeds it again
+    while that energy does not grow.
 
     Inputs, in order:
         x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1524,6 +1579,81 @@ def multi_mass_3_coordinate_reach():
     c10 = c8*c9/c5**2
     reach = ca.vertcat(ca.sqrt(c3*(c4 + c7*(c10*c7 + c6*c7))), ca.sqrt(c3*(c10 + c6)), ca.sqrt(c3*c9), 0)
     return ca.Function("multi_mass_3_coordinate_reach", [x, params], [reach], ["x", "params"], ["reach"])
+
+
+def multi_mass_4_mass_matrix():
+    """The rocking mass matrix M of M q'' = F on corner s, row by row.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+    Outputs:
+        M: M row by row [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.cos(alpha)
+    c1 = c0*eta_1*mu_1
+    c2 = c0*eta_2*mu_2
+    c3 = c0*eta_3*mu_3
+    c4 = c0*eta_4*mu_4
+    c5 = c0**2
+    c6 = c5*mu_1
+    c7 = c5*mu_2
+    c8 = c5*mu_3
+    c9 = c5*mu_4
+    c10 = 2*s*ca.sin(alpha)
+    M = ca.vertcat(mu_1, 0, 0, 0, c1, 0, mu_2, 0, 0, c2, 0, 0, mu_3, 0, c3, 0, 0, 0, mu_4, c4, c1, c2, c3, c4, -c10*mu_1*uh_1 - c10*mu_2*uh_2 - c10*mu_3*uh_3 - c10*mu_4*uh_4 + c6*eta_1**2 - c6 + c7*eta_2**2 - c7 + c8*eta_3**2 - c8 + c9*eta_4**2 - c9 + mu_1*uh_1**2 + mu_1 + mu_2*uh_2**2 + mu_2 + mu_3*uh_3**2 + mu_3 + mu_4*uh_4**2 + mu_4)
+    return ca.Function("multi_mass_4_mass_matrix", [x, s, params], [M], ["x", "s", "params"], ["M"])
+
+
+def multi_mass_4_forcing():
+    """The rocking forcing F of M q'' = F on corner s.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+    Outputs:
+        F: F [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = kappa_2*uh_1
+    c1 = kappa_2*uh_2
+    c2 = th_d**2
+    c3 = ca.sin(alpha)
+    c4 = c3*s
+    c5 = ca.sin(theta)
+    c6 = c3**2
+    c7 = ca.cos(alpha)
+    c8 = c7**2
+    c9 = mu_1*(c6 + c8*eta_1**2) + mu_2*(c6 + c8*eta_2**2) + mu_3*(c6 + c8*eta_3**2) + mu_4*(c6 + c8*eta_4**2)
+    c10 = ca.cos(theta)
+    c11 = c10*c9
+    c12 = a*c11
+    c13 = c12*mu_1
+    c14 = kappa_3*uh_2
+    c15 = kappa_3*uh_3
+    c16 = c12*mu_2
+    c17 = kappa_4*uh_3
+    c18 = kappa_4*uh_4
+    c19 = c12*mu_3
+    c20 = c12*mu_4
+    c21 = 2*th_d
+    c22 = c11*c4
+    c23 = c5*c9
+    F = ca.vertcat(-c0 + c1 - c13 - c2*c4*mu_1 + c2*mu_1*uh_1 + c5*c9*mu_1 - c_1_1*uh_d_1 - c_1_2*uh_d_2 - c_1_3*uh_d_3 - c_1_4*uh_d_4 - kappa_1*uh_1, c0 - c1 - c14 + c15 - c16 - c2*c4*mu_2 + c2*mu_2*uh_2 + c5*c9*mu_2 - c_1_2*uh_d_1 - c_2_2*uh_d_2 - c_2_3*uh_d_3 - c_2_4*uh_d_4, c14 - c15 - c17 + c18 - c19 - c2*c4*mu_3 + c2*mu_3*uh_3 + c5*c9*mu_3 - c_1_3*uh_d_1 - c_2_3*uh_d_2 - c_3_3*uh_d_3 - c_3_4*uh_d_4, c17 - c18 - c2*c4*mu_4 + c2*mu_4*uh_4 - c20 + c5*c9*mu_4 - c_1_4*uh_d_1 - c_2_4*uh_d_2 - c_3_4*uh_d_3 - c_4_4*uh_d_4, -a*c23*c4*mu_1 - a*c23*c4*mu_2 - a*c23*c4*mu_3 - a*c23*c4*mu_4 + a*c5*c9*mu_1*uh_1 + a*c5*c9*mu_2*uh_2 + a*c5*c9*mu_3*uh_3 + a*c5*c9*mu_4*uh_4 + c10*c9*mu_1*uh_1 + c10*c9*mu_2*uh_2 + c10*c9*mu_3*uh_3 + c10*c9*mu_4*uh_4 - c13*c7*eta_1 - c16*c7*eta_2 - c19*c7*eta_3 - c20*c7*eta_4 - c21*mu_1*uh_1*uh_d_1 - c21*mu_2*uh_2*uh_d_2 - c21*mu_3*uh_3*uh_d_3 - c21*mu_4*uh_4*uh_d_4 - c22*mu_1 - c22*mu_2 - c22*mu_3 - c22*mu_4 + 2*c3*mu_1*s*th_d*uh_d_1 + 2*c3*mu_2*s*th_d*uh_d_2 + 2*c3*mu_3*s*th_d*uh_d_3 + 2*c3*mu_4*s*th_d*uh_d_4 + c5*c7*c9*eta_1*mu_1 + c5*c7*c9*eta_2*mu_2 + c5*c7*c9*eta_3*mu_3 + c5*c7*c9*eta_4*mu_4)
+    return ca.Function("multi_mass_4_forcing", [x, s, params, a], [F], ["x", "s", "params", "a"], ["F"])
 
 
 def multi_mass_4_rhs():
@@ -1635,7 +1765,9 @@ def multi_mass_4_contact_rhs():
 
 def multi_mass_4_guards():
     """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
-    dtheta/dtau (peak) and the pivot clearance of the masses.
+    dtheta/dtau (peak) and the clearance (sum m_i/M (distance of mass i from the
+    vertical through the pivot over R)^2 less (clearance_ratio B/R)^2; det M is
+    prod(m_i/M) times the sum).
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1682,38 +1814,33 @@ def multi_mass_4_uplift_guards():
     c2 = ca.cos(alpha)
     c3 = c2**2
     c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2) + mu_3*(c1 + c3*eta_3**2) + mu_4*(c1 + c3*eta_4**2)
-    c5 = c4*mu_1
-    c6 = c0*c5
-    c7 = c4*mu_2
-    c8 = c0*c7
-    c9 = c4*mu_3
-    c10 = c0*c9
-    c11 = c4*mu_4
-    c12 = c0*c11
-    c13 = c2*uh_d_1
-    c14 = c2*eta_1
-    c15 = c2*uh_d_2
-    c16 = c2*eta_2
-    c17 = c2*uh_d_3
-    c18 = c2*uh_d_4
-    c19 = c14*uh_1
-    c20 = c16*uh_2
-    c21 = kappa_3*uh_3
-    c22 = c2*eta_3
-    c23 = kappa_4*uh_3
-    c24 = c2*eta_4
-    c25 = kappa_4*uh_4
-    c26 = c11*uh_4 + c13*c_1_1*eta_1 + c13*c_1_2*eta_2 + c13*c_1_3*eta_3 + c13*c_1_4*eta_4 + c14*c_1_2*uh_d_2 + c14*c_1_3*uh_d_3 + c14*c_1_4*uh_d_4 - c14*kappa_2*uh_2 + c15*c_2_2*eta_2 + c15*c_2_3*eta_3 + c15*c_2_4*eta_4 - c16*c21 + c16*c_2_3*uh_d_3 + c16*c_2_4*uh_d_4 - c16*kappa_2*uh_1 + c17*c_3_3*eta_3 + c17*c_3_4*eta_4 + c18*c_3_4*eta_3 + c18*c_4_4*eta_4 + c19*kappa_1 + c19*kappa_2 + c20*kappa_2 + c20*kappa_3 + c21*c22 + c22*c23 - c22*c25 - c22*kappa_3*uh_2 - c23*c24 + c24*c25 + c5*uh_1 + c7*uh_2 + c9*uh_3
-    c27 = 1/(2*c0*c4)
-    guards = ca.vertcat(-c27*(-c10 - c12 + c26 - c6 - c8), c27*(c10 + c12 + c26 + c6 + c8))
+    c5 = c2*uh_d_1
+    c6 = c2*eta_1
+    c7 = c2*uh_d_2
+    c8 = c2*eta_2
+    c9 = c2*uh_d_3
+    c10 = c2*uh_d_4
+    c11 = c2*kappa_2
+    c12 = c11*uh_1
+    c13 = c11*uh_2
+    c14 = c2*kappa_3
+    c15 = c14*uh_2
+    c16 = c14*uh_3
+    c17 = c2*kappa_4
+    c18 = c17*uh_3
+    c19 = c17*uh_4
+    c20 = c10*c_3_4*eta_3 + c10*c_4_4*eta_4 + c12*eta_1 - c12*eta_2 - c13*eta_1 + c13*eta_2 + c15*eta_2 - c15*eta_3 - c16*eta_2 + c16*eta_3 + c18*eta_3 - c18*eta_4 - c19*eta_3 + c19*eta_4 + c4*mu_1*uh_1 + c4*mu_2*uh_2 + c4*mu_3*uh_3 + c4*mu_4*uh_4 + c5*c_1_1*eta_1 + c5*c_1_2*eta_2 + c5*c_1_3*eta_3 + c5*c_1_4*eta_4 + c6*c_1_2*uh_d_2 + c6*c_1_3*uh_d_3 + c6*c_1_4*uh_d_4 + c6*kappa_1*uh_1 + c7*c_2_2*eta_2 + c7*c_2_3*eta_3 + c7*c_2_4*eta_4 + c8*c_2_3*uh_d_3 + c8*c_2_4*uh_d_4 + c9*c_3_3*eta_3 + c9*c_3_4*eta_4
+    c21 = 1/(2*c0*c4)
+    c22 = c0*c4
+    guards = ca.vertcat(c21*(c0*c4*mu_1 + c0*c4*mu_2 + c0*c4*mu_3 + c0*c4*mu_4 - c20), c21*(c20 + c22*mu_1 + c22*mu_2 + c22*mu_3 + c22*mu_4))
     return ca.Function("multi_mass_4_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
 
 
 def multi_mass_4_impact_rigid():
     """Impact at theta = 0 under the `rigid` law (the structure acts rigidly during the impulse
-    through the new corner: the elastic rates vanish and the angular momentum about the
-    new corner is conserved); the pre-impact pivot is s, the new one -s; and the change
-    of energy over M R^2 p^2.
+    through the new corner: every rate but theta's vanishes and the angular momentum
+    about the new corner is conserved); the pre-impact pivot is s, the new one -s; and
+    the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1730,37 +1857,69 @@ def multi_mass_4_impact_rigid():
     r = ca.SX.sym("r")
     uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
-    c0 = mu_1*uh_1**2
-    c1 = mu_2*uh_2**2
-    c2 = mu_3*uh_3**2
-    c3 = mu_4*uh_4**2
-    c4 = ca.cos(alpha)
-    c5 = c4**2
-    c6 = s*ca.sin(alpha)
-    c7 = 2*c6
-    c8 = c5*mu_1
-    c9 = c8*eta_1**2
-    c10 = c5*mu_2
-    c11 = c10*eta_2**2
-    c12 = c5*mu_3
-    c13 = c12*eta_3**2
-    c14 = c5*mu_4
-    c15 = c14*eta_4**2
-    c16 = c4*eta_1
-    c17 = c4*eta_2
-    c18 = c4*eta_3
-    c19 = c4*eta_4
-    c20 = (-c0*th_d - c1*th_d - c10*th_d - c11*th_d - c12*th_d - c13*th_d - c14*th_d - c15*th_d - c16*mu_1*uh_d_1 - c17*mu_2*uh_d_2 - c18*mu_3*uh_d_3 - c19*mu_4*uh_d_4 - c2*th_d - c3*th_d - c8*th_d - c9*th_d + mu_1*th_d + mu_2*th_d + mu_3*th_d + mu_4*th_d)/(-c0 - c1 - c11 - c13 - c15 - c2 - c3 + c5*mu_1 + c5*mu_2 + c5*mu_3 + c5*mu_4 - c7*mu_1*uh_1 - c7*mu_2*uh_2 - c7*mu_3*uh_3 - c7*mu_4*uh_4 - c9 - mu_1 - mu_2 - mu_3 - mu_4)
-    c21 = c4*th_d
-    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, 0, 0, 0, 0, c20)
-    energy_change = ca.SX(-mu_1*((-c20*(-c6 - uh_1) + th_d*(c6 - uh_1))**2 + (-c16*c20 + c21*eta_1 + uh_d_1)**2)/2 - mu_2*((-c20*(-c6 - uh_2) + th_d*(c6 - uh_2))**2 + (-c17*c20 + c21*eta_2 + uh_d_2)**2)/2 - mu_3*((-c20*(-c6 - uh_3) + th_d*(c6 - uh_3))**2 + (-c18*c20 + c21*eta_3 + uh_d_3)**2)/2 - mu_4*((-c20*(-c6 - uh_4) + th_d*(c6 - uh_4))**2 + (-c19*c20 + c21*eta_4 + uh_d_4)**2)/2)
+    c0 = ca.cos(alpha)
+    c1 = c0**2
+    c2 = uh_1**2
+    c3 = c2*mu_1
+    c4 = uh_2**2
+    c5 = c4*mu_2
+    c6 = uh_3**2
+    c7 = c6*mu_3
+    c8 = uh_4**2
+    c9 = c8*mu_4
+    c10 = eta_1**2
+    c11 = c1*mu_1
+    c12 = c10*c11
+    c13 = eta_2**2
+    c14 = c1*mu_2
+    c15 = c13*c14
+    c16 = eta_3**2
+    c17 = c1*mu_3
+    c18 = c16*c17
+    c19 = eta_4**2
+    c20 = c1*mu_4
+    c21 = c19*c20
+    c22 = ca.sin(alpha)
+    c23 = 2*c22
+    c24 = c23*s
+    c25 = mu_1*uh_1
+    c26 = mu_2*uh_2
+    c27 = mu_3*uh_3
+    c28 = mu_4*uh_4
+    c29 = c12 + c15 + c18 + c21 + c24*c25 + c24*c26 + c24*c27 + c24*c28 + c3 + c5 + c7 + c9
+    c30 = c0*eta_1*uh_d_1
+    c31 = c0*eta_2*uh_d_2
+    c32 = c0*eta_3*uh_d_3
+    c33 = c0*eta_4*uh_d_4
+    c34 = c12*th_d + c15*th_d + c18*th_d + c21*th_d + c3*th_d + c30*mu_1 + c31*mu_2 + c32*mu_3 + c33*mu_4 + c5*th_d + c7*th_d + c9*th_d
+    c35 = mu_1*th_d
+    c36 = mu_2*th_d
+    c37 = mu_3*th_d
+    c38 = mu_4*th_d
+    c39 = th_d**2
+    c40 = c39/2
+    c41 = c22**2
+    c42 = c41*mu_1
+    c43 = c41*mu_2
+    c44 = c41*mu_3
+    c45 = c41*mu_4
+    c46 = -c29 - c42 - c43 - c44 - c45
+    c47 = 1/c46
+    c48 = -c34 + c41*mu_1*th_d + c41*mu_2*th_d + c41*mu_3*th_d + c41*mu_4*th_d
+    c49 = c47*c48
+    c50 = c48**2/c46**2
+    c51 = c50/2
+    c52 = c23*c39
+    c53 = c23*c50
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, 0, 0, 0, 0, (-c11*th_d - c14*th_d - c17*th_d - c20*th_d - c34 + mu_1*th_d + mu_2*th_d + mu_3*th_d + mu_4*th_d)/(c1*mu_1 + c1*mu_2 + c1*mu_3 + c1*mu_4 - c29 - mu_1 - mu_2 - mu_3 - mu_4))
+    energy_change = ca.SX(c0*c47*c48*eta_1*mu_1*uh_d_1 + c0*c47*c48*eta_2*mu_2*uh_d_2 + c0*c47*c48*eta_3*mu_3*uh_d_3 + c0*c47*c48*eta_4*mu_4*uh_d_4 + c1*c10*c47*c48*mu_1*th_d + c1*c13*c47*c48*mu_2*th_d + c1*c16*c47*c48*mu_3*th_d + c1*c19*c47*c48*mu_4*th_d - c12*c40 - c12*c51 - c15*c40 - c15*c51 - c18*c40 - c18*c51 + c2*c47*c48*mu_1*th_d - c21*c40 - c21*c51 - c3*c40 - c3*c51 - c30*c35 - c31*c36 - c32*c37 - c33*c38 - c35*c41*c49 - c36*c41*c49 - c37*c41*c49 - c38*c41*c49 + c4*c47*c48*mu_2*th_d - c40*c42 - c40*c43 - c40*c44 - c40*c45 - c40*c5 - c40*c7 - c40*c9 - c42*c51 - c43*c51 - c44*c51 - c45*c51 + c47*c48*c6*mu_3*th_d + c47*c48*c8*mu_4*th_d - c5*c51 - c51*c7 - c51*c9 - mu_1*uh_d_1**2/2 - mu_2*uh_d_2**2/2 - mu_3*uh_d_3**2/2 - mu_4*uh_d_4**2/2 + s*(c25*c52 - c25*c53 + c26*c52 - c26*c53 + c27*c52 - c27*c53 + c28*c52 - c28*c53)/2)
     return ca.Function("multi_mass_4_impact_rigid", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_4_impact_momentum():
     """Impact at theta = 0 under the `momentum` law (the angular momentum about the new corner
-    is conserved and every elastic rate u_i' is unchanged); the pre-impact pivot is s,
-    the new one -s; and the change of energy over M R^2 p^2.
+    is conserved and every other rate is unchanged); the pre-impact pivot is s, the new
+    one -s; and the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1792,55 +1951,43 @@ def multi_mass_4_impact_momentum():
     c12 = c4*eta_3**2
     c13 = c5*eta_4**2
     c14 = c10 + c11 + c12 + c13 + c6 + c7 + c8 + c9
-    c15 = -c14 - c2 - c3 - c4 - c5 + mu_1 + mu_2 + mu_3 + mu_4
-    c16 = s*ca.sin(alpha)
-    c17 = 2*c16
+    c15 = ca.sin(alpha)
+    c16 = 2*c15
+    c17 = c16*s
     c18 = mu_1*uh_1
     c19 = mu_2*uh_2
     c20 = mu_3*uh_3
     c21 = mu_4*uh_4
-    c22 = -c14 - c17*c18 - c17*c19 - c17*c20 - c17*c21 + c2 + c3 + c4 + c5 - mu_1 - mu_2 - mu_3 - mu_4
-    c23 = c15*th_d/c22
-    c24 = th_d**2
-    c25 = c24/2
-    c26 = c25*mu_1
-    c27 = c25*mu_2
-    c28 = c25*mu_3
-    c29 = c25*mu_4
-    c30 = c0*th_d
-    c31 = eta_1*mu_1*uh_d_1
-    c32 = eta_2*mu_2*uh_d_2
-    c33 = eta_3*mu_3*uh_d_3
-    c34 = eta_4*mu_4*uh_d_4
-    c35 = c25*c6
-    c36 = c25*c7
-    c37 = c25*c8
-    c38 = c25*c9
-    c39 = c16*c24
-    c40 = c18*c39
-    c41 = c19*c39
-    c42 = c20*c39
-    c43 = c21*c39
-    c44 = c2*c25
-    c45 = c25*c3
-    c46 = c25*c4
-    c47 = c25*c5
-    c48 = c10*c25
-    c49 = c11*c25
-    c50 = c12*c25
-    c51 = c13*c25
-    c52 = c0*c23
-    c53 = c15**2/c22**2
-    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, uh_d_1, uh_d_2, uh_d_3, uh_d_4, c23)
-    energy_change = ca.SX(c26*c53 - c26 + c27*c53 - c27 + c28*c53 - c28 + c29*c53 - c29 - c30*c31 - c30*c32 - c30*c33 - c30*c34 + c31*c52 + c32*c52 + c33*c52 + c34*c52 + c35*c53 - c35 + c36*c53 - c36 + c37*c53 - c37 + c38*c53 - c38 + c40*c53 + c40 + c41*c53 + c41 + c42*c53 + c42 + c43*c53 + c43 - c44*c53 + c44 - c45*c53 + c45 - c46*c53 + c46 - c47*c53 + c47 + c48*c53 - c48 + c49*c53 - c49 + c50*c53 - c50 + c51*c53 - c51)
+    c22 = c14 + c17*c18 + c17*c19 + c17*c20 + c17*c21
+    c23 = c0*th_d
+    c24 = eta_1*mu_1*uh_d_1
+    c25 = eta_2*mu_2*uh_d_2
+    c26 = eta_3*mu_3*uh_d_3
+    c27 = eta_4*mu_4*uh_d_4
+    c28 = th_d**2
+    c29 = c28/2
+    c30 = c15**2
+    c31 = c30*mu_1
+    c32 = c30*mu_2
+    c33 = c30*mu_3
+    c34 = c30*mu_4
+    c35 = -c22 - c31 - c32 - c33 - c34
+    c36 = -c10*th_d - c11*th_d - c12*th_d - c13*th_d + c30*mu_1*th_d + c30*mu_2*th_d + c30*mu_3*th_d + c30*mu_4*th_d - c6*th_d - c7*th_d - c8*th_d - c9*th_d
+    c37 = c0*c36/c35
+    c38 = c36**2/c35**2
+    c39 = c38/2
+    c40 = c16*c28
+    c41 = c16*c38
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d*(-c14 - c2 - c3 - c4 - c5 + mu_1 + mu_2 + mu_3 + mu_4)/(c2 - c22 + c3 + c4 + c5 - mu_1 - mu_2 - mu_3 - mu_4))
+    energy_change = ca.SX(-c10*c29 + c10*c39 - c11*c29 + c11*c39 - c12*c29 + c12*c39 - c13*c29 + c13*c39 - c23*c24 - c23*c25 - c23*c26 - c23*c27 + c24*c37 + c25*c37 + c26*c37 + c27*c37 - c29*c31 - c29*c32 - c29*c33 - c29*c34 - c29*c6 - c29*c7 - c29*c8 - c29*c9 + c31*c39 + c32*c39 + c33*c39 + c34*c39 + c39*c6 + c39*c7 + c39*c8 + c39*c9 + s*(c18*c40 + c18*c41 + c19*c40 + c19*c41 + c20*c40 + c20*c41 + c21*c40 + c21*c41)/2)
     return ca.Function("multi_mass_4_impact_momentum", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_4_impact_sticking():
     """Impact at theta = 0 under the `sticking` law (both corners land and stay down (massless
-    base): the impulse on each mass is vertical and destroys its vertical velocity); the
-    pre-impact pivot is s, the new one -s (full contact); and the change of energy over
-    M R^2 p^2.
+    base): the impulse acts on the base only, so the momenta conjugate to the other
+    coordinates are unchanged and theta' vanishes); the pre-impact pivot is s, the new
+    one -s (full contact); and the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1857,18 +2004,25 @@ def multi_mass_4_impact_sticking():
     r = ca.SX.sym("r")
     uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
-    c0 = th_d*ca.cos(alpha)
-    c1 = s*ca.sin(alpha)
-    c2 = th_d**2/2
-    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, c0*eta_1 + uh_d_1, c0*eta_2 + uh_d_2, c0*eta_3 + uh_d_3, c0*eta_4 + uh_d_4, 0)
-    energy_change = ca.SX(-c2*mu_1*(c1 - uh_1)**2 - c2*mu_2*(c1 - uh_2)**2 - c2*mu_3*(c1 - uh_3)**2 - c2*mu_4*(c1 - uh_4)**2)
+    c0 = ca.cos(alpha)
+    c1 = c0*th_d
+    c2 = c0**2
+    c3 = c2*eta_1**2*mu_1
+    c4 = c2*eta_2**2*mu_2
+    c5 = c2*eta_3**2*mu_3
+    c6 = c2*eta_4**2*mu_4
+    c7 = ca.sin(alpha)
+    c8 = c7**2
+    c9 = 2*c7*s
+    x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, c1*eta_1 + uh_d_1, c1*eta_2 + uh_d_2, c1*eta_3 + uh_d_3, c1*eta_4 + uh_d_4, 0)
+    energy_change = ca.SX(th_d*(c3*th_d + c4*th_d + c5*th_d + c6*th_d - th_d*(c3 + c4 + c5 + c6 + c8*mu_1 + c8*mu_2 + c8*mu_3 + c8*mu_4 - c9*mu_1*uh_1 - c9*mu_2*uh_2 - c9*mu_3*uh_3 - c9*mu_4*uh_4 + mu_1*uh_1**2 + mu_2*uh_2**2 + mu_3*uh_3**2 + mu_4*uh_4**2))/2)
     return ca.Function("multi_mass_4_impact_sticking", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_4_impact_restitution():
     """Impact at theta = 0 under the `restitution` law (a user coefficient r on the rotation
-    rate, every u_i' unchanged); the pre-impact pivot is s, the new one -s; and the
-    change of energy over M R^2 p^2.
+    rate, every other rate unchanged); the pre-impact pivot is s, the new one -s; and
+    the change of energy over M R^2 p^2.
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1886,53 +2040,48 @@ def multi_mass_4_impact_restitution():
     uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
     c0 = r*th_d
-    c1 = th_d**2
-    c2 = c1/2
-    c3 = c2*mu_1
-    c4 = c2*mu_2
-    c5 = c2*mu_3
-    c6 = c2*mu_4
-    c7 = ca.cos(alpha)
-    c8 = c7*th_d
-    c9 = eta_1*mu_1*uh_d_1
-    c10 = eta_2*mu_2*uh_d_2
-    c11 = eta_3*mu_3*uh_d_3
-    c12 = eta_4*mu_4*uh_d_4
-    c13 = c0*c7
-    c14 = r**2
-    c15 = c14*c3
-    c16 = uh_1**2
-    c17 = c14*c4
-    c18 = uh_2**2
-    c19 = c14*c5
-    c20 = uh_3**2
-    c21 = c14*c6
-    c22 = uh_4**2
-    c23 = c1*s*ca.sin(alpha)
-    c24 = c23*mu_1*uh_1
-    c25 = c23*mu_2*uh_2
-    c26 = c23*mu_3*uh_3
-    c27 = c23*mu_4*uh_4
-    c28 = c7**2
-    c29 = c28*c3
-    c30 = c28*c4
-    c31 = c28*c5
-    c32 = c28*c6
-    c33 = eta_1**2
-    c34 = eta_2**2
-    c35 = eta_3**2
-    c36 = eta_4**2
-    c37 = c15*c28
-    c38 = c17*c28
-    c39 = c19*c28
-    c40 = c21*c28
+    c1 = ca.cos(alpha)
+    c2 = c1*th_d
+    c3 = eta_1*mu_1*uh_d_1
+    c4 = eta_2*mu_2*uh_d_2
+    c5 = eta_3*mu_3*uh_d_3
+    c6 = eta_4*mu_4*uh_d_4
+    c7 = c0*c1
+    c8 = th_d**2
+    c9 = c8/2
+    c10 = c9*mu_1
+    c11 = c10*uh_1**2
+    c12 = c9*mu_2
+    c13 = c12*uh_2**2
+    c14 = c9*mu_3
+    c15 = c14*uh_3**2
+    c16 = c9*mu_4
+    c17 = c16*uh_4**2
+    c18 = ca.sin(alpha)
+    c19 = c18**2
+    c20 = c10*c19
+    c21 = c12*c19
+    c22 = c14*c19
+    c23 = c16*c19
+    c24 = r**2
+    c25 = c1**2
+    c26 = c10*c25*eta_1**2
+    c27 = c12*c25*eta_2**2
+    c28 = c14*c25*eta_3**2
+    c29 = c16*c25*eta_4**2
+    c30 = 2*c18*c8
+    c31 = c30*mu_1*uh_1
+    c32 = c30*mu_2*uh_2
+    c33 = c30*mu_3*uh_3
+    c34 = c30*mu_4*uh_4
     x_plus = ca.vertcat(uh_1, uh_2, uh_3, uh_4, 0, uh_d_1, uh_d_2, uh_d_3, uh_d_4, c0)
-    energy_change = ca.SX(c10*c13 - c10*c8 + c11*c13 - c11*c8 + c12*c13 - c12*c8 + c13*c9 + c14*c24 + c14*c25 + c14*c26 + c14*c27 + c15*c16 + c15 - c16*c3 + c17*c18 + c17 - c18*c4 + c19*c20 + c19 - c20*c5 + c21*c22 + c21 - c22*c6 + c24 + c25 + c26 + c27 - c29*c33 + c29 - c3 - c30*c34 + c30 - c31*c35 + c31 - c32*c36 + c32 + c33*c37 + c34*c38 + c35*c39 + c36*c40 - c37 - c38 - c39 - c4 - c40 - c5 - c6 - c8*c9)
+    energy_change = ca.SX(c11*c24 - c11 + c13*c24 - c13 + c15*c24 - c15 + c17*c24 - c17 - c2*c3 - c2*c4 - c2*c5 - c2*c6 + c20*c24 - c20 + c21*c24 - c21 + c22*c24 - c22 + c23*c24 - c23 + c24*c26 + c24*c27 + c24*c28 + c24*c29 - c26 - c27 - c28 - c29 + c3*c7 + c4*c7 + c5*c7 + c6*c7 + s*(c24*c31 + c24*c32 + c24*c33 + c24*c34 + c31 + c32 + c33 + c34)/2)
     return ca.Function("multi_mass_4_impact_restitution", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
 def multi_mass_4_impact_admissibility():
-    """s_new dtheta/dtau after an impact: rocking on s_new goes on only where > 0.
+    """s_new dtheta/dtau after an impact: rocking on the new pivot s_new is admissible only
+    where this is > 0 (else the lifted corner would be driven into the ground).
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1949,9 +2098,9 @@ def multi_mass_4_impact_admissibility():
 
 
 def multi_mass_4_return_estimate():
-    """The rocking amplitude over alpha that the rigid body of the same masses (whose
-    dimensionless equation is the point mass's, tau = p t) would reach from theta = 0 at
-    the rate dtheta/dtau.
+    """The rocking amplitude over alpha that the rigid point mass of the same p and alpha would
+    reach from theta = 0 at the rate dtheta/dtau: the engine returns to full contact
+    after an impact when it is below the return ratio.
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -1992,9 +2141,9 @@ def multi_mass_4_energy():
     c6 = c0*c5
     c7 = mu_4/2
     c8 = c0*c7
-    c9 = ca.cos(alpha)
-    c10 = c9*th_d
-    c11 = eta_1*mu_1
+    c9 = eta_1*mu_1
+    c10 = ca.cos(alpha)
+    c11 = c10*th_d
     c12 = eta_2*mu_2
     c13 = eta_3*mu_3
     c14 = eta_4*mu_4
@@ -2002,112 +2151,25 @@ def multi_mass_4_energy():
     c16 = uh_2**2
     c17 = uh_3**2
     c18 = uh_4**2
-    c19 = c9**2
-    c20 = c19*c2
-    c21 = c19*c4
-    c22 = c19*c6
-    c23 = c19*c8
-    c24 = eta_1**2
-    c25 = eta_2**2
-    c26 = eta_3**2
-    c27 = eta_4**2
-    c28 = mu_1*uh_1
-    c29 = ca.sin(alpha)
-    c30 = 2*c0*c29
-    c31 = mu_3*uh_3
-    c32 = mu_4*uh_4
-    c33 = ca.sin(theta)
-    c34 = c33*mu_2
-    c35 = c28*c34
-    c36 = c34*uh_2
-    c37 = c36*mu_1
-    c38 = c28*c33
-    c39 = c38*mu_3
-    c40 = c33*mu_1
-    c41 = c31*c40
-    c42 = c38*mu_4
-    c43 = c32*c40
-    c44 = c36*mu_3
-    c45 = c31*c34
-    c46 = c36*mu_4
-    c47 = c32*c34
-    c48 = c33*mu_4
-    c49 = c31*c48
-    c50 = c48*mu_3
-    c51 = c50*uh_4
-    c52 = mu_1**2
-    c53 = c33*c52
-    c54 = c53*uh_1
-    c55 = mu_2**2
-    c56 = c33*c55
-    c57 = c56*uh_2
-    c58 = mu_3**2
-    c59 = c33*c58
-    c60 = c59*uh_3
-    c61 = mu_4**2
-    c62 = c33*c61
-    c63 = c62*uh_4
-    c64 = ca.cos(theta)
-    c65 = c64*c9
-    c66 = c11*c65
-    c67 = c12*c65
-    c68 = c13*c65
-    c69 = c14*c65
-    c70 = c52*eta_1
-    c71 = c55*eta_2
-    c72 = c58*eta_3
-    c73 = c61*eta_4
-    c74 = c19*c35
-    c75 = c19*c37
-    c76 = c19*c39
-    c77 = c19*c41
-    c78 = c19*c42
-    c79 = c19*c43
-    c80 = c19*c44
-    c81 = c19*c45
-    c82 = c19*c46
-    c83 = c19*c47
-    c84 = c19*c49
-    c85 = c19*c51
-    c86 = c29**3*s
-    c87 = c19*c54
-    c88 = c19*c57
-    c89 = c19*c60
-    c90 = c19*c63
-    c91 = c64*c9**3
-    c92 = c11*c91
-    c93 = c92*mu_2
-    c94 = c92*mu_3
-    c95 = c92*mu_4
-    c96 = c12*c91
-    c97 = c96*mu_1
-    c98 = c96*mu_3
-    c99 = c96*mu_4
-    c100 = c13*c91
-    c101 = c100*mu_1
-    c102 = c100*mu_2
-    c103 = c100*mu_4
-    c104 = c14*c91
-    c105 = c104*mu_1
-    c106 = c104*mu_2
-    c107 = c104*mu_3
-    c108 = 2*c86
-    c109 = c34*mu_1
-    c110 = c108*c40
-    c111 = c108*c34
-    c112 = c19*c29*s
-    c113 = c112*c24
-    c114 = c40*mu_3
-    c115 = c40*mu_4
-    c116 = c112*c25
-    c117 = c34*mu_3
-    c118 = c34*mu_4
-    c119 = c112*c26
-    c120 = c112*c27
-    c121 = c15/2
-    c122 = c16/2
-    c123 = c17/2
-    energy = ca.vertcat(c1*uh_d_1**2 + c10*c11*uh_d_1 + c10*c12*uh_d_2 + c10*c13*uh_d_3 + c10*c14*uh_d_4 + c15*c2 + c16*c4 + c17*c6 + c18*c8 + c2 + c20*c24 - c20 + c21*c25 - c21 + c22*c26 - c22 + c23*c27 - c23 + c3*uh_d_2**2 + c4 + c5*uh_d_3**2 + c6 + c7*uh_d_4**2 + c8 + s*(-c28*c30 - c30*c31 - c30*c32 - c30*mu_2*uh_2)/2, c101*c24 - c101 + c102*c25 - c102 + c103*c27 - c103 + c105*c24 - c105 + c106*c25 - c106 + c107*c26 - c107 + c108*c109 + c108*c50 + c109*c113 + c109*c116 + c110*mu_3 + c110*mu_4 + c111*mu_3 + c111*mu_4 + c113*c114 + c113*c115 + c113*c53 + c114*c119 + c115*c120 + c116*c117 + c116*c118 + c116*c56 + c117*c119 + c118*c120 + c119*c50 + c119*c59 + c120*c50 + c120*c62 - c24*c75 - c24*c77 - c24*c79 - c24*c87 + c24*c97 - c25*c74 - c25*c81 - c25*c83 - c25*c88 + c25*c93 - c26*c76 - c26*c80 - c26*c85 - c26*c89 + c26*c94 + c26*c98 - c27*c78 - c27*c82 - c27*c84 - c27*c90 + c27*c95 + c27*c99 - c35 - c37 - c39 - c41 - c42 - c43 - c44 - c45 - c46 - c47 - c49 - c51 + c52*c91*eta_1**3 + c53*c86 - c54 + c55*c91*eta_2**3 + c56*c86 - c57 + c58*c91*eta_3**3 + c59*c86 - c60 + c61*c91*eta_4**3 + c62*c86 - c63 + c65*c70 + c65*c71 + c65*c72 + c65*c73 + c66*mu_2 + c66*mu_3 + c66*mu_4 + c67*mu_1 + c67*mu_3 + c67*mu_4 + c68*mu_1 + c68*mu_2 + c68*mu_4 + c69*mu_1 + c69*mu_2 + c69*mu_3 - c70*c91 - c71*c91 - c72*c91 - c73*c91 + c74 + c75 + c76 + c77 + c78 + c79 + c80 + c81 + c82 + c83 + c84 + c85 + c87 + c88 + c89 + c90 - c93 - c94 - c95 - c97 - c98 - c99, c121*kappa_1 + c121*kappa_2 + c122*kappa_2 + c122*kappa_3 + c123*kappa_3 + c123*kappa_4 + c18*kappa_4/2 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 - kappa_4*uh_3*uh_4)
+    c19 = c10**2
+    c20 = ca.sin(alpha)
+    c21 = c20*s
+    c22 = c0*c21
+    c23 = c19*eta_1**2
+    c24 = c19*eta_2**2
+    c25 = c19*eta_3**2
+    c26 = c19*eta_4**2
+    c27 = c20**2
+    c28 = ca.sin(theta)
+    c29 = c28*mu_1
+    c30 = c28*mu_2
+    c31 = c28*mu_3
+    c32 = c28*mu_4
+    c33 = c10*ca.cos(theta)
+    c34 = c15/2
+    c35 = c16/2
+    c36 = c17/2
+    energy = ca.vertcat(c1*uh_d_1**2 + c11*c12*uh_d_2 + c11*c13*uh_d_3 + c11*c14*uh_d_4 + c11*c9*uh_d_1 + c15*c2 + c16*c4 + c17*c6 + c18*c8 - c19*c2 - c19*c4 - c19*c6 - c19*c8 + c2*c23 + c2 - c22*mu_1*uh_1 - c22*mu_2*uh_2 - c22*mu_3*uh_3 - c22*mu_4*uh_4 + c24*c4 + c25*c6 + c26*c8 + c3*uh_d_2**2 + c4 + c5*uh_d_3**2 + c6 + c7*uh_d_4**2 + c8, (mu_1*(c23 + c27) + mu_2*(c24 + c27) + mu_3*(c25 + c27) + mu_4*(c26 + c27))*(c12*c33 + c13*c33 + c14*c33 + c21*c29 + c21*c30 + c21*c31 + c21*c32 - c29*uh_1 - c30*uh_2 - c31*uh_3 - c32*uh_4 + c33*c9), c18*kappa_4/2 + c34*kappa_1 + c34*kappa_2 + c35*kappa_2 + c35*kappa_3 + c36*kappa_3 + c36*kappa_4 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 - kappa_4*uh_3*uh_4)
     return ca.Function("multi_mass_4_energy", [x, s, params], [energy], ["x", "s", "params"], ["energy"])
 
 
@@ -2124,50 +2186,14 @@ def multi_mass_4_contact_energy():
     params = ca.SX.sym("params", 23)
     uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
-    c0 = ca.cos(alpha)
-    c1 = c0*mu_2
-    c2 = eta_1*mu_1
-    c3 = c0*c2
-    c4 = c1*eta_2
-    c5 = eta_3*mu_3
-    c6 = c0*mu_1
-    c7 = c0*mu_4
-    c8 = eta_4*mu_4
-    c9 = mu_1**2
-    c10 = c9*eta_1
-    c11 = mu_2**2
-    c12 = c11*eta_2
-    c13 = mu_3**2
-    c14 = c13*eta_3
-    c15 = mu_4**2
-    c16 = c15*eta_4
-    c17 = c0**3
-    c18 = c17*c2
-    c19 = c18*mu_2
-    c20 = c18*mu_3
-    c21 = c18*mu_4
-    c22 = c17*mu_1
-    c23 = eta_2*mu_2
-    c24 = c22*c23
-    c25 = c17*c23
-    c26 = c25*mu_3
-    c27 = c25*mu_4
-    c28 = c22*c5
-    c29 = c17*c5
-    c30 = c29*mu_2
-    c31 = c29*mu_4
-    c32 = c22*c8
-    c33 = c17*c8
-    c34 = c33*mu_2
-    c35 = c33*mu_3
-    c36 = eta_2**2
-    c37 = eta_3**2
-    c38 = eta_4**2
-    c39 = eta_1**2
-    c40 = uh_1**2/2
-    c41 = uh_2**2/2
-    c42 = uh_3**2/2
-    energy = ca.vertcat(mu_1*uh_d_1**2/2 + mu_2*uh_d_2**2/2 + mu_3*uh_d_3**2/2 + mu_4*uh_d_4**2/2, c0*c10 + c0*c12 + c0*c14 + c0*c16 + c1*c2 + c1*c5 + c1*c8 - c10*c17 + c11*c17*eta_2**3 - c12*c17 + c13*c17*eta_3**3 - c14*c17 + c15*c17*eta_4**3 - c16*c17 + c17*c9*eta_1**3 + c19*c36 - c19 + c20*c37 - c20 + c21*c38 - c21 + c24*c39 - c24 + c26*c37 - c26 + c27*c38 - c27 + c28*c39 - c28 + c3*mu_3 + c3*mu_4 + c30*c36 - c30 + c31*c38 - c31 + c32*c39 - c32 + c34*c36 - c34 + c35*c37 - c35 + c4*mu_1 + c4*mu_3 + c4*mu_4 + c5*c6 + c5*c7 + c6*c8 + c7*eta_4*mu_3, c40*kappa_1 + c40*kappa_2 + c41*kappa_2 + c41*kappa_3 + c42*kappa_3 + c42*kappa_4 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 - kappa_4*uh_3*uh_4 + kappa_4*uh_4**2/2)
+    c0 = ca.sin(alpha)**2
+    c1 = ca.cos(alpha)
+    c2 = c1**2
+    c3 = c1*(mu_1*(c0 + c2*eta_1**2) + mu_2*(c0 + c2*eta_2**2) + mu_3*(c0 + c2*eta_3**2) + mu_4*(c0 + c2*eta_4**2))
+    c4 = uh_1**2/2
+    c5 = uh_2**2/2
+    c6 = uh_3**2/2
+    energy = ca.vertcat(mu_1*uh_d_1**2/2 + mu_2*uh_d_2**2/2 + mu_3*uh_d_3**2/2 + mu_4*uh_d_4**2/2, c3*eta_1*mu_1 + c3*eta_2*mu_2 + c3*eta_3*mu_3 + c3*eta_4*mu_4, c4*kappa_1 + c4*kappa_2 + c5*kappa_2 + c5*kappa_3 + c6*kappa_3 + c6*kappa_4 - kappa_2*uh_1*uh_2 - kappa_3*uh_2*uh_3 - kappa_4*uh_3*uh_4 + kappa_4*uh_4**2/2)
     return ca.Function("multi_mass_4_contact_energy", [x, params], [energy], ["x", "params"], ["energy"])
 
 
@@ -2181,53 +2207,17 @@ def multi_mass_4_rest_energy():
     """
     params = ca.SX.sym("params", 23)
     alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
-    c0 = ca.cos(alpha)
-    c1 = c0*mu_2
-    c2 = eta_1*mu_1
-    c3 = c0*c2
-    c4 = c1*eta_2
-    c5 = eta_3*mu_3
-    c6 = c0*mu_1
-    c7 = c0*mu_4
-    c8 = eta_4*mu_4
-    c9 = mu_1**2
-    c10 = c9*eta_1
-    c11 = mu_2**2
-    c12 = c11*eta_2
-    c13 = mu_3**2
-    c14 = c13*eta_3
-    c15 = mu_4**2
-    c16 = c15*eta_4
-    c17 = c0**3
-    c18 = c17*c2
-    c19 = c18*mu_2
-    c20 = c18*mu_3
-    c21 = c18*mu_4
-    c22 = c17*mu_1
-    c23 = eta_2*mu_2
-    c24 = c22*c23
-    c25 = c17*c23
-    c26 = c25*mu_3
-    c27 = c25*mu_4
-    c28 = c22*c5
-    c29 = c17*c5
-    c30 = c29*mu_2
-    c31 = c29*mu_4
-    c32 = c22*c8
-    c33 = c17*c8
-    c34 = c33*mu_2
-    c35 = c33*mu_3
-    c36 = eta_2**2
-    c37 = eta_3**2
-    c38 = eta_4**2
-    c39 = eta_1**2
-    energy = ca.SX(c0*c10 + c0*c12 + c0*c14 + c0*c16 + c1*c2 + c1*c5 + c1*c8 - c10*c17 + c11*c17*eta_2**3 - c12*c17 + c13*c17*eta_3**3 - c14*c17 + c15*c17*eta_4**3 - c16*c17 + c17*c9*eta_1**3 + c19*c36 - c19 + c20*c37 - c20 + c21*c38 - c21 + c24*c39 - c24 + c26*c37 - c26 + c27*c38 - c27 + c28*c39 - c28 + c3*mu_3 + c3*mu_4 + c30*c36 - c30 + c31*c38 - c31 + c32*c39 - c32 + c34*c36 - c34 + c35*c37 - c35 + c4*mu_1 + c4*mu_3 + c4*mu_4 + c5*c6 + c5*c7 + c6*c8 + c7*eta_4*mu_3)
+    c0 = ca.sin(alpha)**2
+    c1 = ca.cos(alpha)
+    c2 = c1**2
+    c3 = c1*(mu_1*(c0 + c2*eta_1**2) + mu_2*(c0 + c2*eta_2**2) + mu_3*(c0 + c2*eta_3**2) + mu_4*(c0 + c2*eta_4**2))
+    energy = ca.SX(c3*eta_1*mu_1 + c3*eta_2*mu_2 + c3*eta_3*mu_3 + c3*eta_4*mu_4)
     return ca.Function("multi_mass_4_rest_energy", [params], [energy], ["params"], ["energy"])
 
 
 def multi_mass_4_angular_momentum():
-    """Angular momentum of the masses about the right and the left corner over M R^2 p, while
-    rocking on corner s, in the frame of the ground.
+    """Angular momentum about the right and the left corner while rocking on corner s, in the
+    frame of the ground.
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -2241,59 +2231,68 @@ def multi_mass_4_angular_momentum():
     params = ca.SX.sym("params", 23)
     uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
     alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
-    c0 = ca.sin(alpha)
-    c1 = c0*ca.sin(theta)
-    c2 = mu_1*uh_d_1
-    c3 = mu_2*uh_d_2
-    c4 = mu_3*uh_d_3
-    c5 = mu_4*uh_d_4
-    c6 = ca.cos(theta)
-    c7 = mu_1*th_d
-    c8 = c6*c7
-    c9 = mu_2*th_d
-    c10 = c6*c9
-    c11 = mu_3*th_d
-    c12 = c11*c6
-    c13 = mu_4*th_d
-    c14 = c13*c6
-    c15 = ca.cos(alpha)
-    c16 = c15*eta_1
-    c17 = c15*eta_2
-    c18 = c15*eta_3
-    c19 = c15*eta_4
-    c20 = c0*c10*uh_2 + c0*c12*uh_3 + c0*c14*uh_4 + c0*c8*uh_1 + c1*c11*c18 + c1*c13*c19 + c1*c16*c7 + c1*c17*c9 + c1*c2 + c1*c3 + c1*c4 + c1*c5
-    c21 = -2*c0*mu_1*th_d*uh_1 - 2*c0*mu_2*th_d*uh_2 - 2*c0*mu_3*th_d*uh_3 - 2*c0*mu_4*th_d*uh_4 + c20
-    c22 = c15**2
-    c23 = c22*c8
-    c24 = c10*c22
-    c25 = c12*c22
-    c26 = c14*c22
-    c27 = c10 + c12 + c14 - c23 - c24 - c25 - c26 + c8
-    c28 = c22*c7
-    c29 = c22*c9
-    c30 = c11*c22
-    c31 = c13*c22
-    c32 = c7*uh_1**2
-    c33 = c9*uh_2**2
-    c34 = c11*uh_3**2
-    c35 = c13*uh_4**2
-    c36 = c28*eta_1**2
-    c37 = c29*eta_2**2
-    c38 = c30*eta_3**2
-    c39 = c31*eta_4**2
-    c40 = c16*c2
-    c41 = c17*c3
-    c42 = c18*c4
-    c43 = c19*c5
-    c44 = -c10 - c12 - c14 + c23 + c24 + c25 + c26 - c8
-    angular_momentum = ca.vertcat(-c11 - c13 + c20 + c27 + c28 + c29 + c30 + c31 - c32 - c33 - c34 - c35 - c36 - c37 - c38 - c39 - c40 - c41 - c42 - c43 - c7 - c9 + s*(-c21 - c27), -c11 - c13 - c20 + c22*mu_1*th_d + c22*mu_2*th_d + c22*mu_3*th_d + c22*mu_4*th_d - c32 - c33 - c34 - c35 - c36 - c37 - c38 - c39 - c40 - c41 - c42 - c43 - c44 - c7 - c9 + s*(-c21 - c44))
+    c0 = ca.cos(theta)
+    c1 = mu_1*th_d
+    c2 = c0*c1
+    c3 = c2*s
+    c4 = mu_2*th_d
+    c5 = c0*c4
+    c6 = c5*s
+    c7 = mu_3*th_d
+    c8 = c0*c7
+    c9 = c8*s
+    c10 = mu_4*th_d
+    c11 = c0*c10
+    c12 = c11*s
+    c13 = ca.sin(alpha)
+    c14 = c13*ca.sin(theta)
+    c15 = mu_1*uh_d_1
+    c16 = c14*c15
+    c17 = mu_2*uh_d_2
+    c18 = c14*c17
+    c19 = mu_3*uh_d_3
+    c20 = c14*c19
+    c21 = mu_4*uh_d_4
+    c22 = c14*c21
+    c23 = ca.cos(alpha)
+    c24 = c23**2
+    c25 = c1*c24
+    c26 = c0*c25
+    c27 = c26*s
+    c28 = c24*c4
+    c29 = c0*c28
+    c30 = c29*s
+    c31 = c24*c7
+    c32 = c0*c31
+    c33 = c32*s
+    c34 = c10*c24
+    c35 = c0*c34
+    c36 = c35*s
+    c37 = c13*uh_1
+    c38 = c2*c37
+    c39 = c13*uh_2
+    c40 = c39*c5
+    c41 = c13*uh_3
+    c42 = c41*c8
+    c43 = c13*uh_4
+    c44 = c11*c43
+    c45 = c23*eta_1
+    c46 = c1*c14*c45
+    c47 = c23*eta_2
+    c48 = c14*c4*c47
+    c49 = c23*eta_3
+    c50 = c14*c49*c7
+    c51 = c23*eta_4
+    c52 = c10*c14*c51
+    c53 = -c0*mu_1*th_d - c0*mu_2*th_d - c0*mu_3*th_d - c0*mu_4*th_d + c1*uh_1**2 + c1 + c10*uh_4**2 + c10 + c12*c43 - 2*c13*mu_1*s*th_d*uh_1 - 2*c13*mu_2*s*th_d*uh_2 - 2*c13*mu_3*s*th_d*uh_3 - 2*c13*mu_4*s*th_d*uh_4 + c15*c45 + c16*s + c17*c47 + c18*s + c19*c49 + c20*s + c21*c51 + c22*s - c24*mu_1*th_d - c24*mu_2*th_d - c24*mu_3*th_d - c24*mu_4*th_d + c25*eta_1**2 + c26 + c28*eta_2**2 + c29 + c3*c37 + c31*eta_3**2 + c32 + c34*eta_4**2 + c35 + c39*c6 + c4*uh_2**2 + c4 + c41*c9 + c46*s + c48*s + c50*s + c52*s + c7*uh_3**2 + c7
+    angular_momentum = ca.vertcat(-c12 + c16 + c18 + c20 + c22 + c27 - c3 + c30 + c33 + c36 + c38 + c40 + c42 + c44 + c46 + c48 + c50 + c52 - c53 - c6 - c9, c12 - c16 - c18 - c20 - c22 - c27 + c3 - c30 - c33 - c36 - c38 - c40 - c42 - c44 - c46 - c48 - c50 - c52 - c53 + c6 + c9)
     return ca.Function("multi_mass_4_angular_momentum", [x, s, params], [angular_momentum], ["x", "s", "params"], ["angular_momentum"])
 
 
 def multi_mass_4_settle_potential():
-    """The least potential energy of the 4-mass structure over its flexible coordinates with
-    |theta| = theta_m, on each corner (derive.settle): while the energy is below both,
-    |theta| can never again reach theta_m once the energy cannot grow.
+    """The least potential energy over the coordinates beside theta with |theta| = theta_m, on
+    each corner (derive.settle): while the energy is below both, |theta| can never again
+    reach theta_m once the energy cannot grow.
 
     Inputs, in order:
         theta_m: the largest |theta| so far, theta_m >= 0 [rad]
@@ -2346,9 +2345,9 @@ def multi_mass_4_settle_potential():
 
 
 def multi_mass_4_uplift_margin():
-    """For each uplift guard of the 4-mass structure in full contact with the ground at rest, 1
-    - sqrt(2 E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0
-    while the energy above rest does not grow.
+    """For each uplift guard of the model in full contact with the ground at rest, 1 - sqrt(2
+    E_el G P^-1 G^T) / c0 (derive.settle): where > 0 that guard cannot reach 0 while the
+    energy above rest does not grow.
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
@@ -2365,65 +2364,71 @@ def multi_mass_4_uplift_margin():
     c2 = kappa_2 + kappa_3
     c3 = kappa_3 + kappa_4
     c4 = mu_1*uh_d_1**2 + mu_2*uh_d_2**2 + mu_3*uh_d_3**2 + mu_4*uh_d_4**2 + uh_1*(c1*uh_1 - kappa_2*uh_2) + uh_2*(c2*uh_2 - kappa_2*uh_1 - kappa_3*uh_3) + uh_3*(-c0 + c3*uh_3 - kappa_3*uh_2) + uh_4*(c0 - kappa_4*uh_3)
-    c5 = 1/mu_1
-    c6 = ca.sin(alpha)
-    c7 = c6**2
-    c8 = 1/c7
-    c9 = ca.cos(alpha)
-    c10 = c9*eta_1
-    c11 = c9*eta_2
-    c12 = c9*eta_3
-    c13 = c9*eta_4
-    c14 = (c10*c_1_1 + c11*c_1_2 + c12*c_1_3 + c13*c_1_4)**2
-    c15 = c9**2
-    c16 = mu_1*(c15*eta_1**2 + c7) + mu_2*(c15*eta_2**2 + c7) + mu_3*(c15*eta_3**2 + c7) + mu_4*(c15*eta_4**2 + c7)
-    c17 = 1/c16**2
-    c18 = 1/mu_2
-    c19 = (c10*c_1_2 + c11*c_2_2 + c12*c_2_3 + c13*c_2_4)**2
-    c20 = 1/mu_3
-    c21 = (c10*c_1_3 + c11*c_2_3 + c12*c_3_3 + c13*c_3_4)**2
-    c22 = 1/mu_4
-    c23 = (c10*c_1_4 + c11*c_2_4 + c12*c_3_4 + c13*c_4_4)**2
-    c24 = c13*kappa_4
-    c25 = c12*kappa_4
-    c26 = 1/(2*c16*c6)
-    c27 = c26*(c16*mu_4 + c24 - c25)
-    c28 = 1/c1
-    c29 = 1/(c2 - c28*kappa_2**2)
-    c30 = 1/(-c29*kappa_3**2 + c3)
-    c31 = 1/(-c30*kappa_4**2 + kappa_4)
-    c32 = c12*kappa_3
-    c33 = c11*kappa_3
-    c34 = c26*(c16*mu_3 - c24 + c25 + c32 - c33)
-    c35 = c11*kappa_2
-    c36 = c10*kappa_2
-    c37 = c26*(c16*mu_2 - c32 + c33 + c35 - c36)
-    c38 = c28*kappa_2
-    c39 = c26*(c10*kappa_1 + c16*mu_1 - c35 + c36)
-    c40 = c37 + c38*c39
-    c41 = -c29*c40
-    c42 = c30*(-c34 + c41*kappa_3)
-    c43 = c31*(-c27 + c42*kappa_4)
-    c44 = c30*kappa_4
-    c45 = c42 + c43*c44
-    c46 = c29*kappa_3
-    c47 = c41 + c45*c46
-    c48 = c28*c39
-    c49 = 2/(mu_1 + mu_2 + mu_3 + mu_4)
-    c50 = c17*c8/4
-    c51 = c29*c40
-    c52 = c30*(c34 + c51*kappa_3)
-    c53 = c31*(c27 + c52*kappa_4)
-    c54 = c44*c53 + c52
-    c55 = c46*c54 + c51
-    margin = ca.vertcat(-c49*ca.sqrt(c4*(c14*c17*c5*c8/4 + c17*c18*c19*c8/4 + c17*c20*c21*c8/4 + c17*c22*c23*c8/4 - c27*c43 - c34*c45 - c37*c47 - c39*(c38*c47 - c48))) + 1, -c49*ca.sqrt(c4*(c14*c5*c50 + c18*c19*c50 + c20*c21*c50 + c22*c23*c50 + c27*c53 + c34*c54 + c37*c55 + c39*(c38*c55 + c48))) + 1)
+    c5 = ca.cos(alpha)
+    c6 = c5*eta_1
+    c7 = c5*eta_2
+    c8 = c5*eta_3
+    c9 = c5*eta_4
+    c10 = c6*c_1_1 + c7*c_1_2 + c8*c_1_3 + c9*c_1_4
+    c11 = ca.sin(alpha)
+    c12 = c11**2
+    c13 = c5**2
+    c14 = mu_1*(c12 + c13*eta_1**2) + mu_2*(c12 + c13*eta_2**2) + mu_3*(c12 + c13*eta_3**2) + mu_4*(c12 + c13*eta_4**2)
+    c15 = 1/(4*c12*c14**2)
+    c16 = c15/mu_1
+    c17 = c6*c_1_2 + c7*c_2_2 + c8*c_2_3 + c9*c_2_4
+    c18 = c15/mu_2
+    c19 = c6*c_1_3 + c7*c_2_3 + c8*c_3_3 + c9*c_3_4
+    c20 = c15/mu_3
+    c21 = c6*c_1_4 + c7*c_2_4 + c8*c_3_4 + c9*c_4_4
+    c22 = c15/mu_4
+    c23 = c5*kappa_4
+    c24 = c23*eta_4
+    c25 = c23*eta_3
+    c26 = c14*mu_4 + c24 - c25
+    c27 = 1/(2*c11*c14)
+    c28 = -c26*c27
+    c29 = 1/c1
+    c30 = 1/(c2 - c29*kappa_2**2)
+    c31 = 1/(c3 - c30*kappa_3**2)
+    c32 = 1/(-c31*kappa_4**2 + kappa_4)
+    c33 = c5*kappa_3
+    c34 = c33*eta_3
+    c35 = c33*eta_2
+    c36 = c14*mu_3 - c24 + c25 + c34 - c35
+    c37 = -c27*c36
+    c38 = c5*kappa_2
+    c39 = c38*eta_2
+    c40 = c38*eta_1
+    c41 = c14*mu_2 - c34 + c35 + c39 - c40
+    c42 = -c27*c41
+    c43 = c29*kappa_2
+    c44 = c14*mu_1 - c39 + c40 + c6*kappa_1
+    c45 = -c27*c44
+    c46 = c30*(c42 + c43*c45)
+    c47 = c31*(c37 + c46*kappa_3)
+    c48 = c32*(c28 + c47*kappa_4)
+    c49 = c31*kappa_4
+    c50 = c47 + c48*c49
+    c51 = c30*kappa_3
+    c52 = c46 + c50*c51
+    c53 = 2/(mu_1 + mu_2 + mu_3 + mu_4)
+    c54 = c26*c27
+    c55 = c27*c36
+    c56 = c27*c41
+    c57 = c27*c44
+    c58 = c30*(c43*c57 + c56)
+    c59 = c31*(c55 + c58*kappa_3)
+    c60 = c32*(c54 + c59*kappa_4)
+    c61 = c49*c60 + c59
+    c62 = c51*c61 + c58
+    margin = ca.vertcat(-c53*ca.sqrt(c4*(c10**2*c16 + c17**2*c18 + c19**2*c20 + c21**2*c22 + c28*c48 + c37*c50 + c42*c52 + c45*(c29*c45 + c43*c52))) + 1, -c53*ca.sqrt(c4*(c10**2*c16 + c17**2*c18 + c19**2*c20 + c21**2*c22 + c54*c60 + c55*c61 + c56*c62 + c57*(c29*c57 + c43*c62))) + 1)
     return ca.Function("multi_mass_4_uplift_margin", [x, params], [margin], ["x", "params"], ["margin"])
 
 
 def multi_mass_4_contact_matrix():
-    """The constant matrix A of the 4-mass structure in full contact with the ground at rest,
-    d(x)/dtau = A x (derive.settle.free_contact): the engine's closed-form free
-    vibration.
+    """The constant matrix A of the model in full contact with the ground at rest, d(x)/dtau =
+    A x (derive.settle.free_contact): the engine's closed-form free vibration.
 
     Inputs, in order:
         params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
@@ -2447,9 +2452,9 @@ def multi_mass_4_contact_matrix():
 
 
 def multi_mass_4_coordinate_reach():
-    """For each coordinate of the 4-mass structure in full contact, the largest |q_i| over the
-    ellipsoid of its energy above rest (derive.settle.free_contact): q_i never exceeds
-    it again while that energy does not grow.
+    """For each coordinate of the model in full contact, the largest |q_i| over the ellipsoid
+    of its energy above rest (derive.settle.free_contact): q_i never exceeds it again
+    while that energy does not grow.
 
     Inputs, in order:
         x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal

@@ -25,7 +25,7 @@ from .structures import PointMasses, _damping, _no_parameters_to_name, _positive
 
 __all__ = ["MultiMassStructure", "MULTI_MASS_COUNTS"]
 
-#: The numbers of masses generated/ holds (derive.model.MULTI_MASS_COUNTS; one mass: FlexibleStructure);
+#: The numbers of masses generated/ holds (derive.catalogue.MULTI_MASS_COUNTS; one mass: FlexibleStructure);
 #: others run on a model generated on demand (rocking.ondemand).
 MULTI_MASS_COUNTS = (1, 2, 3, 4)
 

@@ -1,21 +1,21 @@
 """Multi-mass models generated on demand: the n-mass tower for numbers of masses that generated/
 does not hold (docs: *Model and derivation*, multi-mass structures).
 
-generated/ holds the multi-mass models of ``rocking.derive.model.MULTI_MASS_COUNTS`` (n = 2, 3,
-4). A :class:`rocking.MultiMassStructure` of more masses runs on a model made here on its first
-use, by the same chain as the shipped ones: ``rocking.derive.multimass.derive(n)`` derives it
-from its Lagrangian, ``rocking.derive.model`` makes its kernels and its model table (the very
-functions ``rocking derive`` would write into generated/ for that n), and they are written into
+generated/ holds the multi-mass models of ``rocking.derive.catalogue.MULTI_MASS_COUNTS`` (n = 2,
+3, 4). A :class:`rocking.MultiMassStructure` of more masses runs on a model made here on its first
+use, by the same chain as the shipped ones: ``rocking.derive.catalogue.tower(n)`` defines it by
+its Lagrangian, which ``rocking.derive.user`` derives and ``rocking.derive.builder`` writes as its
+kernels and its model table (the very functions ``rocking derive`` would write into generated/
+for that n), and they are written into
 a folder of the cache (``<cache root>/models/``, never the package) and compiled with the engine
 into a library of their own, as a user-defined model is (:mod:`rocking.usermodel`). The folder
 is keyed by the code version of the derivation (the sources of ``rocking.derive``, SymPy's,
 CasADi's and the package's versions), its files are written atomically and their content digest
 keys the engine build: a change of the derivation derives anew, never reuses an old model.
 
-Deriving takes seconds (the compact derivation, ``rocking.derive.multimass.derive(n,
-expanded=False)``: measured 5.6 s for n = 5, 7.5 s for n = 6 and 9.1 s for n = 7 on two shared
-cores; the first use of a five-mass tower, compilation included, 9 s) and is announced on
-stderr; later calls, in this process or another, find the folder.
+Deriving takes seconds (the polynomial normal form of derive.builder; benchmarks/bench_ondemand.py
+prints the times) and is announced on stderr; later calls, in this process or another, find the
+folder.
 """
 
 from __future__ import annotations
@@ -125,7 +125,7 @@ def code_version() -> str:
 
 def model_folder(n: int) -> Path:
     """The cache folder of the generated n-mass model [path] (it may not exist yet)."""
-    from .derive.model import multi_mass_model_name
+    from .derive.catalogue import multi_mass_model_name
 
     return cache_root() / CACHE_FOLDER / f"{multi_mass_model_name(n)}-{code_version()}"
 
@@ -143,7 +143,7 @@ class MultiMassModel(GeneratedModel):
 
 def render(n: int) -> dict[str, str]:
     """{file name: source text} of the generated folder of the n-mass model (deterministic):
-    the derivation of ``rocking.derive.multimass.derive(n)`` as ``rocking derive`` writes it for
+    the catalogue's tower ``rocking.derive.catalogue.tower(n)`` as ``rocking derive`` writes it for
     generated/, as kernels.py (every function of the model) and table.py (its model table).
 
     Parameters
@@ -155,17 +155,14 @@ def render(n: int) -> dict[str, str]:
     -------
     dict of str to str
     """
-    from ._engine import layout as L
-    from .derive import multimass
-    from .derive.model import _multi_mass
+    from .derive import catalogue
 
     n = check_count(n, "render")
     if n < 2:
         raise ValueError("render: one mass is the `flexible` model of generated/ (FlexibleStructure)")
-    laws = tuple(L.LAWS)  # the engine's laws, in its order (derive.flexible's, through generated/)
-    functions, spec = _multi_mass(multimass.derive(n, expanded=False), laws)
+    functions, spec = catalogue.tower(n).write()
     provenance = (
-        f"Generated on demand by rocking.ondemand from rocking.derive.multimass.derive({n}) -- do not edit by "
+        f"Generated on demand by rocking.ondemand from rocking.derive.catalogue.tower({n}) -- do not edit by "
         f"hand.\nCode version of the derivation: {code_version()}."
     )
     return render_files(functions, spec, spec.name, spec.title, provenance, cse_prefix="c")

@@ -1,20 +1,22 @@
 """Derive twice: the shipped tables come from the one builder (derive.catalogue through
-derive.user and derive.builder), and equal, term for term, the independent derivations of
-derive/flexible.py and derive/rigid.py; the builder refuses a hand-chosen form that the
-derivation does not bear out."""
+derive.user and derive.builder), and equal the independent derivations: term for term those of
+derive/flexible.py and derive/rigid.py, and for the towers derive/multimass.py's compact kernels
+(the equations of motion, guards and impact maps term for term, the rest as functions);
+the builder refuses a hand-chosen form that the derivation does not bear out."""
 
 import dataclasses
+import random
 
 import pytest
 import sympy as sp
 
-from rocking.derive import catalogue, rigid
+from rocking.derive import catalogue, multimass, rigid
 from rocking.derive import symbols as S
-from rocking.derive.builder import write
+from rocking.derive.builder import LAWS, write
 from rocking.derive.mechanics import reduce_pivot_sign, tidy
 from rocking.derive.model import build
 from rocking.derive.tables import return_estimate
-from rocking.derive.user import derive
+from rocking.derive.user import NEVER_GAINING_LAWS, derive
 
 
 def _same(a, b):
@@ -33,7 +35,7 @@ def _outputs(functions, name):
     return [tuple(o.entries) for o in functions[name].outputs]
 
 
-def test_every_rocking_table_but_the_towers_comes_from_the_catalogue(tables):
+def test_every_rocking_table_comes_from_the_catalogue(tables):
     model, functions, models = tables
     assert [e.form.name for e in catalogue.entries()] == list(catalogue.NAMES)
     for name in catalogue.NAMES:
@@ -41,7 +43,8 @@ def test_every_rocking_table_but_the_towers_comes_from_the_catalogue(tables):
         assert models[name] is spec
         assert all(functions[f.name] is f for f in fns)
     rocking = {m.name for m in model.models if m.theta_index is not None}
-    assert rocking - set(catalogue.NAMES) == {f"multi_mass_{n}" for n in (2, 3, 4)}  # the towers: next
+    assert rocking == set(catalogue.NAMES)
+    assert {m.name for m in model.models} - rocking == {"linear"}  # the one table written by hand
 
 
 def test_the_flexible_table_equals_derive_flexible_term_for_term(tables):
@@ -120,7 +123,7 @@ def test_the_flexible_table_settles_under_the_laws_proved_never_to_gain(tables):
         ({"clearance": (catalogue.Guard("clearance", "identically zero"), sp.Integer(0))}, "clearance"),
         ({"energy_changes": {"rigid_law": sp.Integer(0)}}, "unknown laws"),
         ({"proved": ("rigid",)}, "without its closed form"),
-        ({"canonical": False}, "without the normal form"),
+        ({"normal": "as-derived"}, "without a normal form"),
     ],
     ids=["determinant", "energy change", "clearance", "zero clearance", "unknown law", "unproved", "no normal form"],
 )
@@ -128,7 +131,7 @@ def test_the_builder_refuses_a_hand_chosen_form_the_derivation_does_not_bear_out
     entry = catalogue.housner("point_mass")
     form = dataclasses.replace(entry.form, **change)
     with pytest.raises(AssertionError, match=match):
-        write(derive(entry.definition, allow_rigid=True), form)
+        write(derive(entry.definition, shipped=True), form)
 
 
 def test_which_laws_take_a_coefficient_is_derived_once_and_read_by_the_runtime(tables):
@@ -143,3 +146,89 @@ def test_which_laws_take_a_coefficient_is_derived_once_and_read_by_the_runtime(t
         impact.ImpactLaw("restitution")
     with pytest.raises(ValueError, match="used by the `restitution` law only"):
         impact.ImpactLaw("rigid", 0.5)
+
+
+def _equal_at_points(a, b, symbols, points=4, digits=40):
+    """Equal as functions: at random rational points of ``symbols`` on both pivots (s = +-1),
+    evaluated to ``digits`` digits (a symbolic proof of these rational functions takes minutes)."""
+    rng = random.Random(20261224)
+    difference, scale = sp.sympify(a) - sp.sympify(b), sp.sympify(a)
+    for _ in range(points):
+        point = {x: sp.Rational(rng.randint(1, 999), 1000) for x in symbols}
+        for pivot in (1, -1):
+            point[S.s] = pivot
+            size = max(1, abs(sp.N(scale.subs(point), digits)))
+            if abs(sp.N(difference.subs(point), digits)) > 10 ** (5 - digits) * size:
+                return False
+    return True
+
+
+@pytest.fixture(scope="module")
+def two_mass_tower(tables):
+    return multimass.derive(2, expanded=False), tables[1]
+
+
+def test_the_tower_kernels_equal_derive_multimass(two_mass_tower):
+    """The kernels the engine integrates are derive/multimass.py's compact forms term for term; the
+    rest (energies, energy changes, angular momenta, uplift guards) equal them as functions."""
+    mm, functions = two_mass_tower
+    name = "multi_mass_2"
+    symbols = (*mm.sym.state, *mm.sym.params, S.r, S.a)
+    assert _outputs(functions, f"{name}_rhs") == [tuple(mm.kernel_form("rhs")), tuple(mm.kernel_form("power"))]
+    assert _outputs(functions, f"{name}_contact_rhs") == [
+        tuple(mm.kernel_form("contact_rhs")),
+        tuple(mm.kernel_form("contact_power")),
+    ]
+    (clearance,) = _outputs(functions, f"{name}_guards")[0][3:]
+    assert clearance == mm.schur - (S.clearance_ratio * sp.sin(S.alpha)) ** 2
+    for law in LAWS:
+        (x_plus, (change,)) = _outputs(functions, f"{name}_impact_{law}")
+        q_plus, rate_plus = mm.impact[law]
+        assert x_plus == (*mm.sym.uh, 0, *q_plus, rate_plus)
+        assert _equal_at_points(change, mm.impact_energy_change[law], symbols), law
+    expected = {
+        "uplift_guards": [mm.kernel_form("uplift_guards")],
+        "energy": [mm.energy],
+        "contact_energy": [mm.contact_energy],
+        "angular_momentum": [mm.angular_momentum],
+    }
+    for suffix, outputs in expected.items():
+        for mine, theirs in zip(_outputs(functions, f"{name}_{suffix}"), outputs, strict=True):
+            assert all(_equal_at_points(a, b, symbols) for a, b in zip(mine, theirs, strict=True)), suffix
+
+
+def test_the_tower_tables_settle_and_name_their_laws(tables):
+    _, _, models = tables
+    for n in catalogue.MULTI_MASS_COUNTS:
+        table = models[catalogue.multi_mass_model_name(n)]
+        assert table.settle_laws == NEVER_GAINING_LAWS
+        assert table.full_contact_laws == ("sticking",) and table.coefficient_laws == ("restitution",)
+        assert {"settle_potential", "uplift_margin", "contact_matrix", "coordinate_reach"} <= set(table.kernels)
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        ({"schur": sp.sin(S.alpha) ** 2}, "Schur complement"),
+        ({"clearance": (catalogue.Guard("clearance", "not the Schur complement"), 1 - S.clearance_ratio)}, "clearance"),
+        ({"energy_changes": {"rigid": sp.Integer(0)}}, "checks no closed energy change"),
+        ({"proved": ("momentum",)}, "NEVER_GAINING_LAWS"),
+        ({"normal": "expanded"}, "normal must be one of"),
+    ],
+    ids=["schur", "clearance", "closed form", "unprovable law", "unknown normal form"],
+)
+def test_the_builder_refuses_a_tower_form_the_derivation_does_not_bear_out(change, match):
+    entry = catalogue.tower(2)
+    form = dataclasses.replace(entry.form, **change)
+    with pytest.raises(AssertionError, match=match):
+        write(derive(entry.definition, shipped=True), form)
+
+
+def test_a_non_arrow_mass_matrix_is_refused_by_the_schur_hint():
+    """The flexible structure's 2x2 mass matrix is an arrow matrix; a user model whose elastic
+    coordinates couple through their inertia is not, and the hint must say so."""
+    from rocking.derive.builder import _arrow_solve
+
+    a, b = sp.symbols("a b", positive=True)
+    with pytest.raises(AssertionError, match="not an arrow matrix"):
+        _arrow_solve(sp.Matrix([[a, b, 0], [b, a, 0], [0, 0, a]]), [0, 0, 0], a, "coupled")
