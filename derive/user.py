@@ -190,9 +190,9 @@ MAX_TITLE_LENGTH = 300
 
 def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tuple[Coordinate, ...]]:
     """Collect every problem of a :class:`RockingModel` into one ValueError; returns the
-    (theta coordinate, other coordinates) on success. ``shipped``: a model of derive.catalogue,
-    which may have no coordinate beside theta (the rigid bodies; the runtime's user models have
-    one) and whose table writes g in its own parameters (a user model's table has g as its last)."""
+    (theta coordinate, other coordinates) on success; theta may be the only coordinate (rigid
+    bodies). ``shipped``: a model of derive.catalogue, whose table writes g in its own parameters
+    (a user model's table has g as its last)."""
     problems = []
     if not (isinstance(model.name, str) and model.name.isidentifier() and model.name.isascii()):
         problems.append(f"name must be a Python identifier, got {model.name!r}")
@@ -223,8 +223,6 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
                 f"coordinate {c.symbol!r}: the coordinate and its rate must be SymPy symbols (rate={c.rate!r})"
             )
     others = tuple(c for c in coords if c.kind != "rocking")
-    if not others and not shipped:
-        problems.append("a user model needs at least one coordinate beside theta (a rigid block is rocking.RigidBlock)")
     params = tuple(model.parameters)
     for p in params:
         if not isinstance(p, Parameter) or not isinstance(p.symbol, sp.Symbol):

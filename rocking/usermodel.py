@@ -3,7 +3,8 @@
 A model is defined with SymPy (docs: tutorial *A model of your own*):
 
 * its generalised coordinates (:class:`Coordinate`): the rocking angle theta of the base
-  (kind "rocking") and the others, lengths or angles, each with its rate symbol;
+  (kind "rocking") and the others, lengths or angles, each with its rate symbol (none: a rigid
+  model, which has no natural frequency in full contact);
 * the bodies it carries (:class:`Body`): point masses, optionally with a moment of inertia,
   at positions written in the base's frame as functions of the coordinates other than theta
   (x from the base's centre towards the right corner, y up from its underside) -- the toolkit
@@ -240,7 +241,9 @@ class UserStructure:
         corner at theta = 0) are positive definite."""
         nx = len(self.model.table["state"])
         x = np.zeros(nx)
-        checks = [("full contact", self.model.function("contact_mass_matrix")(x, self._params))]
+        checks = []
+        if self.model.coordinates:  # a rigid model (theta alone) does not move in full contact
+            checks.append(("full contact", self.model.function("contact_mass_matrix")(x, self._params)))
         for s in (1.0, -1.0):
             checks.append(
                 (
@@ -276,6 +279,8 @@ class UserStructure:
     def _check_standing(self, what):
         """ValueError unless full contact at rest is a stable equilibrium (the check of
         :meth:`natural_frequencies`) and the linearised damping dissipates (no negative dashpot)."""
+        if not self.model.coordinates:  # a rigid model: nothing moves in full contact
+            return
         jac, n = self._contact_linearisation()
         self._stiffness_eigenvalues(what)
         x = np.zeros(len(self.model.table["state"]))
@@ -301,11 +306,15 @@ class UserStructure:
         the eigenvalues of K M^-1 of the linearised full-contact equations at rest (springs and
         gravity both give stiffness), computed from the generated ``contact_rhs``.
 
+        Empty for a rigid model (theta its only coordinate): nothing moves in full contact.
+
         Raises
         ------
         ValueError
             When full contact at rest is not a stable equilibrium (a negative stiffness).
         """
+        if not self.model.coordinates:
+            return np.zeros(0)
         w2 = self._stiffness_eigenvalues(f"model {self.model.name!r}")
         return np.sqrt(np.sort(np.maximum(w2, 0.0))) * self.p
 
@@ -326,7 +335,14 @@ class UserStructure:
     def first_mode_damping_ratio(self) -> float:
         """The damping ratio of the first mode in full contact [-]: -Re(lambda)/|lambda| of the
         eigenvalue of the linearised equations (coordinates and rates) nearest the first natural
-        frequency; 1 for a first mode that does not oscillate (critically or over-damped)."""
+        frequency; 1 for a first mode that does not oscillate (critically or over-damped).
+
+        Raises
+        ------
+        ValueError
+            For a rigid model (theta its only coordinate), which has no mode in full contact.
+        """
+        self._refuse_rigid(f"first_mode_damping_ratio of {self!r}")
         jac, _ = self._contact_linearisation()
         first = self.natural_frequencies()[0] / self.p
         lam = np.linalg.eigvals(jac)
@@ -335,6 +351,14 @@ class UserStructure:
             return 1.0
         nearest = oscillating[np.argmin(np.abs(np.abs(oscillating) - first))]
         return float(-nearest.real / abs(nearest))
+
+    def _refuse_rigid(self, what):
+        """ValueError for a rigid model (theta its only coordinate): it has no natural frequency."""
+        if not self.model.coordinates:
+            raise ValueError(
+                f"{what}: the model {self.model.name!r} is rigid (theta is its only coordinate), so it has no "
+                "natural frequency in full contact; sweep it over its own parameters or over the excitation instead"
+            )
 
     def _names_of(self, given, dimensions, what, option):
         """The parameter names ``given`` (a name or names), checked, or by default those of the
@@ -385,6 +409,7 @@ class UserStructure:
         pendulum), f is found by root finding on the first frequency.
         """
         what = f"with_first_frequency of {self!r}"
+        self._refuse_rigid(what)
         if not (_finite(omega_n) and omega_n > 0):
             raise ValueError(f"{what}: omega_n must be a finite number > 0 [rad/s], got {omega_n!r}")
         springs = self._names_of(stiffness, ((1, 0, -2), (1, 2, -2)), "stiffness", what)

@@ -791,3 +791,84 @@ def test_exports_name_each_coordinate_by_its_symbol_and_unit(tmp_path):
     terms = dataclasses.replace(s.model_terms(), coordinates=(("energy", "m", "a length"),))
     stand_in = type("Stand", (), {"model_terms": lambda self: terms})()
     assert _own_coordinates(type("R", (), {"structure": stand_in})()) == (("q_energy", "m", "a length"),)
+
+
+# --- Rigid models: theta the only coordinate (issue 27) -----------------------------------
+
+
+def rigid_model(kind):
+    """Housner's point mass or uniform block (2h high, 2B wide), written through the API with
+    theta as the only coordinate."""
+    inertia = {"point-mass": 0, "rectangular": m * (B**2 + h**2) / 3}[kind]
+    return um.RockingModel(
+        f"housner_{kind.replace('-', '_')}",
+        coordinates=(um.Coordinate(theta, "rocking", theta_d),),
+        bodies=(um.Body(m, 0, h, inertia=inertia),),
+        half_width=B,
+        parameters=(um.Parameter(m, "mass"), um.Parameter(h, "length"), um.Parameter(B, "length")),
+        title=f"Housner's {kind} through the user API",
+    )
+
+
+@pytest.fixture(scope="module", params=["point-mass", "rectangular"])
+def rigid_user(request, tmp_path_factory):
+    model = um.load(um.generate(rigid_model(request.param), tmp_path_factory.mktemp("rigid")))
+    return request.param, model
+
+
+@pytest.mark.parametrize("law, restitution", [("rigid", None), ("sticking", None), ("restitution", 0.85)])
+@pytest.mark.parametrize("excitation", ["wavelet", "record"])
+def test_a_rigid_user_model_rocks_as_housners_model_over_whole_histories(rigid_user, law, restitution, excitation):
+    """theta alone: the user API's Housner models equal RigidBlock's tables over whole histories
+    (the derivation's own forms against the tidied ones: rounding apart), events equal."""
+    kind, model = rigid_user
+    structure = model.structure(m=3e4, h=2.0, B=0.4)
+    block = R.RigidBlock(H=2.0, B=0.4, kind=kind)
+    assert structure.p == pytest.approx(block.p, rel=1e-14) and structure.alpha == pytest.approx(block.alpha, rel=1e-14)
+    t = np.arange(0, 12, 0.01)
+    pulse = {
+        "wavelet": EXCITATIONS["wavelet"](block.p),
+        "record": R.GroundAcceleration(t, 2.6 * np.sin(6.0 * t) * np.exp(-0.2 * t)),
+    }[excitation]
+    t_eval = np.linspace(0.0, 12.0, 1201)
+    impact = R.ImpactLaw(law, restitution)
+    mine, theirs = (R.simulate(s, pulse, impact=impact, t_end=12.0, t_eval=t_eval) for s in (structure, block))
+    assert theirs.n_uplifts >= 1 and not theirs.overturned
+    assert _events(mine)[0] == _events(theirs)[0]
+    np.testing.assert_allclose(_events(mine)[1], _events(theirs)[1], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(mine.theta, theirs.theta, rtol=1e-9, atol=1e-9 * block.alpha)
+    assert mine.theta_max == pytest.approx(theirs.theta_max, rel=1e-9)
+
+
+def test_a_rigid_user_model_sweeps_and_maps_as_housners_model(rigid_user):
+    """A rigid user model stands for its own groups in a demand map, and its sweeps stop early
+    (derive.settle proves its certificate) with the whole run's theta_max."""
+    kind, model = rigid_user
+    structure = model.structure(m=3e4, h=2.0, B=0.4)
+    block = R.RigidBlock(H=2.0, B=0.4, kind=kind)
+    grid = dict(omega_over_p=[2.0, 4.0], amplitude=[0.5, 1.0])
+    mine, theirs = (R.maps.demand_map("1B", structure=s, **grid) for s in (structure, block))
+    np.testing.assert_allclose(mine["demand"].values, theirs["demand"].values, rtol=1e-9)
+    assert set(model.table["settle_laws"]) >= {"rigid", "sticking"}
+    pulse = EXCITATIONS["wavelet"](structure.p)
+    structures = [model.structure(m=3e4, h=2.0 * f, B=0.4 * f) for f in (1.0, 1.5, 2.0)]
+
+    def sweep(stop):
+        options = R.IntegratorOptions(stop_when_settled=stop)
+        cases = R.sweep.structure_cases(structures[:1], pulse, t_end=60.0, options=options)
+        return R.sweep.run_sweep(cases, R.Execution(workers=1, use_cache=False)).summaries
+
+    settled, whole = sweep(True), sweep(False)
+    assert settled[0, layout.SUM["SETTLED"]] == 1 and whole[0, layout.SUM["SETTLED"]] == 0
+    assert settled[0, layout.SUM["THETA_MAX"]] == whole[0, layout.SUM["THETA_MAX"]]
+
+
+def test_a_rigid_user_model_has_no_natural_frequency(rigid_user):
+    _, model = rigid_user
+    structure = model.structure(m=3e4, h=2.0, B=0.4)
+    assert structure.natural_frequencies().shape == (0,)
+    for call in (lambda: structure.with_first_frequency(5.0), structure.first_mode_damping_ratio):
+        with pytest.raises(ValueError, match=r"rigid \(theta is its only coordinate\)"):
+            call()
+    with pytest.raises(ValueError, match="no natural frequency"):
+        R.spectra.structure_spectrum(EXCITATIONS["wavelet"](structure.p), structure, omega_n=[5.0, 10.0])
