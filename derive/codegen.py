@@ -30,6 +30,19 @@ def _versions():
     return f"sympy {sp.__version__}, casadi {casadi.__version__}"
 
 
+def derivation_inputs_digest() -> str:
+    """The SHA-256 of what generated/ is derived from [hex str]: the SymPy and CasADi versions and
+    the sources of derive/ (names and bytes). ``rocking derive`` records it in generated/, so that
+    a copy of generated/ can be traced to these inputs without deriving it again (`rocking demo`);
+    ``rocking derive --check`` regenerates in full."""
+    h = hashlib.sha256(f"{_versions()}\n".encode())
+    folder = Path(__file__).parent
+    for path in sorted(folder.glob("*.py")):
+        h.update(f"{path.name}\n".encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
 def _header(what):
     return (
         f'"""{what}\n\n'
@@ -108,6 +121,9 @@ from pathlib import Path as _Path
 #: The SHA-256 of each module of this package, as `rocking derive` wrote it.
 DIGESTS = {{
 {digests}}}
+#: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
+#: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
+DERIVED_FROM = "{derived_from}"
 
 
 def _verify():
@@ -159,7 +175,7 @@ def render(model: DerivedModel | None = None) -> dict[str, str]:
     )
     files["__init__.py"] = (
         _header("Every generated CasADi function, by name.")
-        + _VERIFY_SOURCE.format(digests=digests)
+        + _VERIFY_SOURCE.format(digests=digests, derived_from=derivation_inputs_digest())
         + "\nfrom . import "
         + ", ".join(sorted([*modules, "models"]))
         + "\n\n"

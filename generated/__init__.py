@@ -17,6 +17,9 @@ DIGESTS = {
     "models.py": "184319c3ac0d925025b889397f2635cf46cbe2a3db707e634f179c592329298c",
     "multimass.py": "12e278e572daabc6426a1034aa21a4bd32226523b9ef09eb97c9515c133ac132",
 }
+#: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
+#: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
+DERIVED_FROM = "f808d6d1a8732b50fefbf187f93bdcc2ff49584bacf284100965ebdf7fa319cf"
 
 
 def _verify():

@@ -5,10 +5,14 @@ structure (Sect. 3.1.1: p = 1 rad/s, alpha = 0.15 rad, omega_n = 10 rad/s,
 zeta = 0.05) under an M&P wavelet (omega/p = 4, A p/(g tan alpha) = 0.9,
 gamma = 1, phi = 0), prints the summary and writes the Fig. 2 style history.
 
-The derivation check regenerates generated/ from derive/ (10-15 s). A check that
-passed is remembered under ``rocking._engine.build.cache_root() / "derivation-check"``, keyed
-like the engine cache on what decides its outcome: the derive/ and generated/ sources
-and the SymPy and CasADi versions. While none of them changes, the check is not redone.
+The derivation check first reads the provenance ``rocking derive`` recorded in generated/: the
+digest of the derive/ sources and of the SymPy and CasADi versions it was derived from
+(``generated.DERIVED_FROM``; generated/ checks its own files against their digests on import).
+Where those inputs are the ones installed, generated/ is what deriving them wrote, and the check
+passes at once; otherwise (derive/ edited, another SymPy or CasADi) it regenerates generated/
+from derive/ and compares (minutes: benchmarks and CI run the full regeneration, ``rocking derive
+--check``). A check that passed is remembered under ``rocking._engine.build.cache_root() /
+"derivation-check"``, keyed on the derive/ and generated/ sources and the versions.
 """
 
 from __future__ import annotations
@@ -77,20 +81,25 @@ def check_derivation() -> tuple[bool, str]:
             f"derivation check: generated/ matches derive/ ({len(generated.BUILDERS)} functions; "
             f"passed before with these sources and versions, not redone)"
         )
-    _say("derivation check: regenerating generated/ from derive/ to compare (10-15 s) ...")
     start = time.perf_counter()
-    stale = codegen.stale_files(Path(generated.__file__).parent)
-    if stale:
-        return False, "generated/ is stale: " + ", ".join(stale) + " (run `rocking derive`)"
+    recorded = getattr(generated, "DERIVED_FROM", None) == codegen.derivation_inputs_digest()
+    if recorded:
+        how = "written by `rocking derive` from these derive/ sources and versions (its recorded digest)"
+    else:
+        _say(
+            "derivation check: derive/ or the SymPy/CasADi versions differ from those generated/ was derived "
+            "from; regenerating generated/ from derive/ to compare (2-3 minutes on two cores) ..."
+        )
+        stale = codegen.stale_files(Path(generated.__file__).parent)
+        if stale:
+            return False, "generated/ is stale: " + ", ".join(stale) + " (run `rocking derive`)"
+        how = f"regenerated and compared, {time.perf_counter() - start:.1f} s"
     try:
         stamp = f"passed {time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}\n"
         atomic_write(marker, stamp.encode())  # never over a link or a device put there
     except OSError as exc:  # a read-only cache only costs the next run the check
         print(f"note: cannot remember the check in {marker.parent} ({exc.strerror})", file=sys.stderr)
-    return True, (
-        f"derivation check: generated/ matches derive/ ({len(generated.BUILDERS)} functions, "
-        f"{time.perf_counter() - start:.1f} s)"
-    )
+    return True, f"derivation check: generated/ matches derive/ ({len(generated.BUILDERS)} functions; {how})"
 
 
 def run(out_dir: str | Path = Path("rocking-demo")) -> int:
