@@ -16,7 +16,7 @@ data, a :class:`TableForm`:
   of one model give the same expressions, term for term (the catalogue's tables equal those of
   the independent derivations in derive/flexible.py and derive/rigid.py); the expanded
   polynomial form, with the substitutions put in unexpanded at the end (the towers: short
-  kernels, written in seconds where tidy would take hours); or the derivation's own (user
+  kernels, where tidy's simplification is far too slow); or the derivation's own (user
   models);
 * for an arrow mass matrix (diagonal over the coordinates beside theta), its Schur complement:
   the solve is then explicit for any number of coordinates.
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import random
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -278,8 +279,13 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
                 if _normal(sp.together(closed - d_e)) != 0:
                     raise AssertionError(f"{name}: the energy change of the {law!r} law is not {closed}")
                 d_e = closed
-        elif polynomial:  # the derivation's own (Carnot forms where derive.user proves them)
+        elif polynomial:  # the derivation's own (Carnot forms where derive.user proves them), checked
             d_e = sp.sympify(dm.impact_energy_change[law]) / energy_scale
+            after = contact_energy if full else tuple(e.subs(S.s, -S.s) for e in energy)
+            plus = {S.theta: 0, **dict(zip(rates, q_plus)), th_d: rate_plus}
+            direct = _total(after).subs(plus, simultaneous=True) - _total(energy).subs(S.theta, 0)
+            if not agree_at_points(d_e, direct, (*state, *dm.params, S.r)):
+                raise AssertionError(f"{name}: the energy change of the {law!r} law is not E(after) - E(before)")
         else:
             d_e = form.energy_changes[law]
         changes[law] = d_e
@@ -435,11 +441,15 @@ def _check_form(form: TableForm) -> None:
         raise AssertionError(f"{form.name}: energy_changes of unknown laws {sorted(unknown)}")
     if form.normal == "tidy" and not set(form.proved) <= set(form.energy_changes):
         raise AssertionError(f"{form.name}: a law is proved never to gain energy without its closed form")
+    if form.determinant is not None and form.schur is not None:
+        raise AssertionError(f"{form.name}: give the adjugate's determinant or the arrow's Schur complement, not both")
     if form.normal == "polynomial":
         if form.energy_changes or form.determinant is not None:
             raise AssertionError(
                 f"{form.name}: the polynomial form checks no closed energy change or determinant: give none"
             )
+        if form.clearance is not None and form.schur is None:
+            raise AssertionError(f"{form.name}: the polynomial form checks a clearance guard against schur only")
         if not set(form.proved) <= set(NEVER_GAINING_LAWS):
             raise AssertionError(f"{form.name}: only the laws of derive.user.NEVER_GAINING_LAWS are proved here")
     if form.normal == "as-derived" and (
@@ -457,11 +467,32 @@ def _arrow_solve(M: sp.Matrix, F: Sequence, schur: sp.Expr, name: str) -> list[s
     n = M.rows - 1
     if any(M[i, j] != 0 for i in range(n) for j in range(n) if i != j):
         raise AssertionError(f"{name}: the rocking mass matrix is not an arrow matrix")
+    if not all(M[i, i].is_positive for i in range(n)):  # det M = prod(M_ii) schur needs them > 0
+        raise AssertionError(f"{name}: the arrow's diagonal {[M[i, i] for i in range(n)]} is not provably > 0")
     arms = [M[n, i] / M[i, i] for i in range(n)]
     if polynomial_normal(M[n, n] - sum(a * M[n, i] for a, i in zip(arms, range(n))) - schur) != 0:
         raise AssertionError(f"{name}: the rocking mass matrix's Schur complement is not {schur}")
     th_dd = (F[n] - sum(a * F[i] for i, a in enumerate(arms))) / schur
     return [*(F[i] / M[i, i] - arms[i] * th_dd for i in range(n)), th_dd]
+
+
+def agree_at_points(a: sp.Expr, b: sp.Expr, symbols: Sequence[sp.Symbol], points: int = 3, digits: int = 30) -> bool:
+    """Whether two expressions agree as functions: at random points of ``symbols`` in (0, 1) on
+    both pivots (s = +-1), evaluated to ``digits`` digits with mpmath (the check of forms whose
+    symbolic proof would take minutes; a wrong form differs at almost every point)."""
+    import mpmath  # type: ignore[import-untyped]  # a dependency of SymPy
+
+    rng = random.Random(20261224)
+    names = (*(x for x in symbols if x != S.s), S.s)
+    difference = sp.lambdify(names, sp.sympify(a) - sp.sympify(b), modules="mpmath")
+    size = sp.lambdify(names, sp.sympify(a), modules="mpmath")
+    with mpmath.workdps(digits):
+        for _ in range(points):
+            point = [mpmath.mpf(rng.randint(1, 999)) / 1000 for _ in names[:-1]]
+            for pivot in (1, -1):
+                if abs(difference(*point, pivot)) > mpmath.mpf(10) ** (5 - digits) * max(1, abs(size(*point, pivot))):
+                    return False
+    return True
 
 
 def _substituted(fn: FunctionSpec, subs: Mapping) -> FunctionSpec:

@@ -158,7 +158,10 @@ def render(model: DerivedModel | None = None) -> dict[str, str]:
     dict of str to str
         File name -> source text.
     """
+    derived_from = derivation_inputs_digest()  # before deriving: an edit meanwhile is not recorded as its source
     model = model or build()
+    if derivation_inputs_digest() != derived_from:
+        raise RuntimeError("derive/ changed while generated/ was being derived from it: run `rocking derive` again")
     files = {}
     modules = sorted({f.module for f in model.functions})
     for module in modules:
@@ -175,7 +178,7 @@ def render(model: DerivedModel | None = None) -> dict[str, str]:
     )
     files["__init__.py"] = (
         _header("Every generated CasADi function, by name.")
-        + _VERIFY_SOURCE.format(digests=digests, derived_from=derivation_inputs_digest())
+        + _VERIFY_SOURCE.format(digests=digests, derived_from=derived_from)
         + "\nfrom . import "
         + ", ".join(sorted([*modules, "models"]))
         + "\n\n"

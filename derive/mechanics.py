@@ -123,9 +123,10 @@ def reduce_pivot_sign(expr: sp.Expr) -> sp.Expr:
 
 
 def polynomial_normal(expr: sp.Expr) -> sp.Expr:
-    """A deterministic normal form of polynomials, far cheaper than :func:`tidy` for large models:
+    """A deterministic form of polynomials, far cheaper than :func:`tidy` for large models:
     expanded, sin(theta)^2 written as 1 - cos(theta)^2 (and so for alpha) and the pivot sign
-    reduced with s^2 = 1.
+    reduced with s^2 = 1. Not a canonical form: odd powers of a sine (sin^3) are left as they are,
+    so two equal expressions may compare unequal (compare such at points).
 
     Parameters
     ----------

@@ -194,7 +194,7 @@ def _excitations():
 
 @functools.lru_cache(maxsize=1)
 def build() -> DerivedModel:
-    """Run every derivation (tens of seconds); cached.
+    """Run every derivation (about 2.5 minutes on two cores); cached.
 
     Returns
     -------

@@ -265,8 +265,11 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
             f"these names are the derivation's own: {clash}; rename them (gravity g is supplied "
             "by the toolkit and added from the bodies)"
         )
-    if len(params) + (0 if shipped else 1) > 50:  # rocking._engine.layout.MAX_PARAMS, g included
-        problems.append(f"the engine takes at most 49 parameters (and g), got {len(params)}")
+    limit = 50 if shipped else 49  # rocking._engine.layout.MAX_PARAMS, g included in a user model's
+    if len(params) > limit:
+        problems.append(
+            f"the engine takes at most {limit} parameters{'' if shipped else ' (and g)'}, got {len(params)}"
+        )
     if 2 * len(coords) > 16:
         problems.append(f"the engine takes at most 8 coordinates, got {len(coords)}")
     if problems:
@@ -325,6 +328,11 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
     for c in others:
         if c.symbol not in used:
             problems.append(f"coordinate {c.symbol} moves no body and stores no energy")
+    if not others and (_sym(model.potential) != 0 or _sym(model.dissipation) != 0):
+        problems.append(
+            "a rigid model (theta its only coordinate) has no springs or dashpots: give potential=0 and "
+            "dissipation=0 (gravity is added from the bodies)"
+        )
     if problems:
         raise ValueError("RockingModel " + repr(model.name) + ": " + "; ".join(problems))
     return theta_c, others
@@ -680,7 +688,7 @@ def user_form(dm: DerivedUserModel) -> TableForm:
     x_in = Arg(
         "x",
         dm.state,
-        f"state ({q_doc}, theta [rad], their rates d/dtau [-]); lengths over R, "
+        f"state ({q_doc + ', ' if q_doc else ''}theta [rad], their rates d/dtau [-]); lengths over R, "
         "tau = p t with R and p of the rigid body of the same bodies",
     )
     p_in = Arg("params", dm.params, "the parameters, each over its scale M^a R^b p^-c, then g/(R p^2) [-]")

@@ -19,7 +19,7 @@ DIGESTS = {
 }
 #: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
 #: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
-DERIVED_FROM = "f808d6d1a8732b50fefbf187f93bdcc2ff49584bacf284100965ebdf7fa319cf"
+DERIVED_FROM = "3f46d61b6e37172bca0d83826fbaa2495d9e07dc669cdcc32c82ed3afc7e369f"
 
 
 def _verify():

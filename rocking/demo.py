@@ -84,7 +84,10 @@ def check_derivation() -> tuple[bool, str]:
     start = time.perf_counter()
     recorded = getattr(generated, "DERIVED_FROM", None) == codegen.derivation_inputs_digest()
     if recorded:
-        how = "written by `rocking derive` from these derive/ sources and versions (its recorded digest)"
+        how = (
+            "written by `rocking derive` from these derive/ sources and versions: its recorded digest; "
+            "`rocking derive --check` regenerates it in full"
+        )
     else:
         _say(
             "derivation check: derive/ or the SymPy/CasADi versions differ from those generated/ was derived "
@@ -99,7 +102,8 @@ def check_derivation() -> tuple[bool, str]:
         atomic_write(marker, stamp.encode())  # never over a link or a device put there
     except OSError as exc:  # a read-only cache only costs the next run the check
         print(f"note: cannot remember the check in {marker.parent} ({exc.strerror})", file=sys.stderr)
-    return True, f"derivation check: generated/ matches derive/ ({len(generated.BUILDERS)} functions; {how})"
+    verdict = "is recorded as derive/'s output" if recorded else "matches derive/"
+    return True, f"derivation check: generated/ {verdict} ({len(generated.BUILDERS)} functions; {how})"
 
 
 def run(out_dir: str | Path = Path("rocking-demo")) -> int:

@@ -311,14 +311,15 @@ def _initial_state(structure, initial, terms):
     if initial is None:
         return None, 0  # at rest (encode() writes zeros)
     names = terms.spec["state"]
-    n_masses = _multi_mass_count(names) or (len(names) // 2 - 1 if terms.coordinate_scales is not None else 0)
-    if n_masses:
+    own_state = terms.coordinate_scales is not None  # a model that names its own state (a user model)
+    n_masses = _multi_mass_count(names) or (len(names) // 2 - 1 if own_state else 0)
+    if n_masses or own_state:  # own_state: a rigid user model's (theta, theta') too
         try:
             values = [float(v) for v in initial]
         except (TypeError, ValueError):
             values = None
         if values is None or len(values) != len(names):
-            if terms.coordinate_scales is not None:
+            if own_state:
                 raise ValueError(
                     f"initial must be the state {tuple(names)} of the model {terms.name!r} "
                     "(coordinates in m or rad, then theta [rad], then their rates [m/s or rad/s]): "

@@ -5,14 +5,13 @@ derive/flexible.py and derive/rigid.py, and for the towers derive/multimass.py's
 the builder refuses a hand-chosen form that the derivation does not bear out."""
 
 import dataclasses
-import random
 
 import pytest
 import sympy as sp
 
 from rocking.derive import catalogue, multimass, rigid
 from rocking.derive import symbols as S
-from rocking.derive.builder import LAWS, write
+from rocking.derive.builder import LAWS, agree_at_points, write
 from rocking.derive.mechanics import reduce_pivot_sign, tidy
 from rocking.derive.model import build
 from rocking.derive.tables import return_estimate
@@ -148,31 +147,17 @@ def test_which_laws_take_a_coefficient_is_derived_once_and_read_by_the_runtime(t
         impact.ImpactLaw("rigid", 0.5)
 
 
-def _equal_at_points(a, b, symbols, points=4, digits=40):
-    """Equal as functions: at random rational points of ``symbols`` on both pivots (s = +-1),
-    evaluated to ``digits`` digits (a symbolic proof of these rational functions takes minutes)."""
-    rng = random.Random(20261224)
-    difference, scale = sp.sympify(a) - sp.sympify(b), sp.sympify(a)
-    for _ in range(points):
-        point = {x: sp.Rational(rng.randint(1, 999), 1000) for x in symbols}
-        for pivot in (1, -1):
-            point[S.s] = pivot
-            size = max(1, abs(sp.N(scale.subs(point), digits)))
-            if abs(sp.N(difference.subs(point), digits)) > 10 ** (5 - digits) * size:
-                return False
-    return True
+@pytest.fixture(scope="module", params=[2, pytest.param(3, marks=pytest.mark.slow)])
+def tower_and_tables(request, tables):
+    return multimass.derive(request.param, expanded=False), tables[1]
 
 
-@pytest.fixture(scope="module")
-def two_mass_tower(tables):
-    return multimass.derive(2, expanded=False), tables[1]
-
-
-def test_the_tower_kernels_equal_derive_multimass(two_mass_tower):
-    """The kernels the engine integrates are derive/multimass.py's compact forms term for term; the
-    rest (energies, energy changes, angular momenta, uplift guards) equal them as functions."""
-    mm, functions = two_mass_tower
-    name = "multi_mass_2"
+def test_the_tower_kernels_equal_derive_multimass(tower_and_tables):
+    """The kernels the engine integrates (equations of motion, powers, the clearance guard, impact
+    maps) are derive/multimass.py's compact forms term for term; the energies, rest energy,
+    energy changes, angular momenta and uplift guards equal them as functions."""
+    mm, functions = tower_and_tables
+    name = catalogue.multi_mass_model_name(mm.sym.n)
     symbols = (*mm.sym.state, *mm.sym.params, S.r, S.a)
     assert _outputs(functions, f"{name}_rhs") == [tuple(mm.kernel_form("rhs")), tuple(mm.kernel_form("power"))]
     assert _outputs(functions, f"{name}_contact_rhs") == [
@@ -185,16 +170,19 @@ def test_the_tower_kernels_equal_derive_multimass(two_mass_tower):
         (x_plus, (change,)) = _outputs(functions, f"{name}_impact_{law}")
         q_plus, rate_plus = mm.impact[law]
         assert x_plus == (*mm.sym.uh, 0, *q_plus, rate_plus)
-        assert _equal_at_points(change, mm.impact_energy_change[law], symbols), law
+        assert agree_at_points(change, mm.impact_energy_change[law], symbols), law
+    at_rest = dict.fromkeys((*mm.sym.uh, *mm.sym.uh_d), 0)
     expected = {
         "uplift_guards": [mm.kernel_form("uplift_guards")],
         "energy": [mm.energy],
         "contact_energy": [mm.contact_energy],
+        "rest_energy": [(sum(mm.contact_energy).subs(at_rest),)],
         "angular_momentum": [mm.angular_momentum],
     }
     for suffix, outputs in expected.items():
         for mine, theirs in zip(_outputs(functions, f"{name}_{suffix}"), outputs, strict=True):
-            assert all(_equal_at_points(a, b, symbols) for a, b in zip(mine, theirs, strict=True)), suffix
+            assert all(agree_at_points(a, b, symbols) for a, b in zip(mine, theirs, strict=True)), suffix
+    assert not agree_at_points(mm.energy[0], mm.energy[0] * (1 + 1e-12), symbols)  # the check can fail
 
 
 def test_the_tower_tables_settle_and_name_their_laws(tables):
@@ -209,13 +197,26 @@ def test_the_tower_tables_settle_and_name_their_laws(tables):
 @pytest.mark.parametrize(
     ("change", "match"),
     [
-        ({"schur": sp.sin(S.alpha) ** 2}, "Schur complement"),
-        ({"clearance": (catalogue.Guard("clearance", "not the Schur complement"), 1 - S.clearance_ratio)}, "clearance"),
+        ({"schur": sp.sin(S.alpha) ** 2}, "mass matrix's Schur complement is not"),
+        (
+            {"clearance": (catalogue.Guard("clearance", "not the Schur complement"), 1 - S.clearance_ratio)},
+            "clearance guard is not the Schur complement",
+        ),
         ({"energy_changes": {"rigid": sp.Integer(0)}}, "checks no closed energy change"),
         ({"proved": ("momentum",)}, "NEVER_GAINING_LAWS"),
         ({"normal": "expanded"}, "normal must be one of"),
+        ({"determinant": sp.Integer(1)}, "not both"),
+        ({"schur": None}, "checks a clearance guard against schur only"),
     ],
-    ids=["schur", "clearance", "closed form", "unprovable law", "unknown normal form"],
+    ids=[
+        "schur",
+        "clearance",
+        "closed form",
+        "unprovable law",
+        "unknown normal form",
+        "two solves",
+        "unchecked clearance",
+    ],
 )
 def test_the_builder_refuses_a_tower_form_the_derivation_does_not_bear_out(change, match):
     entry = catalogue.tower(2)
@@ -225,10 +226,13 @@ def test_the_builder_refuses_a_tower_form_the_derivation_does_not_bear_out(chang
 
 
 def test_a_non_arrow_mass_matrix_is_refused_by_the_schur_hint():
-    """The flexible structure's 2x2 mass matrix is an arrow matrix; a user model whose elastic
-    coordinates couple through their inertia is not, and the hint must say so."""
+    """A mass matrix whose coordinates beside theta couple through their inertia is not an arrow
+    matrix, and the hint must say so; nor is one whose diagonal may vanish."""
     from rocking.derive.builder import _arrow_solve
 
     a, b = sp.symbols("a b", positive=True)
     with pytest.raises(AssertionError, match="not an arrow matrix"):
         _arrow_solve(sp.Matrix([[a, b, 0], [b, a, 0], [0, 0, a]]), [0, 0, 0], a, "coupled")
+    c = sp.Symbol("c", real=True)  # a diagonal entry not provably > 0: det M = prod(M_ii) schur proves nothing
+    with pytest.raises(AssertionError, match="not provably > 0"):
+        _arrow_solve(sp.Matrix([[c, b], [b, a]]), [0, 0], a - b**2 / c, "unsigned")

@@ -39,7 +39,8 @@ def pool():
 
 @pytest.fixture(scope="module")
 def client():
-    distributed = pytest.importorskip("distributed")
+    import distributed  # a test extra: the cluster part is never skipped
+
     with (
         distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=None) as cl,
         distributed.Client(cl) as c,

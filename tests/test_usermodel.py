@@ -851,16 +851,34 @@ def test_a_rigid_user_model_sweeps_and_maps_as_housners_model(rigid_user):
     np.testing.assert_allclose(mine["demand"].values, theirs["demand"].values, rtol=1e-9)
     assert set(model.table["settle_laws"]) >= {"rigid", "sticking"}
     pulse = EXCITATIONS["wavelet"](structure.p)
-    structures = [model.structure(m=3e4, h=2.0 * f, B=0.4 * f) for f in (1.0, 1.5, 2.0)]
 
     def sweep(stop):
         options = R.IntegratorOptions(stop_when_settled=stop)
-        cases = R.sweep.structure_cases(structures[:1], pulse, t_end=60.0, options=options)
+        cases = R.sweep.structure_cases([structure], pulse, t_end=60.0, options=options)
         return R.sweep.run_sweep(cases, R.Execution(workers=1, use_cache=False)).summaries
 
     settled, whole = sweep(True), sweep(False)
     assert settled[0, layout.SUM["SETTLED"]] == 1 and whole[0, layout.SUM["SETTLED"]] == 0
     assert settled[0, layout.SUM["THETA_MAX"]] == whole[0, layout.SUM["THETA_MAX"]]
+
+
+def test_a_rigid_user_model_starts_from_its_own_state(rigid_user):
+    """initial is the model's own state (theta, theta'), as for RigidBlock's free rocking."""
+    kind, model = rigid_user
+    structure, block = model.structure(m=3e4, h=2.0, B=0.4), R.RigidBlock(H=2.0, B=0.4, kind=kind)
+    start = (0.5 * block.alpha, 0.0)
+    mine = R.simulate(structure, None, initial=start, t_end=6.0)
+    theirs = R.simulate(block, None, initial=(0.0, *start[:1], 0.0, *start[1:]), t_end=6.0)
+    assert mine.n_impacts == theirs.n_impacts > 2
+    assert mine.theta_max == pytest.approx(theirs.theta_max, rel=1e-12)
+    with pytest.raises(ValueError, match="initial must be the state"):
+        R.simulate(structure, None, initial=(0.0, 0.1, 0.0, 0.0), t_end=6.0)
+
+
+def test_a_rigid_model_with_springs_is_refused():
+    for extra in (dict(potential=h), dict(dissipation=m)):
+        with pytest.raises(ValueError, match=r"rigid model .* has no springs or dashpots"):
+            U.validate(dataclasses.replace(rigid_model("rectangular"), **extra))
 
 
 def test_a_rigid_user_model_has_no_natural_frequency(rigid_user):
