@@ -99,8 +99,12 @@ def _random_inputs(spec, rng):
 
 @pytest.mark.parametrize(
     "spec",
-    # the four-mass kernels take a minute of SymPy evaluation: in the slow group
-    [pytest.param(f, marks=pytest.mark.slow) if f.name.startswith("multi_mass_4") else f for f in build().functions],
+    # the three- and four-mass kernels take about a minute each of SymPy evaluation: in the slow
+    # group (the two-mass ones stay, and test_catalogue compares the towers with derive/multimass.py)
+    [
+        pytest.param(f, marks=pytest.mark.slow) if f.name.startswith(("multi_mass_3", "multi_mass_4")) else f
+        for f in build().functions
+    ],
     ids=lambda f: f.name,
 )
 def test_generated_function_equals_sympy(spec):
