@@ -41,6 +41,7 @@ nav:
       - A three-mass tower: tutorials/multi-mass.md
       - A sweep on a Dask cluster: tutorials/dask-sweep.md
       - A model of your own: tutorials/user-model.md
+      - Rocking frames and mechanisms: tutorials/mechanisms.md
       - Equivalent models: equivalent-models.md
   - Gallery: gallery.md
   - API reference:

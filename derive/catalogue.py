@@ -20,7 +20,18 @@ from . import symbols as S
 from .builder import TableForm, write
 from .mechanics import tidy
 from .tables import S_IN, Arg, FunctionSpec, Guard, ModelSpec
-from .user import GRAVITY, NEVER_GAINING_LAWS, Body, Coordinate, Parameter, RockingModel, derive
+from .user import (
+    GRAVITY,
+    NEVER_GAINING_LAWS,
+    PIVOT_SIDE,
+    Body,
+    Carry,
+    Coordinate,
+    Parameter,
+    Part,
+    RockingModel,
+    derive,
+)
 
 _m = sp.Symbol("m", positive=True)  # the mass [kg]
 
@@ -339,6 +350,52 @@ def tower(n: int) -> Entry:
         must_settle=True,
     )
     return Entry(tower_definition(n), form)
+
+
+# --- The rocking frame (Makris & Vassiliou 2013) -----------------------------------
+
+_m_beam = sp.Symbol("m_b", positive=True)  # the cap beam's mass [kg]
+
+
+def rocking_frame_name(n_columns: int) -> str:
+    """The model name of the rocking frame of ``n_columns`` columns: ``rocking_frame_<n>``."""
+    return f"rocking_frame_{n_columns}"
+
+
+def rocking_frame_definition(n_columns: int) -> RockingModel:
+    """The rocking frame of Makris & Vassiliou (2013) as a mechanism: ``n_columns`` identical
+    uniform columns 2H x 2B (mass m, each a part that rocks on the corners of its own base) under a
+    rigid cap beam of mass m_b that rests on their tops without sliding: rocking on side s, each
+    column carries the beam at its top corner opposite its pivot, (-s B, 2H), so the beam
+    translates (no theta but the columns'). The columns stand 4B apart centre to centre; the
+    spacing and the beam's depth do not enter the motion."""
+    if not (isinstance(n_columns, int) and not isinstance(n_columns, bool)) or n_columns < 2:
+        raise ValueError(f"a rocking frame has n_columns >= 2 columns (an integer), got {n_columns!r}")
+    columns = tuple(Part(f"column_{i}", S.B, 4 * S.B * (2 * i - n_columns - 1) / 2) for i in range(1, n_columns + 1))
+    column_inertia = _m * (S.B**2 + S.H**2) / 3
+    return RockingModel(
+        rocking_frame_name(n_columns),
+        coordinates=(Coordinate(S.theta, "rocking", S.theta_d),),
+        bodies=(
+            *(Body(_m, 0, S.H, inertia=column_inertia, name=c.name, part=c.name) for c in columns),
+            Body(
+                _m_beam,
+                0,
+                2 * S.H,
+                name="cap beam",
+                carried_by=tuple(Carry(c.name, -PIVOT_SIDE * S.B, 2 * S.H) for c in columns),
+            ),
+        ),
+        half_width=None,
+        parameters=(
+            Parameter(S.H, "length", "half the height of a column"),
+            Parameter(S.B, "length", "half the width of a column"),
+            Parameter(_m, "mass", "the mass of one column"),
+            Parameter(_m_beam, "mass", "the mass of the cap beam"),
+        ),
+        title=f"the rocking frame of {n_columns} columns under a cap beam (Makris & Vassiliou 2013)",
+        parts=columns,
+    )
 
 
 def entries() -> tuple[Entry, ...]:

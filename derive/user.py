@@ -17,6 +17,20 @@ same mechanics as ``derive/flexible.py`` and ``derive/multimass.py``:
 * the four impact laws generalised from their assumptions (docs/impact-laws.md, "User-defined
   models"), with the energy change of each in closed form where its sign is known.
 
+Mechanisms with several pivots (:class:`Part`): instead of the one base, rigid parts that each
+rock on the corners of their own base, all by the one angle theta (rocking on side s, part k
+turns about x = c_k + s b_k), linked by bodies they carry together (:class:`Carry`: a body that
+translates with points of parts, which may depend on the pivot side, e.g. a cap beam on the
+column tops opposite the pivots). The phases and the laws are derived for the mechanism: the
+corner reactions become the generalised reaction of the lifting corners (its sign decides uplift),
+and "the angular momentum about the new corner" of `rigid` and `momentum` becomes the moment of
+momentum about every part's new corner, carried bodies counted at their new carrying points --
+the projection of the momentum on the velocity field of rocking on the new corners, which the
+impulses there do not change. The scales are those of the rigid mechanism: its weight's potential
+is const + M g R cos(theta - s alpha) on either side, and I_O its generalised inertia at rest.
+What is refused: parts not linked, carrying points that move apart, a part of zero width (a pin),
+a body fixed to no part, a pivot-dependent place of a body that is not a carried one.
+
 Dimensionless form: the units are the total mass M, the half diagonal R = sqrt(B^2 + h_c^2) of
 the centroid h_c of the bodies at rest and 1/p with p^2 = g M R / I_O (I_O the moment of
 inertia at rest about a corner, averaged over the two corners) -- the rigid body of the same
@@ -40,7 +54,18 @@ from .builder import TableForm, write
 from .mechanics import lagrange_equations, mass_matrix_form, reduce_pivot_sign, time_derivative
 from .tables import Arg, FunctionSpec, Guard, ModelSpec
 
-__all__ = ["Coordinate", "Parameter", "Body", "RockingModel", "DerivedUserModel", "derive", "DIMENSIONS"]
+__all__ = [
+    "Coordinate",
+    "Parameter",
+    "Body",
+    "Part",
+    "Carry",
+    "PIVOT_SIDE",
+    "RockingModel",
+    "DerivedUserModel",
+    "derive",
+    "DIMENSIONS",
+]
 
 #: Named physical dimensions of a parameter: exponents of (mass, length, time).
 DIMENSIONS = {
@@ -124,12 +149,49 @@ class Parameter:
         return mass, length, time
 
 
+#: The pivot side s [-]: +1 while rocking on the right corners, -1 on the left. Only the points
+#: that carry a body (:class:`Carry`) may depend on it, e.g. the top corner opposite the pivot of a
+#: column 2h x 2b at (-s b, 2h).
+PIVOT_SIDE = S.s
+
+
+@dataclass(frozen=True)
+class Part:
+    """A rigid part of a mechanism that rocks on the corners of its own base.
+
+    At rest its base spans x = centre - half_width .. centre + half_width [m] at y = 0 in the
+    structure's frame. Rocking on side s (:data:`PIVOT_SIDE`), every part turns by the one angle
+    theta about its own corner x = centre + s half_width: the parts of a mechanism are linked by
+    the bodies they carry (:class:`Carry`), e.g. a cap beam on the tops of rocking columns.
+    """
+
+    name: str
+    half_width: object
+    centre: object = 0
+
+
+@dataclass(frozen=True)
+class Carry:
+    """A point of a part that carries a body: (x, y) [m] in the part's frame (x from the centre
+    of its base, y up from its underside); x and y may depend on the pivot side
+    :data:`PIVOT_SIDE` (a corner opposite the pivot) and on parameters, not on coordinates."""
+
+    part: str
+    x: object
+    y: object
+
+
 @dataclass(frozen=True)
 class Body:
     """A point mass ``mass`` [kg] at (x, y) [m] in the base's frame (x from the base's centre
     towards the right corner, y up from the base's underside), functions of the coordinates
     other than theta; optionally a moment of inertia ``inertia`` [kg m^2] about its centre of
-    mass and its angle ``angle`` [rad] relative to the base (counter-clockwise)."""
+    mass and its angle ``angle`` [rad] relative to the base (counter-clockwise).
+
+    In a mechanism (:attr:`RockingModel.parts`) a body is either fixed to a part (``part``: its
+    name; (x, y) and ``angle`` in that part's frame) or carried (``carried_by``: one or more
+    :class:`Carry` points, which must move alike): a carried body translates with its carrying
+    points from its position at rest (x, y) [m] in the structure's frame, and does not turn."""
 
     mass: object
     x: object
@@ -137,6 +199,8 @@ class Body:
     inertia: object = 0
     angle: object = 0
     name: str = ""
+    part: str = ""
+    carried_by: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -151,8 +215,9 @@ class RockingModel:
         The generalised coordinates, one of kind "rocking".
     bodies : tuple of Body
         The bodies it carries, positions in the base's frame [m].
-    half_width : sympy expression
-        B, half the width of the base: a length parameter or an expression [m].
+    half_width : sympy expression or None
+        B, half the width of the base: a length parameter or an expression [m]; None for a
+        mechanism (``parts``), whose parts have their own.
     parameters : tuple of Parameter
         Every parameter the expressions use, in order.
     potential : sympy expression
@@ -162,6 +227,9 @@ class RockingModel:
         Rayleigh dissipation function of the rates, in the base's frame [W].
     title : str
         A sentence saying what the model is.
+    parts : tuple of Part
+        The rigid parts of a mechanism with several pivots (empty: the bodies ride on the one
+        base of half-width ``half_width``, centred at x = 0).
     """
 
     name: str
@@ -172,6 +240,11 @@ class RockingModel:
     potential: object = 0
     dissipation: object = 0
     title: str = ""
+    parts: tuple = ()
+
+    def rocking_parts(self) -> tuple[Part, ...]:
+        """The parts that rock [m]: ``parts``, or the one base (name "") of half-width ``half_width``."""
+        return tuple(self.parts) if self.parts else (Part("", self.half_width, 0),)
 
 
 def _sym(expr):
@@ -293,13 +366,23 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
                 f"{what} depends on the rocking angle or its rate: it must be written in the "
                 "base's frame (the toolkit adds the rocking)"
             )
-        unknown = free - allowed - banned_theta
+        if PIVOT_SIDE in free and PIVOT_SIDE not in allowed:
+            problems.append(
+                f"{what} depends on the pivot side: a body fixed to the base or a part is where it is on "
+                "either pivot; a point that changes with the pivot (a corner that carries a body) is a "
+                "Carry(part, x, y) in the body's carried_by"
+            )
+        unknown = free - allowed - banned_theta - {PIVOT_SIDE}
         if unknown:
+            pivot_hint = (
+                "; the pivot side is rocking.usermodel.PIVOT_SIDE" if any(str(x) == "s" for x in unknown) else ""
+            )
             problems.append(
                 f"{what} uses unknown parameters {_ordered_names(unknown)}: declare each as a "
-                "Parameter (or a Coordinate)"
+                f"Parameter (or a Coordinate){pivot_hint}"
             )
 
+    part_names = _check_parts(model, bodies, problems, check, known)
     for i, b in enumerate(bodies):
         label = f"body {b.name or i}"
         for attr in ("mass", "inertia"):
@@ -315,13 +398,25 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
             check(getattr(b, attr), f"{label}'s {attr}", known)
         for attr in ("x", "y", "angle"):
             check(getattr(b, attr), f"{label}'s {attr}", known | q)
-    check(model.half_width, "half_width", known)
+        for c in b.carried_by if isinstance(b.carried_by, tuple) else ():
+            if isinstance(c, Carry) and c.part in part_names:
+                for attr in ("x", "y"):
+                    check(
+                        getattr(c, attr), f"{label}'s carrying point on part {c.part!r} ({attr})", known | {PIVOT_SIDE}
+                    )
+    if model.parts:
+        for part in model.parts:
+            if isinstance(part, Part):
+                check(part.half_width, f"part {part.name!r}'s half_width", known)
+                check(part.centre, f"part {part.name!r}'s centre", known)
+    else:
+        check(model.half_width, "half_width", known)
     check(model.potential, "potential", known | q)
     check(model.dissipation, "dissipation", known | q | qd)
     if problems:
         raise ValueError("RockingModel " + repr(model.name) + ": " + "; ".join(problems))
     used = set()
-    for expr in [model.half_width, model.potential, model.dissipation] + [
+    for expr in [model.potential, model.dissipation] + [
         _sym(getattr(b, a)) for b in bodies for a in ("mass", "x", "y", "inertia", "angle")
     ]:
         used |= _sym(expr).free_symbols
@@ -336,6 +431,78 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
     if problems:
         raise ValueError("RockingModel " + repr(model.name) + ": " + "; ".join(problems))
     return theta_c, others
+
+
+def _check_parts(model, bodies, problems, check, known) -> set:
+    """Add to ``problems`` what makes the parts and the bodies' places not a mechanism the toolkit
+    derives; returns the names of the parts (the one base: {""})."""
+    if not isinstance(model.parts, tuple):
+        problems.append(f"parts must be a tuple of Part objects, got {type(model.parts).__name__}")
+        return set()
+    for part in model.parts:
+        if not isinstance(part, Part) or not (isinstance(part.name, str) and part.name.isidentifier()):
+            problems.append(f"parts must be Part objects named by identifiers, got {part!r}")
+    parts = [part for part in model.parts if isinstance(part, Part)]
+    names = [part.name for part in parts]
+    if len(set(names)) != len(names):
+        problems.append(f"part names used twice: {sorted({n for n in names if names.count(n) > 1})}")
+    if parts and model.half_width is not None:
+        problems.append("a mechanism's parts have their own half-widths: give half_width=None with parts")
+    for part in parts:
+        try:
+            width = _sym(part.half_width)
+        except (sp.SympifyError, TypeError):
+            continue  # check() says so
+        if width.is_positive is False or width == 0:
+            problems.append(
+                f"part {part.name!r}: a part rocks on the two corners of its base, half_width > 0, got {width}; "
+                "a pin (a leaning column) or a pivot that is not a corner is not a part the toolkit derives"
+            )
+    known_parts = set(names) if parts else {""}
+    links: dict[str, set[str]] = {n: set() for n in known_parts}
+    loaded: set[str] = set()
+    for i, b in enumerate(bodies):
+        label = f"body {b.name or i}"
+        carried = b.carried_by
+        if not isinstance(carried, tuple) or not all(isinstance(c, Carry) for c in carried):
+            problems.append(f"{label}: carried_by must be a tuple of Carry(part, x, y) points, got {carried!r}")
+            continue
+        if carried and b.part:
+            problems.append(f"{label} is fixed to part {b.part!r} and carried: give one of part= and carried_by=")
+        elif not carried and b.part not in known_parts:
+            problems.append(
+                f"{label} belongs to no part: give part= one of {sorted(known_parts)} (fixed to it, turning with it) "
+                "or carried_by=(Carry(part, x, y), ...) (translating with points of parts)"
+                if parts
+                else f"{label} names part {b.part!r}, but the model has no parts: leave part='' (the base)"
+            )
+        for c in carried:
+            if c.part not in known_parts:
+                problems.append(f"{label} is carried by part {c.part!r}, which is not one of {sorted(known_parts)}")
+        carriers = [c.part for c in carried if c.part in known_parts]
+        loaded.update(carriers)
+        if not carried and b.part in known_parts:
+            loaded.add(b.part)
+        for a in carriers:
+            links[a].update(carriers)
+        if carried and _sym(b.angle) != 0:
+            problems.append(f"{label} is carried (it translates, never turns): give angle=0")
+    for name in sorted(known_parts - loaded):
+        problems.append(f"part {name!r} carries no body: a part has mass or carries a body of the mechanism")
+    reached, frontier = set(), [next(iter(sorted(known_parts)))]
+    while frontier:
+        name = frontier.pop()
+        if name not in reached:
+            reached.add(name)
+            frontier.extend(links[name] - reached)
+    if len(known_parts) > 1 and reached != known_parts:
+        problems.append(
+            f"the parts {sorted(known_parts - reached)} are not linked to {sorted(reached)}: the parts of a "
+            "mechanism rock together only through bodies they carry together (e.g. a cap beam, "
+            "carried_by=(Carry('left', -s b, 2h), Carry('right', -s b, 2h)) with s = PIVOT_SIDE); a beam "
+            "written as a body of one column does not hold the others"
+        )
+    return known_parts
 
 
 def _expand(expr):
@@ -402,23 +569,59 @@ class DerivedUserModel:
     residuals: list = field(default_factory=list)
 
 
-def _kinematics(bodies, s, theta):
-    """Per body: (X, Y, absolute angle) while rocking on s (x_g included) and in full contact."""
-    rocking, contact = [], []
-    for b in bodies:
-        x, y, phi = _sym(b.x), _sym(b.y), _sym(b.angle)
-        rocking.append(
-            (
-                _xg + s * B_ + (x - s * B_) * sp.cos(theta) + y * sp.sin(theta),
-                -(x - s * B_) * sp.sin(theta) + y * sp.cos(theta),
-                phi - theta,
-            )
+def _kinematics(model, s, theta):
+    """Per body, while rocking on s (x_g included) and in full contact: (X, Y, absolute angle);
+    and per body a function of a corner side k giving (X_ref, Y_ref, G_k) while rocking on s: the
+    point whose moment of momentum about the ground point (G_k, 0) under corner k of its part
+    counts the body (the body itself; a carried body's carrying point opposite k)."""
+    parts = {part.name: (_sym(part.centre), _sym(part.half_width)) for part in model.rocking_parts()}
+
+    def turned(part, x, y, side=s):
+        """A point (x, y) of a part's frame while it rocks on side s; its place at rest."""
+        c, b = parts[part]
+        rocking = (
+            c + side * b + (x - side * b) * sp.cos(theta) + y * sp.sin(theta),
+            -(x - side * b) * sp.sin(theta) + y * sp.cos(theta),
         )
-        contact.append((_xg + x, y, phi))
-    return rocking, contact
+        return rocking, (c + x, y)
 
+    def reference(part, x, y):
+        """The moment-of-momentum reference of a point (x, y) of a part (x, y may depend on s)."""
+        c, b = parts[part]
 
-B_ = sp.Symbol("B_half_width", positive=True)  # placeholder for the half-width expression
+        def at(k):
+            (X, Y), _ = turned(part, x.subs(S.s, k), y.subs(S.s, k))
+            return X, Y, c + k * b
+
+        return at
+
+    rocking, contact, references = [], [], []
+    for body in model.bodies:
+        x, y, phi = _sym(body.x), _sym(body.y), _sym(body.angle)
+        if body.carried_by:  # it translates with its carrying points from its place at rest
+            moves = []
+            for carry in body.carried_by:
+                (px, py), (px0, py0) = turned(carry.part, _sym(carry.x), _sym(carry.y))
+                moves.append((px - px0, py - py0))
+            for other, carry in zip(moves[1:], body.carried_by[1:]):
+                apart = [_expand((a - b).subs(S.s, side)) for a, b in zip(moves[0], other) for side in (1, -1)]
+                if any(gap != 0 for gap in apart):
+                    raise ValueError(
+                        f"RockingModel {model.name!r}: body {body.name or len(rocking)} is carried by points of parts "
+                        f"{body.carried_by[0].part!r} and {carry.part!r} that move apart as they rock (the parts "
+                        "would tear the body): carry it on points that move alike, e.g. the corners opposite the "
+                        "pivot, (-s b, 2h) with s = PIVOT_SIDE, of identical columns"
+                    )
+            first = body.carried_by[0]
+            rocking.append((_xg + x + moves[0][0], y + moves[0][1], phi))
+            references.append(reference(first.part, _sym(first.x), _sym(first.y)))
+            contact.append((_xg + x, y, phi))
+        else:
+            (X, Y), (X0, _) = turned(body.part, x, y)
+            rocking.append((_xg + X, Y, phi - theta))
+            references.append(reference(body.part, x, y))
+            contact.append((_xg + X0, y, phi))
+    return rocking, contact, references
 
 
 @functools.lru_cache(maxsize=32)
@@ -438,9 +641,7 @@ def derive(model: RockingModel, shipped: bool = False) -> DerivedUserModel:
 
 
 def _derive(model, shipped=False):
-    theta_c, others = validate(model, shipped)
-    to_std = {theta_c.symbol: S.theta, theta_c.rate: S.th_d}
-    subs = {**to_std, B_: _sym(model.half_width)}
+    _, others = validate(model, shipped)
     bodies = tuple(model.bodies)
     n = len(others)
     q = tuple(c.symbol for c in others)
@@ -458,10 +659,10 @@ def _derive(model, shipped=False):
 
     V_user = _sym(model.potential)
     R_user = _sym(model.dissipation)
-    rocking, contact = _kinematics(bodies, S.s, S.theta)
-    rocking = [tuple(_sym(c).subs(subs) for c in k) for k in rocking]
-    contact = [tuple(_sym(c).subs(subs) for c in k) for k in contact]
-    B = _sym(model.half_width)
+    # validate() keeps theta out of the positions: the kinematics add the rocking (S.theta)
+    rocking, contact, references = _kinematics(model, S.s, S.theta)
+    widths = [_sym(part.half_width) for part in model.rocking_parts()]
+    B = widths[0] if len(widths) == 1 else sum(widths, sp.Integer(0)) / len(widths)
 
     def energies(kin):
         vel = [(d_dt(X), d_dt(Y), d_dt(phi)) for X, Y, phi in kin]
@@ -534,27 +735,30 @@ def _derive(model, shipped=False):
     contact_power = sp.Matrix(
         [_expand(-ground_acc * sum((m * v[0] for m, v in zip(masses, vel_c_rel)), sp.Integer(0))), damping_power]
     )
-    positions = [(X.subs(_xg, 0), Y) for X, Y, _ in rocking]
 
-    def momentum(k, pos, vels):
+    def momentum(k, refs, vels):
+        """Moment of momentum about the ground points under corners k (refs: reference(k) per body)."""
         return sum(
-            (m * ((X - k * B) * vy - Y * vx) + I * w for m, I, (X, Y), (vx, vy, w) in zip(masses, inertias, pos, vels)),
+            (m * ((X - G) * vy - Y * vx) + I * w for m, I, (X, Y, G), (vx, vy, w) in zip(masses, inertias, refs, vels)),
             sp.Integer(0),
         )
 
-    ang = sp.Matrix([_expand(momentum(k, positions, vel_rel)) for k in (1, -1)])
+    ang = sp.Matrix([_expand(momentum(k, [ref(k) for ref in references], vel_rel)) for k in (1, -1)])
 
-    impact, full, d_energy, assumptions = _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum)
+    impact, full, d_energy, assumptions = _impact_maps(q, qd, masses, inertias, references, vel_rel, M, momentum)
 
-    # Scales of the rigid body of the same bodies at rest (dimensional parameters).
+    # Scales of the rigid mechanism of the same bodies at rest (dimensional parameters): its
+    # weight's potential is const + M g R cos(theta - s alpha) on either side (averaged over s).
     at_rest = dict.fromkeys(q, 0)
-    xs = [_sym(b.x).subs(at_rest) for b in bodies]
-    ys = [_sym(b.y).subs(at_rest) for b in bodies]
-    h_c = sum((m * y for m, y in zip(masses, ys)), sp.Integer(0)) / total_mass
-    R = sp.sqrt(B**2 + h_c**2)
-    I_O = sum((m * (x**2 + y**2 + B**2) + I for m, I, x, y in zip(masses, inertias, xs, ys)), sp.Integer(0))
+    height = sum((m * Y for m, (_, Y, _) in zip(masses, rocking)), sp.Integer(0)).subs(at_rest)
+    arms = [sp.diff(height, S.theta, order).subs(S.theta, 0) for order in (1, 2)]
+    weight_arm = sum((_expand(side * arms[0].subs(S.s, side)) for side in (1, -1)), sp.Integer(0)) / 2
+    weight_height = -sum((_expand(arms[1].subs(S.s, side)) for side in (1, -1)), sp.Integer(0)) / 2
+    h_c, B_arm = sp.cancel(weight_height / total_mass), sp.cancel(weight_arm / total_mass)
+    R = sp.sqrt(B_arm**2 + h_c**2)
+    I_O = sum((_expand(M[n, n].subs(at_rest).subs({S.theta: 0, S.s: side})) for side in (1, -1)), sp.Integer(0)) / 2
     p = sp.sqrt(g * total_mass * R / I_O)
-    alpha = sp.atan(B / h_c)
+    alpha = sp.atan(sp.cancel(weight_arm / weight_height))
     scales = {
         "total_mass": total_mass,
         "centroid_height": h_c,
@@ -594,12 +798,15 @@ def _derive(model, shipped=False):
     )
 
 
-def _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum):
-    """The four laws at theta = 0, pre-impact pivot s, new pivot -s, each from its assumption."""
+def _impact_maps(q, qd, masses, inertias, references, vel_rel, M, momentum):
+    """The four laws at theta = 0, pre-impact pivot s, new pivot -s, each from its assumption.
+    For a mechanism the "angular momentum about the new corner" is the moment of momentum about
+    every part's new corner (a carried body at its new carrying point): the projection of the
+    momentum on the velocity field of rocking on the new corners, which the impulses there do not
+    change."""
     n = len(q)
     tp = sp.Symbol("theta_d_plus", real=True)
     at_zero = {S.theta: 0}
-    pos0 = [(X.subs(at_zero), Y.subs(at_zero)) for X, Y in positions]
 
     def velocities(rates, theta_rate, pivot):
         out = []
@@ -609,7 +816,8 @@ def _impact_maps(q, qd, masses, inertias, positions, vel_rel, M, B, momentum):
         return out
 
     v_minus = velocities(qd, S.th_d, S.s)
-    pos_new = [(_expand(X), Y) for X, Y in pos0]  # at theta = 0 the masses are where they are in full contact
+    # at theta = 0 the bodies are where they are in full contact, whatever the pivot
+    pos_new = [(_expand(X.subs(at_zero)), Y.subs(at_zero), G) for X, Y, G in (ref(-S.s) for ref in references)]
     L_minus = _expand(momentum(-S.s, pos_new, v_minus))
 
     def rate_conserving_momentum(rates):
@@ -760,13 +968,18 @@ def definition_digest(model: RockingModel) -> str:
     parts = [
         model.name,
         model.title,
-        str(_sym(model.half_width)),
+        str(_sym(model.half_width)) if model.half_width is not None else "None",
         sp.srepr(_sym(model.potential)),
         sp.srepr(_sym(model.dissipation)),
     ]
     parts += [f"{c.symbol}:{c.kind}:{c.rate}" for c in model.coordinates]
     parts += [f"{p.symbol}:{p.exponents}" for p in model.parameters]
     parts += [sp.srepr(_sym(getattr(b, a))) for b in model.bodies for a in ("mass", "x", "y", "inertia", "angle")]
+    if model.parts:  # a mechanism (a model on one base keeps the digest it had before mechanisms)
+        parts += [f"part {p.name}:{sp.srepr(_sym(p.half_width))}:{sp.srepr(_sym(p.centre))}" for p in model.parts]
+        for i, b in enumerate(model.bodies):
+            parts.append(f"body {i} on {b.part}")
+            parts += [f"carried {i} by {c.part}:{sp.srepr(_sym(c.x))}:{sp.srepr(_sym(c.y))}" for c in b.carried_by]
     for part in parts:
         h.update(part.encode())
         h.update(b"\0")

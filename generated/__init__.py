@@ -19,7 +19,7 @@ DIGESTS = {
 }
 #: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
 #: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
-DERIVED_FROM = "3f46d61b6e37172bca0d83826fbaa2495d9e07dc669cdcc32c82ed3afc7e369f"
+DERIVED_FROM = "f4eefd6cb9888701446e2cee30d3dee4594d3b7088396c8946fb4c74e7fbcb01"
 
 
 def _verify():

@@ -48,6 +48,7 @@ __all__ = [
     "RigidBlock",
     "LinearOscillator",
     "MultiMassStructure",
+    "RockingFrame",
     "G",
     "GroundAcceleration",
     "MPWavelet",
@@ -75,3 +76,13 @@ __all__ = [
     "constants",
     "__version__",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """RockingFrame on first use: it brings the user-model machinery (rocking.usermodel), which a
+    plain ``import rocking`` does not need."""
+    if name == "RockingFrame":
+        from .frames import RockingFrame
+
+        return RockingFrame
+    raise AttributeError(f"module 'rocking' has no attribute {name!r}")

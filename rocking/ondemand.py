@@ -28,6 +28,7 @@ import sys
 import tempfile
 import threading
 import time
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
 
@@ -37,6 +38,7 @@ from .model_folders import DamagedModelFolder, GeneratedModel, load_folder, rend
 __all__ = [
     "MAX_MASSES",
     "MultiMassModel",
+    "cached_model",
     "check_count",
     "code_version",
     "model",
@@ -127,7 +129,12 @@ def model_folder(n: int) -> Path:
     """The cache folder of the generated n-mass model [path] (it may not exist yet)."""
     from .derive.catalogue import multi_mass_model_name
 
-    return cache_root() / CACHE_FOLDER / f"{multi_mass_model_name(n)}-{code_version()}"
+    return _folder(multi_mass_model_name(n))
+
+
+def _folder(key: str) -> Path:
+    """The cache folder of the model ``key`` for this code version [path]."""
+    return cache_root() / CACHE_FOLDER / f"{key}-{code_version()}"
 
 
 class MultiMassModel(GeneratedModel):
@@ -169,35 +176,76 @@ def render(n: int) -> dict[str, str]:
 
 
 _LOCK = threading.Lock()
-_MODELS: dict[tuple[int, str], MultiMassModel] = {}
+_MODELS: dict[tuple[str, str], GeneratedModel] = {}
 
 
-def _generate(n: int, folder: Path) -> Path:
-    """Derive the n-mass model and write it into ``folder`` (each file atomically, the manifest
-    last: a folder with a manifest holds the whole model); returns the folder written, a private temporary
-    one when ``folder`` cannot be written (a read-only cache: then derived again by each process)."""
+def _generate(what: str, files_of, folder: Path) -> Path:
+    """Derive the model ``what`` names (``files_of()``: its files) and write it into ``folder``
+    (each file atomically, the manifest last: a folder with a manifest holds the whole model);
+    returns the folder written, a private temporary one when ``folder`` cannot be written (a
+    read-only cache: then derived again by each process)."""
     print(
-        f"rocking: deriving the {n}-mass model from its Lagrangian (its first use with this code); "
+        f"rocking: deriving {what} from its Lagrangian (its first use with this code); "
         f"this takes some seconds and is cached in {folder.parent}",
         file=sys.stderr,
         flush=True,
     )
     start = time.perf_counter()
-    files = render(n)
+    files = files_of()
     try:
         write_folder(folder, files)
     except OSError as exc:
         fallback = Path(tempfile.mkdtemp(prefix="rocking-models-")) / folder.name
         atexit.register(shutil.rmtree, fallback.parent, ignore_errors=True)
         print(
-            f"rocking: cannot write the model cache {folder.parent} ({exc}); keeping the {n}-mass model in "
+            f"rocking: cannot write the model cache {folder.parent} ({exc}); keeping {what} in "
             f"{fallback.parent} for this run (set ROCKING_CACHE to a writable folder to keep it)",
             file=sys.stderr,
         )
         folder = fallback
         write_folder(folder, files)
-    print(f"rocking: the {n}-mass model is derived ({time.perf_counter() - start:.0f} s)", file=sys.stderr, flush=True)
+    print(f"rocking: {what} is derived ({time.perf_counter() - start:.0f} s)", file=sys.stderr, flush=True)
     return folder
+
+
+def cached_model(
+    key: str, what: str, files_of: Callable[[], dict[str, str]], kind: type[GeneratedModel], how: str
+) -> GeneratedModel:
+    """The model of cache folder ``key`` (plus the code version): read from it, derived and
+    written there first if it is missing or damaged (announced on stderr); once per process.
+
+    Parameters
+    ----------
+    key : str
+        The model's folder name before the code version.
+    what : str
+        The model, for the messages.
+    files_of : callable
+        Returns {file name: source text} of the model's folder (it derives the model).
+    kind : type
+        The :class:`GeneratedModel` class to make.
+    how : str
+        How such a folder is written (for the messages).
+
+    Returns
+    -------
+    GeneratedModel
+        A ``kind``.
+    """
+    version = code_version()
+    with _LOCK:  # one derivation per model in this process; others wait for it
+        found = _MODELS.get((key, version))
+        if found is not None:
+            return found
+        folder = _folder(key)
+        try:
+            loaded = load_folder(folder, kind, how)
+        except DamagedModelFolder as exc:
+            if folder.exists():  # not the first use: the folder was cut short, edited or damaged
+                print(f"rocking: {exc}; deriving it again", file=sys.stderr, flush=True)
+            loaded = load_folder(_generate(what, files_of, folder), kind, how)
+        _MODELS[(key, version)] = loaded
+        return loaded
 
 
 def model(n: int) -> MultiMassModel:
@@ -215,22 +263,17 @@ def model(n: int) -> MultiMassModel:
     -------
     MultiMassModel
     """
+    from .derive.catalogue import multi_mass_model_name
+
     n = check_count(n, "rocking.ondemand.model")
     if n < 2:
         raise ValueError("rocking.ondemand.model: one mass is the `flexible` model (FlexibleStructure)")
-    version = code_version()
-    with _LOCK:  # one derivation per n in this process; others wait for it
-        found = _MODELS.get((n, version))
-        if found is not None:
-            return found
-        folder = model_folder(n)
-        how = f"rocking.ondemand.model({n})"
-        try:
-            loaded = load_folder(folder, MultiMassModel, how)
-        except DamagedModelFolder as exc:
-            if folder.exists():  # not the first use: the folder was cut short, edited or damaged
-                print(f"rocking: {exc}; deriving it again", file=sys.stderr, flush=True)
-            loaded = load_folder(_generate(n, folder), MultiMassModel, how)
-        assert isinstance(loaded, MultiMassModel)
-        _MODELS[(n, version)] = loaded
-        return loaded
+    loaded = cached_model(
+        multi_mass_model_name(n),
+        f"the {n}-mass model",
+        lambda: render(n),
+        MultiMassModel,
+        f"rocking.ondemand.model({n})",
+    )
+    assert isinstance(loaded, MultiMassModel)
+    return loaded

@@ -20,6 +20,8 @@ The keys of each model (units in brackets; ``g`` [m/s^2] is optional everywhere)
 - ``multi-mass``: ``B``, ``heights``, ``masses``, ``stiffnesses``, ``zeta`` as above; or ``p``
   [rad/s], ``alpha`` [rad], ``mass_ratios``, ``height_ratios``, ``stiffness_ratios``, ``zeta``
   [-] (see :meth:`rocking.MultiMassStructure.from_dimensionless`);
+- ``rocking-frame`` (:class:`rocking.RockingFrame`): ``H``, ``B`` [m] (half the height and the
+  width of a column), ``column_mass``, ``beam_mass`` [kg], ``n_columns`` [-] (default 2);
 - ``user``: a user-defined model (:mod:`rocking.usermodel`): ``folder``, the model's generated
   folder (``rocking.usermodel.generate``; relative to the file), and ``values``, a table of its
   parameters in SI units, for example::
@@ -75,6 +77,12 @@ def _multi_mass(v: dict[str, Any]) -> MultiMassStructure:
     return MultiMassStructure(v["B"], v["heights"], v["masses"], v["stiffnesses"], v["zeta"], v["g"])
 
 
+def _rocking_frame(v: dict[str, Any]) -> Any:
+    from .frames import RockingFrame
+
+    return RockingFrame(v["H"], v["B"], v["column_mass"], v["beam_mass"], v["n_columns"], v["g"])
+
+
 # model -> (the accepted key sets, each a way to give the structure; the keys with defaults; the maker)
 _MODELS: dict[str, tuple[tuple[frozenset[str], ...], dict[str, Any], Callable[[dict[str, Any]], Any]]] = {
     "flexible": (
@@ -96,6 +104,11 @@ _MODELS: dict[str, tuple[tuple[frozenset[str], ...], dict[str, Any], Callable[[d
         ),
         {"zeta": DEFAULT_ZETA, "g": G},
         _multi_mass,
+    ),
+    "rocking-frame": (
+        (frozenset({"H", "B", "column_mass", "beam_mass"}),),
+        {"n_columns": 2, "g": G},
+        _rocking_frame,
     ),
 }
 #: The keys each model's file may hold, by model name.

@@ -26,6 +26,7 @@ FIGURES = [
     "tutorials/exceedance/exceedance.png",
     "tutorials/user-model/tmd_history.png",
     "tutorials/user-model/tmd_energy.png",
+    "tutorials/mechanisms/frame_history.png",
     "tutorials/multi-mass/tower_history.png",
     "tutorials/multi-mass/tower_spectrum.png",
     "tutorials/multi-mass/tower_map.png",
