@@ -34,6 +34,7 @@ from ._version import __version__
 from .constants import PAPER_ALPHA, PAPER_OMEGA_N, PAPER_P, PAPER_ZETA, G
 from .excitations import MPWavelet
 from .fitting import fit_wavelet
+from .impact import ImpactLaw
 from .intensity import intensity_measures, pulse_period
 from .options import Execution
 from .outputs import check_folder, check_target, write_text
@@ -114,11 +115,21 @@ PAPER_STATEMENTS = {
     "(alpha = 0.15) low energy dissipation is expected at impacts (Housner's mechanism).",
 }
 
-#: The verdicts, from best to worst.
-VERDICTS = ("agrees", "partly", "differs")
+#: The verdicts, from best to worst; "describes" where no check can fail (only descriptions), "not
+#: reproducible" where the paper's inputs are not available and the figure shows the toolkit's own.
+VERDICTS = ("agrees", "partly", "differs", "describes", "not reproducible")
+#: The kinds of check. "model": a verdict on the rocking model, which a wrong model flips
+#: (tests/test_paper_verdicts.py runs every figure under wrong ones: the `restitution` law with
+#: r = 0.7, the `sticking` law, zeta = 0.2); "data": a verdict on the records and their fits, in
+#: which no structural model enters (the same under every model; it fails with other data or
+#: another fit); "description": a property of the figure that holds under every wrong model
+#: tried, shown but not counted in the verdict.
+CHECK_KINDS = ("model", "data", "description")
+#: The kinds that count in a verdict.
+VERDICT_KINDS = ("model", "data")
 
 
-def check(claim: str, value: Any, holds: bool, criterion: str) -> dict[str, Any]:
+def check(claim: str, value: Any, holds: bool, criterion: str, kind: str = "model") -> dict[str, Any]:
     """One test of a paper's statement.
 
     Parameters
@@ -131,31 +142,42 @@ def check(claim: str, value: Any, holds: bool, criterion: str) -> dict[str, Any]
         Whether it holds.
     criterion : str
         What it was judged by.
+    kind : str
+        One of :data:`CHECK_KINDS`: "model", "data" (both count in the verdict) or "description".
 
     Returns
     -------
     dict
-        claim, value, holds, criterion.
+        claim, value, holds, criterion, kind.
     """
-    return {"claim": claim, "value": value, "holds": bool(holds), "criterion": criterion}
+    if kind not in CHECK_KINDS:
+        raise ValueError(f"a check's kind is one of {CHECK_KINDS}, got {kind!r}")
+    return {"claim": claim, "value": value, "holds": bool(holds), "criterion": criterion, "kind": kind}
 
 
-def verdict(checks: list[dict[str, Any]]) -> str:
+def verdict(checks: list[dict[str, Any]], not_reproducible: str | None = None) -> str:
     """The verdict on a figure from its checks.
 
     Parameters
     ----------
     checks : list of dict
         As :func:`check` makes them.
+    not_reproducible : str, optional
+        Why the paper's figure cannot be reproduced here (then the verdict says so).
 
     Returns
     -------
     str
-        'agrees' if every check holds, 'differs' if none does, 'partly' otherwise (no checks:
-        'differs').
+        'not reproducible' if so; else over the checks that count (:data:`VERDICT_KINDS`):
+        'agrees' if every one holds, 'differs' if none does, 'partly' otherwise, and 'describes'
+        where there is none (the figure is shown, its checks describe it).
     """
-    held = [c["holds"] for c in checks]
-    if held and all(held):
+    if not_reproducible:
+        return "not reproducible"
+    held = [c["holds"] for c in checks if c["kind"] in VERDICT_KINDS]
+    if not held:
+        return "describes"
+    if all(held):
         return "agrees"
     return "partly" if any(held) else "differs"
 
@@ -174,8 +196,13 @@ def _amplitude_top(options):
     return maps.EXTENDED_AMPLITUDE_MAX if options.get("beyond_permissible") else maps.permissible_amplitude(P, ALPHA)
 
 
-def _paper_structure():
-    return FlexibleStructure.from_dimensionless(P, ALPHA, OMEGA_N / P, ZETA)
+def _zeta(options):
+    """The damping ratio of the run [-]: the paper's, or the one :func:`run` was given."""
+    return options.get("zeta", ZETA)
+
+
+def _paper_structure(options):
+    return FlexibleStructure.from_dimensionless(P, ALPHA, OMEGA_N / P, _zeta(options))
 
 
 def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -188,7 +215,7 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -196,7 +223,7 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         files (the figures written) and found (the numbers measured and the checks).
     """
     plt = pyplot(out)
-    structure = _paper_structure()
+    structure = _paper_structure(options)
     fig, axes = plt.subplots(4, 2, figsize=(11, 9), sharex="col", constrained_layout=True)
     found: dict[str, dict[str, Any]] = {}
     pulse = records.load(FIG2_PULSE_RECORD)
@@ -206,8 +233,8 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         (FIG2_PULSE_RECORD, pulse.scaled(factor), "pulse"),
     )
     for col, (address, rec, kind) in enumerate(cases):
-        r = simulate(structure, rec, t_end=rec.duration)
-        lin = simulate(LinearOscillator(OMEGA_N, ZETA), rec, t_end=rec.duration)
+        r = simulate(structure, rec, t_end=rec.duration, **_law(options))
+        lin = simulate(LinearOscillator(OMEGA_N, _zeta(options)), rec, t_end=rec.duration)
         t = rec.time
         axes[0, col].plot(t, rec.acceleration / G, color="0.3", lw=0.6)
         scale = (
@@ -246,7 +273,13 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     plt.close(fig)
     n, pu = found["non-pulse"], found["pulse"]
     checks = [
-        check("the non-pulse record causes repeated uplift", n["n_uplifts"], n["n_uplifts"] >= 3, ">= 3 uplifts"),
+        check(
+            "the non-pulse record causes repeated uplift",
+            n["n_uplifts"],
+            n["n_uplifts"] >= 3,
+            ">= 3 uplifts",
+            kind="description",
+        ),
         check(
             "the pulse-type record causes larger rocking for a smaller PGA",
             {
@@ -268,6 +301,7 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             },
             pu["u_max_rocking_mm"] < pu["u_max_linear_mm"] and n["u_max_rocking_mm"] < n["u_max_linear_mm"],
             "max|u| rocking / max|u| linear < 1 for both records",
+            kind="description",
         ),
     ]
     why = (
@@ -282,7 +316,13 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
 def _spectra_of(addresses, omega_n, **options):
     return [
         spectra.rocking_spectrum(
-            records.load(a), p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, **_sweep_options(options), **_law(options)
+            records.load(a),
+            p=P,
+            alpha=ALPHA,
+            zeta=_zeta(options),
+            omega_n=omega_n,
+            **_sweep_options(options),
+            **_law(options),
         )
         for a in addresses
     ]
@@ -302,7 +342,7 @@ def figure_3(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -325,6 +365,7 @@ def figure_3(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             {"mean SDM pulse": mean_pulse, "mean SDM non-pulse": mean_nonpulse},
             mean_pulse > mean_nonpulse,
             "mean SDM pulse > mean SDM non-pulse",
+            kind="description",
         ),
         check(
             "non-pulse rocking is typically limited to about 0.1 alpha",
@@ -355,7 +396,7 @@ def figure_4(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -384,12 +425,14 @@ def figure_4(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             float(np.mean(good)),
             np.mean(good) >= 0.5,
             "at least half the fits good (E_p < 0.15 and E_th > 0.6)",
+            kind="data",
         ),
         check(
             "large acceleration pulses distort the fit of some records",
             int(np.sum(distorted)),
             any(distorted),
             "at least one fit with E_p >= 0.15",
+            kind="data",
         ),
     ]
     return {"files": files, "found": {**found, "checks": checks}}
@@ -411,7 +454,7 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -451,24 +494,28 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             slopes["A/PGV"][0],
             0.85 <= slopes["A/PGV"][0] <= 1.15,
             "slope of |A| on PGV through 0 within [0.85, 1.15]",
+            kind="data",
         ),
         check(
             "omega ~ 2 pi/T_p for good fits (almost one to one)",
             slopes["omega/(2 pi/T_p)"][0],
             0.85 <= slopes["omega/(2 pi/T_p)"][0] <= 1.15,
             "slope of omega on 2 pi/T_p through 0 within [0.85, 1.15]",
+            kind="data",
         ),
         check(
             "with all fits A = 0.87 PGV",
             slopes["A/PGV"][1],
             abs(slopes["A/PGV"][1] - 0.87) <= 0.1,
             "slope of |A| on PGV over all fits within 0.87 +/- 0.1",
+            kind="data",
         ),
         check(
             "omega lies in 0.75-6.0 rad/s",
             [min(omegas), max(omegas)],
             0.75 <= min(omegas) and max(omegas) <= 6.0,
             "every fitted omega in [0.75, 6.0] rad/s",
+            kind="data",
         ),
     ]
     table3_checks, table3 = _table3_printed_checks(fits)
@@ -523,6 +570,7 @@ def _table3_printed_checks(fits: dict[str, Any]) -> tuple[list[dict[str, Any]], 
                 "|A| and omega within 5 %, gamma and phi within 0.05, E_p and E_th within 0.03, the same bin "
                 f"(rocking.paper_numbers.TABLE3_TOLERANCES); polarity {polarity}"
                 + (f"; outside: {', '.join(off)}" if off else ""),
+                kind="data",
             )
         )
     return checks, found
@@ -538,7 +586,7 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -548,15 +596,15 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     plt = pyplot(out)
     rec = records.load(PULSE_RECORD)
     fit = fit_wavelet(rec)
-    target = dict(omega_over_p=4.0, amplitude=0.5, alpha=ALPHA, omega_n_over_p=10.0, zeta=ZETA)
+    target = dict(omega_over_p=4.0, amplitude=0.5, alpha=ALPHA, omega_n_over_p=10.0, zeta=_zeta(options))
     scaled = scale_record(rec, fit=fit, **target)
     # a second structure, twice the record's p (a quarter of its size), under the wavelet
     p2 = 2 * scaled.p
-    s2 = FlexibleStructure.from_dimensionless(p2, ALPHA, 10.0, ZETA)
+    s2 = FlexibleStructure.from_dimensionless(p2, ALPHA, 10.0, _zeta(options))
     wavelet = MPWavelet(math.copysign(0.5 * G * math.tan(ALPHA) / p2, fit.A), 4.0 * p2, fit.gamma, fit.phi)
     assert scaled.structure is not None  # scale_record sizes a structure when omega_n/p is given
-    r1 = simulate(scaled.structure, scaled.record, t_end=scaled.record.duration)
-    r2 = simulate(s2, wavelet, t_end=wavelet.end + 20 / p2)
+    r1 = simulate(scaled.structure, scaled.record, t_end=scaled.record.duration, **_law(options))
+    r2 = simulate(s2, wavelet, t_end=wavelet.end + 20 / p2, **_law(options))
     fig = plt.figure(figsize=(10, 6), constrained_layout=True)
     grid = fig.add_gridspec(2, 2)
     top = [fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1])]
@@ -584,12 +632,14 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             gap,
             gap <= 0.1,
             "|theta_max/alpha record - wavelet| <= 0.1",
+            kind="description",
         ),
         check(
             "the two structures differ in size",
             scaled.p / p2,
             abs(scaled.p / p2 - 1) > 0.2,
             "p of one / p of the other differs from 1 by more than 20 %",
+            kind="description",
         ),
     ]
     return {
@@ -622,7 +672,7 @@ def figure_7(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -644,7 +694,7 @@ def figure_7(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             rec,
             targets,
             alpha=ALPHA,
-            zeta=ZETA,
+            zeta=_zeta(options),
             omega_n_over_p=grid,
             fit=fit,
             **_sweep_options(options),
@@ -661,6 +711,7 @@ def figure_7(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             max(means),
             max(means) <= 0.1,
             "mean |record - wavelet| of the capped demand <= 0.1 in both panels",
+            kind="description",
         ),
         check(
             "... and everywhere",
@@ -682,7 +733,7 @@ def figure_8(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -706,7 +757,7 @@ def figure_8(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
                 rec,
                 [(5.0, 0.3), (5.0, 0.9)],
                 alpha=ALPHA,
-                zeta=ZETA,
+                zeta=_zeta(options),
                 omega_n_over_p=grid,
                 fit=fit,
                 shape=shape,
@@ -726,6 +777,7 @@ def figure_8(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             share,
             share >= 0.75,
             "at omega/p = 5: mean |record - bin wavelet| <= 0.1 in >= 75 % of the comparisons",
+            kind="description",
         )
     ]
     return {
@@ -744,7 +796,7 @@ def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -762,7 +814,7 @@ def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             rec,
             [(omega_over_p, 0.3), (omega_over_p, 0.9)],
             alpha=ALPHA,
-            zeta=ZETA,
+            zeta=_zeta(options),
             omega_n_over_p=grid,
             fit=fit,
             **_sweep_options(options),
@@ -788,6 +840,7 @@ def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             v,
             v > 0.1,
             "max |record - wavelet| of the capped demand > 0.1 (Fig. 7's bound of a good prediction)",
+            kind="description",
         )
         for a, v in poor.items()
     ]
@@ -804,7 +857,7 @@ def figure_10(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -828,7 +881,7 @@ def figure_10(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     # the sensitivity itself: how fast the bin-1A demand changes with the amplitude, on either side of omega/p = 4
     grid_w, grid_a, _, _ = _grids(quick, options.get("beyond_permissible", False))
     demand = maps.demand_map(
-        "1A", OMEGA_N / P, grid_w, grid_a, alpha=ALPHA, zeta=ZETA, **_law(options), **_sweep_options(options)
+        "1A", OMEGA_N / P, grid_w, grid_a, alpha=ALPHA, zeta=_zeta(options), **_law(options), **_sweep_options(options)
     )["demand"]
     slope = abs(demand.differentiate("amplitude"))
     low = float(slope.sel(omega_over_p=slope.omega_over_p[slope.omega_over_p < maps.SENSITIVE_FREQUENCY]).mean())
@@ -840,6 +893,7 @@ def figure_10(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             low > high,
             "mean |d demand / d(A p/(g tan alpha))| of the bin-1A map (omega_n/p = 10) larger at "
             "omega/p < 4 than at omega/p >= 4",
+            kind="description",
         )
     ]
     return {
@@ -865,7 +919,7 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -880,7 +934,7 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     cases = sweep.wavelet_cases(
         dict(omega_n_over_p=ratios, omega_over_p=w_list, amplitude=amps, gamma=1.0, phi=0.0),
         alpha=ALPHA,
-        zeta=ZETA,
+        zeta=_zeta(options),
         **_law(options),
         options=sweep.summary_options(None),  # Fig. 11 reads theta_max/alpha and overturning only
     )
@@ -909,15 +963,21 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             mean_by_w,
             1.5 <= float(worst) <= 3.0,
             "the omega/p of the largest mean demand lies in [1.5, 3]",
+            kind="description",
         ),
         check(
             "for omega/p < 1.5 stiff structures do not rock",
             stiff,
             stiff < 0.01,
             "max demand at omega/p = 1, omega_n/p >= 15, <= 0.01 over the amplitude axis",
+            kind="description",
         ),
         check(
-            "... and flexible ones do", flexible, flexible >= 0.01, "max demand at omega/p = 1, omega_n/p <= 4, >= 0.01"
+            "... and flexible ones do",
+            flexible,
+            flexible >= 0.01,
+            "max demand at omega/p = 1, omega_n/p <= 4, >= 0.01",
+            kind="description",
         ),
     ]
     return {
@@ -939,7 +999,9 @@ def _sweep_options(options):
 
 def _sdm(shape, quick, options):
     w, a, _, n = _grids(quick, options.get("beyond_permissible", False))
-    return maps.sdm_map(shape, w, a, n_omega_n=n, alpha=ALPHA, zeta=ZETA, **_law(options), **_sweep_options(options))
+    return maps.sdm_map(
+        shape, w, a, n_omega_n=n, alpha=ALPHA, zeta=_zeta(options), **_law(options), **_sweep_options(options)
+    )
 
 
 def _sensitive(field):
@@ -961,7 +1023,7 @@ def figure_12(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -983,12 +1045,14 @@ def figure_12(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             grows,
             grows == 1.0,
             "SDM at the top of the amplitude axis >= SDM at its bottom, at every omega/p",
+            kind="description",
         ),
         check(
             "destructive pulses (SDM > 0.5) are the low-frequency ones",
             where,
             math.isfinite(where) and where < maps.SENSITIVE_FREQUENCY,
             "mean omega/p of the points with SDM > 0.5 is below 4",
+            kind="description",
         ),
     ]
     return {
@@ -1013,7 +1077,7 @@ def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -1043,12 +1107,14 @@ def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             rises,
             rises >= 2,
             "mean SDM at omega/p < 4 rises in at least 2 of the 3 steps of gamma",
+            kind="description",
         ),
         check(
             "... most for omega/p < 4",
             {"omega/p < 4": low[-1] - low[0], "omega/p >= 4": high[-1] - high[0]},
             low[-1] - low[0] > high[-1] - high[0],
             "the rise of the mean SDM from gamma 1 to 2.5 is larger at omega/p < 4 than at >= 4",
+            kind="description",
         ),
     ]
     return {"files": files, "found": {**found, "checks": checks}}
@@ -1071,7 +1137,7 @@ def figure_14(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -1133,7 +1199,11 @@ def fig14_checks(sdm_asymmetric: Any, sdm_symmetric: Any) -> list[dict[str, Any]
             f"share of the region with SDM > {HIGH_SDM} larger for 1A",
         ),
         check(
-            "... but not uniformly", exceptions, exceptions > 0, "some points of the region where 1C's SDM exceeds 1A's"
+            "... but not uniformly",
+            exceptions,
+            exceptions > 0,
+            "some points of the region where 1C's SDM exceeds 1A's",
+            kind="description",
         ),
     ]
 
@@ -1141,7 +1211,9 @@ def fig14_checks(sdm_asymmetric: Any, sdm_symmetric: Any) -> list[dict[str, Any]
 def _statistics(quick, options, structures):
     w, a, _, _ = _grids(quick, options.get("beyond_permissible", False))
     return [
-        maps.bin_statistics(maps.bin_maps(s, w, a, alpha=ALPHA, zeta=ZETA, **_law(options), **_sweep_options(options)))
+        maps.bin_statistics(
+            maps.bin_maps(s, w, a, alpha=ALPHA, zeta=_zeta(options), **_law(options), **_sweep_options(options))
+        )
         for s in structures
     ]
 
@@ -1180,7 +1252,7 @@ def figure_15(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -1229,7 +1301,7 @@ def figure_16(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -1257,9 +1329,18 @@ def figure_16(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             max(other),
             0.1 <= max(other) <= 0.2,
             "largest MAD at omega/p >= 4 in [0.1, 0.2]",
+            kind="description",
         ),
     ]
     return {"files": ["fig16.png"], "found": {**found, "checks": checks}}
+
+
+#: Why Figs 17 and 18 are not the paper's: its shape densities come from Halldorsson et al.'s
+#: record set, which the toolkit does not have.
+HALLDORSSON_MISSING = (
+    "not reproducible: the paper's Halldorsson densities f(gamma), f(phi) are not available; the "
+    "toolkit's own densities (M&P fits of its P695 pulse records) are shown"
+)
 
 
 def figure_17(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
@@ -1272,7 +1353,7 @@ def figure_17(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -1310,16 +1391,19 @@ def figure_17(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             fitted["shapiro_gamma"][1],
             fitted["shapiro_gamma"][1] >= 0.05,
             "Shapiro-Wilk p-value of the fitted gammas >= 0.05 (normality not rejected)",
+            kind="data",
         ),
         check(
             "f(phi) is a Gaussian",
             fitted["shapiro_phi"][1],
             fitted["shapiro_phi"][1] >= 0.05,
             "Shapiro-Wilk p-value of the fitted phases >= 0.05 (normality not rejected)",
+            kind="data",
         ),
-        check("the defaults are this fit", same, same, "DEFAULT_F_GAMMA/PHI equal the refit to 1e-4"),
+        check("the defaults are this fit", same, same, "DEFAULT_F_GAMMA/PHI equal the refit to 1e-4", "description"),
     ]
     return {
+        "not_reproducible": HALLDORSSON_MISSING,
         "files": ["fig17.png", "fig17_p_bin.png"],
         "found": {
             "sample": f"{fitted['n']} M&P fits of {', '.join(probability.SHAPE_SAMPLE[:1])} ... "
@@ -1345,7 +1429,7 @@ def figure_18(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -1356,7 +1440,7 @@ def figure_18(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
 
     w, a, _, _ = _grids(quick, options.get("beyond_permissible", False))
     ds = probability.exceedance_maps(
-        [4.0, 24.0], [0.1, 0.25], w, a, alpha=ALPHA, zeta=ZETA, **_law(options), **_sweep_options(options)
+        [4.0, 24.0], [0.1, 0.25], w, a, alpha=ALPHA, zeta=_zeta(options), **_law(options), **_sweep_options(options)
     )
     plot_exceedance(ds, out / "fig18.png")
     lam = ds["exceedance"]
@@ -1370,10 +1454,12 @@ def figure_18(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             v,
             v[0] == 0 and v[1] >= total - 1e-9,
             f"min lambda(0.1) = 0 and max = sum P(Bin) = {total:.3f}",
+            "description",
         )
         for s, v in span.items()
     ]
     return {
+        "not_reproducible": HALLDORSSON_MISSING,
         "files": ["fig18.png"],
         "found": {
             "mean exceedance": {
@@ -1393,7 +1479,7 @@ def _table2_sdms(addresses, omega_n, options, impact="rigid"):
     opts = {**_sweep_options(options)}
     return [
         spectra.rocking_spectrum(
-            records.load(a), p=P, alpha=ALPHA, zeta=ZETA, omega_n=omega_n, impact=impact, **opts
+            records.load(a), p=P, alpha=ALPHA, zeta=_zeta(options), omega_n=omega_n, impact=impact, **opts
         ).sdm
         for a in addresses
     ]
@@ -1437,6 +1523,7 @@ def _table2_printed_checks(options: dict[str, Any]) -> tuple[list[dict[str, Any]
                 "each within its relative tolerance (PGA, MIV, PGV, T_m, T_p 10 %; a_rms, T_vs 15 %: "
                 f"rocking.paper_numbers.TABLE2_TOLERANCES); {note}"
                 + (f"; outside: {', '.join(f'{k} {gaps[k]:+.0%}' for k in off)}" if off else ""),
+                kind="data",
             )
         )
         checks.append(
@@ -1461,7 +1548,7 @@ def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -1489,6 +1576,8 @@ def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
                 holds,
                 f"Kendall tau of {' and '.join(b.upper() for b in best)} >= that of "
                 "every other IM (ties count as best)",
+                # the pulse records' ordering held under every wrong model tried (r = 0.7, sticking, zeta 0.2)
+                kind="description" if label == "pulse" else "model",
             )
         )
     printed_checks, found["as printed"] = _table2_printed_checks(options)
@@ -1520,7 +1609,7 @@ def impact_laws(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     quick : bool
         A coarser, faster version (smaller grids, fewer records).
     **options
-        beyond_permissible and execution (as :func:`run`).
+        beyond_permissible, execution, impact and zeta (as :func:`run`).
 
     Returns
     -------
@@ -1567,6 +1656,7 @@ def impact_laws(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             {"rigid": kept["rigid"], "Housner cos^2(2 alpha)": housner},
             kept["rigid"] >= 0.85,
             "mean E+/E- over the impacts of Fig. 2's pulse response under `rigid` >= 0.85",
+            kind="description",
         ),
     ]
     return {
@@ -1599,7 +1689,7 @@ def impact_energy_ratios(laws: tuple[str, ...] = COMPARED_LAWS) -> dict[str, flo
     rec = rec.scaled(EC_DIFF_ARRAY_PGV / rec.pgv)
     out = {}
     for law in laws:
-        r = simulate(_paper_structure(), rec, t_end=rec.duration, impact=law)
+        r = simulate(_paper_structure({}), rec, t_end=rec.duration, impact=law)
         ratios = [e.energy_after / e.energy_before for e in r.impacts if e.energy_before > 0]
         out[law] = float(np.mean(ratios)) if ratios else float("nan")
     return out
@@ -1637,9 +1727,15 @@ def run(
     *,
     beyond_permissible: bool = False,
     execution: Execution | None = None,
+    impact: ImpactLaw | str = "rigid",
+    zeta: float = ZETA,
 ) -> dict[str, dict[str, Any]]:
     """Draw a figure of the paper and test its statements; writes ``out/findings.json`` (merged
     with earlier runs).
+
+    Under another model than the paper's (``impact``, ``zeta``) the figures and their checks run
+    as they are: a check that still holds under a wrong model does not tell that model from the
+    paper's (``tests/test_paper_verdicts.py`` runs every figure so).
 
     Parameters
     ----------
@@ -1653,28 +1749,42 @@ def run(
         Extend the amplitude axes past the paper's permissible range (to 1.5).
     execution : Execution, optional
         Workers, cache and progress of the sweeps (as :func:`rocking.sweep.run_sweep`).
+    impact : ImpactLaw or str
+        The impact law of every structure that rocks (the paper's: `rigid`); e.g.
+        ``ImpactLaw("restitution", 0.7)``. Housner's rigid models take it as :func:`rocking.simulate`
+        does.
+    zeta : float
+        The damping ratio of the flexible structure [-], 0 <= zeta < 1 (the paper's: 0.05).
 
     Returns
     -------
     dict
         figure -> result, each with files, found (the numbers and the checks), paper (the
-        paper's statement), verdict and quick.
+        paper's statement), verdict, quick and model (the impact law and zeta it ran under).
     """
     names = ALL if figure == "all" else [str(figure)]
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
         raise ValueError(f"unknown figure {unknown[0]!r}; choose from {', '.join(FIGURES)} or all")
+    law = ImpactLaw.of(impact)
+    if isinstance(zeta, bool) or not isinstance(zeta, (int, float)) or not (0.0 <= zeta < 1.0):
+        raise ValueError(f"zeta must be a damping ratio 0 <= zeta < 1 [-], got {zeta!r}")
+    model = {"impact": law.name, "restitution": law.restitution, "zeta": float(zeta)}
+    model["paper's"] = law.name == "rigid" and float(zeta) == ZETA
     out = check_output_folder(out)
     out.mkdir(parents=True, exist_ok=True)
     findings_path = out / "findings.json"
     findings = json.loads(findings_path.read_text()).get("figures", {}) if findings_path.exists() else {}
     results = {}
     for name in names:
-        result = FIGURES[name](out, quick, beyond_permissible=beyond_permissible, execution=execution)
+        result = FIGURES[name](
+            out, quick, beyond_permissible=beyond_permissible, execution=execution, impact=law, zeta=float(zeta)
+        )
         result["paper"] = PAPER_STATEMENTS[name]
-        result["verdict"] = verdict(result["found"]["checks"])
+        result["verdict"] = verdict(result["found"]["checks"], result.get("not_reproducible"))
         result["quick"] = quick
         result["beyond_permissible"] = beyond_permissible
+        result["model"] = model
         results[name] = findings[name] = result
         _write_json(findings_path, {"figures": findings})
     return results
@@ -1744,12 +1854,28 @@ def as_json(results: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
     Returns
     -------
     list of dict
-        One object per figure with figure, paper, found, verdict.
+        One object per figure with figure, paper, found, verdict, not_reproducible (why, or
+        None) and model (the impact law and zeta the figure ran under).
     """
     return [
-        {"figure": name, "paper": r["paper"], "found": r["found"], "verdict": r["verdict"]}
+        {
+            "figure": name,
+            "paper": r["paper"],
+            "found": r["found"],
+            "verdict": r["verdict"],
+            "not_reproducible": r.get("not_reproducible"),
+            "model": r.get("model"),
+        }
         for name, r in results.items()
     ]
+
+
+def model_label(model: dict[str, Any] | None) -> str:
+    """The model a result ran under, in words (the paper's, or the law and zeta it was given)."""
+    if not model or model.get("paper's", True):
+        return "the paper's model (rigid law, zeta = 0.05)"
+    law = model["impact"] + (f" r = {model['restitution']:g}" if model.get("restitution") is not None else "")
+    return f"NOT the paper's model: {law}, zeta = {model['zeta']:g}"
 
 
 def _short(value):
@@ -1786,13 +1912,17 @@ def format_table(results: dict[str, dict[str, Any]], width: int = 100) -> str:
     """
     import textwrap
 
-    lines = [f"{'figure':<12} {'verdict':<8} checks held", "-" * width]
+    models = {model_label(r.get("model")) for r in results.values()}
+    lines = [f"under {', '.join(sorted(models))}", f"{'figure':<12} {'verdict':<8} checks held", "-" * width]
     for name, r in results.items():
         checks = r["found"]["checks"]
-        lines.append(f"{_title(name):<12} {r['verdict']:<8} {sum(c['holds'] for c in checks)} of {len(checks)}")
+        verdicts = [c for c in checks if c["kind"] in VERDICT_KINDS]
+        lines.append(f"{_title(name):<12} {r['verdict']:<8} {sum(c['holds'] for c in verdicts)} of {len(verdicts)}")
         lines += textwrap.wrap("paper: " + r["paper"], width, initial_indent="  ", subsequent_indent="    ")
+        if r.get("not_reproducible"):
+            lines += textwrap.wrap(r["not_reproducible"], width, initial_indent="  ", subsequent_indent="    ")
         for c in checks:
-            mark = "[x]" if c["holds"] else "[ ]"
+            mark = ("[x]" if c["holds"] else "[ ]") if c["kind"] in VERDICT_KINDS else "(description)"
             lines += textwrap.wrap(
                 f"{mark} {c['claim']}: {_short(c['value'])} (criterion: {c['criterion']})",
                 width,
@@ -1819,10 +1949,13 @@ def gallery_table(result: dict[str, Any]) -> str:
 
     rows = "".join(
         f"<tr><td>{html.escape(c['claim'])}</td><td>{html.escape(_short(c['value']))}</td>"
-        f"<td>{html.escape(c['criterion'])}</td><td>{'holds' if c['holds'] else 'does not hold'}</td></tr>"
+        f"<td>{html.escape(c['criterion'])}</td><td>{'holds' if c['holds'] else 'does not hold'}"
+        f"{' (a description, not a verdict)' if c['kind'] == 'description' else ''}</td></tr>"
         for c in result["found"]["checks"]
     )
+    reason = result.get("not_reproducible")
     return (
-        "<table><thead><tr><th>claim</th><th>found</th><th>criterion</th><th></th></tr></thead>"
+        (f"<p><strong>{html.escape(reason)}</strong></p>" if reason else "")
+        + "<table><thead><tr><th>claim</th><th>found</th><th>criterion</th><th></th></tr></thead>"
         f"<tbody>{rows}</tbody></table>"
     )

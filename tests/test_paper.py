@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+import rocking as R
 from rocking import Execution, maps, paper
 
 from cli_helper import run
@@ -19,7 +20,8 @@ def test_quick_figures_are_drawn_with_findings(tmp_path, figure):
     assert result["paper"] == paper.PAPER_STATEMENTS[figure] and result["found"]
     assert result["verdict"] in paper.VERDICTS and result["found"]["checks"]
     for c in result["found"]["checks"]:
-        assert set(c) == {"claim", "value", "holds", "criterion"} and isinstance(c["holds"], bool)
+        assert set(c) == {"claim", "value", "holds", "criterion", "kind"} and isinstance(c["holds"], bool)
+        assert c["kind"] in paper.CHECK_KINDS
     saved = json.loads((tmp_path / "findings.json").read_text())["figures"]
     assert saved[figure]["files"] == result["files"]
 
@@ -45,10 +47,54 @@ def test_all_quick_figures(tmp_path, test_size):
 
 
 def test_verdict_is_computed_from_the_checks():
-    yes, no = paper.check("a", 1.0, True, "c"), paper.check("b", 0.0, False, "c")
+    yes, no = paper.check("a", 1.0, True, "c"), paper.check("b", 0.0, False, "c", "data")
     assert paper.verdict([yes, yes]) == "agrees"
     assert paper.verdict([yes, no]) == "partly"
-    assert paper.verdict([no, no]) == "differs" and paper.verdict([]) == "differs"
+    assert paper.verdict([no, no]) == "differs" and paper.verdict([]) == "describes"
+    described = paper.check("c", 1.0, True, "c", kind="description")
+    assert paper.verdict([no, described]) == "differs" and paper.verdict([described]) == "describes"
+    assert paper.verdict([yes, described], not_reproducible="no data") == "not reproducible"
+    with pytest.raises(ValueError, match="kind"):
+        paper.check("d", 1.0, True, "c", kind="opinion")
+
+
+def test_the_paper_runs_under_another_model_and_says_so(tmp_path, capsys):
+    """paper.run(impact=, zeta=) and `rocking paper --impact --restitution --zeta`: the model is
+    recorded and printed; bad values are refused before any work."""
+    wrong = paper.run(
+        "10", out=tmp_path, quick=True, execution=Execution(use_cache=False), impact=R.ImpactLaw("restitution", 0.7)
+    )["10"]
+    assert wrong["model"] == {"impact": "restitution", "restitution": 0.7, "zeta": 0.05, "paper's": False}
+    right = paper.run("10", out=tmp_path / "right", quick=True, execution=Execution(use_cache=False))["10"]
+    assert right["model"]["paper's"] and right["found"] != wrong["found"]
+    assert "NOT the paper's model: restitution r = 0.7" in paper.format_table({"10": wrong})
+    for bad in (dict(zeta=1.0), dict(zeta=-0.1), dict(zeta="0.05"), dict(impact="bouncy")):
+        with pytest.raises(ValueError):
+            paper.run("10", out=tmp_path / "bad", quick=True, **bad)
+    assert not (tmp_path / "bad").exists()
+    status, out, _ = run(
+        [
+            "paper",
+            "17",
+            "--quick",
+            "--out",
+            str(tmp_path / "cli"),
+            "--impact",
+            "restitution",
+            "--restitution",
+            "0.7",
+            "--zeta",
+            "0.1",
+            "--json",
+        ],
+        capsys,
+    )
+    assert status == 0
+    figure = json.loads(out)["figures"][0]
+    assert figure["model"]["zeta"] == 0.1 and figure["verdict"] == "not reproducible"
+    for bad in (["--zeta", "2"], ["--restitution", "0.5"]):
+        status, _, err = run(["paper", "17", "--quick", "--out", str(tmp_path / "cli2"), *bad], capsys)
+        assert status == 2 and err.count("\n") == 1
 
 
 def test_cli_paper_prints_a_verdict_table_and_json(tmp_path, capsys):
@@ -59,7 +105,9 @@ def test_cli_paper_prints_a_verdict_table_and_json(tmp_path, capsys):
     doc = json.loads(out)
     assert {"rocking_version", "inputs", "units", "figures"} <= set(doc)
     (entry,) = doc["figures"]
-    assert set(entry) == {"figure", "paper", "found", "verdict"} and entry["figure"] == "17"
+    assert (
+        set(entry) == {"figure", "paper", "found", "verdict", "not_reproducible", "model"} and entry["figure"] == "17"
+    )
     assert entry["verdict"] in paper.VERDICTS
 
 

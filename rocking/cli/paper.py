@@ -7,7 +7,15 @@ import json
 import sys
 from pathlib import Path
 
-from .options import add_execution_options, add_figure_options, check_output_dir, execution_from_args, figure_dpi
+from .options import (
+    add_execution_options,
+    add_figure_options,
+    add_impact_options,
+    check_output_dir,
+    execution_from_args,
+    figure_dpi,
+    impact_from_args,
+)
 from .output import envelope
 
 __all__ = ["add_commands"]
@@ -37,6 +45,14 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         "--json", action="store_true", help="print one JSON list: per figure its figure, paper, found and verdict"
     )
     p.add_argument("--out", default="paper", metavar="DIR", help="output folder (default ./paper)")
+    add_impact_options(p)
+    p.add_argument(
+        "--zeta",
+        type=float,
+        default=None,
+        help="damping ratio of the flexible structure [-] (default the paper's 0.05); with --impact, runs "
+        "the figures and their checks under another model than the paper's",
+    )
     add_execution_options(p, workers=1)
     add_figure_options(p)
     p.set_defaults(func=cmd_paper)
@@ -68,6 +84,10 @@ def cmd_paper(args: argparse.Namespace) -> int:
     from .. import paper
 
     check_output_dir(args.out, "--out")
+    impact = impact_from_args(args)
+    zeta = paper.ZETA if args.zeta is None else args.zeta
+    if not 0.0 <= zeta < 1.0:
+        raise ValueError(f"--zeta must be a damping ratio 0 <= zeta < 1 [-], got {zeta:g}")
     with figure_dpi(args):
         results = paper.run(
             args.figure,
@@ -75,9 +95,18 @@ def cmd_paper(args: argparse.Namespace) -> int:
             quick=args.quick,
             beyond_permissible=args.beyond_permissible,
             execution=execution_from_args(args, progress=sys.stderr.isatty()),
+            impact=impact,
+            zeta=zeta,
         )
     if args.json:
-        inputs = {"figure": args.figure, "quick": args.quick, "beyond_permissible": args.beyond_permissible}
+        inputs = {
+            "figure": args.figure,
+            "quick": args.quick,
+            "beyond_permissible": args.beyond_permissible,
+            "impact": impact.name,
+            "restitution": impact.restitution,
+            "zeta": zeta,
+        }
         payload = json.loads(json.dumps({"figures": paper.as_json(results)}, default=paper._plain))
         print(
             json.dumps(
