@@ -364,8 +364,8 @@ def rocking_frame_name(n_columns: int) -> str:
 
 def rocking_frame_definition(n_columns: int) -> RockingModel:
     """The rocking frame of Makris & Vassiliou (2013) as a mechanism: ``n_columns`` identical
-    uniform columns 2H x 2B (mass m, each a part that rocks on the corners of its own base) under a
-    rigid cap beam of mass m_b that rests on their tops without sliding: rocking on side s, each
+    uniform columns 2H x 2B [m] (mass m [kg], each a part that rocks on the corners of its own base)
+    under a rigid cap beam of mass m_b [kg] that rests on their tops without sliding: rocking on side s, each
     column carries the beam at its top corner opposite its pivot, (-s B, 2H), so the beam
     translates (no theta but the columns'). The columns stand 4B apart centre to centre; the
     spacing and the beam's depth do not enter the motion."""

@@ -243,7 +243,7 @@ class RockingModel:
     parts: tuple = ()
 
     def rocking_parts(self) -> tuple[Part, ...]:
-        """The parts that rock [m]: ``parts``, or the one base (name "") of half-width ``half_width``."""
+        """The parts that rock: ``parts``, or the one base (name "") of half-width ``half_width`` [m]."""
         return tuple(self.parts) if self.parts else (Part("", self.half_width, 0),)
 
 
@@ -372,7 +372,13 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
                 "either pivot; a point that changes with the pivot (a corner that carries a body) is a "
                 "Carry(part, x, y) in the body's carried_by"
             )
-        unknown = free - allowed - banned_theta - {PIVOT_SIDE}
+        fixed = (free & (q | qd)) - allowed
+        if fixed:
+            problems.append(
+                f"{what} depends on the coordinates {_ordered_names(fixed)}: parts and the points that carry "
+                "bodies are fixed in their parts (a moving body goes in the bodies, its place a function of them)"
+            )
+        unknown = free - allowed - banned_theta - {PIVOT_SIDE} - fixed
         if unknown:
             pivot_hint = (
                 "; the pivot side is rocking.usermodel.PIVOT_SIDE" if any(str(x) == "s" for x in unknown) else ""
@@ -382,7 +388,7 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
                 f"Parameter (or a Coordinate){pivot_hint}"
             )
 
-    part_names = _check_parts(model, bodies, problems, check, known)
+    part_names = _check_parts(model, bodies, problems)
     for i, b in enumerate(bodies):
         label = f"body {b.name or i}"
         for attr in ("mass", "inertia"):
@@ -398,23 +404,28 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
             check(getattr(b, attr), f"{label}'s {attr}", known)
         for attr in ("x", "y", "angle"):
             check(getattr(b, attr), f"{label}'s {attr}", known | q)
-        for c in b.carried_by if isinstance(b.carried_by, tuple) else ():
-            if isinstance(c, Carry) and c.part in part_names:
+        for c in _carriers(b):
+            if c.part in part_names:
                 for attr in ("x", "y"):
                     check(
                         getattr(c, attr), f"{label}'s carrying point on part {c.part!r} ({attr})", known | {PIVOT_SIDE}
                     )
-    if model.parts:
-        for part in model.parts:
-            if isinstance(part, Part):
-                check(part.half_width, f"part {part.name!r}'s half_width", known)
-                check(part.centre, f"part {part.name!r}'s centre", known)
-    else:
-        check(model.half_width, "half_width", known)
+    for part in model.rocking_parts() if isinstance(model.parts, (tuple, list)) else ():
+        if isinstance(part, Part):
+            what = f"part {part.name!r}'s" if model.parts else "the base's"
+            if part.half_width is None:
+                problems.append(
+                    f"{what} half_width is missing: give the half-width of the base [m]"
+                    + ("" if model.parts else " (or parts=(Part(...), ...) for a mechanism)")
+                )
+                continue
+            check(part.half_width, f"{what} half_width", known)
+            check(part.centre, f"{what} centre", known)
     check(model.potential, "potential", known | q)
     check(model.dissipation, "dissipation", known | q | qd)
     if problems:
         raise ValueError("RockingModel " + repr(model.name) + ": " + "; ".join(problems))
+    _check_carried_points(model, problems)
     used = set()
     for expr in [model.potential, model.dissipation] + [
         _sym(getattr(b, a)) for b in bodies for a in ("mass", "x", "y", "inertia", "angle")
@@ -433,39 +444,47 @@ def validate(model: RockingModel, shipped: bool = False) -> tuple[Coordinate, tu
     return theta_c, others
 
 
-def _check_parts(model, bodies, problems, check, known) -> set:
+def _carriers(body) -> tuple:
+    """The Carry points of a body (none where carried_by is not a sequence: validate says so)."""
+    carried = body.carried_by
+    return tuple(c for c in carried if isinstance(c, Carry)) if isinstance(carried, (tuple, list)) else ()
+
+
+def _check_parts(model, bodies, problems) -> set:
     """Add to ``problems`` what makes the parts and the bodies' places not a mechanism the toolkit
     derives; returns the names of the parts (the one base: {""})."""
-    if not isinstance(model.parts, tuple):
-        problems.append(f"parts must be a tuple of Part objects, got {type(model.parts).__name__}")
+    if not isinstance(model.parts, (tuple, list)):
+        problems.append(f"parts must be a sequence of Part objects, got {type(model.parts).__name__}")
         return set()
+    parts = []
     for part in model.parts:
         if not isinstance(part, Part) or not (isinstance(part.name, str) and part.name.isidentifier()):
             problems.append(f"parts must be Part objects named by identifiers, got {part!r}")
-    parts = [part for part in model.parts if isinstance(part, Part)]
+        else:
+            parts.append(part)
     names = [part.name for part in parts]
     if len(set(names)) != len(names):
         problems.append(f"part names used twice: {sorted({n for n in names if names.count(n) > 1})}")
-    if parts and model.half_width is not None:
+    if model.parts and model.half_width is not None:
         problems.append("a mechanism's parts have their own half-widths: give half_width=None with parts")
     for part in parts:
         try:
             width = _sym(part.half_width)
         except (sp.SympifyError, TypeError):
-            continue  # check() says so
-        if width.is_positive is False or width == 0:
+            continue  # validate() says so
+        if width is not None and (width.is_positive is False or width == 0):
             problems.append(
                 f"part {part.name!r}: a part rocks on the two corners of its base, half_width > 0, got {width}; "
                 "a pin (a leaning column) or a pivot that is not a corner is not a part the toolkit derives"
             )
-    known_parts = set(names) if parts else {""}
+    known_parts = set(names) if model.parts else {""}
     links: dict[str, set[str]] = {n: set() for n in known_parts}
     loaded: set[str] = set()
     for i, b in enumerate(bodies):
         label = f"body {b.name or i}"
         carried = b.carried_by
-        if not isinstance(carried, tuple) or not all(isinstance(c, Carry) for c in carried):
-            problems.append(f"{label}: carried_by must be a tuple of Carry(part, x, y) points, got {carried!r}")
+        if not isinstance(carried, (tuple, list)) or not all(isinstance(c, Carry) for c in carried):
+            problems.append(f"{label}: carried_by must be a sequence of Carry(part, x, y) points, got {carried!r}")
             continue
         if carried and b.part:
             problems.append(f"{label} is fixed to part {b.part!r} and carried: give one of part= and carried_by=")
@@ -473,7 +492,9 @@ def _check_parts(model, bodies, problems, check, known) -> set:
             problems.append(
                 f"{label} belongs to no part: give part= one of {sorted(known_parts)} (fixed to it, turning with it) "
                 "or carried_by=(Carry(part, x, y), ...) (translating with points of parts)"
-                if parts
+                if model.parts and not b.part
+                else f"{label} names part {b.part!r}, which is not one of {sorted(known_parts)}"
+                if model.parts
                 else f"{label} names part {b.part!r}, but the model has no parts: leave part='' (the base)"
             )
         for c in carried:
@@ -487,9 +508,14 @@ def _check_parts(model, bodies, problems, check, known) -> set:
             links[a].update(carriers)
         if carried and _sym(b.angle) != 0:
             problems.append(f"{label} is carried (it translates, never turns): give angle=0")
-    for name in sorted(known_parts - loaded):
-        problems.append(f"part {name!r} carries no body: a part has mass or carries a body of the mechanism")
-    reached, frontier = set(), [next(iter(sorted(known_parts)))]
+        if carried and _sym(b.inertia) != 0:
+            problems.append(
+                f"{label} is carried (it translates, never turns): its moment of inertia never enters, give inertia=0"
+            )
+    if model.parts:
+        for name in sorted(known_parts - loaded):
+            problems.append(f"part {name!r} carries no body: a part has mass or carries a body of the mechanism")
+    reached, frontier = set(), sorted(known_parts)[:1]
     while frontier:
         name = frontier.pop()
         if name not in reached:
@@ -503,6 +529,56 @@ def _check_parts(model, bodies, problems, check, known) -> set:
             "written as a body of one column does not hold the others"
         )
     return known_parts
+
+
+def _part_point(parts, part, x, y, side, theta):
+    """A point (x, y) [m] of a part's frame while it rocks on ``side`` by ``theta``, and its place at
+    rest (parts: name -> (centre, half-width) [m])."""
+    c, b = parts[part]
+    rocking = (
+        c + side * b + (x - side * b) * sp.cos(theta) + y * sp.sin(theta),
+        -(x - side * b) * sp.sin(theta) + y * sp.cos(theta),
+    )
+    return rocking, (c + x, y)
+
+
+def _check_carried_points(model, problems):
+    """Raise the ValueError of ``problems`` and of a body carried by points that move apart as the
+    parts rock (on either side; exactly, or to 1e-12 of the parts' size where floats enter)."""
+    parts = {part.name: (_sym(part.centre), _sym(part.half_width)) for part in model.rocking_parts()}
+    for i, body in enumerate(model.bodies):
+        moves = []
+        for carry in _carriers(body):
+            (px, py), (px0, py0) = _part_point(parts, carry.part, _sym(carry.x), _sym(carry.y), S.s, S.theta)
+            moves.append((carry.part, px - px0, py - py0))
+        for part, *move in moves[1:]:
+            gaps = [_expand((a - b).subs(S.s, side)) for a, b in zip(moves[0][1:], move) for side in (1, -1)]
+            if any(gap != 0 and not _negligible(gap, parts) for gap in gaps):
+                problems.append(
+                    f"body {body.name or i} is carried by points of parts {moves[0][0]!r} and {part!r} that move "
+                    "apart as they rock (the parts would tear the body): carry it on points that move alike, "
+                    "e.g. the corners opposite the pivot, (-s b, 2h) with s = PIVOT_SIDE, of identical columns"
+                )
+                break
+    if problems:
+        raise ValueError("RockingModel " + repr(model.name) + ": " + "; ".join(problems))
+
+
+def _negligible(gap, parts) -> bool:
+    """Whether an expression is zero but for float rounding: below 1e-12 of the parts' size at
+    random positive parameter values and angles."""
+    import random
+
+    rng = random.Random(0)
+    sizes = [abs(e) for c, b in parts.values() for e in (c, b)]
+    free = set().union(gap.free_symbols, *(e.free_symbols for e in sizes)) - {S.theta}
+    for _ in range(5):
+        values = {x: rng.uniform(0.5, 2.0) for x in sorted(free, key=str)}
+        values[S.theta] = rng.uniform(-1.0, 1.0)
+        scale = max([float(s.subs(values)) for s in sizes] + [1.0])
+        if abs(complex(gap.subs(values))) > 1e-12 * scale:
+            return False
+    return True
 
 
 def _expand(expr):
@@ -553,7 +629,8 @@ class DerivedUserModel:
     contact_mass_matrix: sp.Matrix
     contact_forcing: sp.Matrix
     contact_rhs: sp.Matrix
-    uplift_guards: sp.Matrix  # (rock on right, rock on left): reaction over M g of the corner that lifts
+    uplift_guards: sp.Matrix  # (rock on right, rock on left): reaction over M g of the corner(s) that lift
+    # (a mechanism: the generalised reaction Q_theta over 2 b M g, b the parts' mean half-width)
     energy: sp.Matrix  # (kinetic, gravitational, elastic) rocking on s, frame of the ground
     contact_energy: sp.Matrix
     rest_energy: sp.Expr
@@ -576,14 +653,8 @@ def _kinematics(model, s, theta):
     counts the body (the body itself; a carried body's carrying point opposite k)."""
     parts = {part.name: (_sym(part.centre), _sym(part.half_width)) for part in model.rocking_parts()}
 
-    def turned(part, x, y, side=s):
-        """A point (x, y) of a part's frame while it rocks on side s; its place at rest."""
-        c, b = parts[part]
-        rocking = (
-            c + side * b + (x - side * b) * sp.cos(theta) + y * sp.sin(theta),
-            -(x - side * b) * sp.sin(theta) + y * sp.cos(theta),
-        )
-        return rocking, (c + x, y)
+    def turned(part, x, y):
+        return _part_point(parts, part, x, y, s, theta)
 
     def reference(part, x, y):
         """The moment-of-momentum reference of a point (x, y) of a part (x, y may depend on s)."""
@@ -598,22 +669,10 @@ def _kinematics(model, s, theta):
     rocking, contact, references = [], [], []
     for body in model.bodies:
         x, y, phi = _sym(body.x), _sym(body.y), _sym(body.angle)
-        if body.carried_by:  # it translates with its carrying points from its place at rest
-            moves = []
-            for carry in body.carried_by:
-                (px, py), (px0, py0) = turned(carry.part, _sym(carry.x), _sym(carry.y))
-                moves.append((px - px0, py - py0))
-            for other, carry in zip(moves[1:], body.carried_by[1:]):
-                apart = [_expand((a - b).subs(S.s, side)) for a, b in zip(moves[0], other) for side in (1, -1)]
-                if any(gap != 0 for gap in apart):
-                    raise ValueError(
-                        f"RockingModel {model.name!r}: body {body.name or len(rocking)} is carried by points of parts "
-                        f"{body.carried_by[0].part!r} and {carry.part!r} that move apart as they rock (the parts "
-                        "would tear the body): carry it on points that move alike, e.g. the corners opposite the "
-                        "pivot, (-s b, 2h) with s = PIVOT_SIDE, of identical columns"
-                    )
+        if body.carried_by:  # it translates with its first carrying point (validate: they move alike)
             first = body.carried_by[0]
-            rocking.append((_xg + x + moves[0][0], y + moves[0][1], phi))
+            (px, py), (px0, py0) = turned(first.part, _sym(first.x), _sym(first.y))
+            rocking.append((_xg + x + px - px0, y + py - py0, phi))
             references.append(reference(first.part, _sym(first.x), _sym(first.y)))
             contact.append((_xg + x, y, phi))
         else:
@@ -924,8 +983,9 @@ def user_form(dm: DerivedUserModel) -> TableForm:
             FunctionSpec(
                 name,
                 f"{name}_scales",
-                "The scales of the rigid body of the same bodies at rest, from the dimensional parameters: "
-                "total mass M [kg], centroid height h_c [m], R [m], I_O [kg m^2], p [rad/s], alpha [rad].",
+                "The scales of the rigid body (or mechanism) of the same bodies at rest, whose weight's potential "
+                "is const + M g R cos(theta - s alpha), from the dimensional parameters: total mass M [kg], "
+                "h_c = R cos(alpha) [m], R [m], I_O (the inertia of theta at rest) [kg m^2], p [rad/s], alpha [rad].",
                 (Arg("params", dm.params, "the dimensional parameters, then g [m/s^2]"),),
                 (
                     Arg(
@@ -975,7 +1035,7 @@ def definition_digest(model: RockingModel) -> str:
     parts += [f"{c.symbol}:{c.kind}:{c.rate}" for c in model.coordinates]
     parts += [f"{p.symbol}:{p.exponents}" for p in model.parameters]
     parts += [sp.srepr(_sym(getattr(b, a))) for b in model.bodies for a in ("mass", "x", "y", "inertia", "angle")]
-    if model.parts:  # a mechanism (a model on one base keeps the digest it had before mechanisms)
+    if model.parts or any(b.part or b.carried_by for b in model.bodies):  # (one base: the digest it had)
         parts += [f"part {p.name}:{sp.srepr(_sym(p.half_width))}:{sp.srepr(_sym(p.centre))}" for p in model.parts]
         for i, b in enumerate(model.bodies):
             parts.append(f"body {i} on {b.part}")

@@ -19,7 +19,7 @@ DIGESTS = {
 }
 #: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
 #: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
-DERIVED_FROM = "f4eefd6cb9888701446e2cee30d3dee4594d3b7088396c8946fb4c74e7fbcb01"
+DERIVED_FROM = "761798238bd9322c93eba4d5c8a1a58aea08f898593136eb6c05e27887d69d86"
 
 
 def _verify():

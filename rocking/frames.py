@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .constants import G
 from .impact import ImpactLaw
 from .structures import RigidBlock, _positive, is_real
@@ -69,6 +71,8 @@ class RockingFrame(UserStructure):
         if not (is_real(beam_mass) and math.isfinite(beam_mass) and beam_mass >= 0):
             raise ValueError(f"{what}: beam_mass must be a finite number >= 0 [kg], got {beam_mass!r}")
         self.beam_mass = float(beam_mass)
+        if isinstance(n_columns, np.integer):
+            n_columns = int(n_columns)
         if not (isinstance(n_columns, int) and not isinstance(n_columns, bool)) or not 2 <= n_columns <= MAX_COLUMNS:
             raise ValueError(
                 f"{what}: n_columns must be an integer from 2 to {MAX_COLUMNS}, got {n_columns!r} (the motion depends "

@@ -120,7 +120,8 @@ def code_version() -> str:
         h.update(name.encode())
         h.update(package.joinpath(name).read_bytes())
         h.update(b"\0")
-    for writer in (Path(__file__), Path(__file__).with_name("model_folders.py")):  # they write the files
+    here = Path(__file__)
+    for writer in (here, here.with_name("model_folders.py"), here.with_name("usermodel.py")):  # they write the files
         h.update(writer.read_bytes())
     return h.hexdigest()[:20]
 

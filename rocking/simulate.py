@@ -75,8 +75,9 @@ class Event:
         a user-defined model (rocking.usermodel) its coordinates beside theta [m or rad], theta,
         then their rates
     energy_before, energy_after : energy above rest per unit mass [J/kg]
-    angular_momentum_before, angular_momentum_after : about the new pivot corner, per unit
-        mass [m^2/s] (impacts of the flexible model; 0 otherwise)
+    angular_momentum_before, angular_momentum_after : about the new pivot corner (a mechanism:
+        about every part's new corner), per unit mass [m^2/s], for the models with a coordinate
+        beside theta (the flexible, multi-mass and user models); 0 for the rigid ones
     inadmissible : the law's post-impact state would drive the lifted corner into the ground,
         so the structure went to full contact with the `sticking` velocities
     returned_to_contact : the rocking left by the impact was below the return threshold

@@ -175,7 +175,7 @@ def test_a_mechanism_with_a_flexible_roof(tmp_path):
     omega = 2.0 * structure.p
     pulse = R.MPWavelet(A=1.5 * 9.81 * math.tan(structure.alpha) / omega, omega=omega, gamma=2.0, phi=0.0)
     response = R.simulate(structure, pulse, t_end=12.0)
-    impacts = [e for e in response.events if e.kind == "impact"]
+    impacts = [e for e in response.events if e.kind == "impact" and not e.returned_to_contact]
     assert response.n_uplifts >= 1 and impacts
     assert all(e.energy_after <= e.energy_before + 1e-9 * abs(e.energy_before) for e in impacts)
     assert all(e.angular_momentum_after == pytest.approx(e.angular_momentum_before, rel=1e-9) for e in impacts)
@@ -267,3 +267,50 @@ def test_a_structure_file_describes_a_frame(tmp_path):
     path.write_text('model = "rocking-frame"\nH = 2.0\nB = 0.3\ncolumn_mass = 2000.0\nbeam_mass = 1.0\nn_columns = 1\n')
     with pytest.raises(ValueError, match="n_columns"):
         load_structure(path)
+
+
+@pytest.mark.parametrize(
+    ("make", "match"),
+    [
+        (lambda: U.RockingModel("x", ROCKING, (U.Body(mc, 0, h),), None, PARAMETERS), "half_width is missing"),
+        (lambda: U.RockingModel("x", ROCKING, (U.Body(mc, 0, h),), b, PARAMETERS, parts=None), "a sequence of Part"),
+        (lambda: _frame((*_columns(), _beam()), (U.Part("left", None, -2 * b), U.Part("right", b, 2 * b))), "missing"),
+        (lambda: _frame((*_columns(), _beam()), (U.Part(3, b, -2 * b), U.Part("right", b, 2 * b))), "identifiers"),
+        (
+            lambda: _frame(
+                (*_columns(), _beam(U.Carry("left", -s * b + u, 2 * h), U.Carry("right", -s * b, 2 * h))),
+                coordinates=(*ROCKING, U.Coordinate(u, "length", u_d)),
+                potential=u**2,
+            ),
+            "fixed in their parts",
+        ),
+        (lambda: _frame((*_columns(), U.Body(mb, 0, 2 * h, part="rigth"))), "names part 'rigth'"),
+        (
+            lambda: _frame((*_columns(), U.Body(mb, 0, 2 * h, inertia=mb, carried_by=_beam().carried_by))),
+            "give inertia=0",
+        ),
+    ],
+)
+def test_half_described_mechanisms_get_a_message_not_a_traceback(make, match):
+    """Found by a review: each of these once raised an AttributeError or a TypeError."""
+    with pytest.raises(ValueError, match=match):
+        derive(make())
+
+
+def test_a_carried_body_on_one_base_has_a_digest_of_its_own():
+    on_base = (U.Body(mc, 0, h), U.Body(mb, 0, 2 * h, carried_by=(U.Carry("", -s * b, 2 * h),)))
+    a = U.RockingModel("x", ROCKING, on_base, b, PARAMETERS)
+    c = U.RockingModel("x", ROCKING, (on_base[0], U.Body(mb, 0, 2 * h)), b, PARAMETERS)
+    assert U.definition_digest(a) != U.definition_digest(c)
+    # and a catalogue model is cached by its definition, not by its name alone
+    assert U.catalogue_model(a).digest != U.catalogue_model(c).digest
+
+
+def test_lists_and_float_round_off_are_taken():
+    """Sequences where tuples are written, and carrying points equal but for float rounding."""
+    parts = [U.Part("left", b, -2 * b), U.Part("right", b, 2 * b)]
+    beam = U.Body(
+        mb, 0, 2 * h, carried_by=[U.Carry("left", -s * b, 2 * h), U.Carry("right", -s * b, (0.1 + 0.2) * h / 0.15)]
+    )
+    dm = derive(U.RockingModel("lists", ROCKING, (*_columns(), beam), None, PARAMETERS, parts=parts))
+    assert dm.scales["alpha"] == sp.atan(b / h)
