@@ -248,7 +248,12 @@ class RockingModel:
 
 
 def _sym(expr):
-    return sp.sympify(expr)
+    """A user's expression for the derivation: its floats as the rationals they print as (0.05 ->
+    1/20), so that exact checks (a symmetric mass matrix, cancellations) do not fail on rounding."""
+    expr = sp.sympify(expr)
+    if isinstance(expr, sp.Basic) and expr.has(sp.Float):
+        expr = sp.nsimplify(expr, rational=True)
+    return expr
 
 
 def _ordered_names(symbols):

@@ -19,7 +19,7 @@ DIGESTS = {
 }
 #: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
 #: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
-DERIVED_FROM = "761798238bd9322c93eba4d5c8a1a58aea08f898593136eb6c05e27887d69d86"
+DERIVED_FROM = "434cf31e4a3de7927178f0f574bdade658b846e2e8adb36a5e9242ca0fdb82e4"
 
 
 def _verify():

@@ -890,3 +890,28 @@ def test_a_rigid_user_model_has_no_natural_frequency(rigid_user):
             call()
     with pytest.raises(ValueError, match="no natural frequency"):
         R.spectra.structure_spectrum(EXCITATIONS["wavelet"](structure.p), structure, omega_n=[5.0, 10.0])
+
+
+def test_float_coefficients_derive_as_the_rationals_they_print_as():
+    """A body's float coefficients (an inertia m 0.05, an angle 0.3) once failed the exact symmetry
+    check of the mass matrix by 1e-17 relative; they are taken as the rationals they print as."""
+    theta, theta_d, u, u_d = sp.symbols("theta theta_d u u_d", real=True)
+    b1, h1, m1, m5, k = sp.symbols("b1 h1 m1 m5 k", positive=True)
+    bodies = (
+        um.Body(m1, 0.2 * b1, h1, inertia=m1 * 0.1 * h1**2, angle=0.3),
+        um.Body(m5, 0.1 * b1 + u / 3, h1 + u / 5, inertia=m5 * 0.05 * h1**2, angle=u / (2 * h1)),
+    )
+    params = (um.Parameter(b1, "length"), um.Parameter(h1, "length"), um.Parameter(m1, "mass"))
+    params += (um.Parameter(m5, "mass"), um.Parameter(k, "stiffness"))
+    coordinates = (um.Coordinate(theta, "rocking", theta_d), um.Coordinate(u, "length", u_d))
+    floats = um.RockingModel("floats", coordinates, bodies, b1, params, potential=k * u**2 / 2)
+    exact = dataclasses.replace(
+        floats,
+        bodies=(
+            um.Body(m1, b1 / 5, h1, inertia=m1 * h1**2 / 10, angle=sp.Rational(3, 10)),
+            um.Body(m5, b1 / 10 + u / 3, h1 + u / 5, inertia=m5 * h1**2 / 20, angle=u / (2 * h1)),
+        ),
+    )
+    a, b = U.derive(floats), U.derive(exact)
+    assert (a.mass_matrix - b.mass_matrix).applyfunc(sp.expand) == sp.zeros(2, 2)
+    assert U.definition_digest(floats) == U.definition_digest(exact)
