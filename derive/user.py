@@ -511,9 +511,9 @@ def _check_parts(model, bodies, problems) -> set:
             loaded.add(b.part)
         for a in carriers:
             links[a].update(carriers)
-        if carried and _sym(b.angle) != 0:
+        if carried and not _is_zero(b.angle):
             problems.append(f"{label} is carried (it translates, never turns): give angle=0")
-        if carried and _sym(b.inertia) != 0:
+        if carried and not _is_zero(b.inertia):
             problems.append(
                 f"{label} is carried (it translates, never turns): its moment of inertia never enters, give inertia=0"
             )
@@ -534,6 +534,14 @@ def _check_parts(model, bodies, problems) -> set:
             "written as a body of one column does not hold the others"
         )
     return known_parts
+
+
+def _is_zero(expr) -> bool:
+    """Whether a user's expression is 0 (one that is no expression counts: validate() says so)."""
+    try:
+        return _sym(expr) == 0
+    except (sp.SympifyError, TypeError):
+        return True
 
 
 def _part_point(parts, part, x, y, side, theta):

@@ -19,7 +19,7 @@ DIGESTS = {
 }
 #: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
 #: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
-DERIVED_FROM = "434cf31e4a3de7927178f0f574bdade658b846e2e8adb36a5e9242ca0fdb82e4"
+DERIVED_FROM = "53b10aa67916f55e42d0ec55f6014b2259449144f14762b54dc0e6a5d07b8505"
 
 
 def _verify():

@@ -289,6 +289,10 @@ def test_a_structure_file_describes_a_frame(tmp_path):
             lambda: _frame((*_columns(), U.Body(mb, 0, 2 * h, inertia=mb, carried_by=_beam().carried_by))),
             "give inertia=0",
         ),
+        (
+            lambda: _frame((*_columns(), U.Body(mb, 0, 2 * h, inertia=object(), carried_by=_beam().carried_by))),
+            "not a SymPy expression",
+        ),
     ],
 )
 def test_half_described_mechanisms_get_a_message_not_a_traceback(make, match):

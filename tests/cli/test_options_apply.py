@@ -148,6 +148,8 @@ APPLIES = {
         **dict.fromkeys(("--quick", "--beyond-permissible", "--json", "--out", "--workers", "--no-cache"), ALWAYS),
         **dict.fromkeys(("--dpi", "--force"), ALWAYS),  # it always draws and writes figures
         "--cache": (["paper", "2", "--no-cache", "--cache", "{tmp}/c"], "exclude each other"),
+        **dict.fromkeys(("--impact", "--zeta"), ALWAYS),  # the model every figure runs under
+        "--restitution": (["paper", "2", "--out", "{tmp}/p", "--restitution", "0.5"], "goes with --impact restitution"),
     },
     "demo": {"--out": ALWAYS, "--dpi": ALWAYS, "--force": ALWAYS},
     "records": {},
