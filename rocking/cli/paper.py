@@ -85,9 +85,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
     check_output_dir(args.out, "--out")
     impact = impact_from_args(args)
-    zeta = paper.ZETA if args.zeta is None else args.zeta
-    if not 0.0 <= zeta < 1.0:
-        raise ValueError(f"--zeta must be a damping ratio 0 <= zeta < 1 [-], got {zeta:g}")
+    zeta = paper.ZETA if args.zeta is None else args.zeta  # paper.run checks it before any work
     with figure_dpi(args):
         results = paper.run(
             args.figure,
