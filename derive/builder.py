@@ -38,6 +38,7 @@ from . import symbols as S
 from .mechanics import polynomial_normal, reduce_pivot_sign, tidy
 from .tables import (
     A_IN,
+    AV_IN,
     LIM_IN,
     POWER_DOC,
     R_IN,
@@ -191,16 +192,27 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
         M, F = sp.Matrix(n + 1, n + 1, mass_matrix), sp.Matrix(forcing)
         if _normal(M.det() - form.determinant) != 0:
             raise AssertionError(f"{name}: the rocking mass matrix's determinant is not {form.determinant}")
-        accel = M.adjugate() * F / form.determinant
+        adjugate = M.adjugate()
+        accel = adjugate * F / form.determinant
         rhs = (*rates, th_d, *accel)
+        forcing_v = sp.Matrix(outs(dm.vertical["forcing"]))
+        rhs_v = (*rates, th_d, *(adjugate * forcing_v / form.determinant))
     elif form.schur is not None:  # the arrow solve by the Schur complement
-        rhs = (*rates, th_d, *_arrow_solve(sp.Matrix(n + 1, n + 1, mass_matrix), forcing, form.schur, name))
+        M = sp.Matrix(n + 1, n + 1, mass_matrix)
+        rhs = (*rates, th_d, *_arrow_solve(M, forcing, form.schur, name))
+        rhs_v = (*rates, th_d, *_arrow_solve(M, outs(dm.vertical["forcing"]), form.schur, name))
     else:
         rhs = outs(dm.rhs)
+        rhs_v = outs(dm.vertical["rhs"])
     contact_rhs = outs(dm.contact_rhs)
     power, contact_power = outs(dm.power, energy_scale), outs(dm.contact_power, energy_scale)
     total_mass = dm.scales["total_mass"] / form.total_mass if form.total_mass is not None else 1
     uplift = tuple(ratio(g * total_mass) for g in dm.uplift_guards)
+    # under vertical ground motion (gravity g (1 + a_v), derive.user._under_total_gravity)
+    contact_rhs_v = outs(dm.vertical["contact_rhs"])
+    power_v = outs(dm.vertical["power"], energy_scale)
+    contact_power_v = outs(dm.vertical["contact_power"], energy_scale)
+    uplift_v = tuple(ratio(g * total_mass) for g in dm.vertical["uplift_guards"])
     angular_momentum = outs(dm.angular_momentum)
     if form.clearance is not None and form.schur is not None:  # det M = prod(M_ii) schur, M_ii > 0
         if polynomial_normal(form.clearance[1].subs(S.clearance_ratio, 0) - form.schur) != 0:
@@ -248,6 +260,19 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
             (Arg("xdot", contact_rhs, "d(x)/dtau [-]"), Arg("power", contact_power, POWER_DOC)),
         ),
         spec(
+            "rhs_vertical",
+            f"d(x)/dtau rocking on corner s under vertical ground motion too (gravity g (1 + a_v)), and the "
+            f"power over {eu} p of the ground motion (both components) and of the damping.",
+            (x_in, S_IN, p_in, A_IN, AV_IN),
+            (Arg("xdot", tuple(rhs_v), "d(x)/dtau [-]"), Arg("power", power_v, POWER_DOC)),
+        ),
+        spec(
+            "contact_rhs_vertical",
+            "d(x)/dtau in full contact under vertical ground motion too (gravity g (1 + a_v)), and the powers.",
+            (x_in, p_in, A_IN, AV_IN),
+            (Arg("xdot", contact_rhs_v, "d(x)/dtau [-]"), Arg("power", contact_power_v, POWER_DOC)),
+        ),
+        spec(
             "guards",
             "The guards of rocking on corner s: s theta (impact), overturning angle - s theta, "
             "s dtheta/dtau (peak)" + (f" and the clearance ({form.clearance[0].doc})" if form.clearance else "") + ".",
@@ -260,6 +285,13 @@ def write(dm: DerivedUserModel, form: TableForm) -> tuple[tuple[FunctionSpec, ..
             "rocking on the right corner (the left corner lifts), entry 1 on the left.",
             (x_in, p_in, A_IN),
             (Arg("guards", uplift, "[-]"),),
+        ),
+        spec(
+            "uplift_guards_vertical",
+            "The uplift guards under vertical ground motion too (gravity g (1 + a_v)): the corner's "
+            "reaction over the nominal M g.",
+            (x_in, p_in, A_IN, AV_IN),
+            (Arg("guards", uplift_v, "[-]"),),
         ),
     ]
     impact, changes, full_contact_laws, coefficient_laws = {}, {}, [], []

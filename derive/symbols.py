@@ -31,6 +31,7 @@ I_c = sp.Symbol("I_c", nonnegative=True)  # moment of inertia about the centre o
 # --- Dimensionless symbols (tau = p t, lengths over R0, accelerations over g) ---
 Omega = sp.Symbol("Omega", positive=True)  # omega_n / p [-]
 a = sp.Symbol("a", real=True)  # ground acceleration ug_dd / g [-]
+a_v = sp.Symbol("a_v", real=True)  # vertical ground acceleration vg_dd / g, upwards [-]
 r = sp.Symbol("r", real=True)  # coefficient of restitution on the rotation rate [-]
 uh, uh_d = sp.symbols("uh uh_d", real=True)  # u / R0, d(u/R0)/dtau [-]
 th_d = sp.Symbol("th_d", real=True)  # dtheta/dtau [-]

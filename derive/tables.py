@@ -124,6 +124,7 @@ class ExcitationSpec:
 S_IN = Arg("s", (S.s,), "pivot sign: +1 rocking on the right corner, -1 on the left [-]")
 SNEW_IN = Arg("s_new", (S.s,), "the new pivot sign [-]")
 A_IN = Arg("a", (S.a,), "ground acceleration ug''/g [-]")
+AV_IN = Arg("a_v", (S.a_v,), "vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]")
 R_IN = Arg("r", (S.r,), "coefficient of restitution on the rotation rate, used by `restitution` only [-]")
 LIM_IN = Arg(
     "limits",
@@ -256,6 +257,9 @@ SUFFIX_OF_ROLE = {
     "admissibility": "impact_admissibility",
     "return_estimate": "return_estimate",
     "angular_momentum": "angular_momentum",
+    "rocking_rhs_vertical": "rhs_vertical",
+    "contact_rhs_vertical": "contact_rhs_vertical",
+    "contact_guards_vertical": "uplift_guards_vertical",
 }
 
 

@@ -91,6 +91,7 @@ RESERVED = {
     "th_d",
     "s",
     "a",
+    "a_v",
     "r",
     "g",
     "x_g",
@@ -657,6 +658,9 @@ class DerivedUserModel:
     scales: dict  # total_mass, centroid_height, R, rotational_inertia, p, alpha: of the dimensional params
     alpha: sp.Expr  # atan(B/h_c) in the dimensionless parameters
     residuals: list = field(default_factory=list)
+    # the same pieces under vertical ground motion (gravity g (1 + a_v), see _under_total_gravity):
+    # forcing, rhs, contact_forcing, contact_rhs, uplift_guards (over the nominal M g), power, contact_power
+    vertical: dict = field(default_factory=dict)
 
 
 def _kinematics(model, s, theta):
@@ -841,6 +845,15 @@ def _derive(model, shipped=False):
     }
     state = (*q, S.theta, *qd, S.th_d)
     params = (*(prm.symbol for prm in model.parameters), g)
+    vertical = {
+        "forcing": F.applyfunc(_under_total_gravity),
+        "rhs": rhs.applyfunc(_under_total_gravity),
+        "contact_forcing": Fc.applyfunc(_under_total_gravity),
+        "contact_rhs": contact_rhs.applyfunc(_under_total_gravity),
+        "uplift_guards": sp.Matrix([_under_total_gravity(reactions[k]) / (total_mass * g) for k in (-1, 1)]),
+        "power": power + sp.Matrix([_vertical_power(masses, vel_rel), 0]),
+        "contact_power": contact_power + sp.Matrix([_vertical_power(masses, vel_c_rel), 0]),
+    }
     return DerivedUserModel(
         model,
         others,
@@ -867,7 +880,24 @@ def _derive(model, shipped=False):
         scales,
         alpha,
         residuals,
+        vertical,
     )
+
+
+def _under_total_gravity(expr):
+    """``expr`` (affine in g, as every force, rate and reaction of the derivation is) with gravity
+    g (1 + a_v) where g acts as gravity: vertical ground motion of acceleration a_v g upwards is,
+    in the frame of the ground, gravity g (1 + a_v). The ground's horizontal acceleration a g is
+    written with the nominal g, so it is taken out before the gravity part is found [any]."""
+    expr = sp.sympify(expr)
+    gravity_part = sp.diff(expr.subs(S.a, 0), GRAVITY)
+    return expr + S.a_v * GRAVITY * gravity_part if gravity_part != 0 else expr
+
+
+def _vertical_power(masses, velocities):
+    """The power of the vertical ground motion on the motion relative to the ground: the inertial
+    force -m a_v g on each body times its vertical velocity (as the horizontal one's -m a g v_x) [W]."""
+    return _expand(-S.a_v * GRAVITY * sum((m * v[1] for m, v in zip(masses, velocities)), sp.Integer(0)))
 
 
 def _impact_maps(q, qd, masses, inertias, references, vel_rel, M, momentum):

@@ -12,8 +12,11 @@ __all__ = [
     "flexible_forcing",
     "flexible_rhs",
     "flexible_contact_rhs",
+    "flexible_rhs_vertical",
+    "flexible_contact_rhs_vertical",
     "flexible_guards",
     "flexible_uplift_guards",
+    "flexible_uplift_guards_vertical",
     "flexible_impact_rigid",
     "flexible_impact_momentum",
     "flexible_impact_sticking",
@@ -144,6 +147,77 @@ def flexible_contact_rhs():
     return ca.Function("flexible_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
 
 
+def flexible_rhs_vertical():
+    """d(x)/dtau rocking on corner s under vertical ground motion too (gravity g (1 + a_v)),
+    and the power over g R0 p of the ground motion (both components) and of the damping.
+
+    Inputs, in order:
+        x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], omega_n/p [-], zeta [-])
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 4)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 3)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh, theta, uh_d, th_d = ca.vertsplit(x)
+    alpha, Omega, zeta = ca.vertsplit(params)
+    c0 = s*uh
+    c1 = ca.sin(alpha)
+    c2 = 1/(-c0 + c1)**2
+    c3 = ca.cos(theta)
+    c4 = a*c3
+    c5 = ca.sin(theta)
+    c6 = 2*uh_d
+    c7 = Omega*zeta
+    c8 = th_d**2
+    c9 = c1*s
+    c10 = -Omega**2*uh + a_v*c5 - c4 + c5 - c6*c7 - c8*c9 + c8*uh
+    c11 = ca.cos(alpha)
+    c12 = c3*uh
+    c13 = a*c5
+    c14 = c6*th_d
+    c15 = c14*uh
+    c16 = c11*c4
+    c17 = c3*c9
+    c18 = c13*c9
+    c19 = a_v*c17
+    xdot = ca.vertcat(uh_d, th_d, c2*(c10*(-2*c0*c1 + uh**2 + 1) - c11*(a_v*c11*c5 + a_v*c12 + c11*c5 + c12 + c13*uh + c14*c9 - c15 - c16 - c17 - c18 - c19)), c2*(a*c5*uh + a_v*c11*c5 + a_v*c3*uh + 2*c1*s*th_d*uh_d - c10*c11 + c11*c5 - c15 - c16 - c17 - c18 - c19 + c3*uh))
+    power = ca.vertcat(a*c5*th_d*uh + a_v*c11*c5*th_d + a_v*c3*th_d*uh + a_v*c5*uh_d - c16*th_d - c18*th_d - c19*th_d - c4*uh_d, 2*c7*uh_d**2)
+    return ca.Function("flexible_rhs_vertical", [x, s, params, a, a_v], [xdot, power], ["x", "s", "params", "a", "a_v"], ["xdot", "power"])
+
+
+def flexible_contact_rhs_vertical():
+    """d(x)/dtau in full contact under vertical ground motion too (gravity g (1 + a_v)), and
+    the powers.
+
+    Inputs, in order:
+        x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
+        params: (alpha [rad], omega_n/p [-], zeta [-])
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 4)
+    params = ca.SX.sym("params", 3)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh, theta, uh_d, th_d = ca.vertsplit(x)
+    alpha, Omega, zeta = ca.vertsplit(params)
+    c0 = 2*Omega*zeta
+    xdot = ca.vertcat(uh_d, 0, -Omega**2*uh - a - c0*uh_d, 0)
+    power = ca.vertcat(-a*uh_d, c0*uh_d**2)
+    return ca.Function("flexible_contact_rhs_vertical", [x, params, a, a_v], [xdot, power], ["x", "params", "a", "a_v"], ["xdot", "power"])
+
+
 def flexible_guards():
     """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
     dtheta/dtau (peak) and the pivot clearance.
@@ -193,6 +267,33 @@ def flexible_uplift_guards():
     c2 = Omega**2*c0*c1 + Omega*c1*uh_d*zeta + c0/ca.sin(alpha)
     guards = ca.vertcat((1/2) - c2, c2 + (1/2))
     return ca.Function("flexible_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
+
+
+def flexible_uplift_guards_vertical():
+    """The uplift guards under vertical ground motion too (gravity g (1 + a_v)): the corner's
+    reaction over the nominal M g.
+
+    Inputs, in order:
+        x: state (u/R0 [-], theta [rad], d(u/R0)/dtau [-], dtheta/dtau [-]), tau = p t
+        params: (alpha [rad], omega_n/p [-], zeta [-])
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 4)
+    params = ca.SX.sym("params", 3)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh, theta, uh_d, th_d = ca.vertsplit(x)
+    alpha, Omega, zeta = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = a_v + 1
+    c2 = ca.cos(alpha)
+    c3 = Omega**2*c2*uh + 2*Omega*c2*uh_d*zeta + a_v*uh + uh
+    c4 = 1/(2*c0)
+    guards = ca.vertcat(c4*(c0*c1 - c3), c4*(c0*c1 + c3))
+    return ca.Function("flexible_uplift_guards_vertical", [x, params, a, a_v], [guards], ["x", "params", "a", "a_v"], ["guards"])
 
 
 def flexible_impact_rigid():

@@ -12,8 +12,11 @@ __all__ = [
     "housner_point_mass_forcing",
     "housner_point_mass_rhs",
     "housner_point_mass_contact_rhs",
+    "housner_point_mass_rhs_vertical",
+    "housner_point_mass_contact_rhs_vertical",
     "housner_point_mass_guards",
     "housner_point_mass_uplift_guards",
+    "housner_point_mass_uplift_guards_vertical",
     "housner_point_mass_impact_rigid",
     "housner_point_mass_impact_momentum",
     "housner_point_mass_impact_sticking",
@@ -32,8 +35,11 @@ __all__ = [
     "housner_rectangular_block_forcing",
     "housner_rectangular_block_rhs",
     "housner_rectangular_block_contact_rhs",
+    "housner_rectangular_block_rhs_vertical",
+    "housner_rectangular_block_contact_rhs_vertical",
     "housner_rectangular_block_guards",
     "housner_rectangular_block_uplift_guards",
+    "housner_rectangular_block_uplift_guards_vertical",
     "housner_rectangular_block_impact_rigid",
     "housner_rectangular_block_impact_momentum",
     "housner_rectangular_block_impact_sticking",
@@ -146,6 +152,63 @@ def housner_point_mass_contact_rhs():
     return ca.Function("housner_point_mass_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
 
 
+def housner_point_mass_rhs_vertical():
+    """d(x)/dtau rocking on corner s under vertical ground motion too (gravity g (1 + a_v)),
+    and the power over m g R p of the ground motion (both components) and of the
+    damping.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 2)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    c0 = ca.sin(theta)
+    c1 = ca.cos(alpha)
+    c2 = ca.cos(theta)
+    c3 = s*ca.sin(alpha)
+    c4 = c2*c3
+    c5 = a*c0*c3 + a*c1*c2 - a_v*c0*c1 + a_v*c4
+    xdot = ca.vertcat(th_d, c0*c1 - c4 - c5)
+    power = ca.vertcat(-c5*th_d, 0)
+    return ca.Function("housner_point_mass_rhs_vertical", [x, s, params, a, a_v], [xdot, power], ["x", "s", "params", "a", "a_v"], ["xdot", "power"])
+
+
+def housner_point_mass_contact_rhs_vertical():
+    """d(x)/dtau in full contact under vertical ground motion too (gravity g (1 + a_v)), and
+    the powers.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 2)
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    xdot = ca.vertcat(0, 0)
+    power = ca.vertcat(0, 0)
+    return ca.Function("housner_point_mass_contact_rhs_vertical", [x, params, a, a_v], [xdot, power], ["x", "params", "a", "a_v"], ["xdot", "power"])
+
+
 def housner_point_mass_guards():
     """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
     dtheta/dtau (peak).
@@ -191,6 +254,30 @@ def housner_point_mass_uplift_guards():
     c0 = a/(2*ca.tan(alpha))
     guards = ca.vertcat(c0 + (1/2), (1/2) - c0)
     return ca.Function("housner_point_mass_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
+
+
+def housner_point_mass_uplift_guards_vertical():
+    """The uplift guards under vertical ground motion too (gravity g (1 + a_v)): the corner's
+    reaction over the nominal M g.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 2)
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    c0 = a/(2*ca.tan(alpha))
+    c1 = a_v/2 + (1/2)
+    guards = ca.vertcat(c0 + c1, -c0 + c1)
+    return ca.Function("housner_point_mass_uplift_guards_vertical", [x, params, a, a_v], [guards], ["x", "params", "a", "a_v"], ["guards"])
 
 
 def housner_point_mass_impact_rigid():
@@ -566,6 +653,63 @@ def housner_rectangular_block_contact_rhs():
     return ca.Function("housner_rectangular_block_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
 
 
+def housner_rectangular_block_rhs_vertical():
+    """d(x)/dtau rocking on corner s under vertical ground motion too (gravity g (1 + a_v)),
+    and the power over m g R p of the ground motion (both components) and of the
+    damping.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 2)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    c0 = ca.sin(theta)
+    c1 = ca.cos(alpha)
+    c2 = ca.cos(theta)
+    c3 = s*ca.sin(alpha)
+    c4 = c2*c3
+    c5 = a*c0*c3 + a*c1*c2 - a_v*c0*c1 + a_v*c4
+    xdot = ca.vertcat(th_d, c0*c1 - c4 - c5)
+    power = ca.vertcat(-c5*th_d, 0)
+    return ca.Function("housner_rectangular_block_rhs_vertical", [x, s, params, a, a_v], [xdot, power], ["x", "s", "params", "a", "a_v"], ["xdot", "power"])
+
+
+def housner_rectangular_block_contact_rhs_vertical():
+    """d(x)/dtau in full contact under vertical ground motion too (gravity g (1 + a_v)), and
+    the powers.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 2)
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    xdot = ca.vertcat(0, 0)
+    power = ca.vertcat(0, 0)
+    return ca.Function("housner_rectangular_block_contact_rhs_vertical", [x, params, a, a_v], [xdot, power], ["x", "params", "a", "a_v"], ["xdot", "power"])
+
+
 def housner_rectangular_block_guards():
     """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
     dtheta/dtau (peak).
@@ -611,6 +755,30 @@ def housner_rectangular_block_uplift_guards():
     c0 = a/(2*ca.tan(alpha))
     guards = ca.vertcat(c0 + (1/2), (1/2) - c0)
     return ca.Function("housner_rectangular_block_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
+
+
+def housner_rectangular_block_uplift_guards_vertical():
+    """The uplift guards under vertical ground motion too (gravity g (1 + a_v)): the corner's
+    reaction over the nominal M g.
+
+    Inputs, in order:
+        x: state (theta [rad], dtheta/dtau [-]), tau = p t with the model's own p
+        params: (alpha [rad],)
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 2)
+    params = ca.SX.sym("params")
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    theta, th_d = ca.vertsplit(x)
+    alpha = params
+    c0 = a/(2*ca.tan(alpha))
+    c1 = a_v/2 + (1/2)
+    guards = ca.vertcat(c0 + c1, -c0 + c1)
+    return ca.Function("housner_rectangular_block_uplift_guards_vertical", [x, params, a, a_v], [guards], ["x", "params", "a", "a_v"], ["guards"])
 
 
 def housner_rectangular_block_impact_rigid():

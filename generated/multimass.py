@@ -12,8 +12,11 @@ __all__ = [
     "multi_mass_2_forcing",
     "multi_mass_2_rhs",
     "multi_mass_2_contact_rhs",
+    "multi_mass_2_rhs_vertical",
+    "multi_mass_2_contact_rhs_vertical",
     "multi_mass_2_guards",
     "multi_mass_2_uplift_guards",
+    "multi_mass_2_uplift_guards_vertical",
     "multi_mass_2_impact_rigid",
     "multi_mass_2_impact_momentum",
     "multi_mass_2_impact_sticking",
@@ -32,8 +35,11 @@ __all__ = [
     "multi_mass_3_forcing",
     "multi_mass_3_rhs",
     "multi_mass_3_contact_rhs",
+    "multi_mass_3_rhs_vertical",
+    "multi_mass_3_contact_rhs_vertical",
     "multi_mass_3_guards",
     "multi_mass_3_uplift_guards",
+    "multi_mass_3_uplift_guards_vertical",
     "multi_mass_3_impact_rigid",
     "multi_mass_3_impact_momentum",
     "multi_mass_3_impact_sticking",
@@ -52,8 +58,11 @@ __all__ = [
     "multi_mass_4_forcing",
     "multi_mass_4_rhs",
     "multi_mass_4_contact_rhs",
+    "multi_mass_4_rhs_vertical",
+    "multi_mass_4_contact_rhs_vertical",
     "multi_mass_4_guards",
     "multi_mass_4_uplift_guards",
+    "multi_mass_4_uplift_guards_vertical",
     "multi_mass_4_impact_rigid",
     "multi_mass_4_impact_momentum",
     "multi_mass_4_impact_sticking",
@@ -215,6 +224,96 @@ def multi_mass_2_contact_rhs():
     return ca.Function("multi_mass_2_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
 
 
+def multi_mass_2_rhs_vertical():
+    """d(x)/dtau rocking on corner s under vertical ground motion too (gravity g (1 + a_v)),
+    and the power over M R^2 p^2 p of the ground motion (both components) and of the
+    damping.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 6)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 10)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
+    c0 = c_1_2*uh_d_2
+    c1 = kappa_2*uh_1
+    c2 = kappa_2*uh_2
+    c3 = th_d**2
+    c4 = ca.sin(alpha)
+    c5 = c4*s
+    c6 = ca.sin(theta)
+    c7 = c4**2
+    c8 = ca.cos(alpha)
+    c9 = c8**2
+    c10 = mu_1*(c7 + c9*eta_1**2) + mu_2*(c7 + c9*eta_2**2)
+    c11 = ca.cos(theta)
+    c12 = c10*c11
+    c13 = a*mu_1
+    c14 = c12*c13
+    c15 = a_v*c10*c6*mu_1 - c0 - c1 + c10*c6*mu_1 - c14 + c2 - c3*c5*mu_1 + c3*mu_1*uh_1 - c_1_1*uh_d_1 - kappa_1*uh_1
+    c16 = -c4
+    c17 = 2*uh_d_1
+    c18 = mu_2*uh_d_2
+    c19 = c5*mu_1
+    c20 = c12*c19
+    c21 = c12*mu_2
+    c22 = c21*c5
+    c23 = c8*eta_1
+    c24 = c8*eta_2
+    c25 = a*c21
+    c26 = c10*c6
+    c27 = a_v*c10*c6*mu_2 + c1 + c10*c6*mu_2 - c2 - c25 - c3*c5*mu_2 + c3*mu_2*uh_2 - c_1_2*uh_d_1 - c_2_2*uh_d_2
+    c28 = (a*c10*c6*mu_1*uh_1 + a*c10*c6*mu_2*uh_2 - a*c26*c5*mu_1 - a*c26*c5*mu_2 + a_v*c10*c11*mu_1*uh_1 + a_v*c10*c11*mu_2*uh_2 + a_v*c10*c6*c8*eta_1*mu_1 + a_v*c10*c6*c8*eta_2*mu_2 - a_v*c20 - a_v*c22 + c10*c11*mu_1*uh_1 + c10*c11*mu_2*uh_2 + c10*c6*c8*eta_1*mu_1 + c10*c6*c8*eta_2*mu_2 - c14*c23 - c15*c23 - c17*mu_1*th_d*uh_1 - 2*c18*th_d*uh_2 - c20 - c22 - c24*c25 - c24*c27 + 2*c4*mu_1*s*th_d*uh_d_1 + 2*c4*mu_2*s*th_d*uh_d_2)/(mu_1*(-c16 - s*uh_1)**2 + mu_2*(-c16 - s*uh_2)**2)
+    c29 = c11*c13
+    c30 = a*c11
+    c31 = c6*th_d
+    c32 = a_v*c11
+    xdot = ca.vertcat(uh_d_1, uh_d_2, th_d, c15/mu_1 - c23*c28, -c24*c28 + c27/mu_2, c28)
+    power = ca.vertcat(c10*(-a*c31*c5*mu_2 + a*c6*mu_1*th_d*uh_1 + a*c6*mu_2*th_d*uh_2 + a_v*c11*mu_1*th_d*uh_1 + a_v*c11*mu_2*th_d*uh_2 + a_v*c6*c8*eta_1*mu_1*th_d + a_v*c6*c8*eta_2*mu_2*th_d + a_v*c6*mu_1*uh_d_1 + a_v*c6*mu_2*uh_d_2 - c13*c31*c5 - c18*c30 - c19*c32*th_d - c23*c29*th_d - c24*c30*mu_2*th_d - c29*uh_d_1 - c32*c5*mu_2*th_d), c0*c17 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2)
+    return ca.Function("multi_mass_2_rhs_vertical", [x, s, params, a, a_v], [xdot, power], ["x", "s", "params", "a", "a_v"], ["xdot", "power"])
+
+
+def multi_mass_2_contact_rhs_vertical():
+    """d(x)/dtau in full contact under vertical ground motion too (gravity g (1 + a_v)), and
+    the powers.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 6)
+    params = ca.SX.sym("params", 10)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
+    c0 = 1/mu_1
+    c1 = c_1_2*uh_d_2
+    c2 = ca.sin(alpha)**2
+    c3 = ca.cos(alpha)**2
+    c4 = a*(mu_1*(c2 + c3*eta_1**2) + mu_2*(c2 + c3*eta_2**2))
+    c5 = 1/mu_2
+    xdot = ca.vertcat(uh_d_1, uh_d_2, 0, -c0*c1 - c0*c_1_1*uh_d_1 - c0*kappa_1*uh_1 - c0*kappa_2*uh_1 + c0*kappa_2*uh_2 - c4, -c4 - c5*c_1_2*uh_d_1 - c5*c_2_2*uh_d_2 + c5*kappa_2*uh_1 - c5*kappa_2*uh_2, 0)
+    power = ca.vertcat(-c4*mu_1*uh_d_1 - c4*mu_2*uh_d_2, 2*c1*uh_d_1 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2)
+    return ca.Function("multi_mass_2_contact_rhs_vertical", [x, params, a, a_v], [xdot, power], ["x", "params", "a", "a_v"], ["xdot", "power"])
+
+
 def multi_mass_2_guards():
     """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
     dtheta/dtau (peak) and the clearance (sum m_i/M (distance of mass i from the
@@ -276,6 +375,48 @@ def multi_mass_2_uplift_guards():
     c12 = c0*c4
     guards = ca.vertcat(c11*(c0*c4*mu_1 + c0*c4*mu_2 - c10), c11*(c10 + c12*mu_1 + c12*mu_2))
     return ca.Function("multi_mass_2_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
+
+
+def multi_mass_2_uplift_guards_vertical():
+    """The uplift guards under vertical ground motion too (gravity g (1 + a_v)): the corner's
+    reaction over the nominal M g.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_2/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..2), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 6)
+    params = ca.SX.sym("params", 10)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh_1, uh_2, theta, uh_d_1, uh_d_2, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, eta_1, eta_2, kappa_1, kappa_2, c_1_1, c_1_2, c_2_2 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0**2
+    c2 = ca.cos(alpha)
+    c3 = c2**2
+    c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2)
+    c5 = c4*mu_1
+    c6 = 1/c0
+    c7 = c6*uh_1
+    c8 = c4*mu_2
+    c9 = c6*uh_2
+    c10 = a_v*c5
+    c11 = a_v*c8
+    c12 = c2*c6
+    c13 = c12*uh_d_1
+    c14 = c12*uh_d_2
+    c15 = c2*kappa_2
+    c16 = c15*c7
+    c17 = c15*c9
+    c18 = c10*c7 + c11*c9 + c13*c_1_1*eta_1 + c13*c_1_2*eta_2 + c14*c_1_2*eta_1 + c14*c_2_2*eta_2 + c16*eta_1 - c16*eta_2 - c17*eta_1 + c17*eta_2 + c2*c7*eta_1*kappa_1 + c5*c7 + c8*c9
+    c19 = 1/(2*c4)
+    guards = ca.vertcat(c19*(a_v*c4*mu_1 + a_v*c4*mu_2 - c18 + c4*mu_1 + c4*mu_2), c19*(c10 + c11 + c18 + c5 + c8))
+    return ca.Function("multi_mass_2_uplift_guards_vertical", [x, params, a, a_v], [guards], ["x", "params", "a", "a_v"], ["guards"])
 
 
 def multi_mass_2_impact_rigid():
@@ -940,6 +1081,110 @@ def multi_mass_3_contact_rhs():
     return ca.Function("multi_mass_3_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
 
 
+def multi_mass_3_rhs_vertical():
+    """d(x)/dtau rocking on corner s under vertical ground motion too (gravity g (1 + a_v)),
+    and the power over M R^2 p^2 p of the ground motion (both components) and of the
+    damping.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 8)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 16)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
+    c0 = c_1_2*uh_d_2
+    c1 = c_1_3*uh_d_3
+    c2 = kappa_2*uh_1
+    c3 = kappa_2*uh_2
+    c4 = th_d**2
+    c5 = ca.sin(alpha)
+    c6 = c5*s
+    c7 = ca.sin(theta)
+    c8 = c5**2
+    c9 = ca.cos(alpha)
+    c10 = c9**2
+    c11 = mu_1*(c10*eta_1**2 + c8) + mu_2*(c10*eta_2**2 + c8) + mu_3*(c10*eta_3**2 + c8)
+    c12 = ca.cos(theta)
+    c13 = c11*c12
+    c14 = a*mu_1
+    c15 = c13*c14
+    c16 = a_v*c11*c7*mu_1 - c0 - c1 + c11*c7*mu_1 - c15 - c2 + c3 - c4*c6*mu_1 + c4*mu_1*uh_1 - c_1_1*uh_d_1 - kappa_1*uh_1
+    c17 = -c5
+    c18 = 2*uh_d_1
+    c19 = 2*uh_d_2
+    c20 = c13*c6
+    c21 = c20*mu_1
+    c22 = c20*mu_2
+    c23 = c20*mu_3
+    c24 = c9*eta_1
+    c25 = c9*eta_2
+    c26 = a*c13
+    c27 = c26*mu_2
+    c28 = c9*eta_3
+    c29 = c26*mu_3
+    c30 = c11*c7
+    c31 = kappa_3*uh_3
+    c32 = kappa_3*uh_2
+    c33 = a_v*c11*c7*mu_3 + c11*c7*mu_3 - c29 - c31 + c32 - c4*c6*mu_3 + c4*mu_3*uh_3 - c_1_3*uh_d_1 - c_2_3*uh_d_2 - c_3_3*uh_d_3
+    c34 = c_2_3*uh_d_3
+    c35 = a_v*c11*c7*mu_2 + c11*c7*mu_2 + c2 - c27 - c3 + c31 - c32 - c34 - c4*c6*mu_2 + c4*mu_2*uh_2 - c_1_2*uh_d_1 - c_2_2*uh_d_2
+    c36 = (a*c11*c7*mu_1*uh_1 + a*c11*c7*mu_2*uh_2 + a*c11*c7*mu_3*uh_3 - a*c30*c6*mu_1 - a*c30*c6*mu_2 - a*c30*c6*mu_3 + a_v*c11*c12*mu_1*uh_1 + a_v*c11*c12*mu_2*uh_2 + a_v*c11*c12*mu_3*uh_3 + a_v*c11*c7*c9*eta_1*mu_1 + a_v*c11*c7*c9*eta_2*mu_2 + a_v*c11*c7*c9*eta_3*mu_3 - a_v*c21 - a_v*c22 - a_v*c23 + c11*c12*mu_1*uh_1 + c11*c12*mu_2*uh_2 + c11*c12*mu_3*uh_3 + c11*c7*c9*eta_1*mu_1 + c11*c7*c9*eta_2*mu_2 + c11*c7*c9*eta_3*mu_3 - c15*c24 - c16*c24 - c18*mu_1*th_d*uh_1 - c19*mu_2*th_d*uh_2 - c21 - c22 - c23 - c25*c27 - c25*c35 - c28*c29 - c28*c33 + 2*c5*mu_1*s*th_d*uh_d_1 + 2*c5*mu_2*s*th_d*uh_d_2 + 2*c5*mu_3*s*th_d*uh_d_3 - 2*mu_3*th_d*uh_3*uh_d_3)/(mu_1*(-c17 - s*uh_1)**2 + mu_2*(-c17 - s*uh_2)**2 + mu_3*(-c17 - s*uh_3)**2)
+    c37 = c12*c14
+    c38 = a*c12
+    c39 = c38*th_d
+    c40 = c7*th_d
+    c41 = a*c40*c6
+    c42 = a_v*c12*c6*th_d
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, th_d, c16/mu_1 - c24*c36, -c25*c36 + c35/mu_2, -c28*c36 + c33/mu_3, c36)
+    power = ca.vertcat(c11*(a*c7*mu_1*th_d*uh_1 + a*c7*mu_2*th_d*uh_2 + a*c7*mu_3*th_d*uh_3 + a_v*c12*mu_1*th_d*uh_1 + a_v*c12*mu_2*th_d*uh_2 + a_v*c12*mu_3*th_d*uh_3 + a_v*c7*c9*eta_1*mu_1*th_d + a_v*c7*c9*eta_2*mu_2*th_d + a_v*c7*c9*eta_3*mu_3*th_d + a_v*c7*mu_1*uh_d_1 + a_v*c7*mu_2*uh_d_2 + a_v*c7*mu_3*uh_d_3 - c14*c40*c6 - c24*c37*th_d - c25*c39*mu_2 - c28*c39*mu_3 - c37*uh_d_1 - c38*mu_2*uh_d_2 - c38*mu_3*uh_d_3 - c41*mu_2 - c41*mu_3 - c42*mu_1 - c42*mu_2 - c42*mu_3), c0*c18 + c1*c18 + c19*c34 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2)
+    return ca.Function("multi_mass_3_rhs_vertical", [x, s, params, a, a_v], [xdot, power], ["x", "s", "params", "a", "a_v"], ["xdot", "power"])
+
+
+def multi_mass_3_contact_rhs_vertical():
+    """d(x)/dtau in full contact under vertical ground motion too (gravity g (1 + a_v)), and
+    the powers.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 8)
+    params = ca.SX.sym("params", 16)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
+    c0 = 1/mu_1
+    c1 = c_1_2*uh_d_2
+    c2 = c_1_3*uh_d_3
+    c3 = ca.sin(alpha)**2
+    c4 = ca.cos(alpha)**2
+    c5 = a*(mu_1*(c3 + c4*eta_1**2) + mu_2*(c3 + c4*eta_2**2) + mu_3*(c3 + c4*eta_3**2))
+    c6 = 1/mu_2
+    c7 = c_2_3*uh_d_3
+    c8 = 1/mu_3
+    c9 = 2*uh_d_1
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, 0, -c0*c1 - c0*c2 - c0*c_1_1*uh_d_1 - c0*kappa_1*uh_1 - c0*kappa_2*uh_1 + c0*kappa_2*uh_2 - c5, -c5 - c6*c7 - c6*c_1_2*uh_d_1 - c6*c_2_2*uh_d_2 + c6*kappa_2*uh_1 - c6*kappa_2*uh_2 - c6*kappa_3*uh_2 + c6*kappa_3*uh_3, -c5 - c8*c_1_3*uh_d_1 - c8*c_2_3*uh_d_2 - c8*c_3_3*uh_d_3 + c8*kappa_3*uh_2 - c8*kappa_3*uh_3, 0)
+    power = ca.vertcat(-c5*mu_1*uh_d_1 - c5*mu_2*uh_d_2 - c5*mu_3*uh_d_3, c1*c9 + c2*c9 + 2*c7*uh_d_2 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2)
+    return ca.Function("multi_mass_3_contact_rhs_vertical", [x, params, a, a_v], [xdot, power], ["x", "params", "a", "a_v"], ["xdot", "power"])
+
+
 def multi_mass_3_guards():
     """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
     dtheta/dtau (peak) and the clearance (sum m_i/M (distance of mass i from the
@@ -1006,6 +1251,56 @@ def multi_mass_3_uplift_guards():
     c17 = c0*c4
     guards = ca.vertcat(c16*(c0*c4*mu_1 + c0*c4*mu_2 + c0*c4*mu_3 - c15), c16*(c15 + c17*mu_1 + c17*mu_2 + c17*mu_3))
     return ca.Function("multi_mass_3_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
+
+
+def multi_mass_3_uplift_guards_vertical():
+    """The uplift guards under vertical ground motion too (gravity g (1 + a_v)): the corner's
+    reaction over the nominal M g.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_3/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..3), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 8)
+    params = ca.SX.sym("params", 16)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh_1, uh_2, uh_3, theta, uh_d_1, uh_d_2, uh_d_3, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, eta_1, eta_2, eta_3, kappa_1, kappa_2, kappa_3, c_1_1, c_1_2, c_1_3, c_2_2, c_2_3, c_3_3 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0**2
+    c2 = ca.cos(alpha)
+    c3 = c2**2
+    c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2) + mu_3*(c1 + c3*eta_3**2)
+    c5 = c4*mu_1
+    c6 = 1/c0
+    c7 = c6*uh_1
+    c8 = c4*mu_2
+    c9 = c6*uh_2
+    c10 = c4*mu_3
+    c11 = c6*uh_3
+    c12 = a_v*c5
+    c13 = a_v*c8
+    c14 = a_v*c10
+    c15 = c2*c6
+    c16 = c15*uh_d_1
+    c17 = c15*eta_1
+    c18 = c15*uh_d_2
+    c19 = c15*uh_d_3
+    c20 = c2*kappa_2
+    c21 = c20*c7
+    c22 = c20*c9
+    c23 = c2*kappa_3
+    c24 = c23*c9
+    c25 = c11*c23
+    c26 = c10*c11 + c11*c14 + c12*c7 + c13*c9 + c16*c_1_1*eta_1 + c16*c_1_2*eta_2 + c16*c_1_3*eta_3 + c17*c_1_2*uh_d_2 + c17*c_1_3*uh_d_3 + c18*c_2_2*eta_2 + c18*c_2_3*eta_3 + c19*c_2_3*eta_2 + c19*c_3_3*eta_3 + c2*c7*eta_1*kappa_1 + c21*eta_1 - c21*eta_2 - c22*eta_1 + c22*eta_2 + c24*eta_2 - c24*eta_3 - c25*eta_2 + c25*eta_3 + c5*c7 + c8*c9
+    c27 = 1/(2*c4)
+    guards = ca.vertcat(c27*(a_v*c4*mu_1 + a_v*c4*mu_2 + a_v*c4*mu_3 - c26 + c4*mu_1 + c4*mu_2 + c4*mu_3), c27*(c10 + c12 + c13 + c14 + c26 + c5 + c8))
+    return ca.Function("multi_mass_3_uplift_guards_vertical", [x, params, a, a_v], [guards], ["x", "params", "a", "a_v"], ["guards"])
 
 
 def multi_mass_3_impact_rigid():
@@ -1763,6 +2058,125 @@ def multi_mass_4_contact_rhs():
     return ca.Function("multi_mass_4_contact_rhs", [x, params, a], [xdot, power], ["x", "params", "a"], ["xdot", "power"])
 
 
+def multi_mass_4_rhs_vertical():
+    """d(x)/dtau rocking on corner s under vertical ground motion too (gravity g (1 + a_v)),
+    and the power over M R^2 p^2 p of the ground motion (both components) and of the
+    damping.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        s: pivot sign: +1 rocking on the right corner, -1 on the left [-]
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    s = ca.SX.sym("s")
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = c_1_2*uh_d_2
+    c1 = c_1_3*uh_d_3
+    c2 = c_1_4*uh_d_4
+    c3 = kappa_2*uh_1
+    c4 = kappa_2*uh_2
+    c5 = th_d**2
+    c6 = ca.sin(alpha)
+    c7 = c6*s
+    c8 = ca.sin(theta)
+    c9 = c6**2
+    c10 = ca.cos(alpha)
+    c11 = c10**2
+    c12 = mu_1*(c11*eta_1**2 + c9) + mu_2*(c11*eta_2**2 + c9) + mu_3*(c11*eta_3**2 + c9) + mu_4*(c11*eta_4**2 + c9)
+    c13 = ca.cos(theta)
+    c14 = c12*c13
+    c15 = a*mu_1
+    c16 = c14*c15
+    c17 = a_v*c12*c8*mu_1 - c0 - c1 + c12*c8*mu_1 - c16 - c2 - c3 + c4 - c5*c7*mu_1 + c5*mu_1*uh_1 - c_1_1*uh_d_1 - kappa_1*uh_1
+    c18 = -c6
+    c19 = 2*uh_d_1
+    c20 = 2*uh_d_2
+    c21 = 2*uh_d_3
+    c22 = c14*c7
+    c23 = c22*mu_1
+    c24 = c22*mu_2
+    c25 = c22*mu_3
+    c26 = c22*mu_4
+    c27 = c10*eta_1
+    c28 = c10*eta_2
+    c29 = a*c14
+    c30 = c29*mu_2
+    c31 = c10*eta_3
+    c32 = c29*mu_3
+    c33 = c10*eta_4
+    c34 = c29*mu_4
+    c35 = c12*c8
+    c36 = kappa_4*uh_4
+    c37 = kappa_4*uh_3
+    c38 = a_v*c12*c8*mu_4 + c12*c8*mu_4 - c34 - c36 + c37 - c5*c7*mu_4 + c5*mu_4*uh_4 - c_1_4*uh_d_1 - c_2_4*uh_d_2 - c_3_4*uh_d_3 - c_4_4*uh_d_4
+    c39 = c_2_3*uh_d_3
+    c40 = c_2_4*uh_d_4
+    c41 = kappa_3*uh_2
+    c42 = kappa_3*uh_3
+    c43 = a_v*c12*c8*mu_2 + c12*c8*mu_2 + c3 - c30 - c39 - c4 - c40 - c41 + c42 - c5*c7*mu_2 + c5*mu_2*uh_2 - c_1_2*uh_d_1 - c_2_2*uh_d_2
+    c44 = c_3_4*uh_d_4
+    c45 = a_v*c12*c8*mu_3 + c12*c8*mu_3 - c32 + c36 - c37 + c41 - c42 - c44 - c5*c7*mu_3 + c5*mu_3*uh_3 - c_1_3*uh_d_1 - c_2_3*uh_d_2 - c_3_3*uh_d_3
+    c46 = (a*c12*c8*mu_1*uh_1 + a*c12*c8*mu_2*uh_2 + a*c12*c8*mu_3*uh_3 + a*c12*c8*mu_4*uh_4 - a*c35*c7*mu_1 - a*c35*c7*mu_2 - a*c35*c7*mu_3 - a*c35*c7*mu_4 + a_v*c10*c12*c8*eta_1*mu_1 + a_v*c10*c12*c8*eta_2*mu_2 + a_v*c10*c12*c8*eta_3*mu_3 + a_v*c10*c12*c8*eta_4*mu_4 + a_v*c12*c13*mu_1*uh_1 + a_v*c12*c13*mu_2*uh_2 + a_v*c12*c13*mu_3*uh_3 + a_v*c12*c13*mu_4*uh_4 - a_v*c23 - a_v*c24 - a_v*c25 - a_v*c26 + c10*c12*c8*eta_1*mu_1 + c10*c12*c8*eta_2*mu_2 + c10*c12*c8*eta_3*mu_3 + c10*c12*c8*eta_4*mu_4 + c12*c13*mu_1*uh_1 + c12*c13*mu_2*uh_2 + c12*c13*mu_3*uh_3 + c12*c13*mu_4*uh_4 - c16*c27 - c17*c27 - c19*mu_1*th_d*uh_1 - c20*mu_2*th_d*uh_2 - c21*mu_3*th_d*uh_3 - c23 - c24 - c25 - c26 - c28*c30 - c28*c43 - c31*c32 - c31*c45 - c33*c34 - c33*c38 + 2*c6*mu_1*s*th_d*uh_d_1 + 2*c6*mu_2*s*th_d*uh_d_2 + 2*c6*mu_3*s*th_d*uh_d_3 + 2*c6*mu_4*s*th_d*uh_d_4 - 2*mu_4*th_d*uh_4*uh_d_4)/(mu_1*(-c18 - s*uh_1)**2 + mu_2*(-c18 - s*uh_2)**2 + mu_3*(-c18 - s*uh_3)**2 + mu_4*(-c18 - s*uh_4)**2)
+    c47 = c13*c15
+    c48 = a*c13
+    c49 = c48*th_d
+    c50 = c8*th_d
+    c51 = a*c50*c7
+    c52 = a_v*c13*c7*th_d
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d, c17/mu_1 - c27*c46, -c28*c46 + c43/mu_2, -c31*c46 + c45/mu_3, -c33*c46 + c38/mu_4, c46)
+    power = ca.vertcat(c12*(a*c8*mu_1*th_d*uh_1 + a*c8*mu_2*th_d*uh_2 + a*c8*mu_3*th_d*uh_3 + a*c8*mu_4*th_d*uh_4 + a_v*c10*c8*eta_1*mu_1*th_d + a_v*c10*c8*eta_2*mu_2*th_d + a_v*c10*c8*eta_3*mu_3*th_d + a_v*c10*c8*eta_4*mu_4*th_d + a_v*c13*mu_1*th_d*uh_1 + a_v*c13*mu_2*th_d*uh_2 + a_v*c13*mu_3*th_d*uh_3 + a_v*c13*mu_4*th_d*uh_4 + a_v*c8*mu_1*uh_d_1 + a_v*c8*mu_2*uh_d_2 + a_v*c8*mu_3*uh_d_3 + a_v*c8*mu_4*uh_d_4 - c15*c50*c7 - c27*c47*th_d - c28*c49*mu_2 - c31*c49*mu_3 - c33*c49*mu_4 - c47*uh_d_1 - c48*mu_2*uh_d_2 - c48*mu_3*uh_d_3 - c48*mu_4*uh_d_4 - c51*mu_2 - c51*mu_3 - c51*mu_4 - c52*mu_1 - c52*mu_2 - c52*mu_3 - c52*mu_4), c0*c19 + c1*c19 + c19*c2 + c20*c39 + c20*c40 + c21*c44 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2 + c_4_4*uh_d_4**2)
+    return ca.Function("multi_mass_4_rhs_vertical", [x, s, params, a, a_v], [xdot, power], ["x", "s", "params", "a", "a_v"], ["xdot", "power"])
+
+
+def multi_mass_4_contact_rhs_vertical():
+    """d(x)/dtau in full contact under vertical ground motion too (gravity g (1 + a_v)), and
+    the powers.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        xdot: d(x)/dtau [-]
+        power: (ground, damping) [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = 1/mu_1
+    c1 = c_1_2*uh_d_2
+    c2 = c_1_3*uh_d_3
+    c3 = c_1_4*uh_d_4
+    c4 = ca.sin(alpha)**2
+    c5 = ca.cos(alpha)**2
+    c6 = a*(mu_1*(c4 + c5*eta_1**2) + mu_2*(c4 + c5*eta_2**2) + mu_3*(c4 + c5*eta_3**2) + mu_4*(c4 + c5*eta_4**2))
+    c7 = 1/mu_2
+    c8 = c_2_3*uh_d_3
+    c9 = c_2_4*uh_d_4
+    c10 = 1/mu_3
+    c11 = c_3_4*uh_d_4
+    c12 = 1/mu_4
+    c13 = 2*uh_d_1
+    c14 = 2*uh_d_2
+    xdot = ca.vertcat(uh_d_1, uh_d_2, uh_d_3, uh_d_4, 0, -c0*c1 - c0*c2 - c0*c3 - c0*c_1_1*uh_d_1 - c0*kappa_1*uh_1 - c0*kappa_2*uh_1 + c0*kappa_2*uh_2 - c6, -c6 - c7*c8 - c7*c9 - c7*c_1_2*uh_d_1 - c7*c_2_2*uh_d_2 + c7*kappa_2*uh_1 - c7*kappa_2*uh_2 - c7*kappa_3*uh_2 + c7*kappa_3*uh_3, -c10*c11 - c10*c_1_3*uh_d_1 - c10*c_2_3*uh_d_2 - c10*c_3_3*uh_d_3 + c10*kappa_3*uh_2 - c10*kappa_3*uh_3 - c10*kappa_4*uh_3 + c10*kappa_4*uh_4 - c6, -c12*c_1_4*uh_d_1 - c12*c_2_4*uh_d_2 - c12*c_3_4*uh_d_3 - c12*c_4_4*uh_d_4 + c12*kappa_4*uh_3 - c12*kappa_4*uh_4 - c6, 0)
+    power = ca.vertcat(-c6*mu_1*uh_d_1 - c6*mu_2*uh_d_2 - c6*mu_3*uh_d_3 - c6*mu_4*uh_d_4, c1*c13 + 2*c11*uh_d_3 + c13*c2 + c13*c3 + c14*c8 + c14*c9 + c_1_1*uh_d_1**2 + c_2_2*uh_d_2**2 + c_3_3*uh_d_3**2 + c_4_4*uh_d_4**2)
+    return ca.Function("multi_mass_4_contact_rhs_vertical", [x, params, a, a_v], [xdot, power], ["x", "params", "a", "a_v"], ["xdot", "power"])
+
+
 def multi_mass_4_guards():
     """The guards of rocking on corner s: s theta (impact), overturning angle - s theta, s
     dtheta/dtau (peak) and the clearance (sum m_i/M (distance of mass i from the
@@ -1834,6 +2248,64 @@ def multi_mass_4_uplift_guards():
     c22 = c0*c4
     guards = ca.vertcat(c21*(c0*c4*mu_1 + c0*c4*mu_2 + c0*c4*mu_3 + c0*c4*mu_4 - c20), c21*(c20 + c22*mu_1 + c22*mu_2 + c22*mu_3 + c22*mu_4))
     return ca.Function("multi_mass_4_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
+
+
+def multi_mass_4_uplift_guards_vertical():
+    """The uplift guards under vertical ground motion too (gravity g (1 + a_v)): the corner's
+    reaction over the nominal M g.
+
+    Inputs, in order:
+        x: state (u_1/R .. u_4/R [-], theta [rad], their rates d/dtau [-]), tau = p t with p of the rigid body of the same masses, R its half diagonal
+        params: (alpha [rad], m_i/M (i = 1..4), h_i/h_c, k_i/(M p^2), the damping matrix C/(M p) row by row, upper triangle) [-]
+        a: ground acceleration ug''/g [-]
+        a_v: vertical ground acceleration vg''/g, upwards: gravity acts as g (1 + a_v) [-]
+    Outputs:
+        guards: [-]
+    """
+    x = ca.SX.sym("x", 10)
+    params = ca.SX.sym("params", 23)
+    a = ca.SX.sym("a")
+    a_v = ca.SX.sym("a_v")
+    uh_1, uh_2, uh_3, uh_4, theta, uh_d_1, uh_d_2, uh_d_3, uh_d_4, th_d = ca.vertsplit(x)
+    alpha, mu_1, mu_2, mu_3, mu_4, eta_1, eta_2, eta_3, eta_4, kappa_1, kappa_2, kappa_3, kappa_4, c_1_1, c_1_2, c_1_3, c_1_4, c_2_2, c_2_3, c_2_4, c_3_3, c_3_4, c_4_4 = ca.vertsplit(params)
+    c0 = ca.sin(alpha)
+    c1 = c0**2
+    c2 = ca.cos(alpha)
+    c3 = c2**2
+    c4 = mu_1*(c1 + c3*eta_1**2) + mu_2*(c1 + c3*eta_2**2) + mu_3*(c1 + c3*eta_3**2) + mu_4*(c1 + c3*eta_4**2)
+    c5 = c4*mu_1
+    c6 = 1/c0
+    c7 = c6*uh_1
+    c8 = c4*mu_2
+    c9 = c6*uh_2
+    c10 = c4*mu_3
+    c11 = c6*uh_3
+    c12 = c4*mu_4
+    c13 = c6*uh_4
+    c14 = a_v*c5
+    c15 = a_v*c8
+    c16 = a_v*c10
+    c17 = a_v*c12
+    c18 = c2*c6
+    c19 = c18*uh_d_1
+    c20 = c18*eta_1
+    c21 = c18*uh_d_2
+    c22 = c18*eta_2
+    c23 = c18*uh_d_3
+    c24 = c18*uh_d_4
+    c25 = c2*kappa_2
+    c26 = c25*c7
+    c27 = c25*c9
+    c28 = c2*kappa_3
+    c29 = c28*c9
+    c30 = c11*c28
+    c31 = c2*kappa_4
+    c32 = c11*c31
+    c33 = c13*c31
+    c34 = c10*c11 + c11*c16 + c12*c13 + c13*c17 + c14*c7 + c15*c9 + c19*c_1_1*eta_1 + c19*c_1_2*eta_2 + c19*c_1_3*eta_3 + c19*c_1_4*eta_4 + c2*c7*eta_1*kappa_1 + c20*c_1_2*uh_d_2 + c20*c_1_3*uh_d_3 + c20*c_1_4*uh_d_4 + c21*c_2_2*eta_2 + c21*c_2_3*eta_3 + c21*c_2_4*eta_4 + c22*c_2_3*uh_d_3 + c22*c_2_4*uh_d_4 + c23*c_3_3*eta_3 + c23*c_3_4*eta_4 + c24*c_3_4*eta_3 + c24*c_4_4*eta_4 + c26*eta_1 - c26*eta_2 - c27*eta_1 + c27*eta_2 + c29*eta_2 - c29*eta_3 - c30*eta_2 + c30*eta_3 + c32*eta_3 - c32*eta_4 - c33*eta_3 + c33*eta_4 + c5*c7 + c8*c9
+    c35 = 1/(2*c4)
+    guards = ca.vertcat(c35*(a_v*c4*mu_1 + a_v*c4*mu_2 + a_v*c4*mu_3 + a_v*c4*mu_4 - c34 + c4*mu_1 + c4*mu_2 + c4*mu_3 + c4*mu_4), c35*(c10 + c12 + c14 + c15 + c16 + c17 + c34 + c5 + c8))
+    return ca.Function("multi_mass_4_uplift_guards_vertical", [x, params, a, a_v], [guards], ["x", "params", "a", "a_v"], ["guards"])
 
 
 def multi_mass_4_impact_rigid():

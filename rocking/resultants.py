@@ -139,8 +139,14 @@ def response_resultants(response: ResponseLike) -> Resultants:
 
     Raises
     ------
-    ValueError for the rectangular rigid block (a distributed mass).
+    ValueError for the rectangular rigid block (a distributed mass), and for a run under vertical
+    ground motion (the resultants are derived under horizontal motion only).
     """
+    if getattr(response, "vertical", None) is not None:
+        raise ValueError(
+            "the force resultants are derived for horizontal ground motion only; this run has a vertical "
+            "component (simulate(..., vertical=)): run it without one to get them"
+        )
     structure = response.structure
     terms = model_terms(structure)
     masses, heights, B, per_unit_mass = _point_masses(structure)

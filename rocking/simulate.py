@@ -10,6 +10,7 @@ holds exactly for the integrated equations.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 import warnings
@@ -151,6 +152,8 @@ class Response:
     ``stats``: the engine's accepted and rejected steps (n_steps, n_rejected_steps), and
     t_free_contact [s]: from when on the response is the closed-form free vibration in full
     contact (docs: *Phases and transitions*), or None.
+    ``vertical``: the vertical excitation of the run (None: none); ``t_free_flight`` [s]: where
+    the run ended because the ground started to fall faster than g (nan: it did not).
     """
 
     structure: Structure
@@ -178,6 +181,8 @@ class Response:
     u_max: object = 0.0  # [m]: a float, or one per mass (an array) for a MultiMassStructure
     model: str = ""
     falling_at_end: bool = False
+    vertical: Excitation | Record | None = None
+    t_free_flight: float = math.nan  # [s]: where the run ended, the ground falling faster than g (nan: never)
     warnings: list = field(default_factory=list)
     stats: dict = field(default_factory=dict)
 
@@ -275,6 +280,11 @@ class Response:
             "energy_balance_residual": self.energy_balance_residual,
             "warnings": list(self.warnings),
             "t_end": float(self.t[-1]) if len(self.t) else 0.0,
+            **(
+                {"t_free_flight": None if math.isnan(self.t_free_flight) else self.t_free_flight}
+                if self.vertical is not None
+                else {}
+            ),
             **dict(self.stats.items()),
         }
 
@@ -400,6 +410,7 @@ def simulate(
     options: IntegratorOptions | None = None,
     t_eval: ArrayLike | None = None,
     initial: Sequence[float] | None = None,
+    vertical: Excitation | Record | None = None,
 ) -> Response:
     """Simulate ``structure`` under ``excitation`` with event handling in compiled code.
 
@@ -425,6 +436,13 @@ def simulate(
         (u [m], theta [rad], u' [m/s], theta' [rad/s]) at t = 0; default rest (for a
         MultiMassStructure (u_1..u_n [m], theta [rad], u_1'..u_n' [m/s], theta' [rad/s]); for a
         user-defined model its state (coordinates beside theta, theta, then their rates)).
+    vertical : Excitation or Record, optional
+        The vertical ground acceleration, positive upwards (a record's UP channel, any pulse), on
+        the time axis of ``excitation``: gravity then acts as g + a_v(t) in every phase, uplift,
+        impact and overturning included. Where the ground falls faster than g (g + a_v < 0) the
+        structure would leave the ground; free flight is not modelled, so the run ends there and
+        says so (``Response.t_free_flight``, a warning). Not for the linear oscillator, on which
+        gravity does not act.
 
     Returns
     -------
@@ -456,6 +474,10 @@ def simulate(
     # t = 0, and every time is reported on the record's axis
     exc, tau_origin = starting_at_first_sample(exc)
     t_origin = tau_origin / p
+    vertical_terms = None
+    if vertical is not None:
+        vertical = as_excitation(vertical)
+        vertical_terms = _on_the_run_axis(excitation_terms(vertical, p, g), tau_origin, p)
     if t_end is not None and not (
         isinstance(t_end, (int, float, np.integer, np.floating))
         and not isinstance(t_end, bool)
@@ -479,6 +501,7 @@ def simulate(
         table_tau0=exc.table_tau0 if exc is not None else 0.0,
         table_dtau=exc.table_dtau if exc is not None else 1.0,
         model_table=terms.table,
+        vertical=vertical_terms,
     )
     cfg, icfg = encoded.cfg[0], encoded.icfg[0]
     tau_end = float(cfg[_CFG_TAU_END])
@@ -528,9 +551,35 @@ def simulate(
                 f"({reason}) with rtol = {options.rtol:g} and, retried, rtol = {run_cfg[L.CFG['RTOL']]:g}{advice}"
             )
     run = (run_cfg, icfg, encoded.exc[0], encoded.table)
+    free_flight = encoded.free_flight[0] if encoded.free_flight is not None else math.inf
     return _response(
-        structure, excitation, law.name, raw, plan, g, tau_out, t_origin, float(encoded.excitation_end[0]), run
+        structure,
+        excitation,
+        law.name,
+        raw,
+        plan,
+        g,
+        tau_out,
+        t_origin,
+        float(encoded.excitation_end[0]),
+        run,
+        vertical,
+        free_flight / p + t_origin if free_flight <= tau_end else math.nan,
     )
+
+
+def _on_the_run_axis(terms, tau_origin, p):
+    """A vertical excitation's ExcitationTerms on the run's axis, which starts at the horizontal
+    record's first sample (tau_origin <= 0); ValueError for a vertical record that starts before."""
+    if terms.kind != "table":
+        return terms
+    start = terms.table_tau0 - tau_origin
+    if start < -1e-9 * max(1.0, abs(terms.table_tau0)):
+        raise ValueError(
+            f"the vertical record starts at t = {terms.table_tau0 / p:.6g} s, before the run "
+            f"(t = {tau_origin / p:.6g} s, the horizontal record's first sample); give both components on one time axis"
+        )
+    return dataclasses.replace(terms, table_tau0=max(start, 0.0))
 
 
 def _uniform_grid(end, num):
@@ -758,7 +807,7 @@ def _phase_column(aux, index):
     return aux[:, index].astype(int)
 
 
-def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, ground_end, run):
+def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, ground_end, run, vertical, t_free_flight):
     terms = plan.terms
     s = raw.summary.tolist()  # plain floats: cheaper to read one by one than the array
     p, scale = terms.p, terms.length_scale
@@ -781,6 +830,12 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
         messages.append(
             f"the energy balance does not close: relative residual {residual:.2g} > "
             f"{ENERGY_RESIDUAL_WARNING:g}; tighten rtol (docs: energy audit)"
+        )
+    if math.isfinite(t_free_flight):
+        messages.append(
+            f"the run ends at t = {t_free_flight:.6g} s, where the ground starts to fall faster than g "
+            f"(the vertical acceleration reaches -{g:g} m/s^2): the structure would leave the ground, and "
+            "free flight is not modelled; the history and its peaks are those up to then"
         )
     if falling:
         messages.append(
@@ -826,6 +881,8 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
         u_max=u_max,
         model=plan.name,
         falling_at_end=falling,
+        vertical=vertical,
+        t_free_flight=t_free_flight,
         warnings=messages,
         stats={
             "n_steps": int(s[_S_N_STEPS]),

@@ -538,7 +538,9 @@ def _run_inputs(cfg, icfg, exc_params, table, caller):
         raise ValueError(f"{caller}: cfg and icfg must follow rocking._engine.layout.CFG and ICFG")
     exc_params = np.ascontiguousarray(exc_params if len(exc_params) else [0.0], dtype=np.float64)
     table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
-    n_table = len(table) if icfg[L.ICFG["EXCITATION"]] == L.EXCITATIONS["table"] else 0
+    # (a vertical record's samples follow the horizontal record's, if any: the engine splits them)
+    tables_in = L.EXCITATIONS["table"] in (icfg[L.ICFG["EXCITATION"]], icfg[L.ICFG["VERTICAL"]])
+    n_table = len(table) if tables_in else 0
     return cfg, icfg, exc_params, table, n_table
 
 
@@ -614,7 +616,8 @@ def run_batch(cfgs, icfgs, exc_params, table=(), library=None):
     if exc_params.ndim != 2 or exc_params.shape[1] == 0:
         exc_params = np.zeros((len(cfgs), 1))
     table = np.ascontiguousarray(table if len(table) else [0.0], dtype=np.float64)
-    n_table = len(table) if np.any(icfgs[:, L.ICFG["EXCITATION"]] == L.EXCITATIONS["table"]) else 0
+    kinds = icfgs[:, [L.ICFG["EXCITATION"], L.ICFG["VERTICAL"]]]
+    n_table = len(table) if np.any(kinds == L.EXCITATIONS["table"]) else 0
     n = len(cfgs)
     if not (cfgs.shape == (n, L.CFG.n) and icfgs.shape == (n, L.ICFG.n) and len(exc_params) == n):
         raise ValueError("run_batch: cfgs, icfgs and exc_params must have one row per case")

@@ -258,6 +258,9 @@ class Encoded:
     exc: np.ndarray
     table: np.ndarray
     excitation_end: np.ndarray  # where the ground comes to rest, in tau, per case
+    # where the ground starts to fall faster than g (1 + a_v <= 0), in tau, per case (nan: never);
+    # the run ends there (free flight is not modelled)
+    free_flight: np.ndarray | None = None
 
 
 #: The columns of cfg and icfg that every case of an encode() call shares, in the order encode()
@@ -316,6 +319,7 @@ def encode(
     table_dtau=1.0,
     free_tau=None,
     model_table=None,
+    vertical=None,
 ):
     """Lay n cases of one model under one kind of excitation into the engine's arrays.
 
@@ -326,7 +330,9 @@ def encode(
     options : IntegratorOptions; x0 (n, nx) or (nx,) and phase0 (0, +1, -1): the initial
     state; table : a record's samples over g, from tau = table_tau0 every table_dtau;
     model_table : a user-defined model's own table (its library holds it as model 0), whose
-    parameters its structure object checks (here only for being finite).
+    parameters its structure object checks (here only for being finite); vertical : the
+    ExcitationTerms of a vertical ground motion (upwards, over g; None: none), shared by every
+    case: gravity then acts as g (1 + a_v), and each run ends where 1 + a_v first reaches 0.
     """
     if model_table is None and model not in tables.MODELS:
         raise ValueError(f"unknown model {model!r}; the engine runs {sorted(tables.MODELS)}")
@@ -370,8 +376,22 @@ def encode(
         raise ValueError(f"unknown excitation {excitation!r}")
     if not isinstance(excitation_end, np.ndarray):  # one value for every case
         excitation_end = np.full(n, excitation_end, dtype=float)
+    v_layout = None if vertical is None else _vertical_layout(vertical, spec, model)
+    if v_layout is not None:
+        excitation_end = np.maximum(excitation_end, v_layout.end)
+        h_max = np.minimum(h_max, v_layout.h_max)
     if tau_end is None:
         tau_end = excitation_end + (DEFAULT_FREE_TAU if free_tau is None else free_tau)
+    free_flight = None
+    if v_layout is not None:
+        free_flight = np.full(n, v_layout.free_flight)
+        if math.isfinite(v_layout.free_flight):
+            if v_layout.free_flight <= 0:
+                raise ValueError(
+                    "the vertical ground acceleration is at or below -g at the start: the structure "
+                    "would leave the ground at once (free flight is not modelled)"
+                )
+            tau_end = np.minimum(np.broadcast_to(tau_end, (n,)), v_layout.free_flight)
     ends = tau_end.ravel().tolist() if tau_end.size == 1 else None  # one case: plain floats
     if not (math.isfinite(ends[0]) and ends[0] > 0 if ends else np.all(np.isfinite(tau_end) & (tau_end > 0))):
         raise ValueError("the end time must be finite and > 0")
@@ -415,13 +435,109 @@ def encode(
         # the engine also requires no output grid, and a model and law that allow the certificate
         int(bool(options.stop_when_settled)),
     )
-    return Encoded(
-        cfg,
-        icfg,
-        np.ascontiguousarray(exc_params),
-        _NO_TABLE if table is None else np.asarray(table, dtype=float),
-        excitation_end,
+    table = _NO_TABLE if table is None else np.asarray(table, dtype=float)
+    if v_layout is not None:
+        icfg[:, L.ICFG["VERTICAL"]] = L.EXCITATIONS[v_layout.kind]
+        if v_layout.table is not None:  # after the horizontal record's samples, if any
+            icfg[:, L.ICFG["V_TABLE_START"]] = len(table)
+            table = np.concatenate([table, v_layout.table])
+            cfg[:, L.CFG["V_TABLE_TAU0"]] = v_layout.table_tau0
+            cfg[:, L.CFG["V_TABLE_DTAU"]] = v_layout.table_dtau
+        else:
+            v_exc = L.CFG["V_EXC"]
+            cfg[:, v_exc : v_exc + len(v_layout.params)] = v_layout.params
+    return Encoded(cfg, icfg, np.ascontiguousarray(exc_params), table, excitation_end, free_flight)
+
+
+@dataclass(frozen=True)
+class _VerticalLayout:
+    """A vertical excitation in the engine's terms: its kind, a pulse's parameters or a record's
+    samples (over g, from tau = table_tau0 every table_dtau), where it ends and the longest step
+    that resolves it, and where 1 + a_v first reaches 0 (inf: never) [-]."""
+
+    kind: str
+    params: tuple
+    table: np.ndarray | None
+    table_tau0: float
+    table_dtau: float
+    end: float
+    h_max: float
+    free_flight: float
+
+
+def _vertical_layout(terms, spec, model):
+    """The :class:`_VerticalLayout` of the ExcitationTerms of a vertical ground motion, checked;
+    ValueError for a model that has no kernels of it or a bad excitation."""
+    if not spec["kernels"].get("rocking_rhs_vertical"):
+        raise ValueError(
+            f"the model {spec.get('name', model)!r} has no equations under vertical ground motion"
+            + (" (it does not rock: gravity does not act on it)" if spec["theta_index"] is None else "")
+        )
+    if terms.kind == "table":
+        table = np.asarray(terms.table, dtype=float)
+        if table.ndim != 1 or len(table) < 2 or not np.all(np.isfinite(table)):
+            raise ValueError("a vertical record needs at least two finite samples")
+        if not (_real(terms.table_tau0) and _real(terms.table_dtau) and terms.table_dtau > 0):
+            raise ValueError("a vertical record needs a finite start and a sampling interval > 0")
+        end = terms.table_tau0 + terms.table_dtau * (len(table) - 1)
+        flight = _table_free_flight(table, terms.table_tau0, terms.table_dtau)
+        return _VerticalLayout(
+            "table", (), table, float(terms.table_tau0), float(terms.table_dtau), end, H_MAX_CAP, flight
+        )
+    if terms.kind not in tables.EXCITATIONS:
+        raise ValueError(f"unknown vertical excitation {terms.kind!r}")
+    names = tables.EXCITATIONS[terms.kind]["params"]
+    params = tuple(float(v) for v in terms.params)
+    if len(params) != len(names) or len(params) > L.MAX_PULSE_PARAMS:
+        raise ValueError(f"pulse {terms.kind!r} takes parameters {names}, got {len(params)}")
+    _check_parameters(names, np.array([params]), f"vertical pulse {terms.kind!r}")
+    end, h_max = _one_pulse_extent(terms.kind, params)
+    start = float(pulse_support(terms.kind, [params])[0, 0])
+    return _VerticalLayout(
+        terms.kind, params, None, 0.0, 1.0, end, h_max, _pulse_free_flight(terms.kind, params, start, end)
     )
+
+
+def _table_free_flight(table, tau0, dtau):
+    """The first tau where 1 + a_v of a record's samples (linearly interpolated) reaches 0 [-]."""
+    below = np.flatnonzero(table <= -1.0)
+    if not len(below):
+        return math.inf
+    k = int(below[0])
+    if k == 0:
+        return float(tau0)
+    a0, a1 = float(table[k - 1]), float(table[k])
+    return float(tau0 + dtau * (k - 1 + (-1.0 - a0) / (a1 - a0)))
+
+
+#: Samples per period of a pulse where its first crossing of a_v = -1 is looked for [-].
+FREE_FLIGHT_SAMPLES_PER_PERIOD = 400
+
+
+def _pulse_free_flight(kind, params, start, end):
+    """The first tau where 1 + a_v of a pulse reaches 0, from its generated kernel: sampled over its
+    support, then the crossing refined by bisection [-]."""
+    kernel = BUILDERS[tables.EXCITATIONS[kind]["kernel"]]()
+    if kind == "rectangular_pulse":  # a constant amplitude over its duration
+        return start if params[0] <= -1.0 else math.inf
+    period = 2 * math.pi / params[1]
+    n = int(min(max(math.ceil((end - start) / period * FREE_FLIGHT_SAMPLES_PER_PERIOD), 64), 10**6))
+    taus = np.linspace(start, end, n + 1)
+    values = np.asarray(kernel.map(n + 1)(taus[None, :], np.tile(np.array(params)[:, None], n + 1))[0]).ravel()
+    below = np.flatnonzero(values <= -1.0)
+    if not len(below):
+        return math.inf
+    k = int(below[0])
+    if k == 0:
+        return float(taus[0])
+    lo, hi = float(taus[k - 1]), float(taus[k])
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if float(kernel(mid, params)[0]) <= -1.0:
+            hi = mid
+        else:
+            lo = mid
+    return hi
 
 
 def tighter(cfg, factor=10.0):

@@ -20,7 +20,12 @@
 
 #define MAX_CHAIN 8
 
-typedef struct {
+typedef struct ctx ctx_t;
+/* the rates and powers of a phase at (tau, y): rhs_horizontal(), or rhs_vertical() */
+typedef void (*rhs_fn)(ctx_t *c, int phase, double tau, const double *y, double *dy);
+
+struct ctx {
+    rhs_fn rhs;
     const double *cfg; const long *icfg;
     const double *exc; const double *table; long n_table;
     const model_t *m; const pulse_t *pulse;
@@ -30,34 +35,60 @@ typedef struct {
      * end and the next step's first stage all read it at the same instant */
     double acc_tau, acc_value; int acc_valid;
     double support[2], support_margin;  /* where a pulse acts, in tau */
+    /* the vertical excitation (v_kind as exc_kind, EXC_NONE: none): gravity acts as g (1 + a_v) */
+    int v_kind; const double *v_exc, *v_table; long v_n_table; const pulse_t *v_pulse;
+    double v_support[2], v_support_margin, v_acc_tau, v_acc_value; int v_acc_valid;
     double kernel_params[MAX_KERNEL_PARAMS];  /* the model's kernel_params, when it has that kernel */
     double w[WORK]; casadi_int iw[IWORK];
-} ctx_t;
+};
 
 static void call(ctx_t *c, kernel_fn f, const double **arg, double **res) {
     f(arg, res, c->iw, c->w, 0);
 }
 
-/* ground acceleration over g at tau: a record's samples linearly interpolated, or a pulse */
-static double accel_uncached(ctx_t *c, double tau) {
-    if (c->exc_kind == EXC_TABLE) {
-        double t0 = c->cfg[CFG_TABLE_TAU0], dt = c->cfg[CFG_TABLE_DTAU];
-        double x = (tau - t0) / dt;
-        if (x < 0.0 || x > (double)(c->n_table - 1)) return 0.0;
-        long k = (long)floor(x);
-        if (k >= c->n_table - 1) return c->table[c->n_table - 1];
-        double f = x - (double)k;
-        return (1.0 - f) * c->table[k] + f * c->table[k + 1];
-    }
-    if (c->pulse == NULL) return 0.0;
-    /* outside its support (with a margin for the rounding of its ends) a pulse is zero by its
-     * definition: no call of its kernel, which would compute both branches of its if_else */
-    if (tau < c->support[0] - c->support_margin || tau > c->support[1] + c->support_margin) return 0.0;
+/* a record's samples (n from tau = t0 every dt) linearly interpolated at tau; 0 outside them */
+static inline double table_value(const double *table, long n, double t0, double dt, double tau) {
+    double x = (tau - t0) / dt;
+    if (x < 0.0 || x > (double)(n - 1)) return 0.0;
+    long k = (long)floor(x);
+    if (k >= n - 1) return table[n - 1];
+    double f = x - (double)k;
+    return (1.0 - f) * table[k] + f * table[k + 1];
+}
+
+/* a pulse of parameters exc at tau; outside its support (with a margin for the rounding of its
+ * ends) it is zero by its definition: no call of its kernel, which would compute both branches
+ * of its if_else */
+static inline double pulse_value(ctx_t *c, const pulse_t *pulse, const double *exc, const double *support,
+                                 double margin, double tau) {
+    if (tau < support[0] - margin || tau > support[1] + margin) return 0.0;
     double a = 0.0, v = 0.0;
-    const double *arg[2] = {&tau, c->exc};
+    const double *arg[2] = {&tau, exc};
     double *res[2] = {&a, &v};
-    call(c, c->pulse->acceleration, arg, res);
+    call(c, pulse->acceleration, arg, res);
     return a;
+}
+
+/* ground acceleration over g at tau: a record's samples linearly interpolated, or a pulse
+ * (inlined into accel(), as it was before the vertical channel shared its pieces) */
+static inline __attribute__((always_inline)) double accel_uncached(ctx_t *c, double tau) {
+    if (c->exc_kind == EXC_TABLE)
+        return table_value(c->table, c->n_table, c->cfg[CFG_TABLE_TAU0], c->cfg[CFG_TABLE_DTAU], tau);
+    if (c->pulse == NULL) return 0.0;
+    return pulse_value(c, c->pulse, c->exc, c->support, c->support_margin, tau);
+}
+
+/* the vertical ground acceleration over g at tau (upwards), as accel() the horizontal one */
+static double accel_vertical(ctx_t *c, double tau) {
+    if (!(c->v_acc_valid && tau == c->v_acc_tau)) {
+        double av = 0.0;
+        if (c->v_kind == EXC_TABLE)
+            av = table_value(c->v_table, c->v_n_table, c->cfg[CFG_V_TABLE_TAU0], c->cfg[CFG_V_TABLE_DTAU], tau);
+        else if (c->v_pulse != NULL)
+            av = pulse_value(c, c->v_pulse, c->v_exc, c->v_support, c->v_support_margin, tau);
+        c->v_acc_value = av; c->v_acc_tau = tau; c->v_acc_valid = 1;
+    }
+    return c->v_acc_value;
 }
 
 static double accel(ctx_t *c, double tau) {
@@ -69,7 +100,21 @@ static double accel(ctx_t *c, double tau) {
 
 static int rocking(int phase) { return phase != 0; }
 
-static void rhs(ctx_t *c, int phase, double tau, const double *y, double *dy) {
+/* the rates and powers under vertical ground motion: the kernels of gravity g (1 + a_v) */
+static void rhs_vertical(ctx_t *c, int phase, double tau, const double *y, double *dy) {
+    double a = accel(c, tau), av = accel_vertical(c, tau), s = (double)phase;
+    double *res[2] = {dy, dy + c->nx};
+    if (rocking(phase)) {
+        const double *arg[5] = {y, &s, c->params, &a, &av};
+        call(c, c->m->rocking_rhs_vertical, arg, res);
+    } else {
+        const double *arg[4] = {y, c->params, &a, &av};
+        call(c, c->m->contact_rhs_vertical, arg, res);
+    }
+}
+
+/* the rates and powers under horizontal ground motion only */
+static void rhs_horizontal(ctx_t *c, int phase, double tau, const double *y, double *dy) {
     double a = accel(c, tau), s = (double)phase;
     /* the rates, then the two powers (ground, damping) in place: every kernel writes all of its
      * outputs (build.py makes them dense); copying the powers over stalled on store forwarding */
@@ -123,6 +168,12 @@ static int indicators(ctx_t *c, int phase, double tau, const double *y, double *
         return c->m->n_rocking_guards;
     }
     if (c->m->n_contact_guards == 0) return 0;
+    if (c->v_kind != EXC_NONE) {  /* the uplift guards under gravity g (1 + a_v) */
+        double a = accel(c, tau), av = accel_vertical(c, tau);
+        const double *arg[4] = {y, c->params, &a, &av};
+        call(c, c->m->contact_guards_vertical, arg, res);
+        return c->m->n_contact_guards;
+    }
     double a = c->m->contact_guards_need_a ? accel(c, tau) : 0.0;
     const double *arg[3] = {y, c->params, &a};
     call(c, c->m->contact_guards, arg, res);
@@ -193,7 +244,7 @@ static inline __attribute__((always_inline)) void row_sums(const double *w, cons
     do {                                                                   \
         ROW(RK8_A[s], yt, __VA_ARGS__);                                    \
         for (int i_ = 0; i_ < ny; i_++) yt[i_] = y0[i_] + h * yt[i_];      \
-        rhs(c, phase, tau0 + RK8_C[s] * h, yt, k[s]);                      \
+        c->rhs(c, phase, tau0 + RK8_C[s] * h, yt, k[s]);                   \
     } while (0)
 
 /* the three extra stages and the coefficients of the 7th-order interpolant */
@@ -273,7 +324,7 @@ static inline __attribute__((always_inline)) double rk_step_n(ctx_t *c, int phas
     }
     if (!(e5 == 0.0 && e3 == 0.0)) err = fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * ny);
     if (!(err <= 1.0)) return err;  /* rejected (or not finite) */
-    rhs(c, phase, tau + h, y1, k[RK8_STAGES]);
+    c->rhs(c, phase, tau + h, y1, k[RK8_STAGES]);
     memcpy(k13, k[RK8_STAGES], sizeof(double) * ny);
     for (i = 0; i < ny; i++) {
         double dy = y1[i] - y[i];
@@ -752,7 +803,7 @@ static int open_run(ctx_t *c, const double *cfg, const long *icfg, const double 
     if (model < 0 || model >= N_MODELS || law < 0 || law >= N_LAWS || exc_kind < 0 || exc_kind >= N_EXCITATIONS)
         return ST_BAD_INPUT;
     c->cfg = cfg; c->icfg = icfg; c->exc = exc; c->table = table; c->n_table = n_table;
-    c->m = &rk_models[model]; c->law = (int)law; c->exc_kind = (int)exc_kind;
+    c->m = &rk_models[model]; c->law = (int)law; c->exc_kind = (int)exc_kind; c->rhs = rhs_horizontal;
     c->pulse = exc_kind >= EXC_FIRST_PULSE ? &rk_pulses[exc_kind - EXC_FIRST_PULSE] : NULL;
     c->params = cfg + CFG_PARAMS; c->restitution = cfg[CFG_RESTITUTION];
     if (c->m->kernel_params != NULL) {  /* the parameter-only work of every kernel, once */
@@ -770,6 +821,27 @@ static int open_run(ctx_t *c, const double *cfg, const long *icfg, const double 
         double *res[1] = {c->support};
         call(c, c->pulse->support, arg, res);
         c->support_margin = 1e-9 * fmax(1.0, fmax(fabs(c->support[0]), fabs(c->support[1])));
+    }
+    long v_kind = icfg[ICFG_VERTICAL];
+    if (v_kind != EXC_NONE) {  /* a vertical excitation: the model must have the kernels of it */
+        long start = icfg[ICFG_V_TABLE_START];
+        if (v_kind < 0 || v_kind >= N_EXCITATIONS || c->m->rocking_rhs_vertical == NULL
+            || c->m->contact_rhs_vertical == NULL
+            || (c->m->n_contact_guards > 0 && c->m->contact_guards_vertical == NULL))
+            return ST_BAD_INPUT;
+        c->v_kind = (int)v_kind; c->rhs = rhs_vertical;
+        if (v_kind == EXC_TABLE) {
+            if (start < 0 || n_table - start < 2) return ST_BAD_INPUT;
+            c->v_table = table + start; c->v_n_table = n_table - start;
+            c->n_table = start;  /* the horizontal record's samples come first */
+        } else {
+            c->v_pulse = &rk_pulses[v_kind - EXC_FIRST_PULSE];
+            c->v_exc = cfg + CFG_V_EXC;
+            const double *arg[1] = {c->v_exc};
+            double *res[1] = {c->v_support};
+            call(c, c->v_pulse->support, arg, res);
+            c->v_support_margin = 1e-9 * fmax(1.0, fmax(fabs(c->v_support[0]), fabs(c->v_support[1])));
+        }
     }
     return ST_OK;
 }
@@ -793,15 +865,25 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         return ST_BAD_INPUT;
     }
     int phase = (int)icfg[ICFG_PHASE0];
-    double breaks[2] = {c.support[0], c.support[1]};  /* where a pulse starts and ends */
+    double breaks[4] = {c.support[0], c.support[1]};  /* where a pulse starts and ends, in order */
     long n_breaks = c.pulse != NULL ? 2 : 0, bp = 0;
+    if (c.v_pulse != NULL) {  /* and where a vertical one does */
+        breaks[n_breaks++] = c.v_support[0]; breaks[n_breaks++] = c.v_support[1];
+        for (long i = 1; i < n_breaks; i++)
+            for (long j = i; j > 0 && breaks[j - 1] > breaks[j]; j--) {
+                double t = breaks[j]; breaks[j] = breaks[j - 1]; breaks[j - 1] = t;
+            }
+    }
     out_t o = {out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, 0, 0.0, 0.0, 0.0};
     /* the certificate: asked for, summary only (no output grid), and the model and law allow it */
     settle_t st = {icfg[ICFG_STOP_WHEN_SETTLED] != 0 && n_out == 0 && c.m->theta_index >= 0
                        && c.m->settle_potential != NULL && c.m->uplift_margin != NULL && c.m->settle_law[c.law],
                    -INFINITY, -1.0, 0.0};
-    if (c.exc_kind == EXC_TABLE) st.quiet = cfg[CFG_TABLE_TAU0] + cfg[CFG_TABLE_DTAU] * (double)(n_table - 1);
+    if (c.exc_kind == EXC_TABLE) st.quiet = cfg[CFG_TABLE_TAU0] + cfg[CFG_TABLE_DTAU] * (double)(c.n_table - 1);
     else if (c.pulse != NULL) st.quiet = c.support[1] + c.support_margin;
+    if (c.v_kind == EXC_TABLE)  /* the ground is at rest once both components are */
+        st.quiet = fmax(st.quiet, cfg[CFG_V_TABLE_TAU0] + cfg[CFG_V_TABLE_DTAU] * (double)(c.v_n_table - 1));
+    else if (c.v_pulse != NULL) st.quiet = fmax(st.quiet, c.v_support[1] + c.v_support_margin);
     free_contact_t fc;
     /* not where the settled-demand certificate is on: in contact it stops the run first, under
      * the same margins, so the free-contact test would only repeat its kernel call */
@@ -854,7 +936,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
 
     while (status == ST_OK && tau < tau_end) {
         if ((long)sum[SUM_N_STEPS] + (long)sum[SUM_N_REJECTED] >= max_steps) { status = ST_MAX_STEPS; break; }
-        if (fresh) { rhs(&c, phase, tau, y, k1); fresh = 0; }
+        if (fresh) { c.rhs(&c, phase, tau, y, k1); fresh = 0; }
         while (bp < n_breaks && breaks[bp] <= tau * (1 + 1e-15) + 1e-15) bp++;
         double limit = tau_end;
         if (bp < n_breaks && breaks[bp] < limit) limit = breaks[bp];
@@ -862,9 +944,19 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             double t0 = cfg[CFG_TABLE_TAU0], dt = cfg[CFG_TABLE_DTAU];
             double k = fmax(floor((tau - t0) / dt + 1e-9) + 1.0, 0.0);  /* the next sample, or the first */
             double next = t0 + k * dt;
-            if (k >= 0 && k <= (double)(n_table - 1) && next > tau && next < limit) limit = next;
+            if (k >= 0 && k <= (double)(c.n_table - 1) && next > tau && next < limit) limit = next;
         }
-        h = fmin(h, bp >= n_breaks && c.pulse != NULL ? h_max_free : h_max);  /* the pulse has ended */
+        int free_steps = bp >= n_breaks && c.pulse != NULL;  /* the pulse has ended */
+        if (c.v_kind != EXC_NONE) {  /* a vertical record's samples are kinks too; long steps once both have ended */
+            if (c.v_kind == EXC_TABLE) {
+                double t0 = cfg[CFG_V_TABLE_TAU0], dt = cfg[CFG_V_TABLE_DTAU];
+                double k = fmax(floor((tau - t0) / dt + 1e-9) + 1.0, 0.0);
+                double next = t0 + k * dt;
+                if (k <= (double)(c.v_n_table - 1) && next > tau && next < limit) limit = next;
+            }
+            free_steps = bp >= n_breaks && c.exc_kind != EXC_TABLE && c.v_kind != EXC_TABLE;
+        }
+        h = fmin(h, free_steps ? h_max_free : h_max);
         double h_wanted = h;  /* the controller's step, kept when a kink cuts this one short */
         int to_limit = 0;
         if (tau + h >= limit) { h = limit - tau; to_limit = 1; }

@@ -21,6 +21,8 @@ MAX_PARAMS = 50
 #: Largest number of guards of one phase, and of energy terms [-].
 MAX_GUARDS = 8
 MAX_ENERGY_TERMS = 8
+#: Most parameters of a pulse [-] (a vertical pulse's are in the double configuration).
+MAX_PULSE_PARAMS = 8
 #: Work memory of the kernels (doubles and integers); engine.py checks every kernel fits.
 WORK = 2048
 IWORK = 64
@@ -72,9 +74,16 @@ CFG = _layout(
     "SETTLE_RESIDUAL",  # ... and its margin in multiples of the energy-balance residual so far [-]
     ("PARAMS", MAX_PARAMS),
     ("X0", MAX_NX),
+    "V_TABLE_TAU0",
+    "V_TABLE_DTAU",  # a vertical record's first sample and its interval [-]
+    ("V_EXC", MAX_PULSE_PARAMS),  # a vertical pulse's parameters
 )
-#: The integer configuration.
-ICFG = _layout("ICFG", "MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED")
+#: The integer configuration. VERTICAL: the vertical excitation's kind (as EXCITATION; 0 none),
+#: V_TABLE_START: where a vertical record's samples start in the run's table (the horizontal
+#: record's, if any, before them).
+ICFG = _layout(
+    "ICFG", "MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED", "VERTICAL", "V_TABLE_START"
+)
 #: Per output point, beside the state.
 AUX = _layout("AUX", "PHASE", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS")
 #: One event row.
@@ -173,6 +182,10 @@ KERNEL_ROLES = (
     "uplift_margin",
     "contact_matrix",
     "coordinate_reach",
+    # under vertical ground motion: the same rates, powers and uplift guards with gravity g (1 + a_v)
+    "rocking_rhs_vertical",
+    "contact_rhs_vertical",
+    "contact_guards_vertical",
 )
 
 

@@ -50,6 +50,7 @@ UNITS = {
     "n_steps": "1",
     "n_rejected_steps": "1",
     "t_free_contact": "s",
+    "t_free_flight": "s",
     # spectra
     "sdm": "1",
     "sdm_bounds": "rad/s",

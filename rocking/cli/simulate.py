@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 
 from ..constants import DEFAULT_ZETA, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA, G
@@ -84,6 +85,13 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         metavar="RECORD",
         help="a ground-motion record: a file (two columns: time [s], acceleration [g, or --units]; "
         "PEER .AT2; CSMIP .V2) or a p695:<set>:<id>:<component> address",
+    )
+    p.add_argument(
+        "--vertical",
+        metavar="RECORD",
+        help="the vertical component (upwards), a record as --record reads it (its UP channel, on the "
+        "time axis of the horizontal excitation; --units and the scaling of --record apply to it too): "
+        "gravity then acts as g + a_v; the run ends where the ground falls faster than g",
     )
     add_impact_options(p)
     p.add_argument("--t-end", type=float, help="end time [s] (default: end of excitation + 20/p)")
@@ -258,6 +266,11 @@ def _excitation_from_args(args):
         )
         if getattr(args, key) is not None
     ]
+    if record_only and args.record is None and args.vertical is not None:
+        raise UsageError(
+            f"{', '.join(record_only)}: the scaling of --record, which --vertical follows; give --record, or "
+            "scale the vertical record's file itself"
+        )
     if record_only and args.record is None:
         raise UsageError(
             f"{', '.join(record_only)}: options that go with --record only; a --wavelet or --pulse has its own amplitude"
@@ -280,6 +293,20 @@ def _excitation_from_args(args):
     return None
 
 
+def _vertical_from_args(args, excitation):
+    """The vertical excitation of --vertical (None without it), read as --record is and scaled by
+    the factor that scaled the horizontal record (the two components of one motion together)."""
+    if args.vertical is None:
+        return None
+    from ..records import load
+
+    vertical = load(args.vertical, units=args.units)
+    factor = (getattr(excitation, "metadata", None) or {}).get("scale") if args.record is not None else None
+    if factor is not None and factor != 1:
+        vertical = dataclasses.replace(vertical.scaled(factor), name=f"{vertical.name} x {factor:.4g}")
+    return vertical.as_ground_acceleration()
+
+
 def _simulate_inputs(args, structure, excitation):
     """The ``inputs`` of simulate's JSON and history: what produced the result."""
     from .._engine.encoder import model_terms
@@ -297,6 +324,8 @@ def _simulate_inputs(args, structure, excitation):
     }
     if args.record is not None:
         inputs.update(record_inputs(args.record, args))
+    if args.vertical is not None:
+        inputs["vertical"] = args.vertical
     return {k: v for k, v in inputs.items() if v is not None}
 
 
@@ -336,9 +365,19 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         raise UsageError(
             f"{model_terms(structure).name!r} does not rock, so it has no impacts: --impact does not apply"
         )
+    if args.vertical is not None and model_terms(structure).spec["theta_index"] is None:
+        raise UsageError(
+            f"{model_terms(structure).name!r} does not rock, so gravity does not act on it: --vertical does not apply"
+        )
+    vertical = _vertical_from_args(args, excitation)
     _check_run_length(structure, excitation, args.t_end)
     response = simulate(
-        structure, excitation, t_end=args.t_end, impact=impact, options=IntegratorOptions(rtol=args.rtol)
+        structure,
+        excitation,
+        t_end=args.t_end,
+        impact=impact,
+        options=IntegratorOptions(rtol=args.rtol),
+        vertical=vertical,
     )
     inputs = _simulate_inputs(args, structure, excitation)
     if args.plot:
@@ -354,6 +393,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     else:
         print(f"{structure!r}")
         print(f"excitation: {excitation!r}")
+        if vertical is not None:
+            print(f"vertical: {vertical!r}")
         for key, value in summary.items():
             if key == "theta_max_over_alpha" and summary["overturned"]:
                 value = "overturned"

@@ -64,7 +64,14 @@ def _grid(lo, hi):
 
 # Valid runs that take seconds (long free motion, very stiff or very tight tolerances) are left to
 # the tests that mean them; the fuzz test is about bad input.
-_SLOW = {"--t-end": (200, 1e5), "--omega-n-over-p": (300, 1e9), "--omega-n": (300, 1e9), "--rtol": (0, 1e-10)}
+# (A needle, alpha < 1e-3 rad, impacts thousands of times a second: a map of four took 20 s here.)
+_SLOW = {
+    "--t-end": (200, 1e5),
+    "--omega-n-over-p": (300, 1e9),
+    "--omega-n": (300, 1e9),
+    "--rtol": (0, 1e-10),
+    "--alpha": (0, 1e-3),
+}
 
 
 def _fast_enough(argv):
@@ -134,6 +141,8 @@ def files(tmp_path_factory):
     }
     for name, text in records.items():
         (d / name).write_text(text)
+    # a vertical record whose ground falls faster than g at t = 1 s (the run ends there, with a warning)
+    (d / "falling.txt").write_text("\n".join(f"{a:.4f} {-1.3 if 1 <= a <= 1.5 else 0.1:.3f}" for a in t))
     (d / "binary.txt").write_bytes(np.random.default_rng(0).bytes(3000))
     (d / "folder").mkdir()
     if hasattr(os, "mkfifo"):
@@ -161,6 +170,7 @@ def files(tmp_path_factory):
         protected={name: _kind_and_bytes(d / name) for name in [*foreign, "users-notes.txt"]},
         repository=_tree_state(REPOSITORY),
         cache=[str(d / "cache"), str(d / "cache_file")],
+        falling=str(d / "falling.txt"),
     )
 
 
@@ -206,6 +216,9 @@ def simulate_args(draw, files):
         "--omega": _pair(_g(0.5, 10)),
         "--duration": _pair(_g(0.1, 3)),
         "--record": _pair(st.sampled_from(files["records"]), st.sampled_from(files["records"])),
+        "--vertical": _pair(
+            st.sampled_from([files["records"][0], files["falling"]]), st.sampled_from(files["records"])
+        ),
         "--impact": _pair(
             st.sampled_from(["rigid", "momentum", "sticking"]), st.sampled_from(["restitution", "elastic"])
         ),

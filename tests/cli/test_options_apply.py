@@ -55,6 +55,7 @@ APPLIES = {
         "--omega": ([*SIM, "--wavelet", "1,6,2,0", "--omega", "3"], "describe(s) a --pulse"),
         "--duration": ([*SIM, "--duration", "1"], "describe(s) a --pulse"),
         "--record": ALWAYS,
+        "--vertical": ([*SIM, "--model", "linear", "--omega-n", "5", "--vertical", REC], "does not apply"),
         "--impact": ([*SIM, "--model", "linear", "--omega-n", "5", "--impact", "momentum"], "has no impacts"),
         "--restitution": ([*SIM, "--restitution", "0.5"], "goes with --impact restitution"),
         "--t-end": ALWAYS,

@@ -1,0 +1,147 @@
+"""Vertical ground motion (issue 27, item 2): gravity g + a_v(t) in every rocking model.
+
+The oracle is similitude: under a constant vertical acceleration a_v a structure is exactly the
+same structure under gravity g + a_v (its p^2 from g + a_v, uplift at |u_g''| = (g + a_v) tan
+alpha), which the engine runs through its ordinary kernels. The vertical kernels are formed
+from the derivation by derive.user._under_total_gravity, so this checks them independently.
+Where the ground falls faster than g the run ends and says so.
+"""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import rocking as R
+from rocking.options import IntegratorOptions
+
+from cli_helper import run
+
+G = 9.81
+TIGHT = IntegratorOptions(rtol=1e-10)
+
+
+def _flexible(g=G):
+    return R.FlexibleStructure(H=9.0, B=1.5, omega_n=10.0, zeta=0.05, g=g)
+
+
+def _block(g=G):
+    return R.RigidBlock(H=2.0, B=0.4, g=g)
+
+
+def _two_masses(g=G):
+    return R.MultiMassStructure(B=1.2, heights=(4.0, 8.0), masses=(1.0, 1.0), stiffnesses=(4000.0, 3000.0), g=g)
+
+
+def _frame(g=G):
+    return R.RockingFrame(H=1.5, B=0.25, column_mass=100.0, beam_mass=150.0, g=g)
+
+
+STRUCTURES = {"flexible": _flexible, "rigid block": _block, "two masses": _two_masses, "frame": _frame}
+
+
+def _wavelet(structure):
+    return R.MPWavelet.from_groups(structure, omega_over_p=3.0, strength=1.2, gamma=1.5, phi=0.0)
+
+
+@pytest.mark.parametrize("a_v_over_g", [0.35, -0.4])
+@pytest.mark.parametrize("name", list(STRUCTURES))
+def test_a_constant_vertical_acceleration_is_gravity_g_plus_a_v(name, a_v_over_g):
+    """theta(t) and the events under g with a constant a_v equal those under gravity g + a_v."""
+    a_v = a_v_over_g * G
+    under_g = STRUCTURES[name]()
+    heavier = STRUCTURES[name](G + a_v)
+    pulse = _wavelet(under_g)  # one ground motion [m/s^2], whatever the gravity
+    t_end = 6.0 / under_g.p
+    t = np.linspace(0.0, t_end, 301)
+    vertical = R.RectangularPulse(a_v, 2 * t_end)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a falling structure at t_end is not the point
+        a = R.simulate(under_g, pulse, vertical=vertical, t_end=t_end, t_eval=t, options=TIGHT)
+        b = R.simulate(heavier, pulse, t_end=t_end, t_eval=t, options=TIGHT)
+    assert a.n_uplifts > 0 and a.n_impacts > 0, "the check needs rocking and impacts"
+    assert [e.kind for e in a.events] == [e.kind for e in b.events]
+    np.testing.assert_allclose([e.t for e in a.events], [e.t for e in b.events], rtol=0, atol=1e-7 * t_end)
+    scale = np.max(np.abs(b.theta))
+    np.testing.assert_allclose(a.theta, b.theta, rtol=0, atol=1e-6 * scale)
+    assert math.isnan(a.t_free_flight) and a.vertical is vertical
+    # the energy balance closes with the vertical ground's work in it
+    assert a.energy_balance_residual < 1e-6
+
+
+@pytest.mark.parametrize("a_v_over_g", [0.5, -0.5])
+@pytest.mark.parametrize("factor, uplifts", [(1.001, True), (0.999, False)])
+def test_a_rigid_block_lifts_off_at_g_plus_a_v_times_tan_alpha(a_v_over_g, factor, uplifts):
+    block = _block()
+    a_v = a_v_over_g * G
+    threshold = (G + a_v) * math.tan(block.alpha)
+    pulse = R.RectangularPulse(factor * threshold, 0.5)
+    response = R.simulate(block, pulse, vertical=R.RectangularPulse(a_v, 5.0), t_end=1.0)
+    assert (response.n_uplifts > 0) is uplifts
+
+
+def test_the_run_ends_where_a_record_falls_faster_than_g_and_says_so():
+    t = np.arange(0.0, 6.0, 0.01)
+    horizontal = R.GroundAcceleration(t, 0.3 * G * np.sin(2 * np.pi * t), name="h")
+    up = np.full_like(t, 0.2 * G)
+    up[300:] = -1.25 * G  # between t = 2.99 s (0.2 g) and 3.00 s (-1.25 g) the total gravity reaches 0
+    vertical = R.GroundAcceleration(t, up, name="up")
+    with pytest.warns(RuntimeWarning, match=r"ends at t = 2\.99.*fall faster than g.*free flight is not modelled"):
+        response = R.simulate(_flexible(), horizontal, vertical=vertical)
+    crossing = 2.99 + 0.01 * (1.2 / 1.45)
+    assert response.t_free_flight == pytest.approx(crossing, abs=1e-9)
+    assert response.t[-1] == pytest.approx(crossing, abs=1e-9)
+    assert response.summary()["t_free_flight"] == response.t_free_flight
+
+
+def test_the_run_ends_where_a_pulse_falls_faster_than_g():
+    omega = 8.0
+    vertical = R.SinePulse(-1.5 * G, omega)  # 1 + a_v = 0 where sin(omega t) = 2/3
+    with pytest.warns(RuntimeWarning, match="free flight"):
+        response = R.simulate(_block(), R.SinePulse(0.1 * G, 3.0), vertical=vertical)
+    assert response.t_free_flight == pytest.approx(math.asin(2 / 3) / omega, rel=1e-9)
+
+
+def test_a_vertical_motion_of_zero_changes_nothing():
+    structure = _flexible()
+    pulse = _wavelet(structure)
+    plain = R.simulate(structure, pulse, t_end=20.0, options=TIGHT)
+    # (a record's samples are kinks, where steps end: the two runs step differently)
+    t = np.arange(0.0, 30.0, 0.01)
+    zero = R.simulate(structure, pulse, vertical=R.GroundAcceleration(t, np.zeros_like(t)), t_end=20.0, options=TIGHT)
+    np.testing.assert_allclose(zero.theta, plain.theta, rtol=0, atol=1e-8 * plain.theta_max)
+    assert zero.n_impacts == plain.n_impacts
+
+
+def test_bad_vertical_input_is_refused_with_a_clear_error():
+    with pytest.raises(ValueError, match="does not rock"):
+        R.simulate(R.LinearOscillator(omega_n=5.0, zeta=0.05), R.SinePulse(1.0, 3.0), vertical=R.SinePulse(1.0, 3.0))
+    with pytest.raises(ValueError, match="at or below -g at the start"):
+        R.simulate(_block(), R.SinePulse(1.0, 3.0), vertical=R.RectangularPulse(-1.2 * G, 1.0))
+    t = np.arange(0.0, 2.0, 0.01)
+    early = R.GroundAcceleration(t - 1.0, np.zeros_like(t))
+    late = R.GroundAcceleration(t, np.zeros_like(t))
+    with pytest.raises(ValueError, match="before the run"):
+        R.simulate(_block(), late, vertical=early)
+    with pytest.raises(ValueError, match="excitation must be"):
+        R.simulate(_block(), late, vertical="up.txt")
+    with pytest.raises(ValueError, match="horizontal ground motion only"):
+        _ = R.simulate(_flexible(), late, vertical=late).base_shear
+
+
+def test_the_command_line_runs_a_record_with_its_up_channel(tmp_path, capsys):
+    t = np.arange(0.0, 5.0, 0.01)
+    (tmp_path / "h.txt").write_text("\n".join(f"{a:.2f} {0.25 * math.sin(2 * math.pi * a):.6f}" for a in t))
+    (tmp_path / "up.txt").write_text("\n".join(f"{a:.2f} {0.3 * math.sin(6 * math.pi * a):.6f}" for a in t))
+    falling = [f"{a:.2f} {(-1.2 if a >= 2 else 0.0):.6f}" for a in t]
+    (tmp_path / "falling.txt").write_text("\n".join(falling))
+    h, up = str(tmp_path / "h.txt"), str(tmp_path / "up.txt")
+    status, out, err = run(["simulate", "--record", h, "--vertical", up], capsys)
+    assert status == 0 and not err, err
+    assert "vertical: GroundAcceleration('up'" in out
+    status, out, err = run(["simulate", "--record", h, "--vertical", str(tmp_path / "falling.txt"), "--json"], capsys)
+    assert status == 0 and "warning:" in err and "free flight is not modelled" in err
+    assert '"t_free_flight": 1.99' in out and '"vertical": ' in out
+    status, _, err = run(["simulate", "--model", "linear", "--omega-n", "5", "--vertical", up], capsys)
+    assert status == 2 and len(err.strip().splitlines()) == 1 and "--vertical does not apply" in err
