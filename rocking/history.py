@@ -240,6 +240,12 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
         "n_impacts": int(r.n_impacts),
         "n_uplifts": int(r.n_uplifts),
     }
+    if getattr(r, "vertical", None) is not None:  # the vertical component, and where the run ended by it
+        attrs["vertical"] = repr(r.vertical)
+        attrs["t_free_flight"] = float(r.t_free_flight)
+        attrs["t_free_flight_units"] = "s"
+    if r.warnings:
+        attrs["warnings"] = "; ".join(r.warnings)
     # a record's provenance, as it came through every transform (address, file, scale, units)
     for key, value in (getattr(r.excitation, "metadata", None) or {}).items():
         if isinstance(value, (int, float, str)) and not isinstance(value, bool):

@@ -505,6 +505,9 @@ def simulate(
     )
     cfg, icfg = encoded.cfg[0], encoded.icfg[0]
     tau_end = float(cfg[_CFG_TAU_END])
+    # output times are checked against the end asked for: a run that ends early at a free flight
+    # fills its grid up to there, as one that overturns does
+    tau_planned = float(encoded.planned_end[0]) if encoded.planned_end is not None else tau_end
     if t_eval is None:
         n = math.ceil(tau_end / DEFAULT_OUTPUT_DTAU)
         if n + 1 > MAX_OUTPUT_POINTS:
@@ -523,12 +526,12 @@ def simulate(
             or not np.all(np.isfinite(t_eval))
             or np.any(np.diff(t_eval) < 0)
             or tau_out[0] < -1e-12 * tau_end
-            or tau_out[-1] > tau_end * (1 + 1e-12)
+            or tau_out[-1] > tau_planned * (1 + 1e-12)
         ):
             raise ValueError(
                 f"t_eval must be a non-empty, non-decreasing array of times in [{t_origin:g} s, t_end] [s]"
             )
-        tau_out = np.clip(tau_out, 0.0, tau_end)
+        tau_out = np.clip(tau_out, 0.0, tau_planned)
 
     run_cfg = cfg
     for attempt in range(2):
@@ -552,6 +555,8 @@ def simulate(
             )
     run = (run_cfg, icfg, encoded.exc[0], encoded.table)
     free_flight = encoded.free_flight[0] if encoded.free_flight is not None else math.inf
+    # reported only where the run reached it (not where it overturned or failed before)
+    reached = raw.summary[L.SUM["TAU_FINAL"]] >= free_flight * (1 - 1e-12) and free_flight <= tau_end
     return _response(
         structure,
         excitation,
@@ -564,7 +569,7 @@ def simulate(
         float(encoded.excitation_end[0]),
         run,
         vertical,
-        free_flight / p + t_origin if free_flight <= tau_end else math.nan,
+        free_flight / p + t_origin if reached else math.nan,
     )
 
 
@@ -572,12 +577,18 @@ def _on_the_run_axis(terms, tau_origin, p):
     """A vertical excitation's ExcitationTerms on the run's axis, which starts at the horizontal
     record's first sample (tau_origin <= 0); ValueError for a vertical record that starts before."""
     if terms.kind != "table":
+        if tau_origin < 0:  # a pulse acts from t = 0, which the run's axis would move
+            raise ValueError(
+                f"a vertical pulse with a horizontal record that starts before t = 0 (at {tau_origin / p:.6g} s) "
+                "is not supported: give the vertical component as a record on the same time axis"
+            )
         return terms
     start = terms.table_tau0 - tau_origin
     if start < -1e-9 * max(1.0, abs(terms.table_tau0)):
+        where = "the horizontal record's first sample" if tau_origin < 0 else "the start of every run"
         raise ValueError(
             f"the vertical record starts at t = {terms.table_tau0 / p:.6g} s, before the run "
-            f"(t = {tau_origin / p:.6g} s, the horizontal record's first sample); give both components on one time axis"
+            f"(t = {tau_origin / p:.6g} s, {where}); give both components on one time axis"
         )
     return dataclasses.replace(terms, table_tau0=max(start, 0.0))
 

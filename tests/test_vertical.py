@@ -95,6 +95,21 @@ def test_the_run_ends_where_a_record_falls_faster_than_g_and_says_so():
     assert response.summary()["t_free_flight"] == response.t_free_flight
 
 
+def test_a_free_flight_is_reported_only_where_the_run_reaches_it():
+    """Overturning first: no free flight. Output times past it: the grid is filled up to it."""
+    t = np.arange(0.0, 8.0, 0.01)
+    late_fall = R.GroundAcceleration(t, np.where(t >= 4.0, -1.5 * G, 0.0))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        response = R.simulate(_block(), R.SinePulse(0.6 * G, 5.0), vertical=late_fall)
+    assert response.overturned and response.t_overturn < 4.0 and math.isnan(response.t_free_flight)
+    grid = np.linspace(0.0, 6.0, 61)
+    with pytest.warns(RuntimeWarning, match="free flight"):
+        response = R.simulate(_block(), R.SinePulse(0.1 * G, 5.0), vertical=late_fall, t_eval=grid)
+    assert response.t_free_flight == pytest.approx(3.99 + 0.01 / 1.5, abs=1e-9)
+    np.testing.assert_allclose(response.t, grid[grid <= response.t_free_flight], rtol=1e-15, atol=0)
+
+
 def test_the_run_ends_where_a_pulse_falls_faster_than_g():
     omega = 8.0
     vertical = R.SinePulse(-1.5 * G, omega)  # 1 + a_v = 0 where sin(omega t) = 2/3
@@ -124,6 +139,8 @@ def test_bad_vertical_input_is_refused_with_a_clear_error():
     late = R.GroundAcceleration(t, np.zeros_like(t))
     with pytest.raises(ValueError, match="before the run"):
         R.simulate(_block(), late, vertical=early)
+    with pytest.raises(ValueError, match="vertical pulse with a horizontal record that starts before"):
+        R.simulate(_block(), early, vertical=R.SinePulse(1.0, 3.0))
     with pytest.raises(ValueError, match="excitation must be"):
         R.simulate(_block(), late, vertical="up.txt")
     with pytest.raises(ValueError, match="horizontal ground motion only"):

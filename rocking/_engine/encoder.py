@@ -261,6 +261,8 @@ class Encoded:
     # where the ground starts to fall faster than g (1 + a_v <= 0), in tau, per case (nan: never);
     # the run ends there (free flight is not modelled)
     free_flight: np.ndarray | None = None
+    # the end each run was asked for, in tau (before the free-flight cut)
+    planned_end: np.ndarray | None = None
 
 
 #: The columns of cfg and icfg that every case of an encode() call shares, in the order encode()
@@ -382,7 +384,7 @@ def encode(
         h_max = np.minimum(h_max, v_layout.h_max)
     if tau_end is None:
         tau_end = excitation_end + (DEFAULT_FREE_TAU if free_tau is None else free_tau)
-    free_flight = None
+    free_flight, planned_end = None, np.broadcast_to(tau_end, (n,)).copy()
     if v_layout is not None:
         free_flight = np.full(n, v_layout.free_flight)
         if math.isfinite(v_layout.free_flight):
@@ -446,7 +448,7 @@ def encode(
         else:
             v_exc = L.CFG["V_EXC"]
             cfg[:, v_exc : v_exc + len(v_layout.params)] = v_layout.params
-    return Encoded(cfg, icfg, np.ascontiguousarray(exc_params), table, excitation_end, free_flight)
+    return Encoded(cfg, icfg, np.ascontiguousarray(exc_params), table, excitation_end, free_flight, planned_end)
 
 
 @dataclass(frozen=True)
@@ -514,6 +516,7 @@ def _table_free_flight(table, tau0, dtau):
 FREE_FLIGHT_SAMPLES_PER_PERIOD = 400
 
 
+@functools.lru_cache(maxsize=256)
 def _pulse_free_flight(kind, params, start, end):
     """The first tau where 1 + a_v of a pulse reaches 0, from its generated kernel: sampled over its
     support, then the crossing refined by bisection [-]."""

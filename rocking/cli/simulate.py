@@ -370,7 +370,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             f"{model_terms(structure).name!r} does not rock, so gravity does not act on it: --vertical does not apply"
         )
     vertical = _vertical_from_args(args, excitation)
-    _check_run_length(structure, excitation, args.t_end)
+    _check_run_length(structure, excitation, args.t_end, vertical)
     response = simulate(
         structure,
         excitation,
@@ -406,13 +406,16 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_run_length(structure, excitation, t_end):
-    """Refuse a run whose output grid (every 0.02/p, as simulate's default) would not fit."""
+def _check_run_length(structure, excitation, t_end, vertical=None):
+    """Refuse a run whose output grid (every 0.02/p, as simulate's default) would not fit (the
+    default end is that of the later of the two components)."""
     from .._engine.encoder import DEFAULT_FREE_TAU, excitation_extent, excitation_terms, model_terms
     from ..simulate import DEFAULT_OUTPUT_DTAU
 
     p = model_terms(structure).p
     excitation_end = excitation_extent(excitation_terms(excitation, p, structure.g))[0]
+    if vertical is not None:
+        excitation_end = max(excitation_end, excitation_extent(excitation_terms(vertical, p, structure.g))[0])
     tau_end = p * t_end if t_end is not None else excitation_end + DEFAULT_FREE_TAU
     check_count(
         tau_end / DEFAULT_OUTPUT_DTAU,
