@@ -240,7 +240,7 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
         "n_impacts": int(r.n_impacts),
         "n_uplifts": int(r.n_uplifts),
     }
-    if getattr(r, "vertical", None) is not None:  # the vertical component, and where the run ended by it
+    if r.vertical is not None:  # the vertical component, and where the run ended by it
         attrs["vertical"] = repr(r.vertical)
         attrs["t_free_flight"] = float(r.t_free_flight)
         attrs["t_free_flight_units"] = "s"
