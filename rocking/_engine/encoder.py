@@ -367,10 +367,7 @@ def encode(
         else:
             excitation_end, h_max = _pulse_extent(excitation, exc_params)
     elif excitation == "table":
-        if table is None or len(table) < 2 or not np.all(np.isfinite(table)):
-            raise ValueError("a record table needs at least two finite samples")
-        if not (_real(table_tau0) and _real(table_dtau) and table_dtau > 0):
-            raise ValueError("a record needs a finite start and a sampling interval > 0")
+        _check_record(table, table_tau0, table_dtau, "a record")
         excitation_end, h_max = table_tau0 + table_dtau * (len(table) - 1), H_MAX_CAP
     elif excitation == "none":
         excitation_end, h_max = 0.0, H_MAX_CAP
@@ -477,10 +474,7 @@ def _vertical_layout(terms, spec, model):
         )
     if terms.kind == "table":
         table = np.asarray(terms.table, dtype=float)
-        if table.ndim != 1 or len(table) < 2 or not np.all(np.isfinite(table)):
-            raise ValueError("a vertical record needs at least two finite samples")
-        if not (_real(terms.table_tau0) and _real(terms.table_dtau) and terms.table_dtau > 0):
-            raise ValueError("a vertical record needs a finite start and a sampling interval > 0")
+        _check_record(table, terms.table_tau0, terms.table_dtau, "a vertical record")
         end = terms.table_tau0 + terms.table_dtau * (len(table) - 1)
         flight = _table_free_flight(table, terms.table_tau0, terms.table_dtau)
         return _VerticalLayout(
@@ -498,6 +492,15 @@ def _vertical_layout(terms, spec, model):
     return _VerticalLayout(
         terms.kind, params, None, 0.0, 1.0, end, h_max, _pulse_free_flight(terms.kind, params, start, end)
     )
+
+
+def _check_record(table, tau0, dtau, what):
+    """ValueError unless a record's samples (over g) are at least two, finite, in one row, and its
+    start tau0 and interval dtau [-] are finite with dtau > 0; ``what`` names it in the message."""
+    if table is None or np.ndim(table) != 1 or len(table) < 2 or not np.all(np.isfinite(table)):
+        raise ValueError(f"{what} needs at least two finite samples")
+    if not (_real(tau0) and _real(dtau) and dtau > 0):
+        raise ValueError(f"{what} needs a finite start and a sampling interval > 0")
 
 
 def _table_free_flight(table, tau0, dtau):
@@ -520,9 +523,9 @@ FREE_FLIGHT_SAMPLES_PER_PERIOD = 400
 def _pulse_free_flight(kind, params, start, end):
     """The first tau where 1 + a_v of a pulse reaches 0, from its generated kernel: sampled over its
     support, then the crossing refined by bisection [-]."""
-    kernel = BUILDERS[tables.EXCITATIONS[kind]["kernel"]]()
     if kind == "rectangular_pulse":  # a constant amplitude over its duration
         return start if params[0] <= -1.0 else math.inf
+    kernel = BUILDERS[tables.EXCITATIONS[kind]["kernel"]]()
     period = 2 * math.pi / params[1]
     n = int(min(max(math.ceil((end - start) / period * FREE_FLIGHT_SAMPLES_PER_PERIOD), 64), 10**6))
     taus = np.linspace(start, end, n + 1)
