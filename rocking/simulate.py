@@ -10,7 +10,6 @@ holds exactly for the integrated equations.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 import warnings
@@ -33,6 +32,7 @@ from ._engine.encoder import (
     run_energy_residual,
     starting_at_first_sample,
     tighter,
+    vertical_on_the_run_axis,
 )
 from ._engine.memo import per_frozen_object
 from .excitations import as_excitation
@@ -477,7 +477,7 @@ def simulate(
     vertical_terms = None
     if vertical is not None:
         vertical = as_excitation(vertical)
-        vertical_terms = _on_the_run_axis(excitation_terms(vertical, p, g), tau_origin, p)
+        vertical_terms = vertical_on_the_run_axis(excitation_terms(vertical, p, g), tau_origin, p)
     if t_end is not None and not (
         isinstance(t_end, (int, float, np.integer, np.floating))
         and not isinstance(t_end, bool)
@@ -571,26 +571,6 @@ def simulate(
         vertical,
         free_flight / p + t_origin if reached else math.nan,
     )
-
-
-def _on_the_run_axis(terms, tau_origin, p):
-    """A vertical excitation's ExcitationTerms on the run's axis, which starts at the horizontal
-    record's first sample (tau_origin <= 0); ValueError for a vertical record that starts before."""
-    if terms.kind != "table":
-        if tau_origin < 0:  # a pulse acts from t = 0, which the run's axis would move
-            raise ValueError(
-                f"a vertical pulse with a horizontal record that starts before t = 0 (at {tau_origin / p:.6g} s) "
-                "is not supported: give the vertical component as a record on the same time axis"
-            )
-        return terms
-    start = terms.table_tau0 - tau_origin
-    if start < -1e-9 * max(1.0, abs(terms.table_tau0)):
-        where = "the horizontal record's first sample" if tau_origin < 0 else "the start of every run"
-        raise ValueError(
-            f"the vertical record starts at t = {terms.table_tau0 / p:.6g} s, before the run "
-            f"(t = {tau_origin / p:.6g} s, {where}); give both components on one time axis"
-        )
-    return dataclasses.replace(terms, table_tau0=max(start, 0.0))
 
 
 def _uniform_grid(end, num):

@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
@@ -207,6 +208,7 @@ class RockingSpectrum:
     result : the underlying rocking.sweep.SweepResult
     structure : the structure whose family the spectrum runs over (:func:`structure_spectrum`),
         or None for the paper's single-mass structures of (p, alpha, zeta)
+    vertical : the vertical excitation applied with ``excitation`` (upwards), or None
     """
 
     omega_n: np.ndarray
@@ -223,6 +225,21 @@ class RockingSpectrum:
     sdm_bounds: tuple
     result: sweep.SweepResult
     structure: Any = None
+    vertical: Excitation | Record | None = None
+
+    @property
+    def free_flight(self) -> np.ndarray:
+        """Whether each run ended where the vertical ground motion first fell at g [bool]: its
+        theta_max/alpha is the demand up to :attr:`t_free_flight`, a lower bound (all False
+        without a vertical motion)."""
+        return self.result.field("free_flight").reshape(self.omega_n.shape) == 1
+
+    @property
+    def t_free_flight(self) -> float:
+        """Where the vertical ground acceleration first reaches -g [s] (free flight, which ends
+        the runs); NaN without a vertical motion or where it never does."""
+        t = self.result.cases.attrs.get("t_free_flight", math.nan)
+        return float(t) if isinstance(t, (int, float)) else math.nan
 
     @property
     def capped(self) -> np.ndarray:
@@ -286,6 +303,15 @@ class RockingSpectrum:
             "sdm": sdm if math.isfinite(sdm) else None,
             "sdm_bounds": list(self.sdm_bounds),
             "n_failed": int(np.sum(self.failed)),
+            **(
+                {}
+                if self.vertical is None
+                else {
+                    "vertical": _label(self.vertical),
+                    "t_free_flight": self.t_free_flight if math.isfinite(self.t_free_flight) else None,
+                    "free_flight": [bool(v) for v in self.free_flight],
+                }
+            ),
         }
 
     def plot(self, path: str | Path | None = None, *, linear: bool = True, title: str | None = None) -> Figure:
@@ -308,6 +334,7 @@ def rocking_spectrum(
     t_end: float | None = None,
     options: IntegratorOptions | None = None,
     execution: Execution | None = None,
+    vertical: Excitation | Record | None = None,
 ) -> RockingSpectrum:
     """The rocking spectrum of `excitation` for structures (p, alpha, zeta) over omega_n.
 
@@ -336,6 +363,10 @@ def rocking_spectrum(
         As in :func:`rocking.simulate`.
     execution : Execution, optional
         Workers, cache and progress, as in :func:`rocking.sweep.run_sweep`.
+    vertical : Excitation or Record, optional
+        The vertical ground acceleration [m/s^2], upwards, applied with ``excitation`` (as in
+        :func:`rocking.simulate`); where it first falls at g every run ends, which
+        :attr:`RockingSpectrum.free_flight` marks and a warning says.
 
     Returns
     -------
@@ -363,6 +394,7 @@ def rocking_spectrum(
         g=g,
         t_end=t_end,
         options=sweep.summary_options(options),
+        vertical=vertical,
     )
     result = sweep.run_sweep(cases, _small_chunks(execution), description=f"rocking spectrum of {_label(excitation)}")
     spectrum = RockingSpectrum(
@@ -379,9 +411,25 @@ def rocking_spectrum(
         label=_label(excitation),
         sdm_bounds=bounds,
         result=result,
+        vertical=vertical,
     )
     spectrum.demand(*bounds)  # bad bounds fail here, not later at .sdm
+    _warn_free_flight(spectrum)
     return spectrum
+
+
+def _warn_free_flight(spectrum):
+    """A RuntimeWarning where runs of ``spectrum`` ended at the vertical motion's free flight."""
+    ended = int(np.sum(spectrum.free_flight))
+    if ended:
+        warnings.warn(
+            f"rocking spectrum of {spectrum.label}: {ended} of {spectrum.omega_n.size} runs end at "
+            f"t = {spectrum.t_free_flight:.6g} s, where the vertical ground acceleration ({_label(spectrum.vertical)}) "
+            f"reaches -{spectrum.g:g} m/s^2 (free flight is not modelled); their theta_max/alpha is the "
+            "demand up to then, a lower bound",
+            RuntimeWarning,
+            stacklevel=3,
+        )
 
 
 def with_first_frequency(
@@ -421,6 +469,7 @@ def structure_spectrum(
     execution: Execution | None = None,
     stiffness: str | Sequence[str] | None = None,
     damping: str | Sequence[str] | None = None,
+    vertical: Excitation | Record | None = None,
 ) -> RockingSpectrum:
     """The rocking spectrum of a family of structures: ``structure`` with its first natural
     frequency in full contact set to each of ``omega_n`` (:func:`with_first_frequency`).
@@ -443,6 +492,8 @@ def structure_spectrum(
         As in :func:`rocking_spectrum`.
     stiffness, damping : str or sequence of str, optional
         A user model's parameters to scale (:func:`with_first_frequency`); not for the others.
+    vertical : Excitation or Record, optional
+        The vertical ground acceleration, as in :func:`rocking_spectrum`.
 
     Returns
     -------
@@ -466,6 +517,7 @@ def structure_spectrum(
         options=sweep.summary_options(options),
         dim="omega_n",
         coords=grid,
+        vertical=vertical,
     )
     # the first mode's damping ratio, as the family keeps it (a user model: of its linearisation)
     zeta = structure.first_mode_damping_ratio()
@@ -488,8 +540,10 @@ def structure_spectrum(
         sdm_bounds=bounds,
         result=result,
         structure=structure,
+        vertical=vertical,
     )
     spectrum.demand(*bounds)
+    _warn_free_flight(spectrum)
     return spectrum
 
 

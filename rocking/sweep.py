@@ -42,6 +42,7 @@ from ._engine.encoder import (
     pulse_support,
     starting_at_first_sample,
     tighter,
+    vertical_on_the_run_axis,
 )
 from ._engine.terms import MODEL_NAMES, MODEL_TABLES
 from ._version import __version__
@@ -81,12 +82,18 @@ FIELDS = {
     "energy_residual": "1",
     "status": "1",
     "settled": "1",
+    "free_flight": "1",
 }
 #: The fields that are final only for a run that went to its end: NaN where it stopped when
 #: settled (IntegratorOptions.stop_when_settled) after it had rocked, whose theta_max and
 #: overturning are final but whose counts of the rest of the run are not known (a run that
 #: settled without ever lifting is certified never to lift: its counts, 0, are final).
 UNSETTLED_ONLY = ("n_impacts", "n_uplifts")
+#: What a sweep's dataset says of its free_flight field (a sweep under vertical ground motion).
+FREE_FLIGHT_NOTE = (
+    "1 where the run ended where the vertical ground acceleration first reached -g (free flight is not "
+    "modelled): theta_max is then the demand up to that time, a lower bound"
+)
 #: What a sweep's dataset says of each field where runs stopped when settled.
 SETTLED_NOTES = {
     "n_impacts": "NaN where the run stopped when settled (stop_when_settled) after it had rocked: "
@@ -145,6 +152,9 @@ class Cases:
     #: the generated source of a model with an engine build of its own (a user-defined model, a
     #: tower derived on demand: rocking.model_folders.ModelSource); None: the shipped engine
     source: Any = None
+    #: where each case's vertical ground motion first falls at g, in tau (inf: never; the run
+    #: ends there, free flight not being modelled); None: no vertical motion
+    free_flight: np.ndarray | None = None
 
     def __post_init__(self):
         n = int(np.prod([len(self.coords[d]) for d in self.dims])) if self.dims else 1
@@ -309,15 +319,18 @@ def excitation_cases(
     t_end: float | None = None,
     g: float = G,
     options: IntegratorOptions | None = None,
+    vertical: Excitation | Record | None = None,
 ) -> Cases:
     """Cases for one excitation (a rocking.excitations object, e.g. a record's
     GroundAcceleration) on structures of frequency parameter p [rad/s] and slenderness alpha
     [rad] over a 1-D grid of ``omega_n_over_p`` (or "rigid" / "rigid-block" for one rigid case).
 
-    t_end [s] defaults to the end of the excitation plus 20/p; zeta [-], g [m/s^2], impact and
-    options are as in :func:`rocking.simulate`.
+    t_end [s] defaults to the end of the excitation plus 20/p; zeta [-], g [m/s^2], impact,
+    options and ``vertical`` (the vertical ground acceleration, upwards) are as in
+    :func:`rocking.simulate`.
     """
     excitation = as_excitation(excitation)
+    vertical = None if vertical is None else as_excitation(vertical)
     impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
     for name, value in (("p", p), ("g", g)):
         if not (isinstance(value, (int, float, np.integer, np.floating)) and math.isfinite(value) and value > 0):
@@ -334,7 +347,7 @@ def excitation_cases(
         if rigid
         else np.column_stack([np.full(len(ratios), alpha), ratios, np.full(len(ratios), zeta)])
     )
-    encoded = _encode_under(excitation, model, params, p, g, t_end, impact, options)
+    encoded, t_origin = _encode_under(excitation, model, params, p, g, t_end, impact, options, vertical=vertical)
     dims, coords = ((), {}) if rigid else (("omega_n_over_p",), {"omega_n_over_p": ratios})
     attrs = dict(
         p=p,
@@ -345,8 +358,30 @@ def excitation_cases(
         tau_end=float(encoded.cfg[0, L.CFG["TAU_END"]]),
         excitation=repr(excitation),
         model=MODEL_NAMES[model],
+        **_vertical_attrs(vertical, encoded.free_flight, p, t_origin),
     )
-    return Cases(encoded.cfg, encoded.icfg, encoded.exc, dims, coords, table=encoded.table, attrs=attrs)
+    return Cases(
+        encoded.cfg,
+        encoded.icfg,
+        encoded.exc,
+        dims,
+        coords,
+        table=encoded.table,
+        attrs=attrs,
+        free_flight=encoded.free_flight,
+    )
+
+
+def _vertical_attrs(vertical, free_flight, p, t_origin):
+    """A sweep's attributes of its vertical excitation: its description and where it first falls
+    at g, t_free_flight [s] on the record's axis (free_flight [-] in tau from the run's start at
+    t_origin [s], one number for one p [rad/s], else one per case; "never"); none without one."""
+    if vertical is None:
+        return {}
+    t = np.asarray(free_flight, dtype=float) / np.asarray(p, dtype=float) + np.asarray(t_origin, dtype=float)
+    if not np.all(t == t.flat[0]):
+        return dict(vertical=repr(vertical), t_free_flight=t)
+    return dict(vertical=repr(vertical), t_free_flight=float(t.flat[0]) if math.isfinite(t.flat[0]) else "never")
 
 
 def structure_cases(
@@ -358,6 +393,7 @@ def structure_cases(
     options: IntegratorOptions | None = None,
     dim: str = "structure",
     coords: ArrayLike | None = None,
+    vertical: Excitation | Record | None = None,
 ) -> Cases:
     """Cases for one excitation on a family of structures that share one model table, one p and
     one g, such as the towers of one geometry over a range of stiffnesses
@@ -377,8 +413,12 @@ def structure_cases(
         The name of the grid's one dimension.
     coords : array_like, optional
         Its coordinate, one value per structure (default 0, 1, ...).
+    vertical : Excitation or Record, optional
+        The vertical ground acceleration (upwards), as in :func:`rocking.simulate`.
     """
-    return family_cases(structures, excitation, impact=impact, t_end=t_end, options=options, dim=dim, coords=coords)
+    return family_cases(
+        structures, excitation, impact=impact, t_end=t_end, options=options, dim=dim, coords=coords, vertical=vertical
+    )
 
 
 def family_cases(
@@ -392,13 +432,14 @@ def family_cases(
     coords: ArrayLike | None = None,
     one_p: bool = True,
     what: str = "structure_cases",
+    vertical: Excitation | Record | None = None,
 ) -> Cases:
     """The cases of a family of structures of one model under one excitation: the one
     implementation of :func:`structure_cases` and :func:`rocking.usermodel.sweep_cases`.
 
     Parameters
     ----------
-    structures, excitation, impact, t_end, options, dim, coords
+    structures, excitation, impact, t_end, options, dim, coords, vertical
         As in :func:`structure_cases` (t_end [s]; default the end of the excitation plus 20/p
         of each structure).
     one_p : bool
@@ -417,6 +458,7 @@ def family_cases(
     if not structures:
         raise ValueError(f"{what} needs at least one structure")
     excitation = as_excitation(excitation)
+    vertical = None if vertical is None else as_excitation(vertical)
     impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
     terms = [model_terms(s) for s in structures]
     first, g = terms[0], structures[0].g
@@ -432,7 +474,7 @@ def family_cases(
     if labels.shape != (len(structures),):
         raise ValueError(f"{what}: {len(structures)} structures but coords of shape {labels.shape}")
     groups = [terms] if same_p else [[t] for t in terms]  # one encoding per frequency parameter p
-    parts = [
+    encodings = [
         _encode_under(
             excitation,
             first.model,
@@ -443,10 +485,15 @@ def family_cases(
             impact,
             options,
             first.table,
+            vertical,
         )
         for group in groups
     ]
+    parts = [e for e, _ in encodings]
     cfg = np.vstack([e.cfg for e in parts])
+    free_flight = None if vertical is None else np.concatenate([e.free_flight for e in parts])
+    # each case's start on the record's axis [s]
+    t_origin = np.concatenate([np.full(len(e.cfg), t0) for e, t0 in encodings])
 
     def one_or_each(values):
         values = np.asarray(values, dtype=float)
@@ -460,6 +507,7 @@ def family_cases(
         tau_end=one_or_each(cfg[:, L.CFG["TAU_END"]]),
         excitation=repr(excitation),
         model=first.name,
+        **_vertical_attrs(vertical, free_flight, [t.p for t in terms], t_origin),
     )
     return Cases(
         cfg,
@@ -470,19 +518,24 @@ def family_cases(
         table=parts[0].table,
         attrs=attrs,
         source=first.source,
+        free_flight=free_flight,
     )
 
 
-def _encode_under(excitation, model, params, p, g, t_end, impact, options, model_table=None):
+def _encode_under(excitation, model, params, p, g, t_end, impact, options, model_table=None, vertical=None):
     """Encode the rows ``params`` of ``model`` (a user model's ``model_table``) under ``excitation``
-    made dimensionless with p [rad/s] and g [m/s^2], from its first sample, until t_end [s]
-    (default: its end plus 20/p)."""
+    (and the ``vertical`` excitation, upwards, if given) made dimensionless with p [rad/s] and
+    g [m/s^2], from its first sample, until t_end [s] (default: its end plus 20/p): (the
+    Encoded cases, the run's start on the record's axis [s])."""
     if t_end is not None and not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end must be a finite time > 0 [s], got {t_end!r}")
     terms, tau_origin = starting_at_first_sample(excitation_terms(excitation, p, g))
     if t_end is not None and not t_end > tau_origin / p:
         raise ValueError(f"t_end must be a finite time after the start [s], got {t_end!r}")
-    return encode(
+    vertical_terms = (
+        None if vertical is None else vertical_on_the_run_axis(excitation_terms(vertical, p, g), tau_origin, p)
+    )
+    encoded = encode(
         model,
         params,
         impact,
@@ -494,7 +547,9 @@ def _encode_under(excitation, model, params, p, g, t_end, impact, options, model
         table_tau0=terms.table_tau0,
         table_dtau=terms.table_dtau,
         model_table=model_table,
+        vertical=vertical_terms,
     )
+    return encoded, tau_origin / p
 
 
 def _law_and_options_attrs(impact, options):
@@ -646,8 +701,10 @@ class SweepResult:
 
     def field(self, name: str) -> np.ndarray:
         """One summary field on the grid: theta_max [rad], overturned, n_impacts, n_uplifts,
-        energy_residual (relative), status, settled; NaN where the case failed, and n_impacts
-        and n_uplifts NaN where the run stopped when settled after it had rocked
+        energy_residual (relative), status, settled, free_flight (1 where the run ended at the
+        free flight of a vertical ground motion, theta_max [rad] then the demand up to there, a
+        lower bound; 0 everywhere without one); NaN where the case failed, and n_impacts and
+        n_uplifts NaN where the run stopped when settled after it had rocked
         (:data:`UNSETTLED_ONLY`)."""
         S = L.SUM
         s = self.summaries
@@ -657,6 +714,11 @@ class SweepResult:
             # alpha: every sweep model rocks; a user model's cases carry theirs
             alpha = self.cases.cfg[:, L.CFG["PARAMS"]] if self.cases.source is None else self.cases.attrs["alpha"]
             out = energy_residual(s, alpha)
+        elif name == "free_flight":
+            out = np.zeros(len(s))
+            flight = self.cases.free_flight
+            if flight is not None:  # reached: the run went to it (it did not overturn or fail before)
+                out[np.isfinite(flight) & (s[:, S["TAU_FINAL"]] >= flight * (1 - 1e-12))] = 1.0
         elif name in _SUMMARY_COLUMN:
             out = s[:, S[_SUMMARY_COLUMN[name]]].copy()
             if name in UNSETTLED_ONLY:
@@ -681,10 +743,13 @@ class SweepResult:
             {"units": "1", "long_name": "maximum rocking angle over slenderness"},
         )
         any_settled = bool(np.any(self.summaries[:, L.SUM["SETTLED"]] == 1))
-        for f in ("overturned", "n_impacts", "n_uplifts", "energy_residual", "status", "settled"):
+        shown = ("overturned", "n_impacts", "n_uplifts", "energy_residual", "status", "settled")
+        for f in shown + (("free_flight",) if self.cases.free_flight is not None else ()):
             meta = {"units": FIELDS[f]}
             if f in SETTLED_NOTES and (any_settled or f == "settled"):
                 meta["note"] = SETTLED_NOTES[f]
+            if f == "free_flight":
+                meta["note"] = FREE_FLIGHT_NOTE
             data[f] = (self.cases.dims, self.field(f), meta)
         attrs = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in self.cases.attrs.items()}
         attrs.update(code_version=self.code_version, rocking_version=__version__, n_failed=int(self.failed.sum()))

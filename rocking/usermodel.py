@@ -541,6 +541,7 @@ def sweep_cases(
     options: IntegratorOptions | None = None,
     dim: str = "case",
     coords: ArrayLike | None = None,
+    vertical: Excitation | Record | None = None,
 ) -> Cases:
     """Cases for :func:`rocking.sweep.run_sweep`: structures of one user-defined model under one
     excitation (a rocking.excitations object or a record), one case each, in compiled batches
@@ -549,7 +550,8 @@ def sweep_cases(
     structures : UserStructure objects of one model; excitation : the ground motion;
     t_end : end time [s] (default the end of the excitation plus 20/p of each structure);
     dim, coords : the grid's dimension name and its coordinate values (default 0, 1, ...);
-    impact and options are as in :func:`rocking.simulate`. Like every sweep they run here, on
+    impact, options and ``vertical`` (the vertical ground acceleration, upwards) are as in
+    :func:`rocking.simulate`. Like every sweep they run here, on
     threads, on processes or on a Dask cluster: the cases carry the model's verified source
     (:class:`rocking.model_folders.ModelSource`), from which each worker builds its engine once.
     """
@@ -570,4 +572,5 @@ def sweep_cases(
         coords=coords,
         one_p=False,
         what="sweep_cases",
+        vertical=vertical,
     )

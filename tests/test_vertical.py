@@ -162,3 +162,115 @@ def test_the_command_line_runs_a_record_with_its_up_channel(tmp_path, capsys):
     assert '"t_free_flight": 1.99' in out and '"vertical": ' in out
     status, _, err = run(["simulate", "--model", "linear", "--omega-n", "5", "--vertical", up], capsys)
     assert status == 2 and len(err.strip().splitlines()) == 1 and "--vertical does not apply" in err
+
+
+# --- sweeps, spectra and their command line (issue 27, item 3) ------------------------------------
+
+
+def _record_pair(seconds=6.0, fall_at=None, peak=0.3):
+    """A horizontal record (``peak`` [g] at most) and a vertical one [m/s^2] on one axis; the
+    vertical falls at -1.3 g from ``fall_at`` [s] if given."""
+    t = np.arange(0.0, seconds, 0.01)
+    horizontal = R.GroundAcceleration(t, peak * G * np.sin(2 * np.pi * 0.9 * t) * np.exp(-0.3 * t), name="h")
+    up = 0.45 * G * np.sin(2 * np.pi * 2.3 * t)
+    if fall_at is not None:
+        up = np.where(t >= fall_at, -1.3 * G, up)
+    return horizontal, R.GroundAcceleration(t, up, name="up")
+
+
+def test_every_case_of_a_sweep_under_vertical_motion_equals_its_single_run():
+    """excitation_cases and structure_cases (the flexible structure, the rigid block, a frame)
+    under a vertical record give the theta_max of simulate(vertical=) case by case."""
+    horizontal, vertical = _record_pair()
+    p, alpha, zeta = 1.4, 0.22, 0.05
+    ratios = np.array([3.0, 8.0, 20.0])
+    cases = R.sweep.excitation_cases(horizontal, p=p, alpha=alpha, omega_n_over_p=ratios, zeta=zeta, vertical=vertical)
+    swept = R.sweep.run_sweep(cases, R.Execution(use_cache=False)).field("theta_max")
+    alone = [
+        R.simulate(R.FlexibleStructure.from_dimensionless(p, alpha, w, zeta), horizontal, vertical=vertical).theta_max
+        for w in ratios
+    ]
+    np.testing.assert_allclose(swept, alone, rtol=1e-12)
+    without = R.sweep.run_sweep(
+        R.sweep.excitation_cases(horizontal, p=p, alpha=alpha, omega_n_over_p=ratios, zeta=zeta),
+        R.Execution(use_cache=False),
+    ).field("theta_max")
+    assert np.all(np.abs(swept - without) > 1e-3 * without), "the vertical motion must change the demand"
+    assert cases.attrs["vertical"] == repr(vertical) and cases.attrs["t_free_flight"] == "never"
+    for structures in ([_block()], [_frame()]):
+        cases = R.sweep.structure_cases(structures, horizontal, vertical=vertical)
+        swept = R.sweep.run_sweep(cases, R.Execution(use_cache=False)).field("theta_max")
+        alone = [R.simulate(s, horizontal, vertical=vertical).theta_max for s in structures]
+        np.testing.assert_allclose(swept, alone, rtol=1e-12)
+
+
+def test_a_rocking_spectrum_under_a_constant_vertical_acceleration_is_the_spectrum_under_g_plus_a_v():
+    horizontal, _ = _record_pair(peak=0.6)
+    k = 0.3  # a_v = k g: gravity g (1 + k), so p^2 = (g + a_v)/R0 grows by the same factor
+    p, alpha = 1.4, 0.2
+    omega_n = np.linspace(3.0, 30.0, 5)
+    options = IntegratorOptions(rtol=1e-10)
+    constant = R.RectangularPulse(k * G, 40.0)
+    mine = R.spectra.rocking_spectrum(
+        horizontal, p=p, alpha=alpha, omega_n=omega_n, vertical=constant, t_end=12.0, options=options
+    )
+    theirs = R.spectra.rocking_spectrum(
+        horizontal, p=p * math.sqrt(1 + k), g=G * (1 + k), alpha=alpha, omega_n=omega_n, t_end=12.0, options=options
+    )
+    assert np.all(theirs.theta_max_over_alpha > 0.05), "the check needs rocking"
+    np.testing.assert_allclose(mine.theta_max_over_alpha, theirs.theta_max_over_alpha, rtol=1e-6)
+    assert not mine.free_flight.any() and math.isnan(mine.t_free_flight)
+    assert mine.as_dict()["vertical"] == "rectangular pulse" and mine.vertical is constant
+
+
+def test_a_spectrum_says_where_its_runs_end_at_a_free_flight(tmp_path):
+    horizontal, vertical = _record_pair(fall_at=3.0)
+    with pytest.warns(RuntimeWarning, match=r"7 of 7 runs end at t = 2\.99.*free flight is not modelled.*lower bound"):
+        spectrum = R.spectra.rocking_spectrum(
+            horizontal, p=1.4, alpha=0.2, omega_n=np.linspace(3.0, 30.0, 7), vertical=vertical
+        )
+    assert spectrum.free_flight.all() and 2.99 < spectrum.t_free_flight < 3.0
+    summary = spectrum.as_dict()
+    assert summary["t_free_flight"] == spectrum.t_free_flight and all(summary["free_flight"])
+    ds = spectrum.to_dataset()
+    assert ds["free_flight"].attrs["units"] == "1" and "lower bound" in ds["free_flight"].attrs["note"]
+    assert ds.attrs["t_free_flight"] == spectrum.t_free_flight and ds.attrs["vertical"] == repr(vertical)
+    ds.to_netcdf(tmp_path / "spectrum.nc", engine="scipy")  # the attributes are NetCDF's kinds
+    # a sweep without vertical motion keeps its fields: no free_flight column
+    plain = R.spectra.rocking_spectrum(horizontal, p=1.4, alpha=0.2, omega_n=[3.0, 6.0])
+    assert "free_flight" not in plain.to_dataset() and "vertical" not in plain.as_dict()
+
+
+def test_a_user_model_sweep_under_vertical_motion_runs_on_processes():
+    import concurrent.futures as cf
+    import multiprocessing
+
+    from rocking import usermodel as U
+
+    horizontal, vertical = _record_pair()
+    frames = [R.RockingFrame(H=1.5, B=0.25, column_mass=100.0, beam_mass=mb) for mb in (0.0, 150.0, 600.0)]
+    cases = U.sweep_cases(frames, horizontal, vertical=vertical)
+    threads = R.sweep.run_sweep(cases, R.Execution(workers=2, use_cache=False, chunk_size=1))
+    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        procs = R.sweep.run_sweep(cases, R.Execution(workers=pool, use_cache=False, chunk_size=1))
+    np.testing.assert_array_equal(procs.summaries, threads.summaries)
+    alone = [R.simulate(f, horizontal, vertical=vertical).theta_max for f in frames]
+    np.testing.assert_allclose(threads.field("theta_max"), alone, rtol=1e-12)
+
+
+def test_the_spectrum_command_takes_a_vertical_record(tmp_path, capsys):
+    t = np.arange(0.0, 5.0, 0.01)
+    (tmp_path / "h.txt").write_text("\n".join(f"{a:.2f} {0.25 * math.sin(2 * math.pi * a):.6f}" for a in t))
+    falling = [f"{a:.2f} {(-1.2 if a >= 2 else 0.1):.6f}" for a in t]
+    (tmp_path / "falling.txt").write_text("\n".join(falling))
+    h, down = str(tmp_path / "h.txt"), str(tmp_path / "falling.txt")
+    args = ["spectrum", h, "--omega-n", "2:10:3", "--no-cache"]
+    status, out, err = run([*args, "--vertical", down, "--json"], capsys)
+    assert status == 0 and "warning:" in err and "free flight is not modelled" in err
+    assert '"vertical": ' in out and '"t_free_flight": 1.99' in out and '"free_flight": [true, true, true]' in out
+    status, out, err = run([*args, "--vertical", down, "--scale", "0.5"], capsys)
+    assert status == 0 and "vertical: falling x 0.5" in out
+    # half the fall (-0.6 g) never reaches -g: no free flight
+    assert "runs end at" not in out and "warning" not in err
+    status, _, err = run([*args, "--vertical", str(tmp_path / "missing.txt")], capsys)
+    assert status == 2 and len(err.strip().splitlines()) == 1

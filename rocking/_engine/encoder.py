@@ -93,6 +93,26 @@ def starting_at_first_sample(terms):
     return dataclasses.replace(terms, table_tau0=0.0), terms.table_tau0
 
 
+def vertical_on_the_run_axis(terms, tau_origin, p):
+    """A vertical excitation's ExcitationTerms on the run's axis, which starts at the horizontal
+    record's first sample (tau_origin <= 0); ValueError for a vertical record that starts before."""
+    if terms.kind != "table":
+        if tau_origin < 0:  # a pulse acts from t = 0, which the run's axis would move
+            raise ValueError(
+                f"a vertical pulse with a horizontal record that starts before t = 0 (at {tau_origin / p:.6g} s) "
+                "is not supported: give the vertical component as a record on the same time axis"
+            )
+        return terms
+    start = terms.table_tau0 - tau_origin
+    if start < -1e-9 * max(1.0, abs(terms.table_tau0)):
+        where = "the horizontal record's first sample" if tau_origin < 0 else "the start of every run"
+        raise ValueError(
+            f"the vertical record starts at t = {terms.table_tau0 / p:.6g} s, before the run "
+            f"(t = {tau_origin / p:.6g} s, {where}); give both components on one time axis"
+        )
+    return dataclasses.replace(terms, table_tau0=max(start, 0.0))
+
+
 _RESIDUAL_SCALE_FIELDS = ("ENERGY_MAX", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS")
 _RESIDUAL_SCALE_INDEX = tuple(L.SUM[k] for k in _RESIDUAL_SCALE_FIELDS)
 _RESIDUAL_MAX = L.SUM["RESIDUAL_MAX"]

@@ -24,6 +24,7 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
     from contextlib import AbstractContextManager
 
+    from ..excitations import GroundAcceleration
     from ..records import Record
 
 
@@ -556,6 +557,35 @@ def record_from_args(spec: str, args: argparse.Namespace) -> Record:
         return record
     # the factor in the name, so that figures, reports and histories say the record was scaled
     return dataclasses.replace(record, name=f"{record.name} x {record.metadata['scale']:.4g}")
+
+
+#: The help of --vertical: a vertical record read as the horizontal one is.
+VERTICAL_HELP = (
+    "the vertical component (upwards), a record as {horizontal} reads it (its UP channel, on the time axis "
+    "of the horizontal excitation; --units and the scaling of {horizontal} apply to it too): gravity then "
+    "acts as g + a_v; a run ends where the ground falls faster than g"
+)
+
+
+def add_vertical_option(parser: argparse.ArgumentParser, horizontal: str) -> None:
+    """Add ``--vertical RECORD`` to ``parser``, read as the option or argument ``horizontal``
+    (its name in the help) reads the horizontal record."""
+    parser.add_argument("--vertical", metavar="RECORD", help=VERTICAL_HELP.format(horizontal=horizontal))
+
+
+def vertical_from_args(args: argparse.Namespace, horizontal: object) -> GroundAcceleration | None:
+    """The vertical excitation of ``--vertical`` (None without it), read in ``args.units`` and
+    scaled by the factor that scaled the ``horizontal`` record [-] (the two components of one
+    motion together); a horizontal excitation that is not a scaled record leaves it as read."""
+    if args.vertical is None:
+        return None
+    from ..records import load
+
+    vertical = load(args.vertical, units=args.units)
+    factor = (getattr(horizontal, "metadata", None) or {}).get("scale")
+    if factor is not None and factor != 1:
+        vertical = dataclasses.replace(vertical.scaled(factor), name=f"{vertical.name} x {factor:.4g}")
+    return vertical.as_ground_acceleration()
 
 
 def _positive(value, what):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 
 from ..constants import DEFAULT_ZETA, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA, G
@@ -14,6 +13,7 @@ from .options import (
     add_figure_options,
     add_impact_options,
     add_record_options,
+    add_vertical_option,
     check_count,
     check_finite,
     check_output_file,
@@ -23,6 +23,7 @@ from .options import (
     parse_floats,
     record_from_args,
     record_inputs,
+    vertical_from_args,
 )
 from .output import envelope
 
@@ -86,13 +87,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         help="a ground-motion record: a file (two columns: time [s], acceleration [g, or --units]; "
         "PEER .AT2; CSMIP .V2) or a p695:<set>:<id>:<component> address",
     )
-    p.add_argument(
-        "--vertical",
-        metavar="RECORD",
-        help="the vertical component (upwards), a record as --record reads it (its UP channel, on the "
-        "time axis of the horizontal excitation; --units and the scaling of --record apply to it too): "
-        "gravity then acts as g + a_v; the run ends where the ground falls faster than g",
-    )
+    add_vertical_option(p, "--record")
     add_impact_options(p)
     p.add_argument("--t-end", type=float, help="end time [s] (default: end of excitation + 20/p)")
     p.add_argument("--rtol", type=float, default=IntegratorOptions().rtol, help="relative tolerance [-]")
@@ -293,20 +288,6 @@ def _excitation_from_args(args):
     return None
 
 
-def _vertical_from_args(args, excitation):
-    """The vertical excitation of --vertical (None without it), read as --record is and scaled by
-    the factor that scaled the horizontal record (the two components of one motion together)."""
-    if args.vertical is None:
-        return None
-    from ..records import load
-
-    vertical = load(args.vertical, units=args.units)
-    factor = (getattr(excitation, "metadata", None) or {}).get("scale") if args.record is not None else None
-    if factor is not None and factor != 1:
-        vertical = dataclasses.replace(vertical.scaled(factor), name=f"{vertical.name} x {factor:.4g}")
-    return vertical.as_ground_acceleration()
-
-
 def _simulate_inputs(args, structure, excitation):
     """The ``inputs`` of simulate's JSON and history: what produced the result."""
     from .._engine.encoder import model_terms
@@ -369,7 +350,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         raise UsageError(
             f"{model_terms(structure).name!r} does not rock, so gravity does not act on it: --vertical does not apply"
         )
-    vertical = _vertical_from_args(args, excitation)
+    vertical = vertical_from_args(args, excitation if args.record is not None else None)
     _check_run_length(structure, excitation, args.t_end, vertical)
     response = simulate(
         structure,

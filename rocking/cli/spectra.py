@@ -19,6 +19,7 @@ from .options import (
     add_full_runs_option,
     add_impact_options,
     add_record_options,
+    add_vertical_option,
     check_finite,
     check_plot_file,
     execution_from_args,
@@ -28,6 +29,7 @@ from .options import (
     record_from_args,
     record_inputs,
     summary_options_from_args,
+    vertical_from_args,
 )
 from .output import envelope
 
@@ -78,6 +80,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     add_execution_options(p, workers=None)
     add_full_runs_option(p)
     add_record_options(p)
+    add_vertical_option(p, "RECORD")
     p.set_defaults(func=_spectrum)
 
 
@@ -155,7 +158,12 @@ def _spectrum(args):
     excitation = parse_excitation(args.record, args)
     omega_n = parse_range(args.omega_n)
     impact = impact_from_args(args)
-    run_options = dict(impact=impact, options=summary_options_from_args(args), execution=execution_from_args(args))
+    run_options = dict(
+        impact=impact,
+        options=summary_options_from_args(args),
+        execution=execution_from_args(args),
+        vertical=vertical_from_args(args, excitation),
+    )
     if structure is None:
         spectrum = rocking_spectrum(
             excitation, p=args.p, alpha=args.alpha, zeta=args.zeta, omega_n=omega_n, g=args.g, **run_options
@@ -185,6 +193,7 @@ def _spectrum(args):
             "impact_law": args.impact or "rigid",
             "restitution": args.restitution,
             "g": args.g,
+            "vertical": args.vertical,
         }
         print(json.dumps(envelope(summary, {k: v for k, v in inputs.items() if v is not None})))
         return 0
@@ -192,6 +201,16 @@ def _spectrum(args):
     if structure is not None:
         print(f"  structure: {structure!r} ({args.structure}), its first frequency set to each omega_n")
     print(f"  p = {args.p:g} rad/s, alpha = {args.alpha:g} rad, zeta = {args.zeta:g}, {impact} impact law")
+    if spectrum.vertical is not None:
+        ended = int(spectrum.free_flight.sum())
+        print(
+            f"  vertical: {spectrum.vertical.name}"
+            + (
+                f"; {ended} runs end at its free flight, t = {spectrum.t_free_flight:.6g} s (lower bounds)"
+                if ended
+                else ""
+            )
+        )
     sdm = summary["sdm"]
     print(
         f"  SDM (Eq. 2, omega_n {spectrum.sdm_bounds[0]:g}-{spectrum.sdm_bounds[1]:g} rad/s) = "
@@ -204,7 +223,15 @@ def _spectrum(args):
     capped = spectrum.capped
     for k, w in enumerate(spectrum.omega_n):
         ratio = spectrum.theta_max_over_alpha[k]
-        note = "failed" if spectrum.failed[k] else "beyond alpha" if ratio >= 1 and not spectrum.overturned[k] else ""
+        note = (
+            "failed"
+            if spectrum.failed[k]
+            else "beyond alpha"
+            if ratio >= 1 and not spectrum.overturned[k]
+            else "free flight"
+            if spectrum.free_flight[k]
+            else ""
+        )
         # an overturned structure has no rocking amplitude: say so instead of printing the overturning angle
         shown = f"{'overturned':>16s}" if spectrum.overturned[k] else f"{ratio:16.4f}"
         line = f"  {w:16.4g} {shown} {capped[k]:15.4f}  {note:12s}"

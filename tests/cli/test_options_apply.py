@@ -99,6 +99,7 @@ APPLIES = {
             for o in ("--scale", "--scale-to-pga", "--scale-to-pgv")
         },
         "--units": (["spectrum", WAVELET, "--units", "g"], "are for records"),
+        "--vertical": ALWAYS,  # with a record or a wavelet, on every rocking structure
     },
     "map": {
         "--bin": ALWAYS,
