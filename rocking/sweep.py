@@ -373,15 +373,14 @@ def excitation_cases(
 
 
 def _vertical_attrs(vertical, free_flight, p, t_origin):
-    """A sweep's attributes of its vertical excitation: its description and where it first falls
-    at g, t_free_flight [s] on the record's axis (free_flight [-] in tau from the run's start at
-    t_origin [s], one number for one p [rad/s], else one per case; "never"); none without one."""
+    """A sweep's attributes of its vertical excitation: its description and t_free_flight [s],
+    where it first falls at g on the record's axis ("never"), from the first case's free_flight
+    [-] in tau, p [rad/s] and start t_origin [s] (a time of the ground motion, the same for every
+    case); none without one."""
     if vertical is None:
         return {}
-    t = np.asarray(free_flight, dtype=float) / np.asarray(p, dtype=float) + np.asarray(t_origin, dtype=float)
-    if not np.all(t == t.flat[0]):
-        return dict(vertical=repr(vertical), t_free_flight=t)
-    return dict(vertical=repr(vertical), t_free_flight=float(t.flat[0]) if math.isfinite(t.flat[0]) else "never")
+    t = float(free_flight[0]) / float(np.ravel(p)[0]) + float(np.ravel(t_origin)[0])
+    return dict(vertical=repr(vertical), t_free_flight=t if math.isfinite(t) else "never")
 
 
 def structure_cases(
@@ -492,8 +491,6 @@ def family_cases(
     parts = [e for e, _ in encodings]
     cfg = np.vstack([e.cfg for e in parts])
     free_flight = None if vertical is None else np.concatenate([e.free_flight for e in parts])
-    # each case's start on the record's axis [s]
-    t_origin = np.concatenate([np.full(len(e.cfg), t0) for e, t0 in encodings])
 
     def one_or_each(values):
         values = np.asarray(values, dtype=float)
@@ -507,7 +504,7 @@ def family_cases(
         tau_end=one_or_each(cfg[:, L.CFG["TAU_END"]]),
         excitation=repr(excitation),
         model=first.name,
-        **_vertical_attrs(vertical, free_flight, [t.p for t in terms], t_origin),
+        **_vertical_attrs(vertical, free_flight, first.p, encodings[0][1]),
     )
     return Cases(
         cfg,

@@ -256,6 +256,11 @@ def test_a_user_model_sweep_under_vertical_motion_runs_on_processes():
     np.testing.assert_array_equal(procs.summaries, threads.summaries)
     alone = [R.simulate(f, horizontal, vertical=vertical).theta_max for f in frames]
     np.testing.assert_allclose(threads.field("theta_max"), alone, rtol=1e-12)
+    # structures of several p under a vertical motion that falls at g: one time [s] for all cases
+    _, falling = _record_pair(fall_at=2.0)
+    cases = U.sweep_cases(frames, horizontal, vertical=falling)
+    assert 1.99 < cases.attrs["t_free_flight"] < 2.0
+    assert R.sweep.run_sweep(cases, R.Execution(use_cache=False)).field("free_flight").tolist() == [1.0, 1.0, 1.0]
 
 
 def test_the_spectrum_command_takes_a_vertical_record(tmp_path, capsys):
