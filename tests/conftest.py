@@ -1,4 +1,5 @@
-"""Shared test configuration: hypothesis profiles and the opt-in slow group."""
+"""Shared test configuration: hypothesis profiles, the opt-in slow group, and the shipped engine
+built before the first test of each process (the suite runs on several workers, pytest-xdist)."""
 
 import os
 
@@ -34,3 +35,13 @@ def pytest_collection_modifyitems(config, items):
 def test_size():
     """'full' by default; CI runs the slow group with ROCKING_TEST_SIZE=small to keep it short."""
     return os.environ.get("ROCKING_TEST_SIZE", "full")
+
+
+@pytest.fixture(scope="session", autouse=True)
+def shipped_engine():
+    """The shipped engine, built (or found in the cache) before any test of this process runs, so
+    that the first build's message is in no test's captured output: tests run on several workers
+    in an order that changes from run to run."""
+    from rocking._engine import build
+
+    build.load()

@@ -18,7 +18,7 @@ def test_readme_gives_the_two_fresh_machine_commands():
     section = text.split("## On a fresh machine", 1)[1].split("\n## ", 1)[0]
     commands = re.findall(r"```bash\n(.*?)\n```", section, re.S)
     assert len(commands) == 2
-    assert commands[0].endswith("rocking demo") and commands[1].endswith("pytest")
+    assert commands[0].endswith("rocking demo") and commands[1].endswith("pytest -n 2")
 
 
 def test_readme_and_the_docs_index_give_one_test_command():
