@@ -11,12 +11,18 @@ from dataclasses import dataclass
 
 from .generated import models as _tables
 
-__all__ = ["COEFFICIENT_LAWS", "IMPACT_LAWS", "ImpactLaw"]
+__all__ = ["COEFFICIENT_LAWS", "IMPACT_LAWS", "LANDINGS", "ImpactLaw"]
 
 #: The impact laws the derivation generates, by name (docs: *Impact laws*).
 IMPACT_LAWS: tuple[str, ...] = tuple(_tables.LAWS)
 #: The laws that take a coefficient (``restitution=r``): those whose derived map reads r.
 COEFFICIENT_LAWS: tuple[str, ...] = tuple(_tables.COEFFICIENT_LAWS)
+#: How an impact that ends in full contact (the end of a Zeno tail, an inadmissible post-impact
+#: state) lands (docs: *Impact laws*, "Landing"): ``contact``, with the model's contact map (the
+#: `sticking` velocities: the impulse stops the base alone, the masses keep their horizontal
+#: velocity), or ``rest``, at rest relative to the ground (the structure rigid during the
+#: impulse, as `rigid` assumes of every impact: the rigid law's own Zeno limit).
+LANDINGS: tuple[str, ...] = ("contact", "rest")
 
 
 @dataclass(frozen=True)
@@ -33,10 +39,16 @@ class ImpactLaw:
     restitution : float, optional
         The ratio of rotation rates after and before the impact, for the ``restitution`` law
         only [-], 0 <= r <= 1.
+    landing : str
+        One of :data:`LANDINGS`: how an impact that ends in full contact lands, ``contact``
+        (default: the sticking velocities, which the paper's Table 2 SDMs support) or ``rest``
+        (at rest relative to the ground; under `rigid`, the stiff structure then converges to
+        Housner's block); not for a law that always ends in full contact (`sticking`).
     """
 
     name: str = "rigid"
     restitution: float | None = None
+    landing: str = "contact"
 
     def __post_init__(self) -> None:
         if self.name not in IMPACT_LAWS:
@@ -53,6 +65,8 @@ class ImpactLaw:
             takes = " and ".join(f"`{law}`" for law in COEFFICIENT_LAWS) or "no"
             plural = "laws" if len(COEFFICIENT_LAWS) != 1 else "law"
             raise ValueError(f"restitution=r is used by the {takes} {plural} only, not by {self.name!r}")
+        if self.landing not in LANDINGS:
+            raise ValueError(f"landing must be one of {LANDINGS}, got {self.landing!r}")
 
     @classmethod
     def of(cls, law: ImpactLaw | str) -> ImpactLaw:
@@ -77,7 +91,8 @@ class ImpactLaw:
         return 0.0 if self.restitution is None else self.restitution
 
     def __str__(self) -> str:
-        return self.name if self.restitution is None else f"{self.name} (r = {self.restitution:g})"
+        text = self.name if self.restitution is None else f"{self.name} (r = {self.restitution:g})"
+        return text if self.landing == "contact" else f"{text}, landing at rest"
 
 
 #: The laws made by name through :meth:`ImpactLaw.of` (at most one per name in IMPACT_LAWS).

@@ -236,8 +236,9 @@ class RockingSpectrum:
 
     @property
     def t_free_flight(self) -> float:
-        """Where the vertical ground acceleration first reaches -g [s] (free flight, which ends
-        the runs); NaN without a vertical motion or where it never does."""
+        """Where the vertical ground acceleration first reaches -g [s], whether or not a run got
+        there (:attr:`free_flight` says which did: a run may overturn first or end before);
+        NaN without a vertical motion or where it never does."""
         t = self.result.cases.attrs.get("t_free_flight", math.nan)
         return float(t) if isinstance(t, (int, float)) else math.nan
 

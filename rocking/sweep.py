@@ -554,6 +554,7 @@ def _law_and_options_attrs(impact, options):
     return dict(
         impact=impact.name,
         restitution=impact.restitution if impact.restitution is not None else "none",
+        landing=impact.landing,
         rtol=options.rtol,
         overturn_angle=options.overturn_angle,
         return_ratio=options.return_ratio,

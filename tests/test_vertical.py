@@ -273,7 +273,8 @@ def test_the_spectrum_command_takes_a_vertical_record(tmp_path, capsys):
     status, out, err = run([*args, "--vertical", down, "--json"], capsys)
     assert status == 0 and "warning:" in err and "free flight is not modelled" in err
     assert '"vertical": ' in out and '"t_free_flight": 1.99' in out and '"free_flight": [true, true, true]' in out
-    status, out, err = run([*args, "--vertical", down, "--scale", "0.5"], capsys)
+    # a negative factor mirrors the horizontal record; the vertical one keeps its sense
+    status, out, err = run([*args, "--vertical", down, "--scale", "-0.5"], capsys)
     assert status == 0 and "vertical: falling x 0.5" in out
     # half the fall (-0.6 g) never reaches -g: no free flight
     assert "runs end at" not in out and "warning" not in err

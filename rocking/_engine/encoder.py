@@ -304,7 +304,9 @@ _SHARED_CFG = [
         "SETTLE_RESIDUAL",
     )
 ]
-_SHARED_ICFG = [L.ICFG[name] for name in ("MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED")]
+_SHARED_ICFG = [
+    L.ICFG[name] for name in ("MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED", "LANDING")
+]
 #: The columns encode() writes per case.
 _CFG_H_MAX, _CFG_TAU_END, _CFG_PARAMS, _CFG_X0 = (L.CFG[name] for name in ("H_MAX", "TAU_END", "PARAMS", "X0"))
 
@@ -365,6 +367,11 @@ def encode(
         raise ValueError(
             f"the model {spec.get('name', model)!r} has no impact map for the {impact.name!r} law; "
             f"it has {sorted(spec['impact'])}"
+        )
+    if impact.landing != "contact" and impact.name in spec.get("full_contact_laws", ()):
+        raise ValueError(
+            f"the {impact.name!r} law ends every impact in full contact with its own velocities: "
+            f"landing={impact.landing!r} does not apply to it"
         )
     options = IntegratorOptions.of(options)
     params = _as_rows(params)
@@ -453,6 +460,7 @@ def encode(
         options.max_steps,
         # the engine also requires no output grid, and a model and law that allow the certificate
         int(bool(options.stop_when_settled)),
+        L.LANDINGS[impact.landing],
     )
     table = _NO_TABLE if table is None else np.asarray(table, dtype=float)
     if v_layout is not None:

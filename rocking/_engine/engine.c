@@ -775,7 +775,15 @@ static int impact(ctx_t *c, int phase, double *y, double tau_since_last, int *fl
         if (test < c->cfg[CFG_RETURN_RATIO]) { full = 1; *flags |= FLAG_RETURN; }
     }
     if (!full && tau_since_last < c->cfg[CFG_ZENO_DTAU]) { full = 1; *flags |= FLAG_ZENO; }
-    if (full && !m->full_contact_law[c->law]) call(c, m->contact_map, arg, res);
+    if (full && !m->full_contact_law[c->law]) {
+        if (c->icfg[ICFG_LANDING] == 1) {  /* landing "rest": every rate 0, the positions kept */
+            memcpy(x_plus, y, sizeof(double) * c->nx);
+            for (int i = m->nq; i < c->nx; i++) x_plus[i] = 0.0;
+            *energy_change = energy(c, 0, x_plus) - energy(c, phase, y);
+        } else {
+            call(c, m->contact_map, arg, res);
+        }
+    }
     memcpy(y, x_plus, sizeof(double) * c->nx);
     return full ? 0 : -phase;
 }

@@ -82,8 +82,20 @@ CFG = _layout(
 #: V_TABLE_START: where a vertical record's samples start in the run's table (the horizontal
 #: record's, if any, before them).
 ICFG = _layout(
-    "ICFG", "MODEL", "LAW", "EXCITATION", "PHASE0", "MAX_STEPS", "STOP_WHEN_SETTLED", "VERTICAL", "V_TABLE_START"
+    "ICFG",
+    "MODEL",
+    "LAW",
+    "EXCITATION",
+    "PHASE0",
+    "MAX_STEPS",
+    "STOP_WHEN_SETTLED",
+    "VERTICAL",
+    "V_TABLE_START",
+    "LANDING",
 )
+#: How an impact that ends in full contact lands (ICFG_LANDING; rocking.impact.LANDINGS): with the
+#: model's contact map (the sticking velocities), or at rest relative to the ground.
+LANDINGS = {"contact": 0, "rest": 1}
 #: Per output point, beside the state.
 AUX = _layout("AUX", "PHASE", "GROUND_WORK", "DAMPING_WORK", "IMPACT_LOSS")
 #: One event row.

@@ -562,7 +562,7 @@ def record_from_args(spec: str, args: argparse.Namespace) -> Record:
 #: The help of --vertical: a vertical record read as the horizontal one is.
 VERTICAL_HELP = (
     "the vertical component (upwards), a record as {horizontal} reads it (its UP channel, on the time axis "
-    "of the horizontal excitation; --units and the scaling of {horizontal} apply to it too): gravity then "
+    "of the horizontal excitation; --units and the size of the scaling of {horizontal} apply to it too): gravity then "
     "acts as g + a_v; a run ends where the ground falls faster than g"
 )
 
@@ -575,14 +575,16 @@ def add_vertical_option(parser: argparse.ArgumentParser, horizontal: str) -> Non
 
 def vertical_from_args(args: argparse.Namespace, horizontal: object) -> GroundAcceleration | None:
     """The vertical excitation of ``--vertical`` (None without it), read in ``args.units`` and
-    scaled by the factor that scaled the ``horizontal`` record [-] (the two components of one
-    motion together); a horizontal excitation that is not a scaled record leaves it as read."""
+    scaled by the size of the factor that scaled the ``horizontal`` record [-] (the two components
+    of one motion together; a negative factor mirrors the horizontal record, which does not turn
+    the ground upside down); a horizontal excitation that is not a scaled record leaves it as read."""
     if args.vertical is None:
         return None
     from ..records import load
 
     vertical = load(args.vertical, units=args.units)
     factor = (getattr(horizontal, "metadata", None) or {}).get("scale")
+    factor = None if factor is None else abs(factor)
     if factor is not None and factor != 1:
         vertical = dataclasses.replace(vertical.scaled(factor), name=f"{vertical.name} x {factor:.4g}")
     return vertical.as_ground_acceleration()

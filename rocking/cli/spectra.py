@@ -223,15 +223,12 @@ def _spectrum(args):
     capped = spectrum.capped
     for k, w in enumerate(spectrum.omega_n):
         ratio = spectrum.theta_max_over_alpha[k]
-        note = (
-            "failed"
-            if spectrum.failed[k]
-            else "beyond alpha"
-            if ratio >= 1 and not spectrum.overturned[k]
-            else "free flight"
-            if spectrum.free_flight[k]
-            else ""
-        )
+        notes = [
+            "failed" if spectrum.failed[k] else "",
+            "beyond alpha" if not spectrum.failed[k] and ratio >= 1 and not spectrum.overturned[k] else "",
+            "free flight" if spectrum.free_flight[k] else "",
+        ]
+        note = ", ".join(n for n in notes if n)
         # an overturned structure has no rocking amplitude: say so instead of printing the overturning angle
         shown = f"{'overturned':>16s}" if spectrum.overturned[k] else f"{ratio:16.4f}"
         line = f"  {w:16.4g} {shown} {capped[k]:15.4f}  {note:12s}"

@@ -10,7 +10,8 @@ disagreement between the two simulators.
 - Full contact: the linear SDOF u'' + 2 zeta omega_n u' + omega_n^2 u = -ug''.
 - Uplift: the closed-form corner reactions of model.md section 2.
 - Impacts: the table of model.md section 3 (rigid, momentum, sticking, restitution), with
-  the admissibility fallback to full contact with the sticking velocities.
+  the admissibility fallback to full contact with the sticking velocities (or at rest, for
+  landing "rest").
 - Housner's point mass and rectangular block (model.md section 4) and the linear oscillator.
 - Multi-mass structures (model.md section 10): Eq. 1a for each mass and the sum of Eq. 1b over
   the masses, the corner reactions from moments about a corner, the impact laws from the
@@ -131,6 +132,17 @@ class _Model:
     def uplift_guards(self):
         """Event functions (t, y) -> corner reaction, falling through 0 at uplift on the right, left."""
         raise NotImplementedError
+
+    landing_kind = "contact"
+
+    def landing(self, y):
+        """The state after an impact that lands in full contact: the sticking velocities, or for
+        landing "rest" at rest relative to the ground (every rate 0, the positions kept)."""
+        if self.landing_kind == "rest":
+            rest = np.array(y, dtype=float)
+            rest[len(rest) // 2 :] = 0.0
+            return rest
+        return self.sticking(y)
 
 
 class _Flexible(_Model):
@@ -424,6 +436,7 @@ def reference_simulate(
     return_ratio: float = 1e-4,
     initial: Sequence[float] | None = None,
     clearance_ratio: float = 1e-3,
+    landing: str = "contact",
 ) -> ReferenceResult:
     """Simulate like :func:`rocking.simulate`, slowly and independently (SciPy DOP853).
 
@@ -455,6 +468,9 @@ def reference_simulate(
         (u [m], theta [rad], u' [m/s], theta' [rad/s]) at t = 0; default rest.
     clearance_ratio : float
         Stop with an error when |B - s u| < clearance_ratio * B [-].
+    landing : str
+        How an impact that ends in full contact lands: "contact" (the sticking velocities) or
+        "rest" (at rest relative to the ground), as rocking.ImpactLaw's ``landing``.
 
     Returns
     -------
@@ -480,6 +496,9 @@ def reference_simulate(
         length = structure.g / structure.p**2
     else:
         raise ValueError(f"unsupported structure {type(structure).__name__}")
+    if landing not in ("contact", "rest"):
+        raise ValueError(f"landing must be 'contact' or 'rest', got {landing!r}")
+    model.landing_kind = landing
 
     p, alpha = structure.p, getattr(structure, "alpha", None)
     if t_end is None:
@@ -709,7 +728,7 @@ def reference_simulate(
             elif t - t_last_impact < ZENO_DTAU / p:
                 returned = True
         full_contact = y_after is None or inadmissible or returned
-        y = model.sticking(y_before) if full_contact else y_after
+        y = model.landing(y_before) if full_contact else y_after
         new_phase = 0 if full_contact else -s
         log("impact", t, s, new_phase, y_before, y, inadmissible=inadmissible, returned=returned)
         t_last_impact = t
