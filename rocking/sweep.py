@@ -379,7 +379,7 @@ def _vertical_attrs(vertical, free_flight, p, t_origin):
     case); none without one."""
     if vertical is None:
         return {}
-    t = float(free_flight[0]) / float(np.ravel(p)[0]) + float(np.ravel(t_origin)[0])
+    t = float(free_flight[0]) / p + t_origin
     return dict(vertical=repr(vertical), t_free_flight=t if math.isfinite(t) else "never")
 
 

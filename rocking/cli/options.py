@@ -583,9 +583,8 @@ def vertical_from_args(args: argparse.Namespace, horizontal: object) -> GroundAc
     from ..records import load
 
     vertical = load(args.vertical, units=args.units)
-    factor = (getattr(horizontal, "metadata", None) or {}).get("scale")
-    factor = None if factor is None else abs(factor)
-    if factor is not None and factor != 1:
+    factor = abs((getattr(horizontal, "metadata", None) or {}).get("scale", 1.0))
+    if factor != 1:
         vertical = dataclasses.replace(vertical.scaled(factor), name=f"{vertical.name} x {factor:.4g}")
     return vertical.as_ground_acceleration()
 

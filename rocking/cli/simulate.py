@@ -350,7 +350,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         raise UsageError(
             f"{model_terms(structure).name!r} does not rock, so gravity does not act on it: --vertical does not apply"
         )
-    vertical = vertical_from_args(args, excitation if args.record is not None else None)
+    vertical = vertical_from_args(args, excitation)  # only a --record carries a scale
     _check_run_length(structure, excitation, args.t_end, vertical)
     response = simulate(
         structure,
