@@ -27,6 +27,21 @@ class Pulse:
     params_doc: str
     acceleration: sp.Expr
     velocity: sp.Expr
+    #: the pulse's normal form a(tau) = scale f(rate (tau - shift)), with f a function of the
+    #: ``shape`` parameters alone: scale and rate as products of parameters, ((name, power), ...),
+    #: shift a parameter or None (derive.model checks it on the formula)
+    normal_form: "NormalForm"
+
+
+@dataclass(frozen=True)
+class NormalForm:
+    """How a pulse's acceleration scales: a(tau) = scale f(rate (tau - shift); shape), so that one
+    sampling of f per shape gives where every pulse of that shape crosses a level."""
+
+    scale: tuple  # ((parameter, power), ...): their product
+    rate: tuple  # the same, the rate [1/tau] at which the pulse runs
+    shift: sp.Symbol | None  # the parameter that moves it in time (None: it starts at tau = 0)
+    shape: tuple  # the parameters f depends on
 
 
 def mp_wavelet() -> Pulse:
@@ -48,6 +63,7 @@ def mp_wavelet() -> Pulse:
         "(A p/g [-], omega/p [-], gamma [-], phi [rad], p t0 [-])",
         sp.Piecewise((acc, inside), (0, True)),
         sp.Piecewise((envelope_vel, inside), (0, True)),
+        NormalForm(((A, 1), (w, 1)), ((w, 1),), tau0, (gamma, phi)),
     )
 
 
@@ -63,6 +79,10 @@ def _one_period(shape):
     )
 
 
+#: One period of a_p shape(w tau): a_p scales it, w sets its rate.
+_PERIODIC = NormalForm(((amp, 1),), ((w, 1),), None, ())
+
+
 def sine_pulse() -> Pulse:
     """One period of a sine, a_p sin(omega t) for 0 <= t <= 2 pi / omega, dimensionless.
 
@@ -72,7 +92,7 @@ def sine_pulse() -> Pulse:
         Acceleration/g [-] and velocity/(g/p) [-] as functions of tau = p t.
     """
     acc, vel = _one_period(sp.sin)
-    return Pulse("sine_pulse", "one-period sine pulse", (amp, w), "(a_p/g [-], omega/p [-])", acc, vel)
+    return Pulse("sine_pulse", "one-period sine pulse", (amp, w), "(a_p/g [-], omega/p [-])", acc, vel, _PERIODIC)
 
 
 def cosine_pulse() -> Pulse:
@@ -84,7 +104,7 @@ def cosine_pulse() -> Pulse:
         Acceleration/g [-] and velocity/(g/p) [-] as functions of tau = p t.
     """
     acc, vel = _one_period(sp.cos)
-    return Pulse("cosine_pulse", "one-period cosine pulse", (amp, w), "(a_p/g [-], omega/p [-])", acc, vel)
+    return Pulse("cosine_pulse", "one-period cosine pulse", (amp, w), "(a_p/g [-], omega/p [-])", acc, vel, _PERIODIC)
 
 
 def rectangular_pulse() -> Pulse:
@@ -103,6 +123,7 @@ def rectangular_pulse() -> Pulse:
         "(a_p/g [-], p t1 [-])",
         sp.Piecewise((amp, inside), (0, True)),
         sp.Piecewise((0, tau < 0), (amp * tau, tau < dur), (amp * dur, True)),
+        NormalForm(((amp, 1),), ((dur, -1),), None, ()),
     )
 
 

@@ -161,11 +161,38 @@ def _support(pulse):
     return start, end
 
 
+def _normal_form(pulse, support):
+    """A pulse's normal form (derive.excitation.NormalForm) as the engine's data, checked on the
+    formula: with tau = shift + s/rate, a/scale and the support in s depend on s and the shape
+    parameters alone (AssertionError otherwise)."""
+    form = pulse.normal_form
+    s = sp.Dummy("s", real=True)
+    scale = sp.Mul(*(p**e for p, e in form.scale))
+    rate = sp.Mul(*(p**e for p, e in form.rate))
+    shift = form.shift if form.shift is not None else sp.S.Zero
+    allowed = {s, *form.shape}
+    acc = pulse.acceleration.args[0][0]  # the pulse inside its support
+    shaped = [sp.simplify(acc.subs(excitation.tau, shift + s / rate) / scale)]
+    shaped += [sp.simplify(rate * (edge - shift)) for edge in support]
+    for expr in shaped:
+        if not expr.free_symbols <= allowed:
+            raise AssertionError(
+                f"the normal form of {pulse.name} does not hold: {expr} depends on more than the shape"
+            )
+    return {
+        "scale": tuple((str(p), e) for p, e in form.scale),
+        "rate": tuple((str(p), e) for p, e in form.rate),
+        "shift": None if form.shift is None else str(form.shift),
+        "shape": tuple(str(p) for p in form.shape),
+    }
+
+
 def _excitations():
     fns, specs = [], []
     for pulse in excitation.pulses():
         params = Arg("params", pulse.params, pulse.params_doc)
         kernel, support = f"excitation_{pulse.name}", f"excitation_{pulse.name}_support"
+        edges = _support(pulse)
         fns += [
             FunctionSpec(
                 "excitation",
@@ -181,12 +208,18 @@ def _excitations():
                 f"Where the {pulse.title} acts: (start, end) in tau = p t, from the "
                 f"condition of its Piecewise (the kinks at which steps must stop).",
                 (params,),
-                (Arg("support", _support(pulse), "(start, end) [-]"),),
+                (Arg("support", edges, "(start, end) [-]"),),
             ),
         ]
         specs.append(
             ExcitationSpec(
-                pulse.name, pulse.title, tuple(str(p) for p in pulse.params), pulse.params_doc, kernel, support
+                pulse.name,
+                pulse.title,
+                tuple(str(p) for p in pulse.params),
+                pulse.params_doc,
+                kernel,
+                support,
+                _normal_form(pulse, edges),
             )
         )
     return fns, tuple(specs)

@@ -110,7 +110,9 @@ class ModelSpec:
 
 @dataclass(frozen=True)
 class ExcitationSpec:
-    """A pulse with a closed form: its kernel (a, v at tau) and its support (start, end)."""
+    """A pulse with a closed form: its kernel (a, v at tau), its support (start, end) and its
+    normal form (derive.excitation.NormalForm as data: scale and rate as ((parameter, power),
+    ...), shift a parameter or None, shape the parameters of its normalised form)."""
 
     name: str
     title: str
@@ -118,6 +120,7 @@ class ExcitationSpec:
     params_doc: str
     kernel: str
     support: str
+    normal_form: dict
 
 
 # --- Inputs and docs shared by the generated functions ------------------------------

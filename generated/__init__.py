@@ -14,12 +14,12 @@ DIGESTS = {
     "flexible.py": "c7a6590edc8a45c8176dc3655b5f3e3b090c4ecd926f112d5e02725500d30bf5",
     "housner.py": "4d16b91b5e84f7d194a9b1310e4491af2b01ae3801fac818447f5901dc912862",
     "linear.py": "cdcf1ee3be0bc739ca58884c9df869c70801dfbced83a89db9872d8ce3ebba2a",
-    "models.py": "99a41cd98d337befedb509f916e92d90536901a20dbf867fad536bef35eb4b62",
+    "models.py": "a72135472d8ac337374d386e2a3a01077af09bbdd5c7508430dfd89b7e5fa7e6",
     "multimass.py": "ab4882669b410fc204e794ddfde66061dff657050630d23eacb4886a51fda2b7",
 }
 #: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
 #: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
-DERIVED_FROM = "a1e08af0e0e39ae64867907de392f0cad114785404eedd6d19a7ca5d24214530"
+DERIVED_FROM = "3383cfae556d64ebe32f6972d96cf228eec853314f384d19ee495910fbf293d4"
 
 
 def _verify():

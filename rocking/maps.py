@@ -25,6 +25,7 @@ Conventions
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -189,6 +190,7 @@ def _shape_cases(shapes, omega_n_over_p, omega_over_p, amplitude, dim, labels, *
         coords,
         attrs=attrs,
         source=first.source,  # a model's own generated source (None: the shipped engine)
+        free_flight=None if first.free_flight is None else np.concatenate([c.free_flight for c in parts]),
     )
 
 
@@ -206,6 +208,7 @@ def _maps(
     options,
     execution,
     description,
+    vertical_ratio,
 ):
     """Demand maps of several wavelet shapes in one sweep: a Dataset over (dim, omega_over_p, amplitude)."""
     omega_n_over_p = _check_structure(omega_n_over_p)
@@ -223,9 +226,11 @@ def _maps(
         zeta=zeta,
         impact=impact,
         options=sweep.summary_options(options),
+        vertical_ratio=vertical_ratio,
     )
     result = sweep.run_sweep(cases, execution, description=description)
     ds = result.to_dataset()[["theta_max_over_alpha", "overturned", "status"]]
+    _with_free_flight(ds, result, vertical_ratio, description)
     # runs that stopped early, their theta_max and overturning certified final (stop_when_settled)
     ds.attrs["n_settled"] = int(np.nansum(result.field("settled")))
     ds["overturned"] = ds["overturned"] > 0.5
@@ -239,6 +244,25 @@ def _maps(
     ds.amplitude.attrs["long_name"] = "A p/(g tan alpha)"
     ds.attrs["permissible_amplitude"] = permissible_amplitude(PAPER_P, alpha)
     return ds
+
+
+def _with_free_flight(ds: xr.Dataset, result: sweep.SweepResult, vertical_ratio: float | None, what: str) -> None:
+    """A map under vertical motion: its free_flight [bool] (runs that ended where a_v reached -g,
+    their demand a lower bound) and the attribute vertical_ratio [-] added to ``ds``, and a
+    RuntimeWarning where any run ended so."""
+    if vertical_ratio is None:
+        return
+    ended = result.field("free_flight") > 0.5
+    ds["free_flight"] = (result.cases.dims, ended, {"note": sweep.FREE_FLIGHT_NOTE})
+    ds.attrs["vertical_ratio"] = float(vertical_ratio)
+    if ended.any():
+        warnings.warn(
+            f"{what} under vertical motion a_v = {vertical_ratio:g} a_h: {int(ended.sum())} of {ended.size} runs end "
+            "where the vertical ground acceleration reaches -g (free flight is not modelled); their demand is the "
+            "demand up to then, a lower bound (the map's free_flight)",
+            RuntimeWarning,
+            stacklevel=4,
+        )
 
 
 def _structure_attrs(omega_n_over_p: Any, alpha: float) -> dict[str, Any]:
@@ -278,6 +302,7 @@ def demand_map(
     impact: ImpactLaw | str = "rigid",
     options: IntegratorOptions | None = None,
     execution: Execution | None = None,
+    vertical_ratio: float | None = None,
 ) -> xr.Dataset:
     """The demand map of one wavelet shape: an xarray Dataset over (omega_over_p, amplitude).
 
@@ -309,6 +334,10 @@ def demand_map(
         As in :func:`rocking.simulate`.
     execution : Execution, optional
         Workers, cache and progress, as in :func:`rocking.sweep.run_sweep`.
+    vertical_ratio : float, optional
+        A vertical ground acceleration k [-] times each case's wavelet, a_v = k a_h (upwards; the
+        one vertical measure that keeps the map dimensionless); each run ends where a_v first
+        reaches -g (``free_flight``, its demand then a lower bound). Default: none.
 
     Returns
     -------
@@ -329,6 +358,7 @@ def demand_map(
         impact=impact,
         options=options,
         execution=execution,
+        vertical_ratio=vertical_ratio,
     )
     return ds.isel(bin=0)
 
@@ -344,6 +374,7 @@ def bin_maps(
     impact: ImpactLaw | str = "rigid",
     options: IntegratorOptions | None = None,
     execution: Execution | None = None,
+    vertical_ratio: float | None = None,
 ) -> xr.Dataset:
     """The demand maps of the representative wavelets of all 20 bins, in one sweep.
 
@@ -373,6 +404,10 @@ def bin_maps(
         As in :func:`rocking.simulate`.
     execution : Execution, optional
         Workers, cache and progress, as in :func:`rocking.sweep.run_sweep`.
+    vertical_ratio : float, optional
+        A vertical ground acceleration k [-] times each case's wavelet, a_v = k a_h (upwards; the
+        one vertical measure that keeps the map dimensionless); each run ends where a_v first
+        reaches -g (``free_flight``, its demand then a lower bound). Default: none.
 
     Returns
     -------
@@ -392,6 +427,7 @@ def bin_maps(
         impact=impact,
         options=options,
         execution=execution,
+        vertical_ratio=vertical_ratio,
     )
 
 
@@ -409,6 +445,7 @@ def bin_maps_of(
     impact: ImpactLaw | str = "rigid",
     options: IntegratorOptions | None = None,
     execution: Execution | None = None,
+    vertical_ratio: float | None = None,
 ) -> xr.Dataset:
     """Demand maps of any list of (gamma [-], phi [rad]) shapes named by ``labels``, in one sweep,
     stacked along ``dim`` (e.g. the quadrature nodes of :func:`rocking.probability.exceedance_quadrature`).
@@ -443,6 +480,10 @@ def bin_maps_of(
         As in :func:`rocking.simulate`.
     execution : Execution, optional
         Workers, cache and progress, as in :func:`rocking.sweep.run_sweep`.
+    vertical_ratio : float, optional
+        A vertical ground acceleration k [-] times each case's wavelet, a_v = k a_h (upwards; the
+        one vertical measure that keeps the map dimensionless); each run ends where a_v first
+        reaches -g (``free_flight``, its demand then a lower bound). Default: none.
     dim : str
         The name of the stacking dimension.
 
@@ -469,6 +510,7 @@ def bin_maps_of(
         options=options,
         execution=execution,
         description=f"demand maps ({len(shapes)} shapes)",
+        vertical_ratio=vertical_ratio,
     )
 
 
@@ -512,6 +554,7 @@ def sdm_map(
     impact: ImpactLaw | str = "rigid",
     options: IntegratorOptions | None = None,
     execution: Execution | None = None,
+    vertical_ratio: float | None = None,
 ) -> xr.Dataset:
     """The spectral demand map of Fig. 12: SDM (Eq. 2) over a grid of (omega/p, A p/(g tan alpha)).
 
@@ -540,6 +583,7 @@ def sdm_map(
         zeta=zeta,
         impact=impact,
         options=sweep.summary_options(options),
+        vertical_ratio=vertical_ratio,
     )
     result = sweep.run_sweep(cases, execution, description="SDM map")
     ds = result.to_dataset()
@@ -551,6 +595,7 @@ def sdm_map(
         demand.values,
     )
     out = demand.to_dataset(name="demand")
+    _with_free_flight(out, result, vertical_ratio, "SDM map")
     out["sdm"] = (
         ("omega_over_p", "amplitude"),
         sdm,

@@ -44,7 +44,7 @@ from ._engine.encoder import (
     tighter,
     vertical_on_the_run_axis,
 )
-from ._engine.terms import MODEL_NAMES, MODEL_TABLES
+from ._engine.terms import MODEL_NAMES, MODEL_TABLES, ExcitationTerms
 from ._version import __version__
 from .caches import CHUNK_MAGIC, atomic_write, sweep_stale_temporaries
 from .constants import DEFAULT_ZETA, G
@@ -193,6 +193,7 @@ def wavelet_cases(
     impact: ImpactLaw | str = "rigid",
     options: IntegratorOptions | None = None,
     free_tau: float = DEFAULT_FREE_TAU,
+    vertical_ratio: float | None = None,
 ) -> Cases:
     """Cases for M&P wavelets over a grid, all dimensionless.
 
@@ -202,9 +203,18 @@ def wavelet_cases(
     ``phi`` [rad] to a value or a 1-D array; the arrays span the grid in that order. Each pulse
     starts at tau = 0 and is followed by ``free_tau`` of free motion; alpha [rad], zeta [-],
     impact and options are as in :func:`rocking.simulate`. A MultiMassStructure carries its own
-    alpha (``alpha`` must equal it) and modal damping (``zeta`` is not used).
+    alpha (``alpha`` must equal it) and modal damping (``zeta`` is not used). With
+    ``vertical_ratio`` k [-] the ground also accelerates vertically (upwards) by k times each
+    case's wavelet, a_v = k a_h, the one vertical measure that keeps a map dimensionless; each run
+    ends where a_v first reaches -g (:attr:`Cases.free_flight`).
     """
     impact, options = ImpactLaw.of(impact), IntegratorOptions.of(options)
+    if vertical_ratio is not None and not (
+        isinstance(vertical_ratio, (int, float, np.integer, np.floating))
+        and not isinstance(vertical_ratio, bool)
+        and math.isfinite(vertical_ratio)
+    ):
+        raise ValueError(f"vertical_ratio must be a finite number a_v/a_h [-], got {vertical_ratio!r}")
     if not (isinstance(free_tau, (int, float, np.integer, np.floating)) and math.isfinite(free_tau) and free_tau >= 0):
         raise ValueError(f"free_tau must be a finite time >= 0 [-], got {free_tau!r}")
     order = ("omega_n_over_p", "omega_over_p", "amplitude", "gamma", "phi")
@@ -251,6 +261,9 @@ def wavelet_cases(
     # each pulse centred so that it starts at tau = 0: its half duration from its support
     centred = np.column_stack([flat["amplitude"] * math.tan(alpha), w, gam, flat["phi"], np.zeros(n)])
     centred[:, 4] = -pulse_support("mp_wavelet", centred)[:, 0]
+    vertical = None
+    if vertical_ratio is not None:  # the same wavelet, k times: one vertical pulse per case
+        vertical = ExcitationTerms("mp_wavelet", centred * np.array([vertical_ratio, 1, 1, 1, 1]))
     if terms is not None:
         params = np.array([terms.params])
     elif rigid:
@@ -267,6 +280,7 @@ def wavelet_cases(
         options,
         free_tau=free_tau,
         model_table=terms.table if terms is not None else None,
+        vertical=vertical,
     )
     attrs = dict(
         alpha=alpha,
@@ -277,6 +291,8 @@ def wavelet_cases(
     )
     if tower is not None:
         attrs["structure"] = repr(tower)
+    if vertical_ratio is not None:
+        attrs["vertical_ratio"] = float(vertical_ratio)
     for name in order:
         if name not in dims and not (name == "omega_n_over_p" and (rigid or tower)):
             attrs[name] = float(values[name][0])
@@ -288,6 +304,7 @@ def wavelet_cases(
         grid_coords,
         attrs=attrs,
         source=terms.source if terms is not None else None,
+        free_flight=encoded.free_flight,
     )
 
 

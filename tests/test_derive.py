@@ -1,8 +1,12 @@
 """The symbolic derivation against the paper, Housner, and model.md (exact, in SymPy)."""
 
+import dataclasses
+
 import pytest
 import sympy as sp
 
+from rocking.derive import excitation as E
+from rocking.derive import model as derived
 from rocking.derive import symbols as S
 from rocking.derive.mechanics import reduce_pivot_sign, time_derivative
 from rocking.derive.model import build
@@ -196,3 +200,13 @@ def test_dimensionless_rhs_matches_dimensional():
         rhs = [float(e.subs(dless)) for e in dl.rhs]
         assert rhs[2] == pytest.approx(acc[0] / (R0v * pv**2), rel=1e-12)
         assert rhs[3] == pytest.approx(acc[1] / pv**2, rel=1e-12)
+
+
+def test_a_pulse_normal_form_that_does_not_hold_is_refused():
+    """derive checks each pulse's normal form on its formula (the batched free-flight search
+    relies on it): a scale that leaves omega/p out is refused."""
+    pulse = E.mp_wavelet()
+    wrong = dataclasses.replace(pulse, normal_form=dataclasses.replace(pulse.normal_form, scale=((E.A, 1),)))
+    with pytest.raises(AssertionError, match="normal form of mp_wavelet does not hold"):
+        derived._normal_form(wrong, derived._support(wrong))
+    assert derived._normal_form(pulse, derived._support(pulse))["shape"] == ("gamma", "phi")

@@ -7,6 +7,7 @@ from the derivation by derive.user._under_total_gravity, so this checks them ind
 Where the ground falls faster than g the run ends and says so.
 """
 
+import dataclasses
 import math
 import warnings
 
@@ -14,6 +15,8 @@ import numpy as np
 import pytest
 
 import rocking as R
+from rocking.generated import BUILDERS
+from rocking.generated import models as tables
 from rocking.options import IntegratorOptions
 
 from cli_helper import run
@@ -280,3 +283,167 @@ def test_the_spectrum_command_takes_a_vertical_record(tmp_path, capsys):
     assert "runs end at" not in out and "warning" not in err
     status, _, err = run([*args, "--vertical", str(tmp_path / "missing.txt")], capsys)
     assert status == 2 and len(err.strip().splitlines()) == 1
+
+
+# --- demand maps under a vertical ratio a_v = k a_h -----------------------------------------------
+
+
+def _vertical_copy(wavelet, ratio):
+    return dataclasses.replace(wavelet, A=ratio * wavelet.A)
+
+
+def test_a_demand_map_under_a_vertical_ratio_equals_its_single_runs():
+    """Each case of demand_map(vertical_ratio=k) is simulate(structure, wavelet, vertical=k times the
+    wavelet), its theta_max and its free flight; the map says where runs ended so, and warns."""
+    structure = R.FlexibleStructure.from_dimensionless(1.0, 0.15, 8.0, 0.05)
+    omega_over_p, strengths, ratio = [2.5, 6.0], [0.4, 1.0], 2.0
+    with pytest.warns(RuntimeWarning, match="a lower bound"):
+        ds = R.maps.demand_map(
+            "1B",
+            structure=structure,
+            omega_over_p=omega_over_p,
+            amplitude=strengths,
+            vertical_ratio=ratio,
+            execution=R.Execution(use_cache=False),
+        )
+    assert ds.attrs["vertical_ratio"] == ratio and "note" in ds["free_flight"].attrs
+    flights = []
+    for i, w in enumerate(omega_over_p):
+        for j, strength in enumerate(strengths):
+            wavelet = R.MPWavelet.from_groups(structure, w, strength, float(ds.gamma), float(ds.phi))
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)  # the free-flight warning, checked below
+                alone = R.simulate(structure, wavelet, vertical=_vertical_copy(wavelet, ratio))
+            assert ds.theta_max_over_alpha.values[i, j] == pytest.approx(alone.theta_max / structure.alpha, rel=1e-12)
+            flights.append(math.isfinite(alone.t_free_flight))
+            assert bool(ds.free_flight.values[i, j]) == flights[-1]
+    assert any(flights) and not all(flights), "the grid must hold runs that end at a free flight and runs that do not"
+
+
+def test_a_vertical_ratio_of_zero_is_the_map_without_vertical_motion():
+    kwargs = dict(omega_over_p=[2.0, 5.0], amplitude=[0.5, 0.9], execution=R.Execution(use_cache=False))
+    plain = R.maps.demand_map("3C", 10.0, **kwargs)
+    zero = R.maps.demand_map("3C", 10.0, vertical_ratio=0.0, **kwargs)
+    np.testing.assert_allclose(zero.theta_max_over_alpha, plain.theta_max_over_alpha, rtol=1e-12, atol=0)
+    assert not zero.free_flight.any() and "free_flight" not in plain
+
+
+def test_the_sense_of_the_vertical_motion_matters():
+    """a_v = +k a_h and -k a_h give different demands: the vertical pulse is not a mere magnitude."""
+    kwargs = dict(omega_over_p=[3.0], amplitude=[0.6], execution=R.Execution(use_cache=False))
+    up = R.maps.demand_map("2B", "rigid", vertical_ratio=0.5, **kwargs).theta_max_over_alpha.item()
+    down = R.maps.demand_map("2B", "rigid", vertical_ratio=-0.5, **kwargs).theta_max_over_alpha.item()
+    plain = R.maps.demand_map("2B", "rigid", **kwargs).theta_max_over_alpha.item()
+    assert len({round(up, 6), round(down, 6), round(plain, 6)}) == 3
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, "1", True, [1.0]])
+def test_a_bad_vertical_ratio_is_refused(bad):
+    with pytest.raises(ValueError, match="vertical_ratio must be a finite number"):
+        R.maps.demand_map("1A", 4.0, omega_over_p=[2.0], amplitude=[0.5], vertical_ratio=bad)
+
+
+def test_the_map_command_takes_a_vertical_ratio(tmp_path, capsys):
+    import xarray as xr
+
+    out = tmp_path / "m.nc"
+    grid = ["--omega-over-p", "2:6:2", "--amplitude", "0.4:1:2", "--no-cache"]
+    status, _, err = run(
+        ["map", "--bin", "1B", "--omega-n-over-p", "8", *grid, "--vertical-ratio", "2", "--out", str(out)], capsys
+    )
+    assert status == 0 and "free flight is not modelled" in err
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["vertical_ratio"] == 2.0 and ds["free_flight"].values.any()
+    status, _, err = run(
+        [
+            "map",
+            "--bin",
+            "1B",
+            "--omega-n-over-p",
+            "8",
+            *grid,
+            "--vertical-ratio",
+            "nan",
+            "--out",
+            str(tmp_path / "n.nc"),
+        ],
+        capsys,
+    )
+    assert status == 2 and "--vertical-ratio takes a finite number" in err
+
+
+# --- where a pulse falls at g: one search for every pulse of a shape --------------------------------
+
+
+def _level_crossing_by_brute_force(kind, params, n=200_001):
+    from rocking._engine import encoder
+
+    kernel = BUILDERS[tables.EXCITATIONS[kind]["kernel"]]()
+    start, end = encoder.pulse_support(kind, [params])[0]
+    taus = np.linspace(start, end, n)
+    a = np.asarray(kernel.map(n)(taus[None, :], np.tile(np.asarray(params)[:, None], n))[0]).ravel()
+    below = np.flatnonzero(a <= -1.0)
+    return (taus[below[0]] if len(below) else math.inf), taus[1] - taus[0], kernel
+
+
+def test_the_batched_free_flight_search_finds_every_first_crossing():
+    """pulse_free_flights over many wavelets of a few shapes: the first tau where 1 + a_v <= 0 of
+    each, as a dense sampling finds it, refined to rounding (1 + a_v <= 0 there, > 0 just before),
+    and the same number as the one-pulse search that simulate() uses."""
+    from rocking._engine import encoder
+
+    rng = np.random.default_rng(7)
+    n = 400
+    rows = np.column_stack(
+        [
+            rng.uniform(-0.6, 0.6, n),
+            rng.uniform(1, 8, n),
+            rng.choice([1.5, 3.5], n),
+            rng.choice([0.0, 2.0], n),
+            np.zeros(n),
+        ]
+    )
+    rows[:, 4] = -encoder.pulse_support("mp_wavelet", rows)[:, 0]
+    flights = encoder.pulse_free_flights("mp_wavelet", rows)
+    assert 0.2 * n < np.isfinite(flights).sum() < 0.8 * n
+    for i in rng.choice(n, 25, replace=False):
+        dense, spacing, kernel = _level_crossing_by_brute_force("mp_wavelet", rows[i])
+        if math.isinf(dense):
+            assert math.isinf(flights[i])
+            continue
+        assert abs(flights[i] - dense) <= spacing
+        t = flights[i]
+        assert 1 + float(kernel(t, rows[i])[0]) <= 0 < 1 + float(kernel(t - 1e-12 * max(1.0, t), rows[i])[0])
+        assert encoder._pulse_free_flight("mp_wavelet", tuple(rows[i].tolist())) == flights[i]
+    # the other pulses, through the same normal form: closed forms
+    sine = encoder.pulse_free_flights("sine_pulse", np.array([[-1.25, 2.0], [1.5, 1.0], [-0.9, 1.0]]))
+    np.testing.assert_allclose(sine[:2], [math.asin(0.8) / 2, math.pi + math.asin(2 / 3)], rtol=1e-13)
+    assert math.isinf(sine[2])
+    rectangular = encoder.pulse_free_flights("rectangular_pulse", np.array([[-1.2, 2.0], [0.5, 1.0], [-0.9, 1.0]]))
+    assert rectangular[0] == 0.0 and np.all(np.isinf(rectangular[1:]))
+
+
+@pytest.mark.parametrize("kind", list(tables.EXCITATIONS))
+def test_every_pulse_has_its_normal_form(kind):
+    """The generated table's normal form holds on the kernel: a(shift + s/rate)/scale is the same
+    function of s for pulses of one shape whose other parameters differ."""
+    from rocking._engine import encoder
+
+    spec = tables.EXCITATIONS[kind]
+    form, names = spec["normal_form"], spec["params"]
+    rng = np.random.default_rng(3)
+    base = {"A": 0.4, "w": 3.0, "gamma": 2.5, "phi": 0.7, "tau0": 5.0, "amp": 0.6, "duration": 1.5}
+    kernel = BUILDERS[spec["kernel"]]()
+    shapes = []
+    for _ in range(3):
+        params = np.array([base[name] * (1 if name in form["shape"] else rng.uniform(0.5, 2.0)) for name in names])
+        column = {name: params[j] for j, name in enumerate(names)}
+        scale = math.prod(column[p] ** e for p, e in form["scale"])
+        rate = math.prod(column[p] ** e for p, e in form["rate"])
+        shift = column[form["shift"]] if form["shift"] else 0.0
+        start, end = encoder.pulse_support(kind, [params])[0]
+        s = np.linspace(rate * (start - shift), rate * (end - shift), 101)[1:-1]
+        a = np.asarray(kernel.map(len(s))((shift + s / rate)[None, :], np.tile(params[:, None], len(s)))[0]).ravel()
+        shapes.append(a / scale)
+    np.testing.assert_allclose(shapes[1], shapes[0], rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(shapes[2], shapes[0], rtol=1e-12, atol=1e-14)

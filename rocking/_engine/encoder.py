@@ -402,7 +402,7 @@ def encode(
         raise ValueError(f"unknown excitation {excitation!r}")
     if not isinstance(excitation_end, np.ndarray):  # one value for every case
         excitation_end = np.full(n, excitation_end, dtype=float)
-    v_layout = None if vertical is None else _vertical_layout(vertical, spec, model)
+    v_layout = None if vertical is None else _vertical_layout(vertical, spec, model, n)
     if v_layout is not None:
         excitation_end = np.maximum(excitation_end, v_layout.end)
         h_max = np.minimum(h_max, v_layout.h_max)
@@ -410,14 +410,13 @@ def encode(
         tau_end = excitation_end + (DEFAULT_FREE_TAU if free_tau is None else free_tau)
     free_flight, planned_end = None, np.broadcast_to(tau_end, (n,)).copy()
     if v_layout is not None:
-        free_flight = np.full(n, v_layout.free_flight)
-        if math.isfinite(v_layout.free_flight):
-            if v_layout.free_flight <= 0:
-                raise ValueError(
-                    "the vertical ground acceleration is at or below -g at the start: the structure "
-                    "would leave the ground at once (free flight is not modelled)"
-                )
-            tau_end = np.minimum(np.broadcast_to(tau_end, (n,)), v_layout.free_flight)
+        free_flight = np.broadcast_to(np.asarray(v_layout.free_flight, dtype=float), (n,)).copy()
+        if np.any(free_flight <= 0):
+            raise ValueError(
+                "the vertical ground acceleration is at or below -g at the start: the structure "
+                "would leave the ground at once (free flight is not modelled)"
+            )
+        tau_end = np.minimum(np.broadcast_to(tau_end, (n,)), free_flight)
     ends = tau_end.ravel().tolist() if tau_end.size == 1 else None  # one case: plain floats
     if not (math.isfinite(ends[0]) and ends[0] > 0 if ends else np.all(np.isfinite(tau_end) & (tau_end > 0))):
         raise ValueError("the end time must be finite and > 0")
@@ -472,29 +471,30 @@ def encode(
             cfg[:, L.CFG["V_TABLE_DTAU"]] = v_layout.table_dtau
         else:
             v_exc = L.CFG["V_EXC"]
-            cfg[:, v_exc : v_exc + len(v_layout.params)] = v_layout.params
+            cfg[:, v_exc : v_exc + v_layout.params.shape[1]] = v_layout.params
     return Encoded(cfg, icfg, np.ascontiguousarray(exc_params), table, excitation_end, free_flight, planned_end)
 
 
 @dataclass(frozen=True)
 class _VerticalLayout:
-    """A vertical excitation in the engine's terms: its kind, a pulse's parameters or a record's
-    samples (over g, from tau = table_tau0 every table_dtau), where it ends and the longest step
-    that resolves it, and where 1 + a_v first reaches 0 (inf: never) [-]."""
+    """A vertical excitation in the engine's terms: its kind, a pulse's parameters (one row for
+    every case, or one per case) or a record's samples (over g, from tau = table_tau0 every
+    table_dtau), where it ends and the longest step that resolves it, and where 1 + a_v first
+    reaches 0 (inf: never) [-]; end, h_max and free_flight are numbers or one per case."""
 
     kind: str
-    params: tuple
+    params: np.ndarray | None
     table: np.ndarray | None
     table_tau0: float
     table_dtau: float
-    end: float
-    h_max: float
-    free_flight: float
+    end: float | np.ndarray
+    h_max: float | np.ndarray
+    free_flight: float | np.ndarray
 
 
-def _vertical_layout(terms, spec, model):
-    """The :class:`_VerticalLayout` of the ExcitationTerms of a vertical ground motion, checked;
-    ValueError for a model that has no kernels of it or a bad excitation."""
+def _vertical_layout(terms, spec, model, n):
+    """The :class:`_VerticalLayout` of the ExcitationTerms of a vertical ground motion for n cases,
+    checked; ValueError for a model that has no kernels of it or a bad excitation."""
     if not spec["kernels"].get("rocking_rhs_vertical"):
         raise ValueError(
             f"the model {spec.get('name', model)!r} has no equations under vertical ground motion"
@@ -506,20 +506,21 @@ def _vertical_layout(terms, spec, model):
         end = terms.table_tau0 + terms.table_dtau * (len(table) - 1)
         flight = _table_free_flight(table, terms.table_tau0, terms.table_dtau)
         return _VerticalLayout(
-            "table", (), table, float(terms.table_tau0), float(terms.table_dtau), end, H_MAX_CAP, flight
+            "table", None, table, float(terms.table_tau0), float(terms.table_dtau), end, H_MAX_CAP, flight
         )
     if terms.kind not in tables.EXCITATIONS:
         raise ValueError(f"unknown vertical excitation {terms.kind!r}")
     names = tables.EXCITATIONS[terms.kind]["params"]
-    params = tuple(float(v) for v in terms.params)
-    if len(params) != len(names) or len(params) > L.MAX_PULSE_PARAMS:
-        raise ValueError(f"pulse {terms.kind!r} takes parameters {names}, got {len(params)}")
-    _check_parameters(names, np.array([params]), f"vertical pulse {terms.kind!r}")
-    end, h_max = _one_pulse_extent(terms.kind, params)
-    start = float(pulse_support(terms.kind, [params])[0, 0])
-    return _VerticalLayout(
-        terms.kind, params, None, 0.0, 1.0, end, h_max, _pulse_free_flight(terms.kind, params, start, end)
-    )
+    rows = _as_rows(terms.params)
+    if rows.shape[1] != len(names) or rows.shape[1] > L.MAX_PULSE_PARAMS or len(rows) not in (1, n):
+        raise ValueError(f"pulse {terms.kind!r} takes parameters {names} (one row, or one per case), got {rows.shape}")
+    _check_parameters(names, rows, f"vertical pulse {terms.kind!r}")
+    if len(rows) == 1:  # one pulse for every case: plain floats, cached
+        params = tuple(rows[0].tolist())
+        end, h_max = _one_pulse_extent(terms.kind, params)
+        return _VerticalLayout(terms.kind, rows, None, 0.0, 1.0, end, h_max, _pulse_free_flight(terms.kind, params))
+    end, h_max = _pulse_extent(terms.kind, rows)
+    return _VerticalLayout(terms.kind, rows, None, 0.0, 1.0, end, h_max, pulse_free_flights(terms.kind, rows))
 
 
 def _check_record(table, tau0, dtau, what):
@@ -543,35 +544,111 @@ def _table_free_flight(table, tau0, dtau):
     return float(tau0 + dtau * (k - 1 + (-1.0 - a0) / (a1 - a0)))
 
 
-#: Samples per period of a pulse where its first crossing of a_v = -1 is looked for [-].
+#: Samples per period of a pulse's normal form (per radian over 2 pi of s = rate (tau - shift))
+#: where its first crossing of a_v = -1 is looked for [-].
 FREE_FLIGHT_SAMPLES_PER_PERIOD = 400
+#: Iterations of the regula falsi that refines a crossing inside its sample interval (it ends at
+#: rounding in far fewer) [-].
+_FREE_FLIGHT_ITERATIONS = 100
+
+
+def _monomial(terms, columns, rows):
+    """The product of parameters ``terms`` ((name, power), ...) for each row of ``rows`` (n, k)."""
+    value = np.ones(len(rows))
+    for name, power in terms:
+        value = value * rows[:, columns[name]] ** power
+    return value
+
+
+def pulse_free_flights(kind, rows):
+    """For pulses of one kind, params ``rows`` (n, k): the first tau where 1 + a(tau) <= 0, each
+    pulse read as a vertical ground acceleration over g (inf: never) [-].
+
+    Every pulse of a shape is a scaled, shifted copy of one normalised pulse f (derive's normal
+    form a = scale f(rate (tau - shift))): f is sampled once per shape, its running minimum gives
+    every pulse's first sample below -1/|scale| at once, and a regula falsi on the pulse's own
+    kernel refines each crossing inside its interval to rounding.
+    """
+    rows = np.atleast_2d(np.asarray(rows, dtype=float))
+    spec = tables.EXCITATIONS[kind]
+    form, columns = spec["normal_form"], {name: j for j, name in enumerate(spec["params"])}
+    scale = _monomial(form["scale"], columns, rows)
+    rate = _monomial(form["rate"], columns, rows)
+    shift = rows[:, columns[form["shift"]]] if form["shift"] else np.zeros(len(rows))
+    support = pulse_support(kind, rows)
+    edges = rate[:, None] * (support - shift[:, None])  # the support in s, the same for a shape
+    level = np.divide(-1.0, np.abs(scale), out=np.full(len(rows), -np.inf), where=scale != 0)
+    flight = np.full(len(rows), np.inf)
+    lo, hi = np.zeros(len(rows)), np.zeros(len(rows))
+    kernel = BUILDERS[spec["kernel"]]()
+    shapes = rows[:, [columns[name] for name in form["shape"]]]
+    _, group = np.unique(shapes, axis=0, return_inverse=True)
+    for g in range(int(group.max()) + 1 if len(rows) else 0):
+        members = np.flatnonzero((group.ravel() == g) & (scale != 0))
+        if not len(members):
+            continue
+        first = members[0]
+        s0, s1 = edges[first]
+        n = int(min(max(math.ceil((s1 - s0) / (2 * math.pi) * FREE_FLIGHT_SAMPLES_PER_PERIOD), 64), 10**6))
+        s = np.linspace(s0, s1, n + 1)
+        taus = shift[first] + s / rate[first]
+        a = np.asarray(kernel.map(n + 1)(taus[None, :], np.tile(rows[first][:, None], n + 1))[0]).ravel()
+        f = a / scale[first]
+        # the least of sign(scale) f up to each sample, for either sign of the scale
+        least = {1.0: np.minimum.accumulate(f), -1.0: np.minimum.accumulate(-f)}
+        for sign, running in least.items():
+            these = members[np.sign(scale[members]) == sign]
+            j = np.searchsorted(-running, -level[these], side="left")  # first j with running[j] <= level
+            crossing = j <= n
+            at_start = crossing & (j == 0)
+            flight[these[at_start]] = support[these[at_start], 0]
+            inside = these[crossing & (j > 0)]
+            jj = j[crossing & (j > 0)]
+            lo[inside] = shift[inside] + s[jj - 1] / rate[inside]
+            hi[inside] = shift[inside] + s[jj] / rate[inside]
+            flight[inside] = np.nan  # to refine
+    refine = np.flatnonzero(np.isnan(flight))
+    if len(refine):
+        flight[refine] = _first_root(kernel, rows[refine], lo[refine], hi[refine])
+    return flight
+
+
+def _first_root(kernel, rows, lo, hi):
+    """Where 1 + a(tau) reaches 0 in [lo, hi], 1 + a > 0 at lo and <= 0 at hi, for each pulse
+    (params ``rows``): Illinois regula falsi on its kernel, vectorised over the brackets still
+    open; returns the end of each final bracket where 1 + a <= 0 [-]."""
+
+    def height(taus, which):
+        return 1.0 + np.asarray(kernel.map(len(which))(taus[None, :], rows[which].T)[0]).ravel()
+
+    every = np.arange(len(rows))
+    f_lo, f_hi = height(lo, every), height(hi, every)
+    hi = np.where(f_lo <= 0, lo, hi)  # a crossing at lo, within rounding of the sampling
+    side = np.zeros(len(rows))  # which end moved last (Illinois: halve the other end's height)
+    for _ in range(_FREE_FLIGHT_ITERATIONS):
+        which = np.flatnonzero((hi - lo > 4 * np.spacing(np.abs(hi))) & (f_hi < 0) & (f_lo > 0))
+        if not len(which):
+            break
+        a, b, fa, fb = lo[which], hi[which], f_lo[which], f_hi[which]
+        # at least a few ulps inside: a false position at the root's rounding would otherwise
+        # shrink the bracket by ulps per step
+        tol = 2 * np.spacing(np.abs(b))
+        t = np.clip(b - fb * (b - a) / (fb - fa), a + tol, b - tol)
+        ft = height(t, which)
+        down = ft <= 0  # the crossing is at or before t
+        last = side[which]
+        f_lo[which] = np.where(down & (last == -1), 0.5 * fa, np.where(down, fa, ft))
+        f_hi[which] = np.where(~down & (last == 1), 0.5 * fb, np.where(down, ft, fb))
+        lo[which] = np.where(down, a, t)
+        hi[which] = np.where(down, t, b)
+        side[which] = np.where(down, -1.0, 1.0)
+    return hi
 
 
 @functools.lru_cache(maxsize=256)
-def _pulse_free_flight(kind, params, start, end):
-    """The first tau where 1 + a_v of a pulse reaches 0, from its generated kernel: sampled over its
-    support, then the crossing refined by bisection [-]."""
-    if kind == "rectangular_pulse":  # a constant amplitude over its duration
-        return start if params[0] <= -1.0 else math.inf
-    kernel = BUILDERS[tables.EXCITATIONS[kind]["kernel"]]()
-    period = 2 * math.pi / params[1]
-    n = int(min(max(math.ceil((end - start) / period * FREE_FLIGHT_SAMPLES_PER_PERIOD), 64), 10**6))
-    taus = np.linspace(start, end, n + 1)
-    values = np.asarray(kernel.map(n + 1)(taus[None, :], np.tile(np.array(params)[:, None], n + 1))[0]).ravel()
-    below = np.flatnonzero(values <= -1.0)
-    if not len(below):
-        return math.inf
-    k = int(below[0])
-    if k == 0:
-        return float(taus[0])
-    lo, hi = float(taus[k - 1]), float(taus[k])
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        if float(kernel(mid, params)[0]) <= -1.0:
-            hi = mid
-        else:
-            lo = mid
-    return hi
+def _pulse_free_flight(kind, params):
+    """:func:`pulse_free_flights` of one pulse (a tuple of floats) [-]."""
+    return float(pulse_free_flights(kind, np.array([params]))[0])
 
 
 def tighter(cfg, factor=10.0):

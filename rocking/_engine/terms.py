@@ -88,10 +88,11 @@ class StructureLike(Protocol):
 @dataclass(frozen=True)
 class ExcitationTerms:
     """An excitation as the engine sees it (dimensionless, tau = p t, accelerations over g):
-    a pulse's table name and parameters, or a record's samples."""
+    a pulse's table name and parameters, or a record's samples. As the vertical component of a
+    sweep, a pulse's ``params`` may also be an (n, k) array: one pulse per case."""
 
     kind: str
-    params: tuple = ()
+    params: tuple | np.ndarray = ()
     table: np.ndarray | None = None
     table_tau0: float = 0.0
     table_dtau: float = 1.0

@@ -137,6 +137,13 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         metavar="START:STOP:N",
         help="with --sdm: the omega_n grid [rad/s] at p = 1 rad/s (default 2:50:49)",
     )
+    m.add_argument(
+        "--vertical-ratio",
+        type=float,
+        metavar="K",
+        help="a vertical ground acceleration K times each wavelet, a_v = K a_h (upwards) [-]; a run ends where "
+        "a_v reaches -g (the map's free_flight)",
+    )
     _common(m, out_required=False)
     m.set_defaults(func=_map)
 
@@ -245,6 +252,8 @@ def _map(args: argparse.Namespace) -> int:
         ]
         if given:
             raise ValueError(f"--structure FILE describes the whole structure: {', '.join(given)} does not go with it")
+    if args.vertical_ratio is not None and not math.isfinite(args.vertical_ratio):
+        raise ValueError(f"--vertical-ratio takes a finite number a_v/a_h [-], got {args.vertical_ratio!r}")
     if args.sdm:
         return _sdm_map(args)
     if args.omega_n is not None:
@@ -273,12 +282,14 @@ def _map(args: argparse.Namespace) -> int:
     omega_over_p, amplitude = _grids(args, len(bins.BINS) if args.all_bins else 1)
     options = _map_options(args)
     if args.all_bins:
-        ds = maps.bin_maps(structures[0], omega_over_p, amplitude, **options)
+        ds = maps.bin_maps(structures[0], omega_over_p, amplitude, vertical_ratio=args.vertical_ratio, **options)
         stats = maps.bin_statistics(ds)
         ds = ds.assign({f"{name}_demand": stats[name] for name in ("median", "maximum", "mad")})
     else:
         shape = args.bin if args.bin else (args.gamma, args.phi)
-        ds = maps.demand_map(shape, structures[0], omega_over_p, amplitude, **options)
+        ds = maps.demand_map(
+            shape, structures[0], omega_over_p, amplitude, vertical_ratio=args.vertical_ratio, **options
+        )
     write_netcdf(ds, args.out)
     print(f"wrote {args.out}")
     if args.plot:
@@ -315,6 +326,7 @@ def _sdm_map(args):
         omega_n0=omega_n[0],
         omega_nf=omega_n[-1],
         n_omega_n=len(omega_n),
+        vertical_ratio=args.vertical_ratio,
         **_map_options(args),
     )
     write_netcdf(ds, args.out)

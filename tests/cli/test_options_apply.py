@@ -128,6 +128,7 @@ APPLIES = {
         "--cache": ([*MAP, "--cache", "{tmp}/c"], "exclude each other"),
         "--no-cache": ALWAYS,
         "--full-runs": ALWAYS,
+        "--vertical-ratio": ALWAYS,  # every map is of a rocking structure
     },
     "exceedance": {
         **dict.fromkeys(("--omega-n-over-p", "--x", "--gamma-normal", "--phi-normal", "--normalize"), ALWAYS),
