@@ -171,6 +171,10 @@ class EquivalentComparison:
             "effective_half_width": m.effective_half_width,
             "effective_half_width_units": "m",
         }
+        if self.full.vertical is not None:  # and where both runs ended by it
+            attrs["vertical"] = repr(self.full.vertical)
+            attrs["t_free_flight"] = float(self.full.t_free_flight)
+            attrs["t_free_flight_units"] = "s"
         coords = {"t": ("t", self.t, {"units": "s", "long_name": "time"}), "model": ["full", "equivalent"]}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -212,6 +216,7 @@ def compare_equivalent(
     impact: ImpactLaw | str = "rigid",
     options: IntegratorOptions | None = None,
     t_eval: ArrayLike | None = None,
+    vertical: Excitation | Record | None = None,
 ) -> EquivalentComparison:
     """Simulate ``structure`` and its equivalent model under the same excitation and impact law.
 
@@ -229,6 +234,11 @@ def compare_equivalent(
         The integration of every run.
     t_eval : array_like, optional
         Output times of the full model [s] (the equivalent model runs on the same grid).
+    vertical : Excitation or Record, optional
+        The vertical ground acceleration [m/s^2], upwards, as for :func:`rocking.simulate`: the
+        full model and the rocking oscillator run under it; the higher modes' linear oscillators
+        do not feel it (gravity does not enter a shear building's lateral motion in full contact).
+        Where the ground falls faster than g both rocking runs end, as they do alone.
 
     Returns
     -------
@@ -240,9 +250,13 @@ def compare_equivalent(
     model = equivalent_model(structure)
     # both models start at rest: an initial state of the full model has no one counterpart in the
     # modal oscillators
-    full = simulate(structure, excitation, t_end=t_end, impact=impact, options=options, t_eval=t_eval)
+    full = simulate(
+        structure, excitation, t_end=t_end, impact=impact, options=options, t_eval=t_eval, vertical=vertical
+    )
     t_out, t_last = full.t, float(full.t[-1])
-    rocker = simulate(model.rocking, excitation, impact=impact, t_eval=t_out, t_end=t_last, options=options)
+    rocker = simulate(
+        model.rocking, excitation, impact=impact, t_eval=t_out, t_end=t_last, options=options, vertical=vertical
+    )
     higher = [
         simulate(oscillator, excitation, t_eval=t_out, t_end=t_last, options=options) for oscillator in model.higher
     ]

@@ -48,6 +48,7 @@ _VARIABLES = (
 #: its coordinates): a coordinate of one of these names is exported as ``q_<name>``.
 _OWN_NAMES = frozenset(
     {"t", "mass", "theta_over_alpha", "absolute_acceleration", "base_shear", "overturning_moment"}
+    | {"vertical_ground_acceleration"}
     | {name for _, name, _, _ in _VARIABLES if name not in ("u", "u_dot")}
     | {name + "_dot" for _, name, _, _ in _VARIABLES if name not in ("u", "u_dot")}
 )
@@ -159,7 +160,8 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
     -------
     xarray.Dataset
         Time coordinate t [s]; theta [rad], u [m], their rates, the phase, the ground
-        acceleration [m/s^2] and the energies [J/kg] as variables, with their units; the events
+        acceleration [m/s^2] (and the vertical one [m/s^2] of a run that has it) and the energies
+        [J/kg] as variables, with their units; the events
         along ``event`` (``event_kind``, ``event_t`` [s], ``event_phase_before``/``_after``,
         ``event_energy_change`` [J/kg], ``event_<state entry>_before``/``_after``).
     """
@@ -185,6 +187,12 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
             "t",
             np.asarray(r.u_dot[i], dtype=float),
             {"units": f"{unit}/s", "long_name": f"rate of {name}"},
+        )
+    if r.vertical is not None:
+        data["vertical_ground_acceleration"] = (
+            "t",
+            np.asarray(r.vertical_ground_acceleration, dtype=float),
+            {"units": "m/s^2", "long_name": "vertical ground acceleration, upwards"},
         )
     try:  # the force resultants of point-mass models (rocking.resultants)
         resultants = r.resultants

@@ -253,6 +253,20 @@ def _heaviside_sum(demand, weights, x, dim):
     return lam.where(demand.notnull().all(dim)).transpose("x", ...)
 
 
+def _with_free_flight(lam: xr.DataArray, maps_ds: xr.Dataset, dim: str) -> xr.DataArray:
+    """lambda of maps under a vertical ratio (rocking.maps: a ``free_flight`` variable) with the
+    coordinate ``free_flight`` [bool] over the map grid, where any run along ``dim`` ended at free
+    flight (its demand a lower bound, and so lambda there), and the attribute vertical_ratio [-]."""
+    if "free_flight" not in maps_ds:
+        return lam
+    ended = maps_ds["free_flight"].any(dim)
+    ended = ended.drop_vars([c for c in ended.coords if c not in ended.dims]).assign_attrs(
+        note="where a run of a bin ended at free flight (the vertical ground acceleration reached -g): "
+        "its demand is a lower bound, and so is the exceedance"
+    )
+    return lam.assign_coords(free_flight=ended).assign_attrs(vertical_ratio=maps_ds.attrs["vertical_ratio"])
+
+
 def exceedance(
     maps_ds: xr.Dataset, x: ArrayLike, probabilities: xr.DataArray | None = None, *, variable: str = "demand"
 ) -> xr.DataArray:
@@ -274,7 +288,9 @@ def exceedance(
     Returns
     -------
     xarray.DataArray
-        lambda(x) over (x, omega_over_p, amplitude) [-].
+        lambda(x) over (x, omega_over_p, amplitude) [-]; of maps under a vertical ratio, with the
+        coordinate ``free_flight`` [bool] where it is a lower bound (a run ended at free flight)
+        and the attribute vertical_ratio [-].
     """
     x = _thresholds(x)
     if "bin" not in maps_ds.dims:
@@ -285,7 +301,7 @@ def exceedance(
         raise ValueError(f"no P(Bin) for bins {missing}")
     weights = p.sel(bin=maps_ds.bin).drop_vars([c for c in ("gamma", "phi") if c in p.coords])
     lam = _heaviside_sum(maps_ds[variable], weights, x, "bin")
-    lam = lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords])
+    lam = _with_free_flight(lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords]), maps_ds, "bin")
     return lam.rename("exceedance").assign_attrs(
         units="1",
         long_name="P(theta_max/alpha > x | A, omega), Eq. 12",
@@ -327,7 +343,7 @@ def exceedance_maps(
     normalize : bool
         As in :func:`bin_probabilities`.
     **map_options
-        alpha, zeta, impact, restitution, workers, cache_dir, use_cache, progress
+        alpha, zeta, impact, restitution, vertical_ratio, execution, ...
         (:func:`rocking.maps.bin_maps`).
 
     Returns
@@ -353,7 +369,8 @@ def exceedance_maps(
         exceedance(maps.bin_maps(omega_over_p=omega_over_p, amplitude=amplitude, **{key: s}, **map_options), x, p)
         for s in structures
     ]
-    lam = xr.concat(layers, dim="structure", combine_attrs="drop_conflicts")
+    # coords="all": free_flight (under a vertical ratio) is one per structure even for one
+    lam = xr.concat(layers, dim="structure", coords="all", combine_attrs="drop_conflicts")
     lam = lam.assign_coords(structure=[str(s) for s in structures])
     out = xr.Dataset({"exceedance": lam, "p_bin": p})
     out.attrs.update(
@@ -361,7 +378,7 @@ def exceedance_maps(
         f_phi=p.attrs["f_phi"],
         sum_p_bin=p.attrs["sum_p_bin"],
         normalized=p.attrs["normalized"],
-        **{k: v for k, v in map_options.items() if k in ("alpha", "zeta")},
+        **{k: v for k, v in map_options.items() if k in ("alpha", "zeta", "vertical_ratio") and v is not None},
         impact=ImpactLaw.of(map_options.get("impact", "rigid")).name,
     )
     return out
@@ -406,7 +423,8 @@ def exceedance_quadrature(
     -------
     xarray.Dataset
         ``exceedance`` over (x, omega_over_p, amplitude) [-] and ``weight`` over the nodes
-        (whose sum approximates sum P(Bin)) [-].
+        (whose sum approximates sum P(Bin)) [-]; under a vertical ratio, ``free_flight`` as in
+        :func:`exceedance`.
     """
     import xarray as xr
 
@@ -432,7 +450,7 @@ def exceedance_quadrature(
     node_maps = maps.bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p, amplitude, dim="node", **map_options)
     w = xr.DataArray(np.array(weights), dims="node", coords={"node": labels})
     lam = _heaviside_sum(node_maps["demand"], w, x, "node")
-    lam = lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords])
+    lam = _with_free_flight(lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords]), node_maps, "node")
     out = xr.Dataset(
         {
             "exceedance": lam.assign_attrs(

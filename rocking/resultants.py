@@ -9,16 +9,17 @@ their exact kinematics (docs: *Model and derivation*): while rocking on corner s
     X_i = x_g + s B + (u_i - s B) cos(theta) + h_i sin(theta),
     Y_i = -(u_i - s B) sin(theta) + h_i cos(theta),
 
-differentiated twice (in full contact theta = 0 and X_i = x_g + u_i, Y_i = h_i). With the
-masses m_i and the massless base, Newton's law for the masses gives the forces that the
-structure exerts on its foundation:
+differentiated twice (in full contact theta = 0 and X_i = x_g + u_i, Y_i = h_i), the heights
+over the ground, which moves by y_g (zero without vertical ground motion; under it the
+kernels are those of gravity g + y_g''). With the masses m_i and the massless base, Newton's
+law for the masses gives the forces that the structure exerts on its foundation:
 
 * base shear V = -sum m_i X_i''  [N], positive when it pushes the foundation towards +x
   (in full contact the shear of the first storey, k_1 u_1 + sum_j (C u')_j);
 * overturning moment about the base centre (the point of the foundation midway between the
   two corners' seats, on the ground line)
-  M = sum m_i [(X_i - x_g)(g + Y_i'') - Y_i X_i'']  [N m], positive in the sense of positive
-  theta (tipping towards +x); it includes the weight's moment of the displaced masses. While
+  M = sum m_i [(X_i - x_g)(g + y_g'' + Y_i'') - Y_i X_i'']  [N m], positive in the sense of
+  positive theta (tipping towards +x); it includes the weight's moment of the displaced masses. While
   rocking on corner s all the reaction acts at that corner, so M = s B N with N the vertical
   reaction; about the pivot the moment is zero, which is why the base centre is the reference.
 
@@ -50,7 +51,8 @@ class Resultants:
 
     absolute_acceleration : horizontal absolute acceleration X_i'' of each mass [m/s^2], shape
         (n_masses, len(t)) (the ground's acceleration included)
-    vertical_acceleration : vertical acceleration Y_i'' of each mass [m/s^2], same shape
+    vertical_acceleration : vertical absolute acceleration y_g'' + Y_i'' of each mass [m/s^2],
+        same shape (the vertical ground acceleration y_g'' included, zero without one)
     base_shear : horizontal force of the structure on its foundation [N] (per unit mass
         [N/kg] for the single-mass models)
     overturning_moment : moment of the structure on its foundation about the base centre
@@ -88,21 +90,26 @@ def _point_masses(structure):
     return point_masses()
 
 
-def _accelerations(spec, builders, x, phase, params, a):
+def _accelerations(spec, builders, x, phase, params, a, a_v=None):
     """d(x)/dtau of the dimensionless states ``x`` (one column per point) from the generated
     kernels (``builders``: name -> casadi.Function maker) of each point's phase named by the model
-    table ``spec``, all points of a phase in one mapped call."""
+    table ``spec``, all points of a phase in one mapped call; ``a`` and ``a_v`` [-]: the
+    horizontal and the vertical ground acceleration over g at each point (a_v None: no vertical
+    ground motion, the kernels without it)."""
     xdot = np.zeros_like(x)
+    suffix = "" if a_v is None else "_vertical"
     for rocking in (False, True):
         where = np.flatnonzero(phase != 0) if rocking else np.flatnonzero(phase == 0)
         if not len(where):
             continue
-        kernel = builders[spec["kernels"]["rocking_rhs" if rocking else "contact_rhs"]]().map(len(where))
+        name = spec["kernels"][("rocking_rhs" if rocking else "contact_rhs") + suffix]
+        kernel = builders[name]().map(len(where))
         params_column = np.asarray(params, dtype=float)[:, None]
+        ground = (a[where][None, :],) if a_v is None else (a[where][None, :], a_v[where][None, :])
         args = (
-            (x[:, where], phase[where][None, :].astype(float), params_column, a[where][None, :])
+            (x[:, where], phase[where][None, :].astype(float), params_column, *ground)
             if rocking
-            else (x[:, where], params_column, a[where][None, :])
+            else (x[:, where], params_column, *ground)
         )
         xdot[:, where] = np.asarray(kernel(*args)[0])
     return xdot
@@ -139,14 +146,8 @@ def response_resultants(response: ResponseLike) -> Resultants:
 
     Raises
     ------
-    ValueError for the rectangular rigid block (a distributed mass), and for a run under vertical
-    ground motion (the resultants are derived under horizontal motion only).
+    ValueError for the rectangular rigid block (a distributed mass).
     """
-    if getattr(response, "vertical", None) is not None:
-        raise ValueError(
-            "the force resultants are derived for horizontal ground motion only; this run has a vertical "
-            "component (simulate(..., vertical=)): run it without one to get them"
-        )
     structure = response.structure
     terms = model_terms(structure)
     masses, heights, B, per_unit_mass = _point_masses(structure)
@@ -167,7 +168,10 @@ def response_resultants(response: ResponseLike) -> Resultants:
     x = np.array([values[name] for name in names], dtype=float).reshape(len(names), n_t)
     phase = np.asarray(response.phase, dtype=int)
     ground = np.asarray(response.ground_acceleration, dtype=float)
-    xdot = _accelerations(spec, builders, x, phase, terms.params, ground / g)
+    vertical = None if response.vertical is None else np.asarray(response.vertical_ground_acceleration, dtype=float)
+    xdot = _accelerations(
+        spec, builders, x, phase, terms.params, ground / g, None if vertical is None else vertical / g
+    )
     rates = dict(zip(names, xdot * p * p))  # d2/dt2 of each coordinate, dimensionless over tau^2
     u_dd = np.array(
         [rates.get("uh_d" if "uh_d" in names else f"uh_d_{i + 1}", np.zeros(n_t)) * scale for i in range(len(u))]
@@ -178,6 +182,8 @@ def response_resultants(response: ResponseLike) -> Resultants:
     h = np.zeros(len(u)) if heights is None else heights
     h_ = h[:, None]
     x_dd, y_dd = mass_accelerations(u, u_dot, u_dd, theta, theta_dot, theta_dd, s, B, h_, ground)
+    if vertical is not None:  # absolute: the ground's vertical acceleration too
+        y_dd = y_dd + vertical
     c, sn = np.cos(theta), np.sin(theta)
     d = u - s * B
     m = masses[:, None]

@@ -141,10 +141,11 @@ class Response:
     """The result of :func:`simulate` (dimensional; the dimensionless forms are properties).
 
     t [s], u [m], theta [rad], u_dot [m/s], theta_dot [rad/s], phase (0, +1, -1),
-    ground_acceleration [m/s^2] on the output grid; energy [J/kg] above rest, ground_work,
+    ground_acceleration [m/s^2] and vertical_ground_acceleration [m/s^2] (upwards; zeros without
+    a vertical component) on the output grid; energy [J/kg] above rest, ground_work,
     damping_work and impact_loss [J/kg] accumulated from t = 0 (per unit of the total mass).
-    The energy and the ground acceleration are computed by the engine's kernels when first read
-    (both in one call), the Event objects when ``events`` is first read.
+    The energy and the ground accelerations are computed by the engine's kernels when first read
+    (all in one call), the Event objects when ``events`` is first read.
     For a MultiMassStructure u and u_dot hold one row per mass (shape (n, len(t))) and u_max
     one maximum of |u_i| per mass [m], located exactly by the engine. For a user-defined model
     (rocking.usermodel) u, u_dot and u_max hold one row (one maximum) per coordinate beside
@@ -167,6 +168,7 @@ class Response:
     theta_dot: np.ndarray = _DeferredField()  # type: ignore[assignment]
     phase: np.ndarray = _DeferredField()  # type: ignore[assignment]
     ground_acceleration: np.ndarray = _DeferredField()  # type: ignore[assignment]
+    vertical_ground_acceleration: np.ndarray = _DeferredField()  # type: ignore[assignment]
     energy: np.ndarray = _DeferredField()  # type: ignore[assignment]
     ground_work: np.ndarray = _DeferredField()  # type: ignore[assignment]
     damping_work: np.ndarray = _DeferredField()  # type: ignore[assignment]
@@ -772,8 +774,9 @@ _A_GROUND_WORK, _A_DAMPING_WORK, _A_IMPACT_LOSS = L.AUX["GROUND_WORK"], L.AUX["D
 
 
 class _OutputValues:
-    """The energy [J/kg] and the ground acceleration [m/s^2] on a run's output grid, computed
-    together by the engine (rocking._engine.build.output_values) when either is first read."""
+    """The energy [J/kg] and the horizontal and vertical ground accelerations [m/s^2] on a run's
+    output grid, computed together by the engine (rocking._engine.build.output_values) when one of
+    them is first read."""
 
     __slots__ = ("args", "values")
 
@@ -783,8 +786,12 @@ class _OutputValues:
     def get(self, which):
         if self.values is None:
             run, tau, phase, x, terms, energy_scale, g = self.args
-            energy, ground = engine.output_values(*run, tau, phase, x, library=terms.library)
-            self.values = {"energy": energy * energy_scale, "ground_acceleration": ground * g}
+            energy, ground, vertical = engine.output_values(*run, tau, phase, x, library=terms.library)
+            self.values = {
+                "energy": energy * energy_scale,
+                "ground_acceleration": ground * g,
+                "vertical_ground_acceleration": vertical * g,
+            }
         return self.values[which]
 
 
@@ -859,6 +866,7 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
         theta_dot=_Deferred(columns.column, y, 3),
         phase=_Deferred(_phase_column, aux, _A_PHASE),
         ground_acceleration=_Deferred(outputs.get, "ground_acceleration"),
+        vertical_ground_acceleration=_Deferred(outputs.get, "vertical_ground_acceleration"),
         energy=_Deferred(outputs.get, "energy"),
         ground_work=_Deferred(_aux_column, aux, _A_GROUND_WORK, energy_scale),
         damping_work=_Deferred(_aux_column, aux, _A_DAMPING_WORK, energy_scale),

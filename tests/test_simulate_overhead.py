@@ -161,7 +161,7 @@ def test_deferred_columns_are_the_eager_formulas_built_once_and_pickle():
     r = R.simulate(structure, wavelet, t_end=30.0)
     unread = pickle.loads(pickle.dumps(r))  # before any deferred column is built
     terms, raw, run, tau_out = _engine_rows(structure, wavelet, 30.0)
-    energy, ground = engine.output_values(*run, tau_out[: len(raw.y)], raw.aux[:, L.AUX["PHASE"]], raw.y)
+    energy, ground, vertical = engine.output_values(*run, tau_out[: len(raw.y)], raw.aux[:, L.AUX["PHASE"]], raw.y)
     scale, p, g = terms.length_scale, terms.p, structure.g
     energy_scale = g * scale
     A = L.AUX
@@ -172,6 +172,7 @@ def test_deferred_columns_are_the_eager_formulas_built_once_and_pickle():
         "theta_dot": raw.y[:, 3] * p,
         "phase": raw.aux[:, A["PHASE"]].astype(int),
         "ground_acceleration": ground * g,
+        "vertical_ground_acceleration": vertical * g,
         "energy": energy * energy_scale,
         "ground_work": raw.aux[:, A["GROUND_WORK"]] * energy_scale,
         "damping_work": raw.aux[:, A["DAMPING_WORK"]] * energy_scale,

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import rocking as R
+from rocking.equivalent import compare_equivalent
 from rocking.generated import BUILDERS
 from rocking.generated import models as tables
 from rocking.options import IntegratorOptions
@@ -146,8 +147,6 @@ def test_bad_vertical_input_is_refused_with_a_clear_error():
         R.simulate(_block(), early, vertical=R.SinePulse(1.0, 3.0))
     with pytest.raises(ValueError, match="excitation must be"):
         R.simulate(_block(), late, vertical="up.txt")
-    with pytest.raises(ValueError, match="horizontal ground motion only"):
-        _ = R.simulate(_flexible(), late, vertical=late).base_shear
 
 
 def test_the_command_line_runs_a_record_with_its_up_channel(tmp_path, capsys):
@@ -447,3 +446,119 @@ def test_every_pulse_has_its_normal_form(kind):
         shapes.append(a / scale)
     np.testing.assert_allclose(shapes[1], shapes[0], rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(shapes[2], shapes[0], rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("name", ["flexible", "two masses"])
+def test_the_resultants_under_a_constant_vertical_acceleration_are_those_under_g_plus_a_v(name):
+    """Base shear, moment and the accelerations relative to the ground, under g with a constant
+    a_v, equal those of the same structure under gravity g + a_v; the vertical acceleration of
+    each mass is absolute (a_v in it)."""
+    a_v = 0.35 * G
+    under_g, heavier = STRUCTURES[name](), STRUCTURES[name](G + a_v)
+    pulse = _wavelet(under_g)
+    t_end = 6.0 / under_g.p
+    t = np.linspace(0.0, t_end, 301)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        a = R.simulate(
+            under_g, pulse, vertical=R.RectangularPulse(a_v, 2 * t_end), t_end=t_end, t_eval=t, options=TIGHT
+        )
+        b = R.simulate(heavier, pulse, t_end=t_end, t_eval=t, options=TIGHT)
+    assert a.n_impacts > 0 and set(np.unique(a.phase)) == {-1, 0, 1}, "the check needs every phase"
+    np.testing.assert_array_equal(a.vertical_ground_acceleration, np.full(len(t), a_v))
+    np.testing.assert_array_equal(b.vertical_ground_acceleration, np.zeros(len(t)))
+    ra, rb = a.resultants, b.resultants
+    for field in ("base_shear", "overturning_moment", "absolute_acceleration", "u_ddot", "theta_ddot"):
+        expected = np.asarray(getattr(rb, field))
+        np.testing.assert_allclose(
+            getattr(ra, field), expected, rtol=0, atol=1e-5 * np.max(np.abs(expected)), err_msg=field
+        )
+    scale = np.max(np.abs(rb.vertical_acceleration)) + a_v
+    np.testing.assert_allclose(ra.vertical_acceleration, rb.vertical_acceleration + a_v, rtol=0, atol=1e-5 * scale)
+    history = a.to_dataset()
+    assert history["vertical_ground_acceleration"].attrs["units"] == "m/s^2"
+    np.testing.assert_array_equal(history["vertical_ground_acceleration"].values, a.vertical_ground_acceleration)
+    assert "vertical_ground_acceleration" not in b.to_dataset()
+
+
+def test_the_resultants_follow_a_varying_vertical_motion_through_newton_s_law():
+    """Under a vertical pulse the moment about the base centre is s B N while rocking on corner s,
+    N = sum m (g + y_g'' + Y'') the vertical reaction: the moment balance of the massless base
+    holds with the vertical ground acceleration in the reaction."""
+    structure = _two_masses()
+    pulse = _wavelet(structure)
+    vertical = R.SinePulse(0.4 * G, 2.5 * structure.p)
+    t_end = 6.0 / structure.p
+    response = R.simulate(structure, pulse, vertical=vertical, t_end=t_end, options=TIGHT)
+    assert response.n_uplifts > 0 and np.ptp(response.vertical_ground_acceleration) > 0.5 * G
+    res = response.resultants
+    m = np.asarray(structure.masses)[:, None]
+    reaction = (m * (G + res.vertical_acceleration)).sum(axis=0)
+    rocking_ = response.phase != 0
+    expected = response.phase[rocking_] * structure.B * reaction[rocking_]
+    np.testing.assert_allclose(
+        res.overturning_moment[rocking_], expected, rtol=1e-8, atol=1e-8 * np.max(np.abs(expected))
+    )
+
+
+def test_the_equivalent_model_under_a_constant_vertical_acceleration_is_that_under_g_plus_a_v():
+    a_v = -0.3 * G
+    masses = (1000.0, 1000.0, 1000.0)
+    towers = [
+        R.MultiMassStructure(B=1.5, heights=(4.0, 8.0, 12.0), masses=masses, stiffnesses=(6e6, 5e6, 4e6), g=g)
+        for g in (G, G + a_v)
+    ]
+    pulse = _wavelet(towers[0])
+    t_end = 5.0 / towers[0].p
+    t = np.linspace(0.0, t_end, 251)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        a = compare_equivalent(
+            towers[0], pulse, t_end=t_end, options=TIGHT, vertical=R.RectangularPulse(a_v, 2 * t_end)
+        )
+        b = compare_equivalent(towers[1], pulse, t_end=t_end, t_eval=t, options=TIGHT)
+    assert a.full.n_impacts > 0 and a.rocking.n_impacts > 0
+    for name in ("theta", "base_shear", "top_acceleration", "top_displacement"):
+        for which in ("full", "equivalent"):
+            expected = getattr(b, f"{name}_{which}")
+            np.testing.assert_allclose(
+                getattr(a, f"{name}_{which}"), expected, rtol=0, atol=1e-5 * np.max(np.abs(expected)), err_msg=name
+            )
+    attrs = a.to_dataset().attrs
+    assert attrs["vertical"] == repr(a.full.vertical) and math.isnan(attrs["t_free_flight"])
+    assert "vertical" not in b.to_dataset().attrs
+
+
+def test_the_exceedance_under_a_vertical_ratio_marks_where_it_is_a_lower_bound(tmp_path, capsys):
+    """Eq. 12 over the bin maps under a_v = k a_h: the maps' own runs (a ratio of 0 is no
+    vertical motion), with free_flight where a bin's run ended there."""
+    import xarray as xr
+
+    from rocking import maps, probability
+
+    grid = dict(omega_over_p=[2.5, 6.0], amplitude=[0.5, 1.0], execution=R.Execution(use_cache=False))
+    x = [0.1, 0.5]
+    with pytest.warns(RuntimeWarning, match="free flight is not modelled"):
+        shaken = maps.bin_maps(8.0, vertical_ratio=2.0, **grid)
+    lam = probability.exceedance(shaken, x)
+    ended = shaken["free_flight"].any("bin")
+    assert ended.any() and not ended.all(), "the check needs cases with and without free flight"
+    np.testing.assert_array_equal(lam["free_flight"].values, ended.values)
+    assert lam.attrs["vertical_ratio"] == 2.0
+    with pytest.warns(RuntimeWarning, match="free flight"):
+        through = probability.exceedance_maps(8.0, x, vertical_ratio=2.0, **grid)
+    np.testing.assert_array_equal(through["exceedance"].sel(structure="8.0").values, lam.values)
+    assert through.attrs["vertical_ratio"] == 2.0
+    plain = probability.exceedance(maps.bin_maps(8.0, **grid), x)
+    zero = probability.exceedance(maps.bin_maps(8.0, vertical_ratio=0.0, **grid), x)
+    np.testing.assert_array_equal(zero.values, plain.values)
+    assert "free_flight" not in plain.coords and not zero["free_flight"].any()
+    out = tmp_path / "e.nc"
+    argv = ["exceedance", "--omega-n-over-p", "8", "--x", "0.1,0.5", "--omega-over-p", "2.5:6:2"]
+    status, _, err = run(
+        [*argv, "--amplitude", "0.5:1:2", "--no-cache", "--vertical-ratio", "2", "--out", str(out)], capsys
+    )
+    assert status == 0 and "free flight is not modelled" in err
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["vertical_ratio"] == 2.0
+        np.testing.assert_array_equal(ds["free_flight"].sel(structure="8.0").values.astype(bool), ended.values)

@@ -423,7 +423,7 @@ def _open(directory, path):
     lib.rk_simulate.restype = ctypes.c_int
     lib.rk_simulate.argtypes = [vp, vp, vp, vp, n, vp, n, vp, vp, vp, n, vp]
     lib.rk_output_values.restype = ctypes.c_int
-    lib.rk_output_values.argtypes = [vp, vp, vp, vp, n, n, vp, vp, vp, vp, vp]
+    lib.rk_output_values.argtypes = [vp, vp, vp, vp, n, n, vp, vp, vp, vp, vp, vp]
     lib.rk_simulate_batch.restype = ctypes.c_int
     lib.rk_simulate_batch.argtypes = [n, vp, vp, vp, n, vp, n, vp]
     # the compiler that made this build (recorded, not run) is part of the code version
@@ -576,7 +576,8 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None)
 
 
 def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, library=None):
-    """The energy above rest [-] and the ground acceleration over g [-] at the rows of a run's
+    """The energy above rest [-], the ground acceleration over g [-] and the vertical ground
+    acceleration over g [-] (upwards; zeros without a vertical component) at the rows of a run's
     output: its times tau [-], phases and dimensionless states (one row each), with the run's
     own arrays. The engine's kernels compute them (``rk_output_values``), so they are the values
     the run would have written; a Response computes them when they are first read."""
@@ -589,16 +590,16 @@ def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, libra
     n = len(out_tau)
     if out_phase.shape != (n,) or out_x.shape != (n, nx):
         raise ValueError(f"output_values: {n} times need {n} phases and an ({n}, {nx}) array of states")
-    energy, ground_acceleration = np.empty(n), np.empty(n)
+    energy, ground_acceleration, vertical_acceleration = np.empty(n), np.empty(n), np.empty(n)
     status = lib.rk_output_values(
         *map(_address, (cfg, icfg, exc_params, table)),
         n_table,
         n,
-        *map(_address, (out_tau, out_phase, out_x, energy, ground_acceleration)),
+        *map(_address, (out_tau, out_phase, out_x, energy, ground_acceleration, vertical_acceleration)),
     )
     if status != L.STATUS_CODES["OK"]:
         raise ValueError(f"output_values: the engine refused the run's arrays ({L.STATUS.get(status, status)})")
-    return energy, ground_acceleration
+    return energy, ground_acceleration, vertical_acceleration
 
 
 def run_batch(cfgs, icfgs, exc_params, table=(), library=None):

@@ -1142,7 +1142,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
  * the run: what a Response computes when they are first read. Either output may be NULL. */
 int rk_output_values(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
                      long n, const double *out_tau, const double *out_phase, const double *out_x,
-                     double *out_energy, double *out_ground_acc) {
+                     double *out_energy, double *out_ground_acc, double *out_vertical_acc) {
     ctx_t c;
     clear_context(&c);
     if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK) return ST_BAD_INPUT;
@@ -1150,6 +1150,7 @@ int rk_output_values(const double *cfg, const long *icfg, const double *exc, con
     for (long r = 0; r < n; r++) {
         if (out_energy != NULL) out_energy[r] = energy(&c, (int)out_phase[r], out_x + r * c.nx) - E_rest;
         if (out_ground_acc != NULL) out_ground_acc[r] = accel(&c, out_tau[r]);
+        if (out_vertical_acc != NULL) out_vertical_acc[r] = accel_vertical(&c, out_tau[r]);
     }
     return ST_OK;
 }

@@ -137,13 +137,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         metavar="START:STOP:N",
         help="with --sdm: the omega_n grid [rad/s] at p = 1 rad/s (default 2:50:49)",
     )
-    m.add_argument(
-        "--vertical-ratio",
-        type=float,
-        metavar="K",
-        help="a vertical ground acceleration K times each wavelet, a_v = K a_h (upwards) [-]; a run ends where "
-        "a_v reaches -g (the map's free_flight)",
-    )
+    _add_vertical_ratio(m, "the map's free_flight")
     _common(m, out_required=False)
     m.set_defaults(func=_map)
 
@@ -170,8 +164,28 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         action="store_true",
         help="divide P(Bin) by their sum (Eq. 11 sums to less than 1: mass outside the bins)",
     )
+    _add_vertical_ratio(e, "the exceedance is then a lower bound: its free_flight")
     _common(e)
     e.set_defaults(func=_exceedance)
+
+
+def _add_vertical_ratio(parser: argparse.ArgumentParser, where: str) -> None:
+    """Add ``--vertical-ratio K`` (a_v = K a_h for every wavelet) to ``parser``; ``where`` says
+    where the output marks the runs that end at free flight."""
+    parser.add_argument(
+        "--vertical-ratio",
+        type=float,
+        metavar="K",
+        help="a vertical ground acceleration K times each wavelet, a_v = K a_h (upwards) [-]; a run ends where "
+        f"a_v reaches -g ({where})",
+    )
+
+
+def _vertical_ratio(args: argparse.Namespace) -> float | None:
+    """``--vertical-ratio``, refused unless finite (argparse's float() takes nan and inf)."""
+    if args.vertical_ratio is not None and not math.isfinite(args.vertical_ratio):
+        raise ValueError(f"--vertical-ratio takes a finite number a_v/a_h [-], got {args.vertical_ratio!r}")
+    return args.vertical_ratio
 
 
 def _map_options(args):
@@ -252,8 +266,7 @@ def _map(args: argparse.Namespace) -> int:
         ]
         if given:
             raise ValueError(f"--structure FILE describes the whole structure: {', '.join(given)} does not go with it")
-    if args.vertical_ratio is not None and not math.isfinite(args.vertical_ratio):
-        raise ValueError(f"--vertical-ratio takes a finite number a_v/a_h [-], got {args.vertical_ratio!r}")
+    _vertical_ratio(args)
     if args.sdm:
         return _sdm_map(args)
     if args.omega_n is not None:
@@ -390,6 +403,7 @@ def _exceedance(args):
         f_gamma=f_gamma,
         f_phi=f_phi,
         normalize=args.normalize,
+        vertical_ratio=_vertical_ratio(args),
         **_map_options(args),
     )
     write_netcdf(ds, args.out)

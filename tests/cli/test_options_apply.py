@@ -131,7 +131,9 @@ APPLIES = {
         "--vertical-ratio": ALWAYS,  # every map is of a rocking structure
     },
     "exceedance": {
-        **dict.fromkeys(("--omega-n-over-p", "--x", "--gamma-normal", "--phi-normal", "--normalize"), ALWAYS),
+        **dict.fromkeys(
+            ("--omega-n-over-p", "--x", "--gamma-normal", "--phi-normal", "--normalize", "--vertical-ratio"), ALWAYS
+        ),
         **dict.fromkeys(("--omega-over-p", "--amplitude", "--beyond-permissible", "--alpha", "--impact"), ALWAYS),
         "--zeta": (
             ["exceedance", "--omega-n-over-p", "rigid", "--x", "0.5", "--out", "{tmp}/m.nc", *GRID, "--zeta", "0.1"],
