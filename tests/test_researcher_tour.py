@@ -83,3 +83,29 @@ def test_each_structure_takes_the_same_calls_everywhere_and_stops_early_alike(st
     np.testing.assert_array_equal(threads.summaries[:, theta_max], whole[:, theta_max])
     np.testing.assert_array_equal(sweep(SETTLED, pool).summaries, threads.summaries)
     np.testing.assert_array_equal(sweep(SETTLED, client).summaries, threads.summaries)
+
+
+@pytest.mark.parametrize("name", ["paper", "tower", "user model"])
+def test_a_sweep_under_vertical_motion_is_the_same_everywhere(structures, pool, client, name):
+    """A vertical pulse that falls faster than g part of the time: every case on threads, on
+    processes and on Dask equals its single run, free flight included."""
+    structure = structures[name]
+    terms = structure.model_terms()
+    pulse = _pulse(structure)
+    vertical = R.SinePulse(-1.2 * 9.81, 0.6 * terms.p)  # gravity falls, then 1 + a_v/g < 0 where sin > 1/1.2
+    grid = np.array(FAMILY) * terms.p
+    family = [R.spectra.with_first_frequency(structure, w) for w in grid]
+    cases = R.sweep.structure_cases(family, pulse, dim="omega_n", coords=grid, vertical=vertical)
+
+    def run(workers):
+        return R.sweep.run_sweep(cases, R.Execution(workers=workers, use_cache=False, chunk_size=1))
+
+    threads = run(2)
+    np.testing.assert_array_equal(run(pool).summaries, threads.summaries)
+    np.testing.assert_array_equal(run(client).summaries, threads.summaries)
+    with pytest.warns(RuntimeWarning, match="free flight"):
+        alone = [R.simulate(s, pulse, vertical=vertical) for s in family]
+    np.testing.assert_allclose(threads.field("theta_max"), [r.theta_max for r in alone], rtol=1e-12)
+    assert np.all(threads.field("theta_max") > 0.02 * terms.alpha), "the check needs runs that rock first"
+    assert threads.field("free_flight").tolist() == [1.0] * len(family)
+    assert all(r.t_free_flight == pytest.approx(alone[0].t_free_flight, rel=1e-12) for r in alone)
