@@ -562,3 +562,45 @@ def test_the_exceedance_under_a_vertical_ratio_marks_where_it_is_a_lower_bound(t
     with xr.open_dataset(out) as ds:
         assert ds.attrs["vertical_ratio"] == 2.0
         np.testing.assert_array_equal(ds["free_flight"].sel(structure="8.0").values.astype(bool), ended.values)
+
+
+KERNEL_STRUCTURES = {
+    **STRUCTURES,
+    "rectangular block": lambda g=G: R.RigidBlock(H=2.0, B=0.4, kind="rectangular", g=g),
+}
+
+
+@pytest.mark.parametrize("a_v_over_g", [0.45, -0.6])
+@pytest.mark.parametrize("name", list(KERNEL_STRUCTURES))
+def test_the_vertical_kernels_are_the_kernels_under_g_plus_a_v_to_rounding(name, a_v_over_g):
+    """The derived equations themselves, at random states: rocking on either corner and in full
+    contact, d(x)/dtau under g with a_v is the rate under gravity k g (k = 1 + a_v/g), its own
+    dimensionless groups and a/k, on the time scale sqrt(k) faster: positions' rates sqrt(k)
+    times, velocities' k times."""
+    k = 1.0 + a_v_over_g
+    terms, heavier = KERNEL_STRUCTURES[name]().model_terms(), KERNEL_STRUCTURES[name](G * k).model_terms()
+    builders = BUILDERS if terms.source is None else terms.source.model().builders
+    kernels = terms.spec["kernels"]
+    names = terms.spec["state"]
+    is_rate = np.array([n.endswith("_d") or "_d_" in n for n in names])
+    rng = np.random.default_rng(7)
+    checked = 0
+    for phase in (1.0, -1.0, 0.0):
+        for _ in range(20):
+            x = rng.uniform(-0.3, 0.3, len(names))
+            if phase == 0.0:
+                x[names.index("theta")] = 0.0
+                x[names.index("th_d")] = 0.0
+            a = rng.uniform(-1.0, 1.0)
+            x_heavy = np.where(is_rate, x / math.sqrt(k), x)
+            if phase:
+                got = builders[kernels["rocking_rhs_vertical"]]()(x, phase, terms.params, a, a_v_over_g)[0]
+                ref = builders[kernels["rocking_rhs"]]()(x_heavy, phase, heavier.params, a / k)[0]
+            else:
+                got = builders[kernels["contact_rhs_vertical"]]()(x, terms.params, a, a_v_over_g)[0]
+                ref = builders[kernels["contact_rhs"]]()(x_heavy, heavier.params, a / k)[0]
+            got, ref = np.asarray(got).ravel(), np.asarray(ref).ravel()
+            expected = np.where(is_rate, k * ref, math.sqrt(k) * ref)
+            np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12 * np.max(np.abs(expected)))
+            checked += 1
+    assert checked == 60
