@@ -604,3 +604,24 @@ def test_the_vertical_kernels_are_the_kernels_under_g_plus_a_v_to_rounding(name,
             np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12 * np.max(np.abs(expected)))
             checked += 1
     assert checked == 60
+
+
+@pytest.mark.parametrize("a_v_over_g", [0.5, -0.4])
+def test_the_return_to_full_contact_is_decided_under_the_total_gravity(a_v_over_g):
+    """Free rocking that ends by the return test (a large return_ratio): under a constant a_v it
+    returns to full contact at the same impact as the block under gravity g + a_v (with the
+    nominal g in the estimate it returned three impacts early or late)."""
+    k = 1.0 + a_v_over_g
+
+    def block(g):
+        return R.RigidBlock(H=2.0, B=0.4, kind="point-mass", g=g)
+
+    options = IntegratorOptions(rtol=1e-10, return_ratio=0.05)
+    initial = (0.0, 0.6 * block(G).alpha, 0.0, 0.0)
+    vertical = R.RectangularPulse(a_v_over_g * G, 100.0)
+    a = R.simulate(block(G), None, initial=initial, vertical=vertical, t_end=20.0, options=options)
+    b = R.simulate(block(G * k), None, initial=initial, t_end=20.0, options=options)
+    returned = [i for i, e in enumerate(b.events) if e.returned_to_contact]
+    assert len(returned) == 1 and returned[0] > 5, "the check needs a return after several impacts"
+    assert [e.returned_to_contact for e in a.events] == [e.returned_to_contact for e in b.events]
+    np.testing.assert_allclose([e.t for e in a.events], [e.t for e in b.events], rtol=0, atol=1e-8)

@@ -753,8 +753,9 @@ static void fill_outputs(ctx_t *c, out_t *o, int phase, dense_t *d, double tau_t
 }
 
 /* The post-impact state of the chosen law, with the admissibility and return-to-contact
- * tests. Returns the new phase; sets *flags and *energy_change (of the map applied). */
-static int impact(ctx_t *c, int phase, double *y, double tau_since_last, int *flags, double *energy_change) {
+ * tests, at tau. Returns the new phase; sets *flags and *energy_change (of the map applied). */
+static int impact(ctx_t *c, int phase, double tau, double *y, double tau_since_last, int *flags,
+                  double *energy_change) {
     const model_t *m = c->m;
     double s = (double)phase, s_new = -s, x_plus[MAX_NX], test;
     const double *arg[4] = {y, &s, c->params, &c->restitution};
@@ -769,8 +770,15 @@ static int impact(ctx_t *c, int phase, double *y, double tau_since_last, int *fl
         if (test <= 0.0) { full = 1; *flags |= FLAG_INADMISSIBLE; }
     }
     if (!full) {
+        double x_est[MAX_NX];
         const double *est_arg[2] = {x_plus, c->params};
         double *est_res[1] = {&test};
+        double k = c->v_kind != EXC_NONE ? 1.0 + accel_vertical(c, tau) : 1.0;
+        if (k > 0.0 && k != 1.0) {  /* under gravity g k the time scale is sqrt(k) faster: the rate on it */
+            memcpy(x_est, x_plus, sizeof(double) * c->nx);
+            x_est[m->theta_index + c->nq] /= sqrt(k);
+            est_arg[0] = x_est;
+        }
         call(c, m->return_estimate, est_arg, est_res);
         if (test < c->cfg[CFG_RETURN_RATIO]) { full = 1; *flags |= FLAG_RETURN; }
     }
@@ -1104,7 +1112,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             int corner = -pb;  /* the new pivot corner */
             double Lb = ang_mom(&c, pb, y, corner);
             y[c.m->theta_index] = 0.0;  /* the impact happens at theta = 0 */
-            phase = impact(&c, pb, y, tau - tau_last_impact, &flags, &energy_change);
+            phase = impact(&c, pb, tau, y, tau - tau_last_impact, &flags, &energy_change);
             tau_last_impact = tau;
             double Ea = energy(&c, phase, y), La = ang_mom(&c, phase, y, corner);
             if (energy_change > 0.0) { flags |= FLAG_ENERGY_GAIN; sum[SUM_N_ENERGY_GAIN] += 1; }
