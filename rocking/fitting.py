@@ -24,6 +24,8 @@ __all__ = ["WaveletFit", "fit_wavelet", "fit_velocity", "outside_record", "quali
 _GRID_GAMMA = np.arange(1.0, 4.01, 0.5)
 _GRID_OMEGA_FACTOR = np.array([0.7, 1.0, 1.4])
 _GRID_T0_SHIFT = np.linspace(-0.75, 0.75, 13)  # [T_p]
+#: Least-squares starts: the best grid wavelets of this many gammas [-].
+_GRID_STARTS = 3
 
 
 @dataclass(frozen=True)
@@ -149,10 +151,11 @@ def quality_of_fit(
 
 
 def _grid_search(t, v, omega_p, t_peak, t_p):
-    """(gamma, phi, omega, t0, sign of A) of the best coarse-grid wavelet over the samples (t, v)."""
+    """(gamma, phi, omega, t0, sign of A) of the best coarse-grid wavelet of each gamma of the
+    grid over the samples (t, v), the best first."""
     omegas = omega_p * _GRID_OMEGA_FACTOR
     t0s = t_peak + t_p * _GRID_T0_SHIFT
-    best = (np.inf, None)
+    found = []
     for gamma in _GRID_GAMMA:
         # Shapes (omega, t0, sample): v_wavelet = c cos(w x) - s sin(w x) times the envelope,
         # with c = A cos(phi), s = A sin(phi) solved for by linear least squares.
@@ -170,20 +173,22 @@ def _grid_search(t, v, omega_p, t_peak, t_p):
         # Residual sum of squares = |v|^2 - (explained part).
         rss = np.where(ok, (v**2).sum() - (c * vc + s * vs), np.inf)
         i, j = np.unravel_index(np.argmin(rss), rss.shape)
-        if rss[i, j] < best[0]:
-            best = (
-                rss[i, j],
+        if np.isfinite(rss[i, j]):
+            found.append(
                 (
-                    gamma,
-                    math.atan2(s[i, j], c[i, j]),
-                    omegas[i],
-                    t0s[j],
-                    math.copysign(1.0, math.hypot(c[i, j], s[i, j])),
-                ),
+                    rss[i, j],
+                    (
+                        gamma,
+                        math.atan2(s[i, j], c[i, j]),
+                        omegas[i],
+                        t0s[j],
+                        math.copysign(1.0, math.hypot(c[i, j], s[i, j])),
+                    ),
+                )
             )
-    if best[1] is None:
+    if not found:
         raise ValueError("wavelet fit: the grid search found no wavelet that fits the velocity window")
-    return best[1]
+    return [candidate for _, candidate in sorted(found, key=lambda item: item[0])]
 
 
 def _least_squares(t, v, p, t_range):
@@ -207,6 +212,26 @@ def _least_squares(t, v, p, t_range):
         max_nfev=2000,
     )
     return sol.x
+
+
+def _refine(t, v, p, t_range, max_iterations):
+    """(parameters, refits made, whether the window stopped moving) of Eq. 3 refitted from ``p``
+    over the window of the fitted pulse itself until that window stops moving (to 1e-3 of a
+    sample) or ``max_iterations`` refits were made."""
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    for iteration in range(1, max_iterations + 1):
+        lo, hi = mp_support(p[1], p[2], p[4])
+        inside = (t >= lo) & (t <= hi)
+        if inside.sum() < 8:
+            raise ValueError(
+                f"fit_velocity: the fitted pulse shrank to [{lo:.3f}, {hi:.3f}] s, fewer than "
+                "8 samples; try another window or initial estimates"
+            )
+        p = _least_squares(t[inside], v[inside], p, t_range)
+        lo_new, hi_new = mp_support(p[1], p[2], p[4])
+        if abs(lo_new - lo) < 1e-3 * dt and abs(hi_new - hi) < 1e-3 * dt:
+            return p, iteration, True
+    return p, max_iterations, False
 
 
 def fit_velocity(
@@ -272,46 +297,36 @@ def fit_velocity(
     inside = (t >= lo) & (t <= hi)
 
     if "gamma" in initial and "phi" in initial:
-        gamma, phi, omega, t0 = (
-            initial["gamma"],
-            initial["phi"],
-            initial.get("omega", omega_p),
-            initial.get("t0", t_peak),
-        )
-        sign = 1.0
-    else:
-        gamma, phi, omega, t0, sign = _grid_search(
-            t[inside], v[inside], initial.get("omega", omega_p), initial.get("t0", t_peak), t_p
-        )
-    p = np.array(
-        [
-            initial.get("A", sign * pgv),
-            initial.get("omega", omega),
-            initial.get("gamma", gamma),
-            initial.get("phi", phi),
-            initial.get("t0", t0),
-        ],
-        dtype=float,
-    )
-    validate_mp(*p)
-
+        starts = [(initial["gamma"], initial["phi"], initial.get("omega", omega_p), initial.get("t0", t_peak), 1.0)]
+    else:  # the best grid wavelets of a few gammas: one start can fall into the valley of a twin
+        starts = _grid_search(t[inside], v[inside], initial.get("omega", omega_p), initial.get("t0", t_peak), t_p)
+        starts = starts[:_GRID_STARTS]
     t_range = (t[0], t[-1])
-    p = _least_squares(t[inside], v[inside], p, t_range)
-    converged = False
-    for iteration in range(1, max_iterations + 1):  # noqa: B007 (reported after the loop)
-        lo, hi = mp_support(p[1], p[2], p[4])
-        inside = (t >= lo) & (t <= hi)
-        if inside.sum() < 8:
-            raise ValueError(
-                f"fit_velocity: the fitted pulse shrank to [{lo:.3f}, {hi:.3f}] s, fewer than "
-                "8 samples; try another window or initial estimates"
-            )
-        p_new = _least_squares(t[inside], v[inside], p, t_range)
-        lo_new, hi_new = mp_support(p_new[1], p_new[2], p_new[4])
-        p = p_new
-        if abs(lo_new - lo) < 1e-3 * dt and abs(hi_new - hi) < 1e-3 * dt:
-            converged = True
-            break
+    fits, refused = [], None
+    for gamma, phi, omega, t0, sign in starts:
+        start = np.array(
+            [
+                initial.get("A", sign * pgv),
+                initial.get("omega", omega),
+                initial.get("gamma", gamma),
+                initial.get("phi", phi),
+                initial.get("t0", t0),
+            ],
+            dtype=float,
+        )
+        validate_mp(*start)
+        try:
+            fits.append(_refine(t, v, _least_squares(t[inside], v[inside], start, t_range), t_range, max_iterations))
+        except ValueError as error:  # this start's pulse shrank below 8 samples: the others may not
+            refused = error
+    if not fits:
+        raise refused if refused is not None else ValueError("fit_velocity: no start to fit from")
+    if len(fits) > 1:  # the fit that explains the samples best where any of them is a pulse
+        windows = [mp_support(f[0][1], f[0][2], f[0][4]) for f in fits]
+        union = (t >= min(w[0] for w in windows)) & (t <= max(w[1] for w in windows))
+        rss = [float(np.sum((mp_velocity(t[union], *f[0]) - v[union]) ** 2)) for f in fits]
+        fits = [fits[int(np.argmin(rss))]]
+    p, iteration, converged = fits[0]
     A, phi = reduce_phase(p[0], p[3])
     omega, gamma, t0 = p[1], p[2], p[4]
     ep, eth = quality_of_fit(t, v, A, omega, gamma, phi, t0)

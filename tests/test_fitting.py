@@ -162,30 +162,35 @@ def test_harmonic_in_the_pulse_band():
     assert no_harmonic.omega == pytest.approx(w, rel=0.05) and no_harmonic.gamma == pytest.approx(g, rel=0.1)
 
 
-def test_high_frequency_content_shortens_the_initial_period():
-    # Documented behaviour (rocking.fitting, Limits): the single start can land in the twin. A draw
-    # of the recovery test's construction (1 % noise, 10 % at 8 x omega (1 + 1/gamma), far above the
-    # band): least squares would see through the content (from the true parameters it ends within
-    # 0.3 % of them), but the content's zero crossings shorten the initial T_p (the half cycle
-    # around the PGV) by 10 %, the coarse grid then starts at gamma 1, omega 0.79 of the truth, and
-    # the fit ends in the twin at the bound gamma = 0.5, omega 0.47 of the truth: a local optimum,
-    # worse than the one at the truth. Without the content the pulse is recovered. About 1 draw in
-    # 1500 of the recovery test (gamma 1.4-1.6, phi near pi/2) can meet this.
-    from rocking.intensity import _velocity_pulse_period  # the T_p fit_velocity starts from
+@pytest.mark.parametrize(
+    "A, w, g, p, lead, multiple, seed",
+    [
+        (1.0505, 2.1802, 1.5897, 1.5284, 5.1867, 8.0015, 1428662122),
+        (0.5, 3.0, 1.5, 1.75, 1.0, 8.0, 0),  # found by the recovery test (dev profile)
+    ],
+)
+def test_three_starts_see_through_the_twin_that_one_start_falls_into(monkeypatch, A, w, g, p, lead, multiple, seed):
+    """Draws of the recovery test's construction (1 % noise, 10 % at 8 x omega (1 + 1/gamma), far
+    above the band) where the content's zero crossings shorten the initial T_p (the half cycle
+    around the PGV), and the best coarse-grid wavelet, at gamma 1 and a lower omega, lies in the
+    basin of the twin (gamma near 0.5, omega about half the truth's): from it alone the fit ends
+    there, a local optimum worse than the one at the truth (docs: rocking.fitting, Limits). The
+    fit's three starts recover the pulse; so does one start without the content."""
+    import rocking.fitting as fitting
 
-    A, w, g, p, lead, multiple, seed = 1.0505, 2.1802, 1.5897, 1.5284, 5.1867, 8.0015, 1428662122
-    t, truth, t0 = _synthetic(A, w, g, p, lead)
-    noise = NOISE * abs(A) * np.random.default_rng(seed).standard_normal(t.size)
-    v = truth + noise + _high_frequency(A, w, g, multiple)(t)
-    t_p = _velocity_pulse_period(v, DT)
-    assert t_p == pytest.approx(0.9 * 2 * np.pi / w, rel=0.02)
+    rng = np.random.default_rng(seed)
+    extra = _high_frequency(A, w, g, multiple)
+    t, truth, _ = _synthetic(A, w, g, p, lead)
+    noise = NOISE * abs(A) * rng.standard_normal(t.size)
+    v = truth + noise + extra(t)
     fit = fit_velocity(t, v)
-    assert fit.gamma == pytest.approx(0.5) and fit.omega == pytest.approx(0.47 * w, rel=0.02)
-    from_truth = fit_velocity(t, v, initial={"A": A, "omega": w, "gamma": g, "phi": p, "t0": t0})
-    assert from_truth.omega == pytest.approx(w, rel=0.01) and from_truth.gamma == pytest.approx(g, rel=0.01)
-    lo, hi = min(fit.window[0], from_truth.window[0]), max(fit.window[1], from_truth.window[1])
+    assert fit.omega == pytest.approx(w, rel=0.01) and fit.gamma == pytest.approx(g, rel=0.01)
+    monkeypatch.setattr(fitting, "_GRID_STARTS", 1)
+    single = fit_velocity(t, v)
+    assert single.gamma < 0.6 and single.omega < 0.6 * w, "one start ends in the twin"
+    lo, hi = min(fit.window[0], single.window[0]), max(fit.window[1], single.window[1])
     inside = (t >= lo) & (t <= hi)
-    assert np.sum((fit.velocity(t) - v)[inside] ** 2) > 1.1 * np.sum((from_truth.velocity(t) - v)[inside] ** 2)
+    assert np.sum((single.velocity(t) - v)[inside] ** 2) > 1.1 * np.sum((fit.velocity(t) - v)[inside] ** 2)
     no_content = fit_velocity(t, truth + noise)
     assert no_content.omega == pytest.approx(w, rel=0.01) and no_content.gamma == pytest.approx(g, rel=0.01)
 
