@@ -153,7 +153,8 @@ class GroundAcceleration(Excitation):
         return ExcitationTerms("table", table=self.a / g, table_tau0=p * self.t[0], table_dtau=p * self.dt)
 
     def __repr__(self) -> str:
-        return f"GroundAcceleration({self.name!r}, {len(self.t)} samples, dt = {self.dt:g} s)"
+        start = f", from t = {self.t[0]:g} s" if self.t[0] else ""  # so that shifted copies print apart
+        return f"GroundAcceleration({self.name!r}, {len(self.t)} samples, dt = {self.dt:g} s{start})"
 
 
 @dataclass(frozen=True)

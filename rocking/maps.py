@@ -520,7 +520,8 @@ def bin_statistics(maps: xr.Dataset, variable: str = "demand", dim: str = "bin")
     maps : a Dataset from :func:`bin_maps` (or anything with ``variable`` along ``dim``)
     Returns a Dataset of median, maximum and mad [-] over the remaining dimensions. The MAD is
     median(|x - median(x)|), unscaled (no 1.4826 normal-consistency factor: the paper
-    reports it in units of alpha). A NaN anywhere along ``dim`` gives NaN there.
+    reports it in units of alpha). A NaN anywhere along ``dim`` gives NaN there. Maps under a
+    vertical ratio give ``free_flight`` too: where a run along ``dim`` ended at free flight.
     """
     import xarray as xr
 
@@ -538,6 +539,15 @@ def bin_statistics(maps: xr.Dataset, variable: str = "demand", dim: str = "bin")
         },
         attrs=dict(maps.attrs) if hasattr(maps, "attrs") else {},
     )
+    if "free_flight" in maps:  # under a vertical ratio: where a run along dim ended at free flight
+        out["free_flight"] = (
+            maps["free_flight"]
+            .any(dim)
+            .assign_attrs(
+                note="where a run ended at free flight (the vertical ground acceleration reached -g): the median "
+                "and the maximum there are lower bounds, the MAD is not bounded"
+            )
+        )
     return out.drop_vars([c for c in ("gamma", "phi") if c in out.coords])
 
 

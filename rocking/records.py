@@ -533,13 +533,14 @@ class Record:
         return GroundAcceleration(self.time, self.acceleration, name=self.name, metadata=self.metadata)
 
     def __repr__(self) -> str:
-        return f"Record({self.name!r}, n={self.acceleration.size}, dt={self.dt:g} s, pga={self.pga / G:.3f} g)"
+        start = f", t_start={self.t_start:g} s" if self.t_start else ""  # so that shifted copies print apart
+        return f"Record({self.name!r}, n={self.acceleration.size}, dt={self.dt:g} s{start}, pga={self.pga / G:.3f} g)"
 
 
 # ---- addresses and the catalogue ----------------------------------------------------------
 
 
-def load(spec: str | Path, units: str | None = None) -> Record:
+def load(spec: str | Path, units: str | None = None, *, text_units: str = "g") -> Record:
     """Load a record by its address or file.
 
     Parameters
@@ -551,6 +552,9 @@ def load(spec: str | Path, units: str | None = None) -> Record:
         The acceleration unit of a text file (g, m/s^2 or cm/s^2; default g). PEER and CSMIP
         files say their own units and P695 records are in g, so ``units`` is for text files
         only (ValueError otherwise, rather than a silently ignored unit).
+    text_units : str
+        The unit of a text file when ``units`` is None (default g); unlike ``units`` it does not
+        apply to the files that say their own (for a second component read like a first one).
 
     Returns
     -------
@@ -558,8 +562,9 @@ def load(spec: str | Path, units: str | None = None) -> Record:
         The record, its acceleration in [m/s^2].
     """
     spec = str(spec)
-    if units is not None:
-        acceleration_unit(units)
+    for unit in (units, text_units):
+        if unit is not None:
+            acceleration_unit(unit)
 
     def own_units(kind):
         if units is not None:
@@ -599,7 +604,7 @@ def load(spec: str | Path, units: str | None = None) -> Record:
     if suffix == ".at2" or peer:
         own_units("a PEER file")
         return Record.from_at2(path)
-    return Record.from_text(path, units=units or "g")
+    return Record.from_text(path, units=units or text_units)
 
 
 def list_records(set: str | None = None) -> list[dict[str, Any]]:

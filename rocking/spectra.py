@@ -258,6 +258,19 @@ class RockingSpectrum:
             self.omega_n, self.theta_max_over_alpha, omega_n0, omega_nf, overturned=self.overturned
         )
 
+    @property
+    def sdm_is_lower_bound(self) -> bool:
+        """Whether :attr:`sdm` is a lower bound: a run it integrates (over :attr:`sdm_bounds`,
+        with the neighbours its ends are interpolated from) ended at free flight."""
+        return self.demand_is_lower_bound(*self.sdm_bounds)
+
+    def demand_is_lower_bound(self, omega_n0: float, omega_nf: float) -> bool:
+        """Whether :meth:`demand` between omega_n0 and omega_nf [rad/s] is a lower bound (see
+        :attr:`sdm_is_lower_bound`)."""
+        first = max(int(np.searchsorted(self.omega_n, omega_n0, side="right")) - 1, 0)
+        last = int(np.searchsorted(self.omega_n, omega_nf, side="left"))
+        return bool(np.any(self.free_flight[first : last + 1]))
+
     def linear(self) -> np.ndarray:
         """Peak |u| [m] of the linear elastic oscillator (omega_n, zeta) under the same excitation."""
         return linear_spectrum(self.excitation, self.omega_n, self.zeta)
@@ -311,6 +324,7 @@ class RockingSpectrum:
                     "vertical": _label(self.vertical),
                     "t_free_flight": self.t_free_flight if math.isfinite(self.t_free_flight) else None,
                     "free_flight": [bool(v) for v in self.free_flight],
+                    "sdm_lower_bound": self.sdm_is_lower_bound,
                 }
             ),
         }

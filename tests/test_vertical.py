@@ -166,6 +166,51 @@ def test_the_command_line_runs_a_record_with_its_up_channel(tmp_path, capsys):
     assert status == 2 and len(err.strip().splitlines()) == 1 and "--vertical does not apply" in err
 
 
+def test_the_vertical_record_has_its_own_unit_on_the_command_line(tmp_path, capsys):
+    """A text horizontal record in m/s^2 goes with a PEER vertical (in g: --units is for text
+    files), and a wavelet with a text vertical record in m/s^2 (--vertical-units)."""
+    import json
+
+    t = np.arange(0.0, 5.0, 0.01)
+    (tmp_path / "h.txt").write_text("\n".join(f"{a:.2f} {0.25 * G * math.sin(2 * math.pi * a):.6f}" for a in t))
+    up_g = 0.4 * np.sin(3 * math.pi * t)
+    rows = [" ".join(f"{v:.7E}" for v in up_g[i : i + 5]) for i in range(0, len(t), 5)]
+    header = ["PEER NGA STRONG MOTION DATABASE RECORD", "A TEST, UP", "ACCELERATION TIME HISTORY IN UNITS OF G"]
+    (tmp_path / "up.AT2").write_text("\n".join([*header, f"NPTS= {len(t)}, DT= .0100 SEC", *rows]) + "\n")
+    (tmp_path / "up.txt").write_text("\n".join(f"{a:.2f} {v * G:.6f}" for a, v in zip(t, up_g)))
+    h, peer, text = (str(tmp_path / name) for name in ("h.txt", "up.AT2", "up.txt"))
+    structure = R.FlexibleStructure(H=9.0, B=1.5, omega_n=10.0, zeta=0.05)
+    base = ["simulate", "--H", "9", "--B", "1.5", "--omega-n", "10", "--zeta", "0.05", "--json"]
+    expected = R.simulate(
+        structure,
+        R.records.load(h, units="m/s^2").as_ground_acceleration(),
+        vertical=R.records.load(peer).as_ground_acceleration(),
+    ).theta_max
+    assert expected > 0.1 * structure.alpha, "the check needs a run that rocks"
+    status, out, err = run([*base, "--record", h, "--units", "m/s^2", "--vertical", peer], capsys)
+    assert status == 0, err
+    assert json.loads(out)["theta_max"] == pytest.approx(expected, rel=1e-12)
+    wavelet = R.MPWavelet(0.5, 4.0, 1.0, 0.0)
+    expected = R.simulate(structure, wavelet, vertical=R.records.load(text, units="m/s^2").as_ground_acceleration())
+    status, out, err = run([*base, "--wavelet", "0.5,4,1,0", "--vertical", text, "--vertical-units", "m/s^2"], capsys)
+    assert status == 0, err
+    assert json.loads(out)["theta_max"] == pytest.approx(expected.theta_max, rel=1e-12)
+    status, _, err = run([*base, "--wavelet", "0.5,4,1,0", "--vertical", text, "--units", "m/s^2"], capsys)
+    assert status == 2 and "--vertical-units UNIT" in err
+    status, _, err = run([*base, "--record", h, "--vertical", peer, "--vertical-units", "g"], capsys)
+    assert status == 2 and "gives its own units" in err
+
+
+def test_shifted_records_print_apart():
+    t = np.arange(0.0, 1.0, 0.01)
+    a = np.sin(t)
+    assert repr(R.GroundAcceleration(t, a, name="up")) != repr(R.GroundAcceleration(t - 0.5, a, name="up"))
+    assert "from t = -0.5 s" in repr(R.GroundAcceleration(t - 0.5, a, name="up"))
+    record = R.records.Record(a, 0.01, name="up")
+    shifted = R.records.Record(a, 0.01, name="up", t_start=2.0)
+    assert repr(record) != repr(shifted) and "t_start=2 s" in repr(shifted)
+
+
 # --- sweeps, spectra and their command line (issue 27, item 3) ------------------------------------
 
 

@@ -562,8 +562,8 @@ def record_from_args(spec: str, args: argparse.Namespace) -> Record:
 #: The help of --vertical: a vertical record read as the horizontal one is.
 VERTICAL_HELP = (
     "the vertical component (upwards), a record as {horizontal} reads it (its UP channel, on the time axis "
-    "of the horizontal excitation; --units and the size of the scaling of {horizontal} apply to it too): gravity then "
-    "acts as g + a_v; a run ends where the ground falls faster than g"
+    "of the horizontal excitation; the size of the scaling of {horizontal} applies to it too, and --units "
+    "where it is a text file): gravity then acts as g + a_v; a run ends where the ground falls faster than g"
 )
 
 
@@ -571,18 +571,26 @@ def add_vertical_option(parser: argparse.ArgumentParser, horizontal: str) -> Non
     """Add ``--vertical RECORD`` to ``parser``, read as the option or argument ``horizontal``
     (its name in the help) reads the horizontal record."""
     parser.add_argument("--vertical", metavar="RECORD", help=VERTICAL_HELP.format(horizontal=horizontal))
+    parser.add_argument(
+        "--vertical-units",
+        metavar="UNIT",
+        help="acceleration unit of a two-column text --vertical record: g, m/s^2 or cm/s^2 "
+        "(default: that of --units, else g; PEER and CSMIP records give their own)",
+    )
 
 
 def vertical_from_args(args: argparse.Namespace, horizontal: object) -> GroundAcceleration | None:
-    """The vertical excitation of ``--vertical`` (None without it), read in ``args.units`` and
-    scaled by the size of the factor that scaled the ``horizontal`` record [-] (the two components
+    """The vertical excitation of ``--vertical`` (None without it), read in
+    ``--vertical-units`` (a text file; else in ``--units`` where it is a text file) and scaled by the size of the factor that scaled the ``horizontal`` record [-] (the two components
     of one motion together; a negative factor mirrors the horizontal record, which does not turn
     the ground upside down); a horizontal excitation that is not a scaled record leaves it as read."""
     if args.vertical is None:
+        if args.vertical_units is not None:
+            raise ValueError("--vertical-units is the unit of the --vertical record; give --vertical RECORD")
         return None
     from ..records import load
 
-    vertical = load(args.vertical, units=args.units)
+    vertical = load(args.vertical, units=args.vertical_units, text_units=args.units or "g")
     factor = abs((getattr(horizontal, "metadata", None) or {}).get("scale", 1.0))
     if factor != 1:
         vertical = dataclasses.replace(vertical.scaled(factor), name=f"{vertical.name} x {factor:.4g}")

@@ -263,8 +263,8 @@ def _excitation_from_args(args):
     ]
     if record_only and args.record is None and args.vertical is not None:
         raise UsageError(
-            f"{', '.join(record_only)}: the scaling of --record, which --vertical follows; give --record, or "
-            "scale the vertical record's file itself"
+            f"{', '.join(record_only)}: the unit and scaling of --record, which --vertical follows; give --record, "
+            "or --vertical-units UNIT for the vertical record's unit and scale its file itself"
         )
     if record_only and args.record is None:
         raise UsageError(

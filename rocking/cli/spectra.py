@@ -215,6 +215,7 @@ def _spectrum(args):
     print(
         f"  SDM (Eq. 2, omega_n {spectrum.sdm_bounds[0]:g}-{spectrum.sdm_bounds[1]:g} rad/s) = "
         + (f"{sdm:.4f}" if sdm is not None else "undefined (failed cases)")
+        + (" at least (a lower bound: runs it integrates end at free flight)" if spectrum.sdm_is_lower_bound else "")
     )
     print(
         f"  {'omega_n [rad/s]':>16s} {'theta_max/alpha':>16s} {'Eq. 2 ordinate':>15s}  {'note':12s}"

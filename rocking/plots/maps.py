@@ -5,7 +5,9 @@ lines over light grey fills, with Fig. 10's regions optionally overlaid: the sen
 region omega/p < 4 (left of a dashed line) and the sensitive uplift region below the dotted
 curve A omega/(g tan alpha) = 1.25 (hatched). Each function draws on new axes and, given a
 path, saves the figure (format by suffix; ``dpi`` [dots per inch] for raster formats); it
-always returns the figure. Each map has a colorbar of its filled levels.
+always returns the figure. Each map has a colorbar of its filled levels. A map under a vertical
+ratio marks with small open triangles the grid points whose value is a lower bound (a run there
+ended at free flight: its ``free_flight``).
 """
 
 from __future__ import annotations
@@ -107,6 +109,32 @@ def _contour(ax, field, levels, overlay, label, fmt="%g", fills="Greys"):
     ax.set(xlabel=_XLABEL, ylabel=_YLABEL, xlim=(x.min(), x.max()), ylim=(y.min(), y.max()))
 
 
+def _mark_free_flight(ax, data):
+    """Small open triangles at the grid points where ``data`` (a map's Dataset or DataArray)
+    has a ``free_flight`` that is true along any other dimension: the value drawn there is a
+    lower bound; a legend entry only where one is drawn."""
+    if "free_flight" not in data.coords and "free_flight" not in getattr(data, "data_vars", {}):
+        return
+    ended = data["free_flight"].astype(bool)
+    ended = ended.any([d for d in ended.dims if d not in ("omega_over_p", "amplitude")])
+    if not ended.any():
+        return
+    ended = ended.transpose("amplitude", "omega_over_p")
+    y, x = np.nonzero(ended.values)
+    ax.plot(
+        ended["omega_over_p"].values[x],
+        ended["amplitude"].values[y],
+        "^",
+        ms=3,
+        mfc="none",
+        mec="C3",
+        mew=0.6,
+        ls="none",
+        label="run ended at free flight: a lower bound",
+    )
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.8)
+
+
 def _in_pi(phi):
     """A phase [rad] as a multiple of pi for a title: "0", "0.5$\\pi$", ..."""
     return "0" if phi == 0 else rf"{phi / np.pi:.3g}$\pi$"
@@ -173,6 +201,7 @@ def plot_demand_map(
     """
     fig, ax = subplots(figsize=(5.4, 4.0))
     _contour(ax, ds[variable], levels, overlay, _DEMAND)
+    _mark_free_flight(ax, ds)
     if title is None:
         shape = f"bin {ds['bin'].item()}" if "bin" in ds.coords and ds["bin"].item() != "custom" else ""
         title = (
@@ -218,6 +247,7 @@ def plot_bin_statistics(
     for row, stats in zip(axes, statistics):
         for ax, name in zip(row, ("median", "maximum")):
             _contour(ax, stats[name], levels, overlay, _DEMAND)
+            _mark_free_flight(ax, stats)
             ax.set_title(rf"{name} $\theta_{{max}}/\alpha$ of 20 bins, {_structure_label(stats)}", fontsize=9)
     panel_letters(axes)
     return save(fig, path, dpi)
@@ -290,6 +320,7 @@ def plot_sdm_map(
     """
     fig, ax = subplots(figsize=(5.4, 4.0))
     _contour(ax, ds["sdm"], levels, overlay, "SDM [-]")
+    _mark_free_flight(ax, ds)
     shape = ds.attrs.get("shape", "")
     label = (
         f"bin {shape}"
@@ -342,6 +373,7 @@ def plot_exceedance(
         layer = lam.sel(structure=s) if s is not None else lam
         for ax, x in zip(row, xs):
             _contour(ax, layer.sel(x=x), levels, overlay, "probability [-]", fills="Greys")
+            _mark_free_flight(ax, layer)
             who = _layer_label(s)
             ax.set_title(rf"P($\theta_{{max}}/\alpha$ > {x:g}), {who}", fontsize=9)
     if axes.size > 1:

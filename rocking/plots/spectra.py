@@ -2,7 +2,9 @@
 it) and Figs. 7-9 (a scaled record against its fitted wavelet, dimensionless).
 
 Ordinates are capped at theta_max/alpha = 1 as in Eq. 2; a case that overturned is marked
-with a cross on the cap, one that rocked beyond alpha without overturning with an open circle.
+with a cross on the cap, one that rocked beyond alpha without overturning with an open circle,
+and one that ended at free flight under vertical motion (its ordinate a lower bound) with an
+upward triangle; an SDM that integrates such a case reads "SDM >= ...".
 """
 
 from __future__ import annotations
@@ -38,12 +40,22 @@ def _mark_cap(ax, x, raw, overturned, color):
         ax.plot(x[beyond], np.ones(beyond.sum()), "o", mfc="none", color=color, ms=5)
 
 
-def _cap_legend(overturned=True, beyond=True):
+def _mark_free_flight(ax, x, capped, free_flight, color):
+    """Upward triangles where a run ended at free flight: its ordinate is a lower bound."""
+    if np.any(free_flight):
+        ax.plot(x[free_flight], np.asarray(capped)[free_flight], "^", mfc="none", color=color, ms=5)
+
+
+def _cap_legend(overturned=True, beyond=True, free_flight=False):
     """The legend entries of the cap line and of the markers drawn (a marker that no spectrum
     draws has no entry)."""
     from matplotlib.lines import Line2D
 
     handles = []
+    if free_flight:
+        handles.append(
+            Line2D([], [], ls="none", marker="^", mfc="none", color="0.3", label="ended at free flight (a lower bound)")
+        )
     if overturned:
         handles.append(Line2D([], [], ls="none", marker="x", color="0.3", label="overturned"))
     if beyond:
@@ -122,10 +134,11 @@ def plot_rocking_spectra(
     omega, zeta, name = _family(spectra[0])
     for k, s in enumerate(spectra):
         color = f"C{k % 10}"
-        sdm = f"SDM = {s.sdm:.2f}" if s.sdm is not None else "SDM undefined"
+        sdm = f"SDM {'>=' if s.sdm_is_lower_bound else '='} {s.sdm:.2f}" if s.sdm is not None else "SDM undefined"
         label = textwrap.fill(f"{shorten(s.label, 84)} ({sdm})", 48) if k < max_legend else None
         ax.plot(s.omega_n, s.capped, "-", color=color, lw=1.1, label=label)
         _mark_cap(ax, s.omega_n, s.theta_max_over_alpha, s.overturned, color)
+        _mark_free_flight(ax, s.omega_n, s.capped, s.free_flight, color)
     ax.set(
         xlabel=rf"${omega}$ [rad/s]",
         ylabel=r"$\theta_{max}/\alpha$ [-]",
@@ -147,7 +160,8 @@ def plot_rocking_spectra(
         panel_letters(axes)
     drawn_overturned = any(np.any(s.overturned) for s in spectra)
     drawn_beyond = any(np.any((np.asarray(s.theta_max_over_alpha) >= 1.0) & ~s.overturned) for s in spectra)
-    legend_below(fig, handles + _cap_legend(drawn_overturned, drawn_beyond), max_columns=2)
+    drawn_free_flight = any(np.any(s.free_flight) for s in spectra)
+    legend_below(fig, handles + _cap_legend(drawn_overturned, drawn_beyond, drawn_free_flight), max_columns=2)
     s = spectra[0]
     default = f"$p$ = {s.p:.3g} rad/s, $\\alpha$ = {s.alpha:.3g} rad, ${zeta}$ = {s.zeta:.3g}, {s.impact} impact law"
     fig.suptitle(title or (f"{name}: {default}" if name else default), fontsize=9)

@@ -56,6 +56,7 @@ APPLIES = {
         "--duration": ([*SIM, "--duration", "1"], "describe(s) a --pulse"),
         "--record": ALWAYS,
         "--vertical": ([*SIM, "--model", "linear", "--omega-n", "5", "--vertical", REC], "does not apply"),
+        "--vertical-units": ([*SIM, "--vertical-units", "g"], "give --vertical RECORD"),
         "--impact": ([*SIM, "--model", "linear", "--omega-n", "5", "--impact", "momentum"], "has no impacts"),
         "--restitution": ([*SIM, "--restitution", "0.5"], "goes with --impact restitution"),
         "--t-end": ALWAYS,
@@ -100,6 +101,7 @@ APPLIES = {
         },
         "--units": (["spectrum", WAVELET, "--units", "g"], "are for records"),
         "--vertical": ALWAYS,  # with a record or a wavelet, on every rocking structure
+        "--vertical-units": (["spectrum", WAVELET, "--vertical-units", "g"], "give --vertical RECORD"),
     },
     "map": {
         "--bin": ALWAYS,

@@ -245,3 +245,56 @@ def test_a_tower_spectrum_says_what_it_sweeps_and_lists_only_what_it_draws():
     for text, handle in zip(fig.legends[0].get_texts(), fig.legends[0].legend_handles):
         marker = handle.get_marker() if hasattr(handle, "get_marker") else "None"
         assert marker in ("None", "", None) or marker in drawn, (text.get_text(), marker)
+
+
+def test_lower_bounds_under_vertical_motion_are_marked_on_spectra_and_maps():
+    """Issue 27: a spectrum's runs that ended at free flight are drawn as open triangles with a
+    legend entry and its SDM reads 'SDM >='; a map marks exactly its free-flight grid points;
+    neither marks anything without vertical motion."""
+    import warnings
+
+    from rocking import probability
+    from rocking.excitations import SinePulse
+    from rocking.plots import maps as plot_maps
+    from rocking.spectra import rocking_spectrum
+
+    omega_n = np.linspace(2.0, 50.0, 5)
+    kwargs = dict(p=1.0, alpha=0.15, zeta=0.05, omega_n=omega_n, execution=Execution(use_cache=False))
+    pulse = MPWavelet(0.3, 3.0, 2.0, 0.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        falling = rocking_spectrum(pulse, vertical=SinePulse(-1.3 * G, 1.0), **kwargs)
+    plain = rocking_spectrum(pulse, **kwargs)
+    assert falling.free_flight.all() and falling.sdm_is_lower_bound and not plain.sdm_is_lower_bound
+
+    def triangles(fig):
+        return sum(len(line.get_xdata()) for ax in fig.axes for line in ax.get_lines() if line.get_marker() == "^")
+
+    fig = falling.plot(linear=False)
+    _assert_reads_whole(fig)
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert triangles(fig) == len(omega_n) and "ended at free flight (a lower bound)" in labels
+    assert any("SDM >= " in label for label in labels), labels
+    fig = plain.plot(linear=False)
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert triangles(fig) == 0 and not any("free flight" in label for label in labels)
+    assert any("SDM = " in label for label in labels)
+
+    grid = dict(omega_over_p=[2.0, 3.0, 5.0], amplitude=[0.4, 0.7, 1.0], execution=Execution(use_cache=False))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        shaken = maps.demand_map("1B", 8.0, vertical_ratio=2.0, **grid)
+        shaken_bins = maps.bin_maps(8.0, vertical_ratio=2.0, **grid)
+    ended = int(shaken["free_flight"].sum())
+    assert 0 < ended < 9, "the check needs grid points with and without free flight"
+    fig = plot_maps.plot_demand_map(shaken)
+    _assert_reads_whole(fig)
+    assert triangles(fig) == ended
+    assert triangles(plot_maps.plot_demand_map(maps.demand_map("1B", 8.0, **grid))) == 0
+    stats = maps.bin_statistics(shaken_bins)
+    assert (stats["free_flight"] == shaken_bins["free_flight"].any("bin")).all()
+    assert triangles(plot_maps.plot_bin_statistics([stats])) == 2 * int(stats["free_flight"].sum())
+    lam = probability.exceedance(shaken_bins, [0.1, 0.5]).expand_dims(structure=["8.0"])
+    fig = plot_maps.plot_exceedance(xr.Dataset({"exceedance": lam}))
+    _assert_reads_whole(fig)
+    assert triangles(fig) == 2 * int(lam["free_flight"].sum())
