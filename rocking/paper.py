@@ -8,8 +8,9 @@ grids that run in minutes.
 Verdicts. Each figure tests the paper's statement by a few checks, each a number and a
 criterion stated in the code (the ``criterion`` of each check, printed beside it): the verdict
 is ``agrees`` when every check holds, ``differs`` when none does, and ``partly`` otherwise.
-Checks are made where the paper makes its claim (e.g. Fig. 14 in the sensitive, permissible
-region omega/p < 4).
+Checks are made where the paper makes its claim (e.g. Fig. 14's "generally" over the whole
+permissible map); a narrower reading of the toolkit's own is a check of its own, labelled so in
+its claim (Fig. 14 in the sensitive region omega/p < 4).
 
 The amplitude axis of every map and of Fig. 11 ends at the paper's permissible range (Sect.
 4.1.1, :func:`rocking.maps.permissible_amplitude`: A <= 1.5 m/s, A p/(g tan alpha) <= 1.01 for
@@ -101,7 +102,7 @@ PAPER_STATEMENTS = {
     "12": "The SDM map shows where a pulse shape is destructive over the whole range of omega_n.",
     "13": "Increasing gamma generally increases the rocking demand, most for omega/p < 4, less smoothly.",
     "14": "The asymmetric pulse (phi = 0) generally causes much more rocking than the symmetric one "
-    "(phi = pi/2), but not uniformly (a statement about the sensitive region omega/p < 4).",
+    "(phi = pi/2), but not uniformly.",
     "15": "The maximum over the 20 bins is notably above the median, especially for omega/p < 4; the "
     "omega_n/p = 24 and rigid maps are nearly identical.",
     "16": "The median absolute deviation over the bins reaches 0.4 alpha in the sensitive region and "
@@ -1128,7 +1129,8 @@ HIGH_SDM = 0.7
 
 def figure_14(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     """SDM maps for bins 1A-1D (phi = 0, pi/4, pi/2, 3 pi/4) (Fig. 14), compared where the paper
-    makes its claim: the sensitive region omega/p < 4 of the permissible range.
+    makes its claim ("generally": the whole permissible map) and, as the toolkit's reading, in
+    the sensitive region omega/p < 4 of it.
 
     Parameters
     ----------
@@ -1148,64 +1150,81 @@ def figure_14(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
 
     files: list[str] = []
     found: dict[str, Any] = {}
-    region: dict[str, Any] = {}
+    whole: dict[str, Any] = {}
     for name in ("1A", "1B", "1C", "1D"):
         ds = _sdm(name, quick, options)
         plot_sdm_map(ds, out / f"fig14_{name}.png")
         files.append(f"fig14_{name}.png")
-        region[name] = _fig14_region(ds.sdm)
+        whole[name] = _permissible(ds.sdm)
+        sensitive = _sensitive(whole[name])
         found[name] = {
-            "mean SDM (whole map)": float(ds.sdm.mean()),
-            "mean SDM (omega/p < 4)": float(region[name].mean()),
-            f"share with SDM > {HIGH_SDM} (omega/p < 4)": float((region[name] > HIGH_SDM).mean()),
+            "mean SDM (whole permissible map)": float(whole[name].mean()),
+            "mean SDM (omega/p < 4)": float(sensitive.mean()),
+            f"share with SDM > {HIGH_SDM} (whole permissible map)": float((whole[name] > HIGH_SDM).mean()),
+            f"share with SDM > {HIGH_SDM} (omega/p < 4)": float((sensitive > HIGH_SDM).mean()),
         }
-    found["checks"] = fig14_checks(region["1A"], region["1C"])
+    found["checks"] = fig14_checks(whole["1A"], whole["1C"])
     return {"files": files, "found": found}
 
 
-def _fig14_region(sdm):
-    """The SDM where the paper makes Fig. 14's claim: omega/p < 4, A p/(g tan alpha) up to the permissible bound."""
+def _permissible(sdm):
+    """The SDM over the permissible range, A p/(g tan alpha) up to the permissible bound."""
     inside = sdm.amplitude <= maps.permissible_amplitude(P, ALPHA) * (1 + 1e-9)
-    return _sensitive(sdm.sel(amplitude=sdm.amplitude[inside]))
+    return sdm.sel(amplitude=sdm.amplitude[inside])
 
 
 def fig14_checks(sdm_asymmetric: Any, sdm_symmetric: Any) -> list[dict[str, Any]]:
-    """Fig. 14's claim tested on two SDM maps over one region (bin 1A, phi = 0, against 1C, phi = pi/2).
+    """Fig. 14's claim tested on two SDM maps over the permissible range (bin 1A, phi = 0, against
+    1C, phi = pi/2): over the whole of it, where the paper's "generally" makes it, and in its
+    sensitive region omega/p < 4, the toolkit's reading (labelled so in the claim).
 
     Parameters
     ----------
     sdm_asymmetric, sdm_symmetric : xarray.DataArray
-        The SDM [-] of bins 1A and 1C over the same (omega_over_p, amplitude) region.
+        The SDM [-] of bins 1A and 1C over the same (omega_over_p, amplitude) grid, permissible
+        amplitudes only.
 
     Returns
     -------
     list of dict
         The checks (:func:`check`).
     """
-    mean_a, mean_c = float(sdm_asymmetric.mean()), float(sdm_symmetric.mean())
-    high_a, high_c = float((sdm_asymmetric > HIGH_SDM).mean()), float((sdm_symmetric > HIGH_SDM).mean())
+    checks = []
+    for where, a, c in (
+        ("the whole permissible map", sdm_asymmetric, sdm_symmetric),
+        (
+            "the toolkit's reading: the sensitive region omega/p < 4 only",
+            _sensitive(sdm_asymmetric),
+            _sensitive(sdm_symmetric),
+        ),
+    ):
+        mean_a, mean_c = float(a.mean()), float(c.mean())
+        high_a, high_c = float((a > HIGH_SDM).mean()), float((c > HIGH_SDM).mean())
+        checks += [
+            check(
+                f"phi = 0 generally causes much higher rocking than phi = pi/2 ({where})",
+                {"mean SDM 1A": mean_a, "mean SDM 1C": mean_c, "ratio": mean_a / mean_c if mean_c else float("inf")},
+                mean_a >= MUCH_HIGHER * mean_c,
+                f"mean SDM of 1A >= {MUCH_HIGHER} x that of 1C",
+            ),
+            check(
+                f"... over a larger area of high demand ({where})",
+                {f"share SDM > {HIGH_SDM}, 1A": high_a, "1C": high_c},
+                high_a > high_c,
+                f"share with SDM > {HIGH_SDM} larger for 1A",
+            ),
+        ]
     exceptions = float((sdm_symmetric > sdm_asymmetric).mean())
-    return [
+    checks.append(
         check(
-            "phi = 0 causes much higher rocking than phi = pi/2 (omega/p < 4)",
-            {"mean SDM 1A": mean_a, "mean SDM 1C": mean_c, "ratio": mean_a / mean_c if mean_c else float("inf")},
-            mean_a >= MUCH_HIGHER * mean_c,
-            f"mean SDM of 1A >= {MUCH_HIGHER} x that of 1C",
-        ),
-        check(
-            "... over a larger area of high demand",
-            {f"share SDM > {HIGH_SDM}, 1A": high_a, "1C": high_c},
-            high_a > high_c,
-            f"share of the region with SDM > {HIGH_SDM} larger for 1A",
-        ),
-        check(
-            "... but not uniformly",
+            "... but not uniformly (the whole permissible map)",
             exceptions,
             exceptions > 0,
-            "some points of the region where 1C's SDM exceeds 1A's",
+            "some points where 1C's SDM exceeds 1A's",
             kind="description",
-        ),
-    ]
+        )
+    )
+    return checks
 
 
 def _statistics(quick, options, structures):

@@ -137,40 +137,48 @@ def _map(values, omega_over_p, amplitude):
     )
 
 
-def test_fig14_is_judged_in_the_sensitive_permissible_region():
-    """A map where phi = 0 wins only at omega/p < 4 and A p/(g tan alpha) <= 1.01: whole-box means
-    would hide it, the region's checks see it; outside the region nothing counts."""
+def test_fig14_is_judged_over_the_whole_permissible_map_and_in_the_sensitive_region_apart():
+    """A map where phi = 0 wins only at omega/p < 4: the paper's "generally" (the whole
+    permissible map) fails, the toolkit's reading (the sensitive region) holds and says it is
+    the toolkit's; the verdict is partly. Beyond the permissible bound nothing counts."""
     w, a = np.array([1.0, 2.0, 3.0, 5.0, 7.0]), np.array([0.5, 1.0, 1.4])
     asym = np.full((5, 3), 0.3)
     sym = np.full((5, 3), 0.3)
-    asym[:3, :2] = 0.8  # inside the region: 1A much higher
+    asym[:3, :2] = 0.8  # in the sensitive region: 1A much higher
     sym[:3, :2] = 0.4
     sym[0, 0] = 0.9  # ... but not uniformly
-    sym[3:, :] = 0.9  # outside the region 1C is higher: must not count
-    sym[:, 2] = 0.95  # beyond the permissible bound too
-    region_a = paper._fig14_region(_map(asym, w, a))
-    region_c = paper._fig14_region(_map(sym, w, a))
-    assert region_a.shape == (3, 2)
-    assert float(_map(asym, w, a).mean()) < float(_map(sym, w, a).mean())  # the whole box says the opposite
-    checks = paper.fig14_checks(region_a, region_c)
-    assert [c["holds"] for c in checks] == [True, True, True]
-    assert paper.verdict(paper.fig14_checks(region_c, region_a)) != "agrees"
+    sym[2, 1] = 0.75
+    sym[3:, :2] = 0.9  # at omega/p >= 4 1C is higher
+    asym[:, 2] = 0.01  # beyond the permissible bound: must not count
+    whole_a, whole_c = paper._permissible(_map(asym, w, a)), paper._permissible(_map(sym, w, a))
+    assert whole_a.shape == (5, 2)
+    checks = paper.fig14_checks(whole_a, whole_c)
+    assert [c["holds"] for c in checks] == [False, False, True, True, True]
+    assert all("toolkit's reading" in c["claim"] for c in checks[2:4])
+    assert not any("toolkit" in c["claim"] for c in checks[:2] + checks[4:])
+    assert paper.verdict(checks) == "partly"
+    everywhere = asym.copy()
+    everywhere[3:, :2] = 0.95  # 1A higher at omega/p >= 4 too
+    assert paper.verdict(paper.fig14_checks(paper._permissible(_map(everywhere, w, a)), whole_c)) == "agrees"
+    assert paper.verdict(paper.fig14_checks(whole_c, whole_a)) != "agrees"
 
 
-def test_fig14_claim_holds_where_the_paper_makes_it():
-    """Bins 1A (phi = 0) against 1C (phi = pi/2) on a small grid of the sensitive, permissible
-    region: 1A's mean SDM is much higher and its area of high demand larger (issue 11: 0.21
-    against 0.17, 3.9 % against 0.5 % at full resolution)."""
+def test_fig14_claim_holds_in_the_sensitive_region_and_not_over_the_whole_map():
+    """Bins 1A (phi = 0) against 1C (phi = pi/2) on small grids: in the sensitive region 1A's
+    mean SDM is much higher and its area of high demand larger (issue 11: 0.21 against 0.17,
+    3.9 % against 0.5 % at full resolution); over the whole permissible map the ratio falls
+    below the bar (issue 24: 1.09 at full resolution)."""
     # the region from the maps' left edge (omega/p = 1), 6 x 6 points: the ratio is 1.22 here,
     # 1.29 on the quick grid, 1.24 at full resolution (against MUCH_HIGHER = 1.2)
-    w, a = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5], maps.amplitude_grid(6)
+    w, a = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 5.0, 7.0, 9.0, 11.0], maps.amplitude_grid(6)
     sdm = {
-        name: paper._fig14_region(maps.sdm_map(name, w, a, n_omega_n=9, execution=Execution(workers=2)).sdm)
+        name: paper._permissible(maps.sdm_map(name, w, a, n_omega_n=9, execution=Execution(workers=2)).sdm)
         for name in ("1A", "1C")
     }
-    mean_check, area_check, _ = paper.fig14_checks(sdm["1A"], sdm["1C"])
-    assert mean_check["holds"], mean_check
-    assert area_check["holds"], area_check
+    whole_mean, _, sensitive_mean, sensitive_area, _ = paper.fig14_checks(sdm["1A"], sdm["1C"])
+    assert sensitive_mean["holds"], sensitive_mean
+    assert sensitive_area["holds"], sensitive_area
+    assert not whole_mean["holds"] and whole_mean["value"]["ratio"] > 1.0, whole_mean
 
 
 def test_fig15_reports_mean_and_percentile_not_only_the_maximum():
