@@ -67,15 +67,24 @@ FIT_RECORDS = [
 ]  # Lucerne, Rinaldi, El Centro #6, TCU065
 #: Fig. 5's sample: the P695 near-field pulse records, fault normal (the toolkit's Table 3).
 FIG5_RECORDS = [f"p695:nearfield_pulse:{i}:a" for i in range(1, 15)]
-#: Fig. 9's records (those of the paper that the P695 pulse set holds; Pacoima Dam is not there):
-#: (address, omega/p, what the paper shows with it). El Centro #7 (bin 3B, a good fit) stands in
-#: for the paper's unnamed 3B record of the sensitive region.
+#: Fig. 9's records, those of the paper's that the P695 sets hold (Pacoima Dam is in none of
+#: them): (address, omega/p, what the paper shows with it, the direction it states, see
+#: :func:`fig9_checks`). El Centro #7 (bin 3B, a good fit) stands in for the paper's unnamed 3B
+#: record of the sensitive region; the Cape Mendocino record is the paper's station, its
+#: fault-parallel component (the paper's "Cape Mendocino (FP)"), from the P695 no-pulse set.
 FIG9_RECORDS = [
-    ("p695:nearfield_pulse:2:a", 3.0, "sensitive region (omega/p < 4), bin 3B"),
-    ("p695:nearfield_pulse:4:a", 5.0, "a low-frequency acceleration pulse precedes the pulse"),
-    ("p695:nearfield_pulse:7:a", 5.0, "a large acceleration pulse (E_p > 0.15)"),
-    ("p695:nearfield_pulse:3:a", 5.0, "two coherent pulses (E_th < 0.6)"),
+    ("p695:nearfield_pulse:2:a", 3.0, "sensitive region (omega/p < 4), bin 3B", "sensitive"),
+    ("p695:nearfield_pulse:4:a", 5.0, "a low-frequency acceleration pulse precedes the pulse", "either"),
+    ("p695:nearfield_no_pulse:22:b", 5.0, "a large acceleration pulse (E_p > 0.15)", "below"),
+    ("p695:nearfield_pulse:3:a", 5.0, "two coherent pulses (E_th < 0.6)", "poor"),
 ]
+#: Fig. 9's record of the paper that no P695 set holds.
+FIG9_MISSING = "Pacoima Dam (E_th = 0.5: a single coherent pulse of a relatively high frequency)"
+#: Fig. 9's bar: a mean signed gap (wavelet - record) of the capped demand beyond this [-] is an
+#: over- or underestimate; Fig. 7's good prediction stays within it (its mean |gap| <= 0.1).
+FIG9_BAR = 0.1
+#: Fig. 9's "stiff structures" of its top-left panel: omega_n/p above this [-].
+FIG9_STIFF = 6.0
 
 #: What the paper says each figure shows (its Sects. 3 and 4), for the gallery.
 PAPER_STATEMENTS = {
@@ -93,9 +102,12 @@ PAPER_STATEMENTS = {
     "7": "For a record with a good fit the wavelet's dimensionless spectra follow the record's within 0.1 alpha.",
     "8": "Records of one bin scaled to one intensity give similar dimensionless spectra to the bin's "
     "representative wavelet, for omega/p >= 4.",
-    "9": "Where the response is sensitive (omega/p < 4), where a low-frequency acceleration pulse precedes "
-    "the pulse, where a large acceleration pulse distorts it (E_p > 0.15) or where several pulses "
-    "dominate (E_th < 0.6), the fitted wavelet predicts the record's response poorly.",
+    "9": "In the sensitive region (omega/p < 4) the 3B wavelet underestimates the rocking of stiff "
+    "structures (omega_n/p > 6) at A p/(g tan alpha) = 0.3, as it does not predict uplift, and "
+    "overestimates it at 0.9; where a low-frequency acceleration pulse precedes the coherent pulse "
+    "(Parachute Test Site) the response may be over- or underestimated depending on the intensity; a "
+    "large acceleration pulse (Cape Mendocino, E_p = 0.51) decreases the response in both cases; with two "
+    "long coherent pulses (Sturno, E_th = 0.35) a single pulse may be inadequate.",
     "10": "Pulse analysis is sensitive for omega/p < 4 and below A omega/(g tan alpha) = 1.25.",
     "11": "Low-frequency pulses (1.5 < omega/p < 3) are the most detrimental; for omega/p < 1.5 only "
     "flexible structures rock and overturn.",
@@ -788,7 +800,9 @@ def figure_8(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
 
 
 def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
-    """Records whose fitted wavelets predict their response poorly (Fig. 9).
+    """Records whose fitted wavelets predict their response poorly (Fig. 9), each judged by the
+    direction the paper states (:func:`fig9_checks`), beside Fig. 7's good record at the same
+    targets, which the bar must not call poor.
 
     Parameters
     ----------
@@ -807,8 +821,8 @@ def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     from .plots.paper import plot_record_wavelet_panels
 
     grid = np.linspace(2, 30, 15 if quick else 57)
-    panels, titles, found = [], [], {}
-    for address, omega_over_p, why in FIG9_RECORDS:
+
+    def compare(address, omega_over_p):
         rec = records.load(address)
         fit = fit_wavelet(rec)
         comparison = comparisons.record_wavelet_spectra(
@@ -821,31 +835,146 @@ def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             **_sweep_options(options),
             **_law(options),
         )
+        return rec, fit, comparison
+
+    panels, titles = [], []
+    found: dict[str, Any] = {}
+    for address, omega_over_p, why, direction in FIG9_RECORDS:
+        rec, fit, comparison = compare(address, omega_over_p)
         panels.append(comparison)
         titles.append(f"{rec.name}\n{why}\nE_p = {fit.Ep:.2f}, E_th = {fit.Eth:.2f}, bin {fit.bin}")
         gap_max, gap_mean = _gaps(comparison)
         found[address] = {
             "record": rec.name,
             "case": why,
+            "direction": direction,
             "Ep": fit.Ep,
             "Eth": fit.Eth,
             "bin": fit.bin,
             "max |record - wavelet|": gap_max,
             "mean |record - wavelet|": gap_mean,
+            **_signed_gaps(comparison),
         }
     plot_record_wavelet_panels(panels, titles, out / "fig9.png")
-    poor = {a: f["max |record - wavelet|"] for a, f in found.items()}
-    checks = [
-        check(
-            f"the wavelet predicts {found[a]['record']} poorly ({found[a]['case']})",
-            v,
-            v > 0.1,
-            "max |record - wavelet| of the capped demand > 0.1 (Fig. 7's bound of a good prediction)",
-            kind="description",
+    good, _, comparison = compare(PULSE_RECORD, 5.0)
+    found["Fig. 7's good record"] = {"record": good.name, **_signed_gaps(comparison)}
+    found["missing"] = FIG9_MISSING
+    found["stand-in"] = (
+        "El Centro Array #7 (FN, bin 3B) for the paper's unnamed 3B record; the Cape Mendocino station's "
+        "fault-parallel record from the P695 no-pulse set (the paper's Cape Mendocino (FP)); "
+        f"not in the P695 sets: {FIG9_MISSING}"
+    )
+    return {"files": ["fig9.png"], "found": {**found, "checks": fig9_checks(found)}}
+
+
+def _signed_gaps(comparison):
+    """The mean signed gaps (wavelet - record) of the capped demand [-] of a comparison at
+    A p/(g tan alpha) = 0.3 and 0.9 (its two targets), over every omega_n/p and over the stiff
+    structures (omega_n/p > FIG9_STIFF) alone."""
+    gap = comparison.wavelet_capped - comparison.record_capped
+    stiff = np.asarray(comparison.omega_n_over_p) > FIG9_STIFF
+    out = {}
+    for k, (_, amplitude) in enumerate(comparison.targets):
+        out[f"mean (wavelet - record) at {amplitude:g}"] = float(np.nanmean(gap[k]))
+        out[f"mean (wavelet - record) at {amplitude:g}, omega_n/p > {FIG9_STIFF:g}"] = float(np.nanmean(gap[k, stiff]))
+    return out
+
+
+def fig9_checks(found: dict[str, Any]) -> list[dict[str, Any]]:
+    """Fig. 9's statements, each in the direction the paper states, judged by mean signed gaps
+    (wavelet - record) of the capped demand against FIG9_BAR [-]:
+
+    * "sensitive" (the 3B record at omega/p = 3): the wavelet underestimates the stiff
+      structures (omega_n/p > 6) at A p/(g tan alpha) = 0.3 and overestimates at 0.9;
+    * "either" (Parachute Test Site): over- or underestimated depending on the intensity (gaps
+      of opposite signs beyond the bar);
+    * "below" (Cape Mendocino): the large acceleration pulse decreases the response (the record
+      below its wavelet at both intensities);
+    * "poor" (Sturno): a single pulse is inadequate (the gap beyond the bar at an intensity);
+
+    and, not counted, that the bar does not call Fig. 7's good record poor.
+
+    Parameters
+    ----------
+    found : dict
+        :func:`figure_9`'s numbers: per record address its ``direction``, ``record`` and the
+        gaps of :func:`_signed_gaps`; "Fig. 7's good record" its gaps.
+
+    Returns
+    -------
+    list of dict
+        The checks (:func:`check`).
+    """
+    low, high = "mean (wavelet - record) at 0.3", "mean (wavelet - record) at 0.9"
+    low_stiff = f"{low}, omega_n/p > {FIG9_STIFF:g}"
+    bar = FIG9_BAR
+    checks = []
+    for entry in found.values():
+        direction = entry.get("direction") if isinstance(entry, dict) else None
+        if direction is None:
+            continue
+        name, d_low, d_high = entry["record"], entry[low], entry[high]
+        values = {"at 0.3": d_low, "at 0.9": d_high}
+        if direction == "sensitive":
+            checks.append(
+                check(
+                    f"the 3B wavelet underestimates {name} for stiff structures at A p/(g tan alpha) = 0.3",
+                    entry[low_stiff],
+                    entry[low_stiff] < -bar,
+                    f"mean (wavelet - record) over omega_n/p > {FIG9_STIFF:g} < -{bar}",
+                    # the record lifts these structures and the wavelet does not: it holds under
+                    # every impact law and damping tried (tests/test_paper_verdicts.py)
+                    kind="description",
+                )
+            )
+            checks.append(
+                check(
+                    "... and overestimates it at 0.9",
+                    d_high,
+                    d_high > bar,
+                    f"mean (wavelet - record) > {bar}",
+                )
+            )
+        elif direction == "either":
+            checks.append(
+                check(
+                    f"the wavelet over- or underestimates {name} depending on the intensity",
+                    values,
+                    d_low * d_high < 0 and min(abs(d_low), abs(d_high)) > bar,
+                    f"mean (wavelet - record) at 0.3 and 0.9 of opposite signs, both beyond +/-{bar}",
+                )
+            )
+        elif direction == "below":
+            checks.append(
+                check(
+                    f"the large acceleration pulse decreases the response of {name} in both cases",
+                    values,
+                    min(d_low, d_high) > bar,
+                    f"mean (wavelet - record) > {bar} at 0.3 and at 0.9",
+                )
+            )
+        elif direction == "poor":
+            checks.append(
+                check(
+                    f"one pulse is inadequate for {name} (two coherent pulses)",
+                    values,
+                    max(abs(d_low), abs(d_high)) > bar,
+                    f"|mean (wavelet - record)| > {bar} at 0.3 or 0.9",
+                )
+            )
+    good = found.get("Fig. 7's good record")
+    if good is not None:
+        worst = max(abs(good[low]), abs(good[high]), abs(good[low_stiff]))
+        checks.append(
+            check(
+                f"the bar does not call Fig. 7's good prediction ({good['record']}) poor",
+                worst,
+                worst <= bar,
+                f"its |mean (wavelet - record)| <= {bar} at 0.3 and 0.9, and for omega_n/p > {FIG9_STIFF:g}",
+                kind="description",
+            )
         )
-        for a, v in poor.items()
-    ]
-    return {"files": ["fig9.png"], "found": {**found, "checks": checks}}
+    return checks
 
 
 def figure_10(out: Path, quick: bool, **options: Any) -> dict[str, Any]:

@@ -227,3 +227,46 @@ def test_fig11_claim_holds_in_the_permissible_range_only():
         "demand"
     ].values.ravel()
     assert demand[0] == 0 and demand[1] > 0.01
+
+
+def _fig9_entry(direction, low, high, low_stiff=None):
+    return {
+        "record": direction,
+        "direction": direction,
+        "mean (wavelet - record) at 0.3": low,
+        "mean (wavelet - record) at 0.9": high,
+        "mean (wavelet - record) at 0.3, omega_n/p > 6": low if low_stiff is None else low_stiff,
+    }
+
+
+def test_fig9_tests_the_direction_the_paper_states_with_a_bar_a_good_prediction_passes():
+    """Issue 24 item 3: each Fig. 9 statement in its direction (the 3B wavelet low at 0.3 for
+    stiff structures and high at 0.9; Parachute over- or under- depending on the intensity; Cape
+    Mendocino below its wavelet at both; Sturno poorly predicted); the wrong sign fails; a record
+    predicted as well as Fig. 7's passes none of them."""
+    bar = paper.FIG9_BAR
+    good = {"record": "good", **{k: v for k, v in _fig9_entry("x", 0.05, -0.06).items() if "mean" in k}}
+    right = {
+        "3B": _fig9_entry("sensitive", -0.05, 0.2, low_stiff=-0.3),
+        "P": _fig9_entry("either", 0.15, -0.2),
+        "C": _fig9_entry("below", 0.15, 0.12),
+        "S": _fig9_entry("poor", -0.15, 0.0),
+        "Fig. 7's good record": good,
+        "missing": paper.FIG9_MISSING,
+    }
+    checks = paper.fig9_checks(right)
+    assert [c["holds"] for c in checks] == [True] * 6 and checks[-1]["kind"] == "description"
+    assert paper.verdict(checks) == "agrees"
+    wrong_sign = {
+        "3B": _fig9_entry("sensitive", -0.05, -0.2, low_stiff=0.3),
+        "P": _fig9_entry("either", 0.15, 0.2),
+        "C": _fig9_entry("below", -0.15, -0.12),
+        "S": _fig9_entry("poor", 0.0, 0.0),
+    }
+    assert [c["holds"] for c in paper.fig9_checks(wrong_sign)] == [False] * 5
+    # a prediction as good as Fig. 7's fails every statement: the bar separates
+    as_good = {key: _fig9_entry(e["direction"], 0.05, -0.06, low_stiff=-0.07) for key, e in wrong_sign.items()}
+    assert not any(c["holds"] for c in paper.fig9_checks(as_good))
+    assert max(abs(v) for k, v in good.items() if k != "record") <= bar
+    assert "Pacoima Dam" in paper.FIG9_MISSING
+    assert [r[3] for r in paper.FIG9_RECORDS] == ["sensitive", "either", "below", "poor"]
