@@ -25,7 +25,6 @@ Conventions
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -33,6 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import spectra, sweep
+from ._caller import warn_the_caller
 from ._engine.terms import StructureLike
 from .bins import BIN_NAMES, BINS, wavelet_shape
 from .constants import A_MAX, DEFAULT_ZETA, PAPER_ALPHA, PAPER_P, SDM_OMEGA_N0, SDM_OMEGA_NF, G
@@ -230,7 +230,9 @@ def _maps(
     )
     result = sweep.run_sweep(cases, execution, description=description)
     ds = result.to_dataset()[["theta_max_over_alpha", "overturned", "status"]]
-    _with_free_flight(ds, result, vertical_ratio, description)
+    _with_free_flight(
+        ds, result, vertical_ratio, f"{description} of {_structure_attrs(omega_n_over_p, alpha)['structure']}"
+    )
     # runs that stopped early, their theta_max and overturning certified final (stop_when_settled)
     ds.attrs["n_settled"] = int(np.nansum(result.field("settled")))
     ds["overturned"] = ds["overturned"] > 0.5
@@ -256,12 +258,10 @@ def _with_free_flight(ds: xr.Dataset, result: sweep.SweepResult, vertical_ratio:
     ds["free_flight"] = (result.cases.dims, ended, {"note": sweep.FREE_FLIGHT_NOTE})
     ds.attrs["vertical_ratio"] = float(vertical_ratio)
     if ended.any():
-        warnings.warn(
+        warn_the_caller(
             f"{what} under vertical motion a_v = {vertical_ratio:g} a_h: {int(ended.sum())} of {ended.size} runs end "
             "where the vertical ground acceleration reaches -g (free flight is not modelled); their demand is the "
-            "demand up to then, a lower bound (the map's free_flight)",
-            RuntimeWarning,
-            stacklevel=4,
+            "demand up to then, a lower bound (the map's free_flight)"
         )
 
 
@@ -509,7 +509,7 @@ def bin_maps_of(
         impact=impact,
         options=options,
         execution=execution,
-        description=f"demand maps ({len(shapes)} shapes)",
+        description="demand map" if len(shapes) == 1 else f"demand maps ({len(shapes)} shapes)",
         vertical_ratio=vertical_ratio,
     )
 

@@ -253,7 +253,7 @@ def _heaviside_sum(demand, weights, x, dim):
     return lam.where(demand.notnull().all(dim)).transpose("x", ...)
 
 
-def _with_free_flight(lam: xr.DataArray, maps_ds: xr.Dataset, dim: str) -> xr.DataArray:
+def _marked_where_free_flight(lam: xr.DataArray, maps_ds: xr.Dataset, dim: str) -> xr.DataArray:
     """lambda of maps under a vertical ratio (rocking.maps: a ``free_flight`` variable) with the
     coordinate ``free_flight`` [bool] over the map grid, where any run along ``dim`` ended at free
     flight (its demand a lower bound, and so lambda there), and the attribute vertical_ratio [-]."""
@@ -301,7 +301,7 @@ def exceedance(
         raise ValueError(f"no P(Bin) for bins {missing}")
     weights = p.sel(bin=maps_ds.bin).drop_vars([c for c in ("gamma", "phi") if c in p.coords])
     lam = _heaviside_sum(maps_ds[variable], weights, x, "bin")
-    lam = _with_free_flight(lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords]), maps_ds, "bin")
+    lam = _marked_where_free_flight(lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords]), maps_ds, "bin")
     return lam.rename("exceedance").assign_attrs(
         units="1",
         long_name="P(theta_max/alpha > x | A, omega), Eq. 12",
@@ -450,7 +450,7 @@ def exceedance_quadrature(
     node_maps = maps.bin_maps_of(shapes, labels, omega_n_over_p, omega_over_p, amplitude, dim="node", **map_options)
     w = xr.DataArray(np.array(weights), dims="node", coords={"node": labels})
     lam = _heaviside_sum(node_maps["demand"], w, x, "node")
-    lam = _with_free_flight(lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords]), node_maps, "node")
+    lam = _marked_where_free_flight(lam.drop_vars([c for c in ("gamma", "phi") if c in lam.coords]), node_maps, "node")
     out = xr.Dataset(
         {
             "exceedance": lam.assign_attrs(

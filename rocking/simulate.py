@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import functools
 import math
-import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,6 +20,7 @@ from typing import TYPE_CHECKING, Any, Union
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ._caller import warn_the_caller
 from ._engine import build as engine
 from ._engine import layout as L
 from ._engine.encoder import (
@@ -842,7 +842,7 @@ def _response(structure, excitation, law, raw, plan, g, tau_out, t_origin, groun
             "overturn); extend t_end to see it"
         )
     for message in messages:
-        warnings.warn(f"{_describe(structure, excitation, law)}: {message}", RuntimeWarning, stacklevel=3)
+        warn_the_caller(f"{_describe(structure, excitation, law)}: {message}")
     columns, y = plan.columns, raw.y
     n_masses = plan.n_masses
     if terms.coordinate_scales is not None:  # one maximum of |q_i| per coordinate [m or rad]

@@ -26,7 +26,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
@@ -35,6 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import sweep
+from ._caller import warn_the_caller
 from ._engine.encoder import excitation_extent, excitation_terms
 from .constants import DEFAULT_ZETA, SDM_OMEGA_N0, SDM_OMEGA_NF, G
 from .excitations import Excitation, GroundAcceleration, MPWavelet
@@ -266,7 +266,8 @@ class RockingSpectrum:
 
     def demand_is_lower_bound(self, omega_n0: float, omega_nf: float) -> bool:
         """Whether :meth:`demand` between omega_n0 and omega_nf [rad/s] is a lower bound (see
-        :attr:`sdm_is_lower_bound`)."""
+        :attr:`sdm_is_lower_bound`); ValueError for bounds :meth:`demand` refuses."""
+        self.demand(omega_n0, omega_nf)  # the same bounds, checked alike
         first = max(int(np.searchsorted(self.omega_n, omega_n0, side="right")) - 1, 0)
         last = int(np.searchsorted(self.omega_n, omega_nf, side="left"))
         return bool(np.any(self.free_flight[first : last + 1]))
@@ -437,13 +438,11 @@ def _warn_free_flight(spectrum):
     """A RuntimeWarning where runs of ``spectrum`` ended at the vertical motion's free flight."""
     ended = int(np.sum(spectrum.free_flight))
     if ended:
-        warnings.warn(
+        warn_the_caller(
             f"rocking spectrum of {spectrum.label}: {ended} of {spectrum.omega_n.size} runs end at "
             f"t = {spectrum.t_free_flight:.6g} s, where the vertical ground acceleration ({_label(spectrum.vertical)}) "
             f"reaches -{spectrum.g:g} m/s^2 (free flight is not modelled); their theta_max/alpha is the "
-            "demand up to then, a lower bound",
-            RuntimeWarning,
-            stacklevel=3,
+            "demand up to then, a lower bound"
         )
 
 

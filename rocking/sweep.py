@@ -22,7 +22,6 @@ import hmac
 import math
 import os
 import stat
-import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ._caller import warn_the_caller
 from ._engine import build as engine
 from ._engine import layout as L
 from ._engine.encoder import (
@@ -852,11 +852,7 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
                 _atomic_save(path, key, chunk)
             except OSError as exc:  # a full disk or a read-only cache costs the caching, not the sweep
                 store[0] = False
-                warnings.warn(
-                    f"{description}: cannot write the sweep cache in {cache} ({exc}); going on without it",
-                    RuntimeWarning,
-                    stacklevel=3,
-                )
+                warn_the_caller(f"{description}: cannot write the sweep cache in {cache} ({exc}); going on without it")
         if bar is not None:
             bar.update(stop - start)
 
@@ -894,9 +890,5 @@ def run_sweep(cases: Cases, execution: Execution | None = None, *, description: 
     if n and n_failed == n:
         raise SweepFailed(f"{description}: every one of the {n} cases failed: {_failure_reasons(result)}")
     if n_failed:
-        warnings.warn(
-            f"{description}: {n_failed} of {n} cases failed (NaN in the results; see status)",
-            RuntimeWarning,
-            stacklevel=2,
-        )
+        warn_the_caller(f"{description}: {n_failed} of {n} cases failed (NaN in the results; see status)")
     return result

@@ -1145,9 +1145,10 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     return status;
 }
 
-/* The energy above rest and the ground acceleration over g [-] at n rows of a run's output (its
- * times, phases and states x, nx a row, as rk_simulate wrote them), from the same kernels as
- * the run: what a Response computes when they are first read. Either output may be NULL. */
+/* The energy above rest and the horizontal and vertical ground accelerations over g [-] at n
+ * rows of a run's output (its times, phases and states x, nx a row, as rk_simulate wrote them),
+ * from the same kernels as the run: what a Response computes when they are first read. Any
+ * output may be NULL. */
 int rk_output_values(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
                      long n, const double *out_tau, const double *out_phase, const double *out_x,
                      double *out_energy, double *out_ground_acc, double *out_vertical_acc) {

@@ -125,14 +125,22 @@ def _mark_free_flight(ax, data):
         ended["omega_over_p"].values[x],
         ended["amplitude"].values[y],
         "^",
-        ms=3,
+        ms=4,
         mfc="none",
         mec="C3",
         mew=0.6,
         ls="none",
+        clip_on=False,  # free flight comes at the largest intensities: the grid's edge
+        zorder=5,
         label="run ended at free flight: a lower bound",
     )
-    ax.legend(loc="upper right", fontsize=7, framealpha=0.8)
+    ax.legend(loc="lower left", fontsize=7, framealpha=0.8)
+
+
+def _vertical_note(data):
+    """ ", a_v = k a_h" for a title of a map under a vertical ratio (attribute vertical_ratio), else ""."""
+    ratio = data.attrs.get("vertical_ratio")
+    return "" if ratio is None else rf", $a_v$ = {float(ratio):g} $a_h$"
 
 
 def _in_pi(phi):
@@ -206,7 +214,7 @@ def plot_demand_map(
         shape = f"bin {ds['bin'].item()}" if "bin" in ds.coords and ds["bin"].item() != "custom" else ""
         title = (
             rf"$\theta_{{max}}/\alpha$, {shape} ($\gamma$ = {float(ds.gamma):.3g}, "
-            rf"$\phi$ = {_in_pi(float(ds.phi))}), {_structure_label(ds)}"
+            rf"$\phi$ = {_in_pi(float(ds.phi))}), {_structure_label(ds)}{_vertical_note(ds)}"
         )
     ax.set_title(title, fontsize=9)
     if overlay:
@@ -248,7 +256,10 @@ def plot_bin_statistics(
         for ax, name in zip(row, ("median", "maximum")):
             _contour(ax, stats[name], levels, overlay, _DEMAND)
             _mark_free_flight(ax, stats)
-            ax.set_title(rf"{name} $\theta_{{max}}/\alpha$ of 20 bins, {_structure_label(stats)}", fontsize=9)
+            ax.set_title(
+                rf"{name} $\theta_{{max}}/\alpha$ of 20 bins, {_structure_label(stats)}{_vertical_note(stats)}",
+                fontsize=9,
+            )
     panel_letters(axes)
     return save(fig, path, dpi)
 
@@ -327,7 +338,10 @@ def plot_sdm_map(
         if shape and not shape.startswith("(")
         else (rf"$\gamma$ = {ds.attrs['gamma']:.3g}, $\phi$ = {_in_pi(ds.attrs['phi'])}")
     )
-    ax.set_title(rf"SDM, {label}, $\omega_n/p \in$ [{ds.attrs['omega_n0']:g}, {ds.attrs['omega_nf']:g}]", fontsize=9)
+    ax.set_title(
+        rf"SDM, {label}, $\omega_n/p \in$ [{ds.attrs['omega_n0']:g}, {ds.attrs['omega_nf']:g}]{_vertical_note(ds)}",
+        fontsize=9,
+    )
     return save(fig, path, dpi)
 
 
@@ -375,7 +389,7 @@ def plot_exceedance(
             _contour(ax, layer.sel(x=x), levels, overlay, "probability [-]", fills="Greys")
             _mark_free_flight(ax, layer)
             who = _layer_label(s)
-            ax.set_title(rf"P($\theta_{{max}}/\alpha$ > {x:g}), {who}", fontsize=9)
+            ax.set_title(rf"P($\theta_{{max}}/\alpha$ > {x:g}), {who}{_vertical_note(lam)}", fontsize=9)
     if axes.size > 1:
         panel_letters(axes)
     if "p_bin" in ds:
