@@ -407,6 +407,9 @@ def velocity_spectrum_period(
 #: periods), as FEMA P695 (2009) lists them for its pulse set (Table A-4), to 0.1 s. They come from
 #: a different definition (the period of Baker's largest Daubechies wavelet), so they are a
 #: reference for the order of magnitude and the outliers, not a target to match exactly.
+#: Unchecked against the primary source, which no source open to this project holds: the one
+#: value found in a public source, TCU102's (a third-party script's 9.632 s for RSN1529, perhaps
+#: the later Shahi & Baker value), agrees with the 9.6 here.
 BAKER_2007_PULSE_PERIODS = {
     1: 3.8,
     2: 4.2,
