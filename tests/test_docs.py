@@ -2,11 +2,19 @@
 `mkdocs build --strict` succeeds with the tutorials' figures drawn at build time."""
 
 import ast
+import concurrent.futures
+import html.parser
 import importlib.util
 import os
 import re
+import shutil
 import subprocess
 import sys
+import tempfile
+import threading
+import urllib.parse
+from functools import partial
+from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 import pytest
@@ -131,6 +139,140 @@ def test_docs_build_strict(tmp_path):
     _check_offline(site)
     _check_cli_page(site)
     _check_rendered(site)
+    _check_in_browser(site)  # last: it may skip where there is no browser
+
+
+#: Chromium's flags for a headless page load on a machine without network (its background
+#: connections would be refused) and as root (no sandbox).
+CHROMIUM_FLAGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--virtual-time-budget=15000",  # [ms] of page time: MathJax typesets, the images load
+    "--dump-dom",
+)
+
+
+class _RenderedPage(html.parser.HTMLParser):
+    """What a page's DOM, as the browser left it, shows: its MathJax errors, its formulas that
+    were not typeset, and its images' sources."""
+
+    def __init__(self):
+        super().__init__()
+        self.errors, self.untypeset, self.images = [], 0, []
+        self._math = []  # open arithmatex elements: [tag, depth, typeset]
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag == "mjx-merror" or "data-mjx-error" in attrs:
+            self.errors.append(attrs.get("data-mjx-error") or tag)
+        elif tag == "mjx-mtext" and "color: red" in (attrs.get("style") or ""):
+            self.errors.append("an undefined TeX macro (drawn in red)")  # MathJax's noundefined
+        if tag == "img" and attrs.get("src"):
+            self.images.append(attrs["src"])
+        if tag == "mjx-container":
+            for math in self._math:
+                math[2] = True
+        for math in self._math:
+            if tag == math[0]:
+                math[1] += 1
+        if "arithmatex" in (attrs.get("class") or "").split():
+            self._math.append([tag, 1, False])
+
+    def handle_endtag(self, tag):
+        for math in list(self._math):
+            if tag == math[0]:
+                math[1] -= 1
+                if math[1] == 0:
+                    self._math.remove(math)
+                    self.untypeset += not math[2]
+
+
+def _page_findings(dom, page_url, fetched):
+    """What is wrong with one rendered page: MathJax errors, formulas left untypeset, images the
+    browser did not load (``fetched``: the paths the server answered with 200)."""
+    page = _RenderedPage()
+    page.feed(dom)
+    findings = [f"MathJax error: {e}" for e in page.errors]
+    if page.untypeset:
+        findings.append(f"{page.untypeset} formulas not typeset")
+    for src in page.images:
+        url = urllib.parse.urlparse(urllib.parse.urljoin(page_url, src))
+        if url.scheme in ("http", "https") and url.path not in fetched:
+            findings.append(f"image not loaded: {src}")
+    return findings
+
+
+def _check_in_browser(site):
+    """Every page of the site as a reader's browser shows it (Debian's headless Chromium, which
+    .ci/run installs): MathJax typeset every formula without an error and every image loaded."""
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        if os.environ.get("ROCKING_REQUIRE_BROWSER"):
+            raise AssertionError("the rendered-page check needs chromium, which .ci/run installs")
+        pytest.skip("the site is built and checked; the check in a browser needs Debian's chromium")
+    fetched = set()
+
+    class Handler(SimpleHTTPRequestHandler):
+        def log_request(self, code="-", size="-"):
+            if str(code) == "200":
+                fetched.add(urllib.parse.urlparse(self.path).path)
+
+        def log_message(self, *args):  # nothing to the test's output
+            pass
+
+    server = ThreadingHTTPServer(("127.0.0.1", 0), partial(Handler, directory=str(site)))
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    base = f"http://127.0.0.1:{server.server_address[1]}/"
+
+    def load(page):
+        url = base + ("" if page == "index.md" else page[:-3] + "/")
+        with tempfile.TemporaryDirectory() as profile:
+            run = subprocess.run(
+                [chromium, *CHROMIUM_FLAGS, f"--user-data-dir={profile}", url],
+                capture_output=True,
+                text=True,
+                timeout=120,
+            )
+        return page, url, run
+
+    problems = {}
+    try:
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            for page, url, run in pool.map(load, nav_pages()):
+                assert run.returncode == 0 and "</html>" in run.stdout, (page, run.stderr[-2000:])
+                findings = _page_findings(run.stdout, url, fetched)
+                if findings:
+                    problems[page] = findings
+    finally:
+        server.shutdown()
+    assert not problems, problems
+
+
+def test_the_rendered_page_check_sees_errors_untypeset_formulas_and_missing_images():
+    """The browser check's reading of a page's DOM can fail: a MathJax error, a formula left as
+    TeX, an image the server never served; a good page passes."""
+    good = (
+        '<p><span class="arithmatex"><mjx-container jax="CHTML"><mjx-math></mjx-math></mjx-container></span>'
+        '<img src="fig.png"></p>'
+    )
+    assert _page_findings(good, "http://h/page/", {"/page/fig.png"}) == []
+    bad = (
+        '<p><span class="arithmatex">\\(\\theta\\)</span>'
+        '<span class="arithmatex"><mjx-container><mjx-merror data-mjx-error="Undefined control sequence \\thetaa">'
+        '</mjx-merror></mjx-container></span><img src="../assets/x.png"></p>'
+    )
+    bad += '<span class="arithmatex"><mjx-container><mjx-mtext style="color: red;"></mjx-mtext></mjx-container></span>'
+    findings = _page_findings(bad, "http://h/page/", {"/page/fig.png"})
+    assert "1 formulas not typeset" in findings
+    assert "MathJax error: an undefined TeX macro (drawn in red)" in findings
+    assert any(f.startswith("MathJax error: Undefined control sequence") for f in findings)
+    assert "image not loaded: ../assets/x.png" in findings
 
 
 def _check_rendered(site):
