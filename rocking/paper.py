@@ -1214,15 +1214,13 @@ def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     dict
         files (the figures written) and found (the numbers measured and the checks).
     """
-    from .plots.maps import plot_sdm_map
+    from .plots.maps import plot_sdm_maps
 
-    files, found, low, high = [], {}, [], []
+    found, low, high, datasets = {}, [], [], []
     gammas = (1.0, 1.5, 2.0, 2.5)
     for gamma in gammas:
         ds = _sdm((gamma, 0.0), quick, options)
-        name = f"fig13_gamma{gamma:g}.png"
-        plot_sdm_map(ds, out / name)
-        files.append(name)
+        datasets.append(ds)
         low.append(float(_sensitive(ds.sdm).mean()))
         high.append(float(_reliable(ds.sdm).mean()))
         found[f"gamma={gamma:g}"] = {
@@ -1247,7 +1245,9 @@ def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             kind="description",
         ),
     ]
-    return {"files": files, "found": {**found, "checks": checks}}
+    titles = [rf"$\gamma$ = {gamma:g}, $\phi$ = 0" for gamma in gammas]
+    plot_sdm_maps(datasets, titles, out / "fig13.png")
+    return {"files": ["fig13.png"], "found": {**found, "checks": checks}}
 
 
 #: Fig. 14: "much higher" read as a ratio of mean SDMs of at least this [-] ...
@@ -1275,15 +1275,15 @@ def figure_14(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     dict
         files (the figures written) and found (the numbers measured and the checks).
     """
-    from .plots.maps import plot_sdm_map
+    from .plots.maps import plot_sdm_maps
 
-    files: list[str] = []
     found: dict[str, Any] = {}
     whole: dict[str, Any] = {}
-    for name in ("1A", "1B", "1C", "1D"):
+    datasets = []
+    names = ("1A", "1B", "1C", "1D")
+    for name in names:
         ds = _sdm(name, quick, options)
-        plot_sdm_map(ds, out / f"fig14_{name}.png")
-        files.append(f"fig14_{name}.png")
+        datasets.append(ds)
         whole[name] = _permissible(ds.sdm)
         sensitive = _sensitive(whole[name])
         found[name] = {
@@ -1292,8 +1292,11 @@ def figure_14(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             f"share with SDM > {HIGH_SDM} (whole permissible map)": float((whole[name] > HIGH_SDM).mean()),
             f"share with SDM > {HIGH_SDM} (omega/p < 4)": float((sensitive > HIGH_SDM).mean()),
         }
+    phases = ("0", r"$\pi$/4", r"$\pi$/2", r"3$\pi$/4")
+    titles = [rf"bin {name} ($\gamma$ = 1, $\phi$ = {phi})" for name, phi in zip(names, phases)]
+    plot_sdm_maps(datasets, titles, out / "fig14.png")
     found["checks"] = fig14_checks(whole["1A"], whole["1C"])
-    return {"files": files, "found": found}
+    return {"files": ["fig14.png"], "found": found}
 
 
 def _permissible(sdm):

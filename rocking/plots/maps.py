@@ -32,18 +32,22 @@ __all__ = [
     "plot_bin_statistics",
     "plot_mad",
     "plot_sdm_map",
+    "plot_sdm_maps",
     "plot_exceedance",
     "plot_bin_probabilities",
     "add_sensitivity_overlay",
     "DEMAND_LEVELS",
     "MAD_LEVELS",
     "PROBABILITY_LEVELS",
+    "SDM_LEVELS",
 ]
 
 #: Contour levels of theta_max/alpha [-] (the paper singles out 0.9 in Sect. 4.1.3).
 DEMAND_LEVELS = (0.05, 0.1, 0.25, 0.5, 0.75, 0.9)
 #: Unequally spaced MAD levels [-], as Fig. 16 (values reach 0.4 in the sensitive region).
 MAD_LEVELS = (0.01, 0.025, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4)
+#: Contour levels of the SDM [-] (Figs 12-14).
+SDM_LEVELS = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9)
 #: Exceedance probability levels [-] of Fig. 18.
 PROBABILITY_LEVELS = (0.1, 0.25, 0.5, 0.75, 0.9)
 
@@ -91,17 +95,23 @@ def add_sensitivity_overlay(
     ax.set_ylim(a_lo, a_hi)
 
 
-def _contour(ax, field, levels, overlay, label, fmt="%g", fills="Greys"):
-    """Filled contours with labelled black lines of ``field`` on ``ax``, and a colorbar titled ``label``."""
+def _contour(ax, field, levels, overlay, label, fmt="%g", fills="Greys", value_range=None):
+    """Filled contours with labelled black lines of ``field`` on ``ax``, and a colorbar titled
+    ``label``. The levels are those inside ``value_range`` (min, max), by default the field's own;
+    panels meant to be compared share one range, so that a shade means one value in all of them."""
     x = field["omega_over_p"].values
     y = field["amplitude"].values
     z = field.transpose("amplitude", "omega_over_p").values
-    levels = [lv for lv in levels if np.nanmin(z) < lv < np.nanmax(z)] or list(levels)
+    low, high = (np.nanmin(z), np.nanmax(z)) if value_range is None else value_range
+    levels = [lv for lv in levels if low < lv < high] or list(levels)
     filled = ax.contourf(x, y, z, levels=levels, cmap=fills, alpha=0.35, extend="both")
-    lines = ax.contour(x, y, z, levels=levels, colors="k", linewidths=0.9)
-    ax.clabel(lines, fmt=fmt, fontsize=7, inline=True)
+    # lines only where this panel has them (a shared level outside its values draws none)
+    own = [lv for lv in levels if np.nanmin(z) < lv < np.nanmax(z)]
+    lines = ax.contour(x, y, z, levels=own, colors="k", linewidths=0.9) if own else None
     bar = ax.figure.colorbar(filled, ax=ax, shrink=0.9, pad=0.02)
-    bar.add_lines(lines)
+    if lines is not None:
+        ax.clabel(lines, fmt=fmt, fontsize=7, inline=True)
+        bar.add_lines(lines)
     bar.set_label(label, fontsize=8)
     bar.ax.tick_params(labelsize=7)
     if overlay:
@@ -252,9 +262,14 @@ def plot_bin_statistics(
     """
     rows = len(statistics)
     fig, axes = subplots(rows, 2, figsize=(9.6, 3.3 * rows), squeeze=False, sharex=True, sharey=True)
+    # one set of levels over every panel: the median and maximum maps are read against each other
+    value_range = (
+        min(float(s[name].min()) for s in statistics for name in ("median", "maximum")),
+        max(float(s[name].max()) for s in statistics for name in ("median", "maximum")),
+    )
     for row, stats in zip(axes, statistics):
         for ax, name in zip(row, ("median", "maximum")):
-            _contour(ax, stats[name], levels, overlay, _DEMAND)
+            _contour(ax, stats[name], levels, overlay, _DEMAND, value_range=value_range)
             _mark_free_flight(ax, stats)
             ax.set_title(
                 rf"{name} $\theta_{{max}}/\alpha$ of 20 bins, {_structure_label(stats)}{_vertical_note(stats)}",
@@ -294,8 +309,9 @@ def plot_mad(
     """
     n = len(statistics)
     fig, axes = subplots(1, n, figsize=(4.9 * n, 3.7), squeeze=False)
+    value_range = (min(float(s["mad"].min()) for s in statistics), max(float(s["mad"].max()) for s in statistics))
     for ax, stats in zip(axes[0], statistics):
-        _contour(ax, stats["mad"], levels, overlay, r"MAD of $\theta_{max}/\alpha$ [-]")
+        _contour(ax, stats["mad"], levels, overlay, r"MAD of $\theta_{max}/\alpha$ [-]", value_range=value_range)
         ax.set_title(rf"MAD of $\theta_{{max}}/\alpha$, {_structure_label(stats)}", fontsize=9)
     if n > 1:
         panel_letters(axes)
@@ -306,7 +322,7 @@ def plot_sdm_map(
     ds: xr.Dataset,
     path: str | Path | None = None,
     *,
-    levels: Sequence[float] = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9),
+    levels: Sequence[float] = SDM_LEVELS,
     overlay: bool = True,
     dpi: float | None = None,
 ) -> Figure:
@@ -342,6 +358,60 @@ def plot_sdm_map(
         rf"SDM, {label}, $\omega_n/p \in$ [{ds.attrs['omega_n0']:g}, {ds.attrs['omega_nf']:g}]{_vertical_note(ds)}",
         fontsize=9,
     )
+    return save(fig, path, dpi)
+
+
+def plot_sdm_maps(
+    datasets: Sequence[xr.Dataset],
+    titles: Sequence[str],
+    path: str | Path | None = None,
+    *,
+    levels: Sequence[float] = SDM_LEVELS,
+    overlay: bool = True,
+    dpi: float | None = None,
+) -> Figure:
+    """Figs 13 and 14: SDM maps [-] of several pulse shapes side by side, with one set of levels
+    (a shade is one value in every panel, as the paper's panels are meant to be compared) and
+    panel letters.
+
+    Parameters
+    ----------
+    datasets : sequence of xarray.Dataset
+        Datasets of :func:`rocking.maps.sdm_map`, one per panel, over the same grid.
+    titles : sequence of str
+        Each panel's title (after its letter).
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+    levels : sequence of float
+        Contour levels of the SDM [-].
+    overlay : bool
+        Draw Fig. 10's sensitive regions over each map.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if len(datasets) != len(titles) or not datasets:
+        raise ValueError(f"plot_sdm_maps: one title per map, got {len(datasets)} maps and {len(titles)} titles")
+    value_range = (
+        min(float(ds["sdm"].min()) for ds in datasets),
+        max(float(ds["sdm"].max()) for ds in datasets),
+    )
+    n = len(datasets)
+    columns = min(n, 2)
+    rows = -(-n // columns)
+    fig, axes = subplots(rows, columns, figsize=(5.0 * columns, 3.8 * rows), squeeze=False, sharex=True, sharey=True)
+    for ax, ds, title in zip(axes.ravel(), datasets, titles):
+        _contour(ax, ds["sdm"], levels, overlay, "SDM [-]", value_range=value_range)
+        _mark_free_flight(ax, ds)
+        ax.set_title(f"{title}{_vertical_note(ds)}", fontsize=9)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    panel_letters(axes.ravel()[:n])
+    first = datasets[0].attrs
+    fig.suptitle(rf"SDM, $\omega_n/p \in$ [{first['omega_n0']:g}, {first['omega_nf']:g}]", fontsize=9)
     return save(fig, path, dpi)
 
 

@@ -298,3 +298,44 @@ def test_lower_bounds_under_vertical_motion_are_marked_on_spectra_and_maps():
     fig = plot_maps.plot_exceedance(xr.Dataset({"exceedance": lam}))
     _assert_reads_whole(fig)
     assert triangles(fig) == 2 * int(lam["free_flight"].sum())
+
+
+def test_panels_meant_to_be_compared_share_their_levels():
+    """Issue 24 item 5: Figs 13 and 14 draw their SDM maps in one figure with one set of levels
+    (a shade is one value in every panel) and panel letters, as do the MAD maps of Fig. 16 and
+    the median and maximum maps of Fig. 15, though each panel's values span another range."""
+    from rocking.plots import maps as plot_maps
+
+    w, a = np.linspace(1.0, 8.0, 8), np.linspace(0.1, 1.0, 6)
+    ww, aa = np.meshgrid(w, a, indexing="ij")
+
+    def sdm(scale):
+        values = np.clip(scale * aa / ww, 0, 1)
+        return xr.Dataset(
+            {"sdm": (("omega_over_p", "amplitude"), values)},
+            coords={"omega_over_p": w, "amplitude": a},
+            attrs={"omega_n0": 2.0, "omega_nf": 50.0},
+        )
+
+    datasets = [sdm(s) for s in (0.5, 1.0, 3.0, 6.0)]
+    fig = plot_maps.plot_sdm_maps(datasets, ["one", "two", "three", "four"])
+    _assert_reads_whole(fig)
+    drawn = [ax for ax in fig.axes if ax.get_title(loc="left")]
+    assert [ax.get_title(loc="left").split("$")[1] for ax in drawn] == [rf"\mathbf{{({k})}}" for k in "abcd"]
+    filled = [next(c for c in ax.collections if hasattr(c, "levels") and c.filled) for ax in drawn]
+    assert all(list(f.levels) == list(filled[0].levels) for f in filled)
+    own = [[lv for lv in plot_maps.SDM_LEVELS if float(d.sdm.min()) < lv < float(d.sdm.max())] for d in datasets]
+    assert len({tuple(o) for o in own}) > 1, "the panels' own ranges differ: the check needs that"
+    with pytest.raises(ValueError, match="one title per map"):
+        plot_maps.plot_sdm_maps(datasets, ["one"])
+
+    stats = [
+        xr.Dataset(
+            dict.fromkeys(("median", "maximum", "mad"), (("omega_over_p", "amplitude"), f * d.sdm.values)),
+            coords={"omega_over_p": w, "amplitude": a},
+        )
+        for f, d in zip((0.3, 1.0), datasets[1:3])
+    ]
+    for fig in (plot_maps.plot_mad(stats), plot_maps.plot_bin_statistics(stats)):
+        levels = [list(c.levels) for ax in fig.axes for c in ax.collections if hasattr(c, "levels") and c.filled]
+        assert len(levels) >= 2 and all(lv == levels[0] for lv in levels)
