@@ -5,7 +5,8 @@ lines over light grey fills, with Fig. 10's regions optionally overlaid: the sen
 region omega/p < 4 (left of a dashed line) and the sensitive uplift region below the dotted
 curve A omega/(g tan alpha) = 1.25 (hatched). Each function draws on new axes and, given a
 path, saves the figure (format by suffix; ``dpi`` [dots per inch] for raster formats); it
-always returns the figure. Each map has a colorbar of its filled levels. A map under a vertical
+always returns the figure. Each map has a colorbar of its filled levels; a demand map marks
+with small crosses the grid points where the structure overturned. A map under a vertical
 ratio marks with small open triangles the grid points whose value is a lower bound (a run there
 ended at free flight: its ``free_flight``).
 """
@@ -119,6 +120,30 @@ def _contour(ax, field, levels, overlay, label, fmt="%g", fills="Greys", value_r
     ax.set(xlabel=_XLABEL, ylabel=_YLABEL, xlim=(x.min(), x.max()), ylim=(y.min(), y.max()))
 
 
+def _mark_overturned(ax, ds):
+    """Small crosses at the grid points of a demand map (its ``overturned``) where the structure
+    overturned (its demand capped at 1); a legend entry only where one is drawn."""
+    if "overturned" not in ds:
+        return
+    fell = ds["overturned"].astype(bool).transpose("amplitude", "omega_over_p")
+    if not fell.any():
+        return
+    y, x = np.nonzero(fell.values)
+    ax.plot(
+        fell["omega_over_p"].values[x],
+        fell["amplitude"].values[y],
+        "x",
+        ms=4,
+        color="C0",
+        mew=0.8,
+        ls="none",
+        clip_on=False,
+        zorder=5,
+        label="overturned",
+    )
+    ax.legend(loc="lower left", fontsize=7, framealpha=0.8)
+
+
 def _mark_free_flight(ax, data):
     """Small open triangles at the grid points where ``data`` (a map's Dataset or DataArray)
     has a ``free_flight`` that is true along any other dimension: the value drawn there is a
@@ -219,6 +244,7 @@ def plot_demand_map(
     """
     fig, ax = subplots(figsize=(5.4, 4.0))
     _contour(ax, ds[variable], levels, overlay, _DEMAND)
+    _mark_overturned(ax, ds)
     _mark_free_flight(ax, ds)
     if title is None:
         shape = f"bin {ds['bin'].item()}" if "bin" in ds.coords and ds["bin"].item() != "custom" else ""

@@ -339,3 +339,17 @@ def test_panels_meant_to_be_compared_share_their_levels():
     for fig in (plot_maps.plot_mad(stats), plot_maps.plot_bin_statistics(stats)):
         levels = [list(c.levels) for ax in fig.axes for c in ax.collections if hasattr(c, "levels") and c.filled]
         assert len(levels) >= 2 and all(lv == levels[0] for lv in levels)
+
+
+def test_a_demand_map_marks_where_the_structure_overturned():
+    from rocking.plots import maps as plot_maps
+
+    grid = dict(omega_over_p=[1.5, 2.0, 3.0, 6.0], amplitude=[0.3, 0.9, 1.5], execution=Execution(use_cache=False))
+    ds = maps.demand_map("1A", "rigid", **grid)
+    fell = int(ds["overturned"].sum())
+    assert 0 < fell < ds["overturned"].size, "the check needs points that overturn and points that do not"
+    fig = plot_maps.plot_demand_map(ds)
+    _assert_reads_whole(fig)
+    crosses = sum(len(line.get_xdata()) for ax in fig.axes for line in ax.get_lines() if line.get_marker() == "x")
+    assert crosses == fell
+    assert "overturned" in [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
