@@ -1360,10 +1360,20 @@ def fig14_checks(sdm_asymmetric: Any, sdm_symmetric: Any) -> list[dict[str, Any]
 
 
 def _statistics(quick, options, structures):
+    """The bin statistics of each of ``structures``; a rigid one is Housner's block whatever law
+    the flexible ones are run under (the paper's reference, not a model under test)."""
     w, a, _, _ = _grids(quick, options.get("beyond_permissible", False))
     return [
         maps.bin_statistics(
-            maps.bin_maps(s, w, a, alpha=ALPHA, zeta=_zeta(options), **_law(options), **_sweep_options(options))
+            maps.bin_maps(
+                s,
+                w,
+                a,
+                alpha=ALPHA,
+                zeta=_zeta(options),
+                **({} if s in ("rigid", "rigid-block") else _law(options)),
+                **_sweep_options(options),
+            )
         )
         for s in structures
     ]

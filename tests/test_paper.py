@@ -270,3 +270,14 @@ def test_fig9_tests_the_direction_the_paper_states_with_a_bar_a_good_prediction_
     assert max(abs(v) for k, v in good.items() if k != "record") <= bar
     assert "Pacoima Dam" in paper.FIG9_MISSING
     assert [r[3] for r in paper.FIG9_RECORDS] == ["sensitive", "either", "below", "poor"]
+
+
+def test_fig15s_rigid_row_is_housners_whatever_law_the_flexible_rows_use():
+    """Issue 24 item 5: under another law the flexible rows change and the rigid row, the
+    paper's reference, stays Housner's block under the rigid law."""
+    wrong = {"impact": R.ImpactLaw("restitution", 0.7), "execution": Execution(workers=2, use_cache=False)}
+    right = {"execution": Execution(workers=2, use_cache=False)}
+    rigid_wrong, flexible_wrong = paper._statistics(True, wrong, ["rigid", 24.0])
+    rigid_right, flexible_right = paper._statistics(True, right, ["rigid", 24.0])
+    assert rigid_wrong.equals(rigid_right)
+    assert not flexible_wrong["median"].equals(flexible_right["median"])
