@@ -39,7 +39,7 @@ from .impact import ImpactLaw
 from .intensity import intensity_measures, pulse_period
 from .options import Execution
 from .outputs import check_folder, check_target, write_text
-from .plots.base import pyplot
+from .plots.base import panel_letters, pyplot
 from .scaling import scale_record
 from .simulate import simulate
 from .structures import FlexibleStructure, LinearOscillator
@@ -277,11 +277,12 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             u_max_linear_mm=float(np.max(np.abs(lin.u)) * 1000),
             overturned=r.overturned,
         )
-    for ax, label in zip(axes[:, 0], (r"$\ddot u_g$ [g]", r"$\dot u_g$ [m/s]", r"$\theta/\alpha$", r"$u$ [mm]")):
+    for ax, label in zip(axes[:, 0], (r"$\ddot u_g$ [g]", r"$\dot u_g$ [m/s]", r"$\theta/\alpha$ [-]", r"$u$ [mm]")):
         ax.set_ylabel(label)
     axes[3, 0].legend(fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
+    panel_letters(axes)
     fig.savefig(out / "fig2.png", dpi=110)
     plt.close(fig)
     n, pu = found["non-pulse"], found["pulse"]
@@ -632,10 +633,11 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     ax = fig.add_subplot(grid[1, :])
     ax.plot(r1.tau - shift, r1.theta / ALPHA, lw=0.9, label="scaled record")
     ax.plot(r2.tau, r2.theta / ALPHA, lw=0.9, ls="--", label="wavelet")
-    ax.set_xlabel(r"$\tau = p t$ (pulse start at 0)")
-    ax.set_ylabel(r"$\theta/\alpha$")
+    ax.set_xlabel(r"$\tau = p t$ [-] (pulse start at 0)")
+    ax.set_ylabel(r"$\theta/\alpha$ [-]")
     ax.set_xlim(-5, 40)
     ax.legend(fontsize=8)
+    panel_letters([*top, ax])
     fig.savefig(out / "fig6.png", dpi=110)
     plt.close(fig)
     gap = abs(r1.theta_max_over_alpha - r2.theta_max_over_alpha)
@@ -1071,15 +1073,29 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     ds = sweep.run_sweep(cases, options.get("execution"), description="Fig. 11").to_dataset()
     demand = maps.capped_demand(ds.theta_max_over_alpha, ds.overturned > 0.5)
     fig, axes = plt.subplots(2, 3, figsize=(11, 6), sharex=True, sharey=True, constrained_layout=True)
+    fell = ds.overturned > 0.5
     for ax, w in zip(axes.ravel(), w_list):
-        for a in amps:
-            ax.plot(ratios, demand.sel(omega_over_p=w, amplitude=a), label=f"{a:.2f}")
+        for k, a in enumerate(amps):
+            ax.plot(ratios, demand.sel(omega_over_p=w, amplitude=a), color=f"C{k}", label=f"{a:.2f}")
+            where = fell.sel(omega_over_p=w, amplitude=a).values
+            if where.any():  # overturned: the demand is capped at 1 there
+                ax.plot(ratios[where], np.ones(where.sum()), "x", color=f"C{k}", ms=5, mew=1.0, clip_on=False)
         ax.set_title(rf"$\omega/p$ = {w:g}", fontsize=9)
-    axes[0, 0].legend(title=r"$Ap/(g\tan\alpha)$", fontsize=7)
+    legend = axes[0, 0].legend(title=r"$Ap/(g\tan\alpha)$ [-]", fontsize=7)
+    if bool(fell.any()):
+        from matplotlib.lines import Line2D
+
+        axes[0, 0].add_artist(legend)
+        axes[0, 1].legend(
+            handles=[Line2D([], [], ls="none", marker="x", color="0.3", label="overturned")],
+            fontsize=7,
+            loc="lower right",
+        )
     for ax in axes[-1]:
-        ax.set_xlabel(r"$\omega_n/p$")
+        ax.set_xlabel(r"$\omega_n/p$ [-]")
     for ax in axes[:, 0]:
-        ax.set_ylabel(r"$\theta_{max}/\alpha$")
+        ax.set_ylabel(r"$\theta_{max}/\alpha$ [-]")
+    panel_letters(axes)
     fig.savefig(out / "fig11.png", dpi=110)
     plt.close(fig)
     mean_by_w = {f"{w:g}": float(demand.sel(omega_over_p=w).mean()) for w in w_list}
@@ -1536,8 +1552,9 @@ def figure_17(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         ax.plot(x, f.pdf(x), "k", label=f"N({f.mean():.3f}, {f.std():.3f})")
         ax.set_xlabel(label)
         ax.legend(fontsize=7, frameon=False)
-    a1.set_ylabel(r"$f(\gamma)$")
+    a1.set_ylabel(r"$f(\gamma)$ [-]")
     a2.set_ylabel(r"$f(\phi)$ [1/rad]")
+    panel_letters((a1, a2))
     fig.savefig(out / "fig17.png", dpi=110)
     plt.close(fig)
     p_bin = probability.bin_probabilities()

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .base import pyplot
+from .base import panel_letters, pyplot
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -70,6 +70,7 @@ def plot_pulse_regressions(
         ax.set(xlim=(0, top), ylim=(0, top), xlabel=xlabel, ylabel=ylabel, aspect="equal")
         ax.legend(fontsize=7, frameon=False, loc="upper left")
         ax.grid(True, lw=0.3, alpha=0.5)
+    panel_letters(axes)
     if path is not None:
         fig.savefig(path, dpi=130)
         plt.close(fig)
@@ -104,6 +105,7 @@ def plot_record_wavelet_panels(
         plot_record_wavelet_spectra(comparison, ax=ax, title=title)
     for ax in axes.ravel()[len(comparisons) :]:
         ax.set_visible(False)
+    panel_letters(axes.ravel()[: len(comparisons)])
     if path is not None:
         fig.savefig(path, dpi=110)
         plt.close(fig)

@@ -2,6 +2,7 @@
 (dpi, formats, the ground-acceleration panel, the overturning marker) does what it says."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -203,10 +204,10 @@ def test_figures_leave_pyplot_alone():
     assert matplotlib.get_backend() == backend
 
 
-@pytest.mark.parametrize("figure", ["2", "6", "10", "17"])
+@pytest.mark.parametrize("figure", ["2", "5", "6", "9", "10", "11", "17"])
 def test_paper_figures_read_whole(figure, tmp_path, monkeypatch):
     """The paper's own figure code draws through the shared layer too: each figure it saves
-    (at --quick size) keeps its text inside."""
+    (at --quick size) keeps its text inside, and a figure of several panels letters them."""
     from rocking import paper
 
     saved = []
@@ -221,6 +222,10 @@ def test_paper_figures_read_whole(figure, tmp_path, monkeypatch):
     assert saved
     for fig in saved:
         _assert_reads_whole(fig)
+        panels = [ax for ax in fig.axes if ax.get_visible() and ax.get_xlabel() and ax.get_label() != "<colorbar>"]
+        if len(panels) > 1:
+            lettered = [ax for ax in panels if re.match(r"\$\\mathbf\{\([a-z]\)\}\$", ax.get_title(loc="left"))]
+            assert len(lettered) == len(panels), (figure, [ax.get_title(loc="left") for ax in panels])
 
 
 def test_a_tower_spectrum_says_what_it_sweeps_and_lists_only_what_it_draws():
