@@ -165,11 +165,11 @@ def test_fig14_is_judged_over_the_whole_permissible_map_and_in_the_sensitive_reg
 
 def test_fig14_claim_holds_in_the_sensitive_region_and_not_over_the_whole_map():
     """Bins 1A (phi = 0) against 1C (phi = pi/2) on small grids: in the sensitive region 1A's
-    mean SDM is much higher and its area of high demand larger (issue 11: 0.21 against 0.17,
-    3.9 % against 0.5 % at full resolution); over the whole permissible map the ratio falls
-    below the bar (issue 24: 1.09 at full resolution)."""
+    mean SDM is much higher and its area of high demand larger (0.23 against 0.19, 10 % against
+    3.1 % at the paper's resolution); over the whole permissible map the ratio falls below the
+    bar (1.09 there)."""
     # the region from the maps' left edge (omega/p = 1), 6 x 6 points: the ratio is 1.22 here,
-    # 1.29 on the quick grid, 1.24 at full resolution (against MUCH_HIGHER = 1.2)
+    # 1.29 on the quick grid, 1.23 at full resolution (against MUCH_HIGHER = 1.2)
     w, a = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 5.0, 7.0, 9.0, 11.0], maps.amplitude_grid(6)
     sdm = {
         name: paper._permissible(maps.sdm_map(name, w, a, n_omega_n=9, execution=Execution(workers=2)).sdm)
