@@ -86,6 +86,10 @@ FIG9_BAR = 0.1
 #: Fig. 9's "stiff structures" of its top-left panel: omega_n/p above this [-].
 FIG9_STIFF = 6.0
 
+#: Fig. 6: the record's structure is this many times the size R of the wavelet's [-] ("almost
+#: nine times larger and three times more flexible": p and omega_n a third).
+SIZE_RATIO_FIG6 = 9.0
+
 #: What the paper says each figure shows (its Sects. 3 and 4), for the gallery.
 PAPER_STATEMENTS = {
     "2": "The non-pulse record (Bonds Corner) causes repeated uplift and small rocking; the pulse-type "
@@ -612,13 +616,16 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     fit = fit_wavelet(rec)
     target = dict(omega_over_p=4.0, amplitude=0.5, alpha=ALPHA, omega_n_over_p=10.0, zeta=_zeta(options))
     scaled = scale_record(rec, fit=fit, **target)
-    # a second structure, twice the record's p (a quarter of its size), under the wavelet
-    p2 = 2 * scaled.p
+    # the paper's second structure, under the wavelet: the record's is "almost nine times larger
+    # and three times more flexible", so this one has three times its p (p^2 = 3 g / (4 R)) and its
+    # omega_n, the same omega_n/p
+    p2 = SIZE_RATIO_FIG6**0.5 * scaled.p
     s2 = FlexibleStructure.from_dimensionless(p2, ALPHA, 10.0, _zeta(options))
     wavelet = MPWavelet(math.copysign(0.5 * G * math.tan(ALPHA) / p2, fit.A), 4.0 * p2, fit.gamma, fit.phi)
     assert scaled.structure is not None  # scale_record sizes a structure when omega_n/p is given
-    r1 = simulate(scaled.structure, scaled.record, t_end=scaled.record.duration, **_law(options))
-    r2 = simulate(s2, wavelet, t_end=wavelet.end + 20 / p2, **_law(options))
+    # both run on until the structure is at rest: 60 in tau past the end of the ground motion
+    r1 = simulate(scaled.structure, scaled.record, t_end=scaled.record.duration + 60 / scaled.p, **_law(options))
+    r2 = simulate(s2, wavelet, t_end=wavelet.end + 60 / p2, **_law(options))
     fig = plt.figure(figsize=(10, 6), constrained_layout=True)
     grid = fig.add_gridspec(2, 2)
     top = [fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1])]
@@ -649,13 +656,6 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             "|theta_max/alpha record - wavelet| <= 0.1",
             kind="description",
         ),
-        check(
-            "the two structures differ in size",
-            scaled.p / p2,
-            abs(scaled.p / p2 - 1) > 0.2,
-            "p of one / p of the other differs from 1 by more than 20 %",
-            kind="description",
-        ),
     ]
     return {
         "files": ["fig6.png"],
@@ -665,6 +665,7 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             wavelet_theta_max_over_alpha=r2.theta_max_over_alpha,
             p_record=scaled.p,
             p_wavelet=p2,
+            size_ratio=(p2 / scaled.p) ** 2,  # R of the record's structure over the wavelet's [-]
             scale_factor=scaled.factor,
             checks=checks,
         ),
