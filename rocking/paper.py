@@ -350,6 +350,27 @@ def _law(options):
     return {k: v for k, v in options.items() if k == "impact"}
 
 
+def stand_in_sets() -> str:
+    """What stands in for the eighteen records of the paper's Fig. 3 and Table 2: the FEMA P695
+    near-field sets (:data:`PULSE_SET`, :data:`NONPULSE_SET`), and which of their records are the
+    paper's own (the same station and component, :data:`rocking.paper_numbers.TABLE2_COUNTERPARTS`).
+
+    Returns
+    -------
+    str
+        The sentence the findings give.
+    """
+    from .paper_numbers import TABLE2_COUNTERPARTS
+
+    ours = set(PULSE_SET) | set(NONPULSE_SET)
+    shared = [station for _, station, address, _, _ in TABLE2_COUNTERPARTS if address in ours]
+    return (
+        f"the FEMA P695 near-field records stand in for the paper's eighteen: pulse-type {PULSE_SET[0]} to "
+        f"{PULSE_SET[-1]}, non-pulse {NONPULSE_SET[0]} to {NONPULSE_SET[-1]} (fault normal); {len(shared)} of "
+        f"the {len(ours)} are records of the paper's ({', '.join(shared)})"
+    )
+
+
 def figure_3(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     """Rocking spectra of nine pulse-type and nine non-pulse records (Fig. 3).
 
@@ -395,6 +416,7 @@ def figure_3(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     return {
         "files": ["fig3_pulse.png", "fig3_nonpulse.png"],
         "found": {
+            "stand-in": stand_in_sets(),
             "mean_sdm_pulse": mean_pulse,
             "mean_sdm_nonpulse": mean_nonpulse,
             "median_of_max_demand_nonpulse": median_max,
@@ -1771,7 +1793,10 @@ def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             + " |"
         )
     _write_markdown(out / "table2.md", lines, "table2")
-    return {"files": ["table2.md", "table2.json"], "found": {"kendall_tau": found, "checks": checks}}
+    return {
+        "files": ["table2.md", "table2.json"],
+        "found": {"stand-in": stand_in_sets(), "kendall_tau": found, "checks": checks},
+    }
 
 
 #: The impact laws compared on Table 2's records (``rocking paper impact-laws``).

@@ -281,3 +281,14 @@ def test_fig15s_rigid_row_is_housners_whatever_law_the_flexible_rows_use():
     rigid_right, flexible_right = paper._statistics(True, right, ["rigid", 24.0])
     assert rigid_wrong.equals(rigid_right)
     assert not flexible_wrong["median"].equals(flexible_right["median"])
+
+
+def test_the_stand_in_set_of_fig_3_and_table_2_is_named_with_its_overlap():
+    """Issue 24 item 4: the findings of Fig. 3 and Table 2 name the P695 sets that stand in for
+    the paper's eighteen records and which of them are the paper's own (3: the same station and
+    component)."""
+    text = paper.stand_in_sets()
+    assert "3 of the 18 are records of the paper's" in text
+    for station in ("Parachute Test Site (FN)", "Bonds Corner (FN)", "Site 1 (FN)"):
+        assert station in text
+    assert "Site 2" not in text  # the paper's Site 2 is its fault-parallel component, not in the sets

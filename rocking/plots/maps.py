@@ -120,6 +120,11 @@ def _contour(ax, field, levels, overlay, label, fmt="%g", fills="Greys", value_r
     ax.set(xlabel=_XLABEL, ylabel=_YLABEL, xlim=(x.min(), x.max()), ylim=(y.min(), y.max()))
 
 
+def _shared_range(fields):
+    """(min, max) over several maps' values: the ``value_range`` of panels meant to be compared."""
+    return min(float(f.min()) for f in fields), max(float(f.max()) for f in fields)
+
+
 def _mark_overturned(ax, ds):
     """Small crosses at the grid points of a demand map (its ``overturned``) where the structure
     overturned (its demand capped at 1); a legend entry only where one is drawn."""
@@ -289,10 +294,7 @@ def plot_bin_statistics(
     rows = len(statistics)
     fig, axes = subplots(rows, 2, figsize=(9.6, 3.3 * rows), squeeze=False, sharex=True, sharey=True)
     # one set of levels over every panel: the median and maximum maps are read against each other
-    value_range = (
-        min(float(s[name].min()) for s in statistics for name in ("median", "maximum")),
-        max(float(s[name].max()) for s in statistics for name in ("median", "maximum")),
-    )
+    value_range = _shared_range([s[name] for s in statistics for name in ("median", "maximum")])
     for row, stats in zip(axes, statistics):
         for ax, name in zip(row, ("median", "maximum")):
             _contour(ax, stats[name], levels, overlay, _DEMAND, value_range=value_range)
@@ -335,7 +337,7 @@ def plot_mad(
     """
     n = len(statistics)
     fig, axes = subplots(1, n, figsize=(4.9 * n, 3.7), squeeze=False)
-    value_range = (min(float(s["mad"].min()) for s in statistics), max(float(s["mad"].max()) for s in statistics))
+    value_range = _shared_range([s["mad"] for s in statistics])
     for ax, stats in zip(axes[0], statistics):
         _contour(ax, stats["mad"], levels, overlay, r"MAD of $\theta_{max}/\alpha$ [-]", value_range=value_range)
         ax.set_title(rf"MAD of $\theta_{{max}}/\alpha$, {_structure_label(stats)}", fontsize=9)
@@ -421,10 +423,7 @@ def plot_sdm_maps(
     """
     if len(datasets) != len(titles) or not datasets:
         raise ValueError(f"plot_sdm_maps: one title per map, got {len(datasets)} maps and {len(titles)} titles")
-    value_range = (
-        min(float(ds["sdm"].min()) for ds in datasets),
-        max(float(ds["sdm"].max()) for ds in datasets),
-    )
+    value_range = _shared_range([ds["sdm"] for ds in datasets])
     n = len(datasets)
     columns = min(n, 2)
     rows = -(-n // columns)
