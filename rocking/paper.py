@@ -146,7 +146,9 @@ CHECK_KINDS = ("model", "data", "description")
 VERDICT_KINDS = ("model", "data")
 
 
-def check(claim: str, value: Any, holds: bool, criterion: str, kind: str = "model") -> dict[str, Any]:
+def check(
+    claim: str, value: Any, holds: bool, criterion: str, kind: str = "model", printed: bool = False
+) -> dict[str, Any]:
     """One test of a paper's statement.
 
     Parameters
@@ -161,15 +163,25 @@ def check(claim: str, value: Any, holds: bool, criterion: str, kind: str = "mode
         What it was judged by.
     kind : str
         One of :data:`CHECK_KINDS`: "model", "data" (both count in the verdict) or "description".
+    printed : bool
+        Whether the check compares with a number the paper prints (a table's cell, a value its
+        text gives), against the tolerance its criterion states.
 
     Returns
     -------
     dict
-        claim, value, holds, criterion, kind.
+        claim, value, holds, criterion, kind, printed.
     """
     if kind not in CHECK_KINDS:
         raise ValueError(f"a check's kind is one of {CHECK_KINDS}, got {kind!r}")
-    return {"claim": claim, "value": value, "holds": bool(holds), "criterion": criterion, "kind": kind}
+    return {
+        "claim": claim,
+        "value": value,
+        "holds": bool(holds),
+        "criterion": criterion,
+        "kind": kind,
+        "printed": bool(printed),
+    }
 
 
 def verdict(checks: list[dict[str, Any]], not_reproducible: str | None = None) -> str:
@@ -549,6 +561,7 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             abs(slopes["A/PGV"][1] - 0.87) <= 0.1,
             "slope of |A| on PGV over all fits within 0.87 +/- 0.1",
             kind="data",
+            printed=True,
         ),
         check(
             "omega lies in 0.75-6.0 rad/s",
@@ -556,6 +569,7 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             0.75 <= min(omegas) and max(omegas) <= 6.0,
             "every fitted omega in [0.75, 6.0] rad/s",
             kind="data",
+            printed=True,
         ),
     ]
     table3_checks, table3 = _table3_printed_checks(fits)
@@ -611,6 +625,7 @@ def _table3_printed_checks(fits: dict[str, Any]) -> tuple[list[dict[str, Any]], 
                 f"(rocking.paper_numbers.TABLE3_TOLERANCES); polarity {polarity}"
                 + (f"; outside: {', '.join(off)}" if off else ""),
                 kind="data",
+                printed=True,
             )
         )
     return checks, found
@@ -1725,6 +1740,7 @@ def _table2_printed_checks(options: dict[str, Any]) -> tuple[list[dict[str, Any]
                 f"rocking.paper_numbers.TABLE2_TOLERANCES); {note}"
                 + (f"; outside: {', '.join(f'{k} {gaps[k]:+.0%}' for k in off)}" if off else ""),
                 kind="data",
+                printed=True,
             )
         )
         checks.append(
@@ -1734,6 +1750,7 @@ def _table2_printed_checks(options: dict[str, Any]) -> tuple[list[dict[str, Any]
                 abs(gaps["sdm"]) <= tolerance["sdm"],
                 "within 10 % of the printed SDM (the copies' PGV differ by up to 10 %), over the paper's "
                 f"omega_n grid (2-50 rad/s, 49 points) whatever the resolution; {gaps['sdm']:+.1%}",
+                printed=True,
             )
         )
     return checks, found
@@ -2128,7 +2145,8 @@ def format_table(results: dict[str, dict[str, Any]], width: int = 100) -> str:
         for c in checks:
             mark = ("[x]" if c["holds"] else "[ ]") if c["kind"] in VERDICT_KINDS else "(description)"
             lines += textwrap.wrap(
-                f"{mark} {c['claim']}: {_short(c['value'])} (criterion: {c['criterion']})",
+                f"{mark} {c['claim']}: {_short(c['value'])} (criterion: {c['criterion']}"
+                + ("; against a printed number)" if c.get("printed") else ")"),
                 width,
                 initial_indent="  ",
                 subsequent_indent="      ",
@@ -2154,7 +2172,8 @@ def gallery_table(result: dict[str, Any]) -> str:
     rows = "".join(
         f"<tr><td>{html.escape(c['claim'])}</td><td>{html.escape(_short(c['value']))}</td>"
         f"<td>{html.escape(c['criterion'])}</td><td>{'holds' if c['holds'] else 'does not hold'}"
-        f"{' (a description, not a verdict)' if c['kind'] == 'description' else ''}</td></tr>"
+        f"{' (a description, not a verdict)' if c['kind'] == 'description' else ''}"
+        f"{' (against a printed number)' if c.get('printed') else ''}</td></tr>"
         for c in result["found"]["checks"]
     )
     reason = result.get("not_reproducible")

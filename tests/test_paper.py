@@ -20,7 +20,7 @@ def test_quick_figures_are_drawn_with_findings(tmp_path, figure):
     assert result["paper"] == paper.PAPER_STATEMENTS[figure] and result["found"]
     assert result["verdict"] in paper.VERDICTS and result["found"]["checks"]
     for c in result["found"]["checks"]:
-        assert set(c) == {"claim", "value", "holds", "criterion", "kind"} and isinstance(c["holds"], bool)
+        assert set(c) == {"claim", "value", "holds", "criterion", "kind", "printed"} and isinstance(c["holds"], bool)
         assert c["kind"] in paper.CHECK_KINDS
     saved = json.loads((tmp_path / "findings.json").read_text())["figures"]
     assert saved[figure]["files"] == result["files"]
@@ -292,3 +292,25 @@ def test_the_stand_in_set_of_fig_3_and_table_2_is_named_with_its_overlap():
     for station in ("Parachute Test Site (FN)", "Bonds Corner (FN)", "Site 1 (FN)"):
         assert station in text
     assert "Site 2" not in text  # the paper's Site 2 is its fault-parallel component, not in the sets
+
+
+def test_a_check_says_whether_it_compares_with_a_printed_number():
+    """Issue 24: every check carries `printed`; those against Table 3's cells say so, and the
+    console table and the gallery show it."""
+    plain = paper.check("a claim", 1.0, True, "a criterion")
+    assert plain["printed"] is False
+    from types import SimpleNamespace
+
+    from rocking import paper_numbers
+
+    def printed_fit(station):  # a fit that is the printed row
+        row = next(r for r in paper_numbers.TABLE3 if r["station"] == station)
+        values = {**{k: row[k] for k in ("A", "omega", "gamma", "phi", "Ep", "Eth")}, "bin": row["bin"]}
+        return SimpleNamespace(as_dict=lambda: values)
+
+    fits = {address: printed_fit(station) for station, address in paper_numbers.TABLE3_COUNTERPARTS}
+    checks, _ = paper._table3_printed_checks(fits)
+    assert checks and all(c["printed"] and c["holds"] for c in checks)
+    result = {"paper": "p", "verdict": "agrees", "found": {"checks": [*checks, plain]}}
+    assert "against a printed number" in paper.gallery_table(result)
+    assert paper.format_table({"5": result}).count("against a printed number") == len(checks)
