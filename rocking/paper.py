@@ -1301,7 +1301,61 @@ def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     ]
     titles = [rf"$\gamma$ = {gamma:g}, $\phi$ = 0" for gamma in gammas]
     plot_sdm_maps(datasets, titles, out / "fig13.png")
-    return {"files": ["fig13.png"], "found": {**found, "checks": checks}}
+    points, spectra = _shape_spectra(datasets, titles, out, "fig13_spectra.png")
+    # any pair: the spectrum of a lower gamma above that of a higher one
+    lower_wins = max(
+        _above_somewhere(datasets[i], datasets[j], points)
+        for i in range(len(datasets))
+        for j in range(i + 1, len(datasets))
+    )
+    found["spectra rows at (omega/p, A p/(g tan alpha))"] = points
+    checks.append(
+        check(
+            "... but not at every intensity and natural frequency: a lower gamma can rock more",
+            lower_wins,
+            lower_wins >= SPECTRA_MARGIN,
+            f"in the spectra rows a lower gamma's theta_max/alpha exceeds a higher one's by >= {SPECTRA_MARGIN} "
+            "at some omega_n/p",
+            kind="description",
+        )
+    )
+    return {"files": ["fig13.png", spectra], "found": {**found, "checks": checks}}
+
+
+#: The intensities (omega/p [-], A p/(g tan alpha) [-]) of the spectra rows of Figs 13 and 14,
+#: the nearest points of the maps' grid: the toolkit's choice, in the sensitive region where
+#: the paper discusses them (its text does not give the ones it drew).
+SHAPE_SPECTRA_INTENSITIES = ((3.0, 0.5), (3.0, 0.9))
+#: A shape's spectrum "above" another's somewhere: by at least this in theta_max/alpha [-].
+SPECTRA_MARGIN = 0.05
+
+
+def _shape_spectra(datasets, labels, out, name):
+    """The spectra rows of Figs 13 and 14 (:func:`rocking.plots.paper.plot_shape_spectra`) at
+    the grid points nearest :data:`SHAPE_SPECTRA_INTENSITIES`; returns those points and the file."""
+    from .plots.paper import plot_shape_spectra
+
+    grid = datasets[0]
+    points = [
+        (
+            float(grid.omega_over_p.sel(omega_over_p=w, method="nearest")),
+            float(grid.amplitude.sel(amplitude=a, method="nearest")),
+        )
+        for w, a in SHAPE_SPECTRA_INTENSITIES
+    ]
+    plot_shape_spectra(datasets, labels, points, out / name)
+    return points, name
+
+
+def _above_somewhere(first, second, points):
+    """The largest margin [-] by which the spectrum of ``first`` exceeds that of ``second`` (two
+    sdm_map Datasets) at any omega_n/p of the spectra rows' intensities ``points``."""
+    return max(
+        float(
+            (first["demand"].sel(omega_over_p=w, amplitude=a) - second["demand"].sel(omega_over_p=w, amplitude=a)).max()
+        )
+        for w, a in points
+    )
 
 
 #: Fig. 14: "much higher" read as a ratio of mean SDMs of at least this [-] ...
@@ -1349,8 +1403,20 @@ def figure_14(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     phases = ("0", r"$\pi$/4", r"$\pi$/2", r"3$\pi$/4")
     titles = [rf"bin {name} ($\gamma$ = 1, $\phi$ = {phi})" for name, phi in zip(names, phases)]
     plot_sdm_maps(datasets, titles, out / "fig14.png")
-    found["checks"] = fig14_checks(whole["1A"], whole["1C"])
-    return {"files": ["fig14.png"], "found": found}
+    points, spectra = _shape_spectra(datasets, titles, out, "fig14_spectra.png")
+    symmetric_wins = _above_somewhere(datasets[2], datasets[0], points)
+    found["spectra rows at (omega/p, A p/(g tan alpha))"] = points
+    found["checks"] = [
+        *fig14_checks(whole["1A"], whole["1C"]),
+        check(
+            "at certain intensities and natural frequencies symmetric pulses cause a larger response (the spectra)",
+            symmetric_wins,
+            symmetric_wins >= SPECTRA_MARGIN,
+            f"in the spectra rows 1C's theta_max/alpha exceeds 1A's by >= {SPECTRA_MARGIN} at some omega_n/p",
+            kind="description",
+        ),
+    ]
+    return {"files": ["fig14.png", spectra], "found": found}
 
 
 def _permissible(sdm):

@@ -1,5 +1,6 @@
 """Figures of the paper that no other plotting module draws: Fig. 5 (fitted pulse parameters
-against the ground-motion measures) and Fig. 9 (records whose wavelets predict poorly).
+against the ground-motion measures), Fig. 9 (records whose wavelets predict poorly) and the
+spectra rows of Figs 13 and 14 (pulse shapes at given intensities).
 
 Each function draws on new axes and, given a path, saves the figure (format by suffix) and
 closes it; it always returns the figure.
@@ -21,7 +22,7 @@ if TYPE_CHECKING:
 
     from .._types import ComparisonLike
 
-__all__ = ["plot_pulse_regressions", "plot_record_wavelet_panels"]
+__all__ = ["plot_pulse_regressions", "plot_record_wavelet_panels", "plot_shape_spectra"]
 
 
 def plot_pulse_regressions(
@@ -106,6 +107,49 @@ def plot_record_wavelet_panels(
     for ax in axes.ravel()[len(comparisons) :]:
         ax.set_visible(False)
     panel_letters(axes.ravel()[: len(comparisons)])
+    if path is not None:
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+    return fig
+
+
+def plot_shape_spectra(
+    datasets: Sequence[Any],
+    labels: Sequence[str],
+    intensities: Sequence[tuple[float, float]],
+    path: str | Path | None = None,
+) -> Figure:
+    """The spectra rows of Figs 13 and 14: theta_max/alpha [-] over omega_n/p [-] of several
+    pulse shapes at given intensities, one panel per intensity, with panel letters.
+
+    Parameters
+    ----------
+    datasets : sequence of xarray.Dataset
+        Datasets of :func:`rocking.maps.sdm_map` (their ``demand`` over omega_n_over_p,
+        omega_over_p and amplitude), one per shape.
+    labels : sequence of str
+        The legend's name of each shape.
+    intensities : sequence of (float, float)
+        (omega/p [-], A p/(g tan alpha) [-]) of each panel, points of the maps' grid.
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    plt = pyplot(path)
+    fig, axes = plt.subplots(1, len(intensities), figsize=(5.2 * len(intensities), 3.6), constrained_layout=True)
+    axes = np.atleast_1d(axes)
+    for ax, (w, a) in zip(axes, intensities):
+        for ds, label in zip(datasets, labels):
+            spectrum = ds["demand"].sel(omega_over_p=w, amplitude=a)
+            ax.plot(spectrum["omega_n_over_p"], spectrum, lw=1.0, label=label)
+        ax.set(xlabel=r"$\omega_n/p$ [-]", ylabel=r"$\theta_{max}/\alpha$ [-]", ylim=(0, 1.05))
+        ax.set_title(rf"$\omega/p$ = {w:.3g}, $Ap/(g\tan\alpha)$ = {a:.3g}", fontsize=9)
+        ax.grid(True, lw=0.3, alpha=0.5)
+    axes[0].legend(fontsize=7, frameon=False)
+    panel_letters(axes)
     if path is not None:
         fig.savefig(path, dpi=110)
         plt.close(fig)

@@ -204,7 +204,7 @@ def test_figures_leave_pyplot_alone():
     assert matplotlib.get_backend() == backend
 
 
-@pytest.mark.parametrize("figure", ["2", "5", "6", "9", "10", "11", "17"])
+@pytest.mark.parametrize("figure", ["2", "5", "6", "9", "10", "11", "14", "17"])
 def test_paper_figures_read_whole(figure, tmp_path, monkeypatch):
     """The paper's own figure code draws through the shared layer too: each figure it saves
     (at --quick size) keeps its text inside, and a figure of several panels letters them."""
