@@ -1853,13 +1853,15 @@ def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         best = ("pgv",) if label == "pulse" else ("pgv", "miv")
         others = [t for k, t in taus.items() if k not in best]
         holds = all(k in taus for k in best) and min(taus[k] for k in best) >= max(others, default=-1.0)
+        # a tie is reported as one: the IMs whose tau equals the best's
+        tied = sorted(k for k, t in taus.items() if k not in best and holds and t == min(taus[b] for b in best))
         checks.append(
             check(
                 f"{label} records: {' and '.join(b.upper() for b in best)} correlate best with the SDM",
                 taus,
                 holds,
                 f"Kendall tau of {' and '.join(b.upper() for b in best)} >= that of "
-                "every other IM (ties count as best)",
+                "every other IM (ties count as best)" + (f"; a tie with {', '.join(tied)}" if tied else ""),
                 # the pulse records' ordering held under every wrong model tried (r = 0.7, sticking, zeta 0.2)
                 kind="description" if label == "pulse" else "model",
             )
