@@ -51,6 +51,15 @@ for _ in range({passes}):
 }
 
 
+def warm_up(workload, directory, settle=False):
+    """One pass of the workload without valgrind, so that both measured runs find the same
+    compiled .pyc files (a first run in a fresh tree writes them between the 1- and the 4-pass
+    run, which skewed the per-pass figure by 10-20 M instructions)."""
+    script = directory / f"{workload}_warm.py"
+    script.write_text(WORKLOADS[workload].format(here=str(HERE), passes=1, settle=settle))
+    subprocess.run([sys.executable, str(script)], capture_output=True, text=True, check=True)
+
+
 def run(workload, passes, directory, settle=False):
     """(total instructions, {engine function: self instructions}) of one callgrind run."""
     script = directory / f"{workload}_{passes}.py"
@@ -97,6 +106,7 @@ def main(argv=None):
         print("profile_engine: needs valgrind and callgrind_annotate on the PATH", file=sys.stderr)
         return 2
     with tempfile.TemporaryDirectory(prefix="profile-engine-") as tmp:
+        warm_up(args.workload, Path(tmp), args.settle)
         one, f_one = run(args.workload, 1, Path(tmp), args.settle)
         four, f_four = run(args.workload, 4, Path(tmp), args.settle)
     per_pass = (four - one) / 3
