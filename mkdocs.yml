@@ -73,6 +73,7 @@ nav:
       - rocking.caches: api/caches.md
       - rocking.maps: api/maps.md
       - rocking.probability: api/probability.md
+      - rocking.assessment: api/assessment.md
       - rocking.paper: api/paper.md
       - rocking.paper_numbers: api/paper_numbers.md
       - rocking.testing.reference: api/testing.md
