@@ -26,6 +26,7 @@ observed information (``method="wald"``); both hold the shift at its estimate.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,7 +47,7 @@ def _probability(x, median, beta, shift):
     """P(x) of the (shifted) lognormal fragility [-]; 0 at and below the shift."""
     x = np.asarray(x, dtype=float)
     above = x > shift
-    out = np.zeros_like(x)
+    out = np.where(np.isnan(x), np.nan, 0.0)
     out[above] = stats.norm.cdf(np.log((x[above] - shift) / median) / beta)
     return out
 
@@ -64,7 +65,8 @@ def _probit(u, n, z, a, b):
     slope = z * up - (n - z) * down  # d log L / d eta
     curvature = -z * up * (eta + up) - (n - z) * down * (down - eta)  # d2 log L / d eta2 (< 0)
     gradient = np.array([slope.sum(), (slope * u).sum()])
-    hessian = np.array([[curvature.sum(), (curvature * u).sum()], [(curvature * u).sum(), (curvature * u * u).sum()]])
+    cross = (curvature * u).sum()
+    hessian = np.array([[curvature.sum(), cross], [cross, (curvature * u * u).sum()]])
     return value, gradient, hessian
 
 
@@ -104,17 +106,15 @@ class _Separated(Exception):
 
 def _fit_probit(x, n, z, shift, start=None):
     """(a, b, log L) of P = Phi(a + b ln(x - shift)) at its maximum likelihood."""
-    above = x > shift
+    above = x > shift  # the shift lies below every exceedance: the analyses at or below it all pass
     u = np.log(x[above] - shift)
-    if np.any(z[~above] > 0):
-        return None
     if start is None:
         start = (-np.average(u, weights=n[above]) / max(float(np.std(u)), 0.1), 1.0 / max(float(np.std(u)), 0.1))
     (a, b), value = _newton(lambda q: _probit(u, n[above], z[above], q[0], q[1]), start)
     return a, b, value
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays inside: identity, not element-wise comparison
 class Fragility:
     """A fitted fragility curve (see the module docstring).
 
@@ -141,63 +141,68 @@ class Fragility:
 
     def interval(self, level: float = 0.95, method: str = "profile") -> tuple[tuple[float, float], tuple[float, float]]:
         """((lo, hi) of the median [the intensity's unit], (lo, hi) of beta [-]) at confidence
-        ``level`` [-], the shift held at its estimate: by ``method`` "profile" (where twice the
-        drop of the profile log-likelihood reaches the chi^2_1 quantile of the level) or "wald"
-        (on ln median and ln beta, from the observed information)."""
-        if not (isinstance(level, (int, float)) and not isinstance(level, bool) and 0 < level < 1):
+        ``level`` [-] of the lognormal: by ``method`` "profile" (where twice the drop of the
+        profile log-likelihood reaches the chi^2_1 quantile of the level; an end the likelihood
+        never reaches is 0 or inf) or "wald" (on ln median and ln beta, from the observed
+        information). ValueError for the shifted lognormal: its intervals with the shift held at
+        its estimate cover the truth far too seldom (20-40 % for 95 % intervals, measured)."""
+        if not (isinstance(level, numbers.Real) and not isinstance(level, bool) and 0 < level < 1):
             raise ValueError(f"level must be a number in (0, 1), got {level!r}")
         if method not in ("profile", "wald"):
             raise ValueError(f"method must be 'profile' or 'wald', got {method!r}")
-        above = self.intensities > self.shift
-        u = np.log(self.intensities[above] - self.shift)
-        n, z = self.trials[above], self.exceeded[above]
-        b = 1.0 / self.beta
-        log_median = math.log(self.median)
+        if self.kind != "lognormal":
+            raise ValueError(
+                "the shifted lognormal has no interval here: holding its shift at the estimate makes them "
+                "far too narrow; fit kind='lognormal' for intervals"
+            )
+        u, n, z = np.log(self.intensities), self.trials, self.exceeded
+        b, log_median = 1.0 / self.beta, math.log(self.median)
         if method == "wald":
             # (a, b) = (-b ln theta, 1/beta): the covariance of (ln theta, ln beta) by the delta method
             _, _, hessian = _probit(u, n, z, -b * log_median, b)
             covariance = np.linalg.inv(-hessian)
-            jacobian = np.array([[-1 / b, log_median / b], [0.0, -1 / b]])  # d(ln theta, ln beta)/d(a, b)
-            variance = np.diag(jacobian @ covariance @ jacobian.T)
-            spread = stats.norm.ppf(0.5 + level / 2) * np.sqrt(variance)
-            return (
-                (math.exp(log_median - spread[0]), math.exp(log_median + spread[0])),
-                (self.beta * math.exp(-spread[1]), self.beta * math.exp(spread[1])),
-            )
-        drop = stats.chi2.ppf(level, 1) / 2
+            jacobian = np.array([[-1 / b, -log_median / b], [0.0, -1 / b]])  # d(ln theta, ln beta)/d(a, b)
+            spread = float(stats.norm.ppf(0.5 + level / 2)) * np.sqrt(np.diag(jacobian @ covariance @ jacobian.T))
+            median = (float(math.exp(log_median - spread[0])), float(math.exp(log_median + spread[0])))
+            return median, (float(self.beta * math.exp(-spread[1])), float(self.beta * math.exp(spread[1])))
+        floor = self.log_likelihood - float(stats.chi2.ppf(level, 1)) / 2
+        flat = float(np.sum(n) * math.log(0.5))  # log L of P = 1/2 everywhere: b -> 0
 
-        def given_median(log_theta):  # log L maximised over b, theta held
-            return _newton(lambda q: _theta_probit(u, n, z, log_theta, q[0]), (b,))[1]
+        def given_median(log_theta):  # log L maximised over b > 0, theta held (concave in b)
+            (slope,), value = _newton(lambda q: _theta_probit(u, n, z, log_theta, q[0]), (b,))
+            return value if slope > 0 else flat
 
-        def given_beta(bb):  # log L maximised over a, b held
+        def given_beta(log_beta):  # log L maximised over a, b = 1/beta held (concave in a)
+            bb = math.exp(-log_beta)
             return _newton(lambda q: _probit(u, n, z, q[0], q[1]), (-bb * log_median, bb), fixed=1)[1]
 
-        def ends(profile, centre, width):
-            out = []
-            for direction in (-1.0, 1.0):
-                edge = centre + direction * width
-                try:
-                    reached = profile(edge) < self.log_likelihood - drop
-                except _Separated:
-                    reached = True
-                if not reached:
-                    out.append(math.inf if direction > 0 else -math.inf)
-                    continue
+        m_lo, m_hi = _crossings(given_median, log_median, floor)
+        b_lo, b_hi = _crossings(given_beta, math.log(self.beta), floor)
+        return (math.exp(m_lo), math.exp(m_hi)), (math.exp(b_lo), math.exp(b_hi))
 
-                def gap(v):
-                    try:
-                        return profile(v) - self.log_likelihood + drop
-                    except _Separated:
-                        return -drop
 
-                out.append(optimize.brentq(gap, centre, edge, xtol=1e-10))
-            return out
+#: The outward scan of a profile for its crossings of the threshold: steps [-] (in ln median or
+#: ln beta) and how many, up to e^(+-40): beyond that an end is taken to be unbounded.
+_SCAN_STEP, _SCAN_STEPS = 0.05, 800
 
-        lo, hi = ends(given_median, log_median, 10.0)
-        median = (math.exp(lo), math.exp(hi))
-        b_lo, b_hi = ends(given_beta, b, 0.999 * b)  # b in (0, 2b): beta in (beta/2, inf)
-        beta = (1.0 / b_hi if math.isfinite(b_hi) else 0.0, 1.0 / b_lo if b_lo > 0 else math.inf)
-        return median, beta
+
+def _crossings(profile, centre, floor):
+    """(lo, hi) around ``centre`` where ``profile`` (a log-likelihood of one coordinate, the others
+    maximised) first falls to ``floor``, scanning outward then refining by Brent's method;
+    -inf or inf where it never does within the scan."""
+    ends = []
+    for direction in (-1.0, 1.0):
+        inner, end = centre, direction * math.inf
+        for k in range(1, _SCAN_STEPS + 1):
+            outer = centre + direction * _SCAN_STEP * k * (1 + k / 20)  # steps that widen outward
+            if profile(outer) < floor:
+                end = optimize.brentq(lambda v: profile(v) - floor, inner, outer, xtol=1e-10)
+                break
+            inner = outer
+            if abs(outer - centre) > 40:
+                break
+        ends.append(end)
+    return ends[0], ends[1]
 
 
 def _theta_probit(u, n, z, log_theta, b):
@@ -208,13 +213,13 @@ def _theta_probit(u, n, z, log_theta, b):
 
 def _as_data(im_values, exceeded, trials):
     """The stripes (x_j, n_j, z_j) of the input, checked; ValueError that says what is wrong."""
-    x = np.asarray(im_values, dtype=float).ravel()
-    raw = np.asarray(exceeded)
-    if raw.dtype == bool:
-        z = raw.astype(float).ravel()
-    else:
-        z = np.asarray(exceeded, dtype=float).ravel()
-    n = np.ones_like(x) if trials is None else np.asarray(trials, dtype=float).ravel()
+    x = np.array(im_values, dtype=float).ravel()  # copies: the fit keeps them
+    if trials is not None and np.asarray(exceeded).dtype == bool:
+        raise ValueError(
+            "fit_fragility: with trials, exceeded is the count of each stripe's exceedances, not True/False"
+        )
+    z = np.array(exceeded, dtype=float).ravel()
+    n = np.ones_like(x) if trials is None else np.array(trials, dtype=float).ravel()
     if not (x.shape == z.shape == n.shape) or x.size == 0:
         raise ValueError(
             f"fit_fragility: im_values, exceeded (and trials) need one entry per analysis or stripe, got "
@@ -231,9 +236,16 @@ def _as_data(im_values, exceeded, trials):
             "fit_fragility: the data need both outcomes (some analyses exceed, some do not): with "
             f"{'none' if z.sum() == 0 else 'all'} exceeding there is no finite median"
         )
+    if len(np.unique(x)) < 2:
+        raise ValueError("fit_fragility: the analyses need two intensities at least to fit a curve")
     if x[z < n].max() <= x[z > 0].min():  # (quasi-)complete separation: the sup lies at beta -> 0
         raise _Separated
     return x, n, z
+
+
+#: Shifts tried before the bounded search of the shifted lognormal's best shift [-] (fractions of
+#: the least intensity at which an exceedance was seen): its profile likelihood need not be concave.
+_SHIFT_GRID = np.linspace(0.0, 0.98, 50)
 
 
 def _fit_shifted(x, n, z):
@@ -255,7 +267,7 @@ def _fit_shifted(x, n, z):
     fraction, best = max(tried, key=lambda item: item[1][2])
     step = _SHIFT_GRID[1] - _SHIFT_GRID[0]
     refined = optimize.minimize_scalar(
-        lambda f: -(fit(f) or (0.0, 0.0, -1e300))[2],
+        lambda f: -(fit(f) or (0.0, 0.0, -math.inf))[2],
         bounds=(max(fraction - step, 0.0), min(fraction + step, 0.999)),
         method="bounded",
         options=dict(xatol=1e-10),
@@ -264,11 +276,6 @@ def _fit_shifted(x, n, z):
     if better is not None and better[2] > best[2]:
         fraction, best = float(refined.x), better
     return fraction * lowest, best
-
-
-#: Shifts tried before the bounded search of the shifted lognormal's best shift [-] (fractions of
-#: the least intensity at which an exceedance was seen): its profile likelihood need not be concave.
-_SHIFT_GRID = np.linspace(0.0, 0.98, 50)
 
 
 def fit_fragility(
@@ -296,8 +303,9 @@ def fit_fragility(
     ------
     ValueError
         For an unknown kind, inputs of different lengths, intensities that are not positive,
-        counts that are not whole numbers, data with only one outcome (no finite median), or
-        outcomes that the intensity splits exactly (beta -> 0: no finite maximum).
+        counts that are not whole numbers, booleans with trials, one intensity only, data with
+        only one outcome (no finite median), outcomes that the intensity splits exactly (beta ->
+        0: no finite maximum), or exceedances that do not rise with the intensity.
     """
     if kind not in FRAGILITY_KINDS:
         raise ValueError(f"kind must be one of {FRAGILITY_KINDS}, got {kind!r}")
@@ -310,11 +318,10 @@ def fit_fragility(
             "passes, every one above it exceeds): the likelihood has no finite maximum (beta -> 0); "
             "add analyses near the boundary"
         ) from None
-    assert fitted is not None
     a, b, value = fitted
     if b <= 0:
         raise ValueError(
-            "fit_fragility: the exceedances fall as the intensity rises (a decreasing fit): these outcomes "
-            "are not those of a fragility"
+            "fit_fragility: the exceedances do not rise with the intensity (the fit's slope 1/beta is not "
+            "positive): these outcomes are not those of a fragility"
         )
     return Fragility(kind, math.exp(-a / b), 1.0 / b, float(shift), float(value), x, n, z)

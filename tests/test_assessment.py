@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from scipy import stats
+from scipy import optimize, stats
 
 from rocking.assessment import fit_fragility
 
@@ -107,6 +107,8 @@ def test_the_shifted_lognormal_recovers_its_shift():
         (([1.0, 2.0, 3.0], [False, True, True]), {}, "splits the outcomes exactly"),
         (([1.0, 2.0, 2.0, 3.0], [False, False, True, True]), {"kind": "shifted"}, "splits the outcomes exactly"),
         (([1.0, 2.0], [0, 1]), {"kind": "weibull", "trials": [2, 2]}, "kind must be one of"),
+        (([1.0, 2.0], [True, False]), {"trials": [5, 5]}, "with trials, exceeded is the count"),
+        (([1.0], [3]), {"trials": [10]}, "two intensities at least"),
     ],
 )
 def test_bad_data_is_refused_with_a_clear_error(args, kwargs, message):
@@ -116,7 +118,7 @@ def test_bad_data_is_refused_with_a_clear_error(args, kwargs, message):
 
 def test_a_decreasing_fragility_and_bad_interval_options_are_refused():
     x = np.geomspace(0.3, 3.0, 6)
-    with pytest.raises(ValueError, match="fall as the intensity rises"):
+    with pytest.raises(ValueError, match="do not rise with the intensity"):
         fit_fragility(x, [5, 4, 4, 2, 1, 1], trials=np.full(6, 6))
     fit = fit_fragility(x, [0, 1, 2, 4, 5, 6], trials=np.full(6, 6))
     for level in (0.0, 1.0, math.nan, True):
@@ -124,3 +126,51 @@ def test_a_decreasing_fragility_and_bad_interval_options_are_refused():
             fit.interval(level)
     with pytest.raises(ValueError, match="method must be"):
         fit.interval(0.9, method="bootstrap")
+
+
+def test_the_intervals_of_a_median_far_from_one_and_of_few_analyses():
+    """(Found by a review.) Wald's delta method at a median of 10 g agrees with the profile; the
+    profile's ends are found however far out they lie (beta's lower end below half its estimate
+    with two stripes of ten, the median's where the unconstrained fit would turn decreasing); an
+    end the likelihood never reaches is inf; the fit keeps copies of its data."""
+    rng = np.random.default_rng(1)
+    x, n = np.geomspace(3.0, 30.0, 10), np.full(10, 20)
+    fit = fit_fragility(x, rng.binomial(n, _probability(x, median=10.0)), trials=n)
+    for wald, profile in zip(fit.interval(method="wald"), fit.interval()):
+        np.testing.assert_allclose(wald, profile, rtol=0.03)
+    assert fit.interval()[0][0] < 10.0 < fit.interval()[0][1]
+
+    small = fit_fragility([1.0, 2.0], [3, 7], trials=[10, 10])
+    _, (b_lo, b_hi) = small.interval()
+    assert 0 < b_lo < small.beta / 2 and b_hi == math.inf  # two stripes never bound beta above
+    # the profile at the lower end of beta is the likelihood's drop, computed here on its own
+    drop = stats.chi2.ppf(0.95, 1) / 2
+
+    def best_given_beta(beta):
+        def negative(log_median):
+            p = _probability(np.array([1.0, 2.0]), math.exp(log_median), beta)
+            return -float(np.sum([3, 7] * np.log(p) + [7, 3] * np.log1p(-p)))
+
+        return -optimize.minimize_scalar(negative, bounds=(-5, 5), method="bounded", options=dict(xatol=1e-12)).fun
+
+    assert best_given_beta(b_lo) == pytest.approx(small.log_likelihood - drop, abs=1e-6)
+
+    x = np.array([1.006, 0.557, 1.312, 0.295, 0.995, 1.676, 0.258, 0.409, 0.88, 0.949, 0.646, 1.174])
+    outcomes = np.array([1, 1, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0], dtype=bool)
+    lo, hi = fit_fragility(x, outcomes).interval()[0]
+    assert lo == pytest.approx(0.518, abs=1e-3) and hi == math.inf
+
+    data = np.array([0.3, 0.5, 0.8, 1.2, 2.0])
+    fit = fit_fragility(data, [1, 3, 5, 7, 9], trials=[10] * 5)
+    before = fit.interval()
+    data *= 100
+    assert fit.interval() == before and fit.median < 5
+
+
+def test_the_shifted_lognormal_gives_no_interval():
+    x = np.geomspace(0.3, 4.0, 30)
+    fit = fit_fragility(
+        x, np.random.default_rng(2).binomial(50, _probability(x, shift=0.5)), kind="shifted", trials=np.full(30, 50)
+    )
+    with pytest.raises(ValueError, match="far too narrow"):
+        fit.interval()
