@@ -125,56 +125,41 @@ def _shared_range(fields):
     return min(float(f.min()) for f in fields), max(float(f.max()) for f in fields)
 
 
-def _mark_overturned(ax, ds):
-    """Small crosses at the grid points of a demand map (its ``overturned``) where the structure
-    overturned (its demand capped at 1); a legend entry only where one is drawn."""
-    if "overturned" not in ds:
+def _mark_grid_points(ax, data, name, label, **style):
+    """Small markers at the map grid points where ``data`` (a map's Dataset or DataArray) has a
+    ``name`` variable or coordinate that is true along any other dimension, and a legend entry
+    ``label``: only where one is drawn. Drawn over the axes' edge, where the largest intensities
+    are (not clipped)."""
+    if name not in data.coords and name not in getattr(data, "data_vars", {}):
         return
-    fell = ds["overturned"].astype(bool).transpose("amplitude", "omega_over_p")
-    if not fell.any():
+    where = data[name].astype(bool)
+    where = where.any([d for d in where.dims if d not in ("omega_over_p", "amplitude")])
+    if not where.any():
         return
-    y, x = np.nonzero(fell.values)
+    y, x = np.nonzero(where.transpose("amplitude", "omega_over_p").values)
     ax.plot(
-        fell["omega_over_p"].values[x],
-        fell["amplitude"].values[y],
-        "x",
+        where["omega_over_p"].values[x],
+        where["amplitude"].values[y],
         ms=4,
-        color="C0",
-        mew=0.8,
         ls="none",
         clip_on=False,
         zorder=5,
-        label="overturned",
+        label=label,
+        **style,
     )
     ax.legend(loc="lower left", fontsize=7, framealpha=0.8)
+
+
+def _mark_overturned(ax, ds):
+    """Small crosses where the structure of a demand map overturned (its demand capped at 1)."""
+    _mark_grid_points(ax, ds, "overturned", "overturned", marker="x", color="C0", mew=0.8)
 
 
 def _mark_free_flight(ax, data):
-    """Small open triangles at the grid points where ``data`` (a map's Dataset or DataArray)
-    has a ``free_flight`` that is true along any other dimension: the value drawn there is a
-    lower bound; a legend entry only where one is drawn."""
-    if "free_flight" not in data.coords and "free_flight" not in getattr(data, "data_vars", {}):
-        return
-    ended = data["free_flight"].astype(bool)
-    ended = ended.any([d for d in ended.dims if d not in ("omega_over_p", "amplitude")])
-    if not ended.any():
-        return
-    ended = ended.transpose("amplitude", "omega_over_p")
-    y, x = np.nonzero(ended.values)
-    ax.plot(
-        ended["omega_over_p"].values[x],
-        ended["amplitude"].values[y],
-        "^",
-        ms=4,
-        mfc="none",
-        mec="C3",
-        mew=0.6,
-        ls="none",
-        clip_on=False,  # free flight comes at the largest intensities: the grid's edge
-        zorder=5,
-        label="run ended at free flight: a lower bound",
+    """Small open triangles where a run ended at free flight: the value drawn there is a lower bound."""
+    _mark_grid_points(
+        ax, data, "free_flight", "run ended at free flight: a lower bound", marker="^", mfc="none", mec="C3", mew=0.6
     )
-    ax.legend(loc="lower left", fontsize=7, framealpha=0.8)
 
 
 def _vertical_note(data):

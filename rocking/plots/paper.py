@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .base import panel_letters, pyplot
+from .base import panel_letters, pyplot, save, subplots
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -138,9 +138,8 @@ def plot_shape_spectra(
     -------
     matplotlib.figure.Figure
     """
-    plt = pyplot(path)
-    fig, axes = plt.subplots(1, len(intensities), figsize=(5.2 * len(intensities), 3.6), constrained_layout=True)
-    axes = np.atleast_1d(axes)
+    fig, axes = subplots(1, len(intensities), figsize=(5.2 * len(intensities), 3.6), squeeze=False)
+    axes = axes[0]
     for ax, (w, a) in zip(axes, intensities):
         for ds, label in zip(datasets, labels):
             spectrum = ds["demand"].sel(omega_over_p=w, amplitude=a)
@@ -150,7 +149,4 @@ def plot_shape_spectra(
         ax.grid(True, lw=0.3, alpha=0.5)
     axes[0].legend(fontsize=7, frameon=False)
     panel_letters(axes)
-    if path is not None:
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-    return fig
+    return save(fig, path, 110)
