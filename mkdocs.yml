@@ -76,6 +76,7 @@ nav:
       - rocking.assessment: api/assessment.md
       - rocking.paper: api/paper.md
       - rocking.paper_numbers: api/paper_numbers.md
+      - rocking.paper_units: api/paper_units.md
       - rocking.testing.reference: api/testing.md
       - rocking.derive.model: api/derive-model.md
       - rocking.derive.printer: api/derive-printer.md

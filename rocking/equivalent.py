@@ -182,7 +182,7 @@ class EquivalentComparison:
         """theta/alpha, base shear over M g and top acceleration over g against t, full and
         equivalent, with the ground acceleration on top; saved to ``path`` if given. Returns
         the matplotlib figure."""
-        from .plots.base import subplots
+        from .plots.base import panel_letters, subplots
 
         s = self.model.structure
         g, weight = s.g, s.total_mass * s.g
@@ -190,18 +190,26 @@ class EquivalentComparison:
         axes = axes[:, 0]
         axes[0].plot(self.t, self.full.ground_acceleration / g, color="0.3", lw=0.7)
         axes[0].set_ylabel(r"$\ddot u_g$ [g]")
+        axes[0].set_title("ground acceleration", fontsize=9)
         rows = (
-            (r"$\theta/\alpha$", self.theta_full / s.alpha, self.theta_equivalent / s.alpha),
-            (r"$V/(Mg)$", self.base_shear_full / weight, self.base_shear_equivalent / weight),
-            (r"$\ddot X_n$ [g]", self.top_acceleration_full / g, self.top_acceleration_equivalent / g),
+            (r"$\theta/\alpha$ [-]", "rotation", self.theta_full / s.alpha, self.theta_equivalent / s.alpha),
+            (r"$V/(Mg)$ [-]", "base shear", self.base_shear_full / weight, self.base_shear_equivalent / weight),
+            (
+                r"$\ddot X_n$ [g]",
+                "acceleration of the top mass",
+                self.top_acceleration_full / g,
+                self.top_acceleration_equivalent / g,
+            ),
         )
-        for ax, (label, full, equivalent) in zip(axes[1:], rows):
+        for ax, (label, what, full, equivalent) in zip(axes[1:], rows):
             ax.plot(self.t, full, color="C0", lw=1.0, label="full model")
             ax.plot(self.t, equivalent, color="C1", lw=1.0, ls="--", label="equivalent model")
             ax.axhline(0, color="0.6", lw=0.5)
             ax.set_ylabel(label)
+            ax.set_title(what, fontsize=9)
         axes[1].legend(loc="upper right", fontsize=8)
-        axes[-1].set_xlabel("t [s]")
+        axes[-1].set_xlabel(r"$t$ [s]")
+        panel_letters(axes)
         fig.suptitle(title or f"{s.n_masses}-mass structure: full and equivalent model", fontsize=10)
         if path is not None:
             fig.savefig(path)

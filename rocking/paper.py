@@ -39,7 +39,8 @@ from .impact import ImpactLaw
 from .intensity import intensity_measures, pulse_period
 from .options import Execution
 from .outputs import check_folder, check_target, write_text
-from .plots.base import panel_letters, pyplot
+from .paper_units import finding_units
+from .plots.base import panel_letters, pyplot, readable
 from .scaling import scale_record
 from .simulate import simulate
 from .structures import FlexibleStructure, LinearOscillator
@@ -147,7 +148,13 @@ VERDICT_KINDS = ("model", "data")
 
 
 def check(
-    claim: str, value: Any, holds: bool, criterion: str, kind: str = "model", printed: bool = False
+    claim: str,
+    value: Any,
+    holds: bool,
+    criterion: str,
+    kind: str = "model",
+    printed: bool = False,
+    unit: str | dict[str, str] | tuple[str, ...] | None = None,
 ) -> dict[str, Any]:
     """One test of a paper's statement.
 
@@ -166,11 +173,15 @@ def check(
     printed : bool
         Whether the check compares with a number the paper prints (a table's cell, a value its
         text gives), against the tolerance its criterion states.
+    unit : str, dict, tuple of str or None
+        The unit of the value [UDUNITS unit string, "1" dimensionless]: one for every number of
+        it, one per entry's name (a dict), one per position (a list), or None where the names
+        of its entries say it (:mod:`rocking.paper_units`).
 
     Returns
     -------
     dict
-        claim, value, holds, criterion, kind, printed.
+        claim, value, holds, criterion, kind, printed, unit.
     """
     if kind not in CHECK_KINDS:
         raise ValueError(f"a check's kind is one of {CHECK_KINDS}, got {kind!r}")
@@ -181,6 +192,7 @@ def check(
         "criterion": criterion,
         "kind": kind,
         "printed": bool(printed),
+        "unit": unit,
     }
 
 
@@ -297,7 +309,7 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
         ax.set_ylabel(label)
     axes[3, 0].legend(fontsize=8)
     for ax in axes[-1]:
-        ax.set_xlabel("t [s]")
+        ax.set_xlabel(r"$t$ [s]")
     panel_letters(axes)
     fig.savefig(out / "fig2.png", dpi=110)
     plt.close(fig)
@@ -309,14 +321,15 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             n["n_uplifts"] >= 3,
             ">= 3 uplifts",
             kind="description",
+            unit="1",
         ),
         check(
             "the pulse-type record causes larger rocking for a smaller PGA",
             {
                 "theta_max/alpha pulse": pu["theta_max_over_alpha"],
-                "non-pulse": n["theta_max_over_alpha"],
+                "theta_max/alpha non-pulse": n["theta_max_over_alpha"],
                 "PGA pulse [g]": pu["pga_g"],
-                "non-pulse [g]": n["pga_g"],
+                "PGA non-pulse [g]": n["pga_g"],
             },
             pu["theta_max_over_alpha"] > n["theta_max_over_alpha"]
             and pu["pga_g"] < n["pga_g"]
@@ -332,6 +345,7 @@ def figure_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             pu["u_max_rocking_mm"] < pu["u_max_linear_mm"] and n["u_max_rocking_mm"] < n["u_max_linear_mm"],
             "max|u| rocking / max|u| linear < 1 for both records",
             kind="description",
+            unit="1",
         ),
     ]
     why = (
@@ -417,12 +431,14 @@ def figure_3(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             mean_pulse > mean_nonpulse,
             "mean SDM pulse > mean SDM non-pulse",
             kind="description",
+            unit="1",
         ),
         check(
             "non-pulse rocking is typically limited to about 0.1 alpha",
             median_max,
             median_max <= 0.2,
             "median over the non-pulse records of max theta_max/alpha <= 0.2",
+            unit="1",
         ),
     ]
     return {
@@ -478,6 +494,7 @@ def figure_4(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             np.mean(good) >= 0.5,
             "at least half the fits good (E_p < 0.15 and E_th > 0.6)",
             kind="data",
+            unit="1",
         ),
         check(
             "large acceleration pulses distort the fit of some records",
@@ -485,6 +502,7 @@ def figure_4(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             any(distorted),
             "at least one fit with E_p >= 0.15",
             kind="data",
+            unit="1",
         ),
     ]
     return {"files": files, "found": {**found, "checks": checks}}
@@ -547,6 +565,7 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             0.85 <= slopes["A/PGV"][0] <= 1.15,
             "slope of |A| on PGV through 0 within [0.85, 1.15]",
             kind="data",
+            unit="1",
         ),
         check(
             "omega ~ 2 pi/T_p for good fits (almost one to one)",
@@ -554,6 +573,7 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             0.85 <= slopes["omega/(2 pi/T_p)"][0] <= 1.15,
             "slope of omega on 2 pi/T_p through 0 within [0.85, 1.15]",
             kind="data",
+            unit="1",
         ),
         check(
             "with all fits A = 0.87 PGV",
@@ -562,6 +582,7 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             "slope of |A| on PGV over all fits within 0.87 +/- 0.1",
             kind="data",
             printed=True,
+            unit="1",
         ),
         check(
             "omega lies in 0.75-6.0 rad/s",
@@ -570,6 +591,7 @@ def figure_5(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             "every fitted omega in [0.75, 6.0] rad/s",
             kind="data",
             printed=True,
+            unit="rad/s",
         ),
     ]
     table3_checks, table3 = _table3_printed_checks(fits)
@@ -671,13 +693,13 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     top[1].plot(r2.t, r2.theta, color="C1", lw=0.9)
     top[1].set_title(f"M&P wavelet, p = {p2:.3g} rad/s", fontsize=9)
     for ax in top:
-        ax.set_xlabel("t [s]")
+        ax.set_xlabel(r"$t$ [s]")
         ax.set_ylabel(r"$\theta$ [rad]")
     shift = (fit.t0 - math.pi * fit.gamma / fit.omega) * scaled.p  # align the pulses' starts in tau
     ax = fig.add_subplot(grid[1, :])
     ax.plot(r1.tau - shift, r1.theta / ALPHA, lw=0.9, label="scaled record")
     ax.plot(r2.tau, r2.theta / ALPHA, lw=0.9, ls="--", label="wavelet")
-    ax.set_xlabel(r"$\tau = p t$ [-] (pulse start at 0)")
+    ax.set_xlabel(r"$\tau = p t$, the pulse starting at 0 [-]")
     ax.set_ylabel(r"$\theta/\alpha$ [-]")
     ax.set_xlim(-5, 40)
     ax.legend(fontsize=8)
@@ -692,6 +714,7 @@ def figure_6(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             gap <= 0.1,
             "|theta_max/alpha record - wavelet| <= 0.1",
             kind="description",
+            unit="1",
         ),
     ]
     return {
@@ -765,12 +788,14 @@ def figure_7(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             max(means) <= 0.1,
             "mean |record - wavelet| of the capped demand <= 0.1 in both panels",
             kind="description",
+            unit="1",
         ),
         check(
             "... and everywhere",
             max(maxima),
             max(maxima) <= 0.1,
             "max |record - wavelet| of the capped demand <= 0.1 in both panels",
+            unit="1",
         ),
     ]
     return {"files": files, "found": {**found, "checks": checks}}
@@ -831,6 +856,7 @@ def figure_8(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             share >= 0.75,
             "at omega/p = 5: mean |record - bin wavelet| <= 0.1 in >= 75 % of the comparisons",
             kind="description",
+            unit="1",
         )
     ]
     return {
@@ -882,7 +908,7 @@ def figure_9(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     for address, omega_over_p, why, direction in FIG9_RECORDS:
         rec, fit, comparison = compare(address, omega_over_p)
         panels.append(comparison)
-        titles.append(f"{rec.name}\n{why}\nE_p = {fit.Ep:.2f}, E_th = {fit.Eth:.2f}, bin {fit.bin}")
+        titles.append(f"{rec.name}\n{readable(why)}\n$E_p$ = {fit.Ep:.2f}, $E_{{th}}$ = {fit.Eth:.2f}, bin {fit.bin}")
         gap_max, gap_mean = _gaps(comparison)
         found[address] = {
             "record": rec.name,
@@ -965,6 +991,7 @@ def fig9_checks(found: dict[str, Any]) -> list[dict[str, Any]]:
                     # the record lifts these structures and the wavelet does not: it holds under
                     # every impact law and damping tried (tests/test_paper_verdicts.py)
                     kind="description",
+                    unit="1",
                 )
             )
             checks.append(
@@ -973,6 +1000,7 @@ def fig9_checks(found: dict[str, Any]) -> list[dict[str, Any]]:
                     d_high,
                     d_high > bar,
                     f"mean (wavelet - record) > {bar}",
+                    unit="1",
                 )
             )
         elif direction == "either":
@@ -982,6 +1010,7 @@ def fig9_checks(found: dict[str, Any]) -> list[dict[str, Any]]:
                     values,
                     d_low * d_high < 0 and min(abs(d_low), abs(d_high)) > bar,
                     f"mean (wavelet - record) at 0.3 and 0.9 of opposite signs, both beyond +/-{bar}",
+                    unit="1",
                 )
             )
         elif direction == "below":
@@ -991,6 +1020,7 @@ def fig9_checks(found: dict[str, Any]) -> list[dict[str, Any]]:
                     values,
                     min(d_low, d_high) > bar,
                     f"mean (wavelet - record) > {bar} at 0.3 and at 0.9",
+                    unit="1",
                 )
             )
         elif direction == "poor":
@@ -1000,6 +1030,7 @@ def fig9_checks(found: dict[str, Any]) -> list[dict[str, Any]]:
                     values,
                     max(abs(d_low), abs(d_high)) > bar,
                     f"|mean (wavelet - record)| > {bar} at 0.3 or 0.9",
+                    unit="1",
                 )
             )
     good = found.get("Fig. 7's good record")
@@ -1012,6 +1043,7 @@ def fig9_checks(found: dict[str, Any]) -> list[dict[str, Any]]:
                 worst <= bar,
                 f"its |mean (wavelet - record)| <= {bar} at 0.3 and 0.9, and for omega_n/p > {FIG9_STIFF:g}",
                 kind="description",
+                unit="1",
             )
         )
     return checks
@@ -1043,8 +1075,8 @@ def figure_10(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     add_sensitivity_overlay(ax, w, a)
     ax.set_xlim(1, 8)
     ax.set_ylim(0.1, top)
-    ax.set_xlabel(r"$\omega/p$")
-    ax.set_ylabel(r"$Ap/(g\tan\alpha)$")
+    ax.set_xlabel(r"$\omega/p$ [-]")
+    ax.set_ylabel(r"$Ap/(g\tan\alpha)$ [-]")
     fig.savefig(out / "fig10.png", dpi=110)
     plt.close(fig)
     regions = maps.sensitivity_regions(w, a)
@@ -1064,6 +1096,7 @@ def figure_10(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             "mean |d demand / d(A p/(g tan alpha))| of the bin-1A map (omega_n/p = 10) larger at "
             "omega/p < 4 than at omega/p >= 4",
             kind="description",
+            unit="1",
         )
     ]
     return {
@@ -1148,6 +1181,7 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             1.5 <= float(worst) <= 3.0,
             "the omega/p of the largest mean demand lies in [1.5, 3]",
             kind="description",
+            unit="1",
         ),
         check(
             "for omega/p < 1.5 stiff structures do not rock",
@@ -1155,6 +1189,7 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             stiff < 0.01,
             "max demand at omega/p = 1, omega_n/p >= 15, <= 0.01 over the amplitude axis",
             kind="description",
+            unit="1",
         ),
         check(
             "... and flexible ones do",
@@ -1162,6 +1197,7 @@ def figure_11(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             flexible >= 0.01,
             "max demand at omega/p = 1, omega_n/p <= 4, >= 0.01",
             kind="description",
+            unit="1",
         ),
     ]
     return {
@@ -1230,6 +1266,7 @@ def figure_12(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             grows == 1.0,
             "SDM at the top of the amplitude axis >= SDM at its bottom, at every omega/p",
             kind="description",
+            unit="1",
         ),
         check(
             "destructive pulses (SDM > 0.5) are the low-frequency ones",
@@ -1237,6 +1274,7 @@ def figure_12(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             math.isfinite(where) and where < maps.SENSITIVE_FREQUENCY,
             "mean omega/p of the points with SDM > 0.5 is below 4",
             kind="description",
+            unit="1",
         ),
     ]
     return {
@@ -1290,6 +1328,7 @@ def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             rises >= 2,
             "mean SDM at omega/p < 4 rises in at least 2 of the 3 steps of gamma",
             kind="description",
+            unit="1",
         ),
         check(
             "... most for omega/p < 4",
@@ -1297,6 +1336,7 @@ def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             low[-1] - low[0] > high[-1] - high[0],
             "the rise of the mean SDM from gamma 1 to 2.5 is larger at omega/p < 4 than at >= 4",
             kind="description",
+            unit="1",
         ),
     ]
     titles = [rf"$\gamma$ = {gamma:g}, $\phi$ = 0" for gamma in gammas]
@@ -1317,6 +1357,7 @@ def figure_13(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             f"in the spectra rows a lower gamma's theta_max/alpha exceeds a higher one's by >= {SPECTRA_MARGIN} "
             "at some omega_n/p",
             kind="description",
+            unit="1",
         )
     )
     return {"files": ["fig13.png", spectra], "found": {**found, "checks": checks}}
@@ -1414,6 +1455,7 @@ def figure_14(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             symmetric_wins >= SPECTRA_MARGIN,
             f"in the spectra rows 1C's theta_max/alpha exceeds 1A's by >= {SPECTRA_MARGIN} at some omega_n/p",
             kind="description",
+            unit="1",
         ),
     ]
     return {"files": ["fig14.png", spectra], "found": found}
@@ -1458,12 +1500,14 @@ def fig14_checks(sdm_asymmetric: Any, sdm_symmetric: Any) -> list[dict[str, Any]
                 {"mean SDM 1A": mean_a, "mean SDM 1C": mean_c, "ratio": mean_a / mean_c if mean_c else float("inf")},
                 mean_a >= MUCH_HIGHER * mean_c,
                 f"mean SDM of 1A >= {MUCH_HIGHER} x that of 1C",
+                unit="1",
             ),
             check(
                 f"... over a larger area of high demand ({where})",
                 {f"share SDM > {HIGH_SDM}, 1A": high_a, "1C": high_c},
                 high_a > high_c,
                 f"share with SDM > {HIGH_SDM} larger for 1A",
+                unit="1",
             ),
         ]
     exceptions = float((sdm_symmetric > sdm_asymmetric).mean())
@@ -1474,6 +1518,7 @@ def fig14_checks(sdm_asymmetric: Any, sdm_symmetric: Any) -> list[dict[str, Any]
             exceptions > 0,
             "some points where 1C's SDM exceeds 1A's",
             kind="description",
+            unit="1",
         )
     )
     return checks
@@ -1556,6 +1601,7 @@ def figure_15(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
                 {"omega/p < 4": low, "omega/p >= 4": high},
                 low >= 0.1 and low > high,
                 "mean(max - median) >= 0.1 at omega/p < 4, and larger there than at omega/p >= 4",
+                unit="1",
             )
         )
     difference = fig15_difference(stats[2]["median"], stats[3]["median"])
@@ -1567,6 +1613,7 @@ def figure_15(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             difference["mean"] <= NEARLY_IDENTICAL_MEAN and difference["p95"] <= NEARLY_IDENTICAL_P95,
             f"|median(24) - median(rigid)|: mean <= {NEARLY_IDENTICAL_MEAN} and 95th percentile <= "
             f"{NEARLY_IDENTICAL_P95}",
+            unit="1",
         )
     )
     return {"files": ["fig15.png"], "found": {**found, "checks": checks}}
@@ -1604,6 +1651,7 @@ def figure_16(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             max(sensitive),
             0.3 <= max(sensitive) <= 0.5,
             "largest MAD at omega/p < 4 in [0.3, 0.5]",
+            unit="1",
         ),
         check(
             "... and up to 0.15 alpha elsewhere",
@@ -1611,6 +1659,7 @@ def figure_16(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             0.1 <= max(other) <= 0.2,
             "largest MAD at omega/p >= 4 in [0.1, 0.2]",
             kind="description",
+            unit="1",
         ),
     ]
     return {"files": ["fig16.png"], "found": {**found, "checks": checks}}
@@ -1651,7 +1700,7 @@ def figure_17(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.2), constrained_layout=True)
     g = np.linspace(0.0, 5.0, 300)
     ph = np.linspace(-math.pi / 2, 1.25 * math.pi, 300)
-    for ax, x, f, sample, label in ((a1, g, fg, gammas, r"$\gamma$"), (a2, ph, fp, phis, r"$\phi$ [rad]")):
+    for ax, x, f, sample, label in ((a1, g, fg, gammas, r"$\gamma$ [-]"), (a2, ph, fp, phis, r"$\phi$ [rad]")):
         ax.hist(sample, bins=7, density=True, color="0.85", edgecolor="0.5", label=f"M&P fits (n = {fitted['n']})")
         ax.plot(x, f.pdf(x), "k", label=f"N({f.mean():.3f}, {f.std():.3f})")
         ax.set_xlabel(label)
@@ -1674,6 +1723,7 @@ def figure_17(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             fitted["shapiro_gamma"][1] >= 0.05,
             "Shapiro-Wilk p-value of the fitted gammas >= 0.05 (normality not rejected)",
             kind="data",
+            unit="1",
         ),
         check(
             "f(phi) is a Gaussian",
@@ -1681,8 +1731,16 @@ def figure_17(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             fitted["shapiro_phi"][1] >= 0.05,
             "Shapiro-Wilk p-value of the fitted phases >= 0.05 (normality not rejected)",
             kind="data",
+            unit="1",
         ),
-        check("the defaults are this fit", same, same, "DEFAULT_F_GAMMA/PHI equal the refit to 1e-4", "description"),
+        check(
+            "the defaults are this fit",
+            same,
+            same,
+            "DEFAULT_F_GAMMA/PHI equal the refit to 1e-4",
+            "description",
+            unit="1",
+        ),
     ]
     return {
         "not_reproducible": HALLDORSSON_MISSING,
@@ -1737,6 +1795,7 @@ def figure_18(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             v[0] == 0 and v[1] >= total - 1e-9,
             f"min lambda(0.1) = 0 and max = sum P(Bin) = {total:.3f}",
             "description",
+            unit="1",
         )
         for s, v in span.items()
     ]
@@ -1817,6 +1876,7 @@ def _table2_printed_checks(options: dict[str, Any]) -> tuple[list[dict[str, Any]
                 "within 10 % of the printed SDM (the copies' PGV differ by up to 10 %), over the paper's "
                 f"omega_n grid (2-50 rad/s, 49 points) whatever the resolution; {gaps['sdm']:+.1%}",
                 printed=True,
+                unit="1",
             )
         )
     return checks, found
@@ -1864,6 +1924,7 @@ def table_2(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
                 "every other IM (ties count as best)" + (f"; a tie with {', '.join(tied)}" if tied else ""),
                 # the pulse records' ordering held under every wrong model tried (r = 0.7, sticking, zeta 0.2)
                 kind="description" if label == "pulse" else "model",
+                unit="1",
             )
         )
     printed_checks, found["as printed"] = _table2_printed_checks(options)
@@ -1939,6 +2000,7 @@ def impact_laws(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             gap_momentum,
             gap_momentum <= 0.05,
             "mean |SDM momentum - SDM rigid| over the 18 records <= 0.05",
+            unit="1",
         ),
         check(
             "the default law loses little energy at impacts, as the paper expects for alpha = 0.15",
@@ -1946,6 +2008,7 @@ def impact_laws(out: Path, quick: bool, **options: Any) -> dict[str, Any]:
             kept["rigid"] >= 0.85,
             "mean E+/E- over the impacts of Fig. 2's pulse response under `rigid` >= 0.85",
             kind="description",
+            unit="1",
         ),
     ]
     return {
@@ -2071,6 +2134,7 @@ def run(
         )
         result["paper"] = PAPER_STATEMENTS[name]
         result["verdict"] = verdict(result["found"]["checks"], result.get("not_reproducible"))
+        result["units"] = finding_units(result["found"], name)
         result["quick"] = quick
         result["beyond_permissible"] = beyond_permissible
         result["model"] = model
@@ -2143,14 +2207,16 @@ def as_json(results: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
     Returns
     -------
     list of dict
-        One object per figure with figure, paper, found, verdict, not_reproducible (why, or
-        None) and model (the impact law and zeta the figure ran under).
+        One object per figure with figure, paper, found, units (the unit of every number under
+        found, by its dotted name: :func:`rocking.paper_units.finding_units`), verdict,
+        not_reproducible (why, or None) and model (the impact law and zeta the figure ran under).
     """
     return [
         {
             "figure": name,
             "paper": r["paper"],
             "found": r["found"],
+            "units": r["units"],
             "verdict": r["verdict"],
             "not_reproducible": r.get("not_reproducible"),
             "model": r.get("model"),

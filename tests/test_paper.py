@@ -20,7 +20,8 @@ def test_quick_figures_are_drawn_with_findings(tmp_path, figure):
     assert result["paper"] == paper.PAPER_STATEMENTS[figure] and result["found"]
     assert result["verdict"] in paper.VERDICTS and result["found"]["checks"]
     for c in result["found"]["checks"]:
-        assert set(c) == {"claim", "value", "holds", "criterion", "kind", "printed"} and isinstance(c["holds"], bool)
+        assert set(c) == {"claim", "value", "holds", "criterion", "kind", "printed", "unit"}
+        assert isinstance(c["holds"], bool)
         assert c["kind"] in paper.CHECK_KINDS
     saved = json.loads((tmp_path / "findings.json").read_text())["figures"]
     assert saved[figure]["files"] == result["files"]
@@ -106,9 +107,74 @@ def test_cli_paper_prints_a_verdict_table_and_json(tmp_path, capsys):
     assert {"rocking_version", "inputs", "units", "figures"} <= set(doc)
     (entry,) = doc["figures"]
     assert (
-        set(entry) == {"figure", "paper", "found", "verdict", "not_reproducible", "model"} and entry["figure"] == "17"
+        set(entry) == {"figure", "paper", "found", "units", "verdict", "not_reproducible", "model"}
+        and entry["figure"] == "17"
     )
     assert entry["verdict"] in paper.VERDICTS
+    # issue 26: every number under found has its unit, by its dotted name
+    numbers = {}
+
+    def walk(value, path):
+        if isinstance(value, dict):
+            for key, item in value.items():
+                walk(item, f"{path}.{key}" if path else key)
+        elif isinstance(value, list) and value and all(isinstance(v, (int, float)) for v in value):
+            numbers[path] = value
+        elif isinstance(value, list):
+            for index, item in enumerate(value):
+                walk(item, f"{path}.{index}")
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            numbers[path] = value
+
+    walk(entry["found"], "")
+    assert numbers and set(numbers) == set(entry["units"])
+    assert entry["units"]["n"] == "1" and entry["units"][
+        "fitted (gamma, phi [rad]) by record.Landers 1992, Lucerne (fault normal)"
+    ] == ["1", "rad"]
+    assert not any(key.startswith("figures.") for key in doc["units"] if key != "figures.")
+
+
+def test_every_finding_gets_its_unit_from_its_check_or_its_name():
+    """rocking.paper_units: a check's stated unit wins over the names of its entries (Kendall's
+    tau keyed by IM names is dimensionless, not in g); names, bracketed units and labelled
+    parents give the rest; a number no rule names is refused, not given a default."""
+    from rocking.paper_units import finding_units
+
+    taus = paper.check("IMs correlate", {"pga_g": 0.3, "pgv": 0.5}, True, "tau", unit="1")
+    printed_ims = paper.check("the IMs are the printed ones", {"pga_g": 0.4, "tp": 3.1, "bin": "1A"}, True, "10 %")
+    found = {
+        "pulse": {"pga_g": 0.3, "pgv": 0.7, "u_max_rocking_mm": 20.0},
+        "sdm": {"p695:nearfield_pulse:1:a": 0.4},
+        "fitted (gamma, phi [rad]) by record": {"a record": [2.0, 1.5]},
+        "checks": [
+            taus,
+            printed_ims,
+            paper.check("a ratio", {"PGA pulse [g]": 0.3, "theta_max/alpha pulse": 0.5}, True, "c"),
+            paper.check("a range", [0.8, 5.1], True, "c", unit="rad/s"),
+            paper.check("per entry", {"x": 1.0, "y": 2.0}, True, "c", unit={"x": "s", "y": "m"}),
+        ],
+    }
+    assert finding_units(found) == {
+        "pulse.pga_g": "g",
+        "pulse.pgv": "m/s",
+        "pulse.u_max_rocking_mm": "mm",
+        "sdm.p695:nearfield_pulse:1:a": "1",
+        "fitted (gamma, phi [rad]) by record.a record": ["1", "rad"],
+        "checks.0.value.pga_g": "1",
+        "checks.0.value.pgv": "1",
+        "checks.1.value.pga_g": "g",
+        "checks.1.value.tp": "s",
+        "checks.2.value.PGA pulse [g]": "g",
+        "checks.2.value.theta_max/alpha pulse": "1",
+        "checks.3.value": "rad/s",
+        "checks.4.value.x": "s",
+        "checks.4.value.y": "m",
+    }
+    for unnamed in ({"a new number": 1.0}, {"checks": [paper.check("bare", 0.5, True, "c")]}):
+        with pytest.raises(ValueError, match="no unit for the finding"):
+            finding_units(unnamed, "99")
+    with pytest.raises(ValueError, match="2 units for 3 numbers"):
+        finding_units({"checks": [paper.check("r", [1.0, 2.0, 3.0], True, "c", unit=("1", "rad"))]})
 
 
 def test_paper_grids_stop_at_the_permissible_range():

@@ -784,8 +784,12 @@ def test_exports_name_each_coordinate_by_its_symbol_and_unit(tmp_path):
     columns = next(line for line in header if not line.startswith("#")).split(",")
     assert "phi [rad]" in columns and "phi_dot [rad/s]" in columns and not any(c.startswith("u ") for c in columns)
     # the history's figure draws it by name, in mrad, under its doc
-    panel = r.plot().axes[-1]
-    assert panel.get_ylabel() == "phi [mrad]" and panel.get_title(loc="left").endswith("relative to the block")
+    from rocking.plots.base import house_style_findings
+
+    fig = r.plot()
+    panel = fig.axes[-1]
+    assert panel.get_ylabel() == r"$\phi$ [mrad]" and panel.get_title(loc="left").endswith("relative to the block")
+    assert not house_style_findings(fig)
     np.testing.assert_allclose(panel.get_lines()[0].get_ydata(), 1000 * r.u[0])
     # a coordinate named like one of the history's own variables keeps both
     terms = dataclasses.replace(s.model_terms(), coordinates=(("energy", "m", "a length"),))

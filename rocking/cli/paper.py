@@ -112,8 +112,8 @@ def cmd_paper(args: argparse.Namespace) -> int:
                     payload,
                     inputs,
                     described={
-                        "figures.": "each figure's checks name their quantities: theta/alpha, SDM, ratios and "
-                        "fractions are dimensionless [-], omega/p [-], periods [s], PGV [m/s]"
+                        "figures.": "per figure: its units, the unit of each number under its found by the "
+                        'number\'s dotted name ("1": dimensionless)'
                     },
                 )
             )

@@ -25,7 +25,7 @@ from .options import (
     record_inputs,
     vertical_from_args,
 )
-from .output import envelope
+from .output import UNITS, envelope
 
 __all__ = ["add_commands"]
 
@@ -379,7 +379,12 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         for key, value in summary.items():
             if key == "theta_max_over_alpha" and summary["overturned"]:
                 value = "overturned"
-            print(f"  {key}: {value:.6g}" if isinstance(value, float) else f"  {key}: {value}")
+            unit = UNITS.get(key, "1")
+            shown = f"{value:.6g}" if isinstance(value, float) else f"{value}"
+            # a unit after every number that has one, as the JSON's units table gives it
+            if isinstance(value, (int, float)) and not isinstance(value, bool) and unit != "1":
+                shown += f" [{unit}]"
+            print(f"  {key}: {shown}")
         if args.plot:
             print(f"figure: {args.plot}")
         if args.out:

@@ -17,6 +17,7 @@ import contextvars
 import io
 import itertools
 import math
+import re
 import string
 import textwrap
 from pathlib import Path
@@ -47,6 +48,8 @@ __all__ = [
     "pyplot",
     "text_outside_figure",
     "overlapping_tick_labels",
+    "house_style_findings",
+    "readable",
 ]
 
 #: Resolution of raster figures [dots per inch] unless a caller or :func:`output_dpi` says otherwise.
@@ -389,6 +392,217 @@ def overlapping_tick_labels(fig: Figure, tolerance: float = 0.5) -> list[tuple[s
                 if overlap:
                     pairs.append((a.get_text(), b.get_text()))
     return pairs
+
+
+#: A number printed with more significant digits than a reader uses (a title's 9.699844).
+_LONG_NUMBER = re.compile(r"(?<![\w.])(\d+\.\d+|\d{5,})(?![\w.])")
+#: An axis label's unit, in brackets at its end.
+_UNIT_AT_END = re.compile(r"\[[^\[\]]+\]$")
+#: Greek letters spelled out where they should be symbols.
+_SPELLED_GREEK = re.compile(r"(?<![\\\w])(alpha|gamma|omega|zeta|theta|phi|tau|lambda)(?![a-z])")
+#: A single letter outside mathematics, a symbol that should be italic ($t$, not t).
+_UPRIGHT_SYMBOL = re.compile(r"(?<![\w$\\])([A-Za-z])(?![\w$])")
+
+
+def _significant_digits(number: str) -> int:
+    digits = number.replace(".", "").lstrip("0")
+    return len(digits.rstrip("0")) if "." not in number else len(digits)
+
+
+def _outside_math(text: str) -> str:
+    """``text`` without its $...$ parts (what is typeset upright)."""
+    return re.sub(r"\$[^$]*\$", " ", text)
+
+
+def _panels(fig: Figure) -> list[Axes]:
+    return [ax for ax in fig.axes if ax.get_visible() and ax.get_label() != "<colorbar>" and ax.axison]
+
+
+def _line_signature(line: Any) -> tuple[str, str, bool]:
+    """(marker, line style, hollow marker?) of a Line2D: what a legend key shows of it (its
+    colour aside: a grey key may stand for a style that every colour draws)."""
+    from matplotlib.colors import to_rgba
+
+    face = line.get_markerfacecolor()
+    hollow = (isinstance(face, str) and face.lower() == "none") or to_rgba(face)[3] == 0
+    marker = line.get_marker()
+    marker = "None" if marker in (None, "", " ", "none") else str(marker)
+    style = line.get_linestyle()
+    style = "None" if style in (None, "", " ", "none") else str(style)
+    return marker, style, hollow and marker != "None"
+
+
+def _drawn_signatures(fig: Figure) -> list[tuple[str, Any]]:
+    """What the axes draw, as (kind, style) pairs a legend entry can be matched against."""
+    from matplotlib.collections import Collection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    drawn: list[tuple[str, Any]] = []
+    for ax in fig.axes:
+        for artist in ax.get_children():
+            if isinstance(artist, Line2D) and np.size(artist.get_xdata()) and artist.get_visible():
+                drawn.append(("line", _line_signature(artist)))
+            elif isinstance(artist, Collection) and len(artist.get_paths()) and artist.get_visible():
+                drawn.append(("collection", None))
+            elif isinstance(artist, Patch) and artist.get_visible() and artist is not ax.patch:
+                drawn.append(("patch", None))
+    return drawn
+
+
+def _legend_entry_drawn(handle: Any, drawn: list[tuple[str, Any]]) -> bool:
+    from matplotlib.collections import Collection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    if isinstance(handle, Line2D):
+        marker, style, hollow = _line_signature(handle)
+        for kind, signature in drawn:
+            if kind != "line":
+                continue
+            other_marker, other_style, other_hollow = signature
+            if marker != "None" and (other_marker, other_hollow) != (marker, hollow):
+                continue
+            if style != "None" and other_style != style:
+                continue
+            return True
+        return False
+    if isinstance(handle, (Collection, Patch)):
+        return any(kind in ("collection", "patch") for kind, _ in drawn)
+    return True  # another kind of handle: not judged
+
+
+def _texts_on_lines(fig: Figure, renderer: Any) -> list[str]:
+    """Texts inside axes (contour labels, annotations) crossed by a line they do not label."""
+    from matplotlib.collections import Collection
+    from matplotlib.contour import ContourSet
+    from matplotlib.lines import Line2D
+
+    found = []
+    for ax in _panels(fig):
+        own: dict[int, Any] = {}
+        for child in ax.get_children():
+            if isinstance(child, ContourSet):
+                for label in getattr(child, "labelTexts", []):
+                    own[id(label)] = child
+        lines = [
+            c
+            for c in ax.get_children()
+            if c.get_visible()
+            and (
+                (isinstance(c, Line2D) and np.size(c.get_xdata()) and c.get_linestyle() not in ("None", "", " "))
+                or (isinstance(c, Collection) and not np.size(c.get_facecolor()) and np.size(c.get_edgecolor()))
+                or (isinstance(c, ContourSet) and c.filled is False)
+            )
+        ]
+        for text in ax.texts:
+            if not (text.get_visible() and text.get_text().strip()):
+                continue
+            patch = text.get_bbox_patch()
+            if patch is not None and patch.get_alpha() != 0 and float(np.asarray(patch.get_facecolor())[3]) > 0.5:
+                continue  # on its own opaque box: it hides what passes under it
+            box = text.get_window_extent(renderer).padded(-1.5)
+            if box.width <= 0 or box.height <= 0:
+                continue
+            for line in lines:
+                if line is own.get(id(text)):
+                    continue
+                transform = line.get_transform()
+                paths = [line.get_path()] if isinstance(line, Line2D) else list(line.get_paths())
+                if any(transform.transform_path(path).intersects_bbox(box, filled=False) for path in paths):
+                    found.append(f"the text {text.get_text()!r} lies on a line it does not label")
+                    break
+    return found
+
+
+def readable(text: object, digits: int = 3) -> str:
+    r"""``text`` (a record's or a density's description) as a figure prints it: numbers of more
+    than four significant digits rounded to ``digits``, Greek letters spelled out typeset as
+    symbols ("omega = 3" -> "$\omega$ = 3"); the parts already in $...$ are left alone.
+
+    Parameters
+    ----------
+    text : object
+        The text (anything with a ``str``).
+    digits : int
+        Significant digits of a rounded number [-].
+
+    Returns
+    -------
+    str
+    """
+
+    def plain(part: str) -> str:
+        part = _LONG_NUMBER.sub(
+            lambda m: f"{float(m.group(1)):.{digits}g}" if _significant_digits(m.group(1)) > 4 else m.group(1), part
+        )
+        return _SPELLED_GREEK.sub(lambda m: rf"$\{m.group(1)}$", part)
+
+    pieces = re.split(r"(\$[^$]*\$)", str(text))
+    return "".join(
+        piece if piece.startswith("$") and piece.endswith("$") and len(piece) > 1 else plain(piece) for piece in pieces
+    )
+
+
+def house_style_findings(fig: Figure) -> list[str]:
+    r"""What in ``fig`` breaks the house style of rocking's figures, in words (empty: none).
+
+    The style: every panel of a figure of several is lettered (a), (b), ...; every axis label
+    and colorbar label ends with its unit in brackets ("[-]" for a dimensionless one); symbols
+    are typeset as mathematics (italic $t$, $\theta$, not t or theta); titles and legends print
+    at most four significant digits; a legend lists only what the axes draw; a text inside the
+    axes does not sit on a line it does not label (unless on its own opaque box).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure, drawn here.
+
+    Returns
+    -------
+    list of str
+        One sentence per finding.
+    """
+    renderer = _renderer(fig)
+    fig.draw(renderer)
+    found: list[str] = []
+    panels = [ax for ax in _panels(fig) if ax.get_xlabel() or ax.get_ylabel()]
+    if len(panels) > 1:
+        unlettered = [
+            ax.get_title(loc="left")
+            for ax in panels
+            if not re.match(r"\$\\mathbf\{\([a-z]\)\}\$", ax.get_title(loc="left"))
+        ]
+        if unlettered:
+            found.append(f"panels without a letter: {unlettered}")
+    for ax in fig.axes:
+        for label in (ax.get_xlabel(), ax.get_ylabel()):
+            if not label.strip():
+                continue
+            if not _UNIT_AT_END.search(label.strip()):
+                found.append(f"the axis label {label!r} has no unit in brackets at its end")
+            quantity = _UNIT_AT_END.sub("", label.strip())
+            upright = _outside_math(quantity)
+            if _UPRIGHT_SYMBOL.search(upright) or _SPELLED_GREEK.search(upright):
+                found.append(f"the axis label {label!r} has a symbol outside mathematics")
+    titles = [fig.get_suptitle()]
+    for ax in fig.axes:
+        titles += [ax.get_title(loc=where) for where in ("left", "center", "right")]
+    legends = [*fig.legends, *(legend for ax in fig.axes if (legend := ax.get_legend()) is not None)]
+    entries = [t.get_text() for legend in legends for t in legend.get_texts()]
+    for text in [*titles, *entries]:
+        for number in _LONG_NUMBER.findall(text):
+            if _significant_digits(number) > 4:
+                found.append(f"{text!r} prints {number} (more than four significant digits)")
+        if _SPELLED_GREEK.search(_outside_math(text)):
+            found.append(f"{text!r} spells a Greek letter outside mathematics")
+    drawn = _drawn_signatures(fig)
+    for legend in legends:
+        for handle, entry in zip(legend.legend_handles, legend.get_texts()):
+            if not _legend_entry_drawn(handle, drawn):
+                found.append(f"the legend lists {entry.get_text()!r}, which no axes draw")
+    found += _texts_on_lines(fig, renderer)
+    return found
 
 
 class _Pyplot:

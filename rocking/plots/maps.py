@@ -16,9 +16,10 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from matplotlib.text import Text
 
 from .. import bins, maps
-from .base import panel_letters, save, shorten, subplots
+from .base import _renderer, legend_below, panel_letters, readable, save, shorten, subplots
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -37,6 +38,7 @@ __all__ = [
     "plot_exceedance",
     "plot_bin_probabilities",
     "add_sensitivity_overlay",
+    "region_key",
     "DEMAND_LEVELS",
     "MAD_LEVELS",
     "PROBABILITY_LEVELS",
@@ -58,7 +60,7 @@ _YLABEL = r"$Ap/(g\tan\alpha)$ [-]"
 
 def add_sensitivity_overlay(
     ax: Axes, omega_over_p: Sequence[float] | np.ndarray, amplitude: Sequence[float] | np.ndarray, labels: bool = True
-) -> None:
+) -> list[Any]:
     """Fig. 10's regions on a map's axes: omega/p < 4 (dashed border) and below
     A omega/(g tan alpha) = 1.25 (dotted border, hatched).
 
@@ -71,13 +73,21 @@ def add_sensitivity_overlay(
     amplitude : sequence of float or numpy.ndarray
         The map's grid of A p/(g tan alpha) [-] (its extremes bound the overlay).
     labels : bool
-        Name the regions (sensitive rocking, reliable, sensitive uplift) on the axes.
+        Name the regions (sensitive rocking, reliable, sensitive uplift) on the axes; without
+        them, :func:`region_key` explains the borders in a legend.
+
+    Returns
+    -------
+    list of matplotlib.artist.Artist
+        The two borders drawn (the lines labels must avoid).
     """
     w = np.linspace(min(omega_over_p), max(omega_over_p), 200)
     top = maps.sensitive_uplift_curve(w)
     a_lo, a_hi = min(amplitude), max(amplitude)
-    ax.axvline(maps.SENSITIVE_FREQUENCY, color="k", ls="--", lw=1.2)
-    ax.plot(w, top, color="k", ls=":", lw=1.5)
+    borders = [
+        ax.axvline(maps.SENSITIVE_FREQUENCY, color="k", ls="--", lw=1.2),
+        *ax.plot(w, top, color="k", ls=":", lw=1.5),
+    ]
     ax.fill_between(w, a_lo, np.clip(top, a_lo, a_hi), facecolor="none", edgecolor="0.6", hatch="//", lw=0)
     if labels:
         style: dict[str, Any] = dict(
@@ -94,12 +104,90 @@ def add_sensitivity_overlay(
             w_label, 0.5 * (a_lo + max(a_lo, float(maps.sensitive_uplift_curve(w_label)))), "sensitive uplift", **style
         )
     ax.set_ylim(a_lo, a_hi)
+    return borders
 
 
-def _contour(ax, field, levels, overlay, label, fmt="%g", fills="Greys", value_range=None):
+def region_key(fig: Figure) -> None:
+    """A legend under the figure that says what the borders of Fig. 10's regions are (once per
+    figure: the maps that draw them without naming the regions)."""
+    if getattr(fig, "_rocking_region_key", False):
+        return
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = [
+        Line2D([], [], color="k", ls="--", lw=1.2, label=r"$\omega/p$ = 4: sensitive rocking to its left"),
+        Line2D([], [], color="k", ls=":", lw=1.5, label=r"$A\omega/(g\tan\alpha)$ = 1.25: sensitive uplift below"),
+        Patch(facecolor="none", edgecolor="0.6", hatch="//", label="sensitive uplift"),
+    ]
+    legend_below(fig, handles, max_columns=3)
+    fig._rocking_region_key = True  # type: ignore[attr-defined]
+
+
+def _label_contours(ax, lines, fmt, avoid):
+    """Label each contour line once per stretch long enough to hold a label, where the label is
+    farthest from the lines in ``avoid`` (the regions' borders) and from the axes' edges:
+    matplotlib's own choice (least curvature) puts labels on the borders."""
+    renderer = _renderer(ax.figure)
+    to_display = ax.transData
+    obstacles = [a.get_transform().transform_path(a.get_path()).vertices for a in avoid]
+    box = ax.bbox
+    positions = []
+    for level, path in zip(lines.levels, lines.get_paths()):
+        text = Text(0, 0, fmt % level, fontsize=7, figure=ax.figure)
+        size = text.get_window_extent(renderer)
+        half = 0.5 * np.hypot(size.width, size.height)
+        if path.codes is None:
+            stretches = [path.vertices]
+        else:
+            starts = np.flatnonzero(path.codes == path.MOVETO)
+            stretches = np.split(path.vertices, starts[1:])
+        for stretch in stretches:
+            points = to_display.transform(stretch)
+            if len(points) < 2 or np.hypot(*np.ptp(points, axis=0)) < 3 * size.width:
+                continue  # too short to carry a label (as matplotlib judges it)
+            clearance = (
+                np.minimum.reduce(
+                    [
+                        points[:, 0] - box.x0,
+                        box.x1 - points[:, 0],
+                        points[:, 1] - box.y0,
+                        box.y1 - points[:, 1],
+                    ]
+                )
+                - half
+            )
+            for obstacle in obstacles:
+                clearance = np.minimum(clearance, _distance_to_polyline(points, obstacle) - half)
+            for placed in positions:
+                clearance = np.minimum(clearance, np.hypot(*(points - placed[1]).T) - 3 * half)
+            if clearance.max() <= 0:
+                continue  # nowhere on this stretch a label would read: the colorbar gives the level
+            best = int(
+                np.argmax(np.minimum(clearance, 2 * half) - 1e-3 * np.abs(np.arange(len(points)) - len(points) / 2))
+            )
+            positions.append((stretch[best], points[best]))
+    if positions:
+        ax.clabel(lines, fmt=fmt, fontsize=7, inline=True, manual=[tuple(xy) for xy, _ in positions])
+
+
+def _distance_to_polyline(points, polyline):
+    """The distance of each point to a polyline [pixels] (both in display coordinates)."""
+    a, b = polyline[:-1], polyline[1:]
+    ab = b - a
+    length2 = np.maximum((ab**2).sum(axis=1), 1e-12)
+    ap = points[:, None, :] - a[None, :, :]
+    t = np.clip((ap * ab[None]).sum(axis=2) / length2[None], 0.0, 1.0)
+    nearest = a[None] + t[..., None] * ab[None]
+    return np.sqrt(((points[:, None, :] - nearest) ** 2).sum(axis=2)).min(axis=1)
+
+
+def _contour(ax, field, levels, overlay, label, fmt="%g", fills="Greys", value_range=None, region_labels=False):
     """Filled contours with labelled black lines of ``field`` on ``ax``, and a colorbar titled
     ``label``. The levels are those inside ``value_range`` (min, max), by default the field's own;
-    panels meant to be compared share one range, so that a shade means one value in all of them."""
+    panels meant to be compared share one range, so that a shade means one value in all of them.
+    With ``overlay`` Fig. 10's regions are drawn too (named on the axes with ``region_labels``,
+    else explained in a legend under the figure) and the contour labels avoid their borders."""
     x = field["omega_over_p"].values
     y = field["amplitude"].values
     z = field.transpose("amplitude", "omega_over_p").values
@@ -110,14 +198,16 @@ def _contour(ax, field, levels, overlay, label, fmt="%g", fills="Greys", value_r
     own = [lv for lv in levels if np.nanmin(z) < lv < np.nanmax(z)]
     lines = ax.contour(x, y, z, levels=own, colors="k", linewidths=0.9) if own else None
     bar = ax.figure.colorbar(filled, ax=ax, shrink=0.9, pad=0.02)
+    ax.set(xlabel=_XLABEL, ylabel=_YLABEL, xlim=(x.min(), x.max()), ylim=(y.min(), y.max()))
+    borders = add_sensitivity_overlay(ax, x, y, labels=region_labels) if overlay else []
+    if overlay and not region_labels:
+        region_key(ax.figure)
     if lines is not None:
-        ax.clabel(lines, fmt=fmt, fontsize=7, inline=True)
+        ax.figure.draw_without_rendering()  # the layout, so that labels are placed where they are drawn
+        _label_contours(ax, lines, fmt, borders)
         bar.add_lines(lines)
     bar.set_label(label, fontsize=8)
     bar.ax.tick_params(labelsize=7)
-    if overlay:
-        add_sensitivity_overlay(ax, x, y, labels=False)
-    ax.set(xlabel=_XLABEL, ylabel=_YLABEL, xlim=(x.min(), x.max()), ylim=(y.min(), y.max()))
 
 
 def _shared_range(fields):
@@ -233,7 +323,7 @@ def plot_demand_map(
     matplotlib.figure.Figure
     """
     fig, ax = subplots(figsize=(5.4, 4.0))
-    _contour(ax, ds[variable], levels, overlay, _DEMAND)
+    _contour(ax, ds[variable], levels, overlay, _DEMAND, region_labels=True)
     _mark_overturned(ax, ds)
     _mark_free_flight(ax, ds)
     if title is None:
@@ -243,8 +333,6 @@ def plot_demand_map(
             rf"$\phi$ = {_in_pi(float(ds.phi))}), {_structure_label(ds)}{_vertical_note(ds)}"
         )
     ax.set_title(title, fontsize=9)
-    if overlay:
-        add_sensitivity_overlay(ax, ds.omega_over_p.values, ds.amplitude.values, labels=True)
     return save(fig, path, dpi)
 
 
@@ -474,8 +562,8 @@ def plot_exceedance(
         panel_letters(axes)
     if "p_bin" in ds:
         fig.suptitle(
-            rf"$\sum$ P(Bin) = {float(ds['p_bin'].sum()):.3f}; $f(\gamma)$: {ds.attrs.get('f_gamma', '?')}, "
-            rf"$f(\phi)$: {ds.attrs.get('f_phi', '?')}",
+            rf"$\sum P$(Bin) = {float(ds['p_bin'].sum()):.3f}; $f(\gamma)$: {readable(ds.attrs.get('f_gamma', '?'))}, "
+            rf"$f(\phi)$: {readable(ds.attrs.get('f_phi', '?'))}",
             fontsize=8,
             wrap=True,
         )
@@ -513,9 +601,10 @@ def plot_bin_probabilities(p_bin: xr.DataArray, path: str | Path | None = None, 
     ax.set_yticks(range(5), gamma_ticks, fontsize=7)
     ax.set(xlabel=r"$\phi$ [rad]", ylabel=r"$\gamma$ [-]")
     bar = fig.colorbar(image, ax=ax, shrink=0.8)
-    bar.set_label("P(Bin) [-]", fontsize=8)
+    bar.set_label("$P$(Bin) [-]", fontsize=8)
     bar.ax.tick_params(labelsize=7)
     ax.set_title(
-        f"P(Bin), Eq. 11 (sum {values.sum():.3f})\n" + rf"$f(\gamma)$: {p_bin.attrs.get('f_gamma', '?')}", fontsize=8
+        f"$P$(Bin), Eq. 11 (sum {values.sum():.3f})\n" + rf"$f(\gamma)$: {readable(p_bin.attrs.get('f_gamma', '?'))}",
+        fontsize=8,
     )
     return save(fig, path, dpi)

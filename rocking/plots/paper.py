@@ -50,7 +50,7 @@ def plot_pulse_regressions(
     fig, axes = plt.subplots(1, 2, figsize=(9.0, 4.0), constrained_layout=True)
     good = np.array([r["good_fit"] for r in rows], dtype=bool)
     panels = (
-        (np.array([r["pgv"] for r in rows]), np.abs([r["A"] for r in rows]), "A/PGV", "PGV [m/s]", "|A| [m/s]"),
+        (np.array([r["pgv"] for r in rows]), np.abs([r["A"] for r in rows]), "A/PGV", "PGV [m/s]", r"$|A|$ [m/s]"),
         (
             2 * np.pi / np.array([r["tp"] for r in rows]),
             np.array([r["omega"] for r in rows]),

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .base import panel_letters, save, subplots
+from .base import panel_letters, save, shorten, subplots
 
 if TYPE_CHECKING:
     from pathlib import Path
@@ -51,29 +51,40 @@ def _structure_title(structure, terms):
     return f"{terms.name}: " + ", ".join(parts)
 
 
+#: The most coordinates drawn one to a row; more share one row per unit, with a legend.
+MAX_COORDINATE_ROWS = 6
+
+
 def _coordinate_panels(response: Any, terms: Any) -> list[tuple[str, str, list]]:
     """The panels of the coordinates beside theta, as (ylabel, title, [(values, scale, label)]):
-    the shipped models' u in mm (one curve per mass), a user model's own coordinates by their
-    names and docs, one panel per unit (lengths in mm, angles in mrad)."""
+    one row per coordinate with its own symbol and unit (the shipped models' u, a tower's u_1,
+    u_2, ... in mm; a user model's coordinates by their names and docs, lengths in mm and angles
+    in mrad); beyond :data:`MAX_COORDINATE_ROWS` coordinates, one row per unit."""
     n_coordinates = len(terms.spec["state"]) // 2 - (terms.spec["theta_index"] is not None)
     if n_coordinates == 0:
         return []
     u = np.atleast_2d(np.asarray(response.u, dtype=float))
     if terms.coordinates is None:
-        labels = [f"$u_{{{i + 1}}}$" for i in range(len(u))] if len(u) > 1 else [None]
-        return [(r"$u$ [mm]", "deformation", [(row, 1000.0, label) for row, label in zip(u, labels)])]
+        names = ["$u$"] if len(u) == 1 else [f"$u_{{{i + 1}}}$" for i in range(len(u))]
+        described = [
+            (name, "m", "deformation" if len(u) == 1 else f"deformation of mass {i + 1}")
+            for i, name in enumerate(names)
+        ]
+    else:
+        import sympy
+
+        # a user model's own names, typeset as SymPy writes them (x_d -> $x_{d}$, psi -> $\\psi$)
+        described = [(f"${sympy.latex(sympy.Symbol(name))}$", unit, doc) for name, unit, doc in terms.coordinates]
+    shown = {"m": "[mm]", "rad": "[mrad]"}
+    if len(described) <= MAX_COORDINATE_ROWS:
+        return [
+            (f"{name} {shown[unit]}", shorten(doc, 60), [(row, 1000.0, None)])
+            for row, (name, unit, doc) in zip(u, described)
+        ]
     groups: dict[str, list] = {}
-    for row, (name, unit, doc) in zip(u, terms.coordinates):
-        groups.setdefault(unit, []).append((row, 1000.0, name, doc))
-    panels = []
-    for unit, curves in groups.items():
-        shown = "[mm]" if unit == "m" else "[mrad]"
-        if len(curves) == 1:
-            row, scale, name, doc = curves[0]
-            panels.append((f"{name} {shown}", doc, [(row, scale, None)]))
-        else:
-            panels.append((shown, "coordinates", [(row, scale, name) for row, scale, name, _ in curves]))
-    return panels
+    for row, (name, unit, _doc) in zip(u, described):
+        groups.setdefault(unit, []).append((row, 1000.0, name))
+    return [(shown[unit], "deformations" if unit == "m" else "coordinates", curves) for unit, curves in groups.items()]
 
 
 def plot_response(
@@ -180,9 +191,9 @@ def plot_response(
         panel_letters(axes)
     if title is None:
         title = _structure_title(s, terms)
-        if rocking_model:
+        if rocking_model and r.overturned:  # no rocking amplitude: the angle reached is the overturning one
+            title += "\n" + f"overturned at $t$ = {r.t_overturn:.3g} s, {r.impact_law} impact law"
+        elif rocking_model:
             title += "\n" + rf"$\theta_{{max}}/\alpha$ = {r.theta_max_over_alpha:.3f}, {r.impact_law} impact law"
-            if r.overturned:
-                title += f", overturned at $t$ = {r.t_overturn:.3g} s"
     fig.suptitle(title, fontsize=9)
     return save(fig, path, dpi)

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..constants import G
 from ..wavelet import mp_acceleration
-from .base import legend_below, panel_letters, save, shorten, subplots
+from .base import legend_below, panel_letters, readable, save, shorten, subplots
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
@@ -135,7 +135,7 @@ def plot_rocking_spectra(
     for k, s in enumerate(spectra):
         color = f"C{k % 10}"
         sdm = f"SDM {'>=' if s.sdm_is_lower_bound else '='} {s.sdm:.2f}" if s.sdm is not None else "SDM undefined"
-        label = textwrap.fill(f"{shorten(s.label, 84)} ({sdm})", 48) if k < max_legend else None
+        label = textwrap.fill(readable(f"{shorten(s.label, 84)} ({sdm})"), 48) if k < max_legend else None
         ax.plot(s.omega_n, s.capped, "-", color=color, lw=1.1, label=label)
         _mark_cap(ax, s.omega_n, s.theta_max_over_alpha, s.overturned, color)
         _mark_free_flight(ax, s.omega_n, s.capped, s.free_flight, color)

@@ -207,3 +207,18 @@ def test_a_record_keeps_its_address_and_scale_into_the_dataset(tmp_path):
     back = xr.load_dataset(write_history(ds, tmp_path / "h.nc"), engine="scipy")
     assert back.attrs["record_address"] == "p695:nearfield_pulse:1:a" and back.attrs["record_scale"] == 3.0
     assert back.attrs["record_station"] == "El Centro Array #6"
+
+
+def test_the_text_summary_prints_each_number_with_its_unit(capsys):
+    """Issue 26: `rocking simulate`'s text summary gives the unit of every dimensional number,
+    the one the JSON's units table gives; an overturned run says so instead of theta_max/alpha."""
+    status, out, _ = run(
+        ["simulate", "--model", "rigid-block", "--p", "1", "--alpha", "0.15", "--wavelet", "3,3,1,0"], capsys
+    )
+    assert status == 0
+    lines = dict(line.strip().split(": ", 1) for line in out.splitlines() if line.startswith("  "))
+    assert lines["theta_max_over_alpha"] == "overturned"
+    for key in ("theta_max", "t_theta_max", "t_overturn", "t_end"):
+        assert lines[key].endswith(f" [{UNITS[key]}]"), (key, lines[key])
+        float(lines[key].split()[0])
+    assert lines["n_impacts"].isdigit() and "[" not in lines["energy_balance_residual"]

@@ -26,12 +26,15 @@ from map_fixtures import synthetic_bin_maps
 
 
 def _assert_reads_whole(fig):
-    """Drawn, every title, label, tick label, legend and annotation lies inside the figure."""
+    """Drawn, every title, label, tick label, legend and annotation lies inside the figure, and
+    the figure keeps the house style (issue 26: letters, units, symbols, digits, legends, labels
+    off lines)."""
     outside = plotting.text_outside_figure(fig)
     assert not outside, [
         (type(a).__name__, getattr(a, "get_text", lambda: "legend")(), box.bounds) for a, box in outside
     ]
     assert not plotting.overlapping_tick_labels(fig)
+    assert not plotting.house_style_findings(fig)
 
 
 @pytest.fixture(scope="module")
@@ -98,6 +101,49 @@ def test_the_bounds_check_finds_text_outside():
     assert len(plotting.overlapping_tick_labels(fig)) == 2
 
 
+def test_the_house_style_check_finds_each_departure():
+    """The check itself (issue 26): an unlettered panel, a label without its unit, an upright
+    symbol, a spelled Greek letter, a title of six digits, a legend entry nothing draws and a
+    contour label on a line it does not label are each found; the same figure put right passes."""
+    from matplotlib.lines import Line2D
+
+    def figure(right):
+        fig, (a, b) = plotting.subplots(1, 2, figsize=(8, 3.5))
+        x = np.linspace(0, 4, 60)
+        a.plot(x, np.sin(x), color="C0")
+        a.set(xlabel=r"$t$ [s]" if right else "t [s]", ylabel=r"$\theta$ [rad]" if right else "theta")
+        yy, xx = np.mgrid[0:1:40j, 0:4:40j]
+        lines = b.contour(xx, yy, xx, levels=[2.0], colors="k")
+        b.clabel(lines, fmt="%g", inline=True, manual=[(2.0, 0.5)])
+        if not right:
+            b.axhline(0.5, color="k", ls="--")  # through the label
+        b.set(xlabel=r"$\omega/p$ [-]", ylabel=r"$Ap/(g\tan\alpha)$ [-]")
+        b.set_title("map")
+        if right:
+            plotting.panel_letters([a, b])
+        handles = [Line2D([], [], color="C0", label="response")]
+        if not right:
+            handles.append(Line2D([], [], ls="none", marker="o", mfc="none", color="0.3", label="never drawn"))
+        a.legend(handles=handles, fontsize=7)
+        fig.suptitle("H = 9.5 m" if right else "H = 9.699844 m, omega = 3 rad/s", fontsize=9)
+        return fig
+
+    found = " | ".join(plotting.house_style_findings(figure(right=False)))
+    for expected in (
+        "panels without a letter",
+        "'t [s]' has a symbol outside mathematics",
+        "'theta' has no unit in brackets",
+        "'theta' has a symbol outside mathematics",
+        "prints 9.699844",
+        "spells a Greek letter",
+        "lists 'never drawn'",
+        "the text '2' lies on a line",
+    ):
+        assert expected in found, (expected, found)
+    assert plotting.house_style_findings(figure(right=True)) == []
+    assert plotting.readable("omega = 3.141593 rad/s, $\\gamma$ = 2.5") == r"$\omega$ = 3.14 rad/s, $\gamma$ = 2.5"
+
+
 def test_spectrum_figures_read_whole(spectra, record):
     from rocking.comparisons import record_wavelet_spectra
     from rocking.plots.spectra import plot_record_wavelet_spectra, plot_rocking_spectra
@@ -123,25 +169,34 @@ def test_wavelet_fit_figure_reads_whole(record):
     _assert_reads_whole(fig)
 
 
+GROUND = "ground acceleration"
+
+
 def test_response_figures_read_whole_for_every_model():
     """Every model's history has the panels its state has: the ground, theta/alpha where it
     rocks, u where it deforms (a tower: one curve per mass, in its own panel row)."""
     pulse = MPWavelet(0.9 * G * math.tan(0.15) / 1.0, 4.0, 1.0, 0.0)
     tower = MultiMassStructure(1.0, (4.0, 8.0, 12.0), (1e5, 1e5, 1e5), (4e7,) * 3, 0.05)
-    for structure, titles, n_curves in (
-        (FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05), ["ground", "rotation", "deformation"], 1),
-        (RigidBlock.from_dimensionless(1.0, 0.15), ["ground", "rotation"], 0),
-        (LinearOscillator(10.0, 0.05), ["ground", "deformation"], 1),
-        (tower, ["ground", "rotation", "deformation"], 3),
+    for structure, titles, symbols in (
+        (FlexibleStructure.from_dimensionless(1.0, 0.15, 10.0, 0.05), [GROUND, "rotation", "deformation"], ["$u$"]),
+        (RigidBlock.from_dimensionless(1.0, 0.15), [GROUND, "rotation"], []),
+        (LinearOscillator(10.0, 0.05), [GROUND, "deformation"], ["$u$"]),
+        (
+            tower,
+            [GROUND, "rotation"] + [f"deformation of mass {i}" for i in (1, 2, 3)],
+            ["$u_{1}$", "$u_{2}$", "$u_{3}$"],
+        ),
     ):
         response = simulate(structure, pulse)
         fig = response.plot()
         _assert_reads_whole(fig)
-        assert [ax.get_title(loc="left").split()[1] for ax in fig.axes] == titles, structure
-        if n_curves:
-            drawn = [line.get_ydata() for line in fig.axes[-1].get_lines()]
-            assert len(drawn) == n_curves
-            np.testing.assert_allclose(drawn, 1000 * np.atleast_2d(response.u))
+        assert [ax.get_title(loc="left").split(None, 1)[1] for ax in fig.axes] == titles, structure
+        rows = fig.axes[len(titles) - len(symbols) :]
+        # one row per coordinate, each with its own symbol and unit and its one curve
+        assert [ax.get_ylabel() for ax in rows] == [f"{symbol} [mm]" for symbol in symbols]
+        for ax, u in zip(rows, np.atleast_2d(response.u)):
+            (line,) = ax.get_lines()
+            np.testing.assert_allclose(line.get_ydata(), 1000 * u)
 
 
 def test_ground_panel_is_drawn_from_the_record_samples(record):
