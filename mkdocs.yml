@@ -6,6 +6,7 @@ strict: true
 
 exclude_docs: |
   hooks.py
+  docs_figures.py
   griffe_style.py
 
 hooks:

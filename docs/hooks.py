@@ -13,6 +13,7 @@ TeX extensions and accessibility parts it loads on demand.
 
 import importlib.resources
 import os
+import sys
 from pathlib import Path
 
 from mkdocs.exceptions import PluginError
@@ -59,6 +60,10 @@ def on_files(files, config):
 
 def on_config(config):
     os.environ.setdefault("MPLBACKEND", "Agg")  # figures to files, no display
+    # the tutorials' blocks import their one figure helper (docs_figures.show) from here
+    folder = str(Path(__file__).parent)
+    if folder not in sys.path:
+        sys.path.insert(0, folder)
     return config
 
 

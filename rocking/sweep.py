@@ -66,6 +66,7 @@ __all__ = [
     "excitation_cases",
     "structure_cases",
     "family_cases",
+    "scaled_record_cases",
     "run_sweep",
     "SweepResult",
     "default_cache_dir",
@@ -533,6 +534,59 @@ def family_cases(
         attrs=attrs,
         source=first.source,
         free_flight=free_flight,
+    )
+
+
+def scaled_record_cases(
+    structure: Structure,
+    record: Excitation | Record,
+    scales: ArrayLike,
+    *,
+    impact: ImpactLaw | str = "rigid",
+    t_end: float | None = None,
+    options: IntegratorOptions | None = None,
+    dim: str = "scale",
+) -> Cases:
+    """Cases of one structure under one record at several scales (an incremental dynamic
+    analysis' runs): the record's samples are encoded once and shared, each case multiplies
+    them by its own factor in the engine (``TABLE_GAIN``), so a case is the run of
+    ``simulate(structure, record.scaled(scale))`` up to the rounding of that product.
+
+    Parameters
+    ----------
+    structure : structure
+        Any structure :func:`rocking.simulate` runs (shipped, tower, user model, frame).
+    record : Record or GroundAcceleration
+        The ground motion, a record (sampled): a pulse is scaled by its own amplitude instead.
+    scales : array_like
+        The factors on the record's accelerations [-], each finite and > 0.
+    impact, t_end, options
+        As in :func:`rocking.simulate` (t_end [s]; default the end of the record plus 20/p).
+    dim : str
+        The name of the grid's one dimension (its coordinate: the scales).
+
+    Returns
+    -------
+    Cases
+    """
+    factors = np.atleast_1d(np.asarray(scales, dtype=float))
+    if factors.ndim != 1 or not factors.size or np.any(~np.isfinite(factors)) or np.any(factors <= 0):
+        raise ValueError(f"scaled_record_cases: the scales must be finite numbers > 0 [-], got {scales!r}")
+    one = family_cases([structure], record, impact=impact, t_end=t_end, options=options, what="scaled_record_cases")
+    if one.icfg[0, L.ICFG["EXCITATION"]] != L.EXCITATIONS["table"]:
+        raise ValueError("scaled_record_cases needs a sampled record (a Record or GroundAcceleration), not a pulse")
+    n = len(factors)
+    cfg = np.repeat(one.cfg, n, axis=0)
+    cfg[:, L.CFG["TABLE_GAIN"]] = factors
+    return Cases(
+        cfg,
+        np.repeat(one.icfg, n, axis=0),
+        np.repeat(one.exc, n, axis=0),
+        (dim,),
+        {dim: factors},
+        table=one.table,
+        attrs=one.attrs,
+        source=one.source,
     )
 
 

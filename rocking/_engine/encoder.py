@@ -299,6 +299,7 @@ _SHARED_CFG = [
         "H_MAX_FREE",
         "TABLE_TAU0",
         "TABLE_DTAU",
+        "TABLE_GAIN",
         "ZENO_DTAU",
         "SETTLE_MARGIN",
         "SETTLE_RESIDUAL",
@@ -441,6 +442,7 @@ def encode(
         H_MAX_CAP,
         table_tau0,
         table_dtau,
+        1.0,  # the record as given; rocking.assessment scales one table per case
         ZENO_DTAU,
         SETTLE_MARGIN,
         SETTLE_RESIDUAL,

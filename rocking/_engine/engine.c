@@ -73,7 +73,7 @@ static inline double pulse_value(ctx_t *c, const pulse_t *pulse, const double *e
  * (inlined into accel(), as it was before the vertical channel shared its pieces) */
 static inline __attribute__((always_inline)) double accel_uncached(ctx_t *c, double tau) {
     if (c->exc_kind == EXC_TABLE)
-        return table_value(c->table, c->n_table, c->cfg[CFG_TABLE_TAU0], c->cfg[CFG_TABLE_DTAU], tau);
+        return c->cfg[CFG_TABLE_GAIN] * table_value(c->table, c->n_table, c->cfg[CFG_TABLE_TAU0], c->cfg[CFG_TABLE_DTAU], tau);
     if (c->pulse == NULL) return 0.0;
     return pulse_value(c, c->pulse, c->exc, c->support, c->support_margin, tau);
 }

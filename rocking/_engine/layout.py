@@ -69,6 +69,7 @@ CFG = _layout(
     "TAU_END",
     "TABLE_TAU0",
     "TABLE_DTAU",  # the first sample of a record and its interval [-]
+    "TABLE_GAIN",  # the factor on a record's samples (a scaled record shares the unscaled table) [-]
     "ZENO_DTAU",  # impacts closer than this in tau end the rocking [-]
     "SETTLE_MARGIN",  # the settled-demand certificate's relative margin (energy gap, uplift reach) [-]
     "SETTLE_RESIDUAL",  # ... and its margin in multiples of the energy-balance residual so far [-]

@@ -1,0 +1,186 @@
+"""Incremental dynamic analysis (issue 28, item 1): hunt-and-fill finds every boundary of a
+non-monotonic IDA curve, the batched runs are simulate()'s, and the results read as an engineer
+reads an IDA (collapse windows, medians, dispersion, a fragility)."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import rocking as R
+from rocking import assessment, sweep
+from rocking.ida import OVERTURNING, hunt_and_fill, intensity_measure
+
+#: A synthetic IDA curve: demand = scale / 2, overturning in these windows of scale (the last
+#: one open); one window (at 3.0) only 6 % wide, above the 5 % resolution.
+WINDOWS = ((1.0, 1.3), (1.6, 2.0), (3.0, 3.18), (4.0, math.inf))
+
+
+def _oracle(scales, shift=1.0):
+    s = np.asarray(scales, dtype=float) / shift
+    over = np.zeros(len(s), dtype=bool)
+    for low, high in WINDOWS:
+        over |= (s >= low) & (s < high)
+    demand = np.where(over, 10.0, s / 2)
+    return demand, over
+
+
+def test_hunt_and_fill_finds_every_boundary_of_a_non_monotonic_curve():
+    """Every start and end of an overturning window, and the damage state's threshold, each
+    bracketed within the tolerance; two curves traced at once, each over its own range; no
+    boundary that is not there."""
+    calls = []
+
+    def evaluate(requests):
+        calls.append([len(r) for r in requests])
+        return [_oracle(r, shift) for r, shift in zip(requests, (1.0, 2.0))]
+
+    traces = hunt_and_fill(evaluate, [(0.2, 6.0), (0.4, 12.0)], thresholds=(0.4,), resolution=0.05, tolerance=0.005)
+    # theta_max/alpha >= 0.4 from scale 0.8 on (overturned or not): one boundary; then every
+    # edge of every window of overturning
+    expected = [0.8, 1.0, 1.3, 1.6, 2.0, 3.0, 3.18, 4.0]
+    for trace, shift in zip(traces, (1.0, 2.0)):
+        assert trace.complete and np.all(np.diff(trace.scale) > 0)
+        curve = assessment.IDACurve("synthetic", 1.0, trace)
+        found = []
+        for state in (0.4, OVERTURNING):
+            for low, high, _ in curve.boundaries(state):
+                assert high / low <= 1.005 * (1 + 1e-9)
+                found.append(math.sqrt(low * high) / shift)
+        assert sorted(found) == pytest.approx(expected, rel=0.005)
+        gaps = np.diff(np.log(trace.scale))
+        assert gaps.max() <= math.log1p(0.05) * (1 + 1e-9)  # the fill's resolution, everywhere
+    assert all(len(c) == 2 for c in calls) and len(calls) < 20  # rounds, each with both curves
+
+
+def test_a_window_narrower_than_the_resolution_may_be_missed_and_the_budget_is_reported():
+    """The guarantee is the resolution: with a 20 % fill the 6 % window at 3.0 goes unseen (and
+    the result says nothing false about it); a budget too small marks the curve incomplete."""
+    (coarse,) = hunt_and_fill(lambda rq: [_oracle(rq[0])], [(0.2, 6.0)], resolution=0.2, tolerance=0.01)
+    curve = assessment.IDACurve("synthetic", 1.0, coarse)
+    edges = [math.sqrt(a * b) for a, b, _ in curve.boundaries(OVERTURNING)]
+    assert not any(2.95 < e < 3.25 for e in edges) and len(edges) == 5
+    (short,) = hunt_and_fill(lambda rq: [_oracle(rq[0])], [(0.2, 6.0)], max_runs=30)
+    assert not short.complete and len(short.scale) == 30
+
+
+def test_hunt_and_fill_refuses_bad_settings():
+    ok = lambda rq: [_oracle(r) for r in rq]  # noqa: E731
+    for kwargs, message in (
+        ({"resolution": 0.0}, "resolution"),
+        ({"tolerance": 0.1, "resolution": 0.05}, "must not exceed"),
+        ({"hunt_points": 1}, "hunt_points"),
+        ({"thresholds": (-1.0,)}, "thresholds"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            hunt_and_fill(ok, [(0.1, 1.0)], **kwargs)
+    with pytest.raises(ValueError, match="0 < low < high"):
+        hunt_and_fill(ok, [(1.0, 0.5)])
+
+
+@pytest.fixture(scope="module")
+def block():
+    return R.RigidBlock.from_dimensionless(2.0, 0.2)
+
+
+@pytest.fixture(scope="module")
+def record():
+    return R.records.load("p695:farfield:3:a")
+
+
+def test_scaled_record_cases_are_simulate_on_the_scaled_record(block, record):
+    """A case at scale s is simulate(structure, record.scaled(s)): theta_max to rounding (the
+    engine multiplies the shared samples by s instead of reading s-times samples)."""
+    scales = np.array([0.3, 0.9, 1.7])
+    result = sweep.run_sweep(
+        sweep.scaled_record_cases(block, record, scales, options=R.IntegratorOptions(stop_when_settled=False)),
+        R.Execution(use_cache=False),
+    )
+    for k, s in enumerate(scales):
+        alone = R.simulate(block, record.scaled(s))
+        assert result.field("overturned")[k] == alone.overturned
+        if not alone.overturned:
+            assert result.field("theta_max")[k] == pytest.approx(alone.theta_max, rel=1e-9, abs=1e-15)
+    with pytest.raises(ValueError, match="scales must be finite"):
+        sweep.scaled_record_cases(block, record, [1.0, -2.0])
+    with pytest.raises(ValueError, match="sampled record"):
+        sweep.scaled_record_cases(block, R.MPWavelet(1.0, 3.0, 2.0, 0.0), [1.0])
+
+
+def test_on_a_real_record_hunt_and_fill_finds_what_a_fine_uniform_scan_finds(block, record):
+    """Issue 28's check: at least as many overturning boundaries as a uniform scan of 600 scales
+    over the same range, for fewer runs, each of the scan's boundaries within 1.5 of its steps
+    of one found (the block's windows near its first overturning are chaotic: ever narrower ones
+    at every resolution, so neither finds exactly the other's); the intensities are the
+    record's PGA times the scale."""
+    result = assessment.ida(
+        block, [record], im="pga", im_range=(0.05, 2.0), resolution=0.02, execution=R.Execution(use_cache=False)
+    )
+    (curve,) = result.curves
+    assert curve.im_at_scale_1 == pytest.approx(record.pga / block.g, rel=1e-12)
+    np.testing.assert_allclose(curve.im, curve.im_at_scale_1 * curve.trace.scale)
+    found = [math.sqrt(a * b) for a, b, _ in curve.boundaries(OVERTURNING)]
+    scales = np.geomspace(0.05, 2.0, 600) / curve.im_at_scale_1
+    scan = sweep.run_sweep(sweep.scaled_record_cases(block, record, scales), R.Execution(use_cache=False))
+    over = np.nan_to_num(scan.field("overturned")) > 0
+    flips = np.flatnonzero(over[1:] != over[:-1])
+    scanned = [math.sqrt(scales[k] * scales[k + 1]) * curve.im_at_scale_1 for k in flips]
+    assert len(flips) >= 2  # this record resurrects the block: the check means something
+    assert len(found) >= len(scanned)
+    step = math.log(scales[1] / scales[0])
+    for x in scanned:
+        assert min(abs(math.log(x / f)) for f in found) <= 1.5 * step
+    assert curve.trace.complete and result.n_runs < len(scales)
+
+
+def test_ida_reads_as_an_engineer_reads_it(block):
+    """Collapse windows (more than one: resurrection), first exceedances and their median and
+    dispersion, the stripes read from the curves, a fragility fitted to them, and a dataset."""
+    records = [f"p695:farfield:{k}:a" for k in (1, 2, 3, 4, 5, 6)]
+    result = assessment.ida(
+        block, records, im="pga/(g tan alpha)", im_range=(0.3, 8.0), execution=R.Execution(use_cache=False, workers=2)
+    )
+    assert result.measure.unit == "1" and len(result.curves) == 6 and result.n_runs > 6 * 60
+    first = result.first_exceedance(OVERTURNING)
+    windows = result.collapse_windows()
+    for x, w in zip(first, windows):
+        assert (math.isnan(x) and not w) or w[0][0] == pytest.approx(x)
+    assert any(len(w) > 1 for w in windows)
+    assert np.all(result.first_exceedance(0.5) <= np.nan_to_num(first, nan=np.inf))  # 0.5 before overturning
+    assert result.median(OVERTURNING) == pytest.approx(np.median(np.where(np.isnan(first), np.inf, first)))
+    stripes = result.exceeded(OVERTURNING, [0.3, 8.0])
+    assert stripes.shape == (6, 2)
+    fragility = result.fragility(0.5)
+    assert 0.3 < fragility.median < 8.0 and fragility.beta > 0
+    ds = result.to_dataset()
+    assert ds.sizes["run"] == result.n_runs and ds["im"].attrs["units"] == "1"
+    with pytest.raises(ValueError, match="unknown damage state"):
+        result.first_exceedance(0.7)
+
+
+def test_intensity_measures_and_bad_input(block, record):
+    assert intensity_measure("PGA").unit == "g" and intensity_measure("sa(1.0)").period == 1.0
+    sa = intensity_measure("sa(0.5)").of(record, block)
+    from rocking.intensity import response_spectrum
+
+    assert sa == pytest.approx(response_spectrum(record, periods=[0.5])["psa"][0] / block.g)
+    dimensionless = intensity_measure("pgv p/(g tan alpha)").of(record, block)
+    assert dimensionless == pytest.approx(record.pgv * block.p / (block.g * math.tan(block.alpha)))
+    for bad in ("sa(-1)", "sa(x)", "arias"):
+        with pytest.raises(ValueError, match="unknown intensity measure"):
+            intensity_measure(bad)
+    for kwargs, message in (
+        ({"im_range": (1.0, 0.5)}, "im_range"),
+        ({"im": "pgd"}, "unknown intensity measure"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            assessment.ida(block, [record], **kwargs)
+    with pytest.raises(ValueError, match="does not rock"):
+        assessment.ida(R.LinearOscillator(10.0, 0.05), [record])
+    with pytest.raises(ValueError, match="non-empty"):
+        assessment.ida(block, [])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        short = assessment.ida(block, [record], max_runs=15, execution=R.Execution(use_cache=False))
+    assert not short.curves[0].trace.complete and any("max_runs" in str(w.message) for w in caught)
