@@ -547,8 +547,9 @@ def ida(
     ----------
     structure : structure
         Any structure that rocks (shipped, tower, user model, frame).
-    records : sequence or str
-        Records or their addresses (``"p695:farfield:1:a"``, files), or a P695 set's name
+    records : sequence, str or pathlib.Path
+        Records or their addresses (``"p695:farfield:1:a"``, files), a folder of record files
+        (each file that :func:`rocking.records.load` reads), or a P695 set's name
         (``"farfield"``, ``"nearfield_pulse"``, ``"nearfield_no_pulse"``: every component).
     im : str or IntensityMeasure
         The intensity measure (:func:`intensity_measure`).
@@ -670,12 +671,22 @@ def ida(
 
 
 def _suite(records, record_io):
-    """The records of a suite: a P695 set's name, or records and addresses."""
-    if isinstance(records, str):
-        rows = record_io.list_records(records)
-        if not rows:
-            raise ValueError(f"ida: no records in the set {records!r}")
-        return [record_io.load(row["address"]) for row in rows]
+    """The records of a suite: a P695 set's name, a folder of record files, or a list of
+    records and addresses (one address alone is a suite of one)."""
+    from pathlib import Path
+
+    if isinstance(records, (str, Path)):
+        if str(records) in record_io.P695_SETS:
+            return [record_io.load(row["address"]) for row in record_io.list_records(str(records))]
+        folder = Path(records)
+        if folder.is_dir():
+            files = sorted(f for f in folder.iterdir() if f.is_file() and not f.name.startswith("."))
+            if not files:
+                raise ValueError(f"ida: the folder {str(folder)!r} holds no record files")
+            return [record_io.load(str(f)) for f in files]
+        records = [str(records)]
     if isinstance(records, Mapping) or not isinstance(records, Sequence) or not len(records):
-        raise ValueError("ida: records must be a non-empty list of records or addresses, or a P695 set's name")
-    return [record_io.load(r) if isinstance(r, str) else r for r in records]
+        raise ValueError(
+            "ida: records must be a non-empty list of records or addresses, a folder, or a P695 set's name"
+        )
+    return [record_io.load(str(r)) if isinstance(r, (str, Path)) else r for r in records]

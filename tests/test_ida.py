@@ -184,3 +184,63 @@ def test_intensity_measures_and_bad_input(block, record):
         warnings.simplefilter("always")
         short = assessment.ida(block, [record], max_runs=15, execution=R.Execution(use_cache=False))
     assert not short.curves[0].trace.complete and any("max_runs" in str(w.message) for w in caught)
+
+
+def test_a_suite_is_a_folder_or_a_list(block, record, tmp_path):
+    """Issue 28: a suite is a P695 set, a folder of record files or a list of addresses; the
+    runs of a record file are those of the record it holds."""
+    folder = tmp_path / "suite"
+    folder.mkdir()
+    np.savetxt(folder / "one.txt", np.column_stack([record.time, record.acceleration / R.constants.G]))
+    (folder / ".hidden").write_text("not a record")
+    by_folder = assessment.ida(block, folder, im_range=(0.1, 1.0), execution=R.Execution(use_cache=False))
+    by_address = assessment.ida(block, "p695:farfield:3:a", im_range=(0.1, 1.0), execution=R.Execution(use_cache=False))
+    assert len(by_folder.curves) == len(by_address.curves) == 1
+    assert by_folder.curves[0].im_at_scale_1 == pytest.approx(by_address.curves[0].im_at_scale_1, rel=1e-6)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    with pytest.raises(ValueError, match="holds no record files"):
+        assessment.ida(block, empty)
+
+
+def test_the_ida_command(tmp_path, capsys):
+    """`rocking ida`: the table on the terminal, JSON with a unit for every number (the
+    intensities in the IM's), the runs as NetCDF, the figure in the house style; bad input in
+    one line with status 2."""
+    import json
+
+    import xarray as xr
+
+    from cli_helper import run
+
+    base = [
+        "ida",
+        "--model",
+        "rigid-block",
+        "--p",
+        "2",
+        "--alpha",
+        "0.2",
+        "--records",
+        "p695:farfield:3:a,p695:farfield:5:a",
+    ]
+    status, out, _ = run(
+        [*base, "--im-range", "0.1:1.5", "--out", str(tmp_path / "ida.nc"), "--plot", str(tmp_path / "ida.png")], capsys
+    )
+    assert status == 0 and "windows of overturning" in out and "fragility of overturning" in out
+    ds = xr.load_dataset(tmp_path / "ida.nc", engine="scipy")
+    assert ds.sizes["run"] > 100 and ds["im"].attrs["units"] == "g" and ds.attrs["im"] == "pga"
+    assert (tmp_path / "ida.png").stat().st_size > 20_000
+    status, out, _ = run([*base, "--im", "pgv", "--im-range", "0.05:1", "--json"], capsys)
+    doc = json.loads(out)
+    assert status == 0 and doc["units"]["median.overturning"] == "m/s" and doc["units"]["im_range"] == "m/s"
+    assert doc["units"]["records.first_exceedance.theta_max/alpha >= 0.5"] == "m/s"
+    for argv, message in (
+        ([*base, "--im-range", "2:1"], "im_range"),
+        ([*base, "--im-range", "a:b"], "--im-range reads"),
+        ([*base, "--im", "arias"], "unknown intensity measure"),
+        (["ida", "--model", "linear", "--omega-n", "10", "--records", "p695:farfield:3:a"], "does not rock"),
+        ([*base, "--resolution", "2"], "resolution"),
+    ):
+        status, _, err = run(argv, capsys)
+        assert status == 2 and message in err and "Traceback" not in err, (argv, err)

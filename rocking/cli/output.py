@@ -76,6 +76,10 @@ UNITS = {
     "Ep": "1",
     "Eth": "1",
     "period": "s",
+    # incremental dynamic analysis (the intensities' unit is the IM's: given per run)
+    "resolution": "1",
+    "tolerance": "1",
+    "max_runs": "1",
     # the record catalogue
     "iterations": "1",
     "year": "1",
@@ -135,7 +139,10 @@ def _is_number(value):
 
 
 def envelope(
-    payload: Mapping[str, Any], inputs: Mapping[str, Any], described: Mapping[str, str] | None = None
+    payload: Mapping[str, Any],
+    inputs: Mapping[str, Any],
+    described: Mapping[str, str] | None = None,
+    units: Mapping[str, str] | None = None,
 ) -> dict[str, Any]:
     """``payload`` with ``rocking_version``, ``inputs`` and ``units`` added: the unit of every
     numeric key of the payload and of the inputs, by its last name in :data:`UNITS`.
@@ -149,6 +156,9 @@ def envelope(
     described : dict, optional
         A key prefix -> the sentence that gives the units of every number under it (the
         findings of ``rocking paper``, whose checks name their own quantities).
+    units : dict, optional
+        The units of keys that a run decides (an IDA's intensities are in its IM's unit), by
+        their dotted names: they come before :data:`UNITS`.
 
     Returns
     -------
@@ -162,12 +172,17 @@ def envelope(
         its units.
     """
     described = described or {}
-    units = dict(described)
+    given = dict(units or {})
+    table = dict(described)
     for name in sorted(numeric_keys(payload) | {f"inputs.{k}" for k in numeric_keys(inputs)}):
         if any(name.startswith(prefix) for prefix in described):
             continue
+        key = name.removeprefix("inputs.") if name.startswith("inputs.") else name
         leaf = name.rsplit(".", 1)[-1]
-        if leaf not in UNITS:
+        if name in given:
+            table[key] = given[name]
+        elif leaf in UNITS:
+            table[key] = UNITS[leaf]
+        else:
             raise ValueError(f"no unit for the output key {name!r}; add it to rocking.cli.output.UNITS")
-        units[name.removeprefix("inputs.") if name.startswith("inputs.") else name] = UNITS[leaf]
-    return {"rocking_version": _version(), "inputs": inputs, "units": units, **payload}
+    return {"rocking_version": _version(), "inputs": inputs, "units": table, **payload}

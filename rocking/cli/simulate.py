@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import Any
 
 from ..constants import DEFAULT_ZETA, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA, G
 from ..options import IntegratorOptions
@@ -27,7 +28,7 @@ from .options import (
 )
 from .output import UNITS, envelope
 
-__all__ = ["add_commands"]
+__all__ = ["add_commands", "add_structure_options", "structure_from_args"]
 
 
 def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -39,6 +40,48 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         The sub-command action of the main parser (``parser.add_subparsers()``).
     """
     p = subparsers.add_parser("simulate", help="simulate one structure under one excitation")
+    add_structure_options(p)
+    p.add_argument(
+        "--wavelet",
+        metavar="A,omega,gamma,phi[,t0]",
+        help="M&P wavelet: A [m/s], omega [rad/s], gamma [-], phi [rad], t0 [s]",
+    )
+    p.add_argument("--pulse", choices=["sine", "cosine", "rect"], help="one acceleration pulse")
+    p.add_argument("--amplitude", type=float, help="pulse amplitude [m/s^2]")
+    p.add_argument("--omega", type=float, help="pulse frequency [rad/s] (sine, cosine)")
+    p.add_argument("--duration", type=float, help="pulse duration [s] (rect)")
+    p.add_argument(
+        "--record",
+        metavar="RECORD",
+        help="a ground-motion record: a file (two columns: time [s], acceleration [g, or --units]; "
+        "PEER .AT2; CSMIP .V2) or a p695:<set>:<id>:<component> address",
+    )
+    add_vertical_option(p, "--record")
+    add_impact_options(p)
+    p.add_argument("--t-end", type=float, help="end time [s] (default: end of excitation + 20/p)")
+    p.add_argument("--rtol", type=float, default=IntegratorOptions().rtol, help="relative tolerance [-]")
+    p.add_argument("--plot", metavar="FILE", help="draw the Fig. 2 style history to FILE (.png, .pdf, .svg)")
+    add_figure_options(p)
+    p.add_argument(
+        "--out",
+        metavar="FILE",
+        help="write the history (t, theta, u, rates, phase, ground acceleration, energies) "
+        "to FILE: .nc (NetCDF) or .csv",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object (with rocking_version, inputs and units)")
+    add_record_options(p)
+    p.set_defaults(func=cmd_simulate)
+
+
+def add_structure_options(p: argparse.ArgumentParser) -> None:
+    """The options that describe one structure (``--structure FILE.toml``, or the model and its
+    parameters), shared by the commands that run one (simulate, ida).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    """
     p.add_argument(
         "--structure",
         metavar="FILE.toml",
@@ -72,36 +115,6 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     p.add_argument("--p", type=float, help="frequency parameter sqrt(g/R0) [rad/s]")
     p.add_argument("--alpha", type=float, help="slenderness [rad]")
     p.add_argument("--omega-n-over-p", type=float, help="omega_n / p [-]")
-    p.add_argument(
-        "--wavelet",
-        metavar="A,omega,gamma,phi[,t0]",
-        help="M&P wavelet: A [m/s], omega [rad/s], gamma [-], phi [rad], t0 [s]",
-    )
-    p.add_argument("--pulse", choices=["sine", "cosine", "rect"], help="one acceleration pulse")
-    p.add_argument("--amplitude", type=float, help="pulse amplitude [m/s^2]")
-    p.add_argument("--omega", type=float, help="pulse frequency [rad/s] (sine, cosine)")
-    p.add_argument("--duration", type=float, help="pulse duration [s] (rect)")
-    p.add_argument(
-        "--record",
-        metavar="RECORD",
-        help="a ground-motion record: a file (two columns: time [s], acceleration [g, or --units]; "
-        "PEER .AT2; CSMIP .V2) or a p695:<set>:<id>:<component> address",
-    )
-    add_vertical_option(p, "--record")
-    add_impact_options(p)
-    p.add_argument("--t-end", type=float, help="end time [s] (default: end of excitation + 20/p)")
-    p.add_argument("--rtol", type=float, default=IntegratorOptions().rtol, help="relative tolerance [-]")
-    p.add_argument("--plot", metavar="FILE", help="draw the Fig. 2 style history to FILE (.png, .pdf, .svg)")
-    add_figure_options(p)
-    p.add_argument(
-        "--out",
-        metavar="FILE",
-        help="write the history (t, theta, u, rates, phase, ground acceleration, energies) "
-        "to FILE: .nc (NetCDF) or .csv",
-    )
-    p.add_argument("--json", action="store_true", help="print one JSON object (with rocking_version, inputs and units)")
-    add_record_options(p)
-    p.set_defaults(func=cmd_simulate)
 
 
 def _multi_mass_from_args(args):
@@ -163,7 +176,24 @@ _STRUCTURE_OPTIONS = (
 )
 
 
-def _structure_from_args(args):
+def structure_from_args(args: argparse.Namespace) -> Any:
+    """The structure the options of :func:`add_structure_options` describe (a --structure file,
+    or the model and its parameters; by default the paper's flexible structure).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    structure
+
+    Raises
+    ------
+    UsageError
+        For options that do not go together or are missing.
+    """
     if args.structure is not None:
         given = [option for option, key in _STRUCTURE_OPTIONS if getattr(args, key) is not None]
         if given:
@@ -329,7 +359,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     check_plot_file(args.plot)
     check_output_file(args.out, "--out", (".nc", ".csv"), example="history.nc")
     check_finite(args.t_end, "--t-end [s]", positive=True)
-    structure = _structure_from_args(args)
+    structure = structure_from_args(args)
     excitation = _excitation_from_args(args)
     if excitation is None:
         # the paper's pulse; the linear oscillator has no alpha: that of the paper's structure

@@ -22,6 +22,7 @@ SPECTRUM_FILE = ["spectrum", WAVELET, "--structure", "{tmp}/s.toml"]
 WHOLE = "describes the whole structure"
 EXCEEDANCE = ["exceedance", "--omega-n-over-p", "4", "--x", "0.5", "--out", "{tmp}/m.nc", *GRID]
 SIM = ["simulate", "--t-end", "0.2"]
+IDA = ["ida", "--records", REC, "--im-range", "0.1:0.2"]
 ALWAYS = "always"
 GOES_WITH_RECORD = "go with --record"
 FORCE = "--force replaces an existing output file"
@@ -73,6 +74,28 @@ APPLIES = {
             "go",
         ),
         "--scale-to-pgv": ([*SIM, "--scale-to-pgv", "0.3"], GOES_WITH_RECORD),
+    },
+    "ida": {
+        **dict.fromkeys(
+            ("--structure", "--model", "--g", "--records", "--im", "--im-range", "--damage-states"), ALWAYS
+        ),
+        "--heights": ([*IDA, "--heights", "4,8"], "go with --model multi-mass"),
+        "--masses": ([*IDA, "--masses", "1,2"], "go with --model multi-mass"),
+        "--stiffnesses": ([*IDA, "--stiffnesses", "1,2"], "go with --model multi-mass"),
+        "--H": ([*IDA, "--model", "linear", "--omega-n", "5", "--H", "3"], "does not apply"),
+        "--B": ([*IDA, "--model", "linear", "--omega-n", "5", "--B", "1"], "does not apply"),
+        "--omega-n": ([*IDA, "--model", "rigid", "--H", "3", "--B", "1", "--omega-n", "5"], "does not apply"),
+        "--zeta": ([*IDA, "--model", "rigid", "--H", "3", "--B", "1", "--zeta", "0.1"], "does not apply"),
+        "--p": ([*IDA, "--H", "3", "--B", "1", "--omega-n", "10", "--p", "2"], "either dimensionally"),
+        "--alpha": ([*IDA, "--H", "3", "--B", "1", "--omega-n", "10", "--alpha", "0.2"], "either dimensionally"),
+        "--omega-n-over-p": ([*IDA, "--H", "3", "--B", "1", "--omega-n", "10", "--omega-n-over-p", "5"], "either"),
+        # every structure an IDA runs rocks, and a law is one of every rocking structure
+        **dict.fromkeys(("--impact", "--resolution", "--tolerance", "--max-runs", "--t-end"), ALWAYS),
+        "--restitution": ([*IDA, "--restitution", "0.5"], "goes with --impact restitution"),
+        **dict.fromkeys(("--out", "--plot", "--json", "--workers", "--no-cache"), ALWAYS),
+        "--dpi": ([*IDA, "--dpi", "100"], DPI),
+        "--force": ([*IDA, "--force"], FORCE),
+        "--cache": ([*IDA, "--no-cache", "--cache", "{tmp}/c"], "exclude each other"),
     },
     "ims": dict.fromkeys(("--json", "--units", "--scale", "--scale-to-pga", "--scale-to-pgv", "--tp-method"), ALWAYS),
     "fit": {

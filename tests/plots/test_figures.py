@@ -413,3 +413,25 @@ def test_a_demand_map_marks_where_the_structure_overturned():
     crosses = sum(len(line.get_xdata()) for ax in fig.axes for line in ax.get_lines() if line.get_marker() == "x")
     assert crosses == fell
     assert "overturned" in [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
+
+
+def test_the_ida_figure_reads_whole_in_the_house_style():
+    """Issue 28: the IDA curves (broken where they overturned, the overturned runs as crosses in
+    their column) and the fragility curves with their stripes."""
+    from rocking.assessment import ida
+    from rocking.plots.assessment import OVERTURNED_AT, plot_ida
+
+    result = ida(
+        RigidBlock.from_dimensionless(2.0, 0.2),
+        ["p695:farfield:3:a", "p695:farfield:5:a"],
+        im="pga/(g tan alpha)",
+        im_range=(0.5, 6.0),
+        resolution=0.1,
+        execution=Execution(use_cache=False),
+    )
+    fig = plot_ida(result)
+    _assert_reads_whole(fig)
+    crosses = [line for line in fig.axes[0].get_lines() if line.get_marker() == "x"]
+    n_overturned = sum(int(c.trace.overturned.sum()) for c in result.curves)
+    assert sum(len(line.get_xdata()) for line in crosses) == n_overturned > 0
+    assert all(np.all(line.get_xdata() == OVERTURNED_AT) for line in crosses)
