@@ -316,11 +316,14 @@ class IDACurve:
         The record's intensity unscaled [the IM's unit].
     trace : Trace
         Its runs.
+    source : Record or None
+        The record itself (its samples and metadata: magnitude, distance_km, ...).
     """
 
     record: str
     im_at_scale_1: float
     trace: Trace
+    source: Any = None
 
     @property
     def im(self) -> NDArray[np.float64]:
@@ -397,6 +400,8 @@ class IDAResult:
         The simulations run (cached ones included) [-].
     wall_time : float
         The tracing's wall time [s].
+    subject : structure or None
+        The structure itself (for the intensities of other measures).
     """
 
     curves: list[IDACurve]
@@ -407,6 +412,7 @@ class IDAResult:
     impact: str
     n_runs: int
     wall_time: float
+    subject: Any = None
 
     @property
     def states(self) -> tuple[float | str, ...]:
@@ -489,6 +495,95 @@ class IDAResult:
         im = np.geomspace(*self.im_range, int(stripes))
         flags = self.exceeded(state, im)
         return fit_fragility(np.repeat(im, len(self.curves)), flags.T.ravel(), kind=kind)
+
+    def compare_measures(self, ims: Sequence[str | IntensityMeasure], state: float | str = OVERTURNING) -> Any:
+        """How well each intensity measure predicts ``state``: its efficiency and sufficiency
+        (Luco & Cornell 2007) over the records that exceed it within the range. Every measure
+        here is proportional to the record's scale, so one IDA gives every measure's
+        intensity at the first exceedance: the scale there times the record's intensity.
+
+        * efficiency: the dispersion beta = std(ln IM_c) of the intensities IM_c at first
+          exceedance [-] (smaller: fewer records for a given confidence);
+        * sufficiency: the slope of ln IM_c on the magnitude (per unit) and on ln(distance)
+          (per unit of ln km) of the records, with the p-value of each (a p-value above 0.05:
+          no evidence that IM_c depends on it, the measure is sufficient for it).
+
+        Parameters
+        ----------
+        ims : sequence of str or IntensityMeasure
+            The measures to compare (:func:`intensity_measure`).
+        state : float or str
+            A theta_max/alpha threshold [-] or :data:`OVERTURNING`.
+
+        Returns
+        -------
+        xarray.Dataset
+            Over the dimension ``im``: median (of IM_c, in each measure's unit, in ``units``),
+            beta [-], n_records [-], magnitude_slope [1/magnitude unit], magnitude_p_value [-],
+            distance_slope [-], distance_p_value [-].
+
+        Raises
+        ------
+        ValueError
+            For an IDA without its records or structure, or fewer than three records that
+            exceed ``state`` (no regression), or records without magnitude and distance.
+        """
+        import xarray as xr
+        from scipy import stats
+
+        state = self._state(state)
+        if self.subject is None or any(c.source is None for c in self.curves):
+            raise ValueError(
+                "compare_measures needs the records and the structure of the IDA (rocking.ida.ida keeps them)"
+            )
+        scales = np.array([c.first_exceedance(state) / c.im_at_scale_1 for c in self.curves])
+        seen = np.isfinite(scales)
+        if seen.sum() < 3:
+            raise ValueError(f"compare_measures: {int(seen.sum())} records exceed {state!r} within the range; need 3")
+        chosen = [c for c, ok in zip(self.curves, seen) if ok]
+        magnitude = np.array([float(c.source.metadata.get("magnitude", np.nan)) for c in chosen])
+        distance = np.array([float(c.source.metadata.get("distance_km", np.nan)) for c in chosen])
+        if not (np.all(np.isfinite(magnitude)) and np.all(np.isfinite(distance) & (distance > 0))):
+            raise ValueError("compare_measures: every record needs its magnitude and distance_km (its metadata)")
+        measures = [intensity_measure(m) for m in ims]
+        rows = []
+        for measure in measures:
+            at_one = np.array([measure.of(c.source, self.subject) for c in chosen])
+            log_im = np.log(scales[seen] * at_one)
+            by_magnitude = stats.linregress(magnitude, log_im)
+            by_distance = stats.linregress(np.log(distance), log_im)
+            rows.append(
+                (
+                    float(np.exp(np.median(log_im))),
+                    float(np.std(log_im, ddof=1)),
+                    by_magnitude.slope,
+                    by_magnitude.pvalue,
+                    by_distance.slope,
+                    by_distance.pvalue,
+                )
+            )
+        median, beta, m_slope, m_p, d_slope, d_p = (np.array(v, dtype=float) for v in zip(*rows))
+        return xr.Dataset(
+            {
+                # each in its measure's unit: the coordinate ``units``
+                "median": (
+                    "im",
+                    median,
+                    {"long_name": "median intensity at first exceedance, in the unit of its measure"},
+                ),
+                "beta": (
+                    "im",
+                    beta,
+                    {"units": "1", "long_name": "std of ln(intensity at first exceedance): efficiency"},
+                ),
+                "magnitude_slope": ("im", m_slope, {"units": "1", "long_name": "d ln IM_c / d magnitude"}),
+                "magnitude_p_value": ("im", m_p, {"units": "1"}),
+                "distance_slope": ("im", d_slope, {"units": "1", "long_name": "d ln IM_c / d ln(distance [km])"}),
+                "distance_p_value": ("im", d_p, {"units": "1"}),
+            },
+            coords={"im": [m.name for m in measures], "units": ("im", [m.unit for m in measures])},
+            attrs={"state": str(state), "n_records": int(seen.sum()), "n_censored": int((~seen).sum())},
+        )
 
     def to_dataset(self) -> Any:
         """An xarray Dataset of every run: record, intensity [the IM's unit], scale [-],
@@ -649,7 +744,7 @@ def ida(
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - started
-    curves = [IDACurve(name, float(x), trace) for name, x, trace in zip(names, at_one, traces)]
+    curves = [IDACurve(name, float(x), trace, record) for name, x, trace, record in zip(names, at_one, traces, suite)]
     incomplete = [c.record for c in curves if not c.trace.complete]
     if incomplete:
         from ._caller import warn_the_caller
@@ -667,6 +762,7 @@ def ida(
         law.name,
         int(sum(len(c.trace.scale) for c in curves)),
         wall,
+        structure,
     )
 
 

@@ -2,6 +2,7 @@
 non-monotonic IDA curve, the batched runs are simulate()'s, and the results read as an engineer
 reads an IDA (collapse windows, medians, dispersion, a fragility)."""
 
+import dataclasses
 import math
 import warnings
 
@@ -134,13 +135,18 @@ def test_on_a_real_record_hunt_and_fill_finds_what_a_fine_uniform_scan_finds(blo
     assert curve.trace.complete and result.n_runs < len(scales)
 
 
-def test_ida_reads_as_an_engineer_reads_it(block):
-    """Collapse windows (more than one: resurrection), first exceedances and their median and
-    dispersion, the stripes read from the curves, a fragility fitted to them, and a dataset."""
+@pytest.fixture(scope="module")
+def six_records(block):
     records = [f"p695:farfield:{k}:a" for k in (1, 2, 3, 4, 5, 6)]
-    result = assessment.ida(
+    return assessment.ida(
         block, records, im="pga/(g tan alpha)", im_range=(0.3, 8.0), execution=R.Execution(use_cache=False, workers=2)
     )
+
+
+def test_ida_reads_as_an_engineer_reads_it(six_records):
+    """Collapse windows (more than one: resurrection), first exceedances and their median and
+    dispersion, the stripes read from the curves, a fragility fitted to them, and a dataset."""
+    result = six_records
     assert result.measure.unit == "1" and len(result.curves) == 6 and result.n_runs > 6 * 60
     first = result.first_exceedance(OVERTURNING)
     windows = result.collapse_windows()
@@ -231,9 +237,13 @@ def test_the_ida_command(tmp_path, capsys):
     ds = xr.load_dataset(tmp_path / "ida.nc", engine="scipy")
     assert ds.sizes["run"] > 100 and ds["im"].attrs["units"] == "g" and ds.attrs["im"] == "pga"
     assert (tmp_path / "ida.png").stat().st_size > 20_000
-    status, out, _ = run([*base, "--im", "pgv", "--im-range", "0.05:1", "--json"], capsys)
+    three = [*base[:-1], base[-1] + ",p695:farfield:1:a"]  # a comparison regresses over three or more
+    status, out, _ = run(
+        [*three, "--im", "pgv", "--im-range", "0.05:1", "--json", "--compare-ims", "pga,sa(1.0)"], capsys
+    )
     doc = json.loads(out)
     assert status == 0 and doc["units"]["median.overturning"] == "m/s" and doc["units"]["im_range"] == "m/s"
+    assert doc["units"]["measures.pga.median"] == "g" and doc["measures"]["sa(1)"]["beta"] >= 0
     assert doc["units"]["records.first_exceedance.theta_max/alpha >= 0.5"] == "m/s"
     for argv, message in (
         ([*base, "--im-range", "2:1"], "im_range"),
@@ -244,3 +254,63 @@ def test_the_ida_command(tmp_path, capsys):
     ):
         status, _, err = run(argv, capsys)
         assert status == 2 and message in err and "Traceback" not in err, (argv, err)
+
+
+@pytest.mark.slow
+def test_blocks_of_equal_size_overturn_alike_in_pga_over_g_tan_alpha(test_size):
+    """Lachanas, Vamvatsikos & Dimitrakopoulos (2022): expressed in PGA/(g tan alpha), the
+    overturning of blocks of equal R (equal p) does not depend on alpha. Measured here over
+    alpha = 0.1, 0.2, 0.3 (p = 2 rad/s, one component of each far-field pair): under one
+    coefficient of restitution (r = 0.9) the median intensity of first overturning agrees to
+    1 % and the fitted fragility medians within 7 % (the equations in theta/alpha and
+    PGA/(g tan alpha) differ by O(alpha^2) only); under Housner's law, whose restitution falls
+    with alpha, the median rises 2.1 times from alpha = 0.1 to 0.3: the similarity is the
+    equations', the impact law breaks it."""
+    n = 6 if test_size == "small" else 22
+    suite = [row["address"] for row in R.records.list_records("farfield")[::2]][:n]
+
+    def medians(impact):
+        out = []
+        for alpha in (0.1, 0.2, 0.3):
+            result = assessment.ida(
+                R.RigidBlock.from_dimensionless(2.0, alpha),
+                suite,
+                im="pga/(g tan alpha)",
+                im_range=(0.3, 10.0),
+                impact=impact,
+                resolution=0.1,
+                execution=R.Execution(workers=2, use_cache=False),
+            )
+            out.append((result.median(OVERTURNING), result.fragility(OVERTURNING).median))
+        return np.array(out)
+
+    same_law = medians(R.ImpactLaw("restitution", 0.9))
+    first, fitted = same_law[:, 0], same_law[:, 1]
+    assert first.max() / first.min() <= 1.05 and fitted.max() / fitted.min() <= 1.12, same_law
+    housner = medians("rigid")
+    assert housner[2, 0] >= 1.5 * housner[0, 0] and np.all(np.diff(housner[:, 0]) > 0), housner
+
+
+def test_intensity_measures_compared_by_efficiency_and_sufficiency(six_records, block):
+    """One IDA gives every measure's intensity at first overturning (the scale times the
+    record's intensity): its own measure's dispersion is the IDA's; measures proportional to
+    each other for one structure (PGA and PGA/(g tan alpha)) are equally efficient and
+    sufficient; the regressions are on the records' magnitude and ln(distance)."""
+    from scipy import stats
+
+    ds = six_records.compare_measures(["pga/(g tan alpha)", "pga", "pgv", "sa(1.0)"])
+    assert list(ds["im"].values) == ["pga/(g tan alpha)", "pga", "pgv", "sa(1)"]
+    assert list(ds["units"].values) == ["1", "g", "m/s", "g"]
+    first = six_records.first_exceedance(OVERTURNING)
+    seen = np.isfinite(first)
+    assert ds["beta"].values[0] == pytest.approx(np.std(np.log(first[seen]), ddof=1), rel=1e-12)
+    assert ds["beta"].values[1] == pytest.approx(ds["beta"].values[0], rel=1e-9)
+    assert ds["magnitude_p_value"].values[1] == pytest.approx(ds["magnitude_p_value"].values[0], rel=1e-9)
+    assert ds["median"].values[1] == pytest.approx(ds["median"].values[0] * math.tan(block.alpha), rel=1e-9)
+    magnitudes = [c.source.metadata["magnitude"] for c, ok in zip(six_records.curves, seen) if ok]
+    fit = stats.linregress(magnitudes, np.log(first[seen]))
+    assert ds["magnitude_slope"].values[0] == pytest.approx(fit.slope, rel=1e-9)
+    assert ds.attrs["n_records"] == int(seen.sum()) >= 3
+    two = dataclasses.replace(six_records, curves=six_records.curves[:2])
+    with pytest.raises(ValueError, match="need 3"):
+        two.compare_measures(["pga"])

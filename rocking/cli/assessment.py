@@ -68,6 +68,12 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         metavar="X1,X2,...",
         help="thresholds of theta_max/alpha [-] (default 0.5,1); overturning is always one",
     )
+    p.add_argument(
+        "--compare-ims",
+        metavar="IM1,IM2,...",
+        help="also compare these intensity measures for overturning: efficiency (the dispersion of each at "
+        "first overturning) and sufficiency (its regression on the records' magnitude and distance)",
+    )
     add_impact_options(p)
     p.add_argument("--resolution", type=float, default=0.05, help="the fill's largest relative step [-] (default 0.05)")
     p.add_argument(
@@ -190,6 +196,15 @@ def cmd_ida(args: argparse.Namespace) -> int:
         "wall_time": result.wall_time,
         "simulations_per_second": result.n_runs / result.wall_time if result.wall_time > 0 else None,
     }
+    if args.compare_ims:
+        compared = result.compare_measures([m.strip() for m in args.compare_ims.split(",") if m.strip()])
+        summary["measures"] = {
+            str(name): {
+                "unit": str(compared["units"].values[k]),
+                **{v: float(compared[v].values[k]) for v in compared.data_vars},
+            }
+            for k, name in enumerate(compared["im"].values)
+        }
     if args.json:
         names = [_state_name(s) for s in result.states]
         units = {
@@ -210,6 +225,9 @@ def cmd_ida(args: argparse.Namespace) -> int:
                 f"fragility.{name}.beta": "1",
             }
         units |= {"records.overturning_windows.start": unit, "records.overturning_windows.end": unit}
+        for name, row in summary.get("measures", {}).items():
+            units |= {f"measures.{name}.{key}": "1" for key in row if key not in ("unit", "median")}
+            units[f"measures.{name}.median"] = row["unit"]
         inputs = {
             "structure": repr(structure),
             "records": args.records,
@@ -240,6 +258,14 @@ def cmd_ida(args: argparse.Namespace) -> int:
             print(f"  fragility of {name}: none ({entry['why not']})")
         else:
             print(f"  fragility of {name}: lognormal, median {entry['median']:.3g} [{unit}], beta {entry['beta']:.3g}")
+    if args.compare_ims:
+        print(f"  intensity measures at first overturning ({compared.attrs['n_records']} records that overturn):")
+        print(f"  {'measure':24s} {'median':>12s} {'beta [-]':>9s} {'p (magnitude)':>14s} {'p (distance)':>13s}")
+        for name, row in summary["measures"].items():
+            print(
+                f"  {name:24s} {row['median']:8.3g} [{row['unit']}]".ljust(41)
+                + f" {row['beta']:9.3f} {row['magnitude_p_value']:14.3f} {row['distance_p_value']:13.3f}"
+            )
     if args.out:
         print(f"wrote {args.out}")
     if args.plot:

@@ -77,7 +77,8 @@ APPLIES = {
     },
     "ida": {
         **dict.fromkeys(
-            ("--structure", "--model", "--g", "--records", "--im", "--im-range", "--damage-states"), ALWAYS
+            ("--structure", "--model", "--g", "--records", "--im", "--im-range", "--damage-states", "--compare-ims"),
+            ALWAYS,
         ),
         "--heights": ([*IDA, "--heights", "4,8"], "go with --model multi-mass"),
         "--masses": ([*IDA, "--masses", "1,2"], "go with --model multi-mass"),
