@@ -477,7 +477,9 @@ class IDAResult:
     def fragility(self, state: float | str, kind: str = "lognormal", stripes: int = 24) -> Fragility:
         """The fragility curve of ``state``: :func:`rocking.assessment.fit_fragility` on the IDA
         read as ``stripes`` stripes geometrically spaced over the range (each record's outcome at
-        each stripe; resurrections count as they are).
+        each stripe; resurrections count as they are). The stripes share the IDA's records, so
+        they are not independent analyses: the fit's intervals (``Fragility.interval``) would
+        treat them as such and are too narrow; the records are the sample.
 
         Parameters
         ----------
@@ -583,6 +585,64 @@ class IDAResult:
             },
             coords={"im": [m.name for m in measures], "units": ("im", [m.unit for m in measures])},
             attrs={"state": str(state), "n_records": int(seen.sum()), "n_censored": int((~seen).sum())},
+        )
+
+    @classmethod
+    def from_dataset(cls, ds: Any) -> IDAResult:
+        """The IDA that :meth:`to_dataset` wrote (its runs, intensity measure, range and damage
+        states; not the records' samples nor the structure: no :meth:`compare_measures`).
+
+        Parameters
+        ----------
+        ds : xarray.Dataset
+            What :meth:`to_dataset` made (or a NetCDF file of it, loaded).
+
+        Returns
+        -------
+        IDAResult
+
+        Raises
+        ------
+        ValueError
+            For a dataset that is not an IDA's.
+        """
+        import ast
+
+        needed = {"record", "im", "scale", "theta_max_over_alpha", "overturned", "failed"}
+        if ds.attrs.get("title") != "incremental dynamic analysis" or not needed <= set(ds.variables):
+            raise ValueError(
+                "not the dataset of an incremental dynamic analysis (rocking ida --out, IDAResult.to_dataset): "
+                f"it needs the attribute title and the variables {sorted(needed)}"
+            )
+
+        def listed(value):  # a list, or NetCDF's string of one
+            return list(ast.literal_eval(value)) if isinstance(value, str) else list(np.atleast_1d(value))
+
+        record = np.array([str(v) for v in ds["record"].values])
+        curves = []
+        for name in dict.fromkeys(record):  # in the order of the runs
+            at = record == name
+            order = np.argsort(ds["scale"].values[at], kind="stable")
+            scale = ds["scale"].values[at][order].astype(float)
+            im = ds["im"].values[at][order].astype(float)
+            trace = Trace(
+                scale,
+                ds["theta_max_over_alpha"].values[at][order].astype(float),
+                ds["overturned"].values[at][order].astype(bool),
+                ds["failed"].values[at][order].astype(bool),
+                bool(int(ds.attrs.get("complete", 1))),
+            )
+            curves.append(IDACurve(name, float(im[0] / scale[0]), trace))
+        low, high = (float(v) for v in listed(ds.attrs["im_range"]))
+        return cls(
+            curves,
+            intensity_measure(str(ds.attrs["im"])),
+            (low, high),
+            tuple(float(v) for v in listed(ds.attrs.get("thresholds", []))),
+            str(ds.attrs.get("structure", "?")),
+            str(ds.attrs.get("impact_law", "?")),
+            int(ds.sizes["run"]),
+            0.0,
         )
 
     def to_dataset(self) -> Any:

@@ -314,3 +314,56 @@ def test_intensity_measures_compared_by_efficiency_and_sufficiency(six_records, 
     two = dataclasses.replace(six_records, curves=six_records.curves[:2])
     with pytest.raises(ValueError, match="need 3"):
         two.compare_measures(["pga"])
+
+
+def test_an_ida_written_and_read_back_gives_the_same_readings(six_records, tmp_path):
+    import xarray as xr
+
+    from rocking.history import write_netcdf
+
+    path = tmp_path / "ida.nc"
+    write_netcdf(six_records.to_dataset(), path)
+    back = assessment.IDAResult.from_dataset(xr.load_dataset(path, engine="scipy"))
+    assert back.measure == six_records.measure and back.im_range == six_records.im_range
+    assert back.thresholds == six_records.thresholds and back.n_runs == six_records.n_runs
+    for state in six_records.states:
+        np.testing.assert_allclose(back.first_exceedance(state), six_records.first_exceedance(state), rtol=1e-12)
+    assert back.fragility(OVERTURNING).median == pytest.approx(six_records.fragility(OVERTURNING).median, rel=1e-9)
+    with pytest.raises(ValueError, match="not the dataset of an incremental dynamic analysis"):
+        assessment.IDAResult.from_dataset(xr.Dataset())
+
+
+def test_the_fragility_command(six_records, tmp_path, capsys):
+    """`rocking fragility`: from an IDA's runs (no intervals: its stripes share the records) or
+    from a CSV of independent stripes (with the profile intervals); bad data in one line."""
+    import json
+
+    from rocking.history import write_netcdf
+    from rocking.plots.assessment import plot_fragility
+    from rocking.plots.base import house_style_findings
+
+    from cli_helper import run
+
+    write_netcdf(six_records.to_dataset(), tmp_path / "ida.nc")
+    status, out, _ = run(["fragility", str(tmp_path / "ida.nc"), "--plot", str(tmp_path / "f.png")], capsys)
+    assert status == 0 and "no intervals" in out and (tmp_path / "f.png").stat().st_size > 10_000
+    csv = tmp_path / "stripes.csv"
+    csv.write_text(
+        "# six stripes\nim [g],exceeded,trials\n0.1,0,20\n0.2,1,20\n0.3,4,20\n0.4,9,20\n0.6,15,20\n0.8,19,20\n"
+    )
+    status, out, _ = run(["fragility", str(csv), "--json"], capsys)
+    doc = json.loads(out)
+    fit = assessment.fit_fragility([0.1, 0.2, 0.3, 0.4, 0.6, 0.8], [0, 1, 4, 9, 15, 19], trials=[20] * 6)
+    assert status == 0 and doc["median"] == pytest.approx(fit.median) and doc["units"]["median"] == "g"
+    assert doc["median_interval"] == pytest.approx(list(fit.interval(0.95)[0]))
+    assert not house_style_findings(plot_fragility(fit, im_label="PGA [g]"))
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x,y\n1,2\n")
+    for argv, message in (
+        (["fragility", str(bad)], "the header must be"),
+        (["fragility", str(csv), "--state", "0.5"], "--state chooses"),
+        (["fragility", str(csv), "--level", "2"], "--level"),
+        (["fragility", str(tmp_path / "ida.nc"), "--state", "0.7"], "unknown damage state"),
+    ):
+        status, _, err = run(argv, capsys)
+        assert status == 2 and message in err and "Traceback" not in err, (argv, err)

@@ -90,6 +90,27 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     add_execution_options(p, workers=None)
     p.set_defaults(func=cmd_ida)
 
+    f = subparsers.add_parser(
+        "fragility", help="fit a fragility curve to an IDA (rocking ida --out) or to stripes in a CSV"
+    )
+    f.add_argument(
+        "data",
+        metavar="DATA",
+        help="an IDA's runs (.nc from rocking ida --out), or a CSV of stripes with the header im,exceeded[,trials] "
+        "(exceeded 0/1 per analysis, or counts of trials; a unit may follow im in brackets: im [g])",
+    )
+    f.add_argument(
+        "--state",
+        default="overturning",
+        help="the damage state of an IDA: overturning (default) or a theta_max/alpha threshold it traced",
+    )
+    f.add_argument("--kind", choices=["lognormal", "shifted"], default="lognormal", help="the form (default lognormal)")
+    f.add_argument("--level", type=float, default=0.95, help="confidence level of the intervals [-] (default 0.95)")
+    f.add_argument("--plot", metavar="FILE", help="draw the data, the fit and the median's interval to FILE")
+    add_figure_options(f)
+    f.add_argument("--json", action="store_true", help="print one JSON object (with version, inputs and units)")
+    f.set_defaults(func=cmd_fragility)
+
 
 def _state_name(state: Any) -> str:
     return state if isinstance(state, str) else f"theta_max/alpha >= {state:g}"
@@ -271,3 +292,139 @@ def cmd_ida(args: argparse.Namespace) -> int:
     if args.plot:
         print(f"wrote {args.plot}")
     return 0
+
+
+def _stripes_from_csv(path: str) -> tuple[Any, Any, Any, str]:
+    """(intensities, exceeded, trials or None, unit) of a CSV of stripes."""
+    import re
+    from pathlib import Path
+
+    import numpy as np
+
+    try:
+        lines = [line.strip() for line in Path(path).read_text(encoding="utf-8").splitlines()]
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    lines = [line for line in lines if line and not line.startswith("#")]
+    if not lines:
+        raise ValueError(f"{path}: no header im,exceeded[,trials] and no rows")
+    header = [h.strip() for h in lines[0].split(",")]
+    names = [re.sub(r"\s*\[.*\]$", "", h) for h in header]
+    if names[:2] != ["im", "exceeded"] or len(names) > 3 or (len(names) == 3 and names[2] != "trials"):
+        raise ValueError(f"{path}: the header must be im,exceeded or im,exceeded,trials (got {lines[0]!r})")
+    unit_match = re.search(r"\[(.*)\]$", header[0])
+    try:
+        rows = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
+    except ValueError:
+        raise ValueError(f"{path}: every row must be {len(names)} numbers separated by commas") from None
+    if rows.ndim != 2 or rows.shape[1] != len(names) or not len(rows):
+        raise ValueError(f"{path}: every row must be {len(names)} numbers separated by commas")
+    trials = rows[:, 2] if len(names) == 3 else None
+    exceeded = (
+        rows[:, 1]
+        if trials is not None
+        else rows[:, 1].astype(bool)
+        if np.isin(rows[:, 1], (0, 1)).all()
+        else rows[:, 1]
+    )
+    return rows[:, 0], exceeded, trials, unit_match.group(1) if unit_match else "1"
+
+
+def cmd_fragility(args: argparse.Namespace) -> int:
+    """Run `rocking fragility`.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit status: 0.
+    """
+    from pathlib import Path
+
+    import numpy as np
+
+    from ..fragility import fit_fragility
+
+    check_plot_file(args.plot)
+    if not (0 < args.level < 1):
+        raise UsageError(f"--level is a confidence level in (0, 1), got {args.level:g}")
+    if Path(args.data).suffix.lower() == ".nc":
+        import xarray as xr
+
+        from ..ida import OVERTURNING, IDAResult
+
+        try:
+            ds = xr.load_dataset(args.data, engine="scipy")
+        except (OSError, ValueError, TypeError) as exc:
+            raise ValueError(f"cannot read {args.data} as NetCDF: {' '.join(str(exc).split())}") from None
+        result = IDAResult.from_dataset(ds)
+        state: float | str = OVERTURNING if args.state == OVERTURNING else _threshold(args.state)
+        fit = result.fragility(result._state(state), kind=args.kind)
+        unit, label, what = result.measure.unit, result.measure.label, f"{_state_name(state)} ({result.measure.name})"
+        # the stripes read from one IDA share its records: they are not independent analyses
+        stripes_of_records = len(result.curves)
+    else:
+        if args.state != "overturning":
+            raise UsageError("--state chooses a damage state of an IDA (.nc); a CSV of stripes is one state already")
+        im, exceeded, trials, unit = _stripes_from_csv(args.data)
+        fit = fit_fragility(im, exceeded, kind=args.kind, trials=trials)
+        label, what = f"intensity [{unit}]", "the stripes' outcomes"
+        stripes_of_records = 0
+    intervals = fit.interval(args.level) if fit.kind == "lognormal" and not stripes_of_records else None
+    if args.plot:
+        from ..plots.assessment import plot_fragility
+
+        with figure_dpi(args):
+            plot_fragility(fit, args.plot, im_label=label, level=args.level if intervals else None)
+    summary: dict[str, Any] = {
+        "kind": fit.kind,
+        "median": fit.median,
+        "beta": fit.beta,
+        "shift": fit.shift,
+        "median_interval": list(intervals[0]) if intervals else None,
+        "beta_interval": list(intervals[1]) if intervals else None,
+        "level": args.level,
+        "log_likelihood": fit.log_likelihood,
+        "n_intensities": len(np.unique(fit.intensities)),
+        "n_analyses": int(fit.trials.sum()),
+    }
+    if args.json:
+        units = {"median": unit, "shift": unit, "median_interval": unit, "beta": "1", "beta_interval": "1"}
+        units |= {"level": "1", "log_likelihood": "1", "n_intensities": "1", "n_analyses": "1"}
+        print(json.dumps(envelope(summary, {"data": args.data, "state": args.state, "kind": args.kind}, units=units)))
+        return 0
+    print(
+        f"fragility of {what}: {fit.kind}, from {summary['n_analyses']} outcomes at {summary['n_intensities']} intensities"
+        + (f" (the stripes of {stripes_of_records} records' IDA curves)" if stripes_of_records else "")
+    )
+    print(
+        f"  median {fit.median:.4g} [{unit}], beta {fit.beta:.4g} [-]"
+        + (f", shift {fit.shift:.4g} [{unit}]" if fit.kind == "shifted" else "")
+    )
+    if intervals:
+        (m_low, m_high), (b_low, b_high) = intervals
+        print(
+            f"  {100 * args.level:g} % intervals: median [{m_low:.4g}, {m_high:.4g}], beta [{b_low:.4g}, {b_high:.4g}]"
+        )
+    elif stripes_of_records:
+        print(
+            f"  no intervals: the stripes of one IDA share its {stripes_of_records} records, so they are not "
+            "independent analyses (fit stripes of independent analyses from a CSV for intervals)"
+        )
+    else:
+        print("  no intervals for the shifted lognormal (with its shift held they do not cover the truth)")
+    if args.plot:
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _threshold(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise UsageError(f"--state is overturning or a theta_max/alpha threshold (a number), got {text!r}") from None
+    return value

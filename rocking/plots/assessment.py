@@ -14,7 +14,7 @@ if TYPE_CHECKING:
 
     from matplotlib.figure import Figure
 
-__all__ = ["plot_ida"]
+__all__ = ["plot_ida", "plot_fragility"]
 
 #: Where an overturned run is drawn on the demand axis [-]: beyond the cap theta_max/alpha = 1.
 OVERTURNED_AT = 1.3
@@ -104,16 +104,89 @@ def plot_ida(result: Any, path: str | Path | None = None, *, stripes: int = 24, 
         ylabel="probability of exceedance [-]",
     )
     right.set_title("fragility: the stripes (points) and the lognormal fit", fontsize=9)
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
-
-    plain = FuncFormatter(lambda value, _: f"{value:g}")
-    for axis in (left.yaxis, right.xaxis):  # the log axes: plain numbers, no labels at minor ticks
-        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-        axis.set_major_formatter(plain)
-        axis.set_minor_formatter(NullFormatter())
+    for axis in (left.yaxis, right.xaxis):
+        _plain_log_axis(axis)
     for ax in (left, right):
         ax.grid(True, lw=0.3, alpha=0.5)
     panel_letters([left, right])
     fig.suptitle(f"{result.structure.split('(')[0]}, {result.impact} impact law, {result.n_runs} runs", fontsize=9)
     legend_below(fig, handles, max_columns=2)
     return save(fig, path, dpi)
+
+
+def plot_fragility(
+    fragility: Any,
+    path: str | Path | None = None,
+    *,
+    im_label: str = "intensity [its unit]",
+    level: float | None = 0.95,
+    title: str | None = None,
+    dpi: float | None = None,
+) -> Figure:
+    """A fragility curve with its data: the share of analyses that exceeded at each intensity
+    (points, their area by the number of analyses), the fit, and the curves at the ends of the
+    median's confidence interval (beta held; the lognormal only).
+
+    Parameters
+    ----------
+    fragility : rocking.fragility.Fragility
+        The fit (:func:`rocking.fragility.fit_fragility`).
+    path : str, pathlib.Path or None
+        File to save the figure to [file name] (format by suffix); None returns it unsaved.
+    im_label : str
+        The intensity axis' label, with its unit in brackets.
+    level : float or None
+        The confidence level of the interval drawn [-]; None draws none (stripes of one IDA
+        are not independent analyses: no interval from them).
+    title : str, optional
+        The axes' title; default the kind, the median and beta.
+    dpi : float, optional
+        Resolution of raster formats [dots per inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.lines import Line2D
+
+    fig, ax = subplots(figsize=(6.2, 4.2))
+    x, n, z = fragility.intensities, fragility.trials, fragility.exceeded
+    low, high = float(x.min()) / 1.5, float(x.max()) * 1.5
+    fine = np.geomspace(low, high, 300)
+    ax.scatter(x, z / n, s=12 + 60 * n / n.max(), color="0.3", zorder=3)
+    ax.plot(fine, fragility.probability(fine), color="C0", lw=1.4)
+    handles = [
+        Line2D([], [], ls="none", marker="o", color="0.3", label="share exceeding (area: analyses)"),
+        Line2D([], [], color="C0", lw=1.4, label=f"{fragility.kind} fit"),
+    ]
+    if fragility.kind == "lognormal" and level is not None:
+        (m_low, m_high), _ = fragility.interval(level)
+        for end in (m_low, m_high):
+            ax.plot(fine, _probability_at(fine, end, fragility.beta), color="C0", lw=0.8, ls="--")
+        handles.append(Line2D([], [], color="C0", lw=0.8, ls="--", label=f"median's {100 * level:g} % interval"))
+    ax.set(xscale="log", xlim=(low, high), ylim=(-0.02, 1.02), xlabel=im_label, ylabel="probability of exceedance [-]")
+    _plain_log_axis(ax.xaxis)
+    ax.grid(True, lw=0.3, alpha=0.5)
+    shift = f", shift {fragility.shift:.3g}" if fragility.kind == "shifted" else ""
+    ax.set_title(
+        title or f"{fragility.kind}: median {fragility.median:.3g}, " + rf"$\beta$ = {fragility.beta:.2f}{shift}",
+        fontsize=9,
+    )
+    legend_below(fig, handles, max_columns=3)
+    return save(fig, path, dpi)
+
+
+def _probability_at(x, median, beta):
+    from scipy import stats
+
+    return stats.norm.cdf(np.log(x / median) / beta)
+
+
+def _plain_log_axis(axis):
+    """A log axis labelled with plain numbers at 1, 2 and 5 of each decade, none at minor ticks
+    (matplotlib's 3 x 10^-1 labels at every minor tick overlap)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    axis.set_minor_formatter(NullFormatter())

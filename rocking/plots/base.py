@@ -434,7 +434,7 @@ def _line_signature(line: Any) -> tuple[str, str, bool]:
 
 def _drawn_signatures(fig: Figure) -> list[tuple[str, Any]]:
     """What the axes draw, as (kind, style) pairs a legend entry can be matched against."""
-    from matplotlib.collections import Collection
+    from matplotlib.collections import Collection, PathCollection
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -443,6 +443,9 @@ def _drawn_signatures(fig: Figure) -> list[tuple[str, Any]]:
         for artist in ax.get_children():
             if isinstance(artist, Line2D) and np.size(artist.get_xdata()) and artist.get_visible():
                 drawn.append(("line", _line_signature(artist)))
+            elif isinstance(artist, PathCollection) and np.size(artist.get_offsets()) and artist.get_visible():
+                drawn.append(("scatter", None))
+                drawn.append(("collection", None))
             elif isinstance(artist, Collection) and len(artist.get_paths()) and artist.get_visible():
                 drawn.append(("collection", None))
             elif isinstance(artist, Patch) and artist.get_visible() and artist is not ax.patch:
@@ -457,6 +460,8 @@ def _legend_entry_drawn(handle: Any, drawn: list[tuple[str, Any]]) -> bool:
 
     if isinstance(handle, Line2D):
         marker, style, hollow = _line_signature(handle)
+        if marker != "None" and style == "None" and any(kind == "scatter" for kind, _ in drawn):
+            return True  # a marker key of a scatter
         for kind, signature in drawn:
             if kind != "line":
                 continue

@@ -98,6 +98,12 @@ APPLIES = {
         "--force": ([*IDA, "--force"], FORCE),
         "--cache": ([*IDA, "--no-cache", "--cache", "{tmp}/c"], "exclude each other"),
     },
+    "fragility": {
+        **dict.fromkeys(("--kind", "--level", "--plot", "--json"), ALWAYS),
+        "--state": (["fragility", "{tmp}/s.csv", "--state", "0.5"], "--state chooses a damage state of an IDA"),
+        "--dpi": (["fragility", "{tmp}/s.csv", "--dpi", "100"], DPI),
+        "--force": (["fragility", "{tmp}/s.csv", "--force"], FORCE),
+    },
     "ims": dict.fromkeys(("--json", "--units", "--scale", "--scale-to-pga", "--scale-to-pgv", "--tp-method"), ALWAYS),
     "fit": {
         "--json": ALWAYS,
