@@ -39,6 +39,7 @@ nav:
       - Rocking spectrum and SDM: tutorials/spectrum.md
       - Demand maps: tutorials/demand-maps.md
       - Exceedance probabilities: tutorials/exceedance.md
+      - IDA and fragility: tutorials/assessment.md
       - A three-mass tower: tutorials/multi-mass.md
       - A sweep on a Dask cluster: tutorials/dask-sweep.md
       - A model of your own: tutorials/user-model.md

@@ -32,6 +32,8 @@ FIGURES = [
     "tutorials/demand-maps/map_1B.png",
     "tutorials/demand-maps/sdm_map.png",
     "tutorials/exceedance/exceedance.png",
+    "tutorials/assessment/block_ida.png",
+    "tutorials/assessment/flexible_fragility.png",
     "tutorials/user-model/tmd_history.png",
     "tutorials/user-model/tmd_energy.png",
     "tutorials/mechanisms/frame_history.png",

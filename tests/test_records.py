@@ -358,3 +358,62 @@ def test_a_record_that_is_a_pipe_or_too_large_is_refused_before_it_is_read(tmp_p
     monkeypatch.setattr(records, "MAX_RECORD_BYTES", 100)
     with pytest.raises(ValueError, match="more than the 100 accepted"):
         load(_write(tmp_path, "chan1.V2", CSMIP_V2))
+
+
+def _knet_file(path, direction="N-S", stated=None, scale="7845(gal)/8223790"):
+    """A K-NET ASCII file in NIED's layout: a 50 gal, 1 Hz sine on a 3 gal offset, in counts."""
+    factor = 7845 / 8223790
+    t = np.arange(0, 4.0, 0.01)
+    counts = np.round((50.0 * np.sin(2 * np.pi * t) + 3.0) / factor).astype(int)
+    gal = counts * factor
+    peak = np.max(np.abs(gal - gal.mean()))
+    header = [
+        ("Origin Time", "2011/03/11 14:46:00"),
+        ("Lat.", "38.103"),
+        ("Long.", "142.860"),
+        ("Depth. (km)", "24"),
+        ("Mag.", "9.0"),
+        ("Station Code", "MYG004"),
+        ("Station Lat.", "38.7292"),
+        ("Station Long.", "141.0217"),
+        ("Station Height(m)", "230"),
+        ("Record Time", "2011/03/11 14:46:59"),
+        ("Sampling Freq(Hz)", "100Hz"),
+        ("Duration Time(s)", "4"),
+        ("Dir.", direction),
+        ("Scale Factor", scale),
+        ("Max. Acc. (gal)", f"{peak:.3f}" if stated is None else stated),
+        ("Last Correction", "2011/03/11 14:46:44"),
+        ("Memo.", ""),
+    ]
+    lines = [f"{name:18s}{value}" for name, value in header]
+    lines += [" ".join(f"{c:8d}" for c in counts[k : k + 8]) for k in range(0, len(counts), 8)]
+    path.write_text("\n".join(lines) + "\n")
+    return gal - gal.mean()
+
+
+def test_a_knet_file_is_read_as_nied_writes_it(tmp_path):
+    """Issue 28, item 4: K-NET/KiK-net ASCII counts scaled by the header's factor with their
+    offset removed, in m/s^2; the header's own peak reproduced to its printed digits (a
+    warning where it is not); the component, the vertical channel and the event's metadata."""
+    import warnings
+
+    expected = _knet_file(tmp_path / "MYG0041103111446.NS")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the stated peak is the record's: no warning
+        record = load(tmp_path / "MYG0041103111446.NS")
+    np.testing.assert_allclose(record.acceleration, expected * 0.01, rtol=0, atol=1e-12)
+    assert record.dt == 0.01 and abs(record.acceleration.mean()) < 1e-12
+    m = record.metadata
+    assert m["component"] == "N-S" and m["vertical"] is False and m["station"] == "MYG004"
+    assert m["magnitude"] == 9.0 and m["event"] == "2011/03/11 14:46:00" and m["units"] == "gal"
+    _knet_file(tmp_path / "up.UD2", direction="U-D")
+    assert load(tmp_path / "up.UD2").metadata["vertical"] is True
+    _knet_file(tmp_path / "wrong.EW", stated="2699.921")
+    with pytest.warns(RuntimeWarning, match="not the header.s Max. Acc. 2699.921 gal"):
+        load(tmp_path / "wrong.EW")
+    with pytest.raises(ValueError, match="gives its own units"):
+        load(tmp_path / "MYG0041103111446.NS", units="g")
+    _knet_file(tmp_path / "bad.NS", scale="7845/8223790")
+    with pytest.raises(ValueError, match="does not read <gal>\\(gal\\)/<counts>"):
+        load(tmp_path / "bad.NS")

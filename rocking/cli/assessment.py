@@ -54,7 +54,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     p.add_argument(
         "--im",
         default="pga",
-        help="intensity measure: pga [g], pgv [m/s], sa(T) at the period T [s] [g], 'pga/(g tan alpha)' [-] "
+        help="intensity measure: pga [g], pgv [m/s], sa(T), in g, at the period T [s], 'pga/(g tan alpha)' [-] "
         "or 'pgv p/(g tan alpha)' [-] (default pga)",
     )
     p.add_argument(

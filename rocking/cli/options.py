@@ -489,7 +489,7 @@ def summary_options_from_args(args: argparse.Namespace) -> IntegratorOptions | N
 
 RECORD_HELP = (
     "p695:<set>:<id>:<component> (e.g. p695:nearfield_pulse:1:a; see `rocking records list`), "
-    "a PEER .AT2 file, a CSMIP .V2 file, or a two-column text/CSV file of time [s] and "
+    "a PEER .AT2 file, a CSMIP .V2 file, a K-NET/KiK-net ASCII file, or a two-column text/CSV file of time [s] and "
     "acceleration [g, or --units]"
 )
 

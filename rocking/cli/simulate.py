@@ -54,7 +54,7 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         "--record",
         metavar="RECORD",
         help="a ground-motion record: a file (two columns: time [s], acceleration [g, or --units]; "
-        "PEER .AT2; CSMIP .V2) or a p695:<set>:<id>:<component> address",
+        "PEER .AT2; CSMIP .V2; K-NET/KiK-net ASCII) or a p695:<set>:<id>:<component> address",
     )
     add_vertical_option(p, "--record")
     add_impact_options(p)
