@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import dataclasses
+import itertools
 import math
 import re
 import time
@@ -61,6 +62,8 @@ __all__ = [
 IM_NAMES = ("pga", "pgv", "sa(T)", "pga/(g tan alpha)", "pgv p/(g tan alpha)")
 #: The damage state of overturning (beside the theta_max/alpha thresholds).
 OVERTURNING = "overturning"
+#: Scales of the first, geometric ladder of a curve [-].
+_HUNT_POINTS = 12
 #: ``sa(T)``: the period T [s] in parentheses.
 _SA = re.compile(r"^sa\(\s*([0-9.eE+-]+)\s*\)$")
 
@@ -91,13 +94,14 @@ class IntensityMeasure:
         [rad] for the dimensionless ones), in :attr:`unit`."""
         from .intensity import pga, pgv, response_spectrum
 
-        g = getattr(structure, "g", G)
         if self.name == "pga":
-            return pga(record) / g
+            return pga(record) / G  # in g, the standard gravity
         if self.name == "pgv":
             return pgv(record)
         if self.period is not None:
-            return float(response_spectrum(record, periods=[self.period])["psa"][0]) / g
+            return float(response_spectrum(record, periods=[self.period])["psa"][0]) / G
+        # the dimensionless ones: over the structure's own g tan(alpha), the uplift threshold
+        g = getattr(structure, "g", G)
         terms = structure.model_terms()
         tan_alpha = math.tan(terms.alpha)
         if self.name == "pga/(g tan alpha)":
@@ -140,10 +144,11 @@ def intensity_measure(name: str | IntensityMeasure) -> IntensityMeasure:
             period = float(match.group(1))
         except ValueError:
             period = math.nan
-        if math.isfinite(period) and period > 0:
+        if math.isfinite(period) and 0.01 <= period <= 20.0:
             return IntensityMeasure(f"sa({period:g})", "g", rf"$S_a$({period:g} s) [g]", period)
     raise ValueError(
-        f"unknown intensity measure {name!r}; choose from pga, pgv, sa(T) with a period T [s] (e.g. sa(1.0)), "
+        f"unknown intensity measure {name!r}; choose from pga, pgv, sa(T) with a period T from 0.01 to 20 s "
+        "(e.g. sa(1.0)), "
         "'pga/(g tan alpha)' or 'pgv p/(g tan alpha)'"
     )
 
@@ -197,7 +202,7 @@ def hunt_and_fill(
     thresholds: Sequence[float] = (),
     resolution: float = 0.05,
     tolerance: float = 0.005,
-    hunt_points: int = 12,
+    hunt_points: int = _HUNT_POINTS,
     max_runs: int = 1000,
     progress: Callable[[int], object] | None = None,
 ) -> list[Trace]:
@@ -257,6 +262,10 @@ def hunt_and_fill(
     for low, high in scale_ranges:
         if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
             raise ValueError(f"hunt_and_fill: a scale range must have 0 < low < high, got ({low!r}, {high!r})")
+        if math.log(high / low) <= math.log1p(tolerance):
+            raise ValueError(
+                f"hunt_and_fill: the range ({low!r}, {high!r}) is narrower than the tolerance {tolerance:g}: nothing to trace"
+            )
         ranges.append((float(low), float(high)))
     n = len(ranges)
     scales: list[NDArray[np.float64]] = [np.zeros(0) for _ in range(n)]
@@ -279,29 +288,50 @@ def hunt_and_fill(
             turned[i] = np.concatenate([turned[i], np.asarray(over, dtype=bool)])[order]
         requests = []
         for i in range(n):
-            s = scales[i]
-            states = _states(demands[i], turned[i], levels)
-            gaps = np.diff(np.log(s))
-            known = (states[:-1] >= 0).all(axis=1) & (states[1:] >= 0).all(axis=1)
-            changes = known & (states[:-1] != states[1:]).any(axis=1)
-            # near a boundary, where rocking's windows cluster (chaos about the first overturning),
-            # the gaps are filled down to the tolerance: a window there as narrow as it is found
-            middles = 0.5 * (np.log(s[:-1]) + np.log(s[1:]))
-            near = np.zeros(len(gaps), dtype=bool)
-            if changes.any():
-                edges = middles[changes]
-                right = np.clip(np.searchsorted(edges, middles), 0, len(edges) - 1)
-                left = np.clip(right - 1, 0, len(edges) - 1)
-                near = np.minimum(np.abs(middles - edges[left]), np.abs(middles - edges[right])) <= fill
-            wanted = (gaps > fill * (1 + 1e-9)) | ((changes | near) & (gaps > bracket * (1 + 1e-9)))
-            new = np.sqrt(s[:-1][wanted] * s[1:][wanted])
-            if len(s) + len(new) > max_runs:
+            new, bracketed = _refinement(scales[i], _states(demands[i], turned[i], levels), fill, bracket)
+            if not bracketed:  # a change of state across failed runs that cannot be narrowed
                 complete[i] = False
-                # the brackets first (they decide where a boundary is), then the widest gaps
-                priority = np.argsort(-(changes[wanted] * 1e3 + gaps[wanted]), kind="stable")
-                new = np.sort(new[priority[: max(0, int(max_runs) - len(s))]])
-            requests.append(new)
+            if len(scales[i]) + len(new) > max_runs:
+                complete[i] = False
+                new = new[: max(0, int(max_runs) - len(scales[i]))]
+            requests.append(np.sort(new))
     return [Trace(scales[i], demands[i], turned[i], np.isnan(demands[i]) & ~turned[i], complete[i]) for i in range(n)]
+
+
+def _refinement(scales, states, fill, bracket):
+    """The scales to run next on one curve, most needed first, and whether every change of
+    state is bracketed (False: failed runs fill a bracket wider than the tolerance).
+
+    A gap is halved (in log scale) where it is wider than the fill, where a state changes
+    across it and it is wider than the tolerance, and where it reaches within the fill of a
+    boundary and is wider than the tolerance (rocking's windows cluster about boundaries). A
+    change of state is judged between neighbouring runs that succeeded: the gaps of failed
+    runs between them are halved too, down to the tolerance."""
+    logs = np.log(scales)
+    gaps = np.diff(logs)
+    ok = (states >= 0).all(axis=1)
+    good = np.flatnonzero(ok)
+    change = np.zeros(len(gaps), dtype=bool)  # the gaps inside a change of state
+    edges = []
+    bracketed = True
+    for a, b in itertools.pairwise(good):
+        if (states[a] != states[b]).any():
+            change[a:b] = True
+            edges.append(0.5 * (logs[a] + logs[b]))
+            if logs[b] - logs[a] > bracket * (1 + 1e-9) and not np.any(gaps[a:b] > bracket * (1 + 1e-9)):
+                bracketed = False
+    near = np.zeros(len(gaps), dtype=bool)
+    if edges:
+        centre = np.array(edges)
+        # the distance of each gap [lo, hi] to the nearest boundary (0 where it holds one)
+        apart = np.maximum(np.maximum(logs[:-1, None] - centre[None, :], centre[None, :] - logs[1:, None]), 0.0)
+        near = apart.min(axis=1) <= fill
+    wide = gaps > fill * (1 + 1e-9)
+    narrowed = (change | near | ~ok[:-1] | ~ok[1:]) & (gaps > bracket * (1 + 1e-9))
+    wanted = wide | narrowed
+    middles = np.exp(0.5 * (logs[:-1] + logs[1:]))[wanted]  # in logs: no under- or overflow
+    priority = np.argsort(-(change[wanted] * 1e3 + gaps[wanted]), kind="stable")  # brackets first
+    return middles[priority], bracketed
 
 
 @dataclass(frozen=True, eq=False)
@@ -311,19 +341,27 @@ class IDACurve:
     Attributes
     ----------
     record : str
-        The record's name (or address).
+        The record's identifier in the IDA: its address or file (unique in the suite).
     im_at_scale_1 : float
         The record's intensity unscaled [the IM's unit].
     trace : Trace
         Its runs.
     source : Record or None
         The record itself (its samples and metadata: magnitude, distance_km, ...).
+    name : str
+        The record's name (event and station; the two components of a P695 record share it).
     """
 
     record: str
     im_at_scale_1: float
     trace: Trace
     source: Any = None
+    name: str = ""
+
+    @property
+    def has_results(self) -> bool:
+        """Whether any run of the curve gave a result."""
+        return bool(np.any(~self.trace.failed))
 
     @property
     def im(self) -> NDArray[np.float64]:
@@ -373,6 +411,8 @@ class IDACurve:
         is taken at its geometric middle)."""
         x = np.log(np.asarray(im, dtype=float))
         keep = ~self.trace.failed
+        if not keep.any():
+            raise ValueError(f"{self.record}: every run of this record failed; it has no outcome to read")
         runs = np.log(self.im[keep])
         flags = self.exceeded_at_runs(state)[keep]
         nearest = np.clip(np.searchsorted(runs, x), 1, len(runs) - 1)
@@ -424,10 +464,17 @@ class IDAResult:
             raise ValueError(f"unknown damage state {state!r}; this IDA traced {list(self.states)}")
         return state
 
+    @property
+    def usable(self) -> list[IDACurve]:
+        """The curves with a result (a record whose every run failed has none: it is left out of
+        the medians, dispersions, stripes and fragilities)."""
+        return [c for c in self.curves if c.has_results]
+
     def first_exceedance(self, state: float | str) -> NDArray[np.float64]:
-        """Per record, the least intensity exceeding ``state`` [the IM's unit] (NaN: never in range)."""
+        """Per record, the least intensity exceeding ``state`` [the IM's unit] (NaN: never in
+        range, or no run of the record gave a result)."""
         state = self._state(state)
-        return np.array([c.first_exceedance(state) for c in self.curves])
+        return np.array([c.first_exceedance(state) if c.has_results else math.nan for c in self.curves])
 
     def collapse_windows(self) -> list[list[tuple[float, float]]]:
         """Per record, the windows of intensity in which the structure overturns, as (start,
@@ -456,15 +503,14 @@ class IDAResult:
         """The median over the records of the least intensity exceeding ``state`` [the IM's
         unit]; records that never exceed it within the range count as above it (NaN if half of
         them do)."""
-        values = self.first_exceedance(state)
-        values = np.where(np.isnan(values), np.inf, values)
-        middle = float(np.median(values))
-        return middle if math.isfinite(middle) else math.nan
+        state = self._state(state)
+        return _censored_median(np.array([c.first_exceedance(state) for c in self.usable]))
 
     def dispersion(self, state: float | str) -> float:
         """The standard deviation of ln(least intensity exceeding ``state``) over the records
         that exceed it within the range [-] (NaN with fewer than two)."""
-        values = self.first_exceedance(state)
+        state = self._state(state)
+        values = np.array([c.first_exceedance(state) for c in self.usable])
         values = values[np.isfinite(values)]
         return float(np.std(np.log(values), ddof=1)) if len(values) > 1 else math.nan
 
@@ -472,7 +518,7 @@ class IDAResult:
         """(records, intensities): whether each record's run exceeds ``state`` at ``im`` [the
         IM's unit], read from its curve (a resurrection counts as not exceeded)."""
         state = self._state(state)
-        return np.array([c.exceeded(state, im) for c in self.curves])
+        return np.array([c.exceeded(state, im) for c in self.usable])
 
     def fragility(self, state: float | str, kind: str = "lognormal", stripes: int = 24) -> Fragility:
         """The fragility curve of ``state``: :func:`rocking.assessment.fit_fragility` on the IDA
@@ -496,7 +542,7 @@ class IDAResult:
         """
         im = np.geomspace(*self.im_range, int(stripes))
         flags = self.exceeded(state, im)
-        return fit_fragility(np.repeat(im, len(self.curves)), flags.T.ravel(), kind=kind)
+        return fit_fragility(np.repeat(im, len(flags)), flags.T.ravel(), kind=kind)
 
     def compare_measures(self, ims: Sequence[str | IntensityMeasure], state: float | str = OVERTURNING) -> Any:
         """How well each intensity measure predicts ``state``: its efficiency and sufficiency
@@ -520,9 +566,11 @@ class IDAResult:
         Returns
         -------
         xarray.Dataset
-            Over the dimension ``im``: median (of IM_c, in each measure's unit, in ``units``),
-            beta [-], n_records [-], magnitude_slope [1/magnitude unit], magnitude_p_value [-],
-            distance_slope [-], distance_p_value [-].
+            Over the dimension ``im``: median (of IM_c, records that never exceed counted above
+            the range, as :meth:`median`; in each measure's unit, the coordinate ``units``), beta
+            [-], magnitude_slope [-] (per unit of magnitude), magnitude_p_value [-],
+            distance_slope [-], distance_p_value [-] (NaN where the records' magnitudes or
+            distances are all one); attributes n_records and n_censored [-].
 
         Raises
         ------
@@ -531,32 +579,33 @@ class IDAResult:
             exceed ``state`` (no regression), or records without magnitude and distance.
         """
         import xarray as xr
-        from scipy import stats
 
         state = self._state(state)
+        measures = [intensity_measure(m) for m in ims]
         if self.subject is None or any(c.source is None for c in self.curves):
             raise ValueError(
                 "compare_measures needs the records and the structure of the IDA (rocking.ida.ida keeps them)"
             )
-        scales = np.array([c.first_exceedance(state) / c.im_at_scale_1 for c in self.curves])
+        curves = self.usable
+        scales = np.array([c.first_exceedance(state) / c.im_at_scale_1 for c in curves])
         seen = np.isfinite(scales)
         if seen.sum() < 3:
             raise ValueError(f"compare_measures: {int(seen.sum())} records exceed {state!r} within the range; need 3")
-        chosen = [c for c, ok in zip(self.curves, seen) if ok]
+        chosen = [c for c, ok in zip(curves, seen) if ok]
         magnitude = np.array([float(c.source.metadata.get("magnitude", np.nan)) for c in chosen])
         distance = np.array([float(c.source.metadata.get("distance_km", np.nan)) for c in chosen])
         if not (np.all(np.isfinite(magnitude)) and np.all(np.isfinite(distance) & (distance > 0))):
             raise ValueError("compare_measures: every record needs its magnitude and distance_km (its metadata)")
-        measures = [intensity_measure(m) for m in ims]
         rows = []
         for measure in measures:
             at_one = np.array([measure.of(c.source, self.subject) for c in chosen])
             log_im = np.log(scales[seen] * at_one)
-            by_magnitude = stats.linregress(magnitude, log_im)
-            by_distance = stats.linregress(np.log(distance), log_im)
+            by_magnitude = _regression(magnitude, log_im)
+            by_distance = _regression(np.log(distance), log_im)
+            censored = np.full(int((~seen).sum()), math.nan)  # never exceeded: above the range
             rows.append(
                 (
-                    float(np.exp(np.median(log_im))),
+                    _censored_median(np.concatenate([np.exp(log_im), censored])),
                     float(np.std(log_im, ddof=1)),
                     by_magnitude.slope,
                     by_magnitude.pvalue,
@@ -630,9 +679,10 @@ class IDAResult:
                 ds["theta_max_over_alpha"].values[at][order].astype(float),
                 ds["overturned"].values[at][order].astype(bool),
                 ds["failed"].values[at][order].astype(bool),
-                bool(int(ds.attrs.get("complete", 1))),
+                bool(np.all(ds["complete"].values[at])) if "complete" in ds else bool(int(ds.attrs.get("complete", 1))),
             )
-            curves.append(IDACurve(name, float(im[0] / scale[0]), trace))
+            label = str(ds["record_name"].values[at][0]) if "record_name" in ds else name
+            curves.append(IDACurve(name, float(im[0] / scale[0]), trace, name=label))
         low, high = (float(v) for v in listed(ds.attrs["im_range"]))
         return cls(
             curves,
@@ -657,9 +707,12 @@ class IDAResult:
             for j in range(len(c.trace.scale))
         ]
         index, im, scale, demand, overturned, failed = (np.array(v) for v in zip(*rows))
+        curve_complete = np.array([self.curves[k].trace.complete for k in index])
         return xr.Dataset(
             {
                 "record": ("run", np.array([self.curves[k].record for k in index], dtype=object)),
+                "record_name": ("run", np.array([self.curves[k].name for k in index], dtype=object)),
+                "complete": ("run", curve_complete, {"long_name": "the run's curve was traced within its budget"}),
                 "im": ("run", im.astype(float), {"units": self.measure.unit, "long_name": self.measure.name}),
                 "scale": ("run", scale.astype(float), {"units": "1", "long_name": "scale of the record"}),
                 "theta_max_over_alpha": ("run", demand.astype(float), {"units": "1"}),
@@ -678,6 +731,24 @@ class IDAResult:
                 "complete": int(all(c.trace.complete for c in self.curves)),
             },
         )
+
+
+def _censored_median(values: NDArray[np.float64]) -> float:
+    """The median of first exceedances with those never seen (NaN) counted above the range;
+    NaN if that median is one of them."""
+    middle = float(np.median(np.where(np.isnan(values), np.inf, values))) if len(values) else math.nan
+    return middle if math.isfinite(middle) else math.nan
+
+
+def _regression(x: NDArray[np.float64], y: NDArray[np.float64]) -> Any:
+    """scipy's linregress of y on x; NaN slope and p-value where x does not vary (one event)."""
+    from types import SimpleNamespace
+
+    from scipy import stats
+
+    if np.ptp(x) == 0:
+        return SimpleNamespace(slope=math.nan, pvalue=math.nan)
+    return stats.linregress(x, y)
 
 
 def ida(
@@ -736,7 +807,7 @@ def ida(
     """
     from . import records as record_io
     from .impact import ImpactLaw
-    from .sweep import run_sweep, scaled_record_cases, summary_options
+    from .sweep import SweepFailed, run_sweep, scaled_record_cases, summary_options
 
     terms = structure.model_terms()
     if terms.alpha is None:
@@ -749,14 +820,24 @@ def ida(
     low, high = (float(v) for v in im_range)
     if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
         raise ValueError(f"ida: im_range must be (low, high) with 0 < low < high [{measure.unit}], got {im_range!r}")
+    levels = [float(x) for x in damage_states] if isinstance(damage_states, Sequence) else [math.nan]
+    if any(not (math.isfinite(x) and x > 0) for x in levels):
+        raise ValueError(
+            f"ida: damage_states (--damage-states) are thresholds of theta_max/alpha, finite and > 0 [-], got {damage_states!r}"
+        )
+    if isinstance(max_runs, bool) or int(max_runs) != max_runs or max_runs < _HUNT_POINTS:
+        raise ValueError(
+            f"ida: max_runs (--max-runs) must be a whole number >= {_HUNT_POINTS} (the first ladder's runs), got {max_runs!r}"
+        )
     suite = _suite(records, record_io)
     law = ImpactLaw.of(impact)
     options = summary_options(options)
     execution = Execution.of(execution)
     inner = dataclasses.replace(execution, progress=False)
     names = [getattr(r, "name", None) or str(r) for r in suite]
+    keys = _identifiers(suite)
     at_one = np.array([measure.of(r, structure) for r in suite])
-    bad = [names[k] for k in np.flatnonzero(~(np.isfinite(at_one) & (at_one > 0)))]
+    bad = [keys[k] for k in np.flatnonzero(~(np.isfinite(at_one) & (at_one > 0)))]
     if bad:
         raise ValueError(f"ida: the {measure.name} of {bad[0]!r} is not a positive number: it cannot be scaled to")
     cases_of = [
@@ -771,7 +852,10 @@ def ida(
     def run(make, scales, how):
         if not len(scales):
             return np.zeros(0), np.zeros(0, dtype=bool)
-        result = run_sweep(make(scales), how, description="ida")
+        try:
+            result = run_sweep(make(scales), how, description="ida")
+        except SweepFailed:  # every run of this round failed: failed runs, not a lost IDA
+            return np.full(len(scales), np.nan), np.zeros(len(scales), dtype=bool)
         return result.field("theta_max") / terms.alpha, np.nan_to_num(result.field("overturned")) > 0
 
     threads = execution.workers if isinstance(execution.workers, int) and execution.workers > 1 else None
@@ -794,7 +878,7 @@ def ida(
         traces = hunt_and_fill(
             evaluate,
             [(low / x, high / x) for x in at_one],
-            thresholds=damage_states,
+            thresholds=levels,
             resolution=resolution,
             tolerance=tolerance,
             max_runs=max_runs,
@@ -804,7 +888,19 @@ def ida(
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - started
-    curves = [IDACurve(name, float(x), trace, record) for name, x, trace, record in zip(names, at_one, traces, suite)]
+    curves = [
+        IDACurve(key, float(x), trace, record, name)
+        for key, name, x, trace, record in zip(keys, names, at_one, traces, suite)
+    ]
+    failed = sum(int(c.trace.failed.sum()) for c in curves)
+    if failed:
+        from ._caller import warn_the_caller
+
+        warn_the_caller(
+            f"ida: {failed} of {sum(len(c.trace.scale) for c in curves)} runs failed (records without a result "
+            f"are left out of the medians and fragilities: {sum(not c.has_results for c in curves)}); a boundary "
+            "next to a failed run is bracketed by the runs that succeeded"
+        )
     incomplete = [c.record for c in curves if not c.trace.complete]
     if incomplete:
         from ._caller import warn_the_caller
@@ -817,13 +913,29 @@ def ida(
         curves,
         measure,
         (low, high),
-        tuple(float(x) for x in damage_states),
+        tuple(levels),
         repr(structure),
         law.name,
         int(sum(len(c.trace.scale) for c in curves)),
         wall,
         structure,
     )
+
+
+def _identifiers(suite: Sequence[Any]) -> list[str]:
+    """A unique identifier per record: its address or file (the two components of a P695
+    record share a name), numbered where two are the same."""
+    keys = []
+    for k, record in enumerate(suite):
+        metadata = getattr(record, "metadata", {}) or {}
+        key = str(metadata.get("address") or metadata.get("source") or getattr(record, "name", "") or f"record {k + 1}")
+        keys.append(key)
+    seen: dict[str, int] = {}
+    out = []
+    for key in keys:
+        seen[key] = seen.get(key, 0) + 1
+        out.append(key if keys.count(key) == 1 else f"{key} #{seen[key]}")
+    return out
 
 
 def _suite(records, record_io):

@@ -367,3 +367,102 @@ def test_the_fragility_command(six_records, tmp_path, capsys):
     ):
         status, _, err = run(argv, capsys)
         assert status == 2 and message in err and "Traceback" not in err, (argv, err)
+
+
+def test_review_findings_stay_fixed(block, six_records, tmp_path, capsys):
+    """A red-team review's findings: components of one P695 record (one name) kept apart through
+    a dataset; failed runs next to a boundary narrowed and the curve marked incomplete; a
+    record without results left out of the readings; a narrow window just beyond the fill's
+    reach of a boundary found; ranges narrower than the tolerance refused and extreme ones
+    halved in logs; messages that name the option; PGA in g of the standard gravity."""
+    import xarray as xr
+
+    from rocking.constants import G
+    from rocking.history import write_netcdf
+
+    from cli_helper import run
+
+    # 1. two components, one name
+    pair = assessment.ida(
+        block, ["p695:farfield:3:a", "p695:farfield:3:b"], im_range=(0.2, 1.5), execution=R.Execution(use_cache=False)
+    )
+    assert [c.record for c in pair.curves] == ["p695:farfield:3:a", "p695:farfield:3:b"]
+    assert pair.curves[0].name == pair.curves[1].name
+    write_netcdf(pair.to_dataset(), tmp_path / "pair.nc")
+    back = assessment.IDAResult.from_dataset(xr.load_dataset(tmp_path / "pair.nc", engine="scipy"))
+    assert len(back.curves) == 2
+    np.testing.assert_allclose(back.first_exceedance(OVERTURNING), pair.first_exceedance(OVERTURNING))
+
+    # 2. failed runs in [1.3, 1.35), right after a window of overturning that ends at 1.3
+    def failing(requests):
+        out = []
+        for r in requests:
+            demand, over = _oracle(r)
+            dead = (r >= 1.3) & (r < 1.35)
+            out.append((np.where(dead, np.nan, demand), over & ~dead))
+        return out
+
+    (trace,) = hunt_and_fill(failing, [(0.2, 6.0)])
+    good = trace.scale[~trace.failed]
+    below, above = good[good < 1.3].max(), good[good >= 1.35].min()
+    assert below > 1.3 / 1.005 and above < 1.35 * 1.005 and not trace.complete
+
+    # 3. a record whose every run failed
+    dead = dataclasses.replace(
+        six_records.curves[0],
+        trace=dataclasses.replace(
+            six_records.curves[0].trace,
+            demand=np.full_like(six_records.curves[0].trace.demand, np.nan),
+            overturned=np.zeros_like(six_records.curves[0].trace.overturned),
+            failed=np.ones_like(six_records.curves[0].trace.failed),
+        ),
+    )
+    partial = dataclasses.replace(six_records, curves=[dead, *six_records.curves[1:]])
+    assert partial.exceeded(OVERTURNING, [1.0, 2.0]).shape == (5, 2) and math.isnan(partial.first_exceedance(0.5)[0])
+    assert partial.median(OVERTURNING) == pytest.approx(
+        assessment.IDAResult.median(dataclasses.replace(six_records, curves=six_records.curves[1:]), OVERTURNING)
+    )
+    partial.fragility(0.5)
+
+    # 5. a narrow window 4 % above a boundary
+    windows = ((0.9208, 1.3812), (1.4389, 1.4497))
+
+    def near(requests):
+        out = []
+        for r in requests:
+            over = np.zeros(len(r), dtype=bool)
+            for low, high in windows:
+                over |= (r >= low) & (r < high)
+            out.append((np.where(over, 10.0, 0.1), over))
+        return out
+
+    (trace,) = hunt_and_fill(near, [(0.2, 6.0)])
+    curve = assessment.IDACurve("near", 1.0, trace)
+    assert len(curve.boundaries(OVERTURNING)) == 4
+
+    # 8. ranges
+    with pytest.raises(ValueError, match="narrower than the tolerance"):
+        hunt_and_fill(near, [(1.0, 1.0 + 1e-15)])
+    (tiny,) = hunt_and_fill(
+        lambda rq: [(np.full(len(r), 0.1), np.zeros(len(r), dtype=bool)) for r in rq], [(1e-300, 1e-299)]
+    )
+    assert np.all(tiny.scale > 0) and np.all(np.diff(tiny.scale) > 0)
+
+    # 9. messages
+    for argv, message in (
+        (["ida", "--records", "p695:farfield:3:a", "--max-runs", "5"], "--max-runs"),
+        (["ida", "--records", "p695:farfield:3:a", "--damage-states", "-1"], "--damage-states"),
+        (["ida", "--records", "p695:farfield:3:a", "--im", "sa(1e-6)"], "unknown intensity measure"),
+        (
+            ["ida", "--records", "p695:farfield:3:a", "--compare-ims", "arias", "--out", str(tmp_path / "never.nc")],
+            "unknown intensity measure",
+        ),
+    ):
+        status, _, err = run(argv, capsys)
+        assert status == 2 and message in err, (argv, err)
+    assert not (tmp_path / "never.nc").exists()  # refused before the work
+
+    # 10. PGA in g is over the standard gravity, whatever the structure's g
+    moon = R.RigidBlock.from_dimensionless(2.0, 0.2, g=1.62)
+    record = R.records.load("p695:farfield:3:a")
+    assert intensity_measure("pga").of(record, moon) == pytest.approx(record.pga / G)

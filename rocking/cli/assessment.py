@@ -162,6 +162,13 @@ def cmd_ida(args: argparse.Namespace) -> int:
     check_plot_file(args.plot)
     structure = structure_from_args(args)
     states = parse_floats(args.damage_states, 0, 16, "--damage-states")
+    compared_ims = [m.strip() for m in (args.compare_ims or "").split(",") if m.strip()]
+    from ..ida import intensity_measure
+
+    for name in compared_ims:  # before the work, not after it
+        intensity_measure(name)
+    if args.compare_ims is not None and not compared_ims:
+        raise UsageError("--compare-ims lists intensity measures separated by commas, e.g. pga,pgv,sa(1.0)")
     result = ida(
         structure,
         _suite(args.records),
@@ -196,6 +203,7 @@ def cmd_ida(args: argparse.Namespace) -> int:
     rows: list[dict[str, Any]] = [
         {
             "record": c.record,
+            "name": c.name,
             "im_at_scale_1": c.im_at_scale_1,
             "runs": len(c.trace.scale),
             "complete": c.trace.complete,
@@ -218,7 +226,7 @@ def cmd_ida(args: argparse.Namespace) -> int:
         "simulations_per_second": result.n_runs / result.wall_time if result.wall_time > 0 else None,
     }
     if args.compare_ims:
-        compared = result.compare_measures([m.strip() for m in args.compare_ims.split(",") if m.strip()])
+        compared = result.compare_measures(compared_ims)
         summary["measures"] = {
             str(name): {
                 "unit": str(compared["units"].values[k]),

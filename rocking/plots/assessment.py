@@ -49,7 +49,7 @@ def plot_ida(result: Any, path: str | Path | None = None, *, stripes: int = 24, 
 
     fig, (left, right) = subplots(1, 2, figsize=(10.0, 4.6))
     unit_label = result.measure.label
-    for curve in result.curves:
+    for curve in result.usable:
         t = curve.trace
         keep = ~t.failed
         over = t.overturned[keep]
@@ -73,11 +73,13 @@ def plot_ida(result: Any, path: str | Path | None = None, *, stripes: int = 24, 
     low, high = result.im_range
     im = np.geomspace(low, high, int(stripes))
     fine = np.geomspace(low, high, 300)
-    handles = [
-        Line2D([], [], color="0.45", lw=0.7, label="one record's IDA curve (broken where it overturned)"),
-        Line2D([], [], ls="none", marker="x", color="C3", label="overturned run"),
-        Line2D([], [], ls="none", marker="o", ms=3, color="0.3", label="share of the records exceeding, per stripe"),
-    ]
+    handles = [Line2D([], [], color="0.45", lw=0.7, label="one record's IDA curve (broken where it overturned)")]
+    if any(c.trace.overturned.any() for c in result.curves):
+        handles.append(Line2D([], [], ls="none", marker="x", color="C3", label="overturned run"))
+    handles.append(
+        Line2D([], [], ls="none", marker="o", ms=3, color="0.3", label="share of the records exceeding, per stripe")
+    )
+    unit = "-" if result.measure.unit == "1" else result.measure.unit
     for k, state in enumerate(result.states):
         colour = f"C{k}"
         fraction = result.exceeded(state, im).mean(axis=0)
@@ -93,7 +95,7 @@ def plot_ida(result: Any, path: str | Path | None = None, *, stripes: int = 24, 
                 [],
                 color=colour,
                 lw=1.2,
-                label=f"{_state_label(state)}: median {fitted.median:.3g}, " + rf"$\beta$ = {fitted.beta:.2f}",
+                label=f"{_state_label(state)}: median {fitted.median:.3g} [{unit}], " + rf"$\beta$ = {fitted.beta:.2f}",
             )
         )
     right.set(
