@@ -417,3 +417,49 @@ def test_a_knet_file_is_read_as_nied_writes_it(tmp_path):
     _knet_file(tmp_path / "bad.NS", scale="7845/8223790")
     with pytest.raises(ValueError, match="does not read <gal>\\(gal\\)/<counts>"):
         load(tmp_path / "bad.NS")
+
+
+def test_a_csmip_file_of_a_whole_station_gives_each_channel(tmp_path):
+    """Issue 28, item 4: a CESMD .V2 file holds every channel of a station: channels() lists
+    them with their orientation and whether vertical; load(channel=) picks one by orientation
+    or position; without channel= the message names them; the stated peak is checked."""
+    import warnings
+
+    up = CSMIP_V2.replace("Chan  1:  360 Deg", "Chan  3:  Up").replace("Chan  1: 360 Deg", "Chan  3: Up")
+    up = up.replace("    .000    1.000   -2.000    3.500-4.000", "    .000    2.000   -4.000    7.000-8.000")
+    up = up.replace("-12.340    6.000", "-24.680   12.000").replace("-12.3400 cm/sec/sec", "-24.6800 cm/sec/sec")
+    path = _write(tmp_path, "station.V2", CSMIP_V2 + up)
+    from rocking.records import channels
+
+    listed = channels(path)
+    assert [(c["channel"], c["number"], c["orientation"], c["vertical"]) for c in listed] == [
+        (1, 1, "360", False),
+        (2, 3, "Up", True),
+    ]
+    assert listed[0]["stated_peak"] == "-12.3400" and listed[1]["points"] == 10
+    with pytest.raises(ValueError, match=r"holds 2 channels \(1: 360, 2: Up \(vertical\)\); choose one with channel="):
+        load(path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # both stated peaks are their samples'
+        first, vertical = load(path, channel="360"), load(path, channel="Up")
+    assert vertical.pga == pytest.approx(2 * first.pga) and vertical.metadata["vertical"] is True
+    np.testing.assert_array_equal(load(path, channel=2).acceleration, vertical.acceleration)
+    assert first.metadata["component"] == "360" and first.metadata["channel"] == 1
+    with pytest.raises(ValueError, match="no channel '90'"):
+        load(path, channel="90")
+    wrong = _write(tmp_path, "wrong.V2", CSMIP_V2.replace("-12.3400 cm/sec/sec", "-13.0000 cm/sec/sec"))
+    with pytest.warns(RuntimeWarning, match="is not the header's Peak acceleration -13.0000"):
+        load(wrong)
+    with pytest.raises(ValueError, match="a file of one channel"):
+        load(_write(tmp_path, "two.txt", "0 0\n0.01 0.1\n0.02 0\n"), channel=2)
+
+
+def test_the_command_line_reads_one_channel_of_a_station_file(tmp_path, capsys):
+    from cli_helper import run
+
+    up = CSMIP_V2.replace("Chan  1:  360 Deg", "Chan  3:  Up").replace("Chan  1: 360 Deg", "Chan  3: Up")
+    path = _write(tmp_path, "station.V2", CSMIP_V2 + up)
+    status, _, err = run(["ims", str(path)], capsys)
+    assert status == 2 and "--channel" in err and "2: Up (vertical)" in err
+    status, out, _ = run(["ims", str(path), "--channel", "Up", "--json"], capsys)
+    assert status == 0 and '"channel": "Up"' in out

@@ -501,7 +501,7 @@ RECORD_OR_WAVELET_HELP = (
 
 
 def add_record_options(parser: argparse.ArgumentParser) -> None:
-    """Add --units, --scale, --scale-to-pga and --scale-to-pgv for a command that takes a record.
+    """Add --units, --channel, --scale, --scale-to-pga and --scale-to-pgv for a command that takes a record.
 
     Parameters
     ----------
@@ -513,7 +513,13 @@ def add_record_options(parser: argparse.ArgumentParser) -> None:
         "--units",
         metavar="UNIT",
         help="acceleration unit of a two-column text record: g (the default), m/s^2 or cm/s^2 "
-        "(P695, PEER and CSMIP records give their own)",
+        "(P695, PEER, CSMIP and K-NET records give their own)",
+    )
+    group.add_argument(
+        "--channel",
+        metavar="CHANNEL",
+        help="the channel of a record file of several (a CSMIP .V2 file of a whole station): its orientation "
+        "as the file gives it (360, 90, Up) or its position from 1",
     )
     scale = group.add_mutually_exclusive_group()
     scale.add_argument("--scale", type=float, metavar="FACTOR", help="multiply the record's acceleration by FACTOR [-]")
@@ -529,7 +535,7 @@ def record_from_args(spec: str, args: argparse.Namespace) -> Record:
     spec : str
         The record's address or file (see :data:`RECORD_HELP`).
     args : argparse.Namespace
-        The parsed command line: ``units``, ``scale`` [-], ``scale_to_pga`` [g] and
+        The parsed command line: ``units``, ``channel``, ``scale`` [-], ``scale_to_pga`` [g] and
         ``scale_to_pgv`` [m/s] (see :func:`add_record_options`).
 
     Returns
@@ -544,7 +550,7 @@ def record_from_args(spec: str, args: argparse.Namespace) -> Record:
     """
     from ..records import load
 
-    record = load(spec, units=args.units)
+    record = load(spec, units=args.units, channel=getattr(args, "channel", None))
     if args.scale is not None:
         if not (math.isfinite(args.scale) and args.scale != 0):
             raise ValueError(f"--scale must be a finite, non-zero factor, got {args.scale!r}")
@@ -618,12 +624,14 @@ def record_inputs(spec: str, args: argparse.Namespace, record: Record | None = N
     Returns
     -------
     dict
-        ``record``, and those of ``units``, ``scale`` [-], ``scale_to_pga`` [g] and
+        ``record``, and those of ``units``, ``channel``, ``scale`` [-], ``scale_to_pga`` [g] and
         ``scale_to_pgv`` [m/s] that apply.
     """
     out = {"record": spec}
     if args.units is not None:
         out["units"] = args.units
+    if getattr(args, "channel", None) is not None:
+        out["channel"] = args.channel
     for key in ("scale", "scale_to_pga", "scale_to_pgv"):
         if getattr(args, key, None) is not None:
             out[key] = getattr(args, key)

@@ -285,6 +285,7 @@ def _excitation_from_args(args):
         option
         for option, key in (
             ("--units", "units"),
+            ("--channel", "channel"),
             ("--scale", "scale"),
             ("--scale-to-pga", "scale_to_pga"),
             ("--scale-to-pgv", "scale_to_pgv"),

@@ -120,9 +120,9 @@ def parse_excitation(spec: str, args: argparse.Namespace | None = None) -> Recor
                 "gamma [-], phi [rad]), e.g. wavelet:0.5,4,1,0"
             )
         if args is not None and any(
-            getattr(args, k) is not None for k in ("units", "scale", "scale_to_pga", "scale_to_pgv")
+            getattr(args, k) is not None for k in ("units", "channel", "scale", "scale_to_pga", "scale_to_pgv")
         ):
-            raise ValueError("--units and the --scale options are for records; scale a wavelet with its A")
+            raise ValueError("--units, --channel and the --scale options are for records; scale a wavelet with its A")
         return MPWavelet(*values)
     if args is not None:
         return record_from_args(spec, args)

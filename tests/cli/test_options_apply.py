@@ -68,6 +68,7 @@ APPLIES = {
         "--out": ALWAYS,
         "--json": ALWAYS,
         "--units": ([*SIM, "--wavelet", "1,6,2,0", "--units", "g"], GOES_WITH_RECORD),
+        "--channel": ([*SIM, "--wavelet", "1,6,2,0", "--channel", "Up"], GOES_WITH_RECORD),
         "--scale": ([*SIM, "--wavelet", "1,6,2,0", "--scale", "2"], GOES_WITH_RECORD),
         "--scale-to-pga": (
             [*SIM, "--pulse", "rect", "--amplitude", "1", "--duration", "1", "--scale-to-pga", "1"],
@@ -104,14 +105,16 @@ APPLIES = {
         "--dpi": (["fragility", "{tmp}/s.csv", "--dpi", "100"], DPI),
         "--force": (["fragility", "{tmp}/s.csv", "--force"], FORCE),
     },
-    "ims": dict.fromkeys(("--json", "--units", "--scale", "--scale-to-pga", "--scale-to-pgv", "--tp-method"), ALWAYS),
+    "ims": dict.fromkeys(
+        ("--json", "--units", "--channel", "--scale", "--scale-to-pga", "--scale-to-pgv", "--tp-method"), ALWAYS
+    ),
     "fit": {
         "--json": ALWAYS,
         "--plot": ALWAYS,
         "--pulses": ALWAYS,
         "--dpi": (["fit", REC, "--dpi", "100"], DPI),
         "--force": (["fit", REC, "--force"], FORCE),
-        **dict.fromkeys(("--units", "--scale", "--scale-to-pga", "--scale-to-pgv"), ALWAYS),
+        **dict.fromkeys(("--units", "--channel", "--scale", "--scale-to-pga", "--scale-to-pgv"), ALWAYS),
     },
     "spectrum": {
         "--structure": ALWAYS,
@@ -130,6 +133,7 @@ APPLIES = {
             for o in ("--scale", "--scale-to-pga", "--scale-to-pgv")
         },
         "--units": (["spectrum", WAVELET, "--units", "g"], "are for records"),
+        "--channel": (["spectrum", WAVELET, "--channel", "Up"], "are for records"),
         "--vertical": ALWAYS,  # with a record or a wavelet, on every rocking structure
         "--vertical-units": (["spectrum", WAVELET, "--vertical-units", "g"], "give --vertical RECORD"),
     },
