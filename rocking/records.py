@@ -361,14 +361,13 @@ class Record:
         }
         stated = picked["stated_peak"]
         if stated is not None:
-            decimals = len(stated.split(".")[1]) if "." in stated else 0
-            peak = float(np.max(np.abs(values)))
             metadata["stated_peak"] = float(stated)
-            if round(peak, decimals) != round(abs(float(stated)), decimals):
-                warn_the_caller(
-                    f"{path}: channel {picked['channel']} ({picked['orientation']}): the peak of its samples, "
-                    f"{peak:.{decimals}f} {unit}, is not the header's Peak acceleration {stated}"
-                )
+            _check_stated_peak(
+                f"{path}: channel {picked['channel']} ({picked['orientation']})",
+                np.asarray(values),
+                stated,
+                f"{unit}, is not the header's Peak acceleration {stated}",
+            )
         name = path.stem if len(found) == 1 else f"{path.stem} {picked['orientation']}"
         return cls(np.array(values) * scale, dt, name=name, metadata=metadata)
 
@@ -448,14 +447,13 @@ class Record:
                 metadata[name] = float(value)
         stated = header.get("Max. Acc. (gal)")
         if stated is not None and re.fullmatch(_NUMBER, stated):
-            decimals = len(stated.split(".")[1]) if "." in stated else 0
-            peak = float(np.max(np.abs(gal)))
             metadata["stated_peak_gal"] = float(stated)
-            if round(peak, decimals) != round(float(stated), decimals):
-                warn_the_caller(
-                    f"{path}: the peak of the record, {peak:.{decimals}f} gal (counts x scale factor, less their mean), "
-                    f"is not the header's Max. Acc. {stated} gal"
-                )
+            _check_stated_peak(
+                f"{path}",
+                gal,
+                stated,
+                f"gal (counts x scale factor, less their mean), is not the header's Max. Acc. {stated} gal",
+            )
         return cls(
             gal * 0.01,
             1.0 / float(frequency.group(1)),
@@ -723,6 +721,15 @@ def load(
         own_units("a PEER file")
         return Record.from_at2(path)
     return Record.from_text(path, units=units or text_units)
+
+
+def _check_stated_peak(where: str, values: NDArray[np.float64], stated: str, mismatch: str) -> None:
+    """Warn where the peak max|values| (in the file's unit) is not the peak a file's header
+    states (``stated``, its text) at the digits the header prints."""
+    decimals = len(stated.split(".")[1]) if "." in stated else 0
+    peak = float(np.max(np.abs(values)))
+    if round(peak, decimals) != round(abs(float(stated)), decimals):
+        warn_the_caller(f"{where}: the peak of the samples, {peak:.{decimals}f} {mismatch}")
 
 
 def _csmip_channels(path: Path, lines: list[str]) -> list[dict[str, Any]]:
