@@ -17,18 +17,13 @@ import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from .intensity import IntensityMeasures
+
 __all__ = ["FINDING_UNITS", "LABELLED_UNITS", "finding_units"]
 
 #: The unit of a finding by its name [UDUNITS unit string]; a pattern matches a whole family of names.
 FINDING_UNITS: dict[str, str] = {
-    # intensity measures (rocking.intensity)
-    "pga_g": "g",
-    "a_rms_g": "g",
-    "miv": "m/s",
-    "pgv": "m/s",
-    "tm": "s",
-    "tvs": "s",
-    "tp": "s",
+    **IntensityMeasures.UNITS,  # the intensity measures, by the names rocking.intensity gives them
     # M&P wavelet fits
     "A": "m/s",
     "A (signed)": "m/s",

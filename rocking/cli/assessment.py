@@ -133,14 +133,9 @@ def _range(text: str | None) -> tuple[float, float] | None:
 
 
 def _suite(text: str) -> str | list[str]:
-    """--records: a set's name or a folder as it is, else the records separated by commas."""
-    from pathlib import Path
-
-    from ..records import P695_SETS
-
-    if text in P695_SETS or Path(text).is_dir():
-        return text
-    return [part.strip() for part in text.split(",") if part.strip()]
+    """--records: records separated by commas as a list; a set's name, a folder or one record as
+    it is (rocking.ida tells them apart)."""
+    return [part.strip() for part in text.split(",") if part.strip()] if "," in text else text
 
 
 def cmd_ida(args: argparse.Namespace) -> int:
@@ -371,7 +366,7 @@ def cmd_fragility(args: argparse.Namespace) -> int:
             raise ValueError(f"cannot read {args.data} as NetCDF: {' '.join(str(exc).split())}") from None
         result = IDAResult.from_dataset(ds)
         state: float | str = OVERTURNING if args.state == OVERTURNING else _threshold(args.state)
-        fit = result.fragility(result._state(state), kind=args.kind)
+        fit = result.fragility(state, kind=args.kind)
         unit, label, what = result.measure.unit, result.measure.label, f"{_state_name(state)} ({result.measure.name})"
         # the stripes read from one IDA share its records: they are not independent analyses
         stripes_of_records = len(result.curves)

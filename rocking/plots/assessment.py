@@ -3,6 +3,7 @@ resurrections, and the fragility curves with the stripes they are fitted to."""
 
 from __future__ import annotations
 
+import dataclasses
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -164,7 +165,8 @@ def plot_fragility(
     if fragility.kind == "lognormal" and level is not None:
         (m_low, m_high), _ = fragility.interval(level)
         for end in (m_low, m_high):
-            ax.plot(fine, _probability_at(fine, end, fragility.beta), color="C0", lw=0.8, ls="--")
+            at_end = dataclasses.replace(fragility, median=end)  # beta held
+            ax.plot(fine, at_end.probability(fine), color="C0", lw=0.8, ls="--")
         handles.append(Line2D([], [], color="C0", lw=0.8, ls="--", label=f"median's {100 * level:g} % interval"))
     ax.set(xscale="log", xlim=(low, high), ylim=(-0.02, 1.02), xlabel=im_label, ylabel="probability of exceedance [-]")
     _plain_log_axis(ax.xaxis)
@@ -176,12 +178,6 @@ def plot_fragility(
     )
     legend_below(fig, handles, max_columns=3)
     return save(fig, path, dpi)
-
-
-def _probability_at(x, median, beta):
-    from scipy import stats
-
-    return stats.norm.cdf(np.log(x / median) / beta)
 
 
 def _plain_log_axis(axis):
