@@ -378,6 +378,15 @@ class ModelSource:
         return built
 
     @property
+    def sensitivity_library(self) -> Library:
+        """The engine compiled with this model and its forward kernels (on first use)."""
+        key = "sensitivities-" + self.digest
+        built = _ENGINE_BUILDS.get(key)
+        if built is None:
+            built = _ENGINE_BUILDS[key] = self.model().sensitivity_library
+        return built
+
+    @property
     def code_version(self) -> str:
         """The code version of this model's engine build [str] (builds it if needed)."""
         return self.library.code_version
@@ -436,6 +445,15 @@ class GeneratedModel:
                 {self.table["name"]: self.table}, self._builders, self.table["name"], self.digest
             )
         return self._library
+
+    @property
+    def sensitivity_library(self) -> Library:
+        """The engine compiled with this model and its forward kernels (rocking.sensitivity)."""
+        from ._engine import build
+
+        return build.load_models(
+            {self.table["name"]: self.table}, self._builders, self.table["name"], self.digest, sensitivities=True
+        )
 
     def compile(self) -> str:
         """Build (or find in the cache) the engine of this model now; returns its code version [str]."""

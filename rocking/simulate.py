@@ -187,6 +187,49 @@ class Response:
     t_free_flight: float = math.nan  # [s]: where the run ended, the ground falling faster than g (nan: never)
     warnings: list = field(default_factory=list)
     stats: dict = field(default_factory=dict)
+    #: the forward sensitivities of a run asked for them (simulate(sensitivities=...)), else None
+    sensitivities: Any = None
+
+    def _sensitivities(self):
+        if self.sensitivities is None:
+            raise ValueError("this run has no sensitivities: simulate(..., sensitivities=[names])")
+        return self.sensitivities
+
+    def sensitivity(self, quantity: str, name: str) -> Any:
+        """d(quantity)/d(name) [the quantity's unit over the parameter's]: ``quantity`` one of
+        theta_max [rad], t_theta_max [s], u_max [m] (one per coordinate for a tower or a user
+        model), t_overturn [s], peaks [rad] and peaks.t [s] (aligned with :attr:`peaks`),
+        events.t [s] and events.state_after (aligned with :attr:`events`, in the units of
+        Event.state_after); nan where it does not exist (a grazing event before it, an overturned
+        run's theta_max, ...): :meth:`sensitivity_reason` says why."""
+        return self._sensitivities().value(quantity, name)
+
+    def sensitivity_reason(self, quantity: str, name: str) -> str | None:
+        """Why d(quantity)/d(name) does not exist (a str), or None where it does."""
+        sens = self._sensitivities()
+        value = sens.value(quantity, name)
+        if np.all(np.isfinite(value)):
+            return None
+        taus = {"theta_max": "TAU_THETA_MAX", "t_theta_max": "TAU_THETA_MAX", "t_overturn": "TAU_OVERTURN"}
+        tau = float(sens.run_summary[L.SUM[taus[quantity]]]) if quantity in taus else math.inf
+        return sens.reason(quantity, tau) or "a grazing or non-smooth event before it (see the events' sensitivities)"
+
+    def sensitivity_history(self, name: str) -> dict:
+        """d/d(name) of u [m], theta [rad], u_dot [m/s] and theta_dot [rad/s] on the output grid,
+        at fixed t (over the parameter's unit; nan after an event with no derivative)."""
+        return self._sensitivities().history(name)
+
+    def sensitivity_growth(self, name: str) -> float:
+        """The largest |d x / d z| of the dimensionless state over the run [-]: how much the
+        sensitivity to ``name`` grew (long chaotic records make it grow)."""
+        return self._sensitivities().growth(name)
+
+    @property
+    def peaks(self) -> tuple[np.ndarray, np.ndarray]:
+        """The times [s] and values [rad] of theta's local extrema (a run with sensitivities)."""
+        sens = self._sensitivities()
+        taus = sens.peaks[:, L.PEAK["TAU"]]
+        return taus / sens.p + sens.t_origin, sens.peaks[:, L.PEAK["THETA"]].copy()
 
     @property
     def alpha(self) -> float:
@@ -403,58 +446,28 @@ def _describe(structure, excitation, law):
     return f"{structure!r} under {excitation!r} with the {str(law)!r} impact law"
 
 
-def simulate(
-    structure: Structure,
-    excitation: Excitation | Record | None = None,
-    *,
-    t_end: float | None = None,
-    impact: ImpactLaw | str = "rigid",
-    options: IntegratorOptions | None = None,
-    t_eval: ArrayLike | None = None,
-    initial: Sequence[float] | None = None,
-    vertical: Excitation | Record | None = None,
-) -> Response:
-    """Simulate ``structure`` under ``excitation`` with event handling in compiled code.
+@dataclass
+class _Prepared:
+    """What simulate() makes of its arguments before the engine runs: the structure's plan, the
+    checked excitation, law and options, p [rad/s], g [m/s^2], the record's time origin [s] and
+    the encoded run (rocking._engine.encoder.encode)."""
 
-    Parameters
-    ----------
-    structure : FlexibleStructure, RigidBlock, LinearOscillator, MultiMassStructure or a user model's
-        The structure; a user-defined model's structure comes from
-        :meth:`rocking.usermodel.UserModel.structure`.
-    excitation : Excitation or Record, optional
-        An excitation from rocking.excitations (or anything with an ``as_ground_acceleration()``
-        method, such as a Record); None for free motion.
-    t_end : float, optional
-        End time [s]; default: the end of the excitation plus 20/p (free motion after it).
-    impact : ImpactLaw or str
-        The impact law (docs: *Impact laws*), e.g. ``"rigid"`` or
-        ``ImpactLaw("restitution", 0.8)``; for rigid blocks `rigid` and `momentum` use
-        Housner's coefficient of the block.
-    options : IntegratorOptions, optional
-        Tolerances and thresholds of the integration (default ``IntegratorOptions()``).
-    t_eval : array_like, optional
-        Output times [s] (non-decreasing, within [0, t_end]); default every 0.02/p.
-    initial : sequence of float, optional
-        (u [m], theta [rad], u' [m/s], theta' [rad/s]) at t = 0; default rest (for a
-        MultiMassStructure (u_1..u_n [m], theta [rad], u_1'..u_n' [m/s], theta' [rad/s]); for a
-        user-defined model its state (coordinates beside theta, theta, then their rates)).
-    vertical : Excitation or Record, optional
-        The vertical ground acceleration, positive upwards (a record's UP channel, any pulse), on
-        the time axis of ``excitation``: gravity then acts as g + a_v(t) in every phase, uplift,
-        impact and overturning included. Where the ground falls faster than g (g + a_v < 0) the
-        structure would leave the ground; free flight is not modelled, so the run ends there and
-        says so (``Response.t_free_flight``, a warning). Not for the linear oscillator, on which
-        gravity does not act.
+    plan: Any
+    terms: Any
+    excitation: Any
+    law: ImpactLaw
+    options: IntegratorOptions
+    p: float
+    g: float
+    t_origin: float
+    vertical: Any
+    encoded: Any
+    phase0: int
 
-    Returns
-    -------
-    Response
 
-    Raises
-    ------
-    ValueError for bad input; SimulationError when the integration fails even after retrying
-    with a tenfold tighter tolerance.
-    """
+def _prepare(structure, excitation, t_end, impact, options, initial, vertical):
+    """simulate()'s arguments checked and encoded for the engine (:class:`_Prepared`); also what
+    the sensitivities differentiate (rocking.sensitivity)."""
     plan = _plan(structure)
     terms = plan.terms
     if excitation is not None:
@@ -505,6 +518,91 @@ def simulate(
         model_table=terms.table,
         vertical=vertical_terms,
     )
+    return _Prepared(plan, terms, excitation, law, options, p, g, t_origin, vertical, encoded, phase0)
+
+
+def simulate(
+    structure: Structure,
+    excitation: Excitation | Record | None = None,
+    *,
+    t_end: float | None = None,
+    impact: ImpactLaw | str = "rigid",
+    options: IntegratorOptions | None = None,
+    t_eval: ArrayLike | None = None,
+    initial: Sequence[float] | None = None,
+    vertical: Excitation | Record | None = None,
+    sensitivities: Sequence[str] | str | None = None,
+) -> Response:
+    """Simulate ``structure`` under ``excitation`` with event handling in compiled code.
+
+    Parameters
+    ----------
+    structure : FlexibleStructure, RigidBlock, LinearOscillator, MultiMassStructure or a user model's
+        The structure; a user-defined model's structure comes from
+        :meth:`rocking.usermodel.UserModel.structure`.
+    excitation : Excitation or Record, optional
+        An excitation from rocking.excitations (or anything with an ``as_ground_acceleration()``
+        method, such as a Record); None for free motion.
+    t_end : float, optional
+        End time [s]; default: the end of the excitation plus 20/p (free motion after it).
+    impact : ImpactLaw or str
+        The impact law (docs: *Impact laws*), e.g. ``"rigid"`` or
+        ``ImpactLaw("restitution", 0.8)``; for rigid blocks `rigid` and `momentum` use
+        Housner's coefficient of the block.
+    options : IntegratorOptions, optional
+        Tolerances and thresholds of the integration (default ``IntegratorOptions()``).
+    t_eval : array_like, optional
+        Output times [s] (non-decreasing, within [0, t_end]); default every 0.02/p.
+    initial : sequence of float, optional
+        (u [m], theta [rad], u' [m/s], theta' [rad/s]) at t = 0; default rest (for a
+        MultiMassStructure (u_1..u_n [m], theta [rad], u_1'..u_n' [m/s], theta' [rad/s]); for a
+        user-defined model its state (coordinates beside theta, theta, then their rates)).
+    vertical : Excitation or Record, optional
+        The vertical ground acceleration, positive upwards (a record's UP channel, any pulse), on
+        the time axis of ``excitation``: gravity then acts as g + a_v(t) in every phase, uplift,
+        impact and overturning included. Where the ground falls faster than g (g + a_v < 0) the
+        structure would leave the ground; free flight is not modelled, so the run ends there and
+        says so (``Response.t_free_flight``, a warning). Not for the linear oscillator, on which
+        gravity does not act.
+    sensitivities : sequence of str or str, optional
+        Parameters to differentiate every result by, through every impact (rocking.sensitivity:
+        a structure parameter by its constructor name, ``restitution``, ``excitation.<field>``,
+        ``excitation.scale``, ``initial.<entry>``; up to 16, or one comma-separated str). Read
+        them with ``Response.sensitivity(quantity, name)`` and ``sensitivity_history(name)``.
+
+    Returns
+    -------
+    Response
+
+    Raises
+    ------
+    ValueError for bad input; SimulationError when the integration fails even after retrying
+    with a tenfold tighter tolerance.
+    """
+    args = dict(
+        structure=structure,
+        excitation=excitation,
+        t_end=t_end,
+        impact=impact,
+        options=options,
+        initial=initial,
+        vertical=vertical,
+    )
+    prepared = _prepare(**args)
+    directions = None
+    if sensitivities is not None:
+        from .sensitivity import seeds_for
+
+        names, directions = seeds_for(sensitivities, _prepare, args)
+        seeds = np.array([d.seed for d in directions])
+    plan, terms, excitation, law, options = (
+        prepared.plan,
+        prepared.terms,
+        prepared.excitation,
+        prepared.law,
+        prepared.options,
+    )
+    p, g, t_origin, vertical, encoded = prepared.p, prepared.g, prepared.t_origin, prepared.vertical, prepared.encoded
     cfg, icfg = encoded.cfg[0], encoded.icfg[0]
     tau_end = float(cfg[_CFG_TAU_END])
     # output times are checked against the end asked for: a run that ends early at a free flight
@@ -539,7 +637,14 @@ def simulate(
     for attempt in range(2):
         if attempt:
             run_cfg = tighter(cfg)
-        raw = engine.run(run_cfg, icfg, encoded.exc[0], encoded.table, tau_out, library=terms.library)
+        if directions is None:
+            raw = engine.run(run_cfg, icfg, encoded.exc[0], encoded.table, tau_out, library=terms.library)
+        else:
+            library = None if terms.source is None else terms.source.sensitivity_library
+            sens = engine.run_sensitivities(
+                run_cfg, icfg, encoded.exc[0], encoded.table, tau_out, seeds, library=library
+            )
+            raw = sens.run
         if raw.status == 0:
             break
         t_fail = raw.summary[L.SUM["TAU_FINAL"]] / p
@@ -559,7 +664,7 @@ def simulate(
     free_flight = encoded.free_flight[0] if encoded.free_flight is not None else math.inf
     # reported only where the run reached it (not where it overturned or failed before)
     reached = raw.summary[L.SUM["TAU_FINAL"]] >= free_flight * (1 - 1e-12) and free_flight <= tau_end
-    return _response(
+    response = _response(
         structure,
         excitation,
         law.name,
@@ -572,6 +677,43 @@ def simulate(
         run,
         vertical,
         free_flight / p + t_origin if reached else math.nan,
+    )
+    if directions is not None:
+        response.sensitivities = _sensitivities(names, directions, sens, plan, prepared, tau_out)
+    return response
+
+
+def _sensitivities(names, directions, sens, plan, prepared, tau_out):
+    """The Response's :class:`rocking.sensitivity.Sensitivities` of an engine run with them."""
+    from .sensitivity import Sensitivities, _state_factors
+
+    terms = plan.terms
+    if terms.coordinate_scales is not None:
+        slots = tuple(range(len(terms.coordinate_scales)))
+    elif plan.n_masses:
+        slots = tuple(range(plan.n_masses))
+    else:
+        slots = () if plan.columns.indices[0] is None else (plan.columns.indices[0],)
+    columns = plan.columns
+    return Sensitivities(
+        names=names,
+        directions=directions,
+        summary=sens.summary,
+        events=sens.events,
+        outputs=sens.outputs,
+        peaks=sens.peaks,
+        run_summary=sens.run.summary,
+        run_events=sens.run.events,
+        outputs_x=sens.run.y,
+        tau_out=np.asarray(tau_out),
+        p=prepared.p,
+        t_origin=prepared.t_origin,
+        factors=_state_factors(prepared),
+        theta_index=plan.theta_index,
+        coordinate_slots=slots,
+        u_max_is_array=terms.coordinate_scales is not None or bool(plan.n_masses),
+        event_states=functools.partial(_event_states, terms.model, terms=terms),
+        history_columns=lambda values: dict(zip(("u", "theta", "u_dot", "theta_dot"), columns.all(values))),
     )
 
 

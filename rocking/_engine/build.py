@@ -58,6 +58,8 @@ KERNELS = kernel_names(tables.MODELS)
 _LOCK = threading.Lock()
 _LIB = None
 _KEY = None
+#: The engine built with the forward kernels (rocking._engine.layout.FORWARD_ROLES), on first use.
+_SENS_LIB = None
 #: Libraries of user-defined model sets loaded in this process, by build key.
 _LIBRARIES: dict[str, "Library"] = {}
 
@@ -118,10 +120,47 @@ def _with_dense_outputs(fn):
     return ca.Function(fn.name(), args, outs, fn.name_in(), fn.name_out())
 
 
-def _model_kernels(models, builders):
+#: The inputs a forward kernel differentiates along, by the names the generated functions give
+#: them: the state, the parameters, the ground acceleration, the restitution, a pulse's time.
+_DIFFERENTIABLE = ("x", "params", "a", "r", "tau")
+
+
+def forward_kernel(fn):
+    """The forward (tangent) kernel of ``fn``'s first output: the inputs of ``fn``, then a seed
+    ``d_<name>`` of each of its inputs in ``_DIFFERENTIABLE``, to ``d_<output>``: the derivative
+    of the output along the seeds, by CasADi's forward mode on the same expressions (exact, no
+    finite differences), named ``<fn>_fwd``."""
+    args = [ca.SX.sym(fn.name_in(i), fn.sparsity_in(i)) for i in range(fn.n_in())]
+    wrt = [(name, arg) for name, arg in zip(fn.name_in(), args) if name in _DIFFERENTIABLE]
+    seeds = [ca.SX.sym("d_" + name, arg.sparsity()) for name, arg in wrt]
+    out = fn.call(args)[0]
+    tangent = ca.jtimes(out, ca.vertcat(*[arg for _, arg in wrt]), ca.vertcat(*seeds))
+    return ca.Function(
+        fn.name() + "_fwd",
+        [*args, *seeds],
+        [ca.densify(ca.reshape(tangent, out.sparsity().size1(), out.sparsity().size2()))],
+        [*fn.name_in(), *("d_" + name for name, _ in wrt)],
+        ["d_" + fn.name_out(0)],
+    )
+
+
+#: The kernels of each role that have a forward kernel (FORWARD_ROLES), and the pulses'.
+_FORWARD_OF = {role[: -len("_fwd")]: role for role in L.FORWARD_ROLES}
+
+
+def _forward_names(spec):
+    """The kernels of one model table that a run with sensitivities differentiates [str]."""
+    roles = dict(spec["kernels"], contact_map=spec["contact_map"])
+    names = [roles.get(role) for role in _FORWARD_OF] + list(spec["impact"].values())
+    return list(dict.fromkeys(name for name in names if name))
+
+
+def _model_kernels(models, builders, sensitivities=False):
     """The kernels of ``models`` (and the pulses'), each model's with its parameter-only work
     hoisted (:func:`hoist_parameters`), and for each model the name of its ``prepare`` kernel
-    (or None) and the length of its kernels' parameter vector."""
+    (or None) and the length of its kernels' parameter vector. With ``sensitivities``, also the
+    forward kernels of each model's rates, guards and maps and of the pulses (on the parameters
+    as given: not hoisted)."""
     functions, prepared = [], {}
     for model, spec in models.items():
         prepare, kernels = hoist_parameters(
@@ -132,7 +171,12 @@ def _model_kernels(models, builders):
             functions.append(prepare)
         size = prepare.size1_out(0) if prepare is not None else len(spec["params"])
         prepared[model] = (None if prepare is None else prepare.name(), size)
+        if sensitivities:
+            functions += [forward_kernel(fn) for fn in _kernel_functions(_forward_names(spec), builders)]
     functions += _kernel_functions(pulse_kernel_names(), builders)
+    if sensitivities:
+        accelerations = [pulse["kernel"] for pulse in tables.EXCITATIONS.values()]
+        functions += [forward_kernel(fn) for fn in _kernel_functions(accelerations, builders)]
     return functions, prepared
 
 
@@ -147,14 +191,15 @@ def _without_input_checks(kernels_c):
     return _INPUT_READ.sub(r"arg[\1][\2]", kernels_c)
 
 
-def _kernel_sources(models=None, builders=None):
+def _kernel_sources(models=None, builders=None, sensitivities=False):
     """The kernels as C (source, header), written by CasADi's code generator, with the engine's
     interface (rocking_interface.h, from rocking._engine.layout) appended to the header and the model
     table (rocking_models.c) to the source. ``models`` and ``builders`` default to the shipped
-    tables (rocking.generated); a user-defined model brings its own (rocking.usermodel)."""
+    tables (rocking.generated); a user-defined model brings its own (rocking.usermodel). With
+    ``sensitivities``, the forward kernels too (a separate build: the plain one stays as it is)."""
     models = tables.MODELS if models is None else models
     builders = generated.BUILDERS if builders is None else builders
-    functions, prepared = _model_kernels(models, builders)
+    functions, prepared = _model_kernels(models, builders, sensitivities)
     with tempfile.TemporaryDirectory() as tmp:
         cg = ca.CodeGenerator("rocking_kernels.c", {"with_header": True, "casadi_real": "double"})
         for fn in functions:
@@ -166,7 +211,7 @@ def _kernel_sources(models=None, builders=None):
         kernels_h = Path(tmp, "rocking_kernels.h").read_text()
     max_kernel_params = max(size for _, size in prepared.values())
     return (
-        kernels_c + model_table_source(models, builders, prepared),
+        kernels_c + model_table_source(models, builders, prepared, sensitivities),
         kernels_h + "\n" + L.c_header(len(models), max_kernel_params),
     )
 
@@ -179,10 +224,15 @@ def _depends_on_acceleration(name, builders=None):
     return bool(ca.depends_on(fn.call(args)[0], a))
 
 
-def model_table_source(models=None, builders=None, prepared=None):
+def model_table_source(models=None, builders=None, prepared=None, sensitivities=False):
     """rocking_models.c: the model and pulse tables of rocking.generated.models (or of ``models``,
     whose kernels ``builders`` makes) as C data; ``prepared`` names each model's kernel of its
-    parameter vector and that vector's length (:func:`_model_kernels`; default: none)."""
+    parameter vector and that vector's length (:func:`_model_kernels`; default: none);
+    ``sensitivities``: the forward kernels are in the build (else their slots are NULL)."""
+
+    def forward(name):
+        return f"{name}_fwd" if sensitivities and name else "NULL"
+
     models = tables.MODELS if models is None else models
     prepared = prepared or {}
     lines = ["", "/* The model tables, written by rocking/_engine/build.py from rocking.generated.models. */"]
@@ -205,6 +255,7 @@ def model_table_source(models=None, builders=None, prepared=None):
             f".n_energy_terms = {len(spec['energy_terms'])}",
         ]
         fields += [f".{role} = {roles.get(role) or 'NULL'}" for role in L.KERNEL_ROLES]
+        fields += [f".{role} = {forward(roles.get(base))}" for base, role in _FORWARD_OF.items()]
         prepare, n_kernel_params = prepared.get(name, (None, len(spec["params"])))
         fields += [f".kernel_params = {prepare or 'NULL'}", f".n_kernel_params = {n_kernel_params}"]
         for phase, role in (("rocking", "rocking_guards"), ("contact", "contact_guards")):
@@ -216,6 +267,8 @@ def model_table_source(models=None, builders=None, prepared=None):
             fields.append(f".{phase}_guard = {{{items}}}")
         impacts = [spec["impact"].get(law) or "NULL" for law in L.LAWS]
         fields.append(f".impact = {{{', '.join(impacts)}}}")
+        impacts_fwd = [forward(spec["impact"].get(law)) for law in L.LAWS]
+        fields.append(f".impact_fwd = {{{', '.join(impacts_fwd)}}}")
         full = [str(int(law in spec["full_contact_laws"])) for law in L.LAWS]
         fields.append(f".full_contact_law = {{{', '.join(full)}}}")
         settle = [str(int(law in spec.get("settle_laws", ()))) for law in L.LAWS]
@@ -223,7 +276,7 @@ def model_table_source(models=None, builders=None, prepared=None):
         entries.append(f"    /* {name} */ {{" + ", ".join(fields) + "}")
     lines += ['#include "rocking_kernels.h"', "const model_t rk_models[N_MODELS] = {", ",\n".join(entries), "};"]
     pulses = [
-        f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}}}"
+        f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}, {forward(p['kernel'])}}}"
         for name, p in tables.EXCITATIONS.items()
     ]
     lines += ["const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE] = {", ",\n".join(pulses), "};", ""]
@@ -426,24 +479,32 @@ def _open(directory, path):
     lib.rk_output_values.argtypes = [vp, vp, vp, vp, n, n, vp, vp, vp, vp, vp, vp]
     lib.rk_simulate_batch.restype = ctypes.c_int
     lib.rk_simulate_batch.argtypes = [n, vp, vp, vp, n, vp, n, vp]
+    lib.rk_simulate_sens.restype = ctypes.c_int
+    lib.rk_simulate_sens.argtypes = [vp, vp, vp, vp, n, vp, n, vp, vp, vp, n, vp, n, vp, vp, vp, vp, vp, n]
     # the compiler that made this build (recorded, not run) is part of the code version
     compiler = read_regular(directory / "compiler.txt", 4096)
     return lib, directory.name + "-" + hashlib.sha256(compiler).hexdigest()[:8]
 
 
-def load():
-    """The compiled engine (built on first use, then reused from the cache)."""
-    global _LIB, _KEY
+def load(sensitivities=False):
+    """The compiled engine (built on first use, then reused from the cache); with
+    ``sensitivities``, its build with the forward kernels (a library of its own, so that the
+    plain engine's is unchanged and nobody compiles the forward kernels who does not use them)."""
+    global _LIB, _KEY, _SENS_LIB
     with _LOCK:
-        if _LIB is not None:
-            return _LIB
+        if (_SENS_LIB if sensitivities else _LIB) is not None:
+            return _SENS_LIB if sensitivities else _LIB
         engine_source = resources.files("rocking._engine").joinpath("engine.c").read_text()
-        kernels_c, kernels_h = _kernel_sources()
-        key = build_key(engine_source, kernels_c, kernels_h)
+        kernels_c, kernels_h = _kernel_sources(sensitivities=sensitivities)
+        key = ("sens-" if sensitivities else "") + build_key(engine_source, kernels_c, kernels_h)
         directory = _library_dir(key)
         path = _build(directory, engine_source, kernels_c, kernels_h)
-        _LIB, _KEY = _open(directory, path)
-        return _LIB
+        lib, version = _open(directory, path)
+        if sensitivities:
+            _SENS_LIB = lib
+        else:
+            _LIB, _KEY = lib, version
+        return lib
 
 
 @dataclass(frozen=True)
@@ -461,18 +522,19 @@ class Library:
         return len(list(self.models.values())[index]["state"])
 
 
-def load_models(models, builders, label, digest=""):
+def load_models(models, builders, label, digest="", sensitivities=False):
     """The engine compiled with the model tables ``models`` (name -> table, as in
     rocking.generated.models) whose kernels ``builders`` (name -> a function returning the
     casadi.Function) make, beside the shipped pulses; built on first use and cached like the
     engine, under ``<cache>/engine/<label>-<key>``. The key hashes the engine's C source, the
     generated C of the kernels and tables, ``digest`` (of the generated files), CasADi, the
-    compiler's name and the flags: any change of the model builds anew, never reuses."""
+    compiler's name and the flags: any change of the model builds anew, never reuses. With
+    ``sensitivities``, the build with the forward kernels (as :func:`load`)."""
     all_builders = {**generated.BUILDERS, **builders}
     with _LOCK:
         engine_source = resources.files("rocking._engine").joinpath("engine.c").read_text()
-        kernels_c, kernels_h = _kernel_sources(models, all_builders)
-        key = f"{label}-" + build_key(engine_source, kernels_c, kernels_h, digest)
+        kernels_c, kernels_h = _kernel_sources(models, all_builders, sensitivities)
+        key = f"{label}-{'sens-' if sensitivities else ''}" + build_key(engine_source, kernels_c, kernels_h, digest)
         found = _LIBRARIES.get(key)
         if found is not None:
             return found
@@ -573,6 +635,64 @@ def run(cfg, icfg, exc_params, table, out_tau, event_capacity=256, library=None)
         event_capacity = n_ev
     filled = int(summary[L.SUM["N_FILLED"]])
     return RawRun(status, summary, out_y[:filled], out_aux[:filled], ev[:n_ev], n_ev)
+
+
+@dataclass
+class SensitivityRun:
+    """What one engine call with forward sensitivities returns: the run, and per direction its
+    summary (k, SSUM.n), per logged event (n_events, k, ESV.n), on the output grid
+    (n_filled, k, nx) and at the peaks of theta (n_peaks, PEAK.n + 2 k) [-]."""
+
+    run: RawRun
+    summary: np.ndarray
+    events: np.ndarray
+    outputs: np.ndarray
+    peaks: np.ndarray
+
+
+def run_sensitivities(cfg, icfg, exc_params, table, out_tau, seeds, event_capacity=256, library=None):
+    """One call of the engine built with forward kernels along the ``seeds`` (k, SEED.n) (a
+    user model's ``library`` must be its build with them: ``load_models(..., sensitivities=True)``);
+    grows the event log and the peaks and calls again if either overflowed."""
+    lib = load(sensitivities=True) if library is None else library.lib
+    cfg, icfg, exc_params, table, n_table = _run_inputs(cfg, icfg, exc_params, table, "run_sensitivities")
+    seeds = np.ascontiguousarray(seeds, dtype=np.float64)
+    k = len(seeds)
+    if seeds.shape != (k, L.SEED.n) or not 1 <= k <= L.MAX_SENS:
+        raise ValueError(f"run_sensitivities: seeds must be 1 to {L.MAX_SENS} rows of rocking._engine.layout.SEED")
+    out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
+    n_out = len(out_tau)
+    nx = _run_state_size(icfg, library)
+    peak_capacity = 64
+    while True:
+        out_y = np.empty((n_out, nx))
+        out_aux = np.empty((n_out, L.AUX.n))
+        ev = np.empty((event_capacity, L.EV.n))
+        summary = np.empty(L.SUM.n)
+        ssum = np.empty((k, L.SSUM.n))
+        ev_sens = np.empty((event_capacity, k, L.ESV.n))
+        out_sens = np.empty((max(n_out, 1), k, nx))
+        peaks = np.empty((peak_capacity, L.PEAK.n + 2 * k))
+        status = lib.rk_simulate_sens(
+            *map(_address, (cfg, icfg, exc_params, table)),
+            n_table,
+            _address(out_tau),
+            n_out,
+            *map(_address, (out_y, out_aux, ev)),
+            event_capacity,
+            _address(summary),
+            k,
+            *map(_address, (seeds, ssum, ev_sens, out_sens, peaks)),
+            peak_capacity,
+        )
+        n_ev = int(summary[L.SUM["N_EVENTS"]])
+        n_peaks = int(summary[L.SUM["N_PEAKS"]])
+        if n_ev <= event_capacity and n_peaks <= peak_capacity:
+            break
+        event_capacity, peak_capacity = max(event_capacity, n_ev), max(peak_capacity, n_peaks)
+    filled = int(summary[L.SUM["N_FILLED"]])
+    raw = RawRun(status, summary, out_y[:filled], out_aux[:filled], ev[:n_ev], n_ev)
+    return SensitivityRun(raw, ssum, ev_sens[:n_ev], out_sens[:filled], peaks[:n_peaks])
 
 
 def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, library=None):

@@ -15,6 +15,7 @@
  * energy dissipated by damping. Everything is dimensionless (tau = p t).
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "rocking_kernels.h"  /* the kernels, then the interface (rocking/_engine/layout.py) */
 
@@ -35,6 +36,7 @@ struct ctx {
      * end and the next step's first stage all read it at the same instant */
     double acc_tau, acc_value; int acc_valid;
     double support[2], support_margin;  /* where a pulse acts, in tau */
+    const double *raw_params;  /* the model's parameters as given (the forward kernels read these) */
     /* the vertical excitation (v_kind as exc_kind, EXC_NONE: none): gravity acts as g (1 + a_v) */
     int v_kind; const double *v_exc, *v_table; long v_n_table; const pulse_t *v_pulse;
     double v_support[2], v_support_margin, v_acc_tau, v_acc_value; int v_acc_valid;
@@ -491,12 +493,318 @@ static int excursion_end(ctx_t *c, int phase, dense_t *d, int k, double tau, dou
     return 0;
 }
 
+typedef struct sens sens_t;
+
 typedef struct {
     const double *out_tau; long n_out; double *out_y; double *out_aux;
     double *ev; long ev_cap; double *sum;
     long filled;
     double E0, E_rest, L_total;
+    sens_t *sn;  /* the forward sensitivities, or NULL (a plain run) */
 } out_t;
+
+/* --- Forward sensitivities ---------------------------------------------------------------
+ * S = dx/dz along each of k directions: a seed of the run's inputs z (the model's parameters,
+ * the restitution, a pulse's parameters, a record's gain and time axis, the initial state; the
+ * SEED layout). S follows the variational equations S' = f_x S + f_z through the forward kernels
+ * build.py generates from the model's own, integrated on the steps and stages of x (outside the
+ * error control: the run itself is the plain run), and jumps at every event, whose time moves by
+ * dtau = -(g_x S + g_z) / (g_x f + g_tau): S+ = R_x (S- + f- dtau) + R_z - f+ dtau for the map R
+ * applied there (the identity at an uplift). */
+struct sens {
+    int k;                                /* directions */
+    const double *seed;                   /* k rows of SEED_N */
+    double S[MAX_SENS][MAX_NX];           /* at the current (tau, y) */
+    double S0[MAX_SENS][MAX_NX], S1[MAX_SENS][MAX_NX];  /* at the start and the end of the step */
+    double K[16][MAX_SENS][MAX_NX], r[7][MAX_SENS][MAX_NX];  /* the step's stages, its dense output */
+    int full;                             /* the dense output's three extra stages are there */
+    double tau_sel;                       /* the middle of the last step: a record's interval there */
+    double *ssum;                         /* k rows of SSUM_N */
+    double *ev; long ev_cap;              /* per event row, k rows of ESV_N */
+    double *out;                          /* per output row, k rows of nx */
+    double *peaks; long peak_cap, n_peaks;  /* rows of PEAK_N + 2 k */
+    double ev_dtau[MAX_SENS], ev_after[MAX_SENS][MAX_NX];  /* of the event about to be logged */
+    int ev_flags, flags;
+    double growth[MAX_SENS];              /* the largest |S| so far */
+};
+
+/* an event whose time is this close to stationary (|g'| below this times its scale) grazes */
+static const double GRAZING = 1e-6;
+
+static const double ZEROS[MAX_PARAMS > MAX_NX ? MAX_PARAMS : MAX_NX] = {0};
+
+/* the interval k of a record's samples that holds tau_sel (the step's middle) */
+static long table_interval(ctx_t *c, double tau_sel) {
+    double x = (tau_sel - c->cfg[CFG_TABLE_TAU0]) / c->cfg[CFG_TABLE_DTAU];
+    long k = (long)floor(x);
+    if (k > c->n_table - 2) k = c->n_table - 2;
+    return k < 0 ? 0 : k;
+}
+
+/* d(a)/dz along `seed` at tau [-] */
+static double accel_seed(ctx_t *c, const double *seed, double tau, double tau_sel) {
+    if (c->exc_kind == EXC_TABLE) {
+        double t0 = c->cfg[CFG_TABLE_TAU0], dt = c->cfg[CFG_TABLE_DTAU], x = (tau - t0) / dt;
+        if (c->n_table < 2 || x < 0.0 || x > (double)(c->n_table - 1)) return 0.0;
+        long k = table_interval(c, tau_sel);
+        double f = x - (double)k, value = (1.0 - f) * c->table[k] + f * c->table[k + 1];
+        double dx = -seed[SEED_TABLE_TAU0] / dt - (tau - t0) / (dt * dt) * seed[SEED_TABLE_DTAU];
+        return seed[SEED_TABLE_GAIN] * value + c->cfg[CFG_TABLE_GAIN] * (c->table[k + 1] - c->table[k]) * dx;
+    }
+    if (c->pulse == NULL || tau < c->support[0] - c->support_margin || tau > c->support[1] + c->support_margin)
+        return 0.0;
+    double zero = 0.0, da = 0.0;
+    const double *arg[4] = {&tau, c->exc, &zero, seed + SEED_EXC};
+    double *res[1] = {&da};
+    call(c, c->pulse->acceleration_fwd, arg, res);
+    return da;
+}
+
+/* d(a)/dtau at tau [-] */
+static double accel_rate(ctx_t *c, double tau, double tau_sel) {
+    if (c->exc_kind == EXC_TABLE) {
+        double x = (tau - c->cfg[CFG_TABLE_TAU0]) / c->cfg[CFG_TABLE_DTAU];
+        if (c->n_table < 2 || x < 0.0 || x > (double)(c->n_table - 1)) return 0.0;
+        long k = table_interval(c, tau_sel);
+        return c->cfg[CFG_TABLE_GAIN] * (c->table[k + 1] - c->table[k]) / c->cfg[CFG_TABLE_DTAU];
+    }
+    if (c->pulse == NULL || tau < c->support[0] - c->support_margin || tau > c->support[1] + c->support_margin)
+        return 0.0;
+    double one = 1.0, da = 0.0;
+    const double *arg[4] = {&tau, c->exc, &one, ZEROS};
+    double *res[1] = {&da};
+    call(c, c->pulse->acceleration_fwd, arg, res);
+    return da;
+}
+
+/* dS/dtau of every direction at (tau, x) in `phase`, for S */
+static void sens_rates(ctx_t *c, sens_t *sn, int phase, double tau, double tau_sel, const double *x,
+                       double (*S)[MAX_NX], double (*dS)[MAX_NX]) {
+    double a = accel(c, tau), s = (double)phase;
+    for (int j = 0; j < sn->k; j++) {
+        const double *seed = sn->seed + j * SEED_N;
+        double da = accel_seed(c, seed, tau, tau_sel);
+        double *res[1] = {dS[j]};
+        if (rocking(phase)) {
+            const double *arg[7] = {x, &s, c->raw_params, &a, S[j], seed + SEED_PARAMS, &da};
+            call(c, c->m->rocking_rhs_fwd, arg, res);
+        } else {
+            const double *arg[6] = {x, c->raw_params, &a, S[j], seed + SEED_PARAMS, &da};
+            call(c, c->m->contact_rhs_fwd, arg, res);
+        }
+    }
+}
+
+/* stage s of the variational equations over the step d: its x and S from the stages before,
+ * then K[s] there (x as rk_step_n made it, its zero weights included) */
+static void sens_stage(ctx_t *c, sens_t *sn, dense_t *d, int s) {
+    int nx = c->nx;
+    double h = d->h, x[MAX_NY], St[MAX_SENS][MAX_NX];
+    for (int i = 0; i < nx; i++) {
+        double sum = 0.0;
+        for (int j = 0; j < s; j++) sum += RK8_A[s][j] * d->k[j][i];
+        x[i] = s ? d->y0[i] + h * sum : d->y0[i];
+    }
+    for (int m = 0; m < sn->k; m++)
+        for (int i = 0; i < nx; i++) {
+            double sum = 0.0;
+            for (int j = 0; j < s; j++) sum += RK8_A[s][j] * sn->K[j][m][i];
+            St[m][i] = s ? sn->S0[m][i] + h * sum : sn->S0[m][i];
+        }
+    sens_rates(c, sn, d->phase, d->tau0 + RK8_C[s] * h, sn->tau_sel, x, St, sn->K[s]);
+    if (s == RK8_STAGES) memcpy(sn->S1, St, sizeof(double) * MAX_NX * sn->k);
+}
+
+/* S over the accepted step d (x's stages in d->k): its stages, S1 at the end, and the first
+ * coefficients of its dense output */
+static void sens_step(ctx_t *c, sens_t *sn, dense_t *d) {
+    double h = d->h;
+    sn->tau_sel = d->tau0 + 0.5 * h;
+    memcpy(sn->S0, sn->S, sizeof(double) * MAX_NX * sn->k);
+    for (int s = 0; s <= RK8_STAGES; s++) sens_stage(c, sn, d, s);
+    for (int m = 0; m < sn->k; m++)
+        for (int i = 0; i < c->nx; i++) {
+            double dS = sn->S1[m][i] - sn->S0[m][i];
+            sn->r[0][m][i] = dS; sn->r[1][m][i] = h * sn->K[0][m][i] - dS;
+            sn->r[2][m][i] = 2.0 * dS - h * (sn->K[0][m][i] + sn->K[RK8_STAGES][m][i]);
+        }
+    sn->full = 0;
+}
+
+static void sens_dense(ctx_t *c, sens_t *sn, dense_t *d, double tau, double (*S)[MAX_NX]) {
+    if (!sn->full) {
+        dense_complete(d);
+        for (int s = 13; s < 16; s++) sens_stage(c, sn, d, s);
+        for (int q = 0; q < 4; q++)
+            for (int m = 0; m < sn->k; m++)
+                for (int i = 0; i < c->nx; i++) {
+                    double sum = 0.0;
+                    for (int j = 0; j < 16; j++) sum += RK8_D[q][j] * sn->K[j][m][i];
+                    sn->r[3 + q][m][i] = d->h * sum;
+                }
+        sn->full = 1;
+    }
+    double x = (tau - d->tau0) / d->h, x1 = 1.0 - x, (*r)[MAX_SENS][MAX_NX] = sn->r;
+    for (int m = 0; m < sn->k; m++)
+        for (int i = 0; i < c->nx; i++)
+            S[m][i] = sn->S0[m][i] + x * (r[0][m][i] + x1 * (r[1][m][i] + x * (r[2][m][i] + x1 * (r[3][m][i]
+                + x * (r[4][m][i] + x1 * (r[5][m][i] + x * r[6][m][i]))))));
+}
+
+/* the directional derivative of the guards of `phase` at (x, a) along (dx, dparams, da) */
+static void guards_fwd(ctx_t *c, int phase, const double *x, double a, const double *dx, const double *dparams,
+                       double da, double *dg) {
+    double *res[1] = {dg};
+    if (rocking(phase)) {
+        double s = (double)phase;
+        const double *arg[8] = {x, &s, c->raw_params, &a, c->limits, dx, dparams, &da};
+        call(c, c->m->rocking_guards_fwd, arg, res);
+    } else {
+        const double *arg[6] = {x, c->raw_params, &a, dx, dparams, &da};
+        call(c, c->m->contact_guards_fwd, arg, res);
+    }
+}
+
+/* d(tau)/dz of the event where guard `which` of `phase` reaches 0 at (tau, x), f = dx/dtau
+ * there before it; *graze set where the guard's rate is too small for the time to move smoothly */
+static void sens_event_time(ctx_t *c, sens_t *sn, int phase, int which, double tau, const double *x,
+                            const double *f, double *dtau, int *graze) {
+    const guard_t *info = guard_info(c, phase, which);
+    double rate, scale = 0.0;
+    if (info->state_index >= 0) {  /* s x_i */
+        int i = info->state_index;
+        double s = rocking(phase) ? (double)phase : 1.0;
+        rate = s * f[i];
+        for (int q = 0; q < c->nx; q++) scale = fmax(scale, fabs(f[q]));
+        for (int j = 0; j < sn->k; j++) dtau[j] = -(s * sn->S[j][i]) / rate;
+    } else {
+        double g[MAX_GUARDS], a = accel(c, tau), adot = accel_rate(c, tau, sn->tau_sel), e[MAX_NX] = {0};
+        guards_fwd(c, phase, x, a, f, ZEROS, adot, g);
+        rate = g[which];
+        double gx2 = 0.0, f2 = 0.0;
+        for (int i = 0; i < c->nx; i++) {
+            e[i] = 1.0;
+            guards_fwd(c, phase, x, a, e, ZEROS, 0.0, g);
+            gx2 += g[which] * g[which]; f2 += f[i] * f[i];
+            e[i] = 0.0;
+        }
+        guards_fwd(c, phase, x, a, ZEROS, ZEROS, 1.0, g);
+        scale = sqrt(gx2 * f2) + fabs(g[which] * adot);
+        for (int j = 0; j < sn->k; j++) {
+            const double *seed = sn->seed + j * SEED_N;
+            guards_fwd(c, phase, x, a, sn->S[j], seed + SEED_PARAMS, accel_seed(c, seed, tau, sn->tau_sel), g);
+            dtau[j] = -g[which] / rate;
+        }
+    }
+    *graze = !(fabs(rate) > GRAZING * scale);
+    if (*graze) sn->flags |= SFLAG_GRAZING;
+}
+
+/* the derivative of the state after the map `map` (its forward kernel), applied at x in
+ * `phase`, along S + f dtau: the state after an event, as the event moves */
+static void sens_map(ctx_t *c, sens_t *sn, kernel_fn map_fwd, int phase, const double *x, const double *f,
+                     const double *dtau, double (*after)[MAX_NX]) {
+    double s = (double)phase, v[MAX_NX];
+    for (int j = 0; j < sn->k; j++) {
+        const double *seed = sn->seed + j * SEED_N;
+        for (int i = 0; i < c->nx; i++) v[i] = sn->S[j][i] + f[i] * dtau[j];
+        if (map_fwd == NULL) {  /* landing at rest: the positions kept, every rate 0 */
+            for (int i = 0; i < c->nx; i++) after[j][i] = i < c->nq ? v[i] : 0.0;
+            continue;
+        }
+        const double *arg[7] = {x, &s, c->raw_params, &c->restitution, v, seed + SEED_PARAMS, seed + SEED_RESTITUTION};
+        double *res[1] = {after[j]};
+        call(c, map_fwd, arg, res);
+    }
+}
+
+/* S just after an event at tau from `after` (the state after it, as the event moves):
+ * S = after - f dtau, with f the rates there; `after` and dtau kept for the event's row */
+static void sens_land(ctx_t *c, sens_t *sn, int phase, double tau, const double *y, double (*after)[MAX_NX],
+                      const double *dtau, int flags) {
+    double f[MAX_NY];
+    c->rhs(c, phase, tau, y, f);
+    for (int j = 0; j < sn->k; j++) {
+        for (int i = 0; i < c->nx; i++) {
+            sn->ev_after[j][i] = after[j][i];
+            sn->S[j][i] = after[j][i] - f[i] * dtau[j];
+        }
+        sn->ev_dtau[j] = dtau[j];
+    }
+    sn->ev_flags = flags;
+}
+
+/* an event that changes only the rates' law (an uplift), at the time of guard `which` or, with
+ * dtau given, moving with an event before it at the same instant */
+static void sens_switch(ctx_t *c, sens_t *sn, int phase_before, int phase_after, int which, double tau,
+                        const double *y, const double *dtau_given) {
+    double fb[MAX_NY], dtau[MAX_SENS], after[MAX_SENS][MAX_NX];
+    int graze = 0;
+    c->rhs(c, phase_before, tau, y, fb);
+    if (dtau_given != NULL) memcpy(dtau, dtau_given, sizeof(double) * sn->k);
+    else sens_event_time(c, sn, phase_before, which, tau, y, fb, dtau, &graze);
+    for (int j = 0; j < sn->k; j++)
+        for (int i = 0; i < c->nx; i++) after[j][i] = sn->S[j][i] + fb[i] * dtau[j];
+    sens_land(c, sn, phase_after, tau, y, after, dtau, graze ? SFLAG_GRAZING : 0);
+}
+
+/* the row of an event that moves nothing (at the start of the run) */
+static void sens_still(sens_t *sn, int nx) {
+    for (int j = 0; j < sn->k; j++) {
+        sn->ev_dtau[j] = 0.0;
+        memcpy(sn->ev_after[j], sn->S[j], sizeof(double) * nx);
+    }
+    sn->ev_flags = 0;
+}
+
+/* coordinate i has a new largest |value| at (tau, x), S there: its sensitivities, with the
+ * rates and accelerations that move the instant (all signed as |x_i|) */
+static void sens_note(ctx_t *c, sens_t *sn, int phase, int i, double tau, const double *x, double (*S)[MAX_NX],
+                      int extremum) {
+    double f[MAX_NY], sg = x[i] < 0.0 ? -1.0 : 1.0;
+    c->rhs(c, phase, tau, x, f);
+    for (int j = 0; j < sn->k; j++) {
+        double *row = sn->ssum + j * SSUM_N;
+        row[SSUM_COORD + i] = sg * S[j][i];
+        row[SSUM_COORD_RATE_S + i] = sg * S[j][c->nq + i];
+        row[SSUM_COORD_RATE + i] = sg * x[c->nq + i];
+        row[SSUM_COORD_ACC + i] = sg * f[c->nq + i];
+        row[SSUM_COORD_EXTREMUM + i] = extremum;
+    }
+}
+
+/* a local extremum of theta at (tau, x), S there: a row of the peaks */
+static void sens_peak(ctx_t *c, sens_t *sn, int phase, double tau, const double *x, double (*S)[MAX_NX]) {
+    if (sn->n_peaks >= sn->peak_cap) { sn->n_peaks++; return; }
+    double f[MAX_NY], *row = sn->peaks + sn->n_peaks * (PEAK_N + 2 * sn->k);
+    int ti = c->m->theta_index;
+    c->rhs(c, phase, tau, x, f);
+    row[PEAK_TAU] = tau; row[PEAK_THETA] = x[ti]; row[PEAK_THETA_ACC] = f[c->nq + ti];
+    for (int j = 0; j < sn->k; j++) { row[PEAK_N + 2 * j] = S[j][ti]; row[PEAK_N + 2 * j + 1] = S[j][c->nq + ti]; }
+    sn->n_peaks++;
+}
+
+/* S where the run goes on: at the end of the step (d NULL) or at tau inside it (tau NAN: its end) */
+static void sens_advance(sens_t *sn, int nx, ctx_t *c, dense_t *d, double tau) {
+    if (d == NULL || isnan(tau)) memcpy(sn->S, sn->S1, sizeof(double) * MAX_NX * sn->k);
+    else sens_dense(c, sn, d, tau, sn->S);
+    for (int j = 0; j < sn->k; j++)
+        for (int i = 0; i < nx; i++) sn->growth[j] = fmax(sn->growth[j], fabs(sn->S[j][i]));
+}
+
+/* the output row `filled` of the sensitivities at a fixed time t = tau / p (tau moves with p,
+ * as the seed's LOG_P says): S + f tau dln(p)/dz */
+static void sens_output(ctx_t *c, out_t *o, int phase, dense_t *d, double tau, const double *y, int use_dense) {
+    sens_t *sn = o->sn;
+    double f[MAX_NY], St[MAX_SENS][MAX_NX], (*S)[MAX_NX] = sn->S;
+    if (sn->out == NULL) return;
+    if (use_dense) { sens_dense(c, sn, d, tau, St); S = St; }
+    c->rhs(c, phase, tau, y, f);
+    for (int j = 0; j < sn->k; j++) {
+        double *row = sn->out + (o->filled * sn->k + j) * c->nx, lp = sn->seed[j * SEED_N + SEED_LOG_P];
+        for (int i = 0; i < c->nx; i++) row[i] = S[j][i] + f[i] * tau * lp;
+    }
+}
 
 static void log_event(ctx_t *c, out_t *o, int kind, double tau, int pb, int pa, const double *xb,
                       const double *xa, double Eb, double Ea, double Lb, double La, int flags) {
@@ -509,6 +817,13 @@ static void log_event(ctx_t *c, out_t *o, int kind, double tau, int pb, int pa, 
     for (int i = 0; i < c->nx; i++) { row[EV_X_BEFORE + i] = xb[i]; row[EV_X_AFTER + i] = xa[i]; }
     row[EV_ENERGY_BEFORE] = Eb; row[EV_ENERGY_AFTER] = Ea; row[EV_ANG_MOM_BEFORE] = Lb;
     row[EV_ANG_MOM_AFTER] = La; row[EV_FLAGS] = flags;
+    sens_t *sn = o->sn;
+    if (sn == NULL || n >= sn->ev_cap) return;
+    for (int j = 0; j < sn->k; j++) {
+        double *srow = sn->ev + (n * sn->k + j) * ESV_N;
+        srow[ESV_TAU] = sn->ev_dtau[j]; srow[ESV_FLAGS] = sn->ev_flags;
+        for (int i = 0; i < c->nx; i++) srow[ESV_X_AFTER + i] = sn->ev_after[j][i];
+    }
 }
 
 static void note_coordinate(out_t *o, int i, double value, double tau) {
@@ -523,7 +838,10 @@ static void note_theta(out_t *o, double theta, double tau) {
 
 static double track(ctx_t *c, out_t *o, int phase, double tau, const double *y) {
     if (c->m->theta_index >= 0) note_theta(o, y[c->m->theta_index], tau);
-    for (int i = 0; i < c->nq; i++) note_coordinate(o, i, y[i], tau);
+    for (int i = 0; i < c->nq; i++) {
+        if (o->sn != NULL && fabs(y[i]) > o->sum[SUM_COORD_ABS_MAX + i]) sens_note(c, o->sn, phase, i, tau, y, o->sn->S, 0);
+        note_coordinate(o, i, y[i], tau);
+    }
     double E = energy(c, phase, y);
     if (E - o->E_rest > o->sum[SUM_ENERGY_MAX]) o->sum[SUM_ENERGY_MAX] = E - o->E_rest;
     double res = fabs((E - o->E0) - (y[c->nx] - y[c->nx + 1] - o->L_total));
@@ -726,18 +1044,25 @@ static double dense_bound(dense_t *d, int i) {
 static void track_extrema(ctx_t *c, out_t *o, dense_t *d, double ta, const double *ya, double tb,
                           const double *yb) {
     for (int i = 0; i < c->nq; i++) {
-        int r = c->nq + i;
+        int r = c->nq + i, peaks = o->sn != NULL && i == c->m->theta_index;  /* with sensitivities, every peak of theta */
         bracket_t br = {ta, ya[r], tb, yb[r], 0};
         if (!(br.fa * br.fb < 0.0)) continue;
         double largest = o->sum[SUM_COORD_ABS_MAX + i];
         if (i == c->m->theta_index) largest = fmin(largest, o->sum[SUM_THETA_MAX]);
-        if (dense_bound(d, i) < largest) continue;
+        if (!peaks && dense_bound(d, i) < largest) continue;
         for (int it = 0; it < 60 && br.b - br.a > 1e-14 * fmax(1.0, fabs(br.b)); it++) {
             double m = secant_point(&br), fm = dense_component(d, m, r);
             if (fm == 0.0) { br.a = br.b = m; break; }
             narrow(&br, m, fm, (fm < 0.0) == (br.fa < 0.0));
         }
         double t = 0.5 * (br.a + br.b), value = dense_component(d, t, i);
+        if (o->sn != NULL && (peaks || fabs(value) > largest)) {
+            double yt[MAX_NY], St[MAX_SENS][MAX_NX];
+            dense_eval(d, t, yt);
+            sens_dense(c, o->sn, d, t, St);
+            if (peaks) sens_peak(c, o->sn, d->phase, t, yt, St);
+            if (fabs(value) > o->sum[SUM_COORD_ABS_MAX + i]) sens_note(c, o->sn, d->phase, i, t, yt, St, 1);
+        }
         note_coordinate(o, i, value, t);
         if (i == c->m->theta_index) note_theta(o, value, t);
     }
@@ -748,6 +1073,7 @@ static void fill_outputs(ctx_t *c, out_t *o, int phase, dense_t *d, double tau_t
     while (o->filled < o->n_out && o->out_tau[o->filled] <= tau_to) {
         double t = o->out_tau[o->filled], y[MAX_NY];
         if (use_dense) dense_eval(d, t, y); else memcpy(y, y_to, sizeof(double) * c->ny);
+        if (o->sn != NULL) sens_output(c, o, phase, d, t, y, use_dense);
         put_output(c, o, phase, y);
     }
 }
@@ -755,13 +1081,14 @@ static void fill_outputs(ctx_t *c, out_t *o, int phase, dense_t *d, double tau_t
 /* The post-impact state of the chosen law, with the admissibility and return-to-contact
  * tests, at tau. Returns the new phase; sets *flags and *energy_change (of the map applied). */
 static int impact(ctx_t *c, int phase, double tau, double *y, double tau_since_last, int *flags,
-                  double *energy_change) {
+                  double *energy_change, kernel_fn *map_fwd) {
     const model_t *m = c->m;
     double s = (double)phase, s_new = -s, x_plus[MAX_NX], test;
     const double *arg[4] = {y, &s, c->params, &c->restitution};
     double *res[2] = {x_plus, energy_change};
     *flags = 0;
     call(c, m->impact[c->law], arg, res);
+    *map_fwd = m->impact_fwd[c->law];
     int full = m->full_contact_law[c->law];
     if (!full) {
         const double *adm_arg[2] = {x_plus, &s_new};
@@ -788,8 +1115,10 @@ static int impact(ctx_t *c, int phase, double tau, double *y, double tau_since_l
             memcpy(x_plus, y, sizeof(double) * c->nx);
             for (int i = m->nq; i < c->nx; i++) x_plus[i] = 0.0;
             *energy_change = energy(c, 0, x_plus) - energy(c, phase, y);
+            *map_fwd = NULL;
         } else {
             call(c, m->contact_map, arg, res);
+            *map_fwd = m->contact_map_fwd;
         }
     }
     memcpy(y, x_plus, sizeof(double) * c->nx);
@@ -821,7 +1150,7 @@ static int open_run(ctx_t *c, const double *cfg, const long *icfg, const double 
     c->cfg = cfg; c->icfg = icfg; c->exc = exc; c->table = table; c->n_table = n_table;
     c->m = &rk_models[model]; c->law = (int)law; c->exc_kind = (int)exc_kind; c->rhs = rhs_horizontal;
     c->pulse = exc_kind >= EXC_FIRST_PULSE ? &rk_pulses[exc_kind - EXC_FIRST_PULSE] : NULL;
-    c->params = cfg + CFG_PARAMS; c->restitution = cfg[CFG_RESTITUTION];
+    c->params = c->raw_params = cfg + CFG_PARAMS; c->restitution = cfg[CFG_RESTITUTION];
     if (c->m->kernel_params != NULL) {  /* the parameter-only work of every kernel, once */
         const double *arg[1] = {c->params};
         double *res[1] = {c->kernel_params};
@@ -870,13 +1199,25 @@ static double rest_energy(ctx_t *c) {
     return E;
 }
 
-int rk_simulate(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
-                const double *out_tau, long n_out, double *out_y, double *out_aux, double *ev, long ev_cap,
-                double *sum) {
+/* Whether the model of an opened run has every forward kernel a run with sensitivities calls
+ * (an engine built with them, and no vertical excitation, whose kernels have none yet). */
+static int sensitivities_ready(const ctx_t *c) {
+    const model_t *m = c->m;
+    if (c->v_kind != EXC_NONE || m->contact_rhs_fwd == NULL) return 0;
+    if (c->pulse != NULL && c->pulse->acceleration_fwd == NULL) return 0;
+    if (m->theta_index >= 0 && (m->rocking_rhs_fwd == NULL || m->rocking_guards_fwd == NULL
+                                || m->impact_fwd[c->law] == NULL || m->contact_map_fwd == NULL))
+        return 0;
+    return m->n_contact_guards == 0 || m->contact_guards_fwd != NULL;
+}
+
+static int simulate_run(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
+                        const double *out_tau, long n_out, double *out_y, double *out_aux, double *ev, long ev_cap,
+                        double *sum, sens_t *sn) {
     ctx_t c;
     clear_context(&c);
     memset(sum, 0, sizeof(double) * SUM_N);
-    if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK) {
+    if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK || (sn != NULL && !sensitivities_ready(&c))) {
         sum[SUM_STATUS] = ST_BAD_INPUT;
         return ST_BAD_INPUT;
     }
@@ -890,11 +1231,12 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
                 double t = breaks[j]; breaks[j] = breaks[j - 1]; breaks[j - 1] = t;
             }
     }
-    out_t o = {out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, 0, 0.0, 0.0, 0.0};
+    out_t o = {out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, 0, 0.0, 0.0, 0.0, sn};
     /* the certificate: asked for, summary only (no output grid), and the model and law allow it */
     settle_t st = {icfg[ICFG_STOP_WHEN_SETTLED] != 0 && n_out == 0 && c.m->theta_index >= 0
                        && c.m->settle_potential != NULL && c.m->uplift_margin != NULL && c.m->settle_law[c.law],
                    -INFINITY, -1.0, 0.0};
+    if (sn != NULL) st.enabled = 0;  /* the sensitivities follow the whole run */
     if (c.exc_kind == EXC_TABLE) st.quiet = cfg[CFG_TABLE_TAU0] + cfg[CFG_TABLE_DTAU] * (double)(c.n_table - 1);
     else if (c.pulse != NULL) st.quiet = c.support[1] + c.support_margin;
     if (c.v_kind == EXC_TABLE)  /* the ground is at rest once both components are */
@@ -904,7 +1246,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     /* not where the settled-demand certificate is on: in contact it stops the run first, under
      * the same margins, so the free-contact test would only repeat its kernel call */
     fc.enabled = !st.enabled && c.m->contact_matrix != NULL && c.m->coordinate_reach != NULL
-                 && (c.m->uplift_margin != NULL || c.m->n_contact_guards == 0);
+                 && (c.m->uplift_margin != NULL || c.m->n_contact_guards == 0) && sn == NULL;
     if (fc.enabled) {
         const double *arg[1] = {c.params};
         double *res[1] = {fc.A};
@@ -914,6 +1256,9 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
 
     double y[MAX_NY] = {0}, k1[MAX_NY], y1[MAX_NY], k7[MAX_NY];
     for (int i = 0; i < c.nx; i++) y[i] = cfg[CFG_X0 + i];
+    if (sn != NULL)
+        for (int j = 0; j < sn->k; j++)
+            for (int i = 0; i < c.nx; i++) sn->S[j][i] = sn->seed[j * SEED_N + SEED_X0 + i];
     double tau = 0.0, tau_end = cfg[CFG_TAU_END], h_max = cfg[CFG_H_MAX], h_max_free = cfg[CFG_H_MAX_FREE];
     double h = fmin(h_max, 1e-3), tau_last_impact = -INFINITY;
     double err_last = 0.0, h_last = 1.0;  /* the last accepted step's error norm and size */
@@ -938,6 +1283,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     } else {
         int up = immediate_uplift(&c, tau, y);
         if (up) {
+            if (sn != NULL) sens_still(sn, c.nx);
             log_event(&c, &o, EVENT_UPLIFT, tau, 0, up, y, y, o.E0, o.E0, 0, 0, 0);
             sum[SUM_N_UPLIFTS] += 1; phase = up;
         }
@@ -946,6 +1292,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     track(&c, &o, phase, tau, y);
     if (overturned_at_start && status == ST_OK) {
         sum[SUM_OVERTURNED] = 1; sum[SUM_TAU_OVERTURN] = tau;
+        if (sn != NULL) sens_still(sn, c.nx);
         log_event(&c, &o, EVENT_OVERTURN, tau, phase, phase, y, y, o.E0, o.E0, 0, 0, 0);
         tau_end = tau;  /* nothing to integrate */
     }
@@ -990,6 +1337,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         sum[SUM_N_STEPS] += 1;
         for (int i = 0; i < c.ny; i++) if (!isfinite(y1[i])) status = ST_NONFINITE;
         if (status) break;
+        if (sn != NULL) sens_step(&c, sn, &d);
         /* the next step from this one's error, or from the error that the last step predicts
          * for this one's size (error ~ h^8) where that is larger: the estimate of an oscillating
          * error passes near 0 now and then, and a step grown on such a low estimate fails */
@@ -1056,6 +1404,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             tau += h;
             memcpy(y, y1, sizeof(double) * c.ny);
             memcpy(k1, k7, sizeof(double) * c.ny);  /* also at a kink: k7 is f at the same (tau, y) */
+            if (sn != NULL) sens_advance(sn, c.nx, NULL, NULL, 0.0);
             memcpy(g_start, g1, sizeof(double) * MAX_GUARDS); g_start_valid = 1;
             double E = track(&c, &o, phase, tau, y);
             h = h_next;
@@ -1073,6 +1422,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         if (t_ev >= tau + h) memcpy(ye, y1, sizeof(double) * c.ny); else dense_eval(&d, t_ev, ye);
         track_extrema(&c, &o, &d, tau, y, t_ev, ye);
         fill_outputs(&c, &o, phase, &d, t_ev, ye, 1);
+        if (sn != NULL) sens_advance(sn, c.nx, &c, &d, t_ev >= tau + h ? NAN : t_ev);
         tau = t_ev;
         memcpy(y, ye, sizeof(double) * c.ny);
         fresh = 1; g_start_valid = 0;
@@ -1084,6 +1434,7 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         int kind = guard_info(&c, phase, which)->kind;
         if (!rocking(phase)) {
             int up = c.m->contact_guard[which].pivot;
+            if (sn != NULL) sens_switch(&c, sn, 0, up, which, tau, y, NULL);
             log_event(&c, &o, EVENT_UPLIFT, tau, 0, up, xb, xb, Eb, Eb, 0, 0, 0);
             sum[SUM_N_UPLIFTS] += 1; phase = up;
             continue;
@@ -1093,6 +1444,10 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
         }
         if (!settle && kind == GUARD_OVERTURN) {
             sum[SUM_OVERTURNED] = 1; sum[SUM_TAU_OVERTURN] = tau;
+            if (sn != NULL) {
+                sens_switch(&c, sn, phase, phase, which, tau, y, NULL);
+                for (int j = 0; j < sn->k; j++) sn->ssum[j * SSUM_N + SSUM_TAU_OVERTURN] = sn->ev_dtau[j];
+            }
             log_event(&c, &o, EVENT_OVERTURN, tau, phase, phase, xb, xb, Eb, Eb, 0, 0, 0);
             break;
         }
@@ -1102,6 +1457,13 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             const double *arg[4] = {y, &s, c.params, &c.restitution};
             double x_contact[MAX_NX], *res[2] = {x_contact, &energy_change};
             call(&c, c.m->contact_map, arg, res);
+            if (sn != NULL) {
+                double f[MAX_NY], after[MAX_SENS][MAX_NX];
+                c.rhs(&c, phase, tau, y, f);
+                sens_map(&c, sn, c.m->contact_map_fwd, phase, y, f, ZEROS, after);
+                sn->flags |= SFLAG_NONSMOOTH;
+                sens_land(&c, sn, 0, tau, x_contact, after, ZEROS, SFLAG_NONSMOOTH);
+            }
             memcpy(y, x_contact, sizeof(double) * c.nx);
             double Ea = energy(&c, 0, y);
             o.L_total += Eb - Ea;
@@ -1112,7 +1474,21 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
             int corner = -pb;  /* the new pivot corner */
             double Lb = ang_mom(&c, pb, y, corner);
             y[c.m->theta_index] = 0.0;  /* the impact happens at theta = 0 */
-            phase = impact(&c, pb, tau, y, tau - tau_last_impact, &flags, &energy_change);
+            double fb[MAX_NY], x_minus[MAX_NY], dtau[MAX_SENS];
+            int graze = 0;
+            if (sn != NULL) {
+                c.rhs(&c, pb, tau, y, fb);
+                sens_event_time(&c, sn, pb, which, tau, y, fb, dtau, &graze);
+                memcpy(x_minus, y, sizeof(double) * c.ny);
+            }
+            kernel_fn map_fwd;
+            phase = impact(&c, pb, tau, y, tau - tau_last_impact, &flags, &energy_change, &map_fwd);
+            if (sn != NULL) {
+                double after[MAX_SENS][MAX_NX];
+                sens_map(&c, sn, map_fwd, pb, x_minus, fb, dtau, after);
+                if (flags & FLAG_ZENO) sn->flags |= SFLAG_NONSMOOTH;
+                sens_land(&c, sn, phase, tau, y, after, dtau, graze ? SFLAG_GRAZING : 0);
+            }
             tau_last_impact = tau;
             double Ea = energy(&c, phase, y), La = ang_mom(&c, phase, y, corner);
             if (energy_change > 0.0) { flags |= FLAG_ENERGY_GAIN; sum[SUM_N_ENERGY_GAIN] += 1; }
@@ -1128,6 +1504,11 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
                 if (tau > tau_chain) { chain = 0; tau_chain = tau; }
                 if (++chain > MAX_CHAIN) { status = ST_CHAIN; break; }
                 double Ec = energy(&c, 0, y);
+                if (sn != NULL) {
+                    double moved[MAX_SENS];
+                    memcpy(moved, sn->ev_dtau, sizeof moved);
+                    sens_switch(&c, sn, 0, up, 0, tau, y, moved);
+                }
                 log_event(&c, &o, EVENT_UPLIFT, tau, 0, up, y, y, Ec, Ec, 0, 0, 0);
                 sum[SUM_N_UPLIFTS] += 1; phase = up;
             }
@@ -1142,6 +1523,43 @@ int rk_simulate(const double *cfg, const long *icfg, const double *exc, const do
     sum[SUM_N_FILLED] = (double)o.filled;
     sum[SUM_PHASE_FINAL] = phase;
     for (int i = 0; i < c.nx; i++) sum[SUM_X_FINAL + i] = y[i];
+    if (sn != NULL) {
+        sum[SUM_N_PEAKS] = (double)sn->n_peaks;
+        for (int j = 0; j < sn->k; j++) {
+            double *row = sn->ssum + j * SSUM_N;
+            for (int i = 0; i < c.nx; i++) row[SSUM_X_FINAL + i] = sn->S[j][i];
+            row[SSUM_GROWTH] = sn->growth[j]; row[SSUM_FLAGS] = sn->flags;
+        }
+    }
+    return status;
+}
+
+int rk_simulate(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
+                const double *out_tau, long n_out, double *out_y, double *out_aux, double *ev, long ev_cap,
+                double *sum) {
+    return simulate_run(cfg, icfg, exc, table, n_table, out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, NULL);
+}
+
+/* rk_simulate with the forward sensitivities along n_sens seeds (k rows of SEED_N): their
+ * summary (k rows of SSUM_N), a row of ESV_N per direction for each logged event, the
+ * sensitivities at fixed t on the output grid (n_out x k x nx, or NULL) and the peaks of theta
+ * (peak_cap rows of PEAK_N + 2 k; SUM_N_PEAKS says how many there were). */
+int rk_simulate_sens(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
+                     const double *out_tau, long n_out, double *out_y, double *out_aux, double *ev, long ev_cap,
+                     double *sum, long n_sens, const double *seeds, double *ssum, double *ev_sens, double *out_sens,
+                     double *peaks, long peak_cap) {
+    sens_t *sn = n_sens >= 1 && n_sens <= MAX_SENS ? calloc(1, sizeof(sens_t)) : NULL;  /* 55 kB: off the stack */
+    if (sn == NULL) {
+        memset(sum, 0, sizeof(double) * SUM_N);
+        sum[SUM_STATUS] = ST_BAD_INPUT;
+        return ST_BAD_INPUT;
+    }
+    sn->k = (int)n_sens; sn->seed = seeds; sn->ssum = ssum; sn->ev = ev_sens; sn->ev_cap = ev_cap; sn->out = out_sens;
+    sn->peaks = peaks; sn->peak_cap = peak_cap;
+    memset(ssum, 0, sizeof(double) * SSUM_N * n_sens);
+    for (long j = 0; j < n_sens; j++) ssum[j * SSUM_N + SSUM_TAU_OVERTURN] = NAN;
+    int status = simulate_run(cfg, icfg, exc, table, n_table, out_tau, n_out, out_y, out_aux, ev, ev_cap, sum, sn);
+    free(sn);
     return status;
 }
 

@@ -23,6 +23,8 @@ MAX_GUARDS = 8
 MAX_ENERGY_TERMS = 8
 #: Most parameters of a pulse [-] (a vertical pulse's are in the double configuration).
 MAX_PULSE_PARAMS = 8
+#: Most directions of one run's forward sensitivities [-].
+MAX_SENS = 16
 #: Work memory of the kernels (doubles and integers); engine.py checks every kernel fits.
 WORK = 2048
 IWORK = 64
@@ -145,7 +147,44 @@ SUM = _layout(
     ("COORD_ABS_MAX", MAX_NX // 2),
     ("TAU_COORD_ABS_MAX", MAX_NX // 2),
     ("X_FINAL", MAX_NX),
+    "N_PEAKS",  # with sensitivities: the local extrema of theta the run passed (PEAK rows)
 )
+
+#: One direction of a run's forward sensitivities: d(input)/dz of each of the run's inputs.
+SEED = _layout(
+    "SEED",
+    ("PARAMS", MAX_PARAMS),  # the model's parameters (CFG PARAMS) [-]
+    "RESTITUTION",  # the impact law's coefficient (CFG RESTITUTION) [-]
+    ("EXC", MAX_PULSE_PARAMS),  # a pulse's parameters [-]
+    "TABLE_GAIN",
+    "TABLE_TAU0",
+    "TABLE_DTAU",  # a record's factor, first sample and interval [-]
+    ("X0", MAX_NX),  # the initial state [-]
+    "LOG_P",  # d ln(p)/dz: tau = p t moves with p, so the output at fixed t has f tau dln(p) added [-]
+)
+#: The sensitivities' summary of one run, per direction: each coordinate at its largest |value|
+#: (d|x_i|, d of its rate signed as |x_i|, and, not per direction, the rate and the acceleration
+#: there, and whether it was an extremum inside a step), the overturning time and the final state.
+SSUM = _layout(
+    "SSUM",
+    ("COORD", MAX_NX // 2),
+    ("COORD_RATE_S", MAX_NX // 2),
+    ("COORD_RATE", MAX_NX // 2),
+    ("COORD_ACC", MAX_NX // 2),
+    ("COORD_EXTREMUM", MAX_NX // 2),
+    "TAU_OVERTURN",  # d tau_overturn (NaN: it did not overturn) [-]
+    ("X_FINAL", MAX_NX),  # dx at the end of the run, at fixed tau [-]
+    "GROWTH",  # the largest |dx| over the run [-]
+    "FLAGS",  # SFLAGS of the run
+)
+#: One event's sensitivities, per direction: d tau of the event and d of the state after it (as
+#: the event moves).
+ESV = _layout("ESV", "TAU", ("X_AFTER", MAX_NX), "FLAGS")
+#: One peak of theta (then, per direction, d theta and d theta' there) [-].
+PEAK = _layout("PEAK", "TAU", "THETA", "THETA_ACC")
+#: Bits of the sensitivities' flags: an event whose time is stationary (a grazing impact or
+#: uplift), and a transition with no smooth instant (rocking that never developed, a Zeno end).
+SFLAGS = {"GRAZING": 1, "NONSMOOTH": 2}
 
 #: Event kinds (an impact that lands in full contact is an impact; its flags say why).
 EVENT_KINDS = {"uplift": 1, "impact": 2, "overturn": 4, "aborted_uplift": 5}
@@ -200,6 +239,10 @@ KERNEL_ROLES = (
     "contact_rhs_vertical",
     "contact_guards_vertical",
 )
+#: The forward kernels of a run with sensitivities (build.py generates them from the kernels
+#: of the same role without ``_fwd``; NULL in an engine built without them), then per law
+#: ``impact_fwd``.
+FORWARD_ROLES = ("rocking_rhs_fwd", "contact_rhs_fwd", "rocking_guards_fwd", "contact_guards_fwd", "contact_map_fwd")
 
 
 def _enum(layout):
@@ -217,7 +260,7 @@ def c_header(n_models=None, max_kernel_params=MAX_PARAMS):
     is compiled with a table of its own), ``max_kernel_params`` the longest parameter vector of
     its kernels (the parameters and their hoisted subexpressions) [-]."""
     n_models = len(MODELS) if n_models is None else n_models
-    kernels = "\n".join(f"    kernel_fn {role};" for role in KERNEL_ROLES)
+    kernels = "\n".join(f"    kernel_fn {role};" for role in (*KERNEL_ROLES, *FORWARD_ROLES))
     return f"""/* The engine's interface, generated from rocking/_engine/layout.py: do not edit. It follows
  * the kernels' declarations in rocking_kernels.h, whose types (casadi_real, casadi_int) it uses. */
 #ifndef ROCKING_INTERFACE_H
@@ -229,6 +272,8 @@ def c_header(n_models=None, max_kernel_params=MAX_PARAMS):
 #define MAX_PARAMS {MAX_PARAMS}
 #define MAX_KERNEL_PARAMS {max_kernel_params}
 #define MAX_GUARDS {MAX_GUARDS}
+#define MAX_SENS {MAX_SENS}
+#define MAX_PULSE_PARAMS {MAX_PULSE_PARAMS}
 #define MAX_ENERGY_TERMS {MAX_ENERGY_TERMS}
 #define WORK {WORK}
 #define IWORK {IWORK}
@@ -241,8 +286,13 @@ def c_header(n_models=None, max_kernel_params=MAX_PARAMS):
 {_enum(AUX)}
 {_enum(EV)}
 {_enum(SUM)}
+{_enum(SEED)}
+{_enum(SSUM)}
+{_enum(ESV)}
+{_enum(PEAK)}
 {_codes("EVENT", EVENT_KINDS)}
 {_codes("FLAG", FLAGS)}
+{_codes("SFLAG", SFLAGS)}
 {_codes("GUARD", GUARD_KINDS)}
 {_codes("ST", STATUS_CODES)}
 enum {{ EXC_NONE = 0, EXC_TABLE = 1, EXC_FIRST_PULSE = 2 }};
@@ -262,13 +312,14 @@ typedef struct {{
     int n_kernel_params;
     int n_rocking_guards, n_contact_guards, rocking_guards_need_a, contact_guards_need_a;
     guard_t rocking_guard[MAX_GUARDS], contact_guard[MAX_GUARDS];
-    kernel_fn impact[N_LAWS];
+    kernel_fn impact[N_LAWS], impact_fwd[N_LAWS];
     int full_contact_law[N_LAWS];
     int settle_law[N_LAWS];  /* the laws under which the settled-demand certificate holds */
 }} model_t;
 
-/* One pulse with a closed form: acceleration (and velocity) at tau, and its support. */
-typedef struct {{ int n_params; kernel_fn acceleration, support; }} pulse_t;
+/* One pulse with a closed form: acceleration (and velocity) at tau, and its support; the
+ * forward kernel of its acceleration (tau, params, d tau, d params) -> d a, or NULL. */
+typedef struct {{ int n_params; kernel_fn acceleration, support, acceleration_fwd; }} pulse_t;
 
 extern const model_t rk_models[N_MODELS];
 extern const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE];

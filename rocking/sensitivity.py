@@ -1,0 +1,433 @@
+"""Forward sensitivities of a simulation through its impacts (docs: *Sensitivities*).
+
+``simulate(..., sensitivities=NAMES)`` runs the engine built with forward kernels: beside the
+state x it integrates S = dx/dz along one direction per name, on the same steps, and at every
+event it moves the event's time by dtau = -(g_x S + g_z) / (g_x f + g_tau) and jumps S through
+the map applied there, S+ = R_x (S- + f- dtau) + R_z - f+ dtau. Every Jacobian is CasADi's
+forward mode on the kernels derived in derive/ (rocking._engine.build.forward_kernel); nothing
+is differenced numerically but the nondimensionalisation below.
+
+A name is a direction in the run's dimensionless inputs z (the model's parameters, the
+restitution, the pulse's parameters, a record's gain and time axis, the initial state, and
+ln p, since tau = p t): ``restitution`` is the unit direction of the law's coefficient; every
+other name is the derivative of z with respect to a physical parameter, taken from the
+structure's, the excitation's and the initial state's own nondimensionalisation by
+Richardson-extrapolated central differences of that algebra (no simulation is differenced;
+its error is about 1e-12 relative).
+
+Names:
+
+- a structure parameter by its constructor name (``H``, ``B``, ``omega_n``, ``zeta``, ``g``,
+  a user model's parameter, ...);
+- ``restitution``: the coefficient of the ``restitution`` law (or any law that takes one);
+- ``excitation.<field>``: a parameter of the excitation by its constructor name
+  (``excitation.A``, ``excitation.omega``, ``excitation.gamma``, ``excitation.phi``), and
+  ``excitation.scale`` for a factor on a record (at 1);
+- ``initial.<entry>``: an entry of the initial state by its place in ``initial``
+  (``initial.theta``, ``initial.theta_dot``, ``initial.u``, ``initial.u_dot``; for a tower
+  ``initial.u_1`` ... and ``initial.u_1_dot`` ...; for a user model its coordinates' names).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ._engine import layout as L
+
+__all__ = ["SENSITIVITY_QUANTITIES", "Sensitivities", "seeds_for"]
+
+#: What Response.sensitivity(quantity, name) gives, with its unit (of the quantity; the
+#: sensitivity's is that over the parameter's).
+SENSITIVITY_QUANTITIES = {
+    "theta_max": "rad",
+    "t_theta_max": "s",
+    "u_max": "m",
+    "t_overturn": "s",
+    "peaks": "rad",
+    "peaks.t": "s",
+    "events.t": "s",
+    "events.state_after": "the state's units",
+}
+#: Pulses whose acceleration jumps at an end of its support: a direction that moves an end
+#: would need the jump of S there (not yet: such a name is refused).
+_JUMPING_PULSES = {"cosine_pulse": "amp", "rectangular_pulse": "amp"}
+#: The relative step of the central differences of the nondimensionalisation [-].
+_STEP = 1e-3
+
+
+@dataclass(frozen=True)
+class _Inputs:
+    """The dimensionless inputs z of a prepared run (SEED layout: the seeds differentiate it),
+    the log of each state entry's physical factor, and what must not change with a parameter."""
+
+    z: np.ndarray
+    log_factors: np.ndarray
+    discrete: tuple
+    table: np.ndarray | None
+
+
+def _state_factors(prepared):
+    """The physical factor of each entry of the model's dimensionless state (m, 1, m/s, rad/s, ...)."""
+    from .simulate import _event_states
+
+    terms = prepared.terms
+    nx = len(terms.spec["state"])
+    rows = np.abs(np.array(_event_states(terms.model, np.eye(nx), terms), dtype=float))
+    return rows.sum(axis=1)
+
+
+def _inputs(prepared) -> _Inputs:
+    """z of a run prepared by rocking.simulate._prepare."""
+    cfg, icfg = prepared.encoded.cfg[0], prepared.encoded.icfg[0]
+    z = np.zeros(L.SEED.n)
+    n_params = len(prepared.terms.params)
+    z[L.SEED["PARAMS"] : L.SEED["PARAMS"] + n_params] = cfg[L.CFG["PARAMS"] : L.CFG["PARAMS"] + n_params]
+    z[L.SEED["RESTITUTION"]] = cfg[L.CFG["RESTITUTION"]]
+    exc = np.asarray(prepared.encoded.exc[0], dtype=float).ravel()[: L.SEED.size["EXC"]]
+    z[L.SEED["EXC"] : L.SEED["EXC"] + len(exc)] = exc
+    for name in ("TABLE_GAIN", "TABLE_TAU0", "TABLE_DTAU"):
+        z[L.SEED[name]] = cfg[L.CFG[name]]
+    nx = len(prepared.terms.spec["state"])
+    z[L.SEED["X0"] : L.SEED["X0"] + nx] = cfg[L.CFG["X0"] : L.CFG["X0"] + nx]
+    z[L.SEED["LOG_P"]] = math.log(prepared.p)
+    table = prepared.encoded.table
+    table = None if table is None or len(table) == 0 else np.asarray(table, dtype=float)
+    discrete = (tuple(int(v) for v in icfg), n_params, len(exc), None if table is None else len(table))
+    return _Inputs(z, np.log(_state_factors(prepared)), discrete, table)
+
+
+@dataclass(frozen=True)
+class _Direction:
+    """One name's direction: the seed row (SEED layout) and d ln(factor) of each state entry."""
+
+    seed: np.ndarray
+    log_factors: np.ndarray
+
+
+def _difference(inputs_at: Callable[[float], _Inputs], value: float, name: str) -> _Direction:
+    """d z / d value of a smooth map by Richardson-extrapolated central differences (one-sided
+    of second order where the value sits at the edge of its range)."""
+    base = inputs_at(value)
+    h = _STEP * max(abs(value), 1e-3)
+
+    def at(v):
+        found = inputs_at(v)
+        if found.discrete != base.discrete:
+            raise ValueError(
+                f"sensitivity to {name}: a change of {name} at {value:g} changes the run itself "
+                "(its model, law, starting phase or record), so there is no derivative there"
+            )
+        return found
+
+    def vector(found):
+        ratio = np.zeros(1)
+        if base.table is not None:
+            # a record's samples may scale with the parameter (with g): a factor on the gain
+            ratio[0] = float(found.table @ base.table) / float(base.table @ base.table) if base.table.any() else 1.0
+            if not np.allclose(found.table, ratio[0] * base.table, rtol=1e-12, atol=0.0):
+                raise ValueError(f"sensitivity to {name}: it changes the record's samples other than by a factor")
+        return np.concatenate([found.z, found.log_factors, ratio])
+
+    try:
+        lo, lo2 = at(value - h), at(value - h / 2)
+        hi, hi2 = at(value + h), at(value + h / 2)
+        d1 = (vector(hi) - vector(lo)) / (2 * h)
+        d2 = (vector(hi2) - vector(lo2)) / h
+        d = (4 * d2 - d1) / 3
+    except ValueError as exc:
+        if "sensitivity to" in str(exc):
+            raise
+        try:  # one side is outside the parameter's range (zeta = 0, ...)
+            sign = 1.0
+            try:
+                v1, v2 = at(value + h), at(value + 2 * h)
+            except ValueError:
+                sign = -1.0
+                v1, v2 = at(value - h), at(value - 2 * h)
+            d = sign * (-3 * vector(base) + 4 * vector(v1) - vector(v2)) / (2 * h)
+        except ValueError as inner:
+            if "sensitivity to" in str(inner):
+                raise
+            raise ValueError(f"sensitivity to {name}: {name} cannot change around {value:g} ({inner})") from None
+    n = L.SEED.n
+    seed = d[:n].copy()
+    if base.table is not None:
+        seed[L.SEED["TABLE_GAIN"]] += d[-1] * base.z[L.SEED["TABLE_GAIN"]]
+    return _Direction(seed, d[n:-1])
+
+
+def _initial_names(prepared) -> list[str]:
+    """The names of the entries of simulate()'s ``initial``, in its order."""
+    terms = prepared.terms
+    if terms.coordinate_scales is not None:  # a user model: its coordinates beside theta
+        named = [c[0] for c in terms.coordinates] if terms.coordinates else []
+        coordinates = [*named, *(f"q_{i + 1}" for i in range(len(named), len(terms.coordinate_scales)))]
+    elif prepared.plan.n_masses:
+        coordinates = [f"u_{i + 1}" for i in range(prepared.plan.n_masses)]
+    else:
+        return ["u", "theta", "u_dot", "theta_dot"]
+    coordinates.append("theta")
+    return coordinates + [f"{c}_dot" for c in coordinates]
+
+
+def _parameter(obj: Any, field: str, what: str) -> float:
+    """The value of the constructor parameter ``field`` of the dataclass ``obj`` [its unit]; a
+    ValueError naming the parameters where it has none."""
+    names = [f.name for f in dataclasses.fields(obj) if f.init] if dataclasses.is_dataclass(obj) else []
+    value = getattr(obj, field, None) if field in names else None
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        raise ValueError(f"{what} has no numeric parameter {field!r} to differentiate; its parameters: {names}")
+    return float(value)
+
+
+def seeds_for(names: Sequence[str], prepare: Callable[..., Any], args: dict) -> tuple[tuple[str, ...], list]:
+    """The directions of ``names`` for a run of simulate()'s checked arguments ``args``
+    (structure, excitation, t_end, impact, options, initial, vertical), prepared by ``prepare``
+    (rocking.simulate._prepare): the names and their :class:`_Direction`."""
+    if isinstance(names, str):
+        names = [name.strip() for name in names.split(",") if name.strip()]
+    names = tuple(names)
+    if not names:
+        raise ValueError("sensitivities: name at least one parameter")
+    if len(names) > L.MAX_SENS:
+        raise ValueError(f"sensitivities: at most {L.MAX_SENS} names in one run, got {len(names)}")
+    if len(set(names)) != len(names):
+        raise ValueError(f"sensitivities: a name given twice in {list(names)}")
+    if args["vertical"] is not None:
+        raise ValueError("sensitivities under vertical ground motion are not available yet; leave vertical None")
+    base = prepare(**args)
+    law = base.law
+    directions = []
+    for name in names:
+        if not isinstance(name, str):
+            raise ValueError(f"sensitivities: a name must be a str, got {name!r}")
+        if name == "restitution":
+            if law.restitution is None:
+                raise ValueError(
+                    f"sensitivity to restitution: the {law.name!r} law takes no coefficient; use "
+                    "impact=ImpactLaw('restitution', r)"
+                )
+            seed = np.zeros(L.SEED.n)
+            seed[L.SEED["RESTITUTION"]] = 1.0
+            directions.append(_Direction(seed, np.zeros(len(base.terms.spec["state"]))))
+            continue
+        if name.startswith("initial."):
+            entry = name[len("initial.") :]
+            entries = _initial_names(base)
+            if entry not in entries:
+                raise ValueError(f"sensitivity to {name}: the initial state's entries are {entries}")
+            index = entries.index(entry)
+            start = np.zeros(len(entries)) if args["initial"] is None else np.array(args["initial"], dtype=float)
+
+            def initial_at(v, start=start, index=index):
+                values = start.copy()
+                values[index] = v
+                return _inputs(prepare(**{**args, "initial": values}))
+
+            directions.append(_difference(initial_at, float(start[index]), name))
+            continue
+        if name.startswith("excitation."):
+            field = name[len("excitation.") :]
+            excitation = base.excitation
+            if excitation is None:
+                raise ValueError(f"sensitivity to {name}: the run has no excitation")
+            if field == "scale":
+                if base.encoded.table is None or len(base.encoded.table) == 0:
+                    raise ValueError(
+                        "sensitivity to excitation.scale: for a record; a pulse's amplitude is its own parameter"
+                    )
+                seed = np.zeros(L.SEED.n)
+                seed[L.SEED["TABLE_GAIN"]] = base.encoded.cfg[0][L.CFG["TABLE_GAIN"]]
+                directions.append(_Direction(seed, np.zeros(len(base.terms.spec["state"]))))
+                continue
+            value = _parameter(excitation, field, f"the excitation {type(excitation).__name__}")
+
+            def excitation_at(v, field=field, excitation=excitation):
+                return _inputs(prepare(**{**args, "excitation": dataclasses.replace(excitation, **{field: v})}))
+
+            directions.append(_difference(excitation_at, value, name))
+            continue
+        structure = args["structure"]
+        value = _parameter(structure, name, f"the structure {type(structure).__name__}")
+
+        def structure_at(v, name=name, structure=structure):
+            return _inputs(prepare(**{**args, "structure": dataclasses.replace(structure, **{name: v})}))
+
+        directions.append(_difference(structure_at, value, name))
+    kind = base.encoded.icfg[0][L.ICFG["EXCITATION"]]
+    jumping = {L.EXCITATIONS[k]: v for k, v in _JUMPING_PULSES.items() if k in L.EXCITATIONS}
+    if kind in jumping:
+        exc = L.SEED["EXC"]
+        for name, direction in zip(names, directions):
+            moves = np.delete(direction.seed[exc : exc + L.SEED.size["EXC"]], 0)
+            if np.any(moves != 0.0):
+                raise ValueError(
+                    f"sensitivity to {name}: it moves an end of the pulse, where its acceleration jumps; "
+                    "not available yet for this pulse (use a sine pulse or an M&P wavelet)"
+                )
+    return names, directions
+
+
+@dataclass
+class Sensitivities:
+    """The forward sensitivities of one run (built by simulate(); read through the Response's
+    ``sensitivity`` and ``sensitivity_history``). Dimensionless arrays as the engine wrote them,
+    with what turns them into the Response's units."""
+
+    names: tuple
+    directions: list
+    summary: np.ndarray  # (k, SSUM.n)
+    events: np.ndarray  # (n_events, k, ESV.n)
+    outputs: np.ndarray  # (n_out, k, nx)
+    peaks: np.ndarray  # (n_peaks, PEAK.n + 2 k)
+    run_summary: np.ndarray  # SUM
+    run_events: np.ndarray  # (n_events, EV.n)
+    outputs_x: np.ndarray  # (n_out, nx): the state on the grid
+    tau_out: np.ndarray
+    p: float
+    t_origin: float
+    factors: np.ndarray  # the physical factor of each state entry
+    theta_index: int | None
+    coordinate_slots: tuple  # the state entries whose largest |value| is u_max (in its order)
+    u_max_is_array: bool
+    event_states: Callable[[np.ndarray], np.ndarray]
+    history_columns: Callable[[np.ndarray], dict]
+
+    def index(self, name: str) -> int:
+        if name not in self.names:
+            raise ValueError(f"no sensitivity to {name!r} in this run; it has {list(self.names)}")
+        return self.names.index(name)
+
+    # -- when a sensitivity does not exist -------------------------------------------------------
+    def _first_break(self) -> tuple[float, str] | None:
+        """The first event after which no sensitivity exists: tau and why."""
+        flags = self.run_events[:, L.EV["FLAGS"]] if len(self.run_events) else np.zeros(0)
+        for row in range(len(self.events)):
+            sflags = int(self.events[row, 0, L.ESV["FLAGS"]])
+            tau = float(self.run_events[row, L.EV["TAU"]])
+            kind = {v: k for k, v in L.EVENT_KINDS.items()}.get(int(self.run_events[row, L.EV["KIND"]]), "event")
+            t = tau / self.p + self.t_origin
+            if sflags & L.SFLAGS["GRAZING"]:
+                return tau, (
+                    f"the {kind.replace('_', ' ')} at t = {t:.6g} s grazes (its guard's rate is about 0): "
+                    "its time, and everything after it, has no derivative"
+                )
+            if sflags & L.SFLAGS["NONSMOOTH"] or int(flags[row]) & L.FLAGS["ZENO"]:
+                return tau, (
+                    f"the {kind.replace('_', ' ')} at t = {t:.6g} s has no smooth instant (rocking that never "
+                    "developed, or impacts accumulating): nothing after it has a derivative"
+                )
+        return None
+
+    def reason(self, quantity: str, tau: float | None = None) -> str | None:
+        """Why the sensitivity of ``quantity`` (at tau, if it has an instant) does not exist, or None."""
+        overturned = bool(self.run_summary[L.SUM["OVERTURNED"]])
+        if quantity == "theta_max" or quantity == "t_theta_max":
+            if self.theta_index is None:
+                return "the model does not rock"
+            if overturned:
+                return "the run overturned: theta_max is the overturning angle, not a response"
+        if quantity == "t_overturn" and not overturned:
+            return "the run did not overturn"
+        broken = self._first_break()
+        if broken is not None and tau is not None and tau >= broken[0]:
+            return broken[1]
+        return None
+
+    def growth(self, name: str) -> float:
+        """The largest |dx/dz| of the dimensionless state over the run [-]: how much the
+        sensitivity grew (a long chaotic record makes it grow exponentially)."""
+        return float(self.summary[self.index(name), L.SSUM["GROWTH"]])
+
+    # -- the quantities ----------------------------------------------------------------------------
+    def _dlog_p(self, j):
+        return self.directions[j].seed[L.SEED["LOG_P"]]
+
+    def _coordinate(self, j, slot):
+        """d|x_slot| at its largest |value| (dimensionless), and d tau of that instant."""
+        row = self.summary[j]
+        value = self.run_summary[L.SUM["COORD_ABS_MAX"] + slot]
+        tau = self.run_summary[L.SUM["TAU_COORD_ABS_MAX"] + slot]
+        d = row[L.SSUM["COORD"] + slot] + row[L.SSUM["COORD_RATE"] + slot] * tau * self._dlog_p(j)
+        if row[L.SSUM["COORD_EXTREMUM"] + slot] and row[L.SSUM["COORD_ACC"] + slot] != 0.0:
+            dtau = -row[L.SSUM["COORD_RATE_S"] + slot] / row[L.SSUM["COORD_ACC"] + slot]
+            dt = (dtau - tau * self._dlog_p(j)) / self.p
+        else:  # at the start or the end of the run: a fixed time
+            dt = 0.0
+        return value, tau, d, dt
+
+    def value(self, quantity: str, name: str):
+        """The sensitivity of ``quantity`` to ``name`` in the Response's units (nan where it does
+        not exist: :meth:`reason` says why)."""
+        j = self.index(name)
+        if quantity not in SENSITIVITY_QUANTITIES:
+            raise ValueError(f"no sensitivity of {quantity!r}; the quantities are {list(SENSITIVITY_QUANTITIES)}")
+        if quantity in ("theta_max", "t_theta_max"):
+            if self.theta_index is None:
+                return math.nan
+            _, tau, d, dt = self._coordinate(j, self.theta_index)
+            if self.reason(quantity, tau) is not None:
+                return math.nan
+            return float(d if quantity == "theta_max" else dt)
+        if quantity == "u_max":
+            out = []
+            for slot in self.coordinate_slots:
+                value, tau, d, _ = self._coordinate(j, slot)
+                factor = self.factors[slot]
+                dlog = self.directions[j].log_factors[slot]
+                ok = self.reason(quantity, tau) is None
+                out.append(factor * (d + value * dlog) if ok else math.nan)
+            if self.u_max_is_array:
+                return np.array(out)
+            return float(out[0]) if out else 0.0
+        if quantity == "t_overturn":
+            tau = float(self.run_summary[L.SUM["TAU_OVERTURN"]])
+            if self.reason(quantity, tau) is not None:
+                return math.nan
+            return float((self.summary[j, L.SSUM["TAU_OVERTURN"]] - tau * self._dlog_p(j)) / self.p)
+        if quantity in ("peaks", "peaks.t"):
+            taus = self.peaks[:, L.PEAK["TAU"]]
+            if quantity == "peaks":
+                d = self.peaks[:, L.PEAK.n + 2 * j]  # theta' = 0 at a peak: no term of the moving instant
+            else:
+                dtau = -self.peaks[:, L.PEAK.n + 2 * j + 1] / self.peaks[:, L.PEAK["THETA_ACC"]]
+                d = (dtau - taus * self._dlog_p(j)) / self.p
+            return self._masked(d, taus)
+        taus = self.run_events[:, L.EV["TAU"]]
+        if quantity == "events.t":
+            d = (self.events[:, j, L.ESV["TAU"]] - taus * self._dlog_p(j)) / self.p
+            return self._masked(d, taus)
+        # events.state_after: of the state just after each event, as the event moves
+        x_after = self.run_events[:, L.EV.slice("X_AFTER")][:, : len(self.factors)]
+        dx = self.events[:, j, L.ESV["X_AFTER"] : L.ESV["X_AFTER"] + len(self.factors)]
+        equivalent = dx + x_after * self.directions[j].log_factors
+        states = np.array(self.event_states(equivalent), dtype=float).reshape(len(taus), -1)
+        return self._masked(states, taus)
+
+    def _masked(self, values, taus):
+        values = np.array(values, dtype=float)
+        for row, tau in enumerate(taus):
+            if self.reason("events", float(tau)) is not None:
+                values[row] = math.nan
+        return values
+
+    def history(self, name: str) -> dict:
+        """d(column)/d(name) at fixed t on the output grid, per Response column
+        (u [m], theta [rad], u_dot [m/s], theta_dot [rad/s]); nan after a grazing event."""
+        j = self.index(name)
+        equivalent = self.outputs[:, j, :] + self.outputs_x * self.directions[j].log_factors
+        columns = self.history_columns(equivalent)
+        broken = self._first_break()
+        if broken is not None:
+            late = self.tau_out[: len(equivalent)] >= broken[0]
+            for key, column in columns.items():
+                column = np.array(column, dtype=float)
+                column[..., late] = math.nan
+                columns[key] = column
+        return columns
