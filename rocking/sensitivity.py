@@ -176,14 +176,47 @@ def _initial_names(prepared) -> list[str]:
     return coordinates + [f"{c}_dot" for c in coordinates]
 
 
-def _parameter(obj: Any, field: str, what: str) -> float:
-    """The value of the constructor parameter ``field`` of the dataclass ``obj`` [its unit]; a
-    ValueError naming the parameters where it has none."""
-    names = [f.name for f in dataclasses.fields(obj) if f.init] if dataclasses.is_dataclass(obj) else []
-    value = getattr(obj, field, None) if field in names else None
+def _parameter(obj: Any, name: str, what: str) -> tuple[float, Callable[[float], Any]]:
+    """The value [its unit] of the constructor parameter ``name`` of ``obj`` (a dataclass's field,
+    ``field[i]`` for an entry of a sequence field, or a user model's parameter or g) and a function
+    that makes ``obj`` with another value of it by its own constructor; a ValueError naming the
+    parameters where it has none."""
+    from .usermodel import UserStructure
+
+    if isinstance(obj, UserStructure):
+        values = obj.values
+        if name == "g":
+            return obj.g, lambda v: UserStructure(obj.model, values, v)
+        if name in values:
+            return values[name], lambda v: UserStructure(obj.model, {**values, name: v}, obj.g)
+        raise ValueError(f"{what} has no parameter {name!r} to differentiate; its parameters: {[*values, 'g']}")
+    fields = [f.name for f in dataclasses.fields(obj) if f.init] if dataclasses.is_dataclass(obj) else []
+    field, index = name, None
+    if name.endswith("]") and "[" in name:  # an entry of a sequence: stiffnesses[0]
+        field, _, rest = name[:-1].partition("[")
+        index = int(rest) if rest.isdigit() else -1
+    value = getattr(obj, field, None) if field in fields else None
+    if index is not None and isinstance(value, (tuple, list)) and 0 <= index < len(value):
+        entries = tuple(value)
+
+        def vary_entry(v):
+            return dataclasses.replace(obj, **{field: (*entries[:index], v, *entries[index + 1 :])})
+
+        value, make = entries[index], vary_entry
+    elif index is None:
+
+        def vary(v):
+            return dataclasses.replace(obj, **{field: v})
+
+        make = vary
+    else:
+        value = None
     if not isinstance(value, (int, float)) or isinstance(value, bool):
-        raise ValueError(f"{what} has no numeric parameter {field!r} to differentiate; its parameters: {names}")
-    return float(value)
+        raise ValueError(
+            f"{what} has no numeric parameter {name!r} to differentiate (an entry of a sequence is "
+            f"name[i]); its parameters: {fields}"
+        )
+    return float(value), make
 
 
 def seeds_for(names: Sequence[str], prepare: Callable[..., Any], args: dict) -> tuple[tuple[str, ...], list]:
@@ -246,18 +279,18 @@ def seeds_for(names: Sequence[str], prepare: Callable[..., Any], args: dict) -> 
                 seed[L.SEED["TABLE_GAIN"]] = base.encoded.cfg[0][L.CFG["TABLE_GAIN"]]
                 directions.append(_Direction(seed, np.zeros(len(base.terms.spec["state"]))))
                 continue
-            value = _parameter(excitation, field, f"the excitation {type(excitation).__name__}")
+            value, make = _parameter(excitation, field, f"the excitation {type(excitation).__name__}")
 
-            def excitation_at(v, field=field, excitation=excitation):
-                return _inputs(prepare(**{**args, "excitation": dataclasses.replace(excitation, **{field: v})}))
+            def excitation_at(v, make=make):
+                return _inputs(prepare(**{**args, "excitation": make(v)}))
 
             directions.append(_difference(excitation_at, value, name))
             continue
         structure = args["structure"]
-        value = _parameter(structure, name, f"the structure {type(structure).__name__}")
+        value, make = _parameter(structure, name, f"the structure {type(structure).__name__}")
 
-        def structure_at(v, name=name, structure=structure):
-            return _inputs(prepare(**{**args, "structure": dataclasses.replace(structure, **{name: v})}))
+        def structure_at(v, make=make):
+            return _inputs(prepare(**{**args, "structure": make(v)}))
 
         directions.append(_difference(structure_at, value, name))
     kind = base.encoded.icfg[0][L.ICFG["EXCITATION"]]

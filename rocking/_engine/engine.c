@@ -541,7 +541,14 @@ static long table_interval(ctx_t *c, double tau_sel) {
     return k < 0 ? 0 : k;
 }
 
-/* d(a)/dz along `seed` at tau [-] */
+/* Whether the pulse acts on the step whose middle is tau_sel: the steps end at the ends of its
+ * support, so each lies inside or outside it, and a derivative at a step's end is the one on its
+ * side (at the end of the support, the one inside would act on the whole next step's first stage) */
+static int pulse_acts(const ctx_t *c, double tau_sel) {
+    return c->pulse != NULL && tau_sel >= c->support[0] && tau_sel <= c->support[1];
+}
+
+/* d(a)/dz along `seed` at tau [-], on the step whose middle is tau_sel */
 static double accel_seed(ctx_t *c, const double *seed, double tau, double tau_sel) {
     if (c->exc_kind == EXC_TABLE) {
         double t0 = c->cfg[CFG_TABLE_TAU0], dt = c->cfg[CFG_TABLE_DTAU], x = (tau - t0) / dt;
@@ -551,8 +558,7 @@ static double accel_seed(ctx_t *c, const double *seed, double tau, double tau_se
         double dx = -seed[SEED_TABLE_TAU0] / dt - (tau - t0) / (dt * dt) * seed[SEED_TABLE_DTAU];
         return seed[SEED_TABLE_GAIN] * value + c->cfg[CFG_TABLE_GAIN] * (c->table[k + 1] - c->table[k]) * dx;
     }
-    if (c->pulse == NULL || tau < c->support[0] - c->support_margin || tau > c->support[1] + c->support_margin)
-        return 0.0;
+    if (!pulse_acts(c, tau_sel)) return 0.0;
     double zero = 0.0, da = 0.0;
     const double *arg[4] = {&tau, c->exc, &zero, seed + SEED_EXC};
     double *res[1] = {&da};
@@ -560,7 +566,7 @@ static double accel_seed(ctx_t *c, const double *seed, double tau, double tau_se
     return da;
 }
 
-/* d(a)/dtau at tau [-] */
+/* d(a)/dtau at tau [-], on the step whose middle is tau_sel */
 static double accel_rate(ctx_t *c, double tau, double tau_sel) {
     if (c->exc_kind == EXC_TABLE) {
         double x = (tau - c->cfg[CFG_TABLE_TAU0]) / c->cfg[CFG_TABLE_DTAU];
@@ -568,8 +574,7 @@ static double accel_rate(ctx_t *c, double tau, double tau_sel) {
         long k = table_interval(c, tau_sel);
         return c->cfg[CFG_TABLE_GAIN] * (c->table[k + 1] - c->table[k]) / c->cfg[CFG_TABLE_DTAU];
     }
-    if (c->pulse == NULL || tau < c->support[0] - c->support_margin || tau > c->support[1] + c->support_margin)
-        return 0.0;
+    if (!pulse_acts(c, tau_sel)) return 0.0;
     double one = 1.0, da = 0.0;
     const double *arg[4] = {&tau, c->exc, &one, ZEROS};
     double *res[1] = {&da};
@@ -629,6 +634,23 @@ static void sens_step(ctx_t *c, sens_t *sn, dense_t *d) {
             sn->r[2][m][i] = 2.0 * dS - h * (sn->K[0][m][i] + sn->K[RK8_STAGES][m][i]);
         }
     sn->full = 0;
+}
+
+/* The error norm of S over the step just made (sens_step), as rk_step_n's of x: the step is
+ * accepted only where both are <= 1, so S is as accurate as x (a pulse that ends in a kink of
+ * its parameter derivative, a fast flexible mode, would otherwise leave S behind) */
+static double sens_error(ctx_t *c, sens_t *sn, double h) {
+    double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], e5 = 0.0, e3 = 0.0;
+    int n = sn->k * c->nx;
+    for (int m = 0; m < sn->k; m++)
+        for (int i = 0; i < c->nx; i++) {
+            double a5 = 0.0, a3 = 0.0;
+            for (int j = 0; j < RK8_STAGES; j++) { a5 += RK8_E5[j] * sn->K[j][m][i]; a3 += RK8_E3[j] * sn->K[j][m][i]; }
+            double sc = atol + rtol * fmax(fabs(sn->S0[m][i]), fabs(sn->S1[m][i]));
+            e5 += (a5 / sc) * (a5 / sc); e3 += (a3 / sc) * (a3 / sc);
+        }
+    if (e5 == 0.0 && e3 == 0.0) return 0.0;
+    return fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * n);
 }
 
 static void sens_dense(ctx_t *c, sens_t *sn, dense_t *d, double tau, double (*S)[MAX_NX]) {
@@ -1329,6 +1351,11 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
         }
         double err = rk_step(&c, phase, tau, h, y, k1, y1, k7, &d);
         if (!isfinite(err)) { err = 1e10; }
+        if (sn != NULL && err <= 1.0) {  /* S over the step, and its error: the step must suit both */
+            sens_step(&c, sn, &d);
+            double err_s = sens_error(&c, sn, h);
+            err = isfinite(err_s) ? fmax(err, err_s) : 1e10;
+        }
         if (err > 1.0) {
             sum[SUM_N_REJECTED] += 1;
             h *= fmax(0.2, 0.9 * pow(err, -0.125));
@@ -1337,7 +1364,6 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
         sum[SUM_N_STEPS] += 1;
         for (int i = 0; i < c.ny; i++) if (!isfinite(y1[i])) status = ST_NONFINITE;
         if (status) break;
-        if (sn != NULL) sens_step(&c, sn, &d);
         /* the next step from this one's error, or from the error that the last step predicts
          * for this one's size (error ~ h^8) where that is larger: the estimate of an oscillating
          * error passes near 0 now and then, and a step grown on such a low estimate fails */
