@@ -46,24 +46,29 @@ class Comparison:
     comparable: bool
 
 
-def _moved(args: dict, name: str, value_step: float) -> tuple[dict, dict]:
-    """simulate()'s arguments with ``name`` moved by -+ its step (relative)."""
+def _moved(args: dict, name: str, relative_step: float) -> tuple[dict, dict, float]:
+    """simulate()'s arguments with ``name`` moved by -h and +h, and h (relative to its value)."""
     if name == "restitution":
         law = ImpactLaw.of(args["impact"])
-        r = float(law.restitution)  # type: ignore[arg-type]
-        h = value_step * max(abs(r), 1e-3)
-        return tuple(  # type: ignore[return-value]
-            {**args, "impact": dataclasses.replace(law, restitution=v)} for v in (r - h, r + h)
-        ), h
-    if name.startswith("initial."):
+        if law.restitution is None:
+            raise ValueError("compare_with_differences: the law takes no restitution")
+        value = float(law.restitution)
+
+        def make(v: float) -> dict:
+            return {**args, "impact": dataclasses.replace(law, restitution=v)}
+
+    elif name.startswith("initial."):
         raise ValueError("compare_with_differences: initial.* is checked through its closed forms")
-    if name.startswith("excitation."):
-        value, make = _parameter(args["excitation"], name[len("excitation.") :], "the excitation")
-        h = value_step * max(abs(value), 1e-3)
-        return tuple({**args, "excitation": make(v)} for v in (value - h, value + h)), h  # type: ignore[return-value]
-    value, make = _parameter(args["structure"], name, "the structure")
-    h = value_step * max(abs(value), 1e-3)
-    return tuple({**args, "structure": make(v)} for v in (value - h, value + h)), h  # type: ignore[return-value]
+    else:
+        excitation = name.startswith("excitation.")
+        key = "excitation" if excitation else "structure"
+        value, build = _parameter(args[key], name[len("excitation.") :] if excitation else name, f"the {key}")
+
+        def make(v: float) -> dict:
+            return {**args, key: build(v)}
+
+    h = relative_step * max(abs(value), 1e-3)
+    return make(value - h), make(value + h), h
 
 
 def compare_with_differences(
@@ -80,11 +85,13 @@ def compare_with_differences(
 ) -> list[Comparison]:
     """The engine's sensitivities of ``quantities`` to ``names`` against central differences of
     plain runs, one :class:`Comparison` per quantity and name."""
-    args = dict(structure=structure, excitation=excitation, t_end=t_end, impact=impact, options=options, initial=initial)
+    args = dict(
+        structure=structure, excitation=excitation, t_end=t_end, impact=impact, options=options, initial=initial
+    )
     response = simulate(**args, sensitivities=list(names))
     out = []
     for name in names:
-        (lo_args, hi_args), h = _moved(args, name, relative_step)
+        lo_args, hi_args, h = _moved(args, name, relative_step)
         lo, hi = simulate(**lo_args), simulate(**hi_args)
         same_events = len(lo.events) == len(hi.events) == len(response.events) and all(
             a.kind == b.kind for a, b in zip(lo.events, hi.events)
