@@ -54,9 +54,6 @@ SENSITIVITY_QUANTITIES = {
     "events.t": "s",
     "events.state_after": "the state's units",
 }
-#: Pulses whose acceleration jumps at an end of its support: a direction that moves an end
-#: would need the jump of S there (not yet: such a name is refused).
-_JUMPING_PULSES = {"cosine_pulse": "amp", "rectangular_pulse": "amp"}
 #: The relative step of the central differences of the nondimensionalisation [-].
 _STEP = 1e-3
 
@@ -293,17 +290,6 @@ def seeds_for(names: Sequence[str], prepare: Callable[..., Any], args: dict) -> 
             return _inputs(prepare(**{**args, "structure": make(v)}))
 
         directions.append(_difference(structure_at, value, name))
-    kind = base.encoded.icfg[0][L.ICFG["EXCITATION"]]
-    jumping = {L.EXCITATIONS[k]: v for k, v in _JUMPING_PULSES.items() if k in L.EXCITATIONS}
-    if kind in jumping:
-        exc = L.SEED["EXC"]
-        for name, direction in zip(names, directions):
-            moves = np.delete(direction.seed[exc : exc + L.SEED.size["EXC"]], 0)
-            if np.any(moves != 0.0):
-                raise ValueError(
-                    f"sensitivity to {name}: it moves an end of the pulse, where its acceleration jumps; "
-                    "not available yet for this pulse (use a sine pulse or an M&P wavelet)"
-                )
     return names, directions
 
 
@@ -388,9 +374,8 @@ class Sensitivities:
         value = self.run_summary[L.SUM["COORD_ABS_MAX"] + slot]
         tau = self.run_summary[L.SUM["TAU_COORD_ABS_MAX"] + slot]
         d = row[L.SSUM["COORD"] + slot] + row[L.SSUM["COORD_RATE"] + slot] * tau * self._dlog_p(j)
-        if row[L.SSUM["COORD_EXTREMUM"] + slot] and row[L.SSUM["COORD_ACC"] + slot] != 0.0:
-            dtau = -row[L.SSUM["COORD_RATE_S"] + slot] / row[L.SSUM["COORD_ACC"] + slot]
-            dt = (dtau - tau * self._dlog_p(j)) / self.p
+        if row[L.SSUM["COORD_MOVING"] + slot]:  # an extremum or an event
+            dt = (row[L.SSUM["COORD_DTAU"] + slot] - tau * self._dlog_p(j)) / self.p
         else:  # at the start or the end of the run: a fixed time
             dt = 0.0
         return value, tau, d, dt

@@ -175,8 +175,8 @@ def _model_kernels(models, builders, sensitivities=False):
             functions += [forward_kernel(fn) for fn in _kernel_functions(_forward_names(spec), builders)]
     functions += _kernel_functions(pulse_kernel_names(), builders)
     if sensitivities:
-        accelerations = [pulse["kernel"] for pulse in tables.EXCITATIONS.values()]
-        functions += [forward_kernel(fn) for fn in _kernel_functions(accelerations, builders)]
+        pulses = [name for pulse in tables.EXCITATIONS.values() for name in (pulse["kernel"], pulse["support"])]
+        functions += [forward_kernel(fn) for fn in _kernel_functions(pulses, builders)]
     return functions, prepared
 
 
@@ -276,7 +276,8 @@ def model_table_source(models=None, builders=None, prepared=None, sensitivities=
         entries.append(f"    /* {name} */ {{" + ", ".join(fields) + "}")
     lines += ['#include "rocking_kernels.h"', "const model_t rk_models[N_MODELS] = {", ",\n".join(entries), "};"]
     pulses = [
-        f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}, {forward(p['kernel'])}}}"
+        f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}, {forward(p['kernel'])}, "
+        f"{forward(p['support'])}}}"
         for name, p in tables.EXCITATIONS.items()
     ]
     lines += ["const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE] = {", ",\n".join(pulses), "};", ""]

@@ -779,19 +779,36 @@ static void sens_still(sens_t *sn, int nx) {
     sn->ev_flags = 0;
 }
 
-/* coordinate i has a new largest |value| at (tau, x), S there: its sensitivities, with the
- * rates and accelerations that move the instant (all signed as |x_i|) */
+/* coordinate i has a new largest |value| at (tau, x), S there (signed as |x_i|): at an extremum
+ * inside a step the instant moves by -S' / x'' (and the value by S alone, x' being 0); at a
+ * fixed instant (the run's start or end) the value at fixed t moves by S + x' tau dln(p) */
 static void sens_note(ctx_t *c, sens_t *sn, int phase, int i, double tau, const double *x, double (*S)[MAX_NX],
                       int extremum) {
     double f[MAX_NY], sg = x[i] < 0.0 ? -1.0 : 1.0;
-    c->rhs(c, phase, tau, x, f);
+    if (extremum) c->rhs(c, phase, tau, x, f);
     for (int j = 0; j < sn->k; j++) {
         double *row = sn->ssum + j * SSUM_N;
         row[SSUM_COORD + i] = sg * S[j][i];
-        row[SSUM_COORD_RATE_S + i] = sg * S[j][c->nq + i];
-        row[SSUM_COORD_RATE + i] = sg * x[c->nq + i];
-        row[SSUM_COORD_ACC + i] = sg * f[c->nq + i];
-        row[SSUM_COORD_EXTREMUM + i] = extremum;
+        row[SSUM_COORD_RATE + i] = extremum ? 0.0 : sg * x[c->nq + i];
+        row[SSUM_COORD_DTAU + i] = extremum ? -S[j][c->nq + i] / f[c->nq + i] : 0.0;
+        row[SSUM_COORD_MOVING + i] = extremum;
+    }
+}
+
+/* an event at tau where a coordinate's largest |value| was noted (its rate jumps there: a
+ * corner of |x_i|): the value and the instant move with the event */
+static void sens_event_max(ctx_t *c, out_t *o, double tau, const double *x) {
+    sens_t *sn = o->sn;
+    for (int i = 0; i < c->nq; i++) {
+        if (o->sum[SUM_TAU_COORD_ABS_MAX + i] != tau || o->sum[SUM_COORD_ABS_MAX + i] == 0.0) continue;
+        double sg = x[i] < 0.0 ? -1.0 : 1.0;
+        for (int j = 0; j < sn->k; j++) {
+            double *row = sn->ssum + j * SSUM_N;
+            row[SSUM_COORD + i] = sg * sn->ev_after[j][i];
+            row[SSUM_COORD_RATE + i] = 0.0;
+            row[SSUM_COORD_DTAU + i] = sn->ev_dtau[j];
+            row[SSUM_COORD_MOVING + i] = 1.0;
+        }
     }
 }
 
@@ -812,6 +829,62 @@ static void sens_advance(sens_t *sn, int nx, ctx_t *c, dense_t *d, double tau) {
     else sens_dense(c, sn, d, tau, sn->S);
     for (int j = 0; j < sn->k; j++)
         for (int i = 0; i < nx; i++) sn->growth[j] = fmax(sn->growth[j], fabs(sn->S[j][i]));
+}
+
+/* The rates of `phase` at y with the ground acceleration a (not the excitation's at tau) */
+static void rhs_with(ctx_t *c, int phase, const double *y, double a, double *dy) {
+    double s = (double)phase, *res[2] = {dy, dy + c->nx};
+    if (rocking(phase)) {
+        const double *arg[4] = {y, &s, c->params, &a};
+        call(c, c->m->rocking_rhs, arg, res);
+    } else {
+        const double *arg[3] = {y, c->params, &a};
+        call(c, c->m->contact_rhs, arg, res);
+    }
+}
+
+/* A step ended at tau where the ground acceleration may jump (an end of a pulse's support, a
+ * record's first or last sample): where that instant moves with z, S jumps by
+ * (f(a before) - f(a after)) dtau_kink */
+static void sens_kink(ctx_t *c, sens_t *sn, int phase, double tau, const double *y) {
+    double before = 0.0, after = 0.0, dkink[MAX_SENS] = {0};
+    int kink = 0;
+    if (c->exc_kind == EXC_TABLE) {
+        double t0 = c->cfg[CFG_TABLE_TAU0], dt = c->cfg[CFG_TABLE_DTAU], gain = c->cfg[CFG_TABLE_GAIN];
+        double last = t0 + dt * (double)(c->n_table - 1);
+        if (tau == t0 && t0 > 0.0) {
+            kink = 1; after = gain * c->table[0];
+            for (int j = 0; j < sn->k; j++) dkink[j] = sn->seed[j * SEED_N + SEED_TABLE_TAU0];
+        } else if (tau == last) {
+            kink = 1; before = gain * c->table[c->n_table - 1];
+            for (int j = 0; j < sn->k; j++) {
+                const double *seed = sn->seed + j * SEED_N;
+                dkink[j] = seed[SEED_TABLE_TAU0] + (double)(c->n_table - 1) * seed[SEED_TABLE_DTAU];
+            }
+        }
+    } else if (c->pulse != NULL && (tau == c->support[0] || tau == c->support[1])) {
+        int end = tau == c->support[1];
+        double inside = nextafter(tau, end ? -INFINITY : INFINITY), outside = nextafter(tau, end ? INFINITY : -INFINITY);
+        double v = 0.0, d_support[2];
+        const double *arg[2] = {&inside, c->exc};
+        double *res[2] = {end ? &before : &after, &v};
+        call(c, c->pulse->acceleration, arg, res);
+        arg[0] = &outside; res[0] = end ? &after : &before;
+        call(c, c->pulse->acceleration, arg, res);
+        for (int j = 0; j < sn->k; j++) {
+            const double *sarg[2] = {c->exc, sn->seed + j * SEED_N + SEED_EXC};
+            double *sres[1] = {d_support};
+            call(c, c->pulse->support_fwd, sarg, sres);
+            dkink[j] = d_support[end];
+        }
+        kink = 1;
+    }
+    if (!kink || before == after) return;
+    double fb[MAX_NY], fa[MAX_NY];
+    rhs_with(c, phase, y, before, fb);
+    rhs_with(c, phase, y, after, fa);
+    for (int j = 0; j < sn->k; j++)
+        for (int i = 0; i < c->nx; i++) sn->S[j][i] += (fb[i] - fa[i]) * dkink[j];
 }
 
 /* the output row `filled` of the sensitivities at a fixed time t = tau / p (tau moves with p,
@@ -840,7 +913,9 @@ static void log_event(ctx_t *c, out_t *o, int kind, double tau, int pb, int pa, 
     row[EV_ENERGY_BEFORE] = Eb; row[EV_ENERGY_AFTER] = Ea; row[EV_ANG_MOM_BEFORE] = Lb;
     row[EV_ANG_MOM_AFTER] = La; row[EV_FLAGS] = flags;
     sens_t *sn = o->sn;
-    if (sn == NULL || n >= sn->ev_cap) return;
+    if (sn == NULL) return;
+    sens_event_max(c, o, tau, xb);
+    if (n >= sn->ev_cap) return;
     for (int j = 0; j < sn->k; j++) {
         double *srow = sn->ev + (n * sn->k + j) * ESV_N;
         srow[ESV_TAU] = sn->ev_dtau[j]; srow[ESV_FLAGS] = sn->ev_flags;
@@ -1226,7 +1301,7 @@ static double rest_energy(ctx_t *c) {
 static int sensitivities_ready(const ctx_t *c) {
     const model_t *m = c->m;
     if (c->v_kind != EXC_NONE || m->contact_rhs_fwd == NULL) return 0;
-    if (c->pulse != NULL && c->pulse->acceleration_fwd == NULL) return 0;
+    if (c->pulse != NULL && (c->pulse->acceleration_fwd == NULL || c->pulse->support_fwd == NULL)) return 0;
     if (m->theta_index >= 0 && (m->rocking_rhs_fwd == NULL || m->rocking_guards_fwd == NULL
                                 || m->impact_fwd[c->law] == NULL || m->contact_map_fwd == NULL))
         return 0;
@@ -1346,7 +1421,11 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
         int to_limit = 0;
         if (tau + h >= limit) { h = limit - tau; to_limit = 1; }
         if (h <= 1e-14 * fmax(1.0, fabs(tau))) {
-            if (to_limit) { tau = limit; fresh = 1; g_start_valid = 0; h = h_wanted; continue; }
+            if (to_limit) {
+                tau = limit; fresh = 1; g_start_valid = 0; h = h_wanted;
+                if (sn != NULL) sens_kink(&c, sn, phase, tau, y);
+                continue;
+            }
             status = ST_STEP_UNDERFLOW; break;
         }
         double err = rk_step(&c, phase, tau, h, y, k1, y1, k7, &d);
@@ -1430,7 +1509,10 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
             tau += h;
             memcpy(y, y1, sizeof(double) * c.ny);
             memcpy(k1, k7, sizeof(double) * c.ny);  /* also at a kink: k7 is f at the same (tau, y) */
-            if (sn != NULL) sens_advance(sn, c.nx, NULL, NULL, 0.0);
+            if (sn != NULL) {
+                sens_advance(sn, c.nx, NULL, NULL, 0.0);
+                if (to_limit) sens_kink(&c, sn, phase, tau, y);
+            }
             memcpy(g_start, g1, sizeof(double) * MAX_GUARDS); g_start_valid = 1;
             double E = track(&c, &o, phase, tau, y);
             h = h_next;

@@ -163,15 +163,16 @@ SEED = _layout(
     "LOG_P",  # d ln(p)/dz: tau = p t moves with p, so the output at fixed t has f tau dln(p) added [-]
 )
 #: The sensitivities' summary of one run, per direction: each coordinate at its largest |value|
-#: (d|x_i|, d of its rate signed as |x_i|, and, not per direction, the rate and the acceleration
-#: there, and whether it was an extremum inside a step), the overturning time and the final state.
+#: (signed as |x_i|): where that instant moves (an extremum, an event), d|x_i| there as it moves
+#: and d tau of the instant; at a fixed instant (the start, the end), d|x_i| at fixed tau and the
+#: rate there (the value at fixed t adds rate tau dln p); then the overturning time and the final
+#: state.
 SSUM = _layout(
     "SSUM",
     ("COORD", MAX_NX // 2),
-    ("COORD_RATE_S", MAX_NX // 2),
     ("COORD_RATE", MAX_NX // 2),
-    ("COORD_ACC", MAX_NX // 2),
-    ("COORD_EXTREMUM", MAX_NX // 2),
+    ("COORD_DTAU", MAX_NX // 2),
+    ("COORD_MOVING", MAX_NX // 2),
     "TAU_OVERTURN",  # d tau_overturn (NaN: it did not overturn) [-]
     ("X_FINAL", MAX_NX),  # dx at the end of the run, at fixed tau [-]
     "GROWTH",  # the largest |dx| over the run [-]
@@ -318,8 +319,9 @@ typedef struct {{
 }} model_t;
 
 /* One pulse with a closed form: acceleration (and velocity) at tau, and its support; the
- * forward kernel of its acceleration (tau, params, d tau, d params) -> d a, or NULL. */
-typedef struct {{ int n_params; kernel_fn acceleration, support, acceleration_fwd; }} pulse_t;
+ * forward kernels of its acceleration (tau, params, d tau, d params) -> d a and of its support
+ * (params, d params) -> d support, or NULL. */
+typedef struct {{ int n_params; kernel_fn acceleration, support, acceleration_fwd, support_fwd; }} pulse_t;
 
 extern const model_t rk_models[N_MODELS];
 extern const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE];

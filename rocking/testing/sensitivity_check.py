@@ -1,7 +1,8 @@
 """The independent check of the forward sensitivities: central finite differences of plain runs.
 
-Each parameter is moved by +-h (its own constructor makes the moved structure, excitation, law
-or initial state) and the same quantities are read from the two plain runs; a quantity whose
+Each parameter is moved by +-h and +-h/2 (its own constructor makes the moved structure,
+excitation or law), the same quantities are read from the four plain runs, and the two central
+differences are extrapolated (Richardson: error O(h^4)); a quantity whose
 run changes its number of events, or whether it overturned, between the two has no finite
 difference to compare (the Response's own flags say whether it has a derivative).
 """
@@ -57,6 +58,14 @@ def _moved(args: dict, name: str, relative_step: float) -> tuple[dict, dict, flo
         def make(v: float) -> dict:
             return {**args, "impact": dataclasses.replace(law, restitution=v)}
 
+    elif name == "excitation.scale":  # a factor on a record, at 1
+        from ..excitations import GroundAcceleration
+
+        record, value = args["excitation"], 1.0
+
+        def make(v: float) -> dict:
+            return {**args, "excitation": GroundAcceleration(record.t, record.a * v, name=record.name)}
+
     elif name.startswith("initial."):
         raise ValueError("compare_with_differences: initial.* is checked through its closed forms")
     else:
@@ -71,6 +80,32 @@ def _moved(args: dict, name: str, relative_step: float) -> tuple[dict, dict, flo
     return make(value - h), make(value + h), h
 
 
+def _differences(args: dict, name: str, relative_step: float, response: Any, quantities: Sequence[str]):
+    """Richardson-extrapolated central differences of ``quantities`` at one step (None for a
+    quantity whose four runs do not all have the response's events)."""
+    lo_args, hi_args, h = _moved(args, name, relative_step)
+    near_lo, near_hi, _ = _moved(args, name, relative_step / 2)
+    runs = [simulate(**a) for a in (lo_args, hi_args, near_lo, near_hi)]
+    same_events = all(
+        len(run.events) == len(response.events)
+        and all(a.kind == b.kind for a, b in zip(run.events, response.events))
+        and run.overturned == response.overturned
+        for run in runs
+    )
+    out = {}
+    for quantity in quantities:
+        if not same_events:
+            out[quantity] = None
+            continue
+        if quantity == "events.t":
+            values = [np.array([e.t for e in run.events]) for run in runs]
+        else:
+            values = [np.atleast_1d(_SCALARS[quantity](run)).astype(float) for run in runs]
+        wide, narrow = (values[1] - values[0]) / (2 * h), (values[3] - values[2]) / h
+        out[quantity] = (4 * narrow - wide) / 3  # O(h^4)
+    return out
+
+
 def compare_with_differences(
     structure: Any,
     excitation: Any,
@@ -81,43 +116,108 @@ def compare_with_differences(
     options: Any = None,
     initial: Any = None,
     quantities: Sequence[str] = ("theta_max", "t_theta_max", "u_max", "t_overturn", "events.t"),
-    relative_step: float = 1e-4,
+    relative_steps: Sequence[float] = (1e-4, 1e-5, 1e-6),
 ) -> list[Comparison]:
     """The engine's sensitivities of ``quantities`` to ``names`` against central differences of
-    plain runs, one :class:`Comparison` per quantity and name."""
+    plain runs, one :class:`Comparison` per quantity and name. The differences are taken at each
+    of ``relative_steps`` and the one kept that agrees best with the next smaller step's (a
+    near-grazing impact makes the higher derivatives large, so a step that suits one case is too
+    long for another, and a shorter one is dominated by the integration's error)."""
     args = dict(
         structure=structure, excitation=excitation, t_end=t_end, impact=impact, options=options, initial=initial
     )
     response = simulate(**args, sensitivities=list(names))
     out = []
     for name in names:
-        lo_args, hi_args, h = _moved(args, name, relative_step)
-        lo, hi = simulate(**lo_args), simulate(**hi_args)
-        same_events = len(lo.events) == len(hi.events) == len(response.events) and all(
-            a.kind == b.kind for a, b in zip(lo.events, hi.events)
-        )
+        ladder = [_differences(args, name, step, response, quantities) for step in relative_steps]
         for quantity in quantities:
             analytic = np.atleast_1d(np.asarray(response.sensitivity(quantity, name), dtype=float))
             reason = response.sensitivity_reason(quantity, name)
-            if quantity == "events.t":
-                if same_events:
-                    fd = (np.array([e.t for e in hi.events]) - np.array([e.t for e in lo.events])) / (2 * h)
-                else:
-                    fd = np.full(len(analytic), math.nan)
-            else:
-                read = _SCALARS[quantity]
-                fd = np.atleast_1d((read(hi) - read(lo)) / (2 * h)).astype(float)
-            comparable = (
-                same_events
-                and lo.overturned == hi.overturned == response.overturned
-                and len(fd) == len(analytic)
-                and bool(np.all(np.isfinite(fd)))
-            )
-            scale = float(np.max(np.abs(fd))) if comparable and len(fd) else 0.0
+            estimates = [found[quantity] for found in ladder]
+            fd = np.full(len(analytic), math.nan)
+            usable = [e for e in estimates if e is not None and len(e) == len(analytic) and np.all(np.isfinite(e))]
+            if len(usable) == 1:
+                fd = usable[0]
+            elif usable:
+                gaps = [float(np.max(np.abs(a - b), initial=0.0)) for a, b in zip(usable, usable[1:])]
+                fd = usable[int(np.argmin(gaps)) + 1]  # the shorter step of the pair that agrees best
+            comparable = len(usable) > 0
+            scale = float(np.max(np.abs(fd), initial=0.0)) if comparable else 0.0
             error = (
-                float(np.max(np.abs(analytic - fd))) / max(scale, 1e-300)
+                float(np.max(np.abs(analytic - fd), initial=0.0)) / max(scale, 1e-300)
                 if comparable and reason is None and len(fd)
                 else math.nan
             )
             out.append(Comparison(quantity, name, analytic, fd, error, reason, comparable))
     return out
+
+
+@dataclass
+class Case:
+    """One random case of the finite-difference check: simulate()'s arguments and the names."""
+
+    label: str
+    args: dict
+    names: tuple
+
+
+def random_case(rng: np.random.Generator) -> Case:
+    """A random, non-trivial case: a rigid block (either kind), the flexible structure or a tower
+    of two masses, under an M&P wavelet, a sine pulse or a short synthetic record, with the rigid
+    or the restitution law, and the names that apply."""
+    from ..excitations import GroundAcceleration, MPWavelet, SinePulse
+    from ..multimass import MultiMassStructure
+    from ..options import IntegratorOptions
+    from ..structures import FlexibleStructure, RigidBlock
+
+    g = 9.81
+    p = float(rng.uniform(1.0, 3.0))
+    alpha = float(rng.uniform(0.1, 0.3))
+    model = str(rng.choice(["point-mass", "rectangular", "flexible", "tower"]))
+    if model in ("point-mass", "rectangular"):
+        structure: Any = RigidBlock.from_dimensionless(p, alpha, kind=model)
+        names = ["H", "B"]
+    elif model == "flexible":
+        structure = FlexibleStructure.from_dimensionless(
+            p, alpha, float(rng.uniform(3.0, 15.0)), float(rng.uniform(0.02, 0.1))
+        )
+        names = ["B", "omega_n", "zeta"]
+    else:
+        base = FlexibleStructure.from_dimensionless(p, alpha, 6.0, 0.05)
+        h = base.H
+        structure = MultiMassStructure(
+            B=base.B, heights=(0.5 * h, h), masses=(1.0, 1.0), stiffnesses=(4e3 * h, 2e3 * h), zeta=0.05
+        )
+        names = ["B", "stiffnesses[0]"]
+    kind = str(rng.choice(["wavelet", "sine", "record"]))
+    level = float(rng.uniform(1.2, 4.0)) * g * math.tan(alpha)  # above the uplift threshold
+    if kind == "wavelet":
+        omega = float(rng.uniform(1.0, 3.0)) * p
+        gamma = float(rng.uniform(1.5, 3.0))
+        excitation: Any = MPWavelet(
+            A=level / omega, omega=omega, gamma=gamma, phi=float(rng.uniform(-1, 1)), t0=2 * math.pi * gamma / omega
+        )
+        names += ["excitation.A", "excitation.omega", "excitation.phi"]
+    elif kind == "sine":
+        excitation = SinePulse(amplitude=level, omega=float(rng.uniform(1.0, 3.0)) * p)
+        names += ["excitation.amplitude", "excitation.omega"]
+    else:
+        t = np.arange(0.0, 4.0, 0.01)
+        freqs = rng.uniform(0.5, 3.0, 3) * p
+        phases = rng.uniform(0, 2 * math.pi, 3)
+        a = np.sin(np.pi * t / 4.0) ** 2 * sum(np.sin(f * t + ph) for f, ph in zip(freqs, phases)) / 3
+        excitation = GroundAcceleration(t, level * a / max(np.abs(a).max(), 1e-12), name="synthetic")
+        names += ["excitation.scale"]
+    law: Any = "rigid"
+    if rng.random() < 0.5:
+        law = ImpactLaw("restitution", float(rng.uniform(0.7, 0.95)))
+        names.append("restitution")
+    args = dict(
+        structure=structure,
+        excitation=excitation,
+        t_end=float(rng.uniform(4.0, 8.0)),
+        impact=law,
+        options=IntegratorOptions(rtol=1e-12),
+        initial=None,
+    )
+    return Case(f"{model} under a {kind}, {law if isinstance(law, str) else law.name}", args, tuple(names))
