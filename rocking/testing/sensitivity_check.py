@@ -10,6 +10,7 @@ difference to compare (the Response's own flags say whether it has a derivative)
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -92,7 +93,7 @@ def _differences(args: dict, name: str, relative_step: float, response: Any, qua
         and run.overturned == response.overturned
         for run in runs
     )
-    out = {}
+    out: dict[str, np.ndarray | None] = {}
     for quantity in quantities:
         if not same_events:
             out[quantity] = None
@@ -139,7 +140,7 @@ def compare_with_differences(
             if len(usable) == 1:
                 fd = usable[0]
             elif usable:
-                gaps = [float(np.max(np.abs(a - b), initial=0.0)) for a, b in zip(usable, usable[1:])]
+                gaps = [float(np.max(np.abs(a - b), initial=0.0)) for a, b in itertools.pairwise(usable)]
                 fd = usable[int(np.argmin(gaps)) + 1]  # the shorter step of the pair that agrees best
             comparable = len(usable) > 0
             scale = float(np.max(np.abs(fd), initial=0.0)) if comparable else 0.0
