@@ -711,7 +711,9 @@ static void sens_event_time(ctx_t *c, sens_t *sn, int phase, int which, double t
             e[i] = 0.0;
         }
         guards_fwd(c, phase, x, a, ZEROS, ZEROS, 1.0, g);
-        scale = sqrt(gx2 * f2) + fabs(g[which] * adot);
+        /* the rate of a's term against a's own size (tau is of order 1 per radian of the
+         * structure's motion): a guard reached at a peak of the excitation grazes too */
+        scale = sqrt(gx2 * f2) + fabs(g[which]) * (fabs(adot) + fabs(a));
         for (int j = 0; j < sn->k; j++) {
             const double *seed = sn->seed + j * SEED_N;
             guards_fwd(c, phase, x, a, sn->S[j], seed + SEED_PARAMS, accel_seed(c, seed, tau, sn->tau_sel), g);

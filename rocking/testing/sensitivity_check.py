@@ -47,6 +47,14 @@ class Comparison:
     reason: str | None
     comparable: bool
 
+    def agrees(self, rtol: float = 1e-6, atol: float = 1e-8) -> bool:
+        """Whether the two agree to ``rtol`` of the largest finite difference, or ``atol`` [the
+        quantity's unit over the parameter's] where that is about 0."""
+        if not self.comparable or self.reason is not None:
+            return True  # nothing to compare
+        scale = float(np.max(np.abs(self.finite_difference), initial=0.0))
+        return bool(np.max(np.abs(self.analytic - self.finite_difference), initial=0.0) <= rtol * scale + atol)
+
 
 def _moved(args: dict, name: str, relative_step: float) -> tuple[dict, dict, float]:
     """simulate()'s arguments with ``name`` moved by -h and +h, and h (relative to its value)."""
@@ -117,7 +125,7 @@ def compare_with_differences(
     options: Any = None,
     initial: Any = None,
     quantities: Sequence[str] = ("theta_max", "t_theta_max", "u_max", "t_overturn", "events.t"),
-    relative_steps: Sequence[float] = (1e-4, 1e-5, 1e-6),
+    relative_steps: Sequence[float] = (1e-3, 1e-4, 1e-5, 1e-6),
 ) -> list[Comparison]:
     """The engine's sensitivities of ``quantities`` to ``names`` against central differences of
     plain runs, one :class:`Comparison` per quantity and name. The differences are taken at each
@@ -166,7 +174,7 @@ def random_case(rng: np.random.Generator) -> Case:
     """A random, non-trivial case: a rigid block (either kind), the flexible structure or a tower
     of two masses, under an M&P wavelet, a sine pulse or a short synthetic record, with the rigid
     or the restitution law, and the names that apply."""
-    from ..excitations import GroundAcceleration, MPWavelet, SinePulse
+    from ..excitations import CosinePulse, GroundAcceleration, MPWavelet, RectangularPulse, SinePulse
     from ..multimass import MultiMassStructure
     from ..options import IntegratorOptions
     from ..structures import FlexibleStructure, RigidBlock
@@ -190,7 +198,7 @@ def random_case(rng: np.random.Generator) -> Case:
             B=base.B, heights=(0.5 * h, h), masses=(1.0, 1.0), stiffnesses=(4e3 * h, 2e3 * h), zeta=0.05
         )
         names = ["B", "stiffnesses[0]"]
-    kind = str(rng.choice(["wavelet", "sine", "record"]))
+    kind = str(rng.choice(["wavelet", "sine", "cosine", "rectangular", "record"]))
     level = float(rng.uniform(1.2, 4.0)) * g * math.tan(alpha)  # above the uplift threshold
     if kind == "wavelet":
         omega = float(rng.uniform(1.0, 3.0)) * p
@@ -199,9 +207,13 @@ def random_case(rng: np.random.Generator) -> Case:
             A=level / omega, omega=omega, gamma=gamma, phi=float(rng.uniform(-1, 1)), t0=2 * math.pi * gamma / omega
         )
         names += ["excitation.A", "excitation.omega", "excitation.phi"]
-    elif kind == "sine":
-        excitation = SinePulse(amplitude=level, omega=float(rng.uniform(1.0, 3.0)) * p)
+    elif kind in ("sine", "cosine"):
+        pulse = SinePulse if kind == "sine" else CosinePulse
+        excitation = pulse(amplitude=level, omega=float(rng.uniform(1.0, 3.0)) * p)
         names += ["excitation.amplitude", "excitation.omega"]
+    elif kind == "rectangular":
+        excitation = RectangularPulse(amplitude=level, duration=float(rng.uniform(0.5, 2.0)) / p)
+        names += ["excitation.amplitude", "excitation.duration"]
     else:
         t = np.arange(0.0, 4.0, 0.01)
         freqs = rng.uniform(0.5, 3.0, 3) * p

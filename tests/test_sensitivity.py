@@ -1,0 +1,223 @@
+"""Forward sensitivities through impacts (rocking.sensitivity): closed forms, finite differences,
+what does not exist, bad input."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rocking import FlexibleStructure, RigidBlock, simulate
+from rocking._engine import build
+from rocking._engine import layout as L
+from rocking.excitations import GroundAcceleration, MPWavelet, SinePulse
+from rocking.impact import ImpactLaw
+from rocking.options import IntegratorOptions
+from rocking.testing.sensitivity_check import compare_with_differences, random_case
+
+TIGHT = IntegratorOptions(rtol=1e-12)
+
+
+def _free_rocking(kind, r, theta0, **kw):
+    block = RigidBlock.from_dimensionless(p=2.0, alpha=0.2, kind=kind)
+    response = simulate(
+        block,
+        None,
+        t_end=8.0,
+        impact=ImpactLaw("restitution", r),
+        initial=(0.0, theta0, 0.0, 0.0),
+        sensitivities=["restitution", "initial.theta"],
+        **kw,
+    )
+    return block, response
+
+
+@pytest.mark.parametrize("kind", ["point-mass", "rectangular"])
+def test_free_rocking_peaks_and_impact_rates_follow_their_closed_forms(kind):
+    # cos(alpha - theta_N) = cos(alpha) + r^(2N) (cos(alpha - theta_0) - cos(alpha)), and
+    # |theta'+_N| = r^N p sqrt(2 (cos(alpha - theta_0) - cos(alpha))): values and derivatives
+    r, theta0 = 0.9, 0.12
+    block, response = _free_rocking(kind, r, theta0)
+    a, p = block.alpha, block.p
+    gap = math.cos(a - theta0) - math.cos(a)
+    _, peaks = response.peaks
+    d_r, d_theta0 = (response.sensitivity("peaks", name) for name in ("restitution", "initial.theta"))
+    assert len(peaks) >= 6
+    for n in range(1, 7):
+        c = math.cos(a) + r ** (2 * n) * gap
+        theta_n = a - math.acos(c)
+        dc_dr = 2 * n * r ** (2 * n - 1) * gap
+        dc_dtheta0 = r ** (2 * n) * math.sin(a - theta0)
+        sign = np.sign(peaks[n - 1])
+        assert abs(peaks[n - 1]) == pytest.approx(theta_n, rel=1e-8)
+        assert sign * d_r[n - 1] == pytest.approx(dc_dr / math.sin(a - theta_n), rel=1e-8)
+        assert sign * d_theta0[n - 1] == pytest.approx(dc_dtheta0 / math.sin(a - theta_n), rel=1e-8)
+    impacts = [i for i, e in enumerate(response.events) if e.kind == "impact"]
+    rates_r = response.sensitivity("events.state_after", "restitution")
+    rates_theta0 = response.sensitivity("events.state_after", "initial.theta")
+    for n, i in enumerate(impacts[:6], start=1):
+        rate = response.events[i].state_after[3]
+        sign = np.sign(rate)
+        assert abs(rate) == pytest.approx(r**n * p * math.sqrt(2 * gap), rel=1e-8)
+        assert sign * rates_r[i][3] == pytest.approx(n * r ** (n - 1) * p * math.sqrt(2 * gap), rel=1e-8)
+        assert sign * rates_theta0[i][3] == pytest.approx(
+            r**n * p * math.sin(a - theta0) / math.sqrt(2 * gap), rel=1e-8
+        )
+
+
+def test_the_run_with_sensitivities_is_the_plain_run_to_its_tolerance():
+    structure = FlexibleStructure.from_dimensionless(2.0, 0.2, 8.0, 0.05)
+    wavelet = MPWavelet(A=0.5, omega=5.0, gamma=2.0, phi=0.3, t0=2.0)
+    plain = simulate(structure, wavelet, t_end=8.0)
+    with_s = simulate(structure, wavelet, t_end=8.0, sensitivities=["B", "zeta"])
+    assert with_s.theta_max == pytest.approx(plain.theta_max, rel=1e-5)
+    assert [e.kind for e in with_s.events] == [e.kind for e in plain.events]
+    assert plain.sensitivities is None
+    with pytest.raises(ValueError, match="no sensitivities"):
+        plain.sensitivity("theta_max", "B")
+
+
+@pytest.mark.parametrize(
+    "structure, excitation, names",
+    [
+        (
+            FlexibleStructure.from_dimensionless(2.0, 0.2, 8.0, 0.05),
+            MPWavelet(A=0.4, omega=5.0, gamma=2.0, phi=0.3, t0=2.0),
+            ["H", "B", "omega_n", "zeta", "excitation.A", "excitation.omega", "excitation.gamma", "excitation.phi"],
+        ),
+        (RigidBlock.from_dimensionless(2.0, 0.2, kind="rectangular"), SinePulse(0.3 * 9.81, 3.0), ["H", "B", "g"]),
+    ],
+    ids=["flexible-wavelet", "block-sine"],
+)
+def test_every_sensitivity_agrees_with_central_differences(structure, excitation, names):
+    comparisons = compare_with_differences(structure, excitation, names, t_end=8.0, options=TIGHT)
+    compared = [c for c in comparisons if c.comparable and c.reason is None]
+    assert len(compared) >= len(names) * 2
+    bad = [(c.quantity, c.name, c.relative_error) for c in compared if not c.agrees()]
+    assert not bad
+
+
+def test_random_cases_agree_with_central_differences(test_size):
+    """Blocks, the flexible structure and towers under wavelets, pulses (some with jumps) and
+    records, with the rigid and the restitution laws: every sensitivity that exists agrees with
+    Richardson-extrapolated central differences to 1e-5, and 99 % of them to 1e-6."""
+    rng = np.random.default_rng(20261224)
+    n = 12
+    compared = agree = 0
+    for _ in range(n):
+        case = random_case(rng)
+        for c in compare_with_differences(**case.args, names=case.names):
+            if not c.comparable or c.reason is not None:
+                continue
+            compared += 1
+            agree += c.agrees(rtol=1e-6)
+            assert c.agrees(rtol=1e-5), (case.label, c.quantity, c.name, c.analytic, c.finite_difference)
+    assert compared > 100 and agree >= 0.99 * compared
+
+
+@pytest.mark.slow
+def test_a_thousand_random_cases_agree_with_central_differences(test_size):
+    rng = np.random.default_rng(1000)
+    n = 60 if test_size == "small" else 1000
+    compared = agree = flagged = 0
+    for _ in range(n):
+        case = random_case(rng)
+        for c in compare_with_differences(**case.args, names=case.names):
+            flagged += c.reason is not None
+            if not c.comparable or c.reason is not None:
+                continue
+            compared += 1
+            agree += c.agrees(rtol=1e-6)
+            assert c.agrees(rtol=1e-5), (case.label, c.quantity, c.name, c.analytic, c.finite_difference)
+    assert agree >= 0.99 * compared
+    print(f"{n} cases: {agree} of {compared} sensitivities within 1e-6 of the differences; {flagged} flagged")
+
+
+def test_an_overturned_run_has_no_theta_max_sensitivity_but_its_overturning_time():
+    block = RigidBlock.from_dimensionless(2.0, 0.2)
+    response = simulate(block, SinePulse(0.3 * 9.81, 3.0), t_end=6.0, sensitivities=["B"])
+    assert response.overturned
+    assert math.isnan(response.sensitivity("theta_max", "B"))
+    assert "overturned" in response.sensitivity_reason("theta_max", "B")
+    assert math.isfinite(response.sensitivity("t_overturn", "B"))
+    assert response.sensitivity_reason("t_overturn", "B") is None
+
+
+def test_a_grazing_uplift_is_flagged_not_differentiated():
+    # a sine pulse whose peak just reaches the uplift threshold: the guard's rate is ~0 there
+    block = RigidBlock.from_dimensionless(2.0, 0.2)
+    threshold = 9.81 * math.tan(block.alpha)
+    response = simulate(block, SinePulse(threshold * (1 + 1e-13), 1.0), t_end=8.0, sensitivities=["B"])
+    assert response.events and response.events[0].kind == "uplift"
+    assert np.isnan(response.sensitivity("events.t", "B")[0])
+    assert "grazes" in response.sensitivity_reason("events.t", "B")
+    assert np.all(np.isnan(response.sensitivity_history("B")["theta"][-5:]))
+
+
+def test_a_record_is_differentiated_by_its_scale_and_its_time_axis():
+    t = np.arange(0.0, 3.0, 0.01)
+    record = GroundAcceleration(t, 3.0 * np.sin(4.0 * t) * np.sin(np.pi * t / 3.0) ** 2, name="synthetic")
+    block = RigidBlock.from_dimensionless(2.0, 0.15)
+    comparisons = compare_with_differences(block, record, ["excitation.scale", "H"], t_end=5.0, options=TIGHT)
+    compared = [c for c in comparisons if c.comparable and c.reason is None]
+    assert compared and all(c.agrees() for c in compared)
+
+
+def test_the_history_is_at_fixed_time_and_in_the_response_units():
+    structure = FlexibleStructure.from_dimensionless(2.0, 0.2, 8.0, 0.05)
+    wavelet = MPWavelet(A=0.4, omega=5.0, gamma=2.0, phi=0.3, t0=2.0)
+    grid = np.linspace(0.0, 6.0, 61)
+    response = simulate(structure, wavelet, t_end=6.0, t_eval=grid, options=TIGHT, sensitivities=["H"])
+    history = response.sensitivity_history("H")
+    h = 1e-5 * structure.H
+    runs = [
+        simulate(
+            FlexibleStructure(structure.H + s, structure.B, structure.omega_n, structure.zeta),
+            wavelet,
+            t_end=6.0,
+            t_eval=grid,
+            options=TIGHT,
+        )
+        for s in (-h, h)
+    ]
+    for column in ("u", "theta", "u_dot", "theta_dot"):
+        fd = (getattr(runs[1], column) - getattr(runs[0], column)) / (2 * h)
+        assert np.allclose(history[column], fd, rtol=1e-5, atol=1e-7 * np.abs(fd).max())
+
+
+@pytest.mark.parametrize(
+    "names, message",
+    [
+        (["Q"], "no numeric parameter 'Q'"),
+        (["B", "B"], "given twice"),
+        ([str(i) for i in range(17)], "at most 16"),
+        ([3], "must be a str"),
+        (["restitution"], "takes no coefficient"),
+        (["excitation.scale"], "for a record"),
+        (["initial.z"], "initial state's entries"),
+        ([], "at least one"),
+    ],
+)
+def test_bad_names_are_refused_with_a_clear_message(names, message):
+    block = RigidBlock.from_dimensionless(2.0, 0.2)
+    with pytest.raises(ValueError, match=message):
+        simulate(block, SinePulse(3.0, 3.0), t_end=4.0, sensitivities=names)
+
+
+def test_a_parameter_at_the_edge_of_its_range_is_differenced_on_its_side():
+    structure = FlexibleStructure.from_dimensionless(2.0, 0.2, 8.0, 0.0)
+    wavelet = MPWavelet(A=0.4, omega=5.0, gamma=2.0, phi=0.3, t0=2.0)
+    response = simulate(structure, wavelet, t_end=6.0, sensitivities=["zeta"])
+    assert math.isfinite(response.sensitivity("u_max", "zeta"))
+
+
+def test_a_start_at_rest_has_no_derivative_in_the_initial_angle():
+    block = RigidBlock.from_dimensionless(2.0, 0.2)
+    with pytest.raises(ValueError, match="starting phase"):
+        simulate(block, None, t_end=4.0, sensitivities=["initial.theta"])
+
+
+def test_the_engine_refuses_seeds_it_cannot_follow():
+    cfg = np.zeros(L.CFG.n)
+    icfg = np.zeros(L.ICFG.n, dtype=np.int64)
+    with pytest.raises(ValueError, match="1 to 16 rows"):
+        build.run_sensitivities(cfg, icfg, [], [], [0.0], np.zeros((17, L.SEED.n)))
