@@ -193,6 +193,14 @@ def _parameter(obj: Any, name: str, what: str) -> tuple[float, Callable[[float],
         field, _, rest = name[:-1].partition("[")
         index = int(rest) if rest.isdigit() else -1
     value = getattr(obj, field, None) if field in fields else None
+    if index is None and isinstance(value, (tuple, list)) and value and len(set(value)) == 1:
+        # one value for every entry (a tower's zeta given once): the constructor spreads it again
+        try:
+            dataclasses.replace(obj, **{field: value[0]})
+        except (TypeError, ValueError):
+            pass
+        else:
+            value = value[0]
     if index is not None and isinstance(value, (tuple, list)) and 0 <= index < len(value):
         entries = tuple(value)
 
@@ -209,10 +217,13 @@ def _parameter(obj: Any, name: str, what: str) -> tuple[float, Callable[[float],
     else:
         value = None
     if not isinstance(value, (int, float)) or isinstance(value, bool):
-        raise ValueError(
-            f"{what} has no numeric parameter {name!r} to differentiate (an entry of a sequence is "
-            f"name[i]); its parameters: {fields}"
+        found = getattr(obj, field, None) if field in fields else None
+        hint = (
+            f"; {field} has one value per entry: name one, {field}[0] .. {field}[{len(found) - 1}]"
+            if isinstance(found, (tuple, list)) and found
+            else ""
         )
+        raise ValueError(f"{what} has no numeric parameter {name!r} to differentiate{hint}; its parameters: {fields}")
     return float(value), make
 
 
@@ -222,6 +233,11 @@ def seeds_for(names: Sequence[str], prepare: Callable[..., Any], args: dict) -> 
     (rocking.simulate._prepare): the names and their :class:`_Direction`."""
     if isinstance(names, str):
         names = [name.strip() for name in names.split(",") if name.strip()]
+    if not isinstance(names, (list, tuple)):
+        raise ValueError(f"sensitivities: a list of parameter names (or one comma-separated str), got {names!r}")
+    for name in names:
+        if not isinstance(name, str):
+            raise ValueError(f"sensitivities: a name must be a str, got {name!r}")
     names = tuple(names)
     if not names:
         raise ValueError("sensitivities: name at least one parameter")
@@ -235,8 +251,6 @@ def seeds_for(names: Sequence[str], prepare: Callable[..., Any], args: dict) -> 
     law = base.law
     directions = []
     for name in names:
-        if not isinstance(name, str):
-            raise ValueError(f"sensitivities: a name must be a str, got {name!r}")
         if name == "restitution":
             if law.restitution is None:
                 raise ValueError(

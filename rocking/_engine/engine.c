@@ -524,8 +524,12 @@ struct sens {
     double *out;                          /* per output row, k rows of nx */
     double *peaks; long peak_cap, n_peaks;  /* rows of PEAK_N + 2 k */
     double ev_dtau[MAX_SENS], ev_after[MAX_SENS][MAX_NX];  /* of the event about to be logged */
+    int kink_passed[4];                   /* sens_kinks: the kinks the run has passed */
     int ev_flags, flags;
     double growth[MAX_SENS];              /* the largest |S| so far */
+    /* the free vibration in full contact: dA/dz of each direction, and the blocks of
+     * exp([[A, 0], [dA, A]] dt) for the last dt: S <- F x + E S */
+    double dA[MAX_SENS][MAX_NX * MAX_NX], F[MAX_SENS][MAX_NX * MAX_NX], E[MAX_NX * MAX_NX];
 };
 
 /* an event whose time is this close to stationary (|g'| below this times its scale) grazes */
@@ -533,12 +537,13 @@ static const double GRAZING = 1e-6;
 
 static const double ZEROS[MAX_PARAMS > MAX_NX ? MAX_PARAMS : MAX_NX] = {0};
 
-/* the interval k of a record's samples that holds tau_sel (the step's middle) */
+/* the interval k of a record's samples that holds tau_sel (the step's middle), or -1 where the
+ * step is before its first sample or after its last (the steps end at both) */
 static long table_interval(ctx_t *c, double tau_sel) {
     double x = (tau_sel - c->cfg[CFG_TABLE_TAU0]) / c->cfg[CFG_TABLE_DTAU];
+    if (c->n_table < 2 || x < 0.0 || x > (double)(c->n_table - 1)) return -1;
     long k = (long)floor(x);
-    if (k > c->n_table - 2) k = c->n_table - 2;
-    return k < 0 ? 0 : k;
+    return k > c->n_table - 2 ? c->n_table - 2 : k;
 }
 
 /* Whether the pulse acts on the step whose middle is tau_sel: the steps end at the ends of its
@@ -552,8 +557,8 @@ static int pulse_acts(const ctx_t *c, double tau_sel) {
 static double accel_seed(ctx_t *c, const double *seed, double tau, double tau_sel) {
     if (c->exc_kind == EXC_TABLE) {
         double t0 = c->cfg[CFG_TABLE_TAU0], dt = c->cfg[CFG_TABLE_DTAU], x = (tau - t0) / dt;
-        if (c->n_table < 2 || x < 0.0 || x > (double)(c->n_table - 1)) return 0.0;
         long k = table_interval(c, tau_sel);
+        if (k < 0) return 0.0;
         double f = x - (double)k, value = (1.0 - f) * c->table[k] + f * c->table[k + 1];
         double dx = -seed[SEED_TABLE_TAU0] / dt - (tau - t0) / (dt * dt) * seed[SEED_TABLE_DTAU];
         return seed[SEED_TABLE_GAIN] * value + c->cfg[CFG_TABLE_GAIN] * (c->table[k + 1] - c->table[k]) * dx;
@@ -569,9 +574,8 @@ static double accel_seed(ctx_t *c, const double *seed, double tau, double tau_se
 /* d(a)/dtau at tau [-], on the step whose middle is tau_sel */
 static double accel_rate(ctx_t *c, double tau, double tau_sel) {
     if (c->exc_kind == EXC_TABLE) {
-        double x = (tau - c->cfg[CFG_TABLE_TAU0]) / c->cfg[CFG_TABLE_DTAU];
-        if (c->n_table < 2 || x < 0.0 || x > (double)(c->n_table - 1)) return 0.0;
         long k = table_interval(c, tau_sel);
+        if (k < 0) return 0.0;
         return c->cfg[CFG_TABLE_GAIN] * (c->table[k + 1] - c->table[k]) / c->cfg[CFG_TABLE_DTAU];
     }
     if (!pulse_acts(c, tau_sel)) return 0.0;
@@ -642,13 +646,16 @@ static void sens_step(ctx_t *c, sens_t *sn, dense_t *d) {
 static double sens_error(ctx_t *c, sens_t *sn, double h) {
     double rtol = c->cfg[CFG_RTOL], atol = c->cfg[CFG_ATOL], e5 = 0.0, e3 = 0.0;
     int n = sn->k * c->nx;
-    for (int m = 0; m < sn->k; m++)
+    for (int m = 0; m < sn->k; m++) {
+        double size = 0.0;  /* the direction's size: its small entries need not be absolute to atol */
+        for (int i = 0; i < c->nx; i++) size = fmax(size, fmax(fabs(sn->S0[m][i]), fabs(sn->S1[m][i])));
         for (int i = 0; i < c->nx; i++) {
             double a5 = 0.0, a3 = 0.0;
             for (int j = 0; j < RK8_STAGES; j++) { a5 += RK8_E5[j] * sn->K[j][m][i]; a3 += RK8_E3[j] * sn->K[j][m][i]; }
-            double sc = atol + rtol * fmax(fabs(sn->S0[m][i]), fabs(sn->S1[m][i]));
+            double sc = atol + rtol * fmax(fmax(fabs(sn->S0[m][i]), fabs(sn->S1[m][i])), size);
             e5 += (a5 / sc) * (a5 / sc); e3 += (a3 / sc) * (a3 / sc);
         }
+    }
     if (e5 == 0.0 && e3 == 0.0) return 0.0;
     return fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * n);
 }
@@ -845,48 +852,56 @@ static void rhs_with(ctx_t *c, int phase, const double *y, double a, double *dy)
     }
 }
 
-/* A step ended at tau where the ground acceleration may jump (an end of a pulse's support, a
- * record's first or last sample): where that instant moves with z, S jumps by
- * (f(a before) - f(a after)) dtau_kink */
-static void sens_kink(ctx_t *c, sens_t *sn, int phase, double tau, const double *y) {
-    double before = 0.0, after = 0.0, dkink[MAX_SENS] = {0};
-    int kink = 0;
-    if (c->exc_kind == EXC_TABLE) {
-        double t0 = c->cfg[CFG_TABLE_TAU0], dt = c->cfg[CFG_TABLE_DTAU], gain = c->cfg[CFG_TABLE_GAIN];
-        double last = t0 + dt * (double)(c->n_table - 1);
-        if (tau == t0 && t0 > 0.0) {
-            kink = 1; after = gain * c->table[0];
-            for (int j = 0; j < sn->k; j++) dkink[j] = sn->seed[j * SEED_N + SEED_TABLE_TAU0];
-        } else if (tau == last) {
-            kink = 1; before = gain * c->table[c->n_table - 1];
+/* Whether the run at tau has reached kink q where the ground acceleration may jump: a record's
+ * first (0) and last (1) sample, a pulse's start (2) and end (3), each as the step limits treat
+ * them (a sample within 1e-9 of its interval counts as reached, a break within rounding) */
+static int kink_reached(const ctx_t *c, int q, double tau) {
+    if (q < 2) {
+        if (c->exc_kind != EXC_TABLE || c->n_table < 1) return 0;
+        double x = (tau - c->cfg[CFG_TABLE_TAU0]) / c->cfg[CFG_TABLE_DTAU] + 1e-9;
+        return x >= (q == 0 ? 0.0 : (double)(c->n_table - 1));
+    }
+    if (c->pulse == NULL) return 0;
+    return c->support[q - 2] <= tau * (1 + 1e-15) + 1e-15;
+}
+
+/* Where the run has passed a kink since the last call (at tau, where the step or event left
+ * it): S jumps by (f(a before) - f(a after)) dtau_kink, the kink's instant moving with z. */
+static void sens_kinks(ctx_t *c, sens_t *sn, int phase, double tau, const double *y) {
+    for (int q = 0; q < 4; q++) {
+        if (sn->kink_passed[q] || !kink_reached(c, q, tau)) continue;
+        sn->kink_passed[q] = 1;
+        double before = 0.0, after = 0.0, dkink[MAX_SENS];
+        if (q < 2) {
+            double gain = c->cfg[CFG_TABLE_GAIN];
+            if (q == 0) after = gain * c->table[0]; else before = gain * c->table[c->n_table - 1];
             for (int j = 0; j < sn->k; j++) {
                 const double *seed = sn->seed + j * SEED_N;
-                dkink[j] = seed[SEED_TABLE_TAU0] + (double)(c->n_table - 1) * seed[SEED_TABLE_DTAU];
+                dkink[j] = seed[SEED_TABLE_TAU0] + (q == 0 ? 0.0 : (double)(c->n_table - 1) * seed[SEED_TABLE_DTAU]);
+            }
+        } else {
+            int end = q == 3;
+            double at = c->support[end], v = 0.0, d_support[2];
+            double inside = nextafter(at, end ? -INFINITY : INFINITY), outside = nextafter(at, end ? INFINITY : -INFINITY);
+            const double *arg[2] = {&inside, c->exc};
+            double *res[2] = {end ? &before : &after, &v};
+            call(c, c->pulse->acceleration, arg, res);
+            arg[0] = &outside; res[0] = end ? &after : &before;
+            call(c, c->pulse->acceleration, arg, res);
+            for (int j = 0; j < sn->k; j++) {
+                const double *sarg[2] = {c->exc, sn->seed + j * SEED_N + SEED_EXC};
+                double *sres[1] = {d_support};
+                call(c, c->pulse->support_fwd, sarg, sres);
+                dkink[j] = d_support[end];
             }
         }
-    } else if (c->pulse != NULL && (tau == c->support[0] || tau == c->support[1])) {
-        int end = tau == c->support[1];
-        double inside = nextafter(tau, end ? -INFINITY : INFINITY), outside = nextafter(tau, end ? INFINITY : -INFINITY);
-        double v = 0.0, d_support[2];
-        const double *arg[2] = {&inside, c->exc};
-        double *res[2] = {end ? &before : &after, &v};
-        call(c, c->pulse->acceleration, arg, res);
-        arg[0] = &outside; res[0] = end ? &after : &before;
-        call(c, c->pulse->acceleration, arg, res);
-        for (int j = 0; j < sn->k; j++) {
-            const double *sarg[2] = {c->exc, sn->seed + j * SEED_N + SEED_EXC};
-            double *sres[1] = {d_support};
-            call(c, c->pulse->support_fwd, sarg, sres);
-            dkink[j] = d_support[end];
-        }
-        kink = 1;
+        if (before == after) continue;
+        double fb[MAX_NY], fa[MAX_NY];
+        rhs_with(c, phase, y, before, fb);
+        rhs_with(c, phase, y, after, fa);
+        for (int j = 0; j < sn->k; j++)
+            for (int i = 0; i < c->nx; i++) sn->S[j][i] += (fb[i] - fa[i]) * dkink[j];
     }
-    if (!kink || before == after) return;
-    double fb[MAX_NY], fa[MAX_NY];
-    rhs_with(c, phase, y, before, fb);
-    rhs_with(c, phase, y, after, fa);
-    for (int j = 0; j < sn->k; j++)
-        for (int i = 0; i < c->nx; i++) sn->S[j][i] += (fb[i] - fa[i]) * dkink[j];
 }
 
 /* the output row `filled` of the sensitivities at a fixed time t = tau / p (tau moves with p,
@@ -1007,8 +1022,9 @@ typedef struct { int enabled; double A[MAX_NX * MAX_NX]; } free_contact_t;
 
 /* E = exp(M) of an n x n matrix (row by row): its Taylor series at M / 2^s, |M / 2^s| <= 1/2,
  * to the last term that still counts, squared s times */
+#define MAX_EXPM (2 * MAX_NX)  /* the sensitivities' block matrix [[A, 0], [dA, A]] */
 static void expm(const double *M, int n, double *E) {
-    double norm = 0.0, X[MAX_NX * MAX_NX], T[MAX_NX * MAX_NX], U[MAX_NX * MAX_NX];
+    double norm = 0.0, X[MAX_EXPM * MAX_EXPM], T[MAX_EXPM * MAX_EXPM], U[MAX_EXPM * MAX_EXPM];
     for (int i = 0; i < n; i++) {
         double row = 0.0;
         for (int j = 0; j < n; j++) row += fabs(M[i * n + j]);
@@ -1091,19 +1107,56 @@ static void free_advance(const free_contact_t *fc, int n, double *x, double dt, 
 
 /* The rest of the run from (tau, y) in phase 0 as the free vibration: the output points after
  * tau and the state at tau_end (y becomes it, with W kept and D from the energy balance). */
+/* S over dt of the free vibration, from x before it: S <- F x + E S, with [[E, 0], [F, E]] =
+ * exp([[A, 0], [dA, A]] dt) of each direction (kept between calls for the same dt) */
+static void sens_free_advance(ctx_t *c, sens_t *sn, const free_contact_t *fc, const double *x, double dt,
+                              double *h) {
+    int n = c->nx, m = 2 * n;
+    if (dt == 0.0) return;
+    if (!(isfinite(*h) && fabs(dt - *h) <= 1e-9 * fabs(*h))) {
+        double M[MAX_EXPM * MAX_EXPM], X[MAX_EXPM * MAX_EXPM];
+        for (int j = 0; j < sn->k; j++) {
+            memset(M, 0, sizeof(double) * m * m);
+            for (int r = 0; r < n; r++)
+                for (int q = 0; q < n; q++) {
+                    M[r * m + q] = M[(n + r) * m + n + q] = fc->A[r * n + q] * dt;
+                    M[(n + r) * m + q] = sn->dA[j][r * n + q] * dt;
+                }
+            expm(M, m, X);
+            for (int r = 0; r < n; r++)
+                for (int q = 0; q < n; q++) { sn->F[j][r * n + q] = X[(n + r) * m + q]; sn->E[r * n + q] = X[(n + r) * m + n + q]; }
+        }
+        *h = dt;
+    }
+    for (int j = 0; j < sn->k; j++) {
+        double next[MAX_NX];
+        for (int r = 0; r < n; r++) {
+            double sum = 0.0;
+            for (int q = 0; q < n; q++) sum += sn->F[j][r * n + q] * x[q] + sn->E[r * n + q] * sn->S[j][q];
+            next[r] = sum;
+        }
+        for (int r = 0; r < n; r++) { sn->S[j][r] = next[r]; sn->growth[j] = fmax(sn->growth[j], fabs(next[r])); }
+    }
+}
+
 static void finish_free_contact(ctx_t *c, out_t *o, const free_contact_t *fc, double tau, double *y,
                                 double tau_end) {
     int n = c->nx;
-    double phi[MAX_NX * MAX_NX], h = NAN, t_prev = tau;
+    double phi[MAX_NX * MAX_NX], h = NAN, h_sens = NAN, t_prev = tau, x[MAX_NX];
     double E_start = energy(c, 0, y), D_start = y[n + 1];  /* W = y[n] stays */
     while (o->filled < o->n_out && o->out_tau[o->filled] <= tau_end) {
         double t = o->out_tau[o->filled];
+        memcpy(x, y, sizeof(double) * n);
         free_advance(fc, n, y, t - t_prev, phi, &h);
+        if (o->sn != NULL) sens_free_advance(c, o->sn, fc, x, t - t_prev, &h_sens);
         y[n + 1] = D_start + (E_start - energy(c, 0, y));
+        if (o->sn != NULL) sens_output(c, o, 0, NULL, t, y, 0);
         put_output(c, o, 0, y);
         t_prev = t;
     }
+    memcpy(x, y, sizeof(double) * n);
     free_advance(fc, n, y, tau_end - t_prev, phi, &h);
+    if (o->sn != NULL) sens_free_advance(c, o->sn, fc, x, tau_end - t_prev, &h_sens);
     y[n + 1] = D_start + (E_start - energy(c, 0, y));
 }
 
@@ -1345,19 +1398,27 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
     /* not where the settled-demand certificate is on: in contact it stops the run first, under
      * the same margins, so the free-contact test would only repeat its kernel call */
     fc.enabled = !st.enabled && c.m->contact_matrix != NULL && c.m->coordinate_reach != NULL
-                 && (c.m->uplift_margin != NULL || c.m->n_contact_guards == 0) && sn == NULL;
+                 && (c.m->uplift_margin != NULL || c.m->n_contact_guards == 0)
+                 && (sn == NULL || c.m->contact_matrix_fwd != NULL);
     if (fc.enabled) {
         const double *arg[1] = {c.params};
         double *res[1] = {fc.A};
         call(&c, c.m->contact_matrix, arg, res);
+        for (int j = 0; sn != NULL && j < sn->k; j++) {  /* dA/dz of each direction */
+            const double *sarg[2] = {c.raw_params, sn->seed + j * SEED_N + SEED_PARAMS};
+            double *sres[1] = {sn->dA[j]};
+            call(&c, c.m->contact_matrix_fwd, sarg, sres);
+        }
     }
     sum[SUM_TAU_FREE_CONTACT] = -1.0;
 
     double y[MAX_NY] = {0}, k1[MAX_NY], y1[MAX_NY], k7[MAX_NY];
     for (int i = 0; i < c.nx; i++) y[i] = cfg[CFG_X0 + i];
-    if (sn != NULL)
+    if (sn != NULL) {
         for (int j = 0; j < sn->k; j++)
             for (int i = 0; i < c.nx; i++) sn->S[j][i] = sn->seed[j * SEED_N + SEED_X0 + i];
+        for (int q = 0; q < 4; q++) sn->kink_passed[q] = kink_reached(&c, q, 0.0);  /* from the start on */
+    }
     double tau = 0.0, tau_end = cfg[CFG_TAU_END], h_max = cfg[CFG_H_MAX], h_max_free = cfg[CFG_H_MAX_FREE];
     double h = fmin(h_max, 1e-3), tau_last_impact = -INFINITY;
     double err_last = 0.0, h_last = 1.0;  /* the last accepted step's error norm and size */
@@ -1425,7 +1486,7 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
         if (h <= 1e-14 * fmax(1.0, fabs(tau))) {
             if (to_limit) {
                 tau = limit; fresh = 1; g_start_valid = 0; h = h_wanted;
-                if (sn != NULL) sens_kink(&c, sn, phase, tau, y);
+                if (sn != NULL) sens_kinks(&c, sn, phase, tau, y);
                 continue;
             }
             status = ST_STEP_UNDERFLOW; break;
@@ -1513,7 +1574,7 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
             memcpy(k1, k7, sizeof(double) * c.ny);  /* also at a kink: k7 is f at the same (tau, y) */
             if (sn != NULL) {
                 sens_advance(sn, c.nx, NULL, NULL, 0.0);
-                if (to_limit) sens_kink(&c, sn, phase, tau, y);
+                sens_kinks(&c, sn, phase, tau, y);
             }
             memcpy(g_start, g1, sizeof(double) * MAX_GUARDS); g_start_valid = 1;
             double E = track(&c, &o, phase, tau, y);
@@ -1533,6 +1594,7 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
         track_extrema(&c, &o, &d, tau, y, t_ev, ye);
         fill_outputs(&c, &o, phase, &d, t_ev, ye, 1);
         if (sn != NULL) sens_advance(sn, c.nx, &c, &d, t_ev >= tau + h ? NAN : t_ev);
+        if (sn != NULL) sens_kinks(&c, sn, phase, t_ev, ye);
         tau = t_ev;
         memcpy(y, ye, sizeof(double) * c.ny);
         fresh = 1; g_start_valid = 0;
@@ -1658,7 +1720,7 @@ int rk_simulate_sens(const double *cfg, const long *icfg, const double *exc, con
                      const double *out_tau, long n_out, double *out_y, double *out_aux, double *ev, long ev_cap,
                      double *sum, long n_sens, const double *seeds, double *ssum, double *ev_sens, double *out_sens,
                      double *peaks, long peak_cap) {
-    sens_t *sn = n_sens >= 1 && n_sens <= MAX_SENS ? calloc(1, sizeof(sens_t)) : NULL;  /* 55 kB: off the stack */
+    sens_t *sn = n_sens >= 1 && n_sens <= MAX_SENS ? calloc(1, sizeof(sens_t)) : NULL;  /* 120 kB: off the stack */
     if (sn == NULL) {
         memset(sum, 0, sizeof(double) * SUM_N);
         sum[SUM_STATUS] = ST_BAD_INPUT;

@@ -243,7 +243,14 @@ KERNEL_ROLES = (
 #: The forward kernels of a run with sensitivities (build.py generates them from the kernels
 #: of the same role without ``_fwd``; NULL in an engine built without them), then per law
 #: ``impact_fwd``.
-FORWARD_ROLES = ("rocking_rhs_fwd", "contact_rhs_fwd", "rocking_guards_fwd", "contact_guards_fwd", "contact_map_fwd")
+FORWARD_ROLES = (
+    "rocking_rhs_fwd",
+    "contact_rhs_fwd",
+    "rocking_guards_fwd",
+    "contact_guards_fwd",
+    "contact_map_fwd",
+    "contact_matrix_fwd",
+)
 
 
 def _enum(layout):
