@@ -144,6 +144,17 @@ def forward_kernel(fn):
     )
 
 
+def gradient_kernel(fn):
+    """A pulse's acceleration (its first output) and its gradient with respect to its time and
+    parameters, ``(tau, params) -> (a, da/dtau, da/dparams...)``, by CasADi's symbolic
+    differentiation, named ``<fn>_grad``: one call gives the value and every direction's
+    derivative (a dot product with its seed)."""
+    tau, params = ca.SX.sym("tau"), ca.SX.sym("params", fn.sparsity_in(1))
+    a = fn.call([tau, params])[0]
+    grad = ca.densify(ca.vertcat(a, ca.jacobian(a, ca.vertcat(tau, params)).T))
+    return ca.Function(fn.name() + "_grad", [tau, params], [grad], ["tau", "params"], ["gradient"])
+
+
 #: The kernels of each role that have a forward kernel (FORWARD_ROLES), and the pulses'.
 _FORWARD_OF = {role[: -len("_fwd")]: role for role in L.FORWARD_ROLES}
 
@@ -160,7 +171,7 @@ def _model_kernels(models, builders, sensitivities=False):
     hoisted (:func:`hoist_parameters`), and for each model the name of its ``prepare`` kernel
     (or None) and the length of its kernels' parameter vector. With ``sensitivities``, also the
     forward kernels of each model's rates, guards and maps and of the pulses (on the parameters
-    as given: not hoisted)."""
+    hoisted, with the forward kernel of ``prepare``)."""
     functions, prepared = [], {}
     for model, spec in models.items():
         prepare, kernels = hoist_parameters(
@@ -169,14 +180,19 @@ def _model_kernels(models, builders, sensitivities=False):
         functions += [_with_dense_outputs(fn) for fn in kernels]
         if prepare is not None:
             functions.append(prepare)
+        if sensitivities:  # of the hoisted kernels: they read the parameter vector as the plain ones
+            differentiated = set(_forward_names(spec))
+            functions += [forward_kernel(fn) for fn in kernels if fn.name() in differentiated]
+            if prepare is not None:
+                functions.append(forward_kernel(prepare))
         size = prepare.size1_out(0) if prepare is not None else len(spec["params"])
         prepared[model] = (None if prepare is None else prepare.name(), size)
-        if sensitivities:
-            functions += [forward_kernel(fn) for fn in _kernel_functions(_forward_names(spec), builders)]
     functions += _kernel_functions(pulse_kernel_names(), builders)
     if sensitivities:
-        pulses = [name for pulse in tables.EXCITATIONS.values() for name in (pulse["kernel"], pulse["support"])]
-        functions += [forward_kernel(fn) for fn in _kernel_functions(pulses, builders)]
+        accelerations = [pulse["kernel"] for pulse in tables.EXCITATIONS.values()]
+        supports = [pulse["support"] for pulse in tables.EXCITATIONS.values()]
+        functions += [gradient_kernel(fn) for fn in _kernel_functions(accelerations, builders)]
+        functions += [forward_kernel(fn) for fn in _kernel_functions(supports, builders)]
     return functions, prepared
 
 
@@ -257,7 +273,11 @@ def model_table_source(models=None, builders=None, prepared=None, sensitivities=
         fields += [f".{role} = {roles.get(role) or 'NULL'}" for role in L.KERNEL_ROLES]
         fields += [f".{role} = {forward(roles.get(base))}" for base, role in _FORWARD_OF.items()]
         prepare, n_kernel_params = prepared.get(name, (None, len(spec["params"])))
-        fields += [f".kernel_params = {prepare or 'NULL'}", f".n_kernel_params = {n_kernel_params}"]
+        fields += [
+            f".kernel_params = {prepare or 'NULL'}",
+            f".kernel_params_fwd = {forward(prepare)}",
+            f".n_kernel_params = {n_kernel_params}",
+        ]
         for phase, role in (("rocking", "rocking_guards"), ("contact", "contact_guards")):
             guards = spec[role]
             fields.append(f".n_{phase}_guards = {len(guards)}")
@@ -276,8 +296,8 @@ def model_table_source(models=None, builders=None, prepared=None, sensitivities=
         entries.append(f"    /* {name} */ {{" + ", ".join(fields) + "}")
     lines += ['#include "rocking_kernels.h"', "const model_t rk_models[N_MODELS] = {", ",\n".join(entries), "};"]
     pulses = [
-        f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}, {forward(p['kernel'])}, "
-        f"{forward(p['support'])}}}"
+        f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}, "
+        f"{p['kernel'] + '_grad' if sensitivities else 'NULL'}, {forward(p['support'])}}}"
         for name, p in tables.EXCITATIONS.items()
     ]
     lines += ["const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE] = {", ",\n".join(pulses), "};", ""]

@@ -36,7 +36,8 @@ struct ctx {
      * end and the next step's first stage all read it at the same instant */
     double acc_tau, acc_value; int acc_valid;
     double support[2], support_margin;  /* where a pulse acts, in tau */
-    const double *raw_params;  /* the model's parameters as given (the forward kernels read these) */
+    const double *raw_params;  /* the model's parameters as given (before the kernels' own vector) */
+    double grad_tau, grad[2 + MAX_PULSE_PARAMS]; int grad_valid;  /* pulse_gradient() at grad_tau */
     /* the vertical excitation (v_kind as exc_kind, EXC_NONE: none): gravity acts as g (1 + a_v) */
     int v_kind; const double *v_exc, *v_table; long v_n_table; const pulse_t *v_pulse;
     double v_support[2], v_support_margin, v_acc_tau, v_acc_value; int v_acc_valid;
@@ -291,6 +292,22 @@ static void hermite_eval_n(dense_t *d, double tau, double *y, int n) {
 
 static void dense_eval(dense_t *d, double tau, double *y) { dense_eval_n(d, tau, y, d->ny); }
 
+/* The rate d(y)/d(tau) of the first n entries of the dense output at tau: its polynomial's
+ * derivative (forward mode through the nested form), no kernel call */
+static void dense_rate_n(dense_t *d, double tau, double *dy, int n) {
+    dense_complete(d);
+    double x = (tau - d->tau0) / d->h, x1 = 1.0 - x, (*r)[MAX_NY] = d->r;
+    for (int i = 0; i < n; i++) {
+        double v = r[5][i] + x * r[6][i], dv = r[6][i];
+        double w = r[4][i] + x1 * v, dw = -v + x1 * dv;
+        v = r[3][i] + x * w; dv = w + x * dw;
+        w = r[2][i] + x1 * v; dw = -v + x1 * dv;
+        v = r[1][i] + x * w; dv = w + x * dw;
+        w = r[0][i] + x1 * v; dw = -v + x1 * dv;
+        dy[i] = (w + x * dw) / d->h;
+    }
+}
+
 /* One attempted step from (tau, y) with k1 = f(tau, y): y1 and the error norm; if the step is
  * accepted (norm <= 1), also k13 = f(tau+h, y1), which the error does not need, so a rejected
  * step spares that stage. d keeps the stages for the dense output. Inlined with ny a constant
@@ -525,6 +542,9 @@ struct sens {
     double *peaks; long peak_cap, n_peaks;  /* rows of PEAK_N + 2 k */
     double ev_dtau[MAX_SENS], ev_after[MAX_SENS][MAX_NX];  /* of the event about to be logged */
     int kink_passed[4];                   /* sens_kinks: the kinks the run has passed */
+    /* d(kernels' parameter vector)/dz of each direction: the forward kernels read the hoisted
+     * vector as the plain ones do (sin(alpha) and the like once per run, not per call) */
+    double dkp[MAX_SENS][MAX_KERNEL_PARAMS];
     int ev_flags, flags;
     double growth[MAX_SENS];              /* the largest |S| so far */
     /* the free vibration in full contact: dA/dz of each direction, and the blocks of
@@ -535,7 +555,7 @@ struct sens {
 /* an event whose time is this close to stationary (|g'| below this times its scale) grazes */
 static const double GRAZING = 1e-6;
 
-static const double ZEROS[MAX_PARAMS > MAX_NX ? MAX_PARAMS : MAX_NX] = {0};
+static const double ZEROS[MAX_KERNEL_PARAMS + MAX_PARAMS + MAX_NX] = {0};
 
 /* the interval k of a record's samples that holds tau_sel (the step's middle), or -1 where the
  * step is before its first sample or after its last (the steps end at both) */
@@ -553,6 +573,18 @@ static int pulse_acts(const ctx_t *c, double tau_sel) {
     return c->pulse != NULL && tau_sel >= c->support[0] && tau_sel <= c->support[1];
 }
 
+/* (a, da/dtau, da/dparams) of the pulse at tau: one kernel call for the value and every
+ * direction's derivative (kept for tau) */
+static const double *pulse_gradient(ctx_t *c, double tau) {
+    if (!(c->grad_valid && tau == c->grad_tau)) {
+        const double *arg[2] = {&tau, c->exc};
+        double *res[1] = {c->grad};
+        call(c, c->pulse->acceleration_grad, arg, res);
+        c->grad_tau = tau; c->grad_valid = 1;
+    }
+    return c->grad;
+}
+
 /* d(a)/dz along `seed` at tau [-], on the step whose middle is tau_sel */
 static double accel_seed(ctx_t *c, const double *seed, double tau, double tau_sel) {
     if (c->exc_kind == EXC_TABLE) {
@@ -564,10 +596,9 @@ static double accel_seed(ctx_t *c, const double *seed, double tau, double tau_se
         return seed[SEED_TABLE_GAIN] * value + c->cfg[CFG_TABLE_GAIN] * (c->table[k + 1] - c->table[k]) * dx;
     }
     if (!pulse_acts(c, tau_sel)) return 0.0;
-    double zero = 0.0, da = 0.0;
-    const double *arg[4] = {&tau, c->exc, &zero, seed + SEED_EXC};
-    double *res[1] = {&da};
-    call(c, c->pulse->acceleration_fwd, arg, res);
+    const double *grad = pulse_gradient(c, tau), *dexc = seed + SEED_EXC;
+    double da = 0.0;
+    for (int i = 0; i < c->pulse->n_params; i++) da += grad[2 + i] * dexc[i];
     return da;
 }
 
@@ -579,26 +610,23 @@ static double accel_rate(ctx_t *c, double tau, double tau_sel) {
         return c->cfg[CFG_TABLE_GAIN] * (c->table[k + 1] - c->table[k]) / c->cfg[CFG_TABLE_DTAU];
     }
     if (!pulse_acts(c, tau_sel)) return 0.0;
-    double one = 1.0, da = 0.0;
-    const double *arg[4] = {&tau, c->exc, &one, ZEROS};
-    double *res[1] = {&da};
-    call(c, c->pulse->acceleration_fwd, arg, res);
-    return da;
+    return pulse_gradient(c, tau)[1];
 }
 
 /* dS/dtau of every direction at (tau, x) in `phase`, for S */
 static void sens_rates(ctx_t *c, sens_t *sn, int phase, double tau, double tau_sel, const double *x,
                        double (*S)[MAX_NX], double (*dS)[MAX_NX]) {
-    double a = accel(c, tau), s = (double)phase;
+    /* a pulse's value comes with its gradient, which the directions need anyway */
+    double a = pulse_acts(c, tau_sel) ? pulse_gradient(c, tau)[0] : accel(c, tau), s = (double)phase;
     for (int j = 0; j < sn->k; j++) {
         const double *seed = sn->seed + j * SEED_N;
         double da = accel_seed(c, seed, tau, tau_sel);
         double *res[1] = {dS[j]};
         if (rocking(phase)) {
-            const double *arg[7] = {x, &s, c->raw_params, &a, S[j], seed + SEED_PARAMS, &da};
+            const double *arg[7] = {x, &s, c->params, &a, S[j], sn->dkp[j], &da};
             call(c, c->m->rocking_rhs_fwd, arg, res);
         } else {
-            const double *arg[6] = {x, c->raw_params, &a, S[j], seed + SEED_PARAMS, &da};
+            const double *arg[6] = {x, c->params, &a, S[j], sn->dkp[j], &da};
             call(c, c->m->contact_rhs_fwd, arg, res);
         }
     }
@@ -686,10 +714,10 @@ static void guards_fwd(ctx_t *c, int phase, const double *x, double a, const dou
     double *res[1] = {dg};
     if (rocking(phase)) {
         double s = (double)phase;
-        const double *arg[8] = {x, &s, c->raw_params, &a, c->limits, dx, dparams, &da};
+        const double *arg[8] = {x, &s, c->params, &a, c->limits, dx, dparams, &da};
         call(c, c->m->rocking_guards_fwd, arg, res);
     } else {
-        const double *arg[6] = {x, c->raw_params, &a, dx, dparams, &da};
+        const double *arg[6] = {x, c->params, &a, dx, dparams, &da};
         call(c, c->m->contact_guards_fwd, arg, res);
     }
 }
@@ -723,7 +751,7 @@ static void sens_event_time(ctx_t *c, sens_t *sn, int phase, int which, double t
         scale = sqrt(gx2 * f2) + fabs(g[which]) * (fabs(adot) + fabs(a));
         for (int j = 0; j < sn->k; j++) {
             const double *seed = sn->seed + j * SEED_N;
-            guards_fwd(c, phase, x, a, sn->S[j], seed + SEED_PARAMS, accel_seed(c, seed, tau, sn->tau_sel), g);
+            guards_fwd(c, phase, x, a, sn->S[j], sn->dkp[j], accel_seed(c, seed, tau, sn->tau_sel), g);
             dtau[j] = -g[which] / rate;
         }
     }
@@ -743,7 +771,7 @@ static void sens_map(ctx_t *c, sens_t *sn, kernel_fn map_fwd, int phase, const d
             for (int i = 0; i < c->nx; i++) after[j][i] = i < c->nq ? v[i] : 0.0;
             continue;
         }
-        const double *arg[7] = {x, &s, c->raw_params, &c->restitution, v, seed + SEED_PARAMS, seed + SEED_RESTITUTION};
+        const double *arg[7] = {x, &s, c->params, &c->restitution, v, sn->dkp[j], seed + SEED_RESTITUTION};
         double *res[1] = {after[j]};
         call(c, map_fwd, arg, res);
     }
@@ -910,8 +938,12 @@ static void sens_output(ctx_t *c, out_t *o, int phase, dense_t *d, double tau, c
     sens_t *sn = o->sn;
     double f[MAX_NY], St[MAX_SENS][MAX_NX], (*S)[MAX_NX] = sn->S;
     if (sn->out == NULL) return;
-    if (use_dense) { sens_dense(c, sn, d, tau, St); S = St; }
-    c->rhs(c, phase, tau, y, f);
+    if (use_dense) {
+        sens_dense(c, sn, d, tau, St); S = St;
+        dense_rate_n(d, tau, f, c->nx);  /* the rates of the dense output: no kernel call per point */
+    } else {
+        c->rhs(c, phase, tau, y, f);
+    }
     for (int j = 0; j < sn->k; j++) {
         double *row = sn->out + (o->filled * sn->k + j) * c->nx, lp = sn->seed[j * SEED_N + SEED_LOG_P];
         for (int i = 0; i < c->nx; i++) row[i] = S[j][i] + f[i] * tau * lp;
@@ -1355,8 +1387,9 @@ static double rest_energy(ctx_t *c) {
  * (an engine built with them, and no vertical excitation, whose kernels have none yet). */
 static int sensitivities_ready(const ctx_t *c) {
     const model_t *m = c->m;
-    if (c->v_kind != EXC_NONE || m->contact_rhs_fwd == NULL) return 0;
-    if (c->pulse != NULL && (c->pulse->acceleration_fwd == NULL || c->pulse->support_fwd == NULL)) return 0;
+    if (c->v_kind != EXC_NONE || m->contact_rhs_fwd == NULL || (m->kernel_params != NULL && m->kernel_params_fwd == NULL))
+        return 0;
+    if (c->pulse != NULL && (c->pulse->acceleration_grad == NULL || c->pulse->support_fwd == NULL)) return 0;
     if (m->theta_index >= 0 && (m->rocking_rhs_fwd == NULL || m->rocking_guards_fwd == NULL
                                 || m->impact_fwd[c->law] == NULL || m->contact_map_fwd == NULL))
         return 0;
@@ -1374,6 +1407,16 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
         return ST_BAD_INPUT;
     }
     int phase = (int)icfg[ICFG_PHASE0];
+    for (int j = 0; sn != NULL && j < sn->k; j++) {  /* d(kernels' parameter vector)/dz, once */
+        const double *dparams = sn->seed + j * SEED_N + SEED_PARAMS;
+        if (c.m->kernel_params_fwd != NULL) {
+            const double *arg[2] = {c.raw_params, dparams};
+            double *res[1] = {sn->dkp[j]};
+            call(&c, c.m->kernel_params_fwd, arg, res);
+        } else {
+            memcpy(sn->dkp[j], dparams, sizeof(double) * c.m->n_params);
+        }
+    }
     double breaks[4] = {c.support[0], c.support[1]};  /* where a pulse starts and ends, in order */
     long n_breaks = c.pulse != NULL ? 2 : 0, bp = 0;
     if (c.v_pulse != NULL) {  /* and where a vertical one does */
@@ -1405,7 +1448,7 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
         double *res[1] = {fc.A};
         call(&c, c.m->contact_matrix, arg, res);
         for (int j = 0; sn != NULL && j < sn->k; j++) {  /* dA/dz of each direction */
-            const double *sarg[2] = {c.raw_params, sn->seed + j * SEED_N + SEED_PARAMS};
+            const double *sarg[2] = {c.params, sn->dkp[j]};
             double *sres[1] = {sn->dA[j]};
             call(&c, c.m->contact_matrix_fwd, sarg, sres);
         }

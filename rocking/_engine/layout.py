@@ -316,7 +316,7 @@ typedef struct {{
 {kernels}
     /* params -> the kernels' parameter vector: params, then their parameter-only
      * subexpressions (build.py hoists them out of the kernels); NULL: params itself */
-    kernel_fn kernel_params;
+    kernel_fn kernel_params, kernel_params_fwd;  /* and its forward kernel (a build with sensitivities) */
     int n_kernel_params;
     int n_rocking_guards, n_contact_guards, rocking_guards_need_a, contact_guards_need_a;
     guard_t rocking_guard[MAX_GUARDS], contact_guard[MAX_GUARDS];
@@ -326,9 +326,9 @@ typedef struct {{
 }} model_t;
 
 /* One pulse with a closed form: acceleration (and velocity) at tau, and its support; the
- * forward kernels of its acceleration (tau, params, d tau, d params) -> d a and of its support
- * (params, d params) -> d support, or NULL. */
-typedef struct {{ int n_params; kernel_fn acceleration, support, acceleration_fwd, support_fwd; }} pulse_t;
+ * gradient of its acceleration (tau, params) -> (da/dtau, da/dparams) and the forward kernel of
+ * its support (params, d params) -> d support, or NULL (an engine built without them). */
+typedef struct {{ int n_params; kernel_fn acceleration, support, acceleration_grad, support_fwd; }} pulse_t;
 
 extern const model_t rk_models[N_MODELS];
 extern const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE];
