@@ -40,6 +40,7 @@ nav:
       - Demand maps: tutorials/demand-maps.md
       - Exceedance probabilities: tutorials/exceedance.md
       - IDA and fragility: tutorials/assessment.md
+      - Sensitivities through impacts: tutorials/sensitivities.md
       - A three-mass tower: tutorials/multi-mass.md
       - A sweep on a Dask cluster: tutorials/dask-sweep.md
       - A model of your own: tutorials/user-model.md
@@ -58,6 +59,7 @@ nav:
       - rocking.resultants: api/resultants.md
       - rocking.excitations: api/excitations.md
       - rocking.simulate: api/simulate.md
+      - rocking.sensitivity: api/sensitivity.md
       - rocking.impact: api/impact.md
       - rocking.options: api/options.md
       - rocking.constants: api/constants.md

@@ -36,8 +36,9 @@ _SCALARS = {
 @dataclass
 class Comparison:
     """One quantity's sensitivity to one name: the engine's, the finite difference's (nan where
-    the two runs differ in their events), their relative difference, and the Response's reason
-    where it says the derivative does not exist."""
+    the two runs differ in their events; the estimate of the ladder of steps that agrees best
+    with the next shorter one), every estimate of the ladder, their relative difference, and the
+    Response's reason where it says the derivative does not exist."""
 
     quantity: str
     name: str
@@ -46,14 +47,21 @@ class Comparison:
     relative_error: float
     reason: str | None
     comparable: bool
+    estimates: tuple = ()
 
     def agrees(self, rtol: float = 1e-6, atol: float = 1e-8) -> bool:
-        """Whether the two agree to ``rtol`` of the largest finite difference, or ``atol`` [the
-        quantity's unit over the parameter's] where that is about 0."""
+        """Whether the engine's value agrees with the differences at one step of the ladder, to
+        ``rtol`` of the largest difference, or ``atol`` [the quantity's unit over the
+        parameter's] where that is about 0. (In a chattering or near-grazing run no one step
+        suits every case: a long one has the truncation error of large higher derivatives, a
+        short one the integration's error over the step.)"""
         if not self.comparable or self.reason is not None:
             return True  # nothing to compare
         scale = float(np.max(np.abs(self.finite_difference), initial=0.0))
-        return bool(np.max(np.abs(self.analytic - self.finite_difference), initial=0.0) <= rtol * scale + atol)
+        return any(
+            bool(np.max(np.abs(self.analytic - estimate), initial=0.0) <= rtol * scale + atol)
+            for estimate in (self.finite_difference, *self.estimates)
+        )
 
 
 def _moved(args: dict, name: str, relative_step: float) -> tuple[dict, dict, float]:
@@ -157,7 +165,7 @@ def compare_with_differences(
                 if comparable and reason is None and len(fd)
                 else math.nan
             )
-            out.append(Comparison(quantity, name, analytic, fd, error, reason, comparable))
+            out.append(Comparison(quantity, name, analytic, fd, error, reason, comparable, tuple(usable)))
     return out
 
 
