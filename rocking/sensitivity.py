@@ -69,16 +69,6 @@ class _Inputs:
     table: np.ndarray | None
 
 
-def _state_factors(prepared):
-    """The physical factor of each entry of the model's dimensionless state (m, 1, m/s, rad/s, ...)."""
-    from .simulate import _event_states
-
-    terms = prepared.terms
-    nx = len(terms.spec["state"])
-    rows = np.abs(np.array(_event_states(terms.model, np.eye(nx), terms), dtype=float))
-    return rows.sum(axis=1)
-
-
 def _inputs(prepared) -> _Inputs:
     """z of a run prepared by rocking.simulate._prepare."""
     cfg, icfg = prepared.encoded.cfg[0], prepared.encoded.icfg[0]
@@ -96,7 +86,7 @@ def _inputs(prepared) -> _Inputs:
     table = prepared.encoded.table
     table = None if table is None or len(table) == 0 else np.asarray(table, dtype=float)
     discrete = (tuple(int(v) for v in icfg), n_params, len(exc), None if table is None else len(table))
-    return _Inputs(z, np.log(_state_factors(prepared)), discrete, table)
+    return _Inputs(z, np.log(prepared.state_factors), discrete, table)
 
 
 @dataclass(frozen=True)
@@ -178,14 +168,12 @@ def _parameter(obj: Any, name: str, what: str) -> tuple[float, Callable[[float],
     ``field[i]`` for an entry of a sequence field, or a user model's parameter or g) and a function
     that makes ``obj`` with another value of it by its own constructor; a ValueError naming the
     parameters where it has none."""
-    from .usermodel import UserStructure
-
-    if isinstance(obj, UserStructure):
-        values = obj.values
+    if isinstance(getattr(obj, "values", None), dict) and hasattr(obj, "model"):  # a user model's structure
+        values, remake = obj.values, type(obj)
         if name == "g":
-            return obj.g, lambda v: UserStructure(obj.model, values, v)
+            return obj.g, lambda v: remake(obj.model, values, v)
         if name in values:
-            return values[name], lambda v: UserStructure(obj.model, {**values, name: v}, obj.g)
+            return values[name], lambda v: remake(obj.model, {**values, name: v}, obj.g)
         raise ValueError(f"{what} has no parameter {name!r} to differentiate; its parameters: {[*values, 'g']}")
     fields = [f.name for f in dataclasses.fields(obj) if f.init] if dataclasses.is_dataclass(obj) else []
     field, index = name, None

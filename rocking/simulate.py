@@ -464,6 +464,14 @@ class _Prepared:
     encoded: Any
     phase0: int
 
+    @property
+    def state_factors(self) -> np.ndarray:
+        """The physical factor of each entry of the model's dimensionless state (m, 1, m/s,
+        rad/s, ...: its Response unit over the engine's)."""
+        nx = len(self.terms.spec["state"])
+        rows = np.abs(np.array(_event_states(self.terms.model, np.eye(nx), self.terms), dtype=float))
+        return rows.sum(axis=1)
+
 
 def _prepare(structure, excitation, t_end, impact, options, initial, vertical):
     """simulate()'s arguments checked and encoded for the engine (:class:`_Prepared`); also what
@@ -685,7 +693,7 @@ def simulate(
 
 def _sensitivities(names, directions, sens, plan, prepared, tau_out):
     """The Response's :class:`rocking.sensitivity.Sensitivities` of an engine run with them."""
-    from .sensitivity import Sensitivities, _state_factors
+    from .sensitivity import Sensitivities
 
     terms = plan.terms
     if terms.coordinate_scales is not None:
@@ -708,7 +716,7 @@ def _sensitivities(names, directions, sens, plan, prepared, tau_out):
         tau_out=np.asarray(tau_out),
         p=prepared.p,
         t_origin=prepared.t_origin,
-        factors=_state_factors(prepared),
+        factors=prepared.state_factors,
         theta_index=plan.theta_index,
         coordinate_slots=slots,
         u_max_is_array=terms.coordinate_scales is not None or bool(plan.n_masses),

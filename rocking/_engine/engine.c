@@ -1054,7 +1054,6 @@ typedef struct { int enabled; double A[MAX_NX * MAX_NX]; } free_contact_t;
 
 /* E = exp(M) of an n x n matrix (row by row): its Taylor series at M / 2^s, |M / 2^s| <= 1/2,
  * to the last term that still counts, squared s times */
-#define MAX_EXPM (2 * MAX_NX)  /* the sensitivities' block matrix [[A, 0], [dA, A]] */
 static void expm(const double *M, int n, double *E) {
     double norm = 0.0, X[MAX_EXPM * MAX_EXPM], T[MAX_EXPM * MAX_EXPM], U[MAX_EXPM * MAX_EXPM];
     for (int i = 0; i < n; i++) {

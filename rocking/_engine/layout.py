@@ -281,6 +281,7 @@ def c_header(n_models=None, max_kernel_params=MAX_PARAMS):
 #define MAX_KERNEL_PARAMS {max_kernel_params}
 #define MAX_GUARDS {MAX_GUARDS}
 #define MAX_SENS {MAX_SENS}
+#define MAX_EXPM (2 * MAX_NX)  /* expm's largest matrix: the sensitivities' [[A, 0], [dA, A]] */
 #define MAX_PULSE_PARAMS {MAX_PULSE_PARAMS}
 #define MAX_ENERGY_TERMS {MAX_ENERGY_TERMS}
 #define WORK {WORK}
