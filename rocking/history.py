@@ -84,6 +84,52 @@ def _event_state_labels(own: tuple[tuple[str, str, str], ...] | None, n_entries:
     ]
 
 
+def _per(unit: str, over: str) -> str:
+    """The unit ``unit`` per ``over``: m/s, rad/m, (m/s)/(kg m^2) [str]."""
+
+    def wrapped(u: str) -> str:
+        return f"({u})" if any(c in u for c in " /") else u
+
+    return unit if over == "1" else f"{wrapped(unit)}/{wrapped(over)}"
+
+
+def _sensitivity_variables(response: Any, data: dict[str, Any]) -> dict[str, Any]:
+    """A run with sensitivities (simulate(sensitivities=...)): for each name, d(column)/d(name) of
+    every history column and of the events' times (``d_<column>_d_<name>``, ``event_t_d_<name>``)
+    added to ``data``, and the scalar ones (theta_max, t_theta_max, t_overturn) as attributes,
+    each with its unit; the attributes are returned."""
+    sens = getattr(response, "sensitivities", None)
+    if sens is None:
+        return {}
+    from .sensitivity import parameter_unit, safe_name
+
+    units = {"u": "m", "theta": "rad", "u_dot": "m/s", "theta_dot": "rad/s"}
+    attrs: dict[str, Any] = {"sensitivities": ", ".join(sens.names)}
+    for name in sens.names:
+        unit = parameter_unit(name, response.structure)
+        key = safe_name(name)
+        for column, values in sens.history(name).items():
+            values = np.asarray(values, dtype=float)
+            if column not in units or (column.startswith("u") and not np.any(np.asarray(response.u))):
+                continue
+            data[f"d_{column}_d_{key}"] = (
+                ("mass", "t") if values.ndim == 2 else "t",
+                values,
+                {"units": _per(units[column], unit), "long_name": f"d {column} / d {name} at fixed t"},
+            )
+        if len(response.events):
+            data[f"event_t_d_{key}"] = (
+                "event",
+                np.asarray(sens.value("events.t", name), dtype=float),
+                {"units": _per("s", unit), "long_name": f"d (event time) / d {name}"},
+            )
+        for quantity, q_unit in (("theta_max", "rad"), ("t_theta_max", "s"), ("t_overturn", "s")):
+            attrs[f"d_{quantity}_d_{key}"] = float(np.asarray(sens.value(quantity, name), dtype=float).ravel()[0])
+            attrs[f"d_{quantity}_d_{key}_units"] = _per(q_unit, unit)
+        attrs[f"sensitivity_growth_{key}"] = sens.growth(name)
+    return attrs
+
+
 def _event_variables(response: ResponseLike, own: tuple[tuple[str, str, str], ...] | None) -> dict[str, Any]:
     """The events of a run as variables along the dimension ``event``, in time order: kind, t
     [s], the phases before and after, the energy change [J/kg], the flags, and each state entry
@@ -222,6 +268,7 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
                 },
             )
     data.update(_event_variables(r, own))
+    sensitivity_attrs = _sensitivity_variables(r, data)
     s: Any = r.structure
     rocks = s.model_terms().alpha is not None
     if rocks:
@@ -248,6 +295,7 @@ def response_dataset(response: ResponseLike, inputs: Mapping[str, Any] | None = 
         "n_impacts": int(r.n_impacts),
         "n_uplifts": int(r.n_uplifts),
     }
+    attrs.update(sensitivity_attrs)
     if r.vertical is not None:  # the vertical component, and where the run ended by it
         attrs["vertical"] = repr(r.vertical)
         attrs["t_free_flight"] = float(r.t_free_flight)

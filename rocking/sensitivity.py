@@ -31,6 +31,7 @@ Names:
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -40,7 +41,7 @@ import numpy as np
 
 from ._engine import layout as L
 
-__all__ = ["SENSITIVITY_QUANTITIES", "Sensitivities", "seeds_for"]
+__all__ = ["SENSITIVITY_QUANTITIES", "Sensitivities", "parameter_unit", "safe_name", "seeds_for"]
 
 #: What Response.sensitivity(quantity, name) gives, with its unit (of the quantity; the
 #: sensitivity's is that over the parameter's).
@@ -168,14 +169,20 @@ def _parameter(obj: Any, name: str, what: str) -> tuple[float, Callable[[float],
     ``field[i]`` for an entry of a sequence field, or a user model's parameter or g) and a function
     that makes ``obj`` with another value of it by its own constructor; a ValueError naming the
     parameters where it has none."""
-    if isinstance(getattr(obj, "values", None), dict) and hasattr(obj, "model"):  # a user model's structure
-        values, remake = obj.values, type(obj)
-        if name == "g":
-            return obj.g, lambda v: remake(obj.model, values, v)
-        if name in values:
-            return values[name], lambda v: remake(obj.model, {**values, name: v}, obj.g)
-        raise ValueError(f"{what} has no parameter {name!r} to differentiate; its parameters: {[*values, 'g']}")
-    fields = [f.name for f in dataclasses.fields(obj) if f.init] if dataclasses.is_dataclass(obj) else []
+    if not dataclasses.is_dataclass(obj):  # a class of its own: by its constructor's parameters
+        signature = inspect.signature(type(obj).__init__).parameters
+        own = [n for n in signature if n != "self" and hasattr(obj, n)]
+        kwargs = {n: getattr(obj, n) for n in own}
+        if "values" in own and isinstance(kwargs["values"], dict) and name in kwargs["values"]:  # a user model's
+            values = kwargs["values"]
+            return values[name], lambda v: type(obj)(**{**kwargs, "values": {**values, name: v}})
+        numeric = [n for n in own if isinstance(kwargs[n], (int, float)) and not isinstance(kwargs[n], bool)]
+        if name in numeric and len(own) == len(signature) - 1:
+            return float(kwargs[name]), lambda v: type(obj)(**{**kwargs, name: v})
+        names = [*numeric, *(kwargs["values"] if isinstance(kwargs.get("values"), dict) else ())]
+        raise ValueError(f"{what} has no parameter {name!r} to differentiate; its parameters: {names}")
+    instance: Any = obj  # a dataclass instance from here on
+    fields = [f.name for f in dataclasses.fields(instance) if f.init]
     field, index = name, None
     if name.endswith("]") and "[" in name:  # an entry of a sequence: stiffnesses[0]
         field, _, rest = name[:-1].partition("[")
@@ -184,7 +191,7 @@ def _parameter(obj: Any, name: str, what: str) -> tuple[float, Callable[[float],
     if index is None and isinstance(value, (tuple, list)) and value and len(set(value)) == 1:
         # one value for every entry (a tower's zeta given once): the constructor spreads it again
         try:
-            dataclasses.replace(obj, **{field: value[0]})
+            dataclasses.replace(instance, **{field: value[0]})
         except (TypeError, ValueError):
             pass
         else:
@@ -193,13 +200,13 @@ def _parameter(obj: Any, name: str, what: str) -> tuple[float, Callable[[float],
         entries = tuple(value)
 
         def vary_entry(v):
-            return dataclasses.replace(obj, **{field: (*entries[:index], v, *entries[index + 1 :])})
+            return dataclasses.replace(instance, **{field: (*entries[:index], v, *entries[index + 1 :])})
 
         value, make = entries[index], vary_entry
     elif index is None:
 
         def vary(v):
-            return dataclasses.replace(obj, **{field: v})
+            return dataclasses.replace(instance, **{field: v})
 
         make = vary
     else:
@@ -293,6 +300,62 @@ def seeds_for(names: Sequence[str], prepare: Callable[..., Any], args: dict) -> 
 
         directions.append(_difference(structure_at, value, name))
     return names, directions
+
+
+#: The unit of each parameter name of the shipped structures, excitations, laws and states.
+_UNITS = {
+    "H": "m",
+    "B": "m",
+    "omega_n": "rad/s",
+    "zeta": "1",
+    "g": "m/s^2",
+    "restitution": "1",
+    "heights": "m",
+    "masses": "kg",
+    "stiffnesses": "N/m",
+    "column_mass": "kg",
+    "beam_mass": "kg",
+    "excitation.A": "m/s",
+    "excitation.omega": "rad/s",
+    "excitation.gamma": "1",
+    "excitation.phi": "rad",
+    "excitation.t0": "s",
+    "excitation.amplitude": "m/s^2",
+    "excitation.duration": "s",
+    "excitation.scale": "1",
+}
+
+
+def parameter_unit(name: str, structure: Any = None) -> str:
+    """The unit of a sensitivity's name [str]: of a shipped parameter, of a user model's by its
+    dimension (kg^a m^b s^c), of an initial state's entry; "1" where it is a ratio."""
+    base = name.split("[", 1)[0]
+    if base in _UNITS:
+        return _UNITS[base]
+    if name.startswith("initial."):
+        entry = name[len("initial.") :]
+        rate = entry.endswith("_dot")
+        entry = entry[: -len("_dot")] if rate else entry
+        unit = "rad" if entry == "theta" else "m" if entry.startswith("u") else _user_coordinate_unit(structure, entry)
+        return f"{unit}/s" if rate else unit
+    model = getattr(structure, "model", None)
+    for symbol, exponents, _doc in getattr(model, "parameters", ()):
+        if symbol == name:
+            parts = [f"{u}^{e:g}" if e != 1 else u for u, e in zip(("kg", "m", "s"), exponents) if e]
+            return " ".join(parts) or "1"
+    return f"(the unit of {name})"
+
+
+def _user_coordinate_unit(structure: Any, entry: str) -> str:
+    for symbol, unit, _doc in getattr(getattr(structure, "model_terms", lambda: None)(), "coordinates", None) or ():
+        if symbol == entry:
+            return unit
+    return "1"
+
+
+def safe_name(name: str) -> str:
+    """A sensitivity's name as a variable name: excitation.A -> excitation_A, masses[1] -> masses_1."""
+    return name.replace(".", "_").replace("[", "_").replace("]", "")
 
 
 @dataclass

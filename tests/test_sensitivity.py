@@ -2,11 +2,12 @@
 what does not exist, bad input."""
 
 import math
+import re
 
 import numpy as np
 import pytest
 
-from rocking import FlexibleStructure, RigidBlock, simulate
+from rocking import FlexibleStructure, MultiMassStructure, RigidBlock, RockingFrame, simulate
 from rocking._engine import build
 from rocking._engine import layout as L
 from rocking.excitations import GroundAcceleration, MPWavelet, SinePulse
@@ -221,3 +222,46 @@ def test_the_engine_refuses_seeds_it_cannot_follow():
     icfg = np.zeros(L.ICFG.n, dtype=np.int64)
     with pytest.raises(ValueError, match="1 to 16 rows"):
         build.run_sensitivities(cfg, icfg, [], [], [0.0], np.zeros((17, L.SEED.n)))
+
+
+def test_a_rocking_frame_a_user_model_agrees_with_central_differences():
+    # the frame is a catalogue user model: its engine with forward kernels is built on demand
+    frame = RockingFrame(H=1.5, B=0.2, column_mass=100.0, beam_mass=200.0)
+    pulse = SinePulse(0.25 * 9.81, 3.0)
+    comparisons = compare_with_differences(
+        frame, pulse, ["H", "beam_mass", "excitation.amplitude"], t_end=6.0, options=TIGHT
+    )
+    compared = [c for c in comparisons if c.comparable and c.reason is None and len(c.analytic)]
+    assert len(compared) >= 6 and all(c.agrees() for c in compared)
+    with pytest.raises(
+        ValueError, match=re.escape("its parameters: ['H', 'B', 'column_mass', 'beam_mass', 'n_columns', 'g']")
+    ):
+        simulate(frame, pulse, t_end=2.0, sensitivities=["m"])
+
+
+def test_a_tower_differentiates_one_zeta_for_every_mode_and_its_entries():
+    base = FlexibleStructure.from_dimensionless(2.0, 0.2, 6.0, 0.05)
+    tower = MultiMassStructure(
+        B=base.B, heights=(0.5 * base.H, base.H), masses=(1.0, 1.0), stiffnesses=(4e3, 2e3), zeta=0.05
+    )
+    wavelet = MPWavelet(A=0.4, omega=5.0, gamma=2.0, phi=0.3, t0=2.0)
+    comparisons = compare_with_differences(tower, wavelet, ["zeta", "masses[1]"], t_end=6.0, options=TIGHT)
+    compared = [c for c in comparisons if c.comparable and c.reason is None]
+    assert compared and all(c.agrees() for c in compared)
+    with pytest.raises(
+        ValueError, match=re.escape("heights has one value per entry: name one, heights[0] .. heights[1]")
+    ):
+        simulate(tower, wavelet, t_end=2.0, sensitivities=["heights"])
+
+
+def test_the_dataset_carries_the_sensitivities_with_their_units():
+    structure = FlexibleStructure.from_dimensionless(1.5, 0.15, 10.0, 0.05)
+    wavelet = MPWavelet.from_groups(structure, 3.0, 0.8, gamma=2.0)
+    response = simulate(structure, wavelet, t_end=10.0, sensitivities=["B", "excitation.A"])
+    ds = response.to_dataset()
+    assert ds["d_theta_d_B"].attrs["units"] == "rad/m"
+    assert ds["d_u_dot_d_excitation_A"].attrs["units"] == "(m/s)/(m/s)"
+    assert np.allclose(ds["d_theta_d_B"].values, response.sensitivity_history("B")["theta"], equal_nan=True)
+    assert ds["event_t_d_B"].attrs["units"] == "s/m" and ds.sizes["event"] == len(response.events)
+    assert ds.attrs["d_theta_max_d_B"] == response.sensitivity("theta_max", "B")
+    assert ds.attrs["d_theta_max_d_excitation_A_units"] == "rad/(m/s)"
