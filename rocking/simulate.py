@@ -227,6 +227,10 @@ class Response:
     @property
     def peaks(self) -> tuple[np.ndarray, np.ndarray]:
         """The times [s] and values [rad] of theta's local extrema (a run with sensitivities)."""
+        if self.sensitivities is None:
+            raise ValueError(
+                "Response.peaks are recorded by a run with sensitivities: simulate(..., sensitivities=[names])"
+            )
         sens = self._sensitivities()
         taus = sens.peaks[:, L.PEAK["TAU"]]
         return taus / sens.p + sens.t_origin, sens.peaks[:, L.PEAK["THETA"]].copy()
