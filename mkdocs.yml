@@ -60,6 +60,7 @@ nav:
       - rocking.excitations: api/excitations.md
       - rocking.simulate: api/simulate.md
       - rocking.sensitivity: api/sensitivity.md
+      - rocking.calibration: api/calibration.md
       - rocking.impact: api/impact.md
       - rocking.options: api/options.md
       - rocking.constants: api/constants.md

@@ -35,6 +35,7 @@ FIGURES = [
     "tutorials/assessment/block_ida.png",
     "tutorials/assessment/flexible_fragility.png",
     "tutorials/sensitivities/sensitivities.png",
+    "tutorials/sensitivities/calibration.png",
     "tutorials/user-model/tmd_history.png",
     "tutorials/user-model/tmd_energy.png",
     "tutorials/mechanisms/frame_history.png",
