@@ -80,7 +80,7 @@ class Calibration:
     and covariance, the weighted residuals at the optimum (of each group: ``residual_scale`` is
     its scatter, [rad] for amplitudes and histories, [s] for peak times), the degrees of freedom
     of its intervals (of a peak fit: one group's, n - k), the fitted arguments of simulate() and
-    the fitted run."""
+    the fitted run, and the measurement."""
 
     names: tuple
     values: np.ndarray
@@ -93,6 +93,13 @@ class Calibration:
     response: Any
     n_runs: int
     message: str
+    measured: Measurement | None = None
+
+    def plot(self, path: str | Path | None = None) -> Any:
+        """The measurement, the fitted response and the residuals (rocking.plots.response.plot_calibration)."""
+        from .plots.response import plot_calibration
+
+        return plot_calibration(self, None if path is None else str(path))
 
     def interval(self, level: float = 0.95) -> np.ndarray:
         """The two-sided confidence interval of each parameter at ``level`` (Student's t with
@@ -349,4 +356,5 @@ def calibrate(
         response=response,
         n_runs=runs["n"],
         message=str(result.message),
+        measured=measured,
     )

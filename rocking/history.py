@@ -84,15 +84,6 @@ def _event_state_labels(own: tuple[tuple[str, str, str], ...] | None, n_entries:
     ]
 
 
-def _per(unit: str, over: str) -> str:
-    """The unit ``unit`` per ``over``: m/s, rad/m, (m/s)/(kg m^2) [str]."""
-
-    def wrapped(u: str) -> str:
-        return f"({u})" if any(c in u for c in " /") else u
-
-    return unit if over == "1" else f"{wrapped(unit)}/{wrapped(over)}"
-
-
 def _sensitivity_variables(response: Any, data: dict[str, Any]) -> dict[str, Any]:
     """A run with sensitivities (simulate(sensitivities=...)): for each name, d(column)/d(name) of
     every history column and of the events' times (``d_<column>_d_<name>``, ``event_t_d_<name>``)
@@ -101,7 +92,7 @@ def _sensitivity_variables(response: Any, data: dict[str, Any]) -> dict[str, Any
     sens = getattr(response, "sensitivities", None)
     if sens is None:
         return {}
-    from .sensitivity import parameter_unit, safe_name
+    from .sensitivity import parameter_unit, per_unit, safe_name
 
     units = {"u": "m", "theta": "rad", "u_dot": "m/s", "theta_dot": "rad/s"}
     attrs: dict[str, Any] = {"sensitivities": ", ".join(sens.names)}
@@ -115,17 +106,17 @@ def _sensitivity_variables(response: Any, data: dict[str, Any]) -> dict[str, Any
             data[f"d_{column}_d_{key}"] = (
                 ("mass", "t") if values.ndim == 2 else "t",
                 values,
-                {"units": _per(units[column], unit), "long_name": f"d {column} / d {name} at fixed t"},
+                {"units": per_unit(units[column], unit), "long_name": f"d {column} / d {name} at fixed t"},
             )
         if len(response.events):
             data[f"event_t_d_{key}"] = (
                 "event",
                 np.asarray(sens.value("events.t", name), dtype=float),
-                {"units": _per("s", unit), "long_name": f"d (event time) / d {name}"},
+                {"units": per_unit("s", unit), "long_name": f"d (event time) / d {name}"},
             )
         for quantity, q_unit in (("theta_max", "rad"), ("t_theta_max", "s"), ("t_overturn", "s")):
             attrs[f"d_{quantity}_d_{key}"] = float(np.asarray(sens.value(quantity, name), dtype=float).ravel()[0])
-            attrs[f"d_{quantity}_d_{key}_units"] = _per(q_unit, unit)
+            attrs[f"d_{quantity}_d_{key}_units"] = per_unit(q_unit, unit)
         attrs[f"sensitivity_growth_{key}"] = sens.growth(name)
     return attrs
 

@@ -41,7 +41,7 @@ import numpy as np
 
 from ._engine import layout as L
 
-__all__ = ["SENSITIVITY_QUANTITIES", "Sensitivities", "parameter_unit", "safe_name", "seeds_for"]
+__all__ = ["SENSITIVITY_QUANTITIES", "Sensitivities", "parameter_unit", "per_unit", "safe_name", "seeds_for"]
 
 #: What Response.sensitivity(quantity, name) gives, with its unit (of the quantity; the
 #: sensitivity's is that over the parameter's).
@@ -183,6 +183,7 @@ def _parameter(obj: Any, name: str, what: str) -> tuple[float, Callable[[float],
         raise ValueError(f"{what} has no parameter {name!r} to differentiate; its parameters: {names}")
     instance: Any = obj  # a dataclass instance from here on
     fields = [f.name for f in dataclasses.fields(instance) if f.init]
+    numeric = [f for f in fields if not isinstance(getattr(instance, f, None), (str, bool))]
     field, index = name, None
     if name.endswith("]") and "[" in name:  # an entry of a sequence: stiffnesses[0]
         field, _, rest = name[:-1].partition("[")
@@ -218,7 +219,7 @@ def _parameter(obj: Any, name: str, what: str) -> tuple[float, Callable[[float],
             if isinstance(found, (tuple, list)) and found
             else ""
         )
-        raise ValueError(f"{what} has no numeric parameter {name!r} to differentiate{hint}; its parameters: {fields}")
+        raise ValueError(f"{what} has no numeric parameter {name!r} to differentiate{hint}; its parameters: {numeric}")
     return float(value), make
 
 
@@ -351,6 +352,15 @@ def _user_coordinate_unit(structure: Any, entry: str) -> str:
         if symbol == entry:
             return unit
     return "1"
+
+
+def per_unit(unit: str, over: str) -> str:
+    """The unit ``unit`` per ``over``: m/s, rad/m, (m/s)/(kg m^2); ``unit`` itself over "1" [str]."""
+
+    def wrapped(u: str) -> str:
+        return f"({u})" if any(c in u for c in " /") else u
+
+    return unit if over == "1" else f"{wrapped(unit)}/{wrapped(over)}"
 
 
 def safe_name(name: str) -> str:

@@ -15,13 +15,13 @@ import sys
 import warnings
 
 from ..outputs import MACHINE_ERRNOS, replacing_allowed
-from . import assessment, cache, derive, ground, maps, paper, simulate, spectra
+from . import assessment, cache, calibration, derive, ground, maps, paper, simulate, spectra
 from .options import UsageError, check_cache_options, check_output_options, check_workers, figure_dpi
 
 __all__ = ["build_parser", "main"]
 
 #: The command families, in the order of `rocking --help`.
-COMMAND_FAMILIES = (derive, simulate, ground, spectra, maps, assessment, cache, paper)
+COMMAND_FAMILIES = (derive, simulate, ground, spectra, maps, assessment, calibration, cache, paper)
 
 
 def build_parser() -> argparse.ArgumentParser:

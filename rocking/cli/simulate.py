@@ -6,6 +6,8 @@ import argparse
 import json
 from typing import Any
 
+import numpy as np
+
 from ..constants import DEFAULT_ZETA, PAPER_ALPHA, PAPER_OMEGA_N_OVER_P, PAPER_P, PAPER_PULSE, PAPER_ZETA, G
 from ..options import IntegratorOptions
 from .options import (
@@ -69,6 +71,12 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
         "to FILE: .nc (NetCDF) or .csv",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object (with rocking_version, inputs and units)")
+    p.add_argument(
+        "--sensitivities",
+        metavar="NAME1,NAME2,...",
+        help="also print the derivatives of theta_max, t_theta_max, u_max and t_overturn with respect to these "
+        "parameters, through every impact (e.g. B,zeta,restitution,excitation.A; see rocking.sensitivity)",
+    )
     add_record_options(p)
     p.set_defaults(func=cmd_simulate)
 
@@ -341,6 +349,34 @@ def _simulate_inputs(args, structure, excitation):
     return {k: v for k, v in inputs.items() if v is not None}
 
 
+def _sensitivity_summary(response: Any) -> tuple[dict[str, Any], dict[str, str]]:
+    """``d(quantity)/d(name)`` of a run with sensitivities, and their units: None where one does
+    not exist (JSON has no nan), with the reason under ``sensitivity_reasons``; empty without
+    sensitivities."""
+    sens = response.sensitivities
+    if sens is None:
+        return {}, {}
+    from ..sensitivity import parameter_unit, per_unit
+
+    values: dict[str, Any] = {}
+    units: dict[str, str] = {}
+    reasons: dict[str, str] = {}
+    for name in sens.names:
+        over = parameter_unit(name, response.structure)
+        for quantity, unit in (("theta_max", "rad"), ("t_theta_max", "s"), ("u_max", "m"), ("t_overturn", "s")):
+            found = np.atleast_1d(np.asarray(response.sensitivity(quantity, name), dtype=float))
+            # one u_max per mass (a tower) or coordinate (a user model): u_max_1, u_max_2, ...
+            keys = [quantity] if found.size == 1 else [f"{quantity}_{i + 1}" for i in range(found.size)]
+            for key, value in zip(keys, found):
+                values[f"d_{key}_d_{name}"] = float(value) if np.isfinite(value) else None
+                units[f"d_{key}_d_{name}"] = per_unit(unit, over)
+                if not np.isfinite(value):
+                    reasons[f"d_{key}_d_{name}"] = response.sensitivity_reason(quantity, name) or "no derivative"
+    if reasons:
+        values["sensitivity_reasons"] = reasons
+    return values, units
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     """Run `rocking simulate`: one structure under one excitation, summarised, drawn and written.
 
@@ -390,6 +426,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         impact=impact,
         options=IntegratorOptions(rtol=args.rtol),
         vertical=vertical,
+        sensitivities=args.sensitivities,
     )
     inputs = _simulate_inputs(args, structure, excitation)
     if args.plot:
@@ -400,8 +437,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
         write_history(response.to_dataset(inputs), args.out)
     summary = response.summary()
+    derivatives, derivative_units = _sensitivity_summary(response)
     if args.json:
-        print(json.dumps(envelope(summary, inputs)))
+        print(json.dumps(envelope({**summary, **derivatives}, inputs, units=derivative_units)))
     else:
         print(f"{structure!r}")
         print(f"excitation: {excitation!r}")
@@ -416,6 +454,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             if isinstance(value, (int, float)) and not isinstance(value, bool) and unit != "1":
                 shown += f" [{unit}]"
             print(f"  {key}: {shown}")
+        reasons = derivatives.get("sensitivity_reasons", {})
+        for key, value in derivatives.items():
+            if key != "sensitivity_reasons":
+                print(
+                    f"  {key}: "
+                    + (f"none: {reasons[key]}" if value is None else f"{value:.6g} [{derivative_units[key]}]")
+                )
         if args.plot:
             print(f"figure: {args.plot}")
         if args.out:

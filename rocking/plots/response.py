@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 
     from .._types import ResponseLike
 
-__all__ = ["plot_response"]
+__all__ = ["plot_calibration", "plot_response"]
 
 
 def _ground_acceleration_samples(response):
@@ -197,3 +197,47 @@ def plot_response(
             title += "\n" + rf"$\theta_{{max}}/\alpha$ = {r.theta_max_over_alpha:.3f}, {r.impact_law} impact law"
     fig.suptitle(title, fontsize=9)
     return save(fig, path, dpi)
+
+
+def plot_calibration(fit: Any, path: str | None = None) -> Any:
+    """The measurement a :func:`rocking.calibration.calibrate` fit was made to, the fitted
+    response, and the residuals.
+
+    Parameters
+    ----------
+    fit : rocking.calibration.Calibration
+        The fit (it keeps its measurement and its fitted run).
+    path : str, optional
+        Where to save the figure (its format by the suffix).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) the measured and fitted theta(t), or peaks |theta| against t [s]; (b) the residuals
+        [rad] against t [s] or the peak's number.
+    """
+    measured, response = fit.measured, fit.response
+    fig, (ax1, ax2) = subplots(1, 2, figsize=(10, 3.8))
+    if measured.kind == "peaks":
+        t_fit, peaks = response.peaks
+        n = min(len(measured.t), len(peaks))
+        ax1.plot(measured.t, measured.theta, "o", color="tab:blue", ms=5, label="measured")
+        ax1.plot(t_fit[:n], np.abs(peaks[:n]), "-", color="0.2", lw=1, label="fitted")
+        ax1.set_ylabel(r"peak $|\theta|$ [rad]")
+        ax2.plot(np.arange(1, n + 1), np.abs(peaks[:n]) - measured.theta[:n], "o", color="tab:red", ms=5)
+        ax2.set_xlabel("peak $N$ [-]")
+        ax2.set_ylabel(r"residual of $|\theta|$ [rad]")
+    else:
+        ax1.plot(measured.t, measured.theta, ".", color="tab:blue", ms=3, label="measured")
+        ax1.plot(response.t, response.theta, "-", color="0.2", lw=1, label="fitted")
+        ax1.set_ylabel(r"$\theta$ [rad]")
+        ax2.plot(measured.t, response.theta - measured.theta, ".", color="tab:red", ms=3)
+        ax2.set_xlabel("time $t$ [s]")
+        ax2.set_ylabel(r"residual of $\theta$ [rad]")
+    ax1.set_xlabel("time $t$ [s]")
+    ax1.set_title("The measurement and the fit")
+    ax1.legend(loc="upper right")
+    ax2.axhline(0.0, color="0.5", lw=0.8)
+    ax2.set_title("The residuals")
+    panel_letters([ax1, ax2])
+    return save(fig, path)

@@ -23,6 +23,7 @@ WHOLE = "describes the whole structure"
 EXCEEDANCE = ["exceedance", "--omega-n-over-p", "4", "--x", "0.5", "--out", "{tmp}/m.nc", *GRID]
 SIM = ["simulate", "--t-end", "0.2"]
 IDA = ["ida", "--records", REC, "--im-range", "0.1:0.2"]
+CAL = ["calibrate", "{tmp}/decay.csv", "--model", "rigid-block", "--H", "1", "--B", "0.2", "--fit", "B"]
 ALWAYS = "always"
 GOES_WITH_RECORD = "go with --record"
 FORCE = "--force replaces an existing output file"
@@ -67,6 +68,7 @@ APPLIES = {
         "--force": ([*SIM, "--force"], FORCE),
         "--out": ALWAYS,
         "--json": ALWAYS,
+        "--sensitivities": ([*SIM, "--record", REC, "--vertical", REC, "--sensitivities", "B"], "not available yet"),
         "--units": ([*SIM, "--wavelet", "1,6,2,0", "--units", "g"], GOES_WITH_RECORD),
         "--channel": ([*SIM, "--wavelet", "1,6,2,0", "--channel", "Up"], GOES_WITH_RECORD),
         "--scale": ([*SIM, "--wavelet", "1,6,2,0", "--scale", "2"], GOES_WITH_RECORD),
@@ -98,6 +100,19 @@ APPLIES = {
         "--dpi": ([*IDA, "--dpi", "100"], DPI),
         "--force": ([*IDA, "--force"], FORCE),
         "--cache": ([*IDA, "--no-cache", "--cache", "{tmp}/c"], "exclude each other"),
+    },
+    "calibrate": {
+        **dict.fromkeys(("--structure", "--model", "--g", "--fit", "--kind", "--initial", "--impact"), ALWAYS),
+        **dict.fromkeys(("--heights", "--masses", "--stiffnesses"), ALWAYS),
+        **dict.fromkeys(("--H", "--B", "--omega-n", "--zeta", "--p", "--alpha", "--omega-n-over-p"), ALWAYS),
+        "--restitution": ([*CAL, "--restitution", "0.5"], "goes with --impact restitution"),
+        **dict.fromkeys(("--record", "--t-end", "--rtol", "--json", "--plot"), ALWAYS),
+        "--dpi": ([*CAL, "--dpi", "100"], DPI),
+        "--force": ([*CAL, "--force"], FORCE),
+        **{o: ([*CAL, o, "2" if o != "--units" else "g"], GOES_WITH_RECORD) for o in ("--units", "--scale")},
+        "--channel": ([*CAL, "--channel", "Up"], GOES_WITH_RECORD),
+        "--scale-to-pga": ([*CAL, "--scale-to-pga", "1"], GOES_WITH_RECORD),
+        "--scale-to-pgv": ([*CAL, "--scale-to-pgv", "0.3"], GOES_WITH_RECORD),
     },
     "fragility": {
         **dict.fromkeys(("--kind", "--level", "--plot", "--json"), ALWAYS),
