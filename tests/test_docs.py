@@ -36,6 +36,7 @@ FIGURES = [
     "tutorials/assessment/flexible_fragility.png",
     "tutorials/sensitivities/sensitivities.png",
     "tutorials/sensitivities/calibration.png",
+    "tutorials/sensitivities/design.png",
     "tutorials/user-model/tmd_history.png",
     "tutorials/user-model/tmd_energy.png",
     "tutorials/mechanisms/frame_history.png",
