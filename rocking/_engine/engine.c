@@ -117,11 +117,12 @@ static void rhs_vertical(ctx_t *c, int phase, double tau, const double *y, doubl
 }
 
 /* the rates and powers under horizontal ground motion only */
-static void rhs_horizontal(ctx_t *c, int phase, double tau, const double *y, double *dy) {
-    double a = accel(c, tau), s = (double)phase;
-    /* the rates, then the two powers (ground, damping) in place: every kernel writes all of its
-     * outputs (build.py makes them dense); copying the powers over stalled on store forwarding */
-    double *res[2] = {dy, dy + c->nx};
+/* The rates and powers of `phase` at y under the ground acceleration a: the rates, then the two
+ * powers (ground, damping) in place (every kernel writes all of its outputs: build.py makes
+ * them dense; copying the powers over stalled on store forwarding) */
+static inline __attribute__((always_inline)) void rhs_with(ctx_t *c, int phase, const double *y, double a,
+                                                           double *dy) {
+    double s = (double)phase, *res[2] = {dy, dy + c->nx};
     if (rocking(phase)) {
         const double *arg[4] = {y, &s, c->params, &a};
         call(c, c->m->rocking_rhs, arg, res);
@@ -129,6 +130,10 @@ static void rhs_horizontal(ctx_t *c, int phase, double tau, const double *y, dou
         const double *arg[3] = {y, c->params, &a};
         call(c, c->m->contact_rhs, arg, res);
     }
+}
+
+static void rhs_horizontal(ctx_t *c, int phase, double tau, const double *y, double *dy) {
+    rhs_with(c, phase, y, accel(c, tau), dy);
 }
 
 static double energy(ctx_t *c, int phase, const double *y) {
@@ -868,18 +873,6 @@ static void sens_advance(sens_t *sn, int nx, ctx_t *c, dense_t *d, double tau) {
         for (int i = 0; i < nx; i++) sn->growth[j] = fmax(sn->growth[j], fabs(sn->S[j][i]));
 }
 
-/* The rates of `phase` at y with the ground acceleration a (not the excitation's at tau) */
-static void rhs_with(ctx_t *c, int phase, const double *y, double a, double *dy) {
-    double s = (double)phase, *res[2] = {dy, dy + c->nx};
-    if (rocking(phase)) {
-        const double *arg[4] = {y, &s, c->params, &a};
-        call(c, c->m->rocking_rhs, arg, res);
-    } else {
-        const double *arg[3] = {y, c->params, &a};
-        call(c, c->m->contact_rhs, arg, res);
-    }
-}
-
 /* Whether the run at tau has reached kink q where the ground acceleration may jump: a record's
  * first (0) and last (1) sample, a pulse's start (2) and end (3), each as the step limits treat
  * them (a sample within 1e-9 of its interval counts as reached, a break within rounding) */
@@ -984,10 +977,10 @@ static void note_theta(out_t *o, double theta, double tau) {
 
 static double track(ctx_t *c, out_t *o, int phase, double tau, const double *y) {
     if (c->m->theta_index >= 0) note_theta(o, y[c->m->theta_index], tau);
-    for (int i = 0; i < c->nq; i++) {
-        if (o->sn != NULL && fabs(y[i]) > o->sum[SUM_COORD_ABS_MAX + i]) sens_note(c, o->sn, phase, i, tau, y, o->sn->S, 0);
-        note_coordinate(o, i, y[i], tau);
-    }
+    if (o->sn != NULL)  /* before the notes: where a coordinate sets a new largest |value| */
+        for (int i = 0; i < c->nq; i++)
+            if (fabs(y[i]) > o->sum[SUM_COORD_ABS_MAX + i]) sens_note(c, o->sn, phase, i, tau, y, o->sn->S, 0);
+    for (int i = 0; i < c->nq; i++) note_coordinate(o, i, y[i], tau);
     double E = energy(c, phase, y);
     if (E - o->E_rest > o->sum[SUM_ENERGY_MAX]) o->sum[SUM_ENERGY_MAX] = E - o->E_rest;
     double res = fabs((E - o->E0) - (y[c->nx] - y[c->nx + 1] - o->L_total));
@@ -1054,7 +1047,7 @@ typedef struct { int enabled; double A[MAX_NX * MAX_NX]; } free_contact_t;
 
 /* E = exp(M) of an n x n matrix (row by row): its Taylor series at M / 2^s, |M / 2^s| <= 1/2,
  * to the last term that still counts, squared s times */
-static void expm(const double *M, int n, double *E) {
+static inline __attribute__((always_inline)) void expm(const double *M, int n, double *E) {
     double norm = 0.0, X[MAX_EXPM * MAX_EXPM], T[MAX_EXPM * MAX_EXPM], U[MAX_EXPM * MAX_EXPM];
     for (int i = 0; i < n; i++) {
         double row = 0.0;
