@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from .excitations import GroundAcceleration, as_excitation
 from .impact import ImpactLaw
 
 __all__ = ["Calibration", "Measurement", "calibrate"]
@@ -64,11 +65,29 @@ class Measurement:
     @classmethod
     def from_csv(cls, path: str | Path, kind: str = "history") -> Measurement:
         """A measurement from a CSV file of two columns, t [s] and theta [rad], with a header
-        row (its names are not read) [str or pathlib.Path]."""
+        row (its names are not read) [str or pathlib.Path]; only a regular file is read (never a
+        FIFO or a device)."""
+        import io
+        import warnings
+
+        from .caches import read_regular
+
+        limit = 1 << 30
+        data = read_regular(path, limit)
+        if not data:
+            raise ValueError(f"{path}: not a regular file with data (missing, empty, a folder or a device)")
+        if len(data) >= limit:
+            raise ValueError(f"{path}: larger than 1 GiB; a measurement is two columns of numbers")
         try:
-            table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-        except (OSError, ValueError) as exc:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # an empty table is reported below, in one line
+                table = np.loadtxt(
+                    io.StringIO(data.decode("utf-8", errors="replace")), delimiter=",", skiprows=1, ndmin=2
+                )
+        except ValueError as exc:
             raise ValueError(f"{path}: not a CSV of two columns t [s], theta [rad] with a header row ({exc})") from None
+        if table.size == 0:
+            raise ValueError(f"{path}: no data rows below the header (t [s], theta [rad])")
         if table.shape[1] != 2:
             raise ValueError(f"{path}: {table.shape[1]} columns; a measurement has two, t [s] and theta [rad]")
         return cls(table[:, 0], table[:, 1], kind)
@@ -103,13 +122,15 @@ class Calibration:
 
     def interval(self, level: float = 0.95) -> np.ndarray:
         """The two-sided confidence interval of each parameter at ``level`` (Student's t with
-        the residual degrees of freedom), one row (low, high) per name [its unit]."""
+        the residual degrees of freedom), one row (low, high) per name [its unit], within the
+        parameter's natural range (a restitution in [0, 1], a dimension above 0)."""
         from scipy import stats
 
         if not 0 < level < 1:
             raise ValueError(f"interval: level must be in (0, 1), got {level!r}")
-        half = stats.t.ppf(0.5 + level / 2, max(self.dof, 1)) * self.standard_errors
-        return np.column_stack([self.values - half, self.values + half])
+        half = stats.t.ppf(0.5 + level / 2, self.dof) * self.standard_errors
+        low, high = (np.array(side) for side in zip(*(_bounds(n, v) for n, v in zip(self.names, self.values))))
+        return np.column_stack([np.maximum(self.values - half, low), np.minimum(self.values + half, high)])
 
     def summary(self) -> str:
         """The fit as text: each parameter, its standard error and 95 % interval."""
@@ -149,6 +170,9 @@ def _with(arguments: dict, names: Sequence[str], values: np.ndarray) -> dict:
             start = np.zeros(len(entries)) if args["initial"] is None else np.array(args["initial"], dtype=float)
             start[entries.index(name[len("initial.") :])] = value
             args["initial"] = start
+        elif name == "excitation.scale":  # a factor on the record given
+            record = arguments["excitation"]
+            args["excitation"] = GroundAcceleration(record.t, record.a * value, name=record.name)
         elif name.startswith("excitation."):
             _, make = _parameter(args["excitation"], name[len("excitation.") :], "the excitation")
             args["excitation"] = make(value)
@@ -174,8 +198,32 @@ def _value(arguments: dict, name: str) -> float:
     if name.startswith("excitation."):
         if arguments["excitation"] is None:
             raise ValueError(f"calibrate: {name} names the excitation, and there is none")
+        if name == "excitation.scale":
+            return 1.0
         return _parameter(arguments["excitation"], name[len("excitation.") :], "the excitation")[0]
     return _parameter(arguments["structure"], name, "the structure")[0]
+
+
+def _check_start(response: Any, measured: Measurement, t_end: float) -> None:
+    """ValueError where the starting model cannot be fitted: it overturns at once, or (peaks)
+    it has none to match before t_end."""
+    if measured.kind == "history":
+        if response.overturned and response.t_overturn < measured.t[len(measured.t) // 10]:
+            raise ValueError(
+                f"calibrate: the starting model overturns at t = {response.t_overturn:.6g} s, early in the "
+                "measurement: start from other values"
+            )
+        return
+    peaks = response.peaks[1]
+    if len(peaks) == 0:
+        why = (
+            f"it overturns at t = {response.t_overturn:.6g} s"
+            if response.overturned
+            else "it does not rock (give the release with initial=, or another excitation)"
+            if not response.events
+            else f"it stops rocking before t_end = {t_end:.6g} s"
+        )
+        raise ValueError(f"calibrate: the starting model has no peaks to match: {why}; start from other values")
 
 
 def calibrate(
@@ -240,6 +288,15 @@ def calibrate(
     if t_end is None:
         span = measured.t[-1] - measured.t[0]
         t_end = measured.t[-1] * 1.1 if measured.kind == "history" else measured.t[-1] + span
+    elif not t_end > measured.t[-1]:
+        raise ValueError(f"calibrate: t_end = {t_end!r} s must be after the last measured time, {measured.t[-1]:.6g} s")
+    if measured.kind == "peaks" and len(measured.t) <= len(names):
+        raise ValueError(
+            f"calibrate: {len(measured.t)} peaks cannot fit {len(names)} parameters with a scatter to spare; "
+            "measure more peaks or fit fewer parameters"
+        )
+    if excitation is not None:
+        excitation = as_excitation(excitation)
     arguments = dict(
         structure=structure,
         excitation=excitation,
@@ -265,12 +322,15 @@ def calibrate(
         runs["n"] += 1
         if measured.kind == "history":
             response = simulate(**args, t_eval=measured.t, sensitivities=list(names))
-            if len(response.t) != n_measured:
-                raise ValueError(
-                    f"calibrate: the run ended at t = {response.t[-1]:.6g} s, before the measurement (it overturned?)"
-                )
-            residual = response.theta - measured.theta
-            jac = np.column_stack([response.sensitivity_history(n)["theta"] for n in names])
+            # a trial point that overturns before the end: the rest of the run lies at its last
+            # angle (no derivative there), which steers the solver back
+            filled = len(response.t)
+            theta = np.full(n_measured, response.theta[-1] if filled else 0.0)
+            theta[:filled] = response.theta
+            residual = theta - measured.theta
+            jac = np.zeros((n_measured, len(names)))
+            for j, n in enumerate(names):
+                jac[:filled, j] = response.sensitivity_history(n)["theta"]
         else:
             response = simulate(**args, sensitivities=list(names))
             t_peaks, peaks = response.peaks
@@ -316,6 +376,7 @@ def calibrate(
             max_nfev=max_runs,
         )
 
+    _check_start(model(start)[2], measured, t_end)
     result = solve(start)
     if measured.kind == "peaks":  # weight amplitudes and times by their own scatter, and fit again
         r = result.fun
@@ -331,15 +392,21 @@ def calibrate(
     # peaks: each group's scatter is estimated from its own residuals, so an interval has the
     # degrees of freedom of one group (Student's t of n - k, not of 2 n - k)
     interval_dof = n_measured - len(names) if measured.kind == "peaks" else dof
-    if dof < 1:
-        raise ValueError(f"calibrate: {len(residual)} residuals cannot fit {len(names)} parameters")
-    s2 = float(residual @ residual) / dof
-    try:
-        covariance = s2 * np.linalg.inv(jac.T @ jac)
-    except np.linalg.LinAlgError:
+    if dof < 1 or interval_dof < 1:
         raise ValueError(
-            f"calibrate: the parameters {list(names)} cannot be told apart by this measurement (J^T J is singular)"
-        ) from None
+            f"calibrate: {len(residual)} residuals cannot fit {len(names)} parameters with a scatter to spare"
+        )
+    s2 = float(residual @ residual) / dof
+    # the parameters this measurement cannot tell apart: a (near) null direction of J, judged on
+    # J's columns scaled to unit length (so that units do not decide)
+    norms = np.linalg.norm(jac, axis=0)
+    singular = np.linalg.svd(jac / np.where(norms > 0, norms, 1.0), compute_uv=False)
+    if not np.all(norms > 0) or singular[-1] < 1e-8 * singular[0]:
+        raise ValueError(
+            f"calibrate: this measurement cannot tell the parameters {list(names)} apart (their effects on it "
+            "are proportional, or one has none): fit fewer of them"
+        )
+    covariance = s2 * np.linalg.inv(jac.T @ jac)
     if measured.kind == "peaks":
         scale = {"amplitude [rad]": weights["amplitude"] * math.sqrt(s2), "time [s]": weights["time"] * math.sqrt(s2)}
     else:

@@ -1,5 +1,7 @@
 """Calibration on exact sensitivities (rocking.calibration): recovery, interval coverage, input."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -114,3 +116,38 @@ def test_bad_fits_are_refused_with_a_clear_message(tmp_path):
         Measurement.from_csv(tmp_path / "three.csv")
     (tmp_path / "ok.csv").write_text("t [s],theta [rad]\n0,0.1\n1,0.05\n")
     assert Measurement.from_csv(tmp_path / "ok.csv").theta.tolist() == [0.1, 0.05]
+
+
+def test_what_the_measurement_cannot_decide_is_refused(tmp_path):
+    t_peaks, peaks = _free(8.0, sensitivities=["B"]).peaks
+    measured = Measurement(t_peaks[:12], peaks[:12], kind="peaks")
+    # H, B and g together leave a free block's motion unchanged (p and alpha are all it sees)
+    with pytest.raises(ValueError, match="cannot tell the parameters"):
+        _fit_names(measured, ["H", "B", "g"])
+    with pytest.raises(ValueError, match="overturns at t ="):
+        calibrate(_block(0.1), measured, ["B"], impact=R.ImpactLaw("restitution", 0.85), initial=RELEASE)
+    with pytest.raises(ValueError, match="does not rock"):
+        calibrate(_block(0.18), measured, ["B"], impact=R.ImpactLaw("restitution", 0.85))
+    with pytest.raises(ValueError, match="must be after the last measured time"):
+        _fit(measured, t_end=3.0)
+    with pytest.raises(ValueError, match="2 peaks cannot fit 2 parameters"):
+        _fit(Measurement(t_peaks[:2], peaks[:2], kind="peaks"))
+    fifo = tmp_path / "fifo.csv"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="not a regular file"):
+        Measurement.from_csv(fifo)  # refused at once, never waited on
+    (tmp_path / "header.csv").write_text("t [s],theta [rad]\n")
+    with pytest.raises(ValueError, match="no data rows"):
+        Measurement.from_csv(tmp_path / "header.csv")
+
+
+def test_intervals_stay_within_the_parameters_ranges():
+    t_peaks, peaks = _free(8.0, sensitivities=["B"]).peaks
+    rng = np.random.default_rng(3)
+    noisy = Measurement(t_peaks[:4] + rng.normal(0, 0.05, 4), np.abs(peaks[:4]) + rng.normal(0, 0.01, 4), "peaks")
+    low, high = _fit(noisy, options=FAST).interval(0.999).T
+    assert 0.0 <= low[0] and high[0] <= 1.0 and low[1] >= 0.0
+
+
+def _fit_names(measured, names):
+    return calibrate(_block(0.18), measured, names, impact=R.ImpactLaw("restitution", 0.85), initial=RELEASE)

@@ -131,8 +131,10 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
         "data": args.data,
         "kind": args.kind,
         "structure": repr(structure),
+        "fit": args.fit,
+        "initial": initial,
         "impact_law": impact.name,
-        "restitution": impact.restitution,
+        "restitution_start": impact.restitution,
         "rtol": args.rtol,
         "t_end": args.t_end,
         "g": structure.g,
@@ -141,7 +143,12 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
         inputs.update(record_inputs(args.record, args))
     inputs = {k: v for k, v in inputs.items() if v is not None}
     intervals = fit.interval(0.95)
-    units = {"n_runs": "1", "degrees_of_freedom": "1"}
+    units = {
+        "n_runs": "1",
+        "degrees_of_freedom": "1",
+        "inputs.restitution_start": "1",
+        "inputs.initial": "the state's units (m or rad, then m/s or rad/s)",
+    }
     payload: dict[str, Any] = {"fitted": {}, "n_runs": fit.n_runs, "degrees_of_freedom": fit.dof}
     for name, value, se, (low, high) in zip(fit.names, fit.values, fit.standard_errors, intervals):
         unit = parameter_unit(name, structure)

@@ -52,7 +52,7 @@ def test_calibrate_fits_a_decay_with_intervals_and_draws_it(decay, tmp_path, cap
 
 def test_calibrate_refuses_bad_input_in_one_line(decay, tmp_path, capsys):
     for argv, fragment in (
-        (["calibrate", str(tmp_path / "none.csv"), *BLOCK, "--fit", "B"], "not a CSV"),
+        (["calibrate", str(tmp_path / "none.csv"), *BLOCK, "--fit", "B"], "not a regular file"),
         (["calibrate", str(decay), *BLOCK, "--fit", "Q"], "no numeric parameter 'Q'"),
         (["calibrate", str(decay), *BLOCK, "--fit", "B", "--scale", "2"], "go with --record"),
         (["calibrate", str(decay), *BLOCK], "--fit"),
