@@ -154,7 +154,7 @@ def _bounds(name: str, value: float) -> tuple[float, float]:
     return (0.0, math.inf) if value > 0 else (-math.inf, math.inf)
 
 
-def _with(arguments: dict, names: Sequence[str], values: np.ndarray) -> dict:
+def _with(arguments: dict, names: Sequence[str], values: Sequence[float] | np.ndarray) -> dict:
     """simulate()'s arguments with each name set to its value (by the objects' own constructors)."""
     from .sensitivity import _initial_names, _parameter
 

@@ -92,7 +92,7 @@ def _sensitivity_variables(response: Any, data: dict[str, Any]) -> dict[str, Any
     sens = getattr(response, "sensitivities", None)
     if sens is None:
         return {}
-    from .sensitivity import parameter_unit, per_unit, safe_name
+    from .sensitivity import SENSITIVITY_QUANTITIES, parameter_unit, per_unit, safe_name
 
     units = {"u": "m", "theta": "rad", "u_dot": "m/s", "theta_dot": "rad/s"}
     attrs: dict[str, Any] = {"sensitivities": ", ".join(sens.names)}
@@ -114,7 +114,8 @@ def _sensitivity_variables(response: Any, data: dict[str, Any]) -> dict[str, Any
                 np.asarray(sens.value("events.t", name), dtype=float),
                 {"units": per_unit("s", unit), "long_name": f"d (event time) / d {name}"},
             )
-        for quantity, q_unit in (("theta_max", "rad"), ("t_theta_max", "s"), ("t_overturn", "s")):
+        for quantity in ("theta_max", "t_theta_max", "t_overturn"):
+            q_unit = SENSITIVITY_QUANTITIES[quantity]
             attrs[f"d_{quantity}_d_{key}"] = float(np.asarray(sens.value(quantity, name), dtype=float).ravel()[0])
             attrs[f"d_{quantity}_d_{key}_units"] = per_unit(q_unit, unit)
         attrs[f"sensitivity_growth_{key}"] = sens.growth(name)

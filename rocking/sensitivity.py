@@ -31,6 +31,7 @@ Names:
 from __future__ import annotations
 
 import dataclasses
+import functools
 import inspect
 import math
 from collections.abc import Callable, Sequence
@@ -399,8 +400,9 @@ class Sensitivities:
         return self.names.index(name)
 
     # -- when a sensitivity does not exist -------------------------------------------------------
+    @functools.cached_property
     def _first_break(self) -> tuple[float, str] | None:
-        """The first event after which no sensitivity exists: tau and why."""
+        """The first event after which no sensitivity exists: tau and why (read once)."""
         flags = self.run_events[:, L.EV["FLAGS"]] if len(self.run_events) else np.zeros(0)
         for row in range(len(self.events)):
             sflags = int(self.events[row, 0, L.ESV["FLAGS"]])
@@ -429,7 +431,7 @@ class Sensitivities:
                 return "the run overturned: theta_max is the overturning angle, not a response"
         if quantity == "t_overturn" and not overturned:
             return "the run did not overturn"
-        broken = self._first_break()
+        broken = self._first_break
         if broken is not None and tau is not None and tau >= broken[0]:
             return broken[1]
         return None
@@ -516,7 +518,7 @@ class Sensitivities:
         j = self.index(name)
         equivalent = self.outputs[:, j, :] + self.outputs_x * self.directions[j].log_factors
         columns = self.history_columns(equivalent)
-        broken = self._first_break()
+        broken = self._first_break
         if broken is not None:
             late = self.tau_out[: len(equivalent)] >= broken[0]
             for key, column in columns.items():

@@ -190,9 +190,9 @@ class Response:
     #: the forward sensitivities of a run asked for them (simulate(sensitivities=...)), else None
     sensitivities: Any = None
 
-    def _sensitivities(self):
+    def _sensitivities(self, what="this run has no sensitivities"):
         if self.sensitivities is None:
-            raise ValueError("this run has no sensitivities: simulate(..., sensitivities=[names])")
+            raise ValueError(f"{what}: simulate(..., sensitivities=[names])")
         return self.sensitivities
 
     def sensitivity(self, quantity: str, name: str) -> Any:
@@ -227,11 +227,7 @@ class Response:
     @property
     def peaks(self) -> tuple[np.ndarray, np.ndarray]:
         """The times [s] and values [rad] of theta's local extrema (a run with sensitivities)."""
-        if self.sensitivities is None:
-            raise ValueError(
-                "Response.peaks are recorded by a run with sensitivities: simulate(..., sensitivities=[names])"
-            )
-        sens = self._sensitivities()
+        sens = self._sensitivities("Response.peaks are recorded by a run with sensitivities")
         taus = sens.peaks[:, L.PEAK["TAU"]]
         return taus / sens.p + sens.t_origin, sens.peaks[:, L.PEAK["THETA"]].copy()
 

@@ -356,14 +356,15 @@ def _sensitivity_summary(response: Any) -> tuple[dict[str, Any], dict[str, str]]
     sens = response.sensitivities
     if sens is None:
         return {}, {}
-    from ..sensitivity import parameter_unit, per_unit
+    from ..sensitivity import SENSITIVITY_QUANTITIES, parameter_unit, per_unit
 
     values: dict[str, Any] = {}
     units: dict[str, str] = {}
     reasons: dict[str, str] = {}
     for name in sens.names:
         over = parameter_unit(name, response.structure)
-        for quantity, unit in (("theta_max", "rad"), ("t_theta_max", "s"), ("u_max", "m"), ("t_overturn", "s")):
+        for quantity in ("theta_max", "t_theta_max", "u_max", "t_overturn"):
+            unit = SENSITIVITY_QUANTITIES[quantity]
             found = np.atleast_1d(np.asarray(response.sensitivity(quantity, name), dtype=float))
             # one u_max per mass (a tower) or coordinate (a user model): u_max_1, u_max_2, ...
             keys = [quantity] if found.size == 1 else [f"{quantity}_{i + 1}" for i in range(found.size)]

@@ -9,7 +9,6 @@ difference to compare (the Response's own flags say whether it has a derivative)
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 from collections.abc import Sequence
@@ -19,7 +18,6 @@ from typing import Any
 import numpy as np
 
 from ..impact import ImpactLaw
-from ..sensitivity import _parameter
 from ..simulate import simulate
 
 __all__ = ["Comparison", "compare_with_differences"]
@@ -65,36 +63,15 @@ class Comparison:
 
 
 def _moved(args: dict, name: str, relative_step: float) -> tuple[dict, dict, float]:
-    """simulate()'s arguments with ``name`` moved by -h and +h, and h (relative to its value)."""
-    if name == "restitution":
-        law = ImpactLaw.of(args["impact"])
-        if law.restitution is None:
-            raise ValueError("compare_with_differences: the law takes no restitution")
-        value = float(law.restitution)
+    """simulate()'s arguments with ``name`` moved by -h and +h, and h (relative to its value), by
+    the objects' own constructors, as the calibration moves them."""
+    from ..calibration import _value, _with
 
-        def make(v: float) -> dict:
-            return {**args, "impact": dataclasses.replace(law, restitution=v)}
-
-    elif name == "excitation.scale":  # a factor on a record, at 1
-        from ..excitations import GroundAcceleration
-
-        record, value = args["excitation"], 1.0
-
-        def make(v: float) -> dict:
-            return {**args, "excitation": GroundAcceleration(record.t, record.a * v, name=record.name)}
-
-    elif name.startswith("initial."):
+    if name.startswith("initial."):
         raise ValueError("compare_with_differences: initial.* is checked through its closed forms")
-    else:
-        excitation = name.startswith("excitation.")
-        key = "excitation" if excitation else "structure"
-        value, build = _parameter(args[key], name[len("excitation.") :] if excitation else name, f"the {key}")
-
-        def make(v: float) -> dict:
-            return {**args, key: build(v)}
-
+    value = _value(args, name)
     h = relative_step * max(abs(value), 1e-3)
-    return make(value - h), make(value + h), h
+    return _with(args, [name], [value - h]), _with(args, [name], [value + h]), h
 
 
 def _differences(args: dict, name: str, relative_step: float, response: Any, quantities: Sequence[str]):
