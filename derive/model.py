@@ -187,19 +187,50 @@ def _normal_form(pulse, support):
     }
 
 
+def _angles(pulse):
+    """The angles of a pulse's acceleration inside its support: every argument of a sin or cos,
+    each linear in tau. Returns (the angles, their rates d(angle)/dtau, the symbols cos and sin
+    of each angle, the acceleration with those symbols for the cosines and sines); no angles for
+    a pulse without trigonometric functions of tau."""
+    acc = pulse.acceleration.args[0][0]
+    arguments = sorted(
+        {f.args[0] for f in acc.atoms(sp.sin, sp.cos) if f.args[0].has(excitation.tau)}, key=sp.default_sort_key
+    )
+    rates, trig, replace = [], [], {}
+    for k, argument in enumerate(arguments):
+        rate = sp.simplify(sp.diff(argument, excitation.tau))
+        if rate.has(excitation.tau):
+            raise AssertionError(f"{pulse.name}: the angle {argument} is not linear in tau")
+        c, s = sp.symbols(f"cos_theta{k} sin_theta{k}", real=True)
+        rates.append(rate)
+        trig += [c, s]
+        replace[sp.cos(argument)] = c
+        replace[sp.sin(argument)] = s
+    of_angles = acc.xreplace(replace)
+    if any(f.args[0].has(excitation.tau) for f in of_angles.atoms(sp.sin, sp.cos)):
+        raise AssertionError(f"{pulse.name}: a sin or cos of tau is left after its angles")
+    condition = pulse.acceleration.args[0][1]
+    return tuple(arguments), tuple(rates), tuple(trig), sp.Piecewise((of_angles, condition), (0, True))
+
+
 def _excitations():
     fns, specs = [], []
     for pulse in excitation.pulses():
         params = Arg("params", pulse.params, pulse.params_doc)
         kernel, support = f"excitation_{pulse.name}", f"excitation_{pulse.name}_support"
         edges = _support(pulse)
+        angles, rates, trig, acc_of_angles = _angles(pulse)
+        n_angles = len(angles)
+        names = [f"{kernel}_{part}" for part in ("rates", "trig", "of_angles")] if n_angles else ["", "", ""]
+        tau_in = Arg("tau", (excitation.tau,), "tau = p t [-]")
+        trig_doc = "(cos theta_k, sin theta_k) for each angle theta_k [-]"
         fns += [
             FunctionSpec(
                 "excitation",
                 kernel,
                 f"The {pulse.title}: ground acceleration over g and ground velocity over "
                 f"g/p at tau = p t, zero outside the pulse.",
-                (Arg("tau", (excitation.tau,), "tau = p t [-]"), params),
+                (tau_in, params),
                 (Arg("a", (pulse.acceleration,), "ug''/g [-]"), Arg("v", (pulse.velocity,), "ug' p/g [-]")),
             ),
             FunctionSpec(
@@ -211,6 +242,33 @@ def _excitations():
                 (Arg("support", edges, "(start, end) [-]"),),
             ),
         ]
+        if n_angles:
+            fns += [
+                FunctionSpec(
+                    "excitation",
+                    names[0],
+                    f"The rates d(theta_k)/dtau of the {pulse.title}'s angles theta_k, every argument of a "
+                    "sin or cos in its acceleration (each linear in tau).",
+                    (params,),
+                    (Arg("rates", rates, "d(theta_k)/dtau for each angle theta_k [-]"),),
+                ),
+                FunctionSpec(
+                    "excitation",
+                    names[1],
+                    f"The cosines and sines of the {pulse.title}'s angles at tau = p t.",
+                    (tau_in, params),
+                    (Arg("trig", tuple(f(a) for a in angles for f in (sp.cos, sp.sin)), trig_doc),),
+                ),
+                FunctionSpec(
+                    "excitation",
+                    names[2],
+                    f"The {pulse.title}'s ground acceleration over g at tau = p t from the cosines and "
+                    "sines of its angles, zero outside the pulse (the engine moves the angles through a "
+                    "step by angle addition).",
+                    (tau_in, Arg("trig", trig, trig_doc), params),
+                    (Arg("a", (acc_of_angles,), "ug''/g [-]"),),
+                ),
+            ]
         specs.append(
             ExcitationSpec(
                 pulse.name,
@@ -220,6 +278,8 @@ def _excitations():
                 kernel,
                 support,
                 _normal_form(pulse, edges),
+                *names,
+                n_angles,
             )
         )
     return fns, tuple(specs)

@@ -121,6 +121,14 @@ class ExcitationSpec:
     kernel: str
     support: str
     normal_form: dict
+    #: the kernels of the pulse's angles (every argument of a sin or cos, linear in tau): their
+    #: rates, their cosines and sines at tau, and the acceleration from those, so that the
+    #: engine moves the angles through a step by angle addition instead of taking sin and cos
+    #: at every stage; "" and 0 for a pulse without angles
+    rates: str = ""
+    trig: str = ""
+    of_angles: str = ""
+    n_angles: int = 0
 
 
 # --- Inputs and docs shared by the generated functions ------------------------------

@@ -10,16 +10,16 @@ from pathlib import Path as _Path
 
 #: The SHA-256 of each module of this package, as `rocking derive` wrote it.
 DIGESTS = {
-    "excitation.py": "ce4cf416591965ae82ef6452cdc2f3f85460d5688a539984875a3c3c86f16509",
+    "excitation.py": "634f1f23263b49088603ad67b1d1f6fb6a4adeab704861232c8b48528b2f89ab",
     "flexible.py": "c7a6590edc8a45c8176dc3655b5f3e3b090c4ecd926f112d5e02725500d30bf5",
     "housner.py": "4d16b91b5e84f7d194a9b1310e4491af2b01ae3801fac818447f5901dc912862",
     "linear.py": "cdcf1ee3be0bc739ca58884c9df869c70801dfbced83a89db9872d8ce3ebba2a",
-    "models.py": "a72135472d8ac337374d386e2a3a01077af09bbdd5c7508430dfd89b7e5fa7e6",
+    "models.py": "47c58935a315763f8d87e2e3622052f65920f3c28db2047d53f4314d983759b5",
     "multimass.py": "ab4882669b410fc204e794ddfde66061dff657050630d23eacb4886a51fda2b7",
 }
 #: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
 #: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
-DERIVED_FROM = "3383cfae556d64ebe32f6972d96cf228eec853314f384d19ee495910fbf293d4"
+DERIVED_FROM = "e0957900be5982a169a9144be1459b2fda51dffa382b5004ea64d0bd519425cb"
 
 
 def _verify():
@@ -189,10 +189,19 @@ BUILDERS = {
     "multi_mass_4_coordinate_reach": multimass.multi_mass_4_coordinate_reach,
     "excitation_mp_wavelet": excitation.excitation_mp_wavelet,
     "excitation_mp_wavelet_support": excitation.excitation_mp_wavelet_support,
+    "excitation_mp_wavelet_rates": excitation.excitation_mp_wavelet_rates,
+    "excitation_mp_wavelet_trig": excitation.excitation_mp_wavelet_trig,
+    "excitation_mp_wavelet_of_angles": excitation.excitation_mp_wavelet_of_angles,
     "excitation_sine_pulse": excitation.excitation_sine_pulse,
     "excitation_sine_pulse_support": excitation.excitation_sine_pulse_support,
+    "excitation_sine_pulse_rates": excitation.excitation_sine_pulse_rates,
+    "excitation_sine_pulse_trig": excitation.excitation_sine_pulse_trig,
+    "excitation_sine_pulse_of_angles": excitation.excitation_sine_pulse_of_angles,
     "excitation_cosine_pulse": excitation.excitation_cosine_pulse,
     "excitation_cosine_pulse_support": excitation.excitation_cosine_pulse_support,
+    "excitation_cosine_pulse_rates": excitation.excitation_cosine_pulse_rates,
+    "excitation_cosine_pulse_trig": excitation.excitation_cosine_pulse_trig,
+    "excitation_cosine_pulse_of_angles": excitation.excitation_cosine_pulse_of_angles,
     "excitation_rectangular_pulse": excitation.excitation_rectangular_pulse,
     "excitation_rectangular_pulse_support": excitation.excitation_rectangular_pulse_support,
 }

@@ -10,10 +10,19 @@ import casadi as ca
 __all__ = [
     "excitation_mp_wavelet",
     "excitation_mp_wavelet_support",
+    "excitation_mp_wavelet_rates",
+    "excitation_mp_wavelet_trig",
+    "excitation_mp_wavelet_of_angles",
     "excitation_sine_pulse",
     "excitation_sine_pulse_support",
+    "excitation_sine_pulse_rates",
+    "excitation_sine_pulse_trig",
+    "excitation_sine_pulse_of_angles",
     "excitation_cosine_pulse",
     "excitation_cosine_pulse_support",
+    "excitation_cosine_pulse_rates",
+    "excitation_cosine_pulse_trig",
+    "excitation_cosine_pulse_of_angles",
     "excitation_rectangular_pulse",
     "excitation_rectangular_pulse_support",
 ]
@@ -62,6 +71,62 @@ def excitation_mp_wavelet_support():
     return ca.Function("excitation_mp_wavelet_support", [params], [support], ["params"], ["support"])
 
 
+def excitation_mp_wavelet_rates():
+    """The rates d(theta_k)/dtau of the M&P wavelet's angles theta_k, every argument of a sin
+    or cos in its acceleration (each linear in tau).
+
+    Inputs, in order:
+        params: (A p/g [-], omega/p [-], gamma [-], phi [rad], p t0 [-])
+    Outputs:
+        rates: d(theta_k)/dtau for each angle theta_k [-]
+    """
+    params = ca.SX.sym("params", 5)
+    A, w, gamma, phi, tau0 = ca.vertsplit(params)
+    rates = ca.vertcat(w/gamma, w)
+    return ca.Function("excitation_mp_wavelet_rates", [params], [rates], ["params"], ["rates"])
+
+
+def excitation_mp_wavelet_trig():
+    """The cosines and sines of the M&P wavelet's angles at tau = p t.
+
+    Inputs, in order:
+        tau: tau = p t [-]
+        params: (A p/g [-], omega/p [-], gamma [-], phi [rad], p t0 [-])
+    Outputs:
+        trig: (cos theta_k, sin theta_k) for each angle theta_k [-]
+    """
+    tau = ca.SX.sym("tau")
+    params = ca.SX.sym("params", 5)
+    A, w, gamma, phi, tau0 = ca.vertsplit(params)
+    c0 = w*(tau - tau0)
+    c1 = c0/gamma
+    c2 = c0 + phi
+    trig = ca.vertcat(ca.cos(c1), ca.sin(c1), ca.cos(c2), ca.sin(c2))
+    return ca.Function("excitation_mp_wavelet_trig", [tau, params], [trig], ["tau", "params"], ["trig"])
+
+
+def excitation_mp_wavelet_of_angles():
+    """The M&P wavelet's ground acceleration over g at tau = p t from the cosines and sines of
+    its angles, zero outside the pulse (the engine moves the angles through a step by
+    angle addition).
+
+    Inputs, in order:
+        tau: tau = p t [-]
+        trig: (cos theta_k, sin theta_k) for each angle theta_k [-]
+        params: (A p/g [-], omega/p [-], gamma [-], phi [rad], p t0 [-])
+    Outputs:
+        a: ug''/g [-]
+    """
+    tau = ca.SX.sym("tau")
+    trig = ca.SX.sym("trig", 4)
+    params = ca.SX.sym("params", 5)
+    cos_theta0, sin_theta0, cos_theta1, sin_theta1 = ca.vertsplit(trig)
+    A, w, gamma, phi, tau0 = ca.vertsplit(params)
+    c0 = A*w/2
+    a = ca.SX(ca.if_else(ca.gt(ca.pi*gamma/w, ca.fabs(tau - tau0)), -c0*cos_theta1*sin_theta0/gamma - c0*sin_theta1*(cos_theta0 + 1), (0)))
+    return ca.Function("excitation_mp_wavelet_of_angles", [tau, trig, params], [a], ["tau", "trig", "params"], ["a"])
+
+
 def excitation_sine_pulse():
     """The one-period sine pulse: ground acceleration over g and ground velocity over g/p at
     tau = p t, zero outside the pulse.
@@ -99,6 +164,59 @@ def excitation_sine_pulse_support():
     return ca.Function("excitation_sine_pulse_support", [params], [support], ["params"], ["support"])
 
 
+def excitation_sine_pulse_rates():
+    """The rates d(theta_k)/dtau of the one-period sine pulse's angles theta_k, every argument
+    of a sin or cos in its acceleration (each linear in tau).
+
+    Inputs, in order:
+        params: (a_p/g [-], omega/p [-])
+    Outputs:
+        rates: d(theta_k)/dtau for each angle theta_k [-]
+    """
+    params = ca.SX.sym("params", 2)
+    amp, w = ca.vertsplit(params)
+    rates = ca.SX(w)
+    return ca.Function("excitation_sine_pulse_rates", [params], [rates], ["params"], ["rates"])
+
+
+def excitation_sine_pulse_trig():
+    """The cosines and sines of the one-period sine pulse's angles at tau = p t.
+
+    Inputs, in order:
+        tau: tau = p t [-]
+        params: (a_p/g [-], omega/p [-])
+    Outputs:
+        trig: (cos theta_k, sin theta_k) for each angle theta_k [-]
+    """
+    tau = ca.SX.sym("tau")
+    params = ca.SX.sym("params", 2)
+    amp, w = ca.vertsplit(params)
+    c0 = tau*w
+    trig = ca.vertcat(ca.cos(c0), ca.sin(c0))
+    return ca.Function("excitation_sine_pulse_trig", [tau, params], [trig], ["tau", "params"], ["trig"])
+
+
+def excitation_sine_pulse_of_angles():
+    """The one-period sine pulse's ground acceleration over g at tau = p t from the cosines and
+    sines of its angles, zero outside the pulse (the engine moves the angles through a
+    step by angle addition).
+
+    Inputs, in order:
+        tau: tau = p t [-]
+        trig: (cos theta_k, sin theta_k) for each angle theta_k [-]
+        params: (a_p/g [-], omega/p [-])
+    Outputs:
+        a: ug''/g [-]
+    """
+    tau = ca.SX.sym("tau")
+    trig = ca.SX.sym("trig", 2)
+    params = ca.SX.sym("params", 2)
+    cos_theta0, sin_theta0 = ca.vertsplit(trig)
+    amp, w = ca.vertsplit(params)
+    a = ca.SX(ca.if_else(ca.logic_and(ca.ge(tau, 0), ca.le(tau, 2*ca.pi/w)), amp*sin_theta0, (0)))
+    return ca.Function("excitation_sine_pulse_of_angles", [tau, trig, params], [a], ["tau", "trig", "params"], ["a"])
+
+
 def excitation_cosine_pulse():
     """The one-period cosine pulse: ground acceleration over g and ground velocity over g/p at
     tau = p t, zero outside the pulse.
@@ -134,6 +252,59 @@ def excitation_cosine_pulse_support():
     amp, w = ca.vertsplit(params)
     support = ca.vertcat(0, 2*ca.pi/w)
     return ca.Function("excitation_cosine_pulse_support", [params], [support], ["params"], ["support"])
+
+
+def excitation_cosine_pulse_rates():
+    """The rates d(theta_k)/dtau of the one-period cosine pulse's angles theta_k, every
+    argument of a sin or cos in its acceleration (each linear in tau).
+
+    Inputs, in order:
+        params: (a_p/g [-], omega/p [-])
+    Outputs:
+        rates: d(theta_k)/dtau for each angle theta_k [-]
+    """
+    params = ca.SX.sym("params", 2)
+    amp, w = ca.vertsplit(params)
+    rates = ca.SX(w)
+    return ca.Function("excitation_cosine_pulse_rates", [params], [rates], ["params"], ["rates"])
+
+
+def excitation_cosine_pulse_trig():
+    """The cosines and sines of the one-period cosine pulse's angles at tau = p t.
+
+    Inputs, in order:
+        tau: tau = p t [-]
+        params: (a_p/g [-], omega/p [-])
+    Outputs:
+        trig: (cos theta_k, sin theta_k) for each angle theta_k [-]
+    """
+    tau = ca.SX.sym("tau")
+    params = ca.SX.sym("params", 2)
+    amp, w = ca.vertsplit(params)
+    c0 = tau*w
+    trig = ca.vertcat(ca.cos(c0), ca.sin(c0))
+    return ca.Function("excitation_cosine_pulse_trig", [tau, params], [trig], ["tau", "params"], ["trig"])
+
+
+def excitation_cosine_pulse_of_angles():
+    """The one-period cosine pulse's ground acceleration over g at tau = p t from the cosines
+    and sines of its angles, zero outside the pulse (the engine moves the angles through
+    a step by angle addition).
+
+    Inputs, in order:
+        tau: tau = p t [-]
+        trig: (cos theta_k, sin theta_k) for each angle theta_k [-]
+        params: (a_p/g [-], omega/p [-])
+    Outputs:
+        a: ug''/g [-]
+    """
+    tau = ca.SX.sym("tau")
+    trig = ca.SX.sym("trig", 2)
+    params = ca.SX.sym("params", 2)
+    cos_theta0, sin_theta0 = ca.vertsplit(trig)
+    amp, w = ca.vertsplit(params)
+    a = ca.SX(ca.if_else(ca.logic_and(ca.ge(tau, 0), ca.le(tau, 2*ca.pi/w)), amp*cos_theta0, (0)))
+    return ca.Function("excitation_cosine_pulse_of_angles", [tau, trig, params], [a], ["tau", "trig", "params"], ["a"])
 
 
 def excitation_rectangular_pulse():

@@ -41,9 +41,15 @@ def model_kernel_names(spec):
 
 
 def pulse_kernel_names(excitations=None):
-    """The kernels of the pulses (each one's acceleration and support), in order [str]."""
+    """The kernels of the pulses (each one's acceleration, support and, where it has angles, the
+    angles' rates, their cosines and sines and the acceleration from those), in order [str]."""
     excitations = tables.EXCITATIONS if excitations is None else excitations
-    return list(dict.fromkeys(name for pulse in excitations.values() for name in (pulse["kernel"], pulse["support"])))
+    names = (
+        pulse.get(role)
+        for pulse in excitations.values()
+        for role in ("kernel", "support", "rates", "trig", "of_angles")
+    )
+    return list(dict.fromkeys(name for name in names if name))
 
 
 def kernel_names(models, excitations=None):
@@ -303,9 +309,12 @@ def model_table_source(models=None, builders=None, prepared=None, sensitivities=
         fields.append(f".settle_law = {{{', '.join(settle)}}}")
         entries.append(f"    /* {name} */ {{" + ", ".join(fields) + "}")
     lines += ['#include "rocking_kernels.h"', "const model_t rk_models[N_MODELS] = {", ",\n".join(entries), "};"]
+    if any(p.get("n_angles", 0) > L.MAX_PULSE_ANGLES for p in tables.EXCITATIONS.values()):
+        raise RuntimeError("a pulse has more angles than the engine's MAX_PULSE_ANGLES (rocking/_engine/layout.py)")
     pulses = [
         f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}, "
-        f"{p['kernel'] + '_grad' if sensitivities else 'NULL'}, {forward(p['support'])}}}"
+        f"{p['kernel'] + '_grad' if sensitivities else 'NULL'}, {forward(p['support'])}, "
+        f"{p.get('n_angles', 0)}, {p.get('rates') or 'NULL'}, {p.get('trig') or 'NULL'}, {p.get('of_angles') or 'NULL'}}}"
         for name, p in tables.EXCITATIONS.items()
     ]
     lines += ["const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE] = {", ",\n".join(pulses), "};", ""]
@@ -505,7 +514,7 @@ def _open(directory, path):
     lib.rk_simulate.restype = ctypes.c_int
     lib.rk_simulate.argtypes = [vp, vp, vp, vp, n, vp, n, vp, vp, vp, n, vp]
     lib.rk_output_values.restype = ctypes.c_int
-    lib.rk_output_values.argtypes = [vp, vp, vp, vp, n, n, vp, vp, vp, vp, vp, vp]
+    lib.rk_output_values.argtypes = [vp, vp, vp, vp, n, n, vp, vp, vp, vp, vp, vp, vp]
     lib.rk_simulate_batch.restype = ctypes.c_int
     lib.rk_simulate_batch.argtypes = [n, vp, vp, vp, n, vp, n, vp]
     lib.rk_simulate_sens.restype = ctypes.c_int
@@ -726,12 +735,15 @@ def run_sensitivities(cfg, icfg, exc_params, table, out_tau, seeds, event_capaci
     return SensitivityRun(raw, ssum, ev_sens[:n_ev], out_sens[:filled], peaks[:n_peaks])
 
 
-def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, library=None):
+def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, library=None, anchors=None):
     """The energy above rest [-], the ground acceleration over g [-] and the vertical ground
     acceleration over g [-] (upwards; zeros without a vertical component) at the rows of a run's
     output: its times tau [-], phases and dimensionless states (one row each), with the run's
     own arrays. The engine's kernels compute them (``rk_output_values``), so they are the values
-    the run would have written; a Response computes them when they are first read."""
+    the run would have written; a Response computes them when they are first read.
+
+    ``anchors`` [-] (one per row; tests): a pulse's angles rotated from these instants, as a
+    step that starts there computes them, instead of taken at each row's time."""
     lib = load() if library is None else library.lib
     cfg, icfg, exc_params, table, n_table = _run_inputs(cfg, icfg, exc_params, table, "output_values")
     out_tau = np.ascontiguousarray(out_tau, dtype=np.float64)
@@ -741,12 +753,18 @@ def output_values(cfg, icfg, exc_params, table, out_tau, out_phase, out_x, libra
     n = len(out_tau)
     if out_phase.shape != (n,) or out_x.shape != (n, nx):
         raise ValueError(f"output_values: {n} times need {n} phases and an ({n}, {nx}) array of states")
+    if anchors is not None:
+        anchors = np.ascontiguousarray(anchors, dtype=np.float64)
+        if anchors.shape != (n,):
+            raise ValueError(f"output_values: {n} times need {n} anchors")
     energy, ground_acceleration, vertical_acceleration = np.empty(n), np.empty(n), np.empty(n)
     status = lib.rk_output_values(
         *map(_address, (cfg, icfg, exc_params, table)),
         n_table,
         n,
-        *map(_address, (out_tau, out_phase, out_x, energy, ground_acceleration, vertical_acceleration)),
+        *map(_address, (out_tau, out_phase, out_x)),
+        None if anchors is None else _address(anchors),
+        *map(_address, (energy, ground_acceleration, vertical_acceleration)),
     )
     if status != L.STATUS_CODES["OK"]:
         raise ValueError(f"output_values: the engine refused the run's arrays ({L.STATUS.get(status, status)})")

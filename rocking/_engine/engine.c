@@ -41,6 +41,10 @@ struct ctx {
     /* the vertical excitation (v_kind as exc_kind, EXC_NONE: none): gravity acts as g (1 + a_v) */
     int v_kind; const double *v_exc, *v_table; long v_n_table; const pulse_t *v_pulse;
     double v_support[2], v_support_margin, v_acc_tau, v_acc_value; int v_acc_valid;
+    /* a pulse with angles (pulse_by_angles): their rates, and their cosines and sines at the
+     * anchor ang_tau (the current step's start) once computed */
+    double ang_rate[MAX_PULSE_ANGLES], ang_rate_max, ang_tau, ang_cs[2 * MAX_PULSE_ANGLES];
+    int n_angles, ang_valid;
     double kernel_params[MAX_KERNEL_PARAMS];  /* the model's kernel_params, when it has that kernel */
     double w[WORK]; casadi_int iw[IWORK];
 };
@@ -72,12 +76,66 @@ static inline double pulse_value(ctx_t *c, const pulse_t *pulse, const double *e
     return a;
 }
 
+/* The largest |rate_k (tau - anchor)| [rad] that pulse_by_angles() rotates through; beyond it
+ * the angles are taken directly. small_sincos()'s series is exact to rounding below it. */
+static const double ROTATION_LIMIT = 0.5;
+
+/* cos d and sin d for |d| <= ROTATION_LIMIT: their Taylor series to d^14 and d^13 (the first
+ * terms left out are below 3e-17 there) */
+static inline void small_sincos(double d, double *cs, double *sn) {
+    double d2 = d * d;
+    *sn = d + d * d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880
+          + d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800.0))))));
+    *cs = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320 + d2 * (-1.0 / 3628800
+          + d2 * (1.0 / 479001600 + d2 * (-1.0 / 87178291200.0)))))));
+}
+
+/* Inside the support of a pulse with angles: its acceleration from the cosines and sines of
+ * its angles at tau, each rotated from the anchor (angle addition: no sin or cos of the stage
+ * times, which cost a third of a sweep's instructions), or taken directly where tau is too far
+ * from the anchor. The anchor is the step's start, so a value depends on tau and the step only,
+ * not on which other instants were evaluated before it. */
+static double pulse_by_angles(ctx_t *c, double tau) {
+    double cs[2 * MAX_PULSE_ANGLES], d = tau - c->ang_tau;
+    if (c->ang_rate_max * fabs(d) <= ROTATION_LIMIT) {
+        if (!c->ang_valid) {
+            const double *arg[2] = {&c->ang_tau, c->exc};
+            double *res[1] = {c->ang_cs};
+            call(c, c->pulse->trig, arg, res);
+            c->ang_valid = 1;
+        }
+        for (int k = 0; k < c->n_angles; k++) {
+            double cd, sd, ca = c->ang_cs[2 * k], sa = c->ang_cs[2 * k + 1];
+            small_sincos(c->ang_rate[k] * d, &cd, &sd);
+            cs[2 * k] = ca * cd - sa * sd; cs[2 * k + 1] = sa * cd + ca * sd;
+        }
+    } else {
+        const double *arg[2] = {&tau, c->exc};
+        double *res[1] = {cs};
+        call(c, c->pulse->trig, arg, res);
+    }
+    double a = 0.0;
+    const double *arg[3] = {&tau, cs, c->exc};
+    double *res[1] = {&a};
+    call(c, c->pulse->of_angles, arg, res);
+    return a;
+}
+
+/* the anchor of pulse_by_angles(): a step's start */
+static inline void anchor_angles(ctx_t *c, double tau) {
+    if (c->ang_tau != tau) { c->ang_tau = tau; c->ang_valid = 0; }
+}
+
 /* ground acceleration over g at tau: a record's samples linearly interpolated, or a pulse
  * (inlined into accel(), as it was before the vertical channel shared its pieces) */
 static inline __attribute__((always_inline)) double accel_uncached(ctx_t *c, double tau) {
     if (c->exc_kind == EXC_TABLE)
         return c->cfg[CFG_TABLE_GAIN] * table_value(c->table, c->n_table, c->cfg[CFG_TABLE_TAU0], c->cfg[CFG_TABLE_DTAU], tau);
     if (c->pulse == NULL) return 0.0;
+    if (c->n_angles > 0) {
+        if (tau < c->support[0] - c->support_margin || tau > c->support[1] + c->support_margin) return 0.0;
+        return pulse_by_angles(c, tau);
+    }
     return pulse_value(c, c->pulse, c->exc, c->support, c->support_margin, tau);
 }
 
@@ -327,6 +385,7 @@ static inline __attribute__((always_inline)) double rk_step_n(ctx_t *c, int phas
     int i;
     double yt[MAX_NY], (*k)[MAX_NY] = d->k, *y0 = d->y0, tau0 = tau;
     d->c = c; d->phase = phase; d->ny = ny; d->full = 0; d->tau0 = tau; d->h = h;
+    anchor_angles(c, tau);
     memcpy(y0, y, sizeof(double) * ny);
     memcpy(k[0], k1, sizeof(double) * ny);
     STAGE(1, 0);
@@ -368,6 +427,8 @@ static double rk_step(ctx_t *c, int phase, double tau, double h, const double *y
     switch (c->ny) {
     case 6: return rk_step_n(c, phase, tau, h, y, k1, y1, k13, d, 6);
     case 4: return rk_step_n(c, phase, tau, h, y, k1, y1, k13, d, 4);
+    case 8: return rk_step_n(c, phase, tau, h, y, k1, y1, k13, d, 8);
+    case 10: return rk_step_n(c, phase, tau, h, y, k1, y1, k13, d, 10);
     default: return rk_step_n(c, phase, tau, h, y, k1, y1, k13, d, c->ny);
     }
 }
@@ -686,6 +747,7 @@ static inline __attribute__((always_inline)) double sens_rk_step_n(ctx_t *c, sen
     const int nx = ny - 2, nd = sn->k;  /* the state, then the two work integrals */
     double (*k)[MAX_NY] = d->k, *y0 = d->y0, x[MAX_NY], St[MAX_SENS][MAX_NX];
     d->c = c; d->phase = phase; d->ny = ny; d->full = 0; d->tau0 = tau; d->h = h;
+    anchor_angles(c, tau);
     memcpy(y0, y, sizeof(double) * ny);
     memcpy(k[0], k1, sizeof(double) * ny);
     sn->tau_sel = tau + 0.5 * h;
@@ -1436,6 +1498,12 @@ static int open_run(ctx_t *c, const double *cfg, const long *icfg, const double 
         double *res[1] = {c->support};
         call(c, c->pulse->support, arg, res);
         c->support_margin = 1e-9 * fmax(1.0, fmax(fabs(c->support[0]), fabs(c->support[1])));
+        c->n_angles = c->pulse->of_angles != NULL ? c->pulse->n_angles : 0;
+        if (c->n_angles > 0) {
+            double *res_rates[1] = {c->ang_rate};
+            call(c, c->pulse->rates, arg, res_rates);
+            for (int k = 0; k < c->n_angles; k++) c->ang_rate_max = fmax(c->ang_rate_max, fabs(c->ang_rate[k]));
+        }
     }
     long v_kind = icfg[ICFG_VERTICAL];
     if (v_kind != EXC_NONE) {  /* a vertical excitation: the model must have the kernels of it */
@@ -1865,16 +1933,20 @@ int rk_simulate_sens(const double *cfg, const long *icfg, const double *exc, con
 /* The energy above rest and the horizontal and vertical ground accelerations over g [-] at n
  * rows of a run's output (its times, phases and states x, nx a row, as rk_simulate wrote them),
  * from the same kernels as the run: what a Response computes when they are first read. Any
- * output may be NULL. */
+ * output may be NULL. A pulse's angles are taken at each row's time, or rotated from the
+ * instants out_anchor (not NULL: as a step that starts there computes them; for tests). */
 int rk_output_values(const double *cfg, const long *icfg, const double *exc, const double *table, long n_table,
                      long n, const double *out_tau, const double *out_phase, const double *out_x,
-                     double *out_energy, double *out_ground_acc, double *out_vertical_acc) {
+                     const double *out_anchor, double *out_energy, double *out_ground_acc,
+                     double *out_vertical_acc) {
     ctx_t c;
     clear_context(&c);
     if (open_run(&c, cfg, icfg, exc, table, n_table) != ST_OK) return ST_BAD_INPUT;
     double E_rest = rest_energy(&c);
     for (long r = 0; r < n; r++) {
         if (out_energy != NULL) out_energy[r] = energy(&c, (int)out_phase[r], out_x + r * c.nx) - E_rest;
+        anchor_angles(&c, out_anchor != NULL ? out_anchor[r] : out_tau[r]);
+        c.acc_valid = 0;
         if (out_ground_acc != NULL) out_ground_acc[r] = accel(&c, out_tau[r]);
         if (out_vertical_acc != NULL) out_vertical_acc[r] = accel_vertical(&c, out_tau[r]);
     }

@@ -23,6 +23,8 @@ MAX_GUARDS = 8
 MAX_ENERGY_TERMS = 8
 #: Most parameters of a pulse [-] (a vertical pulse's are in the double configuration).
 MAX_PULSE_PARAMS = 8
+#: Most angles of a pulse (derive.tables.ExcitationSpec.n_angles) [-].
+MAX_PULSE_ANGLES = 4
 #: Most directions of one run's forward sensitivities [-].
 MAX_SENS = 16
 #: Work memory of the kernels (doubles and integers); engine.py checks every kernel fits.
@@ -282,6 +284,7 @@ def c_header(n_models=None, max_kernel_params=MAX_PARAMS):
 #define MAX_KERNEL_PARAMS {max_kernel_params}
 #define MAX_GUARDS {MAX_GUARDS}
 #define MAX_SENS {MAX_SENS}
+#define MAX_PULSE_ANGLES {MAX_PULSE_ANGLES}
 #define MAX_EXPM (2 * MAX_NX)  /* expm's largest matrix: the sensitivities' [[A, 0], [dA, A]] */
 #define MAX_PULSE_PARAMS {MAX_PULSE_PARAMS}
 #define MAX_ENERGY_TERMS {MAX_ENERGY_TERMS}
@@ -329,8 +332,13 @@ typedef struct {{
 
 /* One pulse with a closed form: acceleration (and velocity) at tau, and its support; the
  * gradient of its acceleration (tau, params) -> (da/dtau, da/dparams) and the forward kernel of
- * its support (params, d params) -> d support, or NULL (an engine built without them). */
-typedef struct {{ int n_params; kernel_fn acceleration, support, acceleration_grad, support_fwd; }} pulse_t;
+ * its support (params, d params) -> d support, or NULL (an engine built without them); the
+ * rates of its n_angles angles (params -> rates), their cosines and sines (tau, params -> trig)
+ * and its acceleration from those (tau, trig, params -> a), or NULL (a pulse without angles). */
+typedef struct {{
+    int n_params; kernel_fn acceleration, support, acceleration_grad, support_fwd;
+    int n_angles; kernel_fn rates, trig, of_angles;
+}} pulse_t;
 
 extern const model_t rk_models[N_MODELS];
 extern const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE];
