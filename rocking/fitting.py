@@ -5,7 +5,10 @@ The procedure, its grid search and its measured limits are on the docs page docs
 
 from __future__ import annotations
 
+import hashlib
 import math
+import threading
+from collections import OrderedDict
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -404,6 +407,36 @@ def fit_wavelet(record: Record, *, n_pulses: int = 1, **options: Any) -> Wavelet
         raise ValueError("fit_wavelet needs a Record (see rocking.records.load)")
     if n_pulses not in (1, 2):
         raise ValueError(f"fit_wavelet: n_pulses must be 1 or 2, got {n_pulses!r}")
+    # a fit depends on the samples, their clock and the options only; Record and WaveletFit are
+    # immutable, so one fit serves every caller (the paper's figures fit the same records)
+    key = (
+        hashlib.sha256(record.acceleration.tobytes()).hexdigest(),
+        record.acceleration.size,
+        record.dt,
+        record.t_start,
+        n_pulses,
+        repr(sorted(options.items())),
+    )
+    with _FITS_LOCK:
+        if key in _FITS:
+            _FITS.move_to_end(key)
+            return _FITS[key]
+    fit = _fit_wavelet(record, n_pulses, options)
+    with _FITS_LOCK:
+        _FITS[key] = fit
+        while len(_FITS) > _FITS_KEPT:
+            _FITS.popitem(last=False)
+    return fit
+
+
+#: fit_wavelet's fits in this process, least recently used first (a few hundred bytes each)
+_FITS: OrderedDict[tuple, WaveletFit] = OrderedDict()
+_FITS_KEPT = 512
+_FITS_LOCK = threading.Lock()
+
+
+def _fit_wavelet(record: Record, n_pulses: int, options: dict[str, Any]) -> WaveletFit:
+    """fit_wavelet's work, without its memory."""
     t, v = record.time, record.velocity()
     first = fit_velocity(t, v, **options)
     if n_pulses == 1:

@@ -206,6 +206,24 @@ def test_fit_wavelet_on_an_integrated_record():
     assert fit.bin == "3B"
 
 
+def test_a_fit_is_kept_for_the_same_samples_and_options_only():
+    """fit_wavelet keeps its fits in memory (the paper's figures fit the same records): a record of
+    the same samples and clock, under another name, gets the same fit; other samples, another
+    clock or other options get their own."""
+    from rocking.wavelet import mp_acceleration
+
+    t = np.arange(0, 20, 0.01)
+    a = mp_acceleration(t, 0.7, 2.5, 1.6, 0.4, 7.0)
+    first = fit_wavelet(Record.from_arrays(0.01, a, units="m/s^2", name="one"))
+    assert fit_wavelet(Record.from_arrays(0.01, a.copy(), units="m/s^2", name="two")) is first
+    changed = a.copy()
+    changed[500] += 0.05
+    assert fit_wavelet(Record.from_arrays(0.01, changed, units="m/s^2")) is not first
+    later = Record(a, 0.01, t_start=3.0)
+    assert fit_wavelet(later).t0 == pytest.approx(first.t0 + 3.0, abs=1e-6)
+    assert fit_wavelet(Record.from_arrays(0.01, a, units="m/s^2"), window_factor=3.0) is not first
+
+
 def test_two_pulses():
     # A second, later and smaller pulse is found on the residual; the Eth of both add to ~1.
     t = np.arange(0, 40, DT)

@@ -202,12 +202,31 @@ def _contour(ax, field, levels, overlay, label, fmt="%g", fills="Greys", value_r
     borders = add_sensitivity_overlay(ax, x, y, labels=region_labels) if overlay else []
     if overlay and not region_labels:
         region_key(ax.figure)
-    if lines is not None:
-        ax.figure.draw_without_rendering()  # the layout, so that labels are placed where they are drawn
-        _label_contours(ax, lines, fmt, borders)
-        bar.add_lines(lines)
+    if lines is not None:  # labelled once every panel is drawn (_save)
+        _pending_labels(ax.figure).append((ax, lines, fmt, borders, bar))
     bar.set_label(label, fontsize=8)
     bar.ax.tick_params(labelsize=7)
+
+
+def _pending_labels(fig):
+    """The contour lines of ``fig`` whose labels :func:`_save` still has to place [list]."""
+    if not hasattr(fig, "_rocking_contour_labels"):
+        fig._rocking_contour_labels = []
+    return fig._rocking_contour_labels
+
+
+def _save(fig, path, dpi):
+    """Place the contour labels of every panel where the figure's final layout draws them, then
+    :func:`save` it: one layout for all panels (one per panel cost a many-panel figure the square
+    of its panels, and placed the early panels' labels by a layout that later colorbars moved)."""
+    pending = _pending_labels(fig)
+    if pending:
+        fig.draw_without_rendering()
+        for ax, lines, fmt, borders, bar in pending:
+            _label_contours(ax, lines, fmt, borders)
+            bar.add_lines(lines)
+        pending.clear()
+    return save(fig, path, dpi)
 
 
 def _shared_range(fields):
@@ -333,7 +352,7 @@ def plot_demand_map(
             rf"$\phi$ = {_in_pi(float(ds.phi))}), {_structure_label(ds)}{_vertical_note(ds)}"
         )
     ax.set_title(title, fontsize=9)
-    return save(fig, path, dpi)
+    return _save(fig, path, dpi)
 
 
 def plot_bin_statistics(
@@ -377,7 +396,7 @@ def plot_bin_statistics(
                 fontsize=9,
             )
     panel_letters(axes)
-    return save(fig, path, dpi)
+    return _save(fig, path, dpi)
 
 
 def plot_mad(
@@ -416,7 +435,7 @@ def plot_mad(
         ax.set_title(rf"MAD of $\theta_{{max}}/\alpha$, {_structure_label(stats)}", fontsize=9)
     if n > 1:
         panel_letters(axes)
-    return save(fig, path, dpi)
+    return _save(fig, path, dpi)
 
 
 def plot_sdm_map(
@@ -459,7 +478,7 @@ def plot_sdm_map(
         rf"SDM, {label}, $\omega_n/p \in$ [{ds.attrs['omega_n0']:g}, {ds.attrs['omega_nf']:g}]{_vertical_note(ds)}",
         fontsize=9,
     )
-    return save(fig, path, dpi)
+    return _save(fig, path, dpi)
 
 
 def plot_sdm_maps(
@@ -510,7 +529,7 @@ def plot_sdm_maps(
     panel_letters(axes.ravel()[:n])
     first = datasets[0].attrs
     fig.suptitle(rf"SDM, $\omega_n/p \in$ [{first['omega_n0']:g}, {first['omega_nf']:g}]", fontsize=9)
-    return save(fig, path, dpi)
+    return _save(fig, path, dpi)
 
 
 def plot_exceedance(
@@ -567,7 +586,7 @@ def plot_exceedance(
             fontsize=8,
             wrap=True,
         )
-    return save(fig, path, dpi)
+    return _save(fig, path, dpi)
 
 
 def plot_bin_probabilities(p_bin: xr.DataArray, path: str | Path | None = None, *, dpi: float | None = None) -> Figure:
@@ -607,4 +626,4 @@ def plot_bin_probabilities(p_bin: xr.DataArray, path: str | Path | None = None, 
         f"$P$(Bin), Eq. 11 (sum {values.sum():.3f})\n" + rf"$f(\gamma)$: {readable(p_bin.attrs.get('f_gamma', '?'))}",
         fontsize=8,
     )
-    return save(fig, path, dpi)
+    return _save(fig, path, dpi)
