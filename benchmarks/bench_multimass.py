@@ -12,7 +12,8 @@ Run: python benchmarks/bench_multimass.py [--repeats N] [--all-cores] [--cpu-tim
 other work the wall time of a few milliseconds is mostly the scheduler's (medians varied by 3x
 between runs at a load of 5 on 2 cores), the CPU time much less so.
 
-Goal (issue 13): the three-mass median at most 3 times the single-mass median.
+Goals: the three-mass median at most 3 times the single-mass median (issue 13; the exit status
+says whether it holds), and at most 1.5 times (issue 29).
 """
 
 import argparse
@@ -27,6 +28,7 @@ import rocking
 from rocking import IntegratorOptions
 
 GOAL_RATIO = 3.0
+GOAL_RATIO_ISSUE_29 = 1.5
 MASS_RATIOS = (1 / 3, 1 / 3, 1 / 3)
 HEIGHT_RATIOS = (0.5, 1.0, 1.5)
 
@@ -82,7 +84,8 @@ def main(argv=None):
     ratio = m3 / m1
     print(
         f"machine: {cpu_model()}; {'CPU' if args.cpu_time else 'wall'} time: median single {m1 * 1e3:.3f} ms, three masses {m3 * 1e3:.3f} ms, "
-        f"ratio {ratio:.2f} (goal <= {GOAL_RATIO:g})"
+        f"ratio {ratio:.2f} (goal <= {GOAL_RATIO:g}; issue 29's <= {GOAL_RATIO_ISSUE_29:g}: "
+        f"{'met' if ratio <= GOAL_RATIO_ISSUE_29 else 'NOT met'})"
     )
     return 0 if ratio <= GOAL_RATIO else 1
 
