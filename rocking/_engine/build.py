@@ -44,12 +44,8 @@ def pulse_kernel_names(excitations=None):
     """The kernels of the pulses (each one's acceleration, support and, where it has angles, the
     angles' rates, their cosines and sines and the acceleration from those), in order [str]."""
     excitations = tables.EXCITATIONS if excitations is None else excitations
-    names = (
-        pulse.get(role)
-        for pulse in excitations.values()
-        for role in ("kernel", "support", "rates", "trig", "of_angles")
-    )
-    return list(dict.fromkeys(name for name in names if name))
+    roles = ("kernel", "support", "rates", "trig", "of_angles")  # "": a pulse without angles
+    return list(dict.fromkeys(pulse[role] for pulse in excitations.values() for role in roles if pulse[role]))
 
 
 def kernel_names(models, excitations=None):
@@ -309,12 +305,12 @@ def model_table_source(models=None, builders=None, prepared=None, sensitivities=
         fields.append(f".settle_law = {{{', '.join(settle)}}}")
         entries.append(f"    /* {name} */ {{" + ", ".join(fields) + "}")
     lines += ['#include "rocking_kernels.h"', "const model_t rk_models[N_MODELS] = {", ",\n".join(entries), "};"]
-    if any(p.get("n_angles", 0) > L.MAX_PULSE_ANGLES for p in tables.EXCITATIONS.values()):
+    if any(p["n_angles"] > L.MAX_PULSE_ANGLES for p in tables.EXCITATIONS.values()):
         raise RuntimeError("a pulse has more angles than the engine's MAX_PULSE_ANGLES (rocking/_engine/layout.py)")
     pulses = [
         f"    /* {name} */ {{{len(p['params'])}, {p['kernel']}, {p['support']}, "
         f"{p['kernel'] + '_grad' if sensitivities else 'NULL'}, {forward(p['support'])}, "
-        f"{p.get('n_angles', 0)}, {p.get('rates') or 'NULL'}, {p.get('trig') or 'NULL'}, {p.get('of_angles') or 'NULL'}}}"
+        f"{p['n_angles']}, {p['rates'] or 'NULL'}, {p['trig'] or 'NULL'}, {p['of_angles'] or 'NULL'}}}"
         for name, p in tables.EXCITATIONS.items()
     ]
     lines += ["const pulse_t rk_pulses[N_EXCITATIONS - EXC_FIRST_PULSE] = {", ",\n".join(pulses), "};", ""]

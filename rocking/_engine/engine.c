@@ -66,9 +66,13 @@ static inline double table_value(const double *table, long n, double t0, double 
 /* a pulse of parameters exc at tau; outside its support (with a margin for the rounding of its
  * ends) it is zero by its definition: no call of its kernel, which would compute both branches
  * of its if_else */
+static inline int outside_support(const double *support, double margin, double tau) {
+    return tau < support[0] - margin || tau > support[1] + margin;
+}
+
 static inline double pulse_value(ctx_t *c, const pulse_t *pulse, const double *exc, const double *support,
                                  double margin, double tau) {
-    if (tau < support[0] - margin || tau > support[1] + margin) return 0.0;
+    if (outside_support(support, margin, tau)) return 0.0;
     double a = 0.0, v = 0.0;
     const double *arg[2] = {&tau, exc};
     double *res[2] = {&a, &v};
@@ -132,10 +136,7 @@ static inline __attribute__((always_inline)) double accel_uncached(ctx_t *c, dou
     if (c->exc_kind == EXC_TABLE)
         return c->cfg[CFG_TABLE_GAIN] * table_value(c->table, c->n_table, c->cfg[CFG_TABLE_TAU0], c->cfg[CFG_TABLE_DTAU], tau);
     if (c->pulse == NULL) return 0.0;
-    if (c->n_angles > 0) {
-        if (tau < c->support[0] - c->support_margin || tau > c->support[1] + c->support_margin) return 0.0;
-        return pulse_by_angles(c, tau);
-    }
+    if (c->n_angles > 0) return outside_support(c->support, c->support_margin, tau) ? 0.0 : pulse_by_angles(c, tau);
     return pulse_value(c, c->pulse, c->exc, c->support, c->support_margin, tau);
 }
 
@@ -375,6 +376,16 @@ static void dense_rate_n(dense_t *d, double tau, double *dy, int n) {
     }
 }
 
+/* The start of an attempted step from (tau, y) with k1 = f(tau, y), the plain one or the fused
+ * one with sensitivities: the dense output's record of it, and the anchor of a pulse's angles */
+static inline __attribute__((always_inline)) void begin_step(ctx_t *c, dense_t *d, int phase, double tau, double h,
+                                                             const double *y, const double *k1, int ny) {
+    d->c = c; d->phase = phase; d->ny = ny; d->full = 0; d->tau0 = tau; d->h = h;
+    anchor_angles(c, tau);
+    memcpy(d->y0, y, sizeof(double) * ny);
+    memcpy(d->k[0], k1, sizeof(double) * ny);
+}
+
 /* One attempted step from (tau, y) with k1 = f(tau, y): y1 and the error norm; if the step is
  * accepted (norm <= 1), also k13 = f(tau+h, y1), which the error does not need, so a rejected
  * step spares that stage. d keeps the stages for the dense output. Inlined with ny a constant
@@ -384,10 +395,7 @@ static inline __attribute__((always_inline)) double rk_step_n(ctx_t *c, int phas
                                                              double *k13, dense_t *d, const int ny) {
     int i;
     double yt[MAX_NY], (*k)[MAX_NY] = d->k, *y0 = d->y0, tau0 = tau;
-    d->c = c; d->phase = phase; d->ny = ny; d->full = 0; d->tau0 = tau; d->h = h;
-    anchor_angles(c, tau);
-    memcpy(y0, y, sizeof(double) * ny);
-    memcpy(k[0], k1, sizeof(double) * ny);
+    begin_step(c, d, phase, tau, h, y, k1, ny);
     STAGE(1, 0);
     STAGE(2, 0, 1);
     STAGE(3, 0, 2);
@@ -746,10 +754,7 @@ static inline __attribute__((always_inline)) double sens_rk_step_n(ctx_t *c, sen
                                                                   const int ny) {
     const int nx = ny - 2, nd = sn->k;  /* the state, then the two work integrals */
     double (*k)[MAX_NY] = d->k, *y0 = d->y0, x[MAX_NY], St[MAX_SENS][MAX_NX];
-    d->c = c; d->phase = phase; d->ny = ny; d->full = 0; d->tau0 = tau; d->h = h;
-    anchor_angles(c, tau);
-    memcpy(y0, y, sizeof(double) * ny);
-    memcpy(k[0], k1, sizeof(double) * ny);
+    begin_step(c, d, phase, tau, h, y, k1, ny);
     sn->tau_sel = tau + 0.5 * h;
     memcpy(sn->S0, sn->S, sizeof(double) * MAX_NX * nd);
     sens_rates_f(c, sn, phase, tau, sn->tau_sel, y, sn->S0, sn->K[0], NULL);  /* x's rates k1 are given */
@@ -1498,7 +1503,7 @@ static int open_run(ctx_t *c, const double *cfg, const long *icfg, const double 
         double *res[1] = {c->support};
         call(c, c->pulse->support, arg, res);
         c->support_margin = 1e-9 * fmax(1.0, fmax(fabs(c->support[0]), fabs(c->support[1])));
-        c->n_angles = c->pulse->of_angles != NULL ? c->pulse->n_angles : 0;
+        c->n_angles = c->pulse->n_angles;
         if (c->n_angles > 0) {
             double *res_rates[1] = {c->ang_rate};
             call(c, c->pulse->rates, arg, res_rates);
