@@ -21,6 +21,7 @@ record is missing, the nearest P695 record of the same event or kind stands in, 
 finding says which.
 """
 
+import dataclasses
 import json
 import math
 import re
@@ -2100,7 +2101,9 @@ def run(
     beyond_permissible : bool
         Extend the amplitude axes past the paper's permissible range (to 1.5).
     execution : Execution, optional
-        Workers, cache and progress of the sweeps (as :func:`rocking.sweep.run_sweep`).
+        Workers, cache and progress of the sweeps (as :func:`rocking.sweep.run_sweep`). For
+        ``all`` with ``workers`` >= 2 threads, the figures are also drawn on that many processes
+        at once (:data:`FIGURE_GROUPS`), each figure's sweeps on ``workers`` threads.
     impact : ImpactLaw or str
         The impact law of every structure that rocks (the paper's: `rigid`); e.g.
         ``ImpactLaw("restitution", 0.7)``. Housner's rigid models take it as :func:`rocking.simulate`
@@ -2127,20 +2130,111 @@ def run(
     out.mkdir(parents=True, exist_ok=True)
     findings_path = out / "findings.json"
     findings = json.loads(findings_path.read_text()).get("figures", {}) if findings_path.exists() else {}
-    results = {}
-    for name in names:
-        result = FIGURES[name](
-            out, quick, beyond_permissible=beyond_permissible, execution=execution, impact=law, zeta=float(zeta)
-        )
-        result["paper"] = PAPER_STATEMENTS[name]
-        result["verdict"] = verdict(result["found"]["checks"], result.get("not_reproducible"))
-        result["units"] = finding_units(result["found"], name)
-        result["quick"] = quick
-        result["beyond_permissible"] = beyond_permissible
-        result["model"] = model
-        results[name] = findings[name] = result
-        _write_json(findings_path, {"figures": findings})
-    return results
+    options = {"beyond_permissible": beyond_permissible, "impact": law, "zeta": float(zeta)}
+    produced: dict[str, dict[str, Any]] = {}
+    for done in _figures_done(names, out, quick, options, Execution.of(execution)):
+        for name, result in done.items():
+            result["paper"] = PAPER_STATEMENTS[name]
+            result["verdict"] = verdict(result["found"]["checks"], result.get("not_reproducible"))
+            result["units"] = finding_units(result["found"], name)
+            result["quick"] = quick
+            result["beyond_permissible"] = beyond_permissible
+            result["model"] = model
+            produced[name] = findings[name] = result
+        _write_json(findings_path, {"figures": _ordered_findings(findings)})
+    return {name: produced[name] for name in names}
+
+
+def _ordered_findings(findings: dict[str, Any]) -> dict[str, Any]:
+    """``findings`` in the order of :data:`FIGURES` (whatever order they were done in)."""
+    order = {name: k for k, name in enumerate(FIGURES)}
+    return dict(sorted(findings.items(), key=lambda item: order.get(item[0], len(order))))
+
+
+#: How ``all`` shares its figures between processes: each group runs on one process, in order,
+#: the groups longest first. Figs. 13 and 14 reuse Fig. 12's bin-1A map from the chunk cache (14
+#: starts once a shorter group has finished, when the map is there), and the figures that fit
+#: wavelets share one process's memory of fits (rocking.fitting).
+FIGURE_GROUPS = (
+    ("12", "13"),
+    ("15",),
+    ("14",),
+    ("8", "5", "4", "6", "7", "9"),
+    ("3",),
+    ("2",),
+    ("18",),
+    ("table2",),
+    ("16",),
+    ("11",),
+    ("17",),
+    ("10",),
+)
+
+
+def _figure_processes(names: list[str], execution: Execution) -> int:
+    """How many processes draw ``names`` at once: one per thread of ``execution`` for several
+    figures (matplotlib is not thread-safe, and a figure's drawing holds the interpreter while
+    its neighbour's sweeps run), up to one per group; 1 (this process) otherwise."""
+    workers = execution.workers
+    if len(names) < 2 or not isinstance(workers, int) or workers < 2:
+        return 1
+    return min(workers, len(_groups_of(names)))
+
+
+def _groups_of(names: list[str]) -> list[tuple[str, ...]]:
+    """FIGURE_GROUPS restricted to ``names`` (each name in exactly one group)."""
+    groups = [tuple(n for n in group if n in names) for group in FIGURE_GROUPS]
+    grouped = {n for group in groups for n in group}
+    return [g for g in groups if g] + [(n,) for n in names if n not in grouped]
+
+
+def _figures_done(names, out, quick, options, execution):
+    """Each figure's raw result ({name: result}) as it is done: here one by one, or, for several
+    figures with workers >= 2 threads, by groups on that many processes (the results are the
+    same: every figure is deterministic and the chunk cache is safe for concurrent writers)."""
+    processes = _figure_processes(names, execution)
+    if processes == 1:
+        for name in names:
+            yield {name: FIGURES[name](out, quick, execution=execution, **options)}
+        return
+    import concurrent.futures
+    import multiprocessing
+
+    from ._engine import build as engine
+    from .plots.base import current_dpi
+
+    engine.load()  # built once here, not by each process at once
+    # the processes' sweeps show no bars of their own (they would interleave)
+    task_execution = dataclasses.replace(execution, progress=False)
+    groups = _groups_of(names)
+    bar = _progress_bar(len(names), execution.progress)
+    pool = concurrent.futures.ProcessPoolExecutor(processes, mp_context=multiprocessing.get_context("spawn"))
+    try:
+        pending = [
+            pool.submit(_figure_group, group, out, quick, options, task_execution, current_dpi()) for group in groups
+        ]
+        for future in concurrent.futures.as_completed(pending):
+            done = future.result()
+            bar.update(len(done))
+            yield done
+    finally:
+        pool.shutdown(cancel_futures=True)
+        bar.close()
+
+
+def _figure_group(group, out, quick, options, execution, dpi):
+    """The raw results of a group of figures, drawn one after the other in this process."""
+    from .plots.base import output_dpi
+
+    with output_dpi(dpi):
+        return {name: FIGURES[name](out, quick, execution=execution, **options) for name in group}
+
+
+def _progress_bar(total: int, show: bool):
+    """A bar over the figures (tqdm), or one that shows nothing."""
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc="figures", unit="figure", disable=not show)
 
 
 #: The names of the files :func:`run` may write in its folder (each figure's, the tables, the findings).

@@ -1,5 +1,6 @@
 """`rocking paper`: each figure type is drawn from the toolkit and reports what it found."""
 
+import concurrent.futures
 import json
 
 import numpy as np
@@ -29,6 +30,44 @@ def test_quick_figures_are_drawn_with_findings(tmp_path, figure):
 
 def test_every_figure_has_the_papers_statement():
     assert set(paper.FIGURES) == set(paper.PAPER_STATEMENTS)
+
+
+def test_all_shares_every_figure_between_processes_once():
+    """paper.FIGURE_GROUPS covers ``all`` (each figure in one group), and only several figures on
+    two or more threads go to processes."""
+    groups = paper._groups_of(paper.ALL)
+    flat = [name for group in groups for name in group]
+    assert sorted(flat) == sorted(paper.ALL) and len(flat) == len(set(flat))
+    assert paper._groups_of(["13", "6", "12"]) == [("12", "13"), ("6",)]
+    assert paper._figure_processes(paper.ALL, Execution(workers=2)) == 2
+    assert paper._figure_processes(["13", "12"], Execution(workers=2)) == 1  # one group
+    assert paper._figure_processes(["6"], Execution(workers=2)) == 1
+    assert paper._figure_processes(paper.ALL, Execution(workers=1)) == 1
+    pool = concurrent.futures.ThreadPoolExecutor(1)  # an executor runs the sweeps, not the figures
+    assert paper._figure_processes(paper.ALL, Execution(workers=pool)) == 1
+    pool.shutdown()
+
+
+def test_figures_on_processes_find_what_they_find_here(tmp_path):
+    """Two figures drawn on two processes: their findings and files equal those drawn one by one
+    in this process, and findings.json lists them in the figures' order."""
+    names, options = ["10", "6"], {"beyond_permissible": False, "impact": R.ImpactLaw.of("rigid"), "zeta": paper.ZETA}
+    (tmp_path / "here").mkdir()
+    here = {}
+    for done in paper._figures_done(names, tmp_path / "here", True, options, Execution(use_cache=False)):
+        here.update(done)
+    (tmp_path / "there").mkdir()
+    there = {}
+    on_processes = paper._figures_done(names, tmp_path / "there", True, options, Execution(workers=2, use_cache=False))
+    for done in on_processes:
+        there.update(done)
+    assert set(here) == set(there) == set(names)
+    for name in names:
+        assert there[name]["found"] == here[name]["found"] and there[name]["files"] == here[name]["files"]
+        for file in there[name]["files"]:
+            assert (tmp_path / "there" / file).stat().st_size > 5_000
+    saved = paper._ordered_findings({"6": 1, "table2": 2, "10": 3})
+    assert list(saved) == ["6", "10", "table2"]
 
 
 def test_cli_paper_rejects_an_unknown_figure(tmp_path, capsys):

@@ -42,6 +42,7 @@ __all__ = [
     "subplots",
     "save",
     "output_dpi",
+    "current_dpi",
     "panel_letters",
     "shorten",
     "legend_below",
@@ -94,6 +95,11 @@ def output_dpi(dpi: float | None) -> Iterator[None]:
         yield
     finally:
         _DPI.reset(token)
+
+
+def current_dpi() -> float | None:
+    """The resolution :func:`output_dpi` set for this context [dots per inch], or None."""
+    return _DPI.get()
 
 
 class _Figure(Figure):
