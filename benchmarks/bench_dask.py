@@ -1,74 +1,118 @@
-"""The Fig. 15 workload on a dask LocalCluster of 2 worker processes, against 2 threads.
+"""The Fig. 15 workload on threads, a process pool and a dask LocalCluster, for the shipped models
+and a user model (issue 29's "scale beyond one machine").
 
-The grid is bench_sweep.py's (20 bins x 30 omega/p x 30 A p/(g tan alpha) for omega_n/p in
-{4, 10, 24} and the rigid block; ``--quick`` shrinks it to 6 x 6). Each run starts from a cold
-cache (its own temporary directory). The cluster's start-up is timed apart: a multi-node
-cluster is started once per study, not per map. The overhead is what the cluster costs over
-threads on the same cores (task submission, pickling the chunks' cases, results back).
+The grid is bench_sweep.py's: 20 bins x 30 omega/p x 30 A p/(g tan alpha), per structure. The
+shipped models are Fig. 15's four (omega_n/p in {4, 10, 24} and the rigid block); the user model
+is the tutorial's block with a tuned mass damper (bench_ida.py's ``tmd_block``), whose cases
+carry its generated source to every worker. ``--quick`` shrinks the grid to 6 x 6. Each run starts
+from a cold cache (its own temporary directory); a pool's or a cluster's start-up (and each
+worker's first load of the engine) is timed apart: it is paid once per study, not per map. The
+overhead is what an executor costs over threads on the same cores (task submission, pickling the
+chunks' cases, results back). Every executor must give the threads' maps bit for bit.
 
-    python benchmarks/bench_dask.py [--quick]
+    python benchmarks/bench_dask.py [--quick] [--workers 2] [--executor threads,processes,dask]
+                                    [--subjects shipped,user]
 
-Needs the `dask` extra (pip install 'rocking[dask]').
+Needs the `dask` extra for ``dask`` (pip install 'rocking[dask]').
 """
 
 import argparse
 import os
 import tempfile
 import time
+from contextlib import ExitStack
+from pathlib import Path
 
 import numpy as np
+from bench_ida import EXECUTORS, executor, tmd_block
 from bench_sweep import STRUCTURES, machine
 
+import rocking as R
 from rocking import Execution, bins, maps
 
-
-def _load_engine():
-    """Load (or build) the compiled engine in a worker, outside the timing."""
-    from rocking._engine import build as engine
-
-    engine.load()
+SUBJECTS = ("shipped", "user")
 
 
-def workload(grid, workers):
-    """Wall time [s] of every structure's bin maps from a cold cache."""
+def workload(structures, grid, workers):
+    """(wall time [s], every structure's theta_max/alpha map) of the bin maps from a cold cache."""
     with tempfile.TemporaryDirectory(prefix="bench-dask-") as cache:
+        demands = []
         start = time.perf_counter()
-        for structure in STRUCTURES:
-            ds = maps.bin_maps(structure, *grid, execution=Execution(workers=workers, cache_dir=cache))
+        for structure in structures:
+            execution = Execution(workers=workers, cache_dir=cache)
+            if structure in STRUCTURES:  # omega_n/p or "rigid"
+                ds = maps.bin_maps(structure, *grid, execution=execution)
+            else:
+                ds = maps.bin_maps(structure=structure, omega_over_p=grid[0], amplitude=grid[1], execution=execution)
             if int(ds.attrs["n_failed"]):
-                raise SystemExit(f"bench_dask: {ds.attrs['n_failed']} cases failed for omega_n/p = {structure}")
-        return time.perf_counter() - start
+                raise SystemExit(f"bench_dask: {ds.attrs['n_failed']} cases failed for {structure!r}")
+            demands.append(np.asarray(ds["theta_max_over_alpha"]))
+        return time.perf_counter() - start, demands
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a 6 x 6 intensity grid (CI-sized)")
+    parser.add_argument("--workers", type=int, default=2, help="threads, processes or Dask workers [-]")
+    parser.add_argument(
+        "--executor",
+        default=",".join(EXECUTORS),
+        help=f"comma-separated, of {', '.join(EXECUTORS)}; the first is the reference (default all)",
+    )
+    parser.add_argument(
+        "--subjects",
+        default=",".join(SUBJECTS),
+        help="comma-separated: shipped (Fig. 15's four structures), user (the tuned-mass-damper block)",
+    )
     args = parser.parse_args(argv)
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        print("bench_dask: needs dask.distributed (pip install 'rocking[dask]')")
-        return 2
+    kinds = [k.strip() for k in args.executor.split(",") if k.strip()]
+    chosen = [s.strip() for s in args.subjects.split(",") if s.strip()]
+    if not kinds or any(k not in EXECUTORS for k in kinds):
+        parser.error(f"--executor takes {', '.join(EXECUTORS)} (comma-separated), got {args.executor!r}")
+    if not chosen or any(s not in SUBJECTS for s in chosen):
+        parser.error(f"--subjects takes {', '.join(SUBJECTS)} (comma-separated), got {args.subjects!r}")
+    if args.workers < 1:
+        parser.error("--workers must be >= 1")
+    if "dask" in kinds:
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            parser.error("--executor dask needs dask.distributed (pip install 'rocking[dask]')")
     n = 6 if args.quick else 30
     grid = (np.linspace(1, 8, n), np.linspace(0.1, 1.5, n))
-    n_total = len(bins.BINS) * n * n * len(STRUCTURES)
-    print(f"machine: {machine()}")
+    print(f"machine: {machine()}; {time.strftime('%Y-%m-%d %H:%M %Z')}")
     print(f"load average before: {os.getloadavg()[0]:.2f} (other work on the machine slows these figures)")
-    threads = workload(grid, 2)
-    print(f"2 threads                 : {n_total} simulations in {threads:6.1f} s ({n_total / threads:6.0f} /s)")
-    start = time.perf_counter()
-    with (
-        LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
-        Client(cluster) as client,
-    ):
-        client.run(_load_engine)
-        startup = time.perf_counter() - start
-        cluster_time = workload(grid, client)
-    print(
-        f"LocalCluster, 2 processes : {n_total} simulations in {cluster_time:6.1f} s "
-        f"({n_total / cluster_time:6.0f} /s); cluster start-up {startup:.1f} s, apart"
-    )
-    print(f"overhead against threads  : {100 * (cluster_time / threads - 1):+.0f} %")
+    with tempfile.TemporaryDirectory(prefix="bench-dask-model-") as folder:
+        subjects = {}
+        if "shipped" in chosen:
+            subjects["Fig. 15's four structures (omega_n/p = 4, 10, 24, rigid)"] = list(STRUCTURES)
+        if "user" in chosen:
+            subjects["user model: the block with a tuned mass damper"] = [tmd_block(Path(folder))]
+        R.simulate(R.RigidBlock.from_dimensionless(2.0, 0.2), R.MPWavelet(0.1, 3.0, 2.0, 0.0))  # compile
+        seen = {}
+        for kind in kinds:
+            with ExitStack() as stack:
+                workers, startup = executor(kind, args.workers, stack)
+                if kind != "threads":
+                    print(f"{kind}: {args.workers} workers started in {startup:.1f} s (apart from the timings)")
+                for label, structures in subjects.items():
+                    wall, demands = workload(structures, grid, workers)
+                    n_total = len(bins.BINS) * n * n * len(structures)
+                    print(
+                        f"{label} on {args.workers} {kind}: {n_total} simulations in {wall:6.1f} s "
+                        f"({n_total / wall:6.0f} sims/s)"
+                    )
+                    seen.setdefault(label, []).append((kind, wall, demands))
+        for label, runs in seen.items():
+            (first_kind, first_wall, first), *others = runs
+            for kind, wall, demands in others:
+                same = all(np.array_equal(a, b, equal_nan=True) for a, b in zip(demands, first, strict=True))
+                print(
+                    f"{label}: {kind} {100 * (wall / first_wall - 1):+.0f} % against {first_kind}; "
+                    f"the same maps bit for bit: {same}"
+                )
+                if not same:
+                    return 1
     print(f"load average after: {os.getloadavg()[0]:.2f}")
     return 0
 
