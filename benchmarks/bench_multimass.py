@@ -59,7 +59,7 @@ def main(argv=None):
     timer = cpu_median_time if args.cpu_time else median_time
     if not args.all_cores and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
-    single, multi = [], []
+    single, multi, steps = [], [], []
     for label, structure, wavelet in cases():
         three = tower(structure.omega_n_over_p)
         t1, r1 = timer(
@@ -76,12 +76,21 @@ def main(argv=None):
         )
         single.append(t1)
         multi.append(t3)
+        n1, n3 = r1.stats["n_steps"], r3.stats["n_steps"]
+        steps.append((n1, n3))
         print(
-            f"{label}: single {t1 * 1e3:7.3f} ms ({r1.n_impacts} impacts), three masses "
-            f"{t3 * 1e3:7.3f} ms ({r3.n_impacts} impacts)"
+            f"{label}: single {t1 * 1e3:7.3f} ms ({r1.n_impacts} impacts, {n1} steps), three masses "
+            f"{t3 * 1e3:7.3f} ms ({r3.n_impacts} impacts, {n3} steps)"
         )
     m1, m3 = statistics.median(single), statistics.median(multi)
     ratio = m3 / m1
+    step_ratios = [n3 / n1 for n1, n3 in steps]
+    per_step_ratios = [(t3 / n3) / (t1 / n1) for (n1, n3), t1, t3 in zip(steps, single, multi, strict=True)]
+    print(
+        f"three masses / single: steps median {statistics.median(step_ratios):.2f} "
+        f"(from {min(step_ratios):.2f} to {max(step_ratios):.2f}; the highest mode's step limit), "
+        f"time per step median {statistics.median(per_step_ratios):.2f} (the kernels and the larger state)"
+    )
     print(
         f"machine: {cpu_model()}; {'CPU' if args.cpu_time else 'wall'} time: median single {m1 * 1e3:.3f} ms, three masses {m3 * 1e3:.3f} ms, "
         f"ratio {ratio:.2f} (goal <= {GOAL_RATIO:g}; issue 29's <= {GOAL_RATIO_ISSUE_29:g}: "
