@@ -1204,7 +1204,12 @@ static void put_output(ctx_t *c, out_t *o, int phase, const double *y) {
  * coordinate_reach kernel: its reach over the ellipsoid of the energy, which does not grow),
  * the rest of the run is x(tau + dt) = exp(A dt) x(tau), at the output points and the end. The
  * ground's work stays, and the damping's follows from the energy balance. */
-typedef struct { int enabled; double A[MAX_NX * MAX_NX]; } free_contact_t;
+typedef struct {
+    int enabled; double A[MAX_NX * MAX_NX];
+    /* the components that A moves, and A over them alone (theta and its rate, 0 in contact, have
+     * zero rows and columns in A, so exp(A dt) leaves them as they are) */
+    int active[MAX_NX], n_active; double A_active[MAX_NX * MAX_NX];
+} free_contact_t;
 
 /* E = exp(M) of an n x n matrix (row by row): its Taylor series at M / 2^s, |M / 2^s| <= 1/2,
  * to the last term that still counts, squared s times */
@@ -1264,29 +1269,33 @@ static int free_contact_now(ctx_t *c, out_t *o, const double *y) {
 /* x = exp(A dt) x, with phi = exp(A h) kept between calls: made again when dt is not h, and used
  * with the first-order correction exp(A dt) = exp(A h) (1 + A (dt - h)) when dt is h but for
  * rounding (the spacings of an even grid) */
-static void free_advance(const free_contact_t *fc, int n, double *x, double dt, double *phi, double *h) {
-    double M[MAX_NX * MAX_NX], xn[MAX_NX];
+static void free_advance(const free_contact_t *fc, double *x, double dt, double *phi, double *h) {
+    /* over the active components alone: exp(A dt) is the identity on the others, and the terms
+     * left out of each sum are exact zeros, so the results are those over every component */
+    const int *active = fc->active, m = fc->n_active;
+    double M[MAX_NX * MAX_NX], xa[MAX_NX], xn[MAX_NX];
     if (dt == 0.0) return;
     int near = isfinite(*h) && fabs(dt - *h) <= 1e-9 * fabs(*h);
     if (!near) {
-        for (int i = 0; i < n * n; i++) M[i] = fc->A[i] * dt;
-        expm(M, n, phi);
+        for (int i = 0; i < m * m; i++) M[i] = fc->A_active[i] * dt;
+        expm(M, m, phi);
         *h = dt;
     }
-    for (int i = 0; i < n; i++) {
+    for (int b = 0; b < m; b++) xa[b] = x[active[b]];
+    for (int a = 0; a < m; a++) {
         double sum = 0.0;
-        for (int j = 0; j < n; j++) sum += phi[i * n + j] * x[j];
-        xn[i] = sum;
+        for (int b = 0; b < m; b++) sum += phi[a * m + b] * xa[b];
+        xn[a] = sum;
     }
     if (near && dt != *h) {
         double delta = dt - *h;
-        for (int i = 0; i < n; i++) {
+        for (int a = 0; a < m; a++) {
             double sum = 0.0;
-            for (int j = 0; j < n; j++) sum += fc->A[i * n + j] * xn[j];
-            x[i] = xn[i] + delta * sum;
+            for (int b = 0; b < m; b++) sum += fc->A_active[a * m + b] * xn[b];
+            x[active[a]] = xn[a] + delta * sum;
         }
     } else {
-        memcpy(x, xn, sizeof(double) * n);
+        for (int a = 0; a < m; a++) x[active[a]] = xn[a];
     }
 }
 
@@ -1332,7 +1341,7 @@ static void finish_free_contact(ctx_t *c, out_t *o, const free_contact_t *fc, do
     while (o->filled < o->n_out && o->out_tau[o->filled] <= tau_end) {
         double t = o->out_tau[o->filled];
         memcpy(x, y, sizeof(double) * n);
-        free_advance(fc, n, y, t - t_prev, phi, &h);
+        free_advance(fc, y, t - t_prev, phi, &h);
         if (o->sn != NULL) sens_free_advance(c, o->sn, fc, x, t - t_prev, &h_sens);
         y[n + 1] = D_start + (E_start - energy(c, 0, y));
         if (o->sn != NULL) sens_output(c, o, 0, NULL, t, y, 0);
@@ -1340,7 +1349,7 @@ static void finish_free_contact(ctx_t *c, out_t *o, const free_contact_t *fc, do
         t_prev = t;
     }
     memcpy(x, y, sizeof(double) * n);
-    free_advance(fc, n, y, tau_end - t_prev, phi, &h);
+    free_advance(fc, y, tau_end - t_prev, phi, &h);
     if (o->sn != NULL) sens_free_advance(c, o->sn, fc, x, tau_end - t_prev, &h_sens);
     y[n + 1] = D_start + (E_start - energy(c, 0, y));
 }
@@ -1606,6 +1615,15 @@ static int simulate_run(const double *cfg, const long *icfg, const double *exc, 
         const double *arg[1] = {c.params};
         double *res[1] = {fc.A};
         call(&c, c.m->contact_matrix, arg, res);
+        fc.n_active = 0;
+        for (int i = 0; i < c.nx; i++) {
+            int moves = 0;
+            for (int j = 0; j < c.nx; j++) moves |= fc.A[i * c.nx + j] != 0.0 || fc.A[j * c.nx + i] != 0.0;
+            if (moves) fc.active[fc.n_active++] = i;
+        }
+        for (int a = 0; a < fc.n_active; a++)
+            for (int b = 0; b < fc.n_active; b++)
+                fc.A_active[a * fc.n_active + b] = fc.A[fc.active[a] * c.nx + fc.active[b]];
         for (int j = 0; sn != NULL && j < sn->k; j++) {  /* dA/dz of each direction */
             const double *sarg[2] = {c.params, sn->dkp[j]};
             double *sres[1] = {sn->dA[j]};
