@@ -11,15 +11,15 @@ from pathlib import Path as _Path
 #: The SHA-256 of each module of this package, as `rocking derive` wrote it.
 DIGESTS = {
     "excitation.py": "634f1f23263b49088603ad67b1d1f6fb6a4adeab704861232c8b48528b2f89ab",
-    "flexible.py": "c7a6590edc8a45c8176dc3655b5f3e3b090c4ecd926f112d5e02725500d30bf5",
-    "housner.py": "4d16b91b5e84f7d194a9b1310e4491af2b01ae3801fac818447f5901dc912862",
+    "flexible.py": "2e0bfd0c78bf3fe22439e420267fcb128fbd929ef34d745e82ade56ce9ab93be",
+    "housner.py": "6617500ba7dbf42fbbc65564c136658e9f68856adfdbc79cb1b5dac936ee5ab5",
     "linear.py": "cdcf1ee3be0bc739ca58884c9df869c70801dfbced83a89db9872d8ce3ebba2a",
     "models.py": "47c58935a315763f8d87e2e3622052f65920f3c28db2047d53f4314d983759b5",
-    "multimass.py": "ab4882669b410fc204e794ddfde66061dff657050630d23eacb4886a51fda2b7",
+    "multimass.py": "9583644f0e3594cbadc3812eca231d0b8e3410aa3b54f2357062737b5b1f7627",
 }
 #: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
 #: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
-DERIVED_FROM = "e0957900be5982a169a9144be1459b2fda51dffa382b5004ea64d0bd519425cb"
+DERIVED_FROM = "a87de9ce3b66b550c83ac8980315f72c189616c0882ea3c5ff75cc7f0208078f"
 
 
 def _verify():

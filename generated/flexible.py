@@ -262,10 +262,10 @@ def flexible_uplift_guards():
     a = ca.SX.sym("a")
     uh, theta, uh_d, th_d = ca.vertsplit(x)
     alpha, Omega, zeta = ca.vertsplit(params)
-    c0 = uh/2
-    c1 = 1/ca.tan(alpha)
-    c2 = Omega**2*c0*c1 + Omega*c1*uh_d*zeta + c0/ca.sin(alpha)
-    guards = ca.vertcat((1/2) - c2, c2 + (1/2))
+    c0 = 1/ca.tan(alpha)
+    c1 = Omega*c0*uh_d*zeta
+    c2 = Omega**2*c0/2 + 1/(2*ca.sin(alpha))
+    guards = ca.vertcat(-c1 - c2*uh + (1/2), c1 + c2*uh + (1/2))
     return ca.Function("flexible_uplift_guards", [x, params, a], [guards], ["x", "params", "a"], ["guards"])
 
 
@@ -287,12 +287,13 @@ def flexible_uplift_guards_vertical():
     a_v = ca.SX.sym("a_v")
     uh, theta, uh_d, th_d = ca.vertsplit(x)
     alpha, Omega, zeta = ca.vertsplit(params)
-    c0 = ca.sin(alpha)
-    c1 = a_v + 1
-    c2 = ca.cos(alpha)
-    c3 = Omega**2*c2*uh + 2*Omega*c2*uh_d*zeta + a_v*uh + uh
-    c4 = 1/(2*c0)
-    guards = ca.vertcat(c4*(c0*c1 - c3), c4*(c0*c1 + c3))
+    c0 = ca.cos(alpha)
+    c1 = Omega**2*c0 + 1
+    c2 = ca.sin(alpha)
+    c3 = a_v + 1
+    c4 = 2*Omega*c0*uh_d*zeta + a_v*uh
+    c5 = 1/(2*c2)
+    guards = ca.vertcat(c5*(-c1*uh + c2*c3 - c4), c5*(c1*uh + c2*c3 + c4))
     return ca.Function("flexible_uplift_guards_vertical", [x, params, a, a_v], [guards], ["x", "params", "a", "a_v"], ["guards"])
 
 
@@ -323,7 +324,7 @@ def flexible_impact_rigid():
     c3 = ca.cos(alpha)
     c4 = c2 + uh
     c5 = c3*th_d
-    x_plus = ca.vertcat(uh, 0, 0, (c0*th_d - 2*c1**2*th_d + c3*uh_d + th_d)/(c0 + 2*c2*uh + 1))
+    x_plus = ca.vertcat(uh, 0, 0, (c0*th_d + c3*uh_d + th_d*(1 - 2*c1**2))/(c0 + 2*c2*uh + 1))
     energy_change = ca.SX(-(c4*(c5 + uh_d) + c5*(c2 - uh))**2/(2*c3**2 + 2*c4**2))
     return ca.Function("flexible_impact_rigid", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 

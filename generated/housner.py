@@ -302,7 +302,7 @@ def housner_point_mass_impact_rigid():
     theta, th_d = ca.vertsplit(x)
     alpha = params
     x_plus = ca.vertcat(0, th_d*ca.cos(2*alpha))
-    energy_change = ca.SX(th_d**2*(ca.cos(4*alpha) - 1)/4)
+    energy_change = ca.SX(th_d**2*(ca.cos(4*alpha)/4 + (-1/4)))
     return ca.Function("housner_point_mass_impact_rigid", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
@@ -327,7 +327,7 @@ def housner_point_mass_impact_momentum():
     theta, th_d = ca.vertsplit(x)
     alpha = params
     x_plus = ca.vertcat(0, th_d*ca.cos(2*alpha))
-    energy_change = ca.SX(th_d**2*(ca.cos(4*alpha) - 1)/4)
+    energy_change = ca.SX(th_d**2*(ca.cos(4*alpha)/4 + (-1/4)))
     return ca.Function("housner_point_mass_impact_momentum", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
@@ -803,9 +803,8 @@ def housner_rectangular_block_impact_rigid():
     theta, th_d = ca.vertsplit(x)
     alpha = params
     c0 = ca.sin(alpha)**2
-    c1 = 3*c0
-    x_plus = ca.vertcat(0, th_d*(2 - c1)/2)
-    energy_change = ca.SX(3*c0*th_d**2*(c1 - 4)/8)
+    x_plus = ca.vertcat(0, th_d*(1 - 3*c0/2))
+    energy_change = ca.SX(3*c0*th_d**2*(3*c0 - 4)/8)
     return ca.Function("housner_rectangular_block_impact_rigid", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
@@ -830,9 +829,8 @@ def housner_rectangular_block_impact_momentum():
     theta, th_d = ca.vertsplit(x)
     alpha = params
     c0 = ca.sin(alpha)**2
-    c1 = 3*c0
-    x_plus = ca.vertcat(0, th_d*(2 - c1)/2)
-    energy_change = ca.SX(3*c0*th_d**2*(c1 - 4)/8)
+    x_plus = ca.vertcat(0, th_d*(1 - 3*c0/2))
+    energy_change = ca.SX(3*c0*th_d**2*(3*c0 - 4)/8)
     return ca.Function("housner_rectangular_block_impact_momentum", [x, s, params, r], [x_plus, energy_change], ["x", "s", "params", "r"], ["x_plus", "energy_change"])
 
 
