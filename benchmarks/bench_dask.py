@@ -20,11 +20,10 @@ import argparse
 import os
 import tempfile
 import time
-from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
-from bench_ida import EXECUTORS, executor, tmd_block
+from bench_ida import EXECUTORS, started_executors, tmd_block
 from bench_sweep import STRUCTURES, machine
 
 import rocking as R
@@ -90,19 +89,15 @@ def main(argv=None):
             subjects["user model: the block with a tuned mass damper"] = [tmd_block(Path(folder))]
         R.simulate(R.RigidBlock.from_dimensionless(2.0, 0.2), R.MPWavelet(0.1, 3.0, 2.0, 0.0))  # compile
         seen = {}
-        for kind in kinds:
-            with ExitStack() as stack:
-                workers, startup = executor(kind, args.workers, stack)
-                if kind != "threads":
-                    print(f"{kind}: {args.workers} workers started in {startup:.1f} s (apart from the timings)")
-                for label, structures in subjects.items():
-                    wall, demands = workload(structures, grid, workers)
-                    n_total = len(bins.BINS) * n * n * len(structures)
-                    print(
-                        f"{label} on {args.workers} {kind}: {n_total} simulations in {wall:6.1f} s "
-                        f"({n_total / wall:6.0f} sims/s)"
-                    )
-                    seen.setdefault(label, []).append((kind, wall, demands))
+        for kind, workers in started_executors(kinds, args.workers):
+            for label, structures in subjects.items():
+                wall, demands = workload(structures, grid, workers)
+                n_total = len(bins.BINS) * n * n * len(structures)
+                print(
+                    f"{label} on {args.workers} {kind}: {n_total} simulations in {wall:6.1f} s "
+                    f"({n_total / wall:6.0f} sims/s)"
+                )
+                seen.setdefault(label, []).append((kind, wall, demands))
         for label, runs in seen.items():
             (first_kind, first_wall, first), *others = runs
             for kind, wall, demands in others:

@@ -108,6 +108,17 @@ def executor(kind, workers, stack):
     return client, time.perf_counter() - started
 
 
+def started_executors(kinds, workers):
+    """(kind, what ``Execution(workers=...)`` gets) for each of ``kinds`` in turn, each started
+    before it is yielded (its start-up printed, apart from the timings) and shut down after."""
+    for kind in kinds:
+        with ExitStack() as stack:
+            started, startup = executor(kind, workers, stack)
+            if kind != "threads":
+                print(f"{kind}: {workers} workers started in {startup:.1f} s (apart from the timings)")
+            yield kind, started
+
+
 def fingerprint(result):
     """Every run of an IDA, to compare executors: (record, scale, theta_max/alpha, overturned)."""
     return [
@@ -179,23 +190,19 @@ def main(argv=None) -> int:
         subjects = structures(chosen, Path(folder))
         R.simulate(R.RigidBlock.from_dimensionless(2.0, 0.2), R.MPWavelet(0.1, 3.0, 2.0, 0.0))  # compile
         seen = {}
-        for kind in kinds:
-            with ExitStack() as stack:
-                workers, startup = executor(kind, args.workers, stack)
-                if kind != "threads":
-                    print(f"{kind}: {args.workers} workers started in {startup:.1f} s (apart from the timings)")
-                for label, structure in subjects.items():
-                    started = time.perf_counter()
-                    result = ida(
-                        structure,
-                        suite,
-                        im="pga/(g tan alpha)",
-                        im_range=(0.3, 8.0),
-                        execution=R.Execution(workers=workers, use_cache=False),
-                    )
-                    wall = time.perf_counter() - started
-                    report(label, kind, result, wall, len(suite))
-                    seen.setdefault(label, []).append((kind, result))
+        for kind, workers in started_executors(kinds, args.workers):
+            for label, structure in subjects.items():
+                started = time.perf_counter()
+                result = ida(
+                    structure,
+                    suite,
+                    im="pga/(g tan alpha)",
+                    im_range=(0.3, 8.0),
+                    execution=R.Execution(workers=workers, use_cache=False),
+                )
+                wall = time.perf_counter() - started
+                report(label, kind, result, wall, len(suite))
+                seen.setdefault(label, []).append((kind, result))
         for label, runs in seen.items():
             (first_kind, first), *others = runs
             for kind, other in others:
