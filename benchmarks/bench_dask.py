@@ -5,10 +5,11 @@ The grid is bench_sweep.py's: 20 bins x 30 omega/p x 30 A p/(g tan alpha), per s
 shipped models are Fig. 15's four (omega_n/p in {4, 10, 24} and the rigid block); the user model
 is the tutorial's block with a tuned mass damper (bench_ida.py's ``tmd_block``), whose cases
 carry its generated source to every worker. ``--quick`` shrinks the grid to 6 x 6. Each run starts
-from a cold cache (its own temporary directory); a pool's or a cluster's start-up (and each
-worker's first load of the engine) is timed apart: it is paid once per study, not per map. The
-overhead is what an executor costs over threads on the same cores (task submission, pickling the
-chunks' cases, results back). Every executor must give the threads' maps bit for bit.
+from a cold cache (its own temporary directory); a pool's or a cluster's start-up and each
+worker's first load of the engine (a map of one intensity per structure) are left out of the
+timings: they are paid once per study, not per map. The overhead is what an executor costs over
+threads on the same cores (task submission, pickling the chunks' cases, results back). Every
+executor must give the threads' maps bit for bit.
 
     python benchmarks/bench_dask.py [--quick] [--workers 2] [--executor threads,processes,dask]
                                     [--subjects shipped,user]
@@ -91,6 +92,8 @@ def main(argv=None):
         seen = {}
         for kind, workers in started_executors(kinds, args.workers):
             for label, structures in subjects.items():
+                # each worker loads the engine (a user model's its own) outside the timing
+                workload(structures, (grid[0][:1], grid[1][:1]), workers)
                 wall, demands = workload(structures, grid, workers)
                 n_total = len(bins.BINS) * n * n * len(structures)
                 print(

@@ -88,7 +88,7 @@ def main(argv=None):
     per_step_ratios = [(t3 / n3) / (t1 / n1) for (n1, n3), t1, t3 in zip(steps, single, multi, strict=True)]
     print(
         f"three masses / single: steps median {statistics.median(step_ratios):.2f} "
-        f"(from {min(step_ratios):.2f} to {max(step_ratios):.2f}; the highest mode's step limit), "
+        f"(from {min(step_ratios):.2f} to {max(step_ratios):.2f}: what the higher modes add), "
         f"time per step median {statistics.median(per_step_ratios):.2f} (the kernels and the larger state)"
     )
     print(

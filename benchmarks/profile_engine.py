@@ -1,9 +1,9 @@
 """Instruction counts of the engine (valgrind's callgrind): a repeatable measure where wall time is noisy.
 
 Three workloads: ``simulate`` (the 18 cases of bench_simulate.py through rocking.simulate(),
-Python included), ``tower`` (the same 18 on bench_multimass.py's three-mass tower) and ``sweep`` (432 wavelet cases: omega_n/p in {4, 24} and the rigid point
-mass, 6 omega/p x 6 A p/(g tan alpha), gamma in {1, 2}, phi in {0, pi/2}, through the sweeps'
-batch entry point). Each runs under callgrind with 1 and with 4 passes; the difference over 3
+Python included), ``tower`` (the same 18 on bench_multimass.py's three-mass tower) and ``sweep``
+(432 wavelet cases: omega_n/p in {4, 24} and the rigid point mass, 6 omega/p x 6
+A p/(g tan alpha), gamma in {1, 2}, phi in {0, pi/2}, through the sweeps' batch entry point). Each runs under callgrind with 1 and with 4 passes; the difference over 3
 is the cost of one pass without the interpreter's start-up. The engine's own functions (self
 cost, per pass) follow.
 
@@ -23,30 +23,24 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 
-WORKLOADS = {
-    "simulate": """
+#: bench_simulate.py's 18 calls of rocking.simulate(), on the structures that ``{structures}``
+#: makes of each case's (bench_multimass.tower for the three-mass tower)
+_SIMULATE_CALLS = """
 import sys
-sys.path.insert(0, {here!r})
-import rocking
-from bench_simulate import cases, TAU_END, P, RTOL
-all_cases = list(cases())
-rocking.simulate(all_cases[0][1], all_cases[0][2], t_end=TAU_END / P, options=rocking.IntegratorOptions(rtol=RTOL))
-for _ in range({passes}):
-    for label, structure, wavelet in all_cases:
-        rocking.simulate(structure, wavelet, t_end=TAU_END / P, options=rocking.IntegratorOptions(rtol=RTOL))
-""",
-    "tower": """
-import sys
-sys.path.insert(0, {here!r})
+sys.path.insert(0, {{here!r}})
 import rocking
 from bench_simulate import cases, TAU_END, P, RTOL
 from bench_multimass import tower
-all_cases = [(label, tower(structure.omega_n_over_p), wavelet) for label, structure, wavelet in cases()]
+all_cases = [(label, {structures}, wavelet) for label, structure, wavelet in cases()]
 rocking.simulate(all_cases[0][1], all_cases[0][2], t_end=TAU_END / P, options=rocking.IntegratorOptions(rtol=RTOL))
-for _ in range({passes}):
+for _ in range({{passes}}):
     for label, structure, wavelet in all_cases:
         rocking.simulate(structure, wavelet, t_end=TAU_END / P, options=rocking.IntegratorOptions(rtol=RTOL))
-""",
+"""
+
+WORKLOADS = {
+    "simulate": _SIMULATE_CALLS.format(structures="structure"),
+    "tower": _SIMULATE_CALLS.format(structures="tower(structure.omega_n_over_p)"),
     "sweep": """
 import numpy as np
 from rocking import IntegratorOptions, sweep

@@ -56,10 +56,12 @@ def _header(what):
 def collected(expr: sp.Expr, constants: set) -> sp.Expr:
     """``expr`` with the terms of each sum grouped by their factors that vary during a run: each
     group is one product of a coefficient of ``constants`` alone (the model's parameters) and the
-    varying factors, inside sums and functions too. The engine computes such coefficients once per
-    run (rocking._engine.build.hoist_parameters), so that a tower's rates, whose expanded terms
-    repeat the same state factors under many parameter products, cost a fifth fewer operations.
-    The value is that of ``expr``; the rounding may differ.
+    varying factors, inside sums and functions too. The engine computes the coefficients of a
+    model's kernels once per run (rocking._engine.build.hoist_parameters; a pulse's kernels are
+    not hoisted), so that a tower's rates, whose expanded terms repeat the same state factors
+    under many parameter products, cost a fifth fewer operations. Equal to ``expr`` as an
+    expression (SymPy may cancel a common factor as it rebuilds a product); the rounding may
+    differ.
 
     Parameters
     ----------

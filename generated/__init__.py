@@ -19,7 +19,7 @@ DIGESTS = {
 }
 #: The SHA-256 of what this package was derived from: the SymPy and CasADi versions and the
 #: sources of derive/ (rocking.derive.codegen.derivation_inputs_digest).
-DERIVED_FROM = "a87de9ce3b66b550c83ac8980315f72c189616c0882ea3c5ff75cc7f0208078f"
+DERIVED_FROM = "c2c7f17886691ddef240d68e08e1969915c0b4ba9328d7d2122acbf56f9dad3a"
 
 
 def _verify():

@@ -46,6 +46,7 @@ __all__ = [
     "write_bytes",
     "write_text",
     "replacing_allowed",
+    "replacing_is_allowed",
     "KINDS",
     "MACHINE_ERRNOS",
     "FIGURE_MARK",
@@ -235,6 +236,11 @@ def replacing_allowed(allowed: bool = True) -> Iterator[None]:
         yield
     finally:
         _FORCE.reset(token)
+
+
+def replacing_is_allowed() -> bool:
+    """Whether :func:`replacing_allowed` is in force here [-] (to carry it to another process)."""
+    return _FORCE.get()
 
 
 def _kind_of(mode: int) -> str:

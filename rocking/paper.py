@@ -26,6 +26,7 @@ import json
 import math
 import re
 import textwrap
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -2102,8 +2103,10 @@ def run(
         Extend the amplitude axes past the paper's permissible range (to 1.5).
     execution : Execution, optional
         Workers, cache and progress of the sweeps (as :func:`rocking.sweep.run_sweep`). For
-        ``all`` with ``workers`` >= 2 threads, the figures are also drawn on that many processes
-        at once (:data:`FIGURE_GROUPS`), each figure's sweeps on ``workers`` threads.
+        ``all`` with ``workers`` = N >= 2 threads, the figures are drawn on up to N spawned
+        processes at once (:data:`FIGURE_GROUPS`), each figure's sweeps on 2 N / processes
+        threads; a script that does so needs the ``if __name__ == "__main__":`` guard that
+        ``multiprocessing`` asks for.
     impact : ImpactLaw or str
         The impact law of every structure that rocks (the paper's: `rigid`); e.g.
         ``ImpactLaw("restitution", 0.7)``. Housner's rigid models take it as :func:`rocking.simulate`
@@ -2152,9 +2155,10 @@ def _ordered_findings(findings: dict[str, Any]) -> dict[str, Any]:
 
 
 #: How ``all`` shares its figures between processes: each group runs on one process, in order,
-#: the groups longest first. Figs. 13 and 14 reuse Fig. 12's bin-1A map from the chunk cache (14
-#: starts once a shorter group has finished, when the map is there), and the figures that fit
-#: wavelets share one process's memory of fits (rocking.fitting).
+#: the groups longest first. The figures that fit wavelets share one process's memory of fits
+#: (rocking.fitting), and Fig. 13 follows Fig. 12, whose bin-1A map it reads from the chunk cache.
+#: Fig. 14 reads that map too when it is there by then (on two processes it starts after Fig.
+#: 15's group, which outlasts Fig. 12); otherwise it computes the same map again.
 FIGURE_GROUPS = (
     ("12", "13"),
     ("15",),
@@ -2170,11 +2174,14 @@ FIGURE_GROUPS = (
     ("10",),
 )
 
+#: Sweep threads per figure process, over the cores each process has on average: a process that
+#: draws leaves its share of the cores to its neighbours' sweeps.
+_THREADS_PER_CORE = 2
+
 
 def _figure_processes(names: list[str], execution: Execution) -> int:
-    """How many processes draw ``names`` at once: one per thread of ``execution`` for several
-    figures (matplotlib is not thread-safe, and a figure's drawing holds the interpreter while
-    its neighbour's sweeps run), up to one per group; 1 (this process) otherwise."""
+    """How many processes draw ``names`` at once [-]: for several figures and ``workers`` >= 2
+    threads, one per thread, at most one per group; else 1 (this process, figure by figure)."""
     workers = execution.workers
     if len(names) < 2 or not isinstance(workers, int) or workers < 2:
         return 1
@@ -2188,10 +2195,14 @@ def _groups_of(names: list[str]) -> list[tuple[str, ...]]:
     return [g for g in groups if g] + [(n,) for n in names if n not in grouped]
 
 
-def _figures_done(names, out, quick, options, execution):
+def _figures_done(
+    names: list[str], out: Path, quick: bool, options: dict[str, Any], execution: Execution
+) -> Iterator[dict[str, dict[str, Any]]]:
     """Each figure's raw result ({name: result}) as it is done: here one by one, or, for several
-    figures with workers >= 2 threads, by groups on that many processes (the results are the
-    same: every figure is deterministic and the chunk cache is safe for concurrent writers)."""
+    figures with ``workers`` >= 2 threads, by groups on that many spawned processes (the results
+    are the same: every figure is deterministic and the chunk cache is safe for concurrent
+    writers). A figure that fails stops the run after the figures done before it are given; the
+    other processes are ended."""
     processes = _figure_processes(names, execution)
     if processes == 1:
         for name in names:
@@ -2201,37 +2212,64 @@ def _figures_done(names, out, quick, options, execution):
     import multiprocessing
 
     from ._engine import build as engine
+    from .outputs import replacing_is_allowed
     from .plots.base import current_dpi
 
     engine.load()  # built once here, not by each process at once
+    threads = max(1, _THREADS_PER_CORE * execution.workers // processes)
     # the processes' sweeps show no bars of their own (they would interleave)
-    task_execution = dataclasses.replace(execution, progress=False)
-    groups = _groups_of(names)
+    task_execution = dataclasses.replace(execution, workers=threads, progress=False)
+    settings = (current_dpi(), replacing_is_allowed())
     bar = _progress_bar(len(names), execution.progress)
     pool = concurrent.futures.ProcessPoolExecutor(processes, mp_context=multiprocessing.get_context("spawn"))
+    finished = False
     try:
         pending = [
-            pool.submit(_figure_group, group, out, quick, options, task_execution, current_dpi()) for group in groups
+            pool.submit(_figure_group, group, out, quick, options, task_execution, settings)
+            for group in _groups_of(names)
         ]
         for future in concurrent.futures.as_completed(pending):
-            done = future.result()
+            done, error = future.result()
             bar.update(len(done))
             yield done
+            if error is not None:
+                raise error
+        finished = True
     finally:
-        pool.shutdown(cancel_futures=True)
         bar.close()
+        if not finished:  # an error or an interrupt: the other figures are not waited for
+            for process in list(getattr(pool, "_processes", {}).values()):
+                process.terminate()
+        pool.shutdown(wait=finished, cancel_futures=True)
 
 
-def _figure_group(group, out, quick, options, execution, dpi):
-    """The raw results of a group of figures, drawn one after the other in this process."""
+def _figure_group(
+    group: tuple[str, ...],
+    out: Path,
+    quick: bool,
+    options: dict[str, Any],
+    execution: Execution,
+    settings: tuple[float | None, bool],
+) -> tuple[dict[str, dict[str, Any]], BaseException | None]:
+    """The raw results of a group of figures drawn one after the other in this process, under
+    the caller's ``settings`` (the output_dpi [dots per inch] and whether replacing is allowed),
+    and the exception that stopped it (None when every figure was drawn)."""
+    from .outputs import replacing_allowed
     from .plots.base import output_dpi
 
-    with output_dpi(dpi):
-        return {name: FIGURES[name](out, quick, execution=execution, **options) for name in group}
+    dpi, replacing = settings
+    done: dict[str, dict[str, Any]] = {}
+    with output_dpi(dpi), replacing_allowed(replacing):
+        for name in group:
+            try:
+                done[name] = FIGURES[name](out, quick, execution=execution, **options)
+            except Exception as error:  # given back with the figures done before it
+                return done, error
+    return done, None
 
 
 def _progress_bar(total: int, show: bool):
-    """A bar over the figures (tqdm), or one that shows nothing."""
+    """A bar over the figures (tqdm; it moves as each group is done), or one that shows nothing."""
     from tqdm.auto import tqdm
 
     return tqdm(total=total, desc="figures", unit="figure", disable=not show)

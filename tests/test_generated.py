@@ -276,3 +276,18 @@ def test_the_generated_package_refuses_a_damaged_module_before_any_runs(tmp_path
     assert "do not match the digests" in proc.stderr
     shutil.copy2(GENERATED_DIR / "multimass.py", target)  # as written: it imports
     assert subprocess.run([sys.executable, "-c", code], cwd=tmp_path).returncode == 0
+
+
+def test_kernel_sums_are_grouped_by_their_varying_factors():
+    """derive/codegen's collected(): one parameter-only coefficient per product of varying
+    factors, in sums inside functions and powers too, and the same value as the expression."""
+    a, b, x, y = sp.symbols("a b x y", real=True)
+    expr = a * x * y + b * x * y - a * b * x + sp.sin(a * x + b * x) + (a * y + b * y) ** 2 / (1 + a * x)
+    grouped = codegen.collected(expr, {a, b})
+    assert sp.simplify(grouped - expr) == 0
+    terms = sp.Add.make_args(grouped)
+    varying = [sp.Mul(*(f for f in sp.Mul.make_args(t) if not f.free_symbols <= {a, b})) for t in terms]
+    assert len(varying) == len(set(varying)) == 4  # x y, x, the sine, the ratio
+    assert grouped.has(sp.sin(x * (a + b))) and grouped.has(y * (a + b))
+    assert codegen.collected(expr, set()) == expr  # no parameters: as it is
+    assert codegen.collected(a * b + 2, {a, b}) == a * b + 2  # parameters alone: as they are

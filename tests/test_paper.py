@@ -49,8 +49,8 @@ def test_all_shares_every_figure_between_processes_once():
 
 
 def test_figures_on_processes_find_what_they_find_here(tmp_path):
-    """Two figures drawn on two processes: their findings and files equal those drawn one by one
-    in this process, and findings.json lists them in the figures' order."""
+    """Two figures drawn on two processes: their findings and the names of their files equal
+    those drawn one by one in this process; findings.json lists figures in the figures' order."""
     names, options = ["10", "6"], {"beyond_permissible": False, "impact": R.ImpactLaw.of("rigid"), "zeta": paper.ZETA}
     (tmp_path / "here").mkdir()
     here = {}
@@ -68,6 +68,29 @@ def test_figures_on_processes_find_what_they_find_here(tmp_path):
             assert (tmp_path / "there" / file).stat().st_size > 5_000
     saved = paper._ordered_findings({"6": 1, "table2": 2, "10": 3})
     assert list(saved) == ["6", "10", "table2"]
+
+
+def test_a_figure_that_fails_on_a_process_stops_the_run_after_the_figures_before_it(tmp_path):
+    """A figure refused its output file on its process: the figures drawn before it in its group
+    are given, then its error is raised here. Under replacing_allowed (--force) the processes may
+    replace that file, as this process may."""
+    from rocking.outputs import OutputRefused, replacing_allowed, written_by_rocking
+
+    options = {"beyond_permissible": False, "impact": R.ImpactLaw.of("rigid"), "zeta": paper.ZETA}
+    names = ["6", "7", "10"]  # two groups: (6, 7) and (10,)
+    assert paper._groups_of(names) == [("6", "7"), ("10",)]
+    foreign = tmp_path / "fig7_amplitude.png"
+    foreign.write_text("not rocking's\n")
+    done = {}
+    with pytest.raises(OutputRefused, match=r"fig7_amplitude\.png"):
+        for figures in paper._figures_done(names, tmp_path, True, options, Execution(workers=2, use_cache=False)):
+            done.update(figures)
+    assert "6" in done and "7" not in done
+    assert foreign.read_text() == "not rocking's\n"
+    with replacing_allowed():
+        for figures in paper._figures_done(names, tmp_path, True, options, Execution(workers=2, use_cache=False)):
+            done.update(figures)
+    assert set(done) == set(names) and written_by_rocking(foreign)
 
 
 def test_cli_paper_rejects_an_unknown_figure(tmp_path, capsys):

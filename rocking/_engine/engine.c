@@ -1206,8 +1206,9 @@ static void put_output(ctx_t *c, out_t *o, int phase, const double *y) {
  * ground's work stays, and the damping's follows from the energy balance. */
 typedef struct {
     int enabled; double A[MAX_NX * MAX_NX];
-    /* the components that A moves, and A over them alone (theta and its rate, 0 in contact, have
-     * zero rows and columns in A, so exp(A dt) leaves them as they are) */
+    /* the components that A moves (a nonzero in their row or column), and A over them alone: the
+     * others (in the shipped models theta and its rate, 0 in contact) have zero rows and columns,
+     * so exp(A dt) leaves them as they are */
     int active[MAX_NX], n_active; double A_active[MAX_NX * MAX_NX];
 } free_contact_t;
 
@@ -1266,9 +1267,10 @@ static int free_contact_now(ctx_t *c, out_t *o, const double *y) {
     return 1;
 }
 
-/* x = exp(A dt) x, with phi = exp(A h) kept between calls: made again when dt is not h, and used
- * with the first-order correction exp(A dt) = exp(A h) (1 + A (dt - h)) when dt is h but for
- * rounding (the spacings of an even grid) */
+/* x = exp(A dt) x, with phi = exp(A h) over the active components (m x m) kept between calls:
+ * made again when dt is not h, and used with the first-order correction
+ * exp(A dt) = exp(A h) (1 + A (dt - h)) when dt is h but for rounding (the spacings of an even
+ * grid) */
 static void free_advance(const free_contact_t *fc, double *x, double dt, double *phi, double *h) {
     /* over the active components alone: exp(A dt) is the identity on the others, and the terms
      * left out of each sum are exact zeros, so the results are those over every component */

@@ -32,8 +32,8 @@ def add_commands(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]
     p = subparsers.add_parser("paper", help="regenerate one of the paper's figures (or all, or table2)")
     p.add_argument(
         "figure",
-        help="2-18, table2, all (the figures and Table 2; with --workers N >= 2 drawn on N processes, each "
-        "figure's sweeps on N threads) or impact-laws (Table 2's SDMs under each impact law)",
+        help="2-18, table2, all (the figures and Table 2; with --workers N >= 2 drawn on up to N processes "
+        "at once) or impact-laws (Table 2's SDMs under each impact law)",
     )
     p.add_argument("--quick", action="store_true", help="coarse grids that run in minutes")
     p.add_argument(
