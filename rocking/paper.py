@@ -2238,7 +2238,7 @@ def _figures_done(
     finally:
         bar.close()
         if not finished:  # an error or an interrupt: the other figures are not waited for
-            for process in list(getattr(pool, "_processes", {}).values()):
+            for process in list((getattr(pool, "_processes", None) or {}).values()):
                 process.terminate()
         pool.shutdown(wait=finished, cancel_futures=True)
 
